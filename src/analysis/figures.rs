@@ -1,0 +1,263 @@
+//! Derived figures of SPEC §6, §7 and §10: no-load speeds, hydraulic null, pressure-gain
+//! slope, leakage, flow dead band and dead stroke, %pilot (E11), seized-spool
+//! consumption, reversibility loads.
+
+use super::curves::{AnalysisError, CurveSet};
+use crate::model::restriction::seized_consumption_m3_s;
+use crate::model::solver;
+use crate::model::{Edge, Servo};
+
+/// Options of the derived figures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FigureOptions {
+    /// Flow dead band threshold as a fraction of the largest |Q_L| (SPEC §6: 1 %).
+    pub dead_band_fraction: f64,
+}
+
+impl Default for FigureOptions {
+    fn default() -> Self {
+        Self {
+            dead_band_fraction: 0.01,
+        }
+    }
+}
+
+/// Derived figures of one design, one body. SI units.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Figures {
+    /// No-load speed at X = +x_max (m/s).
+    pub no_load_speed_extension_m_s: f64,
+    /// No-load speed at X = −x_max (m/s, positive magnitude).
+    pub no_load_speed_retraction_m_s: f64,
+    /// Flow of the restriction alone at the full supply drop (m³/s); `None` without one.
+    pub restriction_flow_m3_s: Option<f64>,
+    /// %pilot, SPEC E11: % of stroke at which edge b's open area equals `πσ²/4`
+    /// (> 100 when never reached: `100·(πσ²/4)/A(x_max)`); `None` without restriction.
+    pub pct_pilot: Option<f64>,
+    /// Largest internal leakage on the grid (m³/s).
+    pub max_leakage_m3_s: f64,
+    /// Opening of the largest leakage (m).
+    pub max_leakage_at_m: f64,
+    /// Hydraulic null: opening where P1 = P2 with ports blocked (m); `None` if ΔP does not
+    /// change sign over the stroke.
+    pub hydraulic_null_m: Option<f64>,
+    /// Chamber pressure at the hydraulic null (Pa).
+    pub equilibrium_pressure_pa: Option<f64>,
+    /// Pressure-gain slope dΔP/dX at the null (Pa/m).
+    pub pressure_gain_slope_pa_m: Option<f64>,
+    /// The same in % of ΔP_max per % of opening (ΔP_max = largest |ΔP| on the grid).
+    pub pressure_gain_pct_per_pct: Option<f64>,
+    /// Dead band threshold on |Q_L| (m³/s).
+    pub dead_band_threshold_m3_s: f64,
+    /// Lower end of the flow dead band (m): where Q_L = −threshold.
+    pub dead_band_lower_m: f64,
+    /// Upper end of the flow dead band (m): where Q_L = +threshold.
+    pub dead_band_upper_m: f64,
+    /// Width of the flow dead band at the spool (m).
+    pub flow_dead_band_m: f64,
+    /// Dead stroke at the lever = dead band × lever ratio (m), SPEC §6.
+    pub dead_stroke_lever_m: f64,
+    /// Seized-spool consumption (m³/s), SPEC §10.
+    pub seized_consumption_m3_s: f64,
+    /// Stall force `P1·S1 − P2·S2` at X = +x_max, no load (N).
+    pub stall_force_extension_n: f64,
+    /// Stall force at X = −x_max, no load (N, negative: pulls towards retraction).
+    pub stall_force_retraction_n: f64,
+    /// Load that stops extension at full opening (N): stall force − F_ext.
+    pub stall_load_extension_n: f64,
+    /// Load magnitude that stops retraction at full opening (N).
+    pub stall_load_retraction_n: f64,
+    /// Reversibility load in extension (N): the opposing load that back-drives the jack
+    /// at full opening, stall force + F_ret (friction resists being back-driven).
+    pub reversibility_load_extension_n: f64,
+    /// Reversibility load in retraction (N, magnitude): |stall force| + F_ext.
+    pub reversibility_load_retraction_n: f64,
+    /// Load flow at X = +x_max, ports shorted (m³/s).
+    pub full_open_flow_extension_m3_s: f64,
+    /// Load flow magnitude at X = −x_max, ports shorted (m³/s).
+    pub full_open_flow_retraction_m3_s: f64,
+    /// Mean flow-gain slope `Q_L(x_max)/x_max` (m³/s per m).
+    pub flow_gain_slope_m2_s: f64,
+    /// A chamber cavitates (below −1 bar gauge) somewhere on the speed curve.
+    pub cavitation: bool,
+}
+
+fn solve_err(opening_m: f64) -> impl Fn(crate::model::bridge::BridgeError) -> AnalysisError {
+    move |source| AnalysisError::Solve { opening_m, source }
+}
+
+/// Computes the derived figures from a curve set of the same design.
+///
+/// # Errors
+/// [`AnalysisError::Solve`] if a refining solve fails (not expected on a valid design).
+pub fn figures(
+    servo: &Servo,
+    curves: &CurveSet,
+    options: &FigureOptions,
+) -> Result<Figures, AnalysisError> {
+    let x_max = servo.valve.x_max_m;
+    let jack = &servo.jack;
+    let mut f = Figures::default();
+
+    // No-load speeds and stall forces at full opening.
+    for sign in [1.0, -1.0] {
+        let x = sign * x_max;
+        let bridge = servo.bridge_at(x);
+        let stall = bridge.solve_blocked(None).map_err(solve_err(x))?;
+        let motion = bridge
+            .solve_motion(jack, 0.0, &stall, None)
+            .map_err(solve_err(x))?;
+        let stall_force = jack.net_force_n(stall.p1_pa, stall.p2_pa, 0.0);
+        let shorted = bridge.solve_shorted(None).map_err(solve_err(x))?;
+        if sign > 0.0 {
+            f.no_load_speed_extension_m_s = motion.speed_m_s;
+            f.stall_force_extension_n = stall_force;
+            f.full_open_flow_extension_m3_s = shorted.load_flow_m3_s();
+        } else {
+            f.no_load_speed_retraction_m_s = -motion.speed_m_s;
+            f.stall_force_retraction_n = stall_force;
+            f.full_open_flow_retraction_m3_s = -shorted.load_flow_m3_s();
+        }
+    }
+    f.stall_load_extension_n = f.stall_force_extension_n - jack.friction_ext_n;
+    f.reversibility_load_extension_n = f.stall_force_extension_n + jack.friction_ret_n;
+    f.stall_load_retraction_n = -f.stall_force_retraction_n - jack.friction_ret_n;
+    f.reversibility_load_retraction_n = -f.stall_force_retraction_n + jack.friction_ext_n;
+    f.flow_gain_slope_m2_s = f.full_open_flow_extension_m3_s / x_max;
+
+    // Restriction alone, and %pilot (E11).
+    let drop = servo.supply_pa - servo.return_pa;
+    if let Some(r) = servo.restriction {
+        let coeffs = r.coeffs(servo.valve.cq, servo.valve.lambda_t, &servo.fluid);
+        f.restriction_flow_m3_s = Some(coeffs.flow(drop, servo.fluid.density_kg_m3).flow_m3_s);
+        f.pct_pilot = Some(pct_pilot(servo, r.area_m2()));
+    }
+
+    // Leakage peak.
+    let (k_max, q_max) = curves
+        .leakage_m3_s
+        .iter()
+        .copied()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |best, (k, q)| if q > best.1 { (k, q) } else { best });
+    f.max_leakage_m3_s = q_max;
+    f.max_leakage_at_m = curves.opening_m[k_max];
+
+    hydraulic_null(servo, curves, &mut f)?;
+    dead_band(servo, curves, options, &mut f)?;
+
+    let full_open_area = servo.valve.slot.full_open_area_m2();
+    f.seized_consumption_m3_s = seized_consumption_m3_s(
+        servo.valve.cq,
+        full_open_area,
+        servo.restriction.map(|r| r.area_m2()),
+        drop,
+        servo.fluid.density_kg_m3,
+    );
+    f.cavitation = curves.cavitation.iter().any(|&c| c);
+    Ok(f)
+}
+
+/// %pilot, SPEC E11: % of stroke where edge b's open area reaches `area_m2`.
+fn pct_pilot(servo: &Servo, area_m2: f64) -> f64 {
+    let v = &servo.valve;
+    let x_max = v.x_max_m;
+    let edge_area = |x: f64| v.edge_geometry(Edge::B, x).area_m2;
+    let a_max = edge_area(x_max);
+    if a_max <= area_m2 {
+        return 100.0 * area_m2 / a_max.max(f64::MIN_POSITIVE);
+    }
+    let lo = (-x_max).max(v.overlap_m[Edge::B as usize].min(0.0));
+    if edge_area(lo) >= area_m2 {
+        return 100.0 * lo / x_max;
+    }
+    solver::brent(|x| edge_area(x) - area_m2, lo, x_max, x_max * 1e-12, 0.0)
+        .map_or(100.0, |r| 100.0 * r.root / x_max)
+}
+
+/// Hydraulic null, equilibrium pressure and pressure-gain slope (SPEC §6).
+fn hydraulic_null(servo: &Servo, curves: &CurveSet, f: &mut Figures) -> Result<(), AnalysisError> {
+    let dp = curves.dp_pa();
+    let x = &curves.opening_m;
+    let Some(k) = (1..dp.len()).find(|&k| dp[k - 1] <= 0.0 && dp[k] >= 0.0) else {
+        return Ok(());
+    };
+    let blocked = |xi: f64| servo.bridge_at(xi).solve_blocked(None);
+    let mut failure = None;
+    let mut dp_at = |xi: f64| match blocked(xi) {
+        Ok(b) => b.dp_pa(),
+        Err(e) => {
+            failure = Some((xi, e));
+            f64::NAN
+        }
+    };
+    let x_tol = servo.valve.x_max_m * 1e-12;
+    let root = if dp[k - 1] == 0.0 && dp[k] == 0.0 {
+        // A flat ΔP = 0 stretch (sealed chambers): its middle.
+        let end = (k..dp.len()).find(|&j| dp[j] != 0.0).unwrap_or(dp.len() - 1);
+        Ok(0.5 * (x[k - 1] + x[end.saturating_sub(1).max(k - 1)]))
+    } else {
+        solver::brent(&mut dp_at, x[k - 1], x[k], x_tol, 0.0).map(|r| r.root)
+    };
+    if let Some((xi, e)) = failure {
+        return Err(solve_err(xi)(e));
+    }
+    let Ok(x_eq) = root else {
+        return Ok(());
+    };
+    let at_null = blocked(x_eq).map_err(solve_err(x_eq))?;
+    let h = servo.valve.x_max_m * 1e-4;
+    let plus = blocked(x_eq + h).map_err(solve_err(x_eq + h))?;
+    let minus = blocked(x_eq - h).map_err(solve_err(x_eq - h))?;
+    let slope = (plus.dp_pa() - minus.dp_pa()) / (2.0 * h);
+    let dp_max = dp.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    f.hydraulic_null_m = Some(x_eq);
+    f.equilibrium_pressure_pa = Some(0.5 * (at_null.p1_pa + at_null.p2_pa));
+    f.pressure_gain_slope_pa_m = Some(slope);
+    f.pressure_gain_pct_per_pct =
+        (dp_max > 0.0).then(|| slope * servo.valve.x_max_m / dp_max);
+    Ok(())
+}
+
+/// Flow dead band: the opening interval where |Q_L| < threshold (SPEC §6), refined by
+/// bracketed solves between grid points.
+fn dead_band(
+    servo: &Servo,
+    curves: &CurveSet,
+    options: &FigureOptions,
+    f: &mut Figures,
+) -> Result<(), AnalysisError> {
+    let q = &curves.load_flow_m3_s;
+    let x = &curves.opening_m;
+    let q_max = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let threshold = options.dead_band_fraction * q_max;
+    f.dead_band_threshold_m3_s = threshold;
+    let mut failure = None;
+    let mut crossing = |target: f64, lo: f64, hi: f64| {
+        let mut g = |xi: f64| match servo.bridge_at(xi).solve_shorted(None) {
+            Ok(s) => s.load_flow_m3_s() - target,
+            Err(e) => {
+                failure = Some((xi, e));
+                f64::NAN
+            }
+        };
+        solver::brent(&mut g, lo, hi, servo.valve.x_max_m * 1e-12, 0.0).map_or(lo, |r| r.root)
+    };
+    // Q_L is monotone increasing in X: first grid point at or above ±threshold.
+    let upper = match (0..q.len()).find(|&k| q[k] >= threshold) {
+        Some(0) | None => x[x.len() - 1],
+        Some(k) => crossing(threshold, x[k - 1], x[k]),
+    };
+    let lower = match (0..q.len()).rev().find(|&k| q[k] <= -threshold) {
+        Some(k) if k + 1 < q.len() => crossing(-threshold, x[k], x[k + 1]),
+        _ => x[0],
+    };
+    if let Some((xi, e)) = failure {
+        return Err(solve_err(xi)(e));
+    }
+    f.dead_band_lower_m = lower;
+    f.dead_band_upper_m = upper;
+    f.flow_dead_band_m = (upper - lower).max(0.0);
+    f.dead_stroke_lever_m = f.flow_dead_band_m * servo.lever_ratio;
+    Ok(())
+}

@@ -1,0 +1,133 @@
+//! Mixability (SPEC §8): the new servo's speed gain against the existing servo's,
+//! `|v_new − v_ref| < 10 mm/s` at every opening, both directions.
+
+use super::curves::CurveSet;
+
+/// Where a reference speed-gain curve comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceKind {
+    /// Computed from a design standing in for the existing servo until measured data
+    /// exists (SPEC §8). Always labelled as a model stand-in, never as measured.
+    ModelStandIn,
+    /// Computed from a design chosen by the user.
+    Design,
+    /// Measured on the existing servo, imported from CSV.
+    Measured,
+}
+
+impl ReferenceKind {
+    /// Short label for reports and legends.
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::ModelStandIn => "model stand-in (not measured)",
+            Self::Design => "computed from a design",
+            Self::Measured => "measured",
+        }
+    }
+}
+
+/// A reference speed-gain curve: speed vs opening %.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedReference {
+    /// Name shown in legends, e.g. the design name or the CSV file name.
+    pub name: String,
+    /// Origin of the data.
+    pub kind: ReferenceKind,
+    /// Opening in % of x_max, strictly increasing.
+    pub opening_pct: Vec<f64>,
+    /// Speed (m/s), positive extension.
+    pub speed_m_s: Vec<f64>,
+}
+
+impl SpeedReference {
+    /// The reference computed from a curve set.
+    #[must_use]
+    pub fn from_curves(name: impl Into<String>, kind: ReferenceKind, curves: &CurveSet) -> Self {
+        Self {
+            name: name.into(),
+            kind,
+            opening_pct: curves.opening_pct.clone(),
+            speed_m_s: curves.speed_m_s.clone(),
+        }
+    }
+
+    /// Linear interpolation at `opening_pct`; `None` outside the reference's range.
+    #[must_use]
+    pub fn speed_at(&self, opening_pct: f64) -> Option<f64> {
+        let x = &self.opening_pct;
+        let (first, last) = (*x.first()?, *x.last()?);
+        if !(first..=last).contains(&opening_pct) {
+            return None;
+        }
+        let k = x.partition_point(|&xi| xi < opening_pct);
+        if k == 0 {
+            return Some(self.speed_m_s[0]);
+        }
+        let (x0, x1) = (x[k - 1], x[k]);
+        let (v0, v1) = (self.speed_m_s[k - 1], self.speed_m_s[k]);
+        let t = if x1 > x0 { (opening_pct - x0) / (x1 - x0) } else { 0.0 };
+        Some(v0 + t * (v1 - v0))
+    }
+}
+
+/// Result of the mixability comparison on the new design's grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mixability {
+    /// Allowed |Δv| (m/s), strict bound (SPEC §8: 10 mm/s).
+    pub tolerance_m_s: f64,
+    /// `v_new − v_ref` at each grid opening (m/s); `None` where the reference has no data.
+    pub dv_m_s: Vec<Option<f64>>,
+    /// Largest |Δv| (m/s).
+    pub max_abs_dv_m_s: f64,
+    /// Opening of the largest |Δv| (% of x_max).
+    pub at_opening_pct: f64,
+    /// Every compared opening within tolerance.
+    pub pass: bool,
+    /// Grid openings compared.
+    pub compared_points: usize,
+}
+
+impl Mixability {
+    /// True where the opening at index `k` fails.
+    #[must_use]
+    pub fn fails_at(&self, k: usize) -> bool {
+        self.dv_m_s
+            .get(k)
+            .copied()
+            .flatten()
+            .is_some_and(|dv| dv.abs() >= self.tolerance_m_s)
+    }
+}
+
+/// Compares the speed gain of `curves` with `reference` at each grid opening (matched by
+/// opening %, since both servos are driven through the same lever travel).
+#[must_use]
+pub fn mixability(curves: &CurveSet, reference: &SpeedReference, tolerance_m_s: f64) -> Mixability {
+    let dv_m_s: Vec<Option<f64>> = curves
+        .opening_pct
+        .iter()
+        .zip(&curves.speed_m_s)
+        .map(|(&pct, &v)| reference.speed_at(pct).map(|v_ref| v - v_ref))
+        .collect();
+    let mut max_abs = 0.0;
+    let mut at = 0.0;
+    let mut compared = 0;
+    for (k, dv) in dv_m_s.iter().enumerate() {
+        if let Some(dv) = dv {
+            compared += 1;
+            if dv.abs() > max_abs {
+                max_abs = dv.abs();
+                at = curves.opening_pct[k];
+            }
+        }
+    }
+    Mixability {
+        tolerance_m_s,
+        pass: compared > 0 && max_abs < tolerance_m_s,
+        dv_m_s,
+        max_abs_dv_m_s: max_abs,
+        at_opening_pct: at,
+        compared_points: compared,
+    }
+}

@@ -1,0 +1,253 @@
+//! The specification sheet (SPEC §11) as pass/fail items. Requirements are editable;
+//! defaults are the SPEC's. Values are shown in engineering units, as on the sheet.
+
+use super::figures::Figures;
+use super::mixability::Mixability;
+use crate::units::{format_sig, m3_s_to_l_min, m_s_to_mm_s, m_to_mm, n_to_dan};
+
+/// Requirements of the specification sheet, SPEC §11 (engineering units, as written on
+/// the sheet).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpecSheet {
+    /// Bodies of the tandem jack that the 2-body items add up.
+    pub bodies: u32,
+    /// No-load speed band, both directions (mm/s).
+    pub no_load_speed_min_mm_s: f64,
+    /// Upper end of the no-load speed band (mm/s).
+    pub no_load_speed_max_mm_s: f64,
+    /// Target no-load speed (mm/s).
+    pub no_load_speed_target_mm_s: f64,
+    /// Largest dead stroke at the lever (mm).
+    pub dead_stroke_max_mm: f64,
+    /// Mixability bound on |Δv| (mm/s, strict).
+    pub mixability_max_mm_s: f64,
+    /// Smallest reversibility load in extension, all bodies (daN).
+    pub reversibility_extension_min_dan: f64,
+    /// Smallest reversibility load in retraction, all bodies (daN).
+    pub reversibility_retraction_min_dan: f64,
+    /// Small-amplitude response band (% of input).
+    pub small_amplitude_min_pct: f64,
+    /// Upper end of the small-amplitude band (%).
+    pub small_amplitude_max_pct: f64,
+    /// Largest internal leakage, all bodies (L/min).
+    pub leakage_max_l_min: f64,
+    /// Largest seized-spool consumption (L/min).
+    pub seized_consumption_max_l_min: f64,
+    /// Qualified oil temperature range (°C).
+    pub temperature_min_c: f64,
+    /// Upper end of the oil temperature range (°C).
+    pub temperature_max_c: f64,
+}
+
+impl Default for SpecSheet {
+    fn default() -> Self {
+        Self {
+            bodies: 2,
+            no_load_speed_min_mm_s: 90.0,
+            no_load_speed_max_mm_s: 130.0,
+            no_load_speed_target_mm_s: 106.0,
+            dead_stroke_max_mm: 0.2,
+            mixability_max_mm_s: 10.0,
+            reversibility_extension_min_dan: 350.0,
+            reversibility_retraction_min_dan: 220.0,
+            small_amplitude_min_pct: 80.0,
+            small_amplitude_max_pct: 100.0,
+            leakage_max_l_min: 0.4,
+            seized_consumption_max_l_min: 4.0,
+            temperature_min_c: -40.0,
+            temperature_max_c: 110.0,
+        }
+    }
+}
+
+/// Outcome of one item.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Requirement met.
+    Pass,
+    /// Requirement not met.
+    Fail,
+    /// Not computed yet (e.g. the Bode items before the closed-loop analysis).
+    NotComputed,
+}
+
+impl Verdict {
+    fn of(pass: bool) -> Self {
+        if pass { Self::Pass } else { Self::Fail }
+    }
+
+    /// `Some(pass)` or `None` when not computed.
+    #[must_use]
+    pub fn passed(self) -> Option<bool> {
+        match self {
+            Self::Pass => Some(true),
+            Self::Fail => Some(false),
+            Self::NotComputed => None,
+        }
+    }
+
+    /// Short badge text.
+    #[must_use]
+    pub fn badge(self) -> &'static str {
+        match self {
+            Self::Pass => "PASS",
+            Self::Fail => "FAIL",
+            Self::NotComputed => "not computed",
+        }
+    }
+}
+
+/// One line of the specification sheet.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpecItem {
+    /// Stable identifier, e.g. `dead_stroke`.
+    pub id: &'static str,
+    /// Item text as on the sheet.
+    pub item: String,
+    /// Value in `unit`; `None` when not computed.
+    pub value: Option<f64>,
+    /// Unit of `value`.
+    pub unit: &'static str,
+    /// Value as shown, with unit.
+    pub value_text: String,
+    /// Requirement as shown, with unit.
+    pub requirement: String,
+    /// Outcome.
+    pub verdict: Verdict,
+}
+
+/// Inputs of the sheet beyond the static figures.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SheetInputs<'a> {
+    /// Mixability against the reference, if one was given.
+    pub mixability: Option<&'a Mixability>,
+    /// Oil temperature of the design (°C): given, or the MIL-H-83282 temperature of its
+    /// viscosity; `None` when not known.
+    pub oil_temperature_c: Option<f64>,
+}
+
+fn item(
+    id: &'static str,
+    text: &str,
+    value: f64,
+    unit: &'static str,
+    requirement: String,
+    pass: bool,
+) -> SpecItem {
+    SpecItem {
+        id,
+        item: text.to_string(),
+        value: Some(value),
+        unit,
+        value_text: format!("{} {unit}", format_sig(value, 4)),
+        requirement,
+        verdict: Verdict::of(pass),
+    }
+}
+
+fn pending(id: &'static str, text: &str, unit: &'static str, requirement: String) -> SpecItem {
+    SpecItem {
+        id,
+        item: text.to_string(),
+        value: None,
+        unit,
+        value_text: "not computed".to_string(),
+        requirement,
+        verdict: Verdict::NotComputed,
+    }
+}
+
+impl SpecSheet {
+    /// Checks every item of SPEC §11.
+    #[must_use]
+    pub fn check(&self, f: &Figures, inputs: &SheetInputs<'_>) -> Vec<SpecItem> {
+        let bodies = f64::from(self.bodies);
+        let band = format!(
+            "{}…{} mm/s (target {})",
+            self.no_load_speed_min_mm_s, self.no_load_speed_max_mm_s, self.no_load_speed_target_mm_s
+        );
+        let in_band = |v: f64| (self.no_load_speed_min_mm_s..=self.no_load_speed_max_mm_s).contains(&v);
+        let v_ext = m_s_to_mm_s(f.no_load_speed_extension_m_s);
+        let v_ret = m_s_to_mm_s(f.no_load_speed_retraction_m_s);
+        let dead = m_to_mm(f.dead_stroke_lever_m);
+        let rev_ext = n_to_dan(f.reversibility_load_extension_n) * bodies;
+        let rev_ret = n_to_dan(f.reversibility_load_retraction_n) * bodies;
+        let leak = m3_s_to_l_min(f.max_leakage_m3_s) * bodies;
+        let seized = m3_s_to_l_min(f.seized_consumption_m3_s);
+        let n = self.bodies;
+        let mut items = vec![
+            item("no_load_speed_extension", "no-load speed, extension", v_ext, "mm/s", band.clone(), in_band(v_ext)),
+            item("no_load_speed_retraction", "no-load speed, retraction", v_ret, "mm/s", band, in_band(v_ret)),
+            item(
+                "dead_stroke",
+                "dead stroke at the lever",
+                dead,
+                "mm",
+                format!("≤ {} mm", self.dead_stroke_max_mm),
+                dead <= self.dead_stroke_max_mm,
+            ),
+        ];
+        let mix_req = format!("|Δv| < {} mm/s at all openings", self.mixability_max_mm_s);
+        items.push(match inputs.mixability {
+            Some(m) => {
+                let dv = m_s_to_mm_s(m.max_abs_dv_m_s);
+                let mut it = item("mixability", "mixability (worst |Δv|)", dv, "mm/s", mix_req, m.compared_points > 0 && dv < self.mixability_max_mm_s);
+                it.value_text = format!("{} mm/s at {:.1} %", format_sig(dv, 3), m.at_opening_pct);
+                it
+            }
+            None => pending("mixability", "mixability (worst |Δv|)", "mm/s", mix_req),
+        });
+        items.push(item(
+            "reversibility_extension",
+            &format!("reversibility load, extension ({n} bodies)"),
+            rev_ext,
+            "daN",
+            format!("≥ {} daN", self.reversibility_extension_min_dan),
+            rev_ext >= self.reversibility_extension_min_dan,
+        ));
+        items.push(item(
+            "reversibility_retraction",
+            &format!("reversibility load, retraction ({n} bodies)"),
+            rev_ret,
+            "daN",
+            format!("≥ {} daN", self.reversibility_retraction_min_dan),
+            rev_ret >= self.reversibility_retraction_min_dan,
+        ));
+        items.push(pending(
+            "small_amplitude",
+            "small-amplitude response (0.35 mm p-p)",
+            "%",
+            format!("{}…{} %", self.small_amplitude_min_pct, self.small_amplitude_max_pct),
+        ));
+        items.push(item(
+            "internal_leakage",
+            &format!("internal leakage ({n} bodies)"),
+            leak,
+            "L/min",
+            format!("≤ {} L/min", self.leakage_max_l_min),
+            leak <= self.leakage_max_l_min,
+        ));
+        items.push(item(
+            "seized_consumption",
+            "max consumption (seized spool)",
+            seized,
+            "L/min",
+            format!("≤ {} L/min", self.seized_consumption_max_l_min),
+            seized <= self.seized_consumption_max_l_min,
+        ));
+        items.push(pending("bode", "Bode response", "dB", "inside the templates".to_string()));
+        let t_req = format!("{}…{} °C", self.temperature_min_c, self.temperature_max_c);
+        items.push(match inputs.oil_temperature_c {
+            Some(t) => item(
+                "oil_temperature",
+                "oil temperature of the design",
+                t,
+                "°C",
+                t_req,
+                (self.temperature_min_c..=self.temperature_max_c).contains(&t),
+            ),
+            None => pending("oil_temperature", "oil temperature of the design", "°C", t_req),
+        });
+        items
+    }
+}

@@ -1,0 +1,265 @@
+//! The design file (TOML, engineering units in the keys), presets and validation.
+//!
+//! [`Design`] is both what the window edits and what the file holds; [`Design::to_servo`]
+//! validates it and converts it to the model's SI [`Servo`] — the only door into the model.
+
+pub mod presets;
+pub mod ranges;
+mod validate;
+
+use serde::{Deserialize, Serialize};
+
+pub use validate::{FieldError, ValidationErrors};
+
+use crate::model::{Fluid, Jack, Restriction, Servo, Slot, Valve};
+use crate::units::{bar_to_pa, cst_to_m2_s, mm2_to_m2, mm_to_m, um_to_m};
+
+/// The only design file format version this build reads and writes.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// A complete valve and servo design, as in the design file. Engineering units.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Design {
+    /// File format version, [`FORMAT_VERSION`].
+    pub format_version: u32,
+    /// Design name shown in titles and reports.
+    pub name: String,
+    /// Fluid state.
+    pub fluid: FluidSection,
+    /// Supply and return pressures.
+    pub supply: SupplySection,
+    /// Metering slot geometry.
+    pub slot: SlotSection,
+    /// Metering edges a, b, c, d.
+    pub edges: EdgesSection,
+    /// Flow constants of the orifice model.
+    pub flow: FlowSection,
+    /// Flow-limiting restriction.
+    pub restriction: RestrictionSection,
+    /// Spool stroke and lever.
+    pub stroke: StrokeSection,
+    /// Jack (one body).
+    pub jack: JackSection,
+}
+
+/// `[fluid]`: either `temperature_c` (MIL-H-83282, SPEC §2), or `density_kg_m3` and
+/// `viscosity_cst` together.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSection {
+    /// Oil temperature (°C).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub temperature_c: Option<f64>,
+    /// Density (kg/m³).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_kg_m3: Option<f64>,
+    /// Kinematic viscosity (cSt).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity_cst: Option<f64>,
+}
+
+/// `[supply]`: gauge pressures.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SupplySection {
+    /// Supply pressure upstream of the restriction (bar).
+    pub supply_bar: f64,
+    /// Return pressure (bar).
+    pub return_bar: f64,
+}
+
+/// `[slot]`: small base and either the large base or the total full-open area.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlotSection {
+    /// Number of identical slots per edge.
+    pub count: u32,
+    /// Width at the metering edge `a` (mm).
+    pub small_base_mm: f64,
+    /// Width at full opening `b` (mm); rectangular slot: equal to `small_base_mm`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub large_base_mm: Option<f64>,
+    /// Total full-open area of all slots `S_max` (mm²), SPEC E2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub full_open_area_mm2: Option<f64>,
+    /// Slot length `h` (mm).
+    pub length_mm: f64,
+}
+
+/// `[edges]`: per-edge values in the order a, b, c, d.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EdgesSection {
+    /// Effective overlaps (µm), positive overlap, negative underlap.
+    pub overlap_um: [f64; 4],
+    /// Rounded-edge radii (µm).
+    pub radius_um: [f64; 4],
+    /// Diametral clearance (µm).
+    pub diametral_clearance_um: f64,
+}
+
+/// `[flow]`: orifice model constants.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlowSection {
+    /// Limit flow coefficient `C_q`.
+    pub cq: f64,
+    /// Transition flow number `λ_t`.
+    pub lambda_t: f64,
+}
+
+/// `[restriction]`: the supply restriction; `enabled = false` removes it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RestrictionSection {
+    /// Whether the restriction is fitted.
+    pub enabled: bool,
+    /// Diameter σ (mm).
+    pub diameter_mm: f64,
+}
+
+/// `[stroke]`: spool stroke and lever.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrokeSection {
+    /// Maximum spool opening (mm).
+    pub x_max_mm: f64,
+    /// Lever ratio `G` (lever travel per spool travel).
+    pub lever_ratio: f64,
+}
+
+/// `[jack]`: one body of the tandem jack.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JackSection {
+    /// Extension chamber area `S1` (mm²).
+    pub s1_mm2: f64,
+    /// Retraction chamber area `S2` (mm²).
+    pub s2_mm2: f64,
+    /// Seal friction in extension (N).
+    pub friction_ext_n: f64,
+    /// Seal friction in retraction (N).
+    pub friction_ret_n: f64,
+    /// External load (N), positive opposes extension.
+    pub load_n: f64,
+}
+
+/// Errors of reading a design.
+#[derive(Debug, thiserror::Error)]
+pub enum DesignError {
+    /// TOML syntax, a missing table or key, a wrong type or an unknown key.
+    #[error("{0}")]
+    Parse(String),
+    /// A value or combination outside its allowed range.
+    #[error("{0}")]
+    Invalid(#[from] ValidationErrors),
+}
+
+impl Default for Design {
+    /// The selected design: trapezoid a = 0.8 mm (SPEC §12).
+    fn default() -> Self {
+        presets::default_design()
+    }
+}
+
+impl Design {
+    /// Parses and validates a design file.
+    ///
+    /// # Errors
+    /// [`DesignError::Parse`] with line and column for syntax errors, missing tables and
+    /// unknown keys; [`DesignError::Invalid`] for out-of-range values.
+    pub fn from_toml_str(text: &str) -> Result<Self, DesignError> {
+        let design: Self = toml::from_str(text).map_err(|e| DesignError::Parse(e.to_string()))?;
+        design.validate()?;
+        Ok(design)
+    }
+
+    /// The design as TOML text (what [`Design::from_toml_str`] reads back).
+    ///
+    /// # Panics
+    /// Never: every field serialises to TOML.
+    #[must_use]
+    pub fn to_toml_string(&self) -> String {
+        #[allow(clippy::expect_used)]
+        toml::to_string_pretty(self).expect("a Design always serialises")
+    }
+
+    /// Checks every value and combination; returns all problems at once.
+    ///
+    /// # Errors
+    /// [`ValidationErrors`] listing each offending key, its value and the allowed range.
+    pub fn validate(&self) -> Result<(), ValidationErrors> {
+        validate::validate(self)
+    }
+
+    /// Large base `b` (mm), given directly or from the full-open area (SPEC E2).
+    #[must_use]
+    pub fn large_base_mm(&self) -> f64 {
+        let s = &self.slot;
+        match (s.large_base_mm, s.full_open_area_mm2) {
+            (Some(b), _) => b,
+            (None, Some(area)) => {
+                Slot::large_base_from_area_m(area, s.count, s.length_mm, s.small_base_mm)
+            }
+            (None, None) => f64::NAN,
+        }
+    }
+
+    /// The model's fluid (SI).
+    #[must_use]
+    pub fn model_fluid(&self) -> Fluid {
+        match (self.fluid.temperature_c, self.fluid.density_kg_m3, self.fluid.viscosity_cst) {
+            (_, Some(rho), Some(nu)) => Fluid {
+                density_kg_m3: rho,
+                viscosity_m2_s: cst_to_m2_s(nu),
+            },
+            (Some(t), _, _) => Fluid::at_temperature(t),
+            _ => Fluid::default(),
+        }
+    }
+
+    /// Validates and converts to the model's SI servo description.
+    ///
+    /// # Errors
+    /// [`ValidationErrors`] when any value or combination is invalid.
+    pub fn to_servo(&self) -> Result<Servo, ValidationErrors> {
+        self.validate()?;
+        Ok(self.to_servo_unchecked())
+    }
+
+    /// Conversion without validation, for callers that validated already.
+    pub(crate) fn to_servo_unchecked(&self) -> Servo {
+        let e = &self.edges;
+        Servo {
+            fluid: self.model_fluid(),
+            supply_pa: bar_to_pa(self.supply.supply_bar),
+            return_pa: bar_to_pa(self.supply.return_bar),
+            valve: Valve {
+                slot: Slot {
+                    count: self.slot.count,
+                    small_base_m: mm_to_m(self.slot.small_base_mm),
+                    large_base_m: mm_to_m(self.large_base_mm()),
+                    length_m: mm_to_m(self.slot.length_mm),
+                },
+                overlap_m: e.overlap_um.map(um_to_m),
+                radius_m: e.radius_um.map(um_to_m),
+                diametral_clearance_m: um_to_m(e.diametral_clearance_um),
+                cq: self.flow.cq,
+                lambda_t: self.flow.lambda_t,
+                x_max_m: mm_to_m(self.stroke.x_max_mm),
+            },
+            restriction: self.restriction.enabled.then(|| Restriction {
+                diameter_m: mm_to_m(self.restriction.diameter_mm),
+            }),
+            jack: Jack {
+                s1_m2: mm2_to_m2(self.jack.s1_mm2),
+                s2_m2: mm2_to_m2(self.jack.s2_mm2),
+                friction_ext_n: self.jack.friction_ext_n,
+                friction_ret_n: self.jack.friction_ret_n,
+                load_n: self.jack.load_n,
+            },
+            lever_ratio: self.stroke.lever_ratio,
+        }
+    }
+}

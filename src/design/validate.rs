@@ -1,0 +1,223 @@
+//! Validation of a [`Design`]: every key against its [`Range`], and the combinations that
+//! make no geometry. Each problem names the key, the value and what is allowed.
+
+use std::fmt;
+
+use super::ranges::{self, Range};
+use super::{Design, FORMAT_VERSION};
+
+/// One invalid value: `key = value: requirement`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FieldError {
+    /// Key path in the design file, e.g. `edges.overlap_um[1]`.
+    pub key: String,
+    /// The offending value as written.
+    pub value: String,
+    /// What is allowed, e.g. `must be in 0.1…3 mm`.
+    pub requirement: String,
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} = {}: {}", self.key, self.value, self.requirement)
+    }
+}
+
+/// Every problem found in a design (never empty).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub struct ValidationErrors(pub Vec<FieldError>);
+
+impl fmt::Display for ValidationErrors {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, e) in self.0.iter().enumerate() {
+            if i > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
+}
+
+impl ValidationErrors {
+    /// The first problem whose key is `key` or starts with `key[` (array elements).
+    #[must_use]
+    pub fn for_key(&self, key: &str) -> Option<&FieldError> {
+        self.0.iter().find(|e| {
+            e.key == key || (e.key.starts_with(key) && e.key[key.len()..].starts_with('['))
+        })
+    }
+}
+
+struct Checker(Vec<FieldError>);
+
+impl Checker {
+    fn fail(&mut self, key: impl Into<String>, value: impl fmt::Display, requirement: String) {
+        self.0.push(FieldError {
+            key: key.into(),
+            value: value.to_string(),
+            requirement,
+        });
+    }
+
+    fn range(&mut self, range: &Range, value: f64) -> bool {
+        self.range_at(range, range.key.to_string(), value)
+    }
+
+    fn range_at(&mut self, range: &Range, key: String, value: f64) -> bool {
+        if range.contains(value) {
+            return true;
+        }
+        let requirement = if value.is_finite() {
+            format!("must be in {}", range.describe())
+        } else {
+            format!("must be a finite number in {}", range.describe())
+        };
+        self.fail(key, value, requirement);
+        false
+    }
+}
+
+pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
+    let mut c = Checker(Vec::new());
+    if d.format_version != FORMAT_VERSION {
+        c.fail(
+            "format_version",
+            d.format_version,
+            format!("must be {FORMAT_VERSION} (this build reads version {FORMAT_VERSION})"),
+        );
+    }
+    if d.name.trim().is_empty() {
+        c.fail("name", "\"\"", "must not be empty".to_string());
+    }
+
+    let fl = &d.fluid;
+    match (fl.temperature_c, fl.density_kg_m3, fl.viscosity_cst) {
+        (Some(t), None, None) => {
+            c.range(&ranges::TEMPERATURE_C, t);
+        }
+        (None, Some(rho), Some(nu)) => {
+            c.range(&ranges::DENSITY, rho);
+            c.range(&ranges::VISCOSITY, nu);
+        }
+        _ => c.fail(
+            "fluid",
+            format_fluid(fl),
+            "give either temperature_c, or density_kg_m3 and viscosity_cst".to_string(),
+        ),
+    }
+
+    let s = &d.supply;
+    let supply_ok = c.range(&ranges::SUPPLY_BAR, s.supply_bar);
+    let return_ok = c.range(&ranges::RETURN_BAR, s.return_bar);
+    if supply_ok && return_ok && s.supply_bar <= s.return_bar {
+        c.fail(
+            "supply.supply_bar",
+            s.supply_bar,
+            format!("must be above supply.return_bar = {} bar", s.return_bar),
+        );
+    }
+
+    check_slot(d, &mut c);
+
+    let e = &d.edges;
+    let x_max_ok = c.range(&ranges::X_MAX_MM, d.stroke.x_max_mm);
+    let x_max_um = d.stroke.x_max_mm * 1000.0;
+    for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
+        let key = format!("edges.overlap_um[{i}]");
+        let u = e.overlap_um[i];
+        if c.range_at(&ranges::OVERLAP_UM, key.clone(), u) && x_max_ok && u.abs() >= x_max_um {
+            c.fail(
+                key,
+                u,
+                format!(
+                    "edge {letter}: |overlap| must be below the stroke x_max = {x_max_um} µm"
+                ),
+            );
+        }
+        c.range_at(&ranges::RADIUS_UM, format!("edges.radius_um[{i}]"), e.radius_um[i]);
+    }
+    c.range(&ranges::CLEARANCE_UM, e.diametral_clearance_um);
+
+    c.range(&ranges::CQ, d.flow.cq);
+    c.range(&ranges::LAMBDA_T, d.flow.lambda_t);
+    c.range(&ranges::DIAMETER_MM, d.restriction.diameter_mm);
+    c.range(&ranges::LEVER_RATIO, d.stroke.lever_ratio);
+
+    let j = &d.jack;
+    c.range(&ranges::S1_MM2, j.s1_mm2);
+    c.range(&ranges::S2_MM2, j.s2_mm2);
+    c.range(&ranges::FRICTION_EXT_N, j.friction_ext_n);
+    c.range(&ranges::FRICTION_RET_N, j.friction_ret_n);
+    c.range(&ranges::LOAD_N, j.load_n);
+
+    if c.0.is_empty() {
+        Ok(())
+    } else {
+        Err(ValidationErrors(c.0))
+    }
+}
+
+fn check_slot(d: &Design, c: &mut Checker) {
+    let s = &d.slot;
+    let count_ok = c.range(&ranges::SLOT_COUNT, f64::from(s.count));
+    let a_ok = c.range(&ranges::SMALL_BASE_MM, s.small_base_mm);
+    let h_ok = c.range(&ranges::LENGTH_MM, s.length_mm);
+    match (s.large_base_mm, s.full_open_area_mm2) {
+        (Some(b), None) => {
+            c.range(&ranges::LARGE_BASE_MM, b);
+        }
+        (None, Some(area)) => {
+            if c.range(&ranges::FULL_OPEN_AREA_MM2, area) && count_ok && a_ok && h_ok {
+                // SPEC E2: b = 2·S_max/(n·h) − a must be ≥ 0 (and within its range).
+                let b = d.large_base_mm();
+                let n = f64::from(s.count);
+                let min_area = n * s.small_base_mm * s.length_mm / 2.0;
+                let max_area = n * (s.small_base_mm + ranges::LARGE_BASE_MM.max) * s.length_mm / 2.0;
+                if !ranges::LARGE_BASE_MM.contains(b) {
+                    c.fail(
+                        "slot.full_open_area_mm2",
+                        area,
+                        format!(
+                            "gives large base b = {b:.4} mm (SPEC E2), outside {}; with \
+                             count = {}, small_base_mm = {}, length_mm = {} the area must be \
+                             in {min_area:.4}…{max_area:.4} mm²",
+                            ranges::LARGE_BASE_MM.describe(),
+                            s.count,
+                            s.small_base_mm,
+                            s.length_mm
+                        ),
+                    );
+                }
+            }
+        }
+        (Some(_), Some(_)) => c.fail(
+            "slot",
+            "large_base_mm and full_open_area_mm2",
+            "give one of large_base_mm or full_open_area_mm2, not both".to_string(),
+        ),
+        (None, None) => c.fail(
+            "slot",
+            "neither large_base_mm nor full_open_area_mm2",
+            "give large_base_mm or full_open_area_mm2".to_string(),
+        ),
+    }
+}
+
+fn format_fluid(f: &super::FluidSection) -> String {
+    let mut parts = Vec::new();
+    if let Some(t) = f.temperature_c {
+        parts.push(format!("temperature_c = {t}"));
+    }
+    if let Some(r) = f.density_kg_m3 {
+        parts.push(format!("density_kg_m3 = {r}"));
+    }
+    if let Some(n) = f.viscosity_cst {
+        parts.push(format!("viscosity_cst = {n}"));
+    }
+    if parts.is_empty() {
+        "{}".to_string()
+    } else {
+        format!("{{ {} }}", parts.join(", "))
+    }
+}

@@ -1,0 +1,291 @@
+//! CSV at the edge: the curves table written by `valve-designer curves` and the window's
+//! export, and the reference speed-gain curve read from a measured CSV (SPEC §8).
+//!
+//! Reading accepts spreadsheet habits: `,` or `;` separators, and a decimal comma when
+//! the separator is `;`. Columns are chosen by their header names, which carry units.
+
+use crate::analysis::{CurveSet, ReferenceKind, SpeedReference};
+use crate::units::{m3_s_to_l_min, m_s_to_mm_s, m_to_mm, mm_s_to_m_s, pa_to_bar};
+
+/// Columns of the curves table, in order (units in the names).
+pub const CURVE_COLUMNS: [&str; 8] = [
+    "opening_pct",
+    "opening_mm",
+    "flow_l_min",
+    "p1_bar",
+    "p2_bar",
+    "dp_bar",
+    "leakage_l_min",
+    "speed_mm_s",
+];
+
+/// Errors of reading a CSV file; each names the line (1-based, header = line 1).
+#[derive(Debug, PartialEq, thiserror::Error)]
+pub enum CsvError {
+    /// The file has no header row.
+    #[error("empty file: expected a header row with opening_pct and speed_mm_s")]
+    Empty,
+    /// A required column is missing.
+    #[error("line 1: missing column '{column}' (header has: {header})")]
+    MissingColumn {
+        /// Column name.
+        column: String,
+        /// The header as read.
+        header: String,
+    },
+    /// A column that this reader does not know.
+    #[error("line 1: unknown column '{column}': allowed columns are {allowed}")]
+    UnknownColumn {
+        /// Column name.
+        column: String,
+        /// Allowed names.
+        allowed: String,
+    },
+    /// A cell that is not a finite number.
+    #[error("line {line}, column '{column}': '{text}' is not a finite number")]
+    NotANumber {
+        /// Line number.
+        line: usize,
+        /// Column name.
+        column: String,
+        /// Cell text.
+        text: String,
+    },
+    /// A row with the wrong number of cells.
+    #[error("line {line}: {found} cells, the header has {expected}")]
+    RowLength {
+        /// Line number.
+        line: usize,
+        /// Cells found.
+        found: usize,
+        /// Cells expected.
+        expected: usize,
+    },
+    /// Openings not strictly increasing.
+    #[error("line {line}: opening_pct = {value} does not increase (previous {previous})")]
+    NotIncreasing {
+        /// Line number.
+        line: usize,
+        /// The value.
+        value: f64,
+        /// The previous value.
+        previous: f64,
+    },
+    /// Too few rows.
+    #[error("{rows} data rows: at least 2 are needed")]
+    TooFewRows {
+        /// Rows found.
+        rows: usize,
+    },
+    /// Malformed CSV (quotes, encoding).
+    #[error("line {line}: {message}")]
+    Malformed {
+        /// Line number.
+        line: usize,
+        /// Parser message.
+        message: String,
+    },
+}
+
+/// Errors of writing the curves table.
+#[derive(Debug, PartialEq, Eq, thiserror::Error)]
+#[error("non-finite value in column {column} at row {row}: refusing to write it")]
+pub struct NonFiniteError {
+    /// Column name.
+    pub column: &'static str,
+    /// Row index (0-based, data rows).
+    pub row: usize,
+}
+
+/// Rows of the curves table in engineering units, columns [`CURVE_COLUMNS`].
+#[must_use]
+pub fn curve_rows(curves: &CurveSet) -> Vec<[f64; 8]> {
+    (0..curves.len())
+        .map(|k| {
+            [
+                curves.opening_pct[k],
+                m_to_mm(curves.opening_m[k]),
+                m3_s_to_l_min(curves.load_flow_m3_s[k]),
+                pa_to_bar(curves.p1_pa[k]),
+                pa_to_bar(curves.p2_pa[k]),
+                pa_to_bar(curves.p1_pa[k] - curves.p2_pa[k]),
+                m3_s_to_l_min(curves.leakage_m3_s[k]),
+                m_s_to_mm_s(curves.speed_m_s[k]),
+            ]
+        })
+        .collect()
+}
+
+/// The curves table as CSV text with a header row.
+///
+/// # Errors
+/// [`NonFiniteError`] if any value is NaN or infinite (never on a converged analysis).
+pub fn curves_to_csv(curves: &CurveSet) -> Result<String, NonFiniteError> {
+    let mut out = CURVE_COLUMNS.join(",");
+    out.push('\n');
+    for (row, values) in curve_rows(curves).iter().enumerate() {
+        for (i, v) in values.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(NonFiniteError {
+                    column: CURVE_COLUMNS[i],
+                    row,
+                });
+            }
+            if i > 0 {
+                out.push(',');
+            }
+            out.push_str(&format_number(*v));
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// A number with enough digits to round-trip the model's precision.
+fn format_number(v: f64) -> String {
+    let s = format!("{v:.9e}");
+    // Plain notation when it is short and exact enough.
+    let plain = format!("{v:.9}");
+    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
+        plain
+    } else {
+        s
+    }
+}
+
+/// A table read from CSV: column names and numeric rows with their line numbers.
+struct Table {
+    header: Vec<String>,
+    rows: Vec<(usize, Vec<f64>)>,
+}
+
+fn read_table(text: &str, allowed: &[&str]) -> Result<Table, CsvError> {
+    let first_line = text.lines().find(|l| !l.trim().is_empty()).ok_or(CsvError::Empty)?;
+    let semicolon = first_line.contains(';');
+    let mut reader = ::csv::ReaderBuilder::new()
+        .delimiter(if semicolon { b';' } else { b',' })
+        .has_headers(false)
+        .flexible(true)
+        .trim(::csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let mut records = reader.records();
+    let header_rec = records
+        .next()
+        .ok_or(CsvError::Empty)?
+        .map_err(|e| malformed(&e, 1))?;
+    let header: Vec<String> = header_rec
+        .iter()
+        .map(|h| h.trim_start_matches('\u{feff}').to_string())
+        .collect();
+    for h in &header {
+        if !allowed.contains(&h.as_str()) {
+            return Err(CsvError::UnknownColumn {
+                column: h.clone(),
+                allowed: allowed.join(", "),
+            });
+        }
+    }
+    let mut rows = Vec::new();
+    for rec in records {
+        let rec = rec.map_err(|e| malformed(&e, 0))?;
+        let line = rec.position().map_or(0, |p| usize::try_from(p.line()).unwrap_or(0));
+        if rec.iter().all(str::is_empty) {
+            continue;
+        }
+        if rec.len() != header.len() {
+            return Err(CsvError::RowLength {
+                line,
+                found: rec.len(),
+                expected: header.len(),
+            });
+        }
+        let mut values = Vec::with_capacity(rec.len());
+        for (cell, column) in rec.iter().zip(&header) {
+            let normalised = if semicolon {
+                cell.replace(',', ".")
+            } else {
+                cell.to_string()
+            };
+            let v: f64 = normalised.parse().map_err(|_| CsvError::NotANumber {
+                line,
+                column: column.clone(),
+                text: cell.to_string(),
+            })?;
+            if !v.is_finite() {
+                return Err(CsvError::NotANumber {
+                    line,
+                    column: column.clone(),
+                    text: cell.to_string(),
+                });
+            }
+            values.push(v);
+        }
+        rows.push((line, values));
+    }
+    Ok(Table { header, rows })
+}
+
+fn malformed(e: &::csv::Error, fallback_line: usize) -> CsvError {
+    let line = e
+        .position()
+        .map_or(fallback_line, |p| usize::try_from(p.line()).unwrap_or(fallback_line));
+    CsvError::Malformed {
+        line,
+        message: e.to_string(),
+    }
+}
+
+impl Table {
+    fn column(&self, name: &str) -> Result<usize, CsvError> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| CsvError::MissingColumn {
+                column: name.to_string(),
+                header: self.header.join(", "),
+            })
+    }
+}
+
+/// Reads a measured speed-gain curve (columns `opening_pct`, `speed_mm_s`; the other
+/// columns of the tool's own curves export are accepted and ignored) as a reference.
+///
+/// # Errors
+/// [`CsvError`] naming the line for a missing or unknown column, a cell that is not a
+/// number, a short row, or openings that do not increase.
+pub fn read_speed_reference(
+    text: &str,
+    name: &str,
+    kind: ReferenceKind,
+) -> Result<SpeedReference, CsvError> {
+    let table = read_table(text, &CURVE_COLUMNS)?;
+    let io = table.column("opening_pct")?;
+    let iv = table.column("speed_mm_s")?;
+    let mut opening_pct = Vec::with_capacity(table.rows.len());
+    let mut speed_m_s = Vec::with_capacity(table.rows.len());
+    for (line, values) in &table.rows {
+        let x = values[io];
+        if let Some(&previous) = opening_pct.last()
+            && x <= previous
+        {
+            return Err(CsvError::NotIncreasing {
+                line: *line,
+                value: x,
+                previous,
+            });
+        }
+        opening_pct.push(x);
+        speed_m_s.push(mm_s_to_m_s(values[iv]));
+    }
+    if opening_pct.len() < 2 {
+        return Err(CsvError::TooFewRows {
+            rows: opening_pct.len(),
+        });
+    }
+    Ok(SpeedReference {
+        name: name.to_string(),
+        kind,
+        opening_pct,
+        speed_m_s,
+    })
+}

@@ -1,0 +1,293 @@
+//! The report of `valve-designer report`: every derived figure and the spec sheet in
+//! engineering units, as JSON (stable keys) or text.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::analysis::{Analysis, SpeedReference};
+use crate::units::{m3_s_to_l_min, m_s_to_mm_s, m_to_mm, m_to_um, n_to_dan, pa_to_bar};
+
+/// A pair of values for the two directions of motion.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Directions {
+    /// Extension (X > 0).
+    pub extension: f64,
+    /// Retraction (X < 0), as a positive magnitude.
+    pub retraction: f64,
+}
+
+/// Mixability part of the report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MixabilityReport {
+    /// Reference name.
+    pub reference: String,
+    /// Where the reference comes from (a model stand-in is never called measured).
+    pub reference_kind: String,
+    /// Worst |Δv| (mm/s).
+    pub max_abs_dv_mm_s: f64,
+    /// Opening of the worst |Δv| (% of x_max).
+    pub at_opening_pct: f64,
+    /// |Δv| below the bound at every compared opening.
+    pub pass: bool,
+    /// The bound (mm/s).
+    pub tolerance_mm_s: f64,
+    /// Openings compared.
+    pub compared_points: usize,
+}
+
+/// One spec sheet line.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpecRow {
+    /// Stable identifier.
+    pub id: String,
+    /// Item text.
+    pub item: String,
+    /// Value in `unit`, `null` when not computed.
+    pub value: Option<f64>,
+    /// Unit of `value`.
+    pub unit: String,
+    /// Value as shown, with unit.
+    pub value_text: String,
+    /// Requirement text.
+    pub requirement: String,
+    /// `true`/`false`, `null` when not computed.
+    pub pass: Option<bool>,
+    /// `PASS`, `FAIL` or `not computed`.
+    pub status: String,
+}
+
+/// Solver health of the analysis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SolverReport {
+    /// Operating points solved on the grid.
+    pub solves: usize,
+    /// Of which by the bracketed fallback.
+    pub bracketed: usize,
+    /// Largest residual / tolerance (≤ 1 converged).
+    pub worst_residual_ratio: f64,
+}
+
+/// The whole report, one body unless a key says otherwise. Keys carry their units.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// Design name.
+    pub design: String,
+    /// Bodies of the tandem jack counted in the spec sheet's 2-body items.
+    pub bodies: u32,
+    /// No-load speeds at full opening (mm/s).
+    pub no_load_speed_mm_s: Directions,
+    /// Load flow at full opening, ports shorted (L/min).
+    pub full_open_flow_l_min: Directions,
+    /// Mean flow gain `Q_L(x_max)/x_max` (L/min per mm of opening).
+    pub flow_gain_l_min_per_mm: f64,
+    /// Restriction alone at the full supply drop (L/min), `null` without restriction.
+    pub restriction_flow_l_min: Option<f64>,
+    /// %pilot (SPEC E11), `null` without restriction.
+    pub pct_pilot: Option<f64>,
+    /// Largest internal leakage, one body (L/min).
+    pub max_leakage_l_min: f64,
+    /// Opening of the largest leakage (%).
+    pub max_leakage_at_pct: f64,
+    /// Hydraulic null (% of x_max).
+    pub hydraulic_null_pct: Option<f64>,
+    /// Pressure in both chambers at the null (bar).
+    pub equilibrium_pressure_bar: Option<f64>,
+    /// Pressure-gain slope at null (bar/µm).
+    pub pressure_gain_slope_bar_per_um: Option<f64>,
+    /// Pressure-gain slope at null (% ΔP_max per % opening).
+    pub pressure_gain_pct_per_pct: Option<f64>,
+    /// Flow dead band at the spool (µm).
+    pub flow_dead_band_um: f64,
+    /// Dead-band threshold on |Q_L| (L/min).
+    pub dead_band_threshold_l_min: f64,
+    /// Dead stroke at the lever (mm).
+    pub dead_stroke_lever_mm: f64,
+    /// Seized-spool consumption (L/min).
+    pub seized_consumption_l_min: f64,
+    /// Load at which the jack is back-driven at full opening, one body (daN).
+    pub reversibility_load_dan: Directions,
+    /// Load at which the jack stops at full opening, one body (daN).
+    pub stall_load_dan: Directions,
+    /// A chamber drops below −1 bar gauge somewhere on the speed curve.
+    pub cavitation_warning: bool,
+    /// Mixability against the reference.
+    pub mixability: Option<MixabilityReport>,
+    /// The specification sheet.
+    pub spec: Vec<SpecRow>,
+    /// Solver health.
+    pub solver: SolverReport,
+}
+
+impl Report {
+    /// Builds the report of an analysis.
+    #[must_use]
+    pub fn new(
+        design_name: &str,
+        x_max_m: f64,
+        bodies: u32,
+        analysis: &Analysis,
+        reference: Option<&SpeedReference>,
+    ) -> Self {
+        let f = &analysis.figures;
+        let pct = |x: f64| 100.0 * x / x_max_m;
+        Self {
+            design: design_name.to_string(),
+            bodies,
+            no_load_speed_mm_s: Directions {
+                extension: m_s_to_mm_s(f.no_load_speed_extension_m_s),
+                retraction: m_s_to_mm_s(f.no_load_speed_retraction_m_s),
+            },
+            full_open_flow_l_min: Directions {
+                extension: m3_s_to_l_min(f.full_open_flow_extension_m3_s),
+                retraction: m3_s_to_l_min(f.full_open_flow_retraction_m3_s),
+            },
+            flow_gain_l_min_per_mm: m3_s_to_l_min(f.flow_gain_slope_m2_s) / 1e3,
+            restriction_flow_l_min: f.restriction_flow_m3_s.map(m3_s_to_l_min),
+            pct_pilot: f.pct_pilot,
+            max_leakage_l_min: m3_s_to_l_min(f.max_leakage_m3_s),
+            max_leakage_at_pct: pct(f.max_leakage_at_m),
+            hydraulic_null_pct: f.hydraulic_null_m.map(pct),
+            equilibrium_pressure_bar: f.equilibrium_pressure_pa.map(pa_to_bar),
+            pressure_gain_slope_bar_per_um: f.pressure_gain_slope_pa_m.map(|s| pa_to_bar(s) * 1e-6),
+            pressure_gain_pct_per_pct: f.pressure_gain_pct_per_pct,
+            flow_dead_band_um: m_to_um(f.flow_dead_band_m),
+            dead_band_threshold_l_min: m3_s_to_l_min(f.dead_band_threshold_m3_s),
+            dead_stroke_lever_mm: m_to_mm(f.dead_stroke_lever_m),
+            seized_consumption_l_min: m3_s_to_l_min(f.seized_consumption_m3_s),
+            reversibility_load_dan: Directions {
+                extension: n_to_dan(f.reversibility_load_extension_n),
+                retraction: n_to_dan(f.reversibility_load_retraction_n),
+            },
+            stall_load_dan: Directions {
+                extension: n_to_dan(f.stall_load_extension_n),
+                retraction: n_to_dan(f.stall_load_retraction_n),
+            },
+            cavitation_warning: f.cavitation,
+            mixability: analysis.mixability.as_ref().zip(reference).map(|(m, r)| {
+                MixabilityReport {
+                    reference: r.name.clone(),
+                    reference_kind: r.kind.label().to_string(),
+                    max_abs_dv_mm_s: m_s_to_mm_s(m.max_abs_dv_m_s),
+                    at_opening_pct: m.at_opening_pct,
+                    pass: m.pass,
+                    tolerance_mm_s: m_s_to_mm_s(m.tolerance_m_s),
+                    compared_points: m.compared_points,
+                }
+            }),
+            spec: analysis
+                .spec
+                .iter()
+                .map(|s| SpecRow {
+                    id: s.id.to_string(),
+                    item: s.item.clone(),
+                    value: s.value,
+                    unit: s.unit.to_string(),
+                    value_text: s.value_text.clone(),
+                    requirement: s.requirement.clone(),
+                    pass: s.verdict.passed(),
+                    status: s.verdict.badge().to_string(),
+                })
+                .collect(),
+            solver: SolverReport {
+                solves: analysis.curves.stats.solves,
+                bracketed: analysis.curves.stats.bracketed,
+                worst_residual_ratio: analysis.curves.stats.worst_residual_ratio,
+            },
+        }
+    }
+
+    /// The first report key whose value is NaN or infinite, if any. The CLI refuses to
+    /// print a report with one (no NaN may reach the user).
+    #[must_use]
+    pub fn non_finite_key(&self) -> Option<String> {
+        let mut values: Vec<(String, f64)> = vec![
+            ("no_load_speed_mm_s.extension".into(), self.no_load_speed_mm_s.extension),
+            ("no_load_speed_mm_s.retraction".into(), self.no_load_speed_mm_s.retraction),
+            ("full_open_flow_l_min.extension".into(), self.full_open_flow_l_min.extension),
+            ("full_open_flow_l_min.retraction".into(), self.full_open_flow_l_min.retraction),
+            ("flow_gain_l_min_per_mm".into(), self.flow_gain_l_min_per_mm),
+            ("max_leakage_l_min".into(), self.max_leakage_l_min),
+            ("max_leakage_at_pct".into(), self.max_leakage_at_pct),
+            ("flow_dead_band_um".into(), self.flow_dead_band_um),
+            ("dead_band_threshold_l_min".into(), self.dead_band_threshold_l_min),
+            ("dead_stroke_lever_mm".into(), self.dead_stroke_lever_mm),
+            ("seized_consumption_l_min".into(), self.seized_consumption_l_min),
+            ("reversibility_load_dan.extension".into(), self.reversibility_load_dan.extension),
+            ("reversibility_load_dan.retraction".into(), self.reversibility_load_dan.retraction),
+            ("stall_load_dan.extension".into(), self.stall_load_dan.extension),
+            ("stall_load_dan.retraction".into(), self.stall_load_dan.retraction),
+        ];
+        let optional = [
+            ("restriction_flow_l_min", self.restriction_flow_l_min),
+            ("pct_pilot", self.pct_pilot),
+            ("hydraulic_null_pct", self.hydraulic_null_pct),
+            ("equilibrium_pressure_bar", self.equilibrium_pressure_bar),
+            ("pressure_gain_slope_bar_per_um", self.pressure_gain_slope_bar_per_um),
+            ("pressure_gain_pct_per_pct", self.pressure_gain_pct_per_pct),
+        ];
+        values.extend(optional.iter().filter_map(|(k, v)| v.map(|v| ((*k).to_string(), v))));
+        if let Some(m) = &self.mixability {
+            values.push(("mixability.max_abs_dv_mm_s".into(), m.max_abs_dv_mm_s));
+            values.push(("mixability.at_opening_pct".into(), m.at_opening_pct));
+        }
+        for r in &self.spec {
+            if let Some(v) = r.value {
+                values.push((format!("spec.{}", r.id), v));
+            }
+        }
+        values.into_iter().find(|(_, v)| !v.is_finite()).map(|(k, _)| k)
+    }
+
+    /// Pretty JSON.
+    ///
+    /// # Panics
+    /// Never: the report is plain data.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        #[allow(clippy::expect_used)]
+        serde_json::to_string_pretty(self).expect("a Report always serialises")
+    }
+
+    /// Human-readable text.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let opt = |v: Option<f64>, digits: usize, unit: &str| {
+            v.map_or_else(|| "—".to_string(), |v| format!("{v:.digits$} {unit}"))
+        };
+        let _ = writeln!(s, "Design: {}   (figures per body; spec items for {} bodies)", self.design, self.bodies);
+        let _ = writeln!(s);
+        let mut row = |label: &str, value: String| {
+            let _ = writeln!(s, "  {label:<44} {value}");
+        };
+        row("no-load speed, extension / retraction", format!("{:.2} / {:.2} mm/s", self.no_load_speed_mm_s.extension, self.no_load_speed_mm_s.retraction));
+        row("flow at full opening (ports shorted)", format!("{:.3} / {:.3} L/min", self.full_open_flow_l_min.extension, self.full_open_flow_l_min.retraction));
+        row("mean flow gain", format!("{:.3} L/min/mm", self.flow_gain_l_min_per_mm));
+        row("restriction alone at supply pressure", opt(self.restriction_flow_l_min, 3, "L/min"));
+        row("%pilot (slot area = restriction area)", opt(self.pct_pilot, 1, "%"));
+        row("max internal leakage", format!("{:.5} L/min at {:.1} %", self.max_leakage_l_min, self.max_leakage_at_pct));
+        row("hydraulic null", opt(self.hydraulic_null_pct, 3, "%"));
+        row("equilibrium pressure", opt(self.equilibrium_pressure_bar, 2, "bar"));
+        row("pressure-gain slope at null", opt(self.pressure_gain_slope_bar_per_um, 3, "bar/µm"));
+        row("pressure-gain slope at null", opt(self.pressure_gain_pct_per_pct, 1, "% ΔPmax per % opening"));
+        row("flow dead band (spool)", format!("{:.2} µm (|Q_L| < {:.4} L/min)", self.flow_dead_band_um, self.dead_band_threshold_l_min));
+        row("dead stroke at the lever", format!("{:.3} mm", self.dead_stroke_lever_mm));
+        row("seized-spool consumption", format!("{:.3} L/min", self.seized_consumption_l_min));
+        row("reversibility load, extension / retraction", format!("{:.1} / {:.1} daN", self.reversibility_load_dan.extension, self.reversibility_load_dan.retraction));
+        row("stall load, extension / retraction", format!("{:.1} / {:.1} daN", self.stall_load_dan.extension, self.stall_load_dan.retraction));
+        if self.cavitation_warning {
+            row("WARNING", "a chamber drops below −1 bar gauge (cavitation)".to_string());
+        }
+        if let Some(m) = &self.mixability {
+            row("mixability reference", format!("{} ({})", m.reference, m.reference_kind));
+            row("mixability worst |Δv|", format!("{:.2} mm/s at {:.1} % → {}", m.max_abs_dv_mm_s, m.at_opening_pct, if m.pass { "PASS" } else { "FAIL" }));
+        }
+        let _ = writeln!(s);
+        let _ = writeln!(s, "Specification sheet");
+        for r in &self.spec {
+            let _ = writeln!(s, "  [{:^12}] {:<44} {:<22} required {}", r.status, r.item, r.value_text, r.requirement);
+        }
+        s
+    }
+}

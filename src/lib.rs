@@ -1,0 +1,9 @@
+//! Servo valve designer: the metering valve of a hydro-mechanical flight-control
+//! servoactuator, from slot geometry to speed gain, mixability and the specification
+//! sheet. Data flows one way: design → model → analysis → (ui | export).
+
+pub mod analysis;
+pub mod design;
+pub mod model;
+pub mod units;
+pub mod export;

@@ -1,0 +1,257 @@
+//! `valve-designer`: the command line. No subcommand opens the window; `presets`,
+//! `curves` and `report` print the model's results. Bad input exits with code 2 and a
+//! message naming the field, its value and the allowed range; nothing partial is printed.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context as _, anyhow};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use valve_designer::analysis::{self, AnalysisOptions, ReferenceKind, SpeedReference};
+use valve_designer::design::{Design, presets};
+use valve_designer::export::{csv, report::Report};
+
+#[derive(Parser)]
+#[command(name = "valve-designer", version, about = "Servo valve designer: metering valve, speed gain and spec sheet of a hydro-mechanical servoactuator")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the shipped preset designs.
+    Presets,
+    /// Print the static curves, one row per opening: opening_pct, opening_mm, flow_l_min,
+    /// p1_bar, p2_bar, dp_bar, leakage_l_min, speed_mm_s.
+    Curves {
+        #[command(flatten)]
+        design: DesignArgs,
+        /// Openings over ±x_max.
+        #[arg(long, default_value_t = analysis::curves::DEFAULT_POINTS)]
+        points: usize,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
+        format: CurvesFormat,
+    },
+    /// Print every derived figure, mixability and the specification sheet.
+    Report {
+        #[command(flatten)]
+        design: DesignArgs,
+        #[command(flatten)]
+        reference: ReferenceArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+        format: ReportFormat,
+    },
+}
+
+#[derive(Args)]
+struct DesignArgs {
+    /// Design file (TOML).
+    #[arg(long, value_name = "FILE", conflicts_with = "preset")]
+    design: Option<PathBuf>,
+    /// Preset name (see `valve-designer presets`); default: the selected design.
+    #[arg(long, value_name = "NAME")]
+    preset: Option<String>,
+}
+
+#[derive(Args)]
+#[group(multiple = false)]
+struct ReferenceArgs {
+    /// Reference design file (TOML), computed by the same model.
+    #[arg(long, value_name = "FILE")]
+    reference: Option<PathBuf>,
+    /// Reference preset name.
+    #[arg(long, value_name = "NAME")]
+    reference_preset: Option<String>,
+    /// Measured reference speed gain (CSV with columns opening_pct, speed_mm_s).
+    #[arg(long, value_name = "FILE")]
+    reference_csv: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CurvesFormat {
+    Csv,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ReportFormat {
+    Text,
+    Json,
+}
+
+/// An error with the exit code it maps to: 2 for bad input, 1 for anything else.
+struct Failure {
+    code: u8,
+    error: anyhow::Error,
+}
+
+fn input(error: anyhow::Error) -> Failure {
+    Failure { code: 2, error }
+}
+
+fn internal(error: anyhow::Error) -> Failure {
+    Failure { code: 1, error }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(output) => {
+            print!("{output}");
+            ExitCode::SUCCESS
+        }
+        Err(Failure { code, error }) => {
+            eprintln!("error: {error:#}");
+            ExitCode::from(code)
+        }
+    }
+}
+
+/// Runs a command and returns its whole output, so that nothing partial is printed.
+fn run(cli: Cli) -> Result<String, Failure> {
+    match cli.command {
+        None => {
+            use clap::CommandFactory as _;
+            Ok(format!("{}\n", Cli::command().render_help()))
+        }
+        Some(Command::Presets) => {
+            let mut out = String::new();
+            for p in presets::PRESETS {
+                let design = presets::load(p.name).map_err(|e| internal(e.into()))?;
+                out.push_str(&format!("{:<18} {}\n", p.name, design.name));
+            }
+            Ok(out)
+        }
+        Some(Command::Curves {
+            design,
+            points,
+            format,
+        }) => {
+            let design = load_design(&design).map_err(input)?;
+            let servo = design.to_servo().map_err(|e| input(e.into()))?;
+            if !(analysis::curves::MIN_POINTS..=analysis::curves::MAX_POINTS).contains(&points) {
+                return Err(input(anyhow!(
+                    "--points = {points}: must be in {}…{}",
+                    analysis::curves::MIN_POINTS,
+                    analysis::curves::MAX_POINTS
+                )));
+            }
+            let curves = analysis::curves::static_curves(&servo, points)
+                .map_err(|e| internal(e.into()))?;
+            match format {
+                CurvesFormat::Csv => csv::curves_to_csv(&curves).map_err(|e| internal(e.into())),
+                CurvesFormat::Json => curves_json(&curves).map_err(internal),
+            }
+        }
+        Some(Command::Report {
+            design,
+            reference,
+            format,
+        }) => {
+            let design = load_design(&design).map_err(input)?;
+            let servo = design.to_servo().map_err(|e| input(e.into()))?;
+            let options = AnalysisOptions::default();
+            let reference = load_reference(&reference, &options).map_err(input)?;
+            let analysis =
+                analysis::analyze(&servo, oil_temperature_c(&design), Some(&reference), &options)
+                    .map_err(|e| internal(e.into()))?;
+            let report = Report::new(
+                &design.name,
+                servo.valve.x_max_m,
+                options.spec.bodies,
+                &analysis,
+                Some(&reference),
+            );
+            if let Some(key) = report.non_finite_key() {
+                return Err(internal(anyhow!("internal error: {key} is not finite")));
+            }
+            Ok(match format {
+                ReportFormat::Text => report.to_text(),
+                ReportFormat::Json => format!("{}\n", report.to_json()),
+            })
+        }
+    }
+}
+
+/// The design's oil temperature: given, or the MIL-H-83282 temperature of its viscosity.
+fn oil_temperature_c(design: &Design) -> Option<f64> {
+    design.fluid.temperature_c.or_else(|| {
+        design
+            .fluid
+            .viscosity_cst
+            .and_then(valve_designer::model::fluid::temperature_for_viscosity_c)
+    })
+}
+
+fn read_file(path: &Path) -> anyhow::Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+fn load_design_file(path: &Path) -> anyhow::Result<Design> {
+    let text = read_file(path)?;
+    Design::from_toml_str(&text).with_context(|| format!("invalid design file {}", path.display()))
+}
+
+fn load_design(args: &DesignArgs) -> anyhow::Result<Design> {
+    match (&args.design, &args.preset) {
+        (Some(path), _) => load_design_file(path),
+        (None, Some(name)) => Ok(presets::load(name)?),
+        (None, None) => Ok(presets::default_design()),
+    }
+}
+
+fn design_reference(
+    design: &Design,
+    kind: ReferenceKind,
+    options: &AnalysisOptions,
+) -> anyhow::Result<SpeedReference> {
+    let servo = design.to_servo()?;
+    let curves = analysis::curves::static_curves(&servo, options.points)?;
+    Ok(SpeedReference::from_curves(design.name.clone(), kind, &curves))
+}
+
+fn load_reference(args: &ReferenceArgs, options: &AnalysisOptions) -> anyhow::Result<SpeedReference> {
+    if let Some(path) = &args.reference {
+        let design = load_design_file(path).context("reference")?;
+        design_reference(&design, ReferenceKind::Design, options)
+    } else if let Some(name) = &args.reference_preset {
+        design_reference(&presets::load(name)?, ReferenceKind::Design, options)
+    } else if let Some(path) = &args.reference_csv {
+        let text = read_file(path)?;
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        csv::read_speed_reference(&text, &name, ReferenceKind::Measured)
+            .with_context(|| format!("invalid reference CSV {}", path.display()))
+    } else {
+        let design = presets::load(presets::REFERENCE_STAND_IN_PRESET)?;
+        design_reference(&design, ReferenceKind::ModelStandIn, options)
+    }
+}
+
+fn curves_json(curves: &analysis::CurveSet) -> anyhow::Result<String> {
+    let rows: Vec<serde_json::Map<String, serde_json::Value>> = csv::curve_rows(curves)
+        .iter()
+        .map(|row| {
+            csv::CURVE_COLUMNS
+                .iter()
+                .zip(row)
+                .map(|(k, v)| Ok(((*k).to_string(), serde_json::Value::from(finite(*v, k)?))))
+                .collect::<anyhow::Result<_>>()
+        })
+        .collect::<anyhow::Result<_>>()?;
+    Ok(format!("{}\n", serde_json::to_string_pretty(&rows)?))
+}
+
+fn finite(v: f64, column: &str) -> anyhow::Result<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(anyhow!("internal error: non-finite {column}"))
+    }
+}

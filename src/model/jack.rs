@@ -1,0 +1,243 @@
+//! Asymmetric jack in steady motion (SPEC §7): speed gain and load/speed diagram from the
+//! full four-orifice bridge with restriction, equations E12–E13.
+
+use nalgebra::{Matrix4, Vector4};
+
+use super::bridge::{
+    BlockedPorts, Bridge, BridgeError, SolveMethod, SolveReport, report_of,
+};
+use super::orifice::Edge;
+use super::solver::{self, SystemEval, Termination};
+use super::CAVITATION_GAUGE_PA;
+
+/// One jack body. SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Jack {
+    /// Extension (large) chamber area `S1` (m²).
+    pub s1_m2: f64,
+    /// Retraction (small) chamber area `S2` (m²).
+    pub s2_m2: f64,
+    /// Seal friction opposing extension `F_ext` (N).
+    pub friction_ext_n: f64,
+    /// Seal friction opposing retraction `F_ret` (N).
+    pub friction_ret_n: f64,
+    /// External load `F_L` (N), positive opposes extension.
+    pub load_n: f64,
+}
+
+impl Jack {
+    /// Hydraulic force minus load, `P1·S1 − P2·S2 − F_L` (N), the left side of E13.
+    #[must_use]
+    pub fn net_force_n(&self, p1_pa: f64, p2_pa: f64, load_n: f64) -> f64 {
+        p1_pa * self.s1_m2 - p2_pa * self.s2_m2 - load_n
+    }
+}
+
+/// Which branch of E13 holds at an operating point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MotionRegime {
+    /// v > 0, `P1·S1 − P2·S2 − F_L = F_ext`.
+    Extending,
+    /// v < 0, `P1·S1 − P2·S2 − F_L = −F_ret`.
+    Retracting,
+    /// The stall force lies within [−F_ret, F_ext]: v = 0 (friction dead band).
+    Stalled,
+    /// A chamber is sealed (both edges zero area): the jack cannot move.
+    Locked,
+}
+
+/// Steady motion of the jack at one spool opening and load (SPEC §7).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion {
+    /// Speed `v` (m/s), positive extension.
+    pub speed_m_s: f64,
+    /// Valve supply node pressure `Ps` (Pa).
+    pub ps_pa: f64,
+    /// Chamber 1 pressure (Pa).
+    pub p1_pa: f64,
+    /// Chamber 2 pressure (Pa).
+    pub p2_pa: f64,
+    /// Branch of E13.
+    pub regime: MotionRegime,
+    /// A chamber is below −1 bar gauge at the solution (a warning, SPEC §7).
+    pub cavitation: bool,
+    /// Convergence report.
+    pub report: SolveReport,
+}
+
+/// Newton iterations before the bracketed fallback takes over.
+const NEWTON_MAX_ITER: u32 = 60;
+
+impl Bridge {
+    /// Steady motion of `jack` under `load_n` (N), SPEC E12–E13. `stall` is the ports-blocked
+    /// solution at the same opening (it gives the stall force); `warm` a previous moving
+    /// solution (Ps, P1, P2, v) in the same direction.
+    ///
+    /// # Errors
+    /// [`BridgeError::NotConverged`] if even the bracketed fallback fails.
+    pub fn solve_motion(
+        &self,
+        jack: &Jack,
+        load_n: f64,
+        stall: &BlockedPorts,
+        warm: Option<[f64; 4]>,
+    ) -> Result<Motion, BridgeError> {
+        let at_rest = |regime| Motion {
+            speed_m_s: 0.0,
+            ps_pa: stall.ps_pa,
+            p1_pa: stall.p1_pa,
+            p2_pa: stall.p2_pa,
+            regime,
+            cavitation: false,
+            report: SolveReport {
+                method: SolveMethod::Direct,
+                ..stall.report
+            },
+        };
+        if self.chamber_sealed(1) || self.chamber_sealed(2) {
+            return Ok(at_rest(MotionRegime::Locked));
+        }
+        let stall_force = jack.net_force_n(stall.p1_pa, stall.p2_pa, load_n);
+        let (regime, target_n) = if stall_force > jack.friction_ext_n {
+            (MotionRegime::Extending, jack.friction_ext_n)
+        } else if stall_force < -jack.friction_ret_n {
+            (MotionRegime::Retracting, -jack.friction_ret_n)
+        } else {
+            return Ok(at_rest(MotionRegime::Stalled));
+        };
+        let direction = if regime == MotionRegime::Extending { 1.0 } else { -1.0 };
+        let start = warm
+            .filter(|w| w[3] * direction >= 0.0)
+            .unwrap_or([stall.ps_pa, stall.p1_pa, stall.p2_pa, 0.0]);
+
+        let q_scale = self.flow_scale_m3_s();
+        let drop = (self.supply_pa - self.return_pa).abs().max(1.0);
+        let force_scale = drop * jack.s1_m2.max(jack.s2_m2) + load_n.abs() + target_n.abs();
+        // Force row scaled into flow units so that one merit weighs every row alike.
+        let force_to_flow = q_scale / force_scale;
+        let (s1, s2) = (jack.s1_m2, jack.s2_m2);
+        let eval = |z: &Vector4<f64>| {
+            let (ps, p1, p2, v) = (z[0], z[1], z[2], z[3]);
+            let f = self.flows(ps, p1, p2);
+            let p_mag = self.pressure_magnitude(&[ps, p1, p2]);
+            let (r0, g_sigma) = self.supply_row(&f, ps);
+            let (ga, gb, gc, gd) = (f.g(Edge::A), f.g(Edge::B), f.g(Edge::C), f.g(Edge::D));
+            let force_tol = super::bridge::FLOW_REL_TOL * force_scale
+                + 64.0 * f64::EPSILON * p_mag * (s1 + s2);
+            SystemEval {
+                // E12 and E13.
+                residual: Vector4::new(
+                    r0,
+                    f.q(Edge::B) - f.q(Edge::A) - v * s1,
+                    f.q(Edge::C) - f.q(Edge::D) + v * s2,
+                    (jack.net_force_n(p1, p2, load_n) - target_n) * force_to_flow,
+                ),
+                jacobian: Matrix4::new(
+                    g_sigma - gb - gc,
+                    gb,
+                    gc,
+                    0.0,
+                    gb,
+                    -gb - ga,
+                    0.0,
+                    -s1,
+                    gc,
+                    0.0,
+                    -gc - gd,
+                    s2,
+                    0.0,
+                    s1 * force_to_flow,
+                    -s2 * force_to_flow,
+                    0.0,
+                ),
+                tolerance: Vector4::new(
+                    self.flow_tolerance(&f, p_mag, -g_sigma + gb + gc),
+                    self.flow_tolerance(&f, p_mag, ga + gb) + f64::EPSILON * (v * s1).abs(),
+                    self.flow_tolerance(&f, p_mag, gc + gd) + f64::EPSILON * (v * s2).abs(),
+                    force_tol * force_to_flow,
+                ),
+            }
+        };
+        let weight = Vector4::repeat(1.0 / q_scale);
+        let project = |z: &mut Vector4<f64>| {
+            if z[3] * direction < 0.0 {
+                z[3] = 0.0;
+            }
+        };
+        let newton = solver::newton(Vector4::from(start), &weight, NEWTON_MAX_ITER, eval, project);
+        let (z, iterations, method, termination) = match newton {
+            Some(rep) => (
+                [rep.solution[0], rep.solution[1], rep.solution[2], rep.solution[3]],
+                rep.iterations,
+                SolveMethod::Newton,
+                rep.termination,
+            ),
+            None => {
+                let (z, evals) = self.motion_bracketed(jack, load_n, target_n, direction)?;
+                (z, evals, SolveMethod::Bracketed, Termination::Converged)
+            }
+        };
+        let e = eval(&Vector4::from(z));
+        let report = report_of(&e.residual, &e.tolerance, method, iterations, termination);
+        debug_assert!(report.residual_ratio <= 2.0, "motion solve residual {report:?}");
+        Ok(Motion {
+            speed_m_s: z[3],
+            ps_pa: z[0],
+            p1_pa: z[1],
+            p2_pa: z[2],
+            regime,
+            cavitation: z[1] < CAVITATION_GAUGE_PA || z[2] < CAVITATION_GAUGE_PA,
+            report,
+        })
+    }
+
+    /// Nested bracketed motion solve: outer speed v (the net force is decreasing in v),
+    /// inner supply node and chambers with the jack's flow demands.
+    fn motion_bracketed(
+        &self,
+        jack: &Jack,
+        load_n: f64,
+        target_n: f64,
+        direction: f64,
+    ) -> Result<([f64; 4], u32), BridgeError> {
+        let mut evals = 0;
+        let state = |v: f64, evals: &mut u32| -> Result<[f64; 3], BridgeError> {
+            let mut inner = |ps: f64| -> Result<(f64, f64), BridgeError> {
+                let p1 = self.chamber_pressure(Edge::B, Edge::A, ps, v * jack.s1_m2, evals)?;
+                let p2 = self.chamber_pressure(Edge::C, Edge::D, ps, -v * jack.s2_m2, evals)?;
+                Ok((p1, p2))
+            };
+            let ps = self.supply_node_pressure(&mut inner, true)?;
+            let (p1, p2) = inner(ps)?;
+            Ok([ps, p1, p2])
+        };
+        let mut failure = None;
+        let mut force = |v: f64| match state(v, &mut evals) {
+            Ok([_, p1, p2]) => jack.net_force_n(p1, p2, load_n) - target_n,
+            Err(e) => {
+                failure = Some(e);
+                f64::NAN
+            }
+        };
+        let v_guess = self.flow_scale_m3_s() / jack.s1_m2.min(jack.s2_m2);
+        let (lo, hi) = if direction > 0.0 {
+            (0.0, v_guess)
+        } else {
+            (-v_guess, 0.0)
+        };
+        let result = solver::expand_bracket(&mut force, lo, hi, true).and_then(|(lo, hi)| {
+            solver::brent(&mut force, lo, hi, 0.0, 1e-12 * (target_n.abs() + load_n.abs() + 1.0))
+        });
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        let v = result
+            .map_err(|source| BridgeError::NotConverged {
+                what: "jack speed",
+                source,
+            })?
+            .root;
+        let [ps, p1, p2] = state(v, &mut evals)?;
+        Ok(([ps, p1, p2, v], evals))
+    }
+}

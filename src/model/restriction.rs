@@ -1,0 +1,81 @@
+//! Flow-limiting restriction upstream of the valve supply port (SPEC §5) and the
+//! seized-spool consumption it caps (SPEC §10).
+
+use super::fluid::Fluid;
+use super::orifice::OrificeCoeffs;
+
+/// A sharp orifice of diameter σ in the supply line. SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Restriction {
+    /// Diameter σ (m).
+    pub diameter_m: f64,
+}
+
+impl Restriction {
+    /// Bore area `πσ²/4` (m²).
+    #[must_use]
+    pub fn area_m2(&self) -> f64 {
+        std::f64::consts::PI * self.diameter_m * self.diameter_m / 4.0
+    }
+
+    /// Orifice coefficients, SPEC §5: `Q_σ = C_q·tanh(2λ_σ/λ_t)·(πσ²/4)·sqrt(2|P − Ps|/ρ)`,
+    /// with `λ_σ` from E7 using `D_h = σ` (sharp, no laminar length).
+    #[must_use]
+    pub fn coeffs(&self, cq: f64, lambda_t: f64, fluid: &Fluid) -> OrificeCoeffs {
+        OrificeCoeffs {
+            effective_area_m2: cq * self.area_m2(),
+            transition_s_m: 2.0 * self.diameter_m / (fluid.viscosity_m2_s * lambda_t),
+        }
+    }
+}
+
+/// Equivalent area of sections in series (m²), SPEC §10: `1/S_eq² = Σ 1/S_k²`.
+/// A zero section closes the path.
+#[must_use]
+pub fn series_area_m2(areas_m2: &[f64]) -> f64 {
+    if areas_m2.iter().any(|&a| a <= 0.0) {
+        return 0.0;
+    }
+    let inv: f64 = areas_m2.iter().map(|a| 1.0 / (a * a)).sum();
+    1.0 / inv.sqrt()
+}
+
+/// Seized-spool consumption (m³/s), SPEC §10: spool seized at full opening, lever at
+/// neutral; supply → restriction → two parallel paths of two full-open sections each →
+/// return. `Q = C_q·S_eq·sqrt(2(P − R)/ρ)`. `full_open_area_m2` is one edge's full-open
+/// slot area (all slots), `restriction_area_m2` is `None` without restriction.
+#[must_use]
+pub fn seized_consumption_m3_s(
+    cq: f64,
+    full_open_area_m2: f64,
+    restriction_area_m2: Option<f64>,
+    supply_minus_return_pa: f64,
+    density_kg_m3: f64,
+) -> f64 {
+    let path = series_area_m2(&[full_open_area_m2, full_open_area_m2]);
+    let parallel = 2.0 * path;
+    let total = match restriction_area_m2 {
+        Some(area) => series_area_m2(&[area, parallel]),
+        None => parallel,
+    };
+    cq * total * (2.0 * supply_minus_return_pa.max(0.0) / density_kg_m3).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn series_of_two_equal_sections_is_area_over_root_two() {
+        assert_relative_eq!(series_area_m2(&[2.0, 2.0]), 2f64.sqrt(), max_relative = 1e-12);
+        assert_eq!(series_area_m2(&[1.0, 0.0]), 0.0);
+    }
+
+    #[test]
+    fn seized_consumption_without_restriction_is_two_paths() {
+        let q = seized_consumption_m3_s(0.7, 1e-6, None, 35e5, 850.0);
+        let expected = 0.7 * 2f64.sqrt() * 1e-6 * (2.0 * 35e5 / 850.0f64).sqrt();
+        assert_relative_eq!(q, expected, max_relative = 1e-12);
+    }
+}
