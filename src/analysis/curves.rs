@@ -70,6 +70,14 @@ pub struct CurveSet {
     pub p2_pa: Vec<f64>,
     /// Internal leakage `Q_s` with ports blocked (m³/s).
     pub leakage_m3_s: Vec<f64>,
+    /// Valve supply node pressure with ports blocked (Pa).
+    pub blocked_ps_pa: Vec<f64>,
+    /// Valve supply node pressure with ports shorted (Pa).
+    pub shorted_ps_pa: Vec<f64>,
+    /// Common port pressure with ports shorted (Pa).
+    pub shorted_pm_pa: Vec<f64>,
+    /// Supply node, chamber 1 and chamber 2 pressures in steady motion (Pa).
+    pub motion_pressures_pa: Vec<[f64; 3]>,
     /// Speed gain `v(X)` at the design load (m/s), positive extension.
     pub speed_m_s: Vec<f64>,
     /// Which branch of E13 holds at each opening.
@@ -137,6 +145,10 @@ pub fn static_curves(servo: &Servo, points: usize) -> Result<CurveSet, AnalysisE
         p1_pa: Vec::with_capacity(points),
         p2_pa: Vec::with_capacity(points),
         leakage_m3_s: Vec::with_capacity(points),
+        blocked_ps_pa: Vec::with_capacity(points),
+        shorted_ps_pa: Vec::with_capacity(points),
+        shorted_pm_pa: Vec::with_capacity(points),
+        motion_pressures_pa: Vec::with_capacity(points),
         speed_m_s: Vec::with_capacity(points),
         regime: Vec::with_capacity(points),
         cavitation: Vec::with_capacity(points),
@@ -168,6 +180,10 @@ pub fn static_curves(servo: &Servo, points: usize) -> Result<CurveSet, AnalysisE
         set.p1_pa.push(blocked.p1_pa);
         set.p2_pa.push(blocked.p2_pa);
         set.leakage_m3_s.push(blocked.leakage_m3_s());
+        set.blocked_ps_pa.push(blocked.ps_pa);
+        set.shorted_ps_pa.push(shorted.ps_pa);
+        set.shorted_pm_pa.push(shorted.pm_pa);
+        set.motion_pressures_pa.push([motion.ps_pa, motion.p1_pa, motion.p2_pa]);
         set.speed_m_s.push(motion.speed_m_s);
         set.regime.push(motion.regime);
         set.cavitation.push(motion.cavitation);

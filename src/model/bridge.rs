@@ -141,6 +141,10 @@ pub enum BridgeError {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct NodeFlows {
     pub edges: [OrificeFlow; 4],
+    /// Flow error of each edge from f64 rounding of its two end pressures (m³/s).
+    pub rounding: [f64; 4],
+    /// The same for the restriction.
+    pub restriction_rounding: f64,
     /// Restriction flow `Q_σ` (m³/s); `None` without restriction.
     pub restriction: Option<OrificeFlow>,
 }
@@ -164,14 +168,23 @@ impl Bridge {
         let rho = self.density_kg_m3;
         let r = self.return_pa;
         let [a, b, c, d] = self.edges;
+        let edges = [
+            a.flow(p1 - r, rho),
+            b.flow(ps - p1, rho),
+            c.flow(ps - p2, rho),
+            d.flow(p2 - r, rho),
+        ];
+        let ends = [(p1, r), (ps, p1), (ps, p2), (p2, r)];
+        let restriction = self.restriction.map(|s| s.flow(self.supply_pa - ps, rho));
         NodeFlows {
-            edges: [
-                a.flow(p1 - r, rho),
-                b.flow(ps - p1, rho),
-                c.flow(ps - p2, rho),
-                d.flow(p2 - r, rho),
-            ],
-            restriction: self.restriction.map(|s| s.flow(self.supply_pa - ps, rho)),
+            rounding: std::array::from_fn(|i| {
+                ROUNDOFF_FACTOR * edges[i].conductance_m3_s_pa * (ends[i].0.abs() + ends[i].1.abs())
+            }),
+            restriction_rounding: restriction.map_or(0.0, |f| {
+                ROUNDOFF_FACTOR * f.conductance_m3_s_pa * (self.supply_pa.abs() + ps.abs())
+            }),
+            edges,
+            restriction,
         }
     }
 
@@ -203,10 +216,13 @@ impl Bridge {
         self.flow_scale_m3_s() / (self.supply_pa - self.return_pa).abs().max(1.0)
     }
 
-    /// Flow tolerance for a node row: relative to the largest orifice flow, floored at
-    /// the rounding level of the pressures times the row's conductance.
-    pub(crate) fn flow_tolerance(&self, flows: &NodeFlows, p_mag: f64, g_row: f64) -> f64 {
-        FLOW_REL_TOL * flows.max_flow() + ROUNDOFF_FACTOR * p_mag * g_row + 1e-300
+    /// Flow tolerance for a node row through `edges` (and the restriction when `supply`):
+    /// 1e-9 of the largest orifice flow, plus the flow error that f64 rounding of each
+    /// orifice's end pressures makes (the floor no arithmetic can go below).
+    pub(crate) fn flow_tolerance(flows: &NodeFlows, edges: &[Edge], supply: bool) -> f64 {
+        let rounding: f64 = edges.iter().map(|&e| flows.rounding[e as usize]).sum();
+        let restriction = if supply { flows.restriction_rounding } else { 0.0 };
+        FLOW_REL_TOL * flows.max_flow() + rounding + restriction + 1e-300
     }
 
     /// Largest pressure magnitude around the bridge (Pa).
@@ -236,6 +252,19 @@ impl Bridge {
     /// [`BridgeError::NotConverged`] if even the bracketed fallback fails (not expected on
     /// a valid design).
     pub fn solve_blocked(&self, warm: Option<[f64; 3]>) -> Result<BlockedPorts, BridgeError> {
+        self.blocked(warm, true)
+    }
+
+    /// Ports blocked by the nested bracketed solves alone (the fallback of
+    /// [`Bridge::solve_blocked`]), public so that tests can cross-check the Newton path.
+    ///
+    /// # Errors
+    /// [`BridgeError::NotConverged`] if a bracketed solve fails.
+    pub fn solve_blocked_bracketed(&self) -> Result<BlockedPorts, BridgeError> {
+        self.blocked(None, false)
+    }
+
+    fn blocked(&self, warm: Option<[f64; 3]>, use_newton: bool) -> Result<BlockedPorts, BridgeError> {
         let (p, r) = (self.supply_pa, self.return_pa);
         let sealed1 = self.chamber_sealed(1);
         let sealed2 = self.chamber_sealed(2);
@@ -264,9 +293,9 @@ impl Bridge {
                 -gc - gd,
             );
             let mut tolerance = Vector3::new(
-                self.flow_tolerance(&f, p_mag, -g_sigma + gb + gc),
-                self.flow_tolerance(&f, p_mag, ga + gb),
-                self.flow_tolerance(&f, p_mag, gc + gd),
+                Self::flow_tolerance(&f, &[Edge::B, Edge::C], true),
+                Self::flow_tolerance(&f, &[Edge::A, Edge::B], false),
+                Self::flow_tolerance(&f, &[Edge::C, Edge::D], false),
             );
             for (row, sealed, pk) in [(1, sealed1, p1), (2, sealed2, p2)] {
                 if sealed {
@@ -292,13 +321,11 @@ impl Bridge {
             z[1] = z[1].clamp(ps_lo, ps_hi);
             z[2] = z[2].clamp(ps_lo, ps_hi);
         };
-        let newton = solver::newton(
-            Vector3::from(start),
-            &weight,
-            NEWTON_MAX_ITER,
-            eval,
-            project,
-        );
+        let newton = if use_newton {
+            solver::newton(Vector3::from(start), &weight, NEWTON_MAX_ITER, eval, project)
+        } else {
+            None
+        };
         let (z, iterations, method, termination) = match newton {
             Some(rep) => (
                 [rep.solution[0], rep.solution[1], rep.solution[2]],
@@ -418,6 +445,19 @@ impl Bridge {
     /// # Errors
     /// [`BridgeError::NotConverged`] if even the bracketed fallback fails.
     pub fn solve_shorted(&self, warm: Option<[f64; 2]>) -> Result<ShortedPorts, BridgeError> {
+        self.shorted(warm, true)
+    }
+
+    /// Ports shorted by the nested bracketed solves alone (the fallback of
+    /// [`Bridge::solve_shorted`]), public so that tests can cross-check the Newton path.
+    ///
+    /// # Errors
+    /// [`BridgeError::NotConverged`] if a bracketed solve fails.
+    pub fn solve_shorted_bracketed(&self) -> Result<ShortedPorts, BridgeError> {
+        self.shorted(None, false)
+    }
+
+    fn shorted(&self, warm: Option<[f64; 2]>, use_newton: bool) -> Result<ShortedPorts, BridgeError> {
         let (p, r) = (self.supply_pa, self.return_pa);
         let sealed = self.chamber_sealed(1) && self.chamber_sealed(2);
         let g_ref = self.conductance_scale();
@@ -440,8 +480,8 @@ impl Bridge {
                     -(ga + gb + gc + gd),
                 ),
                 tolerance: Vector2::new(
-                    self.flow_tolerance(&f, p_mag, -g_sigma + gb + gc),
-                    self.flow_tolerance(&f, p_mag, ga + gb + gc + gd),
+                    Self::flow_tolerance(&f, &[Edge::B, Edge::C], true),
+                    Self::flow_tolerance(&f, &Edge::ALL, false),
                 ),
             };
             if sealed {
@@ -458,13 +498,11 @@ impl Bridge {
             z[0] = z[0].clamp(lo, hi);
             z[1] = z[1].clamp(lo.min(z[0]), hi.min(z[0]).max(lo.min(z[0])));
         };
-        let newton = solver::newton(
-            Vector2::from(start),
-            &weight,
-            NEWTON_MAX_ITER,
-            eval,
-            project,
-        );
+        let newton = if use_newton {
+            solver::newton(Vector2::from(start), &weight, NEWTON_MAX_ITER, eval, project)
+        } else {
+            None
+        };
         let (z, iterations, method, termination) = match newton {
             Some(rep) => (
                 [rep.solution[0], rep.solution[1]],

@@ -82,6 +82,31 @@ impl Bridge {
         stall: &BlockedPorts,
         warm: Option<[f64; 4]>,
     ) -> Result<Motion, BridgeError> {
+        self.motion(jack, load_n, stall, warm, true)
+    }
+
+    /// Steady motion by the nested bracketed solves alone (the fallback of
+    /// [`Bridge::solve_motion`]), public so that tests can cross-check the Newton path.
+    ///
+    /// # Errors
+    /// [`BridgeError::NotConverged`] if a bracketed solve fails.
+    pub fn solve_motion_bracketed(
+        &self,
+        jack: &Jack,
+        load_n: f64,
+        stall: &BlockedPorts,
+    ) -> Result<Motion, BridgeError> {
+        self.motion(jack, load_n, stall, None, false)
+    }
+
+    fn motion(
+        &self,
+        jack: &Jack,
+        load_n: f64,
+        stall: &BlockedPorts,
+        warm: Option<[f64; 4]>,
+        use_newton: bool,
+    ) -> Result<Motion, BridgeError> {
         let at_rest = |regime| Motion {
             speed_m_s: 0.0,
             ps_pa: stall.ps_pa,
@@ -151,9 +176,11 @@ impl Bridge {
                     0.0,
                 ),
                 tolerance: Vector4::new(
-                    self.flow_tolerance(&f, p_mag, -g_sigma + gb + gc),
-                    self.flow_tolerance(&f, p_mag, ga + gb) + f64::EPSILON * (v * s1).abs(),
-                    self.flow_tolerance(&f, p_mag, gc + gd) + f64::EPSILON * (v * s2).abs(),
+                    Self::flow_tolerance(&f, &[Edge::B, Edge::C], true),
+                    Self::flow_tolerance(&f, &[Edge::A, Edge::B], false)
+                        + 4.0 * f64::EPSILON * (v * s1).abs(),
+                    Self::flow_tolerance(&f, &[Edge::C, Edge::D], false)
+                        + 4.0 * f64::EPSILON * (v * s2).abs(),
                     force_tol * force_to_flow,
                 ),
             }
@@ -164,7 +191,11 @@ impl Bridge {
                 z[3] = 0.0;
             }
         };
-        let newton = solver::newton(Vector4::from(start), &weight, NEWTON_MAX_ITER, eval, project);
+        let newton = if use_newton {
+            solver::newton(Vector4::from(start), &weight, NEWTON_MAX_ITER, eval, project)
+        } else {
+            None
+        };
         let (z, iterations, method, termination) = match newton {
             Some(rep) => (
                 [rep.solution[0], rep.solution[1], rep.solution[2], rep.solution[3]],

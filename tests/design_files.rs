@@ -1,0 +1,196 @@
+//! Design file format: round trip, presets, and every error path names the key, the value
+//! and the allowed range.
+
+use valve_designer::design::{Design, DesignError, presets};
+
+fn default_text() -> String {
+    presets::PRESETS[0].toml.to_string()
+}
+
+fn error_of(text: &str) -> String {
+    match Design::from_toml_str(text) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn replace(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from} not in the file");
+    text.replacen(from, to, 1)
+}
+
+#[test]
+fn every_preset_loads_and_validates() {
+    assert_eq!(presets::PRESETS.len(), 4);
+    for p in presets::PRESETS {
+        let d = presets::load(p.name).unwrap();
+        d.to_servo().unwrap();
+    }
+    assert_eq!(presets::default_design().name, "Trapezoid a=0.8 mm");
+    let trapezoid = presets::load("trapezoid-a0.8").unwrap();
+    assert!((trapezoid.large_base_mm() - 2.4).abs() < 1e-12);
+}
+
+#[test]
+fn unknown_preset_lists_the_names() {
+    let e = presets::load("nope").unwrap_err().to_string();
+    assert!(e.contains("nope") && e.contains("trapezoid-a0.8") && e.contains("rectangular-1.38"), "{e}");
+}
+
+#[test]
+fn design_round_trips_through_toml() {
+    for p in presets::PRESETS {
+        let d = presets::load(p.name).unwrap();
+        let text = d.to_toml_string();
+        let back = Design::from_toml_str(&text).unwrap();
+        assert_eq!(d, back, "{}", p.name);
+    }
+    let mut d = presets::default_design();
+    d.fluid.density_kg_m3 = None;
+    d.fluid.viscosity_cst = None;
+    d.fluid.temperature_c = Some(-12.5);
+    d.restriction.enabled = false;
+    d.edges.overlap_um = [-5.0, 12.25, 30.0, 0.0];
+    let back = Design::from_toml_str(&d.to_toml_string()).unwrap();
+    assert_eq!(d, back);
+}
+
+#[test]
+fn the_fixed_key_names_are_what_the_file_uses() {
+    let text = presets::default_design().to_toml_string();
+    for key in [
+        "format_version", "name", "[fluid]", "density_kg_m3", "viscosity_cst", "[supply]",
+        "supply_bar", "return_bar", "[slot]", "count", "small_base_mm", "full_open_area_mm2",
+        "length_mm", "[edges]", "overlap_um", "radius_um", "diametral_clearance_um", "[flow]",
+        "cq", "lambda_t", "[restriction]", "enabled", "diameter_mm", "[stroke]", "x_max_mm",
+        "lever_ratio", "[jack]", "s1_mm2", "s2_mm2", "friction_ext_n", "friction_ret_n", "load_n",
+    ] {
+        assert!(text.contains(key), "{key} missing from\n{text}");
+    }
+}
+
+#[test]
+fn negative_width_names_key_value_and_range() {
+    let e = error_of(&replace(&default_text(), "small_base_mm = 0.8", "small_base_mm = -0.2"));
+    assert!(e.contains("slot.small_base_mm = -0.2: must be in 0.1…3 mm"), "{e}");
+}
+
+#[test]
+fn large_base_below_zero_from_the_area_is_refused() {
+    let e = error_of(&replace(&default_text(), "full_open_area_mm2 = 1.488", "full_open_area_mm2 = 0.2"));
+    assert!(e.contains("slot.full_open_area_mm2 = 0.2"), "{e}");
+    assert!(e.contains("b = -0.3699"), "{e}");
+    assert!(e.contains("0.3720"), "minimum area named: {e}");
+}
+
+#[test]
+fn negative_clearance_is_refused() {
+    let e = error_of(&replace(&default_text(), "diametral_clearance_um = 6.0", "diametral_clearance_um = -1.0"));
+    assert!(e.contains("edges.diametral_clearance_um = -1: must be in 0…20 µm"), "{e}");
+}
+
+#[test]
+fn zero_slot_length_is_refused() {
+    let e = error_of(&replace(&default_text(), "length_mm = 0.93", "length_mm = 0.0"));
+    assert!(e.contains("slot.length_mm = 0: must be in 0.1…5 mm"), "{e}");
+}
+
+#[test]
+fn overlap_beyond_the_stroke_is_refused() {
+    let text = replace(&default_text(), "x_max_mm = 0.93", "x_max_mm = 0.1");
+    let text = replace(&text, "overlap_um = [20.0, 20.0, 20.0, 20.0]", "overlap_um = [20.0, 100.0, 20.0, 20.0]");
+    let e = error_of(&text);
+    assert!(e.contains("edges.overlap_um[1] = 100: edge b: |overlap| must be below the stroke x_max = 100 µm"), "{e}");
+    let e = error_of(&replace(&default_text(), "overlap_um = [20.0, 20.0, 20.0, 20.0]", "overlap_um = [20.0, 20.0, 150.0, 20.0]"));
+    assert!(e.contains("edges.overlap_um[2] = 150: must be in -50…100 µm"), "{e}");
+}
+
+#[test]
+fn nan_and_infinity_are_refused() {
+    let e = error_of(&replace(&default_text(), "cq = 0.7", "cq = nan"));
+    assert!(e.contains("flow.cq = NaN: must be a finite number in 0.5…1"), "{e}");
+    let e = error_of(&replace(&default_text(), "s1_mm2 = 500.0", "s1_mm2 = inf"));
+    assert!(e.contains("jack.s1_mm2 = inf"), "{e}");
+}
+
+#[test]
+fn missing_table_is_named() {
+    let text = default_text();
+    let start = text.find("[jack]").unwrap();
+    let e = error_of(&text[..start]);
+    assert!(e.contains("missing field `jack`"), "{e}");
+}
+
+#[test]
+fn unknown_key_is_named_with_line_and_column() {
+    let e = error_of(&replace(&default_text(), "cq = 0.7", "cq = 0.7\nbogus_key = 1.0"));
+    assert!(e.contains("unknown field `bogus_key`"), "{e}");
+    assert!(e.contains("line "), "{e}");
+}
+
+#[test]
+fn syntax_error_shows_line_and_column() {
+    let e = error_of(&replace(&default_text(), "cq = 0.7", "cq = = 0.7"));
+    assert!(e.contains("line 25, column"), "{e}");
+}
+
+#[test]
+fn fluid_must_be_one_of_the_two_forms() {
+    let text = replace(&default_text(), "viscosity_cst = 25.0", "viscosity_cst = 25.0\ntemperature_c = 20.0");
+    let e = error_of(&text);
+    assert!(e.contains("fluid = { temperature_c = 20, density_kg_m3 = 850, viscosity_cst = 25 }"), "{e}");
+    assert!(e.contains("give either temperature_c, or density_kg_m3 and viscosity_cst"), "{e}");
+    let e = error_of(&replace(&default_text(), "viscosity_cst = 25.0", ""));
+    assert!(e.contains("give either temperature_c"), "{e}");
+}
+
+#[test]
+fn slot_needs_exactly_one_of_large_base_and_area() {
+    let e = error_of(&replace(&default_text(), "full_open_area_mm2 = 1.488", "full_open_area_mm2 = 1.488\nlarge_base_mm = 2.4"));
+    assert!(e.contains("not both"), "{e}");
+}
+
+#[test]
+fn supply_must_exceed_return_and_version_must_match() {
+    let e = error_of(&replace(&default_text(), "return_bar = 0.0", "return_bar = 40.0"));
+    assert!(e.contains("supply.supply_bar = 35: must be above supply.return_bar = 40 bar"), "{e}");
+    let e = error_of(&replace(&default_text(), "format_version = 1", "format_version = 7"));
+    assert!(e.contains("format_version = 7: must be 1"), "{e}");
+}
+
+#[test]
+fn all_problems_are_reported_at_once_and_located_by_key() {
+    let text = replace(&default_text(), "cq = 0.7", "cq = 3.0");
+    let text = replace(&text, "lever_ratio = 3.0", "lever_ratio = -1.0");
+    match Design::from_toml_str(&text) {
+        Err(DesignError::Invalid(errors)) => {
+            assert_eq!(errors.0.len(), 2, "{errors}");
+            assert!(errors.for_key("flow.cq").is_some());
+            assert!(errors.for_key("stroke.lever_ratio").is_some());
+            assert!(errors.for_key("jack.load_n").is_none());
+        }
+        other => panic!("{other:?}"),
+    }
+    let text = replace(&default_text(), "radius_um = [0.0, 0.0, 0.0, 0.0]", "radius_um = [0.0, 0.0, -3.0, 0.0]");
+    match Design::from_toml_str(&text) {
+        Err(DesignError::Invalid(errors)) => {
+            assert_eq!(errors.for_key("edges.radius_um").unwrap().key, "edges.radius_um[2]");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn temperature_form_uses_mil_h_83282() {
+    let mut d = presets::default_design();
+    d.fluid = valve_designer::design::FluidSection {
+        temperature_c: Some(-40.0),
+        ..Default::default()
+    };
+    let servo = d.to_servo().unwrap();
+    assert!((servo.fluid.viscosity_m2_s - 2000e-6).abs() < 1e-9);
+    assert!((servo.fluid.density_kg_m3 - 894.0).abs() < 1e-9);
+    d.fluid.temperature_c = Some(120.0);
+    let e = d.to_servo().unwrap_err().to_string();
+    assert!(e.contains("fluid.temperature_c = 120: must be in -40…110 °C"), "{e}");
+}
