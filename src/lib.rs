@@ -4,6 +4,6 @@
 
 pub mod analysis;
 pub mod design;
+pub mod export;
 pub mod model;
 pub mod units;
-pub mod export;

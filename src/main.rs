@@ -2,6 +2,7 @@
 //! `curves` and `report` print the model's results. Bad input exits with code 2 and a
 //! message naming the field, its value and the allowed range; nothing partial is printed.
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -13,7 +14,11 @@ use valve_designer::design::{Design, presets};
 use valve_designer::export::{csv, report::Report};
 
 #[derive(Parser)]
-#[command(name = "valve-designer", version, about = "Servo valve designer: metering valve, speed gain and spec sheet of a hydro-mechanical servoactuator")]
+#[command(
+    name = "valve-designer",
+    version,
+    about = "Servo valve designer: metering valve, speed gain and spec sheet of a hydro-mechanical servoactuator"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -122,7 +127,7 @@ fn run(cli: Cli) -> Result<String, Failure> {
             let mut out = String::new();
             for p in presets::PRESETS {
                 let design = presets::load(p.name).map_err(|e| internal(e.into()))?;
-                out.push_str(&format!("{:<18} {}\n", p.name, design.name));
+                let _ = writeln!(out, "{:<18} {}", p.name, design.name);
             }
             Ok(out)
         }
@@ -140,8 +145,8 @@ fn run(cli: Cli) -> Result<String, Failure> {
                     analysis::curves::MAX_POINTS
                 )));
             }
-            let curves = analysis::curves::static_curves(&servo, points)
-                .map_err(|e| internal(e.into()))?;
+            let curves =
+                analysis::curves::static_curves(&servo, points).map_err(|e| internal(e.into()))?;
             match format {
                 CurvesFormat::Csv => csv::curves_to_csv(&curves).map_err(|e| internal(e.into())),
                 CurvesFormat::Json => curves_json(&curves).map_err(internal),
@@ -156,9 +161,13 @@ fn run(cli: Cli) -> Result<String, Failure> {
             let servo = design.to_servo().map_err(|e| input(e.into()))?;
             let options = AnalysisOptions::default();
             let reference = load_reference(&reference, &options).map_err(input)?;
-            let analysis =
-                analysis::analyze(&servo, oil_temperature_c(&design), Some(&reference), &options)
-                    .map_err(|e| internal(e.into()))?;
+            let analysis = analysis::analyze(
+                &servo,
+                oil_temperature_c(&design),
+                Some(&reference),
+                &options,
+            )
+            .map_err(|e| internal(e.into()))?;
             let report = Report::new(
                 &design.name,
                 servo.valve.x_max_m,
@@ -211,10 +220,17 @@ fn design_reference(
 ) -> anyhow::Result<SpeedReference> {
     let servo = design.to_servo()?;
     let curves = analysis::curves::static_curves(&servo, options.points)?;
-    Ok(SpeedReference::from_curves(design.name.clone(), kind, &curves))
+    Ok(SpeedReference::from_curves(
+        design.name.clone(),
+        kind,
+        &curves,
+    ))
 }
 
-fn load_reference(args: &ReferenceArgs, options: &AnalysisOptions) -> anyhow::Result<SpeedReference> {
+fn load_reference(
+    args: &ReferenceArgs,
+    options: &AnalysisOptions,
+) -> anyhow::Result<SpeedReference> {
     if let Some(path) = &args.reference {
         let design = load_design_file(path).context("reference")?;
         design_reference(&design, ReferenceKind::Design, options)

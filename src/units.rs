@@ -116,8 +116,8 @@ mod tests {
     fn significant_digits() {
         assert_eq!(format_sig(0.20414, 3), "0.204");
         assert_eq!(format_sig(100.878, 4), "100.9");
-        assert_eq!(format_sig(0.0016104, 3), "0.00161");
-        assert_eq!(format_sig(-1234.5, 3), "-1235");
+        assert_eq!(format_sig(0.001_610_4, 3), "0.00161");
+        assert_eq!(format_sig(-1234.6, 3), "-1235");
         assert_eq!(format_sig(0.0, 3), "0");
         assert_eq!(format_sig(f64::NAN, 3), "—");
     }

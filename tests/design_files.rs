@@ -1,6 +1,9 @@
 //! Design file format: round trip, presets, and every error path names the key, the value
 //! and the allowed range.
 
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::default_trait_access)]
+
 use valve_designer::design::{Design, DesignError, presets};
 
 fn default_text() -> String {
@@ -34,7 +37,10 @@ fn every_preset_loads_and_validates() {
 #[test]
 fn unknown_preset_lists_the_names() {
     let e = presets::load("nope").unwrap_err().to_string();
-    assert!(e.contains("nope") && e.contains("trapezoid-a0.8") && e.contains("rectangular-1.38"), "{e}");
+    assert!(
+        e.contains("nope") && e.contains("trapezoid-a0.8") && e.contains("rectangular-1.38"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -59,11 +65,38 @@ fn design_round_trips_through_toml() {
 fn the_fixed_key_names_are_what_the_file_uses() {
     let text = presets::default_design().to_toml_string();
     for key in [
-        "format_version", "name", "[fluid]", "density_kg_m3", "viscosity_cst", "[supply]",
-        "supply_bar", "return_bar", "[slot]", "count", "small_base_mm", "full_open_area_mm2",
-        "length_mm", "[edges]", "overlap_um", "radius_um", "diametral_clearance_um", "[flow]",
-        "cq", "lambda_t", "[restriction]", "enabled", "diameter_mm", "[stroke]", "x_max_mm",
-        "lever_ratio", "[jack]", "s1_mm2", "s2_mm2", "friction_ext_n", "friction_ret_n", "load_n",
+        "format_version",
+        "name",
+        "[fluid]",
+        "density_kg_m3",
+        "viscosity_cst",
+        "[supply]",
+        "supply_bar",
+        "return_bar",
+        "[slot]",
+        "count",
+        "small_base_mm",
+        "full_open_area_mm2",
+        "length_mm",
+        "[edges]",
+        "overlap_um",
+        "radius_um",
+        "diametral_clearance_um",
+        "[flow]",
+        "cq",
+        "lambda_t",
+        "[restriction]",
+        "enabled",
+        "diameter_mm",
+        "[stroke]",
+        "x_max_mm",
+        "lever_ratio",
+        "[jack]",
+        "s1_mm2",
+        "s2_mm2",
+        "friction_ext_n",
+        "friction_ret_n",
+        "load_n",
     ] {
         assert!(text.contains(key), "{key} missing from\n{text}");
     }
@@ -71,13 +104,24 @@ fn the_fixed_key_names_are_what_the_file_uses() {
 
 #[test]
 fn negative_width_names_key_value_and_range() {
-    let e = error_of(&replace(&default_text(), "small_base_mm = 0.8", "small_base_mm = -0.2"));
-    assert!(e.contains("slot.small_base_mm = -0.2: must be in 0.1…3 mm"), "{e}");
+    let e = error_of(&replace(
+        &default_text(),
+        "small_base_mm = 0.8",
+        "small_base_mm = -0.2",
+    ));
+    assert!(
+        e.contains("slot.small_base_mm = -0.2: must be in 0.1…3 mm"),
+        "{e}"
+    );
 }
 
 #[test]
 fn large_base_below_zero_from_the_area_is_refused() {
-    let e = error_of(&replace(&default_text(), "full_open_area_mm2 = 1.488", "full_open_area_mm2 = 0.2"));
+    let e = error_of(&replace(
+        &default_text(),
+        "full_open_area_mm2 = 1.488",
+        "full_open_area_mm2 = 0.2",
+    ));
     assert!(e.contains("slot.full_open_area_mm2 = 0.2"), "{e}");
     assert!(e.contains("b = -0.3699"), "{e}");
     assert!(e.contains("0.3720"), "minimum area named: {e}");
@@ -85,30 +129,60 @@ fn large_base_below_zero_from_the_area_is_refused() {
 
 #[test]
 fn negative_clearance_is_refused() {
-    let e = error_of(&replace(&default_text(), "diametral_clearance_um = 6.0", "diametral_clearance_um = -1.0"));
-    assert!(e.contains("edges.diametral_clearance_um = -1: must be in 0…20 µm"), "{e}");
+    let e = error_of(&replace(
+        &default_text(),
+        "diametral_clearance_um = 6.0",
+        "diametral_clearance_um = -1.0",
+    ));
+    assert!(
+        e.contains("edges.diametral_clearance_um = -1: must be in 0…20 µm"),
+        "{e}"
+    );
 }
 
 #[test]
 fn zero_slot_length_is_refused() {
-    let e = error_of(&replace(&default_text(), "length_mm = 0.93", "length_mm = 0.0"));
+    let e = error_of(&replace(
+        &default_text(),
+        "length_mm = 0.93",
+        "length_mm = 0.0",
+    ));
     assert!(e.contains("slot.length_mm = 0: must be in 0.1…5 mm"), "{e}");
 }
 
 #[test]
 fn overlap_beyond_the_stroke_is_refused() {
     let text = replace(&default_text(), "x_max_mm = 0.93", "x_max_mm = 0.1");
-    let text = replace(&text, "overlap_um = [20.0, 20.0, 20.0, 20.0]", "overlap_um = [20.0, 100.0, 20.0, 20.0]");
+    let text = replace(
+        &text,
+        "overlap_um = [20.0, 20.0, 20.0, 20.0]",
+        "overlap_um = [20.0, 100.0, 20.0, 20.0]",
+    );
     let e = error_of(&text);
-    assert!(e.contains("edges.overlap_um[1] = 100: edge b: |overlap| must be below the stroke x_max = 100 µm"), "{e}");
-    let e = error_of(&replace(&default_text(), "overlap_um = [20.0, 20.0, 20.0, 20.0]", "overlap_um = [20.0, 20.0, 150.0, 20.0]"));
-    assert!(e.contains("edges.overlap_um[2] = 150: must be in -50…100 µm"), "{e}");
+    assert!(
+        e.contains(
+            "edges.overlap_um[1] = 100: edge b: |overlap| must be below the stroke x_max = 100 µm"
+        ),
+        "{e}"
+    );
+    let e = error_of(&replace(
+        &default_text(),
+        "overlap_um = [20.0, 20.0, 20.0, 20.0]",
+        "overlap_um = [20.0, 20.0, 150.0, 20.0]",
+    ));
+    assert!(
+        e.contains("edges.overlap_um[2] = 150: must be in -50…100 µm"),
+        "{e}"
+    );
 }
 
 #[test]
 fn nan_and_infinity_are_refused() {
     let e = error_of(&replace(&default_text(), "cq = 0.7", "cq = nan"));
-    assert!(e.contains("flow.cq = NaN: must be a finite number in 0.5…1"), "{e}");
+    assert!(
+        e.contains("flow.cq = NaN: must be a finite number in 0.5…1"),
+        "{e}"
+    );
     let e = error_of(&replace(&default_text(), "s1_mm2 = 500.0", "s1_mm2 = inf"));
     assert!(e.contains("jack.s1_mm2 = inf"), "{e}");
 }
@@ -123,7 +197,11 @@ fn missing_table_is_named() {
 
 #[test]
 fn unknown_key_is_named_with_line_and_column() {
-    let e = error_of(&replace(&default_text(), "cq = 0.7", "cq = 0.7\nbogus_key = 1.0"));
+    let e = error_of(&replace(
+        &default_text(),
+        "cq = 0.7",
+        "cq = 0.7\nbogus_key = 1.0",
+    ));
     assert!(e.contains("unknown field `bogus_key`"), "{e}");
     assert!(e.contains("line "), "{e}");
 }
@@ -136,25 +214,50 @@ fn syntax_error_shows_line_and_column() {
 
 #[test]
 fn fluid_must_be_one_of_the_two_forms() {
-    let text = replace(&default_text(), "viscosity_cst = 25.0", "viscosity_cst = 25.0\ntemperature_c = 20.0");
+    let text = replace(
+        &default_text(),
+        "viscosity_cst = 25.0",
+        "viscosity_cst = 25.0\ntemperature_c = 20.0",
+    );
     let e = error_of(&text);
-    assert!(e.contains("fluid = { temperature_c = 20, density_kg_m3 = 850, viscosity_cst = 25 }"), "{e}");
-    assert!(e.contains("give either temperature_c, or density_kg_m3 and viscosity_cst"), "{e}");
+    assert!(
+        e.contains("fluid = { temperature_c = 20, density_kg_m3 = 850, viscosity_cst = 25 }"),
+        "{e}"
+    );
+    assert!(
+        e.contains("give either temperature_c, or density_kg_m3 and viscosity_cst"),
+        "{e}"
+    );
     let e = error_of(&replace(&default_text(), "viscosity_cst = 25.0", ""));
     assert!(e.contains("give either temperature_c"), "{e}");
 }
 
 #[test]
 fn slot_needs_exactly_one_of_large_base_and_area() {
-    let e = error_of(&replace(&default_text(), "full_open_area_mm2 = 1.488", "full_open_area_mm2 = 1.488\nlarge_base_mm = 2.4"));
+    let e = error_of(&replace(
+        &default_text(),
+        "full_open_area_mm2 = 1.488",
+        "full_open_area_mm2 = 1.488\nlarge_base_mm = 2.4",
+    ));
     assert!(e.contains("not both"), "{e}");
 }
 
 #[test]
 fn supply_must_exceed_return_and_version_must_match() {
-    let e = error_of(&replace(&default_text(), "return_bar = 0.0", "return_bar = 40.0"));
-    assert!(e.contains("supply.supply_bar = 35: must be above supply.return_bar = 40 bar"), "{e}");
-    let e = error_of(&replace(&default_text(), "format_version = 1", "format_version = 7"));
+    let e = error_of(&replace(
+        &default_text(),
+        "return_bar = 0.0",
+        "return_bar = 40.0",
+    ));
+    assert!(
+        e.contains("supply.supply_bar = 35: must be above supply.return_bar = 40 bar"),
+        "{e}"
+    );
+    let e = error_of(&replace(
+        &default_text(),
+        "format_version = 1",
+        "format_version = 7",
+    ));
     assert!(e.contains("format_version = 7: must be 1"), "{e}");
 }
 
@@ -171,10 +274,17 @@ fn all_problems_are_reported_at_once_and_located_by_key() {
         }
         other => panic!("{other:?}"),
     }
-    let text = replace(&default_text(), "radius_um = [0.0, 0.0, 0.0, 0.0]", "radius_um = [0.0, 0.0, -3.0, 0.0]");
+    let text = replace(
+        &default_text(),
+        "radius_um = [0.0, 0.0, 0.0, 0.0]",
+        "radius_um = [0.0, 0.0, -3.0, 0.0]",
+    );
     match Design::from_toml_str(&text) {
         Err(DesignError::Invalid(errors)) => {
-            assert_eq!(errors.for_key("edges.radius_um").unwrap().key, "edges.radius_um[2]");
+            assert_eq!(
+                errors.for_key("edges.radius_um").unwrap().key,
+                "edges.radius_um[2]"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -192,5 +302,8 @@ fn temperature_form_uses_mil_h_83282() {
     assert!((servo.fluid.density_kg_m3 - 894.0).abs() < 1e-9);
     d.fluid.temperature_c = Some(120.0);
     let e = d.to_servo().unwrap_err().to_string();
-    assert!(e.contains("fluid.temperature_c = 120: must be in -40…110 °C"), "{e}");
+    assert!(
+        e.contains("fluid.temperature_c = 120: must be in -40…110 °C"),
+        "{e}"
+    );
 }

@@ -92,7 +92,11 @@ impl CurveSet {
     /// `ΔP = P1 − P2` at each opening (Pa).
     #[must_use]
     pub fn dp_pa(&self) -> Vec<f64> {
-        self.p1_pa.iter().zip(&self.p2_pa).map(|(a, b)| a - b).collect()
+        self.p1_pa
+            .iter()
+            .zip(&self.p2_pa)
+            .map(|(a, b)| a - b)
+            .collect()
     }
 
     /// Number of grid points.
@@ -183,7 +187,8 @@ pub fn static_curves(servo: &Servo, points: usize) -> Result<CurveSet, AnalysisE
         set.blocked_ps_pa.push(blocked.ps_pa);
         set.shorted_ps_pa.push(shorted.ps_pa);
         set.shorted_pm_pa.push(shorted.pm_pa);
-        set.motion_pressures_pa.push([motion.ps_pa, motion.p1_pa, motion.p2_pa]);
+        set.motion_pressures_pa
+            .push([motion.ps_pa, motion.p1_pa, motion.p2_pa]);
         set.speed_m_s.push(motion.speed_m_s);
         set.regime.push(motion.regime);
         set.cavitation.push(motion.cavitation);

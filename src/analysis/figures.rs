@@ -134,17 +134,17 @@ pub fn figures(
     }
 
     // Leakage peak.
-    let (k_max, q_max) = curves
-        .leakage_m3_s
-        .iter()
-        .copied()
-        .enumerate()
-        .fold((0, f64::NEG_INFINITY), |best, (k, q)| if q > best.1 { (k, q) } else { best });
+    let (k_max, q_max) = curves.leakage_m3_s.iter().copied().enumerate().fold(
+        (0, f64::NEG_INFINITY),
+        |best, (k, q)| {
+            if q > best.1 { (k, q) } else { best }
+        },
+    );
     f.max_leakage_m3_s = q_max;
     f.max_leakage_at_m = curves.opening_m[k_max];
 
     hydraulic_null(servo, curves, &mut f)?;
-    dead_band(servo, curves, options, &mut f)?;
+    dead_band(servo, curves, *options, &mut f)?;
 
     let full_open_area = servo.valve.slot.full_open_area_m2();
     f.seized_consumption_m3_s = seized_consumption_m3_s(
@@ -194,7 +194,9 @@ fn hydraulic_null(servo: &Servo, curves: &CurveSet, f: &mut Figures) -> Result<(
     let x_tol = servo.valve.x_max_m * 1e-12;
     let root = if dp[k - 1] == 0.0 && dp[k] == 0.0 {
         // A flat ΔP = 0 stretch (sealed chambers): its middle.
-        let end = (k..dp.len()).find(|&j| dp[j] != 0.0).unwrap_or(dp.len() - 1);
+        let end = (k..dp.len())
+            .find(|&j| dp[j] != 0.0)
+            .unwrap_or(dp.len() - 1);
         Ok(0.5 * (x[k - 1] + x[end.saturating_sub(1).max(k - 1)]))
     } else {
         solver::brent(&mut dp_at, x[k - 1], x[k], x_tol, 0.0).map(|r| r.root)
@@ -214,8 +216,7 @@ fn hydraulic_null(servo: &Servo, curves: &CurveSet, f: &mut Figures) -> Result<(
     f.hydraulic_null_m = Some(x_eq);
     f.equilibrium_pressure_pa = Some(0.5 * (at_null.p1_pa + at_null.p2_pa));
     f.pressure_gain_slope_pa_m = Some(slope);
-    f.pressure_gain_pct_per_pct =
-        (dp_max > 0.0).then(|| slope * servo.valve.x_max_m / dp_max);
+    f.pressure_gain_pct_per_pct = (dp_max > 0.0).then(|| slope * servo.valve.x_max_m / dp_max);
     Ok(())
 }
 
@@ -224,7 +225,7 @@ fn hydraulic_null(servo: &Servo, curves: &CurveSet, f: &mut Figures) -> Result<(
 fn dead_band(
     servo: &Servo,
     curves: &CurveSet,
-    options: &FigureOptions,
+    options: FigureOptions,
     f: &mut Figures,
 ) -> Result<(), AnalysisError> {
     let q = &curves.load_flow_m3_s;

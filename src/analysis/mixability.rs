@@ -66,7 +66,11 @@ impl SpeedReference {
         }
         let (x0, x1) = (x[k - 1], x[k]);
         let (v0, v1) = (self.speed_m_s[k - 1], self.speed_m_s[k]);
-        let t = if x1 > x0 { (opening_pct - x0) / (x1 - x0) } else { 0.0 };
+        let t = if x1 > x0 {
+            (opening_pct - x0) / (x1 - x0)
+        } else {
+            0.0
+        };
         Some(v0 + t * (v1 - v0))
     }
 }

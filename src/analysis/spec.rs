@@ -3,7 +3,7 @@
 
 use super::figures::Figures;
 use super::mixability::Mixability;
-use crate::units::{format_sig, m3_s_to_l_min, m_s_to_mm_s, m_to_mm, n_to_dan};
+use crate::units::{format_sig, m_s_to_mm_s, m_to_mm, m3_s_to_l_min, n_to_dan};
 
 /// Requirements of the specification sheet, SPEC §11 (engineering units, as written on
 /// the sheet).
@@ -164,9 +164,12 @@ impl SpecSheet {
         let bodies = f64::from(self.bodies);
         let band = format!(
             "{}…{} mm/s (target {})",
-            self.no_load_speed_min_mm_s, self.no_load_speed_max_mm_s, self.no_load_speed_target_mm_s
+            self.no_load_speed_min_mm_s,
+            self.no_load_speed_max_mm_s,
+            self.no_load_speed_target_mm_s
         );
-        let in_band = |v: f64| (self.no_load_speed_min_mm_s..=self.no_load_speed_max_mm_s).contains(&v);
+        let in_band =
+            |v: f64| (self.no_load_speed_min_mm_s..=self.no_load_speed_max_mm_s).contains(&v);
         let v_ext = m_s_to_mm_s(f.no_load_speed_extension_m_s);
         let v_ret = m_s_to_mm_s(f.no_load_speed_retraction_m_s);
         let dead = m_to_mm(f.dead_stroke_lever_m);
@@ -176,8 +179,22 @@ impl SpecSheet {
         let seized = m3_s_to_l_min(f.seized_consumption_m3_s);
         let n = self.bodies;
         let mut items = vec![
-            item("no_load_speed_extension", "no-load speed, extension", v_ext, "mm/s", band.clone(), in_band(v_ext)),
-            item("no_load_speed_retraction", "no-load speed, retraction", v_ret, "mm/s", band, in_band(v_ret)),
+            item(
+                "no_load_speed_extension",
+                "no-load speed, extension",
+                v_ext,
+                "mm/s",
+                band.clone(),
+                in_band(v_ext),
+            ),
+            item(
+                "no_load_speed_retraction",
+                "no-load speed, retraction",
+                v_ret,
+                "mm/s",
+                band,
+                in_band(v_ret),
+            ),
             item(
                 "dead_stroke",
                 "dead stroke at the lever",
@@ -191,7 +208,14 @@ impl SpecSheet {
         items.push(match inputs.mixability {
             Some(m) => {
                 let dv = m_s_to_mm_s(m.max_abs_dv_m_s);
-                let mut it = item("mixability", "mixability (worst |Δv|)", dv, "mm/s", mix_req, m.compared_points > 0 && dv < self.mixability_max_mm_s);
+                let mut it = item(
+                    "mixability",
+                    "mixability (worst |Δv|)",
+                    dv,
+                    "mm/s",
+                    mix_req,
+                    m.compared_points > 0 && dv < self.mixability_max_mm_s,
+                );
                 it.value_text = format!("{} mm/s at {:.1} %", format_sig(dv, 3), m.at_opening_pct);
                 it
             }
@@ -217,7 +241,10 @@ impl SpecSheet {
             "small_amplitude",
             "small-amplitude response (0.35 mm p-p)",
             "%",
-            format!("{}…{} %", self.small_amplitude_min_pct, self.small_amplitude_max_pct),
+            format!(
+                "{}…{} %",
+                self.small_amplitude_min_pct, self.small_amplitude_max_pct
+            ),
         ));
         items.push(item(
             "internal_leakage",
@@ -235,7 +262,12 @@ impl SpecSheet {
             format!("≤ {} L/min", self.seized_consumption_max_l_min),
             seized <= self.seized_consumption_max_l_min,
         ));
-        items.push(pending("bode", "Bode response", "dB", "inside the templates".to_string()));
+        items.push(pending(
+            "bode",
+            "Bode response",
+            "dB",
+            "inside the templates".to_string(),
+        ));
         let t_req = format!("{}…{} °C", self.temperature_min_c, self.temperature_max_c);
         items.push(match inputs.oil_temperature_c {
             Some(t) => item(
@@ -246,7 +278,12 @@ impl SpecSheet {
                 t_req,
                 (self.temperature_min_c..=self.temperature_max_c).contains(&t),
             ),
-            None => pending("oil_temperature", "oil temperature of the design", "°C", t_req),
+            None => pending(
+                "oil_temperature",
+                "oil temperature of the design",
+                "°C",
+                t_req,
+            ),
         });
         items
     }

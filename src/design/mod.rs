@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 pub use validate::{FieldError, ValidationErrors};
 
 use crate::model::{Fluid, Jack, Restriction, Servo, Slot, Valve};
-use crate::units::{bar_to_pa, cst_to_m2_s, mm2_to_m2, mm_to_m, um_to_m};
+use crate::units::{bar_to_pa, cst_to_m2_s, mm_to_m, mm2_to_m2, um_to_m};
 
 /// The only design file format version this build reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -209,7 +209,11 @@ impl Design {
     /// The model's fluid (SI).
     #[must_use]
     pub fn model_fluid(&self) -> Fluid {
-        match (self.fluid.temperature_c, self.fluid.density_kg_m3, self.fluid.viscosity_cst) {
+        match (
+            self.fluid.temperature_c,
+            self.fluid.density_kg_m3,
+            self.fluid.viscosity_cst,
+        ) {
             (_, Some(rho), Some(nu)) => Fluid {
                 density_kg_m3: rho,
                 viscosity_m2_s: cst_to_m2_s(nu),

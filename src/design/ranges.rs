@@ -47,26 +47,187 @@ macro_rules! range {
     };
 }
 
-range!(TEMPERATURE_C, "fluid.temperature_c", -40.0, 110.0, "°C", "Oil temperature, SPEC §12.");
-range!(DENSITY, "fluid.density_kg_m3", 600.0, 1200.0, "kg/m³", "Fluid density override.");
-range!(VISCOSITY, "fluid.viscosity_cst", 0.5, 5000.0, "cSt", "Kinematic viscosity override (covers −40…110 °C of MIL-H-83282).");
-range!(SUPPLY_BAR, "supply.supply_bar", 1.0, 400.0, "bar", "Supply pressure (gauge).");
-range!(RETURN_BAR, "supply.return_bar", 0.0, 50.0, "bar", "Return pressure (gauge).");
-range!(SLOT_COUNT, "slot.count", 1.0, 4.0, "", "Number of slots, SPEC §12.");
-range!(SMALL_BASE_MM, "slot.small_base_mm", 0.1, 3.0, "mm", "Slot width at the edge `a`, SPEC §12.");
-range!(LARGE_BASE_MM, "slot.large_base_mm", 0.0, 6.0, "mm", "Slot width at full opening `b` (0 allowed: a triangle).");
-range!(FULL_OPEN_AREA_MM2, "slot.full_open_area_mm2", 0.01, 30.0, "mm²", "Total full-open area of all slots `S_max`.");
-range!(LENGTH_MM, "slot.length_mm", 0.1, 5.0, "mm", "Slot length `h`.");
-range!(OVERLAP_UM, "edges.overlap_um", -50.0, 100.0, "µm", "Effective overlap per edge, SPEC §12.");
-range!(RADIUS_UM, "edges.radius_um", 0.0, 100.0, "µm", "Rounded-edge radius per edge, SPEC §12.");
-range!(CLEARANCE_UM, "edges.diametral_clearance_um", 0.0, 20.0, "µm", "Diametral clearance, SPEC §12.");
-range!(CQ, "flow.cq", 0.5, 1.0, "", "Limit flow coefficient, SPEC §12.");
-range!(LAMBDA_T, "flow.lambda_t", 20.0, 500.0, "", "Transition flow number, SPEC §12.");
-range!(DIAMETER_MM, "restriction.diameter_mm", 0.5, 3.0, "mm", "Restriction diameter σ, SPEC §12.");
-range!(X_MAX_MM, "stroke.x_max_mm", 0.1, 5.0, "mm", "Maximum spool opening.");
-range!(LEVER_RATIO, "stroke.lever_ratio", 0.5, 20.0, "", "Lever ratio G.");
-range!(S1_MM2, "jack.s1_mm2", 10.0, 10000.0, "mm²", "Extension chamber area.");
-range!(S2_MM2, "jack.s2_mm2", 10.0, 10000.0, "mm²", "Retraction chamber area.");
-range!(FRICTION_EXT_N, "jack.friction_ext_n", 0.0, 5000.0, "N", "Seal friction in extension.");
-range!(FRICTION_RET_N, "jack.friction_ret_n", 0.0, 5000.0, "N", "Seal friction in retraction.");
-range!(LOAD_N, "jack.load_n", -50000.0, 50000.0, "N", "External load, positive opposes extension.");
+range!(
+    TEMPERATURE_C,
+    "fluid.temperature_c",
+    -40.0,
+    110.0,
+    "°C",
+    "Oil temperature, SPEC §12."
+);
+range!(
+    DENSITY,
+    "fluid.density_kg_m3",
+    600.0,
+    1200.0,
+    "kg/m³",
+    "Fluid density override."
+);
+range!(
+    VISCOSITY,
+    "fluid.viscosity_cst",
+    0.5,
+    5000.0,
+    "cSt",
+    "Kinematic viscosity override (covers −40…110 °C of MIL-H-83282)."
+);
+range!(
+    SUPPLY_BAR,
+    "supply.supply_bar",
+    1.0,
+    400.0,
+    "bar",
+    "Supply pressure (gauge)."
+);
+range!(
+    RETURN_BAR,
+    "supply.return_bar",
+    0.0,
+    50.0,
+    "bar",
+    "Return pressure (gauge)."
+);
+range!(
+    SLOT_COUNT,
+    "slot.count",
+    1.0,
+    4.0,
+    "",
+    "Number of slots, SPEC §12."
+);
+range!(
+    SMALL_BASE_MM,
+    "slot.small_base_mm",
+    0.1,
+    3.0,
+    "mm",
+    "Slot width at the edge `a`, SPEC §12."
+);
+range!(
+    LARGE_BASE_MM,
+    "slot.large_base_mm",
+    0.0,
+    6.0,
+    "mm",
+    "Slot width at full opening `b` (0 allowed: a triangle)."
+);
+range!(
+    FULL_OPEN_AREA_MM2,
+    "slot.full_open_area_mm2",
+    0.01,
+    30.0,
+    "mm²",
+    "Total full-open area of all slots `S_max`."
+);
+range!(
+    LENGTH_MM,
+    "slot.length_mm",
+    0.1,
+    5.0,
+    "mm",
+    "Slot length `h`."
+);
+range!(
+    OVERLAP_UM,
+    "edges.overlap_um",
+    -50.0,
+    100.0,
+    "µm",
+    "Effective overlap per edge, SPEC §12."
+);
+range!(
+    RADIUS_UM,
+    "edges.radius_um",
+    0.0,
+    100.0,
+    "µm",
+    "Rounded-edge radius per edge, SPEC §12."
+);
+range!(
+    CLEARANCE_UM,
+    "edges.diametral_clearance_um",
+    0.0,
+    20.0,
+    "µm",
+    "Diametral clearance, SPEC §12."
+);
+range!(
+    CQ,
+    "flow.cq",
+    0.5,
+    1.0,
+    "",
+    "Limit flow coefficient, SPEC §12."
+);
+range!(
+    LAMBDA_T,
+    "flow.lambda_t",
+    20.0,
+    500.0,
+    "",
+    "Transition flow number, SPEC §12."
+);
+range!(
+    DIAMETER_MM,
+    "restriction.diameter_mm",
+    0.5,
+    3.0,
+    "mm",
+    "Restriction diameter σ, SPEC §12."
+);
+range!(
+    X_MAX_MM,
+    "stroke.x_max_mm",
+    0.1,
+    5.0,
+    "mm",
+    "Maximum spool opening."
+);
+range!(
+    LEVER_RATIO,
+    "stroke.lever_ratio",
+    0.5,
+    20.0,
+    "",
+    "Lever ratio G."
+);
+range!(
+    S1_MM2,
+    "jack.s1_mm2",
+    10.0,
+    10000.0,
+    "mm²",
+    "Extension chamber area."
+);
+range!(
+    S2_MM2,
+    "jack.s2_mm2",
+    10.0,
+    10000.0,
+    "mm²",
+    "Retraction chamber area."
+);
+range!(
+    FRICTION_EXT_N,
+    "jack.friction_ext_n",
+    0.0,
+    5000.0,
+    "N",
+    "Seal friction in extension."
+);
+range!(
+    FRICTION_RET_N,
+    "jack.friction_ret_n",
+    0.0,
+    5000.0,
+    "N",
+    "Seal friction in retraction."
+);
+range!(
+    LOAD_N,
+    "jack.load_n",
+    -50000.0,
+    50000.0,
+    "N",
+    "External load, positive opposes extension."
+);

@@ -130,12 +130,14 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
             c.fail(
                 key,
                 u,
-                format!(
-                    "edge {letter}: |overlap| must be below the stroke x_max = {x_max_um} µm"
-                ),
+                format!("edge {letter}: |overlap| must be below the stroke x_max = {x_max_um} µm"),
             );
         }
-        c.range_at(&ranges::RADIUS_UM, format!("edges.radius_um[{i}]"), e.radius_um[i]);
+        c.range_at(
+            &ranges::RADIUS_UM,
+            format!("edges.radius_um[{i}]"),
+            e.radius_um[i],
+        );
     }
     c.range(&ranges::CLEARANCE_UM, e.diametral_clearance_um);
 
@@ -173,7 +175,8 @@ fn check_slot(d: &Design, c: &mut Checker) {
                 let b = d.large_base_mm();
                 let n = f64::from(s.count);
                 let min_area = n * s.small_base_mm * s.length_mm / 2.0;
-                let max_area = n * (s.small_base_mm + ranges::LARGE_BASE_MM.max) * s.length_mm / 2.0;
+                let max_area =
+                    n * (s.small_base_mm + ranges::LARGE_BASE_MM.max) * s.length_mm / 2.0;
                 if !ranges::LARGE_BASE_MM.contains(b) {
                     c.fail(
                         "slot.full_open_area_mm2",

@@ -5,7 +5,7 @@
 //! the separator is `;`. Columns are chosen by their header names, which carry units.
 
 use crate::analysis::{CurveSet, ReferenceKind, SpeedReference};
-use crate::units::{m3_s_to_l_min, m_s_to_mm_s, m_to_mm, mm_s_to_m_s, pa_to_bar};
+use crate::units::{m_s_to_mm_s, m_to_mm, m3_s_to_l_min, mm_s_to_m_s, pa_to_bar};
 
 /// Columns of the curves table, in order (units in the names).
 pub const CURVE_COLUMNS: [&str; 8] = [
@@ -160,7 +160,10 @@ struct Table {
 }
 
 fn read_table(text: &str, allowed: &[&str]) -> Result<Table, CsvError> {
-    let first_line = text.lines().find(|l| !l.trim().is_empty()).ok_or(CsvError::Empty)?;
+    let first_line = text
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .ok_or(CsvError::Empty)?;
     let semicolon = first_line.contains(';');
     let mut reader = ::csv::ReaderBuilder::new()
         .delimiter(if semicolon { b';' } else { b',' })
@@ -188,7 +191,9 @@ fn read_table(text: &str, allowed: &[&str]) -> Result<Table, CsvError> {
     let mut rows = Vec::new();
     for rec in records {
         let rec = rec.map_err(|e| malformed(&e, 0))?;
-        let line = rec.position().map_or(0, |p| usize::try_from(p.line()).unwrap_or(0));
+        let line = rec
+            .position()
+            .map_or(0, |p| usize::try_from(p.line()).unwrap_or(0));
         if rec.iter().all(str::is_empty) {
             continue;
         }
@@ -226,9 +231,9 @@ fn read_table(text: &str, allowed: &[&str]) -> Result<Table, CsvError> {
 }
 
 fn malformed(e: &::csv::Error, fallback_line: usize) -> CsvError {
-    let line = e
-        .position()
-        .map_or(fallback_line, |p| usize::try_from(p.line()).unwrap_or(fallback_line));
+    let line = e.position().map_or(fallback_line, |p| {
+        usize::try_from(p.line()).unwrap_or(fallback_line)
+    });
     CsvError::Malformed {
         line,
         message: e.to_string(),
@@ -288,4 +293,83 @@ pub fn read_speed_reference(
         opening_pct,
         speed_m_s,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::curves::static_curves;
+    use crate::design::presets;
+
+    fn read(text: &str) -> Result<SpeedReference, CsvError> {
+        read_speed_reference(text, "t", ReferenceKind::Measured)
+    }
+
+    #[test]
+    fn reads_comma_and_semicolon_with_decimal_comma() {
+        let a = read("opening_pct,speed_mm_s\n-100,-98.5\n100,101.25\n").unwrap();
+        let b = read("opening_pct;speed_mm_s\n-100;-98,5\n100;101,25\n").unwrap();
+        assert_eq!(a.opening_pct, b.opening_pct);
+        assert_eq!(a.speed_m_s, b.speed_m_s);
+        assert!((a.speed_m_s[1] - 0.10125).abs() < 1e-15);
+    }
+
+    #[test]
+    fn every_error_names_its_line() {
+        assert_eq!(read(""), Err(CsvError::Empty));
+        assert!(
+            matches!(read("opening_pct\n1\n2\n"), Err(CsvError::MissingColumn { column, .. }) if column == "speed_mm_s")
+        );
+        assert!(
+            matches!(read("opening_pct,speed,speed_mm_s\n"), Err(CsvError::UnknownColumn { column, .. }) if column == "speed")
+        );
+        assert_eq!(
+            read("opening_pct,speed_mm_s\n0,1\n1,x\n")
+                .unwrap_err()
+                .to_string(),
+            "line 3, column 'speed_mm_s': 'x' is not a finite number"
+        );
+        assert_eq!(
+            read("opening_pct,speed_mm_s\n0,1\n1,NaN\n")
+                .unwrap_err()
+                .to_string(),
+            "line 3, column 'speed_mm_s': 'NaN' is not a finite number"
+        );
+        assert_eq!(
+            read("opening_pct,speed_mm_s\n0,1\n1\n")
+                .unwrap_err()
+                .to_string(),
+            "line 3: 1 cells, the header has 2"
+        );
+        assert_eq!(
+            read("opening_pct,speed_mm_s\n0,1\n0,2\n")
+                .unwrap_err()
+                .to_string(),
+            "line 3: opening_pct = 0 does not increase (previous 0)"
+        );
+        assert_eq!(
+            read("opening_pct,speed_mm_s\n0,1\n"),
+            Err(CsvError::TooFewRows { rows: 1 })
+        );
+    }
+
+    #[test]
+    fn curves_export_round_trips_as_a_reference() {
+        let servo = presets::default_design().to_servo().unwrap();
+        let curves = static_curves(&servo, 41).unwrap();
+        let text = curves_to_csv(&curves).unwrap();
+        let r = read(&text).unwrap();
+        assert_eq!(r.opening_pct.len(), 41);
+        for (a, b) in r.speed_m_s.iter().zip(&curves.speed_m_s) {
+            assert!((a - b).abs() <= 1e-12 + 1e-9 * b.abs(), "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn interpolation_and_coverage() {
+        let r = read("opening_pct,speed_mm_s\n-50,-50\n50,50\n").unwrap();
+        assert_eq!(r.speed_at(0.0), Some(0.0));
+        assert!((r.speed_at(25.0).unwrap() - 0.025).abs() < 1e-15);
+        assert_eq!(r.speed_at(60.0), None);
+    }
 }

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::analysis::{Analysis, SpeedReference};
-use crate::units::{m3_s_to_l_min, m_s_to_mm_s, m_to_mm, m_to_um, n_to_dan, pa_to_bar};
+use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};
 
 /// A pair of values for the two directions of motion.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -202,31 +202,68 @@ impl Report {
     #[must_use]
     pub fn non_finite_key(&self) -> Option<String> {
         let mut values: Vec<(String, f64)> = vec![
-            ("no_load_speed_mm_s.extension".into(), self.no_load_speed_mm_s.extension),
-            ("no_load_speed_mm_s.retraction".into(), self.no_load_speed_mm_s.retraction),
-            ("full_open_flow_l_min.extension".into(), self.full_open_flow_l_min.extension),
-            ("full_open_flow_l_min.retraction".into(), self.full_open_flow_l_min.retraction),
+            (
+                "no_load_speed_mm_s.extension".into(),
+                self.no_load_speed_mm_s.extension,
+            ),
+            (
+                "no_load_speed_mm_s.retraction".into(),
+                self.no_load_speed_mm_s.retraction,
+            ),
+            (
+                "full_open_flow_l_min.extension".into(),
+                self.full_open_flow_l_min.extension,
+            ),
+            (
+                "full_open_flow_l_min.retraction".into(),
+                self.full_open_flow_l_min.retraction,
+            ),
             ("flow_gain_l_min_per_mm".into(), self.flow_gain_l_min_per_mm),
             ("max_leakage_l_min".into(), self.max_leakage_l_min),
             ("max_leakage_at_pct".into(), self.max_leakage_at_pct),
             ("flow_dead_band_um".into(), self.flow_dead_band_um),
-            ("dead_band_threshold_l_min".into(), self.dead_band_threshold_l_min),
+            (
+                "dead_band_threshold_l_min".into(),
+                self.dead_band_threshold_l_min,
+            ),
             ("dead_stroke_lever_mm".into(), self.dead_stroke_lever_mm),
-            ("seized_consumption_l_min".into(), self.seized_consumption_l_min),
-            ("reversibility_load_dan.extension".into(), self.reversibility_load_dan.extension),
-            ("reversibility_load_dan.retraction".into(), self.reversibility_load_dan.retraction),
-            ("stall_load_dan.extension".into(), self.stall_load_dan.extension),
-            ("stall_load_dan.retraction".into(), self.stall_load_dan.retraction),
+            (
+                "seized_consumption_l_min".into(),
+                self.seized_consumption_l_min,
+            ),
+            (
+                "reversibility_load_dan.extension".into(),
+                self.reversibility_load_dan.extension,
+            ),
+            (
+                "reversibility_load_dan.retraction".into(),
+                self.reversibility_load_dan.retraction,
+            ),
+            (
+                "stall_load_dan.extension".into(),
+                self.stall_load_dan.extension,
+            ),
+            (
+                "stall_load_dan.retraction".into(),
+                self.stall_load_dan.retraction,
+            ),
         ];
         let optional = [
             ("restriction_flow_l_min", self.restriction_flow_l_min),
             ("pct_pilot", self.pct_pilot),
             ("hydraulic_null_pct", self.hydraulic_null_pct),
             ("equilibrium_pressure_bar", self.equilibrium_pressure_bar),
-            ("pressure_gain_slope_bar_per_um", self.pressure_gain_slope_bar_per_um),
+            (
+                "pressure_gain_slope_bar_per_um",
+                self.pressure_gain_slope_bar_per_um,
+            ),
             ("pressure_gain_pct_per_pct", self.pressure_gain_pct_per_pct),
         ];
-        values.extend(optional.iter().filter_map(|(k, v)| v.map(|v| ((*k).to_string(), v))));
+        values.extend(
+            optional
+                .iter()
+                .filter_map(|(k, v)| v.map(|v| ((*k).to_string(), v))),
+        );
         if let Some(m) = &self.mixability {
             values.push(("mixability.max_abs_dv_mm_s".into(), m.max_abs_dv_mm_s));
             values.push(("mixability.at_opening_pct".into(), m.at_opening_pct));
@@ -236,7 +273,10 @@ impl Report {
                 values.push((format!("spec.{}", r.id), v));
             }
         }
-        values.into_iter().find(|(_, v)| !v.is_finite()).map(|(k, _)| k)
+        values
+            .into_iter()
+            .find(|(_, v)| !v.is_finite())
+            .map(|(k, _)| k)
     }
 
     /// Pretty JSON.
@@ -256,37 +296,119 @@ impl Report {
         let opt = |v: Option<f64>, digits: usize, unit: &str| {
             v.map_or_else(|| "—".to_string(), |v| format!("{v:.digits$} {unit}"))
         };
-        let _ = writeln!(s, "Design: {}   (figures per body; spec items for {} bodies)", self.design, self.bodies);
+        let _ = writeln!(
+            s,
+            "Design: {}   (figures per body; spec items for {} bodies)",
+            self.design, self.bodies
+        );
         let _ = writeln!(s);
         let mut row = |label: &str, value: String| {
             let _ = writeln!(s, "  {label:<44} {value}");
         };
-        row("no-load speed, extension / retraction", format!("{:.2} / {:.2} mm/s", self.no_load_speed_mm_s.extension, self.no_load_speed_mm_s.retraction));
-        row("flow at full opening (ports shorted)", format!("{:.3} / {:.3} L/min", self.full_open_flow_l_min.extension, self.full_open_flow_l_min.retraction));
-        row("mean flow gain", format!("{:.3} L/min/mm", self.flow_gain_l_min_per_mm));
-        row("restriction alone at supply pressure", opt(self.restriction_flow_l_min, 3, "L/min"));
-        row("%pilot (slot area = restriction area)", opt(self.pct_pilot, 1, "%"));
-        row("max internal leakage", format!("{:.5} L/min at {:.1} %", self.max_leakage_l_min, self.max_leakage_at_pct));
+        row(
+            "no-load speed, extension / retraction",
+            format!(
+                "{:.2} / {:.2} mm/s",
+                self.no_load_speed_mm_s.extension, self.no_load_speed_mm_s.retraction
+            ),
+        );
+        row(
+            "flow at full opening (ports shorted)",
+            format!(
+                "{:.3} / {:.3} L/min",
+                self.full_open_flow_l_min.extension, self.full_open_flow_l_min.retraction
+            ),
+        );
+        row(
+            "mean flow gain",
+            format!("{:.3} L/min/mm", self.flow_gain_l_min_per_mm),
+        );
+        row(
+            "restriction alone at supply pressure",
+            opt(self.restriction_flow_l_min, 3, "L/min"),
+        );
+        row(
+            "%pilot (slot area = restriction area)",
+            opt(self.pct_pilot, 1, "%"),
+        );
+        row(
+            "max internal leakage",
+            format!(
+                "{:.5} L/min at {:.1} %",
+                self.max_leakage_l_min, self.max_leakage_at_pct
+            ),
+        );
         row("hydraulic null", opt(self.hydraulic_null_pct, 3, "%"));
-        row("equilibrium pressure", opt(self.equilibrium_pressure_bar, 2, "bar"));
-        row("pressure-gain slope at null", opt(self.pressure_gain_slope_bar_per_um, 3, "bar/µm"));
-        row("pressure-gain slope at null", opt(self.pressure_gain_pct_per_pct, 1, "% ΔPmax per % opening"));
-        row("flow dead band (spool)", format!("{:.2} µm (|Q_L| < {:.4} L/min)", self.flow_dead_band_um, self.dead_band_threshold_l_min));
-        row("dead stroke at the lever", format!("{:.3} mm", self.dead_stroke_lever_mm));
-        row("seized-spool consumption", format!("{:.3} L/min", self.seized_consumption_l_min));
-        row("reversibility load, extension / retraction", format!("{:.1} / {:.1} daN", self.reversibility_load_dan.extension, self.reversibility_load_dan.retraction));
-        row("stall load, extension / retraction", format!("{:.1} / {:.1} daN", self.stall_load_dan.extension, self.stall_load_dan.retraction));
+        row(
+            "equilibrium pressure",
+            opt(self.equilibrium_pressure_bar, 2, "bar"),
+        );
+        row(
+            "pressure-gain slope at null",
+            opt(self.pressure_gain_slope_bar_per_um, 3, "bar/µm"),
+        );
+        row(
+            "pressure-gain slope at null",
+            opt(self.pressure_gain_pct_per_pct, 1, "% ΔPmax per % opening"),
+        );
+        row(
+            "flow dead band (spool)",
+            format!(
+                "{:.2} µm (|Q_L| < {:.4} L/min)",
+                self.flow_dead_band_um, self.dead_band_threshold_l_min
+            ),
+        );
+        row(
+            "dead stroke at the lever",
+            format!("{:.3} mm", self.dead_stroke_lever_mm),
+        );
+        row(
+            "seized-spool consumption",
+            format!("{:.3} L/min", self.seized_consumption_l_min),
+        );
+        row(
+            "reversibility load, extension / retraction",
+            format!(
+                "{:.1} / {:.1} daN",
+                self.reversibility_load_dan.extension, self.reversibility_load_dan.retraction
+            ),
+        );
+        row(
+            "stall load, extension / retraction",
+            format!(
+                "{:.1} / {:.1} daN",
+                self.stall_load_dan.extension, self.stall_load_dan.retraction
+            ),
+        );
         if self.cavitation_warning {
-            row("WARNING", "a chamber drops below −1 bar gauge (cavitation)".to_string());
+            row(
+                "WARNING",
+                "a chamber drops below −1 bar gauge (cavitation)".to_string(),
+            );
         }
         if let Some(m) = &self.mixability {
-            row("mixability reference", format!("{} ({})", m.reference, m.reference_kind));
-            row("mixability worst |Δv|", format!("{:.2} mm/s at {:.1} % → {}", m.max_abs_dv_mm_s, m.at_opening_pct, if m.pass { "PASS" } else { "FAIL" }));
+            row(
+                "mixability reference",
+                format!("{} ({})", m.reference, m.reference_kind),
+            );
+            row(
+                "mixability worst |Δv|",
+                format!(
+                    "{:.2} mm/s at {:.1} % → {}",
+                    m.max_abs_dv_mm_s,
+                    m.at_opening_pct,
+                    if m.pass { "PASS" } else { "FAIL" }
+                ),
+            );
         }
         let _ = writeln!(s);
         let _ = writeln!(s, "Specification sheet");
         for r in &self.spec {
-            let _ = writeln!(s, "  [{:^12}] {:<44} {:<22} required {}", r.status, r.item, r.value_text, r.requirement);
+            let _ = writeln!(
+                s,
+                "  [{:^12}] {:<44} {:<22} required {}",
+                r.status, r.item, r.value_text, r.requirement
+            );
         }
         s
     }

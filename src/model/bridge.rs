@@ -141,7 +141,8 @@ pub enum BridgeError {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct NodeFlows {
     pub edges: [OrificeFlow; 4],
-    /// Flow error of each edge from f64 rounding of its two end pressures (m³/s).
+    /// Flow error of each edge from f64 rounding of its two end pressures and of its own
+    /// evaluation (m³/s).
     pub rounding: [f64; 4],
     /// The same for the restriction.
     pub restriction_rounding: f64,
@@ -157,7 +158,11 @@ impl NodeFlows {
         self.edges[e as usize].conductance_m3_s_pa
     }
     pub fn max_flow(&self) -> f64 {
-        let edges = self.edges.iter().map(|f| f.flow_m3_s.abs()).fold(0.0, f64::max);
+        let edges = self
+            .edges
+            .iter()
+            .map(|f| f.flow_m3_s.abs())
+            .fold(0.0, f64::max);
         edges.max(self.restriction.map_or(0.0, |f| f.flow_m3_s.abs()))
     }
 }
@@ -178,10 +183,14 @@ impl Bridge {
         let restriction = self.restriction.map(|s| s.flow(self.supply_pa - ps, rho));
         NodeFlows {
             rounding: std::array::from_fn(|i| {
-                ROUNDOFF_FACTOR * edges[i].conductance_m3_s_pa * (ends[i].0.abs() + ends[i].1.abs())
+                ROUNDOFF_FACTOR
+                    * (edges[i].conductance_m3_s_pa * (ends[i].0.abs() + ends[i].1.abs())
+                        + edges[i].flow_m3_s.abs())
             }),
             restriction_rounding: restriction.map_or(0.0, |f| {
-                ROUNDOFF_FACTOR * f.conductance_m3_s_pa * (self.supply_pa.abs() + ps.abs())
+                ROUNDOFF_FACTOR
+                    * (f.conductance_m3_s_pa * (self.supply_pa.abs() + ps.abs())
+                        + f.flow_m3_s.abs())
             }),
             edges,
             restriction,
@@ -218,10 +227,15 @@ impl Bridge {
 
     /// Flow tolerance for a node row through `edges` (and the restriction when `supply`):
     /// 1e-9 of the largest orifice flow, plus the flow error that f64 rounding of each
-    /// orifice's end pressures makes (the floor no arithmetic can go below).
+    /// orifice's end pressures and of its flow law makes (the floor no arithmetic can go
+    /// below).
     pub(crate) fn flow_tolerance(flows: &NodeFlows, edges: &[Edge], supply: bool) -> f64 {
         let rounding: f64 = edges.iter().map(|&e| flows.rounding[e as usize]).sum();
-        let restriction = if supply { flows.restriction_rounding } else { 0.0 };
+        let restriction = if supply {
+            flows.restriction_rounding
+        } else {
+            0.0
+        };
         FLOW_REL_TOL * flows.max_flow() + rounding + restriction + 1e-300
     }
 
@@ -229,18 +243,26 @@ impl Bridge {
     pub(crate) fn pressure_magnitude(&self, pressures: &[f64]) -> f64 {
         pressures
             .iter()
-            .fold(self.supply_pa.abs().max(self.return_pa.abs()), |m, p| m.max(p.abs()))
+            .fold(self.supply_pa.abs().max(self.return_pa.abs()), |m, p| {
+                m.max(p.abs())
+            })
     }
 
     /// Restriction row of the node system: `Q_σ(P − Ps) − Q_supply = 0`, or `Ps = P`
-    /// without restriction. Returns (residual, ∂/∂Ps of the restriction term).
-    pub(crate) fn supply_row(&self, flows: &NodeFlows, ps: f64) -> (f64, f64) {
+    /// (scaled by a conductance) without restriction. Returns (residual, ∂/∂Ps of the
+    /// restriction term, tolerance).
+    pub(crate) fn supply_row(&self, flows: &NodeFlows, ps: f64) -> (f64, f64, f64) {
         let supply_flow = flows.q(Edge::B) + flows.q(Edge::C);
         match flows.restriction {
-            Some(s) => (s.flow_m3_s - supply_flow, -s.conductance_m3_s_pa),
+            Some(s) => (
+                s.flow_m3_s - supply_flow,
+                -s.conductance_m3_s_pa,
+                Self::flow_tolerance(flows, &[Edge::B, Edge::C], true),
+            ),
             None => {
                 let g = self.conductance_scale();
-                ((self.supply_pa - ps) * g, -g)
+                let tolerance = ROUNDOFF_FACTOR * g * self.supply_pa.abs() + 1e-300;
+                ((self.supply_pa - ps) * g, -g, tolerance)
             }
         }
     }
@@ -264,7 +286,11 @@ impl Bridge {
         self.blocked(None, false)
     }
 
-    fn blocked(&self, warm: Option<[f64; 3]>, use_newton: bool) -> Result<BlockedPorts, BridgeError> {
+    fn blocked(
+        &self,
+        warm: Option<[f64; 3]>,
+        use_newton: bool,
+    ) -> Result<BlockedPorts, BridgeError> {
         let (p, r) = (self.supply_pa, self.return_pa);
         let sealed1 = self.chamber_sealed(1);
         let sealed2 = self.chamber_sealed(2);
@@ -274,13 +300,10 @@ impl Bridge {
             let (ps, p1, p2) = (z[0], z[1], z[2]);
             let f = self.flows(ps, p1, p2);
             let p_mag = self.pressure_magnitude(&[ps, p1, p2]);
-            let (r0, g_sigma) = self.supply_row(&f, ps);
+            let (r0, g_sigma, tol0) = self.supply_row(&f, ps);
             let (ga, gb, gc, gd) = (f.g(Edge::A), f.g(Edge::B), f.g(Edge::C), f.g(Edge::D));
-            let mut residual = Vector3::new(
-                r0,
-                f.q(Edge::B) - f.q(Edge::A),
-                f.q(Edge::C) - f.q(Edge::D),
-            );
+            let mut residual =
+                Vector3::new(r0, f.q(Edge::B) - f.q(Edge::A), f.q(Edge::C) - f.q(Edge::D));
             let mut jacobian = Matrix3::new(
                 g_sigma - gb - gc,
                 gb,
@@ -293,7 +316,7 @@ impl Bridge {
                 -gc - gd,
             );
             let mut tolerance = Vector3::new(
-                Self::flow_tolerance(&f, &[Edge::B, Edge::C], true),
+                tol0,
                 Self::flow_tolerance(&f, &[Edge::A, Edge::B], false),
                 Self::flow_tolerance(&f, &[Edge::C, Edge::D], false),
             );
@@ -314,15 +337,22 @@ impl Bridge {
         };
         let weight = Vector3::repeat(1.0 / self.flow_scale_m3_s());
         let (lo, hi) = (r.min(p), r.max(p));
+        let pinned = self.restriction.is_none();
         let project = |z: &mut Vector3<f64>| {
-            z[0] = z[0].clamp(lo, hi);
+            z[0] = if pinned { p } else { z[0].clamp(lo, hi) };
             let ps_lo = lo.min(z[0]);
             let ps_hi = hi.min(z[0]).max(ps_lo);
             z[1] = z[1].clamp(ps_lo, ps_hi);
             z[2] = z[2].clamp(ps_lo, ps_hi);
         };
         let newton = if use_newton {
-            solver::newton(Vector3::from(start), &weight, NEWTON_MAX_ITER, eval, project)
+            solver::newton(
+                Vector3::from(start),
+                &weight,
+                NEWTON_MAX_ITER,
+                eval,
+                project,
+            )
         } else {
             None
         };
@@ -341,7 +371,10 @@ impl Bridge {
         let f = self.flows(z[0], z[1], z[2]);
         let e = eval(&Vector3::from(z));
         let report = report_of(&e.residual, &e.tolerance, method, iterations, termination);
-        debug_assert!(report.residual_ratio <= 2.0, "blocked solve residual {report:?}");
+        debug_assert!(
+            report.residual_ratio <= 2.0,
+            "blocked solve residual {report:?}"
+        );
         Ok(BlockedPorts {
             ps_pa: z[0],
             p1_pa: z[1],
@@ -392,8 +425,7 @@ impl Bridge {
                 source,
             }
         })?;
-        let scale = qu.flow(ps - r, rho).flow_m3_s.abs() + demand_m3_s.abs();
-        root(f, lo, hi, FLOW_REL_TOL * 1e-3 * scale, "chamber pressure")
+        root(f, lo, hi, "chamber pressure")
     }
 
     /// Supply-node pressure Ps: root of `Q_σ(P − Ps) − Q_supply(Ps)` (decreasing), where
@@ -424,10 +456,7 @@ impl Bridge {
         } else {
             Ok((lo, hi))
         };
-        let result = bracket.and_then(|(lo, hi)| {
-            let scale = self.flow_scale_m3_s();
-            solver::brent(&mut g, lo, hi, 0.0, FLOW_REL_TOL * 1e-3 * scale)
-        });
+        let result = bracket.and_then(|(lo, hi)| solver::brent(&mut g, lo, hi, 0.0, 0.0));
         if let Some(e) = failure {
             return Err(e);
         }
@@ -457,7 +486,11 @@ impl Bridge {
         self.shorted(None, false)
     }
 
-    fn shorted(&self, warm: Option<[f64; 2]>, use_newton: bool) -> Result<ShortedPorts, BridgeError> {
+    fn shorted(
+        &self,
+        warm: Option<[f64; 2]>,
+        use_newton: bool,
+    ) -> Result<ShortedPorts, BridgeError> {
         let (p, r) = (self.supply_pa, self.return_pa);
         let sealed = self.chamber_sealed(1) && self.chamber_sealed(2);
         let g_ref = self.conductance_scale();
@@ -466,23 +499,15 @@ impl Bridge {
             let (ps, pm) = (z[0], z[1]);
             let f = self.flows(ps, pm, pm);
             let p_mag = self.pressure_magnitude(&[ps, pm]);
-            let (r0, g_sigma) = self.supply_row(&f, ps);
+            let (r0, g_sigma, tol0) = self.supply_row(&f, ps);
             let (ga, gb, gc, gd) = (f.g(Edge::A), f.g(Edge::B), f.g(Edge::C), f.g(Edge::D));
             let mut e = SystemEval {
                 residual: Vector2::new(
                     r0,
                     f.q(Edge::B) + f.q(Edge::C) - f.q(Edge::A) - f.q(Edge::D),
                 ),
-                jacobian: Matrix2::new(
-                    g_sigma - gb - gc,
-                    gb + gc,
-                    gb + gc,
-                    -(ga + gb + gc + gd),
-                ),
-                tolerance: Vector2::new(
-                    Self::flow_tolerance(&f, &[Edge::B, Edge::C], true),
-                    Self::flow_tolerance(&f, &Edge::ALL, false),
-                ),
+                jacobian: Matrix2::new(g_sigma - gb - gc, gb + gc, gb + gc, -(ga + gb + gc + gd)),
+                tolerance: Vector2::new(tol0, Self::flow_tolerance(&f, &Edge::ALL, false)),
             };
             if sealed {
                 e.residual[1] = (0.5 * (ps + r) - pm) * g_ref;
@@ -494,12 +519,19 @@ impl Bridge {
         };
         let weight = Vector2::repeat(1.0 / self.flow_scale_m3_s());
         let (lo, hi) = (r.min(p), r.max(p));
+        let pinned = self.restriction.is_none();
         let project = |z: &mut Vector2<f64>| {
-            z[0] = z[0].clamp(lo, hi);
+            z[0] = if pinned { p } else { z[0].clamp(lo, hi) };
             z[1] = z[1].clamp(lo.min(z[0]), hi.min(z[0]).max(lo.min(z[0])));
         };
         let newton = if use_newton {
-            solver::newton(Vector2::from(start), &weight, NEWTON_MAX_ITER, eval, project)
+            solver::newton(
+                Vector2::from(start),
+                &weight,
+                NEWTON_MAX_ITER,
+                eval,
+                project,
+            )
         } else {
             None
         };
@@ -518,7 +550,10 @@ impl Bridge {
         let f = self.flows(z[0], z[1], z[1]);
         let e = eval(&Vector2::from(z));
         let report = report_of(&e.residual, &e.tolerance, method, iterations, termination);
-        debug_assert!(report.residual_ratio <= 2.0, "shorted solve residual {report:?}");
+        debug_assert!(
+            report.residual_ratio <= 2.0,
+            "shorted solve residual {report:?}"
+        );
         Ok(ShortedPorts {
             ps_pa: z[0],
             pm_pa: z[1],
@@ -544,12 +579,11 @@ impl Bridge {
                     - d.flow(pm - r, rho).flow_m3_s
             };
             let (lo, hi) = ordered_bracket(r, ps);
-            let scale = b.flow(ps - r, rho).flow_m3_s + c.flow(ps - r, rho).flow_m3_s;
             let mut counted = |pm| {
                 evals += 1;
                 f(pm)
             };
-            let pm = root(&mut counted, lo, hi, FLOW_REL_TOL * 1e-3 * scale, "port pressure")?;
+            let pm = root(&mut counted, lo, hi, "port pressure")?;
             Ok((pm, pm))
         };
         let ps = self.supply_node_pressure(&mut inner, false)?;
@@ -568,15 +602,15 @@ fn ordered_bracket(a: f64, b: f64) -> (f64, f64) {
     }
 }
 
-/// Brent root with the bracket's rounding as x tolerance.
+/// Brent root to the rounding of the root itself (the fallback's flows can be many
+/// decades below any a-priori flow scale, so no residual tolerance is used).
 fn root(
     f: impl FnMut(f64) -> f64,
     lo: f64,
     hi: f64,
-    f_tol: f64,
     what: &'static str,
 ) -> Result<f64, BridgeError> {
-    solver::brent(f, lo, hi, 0.0, f_tol)
+    solver::brent(f, lo, hi, 0.0, 0.0)
         .map(|rep| rep.root)
         .map_err(|source| BridgeError::NotConverged { what, source })
 }

@@ -3,12 +3,10 @@
 
 use nalgebra::{Matrix4, Vector4};
 
-use super::bridge::{
-    BlockedPorts, Bridge, BridgeError, SolveMethod, SolveReport, report_of,
-};
+use super::CAVITATION_GAUGE_PA;
+use super::bridge::{BlockedPorts, Bridge, BridgeError, SolveMethod, SolveReport, report_of};
 use super::orifice::Edge;
 use super::solver::{self, SystemEval, Termination};
-use super::CAVITATION_GAUGE_PA;
 
 /// One jack body. SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -130,10 +128,17 @@ impl Bridge {
         } else {
             return Ok(at_rest(MotionRegime::Stalled));
         };
-        let direction = if regime == MotionRegime::Extending { 1.0 } else { -1.0 };
-        let start = warm
-            .filter(|w| w[3] * direction >= 0.0)
-            .unwrap_or([stall.ps_pa, stall.p1_pa, stall.p2_pa, 0.0]);
+        let direction = if regime == MotionRegime::Extending {
+            1.0
+        } else {
+            -1.0
+        };
+        let start = warm.filter(|w| w[3] * direction >= 0.0).unwrap_or([
+            stall.ps_pa,
+            stall.p1_pa,
+            stall.p2_pa,
+            0.0,
+        ]);
 
         let q_scale = self.flow_scale_m3_s();
         let drop = (self.supply_pa - self.return_pa).abs().max(1.0);
@@ -145,10 +150,10 @@ impl Bridge {
             let (ps, p1, p2, v) = (z[0], z[1], z[2], z[3]);
             let f = self.flows(ps, p1, p2);
             let p_mag = self.pressure_magnitude(&[ps, p1, p2]);
-            let (r0, g_sigma) = self.supply_row(&f, ps);
+            let (r0, g_sigma, tol0) = self.supply_row(&f, ps);
             let (ga, gb, gc, gd) = (f.g(Edge::A), f.g(Edge::B), f.g(Edge::C), f.g(Edge::D));
-            let force_tol = super::bridge::FLOW_REL_TOL * force_scale
-                + 64.0 * f64::EPSILON * p_mag * (s1 + s2);
+            let force_tol =
+                super::bridge::FLOW_REL_TOL * force_scale + 64.0 * f64::EPSILON * p_mag * (s1 + s2);
             SystemEval {
                 // E12 and E13.
                 residual: Vector4::new(
@@ -176,7 +181,7 @@ impl Bridge {
                     0.0,
                 ),
                 tolerance: Vector4::new(
-                    Self::flow_tolerance(&f, &[Edge::B, Edge::C], true),
+                    tol0,
                     Self::flow_tolerance(&f, &[Edge::A, Edge::B], false)
                         + 4.0 * f64::EPSILON * (v * s1).abs(),
                     Self::flow_tolerance(&f, &[Edge::C, Edge::D], false)
@@ -186,19 +191,35 @@ impl Bridge {
             }
         };
         let weight = Vector4::repeat(1.0 / q_scale);
+        // Without restriction the supply node is the supply: Ps = P exactly.
+        let pinned = self.restriction.is_none().then_some(self.supply_pa);
         let project = |z: &mut Vector4<f64>| {
+            if let Some(p) = pinned {
+                z[0] = p;
+            }
             if z[3] * direction < 0.0 {
                 z[3] = 0.0;
             }
         };
         let newton = if use_newton {
-            solver::newton(Vector4::from(start), &weight, NEWTON_MAX_ITER, eval, project)
+            solver::newton(
+                Vector4::from(start),
+                &weight,
+                NEWTON_MAX_ITER,
+                eval,
+                project,
+            )
         } else {
             None
         };
         let (z, iterations, method, termination) = match newton {
             Some(rep) => (
-                [rep.solution[0], rep.solution[1], rep.solution[2], rep.solution[3]],
+                [
+                    rep.solution[0],
+                    rep.solution[1],
+                    rep.solution[2],
+                    rep.solution[3],
+                ],
                 rep.iterations,
                 SolveMethod::Newton,
                 rep.termination,
@@ -210,7 +231,10 @@ impl Bridge {
         };
         let e = eval(&Vector4::from(z));
         let report = report_of(&e.residual, &e.tolerance, method, iterations, termination);
-        debug_assert!(report.residual_ratio <= 2.0, "motion solve residual {report:?}");
+        debug_assert!(
+            report.residual_ratio <= 2.0,
+            "motion solve residual {report:?}"
+        );
         Ok(Motion {
             speed_m_s: z[3],
             ps_pa: z[0],
@@ -257,7 +281,13 @@ impl Bridge {
             (-v_guess, 0.0)
         };
         let result = solver::expand_bracket(&mut force, lo, hi, true).and_then(|(lo, hi)| {
-            solver::brent(&mut force, lo, hi, 0.0, 1e-12 * (target_n.abs() + load_n.abs() + 1.0))
+            solver::brent(
+                &mut force,
+                lo,
+                hi,
+                0.0,
+                1e-12 * (target_n.abs() + load_n.abs() + 1.0),
+            )
         });
         if let Some(e) = failure {
             return Err(e);

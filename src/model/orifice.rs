@@ -237,7 +237,10 @@ mod tests {
         let q2 = coeffs.flow(2e-6, rho).flow_m3_s;
         assert_relative_eq!(q2 / q1, 2.0, max_relative = 1e-6);
         // Odd in Δp.
-        assert_eq!(coeffs.flow(-3e5, rho).flow_m3_s, -coeffs.flow(3e5, rho).flow_m3_s);
+        assert_eq!(
+            coeffs.flow(-3e5, rho).flow_m3_s,
+            -coeffs.flow(3e5, rho).flow_m3_s
+        );
     }
 
     #[test]
@@ -246,7 +249,7 @@ mod tests {
             effective_area_m2: 2e-7,
             transition_s_m: 0.05,
         };
-        for dp in [0.0, 1.0, 1e3, 1e5, 3e6, -2e4] {
+        for dp in [0.0f64, 1.0, 1e3, 1e5, 3e6, -2e4] {
             let h = 1e-3 * (1.0 + dp.abs() * 1e-4);
             let fd = (coeffs.flow(dp + h, 850.0).flow_m3_s - coeffs.flow(dp - h, 850.0).flow_m3_s)
                 / (2.0 * h);

@@ -68,7 +68,11 @@ mod tests {
 
     #[test]
     fn series_of_two_equal_sections_is_area_over_root_two() {
-        assert_relative_eq!(series_area_m2(&[2.0, 2.0]), 2f64.sqrt(), max_relative = 1e-12);
+        assert_relative_eq!(
+            series_area_m2(&[2.0, 2.0]),
+            2f64.sqrt(),
+            max_relative = 1e-12
+        );
         assert_eq!(series_area_m2(&[1.0, 0.0]), 0.0);
     }
 

@@ -205,12 +205,7 @@ pub fn expand_bracket<F: FnMut(f64) -> f64>(
             f_lo = f(lo);
         }
     }
-    Err(SolveError::NotBracketed {
-        lo,
-        hi,
-        f_lo,
-        f_hi,
-    })
+    Err(SolveError::NotBracketed { lo, hi, f_lo, f_hi })
 }
 
 /// One evaluation of a system for [`newton`].
@@ -279,7 +274,7 @@ where
         let at_roundoff = step
             .iter()
             .zip(z.iter())
-            .all(|(s, x)| s.abs() <= 8.0 * f64::EPSILON * x.abs().max(1.0));
+            .all(|(s, x)| s.abs() <= 8.0 * f64::EPSILON * x.abs());
         if at_roundoff {
             return Some(NewtonReport {
                 solution: z,

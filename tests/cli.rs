@@ -1,0 +1,283 @@
+//! Command-line tests: they run the built `valve-designer` binary.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::default_trait_access)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn temp_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
+}
+
+#[test]
+fn presets_lists_every_name() {
+    let o = run(&["presets"]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    for name in [
+        "trapezoid-a0.8",
+        "trapezoid-a0.6",
+        "rectangular-1.38",
+        "measured-edges",
+    ] {
+        assert!(out.contains(name), "{out}");
+    }
+}
+
+#[test]
+fn curves_csv_has_the_fixed_columns_and_one_row_per_opening() {
+    let o = run(&["curves", "--preset", "rectangular-1.38", "--points", "11"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let mut lines = out.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "opening_pct,opening_mm,flow_l_min,p1_bar,p2_bar,dp_bar,leakage_l_min,speed_mm_s"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 11);
+    assert!((rows[0][0] + 100.0).abs() < 1e-9 && (rows[10][0] - 100.0).abs() < 1e-9);
+    assert!((rows[10][1] - 0.93).abs() < 1e-9);
+    // Extension positive, retraction negative; ΔP = P1 − P2.
+    assert!(rows[10][7] > 90.0 && rows[0][7] < -90.0);
+    for r in &rows {
+        assert!((r[5] - (r[3] - r[4])).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn curves_json_rows_carry_the_same_keys() {
+    let o = run(&["curves", "--points", "5", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 5);
+    for key in [
+        "opening_pct",
+        "opening_mm",
+        "flow_l_min",
+        "p1_bar",
+        "p2_bar",
+        "dp_bar",
+        "leakage_l_min",
+        "speed_mm_s",
+    ] {
+        assert!(rows[2][key].is_number(), "{key}");
+    }
+}
+
+#[test]
+fn report_json_has_the_fixed_keys() {
+    let o = run(&["report", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for path in [
+        "/no_load_speed_mm_s/extension",
+        "/no_load_speed_mm_s/retraction",
+        "/restriction_flow_l_min",
+        "/pct_pilot",
+        "/max_leakage_l_min",
+        "/hydraulic_null_pct",
+        "/equilibrium_pressure_bar",
+        "/dead_stroke_lever_mm",
+        "/seized_consumption_l_min",
+        "/reversibility_load_dan/extension",
+        "/reversibility_load_dan/retraction",
+        "/mixability/max_abs_dv_mm_s",
+        "/mixability/at_opening_pct",
+    ] {
+        assert!(
+            v.pointer(path).is_some_and(serde_json::Value::is_number),
+            "{path}"
+        );
+    }
+    assert!(v.pointer("/mixability/pass").unwrap().is_boolean());
+    assert_eq!(
+        v["mixability"]["reference_kind"],
+        "model stand-in (not measured)"
+    );
+    let spec = v["spec"].as_array().unwrap();
+    assert_eq!(spec.len(), 11);
+    for item in spec {
+        for key in ["item", "value", "requirement", "pass"] {
+            assert!(item.get(key).is_some(), "{key} in {item}");
+        }
+    }
+    let bode = spec.iter().find(|s| s["id"] == "bode").unwrap();
+    assert!(bode["pass"].is_null() && bode["value"].is_null());
+    // The restriction alone at 35 bar: the SPEC §5 check value.
+    let q = v["restriction_flow_l_min"].as_f64().unwrap();
+    assert!((q - 4.0).abs() < 0.12, "{q}");
+}
+
+#[test]
+fn report_text_names_figures_and_spec_items() {
+    let o = run(&[
+        "report",
+        "--preset",
+        "rectangular-1.38",
+        "--reference-preset",
+        "trapezoid-a0.8",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for text in [
+        "no-load speed",
+        "dead stroke at the lever",
+        "Specification sheet",
+        "PASS",
+        "mixability reference",
+        "computed from a design",
+    ] {
+        assert!(out.contains(text), "{text} in\n{out}");
+    }
+}
+
+#[test]
+fn restriction_toggle_changes_the_report() {
+    let text = valve_designer::design::presets::PRESETS[0]
+        .toml
+        .replace("enabled = true", "enabled = false");
+    let (_dir, path) = temp_file("open.toml", &text);
+    let o = run(&[
+        "report",
+        "--format",
+        "json",
+        "--design",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["restriction_flow_l_min"].is_null() && v["pct_pilot"].is_null());
+    let with = run(&["report", "--format", "json"]);
+    let w: serde_json::Value = serde_json::from_str(&stdout(&with)).unwrap();
+    assert!(
+        v["no_load_speed_mm_s"]["extension"].as_f64()
+            > w["no_load_speed_mm_s"]["extension"].as_f64()
+    );
+}
+
+#[test]
+fn measured_reference_csv_is_used_and_labelled_measured() {
+    let csv = "opening_pct;speed_mm_s\n-100;-104,2\n0;0\n100;100,9\n";
+    let (_dir, path) = temp_file("ref.csv", csv);
+    let o = run(&[
+        "report",
+        "--format",
+        "json",
+        "--reference-csv",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["mixability"]["reference_kind"], "measured");
+    assert_eq!(v["mixability"]["reference"], "ref.csv");
+}
+
+#[test]
+fn own_curves_export_reads_back_as_a_reference() {
+    let curves = run(&["curves", "--preset", "trapezoid-a0.6"]);
+    let (_dir, path) = temp_file("curves.csv", &stdout(&curves));
+    let o = run(&[
+        "report",
+        "--format",
+        "json",
+        "--preset",
+        "trapezoid-a0.6",
+        "--reference-csv",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["mixability"]["max_abs_dv_mm_s"].as_f64().unwrap() < 1e-6);
+}
+
+fn assert_input_error(o: &Output, needle: &str) {
+    assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
+    assert!(o.stdout.is_empty(), "no partial output: {}", stdout(o));
+    assert!(stderr(o).contains(needle), "{needle} in {}", stderr(o));
+}
+
+#[test]
+fn invalid_design_file_exits_2_naming_the_key() {
+    let text = valve_designer::design::presets::PRESETS[0]
+        .toml
+        .replace("small_base_mm = 0.8", "small_base_mm = -0.2");
+    let (_dir, path) = temp_file("bad.toml", &text);
+    for cmd in ["curves", "report"] {
+        let o = run(&[cmd, "--design", path.to_str().unwrap()]);
+        assert_input_error(&o, "slot.small_base_mm = -0.2: must be in 0.1…3 mm");
+    }
+}
+
+#[test]
+fn syntax_error_exits_2_with_line_and_column() {
+    let (_dir, path) = temp_file("broken.toml", "format_version = 1\nname = \"x\"\n[fluid\n");
+    let o = run(&["report", "--design", path.to_str().unwrap()]);
+    assert_input_error(&o, "line 3, column");
+}
+
+#[test]
+fn missing_file_unknown_preset_and_bad_points_exit_2() {
+    assert_input_error(
+        &run(&["curves", "--design", "/nonexistent/x.toml"]),
+        "cannot read /nonexistent/x.toml",
+    );
+    assert_input_error(
+        &run(&["report", "--preset", "nope"]),
+        "unknown preset 'nope'",
+    );
+    assert_input_error(
+        &run(&["curves", "--points", "1"]),
+        "--points = 1: must be in 3…100001",
+    );
+    assert_input_error(&run(&["curves", "--format", "xml"]), "invalid value 'xml'");
+}
+
+#[test]
+fn bad_reference_csv_exits_2_naming_the_line() {
+    let (_dir, path) = temp_file("ref.csv", "opening_pct,speed_mm_s\n-100,-100\n0,abc\n");
+    assert_input_error(
+        &run(&["report", "--reference-csv", path.to_str().unwrap()]),
+        "line 3, column 'speed_mm_s': 'abc' is not a finite number",
+    );
+    let (_dir, path) = temp_file("ref.csv", "opening_pct,velocity\n-100,-100\n");
+    assert_input_error(
+        &run(&["report", "--reference-csv", path.to_str().unwrap()]),
+        "unknown column 'velocity'",
+    );
+    let (_dir, path) = temp_file("ref.csv", "opening_pct,speed_mm_s\n0,0\n-10,5\n");
+    assert_input_error(
+        &run(&["report", "--reference-csv", path.to_str().unwrap()]),
+        "line 3: opening_pct = -10 does not increase",
+    );
+}
+
+#[test]
+fn no_subcommand_prints_help_for_now() {
+    let o = run(&[]);
+    assert!(o.status.success());
+    assert!(stdout(&o).contains("Usage"));
+}

@@ -1,0 +1,126 @@
+//! Property tests over the SPEC §12 slider ranges: every solve converges, nothing is NaN,
+//! nothing panics, and the answers are physically ordered.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::default_trait_access)]
+
+use proptest::prelude::*;
+use valve_designer::analysis::{self, AnalysisOptions};
+use valve_designer::design::{Design, presets, ranges};
+use valve_designer::model::{MotionRegime, SolveMethod};
+
+/// Case count: the default, or `PROPTEST_CASES` for a longer soak.
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+fn in_range(r: ranges::Range) -> std::ops::RangeInclusive<f64> {
+    r.min..=r.max
+}
+
+prop_compose! {
+    /// A design with every slider of SPEC §12 drawn from its range; the slot is either a
+    /// rectangle or a trapezoid of positive large base.
+    fn design()(
+        temperature in in_range(ranges::TEMPERATURE_C),
+        count in 1u32..=4,
+        small_base in in_range(ranges::SMALL_BASE_MM),
+        widening in 0.0..3.0f64,
+        rectangular in any::<bool>(),
+        overlap in prop::array::uniform4(in_range(ranges::OVERLAP_UM)),
+        radius in prop::array::uniform4(in_range(ranges::RADIUS_UM)),
+        clearance in in_range(ranges::CLEARANCE_UM),
+        cq in in_range(ranges::CQ),
+        lambda_t in in_range(ranges::LAMBDA_T),
+        restriction in any::<bool>(),
+        diameter in in_range(ranges::DIAMETER_MM),
+        friction in (0.0..500.0f64, 0.0..500.0f64),
+        load in -1500.0..1500.0f64,
+    ) -> Design {
+        let mut d = presets::default_design();
+        d.fluid = valve_designer::design::FluidSection { temperature_c: Some(temperature), ..Default::default() };
+        d.slot.count = count;
+        d.slot.small_base_mm = small_base;
+        d.slot.full_open_area_mm2 = None;
+        d.slot.large_base_mm = Some(if rectangular { small_base } else { (small_base + widening).min(ranges::LARGE_BASE_MM.max) });
+        d.edges.overlap_um = overlap;
+        d.edges.radius_um = radius;
+        d.edges.diametral_clearance_um = clearance;
+        d.flow.cq = cq;
+        d.flow.lambda_t = lambda_t;
+        d.restriction.enabled = restriction;
+        d.restriction.diameter_mm = diameter;
+        d.jack.friction_ext_n = friction.0;
+        d.jack.friction_ret_n = friction.1;
+        d.jack.load_n = load;
+        d
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(10_000), failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Every operating-point solve converges at any opening and load of a valid design,
+    /// with finite, ordered pressures.
+    #[test]
+    fn every_operating_point_converges(d in design(), opening in -1.0..=1.0f64, load_scale in -1.2..1.2f64) {
+        let servo = d.to_servo().unwrap();
+        let x = opening * servo.valve.x_max_m;
+        let bridge = servo.bridge_at(x);
+        let (p, r) = (servo.supply_pa, servo.return_pa);
+        let blocked = bridge.solve_blocked(None).unwrap();
+        prop_assert!(blocked.report.residual_ratio <= 2.0, "{:?}", blocked.report);
+        for v in [blocked.ps_pa, blocked.p1_pa, blocked.p2_pa] {
+            prop_assert!(v.is_finite() && v >= r - 1e-6 && v <= p + 1e-6, "pressure {v}");
+        }
+        prop_assert!(blocked.leakage_m3_s().is_finite() && blocked.leakage_m3_s() >= 0.0);
+        let shorted = bridge.solve_shorted(None).unwrap();
+        prop_assert!(shorted.report.residual_ratio <= 2.0, "{:?}", shorted.report);
+        prop_assert!(shorted.load_flow_m3_s().is_finite());
+        // The flow gain is monotone in X (SPEC §4: flow monotone in X).
+        let further = servo.bridge_at(x + 1e-3 * servo.valve.x_max_m).solve_shorted(None).unwrap();
+        prop_assert!(further.load_flow_m3_s() >= shorted.load_flow_m3_s() - 1e-9 * shorted.load_flow_m3_s().abs() - 1e-18);
+        let load = load_scale * p * servo.jack.s1_m2;
+        let m = bridge.solve_motion(&servo.jack, load, &blocked, None).unwrap();
+        prop_assert!(m.speed_m_s.is_finite() && m.p1_pa.is_finite() && m.p2_pa.is_finite());
+        prop_assert!(m.report.residual_ratio <= 2.0, "{:?}", m.report);
+        match m.regime {
+            MotionRegime::Extending => prop_assert!(m.speed_m_s >= 0.0),
+            MotionRegime::Retracting => prop_assert!(m.speed_m_s <= 0.0),
+            MotionRegime::Stalled | MotionRegime::Locked => prop_assert_eq!(m.speed_m_s, 0.0),
+        }
+        if m.report.method == SolveMethod::Newton && m.speed_m_s != 0.0 {
+            // The bracketed fallback finds the same speed.
+            let n = bridge.solve_motion_bracketed(&servo.jack, load, &blocked).unwrap();
+            let tol = 1e-6 * m.speed_m_s.abs().max(1e-6);
+            prop_assert!((m.speed_m_s - n.speed_m_s).abs() <= tol, "{} vs {}", m.speed_m_s, n.speed_m_s);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(300), failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// The whole static analysis of a random valid design is finite everywhere.
+    #[test]
+    fn whole_analysis_is_finite(d in design()) {
+        let servo = d.to_servo().unwrap();
+        let options = AnalysisOptions { points: 61, load_points: 11, ..AnalysisOptions::default() };
+        let a = analysis::analyze(&servo, d.fluid.temperature_c, None, &options).unwrap();
+        let c = &a.curves;
+        for series in [&c.load_flow_m3_s, &c.p1_pa, &c.p2_pa, &c.leakage_m3_s, &c.speed_m_s] {
+            prop_assert!(series.iter().all(|v| v.is_finite()));
+        }
+        prop_assert!(c.stats.worst_residual_ratio <= 2.0, "{:?}", c.stats);
+        let f = &a.figures;
+        for v in [f.no_load_speed_extension_m_s, f.no_load_speed_retraction_m_s, f.max_leakage_m3_s,
+                  f.flow_dead_band_m, f.dead_stroke_lever_m, f.seized_consumption_m3_s,
+                  f.reversibility_load_extension_n, f.reversibility_load_retraction_n] {
+            prop_assert!(v.is_finite(), "{f:?}");
+        }
+        prop_assert!(a.spec.iter().all(|s| s.value.is_none_or(f64::is_finite)));
+    }
+}
