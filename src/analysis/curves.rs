@@ -130,6 +130,28 @@ pub fn opening_grid(x_max_m: f64, points: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Warm start along a uniform grid: linear extrapolation from the last two solutions
+/// (the previous one alone after a restart).
+#[derive(Clone, Copy, Default)]
+struct Predictor<const N: usize> {
+    last: Option<[f64; N]>,
+    before: Option<[f64; N]>,
+}
+
+impl<const N: usize> Predictor<N> {
+    fn push(&mut self, z: [f64; N]) {
+        self.before = self.last;
+        self.last = Some(z);
+    }
+
+    fn guess(&self) -> Option<[f64; N]> {
+        match (self.last, self.before) {
+            (Some(a), Some(b)) => Some(std::array::from_fn(|i| 2.0 * a[i] - b[i])),
+            (a, _) => a,
+        }
+    }
+}
+
 /// Flow gain, pressure gain, leakage and speed gain at `points` openings over ±x_max.
 ///
 /// # Errors
@@ -159,24 +181,27 @@ pub fn static_curves(servo: &Servo, points: usize) -> Result<CurveSet, AnalysisE
         stats: SolveStats::default(),
         opening_m: Vec::new(),
     };
-    let mut warm_blocked = None;
-    let mut warm_shorted = None;
-    let mut warm_motion: Option<[f64; 4]> = None;
+    let mut warm_blocked = Predictor::<3>::default();
+    let mut warm_shorted = Predictor::<2>::default();
+    let mut warm_motion = Predictor::<4>::default();
     let fail = |opening_m| move |source| AnalysisError::Solve { opening_m, source };
     for &x in &opening_m {
         let bridge = servo.bridge_at(x);
-        let shorted = bridge.solve_shorted(warm_shorted).map_err(fail(x))?;
-        warm_shorted = Some([shorted.ps_pa, shorted.pm_pa]);
-        let blocked = bridge.solve_blocked(warm_blocked).map_err(fail(x))?;
-        warm_blocked = Some([blocked.ps_pa, blocked.p1_pa, blocked.p2_pa]);
+        let shorted = bridge.solve_shorted(warm_shorted.guess()).map_err(fail(x))?;
+        warm_shorted.push([shorted.ps_pa, shorted.pm_pa]);
+        let blocked = bridge.solve_blocked(warm_blocked.guess()).map_err(fail(x))?;
+        warm_blocked.push([blocked.ps_pa, blocked.p1_pa, blocked.p2_pa]);
         let motion = bridge
-            .solve_motion(&servo.jack, servo.jack.load_n, &blocked, warm_motion)
+            .solve_motion(&servo.jack, servo.jack.load_n, &blocked, warm_motion.guess())
             .map_err(fail(x))?;
-        warm_motion = matches!(
+        if matches!(
             motion.regime,
             MotionRegime::Extending | MotionRegime::Retracting
-        )
-        .then_some([motion.ps_pa, motion.p1_pa, motion.p2_pa, motion.speed_m_s]);
+        ) {
+            warm_motion.push([motion.ps_pa, motion.p1_pa, motion.p2_pa, motion.speed_m_s]);
+        } else {
+            warm_motion = Predictor::default();
+        }
         set.stats.add(&shorted.report);
         set.stats.add(&blocked.report);
         set.stats.add(&motion.report);

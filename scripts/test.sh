@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The test command of the README, and what CI runs (`.ci/run` calls this).
+# Installs what the tests need when it is missing (as root through apt-get; otherwise it
+# says what to install), then: format check, clippy with -D warnings, every test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# System packages the tests need: none for the model, CLI and report tests.
+packages=()
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "test.sh: installing ${missing[*]}"
+    DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
+  else
+    echo "test.sh: missing system packages: ${missing[*]}" >&2
+    echo "test.sh: install them with: sudo apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+
+echo "== cargo fmt --check"
+cargo fmt --all -- --check
+echo "== cargo clippy --all-targets -- -D warnings"
+cargo clippy --release --all-targets --locked -- -D warnings
+echo "== cargo test"
+cargo test --release --locked
+echo "== all checks passed"
