@@ -187,12 +187,21 @@ pub fn static_curves(servo: &Servo, points: usize) -> Result<CurveSet, AnalysisE
     let fail = |opening_m| move |source| AnalysisError::Solve { opening_m, source };
     for &x in &opening_m {
         let bridge = servo.bridge_at(x);
-        let shorted = bridge.solve_shorted(warm_shorted.guess()).map_err(fail(x))?;
+        let shorted = bridge
+            .solve_shorted(warm_shorted.guess())
+            .map_err(fail(x))?;
         warm_shorted.push([shorted.ps_pa, shorted.pm_pa]);
-        let blocked = bridge.solve_blocked(warm_blocked.guess()).map_err(fail(x))?;
+        let blocked = bridge
+            .solve_blocked(warm_blocked.guess())
+            .map_err(fail(x))?;
         warm_blocked.push([blocked.ps_pa, blocked.p1_pa, blocked.p2_pa]);
         let motion = bridge
-            .solve_motion(&servo.jack, servo.jack.load_n, &blocked, warm_motion.guess())
+            .solve_motion(
+                &servo.jack,
+                servo.jack.load_n,
+                &blocked,
+                warm_motion.guess(),
+            )
             .map_err(fail(x))?;
         if matches!(
             motion.regime,
