@@ -245,8 +245,7 @@ fn load_reference(
         csv::read_speed_reference(&text, &name, ReferenceKind::Measured)
             .with_context(|| format!("invalid reference CSV {}", path.display()))
     } else {
-        let design = presets::load(presets::REFERENCE_STAND_IN_PRESET)?;
-        design_reference(&design, ReferenceKind::ModelStandIn, options)
+        Ok(csv::default_reference())
     }
 }
 

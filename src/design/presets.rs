@@ -36,6 +36,14 @@ pub const DEFAULT_PRESET: &str = "trapezoid-a0.8";
 /// Name of the preset used as the model stand-in for the existing servo (SPEC §8).
 pub const REFERENCE_STAND_IN_PRESET: &str = "trapezoid-a0.6";
 
+/// The shipped reference speed gain of the existing servo (`assets/reference/`): until a
+/// measured curve exists, computed from [`REFERENCE_STAND_IN_PRESET`] and marked in the
+/// file as a model stand-in.
+pub const REFERENCE_STAND_IN_CSV: &str =
+    include_str!("../../assets/reference/existing-servo-model-stand-in.csv");
+/// Name under which the shipped reference is shown.
+pub const REFERENCE_STAND_IN_NAME: &str = "existing servo (model stand-in: trapezoid a=0.6 mm)";
+
 /// Errors of looking up a preset.
 #[derive(Debug, thiserror::Error)]
 pub enum PresetError {

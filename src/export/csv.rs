@@ -26,16 +26,20 @@ pub enum CsvError {
     #[error("empty file: expected a header row with opening_pct and speed_mm_s")]
     Empty,
     /// A required column is missing.
-    #[error("line 1: missing column '{column}' (header has: {header})")]
+    #[error("line {line}: missing column '{column}' (header has: {header})")]
     MissingColumn {
+        /// Line of the header row.
+        line: usize,
         /// Column name.
         column: String,
         /// The header as read.
         header: String,
     },
     /// A column that this reader does not know.
-    #[error("line 1: unknown column '{column}': allowed columns are {allowed}")]
+    #[error("line {line}: unknown column '{column}': allowed columns are {allowed}")]
     UnknownColumn {
+        /// Line of the header row.
+        line: usize,
         /// Column name.
         column: String,
         /// Allowed names.
@@ -156,13 +160,14 @@ fn format_number(v: f64) -> String {
 /// A table read from CSV: column names and numeric rows with their line numbers.
 struct Table {
     header: Vec<String>,
+    header_line: usize,
     rows: Vec<(usize, Vec<f64>)>,
 }
 
 fn read_table(text: &str, allowed: &[&str]) -> Result<Table, CsvError> {
     let first_line = text
         .lines()
-        .find(|l| !l.trim().is_empty())
+        .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
         .ok_or(CsvError::Empty)?;
     let semicolon = first_line.contains(';');
     let mut reader = ::csv::ReaderBuilder::new()
@@ -170,12 +175,23 @@ fn read_table(text: &str, allowed: &[&str]) -> Result<Table, CsvError> {
         .has_headers(false)
         .flexible(true)
         .trim(::csv::Trim::All)
+        .comment(Some(b'#'))
         .from_reader(text.as_bytes());
+    // Physical line numbers of the lines that hold records (not blank, not comments);
+    // the k-th record read is on data_lines[k].
+    let data_lines: Vec<usize> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+        .map(|(i, _)| i + 1)
+        .collect();
+    let line_of = |k: usize| data_lines.get(k).copied().unwrap_or(0);
+    let header_line = line_of(0);
     let mut records = reader.records();
     let header_rec = records
         .next()
         .ok_or(CsvError::Empty)?
-        .map_err(|e| malformed(&e, 1))?;
+        .map_err(|e| malformed(&e, header_line))?;
     let header: Vec<String> = header_rec
         .iter()
         .map(|h| h.trim_start_matches('\u{feff}').to_string())
@@ -183,20 +199,21 @@ fn read_table(text: &str, allowed: &[&str]) -> Result<Table, CsvError> {
     for h in &header {
         if !allowed.contains(&h.as_str()) {
             return Err(CsvError::UnknownColumn {
+                line: header_line,
                 column: h.clone(),
                 allowed: allowed.join(", "),
             });
         }
     }
     let mut rows = Vec::new();
+    let mut k = 0;
     for rec in records {
-        let rec = rec.map_err(|e| malformed(&e, 0))?;
-        let line = rec
-            .position()
-            .map_or(0, |p| usize::try_from(p.line()).unwrap_or(0));
+        let rec = rec.map_err(|e| malformed(&e, line_of(k + 1)))?;
         if rec.iter().all(str::is_empty) {
             continue;
         }
+        k += 1;
+        let line = line_of(k);
         if rec.len() != header.len() {
             return Err(CsvError::RowLength {
                 line,
@@ -227,13 +244,14 @@ fn read_table(text: &str, allowed: &[&str]) -> Result<Table, CsvError> {
         }
         rows.push((line, values));
     }
-    Ok(Table { header, rows })
+    Ok(Table {
+        header,
+        header_line,
+        rows,
+    })
 }
 
-fn malformed(e: &::csv::Error, fallback_line: usize) -> CsvError {
-    let line = e.position().map_or(fallback_line, |p| {
-        usize::try_from(p.line()).unwrap_or(fallback_line)
-    });
+fn malformed(e: &::csv::Error, line: usize) -> CsvError {
     CsvError::Malformed {
         line,
         message: e.to_string(),
@@ -246,14 +264,36 @@ impl Table {
             .iter()
             .position(|h| h == name)
             .ok_or_else(|| CsvError::MissingColumn {
+                line: self.header_line,
                 column: name.to_string(),
                 header: self.header.join(", "),
             })
     }
 }
 
+/// Comment line that marks a reference file as a model stand-in (SPEC §8): whatever the
+/// caller asks, such a file is never labelled as measured.
+pub const STAND_IN_MARKER: &str = "# reference-kind: model stand-in";
+
+/// The shipped reference of the existing servo (a model stand-in, SPEC §8).
+///
+/// # Panics
+/// Never in a tested build: the shipped file is checked by the test suite.
+#[must_use]
+pub fn default_reference() -> SpeedReference {
+    #[allow(clippy::expect_used)]
+    read_speed_reference(
+        crate::design::presets::REFERENCE_STAND_IN_CSV,
+        crate::design::presets::REFERENCE_STAND_IN_NAME,
+        ReferenceKind::ModelStandIn,
+    )
+    .expect("the shipped reference CSV reads (tested)")
+}
+
 /// Reads a measured speed-gain curve (columns `opening_pct`, `speed_mm_s`; the other
 /// columns of the tool's own curves export are accepted and ignored) as a reference.
+/// Lines starting with `#` are comments; a file carrying [`STAND_IN_MARKER`] is labelled
+/// [`ReferenceKind::ModelStandIn`].
 ///
 /// # Errors
 /// [`CsvError`] naming the line for a missing or unknown column, a cell that is not a
@@ -287,9 +327,14 @@ pub fn read_speed_reference(
             rows: opening_pct.len(),
         });
     }
+    let stand_in = text.lines().any(|l| l.trim() == STAND_IN_MARKER);
     Ok(SpeedReference {
         name: name.to_string(),
-        kind,
+        kind: if stand_in {
+            ReferenceKind::ModelStandIn
+        } else {
+            kind
+        },
         opening_pct,
         speed_m_s,
     })
@@ -362,6 +407,31 @@ mod tests {
         assert_eq!(r.opening_pct.len(), 41);
         for (a, b) in r.speed_m_s.iter().zip(&curves.speed_m_s) {
             assert!((a - b).abs() <= 1e-12 + 1e-9 * b.abs(), "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn comments_are_skipped_and_the_stand_in_marker_wins() {
+        let text =
+            format!("{STAND_IN_MARKER}\n# computed\nopening_pct,speed_mm_s\n0,0\n# mid\n10,x\n");
+        assert_eq!(
+            read(&text).unwrap_err().to_string(),
+            "line 6, column 'speed_mm_s': 'x' is not a finite number"
+        );
+        let text = format!("{STAND_IN_MARKER}\nopening_pct,speed_mm_s\n0,0\n10,1\n");
+        assert_eq!(read(&text).unwrap().kind, ReferenceKind::ModelStandIn);
+    }
+
+    #[test]
+    fn shipped_reference_is_the_stand_in_model_and_says_so() {
+        let r = default_reference();
+        assert_eq!(r.kind, ReferenceKind::ModelStandIn);
+        let design = presets::load(presets::REFERENCE_STAND_IN_PRESET).unwrap();
+        let curves = static_curves(&design.to_servo().unwrap(), 401).unwrap();
+        assert_eq!(r.opening_pct.len(), 401);
+        for (a, b) in r.speed_m_s.iter().zip(&curves.speed_m_s) {
+            // Regenerate assets/reference/ (see its header) if the model changed.
+            assert!((a - b).abs() < 1e-5, "{a} vs {b} m/s");
         }
     }
 
