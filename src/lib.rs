@@ -7,3 +7,5 @@ pub mod design;
 pub mod export;
 pub mod model;
 pub mod units;
+pub mod palette;
+pub mod ui;

@@ -1,5 +1,6 @@
 //! `valve-designer`: the command line. No subcommand opens the window; `presets`,
-//! `curves` and `report` print the model's results. Bad input exits with code 2 and a
+//! `curves` and `report` print the model's results; `screenshot` renders the window
+//! headless. Bad input exits with code 2 and a
 //! message naming the field, its value and the allowed range; nothing partial is printed.
 
 use std::fmt::Write as _;
@@ -12,6 +13,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use valve_designer::analysis::{self, AnalysisOptions, ReferenceKind, SpeedReference};
 use valve_designer::design::{Design, presets};
 use valve_designer::export::{csv, report::Report};
+use valve_designer::ui::{Tab, screenshot};
 
 #[derive(Parser)]
 #[command(
@@ -39,6 +41,23 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
         format: CurvesFormat,
+    },
+    /// Render the window headless (wgpu, as the UI tests) to a PNG.
+    Screenshot {
+        /// Output PNG file.
+        #[arg(long, value_name = "FILE.png")]
+        out: PathBuf,
+        #[command(flatten)]
+        design: DesignArgs,
+        /// Window size in pixels.
+        #[arg(long, value_name = "WxH", default_value = "1600x1000", value_parser = parse_size)]
+        size: [f32; 2],
+        /// Central view.
+        #[arg(long, value_enum, default_value_t = ViewArg::Overview)]
+        view: ViewArg,
+        /// Run the small-base sweep first (shows the sweep view).
+        #[arg(long)]
+        sweep: bool,
     },
     /// Print every derived figure, mixability and the specification sheet.
     Report {
@@ -83,6 +102,42 @@ enum CurvesFormat {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum ViewArg {
+    Overview,
+    SpeedGain,
+    FlowGain,
+    PressureGain,
+    Leakage,
+    LoadSpeed,
+    Sweep,
+}
+
+impl From<ViewArg> for Tab {
+    fn from(v: ViewArg) -> Self {
+        match v {
+            ViewArg::Overview => Self::Overview,
+            ViewArg::SpeedGain => Self::SpeedGain,
+            ViewArg::FlowGain => Self::FlowGain,
+            ViewArg::PressureGain => Self::PressureGain,
+            ViewArg::Leakage => Self::Leakage,
+            ViewArg::LoadSpeed => Self::LoadSpeed,
+            ViewArg::Sweep => Self::Sweep,
+        }
+    }
+}
+
+fn parse_size(text: &str) -> Result<[f32; 2], String> {
+    let err = || format!("--size = {text}: expected WxH with each in 320…8192, e.g. 1600x1000");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(err)?;
+    let parse = |v: &str| v.trim().parse::<u32>().ok().filter(|v| (320..=8192).contains(v));
+    match (parse(w), parse(h)) {
+        #[allow(clippy::cast_precision_loss)]
+        (Some(w), Some(h)) => Ok([w as f32, h as f32]),
+        _ => Err(err()),
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum ReportFormat {
     Text,
     Json,
@@ -104,6 +159,15 @@ fn internal(error: anyhow::Error) -> Failure {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if cli.command.is_none() {
+        return match valve_designer::ui::run_native() {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: cannot open the window: {e:#}");
+                ExitCode::from(1)
+            }
+        };
+    }
     match run(cli) {
         Ok(output) => {
             print!("{output}");
@@ -119,9 +183,24 @@ fn main() -> ExitCode {
 /// Runs a command and returns its whole output, so that nothing partial is printed.
 fn run(cli: Cli) -> Result<String, Failure> {
     match cli.command {
-        None => {
-            use clap::CommandFactory as _;
-            Ok(format!("{}\n", Cli::command().render_help()))
+        None => Ok(String::new()),
+        Some(Command::Screenshot {
+            out,
+            design,
+            size,
+            view,
+            sweep,
+        }) => {
+            let design = load_design(&design).map_err(input)?;
+            design.validate().map_err(|e| input(e.into()))?;
+            let spec = screenshot::ScreenshotSpec {
+                design,
+                size,
+                tab: if sweep { Tab::Sweep } else { view.into() },
+                sweep,
+            };
+            screenshot::screenshot(&spec, &out).map_err(internal)?;
+            Ok(format!("wrote {}\n", out.display()))
         }
         Some(Command::Presets) => {
             let mut out = String::new();

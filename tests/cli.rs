@@ -276,8 +276,15 @@ fn bad_reference_csv_exits_2_naming_the_line() {
 }
 
 #[test]
-fn no_subcommand_prints_help_for_now() {
-    let o = run(&[]);
+fn help_lists_the_commands() {
+    let o = run(&["--help"]);
     assert!(o.status.success());
-    assert!(stdout(&o).contains("Usage"));
+    for cmd in ["presets", "curves", "report", "screenshot"] {
+        assert!(stdout(&o).contains(cmd), "{cmd}");
+    }
+}
+
+#[test]
+fn screenshot_size_is_checked() {
+    assert_input_error(&run(&["screenshot", "--out", "/tmp/x.png", "--size", "10x10"]), "--size = 10x10");
 }

@@ -5,6 +5,7 @@ pub mod curves;
 pub mod figures;
 pub mod mixability;
 pub mod spec;
+pub mod sweep;
 
 pub use curves::{AnalysisError, CurveSet, LoadSpeed, SolveStats};
 pub use figures::{FigureOptions, Figures};

@@ -206,6 +206,15 @@ impl Design {
         }
     }
 
+    /// Total full-open area of all slots `S_max` (mm²): given, or `n·(a + b)·h/2` (E1).
+    #[must_use]
+    pub fn full_open_area_mm2(&self) -> f64 {
+        let s = &self.slot;
+        s.full_open_area_mm2.unwrap_or_else(|| {
+            f64::from(s.count) * (s.small_base_mm + self.large_base_mm()) * s.length_mm / 2.0
+        })
+    }
+
     /// The model's fluid (SI).
     #[must_use]
     pub fn model_fluid(&self) -> Fluid {

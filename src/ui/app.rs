@@ -1,0 +1,1037 @@
+//! The designer's window: owns the design, its history and a cache of results; panels
+//! edit the design or return commands, the app applies them after the frame. The window
+//! computes nothing itself: analyses come from the recompute worker.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Duration;
+
+use egui::{Key, KeyboardShortcut, Modifiers, RichText, Ui};
+use serde::{Deserialize, Serialize};
+
+use super::compute::{Job, Recompute};
+use super::design_panel::{DesignPanel, PanelInputs};
+use super::history::History;
+use super::plots::{self, Pin, PlotInputs, ZoomRequest};
+use super::spec_panel;
+use super::sweep::SweepState;
+use super::widgets::{ERROR, WARNING, color};
+use crate::analysis::sweep::SweepSpec;
+use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
+use crate::design::{Design, ValidationErrors, presets};
+use crate::export::{csv, write_atomic};
+use crate::palette;
+
+const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+const UNDO: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+const REDO: KeyboardShortcut =
+    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z);
+const MAX_RECENT: usize = 8;
+
+/// Where the mixability reference comes from.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum ReferenceChoice {
+    /// The shipped existing-servo curve (a model stand-in until measured data exists).
+    #[default]
+    Shipped,
+    /// A preset computed by the same model.
+    Preset(String),
+    /// A design file computed by the same model.
+    DesignFile(PathBuf),
+    /// A measured CSV (opening_pct, speed_mm_s).
+    MeasuredCsv(PathBuf),
+}
+
+/// Settings kept between sessions (eframe persistence).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// The design open at exit, as TOML.
+    pub design_toml: Option<String>,
+    /// Its file, if saved.
+    pub path: Option<PathBuf>,
+    /// Whether it had unsaved edits.
+    pub unsaved: bool,
+    /// Recently opened or saved design files, newest first.
+    pub recent: Vec<PathBuf>,
+    /// The mixability reference.
+    pub reference: ReferenceChoice,
+    /// The small-base sweep's range.
+    pub sweep: SweepSpec,
+    /// Design panel options.
+    pub panel: DesignPanel,
+    /// The central view.
+    pub tab: Tab,
+}
+
+/// Central views.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Tab {
+    /// All plots.
+    #[default]
+    Overview,
+    /// Speed gain and mixability.
+    SpeedGain,
+    /// Flow gain.
+    FlowGain,
+    /// Pressure gain.
+    PressureGain,
+    /// Internal leakage.
+    Leakage,
+    /// Load/speed diagram.
+    LoadSpeed,
+    /// Small-base sweep.
+    Sweep,
+}
+
+impl Tab {
+    const ALL: [(Self, &'static str); 7] = [
+        (Self::Overview, "Overview"),
+        (Self::SpeedGain, "Speed gain"),
+        (Self::FlowGain, "Flow gain"),
+        (Self::PressureGain, "Pressure gain"),
+        (Self::Leakage, "Leakage"),
+        (Self::LoadSpeed, "Load/speed"),
+        (Self::Sweep, "Trapezoid sweep"),
+    ];
+}
+
+/// Intents from menus, shortcuts and panels, applied after the frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Start from the default design.
+    New,
+    /// Open a design through a dialog.
+    OpenDialog,
+    /// Open this design file.
+    OpenPath(PathBuf),
+    /// Load a preset.
+    LoadPreset(String),
+    /// Save to the current file (or ask for one).
+    Save,
+    /// Save under a new name.
+    SaveAs,
+    /// Export the current curves as CSV through a dialog.
+    ExportCsv,
+    /// Undo the last edit.
+    Undo,
+    /// Redo.
+    Redo,
+    /// Use this reference.
+    SetReference(ReferenceChoice),
+    /// Pick a reference design file through a dialog.
+    PickReferenceDesign,
+    /// Pick a measured reference CSV through a dialog.
+    PickReferenceCsv,
+    /// Pin the current design.
+    Pin,
+    /// Start the small-base sweep.
+    StartSweep,
+    /// Cancel the sweep.
+    CancelSweep,
+    /// Close the window (asking about unsaved edits).
+    Quit,
+}
+
+/// What waits for the user's answer about unsaved edits.
+#[derive(Clone, Debug, PartialEq)]
+enum Pending {
+    Command(Command),
+    Close,
+}
+
+/// A message in the status bar.
+#[derive(Clone, Debug)]
+pub struct Status {
+    /// Text.
+    pub text: String,
+    /// An error (red) or information.
+    pub error: bool,
+}
+
+/// Results of the last valid design.
+pub struct Results {
+    /// The design they belong to.
+    pub design: Design,
+    /// Its analysis.
+    pub analysis: Analysis,
+}
+
+/// Timings shown in the status bar.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Timings {
+    /// Last recompute (ms).
+    pub recompute_ms: f64,
+    /// CPU time of the previous frame, layout + tessellation (ms), from eframe.
+    pub frame_ms: Option<f64>,
+}
+
+/// The application.
+pub struct DesignerApp {
+    /// The design being edited.
+    pub design: Design,
+    history: History,
+    saved: Option<Design>,
+    /// Its file.
+    pub path: Option<PathBuf>,
+    /// Persisted settings.
+    pub settings: Settings,
+    reference: Arc<SpeedReference>,
+    /// The reference could not be loaded (the previous one stays).
+    pub reference_error: Option<String>,
+    /// Last valid results.
+    pub results: Option<Results>,
+    /// Validation errors of the current design.
+    pub errors: Option<ValidationErrors>,
+    compute: Recompute,
+    requested: Option<Design>,
+    /// Pinned designs.
+    pub pins: Vec<Pin>,
+    /// The small-base sweep.
+    pub sweep: SweepState,
+    cursor_pct: f64,
+    zoom: Option<ZoomRequest>,
+    zoomed: bool,
+    /// Status bar message.
+    pub status: Option<Status>,
+    /// An error to show until dismissed (e.g. a file that failed to open).
+    pub error_banner: Option<String>,
+    pending: Option<Pending>,
+    allow_close: bool,
+    last_title: String,
+    /// Timings.
+    pub timings: Timings,
+    /// How long a frame waits for a recompute before showing the old result greyed.
+    pub compute_budget: Duration,
+    wake: Arc<dyn Fn() + Send + Sync>,
+}
+
+impl DesignerApp {
+    /// The app as eframe starts it: the last session if one was saved, else the default.
+    #[must_use]
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let settings: Settings = cc
+            .storage
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+            .unwrap_or_default();
+        Self::with_settings(&cc.egui_ctx, settings)
+    }
+
+    /// The app on the default design with default settings (tests, screenshots).
+    #[must_use]
+    pub fn fresh(ctx: &egui::Context) -> Self {
+        Self::with_settings(ctx, Settings::default())
+    }
+
+    /// The app restored from `settings`.
+    #[must_use]
+    pub fn with_settings(ctx: &egui::Context, settings: Settings) -> Self {
+        let ctx = ctx.clone();
+        let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(move || ctx.request_repaint());
+        let w = wake.clone();
+        let restored = settings
+            .design_toml
+            .as_deref()
+            .and_then(|t| Design::from_toml_str(t).ok());
+        let design = restored.clone().unwrap_or_default();
+        let saved = if settings.unsaved { None } else { Some(design.clone()) };
+        let mut app = Self {
+            history: History::new(design.clone()),
+            design,
+            saved,
+            path: if restored.is_some() { settings.path.clone() } else { None },
+            reference: Arc::new(csv::default_reference()),
+            reference_error: None,
+            results: None,
+            errors: None,
+            compute: Recompute::new(move || w()),
+            requested: None,
+            pins: Vec::new(),
+            sweep: SweepState::default(),
+            cursor_pct: 20.0,
+            zoom: None,
+            zoomed: false,
+            status: None,
+            error_banner: None,
+            pending: None,
+            allow_close: false,
+            last_title: String::new(),
+            timings: Timings::default(),
+            compute_budget: Duration::from_millis(6),
+            wake,
+            settings,
+        };
+        let choice = app.settings.reference.clone();
+        if let Err(e) = app.set_reference(&choice) {
+            app.reference_error = Some(e);
+            app.settings.reference = ReferenceChoice::Shipped;
+        }
+        app
+    }
+
+    /// The mixability reference in use.
+    #[must_use]
+    pub fn reference(&self) -> &SpeedReference {
+        &self.reference
+    }
+
+    /// True when the design differs from the file (or was never saved).
+    #[must_use]
+    pub fn unsaved(&self) -> bool {
+        self.saved.as_ref() != Some(&self.design)
+    }
+
+    /// True when the shown results are not those of the current design.
+    #[must_use]
+    pub fn stale(&self) -> bool {
+        self.results.as_ref().is_none_or(|r| r.design != self.design)
+    }
+
+    /// Window title: design name, unsaved mark.
+    #[must_use]
+    pub fn title(&self) -> String {
+        format!(
+            "{}{} — Servo valve designer",
+            self.design.name,
+            if self.unsaved() { " *" } else { "" }
+        )
+    }
+
+    // ----- commands -------------------------------------------------------------------
+
+    /// Applies a command (asking first when it would discard unsaved edits).
+    pub fn apply(&mut self, ui: &Ui, command: Command) {
+        let discards = matches!(
+            command,
+            Command::New | Command::OpenDialog | Command::OpenPath(_) | Command::LoadPreset(_)
+        );
+        if discards && self.unsaved() {
+            self.pending = Some(Pending::Command(command));
+            return;
+        }
+        self.apply_now(ui, command);
+    }
+
+    fn apply_now(&mut self, ui: &Ui, command: Command) {
+        match command {
+            Command::New => self.replace_design(Design::default(), None, "new design"),
+            Command::OpenDialog => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .set_title("Open design")
+                    .add_filter("Design (TOML)", &["toml"])
+                    .pick_file()
+                {
+                    self.open_path(&path);
+                }
+            }
+            Command::OpenPath(path) => self.open_path(&path),
+            Command::LoadPreset(name) => match presets::load(&name) {
+                Ok(d) => self.replace_design(d, None, &format!("preset {name}")),
+                Err(e) => self.fail(e.to_string()),
+            },
+            Command::Save => match self.path.clone() {
+                Some(path) => self.save_to(&path),
+                None => self.apply_now(ui, Command::SaveAs),
+            },
+            Command::SaveAs => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .set_title("Save design")
+                    .add_filter("Design (TOML)", &["toml"])
+                    .set_file_name(format!("{}.toml", file_stem(&self.design.name)))
+                    .save_file()
+                {
+                    self.save_to(&with_extension(path, "toml"));
+                }
+            }
+            Command::ExportCsv => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .set_title("Export curves")
+                    .add_filter("CSV", &["csv"])
+                    .set_file_name(format!("{}-curves.csv", file_stem(&self.design.name)))
+                    .save_file()
+                {
+                    self.export_csv(&with_extension(path, "csv"));
+                }
+            }
+            Command::Undo => {
+                if let Some(d) = self.history.undo(&self.design) {
+                    self.design = d;
+                    self.info("undo");
+                }
+            }
+            Command::Redo => {
+                if let Some(d) = self.history.redo(&self.design) {
+                    self.design = d;
+                    self.info("redo");
+                }
+            }
+            Command::SetReference(choice) => {
+                if let Err(e) = self.set_reference(&choice) {
+                    self.fail(e);
+                }
+            }
+            Command::PickReferenceDesign => {
+                if let Some(path) = rfd::FileDialog::new().add_filter("Design (TOML)", &["toml"]).pick_file() {
+                    self.apply_now(ui, Command::SetReference(ReferenceChoice::DesignFile(path)));
+                }
+            }
+            Command::PickReferenceCsv => {
+                if let Some(path) = rfd::FileDialog::new().add_filter("CSV", &["csv"]).pick_file() {
+                    self.apply_now(ui, Command::SetReference(ReferenceChoice::MeasuredCsv(path)));
+                }
+            }
+            Command::Pin => self.pin(),
+            Command::StartSweep => self.start_sweep(),
+            Command::CancelSweep => self.sweep.cancel("cancelled"),
+            Command::Quit => ui.send_viewport_cmd(egui::ViewportCommand::Close),
+        }
+    }
+
+    fn info(&mut self, text: impl Into<String>) {
+        self.status = Some(Status { text: text.into(), error: false });
+    }
+
+    fn fail(&mut self, text: impl Into<String>) {
+        let text = text.into();
+        self.status = Some(Status { text: text.clone(), error: true });
+        self.error_banner = Some(text);
+    }
+
+    fn replace_design(&mut self, design: Design, path: Option<PathBuf>, what: &str) {
+        self.history = History::new(design.clone());
+        self.saved = Some(design.clone());
+        self.design = design;
+        self.path = path;
+        self.error_banner = None;
+        self.info(format!("loaded {what}"));
+    }
+
+    /// Replaces the design (no unsaved-changes question: the caller decides), e.g. for
+    /// screenshots and tests.
+    pub fn load_design(&mut self, design: Design, what: &str) {
+        self.replace_design(design, None, what);
+    }
+
+    /// Switches the central view.
+    pub fn set_tab(&mut self, tab: Tab) {
+        self.settings.tab = tab;
+    }
+
+    /// Starts the small-base sweep (as the Run sweep button does).
+    pub fn run_sweep(&mut self) {
+        self.start_sweep();
+    }
+
+    /// Opens a design file; on failure says why and leaves the open design untouched.
+    pub fn open_path(&mut self, path: &Path) {
+        let loaded = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot open {}: {e}", path.display()))
+            .and_then(|text| {
+                Design::from_toml_str(&text)
+                    .map_err(|e| format!("cannot open {}: {e}", path.display()))
+            });
+        match loaded {
+            Ok(d) => {
+                self.remember(path);
+                self.replace_design(d, Some(path.to_path_buf()), &path.display().to_string());
+            }
+            Err(e) => self.fail(e),
+        }
+    }
+
+    /// Saves the design atomically to `path`.
+    pub fn save_to(&mut self, path: &Path) {
+        match write_atomic(path, self.design.to_toml_string().as_bytes()) {
+            Ok(()) => {
+                self.saved = Some(self.design.clone());
+                self.path = Some(path.to_path_buf());
+                self.remember(path);
+                self.info(format!("saved {}", path.display()));
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    /// Writes the current curves as CSV (the `curves` command's columns).
+    pub fn export_csv(&mut self, path: &Path) {
+        let Some(results) = &self.results else {
+            self.fail("no valid result to export");
+            return;
+        };
+        let written = csv::curves_to_csv(&results.analysis.curves)
+            .map_err(|e| e.to_string())
+            .and_then(|text| write_atomic(path, text.as_bytes()).map_err(|e| e.to_string()));
+        match written {
+            Ok(()) => self.info(format!("exported {}", path.display())),
+            Err(e) => self.fail(e),
+        }
+    }
+
+    fn remember(&mut self, path: &Path) {
+        let recent = &mut self.settings.recent;
+        recent.retain(|p| p != path);
+        recent.insert(0, path.to_path_buf());
+        recent.truncate(MAX_RECENT);
+    }
+
+    /// Switches the reference; on failure the previous one stays.
+    ///
+    /// # Errors
+    /// Why the reference could not be loaded.
+    pub fn set_reference(&mut self, choice: &ReferenceChoice) -> Result<(), String> {
+        let options = AnalysisOptions::default();
+        let from_design = |d: &Design, kind| -> Result<SpeedReference, String> {
+            let servo = d.to_servo().map_err(|e| e.to_string())?;
+            let curves = crate::analysis::curves::static_curves(&servo, options.points)
+                .map_err(|e| e.to_string())?;
+            Ok(SpeedReference::from_curves(d.name.clone(), kind, &curves))
+        };
+        let reference = match choice {
+            ReferenceChoice::Shipped => csv::default_reference(),
+            ReferenceChoice::Preset(name) => {
+                let d = presets::load(name).map_err(|e| e.to_string())?;
+                from_design(&d, ReferenceKind::Design)?
+            }
+            ReferenceChoice::DesignFile(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| format!("cannot read reference {}: {e}", path.display()))?;
+                let d = Design::from_toml_str(&text)
+                    .map_err(|e| format!("invalid reference design {}: {e}", path.display()))?;
+                from_design(&d, ReferenceKind::Design)?
+            }
+            ReferenceChoice::MeasuredCsv(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| format!("cannot read reference {}: {e}", path.display()))?;
+                let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+                csv::read_speed_reference(&text, &name, ReferenceKind::Measured)
+                    .map_err(|e| format!("invalid reference CSV {}: {e}", path.display()))?
+            }
+        };
+        self.reference = Arc::new(reference);
+        self.settings.reference = choice.clone();
+        self.reference_error = None;
+        // The mixability changes: recompute.
+        self.requested = None;
+        Ok(())
+    }
+
+    fn pin(&mut self) {
+        let Some(results) = &self.results else { return };
+        let k = self.pins.len();
+        self.pins.push(Pin {
+            name: format!("{} #{}", results.design.name, k + 1),
+            visible: true,
+            color: palette::PINS[k % palette::PINS.len()],
+            design: results.design.clone(),
+            curves: results.analysis.curves.clone(),
+        });
+        self.info("pinned the current design");
+    }
+
+    fn start_sweep(&mut self) {
+        if self.errors.is_some() {
+            self.fail("fix the invalid values before sweeping");
+            return;
+        }
+        let wake = self.wake.clone();
+        let tolerance = crate::units::mm_s_to_m_s(AnalysisOptions::default().spec.mixability_max_mm_s);
+        self.sweep.start(&self.design, self.reference.clone(), self.settings.sweep, tolerance, move || wake());
+    }
+
+    // ----- recompute ------------------------------------------------------------------
+
+    /// Validates the design and, when it changed, asks the worker for new results and
+    /// waits for them up to the frame budget.
+    pub fn refresh(&mut self) {
+        if let Some(done) = self.compute.poll(Duration::ZERO) {
+            self.accept(done);
+        }
+        if self.requested.as_ref() == Some(&self.design) {
+            return;
+        }
+        self.requested = Some(self.design.clone());
+        match self.design.to_servo() {
+            Ok(servo) => {
+                self.errors = None;
+                let oil = self.design.fluid.temperature_c.or_else(|| {
+                    self.design
+                        .fluid
+                        .viscosity_cst
+                        .and_then(crate::model::fluid::temperature_for_viscosity_c)
+                });
+                self.compute.submit(Job {
+                    id: 0,
+                    servo,
+                    oil_temperature_c: oil,
+                    reference: self.reference.clone(),
+                    options: AnalysisOptions::default(),
+                });
+                if let Some(done) = self.compute.poll(self.compute_budget) {
+                    self.accept(done);
+                }
+            }
+            Err(e) => self.errors = Some(e),
+        }
+    }
+
+    fn accept(&mut self, done: super::compute::Done) {
+        self.timings.recompute_ms = done.elapsed.as_secs_f64() * 1e3;
+        match done.result {
+            Ok(analysis) => {
+                if let Some(design) = self.requested.clone().filter(|_| self.compute.pending.is_none()) {
+                    self.results = Some(Results { design, analysis });
+                } else if let Some(r) = &mut self.results {
+                    // An older request: keep it only as "last valid" of some design.
+                    r.analysis = analysis;
+                }
+            }
+            Err(e) => self.fail(format!("analysis failed: {e}")),
+        }
+    }
+
+    // ----- frame ----------------------------------------------------------------------
+
+    fn shortcuts(ui: &Ui, commands: &mut Vec<Command>) {
+        ui.input_mut(|i| {
+            // Redo first: Ctrl+Shift+Z also matches Ctrl+Z when shift is ignored.
+            if i.consume_shortcut(&REDO) {
+                commands.push(Command::Redo);
+            }
+            if i.consume_shortcut(&UNDO) {
+                commands.push(Command::Undo);
+            }
+            if i.consume_shortcut(&SAVE) {
+                commands.push(Command::Save);
+            }
+            if i.consume_shortcut(&OPEN) {
+                commands.push(Command::OpenDialog);
+            }
+        });
+    }
+
+    fn menu_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New (default design)").clicked() {
+                    commands.push(Command::New);
+                }
+                if ui.add(egui::Button::new("Open…").shortcut_text(ui.ctx().format_shortcut(&OPEN))).clicked() {
+                    commands.push(Command::OpenDialog);
+                }
+                ui.menu_button("Open recent", |ui| {
+                    if self.settings.recent.is_empty() {
+                        ui.weak("no recent files");
+                    }
+                    for path in &self.settings.recent {
+                        if ui.button(path.display().to_string()).clicked() {
+                            commands.push(Command::OpenPath(path.clone()));
+                        }
+                    }
+                });
+                ui.menu_button("Presets", |ui| {
+                    for p in presets::PRESETS {
+                        if ui.button(p.name).clicked() {
+                            commands.push(Command::LoadPreset(p.name.to_string()));
+                        }
+                    }
+                });
+                ui.separator();
+                if ui.add(egui::Button::new("Save").shortcut_text(ui.ctx().format_shortcut(&SAVE))).clicked() {
+                    commands.push(Command::Save);
+                }
+                if ui.button("Save as…").clicked() {
+                    commands.push(Command::SaveAs);
+                }
+                if ui.button("Export curves as CSV…").clicked() {
+                    commands.push(Command::ExportCsv);
+                }
+                ui.separator();
+                if ui.button("Quit").clicked() {
+                    commands.push(Command::Quit);
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                if ui.add_enabled(self.history.can_undo(&self.design), egui::Button::new("Undo").shortcut_text(ui.ctx().format_shortcut(&UNDO))).clicked() {
+                    commands.push(Command::Undo);
+                }
+                if ui.add_enabled(self.history.can_redo(), egui::Button::new("Redo").shortcut_text(ui.ctx().format_shortcut(&REDO))).clicked() {
+                    commands.push(Command::Redo);
+                }
+            });
+            ui.menu_button("Reference", |ui| {
+                if ui.button("Existing servo (shipped, model stand-in)").clicked() {
+                    commands.push(Command::SetReference(ReferenceChoice::Shipped));
+                }
+                ui.menu_button("Preset", |ui| {
+                    for p in presets::PRESETS {
+                        if ui.button(p.name).clicked() {
+                            commands.push(Command::SetReference(ReferenceChoice::Preset(p.name.to_string())));
+                        }
+                    }
+                });
+                if ui.button("Design file…").clicked() {
+                    commands.push(Command::PickReferenceDesign);
+                }
+                if ui.button("Measured CSV (opening_pct, speed_mm_s)…").clicked() {
+                    commands.push(Command::PickReferenceCsv);
+                }
+            });
+            ui.separator();
+            if ui.button("Pin design").on_hover_text("Keep the current curves as a ghost overlay").clicked() {
+                commands.push(Command::Pin);
+            }
+            let zoom_text = if self.zoomed { "Full stroke" } else { "Zoom ±5 % around null" };
+            if ui.button(zoom_text).clicked() {
+                self.zoomed = !self.zoomed;
+                self.zoom = Some(if self.zoomed { ZoomRequest::Null } else { ZoomRequest::Full });
+            }
+        });
+    }
+
+    fn status_ui(&self, ui: &mut Ui) {
+        ui.horizontal(|ui| {
+            let file = self.path.as_ref().map_or_else(|| "not saved to a file".to_string(), |p| p.display().to_string());
+            ui.label(format!("{file}{}", if self.unsaved() { " · unsaved changes" } else { "" }));
+            if let Some(s) = &self.status {
+                ui.separator();
+                ui.label(RichText::new(&s.text).color(if s.error { ERROR } else { ui.visuals().text_color() }));
+            }
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                if let Some(ms) = self.timings.frame_ms {
+                    ui.weak(format!("frame {ms:.1} ms"));
+                }
+                ui.weak(format!("recompute {:.2} ms", self.timings.recompute_ms));
+                if let Some(r) = &self.results {
+                    let s = r.analysis.curves.stats;
+                    ui.weak(format!("{} solves, {} bracketed", s.solves, s.bracketed));
+                }
+            });
+        });
+    }
+
+    fn right_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        egui::ScrollArea::vertical().id_salt("right").show(ui, |ui| {
+            ui.heading("Specification");
+            match &self.results {
+                Some(r) => {
+                    ui.scope(|ui| {
+                        if self.stale() {
+                            ui.multiply_opacity(0.45);
+                        }
+                        spec_panel::spec_ui(ui, &r.analysis.spec);
+                    });
+                }
+                None => {
+                    ui.weak("no valid result yet");
+                }
+            }
+            ui.separator();
+            ui.heading("Reference");
+            let r = &self.reference;
+            ui.label(RichText::new(&r.name).strong());
+            match r.kind {
+                ReferenceKind::ModelStandIn => {
+                    ui.label(RichText::new("MODEL STAND-IN — computed, not measured").color(WARNING).strong());
+                }
+                ReferenceKind::Measured => {
+                    ui.label(RichText::new("measured curve").color(color(palette::PASS)));
+                }
+                ReferenceKind::Design => {
+                    ui.label("computed from a design by this model");
+                }
+            }
+            if let Some(e) = &self.reference_error {
+                ui.label(RichText::new(e).color(ERROR));
+            }
+            ui.horizontal_wrapped(|ui| {
+                if ui.small_button("shipped").clicked() {
+                    commands.push(Command::SetReference(ReferenceChoice::Shipped));
+                }
+                if ui.small_button("design file…").clicked() {
+                    commands.push(Command::PickReferenceDesign);
+                }
+                if ui.small_button("measured CSV…").clicked() {
+                    commands.push(Command::PickReferenceCsv);
+                }
+            });
+            ui.separator();
+            ui.heading("Pinned designs");
+            if self.pins.is_empty() {
+                ui.weak("none: Pin design keeps the current curves as a ghost overlay");
+            }
+            let mut remove = None;
+            for (k, pin) in self.pins.iter_mut().enumerate() {
+                ui.horizontal(|ui| {
+                    ui.colored_label(color(pin.color), "——");
+                    ui.checkbox(&mut pin.visible, "").on_hover_text("show");
+                    ui.add(egui::TextEdit::singleline(&mut pin.name).desired_width(150.0).hint_text("pin name"));
+                    if ui.small_button("x").on_hover_text("remove this pin").clicked() {
+                        remove = Some(k);
+                    }
+                });
+            }
+            if let Some(k) = remove {
+                self.pins.remove(k);
+            }
+        });
+    }
+
+    fn central_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        if let Some(e) = self.error_banner.clone() {
+            egui::Frame::new().fill(ERROR.gamma_multiply(0.25)).inner_margin(6.0).show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    ui.label(RichText::new(format!("Error: {e}")).color(ERROR));
+                    if ui.small_button("dismiss").clicked() {
+                        self.error_banner = None;
+                    }
+                });
+            });
+        }
+        ui.horizontal(|ui| {
+            for (tab, name) in Tab::ALL {
+                ui.selectable_value(&mut self.settings.tab, tab, name);
+            }
+        });
+        ui.separator();
+        let Some(results) = &self.results else {
+            ui.weak("no valid result yet");
+            return;
+        };
+        let stale = self.stale();
+        let spec = AnalysisOptions::default().spec;
+        let visible_pins: Vec<Pin> = self.pins.clone();
+        let inputs = PlotInputs {
+            analysis: &results.analysis,
+            x_max_mm: results.design.stroke.x_max_mm,
+            reference: &self.reference,
+            design_name: &results.design.name,
+            pins: &visible_pins,
+            spec: &spec,
+            bodies: spec.bodies,
+            cursor_pct: self.cursor_pct,
+            zoom: self.zoom.take(),
+        };
+        if stale {
+            ui.label(RichText::new("showing the last valid result (greyed): the current design is invalid or still computing").color(WARNING));
+        }
+        let mut hovered = None;
+        let tab = self.settings.tab;
+        let mut sweep_commands = Vec::new();
+        ui.scope(|ui| {
+            if stale {
+                ui.multiply_opacity(0.45);
+            }
+            let h = ui.available_height();
+            let full = (h - 10.0).max(200.0);
+            match tab {
+                Tab::Overview => {
+                    let row = ((h - 24.0) / 2.0).max(160.0);
+                    ui.columns(2, |cols| {
+                        hovered = hovered.or(plots::speed_gain_ui(&mut cols[0], &inputs, row));
+                        plots::load_speed_ui(&mut cols[1], &inputs, row);
+                    });
+                    ui.columns(3, |cols| {
+                        hovered = hovered.or(plots::flow_gain_ui(&mut cols[0], &inputs, row));
+                        hovered = hovered.or(plots::pressure_gain_ui(&mut cols[1], &inputs, row));
+                        hovered = hovered.or(plots::leakage_ui(&mut cols[2], &inputs, row));
+                    });
+                }
+                Tab::SpeedGain => hovered = plots::speed_gain_ui(ui, &inputs, full),
+                Tab::FlowGain => hovered = plots::flow_gain_ui(ui, &inputs, full),
+                Tab::PressureGain => hovered = plots::pressure_gain_ui(ui, &inputs, full),
+                Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
+                Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
+                Tab::Sweep => sweep_commands = self.sweep_ui(ui, &inputs, h),
+            }
+        });
+        commands.extend(sweep_commands);
+        if let Some(x) = hovered {
+            self.cursor_pct = x.clamp(-100.0, 100.0);
+        }
+    }
+
+    fn sweep_ui(&self, ui: &mut Ui, inputs: &PlotInputs<'_>, height: f32) -> Vec<Command> {
+        let mut commands = Vec::new();
+        let spec = self.settings.sweep;
+        ui.horizontal(|ui| {
+            ui.label(format!(
+                "small base a from {:.2} to {:.2} mm in {} steps, S_max kept at {:.3} mm²",
+                spec.from_mm,
+                spec.to_mm,
+                spec.steps,
+                self.design.full_open_area_mm2()
+            ));
+            if self.sweep.running.is_some() {
+                if ui.button("Cancel sweep").clicked() {
+                    commands.push(Command::CancelSweep);
+                }
+            } else if ui.button("Run sweep").clicked() {
+                commands.push(Command::StartSweep);
+            }
+        });
+        if let Some((done, total)) = self.sweep.progress() {
+            #[allow(clippy::cast_possible_truncation)]
+            let fraction = (done as f64 / total.max(1) as f64) as f32;
+            ui.add(egui::ProgressBar::new(fraction).text(format!("sweep {done}/{total}")));
+        }
+        if let Some(m) = &self.sweep.message {
+            ui.label(RichText::new(m).color(WARNING));
+        }
+        match &self.sweep.last {
+            Some((design, result)) => {
+                if *design != self.design {
+                    ui.label(RichText::new("sweep of an earlier design — run again for the current one").color(WARNING));
+                }
+                if let Some(best) = result.best.map(|k| &result.points[k]) {
+                    ui.label(RichText::new(format!(
+                        "best a = {:.3} mm (b = {:.3} mm): worst |Δv| = {:.2} mm/s at {:.1} %, no-load speeds {:.1} / {:.1} mm/s",
+                        best.small_base_mm,
+                        best.large_base_mm,
+                        crate::units::m_s_to_mm_s(best.max_abs_dv_m_s),
+                        best.at_opening_pct,
+                        crate::units::m_s_to_mm_s(best.no_load_speed_extension_m_s),
+                        crate::units::m_s_to_mm_s(best.no_load_speed_retraction_m_s),
+                    )).strong());
+                }
+                let h = ((height - 80.0) * 0.6).max(160.0);
+                plots::sweep_family_ui(ui, result, inputs.reference, inputs.x_max_mm, h);
+                plots::sweep_summary_ui(ui, result, inputs.spec, ((height - 80.0) * 0.4 - 10.0).max(120.0));
+            }
+            None => {
+                ui.weak("no sweep yet: Run sweep computes the speed-gain family on a worker thread");
+            }
+        }
+        commands
+    }
+
+    fn confirm_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        let Some(pending) = self.pending.clone() else { return };
+        let mut answer = None;
+        let modal = egui::Modal::new(egui::Id::unique("unsaved-changes")).show(ui.ctx(), |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!("Discard the unsaved changes to “{}”?", self.design.name));
+            ui.horizontal(|ui| {
+                if ui.button("Save").clicked() {
+                    answer = Some("save");
+                }
+                if ui.button("Discard").clicked() {
+                    answer = Some("discard");
+                }
+                if ui.button("Cancel").clicked() {
+                    answer = Some("cancel");
+                }
+            });
+        });
+        if modal.should_close() && answer.is_none() {
+            answer = Some("cancel");
+        }
+        match answer {
+            Some("save") => {
+                self.pending = None;
+                commands.push(Command::Save);
+                if let Pending::Command(c) = pending {
+                    // Runs after the save; if the save is cancelled the design stays unsaved
+                    // and the command asks again.
+                    commands.push(c);
+                }
+            }
+            Some("discard") => {
+                self.pending = None;
+                self.saved = Some(self.design.clone());
+                match pending {
+                    Pending::Command(c) => commands.push(c),
+                    Pending::Close => {
+                        self.allow_close = true;
+                        ui.send_viewport_cmd(egui::ViewportCommand::Close);
+                    }
+                }
+            }
+            Some(_) => self.pending = None,
+            None => {}
+        }
+    }
+
+    /// One frame of the whole window.
+    pub fn frame_ui(&mut self, ui: &mut Ui, frame_cpu_s: Option<f32>) {
+        self.timings.frame_ms = frame_cpu_s.map(|s| f64::from(s) * 1e3);
+        let mut commands = Vec::new();
+        Self::shortcuts(ui, &mut commands);
+        egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, &mut commands));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        let figures = self.results.as_ref().map(|r| r.analysis.figures.clone());
+        let errors = self.errors.clone();
+        let cursor = self.cursor_pct;
+        egui::Panel::left("design").resizable(true).default_size(360.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().id_salt("design-scroll").show(ui, |ui| {
+                ui.heading("Design");
+                let inputs = PanelInputs {
+                    errors: errors.as_ref(),
+                    figures: figures.as_ref(),
+                    cursor_pct: cursor,
+                };
+                self.settings.panel.ui(ui, &mut self.design, &inputs);
+            });
+        });
+        // Edits of this frame are computed before anything reads results.
+        self.refresh();
+        self.sweep.update(&self.design);
+        egui::Panel::right("spec").resizable(true).default_size(380.0).show(ui, |ui| self.right_ui(ui, &mut commands));
+        egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
+        self.confirm_ui(ui, &mut commands);
+
+        for c in commands {
+            self.apply(ui, c);
+        }
+        // A slider drag is one edit: commit when no button is held.
+        if !ui.input(|i| i.pointer.any_down()) {
+            self.history.commit(&self.design);
+        }
+        if self.compute.pending.is_some() || self.sweep.running.is_some() {
+            ui.request_repaint_after(Duration::from_millis(30));
+        }
+        // Title and the close guard.
+        let title = self.title();
+        if title != self.last_title {
+            ui.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.last_title = title;
+        }
+        if ui.input(|i| i.viewport().close_requested()) && self.unsaved() && !self.allow_close {
+            ui.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.pending = Some(Pending::Close);
+        }
+    }
+
+    /// The settings to persist now.
+    #[must_use]
+    pub fn persisted(&self) -> Settings {
+        let mut s = self.settings.clone();
+        s.design_toml = Some(self.design.to_toml_string());
+        s.path.clone_from(&self.path);
+        s.unsaved = self.unsaved();
+        s
+    }
+}
+
+impl eframe::App for DesignerApp {
+    fn ui(&mut self, ui: &mut Ui, frame: &mut eframe::Frame) {
+        let cpu = frame.info().cpu_usage;
+        self.frame_ui(ui, cpu);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+    }
+}
+
+fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' })
+        .collect();
+    if s.is_empty() { "design".to_string() } else { s }
+}
+
+fn with_extension(path: PathBuf, ext: &str) -> PathBuf {
+    if path.extension().is_some() { path } else { path.with_extension(ext) }
+}

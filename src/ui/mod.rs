@@ -1,0 +1,42 @@
+//! The designer's window (egui/eframe): design panel, plots, spec checklist. It only
+//! reads analysis results; the recompute runs on a worker thread.
+
+mod app;
+mod compute;
+mod design_panel;
+mod drawings;
+mod history;
+mod plots;
+pub mod screenshot;
+mod spec_panel;
+mod sweep;
+mod widgets;
+
+pub use app::{Command, DesignerApp, ReferenceChoice, Results, Settings, Status, Tab, Timings};
+pub use design_panel::DesignPanel;
+pub use plots::Pin;
+
+/// Default window size (logical points).
+pub const WINDOW_SIZE: [f32; 2] = [1600.0, 1000.0];
+
+/// Opens the window on the last session (or the default design).
+///
+/// # Errors
+/// When eframe cannot create the window or its wgpu renderer.
+pub fn run_native() -> anyhow::Result<()> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size(WINDOW_SIZE)
+            .with_min_inner_size([900.0, 600.0])
+            .with_title("Servo valve designer")
+            .with_app_id("valve-designer"),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "valve-designer",
+        options,
+        Box::new(|cc| Ok(Box::new(DesignerApp::new(cc)))),
+    )?;
+    Ok(())
+}

@@ -1,0 +1,76 @@
+//! Small shared widgets: a parameter slider with unit and its error line, colours.
+
+use egui::{Color32, RichText, SliderClamping, Ui};
+
+use crate::design::ValidationErrors;
+use crate::design::ranges::Range;
+use crate::palette::Rgb;
+
+/// egui colour of a palette entry.
+#[must_use]
+pub fn color(rgb: Rgb) -> Color32 {
+    Color32::from_rgb(rgb[0], rgb[1], rgb[2])
+}
+
+/// Colour of error text.
+pub const ERROR: Color32 = Color32::from_rgb(235, 90, 80);
+/// Colour of warnings (e.g. the model stand-in reference).
+pub const WARNING: Color32 = Color32::from_rgb(235, 170, 60);
+
+/// A slider over `range` with the range's unit, accepting typed values (also outside the
+/// range, so that the validation error can say what is allowed). Shows the error of `key`
+/// below it. Returns true when the value changed.
+pub fn param(
+    ui: &mut Ui,
+    label: &str,
+    value: &mut f64,
+    range: &Range,
+    key: &str,
+    errors: Option<&ValidationErrors>,
+    hover: &str,
+) -> bool {
+    let suffix = if range.unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {}", range.unit)
+    };
+    let changed = ui
+        .add(
+            egui::Slider::new(value, range.min..=range.max)
+                .text(label)
+                .suffix(suffix)
+                .clamping(SliderClamping::Never)
+                .max_decimals(4),
+        )
+        .on_hover_text(format!("{hover}\n{key}, allowed {}", range.describe()))
+        .changed();
+    error_line(ui, key, errors);
+    changed
+}
+
+/// Integer slider variant of [`param`].
+pub fn param_u32(
+    ui: &mut Ui,
+    label: &str,
+    value: &mut u32,
+    range: &Range,
+    key: &str,
+    errors: Option<&ValidationErrors>,
+    hover: &str,
+) -> bool {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let (lo, hi) = (range.min as u32, range.max as u32);
+    let changed = ui
+        .add(egui::Slider::new(value, lo..=hi).text(label).integer())
+        .on_hover_text(format!("{hover}\n{key}, allowed {}", range.describe()))
+        .changed();
+    error_line(ui, key, errors);
+    changed
+}
+
+/// The validation error of `key` (or of its array elements), in red, if any.
+pub fn error_line(ui: &mut Ui, key: &str, errors: Option<&ValidationErrors>) {
+    if let Some(e) = errors.and_then(|e| e.for_key(key)) {
+        ui.label(RichText::new(format!("invalid: {e}")).color(ERROR).small());
+    }
+}
