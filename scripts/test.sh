@@ -5,8 +5,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# System packages the tests need: none for the model, CLI and report tests.
-packages=()
+# System packages the tests need: Mesa's CPU Vulkan driver (lavapipe) for the wgpu
+# off-screen rendering of the UI snapshot tests; EGL/GL Mesa as wgpu's fallback adapter.
+packages=(mesa-vulkan-drivers libegl1 libegl-mesa0 libgl1-mesa-dri)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -6,6 +6,6 @@ pub mod analysis;
 pub mod design;
 pub mod export;
 pub mod model;
-pub mod units;
 pub mod palette;
 pub mod ui;
+pub mod units;

@@ -129,7 +129,12 @@ impl From<ViewArg> for Tab {
 fn parse_size(text: &str) -> Result<[f32; 2], String> {
     let err = || format!("--size = {text}: expected WxH with each in 320…8192, e.g. 1600x1000");
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(err)?;
-    let parse = |v: &str| v.trim().parse::<u32>().ok().filter(|v| (320..=8192).contains(v));
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|v| (320..=8192).contains(v))
+    };
     match (parse(w), parse(h)) {
         #[allow(clippy::cast_precision_loss)]
         (Some(w), Some(h)) => Ok([w as f32, h as f32]),

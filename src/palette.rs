@@ -43,7 +43,11 @@ pub const PINS: [Rgb; 6] = [
 /// A colour along a blue→red ramp for member `k` of `n` (sweep families).
 #[must_use]
 pub fn ramp(k: usize, n: usize) -> Rgb {
-    let t = if n > 1 { k as f64 / (n - 1) as f64 } else { 0.5 };
+    let t = if n > 1 {
+        k as f64 / (n - 1) as f64
+    } else {
+        0.5
+    };
     let lerp = |a: f64, b: f64| {
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let v = (a + (b - a) * t).round().clamp(0.0, 255.0) as u8;

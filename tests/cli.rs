@@ -286,5 +286,8 @@ fn help_lists_the_commands() {
 
 #[test]
 fn screenshot_size_is_checked() {
-    assert_input_error(&run(&["screenshot", "--out", "/tmp/x.png", "--size", "10x10"]), "--size = 10x10");
+    assert_input_error(
+        &run(&["screenshot", "--out", "/tmp/x.png", "--size", "10x10"]),
+        "--size = 10x10",
+    );
 }

@@ -91,7 +91,10 @@ pub enum SweepError {
 ///
 /// # Errors
 /// The validation errors when that `a` makes no geometry.
-pub fn with_small_base(design: &Design, small_base_mm: f64) -> Result<(Design, Servo), ValidationErrors> {
+pub fn with_small_base(
+    design: &Design,
+    small_base_mm: f64,
+) -> Result<(Design, Servo), ValidationErrors> {
     let mut d = design.clone();
     let area = d.full_open_area_mm2();
     d.slot.small_base_mm = small_base_mm;
@@ -167,9 +170,16 @@ mod tests {
             points: 401,
         };
         let mut calls = Vec::new();
-        let r = small_base_sweep(&design, &reference, &spec, 0.01, &AtomicBool::new(false), |d, t| {
-            calls.push((d, t));
-        })
+        let r = small_base_sweep(
+            &design,
+            &reference,
+            &spec,
+            0.01,
+            &AtomicBool::new(false),
+            |d, t| {
+                calls.push((d, t));
+            },
+        )
         .unwrap();
         assert_eq!(calls.last(), Some(&(5, 5)));
         assert_eq!(r.points.len(), 5);
@@ -192,11 +202,30 @@ mod tests {
             steps: 3,
             points: 41,
         };
-        let r = small_base_sweep(&design, &reference, &spec, 0.01, &AtomicBool::new(false), |_, _| {}).unwrap();
+        let r = small_base_sweep(
+            &design,
+            &reference,
+            &spec,
+            0.01,
+            &AtomicBool::new(false),
+            |_, _| {},
+        )
+        .unwrap();
         assert_eq!(r.points.len(), 1);
         assert_eq!(r.skipped.len(), 2);
-        assert!(r.skipped[0].1.contains("slot.full_open_area_mm2"), "{:?}", r.skipped);
-        let cancelled = small_base_sweep(&design, &reference, &spec, 0.01, &AtomicBool::new(true), |_, _| {});
+        assert!(
+            r.skipped[0].1.contains("slot.full_open_area_mm2"),
+            "{:?}",
+            r.skipped
+        );
+        let cancelled = small_base_sweep(
+            &design,
+            &reference,
+            &spec,
+            0.01,
+            &AtomicBool::new(true),
+            |_, _| {},
+        );
         assert!(matches!(cancelled, Err(SweepError::Cancelled)));
     }
 }

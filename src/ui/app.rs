@@ -204,6 +204,8 @@ pub struct DesignerApp {
     pub timings: Timings,
     /// How long a frame waits for a recompute before showing the old result greyed.
     pub compute_budget: Duration,
+    /// Show timings in the status bar (off for reproducible snapshots).
+    pub show_timings: bool,
     wake: Arc<dyn Fn() + Send + Sync>,
 }
 
@@ -235,12 +237,20 @@ impl DesignerApp {
             .as_deref()
             .and_then(|t| Design::from_toml_str(t).ok());
         let design = restored.clone().unwrap_or_default();
-        let saved = if settings.unsaved { None } else { Some(design.clone()) };
+        let saved = if settings.unsaved {
+            None
+        } else {
+            Some(design.clone())
+        };
         let mut app = Self {
             history: History::new(design.clone()),
             design,
             saved,
-            path: if restored.is_some() { settings.path.clone() } else { None },
+            path: if restored.is_some() {
+                settings.path.clone()
+            } else {
+                None
+            },
             reference: Arc::new(csv::default_reference()),
             reference_error: None,
             results: None,
@@ -259,6 +269,7 @@ impl DesignerApp {
             last_title: String::new(),
             timings: Timings::default(),
             compute_budget: Duration::from_millis(6),
+            show_timings: true,
             wake,
             settings,
         };
@@ -285,7 +296,9 @@ impl DesignerApp {
     /// True when the shown results are not those of the current design.
     #[must_use]
     pub fn stale(&self) -> bool {
-        self.results.as_ref().is_none_or(|r| r.design != self.design)
+        self.results
+            .as_ref()
+            .is_none_or(|r| r.design != self.design)
     }
 
     /// Window title: design name, unsaved mark.
@@ -372,13 +385,22 @@ impl DesignerApp {
                 }
             }
             Command::PickReferenceDesign => {
-                if let Some(path) = rfd::FileDialog::new().add_filter("Design (TOML)", &["toml"]).pick_file() {
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter("Design (TOML)", &["toml"])
+                    .pick_file()
+                {
                     self.apply_now(ui, Command::SetReference(ReferenceChoice::DesignFile(path)));
                 }
             }
             Command::PickReferenceCsv => {
-                if let Some(path) = rfd::FileDialog::new().add_filter("CSV", &["csv"]).pick_file() {
-                    self.apply_now(ui, Command::SetReference(ReferenceChoice::MeasuredCsv(path)));
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter("CSV", &["csv"])
+                    .pick_file()
+                {
+                    self.apply_now(
+                        ui,
+                        Command::SetReference(ReferenceChoice::MeasuredCsv(path)),
+                    );
                 }
             }
             Command::Pin => self.pin(),
@@ -389,12 +411,18 @@ impl DesignerApp {
     }
 
     fn info(&mut self, text: impl Into<String>) {
-        self.status = Some(Status { text: text.into(), error: false });
+        self.status = Some(Status {
+            text: text.into(),
+            error: false,
+        });
     }
 
     fn fail(&mut self, text: impl Into<String>) {
         let text = text.into();
-        self.status = Some(Status { text: text.clone(), error: true });
+        self.status = Some(Status {
+            text: text.clone(),
+            error: true,
+        });
         self.error_banner = Some(text);
     }
 
@@ -503,7 +531,10 @@ impl DesignerApp {
             ReferenceChoice::MeasuredCsv(path) => {
                 let text = std::fs::read_to_string(path)
                     .map_err(|e| format!("cannot read reference {}: {e}", path.display()))?;
-                let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+                let name = path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into_owned(),
+                );
                 csv::read_speed_reference(&text, &name, ReferenceKind::Measured)
                     .map_err(|e| format!("invalid reference CSV {}: {e}", path.display()))?
             }
@@ -535,8 +566,15 @@ impl DesignerApp {
             return;
         }
         let wake = self.wake.clone();
-        let tolerance = crate::units::mm_s_to_m_s(AnalysisOptions::default().spec.mixability_max_mm_s);
-        self.sweep.start(&self.design, self.reference.clone(), self.settings.sweep, tolerance, move || wake());
+        let tolerance =
+            crate::units::mm_s_to_m_s(AnalysisOptions::default().spec.mixability_max_mm_s);
+        self.sweep.start(
+            &self.design,
+            self.reference.clone(),
+            self.settings.sweep,
+            tolerance,
+            move || wake(),
+        );
     }
 
     // ----- recompute ------------------------------------------------------------------
@@ -579,7 +617,11 @@ impl DesignerApp {
         self.timings.recompute_ms = done.elapsed.as_secs_f64() * 1e3;
         match done.result {
             Ok(analysis) => {
-                if let Some(design) = self.requested.clone().filter(|_| self.compute.pending.is_none()) {
+                if let Some(design) = self
+                    .requested
+                    .clone()
+                    .filter(|_| self.compute.pending.is_none())
+                {
                     self.results = Some(Results { design, analysis });
                 } else if let Some(r) = &mut self.results {
                     // An older request: keep it only as "last valid" of some design.
@@ -616,7 +658,10 @@ impl DesignerApp {
                 if ui.button("New (default design)").clicked() {
                     commands.push(Command::New);
                 }
-                if ui.add(egui::Button::new("Open…").shortcut_text(ui.ctx().format_shortcut(&OPEN))).clicked() {
+                if ui
+                    .add(egui::Button::new("Open…").shortcut_text(ui.ctx().format_shortcut(&OPEN)))
+                    .clicked()
+                {
                     commands.push(Command::OpenDialog);
                 }
                 ui.menu_button("Open recent", |ui| {
@@ -637,7 +682,10 @@ impl DesignerApp {
                     }
                 });
                 ui.separator();
-                if ui.add(egui::Button::new("Save").shortcut_text(ui.ctx().format_shortcut(&SAVE))).clicked() {
+                if ui
+                    .add(egui::Button::new("Save").shortcut_text(ui.ctx().format_shortcut(&SAVE)))
+                    .clicked()
+                {
                     commands.push(Command::Save);
                 }
                 if ui.button("Save as…").clicked() {
@@ -652,52 +700,101 @@ impl DesignerApp {
                 }
             });
             ui.menu_button("Edit", |ui| {
-                if ui.add_enabled(self.history.can_undo(&self.design), egui::Button::new("Undo").shortcut_text(ui.ctx().format_shortcut(&UNDO))).clicked() {
+                if ui
+                    .add_enabled(
+                        self.history.can_undo(&self.design),
+                        egui::Button::new("Undo").shortcut_text(ui.ctx().format_shortcut(&UNDO)),
+                    )
+                    .clicked()
+                {
                     commands.push(Command::Undo);
                 }
-                if ui.add_enabled(self.history.can_redo(), egui::Button::new("Redo").shortcut_text(ui.ctx().format_shortcut(&REDO))).clicked() {
+                if ui
+                    .add_enabled(
+                        self.history.can_redo(),
+                        egui::Button::new("Redo").shortcut_text(ui.ctx().format_shortcut(&REDO)),
+                    )
+                    .clicked()
+                {
                     commands.push(Command::Redo);
                 }
             });
             ui.menu_button("Reference", |ui| {
-                if ui.button("Existing servo (shipped, model stand-in)").clicked() {
+                if ui
+                    .button("Existing servo (shipped, model stand-in)")
+                    .clicked()
+                {
                     commands.push(Command::SetReference(ReferenceChoice::Shipped));
                 }
                 ui.menu_button("Preset", |ui| {
                     for p in presets::PRESETS {
                         if ui.button(p.name).clicked() {
-                            commands.push(Command::SetReference(ReferenceChoice::Preset(p.name.to_string())));
+                            commands.push(Command::SetReference(ReferenceChoice::Preset(
+                                p.name.to_string(),
+                            )));
                         }
                     }
                 });
                 if ui.button("Design file…").clicked() {
                     commands.push(Command::PickReferenceDesign);
                 }
-                if ui.button("Measured CSV (opening_pct, speed_mm_s)…").clicked() {
+                if ui
+                    .button("Measured CSV (opening_pct, speed_mm_s)…")
+                    .clicked()
+                {
                     commands.push(Command::PickReferenceCsv);
                 }
             });
             ui.separator();
-            if ui.button("Pin design").on_hover_text("Keep the current curves as a ghost overlay").clicked() {
+            if ui
+                .button("Pin design")
+                .on_hover_text("Keep the current curves as a ghost overlay")
+                .clicked()
+            {
                 commands.push(Command::Pin);
             }
-            let zoom_text = if self.zoomed { "Full stroke" } else { "Zoom ±5 % around null" };
+            let zoom_text = if self.zoomed {
+                "Full stroke"
+            } else {
+                "Zoom ±5 % around null"
+            };
             if ui.button(zoom_text).clicked() {
                 self.zoomed = !self.zoomed;
-                self.zoom = Some(if self.zoomed { ZoomRequest::Null } else { ZoomRequest::Full });
+                self.zoom = Some(if self.zoomed {
+                    ZoomRequest::Null
+                } else {
+                    ZoomRequest::Full
+                });
             }
         });
     }
 
     fn status_ui(&self, ui: &mut Ui) {
         ui.horizontal(|ui| {
-            let file = self.path.as_ref().map_or_else(|| "not saved to a file".to_string(), |p| p.display().to_string());
-            ui.label(format!("{file}{}", if self.unsaved() { " · unsaved changes" } else { "" }));
+            let file = self.path.as_ref().map_or_else(
+                || "not saved to a file".to_string(),
+                |p| p.display().to_string(),
+            );
+            ui.label(format!(
+                "{file}{}",
+                if self.unsaved() {
+                    " · unsaved changes"
+                } else {
+                    ""
+                }
+            ));
             if let Some(s) = &self.status {
                 ui.separator();
-                ui.label(RichText::new(&s.text).color(if s.error { ERROR } else { ui.visuals().text_color() }));
+                ui.label(RichText::new(&s.text).color(if s.error {
+                    ERROR
+                } else {
+                    ui.visuals().text_color()
+                }));
             }
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                if !self.show_timings {
+                    return;
+                }
                 if let Some(ms) = self.timings.frame_ms {
                     ui.weak(format!("frame {ms:.1} ms"));
                 }
@@ -711,82 +808,99 @@ impl DesignerApp {
     }
 
     fn right_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
-        egui::ScrollArea::vertical().id_salt("right").show(ui, |ui| {
-            ui.heading("Specification");
-            match &self.results {
-                Some(r) => {
-                    ui.scope(|ui| {
-                        if self.stale() {
-                            ui.multiply_opacity(0.45);
-                        }
-                        spec_panel::spec_ui(ui, &r.analysis.spec);
-                    });
+        egui::ScrollArea::vertical()
+            .id_salt("right")
+            .show(ui, |ui| {
+                ui.heading("Specification");
+                match &self.results {
+                    Some(r) => {
+                        ui.scope(|ui| {
+                            if self.stale() {
+                                ui.multiply_opacity(0.45);
+                            }
+                            spec_panel::spec_ui(ui, &r.analysis.spec);
+                        });
+                    }
+                    None => {
+                        ui.weak("no valid result yet");
+                    }
                 }
-                None => {
-                    ui.weak("no valid result yet");
+                ui.separator();
+                ui.heading("Reference");
+                let r = &self.reference;
+                ui.label(RichText::new(&r.name).strong());
+                match r.kind {
+                    ReferenceKind::ModelStandIn => {
+                        ui.label(
+                            RichText::new("MODEL STAND-IN — computed, not measured")
+                                .color(WARNING)
+                                .strong(),
+                        );
+                    }
+                    ReferenceKind::Measured => {
+                        ui.label(RichText::new("measured curve").color(color(palette::PASS)));
+                    }
+                    ReferenceKind::Design => {
+                        ui.label("computed from a design by this model");
+                    }
                 }
-            }
-            ui.separator();
-            ui.heading("Reference");
-            let r = &self.reference;
-            ui.label(RichText::new(&r.name).strong());
-            match r.kind {
-                ReferenceKind::ModelStandIn => {
-                    ui.label(RichText::new("MODEL STAND-IN — computed, not measured").color(WARNING).strong());
+                if let Some(e) = &self.reference_error {
+                    ui.label(RichText::new(e).color(ERROR));
                 }
-                ReferenceKind::Measured => {
-                    ui.label(RichText::new("measured curve").color(color(palette::PASS)));
-                }
-                ReferenceKind::Design => {
-                    ui.label("computed from a design by this model");
-                }
-            }
-            if let Some(e) = &self.reference_error {
-                ui.label(RichText::new(e).color(ERROR));
-            }
-            ui.horizontal_wrapped(|ui| {
-                if ui.small_button("shipped").clicked() {
-                    commands.push(Command::SetReference(ReferenceChoice::Shipped));
-                }
-                if ui.small_button("design file…").clicked() {
-                    commands.push(Command::PickReferenceDesign);
-                }
-                if ui.small_button("measured CSV…").clicked() {
-                    commands.push(Command::PickReferenceCsv);
-                }
-            });
-            ui.separator();
-            ui.heading("Pinned designs");
-            if self.pins.is_empty() {
-                ui.weak("none: Pin design keeps the current curves as a ghost overlay");
-            }
-            let mut remove = None;
-            for (k, pin) in self.pins.iter_mut().enumerate() {
-                ui.horizontal(|ui| {
-                    ui.colored_label(color(pin.color), "——");
-                    ui.checkbox(&mut pin.visible, "").on_hover_text("show");
-                    ui.add(egui::TextEdit::singleline(&mut pin.name).desired_width(150.0).hint_text("pin name"));
-                    if ui.small_button("x").on_hover_text("remove this pin").clicked() {
-                        remove = Some(k);
+                ui.horizontal_wrapped(|ui| {
+                    if ui.small_button("shipped").clicked() {
+                        commands.push(Command::SetReference(ReferenceChoice::Shipped));
+                    }
+                    if ui.small_button("design file…").clicked() {
+                        commands.push(Command::PickReferenceDesign);
+                    }
+                    if ui.small_button("measured CSV…").clicked() {
+                        commands.push(Command::PickReferenceCsv);
                     }
                 });
-            }
-            if let Some(k) = remove {
-                self.pins.remove(k);
-            }
-        });
+                ui.separator();
+                ui.heading("Pinned designs");
+                if self.pins.is_empty() {
+                    ui.weak("none: Pin design keeps the current curves as a ghost overlay");
+                }
+                let mut remove = None;
+                for (k, pin) in self.pins.iter_mut().enumerate() {
+                    ui.horizontal(|ui| {
+                        ui.colored_label(color(pin.color), "——");
+                        ui.checkbox(&mut pin.visible, "").on_hover_text("show");
+                        ui.add(
+                            egui::TextEdit::singleline(&mut pin.name)
+                                .desired_width(150.0)
+                                .hint_text("pin name"),
+                        );
+                        if ui
+                            .small_button("x")
+                            .on_hover_text("remove this pin")
+                            .clicked()
+                        {
+                            remove = Some(k);
+                        }
+                    });
+                }
+                if let Some(k) = remove {
+                    self.pins.remove(k);
+                }
+            });
     }
 
     fn central_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
         if let Some(e) = self.error_banner.clone() {
-            egui::Frame::new().fill(ERROR.gamma_multiply(0.25)).inner_margin(6.0).show(ui, |ui| {
-                ui.horizontal(|ui| {
-                    ui.label(RichText::new(format!("Error: {e}")).color(ERROR));
-                    if ui.small_button("dismiss").clicked() {
-                        self.error_banner = None;
-                    }
+            egui::Frame::new()
+                .fill(ERROR.gamma_multiply(0.25))
+                .inner_margin(6.0)
+                .show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        ui.label(RichText::new(format!("Error: {e}")).color(ERROR));
+                        if ui.small_button("dismiss").clicked() {
+                            self.error_banner = None;
+                        }
+                    });
                 });
-            });
         }
         ui.horizontal(|ui| {
             for (tab, name) in Tab::ALL {
@@ -842,7 +956,16 @@ impl DesignerApp {
                 Tab::PressureGain => hovered = plots::pressure_gain_ui(ui, &inputs, full),
                 Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
                 Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
-                Tab::Sweep => sweep_commands = self.sweep_ui(ui, &inputs, h),
+                Tab::Sweep => {
+                    sweep_commands = sweep_view(
+                        ui,
+                        &mut self.settings.sweep,
+                        &self.sweep,
+                        &self.design,
+                        &inputs,
+                        h,
+                    );
+                }
             }
         });
         commands.extend(sweep_commands);
@@ -851,66 +974,17 @@ impl DesignerApp {
         }
     }
 
-    fn sweep_ui(&self, ui: &mut Ui, inputs: &PlotInputs<'_>, height: f32) -> Vec<Command> {
-        let mut commands = Vec::new();
-        let spec = self.settings.sweep;
-        ui.horizontal(|ui| {
-            ui.label(format!(
-                "small base a from {:.2} to {:.2} mm in {} steps, S_max kept at {:.3} mm²",
-                spec.from_mm,
-                spec.to_mm,
-                spec.steps,
-                self.design.full_open_area_mm2()
-            ));
-            if self.sweep.running.is_some() {
-                if ui.button("Cancel sweep").clicked() {
-                    commands.push(Command::CancelSweep);
-                }
-            } else if ui.button("Run sweep").clicked() {
-                commands.push(Command::StartSweep);
-            }
-        });
-        if let Some((done, total)) = self.sweep.progress() {
-            #[allow(clippy::cast_possible_truncation)]
-            let fraction = (done as f64 / total.max(1) as f64) as f32;
-            ui.add(egui::ProgressBar::new(fraction).text(format!("sweep {done}/{total}")));
-        }
-        if let Some(m) = &self.sweep.message {
-            ui.label(RichText::new(m).color(WARNING));
-        }
-        match &self.sweep.last {
-            Some((design, result)) => {
-                if *design != self.design {
-                    ui.label(RichText::new("sweep of an earlier design — run again for the current one").color(WARNING));
-                }
-                if let Some(best) = result.best.map(|k| &result.points[k]) {
-                    ui.label(RichText::new(format!(
-                        "best a = {:.3} mm (b = {:.3} mm): worst |Δv| = {:.2} mm/s at {:.1} %, no-load speeds {:.1} / {:.1} mm/s",
-                        best.small_base_mm,
-                        best.large_base_mm,
-                        crate::units::m_s_to_mm_s(best.max_abs_dv_m_s),
-                        best.at_opening_pct,
-                        crate::units::m_s_to_mm_s(best.no_load_speed_extension_m_s),
-                        crate::units::m_s_to_mm_s(best.no_load_speed_retraction_m_s),
-                    )).strong());
-                }
-                let h = ((height - 80.0) * 0.6).max(160.0);
-                plots::sweep_family_ui(ui, result, inputs.reference, inputs.x_max_mm, h);
-                plots::sweep_summary_ui(ui, result, inputs.spec, ((height - 80.0) * 0.4 - 10.0).max(120.0));
-            }
-            None => {
-                ui.weak("no sweep yet: Run sweep computes the speed-gain family on a worker thread");
-            }
-        }
-        commands
-    }
-
     fn confirm_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
-        let Some(pending) = self.pending.clone() else { return };
+        let Some(pending) = self.pending.clone() else {
+            return;
+        };
         let mut answer = None;
         let modal = egui::Modal::new(egui::Id::unique("unsaved-changes")).show(ui.ctx(), |ui| {
             ui.heading("Unsaved changes");
-            ui.label(format!("Discard the unsaved changes to “{}”?", self.design.name));
+            ui.label(format!(
+                "Discard the unsaved changes to “{}”?",
+                self.design.name
+            ));
             ui.horizontal(|ui| {
                 if ui.button("Save").clicked() {
                     answer = Some("save");
@@ -962,21 +1036,29 @@ impl DesignerApp {
         let figures = self.results.as_ref().map(|r| r.analysis.figures.clone());
         let errors = self.errors.clone();
         let cursor = self.cursor_pct;
-        egui::Panel::left("design").resizable(true).default_size(360.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().id_salt("design-scroll").show(ui, |ui| {
-                ui.heading("Design");
-                let inputs = PanelInputs {
-                    errors: errors.as_ref(),
-                    figures: figures.as_ref(),
-                    cursor_pct: cursor,
-                };
-                self.settings.panel.ui(ui, &mut self.design, &inputs);
+        egui::Panel::left("design")
+            .resizable(true)
+            .default_size(360.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .id_salt("design-scroll")
+                    .show(ui, |ui| {
+                        ui.heading("Design");
+                        let inputs = PanelInputs {
+                            errors: errors.as_ref(),
+                            figures: figures.as_ref(),
+                            cursor_pct: cursor,
+                        };
+                        self.settings.panel.ui(ui, &mut self.design, &inputs);
+                    });
             });
-        });
         // Edits of this frame are computed before anything reads results.
         self.refresh();
         self.sweep.update(&self.design);
-        egui::Panel::right("spec").resizable(true).default_size(380.0).show(ui, |ui| self.right_ui(ui, &mut commands));
+        egui::Panel::right("spec")
+            .resizable(true)
+            .default_size(380.0)
+            .show(ui, |ui| self.right_ui(ui, &mut commands));
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
         self.confirm_ui(ui, &mut commands);
 
@@ -1024,14 +1106,118 @@ impl eframe::App for DesignerApp {
     }
 }
 
+/// The sweep view: range, run/cancel, progress, the family and the summary plots.
+fn sweep_view(
+    ui: &mut Ui,
+    spec: &mut SweepSpec,
+    sweep: &SweepState,
+    design: &Design,
+    inputs: &PlotInputs<'_>,
+    height: f32,
+) -> Vec<Command> {
+    let mut commands = Vec::new();
+    let idle = sweep.running.is_none();
+    ui.horizontal(|ui| {
+        ui.add_enabled_ui(idle, |ui| {
+            let l = ui.label("small base a from");
+            ui.add(
+                egui::DragValue::new(&mut spec.from_mm)
+                    .range(0.1..=3.0)
+                    .speed(0.01)
+                    .suffix(" mm")
+                    .max_decimals(3),
+            )
+            .labelled_by(l.id);
+            let l = ui.label("to");
+            ui.add(
+                egui::DragValue::new(&mut spec.to_mm)
+                    .range(0.1..=3.0)
+                    .speed(0.01)
+                    .suffix(" mm")
+                    .max_decimals(3),
+            )
+            .labelled_by(l.id);
+            let l = ui.label("steps");
+            ui.add(egui::DragValue::new(&mut spec.steps).range(2..=101))
+                .labelled_by(l.id);
+        });
+        ui.label(format!(
+            "S_max kept at {:.3} mm²",
+            design.full_open_area_mm2()
+        ));
+        if idle {
+            if ui.button("Run sweep").clicked() {
+                commands.push(Command::StartSweep);
+            }
+        } else if ui.button("Cancel sweep").clicked() {
+            commands.push(Command::CancelSweep);
+        }
+    });
+    if let Some((done, total)) = sweep.progress() {
+        #[allow(clippy::cast_possible_truncation)]
+        let fraction = (done as f64 / total.max(1) as f64) as f32;
+        ui.add(egui::ProgressBar::new(fraction).text(format!("sweep {done}/{total}")));
+    }
+    if let Some(m) = &sweep.message {
+        ui.label(RichText::new(m).color(WARNING));
+    }
+    match &sweep.last {
+        Some((swept, result)) => {
+            if swept != design {
+                ui.label(
+                    RichText::new("sweep of an earlier design — run again for the current one")
+                        .color(WARNING),
+                );
+            }
+            if let Some(best) = result.best.map(|k| &result.points[k]) {
+                ui.label(RichText::new(format!(
+                    "best a = {:.3} mm (b = {:.3} mm): worst |Δv| = {:.2} mm/s at {:.1} %, no-load speeds {:.1} / {:.1} mm/s",
+                    best.small_base_mm,
+                    best.large_base_mm,
+                    crate::units::m_s_to_mm_s(best.max_abs_dv_m_s),
+                    best.at_opening_pct,
+                    crate::units::m_s_to_mm_s(best.no_load_speed_extension_m_s),
+                    crate::units::m_s_to_mm_s(best.no_load_speed_retraction_m_s),
+                )).strong());
+            }
+            let h = ((height - 80.0) * 0.6).max(160.0);
+            plots::sweep_family_ui(ui, result, inputs.reference, inputs.x_max_mm, h);
+            plots::sweep_summary_ui(
+                ui,
+                result,
+                inputs.spec,
+                ((height - 80.0) * 0.4 - 10.0).max(120.0),
+            );
+        }
+        None => {
+            ui.weak("no sweep yet: Run sweep computes the speed-gain family on a worker thread");
+        }
+    }
+    commands
+}
+
 fn file_stem(name: &str) -> String {
     let s: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
-    if s.is_empty() { "design".to_string() } else { s }
+    if s.is_empty() {
+        "design".to_string()
+    } else {
+        s
+    }
 }
 
 fn with_extension(path: PathBuf, ext: &str) -> PathBuf {
-    if path.extension().is_some() { path } else { path.with_extension(ext) }
+    if path.extension().is_some() {
+        path
+    } else {
+        path.with_extension(ext)
+    }
 }

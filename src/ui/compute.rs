@@ -101,7 +101,8 @@ impl Recompute {
         let mut newest = None;
         loop {
             let result = if self.pending.is_some() {
-                self.done.recv_timeout(deadline.saturating_duration_since(Instant::now()))
+                self.done
+                    .recv_timeout(deadline.saturating_duration_since(Instant::now()))
             } else {
                 self.done.try_recv().map_err(|_| RecvTimeoutError::Timeout)
             };

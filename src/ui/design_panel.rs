@@ -32,59 +32,179 @@ impl DesignPanel {
     pub fn ui(&mut self, ui: &mut Ui, design: &mut Design, inputs: &PanelInputs<'_>) {
         let Self { lock_radii } = self;
         let errors = inputs.errors;
+        ui.spacing_mut().slider_width = 150.0;
         ui.horizontal(|ui| {
             let label = ui.label("Design name");
-            ui.text_edit_singleline(&mut design.name).labelled_by(label.id);
+            ui.text_edit_singleline(&mut design.name)
+                .labelled_by(label.id);
         });
         error_line(ui, "name", errors);
         if let Some(e) = errors {
             ui.label(
-                RichText::new(format!("{} invalid value(s): curves show the last valid design", e.0.len()))
-                    .color(ERROR),
+                RichText::new(format!(
+                    "{} invalid value(s): curves show the last valid design",
+                    e.0.len()
+                ))
+                .color(ERROR),
             );
         }
 
-        CollapsingHeader::new("Slot").default_open(true).show(ui, |ui| {
-            slot_ui(ui, design, errors, inputs.cursor_pct);
-        });
-        CollapsingHeader::new("Edges").default_open(true).show(ui, |ui| {
-            edges_ui(ui, design, errors, lock_radii, inputs.cursor_pct);
-        });
-        CollapsingHeader::new("Restriction").default_open(true).show(ui, |ui| {
-            ui.checkbox(&mut design.restriction.enabled, "restriction fitted")
-                .on_hover_text("Flow-limiting orifice upstream of the supply port (SPEC §5)");
-            ui.add_enabled_ui(design.restriction.enabled, |ui| {
-                param(ui, "diameter σ", &mut design.restriction.diameter_mm, &ranges::DIAMETER_MM, "restriction.diameter_mm", errors, "Restriction bore diameter");
+        CollapsingHeader::new("Slot")
+            .default_open(true)
+            .show(ui, |ui| {
+                slot_ui(ui, design, errors, inputs.cursor_pct);
             });
-            let pilot = inputs.figures.and_then(|f| f.pct_pilot);
-            ui.label(match pilot {
-                Some(p) => format!("%pilot (slot area = πσ²/4, E11): {p:.1} %"),
-                None => "%pilot: no restriction".to_string(),
+        CollapsingHeader::new("Edges")
+            .default_open(true)
+            .show(ui, |ui| {
+                edges_ui(ui, design, errors, lock_radii, inputs.cursor_pct);
             });
-            if let Some(q) = inputs.figures.and_then(|f| f.restriction_flow_m3_s) {
-                ui.label(format!("restriction alone at supply pressure: {:.3} L/min", crate::units::m3_s_to_l_min(q)));
-            }
-        });
-        CollapsingHeader::new("Fluid").default_open(false).show(ui, |ui| fluid_ui(ui, design, errors));
-        CollapsingHeader::new("Supply").default_open(false).show(ui, |ui| {
-            param(ui, "supply", &mut design.supply.supply_bar, &ranges::SUPPLY_BAR, "supply.supply_bar", errors, "Supply pressure upstream of the restriction (gauge)");
-            param(ui, "return", &mut design.supply.return_bar, &ranges::RETURN_BAR, "supply.return_bar", errors, "Return pressure (gauge)");
-        });
-        CollapsingHeader::new("Flow constants").default_open(false).show(ui, |ui| {
-            param(ui, "C_q", &mut design.flow.cq, &ranges::CQ, "flow.cq", errors, "Limit flow coefficient (turbulent)");
-            param(ui, "λ_t", &mut design.flow.lambda_t, &ranges::LAMBDA_T, "flow.lambda_t", errors, "Transition flow number (laminar-turbulent)");
-        });
-        CollapsingHeader::new("Stroke and lever").default_open(false).show(ui, |ui| {
-            param(ui, "x_max", &mut design.stroke.x_max_mm, &ranges::X_MAX_MM, "stroke.x_max_mm", errors, "Maximum spool opening");
-            param(ui, "lever ratio G", &mut design.stroke.lever_ratio, &ranges::LEVER_RATIO, "stroke.lever_ratio", errors, "Lever travel per spool travel");
-        });
-        CollapsingHeader::new("Jack (one body)").default_open(false).show(ui, |ui| {
-            param(ui, "S1 (extension)", &mut design.jack.s1_mm2, &ranges::S1_MM2, "jack.s1_mm2", errors, "Extension (large) chamber area");
-            param(ui, "S2 (retraction)", &mut design.jack.s2_mm2, &ranges::S2_MM2, "jack.s2_mm2", errors, "Retraction (small) chamber area");
-            param(ui, "friction, extension", &mut design.jack.friction_ext_n, &ranges::FRICTION_EXT_N, "jack.friction_ext_n", errors, "Seal friction opposing extension");
-            param(ui, "friction, retraction", &mut design.jack.friction_ret_n, &ranges::FRICTION_RET_N, "jack.friction_ret_n", errors, "Seal friction opposing retraction");
-            param(ui, "load", &mut design.jack.load_n, &ranges::LOAD_N, "jack.load_n", errors, "External load, positive opposes extension");
-        });
+        CollapsingHeader::new("Restriction")
+            .default_open(true)
+            .show(ui, |ui| {
+                ui.checkbox(&mut design.restriction.enabled, "restriction fitted")
+                    .on_hover_text("Flow-limiting orifice upstream of the supply port (SPEC §5)");
+                ui.add_enabled_ui(design.restriction.enabled, |ui| {
+                    param(
+                        ui,
+                        "diameter σ",
+                        &mut design.restriction.diameter_mm,
+                        &ranges::DIAMETER_MM,
+                        "restriction.diameter_mm",
+                        errors,
+                        "Restriction bore diameter",
+                    );
+                });
+                let pilot = inputs.figures.and_then(|f| f.pct_pilot);
+                ui.label(match pilot {
+                    Some(p) => format!("%pilot (slot area = πσ²/4, E11): {p:.1} %"),
+                    None => "%pilot: no restriction".to_string(),
+                });
+                if let Some(q) = inputs.figures.and_then(|f| f.restriction_flow_m3_s) {
+                    ui.label(format!(
+                        "restriction alone at supply pressure: {:.3} L/min",
+                        crate::units::m3_s_to_l_min(q)
+                    ));
+                }
+            });
+        CollapsingHeader::new("Fluid")
+            .default_open(false)
+            .show(ui, |ui| fluid_ui(ui, design, errors));
+        CollapsingHeader::new("Supply")
+            .default_open(false)
+            .show(ui, |ui| {
+                param(
+                    ui,
+                    "supply",
+                    &mut design.supply.supply_bar,
+                    &ranges::SUPPLY_BAR,
+                    "supply.supply_bar",
+                    errors,
+                    "Supply pressure upstream of the restriction (gauge)",
+                );
+                param(
+                    ui,
+                    "return",
+                    &mut design.supply.return_bar,
+                    &ranges::RETURN_BAR,
+                    "supply.return_bar",
+                    errors,
+                    "Return pressure (gauge)",
+                );
+            });
+        CollapsingHeader::new("Flow constants")
+            .default_open(false)
+            .show(ui, |ui| {
+                param(
+                    ui,
+                    "C_q",
+                    &mut design.flow.cq,
+                    &ranges::CQ,
+                    "flow.cq",
+                    errors,
+                    "Limit flow coefficient (turbulent)",
+                );
+                param(
+                    ui,
+                    "λ_t",
+                    &mut design.flow.lambda_t,
+                    &ranges::LAMBDA_T,
+                    "flow.lambda_t",
+                    errors,
+                    "Transition flow number (laminar-turbulent)",
+                );
+            });
+        CollapsingHeader::new("Stroke and lever")
+            .default_open(false)
+            .show(ui, |ui| {
+                param(
+                    ui,
+                    "x_max",
+                    &mut design.stroke.x_max_mm,
+                    &ranges::X_MAX_MM,
+                    "stroke.x_max_mm",
+                    errors,
+                    "Maximum spool opening",
+                );
+                param(
+                    ui,
+                    "lever ratio G",
+                    &mut design.stroke.lever_ratio,
+                    &ranges::LEVER_RATIO,
+                    "stroke.lever_ratio",
+                    errors,
+                    "Lever travel per spool travel",
+                );
+            });
+        CollapsingHeader::new("Jack (one body)")
+            .default_open(false)
+            .show(ui, |ui| {
+                param(
+                    ui,
+                    "S1 (extension)",
+                    &mut design.jack.s1_mm2,
+                    &ranges::S1_MM2,
+                    "jack.s1_mm2",
+                    errors,
+                    "Extension (large) chamber area",
+                );
+                param(
+                    ui,
+                    "S2 (retraction)",
+                    &mut design.jack.s2_mm2,
+                    &ranges::S2_MM2,
+                    "jack.s2_mm2",
+                    errors,
+                    "Retraction (small) chamber area",
+                );
+                param(
+                    ui,
+                    "friction, extension",
+                    &mut design.jack.friction_ext_n,
+                    &ranges::FRICTION_EXT_N,
+                    "jack.friction_ext_n",
+                    errors,
+                    "Seal friction opposing extension",
+                );
+                param(
+                    ui,
+                    "friction, retraction",
+                    &mut design.jack.friction_ret_n,
+                    &ranges::FRICTION_RET_N,
+                    "jack.friction_ret_n",
+                    errors,
+                    "Seal friction opposing retraction",
+                );
+                param(
+                    ui,
+                    "load",
+                    &mut design.jack.load_n,
+                    &ranges::LOAD_N,
+                    "jack.load_n",
+                    errors,
+                    "External load, positive opposes extension",
+                );
+            });
     }
 }
 
@@ -101,13 +221,37 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>, 
             design.slot.full_open_area_mm2 = Some(area);
         }
     });
-    param_u32(ui, "slots n", &mut design.slot.count, &ranges::SLOT_COUNT, "slot.count", errors, "Identical slots per edge");
+    param_u32(
+        ui,
+        "slots n",
+        &mut design.slot.count,
+        &ranges::SLOT_COUNT,
+        "slot.count",
+        errors,
+        "Identical slots per edge",
+    );
     if rectangular {
-        if param(ui, "slot width a", &mut design.slot.small_base_mm, &ranges::SMALL_BASE_MM, "slot.small_base_mm", errors, "Width of the rectangular slot") {
+        if param(
+            ui,
+            "slot width a",
+            &mut design.slot.small_base_mm,
+            &ranges::SMALL_BASE_MM,
+            "slot.small_base_mm",
+            errors,
+            "Width of the rectangular slot",
+        ) {
             design.slot.large_base_mm = Some(design.slot.small_base_mm);
         }
     } else {
-        param(ui, "small base a", &mut design.slot.small_base_mm, &ranges::SMALL_BASE_MM, "slot.small_base_mm", errors, "Slot width at the metering edge");
+        param(
+            ui,
+            "small base a",
+            &mut design.slot.small_base_mm,
+            &ranges::SMALL_BASE_MM,
+            "slot.small_base_mm",
+            errors,
+            "Slot width at the metering edge",
+        );
         let by_area = design.slot.full_open_area_mm2.is_some();
         ui.horizontal(|ui| {
             ui.label("give");
@@ -121,13 +265,37 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>, 
             }
         });
         if let Some(b) = design.slot.large_base_mm.as_mut() {
-            param(ui, "large base b", b, &ranges::LARGE_BASE_MM, "slot.large_base_mm", errors, "Slot width at full opening");
+            param(
+                ui,
+                "large base b",
+                b,
+                &ranges::LARGE_BASE_MM,
+                "slot.large_base_mm",
+                errors,
+                "Slot width at full opening",
+            );
         }
         if let Some(area) = design.slot.full_open_area_mm2.as_mut() {
-            param(ui, "S_max (all slots)", area, &ranges::FULL_OPEN_AREA_MM2, "slot.full_open_area_mm2", errors, "Total full-open area of all slots; b = 2·S_max/(n·h) − a (E2)");
+            param(
+                ui,
+                "S_max (all slots)",
+                area,
+                &ranges::FULL_OPEN_AREA_MM2,
+                "slot.full_open_area_mm2",
+                errors,
+                "Total full-open area of all slots; b = 2·S_max/(n·h) − a (E2)",
+            );
         }
     }
-    param(ui, "slot length h", &mut design.slot.length_mm, &ranges::LENGTH_MM, "slot.length_mm", errors, "Slot length along the stroke");
+    param(
+        ui,
+        "slot length h",
+        &mut design.slot.length_mm,
+        &ranges::LENGTH_MM,
+        "slot.length_mm",
+        errors,
+        "Slot length along the stroke",
+    );
     ui.label(format!(
         "b = {:.3} mm, S_max = {:.3} mm²",
         design.large_base_mm(),
@@ -136,36 +304,90 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>, 
     drawings::slot_ui(ui, design, cursor_pct);
 }
 
-fn edges_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>, lock_radii: &mut bool, cursor_pct: f64) {
+fn edges_ui(
+    ui: &mut Ui,
+    design: &mut Design,
+    errors: Option<&ValidationErrors>,
+    lock_radii: &mut bool,
+    cursor_pct: f64,
+) {
     let letters = ['a', 'b', 'c', 'd'];
-    let paths = ["chamber 1 to return", "supply to chamber 1", "supply to chamber 2", "chamber 2 to return"];
+    let paths = [
+        "chamber 1 to return",
+        "supply to chamber 1",
+        "supply to chamber 2",
+        "chamber 2 to return",
+    ];
     for (i, (letter, path)) in letters.iter().zip(paths).enumerate() {
         let key = format!("edges.overlap_um[{i}]");
-        param(ui, &format!("overlap {letter}"), &mut design.edges.overlap_um[i], &ranges::OVERLAP_UM, &key, errors, &format!("Effective overlap of edge {letter} ({path}); negative = underlap"));
+        param(
+            ui,
+            &format!("overlap {letter}"),
+            &mut design.edges.overlap_um[i],
+            &ranges::OVERLAP_UM,
+            &key,
+            errors,
+            &format!("Effective overlap of edge {letter} ({path}); negative = underlap"),
+        );
         let u = design.edges.overlap_um[i];
         let r = design.edges.radius_um[i];
-        ui.label(RichText::new(format!("   effective {u:.1} µm · apparent {:.1} µm (u + 2r, E10)", u + 2.0 * r)).small().weak());
+        ui.label(
+            RichText::new(format!(
+                "   effective {u:.1} µm · apparent {:.1} µm (u + 2r, E10)",
+                u + 2.0 * r
+            ))
+            .small()
+            .weak(),
+        );
     }
     ui.checkbox(lock_radii, "lock the four radii");
     if *lock_radii {
         let mut r = design.edges.radius_um[0];
-        if param(ui, "edge radius (all)", &mut r, &ranges::RADIUS_UM, "edges.radius_um", errors, "Rounded-edge radius of all four edges") {
+        if param(
+            ui,
+            "edge radius (all)",
+            &mut r,
+            &ranges::RADIUS_UM,
+            "edges.radius_um",
+            errors,
+            "Rounded-edge radius of all four edges",
+        ) {
             design.edges.radius_um = [r; 4];
         }
     } else {
         for (i, letter) in letters.iter().enumerate() {
             let key = format!("edges.radius_um[{i}]");
-            param(ui, &format!("radius {letter}"), &mut design.edges.radius_um[i], &ranges::RADIUS_UM, &key, errors, &format!("Rounded-edge radius of edge {letter}"));
+            param(
+                ui,
+                &format!("radius {letter}"),
+                &mut design.edges.radius_um[i],
+                &ranges::RADIUS_UM,
+                &key,
+                errors,
+                &format!("Rounded-edge radius of edge {letter}"),
+            );
         }
     }
-    param(ui, "diametral clearance", &mut design.edges.diametral_clearance_um, &ranges::CLEARANCE_UM, "edges.diametral_clearance_um", errors, "Spool/sleeve diametral clearance (radial = half)");
+    param(
+        ui,
+        "diametral clearance",
+        &mut design.edges.diametral_clearance_um,
+        &ranges::CLEARANCE_UM,
+        "edges.diametral_clearance_um",
+        errors,
+        "Spool/sleeve diametral clearance (radial = half)",
+    );
     drawings::spool_ui(ui, design, cursor_pct);
 }
 
 fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>) {
     let by_temperature = design.fluid.temperature_c.is_some();
     ui.horizontal(|ui| {
-        if ui.radio(by_temperature, "temperature (MIL-H-83282)").clicked() && !by_temperature {
+        if ui
+            .radio(by_temperature, "temperature (MIL-H-83282)")
+            .clicked()
+            && !by_temperature
+        {
             let t = design
                 .fluid
                 .viscosity_cst
@@ -184,15 +406,43 @@ fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>)
         }
     });
     if let Some(t) = design.fluid.temperature_c.as_mut() {
-        param(ui, "oil temperature", t, &ranges::TEMPERATURE_C, "fluid.temperature_c", errors, "Walther viscosity and linear density (SPEC §2)");
+        param(
+            ui,
+            "oil temperature",
+            t,
+            &ranges::TEMPERATURE_C,
+            "fluid.temperature_c",
+            errors,
+            "Walther viscosity and linear density (SPEC §2)",
+        );
         let t = *t;
-        ui.label(format!("ρ = {:.1} kg/m³, ν = {:.2} cSt", density_at(t), walther_viscosity_cst(t)));
+        ui.label(format!(
+            "ρ = {:.1} kg/m³, ν = {:.2} cSt",
+            density_at(t),
+            walther_viscosity_cst(t)
+        ));
     }
     if let Some(rho) = design.fluid.density_kg_m3.as_mut() {
-        param(ui, "density ρ", rho, &ranges::DENSITY, "fluid.density_kg_m3", errors, "Fluid density");
+        param(
+            ui,
+            "density ρ",
+            rho,
+            &ranges::DENSITY,
+            "fluid.density_kg_m3",
+            errors,
+            "Fluid density",
+        );
     }
     if let Some(nu) = design.fluid.viscosity_cst.as_mut() {
-        param(ui, "viscosity ν", nu, &ranges::VISCOSITY, "fluid.viscosity_cst", errors, "Kinematic viscosity");
+        param(
+            ui,
+            "viscosity ν",
+            nu,
+            &ranges::VISCOSITY,
+            "fluid.viscosity_cst",
+            errors,
+            "Kinematic viscosity",
+        );
     }
     error_line(ui, "fluid", errors);
 }

@@ -3,7 +3,7 @@
 
 use egui::{Align2, FontId, Rect, Sense, Shape, Stroke, Ui, pos2, vec2};
 
-use super::widgets::{color, ERROR};
+use super::widgets::{ERROR, color};
 use crate::design::Design;
 use crate::model::Edge;
 use crate::palette;
@@ -39,14 +39,33 @@ pub fn slot_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
         if g.opening_m > 0.0 && s_mm > 0.0 {
             let w_s = a + (b - a) * s_mm / h;
             let open = vec![to(0.0, a), to(s_mm, w_s), to(s_mm, -w_s), to(0.0, -a)];
-            painter.add(Shape::convex_polygon(open, color(palette::PASS).gamma_multiply(0.5), Stroke::NONE));
+            painter.add(Shape::convex_polygon(
+                open,
+                color(palette::PASS).gamma_multiply(0.5),
+                Stroke::NONE,
+            ));
         }
     }
-    painter.add(Shape::closed_line(outline, Stroke::new(1.5, ui.visuals().text_color())));
+    painter.add(Shape::closed_line(
+        outline,
+        Stroke::new(1.5, ui.visuals().text_color()),
+    ));
     let text = ui.visuals().text_color();
     let font = FontId::proportional(11.0);
-    painter.text(to(0.0, a) + vec2(-4.0, 0.0), Align2::RIGHT_CENTER, format!("a {a:.2}"), font.clone(), text);
-    painter.text(to(h, b) + vec2(4.0, 0.0), Align2::LEFT_CENTER, format!("b {b:.2}"), font.clone(), text);
+    painter.text(
+        to(0.0, a) + vec2(-4.0, 0.0),
+        Align2::RIGHT_CENTER,
+        format!("a {a:.2}"),
+        font.clone(),
+        text,
+    );
+    painter.text(
+        to(h, b) + vec2(4.0, 0.0),
+        Align2::LEFT_CENTER,
+        format!("b {b:.2}"),
+        font.clone(),
+        text,
+    );
     painter.text(
         pos2(rect.center().x, rect.bottom() + 10.0),
         Align2::CENTER_CENTER,
@@ -68,7 +87,11 @@ pub fn spool_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
     let x_um = cursor_pct / 100.0 * x_max_um;
     let u = design.edges.overlap_um;
     let rad = design.edges.radius_um;
-    let biggest = u.iter().map(|v| v.abs()).fold(x_um.abs(), f64::max).max(5.0);
+    let biggest = u
+        .iter()
+        .map(|v| v.abs())
+        .fold(x_um.abs(), f64::max)
+        .max(5.0);
     // Pixels per µm: the largest of overlaps and opening spans ~40 px.
     #[allow(clippy::cast_possible_truncation)]
     let k = (40.0 / biggest) as f32;
@@ -81,23 +104,63 @@ pub fn spool_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
     let c1 = r.left() + width * 0.28;
     let c2 = r.left() + width * 0.72;
     // Sleeve bore and ports.
-    let bore = Rect::from_min_max(pos2(r.left() + 4.0, sleeve_top), pos2(r.right() - 4.0, sleeve_bottom));
+    let bore = Rect::from_min_max(
+        pos2(r.left() + 4.0, sleeve_top),
+        pos2(r.right() - 4.0, sleeve_bottom),
+    );
     painter.rect_stroke(bore, 2.0, Stroke::new(1.0, weak), egui::StrokeKind::Inside);
     for (x, name) in [(c1, "C1"), (c2, "C2")] {
-        painter.rect_filled(Rect::from_min_max(pos2(x - port_w / 2.0, r.top() + 14.0), pos2(x + port_w / 2.0, sleeve_top)), 0.0, weak.gamma_multiply(0.3));
-        painter.text(pos2(x, r.top() + 6.0), Align2::CENTER_CENTER, name, font.clone(), text);
+        painter.rect_filled(
+            Rect::from_min_max(
+                pos2(x - port_w / 2.0, r.top() + 14.0),
+                pos2(x + port_w / 2.0, sleeve_top),
+            ),
+            0.0,
+            weak.gamma_multiply(0.3),
+        );
+        painter.text(
+            pos2(x, r.top() + 6.0),
+            Align2::CENTER_CENTER,
+            name,
+            font.clone(),
+            text,
+        );
     }
-    painter.text(pos2(r.left() + 14.0, r.top() + 6.0), Align2::LEFT_CENTER, "R", font.clone(), text);
-    painter.text(pos2(f32::midpoint(c1, c2), r.top() + 6.0), Align2::CENTER_CENTER, "P", font.clone(), text);
-    painter.text(pos2(r.right() - 14.0, r.top() + 6.0), Align2::RIGHT_CENTER, "R", font.clone(), text);
+    painter.text(
+        pos2(r.left() + 14.0, r.top() + 6.0),
+        Align2::LEFT_CENTER,
+        "R",
+        font.clone(),
+        text,
+    );
+    painter.text(
+        pos2(f32::midpoint(c1, c2), r.top() + 6.0),
+        Align2::CENTER_CENTER,
+        "P",
+        font.clone(),
+        text,
+    );
+    painter.text(
+        pos2(r.right() - 14.0, r.top() + 6.0),
+        Align2::RIGHT_CENTER,
+        "R",
+        font.clone(),
+        text,
+    );
     // Lands, shifted by −X.
     #[allow(clippy::cast_possible_truncation)]
     let shift = -(x_um as f32) * k;
     let land = |centre: f32, left_u: f64, right_u: f64| {
         #[allow(clippy::cast_possible_truncation)]
         Rect::from_min_max(
-            pos2(centre - port_w / 2.0 - (left_u as f32) * k + shift, sleeve_top + 3.0),
-            pos2(centre + port_w / 2.0 + (right_u as f32) * k + shift, sleeve_bottom - 3.0),
+            pos2(
+                centre - port_w / 2.0 - (left_u as f32) * k + shift,
+                sleeve_top + 3.0,
+            ),
+            pos2(
+                centre + port_w / 2.0 + (right_u as f32) * k + shift,
+                sleeve_bottom - 3.0,
+            ),
         )
     };
     let lands = [land(c1, u[0], u[1]), land(c2, u[2], u[3])];
@@ -115,16 +178,32 @@ pub fn spool_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
         let i = edge as usize;
         let opening = edge.sign() * x_um - u[i];
         let open = opening > 0.0;
-        let c = if open { color(palette::PASS) } else { color(palette::FAIL) };
+        let c = if open {
+            color(palette::PASS)
+        } else {
+            color(palette::FAIL)
+        };
         let y = sleeve_top + 1.5;
         painter.line_segment([pos2(land_x, y), pos2(port_x, y)], Stroke::new(4.0, c));
-        painter.line_segment([pos2(land_x, sleeve_top), pos2(land_x, sleeve_bottom)], Stroke::new(1.5, c));
+        painter.line_segment(
+            [pos2(land_x, sleeve_top), pos2(land_x, sleeve_bottom)],
+            Stroke::new(1.5, c),
+        );
         let label_x = f32::midpoint(land_x, port_x);
-        let row = if matches!(edge, Edge::A | Edge::C) { 0.0 } else { 12.0 };
+        let row = if matches!(edge, Edge::A | Edge::C) {
+            0.0
+        } else {
+            12.0
+        };
         painter.text(
             pos2(label_x, sleeve_bottom + 10.0 + row),
             Align2::CENTER_CENTER,
-            format!("{} {}{:.0}", edge.letter(), if open { "open " } else { "cov. " }, opening.abs()),
+            format!(
+                "{} {}{:.0}",
+                edge.letter(),
+                if open { "open " } else { "cov. " },
+                opening.abs()
+            ),
             font.clone(),
             c,
         );

@@ -8,11 +8,11 @@ use egui_plot::{
 };
 
 use super::widgets::color;
-use crate::analysis::{Analysis, CurveSet, SpecSheet, SpeedReference};
 use crate::analysis::sweep::SweepResult;
+use crate::analysis::{Analysis, CurveSet, SpecSheet, SpeedReference};
 use crate::design::Design;
 use crate::palette::{self, Rgb};
-use crate::units::{m3_s_to_l_min, m_s_to_mm_s, n_to_dan, pa_to_bar};
+use crate::units::{m_s_to_mm_s, m3_s_to_l_min, n_to_dan, pa_to_bar};
 
 /// A design pinned as a ghost overlay.
 #[derive(Clone, Debug)]
@@ -67,7 +67,13 @@ fn series(x: &[f64], y: impl Iterator<Item = f64>) -> PlotPoints<'static> {
     x.iter().copied().zip(y).map(|(a, b)| [a, b]).collect()
 }
 
-fn opening_plot(id: &'static str, y_label: &'static str, unit: &'static str, x_max_mm: f64, height: f32) -> Plot<'static> {
+fn opening_plot(
+    id: &'static str,
+    y_label: &'static str,
+    unit: &'static str,
+    x_max_mm: f64,
+    height: f32,
+) -> Plot<'static> {
     Plot::new(id)
         .height(height)
         .x_axis_label("spool opening X [% of x_max]")
@@ -77,10 +83,18 @@ fn opening_plot(id: &'static str, y_label: &'static str, unit: &'static str, x_m
         .allow_scroll(false)
         .label_formatter(move |pos: &HoverPosition<'_>| {
             let (name, p) = match pos {
-                HoverPosition::NearDataPoint { plot_name, position, .. } => (*plot_name, position),
+                HoverPosition::NearDataPoint {
+                    plot_name,
+                    position,
+                    ..
+                } => (*plot_name, position),
                 HoverPosition::Elsewhere { position } => ("", position),
             };
-            let head = if name.is_empty() { String::new() } else { format!("{name}\n") };
+            let head = if name.is_empty() {
+                String::new()
+            } else {
+                format!("{name}\n")
+            };
             Some(format!(
                 "{head}X = {:.2} % ({:.4} mm)\n{:.4} {unit}",
                 p.x,
@@ -105,10 +119,17 @@ fn null_window(x: &[f64], ys: &[&[f64]]) -> PlotBounds {
         (lo, hi) = (-1.0, 1.0);
     }
     let pad = ((hi - lo) * 0.08).max(1e-9);
-    PlotBounds::from_min_max([-NULL_HALF_WIDTH_PCT, lo - pad], [NULL_HALF_WIDTH_PCT, hi + pad])
+    PlotBounds::from_min_max(
+        [-NULL_HALF_WIDTH_PCT, lo - pad],
+        [NULL_HALF_WIDTH_PCT, hi + pad],
+    )
 }
 
-fn apply_zoom(plot_ui: &mut egui_plot::PlotUi<'_>, zoom: Option<ZoomRequest>, null: impl FnOnce() -> PlotBounds) {
+fn apply_zoom(
+    plot_ui: &mut egui_plot::PlotUi<'_>,
+    zoom: Option<ZoomRequest>,
+    null: impl FnOnce() -> PlotBounds,
+) {
     match zoom {
         Some(ZoomRequest::Null) => plot_ui.set_plot_bounds(null()),
         Some(ZoomRequest::Full) => plot_ui.set_auto_bounds(true),
@@ -125,17 +146,24 @@ fn hovered_x(plot_ui: &egui_plot::PlotUi<'_>) -> Option<f64> {
 }
 
 fn cursor_line(plot_ui: &mut egui_plot::PlotUi<'_>, cursor_pct: f64) {
-    plot_ui.vline(VLine::new("", cursor_pct).color(Color32::from_gray(120)).style(LineStyle::dotted_dense()));
+    plot_ui.vline(
+        VLine::new("", cursor_pct)
+            .color(Color32::from_gray(120))
+            .style(LineStyle::dotted_dense()),
+    );
 }
 
 fn pin_lines(plot_ui: &mut egui_plot::PlotUi<'_>, pins: &[Pin], y: impl Fn(&CurveSet) -> Vec<f64>) {
     for pin in pins.iter().filter(|p| p.visible) {
         let values = y(&pin.curves);
         plot_ui.line(
-            Line::new(format!("pin: {}", pin.name), series(&pin.curves.opening_pct, values.into_iter()))
-                .color(color(pin.color).gamma_multiply(0.7))
-                .width(1.0)
-                .style(LineStyle::dashed_loose()),
+            Line::new(
+                format!("pin: {}", pin.name),
+                series(&pin.curves.opening_pct, values.into_iter()),
+            )
+            .color(color(pin.color).gamma_multiply(0.7))
+            .width(1.0)
+            .style(LineStyle::dashed_loose()),
         );
     }
 }
@@ -144,15 +172,30 @@ fn pin_lines(plot_ui: &mut egui_plot::PlotUi<'_>, pins: &[Pin], y: impl Fn(&Curv
 pub fn flow_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64> {
     let c = &p.analysis.curves;
     let q: Vec<f64> = c.load_flow_m3_s.iter().map(|v| m3_s_to_l_min(*v)).collect();
-    opening_plot("flow_gain", "load flow Q_L [L/min]", "L/min", p.x_max_mm, height)
-        .show(ui, |plot_ui| {
-            apply_zoom(plot_ui, p.zoom, || null_window(&c.opening_pct, &[&q]));
-            pin_lines(plot_ui, p.pins, |s| s.load_flow_m3_s.iter().map(|v| m3_s_to_l_min(*v)).collect());
-            plot_ui.line(Line::new("flow gain (ports shorted)", series(&c.opening_pct, q.iter().copied())).color(color(palette::FLOW)).width(2.0));
-            cursor_line(plot_ui, p.cursor_pct);
-            hovered_x(plot_ui)
-        })
-        .inner
+    opening_plot(
+        "flow_gain",
+        "load flow Q_L [L/min]",
+        "L/min",
+        p.x_max_mm,
+        height,
+    )
+    .show(ui, |plot_ui| {
+        apply_zoom(plot_ui, p.zoom, || null_window(&c.opening_pct, &[&q]));
+        pin_lines(plot_ui, p.pins, |s| {
+            s.load_flow_m3_s.iter().map(|v| m3_s_to_l_min(*v)).collect()
+        });
+        plot_ui.line(
+            Line::new(
+                "flow gain (ports shorted)",
+                series(&c.opening_pct, q.iter().copied()),
+            )
+            .color(color(palette::FLOW))
+            .width(2.0),
+        );
+        cursor_line(plot_ui, p.cursor_pct);
+        hovered_x(plot_ui)
+    })
+    .inner
 }
 
 /// Pressure gain: P1, P2 and ΔP with ports blocked.
@@ -163,13 +206,37 @@ pub fn pressure_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<
     let dp: Vec<f64> = p1.iter().zip(&p2).map(|(a, b)| a - b).collect();
     opening_plot("pressure_gain", "pressure [bar]", "bar", p.x_max_mm, height)
         .show(ui, |plot_ui| {
-            apply_zoom(plot_ui, p.zoom, || null_window(&c.opening_pct, &[&p1, &p2, &dp]));
-            pin_lines(plot_ui, p.pins, |s| s.p1_pa.iter().zip(&s.p2_pa).map(|(a, b)| pa_to_bar(a - b)).collect());
-            plot_ui.line(Line::new("P1 (chamber 1)", series(&c.opening_pct, p1.iter().copied())).color(color(palette::P1)).width(2.0));
-            plot_ui.line(Line::new("P2 (chamber 2)", series(&c.opening_pct, p2.iter().copied())).color(color(palette::P2)).width(2.0));
-            plot_ui.line(Line::new("ΔP = P1 − P2", series(&c.opening_pct, dp.iter().copied())).color(color(palette::DP)).width(2.0));
+            apply_zoom(plot_ui, p.zoom, || {
+                null_window(&c.opening_pct, &[&p1, &p2, &dp])
+            });
+            pin_lines(plot_ui, p.pins, |s| {
+                s.p1_pa
+                    .iter()
+                    .zip(&s.p2_pa)
+                    .map(|(a, b)| pa_to_bar(a - b))
+                    .collect()
+            });
+            plot_ui.line(
+                Line::new("P1 (chamber 1)", series(&c.opening_pct, p1.iter().copied()))
+                    .color(color(palette::P1))
+                    .width(2.0),
+            );
+            plot_ui.line(
+                Line::new("P2 (chamber 2)", series(&c.opening_pct, p2.iter().copied()))
+                    .color(color(palette::P2))
+                    .width(2.0),
+            );
+            plot_ui.line(
+                Line::new("ΔP = P1 − P2", series(&c.opening_pct, dp.iter().copied()))
+                    .color(color(palette::DP))
+                    .width(2.0),
+            );
             if let Some(x) = p.analysis.figures.hydraulic_null_m {
-                plot_ui.vline(VLine::new("hydraulic null", 100.0 * x / (p.x_max_mm * 1e-3)).color(color(palette::DP).gamma_multiply(0.6)).style(LineStyle::dashed_dense()));
+                plot_ui.vline(
+                    VLine::new("hydraulic null", 100.0 * x / (p.x_max_mm * 1e-3))
+                        .color(color(palette::DP).gamma_multiply(0.6))
+                        .style(LineStyle::dashed_dense()),
+                );
             }
             cursor_line(plot_ui, p.cursor_pct);
             hovered_x(plot_ui)
@@ -182,19 +249,38 @@ pub fn leakage_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64> {
     let c = &p.analysis.curves;
     let q: Vec<f64> = c.leakage_m3_s.iter().map(|v| m3_s_to_l_min(*v)).collect();
     let limit = p.spec.leakage_max_l_min / f64::from(p.bodies.max(1));
-    opening_plot("leakage", "internal leakage [L/min]", "L/min", p.x_max_mm, height)
-        .show(ui, |plot_ui| {
-            apply_zoom(plot_ui, p.zoom, || null_window(&c.opening_pct, &[&q]));
-            pin_lines(plot_ui, p.pins, |s| s.leakage_m3_s.iter().map(|v| m3_s_to_l_min(*v)).collect());
-            plot_ui.line(Line::new("leakage (ports blocked)", series(&c.opening_pct, q.iter().copied())).color(color(palette::LEAKAGE)).width(2.0));
-            let peak = q.iter().copied().fold(0.0, f64::max);
-            if limit < 3.0 * peak.max(1e-12) {
-                plot_ui.hline(HLine::new(format!("spec per body {limit:.2} L/min"), limit).color(color(palette::SPEC)).style(LineStyle::dashed_dense()));
-            }
-            cursor_line(plot_ui, p.cursor_pct);
-            hovered_x(plot_ui)
-        })
-        .inner
+    opening_plot(
+        "leakage",
+        "internal leakage [L/min]",
+        "L/min",
+        p.x_max_mm,
+        height,
+    )
+    .show(ui, |plot_ui| {
+        apply_zoom(plot_ui, p.zoom, || null_window(&c.opening_pct, &[&q]));
+        pin_lines(plot_ui, p.pins, |s| {
+            s.leakage_m3_s.iter().map(|v| m3_s_to_l_min(*v)).collect()
+        });
+        plot_ui.line(
+            Line::new(
+                "leakage (ports blocked)",
+                series(&c.opening_pct, q.iter().copied()),
+            )
+            .color(color(palette::LEAKAGE))
+            .width(2.0),
+        );
+        let peak = q.iter().copied().fold(0.0, f64::max);
+        if limit < 3.0 * peak.max(1e-12) {
+            plot_ui.hline(
+                HLine::new(format!("spec per body {limit:.2} L/min"), limit)
+                    .color(color(palette::SPEC))
+                    .style(LineStyle::dashed_dense()),
+            );
+        }
+        cursor_line(plot_ui, p.cursor_pct);
+        hovered_x(plot_ui)
+    })
+    .inner
 }
 
 /// Speed gain against the reference with the ±tolerance band and failing openings.
@@ -220,25 +306,60 @@ pub fn speed_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64
         .analysis
         .mixability
         .as_ref()
-        .map(|m| (0..c.len()).filter(|&k| m.fails_at(k)).map(|k| [c.opening_pct[k], v[k]]).collect())
+        .map(|m| {
+            (0..c.len())
+                .filter(|&k| m.fails_at(k))
+                .map(|k| [c.opening_pct[k], v[k]])
+                .collect()
+        })
         .unwrap_or_default();
     let ref_label = format!("reference ({})", p.reference.kind.label());
-    opening_plot("speed_gain", "jack speed v [mm/s]  (+ extension)", "mm/s", p.x_max_mm, height)
-        .show(ui, |plot_ui| {
-            apply_zoom(plot_ui, p.zoom, || null_window(&c.opening_pct, &[&v, &lo, &hi]));
-            if !xs.is_empty() {
-                plot_ui.add(FilledArea::new(format!("±{tol} mm/s mixability band"), &xs, &lo, &hi).fill_color(color(palette::BAND).gamma_multiply(0.18)));
-                plot_ui.line(Line::new(ref_label, reference).color(color(palette::REFERENCE)).width(1.5).style(LineStyle::dashed_dense()));
-            }
-            pin_lines(plot_ui, p.pins, |s| s.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)).collect());
-            plot_ui.line(Line::new(format!("speed gain: {}", p.design_name), series(&c.opening_pct, v.iter().copied())).color(color(palette::SPEED)).width(2.0));
-            if !failing.is_empty() {
-                plot_ui.points(Points::new(format!("|Δv| ≥ {tol} mm/s"), failing).color(color(palette::FAIL)).radius(2.5).shape(MarkerShape::Circle));
-            }
-            cursor_line(plot_ui, p.cursor_pct);
-            hovered_x(plot_ui)
-        })
-        .inner
+    opening_plot(
+        "speed_gain",
+        "jack speed v [mm/s]  (+ extension)",
+        "mm/s",
+        p.x_max_mm,
+        height,
+    )
+    .show(ui, |plot_ui| {
+        apply_zoom(plot_ui, p.zoom, || {
+            null_window(&c.opening_pct, &[&v, &lo, &hi])
+        });
+        if !xs.is_empty() {
+            plot_ui.add(
+                FilledArea::new(format!("±{tol} mm/s mixability band"), &xs, &lo, &hi)
+                    .fill_color(color(palette::BAND).gamma_multiply(0.18)),
+            );
+            plot_ui.line(
+                Line::new(ref_label, reference)
+                    .color(color(palette::REFERENCE))
+                    .width(1.5)
+                    .style(LineStyle::dashed_dense()),
+            );
+        }
+        pin_lines(plot_ui, p.pins, |s| {
+            s.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)).collect()
+        });
+        plot_ui.line(
+            Line::new(
+                format!("speed gain: {}", p.design_name),
+                series(&c.opening_pct, v.iter().copied()),
+            )
+            .color(color(palette::SPEED))
+            .width(2.0),
+        );
+        if !failing.is_empty() {
+            plot_ui.points(
+                Points::new(format!("|Δv| ≥ {tol} mm/s"), failing)
+                    .color(color(palette::FAIL))
+                    .radius(2.5)
+                    .shape(MarkerShape::Circle),
+            );
+        }
+        cursor_line(plot_ui, p.cursor_pct);
+        hovered_x(plot_ui)
+    })
+    .inner
 }
 
 /// Load/speed diagram at full opening with the spec domain.
@@ -257,32 +378,105 @@ pub fn load_speed_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) {
         .allow_scroll(false)
         .label_formatter(|pos: &HoverPosition<'_>| {
             let (name, q) = match pos {
-                HoverPosition::NearDataPoint { plot_name, position, .. } => (*plot_name, position),
+                HoverPosition::NearDataPoint {
+                    plot_name,
+                    position,
+                    ..
+                } => (*plot_name, position),
                 HoverPosition::Elsewhere { position } => ("", position),
             };
-            Some(format!("{name}\nload {:.1} daN\nspeed {:.2} mm/s", q.x, q.y))
+            Some(format!(
+                "{name}\nload {:.1} daN\nspeed {:.2} mm/s",
+                q.x, q.y
+            ))
         })
         .show(ui, |plot_ui| {
             // Spec domain: the no-load speed bands and the reversibility loads per body.
             let w = rev_ext.max(rev_ret) * 0.04;
-            plot_ui.add(FilledArea::new("spec: no-load speed", &[-w, w], &[vmin, vmin], &[vmax, vmax]).fill_color(color(palette::SPEC).gamma_multiply(0.35)));
-            plot_ui.add(FilledArea::new("spec: no-load speed", &[-w, w], &[-vmax, -vmax], &[-vmin, -vmin]).fill_color(color(palette::SPEC).gamma_multiply(0.35)));
-            plot_ui.vline(VLine::new(format!("spec: reversibility ≥ {rev_ext:.0} daN ext (per body)"), rev_ext).color(color(palette::EXTENSION).gamma_multiply(0.6)).style(LineStyle::dashed_dense()));
-            plot_ui.vline(VLine::new(format!("spec: reversibility ≥ {rev_ret:.0} daN ret (per body)"), -rev_ret).color(color(palette::RETRACTION).gamma_multiply(0.6)).style(LineStyle::dashed_dense()));
+            plot_ui.add(
+                FilledArea::new(
+                    "spec: no-load speed",
+                    &[-w, w],
+                    &[vmin, vmin],
+                    &[vmax, vmax],
+                )
+                .fill_color(color(palette::SPEC).gamma_multiply(0.35)),
+            );
+            plot_ui.add(
+                FilledArea::new(
+                    "spec: no-load speed",
+                    &[-w, w],
+                    &[-vmax, -vmax],
+                    &[-vmin, -vmin],
+                )
+                .fill_color(color(palette::SPEC).gamma_multiply(0.35)),
+            );
+            plot_ui.vline(
+                VLine::new(
+                    format!("spec: reversibility ≥ {rev_ext:.0} daN ext (per body)"),
+                    rev_ext,
+                )
+                .color(color(palette::EXTENSION).gamma_multiply(0.6))
+                .style(LineStyle::dashed_dense()),
+            );
+            plot_ui.vline(
+                VLine::new(
+                    format!("spec: reversibility ≥ {rev_ret:.0} daN ret (per body)"),
+                    -rev_ret,
+                )
+                .color(color(palette::RETRACTION).gamma_multiply(0.6))
+                .style(LineStyle::dashed_dense()),
+            );
             plot_ui.hline(HLine::new("", 0.0).color(Color32::from_gray(110)));
-            plot_ui.line(Line::new("extension, X = +x_max", series(&loads, ls.speed_extension_m_s.iter().map(|v| m_s_to_mm_s(*v)))).color(color(palette::EXTENSION)).width(2.0));
-            plot_ui.line(Line::new("retraction, X = −x_max", series(&loads, ls.speed_retraction_m_s.iter().map(|v| m_s_to_mm_s(*v)))).color(color(palette::RETRACTION)).width(2.0));
+            plot_ui.line(
+                Line::new(
+                    "extension, X = +x_max",
+                    series(
+                        &loads,
+                        ls.speed_extension_m_s.iter().map(|v| m_s_to_mm_s(*v)),
+                    ),
+                )
+                .color(color(palette::EXTENSION))
+                .width(2.0),
+            );
+            plot_ui.line(
+                Line::new(
+                    "retraction, X = −x_max",
+                    series(
+                        &loads,
+                        ls.speed_retraction_m_s.iter().map(|v| m_s_to_mm_s(*v)),
+                    ),
+                )
+                .color(color(palette::RETRACTION))
+                .width(2.0),
+            );
         });
 }
 
 /// The sweep: speed-gain family vs small base with the reference.
-pub fn sweep_family_ui(ui: &mut Ui, sweep: &SweepResult, reference: &SpeedReference, x_max_mm: f64, height: f32) {
+pub fn sweep_family_ui(
+    ui: &mut Ui,
+    sweep: &SweepResult,
+    reference: &SpeedReference,
+    x_max_mm: f64,
+    height: f32,
+) {
     let n = sweep.points.len();
-    opening_plot("sweep_family", "jack speed v [mm/s]", "mm/s", x_max_mm, height).show(ui, |plot_ui| {
+    opening_plot(
+        "sweep_family",
+        "jack speed v [mm/s]",
+        "mm/s",
+        x_max_mm,
+        height,
+    )
+    .show(ui, |plot_ui| {
         plot_ui.line(
             Line::new(
                 format!("reference: {}", reference.name),
-                series(&reference.opening_pct, reference.speed_m_s.iter().map(|v| m_s_to_mm_s(*v))),
+                series(
+                    &reference.opening_pct,
+                    reference.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)),
+                ),
             )
             .color(color(palette::REFERENCE))
             .style(LineStyle::dashed_dense()),
@@ -291,8 +485,15 @@ pub fn sweep_family_ui(ui: &mut Ui, sweep: &SweepResult, reference: &SpeedRefere
             let best = sweep.best == Some(k);
             plot_ui.line(
                 Line::new(
-                    format!("a = {:.3} mm{}", member.small_base_mm, if best { " (best)" } else { "" }),
-                    series(&member.opening_pct, member.speed_m_s.iter().map(|v| m_s_to_mm_s(*v))),
+                    format!(
+                        "a = {:.3} mm{}",
+                        member.small_base_mm,
+                        if best { " (best)" } else { "" }
+                    ),
+                    series(
+                        &member.opening_pct,
+                        member.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)),
+                    ),
                 )
                 .color(color(palette::ramp(k, n)))
                 .width(if best { 3.0 } else { 1.2 }),
@@ -304,9 +505,21 @@ pub fn sweep_family_ui(ui: &mut Ui, sweep: &SweepResult, reference: &SpeedRefere
 /// The sweep: worst |Δv| and no-load speeds vs small base, best marked.
 pub fn sweep_summary_ui(ui: &mut Ui, sweep: &SweepResult, spec: &SpecSheet, height: f32) {
     let a: Vec<f64> = sweep.points.iter().map(|p| p.small_base_mm).collect();
-    let dv: Vec<f64> = sweep.points.iter().map(|p| m_s_to_mm_s(p.max_abs_dv_m_s)).collect();
-    let ext: Vec<f64> = sweep.points.iter().map(|p| m_s_to_mm_s(p.no_load_speed_extension_m_s)).collect();
-    let ret: Vec<f64> = sweep.points.iter().map(|p| m_s_to_mm_s(p.no_load_speed_retraction_m_s)).collect();
+    let dv: Vec<f64> = sweep
+        .points
+        .iter()
+        .map(|p| m_s_to_mm_s(p.max_abs_dv_m_s))
+        .collect();
+    let ext: Vec<f64> = sweep
+        .points
+        .iter()
+        .map(|p| m_s_to_mm_s(p.no_load_speed_extension_m_s))
+        .collect();
+    let ret: Vec<f64> = sweep
+        .points
+        .iter()
+        .map(|p| m_s_to_mm_s(p.no_load_speed_retraction_m_s))
+        .collect();
     Plot::new("sweep_summary")
         .height(height)
         .x_axis_label("small base a [mm]")
@@ -315,23 +528,51 @@ pub fn sweep_summary_ui(ui: &mut Ui, sweep: &SweepResult, spec: &SpecSheet, heig
         .allow_scroll(false)
         .label_formatter(|pos: &HoverPosition<'_>| {
             let (name, q) = match pos {
-                HoverPosition::NearDataPoint { plot_name, position, .. } => (*plot_name, position),
+                HoverPosition::NearDataPoint {
+                    plot_name,
+                    position,
+                    ..
+                } => (*plot_name, position),
                 HoverPosition::Elsewhere { position } => ("", position),
             };
             Some(format!("{name}\na = {:.3} mm\n{:.2} mm/s", q.x, q.y))
         })
         .show(ui, |plot_ui| {
-            plot_ui.hline(HLine::new(format!("mixability limit {} mm/s", spec.mixability_max_mm_s), spec.mixability_max_mm_s).color(color(palette::FAIL).gamma_multiply(0.6)).style(LineStyle::dashed_dense()));
-            plot_ui.line(Line::new("worst |Δv| vs reference", series(&a, dv.iter().copied())).color(color(palette::SPEED)).width(2.0));
-            plot_ui.points(Points::new("worst |Δv| vs reference", series(&a, dv.iter().copied())).color(color(palette::SPEED)).radius(2.5));
-            plot_ui.line(Line::new("no-load speed, extension", series(&a, ext.iter().copied())).color(color(palette::EXTENSION).gamma_multiply(0.6)));
-            plot_ui.line(Line::new("no-load speed, retraction", series(&a, ret.iter().copied())).color(color(palette::RETRACTION).gamma_multiply(0.8)));
+            plot_ui.hline(
+                HLine::new(
+                    format!("mixability limit {} mm/s", spec.mixability_max_mm_s),
+                    spec.mixability_max_mm_s,
+                )
+                .color(color(palette::FAIL).gamma_multiply(0.6))
+                .style(LineStyle::dashed_dense()),
+            );
+            plot_ui.line(
+                Line::new("worst |Δv| vs reference", series(&a, dv.iter().copied()))
+                    .color(color(palette::SPEED))
+                    .width(2.0),
+            );
+            plot_ui.points(
+                Points::new("worst |Δv| vs reference", series(&a, dv.iter().copied()))
+                    .color(color(palette::SPEED))
+                    .radius(2.5),
+            );
+            plot_ui.line(
+                Line::new("no-load speed, extension", series(&a, ext.iter().copied()))
+                    .color(color(palette::EXTENSION).gamma_multiply(0.6)),
+            );
+            plot_ui.line(
+                Line::new("no-load speed, retraction", series(&a, ret.iter().copied()))
+                    .color(color(palette::RETRACTION).gamma_multiply(0.8)),
+            );
             if let Some(best) = sweep.best {
                 plot_ui.points(
-                    Points::new(format!("best a = {:.3} mm", a[best]), vec![[a[best], dv[best]]])
-                        .color(color(palette::PASS))
-                        .radius(6.0)
-                        .shape(MarkerShape::Diamond),
+                    Points::new(
+                        format!("best a = {:.3} mm", a[best]),
+                        vec![[a[best], dv[best]]],
+                    )
+                    .color(color(palette::PASS))
+                    .radius(6.0)
+                    .shape(MarkerShape::Diamond),
                 );
             }
         });

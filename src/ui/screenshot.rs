@@ -25,7 +25,9 @@ pub struct ScreenshotSpec {
 ///
 /// # Errors
 /// When no wgpu adapter is available or the sweep does not finish in time.
-pub fn harness(spec: &ScreenshotSpec) -> anyhow::Result<egui_kittest::Harness<'static, DesignerApp>> {
+pub fn harness(
+    spec: &ScreenshotSpec,
+) -> anyhow::Result<egui_kittest::Harness<'static, DesignerApp>> {
     let design = spec.design.clone();
     let tab = spec.tab;
     let builder = egui_kittest::Harness::builder()
@@ -38,19 +40,22 @@ pub fn harness(spec: &ScreenshotSpec) -> anyhow::Result<egui_kittest::Harness<'s
         builder.wgpu().build_eframe(move |cc| {
             let mut app = DesignerApp::fresh(&cc.egui_ctx);
             app.compute_budget = Duration::from_secs(10);
+            app.show_timings = false;
             let name = design.name.clone();
             app.load_design(design, &name);
             app.set_tab(tab);
             app
         })
     }));
-    let mut h = built.map_err(|_| anyhow!("no wgpu adapter for headless rendering (install mesa-vulkan-drivers)"))?;
+    let mut h = built.map_err(|_| {
+        anyhow!("no wgpu adapter for headless rendering (install mesa-vulkan-drivers)")
+    })?;
     h.run_steps(3);
     if spec.sweep {
         h.state_mut().run_sweep();
         let start = Instant::now();
         while h.state().sweep.running.is_some() {
-            if start.elapsed() > Duration::from_secs(120) {
+            if start.elapsed() > Duration::from_mins(2) {
                 return Err(anyhow!("the sweep did not finish within 120 s"));
             }
             std::thread::sleep(Duration::from_millis(20));
@@ -79,8 +84,6 @@ pub fn screenshot(spec: &ScreenshotSpec, out: &Path) -> anyhow::Result<()> {
     image
         .save(tmp.path())
         .with_context(|| format!("cannot write {}", out.display()))?;
-    tmp.persist(out)
-        .map_err(|e| e.error)
-        .with_context(|| format!("cannot write {}", out.display()))?;
+    crate::export::persist(tmp, out)?;
     Ok(())
 }

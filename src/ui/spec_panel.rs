@@ -20,14 +20,21 @@ pub fn spec_ui(ui: &mut Ui, items: &[SpecItem]) {
             Verdict::NotComputed => ("pending", ui.visuals().weak_text_color()),
         };
         ui.horizontal(|ui| {
-            ui.add_sized([58.0, 16.0], egui::Label::new(RichText::new(text).color(c).strong().monospace()));
+            ui.add_sized(
+                [58.0, 16.0],
+                egui::Label::new(RichText::new(text).color(c).strong().monospace()),
+            );
             ui.label(RichText::new(&item.item).strong())
                 .on_hover_text(format!("{}: {}", item.id, item.requirement));
         });
         ui.horizontal(|ui| {
             ui.add_space(64.0);
             ui.label(RichText::new(&item.value_text).color(c));
-            ui.label(RichText::new(format!("(required {})", item.requirement)).small().weak());
+            ui.label(
+                RichText::new(format!("(required {})", item.requirement))
+                    .small()
+                    .weak(),
+            );
         });
         ui.add_space(2.0);
     }

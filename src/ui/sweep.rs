@@ -1,9 +1,9 @@
 //! The small-base sweep on a worker thread: progress, cancel, and cancellation when the
 //! design it was started from changes.
 
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, channel};
-use std::sync::Arc;
 
 use crate::analysis::SpeedReference;
 use crate::analysis::sweep::{SweepError, SweepResult, SweepSpec, small_base_sweep};
@@ -46,19 +46,22 @@ impl SweepState {
         let (tx, rx) = channel();
         let (c, d, base) = (cancel.clone(), done.clone(), design.clone());
         let total = spec.values_mm().len();
-        let spawned = std::thread::Builder::new().name("sweep".into()).spawn(move || {
-            let result = small_base_sweep(&base, &reference, &spec, tolerance_m_s, &c, |k, _| {
-                d.store(k, Ordering::Relaxed);
+        let spawned = std::thread::Builder::new()
+            .name("sweep".into())
+            .spawn(move || {
+                let result =
+                    small_base_sweep(&base, &reference, &spec, tolerance_m_s, &c, |k, _| {
+                        d.store(k, Ordering::Relaxed);
+                        wake();
+                    });
+                let message = match result {
+                    Ok(r) => Ok(r),
+                    Err(SweepError::Cancelled) => Err("cancelled".to_string()),
+                    Err(e) => Err(e.to_string()),
+                };
+                let _ = tx.send(message);
                 wake();
             });
-            let message = match result {
-                Ok(r) => Ok(r),
-                Err(SweepError::Cancelled) => Err("cancelled".to_string()),
-                Err(e) => Err(e.to_string()),
-            };
-            let _ = tx.send(message);
-            wake();
-        });
         if let Err(e) = spawned {
             self.message = Some(format!("cannot start the sweep: {e}"));
             return;

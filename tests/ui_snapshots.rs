@@ -1,0 +1,71 @@
+//! Snapshot tests of the whole window, rendered off-screen with wgpu (lavapipe on CPU).
+//! Update with `UPDATE_SNAPSHOTS=1 cargo test --release --test ui_snapshots`.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable as _;
+use valve_designer::design::presets;
+use valve_designer::ui::Tab;
+
+fn options() -> egui_kittest::SnapshotOptions {
+    // CPU rasterisers agree to the pixel on the same machine kind; allow a sliver of
+    // antialiasing noise across Mesa versions.
+    egui_kittest::SnapshotOptions::new()
+        .threshold(1.0)
+        .max_failed_pixels(400)
+}
+
+#[test]
+fn window_on_the_default_design() {
+    let mut h = common::harness();
+    h.snapshot_options("window_default", &options());
+}
+
+#[test]
+fn window_on_the_trapezoid_a0_6_preset_speed_gain() {
+    let mut h = common::harness_with(|app| {
+        app.load_design(
+            presets::load("trapezoid-a0.6").unwrap(),
+            "preset trapezoid-a0.6",
+        );
+        app.set_tab(Tab::SpeedGain);
+    });
+    h.snapshot_options("window_trapezoid_a0_6", &options());
+}
+
+#[test]
+fn window_on_the_rectangular_preset() {
+    let mut h = common::harness_with(|app| {
+        app.load_design(
+            presets::load("rectangular-1.38").unwrap(),
+            "preset rectangular-1.38",
+        );
+    });
+    h.snapshot_options("window_rectangular", &options());
+}
+
+#[test]
+fn window_with_the_small_base_sweep() {
+    let mut h = common::harness_with(|app| {
+        app.settings.sweep.steps = 9;
+        app.set_tab(Tab::Sweep);
+        app.run_sweep();
+    });
+    common::run_until(&mut h, 120, |app| app.sweep.running.is_none());
+    assert!(h.state().sweep.last.is_some());
+    h.snapshot_options("window_sweep", &options());
+}
+
+#[test]
+fn window_in_an_error_state() {
+    let mut h = common::harness();
+    h.get_by_role_and_label(Role::Slider, "S_max (all slots)")
+        .set_value_accesskit(0.3);
+    h.run();
+    assert!(h.state().errors.is_some());
+    h.snapshot_options("window_error_state", &options());
+}
