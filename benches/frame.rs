@@ -34,7 +34,7 @@ fn frame(c: &mut Criterion) {
     c.bench_function("frame_slider_change", |b| {
         b.iter(|| {
             k += 1;
-            h.state_mut().design.slot.small_base_mm = if k % 2 == 0 { 0.8 } else { 0.81 };
+            h.state_mut().design.slot.small_base_mm = if k.is_multiple_of(2) { 0.8 } else { 0.81 };
             h.step();
             let shapes = h.output().shapes.clone();
             h.ctx.tessellate(shapes, 1.0)
