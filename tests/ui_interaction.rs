@@ -353,8 +353,10 @@ fn the_last_session_is_remembered() {
     );
     assert_eq!(restored.settings.tab, valve_designer::ui::Tab::Leakage);
     // A corrupt stored design falls back to the default instead of failing.
-    let mut s = valve_designer::ui::Settings::default();
-    s.design_toml = Some("not toml".into());
+    let s = valve_designer::ui::Settings {
+        design_toml: Some("not toml".into()),
+        ..Default::default()
+    };
     let fallback = valve_designer::ui::DesignerApp::with_settings(&egui::Context::default(), s);
     assert_eq!(fallback.design, presets::default_design());
 }
