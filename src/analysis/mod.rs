@@ -1,11 +1,14 @@
 //! Built on the model: curve sets on an opening grid, derived figures, mixability and the
 //! specification sheet. Plain result structs that the UI and the exporters only read.
 
+pub mod bode;
+pub mod closed_loop;
 pub mod curves;
 pub mod figures;
 pub mod mixability;
 pub mod spec;
 pub mod sweep;
+pub mod templates;
 
 pub use curves::{AnalysisError, CurveSet, LoadSpeed, SolveStats};
 pub use figures::{FigureOptions, Figures};
@@ -74,6 +77,7 @@ pub fn analyze(
         &spec::SheetInputs {
             mixability: mixability.as_ref(),
             oil_temperature_c,
+            closed_loop: None,
         },
     );
     Ok(Analysis {

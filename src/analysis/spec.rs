@@ -124,6 +124,8 @@ pub struct SheetInputs<'a> {
     /// Oil temperature of the design (°C): given, or the MIL-H-83282 temperature of its
     /// viscosity; `None` when not known.
     pub oil_temperature_c: Option<f64>,
+    /// The closed-loop result, once computed.
+    pub closed_loop: Option<&'a super::closed_loop::ClosedLoopResult>,
 }
 
 fn item(
@@ -155,6 +157,44 @@ fn pending(id: &'static str, text: &str, unit: &'static str, requirement: String
         requirement,
         verdict: Verdict::NotComputed,
     }
+}
+
+/// The Bode item: value = the worst gain margin (dB), with the phase margin in the text.
+fn bode_item(cl: &super::closed_loop::ClosedLoopResult) -> SpecItem {
+    let c = &cl.check;
+    let requirement = format!(
+        "inside the template{}",
+        if cl.template_provisional {
+            " (provisional)"
+        } else {
+            ""
+        }
+    );
+    let (gm, gf) = c.worst_gain_margin.unwrap_or((f64::NAN, f64::NAN));
+    let (pm, pf) = c.worst_phase_margin.unwrap_or((f64::NAN, f64::NAN));
+    let mut it = item(
+        "bode",
+        "Bode response (worst margin)",
+        gm,
+        "dB",
+        requirement,
+        c.pass,
+    );
+    it.value_text = if c.checked == 0 {
+        "no point inside the template's range".to_string()
+    } else {
+        format!(
+            "{} dB at {} Hz, {}° at {} Hz",
+            format_sig(gm, 3),
+            format_sig(gf, 3),
+            format_sig(pm, 3),
+            format_sig(pf, 3)
+        )
+    };
+    if !gm.is_finite() {
+        it.value = None;
+    }
+    it
 }
 
 impl SpecSheet {
@@ -237,15 +277,23 @@ impl SpecSheet {
             format!("≥ {} daN", self.reversibility_retraction_min_dan),
             rev_ret >= self.reversibility_retraction_min_dan,
         ));
-        items.push(pending(
-            "small_amplitude",
-            "small-amplitude response (0.35 mm p-p)",
-            "%",
-            format!(
-                "{}…{} %",
-                self.small_amplitude_min_pct, self.small_amplitude_max_pct
+        let sa_req = format!(
+            "{}…{} %",
+            self.small_amplitude_min_pct, self.small_amplitude_max_pct
+        );
+        let sa_text = "small-amplitude response (0.35 mm p-p)";
+        items.push(match inputs.closed_loop {
+            Some(cl) => item(
+                "small_amplitude",
+                sa_text,
+                cl.small_amplitude_pct,
+                "%",
+                sa_req,
+                (self.small_amplitude_min_pct..=self.small_amplitude_max_pct)
+                    .contains(&cl.small_amplitude_pct),
             ),
-        ));
+            None => pending("small_amplitude", sa_text, "%", sa_req),
+        });
         items.push(item(
             "internal_leakage",
             &format!("internal leakage ({n} bodies)"),
@@ -262,12 +310,15 @@ impl SpecSheet {
             format!("≤ {} L/min", self.seized_consumption_max_l_min),
             seized <= self.seized_consumption_max_l_min,
         ));
-        items.push(pending(
-            "bode",
-            "Bode response",
-            "dB",
-            "inside the templates".to_string(),
-        ));
+        items.push(match inputs.closed_loop {
+            Some(cl) => bode_item(cl),
+            None => pending(
+                "bode",
+                "Bode response",
+                "dB",
+                "inside the templates".to_string(),
+            ),
+        });
         let t_req = format!("{}…{} °C", self.temperature_min_c, self.temperature_max_c);
         items.push(match inputs.oil_temperature_c {
             Some(t) => item(

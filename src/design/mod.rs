@@ -11,8 +11,9 @@ use serde::{Deserialize, Serialize};
 
 pub use validate::{FieldError, ValidationErrors};
 
+use crate::model::closed_loop::{Dynamics, ModelKind};
 use crate::model::{Fluid, Jack, Restriction, Servo, Slot, Valve};
-use crate::units::{bar_to_pa, cst_to_m2_s, mm_to_m, mm2_to_m2, um_to_m};
+use crate::units::{bar_to_pa, cst_to_m2_s, mm_s_to_m_s, mm_to_m, mm2_to_m2, um_to_m};
 
 /// The only design file format version this build reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -41,6 +42,63 @@ pub struct Design {
     pub stroke: StrokeSection,
     /// Jack (one body).
     pub jack: JackSection,
+    /// Closed-loop model and its dynamic parameters (SPEC §9); optional, defaults apply.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<DynamicsSection>,
+}
+
+/// `[dynamics]`: which closed-loop model, and the dynamic model's parameters (SPEC §9).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DynamicsSection {
+    /// `quasi_static` (dy/dt = v(X)) or `dynamic`.
+    pub model: ModelKind,
+    /// Effective bulk modulus (bar).
+    pub bulk_modulus_bar: f64,
+    /// Dead volume per chamber (cm³).
+    pub dead_volume_cm3: f64,
+    /// Half stroke of the jack (mm).
+    pub stroke_half_mm: f64,
+    /// Moving mass (kg).
+    pub mass_kg: f64,
+    /// Speed over which the seal friction is smoothed (mm/s).
+    pub friction_smoothing_mm_s: f64,
+    /// Spring on the body (N/mm).
+    pub spring_n_per_mm: f64,
+    /// Volume of the valve supply node behind the restriction (cm³).
+    pub supply_volume_cm3: f64,
+}
+
+impl Default for DynamicsSection {
+    /// SPEC §9 defaults: β = 1.0e9 Pa, 3 cm³ dead volume, ±50 mm, 5 kg, ~1 mm/s.
+    fn default() -> Self {
+        Self {
+            model: ModelKind::QuasiStatic,
+            bulk_modulus_bar: 10_000.0,
+            dead_volume_cm3: 3.0,
+            stroke_half_mm: 50.0,
+            mass_kg: 5.0,
+            friction_smoothing_mm_s: 1.0,
+            spring_n_per_mm: 0.0,
+            supply_volume_cm3: 0.5,
+        }
+    }
+}
+
+impl DynamicsSection {
+    /// The model's SI parameters.
+    #[must_use]
+    pub fn to_model(&self) -> Dynamics {
+        Dynamics {
+            bulk_modulus_pa: bar_to_pa(self.bulk_modulus_bar),
+            dead_volume_m3: self.dead_volume_cm3 * 1e-6,
+            stroke_half_m: mm_to_m(self.stroke_half_mm),
+            mass_kg: self.mass_kg,
+            friction_smoothing_m_s: mm_s_to_m_s(self.friction_smoothing_mm_s),
+            spring_n_m: self.spring_n_per_mm * 1e3,
+            supply_volume_m3: self.supply_volume_cm3 * 1e-6,
+        }
+    }
 }
 
 /// `[fluid]`: either `temperature_c` (MIL-H-83282, SPEC §2), or `density_kg_m3` and
@@ -212,6 +270,23 @@ impl Design {
         let s = &self.slot;
         s.full_open_area_mm2.unwrap_or_else(|| {
             f64::from(s.count) * (s.small_base_mm + self.large_base_mm()) * s.length_mm / 2.0
+        })
+    }
+
+    /// The `[dynamics]` table, or its defaults when absent.
+    #[must_use]
+    pub fn dynamics_or_default(&self) -> DynamicsSection {
+        self.dynamics.clone().unwrap_or_default()
+    }
+
+    /// The design's oil temperature (°C): given, or the MIL-H-83282 temperature of its
+    /// viscosity; `None` when it has none.
+    #[must_use]
+    pub fn oil_temperature_c(&self) -> Option<f64> {
+        self.fluid.temperature_c.or_else(|| {
+            self.fluid
+                .viscosity_cst
+                .and_then(crate::model::fluid::temperature_for_viscosity_c)
         })
     }
 

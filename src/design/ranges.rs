@@ -231,3 +231,59 @@ range!(
     "N",
     "External load, positive opposes extension."
 );
+range!(
+    BULK_MODULUS_BAR,
+    "dynamics.bulk_modulus_bar",
+    1000.0,
+    30000.0,
+    "bar",
+    "Effective bulk modulus (oil with entrained air to stiff pipes)."
+);
+range!(
+    DEAD_VOLUME_CM3,
+    "dynamics.dead_volume_cm3",
+    0.01,
+    1000.0,
+    "cm³",
+    "Dead volume per chamber."
+);
+range!(
+    STROKE_HALF_MM,
+    "dynamics.stroke_half_mm",
+    1.0,
+    500.0,
+    "mm",
+    "Half stroke of the jack."
+);
+range!(
+    MASS_KG,
+    "dynamics.mass_kg",
+    0.01,
+    1000.0,
+    "kg",
+    "Moving mass."
+);
+range!(
+    FRICTION_SMOOTHING_MM_S,
+    "dynamics.friction_smoothing_mm_s",
+    0.01,
+    100.0,
+    "mm/s",
+    "Speed over which friction is smoothed."
+);
+range!(
+    SPRING_N_PER_MM,
+    "dynamics.spring_n_per_mm",
+    0.0,
+    100_000.0,
+    "N/mm",
+    "Spring on the body."
+);
+range!(
+    SUPPLY_VOLUME_CM3,
+    "dynamics.supply_volume_cm3",
+    0.01,
+    100.0,
+    "cm³",
+    "Volume of the valve supply node."
+);

@@ -153,6 +153,16 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     c.range(&ranges::FRICTION_RET_N, j.friction_ret_n);
     c.range(&ranges::LOAD_N, j.load_n);
 
+    if let Some(dy) = &d.dynamics {
+        c.range(&ranges::BULK_MODULUS_BAR, dy.bulk_modulus_bar);
+        c.range(&ranges::DEAD_VOLUME_CM3, dy.dead_volume_cm3);
+        c.range(&ranges::STROKE_HALF_MM, dy.stroke_half_mm);
+        c.range(&ranges::MASS_KG, dy.mass_kg);
+        c.range(&ranges::FRICTION_SMOOTHING_MM_S, dy.friction_smoothing_mm_s);
+        c.range(&ranges::SPRING_N_PER_MM, dy.spring_n_per_mm);
+        c.range(&ranges::SUPPLY_VOLUME_CM3, dy.supply_volume_cm3);
+    }
+
     if c.0.is_empty() {
         Ok(())
     } else {

@@ -275,6 +275,29 @@ impl Table {
 /// caller asks, such a file is never labelled as measured.
 pub const STAND_IN_MARKER: &str = "# reference-kind: model stand-in";
 
+/// Reads a table whose header must hold exactly the `columns` (any order); returns the
+/// rows in the order of `columns`.
+///
+/// # Errors
+/// [`CsvError`] naming the line for a missing or unknown column, a cell that is not a
+/// number or a short row; [`CsvError::TooFewRows`] below two rows.
+pub fn read_columns(text: &str, columns: &[&str]) -> Result<Vec<Vec<f64>>, CsvError> {
+    let table = read_table(text, columns)?;
+    let index: Vec<usize> = columns
+        .iter()
+        .map(|c| table.column(c))
+        .collect::<Result<_, _>>()?;
+    let rows: Vec<Vec<f64>> = table
+        .rows
+        .iter()
+        .map(|(_, values)| index.iter().map(|&i| values[i]).collect())
+        .collect();
+    if rows.len() < 2 {
+        return Err(CsvError::TooFewRows { rows: rows.len() });
+    }
+    Ok(rows)
+}
+
 /// The shipped reference of the existing servo (a model stand-in, SPEC §8).
 ///
 /// # Panics

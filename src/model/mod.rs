@@ -2,7 +2,9 @@
 //! Pure functions and plain data in SI units; never imports egui or rerun.
 
 pub mod bridge;
+pub mod closed_loop;
 pub mod fluid;
+pub mod integrator;
 pub mod jack;
 pub mod orifice;
 pub mod restriction;

@@ -1,0 +1,291 @@
+//! The transferometer of the test bench (SPEC §9): a sine on the lever at each frequency,
+//! let settle, take the fundamental of the body position over whole cycles → gain (dB)
+//! and phase (deg). Also the amplitude sweep, the small-amplitude response and the
+//! time-response view.
+
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::model::closed_loop::{ClosedLoop, Input, LoopError, LoopState};
+
+/// Default transferometer frequencies: 21 log-spaced from 0.1 to 10 Hz (SPEC §9).
+#[must_use]
+pub fn default_freqs_hz() -> Vec<f64> {
+    log_spaced(0.1, 10.0, 21)
+}
+
+/// `n` log-spaced values from `lo` to `hi`.
+#[must_use]
+pub fn log_spaced(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let n = n.max(2);
+    (0..n)
+        .map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64))
+        .collect()
+}
+
+/// Default lever amplitude of the transferometer (m): 1 mm.
+pub const DEFAULT_AMPLITUDE_M: f64 = 1e-3;
+/// Amplitudes of the amplitude-sweep view (m).
+pub const SWEEP_AMPLITUDES_M: [f64; 4] = [0.1e-3, 0.35e-3, 1e-3, 3e-3];
+
+/// Fundamental of `y(t)` at `freq_hz` over the samples (whole cycles expected), by the
+/// trapezoidal rule on the (possibly non-uniform) samples: `y ≈ a·sin ωt + b·cos ωt`.
+/// Returns (amplitude, phase in rad relative to sin ωt). Exact for a sampled sinusoid on
+/// a uniform grid over whole periods.
+#[must_use]
+pub fn fundamental(t_s: &[f64], y: &[f64], freq_hz: f64) -> (f64, f64) {
+    let w = 2.0 * PI * freq_hz;
+    let (mut a, mut b) = (0.0, 0.0);
+    for k in 1..t_s.len().min(y.len()) {
+        let h = t_s[k] - t_s[k - 1];
+        let (s0, c0) = (w * t_s[k - 1]).sin_cos();
+        let (s1, c1) = (w * t_s[k]).sin_cos();
+        a += 0.5 * h * (y[k - 1] * s0 + y[k] * s1);
+        b += 0.5 * h * (y[k - 1] * c0 + y[k] * c1);
+    }
+    let span = t_s.last().copied().unwrap_or(0.0) - t_s.first().copied().unwrap_or(0.0);
+    if span <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let (a, b) = (2.0 * a / span, 2.0 * b / span);
+    (a.hypot(b), b.atan2(a))
+}
+
+/// Options of a transferometer run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunOptions {
+    /// Cycles always run before measuring.
+    pub settle_cycles: u32,
+    /// Most cycles before giving up on settling.
+    pub max_cycles: u32,
+    /// Relative change of the fundamental between consecutive cycles that counts as settled.
+    pub settle_tolerance: f64,
+    /// Integrator samples per cycle at least.
+    pub samples_per_cycle: u32,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            settle_cycles: 1,
+            max_cycles: 12,
+            settle_tolerance: 1e-4,
+            samples_per_cycle: 200,
+        }
+    }
+}
+
+/// One frequency of the Bode diagram.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodePoint {
+    /// Frequency (Hz).
+    pub freq_hz: f64,
+    /// Gain of the fundamental, 20·log10(|Y|/A) (dB).
+    pub gain_db: f64,
+    /// Phase of the fundamental relative to the input (deg), negative = lag.
+    pub phase_deg: f64,
+    /// Peak-to-peak body travel over the last cycle divided by the input's (%).
+    pub pp_ratio_pct: f64,
+    /// Cycles simulated.
+    pub cycles: u32,
+    /// The fundamental changed by less than the tolerance between the last two cycles.
+    pub settled: bool,
+}
+
+/// Runs the transferometer at one frequency and amplitude (m at the lever).
+///
+/// # Errors
+/// [`LoopError`] if the integration fails.
+pub fn transferometer_point(
+    model: &ClosedLoop,
+    freq_hz: f64,
+    amplitude_m: f64,
+    options: &RunOptions,
+) -> Result<BodePoint, LoopError> {
+    let input = Input::Sine {
+        amplitude_m,
+        freq_hz,
+    };
+    let period = 1.0 / freq_hz;
+    let h_max = period / f64::from(options.samples_per_cycle.max(8));
+    let mut run = model.start();
+    let mut previous: Option<(f64, f64)> = None;
+    let mut cycles = 0;
+    let mut t: Vec<f64> = Vec::new();
+    let mut y: Vec<f64> = Vec::new();
+    loop {
+        t.clear();
+        y.clear();
+        let t_end = f64::from(cycles + 1) * period;
+        model.advance(&mut run, &input, t_end, h_max, |s: &LoopState| {
+            t.push(s.t_s);
+            y.push(s.body_m);
+        })?;
+        cycles += 1;
+        let (amp, phase) = fundamental(&t, &y, freq_hz);
+        let (re, im) = (amp * phase.cos(), amp * phase.sin());
+        let settled = previous.is_some_and(|(pr, pi)| {
+            (re - pr).hypot(im - pi) <= options.settle_tolerance * amp.max(1e-12)
+        });
+        if (cycles > options.settle_cycles && settled) || cycles >= options.max_cycles {
+            let (lo, hi) = y
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                    (l.min(*v), h.max(*v))
+                });
+            return Ok(BodePoint {
+                freq_hz,
+                gain_db: 20.0 * (amp / amplitude_m).max(1e-300).log10(),
+                phase_deg: phase.to_degrees(),
+                pp_ratio_pct: 100.0 * (hi - lo) / (2.0 * amplitude_m),
+                cycles,
+                settled,
+            });
+        }
+        previous = Some((re, im));
+    }
+}
+
+/// Errors of a sweep.
+#[derive(Debug, thiserror::Error)]
+pub enum BodeError {
+    /// The cancel flag was raised.
+    #[error("cancelled")]
+    Cancelled,
+    /// A run failed.
+    #[error("at {freq_hz} Hz: {source}")]
+    Run {
+        /// Frequency.
+        freq_hz: f64,
+        /// Cause.
+        source: LoopError,
+    },
+}
+
+/// The Bode sweep over `freqs_hz` at one amplitude, frequencies spread over the cores.
+/// `on_point(k, point)` is called as each frequency finishes (any order); phases are
+/// unwrapped so that the curve is continuous from the lowest frequency.
+///
+/// # Errors
+/// [`BodeError`].
+pub fn bode_sweep(
+    model: &ClosedLoop,
+    freqs_hz: &[f64],
+    amplitude_m: f64,
+    options: &RunOptions,
+    cancel: &AtomicBool,
+    on_point: &(dyn Fn(usize, &BodePoint) + Sync),
+) -> Result<Vec<BodePoint>, BodeError> {
+    use rayon::prelude::*;
+    let points: Result<Vec<BodePoint>, BodeError> = freqs_hz
+        .par_iter()
+        .enumerate()
+        .map(|(k, &f)| {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(BodeError::Cancelled);
+            }
+            let p = transferometer_point(model, f, amplitude_m, options)
+                .map_err(|source| BodeError::Run { freq_hz: f, source })?;
+            on_point(k, &p);
+            Ok(p)
+        })
+        .collect();
+    let mut points = points?;
+    unwrap_phases(&mut points);
+    Ok(points)
+}
+
+/// Makes consecutive phases differ by less than 180° (starting near 0 at low frequency).
+pub fn unwrap_phases(points: &mut [BodePoint]) {
+    let mut previous = 0.0;
+    for p in points.iter_mut() {
+        while p.phase_deg - previous > 180.0 {
+            p.phase_deg -= 360.0;
+        }
+        while p.phase_deg - previous < -180.0 {
+            p.phase_deg += 360.0;
+        }
+        previous = p.phase_deg;
+    }
+}
+
+/// Small-amplitude response (SPEC §9): output peak-to-peak over input peak-to-peak (%).
+///
+/// # Errors
+/// [`LoopError`].
+pub fn small_amplitude_pct(model: &ClosedLoop, pp_m: f64, freq_hz: f64) -> Result<f64, LoopError> {
+    let options = RunOptions {
+        settle_cycles: 2,
+        ..RunOptions::default()
+    };
+    Ok(transferometer_point(model, freq_hz, pp_m / 2.0, &options)?.pp_ratio_pct)
+}
+
+/// Samples of a time response.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TimeResponse {
+    /// States at the accepted integrator steps (thinned to at most `max_samples`).
+    pub samples: Vec<LoopState>,
+}
+
+/// Simulates `input` from rest for `duration_s`.
+///
+/// # Errors
+/// [`LoopError`].
+pub fn time_response(
+    model: &ClosedLoop,
+    input: &Input,
+    duration_s: f64,
+    max_samples: usize,
+) -> Result<TimeResponse, LoopError> {
+    let mut run = model.start();
+    let mut samples = Vec::new();
+    let h_max = duration_s / (max_samples.max(10) as f64);
+    model.advance(&mut run, input, duration_s, h_max, |s| samples.push(*s))?;
+    if samples.len() > max_samples {
+        let stride = samples.len().div_ceil(max_samples);
+        samples = samples.into_iter().step_by(stride).collect();
+    }
+    Ok(TimeResponse { samples })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fundamental_is_exact_on_a_sampled_sine() {
+        let f = 2.5;
+        let (amp, phase) = (0.37, -1.1);
+        let n = 400;
+        let cycles = 3.0;
+        let t: Vec<f64> = (0..=n)
+            .map(|k| cycles / f * f64::from(k) / f64::from(n))
+            .collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|t| amp * (2.0 * PI * f * t + phase).sin() + 0.2)
+            .collect();
+        let (a, p) = fundamental(&t, &y, f);
+        assert!((a - amp).abs() < 1e-12, "{a}");
+        assert!((p - phase).abs() < 1e-12, "{p}");
+    }
+
+    #[test]
+    fn phases_unwrap_continuously() {
+        let mut pts: Vec<BodePoint> = [-10.0, -90.0, -170.0, 170.0, 100.0]
+            .iter()
+            .map(|&phase_deg| BodePoint {
+                freq_hz: 1.0,
+                gain_db: 0.0,
+                phase_deg,
+                pp_ratio_pct: 0.0,
+                cycles: 1,
+                settled: true,
+            })
+            .collect();
+        unwrap_phases(&mut pts);
+        let p: Vec<f64> = pts.iter().map(|p| p.phase_deg).collect();
+        assert_eq!(p, vec![-10.0, -90.0, -170.0, -190.0, -260.0]);
+    }
+}

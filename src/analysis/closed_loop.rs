@@ -1,0 +1,111 @@
+//! The closed-loop acceptance of one design (SPEC §9): Bode diagram against a template and
+//! the small-amplitude response, with either closed-loop model.
+
+use std::sync::atomic::AtomicBool;
+
+use super::bode::{self, BodeError, BodePoint, RunOptions};
+use super::templates::{Template, TemplateCheck};
+use crate::model::Servo;
+use crate::model::closed_loop::{ClosedLoop, Dynamics, ModelKind};
+
+/// Small-amplitude test input, SPEC §9: 0.35 mm peak-to-peak (m).
+pub const SMALL_AMPLITUDE_PP_M: f64 = 0.35e-3;
+/// Small-amplitude test frequency (Hz).
+pub const SMALL_AMPLITUDE_FREQ_HZ: f64 = 1.0;
+
+/// What to compute.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClosedLoopOptions {
+    /// Which model.
+    pub model: ModelKind,
+    /// Dynamic parameters (used by the dynamic model).
+    pub dynamics: Dynamics,
+    /// Transferometer frequencies (Hz), increasing.
+    pub freqs_hz: Vec<f64>,
+    /// Lever amplitude (m).
+    pub amplitude_m: f64,
+    /// Settling and sampling of each run.
+    pub run: RunOptions,
+    /// Small-amplitude test input peak-to-peak (m).
+    pub small_amplitude_pp_m: f64,
+    /// Small-amplitude test frequency (Hz).
+    pub small_amplitude_freq_hz: f64,
+}
+
+impl Default for ClosedLoopOptions {
+    fn default() -> Self {
+        Self {
+            model: ModelKind::QuasiStatic,
+            dynamics: Dynamics::default(),
+            freqs_hz: bode::default_freqs_hz(),
+            amplitude_m: bode::DEFAULT_AMPLITUDE_M,
+            run: RunOptions::default(),
+            small_amplitude_pp_m: SMALL_AMPLITUDE_PP_M,
+            small_amplitude_freq_hz: SMALL_AMPLITUDE_FREQ_HZ,
+        }
+    }
+}
+
+/// The closed-loop result of one design.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClosedLoopResult {
+    /// Model used.
+    pub model: ModelKind,
+    /// Lever amplitude (m).
+    pub amplitude_m: f64,
+    /// Bode points, increasing frequency.
+    pub points: Vec<BodePoint>,
+    /// Template name.
+    pub template_name: String,
+    /// Whether the template is provisional.
+    pub template_provisional: bool,
+    /// The template check.
+    pub check: TemplateCheck,
+    /// Small-amplitude response: output p-p / input p-p (%).
+    pub small_amplitude_pct: f64,
+}
+
+/// Builds the model, runs the Bode sweep (frequencies over the cores) and the
+/// small-amplitude test, and checks the template.
+///
+/// # Errors
+/// [`BodeError`] on cancel or failure.
+pub fn closed_loop_analysis(
+    servo: &Servo,
+    options: &ClosedLoopOptions,
+    template: &Template,
+    cancel: &AtomicBool,
+    on_point: &(dyn Fn(usize, &BodePoint) + Sync),
+) -> Result<ClosedLoopResult, BodeError> {
+    let model =
+        ClosedLoop::new(servo, options.model, options.dynamics).map_err(|e| BodeError::Run {
+            freq_hz: 0.0,
+            source: e.into(),
+        })?;
+    let points = bode::bode_sweep(
+        &model,
+        &options.freqs_hz,
+        options.amplitude_m,
+        &options.run,
+        cancel,
+        on_point,
+    )?;
+    let small = bode::small_amplitude_pct(
+        &model,
+        options.small_amplitude_pp_m,
+        options.small_amplitude_freq_hz,
+    )
+    .map_err(|source| BodeError::Run {
+        freq_hz: options.small_amplitude_freq_hz,
+        source,
+    })?;
+    Ok(ClosedLoopResult {
+        model: options.model,
+        amplitude_m: options.amplitude_m,
+        check: template.check(&points),
+        points,
+        template_name: template.name.clone(),
+        template_provisional: template.provisional,
+        small_amplitude_pct: small,
+    })
+}

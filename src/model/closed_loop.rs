@@ -1,0 +1,457 @@
+//! Closed loop of the moving-body servo with mechanical feedback (SPEC §9), two models
+//! behind one interface:
+//!
+//! - **quasi-static**: `dy/dt = v(X)`, the speed gain of §7 tabulated once per design;
+//! - **dynamic**: body position and speed, chamber pressures with compressibility
+//!   (`dP/dt = β/V·(Q ∓ S·ẏ)`), the supply node behind the restriction with a small
+//!   volume, moving mass, friction smoothed over ~1 mm/s, external load and spring.
+//!
+//! Both integrate with the stiff Rosenbrock solver of [`super::integrator`].
+
+use nalgebra::{SMatrix, SVector, Vector1};
+
+use super::bridge::BridgeError;
+use super::integrator::{self, IntegrationError, OdeSystem, Tolerances};
+use super::{Edge, Servo};
+
+/// Spool opening from the lever input and the body position, SPEC §9:
+/// `X = clamp((x_e − y)/G, ±x_max)`.
+#[must_use]
+pub fn spool_opening_m(lever_m: f64, body_m: f64, lever_ratio: f64, x_max_m: f64) -> f64 {
+    ((lever_m - body_m) / lever_ratio).clamp(-x_max_m, x_max_m)
+}
+
+/// Parameters of the dynamic model, SI (defaults of SPEC §9).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dynamics {
+    /// Effective bulk modulus β (Pa).
+    pub bulk_modulus_pa: f64,
+    /// Dead volume per chamber (m³).
+    pub dead_volume_m3: f64,
+    /// Half stroke of the jack (m): y ∈ [−L, L], chambers equal at y = 0.
+    pub stroke_half_m: f64,
+    /// Moving mass (kg).
+    pub mass_kg: f64,
+    /// Speed over which the seal friction is smoothed (m/s).
+    pub friction_smoothing_m_s: f64,
+    /// Spring stiffness on the body (N/m).
+    pub spring_n_m: f64,
+    /// Volume of the valve supply node behind the restriction (m³).
+    pub supply_volume_m3: f64,
+}
+
+impl Default for Dynamics {
+    fn default() -> Self {
+        Self {
+            bulk_modulus_pa: 1.0e9,
+            dead_volume_m3: 3.0e-6,
+            stroke_half_m: 50e-3,
+            mass_kg: 5.0,
+            friction_smoothing_m_s: 1e-3,
+            spring_n_m: 0.0,
+            supply_volume_m3: 0.5e-6,
+        }
+    }
+}
+
+/// The lever input `x_e(t)` (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Input {
+    /// `A·sin(2πft)`.
+    Sine {
+        /// Amplitude A (m).
+        amplitude_m: f64,
+        /// Frequency f (Hz).
+        freq_hz: f64,
+    },
+    /// A step of height `amplitude_m` at `at_s`, smoothed over 1 ms (a real lever).
+    Step {
+        /// Height (m).
+        amplitude_m: f64,
+        /// Time of the step (s).
+        at_s: f64,
+    },
+}
+
+impl Input {
+    /// `x_e(t)` (m).
+    #[must_use]
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Self::Sine {
+                amplitude_m,
+                freq_hz,
+            } => amplitude_m * (2.0 * std::f64::consts::PI * freq_hz * t).sin(),
+            Self::Step { amplitude_m, at_s } => {
+                let ramp = 1e-3;
+                amplitude_m * ((t - at_s) / ramp).clamp(0.0, 1.0)
+            }
+        }
+    }
+}
+
+/// A common view of the state of either model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LoopState {
+    /// Time (s).
+    pub t_s: f64,
+    /// Lever input x_e (m).
+    pub lever_m: f64,
+    /// Body position y (m).
+    pub body_m: f64,
+    /// Body speed (m/s).
+    pub speed_m_s: f64,
+    /// Spool opening X (m).
+    pub opening_m: f64,
+    /// Chamber 1 pressure (Pa); the quasi-static model gives none (NaN is never used:
+    /// see [`LoopState::has_pressures`]).
+    pub p1_pa: f64,
+    /// Chamber 2 pressure (Pa).
+    pub p2_pa: f64,
+    /// Whether p1/p2 are meaningful (dynamic model).
+    pub has_pressures: bool,
+}
+
+/// Which closed-loop model.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// `dy/dt = v(X)` from the tabulated speed gain.
+    #[default]
+    QuasiStatic,
+    /// Compressibility, mass, smoothed friction.
+    Dynamic,
+}
+
+/// Errors of building or running a closed-loop model.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LoopError {
+    /// A static solve failed while tabulating.
+    #[error("speed gain tabulation failed: {0}")]
+    Table(#[from] BridgeError),
+    /// The integrator stopped.
+    #[error(transparent)]
+    Integration(#[from] IntegrationError),
+}
+
+/// Quasi-static loop: the speed gain v(X) on a uniform opening grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QuasiStatic {
+    x_max_m: f64,
+    lever_ratio: f64,
+    step_m: f64,
+    speed_m_s: Vec<f64>,
+}
+
+impl QuasiStatic {
+    /// Tabulates `v(X)` at `points` openings (warm-started static motion solves).
+    ///
+    /// # Errors
+    /// A failed static solve.
+    pub fn new(servo: &Servo, points: usize) -> Result<Self, BridgeError> {
+        let n = points.max(3);
+        let x_max = servo.valve.x_max_m;
+        let step = 2.0 * x_max / (n - 1) as f64;
+        let mut speed = Vec::with_capacity(n);
+        let mut warm_b = None;
+        let mut warm_m: Option<[f64; 4]> = None;
+        for k in 0..n {
+            let x = if 2 * k + 1 == n {
+                0.0
+            } else {
+                -x_max + step * k as f64
+            };
+            let bridge = servo.bridge_at(x);
+            let blocked = bridge.solve_blocked(warm_b)?;
+            warm_b = Some([blocked.ps_pa, blocked.p1_pa, blocked.p2_pa]);
+            let m = bridge.solve_motion(&servo.jack, servo.jack.load_n, &blocked, warm_m)?;
+            warm_m = (m.speed_m_s != 0.0).then_some([m.ps_pa, m.p1_pa, m.p2_pa, m.speed_m_s]);
+            speed.push(m.speed_m_s);
+        }
+        Ok(Self::from_table(x_max, servo.lever_ratio, speed))
+    }
+
+    /// From a speed table on a uniform grid over ±x_max.
+    #[must_use]
+    pub fn from_table(x_max_m: f64, lever_ratio: f64, speed_m_s: Vec<f64>) -> Self {
+        let n = speed_m_s.len().max(2);
+        Self {
+            x_max_m,
+            lever_ratio,
+            step_m: 2.0 * x_max_m / (n - 1) as f64,
+            speed_m_s,
+        }
+    }
+
+    /// `v(X)` (m/s) and `dv/dX` (1/s) by linear interpolation.
+    #[must_use]
+    pub fn speed_at(&self, opening_m: f64) -> (f64, f64) {
+        let n = self.speed_m_s.len();
+        let s = ((opening_m + self.x_max_m) / self.step_m).clamp(0.0, (n - 1) as f64);
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let k = (s.floor() as usize).min(n - 2);
+        let t = s - k as f64;
+        let (v0, v1) = (self.speed_m_s[k], self.speed_m_s[k + 1]);
+        (v0 + t * (v1 - v0), (v1 - v0) / self.step_m)
+    }
+
+    /// Slope of the speed gain at null (1/s): central difference over one grid step.
+    #[must_use]
+    pub fn slope_at_null(&self) -> f64 {
+        let (a, _) = self.speed_at(-self.step_m);
+        let (b, _) = self.speed_at(self.step_m);
+        (b - a) / (2.0 * self.step_m)
+    }
+}
+
+struct QuasiStaticOde<'a> {
+    model: &'a QuasiStatic,
+    input: Input,
+}
+
+impl OdeSystem<1> for QuasiStaticOde<'_> {
+    fn rhs(&self, t: f64, y: &Vector1<f64>) -> Vector1<f64> {
+        let m = self.model;
+        let x = spool_opening_m(self.input.value(t), y[0], m.lever_ratio, m.x_max_m);
+        Vector1::new(m.speed_at(x).0)
+    }
+
+    fn jacobian(&self, t: f64, y: &Vector1<f64>, _f0: &Vector1<f64>) -> SMatrix<f64, 1, 1> {
+        let m = self.model;
+        let raw = (self.input.value(t) - y[0]) / m.lever_ratio;
+        let slope = if raw.abs() < m.x_max_m {
+            m.speed_at(raw).1
+        } else {
+            0.0
+        };
+        SMatrix::<f64, 1, 1>::new(-slope / m.lever_ratio)
+    }
+
+    fn typical(&self, _c: usize) -> f64 {
+        self.model.x_max_m * self.model.lever_ratio
+    }
+}
+
+/// Dynamic loop of one body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dynamic {
+    servo: Servo,
+    dynamics: Dynamics,
+    initial: SVector<f64, 5>,
+}
+
+impl Dynamic {
+    /// The model at rest at y = 0 with the blocked-port pressures of X = 0.
+    ///
+    /// # Errors
+    /// A failed static solve for the initial pressures.
+    pub fn new(servo: &Servo, dynamics: Dynamics) -> Result<Self, BridgeError> {
+        let b = servo.bridge_at(0.0).solve_blocked(None)?;
+        Ok(Self {
+            servo: *servo,
+            dynamics,
+            initial: SVector::<f64, 5>::new(0.0, 0.0, b.p1_pa, b.p2_pa, b.ps_pa),
+        })
+    }
+
+    /// Time derivative of the state `[y, ẏ, P1, P2, Ps]` under lever input `lever_m`.
+    #[must_use]
+    pub fn derivative(&self, lever_m: f64, z: &SVector<f64, 5>) -> SVector<f64, 5> {
+        let s = &self.servo;
+        let d = &self.dynamics;
+        let (y, u, p1, p2) = (z[0], z[1], z[2], z[3]);
+        let ps = if s.restriction.is_some() {
+            z[4]
+        } else {
+            s.supply_pa
+        };
+        let x = spool_opening_m(lever_m, y, s.lever_ratio, s.valve.x_max_m);
+        let bridge = s.bridge_at(x);
+        let f = bridge.flows(ps, p1, p2);
+        let q1 = f.q(Edge::B) - f.q(Edge::A);
+        let q2 = f.q(Edge::C) - f.q(Edge::D);
+        let j = &s.jack;
+        let travel = y.clamp(-d.stroke_half_m, d.stroke_half_m);
+        let v1 = d.dead_volume_m3 + j.s1_m2 * (d.stroke_half_m + travel);
+        let v2 = d.dead_volume_m3 + j.s2_m2 * (d.stroke_half_m - travel);
+        let friction = if u >= 0.0 {
+            j.friction_ext_n
+        } else {
+            j.friction_ret_n
+        } * (u / d.friction_smoothing_m_s).tanh();
+        let force = p1 * j.s1_m2 - p2 * j.s2_m2 - friction - j.load_n - d.spring_n_m * y;
+        let dps = match f.restriction {
+            Some(sigma) => {
+                d.bulk_modulus_pa / d.supply_volume_m3
+                    * (sigma.flow_m3_s - f.q(Edge::B) - f.q(Edge::C))
+            }
+            None => 0.0,
+        };
+        SVector::<f64, 5>::new(
+            u,
+            force / d.mass_kg,
+            d.bulk_modulus_pa / v1 * (q1 - j.s1_m2 * u),
+            d.bulk_modulus_pa / v2 * (q2 + j.s2_m2 * u),
+            dps,
+        )
+    }
+}
+
+struct DynamicOde<'a> {
+    model: &'a Dynamic,
+    input: Input,
+}
+
+impl OdeSystem<5> for DynamicOde<'_> {
+    fn rhs(&self, t: f64, z: &SVector<f64, 5>) -> SVector<f64, 5> {
+        self.model.derivative(self.input.value(t), z)
+    }
+
+    fn typical(&self, c: usize) -> f64 {
+        let s = &self.model.servo;
+        match c {
+            0 => s.valve.x_max_m * s.lever_ratio,
+            1 => 0.1,
+            _ => (s.supply_pa - s.return_pa).abs().max(1e5),
+        }
+    }
+}
+
+/// Either closed-loop model, behind one interface.
+#[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // one per simulation; boxing buys nothing
+pub enum ClosedLoop {
+    /// `dy/dt = v(X)`.
+    QuasiStatic(QuasiStatic),
+    /// Compressible chambers, mass, friction.
+    Dynamic(Dynamic),
+}
+
+/// Where a simulation stands, to continue it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopRun {
+    /// Time (s).
+    pub t_s: f64,
+    state: [f64; 5],
+    step_s: f64,
+}
+
+impl ClosedLoop {
+    /// Builds the chosen model for a servo.
+    ///
+    /// # Errors
+    /// A failed static solve.
+    pub fn new(servo: &Servo, kind: ModelKind, dynamics: Dynamics) -> Result<Self, BridgeError> {
+        Ok(match kind {
+            ModelKind::QuasiStatic => Self::QuasiStatic(QuasiStatic::new(servo, 801)?),
+            ModelKind::Dynamic => Self::Dynamic(Dynamic::new(servo, dynamics)?),
+        })
+    }
+
+    /// The state at rest at t = 0.
+    #[must_use]
+    pub fn start(&self) -> LoopRun {
+        let state = match self {
+            Self::QuasiStatic(_) => [0.0; 5],
+            Self::Dynamic(d) => {
+                let z = d.initial;
+                [z[0], z[1], z[2], z[3], z[4]]
+            }
+        };
+        LoopRun {
+            t_s: 0.0,
+            state,
+            step_s: 1e-4,
+        }
+    }
+
+    fn view(&self, input: &Input, t: f64, z: &[f64]) -> LoopState {
+        match self {
+            Self::QuasiStatic(m) => {
+                let lever = input.value(t);
+                let x = spool_opening_m(lever, z[0], m.lever_ratio, m.x_max_m);
+                LoopState {
+                    t_s: t,
+                    lever_m: lever,
+                    body_m: z[0],
+                    speed_m_s: m.speed_at(x).0,
+                    opening_m: x,
+                    p1_pa: 0.0,
+                    p2_pa: 0.0,
+                    has_pressures: false,
+                }
+            }
+            Self::Dynamic(d) => {
+                let lever = input.value(t);
+                let s = &d.servo;
+                LoopState {
+                    t_s: t,
+                    lever_m: lever,
+                    body_m: z[0],
+                    speed_m_s: z[1],
+                    opening_m: spool_opening_m(lever, z[0], s.lever_ratio, s.valve.x_max_m),
+                    p1_pa: z[2],
+                    p2_pa: z[3],
+                    has_pressures: true,
+                }
+            }
+        }
+    }
+
+    /// Advances `run` to `t_end` under `input`, calling `observe` at every accepted step
+    /// (at most `h_max_s` apart). Returns the integrator's counters.
+    ///
+    /// # Errors
+    /// [`LoopError::Integration`] when the integrator stops.
+    pub fn advance(
+        &self,
+        run: &mut LoopRun,
+        input: &Input,
+        t_end: f64,
+        h_max_s: f64,
+        mut observe: impl FnMut(&LoopState),
+    ) -> Result<integrator::Stats, LoopError> {
+        let tol = Tolerances {
+            h_max: h_max_s,
+            ..Tolerances::default()
+        };
+        match self {
+            Self::QuasiStatic(m) => {
+                let ode = QuasiStaticOde {
+                    model: m,
+                    input: *input,
+                };
+                let (z, stats) = integrator::integrate(
+                    &ode,
+                    run.t_s,
+                    Vector1::new(run.state[0]),
+                    t_end,
+                    &mut run.step_s,
+                    &tol,
+                    |t, z| observe(&self.view(input, t, z.as_slice())),
+                )?;
+                run.state[0] = z[0];
+                run.t_s = t_end;
+                Ok(stats)
+            }
+            Self::Dynamic(d) => {
+                let ode = DynamicOde {
+                    model: d,
+                    input: *input,
+                };
+                let (z, stats) = integrator::integrate(
+                    &ode,
+                    run.t_s,
+                    SVector::<f64, 5>::from(run.state),
+                    t_end,
+                    &mut run.step_s,
+                    &tol,
+                    |t, z| observe(&self.view(input, t, z.as_slice())),
+                )?;
+                run.state = [z[0], z[1], z[2], z[3], z[4]];
+                run.t_s = t_end;
+                Ok(stats)
+            }
+        }
+    }
+}

@@ -1,0 +1,163 @@
+//! Closed-loop tests (SPEC §9): the linear limit against a first-order lag, the dynamic
+//! model's limit, the effect of overlap at small amplitude, templates on real results.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::sync::atomic::AtomicBool;
+
+use valve_designer::analysis::bode::{self, RunOptions, default_freqs_hz, transferometer_point};
+use valve_designer::analysis::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use valve_designer::analysis::templates::Template;
+use valve_designer::design::presets;
+use valve_designer::model::closed_loop::{ClosedLoop, Dynamics, ModelKind, QuasiStatic};
+use valve_designer::model::{Fluid, Servo};
+
+fn preset(name: &str) -> Servo {
+    presets::load(name).unwrap().to_servo().unwrap()
+}
+
+fn no_cancel() -> AtomicBool {
+    AtomicBool::new(false)
+}
+
+#[test]
+fn linear_limit_is_a_first_order_lag() {
+    // Zero lap, sharp edges, no clearance, turbulent flow, rectangular slot, no friction,
+    // symmetric jack, no restriction: v = K·X exactly, so y/x_e = 1/(1 + jωτ), τ = G/K.
+    let mut s = preset("rectangular-1.38");
+    s.valve.overlap_m = [0.0; 4];
+    s.valve.radius_m = [0.0; 4];
+    s.valve.diametral_clearance_m = 0.0;
+    s.fluid = Fluid {
+        density_kg_m3: 850.0,
+        viscosity_m2_s: 1e-12,
+    };
+    s.restriction = None;
+    s.jack.s2_m2 = s.jack.s1_m2;
+    s.jack.friction_ext_n = 0.0;
+    s.jack.friction_ret_n = 0.0;
+    let qs = QuasiStatic::new(&s, 801).unwrap();
+    let tau = s.lever_ratio / qs.slope_at_null();
+    let model = ClosedLoop::QuasiStatic(qs);
+    for f in default_freqs_hz() {
+        let p = transferometer_point(&model, f, 0.05e-3, &RunOptions::default()).unwrap();
+        let wt = 2.0 * std::f64::consts::PI * f * tau;
+        let gain = -10.0 * (1.0 + wt * wt).log10();
+        let phase = -wt.atan().to_degrees();
+        assert!(
+            (p.gain_db - gain).abs() < 0.2,
+            "{f} Hz: {} dB vs {gain} dB",
+            p.gain_db
+        );
+        assert!(
+            (p.phase_deg - phase).abs() < 2.0,
+            "{f} Hz: {}° vs {phase}°",
+            p.phase_deg
+        );
+        assert!(p.settled, "{f} Hz did not settle");
+    }
+}
+
+#[test]
+fn default_design_passes_the_provisional_template_and_both_models_agree() {
+    let servo = preset("trapezoid-a0.8");
+    let template = Template::provisional_default();
+    let r = closed_loop_analysis(
+        &servo,
+        &ClosedLoopOptions::default(),
+        &template,
+        &no_cancel(),
+        &|_, _| {},
+    )
+    .unwrap();
+    assert_eq!(r.points.len(), 21);
+    // Low frequency tracks: gain near 0 dB, small lag; gain falls and lag grows.
+    assert!(r.points[0].gain_db.abs() < 0.5 && r.points[0].phase_deg > -10.0);
+    assert!(r.points[20].gain_db < r.points[0].gain_db - 3.0);
+    assert!(r.points.windows(2).all(|w| w[1].phase_deg < w[0].phase_deg));
+    assert!(r.check.pass, "{:?}", r.check);
+    assert_eq!(r.check.checked, 21);
+    // 20 µm overlaps cost the 0.35 mm p-p test a good part of its travel.
+    assert!(
+        (40.0..80.0).contains(&r.small_amplitude_pct),
+        "{}",
+        r.small_amplitude_pct
+    );
+    let options = ClosedLoopOptions {
+        model: ModelKind::Dynamic,
+        ..ClosedLoopOptions::default()
+    };
+    let d = closed_loop_analysis(&servo, &options, &template, &no_cancel(), &|_, _| {}).unwrap();
+    for (p, q) in d.points.iter().zip(&r.points) {
+        // β = 1e9 Pa and 5 kg put the hydraulic resonance far above 10 Hz.
+        assert!((p.gain_db - q.gain_db).abs() < 0.3, "{} Hz", p.freq_hz);
+        assert!((p.phase_deg - q.phase_deg).abs() < 3.0, "{} Hz", p.freq_hz);
+    }
+}
+
+#[test]
+fn wider_overlap_lowers_small_amplitude_gain_and_adds_low_frequency_lag() {
+    let narrow = preset("trapezoid-a0.8");
+    let mut wide = narrow;
+    wide.valve.overlap_m = [40e-6; 4];
+    let run = |s: &Servo, amplitude: f64, f: f64| {
+        let m = ClosedLoop::new(s, ModelKind::QuasiStatic, Dynamics::default()).unwrap();
+        transferometer_point(&m, f, amplitude, &RunOptions::default()).unwrap()
+    };
+    let small = |s: &Servo| {
+        let m = ClosedLoop::new(s, ModelKind::QuasiStatic, Dynamics::default()).unwrap();
+        bode::small_amplitude_pct(&m, 0.35e-3, 1.0).unwrap()
+    };
+    assert!(
+        small(&wide) < small(&narrow) - 10.0,
+        "{} vs {}",
+        small(&wide),
+        small(&narrow)
+    );
+    let (n, w) = (run(&narrow, 0.35e-3, 0.1), run(&wide, 0.35e-3, 0.1));
+    assert!(
+        w.gain_db < n.gain_db - 0.5,
+        "{} vs {}",
+        w.gain_db,
+        n.gain_db
+    );
+    assert!(
+        w.phase_deg < n.phase_deg - 2.0,
+        "{} vs {}",
+        w.phase_deg,
+        n.phase_deg
+    );
+    // The amplitude sweep shows it: at 0.1 Hz the gain rises with amplitude.
+    let gains: Vec<f64> = bode::SWEEP_AMPLITUDES_M
+        .iter()
+        .map(|&a| run(&wide, a, 0.1).gain_db)
+        .collect();
+    assert!(gains.windows(2).all(|g| g[1] > g[0]), "{gains:?}");
+}
+
+#[test]
+fn dynamic_model_tends_to_the_quasi_static_one() {
+    let servo = preset("trapezoid-a0.8");
+    let qs = ClosedLoop::new(&servo, ModelKind::QuasiStatic, Dynamics::default()).unwrap();
+    let stiff = Dynamics {
+        bulk_modulus_pa: 1e11,
+        mass_kg: 0.05,
+        ..Dynamics::default()
+    };
+    let dy = ClosedLoop::new(&servo, ModelKind::Dynamic, stiff).unwrap();
+    for f in [0.1, 1.0, 3.0, 10.0] {
+        let a = transferometer_point(&qs, f, 1e-3, &RunOptions::default()).unwrap();
+        let b = transferometer_point(&dy, f, 1e-3, &RunOptions::default()).unwrap();
+        eprintln!(
+            "{f} Hz: qs {} dB {}°, dyn {} dB {}°",
+            a.gain_db, a.phase_deg, b.gain_db, b.phase_deg
+        );
+        assert!(
+            (a.gain_db - b.gain_db).abs() < 0.3,
+            "{f} Hz: {} vs {} dB",
+            a.gain_db,
+            b.gain_db
+        );
+    }
+}
