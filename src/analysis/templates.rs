@@ -414,7 +414,7 @@ mod tests {
         assert!(t.provisional);
         let inside = BodePoint {
             freq_hz: 1.0,
-            gain_db: -0.5,
+            gain_db: -2.0,
             phase_deg: -20.0,
             pp_ratio_pct: 0.0,
             cycles: 1,
