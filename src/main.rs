@@ -10,9 +10,17 @@ use std::process::ExitCode;
 use anyhow::{Context as _, anyhow};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use std::sync::atomic::AtomicBool;
 use valve_designer::analysis::{self, AnalysisOptions, ReferenceKind, SpeedReference};
 use valve_designer::design::{Design, presets};
+
+use valve_designer::analysis::bode;
+use valve_designer::analysis::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use valve_designer::analysis::spec::SheetInputs;
+use valve_designer::analysis::templates::Template;
+use valve_designer::export::report::{BodeSummary, BodeTable};
 use valve_designer::export::{csv, report::Report};
+use valve_designer::model::closed_loop::ModelKind;
 use valve_designer::ui::{Tab, screenshot};
 
 #[derive(Parser)]
@@ -65,10 +73,40 @@ enum Command {
         design: DesignArgs,
         #[command(flatten)]
         reference: ReferenceArgs,
+        /// Bode template (TOML or CSV); default: the shipped provisional one.
+        #[arg(long, value_name = "FILE")]
+        template: Option<PathBuf>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
         format: ReportFormat,
     },
+    /// Closed-loop Bode diagram (transferometer) against a template: one row per
+    /// frequency with freq_hz, gain_db, phase_deg, the template limits and the verdict.
+    Bode {
+        #[command(flatten)]
+        design: DesignArgs,
+        /// Closed-loop model; default: the design's [dynamics] model.
+        #[arg(long, value_enum)]
+        model: Option<ModelArg>,
+        /// Lever amplitude (mm).
+        #[arg(long, value_name = "A", default_value_t = 1.0)]
+        amplitude_mm: f64,
+        /// Frequencies (Hz), increasing, comma-separated; default 21 log-spaced 0.1…10 Hz.
+        #[arg(long, value_name = "F1,F2,…", value_delimiter = ',')]
+        freqs_hz: Option<Vec<f64>>,
+        /// Bode template (TOML or CSV); default: the shipped provisional one.
+        #[arg(long, value_name = "FILE")]
+        template: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
+        format: CurvesFormat,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModelArg {
+    QuasiStatic,
+    Dynamic,
 }
 
 #[derive(Args)]
@@ -189,6 +227,53 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<String, Failure> {
     match cli.command {
         None => Ok(String::new()),
+        Some(Command::Bode {
+            design,
+            model,
+            amplitude_mm,
+            freqs_hz,
+            template,
+            format,
+        }) => {
+            let design = load_design(&design).map_err(input)?;
+            let servo = design.to_servo().map_err(|e| input(e.into()))?;
+            if !(amplitude_mm.is_finite() && amplitude_mm > 0.0 && amplitude_mm <= 50.0) {
+                return Err(input(anyhow!(
+                    "--amplitude-mm = {amplitude_mm}: must be in (0, 50] mm"
+                )));
+            }
+            let freqs = freqs_hz.unwrap_or_else(bode::default_freqs_hz);
+            check_freqs(&freqs).map_err(input)?;
+            let template = load_template(template.as_deref()).map_err(input)?;
+            let dynamics = design.dynamics_or_default();
+            let options = ClosedLoopOptions {
+                model: match model {
+                    Some(ModelArg::QuasiStatic) => ModelKind::QuasiStatic,
+                    Some(ModelArg::Dynamic) => ModelKind::Dynamic,
+                    None => dynamics.model,
+                },
+                dynamics: dynamics.to_model(),
+                freqs_hz: freqs,
+                amplitude_m: amplitude_mm * 1e-3,
+                ..ClosedLoopOptions::default()
+            };
+            let result = closed_loop_analysis(
+                &servo,
+                &options,
+                &template,
+                &AtomicBool::new(false),
+                &|_, _| {},
+            )
+            .map_err(|e| internal(e.into()))?;
+            let table = BodeTable::new(&design.name, &result);
+            if let Some(key) = table.non_finite_key() {
+                return Err(internal(anyhow!("internal error: {key} is not finite")));
+            }
+            Ok(match format {
+                CurvesFormat::Csv => table.to_csv(),
+                CurvesFormat::Json => format!("{}\n", table.to_json()),
+            })
+        }
         Some(Command::Screenshot {
             out,
             design,
@@ -239,26 +324,51 @@ fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Report {
             design,
             reference,
+            template,
             format,
         }) => {
             let design = load_design(&design).map_err(input)?;
             let servo = design.to_servo().map_err(|e| input(e.into()))?;
             let options = AnalysisOptions::default();
             let reference = load_reference(&reference, &options).map_err(input)?;
-            let analysis = analysis::analyze(
+            let template = load_template(template.as_deref()).map_err(input)?;
+            let mut analysis = analysis::analyze(
                 &servo,
-                oil_temperature_c(&design),
+                design.oil_temperature_c(),
                 Some(&reference),
                 &options,
             )
             .map_err(|e| internal(e.into()))?;
-            let report = Report::new(
+            let dynamics = design.dynamics_or_default();
+            let cl_options = ClosedLoopOptions {
+                model: dynamics.model,
+                dynamics: dynamics.to_model(),
+                ..ClosedLoopOptions::default()
+            };
+            let closed_loop = closed_loop_analysis(
+                &servo,
+                &cl_options,
+                &template,
+                &AtomicBool::new(false),
+                &|_, _| {},
+            )
+            .map_err(|e| internal(e.into()))?;
+            analysis.spec = options.spec.check(
+                &analysis.figures,
+                &SheetInputs {
+                    mixability: analysis.mixability.as_ref(),
+                    oil_temperature_c: design.oil_temperature_c(),
+                    closed_loop: Some(&closed_loop),
+                },
+            );
+            let mut report = Report::new(
                 &design.name,
                 servo.valve.x_max_m,
                 options.spec.bodies,
                 &analysis,
                 Some(&reference),
             );
+            report.bode = Some(BodeSummary::new(&closed_loop));
             if let Some(key) = report.non_finite_key() {
                 return Err(internal(anyhow!("internal error: {key} is not finite")));
             }
@@ -268,16 +378,6 @@ fn run(cli: Cli) -> Result<String, Failure> {
             })
         }
     }
-}
-
-/// The design's oil temperature: given, or the MIL-H-83282 temperature of its viscosity.
-fn oil_temperature_c(design: &Design) -> Option<f64> {
-    design.fluid.temperature_c.or_else(|| {
-        design
-            .fluid
-            .viscosity_cst
-            .and_then(valve_designer::model::fluid::temperature_for_viscosity_c)
-    })
 }
 
 fn read_file(path: &Path) -> anyhow::Result<String> {
@@ -331,6 +431,44 @@ fn load_reference(
     } else {
         Ok(csv::default_reference())
     }
+}
+
+fn check_freqs(freqs: &[f64]) -> anyhow::Result<()> {
+    if freqs.is_empty() || freqs.len() > 200 {
+        return Err(anyhow!("--freqs-hz has {} values: give 1…200", freqs.len()));
+    }
+    for (k, &f) in freqs.iter().enumerate() {
+        if !(f.is_finite() && (0.001..=1000.0).contains(&f)) {
+            return Err(anyhow!("--freqs-hz[{k}] = {f}: must be in 0.001…1000 Hz"));
+        }
+        if k > 0 && f <= freqs[k - 1] {
+            return Err(anyhow!(
+                "--freqs-hz[{k}] = {f}: frequencies must increase (previous {})",
+                freqs[k - 1]
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn load_template(path: Option<&Path>) -> anyhow::Result<Template> {
+    let Some(path) = path else {
+        return Ok(Template::provisional_default());
+    };
+    let text = read_file(path)?;
+    let is_csv = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    let name = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let template = if is_csv {
+        Template::from_csv_str(&text, &name)
+    } else {
+        Template::from_toml_str(&text)
+    };
+    template.with_context(|| format!("invalid template {}", path.display()))
 }
 
 fn curves_json(curves: &analysis::CurveSet) -> anyhow::Result<String> {

@@ -126,7 +126,10 @@ fn report_json_has_the_fixed_keys() {
         }
     }
     let bode = spec.iter().find(|s| s["id"] == "bode").unwrap();
-    assert!(bode["pass"].is_null() && bode["value"].is_null());
+    assert!(bode["pass"].is_boolean() && bode["value"].is_number());
+    assert!(v["bode"]["template_provisional"].as_bool().unwrap());
+    let small = spec.iter().find(|s| s["id"] == "small_amplitude").unwrap();
+    assert!(small["value"].as_f64().unwrap() > 0.0);
     // The restriction alone at 35 bar: the SPEC §5 check value.
     let q = v["restriction_flow_l_min"].as_f64().unwrap();
     assert!((q - 4.0).abs() < 0.12, "{q}");
@@ -289,5 +292,75 @@ fn screenshot_size_is_checked() {
     assert_input_error(
         &run(&["screenshot", "--out", "/tmp/x.png", "--size", "10x10"]),
         "--size = 10x10",
+    );
+}
+
+#[test]
+fn bode_csv_has_the_columns_and_the_verdict() {
+    let o = run(&["bode", "--freqs-hz", "0.1,1,10"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let mut lines = out.lines().filter(|l| !l.starts_with('#'));
+    assert_eq!(
+        lines.next().unwrap(),
+        "freq_hz,gain_db,phase_deg,gain_lower_db,gain_upper_db,phase_lower_deg,phase_upper_deg,inside"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3);
+    let gain: f64 = rows[0][1].parse().unwrap();
+    assert!(gain.abs() < 1.0, "{gain}");
+    assert_eq!(rows[0][7], "true");
+    assert!(
+        out.contains("# template: SPEC §9 default template (provisional): PASS"),
+        "{out}"
+    );
+}
+
+#[test]
+fn bode_json_dynamic_model() {
+    let o = run(&[
+        "bode",
+        "--model",
+        "dynamic",
+        "--freqs-hz",
+        "0.5,5",
+        "--amplitude-mm",
+        "0.5",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["summary"]["model"], "dynamic");
+    assert_eq!(v["summary"]["amplitude_mm"], 0.5);
+    assert_eq!(v["points"].as_array().unwrap().len(), 2);
+    assert!(
+        v["points"][1]["phase_deg"].as_f64().unwrap()
+            < v["points"][0]["phase_deg"].as_f64().unwrap()
+    );
+}
+
+#[test]
+fn bode_bad_input_exits_2() {
+    assert_input_error(
+        &run(&["bode", "--freqs-hz", "1,0.5"]),
+        "--freqs-hz[1] = 0.5: frequencies must increase",
+    );
+    assert_input_error(&run(&["bode", "--amplitude-mm=-1"]), "--amplitude-mm = -1");
+    let (_dir, path) = temp_file(
+        "t.csv",
+        "freq_hz,gain_lower_db,gain_upper_db,phase_lower_deg\n1,0,0,0\n2,0,0,0\n",
+    );
+    assert_input_error(
+        &run(&["bode", "--template", path.to_str().unwrap()]),
+        "missing column 'phase_upper_deg'",
+    );
+    let (_dir, path) = temp_file(
+        "t.toml",
+        "name = \"t\"\nfreq_hz = [1.0, 2.0]\ngain_lower_db = [1.0, 0.0]\ngain_upper_db = [0.0, 0.0]\nphase_lower_deg = [0.0, 0.0]\nphase_upper_deg = [0.0, 0.0]\n",
+    );
+    assert_input_error(
+        &run(&["bode", "--template", path.to_str().unwrap()]),
+        "at 1 Hz: gain_lower = 1 is above gain_upper = 0",
     );
 }
