@@ -148,6 +148,8 @@ enum ViewArg {
     Leakage,
     LoadSpeed,
     Sweep,
+    Bode,
+    TimeResponse,
 }
 
 impl From<ViewArg> for Tab {
@@ -160,6 +162,8 @@ impl From<ViewArg> for Tab {
             ViewArg::Leakage => Self::Leakage,
             ViewArg::LoadSpeed => Self::LoadSpeed,
             ViewArg::Sweep => Self::Sweep,
+            ViewArg::Bode => Self::Bode,
+            ViewArg::TimeResponse => Self::TimeResponse,
         }
     }
 }

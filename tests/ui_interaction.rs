@@ -391,3 +391,61 @@ fn zoom_around_null_is_one_click_and_back() {
     h.run();
     assert!(h.query_by_label("Zoom ±5 % around null").is_some());
 }
+
+#[test]
+fn bode_sweep_restarts_on_a_design_change_and_finishes_with_new_values() {
+    let mut h = common::harness_with(|app| app.set_tab(valve_designer::ui::Tab::Bode));
+    let before = h.state().closed_loop_result().unwrap().main.clone();
+    assert!(
+        h.state()
+            .spec_items
+            .iter()
+            .all(|i| i.verdict != valve_designer::analysis::Verdict::NotComputed)
+    );
+    h.get_by_role_and_label(Role::Slider, "overlap b")
+        .set_value_accesskit(45.0);
+    h.step();
+    assert!(h.state().closed_loop.is_running() || h.state().closed_loop_result().is_some());
+    common::settle(&mut h);
+    let after = h.state().closed_loop_result().unwrap().main.clone();
+    assert!((after.small_amplitude_pct - before.small_amplitude_pct).abs() > 1.0);
+    assert_ne!(after.points[0].phase_deg, before.points[0].phase_deg);
+    let item = h
+        .state()
+        .spec_items
+        .iter()
+        .find(|i| i.id == "small_amplitude")
+        .unwrap()
+        .clone();
+    assert!(
+        (item.value.unwrap() - after.small_amplitude_pct).abs() < 1e-9,
+        "the checklist follows"
+    );
+    assert!(
+        h.query_all_by_label_contains("small-amplitude response")
+            .next()
+            .is_some()
+    );
+}
+
+#[test]
+fn a_bad_template_file_is_refused_and_the_shipped_one_stays() {
+    let mut h = common::harness_with(|app| app.set_tab(valve_designer::ui::Tab::Bode));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("t.csv");
+    std::fs::write(&path, "freq_hz,gain_lower_db\n1,0\n2,0\n").unwrap();
+    h.state_mut()
+        .set_template(valve_designer::ui::closed_loop::TemplateChoice::File(path));
+    h.run();
+    assert_eq!(
+        h.state().settings.closed_loop.template,
+        valve_designer::ui::closed_loop::TemplateChoice::Shipped
+    );
+    assert!(
+        h.state()
+            .error_banner
+            .as_ref()
+            .unwrap()
+            .contains("missing column")
+    );
+}

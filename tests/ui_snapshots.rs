@@ -69,3 +69,25 @@ fn window_in_an_error_state() {
     assert!(h.state().errors.is_some());
     h.snapshot_options("window_error_state", &options());
 }
+
+#[test]
+fn bode_panel_on_the_default_design() {
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
+    assert!(h.state().closed_loop_result().is_some());
+    h.snapshot_options("bode_panel", &options());
+}
+
+#[test]
+fn time_response_on_the_dynamic_model() {
+    let mut h = common::harness_with(|app| {
+        let mut d = presets::default_design();
+        d.dynamics = Some(valve_designer::design::DynamicsSection {
+            model: valve_designer::model::closed_loop::ModelKind::Dynamic,
+            ..Default::default()
+        });
+        app.load_design(d, "dynamic");
+        app.set_tab(Tab::TimeResponse);
+    });
+    assert!(h.state().closed_loop_result().is_some());
+    h.snapshot_options("time_response_dynamic", &options());
+}

@@ -9,6 +9,10 @@ use std::time::Duration;
 use egui::{Key, KeyboardShortcut, Modifiers, RichText, Ui};
 use serde::{Deserialize, Serialize};
 
+use super::bode_view;
+use super::closed_loop::{
+    ClosedLoopOutput, ClosedLoopSettings, ClosedLoopState, JobKey, TemplateChoice, load_template,
+};
 use super::compute::{Job, Recompute};
 use super::design_panel::{DesignPanel, PanelInputs};
 use super::history::History;
@@ -61,6 +65,8 @@ pub struct Settings {
     pub sweep: SweepSpec,
     /// Design panel options.
     pub panel: DesignPanel,
+    /// Closed-loop tool settings.
+    pub closed_loop: ClosedLoopSettings,
     /// The central view.
     pub tab: Tab,
 }
@@ -83,10 +89,14 @@ pub enum Tab {
     LoadSpeed,
     /// Small-base sweep.
     Sweep,
+    /// Closed-loop Bode diagram.
+    Bode,
+    /// Closed-loop time response.
+    TimeResponse,
 }
 
 impl Tab {
-    const ALL: [(Self, &'static str); 7] = [
+    const ALL: [(Self, &'static str); 9] = [
         (Self::Overview, "Overview"),
         (Self::SpeedGain, "Speed gain"),
         (Self::FlowGain, "Flow gain"),
@@ -94,6 +104,8 @@ impl Tab {
         (Self::Leakage, "Leakage"),
         (Self::LoadSpeed, "Load/speed"),
         (Self::Sweep, "Trapezoid sweep"),
+        (Self::Bode, "Bode"),
+        (Self::TimeResponse, "Time response"),
     ];
 }
 
@@ -130,6 +142,8 @@ pub enum Command {
     StartSweep,
     /// Cancel the sweep.
     CancelSweep,
+    /// Pick a Bode template file through a dialog.
+    PickTemplate,
     /// Close the window (asking about unsaved edits).
     Quit,
 }
@@ -190,6 +204,10 @@ pub struct DesignerApp {
     pub pins: Vec<Pin>,
     /// The small-base sweep.
     pub sweep: SweepState,
+    /// The closed-loop job.
+    pub closed_loop: ClosedLoopState,
+    /// The spec checklist shown (static items, plus the closed-loop ones when current).
+    pub spec_items: Vec<crate::analysis::SpecItem>,
     cursor_pct: f64,
     zoom: Option<ZoomRequest>,
     zoomed: bool,
@@ -259,6 +277,8 @@ impl DesignerApp {
             requested: None,
             pins: Vec::new(),
             sweep: SweepState::default(),
+            closed_loop: ClosedLoopState::default(),
+            spec_items: Vec::new(),
             cursor_pct: 20.0,
             zoom: None,
             zoomed: false,
@@ -406,6 +426,15 @@ impl DesignerApp {
             Command::Pin => self.pin(),
             Command::StartSweep => self.start_sweep(),
             Command::CancelSweep => self.sweep.cancel("cancelled"),
+            Command::PickTemplate => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .set_title("Bode template")
+                    .add_filter("Template (TOML or CSV)", &["toml", "csv"])
+                    .pick_file()
+                {
+                    self.set_template(TemplateChoice::File(path));
+                }
+            }
             Command::Quit => ui.send_viewport_cmd(egui::ViewportCommand::Close),
         }
     }
@@ -547,7 +576,56 @@ impl DesignerApp {
         Ok(())
     }
 
+    /// Uses a template for the Bode check; on failure the previous one stays.
+    pub fn set_template(&mut self, choice: TemplateChoice) {
+        match load_template(&choice) {
+            Ok(_) => self.settings.closed_loop.template = choice,
+            Err(e) => self.fail(e),
+        }
+    }
+
+    /// The closed-loop job key of the current design, if it is valid.
+    #[must_use]
+    pub fn closed_loop_key(&self) -> Option<JobKey> {
+        self.errors.is_none().then(|| JobKey {
+            design: self.design.clone(),
+            settings: self.settings.closed_loop.clone(),
+        })
+    }
+
+    /// The closed-loop result of the current design and settings, once finished.
+    #[must_use]
+    pub fn closed_loop_result(&self) -> Option<&ClosedLoopOutput> {
+        self.closed_loop_key()
+            .and_then(|k| self.closed_loop.current(&k))
+    }
+
+    fn update_spec(&mut self) {
+        let Some(r) = &self.results else {
+            self.spec_items.clear();
+            return;
+        };
+        let cl = self
+            .closed_loop
+            .last
+            .as_ref()
+            .filter(|(k, _)| k.design == r.design)
+            .map(|(_, o)| &o.main);
+        self.spec_items = match cl {
+            Some(cl) => AnalysisOptions::default().spec.check(
+                &r.analysis.figures,
+                &crate::analysis::spec::SheetInputs {
+                    mixability: r.analysis.mixability.as_ref(),
+                    oil_temperature_c: r.design.oil_temperature_c(),
+                    closed_loop: Some(cl),
+                },
+            ),
+            None => r.analysis.spec.clone(),
+        };
+    }
+
     fn pin(&mut self) {
+        let bode = self.closed_loop_result().map(|o| o.main.points.clone());
         let Some(results) = &self.results else { return };
         let k = self.pins.len();
         self.pins.push(Pin {
@@ -556,6 +634,7 @@ impl DesignerApp {
             color: palette::PINS[k % palette::PINS.len()],
             design: results.design.clone(),
             curves: results.analysis.curves.clone(),
+            bode,
         });
         self.info("pinned the current design");
     }
@@ -592,12 +671,7 @@ impl DesignerApp {
         match self.design.to_servo() {
             Ok(servo) => {
                 self.errors = None;
-                let oil = self.design.fluid.temperature_c.or_else(|| {
-                    self.design
-                        .fluid
-                        .viscosity_cst
-                        .and_then(crate::model::fluid::temperature_for_viscosity_c)
-                });
+                let oil = self.design.oil_temperature_c();
                 self.compute.submit(Job {
                     id: 0,
                     servo,
@@ -813,12 +887,12 @@ impl DesignerApp {
             .show(ui, |ui| {
                 ui.heading("Specification");
                 match &self.results {
-                    Some(r) => {
+                    Some(_) => {
                         ui.scope(|ui| {
                             if self.stale() {
                                 ui.multiply_opacity(0.45);
                             }
-                            spec_panel::spec_ui(ui, &r.analysis.spec);
+                            spec_panel::spec_ui(ui, &self.spec_items);
                         });
                     }
                     None => {
@@ -902,7 +976,7 @@ impl DesignerApp {
                     });
                 });
         }
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             for (tab, name) in Tab::ALL {
                 ui.selectable_value(&mut self.settings.tab, tab, name);
             }
@@ -956,6 +1030,58 @@ impl DesignerApp {
                 Tab::PressureGain => hovered = plots::pressure_gain_ui(ui, &inputs, full),
                 Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
                 Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
+                Tab::Bode => {
+                    if bode_view::bode_controls_ui(ui, &mut self.settings.closed_loop) {
+                        sweep_commands.push(Command::PickTemplate);
+                    }
+                    let output = self
+                        .closed_loop
+                        .last
+                        .as_ref()
+                        .filter(|(k, _)| {
+                            k.design == self.design && k.settings == self.settings.closed_loop
+                        })
+                        .map(|(_, o)| o);
+                    let template = load_template(&self.settings.closed_loop.template).ok();
+                    let partial = self.closed_loop.partial();
+                    if self.closed_loop.is_running() {
+                        let done = partial.iter().filter(|p| p.is_some()).count();
+                        #[allow(clippy::cast_precision_loss)]
+                        let fraction = done as f32 / partial.len().max(1) as f32;
+                        ui.add(egui::ProgressBar::new(fraction).text(format!(
+                            "transferometer {done}/{} frequencies",
+                            partial.len()
+                        )));
+                    }
+                    if let Some(m) = &self.closed_loop.message {
+                        ui.label(RichText::new(m).color(ERROR));
+                    }
+                    bode_view::verdict_ui(ui, output, template.as_ref());
+                    let h = ui.available_height();
+                    bode_view::bode_ui(
+                        ui,
+                        &bode_view::BodeInputs {
+                            output,
+                            partial: &partial,
+                            template: template.as_ref(),
+                            pins: &visible_pins,
+                        },
+                        h,
+                    );
+                }
+                Tab::TimeResponse => {
+                    bode_view::time_controls_ui(ui, &mut self.settings.closed_loop);
+                    let output = self
+                        .closed_loop
+                        .last
+                        .as_ref()
+                        .filter(|(k, _)| {
+                            k.design == self.design && k.settings == self.settings.closed_loop
+                        })
+                        .map(|(_, o)| o);
+                    let h = ui.available_height();
+                    bode_view::time_ui(ui, output, h);
+                }
                 Tab::Sweep => {
                     sweep_commands = sweep_view(
                         ui,
@@ -1055,9 +1181,13 @@ impl DesignerApp {
         // Edits of this frame are computed before anything reads results.
         self.refresh();
         self.sweep.update(&self.design);
+        let key = self.closed_loop_key();
+        self.closed_loop.update(key, &self.wake);
+        self.update_spec();
         egui::Panel::right("spec")
             .resizable(true)
             .default_size(380.0)
+            .max_size(460.0)
             .show(ui, |ui| self.right_ui(ui, &mut commands));
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
         self.confirm_ui(ui, &mut commands);
@@ -1069,7 +1199,10 @@ impl DesignerApp {
         if !ui.input(|i| i.pointer.any_down()) {
             self.history.commit(&self.design);
         }
-        if self.compute.pending.is_some() || self.sweep.running.is_some() {
+        if self.compute.pending.is_some()
+            || self.sweep.running.is_some()
+            || self.closed_loop.is_running()
+        {
             ui.request_repaint_after(Duration::from_millis(30));
         }
         // Title and the close guard.

@@ -7,6 +7,7 @@ use super::drawings;
 use super::widgets::{ERROR, error_line, param, param_u32};
 use crate::analysis::Figures;
 use crate::design::{Design, ValidationErrors, ranges};
+use crate::model::closed_loop::ModelKind;
 use crate::model::fluid::{density_at, temperature_for_viscosity_c, walther_viscosity_cst};
 
 /// Panel state that is not part of the design.
@@ -156,6 +157,9 @@ impl DesignPanel {
                     "Lever travel per spool travel",
                 );
             });
+        CollapsingHeader::new("Closed loop")
+            .default_open(false)
+            .show(ui, |ui| dynamics_ui(ui, design, errors));
         CollapsingHeader::new("Jack (one body)")
             .default_open(false)
             .show(ui, |ui| {
@@ -445,4 +449,86 @@ fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>)
         );
     }
     error_line(ui, "fluid", errors);
+}
+
+fn dynamics_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>) {
+    let mut d = design.dynamics_or_default();
+    let before = d.clone();
+    ui.horizontal(|ui| {
+        ui.label("model");
+        ui.radio_value(
+            &mut d.model,
+            ModelKind::QuasiStatic,
+            "quasi-static (dy/dt = v(X))",
+        );
+        ui.radio_value(&mut d.model, ModelKind::Dynamic, "dynamic");
+    });
+    ui.add_enabled_ui(d.model == ModelKind::Dynamic, |ui| {
+        param(
+            ui,
+            "bulk modulus β",
+            &mut d.bulk_modulus_bar,
+            &ranges::BULK_MODULUS_BAR,
+            "dynamics.bulk_modulus_bar",
+            errors,
+            "Effective bulk modulus of the oil in the chambers",
+        );
+        param(
+            ui,
+            "dead volume per chamber",
+            &mut d.dead_volume_cm3,
+            &ranges::DEAD_VOLUME_CM3,
+            "dynamics.dead_volume_cm3",
+            errors,
+            "Chamber volume at the end of stroke",
+        );
+        param(
+            ui,
+            "half stroke",
+            &mut d.stroke_half_mm,
+            &ranges::STROKE_HALF_MM,
+            "dynamics.stroke_half_mm",
+            errors,
+            "Jack stroke is ± this; chambers equal at mid-stroke",
+        );
+        param(
+            ui,
+            "moving mass",
+            &mut d.mass_kg,
+            &ranges::MASS_KG,
+            "dynamics.mass_kg",
+            errors,
+            "Mass of the moving body and what it carries",
+        );
+        param(
+            ui,
+            "friction smoothing",
+            &mut d.friction_smoothing_mm_s,
+            &ranges::FRICTION_SMOOTHING_MM_S,
+            "dynamics.friction_smoothing_mm_s",
+            errors,
+            "Seal friction is F·tanh(v / this)",
+        );
+        param(
+            ui,
+            "spring",
+            &mut d.spring_n_per_mm,
+            &ranges::SPRING_N_PER_MM,
+            "dynamics.spring_n_per_mm",
+            errors,
+            "Spring on the body (load)",
+        );
+        param(
+            ui,
+            "supply node volume",
+            &mut d.supply_volume_cm3,
+            &ranges::SUPPLY_VOLUME_CM3,
+            "dynamics.supply_volume_cm3",
+            errors,
+            "Volume between the restriction and the valve",
+        );
+    });
+    if d != before || design.dynamics.is_some() {
+        design.dynamics = Some(d);
+    }
 }

@@ -2,6 +2,8 @@
 //! reads analysis results; the recompute runs on a worker thread.
 
 mod app;
+mod bode_view;
+pub mod closed_loop;
 mod compute;
 mod design_panel;
 mod drawings;

@@ -27,6 +27,8 @@ pub struct Pin {
     pub design: Design,
     /// Its curves.
     pub curves: CurveSet,
+    /// Its Bode points, when the closed-loop result was there at pinning.
+    pub bode: Option<Vec<crate::analysis::bode::BodePoint>>,
 }
 
 /// What a one-click zoom asks of the opening plots on the next frame.

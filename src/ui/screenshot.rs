@@ -62,6 +62,16 @@ pub fn harness(
             h.step();
         }
     }
+    let start = Instant::now();
+    while h.state().closed_loop.is_running() {
+        if start.elapsed() > Duration::from_mins(2) {
+            return Err(anyhow!(
+                "the closed-loop analysis did not finish within 120 s"
+            ));
+        }
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
+    }
     h.run_steps(3);
     Ok(h)
 }

@@ -29,12 +29,14 @@ pub fn spec_ui(ui: &mut Ui, items: &[SpecItem]) {
         });
         ui.horizontal(|ui| {
             ui.add_space(64.0);
-            ui.label(RichText::new(&item.value_text).color(c));
-            ui.label(
-                RichText::new(format!("(required {})", item.requirement))
-                    .small()
-                    .weak(),
-            );
+            ui.vertical(|ui| {
+                ui.label(RichText::new(&item.value_text).color(c));
+                ui.label(
+                    RichText::new(format!("required {}", item.requirement))
+                        .small()
+                        .weak(),
+                );
+            });
         });
         ui.add_space(2.0);
     }

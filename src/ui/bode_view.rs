@@ -1,0 +1,432 @@
+//! The Bode and time-response views: log-frequency plots with the template bands shaded,
+//! failing points marked, pins and the amplitude sweep overlaid.
+
+use egui::{RichText, Ui};
+use egui_plot::{
+    Corner, FilledArea, GridInput, GridMark, HoverPosition, Legend, Line, LineStyle, MarkerShape,
+    Plot, Points,
+};
+
+use super::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
+use super::plots::Pin;
+use super::widgets::{WARNING, color};
+use crate::analysis::bode::BodePoint;
+use crate::analysis::templates::Template;
+use crate::palette;
+use crate::units::{format_sig, m_to_mm, pa_to_bar};
+
+/// Grid marks at 1…9 × 10^k for an axis in log10 units.
+#[allow(clippy::needless_pass_by_value)] // the signature egui_plot's grid spacer takes
+fn log_marks(input: GridInput) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    let mut marks = Vec::new();
+    #[allow(clippy::cast_possible_truncation)]
+    let (d0, d1) = (lo.floor() as i32, hi.ceil() as i32);
+    for d in d0..=d1 {
+        for k in 1..=9 {
+            let v = f64::from(d) + f64::from(k).log10();
+            if v >= lo && v <= hi {
+                let step_size = match k {
+                    1 => 1.0,
+                    2 | 5 => 0.3,
+                    _ => 0.1,
+                };
+                marks.push(GridMark {
+                    value: v,
+                    step_size,
+                });
+            }
+        }
+    }
+    marks
+}
+
+fn hz_label(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let f = 10f64.powf(mark.value);
+    let lead = f / 10f64.powf(mark.value.floor());
+    if (lead - 1.0).abs() < 1e-6 || (lead - 2.0).abs() < 1e-6 || (lead - 5.0).abs() < 1e-6 {
+        format_sig(f, 2)
+    } else {
+        String::new()
+    }
+}
+
+fn bode_plot(
+    id: &'static str,
+    y_label: &'static str,
+    unit: &'static str,
+    height: f32,
+) -> Plot<'static> {
+    Plot::new(id)
+        .height(height)
+        .x_axis_label("frequency [Hz] (log)")
+        .y_axis_label(y_label)
+        .x_grid_spacer(log_marks)
+        .x_axis_formatter(hz_label)
+        .legend(Legend::default().position(Corner::LeftBottom))
+        .link_cursor(egui::Id::unique("bode-plots"), [true, false])
+        .allow_scroll(false)
+        .label_formatter(move |pos: &HoverPosition<'_>| {
+            let (name, p) = match pos {
+                HoverPosition::NearDataPoint {
+                    plot_name,
+                    position,
+                    ..
+                } => (*plot_name, position),
+                HoverPosition::Elsewhere { position } => ("", position),
+            };
+            let head = if name.is_empty() {
+                String::new()
+            } else {
+                format!("{name}\n")
+            };
+            Some(format!(
+                "{head}f = {} Hz\n{:.2} {unit}",
+                format_sig(10f64.powf(p.x), 3),
+                p.y
+            ))
+        })
+}
+
+fn band(
+    template: &Template,
+    lower: fn(&crate::analysis::templates::Limits) -> f64,
+    upper: fn(&crate::analysis::templates::Limits) -> f64,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (f0, f1) = (
+        template.points[0].freq_hz,
+        template.points[template.points.len() - 1].freq_hz,
+    );
+    let n = 120;
+    let mut xs = Vec::with_capacity(n);
+    let mut lo = Vec::with_capacity(n);
+    let mut hi = Vec::with_capacity(n);
+    for k in 0..n {
+        let f = f0 * (f1 / f0).powf(k as f64 / (n - 1) as f64);
+        if let Some(l) = template.limits_at(f.clamp(f0, f1)) {
+            xs.push(f.log10());
+            lo.push(lower(&l));
+            hi.push(upper(&l));
+        }
+    }
+    (xs, lo, hi)
+}
+
+/// What the Bode view reads.
+pub struct BodeInputs<'a> {
+    /// Finished result of the current design, if any.
+    pub output: Option<&'a ClosedLoopOutput>,
+    /// Points of the running job.
+    pub partial: &'a [Option<BodePoint>],
+    /// The template.
+    pub template: Option<&'a Template>,
+    /// Pins (with their Bode points if they have some).
+    pub pins: &'a [Pin],
+}
+
+fn points_of(p: &[BodePoint], value: fn(&BodePoint) -> f64) -> Vec<[f64; 2]> {
+    p.iter().map(|q| [q.freq_hz.log10(), value(q)]).collect()
+}
+
+/// Gain and phase plots.
+pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
+    let main: Vec<BodePoint> = match inputs.output {
+        Some(o) => o.main.points.clone(),
+        None => inputs.partial.iter().flatten().copied().collect(),
+    };
+    let failing: Vec<usize> = inputs
+        .output
+        .map(|o| {
+            o.main
+                .check
+                .rows
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.pass == Some(false))
+                .map(|(k, _)| k)
+                .collect()
+        })
+        .unwrap_or_default();
+    let template_label = inputs.template.map(|t| {
+        format!(
+            "template: {}{}",
+            t.name,
+            if t.provisional { " (provisional)" } else { "" }
+        )
+    });
+    let each = (height - 8.0) / 2.0;
+    for (id, label, unit, value, lower, upper) in [
+        (
+            "bode_gain",
+            "gain [dB]",
+            "dB",
+            (|p: &BodePoint| p.gain_db) as fn(&BodePoint) -> f64,
+            (|l: &crate::analysis::templates::Limits| l.gain_lower_db) as fn(&_) -> f64,
+            (|l: &crate::analysis::templates::Limits| l.gain_upper_db) as fn(&_) -> f64,
+        ),
+        (
+            "bode_phase",
+            "phase [deg]",
+            "deg",
+            |p: &BodePoint| p.phase_deg,
+            |l| l.phase_lower_deg,
+            |l| l.phase_upper_deg,
+        ),
+    ] {
+        bode_plot(id, label, unit, each).show(ui, |plot_ui| {
+            if let (Some(t), Some(name)) = (inputs.template, &template_label) {
+                let (xs, lo, hi) = band(t, lower, upper);
+                plot_ui.add(
+                    FilledArea::new(name.clone(), &xs, &lo, &hi)
+                        .fill_color(color(palette::BAND).gamma_multiply(0.2)),
+                );
+            }
+            for pin in inputs.pins.iter().filter(|p| p.visible) {
+                if let Some(b) = &pin.bode {
+                    plot_ui.line(
+                        Line::new(format!("pin: {}", pin.name), points_of(b, value))
+                            .color(color(pin.color).gamma_multiply(0.7))
+                            .style(LineStyle::dashed_loose()),
+                    );
+                }
+            }
+            if let Some(o) = inputs.output {
+                let n = o.amplitude_sweep.len();
+                for (k, (a, pts)) in o.amplitude_sweep.iter().enumerate() {
+                    plot_ui.line(
+                        Line::new(
+                            format!("amplitude {} mm", format_sig(m_to_mm(*a), 2)),
+                            points_of(pts, value),
+                        )
+                        .color(color(palette::ramp(k, n)))
+                        .width(1.2),
+                    );
+                }
+            }
+            plot_ui.line(
+                Line::new("design", points_of(&main, value))
+                    .color(color(palette::SPEED))
+                    .width(2.0),
+            );
+            plot_ui.points(
+                Points::new("design", points_of(&main, value))
+                    .color(color(palette::SPEED))
+                    .radius(2.5),
+            );
+            let bad: Vec<[f64; 2]> = failing
+                .iter()
+                .filter_map(|&k| main.get(k))
+                .map(|p| [p.freq_hz.log10(), value(p)])
+                .collect();
+            if !bad.is_empty() {
+                plot_ui.points(
+                    Points::new("outside the template", bad)
+                        .color(color(palette::FAIL))
+                        .radius(5.0)
+                        .shape(MarkerShape::Cross),
+                );
+            }
+        });
+    }
+}
+
+/// Bode controls; returns true when a template file should be picked.
+pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> bool {
+    let mut pick = false;
+    ui.horizontal_wrapped(|ui| {
+        let l = ui.label("lever amplitude");
+        ui.add(
+            egui::DragValue::new(&mut s.amplitude_mm)
+                .range(0.01..=10.0)
+                .speed(0.01)
+                .suffix(" mm")
+                .max_decimals(3),
+        )
+        .labelled_by(l.id);
+        let l = ui.label("frequencies from");
+        ui.add(
+            egui::DragValue::new(&mut s.freq_min_hz)
+                .range(0.01..=100.0)
+                .speed(0.01)
+                .suffix(" Hz")
+                .max_decimals(3),
+        )
+        .labelled_by(l.id);
+        let l = ui.label("to");
+        ui.add(
+            egui::DragValue::new(&mut s.freq_max_hz)
+                .range(0.02..=200.0)
+                .speed(0.1)
+                .suffix(" Hz")
+                .max_decimals(2),
+        )
+        .labelled_by(l.id);
+        let l = ui.label("points");
+        ui.add(egui::DragValue::new(&mut s.freq_count).range(2..=101))
+            .labelled_by(l.id);
+        ui.checkbox(
+            &mut s.amplitude_sweep,
+            "amplitude sweep (0.1, 0.35, 1, 3 mm)",
+        );
+        if ui.button("Template file…").clicked() {
+            pick = true;
+        }
+        if s.template != super::closed_loop::TemplateChoice::Shipped
+            && ui.button("Shipped template").clicked()
+        {
+            s.template = super::closed_loop::TemplateChoice::Shipped;
+        }
+    });
+    pick
+}
+
+/// The verdict line under the Bode plots.
+pub fn verdict_ui(ui: &mut Ui, output: Option<&ClosedLoopOutput>, template: Option<&Template>) {
+    if let Some(t) = template.filter(|t| t.provisional) {
+        ui.label(
+            RichText::new(format!(
+                "template “{}” is PROVISIONAL (SPEC §9): replace it with the program's own",
+                t.name
+            ))
+            .color(WARNING),
+        );
+    }
+    let Some(o) = output else { return };
+    let c = &o.main.check;
+    let text = format!(
+        "{}: worst gain margin {} dB at {} Hz, worst phase margin {}° at {} Hz; small-amplitude response {:.1} %",
+        if c.pass {
+            "inside the template"
+        } else {
+            "OUTSIDE the template"
+        },
+        c.worst_gain_margin
+            .map_or_else(|| "—".into(), |m| format_sig(m.0, 3)),
+        c.worst_gain_margin
+            .map_or_else(|| "—".into(), |m| format_sig(m.1, 3)),
+        c.worst_phase_margin
+            .map_or_else(|| "—".into(), |m| format_sig(m.0, 3)),
+        c.worst_phase_margin
+            .map_or_else(|| "—".into(), |m| format_sig(m.1, 3)),
+        o.main.small_amplitude_pct
+    );
+    ui.label(
+        RichText::new(text)
+            .color(if c.pass {
+                color(palette::PASS)
+            } else {
+                color(palette::FAIL)
+            })
+            .strong(),
+    );
+}
+
+/// Time-response controls.
+pub fn time_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) {
+    ui.horizontal_wrapped(|ui| {
+        ui.selectable_value(&mut s.time_input, TimeInputKind::Step, "step");
+        ui.selectable_value(&mut s.time_input, TimeInputKind::Sine, "sine");
+        let l = ui.label("amplitude at the lever");
+        ui.add(
+            egui::DragValue::new(&mut s.time_amplitude_mm)
+                .range(0.01..=10.0)
+                .speed(0.01)
+                .suffix(" mm")
+                .max_decimals(3),
+        )
+        .labelled_by(l.id);
+        if s.time_input == TimeInputKind::Sine {
+            let l = ui.label("frequency");
+            ui.add(
+                egui::DragValue::new(&mut s.time_freq_hz)
+                    .range(0.01..=100.0)
+                    .speed(0.05)
+                    .suffix(" Hz")
+                    .max_decimals(2),
+            )
+            .labelled_by(l.id);
+        }
+        let l = ui.label("duration");
+        ui.add(
+            egui::DragValue::new(&mut s.time_duration_s)
+                .range(0.01..=60.0)
+                .speed(0.01)
+                .suffix(" s")
+                .max_decimals(3),
+        )
+        .labelled_by(l.id);
+    });
+}
+
+fn time_plot(
+    id: &'static str,
+    y_label: &'static str,
+    unit: &'static str,
+    height: f32,
+) -> Plot<'static> {
+    Plot::new(id)
+        .height(height)
+        .x_axis_label("time [s]")
+        .y_axis_label(y_label)
+        .legend(Legend::default().position(Corner::RightBottom))
+        .link_cursor(egui::Id::unique("time-plots"), [true, false])
+        .link_axis(egui::Id::unique("time-plots"), [true, false])
+        .allow_scroll(false)
+        .label_formatter(move |pos: &HoverPosition<'_>| {
+            let (name, p) = match pos {
+                HoverPosition::NearDataPoint {
+                    plot_name,
+                    position,
+                    ..
+                } => (*plot_name, position),
+                HoverPosition::Elsewhere { position } => ("", position),
+            };
+            Some(format!("{name}\nt = {:.4} s\n{:.4} {unit}", p.x, p.y))
+        })
+}
+
+/// Lever input, body position, spool opening and (dynamic model) chamber pressures.
+pub fn time_ui(ui: &mut Ui, output: Option<&ClosedLoopOutput>, height: f32) {
+    let Some(tr) = output.and_then(|o| o.time.as_ref()) else {
+        ui.weak("computing the time response…");
+        return;
+    };
+    let s = &tr.samples;
+    let pressures = s.first().is_some_and(|x| x.has_pressures);
+    let rows = if pressures { 3.0 } else { 2.0 };
+    let each = (height - 12.0) / rows;
+    let series = |f: fn(&crate::model::closed_loop::LoopState) -> f64| -> Vec<[f64; 2]> {
+        s.iter().map(|x| [x.t_s, f(x)]).collect()
+    };
+    time_plot("time_position", "position [mm]", "mm", each).show(ui, |p| {
+        p.line(
+            Line::new("lever input x_e", series(|x| m_to_mm(x.lever_m)))
+                .color(color(palette::REFERENCE))
+                .style(LineStyle::dashed_dense()),
+        );
+        p.line(
+            Line::new("body position y", series(|x| m_to_mm(x.body_m)))
+                .color(color(palette::SPEED))
+                .width(2.0),
+        );
+    });
+    time_plot("time_opening", "spool opening X [mm]", "mm", each).show(ui, |p| {
+        p.line(
+            Line::new("spool opening X", series(|x| m_to_mm(x.opening_m)))
+                .color(color(palette::FLOW))
+                .width(1.5),
+        );
+    });
+    if pressures {
+        time_plot("time_pressure", "chamber pressure [bar]", "bar", each).show(ui, |p| {
+            p.line(
+                Line::new("P1 (chamber 1)", series(|x| pa_to_bar(x.p1_pa)))
+                    .color(color(palette::P1)),
+            );
+            p.line(
+                Line::new("P2 (chamber 2)", series(|x| pa_to_bar(x.p2_pa)))
+                    .color(color(palette::P2)),
+            );
+        });
+    }
+}
