@@ -15,13 +15,23 @@ fn bode(c: &mut Criterion) {
     let cancel = AtomicBool::new(false);
     let mut group = c.benchmark_group("bode_sweep");
     group.sample_size(10);
-    for (name, kind) in [("quasi_static", ModelKind::QuasiStatic), ("dynamic", ModelKind::Dynamic)] {
+    for (name, kind) in [
+        ("quasi_static", ModelKind::QuasiStatic),
+        ("dynamic", ModelKind::Dynamic),
+    ] {
         group.bench_function(name, |b| {
             b.iter(|| {
                 // The model is built per design: tabulating v(X) is part of the cost.
                 #[allow(clippy::unwrap_used)]
                 let model = ClosedLoop::new(&servo, kind, Dynamics::default()).unwrap();
-                bode_sweep(&model, &freqs, 1e-3, &RunOptions::default(), &cancel, &|_, _| {})
+                bode_sweep(
+                    &model,
+                    &freqs,
+                    1e-3,
+                    &RunOptions::default(),
+                    &cancel,
+                    &|_, _| {},
+                )
             });
         });
     }

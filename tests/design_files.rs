@@ -307,3 +307,39 @@ fn temperature_form_uses_mil_h_83282() {
         "{e}"
     );
 }
+
+#[test]
+fn dynamics_table_is_optional_round_trips_and_is_validated() {
+    let base = presets::default_design();
+    assert!(base.dynamics.is_none());
+    assert_eq!(
+        base.dynamics_or_default().model,
+        valve_designer::model::closed_loop::ModelKind::QuasiStatic
+    );
+    let text = format!(
+        "{}\n[dynamics]\nmodel = \"dynamic\"\nmass_kg = 7.5\n",
+        default_text()
+    );
+    let d = Design::from_toml_str(&text).unwrap();
+    let dy = d.dynamics.clone().unwrap();
+    assert_eq!(
+        dy.model,
+        valve_designer::model::closed_loop::ModelKind::Dynamic
+    );
+    assert_eq!(dy.mass_kg, 7.5);
+    assert_eq!(
+        dy.bulk_modulus_bar, 10_000.0,
+        "unspecified keys take the SPEC defaults"
+    );
+    assert_eq!(Design::from_toml_str(&d.to_toml_string()).unwrap(), d);
+    let e = error_of(&format!(
+        "{}\n[dynamics]\nmodel = \"fast\"\n",
+        default_text()
+    ));
+    assert!(e.contains("unknown variant `fast`"), "{e}");
+    let e = error_of(&format!("{}\n[dynamics]\nmass_kg = 0.0\n", default_text()));
+    assert!(
+        e.contains("dynamics.mass_kg = 0: must be in 0.01…1000 kg"),
+        "{e}"
+    );
+}
