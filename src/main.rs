@@ -19,6 +19,7 @@ use valve_designer::analysis::closed_loop::{ClosedLoopOptions, closed_loop_analy
 use valve_designer::analysis::spec::SheetInputs;
 use valve_designer::analysis::templates::Template;
 use valve_designer::export::report::{BodeSummary, BodeTable};
+use valve_designer::export::rerun as rerun_export;
 use valve_designer::export::{csv, report::Report};
 use valve_designer::model::closed_loop::ModelKind;
 use valve_designer::ui::{Tab, screenshot};
@@ -79,6 +80,23 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
         format: ReportFormat,
+    },
+    /// Export the design as a Rerun recording (.rrd) for a design review: parameters,
+    /// every static curve, load/speed, spec sheet, design TOML (and Bode with --with-bode).
+    Export {
+        /// Output recording.
+        #[arg(long, value_name = "FILE.rrd")]
+        rrd: PathBuf,
+        #[command(flatten)]
+        design: DesignArgs,
+        #[command(flatten)]
+        reference: ReferenceArgs,
+        /// Also compute the Bode diagram (the design's closed-loop model) and the template.
+        #[arg(long)]
+        with_bode: bool,
+        /// Bode template (TOML or CSV) for --with-bode; default: the shipped provisional one.
+        #[arg(long, value_name = "FILE")]
+        template: Option<PathBuf>,
     },
     /// Closed-loop Bode diagram (transferometer) against a template: one row per
     /// frequency with freq_hz, gain_db, phase_deg, the template limits and the verdict.
@@ -231,6 +249,64 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<String, Failure> {
     match cli.command {
         None => Ok(String::new()),
+        Some(Command::Export {
+            rrd,
+            design,
+            reference,
+            with_bode,
+            template,
+        }) => {
+            let design = load_design(&design).map_err(input)?;
+            let servo = design.to_servo().map_err(|e| input(e.into()))?;
+            let options = AnalysisOptions::default();
+            let reference = load_reference(&reference, &options).map_err(input)?;
+            let template = load_template(template.as_deref()).map_err(input)?;
+            let mut analysis = analysis::analyze(
+                &servo,
+                design.oil_temperature_c(),
+                Some(&reference),
+                &options,
+            )
+            .map_err(|e| internal(e.into()))?;
+            let closed_loop = if with_bode {
+                let dynamics = design.dynamics_or_default();
+                let cl_options = ClosedLoopOptions {
+                    model: dynamics.model,
+                    dynamics: dynamics.to_model(),
+                    ..ClosedLoopOptions::default()
+                };
+                Some(
+                    closed_loop_analysis(
+                        &servo,
+                        &cl_options,
+                        &template,
+                        &AtomicBool::new(false),
+                        &|_, _| {},
+                    )
+                    .map_err(|e| internal(e.into()))?,
+                )
+            } else {
+                None
+            };
+            analysis.spec = options.spec.check(
+                &analysis.figures,
+                &SheetInputs {
+                    mixability: analysis.mixability.as_ref(),
+                    oil_temperature_c: design.oil_temperature_c(),
+                    closed_loop: closed_loop.as_ref(),
+                },
+            );
+            let export = rerun_export::DesignExport {
+                design: &design,
+                analysis: &analysis,
+                spec: &analysis.spec,
+                reference: &reference,
+                closed_loop: closed_loop.as_ref().map(|c| (c, &template)),
+                pins: &[],
+            };
+            rerun_export::export_design(&export, &rrd).map_err(|e| internal(e.into()))?;
+            Ok(format!("wrote {}\n", rrd.display()))
+        }
         Some(Command::Bode {
             design,
             model,

@@ -453,10 +453,16 @@ fn a_bad_template_file_is_refused_and_the_shipped_one_stays() {
 #[test]
 fn amplitude_sweep_adds_four_amplitudes() {
     let mut h = common::harness_with(|app| app.set_tab(valve_designer::ui::Tab::Bode));
-    h.get_by_label("amplitude sweep (0.1, 0.35, 1, 3 mm)").click();
+    h.get_by_label("amplitude sweep (0.1, 0.35, 1, 3 mm)")
+        .click();
     h.run_ok();
     common::settle(&mut h);
     let out = h.state().closed_loop_result().unwrap();
     assert_eq!(out.amplitude_sweep.len(), 4);
-    assert!(h.query_all_by_label_contains("amplitude 0.35 mm").next().is_some(), "legend entry");
+    assert!(
+        h.query_all_by_label_contains("amplitude 0.35 mm")
+            .next()
+            .is_some(),
+        "legend entry"
+    );
 }

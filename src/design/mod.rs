@@ -273,6 +273,100 @@ impl Design {
         })
     }
 
+    /// Every numeric parameter as (file key, value) in the file's units, in file order;
+    /// booleans as 0/1. Used for recordings and to name what an edit changed.
+    #[must_use]
+    pub fn numeric_parameters(&self) -> Vec<(String, f64)> {
+        let mut p: Vec<(String, f64)> = Vec::new();
+        let mut push = |k: &str, v: f64| p.push((k.to_string(), v));
+        if let Some(t) = self.fluid.temperature_c {
+            push("fluid.temperature_c", t);
+        }
+        if let Some(r) = self.fluid.density_kg_m3 {
+            push("fluid.density_kg_m3", r);
+        }
+        if let Some(n) = self.fluid.viscosity_cst {
+            push("fluid.viscosity_cst", n);
+        }
+        push("supply.supply_bar", self.supply.supply_bar);
+        push("supply.return_bar", self.supply.return_bar);
+        push("slot.count", f64::from(self.slot.count));
+        push("slot.small_base_mm", self.slot.small_base_mm);
+        if let Some(b) = self.slot.large_base_mm {
+            push("slot.large_base_mm", b);
+        }
+        if let Some(a) = self.slot.full_open_area_mm2 {
+            push("slot.full_open_area_mm2", a);
+        }
+        push("slot.length_mm", self.slot.length_mm);
+        for (i, v) in self.edges.overlap_um.iter().enumerate() {
+            push(&format!("edges.overlap_um[{i}]"), *v);
+        }
+        for (i, v) in self.edges.radius_um.iter().enumerate() {
+            push(&format!("edges.radius_um[{i}]"), *v);
+        }
+        push(
+            "edges.diametral_clearance_um",
+            self.edges.diametral_clearance_um,
+        );
+        push("flow.cq", self.flow.cq);
+        push("flow.lambda_t", self.flow.lambda_t);
+        push(
+            "restriction.enabled",
+            if self.restriction.enabled { 1.0 } else { 0.0 },
+        );
+        push("restriction.diameter_mm", self.restriction.diameter_mm);
+        push("stroke.x_max_mm", self.stroke.x_max_mm);
+        push("stroke.lever_ratio", self.stroke.lever_ratio);
+        push("jack.s1_mm2", self.jack.s1_mm2);
+        push("jack.s2_mm2", self.jack.s2_mm2);
+        push("jack.friction_ext_n", self.jack.friction_ext_n);
+        push("jack.friction_ret_n", self.jack.friction_ret_n);
+        push("jack.load_n", self.jack.load_n);
+        if let Some(d) = &self.dynamics {
+            push(
+                "dynamics.dynamic_model",
+                if d.model == ModelKind::Dynamic {
+                    1.0
+                } else {
+                    0.0
+                },
+            );
+            push("dynamics.bulk_modulus_bar", d.bulk_modulus_bar);
+            push("dynamics.dead_volume_cm3", d.dead_volume_cm3);
+            push("dynamics.stroke_half_mm", d.stroke_half_mm);
+            push("dynamics.mass_kg", d.mass_kg);
+            push(
+                "dynamics.friction_smoothing_mm_s",
+                d.friction_smoothing_mm_s,
+            );
+            push("dynamics.spring_n_per_mm", d.spring_n_per_mm);
+            push("dynamics.supply_volume_cm3", d.supply_volume_cm3);
+        }
+        p
+    }
+
+    /// What changed from `before` to `self`: (key, old value, new value), plus `name` when
+    /// renamed (values NaN).
+    #[must_use]
+    pub fn changes_from(&self, before: &Self) -> Vec<(String, f64, f64)> {
+        let old: std::collections::HashMap<String, f64> =
+            before.numeric_parameters().into_iter().collect();
+        let mut out: Vec<(String, f64, f64)> = self
+            .numeric_parameters()
+            .into_iter()
+            .filter_map(|(k, v)| match old.get(&k) {
+                Some(&o) if o == v => None,
+                Some(&o) => Some((k, o, v)),
+                None => Some((k, f64::NAN, v)),
+            })
+            .collect();
+        if self.name != before.name {
+            out.push(("name".to_string(), f64::NAN, f64::NAN));
+        }
+        out
+    }
+
     /// The `[dynamics]` table, or its defaults when absent.
     #[must_use]
     pub fn dynamics_or_default(&self) -> DynamicsSection {

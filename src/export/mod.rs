@@ -3,6 +3,7 @@
 
 pub mod csv;
 pub mod report;
+pub mod rerun;
 
 use std::io::Write;
 use std::path::Path;

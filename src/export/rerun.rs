@@ -1,0 +1,897 @@
+//! Rerun recordings for design reviews: the export of one design (parameters, every
+//! static curve, load/speed, Bode against the template, spec sheet, pins, the design TOML)
+//! and the session recording of an exploration (one step per edit on the `edit`
+//! timeline). Takes plain analysis results; the model and analysis never import rerun.
+//!
+//! Curves are scalars on sequence timelines so that the viewer's time-series views give
+//! axes with values and hover readouts: `opening_um` (spool opening in µm) for the static
+//! curves, `load_dan` for the load/speed diagram, `freq_mhz` (millihertz) for Bode, `edit`
+//! (and wall-clock `wall_time`) for the session. A time-series view plots against the
+//! selected timeline, so the blueprint puts each family in its own tab and opens on
+//! `opening_um`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::SystemTime;
+
+use rerun::blueprint::{
+    Blueprint, Horizontal, Tabs, TextDocumentView, TextLogView, TimePanel, TimeSeriesView, Vertical,
+};
+use rerun::{RecordingStream, RecordingStreamResult};
+
+use crate::analysis::bode::BodePoint;
+use crate::analysis::closed_loop::ClosedLoopResult;
+use crate::analysis::templates::Template;
+use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecItem, SpeedReference};
+use crate::design::Design;
+use crate::palette::{self, Rgb};
+use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};
+
+/// Application id of every recording.
+pub const APP_ID: &str = "valve_designer";
+
+/// Errors of writing a recording.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordingError {
+    /// The Rerun SDK refused a message.
+    #[error("recording: {0}")]
+    Rerun(#[from] rerun::RecordingStreamError),
+    /// Encoding the recording failed.
+    #[error("encoding the recording: {0}")]
+    Encode(String),
+    /// Flushing the recording failed.
+    #[error("flushing the recording: {0}")]
+    Flush(String),
+    /// Writing the file failed (nothing half-written stays behind).
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// A pinned design as exported.
+pub struct PinExport<'a> {
+    /// Pin name.
+    pub name: &'a str,
+    /// Its design.
+    pub design: &'a Design,
+    /// Its curves.
+    pub curves: &'a CurveSet,
+    /// Its Bode points, if any.
+    pub bode: Option<&'a [BodePoint]>,
+}
+
+/// Everything the export of one design reads.
+pub struct DesignExport<'a> {
+    /// The design.
+    pub design: &'a Design,
+    /// Its static analysis.
+    pub analysis: &'a Analysis,
+    /// The spec items to show (static, plus closed loop when computed).
+    pub spec: &'a [SpecItem],
+    /// The mixability reference.
+    pub reference: &'a SpeedReference,
+    /// Bode result and its template, when computed.
+    pub closed_loop: Option<(&'a ClosedLoopResult, &'a Template)>,
+    /// Pinned designs.
+    pub pins: &'a [PinExport<'a>],
+}
+
+/// An entity-path-safe form of a name: lower case, `[a-z0-9._-]`, others as `_`.
+#[must_use]
+pub fn slug(name: &str) -> String {
+    let s: String = name
+        .trim()
+        .chars()
+        .map(|c| {
+            let c = c.to_ascii_lowercase();
+            if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() {
+        "design".to_string()
+    } else {
+        s
+    }
+}
+
+/// Entity path of a parameter key: `edges.overlap_um[1]` → `edges/overlap_um/b`.
+#[must_use]
+pub fn parameter_path(key: &str) -> String {
+    let mut out = key.replace('.', "/");
+    for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
+        out = out.replace(&format!("[{i}]"), &format!("/{letter}"));
+    }
+    out
+}
+
+/// Entity root of a design's export.
+#[must_use]
+pub fn design_root(design: &Design) -> String {
+    format!("design/{}", slug(&design.name))
+}
+
+fn style(
+    rec: &RecordingStream,
+    path: &str,
+    name: &str,
+    rgb: Rgb,
+    width: f32,
+) -> RecordingStreamResult<()> {
+    rec.log_static(
+        path,
+        &rerun::SeriesLines::new()
+            .with_names([name])
+            .with_colors([rerun::Color::from_rgb(rgb[0], rgb[1], rgb[2])])
+            .with_widths([width]),
+    )
+}
+
+/// Logs `ys` against integer `xs` on a sequence timeline in one call; repeated x (a grid
+/// finer than the timeline unit) keep their first value.
+fn series(
+    rec: &RecordingStream,
+    path: &str,
+    timeline: &'static str,
+    xs: &[i64],
+    ys: &[f64],
+) -> RecordingStreamResult<()> {
+    let mut tx = Vec::with_capacity(xs.len());
+    let mut ty = Vec::with_capacity(ys.len());
+    for (&x, &y) in xs.iter().zip(ys) {
+        if tx.last() != Some(&x) && y.is_finite() {
+            tx.push(x);
+            ty.push(y);
+        }
+    }
+    rec.send_columns(
+        path,
+        [rerun::TimeColumn::new_sequence(timeline, tx)],
+        rerun::Scalars::new(ty).columns_of_unit_batches()?,
+    )
+}
+
+#[allow(clippy::cast_possible_truncation)]
+fn round_i64(v: f64) -> i64 {
+    v.round() as i64
+}
+
+/// Opening timeline values (µm) of a curve set.
+#[must_use]
+pub fn opening_um(curves: &CurveSet) -> Vec<i64> {
+    curves
+        .opening_m
+        .iter()
+        .map(|x| round_i64(m_to_um(*x)))
+        .collect()
+}
+
+/// The static curves of a design under `root/curves/…` on `opening_um`.
+///
+/// # Errors
+/// Rerun errors.
+pub fn log_curves(
+    rec: &RecordingStream,
+    root: &str,
+    curves: &CurveSet,
+    ghost: bool,
+) -> RecordingStreamResult<()> {
+    let x = opening_um(curves);
+    let width = if ghost { 1.0 } else { 2.0 };
+    let c = |rgb: Rgb| if ghost { palette::PINS[0] } else { rgb };
+    let flow: Vec<f64> = curves
+        .load_flow_m3_s
+        .iter()
+        .map(|v| m3_s_to_l_min(*v))
+        .collect();
+    let p1: Vec<f64> = curves.p1_pa.iter().map(|v| pa_to_bar(*v)).collect();
+    let p2: Vec<f64> = curves.p2_pa.iter().map(|v| pa_to_bar(*v)).collect();
+    let dp: Vec<f64> = p1.iter().zip(&p2).map(|(a, b)| a - b).collect();
+    let leak: Vec<f64> = curves
+        .leakage_m3_s
+        .iter()
+        .map(|v| m3_s_to_l_min(*v))
+        .collect();
+    let speed: Vec<f64> = curves.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)).collect();
+    for (name, label, rgb, ys) in [
+        ("flow_gain", "flow gain Q_L [L/min]", palette::FLOW, &flow),
+        ("pressure_gain/p1", "P1 [bar]", palette::P1, &p1),
+        ("pressure_gain/p2", "P2 [bar]", palette::P2, &p2),
+        ("pressure_gain/dp", "ΔP = P1 − P2 [bar]", palette::DP, &dp),
+        (
+            "leakage",
+            "internal leakage [L/min]",
+            palette::LEAKAGE,
+            &leak,
+        ),
+        (
+            "speed_gain/design",
+            "speed gain [mm/s]",
+            palette::SPEED,
+            &speed,
+        ),
+    ] {
+        let path = format!("{root}/curves/{name}");
+        style(rec, &path, label, c(rgb), width)?;
+        series(rec, &path, "opening_um", &x, ys)?;
+    }
+    Ok(())
+}
+
+fn log_reference(
+    rec: &RecordingStream,
+    root: &str,
+    curves: &CurveSet,
+    reference: &SpeedReference,
+    tolerance_mm_s: f64,
+) -> RecordingStreamResult<()> {
+    let x = opening_um(curves);
+    let r: Vec<f64> = curves
+        .opening_pct
+        .iter()
+        .map(|pct| reference.speed_at(*pct).map_or(f64::NAN, m_s_to_mm_s))
+        .collect();
+    let label = format!(
+        "reference: {} ({}) [mm/s]",
+        reference.name,
+        reference.kind.label()
+    );
+    for (name, text, rgb, offset) in [
+        ("reference", label.as_str(), palette::REFERENCE, 0.0),
+        (
+            "band_upper",
+            "reference + mixability tolerance [mm/s]",
+            palette::BAND,
+            tolerance_mm_s,
+        ),
+        (
+            "band_lower",
+            "reference − mixability tolerance [mm/s]",
+            palette::BAND,
+            -tolerance_mm_s,
+        ),
+    ] {
+        let path = format!("{root}/curves/speed_gain/{name}");
+        style(rec, &path, text, rgb, 1.0)?;
+        let ys: Vec<f64> = r.iter().map(|v| v + offset).collect();
+        series(rec, &path, "opening_um", &x, &ys)?;
+    }
+    Ok(())
+}
+
+fn log_failing(
+    rec: &RecordingStream,
+    root: &str,
+    analysis: &Analysis,
+) -> RecordingStreamResult<()> {
+    let Some(m) = &analysis.mixability else {
+        return Ok(());
+    };
+    let c = &analysis.curves;
+    let x = opening_um(c);
+    let (mut fx, mut fy) = (Vec::new(), Vec::new());
+    for (k, (&xk, &v)) in x.iter().zip(&c.speed_m_s).enumerate() {
+        if m.fails_at(k) {
+            fx.push(xk);
+            fy.push(m_s_to_mm_s(v));
+        }
+    }
+    let path = format!("{root}/curves/speed_gain/failing");
+    rec.log_static(
+        path.as_str(),
+        &rerun::SeriesPoints::new()
+            .with_names([format!("|Δv| ≥ {} mm/s", m_s_to_mm_s(m.tolerance_m_s))])
+            .with_colors([rerun::Color::from_rgb(
+                palette::FAIL[0],
+                palette::FAIL[1],
+                palette::FAIL[2],
+            )])
+            .with_marker_sizes([3.0_f32]),
+    )?;
+    if !fx.is_empty() {
+        series(rec, &path, "opening_um", &fx, &fy)?;
+    }
+    Ok(())
+}
+
+fn log_load_speed(rec: &RecordingStream, root: &str, ls: &LoadSpeed) -> RecordingStreamResult<()> {
+    let x: Vec<i64> = ls.load_n.iter().map(|f| round_i64(n_to_dan(*f))).collect();
+    for (name, label, rgb, v) in [
+        (
+            "extension",
+            "speed at X = +x_max [mm/s]",
+            palette::EXTENSION,
+            &ls.speed_extension_m_s,
+        ),
+        (
+            "retraction",
+            "speed at X = −x_max [mm/s]",
+            palette::RETRACTION,
+            &ls.speed_retraction_m_s,
+        ),
+    ] {
+        let path = format!("{root}/load_speed/{name}");
+        style(rec, &path, label, rgb, 2.0)?;
+        let ys: Vec<f64> = v.iter().map(|s| m_s_to_mm_s(*s)).collect();
+        series(rec, &path, "load_dan", &x, &ys)?;
+    }
+    Ok(())
+}
+
+/// Frequency timeline value (mHz).
+#[must_use]
+pub fn freq_mhz(freq_hz: f64) -> i64 {
+    round_i64(freq_hz * 1e3)
+}
+
+fn log_bode(
+    rec: &RecordingStream,
+    root: &str,
+    points: &[BodePoint],
+    rgb: Rgb,
+    label: &str,
+) -> RecordingStreamResult<()> {
+    let x: Vec<i64> = points.iter().map(|p| freq_mhz(p.freq_hz)).collect();
+    let gain: Vec<f64> = points.iter().map(|p| p.gain_db).collect();
+    let phase: Vec<f64> = points.iter().map(|p| p.phase_deg).collect();
+    style(
+        rec,
+        &format!("{root}/bode/gain_db"),
+        &format!("{label} gain [dB]"),
+        rgb,
+        2.0,
+    )?;
+    series(rec, &format!("{root}/bode/gain_db"), "freq_mhz", &x, &gain)?;
+    style(
+        rec,
+        &format!("{root}/bode/phase_deg"),
+        &format!("{label} phase [deg]"),
+        rgb,
+        2.0,
+    )?;
+    series(
+        rec,
+        &format!("{root}/bode/phase_deg"),
+        "freq_mhz",
+        &x,
+        &phase,
+    )
+}
+
+fn log_template(rec: &RecordingStream, template: &Template) -> RecordingStreamResult<()> {
+    let (f0, f1) = (
+        template.points[0].freq_hz,
+        template.points[template.points.len() - 1].freq_hz,
+    );
+    let n = 200;
+    let freqs: Vec<f64> = (0..n)
+        .map(|k| f0 * (f1 / f0).powf(f64::from(k) / f64::from(n - 1)))
+        .collect();
+    let x: Vec<i64> = freqs.iter().map(|f| freq_mhz(*f)).collect();
+    let limits: Vec<_> = freqs
+        .iter()
+        .filter_map(|f| template.limits_at(*f))
+        .collect();
+    let tag = if template.provisional {
+        " (provisional)"
+    } else {
+        ""
+    };
+    for (name, label, value) in [
+        (
+            "gain_lower_db",
+            "gain lower [dB]",
+            (|l: &crate::analysis::templates::Limits| l.gain_lower_db) as fn(&_) -> f64,
+        ),
+        ("gain_upper_db", "gain upper [dB]", |l| l.gain_upper_db),
+        ("phase_lower_deg", "phase lower [deg]", |l| {
+            l.phase_lower_deg
+        }),
+        ("phase_upper_deg", "phase upper [deg]", |l| {
+            l.phase_upper_deg
+        }),
+    ] {
+        let path = format!("template/{name}");
+        style(
+            rec,
+            &path,
+            &format!("template {}{tag}: {label}", template.name),
+            palette::BAND,
+            1.0,
+        )?;
+        let ys: Vec<f64> = limits.iter().map(value).collect();
+        series(rec, &path, "freq_mhz", &x, &ys)?;
+    }
+    Ok(())
+}
+
+/// Markdown table of the design parameters.
+#[must_use]
+pub fn parameters_markdown(design: &Design) -> String {
+    let mut s = format!("# {}\n\n| parameter | value |\n|---|---|\n", design.name);
+    for (k, v) in design.numeric_parameters() {
+        let _ = writeln!(s, "| `{k}` | {v} |");
+    }
+    s
+}
+
+/// Markdown table of the spec sheet.
+#[must_use]
+pub fn spec_markdown(name: &str, spec: &[SpecItem]) -> String {
+    let mut s = format!(
+        "# Specification sheet — {name}\n\n| | item | value | requirement |\n|---|---|---|---|\n"
+    );
+    for i in spec {
+        let _ = writeln!(
+            s,
+            "| **{}** | {} | {} | {} |",
+            i.verdict.badge(),
+            i.item,
+            i.value_text,
+            i.requirement
+        );
+    }
+    s
+}
+
+/// Logs one design's export into `rec` (static curves, figures, spec, TOML, Bode, pins).
+///
+/// # Errors
+/// Rerun errors.
+pub fn log_design(rec: &RecordingStream, e: &DesignExport<'_>) -> RecordingStreamResult<()> {
+    let root = design_root(e.design);
+    rec.log_static(
+        format!("{root}/parameters").as_str(),
+        &rerun::TextDocument::from_markdown(parameters_markdown(e.design)),
+    )?;
+    rec.log_static(
+        format!("{root}/design_toml").as_str(),
+        &rerun::TextDocument::new(e.design.to_toml_string()),
+    )?;
+    rec.log_static(
+        format!("{root}/spec").as_str(),
+        &rerun::TextDocument::from_markdown(spec_markdown(&e.design.name, e.spec)),
+    )?;
+    rec.set_time_sequence("edit", 0);
+    for (k, v) in e.design.numeric_parameters() {
+        rec.log(
+            format!("{root}/parameters/{}", parameter_path(&k)).as_str(),
+            &rerun::Scalars::single(v),
+        )?;
+    }
+    rec.reset_time();
+    log_curves(rec, &root, &e.analysis.curves, false)?;
+    let tolerance = e
+        .analysis
+        .mixability
+        .as_ref()
+        .map_or(10.0, |m| m_s_to_mm_s(m.tolerance_m_s));
+    log_reference(rec, &root, &e.analysis.curves, e.reference, tolerance)?;
+    log_failing(rec, &root, e.analysis)?;
+    log_load_speed(rec, &root, &e.analysis.load_speed)?;
+    if let Some((cl, template)) = e.closed_loop {
+        log_bode(rec, &root, &cl.points, palette::SPEED, "design")?;
+        log_template(rec, template)?;
+    }
+    for (k, pin) in e.pins.iter().enumerate() {
+        let proot = format!("pins/{}", slug(pin.name));
+        let rgb = palette::PINS[k % palette::PINS.len()];
+        log_curves(rec, &proot, pin.curves, true)?;
+        let speed: Vec<f64> = pin
+            .curves
+            .speed_m_s
+            .iter()
+            .map(|v| m_s_to_mm_s(*v))
+            .collect();
+        style(
+            rec,
+            &format!("{proot}/curves/speed_gain/design"),
+            &format!("pin {}: speed gain [mm/s]", pin.name),
+            rgb,
+            1.0,
+        )?;
+        series(
+            rec,
+            &format!("{proot}/curves/speed_gain/design"),
+            "opening_um",
+            &opening_um(pin.curves),
+            &speed,
+        )?;
+        if let Some(b) = pin.bode {
+            log_bode(rec, &proot, b, rgb, &format!("pin {}", pin.name))?;
+        }
+        rec.log_static(
+            format!("{proot}/design_toml").as_str(),
+            &rerun::TextDocument::new(pin.design.to_toml_string()),
+        )?;
+    }
+    Ok(())
+}
+
+/// The layout of a design export, like the window: static curves, load/speed, Bode and
+/// the documents in tabs.
+#[must_use]
+pub fn design_blueprint(design: &Design, with_bode: bool, with_pins: bool) -> Blueprint {
+    let root = design_root(design);
+    let pins = |path: &str| {
+        if with_pins {
+            vec![format!("+ pins/*/curves/{path}")]
+        } else {
+            Vec::new()
+        }
+    };
+    let view = |title: &str, path: &str| {
+        let mut contents = vec![
+            format!("+ {root}/curves/{path}/**"),
+            format!("+ {root}/curves/{path}"),
+        ];
+        contents.extend(pins(path));
+        TimeSeriesView::new(title)
+            .with_origin("/")
+            .with_contents(contents)
+    };
+    let curves = Vertical::new([
+        view(
+            "Speed gain vs opening [mm/s] (timeline opening_um)",
+            "speed_gain",
+        )
+        .into(),
+        Horizontal::new([
+            view("Flow gain [L/min]", "flow_gain").into(),
+            view("Pressure gain P1, P2, ΔP [bar]", "pressure_gain").into(),
+            view("Internal leakage [L/min]", "leakage").into(),
+        ])
+        .into(),
+    ])
+    .with_name("Static curves (timeline opening_um)")
+    .with_row_shares([3.0, 2.0]);
+    let mut tabs: Vec<rerun::blueprint::ContainerLike> = vec![
+        curves.into(),
+        TimeSeriesView::new("Load/speed at full opening [mm/s] (timeline load_dan)")
+            .with_origin(format!("{root}/load_speed"))
+            .into(),
+    ];
+    if with_bode {
+        tabs.push(
+            Vertical::new([
+                TimeSeriesView::new("Bode gain [dB] (timeline freq_mhz)")
+                    .with_origin("/")
+                    .with_contents([
+                        format!("+ {root}/bode/gain_db"),
+                        "+ template/gain_*".to_string(),
+                        "+ pins/*/bode/gain_db".to_string(),
+                    ])
+                    .into(),
+                TimeSeriesView::new("Bode phase [deg] (timeline freq_mhz)")
+                    .with_origin("/")
+                    .with_contents([
+                        format!("+ {root}/bode/phase_deg"),
+                        "+ template/phase_*".to_string(),
+                        "+ pins/*/bode/phase_deg".to_string(),
+                    ])
+                    .into(),
+            ])
+            .with_name("Bode (timeline freq_mhz)")
+            .into(),
+        );
+    }
+    tabs.push(
+        Horizontal::new([
+            TextDocumentView::new("Specification sheet")
+                .with_origin(format!("{root}/spec"))
+                .into(),
+            TextDocumentView::new("Parameters")
+                .with_origin(format!("{root}/parameters"))
+                .into(),
+            TextDocumentView::new("Design TOML")
+                .with_origin(format!("{root}/design_toml"))
+                .into(),
+        ])
+        .with_name("Documents")
+        .into(),
+    );
+    Blueprint::new(Tabs::new(tabs))
+        .with_time_panel(TimePanel::new().with_timeline("opening_um"))
+        .with_auto_views(false)
+}
+
+/// Encodes a memory recording and writes it atomically to `path`.
+fn write_memory(
+    storage: &rerun::sink::MemorySinkStorage,
+    path: &Path,
+) -> Result<(), RecordingError> {
+    let bytes = rerun::sink::MemorySinkStorage::concat_memory_sinks_as_bytes(&[storage])
+        .map_err(|e| RecordingError::Encode(e.to_string()))?;
+    super::write_atomic(path, &bytes)?;
+    Ok(())
+}
+
+/// Exports one design to an .rrd file, written atomically.
+///
+/// # Errors
+/// [`RecordingError`]; on a write error no file is left behind.
+pub fn export_design(e: &DesignExport<'_>, path: &Path) -> Result<(), RecordingError> {
+    let storage = export_to_memory(e)?;
+    write_memory(&storage, path)
+}
+
+/// Exports one design into an in-memory recording (tests read it back).
+///
+/// # Errors
+/// [`RecordingError::Rerun`].
+pub fn export_to_memory(
+    e: &DesignExport<'_>,
+) -> Result<rerun::sink::MemorySinkStorage, RecordingError> {
+    let (rec, storage) = rerun::RecordingStreamBuilder::new(APP_ID)
+        .recording_name(format!("design review: {}", e.design.name))
+        .with_blueprint(design_blueprint(
+            e.design,
+            e.closed_loop.is_some(),
+            !e.pins.is_empty(),
+        ))
+        .memory()?;
+    log_design(&rec, e)?;
+    rec.flush_blocking()
+        .map_err(|e| RecordingError::Flush(e.to_string()))?;
+    Ok(storage)
+}
+
+/// Key figures of one edit, as scalars on the `edit` timeline.
+fn figures(
+    analysis: &Analysis,
+    closed_loop: Option<&ClosedLoopResult>,
+) -> Vec<(&'static str, &'static str, f64)> {
+    let f = &analysis.figures;
+    let mut v = vec![
+        (
+            "no_load_speed_extension_mm_s",
+            "no-load speed, extension [mm/s]",
+            m_s_to_mm_s(f.no_load_speed_extension_m_s),
+        ),
+        (
+            "no_load_speed_retraction_mm_s",
+            "no-load speed, retraction [mm/s]",
+            m_s_to_mm_s(f.no_load_speed_retraction_m_s),
+        ),
+        (
+            "max_leakage_l_min",
+            "max internal leakage [L/min]",
+            m3_s_to_l_min(f.max_leakage_m3_s),
+        ),
+        (
+            "dead_stroke_lever_mm",
+            "dead stroke at the lever [mm]",
+            m_to_mm(f.dead_stroke_lever_m),
+        ),
+    ];
+    if let Some(m) = &analysis.mixability {
+        v.push((
+            "worst_dv_mm_s",
+            "mixability worst |Δv| [mm/s]",
+            m_s_to_mm_s(m.max_abs_dv_m_s),
+        ));
+    }
+    if let Some(cl) = closed_loop {
+        if let Some((g, _)) = cl.check.worst_gain_margin {
+            v.push((
+                "bode_worst_gain_margin_db",
+                "Bode worst gain margin [dB]",
+                g,
+            ));
+        }
+        if let Some((p, _)) = cl.check.worst_phase_margin {
+            v.push((
+                "bode_worst_phase_margin_deg",
+                "Bode worst phase margin [deg]",
+                p,
+            ));
+        }
+        v.push((
+            "small_amplitude_pct",
+            "small-amplitude response [%]",
+            cl.small_amplitude_pct,
+        ));
+    }
+    v
+}
+
+/// The session recording: every design change as one step on the `edit` timeline (plus
+/// wall-clock time), with the changed parameter, all parameters, the key figures, the
+/// curves of that step and the design TOML. Kept in memory (saved on demand and on exit)
+/// and streamed to a viewer when one listens on this machine.
+pub struct SessionRecorder {
+    streams: Vec<RecordingStream>,
+    storage: rerun::sink::MemorySinkStorage,
+    edits: i64,
+    last: Option<Design>,
+    /// A viewer was reachable when recording started.
+    pub streaming: bool,
+}
+
+/// Port of a local Rerun viewer's gRPC server.
+pub const VIEWER_PORT: u16 = 9876;
+
+impl SessionRecorder {
+    /// Starts a session; `stream` tries a viewer on 127.0.0.1:9876 (a 100 ms probe, so the
+    /// window never waits on an absent viewer).
+    ///
+    /// # Errors
+    /// [`RecordingError::Rerun`].
+    pub fn start(stream: bool) -> Result<Self, RecordingError> {
+        let blueprint = || session_blueprint();
+        let (rec, storage) = rerun::RecordingStreamBuilder::new(APP_ID)
+            .recording_name("design session")
+            .with_blueprint(blueprint())
+            .memory()?;
+        let mut streams = vec![rec];
+        let mut streaming = false;
+        if stream {
+            let addr = std::net::SocketAddr::from(([127, 0, 0, 1], VIEWER_PORT));
+            if std::net::TcpStream::connect_timeout(&addr, std::time::Duration::from_millis(100))
+                .is_ok()
+                && let Ok(live) = rerun::RecordingStreamBuilder::new(APP_ID)
+                    .recording_name("design session (live)")
+                    .with_blueprint(blueprint())
+                    .connect_grpc()
+            {
+                streams.push(live);
+                streaming = true;
+            }
+        }
+        Ok(Self {
+            streams,
+            storage,
+            edits: 0,
+            last: None,
+            streaming,
+        })
+    }
+
+    /// Steps recorded so far.
+    #[must_use]
+    pub fn edits(&self) -> i64 {
+        self.edits
+    }
+
+    /// Records one step if `design` differs from the last recorded one.
+    ///
+    /// # Errors
+    /// [`RecordingError::Rerun`].
+    pub fn record(
+        &mut self,
+        design: &Design,
+        analysis: &Analysis,
+        closed_loop: Option<&ClosedLoopResult>,
+    ) -> Result<bool, RecordingError> {
+        if self.last.as_ref() == Some(design) {
+            return Ok(false);
+        }
+        let changes = self
+            .last
+            .as_ref()
+            .map(|b| design.changes_from(b))
+            .unwrap_or_default();
+        let message = if self.last.is_none() {
+            format!("start: {}", design.name)
+        } else if changes.is_empty() {
+            "edit".to_string()
+        } else {
+            changes
+                .iter()
+                .map(|(k, o, n)| {
+                    if k == "name" {
+                        format!("name → {}", design.name)
+                    } else {
+                        format!("{k}: {o} → {n}")
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
+        let step = self.edits;
+        for rec in &self.streams {
+            rec.set_time_sequence("edit", step);
+            rec.set_time("wall_time", SystemTime::now());
+            rec.log(
+                "session/edits",
+                &rerun::TextLog::new(message.clone()).with_level(rerun::TextLogLevel::INFO),
+            )?;
+            for (k, o, n) in &changes {
+                if k != "name" {
+                    let _ = o;
+                    rec.log(
+                        format!("session/changed/{}", parameter_path(k)).as_str(),
+                        &rerun::Scalars::single(*n),
+                    )?;
+                }
+            }
+            for (k, v) in design.numeric_parameters() {
+                rec.log(
+                    format!("session/parameters/{}", parameter_path(&k)).as_str(),
+                    &rerun::Scalars::single(v),
+                )?;
+            }
+            for (key, label, v) in figures(analysis, closed_loop) {
+                let path = format!("session/figures/{key}");
+                if step == 0 {
+                    rec.log_static(
+                        path.as_str(),
+                        &rerun::SeriesLines::new().with_names([label]),
+                    )?;
+                }
+                rec.log(path.as_str(), &rerun::Scalars::single(v))?;
+            }
+            rec.log(
+                "session/design_toml",
+                &rerun::TextDocument::new(design.to_toml_string()),
+            )?;
+            rec.reset_time();
+            rec.set_time_sequence("edit", step);
+            log_curves(
+                rec,
+                &format!("session/steps/{step:04}"),
+                &analysis.curves,
+                false,
+            )?;
+            rec.reset_time();
+        }
+        self.edits += 1;
+        self.last = Some(design.clone());
+        Ok(true)
+    }
+
+    /// Writes everything recorded so far to `path` (atomically); recording goes on.
+    ///
+    /// # Errors
+    /// [`RecordingError`]; on a write error no file is left behind.
+    pub fn save(&self, path: &Path) -> Result<(), RecordingError> {
+        // The memory stream is first; a live viewer gets a short flush so that a vanished
+        // viewer cannot stall the window.
+        for (k, rec) in self.streams.iter().enumerate() {
+            if k == 0 {
+                rec.flush_blocking()
+                    .map_err(|e| RecordingError::Flush(e.to_string()))?;
+            } else {
+                let _ = rec.flush_with_timeout(std::time::Duration::from_millis(100));
+            }
+        }
+        write_memory(&self.storage, path)
+    }
+
+    /// The in-memory recording (tests read it back).
+    #[must_use]
+    pub fn storage(&self) -> &rerun::sink::MemorySinkStorage {
+        &self.storage
+    }
+}
+
+fn session_blueprint() -> Blueprint {
+    Blueprint::new(Tabs::new([
+        Horizontal::new([
+            TimeSeriesView::new("Key figures per edit (timeline edit)")
+                .with_origin("session/figures")
+                .into(),
+            Vertical::new([
+                TextLogView::new("Edits")
+                    .with_origin("session/edits")
+                    .into(),
+                TextDocumentView::new("Design TOML at the selected edit")
+                    .with_origin("session/design_toml")
+                    .into(),
+            ])
+            .into(),
+        ])
+        .with_name("Session (timeline edit)")
+        .into(),
+        TimeSeriesView::new("Parameters per edit (timeline edit)")
+            .with_origin("session/parameters")
+            .into(),
+        TimeSeriesView::new("Curves of every step (timeline opening_um)")
+            .with_origin("session/steps")
+            .into(),
+    ]))
+    .with_time_panel(TimePanel::new().with_timeline("edit"))
+    .with_auto_views(false)
+}
