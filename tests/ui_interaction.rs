@@ -466,3 +466,54 @@ fn amplitude_sweep_adds_four_amplitudes() {
         "legend entry"
     );
 }
+
+#[test]
+fn session_recording_has_one_step_per_edit_and_saves() {
+    let mut h = common::harness();
+    h.state_mut().start_recording(false);
+    h.run();
+    common::settle(&mut h);
+    h.run();
+    assert_eq!(
+        h.state().recorder.as_ref().unwrap().edits(),
+        1,
+        "the starting design"
+    );
+    for (label, value) in [
+        ("overlap a", 25.0),
+        ("overlap b", 28.0),
+        ("small base a", 0.9),
+    ] {
+        h.get_by_role_and_label(Role::Slider, label)
+            .set_value_accesskit(value);
+        h.run();
+        common::settle(&mut h);
+        h.run();
+    }
+    assert_eq!(h.state().recorder.as_ref().unwrap().edits(), 4);
+    assert!(
+        h.query_all_by_label_contains("REC 4 edits")
+            .next()
+            .is_some()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("session.rrd");
+    h.state_mut().save_session(&path);
+    assert!(std::fs::metadata(&path).unwrap().len() > 1000);
+    // Export of the design with a pin, from the window.
+    h.get_by_label("Pin design").click();
+    h.run();
+    let rrd = dir.path().join("design.rrd");
+    h.state_mut().export_rrd(&rrd);
+    assert!(h.state().status.as_ref().unwrap().text.contains("exported"));
+    assert!(std::fs::metadata(&rrd).unwrap().len() > 1000);
+    h.state_mut()
+        .export_rrd(std::path::Path::new("/nonexistent-dir/d.rrd"));
+    assert!(
+        h.state()
+            .error_banner
+            .as_ref()
+            .unwrap()
+            .contains("cannot write /nonexistent-dir/d.rrd")
+    );
+}

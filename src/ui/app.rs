@@ -23,6 +23,7 @@ use super::widgets::{ERROR, WARNING, color};
 use crate::analysis::sweep::SweepSpec;
 use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
 use crate::design::{Design, ValidationErrors, presets};
+use crate::export::rerun::{self as rerun_export, DesignExport, PinExport, SessionRecorder};
 use crate::export::{csv, write_atomic};
 use crate::palette;
 
@@ -144,6 +145,12 @@ pub enum Command {
     CancelSweep,
     /// Pick a Bode template file through a dialog.
     PickTemplate,
+    /// Export the current design as a Rerun recording through a dialog.
+    ExportRrd,
+    /// Start or stop recording the session.
+    ToggleRecording,
+    /// Save the session recording through a dialog.
+    SaveSession,
     /// Close the window (asking about unsaved edits).
     Quit,
 }
@@ -208,6 +215,8 @@ pub struct DesignerApp {
     pub closed_loop: ClosedLoopState,
     /// The spec checklist shown (static items, plus the closed-loop ones when current).
     pub spec_items: Vec<crate::analysis::SpecItem>,
+    /// The session recording, while on.
+    pub recorder: Option<SessionRecorder>,
     cursor_pct: f64,
     zoom: Option<ZoomRequest>,
     zoomed: bool,
@@ -279,6 +288,7 @@ impl DesignerApp {
             sweep: SweepState::default(),
             closed_loop: ClosedLoopState::default(),
             spec_items: Vec::new(),
+            recorder: None,
             cursor_pct: 20.0,
             zoom: None,
             zoomed: false,
@@ -426,6 +436,33 @@ impl DesignerApp {
             Command::Pin => self.pin(),
             Command::StartSweep => self.start_sweep(),
             Command::CancelSweep => self.sweep.cancel("cancelled"),
+            Command::ExportRrd => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .set_title("Export design recording")
+                    .add_filter("Rerun recording", &["rrd"])
+                    .set_file_name(format!("{}.rrd", file_stem(&self.design.name)))
+                    .save_file()
+                {
+                    self.export_rrd(&with_extension(path, "rrd"));
+                }
+            }
+            Command::ToggleRecording => {
+                if self.recorder.is_some() {
+                    self.stop_recording();
+                } else {
+                    self.start_recording(true);
+                }
+            }
+            Command::SaveSession => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .set_title("Save session recording")
+                    .add_filter("Rerun recording", &["rrd"])
+                    .set_file_name("session.rrd")
+                    .save_file()
+                {
+                    self.save_session(&with_extension(path, "rrd"));
+                }
+            }
             Command::PickTemplate => {
                 if let Some(path) = rfd::FileDialog::new()
                     .set_title("Bode template")
@@ -574,6 +611,130 @@ impl DesignerApp {
         // The mixability changes: recompute.
         self.requested = None;
         Ok(())
+    }
+
+    /// Exports the current design (last valid results, Bode when computed, pins) as an
+    /// .rrd file, written atomically.
+    pub fn export_rrd(&mut self, path: &Path) {
+        let Some(r) = &self.results else {
+            self.fail("no valid result to export");
+            return;
+        };
+        let template = load_template(&self.settings.closed_loop.template).ok();
+        let cl = self
+            .closed_loop
+            .last
+            .as_ref()
+            .filter(|(k, _)| k.design == r.design)
+            .map(|(_, o)| &o.main);
+        let pins: Vec<PinExport<'_>> = self
+            .pins
+            .iter()
+            .map(|p| PinExport {
+                name: &p.name,
+                design: &p.design,
+                curves: &p.curves,
+                bode: p.bode.as_deref(),
+            })
+            .collect();
+        let export = DesignExport {
+            design: &r.design,
+            analysis: &r.analysis,
+            spec: &self.spec_items,
+            reference: &self.reference,
+            closed_loop: cl.zip(template.as_ref()),
+            pins: &pins,
+        };
+        match rerun_export::export_design(&export, path) {
+            Ok(()) => self.info(format!("exported {}", path.display())),
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    /// Starts recording the session (`stream`: also to a viewer running on this machine).
+    pub fn start_recording(&mut self, stream: bool) {
+        match SessionRecorder::start(stream) {
+            Ok(rec) => {
+                let live = if rec.streaming {
+                    ", streaming to the Rerun viewer"
+                } else {
+                    ""
+                };
+                self.info(format!("recording the session{live}"));
+                self.recorder = Some(rec);
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    /// Stops recording (what was recorded is saved to the session folder).
+    pub fn stop_recording(&mut self) {
+        if let Some(path) = self.autosave_session() {
+            self.info(format!("session saved to {}", path.display()));
+        }
+        self.recorder = None;
+    }
+
+    /// Saves the session recording to `path` (recording goes on).
+    pub fn save_session(&mut self, path: &Path) {
+        let Some(rec) = &self.recorder else {
+            self.fail("no session is being recorded");
+            return;
+        };
+        match rec.save(path) {
+            Ok(()) => self.info(format!(
+                "saved the session ({} edits) to {}",
+                rec.edits(),
+                path.display()
+            )),
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    /// Saves the session into eframe's storage folder (`sessions/session-<unix time>.rrd`).
+    fn autosave_session(&mut self) -> Option<PathBuf> {
+        let rec = self.recorder.as_ref()?;
+        if rec.edits() == 0 {
+            return None;
+        }
+        let dir = eframe::storage_dir("valve-designer")
+            .unwrap_or_else(std::env::temp_dir)
+            .join("sessions");
+        let secs = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        let path = dir.join(format!("session-{secs}.rrd"));
+        let saved = std::fs::create_dir_all(&dir)
+            .map_err(|e| e.to_string())
+            .and_then(|()| rec.save(&path).map_err(|e| e.to_string()));
+        match saved {
+            Ok(()) => Some(path),
+            Err(e) => {
+                self.fail(format!("cannot save the session recording: {e}"));
+                None
+            }
+        }
+    }
+
+    /// Records the current design as a session step once its results (and the
+    /// closed-loop job) are in and no slider is held.
+    fn record_session(&mut self, pointer_down: bool) {
+        if pointer_down || self.stale() || self.closed_loop.is_running() {
+            return;
+        }
+        let (Some(rec), Some(r)) = (self.recorder.as_mut(), self.results.as_ref()) else {
+            return;
+        };
+        let cl = self
+            .closed_loop
+            .last
+            .as_ref()
+            .filter(|(k, _)| k.design == r.design)
+            .map(|(_, o)| &o.main);
+        if let Err(e) = rec.record(&r.design, &r.analysis, cl) {
+            self.recorder = None;
+            self.fail(format!("session recording stopped: {e}"));
+        }
     }
 
     /// Uses a template for the Bode check; on failure the previous one stays.
@@ -857,6 +1018,17 @@ impl DesignerApp {
                     ""
                 }
             ));
+            if let Some(rec) = &self.recorder {
+                ui.separator();
+                ui.label(
+                    RichText::new(format!(
+                        "REC {} edits{}",
+                        rec.edits(),
+                        if rec.streaming { " · live" } else { "" }
+                    ))
+                    .color(ERROR),
+                );
+            }
             if let Some(s) = &self.status {
                 ui.separator();
                 ui.label(RichText::new(&s.text).color(if s.error {
@@ -1196,9 +1368,11 @@ impl DesignerApp {
             self.apply(ui, c);
         }
         // A slider drag is one edit: commit when no button is held.
-        if !ui.input(|i| i.pointer.any_down()) {
+        let pointer_down = ui.input(|i| i.pointer.any_down());
+        if !pointer_down {
             self.history.commit(&self.design);
         }
+        self.record_session(pointer_down);
         if self.compute.pending.is_some()
             || self.sweep.running.is_some()
             || self.closed_loop.is_running()
@@ -1236,6 +1410,11 @@ impl eframe::App for DesignerApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+    }
+
+    fn on_exit(&mut self) {
+        // The session recording is saved on exit.
+        self.stop_recording();
     }
 }
 
