@@ -161,7 +161,16 @@ pub fn static_curves(servo: &Servo, points: usize) -> Result<CurveSet, AnalysisE
     if !(MIN_POINTS..=MAX_POINTS).contains(&points) {
         return Err(AnalysisError::Points(points));
     }
-    let opening_m = opening_grid(servo.valve.x_max_m, points);
+    curves_at(servo, opening_grid(servo.valve.x_max_m, points))
+}
+
+/// The static curves at given openings (m), which should increase (warm starts follow
+/// them); e.g. the openings of a measured curve.
+///
+/// # Errors
+/// [`AnalysisError::Solve`] if a solve fails.
+pub fn curves_at(servo: &Servo, opening_m: Vec<f64>) -> Result<CurveSet, AnalysisError> {
+    let points = opening_m.len();
     let mut set = CurveSet {
         opening_pct: opening_m
             .iter()

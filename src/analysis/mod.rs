@@ -1,10 +1,14 @@
 //! Built on the model: curve sets on an opening grid, derived figures, mixability and the
 //! specification sheet. Plain result structs that the UI and the exporters only read.
 
+pub mod asymptotic;
 pub mod bode;
 pub mod closed_loop;
 pub mod curves;
 pub mod figures;
+pub mod fit;
+pub mod lm;
+pub mod measured;
 pub mod mixability;
 pub mod spec;
 pub mod sweep;

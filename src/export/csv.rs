@@ -145,16 +145,10 @@ pub fn curves_to_csv(curves: &CurveSet) -> Result<String, NonFiniteError> {
     Ok(out)
 }
 
-/// A number with enough digits to round-trip the model's precision.
+/// A number with 10 significant digits (plain notation for everyday magnitudes), enough
+/// to read the model's precision back.
 fn format_number(v: f64) -> String {
-    let s = format!("{v:.9e}");
-    // Plain notation when it is short and exact enough.
-    let plain = format!("{v:.9}");
-    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
-        plain
-    } else {
-        s
-    }
+    crate::units::format_sig(v, 10)
 }
 
 /// A table read from CSV: column names and numeric rows with their line numbers.
@@ -296,6 +290,94 @@ pub fn read_columns(text: &str, columns: &[&str]) -> Result<Vec<Vec<f64>>, CsvEr
         return Err(CsvError::TooFewRows { rows: rows.len() });
     }
     Ok(rows)
+}
+
+/// Columns a measured-data CSV may have: one opening column (`opening_mm` or
+/// `opening_pct`; the tool's own export has both and `opening_mm` wins) and any of the
+/// measured quantities (`dp_bar` is accepted and ignored: it is P1 − P2).
+pub const MEASURED_COLUMNS: [&str; 8] = CURVE_COLUMNS;
+
+/// Reads measured test-bench curves: flow gain (`flow_l_min`), pressure gain (`p1_bar`
+/// with `p2_bar`), leakage (`leakage_l_min`), speed gain (`speed_mm_s`), against
+/// `opening_mm` or `opening_pct`. Spreadsheet habits accepted (`;`, decimal comma).
+///
+/// # Errors
+/// [`CsvError`] with the line: missing opening column, no measured column, p1 without
+/// p2, unknown column, text in a number cell, a short row, openings that do not increase.
+pub fn read_measured(
+    text: &str,
+    name: &str,
+) -> Result<crate::analysis::measured::MeasuredData, CsvError> {
+    use crate::analysis::measured::{MeasuredData, OpeningUnit};
+    let table = read_table(text, &MEASURED_COLUMNS)?;
+    let has = |c: &str| table.header.iter().any(|h| h == c);
+    let (opening_col, unit) = if has("opening_mm") {
+        ("opening_mm", OpeningUnit::Mm)
+    } else if has("opening_pct") {
+        ("opening_pct", OpeningUnit::Pct)
+    } else {
+        return Err(CsvError::MissingColumn {
+            line: table.header_line,
+            column: "opening_mm or opening_pct".to_string(),
+            header: table.header.join(", "),
+        });
+    };
+    let data_columns = [
+        "flow_l_min",
+        "p1_bar",
+        "p2_bar",
+        "leakage_l_min",
+        "speed_mm_s",
+    ];
+    if !data_columns.iter().any(|c| has(c)) {
+        return Err(CsvError::MissingColumn {
+            line: table.header_line,
+            column: data_columns.join(" or "),
+            header: table.header.join(", "),
+        });
+    }
+    if has("p1_bar") != has("p2_bar") {
+        let missing = if has("p1_bar") { "p2_bar" } else { "p1_bar" };
+        return Err(CsvError::MissingColumn {
+            line: table.header_line,
+            column: format!("{missing} (pressure gain needs p1_bar and p2_bar)"),
+            header: table.header.join(", "),
+        });
+    }
+    let io = table.column(opening_col)?;
+    let mut opening = Vec::with_capacity(table.rows.len());
+    for (line, values) in &table.rows {
+        let x = values[io];
+        if let Some(&previous) = opening.last()
+            && x <= previous
+        {
+            return Err(CsvError::NotIncreasing {
+                line: *line,
+                value: x,
+                previous,
+            });
+        }
+        opening.push(x);
+    }
+    if opening.len() < 2 {
+        return Err(CsvError::TooFewRows {
+            rows: opening.len(),
+        });
+    }
+    let column = |c: &str, scale: f64| -> Option<Vec<f64>> {
+        let i = table.header.iter().position(|h| h == c)?;
+        Some(table.rows.iter().map(|(_, v)| v[i] * scale).collect())
+    };
+    Ok(MeasuredData {
+        name: name.to_string(),
+        opening,
+        opening_unit: Some(unit),
+        flow_m3_s: column("flow_l_min", crate::units::M3_S_PER_L_MIN),
+        p1_pa: column("p1_bar", crate::units::PA_PER_BAR),
+        p2_pa: column("p2_bar", crate::units::PA_PER_BAR),
+        leakage_m3_s: column("leakage_l_min", crate::units::M3_S_PER_L_MIN),
+        speed_m_s: column("speed_mm_s", 1e-3),
+    })
 }
 
 /// The shipped reference of the existing servo (a model stand-in, SPEC §8).
@@ -455,6 +537,51 @@ mod tests {
         for (a, b) in r.speed_m_s.iter().zip(&curves.speed_m_s) {
             // Regenerate assets/reference/ (see its header) if the model changed.
             assert!((a - b).abs() < 1e-5, "{a} vs {b} m/s");
+        }
+    }
+
+    #[test]
+    fn measured_data_reads_and_refuses_with_the_line() {
+        let m = read_measured("opening_mm;flow_l_min\n-0,5;-1,5\n0;0\n0,5;1,5\n", "m").unwrap();
+        assert_eq!(m.opening, vec![-0.5, 0.0, 0.5]);
+        assert!((m.flow_m3_s.as_ref().unwrap()[2] - 2.5e-5).abs() < 1e-15);
+        assert!(m.p1_pa.is_none());
+        let e = |t: &str| read_measured(t, "m").unwrap_err().to_string();
+        assert_eq!(
+            e("flow_l_min\n1\n2\n"),
+            "line 1: missing column 'opening_mm or opening_pct' (header has: flow_l_min)"
+        );
+        assert!(e("opening_pct\n1\n2\n").contains("missing column 'flow_l_min or p1_bar"));
+        assert!(e("opening_pct,p1_bar\n1,2\n2,3\n").contains("missing column 'p2_bar"));
+        assert!(e("opening_pct,torque_nm\n1,2\n").contains("unknown column 'torque_nm'"));
+        assert_eq!(
+            e("# bench 3\nopening_pct,flow_l_min\n1,2\n2,two\n"),
+            "line 4, column 'flow_l_min': 'two' is not a finite number"
+        );
+        assert_eq!(
+            e("opening_pct,flow_l_min\n1,2\n1,3\n"),
+            "line 3: opening_pct = 1 does not increase (previous 1)"
+        );
+        assert_eq!(
+            e("opening_pct,flow_l_min\n1,2\n2\n"),
+            "line 3: 1 cells, the header has 2"
+        );
+        assert_eq!(e(""), CsvError::Empty.to_string());
+    }
+
+    #[test]
+    fn measured_import_round_trips_the_curves_export() {
+        let servo = presets::default_design().to_servo().unwrap();
+        let curves = static_curves(&servo, 41).unwrap();
+        let m = read_measured(&curves_to_csv(&curves).unwrap(), "own").unwrap();
+        assert_eq!(
+            m.opening_unit,
+            Some(crate::analysis::measured::OpeningUnit::Mm)
+        );
+        assert_eq!(m.quantities().len(), 5);
+        let model = crate::analysis::measured::model_at_measured(&servo, &m).unwrap();
+        for err in crate::analysis::measured::model_errors(&m, &model) {
+            assert!(err.max_pct_fs < 1e-5, "{err:?}");
         }
     }
 

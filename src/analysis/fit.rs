@@ -1,0 +1,273 @@
+//! Model update to test-bench data (as in the source study: first the dead stroke, by the
+//! effective overlaps and edge radii; then the slope, by C_q): a bounded
+//! Levenberg–Marquardt fit of chosen design parameters to one or more measured curves.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use super::curves::curves_at;
+use super::lm::{LmOptions, LmTermination, levenberg_marquardt};
+use super::measured::{CurveError, MeasuredData, Quantity, model_errors};
+use crate::design::{Design, ranges};
+
+/// A design parameter the fit may move.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FitParam {
+    /// Limit flow coefficient.
+    Cq,
+    /// Transition flow number.
+    LambdaT,
+    /// Effective overlap of an edge (0 = a … 3 = d).
+    Overlap(usize),
+    /// Rounded-edge radius of an edge.
+    Radius(usize),
+    /// Diametral clearance.
+    Clearance,
+}
+
+impl FitParam {
+    /// Every fittable parameter.
+    pub const ALL: [Self; 11] = [
+        Self::Cq,
+        Self::Overlap(0),
+        Self::Overlap(1),
+        Self::Overlap(2),
+        Self::Overlap(3),
+        Self::Radius(0),
+        Self::Radius(1),
+        Self::Radius(2),
+        Self::Radius(3),
+        Self::Clearance,
+        Self::LambdaT,
+    ];
+
+    /// Name used on the command line, e.g. `overlap_b`.
+    #[must_use]
+    pub fn key(self) -> String {
+        let letter = |i: usize| ['a', 'b', 'c', 'd'][i.min(3)];
+        match self {
+            Self::Cq => "cq".into(),
+            Self::LambdaT => "lambda_t".into(),
+            Self::Overlap(i) => format!("overlap_{}", letter(i)),
+            Self::Radius(i) => format!("radius_{}", letter(i)),
+            Self::Clearance => "clearance".into(),
+        }
+    }
+
+    /// Parses a command-line name.
+    #[must_use]
+    pub fn parse(key: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.key() == key)
+    }
+
+    /// The bounds (SPEC slider ranges), in the design file's unit.
+    #[must_use]
+    pub fn range(self) -> ranges::Range {
+        match self {
+            Self::Cq => ranges::CQ,
+            Self::LambdaT => ranges::LAMBDA_T,
+            Self::Overlap(_) => ranges::OVERLAP_UM,
+            Self::Radius(_) => ranges::RADIUS_UM,
+            Self::Clearance => ranges::CLEARANCE_UM,
+        }
+    }
+
+    /// Value in the design (file units).
+    #[must_use]
+    pub fn get(self, d: &Design) -> f64 {
+        match self {
+            Self::Cq => d.flow.cq,
+            Self::LambdaT => d.flow.lambda_t,
+            Self::Overlap(i) => d.edges.overlap_um[i],
+            Self::Radius(i) => d.edges.radius_um[i],
+            Self::Clearance => d.edges.diametral_clearance_um,
+        }
+    }
+
+    /// Sets the value in the design (file units).
+    pub fn set(self, d: &mut Design, v: f64) {
+        match self {
+            Self::Cq => d.flow.cq = v,
+            Self::LambdaT => d.flow.lambda_t = v,
+            Self::Overlap(i) => d.edges.overlap_um[i] = v,
+            Self::Radius(i) => d.edges.radius_um[i] = v,
+            Self::Clearance => d.edges.diametral_clearance_um = v,
+        }
+    }
+}
+
+/// One fitted parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FittedValue {
+    /// Parameter.
+    pub param: FitParam,
+    /// Value before the fit (file units).
+    pub initial: f64,
+    /// Fitted value (file units).
+    pub value: f64,
+    /// Standard uncertainty (file units); NaN when not identifiable from the data.
+    pub std_error: f64,
+    /// The value sits on a bound.
+    pub at_bound: bool,
+}
+
+/// The result of a fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitResult {
+    /// The fitted design (the input design with the fitted values).
+    pub design: Design,
+    /// Per parameter.
+    pub values: Vec<FittedValue>,
+    /// Model errors before the fit.
+    pub before: Vec<CurveError>,
+    /// Model errors after the fit.
+    pub after: Vec<CurveError>,
+    /// Residuals after the fit per quantity: (opening m, model − measured in % FS).
+    pub residuals: Vec<(Quantity, Vec<(f64, f64)>)>,
+    /// Iterations.
+    pub iterations: usize,
+    /// Why it stopped.
+    pub termination: LmTermination,
+    /// RMS of all residuals before and after (% of full scale).
+    pub rms_pct_fs: (f64, f64),
+}
+
+impl FitResult {
+    /// A sentence saying whether the fit can be trusted.
+    #[must_use]
+    pub fn verdict(&self) -> String {
+        let bound: Vec<String> = self
+            .values
+            .iter()
+            .filter(|v| v.at_bound)
+            .map(|v| v.param.key())
+            .collect();
+        let mut s = match self.termination {
+            LmTermination::Converged => format!("converged in {} iterations", self.iterations),
+            LmTermination::MaxIterations => format!("did NOT converge within {} iterations", self.iterations),
+            LmTermination::Stalled => "stopped: no step reduces the error further (check the data and the chosen parameters)".to_string(),
+            LmTermination::Cancelled => "cancelled".to_string(),
+        };
+        if !bound.is_empty() {
+            s.push_str(&format!(
+                "; at a bound: {} (the data may need a parameter outside the SPEC range)",
+                bound.join(", ")
+            ));
+        }
+        s
+    }
+}
+
+/// Errors of a fit.
+#[derive(Debug, thiserror::Error)]
+pub enum FitError {
+    /// Nothing to fit.
+    #[error("no parameter chosen")]
+    NoParams,
+    /// The starting design is invalid or its model fails.
+    #[error("the starting design cannot be evaluated: {0}")]
+    Start(String),
+}
+
+/// Fits `params` of `design` to `measured` (every quantity it holds, each scaled by its
+/// full scale), within the SPEC ranges.
+///
+/// # Errors
+/// [`FitError`].
+pub fn fit(
+    design: &Design,
+    measured: &MeasuredData,
+    params: &[FitParam],
+    options: &LmOptions,
+    cancel: &AtomicBool,
+) -> Result<FitResult, FitError> {
+    if params.is_empty() {
+        return Err(FitError::NoParams);
+    }
+    let start_servo = design
+        .to_servo()
+        .map_err(|e| FitError::Start(e.to_string()))?;
+    let openings = measured.opening_m(start_servo.valve.x_max_m);
+    let quantities = measured.quantities();
+    let full_scale: Vec<f64> = quantities
+        .iter()
+        .map(|q| {
+            measured.values(*q).map_or(1.0, |v| {
+                v.iter()
+                    .fold(0.0f64, |m, x| m.max(x.abs()))
+                    .max(f64::MIN_POSITIVE)
+            })
+        })
+        .collect();
+    let with = |p: &[f64]| {
+        let mut d = design.clone();
+        for (param, v) in params.iter().zip(p) {
+            param.set(&mut d, *v);
+        }
+        d
+    };
+    let residuals = |p: &[f64]| -> Option<Vec<f64>> {
+        let servo = with(p).to_servo().ok()?;
+        let c = curves_at(&servo, openings.clone()).ok()?;
+        let mut r = Vec::new();
+        for (q, fs) in quantities.iter().zip(&full_scale) {
+            let data = measured.values(*q)?;
+            r.extend(
+                data.iter()
+                    .enumerate()
+                    .map(|(k, d)| (q.model_value(&c, k) - d) / fs),
+            );
+        }
+        Some(r)
+    };
+    let p0: Vec<f64> = params.iter().map(|p| p.get(design)).collect();
+    let lower: Vec<f64> = params.iter().map(|p| p.range().min).collect();
+    let upper: Vec<f64> = params.iter().map(|p| p.range().max).collect();
+    let report = levenberg_marquardt(residuals, &p0, &lower, &upper, options, || {
+        cancel.load(Ordering::Relaxed)
+    })
+    .ok_or_else(|| FitError::Start("the model fails at the starting values".into()))?;
+    let fitted = with(&report.params);
+    let errors_of = |d: &Design| -> Vec<CurveError> {
+        d.to_servo()
+            .ok()
+            .and_then(|s| curves_at(&s, openings.clone()).ok())
+            .map(|c| model_errors(measured, &c))
+            .unwrap_or_default()
+    };
+    let before = errors_of(design);
+    let after = errors_of(&fitted);
+    let mut residuals_by_q = Vec::new();
+    let mut offset = 0;
+    for q in &quantities {
+        let n = measured.values(*q).map_or(0, <[f64]>::len);
+        let pts = (0..n)
+            .map(|k| (openings[k], 100.0 * report.residuals[offset + k]))
+            .collect();
+        residuals_by_q.push((*q, pts));
+        offset += n;
+    }
+    let m = report.residuals.len().max(1) as f64;
+    Ok(FitResult {
+        values: params
+            .iter()
+            .enumerate()
+            .map(|(i, p)| FittedValue {
+                param: *p,
+                initial: p0[i],
+                value: report.params[i],
+                std_error: report.std_errors[i],
+                at_bound: report.at_bound[i],
+            })
+            .collect(),
+        design: fitted,
+        before,
+        after,
+        residuals: residuals_by_q,
+        iterations: report.iterations,
+        termination: report.termination,
+        rms_pct_fs: (
+            100.0 * (report.initial_cost / m).sqrt(),
+            100.0 * (report.final_cost / m).sqrt(),
+        ),
+    })
+}

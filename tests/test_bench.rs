@@ -1,0 +1,195 @@
+//! Test-bench data: the model update recovers known parameters from noisy synthetic
+//! measurements; the asymptotic grinding method tracks the overlap sums.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::sync::atomic::AtomicBool;
+
+use valve_designer::analysis::asymptotic::{Calibration, fit_asymptotes};
+use valve_designer::analysis::curves::{curves_at, opening_grid};
+use valve_designer::analysis::fit::{FitParam, fit};
+use valve_designer::analysis::lm::{LmOptions, LmTermination};
+use valve_designer::analysis::measured::{MeasuredData, OpeningUnit};
+use valve_designer::design::{Design, presets};
+
+/// SplitMix64 + Box–Muller: a fixed-seed normal generator (reproducible on any machine).
+struct Noise(u64);
+
+impl Noise {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    fn normal(&mut self) -> f64 {
+        let (u1, u2) = (self.uniform(), self.uniform());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+}
+
+/// Openings of a bench run: fine around null, coarse over the stroke (mm).
+fn bench_openings_mm(x_max_mm: f64) -> Vec<f64> {
+    let mut x: Vec<f64> = (0..=80)
+        .map(|k| -0.1 * x_max_mm + 0.2 * x_max_mm * f64::from(k) / 80.0)
+        .collect();
+    x.extend((0..=20).map(|k| -x_max_mm + 2.0 * x_max_mm * f64::from(k) / 20.0));
+    x.sort_by(f64::total_cmp);
+    x.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    x
+}
+
+/// Flow gain and pressure gain of `truth` at the bench openings, with gaussian noise of
+/// `noise_fs` of each curve's full scale.
+fn synthetic(truth: &Design, noise_fs: f64, seed: u64) -> MeasuredData {
+    let servo = truth.to_servo().unwrap();
+    let mm = bench_openings_mm(truth.stroke.x_max_mm);
+    let c = curves_at(&servo, mm.iter().map(|v| v * 1e-3).collect()).unwrap();
+    let mut rng = Noise(seed);
+    let mut noisy = |v: &[f64]| {
+        let fs = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        v.iter()
+            .map(|x| x + noise_fs * fs * rng.normal())
+            .collect::<Vec<f64>>()
+    };
+    MeasuredData {
+        name: "synthetic".into(),
+        opening: mm,
+        opening_unit: Some(OpeningUnit::Mm),
+        flow_m3_s: Some(noisy(&c.load_flow_m3_s)),
+        p1_pa: Some(noisy(&c.p1_pa)),
+        p2_pa: Some(noisy(&c.p2_pa)),
+        leakage_m3_s: None,
+        speed_m_s: None,
+    }
+}
+
+fn params() -> Vec<FitParam> {
+    vec![
+        FitParam::Cq,
+        FitParam::Overlap(0),
+        FitParam::Overlap(1),
+        FitParam::Overlap(2),
+        FitParam::Overlap(3),
+    ]
+}
+
+#[test]
+fn fit_recovers_cq_and_overlaps_from_noisy_measurements() {
+    let mut truth = presets::default_design();
+    truth.flow.cq = 0.72;
+    truth.edges.overlap_um = [12.0, 27.0, 15.0, 22.0];
+    let measured = synthetic(&truth, 0.003, 42);
+    let start = presets::default_design();
+    let r = fit(
+        &start,
+        &measured,
+        &params(),
+        &LmOptions::default(),
+        &AtomicBool::new(false),
+    )
+    .unwrap();
+    assert_eq!(r.termination, LmTermination::Converged, "{}", r.verdict());
+    let cq = r.values[0].value;
+    assert!((cq - 0.72).abs() < 0.01 * 0.72, "C_q = {cq}");
+    for (i, v) in r.values[1..].iter().enumerate() {
+        assert!(
+            (v.value - truth.edges.overlap_um[i]).abs() < 1.0,
+            "overlap {i}: {} vs {}",
+            v.value,
+            truth.edges.overlap_um[i]
+        );
+        assert!(
+            v.std_error.is_finite() && v.std_error < 1.0,
+            "σ of overlap {i}: {}",
+            v.std_error
+        );
+    }
+    assert!(r.rms_pct_fs.1 < r.rms_pct_fs.0 / 3.0, "{:?}", r.rms_pct_fs);
+    // The residual left is the noise: ~0.3 % of full scale.
+    assert!(r.rms_pct_fs.1 < 0.5, "{:?}", r.rms_pct_fs);
+    assert_eq!(r.design.flow.cq, cq);
+}
+
+#[test]
+fn a_fit_started_far_away_stays_in_bounds_and_says_how_it_ended() {
+    let mut truth = presets::default_design();
+    truth.flow.cq = 0.72;
+    truth.edges.overlap_um = [12.0, 27.0, 15.0, 22.0];
+    let measured = synthetic(&truth, 0.003, 7);
+    let mut far = presets::default_design();
+    far.flow.cq = 0.98;
+    far.edges.overlap_um = [90.0, -45.0, 85.0, -40.0];
+    let r = fit(
+        &far,
+        &measured,
+        &params(),
+        &LmOptions::default(),
+        &AtomicBool::new(false),
+    )
+    .unwrap();
+    for v in &r.values {
+        let range = v.param.range();
+        assert!(v.value >= range.min && v.value <= range.max, "{v:?}");
+    }
+    let recovered = (r.values[0].value - 0.72).abs() < 0.0072
+        && r.values[1..]
+            .iter()
+            .enumerate()
+            .all(|(i, v)| (v.value - truth.edges.overlap_um[i]).abs() < 1.0);
+    assert!(
+        recovered || r.termination != LmTermination::Converged,
+        "claims convergence but missed: {:?}",
+        r.values
+    );
+    assert!(!r.verdict().is_empty());
+}
+
+/// The pressure-gain curve of `design` on a fine grid.
+fn pressure_curve(design: &Design) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let servo = design.to_servo().unwrap();
+    let c = curves_at(&servo, opening_grid(servo.valve.x_max_m, 1601)).unwrap();
+    (c.opening_m, c.p1_pa, c.p2_pa)
+}
+
+/// Runs a grinding sequence; returns the worst |estimate − true apparent sum| (µm).
+fn grinding_error(radii: impl Fn(usize) -> [f64; 4]) -> f64 {
+    let overlaps = [100.0, 80.0, 60.0, 40.0, 20.0];
+    let mut calibration = None;
+    let mut worst = 0.0f64;
+    for (step, u) in overlaps.iter().enumerate() {
+        let mut d = presets::default_design();
+        d.edges.overlap_um = [*u; 4];
+        d.edges.radius_um = radii(step);
+        let apparent: [f64; 4] =
+            std::array::from_fn(|i| (d.edges.overlap_um[i] + 2.0 * d.edges.radius_um[i]) * 1e-6);
+        let (x, p1, p2) = pressure_curve(&d);
+        let f = fit_asymptotes(&x, &p1, &p2, d.supply.supply_bar * 1e5, 0.0).unwrap();
+        assert!(f.trusted(), "quality {} at step {step}", f.quality_pct);
+        let cal = *calibration.get_or_insert_with(|| Calibration::from_metrology(&f, apparent));
+        let (ab, cd) = cal.estimate(&f);
+        worst = worst.max(((ab - apparent[0] - apparent[1]) * 1e6).abs());
+        worst = worst.max(((cd - apparent[2] - apparent[3]) * 1e6).abs());
+    }
+    worst
+}
+
+#[test]
+fn asymptotic_method_tracks_the_overlap_sums_over_a_grinding_sequence() {
+    let sharp = grinding_error(|_| [0.0; 4]);
+    assert!(sharp < 3.0, "sharp edges: worst error {sharp} µm");
+    // Edge radii varying by ±2 µm around 2 µm between steps (a wheel that rounds the
+    // flanks unevenly): the rounded part counts in the apparent overlap but meters like
+    // an opening, so the error grows. Pinned.
+    let worn = grinding_error(|step| [[0.0, 4.0, 2.0, 1.0, 3.0][step]; 4]);
+    eprintln!("grinding sequence: sharp {sharp:.2} µm, radii ±2 µm {worn:.2} µm");
+    // Pinned: about 14 µm, nearly all of the 2·Δr per edge the apparent sums move by.
+    assert!(
+        (13.0..15.5).contains(&worn),
+        "radii ±2 µm: worst error {worn} µm"
+    );
+}
