@@ -14,8 +14,13 @@ use std::sync::atomic::AtomicBool;
 use valve_designer::analysis::{self, AnalysisOptions, ReferenceKind, SpeedReference};
 use valve_designer::design::{Design, presets};
 
+use valve_designer::analysis::asymptotic::{
+    AsymptoticFit, Calibration, fit_asymptotes, grind_plan,
+};
 use valve_designer::analysis::bode;
 use valve_designer::analysis::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use valve_designer::analysis::fit::{self, FitParam};
+use valve_designer::analysis::lm::{LmOptions, LmTermination};
 use valve_designer::analysis::spec::SheetInputs;
 use valve_designer::analysis::templates::Template;
 use valve_designer::export::report::{BodeSummary, BodeTable};
@@ -97,6 +102,45 @@ enum Command {
         /// Bode template (TOML or CSV) for --with-bode; default: the shipped provisional one.
         #[arg(long, value_name = "FILE")]
         template: Option<PathBuf>,
+    },
+    /// Model update: fit design parameters to measured test-bench curves (CSV).
+    Fit {
+        #[command(flatten)]
+        design: DesignArgs,
+        /// Measured curves (CSV: opening_mm or opening_pct, and flow_l_min, p1_bar+p2_bar,
+        /// leakage_l_min, speed_mm_s).
+        #[arg(long, value_name = "FILE")]
+        measured: PathBuf,
+        /// Parameters to fit: cq, lambda_t, overlap_a…d, radius_a…d, clearance.
+        #[arg(long, value_name = "P1,P2,…", value_delimiter = ',', required = true)]
+        params: Vec<String>,
+        /// Write the fitted design (TOML) here.
+        #[arg(long, value_name = "FILE.toml")]
+        out: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+        format: ReportFormat,
+    },
+    /// Asymptotic pressure-gain method (SPEC §10): asymptotes, hydraulic null, quality;
+    /// offset calibration from a metrology, overlap-sum estimates and a grinding plan.
+    Asymptotic {
+        #[command(flatten)]
+        design: DesignArgs,
+        /// Measured pressure gain (CSV with opening and p1_bar, p2_bar).
+        #[arg(long, value_name = "FILE")]
+        measured: PathBuf,
+        /// Metrology of this valve in this state: apparent overlaps a,b,c,d (µm) → calibrates.
+        #[arg(long, value_name = "A,B,C,D", value_delimiter = ',')]
+        metrology_um: Option<Vec<f64>>,
+        /// A previous calibration: offsets (a+b),(c+d) (µm) → estimates the sums.
+        #[arg(long, value_name = "AB,CD", value_delimiter = ',')]
+        offsets_um: Option<Vec<f64>>,
+        /// Target apparent overlaps a,b,c,d (µm) → how much to grind on each flank.
+        #[arg(long, value_name = "A,B,C,D", value_delimiter = ',')]
+        target_um: Option<Vec<f64>>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+        format: ReportFormat,
     },
     /// Closed-loop Bode diagram (transferometer) against a template: one row per
     /// frequency with freq_hz, gain_db, phase_deg, the template limits and the verdict.
@@ -249,6 +293,97 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<String, Failure> {
     match cli.command {
         None => Ok(String::new()),
+        Some(Command::Fit {
+            design,
+            measured,
+            params,
+            out,
+            format,
+        }) => {
+            let design = load_design(&design).map_err(input)?;
+            design.validate().map_err(|e| input(e.into()))?;
+            let data = load_measured(&measured).map_err(input)?;
+            let params: Vec<FitParam> = params
+                .iter()
+                .map(|p| {
+                    FitParam::parse(p.trim()).ok_or_else(|| {
+                        let all: Vec<String> = FitParam::ALL.iter().map(|p| p.key()).collect();
+                        anyhow!(
+                            "--params: unknown parameter '{p}': choose from {}",
+                            all.join(", ")
+                        )
+                    })
+                })
+                .collect::<anyhow::Result<_>>()
+                .map_err(input)?;
+            let result = fit::fit(
+                &design,
+                &data,
+                &params,
+                &LmOptions::default(),
+                &AtomicBool::new(false),
+            )
+            .map_err(|e| input(e.into()))?;
+            if let Some(path) = &out {
+                valve_designer::export::write_atomic(
+                    path,
+                    result.design.to_toml_string().as_bytes(),
+                )
+                .map_err(|e| internal(e.into()))?;
+            }
+            Ok(match format {
+                ReportFormat::Text => fit_text(&result, out.as_deref()),
+                ReportFormat::Json => format!("{}\n", fit_json(&result)),
+            })
+        }
+        Some(Command::Asymptotic {
+            design,
+            measured,
+            metrology_um,
+            offsets_um,
+            target_um,
+            format,
+        }) => {
+            let design = load_design(&design).map_err(input)?;
+            let servo = design.to_servo().map_err(|e| input(e.into()))?;
+            let data = load_measured(&measured).map_err(input)?;
+            let (Some(p1), Some(p2)) = (&data.p1_pa, &data.p2_pa) else {
+                return Err(input(anyhow!(
+                    "{}: the asymptotic method needs p1_bar and p2_bar columns",
+                    measured.display()
+                )));
+            };
+            let four = |v: &Option<Vec<f64>>, flag: &str| -> anyhow::Result<Option<[f64; 4]>> {
+                v.as_ref()
+                    .map(|v| {
+                        <[f64; 4]>::try_from(v.as_slice()).map_err(|_| {
+                            anyhow!("{flag} needs 4 values a,b,c,d (µm), got {}", v.len())
+                        })
+                    })
+                    .transpose()
+            };
+            let metrology = four(&metrology_um, "--metrology-um").map_err(input)?;
+            let target = four(&target_um, "--target-um").map_err(input)?;
+            let offsets = match &offsets_um {
+                Some(v) if v.len() == 2 => Some((v[0], v[1])),
+                Some(v) => {
+                    return Err(input(anyhow!(
+                        "--offsets-um needs 2 values (a+b),(c+d) in µm, got {}",
+                        v.len()
+                    )));
+                }
+                None => None,
+            };
+            let fit = fit_asymptotes(
+                &data.opening_m(servo.valve.x_max_m),
+                p1,
+                p2,
+                servo.supply_pa,
+                servo.return_pa,
+            )
+            .map_err(|e| input(e.into()))?;
+            Ok(asymptotic_output(&fit, metrology, offsets, target, format))
+        }
         Some(Command::Export {
             rrd,
             design,
@@ -510,6 +645,185 @@ fn load_reference(
             .with_context(|| format!("invalid reference CSV {}", path.display()))
     } else {
         Ok(csv::default_reference())
+    }
+}
+
+fn load_measured(path: &Path) -> anyhow::Result<valve_designer::analysis::measured::MeasuredData> {
+    let text = read_file(path)?;
+    let name = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    csv::read_measured(&text, &name)
+        .with_context(|| format!("invalid measured CSV {}", path.display()))
+}
+
+fn fit_text(r: &fit::FitResult, out: Option<&Path>) -> String {
+    let mut s = format!("Model update: {}\n\n", r.verdict());
+    let _ = writeln!(
+        s,
+        "  {:<12} {:>12} {:>12} {:>12}",
+        "parameter", "start", "fitted", "± 1σ"
+    );
+    for v in &r.values {
+        let unit = v.param.range().unit;
+        let _ = writeln!(
+            s,
+            "  {:<12} {:>12.4} {:>12.4} {:>12.4} {unit}{}",
+            v.param.key(),
+            v.initial,
+            v.value,
+            v.std_error,
+            if v.at_bound { "  (at a bound)" } else { "" }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n  model error, % of full scale   before (max / RMS)   after (max / RMS)"
+    );
+    for (b, a) in r.before.iter().zip(&r.after) {
+        let _ = writeln!(
+            s,
+            "  {:<28} {:>8.3} / {:<8.3}   {:>8.3} / {:<8.3} worst at {:.4} mm",
+            b.quantity.label(),
+            b.max_pct_fs,
+            b.rms_pct_fs,
+            a.max_pct_fs,
+            a.rms_pct_fs,
+            a.worst_at_m * 1e3
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  all residuals RMS: {:.3} % → {:.3} % of full scale",
+        r.rms_pct_fs.0, r.rms_pct_fs.1
+    );
+    if let Some(p) = out {
+        let _ = writeln!(s, "\nfitted design written to {}", p.display());
+    }
+    s
+}
+
+fn fit_json(r: &fit::FitResult) -> String {
+    let values: Vec<serde_json::Value> = r
+        .values
+        .iter()
+        .map(|v| serde_json::json!({"param": v.param.key(), "unit": v.param.range().unit, "initial": v.initial, "value": v.value, "std_error": if v.std_error.is_finite() { Some(v.std_error) } else { None }, "at_bound": v.at_bound}))
+        .collect();
+    let errors = |e: &[valve_designer::analysis::measured::CurveError]| -> Vec<serde_json::Value> {
+        e.iter().map(|c| serde_json::json!({"quantity": c.quantity.label(), "max_pct_fs": c.max_pct_fs, "rms_pct_fs": c.rms_pct_fs, "worst_at_mm": c.worst_at_m * 1e3})).collect()
+    };
+    let v = serde_json::json!({
+        "verdict": r.verdict(),
+        "converged": r.termination == LmTermination::Converged,
+        "iterations": r.iterations,
+        "values": values,
+        "before": errors(&r.before),
+        "after": errors(&r.after),
+        "rms_pct_fs": {"before": r.rms_pct_fs.0, "after": r.rms_pct_fs.1},
+    });
+    serde_json::to_string_pretty(&v).unwrap_or_default()
+}
+
+fn asymptotic_output(
+    f: &AsymptoticFit,
+    metrology: Option<[f64; 4]>,
+    offsets: Option<(f64, f64)>,
+    target: Option<[f64; 4]>,
+    format: ReportFormat,
+) -> String {
+    let um = |m: f64| m * 1e6;
+    let calibration = metrology
+        .map(|m| Calibration::from_metrology(f, m.map(|v| v * 1e-6)))
+        .or_else(|| {
+            offsets.map(|(ab, cd)| Calibration {
+                offset_ab_m: ab * 1e-6,
+                offset_cd_m: cd * 1e-6,
+            })
+        });
+    let estimate = calibration.map(|c| c.estimate(f));
+    let plan = estimate.zip(target).map(|(e, t)| {
+        grind_plan(
+            e,
+            t.map(|v| v * 1e-6),
+            metrology.map(|m| m.map(|v| v * 1e-6)),
+        )
+    });
+    match format {
+        ReportFormat::Json => {
+            let v = serde_json::json!({
+                "x11_um": um(f.x11_m), "x12_um": um(f.x12_m), "x21_um": um(f.x21_m), "x22_um": um(f.x22_m),
+                "width_ab_um": um(f.width_ab_m()), "width_cd_um": um(f.width_cd_m()),
+                "hydraulic_null_um": um(f.x_eq_m), "equilibrium_pressure_bar": f.p_eq_pa / 1e5,
+                "quality_pct": f.quality_pct, "trusted": f.trusted(),
+                "offsets_um": calibration.map(|c| [um(c.offset_ab_m), um(c.offset_cd_m)]),
+                "estimated_sums_um": estimate.map(|e| [um(e.0), um(e.1)]),
+                "grind_um": plan.map(|p| p.map(um)),
+            });
+            format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
+        }
+        ReportFormat::Text => {
+            let mut s = String::new();
+            let _ = writeln!(s, "Asymptotic pressure-gain fit (SPEC §10)");
+            let _ = writeln!(
+                s,
+                "  P1 ramp x11 → x12       {:.2} → {:.2} µm (width {:.2} µm ~ X_a,app + X_b,app)",
+                um(f.x11_m),
+                um(f.x12_m),
+                um(f.width_ab_m())
+            );
+            let _ = writeln!(
+                s,
+                "  P2 ramp x21 → x22       {:.2} → {:.2} µm (width {:.2} µm ~ X_c,app + X_d,app)",
+                um(f.x21_m),
+                um(f.x22_m),
+                um(f.width_cd_m())
+            );
+            let _ = writeln!(s, "  hydraulic null          {:.2} µm", um(f.x_eq_m));
+            let _ = writeln!(s, "  equilibrium pressure    {:.2} bar", f.p_eq_pa / 1e5);
+            let _ = writeln!(
+                s,
+                "  quality                 {:.1} %{}",
+                f.quality_pct,
+                if f.trusted() {
+                    ""
+                } else {
+                    "  — fit not trusted, measure the flow gain"
+                }
+            );
+            if let Some(c) = calibration {
+                let _ = writeln!(
+                    s,
+                    "  offsets (a+b), (c+d)    {:.2}, {:.2} µm{}",
+                    um(c.offset_ab_m),
+                    um(c.offset_cd_m),
+                    if metrology.is_some() {
+                        " (calibrated from this metrology: pass them with --offsets-um next time)"
+                    } else {
+                        ""
+                    }
+                );
+            }
+            if let Some((ab, cd)) = estimate {
+                let _ = writeln!(
+                    s,
+                    "  estimated sums          a+b = {:.2} µm, c+d = {:.2} µm",
+                    um(ab),
+                    um(cd)
+                );
+            }
+            if let Some(p) = plan {
+                let _ = writeln!(
+                    s,
+                    "  grind                   a {:.1}, b {:.1}, c {:.1}, d {:.1} µm",
+                    um(p[0]),
+                    um(p[1]),
+                    um(p[2]),
+                    um(p[3])
+                );
+            }
+            s
+        }
     }
 }
 

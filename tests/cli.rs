@@ -364,3 +364,86 @@ fn bode_bad_input_exits_2() {
         "at 1 Hz: gain_lower = 1 is above gain_upper = 0",
     );
 }
+
+#[test]
+fn fit_and_asymptotic_commands() {
+    let curves = run(&["curves", "--preset", "measured-edges", "--points", "161"]);
+    let (dir, path) = temp_file("bench.csv", &stdout(&curves));
+    let out = dir.path().join("fitted.toml");
+    let o = run(&[
+        "fit",
+        "--measured",
+        path.to_str().unwrap(),
+        "--params",
+        "cq,overlap_a,overlap_b,overlap_c,overlap_d",
+        "--format",
+        "json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["converged"], true);
+    assert_eq!(v["values"].as_array().unwrap().len(), 5);
+    assert!(
+        v["rms_pct_fs"]["after"].as_f64().unwrap() < v["rms_pct_fs"]["before"].as_f64().unwrap()
+    );
+    let fitted =
+        valve_designer::design::Design::from_toml_str(&std::fs::read_to_string(&out).unwrap())
+            .unwrap();
+    assert!(
+        (fitted.edges.overlap_um[1] - 25.0).abs() < 2.0,
+        "{:?}",
+        fitted.edges.overlap_um
+    );
+    let o = run(&[
+        "asymptotic",
+        "--measured",
+        path.to_str().unwrap(),
+        "--offsets-um",
+        "18,12",
+        "--target-um",
+        "20,20,20,20",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["trusted"], true);
+    assert!(v["quality_pct"].as_f64().unwrap() > 90.0);
+    assert_eq!(v["grind_um"].as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn fit_and_asymptotic_refuse_bad_input() {
+    let (_dir, path) = temp_file("flow.csv", "opening_pct,flow_l_min\n-100,-2\n0,0\n100,2\n");
+    assert_input_error(
+        &run(&[
+            "fit",
+            "--measured",
+            path.to_str().unwrap(),
+            "--params",
+            "cq,nope",
+        ]),
+        "unknown parameter 'nope'",
+    );
+    assert_input_error(
+        &run(&["asymptotic", "--measured", path.to_str().unwrap()]),
+        "needs p1_bar and p2_bar",
+    );
+    let (_dir, bad) = temp_file("bad.csv", "opening_pct;p1_bar;p2_bar\n0;1;x\n");
+    assert_input_error(
+        &run(&["asymptotic", "--measured", bad.to_str().unwrap()]),
+        "line 2, column 'p2_bar': 'x' is not a finite number",
+    );
+    assert_input_error(
+        &run(&[
+            "asymptotic",
+            "--measured",
+            path.to_str().unwrap(),
+            "--target-um",
+            "1,2",
+        ]),
+        "needs p1_bar",
+    );
+}
