@@ -517,3 +517,54 @@ fn session_recording_has_one_step_per_edit_and_saves() {
             .contains("cannot write /nonexistent-dir/d.rrd")
     );
 }
+
+#[test]
+fn fit_is_applied_as_one_undoable_edit_and_bad_csv_keeps_the_previous_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let servo = presets::load("measured-edges").unwrap().to_servo().unwrap();
+    let curves = valve_designer::analysis::curves::static_curves(&servo, 81).unwrap();
+    let path = dir.path().join("bench.csv");
+    std::fs::write(
+        &path,
+        valve_designer::export::csv::curves_to_csv(&curves).unwrap(),
+    )
+    .unwrap();
+    let mut h = common::harness_with(|app| app.set_tab(valve_designer::ui::Tab::TestBench));
+    h.state_mut().load_measured_path(&path);
+    h.run();
+    let errors_before = h.state().bench.errors.clone();
+    assert_eq!(errors_before.len(), 5);
+    h.get_by_label("Run fit").click();
+    h.run_ok();
+    common::run_until(&mut h, 60, |app| !app.bench.fitting());
+    let before = h.state().design.clone();
+    h.get_by_label("Apply to design").click();
+    h.run();
+    assert!(
+        (h.state().design.edges.overlap_um[1] - 25.0).abs() < 2.0,
+        "{:?}",
+        h.state().design.edges.overlap_um
+    );
+    assert_eq!(h.state().design.name, before.name);
+    let after = h
+        .state()
+        .bench
+        .errors
+        .iter()
+        .map(|e| e.rms_pct_fs)
+        .sum::<f64>();
+    assert!(
+        after < errors_before.iter().map(|e| e.rms_pct_fs).sum::<f64>(),
+        "the model error falls"
+    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().design, before, "one undo restores the design");
+    // A broken CSV names the line and keeps the loaded data.
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "opening_pct,flow_l_min\n0,1\n1,oops\n").unwrap();
+    h.state_mut().load_measured_path(&bad);
+    h.run();
+    assert!(h.state().error_banner.as_ref().unwrap().contains("line 3"));
+    assert_eq!(h.state().bench.measured.as_ref().unwrap().name, "bench.csv");
+}

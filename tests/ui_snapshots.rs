@@ -91,3 +91,46 @@ fn time_response_on_the_dynamic_model() {
     assert!(h.state().closed_loop_result().is_some());
     h.snapshot_options("time_response_dynamic", &options());
 }
+
+/// A bench measurement of the measured-edges preset (the model's own curves, as a bench
+/// would give them), written where the app can load it.
+fn bench_csv(dir: &std::path::Path) -> std::path::PathBuf {
+    let servo = presets::load("measured-edges").unwrap().to_servo().unwrap();
+    let curves = valve_designer::analysis::curves::static_curves(&servo, 81).unwrap();
+    let path = dir.join("bench.csv");
+    std::fs::write(
+        &path,
+        valve_designer::export::csv::curves_to_csv(&curves).unwrap(),
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn measured_overlay_on_the_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = bench_csv(dir.path());
+    let mut h = common::harness_with(move |app| app.load_measured_path(&path));
+    assert!(h.state().bench.measured.is_some());
+    h.snapshot_options("measured_overlay", &options());
+}
+
+#[test]
+fn test_bench_panel_with_fit_and_asymptotic_method() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = bench_csv(dir.path());
+    let mut h = common::harness_with(move |app| {
+        app.load_measured_path(&path);
+        app.set_tab(Tab::TestBench);
+    });
+    h.get_by_label("Run fit").click();
+    h.run_ok();
+    common::run_until(&mut h, 60, |app| !app.bench.fitting());
+    assert!(h.state().bench.fit.is_some());
+    h.get_by_label("Calibrate offsets").click();
+    h.run();
+    h.get_by_label("Add step to the history").click();
+    h.run();
+    assert_eq!(h.state().bench.history.len(), 1);
+    h.snapshot_options("test_bench_panel", &options());
+}

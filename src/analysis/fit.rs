@@ -148,10 +148,9 @@ impl FitResult {
             LmTermination::Cancelled => "cancelled".to_string(),
         };
         if !bound.is_empty() {
-            s.push_str(&format!(
-                "; at a bound: {} (the data may need a parameter outside the SPEC range)",
-                bound.join(", ")
-            ));
+            s.push_str("; at a bound: ");
+            s.push_str(&bound.join(", "));
+            s.push_str(" (the data may need a parameter outside the SPEC range)");
         }
         s
     }

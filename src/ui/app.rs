@@ -19,6 +19,7 @@ use super::history::History;
 use super::plots::{self, Pin, PlotInputs, ZoomRequest};
 use super::spec_panel;
 use super::sweep::SweepState;
+use super::test_bench::{BenchAction, BenchState};
 use super::widgets::{ERROR, WARNING, color};
 use crate::analysis::sweep::SweepSpec;
 use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
@@ -94,10 +95,12 @@ pub enum Tab {
     Bode,
     /// Closed-loop time response.
     TimeResponse,
+    /// Measured curves, model update, asymptotic method.
+    TestBench,
 }
 
 impl Tab {
-    const ALL: [(Self, &'static str); 9] = [
+    const ALL: [(Self, &'static str); 10] = [
         (Self::Overview, "Overview"),
         (Self::SpeedGain, "Speed gain"),
         (Self::FlowGain, "Flow gain"),
@@ -107,6 +110,7 @@ impl Tab {
         (Self::Sweep, "Trapezoid sweep"),
         (Self::Bode, "Bode"),
         (Self::TimeResponse, "Time response"),
+        (Self::TestBench, "Test bench"),
     ];
 }
 
@@ -151,6 +155,8 @@ pub enum Command {
     ToggleRecording,
     /// Save the session recording through a dialog.
     SaveSession,
+    /// A test-bench tab action.
+    Bench(BenchAction),
     /// Close the window (asking about unsaved edits).
     Quit,
 }
@@ -217,6 +223,8 @@ pub struct DesignerApp {
     pub spec_items: Vec<crate::analysis::SpecItem>,
     /// The session recording, while on.
     pub recorder: Option<SessionRecorder>,
+    /// The test-bench tab.
+    pub bench: BenchState,
     cursor_pct: f64,
     zoom: Option<ZoomRequest>,
     zoomed: bool,
@@ -289,6 +297,7 @@ impl DesignerApp {
             closed_loop: ClosedLoopState::default(),
             spec_items: Vec::new(),
             recorder: None,
+            bench: BenchState::default(),
             cursor_pct: 20.0,
             zoom: None,
             zoomed: false,
@@ -463,6 +472,22 @@ impl DesignerApp {
                     self.save_session(&with_extension(path, "rrd"));
                 }
             }
+            Command::Bench(BenchAction::Load) => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .set_title("Measured test-bench curves")
+                    .add_filter("CSV", &["csv"])
+                    .pick_file()
+                {
+                    self.load_measured_path(&path);
+                }
+            }
+            Command::Bench(BenchAction::RunFit) => {
+                let wake = self.wake.clone();
+                self.bench.start_fit(&self.design, wake);
+            }
+            Command::Bench(BenchAction::ApplyFit) => self.apply_fit(),
+            Command::Bench(BenchAction::Calibrate) => self.bench.calibrate(),
+            Command::Bench(BenchAction::AddStep) => self.bench.add_step(true),
             Command::PickTemplate => {
                 if let Some(path) = rfd::FileDialog::new()
                     .set_title("Bode template")
@@ -734,6 +759,40 @@ impl DesignerApp {
         if let Err(e) = rec.record(&r.design, &r.analysis, cl) {
             self.recorder = None;
             self.fail(format!("session recording stopped: {e}"));
+        }
+    }
+
+    /// Loads measured test-bench curves; on failure says why (with the line) and keeps
+    /// the previous ones.
+    pub fn load_measured_path(&mut self, path: &Path) {
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let loaded = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))
+            .and_then(|t| {
+                csv::read_measured(&t, &name)
+                    .map_err(|e| format!("invalid measured CSV {}: {e}", path.display()))
+            });
+        match loaded {
+            Ok(m) => {
+                self.bench.set_measured(m);
+                self.info(format!("loaded measured curves {name}"));
+            }
+            Err(e) => self.fail(e),
+        }
+    }
+
+    /// Puts the fitted values in the design: one undoable edit.
+    pub fn apply_fit(&mut self) {
+        if let Some((_, r)) = &self.bench.fit {
+            let mut d = r.design.clone();
+            d.name.clone_from(&self.design.name);
+            self.history.commit(&self.design);
+            self.design = d;
+            self.history.commit(&self.design);
+            self.info("applied the fitted values (Ctrl+Z undoes)");
         }
     }
 
@@ -1161,6 +1220,7 @@ impl DesignerApp {
         let stale = self.stale();
         let spec = AnalysisOptions::default().spec;
         let visible_pins: Vec<Pin> = self.pins.clone();
+        let measured = self.bench.measured.clone();
         let inputs = PlotInputs {
             analysis: &results.analysis,
             x_max_mm: results.design.stroke.x_max_mm,
@@ -1171,6 +1231,7 @@ impl DesignerApp {
             bodies: spec.bodies,
             cursor_pct: self.cursor_pct,
             zoom: self.zoom.take(),
+            measured: measured.as_ref(),
         };
         if stale {
             ui.label(RichText::new("showing the last valid result (greyed): the current design is invalid or still computing").color(WARNING));
@@ -1253,6 +1314,12 @@ impl DesignerApp {
                         .map(|(_, o)| o);
                     let h = ui.available_height();
                     bode_view::time_ui(ui, output, h);
+                }
+                Tab::TestBench => {
+                    let x_max = results.design.stroke.x_max_mm;
+                    if let Some(a) = self.bench.ui(ui, x_max, h) {
+                        sweep_commands.push(Command::Bench(a));
+                    }
                 }
                 Tab::Sweep => {
                     sweep_commands = sweep_view(
@@ -1355,6 +1422,7 @@ impl DesignerApp {
         self.sweep.update(&self.design);
         let key = self.closed_loop_key();
         self.closed_loop.update(key, &self.wake);
+        self.bench.update(&self.design, self.errors.is_none());
         self.update_spec();
         egui::Panel::right("spec")
             .resizable(true)

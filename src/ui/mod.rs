@@ -12,6 +12,7 @@ mod plots;
 pub mod screenshot;
 mod spec_panel;
 mod sweep;
+pub mod test_bench;
 mod widgets;
 
 pub use app::{Command, DesignerApp, ReferenceChoice, Results, Settings, Status, Tab, Timings};

@@ -8,6 +8,7 @@ use egui_plot::{
 };
 
 use super::widgets::color;
+use crate::analysis::measured::Quantity;
 use crate::analysis::sweep::SweepResult;
 use crate::analysis::{Analysis, CurveSet, SpecSheet, SpeedReference};
 use crate::design::Design;
@@ -60,6 +61,27 @@ pub struct PlotInputs<'a> {
     pub cursor_pct: f64,
     /// One-shot zoom request.
     pub zoom: Option<ZoomRequest>,
+    /// Measured test-bench curves to overlay.
+    pub measured: Option<&'a crate::analysis::measured::MeasuredData>,
+}
+
+fn measured_overlay(
+    plot_ui: &mut egui_plot::PlotUi<'_>,
+    p: &PlotInputs<'_>,
+    q: Quantity,
+    rgb: Rgb,
+) {
+    if let Some(m) = p.measured
+        && let Some(pts) = super::test_bench::measured_points(m, q, p.x_max_mm)
+    {
+        plot_ui.points(
+            Points::new(format!("measured {} ({})", q.label(), m.name), pts)
+                .color(color(rgb))
+                .radius(2.5)
+                .shape(MarkerShape::Square)
+                .filled(false),
+        );
+    }
 }
 
 const LINK: &str = "opening-plots";
@@ -194,6 +216,7 @@ pub fn flow_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64>
             .color(color(palette::FLOW))
             .width(2.0),
         );
+        measured_overlay(plot_ui, p, Quantity::Flow, palette::FLOW);
         cursor_line(plot_ui, p.cursor_pct);
         hovered_x(plot_ui)
     })
@@ -233,6 +256,8 @@ pub fn pressure_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<
                     .color(color(palette::DP))
                     .width(2.0),
             );
+            measured_overlay(plot_ui, p, Quantity::P1, palette::P1);
+            measured_overlay(plot_ui, p, Quantity::P2, palette::P2);
             if let Some(x) = p.analysis.figures.hydraulic_null_m {
                 plot_ui.vline(
                     VLine::new("hydraulic null", 100.0 * x / (p.x_max_mm * 1e-3))
@@ -271,6 +296,7 @@ pub fn leakage_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64> {
             .color(color(palette::LEAKAGE))
             .width(2.0),
         );
+        measured_overlay(plot_ui, p, Quantity::Leakage, palette::LEAKAGE);
         let peak = q.iter().copied().fold(0.0, f64::max);
         if limit < 3.0 * peak.max(1e-12) {
             plot_ui.hline(
@@ -350,6 +376,7 @@ pub fn speed_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64
             .color(color(palette::SPEED))
             .width(2.0),
         );
+        measured_overlay(plot_ui, p, Quantity::Speed, palette::SPEED);
         if !failing.is_empty() {
             plot_ui.points(
                 Points::new(format!("|Δv| ≥ {tol} mm/s"), failing)

@@ -1,0 +1,542 @@
+//! The test-bench tab: measured curves overlaid with the model's error, the model update
+//! (a fit on a worker thread, applied as one undoable edit) and the asymptotic
+//! pressure-gain method with its grinding assistant.
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::sync::mpsc::{Receiver, channel};
+
+use egui::{Grid, RichText, Ui};
+use egui_plot::{Corner, Legend, Line, LineStyle, Plot, Points};
+
+use super::widgets::{ERROR, WARNING, color};
+use crate::analysis::CurveSet;
+use crate::analysis::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
+use crate::analysis::fit::{FitParam, FitResult, fit};
+use crate::analysis::lm::LmOptions;
+use crate::analysis::measured::{
+    CurveError, MeasuredData, Quantity, model_at_measured, model_errors,
+};
+use crate::design::Design;
+use crate::palette;
+
+/// One grinding step of the history table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GrindStep {
+    /// Label (step number and the curve's name).
+    pub label: String,
+    /// Estimated a+b and c+d (µm).
+    pub estimate_um: Option<(f64, f64)>,
+    /// Metrology a, b, c, d (µm) of that step, if measured.
+    pub metrology_um: Option<[f64; 4]>,
+    /// Quality of the asymptotic fit (%).
+    pub quality_pct: f64,
+}
+
+/// State of the test-bench tab.
+pub struct BenchState {
+    /// The loaded measured curves.
+    pub measured: Option<MeasuredData>,
+    /// The model at the measured openings, for the design it was computed for.
+    pub model: Option<(Design, CurveSet)>,
+    /// Model errors against the measurement.
+    pub errors: Vec<CurveError>,
+    /// Parameters ticked for the fit.
+    pub selected: Vec<(FitParam, bool)>,
+    running: Option<Receiver<Result<FitResult, String>>>,
+    /// The last fit and the design it started from.
+    pub fit: Option<(Design, FitResult)>,
+    /// Why the last fit failed.
+    pub fit_message: Option<String>,
+    /// The asymptotic fit of the measured (or computed) pressure gain.
+    pub asymptotic: Option<AsymptoticFit>,
+    /// Apparent overlaps typed from a metrology (µm).
+    pub metrology_um: [f64; 4],
+    /// Target apparent overlaps (µm).
+    pub target_um: [f64; 4],
+    /// Offsets calibrated from a metrology.
+    pub calibration: Option<Calibration>,
+    /// Grinding history.
+    pub history: Vec<GrindStep>,
+}
+
+impl Default for BenchState {
+    fn default() -> Self {
+        Self {
+            measured: None,
+            model: None,
+            errors: Vec::new(),
+            selected: FitParam::ALL
+                .iter()
+                .map(|p| (*p, matches!(p, FitParam::Cq | FitParam::Overlap(_))))
+                .collect(),
+            running: None,
+            fit: None,
+            fit_message: None,
+            asymptotic: None,
+            metrology_um: [20.0; 4],
+            target_um: [20.0; 4],
+            calibration: None,
+            history: Vec::new(),
+        }
+    }
+}
+
+/// What the tab asks the app to do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BenchAction {
+    /// Pick a measured CSV.
+    Load,
+    /// Start the fit.
+    RunFit,
+    /// Put the fitted values in the design.
+    ApplyFit,
+    /// Calibrate the offsets from the typed metrology.
+    Calibrate,
+    /// Record the current step in the history.
+    AddStep,
+}
+
+impl BenchState {
+    /// True while a fit runs.
+    #[must_use]
+    pub fn fitting(&self) -> bool {
+        self.running.is_some()
+    }
+
+    /// Uses a new measurement (model errors follow on the next update).
+    pub fn set_measured(&mut self, data: MeasuredData) {
+        self.measured = Some(data);
+        self.model = None;
+        self.fit = None;
+        self.asymptotic = None;
+    }
+
+    /// Keeps the model errors and the asymptotic fit current for `design`; collects a
+    /// finished fit.
+    pub fn update(&mut self, design: &Design, valid: bool) {
+        if let Some(rx) = &self.running
+            && let Ok(result) = rx.try_recv()
+        {
+            self.running = None;
+            match result {
+                Ok(r) => {
+                    self.fit_message = None;
+                    self.fit = Some((design.clone(), r));
+                }
+                Err(e) => self.fit_message = Some(e),
+            }
+        }
+        if !valid {
+            return;
+        }
+        let Ok(servo) = design.to_servo() else { return };
+        if let Some(m) = &self.measured
+            && self.model.as_ref().is_none_or(|(d, _)| d != design)
+            && let Ok(c) = model_at_measured(&servo, m)
+        {
+            self.errors = model_errors(m, &c);
+            self.model = Some((design.clone(), c));
+        }
+        if self.asymptotic.is_none() {
+            self.asymptotic = self.measured.as_ref().and_then(|m| {
+                let (p1, p2) = (m.p1_pa.as_ref()?, m.p2_pa.as_ref()?);
+                fit_asymptotes(
+                    &m.opening_m(servo.valve.x_max_m),
+                    p1,
+                    p2,
+                    servo.supply_pa,
+                    servo.return_pa,
+                )
+                .ok()
+            });
+        }
+    }
+
+    /// Starts the fit on a worker thread.
+    pub fn start_fit(&mut self, design: &Design, wake: Arc<dyn Fn() + Send + Sync>) {
+        let Some(measured) = self.measured.clone() else {
+            self.fit_message = Some("load a measured CSV first".into());
+            return;
+        };
+        let params: Vec<FitParam> = self
+            .selected
+            .iter()
+            .filter(|(_, on)| *on)
+            .map(|(p, _)| *p)
+            .collect();
+        let design = design.clone();
+        let (tx, rx) = channel();
+        let spawned = std::thread::Builder::new()
+            .name("fit".into())
+            .spawn(move || {
+                let r = fit(
+                    &design,
+                    &measured,
+                    &params,
+                    &LmOptions::default(),
+                    &AtomicBool::new(false),
+                )
+                .map_err(|e| e.to_string());
+                let _ = tx.send(r);
+                wake();
+            });
+        match spawned {
+            Ok(_) => {
+                self.fit_message = None;
+                self.running = Some(rx);
+            }
+            Err(e) => self.fit_message = Some(format!("cannot start the fit: {e}")),
+        }
+    }
+
+    /// Calibrates the offsets from the typed metrology and the current asymptotic fit.
+    pub fn calibrate(&mut self) {
+        if let Some(f) = &self.asymptotic {
+            self.calibration = Some(Calibration::from_metrology(
+                f,
+                self.metrology_um.map(|v| v * 1e-6),
+            ));
+        }
+    }
+
+    /// Estimated sums (µm) from the calibration and the current fit.
+    #[must_use]
+    pub fn estimate_um(&self) -> Option<(f64, f64)> {
+        let (c, f) = (self.calibration?, self.asymptotic?);
+        let (ab, cd) = c.estimate(&f);
+        Some((ab * 1e6, cd * 1e6))
+    }
+
+    /// Adds the current step to the history.
+    pub fn add_step(&mut self, with_metrology: bool) {
+        let Some(f) = self.asymptotic else { return };
+        let name = self
+            .measured
+            .as_ref()
+            .map_or("computed", |m| m.name.as_str());
+        self.history.push(GrindStep {
+            label: format!("step {}: {name}", self.history.len() + 1),
+            estimate_um: self.estimate_um(),
+            metrology_um: with_metrology.then_some(self.metrology_um),
+            quality_pct: f.quality_pct,
+        });
+    }
+
+    /// The tab.
+    pub fn ui(&mut self, ui: &mut Ui, x_max_mm: f64, height: f32) -> Option<BenchAction> {
+        let mut action = None;
+        ui.horizontal(|ui| {
+            if ui.button("Load measured CSV…").clicked() {
+                action = Some(BenchAction::Load);
+            }
+            match &self.measured {
+                Some(m) => {
+                    let q: Vec<&str> = m.quantities().iter().map(|q| q.label()).collect();
+                    ui.label(format!("{}: {} openings; {}", m.name, m.opening.len(), q.join(", ")));
+                }
+                None => {
+                    ui.weak("no measurement loaded (CSV: opening_mm or opening_pct, and flow_l_min, p1_bar + p2_bar, leakage_l_min, speed_mm_s)");
+                }
+            }
+        });
+        if self.measured.is_none() {
+            return action;
+        }
+        ui.columns(2, |cols| {
+            let ui = &mut cols[0];
+            ui.heading("Model against the measurement");
+            Grid::new("bench-errors").striped(true).num_columns(4).show(ui, |ui| {
+                ui.strong("quantity");
+                ui.strong("max error [% FS]");
+                ui.strong("RMS [% FS]");
+                ui.strong("worst at [mm]");
+                ui.end_row();
+                for e in &self.errors {
+                    ui.label(e.quantity.label());
+                    ui.label(format!("{:.3}", e.max_pct_fs));
+                    ui.label(format!("{:.3}", e.rms_pct_fs));
+                    ui.label(format!("{:.4}", e.worst_at_m * 1e3));
+                    ui.end_row();
+                }
+            });
+            ui.separator();
+            ui.heading("Model update (Levenberg-Marquardt)");
+            ui.label("first the dead stroke (overlaps, radii), then the slope (C_q); bounds are the SPEC ranges");
+            ui.horizontal_wrapped(|ui| {
+                for (p, on) in &mut self.selected {
+                    ui.checkbox(on, p.key());
+                }
+            });
+            ui.horizontal(|ui| {
+                if self.running.is_some() {
+                    ui.add(egui::Spinner::new());
+                    ui.label("fitting…");
+                } else if ui.button("Run fit").clicked() {
+                    action = Some(BenchAction::RunFit);
+                }
+                if let Some((_, r)) = &self.fit
+                    && ui.button("Apply to design").on_hover_text("One undoable edit").clicked()
+                {
+                    action = Some(BenchAction::ApplyFit);
+                    let _ = r;
+                }
+            });
+            if let Some(m) = &self.fit_message {
+                ui.label(RichText::new(m).color(ERROR));
+            }
+            if let Some((_, r)) = &self.fit {
+                ui.label(RichText::new(r.verdict()).strong());
+                Grid::new("fit-values").striped(true).num_columns(4).show(ui, |ui| {
+                    ui.strong("parameter");
+                    ui.strong("start");
+                    ui.strong("fitted ± 1σ");
+                    ui.strong("");
+                    ui.end_row();
+                    for v in &r.values {
+                        let unit = v.param.range().unit;
+                        ui.label(v.param.key());
+                        ui.label(format!("{:.4} {unit}", v.initial));
+                        ui.label(format!("{:.4} ± {:.4} {unit}", v.value, v.std_error));
+                        ui.label(if v.at_bound { RichText::new("at bound").color(WARNING) } else { RichText::new("") });
+                        ui.end_row();
+                    }
+                });
+                ui.label(format!("RMS of all residuals: {:.3} % to {:.3} % of full scale", r.rms_pct_fs.0, r.rms_pct_fs.1));
+                residual_plot(ui, r, x_max_mm, (height * 0.3).max(140.0));
+            }
+            let ui = &mut cols[1];
+            self.asymptotic_ui(ui, x_max_mm, height, &mut action);
+        });
+        action
+    }
+
+    fn asymptotic_ui(
+        &mut self,
+        ui: &mut Ui,
+        x_max_mm: f64,
+        height: f32,
+        action: &mut Option<BenchAction>,
+    ) {
+        ui.heading("Asymptotic pressure-gain method");
+        let Some(f) = self.asymptotic else {
+            ui.weak("needs a measured pressure gain (p1_bar and p2_bar)");
+            return;
+        };
+        let um = |m: f64| m * 1e6;
+        ui.label(format!(
+            "P1 ramp {:.1} to {:.1} µm (width {:.1} µm ~ a+b apparent), P2 ramp {:.1} to {:.1} µm (width {:.1} µm ~ c+d)",
+            um(f.x11_m), um(f.x12_m), um(f.width_ab_m()), um(f.x21_m), um(f.x22_m), um(f.width_cd_m())
+        ));
+        ui.label(format!(
+            "hydraulic null {:.2} µm, equilibrium pressure {:.2} bar",
+            um(f.x_eq_m),
+            f.p_eq_pa / 1e5
+        ));
+        let q = RichText::new(format!("quality {:.1} %", f.quality_pct));
+        if f.trusted() {
+            ui.label(q.color(color(palette::PASS)));
+        } else {
+            ui.label(q.color(ERROR).strong());
+            ui.label(
+                RichText::new("fit not trusted (below 90 %): measure the flow gain").color(ERROR),
+            );
+        }
+        if let Some(m) = &self.measured {
+            asymptote_plot(ui, m, &f, x_max_mm, (height * 0.35).max(160.0));
+        }
+        ui.horizontal_wrapped(|ui| {
+            ui.label("metrology (apparent, µm)");
+            for (v, l) in self.metrology_um.iter_mut().zip(["a", "b", "c", "d"]) {
+                let label = ui.label(l);
+                ui.add(
+                    egui::DragValue::new(v)
+                        .range(-50.0..=200.0)
+                        .speed(0.1)
+                        .suffix(" µm"),
+                )
+                .labelled_by(label.id);
+            }
+            if ui.button("Calibrate offsets").clicked() {
+                *action = Some(BenchAction::Calibrate);
+            }
+        });
+        if let Some(c) = self.calibration {
+            ui.label(format!(
+                "offsets: (a+b) {:.2} µm, (c+d) {:.2} µm",
+                um(c.offset_ab_m),
+                um(c.offset_cd_m)
+            ));
+        }
+        ui.horizontal_wrapped(|ui| {
+            ui.label("target (apparent, µm)");
+            for (v, l) in self.target_um.iter_mut().zip(["a", "b", "c", "d"]) {
+                let label = ui.label(format!("target {l}"));
+                ui.add(
+                    egui::DragValue::new(v)
+                        .range(-50.0..=200.0)
+                        .speed(0.1)
+                        .suffix(" µm"),
+                )
+                .labelled_by(label.id);
+            }
+        });
+        if let Some((ab, cd)) = self.estimate_um() {
+            ui.label(
+                RichText::new(format!(
+                    "estimated apparent sums: a+b = {ab:.1} µm, c+d = {cd:.1} µm"
+                ))
+                .strong(),
+            );
+            let plan = grind_plan(
+                (ab * 1e-6, cd * 1e-6),
+                self.target_um.map(|v| v * 1e-6),
+                Some(self.metrology_um.map(|v| v * 1e-6)),
+            );
+            ui.label(
+                RichText::new(format!(
+                    "grind: a {:.1} µm, b {:.1} µm, c {:.1} µm, d {:.1} µm",
+                    um(plan[0]),
+                    um(plan[1]),
+                    um(plan[2]),
+                    um(plan[3])
+                ))
+                .color(color(palette::LEAKAGE))
+                .strong(),
+            );
+        } else {
+            ui.weak("calibrate the offsets from one metrology of this valve to get estimates");
+        }
+        if ui.button("Add step to the history").clicked() {
+            *action = Some(BenchAction::AddStep);
+        }
+        if !self.history.is_empty() {
+            Grid::new("grind-history")
+                .striped(true)
+                .num_columns(4)
+                .show(ui, |ui| {
+                    ui.strong("step");
+                    ui.strong("estimate a+b / c+d [µm]");
+                    ui.strong("metrology a+b / c+d [µm]");
+                    ui.strong("quality");
+                    ui.end_row();
+                    for s in &self.history {
+                        ui.label(&s.label);
+                        ui.label(
+                            s.estimate_um
+                                .map_or("—".into(), |(ab, cd)| format!("{ab:.1} / {cd:.1}")),
+                        );
+                        ui.label(s.metrology_um.map_or("—".into(), |m| {
+                            format!("{:.1} / {:.1}", m[0] + m[1], m[2] + m[3])
+                        }));
+                        ui.label(format!("{:.1} %", s.quality_pct));
+                        ui.end_row();
+                    }
+                });
+        }
+    }
+}
+
+fn pct(x_m: f64, x_max_mm: f64) -> f64 {
+    100.0 * x_m / (x_max_mm * 1e-3)
+}
+
+fn residual_plot(ui: &mut Ui, r: &FitResult, x_max_mm: f64, height: f32) {
+    Plot::new("fit-residuals")
+        .height(height)
+        .x_axis_label("spool opening X [% of x_max]")
+        .y_axis_label("residual, model − measured [% FS]")
+        .legend(Legend::default().position(Corner::LeftTop))
+        .allow_scroll(false)
+        .show(ui, |p| {
+            for (k, (q, pts)) in r.residuals.iter().enumerate() {
+                let pts: Vec<[f64; 2]> = pts.iter().map(|(x, v)| [pct(*x, x_max_mm), *v]).collect();
+                p.points(
+                    Points::new(format!("{} after the fit", q.label()), pts)
+                        .color(color(palette::ramp(k, r.residuals.len())))
+                        .radius(2.0),
+                );
+            }
+        });
+}
+
+fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f64, height: f32) {
+    let x = m.opening_m(x_max_mm * 1e-3);
+    let (lo_ramp, hi_ramp) = (f.x11_m.min(f.x21_m), f.x12_m.max(f.x22_m));
+    let margin = (hi_ramp - lo_ramp).max(1e-6);
+    Plot::new("asymptotes")
+        .height(height)
+        .default_x_bounds(
+            pct(lo_ramp - margin, x_max_mm),
+            pct(hi_ramp + margin, x_max_mm),
+        )
+        .x_axis_label("spool opening X [% of x_max]")
+        .y_axis_label("pressure [bar]")
+        .legend(Legend::default().position(Corner::RightBottom))
+        .allow_scroll(false)
+        .show(ui, |p| {
+            for (name, values, rgb) in [
+                ("P1 measured", m.p1_pa.as_ref(), palette::P1),
+                ("P2 measured", m.p2_pa.as_ref(), palette::P2),
+            ] {
+                if let Some(v) = values {
+                    let pts: Vec<[f64; 2]> = x
+                        .iter()
+                        .zip(v)
+                        .map(|(x, v)| [pct(*x, x_max_mm), v / 1e5])
+                        .collect();
+                    p.points(Points::new(name, pts).color(color(rgb)).radius(2.0));
+                }
+            }
+            let lo = x.first().copied().unwrap_or(0.0);
+            let hi = x.last().copied().unwrap_or(0.0);
+            let line = |g: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
+                let xs = [lo, f.x11_m, f.x12_m, f.x21_m, f.x22_m, hi];
+                let mut xs: Vec<f64> = xs
+                    .iter()
+                    .copied()
+                    .filter(|v| *v >= lo && *v <= hi)
+                    .collect();
+                xs.sort_by(f64::total_cmp);
+                xs.iter()
+                    .map(|x| [pct(*x, x_max_mm), g(*x) / 1e5])
+                    .collect()
+            };
+            p.line(
+                Line::new("P1 asymptotes", line(&|x| f.p1_at(x)))
+                    .color(color(palette::P1))
+                    .style(LineStyle::dashed_dense()),
+            );
+            p.line(
+                Line::new("P2 asymptotes", line(&|x| f.p2_at(x)))
+                    .color(color(palette::P2))
+                    .style(LineStyle::dashed_dense()),
+            );
+            p.points(
+                Points::new(
+                    "hydraulic null",
+                    vec![[pct(f.x_eq_m, x_max_mm), f.p_eq_pa / 1e5]],
+                )
+                .color(color(palette::DP))
+                .radius(5.0),
+            );
+        });
+}
+
+/// Measured points of `q` in display units against the opening in %, for the overlays.
+#[must_use]
+pub fn measured_points(m: &MeasuredData, q: Quantity, x_max_mm: f64) -> Option<Vec<[f64; 2]>> {
+    let v = m.values(q)?;
+    let x = m.opening_m(x_max_mm * 1e-3);
+    let scale = match q {
+        Quantity::Flow | Quantity::Leakage => 1.0 / crate::units::M3_S_PER_L_MIN,
+        Quantity::P1 | Quantity::P2 => 1.0 / crate::units::PA_PER_BAR,
+        Quantity::Speed => 1e3,
+    };
+    Some(
+        x.iter()
+            .zip(v)
+            .map(|(x, v)| [pct(*x, x_max_mm), v * scale])
+            .collect(),
+    )
+}
