@@ -346,6 +346,87 @@ impl Design {
         p
     }
 
+    /// Sets a numeric parameter by its file key (as listed by
+    /// [`Design::numeric_parameters`]; `slot.large_base_mm` / `slot.full_open_area_mm2`
+    /// switch the slot to that form, `fluid.temperature_c` to the temperature form).
+    ///
+    /// # Errors
+    /// The key is not a numeric design parameter.
+    pub fn set_parameter(&mut self, key: &str, v: f64) -> Result<(), String> {
+        let index = |k: &str, prefix: &str| -> Option<usize> {
+            let rest = k
+                .strip_prefix(prefix)?
+                .strip_prefix('[')?
+                .strip_suffix(']')?;
+            rest.parse::<usize>().ok().filter(|i| *i < 4)
+        };
+        if let Some(i) = index(key, "edges.overlap_um") {
+            self.edges.overlap_um[i] = v;
+            return Ok(());
+        }
+        if let Some(i) = index(key, "edges.radius_um") {
+            self.edges.radius_um[i] = v;
+            return Ok(());
+        }
+        match key {
+            "fluid.temperature_c" => {
+                self.fluid = FluidSection {
+                    temperature_c: Some(v),
+                    density_kg_m3: None,
+                    viscosity_cst: None,
+                };
+            }
+            "fluid.density_kg_m3" => self.fluid.density_kg_m3 = Some(v),
+            "fluid.viscosity_cst" => self.fluid.viscosity_cst = Some(v),
+            "supply.supply_bar" => self.supply.supply_bar = v,
+            "supply.return_bar" => self.supply.return_bar = v,
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            "slot.count" => self.slot.count = v.round().clamp(0.0, 64.0) as u32,
+            "slot.small_base_mm" => {
+                let rectangular = self.slot.large_base_mm == Some(self.slot.small_base_mm);
+                self.slot.small_base_mm = v;
+                if rectangular {
+                    self.slot.large_base_mm = Some(v);
+                }
+            }
+            "slot.large_base_mm" => {
+                self.slot.large_base_mm = Some(v);
+                self.slot.full_open_area_mm2 = None;
+            }
+            "slot.full_open_area_mm2" => {
+                self.slot.full_open_area_mm2 = Some(v);
+                self.slot.large_base_mm = None;
+            }
+            "slot.length_mm" => self.slot.length_mm = v,
+            "edges.diametral_clearance_um" => self.edges.diametral_clearance_um = v,
+            "flow.cq" => self.flow.cq = v,
+            "flow.lambda_t" => self.flow.lambda_t = v,
+            "restriction.enabled" => self.restriction.enabled = v >= 0.5,
+            "restriction.diameter_mm" => self.restriction.diameter_mm = v,
+            "stroke.x_max_mm" => self.stroke.x_max_mm = v,
+            "stroke.lever_ratio" => self.stroke.lever_ratio = v,
+            "jack.s1_mm2" => self.jack.s1_mm2 = v,
+            "jack.s2_mm2" => self.jack.s2_mm2 = v,
+            "jack.friction_ext_n" => self.jack.friction_ext_n = v,
+            "jack.friction_ret_n" => self.jack.friction_ret_n = v,
+            "jack.load_n" => self.jack.load_n = v,
+            other => {
+                let d = self.dynamics.get_or_insert_with(DynamicsSection::default);
+                match other {
+                    "dynamics.bulk_modulus_bar" => d.bulk_modulus_bar = v,
+                    "dynamics.dead_volume_cm3" => d.dead_volume_cm3 = v,
+                    "dynamics.stroke_half_mm" => d.stroke_half_mm = v,
+                    "dynamics.mass_kg" => d.mass_kg = v,
+                    "dynamics.friction_smoothing_mm_s" => d.friction_smoothing_mm_s = v,
+                    "dynamics.spring_n_per_mm" => d.spring_n_per_mm = v,
+                    "dynamics.supply_volume_cm3" => d.supply_volume_cm3 = v,
+                    _ => return Err(format!("'{other}' is not a numeric design parameter")),
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// What changed from `before` to `self`: (key, old value, new value), plus `name` when
     /// renamed (values NaN).
     #[must_use]

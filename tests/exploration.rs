@@ -1,0 +1,236 @@
+//! Design exploration: pre-design, design of experiments, tolerance Monte Carlo.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use valve_designer::analysis::predesign::{self, Targets};
+use valve_designer::design::presets;
+use valve_designer::model::restriction::seized_consumption_m3_s;
+
+#[test]
+fn predesign_of_the_rectangular_slot_meets_the_band_and_the_consumption() {
+    let design = presets::load("rectangular-1.38").unwrap();
+    let targets = Targets::default();
+    let r = predesign::rectangular(&design, &targets, design.slot.small_base_mm, 300);
+    for row in &r.rows {
+        eprintln!(
+            "{:.2} mm σ {:?} → {:.1} / {:.1} mm/s {}",
+            row.width_mm,
+            row.sigma_mm,
+            row.speed_extension_m_s * 1e3,
+            row.speed_retraction_m_s * 1e3,
+            row.in_band
+        );
+    }
+    let d = r.design.expect("the pre-design converges");
+    let (lo, hi) = targets.band_m_s();
+    let last = r.rows.last().unwrap();
+    assert!(
+        (lo..=hi).contains(&last.speed_extension_m_s)
+            && (lo..=hi).contains(&last.speed_retraction_m_s)
+    );
+    let servo = d.to_servo().unwrap();
+    let q = seized_consumption_m3_s(
+        servo.valve.cq,
+        servo.valve.slot.full_open_area_m2(),
+        servo.restriction.map(|r| r.area_m2()),
+        servo.supply_pa - servo.return_pa,
+        servo.fluid.density_kg_m3,
+    );
+    assert!(
+        (q * 6e4 - 4.0).abs() < 0.05,
+        "seized consumption {} L/min",
+        q * 6e4
+    );
+    // Widths step by 0.01 mm.
+    for w in r.rows.windows(2) {
+        assert!(((w[1].width_mm - w[0].width_mm).abs() - 0.01).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn predesign_of_a_trapezoid_finds_s_max_and_sigma() {
+    let design = presets::load("trapezoid-a0.8").unwrap();
+    let r = predesign::trapezoid(&design, &Targets::default(), 0.8, 500);
+    let d = r.design.expect("converges");
+    assert!(d.full_open_area_mm2() > 0.8 * 0.93);
+    assert!(d.restriction.enabled);
+    eprintln!(
+        "trapezoid a = 0.8: S_max {:.2} mm², σ {:.3} mm in {} steps",
+        d.full_open_area_mm2(),
+        d.restriction.diameter_mm,
+        r.rows.len()
+    );
+}
+
+use std::sync::atomic::{AtomicBool, AtomicUsize};
+
+use valve_designer::analysis::doe::{self, Factor, Plan, Response};
+use valve_designer::analysis::montecarlo::{self, Dist, McOptions, Tolerance};
+use valve_designer::analysis::spec::Verdict;
+use valve_designer::export::csv::default_reference;
+
+#[test]
+fn doe_virtual_tests_fit_a_surface_and_find_an_optimum() {
+    let base = presets::default_design();
+    let factors = vec![
+        Factor {
+            key: "slot.small_base_mm".into(),
+            levels: vec![0.6, 0.8, 1.0],
+            discrete: false,
+        },
+        Factor {
+            key: "restriction.diameter_mm".into(),
+            levels: vec![1.1, 1.15, 1.2],
+            discrete: false,
+        },
+    ];
+    let runs = doe::runs(&factors, Plan::FullFactorial);
+    let responses = [Response::NoLoadSpeedExtension, Response::WorstDv];
+    let y = doe::virtual_tests(
+        &base,
+        &factors,
+        &runs,
+        &responses,
+        &default_reference(),
+        &AtomicBool::new(false),
+        &AtomicUsize::new(0),
+    )
+    .unwrap();
+    assert_eq!(y.len(), 9);
+    let coded: Vec<Vec<f64>> = runs
+        .iter()
+        .map(|r| r.iter().zip(&factors).map(|(v, f)| f.code(*v)).collect())
+        .collect();
+    let speed: Vec<f64> = y.iter().map(|r| r[0]).collect();
+    let s = doe::fit_quadratic(&factors, &coded, &speed);
+    assert!(s.r2 > 0.99, "speed surface R² {}", s.r2);
+    let dv: Vec<f64> = y.iter().map(|r| r[1]).collect();
+    let s2 = doe::fit_quadratic(&factors, &coded, &dv);
+    let goals = [
+        doe::Desirability {
+            goal: doe::Goal::Target {
+                lower: 90.0,
+                target: 106.0,
+                upper: 130.0,
+            },
+            shape: 1.0,
+            importance: 1.0,
+        },
+        doe::Desirability {
+            goal: doe::Goal::Minimize {
+                target: 0.0,
+                upper: 10.0,
+            },
+            shape: 1.0,
+            importance: 2.0,
+        },
+    ];
+    let o = doe::optimize(&factors, &[s, s2], &goals);
+    assert!(o.overall > 0.3, "{o:?}");
+    // The stand-in reference is the a = 0.6 mm trapezoid: the optimum leans that way.
+    assert!(o.values[0] < 0.8, "{o:?}");
+}
+
+#[test]
+fn monte_carlo_with_zero_tolerances_is_the_nominal_design() {
+    let base = presets::default_design();
+    let zero: Vec<Tolerance> = montecarlo::default_tolerances()
+        .into_iter()
+        .map(|t| Tolerance {
+            dist: Dist::Uniform { lo: 0.0, hi: 0.0 },
+            ..t
+        })
+        .collect();
+    let options = McOptions {
+        samples: 20,
+        seed: 3,
+        tolerances: zero,
+        points: 201,
+    };
+    let r = montecarlo::monte_carlo(
+        &base,
+        &default_reference(),
+        &options,
+        &AtomicBool::new(false),
+        &AtomicUsize::new(0),
+    )
+    .unwrap();
+    let first = &r.samples[0];
+    assert!(
+        r.samples.iter().all(|s| s.outputs == first.outputs),
+        "one point"
+    );
+    for ((id, rate), v) in r.pass_rates().iter().zip(&first.verdicts) {
+        match v {
+            Verdict::Pass => assert_eq!(*rate, Some(100.0), "{id}"),
+            Verdict::Fail => assert_eq!(*rate, Some(0.0), "{id}"),
+            Verdict::NotComputed => assert_eq!(*rate, None, "{id}"),
+        }
+    }
+    // The nominal design fails the dead stroke (0.204 mm): 0 % overall.
+    assert_eq!(r.overall_pass_rate(), 0.0);
+}
+
+#[test]
+fn monte_carlo_is_reproducible_whatever_the_threads() {
+    let base = presets::default_design();
+    let options = McOptions {
+        samples: 40,
+        seed: 11,
+        ..McOptions::default()
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                montecarlo::monte_carlo(
+                    &base,
+                    &default_reference(),
+                    &options,
+                    &AtomicBool::new(false),
+                    &AtomicUsize::new(0),
+                )
+                .unwrap()
+            })
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one, two);
+    assert_ne!(
+        one.samples[0].outputs, one.samples[1].outputs,
+        "the tolerances do move the design"
+    );
+    let again = montecarlo::monte_carlo(
+        &base,
+        &default_reference(),
+        &McOptions {
+            seed: 12,
+            ..options.clone()
+        },
+        &AtomicBool::new(false),
+        &AtomicUsize::new(0),
+    )
+    .unwrap();
+    assert_ne!(
+        one.samples[0].outputs, again.samples[0].outputs,
+        "another seed, other samples"
+    );
+    let drivers = one.failure_drivers();
+    assert!(!drivers.is_empty());
+}
+
+#[test]
+fn trapezoid_optimizer_meets_the_band_and_beats_the_start() {
+    let start = presets::default_design();
+    let reference = default_reference();
+    let band = (0.090, 0.130);
+    let o = predesign::optimize_trapezoid(&start, &reference, band, None, 150).unwrap();
+    assert!(o.feasible, "{o:?}");
+    assert!(
+        o.worst_dv_mm_s < 4.3,
+        "start 4.23 mm/s at the 401 grid; got {o:?}"
+    );
+    assert!((90.0..=130.0).contains(&o.speeds_mm_s.0) && (90.0..=130.0).contains(&o.speeds_mm_s.1));
+}
