@@ -568,3 +568,31 @@ fn fit_is_applied_as_one_undoable_edit_and_bad_csv_keeps_the_previous_data() {
     assert!(h.state().error_banner.as_ref().unwrap().contains("line 3"));
     assert_eq!(h.state().bench.measured.as_ref().unwrap().name, "bench.csv");
 }
+
+#[test]
+fn predesign_runs_on_a_worker_and_applies_as_one_edit() {
+    let mut h = common::harness_with(|app| {
+        app.load_design(presets::load("rectangular-1.38").unwrap(), "rectangular");
+        app.set_tab(valve_designer::ui::Tab::Exploration);
+    });
+    h.get_by_label("Run").click();
+    h.run_ok();
+    common::run_until(&mut h, 60, |app| !app.explore.running());
+    let p = h.state().explore.predesign.clone().unwrap();
+    assert!(p.design.is_some());
+    let before = h.state().design.clone();
+    h.get_by_label("Apply to design").click();
+    h.run();
+    assert!((h.state().design.slot.small_base_mm - 1.40).abs() < 1e-9);
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("predesign.csv");
+    h.state_mut().export_explore_csv(&csv);
+    assert!(
+        std::fs::read_to_string(&csv)
+            .unwrap()
+            .starts_with("width_mm,")
+    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().design, before);
+}

@@ -134,3 +134,23 @@ fn test_bench_panel_with_fit_and_asymptotic_method() {
     assert_eq!(h.state().bench.history.len(), 1);
     h.snapshot_options("test_bench_panel", &options());
 }
+
+#[test]
+fn exploration_doe_and_monte_carlo() {
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
+    h.get_by_label("Design of experiments").click();
+    h.run();
+    h.get_by_label("Run").click();
+    h.run_ok();
+    common::run_until(&mut h, 120, |app| !app.explore.running());
+    assert!(h.state().explore.doe.is_some());
+    h.snapshot_options("exploration_doe", &options());
+    h.get_by_label("Tolerance Monte Carlo").click();
+    h.run();
+    h.state_mut().explore.samples = 200;
+    h.get_by_label("Run").click();
+    h.run_ok();
+    common::run_until(&mut h, 120, |app| !app.explore.running());
+    assert_eq!(h.state().explore.mc.as_ref().unwrap().samples.len(), 200);
+    h.snapshot_options("exploration_monte_carlo", &options());
+}

@@ -380,6 +380,77 @@ pub fn read_measured(
     })
 }
 
+/// The DOE table: one row per run with the factor values and the responses.
+#[must_use]
+pub fn doe_to_csv(
+    factors: &[crate::analysis::doe::Factor],
+    responses: &[crate::analysis::doe::Response],
+    runs: &[Vec<f64>],
+    y: &[Vec<f64>],
+) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("run");
+    for f in factors {
+        let _ = write!(s, ",{}", f.key);
+    }
+    for r in responses {
+        let _ = write!(s, ",{}", r.key());
+    }
+    s.push('\n');
+    for (k, (run, row)) in runs.iter().zip(y).enumerate() {
+        let _ = write!(s, "{}", k + 1);
+        for v in run.iter().chain(row) {
+            let _ = write!(s, ",{}", format_number(*v));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Every Monte Carlo sample: the deviations drawn, the outputs and pass/fail.
+#[must_use]
+pub fn montecarlo_to_csv(r: &crate::analysis::montecarlo::McResult) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("sample");
+    for t in &r.tolerances {
+        let _ = write!(s, ",d_{}", t.key);
+    }
+    s.push_str(
+        ",speed_ext_mm_s,speed_ret_mm_s,worst_dv_mm_s,dead_stroke_mm,max_leakage_l_min,pass\n",
+    );
+    for (k, smp) in r.samples.iter().enumerate() {
+        let _ = write!(s, "{k}");
+        for v in smp.deviations.iter().chain(smp.outputs.iter()) {
+            let _ = write!(s, ",{}", format_number(*v));
+        }
+        let _ = writeln!(s, ",{}", smp.passes());
+    }
+    s
+}
+
+/// The pre-design iteration table.
+#[must_use]
+pub fn predesign_to_csv(p: &crate::analysis::predesign::PreDesign) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from(
+        "width_mm,full_open_area_mm2,sigma_mm,seized_l_min,speed_ext_mm_s,speed_ret_mm_s,in_band\n",
+    );
+    for r in &p.rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{}",
+            format_number(r.width_mm),
+            format_number(r.full_open_area_mm2),
+            r.sigma_mm.map_or(String::new(), format_number),
+            format_number(r.seized_m3_s / crate::units::M3_S_PER_L_MIN),
+            format_number(r.speed_extension_m_s * 1e3),
+            format_number(r.speed_retraction_m_s * 1e3),
+            r.in_band
+        );
+    }
+    s
+}
+
 /// The shipped reference of the existing servo (a model stand-in, SPEC §8).
 ///
 /// # Panics

@@ -842,6 +842,29 @@ impl SessionRecorder {
         Ok(true)
     }
 
+    /// Logs a tool's result (pre-design, DOE, Monte Carlo…) as a markdown document under
+    /// `session/tools/<tool>` at the current edit, with a text-log line.
+    ///
+    /// # Errors
+    /// [`RecordingError::Rerun`].
+    pub fn record_tool(&self, tool: &str, markdown: &str) -> Result<(), RecordingError> {
+        for rec in &self.streams {
+            rec.set_time_sequence("edit", (self.edits - 1).max(0));
+            rec.set_time("wall_time", SystemTime::now());
+            rec.log(
+                format!("session/tools/{tool}").as_str(),
+                &rerun::TextDocument::from_markdown(markdown),
+            )?;
+            rec.log(
+                "session/edits",
+                &rerun::TextLog::new(format!("{tool} finished"))
+                    .with_level(rerun::TextLogLevel::INFO),
+            )?;
+            rec.reset_time();
+        }
+        Ok(())
+    }
+
     /// Writes everything recorded so far to `path` (atomically); recording goes on.
     ///
     /// # Errors

@@ -15,6 +15,7 @@ use super::closed_loop::{
 };
 use super::compute::{Job, Recompute};
 use super::design_panel::{DesignPanel, PanelInputs};
+use super::explore::{ExploreAction, ExploreState};
 use super::history::History;
 use super::plots::{self, Pin, PlotInputs, ZoomRequest};
 use super::spec_panel;
@@ -97,10 +98,12 @@ pub enum Tab {
     TimeResponse,
     /// Measured curves, model update, asymptotic method.
     TestBench,
+    /// Pre-design, DOE, Monte Carlo, trapezoid optimiser.
+    Exploration,
 }
 
 impl Tab {
-    const ALL: [(Self, &'static str); 10] = [
+    const ALL: [(Self, &'static str); 11] = [
         (Self::Overview, "Overview"),
         (Self::SpeedGain, "Speed gain"),
         (Self::FlowGain, "Flow gain"),
@@ -111,6 +114,7 @@ impl Tab {
         (Self::Bode, "Bode"),
         (Self::TimeResponse, "Time response"),
         (Self::TestBench, "Test bench"),
+        (Self::Exploration, "Exploration"),
     ];
 }
 
@@ -157,6 +161,8 @@ pub enum Command {
     SaveSession,
     /// A test-bench tab action.
     Bench(BenchAction),
+    /// An exploration tab action.
+    Explore(ExploreAction),
     /// Close the window (asking about unsaved edits).
     Quit,
 }
@@ -225,6 +231,8 @@ pub struct DesignerApp {
     pub recorder: Option<SessionRecorder>,
     /// The test-bench tab.
     pub bench: BenchState,
+    /// The exploration tab.
+    pub explore: ExploreState,
     cursor_pct: f64,
     zoom: Option<ZoomRequest>,
     zoomed: bool,
@@ -298,6 +306,7 @@ impl DesignerApp {
             spec_items: Vec::new(),
             recorder: None,
             bench: BenchState::default(),
+            explore: ExploreState::default(),
             cursor_pct: 20.0,
             zoom: None,
             zoomed: false,
@@ -470,6 +479,27 @@ impl DesignerApp {
                     .save_file()
                 {
                     self.save_session(&with_extension(path, "rrd"));
+                }
+            }
+            Command::Explore(ExploreAction::Run) => {
+                if self.errors.is_some() {
+                    self.fail("fix the invalid values before running a tool");
+                } else {
+                    let wake = self.wake.clone();
+                    self.explore.start(&self.design, &self.reference, wake);
+                }
+            }
+            Command::Explore(ExploreAction::Cancel) => self.explore.cancel(),
+            Command::Explore(ExploreAction::Apply(d)) => {
+                self.apply_design(*d, "applied the exploration result (Ctrl+Z undoes)");
+            }
+            Command::Explore(ExploreAction::ExportCsv) => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter("CSV", &["csv"])
+                    .set_file_name("results.csv")
+                    .save_file()
+                {
+                    self.export_explore_csv(&with_extension(path, "csv"));
                 }
             }
             Command::Bench(BenchAction::Load) => {
@@ -787,12 +817,28 @@ impl DesignerApp {
     /// Puts the fitted values in the design: one undoable edit.
     pub fn apply_fit(&mut self) {
         if let Some((_, r)) = &self.bench.fit {
-            let mut d = r.design.clone();
-            d.name.clone_from(&self.design.name);
-            self.history.commit(&self.design);
-            self.design = d;
-            self.history.commit(&self.design);
-            self.info("applied the fitted values (Ctrl+Z undoes)");
+            let d = r.design.clone();
+            self.apply_design(d, "applied the fitted values (Ctrl+Z undoes)");
+        }
+    }
+
+    /// Replaces the design by a tool's result, keeping its name: one undoable edit.
+    pub fn apply_design(&mut self, mut d: Design, message: &str) {
+        d.name.clone_from(&self.design.name);
+        self.history.commit(&self.design);
+        self.design = d;
+        self.history.commit(&self.design);
+        self.info(message);
+    }
+
+    /// Writes the selected exploration tool's last result as CSV (atomically).
+    pub fn export_explore_csv(&mut self, path: &Path) {
+        match self.explore.csv() {
+            Some(text) => match write_atomic(path, text.as_bytes()) {
+                Ok(()) => self.info(format!("exported {}", path.display())),
+                Err(e) => self.fail(e.to_string()),
+            },
+            None => self.fail("no result to export"),
         }
     }
 
@@ -1315,6 +1361,12 @@ impl DesignerApp {
                     let h = ui.available_height();
                     bode_view::time_ui(ui, output, h);
                 }
+                Tab::Exploration => {
+                    let design = self.design.clone();
+                    if let Some(a) = self.explore.ui(ui, &design, h) {
+                        sweep_commands.push(Command::Explore(a));
+                    }
+                }
                 Tab::TestBench => {
                     let x_max = results.design.stroke.x_max_mm;
                     if let Some(a) = self.bench.ui(ui, x_max, h) {
@@ -1423,6 +1475,13 @@ impl DesignerApp {
         let key = self.closed_loop_key();
         self.closed_loop.update(key, &self.wake);
         self.bench.update(&self.design, self.errors.is_none());
+        for (tool, summary) in self.explore.update() {
+            if let Some(rec) = &self.recorder
+                && let Err(e) = rec.record_tool(tool, &summary)
+            {
+                self.fail(format!("session recording: {e}"));
+            }
+        }
         self.update_spec();
         egui::Panel::right("spec")
             .resizable(true)

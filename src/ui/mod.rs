@@ -7,6 +7,7 @@ pub mod closed_loop;
 mod compute;
 mod design_panel;
 mod drawings;
+pub mod explore;
 mod history;
 mod plots;
 pub mod screenshot;

@@ -1,0 +1,1113 @@
+//! The exploration tab: pre-design, design of experiments, tolerance Monte Carlo and the
+//! trapezoid optimiser, each on a worker thread with progress and cancel, results as CSV.
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc::{Receiver, channel};
+
+use egui::{Grid, RichText, ScrollArea, Ui};
+use egui_plot::{Bar, BarChart, Corner, Heatmap, Legend, Line, Plot, PlotPoint, Points};
+
+use super::widgets::{ERROR, WARNING, color};
+use crate::analysis::SpeedReference;
+use crate::analysis::doe::{self, Desirability, Factor, Goal, Optimum, Plan, Response, Surface};
+use crate::analysis::montecarlo::{self, Dist, McOptions, McResult, Tolerance};
+use crate::analysis::predesign::{self, PreDesign, Targets, TrapezoidOptimum};
+use crate::analysis::templates::Template;
+use crate::design::Design;
+use crate::palette;
+
+/// A job on a worker thread.
+pub struct Job<T> {
+    rx: Receiver<Result<T, String>>,
+    cancel: Arc<AtomicBool>,
+    progress: Arc<AtomicUsize>,
+    total: usize,
+}
+
+impl<T: Send + 'static> Job<T> {
+    fn spawn(
+        total: usize,
+        wake: Arc<dyn Fn() + Send + Sync>,
+        work: impl FnOnce(&AtomicBool, &AtomicUsize) -> Result<T, String> + Send + 'static,
+    ) -> Result<Self, String> {
+        let (tx, rx) = channel();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let progress = Arc::new(AtomicUsize::new(0));
+        let (c, p) = (cancel.clone(), progress.clone());
+        std::thread::Builder::new()
+            .name("explore".into())
+            .spawn(move || {
+                let r = work(&c, &p);
+                let _ = tx.send(r);
+                wake();
+            })
+            .map_err(|e| e.to_string())?;
+        Ok(Self {
+            rx,
+            cancel,
+            progress,
+            total,
+        })
+    }
+
+    fn poll(&self) -> Option<Result<T, String>> {
+        self.rx.try_recv().ok()
+    }
+
+    fn fraction(&self) -> f32 {
+        #[allow(clippy::cast_precision_loss)]
+        let f = self.progress.load(Ordering::Relaxed) as f32 / self.total.max(1) as f32;
+        f.min(1.0)
+    }
+}
+
+/// Which tool is shown.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Tool {
+    /// Pre-design.
+    #[default]
+    PreDesign,
+    /// Design of experiments.
+    Doe,
+    /// Tolerance Monte Carlo.
+    MonteCarlo,
+    /// Trapezoid optimiser.
+    Optimizer,
+}
+
+/// A finished DOE.
+#[derive(Clone, Debug)]
+pub struct DoeOutput {
+    /// Factors.
+    pub factors: Vec<Factor>,
+    /// Responses.
+    pub responses: Vec<Response>,
+    /// Runs (actual values).
+    pub runs: Vec<Vec<f64>>,
+    /// Responses per run.
+    pub y: Vec<Vec<f64>>,
+    /// One surface per response.
+    pub surfaces: Vec<Surface>,
+    /// The optimum of the overall desirability.
+    pub optimum: Optimum,
+    /// The goals used.
+    pub goals: Vec<Desirability>,
+}
+
+/// What the tab asks the app to do.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExploreAction {
+    /// Start the selected tool.
+    Run,
+    /// Cancel it.
+    Cancel,
+    /// Make this the design (one undoable edit).
+    Apply(Box<Design>),
+    /// Export the last result of the selected tool as CSV.
+    ExportCsv,
+}
+
+/// State of the exploration tab.
+pub struct ExploreState {
+    /// Shown tool.
+    pub tool: Tool,
+    /// Pre-design: trapezoid (with `a_mm`) instead of a rectangle.
+    pub trapezoid: bool,
+    /// Pre-design: small base of the trapezoid (mm).
+    pub a_mm: f64,
+    /// Pre-design: seized consumption target (L/min).
+    pub q_max_l_min: f64,
+    /// DOE factors.
+    pub factors: Vec<Factor>,
+    /// Level text being edited per factor.
+    pub level_text: Vec<String>,
+    /// DOE plan.
+    pub plan: Plan,
+    /// DOE responses with their goals (None: not used).
+    pub responses: Vec<(Response, bool, Desirability)>,
+    /// Monte Carlo samples.
+    pub samples: usize,
+    /// Monte Carlo seed.
+    pub seed: u64,
+    /// Tolerances.
+    pub tolerances: Vec<Tolerance>,
+    /// Optimiser: keep the Bode diagram inside the template.
+    pub with_bode: bool,
+    /// Factor shown on the desirability curve.
+    pub curve_factor: usize,
+    /// Running jobs.
+    pub predesign_job: Option<Job<PreDesign>>,
+    /// DOE job.
+    pub doe_job: Option<Job<DoeOutput>>,
+    /// Monte Carlo job.
+    pub mc_job: Option<Job<McResult>>,
+    /// Optimiser job.
+    pub opt_job: Option<Job<TrapezoidOptimum>>,
+    /// Results.
+    pub predesign: Option<PreDesign>,
+    /// DOE result.
+    pub doe: Option<DoeOutput>,
+    /// Monte Carlo result.
+    pub mc: Option<McResult>,
+    /// Optimiser result.
+    pub optimum: Option<TrapezoidOptimum>,
+    /// Last error or cancellation.
+    pub message: Option<String>,
+}
+
+fn default_goal(r: Response) -> Desirability {
+    let goal = match r {
+        Response::NoLoadSpeedExtension | Response::NoLoadSpeedRetraction => Goal::Target {
+            lower: 90.0,
+            target: 106.0,
+            upper: 130.0,
+        },
+        Response::DeadStroke => Goal::Minimize {
+            target: 0.1,
+            upper: 0.2,
+        },
+        Response::WorstDv => Goal::Minimize {
+            target: 0.0,
+            upper: 10.0,
+        },
+        Response::MaxLeakage => Goal::Minimize {
+            target: 0.0,
+            upper: 0.2,
+        },
+        Response::SeizedConsumption => Goal::Minimize {
+            target: 3.0,
+            upper: 4.0,
+        },
+        Response::PctPilot => Goal::Range {
+            lower: 50.0,
+            upper: 100.0,
+        },
+    };
+    Desirability {
+        goal,
+        shape: 1.0,
+        importance: 1.0,
+    }
+}
+
+impl Default for ExploreState {
+    fn default() -> Self {
+        let factors = vec![
+            Factor {
+                key: "slot.small_base_mm".into(),
+                levels: vec![0.6, 0.8, 1.0],
+                discrete: false,
+            },
+            Factor {
+                key: "restriction.diameter_mm".into(),
+                levels: vec![1.1, 1.15, 1.2],
+                discrete: false,
+            },
+        ];
+        let level_text = factors.iter().map(|f| levels_text(&f.levels)).collect();
+        Self {
+            tool: Tool::PreDesign,
+            trapezoid: false,
+            a_mm: 0.8,
+            q_max_l_min: 4.0,
+            factors,
+            level_text,
+            plan: Plan::FullFactorial,
+            responses: Response::ALL
+                .iter()
+                .map(|r| {
+                    (
+                        *r,
+                        matches!(
+                            r,
+                            Response::NoLoadSpeedExtension
+                                | Response::NoLoadSpeedRetraction
+                                | Response::WorstDv
+                                | Response::DeadStroke
+                        ),
+                        default_goal(*r),
+                    )
+                })
+                .collect(),
+            samples: 1000,
+            seed: 1,
+            tolerances: montecarlo::default_tolerances(),
+            with_bode: false,
+            curve_factor: 0,
+            predesign_job: None,
+            doe_job: None,
+            mc_job: None,
+            opt_job: None,
+            predesign: None,
+            doe: None,
+            mc: None,
+            optimum: None,
+            message: None,
+        }
+    }
+}
+
+fn levels_text(levels: &[f64]) -> String {
+    levels
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+impl ExploreState {
+    /// True while any tool runs.
+    #[must_use]
+    pub fn running(&self) -> bool {
+        self.predesign_job.is_some()
+            || self.doe_job.is_some()
+            || self.mc_job.is_some()
+            || self.opt_job.is_some()
+    }
+
+    /// Collects finished jobs; returns a one-line summary of each for the session log.
+    pub fn update(&mut self) -> Vec<(&'static str, String)> {
+        let mut done = Vec::new();
+        macro_rules! collect {
+            ($job:ident, $slot:ident, $name:literal, $summary:expr) => {
+                if let Some(r) = self.$job.as_ref().and_then(Job::poll) {
+                    self.$job = None;
+                    match r {
+                        Ok(v) => {
+                            let f: &dyn Fn(&_) -> String = &$summary;
+                            done.push(($name, f(&v)));
+                            self.$slot = Some(v);
+                            self.message = None;
+                        }
+                        Err(e) => self.message = Some(e),
+                    }
+                }
+            };
+        }
+        collect!(predesign_job, predesign, "predesign", |p: &PreDesign| {
+            predesign_markdown(p)
+        });
+        collect!(doe_job, doe, "doe", |d: &DoeOutput| doe_markdown(d));
+        collect!(mc_job, mc, "montecarlo", |m: &McResult| mc_markdown(m));
+        collect!(
+            opt_job,
+            optimum,
+            "trapezoid_optimizer",
+            |o: &TrapezoidOptimum| format!(
+                "optimum a = {:.4} mm, S_max = {:.4} mm², worst |Δv| {:.2} mm/s, feasible {}",
+                o.a_mm, o.s_max_mm2, o.worst_dv_mm_s, o.feasible
+            )
+        );
+        done
+    }
+
+    /// Starts the selected tool.
+    pub fn start(
+        &mut self,
+        design: &Design,
+        reference: &Arc<SpeedReference>,
+        wake: Arc<dyn Fn() + Send + Sync>,
+    ) {
+        let d = design.clone();
+        let r = reference.clone();
+        let started = match self.tool {
+            Tool::PreDesign => {
+                let targets = Targets {
+                    q_max_m3_s: self.q_max_l_min / 60_000.0,
+                    ..Targets::default()
+                };
+                let (trap, a) = (self.trapezoid, self.a_mm);
+                Job::spawn(1, wake, move |_, p| {
+                    let out = if trap {
+                        predesign::trapezoid(&d, &targets, a, 2000)
+                    } else {
+                        predesign::rectangular(&d, &targets, d.slot.small_base_mm, 300)
+                    };
+                    p.store(1, Ordering::Relaxed);
+                    Ok(out)
+                })
+                .map(|j| self.predesign_job = Some(j))
+            }
+            Tool::Doe => {
+                let factors = self.factors.clone();
+                let used: Vec<(Response, Desirability)> = self
+                    .responses
+                    .iter()
+                    .filter(|(_, on, _)| *on)
+                    .map(|(r, _, g)| (*r, *g))
+                    .collect();
+                if used.is_empty() || factors.is_empty() {
+                    self.message = Some("choose at least one factor and one response".into());
+                    return;
+                }
+                let plan = self.plan;
+                let runs = doe::runs(&factors, plan);
+                Job::spawn(runs.len(), wake, move |cancel, progress| {
+                    let responses: Vec<Response> = used.iter().map(|(r, _)| *r).collect();
+                    let goals: Vec<Desirability> = used.iter().map(|(_, g)| *g).collect();
+                    let y =
+                        doe::virtual_tests(&d, &factors, &runs, &responses, &r, cancel, progress)
+                            .map_err(|e| e.to_string())?;
+                    let coded: Vec<Vec<f64>> = runs
+                        .iter()
+                        .map(|run| run.iter().zip(&factors).map(|(v, f)| f.code(*v)).collect())
+                        .collect();
+                    let surfaces: Vec<Surface> = (0..responses.len())
+                        .map(|k| {
+                            doe::fit_quadratic(
+                                &factors,
+                                &coded,
+                                &y.iter().map(|row| row[k]).collect::<Vec<_>>(),
+                            )
+                        })
+                        .collect();
+                    let optimum = doe::optimize(&factors, &surfaces, &goals);
+                    Ok(DoeOutput {
+                        factors,
+                        responses,
+                        runs,
+                        y,
+                        surfaces,
+                        optimum,
+                        goals,
+                    })
+                })
+                .map(|j| self.doe_job = Some(j))
+            }
+            Tool::MonteCarlo => {
+                let options = McOptions {
+                    samples: self.samples,
+                    seed: self.seed,
+                    tolerances: self.tolerances.clone(),
+                    ..McOptions::default()
+                };
+                Job::spawn(self.samples, wake, move |cancel, progress| {
+                    montecarlo::monte_carlo(&d, &r, &options, cancel, progress)
+                })
+                .map(|j| self.mc_job = Some(j))
+            }
+            Tool::Optimizer => {
+                let template = self.with_bode.then(Template::provisional_default);
+                Job::spawn(1, wake, move |_, p| {
+                    let o = predesign::optimize_trapezoid(
+                        &d,
+                        &r,
+                        (0.090, 0.130),
+                        template.as_ref(),
+                        300,
+                    )
+                    .ok_or_else(|| "the optimiser could not evaluate the design".to_string());
+                    p.store(1, Ordering::Relaxed);
+                    o
+                })
+                .map(|j| self.opt_job = Some(j))
+            }
+        };
+        if let Err(e) = started {
+            self.message = Some(format!("cannot start: {e}"));
+        }
+    }
+
+    /// Cancels the running tools.
+    pub fn cancel(&mut self) {
+        for flag in [
+            self.doe_job.as_ref().map(|j| j.cancel.clone()),
+            self.mc_job.as_ref().map(|j| j.cancel.clone()),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            flag.store(true, Ordering::Relaxed);
+        }
+        self.message = Some("cancelled".into());
+    }
+
+    /// CSV of the selected tool's last result.
+    #[must_use]
+    pub fn csv(&self) -> Option<String> {
+        use crate::export::csv;
+        match self.tool {
+            Tool::PreDesign => self.predesign.as_ref().map(csv::predesign_to_csv),
+            Tool::Doe => self.doe.as_ref().map(|d| csv::doe_to_csv(&d.factors, &d.responses, &d.runs, &d.y)),
+            Tool::MonteCarlo => self.mc.as_ref().map(csv::montecarlo_to_csv),
+            Tool::Optimizer => self.optimum.as_ref().map(|o| {
+                format!(
+                    "a_mm,s_max_mm2,worst_dv_mm_s,speed_ext_mm_s,speed_ret_mm_s,feasible\n{},{},{},{},{},{}\n",
+                    o.a_mm, o.s_max_mm2, o.worst_dv_mm_s, o.speeds_mm_s.0, o.speeds_mm_s.1, o.feasible
+                )
+            }),
+        }
+    }
+
+    /// The tab.
+    pub fn ui(&mut self, ui: &mut Ui, design: &Design, height: f32) -> Option<ExploreAction> {
+        let mut action = None;
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.tool, Tool::PreDesign, "Pre-design");
+            ui.selectable_value(&mut self.tool, Tool::Doe, "Design of experiments");
+            ui.selectable_value(&mut self.tool, Tool::MonteCarlo, "Tolerance Monte Carlo");
+            ui.selectable_value(&mut self.tool, Tool::Optimizer, "Trapezoid optimiser");
+        });
+        ui.separator();
+        let (running, fraction) = match self.tool {
+            Tool::PreDesign => (
+                self.predesign_job.is_some(),
+                self.predesign_job.as_ref().map_or(0.0, Job::fraction),
+            ),
+            Tool::Doe => (
+                self.doe_job.is_some(),
+                self.doe_job.as_ref().map_or(0.0, Job::fraction),
+            ),
+            Tool::MonteCarlo => (
+                self.mc_job.is_some(),
+                self.mc_job.as_ref().map_or(0.0, Job::fraction),
+            ),
+            Tool::Optimizer => (
+                self.opt_job.is_some(),
+                self.opt_job.as_ref().map_or(0.0, Job::fraction),
+            ),
+        };
+        match self.tool {
+            Tool::PreDesign => self.predesign_controls(ui),
+            Tool::Doe => self.doe_controls(ui, design),
+            Tool::MonteCarlo => self.mc_controls(ui),
+            Tool::Optimizer => {
+                ui.checkbox(
+                    &mut self.with_bode,
+                    "keep the Bode diagram inside the shipped template (slower)",
+                );
+            }
+        }
+        ui.horizontal(|ui| {
+            if running {
+                if ui.button("Cancel").clicked() {
+                    action = Some(ExploreAction::Cancel);
+                }
+                ui.add(
+                    egui::ProgressBar::new(fraction)
+                        .show_percentage()
+                        .desired_width(240.0),
+                );
+            } else if ui.button("Run").clicked() {
+                action = Some(ExploreAction::Run);
+            }
+            if self.csv().is_some() && ui.button("Export results as CSV…").clicked() {
+                action = Some(ExploreAction::ExportCsv);
+            }
+        });
+        if let Some(m) = &self.message {
+            ui.label(RichText::new(m).color(WARNING));
+        }
+        ui.separator();
+        let rest = ui.available_height().min(height);
+        match self.tool {
+            Tool::PreDesign => {
+                if let Some(a) = self.predesign_results(ui) {
+                    action = Some(a);
+                }
+            }
+            Tool::Doe => {
+                if let Some(a) = self.doe_results(ui, design, rest) {
+                    action = Some(a);
+                }
+            }
+            Tool::MonteCarlo => self.mc_results(ui, rest),
+            Tool::Optimizer => {
+                if let Some(o) = &self.optimum {
+                    ui.label(RichText::new(format!(
+                        "a = {:.4} mm, S_max = {:.4} mm² (b = {:.4} mm): worst |Δv| {:.2} mm/s, no-load speeds {:.1} / {:.1} mm/s{}; constraints {}",
+                        o.a_mm, o.s_max_mm2, o.design.large_base_mm(), o.worst_dv_mm_s, o.speeds_mm_s.0, o.speeds_mm_s.1,
+                        o.bode_margins.map_or(String::new(), |(g, p)| format!(", Bode margins {g:.2} dB / {p:.1}°")),
+                        if o.feasible { "met" } else { "NOT met" }
+                    )).strong());
+                    if ui.button("Apply to design").clicked() {
+                        action = Some(ExploreAction::Apply(Box::new(o.design.clone())));
+                    }
+                }
+            }
+        }
+        action
+    }
+
+    fn predesign_controls(&mut self, ui: &mut Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.radio_value(
+                &mut self.trapezoid,
+                false,
+                "rectangular slot: step the width from the design's",
+            );
+            ui.radio_value(&mut self.trapezoid, true, "trapezoid: given a, step S_max");
+            if self.trapezoid {
+                let l = ui.label("small base a");
+                ui.add(
+                    egui::DragValue::new(&mut self.a_mm)
+                        .range(0.1..=3.0)
+                        .speed(0.01)
+                        .suffix(" mm"),
+                )
+                .labelled_by(l.id);
+            }
+            let l = ui.label("seized consumption target");
+            ui.add(
+                egui::DragValue::new(&mut self.q_max_l_min)
+                    .range(0.5..=20.0)
+                    .speed(0.05)
+                    .suffix(" L/min"),
+            )
+            .labelled_by(l.id);
+        });
+        ui.label("speeds must reach the band centre ±10 % (99…121 mm/s for 90…130); σ solved so that the seized-spool consumption equals the target");
+    }
+
+    fn predesign_results(&self, ui: &mut Ui) -> Option<ExploreAction> {
+        let p = self.predesign.as_ref()?;
+        let mut action = None;
+        match &p.design {
+            Some(d) => {
+                ui.label(
+                    RichText::new(format!(
+                        "result: a = {:.2} mm, S_max = {:.3} mm², σ = {:.3} mm",
+                        d.slot.small_base_mm,
+                        d.full_open_area_mm2(),
+                        d.restriction.diameter_mm
+                    ))
+                    .color(color(palette::PASS))
+                    .strong(),
+                );
+                if ui.button("Apply to design").clicked() {
+                    action = Some(ExploreAction::Apply(Box::new(d.clone())));
+                }
+            }
+            None => {
+                ui.label(RichText::new("no step put both speeds in the band").color(ERROR));
+            }
+        }
+        ScrollArea::vertical()
+            .id_salt("predesign-rows")
+            .max_height(420.0)
+            .show(ui, |ui| {
+                Grid::new("predesign")
+                    .striped(true)
+                    .num_columns(6)
+                    .show(ui, |ui| {
+                        for h in [
+                            "width a [mm]",
+                            "S_max [mm²]",
+                            "σ [mm]",
+                            "seized [L/min]",
+                            "v_ext / v_ret [mm/s]",
+                            "",
+                        ] {
+                            ui.strong(h);
+                        }
+                        ui.end_row();
+                        for r in &p.rows {
+                            ui.label(format!("{:.2}", r.width_mm));
+                            ui.label(format!("{:.3}", r.full_open_area_mm2));
+                            ui.label(r.sigma_mm.map_or("none".into(), |v| format!("{v:.3}")));
+                            ui.label(format!("{:.3}", r.seized_m3_s * 6e4));
+                            ui.label(format!(
+                                "{:.1} / {:.1}",
+                                r.speed_extension_m_s * 1e3,
+                                r.speed_retraction_m_s * 1e3
+                            ));
+                            ui.label(if r.in_band {
+                                RichText::new("in band").color(color(palette::PASS))
+                            } else {
+                                RichText::new("")
+                            });
+                            ui.end_row();
+                        }
+                    });
+            });
+        action
+    }
+
+    fn doe_controls(&mut self, ui: &mut Ui, design: &Design) {
+        let keys: Vec<String> = design
+            .numeric_parameters()
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect();
+        let mut remove = None;
+        for (i, f) in self.factors.iter_mut().enumerate() {
+            ui.horizontal(|ui| {
+                egui::ComboBox::new(("factor", i), format!("factor {}", i + 1))
+                    .selected_text(&f.key)
+                    .width(220.0)
+                    .show_ui(ui, |ui| {
+                        for k in &keys {
+                            ui.selectable_value(&mut f.key, k.clone(), k);
+                        }
+                    });
+                let l = ui.label("levels");
+                let text = &mut self.level_text[i];
+                if ui
+                    .add(egui::TextEdit::singleline(text).desired_width(180.0))
+                    .labelled_by(l.id)
+                    .changed()
+                {
+                    let parsed: Option<Vec<f64>> = text
+                        .split(',')
+                        .map(|v| v.trim().parse::<f64>().ok())
+                        .collect();
+                    if let Some(levels) =
+                        parsed.filter(|v| v.len() >= 2 && v.windows(2).all(|w| w[1] > w[0]))
+                    {
+                        f.levels = levels;
+                    }
+                }
+                ui.checkbox(&mut f.discrete, "discrete");
+                if ui
+                    .small_button("x")
+                    .on_hover_text("remove this factor")
+                    .clicked()
+                {
+                    remove = Some(i);
+                }
+            });
+        }
+        if let Some(i) = remove {
+            self.factors.remove(i);
+            self.level_text.remove(i);
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Add factor").clicked() {
+                let f = Factor {
+                    key: "edges.diametral_clearance_um".into(),
+                    levels: vec![4.0, 6.0, 8.0],
+                    discrete: false,
+                };
+                self.level_text.push(levels_text(&f.levels));
+                self.factors.push(f);
+            }
+            ui.radio_value(&mut self.plan, Plan::FullFactorial, "full factorial");
+            ui.radio_value(&mut self.plan, Plan::HalfFraction, "half fraction 2^(k-1)");
+            ui.radio_value(&mut self.plan, Plan::CentralComposite, "central composite");
+            ui.label(format!(
+                "{} runs",
+                doe::runs(&self.factors, self.plan).len()
+            ));
+        });
+        for (r, on, g) in &mut self.responses {
+            ui.horizontal(|ui| {
+                ui.checkbox(on, r.label());
+                if *on {
+                    goal_ui(ui, g);
+                }
+            });
+        }
+    }
+
+    fn doe_results(&mut self, ui: &mut Ui, design: &Design, height: f32) -> Option<ExploreAction> {
+        let d = self.doe.as_ref()?;
+        let mut action = None;
+        ui.horizontal_wrapped(|ui| {
+            let values: Vec<String> = d
+                .factors
+                .iter()
+                .zip(&d.optimum.values)
+                .map(|(f, v)| format!("{} = {v:.4}", f.key))
+                .collect();
+            ui.label(
+                RichText::new(format!(
+                    "optimum (overall desirability {:.3}): {}",
+                    d.optimum.overall,
+                    values.join(", ")
+                ))
+                .strong(),
+            );
+        });
+        if ui.button("Apply optimum to design").clicked() {
+            match doe::run_design(design, &d.factors, &d.optimum.values) {
+                Ok(optimum) => action = Some(ExploreAction::Apply(Box::new(optimum))),
+                Err(e) => self.message = Some(e.to_string()),
+            }
+        }
+        Grid::new("doe-surfaces")
+            .striped(true)
+            .num_columns(4)
+            .show(ui, |ui| {
+                for h in [
+                    "response",
+                    "R² (adjusted)",
+                    "predicted at optimum",
+                    "ANOVA F / p",
+                ] {
+                    ui.strong(h);
+                }
+                ui.end_row();
+                for (k, r) in d.responses.iter().enumerate() {
+                    let s = &d.surfaces[k];
+                    ui.label(r.label());
+                    ui.label(format!("{:.4} ({:.4})", s.r2, s.adjusted_r2));
+                    ui.label(format!(
+                        "{:.4} (d = {:.3})",
+                        d.optimum.predicted[k], d.optimum.desirability[k]
+                    ));
+                    let reg = &s.anova[0];
+                    ui.label(format!(
+                        "{} / {}",
+                        reg.f.map_or("—".into(), |v| format!("{v:.3}")),
+                        reg.p.map_or("—".into(), |v| format!("{v:.2e}"))
+                    ));
+                    ui.end_row();
+                }
+            });
+        ui.horizontal(|ui| {
+            ui.label("desirability curve against");
+            for (i, f) in d.factors.iter().enumerate() {
+                ui.selectable_value(&mut self.curve_factor, i, &f.key);
+            }
+        });
+        let i = self.curve_factor.min(d.factors.len().saturating_sub(1));
+        let f = &d.factors[i];
+        let (c, h) = f.coding();
+        let curve: Vec<[f64; 2]> = (0..=100)
+            .map(|k| {
+                let x = c + h * (-1.0 + 2.0 * f64::from(k) / 100.0);
+                let mut v = d.optimum.values.clone();
+                v[i] = x;
+                [
+                    x,
+                    doe::desirability_at(&d.factors, &d.surfaces, &d.goals, &v).2,
+                ]
+            })
+            .collect();
+        let plot_h = ((height - 40.0) / 2.0).max(140.0);
+        ui.columns(2, |cols| {
+            Plot::new("doe-curve")
+                .height(plot_h)
+                .x_axis_label(format!("{} (others at the optimum)", f.key))
+                .y_axis_label("overall desirability D")
+                .legend(Legend::default().position(Corner::LeftTop))
+                .include_y(0.0)
+                .include_y(1.0)
+                .allow_scroll(false)
+                .show(&mut cols[0], |p| {
+                    p.line(
+                        Line::new("D", curve)
+                            .color(color(palette::SPEED))
+                            .width(2.0),
+                    );
+                    p.points(
+                        Points::new("optimum", vec![[d.optimum.values[i], d.optimum.overall]])
+                            .color(color(palette::PASS))
+                            .radius(5.0),
+                    );
+                });
+            if d.factors.len() >= 2 {
+                let (a, b) = (0usize, 1usize);
+                let n = 40;
+                let mut values = Vec::with_capacity(n * n);
+                // Row by row from the top (highest second factor) down.
+                for row in (0..n).rev() {
+                    for col in 0..n {
+                        let mut v = d.optimum.values.clone();
+                        v[a] = d.factors[a].decode(-1.0 + 2.0 * (col as f64 + 0.5) / n as f64);
+                        v[b] = d.factors[b].decode(-1.0 + 2.0 * (row as f64 + 0.5) / n as f64);
+                        values.push(doe::desirability_at(&d.factors, &d.surfaces, &d.goals, &v).2);
+                    }
+                }
+                let (ca, ha) = d.factors[a].coding();
+                let (cb, hb) = d.factors[b].coding();
+                #[allow(clippy::cast_possible_truncation)]
+                let map = Heatmap::new(values, n)
+                    .range(0.0, 1.0)
+                    .show_labels(false)
+                    .palette(&[
+                        egui::Color32::from_rgb(25, 25, 60),
+                        egui::Color32::from_rgb(40, 90, 160),
+                        egui::Color32::from_rgb(60, 170, 110),
+                        egui::Color32::from_rgb(235, 220, 80),
+                    ])
+                    .at(PlotPoint::new(ca - ha, cb - hb))
+                    .size((2.0 * ha) as f32, (2.0 * hb) as f32)
+                    .name("overall desirability D");
+                Plot::new("doe-contour")
+                    .height(plot_h)
+                    .x_axis_label(d.factors[a].key.clone())
+                    .y_axis_label(d.factors[b].key.clone())
+                    .allow_scroll(false)
+                    .show(&mut cols[1], |p| {
+                        p.heatmap(map);
+                        p.points(
+                            Points::new(
+                                "optimum",
+                                vec![[d.optimum.values[a], d.optimum.values[b]]],
+                            )
+                            .color(egui::Color32::WHITE)
+                            .radius(5.0),
+                        );
+                    });
+            }
+        });
+        action
+    }
+
+    fn mc_controls(&mut self, ui: &mut Ui) {
+        ui.horizontal(|ui| {
+            let l = ui.label("samples");
+            ui.add(egui::DragValue::new(&mut self.samples).range(1..=100_000))
+                .labelled_by(l.id);
+            let l = ui.label("seed");
+            ui.add(egui::DragValue::new(&mut self.seed))
+                .labelled_by(l.id);
+        });
+        egui::CollapsingHeader::new("Tolerances (deviation from nominal, file units)")
+            .default_open(false)
+            .show(ui, |ui| {
+                Grid::new("tolerances")
+                    .striped(true)
+                    .num_columns(2)
+                    .show(ui, |ui| {
+                        for (i, t) in self.tolerances.iter_mut().enumerate() {
+                            ui.label(&t.key);
+                            ui.horizontal(|ui| dist_ui(ui, i, &mut t.dist));
+                            ui.end_row();
+                        }
+                    });
+            });
+    }
+
+    fn mc_results(&self, ui: &mut Ui, height: f32) {
+        let Some(m) = &self.mc else { return };
+        ui.label(
+            RichText::new(format!(
+                "{} samples: overall pass rate {:.1} %",
+                m.samples.len(),
+                m.overall_pass_rate()
+            ))
+            .strong(),
+        );
+        ui.columns(2, |cols| {
+            Grid::new("mc-rates")
+                .striped(true)
+                .num_columns(2)
+                .show(&mut cols[0], |ui| {
+                    for ((_, rate), (_, text)) in m.pass_rates().iter().zip(&m.items) {
+                        ui.label(text);
+                        ui.label(rate.map_or(RichText::new("not computed").weak(), |r| {
+                            RichText::new(format!("{r:.1} %")).color(if r >= 99.9 {
+                                color(palette::PASS)
+                            } else {
+                                color(palette::FAIL)
+                            })
+                        }));
+                        ui.end_row();
+                    }
+                });
+            cols[0].separator();
+            cols[0].strong("what drives failures (Spearman rank correlation with failing)");
+            Grid::new("mc-drivers")
+                .striped(true)
+                .num_columns(2)
+                .show(&mut cols[0], |ui| {
+                    for (key, rho) in m.failure_drivers().iter().take(8) {
+                        ui.label(key);
+                        ui.label(format!("{rho:+.3}"));
+                        ui.end_row();
+                    }
+                });
+            let each = ((height - 30.0) / 4.0).max(90.0);
+            for (k, name) in montecarlo::OUTPUTS
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| *k != 1)
+            {
+                let (centres, counts) = montecarlo::histogram(&m.output(k), 30);
+                let width = if centres.len() > 1 {
+                    centres[1] - centres[0]
+                } else {
+                    1.0
+                };
+                let bars: Vec<Bar> = centres
+                    .iter()
+                    .zip(&counts)
+                    .map(|(c, n)| Bar::new(*c, *n as f64).width(width * 0.95))
+                    .collect();
+                Plot::new(("mc-hist", k))
+                    .height(each)
+                    .x_axis_label(*name)
+                    .y_axis_label("samples")
+                    .allow_scroll(false)
+                    .show(&mut cols[1], |p| {
+                        p.bar_chart(BarChart::new(*name, bars).color(color(palette::ramp(k, 5))));
+                    });
+            }
+        });
+    }
+}
+
+fn goal_ui(ui: &mut Ui, g: &mut Desirability) {
+    let kind = match g.goal {
+        Goal::Minimize { .. } => 0,
+        Goal::Maximize { .. } => 1,
+        Goal::Target { .. } => 2,
+        Goal::Range { .. } => 3,
+    };
+    let mut k = kind;
+    egui::ComboBox::new(ui.next_auto_id(), "goal")
+        .selected_text(["minimise", "maximise", "target", "range"][k])
+        .width(90.0)
+        .show_ui(ui, |ui| {
+            for (i, name) in ["minimise", "maximise", "target", "range"]
+                .iter()
+                .enumerate()
+            {
+                ui.selectable_value(&mut k, i, *name);
+            }
+        });
+    if k != kind {
+        g.goal = match k {
+            0 => Goal::Minimize {
+                target: 0.0,
+                upper: 1.0,
+            },
+            1 => Goal::Maximize {
+                lower: 0.0,
+                target: 1.0,
+            },
+            2 => Goal::Target {
+                lower: 0.0,
+                target: 0.5,
+                upper: 1.0,
+            },
+            _ => Goal::Range {
+                lower: 0.0,
+                upper: 1.0,
+            },
+        };
+    }
+    let field = |ui: &mut Ui, name: &str, v: &mut f64| {
+        let l = ui.label(name);
+        ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
+            .labelled_by(l.id);
+    };
+    match &mut g.goal {
+        Goal::Minimize { target, upper } => {
+            field(ui, "target", target);
+            field(ui, "upper", upper);
+        }
+        Goal::Maximize { lower, target } => {
+            field(ui, "lower", lower);
+            field(ui, "target", target);
+        }
+        Goal::Target {
+            lower,
+            target,
+            upper,
+        } => {
+            field(ui, "lower", lower);
+            field(ui, "target", target);
+            field(ui, "upper", upper);
+        }
+        Goal::Range { lower, upper } => {
+            field(ui, "lower", lower);
+            field(ui, "upper", upper);
+        }
+    }
+    field(ui, "importance", &mut g.importance);
+}
+
+fn dist_ui(ui: &mut Ui, i: usize, d: &mut Dist) {
+    let kind = match d {
+        Dist::Uniform { .. } => 0,
+        Dist::Normal { .. } => 1,
+        Dist::TruncatedNormal { .. } => 2,
+    };
+    let mut k = kind;
+    egui::ComboBox::new(("dist", i), "distribution")
+        .selected_text(["uniform", "normal", "truncated normal"][k])
+        .width(120.0)
+        .show_ui(ui, |ui| {
+            for (j, name) in ["uniform", "normal", "truncated normal"].iter().enumerate() {
+                ui.selectable_value(&mut k, j, *name);
+            }
+        });
+    if k != kind {
+        *d = match k {
+            0 => Dist::Uniform { lo: -1.0, hi: 1.0 },
+            1 => Dist::Normal { sd: 1.0 },
+            _ => Dist::TruncatedNormal {
+                sd: 1.0,
+                limit: 2.0,
+            },
+        };
+    }
+    let field = |ui: &mut Ui, name: &str, v: &mut f64| {
+        let l = ui.label(name);
+        ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
+            .labelled_by(l.id);
+    };
+    match d {
+        Dist::Uniform { lo, hi } => {
+            field(ui, "from", lo);
+            field(ui, "to", hi);
+        }
+        Dist::Normal { sd } => field(ui, "sd", sd),
+        Dist::TruncatedNormal { sd, limit } => {
+            field(ui, "sd", sd);
+            field(ui, "±", limit);
+        }
+    }
+}
+
+fn predesign_markdown(p: &PreDesign) -> String {
+    let mut s = String::from(
+        "# Pre-design\n\n| width a [mm] | S_max [mm²] | σ [mm] | v_ext [mm/s] | v_ret [mm/s] | in band |\n|---|---|---|---|---|---|\n",
+    );
+    for r in &p.rows {
+        let _ = writeln!(
+            s,
+            "| {:.2} | {:.3} | {} | {:.1} | {:.1} | {} |",
+            r.width_mm,
+            r.full_open_area_mm2,
+            r.sigma_mm.map_or("none".into(), |v| format!("{v:.3}")),
+            r.speed_extension_m_s * 1e3,
+            r.speed_retraction_m_s * 1e3,
+            r.in_band
+        );
+    }
+    s
+}
+
+fn doe_markdown(d: &DoeOutput) -> String {
+    let mut s = format!(
+        "# Design of experiments: {} runs\n\n| response | R² | predicted at optimum |\n|---|---|---|\n",
+        d.runs.len()
+    );
+    for (k, r) in d.responses.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "| {} | {:.4} | {:.4} |",
+            r.label(),
+            d.surfaces[k].r2,
+            d.optimum.predicted[k]
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\noverall desirability at the optimum: {:.3}",
+        d.optimum.overall
+    );
+    s
+}
+
+fn mc_markdown(m: &McResult) -> String {
+    let mut s = format!(
+        "# Tolerance Monte Carlo: {} samples, overall pass rate {:.1} %\n\n| item | pass rate |\n|---|---|\n",
+        m.samples.len(),
+        m.overall_pass_rate()
+    );
+    for ((_, rate), (_, text)) in m.pass_rates().iter().zip(&m.items) {
+        let _ = writeln!(
+            s,
+            "| {text} | {} |",
+            rate.map_or("not computed".into(), |r| format!("{r:.1} %"))
+        );
+    }
+    s
+}
