@@ -298,6 +298,8 @@ enum ViewArg {
     Sweep,
     Bode,
     TimeResponse,
+    TestBench,
+    Exploration,
 }
 
 impl From<ViewArg> for Tab {
@@ -312,6 +314,8 @@ impl From<ViewArg> for Tab {
             ViewArg::Sweep => Self::Sweep,
             ViewArg::Bode => Self::Bode,
             ViewArg::TimeResponse => Self::TimeResponse,
+            ViewArg::TestBench => Self::TestBench,
+            ViewArg::Exploration => Self::Exploration,
         }
     }
 }

@@ -452,19 +452,58 @@ fn fit_and_asymptotic_refuse_bad_input() {
 fn exploration_commands() {
     let o = run(&["predesign", "--preset", "rectangular-1.38"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("result: slot a = 1.40 mm"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("result: slot a = 1.40 mm"),
+        "{}",
+        stdout(&o)
+    );
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("doe.csv");
-    let o = run(&["doe", "--factor", "slot.small_base_mm=0.6,0.8,1.0", "--factor", "restriction.diameter_mm=1.1,1.2", "--responses", "speed_ext_mm_s,worst_dv_mm_s", "--goal", "speed_ext_mm_s=target:90,106,130", "--goal", "worst_dv_mm_s=min:0,10@2", "--csv", csv.to_str().unwrap()]);
+    let o = run(&[
+        "doe",
+        "--factor",
+        "slot.small_base_mm=0.6,0.8,1.0",
+        "--factor",
+        "restriction.diameter_mm=1.1,1.2",
+        "--responses",
+        "speed_ext_mm_s,worst_dv_mm_s",
+        "--goal",
+        "speed_ext_mm_s=target:90,106,130",
+        "--goal",
+        "worst_dv_mm_s=min:0,10@2",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("optimum (overall desirability"));
-    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 1 + 6);
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        1 + 6
+    );
     let mc = dir.path().join("mc.csv");
-    let o = run(&["montecarlo", "--samples", "50", "--seed", "4", "--tolerance", "flow.cq=uniform:-0.01,0.01", "--csv", mc.to_str().unwrap()]);
+    let o = run(&[
+        "montecarlo",
+        "--samples",
+        "50",
+        "--seed",
+        "4",
+        "--tolerance",
+        "flow.cq=uniform:-0.01,0.01",
+        "--csv",
+        mc.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("overall pass rate"));
     assert_eq!(std::fs::read_to_string(&mc).unwrap().lines().count(), 51);
-    let again = run(&["montecarlo", "--samples", "50", "--seed", "4", "--tolerance", "flow.cq=uniform:-0.01,0.01"]);
+    let again = run(&[
+        "montecarlo",
+        "--samples",
+        "50",
+        "--seed",
+        "4",
+        "--tolerance",
+        "flow.cq=uniform:-0.01,0.01",
+    ]);
     assert_eq!(stdout(&o), stdout(&again), "same seed, same result");
     let o = run(&["optimize-trapezoid"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -473,10 +512,25 @@ fn exploration_commands() {
 
 #[test]
 fn exploration_commands_refuse_bad_input() {
-    assert_input_error(&run(&["doe", "--factor", "slot.nope=1,2"]), "--factor slot.nope: not a numeric design parameter");
-    assert_input_error(&run(&["doe", "--factor", "flow.cq=0.8,0.7"]), "give at least 2 increasing levels");
-    assert_input_error(&run(&["doe", "--factor", "flow.cq=0.6,0.7", "--responses", "bogus"]), "unknown response 'bogus'");
-    assert_input_error(&run(&["montecarlo", "--tolerance", "flow.cq=uniform:1,-1"]), "expected uniform:LO,HI");
+    assert_input_error(
+        &run(&["doe", "--factor", "slot.nope=1,2"]),
+        "--factor slot.nope: not a numeric design parameter",
+    );
+    assert_input_error(
+        &run(&["doe", "--factor", "flow.cq=0.8,0.7"]),
+        "give at least 2 increasing levels",
+    );
+    assert_input_error(
+        &run(&["doe", "--factor", "flow.cq=0.6,0.7", "--responses", "bogus"]),
+        "unknown response 'bogus'",
+    );
+    assert_input_error(
+        &run(&["montecarlo", "--tolerance", "flow.cq=uniform:1,-1"]),
+        "expected uniform:LO,HI",
+    );
     assert_input_error(&run(&["montecarlo", "--samples", "0"]), "--samples = 0");
-    assert_input_error(&run(&["montecarlo", "--tolerance", "jack.nope=normal:1"]), "not a numeric design parameter");
+    assert_input_error(
+        &run(&["montecarlo", "--tolerance", "jack.nope=normal:1"]),
+        "not a numeric design parameter",
+    );
 }
