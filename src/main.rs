@@ -719,41 +719,8 @@ fn run(cli: Cli) -> Result<String, Failure> {
             let options = AnalysisOptions::default();
             let reference = load_reference(&reference, &options).map_err(input)?;
             let template = load_template(template.as_deref()).map_err(input)?;
-            let mut analysis = analysis::analyze(
-                &servo,
-                design.oil_temperature_c(),
-                Some(&reference),
-                &options,
-            )
-            .map_err(|e| internal(e.into()))?;
-            let closed_loop = if with_bode {
-                let dynamics = design.dynamics_or_default();
-                let cl_options = ClosedLoopOptions {
-                    model: dynamics.model,
-                    dynamics: dynamics.to_model(),
-                    ..ClosedLoopOptions::default()
-                };
-                Some(
-                    closed_loop_analysis(
-                        &servo,
-                        &cl_options,
-                        &template,
-                        &AtomicBool::new(false),
-                        &|_, _| {},
-                    )
-                    .map_err(|e| internal(e.into()))?,
-                )
-            } else {
-                None
-            };
-            analysis.spec = options.spec.check(
-                &analysis.figures,
-                &SheetInputs {
-                    mixability: analysis.mixability.as_ref(),
-                    oil_temperature_c: design.oil_temperature_c(),
-                    closed_loop: closed_loop.as_ref(),
-                },
-            );
+            let (analysis, closed_loop) =
+                analyze_with_closed_loop(&design, &servo, &reference, &template, with_bode)?;
             let export = rerun_export::DesignExport {
                 design: &design,
                 analysis: &analysis,
@@ -870,35 +837,10 @@ fn run(cli: Cli) -> Result<String, Failure> {
             let options = AnalysisOptions::default();
             let reference = load_reference(&reference, &options).map_err(input)?;
             let template = load_template(template.as_deref()).map_err(input)?;
-            let mut analysis = analysis::analyze(
-                &servo,
-                design.oil_temperature_c(),
-                Some(&reference),
-                &options,
-            )
-            .map_err(|e| internal(e.into()))?;
-            let dynamics = design.dynamics_or_default();
-            let cl_options = ClosedLoopOptions {
-                model: dynamics.model,
-                dynamics: dynamics.to_model(),
-                ..ClosedLoopOptions::default()
-            };
-            let closed_loop = closed_loop_analysis(
-                &servo,
-                &cl_options,
-                &template,
-                &AtomicBool::new(false),
-                &|_, _| {},
-            )
-            .map_err(|e| internal(e.into()))?;
-            analysis.spec = options.spec.check(
-                &analysis.figures,
-                &SheetInputs {
-                    mixability: analysis.mixability.as_ref(),
-                    oil_temperature_c: design.oil_temperature_c(),
-                    closed_loop: Some(&closed_loop),
-                },
-            );
+            let (analysis, closed_loop) =
+                analyze_with_closed_loop(&design, &servo, &reference, &template, true)?;
+            let closed_loop =
+                closed_loop.ok_or_else(|| internal(anyhow!("closed loop missing")))?;
             let mut report = Report::new(
                 &design.name,
                 servo.valve.x_max_m,
@@ -969,6 +911,56 @@ fn load_reference(
     } else {
         Ok(csv::default_reference())
     }
+}
+
+/// The static analysis and, when asked, the closed loop (the design's model, the
+/// template's check) with the spec sheet including the closed-loop items.
+fn analyze_with_closed_loop(
+    design: &Design,
+    servo: &valve_designer::model::Servo,
+    reference: &SpeedReference,
+    template: &Template,
+    closed: bool,
+) -> Result<
+    (
+        analysis::Analysis,
+        Option<valve_designer::analysis::closed_loop::ClosedLoopResult>,
+    ),
+    Failure,
+> {
+    let options = AnalysisOptions::default();
+    let mut analysis =
+        analysis::analyze(servo, design.oil_temperature_c(), Some(reference), &options)
+            .map_err(|e| internal(e.into()))?;
+    let closed_loop = if closed {
+        let dynamics = design.dynamics_or_default();
+        let cl_options = ClosedLoopOptions {
+            model: dynamics.model,
+            dynamics: dynamics.to_model(),
+            ..ClosedLoopOptions::default()
+        };
+        Some(
+            closed_loop_analysis(
+                servo,
+                &cl_options,
+                template,
+                &AtomicBool::new(false),
+                &|_, _| {},
+            )
+            .map_err(|e| internal(e.into()))?,
+        )
+    } else {
+        None
+    };
+    analysis.spec = options.spec.check(
+        &analysis.figures,
+        &SheetInputs {
+            mixability: analysis.mixability.as_ref(),
+            oil_temperature_c: design.oil_temperature_c(),
+            closed_loop: closed_loop.as_ref(),
+        },
+    );
+    Ok((analysis, closed_loop))
 }
 
 fn load_measured(path: &Path) -> anyhow::Result<valve_designer::analysis::measured::MeasuredData> {

@@ -21,7 +21,7 @@ use super::plots::{self, Pin, PlotInputs, ZoomRequest};
 use super::spec_panel;
 use super::sweep::SweepState;
 use super::test_bench::{BenchAction, BenchState};
-use super::widgets::{ERROR, WARNING, color};
+use super::widgets::{ERROR, WARNING, color, number};
 use crate::analysis::sweep::SweepSpec;
 use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
 use crate::design::{Design, ValidationErrors, presets};
@@ -1558,24 +1558,16 @@ fn sweep_view(
     let idle = sweep.running.is_none();
     ui.horizontal(|ui| {
         ui.add_enabled_ui(idle, |ui| {
-            let l = ui.label("small base a from");
-            ui.add(
-                egui::DragValue::new(&mut spec.from_mm)
-                    .range(0.1..=3.0)
-                    .speed(0.01)
-                    .suffix(" mm")
-                    .max_decimals(3),
-            )
-            .labelled_by(l.id);
-            let l = ui.label("to");
-            ui.add(
-                egui::DragValue::new(&mut spec.to_mm)
-                    .range(0.1..=3.0)
-                    .speed(0.01)
-                    .suffix(" mm")
-                    .max_decimals(3),
-            )
-            .labelled_by(l.id);
+            number(
+                ui,
+                "small base a from",
+                &mut spec.from_mm,
+                0.1..=3.0,
+                0.01,
+                " mm",
+                3,
+            );
+            number(ui, "to", &mut spec.to_mm, 0.1..=3.0, 0.01, " mm", 3);
             let l = ui.label("steps");
             ui.add(egui::DragValue::new(&mut spec.steps).range(2..=101))
                 .labelled_by(l.id);

@@ -9,7 +9,7 @@ use egui_plot::{
 
 use super::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
 use super::plots::Pin;
-use super::widgets::{WARNING, color};
+use super::widgets::{WARNING, color, hover_parts, number};
 use crate::analysis::bode::BodePoint;
 use crate::analysis::templates::Template;
 use crate::palette;
@@ -67,14 +67,7 @@ fn bode_plot(
         .link_cursor(egui::Id::unique("bode-plots"), [true, false])
         .allow_scroll(false)
         .label_formatter(move |pos: &HoverPosition<'_>| {
-            let (name, p) = match pos {
-                HoverPosition::NearDataPoint {
-                    plot_name,
-                    position,
-                    ..
-                } => (*plot_name, position),
-                HoverPosition::Elsewhere { position } => ("", position),
-            };
+            let (name, p) = hover_parts(pos);
             let head = if name.is_empty() {
                 String::new()
             } else {
@@ -234,33 +227,25 @@ pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
 pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> bool {
     let mut pick = false;
     ui.horizontal_wrapped(|ui| {
-        let l = ui.label("lever amplitude");
-        ui.add(
-            egui::DragValue::new(&mut s.amplitude_mm)
-                .range(0.01..=10.0)
-                .speed(0.01)
-                .suffix(" mm")
-                .max_decimals(3),
-        )
-        .labelled_by(l.id);
-        let l = ui.label("frequencies from");
-        ui.add(
-            egui::DragValue::new(&mut s.freq_min_hz)
-                .range(0.01..=100.0)
-                .speed(0.01)
-                .suffix(" Hz")
-                .max_decimals(3),
-        )
-        .labelled_by(l.id);
-        let l = ui.label("to");
-        ui.add(
-            egui::DragValue::new(&mut s.freq_max_hz)
-                .range(0.02..=200.0)
-                .speed(0.1)
-                .suffix(" Hz")
-                .max_decimals(2),
-        )
-        .labelled_by(l.id);
+        number(
+            ui,
+            "lever amplitude",
+            &mut s.amplitude_mm,
+            0.01..=10.0,
+            0.01,
+            " mm",
+            3,
+        );
+        number(
+            ui,
+            "frequencies from",
+            &mut s.freq_min_hz,
+            0.01..=100.0,
+            0.01,
+            " Hz",
+            3,
+        );
+        number(ui, "to", &mut s.freq_max_hz, 0.02..=200.0, 0.1, " Hz", 2);
         let l = ui.label("points");
         ui.add(egui::DragValue::new(&mut s.freq_count).range(2..=101))
             .labelled_by(l.id);
@@ -326,35 +311,35 @@ pub fn time_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) {
     ui.horizontal_wrapped(|ui| {
         ui.selectable_value(&mut s.time_input, TimeInputKind::Step, "step");
         ui.selectable_value(&mut s.time_input, TimeInputKind::Sine, "sine");
-        let l = ui.label("amplitude at the lever");
-        ui.add(
-            egui::DragValue::new(&mut s.time_amplitude_mm)
-                .range(0.01..=10.0)
-                .speed(0.01)
-                .suffix(" mm")
-                .max_decimals(3),
-        )
-        .labelled_by(l.id);
+        number(
+            ui,
+            "amplitude at the lever",
+            &mut s.time_amplitude_mm,
+            0.01..=10.0,
+            0.01,
+            " mm",
+            3,
+        );
         if s.time_input == TimeInputKind::Sine {
-            let l = ui.label("frequency");
-            ui.add(
-                egui::DragValue::new(&mut s.time_freq_hz)
-                    .range(0.01..=100.0)
-                    .speed(0.05)
-                    .suffix(" Hz")
-                    .max_decimals(2),
-            )
-            .labelled_by(l.id);
+            number(
+                ui,
+                "frequency",
+                &mut s.time_freq_hz,
+                0.01..=100.0,
+                0.05,
+                " Hz",
+                2,
+            );
         }
-        let l = ui.label("duration");
-        ui.add(
-            egui::DragValue::new(&mut s.time_duration_s)
-                .range(0.01..=60.0)
-                .speed(0.01)
-                .suffix(" s")
-                .max_decimals(3),
-        )
-        .labelled_by(l.id);
+        number(
+            ui,
+            "duration",
+            &mut s.time_duration_s,
+            0.01..=60.0,
+            0.01,
+            " s",
+            3,
+        );
     });
 }
 
@@ -373,14 +358,7 @@ fn time_plot(
         .link_axis(egui::Id::unique("time-plots"), [true, false])
         .allow_scroll(false)
         .label_formatter(move |pos: &HoverPosition<'_>| {
-            let (name, p) = match pos {
-                HoverPosition::NearDataPoint {
-                    plot_name,
-                    position,
-                    ..
-                } => (*plot_name, position),
-                HoverPosition::Elsewhere { position } => ("", position),
-            };
+            let (name, p) = hover_parts(pos);
             Some(format!("{name}\nt = {:.4} s\n{:.4} {unit}", p.x, p.y))
         })
 }

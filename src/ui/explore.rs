@@ -941,6 +941,13 @@ impl ExploreState {
     }
 }
 
+/// A plain labelled number (goal limits, distribution parameters).
+fn field(ui: &mut Ui, name: &str, v: &mut f64) {
+    let l = ui.label(name);
+    ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
+        .labelled_by(l.id);
+}
+
 fn goal_ui(ui: &mut Ui, g: &mut Desirability) {
     let kind = match g.goal {
         Goal::Minimize { .. } => 0,
@@ -981,11 +988,6 @@ fn goal_ui(ui: &mut Ui, g: &mut Desirability) {
             },
         };
     }
-    let field = |ui: &mut Ui, name: &str, v: &mut f64| {
-        let l = ui.label(name);
-        ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
-            .labelled_by(l.id);
-    };
     match &mut g.goal {
         Goal::Minimize { target, upper } => {
             field(ui, "target", target);
@@ -1037,11 +1039,6 @@ fn dist_ui(ui: &mut Ui, i: usize, d: &mut Dist) {
             },
         };
     }
-    let field = |ui: &mut Ui, name: &str, v: &mut f64| {
-        let l = ui.label(name);
-        ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
-            .labelled_by(l.id);
-    };
     match d {
         Dist::Uniform { lo, hi } => {
             field(ui, "from", lo);

@@ -7,7 +7,7 @@ use egui_plot::{
     PlotBounds, PlotPoints, Points, VLine,
 };
 
-use super::widgets::color;
+use super::widgets::{color, hover_parts};
 use crate::analysis::measured::Quantity;
 use crate::analysis::sweep::SweepResult;
 use crate::analysis::{Analysis, CurveSet, SpecSheet, SpeedReference};
@@ -106,14 +106,7 @@ fn opening_plot(
         .link_cursor(egui::Id::unique(LINK), [true, false])
         .allow_scroll(false)
         .label_formatter(move |pos: &HoverPosition<'_>| {
-            let (name, p) = match pos {
-                HoverPosition::NearDataPoint {
-                    plot_name,
-                    position,
-                    ..
-                } => (*plot_name, position),
-                HoverPosition::Elsewhere { position } => ("", position),
-            };
+            let (name, p) = hover_parts(pos);
             let head = if name.is_empty() {
                 String::new()
             } else {
@@ -406,14 +399,7 @@ pub fn load_speed_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) {
         .legend(Legend::default().position(Corner::LeftBottom))
         .allow_scroll(false)
         .label_formatter(|pos: &HoverPosition<'_>| {
-            let (name, q) = match pos {
-                HoverPosition::NearDataPoint {
-                    plot_name,
-                    position,
-                    ..
-                } => (*plot_name, position),
-                HoverPosition::Elsewhere { position } => ("", position),
-            };
+            let (name, q) = hover_parts(pos);
             Some(format!(
                 "{name}\nload {:.1} daN\nspeed {:.2} mm/s",
                 q.x, q.y
@@ -556,14 +542,7 @@ pub fn sweep_summary_ui(ui: &mut Ui, sweep: &SweepResult, spec: &SpecSheet, heig
         .legend(Legend::default().position(Corner::LeftTop))
         .allow_scroll(false)
         .label_formatter(|pos: &HoverPosition<'_>| {
-            let (name, q) = match pos {
-                HoverPosition::NearDataPoint {
-                    plot_name,
-                    position,
-                    ..
-                } => (*plot_name, position),
-                HoverPosition::Elsewhere { position } => ("", position),
-            };
+            let (name, q) = hover_parts(pos);
             Some(format!("{name}\na = {:.3} mm\n{:.2} mm/s", q.x, q.y))
         })
         .show(ui, |plot_ui| {

@@ -74,3 +74,39 @@ pub fn error_line(ui: &mut Ui, key: &str, errors: Option<&ValidationErrors>) {
         ui.label(RichText::new(format!("invalid: {e}")).color(ERROR).small());
     }
 }
+
+/// The series name and the point of a plot hover (empty name away from the data).
+#[must_use]
+pub fn hover_parts<'a>(
+    pos: &'a egui_plot::HoverPosition<'a>,
+) -> (&'a str, &'a egui_plot::PlotPoint) {
+    match pos {
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name,
+            position,
+            ..
+        } => (plot_name, position),
+        egui_plot::HoverPosition::Elsewhere { position } => ("", position),
+    }
+}
+
+/// A typed number with its label (accessible name), range, unit suffix and decimals.
+pub fn number<N: egui::emath::Numeric>(
+    ui: &mut Ui,
+    label: &str,
+    value: &mut N,
+    range: std::ops::RangeInclusive<N>,
+    speed: f64,
+    suffix: &str,
+    decimals: usize,
+) -> egui::Response {
+    let l = ui.label(label);
+    ui.add(
+        egui::DragValue::new(value)
+            .range(range)
+            .speed(speed)
+            .suffix(suffix)
+            .max_decimals(decimals),
+    )
+    .labelled_by(l.id)
+}
