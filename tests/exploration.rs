@@ -3,6 +3,7 @@
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use valve_designer::analysis::Progress;
 use valve_designer::analysis::predesign::{self, Targets};
 use valve_designer::design::presets;
 use valve_designer::model::restriction::seized_consumption_m3_s;
@@ -11,7 +12,14 @@ use valve_designer::model::restriction::seized_consumption_m3_s;
 fn predesign_of_the_rectangular_slot_meets_the_band_and_the_consumption() {
     let design = presets::load("rectangular-1.38").unwrap();
     let targets = Targets::default();
-    let r = predesign::rectangular(&design, &targets, design.slot.small_base_mm, 300);
+    let r = predesign::rectangular(
+        &design,
+        &targets,
+        design.slot.small_base_mm,
+        300,
+        &Progress::default(),
+    )
+    .unwrap();
     for row in &r.rows {
         eprintln!(
             "{:.2} mm σ {:?} → {:.1} / {:.1} mm/s {}",
@@ -51,7 +59,8 @@ fn predesign_of_the_rectangular_slot_meets_the_band_and_the_consumption() {
 #[test]
 fn predesign_of_a_trapezoid_finds_s_max_and_sigma() {
     let design = presets::load("trapezoid-a0.8").unwrap();
-    let r = predesign::trapezoid(&design, &Targets::default(), 0.8, 500);
+    let r =
+        predesign::trapezoid(&design, &Targets::default(), 0.8, 500, &Progress::default()).unwrap();
     let d = r.design.expect("converges");
     assert!(d.full_open_area_mm2() > 0.8 * 0.93);
     assert!(d.restriction.enabled);
@@ -226,7 +235,9 @@ fn trapezoid_optimizer_meets_the_band_and_beats_the_start() {
     let start = presets::default_design();
     let reference = default_reference();
     let band = (0.090, 0.130);
-    let o = predesign::optimize_trapezoid(&start, &reference, band, None, 150).unwrap();
+    let o =
+        predesign::optimize_trapezoid(&start, &reference, band, None, 150, &Progress::default())
+            .unwrap();
     assert!(o.feasible, "{o:?}");
     assert!(
         o.worst_dv_mm_s < 4.3,

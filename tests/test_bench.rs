@@ -4,7 +4,7 @@
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::sync::atomic::AtomicBool;
+use valve_designer::analysis::Progress;
 
 use valve_designer::analysis::asymptotic::{Calibration, fit_asymptotes};
 use valve_designer::analysis::curves::{curves_at, opening_grid};
@@ -90,7 +90,7 @@ fn fit_recovers_cq_and_overlaps_from_noisy_measurements() {
         &measured,
         &params(),
         &LmOptions::default(),
-        &AtomicBool::new(false),
+        &Progress::default(),
     )
     .unwrap();
     assert_eq!(r.termination, LmTermination::Converged, "{}", r.verdict());
@@ -129,7 +129,7 @@ fn a_fit_started_far_away_stays_in_bounds_and_says_how_it_ended() {
         &measured,
         &params(),
         &LmOptions::default(),
-        &AtomicBool::new(false),
+        &Progress::default(),
     )
     .unwrap();
     for v in &r.values {

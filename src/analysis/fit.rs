@@ -2,11 +2,10 @@
 //! effective overlaps and edge radii; then the slope, by C_q): a bounded
 //! Levenberg–Marquardt fit of chosen design parameters to one or more measured curves.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use super::curves::curves_at;
 use super::lm::{LmOptions, LmTermination, levenberg_marquardt};
 use super::measured::{CurveError, MeasuredData, Quantity, model_errors};
+use super::progress::Progress;
 use crate::design::{Design, ranges};
 
 /// A design parameter the fit may move.
@@ -165,19 +164,23 @@ pub enum FitError {
     /// The starting design is invalid or its model fails.
     #[error("the starting design cannot be evaluated: {0}")]
     Start(String),
+    /// A cancel was asked for.
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// Fits `params` of `design` to `measured` (every quantity it holds, each scaled by its
-/// full scale), within the SPEC ranges.
+/// full scale), within the SPEC ranges. `progress` counts the iterations (of at most
+/// `options.max_iterations`); a cancel stops it within one model evaluation.
 ///
 /// # Errors
-/// [`FitError`].
+/// [`FitError`]; [`FitError::Cancelled`] after a cancel.
 pub fn fit(
     design: &Design,
     measured: &MeasuredData,
     params: &[FitParam],
     options: &LmOptions,
-    cancel: &AtomicBool,
+    progress: &Progress,
 ) -> Result<FitResult, FitError> {
     if params.is_empty() {
         return Err(FitError::NoParams);
@@ -205,6 +208,9 @@ pub fn fit(
         d
     };
     let residuals = |p: &[f64]| -> Option<Vec<f64>> {
+        if progress.cancelled() {
+            return None;
+        }
         let servo = with(p).to_servo().ok()?;
         let c = curves_at(&servo, openings.clone()).ok()?;
         let mut r = Vec::new();
@@ -221,10 +227,17 @@ pub fn fit(
     let p0: Vec<f64> = params.iter().map(|p| p.get(design)).collect();
     let lower: Vec<f64> = params.iter().map(|p| p.range().min).collect();
     let upper: Vec<f64> = params.iter().map(|p| p.range().max).collect();
+    progress.set_total(options.max_iterations);
     let report = levenberg_marquardt(residuals, &p0, &lower, &upper, options, || {
-        cancel.load(Ordering::Relaxed)
-    })
-    .ok_or_else(|| FitError::Start("the model fails at the starting values".into()))?;
+        progress.advance();
+        progress.cancelled()
+    });
+    if progress.cancelled() {
+        return Err(FitError::Cancelled);
+    }
+    let report =
+        report.ok_or_else(|| FitError::Start("the model fails at the starting values".into()))?;
+    progress.set_total(progress.get().0);
     let fitted = with(&report.params);
     let errors_of = |d: &Design| -> Vec<CurveError> {
         d.to_servo()

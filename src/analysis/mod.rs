@@ -13,6 +13,7 @@ pub mod measured;
 pub mod mixability;
 pub mod montecarlo;
 pub mod predesign;
+pub mod progress;
 pub mod spec;
 pub mod sweep;
 pub mod templates;
@@ -20,6 +21,7 @@ pub mod templates;
 pub use curves::{AnalysisError, CurveSet, LoadSpeed, SolveStats};
 pub use figures::{FigureOptions, Figures};
 pub use mixability::{Mixability, ReferenceKind, SpeedReference};
+pub use progress::{Cancelled, Progress};
 pub use spec::{SpecItem, SpecSheet, Verdict};
 
 use crate::model::Servo;

@@ -4,6 +4,7 @@
 //! equals Q_max, until both speeds are in the target band. Generalised to the trapezoid:
 //! for a given small base a, step the full-open area S_max instead.
 
+use super::progress::{Cancelled, Progress};
 use crate::design::Design;
 use crate::model::Servo;
 use crate::model::restriction::series_area_m2;
@@ -146,20 +147,48 @@ fn step(design: &Design, targets: &Targets) -> Option<(PreDesignRow, Design)> {
     Some((row, d))
 }
 
+/// Steps still needed (an estimate for the progress bar): the gap from `value` to the
+/// band `(lo, hi)` over the change per step, from the last two steps when there are two,
+/// else from `value` being proportional to the stepped quantity `x` (step `dx`).
+fn steps_left(value: f64, previous: Option<f64>, (lo, hi): (f64, f64), x: f64, dx: f64) -> usize {
+    let gap = if value < lo {
+        lo - value
+    } else if value > hi {
+        value - hi
+    } else {
+        return 0;
+    };
+    let per_step = previous.map_or(value * dx / x.max(1e-12), |p| (value - p).abs());
+    if per_step > 0.0 && (gap / per_step).is_finite() {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = (gap / per_step).ceil() as usize;
+        n.max(1)
+    } else {
+        1
+    }
+}
+
 /// Rectangular slot: steps the width from `start_mm` by 0.01 mm (up while the speeds are
 /// below the band, down while above) until both are in it, at most `max_steps`.
-#[must_use]
+/// `progress` counts the steps, with the total estimated from the speeds' trend; a cancel
+/// stops it before the next step.
+///
+/// # Errors
+/// [`Cancelled`] when a cancel was asked for.
 pub fn rectangular(
     design: &Design,
     targets: &Targets,
     start_mm: f64,
     max_steps: usize,
-) -> PreDesign {
-    let mut rows = Vec::new();
+    progress: &Progress,
+) -> Result<PreDesign, Cancelled> {
+    let mut rows: Vec<PreDesignRow> = Vec::new();
     let mut width = (start_mm * 100.0).round() / 100.0;
     let (lo, hi) = targets.band_m_s();
     let mut direction = 0.0;
+    progress.set_total(max_steps.min(2));
     for _ in 0..max_steps {
+        progress.check()?;
         let mut d = design.clone();
         d.slot.small_base_mm = width;
         d.slot.large_base_mm = Some(width);
@@ -167,14 +196,19 @@ pub fn rectangular(
         let Some((row, candidate)) = step(&d, targets) else {
             break;
         };
+        let mean_of = |r: &PreDesignRow| 0.5 * (r.speed_extension_m_s + r.speed_retraction_m_s);
+        let previous = rows.last().map(mean_of);
         rows.push(row);
+        progress.set_done(rows.len());
         if row.in_band {
-            return PreDesign {
+            return Ok(PreDesign {
                 rows,
                 design: Some(candidate),
-            };
+            });
         }
-        let mean = 0.5 * (row.speed_extension_m_s + row.speed_retraction_m_s);
+        let mean = mean_of(&row);
+        let left = steps_left(mean, previous, (lo, hi), width, 0.01);
+        progress.set_total((rows.len() + left).min(max_steps));
         let wanted = if mean < lo {
             1.0
         } else if mean > hi {
@@ -194,19 +228,31 @@ pub fn rectangular(
             break;
         }
     }
-    PreDesign { rows, design: None }
+    progress.set_total(rows.len());
+    Ok(PreDesign { rows, design: None })
 }
 
 /// Trapezoid with small base `a_mm`: steps S_max by 0.01 mm² from the rectangle `n·a·h`
-/// upwards until both speeds are in the band (σ solved at each step).
-#[must_use]
-pub fn trapezoid(design: &Design, targets: &Targets, a_mm: f64, max_steps: usize) -> PreDesign {
-    let mut rows = Vec::new();
+/// upwards until both speeds are in the band (σ solved at each step). Progress and
+/// cancel as [`rectangular`].
+///
+/// # Errors
+/// [`Cancelled`] when a cancel was asked for.
+pub fn trapezoid(
+    design: &Design,
+    targets: &Targets,
+    a_mm: f64,
+    max_steps: usize,
+    progress: &Progress,
+) -> Result<PreDesign, Cancelled> {
+    let mut rows: Vec<PreDesignRow> = Vec::new();
     let n = f64::from(design.slot.count);
     let h = design.slot.length_mm;
     let mut area = ((n * a_mm * h) * 100.0).ceil() / 100.0;
-    let (_, hi) = targets.band_m_s();
+    let (lo, hi) = targets.band_m_s();
+    progress.set_total(max_steps.min(2));
     for _ in 0..max_steps {
+        progress.check()?;
         let mut d = design.clone();
         d.slot.small_base_mm = a_mm;
         d.slot.large_base_mm = None;
@@ -214,19 +260,25 @@ pub fn trapezoid(design: &Design, targets: &Targets, a_mm: f64, max_steps: usize
         let Some((row, candidate)) = step(&d, targets) else {
             break;
         };
+        let slowest = |r: &PreDesignRow| r.speed_extension_m_s.min(r.speed_retraction_m_s);
+        let previous = rows.last().map(slowest);
         rows.push(row);
+        progress.set_done(rows.len());
         if row.in_band {
-            return PreDesign {
+            return Ok(PreDesign {
                 rows,
                 design: Some(candidate),
-            };
+            });
         }
-        if row.speed_extension_m_s.min(row.speed_retraction_m_s) > hi {
+        if slowest(&row) > hi {
             break;
         }
+        let left = steps_left(slowest(&row), previous, (lo, hi), area, 0.01);
+        progress.set_total((rows.len() + left).min(max_steps));
         area = ((area + 0.01) * 100.0).round() / 100.0;
     }
-    PreDesign { rows, design: None }
+    progress.set_total(rows.len());
+    Ok(PreDesign { rows, design: None })
 }
 
 /// The trapezoid explorer's optimum: small base a and full-open area S_max minimising the
@@ -246,6 +298,8 @@ pub struct TrapezoidOptimum {
     pub speeds_mm_s: (f64, f64),
     /// Worst Bode gain and phase margins (dB, deg) when checked.
     pub bode_margins: Option<(f64, f64)>,
+    /// Name of the Bode template the constraint used (None: no Bode constraint).
+    pub template: Option<String>,
     /// All constraints met.
     pub feasible: bool,
     /// Model evaluations.
@@ -265,6 +319,7 @@ fn evaluate_trapezoid(
     reference: &super::mixability::SpeedReference,
     band_m_s: (f64, f64),
     template: Option<&super::templates::Template>,
+    cancel: &std::sync::atomic::AtomicBool,
 ) -> Option<Evaluation> {
     let servo = design.to_servo().ok()?;
     let curves = super::curves::static_curves(&servo, 201).ok()?;
@@ -288,7 +343,7 @@ fn evaluate_trapezoid(
             &super::bode::default_freqs_hz(),
             super::bode::DEFAULT_AMPLITUDE_M,
             &super::bode::RunOptions::default(),
-            &std::sync::atomic::AtomicBool::new(false),
+            cancel,
             &|_, _| {},
         )
         .ok()?;
@@ -310,15 +365,21 @@ fn evaluate_trapezoid(
 
 /// Optimises the trapezoid (a, S_max) by Nelder–Mead from the design's current values,
 /// inside a ∈ [0.1, 3] mm and S_max ∈ [0.1, 6] mm² (and b ≥ 0). `template` adds the Bode
-/// constraint (quasi-static model, 21 frequencies per evaluation).
-#[must_use]
+/// constraint (quasi-static model, 21 frequencies per evaluation). `progress` counts the
+/// model evaluations out of `max_evaluations` (Nelder–Mead may converge sooner); a cancel
+/// stops it within one evaluation (the Bode sweep itself stops on it too).
+///
+/// # Errors
+/// [`OptimizeError::Cancelled`], or [`OptimizeError::Evaluation`] when the best point
+/// cannot be evaluated.
 pub fn optimize_trapezoid(
     design: &Design,
     reference: &super::mixability::SpeedReference,
     band_m_s: (f64, f64),
     template: Option<&super::templates::Template>,
     max_evaluations: usize,
-) -> Option<TrapezoidOptimum> {
+    progress: &Progress,
+) -> Result<TrapezoidOptimum, OptimizeError> {
     let with = |x: &[f64]| {
         let mut d = design.clone();
         d.slot.small_base_mm = x[0];
@@ -326,11 +387,18 @@ pub fn optimize_trapezoid(
         d.slot.full_open_area_mm2 = Some(x[1]);
         d
     };
+    progress.set_total(max_evaluations + 1);
     let mut evaluations = 0;
     let (x, _, _) = super::doe::nelder_mead(
         |x| {
+            if progress.cancelled() {
+                // Nothing more is computed: the remaining simplex steps are free.
+                return f64::INFINITY;
+            }
             evaluations += 1;
-            evaluate_trapezoid(&with(x), reference, band_m_s, template).map_or(1e9, |e| e.objective)
+            progress.set_done(evaluations);
+            evaluate_trapezoid(&with(x), reference, band_m_s, template, &progress.cancel)
+                .map_or(1e9, |e| e.objective)
         },
         &[design.slot.small_base_mm, design.full_open_area_mm2()],
         0.1,
@@ -339,16 +407,82 @@ pub fn optimize_trapezoid(
         max_evaluations,
         1e-8,
     );
+    progress.check()?;
     let best = with(&x);
-    let e = evaluate_trapezoid(&best, reference, band_m_s, template)?;
-    Some(TrapezoidOptimum {
+    let e = evaluate_trapezoid(&best, reference, band_m_s, template, &progress.cancel)
+        .ok_or(OptimizeError::Evaluation)?;
+    progress.check()?;
+    progress.set_done(evaluations + 1);
+    progress.set_total(evaluations + 1);
+    Ok(TrapezoidOptimum {
         a_mm: x[0],
         s_max_mm2: x[1],
         design: best,
         worst_dv_mm_s: e.worst_dv_mm_s,
         speeds_mm_s: e.speeds_mm_s,
         bode_margins: e.bode,
+        template: template.map(|t| t.name.clone()),
         feasible: e.feasible,
         evaluations,
     })
+}
+
+/// Why the trapezoid optimiser gave no result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum OptimizeError {
+    /// A cancel was asked for.
+    #[error("cancelled")]
+    Cancelled,
+    /// The model could not evaluate the optimum.
+    #[error("the optimiser could not evaluate the design")]
+    Evaluation,
+}
+
+impl From<Cancelled> for OptimizeError {
+    fn from(_: Cancelled) -> Self {
+        Self::Cancelled
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cancel_asked_before_the_start_stops_every_search_at_once() {
+        let d = crate::design::presets::default_design();
+        let targets = Targets::default();
+        let p = Progress::new(0);
+        p.request_cancel();
+        assert_eq!(rectangular(&d, &targets, 0.5, 300, &p), Err(Cancelled));
+        assert_eq!(trapezoid(&d, &targets, 0.8, 2000, &p), Err(Cancelled));
+        let reference = crate::export::csv::default_reference();
+        let r = optimize_trapezoid(&d, &reference, (0.09, 0.13), None, 300, &p);
+        assert_eq!(r.err(), Some(OptimizeError::Cancelled));
+        assert_eq!(p.get().0, 0, "no model evaluation after the cancel");
+    }
+
+    #[test]
+    fn predesign_progress_ends_at_its_total_and_estimates_ahead() {
+        let d = crate::design::presets::load("rectangular-1.38").expect("preset");
+        let p = Progress::new(0);
+        let r = rectangular(&d, &Targets::default(), 1.0, 300, &p).expect("not cancelled");
+        let (done, total) = p.get();
+        assert_eq!(done, r.rows.len());
+        assert_eq!(total, done, "finished: the bar is full");
+        assert!(
+            r.rows.len() > 3,
+            "started far from the band: {} rows",
+            r.rows.len()
+        );
+    }
+
+    #[test]
+    fn steps_left_extrapolates_the_trend() {
+        // 80 → 85 mm/s, 5 mm/s per step, band from 99 mm/s: 14/5 → three more steps.
+        assert_eq!(steps_left(0.085, Some(0.080), (0.099, 0.121), 1.0, 0.01), 3);
+        // Proportional guess: 0.5 mm gives 50 mm/s, 0.01 mm → 1 mm/s; 49 steps to 99.
+        assert_eq!(steps_left(0.050, None, (0.099, 0.121), 0.5, 0.01), 49);
+        assert_eq!(steps_left(0.100, None, (0.099, 0.121), 0.5, 0.01), 0);
+    }
 }
