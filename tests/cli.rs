@@ -1,7 +1,12 @@
 //! Command-line tests: they run the built `valve-designer` binary.
 
 // Test code: a failed unwrap is a failed test.
-#![allow(clippy::unwrap_used, clippy::expect_used, clippy::default_trait_access)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::default_trait_access,
+    clippy::format_push_string
+)]
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -508,6 +513,43 @@ fn exploration_commands() {
     let o = run(&["optimize-trapezoid"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("constraints met"), "{}", stdout(&o));
+}
+
+#[test]
+fn doe_from_real_test_results() {
+    let mut text =
+        String::from("run;slot.small_base_mm;restriction.diameter_mm;speed_bench_mm_s\n");
+    let mut k = 0;
+    for a in [0.6, 0.8, 1.0] {
+        for s in [1.1, 1.15, 1.2] {
+            k += 1;
+            // An exact quadratic in the coded factors: the surface must fit it (R² = 1).
+            let v = 80.0 + 30.0 * a + 20.0 * s - 5.0 * a * a;
+            text.push_str(&format!("{k};{};{};{}\n", a, s, v).replace('.', ","));
+        }
+    }
+    let (_dir, path) = temp_file("tests.csv", &text);
+    let o = run(&[
+        "doe",
+        "--results-csv",
+        path.to_str().unwrap(),
+        "--goal",
+        "speed_bench_mm_s=target:110,125,140",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.starts_with("9 runs (tests from"), "{out}");
+    assert!(out.contains("speed_bench_mm_s: R² = 1.00000"), "{out}");
+    assert!(
+        out.contains("optimum (overall desirability 1.0000)"),
+        "{out}"
+    );
+    // No response column: refused, naming what is missing.
+    let (_d2, bad) = temp_file("bad.csv", "run,slot.small_base_mm\n1,0.6\n2,0.8\n");
+    assert_input_error(
+        &run(&["doe", "--results-csv", bad.to_str().unwrap()]),
+        "a response",
+    );
 }
 
 #[test]

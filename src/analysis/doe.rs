@@ -566,6 +566,38 @@ pub fn overall(d: &[f64], importance: &[f64]) -> f64 {
         .exp()
 }
 
+/// Factors from imported test results: levels are the distinct values of each column
+/// (`slot.count` is discrete).
+#[must_use]
+pub fn factors_from_runs(keys: &[String], runs: &[Vec<f64>]) -> Vec<Factor> {
+    keys.iter()
+        .enumerate()
+        .map(|(i, key)| {
+            let mut levels: Vec<f64> = runs.iter().map(|r| r[i]).collect();
+            levels.sort_by(f64::total_cmp);
+            levels.dedup();
+            Factor {
+                key: key.clone(),
+                levels,
+                discrete: key == "slot.count",
+            }
+        })
+        .collect()
+}
+
+/// Surfaces of every response column over coded runs.
+#[must_use]
+pub fn fit_all(factors: &[Factor], runs: &[Vec<f64>], y: &[Vec<f64>]) -> Vec<Surface> {
+    let coded: Vec<Vec<f64>> = runs
+        .iter()
+        .map(|r| r.iter().zip(factors).map(|(v, f)| f.code(*v)).collect())
+        .collect();
+    let n = y.first().map_or(0, Vec::len);
+    (0..n)
+        .map(|k| fit_quadratic(factors, &coded, &y.iter().map(|r| r[k]).collect::<Vec<_>>()))
+        .collect()
+}
+
 /// Nelder–Mead minimisation of `f` from `x0` inside the box [lo, hi] (points are
 /// projected into it). Returns (argmin, min, evaluations).
 pub fn nelder_mead(
