@@ -11,7 +11,7 @@ use anyhow::{Context as _, anyhow};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use std::sync::atomic::AtomicBool;
-use valve_designer::analysis::{self, AnalysisOptions, ReferenceKind, SpeedReference};
+use valve_designer::analysis::{self, AnalysisOptions, Progress, ReferenceKind, SpeedReference};
 use valve_designer::design::{Design, presets};
 
 use valve_designer::analysis::asymptotic::{
@@ -168,7 +168,7 @@ enum Command {
         #[command(flatten)]
         design: DesignArgs,
         /// A factor and its levels, e.g. slot.small_base_mm=0.6,0.8,1.0 (repeat for more).
-        #[arg(long = "factor", value_name = "KEY=L1,L2,…", required = true)]
+        #[arg(long = "factor", value_name = "KEY=L1,L2,…")]
         factors: Vec<String>,
         /// Plan.
         #[arg(long, value_enum, default_value_t = PlanArg::Full)]
@@ -185,6 +185,10 @@ enum Command {
         /// range:L,U, optionally @IMPORTANCE (repeat). Without goals: no optimum.
         #[arg(long = "goal", value_name = "KEY=KIND:…")]
         goals: Vec<String>,
+        /// Results of real tests instead of virtual ones: a CSV whose design-key columns are
+        /// the factors and whose other columns are the responses (typed or exported).
+        #[arg(long, value_name = "FILE.csv")]
+        results_csv: Option<PathBuf>,
         /// Write the runs and responses as CSV.
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<PathBuf>,
@@ -214,9 +218,12 @@ enum Command {
         design: DesignArgs,
         #[command(flatten)]
         reference: ReferenceArgs,
-        /// Also keep the Bode diagram inside the shipped template.
+        /// Also keep the Bode diagram inside the template.
         #[arg(long)]
         with_bode: bool,
+        /// Bode template (TOML or CSV) for --with-bode; default: the shipped provisional one.
+        #[arg(long, value_name = "FILE")]
+        template: Option<PathBuf>,
         /// Write the optimised design here.
         #[arg(long, value_name = "FILE.toml")]
         out: Option<PathBuf>,
@@ -396,15 +403,18 @@ fn run(cli: Cli) -> Result<String, Failure> {
                 q_max_m3_s: q_max_l_min / 60_000.0,
                 ..predesign::Targets::default()
             };
+            let progress = Progress::default();
             let result = match a_mm {
-                Some(a) => predesign::trapezoid(&design, &targets, a, 2000),
+                Some(a) => predesign::trapezoid(&design, &targets, a, 2000, &progress),
                 None => predesign::rectangular(
                     &design,
                     &targets,
                     start_mm.unwrap_or(design.slot.small_base_mm),
                     300,
+                    &progress,
                 ),
-            };
+            }
+            .map_err(|e| internal(e.into()))?;
             let mut s = String::from(
                 "Pre-design iterations\n  width a [mm]  S_max [mm²]  σ [mm]  seized [L/min]  v_ext / v_ret [mm/s]\n",
             );
@@ -446,62 +456,89 @@ fn run(cli: Cli) -> Result<String, Failure> {
             plan,
             responses,
             goals,
+            results_csv,
             csv: csv_path,
         }) => {
             let design = load_design(&design).map_err(input)?;
             design.validate().map_err(|e| input(e.into()))?;
-            let factors = parse_factors(&factors, &design).map_err(input)?;
-            let responses: Vec<doe::Response> = responses
-                .iter()
-                .map(|r| {
-                    doe::Response::parse(r.trim())
-                        .ok_or_else(|| anyhow!("--responses: unknown response '{r}'"))
-                })
-                .collect::<anyhow::Result<_>>()
-                .map_err(input)?;
-            let goals = parse_goals(&goals, &responses).map_err(input)?;
             let plan = match plan {
                 PlanArg::Full => doe::Plan::FullFactorial,
                 PlanArg::Half => doe::Plan::HalfFraction,
                 PlanArg::Ccd => doe::Plan::CentralComposite,
             };
-            let runs = doe::runs(&factors, plan);
-            let y = doe::virtual_tests(
-                &design,
-                &factors,
-                &runs,
-                &responses,
-                &csv::default_reference(),
-                &AtomicBool::new(false),
-                &std::sync::atomic::AtomicUsize::new(0),
-            )
-            .map_err(|e| input(e.into()))?;
-            let table = csv::doe_to_csv(&factors, &responses, &runs, &y);
+            // Factors, runs and responses: imported test results, or a plan and virtual tests.
+            let (factors, keys, labels, runs, y, source) = if let Some(path) = &results_csv {
+                let text = read_file(path).map_err(input)?;
+                let known: Vec<String> = design
+                    .numeric_parameters()
+                    .into_iter()
+                    .map(|(k, _)| k)
+                    .collect();
+                let r = csv::read_doe_results(&text, |c| {
+                    known.iter().any(|k| k == c) || c == "fluid.temperature_c"
+                })
+                .with_context(|| format!("invalid test results {}", path.display()))
+                .map_err(input)?;
+                let factors = doe::factors_from_runs(&r.factor_keys, &r.runs);
+                let labels = r.response_keys.clone();
+                (
+                    factors,
+                    r.response_keys,
+                    labels,
+                    r.runs,
+                    r.y,
+                    format!("tests from {}", path.display()),
+                )
+            } else {
+                if factors.is_empty() {
+                    return Err(input(anyhow!(
+                        "give --factor KEY=L1,L2,… (or --results-csv FILE)"
+                    )));
+                }
+                let factors = parse_factors(&factors, &design).map_err(input)?;
+                let responses: Vec<doe::Response> = responses
+                    .iter()
+                    .map(|r| {
+                        doe::Response::parse(r.trim())
+                            .ok_or_else(|| anyhow!("--responses: unknown response '{r}'"))
+                    })
+                    .collect::<anyhow::Result<_>>()
+                    .map_err(input)?;
+                let runs = doe::runs(&factors, plan);
+                let y = doe::virtual_tests(
+                    &design,
+                    &factors,
+                    &runs,
+                    &responses,
+                    &csv::default_reference(),
+                    &AtomicBool::new(false),
+                    &std::sync::atomic::AtomicUsize::new(0),
+                )
+                .map_err(|e| input(e.into()))?;
+                let keys = responses.iter().map(|r| r.key().to_string()).collect();
+                let labels = responses.iter().map(|r| r.label().to_string()).collect();
+                (
+                    factors,
+                    keys,
+                    labels,
+                    runs,
+                    y,
+                    format!("virtual tests, {plan:?}"),
+                )
+            };
+            let goals = parse_goals(&goals, &keys).map_err(input)?;
+            let table = csv::doe_to_csv(&factors, &keys, &runs, &y);
             if let Some(path) = &csv_path {
                 valve_designer::export::write_atomic(path, table.as_bytes())
                     .map_err(|e| internal(e.into()))?;
             }
-            let coded: Vec<Vec<f64>> = runs
-                .iter()
-                .map(|r| r.iter().zip(&factors).map(|(v, f)| f.code(*v)).collect())
-                .collect();
-            let surfaces: Vec<doe::Surface> = (0..responses.len())
-                .map(|k| {
-                    doe::fit_quadratic(
-                        &factors,
-                        &coded,
-                        &y.iter().map(|r| r[k]).collect::<Vec<_>>(),
-                    )
-                })
-                .collect();
-            let mut s = format!("{} runs ({:?})\n\n{table}\n", runs.len(), plan);
-            for (r, surf) in responses.iter().zip(&surfaces) {
+            let surfaces = doe::fit_all(&factors, &runs, &y);
+            let mut s = format!("{} runs ({source})\n\n{table}\n", runs.len());
+            for (label, surf) in labels.iter().zip(&surfaces) {
                 let _ = writeln!(
                     s,
-                    "{}: R² = {:.5}, adjusted {:.5}",
-                    r.label(),
-                    surf.r2,
-                    surf.adjusted_r2
+                    "{label}: R² = {:.5}, adjusted {:.5}",
+                    surf.r2, surf.adjusted_r2
                 );
                 for row in &surf.anova {
                     let _ = writeln!(
@@ -516,21 +553,15 @@ fn run(cli: Cli) -> Result<String, Failure> {
                     );
                 }
             }
-            if goals.len() == responses.len() {
+            if !goals.is_empty() {
                 let o = doe::optimize(&factors, &surfaces, &goals);
                 let _ = writeln!(s, "\noptimum (overall desirability {:.4}):", o.overall);
                 for (f, v) in factors.iter().zip(&o.values) {
                     let _ = writeln!(s, "  {} = {v:.4}", f.key);
                 }
-                for ((r, p), d) in responses.iter().zip(&o.predicted).zip(&o.desirability) {
-                    let _ = writeln!(s, "  {}: predicted {p:.4}, desirability {d:.3}", r.label());
+                for ((label, p), d) in labels.iter().zip(&o.predicted).zip(&o.desirability) {
+                    let _ = writeln!(s, "  {label}: predicted {p:.4}, desirability {d:.3}");
                 }
-            } else if !goals.is_empty() {
-                return Err(input(anyhow!(
-                    "--goal: give one goal per response ({} responses, {} goals)",
-                    responses.len(),
-                    goals.len()
-                )));
             }
             Ok(s)
         }
@@ -580,21 +611,27 @@ fn run(cli: Cli) -> Result<String, Failure> {
             design,
             reference,
             with_bode,
+            template,
             out,
         }) => {
             let design = load_design(&design).map_err(input)?;
             design.validate().map_err(|e| input(e.into()))?;
             let reference =
                 load_reference(&reference, &AnalysisOptions::default()).map_err(input)?;
-            let template = with_bode.then(Template::provisional_default);
+            let template = if with_bode {
+                Some(load_template(template.as_deref()).map_err(input)?)
+            } else {
+                None
+            };
             let o = predesign::optimize_trapezoid(
                 &design,
                 &reference,
                 (0.090, 0.130),
                 template.as_ref(),
                 300,
+                &Progress::default(),
             )
-            .ok_or_else(|| internal(anyhow!("the optimiser could not evaluate the design")))?;
+            .map_err(|e| internal(e.into()))?;
             let mut s = format!(
                 "trapezoid optimum: a = {:.4} mm, S_max = {:.4} mm² (b = {:.4} mm)\n  worst |Δv| {:.2} mm/s, no-load speeds {:.1} / {:.1} mm/s{}\n  constraints {} ({} evaluations)\n",
                 o.a_mm,
@@ -609,6 +646,9 @@ fn run(cli: Cli) -> Result<String, Failure> {
                 if o.feasible { "met" } else { "NOT met" },
                 o.evaluations
             );
+            if let Some(name) = &o.template {
+                let _ = writeln!(s, "  Bode template: {name}");
+            }
             if let Some(path) = &out {
                 valve_designer::export::write_atomic(path, o.design.to_toml_string().as_bytes())
                     .map_err(|e| internal(e.into()))?;
@@ -644,7 +684,7 @@ fn run(cli: Cli) -> Result<String, Failure> {
                 &data,
                 &params,
                 &LmOptions::default(),
-                &AtomicBool::new(false),
+                &Progress::default(),
             )
             .map_err(|e| input(e.into()))?;
             if let Some(path) = &out {
@@ -1181,10 +1221,7 @@ fn parse_factors(specs: &[String], design: &Design) -> anyhow::Result<Vec<doe::F
         .collect()
 }
 
-fn parse_goals(
-    specs: &[String],
-    responses: &[doe::Response],
-) -> anyhow::Result<Vec<doe::Desirability>> {
+fn parse_goals(specs: &[String], responses: &[String]) -> anyhow::Result<Vec<doe::Desirability>> {
     let mut goals = vec![None; responses.len()];
     for spec in specs {
         let (key, rest) = spec
@@ -1192,7 +1229,7 @@ fn parse_goals(
             .ok_or_else(|| anyhow!("--goal {spec}: expected KEY=KIND:…"))?;
         let k = responses
             .iter()
-            .position(|r| r.key() == key.trim())
+            .position(|r| r == key.trim())
             .ok_or_else(|| anyhow!("--goal {key}: not one of the chosen responses"))?;
         let (body, importance) = match rest.split_once('@') {
             Some((b, w)) => (

@@ -210,7 +210,7 @@ fn exported_toml_rebuilds_the_design() {
 
 #[test]
 fn a_session_has_one_entry_per_edit() {
-    let mut session = SessionRecorder::start(false).unwrap();
+    let mut session = SessionRecorder::start(None).unwrap();
     let reference = default_reference();
     let mut design = presets::default_design();
     let edits: [fn(&mut Design); 4] = [
@@ -358,7 +358,7 @@ fn exported_file_passes_the_real_rerun_cli() {
         );
     }
     // A session file too.
-    let mut session = SessionRecorder::start(false).unwrap();
+    let mut session = SessionRecorder::start(None).unwrap();
     let (design, a, _) = fixture();
     session.record(&design, &a, None).unwrap();
     let srrd = dir.path().join("session.rrd");

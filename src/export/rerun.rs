@@ -45,6 +45,38 @@ pub enum RecordingError {
     /// Writing the file failed (nothing half-written stays behind).
     #[error("{0}")]
     Io(#[from] std::io::Error),
+    /// A viewer address that is not `rerun+http://HOST:PORT/proxy`.
+    #[error("viewer address {url}: {reason} (expected rerun+http://HOST:PORT/proxy)")]
+    Address {
+        /// The address given.
+        url: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+}
+
+/// True when something accepts TCP connections at the viewer address (100 ms probe).
+///
+/// # Errors
+/// [`RecordingError::Address`] when `url` is not a proxy address.
+pub fn viewer_listens(url: &str) -> Result<bool, RecordingError> {
+    use rerun::external::re_uri::RedapUri;
+    use std::net::ToSocketAddrs as _;
+    let bad = |reason: String| RecordingError::Address {
+        url: url.to_string(),
+        reason,
+    };
+    let uri: RedapUri = url.parse().map_err(|e| bad(format!("{e}")))?;
+    let RedapUri::Proxy(proxy) = uri else {
+        return Err(bad("not a proxy address".into()));
+    };
+    let host = proxy.origin.format_host();
+    let addrs = (host.as_str(), proxy.origin.port)
+        .to_socket_addrs()
+        .map_err(|e| bad(e.to_string()))?;
+    Ok(addrs.into_iter().any(|a| {
+        std::net::TcpStream::connect_timeout(&a, std::time::Duration::from_millis(100)).is_ok()
+    }))
 }
 
 /// A pinned design as exported.
@@ -706,39 +738,38 @@ pub struct SessionRecorder {
     storage: rerun::sink::MemorySinkStorage,
     edits: i64,
     last: Option<Design>,
-    /// A viewer was reachable when recording started.
-    pub streaming: bool,
+    /// The viewer address streamed to, when one was reachable at the start.
+    pub streaming: Option<String>,
 }
 
-/// Port of a local Rerun viewer's gRPC server.
-pub const VIEWER_PORT: u16 = 9876;
+/// The gRPC address of a Rerun viewer running on this machine (its default port).
+pub const DEFAULT_VIEWER_URL: &str = "rerun+http://127.0.0.1:9876/proxy";
 
 impl SessionRecorder {
-    /// Starts a session; `stream` tries a viewer on 127.0.0.1:9876 (a 100 ms probe, so the
-    /// window never waits on an absent viewer).
+    /// Starts a session; with `viewer_url` (a `rerun+http://HOST:PORT/proxy` address) it
+    /// also streams to the viewer listening there. A 100 ms probe decides, so the window
+    /// never waits on an absent viewer; recording goes on in memory either way.
     ///
     /// # Errors
-    /// [`RecordingError::Rerun`].
-    pub fn start(stream: bool) -> Result<Self, RecordingError> {
+    /// [`RecordingError::Rerun`]; [`RecordingError::Address`] for an address that is not
+    /// a viewer's proxy address.
+    pub fn start(viewer_url: Option<&str>) -> Result<Self, RecordingError> {
         let blueprint = || session_blueprint();
         let (rec, storage) = rerun::RecordingStreamBuilder::new(APP_ID)
             .recording_name("design session")
             .with_blueprint(blueprint())
             .memory()?;
         let mut streams = vec![rec];
-        let mut streaming = false;
-        if stream {
-            let addr = std::net::SocketAddr::from(([127, 0, 0, 1], VIEWER_PORT));
-            if std::net::TcpStream::connect_timeout(&addr, std::time::Duration::from_millis(100))
-                .is_ok()
-                && let Ok(live) = rerun::RecordingStreamBuilder::new(APP_ID)
-                    .recording_name("design session (live)")
-                    .with_blueprint(blueprint())
-                    .connect_grpc()
-            {
-                streams.push(live);
-                streaming = true;
-            }
+        let mut streaming = None;
+        if let Some(url) = viewer_url
+            && viewer_listens(url)?
+        {
+            let live = rerun::RecordingStreamBuilder::new(APP_ID)
+                .recording_name("design session (live)")
+                .with_blueprint(blueprint())
+                .connect_grpc_opts(url)?;
+            streams.push(live);
+            streaming = Some(url.to_string());
         }
         Ok(Self {
             streams,

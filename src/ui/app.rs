@@ -15,6 +15,7 @@ use super::closed_loop::{
 };
 use super::compute::{Job, Recompute};
 use super::design_panel::{DesignPanel, PanelInputs};
+use super::dialogs::{Backend, FileDialogs, Purpose};
 use super::explore::{ExploreAction, ExploreState};
 use super::history::History;
 use super::plots::{self, Pin, PlotInputs, ZoomRequest};
@@ -23,9 +24,12 @@ use super::sweep::SweepState;
 use super::test_bench::{BenchAction, BenchState};
 use super::widgets::{ERROR, WARNING, color, number};
 use crate::analysis::sweep::SweepSpec;
+use crate::analysis::templates::Template;
 use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
 use crate::design::{Design, ValidationErrors, presets};
-use crate::export::rerun::{self as rerun_export, DesignExport, PinExport, SessionRecorder};
+use crate::export::rerun::{
+    self as rerun_export, DEFAULT_VIEWER_URL, DesignExport, PinExport, SessionRecorder,
+};
 use crate::export::{csv, write_atomic};
 use crate::palette;
 
@@ -34,6 +38,11 @@ const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S)
 const UNDO: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
 const REDO: KeyboardShortcut =
     KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z);
+const SAVE_AS: KeyboardShortcut =
+    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::S);
+const RECORD: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::R);
+const EXPORT_RRD: KeyboardShortcut =
+    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::E);
 const MAX_RECENT: usize = 8;
 
 /// Where the mixability reference comes from.
@@ -50,6 +59,25 @@ pub enum ReferenceChoice {
     MeasuredCsv(PathBuf),
 }
 
+/// Session-recording settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RecordingSettings {
+    /// Stream the session live to a Rerun viewer when one listens.
+    pub stream: bool,
+    /// The viewer's gRPC address.
+    pub viewer_url: String,
+}
+
+impl Default for RecordingSettings {
+    fn default() -> Self {
+        Self {
+            stream: true,
+            viewer_url: DEFAULT_VIEWER_URL.to_string(),
+        }
+    }
+}
+
 /// Settings kept between sessions (eframe persistence).
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(default)]
@@ -60,6 +88,15 @@ pub struct Settings {
     pub path: Option<PathBuf>,
     /// Whether it had unsaved edits.
     pub unsaved: bool,
+    /// The last saved (or loaded) state of the design, as TOML: what Discard goes back
+    /// to when the design has no file (or its file cannot be read any more).
+    pub saved_toml: Option<String>,
+    /// The folder of the last file chosen in a dialog.
+    pub last_folder: Option<PathBuf>,
+    /// Which file dialog to use.
+    pub file_dialogs: Backend,
+    /// Session recording.
+    pub recording: RecordingSettings,
     /// Recently opened or saved design files, newest first.
     pub recent: Vec<PathBuf>,
     /// The mixability reference.
@@ -153,12 +190,16 @@ pub enum Command {
     CancelSweep,
     /// Pick a Bode template file through a dialog.
     PickTemplate,
+    /// Use the shipped provisional template.
+    ShippedTemplate,
     /// Export the current design as a Rerun recording through a dialog.
     ExportRrd,
     /// Start or stop recording the session.
     ToggleRecording,
     /// Save the session recording through a dialog.
     SaveSession,
+    /// Use this kind of file dialog.
+    SetFileDialogs(Backend),
     /// A test-bench tab action.
     Bench(BenchAction),
     /// An exploration tab action.
@@ -229,6 +270,9 @@ pub struct DesignerApp {
     pub spec_items: Vec<crate::analysis::SpecItem>,
     /// The session recording, while on.
     pub recorder: Option<SessionRecorder>,
+    /// Where a session recording is saved on exit (None: eframe's storage folder,
+    /// `sessions/`).
+    pub session_dir: Option<PathBuf>,
     /// The test-bench tab.
     pub bench: BenchState,
     /// The exploration tab.
@@ -238,6 +282,16 @@ pub struct DesignerApp {
     zoomed: bool,
     /// Status bar message.
     pub status: Option<Status>,
+    /// The file dialogs (system picker or in-window).
+    pub dialogs: FileDialogs,
+    /// The Bode template in force (loaded when chosen, not per frame).
+    template: Template,
+    /// What waits for a save through the dialog (the answer "Save" to the unsaved-changes
+    /// question): it runs once the design is saved, and is dropped if the dialog is
+    /// cancelled.
+    after_save: Option<Pending>,
+    /// Commands for the next frame.
+    queued: Vec<Command>,
     /// An error to show until dismissed (e.g. a file that failed to open).
     pub error_banner: Option<String>,
     pending: Option<Pending>,
@@ -281,10 +335,18 @@ impl DesignerApp {
             .and_then(|t| Design::from_toml_str(t).ok());
         let design = restored.clone().unwrap_or_default();
         let saved = if settings.unsaved {
-            None
+            settings
+                .saved_toml
+                .as_deref()
+                .and_then(|t| Design::from_toml_str(t).ok())
         } else {
             Some(design.clone())
         };
+        let mut dialogs = FileDialogs::default();
+        if Backend::from_env().is_none() {
+            dialogs.backend = settings.file_dialogs;
+        }
+        dialogs.last_folder.clone_from(&settings.last_folder);
         let mut app = Self {
             history: History::new(design.clone()),
             design,
@@ -305,12 +367,17 @@ impl DesignerApp {
             closed_loop: ClosedLoopState::default(),
             spec_items: Vec::new(),
             recorder: None,
+            session_dir: None,
             bench: BenchState::default(),
             explore: ExploreState::default(),
             cursor_pct: 20.0,
             zoom: None,
             zoomed: false,
             status: None,
+            dialogs,
+            template: Template::provisional_default(),
+            after_save: None,
+            queued: Vec::new(),
             error_banner: None,
             pending: None,
             allow_close: false,
@@ -326,13 +393,33 @@ impl DesignerApp {
             app.reference_error = Some(e);
             app.settings.reference = ReferenceChoice::Shipped;
         }
+        match load_template(&app.settings.closed_loop.template) {
+            Ok(t) => app.template = t,
+            Err(e) => {
+                app.settings.closed_loop.template = TemplateChoice::Shipped;
+                app.fail(format!("{e}; using the shipped provisional template"));
+            }
+        }
         app
+    }
+
+    /// The Bode template in force.
+    #[must_use]
+    pub fn template(&self) -> &Template {
+        &self.template
     }
 
     /// The mixability reference in use.
     #[must_use]
     pub fn reference(&self) -> &SpeedReference {
         &self.reference
+    }
+
+    /// True once the window was asked to close and nothing holds it (no unsaved edits, or
+    /// the user answered the question).
+    #[must_use]
+    pub fn closing(&self) -> bool {
+        self.allow_close
     }
 
     /// True when the design differs from the file (or was never saved).
@@ -375,45 +462,25 @@ impl DesignerApp {
     }
 
     fn apply_now(&mut self, ui: &Ui, command: Command) {
+        let stem = file_stem(&self.design.name);
         match command {
             Command::New => self.replace_design(Design::default(), None, "new design"),
-            Command::OpenDialog => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .set_title("Open design")
-                    .add_filter("Design (TOML)", &["toml"])
-                    .pick_file()
-                {
-                    self.open_path(&path);
-                }
-            }
+            Command::OpenDialog => self.ask_file(Purpose::OpenDesign, None),
             Command::OpenPath(path) => self.open_path(&path),
             Command::LoadPreset(name) => match presets::load(&name) {
                 Ok(d) => self.replace_design(d, None, &format!("preset {name}")),
                 Err(e) => self.fail(e.to_string()),
             },
             Command::Save => match self.path.clone() {
-                Some(path) => self.save_to(&path),
+                Some(path) => {
+                    self.save_to(&path);
+                    self.after_saved();
+                }
                 None => self.apply_now(ui, Command::SaveAs),
             },
-            Command::SaveAs => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .set_title("Save design")
-                    .add_filter("Design (TOML)", &["toml"])
-                    .set_file_name(format!("{}.toml", file_stem(&self.design.name)))
-                    .save_file()
-                {
-                    self.save_to(&with_extension(path, "toml"));
-                }
-            }
+            Command::SaveAs => self.ask_file(Purpose::SaveDesign, Some(format!("{stem}.toml"))),
             Command::ExportCsv => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .set_title("Export curves")
-                    .add_filter("CSV", &["csv"])
-                    .set_file_name(format!("{}-curves.csv", file_stem(&self.design.name)))
-                    .save_file()
-                {
-                    self.export_csv(&with_extension(path, "csv"));
-                }
+                self.ask_file(Purpose::ExportCurves, Some(format!("{stem}-curves.csv")));
             }
             Command::Undo => {
                 if let Some(d) = self.history.undo(&self.design) {
@@ -432,61 +499,41 @@ impl DesignerApp {
                     self.fail(e);
                 }
             }
-            Command::PickReferenceDesign => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("Design (TOML)", &["toml"])
-                    .pick_file()
-                {
-                    self.apply_now(ui, Command::SetReference(ReferenceChoice::DesignFile(path)));
-                }
-            }
-            Command::PickReferenceCsv => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("CSV", &["csv"])
-                    .pick_file()
-                {
-                    self.apply_now(
-                        ui,
-                        Command::SetReference(ReferenceChoice::MeasuredCsv(path)),
-                    );
-                }
-            }
+            Command::PickReferenceDesign => self.ask_file(Purpose::ReferenceDesign, None),
+            Command::PickReferenceCsv => self.ask_file(Purpose::ReferenceCsv, None),
             Command::Pin => self.pin(),
             Command::StartSweep => self.start_sweep(),
             Command::CancelSweep => self.sweep.cancel("cancelled"),
-            Command::ExportRrd => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .set_title("Export design recording")
-                    .add_filter("Rerun recording", &["rrd"])
-                    .set_file_name(format!("{}.rrd", file_stem(&self.design.name)))
-                    .save_file()
-                {
-                    self.export_rrd(&with_extension(path, "rrd"));
-                }
-            }
+            Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
             Command::ToggleRecording => {
                 if self.recorder.is_some() {
                     self.stop_recording();
                 } else {
-                    self.start_recording(true);
+                    let url = self.settings.recording.viewer_url.clone();
+                    let stream = self.settings.recording.stream.then_some(url.as_str());
+                    self.start_recording(stream);
                 }
             }
             Command::SaveSession => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .set_title("Save session recording")
-                    .add_filter("Rerun recording", &["rrd"])
-                    .set_file_name("session.rrd")
-                    .save_file()
-                {
-                    self.save_session(&with_extension(path, "rrd"));
+                if self.recorder.is_some() {
+                    self.ask_file(Purpose::SaveSession, Some("session.rrd".into()));
+                } else {
+                    self.fail(
+                        "no session is being recorded: Recording → Record session starts one",
+                    );
                 }
+            }
+            Command::SetFileDialogs(backend) => {
+                self.dialogs.backend = backend;
+                self.settings.file_dialogs = backend;
             }
             Command::Explore(ExploreAction::Run) => {
                 if self.errors.is_some() {
                     self.fail("fix the invalid values before running a tool");
                 } else {
                     let wake = self.wake.clone();
-                    self.explore.start(&self.design, &self.reference, wake);
+                    self.explore
+                        .start(&self.design, &self.reference, &self.template, wake);
                 }
             }
             Command::Explore(ExploreAction::Cancel) => self.explore.cancel(),
@@ -494,40 +541,128 @@ impl DesignerApp {
                 self.apply_design(*d, "applied the exploration result (Ctrl+Z undoes)");
             }
             Command::Explore(ExploreAction::ExportCsv) => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("CSV", &["csv"])
-                    .set_file_name("results.csv")
-                    .save_file()
-                {
-                    self.export_explore_csv(&with_extension(path, "csv"));
-                }
+                self.ask_file(Purpose::ExploreCsv, Some("results.csv".into()));
             }
-            Command::Bench(BenchAction::Load) => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .set_title("Measured test-bench curves")
-                    .add_filter("CSV", &["csv"])
-                    .pick_file()
-                {
-                    self.load_measured_path(&path);
-                }
+            Command::Explore(ExploreAction::ImportDoeResults) => {
+                self.ask_file(Purpose::DoeResults, None);
             }
+            Command::Bench(BenchAction::Load) => self.ask_file(Purpose::MeasuredCsv, None),
             Command::Bench(BenchAction::RunFit) => {
                 let wake = self.wake.clone();
                 self.bench.start_fit(&self.design, wake);
             }
+            Command::Bench(BenchAction::CancelFit) => self.bench.cancel_fit(),
             Command::Bench(BenchAction::ApplyFit) => self.apply_fit(),
             Command::Bench(BenchAction::Calibrate) => self.bench.calibrate(),
-            Command::Bench(BenchAction::AddStep) => self.bench.add_step(true),
-            Command::PickTemplate => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .set_title("Bode template")
-                    .add_filter("Template (TOML or CSV)", &["toml", "csv"])
-                    .pick_file()
-                {
-                    self.set_template(TemplateChoice::File(path));
+            Command::Bench(BenchAction::AddStep) => self.bench.add_step(),
+            Command::PickTemplate => self.ask_file(Purpose::Template, None),
+            Command::ShippedTemplate => self.set_template(TemplateChoice::Shipped),
+            Command::Quit => {
+                if self.unsaved() && !self.allow_close {
+                    self.pending = Some(Pending::Close);
+                } else {
+                    self.allow_close = true;
+                    ui.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
             }
-            Command::Quit => ui.send_viewport_cmd(egui::ViewportCommand::Close),
+        }
+    }
+
+    /// Opens a file dialog; the system picker answers at once, the in-window dialog on a
+    /// later frame (through [`Self::file_chosen`] either way).
+    fn ask_file(&mut self, purpose: Purpose, file_name: Option<String>) {
+        if !self.dialogs.uses_system() && self.dialogs.backend == Backend::Automatic {
+            self.info(
+                "no system file picker here (it needs an xdg desktop portal or zenity): \
+                 using the in-window dialog",
+            );
+        }
+        if let Some((purpose, path)) = self.dialogs.request(purpose, file_name) {
+            self.file_chosen(purpose, &path);
+        }
+        if !self.dialogs.is_open() {
+            // The system picker has answered: whatever waited for a save and was not
+            // run by it is dropped.
+            self.after_save = None;
+        }
+    }
+
+    /// Does what the chosen file was asked for.
+    pub fn file_chosen(&mut self, purpose: Purpose, path: &Path) {
+        self.settings
+            .last_folder
+            .clone_from(&self.dialogs.last_folder);
+        match purpose {
+            Purpose::OpenDesign => self.open_path(path),
+            Purpose::SaveDesign => {
+                self.save_to(path);
+                self.after_saved();
+            }
+            Purpose::ExportCurves => self.export_csv(path),
+            Purpose::ReferenceDesign => {
+                if let Err(e) = self.set_reference(&ReferenceChoice::DesignFile(path.into())) {
+                    self.fail(e);
+                }
+            }
+            Purpose::ReferenceCsv => {
+                if let Err(e) = self.set_reference(&ReferenceChoice::MeasuredCsv(path.into())) {
+                    self.fail(e);
+                }
+            }
+            Purpose::Template => self.set_template(TemplateChoice::File(path.into())),
+            Purpose::ExportRrd => self.export_rrd(path),
+            Purpose::SaveSession => self.save_session(path),
+            Purpose::MeasuredCsv => self.load_measured_path(path),
+            Purpose::ExploreCsv => self.export_explore_csv(path),
+            Purpose::DoeResults => self.import_doe_results(path),
+        }
+    }
+
+    /// After a save asked for by the unsaved-changes question: queues what waited for
+    /// it, if the design is now saved (a failed save keeps it unsaved and drops it).
+    fn after_saved(&mut self) {
+        let Some(pending) = self.after_save.take() else {
+            return;
+        };
+        if self.unsaved() {
+            return;
+        }
+        match pending {
+            Pending::Command(c) => self.queued.push(c),
+            Pending::Close => {
+                self.allow_close = true;
+                self.queued.push(Command::Quit);
+            }
+        }
+    }
+
+    /// Reads real test results (CSV) into the DOE; on failure says why (with the line)
+    /// and keeps the previous result.
+    pub fn import_doe_results(&mut self, path: &Path) {
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let known: Vec<String> = self
+            .design
+            .numeric_parameters()
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect();
+        let loaded = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))
+            .and_then(|t| {
+                csv::read_doe_results(&t, |c| {
+                    known.iter().any(|k| k == c) || c == "fluid.temperature_c"
+                })
+                .map_err(|e| format!("invalid test results {}: {e}", path.display()))
+            });
+        match loaded {
+            Ok(r) => {
+                self.explore.import_doe_results(r, &name);
+                self.info(format!("imported test results {name}"));
+            }
+            Err(e) => self.fail(e),
         }
     }
 
@@ -675,7 +810,7 @@ impl DesignerApp {
             self.fail("no valid result to export");
             return;
         };
-        let template = load_template(&self.settings.closed_loop.template).ok();
+        let template = &self.template;
         let cl = self
             .closed_loop
             .last
@@ -697,7 +832,7 @@ impl DesignerApp {
             analysis: &r.analysis,
             spec: &self.spec_items,
             reference: &self.reference,
-            closed_loop: cl.zip(template.as_ref()),
+            closed_loop: cl.map(|c| (c, template)),
             pins: &pins,
         };
         match rerun_export::export_design(&export, path) {
@@ -706,14 +841,15 @@ impl DesignerApp {
         }
     }
 
-    /// Starts recording the session (`stream`: also to a viewer running on this machine).
-    pub fn start_recording(&mut self, stream: bool) {
-        match SessionRecorder::start(stream) {
+    /// Starts recording the session (`viewer_url`: also streamed live to the Rerun viewer
+    /// listening there, when one is).
+    pub fn start_recording(&mut self, viewer_url: Option<&str>) {
+        match SessionRecorder::start(viewer_url) {
             Ok(rec) => {
-                let live = if rec.streaming {
-                    ", streaming to the Rerun viewer"
-                } else {
-                    ""
+                let live = match (&rec.streaming, viewer_url) {
+                    (Some(url), _) => format!(", streaming live to the Rerun viewer at {url}"),
+                    (None, Some(url)) => format!(" (no Rerun viewer at {url}: in memory only)"),
+                    (None, None) => String::new(),
                 };
                 self.info(format!("recording the session{live}"));
                 self.recorder = Some(rec);
@@ -746,15 +882,17 @@ impl DesignerApp {
         }
     }
 
-    /// Saves the session into eframe's storage folder (`sessions/session-<unix time>.rrd`).
+    /// Saves the session into the session folder (`session-<unix time>.rrd`).
     fn autosave_session(&mut self) -> Option<PathBuf> {
         let rec = self.recorder.as_ref()?;
         if rec.edits() == 0 {
             return None;
         }
-        let dir = eframe::storage_dir("valve-designer")
-            .unwrap_or_else(std::env::temp_dir)
-            .join("sessions");
+        let dir = self.session_dir.clone().unwrap_or_else(|| {
+            eframe::storage_dir("valve-designer")
+                .unwrap_or_else(std::env::temp_dir)
+                .join("sessions")
+        });
         let secs = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_secs());
@@ -845,7 +983,11 @@ impl DesignerApp {
     /// Uses a template for the Bode check; on failure the previous one stays.
     pub fn set_template(&mut self, choice: TemplateChoice) {
         match load_template(&choice) {
-            Ok(_) => self.settings.closed_loop.template = choice,
+            Ok(t) => {
+                self.info(format!("Bode template: {}", t.name));
+                self.template = t;
+                self.settings.closed_loop.template = choice;
+            }
             Err(e) => self.fail(e),
         }
     }
@@ -900,6 +1042,7 @@ impl DesignerApp {
             color: palette::PINS[k % palette::PINS.len()],
             design: results.design.clone(),
             curves: results.analysis.curves.clone(),
+            load_speed: results.analysis.load_speed.clone(),
             bode,
         });
         self.info("pinned the current design");
@@ -983,8 +1126,18 @@ impl DesignerApp {
             if i.consume_shortcut(&UNDO) {
                 commands.push(Command::Undo);
             }
+            // Save as first: Ctrl+Shift+S also matches Ctrl+S when shift is ignored.
+            if i.consume_shortcut(&SAVE_AS) {
+                commands.push(Command::SaveAs);
+            }
             if i.consume_shortcut(&SAVE) {
                 commands.push(Command::Save);
+            }
+            if i.consume_shortcut(&RECORD) {
+                commands.push(Command::ToggleRecording);
+            }
+            if i.consume_shortcut(&EXPORT_RRD) {
+                commands.push(Command::ExportRrd);
             }
             if i.consume_shortcut(&OPEN) {
                 commands.push(Command::OpenDialog);
@@ -1028,12 +1181,27 @@ impl DesignerApp {
                 {
                     commands.push(Command::Save);
                 }
-                if ui.button("Save as…").clicked() {
+                if ui
+                    .add(
+                        egui::Button::new("Save as…")
+                            .shortcut_text(ui.ctx().format_shortcut(&SAVE_AS)),
+                    )
+                    .clicked()
+                {
                     commands.push(Command::SaveAs);
                 }
                 if ui.button("Export curves as CSV…").clicked() {
                     commands.push(Command::ExportCsv);
                 }
+                ui.separator();
+                ui.menu_button("File dialogs", |ui| {
+                    for (backend, label) in Backend::ALL {
+                        if ui.radio(self.dialogs.backend == backend, label).clicked() {
+                            commands.push(Command::SetFileDialogs(backend));
+                        }
+                    }
+                    ui.weak("the system picker needs an xdg desktop portal or zenity");
+                });
                 ui.separator();
                 if ui.button("Quit").clicked() {
                     commands.push(Command::Quit);
@@ -1059,6 +1227,7 @@ impl DesignerApp {
                     commands.push(Command::Redo);
                 }
             });
+            self.recording_menu_ui(ui, commands);
             ui.menu_button("Reference", |ui| {
                 if ui
                     .button("Existing servo (shipped, model stand-in)")
@@ -1109,6 +1278,53 @@ impl DesignerApp {
         });
     }
 
+    fn recording_menu_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        ui.menu_button("Recording", |ui| {
+            if ui
+                .add(
+                    egui::Button::new("Export design to Rerun (.rrd)…")
+                        .shortcut_text(ui.ctx().format_shortcut(&EXPORT_RRD)),
+                )
+                .on_hover_text("parameters, curves, reference band, Bode vs template, spec sheet, pins and the design TOML")
+                .clicked()
+            {
+                commands.push(Command::ExportRrd);
+            }
+            ui.separator();
+            let record = if self.recorder.is_some() {
+                "Stop recording"
+            } else {
+                "Record session"
+            };
+            if ui
+                .add(egui::Button::new(record).shortcut_text(ui.ctx().format_shortcut(&RECORD)))
+                .on_hover_text("every design change as one step of the edit timeline; saved on exit")
+                .clicked()
+            {
+                commands.push(Command::ToggleRecording);
+            }
+            if ui
+                .add_enabled(
+                    self.recorder.is_some(),
+                    egui::Button::new("Save session recording…"),
+                )
+                .clicked()
+            {
+                commands.push(Command::SaveSession);
+            }
+            ui.separator();
+            let rec = &mut self.settings.recording;
+            ui.add_enabled_ui(self.recorder.is_none(), |ui| {
+                ui.checkbox(&mut rec.stream, "Stream live to a running Rerun viewer");
+                ui.horizontal(|ui| {
+                    let l = ui.label("viewer address");
+                    ui.add(egui::TextEdit::singleline(&mut rec.viewer_url).desired_width(260.0))
+                        .labelled_by(l.id);
+                });
+            });
+        });
+    }
+
     fn status_ui(&self, ui: &mut Ui) {
         ui.horizontal(|ui| {
             let file = self.path.as_ref().map_or_else(
@@ -1129,7 +1345,11 @@ impl DesignerApp {
                     RichText::new(format!(
                         "REC {} edits{}",
                         rec.edits(),
-                        if rec.streaming { " · live" } else { "" }
+                        if rec.streaming.is_some() {
+                            " · live"
+                        } else {
+                            ""
+                        }
                     ))
                     .color(ERROR),
                 );
@@ -1218,12 +1438,15 @@ impl DesignerApp {
                 for (k, pin) in self.pins.iter_mut().enumerate() {
                     ui.horizontal(|ui| {
                         ui.colored_label(color(pin.color), "——");
-                        ui.checkbox(&mut pin.visible, "").on_hover_text("show");
+                        ui.checkbox(&mut pin.visible, "show")
+                            .on_hover_text("draw this pin on the plots");
+                        let l = ui.weak("pin name");
                         ui.add(
                             egui::TextEdit::singleline(&mut pin.name)
-                                .desired_width(150.0)
+                                .desired_width(130.0)
                                 .hint_text("pin name"),
-                        );
+                        )
+                        .labelled_by(l.id);
                         if ui
                             .small_button("x")
                             .on_hover_text("remove this pin")
@@ -1310,8 +1533,14 @@ impl DesignerApp {
                 Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
                 Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
                 Tab::Bode => {
-                    if bode_view::bode_controls_ui(ui, &mut self.settings.closed_loop) {
-                        sweep_commands.push(Command::PickTemplate);
+                    match bode_view::bode_controls_ui(ui, &mut self.settings.closed_loop) {
+                        Some(bode_view::TemplateAction::Pick) => {
+                            sweep_commands.push(Command::PickTemplate);
+                        }
+                        Some(bode_view::TemplateAction::Shipped) => {
+                            sweep_commands.push(Command::ShippedTemplate);
+                        }
+                        None => {}
                     }
                     let output = self
                         .closed_loop
@@ -1321,7 +1550,7 @@ impl DesignerApp {
                             k.design == self.design && k.settings == self.settings.closed_loop
                         })
                         .map(|(_, o)| o);
-                    let template = load_template(&self.settings.closed_loop.template).ok();
+                    let template = Some(&self.template);
                     let partial = self.closed_loop.partial();
                     if self.closed_loop.is_running() {
                         let done = partial.iter().filter(|p| p.is_some()).count();
@@ -1335,14 +1564,14 @@ impl DesignerApp {
                     if let Some(m) = &self.closed_loop.message {
                         ui.label(RichText::new(m).color(ERROR));
                     }
-                    bode_view::verdict_ui(ui, output, template.as_ref());
+                    bode_view::verdict_ui(ui, output, template);
                     let h = ui.available_height();
                     bode_view::bode_ui(
                         ui,
                         &bode_view::BodeInputs {
                             output,
                             partial: &partial,
-                            template: template.as_ref(),
+                            template,
                             pins: &visible_pins,
                         },
                         h,
@@ -1363,7 +1592,7 @@ impl DesignerApp {
                 }
                 Tab::Exploration => {
                     let design = self.design.clone();
-                    if let Some(a) = self.explore.ui(ui, &design, h) {
+                    if let Some(a) = self.explore.ui(ui, &design, &self.template.name, h) {
                         sweep_commands.push(Command::Explore(a));
                     }
                 }
@@ -1420,16 +1649,14 @@ impl DesignerApp {
         match answer {
             Some("save") => {
                 self.pending = None;
+                // What waited runs once the design is saved (at once to its file, or when
+                // the dialog answers); a cancelled dialog drops it.
+                self.after_save = Some(pending);
                 commands.push(Command::Save);
-                if let Pending::Command(c) = pending {
-                    // Runs after the save; if the save is cancelled the design stays unsaved
-                    // and the command asks again.
-                    commands.push(c);
-                }
             }
             Some("discard") => {
                 self.pending = None;
-                self.saved = Some(self.design.clone());
+                self.discard_edits();
                 match pending {
                     Pending::Command(c) => commands.push(c),
                     Pending::Close => {
@@ -1443,11 +1670,34 @@ impl DesignerApp {
         }
     }
 
+    /// Throws the unsaved edits away: the design becomes its file as it is on disk, or,
+    /// without a readable file, its last saved (or loaded) state, or else the default
+    /// design. This is what the next session then restores.
+    pub fn discard_edits(&mut self) {
+        let on_disk = self
+            .path
+            .as_ref()
+            .and_then(|p| std::fs::read_to_string(p).ok())
+            .and_then(|t| Design::from_toml_str(&t).ok());
+        let (design, path) = match (on_disk, self.saved.clone()) {
+            (Some(d), _) => (d, self.path.clone()),
+            (None, Some(d)) => (d, None),
+            (None, None) => (Design::default(), None),
+        };
+        self.history = History::new(design.clone());
+        self.saved = Some(design.clone());
+        self.design = design;
+        self.path = path;
+        self.info("discarded the unsaved changes");
+    }
+
     /// One frame of the whole window.
     pub fn frame_ui(&mut self, ui: &mut Ui, frame_cpu_s: Option<f32>) {
         self.timings.frame_ms = frame_cpu_s.map(|s| f64::from(s) * 1e3);
-        let mut commands = Vec::new();
-        Self::shortcuts(ui, &mut commands);
+        let mut commands = std::mem::take(&mut self.queued);
+        if !self.dialogs.is_open() {
+            Self::shortcuts(ui, &mut commands);
+        }
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, &mut commands));
         egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
         let figures = self.results.as_ref().map(|r| r.analysis.figures.clone());
@@ -1490,6 +1740,15 @@ impl DesignerApp {
             .show(ui, |ui| self.right_ui(ui, &mut commands));
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
         self.confirm_ui(ui, &mut commands);
+        if self.dialogs.is_open() {
+            if let Some((purpose, path)) = self.dialogs.show(ui.ctx()) {
+                self.file_chosen(purpose, &path);
+            }
+            if !self.dialogs.is_open() {
+                // Closed without a save: whatever waited for one is dropped.
+                self.after_save = None;
+            }
+        }
 
         for c in commands {
             self.apply(ui, c);
@@ -1503,6 +1762,9 @@ impl DesignerApp {
         if self.compute.pending.is_some()
             || self.sweep.running.is_some()
             || self.closed_loop.is_running()
+            || self.explore.running()
+            || self.bench.fitting()
+            || !self.queued.is_empty()
         {
             ui.request_repaint_after(Duration::from_millis(30));
         }
@@ -1525,6 +1787,8 @@ impl DesignerApp {
         s.design_toml = Some(self.design.to_toml_string());
         s.path.clone_from(&self.path);
         s.unsaved = self.unsaved();
+        s.saved_toml = self.saved.as_ref().map(Design::to_toml_string);
+        s.last_folder.clone_from(&self.dialogs.last_folder);
         s
     }
 }
@@ -1642,13 +1906,5 @@ fn file_stem(name: &str) -> String {
         "design".to_string()
     } else {
         s
-    }
-}
-
-fn with_extension(path: PathBuf, ext: &str) -> PathBuf {
-    if path.extension().is_some() {
-        path
-    } else {
-        path.with_extension(ext)
     }
 }

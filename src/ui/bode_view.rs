@@ -223,9 +223,18 @@ pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
     }
 }
 
-/// Bode controls; returns true when a template file should be picked.
-pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> bool {
-    let mut pick = false;
+/// What the Bode controls ask about the template.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TemplateAction {
+    /// Pick a template file.
+    Pick,
+    /// Go back to the shipped one.
+    Shipped,
+}
+
+/// Bode controls; returns what to do with the template, if anything.
+pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> Option<TemplateAction> {
+    let mut pick = None;
     ui.horizontal_wrapped(|ui| {
         number(
             ui,
@@ -254,12 +263,12 @@ pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> bool {
             "amplitude sweep (0.1, 0.35, 1, 3 mm)",
         );
         if ui.button("Template file…").clicked() {
-            pick = true;
+            pick = Some(TemplateAction::Pick);
         }
         if s.template != super::closed_loop::TemplateChoice::Shipped
             && ui.button("Shipped template").clicked()
         {
-            s.template = super::closed_loop::TemplateChoice::Shipped;
+            pick = Some(TemplateAction::Shipped);
         }
     });
     pick

@@ -3,13 +3,12 @@
 
 use std::fmt::Write as _;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc::{Receiver, channel};
 
 use egui::{Grid, RichText, ScrollArea, Ui};
 use egui_plot::{Bar, BarChart, Corner, Heatmap, Legend, Line, Plot, PlotPoint, Points};
 
 use super::widgets::{ERROR, WARNING, color};
+use super::worker::{Job, Wake};
 use crate::analysis::SpeedReference;
 use crate::analysis::doe::{self, Desirability, Factor, Goal, Optimum, Plan, Response, Surface};
 use crate::analysis::montecarlo::{self, Dist, McOptions, McResult, Tolerance};
@@ -18,50 +17,8 @@ use crate::analysis::templates::Template;
 use crate::design::Design;
 use crate::palette;
 
-/// A job on a worker thread.
-pub struct Job<T> {
-    rx: Receiver<Result<T, String>>,
-    cancel: Arc<AtomicBool>,
-    progress: Arc<AtomicUsize>,
-    total: usize,
-}
-
-impl<T: Send + 'static> Job<T> {
-    fn spawn(
-        total: usize,
-        wake: Arc<dyn Fn() + Send + Sync>,
-        work: impl FnOnce(&AtomicBool, &AtomicUsize) -> Result<T, String> + Send + 'static,
-    ) -> Result<Self, String> {
-        let (tx, rx) = channel();
-        let cancel = Arc::new(AtomicBool::new(false));
-        let progress = Arc::new(AtomicUsize::new(0));
-        let (c, p) = (cancel.clone(), progress.clone());
-        std::thread::Builder::new()
-            .name("explore".into())
-            .spawn(move || {
-                let r = work(&c, &p);
-                let _ = tx.send(r);
-                wake();
-            })
-            .map_err(|e| e.to_string())?;
-        Ok(Self {
-            rx,
-            cancel,
-            progress,
-            total,
-        })
-    }
-
-    fn poll(&self) -> Option<Result<T, String>> {
-        self.rx.try_recv().ok()
-    }
-
-    fn fraction(&self) -> f32 {
-        #[allow(clippy::cast_precision_loss)]
-        let f = self.progress.load(Ordering::Relaxed) as f32 / self.total.max(1) as f32;
-        f.min(1.0)
-    }
-}
+/// Most model evaluations of the trapezoid optimiser.
+pub const OPTIMIZER_EVALUATIONS: usize = 300;
 
 /// Which tool is shown.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -82,8 +39,12 @@ pub enum Tool {
 pub struct DoeOutput {
     /// Factors.
     pub factors: Vec<Factor>,
-    /// Responses.
-    pub responses: Vec<Response>,
+    /// Response keys (file columns).
+    pub response_keys: Vec<String>,
+    /// Response labels with units.
+    pub response_labels: Vec<String>,
+    /// Where the responses come from (virtual tests or a file).
+    pub source: String,
     /// Runs (actual values).
     pub runs: Vec<Vec<f64>>,
     /// Responses per run.
@@ -107,6 +68,8 @@ pub enum ExploreAction {
     Apply(Box<Design>),
     /// Export the last result of the selected tool as CSV.
     ExportCsv,
+    /// Import real test results for the DOE (CSV).
+    ImportDoeResults,
 }
 
 /// State of the exploration tab.
@@ -303,30 +266,31 @@ impl ExploreState {
         done
     }
 
-    /// Starts the selected tool.
+    /// Starts the selected tool; the optimiser's Bode constraint uses `template`, the
+    /// template in force in the Bode tab.
     pub fn start(
         &mut self,
         design: &Design,
         reference: &Arc<SpeedReference>,
-        wake: Arc<dyn Fn() + Send + Sync>,
+        template: &Template,
+        wake: Wake,
     ) {
         let d = design.clone();
         let r = reference.clone();
         let started = match self.tool {
             Tool::PreDesign => {
                 let targets = Targets {
-                    q_max_m3_s: self.q_max_l_min / 60_000.0,
+                    q_max_m3_s: crate::units::l_min_to_m3_s(self.q_max_l_min),
                     ..Targets::default()
                 };
                 let (trap, a) = (self.trapezoid, self.a_mm);
-                Job::spawn(1, wake, move |_, p| {
+                Job::spawn("predesign", 2, wake, move |p| {
                     let out = if trap {
-                        predesign::trapezoid(&d, &targets, a, 2000)
+                        predesign::trapezoid(&d, &targets, a, 2000, p)
                     } else {
-                        predesign::rectangular(&d, &targets, d.slot.small_base_mm, 300)
+                        predesign::rectangular(&d, &targets, d.slot.small_base_mm, 300, p)
                     };
-                    p.store(1, Ordering::Relaxed);
-                    Ok(out)
+                    out.map_err(|e| e.to_string())
                 })
                 .map(|j| self.predesign_job = Some(j))
             }
@@ -344,29 +308,19 @@ impl ExploreState {
                 }
                 let plan = self.plan;
                 let runs = doe::runs(&factors, plan);
-                Job::spawn(runs.len(), wake, move |cancel, progress| {
+                Job::spawn("doe", runs.len(), wake, move |p| {
                     let responses: Vec<Response> = used.iter().map(|(r, _)| *r).collect();
                     let goals: Vec<Desirability> = used.iter().map(|(_, g)| *g).collect();
                     let y =
-                        doe::virtual_tests(&d, &factors, &runs, &responses, &r, cancel, progress)
+                        doe::virtual_tests(&d, &factors, &runs, &responses, &r, &p.cancel, &p.done)
                             .map_err(|e| e.to_string())?;
-                    let coded: Vec<Vec<f64>> = runs
-                        .iter()
-                        .map(|run| run.iter().zip(&factors).map(|(v, f)| f.code(*v)).collect())
-                        .collect();
-                    let surfaces: Vec<Surface> = (0..responses.len())
-                        .map(|k| {
-                            doe::fit_quadratic(
-                                &factors,
-                                &coded,
-                                &y.iter().map(|row| row[k]).collect::<Vec<_>>(),
-                            )
-                        })
-                        .collect();
+                    let surfaces = doe::fit_all(&factors, &runs, &y);
                     let optimum = doe::optimize(&factors, &surfaces, &goals);
                     Ok(DoeOutput {
                         factors,
-                        responses,
+                        response_keys: responses.iter().map(|r| r.key().to_string()).collect(),
+                        response_labels: responses.iter().map(|r| r.label().to_string()).collect(),
+                        source: format!("virtual tests ({} runs)", runs.len()),
                         runs,
                         y,
                         surfaces,
@@ -383,45 +337,104 @@ impl ExploreState {
                     tolerances: self.tolerances.clone(),
                     ..McOptions::default()
                 };
-                Job::spawn(self.samples, wake, move |cancel, progress| {
-                    montecarlo::monte_carlo(&d, &r, &options, cancel, progress)
+                Job::spawn("montecarlo", self.samples, wake, move |p| {
+                    montecarlo::monte_carlo(&d, &r, &options, &p.cancel, &p.done)
                 })
                 .map(|j| self.mc_job = Some(j))
             }
             Tool::Optimizer => {
-                let template = self.with_bode.then(Template::provisional_default);
-                Job::spawn(1, wake, move |_, p| {
-                    let o = predesign::optimize_trapezoid(
+                let template = self.with_bode.then(|| template.clone());
+                Job::spawn("optimiser", OPTIMIZER_EVALUATIONS, wake, move |p| {
+                    predesign::optimize_trapezoid(
                         &d,
                         &r,
                         (0.090, 0.130),
                         template.as_ref(),
-                        300,
+                        OPTIMIZER_EVALUATIONS,
+                        p,
                     )
-                    .ok_or_else(|| "the optimiser could not evaluate the design".to_string());
-                    p.store(1, Ordering::Relaxed);
-                    o
+                    .map_err(|e| e.to_string())
                 })
                 .map(|j| self.opt_job = Some(j))
             }
         };
-        if let Err(e) = started {
-            self.message = Some(format!("cannot start: {e}"));
+        match started {
+            Ok(()) => self.message = None,
+            Err(e) => self.message = Some(e),
         }
     }
 
-    /// Cancels the running tools.
+    /// Uses real test results (typed or imported) for the DOE: surfaces, desirability
+    /// (the model responses' goals where the column names match, else "keep within the
+    /// observed range") and the optimum.
+    pub fn import_doe_results(&mut self, results: crate::export::csv::DoeResults, name: &str) {
+        let factors = doe::factors_from_runs(&results.factor_keys, &results.runs);
+        let surfaces = doe::fit_all(&factors, &results.runs, &results.y);
+        let goals: Vec<Desirability> = results
+            .response_keys
+            .iter()
+            .enumerate()
+            .map(|(k, key)| {
+                let matched = self
+                    .responses
+                    .iter()
+                    .find(|(r, _, _)| r.key() == key)
+                    .map(|(_, _, g)| *g);
+                matched.unwrap_or_else(|| {
+                    let column = results.y.iter().map(|row| row[k]).filter(|v| v.is_finite());
+                    let (lo, hi) = column.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                        (a.min(v), b.max(v))
+                    });
+                    Desirability {
+                        goal: Goal::Range {
+                            lower: lo,
+                            upper: hi,
+                        },
+                        shape: 1.0,
+                        importance: 1.0,
+                    }
+                })
+            })
+            .collect();
+        let optimum = doe::optimize(&factors, &surfaces, &goals);
+        self.level_text = factors.iter().map(|f| levels_text(&f.levels)).collect();
+        self.factors.clone_from(&factors);
+        self.doe = Some(DoeOutput {
+            response_labels: results.response_keys.clone(),
+            response_keys: results.response_keys,
+            source: format!("real tests from {name} ({} runs)", results.runs.len()),
+            factors,
+            runs: results.runs,
+            y: results.y,
+            surfaces,
+            optimum,
+            goals,
+        });
+        self.message = None;
+    }
+
+    /// Cancels the shown tool's job: it stops at its next step, then the tab says
+    /// "cancelled" and keeps the previous result.
     pub fn cancel(&mut self) {
-        for flag in [
-            self.doe_job.as_ref().map(|j| j.cancel.clone()),
-            self.mc_job.as_ref().map(|j| j.cancel.clone()),
-        ]
-        .into_iter()
-        .flatten()
-        {
-            flag.store(true, Ordering::Relaxed);
+        match self.tool {
+            Tool::PreDesign => self.predesign_job.as_ref().map(Job::cancel),
+            Tool::Doe => self.doe_job.as_ref().map(Job::cancel),
+            Tool::MonteCarlo => self.mc_job.as_ref().map(Job::cancel),
+            Tool::Optimizer => self.opt_job.as_ref().map(Job::cancel),
+        };
+        self.message = Some("cancelling…".into());
+    }
+
+    /// The shown tool's job progress: (done, total, what a step is), while it runs.
+    #[must_use]
+    pub fn progress(&self) -> Option<(usize, usize, &'static str)> {
+        match self.tool {
+            Tool::PreDesign => self.predesign_job.as_ref().map(|j| (j.progress(), "steps")),
+            Tool::Doe => self.doe_job.as_ref().map(|j| (j.progress(), "runs")),
+            Tool::MonteCarlo => self.mc_job.as_ref().map(|j| (j.progress(), "samples")),
+            Tool::Optimizer => self.opt_job.as_ref().map(|j| (j.progress(), "evaluations")),
         }
-        self.message = Some("cancelled".into());
+        .map(|((done, total), what)| (done, total, what))
     }
 
     /// CSV of the selected tool's last result.
@@ -430,7 +443,7 @@ impl ExploreState {
         use crate::export::csv;
         match self.tool {
             Tool::PreDesign => self.predesign.as_ref().map(csv::predesign_to_csv),
-            Tool::Doe => self.doe.as_ref().map(|d| csv::doe_to_csv(&d.factors, &d.responses, &d.runs, &d.y)),
+            Tool::Doe => self.doe.as_ref().map(|d| csv::doe_to_csv(&d.factors, &d.response_keys, &d.runs, &d.y)),
             Tool::MonteCarlo => self.mc.as_ref().map(csv::montecarlo_to_csv),
             Tool::Optimizer => self.optimum.as_ref().map(|o| {
                 format!(
@@ -442,7 +455,14 @@ impl ExploreState {
     }
 
     /// The tab.
-    pub fn ui(&mut self, ui: &mut Ui, design: &Design, height: f32) -> Option<ExploreAction> {
+    /// `template_name`: the Bode template in force, for the optimiser's constraint.
+    pub fn ui(
+        &mut self,
+        ui: &mut Ui,
+        design: &Design,
+        template_name: &str,
+        height: f32,
+    ) -> Option<ExploreAction> {
         let mut action = None;
         ui.horizontal(|ui| {
             ui.selectable_value(&mut self.tool, Tool::PreDesign, "Pre-design");
@@ -451,24 +471,7 @@ impl ExploreState {
             ui.selectable_value(&mut self.tool, Tool::Optimizer, "Trapezoid optimiser");
         });
         ui.separator();
-        let (running, fraction) = match self.tool {
-            Tool::PreDesign => (
-                self.predesign_job.is_some(),
-                self.predesign_job.as_ref().map_or(0.0, Job::fraction),
-            ),
-            Tool::Doe => (
-                self.doe_job.is_some(),
-                self.doe_job.as_ref().map_or(0.0, Job::fraction),
-            ),
-            Tool::MonteCarlo => (
-                self.mc_job.is_some(),
-                self.mc_job.as_ref().map_or(0.0, Job::fraction),
-            ),
-            Tool::Optimizer => (
-                self.opt_job.is_some(),
-                self.opt_job.as_ref().map_or(0.0, Job::fraction),
-            ),
-        };
+        let progress = self.progress();
         match self.tool {
             Tool::PreDesign => self.predesign_controls(ui),
             Tool::Doe => self.doe_controls(ui, design),
@@ -476,22 +479,36 @@ impl ExploreState {
             Tool::Optimizer => {
                 ui.checkbox(
                     &mut self.with_bode,
-                    "keep the Bode diagram inside the shipped template (slower)",
+                    format!(
+                        "keep the Bode diagram inside the template in force: {template_name} (slower)"
+                    ),
                 );
             }
         }
         ui.horizontal(|ui| {
-            if running {
+            if let Some((done, total, what)) = progress {
                 if ui.button("Cancel").clicked() {
                     action = Some(ExploreAction::Cancel);
                 }
+                #[allow(clippy::cast_precision_loss)]
+                let fraction = (done as f32 / total.max(1) as f32).min(1.0);
                 ui.add(
                     egui::ProgressBar::new(fraction)
-                        .show_percentage()
+                        .text(format!("{done} / {total} {what}"))
                         .desired_width(240.0),
                 );
             } else if ui.button("Run").clicked() {
                 action = Some(ExploreAction::Run);
+            }
+            if self.tool == Tool::Doe
+                && ui
+                    .button("Import real test results (CSV)…")
+                    .on_hover_text(
+                        "columns: design keys (factors) and any responses, one row per test",
+                    )
+                    .clicked()
+            {
+                action = Some(ExploreAction::ImportDoeResults);
             }
             if self.csv().is_some() && ui.button("Export results as CSV…").clicked() {
                 action = Some(ExploreAction::ExportCsv);
@@ -519,7 +536,7 @@ impl ExploreState {
                     ui.label(RichText::new(format!(
                         "a = {:.4} mm, S_max = {:.4} mm² (b = {:.4} mm): worst |Δv| {:.2} mm/s, no-load speeds {:.1} / {:.1} mm/s{}; constraints {}",
                         o.a_mm, o.s_max_mm2, o.design.large_base_mm(), o.worst_dv_mm_s, o.speeds_mm_s.0, o.speeds_mm_s.1,
-                        o.bode_margins.map_or(String::new(), |(g, p)| format!(", Bode margins {g:.2} dB / {p:.1}°")),
+                        o.bode_margins.zip(o.template.as_ref()).map_or(String::new(), |((g, p), t)| format!(", Bode margins {g:.2} dB / {p:.1}° against {t}")),
                         if o.feasible { "met" } else { "NOT met" }
                     )).strong());
                     if ui.button("Apply to design").clicked() {
@@ -739,9 +756,9 @@ impl ExploreState {
                     ui.strong(h);
                 }
                 ui.end_row();
-                for (k, r) in d.responses.iter().enumerate() {
+                for (k, label) in d.response_labels.iter().enumerate() {
                     let s = &d.surfaces[k];
-                    ui.label(r.label());
+                    ui.label(label);
                     ui.label(format!("{:.4} ({:.4})", s.r2, s.adjusted_r2));
                     ui.label(format!(
                         "{:.4} (d = {:.3})",
@@ -1076,13 +1093,11 @@ fn doe_markdown(d: &DoeOutput) -> String {
         "# Design of experiments: {} runs\n\n| response | R² | predicted at optimum |\n|---|---|---|\n",
         d.runs.len()
     );
-    for (k, r) in d.responses.iter().enumerate() {
+    for (k, label) in d.response_labels.iter().enumerate() {
         let _ = writeln!(
             s,
             "| {} | {:.4} | {:.4} |",
-            r.label(),
-            d.surfaces[k].r2,
-            d.optimum.predicted[k]
+            label, d.surfaces[k].r2, d.optimum.predicted[k]
         );
     }
     let _ = writeln!(

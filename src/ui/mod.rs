@@ -6,6 +6,7 @@ mod bode_view;
 pub mod closed_loop;
 mod compute;
 mod design_panel;
+pub mod dialogs;
 mod drawings;
 pub mod explore;
 mod history;
@@ -15,8 +16,12 @@ mod spec_panel;
 mod sweep;
 pub mod test_bench;
 mod widgets;
+pub mod worker;
 
-pub use app::{Command, DesignerApp, ReferenceChoice, Results, Settings, Status, Tab, Timings};
+pub use app::{
+    Command, DesignerApp, RecordingSettings, ReferenceChoice, Results, Settings, Status, Tab,
+    Timings,
+};
 pub use design_panel::DesignPanel;
 pub use plots::Pin;
 

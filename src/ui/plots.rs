@@ -10,7 +10,7 @@ use egui_plot::{
 use super::widgets::{color, hover_parts};
 use crate::analysis::measured::Quantity;
 use crate::analysis::sweep::SweepResult;
-use crate::analysis::{Analysis, CurveSet, SpecSheet, SpeedReference};
+use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecSheet, SpeedReference};
 use crate::design::Design;
 use crate::palette::{self, Rgb};
 use crate::units::{m_s_to_mm_s, m3_s_to_l_min, n_to_dan, pa_to_bar};
@@ -28,6 +28,8 @@ pub struct Pin {
     pub design: Design,
     /// Its curves.
     pub curves: CurveSet,
+    /// Its load/speed diagram.
+    pub load_speed: LoadSpeed,
     /// Its Bode points, when the closed-loop result was there at pinning.
     pub bode: Option<Vec<crate::analysis::bode::BodePoint>>,
 }
@@ -99,6 +101,9 @@ fn opening_plot(
     height: f32,
 ) -> Plot<'static> {
     Plot::new(id)
+        // A fixed id (the same plot in the Overview and in its own tab), so that its
+        // memory (bounds) can be found again.
+        .id(egui::Id::unique(("plot", id)))
         .height(height)
         .x_axis_label("spool opening X [% of x_max]")
         .y_axis_label(y_label)
@@ -465,6 +470,22 @@ pub fn load_speed_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) {
                 .color(color(palette::RETRACTION))
                 .width(2.0),
             );
+            // Pins: both directions as one ghost each (the legend entry toggles both).
+            for pin in p.pins.iter().filter(|p| p.visible) {
+                let ls = &pin.load_speed;
+                let pin_loads: Vec<f64> = ls.load_n.iter().map(|f| n_to_dan(*f)).collect();
+                for speeds in [&ls.speed_extension_m_s, &ls.speed_retraction_m_s] {
+                    plot_ui.line(
+                        Line::new(
+                            format!("pin: {}", pin.name),
+                            series(&pin_loads, speeds.iter().map(|v| m_s_to_mm_s(*v))),
+                        )
+                        .color(color(pin.color).gamma_multiply(0.7))
+                        .width(1.0)
+                        .style(LineStyle::dashed_loose()),
+                    );
+                }
+            }
         });
 }
 

@@ -2,14 +2,11 @@
 //! (a fit on a worker thread, applied as one undoable edit) and the asymptotic
 //! pressure-gain method with its grinding assistant.
 
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
-use std::sync::mpsc::{Receiver, channel};
-
 use egui::{Grid, RichText, Ui};
 use egui_plot::{Corner, Legend, Line, LineStyle, Plot, Points};
 
 use super::widgets::{ERROR, WARNING, color};
+use super::worker::{Job, Wake};
 use crate::analysis::CurveSet;
 use crate::analysis::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
 use crate::analysis::fit::{FitParam, FitResult, fit};
@@ -43,7 +40,7 @@ pub struct BenchState {
     pub errors: Vec<CurveError>,
     /// Parameters ticked for the fit.
     pub selected: Vec<(FitParam, bool)>,
-    running: Option<Receiver<Result<FitResult, String>>>,
+    running: Option<Job<FitResult>>,
     /// The last fit and the design it started from.
     pub fit: Option<(Design, FitResult)>,
     /// Why the last fit failed.
@@ -52,6 +49,10 @@ pub struct BenchState {
     pub asymptotic: Option<AsymptoticFit>,
     /// Apparent overlaps typed from a metrology (µm).
     pub metrology_um: [f64; 4],
+    /// The typed metrology was measured in the current grinding step (calibrating says
+    /// so; loading the next test or adding the step clears it): a step records a metrology
+    /// only when one was measured in it.
+    pub metrology_measured: bool,
     /// Target apparent overlaps (µm).
     pub target_um: [f64; 4],
     /// Offsets calibrated from a metrology.
@@ -75,6 +76,7 @@ impl Default for BenchState {
             fit_message: None,
             asymptotic: None,
             metrology_um: [20.0; 4],
+            metrology_measured: false,
             target_um: [20.0; 4],
             calibration: None,
             history: Vec::new(),
@@ -89,6 +91,8 @@ pub enum BenchAction {
     Load,
     /// Start the fit.
     RunFit,
+    /// Cancel the running fit.
+    CancelFit,
     /// Put the fitted values in the design.
     ApplyFit,
     /// Calibrate the offsets from the typed metrology.
@@ -110,14 +114,14 @@ impl BenchState {
         self.model = None;
         self.fit = None;
         self.asymptotic = None;
+        // A new test is a new grinding step: its metrology is not measured yet.
+        self.metrology_measured = false;
     }
 
     /// Keeps the model errors and the asymptotic fit current for `design`; collects a
     /// finished fit.
     pub fn update(&mut self, design: &Design, valid: bool) {
-        if let Some(rx) = &self.running
-            && let Ok(result) = rx.try_recv()
-        {
+        if let Some(result) = self.running.as_ref().and_then(Job::poll) {
             self.running = None;
             match result {
                 Ok(r) => {
@@ -154,7 +158,7 @@ impl BenchState {
     }
 
     /// Starts the fit on a worker thread.
-    pub fn start_fit(&mut self, design: &Design, wake: Arc<dyn Fn() + Send + Sync>) {
+    pub fn start_fit(&mut self, design: &Design, wake: Wake) {
         let Some(measured) = self.measured.clone() else {
             self.fit_message = Some("load a measured CSV first".into());
             return;
@@ -166,33 +170,30 @@ impl BenchState {
             .map(|(p, _)| *p)
             .collect();
         let design = design.clone();
-        let (tx, rx) = channel();
-        let spawned = std::thread::Builder::new()
-            .name("fit".into())
-            .spawn(move || {
-                let r = fit(
-                    &design,
-                    &measured,
-                    &params,
-                    &LmOptions::default(),
-                    &AtomicBool::new(false),
-                )
-                .map_err(|e| e.to_string());
-                let _ = tx.send(r);
-                wake();
-            });
+        let options = LmOptions::default();
+        let spawned = Job::spawn("fit", options.max_iterations, wake, move |p| {
+            fit(&design, &measured, &params, &options, p).map_err(|e| e.to_string())
+        });
         match spawned {
-            Ok(_) => {
+            Ok(job) => {
                 self.fit_message = None;
-                self.running = Some(rx);
+                self.running = Some(job);
             }
-            Err(e) => self.fit_message = Some(format!("cannot start the fit: {e}")),
+            Err(e) => self.fit_message = Some(e),
+        }
+    }
+
+    /// Cancels the running fit: the previous fit stays, the tab says "cancelled".
+    pub fn cancel_fit(&mut self) {
+        if let Some(job) = &self.running {
+            job.cancel();
         }
     }
 
     /// Calibrates the offsets from the typed metrology and the current asymptotic fit.
     pub fn calibrate(&mut self) {
         if let Some(f) = &self.asymptotic {
+            self.metrology_measured = true;
             self.calibration = Some(Calibration::from_metrology(
                 f,
                 self.metrology_um.map(|v| v * 1e-6),
@@ -208,8 +209,9 @@ impl BenchState {
         Some((ab * 1e6, cd * 1e6))
     }
 
-    /// Adds the current step to the history.
-    pub fn add_step(&mut self, with_metrology: bool) {
+    /// Adds the current step to the history, with its metrology only when one was
+    /// measured in this step.
+    pub fn add_step(&mut self) {
         let Some(f) = self.asymptotic else { return };
         let name = self
             .measured
@@ -218,9 +220,10 @@ impl BenchState {
         self.history.push(GrindStep {
             label: format!("step {}: {name}", self.history.len() + 1),
             estimate_um: self.estimate_um(),
-            metrology_um: with_metrology.then_some(self.metrology_um),
+            metrology_um: self.metrology_measured.then_some(self.metrology_um),
             quality_pct: f.quality_pct,
         });
+        self.metrology_measured = false;
     }
 
     /// The tab.
@@ -269,9 +272,16 @@ impl BenchState {
                 }
             });
             ui.horizontal(|ui| {
-                if self.running.is_some() {
-                    ui.add(egui::Spinner::new());
-                    ui.label("fitting…");
+                if let Some(job) = &self.running {
+                    if ui.button("Cancel fit").clicked() {
+                        action = Some(BenchAction::CancelFit);
+                    }
+                    let (done, most) = job.progress();
+                    ui.add(
+                        egui::ProgressBar::new(job.fraction())
+                            .text(format!("iteration {done} of at most {most}"))
+                            .desired_width(220.0),
+                    );
                 } else if ui.button("Run fit").clicked() {
                     action = Some(BenchAction::RunFit);
                 }
@@ -349,14 +359,22 @@ impl BenchState {
             ui.label("metrology (apparent, µm)");
             for (v, l) in self.metrology_um.iter_mut().zip(["a", "b", "c", "d"]) {
                 let label = ui.label(l);
-                ui.add(
-                    egui::DragValue::new(v)
-                        .range(-50.0..=200.0)
-                        .speed(0.1)
-                        .suffix(" µm"),
-                )
-                .labelled_by(label.id);
+                if ui
+                    .add(
+                        egui::DragValue::new(v)
+                            .range(-50.0..=200.0)
+                            .speed(0.1)
+                            .suffix(" µm"),
+                    )
+                    .labelled_by(label.id)
+                    .changed()
+                {
+                    // Typing a metrology means one was measured in this step.
+                    self.metrology_measured = true;
+                }
             }
+            ui.checkbox(&mut self.metrology_measured, "measured in this step")
+                .on_hover_text("a step records the metrology only when one was measured in it");
             if ui.button("Calibrate offsets").clicked() {
                 *action = Some(BenchAction::Calibrate);
             }

@@ -1,0 +1,1388 @@
+//! The README's promises about the window, one test per feature of its "Every window
+//! feature" table: each test clicks the widget by its label (or presses its shortcut), as a
+//! user would, answers the in-window file dialog where there is one, and checks the effect.
+//! Every test names its feature in a `// README: <where> → <feature>` line; the last test
+//! checks that this file and the README's table name the same features.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::too_many_lines,
+    clippy::format_push_string
+)]
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use common::{click, menu, pick_file, save_file, shortcut, shows};
+use egui::accesskit::Role;
+use egui::{Key, Modifiers};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use rerun::log::{Chunk, LogMsg};
+use valve_designer::analysis::curves::static_curves;
+use valve_designer::design::{Design, presets};
+use valve_designer::export::csv;
+use valve_designer::ui::{DesignerApp, Tab};
+
+type H = Harness<'static, DesignerApp>;
+
+const SHIFT_COMMAND: Modifiers = Modifiers::COMMAND.plus(Modifiers::SHIFT);
+
+/// A folder of input files, and the window starting its dialogs there.
+struct Fixture {
+    dir: tempfile::TempDir,
+}
+
+impl Fixture {
+    fn new() -> Self {
+        let dir = tempfile::tempdir().unwrap();
+        let mut valve = presets::default_design();
+        valve.name = "Valve 78".into();
+        valve.edges.overlap_um[0] = 78.0;
+        std::fs::write(dir.path().join("valve.toml"), valve.to_toml_string()).unwrap();
+        let rect = presets::load("rectangular-1.38").unwrap();
+        std::fs::write(dir.path().join("reference.toml"), rect.to_toml_string()).unwrap();
+        let curves = static_curves(&rect.to_servo().unwrap(), 81).unwrap();
+        let mut speed = String::from("opening_pct,speed_mm_s\n");
+        for (x, v) in curves.opening_pct.iter().zip(&curves.speed_m_s) {
+            speed.push_str(&format!("{x},{}\n", v * 1e3));
+        }
+        std::fs::write(dir.path().join("speed.csv"), speed).unwrap();
+        std::fs::write(
+            dir.path().join("broken.csv"),
+            "opening_pct,speed_mm_s\n0,1\n5,oops\n",
+        )
+        .unwrap();
+        Self { dir }
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    fn write(&self, name: &str, text: &str) -> PathBuf {
+        let p = self.path(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    /// The window with `valve.toml` opened through File → Open… and the dialog.
+    fn opened(&self) -> H {
+        let mut h = self.harness(|_| {});
+        menu(&mut h, &["File", "Open…"]);
+        pick_file(&mut h, "Open design", "valve.toml");
+        h
+    }
+
+    /// The window with its dialogs starting in this folder.
+    fn harness(&self, setup: impl FnOnce(&mut DesignerApp) + 'static) -> H {
+        let dir = self.dir.path().to_path_buf();
+        common::harness_with(move |app| {
+            app.dialogs.last_folder = Some(dir);
+            setup(app);
+        })
+    }
+}
+
+fn slider(h: &mut H, label: &str, value: f64) {
+    h.get_by_role_and_label(Role::Slider, label)
+        .set_value_accesskit(value);
+    h.run();
+}
+
+fn design_from(path: &Path) -> Design {
+    Design::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Every message of an .rrd file.
+fn read_rrd(path: &Path) -> Vec<LogMsg> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect()
+}
+
+/// Entity paths with their row counts, and every text logged under `session/edits`.
+fn entities(msgs: &[LogMsg]) -> (BTreeSet<String>, Vec<String>) {
+    let mut paths = BTreeSet::new();
+    let mut edits = Vec::new();
+    let text = rerun::TextLog::descriptor_text().component;
+    for m in msgs {
+        let LogMsg::ArrowMsg(id, arrow) = m else {
+            continue;
+        };
+        if id.kind() != rerun::StoreKind::Recording {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+        let path = chunk.entity_path().to_string();
+        if path == "/session/edits" {
+            edits.extend(
+                chunk
+                    .iter_slices::<String>(text)
+                    .flat_map(|v| v.iter().map(ToString::to_string).collect::<Vec<_>>()),
+            );
+        }
+        paths.insert(path);
+    }
+    (paths, edits)
+}
+
+// ----- File ---------------------------------------------------------------------------
+
+#[test]
+fn file_new_starts_from_the_default_design() {
+    // README: File → New (default design)
+    let mut h = common::harness();
+    menu(&mut h, &["File", "Presets", "rectangular-1.38"]);
+    assert_eq!(h.state().design.name, "Rectangular slot 1.38 mm");
+    menu(&mut h, &["File", "New (default design)"]);
+    assert_eq!(h.state().design, presets::default_design());
+    assert!(h.state().path.is_none());
+    assert!(shows(&h, "not saved to a file"));
+}
+
+#[test]
+fn file_open_by_menu_and_by_ctrl_o_through_the_in_window_dialog() {
+    // README: File → Open… (Ctrl+O)
+    let f = Fixture::new();
+    let mut h = f.opened();
+    assert_eq!(h.state().design.edges.overlap_um[0], 78.0);
+    assert_eq!(
+        h.state().path.as_deref(),
+        Some(f.path("valve.toml").as_path())
+    );
+    assert!(shows(&h, &f.path("valve.toml").display().to_string()));
+    assert!(!h.state().title().contains('*'));
+    // The shortcut opens the same dialog, in the folder of the last file.
+    menu(&mut h, &["File", "Presets", "trapezoid-a0.6"]);
+    shortcut(&mut h, Modifiers::COMMAND, Key::O);
+    pick_file(&mut h, "Open design", "valve.toml");
+    assert_eq!(h.state().design.name, "Valve 78");
+    // Cancel leaves everything as it is.
+    shortcut(&mut h, Modifiers::COMMAND, Key::O);
+    click(&mut h, "Cancel");
+    assert!(!h.state().dialogs.is_open());
+    assert_eq!(h.state().design.name, "Valve 78");
+}
+
+#[test]
+fn file_open_recent_reopens_a_file() {
+    // README: File → Open recent
+    let f = Fixture::new();
+    let mut h = f.opened();
+    menu(&mut h, &["File", "Presets", "rectangular-1.38"]);
+    assert_eq!(h.state().design.name, "Rectangular slot 1.38 mm");
+    let recent = f.path("valve.toml").display().to_string();
+    menu(&mut h, &["File", "Open recent", &recent]);
+    assert_eq!(h.state().design.name, "Valve 78");
+}
+
+#[test]
+fn file_presets_load_each_shipped_design() {
+    // README: File → Presets
+    let mut h = common::harness();
+    for p in presets::PRESETS {
+        menu(&mut h, &["File", "Presets", p.name]);
+        assert_eq!(h.state().design, presets::load(p.name).unwrap());
+        assert!(!h.state().unsaved());
+        assert!(!h.state().stale(), "the results follow the preset");
+    }
+}
+
+#[test]
+fn file_save_asks_for_a_file_once_then_writes_to_it() {
+    // README: File → Save (Ctrl+S)
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    slider(&mut h, "overlap c", 12.5);
+    assert!(h.state().title().contains('*'));
+    shortcut(&mut h, Modifiers::COMMAND, Key::S);
+    save_file(&mut h, "Save design");
+    let path = f.path("Trapezoid_a_0.8_mm.toml");
+    assert_eq!(design_from(&path), h.state().design);
+    assert!(!h.state().title().contains('*'));
+    // Now the design has a file: Save writes it without asking.
+    slider(&mut h, "overlap c", 14.0);
+    menu(&mut h, &["File", "Save"]);
+    assert!(!h.state().dialogs.is_open());
+    assert_eq!(design_from(&path).edges.overlap_um[2], 14.0);
+    assert!(!h.state().unsaved());
+}
+
+#[test]
+fn file_save_as_writes_a_new_file() {
+    // README: File → Save as… (Ctrl+Shift+S)
+    let f = Fixture::new();
+    let mut h = f.opened();
+    slider(&mut h, "overlap d", 30.0);
+    shortcut(&mut h, SHIFT_COMMAND, Key::S);
+    save_file(&mut h, "Save design");
+    let copy = f.path("Valve_78.toml");
+    assert_eq!(design_from(&copy).edges.overlap_um[3], 30.0);
+    assert_eq!(h.state().path.as_deref(), Some(copy.as_path()));
+    assert_eq!(
+        design_from(&f.path("valve.toml")).edges.overlap_um[3],
+        20.0,
+        "the original is untouched"
+    );
+    menu(&mut h, &["File", "Save as…"]);
+    assert!(
+        shows(&h, "Save design"),
+        "the menu item opens the dialog too"
+    );
+}
+
+#[test]
+fn file_export_curves_writes_the_curves_command_columns() {
+    // README: File → Export curves as CSV…
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    menu(&mut h, &["File", "Export curves as CSV…"]);
+    save_file(&mut h, "Export curves");
+    let text = std::fs::read_to_string(f.path("Trapezoid_a_0.8_mm-curves.csv")).unwrap();
+    assert!(
+        text.starts_with(&csv::CURVE_COLUMNS.join(",")),
+        "{}",
+        &text[..80]
+    );
+    assert_eq!(text.lines().count(), 402, "header + 401 openings");
+}
+
+#[test]
+fn file_dialogs_choose_the_system_picker_or_the_in_window_dialog() {
+    // README: File → File dialogs
+    let mut h = common::harness();
+    menu(&mut h, &["File", "File dialogs", "system picker"]);
+    assert_eq!(
+        h.state().dialogs.backend,
+        valve_designer::ui::dialogs::Backend::System
+    );
+    assert_eq!(
+        h.state().persisted().file_dialogs,
+        valve_designer::ui::dialogs::Backend::System,
+        "kept for the next session"
+    );
+    menu(&mut h, &["File", "File dialogs", "in-window dialog"]);
+    assert_eq!(
+        h.state().dialogs.backend,
+        valve_designer::ui::dialogs::Backend::InWindow
+    );
+    menu(&mut h, &["File", "Open…"]);
+    assert!(h.state().dialogs.is_open(), "the in-window dialog opens");
+    click(&mut h, "Cancel");
+    // Automatic, on a machine where the probe found no system picker: the in-window
+    // dialog, and the status bar says why.
+    let mut h = common::harness_with(|app| {
+        app.dialogs.backend = valve_designer::ui::dialogs::Backend::Automatic;
+        app.dialogs.system_available = Some(false);
+    });
+    menu(&mut h, &["File", "Open…"]);
+    assert!(h.state().dialogs.is_open());
+    assert!(shows(&h, "no system file picker here"));
+}
+
+/// The session as eframe would store it at exit, and the window restarted from it.
+fn restart(h: &mut H) -> H {
+    let settings = h.state().persisted();
+    common::harness_with(move |app| {
+        *app = DesignerApp::with_settings(&egui::Context::default(), settings);
+        app.compute_budget = std::time::Duration::from_secs(20);
+        app.show_timings = false;
+    })
+}
+
+#[test]
+fn file_quit_discard_throws_the_edits_away_for_good() {
+    // README: File → Quit
+    // README: Unsaved changes → Discard
+    let f = Fixture::new();
+    let mut h = f.opened();
+    slider(&mut h, "overlap a", 25.0);
+    assert!(h.state().title().contains('*'));
+    menu(&mut h, &["File", "Quit"]);
+    assert!(shows(&h, "Unsaved changes"), "asks before discarding");
+    click(&mut h, "Discard");
+    assert_eq!(
+        h.state().design.edges.overlap_um[0],
+        78.0,
+        "the file as on disk"
+    );
+    assert!(!h.state().unsaved());
+    assert_eq!(
+        design_from(&f.path("valve.toml")).edges.overlap_um[0],
+        78.0,
+        "the file is untouched"
+    );
+    // Start again: the window shows the file, not the discarded edit.
+    let h2 = restart(&mut h);
+    assert_eq!(h2.state().design.edges.overlap_um[0], 78.0);
+    assert!(!h2.state().title().contains('*'));
+    assert!(shows(&h2, &f.path("valve.toml").display().to_string()));
+    assert!(!shows(&h2, "unsaved changes"));
+}
+
+#[test]
+fn discarding_an_unsaved_new_design_goes_back_to_its_last_saved_state() {
+    // README: Unsaved changes → Discard
+    let mut h = common::harness();
+    menu(&mut h, &["File", "Presets", "trapezoid-a0.6"]);
+    slider(&mut h, "overlap b", 44.0);
+    // The session is stored and restored with the edit (eframe saves it periodically).
+    let mut h = restart(&mut h);
+    assert_eq!(h.state().design.edges.overlap_um[1], 44.0);
+    menu(&mut h, &["File", "Quit"]);
+    click(&mut h, "Discard");
+    assert_eq!(h.state().design, presets::load("trapezoid-a0.6").unwrap());
+    let h2 = restart(&mut h);
+    assert_eq!(h2.state().design, presets::load("trapezoid-a0.6").unwrap());
+    assert!(!h2.state().unsaved());
+}
+
+#[test]
+fn file_quit_save_writes_the_file_then_closes() {
+    // README: Unsaved changes → Save
+    let f = Fixture::new();
+    let mut h = f.opened();
+    slider(&mut h, "overlap a", 25.0);
+    menu(&mut h, &["File", "Quit"]);
+    assert!(!h.state().closing());
+    click(&mut h, "Save");
+    assert_eq!(design_from(&f.path("valve.toml")).edges.overlap_um[0], 25.0);
+    assert!(!h.state().unsaved());
+    assert!(h.state().closing(), "then the window closes");
+}
+
+#[test]
+fn file_quit_save_without_a_file_asks_for_one_and_a_cancel_keeps_the_window() {
+    // README: Unsaved changes → Save
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    slider(&mut h, "overlap a", 33.0);
+    menu(&mut h, &["File", "Quit"]);
+    click(&mut h, "Save");
+    assert!(shows(&h, "Save design"), "asks for a file");
+    click(&mut h, "Cancel");
+    assert!(h.state().unsaved());
+    assert_eq!(h.state().design.edges.overlap_um[0], 33.0);
+    assert!(!h.state().closing(), "the window stays");
+    // Asked again, saved through the dialog: then it closes.
+    menu(&mut h, &["File", "Quit"]);
+    click(&mut h, "Save");
+    save_file(&mut h, "Save design");
+    assert!(!h.state().unsaved());
+    assert_eq!(
+        design_from(&f.path("Trapezoid_a_0.8_mm.toml"))
+            .edges
+            .overlap_um[0],
+        33.0
+    );
+    h.run();
+    assert!(h.state().closing());
+}
+
+#[test]
+fn file_quit_cancel_keeps_the_edits() {
+    // README: Unsaved changes → Cancel
+    let mut h = common::harness();
+    slider(&mut h, "overlap a", 31.0);
+    menu(&mut h, &["File", "Quit"]);
+    click(&mut h, "Cancel");
+    assert!(!shows(&h, "Unsaved changes"));
+    assert_eq!(h.state().design.edges.overlap_um[0], 31.0);
+    assert!(h.state().unsaved());
+}
+
+#[test]
+fn closing_the_window_with_unsaved_edits_asks_first() {
+    // README: Window → close (title shows * while unsaved)
+    let mut h = common::harness();
+    assert!(!h.state().title().contains('*'));
+    slider(&mut h, "overlap a", 31.0);
+    assert!(h.state().title().contains('*'));
+    h.input_mut()
+        .viewports
+        .entry(egui::ViewportId::ROOT)
+        .or_default()
+        .events
+        .push(egui::ViewportEvent::Close);
+    h.run();
+    assert!(shows(&h, "Unsaved changes"));
+    click(&mut h, "Cancel");
+    assert_eq!(h.state().design.edges.overlap_um[0], 31.0);
+}
+
+#[test]
+fn the_last_session_is_restored_at_start() {
+    // README: Window → last session restored at start
+    let mut h = common::harness();
+    slider(&mut h, "overlap a", 33.0);
+    click(&mut h, "Leakage");
+    let h2 = restart(&mut h);
+    assert_eq!(h2.state().design.edges.overlap_um[0], 33.0);
+    assert!(h2.state().unsaved(), "still marked unsaved");
+    assert_eq!(h2.state().settings.tab, Tab::Leakage);
+}
+
+// ----- Edit ---------------------------------------------------------------------------
+
+#[test]
+fn edit_undo_and_redo_by_menu_and_shortcut() {
+    // README: Edit → Undo (Ctrl+Z)
+    // README: Edit → Redo (Ctrl+Shift+Z)
+    let mut h = common::harness();
+    slider(&mut h, "overlap b", 35.0);
+    menu(&mut h, &["Edit", "Undo"]);
+    assert_eq!(h.state().design.edges.overlap_um[1], 20.0);
+    assert!(!h.state().stale(), "results follow the undo");
+    menu(&mut h, &["Edit", "Redo"]);
+    assert_eq!(h.state().design.edges.overlap_um[1], 35.0);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().design.edges.overlap_um[1], 20.0);
+    shortcut(&mut h, SHIFT_COMMAND, Key::Z);
+    assert_eq!(h.state().design.edges.overlap_um[1], 35.0);
+}
+
+// ----- Recording ----------------------------------------------------------------------
+
+#[test]
+fn recording_export_design_writes_a_recording_with_pins() {
+    // README: Recording → Export design to Rerun (.rrd)… (Ctrl+Shift+E)
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    click(&mut h, "Pin design");
+    menu(&mut h, &["Recording", "Export design to Rerun (.rrd)…"]);
+    save_file(&mut h, "Export design recording");
+    let path = f.path("Trapezoid_a_0.8_mm.rrd");
+    let (paths, _) = entities(&read_rrd(&path));
+    for p in [
+        "/design/trapezoid_a_0.8_mm/design_toml",
+        "/design/trapezoid_a_0.8_mm/curves/speed_gain/design",
+    ] {
+        assert!(paths.contains(p), "{p} in {paths:?}");
+    }
+    assert!(
+        paths.iter().any(|p| p.starts_with("/pins/")),
+        "the pin is exported: {paths:?}"
+    );
+    // The shortcut opens the same dialog.
+    shortcut(&mut h, SHIFT_COMMAND, Key::E);
+    assert!(shows(&h, "Export design recording"));
+}
+
+#[test]
+fn recording_a_session_then_saving_it_gives_one_step_per_edit() {
+    // README: Recording → Record session / Stop recording (Ctrl+R)
+    // README: Recording → Save session recording…
+    let f = Fixture::new();
+    let sessions = f.path("sessions");
+    let s2 = sessions.clone();
+    let mut h = f.harness(move |app| app.session_dir = Some(s2));
+    menu(&mut h, &["Recording", "Save session recording…"]);
+    assert!(
+        !h.state().dialogs.is_open(),
+        "nothing to save before recording"
+    );
+    menu(&mut h, &["Recording", "Record session"]);
+    common::settle(&mut h);
+    h.run();
+    assert!(
+        shows(&h, "REC 1 edits"),
+        "the status bar shows the recording"
+    );
+    for (label, value) in [
+        ("overlap a", 25.0),
+        ("overlap b", 28.0),
+        ("small base a", 0.9),
+    ] {
+        slider(&mut h, label, value);
+        common::settle(&mut h);
+        h.run();
+    }
+    assert!(shows(&h, "REC 4 edits"));
+    menu(&mut h, &["Recording", "Save session recording…"]);
+    save_file(&mut h, "Save session recording");
+    let (paths, edits) = entities(&read_rrd(&f.path("session.rrd")));
+    assert_eq!(edits.len(), 4, "{edits:?}");
+    assert!(
+        edits[0].starts_with("start: Trapezoid a=0.8 mm"),
+        "{edits:?}"
+    );
+    assert!(edits[1].contains("edges.overlap_um"), "{edits:?}");
+    assert!(edits[3].contains("slot.small_base_mm"), "{edits:?}");
+    assert!(paths.contains("/session/steps/0003/curves/speed_gain/design"));
+    // Stop: the recording is also kept in the session folder.
+    menu(&mut h, &["Recording", "Stop recording"]);
+    assert!(h.state().recorder.is_none());
+    assert!(!shows(&h, "REC "));
+    let kept: Vec<_> = std::fs::read_dir(&sessions).unwrap().collect();
+    assert_eq!(kept.len(), 1);
+    // The shortcut starts a new one.
+    shortcut(&mut h, Modifiers::COMMAND, Key::R);
+    assert!(h.state().recorder.is_some());
+}
+
+#[test]
+fn a_recorded_session_is_saved_on_exit() {
+    // README: Recording → saved on exit
+    let f = Fixture::new();
+    let sessions = f.path("sessions");
+    let s2 = sessions.clone();
+    let mut h = f.harness(move |app| app.session_dir = Some(s2));
+    menu(&mut h, &["Recording", "Record session"]);
+    common::settle(&mut h);
+    slider(&mut h, "overlap a", 25.0);
+    common::settle(&mut h);
+    h.run();
+    // What eframe calls when the window closes.
+    eframe::App::on_exit(h.state_mut());
+    let kept: Vec<PathBuf> = std::fs::read_dir(&sessions)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(kept.len(), 1);
+    let (_, edits) = entities(&read_rrd(&kept[0]));
+    assert_eq!(edits.len(), 2, "{edits:?}");
+}
+
+#[test]
+fn recording_streams_live_to_a_viewer_listening_at_the_address() {
+    // README: Recording → Stream live to a running Rerun viewer
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = std::net::SocketAddr::from(([127, 0, 0, 1], port));
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()
+        .unwrap();
+    let (rx, _server) = {
+        let _guard = runtime.enter();
+        rerun::external::re_grpc_server::spawn_with_recv(
+            addr,
+            rerun::ServerOptions::default(),
+            rerun::external::re_grpc_server::shutdown::never(),
+        )
+    };
+    let start = std::time::Instant::now();
+    while std::net::TcpStream::connect(addr).is_err() {
+        assert!(start.elapsed().as_secs() < 10, "the gRPC sink listens");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let mut h = common::harness();
+    click(&mut h, "Recording");
+    let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+    h.get_by_label("viewer address")
+        .set_text_value_accesskit(&url);
+    h.run();
+    assert_eq!(h.state().settings.recording.viewer_url, url);
+    assert!(h.state().settings.recording.stream);
+    click(&mut h, "Record session");
+    common::settle(&mut h);
+    h.run();
+    assert!(shows(&h, "· live"), "the status bar says it streams");
+    for (label, value) in [("overlap a", 26.0), ("overlap d", 27.0)] {
+        slider(&mut h, label, value);
+        common::settle(&mut h);
+        h.run();
+    }
+    // Flushes the live stream (saving flushes every stream).
+    let dir = tempfile::tempdir().unwrap();
+    h.state_mut().save_session(&dir.path().join("s.rrd"));
+    let mut edits = Vec::new();
+    let start = std::time::Instant::now();
+    while edits.len() < 3 {
+        assert!(
+            start.elapsed().as_secs() < 20,
+            "edits arrived live: {edits:?}"
+        );
+        let Ok(msg) = rx.recv_timeout(std::time::Duration::from_millis(200)) else {
+            continue;
+        };
+        if let Some(re_log_channel::DataSourceMessage::LogMsg(m)) = msg.into_data() {
+            edits.extend(entities(&[m]).1);
+        }
+    }
+    assert!(edits[0].starts_with("start: "), "{edits:?}");
+    assert!(edits[1].contains("edges.overlap_um"), "{edits:?}");
+    assert!(edits[2].contains("edges.overlap_um"), "{edits:?}");
+}
+
+// ----- Reference ----------------------------------------------------------------------
+
+#[test]
+fn reference_menu_switches_between_shipped_preset_design_file_and_measured_curve() {
+    // README: Reference → Existing servo (shipped, model stand-in)
+    // README: Reference → Preset
+    // README: Reference → Design file…
+    // README: Reference → Measured CSV (opening_pct, speed_mm_s)…
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    let worst = |h: &H| {
+        h.state()
+            .results
+            .as_ref()
+            .unwrap()
+            .analysis
+            .mixability
+            .as_ref()
+            .unwrap()
+            .max_abs_dv_m_s
+    };
+    let shipped = worst(&h);
+    assert!(shows(&h, "MODEL STAND-IN"));
+    menu(&mut h, &["Reference", "Preset", "rectangular-1.38"]);
+    assert_eq!(h.state().reference().name, "Rectangular slot 1.38 mm");
+    assert!(shows(&h, "computed from a design by this model"));
+    let rect = worst(&h);
+    assert!((rect - shipped).abs() > 1e-4, "{rect} vs {shipped}");
+    menu(
+        &mut h,
+        &["Reference", "Existing servo (shipped, model stand-in)"],
+    );
+    assert_eq!(worst(&h), shipped);
+    menu(&mut h, &["Reference", "Design file…"]);
+    pick_file(&mut h, "Reference design", "reference.toml");
+    assert!((worst(&h) - rect).abs() < 1e-12, "same design, same curve");
+    menu(
+        &mut h,
+        &["Reference", "Measured CSV (opening_pct, speed_mm_s)…"],
+    );
+    pick_file(&mut h, "Measured reference curve", "speed.csv");
+    assert!(shows(&h, "measured curve"));
+    assert_eq!(h.state().reference().name, "speed.csv");
+    // A broken CSV names its line and keeps the measured reference.
+    menu(
+        &mut h,
+        &["Reference", "Measured CSV (opening_pct, speed_mm_s)…"],
+    );
+    pick_file(&mut h, "Measured reference curve", "broken.csv");
+    let banner = h.state().error_banner.clone().unwrap();
+    assert!(banner.contains("line 3"), "{banner}");
+    assert_eq!(h.state().reference().name, "speed.csv");
+}
+
+#[test]
+fn reference_panel_buttons_do_what_the_menu_does() {
+    // README: Reference panel → shipped, design file…, measured CSV…
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    click(&mut h, "design file…");
+    pick_file(&mut h, "Reference design", "reference.toml");
+    assert_eq!(h.state().reference().name, "Rectangular slot 1.38 mm");
+    click(&mut h, "measured CSV…");
+    pick_file(&mut h, "Measured reference curve", "speed.csv");
+    assert_eq!(h.state().reference().name, "speed.csv");
+    click(&mut h, "shipped");
+    assert_eq!(h.state().reference().name, csv::default_reference().name);
+}
+
+// ----- Toolbar, pins, tabs ------------------------------------------------------------
+
+#[test]
+fn pin_design_draws_the_pin_on_every_plot_including_load_speed() {
+    // README: Toolbar → Pin design
+    let mut h = common::harness();
+    click(&mut h, "Pin design");
+    assert_eq!(h.state().pins.len(), 1);
+    slider(&mut h, "small base a", 0.6);
+    let legend = "pin: Trapezoid a=0.8 mm #1";
+    for tab in [
+        "Speed gain",
+        "Flow gain",
+        "Pressure gain",
+        "Leakage",
+        "Load/speed",
+    ] {
+        click(&mut h, tab);
+        assert!(shows(&h, legend), "{tab} shows the pin");
+    }
+    let pin = &h.state().pins[0];
+    assert_ne!(
+        pin.load_speed,
+        h.state().results.as_ref().unwrap().analysis.load_speed,
+        "the pinned load/speed diagram is the pinned design's"
+    );
+}
+
+#[test]
+fn pinned_designs_can_be_hidden_renamed_and_removed() {
+    // README: Pinned designs → show, name, x (remove)
+    let mut h = common::harness();
+    click(&mut h, "Pin design");
+    click(&mut h, "Speed gain");
+    assert!(shows(&h, "pin: Trapezoid a=0.8 mm #1"));
+    h.get_by_label("pin name")
+        .set_text_value_accesskit("first try");
+    h.run();
+    assert_eq!(h.state().pins[0].name, "first try");
+    assert!(shows(&h, "pin: first try"));
+    h.get_by_label("show").click();
+    h.run();
+    assert!(!h.state().pins[0].visible);
+    assert!(!shows(&h, "pin: first try"), "hidden pins leave the legend");
+    click(&mut h, "x");
+    assert!(h.state().pins.is_empty());
+}
+
+#[test]
+fn zoom_around_null_and_back_to_the_full_stroke() {
+    // README: Toolbar → Zoom ±5 % around null / Full stroke
+    let mut h = common::harness();
+    click(&mut h, "Speed gain");
+    let bounds = |h: &H| {
+        egui_plot::PlotMemory::load(&h.ctx, egui::Id::unique(("plot", "speed_gain")))
+            .expect("plot memory")
+            .bounds()
+            .range_x()
+    };
+    let full = bounds(&h);
+    assert!(*full.start() < -99.0 && *full.end() > 99.0, "{full:?}");
+    click(&mut h, "Zoom ±5 % around null");
+    let zoomed = bounds(&h);
+    assert!(
+        (*zoomed.start() + 5.0).abs() < 0.01 && (*zoomed.end() - 5.0).abs() < 0.01,
+        "{zoomed:?}"
+    );
+    click(&mut h, "Full stroke");
+    let back = bounds(&h);
+    assert!(*back.start() < -99.0 && *back.end() > 99.0, "{back:?}");
+    assert!(shows(&h, "Zoom ±5 % around null"));
+}
+
+#[test]
+fn every_tab_shows_its_view() {
+    // README: Tabs → Overview, Speed gain, Flow gain, Pressure gain, Leakage, Load/speed, Trapezoid sweep, Bode, Time response, Test bench, Exploration
+    let mut h = common::harness();
+    let views: [(&str, Tab, &str); 11] = [
+        ("Speed gain", Tab::SpeedGain, "mixability band"),
+        ("Flow gain", Tab::FlowGain, "flow gain (ports shorted)"),
+        ("Pressure gain", Tab::PressureGain, "P1 (chamber 1)"),
+        ("Leakage", Tab::Leakage, "leakage (ports blocked)"),
+        ("Load/speed", Tab::LoadSpeed, "extension, X = +x_max"),
+        ("Trapezoid sweep", Tab::Sweep, "Run sweep"),
+        ("Bode", Tab::Bode, "Template file…"),
+        ("Time response", Tab::TimeResponse, "amplitude at the lever"),
+        ("Test bench", Tab::TestBench, "Load measured CSV…"),
+        ("Exploration", Tab::Exploration, "Pre-design"),
+        ("Overview", Tab::Overview, "extension, X = +x_max"),
+    ];
+    for (label, tab, content) in views {
+        click(&mut h, label);
+        assert_eq!(h.state().settings.tab, tab);
+        assert!(shows(&h, content), "{label} shows {content}");
+    }
+    assert!(
+        shows(&h, "flow gain (ports shorted)"),
+        "overview: all plots"
+    );
+}
+
+// ----- Design panel -------------------------------------------------------------------
+
+#[test]
+fn design_sliders_take_typed_values_and_the_curves_follow() {
+    // README: Design panel → sliders (drag or type a value)
+    let mut h = common::harness();
+    let before = h
+        .state()
+        .results
+        .as_ref()
+        .unwrap()
+        .analysis
+        .curves
+        .speed_m_s
+        .clone();
+    slider(&mut h, "small base a", 1.1);
+    assert_eq!(h.state().design.slot.small_base_mm, 1.1);
+    let after = &h
+        .state()
+        .results
+        .as_ref()
+        .unwrap()
+        .analysis
+        .curves
+        .speed_m_s;
+    assert!((after[240] - before[240]).abs() > 1e-3);
+    // An impossible combination is named at its field and the last result stays.
+    slider(&mut h, "S_max (all slots)", 0.3);
+    assert!(shows(&h, "invalid: slot.full_open_area_mm2 = 0.3"));
+    assert!(h.state().stale());
+}
+
+#[test]
+fn slot_shape_rectangular_or_trapezoid_given_by_b_or_s_max() {
+    // README: Design panel → rectangular / trapezoid, large base b / full-open area S_max
+    let mut h = common::harness();
+    click(&mut h, "rectangular");
+    let s = &h.state().design.slot;
+    assert_eq!(s.large_base_mm, Some(s.small_base_mm), "a = b");
+    click(&mut h, "trapezoid");
+    slider(&mut h, "S_max (all slots)", 1.488);
+    click(&mut h, "large base b");
+    assert!(h.state().design.slot.large_base_mm.is_some());
+    assert!(h.state().design.slot.full_open_area_mm2.is_none());
+    click(&mut h, "full-open area S_max");
+    assert!(h.state().design.slot.full_open_area_mm2.is_some());
+}
+
+#[test]
+fn locked_radii_move_together() {
+    // README: Design panel → lock the four radii
+    let mut h = common::harness();
+    if !h.state().settings.panel.lock_radii {
+        click(&mut h, "lock the four radii");
+    }
+    assert!(h.state().settings.panel.lock_radii);
+    slider(&mut h, "edge radius (all)", 4.0);
+    assert_eq!(h.state().design.edges.radius_um, [4.0; 4]);
+    click(&mut h, "lock the four radii");
+    slider(&mut h, "radius b", 7.0);
+    assert_eq!(h.state().design.edges.radius_um, [4.0, 7.0, 4.0, 4.0]);
+}
+
+#[test]
+fn restriction_fitted_switches_the_restriction() {
+    // README: Design panel → restriction fitted
+    let mut h = common::harness();
+    let with = h
+        .state()
+        .results
+        .as_ref()
+        .unwrap()
+        .analysis
+        .figures
+        .seized_consumption_m3_s;
+    click(&mut h, "restriction fitted");
+    assert!(!h.state().design.restriction.enabled);
+    let without = h
+        .state()
+        .results
+        .as_ref()
+        .unwrap()
+        .analysis
+        .figures
+        .seized_consumption_m3_s;
+    assert!(without > with * 1.2, "{without} vs {with}");
+    assert!(shows(&h, "%pilot: no restriction"));
+}
+
+#[test]
+fn fluid_by_temperature_or_by_density_and_viscosity() {
+    // README: Design panel → temperature (MIL-H-83282) / density + viscosity
+    let mut h = common::harness();
+    // Fold the sections above so that the fluid's fields are in view.
+    for section in ["Slot", "Edges", "Restriction", "Fluid"] {
+        click(&mut h, section);
+    }
+    click(&mut h, "temperature (MIL-H-83282)");
+    let t = h.state().design.fluid.temperature_c.unwrap();
+    assert!(
+        (t - 25.0).abs() < 1.0,
+        "25 cSt is about 25 °C (Walther): {t}"
+    );
+    let servo = h.state().design.to_servo().unwrap();
+    slider(&mut h, "oil temperature", -40.0);
+    let cold = h.state().design.to_servo().unwrap();
+    assert!(
+        cold.fluid.viscosity_m2_s > 50.0 * servo.fluid.viscosity_m2_s,
+        "Walther: about 2000 cSt at −40 °C"
+    );
+    click(&mut h, "density + viscosity");
+    let fluid = &h.state().design.fluid;
+    assert!(fluid.temperature_c.is_none());
+    assert!(
+        (fluid.viscosity_cst.unwrap() - 2000.0).abs() < 1.0,
+        "{fluid:?}"
+    );
+    assert!(
+        (fluid.density_kg_m3.unwrap() - 894.0).abs() < 0.1,
+        "{fluid:?}"
+    );
+}
+
+#[test]
+fn closed_loop_model_quasi_static_or_dynamic() {
+    // README: Design panel → closed-loop model quasi-static / dynamic
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
+    let quasi = h.state().closed_loop_result().unwrap().main.points[10].phase_deg;
+    for section in ["Slot", "Edges", "Restriction", "Closed loop"] {
+        click(&mut h, section);
+    }
+    click(&mut h, "dynamic");
+    assert_eq!(
+        h.state().design.dynamics.as_ref().unwrap().model,
+        valve_designer::model::closed_loop::ModelKind::Dynamic
+    );
+    common::settle(&mut h);
+    let dynamic = h.state().closed_loop_result().unwrap().main.points[10].phase_deg;
+    assert!((dynamic - quasi).abs() > 0.01, "{dynamic} vs {quasi}");
+}
+
+#[test]
+fn an_error_banner_is_dismissed_by_its_button() {
+    // README: Error banner → dismiss
+    let f = Fixture::new();
+    f.write("broken.toml", "format_version = 1\nname = \"x\"\n[slot\n");
+    let mut h = f.harness(|_| {});
+    let before = h.state().design.clone();
+    menu(&mut h, &["File", "Open…"]);
+    pick_file(&mut h, "Open design", "broken.toml");
+    assert_eq!(h.state().design, before, "the open design stays");
+    assert!(shows(&h, "cannot open"));
+    click(&mut h, "dismiss");
+    assert!(h.state().error_banner.is_none());
+    assert!(!shows(&h, "Error: cannot open"));
+}
+
+// ----- Sweep and closed loop ----------------------------------------------------------
+
+#[test]
+fn trapezoid_sweep_runs_and_cancels() {
+    // README: Trapezoid sweep → Run sweep / Cancel sweep
+    let mut h = common::harness_with(|app| {
+        app.settings.sweep.steps = 5;
+        app.set_tab(Tab::Sweep);
+    });
+    click(&mut h, "Run sweep");
+    common::run_until(&mut h, 60, |app| app.sweep.running.is_none());
+    assert_eq!(h.state().sweep.last.as_ref().unwrap().1.points.len(), 5);
+    assert!(shows(&h, "best a ="));
+    h.state_mut().settings.sweep.steps = 101;
+    common::find(&h, "Run sweep").click();
+    h.step();
+    h.step();
+    common::find(&h, "Cancel sweep").click();
+    h.run();
+    assert!(h.state().sweep.running.is_none());
+    assert!(shows(&h, "cancelled"));
+    assert_eq!(
+        h.state().sweep.last.as_ref().unwrap().1.points.len(),
+        5,
+        "the previous sweep stays"
+    );
+}
+
+#[test]
+fn bode_template_from_a_file_and_back_to_the_shipped_one() {
+    // README: Bode → Template file… / Shipped template
+    let f = Fixture::new();
+    let shipped = std::fs::read_to_string("assets/templates/provisional-default.toml").unwrap();
+    f.write(
+        "program.toml",
+        &shipped
+            .replace("SPEC §9 default template", "program template")
+            .replace("provisional = true", "provisional = false"),
+    );
+    let mut h = f.harness(|app| app.set_tab(Tab::Bode));
+    assert!(shows(&h, "PROVISIONAL"));
+    click(&mut h, "Template file…");
+    pick_file(&mut h, "Bode template", "program.toml");
+    assert_eq!(h.state().template().name, "program template");
+    assert!(!shows(&h, "PROVISIONAL"));
+    click(&mut h, "Shipped template");
+    assert_eq!(h.state().template().name, "SPEC §9 default template");
+    assert!(shows(&h, "PROVISIONAL"));
+}
+
+#[test]
+fn bode_amplitude_sweep_overlays_four_amplitudes() {
+    // README: Bode → amplitude sweep (0.1, 0.35, 1, 3 mm)
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
+    click(&mut h, "amplitude sweep (0.1, 0.35, 1, 3 mm)");
+    common::settle(&mut h);
+    assert_eq!(
+        h.state()
+            .closed_loop_result()
+            .unwrap()
+            .amplitude_sweep
+            .len(),
+        4
+    );
+    assert!(shows(&h, "amplitude 0.35 mm"));
+}
+
+#[test]
+fn bode_settings_change_the_transferometer() {
+    // README: Bode → lever amplitude, frequencies from / to, points
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
+    h.get_by_label("points").set_value_accesskit(5.0);
+    h.run();
+    common::settle(&mut h);
+    let out = h.state().closed_loop_result().unwrap();
+    assert_eq!(out.main.points.len(), 5);
+    h.get_by_role_and_label(Role::SpinButton, "lever amplitude")
+        .set_value_accesskit(0.35);
+    h.run();
+    common::settle(&mut h);
+    assert_eq!(h.state().settings.closed_loop.amplitude_mm, 0.35);
+    assert!(h.state().closed_loop_result().is_some());
+}
+
+#[test]
+fn time_response_step_or_sine() {
+    // README: Time response → step / sine, amplitude, duration
+    let mut h = common::harness_with(|app| app.set_tab(Tab::TimeResponse));
+    click(&mut h, "sine");
+    assert_eq!(
+        h.state().settings.closed_loop.time_input,
+        valve_designer::ui::closed_loop::TimeInputKind::Sine
+    );
+    h.get_by_role_and_label(Role::SpinButton, "duration")
+        .set_value_accesskit(2.0);
+    h.run();
+    common::settle(&mut h);
+    let t = h
+        .state()
+        .closed_loop_result()
+        .unwrap()
+        .time
+        .clone()
+        .unwrap();
+    let last = t.samples.last().unwrap().t_s;
+    assert!((last - 2.0).abs() < 0.05, "{last}");
+    click(&mut h, "step");
+    assert_eq!(
+        h.state().settings.closed_loop.time_input,
+        valve_designer::ui::closed_loop::TimeInputKind::Step
+    );
+}
+
+// ----- Test bench ---------------------------------------------------------------------
+
+/// Measured curves: the model of `design` on 81 openings, as the curves export writes them.
+fn bench_csv(design: &Design) -> String {
+    let curves = static_curves(&design.to_servo().unwrap(), 401).unwrap();
+    csv::curves_to_csv(&curves).unwrap()
+}
+
+/// The fit parameters beyond the default (C_q and the overlaps).
+const EXTRA_FIT_PARAMS: [&str; 6] = [
+    "lambda_t",
+    "clearance",
+    "radius_a",
+    "radius_b",
+    "radius_c",
+    "radius_d",
+];
+
+#[test]
+fn test_bench_load_fit_cancel_and_apply() {
+    // README: Test bench → Load measured CSV…
+    // README: Test bench → Run fit / Cancel fit / Apply to design
+    let f = Fixture::new();
+    f.write(
+        "bench.csv",
+        &bench_csv(&presets::load("measured-edges").unwrap()),
+    );
+    let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
+    click(&mut h, "Load measured CSV…");
+    pick_file(&mut h, "Measured test-bench curves", "bench.csv");
+    assert_eq!(h.state().bench.errors.len(), 5);
+    assert!(shows(&h, "bench.csv: 401 openings"));
+    // Every parameter: a long fit, cancelled at once; nothing is applied.
+    for p in EXTRA_FIT_PARAMS {
+        click(&mut h, p);
+    }
+    common::find(&h, "Run fit").click();
+    h.step();
+    h.step();
+    assert!(h.state().bench.fitting());
+    assert!(shows(&h, "iteration"), "progress by iterations");
+    common::find(&h, "Cancel fit").click();
+    common::run_until(&mut h, 10, |app| !app.bench.fitting());
+    assert!(shows(&h, "cancelled"));
+    assert!(
+        h.state().bench.fit.is_none(),
+        "a cancelled fit gives no result"
+    );
+    // The dead stroke and slope parameters only: it converges and applies as one edit.
+    for p in EXTRA_FIT_PARAMS {
+        click(&mut h, p);
+    }
+    click(&mut h, "Run fit");
+    common::run_until(&mut h, 60, |app| !app.bench.fitting());
+    let before = h.state().design.clone();
+    click(&mut h, "Apply to design");
+    assert!((h.state().design.edges.overlap_um[1] - 25.0).abs() < 2.0);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().design, before, "one undo");
+}
+
+/// A pressure-gain test (P1, P2) of the default valve with these effective overlaps.
+fn pgain_csv(overlaps_um: [f64; 4]) -> String {
+    let mut d = presets::default_design();
+    d.edges.overlap_um = overlaps_um;
+    let curves = static_curves(&d.to_servo().unwrap(), 161).unwrap();
+    let mut s = String::from("opening_mm,p1_bar,p2_bar\n");
+    for k in 0..curves.opening_pct.len() {
+        s.push_str(&format!(
+            "{},{},{}\n",
+            curves.opening_pct[k] / 100.0 * 0.93,
+            curves.p1_pa[k] / 1e5,
+            curves.p2_pa[k] / 1e5
+        ));
+    }
+    s
+}
+
+#[test]
+fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
+    // README: Test bench → Calibrate offsets / measured in this step / Add step to the history
+    let f = Fixture::new();
+    f.write("pgain1.csv", &pgain_csv([40.0, 40.0, 40.0, 40.0]));
+    f.write("pgain2.csv", &pgain_csv([30.0, 30.0, 30.0, 30.0]));
+    let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
+    click(&mut h, "Load measured CSV…");
+    pick_file(&mut h, "Measured test-bench curves", "pgain1.csv");
+    for l in ["a", "b", "c", "d"] {
+        h.get_by_label(l).set_value_accesskit(40.0);
+    }
+    h.run();
+    click(&mut h, "Calibrate offsets");
+    click(&mut h, "Add step to the history");
+    // Step 2: ground, a pressure-gain test only.
+    click(&mut h, "Load measured CSV…");
+    pick_file(&mut h, "Measured test-bench curves", "pgain2.csv");
+    click(&mut h, "Add step to the history");
+    let history = &h.state().bench.history;
+    assert_eq!(history.len(), 2);
+    assert_eq!(history[0].metrology_um, Some([40.0; 4]));
+    assert_eq!(history[1].metrology_um, None, "step 2 had no metrology");
+    let (ab1, _) = history[0].estimate_um.unwrap();
+    let (ab2, _) = history[1].estimate_um.unwrap();
+    assert!(
+        (ab1 - ab2 - 20.0).abs() < 2.0,
+        "10 µm ground per flank: {ab1} → {ab2}"
+    );
+    assert!(shows(&h, "—"), "the table shows no metrology for step 2");
+    // A step with a new metrology ticks it and records it.
+    click(&mut h, "measured in this step");
+    click(&mut h, "Add step to the history");
+    assert_eq!(h.state().bench.history[2].metrology_um, Some([40.0; 4]));
+}
+
+// ----- Exploration --------------------------------------------------------------------
+
+#[test]
+fn predesign_runs_and_applies_as_one_edit() {
+    // README: Exploration → Pre-design: Run / Apply to design
+    let mut h = common::harness_with(|app| {
+        app.load_design(presets::load("rectangular-1.38").unwrap(), "rectangular");
+        app.set_tab(Tab::Exploration);
+    });
+    click(&mut h, "Run");
+    common::run_until(&mut h, 60, |app| !app.explore.running());
+    assert!(shows(&h, "result: a = 1.40 mm"));
+    let before = h.state().design.clone();
+    click(&mut h, "Apply to design");
+    assert!((h.state().design.slot.small_base_mm - 1.40).abs() < 1e-9);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().design, before);
+}
+
+#[test]
+fn design_of_experiments_plans_runs_and_applies_the_optimum() {
+    // README: Exploration → Design of experiments: Add factor / plans / responses / Run / Apply optimum to design
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
+    click(&mut h, "Design of experiments");
+    assert!(shows(&h, "9 runs"));
+    click(&mut h, "Add factor");
+    assert_eq!(h.state().explore.factors.len(), 3);
+    assert!(shows(&h, "27 runs"));
+    click(&mut h, "half fraction 2^(k-1)");
+    assert!(shows(&h, "4 runs"));
+    h.get_all_by_label("x").last().unwrap().click();
+    h.run();
+    assert_eq!(h.state().explore.factors.len(), 2);
+    click(&mut h, "full factorial");
+    click(&mut h, "max leakage [L/min]");
+    click(&mut h, "Run");
+    common::run_until(&mut h, 120, |app| !app.explore.running());
+    let d = h.state().explore.doe.clone().unwrap();
+    assert_eq!(d.runs.len(), 9);
+    assert_eq!(
+        d.response_keys.len(),
+        5,
+        "four default responses and the leakage"
+    );
+    assert!(shows(&h, "optimum (overall desirability"));
+    click(&mut h, "Apply optimum to design");
+    assert!((h.state().design.slot.small_base_mm - d.optimum.values[0]).abs() < 1e-9);
+}
+
+#[test]
+fn design_of_experiments_from_real_test_results() {
+    // README: Exploration → Import real test results (CSV)…
+    let f = Fixture::new();
+    let mut text =
+        String::from("run,slot.small_base_mm,restriction.diameter_mm,speed_bench_mm_s\n");
+    let mut k = 0;
+    for a in [0.6, 0.8, 1.0] {
+        for s in [1.1, 1.15, 1.2] {
+            k += 1;
+            let v = 80.0 + 30.0 * a + 20.0 * s - 5.0 * a * a;
+            text.push_str(&format!("{k},{a},{s},{v}\n"));
+        }
+    }
+    f.write("tests.csv", &text);
+    f.write("bad.csv", "run,slot.small_base_mm\n1,0.6\n2,0.8\n");
+    let mut h = f.harness(|app| app.set_tab(Tab::Exploration));
+    click(&mut h, "Design of experiments");
+    click(&mut h, "Import real test results (CSV)…");
+    pick_file(&mut h, "Real test results (DOE)", "tests.csv");
+    let d = h.state().explore.doe.clone().unwrap();
+    assert_eq!(d.runs.len(), 9);
+    assert_eq!(d.response_keys, vec!["speed_bench_mm_s".to_string()]);
+    assert!(
+        d.surfaces[0].r2 > 0.999_999,
+        "an exact quadratic: R² {}",
+        d.surfaces[0].r2
+    );
+    assert!(shows(&h, "speed_bench_mm_s"));
+    // A file without a response column is refused, naming it; the result stays.
+    click(&mut h, "Import real test results (CSV)…");
+    pick_file(&mut h, "Real test results (DOE)", "bad.csv");
+    let banner = h.state().error_banner.clone().unwrap();
+    assert!(banner.contains("a response"), "{banner}");
+    assert_eq!(h.state().explore.doe.as_ref().unwrap().runs.len(), 9);
+}
+
+#[test]
+fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
+    // README: Exploration → Tolerance Monte Carlo: Run / Cancel
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
+    click(&mut h, "Tolerance Monte Carlo");
+    h.get_by_label("samples").set_value_accesskit(50.0);
+    h.run();
+    click(&mut h, "Run");
+    common::run_until(&mut h, 120, |app| !app.explore.running());
+    assert_eq!(h.state().explore.mc.as_ref().unwrap().samples.len(), 50);
+    assert!(shows(&h, "50 samples: overall pass rate"));
+    h.get_by_label("samples").set_value_accesskit(100_000.0);
+    h.run();
+    common::find(&h, "Run").click();
+    h.step();
+    h.step();
+    assert!(shows(&h, "/ 100000 samples"), "progress in samples");
+    common::find(&h, "Cancel").click();
+    common::run_until(&mut h, 10, |app| !app.explore.running());
+    assert!(shows(&h, "cancelled"));
+    assert_eq!(h.state().explore.mc.as_ref().unwrap().samples.len(), 50);
+}
+
+#[test]
+fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
+    // README: Exploration → Trapezoid optimiser: Bode inside the template in force / Run / Cancel / Apply to design
+    let f = Fixture::new();
+    let shipped = std::fs::read_to_string("assets/templates/provisional-default.toml").unwrap();
+    f.write(
+        "wide.toml",
+        &shipped
+            .replace("SPEC §9 default template", "wide program template")
+            .replace(
+                "gain_lower_db   = [-1.0, -1.5, -3.0, -6.0, -9.0, -14.0]",
+                "gain_lower_db   = [-3.0, -3.5, -5.0, -8.0, -11.0, -16.0]",
+            ),
+    );
+    let mut h = f.harness(|app| app.set_tab(Tab::Bode));
+    click(&mut h, "Template file…");
+    pick_file(&mut h, "Bode template", "wide.toml");
+    click(&mut h, "Exploration");
+    click(&mut h, "Trapezoid optimiser");
+    // Without the Bode constraint first (quick).
+    click(&mut h, "Run");
+    common::run_until(&mut h, 60, |app| !app.explore.running());
+    let first = h.state().explore.optimum.clone().unwrap();
+    assert!(first.template.is_none());
+    let label =
+        "keep the Bode diagram inside the template in force: wide program template (slower)";
+    click(&mut h, label);
+    // With it: real progress (evaluations), and Cancel keeps the previous result.
+    common::find(&h, "Run").click();
+    h.step();
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    h.step();
+    let (done, total, what) = h.state().explore.progress().unwrap();
+    assert_eq!(what, "evaluations");
+    assert!(done >= 1 && done < total, "{done} / {total}");
+    common::find(&h, "Cancel").click();
+    common::run_until(&mut h, 10, |app| !app.explore.running());
+    assert!(shows(&h, "cancelled"));
+    assert_eq!(h.state().explore.optimum.as_ref().unwrap(), &first);
+    // To the end: the result names the template it was held to.
+    click(&mut h, "Run");
+    common::run_until(&mut h, 120, |app| !app.explore.running());
+    let o = h.state().explore.optimum.clone().unwrap();
+    assert_eq!(o.template.as_deref(), Some("wide program template"));
+    assert!(shows(&h, "against wide program template"));
+    click(&mut h, "Apply to design");
+    assert!((h.state().design.slot.small_base_mm - o.a_mm).abs() < 1e-12);
+}
+
+#[test]
+fn exploration_results_export_as_csv() {
+    // README: Exploration → Export results as CSV…
+    let f = Fixture::new();
+    let mut h = f.harness(|app| {
+        app.load_design(presets::load("rectangular-1.38").unwrap(), "rectangular");
+        app.set_tab(Tab::Exploration);
+    });
+    click(&mut h, "Run");
+    common::run_until(&mut h, 60, |app| !app.explore.running());
+    click(&mut h, "Export results as CSV…");
+    save_file(&mut h, "Export results");
+    let text = std::fs::read_to_string(f.path("results.csv")).unwrap();
+    assert!(text.starts_with("width_mm,"), "{text}");
+}
+
+// ----- The README and this file name the same features -----------------------------------
+
+fn features_in_readme() -> BTreeSet<String> {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let start = readme
+        .find("<!-- window-features -->")
+        .expect("table start marker");
+    let end = readme
+        .find("<!-- /window-features -->")
+        .expect("table end marker");
+    readme[start..end]
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| Where") && !l.starts_with("|---"))
+        .map(|l| {
+            let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+            format!("{} → {}", cells[1], cells[2].replace('`', ""))
+        })
+        .collect()
+}
+
+fn features_in_tests() -> BTreeSet<String> {
+    let source = std::fs::read_to_string("tests/readme_claims.rs").unwrap();
+    let marker = ["// README", ": "].concat();
+    source
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix(marker.as_str()))
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn the_readme_and_these_tests_name_the_same_features() {
+    let readme = features_in_readme();
+    let tests = features_in_tests();
+    assert!(readme.len() > 40, "{readme:?}");
+    let untested: Vec<_> = readme.difference(&tests).collect();
+    let unlisted: Vec<_> = tests.difference(&readme).collect();
+    assert!(
+        untested.is_empty() && unlisted.is_empty(),
+        "in the README without a test: {untested:#?}\ntested but not in the README: {unlisted:#?}"
+    );
+}
