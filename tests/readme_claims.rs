@@ -505,10 +505,15 @@ fn recording_a_session_then_saving_it_gives_one_step_per_edit() {
         h.run();
     }
     assert!(shows(&h, "REC 4 edits"));
+    // An exploration tool's summary goes into the recording too.
+    click(&mut h, "Exploration");
+    click(&mut h, "Run");
+    common::run_until(&mut h, 60, |app| !app.explore.running());
     menu(&mut h, &["Recording", "Save session recording…"]);
     save_file(&mut h, "Save session recording");
     let (paths, edits) = entities(&read_rrd(&f.path("session.rrd")));
-    assert_eq!(edits.len(), 4, "{edits:?}");
+    assert_eq!(edits.len(), 5, "four edits and the tool: {edits:?}");
+    assert_eq!(edits[4], "predesign finished");
     assert!(
         edits[0].starts_with("start: Trapezoid a=0.8 mm"),
         "{edits:?}"
@@ -516,6 +521,7 @@ fn recording_a_session_then_saving_it_gives_one_step_per_edit() {
     assert!(edits[1].contains("edges.overlap_um"), "{edits:?}");
     assert!(edits[3].contains("slot.small_base_mm"), "{edits:?}");
     assert!(paths.contains("/session/steps/0003/curves/speed_gain/design"));
+    assert!(paths.contains("/session/tools/predesign"), "{paths:?}");
     // Stop: the recording is also kept in the session folder.
     menu(&mut h, &["Recording", "Stop recording"]);
     assert!(h.state().recorder.is_none());
