@@ -525,7 +525,7 @@ fn doe_from_real_test_results() {
             k += 1;
             // An exact quadratic in the coded factors: the surface must fit it (R² = 1).
             let v = 80.0 + 30.0 * a + 20.0 * s - 5.0 * a * a;
-            text.push_str(&format!("{k};{};{};{}\n", a, s, v).replace('.', ","));
+            text.push_str(&format!("{k};{a};{s};{v}\n").replace('.', ","));
         }
     }
     let (_dir, path) = temp_file("tests.csv", &text);
