@@ -6,6 +6,7 @@ pub mod analysis;
 pub mod design;
 pub mod export;
 pub mod model;
+pub mod numerics;
 pub mod palette;
 pub mod ui;
 pub mod units;

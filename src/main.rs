@@ -14,20 +14,20 @@ use std::sync::atomic::AtomicBool;
 use valve_designer::analysis::{self, AnalysisOptions, Progress, ReferenceKind, SpeedReference};
 use valve_designer::design::{Design, presets};
 
-use valve_designer::analysis::asymptotic::{
+use valve_designer::analysis::bench::asymptotic::{
     AsymptoticFit, Calibration, fit_asymptotes, grind_plan,
 };
-use valve_designer::analysis::bode;
-use valve_designer::analysis::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
-use valve_designer::analysis::fit::{self, FitParam};
-use valve_designer::analysis::lm::{LmOptions, LmTermination};
+use valve_designer::analysis::bench::fit::{self, FitParam};
+use valve_designer::analysis::dynamics::bode;
+use valve_designer::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use valve_designer::analysis::dynamics::templates::Template;
+use valve_designer::analysis::explore::{doe, montecarlo, predesign};
 use valve_designer::analysis::spec::SheetInputs;
-use valve_designer::analysis::templates::Template;
-use valve_designer::analysis::{doe, montecarlo, predesign};
 use valve_designer::export::report::{BodeSummary, BodeTable};
 use valve_designer::export::rerun as rerun_export;
 use valve_designer::export::{csv, report::Report};
 use valve_designer::model::closed_loop::ModelKind;
+use valve_designer::numerics::lm::{LmOptions, LmTermination};
 use valve_designer::ui::{Tab, screenshot};
 
 #[derive(Parser)]
@@ -51,7 +51,7 @@ enum Command {
         #[command(flatten)]
         design: DesignArgs,
         /// Openings over ±x_max.
-        #[arg(long, default_value_t = analysis::curves::DEFAULT_POINTS)]
+        #[arg(long, default_value_t = analysis::statics::curves::DEFAULT_POINTS)]
         points: usize,
         /// Output format.
         #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
@@ -852,15 +852,17 @@ fn run(cli: Cli) -> Result<String, Failure> {
         }) => {
             let design = load_design(&design).map_err(input)?;
             let servo = design.to_servo().map_err(|e| input(e.into()))?;
-            if !(analysis::curves::MIN_POINTS..=analysis::curves::MAX_POINTS).contains(&points) {
+            if !(analysis::statics::curves::MIN_POINTS..=analysis::statics::curves::MAX_POINTS)
+                .contains(&points)
+            {
                 return Err(input(anyhow!(
                     "--points = {points}: must be in {}…{}",
-                    analysis::curves::MIN_POINTS,
-                    analysis::curves::MAX_POINTS
+                    analysis::statics::curves::MIN_POINTS,
+                    analysis::statics::curves::MAX_POINTS
                 )));
             }
-            let curves =
-                analysis::curves::static_curves(&servo, points).map_err(|e| internal(e.into()))?;
+            let curves = analysis::statics::curves::static_curves(&servo, points)
+                .map_err(|e| internal(e.into()))?;
             match format {
                 CurvesFormat::Csv => csv::curves_to_csv(&curves).map_err(|e| internal(e.into())),
                 CurvesFormat::Json => curves_json(&curves).map_err(internal),
@@ -923,7 +925,7 @@ fn design_reference(
     options: &AnalysisOptions,
 ) -> anyhow::Result<SpeedReference> {
     let servo = design.to_servo()?;
-    let curves = analysis::curves::static_curves(&servo, options.points)?;
+    let curves = analysis::statics::curves::static_curves(&servo, options.points)?;
     Ok(SpeedReference::from_curves(
         design.name.clone(),
         kind,
@@ -964,7 +966,7 @@ fn analyze_with_closed_loop(
 ) -> Result<
     (
         analysis::Analysis,
-        Option<valve_designer::analysis::closed_loop::ClosedLoopResult>,
+        Option<valve_designer::analysis::dynamics::closed_loop::ClosedLoopResult>,
     ),
     Failure,
 > {
@@ -1003,7 +1005,9 @@ fn analyze_with_closed_loop(
     Ok((analysis, closed_loop))
 }
 
-fn load_measured(path: &Path) -> anyhow::Result<valve_designer::analysis::measured::MeasuredData> {
+fn load_measured(
+    path: &Path,
+) -> anyhow::Result<valve_designer::analysis::bench::measured::MeasuredData> {
     let text = read_file(path)?;
     let name = path.file_name().map_or_else(
         || path.display().to_string(),
@@ -1065,9 +1069,10 @@ fn fit_json(r: &fit::FitResult) -> String {
         .iter()
         .map(|v| serde_json::json!({"param": v.param.key(), "unit": v.param.range().unit, "initial": v.initial, "value": v.value, "std_error": if v.std_error.is_finite() { Some(v.std_error) } else { None }, "at_bound": v.at_bound}))
         .collect();
-    let errors = |e: &[valve_designer::analysis::measured::CurveError]| -> Vec<serde_json::Value> {
-        e.iter().map(|c| serde_json::json!({"quantity": c.quantity.label(), "max_pct_fs": c.max_pct_fs, "rms_pct_fs": c.rms_pct_fs, "worst_at_mm": c.worst_at_m * 1e3})).collect()
-    };
+    let errors =
+        |e: &[valve_designer::analysis::bench::measured::CurveError]| -> Vec<serde_json::Value> {
+            e.iter().map(|c| serde_json::json!({"quantity": c.quantity.label(), "max_pct_fs": c.max_pct_fs, "rms_pct_fs": c.rms_pct_fs, "worst_at_mm": c.worst_at_m * 1e3})).collect()
+        };
     let v = serde_json::json!({
         "verdict": r.verdict(),
         "converged": r.termination == LmTermination::Converged,

@@ -1,28 +1,18 @@
 //! Built on the model: curve sets on an opening grid, derived figures, mixability and the
 //! specification sheet. Plain result structs that the UI and the exporters only read.
 
-pub mod asymptotic;
-pub mod bode;
-pub mod closed_loop;
-pub mod curves;
-pub mod doe;
-pub mod figures;
-pub mod fit;
-pub mod lm;
-pub mod measured;
-pub mod mixability;
-pub mod montecarlo;
-pub mod predesign;
+pub mod bench;
+pub mod dynamics;
+pub mod explore;
 pub mod progress;
 pub mod spec;
-pub mod sweep;
-pub mod templates;
+pub mod statics;
 
-pub use curves::{AnalysisError, CurveSet, LoadSpeed, SolveStats};
-pub use figures::{FigureOptions, Figures};
-pub use mixability::{Mixability, ReferenceKind, SpeedReference};
 pub use progress::{Cancelled, Progress};
 pub use spec::{SpecItem, SpecSheet, Verdict};
+pub use statics::curves::{AnalysisError, CurveSet, LoadSpeed, SolveStats};
+pub use statics::figures::{FigureOptions, Figures};
+pub use statics::mixability::{Mixability, ReferenceKind, SpeedReference};
 
 use crate::model::Servo;
 
@@ -42,7 +32,7 @@ pub struct AnalysisOptions {
 impl Default for AnalysisOptions {
     fn default() -> Self {
         Self {
-            points: curves::DEFAULT_POINTS,
+            points: statics::curves::DEFAULT_POINTS,
             load_points: 81,
             figures: FigureOptions::default(),
             spec: SpecSheet::default(),
@@ -76,11 +66,11 @@ pub fn analyze(
     reference: Option<&SpeedReference>,
     options: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
-    let curves = curves::static_curves(servo, options.points)?;
-    let load_speed = curves::load_speed(servo, options.load_points)?;
-    let figures = figures::figures(servo, &curves, &options.figures)?;
+    let curves = statics::curves::static_curves(servo, options.points)?;
+    let load_speed = statics::curves::load_speed(servo, options.load_points)?;
+    let figures = statics::figures::figures(servo, &curves, &options.figures)?;
     let tolerance_m_s = crate::units::mm_s_to_m_s(options.spec.mixability_max_mm_s);
-    let mixability = reference.map(|r| mixability::mixability(&curves, r, tolerance_m_s));
+    let mixability = reference.map(|r| statics::mixability::mixability(&curves, r, tolerance_m_s));
     let spec = options.spec.check(
         &figures,
         &spec::SheetInputs {

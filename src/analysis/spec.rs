@@ -1,8 +1,8 @@
 //! The specification sheet (SPEC §11) as pass/fail items. Requirements are editable;
 //! defaults are the SPEC's. Values are shown in engineering units, as on the sheet.
 
-use super::figures::Figures;
-use super::mixability::Mixability;
+use crate::analysis::statics::figures::Figures;
+use crate::analysis::statics::mixability::Mixability;
 use crate::units::{format_sig, m_s_to_mm_s, m_to_mm, m3_s_to_l_min, n_to_dan};
 
 /// Requirements of the specification sheet, SPEC §11 (engineering units, as written on
@@ -125,7 +125,7 @@ pub struct SheetInputs<'a> {
     /// viscosity; `None` when not known.
     pub oil_temperature_c: Option<f64>,
     /// The closed-loop result, once computed.
-    pub closed_loop: Option<&'a super::closed_loop::ClosedLoopResult>,
+    pub closed_loop: Option<&'a crate::analysis::dynamics::closed_loop::ClosedLoopResult>,
 }
 
 fn item(
@@ -160,7 +160,7 @@ fn pending(id: &'static str, text: &str, unit: &'static str, requirement: String
 }
 
 /// The Bode item: value = the worst gain margin (dB), with the phase margin in the text.
-fn bode_item(cl: &super::closed_loop::ClosedLoopResult) -> SpecItem {
+fn bode_item(cl: &crate::analysis::dynamics::closed_loop::ClosedLoopResult) -> SpecItem {
     let c = &cl.check;
     let requirement = format!(
         "inside the template{}",

@@ -307,8 +307,8 @@ pub const MEASURED_COLUMNS: [&str; 8] = CURVE_COLUMNS;
 pub fn read_measured(
     text: &str,
     name: &str,
-) -> Result<crate::analysis::measured::MeasuredData, CsvError> {
-    use crate::analysis::measured::{MeasuredData, OpeningUnit};
+) -> Result<crate::analysis::bench::measured::MeasuredData, CsvError> {
+    use crate::analysis::bench::measured::{MeasuredData, OpeningUnit};
     let table = read_table(text, &MEASURED_COLUMNS)?;
     let has = |c: &str| table.header.iter().any(|h| h == c);
     let (opening_col, unit) = if has("opening_mm") {
@@ -383,7 +383,7 @@ pub fn read_measured(
 /// The DOE table: one row per run with the factor values and the responses.
 #[must_use]
 pub fn doe_to_csv(
-    factors: &[crate::analysis::doe::Factor],
+    factors: &[crate::analysis::explore::doe::Factor],
     response_keys: &[String],
     runs: &[Vec<f64>],
     y: &[Vec<f64>],
@@ -485,7 +485,7 @@ pub fn read_doe_results(
 
 /// Every Monte Carlo sample: the deviations drawn, the outputs and pass/fail.
 #[must_use]
-pub fn montecarlo_to_csv(r: &crate::analysis::montecarlo::McResult) -> String {
+pub fn montecarlo_to_csv(r: &crate::analysis::explore::montecarlo::McResult) -> String {
     use std::fmt::Write as _;
     let mut s = String::from("sample");
     for t in &r.tolerances {
@@ -506,7 +506,7 @@ pub fn montecarlo_to_csv(r: &crate::analysis::montecarlo::McResult) -> String {
 
 /// The pre-design iteration table.
 #[must_use]
-pub fn predesign_to_csv(p: &crate::analysis::predesign::PreDesign) -> String {
+pub fn predesign_to_csv(p: &crate::analysis::explore::predesign::PreDesign) -> String {
     use std::fmt::Write as _;
     let mut s = String::from(
         "width_mm,full_open_area_mm2,sigma_mm,seized_l_min,speed_ext_mm_s,speed_ret_mm_s,in_band\n",
@@ -595,7 +595,7 @@ pub fn read_speed_reference(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::curves::static_curves;
+    use crate::analysis::statics::curves::static_curves;
     use crate::design::presets;
 
     fn read(text: &str) -> Result<SpeedReference, CsvError> {
@@ -723,11 +723,11 @@ mod tests {
         let m = read_measured(&curves_to_csv(&curves).unwrap(), "own").unwrap();
         assert_eq!(
             m.opening_unit,
-            Some(crate::analysis::measured::OpeningUnit::Mm)
+            Some(crate::analysis::bench::measured::OpeningUnit::Mm)
         );
         assert_eq!(m.quantities().len(), 5);
-        let model = crate::analysis::measured::model_at_measured(&servo, &m).unwrap();
-        for err in crate::analysis::measured::model_errors(&m, &model) {
+        let model = crate::analysis::bench::measured::model_at_measured(&servo, &m).unwrap();
+        for err in crate::analysis::bench::measured::model_errors(&m, &model) {
             assert!(err.max_pct_fs < 1e-5, "{err:?}");
         }
     }

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::analysis::closed_loop::ClosedLoopResult;
+use crate::analysis::dynamics::closed_loop::ClosedLoopResult;
 use crate::analysis::{Analysis, SpeedReference};
 use crate::model::closed_loop::ModelKind;
 use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};

@@ -19,9 +19,9 @@ use rerun::blueprint::{
 };
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use crate::analysis::bode::BodePoint;
-use crate::analysis::closed_loop::ClosedLoopResult;
-use crate::analysis::templates::Template;
+use crate::analysis::dynamics::bode::BodePoint;
+use crate::analysis::dynamics::closed_loop::ClosedLoopResult;
+use crate::analysis::dynamics::templates::Template;
 use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecItem, SpeedReference};
 use crate::design::Design;
 use crate::palette::{self, Rgb};
@@ -415,7 +415,7 @@ fn log_template(rec: &RecordingStream, template: &Template) -> RecordingStreamRe
         (
             "gain_lower_db",
             "gain lower [dB]",
-            (|l: &crate::analysis::templates::Limits| l.gain_lower_db) as fn(&_) -> f64,
+            (|l: &crate::analysis::dynamics::templates::Limits| l.gain_lower_db) as fn(&_) -> f64,
         ),
         ("gain_upper_db", "gain upper [dB]", |l| l.gain_upper_db),
         ("phase_lower_deg", "phase lower [deg]", |l| {

@@ -23,8 +23,8 @@ use super::spec_panel;
 use super::sweep::SweepState;
 use super::test_bench::{BenchAction, BenchState};
 use super::widgets::{ERROR, WARNING, color, number};
-use crate::analysis::sweep::SweepSpec;
-use crate::analysis::templates::Template;
+use crate::analysis::dynamics::templates::Template;
+use crate::analysis::statics::sweep::SweepSpec;
 use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
 use crate::design::{Design, ValidationErrors, presets};
 use crate::export::rerun::{
@@ -767,7 +767,7 @@ impl DesignerApp {
         let options = AnalysisOptions::default();
         let from_design = |d: &Design, kind| -> Result<SpeedReference, String> {
             let servo = d.to_servo().map_err(|e| e.to_string())?;
-            let curves = crate::analysis::curves::static_curves(&servo, options.points)
+            let curves = crate::analysis::statics::curves::static_curves(&servo, options.points)
                 .map_err(|e| e.to_string())?;
             Ok(SpeedReference::from_curves(d.name.clone(), kind, &curves))
         };

@@ -10,8 +10,8 @@ use egui_plot::{
 use super::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
 use super::plots::Pin;
 use super::widgets::{WARNING, color, hover_parts, number};
-use crate::analysis::bode::BodePoint;
-use crate::analysis::templates::Template;
+use crate::analysis::dynamics::bode::BodePoint;
+use crate::analysis::dynamics::templates::Template;
 use crate::palette;
 use crate::units::{format_sig, m_to_mm, pa_to_bar};
 
@@ -83,8 +83,8 @@ fn bode_plot(
 
 fn band(
     template: &Template,
-    lower: fn(&crate::analysis::templates::Limits) -> f64,
-    upper: fn(&crate::analysis::templates::Limits) -> f64,
+    lower: fn(&crate::analysis::dynamics::templates::Limits) -> f64,
+    upper: fn(&crate::analysis::dynamics::templates::Limits) -> f64,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let (f0, f1) = (
         template.points[0].freq_hz,
@@ -154,8 +154,8 @@ pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
             "gain [dB]",
             "dB",
             (|p: &BodePoint| p.gain_db) as fn(&BodePoint) -> f64,
-            (|l: &crate::analysis::templates::Limits| l.gain_lower_db) as fn(&_) -> f64,
-            (|l: &crate::analysis::templates::Limits| l.gain_upper_db) as fn(&_) -> f64,
+            (|l: &crate::analysis::dynamics::templates::Limits| l.gain_lower_db) as fn(&_) -> f64,
+            (|l: &crate::analysis::dynamics::templates::Limits| l.gain_upper_db) as fn(&_) -> f64,
         ),
         (
             "bode_phase",

@@ -9,9 +9,11 @@ use std::sync::{Arc, Mutex};
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::bode::{self, BodePoint, TimeResponse};
-use crate::analysis::closed_loop::{ClosedLoopOptions, ClosedLoopResult, closed_loop_analysis};
-use crate::analysis::templates::Template;
+use crate::analysis::dynamics::bode::{self, BodePoint, TimeResponse};
+use crate::analysis::dynamics::closed_loop::{
+    ClosedLoopOptions, ClosedLoopResult, closed_loop_analysis,
+};
+use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
 use crate::model::closed_loop::{ClosedLoop, Input};
 

@@ -10,10 +10,12 @@ use egui_plot::{Bar, BarChart, Corner, Heatmap, Legend, Line, Plot, PlotPoint, P
 use super::widgets::{ERROR, WARNING, color};
 use super::worker::{Job, Wake};
 use crate::analysis::SpeedReference;
-use crate::analysis::doe::{self, Desirability, Factor, Goal, Optimum, Plan, Response, Surface};
-use crate::analysis::montecarlo::{self, Dist, McOptions, McResult, Tolerance};
-use crate::analysis::predesign::{self, PreDesign, Targets, TrapezoidOptimum};
-use crate::analysis::templates::Template;
+use crate::analysis::dynamics::templates::Template;
+use crate::analysis::explore::doe::{
+    self, Desirability, Factor, Goal, Optimum, Plan, Response, Surface,
+};
+use crate::analysis::explore::montecarlo::{self, Dist, McOptions, McResult, Tolerance};
+use crate::analysis::explore::predesign::{self, PreDesign, Targets, TrapezoidOptimum};
 use crate::design::Design;
 use crate::palette;
 
@@ -934,7 +936,7 @@ impl ExploreState {
                 .enumerate()
                 .filter(|(k, _)| *k != 1)
             {
-                let (centres, counts) = montecarlo::histogram(&m.output(k), 30);
+                let (centres, counts) = crate::numerics::histogram(&m.output(k), 30);
                 let width = if centres.len() > 1 {
                     centres[1] - centres[0]
                 } else {

@@ -8,8 +8,8 @@ use egui_plot::{
 };
 
 use super::widgets::{color, hover_parts};
-use crate::analysis::measured::Quantity;
-use crate::analysis::sweep::SweepResult;
+use crate::analysis::bench::measured::Quantity;
+use crate::analysis::statics::sweep::SweepResult;
 use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecSheet, SpeedReference};
 use crate::design::Design;
 use crate::palette::{self, Rgb};
@@ -31,7 +31,7 @@ pub struct Pin {
     /// Its load/speed diagram.
     pub load_speed: LoadSpeed,
     /// Its Bode points, when the closed-loop result was there at pinning.
-    pub bode: Option<Vec<crate::analysis::bode::BodePoint>>,
+    pub bode: Option<Vec<crate::analysis::dynamics::bode::BodePoint>>,
 }
 
 /// What a one-click zoom asks of the opening plots on the next frame.
@@ -64,7 +64,7 @@ pub struct PlotInputs<'a> {
     /// One-shot zoom request.
     pub zoom: Option<ZoomRequest>,
     /// Measured test-bench curves to overlay.
-    pub measured: Option<&'a crate::analysis::measured::MeasuredData>,
+    pub measured: Option<&'a crate::analysis::bench::measured::MeasuredData>,
 }
 
 fn measured_overlay(

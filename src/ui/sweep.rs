@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, channel};
 
 use crate::analysis::SpeedReference;
-use crate::analysis::sweep::{SweepError, SweepResult, SweepSpec, small_base_sweep};
+use crate::analysis::statics::sweep::{SweepError, SweepResult, SweepSpec, small_base_sweep};
 use crate::design::Design;
 
 /// A running sweep.

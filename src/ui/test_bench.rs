@@ -8,13 +8,13 @@ use egui_plot::{Corner, Legend, Line, LineStyle, Plot, Points};
 use super::widgets::{ERROR, WARNING, color};
 use super::worker::{Job, Wake};
 use crate::analysis::CurveSet;
-use crate::analysis::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
-use crate::analysis::fit::{FitParam, FitResult, fit};
-use crate::analysis::lm::LmOptions;
-use crate::analysis::measured::{
+use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
+use crate::analysis::bench::fit::{FitParam, FitResult, fit};
+use crate::analysis::bench::measured::{
     CurveError, MeasuredData, Quantity, model_at_measured, model_errors,
 };
 use crate::design::Design;
+use crate::numerics::lm::LmOptions;
 use crate::palette;
 
 /// One grinding step of the history table.

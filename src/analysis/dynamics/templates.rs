@@ -3,7 +3,7 @@
 
 use serde::Deserialize;
 
-use super::bode::BodePoint;
+use crate::analysis::dynamics::bode::BodePoint;
 
 /// Limits at one frequency.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -117,7 +117,7 @@ pub const PROVISIONAL_MARKER: &str = "# template-kind: provisional";
 
 /// The shipped provisional template (`assets/templates/`).
 pub const DEFAULT_TEMPLATE_TOML: &str =
-    include_str!("../../assets/templates/provisional-default.toml");
+    include_str!("../../../assets/templates/provisional-default.toml");
 
 impl Template {
     /// The shipped provisional default of SPEC §9.

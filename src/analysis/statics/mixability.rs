@@ -1,7 +1,7 @@
 //! Mixability (SPEC §8): the new servo's speed gain against the existing servo's,
 //! `|v_new − v_ref| < 10 mm/s` at every opening, both directions.
 
-use super::curves::CurveSet;
+use crate::analysis::statics::curves::CurveSet;
 
 /// Where a reference speed-gain curve comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -2,7 +2,7 @@
 //! slope, leakage, flow dead band and dead stroke, %pilot (E11), seized-spool
 //! consumption, reversibility loads.
 
-use super::curves::{AnalysisError, CurveSet};
+use crate::analysis::statics::curves::{AnalysisError, CurveSet};
 use crate::model::restriction::seized_consumption_m3_s;
 use crate::model::solver;
 use crate::model::{Edge, Servo};

@@ -4,7 +4,7 @@
 //! equals Q_max, until both speeds are in the target band. Generalised to the trapezoid:
 //! for a given small base a, step the full-open area S_max instead.
 
-use super::progress::{Cancelled, Progress};
+use crate::analysis::progress::{Cancelled, Progress};
 use crate::design::Design;
 use crate::model::Servo;
 use crate::model::restriction::series_area_m2;
@@ -316,14 +316,14 @@ struct Evaluation {
 
 fn evaluate_trapezoid(
     design: &Design,
-    reference: &super::mixability::SpeedReference,
+    reference: &crate::analysis::statics::mixability::SpeedReference,
     band_m_s: (f64, f64),
-    template: Option<&super::templates::Template>,
+    template: Option<&crate::analysis::dynamics::templates::Template>,
     cancel: &std::sync::atomic::AtomicBool,
 ) -> Option<Evaluation> {
     let servo = design.to_servo().ok()?;
-    let curves = super::curves::static_curves(&servo, 201).ok()?;
-    let mix = super::mixability::mixability(&curves, reference, 0.01);
+    let curves = crate::analysis::statics::curves::static_curves(&servo, 201).ok()?;
+    let mix = crate::analysis::statics::mixability::mixability(&curves, reference, 0.01);
     let n = curves.len();
     let (ext, ret) = (curves.speed_m_s[n - 1], -curves.speed_m_s[0]);
     let violation = |v: f64| (band_m_s.0 - v).max(0.0) + (v - band_m_s.1).max(0.0);
@@ -338,11 +338,11 @@ fn evaluate_trapezoid(
             crate::model::closed_loop::Dynamics::default(),
         )
         .ok()?;
-        let points = super::bode::bode_sweep(
+        let points = crate::analysis::dynamics::bode::bode_sweep(
             &model,
-            &super::bode::default_freqs_hz(),
-            super::bode::DEFAULT_AMPLITUDE_M,
-            &super::bode::RunOptions::default(),
+            &crate::analysis::dynamics::bode::default_freqs_hz(),
+            crate::analysis::dynamics::bode::DEFAULT_AMPLITUDE_M,
+            &crate::analysis::dynamics::bode::RunOptions::default(),
             cancel,
             &|_, _| {},
         )
@@ -374,9 +374,9 @@ fn evaluate_trapezoid(
 /// cannot be evaluated.
 pub fn optimize_trapezoid(
     design: &Design,
-    reference: &super::mixability::SpeedReference,
+    reference: &crate::analysis::statics::mixability::SpeedReference,
     band_m_s: (f64, f64),
-    template: Option<&super::templates::Template>,
+    template: Option<&crate::analysis::dynamics::templates::Template>,
     max_evaluations: usize,
     progress: &Progress,
 ) -> Result<TrapezoidOptimum, OptimizeError> {
@@ -389,7 +389,7 @@ pub fn optimize_trapezoid(
     };
     progress.set_total(max_evaluations + 1);
     let mut evaluations = 0;
-    let (x, _, _) = super::doe::nelder_mead(
+    let (x, _, _) = crate::numerics::nelder_mead(
         |x| {
             if progress.cancelled() {
                 // Nothing more is computed: the remaining simplex steps are free.

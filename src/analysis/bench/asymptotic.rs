@@ -3,7 +3,7 @@
 //! and equilibrium pressure where the lines cross, a quality figure, and overlap-sum
 //! estimates after an offset calibrated from one metrology of the same valve.
 
-use super::lm::{LmOptions, levenberg_marquardt};
+use crate::numerics::lm::{LmOptions, levenberg_marquardt};
 
 /// Below this quality (%) the fit is not trusted (SPEC §10).
 pub const TRUSTED_QUALITY_PCT: f64 = 90.0;

@@ -2,11 +2,11 @@
 //! effective overlaps and edge radii; then the slope, by C_q): a bounded
 //! Levenberg–Marquardt fit of chosen design parameters to one or more measured curves.
 
-use super::curves::curves_at;
-use super::lm::{LmOptions, LmTermination, levenberg_marquardt};
-use super::measured::{CurveError, MeasuredData, Quantity, model_errors};
-use super::progress::Progress;
+use crate::analysis::bench::measured::{CurveError, MeasuredData, Quantity, model_errors};
+use crate::analysis::progress::Progress;
+use crate::analysis::statics::curves::curves_at;
 use crate::design::{Design, ranges};
+use crate::numerics::lm::{LmOptions, LmTermination, levenberg_marquardt};
 
 /// A design parameter the fit may move.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -4,8 +4,8 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::curves::{AnalysisError, static_curves};
-use super::mixability::{SpeedReference, mixability};
+use crate::analysis::statics::curves::{AnalysisError, static_curves};
+use crate::analysis::statics::mixability::{SpeedReference, mixability};
 use crate::design::{Design, ValidationErrors};
 use crate::model::Servo;
 

@@ -1,7 +1,7 @@
 //! Measured curves from the valve test bench (flow gain, pressure gain, leakage, speed
 //! gain), and the error of the model against them.
 
-use super::curves::{AnalysisError, CurveSet, curves_at};
+use crate::analysis::statics::curves::{AnalysisError, CurveSet, curves_at};
 use crate::model::Servo;
 
 /// Unit of the measured openings.

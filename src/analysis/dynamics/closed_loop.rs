@@ -3,8 +3,8 @@
 
 use std::sync::atomic::AtomicBool;
 
-use super::bode::{self, BodeError, BodePoint, RunOptions};
-use super::templates::{Template, TemplateCheck};
+use crate::analysis::dynamics::bode::{self, BodeError, BodePoint, RunOptions};
+use crate::analysis::dynamics::templates::{Template, TemplateCheck};
 use crate::model::Servo;
 use crate::model::closed_loop::{ClosedLoop, Dynamics, ModelKind};
 

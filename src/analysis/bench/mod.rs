@@ -1,0 +1,6 @@
+//! The test bench: measured curves and the model error, the model update (fit), the
+//! asymptotic pressure-gain method and its grinding assistant.
+
+pub mod asymptotic;
+pub mod fit;
+pub mod measured;

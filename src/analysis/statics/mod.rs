@@ -1,0 +1,8 @@
+//! The static characteristics: curve sets on the opening grid (flow gain, pressure gain,
+//! leakage, speed gain, load/speed), the derived figures, mixability against the
+//! reference and the small-base sweep.
+
+pub mod curves;
+pub mod figures;
+pub mod mixability;
+pub mod sweep;
