@@ -1,4 +1,4 @@
-//! The physics of SPEC.md: fluid, slot, orifice, restriction, bridge solves, jack.
+//! The physics of docs/model.md (the SPEC the doc comments cite): fluid, slot, orifice, restriction, bridge solves, jack.
 //! Pure functions and plain data in SI units; never imports egui or rerun.
 
 pub mod bridge;
