@@ -5,6 +5,7 @@
 pub mod analysis;
 pub mod design;
 pub mod export;
+pub mod io;
 pub mod model;
 pub mod numerics;
 pub mod palette;

@@ -11,8 +11,11 @@ use anyhow::{Context as _, anyhow};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use std::sync::atomic::AtomicBool;
-use valve_designer::analysis::{self, AnalysisOptions, Progress, ReferenceKind, SpeedReference};
+use valve_designer::analysis::{self, AnalysisOptions, Progress, SpeedReference};
 use valve_designer::design::{Design, presets};
+use valve_designer::io::design::DesignSource;
+use valve_designer::io::reference::ReferenceChoice;
+use valve_designer::io::templates::TemplateChoice;
 
 use valve_designer::analysis::bench::asymptotic::{
     AsymptoticFit, Calibration, fit_asymptotes, grind_plan,
@@ -474,7 +477,7 @@ fn run(cli: Cli) -> Result<String, Failure> {
                     .into_iter()
                     .map(|(k, _)| k)
                     .collect();
-                let r = csv::read_doe_results(&text, |c| {
+                let r = valve_designer::io::doe_results::read_doe_results(&text, |c| {
                     known.iter().any(|k| k == c) || c == "fluid.temperature_c"
                 })
                 .with_context(|| format!("invalid test results {}", path.display()))
@@ -510,7 +513,7 @@ fn run(cli: Cli) -> Result<String, Failure> {
                     &factors,
                     &runs,
                     &responses,
-                    &csv::default_reference(),
+                    &valve_designer::io::reference::default_reference(),
                     &AtomicBool::new(false),
                     &std::sync::atomic::AtomicUsize::new(0),
                 )
@@ -595,7 +598,7 @@ fn run(cli: Cli) -> Result<String, Failure> {
             };
             let r = montecarlo::monte_carlo(
                 &design,
-                &csv::default_reference(),
+                &valve_designer::io::reference::default_reference(),
                 &options,
                 &AtomicBool::new(false),
                 &std::sync::atomic::AtomicUsize::new(0),
@@ -903,56 +906,35 @@ fn run(cli: Cli) -> Result<String, Failure> {
 }
 
 fn read_file(path: &Path) -> anyhow::Result<String> {
-    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
-}
-
-fn load_design_file(path: &Path) -> anyhow::Result<Design> {
-    let text = read_file(path)?;
-    Design::from_toml_str(&text).with_context(|| format!("invalid design file {}", path.display()))
+    Ok(valve_designer::io::read_text(path)?)
 }
 
 fn load_design(args: &DesignArgs) -> anyhow::Result<Design> {
-    match (&args.design, &args.preset) {
-        (Some(path), _) => load_design_file(path),
-        (None, Some(name)) => Ok(presets::load(name)?),
-        (None, None) => Ok(presets::default_design()),
-    }
-}
-
-fn design_reference(
-    design: &Design,
-    kind: ReferenceKind,
-    options: &AnalysisOptions,
-) -> anyhow::Result<SpeedReference> {
-    let servo = design.to_servo()?;
-    let curves = analysis::statics::curves::static_curves(&servo, options.points)?;
-    Ok(SpeedReference::from_curves(
-        design.name.clone(),
-        kind,
-        &curves,
-    ))
+    let source = match (&args.design, &args.preset) {
+        (Some(path), _) => DesignSource::File(path.clone()),
+        (None, Some(name)) => DesignSource::Preset(name.clone()),
+        (None, None) => DesignSource::Default,
+    };
+    Ok(valve_designer::io::design::load(&source)?)
 }
 
 fn load_reference(
     args: &ReferenceArgs,
     options: &AnalysisOptions,
 ) -> anyhow::Result<SpeedReference> {
-    if let Some(path) = &args.reference {
-        let design = load_design_file(path).context("reference")?;
-        design_reference(&design, ReferenceKind::Design, options)
+    let choice = if let Some(path) = &args.reference {
+        ReferenceChoice::DesignFile(path.clone())
     } else if let Some(name) = &args.reference_preset {
-        design_reference(&presets::load(name)?, ReferenceKind::Design, options)
+        ReferenceChoice::Preset(name.clone())
     } else if let Some(path) = &args.reference_csv {
-        let text = read_file(path)?;
-        let name = path.file_name().map_or_else(
-            || path.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        csv::read_speed_reference(&text, &name, ReferenceKind::Measured)
-            .with_context(|| format!("invalid reference CSV {}", path.display()))
+        ReferenceChoice::MeasuredCsv(path.clone())
     } else {
-        Ok(csv::default_reference())
-    }
+        ReferenceChoice::Shipped
+    };
+    Ok(valve_designer::io::reference::load(
+        &choice,
+        options.points,
+    )?)
 }
 
 /// The static analysis and, when asked, the closed loop (the design's model, the
@@ -1013,7 +995,7 @@ fn load_measured(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    csv::read_measured(&text, &name)
+    valve_designer::io::measured::read_measured(&text, &name)
         .with_context(|| format!("invalid measured CSV {}", path.display()))
 }
 
@@ -1396,23 +1378,10 @@ fn check_freqs(freqs: &[f64]) -> anyhow::Result<()> {
 }
 
 fn load_template(path: Option<&Path>) -> anyhow::Result<Template> {
-    let Some(path) = path else {
-        return Ok(Template::provisional_default());
-    };
-    let text = read_file(path)?;
-    let is_csv = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
-    let name = path.file_name().map_or_else(
-        || path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    let template = if is_csv {
-        Template::from_csv_str(&text, &name)
-    } else {
-        Template::from_toml_str(&text)
-    };
-    template.with_context(|| format!("invalid template {}", path.display()))
+    let choice = path.map_or(TemplateChoice::Shipped, |p| {
+        TemplateChoice::File(p.to_path_buf())
+    });
+    Ok(valve_designer::io::templates::load(&choice)?)
 }
 
 fn curves_json(curves: &analysis::CurveSet) -> anyhow::Result<String> {

@@ -6,9 +6,11 @@
 
 use std::sync::atomic::AtomicBool;
 
-use valve_designer::analysis::bode::{self, RunOptions, default_freqs_hz, transferometer_point};
-use valve_designer::analysis::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
-use valve_designer::analysis::templates::Template;
+use valve_designer::analysis::dynamics::bode::{
+    self, RunOptions, default_freqs_hz, transferometer_point,
+};
+use valve_designer::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use valve_designer::analysis::dynamics::templates::Template;
 use valve_designer::design::presets;
 use valve_designer::model::closed_loop::{ClosedLoop, Dynamics, ModelKind, QuasiStatic};
 use valve_designer::model::{Fluid, Servo};

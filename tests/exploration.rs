@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use valve_designer::analysis::Progress;
-use valve_designer::analysis::predesign::{self, Targets};
+use valve_designer::analysis::explore::predesign::{self, Targets};
 use valve_designer::design::presets;
 use valve_designer::model::restriction::seized_consumption_m3_s;
 
@@ -74,10 +74,10 @@ fn predesign_of_a_trapezoid_finds_s_max_and_sigma() {
 
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
-use valve_designer::analysis::doe::{self, Factor, Plan, Response};
-use valve_designer::analysis::montecarlo::{self, Dist, McOptions, Tolerance};
+use valve_designer::analysis::explore::doe::{self, Factor, Plan, Response};
+use valve_designer::analysis::explore::montecarlo::{self, Dist, McOptions, Tolerance};
 use valve_designer::analysis::spec::Verdict;
-use valve_designer::export::csv::default_reference;
+use valve_designer::io::reference::default_reference;
 
 #[test]
 fn doe_virtual_tests_fit_a_surface_and_find_an_optimum() {

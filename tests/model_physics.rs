@@ -5,7 +5,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::default_trait_access)]
 
 use approx::assert_relative_eq;
-use valve_designer::analysis::curves::{opening_grid, static_curves};
+use valve_designer::analysis::statics::curves::{opening_grid, static_curves};
 use valve_designer::design::presets;
 use valve_designer::model::{Edge, Fluid, MotionRegime, Restriction, Servo};
 
@@ -93,7 +93,8 @@ fn symmetric_valve_has_antisymmetric_flow_gain_and_mirrored_pressures() {
             "k = {k}"
         );
     }
-    let f = valve_designer::analysis::figures::figures(&servo, &c, &Default::default()).unwrap();
+    let f = valve_designer::analysis::statics::figures::figures(&servo, &c, &Default::default())
+        .unwrap();
     assert!(f.hydraulic_null_m.unwrap().abs() < 1e-9);
     assert_relative_eq!(
         f.equilibrium_pressure_pa.unwrap(),
@@ -108,7 +109,8 @@ fn asymmetric_overlaps_move_the_hydraulic_null() {
     let mut servo = preset("trapezoid-a0.8");
     servo.valve.overlap_m[Edge::B as usize] = 40e-6;
     let c = static_curves(&servo, 401).unwrap();
-    let f = valve_designer::analysis::figures::figures(&servo, &c, &Default::default()).unwrap();
+    let f = valve_designer::analysis::statics::figures::figures(&servo, &c, &Default::default())
+        .unwrap();
     assert!(
         f.hydraulic_null_m.unwrap() > 1e-6,
         "{:?}",
@@ -386,7 +388,8 @@ fn newton_agrees_with_the_bracketed_fallback() {
 fn reversibility_loads_meet_the_spec_for_the_selected_design() {
     let servo = preset("trapezoid-a0.8");
     let c = static_curves(&servo, 101).unwrap();
-    let f = valve_designer::analysis::figures::figures(&servo, &c, &Default::default()).unwrap();
+    let f = valve_designer::analysis::statics::figures::figures(&servo, &c, &Default::default())
+        .unwrap();
     // Back-driving needs the full stall force plus the opposing seal friction.
     let ideal_ext = servo.supply_pa * servo.jack.s1_m2;
     assert_relative_eq!(
@@ -405,9 +408,10 @@ fn reversibility_loads_meet_the_spec_for_the_selected_design() {
 #[test]
 fn load_speed_diagram_crosses_zero_at_the_stall_and_reversal_loads() {
     let servo = preset("trapezoid-a0.8");
-    let ls = valve_designer::analysis::curves::load_speed(&servo, 161).unwrap();
+    let ls = valve_designer::analysis::statics::curves::load_speed(&servo, 161).unwrap();
     let c = static_curves(&servo, 101).unwrap();
-    let f = valve_designer::analysis::figures::figures(&servo, &c, &Default::default()).unwrap();
+    let f = valve_designer::analysis::statics::figures::figures(&servo, &c, &Default::default())
+        .unwrap();
     for (k, &load) in ls.load_n.iter().enumerate() {
         let v = ls.speed_extension_m_s[k];
         if load < f.stall_load_extension_n - 1.0 {
@@ -436,7 +440,8 @@ fn load_speed_diagram_crosses_zero_at_the_stall_and_reversal_loads() {
 fn seized_consumption_and_pct_pilot_of_the_selected_design() {
     let servo = preset("trapezoid-a0.8");
     let c = static_curves(&servo, 101).unwrap();
-    let f = valve_designer::analysis::figures::figures(&servo, &c, &Default::default()).unwrap();
+    let f = valve_designer::analysis::statics::figures::figures(&servo, &c, &Default::default())
+        .unwrap();
     // Restriction 1.15 mm in series with √2·S_max (two paths of two 1.488 mm² sections).
     let s_sigma = std::f64::consts::PI * 1.15e-3f64.powi(2) / 4.0;
     let s_valve = 2f64.sqrt() * 1.488e-6;
@@ -455,7 +460,8 @@ fn seized_consumption_and_pct_pilot_of_the_selected_design() {
 fn dead_stroke_is_dead_band_times_lever_ratio_and_grows_with_overlap() {
     let mut servo = preset("trapezoid-a0.8");
     let c = static_curves(&servo, 401).unwrap();
-    let f = valve_designer::analysis::figures::figures(&servo, &c, &Default::default()).unwrap();
+    let f = valve_designer::analysis::statics::figures::figures(&servo, &c, &Default::default())
+        .unwrap();
     assert_relative_eq!(
         f.dead_stroke_lever_m,
         f.flow_dead_band_m * 3.0,
@@ -465,7 +471,8 @@ fn dead_stroke_is_dead_band_times_lever_ratio_and_grows_with_overlap() {
     assert!(f.flow_dead_band_m > 40e-6);
     servo.valve.overlap_m = [40e-6; 4];
     let c2 = static_curves(&servo, 401).unwrap();
-    let f2 = valve_designer::analysis::figures::figures(&servo, &c2, &Default::default()).unwrap();
+    let f2 = valve_designer::analysis::statics::figures::figures(&servo, &c2, &Default::default())
+        .unwrap();
     assert_relative_eq!(
         f2.flow_dead_band_m - f.flow_dead_band_m,
         40e-6,

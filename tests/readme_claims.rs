@@ -23,7 +23,7 @@ use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 use rerun::log::{Chunk, LogMsg};
-use valve_designer::analysis::curves::static_curves;
+use valve_designer::analysis::statics::curves::static_curves;
 use valve_designer::design::{Design, presets};
 use valve_designer::export::csv;
 use valve_designer::ui::{DesignerApp, Tab};
@@ -688,7 +688,10 @@ fn reference_panel_buttons_do_what_the_menu_does() {
     pick_file(&mut h, "Measured reference curve", "speed.csv");
     assert_eq!(h.state().reference().name, "speed.csv");
     click(&mut h, "shipped");
-    assert_eq!(h.state().reference().name, csv::default_reference().name);
+    assert_eq!(
+        h.state().reference().name,
+        valve_designer::io::reference::default_reference().name
+    );
 }
 
 // ----- Toolbar, pins, tabs ------------------------------------------------------------

@@ -15,12 +15,12 @@ use std::sync::atomic::AtomicBool;
 
 use rerun::log::{Chunk, LogMsg};
 use rerun::{Scalars, StoreKind};
-use valve_designer::analysis::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
-use valve_designer::analysis::templates::Template;
+use valve_designer::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use valve_designer::analysis::dynamics::templates::Template;
 use valve_designer::analysis::{self, AnalysisOptions};
 use valve_designer::design::{Design, presets};
-use valve_designer::export::csv::default_reference;
 use valve_designer::export::rerun::{self as rr, DesignExport, PinExport, SessionRecorder};
+use valve_designer::io::reference::default_reference;
 
 /// Entity paths and, per entity and timeline, the logged (time, value) scalars.
 struct Recorded {
@@ -99,7 +99,8 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
     )
     .unwrap();
     let pin_design = presets::load("trapezoid-a0.6").unwrap();
-    let pin_curves = analysis::curves::static_curves(&pin_design.to_servo().unwrap(), 201).unwrap();
+    let pin_curves =
+        analysis::statics::curves::static_curves(&pin_design.to_servo().unwrap(), 201).unwrap();
     let pins = [PinExport {
         name: "a 0.6",
         design: &pin_design,

@@ -6,12 +6,12 @@
 
 use valve_designer::analysis::Progress;
 
-use valve_designer::analysis::asymptotic::{Calibration, fit_asymptotes};
-use valve_designer::analysis::curves::{curves_at, opening_grid};
-use valve_designer::analysis::fit::{FitParam, fit};
-use valve_designer::analysis::lm::{LmOptions, LmTermination};
-use valve_designer::analysis::measured::{MeasuredData, OpeningUnit};
+use valve_designer::analysis::bench::asymptotic::{Calibration, fit_asymptotes};
+use valve_designer::analysis::bench::fit::{FitParam, fit};
+use valve_designer::analysis::bench::measured::{MeasuredData, OpeningUnit};
+use valve_designer::analysis::statics::curves::{curves_at, opening_grid};
 use valve_designer::design::{Design, presets};
+use valve_designer::numerics::lm::{LmOptions, LmTermination};
 
 /// SplitMix64 + Box–Muller: a fixed-seed normal generator (reproducible on any machine).
 struct Noise(u64);

@@ -217,11 +217,11 @@ fn a_bad_template_file_is_refused_and_the_shipped_one_stays() {
     let path = dir.path().join("t.csv");
     std::fs::write(&path, "freq_hz,gain_lower_db\n1,0\n2,0\n").unwrap();
     h.state_mut()
-        .set_template(valve_designer::ui::closed_loop::TemplateChoice::File(path));
+        .set_template(valve_designer::io::templates::TemplateChoice::File(path));
     h.run();
     assert_eq!(
         h.state().settings.closed_loop.template,
-        valve_designer::ui::closed_loop::TemplateChoice::Shipped
+        valve_designer::io::templates::TemplateChoice::Shipped
     );
     assert!(
         h.state()

@@ -96,7 +96,7 @@ fn time_response_on_the_dynamic_model() {
 /// would give them), written where the app can load it.
 fn bench_csv(dir: &std::path::Path) -> std::path::PathBuf {
     let servo = presets::load("measured-edges").unwrap().to_servo().unwrap();
-    let curves = valve_designer::analysis::curves::static_curves(&servo, 81).unwrap();
+    let curves = valve_designer::analysis::statics::curves::static_curves(&servo, 81).unwrap();
     let path = dir.join("bench.csv");
     std::fs::write(
         &path,

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::bode_view;
 use super::closed_loop::{
-    ClosedLoopOutput, ClosedLoopSettings, ClosedLoopState, JobKey, TemplateChoice, load_template,
+    ClosedLoopOutput, ClosedLoopSettings, ClosedLoopState, JobKey, TemplateChoice,
 };
 use super::compute::{Job, Recompute};
 use super::design_panel::{DesignPanel, PanelInputs};
@@ -45,19 +45,7 @@ const EXPORT_RRD: KeyboardShortcut =
     KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::E);
 const MAX_RECENT: usize = 8;
 
-/// Where the mixability reference comes from.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub enum ReferenceChoice {
-    /// The shipped existing-servo curve (a model stand-in until measured data exists).
-    #[default]
-    Shipped,
-    /// A preset computed by the same model.
-    Preset(String),
-    /// A design file computed by the same model.
-    DesignFile(PathBuf),
-    /// A measured CSV (opening_pct, speed_mm_s).
-    MeasuredCsv(PathBuf),
-}
+pub use crate::io::reference::ReferenceChoice;
 
 /// Session-recording settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -356,7 +344,7 @@ impl DesignerApp {
             } else {
                 None
             },
-            reference: Arc::new(csv::default_reference()),
+            reference: Arc::new(crate::io::reference::default_reference()),
             reference_error: None,
             results: None,
             errors: None,
@@ -393,7 +381,7 @@ impl DesignerApp {
             app.reference_error = Some(e);
             app.settings.reference = ReferenceChoice::Shipped;
         }
-        match load_template(&app.settings.closed_loop.template) {
+        match crate::io::templates::load(&app.settings.closed_loop.template) {
             Ok(t) => app.template = t,
             Err(e) => {
                 app.settings.closed_loop.template = TemplateChoice::Shipped;
@@ -649,10 +637,10 @@ impl DesignerApp {
             .into_iter()
             .map(|(k, _)| k)
             .collect();
-        let loaded = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))
+        let loaded = crate::io::read_text(path)
+            .map_err(|e| e.to_string())
             .and_then(|t| {
-                csv::read_doe_results(&t, |c| {
+                crate::io::doe_results::read_doe_results(&t, |c| {
                     known.iter().any(|k| k == c) || c == "fluid.temperature_c"
                 })
                 .map_err(|e| format!("invalid test results {}: {e}", path.display()))
@@ -709,12 +697,7 @@ impl DesignerApp {
 
     /// Opens a design file; on failure says why and leaves the open design untouched.
     pub fn open_path(&mut self, path: &Path) {
-        let loaded = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot open {}: {e}", path.display()))
-            .and_then(|text| {
-                Design::from_toml_str(&text)
-                    .map_err(|e| format!("cannot open {}: {e}", path.display()))
-            });
+        let loaded = crate::io::design::load_file(path).map_err(|e| format!("cannot open: {e}"));
         match loaded {
             Ok(d) => {
                 self.remember(path);
@@ -764,37 +747,8 @@ impl DesignerApp {
     /// # Errors
     /// Why the reference could not be loaded.
     pub fn set_reference(&mut self, choice: &ReferenceChoice) -> Result<(), String> {
-        let options = AnalysisOptions::default();
-        let from_design = |d: &Design, kind| -> Result<SpeedReference, String> {
-            let servo = d.to_servo().map_err(|e| e.to_string())?;
-            let curves = crate::analysis::statics::curves::static_curves(&servo, options.points)
-                .map_err(|e| e.to_string())?;
-            Ok(SpeedReference::from_curves(d.name.clone(), kind, &curves))
-        };
-        let reference = match choice {
-            ReferenceChoice::Shipped => csv::default_reference(),
-            ReferenceChoice::Preset(name) => {
-                let d = presets::load(name).map_err(|e| e.to_string())?;
-                from_design(&d, ReferenceKind::Design)?
-            }
-            ReferenceChoice::DesignFile(path) => {
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| format!("cannot read reference {}: {e}", path.display()))?;
-                let d = Design::from_toml_str(&text)
-                    .map_err(|e| format!("invalid reference design {}: {e}", path.display()))?;
-                from_design(&d, ReferenceKind::Design)?
-            }
-            ReferenceChoice::MeasuredCsv(path) => {
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| format!("cannot read reference {}: {e}", path.display()))?;
-                let name = path.file_name().map_or_else(
-                    || path.display().to_string(),
-                    |n| n.to_string_lossy().into_owned(),
-                );
-                csv::read_speed_reference(&text, &name, ReferenceKind::Measured)
-                    .map_err(|e| format!("invalid reference CSV {}: {e}", path.display()))?
-            }
-        };
+        let reference = crate::io::reference::load(choice, AnalysisOptions::default().points)
+            .map_err(|e| e.to_string())?;
         self.reference = Arc::new(reference);
         self.settings.reference = choice.clone();
         self.reference_error = None;
@@ -937,10 +891,10 @@ impl DesignerApp {
             || path.display().to_string(),
             |n| n.to_string_lossy().into_owned(),
         );
-        let loaded = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))
+        let loaded = crate::io::read_text(path)
+            .map_err(|e| e.to_string())
             .and_then(|t| {
-                csv::read_measured(&t, &name)
+                crate::io::measured::read_measured(&t, &name)
                     .map_err(|e| format!("invalid measured CSV {}: {e}", path.display()))
             });
         match loaded {
@@ -982,7 +936,7 @@ impl DesignerApp {
 
     /// Uses a template for the Bode check; on failure the previous one stays.
     pub fn set_template(&mut self, choice: TemplateChoice) {
-        match load_template(&choice) {
+        match crate::io::templates::load(&choice).map_err(|e| e.to_string()) {
             Ok(t) => {
                 self.info(format!("Bode template: {}", t.name));
                 self.template = t;

@@ -2,30 +2,20 @@
 //! responses on a worker thread, partial results drawn as they come, restarted whenever
 //! the design or the settings change.
 
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, channel};
 use std::sync::{Arc, Mutex};
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::io::templates::TemplateChoice;
+
 use crate::analysis::dynamics::bode::{self, BodePoint, TimeResponse};
 use crate::analysis::dynamics::closed_loop::{
     ClosedLoopOptions, ClosedLoopResult, closed_loop_analysis,
 };
-use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
 use crate::model::closed_loop::{ClosedLoop, Input};
-
-/// Which template to check against.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub enum TemplateChoice {
-    /// The shipped provisional default.
-    #[default]
-    Shipped,
-    /// A template file (TOML or CSV).
-    File(PathBuf),
-}
 
 /// Input of the time-response view.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -207,10 +197,10 @@ impl ClosedLoopState {
                 return;
             }
         };
-        let template = match load_template(&key.settings.template) {
+        let template = match crate::io::templates::load(&key.settings.template) {
             Ok(t) => t,
             Err(e) => {
-                self.message = Some(e);
+                self.message = Some(e.to_string());
                 return;
             }
         };
@@ -289,33 +279,6 @@ impl ClosedLoopState {
                 });
             }
             Err(e) => self.message = Some(format!("cannot start the closed-loop job: {e}")),
-        }
-    }
-}
-
-/// Loads the chosen template.
-///
-/// # Errors
-/// Why the template file cannot be used.
-pub fn load_template(choice: &TemplateChoice) -> Result<Template, String> {
-    match choice {
-        TemplateChoice::Shipped => Ok(Template::provisional_default()),
-        TemplateChoice::File(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read template {}: {e}", path.display()))?;
-            let name = path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            );
-            let csv = path
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
-            let t = if csv {
-                Template::from_csv_str(&text, &name)
-            } else {
-                Template::from_toml_str(&text)
-            };
-            t.map_err(|e| format!("invalid template {}: {e}", path.display()))
         }
     }
 }

@@ -369,7 +369,7 @@ impl ExploreState {
     /// Uses real test results (typed or imported) for the DOE: surfaces, desirability
     /// (the model responses' goals where the column names match, else "keep within the
     /// observed range") and the optimum.
-    pub fn import_doe_results(&mut self, results: crate::export::csv::DoeResults, name: &str) {
+    pub fn import_doe_results(&mut self, results: crate::io::doe_results::DoeResults, name: &str) {
         let factors = doe::factors_from_runs(&results.factor_keys, &results.runs);
         let surfaces = doe::fit_all(&factors, &results.runs, &results.y);
         let goals: Vec<Desirability> = results

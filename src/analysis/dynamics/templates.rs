@@ -1,7 +1,6 @@
 //! Bode templates (SPEC §9): lower and upper limits of gain and phase vs frequency,
-//! piecewise linear in log f, from TOML or CSV; the check of a Bode diagram against them.
-
-use serde::Deserialize;
+//! piecewise linear in log f; the check of a Bode diagram against them. (Read from TOML
+//! or CSV by `io::templates`.)
 
 use crate::analysis::dynamics::bode::BodePoint;
 
@@ -33,25 +32,9 @@ pub struct Template {
     pub points: Vec<Limits>,
 }
 
-/// Errors of reading a template.
+/// Why a set of breakpoints is not a template.
 #[derive(Debug, PartialEq, thiserror::Error)]
 pub enum TemplateError {
-    /// TOML syntax, missing or unknown keys.
-    #[error("{0}")]
-    Parse(String),
-    /// CSV problems, with the line.
-    #[error("{0}")]
-    Csv(#[from] crate::export::csv::CsvError),
-    /// Arrays of different lengths.
-    #[error("{key} has {found} values, freq_hz has {expected}")]
-    Length {
-        /// The key.
-        key: &'static str,
-        /// Its length.
-        found: usize,
-        /// freq_hz's length.
-        expected: usize,
-    },
     /// Fewer than two breakpoints.
     #[error("{0} breakpoint(s): a template needs at least 2")]
     TooFew(usize),
@@ -89,108 +72,48 @@ pub enum TemplateError {
     },
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TemplateFile {
-    name: String,
-    #[serde(default)]
-    provisional: bool,
-    amplitude_mm: Option<f64>,
-    freq_hz: Vec<f64>,
-    gain_lower_db: Vec<f64>,
-    gain_upper_db: Vec<f64>,
-    phase_lower_deg: Vec<f64>,
-    phase_upper_deg: Vec<f64>,
-}
-
-/// CSV columns of a template.
-pub const TEMPLATE_COLUMNS: [&str; 5] = [
-    "freq_hz",
-    "gain_lower_db",
-    "gain_upper_db",
-    "phase_lower_deg",
-    "phase_upper_deg",
-];
-
-/// Comment line marking a CSV template as provisional.
-pub const PROVISIONAL_MARKER: &str = "# template-kind: provisional";
-
-/// The shipped provisional template (`assets/templates/`).
-pub const DEFAULT_TEMPLATE_TOML: &str =
-    include_str!("../../../assets/templates/provisional-default.toml");
-
 impl Template {
-    /// The shipped provisional default of SPEC §9.
-    ///
-    /// # Panics
-    /// Never in a tested build: the shipped file is checked by the test suite.
+    /// The shipped provisional default of SPEC §9, for ±1 mm lever input (the table of the
+    /// SPEC; `assets/templates/provisional-default.toml` holds the same, to copy from).
     #[must_use]
     pub fn provisional_default() -> Self {
-        #[allow(clippy::expect_used)]
-        Self::from_toml_str(DEFAULT_TEMPLATE_TOML).expect("the shipped template reads (tested)")
-    }
-
-    /// Reads a TOML template.
-    ///
-    /// # Errors
-    /// [`TemplateError`] naming what is wrong.
-    pub fn from_toml_str(text: &str) -> Result<Self, TemplateError> {
-        let f: TemplateFile =
-            toml::from_str(text).map_err(|e| TemplateError::Parse(e.to_string()))?;
-        let n = f.freq_hz.len();
-        for (key, v) in [
-            ("gain_lower_db", &f.gain_lower_db),
-            ("gain_upper_db", &f.gain_upper_db),
-            ("phase_lower_deg", &f.phase_lower_deg),
-            ("phase_upper_deg", &f.phase_upper_deg),
-        ] {
-            if v.len() != n {
-                return Err(TemplateError::Length {
-                    key,
-                    found: v.len(),
-                    expected: n,
-                });
-            }
+        let row =
+            |freq_hz, gain_lower_db, gain_upper_db, phase_lower_deg, phase_upper_deg| Limits {
+                freq_hz,
+                gain_lower_db,
+                gain_upper_db,
+                phase_lower_deg,
+                phase_upper_deg,
+            };
+        Self {
+            name: "SPEC §9 default template".into(),
+            provisional: true,
+            amplitude_mm: Some(1.0),
+            points: vec![
+                row(0.1, -1.0, 0.5, -15.0, 0.0),
+                row(1.0, -1.5, 0.5, -30.0, -5.0),
+                row(2.0, -3.0, 0.5, -45.0, -8.0),
+                row(4.0, -6.0, 0.2, -65.0, -15.0),
+                row(6.3, -9.0, -0.8, -80.0, -22.0),
+                row(10.0, -14.0, -2.0, -100.0, -30.0),
+            ],
         }
-        let points = (0..n)
-            .map(|k| Limits {
-                freq_hz: f.freq_hz[k],
-                gain_lower_db: f.gain_lower_db[k],
-                gain_upper_db: f.gain_upper_db[k],
-                phase_lower_deg: f.phase_lower_deg[k],
-                phase_upper_deg: f.phase_upper_deg[k],
-            })
-            .collect();
-        let t = Self {
-            name: f.name,
-            provisional: f.provisional,
-            amplitude_mm: f.amplitude_mm,
-            points,
-        };
-        t.validate()?;
-        Ok(t)
     }
 
-    /// Reads a CSV template (columns [`TEMPLATE_COLUMNS`]).
+    /// A template from its breakpoints, checked.
     ///
     /// # Errors
-    /// [`TemplateError`] naming the line or the value.
-    pub fn from_csv_str(text: &str, name: &str) -> Result<Self, TemplateError> {
-        let rows = crate::export::csv::read_columns(text, &TEMPLATE_COLUMNS)?;
-        let points = rows
-            .iter()
-            .map(|r| Limits {
-                freq_hz: r[0],
-                gain_lower_db: r[1],
-                gain_upper_db: r[2],
-                phase_lower_deg: r[3],
-                phase_upper_deg: r[4],
-            })
-            .collect();
+    /// [`TemplateError`] naming the breakpoint that is wrong.
+    pub fn new(
+        name: String,
+        provisional: bool,
+        amplitude_mm: Option<f64>,
+        points: Vec<Limits>,
+    ) -> Result<Self, TemplateError> {
         let t = Self {
-            name: name.to_string(),
-            provisional: text.lines().any(|l| l.trim() == PROVISIONAL_MARKER),
-            amplitude_mm: None,
+            name,
+            provisional,
+            amplitude_mm,
             points,
         };
         t.validate()?;
@@ -338,99 +261,4 @@ pub struct TemplateCheck {
     pub worst_gain_margin: Option<(f64, f64)>,
     /// Smallest phase margin (deg) and its frequency (Hz).
     pub worst_phase_margin: Option<(f64, f64)>,
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn shipped_template_is_the_spec_table_and_provisional() {
-        let t = Template::provisional_default();
-        assert!(t.provisional);
-        assert_eq!(t.points.len(), 6);
-        assert_eq!(t.points[4].freq_hz, 6.3);
-        assert_eq!(t.points[5].phase_lower_deg, -100.0);
-    }
-
-    #[test]
-    fn interpolation_is_linear_in_log_frequency() {
-        let t = Template::provisional_default();
-        // Halfway between 0.1 and 1 Hz in log f is √0.1 ≈ 0.316 Hz.
-        let l = t.limits_at(0.1f64.sqrt()).unwrap();
-        assert!((l.gain_lower_db - (-1.25)).abs() < 1e-12);
-        assert!((l.phase_upper_deg - (-2.5)).abs() < 1e-12);
-        assert_eq!(t.limits_at(1.0).unwrap().gain_lower_db, -1.5);
-        assert!(t.limits_at(0.05).is_none());
-        assert!(t.limits_at(11.0).is_none());
-    }
-
-    fn toml_with(freqs: &str, gain_lo: &str) -> String {
-        format!(
-            "name = \"t\"\nfreq_hz = {freqs}\ngain_lower_db = {gain_lo}\ngain_upper_db = [0.0, 0.0, 0.0]\nphase_lower_deg = [-10.0, -10.0, -10.0]\nphase_upper_deg = [0.0, 0.0, 0.0]\n"
-        )
-    }
-
-    #[test]
-    fn bad_templates_are_refused_with_a_reason() {
-        let e = Template::from_toml_str(&toml_with("[0.1, 1.0, 0.5]", "[-1.0, -1.0, -1.0]"))
-            .unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "freq_hz[2] = 0.5: frequencies must be positive and strictly increasing (previous 1)"
-        );
-        let e = Template::from_toml_str(&toml_with("[0.1, 1.0, 2.0]", "[-1.0, 1.0, -1.0]"))
-            .unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "at 1 Hz: gain_lower = 1 is above gain_upper = 0"
-        );
-        let e = Template::from_toml_str(&toml_with("[0.1, 1.0, 2.0]", "[-1.0, -1.0]")).unwrap_err();
-        assert_eq!(e.to_string(), "gain_lower_db has 2 values, freq_hz has 3");
-        let e = Template::from_toml_str("name = \"t\"\nfreq_hz = [1.0, 2.0]\n").unwrap_err();
-        assert!(
-            e.to_string().contains("missing field `gain_lower_db`"),
-            "{e}"
-        );
-        let e = Template::from_csv_str(
-            "freq_hz,gain_lower_db,gain_upper_db,phase_lower_deg\n1,0,0,0\n",
-            "c",
-        )
-        .unwrap_err();
-        assert!(
-            e.to_string().contains("missing column 'phase_upper_deg'"),
-            "{e}"
-        );
-        let e = Template::from_csv_str("freq_hz,gain_lower_db,gain_upper_db,phase_lower_deg,phase_upper_deg\n1,0,1,-5,0\n1,0,1,-5,0\n", "c").unwrap_err();
-        assert!(e.to_string().contains("freq_hz[1] = 1"), "{e}");
-    }
-
-    #[test]
-    fn csv_template_reads_and_checks() {
-        let text = format!(
-            "{PROVISIONAL_MARKER}\nfreq_hz;gain_lower_db;gain_upper_db;phase_lower_deg;phase_upper_deg\n0,1;-1;0,5;-15;0\n10;-14;-2;-100;-30\n"
-        );
-        let t = Template::from_csv_str(&text, "c").unwrap();
-        assert!(t.provisional);
-        let inside = BodePoint {
-            freq_hz: 1.0,
-            gain_db: -2.0,
-            phase_deg: -20.0,
-            pp_ratio_pct: 0.0,
-            cycles: 1,
-            settled: true,
-        };
-        let outside = BodePoint {
-            freq_hz: 10.0,
-            gain_db: -1.0,
-            phase_deg: -50.0,
-            ..inside
-        };
-        let c = t.check(&[inside, outside]);
-        assert!(!c.pass);
-        assert_eq!(c.rows[0].pass, Some(true));
-        assert_eq!(c.rows[1].pass, Some(false));
-        let (gm, at) = c.worst_gain_margin.unwrap();
-        assert!((gm - (-1.0)).abs() < 1e-12 && at == 10.0);
-    }
 }

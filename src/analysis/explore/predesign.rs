@@ -456,7 +456,13 @@ mod tests {
         p.request_cancel();
         assert_eq!(rectangular(&d, &targets, 0.5, 300, &p), Err(Cancelled));
         assert_eq!(trapezoid(&d, &targets, 0.8, 2000, &p), Err(Cancelled));
-        let reference = crate::export::csv::default_reference();
+        let stand_in = crate::design::presets::load("trapezoid-a0.6").expect("preset");
+        let reference = crate::analysis::SpeedReference::from_design(
+            &stand_in,
+            crate::analysis::ReferenceKind::ModelStandIn,
+            201,
+        )
+        .expect("computes");
         let r = optimize_trapezoid(&d, &reference, (0.09, 0.13), None, 300, &p);
         assert_eq!(r.err(), Some(OptimizeError::Cancelled));
         assert_eq!(p.get().0, 0, "no model evaluation after the cancel");

@@ -41,6 +41,22 @@ pub struct SpeedReference {
 }
 
 impl SpeedReference {
+    /// The speed gain of `design` computed by the model on `points` openings, named after
+    /// the design.
+    ///
+    /// # Errors
+    /// Why the design cannot be computed (invalid values, a failed solve).
+    pub fn from_design(
+        design: &crate::design::Design,
+        kind: ReferenceKind,
+        points: usize,
+    ) -> Result<Self, String> {
+        let servo = design.to_servo().map_err(|e| e.to_string())?;
+        let curves = crate::analysis::statics::curves::static_curves(&servo, points)
+            .map_err(|e| e.to_string())?;
+        Ok(Self::from_curves(design.name.clone(), kind, &curves))
+    }
+
     /// The reference computed from a curve set.
     #[must_use]
     pub fn from_curves(name: impl Into<String>, kind: ReferenceKind, curves: &CurveSet) -> Self {

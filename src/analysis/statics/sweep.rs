@@ -156,8 +156,14 @@ pub fn small_base_sweep(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::ReferenceKind;
     use crate::design::presets;
-    use crate::export::csv::default_reference;
+
+    /// The stand-in of the existing servo, computed (the shipped CSV is this curve).
+    fn default_reference() -> SpeedReference {
+        let d = presets::load(presets::REFERENCE_STAND_IN_PRESET).expect("preset");
+        SpeedReference::from_design(&d, ReferenceKind::ModelStandIn, 401).expect("computes")
+    }
 
     #[test]
     fn sweep_through_the_stand_in_finds_it_best() {
