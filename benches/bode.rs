@@ -4,7 +4,7 @@
 use std::sync::atomic::AtomicBool;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use valve_designer::analysis::bode::{RunOptions, bode_sweep, default_freqs_hz};
+use valve_designer::analysis::dynamics::bode::{RunOptions, bode_sweep, default_freqs_hz};
 use valve_designer::design::presets;
 use valve_designer::model::closed_loop::{ClosedLoop, Dynamics, ModelKind};
 

@@ -12,15 +12,15 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use valve_designer::analysis::Progress;
-use valve_designer::analysis::curves::static_curves;
-use valve_designer::analysis::fit::{FitParam, fit};
-use valve_designer::analysis::lm::LmOptions;
-use valve_designer::analysis::measured::{MeasuredData, OpeningUnit};
-use valve_designer::analysis::montecarlo::{McOptions, monte_carlo};
-use valve_designer::analysis::predesign::optimize_trapezoid;
-use valve_designer::analysis::templates::Template;
+use valve_designer::analysis::bench::fit::{FitParam, fit};
+use valve_designer::analysis::bench::measured::{MeasuredData, OpeningUnit};
+use valve_designer::analysis::dynamics::templates::Template;
+use valve_designer::analysis::explore::montecarlo::{McOptions, monte_carlo};
+use valve_designer::analysis::explore::predesign::optimize_trapezoid;
+use valve_designer::analysis::statics::curves::static_curves;
 use valve_designer::design::presets;
-use valve_designer::export::csv::default_reference;
+use valve_designer::io::reference::default_reference;
+use valve_designer::numerics::lm::LmOptions;
 
 /// Time from the cancel request to the end of `work`, which runs on its own thread.
 fn latency(work: impl FnOnce(&Progress) + Send + 'static) -> Duration {

@@ -4,9 +4,9 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use valve_designer::analysis::montecarlo::{McOptions, monte_carlo};
+use valve_designer::analysis::explore::montecarlo::{McOptions, monte_carlo};
 use valve_designer::design::presets;
-use valve_designer::export::csv::default_reference;
+use valve_designer::io::reference::default_reference;
 
 fn montecarlo(c: &mut Criterion) {
     let design = presets::default_design();

@@ -5,7 +5,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use valve_designer::analysis::{AnalysisOptions, analyze};
 use valve_designer::design::presets;
-use valve_designer::export::csv::default_reference;
+use valve_designer::io::reference::default_reference;
 
 fn recompute(c: &mut Criterion) {
     #[allow(clippy::unwrap_used)]

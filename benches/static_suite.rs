@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use valve_designer::analysis::curves::static_curves;
+use valve_designer::analysis::statics::curves::static_curves;
 use valve_designer::design::presets;
 
 fn static_suite(c: &mut Criterion) {

@@ -3,6 +3,7 @@
 //! sheet. Data flows one way: design → model → analysis → (ui | export).
 
 pub mod analysis;
+pub mod cli;
 pub mod design;
 pub mod export;
 pub mod io;

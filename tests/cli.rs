@@ -516,6 +516,46 @@ fn exploration_commands() {
 }
 
 #[test]
+fn report_uses_the_spec_limits_of_a_file() {
+    let default = stdout(&run(&["report", "--format", "json"]));
+    let dead = |json: &str| -> bool {
+        let v: serde_json::Value = serde_json::from_str(json).unwrap();
+        v["spec"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|i| i["item"] == "dead stroke at the lever")
+            .unwrap()["pass"]
+            .as_bool()
+            .unwrap()
+    };
+    assert!(!dead(&default), "0.204 mm fails the SPEC's 0.2 mm");
+    let (_dir, path) = temp_file("limits.toml", "dead_stroke_max_mm = 0.25\n");
+    let o = run(&[
+        "report",
+        "--format",
+        "json",
+        "--spec",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dead(&stdout(&o)), "passes the user's 0.25 mm");
+    let text = stdout(&run(&["report", "--spec", path.to_str().unwrap()]));
+    assert!(text.contains("required ≤ 0.25 mm"), "{text}");
+    // A limit that makes no sense, or an unknown key: exit 2 naming it.
+    let (_d2, bad) = temp_file("bad.toml", "temperature_min_c = 120.0\n");
+    assert_input_error(
+        &run(&["report", "--spec", bad.to_str().unwrap()]),
+        "temperature_min_c = 120: must not exceed temperature_max_c = 110",
+    );
+    let (_d3, unknown) = temp_file("unknown.toml", "dead_stroke_mm = 0.3\n");
+    assert_input_error(
+        &run(&["report", "--spec", unknown.to_str().unwrap()]),
+        "unknown field `dead_stroke_mm`",
+    );
+}
+
+#[test]
 fn doe_from_real_test_results() {
     let mut text =
         String::from("run;slot.small_base_mm;restriction.diameter_mm;speed_bench_mm_s\n");

@@ -5,10 +5,12 @@ use crate::analysis::statics::figures::Figures;
 use crate::analysis::statics::mixability::Mixability;
 use crate::units::{format_sig, m_s_to_mm_s, m_to_mm, m3_s_to_l_min, n_to_dan};
 
-/// Requirements of the specification sheet, SPEC §11 (engineering units, as written on
-/// the sheet).
-#[derive(Clone, Debug, PartialEq)]
-pub struct SpecSheet {
+/// The limits of the specification sheet, SPEC §11 (engineering units, as written on
+/// the sheet). They belong to the user: edited in the window, kept with the session,
+/// saved to and read from a TOML file (`report --spec FILE`); the defaults are the SPEC's.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SpecLimits {
     /// Bodies of the tandem jack that the 2-body items add up.
     pub bodies: u32,
     /// No-load speed band, both directions (mm/s).
@@ -39,7 +41,7 @@ pub struct SpecSheet {
     pub temperature_max_c: f64,
 }
 
-impl Default for SpecSheet {
+impl Default for SpecLimits {
     fn default() -> Self {
         Self {
             bodies: 2,
@@ -57,6 +59,86 @@ impl Default for SpecSheet {
             temperature_min_c: -40.0,
             temperature_max_c: 110.0,
         }
+    }
+}
+
+impl SpecLimits {
+    /// Checks that every band has its lower end below its upper end and that every limit
+    /// is a finite number.
+    ///
+    /// # Errors
+    /// The first limit that is wrong, named with its value.
+    pub fn validate(&self) -> Result<(), String> {
+        let values = [
+            ("no_load_speed_min_mm_s", self.no_load_speed_min_mm_s),
+            ("no_load_speed_max_mm_s", self.no_load_speed_max_mm_s),
+            ("no_load_speed_target_mm_s", self.no_load_speed_target_mm_s),
+            ("dead_stroke_max_mm", self.dead_stroke_max_mm),
+            ("mixability_max_mm_s", self.mixability_max_mm_s),
+            (
+                "reversibility_extension_min_dan",
+                self.reversibility_extension_min_dan,
+            ),
+            (
+                "reversibility_retraction_min_dan",
+                self.reversibility_retraction_min_dan,
+            ),
+            ("small_amplitude_min_pct", self.small_amplitude_min_pct),
+            ("small_amplitude_max_pct", self.small_amplitude_max_pct),
+            ("leakage_max_l_min", self.leakage_max_l_min),
+            (
+                "seized_consumption_max_l_min",
+                self.seized_consumption_max_l_min,
+            ),
+            ("temperature_min_c", self.temperature_min_c),
+            ("temperature_max_c", self.temperature_max_c),
+        ];
+        for (key, v) in values {
+            if !v.is_finite() {
+                return Err(format!("{key} = {v}: must be a finite number"));
+            }
+        }
+        if !(1..=4).contains(&self.bodies) {
+            return Err(format!("bodies = {}: must be in 1…4", self.bodies));
+        }
+        for (lo_key, lo, hi_key, hi) in [
+            (
+                "no_load_speed_min_mm_s",
+                self.no_load_speed_min_mm_s,
+                "no_load_speed_max_mm_s",
+                self.no_load_speed_max_mm_s,
+            ),
+            (
+                "small_amplitude_min_pct",
+                self.small_amplitude_min_pct,
+                "small_amplitude_max_pct",
+                self.small_amplitude_max_pct,
+            ),
+            (
+                "temperature_min_c",
+                self.temperature_min_c,
+                "temperature_max_c",
+                self.temperature_max_c,
+            ),
+        ] {
+            if lo > hi {
+                return Err(format!("{lo_key} = {lo}: must not exceed {hi_key} = {hi}"));
+            }
+        }
+        for (key, v) in [
+            ("dead_stroke_max_mm", self.dead_stroke_max_mm),
+            ("mixability_max_mm_s", self.mixability_max_mm_s),
+            ("leakage_max_l_min", self.leakage_max_l_min),
+            (
+                "seized_consumption_max_l_min",
+                self.seized_consumption_max_l_min,
+            ),
+        ] {
+            if v <= 0.0 {
+                return Err(format!("{key} = {v}: must be > 0"));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -197,7 +279,7 @@ fn bode_item(cl: &crate::analysis::dynamics::closed_loop::ClosedLoopResult) -> S
     it
 }
 
-impl SpecSheet {
+impl SpecLimits {
     /// Checks every item of SPEC §11.
     #[must_use]
     pub fn check(&self, f: &Figures, inputs: &SheetInputs<'_>) -> Vec<SpecItem> {

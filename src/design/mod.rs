@@ -210,7 +210,7 @@ pub enum DesignError {
     #[error("{0}")]
     Parse(String),
     /// A value or combination outside its allowed range.
-    #[error("{0}")]
+    #[error(transparent)]
     Invalid(#[from] ValidationErrors),
 }
 

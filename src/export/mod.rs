@@ -1,5 +1,5 @@
-//! Outputs and inputs at the edge of the tool: CSV curves and reference curves, the
-//! engineering-unit report, atomic file writes.
+//! Every writer: CSV tables, the engineering-unit report (text and JSON), Rerun
+//! recordings, the spec limits as TOML; all files are written atomically.
 
 pub mod csv;
 pub mod report;
@@ -7,6 +7,18 @@ pub mod rerun;
 
 use std::io::Write;
 use std::path::Path;
+
+/// The spec limits as a TOML file (every key, with the SPEC's meaning in a header).
+///
+/// # Errors
+/// Never for finite limits; the serializer's message otherwise.
+pub fn limits_toml(limits: &crate::analysis::SpecLimits) -> Result<String, String> {
+    let body = toml::to_string(limits).map_err(|e| e.to_string())?;
+    Ok(format!(
+        "# Specification sheet limits (docs/model.md §11), engineering units as on the sheet.\n\
+         # Every key is optional: a missing one keeps the SPEC's default.\n{body}"
+    ))
+}
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed and
 /// renamed over the target. On any error the target is untouched and no temporary file

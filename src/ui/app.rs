@@ -85,6 +85,8 @@ pub struct Settings {
     pub file_dialogs: Backend,
     /// Session recording.
     pub recording: RecordingSettings,
+    /// The specification sheet's limits (the user's; SPEC §11 by default).
+    pub limits: crate::analysis::SpecLimits,
     /// Recently opened or saved design files, newest first.
     pub recent: Vec<PathBuf>,
     /// The mixability reference.
@@ -974,7 +976,7 @@ impl DesignerApp {
             .filter(|(k, _)| k.design == r.design)
             .map(|(_, o)| &o.main);
         self.spec_items = match cl {
-            Some(cl) => AnalysisOptions::default().spec.check(
+            Some(cl) => self.settings.limits.check(
                 &r.analysis.figures,
                 &crate::analysis::spec::SheetInputs {
                     mixability: r.analysis.mixability.as_ref(),
@@ -1008,8 +1010,7 @@ impl DesignerApp {
             return;
         }
         let wake = self.wake.clone();
-        let tolerance =
-            crate::units::mm_s_to_m_s(AnalysisOptions::default().spec.mixability_max_mm_s);
+        let tolerance = crate::units::mm_s_to_m_s(self.settings.limits.mixability_max_mm_s);
         self.sweep.start(
             &self.design,
             self.reference.clone(),
@@ -1441,7 +1442,7 @@ impl DesignerApp {
             return;
         };
         let stale = self.stale();
-        let spec = AnalysisOptions::default().spec;
+        let spec = self.settings.limits.clone();
         let visible_pins: Vec<Pin> = self.pins.clone();
         let measured = self.bench.measured.clone();
         let inputs = PlotInputs {

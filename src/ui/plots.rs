@@ -10,7 +10,7 @@ use egui_plot::{
 use super::widgets::{color, hover_parts};
 use crate::analysis::bench::measured::Quantity;
 use crate::analysis::statics::sweep::SweepResult;
-use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecSheet, SpeedReference};
+use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecLimits, SpeedReference};
 use crate::design::Design;
 use crate::palette::{self, Rgb};
 use crate::units::{m_s_to_mm_s, m3_s_to_l_min, n_to_dan, pa_to_bar};
@@ -56,7 +56,7 @@ pub struct PlotInputs<'a> {
     /// Pinned designs.
     pub pins: &'a [Pin],
     /// Specification requirements (for the load/speed spec domain).
-    pub spec: &'a SpecSheet,
+    pub spec: &'a SpecLimits,
     /// Bodies of the jack (the spec's loads are for all bodies).
     pub bodies: u32,
     /// Cursor opening (%).
@@ -539,7 +539,7 @@ pub fn sweep_family_ui(
 }
 
 /// The sweep: worst |Δv| and no-load speeds vs small base, best marked.
-pub fn sweep_summary_ui(ui: &mut Ui, sweep: &SweepResult, spec: &SpecSheet, height: f32) {
+pub fn sweep_summary_ui(ui: &mut Ui, sweep: &SweepResult, spec: &SpecLimits, height: f32) {
     let a: Vec<f64> = sweep.points.iter().map(|p| p.small_base_mm).collect();
     let dv: Vec<f64> = sweep
         .points

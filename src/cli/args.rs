@@ -1,0 +1,451 @@
+//! The command line's arguments (clap): one struct per command, the shared design and
+//! reference arguments, the output formats.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::analysis;
+use crate::io::design::DesignSource;
+use crate::io::reference::ReferenceChoice;
+use crate::io::templates::TemplateChoice;
+use crate::ui::Tab;
+
+/// The command line.
+#[derive(Parser)]
+#[command(
+    name = "valve-designer",
+    version,
+    about = "Servo valve designer: metering valve, speed gain and spec sheet of a hydro-mechanical servoactuator"
+)]
+pub struct Cli {
+    /// The command; none opens the window.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The commands (none: the window).
+#[derive(Subcommand)]
+pub enum Command {
+    /// List the shipped preset designs.
+    Presets,
+    /// Print the static curves, one row per opening: opening_pct, opening_mm, flow_l_min,
+    /// p1_bar, p2_bar, dp_bar, leakage_l_min, speed_mm_s.
+    Curves(CurvesArgs),
+    /// Render the window headless (wgpu, as the UI tests) to a PNG.
+    Screenshot(ScreenshotArgs),
+    /// Print every derived figure, mixability and the specification sheet.
+    Report(ReportArgs),
+    /// Export the design as a Rerun recording (.rrd) for a design review: parameters,
+    /// every static curve, load/speed, spec sheet, design TOML (and Bode with --with-bode).
+    Export(ExportArgs),
+    /// Model update: fit design parameters to measured test-bench curves (CSV).
+    Fit(FitArgs),
+    /// Asymptotic pressure-gain method (SPEC §10): asymptotes, hydraulic null, quality;
+    /// offset calibration from a metrology, overlap-sum estimates and a grinding plan.
+    Asymptotic(AsymptoticArgs),
+    /// Pre-design (SPEC §10): step the slot width (rectangle) or, with --a-mm, the
+    /// trapezoid's full-open area, σ sized for the seized consumption, until both no-load
+    /// speeds are within ±10 % of the band centre.
+    Predesign(PredesignArgs),
+    /// Design of experiments: plan, virtual tests, quadratic surfaces (R², ANOVA) and the
+    /// desirability optimum.
+    Doe(DoeArgs),
+    /// Tolerance Monte Carlo: pass rate per spec item, histograms' data, failure drivers.
+    Montecarlo(MontecarloArgs),
+    /// Trapezoid explorer: optimise a and S_max for the smallest worst |Δv| with the
+    /// no-load speeds in the band (and the Bode template with --with-bode).
+    OptimizeTrapezoid(OptimizeTrapezoidArgs),
+    /// Closed-loop Bode diagram (transferometer) against a template: one row per
+    /// frequency with freq_hz, gain_db, phase_deg, the template limits and the verdict.
+    Bode(BodeArgs),
+}
+
+/// Arguments of `curves`.
+#[derive(Args)]
+pub struct CurvesArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Openings over ±x_max.
+    #[arg(long, default_value_t = analysis::statics::curves::DEFAULT_POINTS)]
+    pub points: usize,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
+    pub format: CurvesFormat,
+}
+
+/// Arguments of `screenshot`.
+#[derive(Args)]
+pub struct ScreenshotArgs {
+    /// Output PNG file.
+    #[arg(long, value_name = "FILE.png")]
+    pub out: PathBuf,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Window size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "1600x1000", value_parser = parse_size)]
+    pub size: [f32; 2],
+    /// Central view.
+    #[arg(long, value_enum, default_value_t = ViewArg::Overview)]
+    pub view: ViewArg,
+    /// Run the small-base sweep first (shows the sweep view).
+    #[arg(long)]
+    pub sweep: bool,
+}
+
+/// Arguments of `report`.
+#[derive(Args)]
+pub struct ReportArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// Bode template (TOML or CSV); default: the shipped provisional one.
+    #[arg(long, value_name = "FILE")]
+    pub template: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
+}
+
+/// Arguments of `export`.
+#[derive(Args)]
+pub struct ExportArgs {
+    /// Output recording.
+    #[arg(long, value_name = "FILE.rrd")]
+    pub rrd: PathBuf,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// Also compute the Bode diagram (the design's closed-loop model) and the template.
+    #[arg(long)]
+    pub with_bode: bool,
+    /// Bode template (TOML or CSV) for --with-bode; default: the shipped provisional one.
+    #[arg(long, value_name = "FILE")]
+    pub template: Option<PathBuf>,
+    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
+}
+
+/// Arguments of `fit`.
+#[derive(Args)]
+pub struct FitArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Measured curves (CSV: opening_mm or opening_pct, and flow_l_min, p1_bar+p2_bar,
+    /// leakage_l_min, speed_mm_s).
+    #[arg(long, value_name = "FILE")]
+    pub measured: PathBuf,
+    /// Parameters to fit: cq, lambda_t, overlap_a…d, radius_a…d, clearance.
+    #[arg(long, value_name = "P1,P2,…", value_delimiter = ',', required = true)]
+    pub params: Vec<String>,
+    /// Write the fitted design (TOML) here.
+    #[arg(long, value_name = "FILE.toml")]
+    pub out: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+}
+
+/// Arguments of `asymptotic`.
+#[derive(Args)]
+pub struct AsymptoticArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Measured pressure gain (CSV with opening and p1_bar, p2_bar).
+    #[arg(long, value_name = "FILE")]
+    pub measured: PathBuf,
+    /// Metrology of this valve in this state: apparent overlaps a,b,c,d (µm) → calibrates.
+    #[arg(long, value_name = "A,B,C,D", value_delimiter = ',')]
+    pub metrology_um: Option<Vec<f64>>,
+    /// A previous calibration: offsets (a+b),(c+d) (µm) → estimates the sums.
+    #[arg(long, value_name = "AB,CD", value_delimiter = ',')]
+    pub offsets_um: Option<Vec<f64>>,
+    /// Target apparent overlaps a,b,c,d (µm) → how much to grind on each flank.
+    #[arg(long, value_name = "A,B,C,D", value_delimiter = ',')]
+    pub target_um: Option<Vec<f64>>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+}
+
+/// Arguments of `predesign`.
+#[derive(Args)]
+pub struct PredesignArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Trapezoid with this small base (mm); default: a rectangular slot.
+    #[arg(long, value_name = "A")]
+    pub a_mm: Option<f64>,
+    /// Starting slot width of the rectangle (mm); default: the design's.
+    #[arg(long, value_name = "W")]
+    pub start_mm: Option<f64>,
+    /// Seized-spool consumption target (L/min).
+    #[arg(long, default_value_t = 4.0)]
+    pub q_max_l_min: f64,
+    /// Write the pre-designed design here.
+    #[arg(long, value_name = "FILE.toml")]
+    pub out: Option<PathBuf>,
+}
+
+/// Arguments of `doe`.
+#[derive(Args)]
+pub struct DoeArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// A factor and its levels, e.g. slot.small_base_mm=0.6,0.8,1.0 (repeat for more).
+    #[arg(long = "factor", value_name = "KEY=L1,L2,…")]
+    pub factors: Vec<String>,
+    /// Plan.
+    #[arg(long, value_enum, default_value_t = PlanArg::Full)]
+    pub plan: PlanArg,
+    /// Responses (speed_ext_mm_s, speed_ret_mm_s, dead_stroke_mm, worst_dv_mm_s,
+    /// max_leakage_l_min, seized_l_min, pct_pilot).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "speed_ext_mm_s,speed_ret_mm_s,worst_dv_mm_s,dead_stroke_mm"
+    )]
+    /// See the flattened arguments.
+    pub responses: Vec<String>,
+    /// A desirability goal per response: KEY=min:T,U | max:L,T | target:L,T,U |
+    /// range:L,U, optionally @IMPORTANCE (repeat). Without goals: no optimum.
+    #[arg(long = "goal", value_name = "KEY=KIND:…")]
+    pub goals: Vec<String>,
+    /// Results of real tests instead of virtual ones: a CSV whose design-key columns are
+    /// the factors and whose other columns are the responses (typed or exported).
+    #[arg(long, value_name = "FILE.csv")]
+    pub results_csv: Option<PathBuf>,
+    /// Write the runs and responses as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+}
+
+/// Arguments of `montecarlo`.
+#[derive(Args)]
+pub struct MontecarloArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Samples.
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Seed (results are identical for the same seed on any number of threads).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Override or add a tolerance: KEY=uniform:LO,HI | normal:SD | tnormal:SD,LIMIT
+    /// (deviation from nominal, file units; repeat).
+    #[arg(long = "tolerance", value_name = "KEY=DIST:…")]
+    pub tolerances: Vec<String>,
+    /// Write every sample (deviations, outputs, pass) as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+}
+
+/// Arguments of `optimize-trapezoid`.
+#[derive(Args)]
+pub struct OptimizeTrapezoidArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// Also keep the Bode diagram inside the template.
+    #[arg(long)]
+    pub with_bode: bool,
+    /// Bode template (TOML or CSV) for --with-bode; default: the shipped provisional one.
+    #[arg(long, value_name = "FILE")]
+    pub template: Option<PathBuf>,
+    /// Write the optimised design here.
+    #[arg(long, value_name = "FILE.toml")]
+    pub out: Option<PathBuf>,
+}
+
+/// Arguments of `bode`.
+#[derive(Args)]
+pub struct BodeArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Closed-loop model; default: the design's [dynamics] model.
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Lever amplitude (mm).
+    #[arg(long, value_name = "A", default_value_t = 1.0)]
+    pub amplitude_mm: f64,
+    /// Frequencies (Hz), increasing, comma-separated; default 21 log-spaced 0.1…10 Hz.
+    #[arg(long, value_name = "F1,F2,…", value_delimiter = ',')]
+    pub freqs_hz: Option<Vec<f64>>,
+    /// Bode template (TOML or CSV); default: the shipped provisional one.
+    #[arg(long, value_name = "FILE")]
+    pub template: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
+    pub format: CurvesFormat,
+}
+
+/// The DOE plan.
+#[derive(Clone, Copy, ValueEnum)]
+#[allow(missing_docs)] // the variants are the command-line values, shown by --help
+pub enum PlanArg {
+    Full,
+    Half,
+    Ccd,
+}
+
+/// The closed-loop model.
+#[derive(Clone, Copy, ValueEnum)]
+#[allow(missing_docs)] // the variants are the command-line values, shown by --help
+pub enum ModelArg {
+    QuasiStatic,
+    Dynamic,
+}
+
+/// `--design FILE | --preset NAME`.
+#[derive(Args)]
+pub struct DesignArgs {
+    /// Design file (TOML).
+    #[arg(long, value_name = "FILE", conflicts_with = "preset")]
+    pub design: Option<PathBuf>,
+    /// Preset name (see `valve-designer presets`); default: the selected design.
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
+}
+
+/// The mixability reference: `--reference FILE | --reference-preset NAME | --reference-csv FILE`.
+#[derive(Args)]
+#[group(multiple = false)]
+pub struct ReferenceArgs {
+    /// Reference design file (TOML), computed by the same model.
+    #[arg(long, value_name = "FILE")]
+    pub reference: Option<PathBuf>,
+    /// Reference preset name.
+    #[arg(long, value_name = "NAME")]
+    pub reference_preset: Option<String>,
+    /// Measured reference speed gain (CSV with columns opening_pct, speed_mm_s).
+    #[arg(long, value_name = "FILE")]
+    pub reference_csv: Option<PathBuf>,
+}
+
+/// Output format of tables.
+#[derive(Clone, Copy, ValueEnum)]
+#[allow(missing_docs)] // the variants are the command-line values, shown by --help
+pub enum CurvesFormat {
+    Csv,
+    Json,
+}
+
+/// The central view of a screenshot.
+#[derive(Clone, Copy, ValueEnum)]
+#[allow(missing_docs)] // the variants are the command-line values, shown by --help
+pub enum ViewArg {
+    Overview,
+    SpeedGain,
+    FlowGain,
+    PressureGain,
+    Leakage,
+    LoadSpeed,
+    Sweep,
+    Bode,
+    TimeResponse,
+    TestBench,
+    Exploration,
+}
+
+impl From<ViewArg> for Tab {
+    fn from(v: ViewArg) -> Self {
+        match v {
+            ViewArg::Overview => Self::Overview,
+            ViewArg::SpeedGain => Self::SpeedGain,
+            ViewArg::FlowGain => Self::FlowGain,
+            ViewArg::PressureGain => Self::PressureGain,
+            ViewArg::Leakage => Self::Leakage,
+            ViewArg::LoadSpeed => Self::LoadSpeed,
+            ViewArg::Sweep => Self::Sweep,
+            ViewArg::Bode => Self::Bode,
+            ViewArg::TimeResponse => Self::TimeResponse,
+            ViewArg::TestBench => Self::TestBench,
+            ViewArg::Exploration => Self::Exploration,
+        }
+    }
+}
+
+/// `--size WxH`.
+///
+/// # Errors
+/// The expected form and range.
+pub fn parse_size(text: &str) -> Result<[f32; 2], String> {
+    let err = || format!("--size = {text}: expected WxH with each in 320…8192, e.g. 1600x1000");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(err)?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|v| (320..=8192).contains(v))
+    };
+    match (parse(w), parse(h)) {
+        #[allow(clippy::cast_precision_loss)]
+        (Some(w), Some(h)) => Ok([w as f32, h as f32]),
+        _ => Err(err()),
+    }
+}
+
+/// Output format of reports.
+#[derive(Clone, Copy, ValueEnum)]
+#[allow(missing_docs)] // the variants are the command-line values, shown by --help
+pub enum ReportFormat {
+    Text,
+    Json,
+}
+
+impl DesignArgs {
+    /// Where the design comes from.
+    #[must_use]
+    pub fn source(&self) -> DesignSource {
+        match (&self.design, &self.preset) {
+            (Some(path), _) => DesignSource::File(path.clone()),
+            (None, Some(name)) => DesignSource::Preset(name.clone()),
+            (None, None) => DesignSource::Default,
+        }
+    }
+}
+
+impl ReferenceArgs {
+    /// The chosen reference.
+    #[must_use]
+    pub fn choice(&self) -> ReferenceChoice {
+        if let Some(path) = &self.reference {
+            ReferenceChoice::DesignFile(path.clone())
+        } else if let Some(name) = &self.reference_preset {
+            ReferenceChoice::Preset(name.clone())
+        } else if let Some(path) = &self.reference_csv {
+            ReferenceChoice::MeasuredCsv(path.clone())
+        } else {
+            ReferenceChoice::Shipped
+        }
+    }
+}
+
+/// The template of `--template FILE`, or the shipped one.
+#[must_use]
+pub fn template_choice(path: Option<&std::path::Path>) -> TemplateChoice {
+    path.map_or(TemplateChoice::Shipped, |p| {
+        TemplateChoice::File(p.to_path_buf())
+    })
+}

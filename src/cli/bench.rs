@@ -1,0 +1,282 @@
+//! The test-bench commands: fit (model update) and the asymptotic pressure-gain method.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context as _, anyhow};
+
+use super::args::*;
+use super::{Failure, input, internal, load_design, read_file};
+use crate::analysis::Progress;
+use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
+use crate::analysis::bench::fit::{self, FitParam};
+use crate::numerics::lm::{LmOptions, LmTermination};
+
+/// `valve-designer fit`.
+pub fn fit(args: FitArgs) -> Result<String, Failure> {
+    let FitArgs {
+        design,
+        measured,
+        params,
+        out,
+        format,
+    } = args;
+    let design = load_design(&design)?;
+    design.validate()?;
+    let data = load_measured(&measured)?;
+    let params: Vec<FitParam> = params
+        .iter()
+        .map(|p| {
+            FitParam::parse(p.trim()).ok_or_else(|| {
+                let all: Vec<String> = FitParam::ALL.iter().map(|p| p.key()).collect();
+                anyhow!(
+                    "--params: unknown parameter '{p}': choose from {}",
+                    all.join(", ")
+                )
+            })
+        })
+        .collect::<anyhow::Result<_>>()
+        .map_err(input)?;
+    let result = fit::fit(
+        &design,
+        &data,
+        &params,
+        &LmOptions::default(),
+        &Progress::default(),
+    )
+    .map_err(input)?;
+    if let Some(path) = &out {
+        crate::export::write_atomic(path, result.design.to_toml_string().as_bytes())
+            .map_err(internal)?;
+    }
+    Ok(match format {
+        ReportFormat::Text => fit_text(&result, out.as_deref()),
+        ReportFormat::Json => format!("{}\n", fit_json(&result)),
+    })
+}
+
+/// `valve-designer asymptotic`.
+pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
+    let AsymptoticArgs {
+        design,
+        measured,
+        metrology_um,
+        offsets_um,
+        target_um,
+        format,
+    } = args;
+    let design = load_design(&design)?;
+    let servo = design.to_servo()?;
+    let data = load_measured(&measured)?;
+    let (Some(p1), Some(p2)) = (&data.p1_pa, &data.p2_pa) else {
+        return Err(input(anyhow!(
+            "{}: the asymptotic method needs p1_bar and p2_bar columns",
+            measured.display()
+        )));
+    };
+    let four = |v: &Option<Vec<f64>>, flag: &str| -> anyhow::Result<Option<[f64; 4]>> {
+        v.as_ref()
+            .map(|v| {
+                <[f64; 4]>::try_from(v.as_slice())
+                    .map_err(|_| anyhow!("{flag} needs 4 values a,b,c,d (µm), got {}", v.len()))
+            })
+            .transpose()
+    };
+    let metrology = four(&metrology_um, "--metrology-um").map_err(input)?;
+    let target = four(&target_um, "--target-um").map_err(input)?;
+    let offsets = match &offsets_um {
+        Some(v) if v.len() == 2 => Some((v[0], v[1])),
+        Some(v) => {
+            return Err(input(anyhow!(
+                "--offsets-um needs 2 values (a+b),(c+d) in µm, got {}",
+                v.len()
+            )));
+        }
+        None => None,
+    };
+    let fit = fit_asymptotes(
+        &data.opening_m(servo.valve.x_max_m),
+        p1,
+        p2,
+        servo.supply_pa,
+        servo.return_pa,
+    )
+    .map_err(input)?;
+    Ok(asymptotic_output(&fit, metrology, offsets, target, format))
+}
+
+fn load_measured(path: &Path) -> Result<crate::analysis::bench::measured::MeasuredData, Failure> {
+    let text = read_file(path)?;
+    crate::io::measured::read_measured(&text, &crate::io::file_label(path))
+        .with_context(|| format!("invalid measured CSV {}", path.display()))
+        .map_err(input)
+}
+
+fn fit_text(r: &fit::FitResult, out: Option<&Path>) -> String {
+    let mut s = format!("Model update: {}\n\n", r.verdict());
+    let _ = writeln!(
+        s,
+        "  {:<12} {:>12} {:>12} {:>12}",
+        "parameter", "start", "fitted", "± 1σ"
+    );
+    for v in &r.values {
+        let unit = v.param.range().unit;
+        let _ = writeln!(
+            s,
+            "  {:<12} {:>12.4} {:>12.4} {:>12.4} {unit}{}",
+            v.param.key(),
+            v.initial,
+            v.value,
+            v.std_error,
+            if v.at_bound { "  (at a bound)" } else { "" }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n  model error, % of full scale   before (max / RMS)   after (max / RMS)"
+    );
+    for (b, a) in r.before.iter().zip(&r.after) {
+        let _ = writeln!(
+            s,
+            "  {:<28} {:>8.3} / {:<8.3}   {:>8.3} / {:<8.3} worst at {:.4} mm",
+            b.quantity.label(),
+            b.max_pct_fs,
+            b.rms_pct_fs,
+            a.max_pct_fs,
+            a.rms_pct_fs,
+            a.worst_at_m * 1e3
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  all residuals RMS: {:.3} % → {:.3} % of full scale",
+        r.rms_pct_fs.0, r.rms_pct_fs.1
+    );
+    if let Some(p) = out {
+        let _ = writeln!(s, "\nfitted design written to {}", p.display());
+    }
+    s
+}
+
+fn fit_json(r: &fit::FitResult) -> String {
+    let values: Vec<serde_json::Value> = r
+        .values
+        .iter()
+        .map(|v| serde_json::json!({"param": v.param.key(), "unit": v.param.range().unit, "initial": v.initial, "value": v.value, "std_error": if v.std_error.is_finite() { Some(v.std_error) } else { None }, "at_bound": v.at_bound}))
+        .collect();
+    let errors = |e: &[crate::analysis::bench::measured::CurveError]| -> Vec<serde_json::Value> {
+        e.iter().map(|c| serde_json::json!({"quantity": c.quantity.label(), "max_pct_fs": c.max_pct_fs, "rms_pct_fs": c.rms_pct_fs, "worst_at_mm": c.worst_at_m * 1e3})).collect()
+    };
+    let v = serde_json::json!({
+        "verdict": r.verdict(),
+        "converged": r.termination == LmTermination::Converged,
+        "iterations": r.iterations,
+        "values": values,
+        "before": errors(&r.before),
+        "after": errors(&r.after),
+        "rms_pct_fs": {"before": r.rms_pct_fs.0, "after": r.rms_pct_fs.1},
+    });
+    serde_json::to_string_pretty(&v).unwrap_or_default()
+}
+
+fn asymptotic_output(
+    f: &AsymptoticFit,
+    metrology: Option<[f64; 4]>,
+    offsets: Option<(f64, f64)>,
+    target: Option<[f64; 4]>,
+    format: ReportFormat,
+) -> String {
+    let um = |m: f64| m * 1e6;
+    let calibration = metrology
+        .map(|m| Calibration::from_metrology(f, m.map(|v| v * 1e-6)))
+        .or_else(|| {
+            offsets.map(|(ab, cd)| Calibration {
+                offset_ab_m: ab * 1e-6,
+                offset_cd_m: cd * 1e-6,
+            })
+        });
+    let estimate = calibration.map(|c| c.estimate(f));
+    let plan = estimate.zip(target).map(|(e, t)| {
+        grind_plan(
+            e,
+            t.map(|v| v * 1e-6),
+            metrology.map(|m| m.map(|v| v * 1e-6)),
+        )
+    });
+    match format {
+        ReportFormat::Json => {
+            let v = serde_json::json!({
+                "x11_um": um(f.x11_m), "x12_um": um(f.x12_m), "x21_um": um(f.x21_m), "x22_um": um(f.x22_m),
+                "width_ab_um": um(f.width_ab_m()), "width_cd_um": um(f.width_cd_m()),
+                "hydraulic_null_um": um(f.x_eq_m), "equilibrium_pressure_bar": f.p_eq_pa / 1e5,
+                "quality_pct": f.quality_pct, "trusted": f.trusted(),
+                "offsets_um": calibration.map(|c| [um(c.offset_ab_m), um(c.offset_cd_m)]),
+                "estimated_sums_um": estimate.map(|e| [um(e.0), um(e.1)]),
+                "grind_um": plan.map(|p| p.map(um)),
+            });
+            format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
+        }
+        ReportFormat::Text => {
+            let mut s = String::new();
+            let _ = writeln!(s, "Asymptotic pressure-gain fit (SPEC §10)");
+            let _ = writeln!(
+                s,
+                "  P1 ramp x11 → x12       {:.2} → {:.2} µm (width {:.2} µm ~ X_a,app + X_b,app)",
+                um(f.x11_m),
+                um(f.x12_m),
+                um(f.width_ab_m())
+            );
+            let _ = writeln!(
+                s,
+                "  P2 ramp x21 → x22       {:.2} → {:.2} µm (width {:.2} µm ~ X_c,app + X_d,app)",
+                um(f.x21_m),
+                um(f.x22_m),
+                um(f.width_cd_m())
+            );
+            let _ = writeln!(s, "  hydraulic null          {:.2} µm", um(f.x_eq_m));
+            let _ = writeln!(s, "  equilibrium pressure    {:.2} bar", f.p_eq_pa / 1e5);
+            let _ = writeln!(
+                s,
+                "  quality                 {:.1} %{}",
+                f.quality_pct,
+                if f.trusted() {
+                    ""
+                } else {
+                    "  — fit not trusted, measure the flow gain"
+                }
+            );
+            if let Some(c) = calibration {
+                let _ = writeln!(
+                    s,
+                    "  offsets (a+b), (c+d)    {:.2}, {:.2} µm{}",
+                    um(c.offset_ab_m),
+                    um(c.offset_cd_m),
+                    if metrology.is_some() {
+                        " (calibrated from this metrology: pass them with --offsets-um next time)"
+                    } else {
+                        ""
+                    }
+                );
+            }
+            if let Some((ab, cd)) = estimate {
+                let _ = writeln!(
+                    s,
+                    "  estimated sums          a+b = {:.2} µm, c+d = {:.2} µm",
+                    um(ab),
+                    um(cd)
+                );
+            }
+            if let Some(p) = plan {
+                let _ = writeln!(
+                    s,
+                    "  grind                   a {:.1}, b {:.1}, c {:.1}, d {:.1} µm",
+                    um(p[0]),
+                    um(p[1]),
+                    um(p[2]),
+                    um(p[3])
+                );
+            }
+            s
+        }
+    }
+}

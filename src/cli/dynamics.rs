@@ -1,0 +1,80 @@
+//! The closed-loop command: bode.
+
+use std::sync::atomic::AtomicBool;
+
+use anyhow::anyhow;
+
+use super::args::*;
+use super::{Failure, input, internal, load_design, load_template};
+use crate::analysis::dynamics::bode;
+use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use crate::export::report::BodeTable;
+use crate::model::closed_loop::ModelKind;
+
+/// `valve-designer bode`.
+pub fn bode(args: BodeArgs) -> Result<String, Failure> {
+    let BodeArgs {
+        design,
+        model,
+        amplitude_mm,
+        freqs_hz,
+        template,
+        format,
+    } = args;
+    let design = load_design(&design)?;
+    let servo = design.to_servo()?;
+    if !(amplitude_mm.is_finite() && amplitude_mm > 0.0 && amplitude_mm <= 50.0) {
+        return Err(input(anyhow!(
+            "--amplitude-mm = {amplitude_mm}: must be in (0, 50] mm"
+        )));
+    }
+    let freqs = freqs_hz.unwrap_or_else(bode::default_freqs_hz);
+    check_freqs(&freqs).map_err(input)?;
+    let template = load_template(template.as_deref())?;
+    let dynamics = design.dynamics_or_default();
+    let options = ClosedLoopOptions {
+        model: match model {
+            Some(ModelArg::QuasiStatic) => ModelKind::QuasiStatic,
+            Some(ModelArg::Dynamic) => ModelKind::Dynamic,
+            None => dynamics.model,
+        },
+        dynamics: dynamics.to_model(),
+        freqs_hz: freqs,
+        amplitude_m: amplitude_mm * 1e-3,
+        ..ClosedLoopOptions::default()
+    };
+    let result = closed_loop_analysis(
+        &servo,
+        &options,
+        &template,
+        &AtomicBool::new(false),
+        &|_, _| {},
+    )
+    .map_err(internal)?;
+    let table = BodeTable::new(&design.name, &result);
+    if let Some(key) = table.non_finite_key() {
+        return Err(internal(anyhow!("internal error: {key} is not finite")));
+    }
+    Ok(match format {
+        CurvesFormat::Csv => table.to_csv(),
+        CurvesFormat::Json => format!("{}\n", table.to_json()),
+    })
+}
+
+fn check_freqs(freqs: &[f64]) -> anyhow::Result<()> {
+    if freqs.is_empty() || freqs.len() > 200 {
+        return Err(anyhow!("--freqs-hz has {} values: give 1…200", freqs.len()));
+    }
+    for (k, &f) in freqs.iter().enumerate() {
+        if !(f.is_finite() && (0.001..=1000.0).contains(&f)) {
+            return Err(anyhow!("--freqs-hz[{k}] = {f}: must be in 0.001…1000 Hz"));
+        }
+        if k > 0 && f <= freqs[k - 1] {
+            return Err(anyhow!(
+                "--freqs-hz[{k}] = {f}: frequencies must increase (previous {})",
+                freqs[k - 1]
+            ));
+        }
+    }
+    Ok(())
+}

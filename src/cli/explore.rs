@@ -1,0 +1,479 @@
+//! The exploration commands: predesign, doe, montecarlo, optimize-trapezoid.
+
+use std::fmt::Write as _;
+use std::sync::atomic::AtomicBool;
+
+use anyhow::{Context as _, anyhow};
+
+use super::args::*;
+use super::{Failure, input, internal, load_design, load_reference, load_template, read_file};
+use crate::analysis::Progress;
+use crate::analysis::explore::{doe, montecarlo, predesign};
+use crate::design::Design;
+use crate::export::csv;
+
+/// `valve-designer predesign`.
+pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
+    let PredesignArgs {
+        design,
+        a_mm,
+        start_mm,
+        q_max_l_min,
+        out,
+    } = args;
+    let design = load_design(&design)?;
+    design.validate()?;
+    let targets = predesign::Targets {
+        q_max_m3_s: q_max_l_min / 60_000.0,
+        ..predesign::Targets::default()
+    };
+    let progress = Progress::default();
+    let result = match a_mm {
+        Some(a) => predesign::trapezoid(&design, &targets, a, 2000, &progress),
+        None => predesign::rectangular(
+            &design,
+            &targets,
+            start_mm.unwrap_or(design.slot.small_base_mm),
+            300,
+            &progress,
+        ),
+    }
+    .map_err(internal)?;
+    let mut s = String::from(
+        "Pre-design iterations\n  width a [mm]  S_max [mm²]  σ [mm]  seized [L/min]  v_ext / v_ret [mm/s]\n",
+    );
+    for r in &result.rows {
+        let _ = writeln!(
+            s,
+            "  {:>11.2}  {:>11.3}  {:>6}  {:>14.3}  {:>7.1} / {:<7.1} {}",
+            r.width_mm,
+            r.full_open_area_mm2,
+            r.sigma_mm.map_or("none".to_string(), |v| format!("{v:.3}")),
+            r.seized_m3_s * 6e4,
+            r.speed_extension_m_s * 1e3,
+            r.speed_retraction_m_s * 1e3,
+            if r.in_band { "in band" } else { "" }
+        );
+    }
+    match &result.design {
+        Some(d) => {
+            let _ = writeln!(
+                s,
+                "\nresult: slot a = {:.2} mm, S_max = {:.3} mm², σ = {:.3} mm",
+                d.slot.small_base_mm,
+                d.full_open_area_mm2(),
+                d.restriction.diameter_mm
+            );
+            if let Some(path) = &out {
+                crate::export::write_atomic(path, d.to_toml_string().as_bytes())
+                    .map_err(internal)?;
+                let _ = writeln!(s, "written to {}", path.display());
+            }
+        }
+        None => s.push_str("\nno step put both speeds in the band\n"),
+    }
+    Ok(s)
+}
+
+/// `valve-designer doe`.
+pub fn doe(args: DoeArgs) -> Result<String, Failure> {
+    let DoeArgs {
+        design,
+        factors,
+        plan,
+        responses,
+        goals,
+        results_csv,
+        csv: csv_path,
+    } = args;
+    let design = load_design(&design)?;
+    design.validate()?;
+    let plan = match plan {
+        PlanArg::Full => doe::Plan::FullFactorial,
+        PlanArg::Half => doe::Plan::HalfFraction,
+        PlanArg::Ccd => doe::Plan::CentralComposite,
+    };
+    // Factors, runs and responses: imported test results, or a plan and virtual tests.
+    let (factors, keys, labels, runs, y, source) = if let Some(path) = &results_csv {
+        let text = read_file(path)?;
+        let known: Vec<String> = design
+            .numeric_parameters()
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect();
+        let r = crate::io::doe_results::read_doe_results(&text, |c| {
+            known.iter().any(|k| k == c) || c == "fluid.temperature_c"
+        })
+        .with_context(|| format!("invalid test results {}", path.display()))
+        .map_err(input)?;
+        let factors = doe::factors_from_runs(&r.factor_keys, &r.runs);
+        let labels = r.response_keys.clone();
+        (
+            factors,
+            r.response_keys,
+            labels,
+            r.runs,
+            r.y,
+            format!("tests from {}", path.display()),
+        )
+    } else {
+        if factors.is_empty() {
+            return Err(input(anyhow!(
+                "give --factor KEY=L1,L2,… (or --results-csv FILE)"
+            )));
+        }
+        let factors = parse_factors(&factors, &design).map_err(input)?;
+        let responses: Vec<doe::Response> = responses
+            .iter()
+            .map(|r| {
+                doe::Response::parse(r.trim())
+                    .ok_or_else(|| anyhow!("--responses: unknown response '{r}'"))
+            })
+            .collect::<anyhow::Result<_>>()
+            .map_err(input)?;
+        let runs = doe::runs(&factors, plan);
+        let y = doe::virtual_tests(
+            &design,
+            &factors,
+            &runs,
+            &responses,
+            &crate::io::reference::default_reference(),
+            &AtomicBool::new(false),
+            &std::sync::atomic::AtomicUsize::new(0),
+        )
+        .map_err(input)?;
+        let keys = responses.iter().map(|r| r.key().to_string()).collect();
+        let labels = responses.iter().map(|r| r.label().to_string()).collect();
+        (
+            factors,
+            keys,
+            labels,
+            runs,
+            y,
+            format!("virtual tests, {plan:?}"),
+        )
+    };
+    let goals = parse_goals(&goals, &keys).map_err(input)?;
+    let table = csv::doe_to_csv(&factors, &keys, &runs, &y);
+    if let Some(path) = &csv_path {
+        crate::export::write_atomic(path, table.as_bytes()).map_err(internal)?;
+    }
+    let surfaces = doe::fit_all(&factors, &runs, &y);
+    let mut s = format!("{} runs ({source})\n\n{table}\n", runs.len());
+    for (label, surf) in labels.iter().zip(&surfaces) {
+        let _ = writeln!(
+            s,
+            "{label}: R² = {:.5}, adjusted {:.5}",
+            surf.r2, surf.adjusted_r2
+        );
+        for row in &surf.anova {
+            let _ = writeln!(
+                s,
+                "  {:<11} df {:>3}  SS {:>12.5e}  MS {:>12}  F {:>10}  p {}",
+                row.source,
+                row.df,
+                row.ss,
+                row.ms.map_or("—".into(), |v| format!("{v:.5e}")),
+                row.f.map_or("—".into(), |v| format!("{v:.3}")),
+                row.p.map_or("—".into(), |v| format!("{v:.3e}"))
+            );
+        }
+    }
+    if !goals.is_empty() {
+        let o = doe::optimize(&factors, &surfaces, &goals);
+        let _ = writeln!(s, "\noptimum (overall desirability {:.4}):", o.overall);
+        for (f, v) in factors.iter().zip(&o.values) {
+            let _ = writeln!(s, "  {} = {v:.4}", f.key);
+        }
+        for ((label, p), d) in labels.iter().zip(&o.predicted).zip(&o.desirability) {
+            let _ = writeln!(s, "  {label}: predicted {p:.4}, desirability {d:.3}");
+        }
+    }
+    Ok(s)
+}
+
+/// `valve-designer montecarlo`.
+pub fn montecarlo(args: MontecarloArgs) -> Result<String, Failure> {
+    let MontecarloArgs {
+        design,
+        samples,
+        seed,
+        tolerances,
+        csv: csv_path,
+    } = args;
+    let design = load_design(&design)?;
+    design.validate()?;
+    if !(1..=1_000_000).contains(&samples) {
+        return Err(input(anyhow!(
+            "--samples = {samples}: must be in 1…1000000"
+        )));
+    }
+    let mut tol = montecarlo::default_tolerances();
+    for t in &tolerances {
+        let parsed = parse_tolerance(t).map_err(input)?;
+        match tol.iter_mut().find(|x| x.key == parsed.key) {
+            Some(x) => *x = parsed,
+            None => tol.push(parsed),
+        }
+    }
+    let options = montecarlo::McOptions {
+        samples,
+        seed,
+        tolerances: tol,
+        ..montecarlo::McOptions::default()
+    };
+    let r = montecarlo::monte_carlo(
+        &design,
+        &crate::io::reference::default_reference(),
+        &options,
+        &AtomicBool::new(false),
+        &std::sync::atomic::AtomicUsize::new(0),
+    )
+    .map_err(|e| input(anyhow!(e)))?;
+    if let Some(path) = &csv_path {
+        crate::export::write_atomic(path, csv::montecarlo_to_csv(&r).as_bytes())
+            .map_err(internal)?;
+    }
+    Ok(montecarlo_text(&r, seed))
+}
+
+/// `valve-designer optimize-trapezoid`.
+pub fn optimize_trapezoid(args: OptimizeTrapezoidArgs) -> Result<String, Failure> {
+    let OptimizeTrapezoidArgs {
+        design,
+        reference,
+        with_bode,
+        template,
+        out,
+    } = args;
+    let design = load_design(&design)?;
+    design.validate()?;
+    let reference = load_reference(&reference)?;
+    let template = if with_bode {
+        Some(load_template(template.as_deref())?)
+    } else {
+        None
+    };
+    let o = predesign::optimize_trapezoid(
+        &design,
+        &reference,
+        (0.090, 0.130),
+        template.as_ref(),
+        300,
+        &Progress::default(),
+    )
+    .map_err(internal)?;
+    let mut s = format!(
+        "trapezoid optimum: a = {:.4} mm, S_max = {:.4} mm² (b = {:.4} mm)\n  worst |Δv| {:.2} mm/s, no-load speeds {:.1} / {:.1} mm/s{}\n  constraints {} ({} evaluations)\n",
+        o.a_mm,
+        o.s_max_mm2,
+        o.design.large_base_mm(),
+        o.worst_dv_mm_s,
+        o.speeds_mm_s.0,
+        o.speeds_mm_s.1,
+        o.bode_margins.map_or(String::new(), |(g, p)| format!(
+            ", Bode margins {g:.2} dB / {p:.1}°"
+        )),
+        if o.feasible { "met" } else { "NOT met" },
+        o.evaluations
+    );
+    if let Some(name) = &o.template {
+        let _ = writeln!(s, "  Bode template: {name}");
+    }
+    if let Some(path) = &out {
+        crate::export::write_atomic(path, o.design.to_toml_string().as_bytes())
+            .map_err(internal)?;
+        let _ = writeln!(s, "written to {}", path.display());
+    }
+    Ok(s)
+}
+
+fn parse_factors(specs: &[String], design: &Design) -> anyhow::Result<Vec<doe::Factor>> {
+    let known: Vec<String> = design
+        .numeric_parameters()
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect();
+    specs
+        .iter()
+        .map(|spec| {
+            let (key, levels) = spec
+                .split_once('=')
+                .ok_or_else(|| anyhow!("--factor {spec}: expected KEY=L1,L2,…"))?;
+            let key = key.trim();
+            if !known.iter().any(|k| k == key) && key != "fluid.temperature_c" {
+                return Err(anyhow!(
+                    "--factor {key}: not a numeric design parameter (known: {})",
+                    known.join(", ")
+                ));
+            }
+            let levels: Vec<f64> = levels
+                .split(',')
+                .map(|l| {
+                    l.trim()
+                        .parse::<f64>()
+                        .map_err(|_| anyhow!("--factor {key}: level '{l}' is not a number"))
+                })
+                .collect::<anyhow::Result<_>>()?;
+            if levels.len() < 2 || levels.windows(2).any(|w| w[1] <= w[0]) {
+                return Err(anyhow!("--factor {key}: give at least 2 increasing levels"));
+            }
+            Ok(doe::Factor {
+                key: key.to_string(),
+                levels,
+                discrete: key == "slot.count",
+            })
+        })
+        .collect()
+}
+
+fn parse_goals(specs: &[String], responses: &[String]) -> anyhow::Result<Vec<doe::Desirability>> {
+    let mut goals = vec![None; responses.len()];
+    for spec in specs {
+        let (key, rest) = spec
+            .split_once('=')
+            .ok_or_else(|| anyhow!("--goal {spec}: expected KEY=KIND:…"))?;
+        let k = responses
+            .iter()
+            .position(|r| r == key.trim())
+            .ok_or_else(|| anyhow!("--goal {key}: not one of the chosen responses"))?;
+        let (body, importance) = match rest.split_once('@') {
+            Some((b, w)) => (
+                b,
+                w.trim()
+                    .parse::<f64>()
+                    .map_err(|_| anyhow!("--goal {key}: importance '{w}' is not a number"))?,
+            ),
+            None => (rest, 1.0),
+        };
+        let (kind, values) = body
+            .split_once(':')
+            .ok_or_else(|| anyhow!("--goal {key}: expected KIND:values"))?;
+        let v: Vec<f64> = values
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| anyhow!("--goal {key}: values must be numbers"))?;
+        let goal = match (kind.trim(), v.as_slice()) {
+            ("min", [t, u]) => doe::Goal::Minimize {
+                target: *t,
+                upper: *u,
+            },
+            ("max", [l, t]) => doe::Goal::Maximize {
+                lower: *l,
+                target: *t,
+            },
+            ("target", [l, t, u]) => doe::Goal::Target {
+                lower: *l,
+                target: *t,
+                upper: *u,
+            },
+            ("range", [l, u]) => doe::Goal::Range {
+                lower: *l,
+                upper: *u,
+            },
+            _ => {
+                return Err(anyhow!(
+                    "--goal {key}: expected min:T,U | max:L,T | target:L,T,U | range:L,U"
+                ));
+            }
+        };
+        goals[k] = Some(doe::Desirability {
+            goal,
+            shape: 1.0,
+            importance,
+        });
+    }
+    Ok(if goals.iter().all(Option::is_none) {
+        Vec::new()
+    } else {
+        goals
+            .into_iter()
+            .map(|g| {
+                g.unwrap_or(doe::Desirability {
+                    goal: doe::Goal::Range {
+                        lower: f64::NEG_INFINITY,
+                        upper: f64::INFINITY,
+                    },
+                    shape: 1.0,
+                    importance: 0.0,
+                })
+            })
+            .collect()
+    })
+}
+
+fn parse_tolerance(spec: &str) -> anyhow::Result<montecarlo::Tolerance> {
+    let (key, rest) = spec
+        .split_once('=')
+        .ok_or_else(|| anyhow!("--tolerance {spec}: expected KEY=DIST:…"))?;
+    let (kind, values) = rest
+        .split_once(':')
+        .ok_or_else(|| anyhow!("--tolerance {key}: expected DIST:values"))?;
+    let v: Vec<f64> = values
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| anyhow!("--tolerance {key}: values must be numbers"))?;
+    let dist = match (kind.trim(), v.as_slice()) {
+        ("uniform", [lo, hi]) if lo <= hi => montecarlo::Dist::Uniform { lo: *lo, hi: *hi },
+        ("normal", [sd]) if *sd >= 0.0 => montecarlo::Dist::Normal { sd: *sd },
+        ("tnormal", [sd, limit]) if *sd >= 0.0 && *limit >= 0.0 => {
+            montecarlo::Dist::TruncatedNormal {
+                sd: *sd,
+                limit: *limit,
+            }
+        }
+        _ => {
+            return Err(anyhow!(
+                "--tolerance {key}: expected uniform:LO,HI (LO ≤ HI) | normal:SD | tnormal:SD,LIMIT"
+            ));
+        }
+    };
+    Ok(montecarlo::Tolerance {
+        key: key.trim().to_string(),
+        dist,
+    })
+}
+
+fn montecarlo_text(r: &montecarlo::McResult, seed: u64) -> String {
+    let mut s = format!(
+        "Tolerance Monte Carlo: {} samples, seed {seed}; overall pass rate {:.1} %\n\n",
+        r.samples.len(),
+        r.overall_pass_rate()
+    );
+    for ((id, rate), (_, text)) in r.pass_rates().iter().zip(&r.items) {
+        let _ = writeln!(
+            s,
+            "  {:<46} {}",
+            text,
+            rate.map_or("not computed".to_string(), |v| format!("{v:.1} % pass"))
+        );
+        let _ = id;
+    }
+    let _ = writeln!(
+        s,
+        "\n  output                       mean        min         max"
+    );
+    for (k, name) in montecarlo::OUTPUTS.iter().enumerate() {
+        let v = r.output(k);
+        if v.is_empty() {
+            continue;
+        }
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            });
+        let _ = writeln!(s, "  {name:<26} {mean:>10.4} {lo:>10.4} {hi:>10.4}");
+    }
+    let _ = writeln!(
+        s,
+        "\n  what drives failures (Spearman rank correlation with failing)"
+    );
+    for (key, rho) in r.failure_drivers() {
+        let _ = writeln!(s, "  {key:<32} {rho:>+7.3}");
+    }
+    s
+}

@@ -1,0 +1,158 @@
+//! The static commands: presets, curves, report, export (Rerun), screenshot.
+
+use std::fmt::Write as _;
+
+use anyhow::anyhow;
+
+use super::args::*;
+use super::{
+    Failure, evaluate, input, internal, load_design, load_limits, load_reference, load_template,
+};
+use crate::analysis::{self};
+use crate::design::presets;
+use crate::export::report::{BodeSummary, Report};
+use crate::export::{csv, rerun as rerun_export};
+use crate::ui::{Tab, screenshot};
+
+/// `valve-designer export`.
+pub fn export(args: ExportArgs) -> Result<String, Failure> {
+    let ExportArgs {
+        rrd,
+        design,
+        reference,
+        with_bode,
+        template,
+        spec,
+    } = args;
+    let design = load_design(&design)?;
+    let reference = load_reference(&reference)?;
+    let template = load_template(template.as_deref())?;
+    let limits = load_limits(spec.as_deref())?;
+    let analysis::Evaluation {
+        analysis,
+        closed_loop,
+    } = evaluate(&design, &reference, &template, &limits, with_bode)?;
+    let export = rerun_export::DesignExport {
+        design: &design,
+        analysis: &analysis,
+        spec: &analysis.spec,
+        reference: &reference,
+        closed_loop: closed_loop.as_ref().map(|c| (c, &template)),
+        pins: &[],
+    };
+    rerun_export::export_design(&export, &rrd).map_err(internal)?;
+    Ok(format!("wrote {}\n", rrd.display()))
+}
+
+/// `valve-designer screenshot`.
+pub fn screenshot(args: ScreenshotArgs) -> Result<String, Failure> {
+    let ScreenshotArgs {
+        out,
+        design,
+        size,
+        view,
+        sweep,
+    } = args;
+    let design = load_design(&design)?;
+    design.validate()?;
+    let spec = screenshot::ScreenshotSpec {
+        design,
+        size,
+        tab: if sweep { Tab::Sweep } else { view.into() },
+        sweep,
+    };
+    screenshot::screenshot(&spec, &out).map_err(internal)?;
+    Ok(format!("wrote {}\n", out.display()))
+}
+
+/// `valve-designer presets`.
+pub fn presets() -> Result<String, Failure> {
+    let mut out = String::new();
+    for p in presets::PRESETS {
+        let design = presets::load(p.name).map_err(internal)?;
+        let _ = writeln!(out, "{:<18} {}", p.name, design.name);
+    }
+    Ok(out)
+}
+
+/// `valve-designer curves`.
+pub fn curves(args: CurvesArgs) -> Result<String, Failure> {
+    let CurvesArgs {
+        design,
+        points,
+        format,
+    } = args;
+    let design = load_design(&design)?;
+    let servo = design.to_servo()?;
+    if !(analysis::statics::curves::MIN_POINTS..=analysis::statics::curves::MAX_POINTS)
+        .contains(&points)
+    {
+        return Err(input(anyhow!(
+            "--points = {points}: must be in {}…{}",
+            analysis::statics::curves::MIN_POINTS,
+            analysis::statics::curves::MAX_POINTS
+        )));
+    }
+    let curves = analysis::statics::curves::static_curves(&servo, points).map_err(internal)?;
+    match format {
+        CurvesFormat::Csv => csv::curves_to_csv(&curves).map_err(internal),
+        CurvesFormat::Json => curves_json(&curves).map_err(internal),
+    }
+}
+
+/// `valve-designer report`.
+pub fn report(args: ReportArgs) -> Result<String, Failure> {
+    let ReportArgs {
+        design,
+        reference,
+        template,
+        format,
+        spec,
+    } = args;
+    let design = load_design(&design)?;
+    let reference = load_reference(&reference)?;
+    let template = load_template(template.as_deref())?;
+    let limits = load_limits(spec.as_deref())?;
+    let analysis::Evaluation {
+        analysis,
+        closed_loop,
+    } = evaluate(&design, &reference, &template, &limits, true)?;
+    let closed_loop = closed_loop.ok_or_else(|| internal(anyhow!("closed loop missing")))?;
+    let mut report = Report::new(
+        &design.name,
+        crate::units::mm_to_m(design.stroke.x_max_mm),
+        limits.bodies,
+        &analysis,
+        Some(&reference),
+    );
+    report.bode = Some(BodeSummary::new(&closed_loop));
+    if let Some(key) = report.non_finite_key() {
+        return Err(internal(anyhow!("internal error: {key} is not finite")));
+    }
+    Ok(match format {
+        ReportFormat::Text => report.to_text(),
+        ReportFormat::Json => format!("{}\n", report.to_json()),
+    })
+}
+
+fn curves_json(curves: &analysis::CurveSet) -> anyhow::Result<String> {
+    let rows: Vec<serde_json::Map<String, serde_json::Value>> = csv::curve_rows(curves)
+        .iter()
+        .map(|row| {
+            csv::CURVE_COLUMNS
+                .iter()
+                .zip(row)
+                .map(|(k, v)| Ok(((*k).to_string(), serde_json::Value::from(finite(*v, k)?))))
+                .collect::<anyhow::Result<_>>()
+        })
+        .collect::<anyhow::Result<_>>()?;
+    Ok(format!("{}\n", serde_json::to_string_pretty(&rows)?))
+}
+
+fn finite(v: f64, column: &str) -> anyhow::Result<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(anyhow!("internal error: non-finite {column}"))
+    }
+}
