@@ -2,20 +2,17 @@
 //! responses on a worker thread, partial results drawn as they come, restarted whenever
 //! the design or the settings change.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, channel};
 use std::sync::{Arc, Mutex};
 
 use serde::{Deserialize, Serialize};
 
 pub use crate::io::templates::TemplateChoice;
 
-use crate::analysis::dynamics::bode::{self, BodePoint, TimeResponse};
-use crate::analysis::dynamics::closed_loop::{
-    ClosedLoopOptions, ClosedLoopResult, closed_loop_analysis,
-};
+use super::worker::{Job, Wake};
+use crate::analysis::dynamics::bode::{self, BodePoint};
+use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, StudyOptions, closed_loop_study};
 use crate::design::Design;
-use crate::model::closed_loop::{ClosedLoop, Input};
+use crate::model::closed_loop::Input;
 
 /// Input of the time-response view.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -82,29 +79,21 @@ impl ClosedLoopSettings {
     }
 
     fn time_input(&self) -> Input {
+        let amplitude_m = crate::units::mm_to_m(self.time_amplitude_mm);
         match self.time_input {
             TimeInputKind::Step => Input::Step {
-                amplitude_m: self.time_amplitude_mm * 1e-3,
+                amplitude_m,
                 at_s: 0.02 * self.time_duration_s,
             },
             TimeInputKind::Sine => Input::Sine {
-                amplitude_m: self.time_amplitude_mm * 1e-3,
+                amplitude_m,
                 freq_hz: self.time_freq_hz,
             },
         }
     }
 }
 
-/// Everything one closed-loop job produced.
-#[derive(Clone, Debug)]
-pub struct ClosedLoopOutput {
-    /// The main sweep with its template check and small-amplitude result.
-    pub main: ClosedLoopResult,
-    /// Amplitude sweep: (lever amplitude m, points).
-    pub amplitude_sweep: Vec<(f64, Vec<BodePoint>)>,
-    /// Time response.
-    pub time: Option<TimeResponse>,
-}
+pub use crate::analysis::dynamics::closed_loop::ClosedLoopOutput;
 
 /// What the job was started for.
 #[derive(Clone, Debug, PartialEq)]
@@ -117,9 +106,8 @@ pub struct JobKey {
 
 struct Running {
     key: JobKey,
-    cancel: Arc<AtomicBool>,
+    job: Job<ClosedLoopOutput>,
     partial: Arc<Mutex<Vec<Option<BodePoint>>>>,
-    done: Receiver<Result<ClosedLoopOutput, String>>,
 }
 
 /// State of the closed-loop tool.
@@ -156,22 +144,21 @@ impl ClosedLoopState {
 
     /// Starts (or restarts) the job for `key` unless it runs or finished already;
     /// collects a finished job. `wake` repaints the window.
-    pub fn update(&mut self, key: Option<JobKey>, wake: &Arc<dyn Fn() + Send + Sync>) {
-        if let Some(run) = &self.running
-            && let Ok(result) = run.done.try_recv()
+    pub fn update(&mut self, key: Option<JobKey>, wake: &Wake) {
+        if let Some(result) = self.running.as_ref().and_then(|r| r.job.poll())
+            && let Some(run) = self.running.take()
         {
-            let run_key = run.key.clone();
-            self.running = None;
             match result {
                 Ok(out) => {
                     self.message = None;
-                    self.last = Some((run_key, out));
+                    self.last = Some((run.key, out));
                 }
                 Err(e) => self.message = Some(e),
             }
         }
         let Some(key) = key else {
-            self.cancel();
+            // Dropping the job cancels it.
+            self.running = None;
             return;
         };
         let up_to_date = self.running.as_ref().map(|r| &r.key) == Some(&key)
@@ -179,17 +166,11 @@ impl ClosedLoopState {
         if up_to_date {
             return;
         }
-        self.cancel();
+        self.running = None;
         self.start(key, wake.clone());
     }
 
-    fn cancel(&mut self) {
-        if let Some(run) = self.running.take() {
-            run.cancel.store(true, Ordering::Relaxed);
-        }
-    }
-
-    fn start(&mut self, key: JobKey, wake: Arc<dyn Fn() + Send + Sync>) {
+    fn start(&mut self, key: JobKey, wake: Wake) {
         let servo = match key.design.to_servo() {
             Ok(s) => s,
             Err(e) => {
@@ -204,81 +185,36 @@ impl ClosedLoopState {
                 return;
             }
         };
-        let dynamics = key.design.dynamics_or_default();
-        let settings = key.settings.clone();
-        let options = ClosedLoopOptions {
-            model: dynamics.model,
-            dynamics: dynamics.to_model(),
-            freqs_hz: settings.freqs_hz(),
-            amplitude_m: settings.amplitude_mm * 1e-3,
-            ..ClosedLoopOptions::default()
+        let settings = &key.settings;
+        let options = StudyOptions {
+            closed_loop: ClosedLoopOptions {
+                freqs_hz: settings.freqs_hz(),
+                amplitude_m: crate::units::mm_to_m(settings.amplitude_mm),
+                ..crate::analysis::closed_loop_options(&key.design)
+            },
+            amplitude_sweep: settings.amplitude_sweep,
+            time_input: settings.time_input(),
+            time_duration_s: settings.time_duration_s,
         };
-        let cancel = Arc::new(AtomicBool::new(false));
-        let partial = Arc::new(Mutex::new(vec![None; options.freqs_hz.len()]));
-        let (tx, rx) = channel();
-        let (c, p) = (cancel.clone(), partial.clone());
-        let spawned = std::thread::Builder::new()
-            .name("closed-loop".into())
-            .spawn(move || {
-                let on_point = |k: usize, point: &BodePoint| {
-                    if let Ok(mut v) = p.lock()
-                        && let Some(slot) = v.get_mut(k)
-                    {
-                        *slot = Some(*point);
-                    }
-                    wake();
-                };
-                let result = (|| -> Result<ClosedLoopOutput, String> {
-                    let time = ClosedLoop::new(&servo, options.model, options.dynamics)
-                        .map_err(|e| e.to_string())
-                        .and_then(|m| {
-                            bode::time_response(
-                                &m,
-                                &settings.time_input(),
-                                settings.time_duration_s,
-                                2000,
-                            )
-                            .map_err(|e| e.to_string())
-                        })?;
-                    let main = closed_loop_analysis(&servo, &options, &template, &c, &on_point)
-                        .map_err(|e| e.to_string())?;
-                    let mut sweep = Vec::new();
-                    if settings.amplitude_sweep {
-                        let model = ClosedLoop::new(&servo, options.model, options.dynamics)
-                            .map_err(|e| e.to_string())?;
-                        for &a in &bode::SWEEP_AMPLITUDES_M {
-                            let pts = bode::bode_sweep(
-                                &model,
-                                &options.freqs_hz,
-                                a,
-                                &options.run,
-                                &c,
-                                &|_, _| {},
-                            )
-                            .map_err(|e| e.to_string())?;
-                            sweep.push((a, pts));
-                            wake();
-                        }
-                    }
-                    Ok(ClosedLoopOutput {
-                        main,
-                        amplitude_sweep: sweep,
-                        time: Some(time),
-                    })
-                })();
-                let _ = tx.send(result);
-                wake();
-            });
+        let total = options.closed_loop.freqs_hz.len();
+        let partial = Arc::new(Mutex::new(vec![None; total]));
+        let p = partial.clone();
+        let w = wake.clone();
+        let spawned = Job::spawn("closed-loop", total, wake, move |progress| {
+            let on_point = |k: usize, point: &BodePoint| {
+                if let Ok(mut v) = p.lock()
+                    && let Some(slot) = v.get_mut(k)
+                {
+                    *slot = Some(*point);
+                }
+                w();
+            };
+            closed_loop_study(&servo, &options, &template, progress, &on_point)
+                .map_err(|e| e.to_string())
+        });
         match spawned {
-            Ok(_) => {
-                self.running = Some(Running {
-                    key,
-                    cancel,
-                    partial,
-                    done: rx,
-                });
-            }
-            Err(e) => self.message = Some(format!("cannot start the closed-loop job: {e}")),
+            Ok(job) => self.running = Some(Running { key, job, partial }),
+            Err(e) => self.message = Some(e),
         }
     }
 }

@@ -2,19 +2,13 @@
 //! reads analysis results; the recompute runs on a worker thread.
 
 mod app;
-mod bode_view;
 pub mod closed_loop;
-mod compute;
-mod design_panel;
 pub mod dialogs;
 mod drawings;
-pub mod explore;
 mod history;
+pub mod panels;
 mod plots;
 pub mod screenshot;
-mod spec_panel;
-mod sweep;
-pub mod test_bench;
 mod widgets;
 pub mod worker;
 
@@ -22,7 +16,7 @@ pub use app::{
     Command, DesignerApp, RecordingSettings, ReferenceChoice, Results, Settings, Status, Tab,
     Timings,
 };
-pub use design_panel::DesignPanel;
+pub use panels::design::DesignPanel;
 pub use plots::Pin;
 
 /// Default window size (logical points).

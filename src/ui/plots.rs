@@ -74,7 +74,7 @@ fn measured_overlay(
     rgb: Rgb,
 ) {
     if let Some(m) = p.measured
-        && let Some(pts) = super::test_bench::measured_points(m, q, p.x_max_mm)
+        && let Some(pts) = crate::ui::panels::test_bench::measured_points(m, q, p.x_max_mm)
     {
         plot_ui.points(
             Points::new(format!("measured {} ({})", q.label(), m.name), pts)

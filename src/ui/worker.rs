@@ -51,6 +51,12 @@ impl<T: Send + 'static> Job<T> {
         self.rx.try_recv().ok()
     }
 
+    /// The result, waiting at most `budget` for it.
+    #[must_use]
+    pub fn wait(&self, budget: std::time::Duration) -> Option<Result<T, String>> {
+        self.rx.recv_timeout(budget).ok()
+    }
+
     /// Asks the thread to stop at its next step; it then reports "cancelled".
     pub fn cancel(&self) {
         self.progress.request_cancel();

@@ -109,3 +109,70 @@ pub fn closed_loop_analysis(
         small_amplitude_pct: small,
     })
 }
+
+/// A closed-loop study as the window runs it: the Bode sweep against the template, an
+/// optional amplitude sweep and a time response.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyOptions {
+    /// The transferometer and model.
+    pub closed_loop: ClosedLoopOptions,
+    /// Also sweep the lever amplitudes of [`bode::SWEEP_AMPLITUDES_M`].
+    pub amplitude_sweep: bool,
+    /// Time-response input.
+    pub time_input: crate::model::closed_loop::Input,
+    /// Time-response duration (s).
+    pub time_duration_s: f64,
+}
+
+/// Everything one closed-loop study produced.
+#[derive(Clone, Debug)]
+pub struct ClosedLoopOutput {
+    /// The main sweep with its template check and small-amplitude result.
+    pub main: ClosedLoopResult,
+    /// Amplitude sweep: (lever amplitude m, points).
+    pub amplitude_sweep: Vec<(f64, Vec<BodePoint>)>,
+    /// Time response.
+    pub time: Option<bode::TimeResponse>,
+}
+
+/// Runs the study: time response, main sweep (each point reported to `on_point` as it
+/// comes, `progress` counting frequencies), amplitude sweep.
+///
+/// # Errors
+/// [`BodeError`] on cancel or failure.
+pub fn closed_loop_study(
+    servo: &Servo,
+    options: &StudyOptions,
+    template: &Template,
+    progress: &crate::analysis::Progress,
+    on_point: &(dyn Fn(usize, &BodePoint) + Sync),
+) -> Result<ClosedLoopOutput, BodeError> {
+    let o = &options.closed_loop;
+    let model = ClosedLoop::new(servo, o.model, o.dynamics).map_err(|e| BodeError::Run {
+        freq_hz: 0.0,
+        source: e.into(),
+    })?;
+    let time = bode::time_response(&model, &options.time_input, options.time_duration_s, 2000)
+        .map_err(|source| BodeError::Run {
+            freq_hz: 0.0,
+            source,
+        })?;
+    let count = |k: usize, p: &BodePoint| {
+        progress.advance();
+        on_point(k, p);
+    };
+    let main = closed_loop_analysis(servo, o, template, &progress.cancel, &count)?;
+    let mut sweep = Vec::new();
+    if options.amplitude_sweep {
+        for &a in &bode::SWEEP_AMPLITUDES_M {
+            let pts =
+                bode::bode_sweep(&model, &o.freqs_hz, a, &o.run, &progress.cancel, &|_, _| {})?;
+            sweep.push((a, pts));
+        }
+    }
+    Ok(ClosedLoopOutput {
+        main,
+        amplitude_sweep: sweep,
+        time: Some(time),
+    })
+}

@@ -7,12 +7,12 @@ use egui_plot::{
     Plot, Points,
 };
 
-use super::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
-use super::plots::Pin;
-use super::widgets::{WARNING, color, hover_parts, number};
 use crate::analysis::dynamics::bode::BodePoint;
 use crate::analysis::dynamics::templates::Template;
 use crate::palette;
+use crate::ui::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
+use crate::ui::plots::Pin;
+use crate::ui::widgets::{WARNING, color, hover_parts, number};
 use crate::units::{format_sig, m_to_mm, pa_to_bar};
 
 /// Grid marks at 1…9 × 10^k for an axis in log10 units.
@@ -265,7 +265,7 @@ pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> Option<Templ
         if ui.button("Template file…").clicked() {
             pick = Some(TemplateAction::Pick);
         }
-        if s.template != super::closed_loop::TemplateChoice::Shipped
+        if s.template != crate::ui::closed_loop::TemplateChoice::Shipped
             && ui.button("Shipped template").clicked()
         {
             pick = Some(TemplateAction::Shipped);

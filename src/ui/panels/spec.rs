@@ -3,9 +3,9 @@
 
 use egui::{RichText, Ui};
 
-use super::widgets::color;
 use crate::analysis::{SpecItem, Verdict};
 use crate::palette;
+use crate::ui::widgets::color;
 
 /// Draws the checklist; `stale` greys it while the design is invalid or computing.
 pub fn spec_ui(ui: &mut Ui, items: &[SpecItem]) {

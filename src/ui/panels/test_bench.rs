@@ -5,8 +5,6 @@
 use egui::{Grid, RichText, Ui};
 use egui_plot::{Corner, Legend, Line, LineStyle, Plot, Points};
 
-use super::widgets::{ERROR, WARNING, color};
-use super::worker::{Job, Wake};
 use crate::analysis::CurveSet;
 use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
 use crate::analysis::bench::fit::{FitParam, FitResult, fit};
@@ -16,6 +14,8 @@ use crate::analysis::bench::measured::{
 use crate::design::Design;
 use crate::numerics::lm::LmOptions;
 use crate::palette;
+use crate::ui::widgets::{ERROR, WARNING, color};
+use crate::ui::worker::{Job, Wake};
 
 /// One grinding step of the history table.
 #[derive(Clone, Debug, PartialEq)]

@@ -3,12 +3,12 @@
 
 use egui::{CollapsingHeader, RichText, Ui};
 
-use super::drawings;
-use super::widgets::{ERROR, error_line, param, param_u32};
 use crate::analysis::Figures;
 use crate::design::{Design, ValidationErrors, ranges};
 use crate::model::closed_loop::ModelKind;
 use crate::model::fluid::{density_at, temperature_for_viscosity_c, walther_viscosity_cst};
+use crate::ui::drawings;
+use crate::ui::widgets::{ERROR, error_line, param, param_u32};
 
 /// Panel state that is not part of the design.
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]

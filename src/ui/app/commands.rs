@@ -1,0 +1,216 @@
+//! Applying the commands of menus, shortcuts and panels after the frame; the file dialogs
+//! they open and what a chosen file is for; the unsaved-changes answers.
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+impl DesignerApp {
+    /// Applies a command (asking first when it would discard unsaved edits).
+    pub fn apply(&mut self, ui: &Ui, command: Command) {
+        let discards = matches!(
+            command,
+            Command::New | Command::OpenDialog | Command::OpenPath(_) | Command::LoadPreset(_)
+        );
+        if discards && self.unsaved() {
+            self.pending = Some(Pending::Command(command));
+            return;
+        }
+        self.apply_now(ui, command);
+    }
+
+    pub(super) fn apply_now(&mut self, ui: &Ui, command: Command) {
+        let stem = file_stem(&self.design.name);
+        match command {
+            Command::New => self.replace_design(Design::default(), None, "new design"),
+            Command::OpenDialog => self.ask_file(Purpose::OpenDesign, None),
+            Command::OpenPath(path) => self.open_path(&path),
+            Command::LoadPreset(name) => match presets::load(&name) {
+                Ok(d) => self.replace_design(d, None, &format!("preset {name}")),
+                Err(e) => self.fail(e.to_string()),
+            },
+            Command::Save => match self.path.clone() {
+                Some(path) => {
+                    self.save_to(&path);
+                    self.after_saved();
+                }
+                None => self.apply_now(ui, Command::SaveAs),
+            },
+            Command::SaveAs => self.ask_file(Purpose::SaveDesign, Some(format!("{stem}.toml"))),
+            Command::ExportCsv => {
+                self.ask_file(Purpose::ExportCurves, Some(format!("{stem}-curves.csv")));
+            }
+            Command::Undo => {
+                if let Some(d) = self.history.undo(&self.design) {
+                    self.design = d;
+                    self.info("undo");
+                }
+            }
+            Command::Redo => {
+                if let Some(d) = self.history.redo(&self.design) {
+                    self.design = d;
+                    self.info("redo");
+                }
+            }
+            Command::SetReference(choice) => {
+                if let Err(e) = self.set_reference(&choice) {
+                    self.fail(e);
+                }
+            }
+            Command::PickReferenceDesign => self.ask_file(Purpose::ReferenceDesign, None),
+            Command::PickReferenceCsv => self.ask_file(Purpose::ReferenceCsv, None),
+            Command::Pin => self.pin(),
+            Command::StartSweep => self.start_sweep(),
+            Command::CancelSweep => self.sweep.cancel("cancelled"),
+            Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
+            Command::ToggleRecording => {
+                if self.recorder.is_some() {
+                    self.stop_recording();
+                } else {
+                    let url = self.settings.recording.viewer_url.clone();
+                    let stream = self.settings.recording.stream.then_some(url.as_str());
+                    self.start_recording(stream);
+                }
+            }
+            Command::SaveSession => {
+                if self.recorder.is_some() {
+                    self.ask_file(Purpose::SaveSession, Some("session.rrd".into()));
+                } else {
+                    self.fail(
+                        "no session is being recorded: Recording → Record session starts one",
+                    );
+                }
+            }
+            Command::SetFileDialogs(backend) => {
+                self.dialogs.backend = backend;
+                self.settings.file_dialogs = backend;
+            }
+            Command::Explore(ExploreAction::Run) => {
+                if self.errors.is_some() {
+                    self.fail("fix the invalid values before running a tool");
+                } else {
+                    let wake = self.wake.clone();
+                    self.explore
+                        .start(&self.design, &self.reference, &self.template, wake);
+                }
+            }
+            Command::Explore(ExploreAction::Cancel) => self.explore.cancel(),
+            Command::Explore(ExploreAction::Apply(d)) => {
+                self.apply_design(*d, "applied the exploration result (Ctrl+Z undoes)");
+            }
+            Command::Explore(ExploreAction::ExportCsv) => {
+                self.ask_file(Purpose::ExploreCsv, Some("results.csv".into()));
+            }
+            Command::Explore(ExploreAction::ImportDoeResults) => {
+                self.ask_file(Purpose::DoeResults, None);
+            }
+            Command::Bench(BenchAction::Load) => self.ask_file(Purpose::MeasuredCsv, None),
+            Command::Bench(BenchAction::RunFit) => {
+                let wake = self.wake.clone();
+                self.bench.start_fit(&self.design, wake);
+            }
+            Command::Bench(BenchAction::CancelFit) => self.bench.cancel_fit(),
+            Command::Bench(BenchAction::ApplyFit) => self.apply_fit(),
+            Command::Bench(BenchAction::Calibrate) => self.bench.calibrate(),
+            Command::Bench(BenchAction::AddStep) => self.bench.add_step(),
+            Command::PickTemplate => self.ask_file(Purpose::Template, None),
+            Command::ShippedTemplate => self.set_template(TemplateChoice::Shipped),
+            Command::Quit => {
+                if self.unsaved() && !self.allow_close {
+                    self.pending = Some(Pending::Close);
+                } else {
+                    self.allow_close = true;
+                    ui.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+            }
+        }
+    }
+
+    /// Opens a file dialog; the system picker answers at once, the in-window dialog on a
+    /// later frame (through [`Self::file_chosen`] either way).
+    pub(super) fn ask_file(&mut self, purpose: Purpose, file_name: Option<String>) {
+        if !self.dialogs.uses_system() && self.dialogs.backend == Backend::Automatic {
+            self.info(
+                "no system file picker here (it needs an xdg desktop portal or zenity): \
+                 using the in-window dialog",
+            );
+        }
+        if let Some((purpose, path)) = self.dialogs.request(purpose, file_name) {
+            self.file_chosen(purpose, &path);
+        }
+        if !self.dialogs.is_open() {
+            // The system picker has answered: whatever waited for a save and was not
+            // run by it is dropped.
+            self.after_save = None;
+        }
+    }
+
+    /// Does what the chosen file was asked for.
+    pub fn file_chosen(&mut self, purpose: Purpose, path: &Path) {
+        self.settings
+            .last_folder
+            .clone_from(&self.dialogs.last_folder);
+        match purpose {
+            Purpose::OpenDesign => self.open_path(path),
+            Purpose::SaveDesign => {
+                self.save_to(path);
+                self.after_saved();
+            }
+            Purpose::ExportCurves => self.export_csv(path),
+            Purpose::ReferenceDesign => {
+                if let Err(e) = self.set_reference(&ReferenceChoice::DesignFile(path.into())) {
+                    self.fail(e);
+                }
+            }
+            Purpose::ReferenceCsv => {
+                if let Err(e) = self.set_reference(&ReferenceChoice::MeasuredCsv(path.into())) {
+                    self.fail(e);
+                }
+            }
+            Purpose::Template => self.set_template(TemplateChoice::File(path.into())),
+            Purpose::ExportRrd => self.export_rrd(path),
+            Purpose::SaveSession => self.save_session(path),
+            Purpose::MeasuredCsv => self.load_measured_path(path),
+            Purpose::ExploreCsv => self.export_explore_csv(path),
+            Purpose::DoeResults => self.import_doe_results(path),
+        }
+    }
+
+    /// After a save asked for by the unsaved-changes question: queues what waited for
+    /// it, if the design is now saved (a failed save keeps it unsaved and drops it).
+    pub(super) fn after_saved(&mut self) {
+        let Some(pending) = self.after_save.take() else {
+            return;
+        };
+        if self.unsaved() {
+            return;
+        }
+        match pending {
+            Pending::Command(c) => self.queued.push(c),
+            Pending::Close => {
+                self.allow_close = true;
+                self.queued.push(Command::Quit);
+            }
+        }
+    }
+
+    /// Throws the unsaved edits away: the design becomes its file as it is on disk, or,
+    /// without a readable file, its last saved (or loaded) state, or else the default
+    /// design. This is what the next session then restores.
+    pub fn discard_edits(&mut self) {
+        let on_disk = self
+            .path
+            .as_ref()
+            .and_then(|p| std::fs::read_to_string(p).ok())
+            .and_then(|t| Design::from_toml_str(&t).ok());
+        let (design, path) = match (on_disk, self.saved.clone()) {
+            (Some(d), _) => (d, self.path.clone()),
+            (None, Some(d)) => (d, None),
+            (None, None) => (Design::default(), None),
+        };
+        self.history = History::new(design.clone());
+        self.saved = Some(design.clone());
+        self.design = design;
+        self.path = path;
+        self.info("discarded the unsaved changes");
+    }
+}

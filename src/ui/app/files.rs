@@ -1,0 +1,186 @@
+//! Design files, references, templates, measured data and tool results: loading and
+//! saving, each failure said once in the status bar and the banner.
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+impl DesignerApp {
+    /// Reads real test results (CSV) into the DOE; on failure says why (with the line)
+    /// and keeps the previous result.
+    pub fn import_doe_results(&mut self, path: &Path) {
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let known: Vec<String> = self
+            .design
+            .numeric_parameters()
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect();
+        let loaded = crate::io::read_text(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| {
+                crate::io::doe_results::read_doe_results(&t, |c| {
+                    known.iter().any(|k| k == c) || c == "fluid.temperature_c"
+                })
+                .map_err(|e| format!("invalid test results {}: {e}", path.display()))
+            });
+        match loaded {
+            Ok(r) => {
+                self.explore.import_doe_results(r, &name);
+                self.info(format!("imported test results {name}"));
+            }
+            Err(e) => self.fail(e),
+        }
+    }
+
+    pub(super) fn replace_design(&mut self, design: Design, path: Option<PathBuf>, what: &str) {
+        self.history = History::new(design.clone());
+        self.saved = Some(design.clone());
+        self.design = design;
+        self.path = path;
+        self.error_banner = None;
+        self.info(format!("loaded {what}"));
+    }
+
+    /// Replaces the design (no unsaved-changes question: the caller decides), e.g. for
+    /// screenshots and tests.
+    pub fn load_design(&mut self, design: Design, what: &str) {
+        self.replace_design(design, None, what);
+    }
+
+    /// Switches the central view.
+    pub fn set_tab(&mut self, tab: Tab) {
+        self.settings.tab = tab;
+    }
+
+    /// Starts the small-base sweep (as the Run sweep button does).
+    pub fn run_sweep(&mut self) {
+        self.start_sweep();
+    }
+
+    /// Opens a design file; on failure says why and leaves the open design untouched.
+    pub fn open_path(&mut self, path: &Path) {
+        let loaded = crate::io::design::load_file(path).map_err(|e| format!("cannot open: {e}"));
+        match loaded {
+            Ok(d) => {
+                self.remember(path);
+                self.replace_design(d, Some(path.to_path_buf()), &path.display().to_string());
+            }
+            Err(e) => self.fail(e),
+        }
+    }
+
+    /// Saves the design atomically to `path`.
+    pub fn save_to(&mut self, path: &Path) {
+        match write_atomic(path, self.design.to_toml_string().as_bytes()) {
+            Ok(()) => {
+                self.saved = Some(self.design.clone());
+                self.path = Some(path.to_path_buf());
+                self.remember(path);
+                self.info(format!("saved {}", path.display()));
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    /// Writes the current curves as CSV (the `curves` command's columns).
+    pub fn export_csv(&mut self, path: &Path) {
+        let Some(results) = &self.results else {
+            self.fail("no valid result to export");
+            return;
+        };
+        let written = csv::curves_to_csv(&results.analysis.curves)
+            .map_err(|e| e.to_string())
+            .and_then(|text| write_atomic(path, text.as_bytes()).map_err(|e| e.to_string()));
+        match written {
+            Ok(()) => self.info(format!("exported {}", path.display())),
+            Err(e) => self.fail(e),
+        }
+    }
+
+    pub(super) fn remember(&mut self, path: &Path) {
+        let recent = &mut self.settings.recent;
+        recent.retain(|p| p != path);
+        recent.insert(0, path.to_path_buf());
+        recent.truncate(MAX_RECENT);
+    }
+
+    /// Switches the reference; on failure the previous one stays.
+    ///
+    /// # Errors
+    /// Why the reference could not be loaded.
+    pub fn set_reference(&mut self, choice: &ReferenceChoice) -> Result<(), String> {
+        let reference = crate::io::reference::load(choice, AnalysisOptions::default().points)
+            .map_err(|e| e.to_string())?;
+        self.reference = Arc::new(reference);
+        self.settings.reference = choice.clone();
+        self.reference_error = None;
+        // The mixability changes: recompute.
+        self.requested = None;
+        Ok(())
+    }
+
+    /// Loads measured test-bench curves; on failure says why (with the line) and keeps
+    /// the previous ones.
+    pub fn load_measured_path(&mut self, path: &Path) {
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let loaded = crate::io::read_text(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| {
+                crate::io::measured::read_measured(&t, &name)
+                    .map_err(|e| format!("invalid measured CSV {}: {e}", path.display()))
+            });
+        match loaded {
+            Ok(m) => {
+                self.bench.set_measured(m);
+                self.info(format!("loaded measured curves {name}"));
+            }
+            Err(e) => self.fail(e),
+        }
+    }
+
+    /// Puts the fitted values in the design: one undoable edit.
+    pub fn apply_fit(&mut self) {
+        if let Some((_, r)) = &self.bench.fit {
+            let d = r.design.clone();
+            self.apply_design(d, "applied the fitted values (Ctrl+Z undoes)");
+        }
+    }
+
+    /// Replaces the design by a tool's result, keeping its name: one undoable edit.
+    pub fn apply_design(&mut self, mut d: Design, message: &str) {
+        d.name.clone_from(&self.design.name);
+        self.history.commit(&self.design);
+        self.design = d;
+        self.history.commit(&self.design);
+        self.info(message);
+    }
+
+    /// Writes the selected exploration tool's last result as CSV (atomically).
+    pub fn export_explore_csv(&mut self, path: &Path) {
+        match self.explore.csv() {
+            Some(text) => match write_atomic(path, text.as_bytes()) {
+                Ok(()) => self.info(format!("exported {}", path.display())),
+                Err(e) => self.fail(e.to_string()),
+            },
+            None => self.fail("no result to export"),
+        }
+    }
+
+    /// Uses a template for the Bode check; on failure the previous one stays.
+    pub fn set_template(&mut self, choice: TemplateChoice) {
+        match crate::io::templates::load(&choice).map_err(|e| e.to_string()) {
+            Ok(t) => {
+                self.info(format!("Bode template: {}", t.name));
+                self.template = t;
+                self.settings.closed_loop.template = choice;
+            }
+            Err(e) => self.fail(e),
+        }
+    }
+}

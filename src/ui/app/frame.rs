@@ -1,0 +1,649 @@
+//! One frame: shortcuts, menus, status bar, the side panels, the central view, the
+//! unsaved-changes question.
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+impl DesignerApp {
+    pub(super) fn shortcuts(ui: &Ui, commands: &mut Vec<Command>) {
+        ui.input_mut(|i| {
+            // Redo first: Ctrl+Shift+Z also matches Ctrl+Z when shift is ignored.
+            if i.consume_shortcut(&REDO) {
+                commands.push(Command::Redo);
+            }
+            if i.consume_shortcut(&UNDO) {
+                commands.push(Command::Undo);
+            }
+            // Save as first: Ctrl+Shift+S also matches Ctrl+S when shift is ignored.
+            if i.consume_shortcut(&SAVE_AS) {
+                commands.push(Command::SaveAs);
+            }
+            if i.consume_shortcut(&SAVE) {
+                commands.push(Command::Save);
+            }
+            if i.consume_shortcut(&RECORD) {
+                commands.push(Command::ToggleRecording);
+            }
+            if i.consume_shortcut(&EXPORT_RRD) {
+                commands.push(Command::ExportRrd);
+            }
+            if i.consume_shortcut(&OPEN) {
+                commands.push(Command::OpenDialog);
+            }
+        });
+    }
+
+    pub(super) fn menu_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New (default design)").clicked() {
+                    commands.push(Command::New);
+                }
+                if ui
+                    .add(egui::Button::new("Open…").shortcut_text(ui.ctx().format_shortcut(&OPEN)))
+                    .clicked()
+                {
+                    commands.push(Command::OpenDialog);
+                }
+                ui.menu_button("Open recent", |ui| {
+                    if self.settings.recent.is_empty() {
+                        ui.weak("no recent files");
+                    }
+                    for path in &self.settings.recent {
+                        if ui.button(path.display().to_string()).clicked() {
+                            commands.push(Command::OpenPath(path.clone()));
+                        }
+                    }
+                });
+                ui.menu_button("Presets", |ui| {
+                    for p in presets::PRESETS {
+                        if ui.button(p.name).clicked() {
+                            commands.push(Command::LoadPreset(p.name.to_string()));
+                        }
+                    }
+                });
+                ui.separator();
+                if ui
+                    .add(egui::Button::new("Save").shortcut_text(ui.ctx().format_shortcut(&SAVE)))
+                    .clicked()
+                {
+                    commands.push(Command::Save);
+                }
+                if ui
+                    .add(
+                        egui::Button::new("Save as…")
+                            .shortcut_text(ui.ctx().format_shortcut(&SAVE_AS)),
+                    )
+                    .clicked()
+                {
+                    commands.push(Command::SaveAs);
+                }
+                if ui.button("Export curves as CSV…").clicked() {
+                    commands.push(Command::ExportCsv);
+                }
+                ui.separator();
+                ui.menu_button("File dialogs", |ui| {
+                    for (backend, label) in Backend::ALL {
+                        if ui.radio(self.dialogs.backend == backend, label).clicked() {
+                            commands.push(Command::SetFileDialogs(backend));
+                        }
+                    }
+                    ui.weak("the system picker needs an xdg desktop portal or zenity");
+                });
+                ui.separator();
+                if ui.button("Quit").clicked() {
+                    commands.push(Command::Quit);
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                if ui
+                    .add_enabled(
+                        self.history.can_undo(&self.design),
+                        egui::Button::new("Undo").shortcut_text(ui.ctx().format_shortcut(&UNDO)),
+                    )
+                    .clicked()
+                {
+                    commands.push(Command::Undo);
+                }
+                if ui
+                    .add_enabled(
+                        self.history.can_redo(),
+                        egui::Button::new("Redo").shortcut_text(ui.ctx().format_shortcut(&REDO)),
+                    )
+                    .clicked()
+                {
+                    commands.push(Command::Redo);
+                }
+            });
+            self.recording_menu_ui(ui, commands);
+            ui.menu_button("Reference", |ui| {
+                if ui
+                    .button("Existing servo (shipped, model stand-in)")
+                    .clicked()
+                {
+                    commands.push(Command::SetReference(ReferenceChoice::Shipped));
+                }
+                ui.menu_button("Preset", |ui| {
+                    for p in presets::PRESETS {
+                        if ui.button(p.name).clicked() {
+                            commands.push(Command::SetReference(ReferenceChoice::Preset(
+                                p.name.to_string(),
+                            )));
+                        }
+                    }
+                });
+                if ui.button("Design file…").clicked() {
+                    commands.push(Command::PickReferenceDesign);
+                }
+                if ui
+                    .button("Measured CSV (opening_pct, speed_mm_s)…")
+                    .clicked()
+                {
+                    commands.push(Command::PickReferenceCsv);
+                }
+            });
+            ui.separator();
+            if ui
+                .button("Pin design")
+                .on_hover_text("Keep the current curves as a ghost overlay")
+                .clicked()
+            {
+                commands.push(Command::Pin);
+            }
+            let zoom_text = if self.zoomed {
+                "Full stroke"
+            } else {
+                "Zoom ±5 % around null"
+            };
+            if ui.button(zoom_text).clicked() {
+                self.zoomed = !self.zoomed;
+                self.zoom = Some(if self.zoomed {
+                    ZoomRequest::Null
+                } else {
+                    ZoomRequest::Full
+                });
+            }
+        });
+    }
+
+    pub(super) fn recording_menu_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        ui.menu_button("Recording", |ui| {
+            if ui
+                .add(
+                    egui::Button::new("Export design to Rerun (.rrd)…")
+                        .shortcut_text(ui.ctx().format_shortcut(&EXPORT_RRD)),
+                )
+                .on_hover_text("parameters, curves, reference band, Bode vs template, spec sheet, pins and the design TOML")
+                .clicked()
+            {
+                commands.push(Command::ExportRrd);
+            }
+            ui.separator();
+            let record = if self.recorder.is_some() {
+                "Stop recording"
+            } else {
+                "Record session"
+            };
+            if ui
+                .add(egui::Button::new(record).shortcut_text(ui.ctx().format_shortcut(&RECORD)))
+                .on_hover_text("every design change as one step of the edit timeline; saved on exit")
+                .clicked()
+            {
+                commands.push(Command::ToggleRecording);
+            }
+            if ui
+                .add_enabled(
+                    self.recorder.is_some(),
+                    egui::Button::new("Save session recording…"),
+                )
+                .clicked()
+            {
+                commands.push(Command::SaveSession);
+            }
+            ui.separator();
+            let rec = &mut self.settings.recording;
+            ui.add_enabled_ui(self.recorder.is_none(), |ui| {
+                ui.checkbox(&mut rec.stream, "Stream live to a running Rerun viewer");
+                ui.horizontal(|ui| {
+                    let l = ui.label("viewer address");
+                    ui.add(egui::TextEdit::singleline(&mut rec.viewer_url).desired_width(260.0))
+                        .labelled_by(l.id);
+                });
+            });
+        });
+    }
+
+    pub(super) fn status_ui(&self, ui: &mut Ui) {
+        ui.horizontal(|ui| {
+            let file = self.path.as_ref().map_or_else(
+                || "not saved to a file".to_string(),
+                |p| p.display().to_string(),
+            );
+            ui.label(format!(
+                "{file}{}",
+                if self.unsaved() {
+                    " · unsaved changes"
+                } else {
+                    ""
+                }
+            ));
+            if let Some(rec) = &self.recorder {
+                ui.separator();
+                ui.label(
+                    RichText::new(format!(
+                        "REC {} edits{}",
+                        rec.edits(),
+                        if rec.streaming.is_some() {
+                            " · live"
+                        } else {
+                            ""
+                        }
+                    ))
+                    .color(ERROR),
+                );
+            }
+            if let Some(s) = &self.status {
+                ui.separator();
+                ui.label(RichText::new(&s.text).color(if s.error {
+                    ERROR
+                } else {
+                    ui.visuals().text_color()
+                }));
+            }
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                if !self.show_timings {
+                    return;
+                }
+                if let Some(ms) = self.timings.frame_ms {
+                    ui.weak(format!("frame {ms:.1} ms"));
+                }
+                ui.weak(format!("recompute {:.2} ms", self.timings.recompute_ms));
+                if let Some(r) = &self.results {
+                    let s = r.analysis.curves.stats;
+                    ui.weak(format!("{} solves, {} bracketed", s.solves, s.bracketed));
+                }
+            });
+        });
+    }
+
+    pub(super) fn right_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        egui::ScrollArea::vertical()
+            .id_salt("right")
+            .show(ui, |ui| {
+                ui.heading("Specification");
+                match &self.results {
+                    Some(_) => {
+                        ui.scope(|ui| {
+                            if self.stale() {
+                                ui.multiply_opacity(0.45);
+                            }
+                            spec_panel::spec_ui(ui, &self.spec_items);
+                        });
+                    }
+                    None => {
+                        ui.weak("no valid result yet");
+                    }
+                }
+                ui.separator();
+                ui.heading("Reference");
+                let r = &self.reference;
+                ui.label(RichText::new(&r.name).strong());
+                match r.kind {
+                    ReferenceKind::ModelStandIn => {
+                        ui.label(
+                            RichText::new("MODEL STAND-IN — computed, not measured")
+                                .color(WARNING)
+                                .strong(),
+                        );
+                    }
+                    ReferenceKind::Measured => {
+                        ui.label(RichText::new("measured curve").color(color(palette::PASS)));
+                    }
+                    ReferenceKind::Design => {
+                        ui.label("computed from a design by this model");
+                    }
+                }
+                if let Some(e) = &self.reference_error {
+                    ui.label(RichText::new(e).color(ERROR));
+                }
+                ui.horizontal_wrapped(|ui| {
+                    if ui.small_button("shipped").clicked() {
+                        commands.push(Command::SetReference(ReferenceChoice::Shipped));
+                    }
+                    if ui.small_button("design file…").clicked() {
+                        commands.push(Command::PickReferenceDesign);
+                    }
+                    if ui.small_button("measured CSV…").clicked() {
+                        commands.push(Command::PickReferenceCsv);
+                    }
+                });
+                ui.separator();
+                ui.heading("Pinned designs");
+                if self.pins.is_empty() {
+                    ui.weak("none: Pin design keeps the current curves as a ghost overlay");
+                }
+                let mut remove = None;
+                for (k, pin) in self.pins.iter_mut().enumerate() {
+                    ui.horizontal(|ui| {
+                        ui.colored_label(color(pin.color), "——");
+                        ui.checkbox(&mut pin.visible, "show")
+                            .on_hover_text("draw this pin on the plots");
+                        let l = ui.weak("pin name");
+                        ui.add(
+                            egui::TextEdit::singleline(&mut pin.name)
+                                .desired_width(130.0)
+                                .hint_text("pin name"),
+                        )
+                        .labelled_by(l.id);
+                        if ui
+                            .small_button("x")
+                            .on_hover_text("remove this pin")
+                            .clicked()
+                        {
+                            remove = Some(k);
+                        }
+                    });
+                }
+                if let Some(k) = remove {
+                    self.pins.remove(k);
+                }
+            });
+    }
+
+    pub(super) fn central_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        if let Some(e) = self.error_banner.clone() {
+            egui::Frame::new()
+                .fill(ERROR.gamma_multiply(0.25))
+                .inner_margin(6.0)
+                .show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        ui.label(RichText::new(format!("Error: {e}")).color(ERROR));
+                        if ui.small_button("dismiss").clicked() {
+                            self.error_banner = None;
+                        }
+                    });
+                });
+        }
+        ui.horizontal_wrapped(|ui| {
+            for (tab, name) in Tab::ALL {
+                ui.selectable_value(&mut self.settings.tab, tab, name);
+            }
+        });
+        ui.separator();
+        let Some(results) = &self.results else {
+            ui.weak("no valid result yet");
+            return;
+        };
+        let stale = self.stale();
+        let spec = self.settings.limits.clone();
+        let visible_pins: Vec<Pin> = self.pins.clone();
+        let measured = self.bench.measured.clone();
+        let inputs = PlotInputs {
+            analysis: &results.analysis,
+            x_max_mm: results.design.stroke.x_max_mm,
+            reference: &self.reference,
+            design_name: &results.design.name,
+            pins: &visible_pins,
+            spec: &spec,
+            bodies: spec.bodies,
+            cursor_pct: self.cursor_pct,
+            zoom: self.zoom.take(),
+            measured: measured.as_ref(),
+        };
+        if stale {
+            ui.label(RichText::new("showing the last valid result (greyed): the current design is invalid or still computing").color(WARNING));
+        }
+        let mut hovered = None;
+        let tab = self.settings.tab;
+        let mut sweep_commands = Vec::new();
+        ui.scope(|ui| {
+            if stale {
+                ui.multiply_opacity(0.45);
+            }
+            let h = ui.available_height();
+            let full = (h - 10.0).max(200.0);
+            match tab {
+                Tab::Overview => {
+                    let row = ((h - 24.0) / 2.0).max(160.0);
+                    ui.columns(2, |cols| {
+                        hovered = hovered.or(plots::speed_gain_ui(&mut cols[0], &inputs, row));
+                        plots::load_speed_ui(&mut cols[1], &inputs, row);
+                    });
+                    ui.columns(3, |cols| {
+                        hovered = hovered.or(plots::flow_gain_ui(&mut cols[0], &inputs, row));
+                        hovered = hovered.or(plots::pressure_gain_ui(&mut cols[1], &inputs, row));
+                        hovered = hovered.or(plots::leakage_ui(&mut cols[2], &inputs, row));
+                    });
+                }
+                Tab::SpeedGain => hovered = plots::speed_gain_ui(ui, &inputs, full),
+                Tab::FlowGain => hovered = plots::flow_gain_ui(ui, &inputs, full),
+                Tab::PressureGain => hovered = plots::pressure_gain_ui(ui, &inputs, full),
+                Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
+                Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
+                Tab::Bode => {
+                    match bode_view::bode_controls_ui(ui, &mut self.settings.closed_loop) {
+                        Some(bode_view::TemplateAction::Pick) => {
+                            sweep_commands.push(Command::PickTemplate);
+                        }
+                        Some(bode_view::TemplateAction::Shipped) => {
+                            sweep_commands.push(Command::ShippedTemplate);
+                        }
+                        None => {}
+                    }
+                    let output = self
+                        .closed_loop
+                        .last
+                        .as_ref()
+                        .filter(|(k, _)| {
+                            k.design == self.design && k.settings == self.settings.closed_loop
+                        })
+                        .map(|(_, o)| o);
+                    let template = Some(&self.template);
+                    let partial = self.closed_loop.partial();
+                    if self.closed_loop.is_running() {
+                        let done = partial.iter().filter(|p| p.is_some()).count();
+                        #[allow(clippy::cast_precision_loss)]
+                        let fraction = done as f32 / partial.len().max(1) as f32;
+                        ui.add(egui::ProgressBar::new(fraction).text(format!(
+                            "transferometer {done}/{} frequencies",
+                            partial.len()
+                        )));
+                    }
+                    if let Some(m) = &self.closed_loop.message {
+                        ui.label(RichText::new(m).color(ERROR));
+                    }
+                    bode_view::verdict_ui(ui, output, template);
+                    let h = ui.available_height();
+                    bode_view::bode_ui(
+                        ui,
+                        &bode_view::BodeInputs {
+                            output,
+                            partial: &partial,
+                            template,
+                            pins: &visible_pins,
+                        },
+                        h,
+                    );
+                }
+                Tab::TimeResponse => {
+                    bode_view::time_controls_ui(ui, &mut self.settings.closed_loop);
+                    let output = self
+                        .closed_loop
+                        .last
+                        .as_ref()
+                        .filter(|(k, _)| {
+                            k.design == self.design && k.settings == self.settings.closed_loop
+                        })
+                        .map(|(_, o)| o);
+                    let h = ui.available_height();
+                    bode_view::time_ui(ui, output, h);
+                }
+                Tab::Exploration => {
+                    let design = self.design.clone();
+                    if let Some(a) = self.explore.ui(ui, &design, &self.template.name, h) {
+                        sweep_commands.push(Command::Explore(a));
+                    }
+                }
+                Tab::TestBench => {
+                    let x_max = results.design.stroke.x_max_mm;
+                    if let Some(a) = self.bench.ui(ui, x_max, h) {
+                        sweep_commands.push(Command::Bench(a));
+                    }
+                }
+                Tab::Sweep => {
+                    sweep_commands = sweep_view(
+                        ui,
+                        &mut self.settings.sweep,
+                        &self.sweep,
+                        &self.design,
+                        &inputs,
+                        h,
+                    );
+                }
+            }
+        });
+        commands.extend(sweep_commands);
+        if let Some(x) = hovered {
+            self.cursor_pct = x.clamp(-100.0, 100.0);
+        }
+    }
+
+    pub(super) fn confirm_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        let Some(pending) = self.pending.clone() else {
+            return;
+        };
+        let mut answer = None;
+        let modal = egui::Modal::new(egui::Id::unique("unsaved-changes")).show(ui.ctx(), |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!(
+                "Discard the unsaved changes to “{}”?",
+                self.design.name
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("Save").clicked() {
+                    answer = Some("save");
+                }
+                if ui.button("Discard").clicked() {
+                    answer = Some("discard");
+                }
+                if ui.button("Cancel").clicked() {
+                    answer = Some("cancel");
+                }
+            });
+        });
+        if modal.should_close() && answer.is_none() {
+            answer = Some("cancel");
+        }
+        match answer {
+            Some("save") => {
+                self.pending = None;
+                // What waited runs once the design is saved (at once to its file, or when
+                // the dialog answers); a cancelled dialog drops it.
+                self.after_save = Some(pending);
+                commands.push(Command::Save);
+            }
+            Some("discard") => {
+                self.pending = None;
+                self.discard_edits();
+                match pending {
+                    Pending::Command(c) => commands.push(c),
+                    Pending::Close => {
+                        self.allow_close = true;
+                        ui.send_viewport_cmd(egui::ViewportCommand::Close);
+                    }
+                }
+            }
+            Some(_) => self.pending = None,
+            None => {}
+        }
+    }
+
+    /// One frame of the whole window.
+    pub fn frame_ui(&mut self, ui: &mut Ui, frame_cpu_s: Option<f32>) {
+        self.timings.frame_ms = frame_cpu_s.map(|s| f64::from(s) * 1e3);
+        let mut commands = std::mem::take(&mut self.queued);
+        if !self.dialogs.is_open() {
+            Self::shortcuts(ui, &mut commands);
+        }
+        egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, &mut commands));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        let figures = self.results.as_ref().map(|r| r.analysis.figures.clone());
+        let errors = self.errors.clone();
+        let cursor = self.cursor_pct;
+        egui::Panel::left("design")
+            .resizable(true)
+            .default_size(360.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .id_salt("design-scroll")
+                    .show(ui, |ui| {
+                        ui.heading("Design");
+                        let inputs = PanelInputs {
+                            errors: errors.as_ref(),
+                            figures: figures.as_ref(),
+                            cursor_pct: cursor,
+                        };
+                        self.settings.panel.ui(ui, &mut self.design, &inputs);
+                    });
+            });
+        // Edits of this frame are computed before anything reads results.
+        self.refresh();
+        self.sweep.update(&self.design);
+        let key = self.closed_loop_key();
+        self.closed_loop.update(key, &self.wake);
+        self.bench.update(&self.design, self.errors.is_none());
+        for (tool, summary) in self.explore.update() {
+            if let Some(rec) = &self.recorder
+                && let Err(e) = rec.record_tool(tool, &summary)
+            {
+                self.fail(format!("session recording: {e}"));
+            }
+        }
+        self.update_spec();
+        egui::Panel::right("spec")
+            .resizable(true)
+            .default_size(380.0)
+            .max_size(460.0)
+            .show(ui, |ui| self.right_ui(ui, &mut commands));
+        egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
+        self.confirm_ui(ui, &mut commands);
+        if self.dialogs.is_open() {
+            if let Some((purpose, path)) = self.dialogs.show(ui.ctx()) {
+                self.file_chosen(purpose, &path);
+            }
+            if !self.dialogs.is_open() {
+                // Closed without a save: whatever waited for one is dropped.
+                self.after_save = None;
+            }
+        }
+
+        for c in commands {
+            self.apply(ui, c);
+        }
+        // A slider drag is one edit: commit when no button is held.
+        let pointer_down = ui.input(|i| i.pointer.any_down());
+        if !pointer_down {
+            self.history.commit(&self.design);
+        }
+        self.record_session(pointer_down);
+        if self.compute.is_some()
+            || self.sweep.running.is_some()
+            || self.closed_loop.is_running()
+            || self.explore.running()
+            || self.bench.fitting()
+            || !self.queued.is_empty()
+        {
+            ui.request_repaint_after(Duration::from_millis(30));
+        }
+        // Title and the close guard.
+        let title = self.title();
+        if title != self.last_title {
+            ui.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.last_title = title;
+        }
+        if ui.input(|i| i.viewport().close_requested()) && self.unsaved() && !self.allow_close {
+            ui.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.pending = Some(Pending::Close);
+        }
+    }
+}

@@ -1,0 +1,515 @@
+//! The designer's window: owns the design, its history and a cache of results; panels
+//! edit the design or return commands, the app applies them after the frame. The window
+//! computes nothing itself: analyses come from the recompute worker.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Duration;
+
+use egui::{Key, KeyboardShortcut, Modifiers, RichText, Ui};
+use serde::{Deserialize, Serialize};
+
+mod commands;
+mod files;
+mod frame;
+mod jobs;
+mod recording;
+
+use super::closed_loop::{
+    ClosedLoopOutput, ClosedLoopSettings, ClosedLoopState, JobKey, TemplateChoice,
+};
+use super::dialogs::{Backend, FileDialogs, Purpose};
+use super::history::History;
+use super::plots::{self, Pin, PlotInputs, ZoomRequest};
+use super::widgets::{ERROR, WARNING, color};
+use super::worker::Job;
+use crate::analysis::dynamics::templates::Template;
+use crate::analysis::statics::sweep::SweepSpec;
+use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
+use crate::design::{Design, ValidationErrors, presets};
+use crate::export::rerun::{
+    self as rerun_export, DEFAULT_VIEWER_URL, DesignExport, PinExport, SessionRecorder,
+};
+use crate::export::{csv, write_atomic};
+use crate::palette;
+use crate::ui::panels::bode as bode_view;
+use crate::ui::panels::design::{DesignPanel, PanelInputs};
+use crate::ui::panels::explore::{ExploreAction, ExploreState};
+use crate::ui::panels::spec as spec_panel;
+use crate::ui::panels::sweep::{SweepState, sweep_view};
+use crate::ui::panels::test_bench::{BenchAction, BenchState};
+
+const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+const UNDO: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+const REDO: KeyboardShortcut =
+    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z);
+const SAVE_AS: KeyboardShortcut =
+    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::S);
+const RECORD: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::R);
+const EXPORT_RRD: KeyboardShortcut =
+    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::E);
+const MAX_RECENT: usize = 8;
+
+pub use crate::io::reference::ReferenceChoice;
+
+/// Session-recording settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RecordingSettings {
+    /// Stream the session live to a Rerun viewer when one listens.
+    pub stream: bool,
+    /// The viewer's gRPC address.
+    pub viewer_url: String,
+}
+
+impl Default for RecordingSettings {
+    fn default() -> Self {
+        Self {
+            stream: true,
+            viewer_url: DEFAULT_VIEWER_URL.to_string(),
+        }
+    }
+}
+
+/// Settings kept between sessions (eframe persistence).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// The design open at exit, as TOML.
+    pub design_toml: Option<String>,
+    /// Its file, if saved.
+    pub path: Option<PathBuf>,
+    /// Whether it had unsaved edits.
+    pub unsaved: bool,
+    /// The last saved (or loaded) state of the design, as TOML: what Discard goes back
+    /// to when the design has no file (or its file cannot be read any more).
+    pub saved_toml: Option<String>,
+    /// The folder of the last file chosen in a dialog.
+    pub last_folder: Option<PathBuf>,
+    /// Which file dialog to use.
+    pub file_dialogs: Backend,
+    /// Session recording.
+    pub recording: RecordingSettings,
+    /// The specification sheet's limits (the user's; SPEC §11 by default).
+    pub limits: crate::analysis::SpecLimits,
+    /// Recently opened or saved design files, newest first.
+    pub recent: Vec<PathBuf>,
+    /// The mixability reference.
+    pub reference: ReferenceChoice,
+    /// The small-base sweep's range.
+    pub sweep: SweepSpec,
+    /// Design panel options.
+    pub panel: DesignPanel,
+    /// Closed-loop tool settings.
+    pub closed_loop: ClosedLoopSettings,
+    /// The central view.
+    pub tab: Tab,
+}
+
+/// Central views.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Tab {
+    /// All plots.
+    #[default]
+    Overview,
+    /// Speed gain and mixability.
+    SpeedGain,
+    /// Flow gain.
+    FlowGain,
+    /// Pressure gain.
+    PressureGain,
+    /// Internal leakage.
+    Leakage,
+    /// Load/speed diagram.
+    LoadSpeed,
+    /// Small-base sweep.
+    Sweep,
+    /// Closed-loop Bode diagram.
+    Bode,
+    /// Closed-loop time response.
+    TimeResponse,
+    /// Measured curves, model update, asymptotic method.
+    TestBench,
+    /// Pre-design, DOE, Monte Carlo, trapezoid optimiser.
+    Exploration,
+}
+
+impl Tab {
+    const ALL: [(Self, &'static str); 11] = [
+        (Self::Overview, "Overview"),
+        (Self::SpeedGain, "Speed gain"),
+        (Self::FlowGain, "Flow gain"),
+        (Self::PressureGain, "Pressure gain"),
+        (Self::Leakage, "Leakage"),
+        (Self::LoadSpeed, "Load/speed"),
+        (Self::Sweep, "Trapezoid sweep"),
+        (Self::Bode, "Bode"),
+        (Self::TimeResponse, "Time response"),
+        (Self::TestBench, "Test bench"),
+        (Self::Exploration, "Exploration"),
+    ];
+}
+
+/// Intents from menus, shortcuts and panels, applied after the frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Start from the default design.
+    New,
+    /// Open a design through a dialog.
+    OpenDialog,
+    /// Open this design file.
+    OpenPath(PathBuf),
+    /// Load a preset.
+    LoadPreset(String),
+    /// Save to the current file (or ask for one).
+    Save,
+    /// Save under a new name.
+    SaveAs,
+    /// Export the current curves as CSV through a dialog.
+    ExportCsv,
+    /// Undo the last edit.
+    Undo,
+    /// Redo.
+    Redo,
+    /// Use this reference.
+    SetReference(ReferenceChoice),
+    /// Pick a reference design file through a dialog.
+    PickReferenceDesign,
+    /// Pick a measured reference CSV through a dialog.
+    PickReferenceCsv,
+    /// Pin the current design.
+    Pin,
+    /// Start the small-base sweep.
+    StartSweep,
+    /// Cancel the sweep.
+    CancelSweep,
+    /// Pick a Bode template file through a dialog.
+    PickTemplate,
+    /// Use the shipped provisional template.
+    ShippedTemplate,
+    /// Export the current design as a Rerun recording through a dialog.
+    ExportRrd,
+    /// Start or stop recording the session.
+    ToggleRecording,
+    /// Save the session recording through a dialog.
+    SaveSession,
+    /// Use this kind of file dialog.
+    SetFileDialogs(Backend),
+    /// A test-bench tab action.
+    Bench(BenchAction),
+    /// An exploration tab action.
+    Explore(ExploreAction),
+    /// Close the window (asking about unsaved edits).
+    Quit,
+}
+
+/// What waits for the user's answer about unsaved edits.
+#[derive(Clone, Debug, PartialEq)]
+enum Pending {
+    Command(Command),
+    Close,
+}
+
+/// A message in the status bar.
+#[derive(Clone, Debug)]
+pub struct Status {
+    /// Text.
+    pub text: String,
+    /// An error (red) or information.
+    pub error: bool,
+}
+
+/// Results of the last valid design.
+pub struct Results {
+    /// The design they belong to.
+    pub design: Design,
+    /// Its analysis.
+    pub analysis: Analysis,
+}
+
+/// A finished stage 1: the design it was computed for, its analysis, the wall time.
+pub struct Recomputed {
+    /// The design.
+    pub design: Design,
+    /// Its static analysis.
+    pub analysis: Analysis,
+    /// Wall time of the computation.
+    pub elapsed: Duration,
+}
+
+/// Timings shown in the status bar.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Timings {
+    /// Last recompute (ms).
+    pub recompute_ms: f64,
+    /// CPU time of the previous frame, layout + tessellation (ms), from eframe.
+    pub frame_ms: Option<f64>,
+}
+
+/// The application.
+pub struct DesignerApp {
+    /// The design being edited.
+    pub design: Design,
+    history: History,
+    saved: Option<Design>,
+    /// Its file.
+    pub path: Option<PathBuf>,
+    /// Persisted settings.
+    pub settings: Settings,
+    reference: Arc<SpeedReference>,
+    /// The reference could not be loaded (the previous one stays).
+    pub reference_error: Option<String>,
+    /// Last valid results.
+    pub results: Option<Results>,
+    /// Validation errors of the current design.
+    pub errors: Option<ValidationErrors>,
+    compute: Option<Job<Recomputed>>,
+    requested: Option<Design>,
+    /// Pinned designs.
+    pub pins: Vec<Pin>,
+    /// The small-base sweep.
+    pub sweep: SweepState,
+    /// The closed-loop job.
+    pub closed_loop: ClosedLoopState,
+    /// The spec checklist shown (static items, plus the closed-loop ones when current).
+    pub spec_items: Vec<crate::analysis::SpecItem>,
+    /// The session recording, while on.
+    pub recorder: Option<SessionRecorder>,
+    /// Where a session recording is saved on exit (None: eframe's storage folder,
+    /// `sessions/`).
+    pub session_dir: Option<PathBuf>,
+    /// The test-bench tab.
+    pub bench: BenchState,
+    /// The exploration tab.
+    pub explore: ExploreState,
+    cursor_pct: f64,
+    zoom: Option<ZoomRequest>,
+    zoomed: bool,
+    /// Status bar message.
+    pub status: Option<Status>,
+    /// The file dialogs (system picker or in-window).
+    pub dialogs: FileDialogs,
+    /// The Bode template in force (loaded when chosen, not per frame).
+    template: Template,
+    /// What waits for a save through the dialog (the answer "Save" to the unsaved-changes
+    /// question): it runs once the design is saved, and is dropped if the dialog is
+    /// cancelled.
+    after_save: Option<Pending>,
+    /// Commands for the next frame.
+    queued: Vec<Command>,
+    /// An error to show until dismissed (e.g. a file that failed to open).
+    pub error_banner: Option<String>,
+    pending: Option<Pending>,
+    allow_close: bool,
+    last_title: String,
+    /// Timings.
+    pub timings: Timings,
+    /// How long a frame waits for a recompute before showing the old result greyed.
+    pub compute_budget: Duration,
+    /// Show timings in the status bar (off for reproducible snapshots).
+    pub show_timings: bool,
+    wake: Arc<dyn Fn() + Send + Sync>,
+}
+
+impl DesignerApp {
+    /// The app as eframe starts it: the last session if one was saved, else the default.
+    #[must_use]
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let settings: Settings = cc
+            .storage
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+            .unwrap_or_default();
+        Self::with_settings(&cc.egui_ctx, settings)
+    }
+
+    /// The app on the default design with default settings (tests, screenshots).
+    #[must_use]
+    pub fn fresh(ctx: &egui::Context) -> Self {
+        Self::with_settings(ctx, Settings::default())
+    }
+
+    /// The app restored from `settings`.
+    #[must_use]
+    pub fn with_settings(ctx: &egui::Context, settings: Settings) -> Self {
+        let ctx = ctx.clone();
+        let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(move || ctx.request_repaint());
+        let restored = settings
+            .design_toml
+            .as_deref()
+            .and_then(|t| Design::from_toml_str(t).ok());
+        let design = restored.clone().unwrap_or_default();
+        let saved = if settings.unsaved {
+            settings
+                .saved_toml
+                .as_deref()
+                .and_then(|t| Design::from_toml_str(t).ok())
+        } else {
+            Some(design.clone())
+        };
+        let mut dialogs = FileDialogs::default();
+        if Backend::from_env().is_none() {
+            dialogs.backend = settings.file_dialogs;
+        }
+        dialogs.last_folder.clone_from(&settings.last_folder);
+        let mut app = Self {
+            history: History::new(design.clone()),
+            design,
+            saved,
+            path: if restored.is_some() {
+                settings.path.clone()
+            } else {
+                None
+            },
+            reference: Arc::new(crate::io::reference::default_reference()),
+            reference_error: None,
+            results: None,
+            errors: None,
+            compute: None,
+            requested: None,
+            pins: Vec::new(),
+            sweep: SweepState::default(),
+            closed_loop: ClosedLoopState::default(),
+            spec_items: Vec::new(),
+            recorder: None,
+            session_dir: None,
+            bench: BenchState::default(),
+            explore: ExploreState::default(),
+            cursor_pct: 20.0,
+            zoom: None,
+            zoomed: false,
+            status: None,
+            dialogs,
+            template: Template::provisional_default(),
+            after_save: None,
+            queued: Vec::new(),
+            error_banner: None,
+            pending: None,
+            allow_close: false,
+            last_title: String::new(),
+            timings: Timings::default(),
+            compute_budget: Duration::from_millis(6),
+            show_timings: true,
+            wake,
+            settings,
+        };
+        let choice = app.settings.reference.clone();
+        if let Err(e) = app.set_reference(&choice) {
+            app.reference_error = Some(e);
+            app.settings.reference = ReferenceChoice::Shipped;
+        }
+        match crate::io::templates::load(&app.settings.closed_loop.template) {
+            Ok(t) => app.template = t,
+            Err(e) => {
+                app.settings.closed_loop.template = TemplateChoice::Shipped;
+                app.fail(format!("{e}; using the shipped provisional template"));
+            }
+        }
+        app
+    }
+
+    /// The Bode template in force.
+    #[must_use]
+    pub fn template(&self) -> &Template {
+        &self.template
+    }
+
+    /// The mixability reference in use.
+    #[must_use]
+    pub fn reference(&self) -> &SpeedReference {
+        &self.reference
+    }
+
+    /// True once the window was asked to close and nothing holds it (no unsaved edits, or
+    /// the user answered the question).
+    #[must_use]
+    pub fn closing(&self) -> bool {
+        self.allow_close
+    }
+
+    /// True when the design differs from the file (or was never saved).
+    #[must_use]
+    pub fn unsaved(&self) -> bool {
+        self.saved.as_ref() != Some(&self.design)
+    }
+
+    /// True when the shown results are not those of the current design.
+    #[must_use]
+    pub fn stale(&self) -> bool {
+        self.results
+            .as_ref()
+            .is_none_or(|r| r.design != self.design)
+    }
+
+    /// Window title: design name, unsaved mark.
+    #[must_use]
+    pub fn title(&self) -> String {
+        format!(
+            "{}{} — Servo valve designer",
+            self.design.name,
+            if self.unsaved() { " *" } else { "" }
+        )
+    }
+
+    pub(super) fn info(&mut self, text: impl Into<String>) {
+        self.status = Some(Status {
+            text: text.into(),
+            error: false,
+        });
+    }
+
+    pub(super) fn fail(&mut self, text: impl Into<String>) {
+        let text = text.into();
+        self.status = Some(Status {
+            text: text.clone(),
+            error: true,
+        });
+        self.error_banner = Some(text);
+    }
+
+    /// The settings to persist now.
+    #[must_use]
+    pub fn persisted(&self) -> Settings {
+        let mut s = self.settings.clone();
+        s.design_toml = Some(self.design.to_toml_string());
+        s.path.clone_from(&self.path);
+        s.unsaved = self.unsaved();
+        s.saved_toml = self.saved.as_ref().map(Design::to_toml_string);
+        s.last_folder.clone_from(&self.dialogs.last_folder);
+        s
+    }
+}
+
+impl eframe::App for DesignerApp {
+    fn ui(&mut self, ui: &mut Ui, frame: &mut eframe::Frame) {
+        let cpu = frame.info().cpu_usage;
+        self.frame_ui(ui, cpu);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+    }
+
+    fn on_exit(&mut self) {
+        // The session recording is saved on exit.
+        self.stop_recording();
+    }
+}
+
+fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() {
+        "design".to_string()
+    } else {
+        s
+    }
+}

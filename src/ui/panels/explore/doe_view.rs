@@ -1,0 +1,320 @@
+//! The design-of-experiments view: factors and levels, plan, responses with their goals,
+//! and the results (surfaces, optimum, desirability curve and contour).
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+impl ExploreState {
+    pub(super) fn doe_controls(&mut self, ui: &mut Ui, design: &Design) {
+        let keys: Vec<String> = design
+            .numeric_parameters()
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect();
+        let mut remove = None;
+        for (i, f) in self.factors.iter_mut().enumerate() {
+            ui.horizontal(|ui| {
+                egui::ComboBox::new(("factor", i), format!("factor {}", i + 1))
+                    .selected_text(&f.key)
+                    .width(220.0)
+                    .show_ui(ui, |ui| {
+                        for k in &keys {
+                            ui.selectable_value(&mut f.key, k.clone(), k);
+                        }
+                    });
+                let l = ui.label("levels");
+                let text = &mut self.level_text[i];
+                if ui
+                    .add(egui::TextEdit::singleline(text).desired_width(180.0))
+                    .labelled_by(l.id)
+                    .changed()
+                {
+                    let parsed: Option<Vec<f64>> = text
+                        .split(',')
+                        .map(|v| v.trim().parse::<f64>().ok())
+                        .collect();
+                    if let Some(levels) =
+                        parsed.filter(|v| v.len() >= 2 && v.windows(2).all(|w| w[1] > w[0]))
+                    {
+                        f.levels = levels;
+                    }
+                }
+                ui.checkbox(&mut f.discrete, "discrete");
+                if ui
+                    .small_button("x")
+                    .on_hover_text("remove this factor")
+                    .clicked()
+                {
+                    remove = Some(i);
+                }
+            });
+        }
+        if let Some(i) = remove {
+            self.factors.remove(i);
+            self.level_text.remove(i);
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Add factor").clicked() {
+                let f = Factor {
+                    key: "edges.diametral_clearance_um".into(),
+                    levels: vec![4.0, 6.0, 8.0],
+                    discrete: false,
+                };
+                self.level_text.push(levels_text(&f.levels));
+                self.factors.push(f);
+            }
+            ui.radio_value(&mut self.plan, Plan::FullFactorial, "full factorial");
+            ui.radio_value(&mut self.plan, Plan::HalfFraction, "half fraction 2^(k-1)");
+            ui.radio_value(&mut self.plan, Plan::CentralComposite, "central composite");
+            ui.label(format!(
+                "{} runs",
+                doe::runs(&self.factors, self.plan).len()
+            ));
+        });
+        for (r, on, g) in &mut self.responses {
+            ui.horizontal(|ui| {
+                ui.checkbox(on, r.label());
+                if *on {
+                    goal_ui(ui, g);
+                }
+            });
+        }
+    }
+
+    pub(super) fn doe_results(
+        &mut self,
+        ui: &mut Ui,
+        design: &Design,
+        height: f32,
+    ) -> Option<ExploreAction> {
+        let d = self.doe.as_ref()?;
+        let mut action = None;
+        ui.horizontal_wrapped(|ui| {
+            let values: Vec<String> = d
+                .factors
+                .iter()
+                .zip(&d.optimum.values)
+                .map(|(f, v)| format!("{} = {v:.4}", f.key))
+                .collect();
+            ui.label(
+                RichText::new(format!(
+                    "optimum (overall desirability {:.3}): {}",
+                    d.optimum.overall,
+                    values.join(", ")
+                ))
+                .strong(),
+            );
+        });
+        if ui.button("Apply optimum to design").clicked() {
+            match doe::run_design(design, &d.factors, &d.optimum.values) {
+                Ok(optimum) => action = Some(ExploreAction::Apply(Box::new(optimum))),
+                Err(e) => self.message = Some(e.to_string()),
+            }
+        }
+        Grid::new("doe-surfaces")
+            .striped(true)
+            .num_columns(4)
+            .show(ui, |ui| {
+                for h in [
+                    "response",
+                    "R² (adjusted)",
+                    "predicted at optimum",
+                    "ANOVA F / p",
+                ] {
+                    ui.strong(h);
+                }
+                ui.end_row();
+                for (k, label) in d.response_labels.iter().enumerate() {
+                    let s = &d.surfaces[k];
+                    ui.label(label);
+                    ui.label(format!("{:.4} ({:.4})", s.r2, s.adjusted_r2));
+                    ui.label(format!(
+                        "{:.4} (d = {:.3})",
+                        d.optimum.predicted[k], d.optimum.desirability[k]
+                    ));
+                    let reg = &s.anova[0];
+                    ui.label(format!(
+                        "{} / {}",
+                        reg.f.map_or("—".into(), |v| format!("{v:.3}")),
+                        reg.p.map_or("—".into(), |v| format!("{v:.2e}"))
+                    ));
+                    ui.end_row();
+                }
+            });
+        ui.horizontal(|ui| {
+            ui.label("desirability curve against");
+            for (i, f) in d.factors.iter().enumerate() {
+                ui.selectable_value(&mut self.curve_factor, i, &f.key);
+            }
+        });
+        let i = self.curve_factor.min(d.factors.len().saturating_sub(1));
+        let f = &d.factors[i];
+        let (c, h) = f.coding();
+        let curve: Vec<[f64; 2]> = (0..=100)
+            .map(|k| {
+                let x = c + h * (-1.0 + 2.0 * f64::from(k) / 100.0);
+                let mut v = d.optimum.values.clone();
+                v[i] = x;
+                [
+                    x,
+                    doe::desirability_at(&d.factors, &d.surfaces, &d.goals, &v).2,
+                ]
+            })
+            .collect();
+        let plot_h = ((height - 40.0) / 2.0).max(140.0);
+        ui.columns(2, |cols| {
+            Plot::new("doe-curve")
+                .height(plot_h)
+                .x_axis_label(format!("{} (others at the optimum)", f.key))
+                .y_axis_label("overall desirability D")
+                .legend(Legend::default().position(Corner::LeftTop))
+                .include_y(0.0)
+                .include_y(1.0)
+                .allow_scroll(false)
+                .show(&mut cols[0], |p| {
+                    p.line(
+                        Line::new("D", curve)
+                            .color(color(palette::SPEED))
+                            .width(2.0),
+                    );
+                    p.points(
+                        Points::new("optimum", vec![[d.optimum.values[i], d.optimum.overall]])
+                            .color(color(palette::PASS))
+                            .radius(5.0),
+                    );
+                });
+            if d.factors.len() >= 2 {
+                let (a, b) = (0usize, 1usize);
+                let n = 40;
+                let mut values = Vec::with_capacity(n * n);
+                // Row by row from the top (highest second factor) down.
+                for row in (0..n).rev() {
+                    for col in 0..n {
+                        let mut v = d.optimum.values.clone();
+                        v[a] = d.factors[a].decode(-1.0 + 2.0 * (col as f64 + 0.5) / n as f64);
+                        v[b] = d.factors[b].decode(-1.0 + 2.0 * (row as f64 + 0.5) / n as f64);
+                        values.push(doe::desirability_at(&d.factors, &d.surfaces, &d.goals, &v).2);
+                    }
+                }
+                let (ca, ha) = d.factors[a].coding();
+                let (cb, hb) = d.factors[b].coding();
+                #[allow(clippy::cast_possible_truncation)]
+                let map = Heatmap::new(values, n)
+                    .range(0.0, 1.0)
+                    .show_labels(false)
+                    .palette(&[
+                        egui::Color32::from_rgb(25, 25, 60),
+                        egui::Color32::from_rgb(40, 90, 160),
+                        egui::Color32::from_rgb(60, 170, 110),
+                        egui::Color32::from_rgb(235, 220, 80),
+                    ])
+                    .at(PlotPoint::new(ca - ha, cb - hb))
+                    .size((2.0 * ha) as f32, (2.0 * hb) as f32)
+                    .name("overall desirability D");
+                Plot::new("doe-contour")
+                    .height(plot_h)
+                    .x_axis_label(d.factors[a].key.clone())
+                    .y_axis_label(d.factors[b].key.clone())
+                    .allow_scroll(false)
+                    .show(&mut cols[1], |p| {
+                        p.heatmap(map);
+                        p.points(
+                            Points::new(
+                                "optimum",
+                                vec![[d.optimum.values[a], d.optimum.values[b]]],
+                            )
+                            .color(egui::Color32::WHITE)
+                            .radius(5.0),
+                        );
+                    });
+            }
+        });
+        action
+    }
+}
+
+pub(super) fn goal_ui(ui: &mut Ui, g: &mut Desirability) {
+    let kind = match g.goal {
+        Goal::Minimize { .. } => 0,
+        Goal::Maximize { .. } => 1,
+        Goal::Target { .. } => 2,
+        Goal::Range { .. } => 3,
+    };
+    let mut k = kind;
+    egui::ComboBox::new(ui.next_auto_id(), "goal")
+        .selected_text(["minimise", "maximise", "target", "range"][k])
+        .width(90.0)
+        .show_ui(ui, |ui| {
+            for (i, name) in ["minimise", "maximise", "target", "range"]
+                .iter()
+                .enumerate()
+            {
+                ui.selectable_value(&mut k, i, *name);
+            }
+        });
+    if k != kind {
+        g.goal = match k {
+            0 => Goal::Minimize {
+                target: 0.0,
+                upper: 1.0,
+            },
+            1 => Goal::Maximize {
+                lower: 0.0,
+                target: 1.0,
+            },
+            2 => Goal::Target {
+                lower: 0.0,
+                target: 0.5,
+                upper: 1.0,
+            },
+            _ => Goal::Range {
+                lower: 0.0,
+                upper: 1.0,
+            },
+        };
+    }
+    match &mut g.goal {
+        Goal::Minimize { target, upper } => {
+            field(ui, "target", target);
+            field(ui, "upper", upper);
+        }
+        Goal::Maximize { lower, target } => {
+            field(ui, "lower", lower);
+            field(ui, "target", target);
+        }
+        Goal::Target {
+            lower,
+            target,
+            upper,
+        } => {
+            field(ui, "lower", lower);
+            field(ui, "target", target);
+            field(ui, "upper", upper);
+        }
+        Goal::Range { lower, upper } => {
+            field(ui, "lower", lower);
+            field(ui, "upper", upper);
+        }
+    }
+    field(ui, "importance", &mut g.importance);
+}
+
+pub(super) fn doe_markdown(d: &DoeOutput) -> String {
+    let mut s = format!(
+        "# Design of experiments: {} runs\n\n| response | R² | predicted at optimum |\n|---|---|---|\n",
+        d.runs.len()
+    );
+    for (k, label) in d.response_labels.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "| {} | {:.4} | {:.4} |",
+            label, d.surfaces[k].r2, d.optimum.predicted[k]
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\noverall desirability at the optimum: {:.3}",
+        d.optimum.overall
+    );
+    s
+}

@@ -1,0 +1,194 @@
+//! The trapezoid sweep tab: the small base swept at constant S_max on a worker (progress,
+//! cancel, cancelled when the design it started from changes), the family of speed-gain
+//! curves and the summary plots.
+
+use std::sync::Arc;
+
+use egui::{RichText, Ui};
+
+use crate::analysis::SpeedReference;
+use crate::analysis::statics::sweep::{SweepError, SweepResult, SweepSpec, small_base_sweep};
+use crate::design::Design;
+use crate::ui::Command;
+use crate::ui::plots::{self, PlotInputs};
+use crate::ui::widgets::{WARNING, number};
+use crate::ui::worker::{Job, Wake};
+
+/// A running sweep.
+pub struct RunningSweep {
+    /// The design it sweeps around.
+    pub design: Design,
+    job: Job<SweepResult>,
+}
+
+/// State of the sweep tool.
+#[derive(Default)]
+pub struct SweepState {
+    /// The sweep running now.
+    pub running: Option<RunningSweep>,
+    /// The last finished sweep and the design it belongs to.
+    pub last: Option<(Design, SweepResult)>,
+    /// Why the last sweep did not finish.
+    pub message: Option<String>,
+}
+
+impl SweepState {
+    /// Starts a sweep (cancelling one that runs); `wake` repaints the window on progress.
+    pub fn start(
+        &mut self,
+        design: &Design,
+        reference: Arc<SpeedReference>,
+        spec: SweepSpec,
+        tolerance_m_s: f64,
+        wake: Wake,
+    ) {
+        self.cancel("restarted");
+        let base = design.clone();
+        let total = spec.values_mm().len();
+        let w = wake.clone();
+        let spawned = Job::spawn("sweep", total, wake, move |p| {
+            small_base_sweep(
+                &base,
+                &reference,
+                &spec,
+                tolerance_m_s,
+                &p.cancel,
+                |k, _| {
+                    p.set_done(k);
+                    w();
+                },
+            )
+            .map_err(|e| match e {
+                SweepError::Cancelled => "cancelled".to_string(),
+                e => e.to_string(),
+            })
+        });
+        match spawned {
+            Ok(job) => {
+                self.message = None;
+                self.running = Some(RunningSweep {
+                    design: design.clone(),
+                    job,
+                });
+            }
+            Err(e) => self.message = Some(e),
+        }
+    }
+
+    /// Cancels the running sweep, if any, saying why (the previous sweep stays).
+    pub fn cancel(&mut self, why: &str) {
+        if self.running.take().is_some() {
+            self.message = Some(format!("sweep {why}"));
+        }
+    }
+
+    /// Progress of the running sweep (done, total).
+    #[must_use]
+    pub fn progress(&self) -> Option<(usize, usize)> {
+        self.running.as_ref().map(|r| r.job.progress())
+    }
+
+    /// Collects a finished sweep; cancels it if `current` is not the design it started from.
+    pub fn update(&mut self, current: &Design) {
+        let Some(run) = &self.running else { return };
+        if run.design != *current {
+            self.cancel("cancelled: the design changed");
+            return;
+        }
+        if let Some(result) = run.job.poll() {
+            let design = run.design.clone();
+            self.running = None;
+            match result {
+                Ok(r) => {
+                    self.message = (!r.skipped.is_empty()).then(|| {
+                        format!("{} value(s) skipped: no valid geometry", r.skipped.len())
+                    });
+                    self.last = Some((design, r));
+                }
+                Err(e) => self.message = Some(format!("sweep {e}")),
+            }
+        }
+    }
+}
+
+/// The sweep view: range, run/cancel, progress, the family and the summary plots.
+pub fn sweep_view(
+    ui: &mut Ui,
+    spec: &mut SweepSpec,
+    sweep: &SweepState,
+    design: &Design,
+    inputs: &PlotInputs<'_>,
+    height: f32,
+) -> Vec<Command> {
+    let mut commands = Vec::new();
+    let idle = sweep.running.is_none();
+    ui.horizontal(|ui| {
+        ui.add_enabled_ui(idle, |ui| {
+            number(
+                ui,
+                "small base a from",
+                &mut spec.from_mm,
+                0.1..=3.0,
+                0.01,
+                " mm",
+                3,
+            );
+            number(ui, "to", &mut spec.to_mm, 0.1..=3.0, 0.01, " mm", 3);
+            let l = ui.label("steps");
+            ui.add(egui::DragValue::new(&mut spec.steps).range(2..=101))
+                .labelled_by(l.id);
+        });
+        ui.label(format!(
+            "S_max kept at {:.3} mm²",
+            design.full_open_area_mm2()
+        ));
+        if idle {
+            if ui.button("Run sweep").clicked() {
+                commands.push(Command::StartSweep);
+            }
+        } else if ui.button("Cancel sweep").clicked() {
+            commands.push(Command::CancelSweep);
+        }
+    });
+    if let Some((done, total)) = sweep.progress() {
+        #[allow(clippy::cast_possible_truncation)]
+        let fraction = (done as f64 / total.max(1) as f64) as f32;
+        ui.add(egui::ProgressBar::new(fraction).text(format!("sweep {done}/{total}")));
+    }
+    if let Some(m) = &sweep.message {
+        ui.label(RichText::new(m).color(WARNING));
+    }
+    match &sweep.last {
+        Some((swept, result)) => {
+            if swept != design {
+                ui.label(
+                    RichText::new("sweep of an earlier design — run again for the current one")
+                        .color(WARNING),
+                );
+            }
+            if let Some(best) = result.best.map(|k| &result.points[k]) {
+                ui.label(RichText::new(format!(
+                    "best a = {:.3} mm (b = {:.3} mm): worst |Δv| = {:.2} mm/s at {:.1} %, no-load speeds {:.1} / {:.1} mm/s",
+                    best.small_base_mm,
+                    best.large_base_mm,
+                    crate::units::m_s_to_mm_s(best.max_abs_dv_m_s),
+                    best.at_opening_pct,
+                    crate::units::m_s_to_mm_s(best.no_load_speed_extension_m_s),
+                    crate::units::m_s_to_mm_s(best.no_load_speed_retraction_m_s),
+                )).strong());
+            }
+            let h = ((height - 80.0) * 0.6).max(160.0);
+            plots::sweep_family_ui(ui, result, inputs.reference, inputs.x_max_mm, h);
+            plots::sweep_summary_ui(
+                ui,
+                result,
+                inputs.spec,
+                ((height - 80.0) * 0.4 - 10.0).max(120.0),
+            );
+        }
+        None => {
+            ui.weak("no sweep yet: Run sweep computes the speed-gain family on a worker thread");
+        }
+    }
+    commands
+}
