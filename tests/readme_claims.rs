@@ -694,6 +694,78 @@ fn reference_panel_buttons_do_what_the_menu_does() {
     );
 }
 
+#[test]
+fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals() {
+    // README: Specification → Limits (editable): every limit, Reset to SPEC defaults, Save limits…, Load limits…
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    let dead = |h: &H| {
+        h.state()
+            .spec_items
+            .iter()
+            .find(|i| i.id == "dead_stroke")
+            .unwrap()
+            .verdict
+    };
+    assert_eq!(
+        dead(&h),
+        valve_designer::analysis::Verdict::Fail,
+        "0.204 mm > 0.2 mm"
+    );
+    click(&mut h, "Limits (editable)");
+    h.get_by_label("dead stroke max").set_value_accesskit(0.25);
+    h.run();
+    assert_eq!(h.state().settings.limits.dead_stroke_max_mm, 0.25);
+    assert_eq!(dead(&h), valve_designer::analysis::Verdict::Pass);
+    assert!(shows(&h, "required ≤ 0.25 mm"));
+    // The DOE goal of the dead stroke follows the limit.
+    let goal = h
+        .state()
+        .explore
+        .responses
+        .iter()
+        .find(|c| c.response == valve_designer::analysis::explore::doe::Response::DeadStroke)
+        .unwrap()
+        .goal;
+    assert_eq!(
+        goal.goal,
+        valve_designer::analysis::explore::doe::Goal::Minimize {
+            target: 0.125,
+            upper: 0.25
+        }
+    );
+    // A band upside down is named and not applied.
+    h.get_by_label("oil temperature min")
+        .set_value_accesskit(150.0);
+    h.run();
+    assert!(shows(&h, "not applied: temperature_min_c = 150"));
+    assert_eq!(h.state().settings.limits.temperature_min_c, -40.0);
+    h.get_by_label("oil temperature min")
+        .set_value_accesskit(-40.0);
+    h.run();
+    // Saved, reset, loaded back.
+    click(&mut h, "Save limits…");
+    save_file(&mut h, "Save spec limits");
+    let saved = f.path("spec-limits.toml");
+    assert!(
+        std::fs::read_to_string(&saved)
+            .unwrap()
+            .contains("dead_stroke_max_mm = 0.25")
+    );
+    click(&mut h, "Reset to SPEC defaults");
+    assert_eq!(
+        h.state().settings.limits,
+        valve_designer::analysis::SpecLimits::default()
+    );
+    assert_eq!(dead(&h), valve_designer::analysis::Verdict::Fail);
+    click(&mut h, "Load limits…");
+    pick_file(&mut h, "Load spec limits", "spec-limits.toml");
+    assert_eq!(h.state().settings.limits.dead_stroke_max_mm, 0.25);
+    // Kept with the session.
+    let h2 = restart(&mut h);
+    assert_eq!(h2.state().settings.limits.dead_stroke_max_mm, 0.25);
+}
+
 // ----- Toolbar, pins, tabs ------------------------------------------------------------
 
 #[test]

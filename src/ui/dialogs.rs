@@ -44,6 +44,10 @@ pub enum Purpose {
     ExploreCsv,
     /// Real test results for the DOE.
     DoeResults,
+    /// Save the spec limits.
+    SaveLimits,
+    /// Load spec limits.
+    LoadLimits,
 }
 
 impl Purpose {
@@ -66,6 +70,8 @@ impl Purpose {
             Self::MeasuredCsv => ("Measured test-bench curves", false, "CSV", &["csv"]),
             Self::ExploreCsv => ("Export results", true, "CSV", &["csv"]),
             Self::DoeResults => ("Real test results (DOE)", false, "CSV", &["csv"]),
+            Self::SaveLimits => ("Save spec limits", true, "Spec limits (TOML)", &["toml"]),
+            Self::LoadLimits => ("Load spec limits", false, "Spec limits (TOML)", &["toml"]),
         }
     }
 

@@ -105,8 +105,11 @@ pub fn find<'a>(h: &'a Harness<'static, DesignerApp>, label: &'a str) -> egui_ki
     found.into_iter().next().expect("one widget")
 }
 
-/// Clicks the widget labelled `label` and runs the frames that follow.
+/// Scrolls the widget labelled `label` into view (as a user scrolls a panel to reach
+/// it), clicks it and runs the frames that follow.
 pub fn click(h: &mut Harness<'static, DesignerApp>, label: &str) {
+    find(h, label).scroll_to_me();
+    h.run();
     find(h, label).click();
     h.run();
 }

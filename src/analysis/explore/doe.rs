@@ -840,3 +840,43 @@ mod tests {
         assert!(o.overall > 0.999);
     }
 }
+
+/// The desirability goal of a response that the spec limits imply: the no-load speeds
+/// on target in the band, the dead stroke, |Δv|, leakage (per body) and the seized
+/// consumption minimised under their limits, %pilot kept in 50…100 %.
+#[must_use]
+pub fn default_goal(r: Response, limits: &crate::analysis::SpecLimits) -> Desirability {
+    let per_body = f64::from(limits.bodies.max(1));
+    let goal = match r {
+        Response::NoLoadSpeedExtension | Response::NoLoadSpeedRetraction => Goal::Target {
+            lower: limits.no_load_speed_min_mm_s,
+            target: limits.no_load_speed_target_mm_s,
+            upper: limits.no_load_speed_max_mm_s,
+        },
+        Response::DeadStroke => Goal::Minimize {
+            target: 0.5 * limits.dead_stroke_max_mm,
+            upper: limits.dead_stroke_max_mm,
+        },
+        Response::WorstDv => Goal::Minimize {
+            target: 0.0,
+            upper: limits.mixability_max_mm_s,
+        },
+        Response::MaxLeakage => Goal::Minimize {
+            target: 0.0,
+            upper: limits.leakage_max_l_min / per_body,
+        },
+        Response::SeizedConsumption => Goal::Minimize {
+            target: 0.75 * limits.seized_consumption_max_l_min,
+            upper: limits.seized_consumption_max_l_min,
+        },
+        Response::PctPilot => Goal::Range {
+            lower: 50.0,
+            upper: 100.0,
+        },
+    };
+    Desirability {
+        goal,
+        shape: 1.0,
+        importance: 1.0,
+    }
+}

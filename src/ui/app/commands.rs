@@ -80,6 +80,13 @@ impl DesignerApp {
                     );
                 }
             }
+            Command::Limits(spec_panel::LimitsAction::Apply(limits)) => self.set_limits(limits),
+            Command::Limits(spec_panel::LimitsAction::Save) => {
+                self.ask_file(Purpose::SaveLimits, Some("spec-limits.toml".into()));
+            }
+            Command::Limits(spec_panel::LimitsAction::Load) => {
+                self.ask_file(Purpose::LoadLimits, None);
+            }
             Command::SetFileDialogs(backend) => {
                 self.dialogs.backend = backend;
                 self.settings.file_dialogs = backend;
@@ -172,6 +179,14 @@ impl DesignerApp {
             Purpose::MeasuredCsv => self.load_measured_path(path),
             Purpose::ExploreCsv => self.export_explore_csv(path),
             Purpose::DoeResults => self.import_doe_results(path),
+            Purpose::SaveLimits => self.save_limits(path),
+            Purpose::LoadLimits => match crate::io::limits::load_file(path) {
+                Ok(limits) => {
+                    self.set_limits(limits);
+                    self.info(format!("loaded spec limits {}", path.display()));
+                }
+                Err(e) => self.fail(e.to_string()),
+            },
         }
     }
 

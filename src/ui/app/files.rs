@@ -183,4 +183,22 @@ impl DesignerApp {
             Err(e) => self.fail(e),
         }
     }
+
+    /// Uses these limits for the spec sheet (and the mixability band): the results are
+    /// recomputed, the DOE goals that follow the spec follow them.
+    pub fn set_limits(&mut self, limits: crate::analysis::SpecLimits) {
+        self.explore.limits_changed(&limits);
+        self.settings.limits = limits;
+        self.requested = None;
+    }
+
+    /// Writes the limits in force as TOML (atomically).
+    pub fn save_limits(&mut self, path: &Path) {
+        let written = crate::export::limits_toml(&self.settings.limits)
+            .and_then(|t| write_atomic(path, t.as_bytes()).map_err(|e| e.to_string()));
+        match written {
+            Ok(()) => self.info(format!("saved spec limits {}", path.display())),
+            Err(e) => self.fail(e),
+        }
+    }
 }

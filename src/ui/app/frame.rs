@@ -284,6 +284,9 @@ impl DesignerApp {
                         ui.weak("no valid result yet");
                     }
                 }
+                if let Some(a) = self.limits_editor.ui(ui, &self.settings.limits) {
+                    commands.push(Command::Limits(a));
+                }
                 ui.separator();
                 ui.heading("Reference");
                 let r = &self.reference;

@@ -196,6 +196,8 @@ pub enum Command {
     SaveSession,
     /// Use this kind of file dialog.
     SetFileDialogs(Backend),
+    /// A spec-limits editor action.
+    Limits(spec_panel::LimitsAction),
     /// A test-bench tab action.
     Bench(BenchAction),
     /// An exploration tab action.
@@ -290,6 +292,8 @@ pub struct DesignerApp {
     pub status: Option<Status>,
     /// The file dialogs (system picker or in-window).
     pub dialogs: FileDialogs,
+    /// The spec-limits editor.
+    limits_editor: spec_panel::LimitsEditor,
     /// The Bode template in force (loaded when chosen, not per frame).
     template: Template,
     /// What waits for a save through the dialog (the answer "Save" to the unsaved-changes
@@ -380,6 +384,7 @@ impl DesignerApp {
             zoomed: false,
             status: None,
             dialogs,
+            limits_editor: spec_panel::LimitsEditor::default(),
             template: Template::provisional_default(),
             after_save: None,
             queued: Vec::new(),
@@ -398,6 +403,8 @@ impl DesignerApp {
             app.reference_error = Some(e);
             app.settings.reference = ReferenceChoice::Shipped;
         }
+        let limits = app.settings.limits.clone();
+        app.explore.limits_changed(&limits);
         match crate::io::templates::load(&app.settings.closed_loop.template) {
             Ok(t) => app.template = t,
             Err(e) => {

@@ -3,7 +3,7 @@
 
 use egui::{RichText, Ui};
 
-use crate::analysis::{SpecItem, Verdict};
+use crate::analysis::{SpecItem, SpecLimits, Verdict};
 use crate::palette;
 use crate::ui::widgets::color;
 
@@ -39,5 +39,158 @@ pub fn spec_ui(ui: &mut Ui, items: &[SpecItem]) {
             });
         });
         ui.add_space(2.0);
+    }
+}
+
+/// What the limits editor asks the app to do.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LimitsAction {
+    /// Use these (valid) limits.
+    Apply(SpecLimits),
+    /// Save the limits in force to a TOML file.
+    Save,
+    /// Load limits from a TOML file.
+    Load,
+}
+
+/// The editor of the specification limits: every limit of the sheet with its unit; a
+/// change that makes no sense (a band upside down) is named and not applied.
+#[derive(Default)]
+pub struct LimitsEditor {
+    draft: Option<SpecLimits>,
+    error: Option<String>,
+}
+
+impl LimitsEditor {
+    /// The editor under the checklist; `limits` are the limits in force.
+    pub fn ui(&mut self, ui: &mut Ui, limits: &SpecLimits) -> Option<LimitsAction> {
+        let Self { draft, error } = self;
+        let mut action = None;
+        egui::CollapsingHeader::new("Limits (editable)")
+            .id_salt("spec-limits")
+            .default_open(false)
+            .show(ui, |ui| {
+                let d = draft.get_or_insert_with(|| limits.clone());
+                let mut changed = false;
+                egui::Grid::new("limits-grid")
+                    .num_columns(2)
+                    .show(ui, |ui| {
+                        let mut row = |ui: &mut Ui, label: &str, v: &mut f64, unit: &str| {
+                            let l = ui.label(label);
+                            changed |= ui
+                                .add(
+                                    egui::DragValue::new(v)
+                                        .speed(0.1)
+                                        .suffix(unit)
+                                        .max_decimals(3),
+                                )
+                                .labelled_by(l.id)
+                                .changed();
+                            ui.end_row();
+                        };
+                        row(
+                            ui,
+                            "no-load speed min",
+                            &mut d.no_load_speed_min_mm_s,
+                            " mm/s",
+                        );
+                        row(
+                            ui,
+                            "no-load speed max",
+                            &mut d.no_load_speed_max_mm_s,
+                            " mm/s",
+                        );
+                        row(
+                            ui,
+                            "no-load speed target",
+                            &mut d.no_load_speed_target_mm_s,
+                            " mm/s",
+                        );
+                        row(ui, "dead stroke max", &mut d.dead_stroke_max_mm, " mm");
+                        row(
+                            ui,
+                            "mixability |Δv| max",
+                            &mut d.mixability_max_mm_s,
+                            " mm/s",
+                        );
+                        row(
+                            ui,
+                            "reversibility ext min",
+                            &mut d.reversibility_extension_min_dan,
+                            " daN",
+                        );
+                        row(
+                            ui,
+                            "reversibility ret min",
+                            &mut d.reversibility_retraction_min_dan,
+                            " daN",
+                        );
+                        row(
+                            ui,
+                            "small amplitude min",
+                            &mut d.small_amplitude_min_pct,
+                            " %",
+                        );
+                        row(
+                            ui,
+                            "small amplitude max",
+                            &mut d.small_amplitude_max_pct,
+                            " %",
+                        );
+                        row(
+                            ui,
+                            "internal leakage max",
+                            &mut d.leakage_max_l_min,
+                            " L/min",
+                        );
+                        row(
+                            ui,
+                            "seized consumption max",
+                            &mut d.seized_consumption_max_l_min,
+                            " L/min",
+                        );
+                        row(ui, "oil temperature min", &mut d.temperature_min_c, " °C");
+                        row(ui, "oil temperature max", &mut d.temperature_max_c, " °C");
+                        let l = ui.label("bodies");
+                        changed |= ui
+                            .add(egui::DragValue::new(&mut d.bodies).range(1..=4))
+                            .labelled_by(l.id)
+                            .on_hover_text("bodies of the tandem jack the 2-body items add up")
+                            .changed();
+                        ui.end_row();
+                    });
+                if changed {
+                    match d.validate() {
+                        Ok(()) => {
+                            *error = None;
+                            action = Some(LimitsAction::Apply(d.clone()));
+                        }
+                        Err(e) => *error = Some(e),
+                    }
+                }
+                if let Some(e) = error.as_ref() {
+                    ui.label(
+                        RichText::new(format!("not applied: {e}")).color(crate::ui::widgets::ERROR),
+                    );
+                }
+                ui.horizontal_wrapped(|ui| {
+                    if ui.button("Reset to SPEC defaults").clicked() {
+                        *d = SpecLimits::default();
+                        *error = None;
+                        action = Some(LimitsAction::Apply(SpecLimits::default()));
+                    }
+                    if ui.button("Save limits…").clicked() {
+                        action = Some(LimitsAction::Save);
+                    }
+                    if ui.button("Load limits…").clicked() {
+                        action = Some(LimitsAction::Load);
+                    }
+                });
+            });
+        if draft.as_ref().is_some_and(|d| d != limits) && error.is_none() {
+            // The limits changed elsewhere (loaded, restored): show them.
+            *draft = Some(limits.clone());
+        }
+        action
     }
 }

@@ -71,11 +71,12 @@ impl ExploreState {
                 doe::runs(&self.factors, self.plan).len()
             ));
         });
-        for (r, on, g) in &mut self.responses {
+        for c in &mut self.responses {
             ui.horizontal(|ui| {
-                ui.checkbox(on, r.label());
-                if *on {
-                    goal_ui(ui, g);
+                ui.checkbox(&mut c.used, c.response.label());
+                if c.used && goal_ui(ui, &mut c.goal) {
+                    // An edited goal is the user's: it no longer follows the spec limits.
+                    c.from_spec = false;
                 }
             });
         }
@@ -233,7 +234,9 @@ impl ExploreState {
     }
 }
 
-pub(super) fn goal_ui(ui: &mut Ui, g: &mut Desirability) {
+/// The goal editor; true when the user changed it.
+pub(super) fn goal_ui(ui: &mut Ui, g: &mut Desirability) -> bool {
+    let before = *g;
     let kind = match g.goal {
         Goal::Minimize { .. } => 0,
         Goal::Maximize { .. } => 1,
@@ -297,6 +300,7 @@ pub(super) fn goal_ui(ui: &mut Ui, g: &mut Desirability) {
         }
     }
     field(ui, "importance", &mut g.importance);
+    *g != before
 }
 
 pub(super) fn doe_markdown(d: &DoeOutput) -> String {

@@ -97,7 +97,7 @@ pub struct ExploreState {
     /// DOE plan.
     pub plan: Plan,
     /// DOE responses with their goals (None: not used).
-    pub responses: Vec<(Response, bool, Desirability)>,
+    pub responses: Vec<ResponseChoice>,
     /// Monte Carlo samples.
     pub samples: usize,
     /// Monte Carlo seed.
@@ -128,39 +128,17 @@ pub struct ExploreState {
     pub message: Option<String>,
 }
 
-fn default_goal(r: Response) -> Desirability {
-    let goal = match r {
-        Response::NoLoadSpeedExtension | Response::NoLoadSpeedRetraction => Goal::Target {
-            lower: 90.0,
-            target: 106.0,
-            upper: 130.0,
-        },
-        Response::DeadStroke => Goal::Minimize {
-            target: 0.1,
-            upper: 0.2,
-        },
-        Response::WorstDv => Goal::Minimize {
-            target: 0.0,
-            upper: 10.0,
-        },
-        Response::MaxLeakage => Goal::Minimize {
-            target: 0.0,
-            upper: 0.2,
-        },
-        Response::SeizedConsumption => Goal::Minimize {
-            target: 3.0,
-            upper: 4.0,
-        },
-        Response::PctPilot => Goal::Range {
-            lower: 50.0,
-            upper: 100.0,
-        },
-    };
-    Desirability {
-        goal,
-        shape: 1.0,
-        importance: 1.0,
-    }
+/// A response of the DOE, whether it is used, and its desirability goal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResponseChoice {
+    /// The response.
+    pub response: Response,
+    /// Used in the DOE.
+    pub used: bool,
+    /// Its goal.
+    pub goal: Desirability,
+    /// The goal is the spec limits' default and follows them (false once edited).
+    pub from_spec: bool,
 }
 
 impl Default for ExploreState {
@@ -188,18 +166,17 @@ impl Default for ExploreState {
             plan: Plan::FullFactorial,
             responses: Response::ALL
                 .iter()
-                .map(|r| {
-                    (
-                        *r,
-                        matches!(
-                            r,
-                            Response::NoLoadSpeedExtension
-                                | Response::NoLoadSpeedRetraction
-                                | Response::WorstDv
-                                | Response::DeadStroke
-                        ),
-                        default_goal(*r),
-                    )
+                .map(|r| ResponseChoice {
+                    response: *r,
+                    used: matches!(
+                        r,
+                        Response::NoLoadSpeedExtension
+                            | Response::NoLoadSpeedRetraction
+                            | Response::WorstDv
+                            | Response::DeadStroke
+                    ),
+                    goal: doe::default_goal(*r, &crate::analysis::SpecLimits::default()),
+                    from_spec: true,
                 })
                 .collect(),
             samples: 1000,
@@ -229,6 +206,13 @@ fn levels_text(levels: &[f64]) -> String {
 }
 
 impl ExploreState {
+    /// The spec limits changed: the DOE goals that follow them are derived again.
+    pub fn limits_changed(&mut self, limits: &crate::analysis::SpecLimits) {
+        for c in self.responses.iter_mut().filter(|c| c.from_spec) {
+            c.goal = doe::default_goal(c.response, limits);
+        }
+    }
+
     /// True while any tool runs.
     #[must_use]
     pub fn running(&self) -> bool {
@@ -307,8 +291,8 @@ impl ExploreState {
                 let used: Vec<(Response, Desirability)> = self
                     .responses
                     .iter()
-                    .filter(|(_, on, _)| *on)
-                    .map(|(r, _, g)| (*r, *g))
+                    .filter(|c| c.used)
+                    .map(|c| (c.response, c.goal))
                     .collect();
                 if used.is_empty() || factors.is_empty() {
                     self.message = Some("choose at least one factor and one response".into());
@@ -386,8 +370,8 @@ impl ExploreState {
                 let matched = self
                     .responses
                     .iter()
-                    .find(|(r, _, _)| r.key() == key)
-                    .map(|(_, _, g)| *g);
+                    .find(|c| c.response.key() == key)
+                    .map(|c| c.goal);
                 matched.unwrap_or_else(|| {
                     let column = results.y.iter().map(|row| row[k]).filter(|v| v.is_finite());
                     let (lo, hi) = column.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
