@@ -231,3 +231,24 @@ fn a_bad_template_file_is_refused_and_the_shipped_one_stays() {
             .contains("missing column")
     );
 }
+
+#[test]
+fn a_ten_factor_full_factorial_is_refused_with_a_message_not_attempted() {
+    let mut h = common::harness_with(|app| app.set_tab(valve_designer::ui::Tab::Exploration));
+    common::click(&mut h, "Design of experiments");
+    for _ in 0..8 {
+        common::click(&mut h, "Add factor");
+    }
+    assert_eq!(h.state().explore.factors.len(), 10);
+    assert!(common::shows(&h, "59049 runs: more than 10000 are refused"));
+    common::click(&mut h, "Run");
+    assert!(!h.state().explore.running(), "not attempted");
+    assert!(h.state().explore.doe.is_none());
+    assert!(
+        h.state()
+            .explore
+            .message
+            .as_deref()
+            .is_some_and(|m| m.contains("refused"))
+    );
+}

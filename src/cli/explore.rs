@@ -131,6 +131,7 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
             })
             .collect::<anyhow::Result<_>>()
             .map_err(input)?;
+        doe::run_count(&factors, plan).map_err(input)?;
         let runs = doe::runs(&factors, plan);
         let y = doe::virtual_tests(
             &design,

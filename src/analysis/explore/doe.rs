@@ -65,11 +65,51 @@ pub enum Plan {
     CentralComposite,
 }
 
-/// The runs of a plan (actual values, one row per run).
+/// The most runs a plan may have: a larger one is refused, not attempted.
+pub const MAX_RUNS: usize = 10_000;
+
+/// How many runs `plan` has over `factors`, counted without building them (checked: an
+/// overflow is "too many").
+///
+/// # Errors
+/// [`DoeError::TooManyRuns`] above [`MAX_RUNS`].
+pub fn run_count(factors: &[Factor], plan: Plan) -> Result<usize, DoeError> {
+    let k = factors.len();
+    let too_many = |count: Option<usize>| DoeError::TooManyRuns {
+        count: count.map_or_else(|| "more than usize".to_string(), |c| c.to_string()),
+        limit: MAX_RUNS,
+    };
+    let corners = |free: usize| {
+        u32::try_from(free)
+            .ok()
+            .and_then(|f| 1usize.checked_shl(f))
+            .filter(|_| free < usize::BITS as usize)
+    };
+    let n = if k == 0 {
+        Some(0)
+    } else {
+        match plan {
+            Plan::FullFactorial => factors
+                .iter()
+                .try_fold(1usize, |acc, f| acc.checked_mul(f.levels.len())),
+            Plan::HalfFraction => corners(if k > 1 { k - 1 } else { k }),
+            Plan::CentralComposite => corners(k)
+                .and_then(|c| c.checked_add(2 * k))
+                .and_then(|c| c.checked_add(1)),
+        }
+    };
+    match n {
+        Some(n) if n <= MAX_RUNS => Ok(n),
+        other => Err(too_many(other)),
+    }
+}
+
+/// The runs of a plan (actual values, one row per run); empty when the plan is over
+/// [`MAX_RUNS`] (check [`run_count`] first).
 #[must_use]
 pub fn runs(factors: &[Factor], plan: Plan) -> Vec<Vec<f64>> {
     let k = factors.len();
-    if k == 0 {
+    if k == 0 || run_count(factors, plan).is_err() {
         return Vec::new();
     }
     let corners = |fraction: bool| -> Vec<Vec<f64>> {
@@ -222,6 +262,16 @@ pub enum DoeError {
     /// Cancelled.
     #[error("cancelled")]
     Cancelled,
+    /// A plan too large to run.
+    #[error(
+        "{count} runs: more than {limit} are refused (fewer factors or levels, or a fractional plan)"
+    )]
+    TooManyRuns {
+        /// Runs the plan would have.
+        count: String,
+        /// The limit.
+        limit: usize,
+    },
 }
 
 /// The design at one run.
@@ -841,6 +891,53 @@ mod tests {
     }
 }
 
+/// The overall desirability along factor `i` (others at the optimum), `points` values
+/// over its coded range: (factor value, D).
+#[must_use]
+pub fn desirability_curve(
+    factors: &[Factor],
+    surfaces: &[Surface],
+    goals: &[Desirability],
+    optimum: &Optimum,
+    i: usize,
+    points: usize,
+) -> Vec<[f64; 2]> {
+    let f = &factors[i];
+    let (c, h) = f.coding();
+    let last = points.max(2) - 1;
+    (0..=last)
+        .map(|k| {
+            let x = c + h * (-1.0 + 2.0 * k as f64 / last as f64);
+            let mut v = optimum.values.clone();
+            v[i] = x;
+            [x, desirability_at(factors, surfaces, goals, &v).2]
+        })
+        .collect()
+}
+
+/// The overall desirability over factors `a` (columns) and `b` (rows, from the highest
+/// down), the others at the optimum: `n × n` cell centres over the coded square.
+#[must_use]
+pub fn desirability_map(
+    factors: &[Factor],
+    surfaces: &[Surface],
+    goals: &[Desirability],
+    optimum: &Optimum,
+    (a, b): (usize, usize),
+    n: usize,
+) -> Vec<f64> {
+    let mut values = Vec::with_capacity(n * n);
+    for row in (0..n).rev() {
+        for col in 0..n {
+            let mut v = optimum.values.clone();
+            v[a] = factors[a].decode(-1.0 + 2.0 * (col as f64 + 0.5) / n as f64);
+            v[b] = factors[b].decode(-1.0 + 2.0 * (row as f64 + 0.5) / n as f64);
+            values.push(desirability_at(factors, surfaces, goals, &v).2);
+        }
+    }
+    values
+}
+
 /// The desirability goal of a response that the spec limits imply: the no-load speeds
 /// on target in the band, the dead stroke, |Δv|, leakage (per body) and the seized
 /// consumption minimised under their limits, %pilot kept in 50…100 %.
@@ -878,5 +975,41 @@ pub fn default_goal(r: Response, limits: &crate::analysis::SpecLimits) -> Desira
         goal,
         shape: 1.0,
         importance: 1.0,
+    }
+}
+
+#[cfg(test)]
+mod run_count_tests {
+    use super::*;
+
+    fn factors(k: usize, levels: usize) -> Vec<Factor> {
+        (0..k)
+            .map(|i| Factor {
+                key: format!("f{i}"),
+                levels: (0..levels).map(|l| l as f64).collect(),
+                discrete: false,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn counts_without_building_and_refuses_large_plans() {
+        assert_eq!(run_count(&factors(2, 3), Plan::FullFactorial).unwrap(), 9);
+        assert_eq!(run_count(&factors(6, 3), Plan::FullFactorial).unwrap(), 729);
+        assert_eq!(run_count(&factors(3, 3), Plan::HalfFraction).unwrap(), 4);
+        assert_eq!(
+            run_count(&factors(3, 2), Plan::CentralComposite).unwrap(),
+            15
+        );
+        for (f, plan) in [
+            (factors(10, 3), Plan::FullFactorial),
+            (factors(70, 2), Plan::HalfFraction),
+            (factors(200, 3), Plan::FullFactorial),
+        ] {
+            let e = run_count(&f, plan).unwrap_err().to_string();
+            assert!(e.contains("more than 10000 are refused"), "{e}");
+            assert!(runs(&f, plan).is_empty());
+        }
+        assert_eq!(runs(&factors(6, 3), Plan::FullFactorial).len(), 729);
     }
 }

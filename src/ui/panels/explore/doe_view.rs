@@ -66,10 +66,10 @@ impl ExploreState {
             ui.radio_value(&mut self.plan, Plan::FullFactorial, "full factorial");
             ui.radio_value(&mut self.plan, Plan::HalfFraction, "half fraction 2^(k-1)");
             ui.radio_value(&mut self.plan, Plan::CentralComposite, "central composite");
-            ui.label(format!(
-                "{} runs",
-                doe::runs(&self.factors, self.plan).len()
-            ));
+            match doe::run_count(&self.factors, self.plan) {
+                Ok(n) => ui.label(format!("{n} runs")),
+                Err(e) => ui.label(RichText::new(e.to_string()).color(ERROR)),
+            };
         });
         for c in &mut self.responses {
             ui.horizontal(|ui| {
@@ -150,18 +150,7 @@ impl ExploreState {
         });
         let i = self.curve_factor.min(d.factors.len().saturating_sub(1));
         let f = &d.factors[i];
-        let (c, h) = f.coding();
-        let curve: Vec<[f64; 2]> = (0..=100)
-            .map(|k| {
-                let x = c + h * (-1.0 + 2.0 * f64::from(k) / 100.0);
-                let mut v = d.optimum.values.clone();
-                v[i] = x;
-                [
-                    x,
-                    doe::desirability_at(&d.factors, &d.surfaces, &d.goals, &v).2,
-                ]
-            })
-            .collect();
+        let curve = d.curves.get(i).cloned().unwrap_or_default();
         let plot_h = ((height - 40.0) / 2.0).max(140.0);
         ui.columns(2, |cols| {
             Plot::new("doe-curve")
@@ -184,19 +173,9 @@ impl ExploreState {
                             .radius(5.0),
                     );
                 });
-            if d.factors.len() >= 2 {
+            if let Some(values) = d.contour.clone() {
                 let (a, b) = (0usize, 1usize);
-                let n = 40;
-                let mut values = Vec::with_capacity(n * n);
-                // Row by row from the top (highest second factor) down.
-                for row in (0..n).rev() {
-                    for col in 0..n {
-                        let mut v = d.optimum.values.clone();
-                        v[a] = d.factors[a].decode(-1.0 + 2.0 * (col as f64 + 0.5) / n as f64);
-                        v[b] = d.factors[b].decode(-1.0 + 2.0 * (row as f64 + 0.5) / n as f64);
-                        values.push(doe::desirability_at(&d.factors, &d.surfaces, &d.goals, &v).2);
-                    }
-                }
+                let n = super::CONTOUR_CELLS;
                 let (ca, ha) = d.factors[a].coding();
                 let (cb, hb) = d.factors[b].coding();
                 #[allow(clippy::cast_possible_truncation)]

@@ -63,6 +63,27 @@ pub struct DoeOutput {
     pub optimum: Optimum,
     /// The goals used.
     pub goals: Vec<Desirability>,
+    /// The desirability curve along each factor (computed once, read by the plots).
+    pub curves: Vec<Vec<[f64; 2]>>,
+    /// The desirability map over the first two factors (40 × 40), when there are two.
+    pub contour: Option<Vec<f64>>,
+}
+
+/// Cells per side of the desirability map.
+pub const CONTOUR_CELLS: usize = 40;
+
+impl DoeOutput {
+    /// Computes what the plots draw (desirability curves and map), once.
+    #[must_use]
+    pub fn with_plot_data(mut self) -> Self {
+        let (f, s, g, o) = (&self.factors, &self.surfaces, &self.goals, &self.optimum);
+        self.curves = (0..f.len())
+            .map(|i| doe::desirability_curve(f, s, g, o, i, 101))
+            .collect();
+        self.contour =
+            (f.len() >= 2).then(|| doe::desirability_map(f, s, g, o, (0, 1), CONTOUR_CELLS));
+        self
+    }
 }
 
 /// What the tab asks the app to do.
@@ -299,6 +320,10 @@ impl ExploreState {
                     return;
                 }
                 let plan = self.plan;
+                if let Err(e) = doe::run_count(&factors, plan) {
+                    self.message = Some(e.to_string());
+                    return;
+                }
                 let runs = doe::runs(&factors, plan);
                 Job::spawn("doe", runs.len(), wake, move |p| {
                     let responses: Vec<Response> = used.iter().map(|(r, _)| *r).collect();
@@ -309,6 +334,8 @@ impl ExploreState {
                     let surfaces = doe::fit_all(&factors, &runs, &y);
                     let optimum = doe::optimize(&factors, &surfaces, &goals);
                     Ok(DoeOutput {
+                        curves: Vec::new(),
+                        contour: None,
                         factors,
                         response_keys: responses.iter().map(|r| r.key().to_string()).collect(),
                         response_labels: responses.iter().map(|r| r.label().to_string()).collect(),
@@ -318,7 +345,8 @@ impl ExploreState {
                         surfaces,
                         optimum,
                         goals,
-                    })
+                    }
+                    .with_plot_data())
                 })
                 .map(|j| self.doe_job = Some(j))
             }
@@ -391,17 +419,22 @@ impl ExploreState {
         let optimum = doe::optimize(&factors, &surfaces, &goals);
         self.level_text = factors.iter().map(|f| levels_text(&f.levels)).collect();
         self.factors.clone_from(&factors);
-        self.doe = Some(DoeOutput {
-            response_labels: results.response_keys.clone(),
-            response_keys: results.response_keys,
-            source: format!("real tests from {name} ({} runs)", results.runs.len()),
-            factors,
-            runs: results.runs,
-            y: results.y,
-            surfaces,
-            optimum,
-            goals,
-        });
+        self.doe = Some(
+            DoeOutput {
+                curves: Vec::new(),
+                contour: None,
+                response_labels: results.response_keys.clone(),
+                response_keys: results.response_keys,
+                source: format!("real tests from {name} ({} runs)", results.runs.len()),
+                factors,
+                runs: results.runs,
+                y: results.y,
+                surfaces,
+                optimum,
+                goals,
+            }
+            .with_plot_data(),
+        );
         self.message = None;
     }
 
