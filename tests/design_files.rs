@@ -343,3 +343,33 @@ fn dynamics_table_is_optional_round_trips_and_is_validated() {
         "{e}"
     );
 }
+
+#[test]
+fn invalid_intervals_mark_where_a_slider_makes_no_geometry() {
+    // a = 0.8 mm over h = 0.93 mm (SPEC E2): S_max below n·a·h/2 = 0.372 mm² gives b < 0,
+    // above (a + 6)·h/2 = 3.162 mm² b beyond its 6 mm.
+    let d = presets::default_design();
+    let r = valve_designer::design::ranges::FULL_OPEN_AREA_MM2;
+    let bad = d.invalid_intervals("slot.full_open_area_mm2", r.min, r.max, 2000);
+    assert_eq!(bad.len(), 2, "{bad:?}");
+    assert!(
+        (bad[0].0 - r.min).abs() < 1e-12 && (bad[0].1 - 0.372).abs() < 0.02,
+        "{bad:?}"
+    );
+    assert!(
+        (bad[1].0 - 3.162).abs() < 0.02 && (bad[1].1 - r.max).abs() < 1e-12,
+        "{bad:?}"
+    );
+    // The current value is valid, and the small base is fine everywhere that keeps b ≥ 0.
+    assert!(bad[0].1 < d.full_open_area_mm2() && d.full_open_area_mm2() < bad[1].0);
+    let a = valve_designer::design::ranges::SMALL_BASE_MM;
+    let bad_a = d.invalid_intervals("slot.small_base_mm", a.min, a.max, 200);
+    // b = 2·S_max/(n·h) − a ≥ 0 ⇒ a ≤ 3.2 mm: inside the range, all valid.
+    assert!(bad_a.is_empty(), "{bad_a:?}");
+    // An overlap must stay below x_max = 930 µm: the whole overlap range is valid.
+    let o = valve_designer::design::ranges::OVERLAP_UM;
+    assert!(
+        d.invalid_intervals("edges.overlap_um[0]", o.min, o.max, 50)
+            .is_empty()
+    );
+}

@@ -252,3 +252,24 @@ fn a_ten_factor_full_factorial_is_refused_with_a_message_not_attempted() {
             .is_some_and(|m| m.contains("refused"))
     );
 }
+
+#[test]
+fn the_design_panel_does_not_move_under_the_cursor_when_a_value_turns_invalid() {
+    let mut h = common::harness();
+    let rect = |h: &egui_kittest::Harness<'static, valve_designer::ui::DesignerApp>, l: &str| {
+        h.get_by_role_and_label(Role::Slider, l).rect()
+    };
+    let (s_max, a) = (rect(&h, "S_max (all slots)"), rect(&h, "small base a"));
+    // a = 0.8 mm over h = 0.93 mm needs S_max ≥ 0.372 mm² (b ≥ 0, SPEC E2).
+    h.get_by_role_and_label(Role::Slider, "S_max (all slots)")
+        .set_value_accesskit(0.3);
+    h.run();
+    assert!(h.state().errors.is_some());
+    assert!(common::shows(&h, "1 invalid value(s)"));
+    assert_eq!(
+        rect(&h, "S_max (all slots)"),
+        s_max,
+        "the dragged slider stays put"
+    );
+    assert_eq!(rect(&h, "small base a"), a, "nothing above it moves");
+}

@@ -346,6 +346,44 @@ impl Design {
         p
     }
 
+    /// The parts of `[min, max]` where setting `key` (the others as they are) makes the
+    /// design invalid in a way it is not now: `samples` evenly spaced values, the invalid
+    /// runs returned as `(from, to)` intervals (the window marks them on the slider's
+    /// track).
+    #[must_use]
+    pub fn invalid_intervals(
+        &self,
+        key: &str,
+        min: f64,
+        max: f64,
+        samples: usize,
+    ) -> Vec<(f64, f64)> {
+        let baseline: Vec<String> = match self.validate() {
+            Ok(()) => Vec::new(),
+            Err(e) => e.0.into_iter().map(|f| f.key).collect(),
+        };
+        let n = samples.max(2);
+        let step = (max - min) / (n - 1) as f64;
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        let mut trial = self.clone();
+        for k in 0..n {
+            let v = min + step * k as f64;
+            let bad = trial.set_parameter(key, v).is_err()
+                || trial
+                    .validate()
+                    .err()
+                    .is_some_and(|e| e.0.iter().any(|f| !baseline.contains(&f.key)));
+            if bad {
+                let (lo, hi) = ((v - 0.5 * step).max(min), (v + 0.5 * step).min(max));
+                match out.last_mut() {
+                    Some(last) if (last.1 - lo).abs() < 1e-12 * (1.0 + lo.abs()) => last.1 = hi,
+                    _ => out.push((lo, hi)),
+                }
+            }
+        }
+        out
+    }
+
     /// Sets a numeric parameter by its file key (as listed by
     /// [`Design::numeric_parameters`]; `slot.large_base_mm` / `slot.full_open_area_mm2`
     /// switch the slot to that form, `fluid.temperature_c` to the temperature form).

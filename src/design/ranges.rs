@@ -287,3 +287,44 @@ range!(
     "cm³",
     "Volume of the valve supply node."
 );
+
+/// Every range, in file order.
+pub const ALL: [Range; 30] = [
+    TEMPERATURE_C,
+    DENSITY,
+    VISCOSITY,
+    SUPPLY_BAR,
+    RETURN_BAR,
+    SLOT_COUNT,
+    SMALL_BASE_MM,
+    LARGE_BASE_MM,
+    FULL_OPEN_AREA_MM2,
+    LENGTH_MM,
+    OVERLAP_UM,
+    RADIUS_UM,
+    CLEARANCE_UM,
+    CQ,
+    LAMBDA_T,
+    DIAMETER_MM,
+    X_MAX_MM,
+    LEVER_RATIO,
+    S1_MM2,
+    S2_MM2,
+    FRICTION_EXT_N,
+    FRICTION_RET_N,
+    LOAD_N,
+    BULK_MODULUS_BAR,
+    DEAD_VOLUME_CM3,
+    STROKE_HALF_MM,
+    MASS_KG,
+    FRICTION_SMOOTHING_MM_S,
+    SPRING_N_PER_MM,
+    SUPPLY_VOLUME_CM3,
+];
+
+/// The range of a design key; an array element (`edges.overlap_um[1]`) has its array's.
+#[must_use]
+pub fn for_key(key: &str) -> Option<Range> {
+    let base = key.split_once('[').map_or(key, |(b, _)| b);
+    ALL.iter().copied().find(|r| r.key == base)
+}

@@ -17,16 +17,49 @@ pub const ERROR: Color32 = Color32::from_rgb(235, 90, 80);
 /// Colour of warnings (e.g. the model stand-in reference).
 pub const WARNING: Color32 = Color32::from_rgb(235, 170, 60);
 
+/// What the parameter widgets show beside the value: the design's validation errors and,
+/// per key, the parts of the slider's range that make no valid design with the other
+/// parameters as they are (marked red under the track).
+#[derive(Clone, Copy, Default)]
+pub struct Fields<'a> {
+    /// Validation errors of the design, if any.
+    pub errors: Option<&'a ValidationErrors>,
+    /// Invalid parts of a slider's range, by key.
+    pub invalid: Option<&'a std::collections::HashMap<String, Vec<(f64, f64)>>>,
+}
+
+/// Marks under the slider track of `response` the parts of `min…max` in `invalid`.
+fn mark_invalid(ui: &Ui, response: &egui::Response, min: f64, max: f64, invalid: &[(f64, f64)]) {
+    if invalid.is_empty() || max <= min {
+        return;
+    }
+    let rail = ui.spacing().slider_width;
+    let handle = ui.spacing().interact_size.y / 2.0;
+    let left = response.rect.left() + handle;
+    let width = (rail - 2.0 * handle).max(1.0);
+    let y = response.rect.center().y + 5.0;
+    #[allow(clippy::cast_possible_truncation)]
+    let x = |v: f64| left + width * ((v - min) / (max - min)).clamp(0.0, 1.0) as f32;
+    for (lo, hi) in invalid {
+        ui.painter().line_segment(
+            [egui::pos2(x(*lo), y), egui::pos2(x(*hi), y)],
+            egui::Stroke::new(2.5, ERROR.gamma_multiply(0.8)),
+        );
+    }
+}
+
 /// A slider over `range` with the range's unit, accepting typed values (also outside the
-/// range, so that the validation error can say what is allowed). Shows the error of `key`
-/// below it. Returns true when the value changed.
+/// range, so that the validation error can say what is allowed). The parts of the range
+/// that make no valid design are marked red under the track; the error of `key` is shown
+/// below the slider (so that the slider itself never moves while dragged). Returns true
+/// when the value changed.
 pub fn param(
     ui: &mut Ui,
     label: &str,
     value: &mut f64,
     range: &Range,
     key: &str,
-    errors: Option<&ValidationErrors>,
+    fields: &Fields<'_>,
     hover: &str,
 ) -> bool {
     let suffix = if range.unit.is_empty() {
@@ -34,7 +67,7 @@ pub fn param(
     } else {
         format!(" {}", range.unit)
     };
-    let changed = ui
+    let response = ui
         .add(
             egui::Slider::new(value, range.min..=range.max)
                 .text(label)
@@ -42,10 +75,12 @@ pub fn param(
                 .clamping(SliderClamping::Never)
                 .max_decimals(4),
         )
-        .on_hover_text(format!("{hover}\n{key}, allowed {}", range.describe()))
-        .changed();
-    error_line(ui, key, errors);
-    changed
+        .on_hover_text(format!("{hover}\n{key}, allowed {}", range.describe()));
+    if let Some(bad) = fields.invalid.and_then(|m| m.get(key)) {
+        mark_invalid(ui, &response, range.min, range.max, bad);
+    }
+    error_line(ui, key, fields);
+    response.changed()
 }
 
 /// Integer slider variant of [`param`].
@@ -55,7 +90,7 @@ pub fn param_u32(
     value: &mut u32,
     range: &Range,
     key: &str,
-    errors: Option<&ValidationErrors>,
+    fields: &Fields<'_>,
     hover: &str,
 ) -> bool {
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
@@ -64,13 +99,13 @@ pub fn param_u32(
         .add(egui::Slider::new(value, lo..=hi).text(label).integer())
         .on_hover_text(format!("{hover}\n{key}, allowed {}", range.describe()))
         .changed();
-    error_line(ui, key, errors);
+    error_line(ui, key, fields);
     changed
 }
 
 /// The validation error of `key` (or of its array elements), in red, if any.
-pub fn error_line(ui: &mut Ui, key: &str, errors: Option<&ValidationErrors>) {
-    if let Some(e) = errors.and_then(|e| e.for_key(key)) {
+pub fn error_line(ui: &mut Ui, key: &str, fields: &Fields<'_>) {
+    if let Some(e) = fields.errors.and_then(|e| e.for_key(key)) {
         ui.label(RichText::new(format!("invalid: {e}")).color(ERROR).small());
     }
 }

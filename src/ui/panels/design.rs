@@ -8,7 +8,9 @@ use crate::design::{Design, ValidationErrors, ranges};
 use crate::model::closed_loop::ModelKind;
 use crate::model::fluid::{density_at, temperature_for_viscosity_c, walther_viscosity_cst};
 use crate::ui::drawings;
-use crate::ui::widgets::{ERROR, error_line, param, param_u32};
+use std::collections::HashMap;
+
+use crate::ui::widgets::{ERROR, Fields, error_line, param, param_u32};
 
 /// Panel state that is not part of the design.
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
@@ -16,6 +18,55 @@ use crate::ui::widgets::{ERROR, error_line, param, param_u32};
 pub struct DesignPanel {
     /// The four radii move together.
     pub lock_radii: bool,
+    /// The invalid parts of the sliders' ranges (recomputed when the design changes).
+    #[serde(skip)]
+    invalid: InvalidRanges,
+}
+
+/// The keys whose valid range depends on other parameters (b ≥ 0 and within its range,
+/// |overlap| < x_max, supply above return): only these get marks on their track.
+const CROSS_CONSTRAINED: [&str; 13] = [
+    "slot.count",
+    "slot.small_base_mm",
+    "slot.large_base_mm",
+    "slot.full_open_area_mm2",
+    "slot.length_mm",
+    "edges.overlap_um[0]",
+    "edges.overlap_um[1]",
+    "edges.overlap_um[2]",
+    "edges.overlap_um[3]",
+    "stroke.x_max_mm",
+    "supply.supply_bar",
+    "supply.return_bar",
+    "edges.diametral_clearance_um",
+];
+
+/// Samples per slider for the invalid-range marks.
+const MARK_SAMPLES: usize = 48;
+
+/// The invalid parts of the cross-constrained sliders' ranges, for one design.
+#[derive(Clone, Debug, Default)]
+struct InvalidRanges {
+    for_design: Option<Design>,
+    by_key: HashMap<String, Vec<(f64, f64)>>,
+}
+
+impl InvalidRanges {
+    /// The marks for `design`, recomputed only when it changed.
+    fn refresh(&mut self, design: &Design) -> &HashMap<String, Vec<(f64, f64)>> {
+        if self.for_design.as_ref() != Some(design) {
+            self.by_key = CROSS_CONSTRAINED
+                .iter()
+                .filter_map(|key| {
+                    let range = ranges::for_key(key)?;
+                    let bad = design.invalid_intervals(key, range.min, range.max, MARK_SAMPLES);
+                    Some(((*key).to_string(), bad))
+                })
+                .collect();
+            self.for_design = Some(design.clone());
+        }
+        &self.by_key
+    }
 }
 
 /// What the panel shows besides the design.
@@ -31,8 +82,16 @@ pub struct PanelInputs<'a> {
 impl DesignPanel {
     /// Draws the panel; edits `design` in place.
     pub fn ui(&mut self, ui: &mut Ui, design: &mut Design, inputs: &PanelInputs<'_>) {
-        let Self { lock_radii } = self;
-        let errors = inputs.errors;
+        let Self {
+            lock_radii,
+            invalid,
+        } = self;
+        let invalid = invalid.refresh(design);
+        let fields = Fields {
+            errors: inputs.errors,
+            invalid: Some(invalid),
+        };
+        let errors = &fields;
         ui.spacing_mut().slider_width = 150.0;
         ui.horizontal(|ui| {
             let label = ui.label("Design name");
@@ -40,15 +99,17 @@ impl DesignPanel {
                 .labelled_by(label.id);
         });
         error_line(ui, "name", errors);
-        if let Some(e) = errors {
-            ui.label(
+        // Always one line, so that nothing below moves when a value turns invalid.
+        match inputs.errors {
+            Some(e) => ui.label(
                 RichText::new(format!(
                     "{} invalid value(s): curves show the last valid design",
                     e.0.len()
                 ))
                 .color(ERROR),
-            );
-        }
+            ),
+            None => ui.weak("all values valid · red under a slider: values that make no valve"),
+        };
 
         CollapsingHeader::new("Slot")
             .default_open(true)
@@ -212,7 +273,7 @@ impl DesignPanel {
     }
 }
 
-fn slot_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>, cursor_pct: f64) {
+fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor_pct: f64) {
     let rectangular = design.slot.large_base_mm == Some(design.slot.small_base_mm);
     ui.horizontal(|ui| {
         if ui.selectable_label(rectangular, "rectangular").clicked() && !rectangular {
@@ -311,7 +372,7 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>, 
 fn edges_ui(
     ui: &mut Ui,
     design: &mut Design,
-    errors: Option<&ValidationErrors>,
+    errors: &Fields<'_>,
     lock_radii: &mut bool,
     cursor_pct: f64,
 ) {
@@ -384,7 +445,7 @@ fn edges_ui(
     drawings::spool_ui(ui, design, cursor_pct);
 }
 
-fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>) {
+fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
     let by_temperature = design.fluid.temperature_c.is_some();
     ui.horizontal(|ui| {
         if ui
@@ -451,7 +512,7 @@ fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>)
     error_line(ui, "fluid", errors);
 }
 
-fn dynamics_ui(ui: &mut Ui, design: &mut Design, errors: Option<&ValidationErrors>) {
+fn dynamics_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
     let mut d = design.dynamics_or_default();
     let before = d.clone();
     ui.horizontal(|ui| {
