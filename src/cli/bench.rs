@@ -144,7 +144,7 @@ fn fit_text(r: &fit::FitResult, out: Option<&Path>) -> String {
             b.rms_pct_fs,
             a.max_pct_fs,
             a.rms_pct_fs,
-            a.worst_at_m * 1e3
+            crate::units::m_to_mm(a.worst_at_m)
         );
     }
     let _ = writeln!(
@@ -165,7 +165,7 @@ fn fit_json(r: &fit::FitResult) -> String {
         .map(|v| serde_json::json!({"param": v.param.key(), "unit": v.param.range().unit, "initial": v.initial, "value": v.value, "std_error": if v.std_error.is_finite() { Some(v.std_error) } else { None }, "at_bound": v.at_bound}))
         .collect();
     let errors = |e: &[crate::analysis::bench::measured::CurveError]| -> Vec<serde_json::Value> {
-        e.iter().map(|c| serde_json::json!({"quantity": c.quantity.label(), "max_pct_fs": c.max_pct_fs, "rms_pct_fs": c.rms_pct_fs, "worst_at_mm": c.worst_at_m * 1e3})).collect()
+        e.iter().map(|c| serde_json::json!({"quantity": c.quantity.label(), "max_pct_fs": c.max_pct_fs, "rms_pct_fs": c.rms_pct_fs, "worst_at_mm": crate::units::m_to_mm(c.worst_at_m)})).collect()
     };
     let v = serde_json::json!({
         "verdict": r.verdict(),
@@ -186,21 +186,21 @@ fn asymptotic_output(
     target: Option<[f64; 4]>,
     format: ReportFormat,
 ) -> String {
-    let um = |m: f64| m * 1e6;
+    let um = crate::units::m_to_um;
     let calibration = metrology
-        .map(|m| Calibration::from_metrology(f, m.map(|v| v * 1e-6)))
+        .map(|m| Calibration::from_metrology(f, m.map(|v| crate::units::um_to_m(v))))
         .or_else(|| {
             offsets.map(|(ab, cd)| Calibration {
-                offset_ab_m: ab * 1e-6,
-                offset_cd_m: cd * 1e-6,
+                offset_ab_m: crate::units::um_to_m(ab),
+                offset_cd_m: crate::units::um_to_m(cd),
             })
         });
     let estimate = calibration.map(|c| c.estimate(f));
     let plan = estimate.zip(target).map(|(e, t)| {
         grind_plan(
             e,
-            t.map(|v| v * 1e-6),
-            metrology.map(|m| m.map(|v| v * 1e-6)),
+            t.map(|v| crate::units::um_to_m(v)),
+            metrology.map(|m| m.map(|v| crate::units::um_to_m(v))),
         )
     });
     match format {
@@ -208,7 +208,7 @@ fn asymptotic_output(
             let v = serde_json::json!({
                 "x11_um": um(f.x11_m), "x12_um": um(f.x12_m), "x21_um": um(f.x21_m), "x22_um": um(f.x22_m),
                 "width_ab_um": um(f.width_ab_m()), "width_cd_um": um(f.width_cd_m()),
-                "hydraulic_null_um": um(f.x_eq_m), "equilibrium_pressure_bar": f.p_eq_pa / 1e5,
+                "hydraulic_null_um": um(f.x_eq_m), "equilibrium_pressure_bar": crate::units::pa_to_bar(f.p_eq_pa),
                 "quality_pct": f.quality_pct, "trusted": f.trusted(),
                 "offsets_um": calibration.map(|c| [um(c.offset_ab_m), um(c.offset_cd_m)]),
                 "estimated_sums_um": estimate.map(|e| [um(e.0), um(e.1)]),
@@ -234,7 +234,7 @@ fn asymptotic_output(
                 um(f.width_cd_m())
             );
             let _ = writeln!(s, "  hydraulic null          {:.2} µm", um(f.x_eq_m));
-            let _ = writeln!(s, "  equilibrium pressure    {:.2} bar", f.p_eq_pa / 1e5);
+            let _ = writeln!(s, "  equilibrium pressure    {:.2} bar", crate::units::pa_to_bar(f.p_eq_pa));
             let _ = writeln!(
                 s,
                 "  quality                 {:.1} %{}",

@@ -40,7 +40,7 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         },
         dynamics: dynamics.to_model(),
         freqs_hz: freqs,
-        amplitude_m: amplitude_mm * 1e-3,
+        amplitude_m: crate::units::mm_to_m(amplitude_mm),
         ..ClosedLoopOptions::default()
     };
     let result = closed_loop_analysis(

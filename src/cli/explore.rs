@@ -24,7 +24,7 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
     let design = load_design(&design)?;
     design.validate()?;
     let targets = predesign::Targets {
-        q_max_m3_s: q_max_l_min / 60_000.0,
+        q_max_m3_s: crate::units::l_min_to_m3_s(q_max_l_min),
         ..predesign::Targets::default()
     };
     let progress = Progress::default();
@@ -49,9 +49,9 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
             r.width_mm,
             r.full_open_area_mm2,
             r.sigma_mm.map_or("none".to_string(), |v| format!("{v:.3}")),
-            r.seized_m3_s * 6e4,
-            r.speed_extension_m_s * 1e3,
-            r.speed_retraction_m_s * 1e3,
+            crate::units::m3_s_to_l_min(r.seized_m3_s),
+            crate::units::m_s_to_mm_s(r.speed_extension_m_s),
+            crate::units::m_s_to_mm_s(r.speed_retraction_m_s),
             if r.in_band { "in band" } else { "" }
         );
     }

@@ -130,8 +130,8 @@ pub fn predesign_to_csv(p: &crate::analysis::explore::predesign::PreDesign) -> S
             format_number(r.full_open_area_mm2),
             r.sigma_mm.map_or(String::new(), format_number),
             format_number(r.seized_m3_s / crate::units::M3_S_PER_L_MIN),
-            format_number(r.speed_extension_m_s * 1e3),
-            format_number(r.speed_retraction_m_s * 1e3),
+            format_number(crate::units::m_s_to_mm_s(r.speed_extension_m_s)),
+            format_number(crate::units::m_s_to_mm_s(r.speed_retraction_m_s)),
             r.in_band
         );
     }

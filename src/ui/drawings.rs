@@ -35,7 +35,7 @@ pub fn slot_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
     if let Ok(servo) = design.to_servo() {
         let x = cursor_pct / 100.0 * servo.valve.x_max_m;
         let g = servo.valve.edge_geometry(Edge::B, x);
-        let s_mm = (g.metering_length_m * 1e3).min(h);
+        let s_mm = crate::units::m_to_mm(g.metering_length_m).min(h);
         if g.opening_m > 0.0 && s_mm > 0.0 {
             let w_s = a + (b - a) * s_mm / h;
             let open = vec![to(0.0, a), to(s_mm, w_s), to(s_mm, -w_s), to(0.0, -a)];

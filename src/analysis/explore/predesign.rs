@@ -25,7 +25,7 @@ pub struct Targets {
 impl Default for Targets {
     fn default() -> Self {
         Self {
-            q_max_m3_s: 4.0 / 60_000.0,
+            q_max_m3_s: crate::units::l_min_to_m3_s(4.0),
             speed_min_m_s: 0.090,
             speed_max_m_s: 0.130,
             tolerance: 0.10,

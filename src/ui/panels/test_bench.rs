@@ -196,7 +196,7 @@ impl BenchState {
             self.metrology_measured = true;
             self.calibration = Some(Calibration::from_metrology(
                 f,
-                self.metrology_um.map(|v| v * 1e-6),
+                self.metrology_um.map(|v| crate::units::um_to_m(v)),
             ));
         }
     }
@@ -206,7 +206,7 @@ impl BenchState {
     pub fn estimate_um(&self) -> Option<(f64, f64)> {
         let (c, f) = (self.calibration?, self.asymptotic?);
         let (ab, cd) = c.estimate(&f);
-        Some((ab * 1e6, cd * 1e6))
+        Some((crate::units::m_to_um(ab), crate::units::m_to_um(cd)))
     }
 
     /// Adds the current step to the history, with its metrology only when one was
@@ -259,7 +259,7 @@ impl BenchState {
                     ui.label(e.quantity.label());
                     ui.label(format!("{:.3}", e.max_pct_fs));
                     ui.label(format!("{:.3}", e.rms_pct_fs));
-                    ui.label(format!("{:.4}", e.worst_at_m * 1e3));
+                    ui.label(format!("{:.4}", crate::units::m_to_mm(e.worst_at_m)));
                     ui.end_row();
                 }
             });
@@ -333,7 +333,7 @@ impl BenchState {
             ui.weak("needs a measured pressure gain (p1_bar and p2_bar)");
             return;
         };
-        let um = |m: f64| m * 1e6;
+        let um = crate::units::m_to_um;
         ui.label(format!(
             "P1 ramp {:.1} to {:.1} µm (width {:.1} µm ~ a+b apparent), P2 ramp {:.1} to {:.1} µm (width {:.1} µm ~ c+d)",
             um(f.x11_m), um(f.x12_m), um(f.width_ab_m()), um(f.x21_m), um(f.x22_m), um(f.width_cd_m())
@@ -341,7 +341,7 @@ impl BenchState {
         ui.label(format!(
             "hydraulic null {:.2} µm, equilibrium pressure {:.2} bar",
             um(f.x_eq_m),
-            f.p_eq_pa / 1e5
+            crate::units::pa_to_bar(f.p_eq_pa)
         ));
         let q = RichText::new(format!("quality {:.1} %", f.quality_pct));
         if f.trusted() {
@@ -407,9 +407,9 @@ impl BenchState {
                 .strong(),
             );
             let plan = grind_plan(
-                (ab * 1e-6, cd * 1e-6),
-                self.target_um.map(|v| v * 1e-6),
-                Some(self.metrology_um.map(|v| v * 1e-6)),
+                (crate::units::um_to_m(ab), crate::units::um_to_m(cd)),
+                self.target_um.map(|v| crate::units::um_to_m(v)),
+                Some(self.metrology_um.map(|v| crate::units::um_to_m(v))),
             );
             ui.label(
                 RichText::new(format!(
@@ -456,7 +456,7 @@ impl BenchState {
 }
 
 fn pct(x_m: f64, x_max_mm: f64) -> f64 {
-    100.0 * x_m / (x_max_mm * 1e-3)
+    100.0 * x_m / (crate::units::mm_to_m(x_max_mm))
 }
 
 fn residual_plot(ui: &mut Ui, r: &FitResult, x_max_mm: f64, height: f32) {
@@ -479,7 +479,7 @@ fn residual_plot(ui: &mut Ui, r: &FitResult, x_max_mm: f64, height: f32) {
 }
 
 fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f64, height: f32) {
-    let x = m.opening_m(x_max_mm * 1e-3);
+    let x = m.opening_m(crate::units::mm_to_m(x_max_mm));
     let (lo_ramp, hi_ramp) = (f.x11_m.min(f.x21_m), f.x12_m.max(f.x22_m));
     let margin = (hi_ramp - lo_ramp).max(1e-6);
     Plot::new("asymptotes")
@@ -501,7 +501,7 @@ fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f6
                     let pts: Vec<[f64; 2]> = x
                         .iter()
                         .zip(v)
-                        .map(|(x, v)| [pct(*x, x_max_mm), v / 1e5])
+                        .map(|(x, v)| [pct(*x, x_max_mm), crate::units::pa_to_bar(*v)])
                         .collect();
                     p.points(Points::new(name, pts).color(color(rgb)).radius(2.0));
                 }
@@ -517,7 +517,7 @@ fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f6
                     .collect();
                 xs.sort_by(f64::total_cmp);
                 xs.iter()
-                    .map(|x| [pct(*x, x_max_mm), g(*x) / 1e5])
+                    .map(|x| [pct(*x, x_max_mm), crate::units::pa_to_bar(g(*x))])
                     .collect()
             };
             p.line(
@@ -533,7 +533,7 @@ fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f6
             p.points(
                 Points::new(
                     "hydraulic null",
-                    vec![[pct(f.x_eq_m, x_max_mm), f.p_eq_pa / 1e5]],
+                    vec![[pct(f.x_eq_m, x_max_mm), crate::units::pa_to_bar(f.p_eq_pa)]],
                 )
                 .color(color(palette::DP))
                 .radius(5.0),
@@ -545,11 +545,11 @@ fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f6
 #[must_use]
 pub fn measured_points(m: &MeasuredData, q: Quantity, x_max_mm: f64) -> Option<Vec<[f64; 2]>> {
     let v = m.values(q)?;
-    let x = m.opening_m(x_max_mm * 1e-3);
+    let x = m.opening_m(crate::units::mm_to_m(x_max_mm));
     let scale = match q {
         Quantity::Flow | Quantity::Leakage => 1.0 / crate::units::M3_S_PER_L_MIN,
         Quantity::P1 | Quantity::P2 => 1.0 / crate::units::PA_PER_BAR,
-        Quantity::Speed => 1e3,
+        Quantity::Speed => crate::units::m_s_to_mm_s(1.0),
     };
     Some(
         x.iter()

@@ -649,11 +649,11 @@ impl ExploreState {
                             ui.label(format!("{:.2}", r.width_mm));
                             ui.label(format!("{:.3}", r.full_open_area_mm2));
                             ui.label(r.sigma_mm.map_or("none".into(), |v| format!("{v:.3}")));
-                            ui.label(format!("{:.3}", r.seized_m3_s * 6e4));
+                            ui.label(format!("{:.3}", crate::units::m3_s_to_l_min(r.seized_m3_s)));
                             ui.label(format!(
                                 "{:.1} / {:.1}",
-                                r.speed_extension_m_s * 1e3,
-                                r.speed_retraction_m_s * 1e3
+                                crate::units::m_s_to_mm_s(r.speed_extension_m_s),
+                                crate::units::m_s_to_mm_s(r.speed_retraction_m_s)
                             ));
                             ui.label(if r.in_band {
                                 RichText::new("in band").color(color(palette::PASS))
@@ -679,8 +679,8 @@ fn predesign_markdown(p: &PreDesign) -> String {
             r.width_mm,
             r.full_open_area_mm2,
             r.sigma_mm.map_or("none".into(), |v| format!("{v:.3}")),
-            r.speed_extension_m_s * 1e3,
-            r.speed_retraction_m_s * 1e3,
+            crate::units::m_s_to_mm_s(r.speed_extension_m_s),
+            crate::units::m_s_to_mm_s(r.speed_retraction_m_s),
             r.in_band
         );
     }
