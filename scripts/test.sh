@@ -29,6 +29,8 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy --all-targets -- -D warnings"
 cargo clippy --release --all-targets --locked -- -D warnings
+echo "== cargo check --no-default-features (the library without the screenshot harness)"
+cargo check --release --lib --locked --no-default-features
 echo "== cargo test"
 cargo test --release --locked
 echo "== all checks passed"

@@ -32,6 +32,7 @@ pub enum Command {
     /// Print the static curves, one row per opening: opening_pct, opening_mm, flow_l_min,
     /// p1_bar, p2_bar, dp_bar, leakage_l_min, speed_mm_s.
     Curves(CurvesArgs),
+    #[cfg(feature = "screenshot")]
     /// Render the window headless (wgpu, as the UI tests) to a PNG.
     Screenshot(ScreenshotArgs),
     /// Print every derived figure, mixability and the specification sheet.

@@ -108,6 +108,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         None => Ok(String::new()),
         Some(Command::Presets) => statics::presets(),
         Some(Command::Curves(a)) => statics::curves(a),
+        #[cfg(feature = "screenshot")]
         Some(Command::Screenshot(a)) => statics::screenshot(a),
         Some(Command::Report(a)) => statics::report(a),
         Some(Command::Export(a)) => statics::export(a),

@@ -12,6 +12,7 @@ use crate::analysis::{self};
 use crate::design::presets;
 use crate::export::report::{BodeSummary, Report};
 use crate::export::{csv, rerun as rerun_export};
+#[cfg(feature = "screenshot")]
 use crate::ui::{Tab, screenshot};
 
 /// `valve-designer export`.
@@ -45,6 +46,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
 }
 
 /// `valve-designer screenshot`.
+#[cfg(feature = "screenshot")]
 pub fn screenshot(args: ScreenshotArgs) -> Result<String, Failure> {
     let ScreenshotArgs {
         out,

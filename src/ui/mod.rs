@@ -8,6 +8,7 @@ mod drawings;
 mod history;
 pub mod panels;
 mod plots;
+#[cfg(feature = "screenshot")]
 pub mod screenshot;
 mod widgets;
 pub mod worker;
