@@ -234,7 +234,11 @@ fn asymptotic_output(
                 um(f.width_cd_m())
             );
             let _ = writeln!(s, "  hydraulic null          {:.2} µm", um(f.x_eq_m));
-            let _ = writeln!(s, "  equilibrium pressure    {:.2} bar", crate::units::pa_to_bar(f.p_eq_pa));
+            let _ = writeln!(
+                s,
+                "  equilibrium pressure    {:.2} bar",
+                crate::units::pa_to_bar(f.p_eq_pa)
+            );
             let _ = writeln!(
                 s,
                 "  quality                 {:.1} %{}",

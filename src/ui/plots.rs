@@ -258,9 +258,12 @@ pub fn pressure_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<
             measured_overlay(plot_ui, p, Quantity::P2, palette::P2);
             if let Some(x) = p.analysis.figures.hydraulic_null_m {
                 plot_ui.vline(
-                    VLine::new("hydraulic null", 100.0 * x / (crate::units::mm_to_m(p.x_max_mm)))
-                        .color(color(palette::DP).gamma_multiply(0.6))
-                        .style(LineStyle::dashed_dense()),
+                    VLine::new(
+                        "hydraulic null",
+                        100.0 * x / (crate::units::mm_to_m(p.x_max_mm)),
+                    )
+                    .color(color(palette::DP).gamma_multiply(0.6))
+                    .style(LineStyle::dashed_dense()),
                 );
             }
             cursor_line(plot_ui, p.cursor_pct);

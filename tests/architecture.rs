@@ -1,0 +1,141 @@
+//! The house rules, read from the sources: data flows one way (design | io → model →
+//! analysis → ui | export | cli), `main.rs` stays a few lines, no file grows past 700
+//! lines, and nothing in the repository points at a SPEC outside it.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::{Path, PathBuf};
+
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            out.extend(rust_files(&path));
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Lines of `file` that name `crate::<module>` (a `use` or a path), outside comments.
+fn mentions(file: &Path, module: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let needle = format!("crate::{module}");
+    text.lines()
+        .filter(|l| {
+            let code = l.split("//").next().unwrap_or("");
+            code.contains(&needle)
+                && code[code.find(&needle).unwrap() + needle.len()..]
+                    .chars()
+                    .next()
+                    .is_none_or(|c| !c.is_alphanumeric() && c != '_')
+        })
+        .map(|l| format!("{}: {}", file.display(), l.trim()))
+        .collect()
+}
+
+/// Every mention in `layer` of a module it must not use.
+fn violations(layer: &str, forbidden: &[&str]) -> Vec<String> {
+    rust_files(&Path::new("src").join(layer))
+        .iter()
+        .flat_map(|f| forbidden.iter().flat_map(move |m| mentions(f, m)))
+        .collect()
+}
+
+#[test]
+fn data_flows_one_way() {
+    let rules: [(&str, &[&str]); 6] = [
+        (
+            "model",
+            &["design", "analysis", "io", "export", "ui", "cli"],
+        ),
+        ("design", &["analysis", "io", "export", "ui", "cli"]),
+        (
+            "numerics",
+            &["model", "design", "analysis", "io", "export", "ui", "cli"],
+        ),
+        ("analysis", &["io", "export", "ui", "cli"]),
+        ("io", &["export", "ui", "cli"]),
+        ("export", &["ui", "cli"]),
+    ];
+    let mut all = Vec::new();
+    for (layer, forbidden) in rules {
+        all.extend(violations(layer, forbidden));
+    }
+    assert!(
+        all.is_empty(),
+        "imports against the flow:\n{}",
+        all.join("\n")
+    );
+}
+
+#[test]
+fn the_model_never_sees_the_window_or_the_recordings() {
+    for f in rust_files(Path::new("src/model")) {
+        let text = std::fs::read_to_string(&f).unwrap();
+        for lib in ["egui", "eframe", "rerun"] {
+            assert!(
+                !text.contains(&format!("{lib}::")),
+                "{} uses {lib}",
+                f.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn main_is_a_few_lines_and_no_file_is_over_700_lines() {
+    let main = std::fs::read_to_string("src/main.rs").unwrap();
+    assert!(
+        main.lines().count() < 80,
+        "src/main.rs: {} lines",
+        main.lines().count()
+    );
+    let long: Vec<String> = rust_files(Path::new("src"))
+        .iter()
+        .filter_map(|f| {
+            let n = std::fs::read_to_string(f).unwrap().lines().count();
+            (n > 700).then(|| format!("{}: {n} lines", f.display()))
+        })
+        .collect();
+    assert!(
+        long.is_empty(),
+        "files over 700 lines:\n{}",
+        long.join("\n")
+    );
+}
+
+#[test]
+fn nothing_points_outside_the_repository() {
+    let mut files = rust_files(Path::new("src"));
+    files.extend(rust_files(Path::new("tests")));
+    files.extend(rust_files(Path::new("benches")));
+    files.extend(
+        ["README.md", "docs/model.md", "Cargo.toml"]
+            .iter()
+            .map(PathBuf::from),
+    );
+    let outside = ["../shared", "SPEC.md"];
+    let mut found = Vec::new();
+    for f in files {
+        if f.ends_with("architecture.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&f).unwrap();
+        for (k, line) in text.lines().enumerate() {
+            if outside.iter().any(|o| line.contains(o)) {
+                found.push(format!("{}:{}: {}", f.display(), k + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "references outside the repository:\n{}",
+        found.join("\n")
+    );
+    assert!(Path::new("docs/model.md").is_file());
+}
