@@ -62,7 +62,19 @@ fn predesign_of_a_trapezoid_finds_s_max_and_sigma() {
     let r =
         predesign::trapezoid(&design, &Targets::default(), 0.8, 500, &Progress::default()).unwrap();
     let d = r.design.expect("converges");
-    assert!(d.full_open_area_mm2() > 0.8 * 0.93);
+    // S_max stepped by 0.01 mm² from n·a·h = 0.744 mm² up to the first in the band, σ sized
+    // for 4 L/min seized (the values `valve-designer predesign --a-mm 0.8` prints).
+    assert!(
+        (d.full_open_area_mm2() - 1.32).abs() < 1e-9,
+        "S_max {}",
+        d.full_open_area_mm2()
+    );
+    assert!(
+        (d.restriction.diameter_mm - 1.271).abs() < 0.0005,
+        "σ {}",
+        d.restriction.diameter_mm
+    );
+    assert_eq!(r.rows.len(), 58, "0.75…1.32 mm² in 0.01 steps");
     assert!(d.restriction.enabled);
     eprintln!(
         "trapezoid a = 0.8: S_max {:.2} mm², σ {:.3} mm in {} steps",
@@ -239,9 +251,14 @@ fn trapezoid_optimizer_meets_the_band_and_beats_the_start() {
         predesign::optimize_trapezoid(&start, &reference, band, None, 150, &Progress::default())
             .unwrap();
     assert!(o.feasible, "{o:?}");
+    // The reference is the stand-in computed from the trapezoid a = 0.6 mm, S_max = 1.488 mm²:
+    // from the a = 0.8 mm start (worst |Δv| 4.23 mm/s) the optimiser must find that trapezoid.
+    assert!(o.worst_dv_mm_s < 0.01, "{o:?}");
+    assert!((o.a_mm - 0.6).abs() < 0.005, "a = {}", o.a_mm);
     assert!(
-        o.worst_dv_mm_s < 4.3,
-        "start 4.23 mm/s at the 401 grid; got {o:?}"
+        (o.s_max_mm2 - 1.488).abs() < 0.005,
+        "S_max = {}",
+        o.s_max_mm2
     );
     assert!((90.0..=130.0).contains(&o.speeds_mm_s.0) && (90.0..=130.0).contains(&o.speeds_mm_s.1));
 }

@@ -56,12 +56,22 @@ fn read_back(msgs: &[LogMsg], timelines: &[&'static str]) -> Recorded {
                 .iter_slices::<f64>(id)
                 .flat_map(<[f64]>::to_vec)
                 .collect();
-            if !times.is_empty() && times.len() == values.len() {
-                r.scalars
-                    .entry((path.clone(), tl.to_string()))
-                    .or_default()
-                    .extend(times.into_iter().zip(values));
+            if times.is_empty() {
+                continue;
             }
+            // A chunk on this timeline carries one scalar per row: anything else is a
+            // malformed recording, not something to skip.
+            assert_eq!(
+                times.len(),
+                values.len(),
+                "{path} on {tl}: {} times, {} scalars",
+                times.len(),
+                values.len()
+            );
+            r.scalars
+                .entry((path.clone(), tl.to_string()))
+                .or_default()
+                .extend(times.into_iter().zip(values));
         }
     }
     r

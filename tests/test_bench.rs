@@ -141,12 +141,11 @@ fn a_fit_started_far_away_stays_in_bounds_and_says_how_it_ended() {
             .iter()
             .enumerate()
             .all(|(i, v)| (v.value - truth.edges.overlap_um[i]).abs() < 1.0);
-    assert!(
-        recovered || r.termination != LmTermination::Converged,
-        "claims convergence but missed: {:?}",
-        r.values
-    );
-    assert!(!r.verdict().is_empty());
+    // From C_q 0.98 and overlaps off by 60–80 µm (two of them underlaps) it still finds
+    // the truth: within 1 % on C_q and 1 µm on each overlap, and says it converged.
+    assert_eq!(r.termination, LmTermination::Converged, "{}", r.verdict());
+    assert!(recovered, "missed the truth: {:?}", r.values);
+    assert!(r.verdict().starts_with("converged in "), "{}", r.verdict());
 }
 
 /// The pressure-gain curve of `design` on a fine grid.

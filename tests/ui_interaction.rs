@@ -187,7 +187,15 @@ fn bode_sweep_restarts_on_a_design_change_and_finishes_with_new_values() {
     h.get_by_role_and_label(Role::Slider, "overlap b")
         .set_value_accesskit(45.0);
     h.step();
-    assert!(h.state().closed_loop.is_running() || h.state().closed_loop_result().is_some());
+    // The change restarts the job for the new design; the old result is not shown as its.
+    assert!(
+        h.state().closed_loop.is_running(),
+        "restarted for the new design"
+    );
+    assert!(
+        h.state().closed_loop_result().is_none(),
+        "no result of the new design yet"
+    );
     common::settle(&mut h);
     let after = h.state().closed_loop_result().unwrap().main.clone();
     assert!((after.small_amplitude_pct - before.small_amplitude_pct).abs() > 1.0);
