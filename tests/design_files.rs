@@ -350,14 +350,14 @@ fn invalid_intervals_mark_where_a_slider_makes_no_geometry() {
     // above (a + 6)·h/2 = 3.162 mm² b beyond its 6 mm.
     let d = presets::default_design();
     let r = valve_designer::design::ranges::FULL_OPEN_AREA_MM2;
-    let bad = d.invalid_intervals("slot.full_open_area_mm2", r.min, r.max, 2000);
+    let bad = d.invalid_intervals("slot.full_open_area_mm2", r.min, r.max, 48);
     assert_eq!(bad.len(), 2, "{bad:?}");
     assert!(
-        (bad[0].0 - r.min).abs() < 1e-12 && (bad[0].1 - 0.372).abs() < 0.02,
+        (bad[0].0 - r.min).abs() < 1e-12 && (bad[0].1 - 0.372).abs() < 0.002,
         "{bad:?}"
     );
     assert!(
-        (bad[1].0 - 3.162).abs() < 0.02 && (bad[1].1 - r.max).abs() < 1e-12,
+        (bad[1].0 - 3.162).abs() < 0.002 && (bad[1].1 - r.max).abs() < 1e-12,
         "{bad:?}"
     );
     // The current value is valid, and the small base is fine everywhere that keeps b ≥ 0.

@@ -11,6 +11,24 @@ use egui_kittest::kittest::Queryable as _;
 use valve_designer::design::presets;
 use valve_designer::ui::Tab;
 
+/// True when some widget's label contains `text`.
+fn shows(h: &egui_kittest::Harness<'static, valve_designer::ui::DesignerApp>, text: &str) -> bool {
+    h.query_all_by_label_contains(text).next().is_some()
+}
+
+/// The checklist's verdict of `id`, as the window shows it.
+fn verdict(
+    h: &egui_kittest::Harness<'static, valve_designer::ui::DesignerApp>,
+    id: &str,
+) -> valve_designer::analysis::Verdict {
+    h.state()
+        .spec_items
+        .iter()
+        .find(|i| i.id == id)
+        .unwrap_or_else(|| panic!("no spec item {id}"))
+        .verdict
+}
+
 fn options() -> egui_kittest::SnapshotOptions {
     // CPU rasterisers agree to the pixel on the same machine kind; allow a sliver of
     // antialiasing noise across Mesa versions.
@@ -21,7 +39,26 @@ fn options() -> egui_kittest::SnapshotOptions {
 
 #[test]
 fn window_on_the_default_design() {
+    use valve_designer::analysis::Verdict::{Fail, Pass};
     let mut h = common::harness();
+    // What the picture must show: the checklist (the dead stroke 0.204 mm and the small
+    // amplitude fail), the speed gain with the stand-in reference, all five plots.
+    assert!(shows(&h, "9 pass · 2 fail · 0 pending"));
+    assert_eq!(verdict(&h, "dead_stroke"), Fail);
+    assert_eq!(verdict(&h, "small_amplitude"), Fail);
+    assert_eq!(verdict(&h, "mixability"), Pass);
+    for legend in [
+        "speed gain: Trapezoid a=0.8 mm",
+        "reference (model stand-in (not measured))",
+        "±10 mm/s mixability band",
+        "extension, X = +x_max",
+        "flow gain (ports shorted)",
+        "P1 (chamber 1)",
+        "leakage (ports blocked)",
+    ] {
+        assert!(shows(&h, legend), "{legend}");
+    }
+    assert!(shows(&h, "MODEL STAND-IN"));
     h.snapshot_options("window_default", &options());
 }
 
@@ -34,6 +71,24 @@ fn window_on_the_trapezoid_a0_6_preset_speed_gain() {
         );
         app.set_tab(Tab::SpeedGain);
     });
+    // The stand-in is this preset: the speed gain lies on the reference.
+    assert!(shows(&h, "speed gain: Trapezoid a=0.6 mm"));
+    assert_eq!(
+        verdict(&h, "mixability"),
+        valve_designer::analysis::Verdict::Pass
+    );
+    assert!(
+        h.state()
+            .results
+            .as_ref()
+            .unwrap()
+            .analysis
+            .mixability
+            .as_ref()
+            .unwrap()
+            .max_abs_dv_m_s
+            < 1e-9
+    );
     h.snapshot_options("window_trapezoid_a0_6", &options());
 }
 
@@ -45,6 +100,20 @@ fn window_on_the_rectangular_preset() {
             "preset rectangular-1.38",
         );
     });
+    // The first valve does not mix: |Δv| 13.5 mm/s at 34.5 %, failing openings in red.
+    assert_eq!(
+        verdict(&h, "mixability"),
+        valve_designer::analysis::Verdict::Fail
+    );
+    assert_eq!(
+        verdict(&h, "dead_stroke"),
+        valve_designer::analysis::Verdict::Pass
+    );
+    assert!(
+        shows(&h, "|Δv| ≥ 10 mm/s"),
+        "the failing openings are marked"
+    );
+    assert!(shows(&h, "9 pass · 2 fail · 0 pending"));
     h.snapshot_options("window_rectangular", &options());
 }
 
@@ -57,6 +126,7 @@ fn window_with_the_small_base_sweep() {
     });
     common::run_until(&mut h, 120, |app| app.sweep.running.is_none());
     assert!(h.state().sweep.last.is_some());
+    assert!(shows(&h, "best a ="));
     h.snapshot_options("window_sweep", &options());
 }
 
@@ -67,6 +137,8 @@ fn window_in_an_error_state() {
         .set_value_accesskit(0.3);
     h.run();
     assert!(h.state().errors.is_some());
+    assert!(shows(&h, "invalid: slot.full_open_area_mm2 = 0.3"));
+    assert!(shows(&h, "showing the last valid result"));
     h.snapshot_options("window_error_state", &options());
 }
 
@@ -74,6 +146,8 @@ fn window_in_an_error_state() {
 fn bode_panel_on_the_default_design() {
     let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
     assert!(h.state().closed_loop_result().is_some());
+    assert!(shows(&h, "PROVISIONAL"));
+    assert!(shows(&h, "inside the template: worst gain margin"));
     h.snapshot_options("bode_panel", &options());
 }
 

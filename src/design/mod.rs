@@ -347,9 +347,9 @@ impl Design {
     }
 
     /// The parts of `[min, max]` where setting `key` (the others as they are) makes the
-    /// design invalid in a way it is not now: `samples` evenly spaced values, the invalid
-    /// runs returned as `(from, to)` intervals (the window marks them on the slider's
-    /// track).
+    /// design invalid — an error on `key` itself, or on another key that is valid now:
+    /// `samples` evenly spaced values, the invalid runs returned as `(from, to)` intervals
+    /// (the window marks them on the slider's track).
     #[must_use]
     pub fn invalid_intervals(
         &self,
@@ -358,28 +358,54 @@ impl Design {
         max: f64,
         samples: usize,
     ) -> Vec<(f64, f64)> {
+        // Errors that other values cause already (the slider's own key is never excused).
         let baseline: Vec<String> = match self.validate() {
             Ok(()) => Vec::new(),
-            Err(e) => e.0.into_iter().map(|f| f.key).collect(),
+            Err(e) => {
+                e.0.into_iter()
+                    .map(|f| f.key)
+                    .filter(|k| k != key)
+                    .collect()
+            }
         };
-        let n = samples.max(2);
-        let step = (max - min) / (n - 1) as f64;
-        let mut out: Vec<(f64, f64)> = Vec::new();
         let mut trial = self.clone();
-        for k in 0..n {
-            let v = min + step * k as f64;
-            let bad = trial.set_parameter(key, v).is_err()
+        let mut bad_at = |v: f64| {
+            trial.set_parameter(key, v).is_err()
                 || trial
                     .validate()
                     .err()
-                    .is_some_and(|e| e.0.iter().any(|f| !baseline.contains(&f.key)));
-            if bad {
-                let (lo, hi) = ((v - 0.5 * step).max(min), (v + 0.5 * step).min(max));
-                match out.last_mut() {
-                    Some(last) if (last.1 - lo).abs() < 1e-12 * (1.0 + lo.abs()) => last.1 = hi,
-                    _ => out.push((lo, hi)),
+                    .is_some_and(|e| e.0.iter().any(|f| !baseline.contains(&f.key)))
+        };
+        let n = samples.max(2);
+        let step = (max - min) / (n - 1) as f64;
+        let values: Vec<f64> = (0..n).map(|k| min + step * k as f64).collect();
+        let bad: Vec<bool> = values.iter().map(|&v| bad_at(v)).collect();
+        // Each change between two samples located by bisection (a 1/1000 of a step).
+        let mut edge = |lo: f64, hi: f64, bad_lo: bool| {
+            let (mut a, mut b) = (lo, hi);
+            for _ in 0..10 {
+                let mid = 0.5 * (a + b);
+                if bad_at(mid) == bad_lo {
+                    a = mid;
+                } else {
+                    b = mid;
                 }
             }
+            0.5 * (a + b)
+        };
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        let mut start = bad[0].then_some(min);
+        for k in 1..n {
+            if bad[k] != bad[k - 1] {
+                let x = edge(values[k - 1], values[k], bad[k - 1]);
+                match start.take() {
+                    Some(s0) => out.push((s0, x)),
+                    None => start = Some(x),
+                }
+            }
+        }
+        if let Some(s0) = start {
+            out.push((s0, max));
         }
         out
     }
