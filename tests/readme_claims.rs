@@ -1297,7 +1297,9 @@ fn design_of_experiments_plans_runs_and_applies_the_optimum() {
     );
     assert!(shows(&h, "optimum (overall desirability"));
     click(&mut h, "Apply optimum to design");
-    assert!((h.state().design.slot.small_base_mm - d.optimum.values[0]).abs() < 1e-9);
+    assert!(
+        (h.state().design.slot.small_base_mm - d.optimum.as_ref().unwrap().values[0]).abs() < 1e-9
+    );
 }
 
 #[test]

@@ -89,8 +89,8 @@ pub struct ScreenshotArgs {
     #[arg(long, value_name = "WxH", default_value = "1600x1000", value_parser = parse_size)]
     pub size: [f32; 2],
     /// Central view.
-    #[arg(long, value_enum, default_value_t = ViewArg::Overview)]
-    pub view: ViewArg,
+    #[arg(long, value_enum, default_value_t = Tab::Overview)]
+    pub view: Tab,
     /// Run the small-base sweep first (shows the sweep view).
     #[arg(long)]
     pub sweep: bool,
@@ -350,41 +350,6 @@ pub struct ReferenceArgs {
 pub enum CurvesFormat {
     Csv,
     Json,
-}
-
-/// The central view of a screenshot.
-#[derive(Clone, Copy, ValueEnum)]
-#[allow(missing_docs)] // the variants are the command-line values, shown by --help
-pub enum ViewArg {
-    Overview,
-    SpeedGain,
-    FlowGain,
-    PressureGain,
-    Leakage,
-    LoadSpeed,
-    Sweep,
-    Bode,
-    TimeResponse,
-    TestBench,
-    Exploration,
-}
-
-impl From<ViewArg> for Tab {
-    fn from(v: ViewArg) -> Self {
-        match v {
-            ViewArg::Overview => Self::Overview,
-            ViewArg::SpeedGain => Self::SpeedGain,
-            ViewArg::FlowGain => Self::FlowGain,
-            ViewArg::PressureGain => Self::PressureGain,
-            ViewArg::Leakage => Self::Leakage,
-            ViewArg::LoadSpeed => Self::LoadSpeed,
-            ViewArg::Sweep => Self::Sweep,
-            ViewArg::Bode => Self::Bode,
-            ViewArg::TimeResponse => Self::TimeResponse,
-            ViewArg::TestBench => Self::TestBench,
-            ViewArg::Exploration => Self::Exploration,
-        }
-    }
 }
 
 /// `--size WxH`.

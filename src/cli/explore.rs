@@ -93,8 +93,8 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
         PlanArg::Half => doe::Plan::HalfFraction,
         PlanArg::Ccd => doe::Plan::CentralComposite,
     };
-    // Factors, runs and responses: imported test results, or a plan and virtual tests.
-    let (factors, keys, labels, runs, y, source) = if let Some(path) = &results_csv {
+    // Imported test results, or a plan and virtual tests: one study either way.
+    let (study, source) = if let Some(path) = &results_csv {
         let text = read_file(path)?;
         let known: Vec<String> = design
             .numeric_parameters()
@@ -106,16 +106,19 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
         })
         .with_context(|| format!("invalid test results {}", path.display()))
         .map_err(input)?;
+        let goals = parse_goals(&goals, &r.response_keys).map_err(input)?;
         let factors = doe::factors_from_runs(&r.factor_keys, &r.runs);
         let labels = r.response_keys.clone();
-        (
+        let source = format!("tests from {}", path.display());
+        let study = doe::DoeStudy::new(
             factors,
-            r.response_keys,
-            labels,
+            (r.response_keys, labels),
+            source.clone(),
             r.runs,
             r.y,
-            format!("tests from {}", path.display()),
-        )
+            goals,
+        );
+        (study, source)
     } else {
         if factors.is_empty() {
             return Err(input(anyhow!(
@@ -131,37 +134,37 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
             })
             .collect::<anyhow::Result<_>>()
             .map_err(input)?;
-        doe::run_count(&factors, plan).map_err(input)?;
-        let runs = doe::runs(&factors, plan);
-        let y = doe::virtual_tests(
+        let keys: Vec<String> = responses.iter().map(|r| r.key().to_string()).collect();
+        let goals = parse_goals(&goals, &keys).map_err(input)?;
+        let study = doe::virtual_study(
             &design,
-            &factors,
-            &runs,
+            factors,
+            plan,
             &responses,
+            goals,
             &crate::io::reference::default_reference(),
             &AtomicBool::new(false),
             &std::sync::atomic::AtomicUsize::new(0),
         )
         .map_err(input)?;
-        let keys = responses.iter().map(|r| r.key().to_string()).collect();
-        let labels = responses.iter().map(|r| r.label().to_string()).collect();
-        (
-            factors,
-            keys,
-            labels,
-            runs,
-            y,
-            format!("virtual tests, {plan:?}"),
-        )
+        (study, format!("virtual tests, {plan:?}"))
     };
-    let goals = parse_goals(&goals, &keys).map_err(input)?;
-    let table = csv::doe_to_csv(&factors, &keys, &runs, &y);
+    let doe::DoeStudy {
+        factors,
+        response_keys: keys,
+        response_labels: labels,
+        runs,
+        y,
+        surfaces,
+        optimum,
+        ..
+    } = &study;
+    let table = csv::doe_to_csv(factors, keys, runs, y);
     if let Some(path) = &csv_path {
         crate::export::write_atomic(path, table.as_bytes()).map_err(internal)?;
     }
-    let surfaces = doe::fit_all(&factors, &runs, &y);
     let mut s = format!("{} runs ({source})\n\n{table}\n", runs.len());
-    for (label, surf) in labels.iter().zip(&surfaces) {
+    for (label, surf) in labels.iter().zip(surfaces) {
         let _ = writeln!(
             s,
             "{label}: R² = {:.5}, adjusted {:.5}",
@@ -180,8 +183,7 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
             );
         }
     }
-    if !goals.is_empty() {
-        let o = doe::optimize(&factors, &surfaces, &goals);
+    if let Some(o) = optimum {
         let _ = writeln!(s, "\noptimum (overall desirability {:.4}):", o.overall);
         for (f, v) in factors.iter().zip(&o.values) {
             let _ = writeln!(s, "  {} = {v:.4}", f.key);

@@ -60,7 +60,7 @@ pub fn screenshot(args: ScreenshotArgs) -> Result<String, Failure> {
     let spec = screenshot::ScreenshotSpec {
         design,
         size,
-        tab: if sweep { Tab::Sweep } else { view.into() },
+        tab: if sweep { Tab::Sweep } else { view },
         sweep,
     };
     screenshot::screenshot(&spec, &out).map_err(internal)?;

@@ -107,8 +107,8 @@ pub struct Settings {
     pub tab: Tab,
 }
 
-/// Central views.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+/// Central views (also the command line's `screenshot --view`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 pub enum Tab {
     /// All plots.
     #[default]

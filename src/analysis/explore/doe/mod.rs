@@ -9,9 +9,11 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use rayon::prelude::*;
 
 mod desirability;
+mod study;
 mod surface;
 
 pub use desirability::*;
+pub use study::*;
 pub use surface::*;
 
 use crate::analysis::statics::mixability::SpeedReference;

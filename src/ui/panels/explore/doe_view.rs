@@ -89,25 +89,26 @@ impl ExploreState {
         height: f32,
     ) -> Option<ExploreAction> {
         let d = self.doe.as_ref()?;
+        let optimum = d.optimum.as_ref()?;
         let mut action = None;
         ui.horizontal_wrapped(|ui| {
             let values: Vec<String> = d
                 .factors
                 .iter()
-                .zip(&d.optimum.values)
+                .zip(&optimum.values)
                 .map(|(f, v)| format!("{} = {v:.4}", f.key))
                 .collect();
             ui.label(
                 RichText::new(format!(
                     "optimum (overall desirability {:.3}): {}",
-                    d.optimum.overall,
+                    optimum.overall,
                     values.join(", ")
                 ))
                 .strong(),
             );
         });
         if ui.button("Apply optimum to design").clicked() {
-            match doe::run_design(design, &d.factors, &d.optimum.values) {
+            match doe::run_design(design, &d.factors, &optimum.values) {
                 Ok(optimum) => action = Some(ExploreAction::Apply(Box::new(optimum))),
                 Err(e) => self.message = Some(e.to_string()),
             }
@@ -131,7 +132,7 @@ impl ExploreState {
                     ui.label(format!("{:.4} ({:.4})", s.r2, s.adjusted_r2));
                     ui.label(format!(
                         "{:.4} (d = {:.3})",
-                        d.optimum.predicted[k], d.optimum.desirability[k]
+                        optimum.predicted[k], optimum.desirability[k]
                     ));
                     let reg = &s.anova[0];
                     ui.label(format!(
@@ -168,14 +169,14 @@ impl ExploreState {
                             .width(2.0),
                     );
                     p.points(
-                        Points::new("optimum", vec![[d.optimum.values[i], d.optimum.overall]])
+                        Points::new("optimum", vec![[optimum.values[i], optimum.overall]])
                             .color(color(palette::PASS))
                             .radius(5.0),
                     );
                 });
             if let Some(values) = d.contour.clone() {
                 let (a, b) = (0usize, 1usize);
-                let n = super::CONTOUR_CELLS;
+                let n = doe::CONTOUR_CELLS;
                 let (ca, ha) = d.factors[a].coding();
                 let (cb, hb) = d.factors[b].coding();
                 #[allow(clippy::cast_possible_truncation)]
@@ -199,12 +200,9 @@ impl ExploreState {
                     .show(&mut cols[1], |p| {
                         p.heatmap(map);
                         p.points(
-                            Points::new(
-                                "optimum",
-                                vec![[d.optimum.values[a], d.optimum.values[b]]],
-                            )
-                            .color(egui::Color32::WHITE)
-                            .radius(5.0),
+                            Points::new("optimum", vec![[optimum.values[a], optimum.values[b]]])
+                                .color(egui::Color32::WHITE)
+                                .radius(5.0),
                         );
                     });
             }
@@ -280,24 +278,4 @@ pub(super) fn goal_ui(ui: &mut Ui, g: &mut Desirability) -> bool {
     }
     field(ui, "importance", &mut g.importance);
     *g != before
-}
-
-pub(super) fn doe_markdown(d: &DoeOutput) -> String {
-    let mut s = format!(
-        "# Design of experiments: {} runs\n\n| response | R² | predicted at optimum |\n|---|---|---|\n",
-        d.runs.len()
-    );
-    for (k, label) in d.response_labels.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "| {} | {:.4} | {:.4} |",
-            label, d.surfaces[k].r2, d.optimum.predicted[k]
-        );
-    }
-    let _ = writeln!(
-        s,
-        "\noverall desirability at the optimum: {:.3}",
-        d.optimum.overall
-    );
-    s
 }

@@ -4,10 +4,7 @@
 mod doe_view;
 mod montecarlo_view;
 
-use std::fmt::Write as _;
-
-use doe_view::doe_markdown;
-use montecarlo_view::mc_markdown;
+use crate::export::markdown::{doe_markdown, mc_markdown, predesign_markdown};
 use std::sync::Arc;
 
 use egui::{Grid, RichText, ScrollArea, Ui};
@@ -15,9 +12,7 @@ use egui_plot::{Bar, BarChart, Corner, Heatmap, Legend, Line, Plot, PlotPoint, P
 
 use crate::analysis::SpeedReference;
 use crate::analysis::dynamics::templates::Template;
-use crate::analysis::explore::doe::{
-    self, Desirability, Factor, Goal, Optimum, Plan, Response, Surface,
-};
+use crate::analysis::explore::doe::{self, Desirability, Factor, Goal, Plan, Response};
 use crate::analysis::explore::montecarlo::{self, Dist, McOptions, McResult, Tolerance};
 use crate::analysis::explore::predesign::{self, PreDesign, Targets, TrapezoidOptimum};
 use crate::design::Design;
@@ -42,49 +37,8 @@ pub enum Tool {
     Optimizer,
 }
 
-/// A finished DOE.
-#[derive(Clone, Debug)]
-pub struct DoeOutput {
-    /// Factors.
-    pub factors: Vec<Factor>,
-    /// Response keys (file columns).
-    pub response_keys: Vec<String>,
-    /// Response labels with units.
-    pub response_labels: Vec<String>,
-    /// Where the responses come from (virtual tests or a file).
-    pub source: String,
-    /// Runs (actual values).
-    pub runs: Vec<Vec<f64>>,
-    /// Responses per run.
-    pub y: Vec<Vec<f64>>,
-    /// One surface per response.
-    pub surfaces: Vec<Surface>,
-    /// The optimum of the overall desirability.
-    pub optimum: Optimum,
-    /// The goals used.
-    pub goals: Vec<Desirability>,
-    /// The desirability curve along each factor (computed once, read by the plots).
-    pub curves: Vec<Vec<[f64; 2]>>,
-    /// The desirability map over the first two factors (40 × 40), when there are two.
-    pub contour: Option<Vec<f64>>,
-}
-
-/// Cells per side of the desirability map.
-pub const CONTOUR_CELLS: usize = 40;
-
-impl DoeOutput {
-    /// Computes what the plots draw (desirability curves and map), once.
-    #[must_use]
-    pub fn with_plot_data(mut self) -> Self {
-        let (f, s, g, o) = (&self.factors, &self.surfaces, &self.goals, &self.optimum);
-        self.curves = (0..f.len())
-            .map(|i| doe::desirability_curve(f, s, g, o, i, 101))
-            .collect();
-        self.contour =
-            (f.len() >= 2).then(|| doe::desirability_map(f, s, g, o, (0, 1), CONTOUR_CELLS));
-        self
-    }
-}
+/// A finished DOE (the analysis' study).
+pub use crate::analysis::explore::doe::DoeStudy as DoeOutput;
 
 /// What the tab asks the app to do.
 #[derive(Clone, Debug, PartialEq)]
@@ -324,29 +278,12 @@ impl ExploreState {
                     self.message = Some(e.to_string());
                     return;
                 }
-                let runs = doe::runs(&factors, plan);
-                Job::spawn("doe", runs.len(), wake, move |p| {
+                let total = doe::run_count(&factors, plan).unwrap_or(0);
+                Job::spawn("doe", total, wake, move |p| {
                     let responses: Vec<Response> = used.iter().map(|(r, _)| *r).collect();
                     let goals: Vec<Desirability> = used.iter().map(|(_, g)| *g).collect();
-                    let y =
-                        doe::virtual_tests(&d, &factors, &runs, &responses, &r, &p.cancel, &p.done)
-                            .map_err(|e| e.to_string())?;
-                    let surfaces = doe::fit_all(&factors, &runs, &y);
-                    let optimum = doe::optimize(&factors, &surfaces, &goals);
-                    Ok(DoeOutput {
-                        curves: Vec::new(),
-                        contour: None,
-                        factors,
-                        response_keys: responses.iter().map(|r| r.key().to_string()).collect(),
-                        response_labels: responses.iter().map(|r| r.label().to_string()).collect(),
-                        source: format!("virtual tests ({} runs)", runs.len()),
-                        runs,
-                        y,
-                        surfaces,
-                        optimum,
-                        goals,
-                    }
-                    .with_plot_data())
+                    doe::virtual_study(&d, factors, plan, &responses, goals, &r, &p.cancel, &p.done)
+                        .map_err(|e| e.to_string())
                 })
                 .map(|j| self.doe_job = Some(j))
             }
@@ -389,7 +326,6 @@ impl ExploreState {
     /// observed range") and the optimum.
     pub fn import_doe_results(&mut self, results: crate::io::doe_results::DoeResults, name: &str) {
         let factors = doe::factors_from_runs(&results.factor_keys, &results.runs);
-        let surfaces = doe::fit_all(&factors, &results.runs, &results.y);
         let goals: Vec<Desirability> = results
             .response_keys
             .iter()
@@ -416,25 +352,18 @@ impl ExploreState {
                 })
             })
             .collect();
-        let optimum = doe::optimize(&factors, &surfaces, &goals);
         self.level_text = factors.iter().map(|f| levels_text(&f.levels)).collect();
         self.factors.clone_from(&factors);
-        self.doe = Some(
-            DoeOutput {
-                curves: Vec::new(),
-                contour: None,
-                response_labels: results.response_keys.clone(),
-                response_keys: results.response_keys,
-                source: format!("real tests from {name} ({} runs)", results.runs.len()),
-                factors,
-                runs: results.runs,
-                y: results.y,
-                surfaces,
-                optimum,
-                goals,
-            }
-            .with_plot_data(),
-        );
+        let source = format!("real tests from {name} ({} runs)", results.runs.len());
+        let labels = results.response_keys.clone();
+        self.doe = Some(DoeOutput::new(
+            factors,
+            (results.response_keys, labels),
+            source,
+            results.runs,
+            results.y,
+            goals,
+        ));
         self.message = None;
     }
 
@@ -666,25 +595,6 @@ impl ExploreState {
             });
         action
     }
-}
-
-fn predesign_markdown(p: &PreDesign) -> String {
-    let mut s = String::from(
-        "# Pre-design\n\n| width a [mm] | S_max [mm²] | σ [mm] | v_ext [mm/s] | v_ret [mm/s] | in band |\n|---|---|---|---|---|---|\n",
-    );
-    for r in &p.rows {
-        let _ = writeln!(
-            s,
-            "| {:.2} | {:.3} | {} | {:.1} | {:.1} | {} |",
-            r.width_mm,
-            r.full_open_area_mm2,
-            r.sigma_mm.map_or("none".into(), |v| format!("{v:.3}")),
-            crate::units::m_s_to_mm_s(r.speed_extension_m_s),
-            crate::units::m_s_to_mm_s(r.speed_retraction_m_s),
-            r.in_band
-        );
-    }
-    s
 }
 
 /// A plain labelled number (goal limits, distribution parameters).

@@ -136,19 +136,3 @@ pub(super) fn dist_ui(ui: &mut Ui, i: usize, d: &mut Dist) {
         }
     }
 }
-
-pub(super) fn mc_markdown(m: &McResult) -> String {
-    let mut s = format!(
-        "# Tolerance Monte Carlo: {} samples, overall pass rate {:.1} %\n\n| item | pass rate |\n|---|---|\n",
-        m.samples.len(),
-        m.overall_pass_rate()
-    );
-    for ((_, rate), (_, text)) in m.pass_rates().iter().zip(&m.items) {
-        let _ = writeln!(
-            s,
-            "| {text} | {} |",
-            rate.map_or("not computed".into(), |r| format!("{r:.1} %"))
-        );
-    }
-    s
-}

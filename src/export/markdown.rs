@@ -1,0 +1,67 @@
+//! Markdown summaries of the exploration tools, for the session recording's documents.
+
+use std::fmt::Write as _;
+
+use crate::analysis::explore::doe::DoeStudy;
+use crate::analysis::explore::montecarlo::McResult;
+use crate::analysis::explore::predesign::PreDesign;
+
+/// The pre-design iteration table.
+#[must_use]
+pub fn predesign_markdown(p: &PreDesign) -> String {
+    let mut s = String::from(
+        "# Pre-design\n\n| width a [mm] | S_max [mm²] | σ [mm] | v_ext [mm/s] | v_ret [mm/s] | in band |\n|---|---|---|---|---|---|\n",
+    );
+    for r in &p.rows {
+        let _ = writeln!(
+            s,
+            "| {:.2} | {:.3} | {} | {:.1} | {:.1} | {} |",
+            r.width_mm,
+            r.full_open_area_mm2,
+            r.sigma_mm.map_or("none".into(), |v| format!("{v:.3}")),
+            crate::units::m_s_to_mm_s(r.speed_extension_m_s),
+            crate::units::m_s_to_mm_s(r.speed_retraction_m_s),
+            r.in_band
+        );
+    }
+    s
+}
+
+/// The DOE: R² and the prediction at the optimum per response.
+#[must_use]
+pub fn doe_markdown(d: &DoeStudy) -> String {
+    let mut s = format!(
+        "# Design of experiments: {} runs ({})\n\n| response | R² | predicted at optimum |\n|---|---|---|\n",
+        d.runs.len(),
+        d.source
+    );
+    for (k, label) in d.response_labels.iter().enumerate() {
+        let predicted = d
+            .optimum
+            .as_ref()
+            .map_or("—".to_string(), |o| format!("{:.4}", o.predicted[k]));
+        let _ = writeln!(s, "| {label} | {:.4} | {predicted} |", d.surfaces[k].r2);
+    }
+    if let Some(o) = &d.optimum {
+        let _ = writeln!(s, "\noverall desirability at the optimum: {:.3}", o.overall);
+    }
+    s
+}
+
+/// The Monte Carlo pass rates.
+#[must_use]
+pub fn mc_markdown(m: &McResult) -> String {
+    let mut s = format!(
+        "# Tolerance Monte Carlo: {} samples, overall pass rate {:.1} %\n\n| item | pass rate |\n|---|---|\n",
+        m.samples.len(),
+        m.overall_pass_rate()
+    );
+    for ((_, rate), (_, text)) in m.pass_rates().iter().zip(&m.items) {
+        let _ = writeln!(
+            s,
+            "| {text} | {} |",
+            rate.map_or("not computed".into(), |r| format!("{r:.1} %"))
+        );
+    }
+    s
+}
