@@ -165,13 +165,22 @@ fn the_last_session_is_remembered() {
         "the unsaved edit is still marked unsaved"
     );
     assert_eq!(restored.settings.tab, valve_designer::ui::Tab::Leakage);
-    // A corrupt stored design falls back to the default instead of failing.
+    // A corrupt stored design falls back to the default, is kept aside and said.
     let s = valve_designer::ui::Settings {
         design_toml: Some("not toml".into()),
         ..Default::default()
     };
-    let fallback = valve_designer::ui::DesignerApp::with_settings(&egui::Context::default(), s);
+    let dir = tempfile::tempdir().unwrap();
+    let fallback =
+        valve_designer::ui::DesignerApp::with_settings_in(&egui::Context::default(), s, dir.path());
     assert_eq!(fallback.design, presets::default_design());
+    let kept = dir.path().join("session-design.toml.corrupt");
+    assert_eq!(std::fs::read_to_string(&kept).unwrap(), "not toml");
+    let said = fallback.error_banner.clone().unwrap();
+    assert!(
+        said.contains("could not be read") && said.contains("session-design.toml.corrupt"),
+        "{said}"
+    );
 }
 
 #[test]

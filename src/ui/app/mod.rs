@@ -320,11 +320,27 @@ impl DesignerApp {
     /// The app as eframe starts it: the last session if one was saved, else the default.
     #[must_use]
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let settings: Settings = cc
+        let dir = recovery_dir();
+        let stored = cc.storage.and_then(|s| s.get_string(eframe::APP_KEY));
+        let settings: Option<Settings> = cc
             .storage
-            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
-            .unwrap_or_default();
-        Self::with_settings(&cc.egui_ctx, settings)
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY));
+        // Stored settings that no longer read are kept aside, not silently dropped.
+        let kept = match (&stored, &settings) {
+            (Some(text), None) => Some(keep_aside(&dir, "settings.ron", text)),
+            _ => None,
+        };
+        let mut app = Self::with_settings_in(&cc.egui_ctx, settings.unwrap_or_default(), &dir);
+        if let Some(kept) = kept {
+            app.fail(match kept {
+                Ok(path) => format!(
+                    "the saved session could not be read: kept as {} and started afresh",
+                    path.display()
+                ),
+                Err(e) => format!("the saved session could not be read nor kept aside: {e}"),
+            });
+        }
+        app
     }
 
     /// The app on the default design with default settings (tests, screenshots).
@@ -333,15 +349,30 @@ impl DesignerApp {
         Self::with_settings(ctx, Settings::default())
     }
 
-    /// The app restored from `settings`.
+    /// The app restored from `settings` (a corrupt stored design is kept aside in the
+    /// app's storage folder).
     #[must_use]
     pub fn with_settings(ctx: &egui::Context, settings: Settings) -> Self {
+        Self::with_settings_in(ctx, settings, &recovery_dir())
+    }
+
+    /// The app restored from `settings`; a stored design that no longer reads is written
+    /// to `recovery` as `session-design.toml.corrupt` and reported.
+    #[must_use]
+    pub fn with_settings_in(ctx: &egui::Context, settings: Settings, recovery: &Path) -> Self {
         let ctx = ctx.clone();
         let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(move || ctx.request_repaint());
-        let restored = settings
-            .design_toml
-            .as_deref()
-            .and_then(|t| Design::from_toml_str(t).ok());
+        let mut corrupt = None;
+        let restored = settings.design_toml.as_deref().and_then(|t| {
+            Design::from_toml_str(t)
+                .map_err(|e| {
+                    corrupt = Some((
+                        e.to_string(),
+                        keep_aside(recovery, "session-design.toml", t),
+                    ))
+                })
+                .ok()
+        });
         let design = restored.clone().unwrap_or_default();
         let saved = if settings.unsaved {
             settings
@@ -405,6 +436,15 @@ impl DesignerApp {
         }
         let limits = app.settings.limits.clone();
         app.explore.limits_changed(&limits);
+        if let Some((why, kept)) = corrupt {
+            app.fail(match kept {
+                Ok(path) => format!(
+                    "the saved design could not be read ({why}): kept as {}; starting from the default design",
+                    path.display()
+                ),
+                Err(e) => format!("the saved design could not be read ({why}) nor kept aside: {e}"),
+            });
+        }
         match crate::io::templates::load(&app.settings.closed_loop.template) {
             Ok(t) => app.template = t,
             Err(e) => {
@@ -501,6 +541,20 @@ impl eframe::App for DesignerApp {
         // The session recording is saved on exit.
         self.stop_recording();
     }
+}
+
+/// Where unreadable stored state is kept: the app's storage folder (or the temp folder).
+fn recovery_dir() -> PathBuf {
+    eframe::storage_dir("valve-designer").unwrap_or_else(std::env::temp_dir)
+}
+
+/// Writes `text` to `dir/<name>.corrupt` (atomically), for the user to recover by hand.
+fn keep_aside(dir: &Path, name: &str, text: &str) -> Result<PathBuf, String> {
+    let path = dir.join(format!("{name}.corrupt"));
+    std::fs::create_dir_all(dir)
+        .and_then(|()| write_atomic(&path, text.as_bytes()))
+        .map(|()| path)
+        .map_err(|e| e.to_string())
 }
 
 fn file_stem(name: &str) -> String {
