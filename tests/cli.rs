@@ -616,3 +616,27 @@ fn exploration_commands_refuse_bad_input() {
         "not a numeric design parameter",
     );
 }
+
+#[test]
+fn an_error_is_said_once() {
+    let o = run(&["report", "--design", "/nonexistent/x.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        stderr(&o).matches("No such file").count(),
+        1,
+        "{}",
+        stderr(&o)
+    );
+    let bad = valve_designer::design::presets::PRESETS[0]
+        .toml
+        .replace("count = 1", "count = 0");
+    let (_dir, path) = temp_file("bad.toml", &bad);
+    let o = run(&["curves", "--design", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert_eq!(
+        e.matches("slot.count = 0: must be in 1…4").count(),
+        1,
+        "{e}"
+    );
+}

@@ -17,21 +17,21 @@ use std::path::Path;
 /// # Errors
 /// The operating system's reason, with the path.
 pub fn read_text(path: &Path) -> Result<String, ReadError> {
-    std::fs::read_to_string(path).map_err(|source| ReadError {
+    std::fs::read_to_string(path).map_err(|reason| ReadError {
         path: path.display().to_string(),
-        source,
+        reason,
     })
 }
 
-/// A file that cannot be read.
+/// A file that cannot be read. (The reason is in the message, not a separate source, so
+/// that a chain printed with `{:#}` says it once.)
 #[derive(Debug, thiserror::Error)]
-#[error("cannot read {path}: {source}")]
+#[error("cannot read {path}: {reason}")]
 pub struct ReadError {
     /// The file.
     pub path: String,
     /// Why.
-    #[source]
-    pub source: std::io::Error,
+    pub reason: std::io::Error,
 }
 
 /// The file name of `path` for labels (the whole path when it has none).

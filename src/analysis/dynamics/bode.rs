@@ -153,12 +153,12 @@ pub enum BodeError {
     #[error("cancelled")]
     Cancelled,
     /// A run failed.
-    #[error("at {freq_hz} Hz: {source}")]
+    #[error("at {freq_hz} Hz: {cause}")]
     Run {
         /// Frequency.
         freq_hz: f64,
         /// Cause.
-        source: LoopError,
+        cause: LoopError,
     },
 }
 
@@ -185,7 +185,7 @@ pub fn bode_sweep(
                 return Err(BodeError::Cancelled);
             }
             let p = transferometer_point(model, f, amplitude_m, options)
-                .map_err(|source| BodeError::Run { freq_hz: f, source })?;
+                .map_err(|cause| BodeError::Run { freq_hz: f, cause })?;
             on_point(k, &p);
             Ok(p)
         })

@@ -80,7 +80,7 @@ pub fn closed_loop_analysis(
     let model =
         ClosedLoop::new(servo, options.model, options.dynamics).map_err(|e| BodeError::Run {
             freq_hz: 0.0,
-            source: e.into(),
+            cause: e.into(),
         })?;
     let points = bode::bode_sweep(
         &model,
@@ -95,9 +95,9 @@ pub fn closed_loop_analysis(
         options.small_amplitude_pp_m,
         options.small_amplitude_freq_hz,
     )
-    .map_err(|source| BodeError::Run {
+    .map_err(|cause| BodeError::Run {
         freq_hz: options.small_amplitude_freq_hz,
-        source,
+        cause,
     })?;
     Ok(ClosedLoopResult {
         model: options.model,
@@ -150,12 +150,12 @@ pub fn closed_loop_study(
     let o = &options.closed_loop;
     let model = ClosedLoop::new(servo, o.model, o.dynamics).map_err(|e| BodeError::Run {
         freq_hz: 0.0,
-        source: e.into(),
+        cause: e.into(),
     })?;
     let time = bode::time_response(&model, &options.time_input, options.time_duration_s, 2000)
-        .map_err(|source| BodeError::Run {
+        .map_err(|cause| BodeError::Run {
             freq_hz: 0.0,
-            source,
+            cause,
         })?;
     let count = |k: usize, p: &BodePoint| {
         progress.advance();

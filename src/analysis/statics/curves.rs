@@ -16,12 +16,12 @@ pub const MAX_POINTS: usize = 100_001;
 #[derive(Debug, thiserror::Error)]
 pub enum AnalysisError {
     /// An operating-point solve failed (not expected on a valid design).
-    #[error("solve failed at opening {opening_m:e} m: {source}")]
+    #[error("solve failed at opening {opening_m:e} m: {cause}")]
     Solve {
         /// Spool opening (m).
         opening_m: f64,
         /// Cause.
-        source: BridgeError,
+        cause: BridgeError,
     },
     /// A grid size outside the accepted range.
     #[error("points = {0}: must be in {MIN_POINTS}…{MAX_POINTS}")]
@@ -193,7 +193,7 @@ pub fn curves_at(servo: &Servo, opening_m: Vec<f64>) -> Result<CurveSet, Analysi
     let mut warm_blocked = Predictor::<3>::default();
     let mut warm_shorted = Predictor::<2>::default();
     let mut warm_motion = Predictor::<4>::default();
-    let fail = |opening_m| move |source| AnalysisError::Solve { opening_m, source };
+    let fail = |opening_m| move |cause| AnalysisError::Solve { opening_m, cause };
     for &x in &opening_m {
         let bridge = servo.bridge_at(x);
         let shorted = bridge
@@ -271,9 +271,9 @@ pub fn load_speed(servo: &Servo, points: usize) -> Result<LoadSpeed, AnalysisErr
     };
     for (x, sign) in [(servo.valve.x_max_m, 1.0), (-servo.valve.x_max_m, -1.0)] {
         let bridge = servo.bridge_at(x);
-        let fail = |source| AnalysisError::Solve {
+        let fail = |cause| AnalysisError::Solve {
             opening_m: x,
-            source,
+            cause,
         };
         let stall = bridge.solve_blocked(None).map_err(fail)?;
         let mut warm = None;

@@ -83,7 +83,7 @@ pub struct Figures {
 }
 
 fn solve_err(opening_m: f64) -> impl Fn(crate::model::bridge::BridgeError) -> AnalysisError {
-    move |source| AnalysisError::Solve { opening_m, source }
+    move |cause| AnalysisError::Solve { opening_m, cause }
 }
 
 /// Computes the derived figures from a curve set of the same design.
