@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::{Context as _, anyhow};
 
-use super::args::*;
+use super::args::{AsymptoticArgs, FitArgs, ReportFormat};
 use super::{Failure, input, internal, load_design, read_file};
 use crate::analysis::Progress;
 use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
@@ -188,7 +188,7 @@ fn asymptotic_output(
 ) -> String {
     let um = crate::units::m_to_um;
     let calibration = metrology
-        .map(|m| Calibration::from_metrology(f, m.map(|v| crate::units::um_to_m(v))))
+        .map(|m| Calibration::from_metrology(f, m.map(crate::units::um_to_m)))
         .or_else(|| {
             offsets.map(|(ab, cd)| Calibration {
                 offset_ab_m: crate::units::um_to_m(ab),
@@ -199,8 +199,8 @@ fn asymptotic_output(
     let plan = estimate.zip(target).map(|(e, t)| {
         grind_plan(
             e,
-            t.map(|v| crate::units::um_to_m(v)),
-            metrology.map(|m| m.map(|v| crate::units::um_to_m(v))),
+            t.map(crate::units::um_to_m),
+            metrology.map(|m| m.map(crate::units::um_to_m)),
         )
     });
     match format {

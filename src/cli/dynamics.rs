@@ -4,7 +4,7 @@ use std::sync::atomic::AtomicBool;
 
 use anyhow::anyhow;
 
-use super::args::*;
+use super::args::{BodeArgs, CurvesFormat, ModelArg};
 use super::{Failure, input, internal, load_design, load_template};
 use crate::analysis::dynamics::bode;
 use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};

@@ -5,7 +5,7 @@ use std::sync::atomic::AtomicBool;
 
 use anyhow::{Context as _, anyhow};
 
-use super::args::*;
+use super::args::{DoeArgs, MontecarloArgs, OptimizeTrapezoidArgs, PlanArg, PredesignArgs};
 use super::{Failure, input, internal, load_design, load_reference, load_template, read_file};
 use crate::analysis::Progress;
 use crate::analysis::explore::{doe, montecarlo, predesign};

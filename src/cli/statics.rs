@@ -4,7 +4,9 @@ use std::fmt::Write as _;
 
 use anyhow::anyhow;
 
-use super::args::*;
+#[cfg(feature = "screenshot")]
+use super::args::ScreenshotArgs;
+use super::args::{CurvesArgs, CurvesFormat, ExportArgs, ReportArgs, ReportFormat};
 use super::{
     Failure, evaluate, input, internal, load_design, load_limits, load_reference, load_template,
 };

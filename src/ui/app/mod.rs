@@ -369,7 +369,7 @@ impl DesignerApp {
                     corrupt = Some((
                         e.to_string(),
                         keep_aside(recovery, "session-design.toml", t),
-                    ))
+                    ));
                 })
                 .ok()
         });

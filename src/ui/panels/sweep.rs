@@ -60,7 +60,7 @@ impl SweepState {
             )
             .map_err(|e| match e {
                 SweepError::Cancelled => "cancelled".to_string(),
-                e => e.to_string(),
+                e @ SweepError::Analysis(_) => e.to_string(),
             })
         });
         match spawned {

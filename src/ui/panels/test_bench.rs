@@ -196,7 +196,7 @@ impl BenchState {
             self.metrology_measured = true;
             self.calibration = Some(Calibration::from_metrology(
                 f,
-                self.metrology_um.map(|v| crate::units::um_to_m(v)),
+                self.metrology_um.map(crate::units::um_to_m),
             ));
         }
     }
@@ -408,8 +408,8 @@ impl BenchState {
             );
             let plan = grind_plan(
                 (crate::units::um_to_m(ab), crate::units::um_to_m(cd)),
-                self.target_um.map(|v| crate::units::um_to_m(v)),
-                Some(self.metrology_um.map(|v| crate::units::um_to_m(v))),
+                self.target_um.map(crate::units::um_to_m),
+                Some(self.metrology_um.map(crate::units::um_to_m)),
             );
             ui.label(
                 RichText::new(format!(
