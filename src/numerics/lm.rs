@@ -1,6 +1,14 @@
 //! Levenberg–Marquardt least squares with box bounds (projected steps, Nielsen's damping
 //! update), finite-difference Jacobian, and parameter uncertainties from the Jacobian at
 //! the solution. nalgebra dense normal equations: problems here have ≤ 12 parameters.
+//!
+//! Kept rather than the `levenberg-marquardt` crate (0.15), after comparing both on the fit
+//! test's problem (C_q and four overlaps, 243 residuals; `tools/numerics-compare`): from
+//! the default start ours takes 53 model evaluations / 9.8 ms, the crate 54 / 10.0 ms;
+//! from far away (C_q 0.98, overlaps off by 60–80 µm) 60 / 11.1 ms against 61 / 11.3 ms;
+//! both reach the same parameters and cost. The crate has no bounds, and the fit must stay
+//! in the SPEC ranges (C_q ≤ 1, overlaps within ±x_max…), reports no uncertainties and
+//! cannot be cancelled mid-way; it would also pull a second nalgebra (0.34).
 
 use nalgebra::{DMatrix, DVector};
 

@@ -1,5 +1,11 @@
 //! Nelder–Mead simplex minimisation inside a box (points projected into it): the DOE
 //! optimum on the response surfaces and the trapezoid optimiser.
+//!
+//! Kept rather than argmin's `NelderMead` (0.11), after comparing both on Rosenbrock from
+//! (−1.2, 1) (`tools/numerics-compare`): ours 329 evaluations / 0.032 ms to f = 0, argmin
+//! 200 evaluations / 0.045 ms to f = 4.6e-16 — equal for our purposes. argmin has no box
+//! constraints (the DOE's coded ±1 box, the optimiser's a and S_max ranges): clamping in
+//! the objective instead distorts the simplex; and its builder/executor adds nothing here.
 
 /// Nelder–Mead minimisation of `f` from `x0` inside the box [lo, hi] (points are
 /// projected into it). Returns (argmin, min, evaluations).
