@@ -51,8 +51,17 @@ impl FitProblem {
                 v.iter().map(|x| x + fs * noise()).collect()
             })
             .collect();
-        let scale = data.iter().map(|v| v.iter().fold(0.0f64, |m, x| m.max(x.abs()))).collect();
-        Self { start, openings, data, scale, evaluations: Cell::new(0) }
+        let scale = data
+            .iter()
+            .map(|v| v.iter().fold(0.0f64, |m, x| m.max(x.abs())))
+            .collect();
+        Self {
+            start,
+            openings,
+            data,
+            scale,
+            evaluations: Cell::new(0),
+        }
     }
 
     fn residuals(&self, p: &[f64]) -> Option<Vec<f64>> {
