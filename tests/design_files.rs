@@ -373,3 +373,54 @@ fn invalid_intervals_mark_where_a_slider_makes_no_geometry() {
             .is_empty()
     );
 }
+
+#[test]
+fn backup_and_tandem_tables_read_with_their_defaults_and_errors() {
+    let base = presets::PRESETS[0].toml;
+    // One overlap for the four edges, the rest SPEC §13 defaults.
+    let d = valve_designer::design::Design::from_toml_str(&format!(
+        "{base}\n[backup]\noverlap_um = 300.0\n\n[tandem]\ndesync_um = 12.0\n\n[tandem.body2.flow]\ncq = 0.68\n"
+    ))
+    .unwrap();
+    let b = d.backup.as_ref().unwrap();
+    assert_eq!(b.overlap_um, [300.0; 4]);
+    assert_eq!(b.diametral_clearance_um, 8.0);
+    assert_eq!((b.spring_preload_n, b.spring_rate_n_per_mm), (50.0, 10.0));
+    assert_eq!(d.desync_um(), 12.0);
+    let body2 = d.body2();
+    assert_eq!(body2.flow.cq, 0.68);
+    assert_eq!(body2.edges, d.edges, "only what is overridden differs");
+    let servo = d.to_servo().unwrap();
+    let backup = servo.backup.unwrap();
+    assert!((backup.stroke_m() - 2.0 * servo.valve.x_max_m).abs() < 1e-15);
+    assert_eq!(
+        backup.valve.slot, servo.valve.slot,
+        "the primary slot by default"
+    );
+    // Round trip.
+    let again = valve_designer::design::Design::from_toml_str(&d.to_toml_string()).unwrap();
+    assert_eq!(again, d);
+    // Errors name the key, the value and what is allowed.
+    let err = |extra: &str| {
+        valve_designer::design::Design::from_toml_str(&format!("{base}\n{extra}"))
+            .unwrap_err()
+            .to_string()
+    };
+    let e = err("[backup]\noverlap_um = [250.0, 10.0, 250.0, 250.0]\n");
+    assert!(
+        e.contains("backup.overlap_um[1] = 10: edge b: must be at least the primary overlap"),
+        "{e}"
+    );
+    let e = err("[tandem]\ndesync_um = 150.0\n");
+    assert!(
+        e.contains("tandem.desync_um = 150: must be in -100…100 µm"),
+        "{e}"
+    );
+    let e = err("[tandem.body2.edges]\noverlap_mm = [1.0, 1.0, 1.0, 1.0]\n");
+    assert!(e.contains("unknown field `overlap_mm`"), "{e}");
+    let e = err("[tandem.body2.flow]\ncq = 3.0\n");
+    assert!(
+        e.contains("tandem.body2.flow.cq = 3: must be in 0.5…1"),
+        "{e}"
+    );
+}

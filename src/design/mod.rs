@@ -5,14 +5,19 @@
 
 pub mod presets;
 pub mod ranges;
+mod redundancy;
 mod validate;
 
 use serde::{Deserialize, Serialize};
 
+pub use redundancy::{
+    BackupSection, Body2Section, EdgesOverride, FlowOverride, RestrictionOverride, SupplyOverride,
+    TandemSection,
+};
 pub use validate::{FieldError, ValidationErrors};
 
 use crate::model::closed_loop::{Dynamics, ModelKind};
-use crate::model::{Fluid, Jack, Restriction, Servo, Slot, Valve};
+use crate::model::{BackupStage, Fluid, Jack, Restriction, Servo, Slot, Valve};
 use crate::units::{bar_to_pa, cst_to_m2_s, mm_s_to_m_s, mm_to_m, mm2_to_m2, um_to_m};
 
 /// The only design file format version this build reads and writes.
@@ -45,6 +50,12 @@ pub struct Design {
     /// Closed-loop model and its dynamic parameters (SPEC §9); optional, defaults apply.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dynamics: Option<DynamicsSection>,
+    /// The back-up (safety) stage of a two-stage valve (SPEC §13); absent: single stage.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub backup: Option<BackupSection>,
+    /// The second body of the tandem jack (SPEC §13); absent: the same design, δ = 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tandem: Option<TandemSection>,
 }
 
 /// `[dynamics]`: which closed-loop model, and the dynamic model's parameters (SPEC §9).
@@ -254,14 +265,7 @@ impl Design {
     /// Large base `b` (mm), given directly or from the full-open area (SPEC E2).
     #[must_use]
     pub fn large_base_mm(&self) -> f64 {
-        let s = &self.slot;
-        match (s.large_base_mm, s.full_open_area_mm2) {
-            (Some(b), _) => b,
-            (None, Some(area)) => {
-                Slot::large_base_from_area_m(area, s.count, s.length_mm, s.small_base_mm)
-            }
-            (None, None) => f64::NAN,
-        }
+        slot_large_base_mm(&self.slot)
     }
 
     /// Total full-open area of all slots `S_max` (mm²): given, or `n·(a + b)·h/2` (E1).
@@ -555,6 +559,33 @@ impl Design {
         Ok(self.to_servo_unchecked())
     }
 
+    /// Desynchronisation at the spool `δ` (µm), 0 without `[tandem]`.
+    #[must_use]
+    pub fn desync_um(&self) -> f64 {
+        self.tandem.as_ref().map_or(0.0, |t| t.desync_um)
+    }
+
+    /// Body 2 as a design of its own: body 1 with `[tandem.body2]`'s overrides (its edges,
+    /// flow, restriction, supply), the same slot, stroke, jack and back-up stage.
+    #[must_use]
+    pub fn body2(&self) -> Design {
+        let mut d = self.clone();
+        d.tandem = None;
+        if let Some(b2) = self.tandem.as_ref().and_then(|t| t.body2.as_ref()) {
+            b2.apply(&mut d.edges, &mut d.flow, &mut d.restriction, &mut d.supply);
+        }
+        d
+    }
+
+    /// The design with a back-up stage: its own, or the SPEC §13 defaults (for the
+    /// degraded modes of a design that does not say).
+    #[must_use]
+    pub fn with_backup_or_default(&self) -> Design {
+        let mut d = self.clone();
+        d.backup.get_or_insert_with(BackupSection::default);
+        d
+    }
+
     /// Conversion without validation, for callers that validated already.
     pub(crate) fn to_servo_unchecked(&self) -> Servo {
         let e = &self.edges;
@@ -587,6 +618,48 @@ impl Design {
                 load_n: self.jack.load_n,
             },
             lever_ratio: self.stroke.lever_ratio,
+            backup: self.backup.as_ref().map(|b| {
+                let slot = b.slot.as_ref().map_or(
+                    Slot {
+                        count: self.slot.count,
+                        small_base_m: mm_to_m(self.slot.small_base_mm),
+                        large_base_m: mm_to_m(self.large_base_mm()),
+                        length_m: mm_to_m(self.slot.length_mm),
+                    },
+                    |s| Slot {
+                        count: s.count,
+                        small_base_m: mm_to_m(s.small_base_mm),
+                        large_base_m: mm_to_m(slot_large_base_mm(s)),
+                        length_m: mm_to_m(s.length_mm),
+                    },
+                );
+                BackupStage {
+                    valve: Valve {
+                        slot,
+                        overlap_m: b.overlap_um.map(um_to_m),
+                        radius_m: b.radius_um.map(um_to_m),
+                        diametral_clearance_m: um_to_m(b.diametral_clearance_um),
+                        cq: self.flow.cq,
+                        lambda_t: self.flow.lambda_t,
+                        x_max_m: mm_to_m(b.stroke_mm.unwrap_or(2.0 * self.stroke.x_max_mm)),
+                    },
+                    spring_preload_n: b.spring_preload_n,
+                    spring_rate_n_m: b.spring_rate_n_per_mm * 1e3,
+                }
+            }),
         }
+    }
+}
+
+/// Large base `b` (mm) of a slot table, given or from its full-open area (SPEC E2); NaN
+/// when the table gives neither (validation names it).
+#[must_use]
+pub fn slot_large_base_mm(s: &SlotSection) -> f64 {
+    match (s.large_base_mm, s.full_open_area_mm2) {
+        (Some(b), _) => b,
+        (None, Some(area)) => {
+            Slot::large_base_from_area_m(area, s.count, s.length_mm, s.small_base_mm)
+        }
+        (None, None) => f64::NAN,
     }
 }

@@ -288,8 +288,49 @@ range!(
     "Volume of the valve supply node."
 );
 
+range!(
+    BACKUP_OVERLAP_UM,
+    "backup.overlap_um",
+    0.0,
+    2000.0,
+    "µm",
+    "Safety-stage overlap of the back-up spool in the sleeve (SPEC §13; default 250 µm)."
+);
+range!(
+    BACKUP_STROKE_MM,
+    "backup.stroke_mm",
+    0.1,
+    10.0,
+    "mm",
+    "Stroke `Y_max` of the back-up spool (default 2·x_max)."
+);
+range!(
+    SPRING_PRELOAD_N,
+    "backup.spring_preload_n",
+    0.0,
+    1000.0,
+    "N",
+    "Spring box preload (assumption, default 50 N)."
+);
+range!(
+    SPRING_RATE_N_PER_MM,
+    "backup.spring_rate_n_per_mm",
+    0.0,
+    1000.0,
+    "N/mm",
+    "Spring box rate (assumption, default 10 N/mm)."
+);
+range!(
+    DESYNC_UM,
+    "tandem.desync_um",
+    -100.0,
+    100.0,
+    "µm",
+    "Desynchronisation at the spool `δ`: body 2's valve sees X + δ (SPEC §13)."
+);
+
 /// Every range, in file order.
-pub const ALL: [Range; 30] = [
+pub const ALL: [Range; 35] = [
     TEMPERATURE_C,
     DENSITY,
     VISCOSITY,
@@ -320,6 +361,11 @@ pub const ALL: [Range; 30] = [
     FRICTION_SMOOTHING_MM_S,
     SPRING_N_PER_MM,
     SUPPLY_VOLUME_CM3,
+    BACKUP_OVERLAP_UM,
+    BACKUP_STROKE_MM,
+    SPRING_PRELOAD_N,
+    SPRING_RATE_N_PER_MM,
+    DESYNC_UM,
 ];
 
 /// The range of a design key; an array element (`edges.overlap_um[1]`) has its array's.

@@ -163,6 +163,29 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
         c.range(&ranges::SUPPLY_VOLUME_CM3, dy.supply_volume_cm3);
     }
 
+    if let Some(b) = &d.backup {
+        check_backup(d, b, &mut c);
+    }
+    if let Some(t) = &d.tandem {
+        c.range(&ranges::DESYNC_UM, t.desync_um);
+        if t.body2.is_some() {
+            // Body 2's own values, named as its keys.
+            if let Err(e) = validate(&d.body2()) {
+                for f in e.0 {
+                    let overridable = ["edges.", "flow.", "restriction.", "supply."]
+                        .iter()
+                        .any(|p| f.key.starts_with(p));
+                    if overridable {
+                        c.0.push(FieldError {
+                            key: format!("tandem.body2.{}", f.key),
+                            ..f
+                        });
+                    }
+                }
+            }
+        }
+    }
+
     if c.0.is_empty() {
         Ok(())
     } else {
@@ -170,26 +193,75 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     }
 }
 
+/// `[backup]`: each safety overlap at least the primary's (the back-up spool must not
+/// open before the main spool), radii, clearance, its slot, stroke and spring box.
+fn check_backup(d: &Design, b: &super::BackupSection, c: &mut Checker) {
+    for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
+        let key = format!("backup.overlap_um[{i}]");
+        let u = b.overlap_um[i];
+        let primary = d.edges.overlap_um[i];
+        if c.range_at(&ranges::BACKUP_OVERLAP_UM, key.clone(), u) && u < primary {
+            c.fail(
+                key,
+                u,
+                format!(
+                    "edge {letter}: must be at least the primary overlap edges.overlap_um[{i}] = {primary} µm"
+                ),
+            );
+        }
+        c.range_at(
+            &ranges::RADIUS_UM,
+            format!("backup.radius_um[{i}]"),
+            b.radius_um[i],
+        );
+    }
+    c.range_at(
+        &ranges::CLEARANCE_UM,
+        "backup.diametral_clearance_um".to_string(),
+        b.diametral_clearance_um,
+    );
+    if let Some(slot) = &b.slot {
+        check_slot_table("backup.slot", slot, c);
+    }
+    if let Some(y) = b.stroke_mm {
+        c.range(&ranges::BACKUP_STROKE_MM, y);
+    }
+    c.range(&ranges::SPRING_PRELOAD_N, b.spring_preload_n);
+    c.range(&ranges::SPRING_RATE_N_PER_MM, b.spring_rate_n_per_mm);
+}
+
 fn check_slot(d: &Design, c: &mut Checker) {
-    let s = &d.slot;
-    let count_ok = c.range(&ranges::SLOT_COUNT, f64::from(s.count));
-    let a_ok = c.range(&ranges::SMALL_BASE_MM, s.small_base_mm);
-    let h_ok = c.range(&ranges::LENGTH_MM, s.length_mm);
+    check_slot_table("slot", &d.slot, c);
+}
+
+fn check_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
+    let key = |k: &str| format!("{prefix}.{k}");
+    let count_ok = c.range_at(&ranges::SLOT_COUNT, key("count"), f64::from(s.count));
+    let a_ok = c.range_at(
+        &ranges::SMALL_BASE_MM,
+        key("small_base_mm"),
+        s.small_base_mm,
+    );
+    let h_ok = c.range_at(&ranges::LENGTH_MM, key("length_mm"), s.length_mm);
     match (s.large_base_mm, s.full_open_area_mm2) {
         (Some(b), None) => {
-            c.range(&ranges::LARGE_BASE_MM, b);
+            c.range_at(&ranges::LARGE_BASE_MM, key("large_base_mm"), b);
         }
         (None, Some(area)) => {
-            if c.range(&ranges::FULL_OPEN_AREA_MM2, area) && count_ok && a_ok && h_ok {
+            if c.range_at(&ranges::FULL_OPEN_AREA_MM2, key("full_open_area_mm2"), area)
+                && count_ok
+                && a_ok
+                && h_ok
+            {
                 // SPEC E2: b = 2·S_max/(n·h) − a must be ≥ 0 (and within its range).
-                let b = d.large_base_mm();
+                let b = super::slot_large_base_mm(s);
                 let n = f64::from(s.count);
                 let min_area = n * s.small_base_mm * s.length_mm / 2.0;
                 let max_area =
                     n * (s.small_base_mm + ranges::LARGE_BASE_MM.max) * s.length_mm / 2.0;
                 if !ranges::LARGE_BASE_MM.contains(b) {
                     c.fail(
-                        "slot.full_open_area_mm2",
+                        key("full_open_area_mm2"),
                         area,
                         format!(
                             "gives large base b = {b:.4} mm (SPEC E2), outside {}; with \
@@ -205,12 +277,12 @@ fn check_slot(d: &Design, c: &mut Checker) {
             }
         }
         (Some(_), Some(_)) => c.fail(
-            "slot",
+            prefix,
             "large_base_mm and full_open_area_mm2",
             "give one of large_base_mm or full_open_area_mm2, not both".to_string(),
         ),
         (None, None) => c.fail(
-            "slot",
+            prefix,
             "neither large_base_mm nor full_open_area_mm2",
             "give large_base_mm or full_open_area_mm2".to_string(),
         ),

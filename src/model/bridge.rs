@@ -14,7 +14,7 @@
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
-use super::orifice::{Edge, OrificeCoeffs, OrificeFlow};
+use super::orifice::{ArmCoeffs, Edge, OrificeCoeffs, OrificeFlow};
 use super::solver::{self, SolveError, SystemEval, Termination};
 
 /// Relative tolerance on flow residuals (fraction of the largest orifice flow), SPEC §6.
@@ -28,8 +28,8 @@ const NEWTON_MAX_ITER: u32 = 60;
 /// Orifice coefficients of the bridge at one spool opening, and the pressures around it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bridge {
-    /// Edges a, b, c, d.
-    pub edges: [OrificeCoeffs; 4],
+    /// Arms a, b, c, d (each the primary edge, with a back-up stage also its safety edge).
+    pub edges: [ArmCoeffs; 4],
     /// Supply restriction, `None` when switched off.
     pub restriction: Option<OrificeCoeffs>,
     /// Supply pressure `P` (Pa).
@@ -204,8 +204,8 @@ impl Bridge {
         } else {
             (Edge::C, Edge::D)
         };
-        self.edges[up as usize].effective_area_m2 <= 0.0
-            && self.edges[down as usize].effective_area_m2 <= 0.0
+        self.edges[up as usize].effective_area_m2() <= 0.0
+            && self.edges[down as usize].effective_area_m2() <= 0.0
     }
 
     /// A flow scale for merit weights (m³/s): the largest effective area at full drop.
@@ -213,8 +213,8 @@ impl Bridge {
         let area = self
             .edges
             .iter()
-            .chain(self.restriction.iter())
-            .map(|c| c.effective_area_m2)
+            .map(ArmCoeffs::effective_area_m2)
+            .chain(self.restriction.iter().map(|c| c.effective_area_m2))
             .fold(0.0, f64::max);
         let drop = (self.supply_pa - self.return_pa).abs().max(1.0);
         (area * (2.0 * drop / self.density_kg_m3).sqrt()).max(f64::MIN_POSITIVE)
@@ -411,7 +411,7 @@ impl Bridge {
         let (qu, qd) = (self.edges[up as usize], self.edges[down as usize]);
         let r = self.return_pa;
         let rho = self.density_kg_m3;
-        if qu.effective_area_m2 <= 0.0 && qd.effective_area_m2 <= 0.0 {
+        if qu.effective_area_m2() <= 0.0 && qd.effective_area_m2() <= 0.0 {
             return Ok(0.5 * (ps + r));
         }
         let mut f = |pk: f64| {

@@ -47,6 +47,50 @@ pub struct OrificeCoeffs {
     pub transition_s_m: f64,
 }
 
+/// One arm of the bridge, SPEC E14: the primary stage's orifice and, with a back-up
+/// (safety) stage, its orifice in parallel at the same pressure drop. Both flows are
+/// continuous and monotone in Δp, so their sum is too and the bridge solvers hold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmCoeffs {
+    /// The main spool's edge in the back-up spool (primary stage, SPEC §4).
+    pub primary: OrificeCoeffs,
+    /// The back-up spool's edge in the sleeve (safety stage), when there is one.
+    pub safety: Option<OrificeCoeffs>,
+}
+
+impl ArmCoeffs {
+    /// An arm with no safety stage.
+    #[must_use]
+    pub fn single(primary: OrificeCoeffs) -> Self {
+        Self {
+            primary,
+            safety: None,
+        }
+    }
+
+    /// Flow of the arm, SPEC E14: `Q_i = Q_i,primary + Q_i,safety` at the same Δp.
+    #[must_use]
+    pub fn flow(&self, pressure_drop_pa: f64, density_kg_m3: f64) -> OrificeFlow {
+        let p = self.primary.flow(pressure_drop_pa, density_kg_m3);
+        match self.safety {
+            Some(s) => {
+                let q = s.flow(pressure_drop_pa, density_kg_m3);
+                OrificeFlow {
+                    flow_m3_s: p.flow_m3_s + q.flow_m3_s,
+                    conductance_m3_s_pa: p.conductance_m3_s_pa + q.conductance_m3_s_pa,
+                }
+            }
+            None => p,
+        }
+    }
+
+    /// The arm's fully turbulent effective area (m²): both stages'.
+    #[must_use]
+    pub fn effective_area_m2(&self) -> f64 {
+        self.primary.effective_area_m2 + self.safety.map_or(0.0, |s| s.effective_area_m2)
+    }
+}
+
 /// Flow through an orifice and its derivative with respect to the pressure drop.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct OrificeFlow {
