@@ -178,7 +178,7 @@ fn check_continuity(servo: &Servo) {
                 }
             })
         };
-        let all_sealed = bridge.edges.iter().all(|e| e.effective_area_m2 == 0.0);
+        let all_sealed = bridge.edges.iter().all(|e| e.effective_area_m2() == 0.0);
         // Ports blocked.
         let (ps, p1, p2) = (c.blocked_ps_pa[k], c.p1_pa[k], c.p2_pa[k]);
         let (a, b, cc, d) = (
