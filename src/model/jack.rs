@@ -246,6 +246,29 @@ impl Bridge {
         })
     }
 
+    /// The node pressures `[Ps, P1, P2]` (Pa) with the jack moving at `v` (m/s), SPEC E12
+    /// (`Q_b − Q_a = v·S1`, `Q_c − Q_d = −v·S2`, `Q_σ = Q_b + Q_c`), by nested bracketed
+    /// solves of the monotone node residuals; `evals` counts the flow evaluations. At
+    /// `v = 0` this is the ports-blocked solution.
+    ///
+    /// # Errors
+    /// [`BridgeError::NotConverged`] if a bracketed solve fails.
+    pub fn pressures_at_speed(
+        &self,
+        jack: &Jack,
+        v: f64,
+        evals: &mut u32,
+    ) -> Result<[f64; 3], BridgeError> {
+        let mut inner = |ps: f64| -> Result<(f64, f64), BridgeError> {
+            let p1 = self.chamber_pressure(Edge::B, Edge::A, ps, v * jack.s1_m2, evals)?;
+            let p2 = self.chamber_pressure(Edge::C, Edge::D, ps, -v * jack.s2_m2, evals)?;
+            Ok((p1, p2))
+        };
+        let ps = self.supply_node_pressure(&mut inner, true)?;
+        let (p1, p2) = inner(ps)?;
+        Ok([ps, p1, p2])
+    }
+
     /// Nested bracketed motion solve: outer speed v (the net force is decreasing in v),
     /// inner supply node and chambers with the jack's flow demands.
     fn motion_bracketed(
@@ -256,16 +279,7 @@ impl Bridge {
         direction: f64,
     ) -> Result<([f64; 4], u32), BridgeError> {
         let mut evals = 0;
-        let state = |v: f64, evals: &mut u32| -> Result<[f64; 3], BridgeError> {
-            let mut inner = |ps: f64| -> Result<(f64, f64), BridgeError> {
-                let p1 = self.chamber_pressure(Edge::B, Edge::A, ps, v * jack.s1_m2, evals)?;
-                let p2 = self.chamber_pressure(Edge::C, Edge::D, ps, -v * jack.s2_m2, evals)?;
-                Ok((p1, p2))
-            };
-            let ps = self.supply_node_pressure(&mut inner, true)?;
-            let (p1, p2) = inner(ps)?;
-            Ok([ps, p1, p2])
-        };
+        let state = |v: f64, evals: &mut u32| self.pressures_at_speed(jack, v, evals);
         let mut failure = None;
         let mut force = |v: f64| match state(v, &mut evals) {
             Ok([_, p1, p2]) => jack.net_force_n(p1, p2, load_n) - target_n,

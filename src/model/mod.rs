@@ -10,6 +10,7 @@ pub mod orifice;
 pub mod restriction;
 pub mod slot;
 pub mod solver;
+pub mod tandem;
 
 pub use bridge::{BlockedPorts, Bridge, ShortedPorts, SolveMethod, SolveReport};
 pub use fluid::Fluid;
@@ -17,6 +18,7 @@ pub use jack::{Jack, Motion, MotionRegime};
 pub use orifice::{ArmCoeffs, Edge, EdgeGeometry, OrificeCoeffs, OrificeFlow, Valve};
 pub use restriction::Restriction;
 pub use slot::Slot;
+pub use tandem::{FightPoint, Tandem, TandemMotion};
 
 /// Gauge pressure below which a chamber is reported as cavitating (Pa), SPEC §7.
 pub const CAVITATION_GAUGE_PA: f64 = -1.0e5;
