@@ -126,3 +126,42 @@ fn a_closed_safety_stage_changes_nothing_and_the_default_one_adds_its_clearance_
         "extra {extra:e} vs safety-stage flow {through_safety:e}"
     );
 }
+
+#[test]
+fn the_newton_rod_speed_agrees_with_the_bracketed_solve() {
+    // Two different bodies (body 2 with a two-stage valve and the other restriction), out
+    // of step: the seven-unknown Newton of E15 against the nested bracketed fallback.
+    let s1 = servo("trapezoid-a0.8");
+    let mut d2 = presets::load("rectangular-1.38").unwrap();
+    d2.backup = Some(BackupSection::default());
+    let s2 = d2.to_servo().unwrap();
+    for delta_um in [-40.0, 0.0, 25.0] {
+        let t = Tandem {
+            body1: s1,
+            body2: s2,
+            desync_m: delta_um * 1e-6,
+        };
+        let x_max = s1.valve.x_max_m;
+        let mut moving = 0;
+        for k in 0..=20 {
+            let x = x_max * (f64::from(k) / 10.0 - 1.0);
+            let fast = t.motion(x).unwrap();
+            let slow = t.motion_bracketed(x).unwrap();
+            assert_eq!(fast.regime, slow.regime, "δ {delta_um} µm, x {x:e} m");
+            let v = slow.speed_m_s;
+            assert!(
+                (fast.speed_m_s - v).abs() <= 1e-9 + 1e-7 * v.abs(),
+                "δ {delta_um} µm, x {x:e} m: Newton {} vs bracketed {v}",
+                fast.speed_m_s
+            );
+            for b in 0..2 {
+                for c in 0..2 {
+                    let (p, q) = (fast.pressures_pa[b][c], slow.pressures_pa[b][c]);
+                    assert!((p - q).abs() <= 1.0 + 1e-6 * q.abs(), "{p} vs {q}");
+                }
+            }
+            moving += usize::from(v.abs() > 1e-4);
+        }
+        assert!(moving >= 15, "δ {delta_um} µm: only {moving} moving points");
+    }
+}

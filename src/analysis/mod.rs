@@ -16,6 +16,7 @@ pub mod bench;
 pub mod dynamics;
 pub mod explore;
 pub mod progress;
+pub mod redundancy;
 pub mod spec;
 pub mod statics;
 

@@ -63,6 +63,18 @@ pub struct Motion {
     pub report: SolveReport,
 }
 
+/// The node rows of one moving body (see [`Bridge::moving_rows`]).
+pub(crate) struct MovingRows {
+    /// Supply node, chamber 1, chamber 2 residuals (m³/s).
+    pub residual: [f64; 3],
+    /// Their derivatives in `(Ps, P1, P2, v)`.
+    pub jacobian: [[f64; 4]; 3],
+    /// Their tolerances (m³/s).
+    pub tolerance: [f64; 3],
+    /// Largest pressure magnitude around the bridge (Pa).
+    pub pressure_magnitude_pa: f64,
+}
+
 /// Newton iterations before the bracketed fallback takes over.
 const NEWTON_MAX_ITER: u32 = 60;
 
@@ -147,47 +159,38 @@ impl Bridge {
         let force_to_flow = q_scale / force_scale;
         let (s1, s2) = (jack.s1_m2, jack.s2_m2);
         let eval = |z: &Vector4<f64>| {
-            let (ps, p1, p2, v) = (z[0], z[1], z[2], z[3]);
-            let f = self.flows(ps, p1, p2);
-            let p_mag = self.pressure_magnitude(&[ps, p1, p2]);
-            let (r0, g_sigma, tol0) = self.supply_row(&f, ps);
-            let (ga, gb, gc, gd) = (f.g(Edge::A), f.g(Edge::B), f.g(Edge::C), f.g(Edge::D));
-            let force_tol =
-                super::bridge::FLOW_REL_TOL * force_scale + 64.0 * f64::EPSILON * p_mag * (s1 + s2);
+            let (p1, p2, v) = (z[1], z[2], z[3]);
+            let rows = self.moving_rows(jack, z[0], p1, p2, v);
+            let force_tol = super::bridge::FLOW_REL_TOL * force_scale
+                + 64.0 * f64::EPSILON * rows.pressure_magnitude_pa * (s1 + s2);
+            let (r, j, t) = (rows.residual, rows.jacobian, rows.tolerance);
             SystemEval {
                 // E12 and E13.
                 residual: Vector4::new(
-                    r0,
-                    f.q(Edge::B) - f.q(Edge::A) - v * s1,
-                    f.q(Edge::C) - f.q(Edge::D) + v * s2,
+                    r[0],
+                    r[1],
+                    r[2],
                     (jack.net_force_n(p1, p2, load_n) - target_n) * force_to_flow,
                 ),
                 jacobian: Matrix4::new(
-                    g_sigma - gb - gc,
-                    gb,
-                    gc,
-                    0.0,
-                    gb,
-                    -gb - ga,
-                    0.0,
-                    -s1,
-                    gc,
-                    0.0,
-                    -gc - gd,
-                    s2,
+                    j[0][0],
+                    j[0][1],
+                    j[0][2],
+                    j[0][3],
+                    j[1][0],
+                    j[1][1],
+                    j[1][2],
+                    j[1][3],
+                    j[2][0],
+                    j[2][1],
+                    j[2][2],
+                    j[2][3],
                     0.0,
                     s1 * force_to_flow,
                     -s2 * force_to_flow,
                     0.0,
                 ),
-                tolerance: Vector4::new(
-                    tol0,
-                    Self::flow_tolerance(&f, &[Edge::A, Edge::B], false)
-                        + 4.0 * f64::EPSILON * (v * s1).abs(),
-                    Self::flow_tolerance(&f, &[Edge::C, Edge::D], false)
-                        + 4.0 * f64::EPSILON * (v * s2).abs(),
-                    force_tol * force_to_flow,
-                ),
+                tolerance: Vector4::new(t[0], t[1], t[2], force_tol * force_to_flow),
             }
         };
         let weight = Vector4::repeat(1.0 / q_scale);
@@ -244,6 +247,37 @@ impl Bridge {
             cavitation: z[1] < CAVITATION_GAUGE_PA || z[2] < CAVITATION_GAUGE_PA,
             report,
         })
+    }
+
+    /// The three node rows of E12 for a body moving at `v` (m/s) — supply node
+    /// `Q_σ − Q_b − Q_c`, chamber 1 `Q_b − Q_a − v·S1`, chamber 2 `Q_c − Q_d + v·S2` — with
+    /// their derivatives in `(Ps, P1, P2, v)` and tolerances. The one place these rows are
+    /// written: the single-body motion and the tandem (E15) both assemble them.
+    pub(crate) fn moving_rows(&self, jack: &Jack, ps: f64, p1: f64, p2: f64, v: f64) -> MovingRows {
+        let (s1, s2) = (jack.s1_m2, jack.s2_m2);
+        let f = self.flows(ps, p1, p2);
+        let (r0, g_sigma, tol0) = self.supply_row(&f, ps);
+        let (ga, gb, gc, gd) = (f.g(Edge::A), f.g(Edge::B), f.g(Edge::C), f.g(Edge::D));
+        MovingRows {
+            residual: [
+                r0,
+                f.q(Edge::B) - f.q(Edge::A) - v * s1,
+                f.q(Edge::C) - f.q(Edge::D) + v * s2,
+            ],
+            jacobian: [
+                [g_sigma - gb - gc, gb, gc, 0.0],
+                [gb, -gb - ga, 0.0, -s1],
+                [gc, 0.0, -gc - gd, s2],
+            ],
+            tolerance: [
+                tol0,
+                Self::flow_tolerance(&f, &[Edge::A, Edge::B], false)
+                    + 4.0 * f64::EPSILON * (v * s1).abs(),
+                Self::flow_tolerance(&f, &[Edge::C, Edge::D], false)
+                    + 4.0 * f64::EPSILON * (v * s2).abs(),
+            ],
+            pressure_magnitude_pa: self.pressure_magnitude(&[ps, p1, p2]),
+        }
     }
 
     /// The node pressures `[Ps, P1, P2]` (Pa) with the jack moving at `v` (m/s), SPEC E12

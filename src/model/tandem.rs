@@ -3,10 +3,15 @@
 //! common speed (E15), the zero-force openings, the force fighting of a rod at rest, and a
 //! lost circuit.
 
-use super::bridge::BridgeError;
+use nalgebra::{SMatrix, SVector};
+
+use super::bridge::{BridgeError, FLOW_REL_TOL};
 use super::jack::MotionRegime;
-use super::solver;
+use super::solver::{self, SystemEval};
 use super::{Jack, Servo};
+
+/// Newton iterations before the bracketed fallback takes over.
+const NEWTON_MAX_ITER: u32 = 60;
 
 /// The tandem servo: body 1 (the design), body 2 (the same design unless overridden) and
 /// the desynchronisation at the spool `δ` (m): body 2's valve sees `clamp(X + δ, ±x_max)`.
@@ -148,24 +153,174 @@ impl Tandem {
     /// # Errors
     /// [`BridgeError`] if a solve fails.
     pub fn motion(&self, x_m: f64) -> Result<TandemMotion, BridgeError> {
+        self.motion_with(x_m, true)
+    }
+
+    /// [`Tandem::motion`] by the nested bracketed solves alone (the fallback of the Newton
+    /// path), public so that tests can cross-check the two.
+    ///
+    /// # Errors
+    /// [`BridgeError`] if a solve fails.
+    pub fn motion_bracketed(&self, x_m: f64) -> Result<TandemMotion, BridgeError> {
+        self.motion_with(x_m, false)
+    }
+
+    fn motion_with(&self, x_m: f64, use_newton: bool) -> Result<TandemMotion, BridgeError> {
         let load = self.body1.jack.load_n;
         let (j1, j2) = (self.body1.jack, self.body2.jack);
         let friction_ext = j1.friction_ext_n + j2.friction_ext_n;
         let friction_ret = j1.friction_ret_n + j2.friction_ret_n;
-        let (p0, f0) = self.at_speed(x_m, 0.0)?;
+        let bodies = self.bodies(x_m);
+        let bridges = bodies.map(|(servo, x)| servo.bridge_at(x));
+        let stalls = [
+            bridges[0].solve_blocked(None)?,
+            bridges[1].solve_blocked(None)?,
+        ];
+        let p0 = stalls.map(|b| [b.p1_pa, b.p2_pa]);
+        let f0 =
+            [0, 1].map(|k| p0[k][0] * bodies[k].0.jack.s1_m2 - p0[k][1] * bodies[k].0.jack.s2_m2);
         let stall = f0[0] + f0[1] - load;
+        let at_rest = |regime| TandemMotion {
+            speed_m_s: 0.0,
+            regime,
+            pressures_pa: p0,
+            forces_n: f0,
+        };
+        if bridges
+            .iter()
+            .any(|b| b.chamber_sealed(1) || b.chamber_sealed(2))
+        {
+            return Ok(at_rest(MotionRegime::Locked));
+        }
         let (regime, target, direction) = if stall > friction_ext {
             (MotionRegime::Extending, friction_ext, 1.0)
         } else if stall < -friction_ret {
             (MotionRegime::Retracting, -friction_ret, -1.0)
         } else {
-            return Ok(TandemMotion {
-                speed_m_s: 0.0,
-                regime: MotionRegime::Stalled,
-                pressures_pa: p0,
-                forces_n: f0,
-            });
+            return Ok(at_rest(MotionRegime::Stalled));
         };
+        let newton = if use_newton {
+            let start = [
+                stalls[0].ps_pa,
+                stalls[0].p1_pa,
+                stalls[0].p2_pa,
+                stalls[1].ps_pa,
+                stalls[1].p1_pa,
+                stalls[1].p2_pa,
+                0.0,
+            ];
+            self.motion_newton(&bodies, &bridges, start, target, direction)
+        } else {
+            None
+        };
+        let (speed_m_s, pressures_pa, forces_n) = match newton {
+            Some(z) => {
+                let pressures = [[z[1], z[2]], [z[4], z[5]]];
+                let forces = [0, 1].map(|k| {
+                    pressures[k][0] * bodies[k].0.jack.s1_m2
+                        - pressures[k][1] * bodies[k].0.jack.s2_m2
+                });
+                (z[6], pressures, forces)
+            }
+            None => {
+                let v = self.speed_bracketed(x_m, target, direction)?;
+                let (pressures, forces) = self.at_speed(x_m, v)?;
+                (v, pressures, forces)
+            }
+        };
+        Ok(TandemMotion {
+            speed_m_s,
+            regime,
+            pressures_pa,
+            forces_n,
+        })
+    }
+
+    /// Damped Newton on the seven unknowns `(Ps, P1, P2)` of each body and the common `v`:
+    /// each body's three node rows of E12 and the summed force row of E15. `None` when it
+    /// does not converge (the caller falls back to the bracketed solve).
+    fn motion_newton(
+        &self,
+        bodies: &[(Servo, f64); 2],
+        bridges: &[super::Bridge; 2],
+        start: [f64; 7],
+        target_n: f64,
+        direction: f64,
+    ) -> Option<[f64; 7]> {
+        let load_n = self.body1.jack.load_n;
+        let jacks = [bodies[0].0.jack, bodies[1].0.jack];
+        let q_scale = bridges[0]
+            .flow_scale_m3_s()
+            .max(bridges[1].flow_scale_m3_s());
+        let drop = bridges
+            .iter()
+            .map(|b| (b.supply_pa - b.return_pa).abs())
+            .fold(1.0, f64::max);
+        let area = jacks.iter().map(|j| j.s1_m2.max(j.s2_m2)).sum::<f64>();
+        let force_scale = drop * area + load_n.abs() + target_n.abs();
+        let force_to_flow = q_scale / force_scale;
+        let eval = |z: &SVector<f64, 7>| {
+            let mut residual = SVector::<f64, 7>::zeros();
+            let mut jacobian = SMatrix::<f64, 7, 7>::zeros();
+            let mut tolerance = SVector::<f64, 7>::zeros();
+            let v = z[6];
+            let mut force = -load_n - target_n;
+            let mut p_mag = 0.0_f64;
+            for k in 0..2 {
+                let o = 3 * k;
+                let (jack, b) = (&jacks[k], &bridges[k]);
+                let rows = b.moving_rows(jack, z[o], z[o + 1], z[o + 2], v);
+                for i in 0..3 {
+                    residual[o + i] = rows.residual[i];
+                    tolerance[o + i] = rows.tolerance[i];
+                    for j in 0..3 {
+                        jacobian[(o + i, o + j)] = rows.jacobian[i][j];
+                    }
+                    jacobian[(o + i, 6)] = rows.jacobian[i][3];
+                }
+                force += jack.net_force_n(z[o + 1], z[o + 2], 0.0);
+                jacobian[(6, o + 1)] = jack.s1_m2 * force_to_flow;
+                jacobian[(6, o + 2)] = -jack.s2_m2 * force_to_flow;
+                p_mag = p_mag.max(rows.pressure_magnitude_pa);
+            }
+            residual[6] = force * force_to_flow;
+            tolerance[6] =
+                (FLOW_REL_TOL * force_scale + 64.0 * f64::EPSILON * p_mag * area) * force_to_flow;
+            SystemEval {
+                residual,
+                jacobian,
+                tolerance,
+            }
+        };
+        let weight = SVector::<f64, 7>::repeat(1.0 / q_scale);
+        // Without restriction a body's supply node is its supply: Ps = P exactly.
+        let pinned = bridges.map(|b| b.restriction.is_none().then_some(b.supply_pa));
+        let project = |z: &mut SVector<f64, 7>| {
+            for (k, p) in pinned.iter().enumerate() {
+                if let Some(p) = p {
+                    z[3 * k] = *p;
+                }
+            }
+            if z[6] * direction < 0.0 {
+                z[6] = 0.0;
+            }
+        };
+        let report = solver::newton(
+            SVector::from(start),
+            &weight,
+            NEWTON_MAX_ITER,
+            eval,
+            project,
+        )?;
+        let z = report.solution;
+        Some(std::array::from_fn(|i| z[i]))
+    }
+
+    /// The common speed by a bracketed Brent solve on `v` of the summed force, each body's
+    /// pressures at `v` by its nested bracketed solves.
+    fn speed_bracketed(&self, x_m: f64, target: f64, direction: f64) -> Result<f64, BridgeError> {
+        let load = self.body1.jack.load_n;
+        let j1 = self.body1.jack;
         let mut failure = None;
         let mut net = |v: f64| match self.at_speed(x_m, v) {
             Ok((_, f)) => f[0] + f[1] - load - target,
@@ -194,19 +349,12 @@ impl Tandem {
         if let Some(e) = failure {
             return Err(e);
         }
-        let v = root
+        Ok(root
             .map_err(|source| BridgeError::NotConverged {
                 what: "tandem rod speed",
                 source,
             })?
-            .root;
-        let (pressures_pa, forces_n) = self.at_speed(x_m, v)?;
-        Ok(TandemMotion {
-            speed_m_s: v,
-            regime,
-            pressures_pa,
-            forces_n,
-        })
+            .root)
     }
 
     /// The rod at rest, no load: the opening where the two bodies' ports-blocked forces

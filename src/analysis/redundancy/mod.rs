@@ -1,0 +1,317 @@
+//! Redundancy (SPEC §13): the tandem servo's speed gain, desynchronisation and force
+//! fighting, a lost circuit, the main spool seized in its back-up spool, and the
+//! seized-spool consumption as the source study measured it (cases 3 and 4).
+
+use crate::analysis::statics::curves::{self, AnalysisError, LoadSpeed, opening_grid};
+use crate::analysis::statics::figures::{self, FigureOptions};
+use crate::design::Design;
+use crate::model::bridge::BridgeError;
+use crate::model::{FightPoint, MotionRegime, Servo, Tandem};
+
+/// Grid sizes of the redundancy curves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RedundancyOptions {
+    /// Openings over ±x_max of the tandem and degraded speed gains.
+    pub points: usize,
+    /// Desynchronisation values of the fight-force curve over ±100 µm.
+    pub desync_points: usize,
+    /// Loads of the one-body-lost load/speed diagram.
+    pub load_points: usize,
+    /// Main spool seized at `X_s` (m) in its back-up spool; `None`: `+x_max`.
+    pub seized_at_m: Option<f64>,
+}
+
+impl Default for RedundancyOptions {
+    fn default() -> Self {
+        Self {
+            points: 101,
+            desync_points: 21,
+            load_points: 41,
+            seized_at_m: None,
+        }
+    }
+}
+
+/// Half range of the fight-force curve, ±100 µm (m).
+pub const DESYNC_RANGE_M: f64 = 100e-6;
+
+/// One circuit lost: the other body drives the rod against both bodies' seals.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LostCircuit {
+    /// Speed gain on the grid (m/s).
+    pub speed_m_s: Vec<f64>,
+    /// No-load speeds at full opening, extension and retraction (m/s, both ≥ 0).
+    pub no_load_speed_m_s: (f64, f64),
+    /// Reversibility loads of the driving body, extension and retraction (N).
+    pub reversibility_load_n: (f64, f64),
+    /// Load/speed diagram at full opening.
+    pub load_speed: LoadSpeed,
+}
+
+/// The main spool seized in its back-up spool: the lever moves both spools together.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeizedSpool {
+    /// Where the main spool is seized, `X_s` (m).
+    pub seized_at_m: f64,
+    /// Main-spool positions of the curve (m), ±x_max.
+    pub main_spool_m: Vec<f64>,
+    /// Back-up spool displacement `Y = clamp(X_main − X_s, ±Y_max)` (m).
+    pub backup_m: Vec<f64>,
+    /// Degraded speed gain (m/s).
+    pub speed_m_s: Vec<f64>,
+    /// Where the servo is stalled (within the seals' friction).
+    pub stalled: Vec<bool>,
+    /// No-load speeds at `X_main = ±x_max`, extension and retraction (m/s, as signed).
+    pub no_load_speed_m_s: (f64, f64),
+    /// Pilot force at the spool, `preload + rate·|Y|` at full opening (N).
+    pub pilot_force_spool_n: f64,
+    /// The same at the lever (N): divided by the lever ratio.
+    pub pilot_force_lever_n: f64,
+    /// The loop has a null: the speed changes sign over the stroke. Without one the
+    /// servo can only run one way — a design finding, not an error.
+    pub null_exists: bool,
+}
+
+/// Seized-spool consumption as measured in the source study (valve bench, ports
+/// blocked, through the restriction), and the closed formula beside it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeizedConsumption {
+    /// Case 3: lever centred, `X_main = 0`, `Y = −X_s` (m³/s).
+    pub case3_m3_s: f64,
+    /// Case 4: lever at the opposite extreme, `X_main = −x_max`, `Y = −x_max − X_s` (m³/s).
+    pub case4_m3_s: f64,
+    /// Their mean, the spec item when the design has a back-up stage (m³/s).
+    pub mean_m3_s: f64,
+    /// The closed formula of SPEC §10, the simplified estimate (m³/s).
+    pub simplified_m3_s: f64,
+}
+
+/// Everything the redundancy analysis says about one design.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Redundancy {
+    /// Openings of the curves (% of x_max).
+    pub opening_pct: Vec<f64>,
+    /// Desynchronisation at the spool `δ` of the design (m).
+    pub desync_m: f64,
+    /// Tandem speed gain (both bodies, E15) on the grid (m/s).
+    pub tandem_speed_m_s: Vec<f64>,
+    /// One body's speed gain (the design alone) on the grid, for comparison (m/s).
+    pub single_speed_m_s: Vec<f64>,
+    /// Tandem no-load speeds, extension and retraction (m/s, both ≥ 0).
+    pub no_load_speed_m_s: (f64, f64),
+    /// Desynchronisation at the lever `G·|x_F0,1 − (x_F0,2 − δ)|` (m), when both bodies
+    /// have a zero-force opening.
+    pub desync_lever_m: Option<f64>,
+    /// The fight at the design's δ (rod at rest, no motion).
+    pub fight: Option<FightPoint>,
+    /// Fight force against δ over ±100 µm: (δ m, (F1 − F2)/2 N).
+    pub fight_curve: Vec<(f64, f64)>,
+    /// Body 1 lost (body 2 drives), body 2 lost (body 1 drives).
+    pub lost: [LostCircuit; 2],
+    /// The main spool seized (the design's back-up stage, or the SPEC defaults).
+    pub seized: SeizedSpool,
+    /// Seized consumption, cases 3 and 4.
+    pub seized_consumption: SeizedConsumption,
+    /// The design has no `[backup]`: the seized modes use the SPEC §13 defaults.
+    pub backup_assumed: bool,
+}
+
+/// Why the redundancy analysis failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RedundancyError {
+    /// The design (or body 2) is not valid.
+    #[error(transparent)]
+    Invalid(#[from] crate::design::ValidationErrors),
+    /// A solve failed.
+    #[error(transparent)]
+    Solve(#[from] BridgeError),
+    /// A static curve failed.
+    #[error(transparent)]
+    Curves(#[from] AnalysisError),
+}
+
+/// The tandem of a design: body 1, body 2 (`[tandem.body2]`), δ.
+///
+/// # Errors
+/// The validation errors of either body.
+pub fn tandem_of(design: &Design) -> Result<Tandem, crate::design::ValidationErrors> {
+    Ok(Tandem {
+        body1: design.to_servo()?,
+        body2: design.body2().to_servo()?,
+        desync_m: crate::units::um_to_m(design.desync_um()),
+    })
+}
+
+/// One circuit lost: `driver` moves the rod alone against both bodies' seals.
+///
+/// # Errors
+/// [`AnalysisError`] if a solve fails.
+pub fn lost_circuit(
+    driver: &Servo,
+    lost: &Servo,
+    points: usize,
+    load_points: usize,
+) -> Result<LostCircuit, AnalysisError> {
+    let alone = Servo::driving_alone(driver, lost);
+    let c = curves::static_curves(&alone, points)?;
+    let f = figures::figures(&alone, &c, &FigureOptions::default())?;
+    Ok(LostCircuit {
+        speed_m_s: c.speed_m_s,
+        no_load_speed_m_s: (
+            f.no_load_speed_extension_m_s,
+            f.no_load_speed_retraction_m_s,
+        ),
+        reversibility_load_n: (
+            f.reversibility_load_extension_n,
+            f.reversibility_load_retraction_n,
+        ),
+        load_speed: curves::load_speed(&alone, load_points)?,
+    })
+}
+
+/// The main spool seized at `X_s` in the back-up spool of `servo` (which must have one):
+/// the degraded speed gain over `X_main` ∈ ±x_max with `Y = clamp(X_main − X_s, ±Y_max)`.
+///
+/// # Errors
+/// [`BridgeError`] if a solve fails.
+pub fn seized_spool(
+    servo: &Servo,
+    seized_at_m: f64,
+    points: usize,
+) -> Result<SeizedSpool, BridgeError> {
+    let backup = servo.backup.unwrap_or_else(|| {
+        debug_assert!(false, "seized_spool needs a back-up stage");
+        crate::model::BackupStage {
+            valve: servo.valve,
+            spring_preload_n: 0.0,
+            spring_rate_n_m: 0.0,
+        }
+    });
+    let y_max = backup.stroke_m();
+    let main_spool_m = opening_grid(servo.valve.x_max_m, points);
+    let mut backup_m = Vec::with_capacity(points);
+    let mut speed_m_s = Vec::with_capacity(points);
+    let mut stalled = Vec::with_capacity(points);
+    for &x in &main_spool_m {
+        let y = (x - seized_at_m).clamp(-y_max, y_max);
+        let bridge = servo.two_stage_bridge_at(x, y);
+        let stall = bridge.solve_blocked(None)?;
+        let m = bridge.solve_motion(&servo.jack, servo.jack.load_n, &stall, None)?;
+        backup_m.push(y);
+        speed_m_s.push(m.speed_m_s);
+        stalled.push(matches!(
+            m.regime,
+            MotionRegime::Stalled | MotionRegime::Locked
+        ));
+    }
+    let n = speed_m_s.len();
+    let y_full = backup_m
+        .iter()
+        .fold(0.0f64, |m, y| if y.abs() > m.abs() { *y } else { m });
+    let pilot = backup.spring_force_n(y_full);
+    let null_exists = speed_m_s.iter().any(|v| *v > 0.0) && speed_m_s.iter().any(|v| *v < 0.0);
+    Ok(SeizedSpool {
+        seized_at_m,
+        no_load_speed_m_s: (speed_m_s[n - 1], speed_m_s[0]),
+        main_spool_m,
+        backup_m,
+        speed_m_s,
+        stalled,
+        pilot_force_spool_n: pilot,
+        pilot_force_lever_n: pilot / servo.lever_ratio,
+        null_exists,
+    })
+}
+
+/// Seized consumption, cases 3 and 4 (ports blocked, through the restriction), and the
+/// closed formula.
+///
+/// # Errors
+/// [`BridgeError`] if a blocked solve fails.
+pub fn seized_consumption(
+    servo: &Servo,
+    seized_at_m: f64,
+) -> Result<SeizedConsumption, BridgeError> {
+    let y_max = servo.backup.map_or(f64::INFINITY, |b| b.stroke_m());
+    let x_max = servo.valve.x_max_m;
+    let flow = |x_main: f64, y: f64| -> Result<f64, BridgeError> {
+        let b = servo
+            .two_stage_bridge_at(x_main, y.clamp(-y_max, y_max))
+            .solve_blocked(None)?;
+        Ok(b.leakage_m3_s())
+    };
+    let case3 = flow(0.0, -seized_at_m)?;
+    let case4 = flow(-x_max, -x_max - seized_at_m)?;
+    Ok(SeizedConsumption {
+        case3_m3_s: case3,
+        case4_m3_s: case4,
+        mean_m3_s: 0.5 * (case3 + case4),
+        simplified_m3_s: crate::model::restriction::seized_consumption_m3_s(
+            servo.valve.cq,
+            servo.valve.slot.full_open_area_m2(),
+            servo.restriction.map(|r| r.area_m2()),
+            servo.supply_pa - servo.return_pa,
+            servo.fluid.density_kg_m3,
+        ),
+    })
+}
+
+/// The whole redundancy analysis of a design.
+///
+/// # Errors
+/// [`RedundancyError`].
+pub fn redundancy(
+    design: &Design,
+    options: &RedundancyOptions,
+) -> Result<Redundancy, RedundancyError> {
+    let tandem = tandem_of(design)?;
+    let grid = opening_grid(tandem.body1.valve.x_max_m, options.points);
+    let x_max = tandem.body1.valve.x_max_m;
+    let opening_pct: Vec<f64> = grid.iter().map(|x| 100.0 * x / x_max).collect();
+    let tandem_speed_m_s = grid
+        .iter()
+        .map(|&x| tandem.motion(x).map(|m| m.speed_m_s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let single_speed_m_s = curves::curves_at(&tandem.body1, grid.clone())?.speed_m_s;
+    let n = tandem_speed_m_s.len();
+    let fight_curve = (0..options.desync_points.max(2))
+        .map(|k| {
+            let delta = -DESYNC_RANGE_M
+                + 2.0 * DESYNC_RANGE_M * k as f64 / (options.desync_points.max(2) - 1) as f64;
+            let t = Tandem {
+                desync_m: delta,
+                ..tandem
+            };
+            Ok((delta, t.fight()?.map_or(f64::NAN, |f| f.fight_n)))
+        })
+        .collect::<Result<Vec<_>, BridgeError>>()?;
+    let with_backup = design.with_backup_or_default().to_servo()?;
+    let seized_at = options.seized_at_m.unwrap_or(x_max);
+    Ok(Redundancy {
+        opening_pct,
+        desync_m: tandem.desync_m,
+        no_load_speed_m_s: (tandem_speed_m_s[n - 1], -tandem_speed_m_s[0]),
+        tandem_speed_m_s,
+        single_speed_m_s,
+        desync_lever_m: tandem.desync_at_lever_m()?,
+        fight: tandem.fight()?,
+        fight_curve,
+        lost: [
+            lost_circuit(
+                &tandem.body2,
+                &tandem.body1,
+                options.points,
+                options.load_points,
+            )?,
+            lost_circuit(
+                &tandem.body1,
+                &tandem.body2,
+                options.points,
+                options.load_points,
+            )?,
+        ],
+        seized: seized_spool(&with_backup, seized_at, options.points)?,
+        seized_consumption: seized_consumption(&with_backup, seized_at)?,
+        backup_assumed: design.backup.is_none(),
+    })
+}
