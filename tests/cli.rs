@@ -124,7 +124,7 @@ fn report_json_has_the_fixed_keys() {
         "model stand-in (not measured)"
     );
     let spec = v["spec"].as_array().unwrap();
-    assert_eq!(spec.len(), 11);
+    assert_eq!(spec.len(), 14, "SPEC §11 and the three §13 items");
     for item in spec {
         for key in ["item", "value", "requirement", "pass"] {
             assert!(item.get(key).is_some(), "{key} in {item}");

@@ -376,7 +376,9 @@ fn invalid_intervals_mark_where_a_slider_makes_no_geometry() {
 
 #[test]
 fn backup_and_tandem_tables_read_with_their_defaults_and_errors() {
-    let base = presets::PRESETS[0].toml;
+    let mut bare = presets::load(presets::PRESETS[0].name).unwrap();
+    bare.backup = None;
+    let base = bare.to_toml_string();
     // One overlap for the four edges, the rest SPEC §13 defaults.
     let d = valve_designer::design::Design::from_toml_str(&format!(
         "{base}\n[backup]\noverlap_um = 300.0\n\n[tandem]\ndesync_um = 12.0\n\n[tandem.body2.flow]\ncq = 0.68\n"

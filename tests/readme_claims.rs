@@ -806,8 +806,7 @@ fn pinned_designs_can_be_hidden_renamed_and_removed() {
     h.run();
     assert_eq!(h.state().pins[0].name, "first try");
     assert!(shows(&h, "pin: first try"));
-    h.get_by_label("show").click();
-    h.run();
+    click(&mut h, "show");
     assert!(!h.state().pins[0].visible);
     assert!(!shows(&h, "pin: first try"), "hidden pins leave the legend");
     click(&mut h, "x");
@@ -1201,6 +1200,9 @@ fn test_bench_load_fit_cancel_and_apply() {
 /// A pressure-gain test (P1, P2) of the default valve with these effective overlaps.
 fn pgain_csv(overlaps_um: [f64; 4]) -> String {
     let mut d = presets::default_design();
+    // The metering stage alone, as ground (the safety stage's clearance leak would move
+    // the asymptotes: see tests/test_bench.rs).
+    d.backup = None;
     d.edges.overlap_um = overlaps_um;
     let curves = static_curves(&d.to_servo().unwrap(), 161).unwrap();
     let mut s = String::from("opening_mm,p1_bar,p2_bar\n");

@@ -117,6 +117,14 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
         curves: &pin_curves,
         bode: None,
     }];
+    let modes = analysis::redundancy::redundancy(
+        &design,
+        &analysis::redundancy::RedundancyOptions {
+            points: 41,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let export = DesignExport {
         design: &design,
         analysis: &a,
@@ -124,11 +132,12 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
         reference: &reference,
         closed_loop: Some((&cl, &template)),
         pins: &pins,
+        redundancy: Some(&modes),
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let r = read_back(
         &storage.take(),
-        &["opening_um", "load_dan", "freq_mhz", "edit"],
+        &["opening_um", "load_dan", "freq_mhz", "edit", "desync_um"],
     );
     let root = "/design/trapezoid_a_0.8_mm";
     for p in [
@@ -150,6 +159,13 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
         "design_toml",
         "parameters/slot/small_base_mm",
         "parameters/edges/overlap_um/b",
+        "modes/speed_gain/tandem",
+        "modes/speed_gain/single_body",
+        "modes/speed_gain/body1_lost",
+        "modes/speed_gain/body2_lost",
+        "modes/speed_gain/seized",
+        "modes/fight_force",
+        "modes/summary",
     ] {
         assert!(
             r.paths.contains(&format!("{root}/{p}")),
@@ -175,6 +191,20 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
         assert_eq!(*x_um, (a.curves.opening_m[k] * 1e6).round() as i64);
         assert!((v - a.curves.speed_m_s[k] * 1e3).abs() < 1e-9, "k = {k}");
     }
+    // The modes part: the tandem's speed gain and the fight force against δ in µm.
+    let tandem = &r.scalars[&(
+        format!("{root}/modes/speed_gain/tandem"),
+        "opening_um".to_string(),
+    )];
+    assert_eq!(tandem.len(), 41);
+    assert!((tandem[40].1 - modes.tandem_speed_m_s[40] * 1e3).abs() < 1e-9);
+    let fight = &r.scalars[&(format!("{root}/modes/fight_force"), "desync_um".to_string())];
+    assert_eq!(fight.first().map(|p| p.0), Some(-100));
+    assert_eq!(fight.last().map(|p| p.0), Some(100));
+    assert!(
+        fight[0].1 > 0.0 && fight[fight.len() - 1].1 < 0.0,
+        "{fight:?}"
+    );
     let gain = &r.scalars[&(format!("{root}/bode/gain_db"), "freq_mhz".to_string())];
     assert_eq!(gain.len(), 21);
     assert_eq!(gain[0].0, 100);
@@ -196,6 +226,7 @@ fn exported_toml_rebuilds_the_design() {
         reference: &reference,
         closed_loop: None,
         pins: &[],
+        redundancy: None,
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let doc_id = rerun::TextDocument::descriptor_text().component;
@@ -280,6 +311,7 @@ fn unwritable_paths_give_a_clear_error_and_leave_nothing() {
         reference: &reference,
         closed_loop: None,
         pins: &[],
+        redundancy: None,
     };
     let e = rr::export_design(&export, std::path::Path::new("/nonexistent-dir/x.rrd")).unwrap_err();
     assert!(

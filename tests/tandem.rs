@@ -86,7 +86,8 @@ fn the_fight_force_is_odd_in_delta_and_grows_with_it() {
 
 #[test]
 fn a_closed_safety_stage_changes_nothing_and_the_default_one_adds_its_clearance_leakage() {
-    let design = presets::default_design();
+    let mut design = presets::default_design();
+    design.backup = None;
     let single = static_curves(&design.to_servo().unwrap(), 101).unwrap();
     // A back-up stage that never opens and has no clearance: today's curves exactly.
     let mut closed = design.clone();

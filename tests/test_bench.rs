@@ -162,6 +162,10 @@ fn grinding_error(radii: impl Fn(usize) -> [f64; 4]) -> f64 {
     let mut worst = 0.0f64;
     for (step, u) in overlaps.iter().enumerate() {
         let mut d = presets::default_design();
+        // The metering stage alone, as ground: the safety stage's clearance leakage in
+        // parallel moves the asymptotes (the worst error grows to ~47 µm with the
+        // presets' [backup]), so the calibration would have to be made with it in place.
+        d.backup = None;
         d.edges.overlap_um = [*u; 4];
         d.edges.radius_um = radii(step);
         let apparent: [f64; 4] =

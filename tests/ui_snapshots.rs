@@ -43,7 +43,7 @@ fn window_on_the_default_design() {
     let mut h = common::harness();
     // What the picture must show: the checklist (the dead stroke 0.204 mm and the small
     // amplitude fail), the speed gain with the stand-in reference, all five plots.
-    assert!(shows(&h, "9 pass · 2 fail · 0 pending"));
+    assert!(shows(&h, "12 pass · 2 fail · 0 pending"));
     assert_eq!(verdict(&h, "dead_stroke"), Fail);
     assert_eq!(verdict(&h, "small_amplitude"), Fail);
     assert_eq!(verdict(&h, "mixability"), Pass);
@@ -113,7 +113,7 @@ fn window_on_the_rectangular_preset() {
         shows(&h, "|Δv| ≥ 10 mm/s"),
         "the failing openings are marked"
     );
-    assert!(shows(&h, "9 pass · 2 fail · 0 pending"));
+    assert!(shows(&h, "12 pass · 2 fail · 0 pending"));
     h.snapshot_options("window_rectangular", &options());
 }
 

@@ -3,13 +3,14 @@
 //! window both run for a design:
 //!
 //! ```text
-//! design ─► servo ─► analyze (curves, load/speed, figures, mixability)   stage 1
+//! design ─► servo ─► analyze (curves, load/speed, figures, mixability) ┐ stage 1
+//!        └► tandem ─► redundancy (tandem, fight, lost, seized; §13)   ┘ (statics)
 //!                 └► closed_loop (Bode vs template, small amplitude)      stage 2
 //!                    spec_sheet(limits, stage 1, stage 2?)               the checklist
 //! ```
 //!
-//! [`evaluate`] runs both stages inline (the CLI); the window runs stage 1 and stage 2 on
-//! its workers and joins them with [`spec_sheet`]. A new capability adds a field to
+//! [`evaluate`] runs both stages inline (the CLI); the window runs stage 1 ([`statics`])
+//! and stage 2 on its workers and joins them with [`spec_sheet`]. A new capability adds a field to
 //! [`EvaluateOptions`] and [`Evaluation`], not a second pipeline.
 
 pub mod bench;
@@ -89,6 +90,7 @@ pub fn analyze(
             mixability: mixability.as_ref(),
             oil_temperature_c,
             closed_loop: None,
+            redundancy: None,
         },
     );
     Ok(Analysis {
@@ -107,6 +109,25 @@ pub struct EvaluateOptions {
     pub analysis: AnalysisOptions,
     /// The closed loop (`None`: the Bode and small-amplitude items stay "not computed").
     pub closed_loop: Option<dynamics::closed_loop::ClosedLoopOptions>,
+    /// The tandem and its degraded modes, SPEC §13 (`None`: the desynchronisation and
+    /// one-circuit-lost items stay "not computed", the seized item is the closed formula).
+    pub redundancy: Option<redundancy::RedundancyOptions>,
+}
+
+impl EvaluateOptions {
+    /// Stage 1 with the redundancy analysis at its default grids, `limits` in force, no
+    /// closed loop.
+    #[must_use]
+    pub fn statics(limits: &SpecLimits) -> Self {
+        Self {
+            analysis: AnalysisOptions {
+                limits: limits.clone(),
+                ..AnalysisOptions::default()
+            },
+            closed_loop: None,
+            redundancy: Some(redundancy::RedundancyOptions::default()),
+        }
+    }
 }
 
 /// Everything known about one design: the static analysis (its `spec` is the whole
@@ -117,6 +138,17 @@ pub struct Evaluation {
     pub analysis: Analysis,
     /// The closed-loop result, when asked for.
     pub closed_loop: Option<dynamics::closed_loop::ClosedLoopResult>,
+    /// The redundancy analysis, when asked for.
+    pub redundancy: Option<redundancy::Redundancy>,
+}
+
+/// Stage 1 of the workflow: the static analysis and, when asked, the redundancy analysis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Statics {
+    /// The static analysis; its `spec` includes the redundancy items when computed.
+    pub analysis: Analysis,
+    /// The redundancy analysis (SPEC §13).
+    pub redundancy: Option<redundancy::Redundancy>,
 }
 
 /// Why a design could not be evaluated.
@@ -131,6 +163,9 @@ pub enum EvaluateError {
     /// The closed loop failed or was cancelled.
     #[error(transparent)]
     ClosedLoop(#[from] dynamics::bode::BodeError),
+    /// The redundancy analysis failed.
+    #[error("redundancy analysis: {0}")]
+    Redundancy(#[from] redundancy::RedundancyError),
 }
 
 /// The closed-loop options of `design`: its `[dynamics]` model and parameters, the
@@ -155,6 +190,7 @@ pub fn spec_sheet(
     design: &crate::design::Design,
     analysis: &Analysis,
     closed_loop: Option<&dynamics::closed_loop::ClosedLoopResult>,
+    redundancy: Option<&redundancy::Redundancy>,
 ) -> Vec<SpecItem> {
     limits.check(
         &analysis.figures,
@@ -162,13 +198,52 @@ pub fn spec_sheet(
             mixability: analysis.mixability.as_ref(),
             oil_temperature_c: design.oil_temperature_c(),
             closed_loop,
+            redundancy,
         },
     )
 }
 
-/// The one workflow: validates the design, runs the static suite against `reference`,
-/// the closed loop against `template` when [`EvaluateOptions::closed_loop`] asks, and the
-/// specification sheet. `progress` can cancel the closed loop.
+/// Stage 1 of the one workflow: validates the design, runs the static suite against
+/// `reference` and, when [`EvaluateOptions::redundancy`] asks, the redundancy analysis
+/// (SPEC §13); the spec sheet without the closed-loop items. The window runs this on its
+/// recompute worker, [`evaluate`] inline.
+///
+/// # Errors
+/// [`EvaluateError`].
+pub fn statics(
+    design: &crate::design::Design,
+    reference: &SpeedReference,
+    options: &EvaluateOptions,
+) -> Result<Statics, EvaluateError> {
+    let servo = design.to_servo()?;
+    let mut analysis = analyze(
+        &servo,
+        design.oil_temperature_c(),
+        Some(reference),
+        &options.analysis,
+    )?;
+    let redundancy = match &options.redundancy {
+        Some(o) => Some(redundancy::redundancy(design, o)?),
+        None => None,
+    };
+    if redundancy.is_some() {
+        analysis.spec = spec_sheet(
+            &options.analysis.limits,
+            design,
+            &analysis,
+            None,
+            redundancy.as_ref(),
+        );
+    }
+    Ok(Statics {
+        analysis,
+        redundancy,
+    })
+}
+
+/// The one workflow: [`statics`] (stage 1), then the closed loop against `template` when
+/// [`EvaluateOptions::closed_loop`] asks, and the whole specification sheet. `progress`
+/// can cancel the closed loop.
 ///
 /// # Errors
 /// [`EvaluateError`].
@@ -179,16 +254,13 @@ pub fn evaluate(
     options: &EvaluateOptions,
     progress: &Progress,
 ) -> Result<Evaluation, EvaluateError> {
-    let servo = design.to_servo()?;
-    let mut analysis = analyze(
-        &servo,
-        design.oil_temperature_c(),
-        Some(reference),
-        &options.analysis,
-    )?;
+    let Statics {
+        mut analysis,
+        redundancy,
+    } = statics(design, reference, options)?;
     let closed_loop = match &options.closed_loop {
         Some(o) => Some(dynamics::closed_loop::closed_loop_analysis(
-            &servo,
+            &design.to_servo()?,
             o,
             template,
             &progress.cancel,
@@ -202,10 +274,12 @@ pub fn evaluate(
             design,
             &analysis,
             closed_loop.as_ref(),
+            redundancy.as_ref(),
         );
     }
     Ok(Evaluation {
         analysis,
         closed_loop,
+        redundancy,
     })
 }

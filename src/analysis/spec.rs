@@ -35,6 +35,13 @@ pub struct SpecLimits {
     pub leakage_max_l_min: f64,
     /// Largest seized-spool consumption (L/min).
     pub seized_consumption_max_l_min: f64,
+    /// Largest desynchronisation of the two bodies at the lever (µm, SPEC §13).
+    pub desync_lever_max_um: f64,
+    /// Smallest reversibility load in extension with one circuit lost, the other body
+    /// driving alone (daN): the per-body requirement of SPEC §7.
+    pub one_body_reversibility_extension_min_dan: f64,
+    /// The same in retraction (daN), SPEC §7 per body.
+    pub one_body_reversibility_retraction_min_dan: f64,
     /// Qualified oil temperature range (°C).
     pub temperature_min_c: f64,
     /// Upper end of the oil temperature range (°C).
@@ -56,6 +63,9 @@ impl Default for SpecLimits {
             small_amplitude_max_pct: 100.0,
             leakage_max_l_min: 0.4,
             seized_consumption_max_l_min: 4.0,
+            desync_lever_max_um: 100.0,
+            one_body_reversibility_extension_min_dan: 175.0,
+            one_body_reversibility_retraction_min_dan: 110.0,
             temperature_min_c: -40.0,
             temperature_max_c: 110.0,
         }
@@ -89,6 +99,15 @@ impl SpecLimits {
             (
                 "seized_consumption_max_l_min",
                 self.seized_consumption_max_l_min,
+            ),
+            ("desync_lever_max_um", self.desync_lever_max_um),
+            (
+                "one_body_reversibility_extension_min_dan",
+                self.one_body_reversibility_extension_min_dan,
+            ),
+            (
+                "one_body_reversibility_retraction_min_dan",
+                self.one_body_reversibility_retraction_min_dan,
             ),
             ("temperature_min_c", self.temperature_min_c),
             ("temperature_max_c", self.temperature_max_c),
@@ -133,6 +152,7 @@ impl SpecLimits {
                 "seized_consumption_max_l_min",
                 self.seized_consumption_max_l_min,
             ),
+            ("desync_lever_max_um", self.desync_lever_max_um),
         ] {
             if v <= 0.0 {
                 return Err(format!("{key} = {v}: must be > 0"));
@@ -208,6 +228,8 @@ pub struct SheetInputs<'a> {
     pub oil_temperature_c: Option<f64>,
     /// The closed-loop result, once computed.
     pub closed_loop: Option<&'a crate::analysis::dynamics::closed_loop::ClosedLoopResult>,
+    /// The redundancy analysis (SPEC §13), once computed.
+    pub redundancy: Option<&'a crate::analysis::redundancy::Redundancy>,
 }
 
 fn item(
@@ -280,6 +302,119 @@ fn bode_item(cl: &crate::analysis::dynamics::closed_loop::ClosedLoopResult) -> S
 }
 
 impl SpecLimits {
+    /// The seized-spool consumption: with a back-up stage the mean of cases 3 and 4 as the
+    /// source study measured it (SPEC §13), the closed formula of §10 beside it; without
+    /// one the closed formula `closed_l_min`.
+    fn seized_item(
+        &self,
+        closed_l_min: f64,
+        redundancy: Option<&crate::analysis::redundancy::Redundancy>,
+    ) -> SpecItem {
+        let requirement = format!("≤ {} L/min", self.seized_consumption_max_l_min);
+        match redundancy.filter(|r| !r.backup_assumed) {
+            Some(r) => {
+                let c = &r.seized_consumption;
+                let mean = m3_s_to_l_min(c.mean_m3_s);
+                let mut it = item(
+                    "seized_consumption",
+                    "max consumption (seized spool, cases 3/4 mean)",
+                    mean,
+                    "L/min",
+                    requirement,
+                    mean <= self.seized_consumption_max_l_min,
+                );
+                it.value_text = format!(
+                    "{} L/min (case 3 {}, case 4 {}; closed formula {})",
+                    format_sig(mean, 4),
+                    format_sig(m3_s_to_l_min(c.case3_m3_s), 3),
+                    format_sig(m3_s_to_l_min(c.case4_m3_s), 3),
+                    format_sig(m3_s_to_l_min(c.simplified_m3_s), 3)
+                );
+                it
+            }
+            None => item(
+                "seized_consumption",
+                "max consumption (seized spool)",
+                closed_l_min,
+                "L/min",
+                requirement,
+                closed_l_min <= self.seized_consumption_max_l_min,
+            ),
+        }
+    }
+
+    /// The items of SPEC §13: desynchronisation at the lever and the reversibility loads
+    /// with one circuit lost (the worse of the two bodies driving alone).
+    fn redundancy_items(
+        &self,
+        redundancy: Option<&crate::analysis::redundancy::Redundancy>,
+    ) -> Vec<SpecItem> {
+        let desync_req = format!("≤ {} µm", self.desync_lever_max_um);
+        let desync_text = "desynchronisation at the lever";
+        let ext_req = format!("≥ {} daN", self.one_body_reversibility_extension_min_dan);
+        let ret_req = format!("≥ {} daN", self.one_body_reversibility_retraction_min_dan);
+        let ext_text = "reversibility, extension (one circuit lost)";
+        let ret_text = "reversibility, retraction (one circuit lost)";
+        let Some(r) = redundancy else {
+            return vec![
+                pending("desync_lever", desync_text, "µm", desync_req),
+                pending("one_body_reversibility_extension", ext_text, "daN", ext_req),
+                pending(
+                    "one_body_reversibility_retraction",
+                    ret_text,
+                    "daN",
+                    ret_req,
+                ),
+            ];
+        };
+        let desync = match r.desync_lever_m {
+            Some(d) => {
+                let um = d * 1e6;
+                item(
+                    "desync_lever",
+                    desync_text,
+                    um,
+                    "µm",
+                    desync_req,
+                    um <= self.desync_lever_max_um,
+                )
+            }
+            None => SpecItem {
+                id: "desync_lever",
+                item: desync_text.to_string(),
+                value: None,
+                unit: "µm",
+                value_text: "a body has no zero-force opening within ±x_max".to_string(),
+                requirement: desync_req,
+                verdict: Verdict::Fail,
+            },
+        };
+        let worst = |pick: fn(&crate::analysis::redundancy::LostCircuit) -> f64| {
+            n_to_dan(r.lost.iter().map(pick).fold(f64::INFINITY, f64::min))
+        };
+        let ext = worst(|l| l.reversibility_load_n.0);
+        let ret = worst(|l| l.reversibility_load_n.1);
+        vec![
+            desync,
+            item(
+                "one_body_reversibility_extension",
+                ext_text,
+                ext,
+                "daN",
+                ext_req,
+                ext >= self.one_body_reversibility_extension_min_dan,
+            ),
+            item(
+                "one_body_reversibility_retraction",
+                ret_text,
+                ret,
+                "daN",
+                ret_req,
+                ret >= self.one_body_reversibility_retraction_min_dan,
+            ),
+        ]
+    }
+
     /// Checks every item of SPEC §11.
     #[must_use]
     pub fn check(&self, f: &Figures, inputs: &SheetInputs<'_>) -> Vec<SpecItem> {
@@ -384,14 +519,8 @@ impl SpecLimits {
             format!("≤ {} L/min", self.leakage_max_l_min),
             leak <= self.leakage_max_l_min,
         ));
-        items.push(item(
-            "seized_consumption",
-            "max consumption (seized spool)",
-            seized,
-            "L/min",
-            format!("≤ {} L/min", self.seized_consumption_max_l_min),
-            seized <= self.seized_consumption_max_l_min,
-        ));
+        items.push(self.seized_item(seized, inputs.redundancy));
+        items.extend(self.redundancy_items(inputs.redundancy));
         items.push(match inputs.closed_loop {
             Some(cl) => bode_item(cl),
             None => pending(

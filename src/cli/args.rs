@@ -60,6 +60,87 @@ pub enum Command {
     /// Closed-loop Bode diagram (transferometer) against a template: one row per
     /// frequency with freq_hz, gain_db, phase_deg, the template limits and the verdict.
     Bode(BodeArgs),
+    /// The two bodies in tandem (SPEC §13): desynchronisation at the lever, force
+    /// fighting (at δ and against δ over ±100 µm), tandem no-load speeds, one circuit lost.
+    Tandem(TandemArgs),
+    /// The main spool seized in its back-up spool (SPEC §13): seized consumption cases 3
+    /// and 4, the degraded speed gain, no-load speeds, pilot force, whether a null exists.
+    Degraded(DegradedArgs),
+}
+
+/// Arguments of `tandem`.
+#[derive(Args)]
+pub struct TandemArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub body2: Body2Args,
+    /// Desynchronisation at the spool δ (µm, −100…100): body 2's valve sees X + δ;
+    /// default: the design's `[tandem] desync_um`.
+    #[arg(long, value_name = "UM", allow_negative_numbers = true)]
+    pub desync_um: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+}
+
+/// Body 2 from another design: `--body2 FILE | --body2-preset NAME` (its edges, flow,
+/// restriction and supply are used; the slot, stroke and jack stay body 1's).
+#[derive(Args)]
+#[group(multiple = false)]
+pub struct Body2Args {
+    /// Body 2's design file (TOML).
+    #[arg(long = "body2", value_name = "FILE")]
+    pub body2: Option<PathBuf>,
+    /// Body 2's preset name.
+    #[arg(long = "body2-preset", value_name = "NAME")]
+    pub body2_preset: Option<String>,
+}
+
+impl Body2Args {
+    /// Where body 2 comes from, if given.
+    #[must_use]
+    pub fn source(&self) -> Option<DesignSource> {
+        match (&self.body2, &self.body2_preset) {
+            (Some(path), _) => Some(DesignSource::File(path.clone())),
+            (None, Some(name)) => Some(DesignSource::Preset(name.clone())),
+            (None, None) => None,
+        }
+    }
+}
+
+/// Arguments of `degraded`.
+#[derive(Args)]
+pub struct DegradedArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Where the main spool is seized in its back-up spool, X_s (mm, within ±x_max);
+    /// default +x_max.
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub seized_mm: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+}
+
+/// Which servo `curves` prints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CurvesMode {
+    /// One body, nominal (the design).
+    Nominal,
+    /// Both bodies on the rod (E15): speed, each body's pressures and force.
+    Tandem,
+    /// Body 1's circuit lost: body 2 drives against both bodies' seals.
+    #[value(name = "body1-lost")]
+    Body1Lost,
+    /// Body 2's circuit lost: body 1 drives.
+    #[value(name = "body2-lost")]
+    Body2Lost,
+    /// The main spool seized at +x_max (or --seized-mm) in its back-up spool.
+    Seized,
 }
 
 /// Arguments of `curves`.
@@ -74,6 +155,13 @@ pub struct CurvesArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
     pub format: CurvesFormat,
+    /// Operating mode (SPEC §13): the nominal body, the tandem, a lost circuit, or the
+    /// main spool seized.
+    #[arg(long, value_enum, default_value_t = CurvesMode::Nominal)]
+    pub mode: CurvesMode,
+    /// With `--mode seized`: where the main spool is seized, X_s (mm); default +x_max.
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub seized_mm: Option<f64>,
 }
 
 /// Arguments of `screenshot`.

@@ -6,6 +6,7 @@ pub mod args;
 mod bench;
 mod dynamics;
 mod explore;
+mod redundancy;
 mod statics;
 
 use std::path::Path;
@@ -119,6 +120,8 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Montecarlo(a)) => explore::montecarlo(a),
         Some(Command::OptimizeTrapezoid(a)) => explore::optimize_trapezoid(a),
         Some(Command::Bode(a)) => dynamics::bode(a),
+        Some(Command::Tandem(a)) => redundancy::tandem(a),
+        Some(Command::Degraded(a)) => redundancy::degraded(a),
     }
 }
 
@@ -154,7 +157,7 @@ fn load_limits(path: Option<&Path>) -> Result<crate::analysis::SpecLimits, Failu
 }
 
 /// The one workflow ([`analysis::evaluate`]) with the default grid, the user's spec
-/// limits and, when `closed`, the design's closed loop.
+/// limits, the redundancy analysis and, when `closed`, the design's closed loop.
 fn evaluate(
     design: &Design,
     reference: &SpeedReference,
@@ -168,6 +171,7 @@ fn evaluate(
             ..AnalysisOptions::default()
         },
         closed_loop: closed.then(|| analysis::closed_loop_options(design)),
+        redundancy: Some(analysis::redundancy::RedundancyOptions::default()),
     };
     Ok(analysis::evaluate(
         design,

@@ -6,7 +6,7 @@ use anyhow::anyhow;
 
 #[cfg(feature = "screenshot")]
 use super::args::ScreenshotArgs;
-use super::args::{CurvesArgs, CurvesFormat, ExportArgs, ReportArgs, ReportFormat};
+use super::args::{CurvesArgs, CurvesFormat, CurvesMode, ExportArgs, ReportArgs, ReportFormat};
 use super::{
     Failure, evaluate, input, internal, load_design, load_limits, load_reference, load_template,
 };
@@ -34,6 +34,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
     let analysis::Evaluation {
         analysis,
         closed_loop,
+        redundancy,
     } = evaluate(&design, &reference, &template, &limits, with_bode)?;
     let export = rerun_export::DesignExport {
         design: &design,
@@ -42,6 +43,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         reference: &reference,
         closed_loop: closed_loop.as_ref().map(|c| (c, &template)),
         pins: &[],
+        redundancy: redundancy.as_ref(),
     };
     rerun_export::export_design(&export, &rrd).map_err(internal)?;
     Ok(format!("wrote {}\n", rrd.display()))
@@ -85,6 +87,8 @@ pub fn curves(args: CurvesArgs) -> Result<String, Failure> {
         design,
         points,
         format,
+        mode,
+        seized_mm,
     } = args;
     let design = load_design(&design)?;
     let servo = design.to_servo()?;
@@ -97,10 +101,44 @@ pub fn curves(args: CurvesArgs) -> Result<String, Failure> {
             analysis::statics::curves::MAX_POINTS
         )));
     }
-    let curves = analysis::statics::curves::static_curves(&servo, points).map_err(internal)?;
+    if seized_mm.is_some() && mode != CurvesMode::Seized {
+        return Err(input(anyhow!("--seized-mm applies to --mode seized only")));
+    }
+    let (columns, rows): (Vec<&'static str>, Vec<Vec<f64>>) = if mode == CurvesMode::Nominal {
+        let curves = analysis::statics::curves::static_curves(&servo, points).map_err(internal)?;
+        let rows = csv::curve_rows(&curves)
+            .iter()
+            .map(|r| r.to_vec())
+            .collect();
+        (csv::CURVE_COLUMNS.to_vec(), rows)
+    } else {
+        let options = analysis::redundancy::RedundancyOptions {
+            points,
+            seized_at_m: seized_mm.map(crate::units::mm_to_m),
+            ..analysis::redundancy::RedundancyOptions::default()
+        };
+        let r = super::redundancy::analyse(&design, &options)?;
+        match mode {
+            CurvesMode::Tandem => (
+                csv::TANDEM_COLUMNS.to_vec(),
+                csv::tandem_rows(&r, r.desync_m, servo.valve.x_max_m),
+            ),
+            CurvesMode::Body1Lost | CurvesMode::Body2Lost => {
+                let lost = &r.lost[usize::from(mode == CurvesMode::Body2Lost)];
+                let rows = csv::curve_rows(&lost.curves)
+                    .iter()
+                    .map(|r| r.to_vec())
+                    .collect();
+                (csv::CURVE_COLUMNS.to_vec(), rows)
+            }
+            CurvesMode::Seized | CurvesMode::Nominal => {
+                (csv::SEIZED_COLUMNS.to_vec(), csv::seized_rows(&r.seized))
+            }
+        }
+    };
     match format {
-        CurvesFormat::Csv => csv::curves_to_csv(&curves).map_err(internal),
-        CurvesFormat::Json => curves_json(&curves).map_err(internal),
+        CurvesFormat::Csv => csv::table_to_csv(&columns, &rows).map_err(internal),
+        CurvesFormat::Json => table_json(&columns, &rows).map_err(internal),
     }
 }
 
@@ -120,6 +158,7 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
     let analysis::Evaluation {
         analysis,
         closed_loop,
+        redundancy,
     } = evaluate(&design, &reference, &template, &limits, true)?;
     let closed_loop = closed_loop.ok_or_else(|| internal(anyhow!("closed loop missing")))?;
     let mut report = Report::new(
@@ -130,6 +169,9 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         Some(&reference),
     );
     report.bode = Some(BodeSummary::new(&closed_loop));
+    report.redundancy = redundancy
+        .as_ref()
+        .map(|r| crate::export::redundancy::RedundancySummary::new(&design, r));
     if let Some(key) = report.non_finite_key() {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
     }
@@ -139,11 +181,11 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
     })
 }
 
-fn curves_json(curves: &analysis::CurveSet) -> anyhow::Result<String> {
-    let rows: Vec<serde_json::Map<String, serde_json::Value>> = csv::curve_rows(curves)
+fn table_json(columns: &[&str], rows: &[Vec<f64>]) -> anyhow::Result<String> {
+    let rows: Vec<serde_json::Map<String, serde_json::Value>> = rows
         .iter()
         .map(|row| {
-            csv::CURVE_COLUMNS
+            columns
                 .iter()
                 .zip(row)
                 .map(|(k, v)| Ok(((*k).to_string(), serde_json::Value::from(finite(*v, k)?))))

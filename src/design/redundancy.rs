@@ -129,6 +129,46 @@ pub struct SupplyOverride {
 }
 
 impl Body2Section {
+    /// Every body-2 key from another design (its edges, flow, restriction and supply).
+    #[must_use]
+    pub fn from_design(other: &super::Design) -> Self {
+        Self {
+            edges: Some(EdgesOverride {
+                overlap_um: Some(other.edges.overlap_um),
+                radius_um: Some(other.edges.radius_um),
+                diametral_clearance_um: Some(other.edges.diametral_clearance_um),
+            }),
+            flow: Some(FlowOverride {
+                cq: Some(other.flow.cq),
+                lambda_t: Some(other.flow.lambda_t),
+            }),
+            restriction: Some(RestrictionOverride {
+                enabled: Some(other.restriction.enabled),
+                diameter_mm: Some(other.restriction.diameter_mm),
+            }),
+            supply: Some(SupplyOverride {
+                supply_bar: Some(other.supply.supply_bar),
+                return_bar: Some(other.supply.return_bar),
+            }),
+        }
+    }
+
+    /// The tables it overrides, e.g. `"edges, restriction"`; empty when none.
+    #[must_use]
+    pub fn overridden(&self) -> String {
+        [
+            ("edges", self.edges.is_some()),
+            ("flow", self.flow.is_some()),
+            ("restriction", self.restriction.is_some()),
+            ("supply", self.supply.is_some()),
+        ]
+        .iter()
+        .filter(|(_, on)| *on)
+        .map(|(k, _)| *k)
+        .collect::<Vec<_>>()
+        .join(", ")
+    }
+
     /// Applies the overrides to body 1's tables.
     pub(super) fn apply(
         &self,

@@ -41,13 +41,22 @@ pub fn curve_rows(curves: &CurveSet) -> Vec<[f64; 8]> {
 /// # Errors
 /// [`NonFiniteError`] if any value is NaN or infinite (never on a converged analysis).
 pub fn curves_to_csv(curves: &CurveSet) -> Result<String, NonFiniteError> {
-    let mut out = CURVE_COLUMNS.join(",");
+    let rows: Vec<Vec<f64>> = curve_rows(curves).iter().map(|r| r.to_vec()).collect();
+    table_to_csv(&CURVE_COLUMNS, &rows)
+}
+
+/// Any table of numbers as CSV text with a header row, 10 significant digits.
+///
+/// # Errors
+/// [`NonFiniteError`] if any value is NaN or infinite.
+pub fn table_to_csv(columns: &[&'static str], rows: &[Vec<f64>]) -> Result<String, NonFiniteError> {
+    let mut out = columns.join(",");
     out.push('\n');
-    for (row, values) in curve_rows(curves).iter().enumerate() {
+    for (row, values) in rows.iter().enumerate() {
         for (i, v) in values.iter().enumerate() {
             if !v.is_finite() {
                 return Err(NonFiniteError {
-                    column: CURVE_COLUMNS[i],
+                    column: columns[i],
                     row,
                 });
             }
@@ -59,6 +68,76 @@ pub fn curves_to_csv(curves: &CurveSet) -> Result<String, NonFiniteError> {
         out.push('\n');
     }
     Ok(out)
+}
+
+/// Columns of the tandem table (`curves --mode tandem`).
+pub const TANDEM_COLUMNS: [&str; 11] = [
+    "opening_pct",
+    "opening_mm",
+    "body2_opening_mm",
+    "speed_mm_s",
+    "single_body_speed_mm_s",
+    "p1_body1_bar",
+    "p2_body1_bar",
+    "p1_body2_bar",
+    "p2_body2_bar",
+    "force_body1_n",
+    "force_body2_n",
+];
+
+/// Rows of the tandem table in engineering units, columns [`TANDEM_COLUMNS`].
+#[must_use]
+pub fn tandem_rows(
+    r: &crate::analysis::redundancy::Redundancy,
+    desync_m: f64,
+    x_max_m: f64,
+) -> Vec<Vec<f64>> {
+    (0..r.opening_m.len())
+        .map(|k| {
+            let m = &r.tandem_motion[k];
+            vec![
+                r.opening_pct[k],
+                m_to_mm(r.opening_m[k]),
+                m_to_mm((r.opening_m[k] + desync_m).clamp(-x_max_m, x_max_m)),
+                m_s_to_mm_s(m.speed_m_s),
+                m_s_to_mm_s(r.single_speed_m_s[k]),
+                pa_to_bar(m.pressures_pa[0][0]),
+                pa_to_bar(m.pressures_pa[0][1]),
+                pa_to_bar(m.pressures_pa[1][0]),
+                pa_to_bar(m.pressures_pa[1][1]),
+                m.forces_n[0],
+                m.forces_n[1],
+            ]
+        })
+        .collect()
+}
+
+/// Columns of the seized-spool table (`curves --mode seized`): the curves' columns
+/// against the main-spool position, and the back-up spool's displacement.
+pub const SEIZED_COLUMNS: [&str; 9] = [
+    "opening_pct",
+    "opening_mm",
+    "flow_l_min",
+    "p1_bar",
+    "p2_bar",
+    "dp_bar",
+    "leakage_l_min",
+    "speed_mm_s",
+    "backup_mm",
+];
+
+/// Rows of the seized-spool table, columns [`SEIZED_COLUMNS`].
+#[must_use]
+pub fn seized_rows(s: &crate::analysis::redundancy::SeizedSpool) -> Vec<Vec<f64>> {
+    curve_rows(&s.curves)
+        .iter()
+        .zip(&s.backup_m)
+        .map(|(r, &y)| {
+            let mut row = r.to_vec();
+            row.push(m_to_mm(y));
+            row
+        })
+        .collect()
 }
 
 /// A number with 10 significant digits (plain notation for everyday magnitudes), enough

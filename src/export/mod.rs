@@ -3,6 +3,7 @@
 
 pub mod csv;
 pub mod markdown;
+pub mod redundancy;
 pub mod report;
 pub mod rerun;
 

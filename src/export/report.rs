@@ -117,6 +117,8 @@ pub struct Report {
     pub mixability: Option<MixabilityReport>,
     /// The closed-loop summary (Bode against the template, small amplitude).
     pub bode: Option<BodeSummary>,
+    /// The tandem and its degraded modes (SPEC §13).
+    pub redundancy: Option<super::redundancy::RedundancySummary>,
     /// The specification sheet.
     pub spec: Vec<SpecRow>,
     /// Solver health.
@@ -370,6 +372,7 @@ impl Report {
                 }
             }),
             bode: None,
+            redundancy: None,
             spec: analysis
                 .spec
                 .iter()
@@ -626,6 +629,62 @@ impl Report {
                     if m.pass { "PASS" } else { "FAIL" }
                 ),
             );
+        }
+        if let Some(r) = &self.redundancy {
+            row(
+                "tandem: desynchronisation at the lever",
+                r.desync_lever_um.map_or_else(
+                    || "— (a body has no zero-force opening)".to_string(),
+                    |d| format!("{d:.2} µm (δ = {:.1} µm at the spool)", r.desync_um),
+                ),
+            );
+            row(
+                "tandem: fight force at δ",
+                r.fight_force_n
+                    .map_or_else(|| "—".to_string(), |f| format!("{f:.1} N")),
+            );
+            row(
+                "tandem: no-load speed, extension / retraction",
+                format!(
+                    "{:.2} / {:.2} mm/s",
+                    r.tandem_no_load_speed_mm_s.extension, r.tandem_no_load_speed_mm_s.retraction
+                ),
+            );
+            let l = &r.one_body_lost;
+            row(
+                "one circuit lost: no-load speed ext / ret",
+                format!(
+                    "{:.2} / {:.2} mm/s",
+                    l.no_load_speed_mm_s.extension, l.no_load_speed_mm_s.retraction
+                ),
+            );
+            row(
+                "one circuit lost: reversibility ext / ret",
+                format!(
+                    "{:.1} / {:.1} daN",
+                    l.reversibility_load_dan.extension, l.reversibility_load_dan.retraction
+                ),
+            );
+            row(
+                "seized consumption, cases 3 / 4 / mean",
+                format!(
+                    "{:.3} / {:.3} / {:.3} L/min{}",
+                    r.seized_case3_l_min,
+                    r.seized_case4_l_min,
+                    r.seized_mean_l_min,
+                    if r.backup_assumed {
+                        " (no [backup]: SPEC defaults assumed)"
+                    } else {
+                        ""
+                    }
+                ),
+            );
+            if !r.degraded_null_exists {
+                row(
+                    "FINDING",
+                    "main spool seized: the degraded loop has no null (runs one way)".to_string(),
+                );
+            }
         }
         let _ = writeln!(s);
         let _ = writeln!(s, "Specification sheet");

@@ -2,11 +2,12 @@
 //! fighting, a lost circuit, the main spool seized in its back-up spool, and the
 //! seized-spool consumption as the source study measured it (cases 3 and 4).
 
+use crate::analysis::statics::curves::CurveSet;
 use crate::analysis::statics::curves::{self, AnalysisError, LoadSpeed, opening_grid};
 use crate::analysis::statics::figures::{self, FigureOptions};
 use crate::design::Design;
 use crate::model::bridge::BridgeError;
-use crate::model::{FightPoint, MotionRegime, Servo, Tandem};
+use crate::model::{FightPoint, MotionRegime, Servo, Tandem, TandemMotion};
 
 /// Grid sizes of the redundancy curves.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,8 +39,9 @@ pub const DESYNC_RANGE_M: f64 = 100e-6;
 /// One circuit lost: the other body drives the rod against both bodies' seals.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LostCircuit {
-    /// Speed gain on the grid (m/s).
-    pub speed_m_s: Vec<f64>,
+    /// The driving body's static curves on the grid (its speed gain against both bodies'
+    /// seals).
+    pub curves: CurveSet,
     /// No-load speeds at full opening, extension and retraction (m/s, both ≥ 0).
     pub no_load_speed_m_s: (f64, f64),
     /// Reversibility loads of the driving body, extension and retraction (N).
@@ -53,15 +55,16 @@ pub struct LostCircuit {
 pub struct SeizedSpool {
     /// Where the main spool is seized, `X_s` (m).
     pub seized_at_m: f64,
-    /// Main-spool positions of the curve (m), ±x_max.
+    /// Main-spool positions of the curves (m), ±x_max.
     pub main_spool_m: Vec<f64>,
     /// Back-up spool displacement `Y = clamp(X_main − X_s, ±Y_max)` (m).
     pub backup_m: Vec<f64>,
-    /// Degraded speed gain (m/s).
-    pub speed_m_s: Vec<f64>,
+    /// The degraded static curves against the main-spool position (flow, pressures,
+    /// leakage, speed gain).
+    pub curves: CurveSet,
     /// Where the servo is stalled (within the seals' friction).
     pub stalled: Vec<bool>,
-    /// No-load speeds at `X_main = ±x_max`, extension and retraction (m/s, as signed).
+    /// Speeds at `X_main = +x_max` and `−x_max` (m/s, signed).
     pub no_load_speed_m_s: (f64, f64),
     /// Pilot force at the spool, `preload + rate·|Y|` at full opening (N).
     pub pilot_force_spool_n: f64,
@@ -89,12 +92,16 @@ pub struct SeizedConsumption {
 /// Everything the redundancy analysis says about one design.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Redundancy {
-    /// Openings of the curves (% of x_max).
+    /// Body 1's spool openings of the curves (m), ±x_max.
+    pub opening_m: Vec<f64>,
+    /// The same in % of x_max.
     pub opening_pct: Vec<f64>,
     /// Desynchronisation at the spool `δ` of the design (m).
     pub desync_m: f64,
     /// Tandem speed gain (both bodies, E15) on the grid (m/s).
     pub tandem_speed_m_s: Vec<f64>,
+    /// The tandem's motion at each opening (both bodies' pressures and forces).
+    pub tandem_motion: Vec<TandemMotion>,
     /// One body's speed gain (the design alone) on the grid, for comparison (m/s).
     pub single_speed_m_s: Vec<f64>,
     /// Tandem no-load speeds, extension and retraction (m/s, both ≥ 0).
@@ -128,6 +135,14 @@ pub enum RedundancyError {
     /// A static curve failed.
     #[error(transparent)]
     Curves(#[from] AnalysisError),
+    /// The seized position lies beyond the stroke.
+    #[error("seized position X_s = {value_mm} mm: must be in −{x_max_mm}…{x_max_mm} mm (±x_max)")]
+    SeizedOutOfRange {
+        /// The value given (mm).
+        value_mm: f64,
+        /// The stroke x_max (mm).
+        x_max_mm: f64,
+    },
 }
 
 /// The tandem of a design: body 1, body 2 (`[tandem.body2]`), δ.
@@ -155,12 +170,13 @@ pub fn lost_circuit(
     let alone = Servo::driving_alone(driver, lost);
     let c = curves::static_curves(&alone, points)?;
     let f = figures::figures(&alone, &c, &FigureOptions::default())?;
+    let no_load = (
+        f.no_load_speed_extension_m_s,
+        f.no_load_speed_retraction_m_s,
+    );
     Ok(LostCircuit {
-        speed_m_s: c.speed_m_s,
-        no_load_speed_m_s: (
-            f.no_load_speed_extension_m_s,
-            f.no_load_speed_retraction_m_s,
-        ),
+        curves: c,
+        no_load_speed_m_s: no_load,
         reversibility_load_n: (
             f.reversibility_load_extension_n,
             f.reversibility_load_retraction_n,
@@ -170,15 +186,15 @@ pub fn lost_circuit(
 }
 
 /// The main spool seized at `X_s` in the back-up spool of `servo` (which must have one):
-/// the degraded speed gain over `X_main` ∈ ±x_max with `Y = clamp(X_main − X_s, ±Y_max)`.
+/// the degraded curves over `X_main` ∈ ±x_max with `Y = clamp(X_main − X_s, ±Y_max)`.
 ///
 /// # Errors
-/// [`BridgeError`] if a solve fails.
+/// [`AnalysisError`] if a solve fails.
 pub fn seized_spool(
     servo: &Servo,
     seized_at_m: f64,
     points: usize,
-) -> Result<SeizedSpool, BridgeError> {
+) -> Result<SeizedSpool, AnalysisError> {
     let backup = servo.backup.unwrap_or_else(|| {
         debug_assert!(false, "seized_spool needs a back-up stage");
         crate::model::BackupStage {
@@ -188,35 +204,31 @@ pub fn seized_spool(
         }
     });
     let y_max = backup.stroke_m();
+    let y_of = |x: f64| (x - seized_at_m).clamp(-y_max, y_max);
     let main_spool_m = opening_grid(servo.valve.x_max_m, points);
-    let mut backup_m = Vec::with_capacity(points);
-    let mut speed_m_s = Vec::with_capacity(points);
-    let mut stalled = Vec::with_capacity(points);
-    for &x in &main_spool_m {
-        let y = (x - seized_at_m).clamp(-y_max, y_max);
-        let bridge = servo.two_stage_bridge_at(x, y);
-        let stall = bridge.solve_blocked(None)?;
-        let m = bridge.solve_motion(&servo.jack, servo.jack.load_n, &stall, None)?;
-        backup_m.push(y);
-        speed_m_s.push(m.speed_m_s);
-        stalled.push(matches!(
-            m.regime,
-            MotionRegime::Stalled | MotionRegime::Locked
-        ));
-    }
-    let n = speed_m_s.len();
+    let curves = curves::curves_with(servo, main_spool_m.clone(), |x| {
+        servo.two_stage_bridge_at(x, y_of(x))
+    })?;
+    let backup_m: Vec<f64> = main_spool_m.iter().map(|&x| y_of(x)).collect();
+    let stalled = curves
+        .regime
+        .iter()
+        .map(|r| matches!(r, MotionRegime::Stalled | MotionRegime::Locked))
+        .collect();
+    let v = &curves.speed_m_s;
+    let n = v.len();
     let y_full = backup_m
         .iter()
         .fold(0.0f64, |m, y| if y.abs() > m.abs() { *y } else { m });
     let pilot = backup.spring_force_n(y_full);
-    let null_exists = speed_m_s.iter().any(|v| *v > 0.0) && speed_m_s.iter().any(|v| *v < 0.0);
+    let null_exists = v.iter().any(|v| *v > 0.0) && v.iter().any(|v| *v < 0.0);
     Ok(SeizedSpool {
         seized_at_m,
-        no_load_speed_m_s: (speed_m_s[n - 1], speed_m_s[0]),
+        no_load_speed_m_s: (v[n - 1], v[0]),
         main_spool_m,
         backup_m,
-        speed_m_s,
         stalled,
+        curves,
         pilot_force_spool_n: pilot,
         pilot_force_lever_n: pilot / servo.lever_ratio,
         null_exists,
@@ -268,10 +280,11 @@ pub fn redundancy(
     let grid = opening_grid(tandem.body1.valve.x_max_m, options.points);
     let x_max = tandem.body1.valve.x_max_m;
     let opening_pct: Vec<f64> = grid.iter().map(|x| 100.0 * x / x_max).collect();
-    let tandem_speed_m_s = grid
+    let tandem_motion = grid
         .iter()
-        .map(|&x| tandem.motion(x).map(|m| m.speed_m_s))
+        .map(|&x| tandem.motion(x))
         .collect::<Result<Vec<_>, _>>()?;
+    let tandem_speed_m_s: Vec<f64> = tandem_motion.iter().map(|m| m.speed_m_s).collect();
     let single_speed_m_s = curves::curves_at(&tandem.body1, grid.clone())?.speed_m_s;
     let n = tandem_speed_m_s.len();
     let fight_curve = (0..options.desync_points.max(2))
@@ -287,11 +300,19 @@ pub fn redundancy(
         .collect::<Result<Vec<_>, BridgeError>>()?;
     let with_backup = design.with_backup_or_default().to_servo()?;
     let seized_at = options.seized_at_m.unwrap_or(x_max);
+    if seized_at.is_nan() || seized_at.abs() > x_max * (1.0 + 1e-12) {
+        return Err(RedundancyError::SeizedOutOfRange {
+            value_mm: crate::units::m_to_mm(seized_at),
+            x_max_mm: crate::units::m_to_mm(x_max),
+        });
+    }
     Ok(Redundancy {
+        opening_m: grid,
         opening_pct,
         desync_m: tandem.desync_m,
         no_load_speed_m_s: (tandem_speed_m_s[n - 1], -tandem_speed_m_s[0]),
         tandem_speed_m_s,
+        tandem_motion,
         single_speed_m_s,
         desync_lever_m: tandem.desync_at_lever_m()?,
         fight: tandem.fight()?,

@@ -170,6 +170,19 @@ pub fn static_curves(servo: &Servo, points: usize) -> Result<CurveSet, AnalysisE
 /// # Errors
 /// [`AnalysisError::Solve`] if a solve fails.
 pub fn curves_at(servo: &Servo, opening_m: Vec<f64>) -> Result<CurveSet, AnalysisError> {
+    curves_with(servo, opening_m, |x| servo.bridge_at(x))
+}
+
+/// The static curves at given openings with the bridge of each opening from `bridge_at`
+/// (e.g. a two-stage valve with its main spool seized, SPEC §13), the jack of `servo`.
+///
+/// # Errors
+/// [`AnalysisError::Solve`] if a solve fails.
+pub fn curves_with(
+    servo: &Servo,
+    opening_m: Vec<f64>,
+    bridge_at: impl Fn(f64) -> crate::model::Bridge,
+) -> Result<CurveSet, AnalysisError> {
     let points = opening_m.len();
     let mut set = CurveSet {
         opening_pct: opening_m
@@ -195,7 +208,7 @@ pub fn curves_at(servo: &Servo, opening_m: Vec<f64>) -> Result<CurveSet, Analysi
     let mut warm_motion = Predictor::<4>::default();
     let fail = |opening_m| move |cause| AnalysisError::Solve { opening_m, cause };
     for &x in &opening_m {
-        let bridge = servo.bridge_at(x);
+        let bridge = bridge_at(x);
         let shorted = bridge
             .solve_shorted(warm_shorted.guess())
             .map_err(fail(x))?;

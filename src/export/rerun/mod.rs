@@ -21,12 +21,16 @@ use rerun::{RecordingStream, RecordingStreamResult};
 use crate::analysis::dynamics::bode::BodePoint;
 use crate::analysis::dynamics::closed_loop::ClosedLoopResult;
 use crate::analysis::dynamics::templates::Template;
+use crate::analysis::redundancy::Redundancy;
 use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecItem, SpeedReference};
 use crate::design::Design;
 use crate::palette::{self, Rgb};
 use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};
 
+mod modes;
 mod session;
+
+pub use modes::log_modes;
 
 pub use session::{DEFAULT_VIEWER_URL, SessionRecorder, viewer_listens};
 
@@ -84,6 +88,8 @@ pub struct DesignExport<'a> {
     pub closed_loop: Option<(&'a ClosedLoopResult, &'a Template)>,
     /// Pinned designs.
     pub pins: &'a [PinExport<'a>],
+    /// The tandem and its degraded modes (SPEC §13), when computed: the `modes` part.
+    pub redundancy: Option<&'a Redundancy>,
 }
 
 /// An entity-path-safe form of a name: lower case, `[a-z0-9._-]`, others as `_`.
@@ -486,6 +492,9 @@ pub fn log_design(rec: &RecordingStream, e: &DesignExport<'_>) -> RecordingStrea
         log_bode(rec, &root, &cl.points, palette::SPEED, "design")?;
         log_template(rec, template)?;
     }
+    if let Some(r) = e.redundancy {
+        log_modes(rec, &root, e.design, r)?;
+    }
     for (k, pin) in e.pins.iter().enumerate() {
         let proot = format!("pins/{}", slug(pin.name));
         let rgb = palette::PINS[k % palette::PINS.len()];
@@ -521,10 +530,15 @@ pub fn log_design(rec: &RecordingStream, e: &DesignExport<'_>) -> RecordingStrea
     Ok(())
 }
 
-/// The layout of a design export, like the window: static curves, load/speed, Bode and
-/// the documents in tabs.
+/// The layout of a design export, like the window: static curves, load/speed, Bode,
+/// the redundancy modes and the documents in tabs.
 #[must_use]
-pub fn design_blueprint(design: &Design, with_bode: bool, with_pins: bool) -> Blueprint {
+pub fn design_blueprint(
+    design: &Design,
+    with_bode: bool,
+    with_pins: bool,
+    with_modes: bool,
+) -> Blueprint {
     let root = design_root(design);
     let pins = |path: &str| {
         if with_pins {
@@ -588,6 +602,9 @@ pub fn design_blueprint(design: &Design, with_bode: bool, with_pins: bool) -> Bl
             .into(),
         );
     }
+    if with_modes {
+        tabs.push(modes::modes_tab(&root));
+    }
     tabs.push(
         Horizontal::new([
             TextDocumentView::new("Specification sheet")
@@ -641,6 +658,7 @@ pub fn export_to_memory(
             e.design,
             e.closed_loop.is_some(),
             !e.pins.is_empty(),
+            e.redundancy.is_some(),
         ))
         .memory()?;
     log_design(&rec, e)?;

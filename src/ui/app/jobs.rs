@@ -32,8 +32,13 @@ impl DesignerApp {
             .as_ref()
             .filter(|(k, _)| k.design == r.design)
             .map(|(_, o)| &o.main);
-        self.spec_items =
-            crate::analysis::spec_sheet(&self.settings.limits, &r.design, &r.analysis, cl);
+        self.spec_items = crate::analysis::spec_sheet(
+            &self.settings.limits,
+            &r.design,
+            &r.analysis,
+            cl,
+            r.redundancy.as_ref(),
+        );
     }
 
     pub(super) fn pin(&mut self) {
@@ -81,34 +86,24 @@ impl DesignerApp {
             return;
         }
         self.requested = Some(self.design.clone());
-        let servo = match self.design.to_servo() {
-            Ok(servo) => servo,
-            Err(e) => {
-                self.errors = Some(e);
-                return;
-            }
-        };
+        if let Err(e) = self.design.validate() {
+            self.errors = Some(e);
+            return;
+        }
         self.errors = None;
         let design = self.design.clone();
         let reference = self.reference.clone();
-        let options = AnalysisOptions {
-            limits: self.settings.limits.clone(),
-            ..AnalysisOptions::default()
-        };
+        let options = crate::analysis::EvaluateOptions::statics(&self.settings.limits);
         let started = Job::spawn("recompute", 1, self.wake.clone(), move |_| {
             let start = std::time::Instant::now();
-            crate::analysis::analyze(
-                &servo,
-                design.oil_temperature_c(),
-                Some(&reference),
-                &options,
-            )
-            .map(|analysis| Recomputed {
-                design,
-                analysis,
-                elapsed: start.elapsed(),
-            })
-            .map_err(|e| e.to_string())
+            crate::analysis::statics(&design, &reference, &options)
+                .map(|s| Recomputed {
+                    design,
+                    analysis: s.analysis,
+                    redundancy: s.redundancy,
+                    elapsed: start.elapsed(),
+                })
+                .map_err(|e| e.to_string())
         });
         match started {
             Ok(job) => match job.wait(self.compute_budget) {
@@ -130,6 +125,7 @@ impl DesignerApp {
                 self.results = Some(Results {
                     design: r.design,
                     analysis: r.analysis,
+                    redundancy: r.redundancy,
                 });
             }
             Err(e) => self.fail(format!("analysis failed: {e}")),

@@ -228,6 +228,8 @@ pub struct Results {
     pub design: Design,
     /// Its analysis.
     pub analysis: Analysis,
+    /// Its redundancy analysis (SPEC §13).
+    pub redundancy: Option<crate::analysis::redundancy::Redundancy>,
 }
 
 /// A finished stage 1: the design it was computed for, its analysis, the wall time.
@@ -236,6 +238,8 @@ pub struct Recomputed {
     pub design: Design,
     /// Its static analysis.
     pub analysis: Analysis,
+    /// Its redundancy analysis (SPEC §13).
+    pub redundancy: Option<crate::analysis::redundancy::Redundancy>,
     /// Wall time of the computation.
     pub elapsed: Duration,
 }

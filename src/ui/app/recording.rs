@@ -36,6 +36,7 @@ impl DesignerApp {
             reference: &self.reference,
             closed_loop: cl.map(|c| (c, template)),
             pins: &pins,
+            redundancy: r.redundancy.as_ref(),
         };
         match rerun_export::export_design(&export, path) {
             Ok(()) => self.info(format!("exported {}", path.display())),

@@ -149,6 +149,24 @@ impl LimitsEditor {
                             &mut d.seized_consumption_max_l_min,
                             " L/min",
                         );
+                        row(
+                            ui,
+                            "desync at the lever max",
+                            &mut d.desync_lever_max_um,
+                            " µm",
+                        );
+                        row(
+                            ui,
+                            "one-body reversibility ext min",
+                            &mut d.one_body_reversibility_extension_min_dan,
+                            " daN",
+                        );
+                        row(
+                            ui,
+                            "one-body reversibility ret min",
+                            &mut d.one_body_reversibility_retraction_min_dan,
+                            " daN",
+                        );
                         row(ui, "oil temperature min", &mut d.temperature_min_c, " °C");
                         row(ui, "oil temperature max", &mut d.temperature_max_c, " °C");
                         let l = ui.label("bodies");
