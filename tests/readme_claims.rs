@@ -840,14 +840,15 @@ fn zoom_around_null_and_back_to_the_full_stroke() {
 
 #[test]
 fn every_tab_shows_its_view() {
-    // README: Tabs → Overview, Speed gain, Flow gain, Pressure gain, Leakage, Load/speed, Trapezoid sweep, Bode, Time response, Test bench, Exploration
+    // README: Tabs → Overview, Speed gain, Flow gain, Pressure gain, Leakage, Load/speed, Redundancy, Trapezoid sweep, Bode, Time response, Test bench, Exploration
     let mut h = common::harness();
-    let views: [(&str, Tab, &str); 11] = [
+    let views: [(&str, Tab, &str); 12] = [
         ("Speed gain", Tab::SpeedGain, "mixability band"),
         ("Flow gain", Tab::FlowGain, "flow gain (ports shorted)"),
         ("Pressure gain", Tab::PressureGain, "P1 (chamber 1)"),
         ("Leakage", Tab::Leakage, "leakage (ports blocked)"),
         ("Load/speed", Tab::LoadSpeed, "extension, X = +x_max"),
+        ("Redundancy", Tab::Redundancy, "fight force, rod at rest"),
         ("Trapezoid sweep", Tab::Sweep, "Run sweep"),
         ("Bode", Tab::Bode, "Template file…"),
         ("Time response", Tab::TimeResponse, "amplitude at the lever"),
@@ -1427,6 +1428,194 @@ fn exploration_results_export_as_csv() {
     save_file(&mut h, "Export results");
     let text = std::fs::read_to_string(f.path("results.csv")).unwrap();
     assert!(text.starts_with("width_mm,"), "{text}");
+}
+
+// ----- Redundancy (SPEC §13) ---------------------------------------------------------
+
+fn redundancy(h: &H) -> &valve_designer::analysis::redundancy::Redundancy {
+    h.state()
+        .results
+        .as_ref()
+        .unwrap()
+        .redundancy
+        .as_ref()
+        .unwrap()
+}
+
+#[test]
+fn redundancy_mode_selector_switches_the_views() {
+    // README: Redundancy → nominal tandem / body 1 lost / body 2 lost / main spool seized
+    use valve_designer::ui::panels::redundancy::Mode;
+    let mut h = common::harness();
+    click(&mut h, "Redundancy");
+    assert_eq!(h.state().settings.tab, Tab::Redundancy);
+    assert!(shows(&h, "tandem, both bodies (δ = 0.0 µm)"));
+    assert!(shows(&h, "fight force, rod at rest"));
+    let views = [
+        ("body 1 lost", Mode::Body1Lost, "body 1 lost: body 2 drives"),
+        ("body 2 lost", Mode::Body2Lost, "body 2 lost: body 1 drives"),
+        ("main spool seized", Mode::Seized, "degraded, seized at X_s"),
+        ("nominal tandem", Mode::Tandem, "fight force, rod at rest"),
+    ];
+    for (label, mode, legend) in views {
+        click(&mut h, label);
+        assert_eq!(h.state().settings.redundancy.mode, mode);
+        assert!(shows(&h, legend), "{label} shows {legend}");
+    }
+    // The lost modes show their own load/speed diagram with the one-body limits.
+    click(&mut h, "body 2 lost");
+    assert!(shows(&h, "spec: reversibility ≥ 175 daN ext (one body)"));
+    // The seized mode says where the servo stalls, and that this loop has no null.
+    click(&mut h, "main spool seized");
+    assert!(shows(&h, "stalled"));
+    assert!(!redundancy(&h).seized.null_exists);
+    assert!(shows(&h, "finding: the degraded loop has no null"));
+}
+
+#[test]
+fn the_desync_slider_moves_the_fight_force_point() {
+    // README: Redundancy → δ body 2 offset
+    let mut h = common::harness();
+    click(&mut h, "Redundancy");
+    assert!(shows(&h, "design: δ = 0.0 µm, 0.0 N"));
+    slider(&mut h, "δ body 2 offset", 30.0);
+    h.run();
+    assert!((h.state().design.desync_um() - 30.0).abs() < 1e-9);
+    assert!(!h.state().stale());
+    let r = redundancy(&h);
+    let fight = r.fight.unwrap().fight_n;
+    // The same number as the workflow computes for that design, and the curve's value.
+    let alone = valve_designer::analysis::redundancy::redundancy(
+        &h.state().design,
+        &valve_designer::analysis::redundancy::RedundancyOptions::default(),
+    )
+    .unwrap();
+    assert!((alone.fight.unwrap().fight_n - fight).abs() < 1e-6);
+    let on_curve = r
+        .fight_curve
+        .iter()
+        .find(|(d, _)| (d * 1e6 - 30.0).abs() < 1e-6)
+        .unwrap()
+        .1;
+    assert!(
+        fight < -100.0 && (fight - on_curve).abs() < 1.0,
+        "{fight} vs {on_curve}"
+    );
+    assert!(shows(&h, &format!("design: δ = 30.0 µm, {fight:.1} N")));
+    // Desynchronisation at the lever follows: G·|δ| for identical bodies, on the sheet.
+    let lever = r.desync_lever_m.unwrap() * 1e6;
+    let ratio = h.state().design.stroke.lever_ratio;
+    assert!(
+        (lever - ratio * 30.0).abs() < 0.5,
+        "{lever} µm, G = {ratio}"
+    );
+    // Undo takes δ back.
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert!(h.state().design.desync_um().abs() < 1e-12);
+}
+
+#[test]
+fn the_seized_position_slider_moves_the_degraded_curve() {
+    // README: Redundancy → seized at X_s
+    let mut h = common::harness();
+    click(&mut h, "Redundancy");
+    click(&mut h, "main spool seized");
+    let x_max_mm = h.state().design.stroke.x_max_mm;
+    assert!((redundancy(&h).seized.seized_at_m * 1e3 - x_max_mm).abs() < 1e-9);
+    let before = redundancy(&h).seized.curves.speed_m_s.clone();
+    slider(&mut h, "seized at X_s", 0.0);
+    h.run();
+    assert_eq!(h.state().settings.redundancy.seized_mm, Some(0.0));
+    let s = &redundancy(&h).seized;
+    assert!(s.seized_at_m.abs() < 1e-12);
+    assert_ne!(s.curves.speed_m_s, before);
+    // Seized at the centre the pilot still has both directions.
+    assert!(s.null_exists);
+    assert!(shows(&h, "degraded, seized at X_s = 0.000 mm"));
+}
+
+#[test]
+fn body_2_gets_its_own_values() {
+    // README: Redundancy → Body 2: own edges / own flow / own restriction / own supply
+    let mut h = common::harness();
+    click(&mut h, "Redundancy");
+    click(&mut h, "own restriction");
+    let body1 = h.state().design.restriction.diameter_mm;
+    assert_eq!(h.state().design.body2().restriction.diameter_mm, body1);
+    slider(&mut h, "body 2 diameter σ", 1.0);
+    h.run();
+    assert!((h.state().design.body2().restriction.diameter_mm - 1.0).abs() < 1e-12);
+    assert!((h.state().design.restriction.diameter_mm - body1).abs() < 1e-12);
+    // The bodies now differ: the tandem is no longer one body's speed gain.
+    let r = redundancy(&h);
+    let end = r.tandem_speed_m_s.len() - 1;
+    assert!(r.tandem_speed_m_s[end] < r.single_speed_m_s[end] - 1e-4);
+    for (label, table) in [
+        ("own edges", "edges"),
+        ("own flow", "flow"),
+        ("own supply", "supply"),
+    ] {
+        click(&mut h, label);
+        let b2 = h.state().design.tandem.clone().unwrap().body2.unwrap();
+        assert!(
+            b2.overridden().contains(table),
+            "{label}: {}",
+            b2.overridden()
+        );
+    }
+    // A body-2 value out of range is named by its key; the last valid result stays.
+    slider(&mut h, "body 2 overlap a", 5000.0);
+    let errors = h.state().errors.clone().unwrap();
+    assert!(
+        errors.for_key("tandem.body2.edges.overlap_um[0]").is_some(),
+        "{errors}"
+    );
+    assert!(h.state().stale());
+    slider(&mut h, "body 2 overlap a", 20.0);
+    assert!(h.state().errors.is_none());
+    // Dropping every override leaves no [tandem.body2].
+    for label in ["own edges", "own flow", "own restriction", "own supply"] {
+        click(&mut h, label);
+    }
+    assert_eq!(h.state().design.tandem.clone().unwrap().body2, None);
+}
+
+#[test]
+fn the_back_up_stage_is_switched_and_edited_in_the_design_panel() {
+    // README: Design panel → two-stage valve (back-up stage)
+    let mut h = common::harness();
+    assert!(h.state().design.backup.is_some());
+    let leak_with = h
+        .state()
+        .results
+        .as_ref()
+        .unwrap()
+        .analysis
+        .figures
+        .max_leakage_m3_s;
+    click(&mut h, "Back-up stage");
+    click(&mut h, "two-stage valve (back-up stage)");
+    assert_eq!(h.state().design.backup, None);
+    let leak_without = h
+        .state()
+        .results
+        .as_ref()
+        .unwrap()
+        .analysis
+        .figures
+        .max_leakage_m3_s;
+    // The safety stage's clearance leaks too (SPEC §13).
+    assert!(leak_with > leak_without, "{leak_with} vs {leak_without}");
+    assert!(redundancy(&h).backup_assumed);
+    click(&mut h, "two-stage valve (back-up stage)");
+    assert!(h.state().design.backup.is_some());
+    slider(&mut h, "safety overlap a", 300.0);
+    assert!((h.state().design.backup.as_ref().unwrap().overlap_um[0] - 300.0).abs() < 1e-12);
+    // Below the primary overlap: named at its field, with the primary's value.
+    slider(&mut h, "safety overlap a", 5.0);
+    let errors = h.state().errors.clone().unwrap();
+    let e = errors.for_key("backup.overlap_um[0]").unwrap().to_string();
+    assert!(e.contains("edges.overlap_um[0]"), "{e}");
 }
 
 // ----- The README and this file name the same features -----------------------------------

@@ -228,3 +228,33 @@ fn exploration_doe_and_monte_carlo() {
     assert_eq!(h.state().explore.mc.as_ref().unwrap().samples.len(), 200);
     h.snapshot_options("exploration_monte_carlo", &options());
 }
+
+/// The Redundancy tab in each of its modes, reached by clicking as a user does.
+#[test]
+fn redundancy_tab_in_each_mode() {
+    let mut h = common::harness();
+    common::click(&mut h, "Redundancy");
+    let modes = [
+        ("nominal tandem", "redundancy_tandem", "tandem, both bodies"),
+        (
+            "body 1 lost",
+            "redundancy_body1_lost",
+            "body 1 lost: body 2 drives",
+        ),
+        (
+            "body 2 lost",
+            "redundancy_body2_lost",
+            "body 2 lost: body 1 drives",
+        ),
+        (
+            "main spool seized",
+            "redundancy_seized",
+            "degraded, seized at X_s",
+        ),
+    ];
+    for (label, name, legend) in modes {
+        common::click(&mut h, label);
+        assert!(shows(&h, legend), "{label}: {legend}");
+        h.snapshot_options(name, &options());
+    }
+}

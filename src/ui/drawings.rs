@@ -1,7 +1,7 @@
 //! Live drawings next to the sliders: the slot shape to scale with its open part at the
 //! cursor opening, and a spool/sleeve schematic of edges a–d.
 
-use egui::{Align2, FontId, Rect, Sense, Shape, Stroke, Ui, pos2, vec2};
+use egui::{Align2, FontId, Rect, RichText, Sense, Shape, Stroke, Ui, pos2, vec2};
 
 use super::widgets::{ERROR, color};
 use crate::design::Design;
@@ -80,13 +80,54 @@ pub fn slot_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
 /// b = right of land 1 (P → C1), c = left of land 2 (P → C2), d = right of land 2
 /// (C2 → R); X > 0 moves the spool left. Open edges are green, covered ones red.
 pub fn spool_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
+    let x_max_um = design.stroke.x_max_mm * 1000.0;
+    let x_um = cursor_pct / 100.0 * x_max_um;
+    stage_ui(
+        ui,
+        x_um,
+        design.edges.overlap_um,
+        design.edges.radius_um,
+        &format!("cursor X = {x_um:.1} µm ({cursor_pct:.1} %); openings in µm, not to scale"),
+    );
+}
+
+/// The two-stage valve (SPEC §13, E14) at main-spool position `X_main` and back-up spool
+/// position `Y` (µm): the primary stage (main spool in the back-up spool, opening
+/// `X_main − Y`) above the safety stage (back-up spool in the sleeve, opening `Y`).
+pub fn two_stage_ui(
+    ui: &mut Ui,
+    primary: ([f64; 4], [f64; 4]),
+    safety: ([f64; 4], [f64; 4]),
+    x_main_um: f64,
+    y_um: f64,
+) {
+    ui.label(RichText::new("primary stage: main spool in the back-up spool").small());
+    stage_ui(
+        ui,
+        x_main_um - y_um,
+        primary.0,
+        primary.1,
+        &format!(
+            "X_main − Y = {:.1} µm (X_main {x_main_um:.1}, Y {y_um:.1})",
+            x_main_um - y_um
+        ),
+    );
+    ui.label(RichText::new("safety stage: back-up spool in the sleeve").small());
+    stage_ui(
+        ui,
+        y_um,
+        safety.0,
+        safety.1,
+        &format!("Y = {y_um:.1} µm; openings in µm, not to scale"),
+    );
+}
+
+/// One spool in its bore at relative position `x_um` with overlaps `u` and radii `rad`
+/// (µm): lands, ports, each edge's metering opening `ε_i·X − u_i` (E4).
+fn stage_ui(ui: &mut Ui, x_um: f64, u: [f64; 4], rad: [f64; 4], footer: &str) {
     let width = ui.available_width().min(320.0);
     let (response, painter) = ui.allocate_painter(vec2(width, 130.0), Sense::hover());
     let r = response.rect;
-    let x_max_um = design.stroke.x_max_mm * 1000.0;
-    let x_um = cursor_pct / 100.0 * x_max_um;
-    let u = design.edges.overlap_um;
-    let rad = design.edges.radius_um;
     let biggest = u
         .iter()
         .map(|v| v.abs())
@@ -214,7 +255,7 @@ pub fn spool_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
     painter.text(
         pos2(r.center().x, r.bottom() - 6.0),
         Align2::CENTER_CENTER,
-        format!("cursor X = {x_um:.1} µm ({cursor_pct:.1} %); openings in µm, not to scale"),
+        footer,
         font,
         weak,
     );

@@ -4,7 +4,7 @@
 mod app;
 pub mod closed_loop;
 pub mod dialogs;
-mod drawings;
+pub(crate) mod drawings;
 mod history;
 pub mod panels;
 mod plots;

@@ -89,11 +89,11 @@ fn measured_overlay(
 const LINK: &str = "opening-plots";
 const NULL_HALF_WIDTH_PCT: f64 = 5.0;
 
-fn series(x: &[f64], y: impl Iterator<Item = f64>) -> PlotPoints<'static> {
+pub(crate) fn series(x: &[f64], y: impl Iterator<Item = f64>) -> PlotPoints<'static> {
     x.iter().copied().zip(y).map(|(a, b)| [a, b]).collect()
 }
 
-fn opening_plot(
+pub(crate) fn opening_plot(
     id: &'static str,
     y_label: &'static str,
     unit: &'static str,
@@ -159,7 +159,7 @@ fn apply_zoom(
     }
 }
 
-fn hovered_x(plot_ui: &egui_plot::PlotUi<'_>) -> Option<f64> {
+pub(crate) fn hovered_x(plot_ui: &egui_plot::PlotUi<'_>) -> Option<f64> {
     if plot_ui.response().hovered() {
         plot_ui.pointer_coordinate().map(|p| p.x)
     } else {
@@ -167,7 +167,7 @@ fn hovered_x(plot_ui: &egui_plot::PlotUi<'_>) -> Option<f64> {
     }
 }
 
-fn cursor_line(plot_ui: &mut egui_plot::PlotUi<'_>, cursor_pct: f64) {
+pub(crate) fn cursor_line(plot_ui: &mut egui_plot::PlotUi<'_>, cursor_pct: f64) {
     plot_ui.vline(
         VLine::new("", cursor_pct)
             .color(Color32::from_gray(120))

@@ -423,6 +423,25 @@ impl DesignerApp {
                 Tab::PressureGain => hovered = plots::pressure_gain_ui(ui, &inputs, full),
                 Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
                 Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
+                Tab::Redundancy => {
+                    let before = (self.design.clone(), self.settings.redundancy.clone());
+                    hovered = redundancy_panel::ui(
+                        ui,
+                        &mut self.settings.redundancy,
+                        &mut self.design,
+                        &redundancy_panel::RedundancyInputs {
+                            redundancy: results.redundancy.as_ref(),
+                            limits: &spec,
+                            errors: self.errors.as_ref(),
+                            cursor_pct: self.cursor_pct,
+                        },
+                        h,
+                    );
+                    // Edits made here are computed on the next frame.
+                    if (&self.design, &self.settings.redundancy) != (&before.0, &before.1) {
+                        ui.ctx().request_repaint();
+                    }
+                }
                 Tab::Bode => {
                     match bode_view::bode_controls_ui(ui, &mut self.settings.closed_loop) {
                         Some(bode_view::TemplateAction::Pick) => {

@@ -82,10 +82,15 @@ impl DesignerApp {
             self.compute = None;
             self.accept(done);
         }
-        if self.requested.as_ref() == Some(&self.design) {
+        let seized = self
+            .settings
+            .redundancy
+            .seized_at_m(self.design.stroke.x_max_mm);
+        if self.requested.as_ref() == Some(&self.design) && self.requested_seized == seized {
             return;
         }
         self.requested = Some(self.design.clone());
+        self.requested_seized = seized;
         if let Err(e) = self.design.validate() {
             self.errors = Some(e);
             return;
@@ -93,7 +98,10 @@ impl DesignerApp {
         self.errors = None;
         let design = self.design.clone();
         let reference = self.reference.clone();
-        let options = crate::analysis::EvaluateOptions::statics(&self.settings.limits);
+        let mut options = crate::analysis::EvaluateOptions::statics(&self.settings.limits);
+        if let Some(r) = &mut options.redundancy {
+            r.seized_at_m = seized;
+        }
         let started = Job::spawn("recompute", 1, self.wake.clone(), move |_| {
             let start = std::time::Instant::now();
             crate::analysis::statics(&design, &reference, &options)

@@ -35,6 +35,7 @@ use crate::palette;
 use crate::ui::panels::bode as bode_view;
 use crate::ui::panels::design::{DesignPanel, PanelInputs};
 use crate::ui::panels::explore::{ExploreAction, ExploreState};
+use crate::ui::panels::redundancy as redundancy_panel;
 use crate::ui::panels::spec as spec_panel;
 use crate::ui::panels::sweep::{SweepState, sweep_view};
 use crate::ui::panels::test_bench::{BenchAction, BenchState};
@@ -103,6 +104,8 @@ pub struct Settings {
     pub panel: DesignPanel,
     /// Closed-loop tool settings.
     pub closed_loop: ClosedLoopSettings,
+    /// The Redundancy tab's mode and seized position.
+    pub redundancy: crate::ui::panels::redundancy::RedundancySettings,
     /// The central view.
     pub tab: Tab,
 }
@@ -123,6 +126,8 @@ pub enum Tab {
     Leakage,
     /// Load/speed diagram.
     LoadSpeed,
+    /// Tandem bodies and degraded modes (SPEC §13).
+    Redundancy,
     /// Small-base sweep.
     Sweep,
     /// Closed-loop Bode diagram.
@@ -136,13 +141,14 @@ pub enum Tab {
 }
 
 impl Tab {
-    const ALL: [(Self, &'static str); 11] = [
+    const ALL: [(Self, &'static str); 12] = [
         (Self::Overview, "Overview"),
         (Self::SpeedGain, "Speed gain"),
         (Self::FlowGain, "Flow gain"),
         (Self::PressureGain, "Pressure gain"),
         (Self::Leakage, "Leakage"),
         (Self::LoadSpeed, "Load/speed"),
+        (Self::Redundancy, "Redundancy"),
         (Self::Sweep, "Trapezoid sweep"),
         (Self::Bode, "Bode"),
         (Self::TimeResponse, "Time response"),
@@ -272,6 +278,8 @@ pub struct DesignerApp {
     pub errors: Option<ValidationErrors>,
     compute: Option<Job<Recomputed>>,
     requested: Option<Design>,
+    /// The seized position the last stage 1 was asked for (m).
+    requested_seized: Option<f64>,
     /// Pinned designs.
     pub pins: Vec<Pin>,
     /// The small-base sweep.
@@ -406,6 +414,7 @@ impl DesignerApp {
             errors: None,
             compute: None,
             requested: None,
+            requested_seized: None,
             pins: Vec::new(),
             sweep: SweepState::default(),
             closed_loop: ClosedLoopState::default(),

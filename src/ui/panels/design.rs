@@ -218,6 +218,11 @@ impl DesignPanel {
                     "Lever travel per spool travel",
                 );
             });
+        CollapsingHeader::new("Back-up stage")
+            .default_open(false)
+            .show(ui, |ui| {
+                crate::ui::panels::redundancy::backup_ui(ui, design, errors);
+            });
         CollapsingHeader::new("Closed loop")
             .default_open(false)
             .show(ui, |ui| dynamics_ui(ui, design, errors));

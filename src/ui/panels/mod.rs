@@ -4,6 +4,7 @@
 pub mod bode;
 pub mod design;
 pub mod explore;
+pub mod redundancy;
 pub mod spec;
 pub mod sweep;
 pub mod test_bench;
