@@ -305,3 +305,85 @@ fn bad_redundancy_input_exits_2_naming_the_key() {
         "/nonexistent/body2.toml",
     );
 }
+
+/// The valve's own flow-gain test as `curves` prints it, as a flowmeter CSV.
+fn flow_test_from_curves(preset: &str) -> String {
+    let o = run(&["curves", "--preset", preset, "--points", "21"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let (x, q) = (col("opening_mm"), col("flow_l_min"));
+    let mut s = String::from("opening_mm,flow_l_min\n");
+    for l in lines {
+        let c: Vec<&str> = l.split(',').collect();
+        s.push_str(c[x]);
+        s.push(',');
+        s.push_str(c[q]);
+        s.push('\n');
+    }
+    s
+}
+
+#[test]
+fn speed_from_flow_gives_the_models_speed_gain_back_and_its_mixability() {
+    let (_d, path) = temp_file("flow.csv", &flow_test_from_curves("rectangular-1.38"));
+    let p = path.to_str().unwrap();
+    let v = json(&[
+        "speed-from-flow",
+        "--preset",
+        "rectangular-1.38",
+        "--measured",
+        p,
+        "--format",
+        "json",
+    ]);
+    let predicted = v["speed_gain"].as_array().unwrap();
+    let model = v["model_speed_gain"].as_array().unwrap();
+    assert_eq!(predicted.len(), 21);
+    for (a, b) in predicted.iter().zip(model) {
+        let x = a[0].as_f64().unwrap();
+        let dv = a[1].as_f64().unwrap() - b[1].as_f64().unwrap();
+        if x.abs() >= 0.35 {
+            assert!(dv.abs() < 0.5, "at {x} mm: {dv} mm/s");
+        }
+    }
+    // The rectangle does not mix with the existing servo: the prediction says so too,
+    // with the same worst |Δv| as `report` within the grid difference.
+    let worst = num(&v, "mixability.max_abs_dv_mm_s");
+    let report = json(&["report", "--preset", "rectangular-1.38", "--format", "json"]);
+    let report_worst = num(&report, "mixability.max_abs_dv_mm_s");
+    assert!(worst > 10.0, "{worst}");
+    assert!(
+        (worst - report_worst).abs() < 0.1 * report_worst,
+        "{worst} vs {report_worst}"
+    );
+    // CSV: one row per tested opening with the fixed columns.
+    let o = run(&[
+        "speed-from-flow",
+        "--preset",
+        "rectangular-1.38",
+        "--measured",
+        p,
+    ]);
+    let csv = String::from_utf8(o.stdout).unwrap();
+    assert!(csv.starts_with(
+        "opening_mm,opening_pct,flow_l_min,pv_bar,pc_bar,speed_mm_s,model_speed_mm_s\n"
+    ));
+    assert_eq!(csv.lines().count(), 22);
+}
+
+#[test]
+fn speed_from_flow_names_a_bad_column_and_a_bad_row() {
+    let (_d, path) = temp_file("flow.csv", "opening_mm,flow,pc_bar\n0,0,17\n0.5,2,17\n");
+    let o = run(&["speed-from-flow", "--measured", path.to_str().unwrap()]);
+    assert_input_error(&o, "unknown column 'flow'");
+    // P_c above P_v: the row and its opening are named.
+    let (_d, path) = temp_file(
+        "flow.csv",
+        "opening_mm,flow_l_min,pc_bar,pv_bar\n0.5,1.3,16,31\n0.9,2.7,30,18\n",
+    );
+    let o = run(&["speed-from-flow", "--measured", path.to_str().unwrap()]);
+    assert_input_error(&o, "line 3 (opening 0.9): pressures out of order");
+}

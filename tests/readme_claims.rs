@@ -1198,6 +1198,64 @@ fn test_bench_load_fit_cancel_and_apply() {
     assert_eq!(h.state().design, before, "one undo");
 }
 
+/// A valve flow-gain test (ports joined through a flowmeter) of `design`'s valve.
+fn flow_test_csv(design: &Design) -> String {
+    let servo = design.to_servo().unwrap();
+    let mut s = String::from("opening_pct,flow_l_min\n");
+    for k in 0..=16 {
+        let pct = -100.0 + 12.5 * f64::from(k);
+        let shorted = servo
+            .bridge_at(pct / 100.0 * servo.valve.x_max_m)
+            .solve_shorted(None)
+            .unwrap();
+        s.push_str(&format!("{pct},{}\n", shorted.load_flow_m3_s() * 60_000.0));
+    }
+    s
+}
+
+#[test]
+fn speed_gain_predicted_from_a_valve_flow_test() {
+    // README: Test bench → Speed gain from flow test…
+    let f = Fixture::new();
+    let mut valve = presets::default_design();
+    valve.backup = None;
+    f.write("flow.csv", &flow_test_csv(&valve));
+    f.write("broken-flow.csv", "opening_pct,flow_l_min\n0,0\n10,x\n");
+    let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
+    click(&mut h, "Speed gain from flow test…");
+    pick_file(&mut h, "Valve flow-gain test", "flow.csv");
+    let r = h.state().flow_test.result.clone().unwrap().unwrap();
+    assert_eq!(r.speed_m_s.len(), 17);
+    // The valve's own flow test gives the model's speed gain back at the open end.
+    for k in 0..17 {
+        if r.opening_pct[k].abs() >= 37.5 {
+            let dv = (r.speed_m_s[k] - r.model_speed_m_s[k]) * 1e3;
+            assert!(dv.abs() < 0.5, "{} %: {dv} mm/s", r.opening_pct[k]);
+        }
+    }
+    let worst = r.mixability.max_abs_dv_m_s * 1e3;
+    assert!(shows(&h, &format!("predicted worst |Δv| {worst:.2} mm/s")));
+    assert!(shows(&h, "predicted from the flow test (E16)"));
+    // P_v comes from the design's restriction: a smaller σ predicts a slower servo.
+    slider(&mut h, "diameter σ", 1.05);
+    let slower = h.state().flow_test.result.clone().unwrap().unwrap();
+    assert!(slower.speed_m_s[16] < r.speed_m_s[16] - 1e-3);
+    // One that cannot pass the measured flow from P at all is said so, with the row.
+    slider(&mut h, "diameter σ", 0.9);
+    let e = h.state().flow_test.result.clone().unwrap().unwrap_err();
+    assert!(
+        e.contains("line 2") && e.contains("restriction σ = 0.900 mm cannot pass"),
+        "{e}"
+    );
+    assert!(shows(&h, "cannot pass"));
+    // A broken file is named with its line; the loaded test stays.
+    click(&mut h, "Speed gain from flow test…");
+    pick_file(&mut h, "Valve flow-gain test", "broken-flow.csv");
+    let banner = h.state().error_banner.clone().unwrap();
+    assert!(banner.contains("line 3"), "{banner}");
+    assert_eq!(h.state().flow_test.test.as_ref().unwrap().name, "flow.csv");
+}
+
 /// A pressure-gain test (P1, P2) of the default valve with these effective overlaps.
 fn pgain_csv(overlaps_um: [f64; 4]) -> String {
     let mut d = presets::default_design();

@@ -2,7 +2,7 @@
 //! Update with `UPDATE_SNAPSHOTS=1 cargo test --release --test ui_snapshots`.
 
 // Test code: a failed unwrap is a failed test.
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::format_push_string)]
 
 mod common;
 
@@ -257,4 +257,31 @@ fn redundancy_tab_in_each_mode() {
         assert!(shows(&h, legend), "{label}: {legend}");
         h.snapshot_options(name, &options());
     }
+}
+
+/// The Test bench's flow-test section with a rectangular valve's flow-gain test: the
+/// prediction says it does not mix.
+#[test]
+fn test_bench_speed_gain_from_a_flow_test() {
+    let design = presets::load("rectangular-1.38").unwrap();
+    let servo = design.to_servo().unwrap();
+    let mut csv = String::from("opening_pct,flow_l_min\n");
+    for k in 0..=20 {
+        let pct = -100.0 + 10.0 * f64::from(k);
+        let q = servo
+            .bridge_at(pct / 100.0 * servo.valve.x_max_m)
+            .solve_shorted(None)
+            .unwrap()
+            .load_flow_m3_s();
+        csv.push_str(&format!("{pct},{}\n", q * 60_000.0));
+    }
+    let test = valve_designer::io::flow_test::read_flow_test(&csv, "rectangle-flow.csv").unwrap();
+    let mut h = common::harness_with(move |app| {
+        app.load_design(design, "preset rectangular-1.38");
+        app.flow_test.set_test(test);
+        app.set_tab(Tab::TestBench);
+    });
+    h.run();
+    assert!(shows(&h, "does not mix"));
+    h.snapshot_options("test_bench_flow_test", &options());
 }

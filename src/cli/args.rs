@@ -45,6 +45,9 @@ pub enum Command {
     /// Asymptotic pressure-gain method (SPEC §10): asymptotes, hydraulic null, quality;
     /// offset calibration from a metrology, overlap-sum estimates and a grinding plan.
     Asymptotic(AsymptoticArgs),
+    /// The servo's speed gain and mixability predicted from a valve flow-gain test alone
+    /// (SPEC E16): CSV with opening_mm or opening_pct, flow_l_min, optional pc_bar, pv_bar.
+    SpeedFromFlow(SpeedFromFlowArgs),
     /// Pre-design (SPEC §10): step the slot width (rectangle) or, with --a-mm, the
     /// trapezoid's full-open area, σ sized for the seized consumption, until both no-load
     /// speeds are within ±10 % of the band centre.
@@ -269,6 +272,28 @@ pub struct AsymptoticArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     pub format: ReportFormat,
+}
+
+/// Arguments of `speed-from-flow`.
+#[derive(Args)]
+pub struct SpeedFromFlowArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// The valve flow-gain test (CSV: opening_mm or opening_pct, flow_l_min signed,
+    /// optional pc_bar and pv_bar).
+    #[arg(long, value_name = "FILE")]
+    pub measured: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
+    pub format: CurvesFormat,
+    /// Specification limits (TOML, the keys of docs/model.md §11) for the mixability
+    /// band; default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
 }
 
 /// Arguments of `predesign`.

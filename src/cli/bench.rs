@@ -5,8 +5,8 @@ use std::path::Path;
 
 use anyhow::{Context as _, anyhow};
 
-use super::args::{AsymptoticArgs, FitArgs, ReportFormat};
-use super::{Failure, input, internal, load_design, read_file};
+use super::args::{AsymptoticArgs, CurvesFormat, FitArgs, ReportFormat, SpeedFromFlowArgs};
+use super::{Failure, input, internal, load_design, load_limits, load_reference, read_file};
 use crate::analysis::Progress;
 use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
 use crate::analysis::bench::fit::{self, FitParam};
@@ -103,6 +103,60 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
     )
     .map_err(input)?;
     Ok(asymptotic_output(&fit, metrology, offsets, target, format))
+}
+
+/// `valve-designer speed-from-flow` (SPEC E16).
+pub fn speed_from_flow(args: SpeedFromFlowArgs) -> Result<String, Failure> {
+    use crate::export::flow_test::{SpeedFromFlowReport, to_csv};
+    let SpeedFromFlowArgs {
+        design,
+        reference,
+        measured,
+        format,
+        spec,
+    } = args;
+    let design = load_design(&design)?;
+    let servo = design.to_servo()?;
+    let reference = load_reference(&reference)?;
+    let limits = load_limits(spec.as_deref())?;
+    let text = read_file(&measured)?;
+    let test = crate::io::flow_test::read_flow_test(&text, &crate::io::file_label(&measured))
+        .with_context(|| format!("invalid flow-test CSV {}", measured.display()))
+        .map_err(input)?;
+    let r = crate::analysis::bench::flow_test::speed_from_flow(
+        &servo,
+        &test,
+        &reference,
+        crate::units::mm_s_to_m_s(limits.mixability_max_mm_s),
+    )
+    .map_err(|e| match e {
+        crate::analysis::bench::flow_test::SpeedFromFlowError::Point { .. } => input(e),
+        crate::analysis::bench::flow_test::SpeedFromFlowError::Curves(_) => internal(e),
+    })?;
+    match format {
+        CurvesFormat::Csv => to_csv(&r).map_err(internal),
+        CurvesFormat::Json => {
+            let measured_pressures = [
+                ("pc_bar", test.port_pa.is_some()),
+                ("pv_bar", test.valve_supply_pa.is_some()),
+            ]
+            .into_iter()
+            .filter_map(|(k, on)| on.then_some(k))
+            .collect();
+            let report = SpeedFromFlowReport::new(&design.name, &r, measured_pressures);
+            let finite = report
+                .speed_gain
+                .iter()
+                .chain(&report.model_speed_gain)
+                .flatten()
+                .all(|v| v.is_finite())
+                && report.mixability.max_abs_dv_mm_s.is_finite();
+            if !finite {
+                return Err(internal(anyhow!("internal error: a speed is not finite")));
+            }
+            Ok(format!("{}\n", report.to_json()))
+        }
+    }
 }
 
 fn load_measured(path: &Path) -> Result<crate::analysis::bench::measured::MeasuredData, Failure> {

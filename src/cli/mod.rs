@@ -115,6 +115,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Export(a)) => statics::export(a),
         Some(Command::Fit(a)) => bench::fit(a),
         Some(Command::Asymptotic(a)) => bench::asymptotic(a),
+        Some(Command::SpeedFromFlow(a)) => bench::speed_from_flow(a),
         Some(Command::Predesign(a)) => explore::predesign(a),
         Some(Command::Doe(a)) => explore::doe(a),
         Some(Command::Montecarlo(a)) => explore::montecarlo(a),

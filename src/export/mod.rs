@@ -2,6 +2,7 @@
 //! recordings, the spec limits as TOML; all files are written atomically.
 
 pub mod csv;
+pub mod flow_test;
 pub mod markdown;
 pub mod redundancy;
 pub mod report;

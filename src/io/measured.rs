@@ -19,20 +19,9 @@ pub fn read_measured(
     text: &str,
     name: &str,
 ) -> Result<crate::analysis::bench::measured::MeasuredData, CsvError> {
-    use crate::analysis::bench::measured::{MeasuredData, OpeningUnit};
+    use crate::analysis::bench::measured::MeasuredData;
     let table = read_table(text, &MEASURED_COLUMNS)?;
     let has = |c: &str| table.header.iter().any(|h| h == c);
-    let (opening_col, unit) = if has("opening_mm") {
-        ("opening_mm", OpeningUnit::Mm)
-    } else if has("opening_pct") {
-        ("opening_pct", OpeningUnit::Pct)
-    } else {
-        return Err(CsvError::MissingColumn {
-            line: table.header_line,
-            column: "opening_mm or opening_pct".to_string(),
-            header: table.header.join(", "),
-        });
-    };
     let data_columns = [
         "flow_l_min",
         "p1_bar",
@@ -55,8 +44,47 @@ pub fn read_measured(
             header: table.header.join(", "),
         });
     }
+    let (opening, unit) = openings(&table)?;
+    let column = |c: &str, scale: f64| -> Option<Vec<f64>> {
+        let i = table.header.iter().position(|h| h == c)?;
+        Some(table.rows.iter().map(|(_, v)| v[i] * scale).collect())
+    };
+    Ok(MeasuredData {
+        name: name.to_string(),
+        opening,
+        opening_unit: Some(unit),
+        flow_m3_s: column("flow_l_min", crate::units::M3_S_PER_L_MIN),
+        p1_pa: column("p1_bar", crate::units::PA_PER_BAR),
+        p2_pa: column("p2_bar", crate::units::PA_PER_BAR),
+        leakage_m3_s: column("leakage_l_min", crate::units::M3_S_PER_L_MIN),
+        speed_m_s: column("speed_mm_s", 1e-3),
+    })
+}
+
+/// The opening column of a bench table (`opening_mm` wins over `opening_pct`), strictly
+/// increasing, at least two rows.
+///
+/// # Errors
+/// [`CsvError`] naming the line: no opening column, openings that do not increase, fewer
+/// than two rows.
+pub(crate) fn openings(
+    table: &super::table::Table,
+) -> Result<(Vec<f64>, crate::analysis::bench::measured::OpeningUnit), CsvError> {
+    use crate::analysis::bench::measured::OpeningUnit;
+    let has = |c: &str| table.header.iter().any(|h| h == c);
+    let (opening_col, unit) = if has("opening_mm") {
+        ("opening_mm", OpeningUnit::Mm)
+    } else if has("opening_pct") {
+        ("opening_pct", OpeningUnit::Pct)
+    } else {
+        return Err(CsvError::MissingColumn {
+            line: table.header_line,
+            column: "opening_mm or opening_pct".to_string(),
+            header: table.header.join(", "),
+        });
+    };
     let io = table.column(opening_col)?;
-    let mut opening = Vec::with_capacity(table.rows.len());
+    let mut opening: Vec<f64> = Vec::with_capacity(table.rows.len());
     for (line, values) in &table.rows {
         let x = values[io];
         if let Some(&previous) = opening.last()
@@ -75,18 +103,5 @@ pub fn read_measured(
             rows: opening.len(),
         });
     }
-    let column = |c: &str, scale: f64| -> Option<Vec<f64>> {
-        let i = table.header.iter().position(|h| h == c)?;
-        Some(table.rows.iter().map(|(_, v)| v[i] * scale).collect())
-    };
-    Ok(MeasuredData {
-        name: name.to_string(),
-        opening,
-        opening_unit: Some(unit),
-        flow_m3_s: column("flow_l_min", crate::units::M3_S_PER_L_MIN),
-        p1_pa: column("p1_bar", crate::units::PA_PER_BAR),
-        p2_pa: column("p2_bar", crate::units::PA_PER_BAR),
-        leakage_m3_s: column("leakage_l_min", crate::units::M3_S_PER_L_MIN),
-        speed_m_s: column("speed_mm_s", 1e-3),
-    })
+    Ok((opening, unit))
 }

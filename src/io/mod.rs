@@ -4,6 +4,7 @@
 
 pub mod design;
 pub mod doe_results;
+pub mod flow_test;
 pub mod limits;
 pub mod measured;
 pub mod reference;

@@ -11,6 +11,7 @@ pub mod restriction;
 pub mod slot;
 pub mod solver;
 pub mod tandem;
+pub mod valve_test;
 
 pub use bridge::{BlockedPorts, Bridge, ShortedPorts, SolveMethod, SolveReport};
 pub use fluid::Fluid;

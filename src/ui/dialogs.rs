@@ -40,6 +40,8 @@ pub enum Purpose {
     SaveSession,
     /// Measured test-bench curves.
     MeasuredCsv,
+    /// A valve flow-gain test (SPEC E16).
+    FlowTestCsv,
     /// Export an exploration result as CSV.
     ExploreCsv,
     /// Real test results for the DOE.
@@ -68,6 +70,7 @@ impl Purpose {
             Self::ExportRrd => ("Export design recording", true, "Rerun recording", &["rrd"]),
             Self::SaveSession => ("Save session recording", true, "Rerun recording", &["rrd"]),
             Self::MeasuredCsv => ("Measured test-bench curves", false, "CSV", &["csv"]),
+            Self::FlowTestCsv => ("Valve flow-gain test", false, "CSV", &["csv"]),
             Self::ExploreCsv => ("Export results", true, "CSV", &["csv"]),
             Self::DoeResults => ("Real test results (DOE)", false, "CSV", &["csv"]),
             Self::SaveLimits => ("Save spec limits", true, "Spec limits (TOML)", &["toml"]),

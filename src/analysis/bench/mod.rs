@@ -3,4 +3,5 @@
 
 pub mod asymptotic;
 pub mod fit;
+pub mod flow_test;
 pub mod measured;

@@ -124,10 +124,26 @@ impl Mixability {
 /// opening %, since both servos are driven through the same lever travel).
 #[must_use]
 pub fn mixability(curves: &CurveSet, reference: &SpeedReference, tolerance_m_s: f64) -> Mixability {
-    let dv_m_s: Vec<Option<f64>> = curves
-        .opening_pct
+    mixability_of(
+        &curves.opening_pct,
+        &curves.speed_m_s,
+        reference,
+        tolerance_m_s,
+    )
+}
+
+/// [`mixability`] of any speed gain `speed_m_s` at openings `opening_pct` (e.g. the one
+/// predicted from a valve test, SPEC E16).
+#[must_use]
+pub fn mixability_of(
+    opening_pct: &[f64],
+    speed_m_s: &[f64],
+    reference: &SpeedReference,
+    tolerance_m_s: f64,
+) -> Mixability {
+    let dv_m_s: Vec<Option<f64>> = opening_pct
         .iter()
-        .zip(&curves.speed_m_s)
+        .zip(speed_m_s)
         .map(|(&pct, &v)| reference.speed_at(pct).map(|v_ref| v - v_ref))
         .collect();
     let mut max_abs = 0.0;
@@ -138,7 +154,7 @@ pub fn mixability(curves: &CurveSet, reference: &SpeedReference, tolerance_m_s: 
             compared += 1;
             if dv.abs() > max_abs {
                 max_abs = dv.abs();
-                at = curves.opening_pct[k];
+                at = opening_pct[k];
             }
         }
     }

@@ -76,7 +76,7 @@ impl DesignerApp {
                     self.ask_file(Purpose::SaveSession, Some("session.rrd".into()));
                 } else {
                     self.fail(
-                        "no session is being recorded: Recording → Record session starts one",
+                        "no session is being recorded: Record session (Recording menu) starts one",
                     );
                 }
             }
@@ -111,6 +111,7 @@ impl DesignerApp {
                 self.ask_file(Purpose::DoeResults, None);
             }
             Command::Bench(BenchAction::Load) => self.ask_file(Purpose::MeasuredCsv, None),
+            Command::FlowTest(FlowTestAction::Load) => self.ask_file(Purpose::FlowTestCsv, None),
             Command::Bench(BenchAction::RunFit) => {
                 let wake = self.wake.clone();
                 self.bench.start_fit(&self.design, wake);
@@ -177,6 +178,7 @@ impl DesignerApp {
             Purpose::ExportRrd => self.export_rrd(path),
             Purpose::SaveSession => self.save_session(path),
             Purpose::MeasuredCsv => self.load_measured_path(path),
+            Purpose::FlowTestCsv => self.load_flow_test_path(path),
             Purpose::ExploreCsv => self.export_explore_csv(path),
             Purpose::DoeResults => self.import_doe_results(path),
             Purpose::SaveLimits => self.save_limits(path),

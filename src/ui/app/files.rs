@@ -144,6 +144,25 @@ impl DesignerApp {
         }
     }
 
+    /// Loads a valve flow-gain test for the speed-gain prediction (SPEC E16); a broken
+    /// file is named with its line and the previous test stays.
+    pub fn load_flow_test_path(&mut self, path: &Path) {
+        let name = crate::io::file_label(path);
+        let loaded = crate::io::read_text(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| {
+                crate::io::flow_test::read_flow_test(&t, &name)
+                    .map_err(|e| format!("invalid flow-test CSV {}: {e}", path.display()))
+            });
+        match loaded {
+            Ok(t) => {
+                self.flow_test.set_test(t);
+                self.info(format!("loaded flow-gain test {name}"));
+            }
+            Err(e) => self.fail(e),
+        }
+    }
+
     /// Puts the fitted values in the design: one undoable edit.
     pub fn apply_fit(&mut self) {
         if let Some((_, r)) = &self.bench.fit {

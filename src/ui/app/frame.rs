@@ -508,6 +508,19 @@ impl DesignerApp {
                 }
                 Tab::TestBench => {
                     let x_max = results.design.stroke.x_max_mm;
+                    let plot_h = (h * 0.3).max(180.0);
+                    let flow = self.flow_test.ui(
+                        ui,
+                        &results.analysis.curves,
+                        &self.reference,
+                        x_max,
+                        plot_h,
+                    );
+                    if let Some(a) = flow {
+                        sweep_commands.push(Command::FlowTest(a));
+                    }
+                    ui.separator();
+                    let h = ui.available_height();
                     if let Some(a) = self.bench.ui(ui, x_max, h) {
                         sweep_commands.push(Command::Bench(a));
                     }
@@ -614,6 +627,11 @@ impl DesignerApp {
         let key = self.closed_loop_key();
         self.closed_loop.update(key, &self.wake);
         self.bench.update(&self.design, self.errors.is_none());
+        if self.errors.is_none() {
+            let tolerance = crate::units::mm_s_to_m_s(self.settings.limits.mixability_max_mm_s);
+            self.flow_test
+                .update(&self.design, &self.reference, tolerance);
+        }
         for (tool, summary) in self.explore.update() {
             if let Some(rec) = &self.recorder
                 && let Err(e) = rec.record_tool(tool, &summary)

@@ -35,6 +35,7 @@ use crate::palette;
 use crate::ui::panels::bode as bode_view;
 use crate::ui::panels::design::{DesignPanel, PanelInputs};
 use crate::ui::panels::explore::{ExploreAction, ExploreState};
+use crate::ui::panels::flow_test::{FlowTestAction, FlowTestState};
 use crate::ui::panels::redundancy as redundancy_panel;
 use crate::ui::panels::spec as spec_panel;
 use crate::ui::panels::sweep::{SweepState, sweep_view};
@@ -206,6 +207,8 @@ pub enum Command {
     Limits(spec_panel::LimitsAction),
     /// A test-bench tab action.
     Bench(BenchAction),
+    /// The test bench's valve flow-gain section (SPEC E16).
+    FlowTest(FlowTestAction),
     /// An exploration tab action.
     Explore(ExploreAction),
     /// Close the window (asking about unsaved edits).
@@ -295,6 +298,8 @@ pub struct DesignerApp {
     pub session_dir: Option<PathBuf>,
     /// The test-bench tab.
     pub bench: BenchState,
+    /// The test bench's valve flow-gain test and its prediction (SPEC E16).
+    pub flow_test: FlowTestState,
     /// The exploration tab.
     pub explore: ExploreState,
     cursor_pct: f64,
@@ -422,6 +427,7 @@ impl DesignerApp {
             recorder: None,
             session_dir: None,
             bench: BenchState::default(),
+            flow_test: FlowTestState::default(),
             explore: ExploreState::default(),
             cursor_pct: 20.0,
             zoom: None,

@@ -4,6 +4,7 @@
 pub mod bode;
 pub mod design;
 pub mod explore;
+pub mod flow_test;
 pub mod redundancy;
 pub mod spec;
 pub mod sweep;
