@@ -425,4 +425,12 @@ fn backup_and_tandem_tables_read_with_their_defaults_and_errors() {
         e.contains("tandem.body2.flow.cq = 3: must be in 0.5…1"),
         "{e}"
     );
+    // The one back-up stage must suit body 2's own overlaps too.
+    let e = err(
+        "[backup]\noverlap_um = 60.0\n\n[tandem.body2.edges]\noverlap_um = [20.0, 20.0, 80.0, 20.0]\n",
+    );
+    assert!(
+        e.contains("backup.overlap_um[2] = 60: edge c: must be at least the primary overlap edges.overlap_um[2] = 80 µm (body 2's"),
+        "{e}"
+    );
 }

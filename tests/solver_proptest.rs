@@ -5,8 +5,12 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::default_trait_access)]
 
 use proptest::prelude::*;
+use valve_designer::analysis::redundancy::{RedundancyOptions, redundancy};
 use valve_designer::analysis::{self, AnalysisOptions};
-use valve_designer::design::{Design, presets, ranges};
+use valve_designer::design::{
+    BackupSection, Body2Section, Design, EdgesOverride, FlowOverride, RestrictionOverride,
+    SupplyOverride, TandemSection, presets, ranges,
+};
 use valve_designer::model::{MotionRegime, SolveMethod};
 
 /// Case count: the default, or `PROPTEST_CASES` for a longer soak.
@@ -39,6 +43,21 @@ prop_compose! {
         diameter in in_range(ranges::DIAMETER_MM),
         friction in (0.0..500.0f64, 0.0..500.0f64),
         load in -1500.0..1500.0f64,
+        backup in prop::option::of((
+            prop::array::uniform4(0.0..400.0f64),
+            in_range(ranges::RADIUS_UM),
+            in_range(ranges::CLEARANCE_UM),
+            prop::option::of(in_range(ranges::BACKUP_STROKE_MM)),
+            in_range(ranges::SPRING_PRELOAD_N),
+            in_range(ranges::SPRING_RATE_N_PER_MM),
+        )),
+        tandem in prop::option::of((
+            in_range(ranges::DESYNC_UM),
+            prop::option::of(prop::array::uniform4(in_range(ranges::OVERLAP_UM))),
+            prop::option::of(in_range(ranges::CQ)),
+            prop::option::of(in_range(ranges::DIAMETER_MM)),
+            prop::option::of(25.0..40.0f64),
+        )),
     ) -> Design {
         let mut d = presets::default_design();
         d.fluid = valve_designer::design::FluidSection { temperature_c: Some(temperature), ..Default::default() };
@@ -56,6 +75,28 @@ prop_compose! {
         d.jack.friction_ext_n = friction.0;
         d.jack.friction_ret_n = friction.1;
         d.jack.load_n = load;
+        // A safety stage whose overlaps are at least the primary's (SPEC §13).
+        d.backup = backup.map(|(extra, r, clearance, stroke, preload, rate)| BackupSection {
+            overlap_um: std::array::from_fn(|i| {
+                let body2 = tandem.as_ref().and_then(|t| t.1).map_or(overlap[i], |u| u[i]);
+                (overlap[i].max(body2).max(0.0) + extra[i]).min(ranges::BACKUP_OVERLAP_UM.max)
+            }),
+            radius_um: [r; 4],
+            diametral_clearance_um: clearance,
+            slot: None,
+            stroke_mm: stroke,
+            spring_preload_n: preload,
+            spring_rate_n_per_mm: rate,
+        });
+        d.tandem = tandem.map(|(desync, u2, cq2, sigma2, supply2)| {
+            let body2 = Body2Section {
+                edges: u2.map(|u| EdgesOverride { overlap_um: Some(u), ..Default::default() }),
+                flow: cq2.map(|c| FlowOverride { cq: Some(c), ..Default::default() }),
+                restriction: sigma2.map(|s| RestrictionOverride { diameter_mm: Some(s), ..Default::default() }),
+                supply: supply2.map(|p| SupplyOverride { supply_bar: Some(p), ..Default::default() }),
+            };
+            TandemSection { desync_um: desync, body2: (body2 != Body2Section::default()).then_some(body2) }
+        });
         d
     }
 }
@@ -66,8 +107,21 @@ proptest! {
     /// Every operating-point solve converges at any opening and load of a valid design,
     /// with finite, ordered pressures.
     #[test]
-    fn every_operating_point_converges(d in design(), opening in -1.0..=1.0f64, load_scale in -1.2..1.2f64) {
+    fn every_operating_point_converges(d in design(), opening in -1.0..=1.0f64, load_scale in -1.2..1.2f64, backup_pos in -1.0..=1.0f64) {
+        prop_assert!(d.validate().is_ok(), "{:?}", d.validate());
         let servo = d.to_servo().unwrap();
+        if let Some(b) = servo.backup {
+            // The back-up spool anywhere in its stroke (a seized main spool, E14).
+            let x = opening * servo.valve.x_max_m;
+            let two = servo.two_stage_bridge_at(x, backup_pos * b.stroke_m());
+            let blocked = two.solve_blocked(None).unwrap();
+            prop_assert!(blocked.report.residual_ratio <= 2.0, "{:?}", blocked.report);
+            prop_assert!(blocked.leakage_m3_s().is_finite() && blocked.leakage_m3_s() >= 0.0);
+            let shorted = two.solve_shorted(None).unwrap();
+            prop_assert!(shorted.report.residual_ratio <= 2.0 && shorted.load_flow_m3_s().is_finite());
+            let m = two.solve_motion(&servo.jack, 0.0, &blocked, None).unwrap();
+            prop_assert!(m.speed_m_s.is_finite() && m.report.residual_ratio <= 2.0, "{:?}", m.report);
+        }
         let x = opening * servo.valve.x_max_m;
         let bridge = servo.bridge_at(x);
         let (p, r) = (servo.supply_pa, servo.return_pa);
@@ -125,5 +179,21 @@ proptest! {
             prop_assert!(v.is_finite(), "{f:?}");
         }
         prop_assert!(a.spec.iter().all(|s| s.value.is_none_or(f64::is_finite)));
+        // The redundancy analysis (tandem, lost circuits, seized spool) of the same design.
+        let options = RedundancyOptions { points: 21, desync_points: 5, load_points: 7, seized_at_m: None };
+        let r = redundancy(&d, &options).unwrap();
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        prop_assert!(finite(&r.tandem_speed_m_s) && finite(&r.single_speed_m_s));
+        prop_assert!(finite(&r.seized.curves.speed_m_s) && finite(&r.seized.curves.leakage_m3_s));
+        for l in &r.lost {
+            prop_assert!(finite(&l.curves.speed_m_s));
+            prop_assert!(l.reversibility_load_n.0.is_finite() && l.reversibility_load_n.1.is_finite());
+        }
+        let c = r.seized_consumption;
+        prop_assert!(c.case3_m3_s >= 0.0 && c.case4_m3_s >= 0.0 && c.mean_m3_s.is_finite());
+        prop_assert!(r.desync_lever_m.is_none_or(f64::is_finite));
+        prop_assert!(r.fight.is_none_or(|f| f.fight_n.is_finite()));
+        // The fight curve is NaN only where a body has no zero-force opening.
+        prop_assert!(r.fight_curve.iter().all(|(d, _)| d.is_finite()));
     }
 }

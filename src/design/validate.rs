@@ -180,6 +180,16 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
                             key: format!("tandem.body2.{}", f.key),
                             ..f
                         });
+                    } else if f.key.starts_with("backup.") {
+                        // The one back-up stage serves both bodies: it must suit body 2's
+                        // own overlaps too.
+                        c.0.push(FieldError {
+                            requirement: format!(
+                                "{} (body 2's, with its tandem.body2.edges)",
+                                f.requirement
+                            ),
+                            ..f
+                        });
                     }
                 }
             }
