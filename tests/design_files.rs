@@ -434,3 +434,68 @@ fn backup_and_tandem_tables_read_with_their_defaults_and_errors() {
         "{e}"
     );
 }
+
+#[test]
+fn a_profile_slot_reads_validates_and_equals_the_trapezoid_for_two_vertices() {
+    use valve_designer::analysis::statics::curves::static_curves;
+    let trapezoid = presets::default_design();
+    let mut profile = trapezoid.clone();
+    profile.slot.set_profile(vec![
+        [0.0, 0.8],
+        [trapezoid.slot.length_mm, trapezoid.large_base_mm()],
+    ]);
+    let text = profile.to_toml_string();
+    assert!(text.contains("profile_mm = ["), "{text}");
+    assert!(!text.contains("small_base_mm"), "one form only: {text}");
+    let read = Design::from_toml_str(&text).unwrap();
+    assert_eq!(read, profile);
+    // The same valve: every curve equal to the last bit.
+    let a = static_curves(&trapezoid.to_servo().unwrap(), 81).unwrap();
+    let b = static_curves(&read.to_servo().unwrap(), 81).unwrap();
+    assert_eq!(a.load_flow_m3_s, b.load_flow_m3_s);
+    assert_eq!(a.leakage_m3_s, b.leakage_m3_s);
+    assert_eq!(a.speed_m_s, b.speed_m_s);
+    assert!((read.full_open_area_mm2() - trapezoid.full_open_area_mm2()).abs() < 1e-12);
+    // A three-vertex profile is another valve.
+    let mut three = profile.clone();
+    three
+        .slot
+        .set_profile(vec![[0.0, 0.8], [0.4, 0.9], [0.93, 2.4]]);
+    let c = static_curves(&three.to_servo().unwrap(), 81).unwrap();
+    assert!(c.speed_m_s[60] < a.speed_m_s[60] - 1e-3);
+
+    // Errors name the vertex, its value and the rule.
+    // The preset's file with its bases replaced by a profile.
+    let base = replace(
+        &default_text(),
+        "small_base_mm = 0.8\nfull_open_area_mm2 = 1.488\nlength_mm = 0.93\n",
+        "PROFILE\n",
+    );
+    let written =
+        Design::from_toml_str(&base.replace("PROFILE", "profile_mm = [[0.0, 0.8], [0.93, 2.4]]"))
+            .unwrap();
+    assert_eq!(written.slot.profile_mm.as_ref().unwrap().len(), 2);
+    let err = |profile: &str| error_of(&base.replace("PROFILE", profile));
+    let e = err("profile_mm = [[0.0, 0.8]]");
+    assert!(
+        e.contains("slot.profile_mm = 1 vertices: must have 2…9 vertices"),
+        "{e}"
+    );
+    let e = err("profile_mm = [[0.1, 0.8], [0.93, 2.4]]");
+    assert!(
+        e.contains("slot.profile_mm[0] = [0.1, 0.8]: the first vertex is at s = 0"),
+        "{e}"
+    );
+    let e = err("profile_mm = [[0.0, 0.8], [0.5, 1.0], [0.4, 2.4]]");
+    assert!(
+        e.contains("slot.profile_mm[2] = [0.4, 2.4]: s must increase"),
+        "{e}"
+    );
+    let e = err("profile_mm = [[0.0, 0.8], [0.93, -0.1]]");
+    assert!(
+        e.contains("slot.profile_mm[1] = [0.93, -0.1]: width must be in 0…"),
+        "{e}"
+    );
+    let e = err("profile_mm = [[0.0, 0.8], [0.93, 2.4]]\nsmall_base_mm = 0.8");
+    assert!(e.contains("profile_mm replaces small_base_mm"), "{e}");
+}

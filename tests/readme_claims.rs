@@ -931,6 +931,72 @@ fn locked_radii_move_together() {
 }
 
 #[test]
+fn profile_slot_vertices_are_dragged_added_removed_and_undone() {
+    // README: Design panel → profile: drag a vertex, vertex table, Add vertex, remove
+    let mut h = common::harness();
+    let speeds = |h: &H| {
+        h.state()
+            .results
+            .as_ref()
+            .unwrap()
+            .analysis
+            .curves
+            .speed_m_s
+            .clone()
+    };
+    let trapezoid = speeds(&h);
+    click(&mut h, "profile");
+    let p = h.state().design.slot.profile_mm.clone().unwrap();
+    assert_eq!(p.len(), 2);
+    // The trapezoid as two vertices: the same valve, the same curves.
+    assert_eq!(speeds(&h), trapezoid);
+    click(&mut h, "Add vertex");
+    let p = h.state().design.slot.profile_mm.clone().unwrap();
+    assert_eq!(p.len(), 3);
+    assert!(
+        (p[1][0] - 0.465).abs() < 1e-12 && (p[1][1] - 1.6).abs() < 1e-9,
+        "{p:?}"
+    );
+    let three = speeds(&h);
+    for (a, b) in three.iter().zip(&trapezoid) {
+        assert!((a - b).abs() < 1e-9, "a vertex on the line changes nothing");
+    }
+    // Drag the middle vertex up and to the right: wider there, further along.
+    let centre = h.get_by_label("profile vertex 1").rect().center();
+    h.hover_at(centre);
+    h.run();
+    h.drag_at(centre);
+    h.run();
+    let to = centre + egui::vec2(12.0, -20.0);
+    h.hover_at(to);
+    h.run();
+    h.drop_at(to);
+    h.run();
+    let moved = h.state().design.slot.profile_mm.clone().unwrap();
+    assert!(moved[1][1] > p[1][1] + 0.05, "{moved:?}");
+    assert!(moved[1][0] > p[1][0], "{moved:?}");
+    assert_eq!(
+        (moved[0], moved[2]),
+        (p[0], p[2]),
+        "only the dragged vertex moves"
+    );
+    assert!(
+        speeds(&h)[300] > three[300] + 1e-3,
+        "a wider slot is faster at +50 %"
+    );
+    // Undo: the whole drag is one step.
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().design.slot.profile_mm.clone().unwrap(), p);
+    // Remove the inner vertex, then back to a trapezoid of the first and last widths.
+    click(&mut h, "remove 1");
+    assert_eq!(h.state().design.slot.profile_mm.clone().unwrap().len(), 2);
+    click(&mut h, "trapezoid");
+    assert_eq!(h.state().design.slot.profile_mm, None);
+    assert!((h.state().design.large_base_mm() - 2.4).abs() < 1e-9);
+    assert_eq!(speeds(&h), trapezoid);
+}
+
+#[test]
 fn restriction_fitted_switches_the_restriction() {
     // README: Design panel → restriction fitted
     let mut h = common::harness();

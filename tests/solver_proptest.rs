@@ -51,6 +51,11 @@ prop_compose! {
             in_range(ranges::SPRING_PRELOAD_N),
             in_range(ranges::SPRING_RATE_N_PER_MM),
         )),
+        profile in prop::option::of((
+            in_range(ranges::LENGTH_MM),
+            0.1..3.0f64,
+            prop::collection::vec((0.05..1.0f64, 0.0..3.0f64), 1..=8),
+        )),
         tandem in prop::option::of((
             in_range(ranges::DESYNC_UM),
             prop::option::of(prop::array::uniform4(in_range(ranges::OVERLAP_UM))),
@@ -65,6 +70,18 @@ prop_compose! {
         d.slot.small_base_mm = small_base;
         d.slot.full_open_area_mm2 = None;
         d.slot.large_base_mm = Some(if rectangular { small_base } else { (small_base + widening).min(ranges::LARGE_BASE_MM.max) });
+        // Or a profile slot (SPEC §14): 2…9 vertices, widths ≥ 0, s increasing to h.
+        if let Some((h, w0, rest)) = profile {
+            let total: f64 = rest.iter().map(|(ds, _)| ds).sum();
+            let mut s = 0.0;
+            let mut vertices = vec![[0.0, w0]];
+            for (ds, w) in &rest {
+                s += ds / total * h;
+                vertices.push([s, *w]);
+            }
+            vertices.last_mut().unwrap()[0] = h;
+            d.slot.set_profile(vertices);
+        }
         d.edges.overlap_um = overlap;
         d.edges.radius_um = radius;
         d.edges.diametral_clearance_um = clearance;
@@ -134,9 +151,14 @@ proptest! {
         let shorted = bridge.solve_shorted(None).unwrap();
         prop_assert!(shorted.report.residual_ratio <= 2.0, "{:?}", shorted.report);
         prop_assert!(shorted.load_flow_m3_s().is_finite());
-        // The flow gain is monotone in X (SPEC §4: flow monotone in X).
+        // The flow gain is monotone in X (SPEC §4: flow monotone in X) for a slot that does
+        // not narrow and is not shorter than the stroke: where a profile's width falls, or
+        // beyond the slot's end, E3's mean width A1(s)/s falls, lowering D_h and so the flow
+        // number while the area barely grows (a property of E3, not of the solver).
+        let widening = d.slot.length_mm >= d.stroke.x_max_mm
+            && d.slot.profile_mm.as_ref().is_none_or(|p| p.windows(2).all(|w| w[1][1] >= w[0][1]));
         let further = servo.bridge_at(x + 1e-3 * servo.valve.x_max_m).solve_shorted(None).unwrap();
-        prop_assert!(further.load_flow_m3_s() >= shorted.load_flow_m3_s() - 1e-9 * shorted.load_flow_m3_s().abs() - 1e-18);
+        prop_assert!(!widening || further.load_flow_m3_s() >= shorted.load_flow_m3_s() - 1e-9 * shorted.load_flow_m3_s().abs() - 1e-18);
         let load = load_scale * p * servo.jack.s1_m2;
         let m = bridge.solve_motion(&servo.jack, load, &blocked, None).unwrap();
         prop_assert!(m.speed_m_s.is_finite() && m.p1_pa.is_finite() && m.p2_pa.is_finite());

@@ -285,3 +285,20 @@ fn test_bench_speed_gain_from_a_flow_test() {
     assert!(shows(&h, "does not mix"));
     h.snapshot_options("test_bench_flow_test", &options());
 }
+
+/// A four-vertex profile slot in the design panel: its editable drawing and vertex table.
+#[test]
+fn window_with_a_profile_slot() {
+    let mut design = presets::default_design();
+    design.name = "Profile slot".into();
+    design
+        .slot
+        .set_profile(vec![[0.0, 0.8], [0.3, 1.0], [0.6, 1.9], [0.93, 2.4]]);
+    let mut h = common::harness_with(move |app| {
+        app.load_design(design, "a profile slot");
+        app.set_tab(Tab::SpeedGain);
+    });
+    h.run();
+    assert!(shows(&h, "4 vertices (2…9)"));
+    h.snapshot_options("window_profile_slot", &options());
+}

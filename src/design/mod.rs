@@ -6,6 +6,7 @@
 pub mod presets;
 pub mod ranges;
 mod redundancy;
+mod slot;
 mod validate;
 
 use serde::{Deserialize, Serialize};
@@ -14,10 +15,12 @@ pub use redundancy::{
     BackupSection, Body2Section, EdgesOverride, FlowOverride, RestrictionOverride, SupplyOverride,
     TandemSection,
 };
+use slot::model_slot;
+pub use slot::{SlotSection, slot_large_base_mm};
 pub use validate::{FieldError, ValidationErrors};
 
 use crate::model::closed_loop::{Dynamics, ModelKind};
-use crate::model::{BackupStage, Fluid, Jack, Restriction, Servo, Slot, Valve};
+use crate::model::{BackupStage, Fluid, Jack, Restriction, Servo, Valve};
 use crate::units::{bar_to_pa, cst_to_m2_s, mm_s_to_m_s, mm_to_m, mm2_to_m2, um_to_m};
 
 /// The only design file format version this build reads and writes.
@@ -138,24 +141,6 @@ pub struct SupplySection {
     pub return_bar: f64,
 }
 
-/// `[slot]`: small base and either the large base or the total full-open area.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SlotSection {
-    /// Number of identical slots per edge.
-    pub count: u32,
-    /// Width at the metering edge `a` (mm).
-    pub small_base_mm: f64,
-    /// Width at full opening `b` (mm); rectangular slot: equal to `small_base_mm`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub large_base_mm: Option<f64>,
-    /// Total full-open area of all slots `S_max` (mm²), SPEC E2.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub full_open_area_mm2: Option<f64>,
-    /// Slot length `h` (mm).
-    pub length_mm: f64,
-}
-
 /// `[edges]`: per-edge values in the order a, b, c, d.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -272,6 +257,13 @@ impl Design {
     #[must_use]
     pub fn full_open_area_mm2(&self) -> f64 {
         let s = &self.slot;
+        if let Some(p) = &s.profile_mm {
+            let one: f64 = p
+                .windows(2)
+                .map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0] - w[0][0]))
+                .sum();
+            return f64::from(s.count) * one;
+        }
         s.full_open_area_mm2.unwrap_or_else(|| {
             f64::from(s.count) * (s.small_base_mm + self.large_base_mm()) * s.length_mm / 2.0
         })
@@ -594,12 +586,7 @@ impl Design {
             supply_pa: bar_to_pa(self.supply.supply_bar),
             return_pa: bar_to_pa(self.supply.return_bar),
             valve: Valve {
-                slot: Slot {
-                    count: self.slot.count,
-                    small_base_m: mm_to_m(self.slot.small_base_mm),
-                    large_base_m: mm_to_m(self.large_base_mm()),
-                    length_m: mm_to_m(self.slot.length_mm),
-                },
+                slot: model_slot(&self.slot),
                 overlap_m: e.overlap_um.map(um_to_m),
                 radius_m: e.radius_um.map(um_to_m),
                 diametral_clearance_m: um_to_m(e.diametral_clearance_um),
@@ -619,20 +606,7 @@ impl Design {
             },
             lever_ratio: self.stroke.lever_ratio,
             backup: self.backup.as_ref().map(|b| {
-                let slot = b.slot.as_ref().map_or(
-                    Slot {
-                        count: self.slot.count,
-                        small_base_m: mm_to_m(self.slot.small_base_mm),
-                        large_base_m: mm_to_m(self.large_base_mm()),
-                        length_m: mm_to_m(self.slot.length_mm),
-                    },
-                    |s| Slot {
-                        count: s.count,
-                        small_base_m: mm_to_m(s.small_base_mm),
-                        large_base_m: mm_to_m(slot_large_base_mm(s)),
-                        length_m: mm_to_m(s.length_mm),
-                    },
-                );
+                let slot = b.slot.as_ref().map_or(model_slot(&self.slot), model_slot);
                 BackupStage {
                     valve: Valve {
                         slot,
@@ -648,18 +622,5 @@ impl Design {
                 }
             }),
         }
-    }
-}
-
-/// Large base `b` (mm) of a slot table, given or from its full-open area (SPEC E2); NaN
-/// when the table gives neither (validation names it).
-#[must_use]
-pub fn slot_large_base_mm(s: &SlotSection) -> f64 {
-    match (s.large_base_mm, s.full_open_area_mm2) {
-        (Some(b), _) => b,
-        (None, Some(area)) => {
-            Slot::large_base_from_area_m(area, s.count, s.length_mm, s.small_base_mm)
-        }
-        (None, None) => f64::NAN,
     }
 }

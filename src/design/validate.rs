@@ -246,6 +246,11 @@ fn check_slot(d: &Design, c: &mut Checker) {
 
 fn check_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
     let key = |k: &str| format!("{prefix}.{k}");
+    if let Some(p) = &s.profile_mm {
+        c.range_at(&ranges::SLOT_COUNT, key("count"), f64::from(s.count));
+        check_profile(&key("profile_mm"), p, c);
+        return;
+    }
     let count_ok = c.range_at(&ranges::SLOT_COUNT, key("count"), f64::from(s.count));
     let a_ok = c.range_at(
         &ranges::SMALL_BASE_MM,
@@ -296,6 +301,75 @@ fn check_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
             "neither large_base_mm nor full_open_area_mm2",
             "give large_base_mm or full_open_area_mm2".to_string(),
         ),
+    }
+}
+
+/// A profile slot, SPEC §14: 2…9 vertices `[s, w]`, `s` strictly increasing from 0 to
+/// the slot length h (within its range), widths in 0…(the large base's maximum), some area.
+fn check_profile(key: &str, p: &[[f64; 2]], c: &mut Checker) {
+    let max = crate::model::slot::MAX_PROFILE_VERTICES;
+    if !(2..=max).contains(&p.len()) {
+        c.fail(
+            key,
+            format!("{} vertices", p.len()),
+            format!("must have 2…{max} vertices [s, w] (mm)"),
+        );
+        return;
+    }
+    let at = |j: usize| format!("{key}[{j}]");
+    let shown = |v: &[f64; 2]| format!("[{}, {}]", v[0], v[1]);
+    for (j, v) in p.iter().enumerate() {
+        if !(v[0].is_finite() && v[1].is_finite()) {
+            c.fail(
+                at(j),
+                shown(v),
+                "must be finite numbers [s, w] (mm)".to_string(),
+            );
+            continue;
+        }
+        if j == 0 && v[0] != 0.0 {
+            c.fail(
+                at(j),
+                shown(v),
+                "the first vertex is at s = 0 (the metering edge)".to_string(),
+            );
+        }
+        if j > 0 && v[0] <= p[j - 1][0] {
+            c.fail(
+                at(j),
+                shown(v),
+                format!(
+                    "s must increase: the previous vertex is at s = {} mm",
+                    p[j - 1][0]
+                ),
+            );
+        }
+        if !(0.0..=ranges::LARGE_BASE_MM.max).contains(&v[1]) {
+            c.fail(
+                at(j),
+                shown(v),
+                format!("width must be in 0…{} mm", ranges::LARGE_BASE_MM.max),
+            );
+        }
+    }
+    let last = p.len() - 1;
+    let h = p[last][0];
+    if h.is_finite() && !ranges::LENGTH_MM.contains(h) {
+        c.fail(
+            at(last),
+            shown(&p[last]),
+            format!(
+                "the last s is the slot length h: must be in {}",
+                ranges::LENGTH_MM.describe()
+            ),
+        );
+    }
+    let area: f64 = p
+        .windows(2)
+        .map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0] - w[0][0]))
+        .sum();
+    if area.is_finite() && area <= 0.0 {
+        c.fail(key, "no area", "some width must be above 0".to_string());
     }
 }
 

@@ -243,6 +243,7 @@ mod tests {
                 small_base_m: 1.38e-3,
                 large_base_m: 1.38e-3,
                 length_m: 0.93e-3,
+                profile: None,
             },
             overlap_m: [20e-6; 4],
             radius_m: [0.0; 4],

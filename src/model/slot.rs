@@ -1,4 +1,83 @@
-//! Metering slot geometry (SPEC §3): a trapezoid along the stroke, `n` identical slots.
+//! Metering slot geometry (SPEC §3): a trapezoid along the stroke, `n` identical slots,
+//! or a general piecewise-linear profile (SPEC §14).
+
+/// Most vertices of a profile slot (SPEC §14: 2…9).
+pub const MAX_PROFILE_VERTICES: usize = 9;
+
+/// A piecewise-linear slot profile, SPEC §14: the width `w_j` at `s_j` along the stroke,
+/// `0 = s_0 < … < s_m = h`, linear between. SI units; fixed capacity so that a slot stays
+/// `Copy`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Profile {
+    len: usize,
+    s_m: [f64; MAX_PROFILE_VERTICES],
+    w_m: [f64; MAX_PROFILE_VERTICES],
+}
+
+impl Profile {
+    /// The profile through `vertices` `(s, w)` (m), which the caller validated (2…9
+    /// vertices, `s` strictly increasing from 0, `w ≥ 0`). Extra vertices are dropped.
+    #[must_use]
+    pub fn new(vertices: &[(f64, f64)]) -> Self {
+        let len = vertices.len().min(MAX_PROFILE_VERTICES);
+        let mut s_m = [0.0; MAX_PROFILE_VERTICES];
+        let mut w_m = [0.0; MAX_PROFILE_VERTICES];
+        for (k, (s, w)) in vertices.iter().take(len).enumerate() {
+            s_m[k] = *s;
+            w_m[k] = *w;
+        }
+        Self { len, s_m, w_m }
+    }
+
+    /// The vertices `(s, w)` (m).
+    pub fn vertices(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        (0..self.len).map(|k| (self.s_m[k], self.w_m[k]))
+    }
+
+    /// Slot length `h = s_m` (m).
+    #[must_use]
+    pub fn length_m(&self) -> f64 {
+        self.s_m[self.len.max(1) - 1]
+    }
+
+    /// Width at `s` (m), linear between the vertices, the last width beyond `h`.
+    #[must_use]
+    pub fn width_m(&self, s: f64) -> f64 {
+        let n = self.len;
+        if n == 0 {
+            return 0.0;
+        }
+        if s <= self.s_m[0] {
+            return self.w_m[0];
+        }
+        for j in 0..n - 1 {
+            if s <= self.s_m[j + 1] {
+                let t = (s - self.s_m[j]) / (self.s_m[j + 1] - self.s_m[j]);
+                return self.w_m[j] + t * (self.w_m[j + 1] - self.w_m[j]);
+            }
+        }
+        self.w_m[n - 1]
+    }
+
+    /// Open area `A1(s) = ∫_0^min(s,h) w` (m²), SPEC §14: closed form per segment, the
+    /// same expression as E1 on each (so a two-vertex profile is E1 exactly).
+    #[must_use]
+    pub fn area_m2(&self, s: f64) -> f64 {
+        let s = s.max(0.0);
+        let mut area = 0.0;
+        for j in 0..self.len.saturating_sub(1) {
+            let (s0, s1) = (self.s_m[j], self.s_m[j + 1]);
+            let (w0, w1) = (self.w_m[j], self.w_m[j + 1]);
+            let l = s1 - s0;
+            let t = (s - s0).min(l);
+            if t <= 0.0 {
+                break;
+            }
+            area += w0 * t + (w1 - w0) * t * t / (2.0 * l);
+        }
+        area
+    }
+}
 
 /// Geometry of the metering slots shared by the four edges. SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -11,6 +90,9 @@ pub struct Slot {
     pub large_base_m: f64,
     /// Slot length along the stroke `h` (m).
     pub length_m: f64,
+    /// A general profile (SPEC §14); `None`: the trapezoid `a`, `b`, `h`. With a profile,
+    /// `a`, `b` and `h` are its first width, last width and length.
+    pub profile: Option<Profile>,
 }
 
 impl Slot {
@@ -26,10 +108,28 @@ impl Slot {
         2.0 * full_open_area_m2 / (f64::from(count) * length_m) - small_base_m
     }
 
-    /// Open area of one slot for metering length `s` (m²), SPEC E1:
+    /// The slot given by a profile (SPEC §14), `n` of them.
+    #[must_use]
+    pub fn from_profile(count: u32, profile: Profile) -> Self {
+        let first = profile.vertices().next().map_or(0.0, |(_, w)| w);
+        let last = profile.vertices().last().map_or(0.0, |(_, w)| w);
+        Self {
+            count,
+            small_base_m: first,
+            large_base_m: last,
+            length_m: profile.length_m(),
+            profile: Some(profile),
+        }
+    }
+
+    /// Open area of one slot for metering length `s` (m²), SPEC E1 (or §14 for a
+    /// profile):
     /// `A1(s) = a·s + (b − a)·s²/(2h)` for `0 ≤ s ≤ h`, `(a + b)·h/2` beyond.
     #[must_use]
     pub fn single_area_m2(&self, metering_length_m: f64) -> f64 {
+        if let Some(p) = &self.profile {
+            return p.area_m2(metering_length_m);
+        }
         let Self {
             small_base_m: a,
             large_base_m: b,
@@ -80,6 +180,7 @@ mod tests {
             small_base_m: 0.8e-3,
             large_base_m: 2.4e-3,
             length_m: 0.93e-3,
+            profile: None,
         }
     }
 
@@ -110,6 +211,7 @@ mod tests {
             small_base_m: 1.0e-3,
             large_base_m: 1.0e-3,
             length_m: 1e-3,
+            profile: None,
         };
         let s = 0.1e-3;
         assert_relative_eq!(
@@ -118,5 +220,53 @@ mod tests {
             max_relative = 1e-12
         );
         assert_relative_eq!(slot.area_m2(s), 2.0 * 1.0e-3 * s, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn a_two_vertex_profile_is_the_trapezoid_exactly() {
+        let t = trapezoid();
+        let p = Slot::from_profile(1, Profile::new(&[(0.0, 0.8e-3), (0.93e-3, 2.4e-3)]));
+        for k in 0..=200 {
+            let s = 1.2e-3 * f64::from(k) / 200.0;
+            assert_eq!(p.single_area_m2(s), t.single_area_m2(s), "at {s}");
+            assert_eq!(
+                p.hydraulic_diameter_m(s),
+                t.hydraulic_diameter_m(s),
+                "at {s}"
+            );
+        }
+        assert_eq!(p.full_open_area_m2(), t.full_open_area_m2());
+    }
+
+    #[test]
+    fn profile_area_is_the_integral_of_the_width() {
+        let p = Profile::new(&[
+            (0.0, 0.8e-3),
+            (0.4e-3, 1.5e-3),
+            (0.6e-3, 0.2e-3),
+            (0.93e-3, 2.4e-3),
+        ]);
+        // Trapezoid rule on a fine grid of the (piecewise-linear) width is exact per segment.
+        let n = 9300;
+        let h = 0.93e-3;
+        let mut area = 0.0;
+        for k in 0..n {
+            let (s0, s1) = (
+                h * f64::from(k) / f64::from(n),
+                h * f64::from(k + 1) / f64::from(n),
+            );
+            area += 0.5 * (p.width_m(s0) + p.width_m(s1)) * (s1 - s0);
+            if k % 930 == 929 {
+                assert_relative_eq!(p.area_m2(s1), area, max_relative = 1e-9);
+            }
+        }
+        // Continuous and saturating at h.
+        assert_relative_eq!(p.area_m2(h), p.area_m2(2.0 * h), max_relative = 1e-15);
+        assert_relative_eq!(
+            p.area_m2(0.4e-3 - 1e-15),
+            p.area_m2(0.4e-3 + 1e-15),
+            max_relative = 1e-9
+        );
+        assert_eq!(p.area_m2(-1.0), 0.0);
     }
 }

@@ -279,18 +279,57 @@ impl DesignPanel {
 }
 
 fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor_pct: f64) {
-    let rectangular = design.slot.large_base_mm == Some(design.slot.small_base_mm);
+    let profile = design.slot.profile_mm.is_some();
+    let rectangular = !profile && design.slot.large_base_mm == Some(design.slot.small_base_mm);
     ui.horizontal(|ui| {
         if ui.selectable_label(rectangular, "rectangular").clicked() && !rectangular {
+            // From a profile: its first width (and its length).
+            design.slot.profile_mm = None;
             design.slot.large_base_mm = Some(design.slot.small_base_mm);
             design.slot.full_open_area_mm2 = None;
         }
-        if ui.selectable_label(!rectangular, "trapezoid").clicked() && rectangular {
-            let area = design.full_open_area_mm2();
-            design.slot.large_base_mm = None;
-            design.slot.full_open_area_mm2 = Some(area);
+        if ui
+            .selectable_label(!rectangular && !profile, "trapezoid")
+            .clicked()
+            && (rectangular || profile)
+        {
+            if profile {
+                // The profile's first and last widths as the bases.
+                design.slot.profile_mm = None;
+            } else {
+                let area = design.full_open_area_mm2();
+                design.slot.large_base_mm = None;
+                design.slot.full_open_area_mm2 = Some(area);
+            }
+        }
+        if ui
+            .selectable_label(profile, "profile")
+            .on_hover_text("Any piecewise-linear slot: 2…9 vertices (SPEC §14)")
+            .clicked()
+            && !profile
+        {
+            let vertices = design.slot.as_profile();
+            design.slot.set_profile(vertices);
         }
     });
+    if profile {
+        param_u32(
+            ui,
+            "slots n",
+            &mut design.slot.count,
+            &ranges::SLOT_COUNT,
+            "slot.count",
+            errors,
+            "Identical slots per edge",
+        );
+        crate::ui::panels::profile::profile_ui(ui, design, errors, cursor_pct);
+        ui.label(format!(
+            "h = {:.3} mm, S_max = {:.3} mm²",
+            design.slot.length_mm,
+            design.full_open_area_mm2()
+        ));
+        return;
+    }
     param_u32(
         ui,
         "slots n",

@@ -5,6 +5,7 @@ pub mod bode;
 pub mod design;
 pub mod explore;
 pub mod flow_test;
+pub mod profile;
 pub mod redundancy;
 pub mod spec;
 pub mod sweep;
