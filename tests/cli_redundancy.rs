@@ -387,3 +387,61 @@ fn speed_from_flow_names_a_bad_column_and_a_bad_row() {
     let o = run(&["speed-from-flow", "--measured", path.to_str().unwrap()]);
     assert_input_error(&o, "line 3 (opening 0.9): pressures out of order");
 }
+
+#[test]
+fn inverse_slot_json_keys_and_the_written_design_reevaluates_to_the_same_worst() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("best.toml");
+    let v = json(&[
+        "inverse-slot",
+        "--segments",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    for key in [
+        "worst_dv_mm_s",
+        "at_opening_pct",
+        "restriction_diameter_mm",
+        "rectangle.worst_dv_mm_s",
+        "trapezoid.worst_dv_mm_s",
+        "trapezoid.small_base_mm",
+        "trapezoid.full_open_area_mm2",
+    ] {
+        assert!(num(&v, key).is_finite(), "{key}");
+    }
+    assert_eq!(v["profile_mm"].as_array().unwrap().len(), 3);
+    let worst = num(&v, "worst_dv_mm_s");
+    assert!(worst <= num(&v, "trapezoid.worst_dv_mm_s") + 1e-9);
+    // The written design is the 2-segment profile with its σ: `report` agrees.
+    let report = json(&[
+        "report",
+        "--design",
+        out.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let again = num(&report, "mixability.max_abs_dv_mm_s");
+    assert!((again - worst).abs() < 1e-6, "{again} vs {worst}");
+    assert!((num(&report, "seized_consumption_l_min") - 4.0).abs() < 1e-6);
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("profile_mm"), "{text}");
+}
+
+#[test]
+fn inverse_slot_names_bad_options() {
+    assert_input_error(
+        &run(&["inverse-slot", "--segments", "0"]),
+        "segments = 0: must be in 1…8",
+    );
+    assert_input_error(
+        &run(&["inverse-slot", "--segments", "8", "--min-segment-mm", "0.2"]),
+        "do not fit in the slot length h = 0.93 mm",
+    );
+    assert_input_error(
+        &run(&["inverse-slot", "--max-slope", "0"]),
+        "max slope = 0: must be above 0",
+    );
+}

@@ -1539,6 +1539,82 @@ fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
 }
 
 #[test]
+fn exploration_inverse_slot_design_runs_cancels_and_applies() {
+    // README: Exploration → Inverse slot design: segments, free vertices, limits / Run / Cancel / Apply rectangle / Apply trapezoid / Apply profile
+    let mut h = common::harness();
+    click(&mut h, "Exploration");
+    click(&mut h, "Inverse slot design");
+    // Free vertices: a longer search, cancelled at once; nothing is kept.
+    click(&mut h, "free vertices (else equally spaced)");
+    common::find(&h, "Run").click();
+    h.step();
+    h.step();
+    assert!(h.state().explore.running());
+    let (_, total, what) = h.state().explore.progress().unwrap();
+    assert_eq!((what, total), ("model evaluations", 1200));
+    common::find(&h, "Cancel").click();
+    common::run_until(&mut h, 10, |app| !app.explore.running());
+    assert!(shows(&h, "cancelled"));
+    assert!(h.state().explore.inverse.output.is_none());
+    // Equally spaced: to the end, the three slots side by side.
+    click(&mut h, "free vertices (else equally spaced)");
+    click(&mut h, "Run");
+    common::run_until(&mut h, 60, |app| !app.explore.running());
+    let r = h
+        .state()
+        .explore
+        .inverse
+        .output
+        .as_ref()
+        .unwrap()
+        .result
+        .clone();
+    assert_eq!(r.profile.profile_mm.len(), 4);
+    assert!(r.profile.worst_dv_mm_s <= r.trapezoid.worst_dv_mm_s + 1e-9);
+    assert!(r.trapezoid.worst_dv_mm_s < r.rectangle.worst_dv_mm_s);
+    assert!(shows(&h, "3-segment profile"));
+    assert!(shows(&h, &format!("{:.2}", r.rectangle.worst_dv_mm_s)));
+    // Apply: one undoable edit each.
+    let before = h.state().design.clone();
+    click(&mut h, "Apply profile");
+    assert_eq!(
+        h.state().design.slot.profile_mm,
+        Some(r.profile.profile_mm.clone())
+    );
+    assert_eq!(
+        h.state().design.name,
+        before.name,
+        "the design keeps its name"
+    );
+    let worst = h
+        .state()
+        .results
+        .as_ref()
+        .unwrap()
+        .analysis
+        .mixability
+        .as_ref()
+        .unwrap()
+        .max_abs_dv_m_s
+        * 1e3;
+    assert!(
+        (worst - r.profile.worst_dv_mm_s).abs() < 1e-9,
+        "the window's analysis agrees: {worst}"
+    );
+    click(&mut h, "Apply rectangle");
+    let rect = &h.state().design.slot;
+    assert_eq!(
+        rect.profile_mm.as_ref().unwrap()[0][1],
+        rect.profile_mm.as_ref().unwrap()[1][1]
+    );
+    click(&mut h, "Apply trapezoid");
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().design, before);
+}
+
+#[test]
 fn exploration_results_export_as_csv() {
     // README: Exploration → Export results as CSV…
     let f = Fixture::new();

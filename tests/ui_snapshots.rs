@@ -302,3 +302,14 @@ fn window_with_a_profile_slot() {
     assert!(shows(&h, "4 vertices (2…9)"));
     h.snapshot_options("window_profile_slot", &options());
 }
+
+/// The inverse slot design against the shipped stand-in: the three slots side by side.
+#[test]
+fn exploration_inverse_slot_design() {
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
+    common::click(&mut h, "Inverse slot design");
+    common::click(&mut h, "Run");
+    common::run_until(&mut h, 60, |app| !app.explore.running());
+    assert!(shows(&h, "3-segment profile"));
+    h.snapshot_options("exploration_inverse", &options());
+}

@@ -60,6 +60,10 @@ pub enum Command {
     /// Trapezoid explorer: optimise a and S_max for the smallest worst |Δv| with the
     /// no-load speeds in the band (and the Bode template with --with-bode).
     OptimizeTrapezoid(OptimizeTrapezoidArgs),
+    /// Inverse slot design (SPEC §14): the best rectangle, trapezoid and m-segment profile
+    /// for the reference speed gain, σ sized for the seized consumption, the no-load
+    /// speeds in the band, the manufacturing limits held.
+    InverseSlot(InverseSlotArgs),
     /// Closed-loop Bode diagram (transferometer) against a template: one row per
     /// frequency with freq_hz, gain_db, phase_deg, the template limits and the verdict.
     Bode(BodeArgs),
@@ -292,6 +296,42 @@ pub struct SpeedFromFlowArgs {
     pub format: CurvesFormat,
     /// Specification limits (TOML, the keys of docs/model.md §11) for the mixability
     /// band; default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
+}
+
+/// Arguments of `inverse-slot`.
+#[derive(Args)]
+pub struct InverseSlotArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// Segments m of the profile (1…8).
+    #[arg(long, value_name = "M", default_value_t = 3)]
+    pub segments: usize,
+    /// Let the inner vertices move along s (else equally spaced).
+    #[arg(long)]
+    pub free_vertices: bool,
+    /// Smallest width anywhere (mm).
+    #[arg(long, value_name = "W", default_value_t = 0.1)]
+    pub min_width_mm: f64,
+    /// Largest |dw/ds| of a segment.
+    #[arg(long, value_name = "S", default_value_t = 5.0)]
+    pub max_slope: f64,
+    /// Shortest segment (mm).
+    #[arg(long, value_name = "L", default_value_t = 0.05)]
+    pub min_segment_mm: f64,
+    /// Write the m-segment design (TOML) here.
+    #[arg(long, value_name = "F.toml")]
+    pub out: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+    /// Specification limits (TOML): the consumption target and the speed band; default:
+    /// the SPEC's.
     #[arg(long, value_name = "FILE")]
     pub spec: Option<PathBuf>,
 }

@@ -5,7 +5,10 @@ use std::sync::atomic::AtomicBool;
 
 use anyhow::{Context as _, anyhow};
 
-use super::args::{DoeArgs, MontecarloArgs, OptimizeTrapezoidArgs, PlanArg, PredesignArgs};
+use super::args::{
+    DoeArgs, InverseSlotArgs, MontecarloArgs, OptimizeTrapezoidArgs, PlanArg, PredesignArgs,
+    ReportFormat,
+};
 use super::{Failure, input, internal, load_design, load_reference, load_template, read_file};
 use crate::analysis::Progress;
 use crate::analysis::explore::{doe, montecarlo, predesign};
@@ -238,6 +241,61 @@ pub fn montecarlo(args: MontecarloArgs) -> Result<String, Failure> {
             .map_err(internal)?;
     }
     Ok(montecarlo_text(&r, seed))
+}
+
+/// `valve-designer inverse-slot` (SPEC §14).
+pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
+    use crate::analysis::explore::inverse::{InverseError, InverseOptions, Manufacturing};
+    use crate::export::inverse::InverseReport;
+    let InverseSlotArgs {
+        design,
+        reference,
+        segments,
+        free_vertices,
+        min_width_mm,
+        max_slope,
+        min_segment_mm,
+        out,
+        format,
+        spec,
+    } = args;
+    let design = load_design(&design)?;
+    design.validate()?;
+    let reference = load_reference(&reference)?;
+    let limits = super::load_limits(spec.as_deref())?;
+    let options = InverseOptions {
+        segments,
+        free_vertices,
+        limits: Manufacturing {
+            min_width_mm,
+            max_slope,
+            min_segment_mm,
+        },
+        ..InverseOptions::from_limits(&limits, segments)
+    };
+    let r = crate::analysis::explore::inverse::inverse_slot(
+        &design,
+        &reference,
+        &options,
+        &Progress::default(),
+    )
+    .map_err(|e| match e {
+        InverseError::Options(_) => input(anyhow!("{e}")),
+        other => internal(other),
+    })?;
+    let report = InverseReport::new(&design.name, &reference.name, &r);
+    if let Some(key) = report.non_finite_key() {
+        return Err(internal(anyhow!("internal error: {key} is not finite")));
+    }
+    if let Some(path) = &out {
+        let mut d = r.profile.design.clone();
+        d.name = format!("{} ({}-segment inverse design)", design.name, r.segments);
+        crate::export::write_atomic(path, d.to_toml_string().as_bytes()).map_err(internal)?;
+    }
+    Ok(match format {
+        ReportFormat::Text => report.to_text(),
+        ReportFormat::Json => format!("{}\n", report.to_json()),
+    })
 }
 
 /// `valve-designer optimize-trapezoid`.

@@ -120,6 +120,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Doe(a)) => explore::doe(a),
         Some(Command::Montecarlo(a)) => explore::montecarlo(a),
         Some(Command::OptimizeTrapezoid(a)) => explore::optimize_trapezoid(a),
+        Some(Command::InverseSlot(a)) => explore::inverse_slot(a),
         Some(Command::Bode(a)) => dynamics::bode(a),
         Some(Command::Tandem(a)) => redundancy::tandem(a),
         Some(Command::Degraded(a)) => redundancy::degraded(a),

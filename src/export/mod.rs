@@ -3,6 +3,7 @@
 
 pub mod csv;
 pub mod flow_test;
+pub mod inverse;
 pub mod markdown;
 pub mod redundancy;
 pub mod report;

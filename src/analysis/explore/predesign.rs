@@ -109,13 +109,14 @@ fn no_load_speeds(servo: &Servo) -> Option<(f64, f64)> {
     Some((speeds[0], speeds[1]))
 }
 
-fn step(design: &Design, targets: &Targets) -> Option<(PreDesignRow, Design)> {
-    let mut d = design.clone();
+/// Sizes the restriction of `d` so that the seized-spool consumption (closed formula,
+/// SPEC §10) equals `q_max_m3_s`: σ within its range (SPEC §12; at the range's end the
+/// consumption is then not exactly Q_max), or no restriction when the valve alone stays
+/// below. Returns σ (m) and the servo with it; `None` for an invalid design.
+pub(crate) fn size_restriction(d: &mut Design, q_max_m3_s: f64) -> Option<(Option<f64>, Servo)> {
     let servo = d.to_servo().ok()?;
     let area = servo.valve.slot.full_open_area_m2();
-    let sigma = sigma_for_consumption(&servo, area, targets.q_max_m3_s);
-    // σ within the restriction's range (SPEC §12); at the range's end the consumption is
-    // then not exactly Q_max, which the row shows.
+    let sigma = sigma_for_consumption(&servo, area, q_max_m3_s);
     let range = crate::design::ranges::DIAMETER_MM;
     let sigma = sigma.map(|s| (s * 1e3).clamp(range.min, range.max) * 1e-3);
     match sigma {
@@ -125,7 +126,13 @@ fn step(design: &Design, targets: &Targets) -> Option<(PreDesignRow, Design)> {
         }
         None => d.restriction.enabled = false,
     }
-    let servo = d.to_servo().ok()?;
+    Some((sigma, d.to_servo().ok()?))
+}
+
+fn step(design: &Design, targets: &Targets) -> Option<(PreDesignRow, Design)> {
+    let mut d = design.clone();
+    let (sigma, servo) = size_restriction(&mut d, targets.q_max_m3_s)?;
+    let area = servo.valve.slot.full_open_area_m2();
     let seized = crate::model::restriction::seized_consumption_m3_s(
         servo.valve.cq,
         area,

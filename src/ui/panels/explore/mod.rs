@@ -2,7 +2,10 @@
 //! trapezoid optimiser, each on a worker thread with progress and cancel, results as CSV.
 
 mod doe_view;
+mod inverse_view;
 mod montecarlo_view;
+
+pub use inverse_view::{InverseOutput, InverseState};
 
 use crate::export::markdown::{doe_markdown, mc_markdown, predesign_markdown};
 use std::sync::Arc;
@@ -35,6 +38,8 @@ pub enum Tool {
     MonteCarlo,
     /// Trapezoid optimiser.
     Optimizer,
+    /// Inverse slot design (SPEC §14).
+    Inverse,
 }
 
 /// A finished DOE (the analysis' study).
@@ -99,6 +104,8 @@ pub struct ExploreState {
     pub mc: Option<McResult>,
     /// Optimiser result.
     pub optimum: Option<TrapezoidOptimum>,
+    /// Inverse slot design.
+    pub inverse: InverseState,
     /// Last error or cancellation.
     pub message: Option<String>,
 }
@@ -167,6 +174,7 @@ impl Default for ExploreState {
             doe: None,
             mc: None,
             optimum: None,
+            inverse: InverseState::default(),
             message: None,
         }
     }
@@ -186,6 +194,7 @@ impl ExploreState {
         for c in self.responses.iter_mut().filter(|c| c.from_spec) {
             c.goal = doe::default_goal(c.response, limits);
         }
+        self.inverse.limits = limits.clone();
     }
 
     /// True while any tool runs.
@@ -195,6 +204,7 @@ impl ExploreState {
             || self.doe_job.is_some()
             || self.mc_job.is_some()
             || self.opt_job.is_some()
+            || self.inverse.job.is_some()
     }
 
     /// Collects finished jobs; returns a one-line summary of each for the session log.
@@ -230,6 +240,9 @@ impl ExploreState {
                 o.a_mm, o.s_max_mm2, o.worst_dv_mm_s, o.feasible
             )
         );
+        if let Some(summary) = self.inverse.poll(&mut self.message) {
+            done.push(("inverse_slot", summary));
+        }
         done
     }
 
@@ -301,11 +314,17 @@ impl ExploreState {
             }
             Tool::Optimizer => {
                 let template = self.with_bode.then(|| template.clone());
+                // The spec limits' speed band (the user's).
+                let l = &self.inverse.limits;
+                let band = (
+                    crate::units::mm_s_to_m_s(l.no_load_speed_min_mm_s),
+                    crate::units::mm_s_to_m_s(l.no_load_speed_max_mm_s),
+                );
                 Job::spawn("optimiser", OPTIMIZER_EVALUATIONS, wake, move |p| {
                     predesign::optimize_trapezoid(
                         &d,
                         &r,
-                        (0.090, 0.130),
+                        band,
                         template.as_ref(),
                         OPTIMIZER_EVALUATIONS,
                         p,
@@ -314,6 +333,7 @@ impl ExploreState {
                 })
                 .map(|j| self.opt_job = Some(j))
             }
+            Tool::Inverse => self.inverse.start(&d, r, wake),
         };
         match started {
             Ok(()) => self.message = None,
@@ -375,6 +395,7 @@ impl ExploreState {
             Tool::Doe => self.doe_job.as_ref().map(Job::cancel),
             Tool::MonteCarlo => self.mc_job.as_ref().map(Job::cancel),
             Tool::Optimizer => self.opt_job.as_ref().map(Job::cancel),
+            Tool::Inverse => self.inverse.job.as_ref().map(Job::cancel),
         };
         self.message = Some("cancelling…".into());
     }
@@ -387,6 +408,11 @@ impl ExploreState {
             Tool::Doe => self.doe_job.as_ref().map(|j| (j.progress(), "runs")),
             Tool::MonteCarlo => self.mc_job.as_ref().map(|j| (j.progress(), "samples")),
             Tool::Optimizer => self.opt_job.as_ref().map(|j| (j.progress(), "evaluations")),
+            Tool::Inverse => self
+                .inverse
+                .job
+                .as_ref()
+                .map(|j| (j.progress(), "model evaluations")),
         }
         .map(|((done, total), what)| (done, total, what))
     }
@@ -405,6 +431,11 @@ impl ExploreState {
                     o.a_mm, o.s_max_mm2, o.worst_dv_mm_s, o.speeds_mm_s.0, o.speeds_mm_s.1, o.feasible
                 )
             }),
+            Tool::Inverse => self
+                .inverse
+                .output
+                .as_ref()
+                .map(|o| crate::export::inverse::to_csv(&o.result)),
         }
     }
 
@@ -423,6 +454,7 @@ impl ExploreState {
             ui.selectable_value(&mut self.tool, Tool::Doe, "Design of experiments");
             ui.selectable_value(&mut self.tool, Tool::MonteCarlo, "Tolerance Monte Carlo");
             ui.selectable_value(&mut self.tool, Tool::Optimizer, "Trapezoid optimiser");
+            ui.selectable_value(&mut self.tool, Tool::Inverse, "Inverse slot design");
         });
         ui.separator();
         let progress = self.progress();
@@ -430,6 +462,7 @@ impl ExploreState {
             Tool::PreDesign => self.predesign_controls(ui),
             Tool::Doe => self.doe_controls(ui, design),
             Tool::MonteCarlo => self.mc_controls(ui),
+            Tool::Inverse => self.inverse.controls_ui(ui),
             Tool::Optimizer => {
                 ui.checkbox(
                     &mut self.with_bode,
@@ -485,6 +518,11 @@ impl ExploreState {
                 }
             }
             Tool::MonteCarlo => self.mc_results(ui, rest),
+            Tool::Inverse => {
+                if let Some(a) = self.inverse.results_ui(ui, design.stroke.x_max_mm, rest) {
+                    action = Some(a);
+                }
+            }
             Tool::Optimizer => {
                 if let Some(o) = &self.optimum {
                     ui.label(RichText::new(format!(

@@ -1,0 +1,219 @@
+//! `valve-designer inverse-slot` (SPEC §14): the best rectangle, trapezoid and m-segment
+//! profile side by side, in text or JSON with fixed keys.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::analysis::explore::inverse::{Candidate, InverseResult};
+
+/// The three candidates as CSV: `slot, worst_dv_mm_s, at_opening_pct, full_open_area_mm2,
+/// restriction_diameter_mm, speed_ext_mm_s, speed_ret_mm_s, vertices_mm` (the vertices as
+/// `s:w` pairs separated by spaces).
+#[must_use]
+pub fn to_csv(r: &InverseResult) -> String {
+    let mut s = String::from(
+        "slot,worst_dv_mm_s,at_opening_pct,full_open_area_mm2,restriction_diameter_mm,speed_ext_mm_s,speed_ret_mm_s,vertices_mm\n",
+    );
+    for (name, c) in [
+        ("rectangle", &r.rectangle),
+        ("trapezoid", &r.trapezoid),
+        ("profile", &r.profile),
+    ] {
+        let vertices: Vec<String> = c
+            .profile_mm
+            .iter()
+            .map(|v| format!("{}:{}", v[0], v[1]))
+            .collect();
+        let _ = writeln!(
+            s,
+            "{name},{},{},{},{},{},{},{}",
+            c.worst_dv_mm_s,
+            c.at_opening_pct,
+            c.design.full_open_area_mm2(),
+            c.sigma_mm.unwrap_or(0.0),
+            c.speeds_mm_s.0,
+            c.speeds_mm_s.1,
+            vertices.join(" ")
+        );
+    }
+    s
+}
+
+/// One simplified slot of the comparison.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimpleSlot {
+    /// Worst |v − v_ref| (mm/s).
+    pub worst_dv_mm_s: f64,
+    /// Where (% of x_max).
+    pub at_opening_pct: f64,
+    /// Small base (mm) (the rectangle's width).
+    pub small_base_mm: f64,
+    /// Full-open area of all slots (mm²).
+    pub full_open_area_mm2: f64,
+    /// σ (mm), 0 when none is needed.
+    pub restriction_diameter_mm: f64,
+}
+
+impl SimpleSlot {
+    fn new(c: &Candidate) -> Self {
+        Self {
+            worst_dv_mm_s: c.worst_dv_mm_s,
+            at_opening_pct: c.at_opening_pct,
+            small_base_mm: c.profile_mm[0][1],
+            full_open_area_mm2: c.design.full_open_area_mm2(),
+            restriction_diameter_mm: c.sigma_mm.unwrap_or(0.0),
+        }
+    }
+}
+
+/// The JSON report: the m-segment profile at the top level, the simplifications beside.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InverseReport {
+    /// The design whose slot was designed.
+    pub design: String,
+    /// The reference followed.
+    pub reference: String,
+    /// Segments of the profile.
+    pub segments: usize,
+    /// Worst |v − v_ref| of the profile (mm/s).
+    pub worst_dv_mm_s: f64,
+    /// Where (% of x_max).
+    pub at_opening_pct: f64,
+    /// The profile's vertices `[s, w]` (mm).
+    pub profile_mm: Vec<[f64; 2]>,
+    /// Its σ (mm), 0 when none is needed.
+    pub restriction_diameter_mm: f64,
+    /// Its no-load speeds (mm/s): extension, retraction.
+    pub no_load_speed_mm_s: [f64; 2],
+    /// Its seized consumption by the closed formula (L/min).
+    pub seized_l_min: f64,
+    /// The best rectangle.
+    pub rectangle: SimpleSlot,
+    /// The best trapezoid.
+    pub trapezoid: SimpleSlot,
+    /// Model evaluations.
+    pub evaluations: usize,
+}
+
+impl InverseReport {
+    /// The report of `r` for `design` against `reference`.
+    #[must_use]
+    pub fn new(design: &str, reference: &str, r: &InverseResult) -> Self {
+        let p = &r.profile;
+        Self {
+            design: design.to_string(),
+            reference: reference.to_string(),
+            segments: r.segments,
+            worst_dv_mm_s: p.worst_dv_mm_s,
+            at_opening_pct: p.at_opening_pct,
+            profile_mm: p.profile_mm.clone(),
+            restriction_diameter_mm: p.sigma_mm.unwrap_or(0.0),
+            no_load_speed_mm_s: [p.speeds_mm_s.0, p.speeds_mm_s.1],
+            seized_l_min: p.seized_l_min,
+            rectangle: SimpleSlot::new(&r.rectangle),
+            trapezoid: SimpleSlot::new(&r.trapezoid),
+            evaluations: r.evaluations,
+        }
+    }
+
+    /// The first key whose value is not finite, if any (an internal error).
+    #[must_use]
+    pub fn non_finite_key(&self) -> Option<&'static str> {
+        let checks = [
+            ("worst_dv_mm_s", self.worst_dv_mm_s),
+            ("restriction_diameter_mm", self.restriction_diameter_mm),
+            ("rectangle.worst_dv_mm_s", self.rectangle.worst_dv_mm_s),
+            ("trapezoid.worst_dv_mm_s", self.trapezoid.worst_dv_mm_s),
+            (
+                "trapezoid.full_open_area_mm2",
+                self.trapezoid.full_open_area_mm2,
+            ),
+        ];
+        checks
+            .iter()
+            .find(|(_, v)| !v.is_finite())
+            .map(|(k, _)| *k)
+            .or_else(|| {
+                self.profile_mm
+                    .iter()
+                    .flatten()
+                    .any(|v| !v.is_finite())
+                    .then_some("profile_mm")
+            })
+    }
+
+    /// Text for people: the three slots side by side, then the profile's vertices.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let mut s = format!(
+            "Inverse slot design: {} against {} ({} segments, {} model evaluations)\n\n",
+            self.design, self.reference, self.segments, self.evaluations
+        );
+        let _ = writeln!(
+            s,
+            "  {:<22} {:>14} {:>10} {:>12} {:>10}",
+            "slot", "worst |Δv|", "at", "S_max", "σ"
+        );
+        let row = |s: &mut String, name: &str, dv: f64, at: f64, area: f64, sigma: f64| {
+            let _ = writeln!(
+                s,
+                "  {name:<22} {dv:>9.2} mm/s {at:>8.1} % {area:>8.3} mm² {sigma:>6.3} mm"
+            );
+        };
+        let (r, t) = (&self.rectangle, &self.trapezoid);
+        row(
+            &mut s,
+            "rectangle",
+            r.worst_dv_mm_s,
+            r.at_opening_pct,
+            r.full_open_area_mm2,
+            r.restriction_diameter_mm,
+        );
+        row(
+            &mut s,
+            "trapezoid",
+            t.worst_dv_mm_s,
+            t.at_opening_pct,
+            t.full_open_area_mm2,
+            t.restriction_diameter_mm,
+        );
+        let area: f64 = self
+            .profile_mm
+            .windows(2)
+            .map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0] - w[0][0]))
+            .sum();
+        row(
+            &mut s,
+            &format!("{}-segment profile", self.segments),
+            self.worst_dv_mm_s,
+            self.at_opening_pct,
+            area,
+            self.restriction_diameter_mm,
+        );
+        let _ = writeln!(
+            s,
+            "\n  trapezoid small base a = {:.3} mm; profile vertices [s, w] (mm):",
+            t.small_base_mm
+        );
+        for v in &self.profile_mm {
+            let _ = writeln!(s, "    [{:.4}, {:.4}]", v[0], v[1]);
+        }
+        let _ = writeln!(
+            s,
+            "  profile no-load speeds {:.2} / {:.2} mm/s, seized consumption {:.3} L/min",
+            self.no_load_speed_mm_s[0], self.no_load_speed_mm_s[1], self.seized_l_min
+        );
+        s
+    }
+
+    /// Pretty JSON.
+    ///
+    /// # Panics
+    /// Never: plain data.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        #[allow(clippy::expect_used)]
+        serde_json::to_string_pretty(self).expect("an InverseReport always serialises")
+    }
+}

@@ -1,0 +1,134 @@
+//! Inverse slot design (SPEC §14): it recovers a slot from the speed gain the model
+//! computed for it, reports what a re-evaluation finds, and holds every limit.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use valve_designer::analysis::explore::inverse::{
+    InverseOptions, InverseResult, inverse_slot, slope_and_shortest,
+};
+use valve_designer::analysis::explore::predesign::sigma_for_consumption;
+use valve_designer::analysis::statics::curves::static_curves;
+use valve_designer::analysis::statics::mixability::mixability;
+use valve_designer::analysis::{Progress, ReferenceKind, SpecLimits, SpeedReference};
+use valve_designer::design::{Design, presets};
+
+/// The reference a servo with this slot gives, its σ sized for the spec's consumption as
+/// the inverse design sizes it.
+fn reference_of(profile: Vec<[f64; 2]>) -> (Design, SpeedReference) {
+    let mut d = presets::default_design();
+    d.slot.set_profile(profile);
+    let servo = d.to_servo().unwrap();
+    let q = SpecLimits::default().seized_consumption_max_l_min / 60_000.0;
+    let sigma = sigma_for_consumption(&servo, servo.valve.slot.full_open_area_m2(), q).unwrap();
+    d.restriction.diameter_mm = sigma * 1e3;
+    let r = SpeedReference::from_design(&d, ReferenceKind::ModelStandIn, 401).unwrap();
+    (d, r)
+}
+
+fn run(reference: &SpeedReference, segments: usize) -> InverseResult {
+    let options = InverseOptions::from_limits(&SpecLimits::default(), segments);
+    inverse_slot(
+        &presets::default_design(),
+        reference,
+        &options,
+        &Progress::new(0),
+    )
+    .unwrap()
+}
+
+/// What every output must hold: the limits, the consumption target, and a worst |Δv|
+/// that a fresh analysis of its design confirms.
+fn check_outputs(r: &InverseResult, reference: &SpeedReference) {
+    let limits = SpecLimits::default();
+    for c in [&r.rectangle, &r.trapezoid, &r.profile] {
+        let p = &c.profile_mm;
+        let (slope, shortest) = slope_and_shortest(p);
+        assert!(slope <= 5.0 + 1e-9 && shortest >= 0.05 - 1e-12, "{p:?}");
+        assert!(p.iter().all(|v| v[1] >= 0.1 - 1e-12), "{p:?}");
+        assert!(c.design.validate().is_ok());
+        assert!(
+            (c.seized_l_min - limits.seized_consumption_max_l_min).abs() < 1e-6
+                || c.sigma_mm.is_none()
+        );
+        let curves = static_curves(&c.design.to_servo().unwrap(), 401).unwrap();
+        let m = mixability(&curves, reference, 0.01);
+        assert!(
+            (m.max_abs_dv_m_s * 1e3 - c.worst_dv_mm_s).abs() < 1e-9,
+            "{} vs {}",
+            m.max_abs_dv_m_s * 1e3,
+            c.worst_dv_mm_s
+        );
+        assert!((m.at_opening_pct - c.at_opening_pct).abs() < 1e-9);
+    }
+    assert_eq!(r.rectangle.profile_mm.len(), 2);
+    assert_eq!(r.rectangle.profile_mm[0][1], r.rectangle.profile_mm[1][1]);
+    assert_eq!(r.trapezoid.profile_mm.len(), 2);
+    assert_eq!(r.profile.profile_mm.len(), r.segments + 1);
+    // Each freedom can only help.
+    assert!(r.trapezoid.worst_dv_mm_s <= r.rectangle.worst_dv_mm_s + 1e-9);
+}
+
+#[test]
+fn recovers_a_trapezoid_from_its_own_speed_gain() {
+    let (_, reference) = reference_of(vec![[0.0, 0.6], [0.93, 2.2]]);
+    let r = run(&reference, 1);
+    check_outputs(&r, &reference);
+    assert!(r.trapezoid.worst_dv_mm_s < 1.0, "{:?}", r.trapezoid);
+    let p = &r.trapezoid.profile_mm;
+    assert!(
+        (p[0][1] - 0.6).abs() < 0.05 && (p[1][1] - 2.2).abs() < 0.1,
+        "{p:?}"
+    );
+    // A rectangle cannot follow it: the price of that simplification.
+    assert!(
+        r.rectangle.worst_dv_mm_s > 5.0,
+        "{}",
+        r.rectangle.worst_dv_mm_s
+    );
+}
+
+#[test]
+fn recovers_a_three_segment_profile_from_its_own_speed_gain() {
+    let (_, reference) = reference_of(vec![[0.0, 0.7], [0.31, 0.9], [0.62, 1.8], [0.93, 2.3]]);
+    let start = std::time::Instant::now();
+    let r = run(&reference, 3);
+    eprintln!(
+        "m = 3: {:?}, {} evaluations",
+        start.elapsed(),
+        r.evaluations
+    );
+    check_outputs(&r, &reference);
+    assert!(r.profile.worst_dv_mm_s < 1.0, "{:?}", r.profile);
+    assert!(r.profile.worst_dv_mm_s <= r.trapezoid.worst_dv_mm_s + 1e-9);
+}
+
+#[test]
+fn bad_options_are_named_and_a_cancel_stops_it() {
+    let reference = SpeedReference::from_design(
+        &presets::load("trapezoid-a0.6").unwrap(),
+        ReferenceKind::ModelStandIn,
+        401,
+    )
+    .unwrap();
+    let d = presets::default_design();
+    let mut o = InverseOptions::from_limits(&SpecLimits::default(), 9);
+    let e = inverse_slot(&d, &reference, &o, &Progress::new(0)).unwrap_err();
+    assert!(
+        e.to_string().contains("segments = 9: must be in 1…8"),
+        "{e}"
+    );
+    o.segments = 8;
+    o.limits.min_segment_mm = 0.2;
+    let e = inverse_slot(&d, &reference, &o, &Progress::new(0)).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("do not fit in the slot length h = 0.93 mm"),
+        "{e}"
+    );
+    let p = Progress::new(0);
+    p.request_cancel();
+    let o = InverseOptions::from_limits(&SpecLimits::default(), 3);
+    let e = inverse_slot(&d, &reference, &o, &p).unwrap_err();
+    assert_eq!(e.to_string(), "cancelled");
+}
