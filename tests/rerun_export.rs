@@ -417,3 +417,54 @@ fn exported_file_passes_the_real_rerun_cli() {
         String::from_utf8_lossy(&verify.stderr)
     );
 }
+
+#[test]
+fn a_profile_slot_is_drawn_and_tabled_in_the_recording() {
+    let mut design = presets::default_design();
+    design.name = "Profile".into();
+    design
+        .slot
+        .set_profile(vec![[0.0, 0.8], [0.3, 1.1], [0.6, 1.8], [0.93, 2.4]]);
+    let servo = design.to_servo().unwrap();
+    let reference = default_reference();
+    let a = analysis::analyze(&servo, None, Some(&reference), &AnalysisOptions::default()).unwrap();
+    let export = DesignExport {
+        design: &design,
+        analysis: &a,
+        spec: &a.spec,
+        reference: &reference,
+        closed_loop: None,
+        pins: &[],
+        redundancy: None,
+    };
+    let storage = rr::export_to_memory(&export).unwrap();
+    let doc_id = rerun::TextDocument::descriptor_text().component;
+    let strips_id = rerun::LineStrips2D::descriptor_strips().component;
+    let (mut table, mut strip_points) = (None, None);
+    for msg in storage.take() {
+        let LogMsg::ArrowMsg(store_id, arrow) = &msg else {
+            continue;
+        };
+        if store_id.kind() != StoreKind::Recording {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+        let path = chunk.entity_path().to_string();
+        if path == "/design/profile/slot/table" {
+            table = chunk
+                .iter_slices::<String>(doc_id)
+                .next()
+                .and_then(|v| v.first().map(ToString::to_string));
+        }
+        if path == "/design/profile/slot/outline" {
+            strip_points = Some(chunk.num_rows());
+            assert!(chunk.components().contains_component(strips_id));
+        }
+    }
+    let table = table.expect("the vertex table is logged");
+    assert!(table.contains("profile (SPEC §14)"), "{table}");
+    for row in ["| 1 | 0.3000 | 1.1000 |", "| 3 | 0.9300 | 2.4000 |"] {
+        assert!(table.contains(row), "{row} in {table}");
+    }
+    assert_eq!(strip_points, Some(1), "one closed outline");
+}

@@ -167,7 +167,8 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         limits.bodies,
         &analysis,
         Some(&reference),
-    );
+    )
+    .with_slot(&design);
     report.bode = Some(BodeSummary::new(&closed_loop));
     report.redundancy = redundancy
         .as_ref()

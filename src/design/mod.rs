@@ -295,6 +295,10 @@ impl Design {
             push("slot.full_open_area_mm2", a);
         }
         push("slot.length_mm", self.slot.length_mm);
+        for (j, v) in self.slot.profile_mm.iter().flatten().enumerate() {
+            push(&format!("slot.profile_mm.v{j}.s_mm"), v[0]);
+            push(&format!("slot.profile_mm.v{j}.w_mm"), v[1]);
+        }
         for (i, v) in self.edges.overlap_um.iter().enumerate() {
             push(&format!("edges.overlap_um[{i}]"), *v);
         }

@@ -5,9 +5,10 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::analysis::dynamics::closed_loop::ClosedLoopResult;
+pub use super::bode::{BodeRow, BodeSummary, BodeTable};
+
+use super::bode::opt_at;
 use crate::analysis::{Analysis, SpeedReference};
-use crate::model::closed_loop::ModelKind;
 use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};
 
 /// A pair of values for the two directions of motion.
@@ -119,203 +120,56 @@ pub struct Report {
     pub bode: Option<BodeSummary>,
     /// The tandem and its degraded modes (SPEC §13).
     pub redundancy: Option<super::redundancy::RedundancySummary>,
+    /// The slot's shape (set with [`Report::with_slot`]).
+    pub slot: Option<SlotReport>,
     /// The specification sheet.
     pub spec: Vec<SpecRow>,
     /// Solver health.
     pub solver: SolverReport,
 }
 
-fn opt_at(v: Option<f64>, at: Option<f64>, unit: &str) -> String {
-    match (v, at) {
-        (Some(v), Some(f)) => format!("{v:.2} {unit} at {f:.3} Hz"),
-        _ => "—".to_string(),
-    }
-}
-
-/// Closed-loop part of the report.
+/// The slot: its shape, count, vertices `[s, w]` (mm) and full-open area.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct BodeSummary {
-    /// `quasi_static` or `dynamic`.
-    pub model: String,
-    /// Lever amplitude (mm).
-    pub amplitude_mm: f64,
-    /// Template name.
-    pub template: String,
-    /// Whether the template is provisional.
-    pub template_provisional: bool,
-    /// Every checked point inside the template.
-    pub pass: bool,
-    /// Smallest gain margin (dB), positive inside.
-    pub worst_gain_margin_db: Option<f64>,
-    /// Its frequency (Hz).
-    pub worst_gain_margin_at_hz: Option<f64>,
-    /// Smallest phase margin (deg), positive inside.
-    pub worst_phase_margin_deg: Option<f64>,
-    /// Its frequency (Hz).
-    pub worst_phase_margin_at_hz: Option<f64>,
-    /// Small-amplitude response (%).
-    pub small_amplitude_pct: f64,
+pub struct SlotReport {
+    /// `rectangle`, `trapezoid` or `profile` (SPEC §3, §14).
+    pub shape: &'static str,
+    /// Slots per edge.
+    pub count: u32,
+    /// Vertices `[s, w]` (mm): a trapezoid's two, a profile's all.
+    pub profile_mm: Vec<[f64; 2]>,
+    /// Full-open area of all slots (mm²).
+    pub full_open_area_mm2: f64,
 }
 
-fn model_name(kind: ModelKind) -> String {
-    match kind {
-        ModelKind::QuasiStatic => "quasi_static",
-        ModelKind::Dynamic => "dynamic",
-    }
-    .to_string()
-}
-
-impl BodeSummary {
-    /// From a closed-loop result.
+impl SlotReport {
+    /// The slot of `design`.
     #[must_use]
-    pub fn new(r: &ClosedLoopResult) -> Self {
+    pub fn new(design: &crate::design::Design) -> Self {
+        let p = design.slot.as_profile();
+        let shape = if design.slot.profile_mm.is_some() {
+            "profile"
+        } else if p.len() == 2 && p[0][1] == p[1][1] {
+            "rectangle"
+        } else {
+            "trapezoid"
+        };
         Self {
-            model: model_name(r.model),
-            amplitude_mm: m_to_mm(r.amplitude_m),
-            template: r.template_name.clone(),
-            template_provisional: r.template_provisional,
-            pass: r.check.pass,
-            worst_gain_margin_db: r.check.worst_gain_margin.map(|w| w.0),
-            worst_gain_margin_at_hz: r.check.worst_gain_margin.map(|w| w.1),
-            worst_phase_margin_deg: r.check.worst_phase_margin.map(|w| w.0),
-            worst_phase_margin_at_hz: r.check.worst_phase_margin.map(|w| w.1),
-            small_amplitude_pct: r.small_amplitude_pct,
+            shape,
+            count: design.slot.count,
+            profile_mm: p,
+            full_open_area_mm2: design.full_open_area_mm2(),
         }
-    }
-}
-
-/// One row of the `bode` table.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct BodeRow {
-    /// Frequency (Hz).
-    pub freq_hz: f64,
-    /// Gain (dB).
-    pub gain_db: f64,
-    /// Phase (deg).
-    pub phase_deg: f64,
-    /// Template gain lower limit there (dB), `null` outside the template.
-    pub gain_lower_db: Option<f64>,
-    /// Template gain upper limit (dB).
-    pub gain_upper_db: Option<f64>,
-    /// Template phase lower limit (deg).
-    pub phase_lower_deg: Option<f64>,
-    /// Template phase upper limit (deg).
-    pub phase_upper_deg: Option<f64>,
-    /// Inside both bands; `null` outside the template's range.
-    pub inside: Option<bool>,
-    /// The run settled before the cycle limit.
-    pub settled: bool,
-}
-
-/// The output of `valve-designer bode`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct BodeTable {
-    /// Design name.
-    pub design: String,
-    /// Summary and verdict.
-    pub summary: BodeSummary,
-    /// One row per frequency.
-    pub points: Vec<BodeRow>,
-}
-
-impl BodeTable {
-    /// From a closed-loop result.
-    #[must_use]
-    pub fn new(design: &str, r: &ClosedLoopResult) -> Self {
-        let points = r
-            .points
-            .iter()
-            .zip(&r.check.rows)
-            .map(|(p, c)| BodeRow {
-                freq_hz: p.freq_hz,
-                gain_db: p.gain_db,
-                phase_deg: p.phase_deg,
-                gain_lower_db: c.limits.map(|l| l.gain_lower_db),
-                gain_upper_db: c.limits.map(|l| l.gain_upper_db),
-                phase_lower_deg: c.limits.map(|l| l.phase_lower_deg),
-                phase_upper_deg: c.limits.map(|l| l.phase_upper_deg),
-                inside: c.pass,
-                settled: p.settled,
-            })
-            .collect();
-        Self {
-            design: design.to_string(),
-            summary: BodeSummary::new(r),
-            points,
-        }
-    }
-
-    /// The first non-finite value, if any.
-    #[must_use]
-    pub fn non_finite_key(&self) -> Option<String> {
-        self.points.iter().enumerate().find_map(|(k, p)| {
-            [
-                ("gain_db", p.gain_db),
-                ("phase_deg", p.phase_deg),
-                ("freq_hz", p.freq_hz),
-            ]
-            .into_iter()
-            .find(|(_, v)| !v.is_finite())
-            .map(|(key, _)| format!("points[{k}].{key}"))
-        })
-    }
-
-    /// CSV: the verdict as `#` comment lines, then one row per frequency.
-    #[must_use]
-    pub fn to_csv(&self) -> String {
-        let s = &self.summary;
-        let mut out = String::new();
-        let _ = writeln!(out, "# design: {}", self.design);
-        let _ = writeln!(
-            out,
-            "# model: {}, lever amplitude {} mm",
-            s.model, s.amplitude_mm
-        );
-        let _ = writeln!(
-            out,
-            "# template: {}{}: {}; worst gain margin {}; worst phase margin {}; small-amplitude response {:.1} %",
-            s.template,
-            if s.template_provisional {
-                " (provisional)"
-            } else {
-                ""
-            },
-            if s.pass { "PASS" } else { "FAIL" },
-            opt_at(s.worst_gain_margin_db, s.worst_gain_margin_at_hz, "dB"),
-            opt_at(s.worst_phase_margin_deg, s.worst_phase_margin_at_hz, "deg"),
-            s.small_amplitude_pct
-        );
-        out.push_str("freq_hz,gain_db,phase_deg,gain_lower_db,gain_upper_db,phase_lower_deg,phase_upper_deg,inside\n");
-        let cell = |v: Option<f64>| v.map_or_else(String::new, |v| format!("{v:.6}"));
-        for p in &self.points {
-            let _ = writeln!(
-                out,
-                "{:.6},{:.6},{:.6},{},{},{},{},{}",
-                p.freq_hz,
-                p.gain_db,
-                p.phase_deg,
-                cell(p.gain_lower_db),
-                cell(p.gain_upper_db),
-                cell(p.phase_lower_deg),
-                cell(p.phase_upper_deg),
-                p.inside.map_or("", |i| if i { "true" } else { "false" })
-            );
-        }
-        out
-    }
-
-    /// Pretty JSON.
-    ///
-    /// # Panics
-    /// Never: plain data.
-    #[must_use]
-    pub fn to_json(&self) -> String {
-        #[allow(clippy::expect_used)]
-        serde_json::to_string_pretty(self).expect("a BodeTable always serialises")
     }
 }
 
 impl Report {
+    /// The report with the slot of `design`.
+    #[must_use]
+    pub fn with_slot(mut self, design: &crate::design::Design) -> Self {
+        self.slot = Some(SlotReport::new(design));
+        self
+    }
+
     /// Builds the report of an analysis.
     #[must_use]
     pub fn new(
@@ -373,6 +227,7 @@ impl Report {
             }),
             bode: None,
             redundancy: None,
+            slot: None,
             spec: analysis
                 .spec
                 .iter()
@@ -506,6 +361,17 @@ impl Report {
         let mut row = |label: &str, value: String| {
             let _ = writeln!(s, "  {label:<44} {value}");
         };
+        if let Some(slot) = &self.slot {
+            let vertices: Vec<String> = slot
+                .profile_mm
+                .iter()
+                .map(|v| format!("[{:.3}, {:.3}]", v[0], v[1]))
+                .collect();
+            row(
+                "slot, vertices [s, w] (mm)",
+                format!("{} × {}: {}", slot.count, slot.shape, vertices.join(" ")),
+            );
+        }
         row(
             "no-load speed, extension / retraction",
             format!(

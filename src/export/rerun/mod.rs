@@ -29,6 +29,7 @@ use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to
 
 mod modes;
 mod session;
+mod slot;
 
 pub use modes::log_modes;
 
@@ -479,6 +480,7 @@ pub fn log_design(rec: &RecordingStream, e: &DesignExport<'_>) -> RecordingStrea
         )?;
     }
     rec.reset_time();
+    slot::log_slot(rec, &root, e.design)?;
     log_curves(rec, &root, &e.analysis.curves, false)?;
     let tolerance = e
         .analysis
@@ -605,6 +607,7 @@ pub fn design_blueprint(
     if with_modes {
         tabs.push(modes::modes_tab(&root));
     }
+    tabs.push(slot::slot_tab(&root));
     tabs.push(
         Horizontal::new([
             TextDocumentView::new("Specification sheet")
