@@ -260,7 +260,13 @@ mod tests {
                 assert_relative_eq!(p.area_m2(s1), area, max_relative = 1e-9);
             }
         }
-        // Continuous and saturating at h.
+        // Increasing in s (widths ≥ 0), continuous and saturating at h.
+        let mut previous = 0.0;
+        for k in 0..=200 {
+            let a = p.area_m2(h * f64::from(k) / 200.0);
+            assert!(a >= previous, "at {k}");
+            previous = a;
+        }
         assert_relative_eq!(p.area_m2(h), p.area_m2(2.0 * h), max_relative = 1e-15);
         assert_relative_eq!(
             p.area_m2(0.4e-3 - 1e-15),
