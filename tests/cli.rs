@@ -305,20 +305,27 @@ fn bode_csv_has_the_columns_and_the_verdict() {
     let o = run(&["bode", "--freqs-hz", "0.1,1,10"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
-    let mut lines = out.lines().filter(|l| !l.starts_with('#'));
+    // Plain RFC 4180 on stdout: the header first, no comment lines.
+    let mut lines = out.lines();
     assert_eq!(
         lines.next().unwrap(),
         "freq_hz,gain_db,phase_deg,gain_lower_db,gain_upper_db,phase_lower_deg,phase_upper_deg,inside"
     );
+    assert!(!out.contains('#'), "{out}");
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 3);
     let gain: f64 = rows[0][1].parse().unwrap();
     assert!(gain.abs() < 1.0, "{gain}");
     assert_eq!(rows[0][7], "true");
+    // The verdict behind --comments.
+    let o = run(&["bode", "--freqs-hz", "0.1,1,10", "--comments"]);
+    let out = stdout(&o);
+    assert!(out.starts_with("# design: "), "{out}");
     assert!(
         out.contains("# template: SPEC §9 default template (provisional): PASS"),
         "{out}"
     );
+    assert!(out.contains("\nfreq_hz,gain_db,"), "{out}");
 }
 
 #[test]

@@ -452,6 +452,10 @@ pub struct BodeArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
     pub format: CurvesFormat,
+    /// With `--format csv`: the verdict (design, model, template, margins) first, as `#`
+    /// comment lines. Without it the CSV is plain: a header and one row per frequency.
+    #[arg(long)]
+    pub comments: bool,
 }
 
 /// The DOE plan.

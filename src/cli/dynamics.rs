@@ -20,6 +20,7 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         freqs_hz,
         template,
         format,
+        comments,
     } = args;
     let design = load_design(&design)?;
     let servo = design.to_servo()?;
@@ -56,7 +57,7 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
     }
     Ok(match format {
-        CurvesFormat::Csv => table.to_csv(),
+        CurvesFormat::Csv => table.to_csv(comments),
         CurvesFormat::Json => format!("{}\n", table.to_json()),
     })
 }

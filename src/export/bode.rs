@@ -145,11 +145,21 @@ impl BodeTable {
         })
     }
 
-    /// CSV: the verdict as `#` comment lines, then one row per frequency.
+    /// CSV: a header and one row per frequency (plain RFC 4180); with `comments`, the
+    /// verdict first as `#` lines.
     #[must_use]
-    pub fn to_csv(&self) -> String {
-        let s = &self.summary;
+    pub fn to_csv(&self, comments: bool) -> String {
         let mut out = String::new();
+        if comments {
+            self.comments(&mut out);
+        }
+        out.push_str("freq_hz,gain_db,phase_deg,gain_lower_db,gain_upper_db,phase_lower_deg,phase_upper_deg,inside\n");
+        self.rows(&mut out);
+        out
+    }
+
+    fn comments(&self, out: &mut String) {
+        let s = &self.summary;
         let _ = writeln!(out, "# design: {}", self.design);
         let _ = writeln!(
             out,
@@ -170,7 +180,9 @@ impl BodeTable {
             opt_at(s.worst_phase_margin_deg, s.worst_phase_margin_at_hz, "deg"),
             s.small_amplitude_pct
         );
-        out.push_str("freq_hz,gain_db,phase_deg,gain_lower_db,gain_upper_db,phase_lower_deg,phase_upper_deg,inside\n");
+    }
+
+    fn rows(&self, out: &mut String) {
         let cell = |v: Option<f64>| v.map_or_else(String::new, |v| format!("{v:.6}"));
         for p in &self.points {
             let _ = writeln!(
@@ -186,7 +198,6 @@ impl BodeTable {
                 p.inside.map_or("", |i| if i { "true" } else { "false" })
             );
         }
-        out
     }
 
     /// Pretty JSON.
