@@ -213,6 +213,9 @@ fn file_save_asks_for_a_file_once_then_writes_to_it() {
     assert!(!h.state().dialogs.is_open());
     assert_eq!(design_from(&path).edges.overlap_um[2], 14.0);
     assert!(!h.state().unsaved());
+    // The file it replaced is kept beside it.
+    let bak = valve_designer::export::backup_path(&path);
+    assert_eq!(design_from(&bak).edges.overlap_um[2], 12.5);
 }
 
 #[test]

@@ -46,7 +46,7 @@ pub fn fit(args: FitArgs) -> Result<String, Failure> {
     )
     .map_err(input)?;
     if let Some(path) = &out {
-        crate::export::write_atomic(path, result.design.to_toml_string().as_bytes())
+        crate::export::write_keeping_backup(path, result.design.to_toml_string().as_bytes())
             .map_err(internal)?;
     }
     Ok(match format {

@@ -68,7 +68,7 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
                 d.restriction.diameter_mm
             );
             if let Some(path) = &out {
-                crate::export::write_atomic(path, d.to_toml_string().as_bytes())
+                crate::export::write_keeping_backup(path, d.to_toml_string().as_bytes())
                     .map_err(internal)?;
                 let _ = writeln!(s, "written to {}", path.display());
             }
@@ -290,7 +290,8 @@ pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
     if let Some(path) = &out {
         let mut d = r.profile.design.clone();
         d.name = format!("{} ({}-segment inverse design)", design.name, r.segments);
-        crate::export::write_atomic(path, d.to_toml_string().as_bytes()).map_err(internal)?;
+        crate::export::write_keeping_backup(path, d.to_toml_string().as_bytes())
+            .map_err(internal)?;
     }
     Ok(match format {
         ReportFormat::Text => report.to_text(),

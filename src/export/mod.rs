@@ -44,6 +44,49 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     persist(tmp, path)
 }
 
+/// Where [`write_keeping_backup`] keeps the previous file: `<path>.bak`.
+#[must_use]
+pub fn backup_path(path: &Path) -> std::path::PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".bak");
+    path.with_file_name(name)
+}
+
+/// Writes `bytes` to `path` atomically as [`write_atomic`] does, keeping the file it
+/// replaces as `<path>.bak` (itself written atomically): a save that goes wrong leaves the
+/// old file as it was, and a save that went right can still be undone by hand.
+///
+/// # Errors
+/// The I/O error, with the path in its message; the target is then untouched.
+pub fn write_keeping_backup(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_keeping_backup_with(path, bytes, || Ok(()))
+}
+
+/// [`write_keeping_backup`] with a step run just before the rename (the tests make it
+/// fail, as a crash or a full disk would at that point).
+fn write_keeping_backup_with(
+    path: &Path,
+    bytes: &[u8],
+    before_rename: impl FnOnce() -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let with_path = |e: std::io::Error| {
+        std::io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display()))
+    };
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(with_path)?;
+    tmp.write_all(bytes).map_err(with_path)?;
+    match std::fs::read(path) {
+        Ok(old) => write_atomic(&backup_path(path), &old)?,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(with_path(e)),
+    }
+    before_rename().map_err(with_path)?;
+    persist(tmp, path)
+}
+
 /// Renames a finished temporary file over `path`: flushed to disk first, with the
 /// target's permissions (or the usual rw-r--r-- for a new file) instead of the temporary
 /// file's private ones.
@@ -102,5 +145,45 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names.len(), 1, "no temporary file left: {names:?}");
+    }
+}
+
+#[cfg(test)]
+mod backup_tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn a_save_keeps_the_previous_file_as_bak() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("design.toml");
+        write_keeping_backup(&path, b"first").unwrap();
+        assert!(
+            !backup_path(&path).exists(),
+            "nothing to keep the first time"
+        );
+        write_keeping_backup(&path, b"second").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"second");
+        assert_eq!(std::fs::read(backup_path(&path)).unwrap(), b"first");
+    }
+
+    #[test]
+    fn a_save_killed_before_the_rename_leaves_the_old_file_intact() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("design.toml");
+        std::fs::write(&path, b"the good design").unwrap();
+        let e = write_keeping_backup_with(&path, b"half a new design", || {
+            Err(std::io::Error::other("killed"))
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("killed"), "{e}");
+        assert_eq!(std::fs::read(&path).unwrap(), b"the good design");
+        // No temporary file stays behind: only the file and its backup.
+        let mut names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["design.toml", "design.toml.bak"]);
     }
 }

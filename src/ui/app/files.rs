@@ -74,7 +74,7 @@ impl DesignerApp {
 
     /// Saves the design atomically to `path`.
     pub fn save_to(&mut self, path: &Path) {
-        match write_atomic(path, self.design.to_toml_string().as_bytes()) {
+        match crate::export::write_keeping_backup(path, self.design.to_toml_string().as_bytes()) {
             Ok(()) => {
                 self.saved = Some(self.design.clone());
                 self.path = Some(path.to_path_buf());
@@ -213,8 +213,9 @@ impl DesignerApp {
 
     /// Writes the limits in force as TOML (atomically).
     pub fn save_limits(&mut self, path: &Path) {
-        let written = crate::export::limits_toml(&self.settings.limits)
-            .and_then(|t| write_atomic(path, t.as_bytes()).map_err(|e| e.to_string()));
+        let written = crate::export::limits_toml(&self.settings.limits).and_then(|t| {
+            crate::export::write_keeping_backup(path, t.as_bytes()).map_err(|e| e.to_string())
+        });
         match written {
             Ok(()) => self.info(format!("saved spec limits {}", path.display())),
             Err(e) => self.fail(e),
