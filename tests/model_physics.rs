@@ -65,9 +65,10 @@ fn restriction_alone_passes_the_spec_check_flows() {
     for (sigma_mm, expected_l_min) in [(1.15, 4.0), (1.20, 4.3), (1.25, 4.7)] {
         let r = Restriction {
             diameter_m: sigma_mm * 1e-3,
+            cq: 0.7,
         };
         let q = r
-            .coeffs(0.7, 100.0, &fluid)
+            .coeffs(r.cq, 100.0, &fluid)
             .flow(35e5, fluid.density_kg_m3)
             .flow_m3_s;
         let q_l_min = q * 6e4;

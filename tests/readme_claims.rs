@@ -1026,6 +1026,36 @@ fn restriction_fitted_switches_the_restriction() {
 }
 
 #[test]
+fn the_restriction_gets_its_own_flow_coefficient() {
+    // README: Design panel → own C_q (else the edges' flow C_q), restriction C_q
+    let mut h = common::harness();
+    let figure = |h: &H| {
+        let f = &h.state().results.as_ref().unwrap().analysis.figures;
+        (f.restriction_flow_m3_s.unwrap(), f.seized_consumption_m3_s)
+    };
+    let (q0, seized0) = figure(&h);
+    click(&mut h, "own C_q (else the edges' flow C_q)");
+    assert_eq!(h.state().design.restriction.cq, Some(0.7));
+    assert_eq!(
+        figure(&h),
+        (q0, seized0),
+        "the same coefficient: the same valve"
+    );
+    slider(&mut h, "restriction C_q", 0.8);
+    let (q1, seized1) = figure(&h);
+    // The restriction alone passes in proportion to its C_q; the seized flow grows less.
+    assert!((q1 / q0 - 0.8 / 0.7).abs() < 1e-9, "{q1} vs {q0}");
+    assert!(seized1 > seized0 && seized1 / seized0 < 0.8 / 0.7);
+    // The edges' C_q no longer moves the restriction.
+    click(&mut h, "Flow constants");
+    slider(&mut h, "C_q", 0.65);
+    assert!((figure(&h).0 - q1).abs() < 1e-15);
+    slider(&mut h, "restriction C_q", 2.0);
+    let e = h.state().errors.clone().unwrap();
+    assert!(e.for_key("restriction.cq").is_some(), "{e}");
+}
+
+#[test]
 fn fluid_by_temperature_or_by_density_and_viscosity() {
     // README: Design panel → temperature (MIL-H-83282) / density + viscosity
     let mut h = common::harness();

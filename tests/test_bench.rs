@@ -82,6 +82,8 @@ fn params() -> Vec<FitParam> {
 fn fit_recovers_cq_and_overlaps_from_noisy_measurements() {
     let mut truth = presets::default_design();
     truth.flow.cq = 0.72;
+    // The restriction's own C_q (its flow test) stays 0.7: the fit holds it.
+    truth.restriction.cq = Some(0.7);
     truth.edges.overlap_um = [12.0, 27.0, 15.0, 22.0];
     let measured = synthetic(&truth, 0.003, 42);
     let start = presets::default_design();
@@ -119,10 +121,13 @@ fn fit_recovers_cq_and_overlaps_from_noisy_measurements() {
 fn a_fit_started_far_away_stays_in_bounds_and_says_how_it_ended() {
     let mut truth = presets::default_design();
     truth.flow.cq = 0.72;
+    // The restriction's own C_q (its flow test) stays 0.7: the fit holds it.
+    truth.restriction.cq = Some(0.7);
     truth.edges.overlap_um = [12.0, 27.0, 15.0, 22.0];
     let measured = synthetic(&truth, 0.003, 7);
     let mut far = presets::default_design();
     far.flow.cq = 0.98;
+    far.restriction.cq = Some(0.7);
     far.edges.overlap_um = [90.0, -45.0, 85.0, -40.0];
     let r = fit(
         &far,
@@ -195,4 +200,61 @@ fn asymptotic_method_tracks_the_overlap_sums_over_a_grinding_sequence() {
         (13.0..15.5).contains(&worn),
         "radii ±2 µm: worst error {worn} µm"
     );
+}
+
+/// The restriction has its own C_q (SPEC §5: its own flow test): a design without
+/// `restriction.cq` is exactly the one with it equal to `flow.cq`, and fitting the edges'
+/// C_q holds the restriction where it was.
+#[test]
+fn fitting_the_edges_cq_holds_the_restriction() {
+    use valve_designer::analysis::statics::curves::static_curves;
+    use valve_designer::analysis::statics::figures::{FigureOptions, figures};
+    let start = presets::default_design();
+    let mut explicit = start.clone();
+    explicit.restriction.cq = Some(explicit.flow.cq);
+    let (a, b) = (start.to_servo().unwrap(), explicit.to_servo().unwrap());
+    let (ca, cb) = (
+        static_curves(&a, 81).unwrap(),
+        static_curves(&b, 81).unwrap(),
+    );
+    assert_eq!(ca.speed_m_s, cb.speed_m_s);
+    assert_eq!(
+        figures(&a, &ca, &FigureOptions::default()).unwrap(),
+        figures(&b, &cb, &FigureOptions::default()).unwrap()
+    );
+    // The valve on the bench: edges at C_q 0.64, the restriction at 0.7.
+    let mut truth = explicit.clone();
+    truth.flow.cq = 0.64;
+    let x_max = truth.stroke.x_max_mm;
+    let opening_mm = bench_openings_mm(x_max);
+    let servo = truth.to_servo().unwrap();
+    let c = curves_at(&servo, opening_mm.iter().map(|x| x * 1e-3).collect()).unwrap();
+    let measured = MeasuredData {
+        name: "bench".into(),
+        opening: opening_mm,
+        opening_unit: Some(OpeningUnit::Mm),
+        flow_m3_s: Some(c.load_flow_m3_s.clone()),
+        speed_m_s: Some(c.speed_m_s.clone()),
+        ..MeasuredData::default()
+    };
+    let r = fit(
+        &start,
+        &measured,
+        &[FitParam::Cq],
+        &LmOptions::default(),
+        &Progress::default(),
+    )
+    .unwrap();
+    let fitted = &r.design;
+    assert!((fitted.flow.cq - 0.64).abs() < 1e-4, "{}", fitted.flow.cq);
+    assert_eq!(fitted.restriction.cq, Some(0.7), "the restriction is held");
+    let restriction_flow = |d: &Design| {
+        let s = d.to_servo().unwrap();
+        let c = static_curves(&s, 21).unwrap();
+        figures(&s, &c, &FigureOptions::default())
+            .unwrap()
+            .restriction_flow_m3_s
+            .unwrap()
+    };
+    assert_eq!(restriction_flow(fitted), restriction_flow(&start));
 }

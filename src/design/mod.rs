@@ -171,6 +171,9 @@ pub struct RestrictionSection {
     pub enabled: bool,
     /// Diameter σ (mm).
     pub diameter_mm: f64,
+    /// Its own limit flow coefficient (its flow test, SPEC §5); absent: `flow.cq`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cq: Option<f64>,
 }
 
 /// `[stroke]`: spool stroke and lever.
@@ -600,6 +603,7 @@ impl Design {
             },
             restriction: self.restriction.enabled.then(|| Restriction {
                 diameter_m: mm_to_m(self.restriction.diameter_mm),
+                cq: self.restriction.cq.unwrap_or(self.flow.cq),
             }),
             jack: Jack {
                 s1_m2: mm2_to_m2(self.jack.s1_mm2),

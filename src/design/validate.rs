@@ -144,6 +144,9 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     c.range(&ranges::CQ, d.flow.cq);
     c.range(&ranges::LAMBDA_T, d.flow.lambda_t);
     c.range(&ranges::DIAMETER_MM, d.restriction.diameter_mm);
+    if let Some(cq) = d.restriction.cq {
+        c.range_at(&ranges::CQ, "restriction.cq".to_string(), cq);
+    }
     c.range(&ranges::LEVER_RATIO, d.stroke.lever_ratio);
 
     let j = &d.jack;

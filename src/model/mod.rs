@@ -113,7 +113,7 @@ impl Servo {
             edges,
             restriction: self
                 .restriction
-                .map(|r| r.coeffs(self.valve.cq, self.valve.lambda_t, &self.fluid)),
+                .map(|r| r.coeffs(r.cq, self.valve.lambda_t, &self.fluid)),
             supply_pa: self.supply_pa,
             return_pa: self.return_pa,
             density_kg_m3: self.fluid.density_kg_m3,

@@ -9,6 +9,9 @@ use super::orifice::OrificeCoeffs;
 pub struct Restriction {
     /// Diameter σ (m).
     pub diameter_m: f64,
+    /// Its limit flow coefficient `C_q` (its own flow test, SPEC §5; by default the
+    /// metering edges').
+    pub cq: f64,
 }
 
 impl Restriction {
@@ -61,6 +64,49 @@ pub fn seized_consumption_m3_s(
     cq * total * (2.0 * supply_minus_return_pa.max(0.0) / density_kg_m3).sqrt()
 }
 
+/// Seized-spool consumption (m³/s) when the restriction has its own flow coefficient
+/// `cq_restriction`: the same paths with effective areas `C_q·A` in series,
+/// `Q = S_eq·sqrt(2(P − R)/ρ)`, `1/S_eq² = 1/(C_qσ·A_σ)² + 1/(C_q·2·S_path)²`. Equal
+/// coefficients give [`seized_consumption_m3_s`] exactly (it is what runs then).
+#[must_use]
+pub fn seized_consumption_two_cq_m3_s(
+    cq_valve: f64,
+    full_open_area_m2: f64,
+    restriction: Option<(f64, f64)>,
+    supply_minus_return_pa: f64,
+    density_kg_m3: f64,
+) -> f64 {
+    match restriction {
+        Some((area, cq_restriction)) if cq_restriction != cq_valve => {
+            let parallel = 2.0 * series_area_m2(&[full_open_area_m2, full_open_area_m2]);
+            let total = series_area_m2(&[cq_restriction * area, cq_valve * parallel]);
+            total * (2.0 * supply_minus_return_pa.max(0.0) / density_kg_m3).sqrt()
+        }
+        other => seized_consumption_m3_s(
+            cq_valve,
+            full_open_area_m2,
+            other.map(|(area, _)| area),
+            supply_minus_return_pa,
+            density_kg_m3,
+        ),
+    }
+}
+
+impl super::Servo {
+    /// The seized-spool consumption of this servo by the closed formula (m³/s), SPEC §10,
+    /// with the restriction's own `C_q`.
+    #[must_use]
+    pub fn seized_consumption_closed_m3_s(&self) -> f64 {
+        seized_consumption_two_cq_m3_s(
+            self.valve.cq,
+            self.valve.slot.full_open_area_m2(),
+            self.restriction.map(|r| (r.area_m2(), r.cq)),
+            self.supply_pa - self.return_pa,
+            self.fluid.density_kg_m3,
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -74,6 +120,20 @@ mod tests {
             max_relative = 1e-12
         );
         assert_eq!(series_area_m2(&[1.0, 0.0]), 0.0);
+    }
+
+    #[test]
+    fn the_restrictions_own_cq_enters_as_an_effective_area() {
+        let (cq, a, ar, dp, rho) = (0.7, 1.2e-6, 1.0e-6, 35e5, 850.0);
+        let same = seized_consumption_two_cq_m3_s(cq, a, Some((ar, cq)), dp, rho);
+        assert_eq!(same, seized_consumption_m3_s(cq, a, Some(ar), dp, rho));
+        // A restriction twice as good a nozzle is a restriction of twice the area.
+        let better = seized_consumption_two_cq_m3_s(cq, a, Some((ar, 2.0 * cq)), dp, rho);
+        assert_relative_eq!(
+            better,
+            seized_consumption_m3_s(cq, a, Some(2.0 * ar), dp, rho),
+            max_relative = 1e-12
+        );
     }
 
     #[test]

@@ -85,7 +85,7 @@ impl Servo {
             return Ok(0.0);
         }
         let rho = self.fluid.density_kg_m3;
-        let c = r.coeffs(self.valve.cq, self.valve.lambda_t, &self.fluid);
+        let c = r.coeffs(r.cq, self.valve.lambda_t, &self.fluid);
         let f = |dp: f64| c.flow(dp, rho).flow_m3_s - q;
         let scale = (self.supply_pa - self.return_pa).abs().max(1.0);
         let (lo, hi) = solver::expand_bracket(f, 0.0, scale, false)?;

@@ -85,7 +85,14 @@ impl FitParam {
     /// Sets the value in the design (file units).
     pub fn set(self, d: &mut Design, v: f64) {
         match self {
-            Self::Cq => d.flow.cq = v,
+            Self::Cq => {
+                // The metering edges' C_q: the restriction keeps the one it had (its own
+                // flow test, SPEC §5), so fitting the edges does not move it.
+                if d.restriction.cq.is_none() {
+                    d.restriction.cq = Some(d.flow.cq);
+                }
+                d.flow.cq = v;
+            }
             Self::LambdaT => d.flow.lambda_t = v,
             Self::Overlap(i) => d.edges.overlap_um[i] = v,
             Self::Radius(i) => d.edges.radius_um[i] = v,

@@ -354,13 +354,7 @@ impl Problem<'_> {
 
 /// Seized-spool consumption by the closed formula (L/min), SPEC §10.
 fn seized_l_min(servo: &Servo) -> f64 {
-    crate::units::m3_s_to_l_min(crate::model::restriction::seized_consumption_m3_s(
-        servo.valve.cq,
-        servo.valve.slot.full_open_area_m2(),
-        servo.restriction.map(|r| r.area_m2()),
-        servo.supply_pa - servo.return_pa,
-        servo.fluid.density_kg_m3,
-    ))
+    crate::units::m3_s_to_l_min(servo.seized_consumption_closed_m3_s())
 }
 
 /// The inverse design of `design`'s slot against `reference` (its slot length, slot

@@ -83,13 +83,22 @@ pub fn sigma_for_consumption(
     q_max_m3_s: f64,
 ) -> Option<f64> {
     let v = (2.0 * (servo.supply_pa - servo.return_pa).max(0.0) / servo.fluid.density_kg_m3).sqrt();
-    let s_eq = q_max_m3_s / (servo.valve.cq * v);
     let parallel = 2.0 * series_area_m2(&[full_open_area_m2, full_open_area_m2]);
-    let inv = 1.0 / (s_eq * s_eq) - 1.0 / (parallel * parallel);
-    (inv > 0.0).then(|| {
-        let area = 1.0 / inv.sqrt();
-        (4.0 * area / std::f64::consts::PI).sqrt()
-    })
+    let cq = servo.valve.cq;
+    // The restriction's own C_q (its flow test, SPEC §5), when it has one.
+    let area = match servo.restriction.map(|r| r.cq) {
+        Some(cq_r) if cq_r != cq => {
+            // 1/(C_qσ·A_σ)² = (v/Q)² − 1/(C_q·2·S_path)².
+            let inv = (v / q_max_m3_s).powi(2) - 1.0 / (cq * parallel).powi(2);
+            (inv > 0.0).then(|| 1.0 / (cq_r * inv.sqrt()))
+        }
+        _ => {
+            let s_eq = q_max_m3_s / (cq * v);
+            let inv = 1.0 / (s_eq * s_eq) - 1.0 / (parallel * parallel);
+            (inv > 0.0).then(|| 1.0 / inv.sqrt())
+        }
+    };
+    area.map(|a| (4.0 * a / std::f64::consts::PI).sqrt())
 }
 
 fn no_load_speeds(servo: &Servo) -> Option<(f64, f64)> {
@@ -114,6 +123,8 @@ fn no_load_speeds(servo: &Servo) -> Option<(f64, f64)> {
 /// consumption is then not exactly Q_max), or no restriction when the valve alone stays
 /// below. Returns σ (m) and the servo with it; `None` for an invalid design.
 pub(crate) fn size_restriction(d: &mut Design, q_max_m3_s: f64) -> Option<(Option<f64>, Servo)> {
+    // Fitted while sizing, so that its own C_q (if any) is the one used.
+    d.restriction.enabled = true;
     let servo = d.to_servo().ok()?;
     let area = servo.valve.slot.full_open_area_m2();
     let sigma = sigma_for_consumption(&servo, area, q_max_m3_s);
@@ -132,14 +143,7 @@ pub(crate) fn size_restriction(d: &mut Design, q_max_m3_s: f64) -> Option<(Optio
 fn step(design: &Design, targets: &Targets) -> Option<(PreDesignRow, Design)> {
     let mut d = design.clone();
     let (sigma, servo) = size_restriction(&mut d, targets.q_max_m3_s)?;
-    let area = servo.valve.slot.full_open_area_m2();
-    let seized = crate::model::restriction::seized_consumption_m3_s(
-        servo.valve.cq,
-        area,
-        servo.restriction.map(|r| r.area_m2()),
-        servo.supply_pa - servo.return_pa,
-        servo.fluid.density_kg_m3,
-    );
+    let seized = servo.seized_consumption_closed_m3_s();
     let (ext, ret) = no_load_speeds(&servo)?;
     let (lo, hi) = targets.band_m_s();
     let row = PreDesignRow {

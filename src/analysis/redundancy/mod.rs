@@ -258,13 +258,7 @@ pub fn seized_consumption(
         case3_m3_s: case3,
         case4_m3_s: case4,
         mean_m3_s: 0.5 * (case3 + case4),
-        simplified_m3_s: crate::model::restriction::seized_consumption_m3_s(
-            servo.valve.cq,
-            servo.valve.slot.full_open_area_m2(),
-            servo.restriction.map(|r| r.area_m2()),
-            servo.supply_pa - servo.return_pa,
-            servo.fluid.density_kg_m3,
-        ),
+        simplified_m3_s: servo.seized_consumption_closed_m3_s(),
     })
 }
 

@@ -3,7 +3,6 @@
 //! consumption, reversibility loads.
 
 use crate::analysis::statics::curves::{AnalysisError, CurveSet};
-use crate::model::restriction::seized_consumption_m3_s;
 use crate::model::solver;
 use crate::model::{Edge, Servo};
 
@@ -128,7 +127,7 @@ pub fn figures(
     // Restriction alone, and %pilot (E11).
     let drop = servo.supply_pa - servo.return_pa;
     if let Some(r) = servo.restriction {
-        let coeffs = r.coeffs(servo.valve.cq, servo.valve.lambda_t, &servo.fluid);
+        let coeffs = r.coeffs(r.cq, servo.valve.lambda_t, &servo.fluid);
         f.restriction_flow_m3_s = Some(coeffs.flow(drop, servo.fluid.density_kg_m3).flow_m3_s);
         f.pct_pilot = Some(pct_pilot(servo, r.area_m2()));
     }
@@ -146,14 +145,7 @@ pub fn figures(
     hydraulic_null(servo, curves, &mut f)?;
     dead_band(servo, curves, *options, &mut f)?;
 
-    let full_open_area = servo.valve.slot.full_open_area_m2();
-    f.seized_consumption_m3_s = seized_consumption_m3_s(
-        servo.valve.cq,
-        full_open_area,
-        servo.restriction.map(|r| r.area_m2()),
-        drop,
-        servo.fluid.density_kg_m3,
-    );
+    f.seized_consumption_m3_s = servo.seized_consumption_closed_m3_s();
     f.cavitation = curves.cavitation.iter().any(|&c| c);
     Ok(f)
 }

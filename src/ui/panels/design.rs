@@ -136,6 +136,25 @@ impl DesignPanel {
                         errors,
                         "Restriction bore diameter",
                     );
+                    let mut own = design.restriction.cq.is_some();
+                    if ui
+                        .checkbox(&mut own, "own C_q (else the edges' flow C_q)")
+                        .on_hover_text("The restriction's limit flow coefficient from its own flow test (SPEC §5)")
+                        .changed()
+                    {
+                        design.restriction.cq = own.then_some(design.flow.cq);
+                    }
+                    if let Some(cq) = design.restriction.cq.as_mut() {
+                        param(
+                            ui,
+                            "restriction C_q",
+                            cq,
+                            &ranges::CQ,
+                            "restriction.cq",
+                            errors,
+                            "Limit flow coefficient of the restriction alone",
+                        );
+                    }
                 });
                 let pilot = inputs.figures.and_then(|f| f.pct_pilot);
                 ui.label(match pilot {
