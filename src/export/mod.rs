@@ -32,16 +32,23 @@ pub fn limits_toml(limits: &crate::analysis::SpecLimits) -> Result<String, Strin
 /// # Errors
 /// The I/O error, with the path in its message.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    persist(temp_beside(path, bytes)?, path)
+}
+
+/// A temporary file in `path`'s folder holding `bytes`, to be renamed over `path`.
+fn temp_beside(path: &Path, bytes: &[u8]) -> std::io::Result<tempfile::NamedTempFile> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
-    let with_path = |e: std::io::Error| {
-        std::io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display()))
-    };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(with_path)?;
-    tmp.write_all(bytes).map_err(with_path)?;
-    persist(tmp, path)
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| with_path(path, &e))?;
+    tmp.write_all(bytes).map_err(|e| with_path(path, &e))?;
+    Ok(tmp)
+}
+
+/// The I/O error with the path it was about.
+fn with_path(path: &Path, e: &std::io::Error) -> std::io::Error {
+    std::io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display()))
 }
 
 /// Where [`write_keeping_backup`] keeps the previous file: `<path>.bak`.
@@ -69,21 +76,13 @@ fn write_keeping_backup_with(
     bytes: &[u8],
     before_rename: impl FnOnce() -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let with_path = |e: std::io::Error| {
-        std::io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display()))
-    };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(with_path)?;
-    tmp.write_all(bytes).map_err(with_path)?;
+    let tmp = temp_beside(path, bytes)?;
     match std::fs::read(path) {
         Ok(old) => write_atomic(&backup_path(path), &old)?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-        Err(e) => return Err(with_path(e)),
+        Err(e) => return Err(with_path(path, &e)),
     }
-    before_rename().map_err(with_path)?;
+    before_rename().map_err(|e| with_path(path, &e))?;
     persist(tmp, path)
 }
 
@@ -94,9 +93,7 @@ fn write_keeping_backup_with(
 /// # Errors
 /// The I/O error, with the path in its message.
 pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> std::io::Result<()> {
-    let with_path = |e: std::io::Error| {
-        std::io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display()))
-    };
+    let with_path = |e: std::io::Error| with_path(path, &e);
     let permissions = match std::fs::metadata(path) {
         Ok(m) => m.permissions(),
         Err(_) => default_permissions(tmp.as_file()).map_err(with_path)?,

@@ -18,6 +18,44 @@ fn mm_s(v: &[f64]) -> impl Iterator<Item = f64> + '_ {
     v.iter().map(|s| m_s_to_mm_s(*s))
 }
 
+/// A speed gain against the opening with a second curve behind it (dashed, grey).
+struct SpeedPlot<'a> {
+    id: &'static str,
+    behind: (String, &'a [f64], &'a [f64]),
+    front: (String, &'a [f64], &'a [f64]),
+}
+
+impl SpeedPlot<'_> {
+    /// Draws it; returns the hovered opening (% of x_max).
+    fn show(self, ui: &mut Ui, x_max_mm: f64, cursor_pct: f64, height: f32) -> Option<f64> {
+        let (back_name, back_x, back_v) = self.behind;
+        let (name, x, v) = self.front;
+        opening_plot(
+            self.id,
+            "rod speed v [mm/s]  (+ extension)",
+            "mm/s",
+            x_max_mm,
+            height,
+        )
+        .show(ui, |plot_ui| {
+            plot_ui.line(
+                Line::new(back_name, series(back_x, mm_s(back_v)))
+                    .color(color(palette::REFERENCE))
+                    .width(1.2)
+                    .style(LineStyle::dashed_dense()),
+            );
+            plot_ui.line(
+                Line::new(name, series(x, mm_s(v)))
+                    .color(color(palette::SPEED))
+                    .width(2.0),
+            );
+            cursor_line(plot_ui, cursor_pct);
+            hovered_x(plot_ui)
+        })
+        .inner
+    }
+}
+
 /// The tandem's speed gain (both bodies, E15) over one body's alone; returns the hovered
 /// opening (% of x_max).
 pub fn tandem_speed_ui(
@@ -27,35 +65,16 @@ pub fn tandem_speed_ui(
     cursor_pct: f64,
     height: f32,
 ) -> Option<f64> {
-    opening_plot(
-        "tandem_speed",
-        "rod speed v [mm/s]  (+ extension)",
-        "mm/s",
-        x_max_mm,
-        height,
-    )
-    .show(ui, |plot_ui| {
-        plot_ui.line(
-            Line::new(
-                "one body alone",
-                series(&r.opening_pct, mm_s(&r.single_speed_m_s)),
-            )
-            .color(color(palette::REFERENCE))
-            .width(1.5)
-            .style(LineStyle::dashed_dense()),
-        );
-        plot_ui.line(
-            Line::new(
-                format!("tandem, both bodies (δ = {:.1} µm)", r.desync_m * 1e6),
-                series(&r.opening_pct, mm_s(&r.tandem_speed_m_s)),
-            )
-            .color(color(palette::SPEED))
-            .width(2.0),
-        );
-        cursor_line(plot_ui, cursor_pct);
-        hovered_x(plot_ui)
-    })
-    .inner
+    SpeedPlot {
+        id: "tandem_speed",
+        behind: ("one body alone".into(), &r.opening_pct, &r.single_speed_m_s),
+        front: (
+            format!("tandem, both bodies (δ = {:.1} µm)", r.desync_m * 1e6),
+            &r.opening_pct,
+            &r.tandem_speed_m_s,
+        ),
+    }
+    .show(ui, x_max_mm, cursor_pct, height)
 }
 
 /// The fight force `(F1 − F2)/2` against δ over ±100 µm, with the design's point.
@@ -105,35 +124,20 @@ pub fn lost_speed_ui(
     height: f32,
 ) -> Option<f64> {
     let lost = &r.lost[k];
-    opening_plot(
-        "lost_speed",
-        "rod speed v [mm/s]  (+ extension)",
-        "mm/s",
-        x_max_mm,
-        height,
-    )
-    .show(ui, |plot_ui| {
-        plot_ui.line(
-            Line::new(
-                "nominal tandem (ghost)",
-                series(&r.opening_pct, mm_s(&r.tandem_speed_m_s)),
-            )
-            .color(color(palette::REFERENCE))
-            .width(1.0)
-            .style(LineStyle::dashed_loose()),
-        );
-        plot_ui.line(
-            Line::new(
-                format!("body {} lost: body {} drives", k + 1, 2 - k),
-                series(&lost.curves.opening_pct, mm_s(&lost.curves.speed_m_s)),
-            )
-            .color(color(palette::SPEED))
-            .width(2.0),
-        );
-        cursor_line(plot_ui, cursor_pct);
-        hovered_x(plot_ui)
-    })
-    .inner
+    SpeedPlot {
+        id: "lost_speed",
+        behind: (
+            "nominal tandem (ghost)".into(),
+            &r.opening_pct,
+            &r.tandem_speed_m_s,
+        ),
+        front: (
+            format!("body {} lost: body {} drives", k + 1, 2 - k),
+            &lost.curves.opening_pct,
+            &lost.curves.speed_m_s,
+        ),
+    }
+    .show(ui, x_max_mm, cursor_pct, height)
 }
 
 /// A lost circuit's load/speed diagram at full opening, with the one-body reversibility
