@@ -520,6 +520,17 @@ fn exploration_commands() {
     let o = run(&["optimize-trapezoid"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("constraints met"), "{}", stdout(&o));
+    // The speed band is the user's: a faster band moves the optimum into it.
+    let (_dir, band) = temp_file(
+        "band.toml",
+        "no_load_speed_min_mm_s = 112.0\nno_load_speed_max_mm_s = 130.0\n",
+    );
+    let o = run(&["optimize-trapezoid", "--spec", band.to_str().unwrap()]);
+    let out = stdout(&o);
+    assert!(
+        out.contains("no-load speeds 112.") && out.contains("constraints met"),
+        "{out}"
+    );
 }
 
 #[test]

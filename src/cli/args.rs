@@ -429,6 +429,9 @@ pub struct OptimizeTrapezoidArgs {
     /// Write the optimised design here.
     #[arg(long, value_name = "FILE.toml")]
     pub out: Option<PathBuf>,
+    /// Specification limits (TOML): the no-load speed band; default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
 }
 
 /// Arguments of `bode`.

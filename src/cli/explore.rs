@@ -307,10 +307,16 @@ pub fn optimize_trapezoid(args: OptimizeTrapezoidArgs) -> Result<String, Failure
         with_bode,
         template,
         out,
+        spec,
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
     let reference = load_reference(&reference)?;
+    let limits = super::load_limits(spec.as_deref())?;
+    let band = (
+        crate::units::mm_s_to_m_s(limits.no_load_speed_min_mm_s),
+        crate::units::mm_s_to_m_s(limits.no_load_speed_max_mm_s),
+    );
     let template = if with_bode {
         Some(load_template(template.as_deref())?)
     } else {
@@ -319,7 +325,7 @@ pub fn optimize_trapezoid(args: OptimizeTrapezoidArgs) -> Result<String, Failure
     let o = predesign::optimize_trapezoid(
         &design,
         &reference,
-        (0.090, 0.130),
+        band,
         template.as_ref(),
         300,
         &Progress::default(),
