@@ -190,6 +190,36 @@ fn pin_lines(plot_ui: &mut egui_plot::PlotUi<'_>, pins: &[Pin], y: impl Fn(&Curv
     }
 }
 
+/// The reference speed gain ± the mixability tolerance (mm/s) at the openings (% of
+/// x_max) where the reference has data.
+pub(crate) struct ReferenceBand {
+    /// Openings (% of x_max).
+    pub xs: Vec<f64>,
+    /// Reference − tolerance (mm/s).
+    pub lo: Vec<f64>,
+    /// Reference + tolerance (mm/s).
+    pub hi: Vec<f64>,
+}
+
+impl ReferenceBand {
+    pub(crate) fn new(reference: &SpeedReference, opening_pct: &[f64], tol_mm_s: f64) -> Self {
+        let mut band = Self {
+            xs: Vec::new(),
+            lo: Vec::new(),
+            hi: Vec::new(),
+        };
+        for &x in opening_pct {
+            if let Some(r) = reference.speed_at(x) {
+                let r = m_s_to_mm_s(r);
+                band.xs.push(x);
+                band.lo.push(r - tol_mm_s);
+                band.hi.push(r + tol_mm_s);
+            }
+        }
+        band
+    }
+}
+
 /// Flow gain: load flow with ports shorted.
 pub fn flow_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64> {
     let c = &p.analysis.curves;
@@ -317,20 +347,8 @@ pub fn speed_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64
     let c = &p.analysis.curves;
     let v: Vec<f64> = c.speed_m_s.iter().map(|s| m_s_to_mm_s(*s)).collect();
     let tol = p.spec.mixability_max_mm_s;
-    // Reference and band on the design's grid, where the reference has data.
-    let mut xs = Vec::new();
-    let mut lo = Vec::new();
-    let mut hi = Vec::new();
-    let mut reference = Vec::new();
-    for &x in &c.opening_pct {
-        if let Some(r) = p.reference.speed_at(x) {
-            let r = m_s_to_mm_s(r);
-            xs.push(x);
-            lo.push(r - tol);
-            hi.push(r + tol);
-            reference.push([x, r]);
-        }
-    }
+    let ReferenceBand { xs, lo, hi } = ReferenceBand::new(p.reference, &c.opening_pct, tol);
+    let reference: Vec<[f64; 2]> = xs.iter().zip(&lo).map(|(x, l)| [*x, l + tol]).collect();
     let failing: Vec<[f64; 2]> = p
         .analysis
         .mixability
@@ -392,10 +410,55 @@ pub fn speed_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64
     .inner
 }
 
+/// The reversibility limits (daN, `who` says for how many bodies), the zero-speed line
+/// and both branches of a load/speed diagram.
+pub(crate) fn load_speed_lines(
+    plot_ui: &mut egui_plot::PlotUi<'_>,
+    ls: &LoadSpeed,
+    (rev_ext, rev_ret): (f64, f64),
+    who: &str,
+) {
+    plot_ui.vline(
+        VLine::new(
+            format!("spec: reversibility ≥ {rev_ext:.0} daN ext ({who})"),
+            rev_ext,
+        )
+        .color(color(palette::EXTENSION).gamma_multiply(0.6))
+        .style(LineStyle::dashed_dense()),
+    );
+    plot_ui.vline(
+        VLine::new(
+            format!("spec: reversibility ≥ {rev_ret:.0} daN ret ({who})"),
+            -rev_ret,
+        )
+        .color(color(palette::RETRACTION).gamma_multiply(0.6))
+        .style(LineStyle::dashed_dense()),
+    );
+    plot_ui.hline(HLine::new("", 0.0).color(Color32::from_gray(110)));
+    let loads: Vec<f64> = ls.load_n.iter().map(|f| n_to_dan(*f)).collect();
+    for (name, speeds, rgb) in [
+        (
+            "extension, X = +x_max",
+            &ls.speed_extension_m_s,
+            palette::EXTENSION,
+        ),
+        (
+            "retraction, X = −x_max",
+            &ls.speed_retraction_m_s,
+            palette::RETRACTION,
+        ),
+    ] {
+        plot_ui.line(
+            Line::new(name, series(&loads, speeds.iter().map(|v| m_s_to_mm_s(*v))))
+                .color(color(rgb))
+                .width(2.0),
+        );
+    }
+}
+
 /// Load/speed diagram at full opening with the spec domain.
 pub fn load_speed_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) {
     let ls = &p.analysis.load_speed;
-    let loads: Vec<f64> = ls.load_n.iter().map(|f| n_to_dan(*f)).collect();
     let bodies = f64::from(p.bodies.max(1));
     let rev_ext = p.spec.reversibility_extension_min_dan / bodies;
     let rev_ret = p.spec.reversibility_retraction_min_dan / bodies;
@@ -434,45 +497,7 @@ pub fn load_speed_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) {
                 )
                 .fill_color(color(palette::SPEC).gamma_multiply(0.35)),
             );
-            plot_ui.vline(
-                VLine::new(
-                    format!("spec: reversibility ≥ {rev_ext:.0} daN ext (per body)"),
-                    rev_ext,
-                )
-                .color(color(palette::EXTENSION).gamma_multiply(0.6))
-                .style(LineStyle::dashed_dense()),
-            );
-            plot_ui.vline(
-                VLine::new(
-                    format!("spec: reversibility ≥ {rev_ret:.0} daN ret (per body)"),
-                    -rev_ret,
-                )
-                .color(color(palette::RETRACTION).gamma_multiply(0.6))
-                .style(LineStyle::dashed_dense()),
-            );
-            plot_ui.hline(HLine::new("", 0.0).color(Color32::from_gray(110)));
-            plot_ui.line(
-                Line::new(
-                    "extension, X = +x_max",
-                    series(
-                        &loads,
-                        ls.speed_extension_m_s.iter().map(|v| m_s_to_mm_s(*v)),
-                    ),
-                )
-                .color(color(palette::EXTENSION))
-                .width(2.0),
-            );
-            plot_ui.line(
-                Line::new(
-                    "retraction, X = −x_max",
-                    series(
-                        &loads,
-                        ls.speed_retraction_m_s.iter().map(|v| m_s_to_mm_s(*v)),
-                    ),
-                )
-                .color(color(palette::RETRACTION))
-                .width(2.0),
-            );
+            load_speed_lines(plot_ui, ls, (rev_ext, rev_ret), "per body");
             // Pins: both directions as one ghost each (the legend entry toggles both).
             for pin in p.pins.iter().filter(|p| p.visible) {
                 let ls = &pin.load_speed;

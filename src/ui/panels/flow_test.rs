@@ -12,7 +12,7 @@ use crate::analysis::bench::flow_test::{FlowTest, SpeedFromFlow, speed_from_flow
 use crate::analysis::{CurveSet, SpeedReference};
 use crate::design::Design;
 use crate::palette;
-use crate::ui::plots::{opening_plot, series};
+use crate::ui::plots::{ReferenceBand, opening_plot, series};
 use crate::ui::widgets::{ERROR, color};
 use crate::units::m_s_to_mm_s;
 
@@ -136,15 +136,7 @@ fn prediction_plot(
     height: f32,
 ) {
     let tol_mm_s = m_s_to_mm_s(r.mixability.tolerance_m_s);
-    let (mut xs, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
-    for &x in &model.opening_pct {
-        if let Some(v) = reference.speed_at(x) {
-            let v = m_s_to_mm_s(v);
-            xs.push(x);
-            lo.push(v - tol_mm_s);
-            hi.push(v + tol_mm_s);
-        }
-    }
+    let ReferenceBand { xs, lo, hi } = ReferenceBand::new(reference, &model.opening_pct, tol_mm_s);
     let predicted: Vec<[f64; 2]> = r
         .opening_pct
         .iter()

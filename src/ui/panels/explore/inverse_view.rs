@@ -16,7 +16,7 @@ use crate::analysis::statics::curves::{opening_grid, static_curves};
 use crate::analysis::{SpecLimits, SpeedReference};
 use crate::design::Design;
 use crate::palette;
-use crate::ui::plots::{opening_plot, series};
+use crate::ui::plots::{ReferenceBand, opening_plot, series};
 use crate::ui::widgets::color;
 use crate::ui::worker::{Job, Wake};
 use crate::units::m_s_to_mm_s;
@@ -257,15 +257,7 @@ impl InverseState {
 
     fn plot_ui(&self, ui: &mut Ui, o: &InverseOutput, x_max_mm: f64, height: f32) {
         let tol = self.limits.mixability_max_mm_s;
-        let (mut xs, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
-        for &x in &o.opening_pct {
-            if let Some(v) = o.reference.speed_at(x) {
-                let v = m_s_to_mm_s(v);
-                xs.push(x);
-                lo.push(v - tol);
-                hi.push(v + tol);
-            }
-        }
+        let ReferenceBand { xs, lo, hi } = ReferenceBand::new(&o.reference, &o.opening_pct, tol);
         let names = [
             "rectangle".to_string(),
             "trapezoid".to_string(),

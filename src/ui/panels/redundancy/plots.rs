@@ -10,7 +10,7 @@ use egui_plot::{
 use crate::analysis::SpecLimits;
 use crate::analysis::redundancy::Redundancy;
 use crate::palette;
-use crate::ui::plots::{cursor_line, hovered_x, opening_plot, series};
+use crate::ui::plots::{cursor_line, hovered_x, load_speed_lines, opening_plot, series};
 use crate::ui::widgets::{color, hover_parts};
 use crate::units::{m_s_to_mm_s, n_to_dan};
 
@@ -145,7 +145,6 @@ pub fn lost_speed_ui(
 pub fn lost_load_speed_ui(ui: &mut Ui, r: &Redundancy, k: usize, limits: &SpecLimits, height: f32) {
     let lost = &r.lost[k];
     let ls = &lost.load_speed;
-    let loads: Vec<f64> = ls.load_n.iter().map(|f| n_to_dan(*f)).collect();
     let (ext, ret) = (
         limits.one_body_reversibility_extension_min_dan,
         limits.one_body_reversibility_retraction_min_dan,
@@ -165,39 +164,7 @@ pub fn lost_load_speed_ui(ui: &mut Ui, r: &Redundancy, k: usize, limits: &SpecLi
             ))
         })
         .show(ui, |plot_ui| {
-            plot_ui.hline(HLine::new("", 0.0).color(Color32::from_gray(110)));
-            plot_ui.vline(
-                VLine::new(
-                    format!("spec: reversibility ≥ {ext:.0} daN ext (one body)"),
-                    ext,
-                )
-                .color(color(palette::EXTENSION).gamma_multiply(0.6))
-                .style(LineStyle::dashed_dense()),
-            );
-            plot_ui.vline(
-                VLine::new(
-                    format!("spec: reversibility ≥ {ret:.0} daN ret (one body)"),
-                    -ret,
-                )
-                .color(color(palette::RETRACTION).gamma_multiply(0.6))
-                .style(LineStyle::dashed_dense()),
-            );
-            plot_ui.line(
-                Line::new(
-                    "extension, X = +x_max",
-                    series(&loads, mm_s(&ls.speed_extension_m_s)),
-                )
-                .color(color(palette::EXTENSION))
-                .width(2.0),
-            );
-            plot_ui.line(
-                Line::new(
-                    "retraction, X = −x_max",
-                    series(&loads, mm_s(&ls.speed_retraction_m_s)),
-                )
-                .color(color(palette::RETRACTION))
-                .width(2.0),
-            );
+            load_speed_lines(plot_ui, ls, (ext, ret), "one body");
             let (fe, fr) = lost.reversibility_load_n;
             plot_ui.points(
                 Points::new(
