@@ -517,6 +517,55 @@ fn exploration_commands() {
         "flow.cq=uniform:-0.01,0.01",
     ]);
     assert_eq!(stdout(&o), stdout(&again), "same seed, same result");
+    // Every item of the sheet per sample, the closed-loop ones included, against the
+    // user's limits; --statics-only leaves the closed-loop and redundancy columns empty.
+    let table = std::fs::read_to_string(&mc).unwrap();
+    let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = table.lines().nth(1).unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for name in ["small_amplitude_pct", "bode_db", "desync_lever_um"] {
+        assert!(
+            row[column(name)].parse::<f64>().is_ok(),
+            "{name}: {}",
+            row[column(name)]
+        );
+    }
+    assert!(stdout(&o).contains("small-amplitude response (0.35 mm p-p)                0.0 %"));
+    let spec = dir.path().join("low-band.toml");
+    std::fs::write(&spec, "small_amplitude_min_pct = 40.0\n").unwrap();
+    let low = run(&[
+        "montecarlo",
+        "--samples",
+        "20",
+        "--spec",
+        spec.to_str().unwrap(),
+    ]);
+    assert!(
+        stdout(&low).contains("small-amplitude response (0.35 mm p-p)              100.0 %"),
+        "{}",
+        stdout(&low)
+    );
+    let statics = dir.path().join("statics.csv");
+    let o = run(&[
+        "montecarlo",
+        "--samples",
+        "5",
+        "--statics-only",
+        "--csv",
+        statics.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o)
+            .lines()
+            .any(|l| l.trim_start().starts_with("Bode response") && l.ends_with("not computed")),
+        "{}",
+        stdout(&o)
+    );
+    let table = std::fs::read_to_string(&statics).unwrap();
+    let row: Vec<&str> = table.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(row[column("small_amplitude_pct")], "");
+    assert!(row[column("dead_stroke_mm")].parse::<f64>().is_ok());
     let o = run(&["optimize-trapezoid"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("constraints met"), "{}", stdout(&o));

@@ -167,7 +167,7 @@ fn monte_carlo_with_zero_tolerances_is_the_nominal_design() {
         samples: 20,
         seed: 3,
         tolerances: zero,
-        points: 201,
+        ..McOptions::default()
     };
     let r = montecarlo::monte_carlo(
         &base,
@@ -179,7 +179,11 @@ fn monte_carlo_with_zero_tolerances_is_the_nominal_design() {
     .unwrap();
     let first = &r.samples[0];
     assert!(
-        r.samples.iter().all(|s| s.outputs == first.outputs),
+        r.samples.iter().all(|s| s
+            .values
+            .iter()
+            .zip(&first.values)
+            .all(|(a, b)| a.to_bits() == b.to_bits())),
         "one point"
     );
     for ((id, rate), v) in r.pass_rates().iter().zip(&first.verdicts) {
@@ -220,7 +224,7 @@ fn monte_carlo_is_reproducible_whatever_the_threads() {
     let (one, two) = (run(1), run(2));
     assert_eq!(one, two);
     assert_ne!(
-        one.samples[0].outputs, one.samples[1].outputs,
+        one.samples[0].values[0], one.samples[1].values[0],
         "the tolerances do move the design"
     );
     let again = montecarlo::monte_carlo(
@@ -235,7 +239,7 @@ fn monte_carlo_is_reproducible_whatever_the_threads() {
     )
     .unwrap();
     assert_ne!(
-        one.samples[0].outputs, again.samples[0].outputs,
+        one.samples[0].values[0], again.samples[0].values[0],
         "another seed, other samples"
     );
     let drivers = one.failure_drivers();

@@ -720,7 +720,39 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     h.run();
     assert_eq!(h.state().settings.limits.dead_stroke_max_mm, 0.25);
     assert_eq!(dead(&h), valve_designer::analysis::Verdict::Pass);
-    assert!(shows(&h, "required ≤ 0.25 mm"));
+    assert!(shows(
+        &h,
+        "required ≤ 0.25 mm (dead band at 1 % of max |Q_L|)"
+    ));
+    // The dead band's flow threshold is the user's too: a lower one, a shorter dead stroke
+    // (the overlap part stays).
+    let dead_value = |h: &H| {
+        h.state()
+            .spec_items
+            .iter()
+            .find(|i| i.id == "dead_stroke")
+            .unwrap()
+            .value
+            .unwrap()
+    };
+    let at_1_pct = dead_value(&h);
+    h.get_by_label("dead band flow threshold")
+        .set_value_accesskit(0.5);
+    h.run();
+    assert_eq!(h.state().settings.limits.dead_stroke_threshold_pct, 0.5);
+    // The figures are computed again on the recompute worker.
+    common::run_until(&mut h, 60, |app| {
+        app.spec_items
+            .iter()
+            .any(|i| i.id == "dead_stroke" && i.value.is_some_and(|v| v < at_1_pct - 0.01))
+    });
+    assert!(shows(
+        &h,
+        "required ≤ 0.25 mm (dead band at 0.5 % of max |Q_L|)"
+    ));
+    h.get_by_label("dead band flow threshold")
+        .set_value_accesskit(1.0);
+    h.run();
     // The DOE goal of the dead stroke follows the limit.
     let goal = h
         .state()
@@ -1503,13 +1535,32 @@ fn design_of_experiments_from_real_test_results() {
 fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     // README: Exploration → Tolerance Monte Carlo: Run / Cancel
     let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
+    // The limits in force are the user's: a lower small-amplitude band lets samples pass.
+    click(&mut h, "Limits (editable)");
+    h.get_by_label("small amplitude min")
+        .set_value_accesskit(50.0);
+    h.run();
     click(&mut h, "Tolerance Monte Carlo");
     h.get_by_label("samples").set_value_accesskit(50.0);
     h.run();
     click(&mut h, "Run");
     common::run_until(&mut h, 120, |app| !app.explore.running());
-    assert_eq!(h.state().explore.mc.as_ref().unwrap().samples.len(), 50);
+    let mc = h.state().explore.mc.clone().unwrap();
+    assert_eq!(mc.samples.len(), 50);
     assert!(shows(&h, "50 samples: overall pass rate"));
+    // Every item of the sheet, the closed-loop and redundancy ones included.
+    for (id, rate) in mc.pass_rates() {
+        assert!(rate.is_some(), "{id} computed per sample");
+    }
+    let small = mc
+        .items
+        .iter()
+        .position(|i| i.id == "small_amplitude")
+        .unwrap();
+    assert_eq!(mc.items[small].bounds, Some((Some(50.0), Some(100.0))));
+    assert!(mc.pass_count(small).0 > 0, "the band in force (50…100 %)");
+    // A histogram per item with its limits, a pass/fail bar for the Bode template.
+    assert!(shows(&h, "pass 50"), "the Bode template's pass/fail bar");
     h.get_by_label("samples").set_value_accesskit(100_000.0);
     h.run();
     common::find(&h, "Run").click();

@@ -36,9 +36,8 @@ pub struct AnalysisOptions {
     pub points: usize,
     /// Loads of the load/speed diagram.
     pub load_points: usize,
-    /// Derived-figure options.
-    pub figures: FigureOptions,
-    /// The specification sheet's limits (the user's; SPEC §11 by default).
+    /// The specification sheet's limits (the user's; SPEC §11 by default), the dead-band
+    /// thresholds of the figures among them.
     pub limits: SpecLimits,
 }
 
@@ -47,7 +46,6 @@ impl Default for AnalysisOptions {
         Self {
             points: statics::curves::DEFAULT_POINTS,
             load_points: 81,
-            figures: FigureOptions::default(),
             limits: SpecLimits::default(),
         }
     }
@@ -81,7 +79,8 @@ pub fn analyze(
 ) -> Result<Analysis, AnalysisError> {
     let curves = statics::curves::static_curves(servo, options.points)?;
     let load_speed = statics::curves::load_speed(servo, options.load_points)?;
-    let figures = statics::figures::figures(servo, &curves, &options.figures)?;
+    let figures =
+        statics::figures::figures(servo, &curves, &FigureOptions::from_limits(&options.limits))?;
     let tolerance_m_s = crate::units::mm_s_to_m_s(options.limits.mixability_max_mm_s);
     let mixability = reference.map(|r| statics::mixability::mixability(&curves, r, tolerance_m_s));
     let spec = options.limits.check(
@@ -198,7 +197,7 @@ pub fn spec_sheet(
             mixability: analysis.mixability.as_ref(),
             oil_temperature_c: design.oil_temperature_c(),
             closed_loop,
-            redundancy,
+            redundancy: redundancy.map(redundancy::Redundancy::figures),
         },
     )
 }

@@ -21,6 +21,12 @@ pub struct SpecLimits {
     pub no_load_speed_target_mm_s: f64,
     /// Largest dead stroke at the lever (mm).
     pub dead_stroke_max_mm: f64,
+    /// Flow threshold that defines the dead band: |Q_L| below this % of its largest value
+    /// (SPEC §6: 1 %).
+    pub dead_stroke_threshold_pct: f64,
+    /// Speed threshold of the speed-based dead-stroke reading shown beside the item: the
+    /// lever band where the body moves slower than this at the design load (mm/s).
+    pub dead_stroke_speed_mm_s: f64,
     /// Mixability bound on |Δv| (mm/s, strict).
     pub mixability_max_mm_s: f64,
     /// Smallest reversibility load in extension, all bodies (daN).
@@ -56,6 +62,8 @@ impl Default for SpecLimits {
             no_load_speed_max_mm_s: 130.0,
             no_load_speed_target_mm_s: 106.0,
             dead_stroke_max_mm: 0.2,
+            dead_stroke_threshold_pct: 1.0,
+            dead_stroke_speed_mm_s: 1.0,
             mixability_max_mm_s: 10.0,
             reversibility_extension_min_dan: 350.0,
             reversibility_retraction_min_dan: 220.0,
@@ -84,6 +92,8 @@ impl SpecLimits {
             ("no_load_speed_max_mm_s", self.no_load_speed_max_mm_s),
             ("no_load_speed_target_mm_s", self.no_load_speed_target_mm_s),
             ("dead_stroke_max_mm", self.dead_stroke_max_mm),
+            ("dead_stroke_threshold_pct", self.dead_stroke_threshold_pct),
+            ("dead_stroke_speed_mm_s", self.dead_stroke_speed_mm_s),
             ("mixability_max_mm_s", self.mixability_max_mm_s),
             (
                 "reversibility_extension_min_dan",
@@ -144,8 +154,15 @@ impl SpecLimits {
                 return Err(format!("{lo_key} = {lo}: must not exceed {hi_key} = {hi}"));
             }
         }
+        if !(self.dead_stroke_threshold_pct > 0.0 && self.dead_stroke_threshold_pct < 100.0) {
+            return Err(format!(
+                "dead_stroke_threshold_pct = {}: must be in (0, 100) % of the largest |Q_L|",
+                self.dead_stroke_threshold_pct
+            ));
+        }
         for (key, v) in [
             ("dead_stroke_max_mm", self.dead_stroke_max_mm),
+            ("dead_stroke_speed_mm_s", self.dead_stroke_speed_mm_s),
             ("mixability_max_mm_s", self.mixability_max_mm_s),
             ("leakage_max_l_min", self.leakage_max_l_min),
             (
@@ -159,6 +176,40 @@ impl SpecLimits {
             }
         }
         Ok(())
+    }
+}
+
+impl SpecLimits {
+    /// The bounds of item `id` in its sheet unit, (lowest allowed, highest allowed), to
+    /// draw on its histogram; `None` for an item without a numeric bound (the Bode
+    /// template) or an unknown id.
+    #[must_use]
+    pub fn bounds(&self, id: &str) -> Option<(Option<f64>, Option<f64>)> {
+        Some(match id {
+            "no_load_speed_extension" | "no_load_speed_retraction" => (
+                Some(self.no_load_speed_min_mm_s),
+                Some(self.no_load_speed_max_mm_s),
+            ),
+            "dead_stroke" => (None, Some(self.dead_stroke_max_mm)),
+            "mixability" => (None, Some(self.mixability_max_mm_s)),
+            "reversibility_extension" => (Some(self.reversibility_extension_min_dan), None),
+            "reversibility_retraction" => (Some(self.reversibility_retraction_min_dan), None),
+            "small_amplitude" => (
+                Some(self.small_amplitude_min_pct),
+                Some(self.small_amplitude_max_pct),
+            ),
+            "internal_leakage" => (None, Some(self.leakage_max_l_min)),
+            "seized_consumption" => (None, Some(self.seized_consumption_max_l_min)),
+            "desync_lever" => (None, Some(self.desync_lever_max_um)),
+            "one_body_reversibility_extension" => {
+                (Some(self.one_body_reversibility_extension_min_dan), None)
+            }
+            "one_body_reversibility_retraction" => {
+                (Some(self.one_body_reversibility_retraction_min_dan), None)
+            }
+            "oil_temperature" => (Some(self.temperature_min_c), Some(self.temperature_max_c)),
+            _ => return None,
+        })
     }
 }
 
@@ -228,8 +279,8 @@ pub struct SheetInputs<'a> {
     pub oil_temperature_c: Option<f64>,
     /// The closed-loop result, once computed.
     pub closed_loop: Option<&'a crate::analysis::dynamics::closed_loop::ClosedLoopResult>,
-    /// The redundancy analysis (SPEC §13), once computed.
-    pub redundancy: Option<&'a crate::analysis::redundancy::Redundancy>,
+    /// The redundancy figures (SPEC §13), once computed.
+    pub redundancy: Option<crate::analysis::redundancy::RedundancyFigures>,
 }
 
 fn item(
@@ -308,7 +359,7 @@ impl SpecLimits {
     fn seized_item(
         &self,
         closed_l_min: f64,
-        redundancy: Option<&crate::analysis::redundancy::Redundancy>,
+        redundancy: Option<crate::analysis::redundancy::RedundancyFigures>,
     ) -> SpecItem {
         let requirement = format!("≤ {} L/min", self.seized_consumption_max_l_min);
         match redundancy.filter(|r| !r.backup_assumed) {
@@ -347,7 +398,7 @@ impl SpecLimits {
     /// with one circuit lost (the worse of the two bodies driving alone).
     fn redundancy_items(
         &self,
-        redundancy: Option<&crate::analysis::redundancy::Redundancy>,
+        redundancy: Option<crate::analysis::redundancy::RedundancyFigures>,
     ) -> Vec<SpecItem> {
         let desync_req = format!("≤ {} µm", self.desync_lever_max_um);
         let desync_text = "desynchronisation at the lever";
@@ -389,11 +440,9 @@ impl SpecLimits {
                 verdict: Verdict::Fail,
             },
         };
-        let worst = |pick: fn(&crate::analysis::redundancy::LostCircuit) -> f64| {
-            n_to_dan(r.lost.iter().map(pick).fold(f64::INFINITY, f64::min))
-        };
-        let ext = worst(|l| l.reversibility_load_n.0);
-        let ret = worst(|l| l.reversibility_load_n.1);
+        let [a, b] = r.lost_reversibility_load_n;
+        let ext = n_to_dan(a.0.min(b.0));
+        let ret = n_to_dan(a.1.min(b.1));
         vec![
             desync,
             item(
@@ -430,6 +479,7 @@ impl SpecLimits {
         let v_ext = m_s_to_mm_s(f.no_load_speed_extension_m_s);
         let v_ret = m_s_to_mm_s(f.no_load_speed_retraction_m_s);
         let dead = m_to_mm(f.dead_stroke_lever_m);
+        let overlap_part = m_to_mm(f.dead_stroke_overlap_lever_m);
         let rev_ext = n_to_dan(f.reversibility_load_extension_n) * bodies;
         let rev_ret = n_to_dan(f.reversibility_load_retraction_n) * bodies;
         let leak = m3_s_to_l_min(f.max_leakage_m3_s) * bodies;
@@ -452,14 +502,27 @@ impl SpecLimits {
                 band,
                 in_band(v_ret),
             ),
-            item(
-                "dead_stroke",
-                "dead stroke at the lever",
-                dead,
-                "mm",
-                format!("≤ {} mm", self.dead_stroke_max_mm),
-                dead <= self.dead_stroke_max_mm,
-            ),
+            SpecItem {
+                value_text: format!(
+                    "{} mm (overlaps {} + threshold {}; |v| < {} mm/s: {} mm)",
+                    format_sig(dead, 4),
+                    format_sig(overlap_part, 3),
+                    format_sig(dead - overlap_part, 3),
+                    self.dead_stroke_speed_mm_s,
+                    format_sig(m_to_mm(f.speed_dead_stroke_lever_m), 4),
+                ),
+                ..item(
+                    "dead_stroke",
+                    "dead stroke at the lever",
+                    dead,
+                    "mm",
+                    format!(
+                        "≤ {} mm (dead band at {} % of max |Q_L|)",
+                        self.dead_stroke_max_mm, self.dead_stroke_threshold_pct
+                    ),
+                    dead <= self.dead_stroke_max_mm,
+                )
+            },
         ];
         let mix_req = format!("|Δv| < {} mm/s at all openings", self.mixability_max_mm_s);
         items.push(match inputs.mixability {

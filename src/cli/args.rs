@@ -406,9 +406,23 @@ pub struct MontecarloArgs {
     /// (deviation from nominal, file units; repeat).
     #[arg(long = "tolerance", value_name = "KEY=DIST:…")]
     pub tolerances: Vec<String>,
-    /// Write every sample (deviations, outputs, pass) as CSV.
+    /// Write every sample (deviations, the value of every spec item, pass) as CSV.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// Bode template (TOML or CSV) of the closed-loop items; default: the shipped
+    /// provisional one.
+    #[arg(long, value_name = "FILE")]
+    pub template: Option<PathBuf>,
+    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
+    /// The static items only (faster): the closed-loop and redundancy items stay "not
+    /// computed" and the seized consumption is the closed formula.
+    #[arg(long)]
+    pub statics_only: bool,
 }
 
 /// Arguments of `optimize-trapezoid`.

@@ -206,9 +206,16 @@ pub fn montecarlo(args: MontecarloArgs) -> Result<String, Failure> {
         seed,
         tolerances,
         csv: csv_path,
+        reference,
+        template,
+        spec,
+        statics_only,
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
+    let reference = load_reference(&reference)?;
+    let limits = super::load_limits(spec.as_deref())?;
+    let template = load_template(template.as_deref())?;
     if !(1..=1_000_000).contains(&samples) {
         return Err(input(anyhow!(
             "--samples = {samples}: must be in 1…1000000"
@@ -226,11 +233,17 @@ pub fn montecarlo(args: MontecarloArgs) -> Result<String, Failure> {
         samples,
         seed,
         tolerances: tol,
+        limits,
+        closed_loop: (!statics_only).then(|| montecarlo::McClosedLoop {
+            options: crate::analysis::closed_loop_options(&design),
+            template,
+        }),
+        redundancy: !statics_only,
         ..montecarlo::McOptions::default()
     };
     let r = montecarlo::monte_carlo(
         &design,
-        &crate::io::reference::default_reference(),
+        &reference,
         &options,
         &AtomicBool::new(false),
         &std::sync::atomic::AtomicUsize::new(0),
@@ -510,22 +523,16 @@ fn montecarlo_text(r: &montecarlo::McResult, seed: u64) -> String {
         r.samples.len(),
         r.overall_pass_rate()
     );
-    for ((id, rate), (_, text)) in r.pass_rates().iter().zip(&r.items) {
-        let _ = writeln!(
-            s,
-            "  {:<46} {}",
-            text,
-            rate.map_or("not computed".to_string(), |v| format!("{v:.1} % pass"))
-        );
-        let _ = id;
-    }
     let _ = writeln!(
         s,
-        "\n  output                       mean        min         max"
+        "  {:<46} {:>12} {:>10} {:>10} {:>10}  unit",
+        "item", "pass", "mean", "min", "max"
     );
-    for (k, name) in montecarlo::OUTPUTS.iter().enumerate() {
-        let v = r.output(k);
+    for (k, ((_, rate), item)) in r.pass_rates().iter().zip(&r.items).enumerate() {
+        let rate = rate.map_or("not computed".to_string(), |v| format!("{v:.1} %"));
+        let v = r.values(k);
         if v.is_empty() {
+            let _ = writeln!(s, "  {:<46} {rate:>12}", item.text);
             continue;
         }
         let mean = v.iter().sum::<f64>() / v.len() as f64;
@@ -534,7 +541,11 @@ fn montecarlo_text(r: &montecarlo::McResult, seed: u64) -> String {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
                 (a.min(*x), b.max(*x))
             });
-        let _ = writeln!(s, "  {name:<26} {mean:>10.4} {lo:>10.4} {hi:>10.4}");
+        let _ = writeln!(
+            s,
+            "  {:<46} {rate:>12} {mean:>10.4} {lo:>10.4} {hi:>10.4}  {}",
+            item.text, item.unit
+        );
     }
     let _ = writeln!(
         s,

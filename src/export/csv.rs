@@ -181,17 +181,33 @@ pub fn montecarlo_to_csv(r: &crate::analysis::explore::montecarlo::McResult) -> 
     for t in &r.tolerances {
         let _ = write!(s, ",d_{}", t.key);
     }
-    s.push_str(
-        ",speed_ext_mm_s,speed_ret_mm_s,worst_dv_mm_s,dead_stroke_mm,max_leakage_l_min,pass\n",
-    );
+    for item in &r.items {
+        let _ = write!(s, ",{}_{}", item.id, unit_suffix(&item.unit));
+    }
+    s.push_str(",pass\n");
     for (k, smp) in r.samples.iter().enumerate() {
         let _ = write!(s, "{k}");
-        for v in smp.deviations.iter().chain(smp.outputs.iter()) {
-            let _ = write!(s, ",{}", format_number(*v));
+        for v in smp.deviations.iter().chain(smp.values.iter()) {
+            // Empty where an item was not computed (or the sample made no geometry).
+            if v.is_finite() {
+                let _ = write!(s, ",{}", format_number(*v));
+            } else {
+                s.push(',');
+            }
         }
         let _ = writeln!(s, ",{}", smp.passes());
     }
     s
+}
+
+/// A unit as a column-name suffix: `mm/s` → `mm_s`, `L/min` → `l_min`, `µm` → `um`,
+/// `°C` → `c`, `%` → `pct`, `dB` → `db`.
+fn unit_suffix(unit: &str) -> String {
+    unit.replace('µ', "u")
+        .replace('°', "")
+        .replace('%', "pct")
+        .replace('/', "_")
+        .to_lowercase()
 }
 
 /// The pre-design iteration table.

@@ -56,7 +56,7 @@ pub fn mc_markdown(m: &McResult) -> String {
         m.samples.len(),
         m.overall_pass_rate()
     );
-    for ((_, rate), (_, text)) in m.pass_rates().iter().zip(&m.items) {
+    for ((_, rate), text) in m.pass_rates().iter().zip(m.items.iter().map(|i| &i.text)) {
         let _ = writeln!(
             s,
             "| {text} | {} |",

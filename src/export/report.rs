@@ -106,6 +106,11 @@ pub struct Report {
     pub dead_band_threshold_l_min: f64,
     /// Dead stroke at the lever (mm).
     pub dead_stroke_lever_mm: f64,
+    /// Its overlap part (mm): the lapped travel × G; the rest is the threshold part.
+    pub dead_stroke_overlap_lever_mm: f64,
+    /// Speed-based dead stroke at the lever (mm): the band where |v| is below the spec
+    /// limits' speed threshold at the design load.
+    pub speed_dead_stroke_lever_mm: f64,
     /// Seized-spool consumption (L/min).
     pub seized_consumption_l_min: f64,
     /// Load at which the jack is back-driven at full opening, one body (daN).
@@ -204,6 +209,8 @@ impl Report {
             flow_dead_band_um: m_to_um(f.flow_dead_band_m),
             dead_band_threshold_l_min: m3_s_to_l_min(f.dead_band_threshold_m3_s),
             dead_stroke_lever_mm: m_to_mm(f.dead_stroke_lever_m),
+            dead_stroke_overlap_lever_mm: m_to_mm(f.dead_stroke_overlap_lever_m),
+            speed_dead_stroke_lever_mm: m_to_mm(f.speed_dead_stroke_lever_m),
             seized_consumption_l_min: m3_s_to_l_min(f.seized_consumption_m3_s),
             reversibility_load_dan: Directions {
                 extension: n_to_dan(f.reversibility_load_extension_n),
@@ -280,6 +287,14 @@ impl Report {
                 self.dead_band_threshold_l_min,
             ),
             ("dead_stroke_lever_mm".into(), self.dead_stroke_lever_mm),
+            (
+                "dead_stroke_overlap_lever_mm".into(),
+                self.dead_stroke_overlap_lever_mm,
+            ),
+            (
+                "speed_dead_stroke_lever_mm".into(),
+                self.speed_dead_stroke_lever_mm,
+            ),
             (
                 "seized_consumption_l_min".into(),
                 self.seized_consumption_l_min,
@@ -427,7 +442,16 @@ impl Report {
         );
         row(
             "dead stroke at the lever",
-            format!("{:.3} mm", self.dead_stroke_lever_mm),
+            format!(
+                "{:.3} mm (overlaps {:.3} + threshold {:.3} mm)",
+                self.dead_stroke_lever_mm,
+                self.dead_stroke_overlap_lever_mm,
+                self.dead_stroke_lever_mm - self.dead_stroke_overlap_lever_mm
+            ),
+        );
+        row(
+            "speed-based dead stroke",
+            format!("{:.3} mm at the lever", self.speed_dead_stroke_lever_mm),
         );
         row(
             "seized-spool consumption",

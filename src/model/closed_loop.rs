@@ -171,6 +171,75 @@ impl QuasiStatic {
         Ok(Self::from_table(x_max, servo.lever_ratio, speed))
     }
 
+    /// The speed gain on a grid `factor`× finer than `coarse_m_s`, a table already
+    /// computed on the uniform grid of `coarse_m_s.len()` openings over ±x_max (e.g. the
+    /// static curves' speed gain): between two coarse points the fine points are solved
+    /// (warm-started, as [`QuasiStatic::new`]) only where linear interpolation of the
+    /// coarse table could be off by more than `tol_m_s` — the second difference / 8 of
+    /// either end exceeds it, the dead band's knees and the restriction's saturation —
+    /// and interpolated elsewhere. With `factor = 4` on a 201-point table this is the
+    /// 801-point table of [`ClosedLoop::new`] where it matters, at a fraction of its cost.
+    ///
+    /// # Errors
+    /// A failed static solve.
+    pub fn refined(
+        servo: &Servo,
+        coarse_m_s: &[f64],
+        factor: usize,
+        tol_m_s: f64,
+    ) -> Result<Self, BridgeError> {
+        let n = coarse_m_s.len();
+        let factor = factor.max(1);
+        let x_max = servo.valve.x_max_m;
+        if n < 3 {
+            return Ok(Self::from_table(
+                x_max,
+                servo.lever_ratio,
+                coarse_m_s.to_vec(),
+            ));
+        }
+        let fine_n = (n - 1) * factor + 1;
+        let step = 2.0 * x_max / (fine_n - 1) as f64;
+        let curvature = |k: usize| {
+            if k == 0 || k + 1 >= n {
+                0.0
+            } else {
+                (coarse_m_s[k - 1] - 2.0 * coarse_m_s[k] + coarse_m_s[k + 1]).abs() / 8.0
+            }
+        };
+        let mut fine = Vec::with_capacity(fine_n);
+        let mut warm_b = None;
+        let mut warm_m: Option<[f64; 4]> = None;
+        for k in 0..n - 1 {
+            let (v0, v1) = (coarse_m_s[k], coarse_m_s[k + 1]);
+            fine.push(v0);
+            let solve = curvature(k).max(curvature(k + 1)) > tol_m_s;
+            for j in 1..factor {
+                let i = k * factor + j;
+                if solve {
+                    let x = -x_max + step * i as f64;
+                    let bridge = servo.bridge_at(x);
+                    let blocked = bridge.solve_blocked(warm_b)?;
+                    warm_b = Some([blocked.ps_pa, blocked.p1_pa, blocked.p2_pa]);
+                    let m =
+                        bridge.solve_motion(&servo.jack, servo.jack.load_n, &blocked, warm_m)?;
+                    warm_m =
+                        (m.speed_m_s != 0.0).then_some([m.ps_pa, m.p1_pa, m.p2_pa, m.speed_m_s]);
+                    fine.push(m.speed_m_s);
+                } else {
+                    let t = j as f64 / factor as f64;
+                    fine.push(v0 + t * (v1 - v0));
+                }
+            }
+            if !solve {
+                warm_b = None;
+                warm_m = None;
+            }
+        }
+        fine.push(coarse_m_s[n - 1]);
+        Ok(Self::from_table(x_max, servo.lever_ratio, fine))
+    }
+
     /// From a speed table on a uniform grid over ±x_max.
     #[must_use]
     pub fn from_table(x_max_m: f64, lever_ratio: f64, speed_m_s: Vec<f64>) -> Self {

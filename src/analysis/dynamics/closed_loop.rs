@@ -82,8 +82,24 @@ pub fn closed_loop_analysis(
             freq_hz: 0.0,
             cause: e.into(),
         })?;
+    closed_loop_with_model(&model, options.model, options, template, cancel, on_point)
+}
+
+/// [`closed_loop_analysis`] on a model already built (`kind` says which, for the
+/// result), e.g. the quasi-static model on a speed gain already tabulated.
+///
+/// # Errors
+/// [`BodeError`] on cancel or failure.
+pub fn closed_loop_with_model(
+    model: &ClosedLoop,
+    kind: ModelKind,
+    options: &ClosedLoopOptions,
+    template: &Template,
+    cancel: &AtomicBool,
+    on_point: &(dyn Fn(usize, &BodePoint) + Sync),
+) -> Result<ClosedLoopResult, BodeError> {
     let points = bode::bode_sweep(
-        &model,
+        model,
         &options.freqs_hz,
         options.amplitude_m,
         &options.run,
@@ -91,7 +107,7 @@ pub fn closed_loop_analysis(
         on_point,
     )?;
     let small = bode::small_amplitude_pct(
-        &model,
+        model,
         options.small_amplitude_pp_m,
         options.small_amplitude_freq_hz,
     )
@@ -100,7 +116,7 @@ pub fn closed_loop_analysis(
         cause,
     })?;
     Ok(ClosedLoopResult {
-        model: options.model,
+        model: kind,
         amplitude_m: options.amplitude_m,
         check: template.check(&points),
         points,

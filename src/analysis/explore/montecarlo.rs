@@ -1,7 +1,7 @@
 //! Tolerance Monte Carlo: manufacturing and operating tolerances as distributions around
 //! the nominal design, N samples spread over the cores (rayon), the spec sheet of each
-//! sample, pass rates, histograms and which tolerance drives failures (Spearman rank
-//! correlation). Reproducible: sample k draws from its own ChaCha stream seeded by
+//! sample — every item, the closed-loop and redundancy ones included — pass rates,
+//! histograms and which tolerance drives failures (Spearman rank correlation). Reproducible: sample k draws from its own ChaCha stream seeded by
 //! (seed, k), so the result does not depend on the number of threads.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -10,10 +10,14 @@ use rand::{RngExt as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-use crate::analysis::spec::Verdict;
+use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_with_model};
+use crate::analysis::dynamics::templates::Template;
+use crate::analysis::redundancy::redundancy_figures;
+use crate::analysis::spec::{SheetInputs, SpecItem, SpecLimits, Verdict};
 use crate::analysis::statics::mixability::SpeedReference;
 use crate::analysis::{AnalysisOptions, analyze};
 use crate::design::Design;
+use crate::model::closed_loop::{ClosedLoop, ModelKind, QuasiStatic};
 use crate::numerics::spearman;
 
 /// A distribution of the deviation from nominal.
@@ -147,6 +151,26 @@ pub fn default_tolerances() -> Vec<Tolerance> {
     v
 }
 
+/// The closed loop of each sample (SPEC §9): the quasi-static model on the sample's own
+/// speed gain (the static grid's, no second tabulation), the Bode sweep at the design's
+/// frequencies where `template` has limits (the others cannot change the verdict), the
+/// small-amplitude test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct McClosedLoop {
+    /// Frequencies, amplitude, settling and the small-amplitude test (the model is
+    /// always the quasi-static one, whatever `options.model` says).
+    pub options: ClosedLoopOptions,
+    /// The template in force.
+    pub template: Template,
+}
+
+/// The closed loop's speed table is the static grid's refined this many times (201
+/// points → 801, the table of the workflow's quasi-static model).
+const REFINE_FACTOR: usize = 4;
+/// Where linear interpolation of the static grid could be off by more than this, the
+/// refined table is solved (m/s): 0.01 mm/s.
+const REFINE_TOLERANCE_M_S: f64 = 1e-5;
+
 /// Options of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct McOptions {
@@ -158,6 +182,13 @@ pub struct McOptions {
     pub tolerances: Vec<Tolerance>,
     /// Grid points of each sample's curves.
     pub points: usize,
+    /// The specification limits in force (the user's).
+    pub limits: SpecLimits,
+    /// The closed-loop items per sample; `None`: they stay "not computed".
+    pub closed_loop: Option<McClosedLoop>,
+    /// The redundancy items per sample (SPEC §13: desynchronisation, one circuit lost,
+    /// seized consumption); `false`: not computed, the seized item is the closed formula.
+    pub redundancy: bool,
 }
 
 impl Default for McOptions {
@@ -167,27 +198,39 @@ impl Default for McOptions {
             seed: 1,
             tolerances: default_tolerances(),
             points: 201,
+            limits: SpecLimits::default(),
+            closed_loop: Some(McClosedLoop {
+                options: ClosedLoopOptions::default(),
+                template: Template::provisional_default(),
+            }),
+            redundancy: true,
         }
     }
 }
 
-/// Outputs kept per sample (display units; NaN when the sample made no valid geometry).
-pub const OUTPUTS: [&str; 5] = [
-    "no-load speed ext [mm/s]",
-    "no-load speed ret [mm/s]",
-    "worst |Δv| [mm/s]",
-    "dead stroke [mm]",
-    "max leakage [L/min]",
-];
+/// One item of the sheet as the Monte Carlo shows it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct McItem {
+    /// Stable identifier, e.g. `dead_stroke`.
+    pub id: String,
+    /// Item text as on the sheet.
+    pub text: String,
+    /// Unit of the values.
+    pub unit: String,
+    /// The limits as lines on its histogram: (lowest allowed, highest allowed) in `unit`;
+    /// `None` where the item has no numeric bound (the Bode template: pass/fail only).
+    pub bounds: Option<(Option<f64>, Option<f64>)>,
+}
 
 /// One sample.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sample {
     /// Deviations drawn, one per tolerance.
     pub deviations: Vec<f64>,
-    /// Outputs, see [`OUTPUTS`].
-    pub outputs: [f64; 5],
-    /// Verdict per spec item (same order as the nominal sheet); `Fail` for an invalid sample.
+    /// Value per spec item in its unit (same order as [`McResult::items`]); NaN when not
+    /// computed or the sample made no valid geometry.
+    pub values: Vec<f64>,
+    /// Verdict per spec item (same order); `Fail` for an invalid sample.
     pub verdicts: Vec<Verdict>,
     /// The sample failed validation (a combination that makes no geometry), with why.
     pub invalid: Option<String>,
@@ -204,8 +247,8 @@ impl Sample {
 /// The result of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct McResult {
-    /// Spec item ids and texts, in sheet order.
-    pub items: Vec<(String, String)>,
+    /// Spec items, in sheet order.
+    pub items: Vec<McItem>,
     /// Samples in index order.
     pub samples: Vec<Sample>,
     /// The tolerances used.
@@ -219,21 +262,31 @@ impl McResult {
         self.items
             .iter()
             .enumerate()
-            .map(|(k, (id, _))| {
-                let (mut pass, mut n) = (0usize, 0usize);
-                for s in &self.samples {
-                    match s.verdicts.get(k) {
-                        Some(Verdict::Pass) => {
-                            pass += 1;
-                            n += 1;
-                        }
-                        Some(Verdict::Fail) => n += 1,
-                        _ => {}
-                    }
-                }
-                (id.clone(), (n > 0).then(|| 100.0 * pass as f64 / n as f64))
+            .map(|(k, item)| {
+                let (pass, n) = self.pass_count(k);
+                (
+                    item.id.clone(),
+                    (n > 0).then(|| 100.0 * pass as f64 / n as f64),
+                )
             })
             .collect()
+    }
+
+    /// (passing, computed) samples of item `k`.
+    #[must_use]
+    pub fn pass_count(&self, k: usize) -> (usize, usize) {
+        let (mut pass, mut n) = (0usize, 0usize);
+        for s in &self.samples {
+            match s.verdicts.get(k) {
+                Some(Verdict::Pass) => {
+                    pass += 1;
+                    n += 1;
+                }
+                Some(Verdict::Fail) => n += 1,
+                _ => {}
+            }
+        }
+        (pass, n)
     }
 
     /// Overall pass rate (%).
@@ -246,12 +299,12 @@ impl McResult {
             / self.samples.len() as f64
     }
 
-    /// Values of output `k` over the valid samples.
+    /// Values of item `k` over the samples where it was computed.
     #[must_use]
-    pub fn output(&self, k: usize) -> Vec<f64> {
+    pub fn values(&self, k: usize) -> Vec<f64> {
         self.samples
             .iter()
-            .map(|s| s.outputs[k])
+            .filter_map(|s| s.values.get(k).copied())
             .filter(|v| v.is_finite())
             .collect()
     }
@@ -305,6 +358,89 @@ pub fn sample_design(
     Ok(d)
 }
 
+/// Why one sample's evaluation failed (the sample counts as invalid).
+#[derive(Debug, thiserror::Error)]
+enum SampleError {
+    #[error(transparent)]
+    Invalid(#[from] crate::design::ValidationErrors),
+    #[error(transparent)]
+    Statics(#[from] crate::analysis::AnalysisError),
+    #[error(transparent)]
+    Redundancy(#[from] crate::analysis::redundancy::RedundancyError),
+    #[error(transparent)]
+    ClosedLoop(#[from] crate::analysis::dynamics::bode::BodeError),
+    #[error("speed gain table: {0}")]
+    Table(#[from] crate::model::bridge::BridgeError),
+}
+
+/// The whole specification sheet of one design as the Monte Carlo evaluates it: the
+/// static suite on `options.points`, the redundancy figures and the quasi-static closed
+/// loop on the static speed gain (see [`McClosedLoop`]).
+///
+/// # Errors
+/// The first stage that fails for this design.
+pub fn sample_sheet(
+    design: &Design,
+    reference: &SpeedReference,
+    options: &McOptions,
+) -> Result<Vec<SpecItem>, String> {
+    sheet(design, reference, options).map_err(|e| e.to_string())
+}
+
+fn sheet(
+    design: &Design,
+    reference: &SpeedReference,
+    options: &McOptions,
+) -> Result<Vec<SpecItem>, SampleError> {
+    let servo = design.to_servo()?;
+    let analysis_options = AnalysisOptions {
+        points: options.points,
+        load_points: 11,
+        limits: options.limits.clone(),
+    };
+    let a = analyze(
+        &servo,
+        design.oil_temperature_c(),
+        Some(reference),
+        &analysis_options,
+    )?;
+    let redundancy = if options.redundancy {
+        Some(redundancy_figures(design, None)?)
+    } else {
+        None
+    };
+    let closed = match &options.closed_loop {
+        Some(c) => {
+            let model = ClosedLoop::QuasiStatic(QuasiStatic::refined(
+                &servo,
+                &a.curves.speed_m_s,
+                REFINE_FACTOR,
+                REFINE_TOLERANCE_M_S,
+            )?);
+            let mut o = c.options.clone();
+            o.freqs_hz.retain(|&f| c.template.limits_at(f).is_some());
+            Some(closed_loop_with_model(
+                &model,
+                ModelKind::QuasiStatic,
+                &o,
+                &c.template,
+                &AtomicBool::new(false),
+                &|_, _| {},
+            )?)
+        }
+        None => None,
+    };
+    Ok(options.limits.check(
+        &a.figures,
+        &SheetInputs {
+            mixability: a.mixability.as_ref(),
+            oil_temperature_c: design.oil_temperature_c(),
+            closed_loop: closed.as_ref(),
+            redundancy,
+        },
+    ))
+}
+
 /// Runs the Monte Carlo. `progress` counts finished samples.
 ///
 /// # Errors
@@ -321,23 +457,19 @@ pub fn monte_carlo(
         &options.tolerances,
         &vec![0.0; options.tolerances.len()],
     )?;
-    let analysis_options = AnalysisOptions {
-        points: options.points,
-        load_points: 11,
-        ..AnalysisOptions::default()
-    };
-    let nominal_servo = nominal.to_servo().map_err(|e| e.to_string())?;
-    let nominal_analysis = analyze(
-        &nominal_servo,
-        nominal.oil_temperature_c(),
-        Some(reference),
-        &analysis_options,
-    )
-    .map_err(|e| e.to_string())?;
-    let items: Vec<(String, String)> = nominal_analysis
-        .spec
+    options
+        .limits
+        .validate()
+        .map_err(|e| format!("spec limits: {e}"))?;
+    let nominal_sheet = sample_sheet(nominal, reference, options)?;
+    let items: Vec<McItem> = nominal_sheet
         .iter()
-        .map(|s| (s.id.to_string(), s.item.clone()))
+        .map(|s| McItem {
+            id: s.id.to_string(),
+            text: s.item.clone(),
+            unit: s.unit.to_string(),
+            bounds: options.limits.bounds(s.id),
+        })
         .collect();
     let samples: Result<Vec<Sample>, String> = (0..options.samples)
         .into_par_iter()
@@ -354,32 +486,12 @@ pub fn monte_carlo(
                 .map(|t| t.dist.sample(&mut rng))
                 .collect();
             let d = sample_design(nominal, &options.tolerances, &deviations)?;
-            let sample = match d.to_servo() {
-                Ok(servo) => match analyze(
-                    &servo,
-                    d.oil_temperature_c(),
-                    Some(reference),
-                    &analysis_options,
-                ) {
-                    Ok(a) => {
-                        use crate::units::{m_s_to_mm_s, m_to_mm, m3_s_to_l_min};
-                        let f = &a.figures;
-                        Sample {
-                            deviations,
-                            outputs: [
-                                m_s_to_mm_s(f.no_load_speed_extension_m_s),
-                                m_s_to_mm_s(f.no_load_speed_retraction_m_s),
-                                a.mixability
-                                    .as_ref()
-                                    .map_or(f64::NAN, |m| m_s_to_mm_s(m.max_abs_dv_m_s)),
-                                m_to_mm(f.dead_stroke_lever_m),
-                                m3_s_to_l_min(f.max_leakage_m3_s),
-                            ],
-                            verdicts: a.spec.iter().map(|s| s.verdict).collect(),
-                            invalid: None,
-                        }
-                    }
-                    Err(e) => invalid(deviations, items.len(), e.to_string()),
+            let sample = match sheet(&d, reference, options) {
+                Ok(sheet) => Sample {
+                    deviations,
+                    values: sheet.iter().map(|s| s.value.unwrap_or(f64::NAN)).collect(),
+                    verdicts: sheet.iter().map(|s| s.verdict).collect(),
+                    invalid: None,
                 },
                 Err(e) => invalid(deviations, items.len(), e.to_string()),
             };
@@ -397,7 +509,7 @@ pub fn monte_carlo(
 fn invalid(deviations: Vec<f64>, items: usize, why: String) -> Sample {
     Sample {
         deviations,
-        outputs: [f64::NAN; 5],
+        values: vec![f64::NAN; items],
         verdicts: vec![Verdict::Fail; items],
         invalid: Some(why),
     }

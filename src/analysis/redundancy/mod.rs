@@ -89,6 +89,22 @@ pub struct SeizedConsumption {
     pub simplified_m3_s: f64,
 }
 
+/// The redundancy figures of the specification sheet (SPEC §13): what the sheet's items
+/// need, without the curves — [`Redundancy::figures`] of the whole analysis, or
+/// [`redundancy_figures`] alone (per Monte Carlo sample).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RedundancyFigures {
+    /// Desynchronisation at the lever (m), when both bodies have a zero-force opening.
+    pub desync_lever_m: Option<f64>,
+    /// Reversibility loads (extension, retraction) (N) with body 1 lost (body 2 drives)
+    /// and with body 2 lost.
+    pub lost_reversibility_load_n: [(f64, f64); 2],
+    /// Seized consumption, cases 3 and 4.
+    pub seized_consumption: SeizedConsumption,
+    /// The design has no `[backup]`: the seized modes use the SPEC §13 defaults.
+    pub backup_assumed: bool,
+}
+
 /// Everything the redundancy analysis says about one design.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Redundancy {
@@ -262,6 +278,60 @@ pub fn seized_consumption(
     })
 }
 
+impl Redundancy {
+    /// The figures of the specification sheet.
+    #[must_use]
+    pub fn figures(&self) -> RedundancyFigures {
+        RedundancyFigures {
+            desync_lever_m: self.desync_lever_m,
+            lost_reversibility_load_n: [
+                self.lost[0].reversibility_load_n,
+                self.lost[1].reversibility_load_n,
+            ],
+            seized_consumption: self.seized_consumption,
+            backup_assumed: self.backup_assumed,
+        }
+    }
+}
+
+/// The main spool's seized position `X_s` (`None`: `+x_max`), checked against the stroke.
+fn seized_position(x_max: f64, seized_at_m: Option<f64>) -> Result<f64, RedundancyError> {
+    let seized_at = seized_at_m.unwrap_or(x_max);
+    if seized_at.is_nan() || seized_at.abs() > x_max * (1.0 + 1e-12) {
+        return Err(RedundancyError::SeizedOutOfRange {
+            value_mm: crate::units::m_to_mm(seized_at),
+            x_max_mm: crate::units::m_to_mm(x_max),
+        });
+    }
+    Ok(seized_at)
+}
+
+/// The redundancy figures of the sheet alone, without the curves (the same solves as
+/// [`redundancy`]: equal to its [`Redundancy::figures`]); what a Monte Carlo sample needs.
+///
+/// # Errors
+/// [`RedundancyError`].
+pub fn redundancy_figures(
+    design: &Design,
+    seized_at_m: Option<f64>,
+) -> Result<RedundancyFigures, RedundancyError> {
+    let tandem = tandem_of(design)?;
+    let with_backup = design.with_backup_or_default().to_servo()?;
+    let seized_at = seized_position(tandem.body1.valve.x_max_m, seized_at_m)?;
+    let lost = |driver: &Servo, lost: &Servo| {
+        figures::full_opening(&Servo::driving_alone(driver, lost)).map(|f| f.reversibility_load_n)
+    };
+    Ok(RedundancyFigures {
+        desync_lever_m: tandem.desync_at_lever_m()?,
+        lost_reversibility_load_n: [
+            lost(&tandem.body2, &tandem.body1)?,
+            lost(&tandem.body1, &tandem.body2)?,
+        ],
+        seized_consumption: seized_consumption(&with_backup, seized_at)?,
+        backup_assumed: design.backup.is_none(),
+    })
+}
+
 /// The whole redundancy analysis of a design.
 ///
 /// # Errors
@@ -293,13 +363,7 @@ pub fn redundancy(
         })
         .collect::<Result<Vec<_>, BridgeError>>()?;
     let with_backup = design.with_backup_or_default().to_servo()?;
-    let seized_at = options.seized_at_m.unwrap_or(x_max);
-    if seized_at.is_nan() || seized_at.abs() > x_max * (1.0 + 1e-12) {
-        return Err(RedundancyError::SeizedOutOfRange {
-            value_mm: crate::units::m_to_mm(seized_at),
-            x_max_mm: crate::units::m_to_mm(x_max),
-        });
-    }
+    let seized_at = seized_position(x_max, options.seized_at_m)?;
     Ok(Redundancy {
         opening_m: grid,
         opening_pct,

@@ -11,12 +11,24 @@ use crate::model::{Edge, Servo};
 pub struct FigureOptions {
     /// Flow dead band threshold as a fraction of the largest |Q_L| (SPEC §6: 1 %).
     pub dead_band_fraction: f64,
+    /// Speed threshold of the speed-based dead band (m/s): the openings where the body
+    /// moves slower than this at the design load, seal friction included.
+    pub dead_band_speed_m_s: f64,
 }
 
 impl Default for FigureOptions {
     fn default() -> Self {
+        Self::from_limits(&crate::analysis::SpecLimits::default())
+    }
+}
+
+impl FigureOptions {
+    /// The dead-band thresholds of the user's specification limits.
+    #[must_use]
+    pub fn from_limits(limits: &crate::analysis::SpecLimits) -> Self {
         Self {
-            dead_band_fraction: 0.01,
+            dead_band_fraction: limits.dead_stroke_threshold_pct / 100.0,
+            dead_band_speed_m_s: crate::units::mm_s_to_m_s(limits.dead_stroke_speed_mm_s),
         }
     }
 }
@@ -56,6 +68,21 @@ pub struct Figures {
     pub flow_dead_band_m: f64,
     /// Dead stroke at the lever = dead band × lever ratio (m), SPEC §6.
     pub dead_stroke_lever_m: f64,
+    /// The overlap part of the dead stroke at the lever (m): the spool travel over which
+    /// an edge of each flow path is still lapped, `(max(u_b, u_d) + max(u_a, u_c))⁺ × G`
+    /// (SPEC E4, effective overlaps). The rest of the dead stroke,
+    /// `dead_stroke_lever_m − this`, is the threshold part: the travel beyond the laps
+    /// before |Q_L| reaches the threshold (negative when the clearance and the radii pass
+    /// the threshold's flow before the edges open).
+    pub dead_stroke_overlap_lever_m: f64,
+    /// Speed-based dead stroke at the lever (m): the lever band where the body moves
+    /// slower than [`FigureOptions::dead_band_speed_m_s`] at the design load, seal
+    /// friction included (E13).
+    pub speed_dead_stroke_lever_m: f64,
+    /// Lower end of the speed-based dead band at the spool (m).
+    pub speed_dead_band_lower_m: f64,
+    /// Upper end of the speed-based dead band at the spool (m).
+    pub speed_dead_band_upper_m: f64,
     /// Seized-spool consumption (m³/s), SPEC §10.
     pub seized_consumption_m3_s: f64,
     /// Stall force `P1·S1 − P2·S2` at X = +x_max, no load (N).
@@ -98,30 +125,17 @@ pub fn figures(
     let jack = &servo.jack;
     let mut f = Figures::default();
 
-    // No-load speeds and stall forces at full opening.
-    for sign in [1.0, -1.0] {
-        let x = sign * x_max;
-        let bridge = servo.bridge_at(x);
-        let stall = bridge.solve_blocked(None).map_err(solve_err(x))?;
-        let motion = bridge
-            .solve_motion(jack, 0.0, &stall, None)
-            .map_err(solve_err(x))?;
-        let stall_force = jack.net_force_n(stall.p1_pa, stall.p2_pa, 0.0);
-        let shorted = bridge.solve_shorted(None).map_err(solve_err(x))?;
-        if sign > 0.0 {
-            f.no_load_speed_extension_m_s = motion.speed_m_s;
-            f.stall_force_extension_n = stall_force;
-            f.full_open_flow_extension_m3_s = shorted.load_flow_m3_s();
-        } else {
-            f.no_load_speed_retraction_m_s = -motion.speed_m_s;
-            f.stall_force_retraction_n = stall_force;
-            f.full_open_flow_retraction_m3_s = -shorted.load_flow_m3_s();
-        }
-    }
+    let full = full_opening(servo)?;
+    f.no_load_speed_extension_m_s = full.no_load_speed_extension_m_s;
+    f.no_load_speed_retraction_m_s = full.no_load_speed_retraction_m_s;
+    f.stall_force_extension_n = full.stall_force_extension_n;
+    f.stall_force_retraction_n = full.stall_force_retraction_n;
+    f.full_open_flow_extension_m3_s = full.full_open_flow_extension_m3_s;
+    f.full_open_flow_retraction_m3_s = full.full_open_flow_retraction_m3_s;
     f.stall_load_extension_n = f.stall_force_extension_n - jack.friction_ext_n;
-    f.reversibility_load_extension_n = f.stall_force_extension_n + jack.friction_ret_n;
+    f.reversibility_load_extension_n = full.reversibility_load_n.0;
     f.stall_load_retraction_n = -f.stall_force_retraction_n - jack.friction_ret_n;
-    f.reversibility_load_retraction_n = -f.stall_force_retraction_n + jack.friction_ext_n;
+    f.reversibility_load_retraction_n = full.reversibility_load_n.1;
     f.flow_gain_slope_m2_s = f.full_open_flow_extension_m3_s / x_max;
 
     // Restriction alone, and %pilot (E11).
@@ -144,9 +158,64 @@ pub fn figures(
 
     hydraulic_null(servo, curves, &mut f)?;
     dead_band(servo, curves, *options, &mut f)?;
+    speed_dead_band(servo, curves, options.dead_band_speed_m_s, &mut f)?;
 
     f.seized_consumption_m3_s = servo.seized_consumption_closed_m3_s();
     f.cavitation = curves.cavitation.iter().any(|&c| c);
+    Ok(f)
+}
+
+/// The figures at full opening `X = ±x_max`: what needs no curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FullOpening {
+    /// No-load speed at `+x_max` (m/s).
+    pub no_load_speed_extension_m_s: f64,
+    /// No-load speed at `−x_max` (m/s, magnitude).
+    pub no_load_speed_retraction_m_s: f64,
+    /// Stall force at `+x_max`, no load (N).
+    pub stall_force_extension_n: f64,
+    /// Stall force at `−x_max`, no load (N, negative).
+    pub stall_force_retraction_n: f64,
+    /// Load flow at `+x_max`, ports shorted (m³/s).
+    pub full_open_flow_extension_m3_s: f64,
+    /// Load flow magnitude at `−x_max`, ports shorted (m³/s).
+    pub full_open_flow_retraction_m3_s: f64,
+    /// Reversibility loads (extension, retraction magnitude) (N): the stall force plus
+    /// the friction that resists being back-driven (SPEC §7).
+    pub reversibility_load_n: (f64, f64),
+}
+
+/// No-load speeds, stall forces, full-open flows and reversibility loads at `X = ±x_max`.
+///
+/// # Errors
+/// [`AnalysisError::Solve`] if a solve fails.
+pub fn full_opening(servo: &Servo) -> Result<FullOpening, AnalysisError> {
+    let x_max = servo.valve.x_max_m;
+    let jack = &servo.jack;
+    let mut f = FullOpening::default();
+    for sign in [1.0, -1.0] {
+        let x = sign * x_max;
+        let bridge = servo.bridge_at(x);
+        let stall = bridge.solve_blocked(None).map_err(solve_err(x))?;
+        let motion = bridge
+            .solve_motion(jack, 0.0, &stall, None)
+            .map_err(solve_err(x))?;
+        let stall_force = jack.net_force_n(stall.p1_pa, stall.p2_pa, 0.0);
+        let shorted = bridge.solve_shorted(None).map_err(solve_err(x))?;
+        if sign > 0.0 {
+            f.no_load_speed_extension_m_s = motion.speed_m_s;
+            f.stall_force_extension_n = stall_force;
+            f.full_open_flow_extension_m3_s = shorted.load_flow_m3_s();
+        } else {
+            f.no_load_speed_retraction_m_s = -motion.speed_m_s;
+            f.stall_force_retraction_n = stall_force;
+            f.full_open_flow_retraction_m3_s = -shorted.load_flow_m3_s();
+        }
+    }
+    f.reversibility_load_n = (
+        f.stall_force_extension_n + jack.friction_ret_n,
+        -f.stall_force_retraction_n + jack.friction_ext_n,
+    );
     Ok(f)
 }
 
@@ -252,5 +321,55 @@ fn dead_band(
     f.dead_band_upper_m = upper;
     f.flow_dead_band_m = (upper - lower).max(0.0);
     f.dead_stroke_lever_m = f.flow_dead_band_m * servo.lever_ratio;
+    let u = servo.valve.overlap_m;
+    let lapped =
+        u[Edge::B as usize].max(u[Edge::D as usize]) + u[Edge::A as usize].max(u[Edge::C as usize]);
+    f.dead_stroke_overlap_lever_m = lapped.max(0.0) * servo.lever_ratio;
+    Ok(())
+}
+
+/// Speed-based dead band: the opening interval where |v| < `threshold_m_s` at the design
+/// load (steady motion E13, seal friction included), from the speed gain on the grid and
+/// refined by bracketed motion solves between grid points.
+fn speed_dead_band(
+    servo: &Servo,
+    curves: &CurveSet,
+    threshold_m_s: f64,
+    f: &mut Figures,
+) -> Result<(), AnalysisError> {
+    let v = &curves.speed_m_s;
+    let x = &curves.opening_m;
+    let mut failure = None;
+    let mut crossing = |target: f64, lo: f64, hi: f64| {
+        let mut g = |xi: f64| {
+            let bridge = servo.bridge_at(xi);
+            match bridge
+                .solve_blocked(None)
+                .and_then(|b| bridge.solve_motion(&servo.jack, servo.jack.load_n, &b, None))
+            {
+                Ok(m) => m.speed_m_s - target,
+                Err(e) => {
+                    failure = Some((xi, e));
+                    f64::NAN
+                }
+            }
+        };
+        solver::brent(&mut g, lo, hi, servo.valve.x_max_m * 1e-12, 0.0).map_or(lo, |r| r.root)
+    };
+    // v is monotone increasing in X: first grid point at or above ±threshold.
+    let upper = match (0..v.len()).find(|&k| v[k] >= threshold_m_s) {
+        Some(0) | None => x[x.len() - 1],
+        Some(k) => crossing(threshold_m_s, x[k - 1], x[k]),
+    };
+    let lower = match (0..v.len()).rev().find(|&k| v[k] <= -threshold_m_s) {
+        Some(k) if k + 1 < v.len() => crossing(-threshold_m_s, x[k], x[k + 1]),
+        _ => x[0],
+    };
+    if let Some((xi, e)) = failure {
+        return Err(solve_err(xi)(e));
+    }
+    f.speed_dead_band_lower_m = lower;
+    f.speed_dead_band_upper_m = upper;
+    f.speed_dead_stroke_lever_m = (upper - lower).max(0.0) * servo.lever_ratio;
     Ok(())
 }

@@ -109,6 +109,18 @@ impl LimitsEditor {
                         row(ui, "dead stroke max", &mut d.dead_stroke_max_mm, " mm");
                         row(
                             ui,
+                            "dead band flow threshold",
+                            &mut d.dead_stroke_threshold_pct,
+                            " % of max |Q_L|",
+                        );
+                        row(
+                            ui,
+                            "dead band speed threshold",
+                            &mut d.dead_stroke_speed_mm_s,
+                            " mm/s",
+                        );
+                        row(
+                            ui,
                             "mixability |Δv| max",
                             &mut d.mixability_max_mm_s,
                             " mm/s",

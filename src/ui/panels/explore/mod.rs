@@ -301,10 +301,17 @@ impl ExploreState {
                 .map(|j| self.doe_job = Some(j))
             }
             Tool::MonteCarlo => {
+                // Every item of the sheet, against the user's limits and template.
                 let options = McOptions {
                     samples: self.samples,
                     seed: self.seed,
                     tolerances: self.tolerances.clone(),
+                    limits: self.inverse.limits.clone(),
+                    closed_loop: Some(montecarlo::McClosedLoop {
+                        options: crate::analysis::closed_loop_options(&d),
+                        template: template.clone(),
+                    }),
+                    redundancy: true,
                     ..McOptions::default()
                 };
                 Job::spawn("montecarlo", self.samples, wake, move |p| {

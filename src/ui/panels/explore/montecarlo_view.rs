@@ -3,6 +3,8 @@
 
 #[allow(clippy::wildcard_imports)]
 use super::*;
+use crate::units::format_sig;
+use egui_plot::{Span, VLine};
 
 impl ExploreState {
     pub(super) fn mc_controls(&mut self, ui: &mut Ui) {
@@ -34,7 +36,7 @@ impl ExploreState {
         let Some(m) = &self.mc else { return };
         ui.label(
             RichText::new(format!(
-                "{} samples: overall pass rate {:.1} %",
+                "{} samples: overall pass rate {:.1} % (every item of the sheet)",
                 m.samples.len(),
                 m.overall_pass_rate()
             ))
@@ -45,8 +47,8 @@ impl ExploreState {
                 .striped(true)
                 .num_columns(2)
                 .show(&mut cols[0], |ui| {
-                    for ((_, rate), (_, text)) in m.pass_rates().iter().zip(&m.items) {
-                        ui.label(text);
+                    for ((_, rate), item) in m.pass_rates().iter().zip(&m.items) {
+                        ui.label(&item.text);
                         ui.label(rate.map_or(RichText::new("not computed").weak(), |r| {
                             RichText::new(format!("{r:.1} %")).color(if r >= 99.9 {
                                 color(palette::PASS)
@@ -59,6 +61,16 @@ impl ExploreState {
                 });
             cols[0].separator();
             cols[0].strong("what drives failures (Spearman rank correlation with failing)");
+            let failing = m.samples.iter().filter(|s| !s.passes()).count();
+            if failing == 0 || failing == m.samples.len() {
+                cols[0].label(
+                    RichText::new(format!(
+                        "{} samples fail: no tolerance can be ranked against the others",
+                        if failing == 0 { "no" } else { "all" }
+                    ))
+                    .weak(),
+                );
+            }
             Grid::new("mc-drivers")
                 .striped(true)
                 .num_columns(2)
@@ -69,34 +81,137 @@ impl ExploreState {
                         ui.end_row();
                     }
                 });
-            let each = ((height - 30.0) / 4.0).max(90.0);
-            for (k, name) in montecarlo::OUTPUTS
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| *k != 1)
-            {
-                let (centres, counts) = crate::numerics::histogram(&m.output(k), 30);
-                let width = if centres.len() > 1 {
-                    centres[1] - centres[0]
-                } else {
-                    1.0
-                };
-                let bars: Vec<Bar> = centres
-                    .iter()
-                    .zip(&counts)
-                    .map(|(c, n)| Bar::new(*c, *n as f64).width(width * 0.95))
-                    .collect();
-                Plot::new(("mc-hist", k))
-                    .height(each)
-                    .x_axis_label(*name)
-                    .y_axis_label("samples")
-                    .allow_scroll(false)
-                    .show(&mut cols[1], |p| {
-                        p.bar_chart(BarChart::new(*name, bars).color(color(palette::ramp(k, 5))));
-                    });
-            }
+            ScrollArea::vertical()
+                .id_salt("mc-histograms")
+                .max_height((height - 24.0).max(200.0))
+                .show(&mut cols[1], |ui| {
+                    for k in 0..m.items.len() {
+                        item_plot(ui, m, k);
+                    }
+                });
         });
     }
+}
+
+/// Height of one item's histogram or pass/fail bar (points).
+const ITEM_PLOT_HEIGHT: f32 = 120.0;
+
+/// Item `k` of the sheet over the samples: a histogram with its limits as lines and the
+/// failing side shaded, or — for an item without a numeric bound (the Bode template) or
+/// whose value does not vary — a pass/fail bar.
+fn item_plot(ui: &mut Ui, m: &McResult, k: usize) {
+    let item = &m.items[k];
+    let (pass, computed) = m.pass_count(k);
+    if computed == 0 {
+        ui.label(RichText::new(format!("{}: not computed", item.text)).weak());
+        return;
+    }
+    let values = m.values(k);
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    // A value that does not vary (to rounding) has no histogram: a pass/fail bar.
+    let varies = hi - lo > 1e-9 * hi.abs().max(lo.abs()).max(1e-12);
+    let bounds = item.bounds.filter(|_| varies);
+    let Some((min, max)) = bounds else {
+        pass_fail_bar(ui, k, &item.text, pass, computed - pass);
+        return;
+    };
+    let (centres, counts) = crate::numerics::histogram(&values, 30);
+    let width = if centres.len() > 1 {
+        centres[1] - centres[0]
+    } else {
+        1.0
+    };
+    let fails = |x: f64| min.is_some_and(|b| x < b) || max.is_some_and(|b| x > b);
+    // The view spans the samples and the limits, with a margin.
+    let span_lo = min.map_or(lo, |b| b.min(lo));
+    let span_hi = max.map_or(hi, |b| b.max(hi));
+    let margin = 0.08 * (span_hi - span_lo).max(f64::EPSILON);
+    let (view_lo, view_hi) = (span_lo - margin, span_hi + margin);
+    // Bars stay visible when the samples are narrow beside a distant limit.
+    let bar_width = (width * 0.95).max((view_hi - view_lo) / 150.0);
+    let (ok_bars, bad_bars): (Vec<Bar>, Vec<Bar>) = centres
+        .iter()
+        .zip(&counts)
+        .map(|(c, n)| Bar::new(*c, *n as f64).width(bar_width))
+        .partition(|b| !fails(b.argument));
+    let unit = &item.unit;
+    let shade = egui::Color32::from_rgba_unmultiplied(
+        palette::FAIL[0],
+        palette::FAIL[1],
+        palette::FAIL[2],
+        40,
+    );
+    Plot::new(("mc-hist", k))
+        .height(ITEM_PLOT_HEIGHT)
+        .x_axis_label(format!("{} [{unit}]", item.text))
+        .y_axis_label("samples")
+        .include_x(view_lo)
+        .include_x(view_hi)
+        .include_y(0.0)
+        .allow_scroll(false)
+        .legend(Legend::default().position(Corner::RightTop))
+        .label_formatter(move |pos: &egui_plot::HoverPosition<'_>| {
+            let (name, q) = crate::ui::widgets::hover_parts(pos);
+            Some(if name.is_empty() {
+                format!("{} {unit}", format_sig(q.x, 4))
+            } else {
+                format!(
+                    "{name}: {} samples at {} {unit}",
+                    q.y.round(),
+                    format_sig(q.x, 4)
+                )
+            })
+        })
+        .show(ui, |p| {
+            if let Some(b) = min {
+                p.span(Span::new("", view_lo..=b).fill(shade));
+                p.vline(VLine::new("limit", b).color(color(palette::SPEC)));
+            }
+            if let Some(b) = max {
+                p.span(Span::new("", b..=view_hi).fill(shade));
+                p.vline(VLine::new("limit", b).color(color(palette::SPEC)));
+            }
+            p.bar_chart(BarChart::new("pass", ok_bars).color(color(palette::PASS)));
+            p.bar_chart(BarChart::new("fail", bad_bars).color(color(palette::FAIL)));
+        });
+}
+
+/// One horizontal bar: the passing and the failing samples of an item.
+fn pass_fail_bar(ui: &mut Ui, k: usize, text: &str, pass: usize, fail: usize) {
+    Plot::new(("mc-passfail", k))
+        .height(ITEM_PLOT_HEIGHT * 0.55)
+        .x_axis_label(format!("{text}: samples passing / failing"))
+        .show_y(false)
+        .y_axis_formatter(|_, _| String::new())
+        .include_x(0.0)
+        .include_x((pass + fail) as f64)
+        .allow_scroll(false)
+        .legend(Legend::default().position(Corner::RightTop))
+        .show(ui, |p| {
+            p.bar_chart(
+                BarChart::new(
+                    format!("pass {pass}"),
+                    vec![Bar::new(0.0, pass as f64).width(0.6).horizontal()],
+                )
+                .color(color(palette::PASS)),
+            );
+            p.bar_chart(
+                BarChart::new(
+                    format!("fail {fail}"),
+                    vec![
+                        Bar::new(0.0, fail as f64)
+                            .width(0.6)
+                            .base_offset(pass as f64)
+                            .horizontal(),
+                    ],
+                )
+                .color(color(palette::FAIL)),
+            );
+        });
 }
 
 pub(super) fn dist_ui(ui: &mut Ui, i: usize, d: &mut Dist) {
