@@ -1,5 +1,6 @@
 //! `bode`: the 21-frequency transferometer sweep of the default design, quasi-static
-//! (goal ≤ 30 ms) and dynamic (goal ≤ 1 s), frequencies spread over the cores.
+//! (goal ≤ 30 ms) and dynamic (issue 14 goal ≤ 45 ms, ≥ 18× Hopsan's 0.83 s),
+//! frequencies spread over the cores.
 
 use std::sync::atomic::AtomicBool;
 

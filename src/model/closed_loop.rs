@@ -468,7 +468,8 @@ impl ClosedLoop {
     }
 
     /// Advances `run` to `t_end` under `input`, calling `observe` at every accepted step
-    /// (at most `h_max_s` apart). Returns the integrator's counters.
+    /// (at most `tol.h_max` apart), with the integrator's tolerances `tol`. Returns the
+    /// integrator's counters.
     ///
     /// # Errors
     /// [`LoopError::Integration`] when the integrator stops.
@@ -477,13 +478,10 @@ impl ClosedLoop {
         run: &mut LoopRun,
         input: &Input,
         t_end: f64,
-        h_max_s: f64,
+        tol: &Tolerances,
         mut observe: impl FnMut(&LoopState),
     ) -> Result<integrator::Stats, LoopError> {
-        let tol = Tolerances {
-            h_max: h_max_s,
-            ..Tolerances::default()
-        };
+        let tol = *tol;
         match self {
             Self::QuasiStatic(m) => {
                 let ode = QuasiStaticOde {

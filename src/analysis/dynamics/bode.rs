@@ -7,6 +7,7 @@ use std::f64::consts::PI;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::model::closed_loop::{ClosedLoop, Input, LoopError, LoopState};
+use crate::model::integrator::Tolerances;
 
 /// Default transferometer frequencies: 21 log-spaced from 0.1 to 10 Hz (SPEC §9).
 #[must_use]
@@ -54,14 +55,21 @@ pub fn fundamental(t_s: &[f64], y: &[f64], freq_hz: f64) -> (f64, f64) {
 /// Options of a transferometer run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunOptions {
-    /// Cycles always run before measuring.
+    /// Cycles run first to let the start-up transient die, not measured; integrated
+    /// with the looser `transient_rtol` (their accuracy only sets where the measured
+    /// cycles start).
     pub settle_cycles: u32,
-    /// Most cycles before giving up on settling.
+    /// Most cycles in all before giving up on settling.
     pub max_cycles: u32,
-    /// Relative change of the fundamental between consecutive cycles that counts as settled.
+    /// Relative change of the fundamental between consecutive measured cycles that
+    /// counts as settled.
     pub settle_tolerance: f64,
     /// Integrator samples per cycle at least.
     pub samples_per_cycle: u32,
+    /// Integrator relative tolerance of the measured cycles.
+    pub rtol: f64,
+    /// Integrator relative tolerance of the settling cycles.
+    pub transient_rtol: f64,
 }
 
 impl Default for RunOptions {
@@ -71,9 +79,20 @@ impl Default for RunOptions {
             max_cycles: 12,
             settle_tolerance: 1e-4,
             samples_per_cycle: 200,
+            rtol: RTOL,
+            transient_rtol: TRANSIENT_RTOL,
         }
     }
 }
+
+/// Integrator relative tolerance of the measured cycles (the time response keeps
+/// [`Tolerances::default`]). The fundamental averages the local errors over a cycle:
+/// against the 1e-5 of before, the presets' gains move by ≤ 0.0012 dB and their phases
+/// by ≤ 0.004° (`tests/bode_speed.rs`), at a quarter of the cost.
+const RTOL: f64 = 2e-3;
+/// Integrator relative tolerance of the settling cycles: they only set where the measured
+/// cycles start.
+const TRANSIENT_RTOL: f64 = 2e-2;
 
 /// One frequency of the Bode diagram.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,26 +127,47 @@ pub fn transferometer_point(
     };
     let period = 1.0 / freq_hz;
     let h_max = period / f64::from(options.samples_per_cycle.max(8));
+    let measured = Tolerances {
+        rtol: options.rtol,
+        h_max,
+        ..Tolerances::default()
+    };
+    let transient = Tolerances {
+        rtol: options.transient_rtol,
+        ..measured
+    };
+    // The start-up transient dies at the looser tolerance; the measured cycles then
+    // start from a (nearly) settled state and run until two agree.
     let mut run = model.start();
+    let settle = options
+        .settle_cycles
+        .min(options.max_cycles.saturating_sub(2));
+    model.advance(
+        &mut run,
+        &input,
+        f64::from(settle) * period,
+        &transient,
+        |_| {},
+    )?;
+    let mut cycles = settle;
     let mut previous: Option<(f64, f64)> = None;
-    let mut cycles = 0;
     let mut t: Vec<f64> = Vec::new();
     let mut y: Vec<f64> = Vec::new();
     loop {
         t.clear();
         y.clear();
-        let t_end = f64::from(cycles + 1) * period;
-        model.advance(&mut run, &input, t_end, h_max, |s: &LoopState| {
+        cycles += 1;
+        let t_end = f64::from(cycles) * period;
+        model.advance(&mut run, &input, t_end, &measured, |s: &LoopState| {
             t.push(s.t_s);
             y.push(s.body_m);
         })?;
-        cycles += 1;
         let (amp, phase) = fundamental(&t, &y, freq_hz);
         let (re, im) = (amp * phase.cos(), amp * phase.sin());
         let settled = previous.is_some_and(|(pr, pi)| {
             (re - pr).hypot(im - pi) <= options.settle_tolerance * amp.max(1e-12)
         });
-        if (cycles > options.settle_cycles && settled) || cycles >= options.max_cycles {
+        if settled || cycles >= options.max_cycles {
             let (lo, hi) = y
                 .iter()
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
@@ -240,8 +280,11 @@ pub fn time_response(
 ) -> Result<TimeResponse, LoopError> {
     let mut run = model.start();
     let mut samples = Vec::new();
-    let h_max = duration_s / (max_samples.max(10) as f64);
-    model.advance(&mut run, input, duration_s, h_max, |s| samples.push(*s))?;
+    let tol = Tolerances {
+        h_max: duration_s / (max_samples.max(10) as f64),
+        ..Tolerances::default()
+    };
+    model.advance(&mut run, input, duration_s, &tol, |s| samples.push(*s))?;
     if samples.len() > max_samples {
         let stride = samples.len().div_ceil(max_samples);
         samples = samples.into_iter().step_by(stride).collect();
