@@ -290,33 +290,12 @@ fn dead_band(
     f: &mut Figures,
 ) -> Result<(), AnalysisError> {
     let q = &curves.load_flow_m3_s;
-    let x = &curves.opening_m;
     let q_max = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let threshold = options.dead_band_fraction * q_max;
     f.dead_band_threshold_m3_s = threshold;
-    let mut failure = None;
-    let mut crossing = |target: f64, lo: f64, hi: f64| {
-        let mut g = |xi: f64| match servo.bridge_at(xi).solve_shorted(None) {
-            Ok(s) => s.load_flow_m3_s() - target,
-            Err(e) => {
-                failure = Some((xi, e));
-                f64::NAN
-            }
-        };
-        solver::brent(&mut g, lo, hi, servo.valve.x_max_m * 1e-12, 0.0).map_or(lo, |r| r.root)
-    };
-    // Q_L is monotone increasing in X: first grid point at or above ±threshold.
-    let upper = match (0..q.len()).find(|&k| q[k] >= threshold) {
-        Some(0) | None => x[x.len() - 1],
-        Some(k) => crossing(threshold, x[k - 1], x[k]),
-    };
-    let lower = match (0..q.len()).rev().find(|&k| q[k] <= -threshold) {
-        Some(k) if k + 1 < q.len() => crossing(-threshold, x[k], x[k + 1]),
-        _ => x[0],
-    };
-    if let Some((xi, e)) = failure {
-        return Err(solve_err(xi)(e));
-    }
+    let (lower, upper) = band_below(servo, &curves.opening_m, q, threshold, |xi| {
+        Ok(servo.bridge_at(xi).solve_shorted(None)?.load_flow_m3_s())
+    })?;
     f.dead_band_lower_m = lower;
     f.dead_band_upper_m = upper;
     f.flow_dead_band_m = (upper - lower).max(0.0);
@@ -328,6 +307,44 @@ fn dead_band(
     Ok(())
 }
 
+/// The opening interval where |g| < `threshold` for `g` increasing in X (the load flow,
+/// the speed): from its values `g_grid` on the grid `x`, refined by bracketed solves of
+/// `g(X) = ±threshold` between grid points (`solve` gives `g` at an opening). An end that
+/// is never reached is the end of the stroke.
+fn band_below(
+    servo: &Servo,
+    x: &[f64],
+    g_grid: &[f64],
+    threshold: f64,
+    mut solve: impl FnMut(f64) -> Result<f64, crate::model::bridge::BridgeError>,
+) -> Result<(f64, f64), AnalysisError> {
+    let mut failure = None;
+    let mut crossing = |target: f64, lo: f64, hi: f64| {
+        let mut g = |xi: f64| match solve(xi) {
+            Ok(v) => v - target,
+            Err(e) => {
+                failure = Some((xi, e));
+                f64::NAN
+            }
+        };
+        solver::brent(&mut g, lo, hi, servo.valve.x_max_m * 1e-12, 0.0).map_or(lo, |r| r.root)
+    };
+    // First grid point at or above +threshold, last at or below −threshold.
+    let n = g_grid.len();
+    let upper = match (0..n).find(|&k| g_grid[k] >= threshold) {
+        Some(0) | None => x[n - 1],
+        Some(k) => crossing(threshold, x[k - 1], x[k]),
+    };
+    let lower = match (0..n).rev().find(|&k| g_grid[k] <= -threshold) {
+        Some(k) if k + 1 < n => crossing(-threshold, x[k], x[k + 1]),
+        _ => x[0],
+    };
+    if let Some((xi, e)) = failure {
+        return Err(solve_err(xi)(e));
+    }
+    Ok((lower, upper))
+}
+
 /// Speed-based dead band: the opening interval where |v| < `threshold_m_s` at the design
 /// load (steady motion E13, seal friction included), from the speed gain on the grid and
 /// refined by bracketed motion solves between grid points.
@@ -337,37 +354,19 @@ fn speed_dead_band(
     threshold_m_s: f64,
     f: &mut Figures,
 ) -> Result<(), AnalysisError> {
-    let v = &curves.speed_m_s;
-    let x = &curves.opening_m;
-    let mut failure = None;
-    let mut crossing = |target: f64, lo: f64, hi: f64| {
-        let mut g = |xi: f64| {
+    let (lower, upper) = band_below(
+        servo,
+        &curves.opening_m,
+        &curves.speed_m_s,
+        threshold_m_s,
+        |xi| {
             let bridge = servo.bridge_at(xi);
-            match bridge
-                .solve_blocked(None)
-                .and_then(|b| bridge.solve_motion(&servo.jack, servo.jack.load_n, &b, None))
-            {
-                Ok(m) => m.speed_m_s - target,
-                Err(e) => {
-                    failure = Some((xi, e));
-                    f64::NAN
-                }
-            }
-        };
-        solver::brent(&mut g, lo, hi, servo.valve.x_max_m * 1e-12, 0.0).map_or(lo, |r| r.root)
-    };
-    // v is monotone increasing in X: first grid point at or above ±threshold.
-    let upper = match (0..v.len()).find(|&k| v[k] >= threshold_m_s) {
-        Some(0) | None => x[x.len() - 1],
-        Some(k) => crossing(threshold_m_s, x[k - 1], x[k]),
-    };
-    let lower = match (0..v.len()).rev().find(|&k| v[k] <= -threshold_m_s) {
-        Some(k) if k + 1 < v.len() => crossing(-threshold_m_s, x[k], x[k + 1]),
-        _ => x[0],
-    };
-    if let Some((xi, e)) = failure {
-        return Err(solve_err(xi)(e));
-    }
+            let blocked = bridge.solve_blocked(None)?;
+            Ok(bridge
+                .solve_motion(&servo.jack, servo.jack.load_n, &blocked, None)?
+                .speed_m_s)
+        },
+    )?;
     f.speed_dead_band_lower_m = lower;
     f.speed_dead_band_upper_m = upper;
     f.speed_dead_stroke_lever_m = (upper - lower).max(0.0) * servo.lever_ratio;
