@@ -72,7 +72,9 @@ fn frame_doe(c: &mut Criterion) {
     let design = app.design.clone();
     let reference = std::sync::Arc::new(valve_designer::io::reference::default_reference());
     let template = valve_designer::analysis::dynamics::templates::Template::provisional_default();
-    app.explore.start(&design, &reference, &template, wake);
+    let closed_loop = valve_designer::analysis::closed_loop_options(&design);
+    app.explore
+        .start(&design, &reference, &template, &closed_loop, None, wake);
     while h.state().explore.running() {
         std::thread::sleep(Duration::from_millis(20));
         h.step();

@@ -153,4 +153,53 @@ fn monte_carlo_verdicts_follow_the_limits_drawn_on_the_histograms() {
         }
     }
     assert!(checked > 500, "{checked}");
+    // The histograms split each bin by the samples' own verdicts.
+    for k in 0..mc.items.len() {
+        let (centres, pass, fail) = mc.histogram_by_verdict(k, 30);
+        assert_eq!(centres.len(), 30, "{}", mc.items[k].id);
+        let (p, n) = mc.pass_count(k);
+        let valid_fail = mc
+            .samples
+            .iter()
+            .filter(|s| {
+                s.invalid.is_none() && s.verdicts[k] == Verdict::Fail && s.values[k].is_finite()
+            })
+            .count();
+        assert_eq!(pass.iter().sum::<usize>(), p, "{}", mc.items[k].id);
+        assert_eq!(fail.iter().sum::<usize>(), valid_fail, "{}", mc.items[k].id);
+        assert!(p <= n);
+    }
+}
+
+#[test]
+fn an_invalid_sample_keeps_the_items_the_run_does_not_compute() {
+    // Small bases down to -1.2 mm: some samples make no valve.
+    let tolerances = vec![montecarlo::Tolerance {
+        key: "slot.small_base_mm".into(),
+        dist: montecarlo::Dist::Uniform { lo: -2.0, hi: 0.0 },
+    }];
+    let mc = montecarlo::monte_carlo(
+        &presets::default_design(),
+        &default_reference(),
+        &McOptions {
+            samples: 40,
+            tolerances,
+            closed_loop: None,
+            redundancy: false,
+            ..McOptions::default()
+        },
+        &AtomicBool::new(false),
+        &AtomicUsize::new(0),
+    )
+    .unwrap();
+    assert!(
+        mc.samples.iter().any(|s| s.invalid.is_some()),
+        "some samples make no valve"
+    );
+    for (id, rate) in mc.pass_rates() {
+        let closed_or_redundancy = ["small_amplitude", "bode", "desync_lever"]
+            .contains(&id.as_str())
+            || id.starts_with("one_body_");
+        assert_eq!(rate.is_none(), closed_or_redundancy, "{id}: {rate:?}");
+    }
 }

@@ -1560,7 +1560,17 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     assert_eq!(mc.items[small].bounds, Some((Some(50.0), Some(100.0))));
     assert!(mc.pass_count(small).0 > 0, "the band in force (50…100 %)");
     // A histogram per item with its limits, a pass/fail bar for the Bode template.
-    assert!(shows(&h, "pass 50"), "the Bode template's pass/fail bar");
+    let bode = mc.items.iter().position(|i| i.id == "bode").unwrap();
+    assert_eq!(
+        mc.items[bode].bounds, None,
+        "the template has no numeric bound"
+    );
+    let (pass, computed) = mc.pass_count(bode);
+    assert_eq!(computed, 50);
+    assert!(
+        shows(&h, &format!("pass {pass}")) && shows(&h, &format!("fail {}", computed - pass)),
+        "the Bode template's pass/fail bar"
+    );
     h.get_by_label("samples").set_value_accesskit(100_000.0);
     h.run();
     common::find(&h, "Run").click();

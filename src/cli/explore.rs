@@ -519,7 +519,8 @@ fn parse_tolerance(spec: &str) -> anyhow::Result<montecarlo::Tolerance> {
 
 fn montecarlo_text(r: &montecarlo::McResult, seed: u64) -> String {
     let mut s = format!(
-        "Tolerance Monte Carlo: {} samples, seed {seed}; overall pass rate {:.1} %\n\n",
+        "Tolerance Monte Carlo: {} samples, seed {seed}; overall pass rate {:.1} %\n\
+         (every item of the sheet; the closed-loop items with the quasi-static model)\n\n",
         r.samples.len(),
         r.overall_pass_rate()
     );

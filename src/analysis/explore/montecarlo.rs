@@ -189,6 +189,9 @@ pub struct McOptions {
     /// The redundancy items per sample (SPEC §13: desynchronisation, one circuit lost,
     /// seized consumption); `false`: not computed, the seized item is the closed formula.
     pub redundancy: bool,
+    /// Where the main spool is seized for the seized-consumption cases (m); `None`:
+    /// `+x_max`, as in the redundancy analysis.
+    pub seized_at_m: Option<f64>,
 }
 
 impl Default for McOptions {
@@ -204,6 +207,7 @@ impl Default for McOptions {
                 template: Template::provisional_default(),
             }),
             redundancy: true,
+            seized_at_m: None,
         }
     }
 }
@@ -309,6 +313,49 @@ impl McResult {
             .collect()
     }
 
+    /// Histogram of item `k` over `bins` equal bins spanning its values, split by the
+    /// samples' verdicts: (bin centres, passing counts, failing counts). Empty when no
+    /// sample has a value.
+    #[must_use]
+    pub fn histogram_by_verdict(
+        &self,
+        k: usize,
+        bins: usize,
+    ) -> (Vec<f64>, Vec<usize>, Vec<usize>) {
+        let values = self.values(k);
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(*v), b.max(*v))
+            });
+        if values.is_empty() || bins == 0 {
+            return (Vec::new(), Vec::new(), Vec::new());
+        }
+        let width = if hi > lo {
+            (hi - lo) / bins as f64
+        } else {
+            1.0
+        };
+        let (mut pass, mut fail) = (vec![0; bins], vec![0; bins]);
+        for s in &self.samples {
+            let (Some(&v), Some(&verdict)) = (s.values.get(k), s.verdicts.get(k)) else {
+                continue;
+            };
+            if !v.is_finite() {
+                continue;
+            }
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let b = (((v - lo) / width).floor().max(0.0) as usize).min(bins - 1);
+            match verdict {
+                Verdict::Pass => pass[b] += 1,
+                Verdict::Fail => fail[b] += 1,
+                Verdict::NotComputed => {}
+            }
+        }
+        let centres = (0..bins).map(|b| lo + width * (b as f64 + 0.5)).collect();
+        (centres, pass, fail)
+    }
+
     /// Spearman rank correlation of each tolerance with failing (1) / passing (0): the
     /// tolerances that drive failures most, strongest first.
     #[must_use]
@@ -405,7 +452,7 @@ fn sheet(
         &analysis_options,
     )?;
     let redundancy = if options.redundancy {
-        Some(redundancy_figures(design, None)?)
+        Some(redundancy_figures(design, options.seized_at_m)?)
     } else {
         None
     };
@@ -493,7 +540,7 @@ pub fn monte_carlo(
                     verdicts: sheet.iter().map(|s| s.verdict).collect(),
                     invalid: None,
                 },
-                Err(e) => invalid(deviations, items.len(), e.to_string()),
+                Err(e) => invalid(deviations, &nominal_sheet, e.to_string()),
             };
             progress.fetch_add(1, Ordering::Relaxed);
             Ok(sample)
@@ -506,11 +553,19 @@ pub fn monte_carlo(
     })
 }
 
-fn invalid(deviations: Vec<f64>, items: usize, why: String) -> Sample {
+/// A sample whose design made no valve: every item the run computes fails, the items
+/// it does not compute (those of the nominal sheet) stay not computed.
+fn invalid(deviations: Vec<f64>, nominal_sheet: &[SpecItem], why: String) -> Sample {
     Sample {
         deviations,
-        values: vec![f64::NAN; items],
-        verdicts: vec![Verdict::Fail; items],
+        values: vec![f64::NAN; nominal_sheet.len()],
+        verdicts: nominal_sheet
+            .iter()
+            .map(|s| match s.verdict {
+                Verdict::NotComputed => Verdict::NotComputed,
+                _ => Verdict::Fail,
+            })
+            .collect(),
         invalid: Some(why),
     }
 }

@@ -329,15 +329,19 @@ fn band_below(
         };
         solver::brent(&mut g, lo, hi, servo.valve.x_max_m * 1e-12, 0.0).map_or(lo, |r| r.root)
     };
-    // First grid point at or above +threshold, last at or below −threshold.
+    // First grid point at or above +threshold, last at or below −threshold; a curve
+    // already beyond a threshold at the stroke's end puts the band's end there (an empty
+    // band when g never comes within ±threshold, e.g. a load that back-drives the jack).
     let n = g_grid.len();
     let upper = match (0..n).find(|&k| g_grid[k] >= threshold) {
-        Some(0) | None => x[n - 1],
+        None => x[n - 1],
+        Some(0) => x[0],
         Some(k) => crossing(threshold, x[k - 1], x[k]),
     };
     let lower = match (0..n).rev().find(|&k| g_grid[k] <= -threshold) {
-        Some(k) if k + 1 < n => crossing(-threshold, x[k], x[k + 1]),
-        _ => x[0],
+        None => x[0],
+        Some(k) if k + 1 == n => x[n - 1],
+        Some(k) => crossing(-threshold, x[k], x[k + 1]),
     };
     if let Some((xi, e)) = failure {
         return Err(solve_err(xi)(e));

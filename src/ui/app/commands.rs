@@ -96,8 +96,26 @@ impl DesignerApp {
                     self.fail("fix the invalid values before running a tool");
                 } else {
                     let wake = self.wake.clone();
-                    self.explore
-                        .start(&self.design, &self.reference, &self.template, wake);
+                    // The Monte Carlo checks the sheet as the window shows it: the Bode
+                    // tab's frequencies and amplitude, the Redundancy tab's seized X_s.
+                    let cl = &self.settings.closed_loop;
+                    let closed_loop = crate::analysis::dynamics::closed_loop::ClosedLoopOptions {
+                        freqs_hz: cl.freqs_hz(),
+                        amplitude_m: crate::units::mm_to_m(cl.amplitude_mm),
+                        ..crate::analysis::closed_loop_options(&self.design)
+                    };
+                    let seized = self
+                        .settings
+                        .redundancy
+                        .seized_at_m(self.design.stroke.x_max_mm);
+                    self.explore.start(
+                        &self.design,
+                        &self.reference,
+                        &self.template,
+                        &closed_loop,
+                        seized,
+                        wake,
+                    );
                 }
             }
             Command::Explore(ExploreAction::Cancel) => self.explore.cancel(),

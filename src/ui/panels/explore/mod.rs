@@ -246,13 +246,17 @@ impl ExploreState {
         done
     }
 
-    /// Starts the selected tool; the optimiser's Bode constraint uses `template`, the
-    /// template in force in the Bode tab.
+    /// Starts the selected tool; the optimiser's Bode constraint and the Monte Carlo use
+    /// `template`, the template in force in the Bode tab; the Monte Carlo also the Bode
+    /// tab's transferometer (`closed_loop`, run with the quasi-static model) and the
+    /// Redundancy tab's seized position `seized_at_m`.
     pub fn start(
         &mut self,
         design: &Design,
         reference: &Arc<SpeedReference>,
         template: &Template,
+        closed_loop: &crate::analysis::dynamics::closed_loop::ClosedLoopOptions,
+        seized_at_m: Option<f64>,
         wake: Wake,
     ) {
         let d = design.clone();
@@ -308,10 +312,11 @@ impl ExploreState {
                     tolerances: self.tolerances.clone(),
                     limits: self.inverse.limits.clone(),
                     closed_loop: Some(montecarlo::McClosedLoop {
-                        options: crate::analysis::closed_loop_options(&d),
+                        options: closed_loop.clone(),
                         template: template.clone(),
                     }),
                     redundancy: true,
+                    seized_at_m,
                     ..McOptions::default()
                 };
                 Job::spawn("montecarlo", self.samples, wake, move |p| {

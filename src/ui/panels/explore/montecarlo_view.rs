@@ -36,7 +36,7 @@ impl ExploreState {
         let Some(m) = &self.mc else { return };
         ui.label(
             RichText::new(format!(
-                "{} samples: overall pass rate {:.1} % (every item of the sheet)",
+                "{} samples: overall pass rate {:.1} % (every item of the sheet; the closed loop with the quasi-static model)",
                 m.samples.len(),
                 m.overall_pass_rate()
             ))
@@ -62,7 +62,8 @@ impl ExploreState {
             cols[0].separator();
             cols[0].strong("what drives failures (Spearman rank correlation with failing)");
             let failing = m.samples.iter().filter(|s| !s.passes()).count();
-            if failing == 0 || failing == m.samples.len() {
+            let rankable = failing > 0 && failing < m.samples.len();
+            if !rankable {
                 cols[0].label(
                     RichText::new(format!(
                         "{} samples fail: no tolerance can be ranked against the others",
@@ -75,7 +76,12 @@ impl ExploreState {
                 .striped(true)
                 .num_columns(2)
                 .show(&mut cols[0], |ui| {
-                    for (key, rho) in m.failure_drivers().iter().take(8) {
+                    let drivers = if rankable {
+                        m.failure_drivers()
+                    } else {
+                        Vec::new()
+                    };
+                    for (key, rho) in drivers.iter().take(8) {
                         ui.label(key);
                         ui.label(format!("{rho:+.3}"));
                         ui.end_row();
@@ -119,13 +125,13 @@ fn item_plot(ui: &mut Ui, m: &McResult, k: usize) {
         pass_fail_bar(ui, k, &item.text, pass, computed - pass);
         return;
     };
-    let (centres, counts) = crate::numerics::histogram(&values, 30);
+    // Each bin split by the samples' own verdicts (a bin may straddle a limit).
+    let (centres, pass_counts, fail_counts) = m.histogram_by_verdict(k, 30);
     let width = if centres.len() > 1 {
         centres[1] - centres[0]
     } else {
         1.0
     };
-    let fails = |x: f64| min.is_some_and(|b| x < b) || max.is_some_and(|b| x > b);
     // The view spans the samples and the limits, with a margin.
     let span_lo = min.map_or(lo, |b| b.min(lo));
     let span_hi = max.map_or(hi, |b| b.max(hi));
@@ -133,11 +139,22 @@ fn item_plot(ui: &mut Ui, m: &McResult, k: usize) {
     let (view_lo, view_hi) = (span_lo - margin, span_hi + margin);
     // Bars stay visible when the samples are narrow beside a distant limit.
     let bar_width = (width * 0.95).max((view_hi - view_lo) / 150.0);
-    let (ok_bars, bad_bars): (Vec<Bar>, Vec<Bar>) = centres
+    let ok_bars: Vec<Bar> = centres
         .iter()
-        .zip(&counts)
+        .zip(&pass_counts)
+        .filter(|(_, n)| **n > 0)
         .map(|(c, n)| Bar::new(*c, *n as f64).width(bar_width))
-        .partition(|b| !fails(b.argument));
+        .collect();
+    let bad_bars: Vec<Bar> = centres
+        .iter()
+        .zip(pass_counts.iter().zip(&fail_counts))
+        .filter(|(_, (_, n))| **n > 0)
+        .map(|(c, (p, n))| {
+            Bar::new(*c, *n as f64)
+                .width(bar_width)
+                .base_offset(*p as f64)
+        })
+        .collect();
     let unit = &item.unit;
     let shade = egui::Color32::from_rgba_unmultiplied(
         palette::FAIL[0],
