@@ -1534,7 +1534,13 @@ fn design_of_experiments_from_real_test_results() {
 #[test]
 fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     // README: Exploration → Tolerance Monte Carlo: Run / Cancel
-    let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
+    // The transferometer is the Bode tab's: 5 frequencies, 0.5 mm.
+    h.get_by_label("points").set_value_accesskit(5.0);
+    h.get_by_role_and_label(Role::SpinButton, "lever amplitude")
+        .set_value_accesskit(0.5);
+    h.run();
+    click(&mut h, "Exploration");
     // The limits in force are the user's: a lower small-amplitude band lets samples pass.
     click(&mut h, "Limits (editable)");
     h.get_by_label("small amplitude min")
@@ -1547,6 +1553,13 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     common::run_until(&mut h, 120, |app| !app.explore.running());
     let mc = h.state().explore.mc.clone().unwrap();
     assert_eq!(mc.samples.len(), 50);
+    let closed = mc.closed_loop.as_ref().unwrap();
+    assert_eq!(
+        closed.options.freqs_hz,
+        h.state().settings.closed_loop.freqs_hz()
+    );
+    assert_eq!(closed.options.freqs_hz.len(), 5);
+    assert!((closed.options.amplitude_m - 0.5e-3).abs() < 1e-12);
     assert!(shows(&h, "50 samples: overall pass rate"));
     // Every item of the sheet, the closed-loop and redundancy ones included.
     for (id, rate) in mc.pass_rates() {

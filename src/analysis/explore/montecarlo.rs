@@ -257,6 +257,8 @@ pub struct McResult {
     pub samples: Vec<Sample>,
     /// The tolerances used.
     pub tolerances: Vec<Tolerance>,
+    /// The closed loop the samples ran (transferometer and template), when they did.
+    pub closed_loop: Option<McClosedLoop>,
 }
 
 impl McResult {
@@ -550,6 +552,7 @@ pub fn monte_carlo(
         items,
         samples: samples?,
         tolerances: options.tolerances.clone(),
+        closed_loop: options.closed_loop.clone(),
     })
 }
 
