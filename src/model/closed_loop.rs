@@ -134,6 +134,25 @@ pub enum LoopError {
     Integration(#[from] IntegrationError),
 }
 
+/// Steady speed at the design load (E13) at successive openings, each solve warm-started
+/// from the previous one: the tabulation of [`QuasiStatic`].
+#[derive(Default)]
+struct WarmSpeed {
+    blocked: Option<[f64; 3]>,
+    motion: Option<[f64; 4]>,
+}
+
+impl WarmSpeed {
+    fn at(&mut self, servo: &Servo, x: f64) -> Result<f64, BridgeError> {
+        let bridge = servo.bridge_at(x);
+        let blocked = bridge.solve_blocked(self.blocked)?;
+        self.blocked = Some([blocked.ps_pa, blocked.p1_pa, blocked.p2_pa]);
+        let m = bridge.solve_motion(&servo.jack, servo.jack.load_n, &blocked, self.motion)?;
+        self.motion = (m.speed_m_s != 0.0).then_some([m.ps_pa, m.p1_pa, m.p2_pa, m.speed_m_s]);
+        Ok(m.speed_m_s)
+    }
+}
+
 /// Quasi-static loop: the speed gain v(X) on a uniform opening grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuasiStatic {
@@ -153,20 +172,14 @@ impl QuasiStatic {
         let x_max = servo.valve.x_max_m;
         let step = 2.0 * x_max / (n - 1) as f64;
         let mut speed = Vec::with_capacity(n);
-        let mut warm_b = None;
-        let mut warm_m: Option<[f64; 4]> = None;
+        let mut warm = WarmSpeed::default();
         for k in 0..n {
             let x = if 2 * k + 1 == n {
                 0.0
             } else {
                 -x_max + step * k as f64
             };
-            let bridge = servo.bridge_at(x);
-            let blocked = bridge.solve_blocked(warm_b)?;
-            warm_b = Some([blocked.ps_pa, blocked.p1_pa, blocked.p2_pa]);
-            let m = bridge.solve_motion(&servo.jack, servo.jack.load_n, &blocked, warm_m)?;
-            warm_m = (m.speed_m_s != 0.0).then_some([m.ps_pa, m.p1_pa, m.p2_pa, m.speed_m_s]);
-            speed.push(m.speed_m_s);
+            speed.push(warm.at(servo, x)?);
         }
         Ok(Self::from_table(x_max, servo.lever_ratio, speed))
     }
@@ -208,8 +221,7 @@ impl QuasiStatic {
             }
         };
         let mut fine = Vec::with_capacity(fine_n);
-        let mut warm_b = None;
-        let mut warm_m: Option<[f64; 4]> = None;
+        let mut warm = WarmSpeed::default();
         for k in 0..n - 1 {
             let (v0, v1) = (coarse_m_s[k], coarse_m_s[k + 1]);
             fine.push(v0);
@@ -217,23 +229,14 @@ impl QuasiStatic {
             for j in 1..factor {
                 let i = k * factor + j;
                 if solve {
-                    let x = -x_max + step * i as f64;
-                    let bridge = servo.bridge_at(x);
-                    let blocked = bridge.solve_blocked(warm_b)?;
-                    warm_b = Some([blocked.ps_pa, blocked.p1_pa, blocked.p2_pa]);
-                    let m =
-                        bridge.solve_motion(&servo.jack, servo.jack.load_n, &blocked, warm_m)?;
-                    warm_m =
-                        (m.speed_m_s != 0.0).then_some([m.ps_pa, m.p1_pa, m.p2_pa, m.speed_m_s]);
-                    fine.push(m.speed_m_s);
+                    fine.push(warm.at(servo, -x_max + step * i as f64)?);
                 } else {
                     let t = j as f64 / factor as f64;
                     fine.push(v0 + t * (v1 - v0));
                 }
             }
             if !solve {
-                warm_b = None;
-                warm_m = None;
+                warm = WarmSpeed::default();
             }
         }
         fine.push(coarse_m_s[n - 1]);

@@ -8,4 +8,4 @@ pub mod nelder_mead;
 pub mod stats;
 
 pub use nelder_mead::nelder_mead;
-pub use stats::{histogram, spearman};
+pub use stats::{Bins, histogram, spearman};

@@ -42,30 +42,61 @@ pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
     }
 }
 
+/// `count` equal bins spanning some values, one bin of width 1 when they are all equal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bins {
+    lo: f64,
+    width: f64,
+    count: usize,
+}
+
+impl Bins {
+    /// The bins spanning the finite `values`; `None` when there is none.
+    #[must_use]
+    pub fn spanning(values: &[f64], count: usize) -> Option<Self> {
+        let count = count.max(1);
+        let finite = values.iter().copied().filter(|v| v.is_finite());
+        let lo = finite.clone().fold(f64::INFINITY, f64::min);
+        let hi = finite.fold(f64::NEG_INFINITY, f64::max);
+        lo.is_finite().then(|| Self {
+            lo,
+            width: if hi > lo {
+                (hi - lo) / count as f64
+            } else {
+                1.0
+            },
+            count,
+        })
+    }
+
+    /// The bin of `v` (values beyond the span go to the end bins).
+    #[must_use]
+    pub fn index(&self, v: f64) -> usize {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let k = ((v - self.lo) / self.width).floor().max(0.0) as usize;
+        k.min(self.count - 1)
+    }
+
+    /// The bin centres.
+    #[must_use]
+    pub fn centres(&self) -> Vec<f64> {
+        (0..self.count)
+            .map(|k| self.lo + self.width * (k as f64 + 0.5))
+            .collect()
+    }
+}
+
 /// Histogram of `values` in `bins` equal bins: (bin centres, counts).
 #[must_use]
 pub fn histogram(values: &[f64], bins: usize) -> (Vec<f64>, Vec<usize>) {
-    let bins = bins.max(1);
-    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if !lo.is_finite() {
+    let Some(b) = Bins::spanning(values, bins) else {
         return (Vec::new(), Vec::new());
-    }
-    let width = if hi > lo {
-        (hi - lo) / bins as f64
-    } else {
-        1.0
     };
-    let mut counts = vec![0usize; bins];
-    for v in values {
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let k = (((v - lo) / width) as usize).min(bins - 1);
-        counts[k] += 1;
+    let mut counts = vec![0usize; b.count];
+    for v in values.iter().filter(|v| v.is_finite()) {
+        counts[b.index(*v)] += 1;
     }
-    (
-        (0..bins).map(|k| lo + width * (k as f64 + 0.5)).collect(),
-        counts,
-    )
+    (b.centres(), counts)
 }
 
 #[cfg(test)]

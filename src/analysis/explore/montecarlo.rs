@@ -18,7 +18,7 @@ use crate::analysis::statics::mixability::SpeedReference;
 use crate::analysis::{AnalysisOptions, analyze};
 use crate::design::Design;
 use crate::model::closed_loop::{ClosedLoop, ModelKind, QuasiStatic};
-use crate::numerics::spearman;
+use crate::numerics::{Bins, spearman};
 
 /// A distribution of the deviation from nominal.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -324,19 +324,11 @@ impl McResult {
         k: usize,
         bins: usize,
     ) -> (Vec<f64>, Vec<usize>, Vec<usize>) {
-        let values = self.values(k);
-        let (lo, hi) = values
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
-        if values.is_empty() || bins == 0 {
+        let Some(edges) = (bins > 0)
+            .then(|| Bins::spanning(&self.values(k), bins))
+            .flatten()
+        else {
             return (Vec::new(), Vec::new(), Vec::new());
-        }
-        let width = if hi > lo {
-            (hi - lo) / bins as f64
-        } else {
-            1.0
         };
         let (mut pass, mut fail) = (vec![0; bins], vec![0; bins]);
         for s in &self.samples {
@@ -346,16 +338,14 @@ impl McResult {
             if !v.is_finite() {
                 continue;
             }
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            let b = (((v - lo) / width).floor().max(0.0) as usize).min(bins - 1);
+            let b = edges.index(v);
             match verdict {
                 Verdict::Pass => pass[b] += 1,
                 Verdict::Fail => fail[b] += 1,
                 Verdict::NotComputed => {}
             }
         }
-        let centres = (0..bins).map(|b| lo + width * (b as f64 + 0.5)).collect();
-        (centres, pass, fail)
+        (edges.centres(), pass, fail)
     }
 
     /// Spearman rank correlation of each tolerance with failing (1) / passing (0): the
