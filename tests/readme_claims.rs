@@ -702,14 +702,15 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     // README: Specification → Limits (editable): every limit, Reset to SPEC defaults, Save limits…, Load limits…
     let f = Fixture::new();
     let mut h = f.harness(|_| {});
-    let dead = |h: &H| {
+    let dead_item = |h: &H| {
         h.state()
             .spec_items
             .iter()
             .find(|i| i.id == "dead_stroke")
             .unwrap()
-            .verdict
+            .clone()
     };
+    let dead = |h: &H| dead_item(h).verdict;
     assert_eq!(
         dead(&h),
         valve_designer::analysis::Verdict::Fail,
@@ -726,15 +727,7 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     ));
     // The dead band's flow threshold is the user's too: a lower one, a shorter dead stroke
     // (the overlap part stays).
-    let dead_value = |h: &H| {
-        h.state()
-            .spec_items
-            .iter()
-            .find(|i| i.id == "dead_stroke")
-            .unwrap()
-            .value
-            .unwrap()
-    };
+    let dead_value = |h: &H| dead_item(h).value.unwrap();
     let at_1_pct = dead_value(&h);
     h.get_by_label("dead band flow threshold")
         .set_value_accesskit(0.5);
