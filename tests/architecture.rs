@@ -73,6 +73,75 @@ fn data_flows_one_way() {
     );
 }
 
+/// The sibling files (`super::name`, `crate::<dir>::name`) that `file` in `dir` names.
+fn siblings_named(file: &Path, dir: &Path, names: &[String]) -> Vec<String> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let module = dir
+        .strip_prefix("src")
+        .unwrap()
+        .to_string_lossy()
+        .replace('/', "::");
+    names
+        .iter()
+        .filter(|n| file.file_stem().is_some_and(|s| s != n.as_str()))
+        .filter(|n| {
+            let needles = [format!("super::{n}"), format!("crate::{module}::{n}")];
+            text.lines().any(|l| {
+                let code = l.split("//").next().unwrap_or("");
+                needles.iter().any(|needle| {
+                    code.match_indices(needle.as_str()).any(|(i, _)| {
+                        code[i + needle.len()..]
+                            .chars()
+                            .next()
+                            .is_none_or(|c| !c.is_alphanumeric() && c != '_')
+                    })
+                })
+            })
+        })
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn no_two_sibling_files_import_each_other() {
+    // A circle of imports between two files of one folder (report ⇄ redundancy, say)
+    // means neither can be read alone: what both need belongs in their parent.
+    let mut dirs = vec![PathBuf::from("src")];
+    let mut circles = Vec::new();
+    while let Some(dir) = dirs.pop() {
+        let mut files = Vec::new();
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs")
+                && path
+                    .file_stem()
+                    .is_some_and(|s| s != "mod" && s != "lib" && s != "main")
+            {
+                files.push(path);
+            }
+        }
+        let names: Vec<String> = files
+            .iter()
+            .map(|f| f.file_stem().unwrap().to_string_lossy().into_owned())
+            .collect();
+        for (f, name) in files.iter().zip(&names) {
+            for other in siblings_named(f, &dir, &names) {
+                let back = dir.join(format!("{other}.rs"));
+                if name < &other && siblings_named(&back, &dir, &names).contains(name) {
+                    circles.push(format!("{}: {name} ⇄ {other}", dir.display()));
+                }
+            }
+        }
+    }
+    assert!(
+        circles.is_empty(),
+        "import circles:\n{}",
+        circles.join("\n")
+    );
+}
+
 #[test]
 fn the_model_never_sees_the_window_or_the_recordings() {
     for f in rust_files(Path::new("src/model")) {

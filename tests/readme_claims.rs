@@ -295,7 +295,8 @@ fn restart(h: &mut H) -> H {
     let settings = h.state().persisted();
     common::harness_with(move |app| {
         *app = DesignerApp::with_settings(&egui::Context::default(), settings);
-        app.compute_budget = std::time::Duration::from_secs(20);
+        app.budget =
+            valve_designer::ui::FrameBudget::every_stage(std::time::Duration::from_secs(20));
         app.show_timings = false;
     })
 }
@@ -1733,12 +1734,13 @@ fn exploration_results_export_as_csv() {
 // ----- Redundancy (SPEC §13) ---------------------------------------------------------
 
 fn redundancy(h: &H) -> &valve_designer::analysis::redundancy::Redundancy {
+    // The redundancy analysis of the design shown (its own stage, tagged with the
+    // revision it was computed for).
     h.state()
         .results
         .as_ref()
         .unwrap()
-        .redundancy
-        .as_ref()
+        .current_redundancy()
         .unwrap()
 }
 

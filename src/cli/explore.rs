@@ -73,7 +73,13 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
                 let _ = writeln!(s, "written to {}", path.display());
             }
         }
-        None => s.push_str("\nno step put both speeds in the band\n"),
+        None => {
+            let why = result
+                .stop
+                .as_ref()
+                .map_or_else(String::new, |w| format!(": {w}"));
+            let _ = writeln!(s, "\nno step put both speeds in the band{why}");
+        }
     }
     Ok(s)
 }

@@ -3,6 +3,7 @@
 //! [`Design`] is both what the window edits and what the file holds; [`Design::to_servo`]
 //! validates it and converts it to the model's SI [`Servo`] — the only door into the model.
 
+mod param;
 pub mod presets;
 pub mod ranges;
 mod redundancy;
@@ -11,6 +12,7 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
+pub use param::{EdgeIndex, Param};
 pub use redundancy::{
     BackupSection, Body2Section, EdgesOverride, FlowOverride, RestrictionOverride, SupplyOverride,
     TandemSection,
@@ -247,6 +249,7 @@ impl Design {
     /// # Errors
     /// [`ValidationErrors`] listing each offending key, its value and the allowed range.
     pub fn validate(&self) -> Result<(), ValidationErrors> {
+        crate::model::calls::count();
         validate::validate(self)
     }
 
@@ -256,95 +259,41 @@ impl Design {
         slot_large_base_mm(&self.slot)
     }
 
-    /// Total full-open area of all slots `S_max` (mm²): given, or `n·(a + b)·h/2` (E1).
+    /// Total full-open area of all slots `S_max` (mm²): given, or `n·(a + b)·h/2` (the
+    /// model's E1 at full opening; for a profile, summed over its segments, §14).
     #[must_use]
     pub fn full_open_area_mm2(&self) -> f64 {
+        use crate::model::slot::trapezoid_area;
         let s = &self.slot;
+        let n = f64::from(s.count);
         if let Some(p) = &s.profile_mm {
             let one: f64 = p
                 .windows(2)
-                .map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0] - w[0][0]))
+                .map(|w| trapezoid_area(w[0][1], w[1][1], w[1][0] - w[0][0]))
                 .sum();
-            return f64::from(s.count) * one;
+            return n * one;
         }
         s.full_open_area_mm2.unwrap_or_else(|| {
-            f64::from(s.count) * (s.small_base_mm + self.large_base_mm()) * s.length_mm / 2.0
+            n * trapezoid_area(s.small_base_mm, self.large_base_mm(), s.length_mm)
         })
     }
 
-    /// Every numeric parameter as (file key, value) in the file's units, in file order;
+    /// Every numeric parameter as (file key, value) in the file's units, in file order
+    /// (the [`Param`]s the design gives, the profile's vertices after the slot length);
     /// booleans as 0/1. Used for recordings and to name what an edit changed.
     #[must_use]
     pub fn numeric_parameters(&self) -> Vec<(String, f64)> {
         let mut p: Vec<(String, f64)> = Vec::new();
-        let mut push = |k: &str, v: f64| p.push((k.to_string(), v));
-        if let Some(t) = self.fluid.temperature_c {
-            push("fluid.temperature_c", t);
-        }
-        if let Some(r) = self.fluid.density_kg_m3 {
-            push("fluid.density_kg_m3", r);
-        }
-        if let Some(n) = self.fluid.viscosity_cst {
-            push("fluid.viscosity_cst", n);
-        }
-        push("supply.supply_bar", self.supply.supply_bar);
-        push("supply.return_bar", self.supply.return_bar);
-        push("slot.count", f64::from(self.slot.count));
-        push("slot.small_base_mm", self.slot.small_base_mm);
-        if let Some(b) = self.slot.large_base_mm {
-            push("slot.large_base_mm", b);
-        }
-        if let Some(a) = self.slot.full_open_area_mm2 {
-            push("slot.full_open_area_mm2", a);
-        }
-        push("slot.length_mm", self.slot.length_mm);
-        for (j, v) in self.slot.profile_mm.iter().flatten().enumerate() {
-            push(&format!("slot.profile_mm.v{j}.s_mm"), v[0]);
-            push(&format!("slot.profile_mm.v{j}.w_mm"), v[1]);
-        }
-        for (i, v) in self.edges.overlap_um.iter().enumerate() {
-            push(&format!("edges.overlap_um[{i}]"), *v);
-        }
-        for (i, v) in self.edges.radius_um.iter().enumerate() {
-            push(&format!("edges.radius_um[{i}]"), *v);
-        }
-        push(
-            "edges.diametral_clearance_um",
-            self.edges.diametral_clearance_um,
-        );
-        push("flow.cq", self.flow.cq);
-        push("flow.lambda_t", self.flow.lambda_t);
-        push(
-            "restriction.enabled",
-            if self.restriction.enabled { 1.0 } else { 0.0 },
-        );
-        push("restriction.diameter_mm", self.restriction.diameter_mm);
-        push("stroke.x_max_mm", self.stroke.x_max_mm);
-        push("stroke.lever_ratio", self.stroke.lever_ratio);
-        push("jack.s1_mm2", self.jack.s1_mm2);
-        push("jack.s2_mm2", self.jack.s2_mm2);
-        push("jack.friction_ext_n", self.jack.friction_ext_n);
-        push("jack.friction_ret_n", self.jack.friction_ret_n);
-        push("jack.load_n", self.jack.load_n);
-        if let Some(d) = &self.dynamics {
-            push(
-                "dynamics.dynamic_model",
-                if d.model == ModelKind::Dynamic {
-                    1.0
-                } else {
-                    0.0
-                },
-            );
-            push("dynamics.bulk_modulus_bar", d.bulk_modulus_bar);
-            push("dynamics.dead_volume_cm3", d.dead_volume_cm3);
-            push("dynamics.stroke_half_mm", d.stroke_half_mm);
-            push("dynamics.mass_kg", d.mass_kg);
-            push(
-                "dynamics.friction_smoothing_mm_s",
-                d.friction_smoothing_mm_s,
-            );
-            push("dynamics.spring_n_per_mm", d.spring_n_per_mm);
-            push("dynamics.supply_volume_cm3", d.supply_volume_cm3);
+        for param in Param::ALL {
+            if let Some(v) = param.get(self) {
+                p.push((param.key().to_string(), v));
+            }
+            if param == Param::LengthMm {
+                for (j, v) in self.slot.profile_mm.iter().flatten().enumerate() {
+                    p.push((format!("slot.profile_mm.v{j}.s_mm"), v[0]));
+                    p.push((format!("slot.profile_mm.v{j}.w_mm"), v[1]));
+                }
+            }
         }
         p
     }
@@ -413,84 +362,14 @@ impl Design {
         out
     }
 
-    /// Sets a numeric parameter by its file key (as listed by
-    /// [`Design::numeric_parameters`]; `slot.large_base_mm` / `slot.full_open_area_mm2`
-    /// switch the slot to that form, `fluid.temperature_c` to the temperature form).
+    /// Sets a numeric parameter by its file key (a [`Param`]'s; see [`Param::set`]).
     ///
     /// # Errors
     /// The key is not a numeric design parameter.
     pub fn set_parameter(&mut self, key: &str, v: f64) -> Result<(), String> {
-        let index = |k: &str, prefix: &str| -> Option<usize> {
-            let rest = k
-                .strip_prefix(prefix)?
-                .strip_prefix('[')?
-                .strip_suffix(']')?;
-            rest.parse::<usize>().ok().filter(|i| *i < 4)
-        };
-        if let Some(i) = index(key, "edges.overlap_um") {
-            self.edges.overlap_um[i] = v;
-            return Ok(());
-        }
-        if let Some(i) = index(key, "edges.radius_um") {
-            self.edges.radius_um[i] = v;
-            return Ok(());
-        }
-        match key {
-            "fluid.temperature_c" => {
-                self.fluid = FluidSection {
-                    temperature_c: Some(v),
-                    density_kg_m3: None,
-                    viscosity_cst: None,
-                };
-            }
-            "fluid.density_kg_m3" => self.fluid.density_kg_m3 = Some(v),
-            "fluid.viscosity_cst" => self.fluid.viscosity_cst = Some(v),
-            "supply.supply_bar" => self.supply.supply_bar = v,
-            "supply.return_bar" => self.supply.return_bar = v,
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            "slot.count" => self.slot.count = v.round().clamp(0.0, 64.0) as u32,
-            "slot.small_base_mm" => {
-                let rectangular = self.slot.large_base_mm == Some(self.slot.small_base_mm);
-                self.slot.small_base_mm = v;
-                if rectangular {
-                    self.slot.large_base_mm = Some(v);
-                }
-            }
-            "slot.large_base_mm" => {
-                self.slot.large_base_mm = Some(v);
-                self.slot.full_open_area_mm2 = None;
-            }
-            "slot.full_open_area_mm2" => {
-                self.slot.full_open_area_mm2 = Some(v);
-                self.slot.large_base_mm = None;
-            }
-            "slot.length_mm" => self.slot.length_mm = v,
-            "edges.diametral_clearance_um" => self.edges.diametral_clearance_um = v,
-            "flow.cq" => self.flow.cq = v,
-            "flow.lambda_t" => self.flow.lambda_t = v,
-            "restriction.enabled" => self.restriction.enabled = v >= 0.5,
-            "restriction.diameter_mm" => self.restriction.diameter_mm = v,
-            "stroke.x_max_mm" => self.stroke.x_max_mm = v,
-            "stroke.lever_ratio" => self.stroke.lever_ratio = v,
-            "jack.s1_mm2" => self.jack.s1_mm2 = v,
-            "jack.s2_mm2" => self.jack.s2_mm2 = v,
-            "jack.friction_ext_n" => self.jack.friction_ext_n = v,
-            "jack.friction_ret_n" => self.jack.friction_ret_n = v,
-            "jack.load_n" => self.jack.load_n = v,
-            other => {
-                let d = self.dynamics.get_or_insert_with(DynamicsSection::default);
-                match other {
-                    "dynamics.bulk_modulus_bar" => d.bulk_modulus_bar = v,
-                    "dynamics.dead_volume_cm3" => d.dead_volume_cm3 = v,
-                    "dynamics.stroke_half_mm" => d.stroke_half_mm = v,
-                    "dynamics.mass_kg" => d.mass_kg = v,
-                    "dynamics.friction_smoothing_mm_s" => d.friction_smoothing_mm_s = v,
-                    "dynamics.spring_n_per_mm" => d.spring_n_per_mm = v,
-                    "dynamics.supply_volume_cm3" => d.supply_volume_cm3 = v,
-                    _ => return Err(format!("'{other}' is not a numeric design parameter")),
-                }
-            }
-        }
+        let param = Param::from_key(key)
+            .ok_or_else(|| format!("'{key}' is not a numeric design parameter"))?;
+        param.set(self, v);
         Ok(())
     }
 

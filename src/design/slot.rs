@@ -151,7 +151,7 @@ pub fn slot_large_base_mm(s: &SlotSection) -> f64 {
     match (s.large_base_mm, s.full_open_area_mm2) {
         (Some(b), _) => b,
         (None, Some(area)) => {
-            Slot::large_base_from_area_m(area, s.count, s.length_mm, s.small_base_mm)
+            Slot::large_base_from_area(area, s.count, s.length_mm, s.small_base_mm)
         }
         (None, None) => f64::NAN,
     }

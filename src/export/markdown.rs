@@ -24,6 +24,9 @@ pub fn predesign_markdown(p: &PreDesign) -> String {
             r.in_band
         );
     }
+    if let Some(stop) = &p.stop {
+        let _ = writeln!(s, "\nno step put both speeds in the band: {stop}");
+    }
     s
 }
 

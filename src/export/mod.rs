@@ -10,6 +10,16 @@ pub mod redundancy;
 pub mod report;
 pub mod rerun;
 
+/// A pair of values for the two directions of motion (the report and the redundancy
+/// summary both write them).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Directions {
+    /// Extension (X > 0).
+    pub extension: f64,
+    /// Retraction (X < 0), as a positive magnitude.
+    pub retraction: f64,
+}
+
 use std::io::Write;
 use std::path::Path;
 

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use super::report::Directions;
+use super::Directions;
 use crate::analysis::redundancy::{LostCircuit, Redundancy, SeizedSpool};
 use crate::design::Design;
 use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan};

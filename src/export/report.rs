@@ -11,14 +11,7 @@ use super::bode::opt_at;
 use crate::analysis::{Analysis, SpeedReference};
 use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};
 
-/// A pair of values for the two directions of motion.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Directions {
-    /// Extension (X > 0).
-    pub extension: f64,
-    /// Retraction (X < 0), as a positive magnitude.
-    pub retraction: f64,
-}
+pub use super::Directions;
 
 /// Mixability part of the report.
 #[derive(Clone, Debug, PartialEq, Serialize)]

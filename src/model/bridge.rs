@@ -291,6 +291,7 @@ impl Bridge {
         warm: Option<[f64; 3]>,
         use_newton: bool,
     ) -> Result<BlockedPorts, BridgeError> {
+        super::calls::count();
         let (p, r) = (self.supply_pa, self.return_pa);
         let sealed1 = self.chamber_sealed(1);
         let sealed2 = self.chamber_sealed(2);
@@ -491,6 +492,7 @@ impl Bridge {
         warm: Option<[f64; 2]>,
         use_newton: bool,
     ) -> Result<ShortedPorts, BridgeError> {
+        super::calls::count();
         let (p, r) = (self.supply_pa, self.return_pa);
         let sealed = self.chamber_sealed(1) && self.chamber_sealed(2);
         let g_ref = self.conductance_scale();

@@ -484,6 +484,7 @@ impl ClosedLoop {
         tol: &Tolerances,
         mut observe: impl FnMut(&LoopState),
     ) -> Result<integrator::Stats, LoopError> {
+        super::calls::count();
         let tol = *tol;
         match self {
             Self::QuasiStatic(m) => {

@@ -117,6 +117,7 @@ impl Bridge {
         warm: Option<[f64; 4]>,
         use_newton: bool,
     ) -> Result<Motion, BridgeError> {
+        super::calls::count();
         let at_rest = |regime| Motion {
             speed_m_s: 0.0,
             ps_pa: stall.ps_pa,

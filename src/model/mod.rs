@@ -2,6 +2,7 @@
 //! Pure functions and plain data in SI units; never imports egui or rerun.
 
 pub mod bridge;
+pub mod calls;
 pub mod closed_loop;
 pub mod fluid;
 pub mod integrator;

@@ -79,6 +79,14 @@ impl Profile {
     }
 }
 
+/// The area of a trapezoid of parallel sides `a`, `b` and height `h`: SPEC E1 at full
+/// opening `(a + b)·h/2`, one slot (or one segment of a profile, §14), in any one length
+/// unit. The model's areas and the design file's `S_max` both use it.
+#[must_use]
+pub fn trapezoid_area(a: f64, b: f64, h: f64) -> f64 {
+    (a + b) * h / 2.0
+}
+
 /// Geometry of the metering slots shared by the four edges. SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Slot {
@@ -97,15 +105,16 @@ pub struct Slot {
 
 impl Slot {
     /// Large base from the total full-open area of all slots, SPEC E2:
-    /// `b = 2·S_max/(n·h) − a`. The caller validates `b ≥ 0`.
+    /// `b = 2·S_max/(n·h) − a`, in any one length unit (m and m² in the model, mm and mm²
+    /// in the design file: E2 is homogeneous). The caller validates `b ≥ 0`.
     #[must_use]
-    pub fn large_base_from_area_m(
-        full_open_area_m2: f64,
+    pub fn large_base_from_area(
+        full_open_area: f64,
         count: u32,
-        length_m: f64,
-        small_base_m: f64,
+        length: f64,
+        small_base: f64,
     ) -> f64 {
-        2.0 * full_open_area_m2 / (f64::from(count) * length_m) - small_base_m
+        2.0 * full_open_area / (f64::from(count) * length) - small_base
     }
 
     /// The slot given by a profile (SPEC §14), `n` of them.
@@ -140,8 +149,19 @@ impl Slot {
         if s <= h {
             a * s + (b - a) * s * s / (2.0 * h)
         } else {
-            (a + b) * h / 2.0
+            trapezoid_area(a, b, h)
         }
+    }
+
+    /// Width of one slot at metering length `s` (m), the integrand of SPEC E1 (or the
+    /// profile's, §14): `w(s) = a + (b − a)·s/h` for `0 ≤ s ≤ h`, `b` beyond.
+    #[must_use]
+    pub fn width_m(&self, metering_length_m: f64) -> f64 {
+        if let Some(p) = &self.profile {
+            return p.width_m(metering_length_m);
+        }
+        let s = metering_length_m.clamp(0.0, self.length_m);
+        self.small_base_m + (self.large_base_m - self.small_base_m) * s / self.length_m
     }
 
     /// Open area of all `n` slots (m²), SPEC E6 `A = n·A1(s)`.
@@ -186,7 +206,7 @@ mod tests {
 
     #[test]
     fn large_base_from_area_matches_preset() {
-        let b = Slot::large_base_from_area_m(1.488e-6, 1, 0.93e-3, 0.8e-3);
+        let b = Slot::large_base_from_area(1.488e-6, 1, 0.93e-3, 0.8e-3);
         assert_relative_eq!(b, 2.4e-3, max_relative = 1e-12);
     }
 

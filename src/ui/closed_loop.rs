@@ -11,6 +11,7 @@ pub use crate::io::templates::TemplateChoice;
 use super::worker::{Job, Wake};
 use crate::analysis::dynamics::bode::{self, BodePoint};
 use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, StudyOptions, closed_loop_study};
+use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
 use crate::model::closed_loop::Input;
 
@@ -95,18 +96,19 @@ impl ClosedLoopSettings {
 
 pub use crate::analysis::dynamics::closed_loop::ClosedLoopOutput;
 
-/// What the job was started for.
+/// What the job was started for: the design's revision (its edit count in the window)
+/// and the tool's settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JobKey {
-    /// The design.
-    pub design: Design,
+    /// The design's revision.
+    pub design_revision: u64,
     /// The settings.
     pub settings: ClosedLoopSettings,
 }
 
 struct Running {
     key: JobKey,
-    job: Job<ClosedLoopOutput>,
+    job: Job<ClosedLoopOutput, crate::analysis::EvaluateError>,
     partial: Arc<Mutex<Vec<Option<BodePoint>>>>,
 }
 
@@ -118,6 +120,8 @@ pub struct ClosedLoopState {
     pub last: Option<(JobKey, ClosedLoopOutput)>,
     /// Why the last job failed, if it did.
     pub message: Option<String>,
+    /// Jobs finished so far (what joins their results rebuilds when this changes).
+    pub finished: u64,
 }
 
 impl ClosedLoopState {
@@ -142,18 +146,25 @@ impl ClosedLoopState {
         self.last.as_ref().filter(|(k, _)| k == key).map(|(_, o)| o)
     }
 
-    /// Starts (or restarts) the job for `key` unless it runs or finished already;
-    /// collects a finished job. `wake` repaints the window.
-    pub fn update(&mut self, key: Option<JobKey>, wake: &Wake) {
+    /// Starts (or restarts) the job for `key` (of `design`, against `template`) unless it
+    /// runs or finished already; collects a finished job. `wake` repaints the window.
+    pub fn update(
+        &mut self,
+        key: Option<JobKey>,
+        design: &Design,
+        template: &Template,
+        wake: &Wake,
+    ) {
         if let Some(result) = self.running.as_ref().and_then(|r| r.job.poll())
             && let Some(run) = self.running.take()
         {
+            self.finished += 1;
             match result {
                 Ok(out) => {
                     self.message = None;
                     self.last = Some((run.key, out));
                 }
-                Err(e) => self.message = Some(e),
+                Err(e) => self.message = Some(e.to_string()),
             }
         }
         let Some(key) = key else {
@@ -167,30 +178,17 @@ impl ClosedLoopState {
             return;
         }
         self.running = None;
-        self.start(key, wake.clone());
+        self.start(key, design.clone(), template.clone(), wake.clone());
     }
 
-    fn start(&mut self, key: JobKey, wake: Wake) {
-        let servo = match key.design.to_servo() {
-            Ok(s) => s,
-            Err(e) => {
-                self.message = Some(e.to_string());
-                return;
-            }
-        };
-        let template = match crate::io::templates::load(&key.settings.template) {
-            Ok(t) => t,
-            Err(e) => {
-                self.message = Some(e.to_string());
-                return;
-            }
-        };
+    /// Starts the job; the design is converted to its model on the worker.
+    fn start(&mut self, key: JobKey, design: Design, template: Template, wake: Wake) {
         let settings = &key.settings;
         let options = StudyOptions {
             closed_loop: ClosedLoopOptions {
                 freqs_hz: settings.freqs_hz(),
                 amplitude_m: crate::units::mm_to_m(settings.amplitude_mm),
-                ..crate::analysis::closed_loop_options(&key.design)
+                ..crate::analysis::closed_loop_options(&design)
             },
             amplitude_sweep: settings.amplitude_sweep,
             time_input: settings.time_input(),
@@ -209,8 +207,10 @@ impl ClosedLoopState {
                 }
                 w();
             };
-            closed_loop_study(&servo, &options, &template, progress, &on_point)
-                .map_err(|e| e.to_string())
+            let servo = design.to_servo()?;
+            Ok(closed_loop_study(
+                &servo, &options, &template, progress, &on_point,
+            )?)
         });
         match spawned {
             Ok(job) => self.running = Some(Running { key, job, partial }),

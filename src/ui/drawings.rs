@@ -8,9 +8,19 @@ use crate::design::Design;
 use crate::model::Edge;
 use crate::palette;
 
+/// Where the drawings show the valve: the cursor opening and the model of the last valid
+/// design (computed by the recompute worker; a drawing never builds one).
+#[derive(Clone, Copy, Debug)]
+pub struct Cursor<'a> {
+    /// Opening (% of x_max).
+    pub pct: f64,
+    /// The last valid design's model; `None` before the first result.
+    pub servo: Option<&'a crate::model::Servo>,
+}
+
 /// The slot drawn to scale along the stroke (metering edge on the left), with the part
 /// open through edge b at the cursor opening filled.
-pub fn slot_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
+pub fn slot_ui(ui: &mut Ui, design: &Design, cursor: Cursor<'_>) {
     let a = design.slot.small_base_mm;
     let b = design.large_base_mm();
     let h = design.slot.length_mm;
@@ -32,12 +42,12 @@ pub fn slot_ui(ui: &mut Ui, design: &Design, cursor_pct: f64) {
     };
     let outline = vec![to(0.0, a), to(h, b), to(h, -b), to(0.0, -a)];
     // Open part through edge b at the cursor: metering length s (E4–E5), width w(s).
-    if let Ok(servo) = design.to_servo() {
-        let x = cursor_pct / 100.0 * servo.valve.x_max_m;
+    if let Some(servo) = cursor.servo {
+        let x = cursor.pct / 100.0 * servo.valve.x_max_m;
         let g = servo.valve.edge_geometry(Edge::B, x);
         let s_mm = crate::units::m_to_mm(g.metering_length_m).min(h);
         if g.opening_m > 0.0 && s_mm > 0.0 {
-            let w_s = a + (b - a) * s_mm / h;
+            let w_s = crate::units::m_to_mm(servo.valve.slot.width_m(g.metering_length_m));
             let open = vec![to(0.0, a), to(s_mm, w_s), to(s_mm, -w_s), to(0.0, -a)];
             painter.add(Shape::convex_polygon(
                 open,

@@ -8,14 +8,15 @@ pub(crate) mod drawings;
 mod history;
 pub mod panels;
 mod plots;
+pub mod recompute;
 #[cfg(feature = "screenshot")]
 pub mod screenshot;
 mod widgets;
 pub mod worker;
 
 pub use app::{
-    Command, DesignerApp, RecordingSettings, ReferenceChoice, Results, Settings, Status, Tab,
-    Timings,
+    Command, DesignerApp, FrameBudget, RecordingSettings, ReferenceChoice, Results, Settings,
+    Status, Tab, Timings,
 };
 pub use panels::design::DesignPanel;
 pub use plots::Pin;

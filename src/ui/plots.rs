@@ -65,6 +65,8 @@ pub struct PlotInputs<'a> {
     pub zoom: Option<ZoomRequest>,
     /// Measured test-bench curves to overlay.
     pub measured: Option<&'a crate::analysis::bench::measured::MeasuredData>,
+    /// The reference ± the mixability band at the analysis' openings.
+    pub band: &'a ReferenceBand,
 }
 
 fn measured_overlay(
@@ -191,8 +193,11 @@ fn pin_lines(plot_ui: &mut egui_plot::PlotUi<'_>, pins: &[Pin], y: impl Fn(&Curv
 }
 
 /// The reference speed gain ± the mixability tolerance (mm/s) at the openings (% of
-/// x_max) where the reference has data.
-pub(crate) struct ReferenceBand {
+/// x_max) where the reference has data: a view built once with the result it goes with.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ReferenceBand {
+    /// The tolerance (mm/s).
+    pub tol_mm_s: f64,
     /// Openings (% of x_max).
     pub xs: Vec<f64>,
     /// Reference − tolerance (mm/s).
@@ -202,8 +207,11 @@ pub(crate) struct ReferenceBand {
 }
 
 impl ReferenceBand {
-    pub(crate) fn new(reference: &SpeedReference, opening_pct: &[f64], tol_mm_s: f64) -> Self {
+    /// The band of `reference` at `opening_pct` (%), ± `tol_mm_s`.
+    #[must_use]
+    pub fn new(reference: &SpeedReference, opening_pct: &[f64], tol_mm_s: f64) -> Self {
         let mut band = Self {
+            tol_mm_s,
             xs: Vec::new(),
             lo: Vec::new(),
             hi: Vec::new(),
@@ -346,9 +354,14 @@ pub fn leakage_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64> {
 pub fn speed_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64> {
     let c = &p.analysis.curves;
     let v: Vec<f64> = c.speed_m_s.iter().map(|s| m_s_to_mm_s(*s)).collect();
-    let tol = p.spec.mixability_max_mm_s;
-    let ReferenceBand { xs, lo, hi } = ReferenceBand::new(p.reference, &c.opening_pct, tol);
-    let reference: Vec<[f64; 2]> = xs.iter().zip(&lo).map(|(x, l)| [*x, l + tol]).collect();
+    let ReferenceBand {
+        tol_mm_s: tol,
+        xs,
+        lo,
+        hi,
+    } = p.band;
+    let tol = *tol;
+    let reference: Vec<[f64; 2]> = xs.iter().zip(lo).map(|(x, l)| [*x, l + tol]).collect();
     let failing: Vec<[f64; 2]> = p
         .analysis
         .mixability
@@ -370,11 +383,11 @@ pub fn speed_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64
     )
     .show(ui, |plot_ui| {
         apply_zoom(plot_ui, p.zoom, || {
-            null_window(&c.opening_pct, &[&v, &lo, &hi])
+            null_window(&c.opening_pct, &[&v, lo, hi])
         });
         if !xs.is_empty() {
             plot_ui.add(
-                FilledArea::new(format!("±{tol} mm/s mixability band"), &xs, &lo, &hi)
+                FilledArea::new(format!("±{tol} mm/s mixability band"), xs, lo, hi)
                     .fill_color(color(palette::BAND).gamma_multiply(0.18)),
             );
             plot_ui.line(

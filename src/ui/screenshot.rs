@@ -39,7 +39,7 @@ pub fn harness(
     let built = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || {
         builder.wgpu().build_eframe(move |cc| {
             let mut app = DesignerApp::fresh(&cc.egui_ctx);
-            app.compute_budget = Duration::from_secs(10);
+            app.budget = crate::ui::FrameBudget::every_stage(Duration::from_secs(10));
             app.show_timings = false;
             let name = design.name.clone();
             app.load_design(design, &name);

@@ -10,13 +10,34 @@ use crate::analysis::Progress;
 /// Wakes the UI (requests a repaint) from a worker thread.
 pub type Wake = Arc<dyn Fn() + Send + Sync>;
 
-/// A job on a worker thread producing `T` (or a message saying why not).
-pub struct Job<T> {
-    rx: Receiver<Result<T, String>>,
+/// Why a job gave no result: it was cancelled before it started, or its analysis
+/// failed with the analysis' own error `E` (which may itself say "cancelled").
+#[derive(Debug)]
+pub enum JobError<E> {
+    /// Cancelled before the work began.
+    Cancelled,
+    /// The work's own error.
+    Failed(E),
+}
+
+impl<E: std::fmt::Display> std::fmt::Display for JobError<E> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Cancelled => f.write_str("cancelled"),
+            Self::Failed(e) => e.fmt(f),
+        }
+    }
+}
+
+impl<E: std::fmt::Debug + std::fmt::Display> std::error::Error for JobError<E> {}
+
+/// A job on a worker thread producing `T`, or the analysis' own error `E`.
+pub struct Job<T, E = String> {
+    rx: Receiver<Result<T, JobError<E>>>,
     progress: Arc<Progress>,
 }
 
-impl<T: Send + 'static> Job<T> {
+impl<T: Send + 'static, E: Send + 'static> Job<T, E> {
     /// Starts `work` on a named thread; `total` is the first estimate of its steps.
     ///
     /// # Errors
@@ -25,7 +46,7 @@ impl<T: Send + 'static> Job<T> {
         name: &str,
         total: usize,
         wake: Wake,
-        work: impl FnOnce(&Progress) -> Result<T, String> + Send + 'static,
+        work: impl FnOnce(&Progress) -> Result<T, E> + Send + 'static,
     ) -> Result<Self, String> {
         let (tx, rx) = channel();
         let progress = Arc::new(Progress::new(total));
@@ -34,9 +55,9 @@ impl<T: Send + 'static> Job<T> {
             .name(name.into())
             .spawn(move || {
                 let r = if p.cancelled() {
-                    Err("cancelled".to_string())
+                    Err(JobError::Cancelled)
                 } else {
-                    work(&p)
+                    work(&p).map_err(JobError::Failed)
                 };
                 let _ = tx.send(r);
                 wake();
@@ -47,13 +68,13 @@ impl<T: Send + 'static> Job<T> {
 
     /// The result, once the thread has finished.
     #[must_use]
-    pub fn poll(&self) -> Option<Result<T, String>> {
+    pub fn poll(&self) -> Option<Result<T, JobError<E>>> {
         self.rx.try_recv().ok()
     }
 
     /// The result, waiting at most `budget` for it.
     #[must_use]
-    pub fn wait(&self, budget: std::time::Duration) -> Option<Result<T, String>> {
+    pub fn wait(&self, budget: std::time::Duration) -> Option<Result<T, JobError<E>>> {
         self.rx.recv_timeout(budget).ok()
     }
 
@@ -81,9 +102,160 @@ impl<T: Send + 'static> Job<T> {
     }
 }
 
-impl<T> Drop for Job<T> {
+impl<T, E> Drop for Job<T, E> {
     /// A job nobody waits for any more stops computing.
     fn drop(&mut self) {
         self.progress.request_cancel();
+    }
+}
+
+/// A long-lived worker that computes the *newest* request only: the UI submits a request
+/// each time its inputs change (every frame of a slider drag); a request that a newer one
+/// replaced before the worker took it is never computed, and the work can ask between its
+/// stages whether it was superseded. Each stage publishes a message as soon as it is
+/// done (the UI polls them once per frame, or waits a frame budget for one).
+pub struct Latest<R, M> {
+    slot: Arc<Mailbox<R>>,
+    rx: Receiver<M>,
+}
+
+struct Mailbox<R> {
+    request: std::sync::Mutex<Option<R>>,
+    ready: std::sync::Condvar,
+    closed: std::sync::atomic::AtomicBool,
+}
+
+impl<R> Mailbox<R> {
+    fn superseded(&self) -> bool {
+        self.closed.load(std::sync::atomic::Ordering::Relaxed)
+            || self.request.lock().is_ok_and(|r| r.is_some())
+    }
+}
+
+/// What a [`Latest`] worker's work is given besides its request.
+pub struct Stage<'a, M> {
+    mailbox: &'a dyn Fn() -> bool,
+    publish: &'a dyn Fn(M),
+}
+
+impl<M> Stage<'_, M> {
+    /// True when a newer request waits (or the worker is closing): later stages of this
+    /// one are not worth computing.
+    #[must_use]
+    pub fn superseded(&self) -> bool {
+        (self.mailbox)()
+    }
+
+    /// Sends a finished stage's message to the UI and wakes it.
+    pub fn publish(&self, message: M) {
+        (self.publish)(message);
+    }
+}
+
+impl<R: Send + 'static, M: Send + 'static> Latest<R, M> {
+    /// Starts the worker thread `name` running `work` on each newest request.
+    ///
+    /// # Errors
+    /// The operating system refused the thread (shown to the user).
+    pub fn spawn(
+        name: &str,
+        wake: Wake,
+        mut work: impl FnMut(R, &Stage<'_, M>) + Send + 'static,
+    ) -> Result<Self, String> {
+        let (tx, rx) = channel();
+        let slot = Arc::new(Mailbox {
+            request: std::sync::Mutex::new(None),
+            ready: std::sync::Condvar::new(),
+            closed: std::sync::atomic::AtomicBool::new(false),
+        });
+        let mailbox = slot.clone();
+        std::thread::Builder::new()
+            .name(name.into())
+            .spawn(move || {
+                loop {
+                    let request = {
+                        let Ok(mut guard) = mailbox.request.lock() else {
+                            return;
+                        };
+                        loop {
+                            if mailbox.closed.load(std::sync::atomic::Ordering::Relaxed) {
+                                return;
+                            }
+                            if let Some(r) = guard.take() {
+                                break r;
+                            }
+                            guard = match mailbox.ready.wait(guard) {
+                                Ok(g) => g,
+                                Err(_) => return,
+                            };
+                        }
+                    };
+                    let superseded = || mailbox.superseded();
+                    let publish = |m: M| {
+                        if tx.send(m).is_ok() {
+                            wake();
+                        }
+                    };
+                    work(
+                        request,
+                        &Stage {
+                            mailbox: &superseded,
+                            publish: &publish,
+                        },
+                    );
+                }
+            })
+            .map_err(|e| format!("cannot start the {name} thread: {e}"))?;
+        Ok(Self { slot, rx })
+    }
+
+    /// Asks for `request`, replacing any request the worker has not started yet.
+    pub fn submit(&self, request: R) {
+        if let Ok(mut r) = self.slot.request.lock() {
+            *r = Some(request);
+            self.slot.ready.notify_one();
+        }
+    }
+
+    /// The messages published since the last call.
+    #[must_use]
+    pub fn poll(&self) -> Vec<M> {
+        self.rx.try_iter().collect()
+    }
+
+    /// The messages published since the last call, waiting at most `budget` for one that
+    /// `done` accepts (and returning as soon as it came).
+    #[must_use]
+    pub fn wait_for(&self, budget: std::time::Duration, done: impl Fn(&M) -> bool) -> Vec<M> {
+        let deadline = std::time::Instant::now() + budget;
+        let mut out = Vec::new();
+        loop {
+            let now = std::time::Instant::now();
+            let Some(left) = deadline.checked_duration_since(now) else {
+                break;
+            };
+            match self.rx.recv_timeout(left) {
+                Ok(m) => {
+                    let finished = done(&m);
+                    out.push(m);
+                    if finished {
+                        break;
+                    }
+                }
+                Err(_) => break,
+            }
+        }
+        out.extend(self.rx.try_iter());
+        out
+    }
+}
+
+impl<R, M> Drop for Latest<R, M> {
+    /// The thread ends once its current request is done.
+    fn drop(&mut self) {
+        self.slot
+            .closed
+            .store(true, std::sync::atomic::Ordering::Relaxed);
+        self.slot.ready.notify_all();
     }
 }

@@ -8,8 +8,8 @@ use std::time::Duration;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
-use valve_designer::ui::DesignerApp;
 use valve_designer::ui::dialogs::Backend;
+use valve_designer::ui::{DesignerApp, FrameBudget};
 
 /// Window size of every UI test (the README's 1600×1000).
 pub const SIZE: [f32; 2] = [1600.0, 1000.0];
@@ -33,7 +33,7 @@ pub fn harness_with(
         .build_eframe(move |cc| {
             let mut app = DesignerApp::fresh(&cc.egui_ctx);
             // Deterministic: every recompute lands in the frame that asked for it.
-            app.compute_budget = Duration::from_secs(20);
+            app.budget = FrameBudget::every_stage(Duration::from_secs(20));
             app.show_timings = false;
             // Tests answer the in-window file dialog (no system picker here), and a
             // session recording saved on exit goes to a throw-away folder.

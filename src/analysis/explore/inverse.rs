@@ -260,7 +260,7 @@ impl Problem<'_> {
     fn evaluate(&self, vertices: Vec<[f64; 2]>) -> Option<Scored> {
         let mut d = self.design.clone();
         d.slot.set_profile(vertices.clone());
-        let (sigma, servo) = size_restriction(&mut d, self.options.q_max_m3_s)?;
+        let (sigma, servo) = size_restriction(&mut d, self.options.q_max_m3_s).ok()?;
         let x_max = servo.valve.x_max_m;
         let grid: Vec<f64> = self.grid_pct.iter().map(|p| p / 100.0 * x_max).collect();
         let v = curves_at(&servo, grid).ok()?.speed_m_s;

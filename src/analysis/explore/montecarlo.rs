@@ -96,53 +96,48 @@ pub struct Tolerance {
 /// Typical tolerances of the source study's valve (file units).
 #[must_use]
 pub fn default_tolerances() -> Vec<Tolerance> {
-    let t = |key: &str, dist| Tolerance {
-        key: key.to_string(),
+    use crate::design::{EdgeIndex, Param};
+    let t = |param: Param, dist| Tolerance {
+        key: param.key().to_string(),
         dist,
     };
     let mut v = Vec::new();
-    for i in 0..4 {
+    for e in EdgeIndex::ALL {
         v.push(t(
-            &format!("edges.overlap_um[{i}]"),
+            Param::Overlap(e),
             Dist::TruncatedNormal {
                 sd: 2.0,
                 limit: 5.0,
             },
         ));
     }
-    for i in 0..4 {
-        v.push(t(
-            &format!("edges.radius_um[{i}]"),
-            Dist::Uniform { lo: 0.0, hi: 3.0 },
-        ));
+    for e in EdgeIndex::ALL {
+        v.push(t(Param::Radius(e), Dist::Uniform { lo: 0.0, hi: 3.0 }));
     }
+    v.push(t(Param::ClearanceUm, Dist::Uniform { lo: -1.0, hi: 1.0 }));
     v.push(t(
-        "edges.diametral_clearance_um",
-        Dist::Uniform { lo: -1.0, hi: 1.0 },
-    ));
-    v.push(t(
-        "flow.cq",
+        Param::Cq,
         Dist::TruncatedNormal {
             sd: 0.02,
             limit: 0.05,
         },
     ));
     v.push(t(
-        "flow.lambda_t",
+        Param::LambdaT,
         Dist::Uniform {
             lo: -20.0,
             hi: 20.0,
         },
     ));
     v.push(t(
-        "fluid.temperature_c",
+        Param::TemperatureC,
         Dist::Uniform {
             lo: -10.0,
             hi: 10.0,
         },
     ));
     v.push(t(
-        "restriction.diameter_mm",
+        Param::DiameterMm,
         Dist::Uniform {
             lo: -0.01,
             hi: 0.01,

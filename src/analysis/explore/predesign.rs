@@ -72,6 +72,87 @@ pub struct PreDesign {
     pub rows: Vec<PreDesignRow>,
     /// The design of the first step in the band (`None` if none was reached).
     pub design: Option<Design>,
+    /// Why the stepping ended without a design in the band (`None` when one was found).
+    pub stop: Option<Stop>,
+}
+
+/// Why the pre-design ended without a design in the band: the design space, not the
+/// model (a failed solve is a [`PreDesignError::Solve`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stop {
+    /// The next step makes no valve: the stepped value and the validation's words.
+    Invalid {
+        /// The stepped value (mm or mm²).
+        value: f64,
+        /// What validation said.
+        why: String,
+    },
+    /// The band lies between two steps: no step puts both speeds in it.
+    BandBetweenSteps,
+    /// The speeds are above the band from the first step on (the trapezoid only grows).
+    AboveBand,
+    /// The steps allowed were used up (or the width left 0.1…3 mm).
+    StepsExhausted,
+}
+
+impl std::fmt::Display for Stop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Invalid { value, why } => write!(f, "the step to {value} makes no valve: {why}"),
+            Self::BandBetweenSteps => f.write_str("the band lies between two steps"),
+            Self::AboveBand => f.write_str("the speeds are above the band already"),
+            Self::StepsExhausted => f.write_str("the steps allowed were used up"),
+        }
+    }
+}
+
+/// Why the pre-design could not run to its end.
+#[derive(Debug, thiserror::Error)]
+pub enum PreDesignError {
+    /// A cancel was asked for.
+    #[error("cancelled")]
+    Cancelled,
+    /// The model failed to solve a step of a valid design.
+    #[error("the model failed at {what} = {value}: {source}")]
+    Solve {
+        /// The stepped quantity.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// The solver's error.
+        source: crate::model::bridge::BridgeError,
+    },
+}
+
+impl From<Cancelled> for PreDesignError {
+    fn from(_: Cancelled) -> Self {
+        Self::Cancelled
+    }
+}
+
+/// Why one step gave no row.
+enum StepError {
+    /// The design makes no valve.
+    Invalid(crate::design::ValidationErrors),
+    /// A solve failed.
+    Solve(crate::model::bridge::BridgeError),
+}
+
+impl StepError {
+    /// The stop (invalid design) or the error (failed solve) of the step at `value`.
+    fn into_stop(self, what: &'static str, value: f64) -> Result<Stop, PreDesignError> {
+        match self {
+            Self::Invalid(e) => Ok(Stop::Invalid {
+                value,
+                why: e.to_string(),
+            }),
+            Self::Solve(source) => Err(PreDesignError::Solve {
+                what,
+                value,
+                source,
+            }),
+        }
+    }
 }
 
 /// σ (m) for which the seized-spool consumption (SPEC §10) equals `q_max`, given one
@@ -101,31 +182,36 @@ pub fn sigma_for_consumption(
     area.map(|a| (4.0 * a / std::f64::consts::PI).sqrt())
 }
 
-fn no_load_speeds(servo: &Servo) -> Option<(f64, f64)> {
+fn no_load_speeds(servo: &Servo) -> Result<(f64, f64), crate::model::bridge::BridgeError> {
     let mut speeds = [0.0; 2];
     for (k, x) in [servo.valve.x_max_m, -servo.valve.x_max_m]
         .into_iter()
         .enumerate()
     {
         let bridge = servo.bridge_at(x);
-        let stall = bridge.solve_blocked(None).ok()?;
+        let stall = bridge.solve_blocked(None)?;
         speeds[k] = bridge
-            .solve_motion(&servo.jack, 0.0, &stall, None)
-            .ok()?
+            .solve_motion(&servo.jack, 0.0, &stall, None)?
             .speed_m_s
             .abs();
     }
-    Some((speeds[0], speeds[1]))
+    Ok((speeds[0], speeds[1]))
 }
 
 /// Sizes the restriction of `d` so that the seized-spool consumption (closed formula,
 /// SPEC §10) equals `q_max_m3_s`: σ within its range (SPEC §12; at the range's end the
 /// consumption is then not exactly Q_max), or no restriction when the valve alone stays
-/// below. Returns σ (m) and the servo with it; `None` for an invalid design.
-pub(crate) fn size_restriction(d: &mut Design, q_max_m3_s: f64) -> Option<(Option<f64>, Servo)> {
+/// below. Returns σ (m) and the servo with it.
+///
+/// # Errors
+/// The design's validation errors (before or after sizing).
+pub(crate) fn size_restriction(
+    d: &mut Design,
+    q_max_m3_s: f64,
+) -> Result<(Option<f64>, Servo), crate::design::ValidationErrors> {
     // Fitted while sizing, so that its own C_q (if any) is the one used.
     d.restriction.enabled = true;
-    let servo = d.to_servo().ok()?;
+    let servo = d.to_servo()?;
     let area = servo.valve.slot.full_open_area_m2();
     let sigma = sigma_for_consumption(&servo, area, q_max_m3_s);
     let range = crate::design::ranges::DIAMETER_MM;
@@ -137,14 +223,15 @@ pub(crate) fn size_restriction(d: &mut Design, q_max_m3_s: f64) -> Option<(Optio
         }
         None => d.restriction.enabled = false,
     }
-    Some((sigma, d.to_servo().ok()?))
+    Ok((sigma, d.to_servo()?))
 }
 
-fn step(design: &Design, targets: &Targets) -> Option<(PreDesignRow, Design)> {
+fn step(design: &Design, targets: &Targets) -> Result<(PreDesignRow, Design), StepError> {
     let mut d = design.clone();
-    let (sigma, servo) = size_restriction(&mut d, targets.q_max_m3_s)?;
+    let (sigma, servo) =
+        size_restriction(&mut d, targets.q_max_m3_s).map_err(StepError::Invalid)?;
     let seized = servo.seized_consumption_closed_m3_s();
-    let (ext, ret) = no_load_speeds(&servo)?;
+    let (ext, ret) = no_load_speeds(&servo).map_err(StepError::Solve)?;
     let (lo, hi) = targets.band_m_s();
     let row = PreDesignRow {
         width_mm: d.slot.small_base_mm,
@@ -155,7 +242,7 @@ fn step(design: &Design, targets: &Targets) -> Option<(PreDesignRow, Design)> {
         speed_retraction_m_s: ret,
         in_band: (lo..=hi).contains(&ext) && (lo..=hi).contains(&ret),
     };
-    Some((row, d))
+    Ok((row, d))
 }
 
 /// Steps still needed (an estimate for the progress bar): the gap from `value` to the
@@ -185,18 +272,21 @@ fn steps_left(value: f64, previous: Option<f64>, (lo, hi): (f64, f64), x: f64, d
 /// stops it before the next step.
 ///
 /// # Errors
-/// [`Cancelled`] when a cancel was asked for.
+/// [`PreDesignError::Cancelled`] when a cancel was asked for; [`PreDesignError::Solve`]
+/// when the model fails on a valid step (a step that makes no valve ends the stepping,
+/// with its [`Stop`]).
 pub fn rectangular(
     design: &Design,
     targets: &Targets,
     start_mm: f64,
     max_steps: usize,
     progress: &Progress,
-) -> Result<PreDesign, Cancelled> {
+) -> Result<PreDesign, PreDesignError> {
     let mut rows: Vec<PreDesignRow> = Vec::new();
     let mut width = (start_mm * 100.0).round() / 100.0;
     let (lo, hi) = targets.band_m_s();
     let mut direction = 0.0;
+    let mut stop = Stop::StepsExhausted;
     progress.set_total(max_steps.min(2));
     for _ in 0..max_steps {
         progress.check()?;
@@ -204,8 +294,12 @@ pub fn rectangular(
         d.slot.small_base_mm = width;
         d.slot.large_base_mm = Some(width);
         d.slot.full_open_area_mm2 = None;
-        let Some((row, candidate)) = step(&d, targets) else {
-            break;
+        let (row, candidate) = match step(&d, targets) {
+            Ok(r) => r,
+            Err(e) => {
+                stop = e.into_stop("slot width a [mm]", width)?;
+                break;
+            }
         };
         let mean_of = |r: &PreDesignRow| 0.5 * (r.speed_extension_m_s + r.speed_retraction_m_s);
         let previous = rows.last().map(mean_of);
@@ -215,6 +309,7 @@ pub fn rectangular(
             return Ok(PreDesign {
                 rows,
                 design: Some(candidate),
+                stop: None,
             });
         }
         let mean = mean_of(&row);
@@ -231,6 +326,7 @@ pub fn rectangular(
         };
         if direction != 0.0 && wanted != direction {
             // The band lies between two steps: no 0.01 mm width puts both speeds in it.
+            stop = Stop::BandBetweenSteps;
             break;
         }
         direction = wanted;
@@ -240,7 +336,11 @@ pub fn rectangular(
         }
     }
     progress.set_total(rows.len());
-    Ok(PreDesign { rows, design: None })
+    Ok(PreDesign {
+        rows,
+        design: None,
+        stop: Some(stop),
+    })
 }
 
 /// Trapezoid with small base `a_mm`: steps S_max by 0.01 mm² from the rectangle `n·a·h`
@@ -248,19 +348,20 @@ pub fn rectangular(
 /// cancel as [`rectangular`].
 ///
 /// # Errors
-/// [`Cancelled`] when a cancel was asked for.
+/// As [`rectangular`].
 pub fn trapezoid(
     design: &Design,
     targets: &Targets,
     a_mm: f64,
     max_steps: usize,
     progress: &Progress,
-) -> Result<PreDesign, Cancelled> {
+) -> Result<PreDesign, PreDesignError> {
     let mut rows: Vec<PreDesignRow> = Vec::new();
     let n = f64::from(design.slot.count);
     let h = design.slot.length_mm;
     let mut area = ((n * a_mm * h) * 100.0).ceil() / 100.0;
     let (lo, hi) = targets.band_m_s();
+    let mut stop = Stop::StepsExhausted;
     progress.set_total(max_steps.min(2));
     for _ in 0..max_steps {
         progress.check()?;
@@ -268,8 +369,12 @@ pub fn trapezoid(
         d.slot.small_base_mm = a_mm;
         d.slot.large_base_mm = None;
         d.slot.full_open_area_mm2 = Some(area);
-        let Some((row, candidate)) = step(&d, targets) else {
-            break;
+        let (row, candidate) = match step(&d, targets) {
+            Ok(r) => r,
+            Err(e) => {
+                stop = e.into_stop("S_max [mm²]", area)?;
+                break;
+            }
         };
         let slowest = |r: &PreDesignRow| r.speed_extension_m_s.min(r.speed_retraction_m_s);
         let previous = rows.last().map(slowest);
@@ -279,9 +384,11 @@ pub fn trapezoid(
             return Ok(PreDesign {
                 rows,
                 design: Some(candidate),
+                stop: None,
             });
         }
         if slowest(&row) > hi {
+            stop = Stop::AboveBand;
             break;
         }
         let left = steps_left(slowest(&row), previous, (lo, hi), area, 0.01);
@@ -289,7 +396,11 @@ pub fn trapezoid(
         area = ((area + 0.01) * 100.0).round() / 100.0;
     }
     progress.set_total(rows.len());
-    Ok(PreDesign { rows, design: None })
+    Ok(PreDesign {
+        rows,
+        design: None,
+        stop: Some(stop),
+    })
 }
 
 /// The trapezoid explorer's optimum: small base a and full-open area S_max minimising the
@@ -465,8 +576,14 @@ mod tests {
         let targets = Targets::default();
         let p = Progress::new(0);
         p.request_cancel();
-        assert_eq!(rectangular(&d, &targets, 0.5, 300, &p), Err(Cancelled));
-        assert_eq!(trapezoid(&d, &targets, 0.8, 2000, &p), Err(Cancelled));
+        assert!(matches!(
+            rectangular(&d, &targets, 0.5, 300, &p),
+            Err(PreDesignError::Cancelled)
+        ));
+        assert!(matches!(
+            trapezoid(&d, &targets, 0.8, 2000, &p),
+            Err(PreDesignError::Cancelled)
+        ));
         let stand_in = crate::design::presets::load("trapezoid-a0.6").expect("preset");
         let reference = crate::analysis::SpeedReference::from_design(
             &stand_in,

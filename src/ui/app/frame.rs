@@ -257,7 +257,11 @@ impl DesignerApp {
                 if let Some(ms) = self.timings.frame_ms {
                     ui.weak(format!("frame {ms:.1} ms"));
                 }
-                ui.weak(format!("recompute {:.2} ms", self.timings.recompute_ms));
+                let t = &self.timings;
+                ui.weak(format!(
+                    "curves {:.2} ms · marks {:.1} ms · redundancy {:.1} ms",
+                    t.statics_ms, t.marks_ms, t.redundancy_ms
+                ));
                 if let Some(r) = &self.results {
                     let s = r.analysis.curves.stats;
                     ui.weak(format!("{} solves, {} bracketed", s.solves, s.bracketed));
@@ -277,7 +281,7 @@ impl DesignerApp {
                             if self.stale() {
                                 ui.multiply_opacity(0.45);
                             }
-                            spec_panel::spec_ui(ui, &self.spec_items);
+                            spec_panel::spec_ui(ui, &self.spec_view);
                         });
                     }
                     None => {
@@ -378,20 +382,20 @@ impl DesignerApp {
             return;
         };
         let stale = self.stale();
-        let spec = self.settings.limits.clone();
-        let visible_pins: Vec<Pin> = self.pins.clone();
-        let measured = self.bench.measured.clone();
+        let spec = &self.settings.limits;
+        let measured = self.bench.measured_shared();
         let inputs = PlotInputs {
             analysis: &results.analysis,
             x_max_mm: results.design.stroke.x_max_mm,
             reference: &self.reference,
             design_name: &results.design.name,
-            pins: &visible_pins,
-            spec: &spec,
+            pins: &self.pins,
+            spec,
             bodies: spec.bodies,
             cursor_pct: self.cursor_pct,
             zoom: self.zoom.take(),
-            measured: measured.as_ref(),
+            measured: measured.as_deref(),
+            band: &results.band,
         };
         if stale {
             ui.label(RichText::new("showing the last valid result (greyed): the current design is invalid or still computing").color(WARNING));
@@ -430,8 +434,10 @@ impl DesignerApp {
                         &mut self.settings.redundancy,
                         &mut self.design,
                         &redundancy_panel::RedundancyInputs {
-                            redundancy: results.redundancy.as_ref(),
-                            limits: &spec,
+                            redundancy: results.redundancy.as_ref().map(|(_, r)| r),
+                            current: results.current_redundancy().is_some(),
+                            message: self.redundancy_message.as_deref(),
+                            limits: spec,
                             errors: self.errors.as_ref(),
                             cursor_pct: self.cursor_pct,
                         },
@@ -457,7 +463,8 @@ impl DesignerApp {
                         .last
                         .as_ref()
                         .filter(|(k, _)| {
-                            k.design == self.design && k.settings == self.settings.closed_loop
+                            k.design_revision == self.revision.design
+                                && k.settings == self.settings.closed_loop
                         })
                         .map(|(_, o)| o);
                     let template = Some(&self.template);
@@ -482,7 +489,7 @@ impl DesignerApp {
                             output,
                             partial: &partial,
                             template,
-                            pins: &visible_pins,
+                            pins: &self.pins,
                         },
                         h,
                     );
@@ -494,15 +501,15 @@ impl DesignerApp {
                         .last
                         .as_ref()
                         .filter(|(k, _)| {
-                            k.design == self.design && k.settings == self.settings.closed_loop
+                            k.design_revision == self.revision.design
+                                && k.settings == self.settings.closed_loop
                         })
                         .map(|(_, o)| o);
                     let h = ui.available_height();
                     bode_view::time_ui(ui, output, h);
                 }
                 Tab::Exploration => {
-                    let design = self.design.clone();
-                    if let Some(a) = self.explore.ui(ui, &design, &self.template.name, h) {
+                    if let Some(a) = self.explore.ui(ui, &self.design, &self.template.name, h) {
                         sweep_commands.push(Command::Explore(a));
                     }
                 }
@@ -512,7 +519,7 @@ impl DesignerApp {
                     let flow = self.flow_test.ui(
                         ui,
                         &results.analysis.curves,
-                        &self.reference,
+                        &results.band,
                         x_max,
                         plot_h,
                     );
@@ -602,8 +609,6 @@ impl DesignerApp {
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, &mut commands));
         egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
-        let figures = self.results.as_ref().map(|r| r.analysis.figures.clone());
-        let errors = self.errors.clone();
         let cursor = self.cursor_pct;
         egui::Panel::left("design")
             .resizable(true)
@@ -614,9 +619,11 @@ impl DesignerApp {
                     .show(ui, |ui| {
                         ui.heading("Design");
                         let inputs = PanelInputs {
-                            errors: errors.as_ref(),
-                            figures: figures.as_ref(),
+                            errors: self.errors.as_ref(),
+                            figures: self.results.as_ref().map(|r| &r.analysis.figures),
                             cursor_pct: cursor,
+                            marks: self.marks.as_deref(),
+                            servo: self.results.as_ref().map(|r| &r.servo),
                         };
                         self.settings.panel.ui(ui, &mut self.design, &inputs);
                     });
@@ -625,13 +632,9 @@ impl DesignerApp {
         self.refresh();
         self.sweep.update(&self.design);
         let key = self.closed_loop_key();
-        self.closed_loop.update(key, &self.wake);
-        self.bench.update(&self.design, self.errors.is_none());
-        if self.errors.is_none() {
-            let tolerance = crate::units::mm_s_to_m_s(self.settings.limits.mixability_max_mm_s);
-            self.flow_test
-                .update(&self.design, &self.reference, tolerance);
-        }
+        self.closed_loop
+            .update(key, &self.design, &self.template, &self.wake);
+        self.bench.update(&self.design);
         for (tool, summary) in self.explore.update() {
             if let Some(rec) = &self.recorder
                 && let Err(e) = rec.record_tool(tool, &summary)
@@ -639,7 +642,7 @@ impl DesignerApp {
                 self.fail(format!("session recording: {e}"));
             }
         }
-        self.update_spec();
+        self.refresh_spec();
         egui::Panel::right("spec")
             .resizable(true)
             .default_size(380.0)
@@ -666,7 +669,7 @@ impl DesignerApp {
             self.history.commit(&self.design);
         }
         self.record_session(pointer_down);
-        if self.compute.is_some()
+        if self.computing()
             || self.sweep.running.is_some()
             || self.closed_loop.is_running()
             || self.explore.running()

@@ -1,15 +1,36 @@
-//! The background work of the window: the recompute worker (stage 1 of the workflow),
-//! the closed-loop job (stage 2), the sweep; the spec sheet that joins them; pins.
+//! The background work of the window: the recompute pipeline (stage 1 of the workflow,
+//! curves first, then the slider marks, the test bench's model, the flow test and the
+//! redundancy analysis), the closed-loop job (stage 2), the sweep; the spec sheet that
+//! joins them; pins. Every result is tagged with the [`Revision`] it was computed for.
 
 #[allow(clippy::wildcard_imports)]
 use super::*;
+use crate::ui::recompute::{Published, RedundancyRequest, Request, Revision};
 
 impl DesignerApp {
+    /// The inputs' revision: "is this result current?" is `result.revision ==
+    /// app.revision()`, for every tab.
+    #[must_use]
+    pub fn revision(&self) -> Revision {
+        self.revision
+    }
+
+    /// True while a stage of the current revision has not arrived (the worker wakes the
+    /// window when it does).
+    #[must_use]
+    pub fn computing(&self) -> bool {
+        self.errors.is_none()
+            && self
+                .results
+                .as_ref()
+                .is_none_or(|r| r.revision != self.revision || r.current_redundancy().is_none())
+    }
+
     /// The closed-loop job key of the current design, if it is valid.
     #[must_use]
     pub fn closed_loop_key(&self) -> Option<JobKey> {
         self.errors.is_none().then(|| JobKey {
-            design: self.design.clone(),
+            design_revision: self.revision.design,
             settings: self.settings.closed_loop.clone(),
         })
     }
@@ -17,28 +38,57 @@ impl DesignerApp {
     /// The closed-loop result of the current design and settings, once finished.
     #[must_use]
     pub fn closed_loop_result(&self) -> Option<&ClosedLoopOutput> {
-        self.closed_loop_key()
-            .and_then(|k| self.closed_loop.current(&k))
-    }
-
-    pub(super) fn update_spec(&mut self) {
-        let Some(r) = &self.results else {
-            self.spec_items.clear();
-            return;
-        };
-        let cl = self
-            .closed_loop
+        self.closed_loop
             .last
             .as_ref()
-            .filter(|(k, _)| k.design == r.design)
-            .map(|(_, o)| &o.main);
+            .filter(|(k, _)| {
+                k.design_revision == self.revision.design && k.settings == self.settings.closed_loop
+            })
+            .map(|(_, o)| o)
+    }
+
+    /// The last closed-loop result of the shown results' design (whatever its settings).
+    pub(super) fn closed_loop_of_results(&self) -> Option<&ClosedLoopOutput> {
+        let r = self.results.as_ref()?;
+        self.closed_loop
+            .last
+            .as_ref()
+            .filter(|(k, _)| k.design_revision == r.revision.design)
+            .map(|(_, o)| o)
+    }
+
+    /// Rebuilds the spec sheet's rows when what they join changed (a stage or the
+    /// closed loop arrived, the limits changed): a comparison per frame, never a rebuild.
+    pub(super) fn refresh_spec(&mut self) {
+        let key = SpecKey {
+            results: self
+                .results
+                .as_ref()
+                .map(|r| (r.revision, r.redundancy.as_ref().map(|(rev, _)| *rev))),
+            closed_loop: self.closed_loop.finished,
+            limits: self.settings.limits.clone(),
+        };
+        if self.spec_key.as_ref() != Some(&key) {
+            self.update_spec();
+            self.spec_key = Some(key);
+        }
+    }
+
+    fn update_spec(&mut self) {
+        let Some(r) = &self.results else {
+            self.spec_items.clear();
+            self.spec_view = spec_panel::SpecView::default();
+            return;
+        };
+        let cl = self.closed_loop_of_results().map(|o| &o.main);
         self.spec_items = crate::analysis::spec_sheet(
             &self.settings.limits,
             &r.design,
             &r.analysis,
             cl,
-            r.redundancy.as_ref(),
+            r.current_redundancy(),
         );
+        self.spec_view = spec_panel::SpecView::new(&self.spec_items);
     }
 
     pub(super) fn pin(&mut self) {
@@ -73,70 +123,212 @@ impl DesignerApp {
         );
     }
 
-    /// Validates the design and, when it or the reference or the limits changed, starts
-    /// stage 1 of the workflow (the static analysis) on a worker and waits for it up to
-    /// the frame budget; a longer one arrives on a later frame while the plots show the
-    /// previous result greyed.
-    pub fn refresh(&mut self) {
-        if let Some(done) = self.compute.as_ref().and_then(Job::poll) {
-            self.compute = None;
-            self.accept(done);
-        }
-        let seized = self
-            .settings
-            .redundancy
-            .seized_at_m(self.design.stroke.x_max_mm);
-        if self.requested.as_ref() == Some(&self.design) && self.requested_seized == seized {
-            return;
-        }
-        self.requested = Some(self.design.clone());
-        self.requested_seized = seized;
-        if let Err(e) = self.design.validate() {
-            self.errors = Some(e);
-            return;
-        }
-        self.errors = None;
-        let design = self.design.clone();
-        let reference = self.reference.clone();
-        let mut options = crate::analysis::EvaluateOptions::statics(&self.settings.limits);
-        if let Some(r) = &mut options.redundancy {
-            r.seized_at_m = seized;
-        }
-        let started = Job::spawn("recompute", 1, self.wake.clone(), move |_| {
-            let start = std::time::Instant::now();
-            crate::analysis::statics(&design, &reference, &options)
-                .map(|s| Recomputed {
-                    design,
-                    analysis: s.analysis,
-                    redundancy: s.redundancy,
-                    elapsed: start.elapsed(),
-                })
-                .map_err(|e| e.to_string())
-        });
-        match started {
-            Ok(job) => match job.wait(self.compute_budget) {
-                Some(done) => {
-                    self.compute = None;
-                    self.accept(done);
-                }
-                // Replaces (and so cancels) an older request still computing.
-                None => self.compute = Some(job),
-            },
-            Err(e) => self.fail(e),
+    /// The inputs besides the design that a stage-1 result depends on.
+    fn inputs(&self) -> Inputs {
+        Inputs {
+            limits: self.settings.limits.clone(),
+            reference: Arc::as_ptr(&self.reference) as usize,
+            seized_mm: self
+                .settings
+                .redundancy
+                .seized_at_m(self.design.stroke.x_max_mm),
+            measured: self.bench.measured_revision(),
+            flow_test: self.flow_test.test_revision(),
         }
     }
 
-    pub(super) fn accept(&mut self, done: Result<Recomputed, String>) {
-        match done {
-            Ok(r) => {
-                self.timings.recompute_ms = r.elapsed.as_secs_f64() * 1e3;
-                self.results = Some(Results {
-                    design: r.design,
-                    analysis: r.analysis,
-                    redundancy: r.redundancy,
-                });
+    /// Bumps the revision when the design or an input changed; then asks the pipeline for
+    /// it and waits up to the frame budget for its curves (a longer recompute arrives on
+    /// a later frame while the plots show the previous result greyed). Collects every
+    /// stage that arrived.
+    pub fn refresh(&mut self) {
+        if self.requested_design.as_ref() != Some(&self.design) {
+            self.revision.design += 1;
+            self.requested_design = Some(self.design.clone());
+            self.errors = self.design.validate().err();
+        }
+        let inputs = self.inputs();
+        if self.requested_inputs.as_ref() != Some(&inputs) {
+            self.revision.inputs += 1;
+            self.requested_inputs = Some(inputs);
+        }
+        let mut wait_for = None;
+        if self.requested != Some(self.revision) {
+            self.requested = Some(self.revision);
+            let valid = self.errors.is_none();
+            self.pipeline_submit(Request {
+                revision: self.revision,
+                design: self.design.clone(),
+                valid,
+                reference: self.reference.clone(),
+                limits: self.settings.limits.clone(),
+                measured: self.bench.measured_shared(),
+                flow_test: self.flow_test.test_shared(),
+            });
+            wait_for = valid.then_some(self.revision);
+        }
+        let deadline = std::time::Instant::now() + self.budget.compute;
+        let left = || deadline.saturating_duration_since(std::time::Instant::now());
+        let statics_of = |want: Revision| move |m: &Published| matches!(m, Published::Statics { revision, .. } if *revision == want);
+        let finished_of = |want: Revision| move |m: &Published| matches!(m, Published::Finished { revision } if *revision == want);
+        let redundancy_of = |want: Revision| move |m: &Published| matches!(m, Published::Redundancy { revision, .. } if *revision == want);
+        let Some(pipeline) = &self.pipeline else {
+            return;
+        };
+        // The curves of a new revision are drawn in the frame that asked, when the
+        // worker makes it within the budget.
+        let mut arrived = match wait_for {
+            Some(r) => pipeline.wait_statics(left(), statics_of(r)),
+            None => pipeline.wait_statics(Duration::ZERO, |_| false),
+        };
+        arrived.extend(pipeline.wait_redundancy(Duration::ZERO, |_| false));
+        for message in arrived {
+            self.accept(message);
+        }
+        // Tests (and screenshots) wait for every stage of the revision in its frame.
+        if self.budget.every_stage && wait_for.is_some() {
+            let r = self.revision;
+            let Some(pipeline) = &self.pipeline else {
+                return;
+            };
+            let mut more = pipeline.wait_statics(left(), finished_of(r));
+            let computed = self.results.as_ref().is_some_and(|x| x.revision == r);
+            if computed {
+                more.extend(pipeline.wait_redundancy(left(), redundancy_of(r)));
             }
-            Err(e) => self.fail(format!("analysis failed: {e}")),
+            for message in more {
+                self.accept(message);
+            }
         }
     }
+
+    fn pipeline_submit(&mut self, request: Request) {
+        if self.pipeline.is_none() {
+            match crate::ui::recompute::Pipeline::spawn(&self.wake) {
+                Ok(p) => self.pipeline = Some(p),
+                Err(e) => {
+                    self.fail(e);
+                    return;
+                }
+            }
+        }
+        if let Some(p) = &self.pipeline {
+            p.submit(request);
+        }
+    }
+
+    /// Takes one finished stage: kept when it is of the current revision (the statics
+    /// also when newer than the shown ones: the last valid result), dropped otherwise.
+    pub(super) fn accept(&mut self, message: Published) {
+        let now = self.revision;
+        match message {
+            Published::Statics {
+                revision,
+                result,
+                elapsed,
+            } => {
+                self.timings.statics_ms = elapsed.as_secs_f64() * 1e3;
+                let newer = self.results.as_ref().is_none_or(|r| r.revision != revision);
+                match result {
+                    Ok(s) if newer => {
+                        // The redundancy of the previous result stays shown (greyed) until
+                        // this one's arrives.
+                        let redundancy = self.results.take().and_then(|r| r.redundancy);
+                        self.results = Some(Results {
+                            revision,
+                            design: s.design,
+                            servo: s.servo,
+                            analysis: s.analysis,
+                            band: s.band,
+                            redundancy,
+                        });
+                        if revision == now {
+                            self.submit_redundancy(revision);
+                        }
+                    }
+                    // An older revision's result or error: a newer one is on its way.
+                    Ok(_) => {}
+                    Err(e) => {
+                        if revision == now {
+                            self.fail(format!("analysis failed: {e}"));
+                        }
+                    }
+                }
+            }
+            Published::Redundancy {
+                revision,
+                result,
+                elapsed,
+            } => {
+                self.timings.redundancy_ms = elapsed.as_secs_f64() * 1e3;
+                let Some(r) = self.results.as_mut().filter(|r| r.revision == revision) else {
+                    return;
+                };
+                match result {
+                    Ok(red) => {
+                        r.redundancy = Some((revision, *red));
+                        self.redundancy_message = None;
+                    }
+                    Err(e) => {
+                        r.redundancy = None;
+                        self.redundancy_message = Some(format!("redundancy analysis: {e}"));
+                    }
+                }
+            }
+            Published::Marks {
+                revision,
+                marks,
+                elapsed,
+            } => {
+                self.timings.marks_ms = elapsed.as_secs_f64() * 1e3;
+                if revision.design == now.design {
+                    self.marks = Some(marks);
+                }
+            }
+            Published::Bench { revision, result } => {
+                if revision == now {
+                    self.bench.model_arrived(result.map(|b| *b));
+                }
+            }
+            Published::Finished { .. } => {}
+            Published::FlowTest { revision, result } => {
+                if revision == now {
+                    self.flow_test.prediction_arrived(result.map(|p| *p));
+                }
+            }
+        }
+    }
+
+    fn submit_redundancy(&self, revision: Revision) {
+        let Some(p) = &self.pipeline else { return };
+        p.submit_redundancy(RedundancyRequest {
+            revision,
+            design: self.design.clone(),
+            options: crate::analysis::redundancy::RedundancyOptions {
+                seized_at_m: self
+                    .settings
+                    .redundancy
+                    .seized_at_m(self.design.stroke.x_max_mm),
+                ..crate::analysis::redundancy::RedundancyOptions::default()
+            },
+        });
+    }
+}
+
+/// The inputs besides the design that stage 1 reads.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Inputs {
+    limits: crate::analysis::SpecLimits,
+    reference: usize,
+    seized_mm: Option<f64>,
+    measured: u64,
+    flow_test: u64,
+}
+
+/// What the spec sheet joins: it is rebuilt when this changes.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct SpecKey {
+    results: Option<(Revision, Option<Revision>)>,
+    closed_loop: u64,
+    limits: crate::analysis::SpecLimits,
 }

@@ -22,7 +22,6 @@ use super::dialogs::{Backend, FileDialogs, Purpose};
 use super::history::History;
 use super::plots::{self, Pin, PlotInputs, ZoomRequest};
 use super::widgets::{ERROR, WARNING, color};
-use super::worker::Job;
 use crate::analysis::dynamics::templates::Template;
 use crate::analysis::statics::sweep::SweepSpec;
 use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
@@ -231,33 +230,77 @@ pub struct Status {
     pub error: bool,
 }
 
-/// Results of the last valid design.
+/// Results of the last valid design, stage by stage.
 pub struct Results {
+    /// The inputs' revision they were computed for.
+    pub revision: crate::ui::recompute::Revision,
     /// The design they belong to.
     pub design: Design,
-    /// Its analysis.
+    /// Its model (for the drawings).
+    pub servo: crate::model::Servo,
+    /// Its static analysis (curves, load/speed, figures, mixability).
     pub analysis: Analysis,
-    /// Its redundancy analysis (SPEC §13).
-    pub redundancy: Option<crate::analysis::redundancy::Redundancy>,
+    /// The reference ± the mixability band at its openings.
+    pub band: plots::ReferenceBand,
+    /// The last redundancy analysis (SPEC §13) and the revision it was computed for: of
+    /// this result once it arrived, of an earlier one (shown greyed) until then.
+    pub redundancy: Option<(
+        crate::ui::recompute::Revision,
+        crate::analysis::redundancy::Redundancy,
+    )>,
 }
 
-/// A finished stage 1: the design it was computed for, its analysis, the wall time.
-pub struct Recomputed {
-    /// The design.
-    pub design: Design,
-    /// Its static analysis.
-    pub analysis: Analysis,
-    /// Its redundancy analysis (SPEC §13).
-    pub redundancy: Option<crate::analysis::redundancy::Redundancy>,
-    /// Wall time of the computation.
-    pub elapsed: Duration,
+impl Results {
+    /// The redundancy analysis of these results, once it arrived.
+    #[must_use]
+    pub fn current_redundancy(&self) -> Option<&crate::analysis::redundancy::Redundancy> {
+        self.redundancy
+            .as_ref()
+            .filter(|(r, _)| *r == self.revision)
+            .map(|(_, r)| r)
+    }
 }
 
-/// Timings shown in the status bar.
+/// How long a frame that asks for a new revision waits for it.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameBudget {
+    /// The longest wait (the window: 6 ms; past it the plots show the old result greyed
+    /// and the new one arrives on a later frame).
+    pub compute: Duration,
+    /// Wait (within `compute`) for every stage of the revision, not only the curves:
+    /// tests and screenshots, whose frames must show a finished recompute.
+    pub every_stage: bool,
+}
+
+impl Default for FrameBudget {
+    fn default() -> Self {
+        Self {
+            compute: Duration::from_millis(6),
+            every_stage: false,
+        }
+    }
+}
+
+impl FrameBudget {
+    /// Every stage of a revision in the frame that asked for it, waiting up to `compute`.
+    #[must_use]
+    pub fn every_stage(compute: Duration) -> Self {
+        Self {
+            compute,
+            every_stage: true,
+        }
+    }
+}
+
+/// Timings shown in the status bar, one per stage.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Timings {
-    /// Last recompute (ms).
-    pub recompute_ms: f64,
+    /// The last statics stage: curves, load/speed, figures, mixability (ms).
+    pub statics_ms: f64,
+    /// The last redundancy stage (ms).
+    pub redundancy_ms: f64,
+    /// The last slider-marks stage (ms).
+    pub marks_ms: f64,
     /// CPU time of the previous frame, layout + tessellation (ms), from eframe.
     pub frame_ms: Option<f64>,
 }
@@ -279,10 +322,25 @@ pub struct DesignerApp {
     pub results: Option<Results>,
     /// Validation errors of the current design.
     pub errors: Option<ValidationErrors>,
-    compute: Option<Job<Recomputed>>,
-    requested: Option<Design>,
-    /// The seized position the last stage 1 was asked for (m).
-    requested_seized: Option<f64>,
+    /// The inputs' revision (design edits, other inputs' changes).
+    revision: crate::ui::recompute::Revision,
+    /// The design the revision was last bumped for.
+    requested_design: Option<Design>,
+    /// The other inputs the revision was last bumped for.
+    requested_inputs: Option<jobs::Inputs>,
+    /// The revision last asked of the pipeline.
+    requested: Option<crate::ui::recompute::Revision>,
+    /// The recompute workers (started with the first request).
+    pipeline: Option<crate::ui::recompute::Pipeline>,
+    /// The slider marks of invalid ranges (of the current design, or the previous one
+    /// while they are computed).
+    marks: Option<Arc<crate::ui::recompute::Marks>>,
+    /// Why the last redundancy analysis failed.
+    redundancy_message: Option<String>,
+    /// The spec sheet's rows as drawn.
+    spec_view: spec_panel::SpecView,
+    /// What the spec sheet was last built from.
+    spec_key: Option<jobs::SpecKey>,
     /// Pinned designs.
     pub pins: Vec<Pin>,
     /// The small-base sweep.
@@ -327,7 +385,7 @@ pub struct DesignerApp {
     /// Timings.
     pub timings: Timings,
     /// How long a frame waits for a recompute before showing the old result greyed.
-    pub compute_budget: Duration,
+    pub budget: FrameBudget,
     /// Show timings in the status bar (off for reproducible snapshots).
     pub show_timings: bool,
     wake: Arc<dyn Fn() + Send + Sync>,
@@ -417,9 +475,15 @@ impl DesignerApp {
             reference_error: None,
             results: None,
             errors: None,
-            compute: None,
+            revision: crate::ui::recompute::Revision::default(),
+            requested_design: None,
+            requested_inputs: None,
             requested: None,
-            requested_seized: None,
+            pipeline: None,
+            marks: None,
+            redundancy_message: None,
+            spec_view: spec_panel::SpecView::default(),
+            spec_key: None,
             pins: Vec::new(),
             sweep: SweepState::default(),
             closed_loop: ClosedLoopState::default(),
@@ -443,7 +507,7 @@ impl DesignerApp {
             allow_close: false,
             last_title: String::new(),
             timings: Timings::default(),
-            compute_budget: Duration::from_millis(6),
+            budget: FrameBudget::default(),
             show_timings: true,
             wake,
             settings,
@@ -474,6 +538,11 @@ impl DesignerApp {
         app
     }
 
+    /// Asks for `command` as if a widget had: it is applied in the next frame.
+    pub fn queue(&mut self, command: Command) {
+        self.queued.push(command);
+    }
+
     /// The Bode template in force.
     #[must_use]
     pub fn template(&self) -> &Template {
@@ -499,12 +568,12 @@ impl DesignerApp {
         self.saved.as_ref() != Some(&self.design)
     }
 
-    /// True when the shown results are not those of the current design.
+    /// True when the shown results are not those of the current design and inputs.
     #[must_use]
     pub fn stale(&self) -> bool {
-        self.results
-            .as_ref()
-            .is_none_or(|r| r.design != self.design)
+        self.results.as_ref().is_none_or(|r| {
+            r.revision != self.revision || self.requested_design.as_ref() != Some(&self.design)
+        })
     }
 
     /// Window title: design name, unsaved mark.
@@ -524,13 +593,11 @@ impl DesignerApp {
         });
     }
 
+    /// Shows an error once: in the banner above the plots, until dismissed (the status
+    /// line then holds no older message beside it).
     pub(super) fn fail(&mut self, text: impl Into<String>) {
-        let text = text.into();
-        self.status = Some(Status {
-            text: text.clone(),
-            error: true,
-        });
-        self.error_banner = Some(text);
+        self.status = None;
+        self.error_banner = Some(text.into());
     }
 
     /// The settings to persist now.

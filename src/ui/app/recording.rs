@@ -13,12 +13,7 @@ impl DesignerApp {
             return;
         };
         let template = &self.template;
-        let cl = self
-            .closed_loop
-            .last
-            .as_ref()
-            .filter(|(k, _)| k.design == r.design)
-            .map(|(_, o)| &o.main);
+        let cl = self.closed_loop_of_results().map(|o| &o.main);
         let pins: Vec<PinExport<'_>> = self
             .pins
             .iter()
@@ -36,7 +31,7 @@ impl DesignerApp {
             reference: &self.reference,
             closed_loop: cl.map(|c| (c, template)),
             pins: &pins,
-            redundancy: r.redundancy.as_ref(),
+            redundancy: r.current_redundancy(),
         };
         match rerun_export::export_design(&export, path) {
             Ok(()) => self.info(format!("exported {}", path.display())),
@@ -125,7 +120,7 @@ impl DesignerApp {
             .closed_loop
             .last
             .as_ref()
-            .filter(|(k, _)| k.design == r.design)
+            .filter(|(k, _)| k.design_revision == r.revision.design)
             .map(|(_, o)| &o.main);
         if let Err(e) = rec.record(&r.design, &r.analysis, cl) {
             self.recorder = None;

@@ -4,11 +4,10 @@
 use egui::{CollapsingHeader, RichText, Ui};
 
 use crate::analysis::Figures;
-use crate::design::{Design, ValidationErrors, ranges};
+use crate::design::{Design, EdgeIndex, Param, ValidationErrors, ranges};
 use crate::model::closed_loop::ModelKind;
 use crate::model::fluid::{density_at, temperature_for_viscosity_c, walther_viscosity_cst};
 use crate::ui::drawings;
-use std::collections::HashMap;
 
 use crate::ui::widgets::{ERROR, Fields, error_line, param, param_u32};
 
@@ -18,55 +17,41 @@ use crate::ui::widgets::{ERROR, Fields, error_line, param, param_u32};
 pub struct DesignPanel {
     /// The four radii move together.
     pub lock_radii: bool,
-    /// The invalid parts of the sliders' ranges (recomputed when the design changes).
-    #[serde(skip)]
-    invalid: InvalidRanges,
 }
 
 /// The keys whose valid range depends on other parameters (b ≥ 0 and within its range,
 /// |overlap| < x_max, supply above return): only these get marks on their track.
-const CROSS_CONSTRAINED: [&str; 13] = [
-    "slot.count",
-    "slot.small_base_mm",
-    "slot.large_base_mm",
-    "slot.full_open_area_mm2",
-    "slot.length_mm",
-    "edges.overlap_um[0]",
-    "edges.overlap_um[1]",
-    "edges.overlap_um[2]",
-    "edges.overlap_um[3]",
-    "stroke.x_max_mm",
-    "supply.supply_bar",
-    "supply.return_bar",
-    "edges.diametral_clearance_um",
+const CROSS_CONSTRAINED: [Param; 13] = [
+    Param::SlotCount,
+    Param::SmallBaseMm,
+    Param::LargeBaseMm,
+    Param::FullOpenAreaMm2,
+    Param::LengthMm,
+    Param::Overlap(EdgeIndex::A),
+    Param::Overlap(EdgeIndex::B),
+    Param::Overlap(EdgeIndex::C),
+    Param::Overlap(EdgeIndex::D),
+    Param::XMaxMm,
+    Param::SupplyBar,
+    Param::ReturnBar,
+    Param::ClearanceUm,
 ];
 
 /// Samples per slider for the invalid-range marks.
 const MARK_SAMPLES: usize = 48;
 
-/// The invalid parts of the cross-constrained sliders' ranges, for one design.
-#[derive(Clone, Debug, Default)]
-struct InvalidRanges {
-    for_design: Option<Design>,
-    by_key: HashMap<String, Vec<(f64, f64)>>,
-}
-
-impl InvalidRanges {
-    /// The marks for `design`, recomputed only when it changed.
-    fn refresh(&mut self, design: &Design) -> &HashMap<String, Vec<(f64, f64)>> {
-        if self.for_design.as_ref() != Some(design) {
-            self.by_key = CROSS_CONSTRAINED
-                .iter()
-                .filter_map(|key| {
-                    let range = ranges::for_key(key)?;
-                    let bad = design.invalid_intervals(key, range.min, range.max, MARK_SAMPLES);
-                    Some(((*key).to_string(), bad))
-                })
-                .collect();
-            self.for_design = Some(design.clone());
-        }
-        &self.by_key
-    }
+/// The invalid parts of the cross-constrained sliders' ranges for `design` (hundreds of
+/// validations: the recompute worker runs it, never a frame).
+#[must_use]
+pub fn invalid_marks(design: &Design) -> crate::ui::recompute::Marks {
+    CROSS_CONSTRAINED
+        .iter()
+        .filter_map(|p| {
+            let range = p.range()?;
+            let bad = design.invalid_intervals(p.key(), range.min, range.max, MARK_SAMPLES);
+            Some((p.key().to_string(), bad))
+        })
+        .collect()
 }
 
 /// What the panel shows besides the design.
@@ -77,19 +62,20 @@ pub struct PanelInputs<'a> {
     pub figures: Option<&'a Figures>,
     /// Cursor opening (% of x_max) for the schematic.
     pub cursor_pct: f64,
+    /// The invalid parts of the sliders' ranges (of this design or, while the worker
+    /// computes them, of the previous one).
+    pub marks: Option<&'a crate::ui::recompute::Marks>,
+    /// The model of the last valid design, for the drawings' open part.
+    pub servo: Option<&'a crate::model::Servo>,
 }
 
 impl DesignPanel {
     /// Draws the panel; edits `design` in place.
     pub fn ui(&mut self, ui: &mut Ui, design: &mut Design, inputs: &PanelInputs<'_>) {
-        let Self {
-            lock_radii,
-            invalid,
-        } = self;
-        let invalid = invalid.refresh(design);
+        let Self { lock_radii } = self;
         let fields = Fields {
             errors: inputs.errors,
-            invalid: Some(invalid),
+            invalid: inputs.marks,
         };
         let errors = &fields;
         ui.spacing_mut().slider_width = 150.0;
@@ -114,7 +100,15 @@ impl DesignPanel {
         CollapsingHeader::new("Slot")
             .default_open(true)
             .show(ui, |ui| {
-                slot_ui(ui, design, errors, inputs.cursor_pct);
+                slot_ui(
+                    ui,
+                    design,
+                    errors,
+                    drawings::Cursor {
+                        pct: inputs.cursor_pct,
+                        servo: inputs.servo,
+                    },
+                );
             });
         CollapsingHeader::new("Edges")
             .default_open(true)
@@ -297,7 +291,7 @@ impl DesignPanel {
     }
 }
 
-fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor_pct: f64) {
+fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawings::Cursor<'_>) {
     let profile = design.slot.profile_mm.is_some();
     let rectangular = !profile && design.slot.large_base_mm == Some(design.slot.small_base_mm);
     ui.horizontal(|ui| {
@@ -341,7 +335,7 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor_pct: f6
             errors,
             "Identical slots per edge",
         );
-        crate::ui::panels::profile::profile_ui(ui, design, errors, cursor_pct);
+        crate::ui::panels::profile::profile_ui(ui, design, errors, cursor);
         ui.label(format!(
             "h = {:.3} mm, S_max = {:.3} mm²",
             design.slot.length_mm,
@@ -429,7 +423,7 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor_pct: f6
         design.large_base_mm(),
         design.full_open_area_mm2()
     ));
-    drawings::slot_ui(ui, design, cursor_pct);
+    drawings::slot_ui(ui, design, cursor);
 }
 
 fn edges_ui(

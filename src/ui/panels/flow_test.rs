@@ -1,16 +1,15 @@
 //! The Test bench tab's valve flow-gain section (SPEC E16): load a flowmeter test of the
 //! valve alone and see the servo's speed gain and mixability it predicts, over the
-//! model's speed gain and the reference band. Recomputed when the design, the test, the
-//! reference or the band changes (a fraction of a millisecond), never while drawing.
+//! model's speed gain and the reference band. The recompute worker predicts it when the
+//! design, the test, the reference or the band changes, never a frame.
 
 use std::sync::Arc;
 
 use egui::{RichText, Ui};
 use egui_plot::{FilledArea, Line, LineStyle, MarkerShape, Points};
 
-use crate::analysis::bench::flow_test::{FlowTest, SpeedFromFlow, speed_from_flow};
-use crate::analysis::{CurveSet, SpeedReference};
-use crate::design::Design;
+use crate::analysis::CurveSet;
+use crate::analysis::bench::flow_test::{FlowTest, SpeedFromFlow, SpeedFromFlowError};
 use crate::palette;
 use crate::ui::plots::{ReferenceBand, opening_plot, series};
 use crate::ui::widgets::{ERROR, color};
@@ -23,51 +22,42 @@ pub enum FlowTestAction {
     Load,
 }
 
-/// The inputs a prediction was computed for.
-#[derive(Clone, Debug, PartialEq)]
-struct Key {
-    design: Design,
-    reference: usize,
-    tolerance_m_s: f64,
-}
-
 /// The loaded test and its prediction.
 #[derive(Default)]
 pub struct FlowTestState {
     /// The loaded flow-gain test.
-    pub test: Option<FlowTest>,
-    /// The prediction for the current design (or why there is none).
+    pub test: Option<Arc<FlowTest>>,
+    /// Loads so far (the recompute pipeline's input revision follows it).
+    test_revision: u64,
+    /// The prediction for the current design (or why there is none), from the recompute
+    /// worker.
     pub result: Option<Result<SpeedFromFlow, String>>,
-    key: Option<Key>,
 }
 
 impl FlowTestState {
-    /// Uses a new test (the prediction follows on the next update).
+    /// Uses a new test (the prediction follows from the recompute worker).
     pub fn set_test(&mut self, test: FlowTest) {
-        self.test = Some(test);
-        self.key = None;
+        self.test = Some(Arc::new(test));
+        self.test_revision += 1;
         self.result = None;
     }
 
-    /// Keeps the prediction current for `design`, `reference` and the band.
-    pub fn update(&mut self, design: &Design, reference: &Arc<SpeedReference>, tolerance_m_s: f64) {
-        let Some(test) = &self.test else { return };
-        let key = Key {
-            design: design.clone(),
-            reference: Arc::as_ptr(reference) as usize,
-            tolerance_m_s,
-        };
-        if self.key.as_ref() == Some(&key) {
-            return;
-        }
-        let Ok(servo) = design.to_servo() else {
-            // An invalid design keeps the last prediction (greyed like the plots).
-            return;
-        };
-        self.result = Some(
-            speed_from_flow(&servo, test, reference, tolerance_m_s).map_err(|e| e.to_string()),
-        );
-        self.key = Some(key);
+    /// Loads so far: the recompute pipeline predicts again when it changes.
+    #[must_use]
+    pub fn test_revision(&self) -> u64 {
+        self.test_revision
+    }
+
+    /// The test, shared with the recompute worker.
+    #[must_use]
+    pub fn test_shared(&self) -> Option<Arc<FlowTest>> {
+        self.test.clone()
+    }
+
+    /// The recompute worker's prediction for the current design, test, reference and
+    /// band.
+    pub fn prediction_arrived(&mut self, result: Result<SpeedFromFlow, SpeedFromFlowError>) {
+        self.result = Some(result.map_err(|e| e.to_string()));
     }
 
     /// The section: the load button, the figures, the plot.
@@ -75,7 +65,7 @@ impl FlowTestState {
         &self,
         ui: &mut Ui,
         model: &CurveSet,
-        reference: &SpeedReference,
+        band: &ReferenceBand,
         x_max_mm: f64,
         height: f32,
     ) -> Option<FlowTestAction> {
@@ -121,7 +111,7 @@ impl FlowTestState {
             }
         });
         if let Some(Ok(r)) = &self.result {
-            prediction_plot(ui, r, model, reference, x_max_mm, height);
+            prediction_plot(ui, r, model, band, x_max_mm, height);
         }
         action
     }
@@ -131,12 +121,16 @@ fn prediction_plot(
     ui: &mut Ui,
     r: &SpeedFromFlow,
     model: &CurveSet,
-    reference: &SpeedReference,
+    band: &ReferenceBand,
     x_max_mm: f64,
     height: f32,
 ) {
-    let tol_mm_s = m_s_to_mm_s(r.mixability.tolerance_m_s);
-    let ReferenceBand { xs, lo, hi } = ReferenceBand::new(reference, &model.opening_pct, tol_mm_s);
+    let ReferenceBand {
+        tol_mm_s,
+        xs,
+        lo,
+        hi,
+    } = band;
     let predicted: Vec<[f64; 2]> = r
         .opening_pct
         .iter()
@@ -153,7 +147,7 @@ fn prediction_plot(
     .show(ui, |plot_ui| {
         if !xs.is_empty() {
             plot_ui.add(
-                FilledArea::new(format!("±{tol_mm_s} mm/s mixability band"), &xs, &lo, &hi)
+                FilledArea::new(format!("±{tol_mm_s} mm/s mixability band"), xs, lo, hi)
                     .fill_color(color(palette::BAND).gamma_multiply(0.18)),
             );
         }

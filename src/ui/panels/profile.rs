@@ -16,11 +16,16 @@ use crate::ui::widgets::{ERROR, Fields, color, error_line};
 const MIN_GAP_MM: f64 = 0.005;
 
 /// The editor; edits `design.slot.profile_mm` (which must be `Some`).
-pub fn profile_ui(ui: &mut Ui, design: &mut Design, fields: &Fields<'_>, cursor_pct: f64) {
+pub fn profile_ui(
+    ui: &mut Ui,
+    design: &mut Design,
+    fields: &Fields<'_>,
+    cursor: crate::ui::drawings::Cursor<'_>,
+) {
     let Some(mut vertices) = design.slot.profile_mm.clone() else {
         return;
     };
-    let mut changed = drawing_ui(ui, design, &mut vertices, cursor_pct);
+    let mut changed = drawing_ui(ui, &mut vertices, cursor);
     error_line(ui, "slot.profile_mm", fields);
     changed |= table_ui(ui, &mut vertices, fields);
     ui.horizontal(|ui| {
@@ -155,7 +160,11 @@ fn s_bounds(vertices: &[[f64; 2]], k: usize) -> (f64, f64) {
 
 /// The slot to scale with a draggable handle per vertex and the part open through edge b
 /// at the cursor filled. Returns true when a handle moved.
-fn drawing_ui(ui: &mut Ui, design: &Design, vertices: &mut [[f64; 2]], cursor_pct: f64) -> bool {
+fn drawing_ui(
+    ui: &mut Ui,
+    vertices: &mut [[f64; 2]],
+    cursor: crate::ui::drawings::Cursor<'_>,
+) -> bool {
     let width = ui.available_width().min(320.0);
     let (response, painter) = ui.allocate_painter(vec2(width, 170.0), Sense::hover());
     let rect = response.rect.shrink2(vec2(30.0, 20.0));
@@ -174,8 +183,8 @@ fn drawing_ui(ui: &mut Ui, design: &Design, vertices: &mut [[f64; 2]], cursor_pc
     let top: Vec<_> = vertices.iter().map(|v| to(v[0], v[1])).collect();
     let bottom: Vec<_> = vertices.iter().rev().map(|v| to(v[0], -v[1])).collect();
     // Open part through edge b at the cursor: metering length s (E4–E5).
-    if let Ok(servo) = design.to_servo() {
-        let x = cursor_pct / 100.0 * servo.valve.x_max_m;
+    if let Some(servo) = cursor.servo {
+        let x = cursor.pct / 100.0 * servo.valve.x_max_m;
         let g = servo.valve.edge_geometry(Edge::B, x);
         let s_open = crate::units::m_to_mm(g.metering_length_m).min(h);
         if g.opening_m > 0.0 && s_open > 0.0 {

@@ -7,14 +7,59 @@ use crate::analysis::{SpecItem, SpecLimits, Verdict};
 use crate::palette;
 use crate::ui::widgets::color;
 
-/// Draws the checklist; `stale` greys it while the design is invalid or computing.
-pub fn spec_ui(ui: &mut Ui, items: &[SpecItem]) {
-    let passed = items.iter().filter(|i| i.verdict == Verdict::Pass).count();
-    let failed = items.iter().filter(|i| i.verdict == Verdict::Fail).count();
-    let pending = items.len() - passed - failed;
-    ui.label(format!("{passed} pass · {failed} fail · {pending} pending"));
-    for item in items {
-        let (text, c) = match item.verdict {
+/// The checklist as drawn: its counts line and one row per item, every text formatted
+/// once when a result arrives (not per frame).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SpecView {
+    /// "n pass · n fail · n pending".
+    pub counts: String,
+    /// One row per item, in sheet order.
+    pub rows: Vec<SpecRow>,
+}
+
+/// One item of the checklist as drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpecRow {
+    /// Its verdict.
+    pub verdict: Verdict,
+    /// The item's text.
+    pub item: String,
+    /// Hover text: id and requirement.
+    pub hover: String,
+    /// The value as text.
+    pub value: String,
+    /// "required …".
+    pub required: String,
+}
+
+impl SpecView {
+    /// The rows of `items`.
+    #[must_use]
+    pub fn new(items: &[SpecItem]) -> Self {
+        let passed = items.iter().filter(|i| i.verdict == Verdict::Pass).count();
+        let failed = items.iter().filter(|i| i.verdict == Verdict::Fail).count();
+        let pending = items.len() - passed - failed;
+        Self {
+            counts: format!("{passed} pass · {failed} fail · {pending} pending"),
+            rows: items
+                .iter()
+                .map(|i| SpecRow {
+                    verdict: i.verdict,
+                    item: i.item.clone(),
+                    hover: format!("{}: {}", i.id, i.requirement),
+                    value: i.value_text.clone(),
+                    required: format!("required {}", i.requirement),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Draws the checklist.
+pub fn spec_ui(ui: &mut Ui, view: &SpecView) {
+    ui.label(&view.counts);
+    for row in &view.rows {
+        let (text, c) = match row.verdict {
             Verdict::Pass => ("PASS", color(palette::PASS)),
             Verdict::Fail => ("FAIL", color(palette::FAIL)),
             Verdict::NotComputed => ("pending", ui.visuals().weak_text_color()),
@@ -24,18 +69,14 @@ pub fn spec_ui(ui: &mut Ui, items: &[SpecItem]) {
                 [58.0, 16.0],
                 egui::Label::new(RichText::new(text).color(c).strong().monospace()),
             );
-            ui.label(RichText::new(&item.item).strong())
-                .on_hover_text(format!("{}: {}", item.id, item.requirement));
+            ui.label(RichText::new(&row.item).strong())
+                .on_hover_text(&row.hover);
         });
         ui.horizontal(|ui| {
             ui.add_space(64.0);
             ui.vertical(|ui| {
-                ui.label(RichText::new(&item.value_text).color(c));
-                ui.label(
-                    RichText::new(format!("required {}", item.requirement))
-                        .small()
-                        .weak(),
-                );
+                ui.label(RichText::new(&row.value).color(c));
+                ui.label(RichText::new(&row.required).small().weak());
             });
         });
         ui.add_space(2.0);

@@ -18,7 +18,7 @@ use crate::ui::worker::{Job, Wake};
 pub struct RunningSweep {
     /// The design it sweeps around.
     pub design: Design,
-    job: Job<SweepResult>,
+    job: Job<SweepResult, SweepError>,
 }
 
 /// State of the sweep tool.
@@ -58,10 +58,6 @@ impl SweepState {
                     w();
                 },
             )
-            .map_err(|e| match e {
-                SweepError::Cancelled => "cancelled".to_string(),
-                e @ SweepError::Analysis(_) => e.to_string(),
-            })
         });
         match spawned {
             Ok(job) => {

@@ -6,16 +6,16 @@ use egui::{Grid, RichText, Ui};
 use egui_plot::{Corner, Legend, Line, LineStyle, Plot, Points};
 
 use crate::analysis::CurveSet;
-use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
+use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, grind_plan};
 use crate::analysis::bench::fit::{FitParam, FitResult, fit};
-use crate::analysis::bench::measured::{
-    CurveError, MeasuredData, Quantity, model_at_measured, model_errors,
-};
+use crate::analysis::bench::measured::{CurveError, MeasuredData, Quantity};
 use crate::design::Design;
 use crate::numerics::lm::LmOptions;
 use crate::palette;
+use crate::ui::recompute::BenchOutput;
 use crate::ui::widgets::{ERROR, WARNING, color};
 use crate::ui::worker::{Job, Wake};
+use std::sync::Arc;
 
 /// One grinding step of the history table.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,14 +33,19 @@ pub struct GrindStep {
 /// State of the test-bench tab.
 pub struct BenchState {
     /// The loaded measured curves.
-    pub measured: Option<MeasuredData>,
-    /// The model at the measured openings, for the design it was computed for.
-    pub model: Option<(Design, CurveSet)>,
+    pub measured: Option<Arc<MeasuredData>>,
+    /// Loads so far (the recompute pipeline's input revision follows it).
+    measured_revision: u64,
+    /// The model at the measured openings, of the current design (from the recompute
+    /// worker).
+    pub model: Option<CurveSet>,
+    /// Why the model could not be computed at the measured openings.
+    pub model_error: Option<String>,
     /// Model errors against the measurement.
     pub errors: Vec<CurveError>,
     /// Parameters ticked for the fit.
     pub selected: Vec<(FitParam, bool)>,
-    running: Option<Job<FitResult>>,
+    running: Option<Job<FitResult, crate::analysis::bench::fit::FitError>>,
     /// The last fit and the design it started from.
     pub fit: Option<(Design, FitResult)>,
     /// Why the last fit failed.
@@ -65,7 +70,9 @@ impl Default for BenchState {
     fn default() -> Self {
         Self {
             measured: None,
+            measured_revision: 0,
             model: None,
+            model_error: None,
             errors: Vec::new(),
             selected: FitParam::ALL
                 .iter()
@@ -108,19 +115,48 @@ impl BenchState {
         self.running.is_some()
     }
 
-    /// Uses a new measurement (model errors follow on the next update).
+    /// Uses a new measurement (model errors follow from the recompute worker).
     pub fn set_measured(&mut self, data: MeasuredData) {
-        self.measured = Some(data);
+        self.measured = Some(Arc::new(data));
+        self.measured_revision += 1;
         self.model = None;
+        self.model_error = None;
+        self.errors.clear();
         self.fit = None;
         self.asymptotic = None;
         // A new test is a new grinding step: its metrology is not measured yet.
         self.metrology_measured = false;
     }
 
-    /// Keeps the model errors and the asymptotic fit current for `design`; collects a
-    /// finished fit.
-    pub fn update(&mut self, design: &Design, valid: bool) {
+    /// Loads so far: the recompute pipeline recomputes the model when it changes.
+    #[must_use]
+    pub fn measured_revision(&self) -> u64 {
+        self.measured_revision
+    }
+
+    /// The measurement, shared with the recompute worker.
+    #[must_use]
+    pub fn measured_shared(&self) -> Option<Arc<MeasuredData>> {
+        self.measured.clone()
+    }
+
+    /// The recompute worker's model at the measured openings (of the current design).
+    pub fn model_arrived(&mut self, result: Result<BenchOutput, crate::analysis::AnalysisError>) {
+        match result {
+            Ok(b) => {
+                self.errors = b.errors;
+                self.model = Some(b.model);
+                self.model_error = None;
+                self.asymptotic = b.asymptotic;
+            }
+            Err(e) => {
+                self.model_error = Some(format!("the model at the measured openings failed: {e}"));
+            }
+        }
+    }
+
+    /// Collects a finished fit (of `design`, the design it started from).
+    pub fn update(&mut self, design: &Design) {
         if let Some(result) = self.running.as_ref().and_then(Job::poll) {
             self.running = None;
             match result {
@@ -128,32 +164,8 @@ impl BenchState {
                     self.fit_message = None;
                     self.fit = Some((design.clone(), r));
                 }
-                Err(e) => self.fit_message = Some(e),
+                Err(e) => self.fit_message = Some(e.to_string()),
             }
-        }
-        if !valid {
-            return;
-        }
-        let Ok(servo) = design.to_servo() else { return };
-        if let Some(m) = &self.measured
-            && self.model.as_ref().is_none_or(|(d, _)| d != design)
-            && let Ok(c) = model_at_measured(&servo, m)
-        {
-            self.errors = model_errors(m, &c);
-            self.model = Some((design.clone(), c));
-        }
-        if self.asymptotic.is_none() {
-            self.asymptotic = self.measured.as_ref().and_then(|m| {
-                let (p1, p2) = (m.p1_pa.as_ref()?, m.p2_pa.as_ref()?);
-                fit_asymptotes(
-                    &m.opening_m(servo.valve.x_max_m),
-                    p1,
-                    p2,
-                    servo.supply_pa,
-                    servo.return_pa,
-                )
-                .ok()
-            });
         }
     }
 
@@ -172,7 +184,7 @@ impl BenchState {
         let design = design.clone();
         let options = LmOptions::default();
         let spawned = Job::spawn("fit", options.max_iterations, wake, move |p| {
-            fit(&design, &measured, &params, &options, p).map_err(|e| e.to_string())
+            fit(&design, &measured, &params, &options, p)
         });
         match spawned {
             Ok(job) => {
@@ -245,6 +257,9 @@ impl BenchState {
         });
         if self.measured.is_none() {
             return action;
+        }
+        if let Some(e) = &self.model_error {
+            ui.label(RichText::new(e).color(ERROR));
         }
         ui.columns(2, |cols| {
             let ui = &mut cols[0];

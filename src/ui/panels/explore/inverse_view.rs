@@ -10,7 +10,8 @@ use egui_plot::{FilledArea, Line, LineStyle};
 
 use super::ExploreAction;
 use crate::analysis::explore::inverse::{
-    Candidate, InverseOptions, InverseResult, MAX_SEGMENTS, Manufacturing, inverse_slot,
+    Candidate, InverseError, InverseOptions, InverseResult, MAX_SEGMENTS, Manufacturing,
+    inverse_slot,
 };
 use crate::analysis::statics::curves::{opening_grid, static_curves};
 use crate::analysis::{SpecLimits, SpeedReference};
@@ -35,6 +36,9 @@ pub struct InverseOutput {
     pub speeds_m_s: [Vec<f64>; 3],
     /// The reference followed.
     pub reference: Arc<SpeedReference>,
+    /// The reference ± the mixability band of the run, at `opening_pct` (built on the
+    /// worker).
+    pub band: ReferenceBand,
 }
 
 /// The inverse design's settings, job and result.
@@ -48,7 +52,7 @@ pub struct InverseState {
     /// The spec limits in force (consumption target, speed band, mixability band).
     pub limits: SpecLimits,
     /// The running job.
-    pub job: Option<Job<InverseOutput>>,
+    pub job: Option<Job<InverseOutput, InverseError>>,
     /// The last result.
     pub output: Option<InverseOutput>,
 }
@@ -83,21 +87,27 @@ impl InverseState {
             ..InverseOptions::from_limits(&self.limits, self.segments)
         };
         let d = design.clone();
+        let tol_mm_s = self.limits.mixability_max_mm_s;
         let total = 3 * options.evaluations_per_search;
         let job = Job::spawn("inverse-slot", total, wake, move |p| {
-            let result = inverse_slot(&d, &reference, &options, p).map_err(|e| e.to_string())?;
+            let result = inverse_slot(&d, &reference, &options, p)?;
             let mut speeds: [Vec<f64>; 3] = Default::default();
             for (k, c) in [&result.rectangle, &result.trapezoid, &result.profile]
                 .into_iter()
                 .enumerate()
             {
-                let servo = c.design.to_servo().map_err(|e| e.to_string())?;
+                let servo = c
+                    .design
+                    .to_servo()
+                    .map_err(|e| InverseError::Evaluation(e.to_string()))?;
                 speeds[k] = static_curves(&servo, CURVE_POINTS)
-                    .map_err(|e| e.to_string())?
+                    .map_err(|e| InverseError::Evaluation(e.to_string()))?
                     .speed_m_s;
             }
+            let opening_pct = opening_grid(100.0, CURVE_POINTS);
             Ok(InverseOutput {
-                opening_pct: opening_grid(100.0, CURVE_POINTS),
+                band: ReferenceBand::new(&reference, &opening_pct, tol_mm_s),
+                opening_pct,
                 result,
                 speeds_m_s: speeds,
                 reference,
@@ -127,7 +137,7 @@ impl InverseState {
                 Some(summary)
             }
             Err(e) => {
-                *message = Some(e);
+                *message = Some(e.to_string());
                 None
             }
         }
@@ -246,7 +256,7 @@ impl InverseState {
                 .join(" "),
             r.evaluations
         ));
-        self.plot_ui(
+        Self::plot_ui(
             ui,
             o,
             x_max_mm,
@@ -255,9 +265,14 @@ impl InverseState {
         action
     }
 
-    fn plot_ui(&self, ui: &mut Ui, o: &InverseOutput, x_max_mm: f64, height: f32) {
-        let tol = self.limits.mixability_max_mm_s;
-        let ReferenceBand { xs, lo, hi } = ReferenceBand::new(&o.reference, &o.opening_pct, tol);
+    fn plot_ui(ui: &mut Ui, o: &InverseOutput, x_max_mm: f64, height: f32) {
+        let ReferenceBand {
+            xs,
+            lo,
+            hi,
+            tol_mm_s: tol,
+        } = &o.band;
+        let tol = *tol;
         let names = [
             "rectangle".to_string(),
             "trapezoid".to_string(),
@@ -273,13 +288,13 @@ impl InverseState {
         )
         .show(ui, |plot_ui| {
             plot_ui.add(
-                FilledArea::new(format!("±{tol} mm/s mixability band"), &xs, &lo, &hi)
+                FilledArea::new(format!("±{tol} mm/s mixability band"), xs, lo, hi)
                     .fill_color(color(palette::BAND).gamma_multiply(0.18)),
             );
             plot_ui.line(
                 Line::new(
                     format!("reference: {}", o.reference.name),
-                    series(&xs, xs.iter().zip(&lo).map(|(_, l)| l + tol)),
+                    series(xs, xs.iter().zip(lo).map(|(_, l)| l + tol)),
                 )
                 .color(color(palette::REFERENCE))
                 .style(LineStyle::dashed_dense()),

@@ -6,6 +6,7 @@ mod inverse_view;
 mod montecarlo_view;
 
 pub use inverse_view::{InverseOutput, InverseState};
+pub use montecarlo_view::{Histogram, ItemView, McView};
 
 use crate::export::markdown::{doe_markdown, mc_markdown, predesign_markdown};
 use std::sync::Arc;
@@ -18,7 +19,7 @@ use crate::analysis::dynamics::templates::Template;
 use crate::analysis::explore::doe::{self, Desirability, Factor, Goal, Plan, Response};
 use crate::analysis::explore::montecarlo::{self, Dist, McOptions, McResult, Tolerance};
 use crate::analysis::explore::predesign::{self, PreDesign, Targets, TrapezoidOptimum};
-use crate::design::Design;
+use crate::design::{Design, Param};
 use crate::palette;
 use crate::ui::widgets::{ERROR, WARNING, color};
 use crate::ui::worker::{Job, Wake};
@@ -89,19 +90,21 @@ pub struct ExploreState {
     /// Factor shown on the desirability curve.
     pub curve_factor: usize,
     /// Running jobs.
-    pub predesign_job: Option<Job<PreDesign>>,
+    pub predesign_job: Option<Job<PreDesign, predesign::PreDesignError>>,
     /// DOE job.
-    pub doe_job: Option<Job<DoeOutput>>,
-    /// Monte Carlo job.
-    pub mc_job: Option<Job<McResult>>,
+    pub doe_job: Option<Job<DoeOutput, doe::DoeError>>,
+    /// Monte Carlo job: the result and its view, built on the worker.
+    pub mc_job: Option<Job<(McResult, McView)>>,
     /// Optimiser job.
-    pub opt_job: Option<Job<TrapezoidOptimum>>,
+    pub opt_job: Option<Job<TrapezoidOptimum, predesign::OptimizeError>>,
     /// Results.
     pub predesign: Option<PreDesign>,
     /// DOE result.
     pub doe: Option<DoeOutput>,
     /// Monte Carlo result.
     pub mc: Option<McResult>,
+    /// What the Monte Carlo view draws, built once with the result.
+    pub mc_view: Option<McView>,
     /// Optimiser result.
     pub optimum: Option<TrapezoidOptimum>,
     /// Inverse slot design.
@@ -127,12 +130,12 @@ impl Default for ExploreState {
     fn default() -> Self {
         let factors = vec![
             Factor {
-                key: "slot.small_base_mm".into(),
+                key: Param::SmallBaseMm.key().into(),
                 levels: vec![0.6, 0.8, 1.0],
                 discrete: false,
             },
             Factor {
-                key: "restriction.diameter_mm".into(),
+                key: Param::DiameterMm.key().into(),
                 levels: vec![1.1, 1.15, 1.2],
                 discrete: false,
             },
@@ -173,6 +176,7 @@ impl Default for ExploreState {
             predesign: None,
             doe: None,
             mc: None,
+            mc_view: None,
             optimum: None,
             inverse: InverseState::default(),
             message: None,
@@ -221,7 +225,7 @@ impl ExploreState {
                             self.$slot = Some(v);
                             self.message = None;
                         }
-                        Err(e) => self.message = Some(e),
+                        Err(e) => self.message = Some(e.to_string()),
                     }
                 }
             };
@@ -230,7 +234,18 @@ impl ExploreState {
             predesign_markdown(p)
         });
         collect!(doe_job, doe, "doe", |d: &DoeOutput| doe_markdown(d));
-        collect!(mc_job, mc, "montecarlo", |m: &McResult| mc_markdown(m));
+        if let Some(r) = self.mc_job.as_ref().and_then(Job::poll) {
+            self.mc_job = None;
+            match r {
+                Ok((m, view)) => {
+                    done.push(("montecarlo", mc_markdown(&m)));
+                    self.mc = Some(m);
+                    self.mc_view = Some(view);
+                    self.message = None;
+                }
+                Err(e) => self.message = Some(e.to_string()),
+            }
+        }
         collect!(
             opt_job,
             optimum,
@@ -269,12 +284,11 @@ impl ExploreState {
                 };
                 let (trap, a) = (self.trapezoid, self.a_mm);
                 Job::spawn("predesign", 2, wake, move |p| {
-                    let out = if trap {
+                    if trap {
                         predesign::trapezoid(&d, &targets, a, 2000, p)
                     } else {
                         predesign::rectangular(&d, &targets, d.slot.small_base_mm, 300, p)
-                    };
-                    out.map_err(|e| e.to_string())
+                    }
                 })
                 .map(|j| self.predesign_job = Some(j))
             }
@@ -300,7 +314,6 @@ impl ExploreState {
                     let responses: Vec<Response> = used.iter().map(|(r, _)| *r).collect();
                     let goals: Vec<Desirability> = used.iter().map(|(_, g)| *g).collect();
                     doe::virtual_study(&d, factors, plan, &responses, goals, &r, &p.cancel, &p.done)
-                        .map_err(|e| e.to_string())
                 })
                 .map(|j| self.doe_job = Some(j))
             }
@@ -320,7 +333,10 @@ impl ExploreState {
                     ..McOptions::default()
                 };
                 Job::spawn("montecarlo", self.samples, wake, move |p| {
-                    montecarlo::monte_carlo(&d, &r, &options, &p.cancel, &p.done)
+                    montecarlo::monte_carlo(&d, &r, &options, &p.cancel, &p.done).map(|m| {
+                        let view = McView::new(&m);
+                        (m, view)
+                    })
                 })
                 .map(|j| self.mc_job = Some(j))
             }
@@ -341,7 +357,6 @@ impl ExploreState {
                         OPTIMIZER_EVALUATIONS,
                         p,
                     )
-                    .map_err(|e| e.to_string())
                 })
                 .map(|j| self.opt_job = Some(j))
             }
@@ -429,6 +444,18 @@ impl ExploreState {
         .map(|((done, total), what)| (done, total, what))
     }
 
+    /// True when the selected tool has a result to export (without building its CSV).
+    #[must_use]
+    pub fn has_result(&self) -> bool {
+        match self.tool {
+            Tool::PreDesign => self.predesign.is_some(),
+            Tool::Doe => self.doe.is_some(),
+            Tool::MonteCarlo => self.mc.is_some(),
+            Tool::Optimizer => self.optimum.is_some(),
+            Tool::Inverse => self.inverse.output.is_some(),
+        }
+    }
+
     /// CSV of the selected tool's last result.
     #[must_use]
     pub fn csv(&self) -> Option<String> {
@@ -509,7 +536,7 @@ impl ExploreState {
             {
                 action = Some(ExploreAction::ImportDoeResults);
             }
-            if self.csv().is_some() && ui.button("Export results as CSV…").clicked() {
+            if self.has_result() && ui.button("Export results as CSV…").clicked() {
                 action = Some(ExploreAction::ExportCsv);
             }
         });
@@ -602,7 +629,13 @@ impl ExploreState {
                 }
             }
             None => {
-                ui.label(RichText::new("no step put both speeds in the band").color(ERROR));
+                let why = p
+                    .stop
+                    .as_ref()
+                    .map_or_else(String::new, |w| format!(": {w}"));
+                ui.label(
+                    RichText::new(format!("no step put both speeds in the band{why}")).color(ERROR),
+                );
             }
         }
         ScrollArea::vertical()

@@ -1,10 +1,163 @@
 //! The tolerance Monte Carlo view: samples, seed, tolerances, pass rates, drivers and
-//! histograms.
+//! histograms. What it draws is an [`McView`], built once on the worker that ran the
+//! samples (the drivers' rank sorts, the pass counts and every histogram), never in a
+//! frame.
 
 #[allow(clippy::wildcard_imports)]
 use super::*;
 use crate::units::format_sig;
 use egui_plot::{Span, VLine};
+
+/// Bins of each item's histogram.
+const HISTOGRAM_BINS: usize = 30;
+/// Tolerances shown in the drivers table.
+const DRIVERS_SHOWN: usize = 8;
+
+/// Everything the Monte Carlo view draws, built once from a result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct McView {
+    /// The heading line (samples, overall pass rate).
+    pub header: String,
+    /// (item text, pass rate % or `None` where never computed), in sheet order.
+    pub rates: Vec<(String, Option<f64>)>,
+    /// Samples that fail at least one item.
+    pub failing: usize,
+    /// All samples.
+    pub samples: usize,
+    /// The tolerances that drive failures most (Spearman ρ), strongest first; empty
+    /// when no tolerance can be ranked (all or no samples fail).
+    pub drivers: Vec<(String, f64)>,
+    /// One plot per item, in sheet order.
+    pub items: Vec<ItemView>,
+}
+
+/// One item's plot.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ItemView {
+    /// No sample computed it.
+    NotComputed(String),
+    /// No numeric bound, or a value that does not vary: passing / failing samples.
+    PassFail {
+        /// Item text.
+        text: String,
+        /// Passing samples.
+        pass: usize,
+        /// Failing samples.
+        fail: usize,
+    },
+    /// A histogram with its limits.
+    Histogram(Histogram),
+}
+
+/// An item's histogram, split by the samples' own verdicts, with its limits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Histogram {
+    /// Item text.
+    pub text: String,
+    /// Unit of the values.
+    pub unit: String,
+    /// Passing bars: (bin centre, count).
+    pub pass: Vec<(f64, f64)>,
+    /// Failing bars: (bin centre, count, stacked on this many passing samples).
+    pub fail: Vec<(f64, f64, f64)>,
+    /// Drawn width of a bar (value units).
+    pub bar_width: f64,
+    /// The view's span: the samples and the limits, with a margin.
+    pub view: (f64, f64),
+    /// Lowest and highest allowed value.
+    pub bounds: (Option<f64>, Option<f64>),
+}
+
+impl McView {
+    /// The view of `m`: pass rates, drivers and every item's histogram.
+    #[must_use]
+    pub fn new(m: &McResult) -> Self {
+        let failing = m.samples.iter().filter(|s| !s.passes()).count();
+        let rankable = failing > 0 && failing < m.samples.len();
+        let mut drivers = if rankable {
+            m.failure_drivers()
+        } else {
+            Vec::new()
+        };
+        drivers.truncate(DRIVERS_SHOWN);
+        Self {
+            header: format!(
+                "{} samples: overall pass rate {:.1} % (every item of the sheet; the closed loop with the quasi-static model)",
+                m.samples.len(),
+                m.overall_pass_rate()
+            ),
+            rates: m
+                .pass_rates()
+                .into_iter()
+                .zip(&m.items)
+                .map(|((_, rate), item)| (item.text.clone(), rate))
+                .collect(),
+            failing,
+            samples: m.samples.len(),
+            drivers,
+            items: (0..m.items.len()).map(|k| ItemView::new(m, k)).collect(),
+        }
+    }
+}
+
+impl ItemView {
+    /// Item `k` of the sheet over the samples: a histogram with its limits, or — for an
+    /// item without a numeric bound (the Bode template) or whose value does not vary — a
+    /// pass/fail bar.
+    fn new(m: &McResult, k: usize) -> Self {
+        let item = &m.items[k];
+        let (pass, computed) = m.pass_count(k);
+        if computed == 0 {
+            return Self::NotComputed(format!("{}: not computed", item.text));
+        }
+        let values = m.values(k);
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(*v), b.max(*v))
+            });
+        // A value that does not vary (to rounding) has no histogram: a pass/fail bar.
+        let varies = hi - lo > 1e-9 * hi.abs().max(lo.abs()).max(1e-12);
+        let Some((min, max)) = item.bounds.filter(|_| varies) else {
+            return Self::PassFail {
+                text: item.text.clone(),
+                pass,
+                fail: computed - pass,
+            };
+        };
+        // Each bin split by the samples' own verdicts (a bin may straddle a limit).
+        let (centres, pass_counts, fail_counts) = m.histogram_by_verdict(k, HISTOGRAM_BINS);
+        let width = if centres.len() > 1 {
+            centres[1] - centres[0]
+        } else {
+            1.0
+        };
+        let span_lo = min.map_or(lo, |b| b.min(lo));
+        let span_hi = max.map_or(hi, |b| b.max(hi));
+        let margin = 0.08 * (span_hi - span_lo).max(f64::EPSILON);
+        let view = (span_lo - margin, span_hi + margin);
+        Self::Histogram(Histogram {
+            text: item.text.clone(),
+            unit: item.unit.clone(),
+            pass: centres
+                .iter()
+                .zip(&pass_counts)
+                .filter(|(_, n)| **n > 0)
+                .map(|(c, n)| (*c, *n as f64))
+                .collect(),
+            fail: centres
+                .iter()
+                .zip(pass_counts.iter().zip(&fail_counts))
+                .filter(|(_, (_, n))| **n > 0)
+                .map(|(c, (p, n))| (*c, *n as f64, *p as f64))
+                .collect(),
+            // Bars stay visible when the samples are narrow beside a distant limit.
+            bar_width: (width * 0.95).max((view.1 - view.0) / 150.0),
+            view,
+            bounds: (min, max),
+        })
+    }
+}
 
 impl ExploreState {
     pub(super) fn mc_controls(&mut self, ui: &mut Ui) {
@@ -33,22 +186,15 @@ impl ExploreState {
     }
 
     pub(super) fn mc_results(&self, ui: &mut Ui, height: f32) {
-        let Some(m) = &self.mc else { return };
-        ui.label(
-            RichText::new(format!(
-                "{} samples: overall pass rate {:.1} % (every item of the sheet; the closed loop with the quasi-static model)",
-                m.samples.len(),
-                m.overall_pass_rate()
-            ))
-            .strong(),
-        );
+        let Some(v) = &self.mc_view else { return };
+        ui.label(RichText::new(&v.header).strong());
         ui.columns(2, |cols| {
             Grid::new("mc-rates")
                 .striped(true)
                 .num_columns(2)
                 .show(&mut cols[0], |ui| {
-                    for ((_, rate), item) in m.pass_rates().iter().zip(&m.items) {
-                        ui.label(&item.text);
+                    for (text, rate) in &v.rates {
+                        ui.label(text);
                         ui.label(rate.map_or(RichText::new("not computed").weak(), |r| {
                             RichText::new(format!("{r:.1} %")).color(if r >= 99.9 {
                                 color(palette::PASS)
@@ -61,13 +207,11 @@ impl ExploreState {
                 });
             cols[0].separator();
             cols[0].strong("what drives failures (Spearman rank correlation with failing)");
-            let failing = m.samples.iter().filter(|s| !s.passes()).count();
-            let rankable = failing > 0 && failing < m.samples.len();
-            if !rankable {
+            if v.failing == 0 || v.failing == v.samples {
                 cols[0].label(
                     RichText::new(format!(
                         "{} samples fail: no tolerance can be ranked against the others",
-                        if failing == 0 { "no" } else { "all" }
+                        if v.failing == 0 { "no" } else { "all" }
                     ))
                     .weak(),
                 );
@@ -76,12 +220,7 @@ impl ExploreState {
                 .striped(true)
                 .num_columns(2)
                 .show(&mut cols[0], |ui| {
-                    let drivers = if rankable {
-                        m.failure_drivers()
-                    } else {
-                        Vec::new()
-                    };
-                    for (key, rho) in drivers.iter().take(8) {
+                    for (key, rho) in &v.drivers {
                         ui.label(key);
                         ui.label(format!("{rho:+.3}"));
                         ui.end_row();
@@ -91,8 +230,8 @@ impl ExploreState {
                 .id_salt("mc-histograms")
                 .max_height((height - 24.0).max(200.0))
                 .show(&mut cols[1], |ui| {
-                    for k in 0..m.items.len() {
-                        item_plot(ui, m, k);
+                    for (k, item) in v.items.iter().enumerate() {
+                        item_plot(ui, k, item);
                     }
                 });
         });
@@ -102,69 +241,40 @@ impl ExploreState {
 /// Height of one item's histogram or pass/fail bar (points).
 const ITEM_PLOT_HEIGHT: f32 = 120.0;
 
-/// Item `k` of the sheet over the samples: a histogram with its limits as lines and the
-/// failing side shaded, or — for an item without a numeric bound (the Bode template) or
-/// whose value does not vary — a pass/fail bar.
-fn item_plot(ui: &mut Ui, m: &McResult, k: usize) {
-    let item = &m.items[k];
-    let (pass, computed) = m.pass_count(k);
-    if computed == 0 {
-        ui.label(RichText::new(format!("{}: not computed", item.text)).weak());
-        return;
-    }
-    let values = m.values(k);
-    let (lo, hi) = values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    // A value that does not vary (to rounding) has no histogram: a pass/fail bar.
-    let varies = hi - lo > 1e-9 * hi.abs().max(lo.abs()).max(1e-12);
-    let bounds = item.bounds.filter(|_| varies);
-    let Some((min, max)) = bounds else {
-        pass_fail_bar(ui, k, &item.text, pass, computed - pass);
-        return;
+/// Item `k`'s plot, as its view says.
+fn item_plot(ui: &mut Ui, k: usize, item: &ItemView) {
+    let h = match item {
+        ItemView::NotComputed(text) => {
+            ui.label(RichText::new(text).weak());
+            return;
+        }
+        ItemView::PassFail { text, pass, fail } => {
+            pass_fail_bar(ui, k, text, *pass, *fail);
+            return;
+        }
+        ItemView::Histogram(h) => h,
     };
-    // Each bin split by the samples' own verdicts (a bin may straddle a limit).
-    let (centres, pass_counts, fail_counts) = m.histogram_by_verdict(k, 30);
-    let width = if centres.len() > 1 {
-        centres[1] - centres[0]
-    } else {
-        1.0
-    };
-    // The view spans the samples and the limits, with a margin.
-    let span_lo = min.map_or(lo, |b| b.min(lo));
-    let span_hi = max.map_or(hi, |b| b.max(hi));
-    let margin = 0.08 * (span_hi - span_lo).max(f64::EPSILON);
-    let (view_lo, view_hi) = (span_lo - margin, span_hi + margin);
-    // Bars stay visible when the samples are narrow beside a distant limit.
-    let bar_width = (width * 0.95).max((view_hi - view_lo) / 150.0);
-    let ok_bars: Vec<Bar> = centres
+    let ok_bars: Vec<Bar> = h
+        .pass
         .iter()
-        .zip(&pass_counts)
-        .filter(|(_, n)| **n > 0)
-        .map(|(c, n)| Bar::new(*c, *n as f64).width(bar_width))
+        .map(|(c, n)| Bar::new(*c, *n).width(h.bar_width))
         .collect();
-    let bad_bars: Vec<Bar> = centres
+    let bad_bars: Vec<Bar> = h
+        .fail
         .iter()
-        .zip(pass_counts.iter().zip(&fail_counts))
-        .filter(|(_, (_, n))| **n > 0)
-        .map(|(c, (p, n))| {
-            Bar::new(*c, *n as f64)
-                .width(bar_width)
-                .base_offset(*p as f64)
-        })
+        .map(|(c, n, p)| Bar::new(*c, *n).width(h.bar_width).base_offset(*p))
         .collect();
-    let unit = &item.unit;
+    let unit = h.unit.as_str();
     let shade = egui::Color32::from_rgba_unmultiplied(
         palette::FAIL[0],
         palette::FAIL[1],
         palette::FAIL[2],
         40,
     );
+    let (view_lo, view_hi) = h.view;
     Plot::new(("mc-hist", k))
         .height(ITEM_PLOT_HEIGHT)
-        .x_axis_label(format!("{} [{unit}]", item.text))
+        .x_axis_label(format!("{} [{unit}]", h.text))
         .y_axis_label("samples")
         .include_x(view_lo)
         .include_x(view_hi)
@@ -184,11 +294,11 @@ fn item_plot(ui: &mut Ui, m: &McResult, k: usize) {
             })
         })
         .show(ui, |p| {
-            if let Some(b) = min {
+            if let Some(b) = h.bounds.0 {
                 p.span(Span::new("", view_lo..=b).fill(shade));
                 p.vline(VLine::new("limit", b).color(color(palette::SPEC)));
             }
-            if let Some(b) = max {
+            if let Some(b) = h.bounds.1 {
                 p.span(Span::new("", b..=view_hi).fill(shade));
                 p.vline(VLine::new("limit", b).color(color(palette::SPEC)));
             }
@@ -196,7 +306,6 @@ fn item_plot(ui: &mut Ui, m: &McResult, k: usize) {
             p.bar_chart(BarChart::new("fail", bad_bars).color(color(palette::FAIL)));
         });
 }
-
 /// One horizontal bar: the passing and the failing samples of an item.
 fn pass_fail_bar(ui: &mut Ui, k: usize, text: &str, pass: usize, fail: usize) {
     Plot::new(("mc-passfail", k))

@@ -66,8 +66,13 @@ impl RedundancySettings {
 
 /// What the tab reads besides the design.
 pub struct RedundancyInputs<'a> {
-    /// The last redundancy result (of the last valid design).
+    /// The last redundancy result (of the last valid design, or of an earlier one while
+    /// the redundancy stage computes).
     pub redundancy: Option<&'a Redundancy>,
+    /// `redundancy` is of the shown design (else it is drawn greyed).
+    pub current: bool,
+    /// Why the last redundancy analysis failed.
+    pub message: Option<&'a str>,
     /// The spec limits in force.
     pub limits: &'a SpecLimits,
     /// Validation errors of the design.
@@ -116,10 +121,19 @@ pub fn ui(
             }
         }
     });
+    if let Some(m) = inputs.message {
+        ui.label(RichText::new(m).color(crate::ui::widgets::ERROR));
+    }
     let Some(r) = inputs.redundancy else {
         ui.weak("no redundancy result yet");
         return None;
     };
+    if !inputs.current {
+        ui.weak(
+            "computing the redundancy analysis of this design: showing the previous one, greyed",
+        );
+        ui.multiply_opacity(0.45);
+    }
     summary_ui(ui, settings, r, inputs.limits);
     ui.separator();
     let mut hovered = None;
