@@ -97,7 +97,8 @@ fn slider_change(c: &mut Criterion) {
     c.bench_function("frame_slider_change", |b| {
         b.iter(|| {
             k += 1;
-            h.state_mut().design.slot.small_base_mm = if k.is_multiple_of(2) { 0.8 } else { 0.81 };
+            h.state_mut().store.design.slot.small_base_mm =
+                if k.is_multiple_of(2) { 0.8 } else { 0.81 };
             let out = frame(&mut h);
             assert!(!h.state().stale(), "the curves are current in the frame");
             out
@@ -124,7 +125,7 @@ fn scaled(base: &McResult, n: usize) -> McResult {
 
 fn montecarlo(c: &mut Criterion) {
     let mut h = harness();
-    let design = h.state().design.clone();
+    let design = h.state().store.design.clone();
     let reference = valve_designer::io::reference::default_reference();
     let options = McOptions {
         samples: 200,
@@ -154,9 +155,9 @@ fn montecarlo(c: &mut Criterion) {
 fn bode(c: &mut Criterion) {
     let mut h = harness();
     h.state_mut().set_tab(Tab::Bode);
-    h.state_mut().settings.closed_loop.amplitude_sweep = true;
+    h.state_mut().store.settings.closed_loop.amplitude_sweep = true;
     for small_base_mm in [0.7, 0.9, 0.8] {
-        h.state_mut().design.slot.small_base_mm = small_base_mm;
+        h.state_mut().store.design.slot.small_base_mm = small_base_mm;
         h.step();
         settle(&mut h);
         if small_base_mm != 0.8 {
@@ -166,7 +167,7 @@ fn bode(c: &mut Criterion) {
     h.state_mut().queue(valve_designer::ui::Command::Pin);
     h.run_steps(2);
     settle(&mut h);
-    assert_eq!(h.state().pins.len(), 3);
+    assert_eq!(h.state().store.pins.len(), 3);
     assert!(h.state().closed_loop_result().is_some());
     c.bench_function("frame_bode_amplitude_sweep_3_pins", |b| {
         b.iter(|| frame(&mut h));
@@ -197,7 +198,7 @@ fn test_bench(c: &mut Criterion) {
     h.state_mut().set_tab(Tab::TestBench);
     h.state_mut().load_measured_path(&path);
     h.run_steps(2);
-    let design = h.state().design.clone();
+    let design = h.state().store.design.clone();
     let wake: valve_designer::ui::worker::Wake = std::sync::Arc::new(|| {});
     h.state_mut().bench.start_fit(&design, wake);
     settle(&mut h);
@@ -217,7 +218,7 @@ fn redundancy(c: &mut Criterion) {
     let mut h = harness();
     h.state_mut().set_tab(Tab::Redundancy);
     for (mode, _) in Mode::ALL {
-        h.state_mut().settings.redundancy.mode = mode;
+        h.state_mut().store.settings.redundancy.mode = mode;
         h.step();
         settle(&mut h);
         group.bench_function(BenchmarkId::from_parameter(format!("{mode:?}")), |b| {
@@ -251,7 +252,7 @@ fn frame_doe(c: &mut Criterion) {
     .collect();
     app.explore.level_text = vec![String::new(); 6];
     let wake: valve_designer::ui::worker::Wake = std::sync::Arc::new(|| {});
-    let design = app.design.clone();
+    let design = app.store.design.clone();
     let reference = std::sync::Arc::new(valve_designer::io::reference::default_reference());
     let template = valve_designer::analysis::dynamics::templates::Template::provisional_default();
     let closed_loop = valve_designer::analysis::closed_loop_options(&design);

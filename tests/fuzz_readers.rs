@@ -307,7 +307,7 @@ fn saved_sessions() {
         if let Ok(s) = ron::from_str::<Settings>(text) {
             let app = DesignerApp::with_settings_in(&ctx, s, dir.path());
             assert!(
-                app.design.validate().is_ok() || app.error_banner.is_some(),
+                app.store.design.validate().is_ok() || app.error_banner.is_some(),
                 "{text}"
             );
         }

@@ -140,10 +140,10 @@ fn file_new_starts_from_the_default_design() {
     // README: File → New (default design)
     let mut h = common::harness();
     menu(&mut h, &["File", "Presets", "rectangular-1.38"]);
-    assert_eq!(h.state().design.name, "Rectangular slot 1.38 mm");
+    assert_eq!(h.state().store.design.name, "Rectangular slot 1.38 mm");
     menu(&mut h, &["File", "New (default design)"]);
-    assert_eq!(h.state().design, presets::default_design());
-    assert!(h.state().path.is_none());
+    assert_eq!(h.state().store.design, presets::default_design());
+    assert!(h.state().store.path.is_none());
     assert!(shows(&h, "not saved to a file"));
 }
 
@@ -152,9 +152,9 @@ fn file_open_by_menu_and_by_ctrl_o_through_the_in_window_dialog() {
     // README: File → Open… (Ctrl+O)
     let f = Fixture::new();
     let mut h = f.opened();
-    assert_eq!(h.state().design.edges.overlap_um[0], 78.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[0], 78.0);
     assert_eq!(
-        h.state().path.as_deref(),
+        h.state().store.path.as_deref(),
         Some(f.path("valve.toml").as_path())
     );
     assert!(shows(&h, &f.path("valve.toml").display().to_string()));
@@ -163,12 +163,12 @@ fn file_open_by_menu_and_by_ctrl_o_through_the_in_window_dialog() {
     menu(&mut h, &["File", "Presets", "trapezoid-a0.6"]);
     shortcut(&mut h, Modifiers::COMMAND, Key::O);
     pick_file(&mut h, "Open design", "valve.toml");
-    assert_eq!(h.state().design.name, "Valve 78");
+    assert_eq!(h.state().store.design.name, "Valve 78");
     // Cancel leaves everything as it is.
     shortcut(&mut h, Modifiers::COMMAND, Key::O);
     click(&mut h, "Cancel");
     assert!(!h.state().dialogs.is_open());
-    assert_eq!(h.state().design.name, "Valve 78");
+    assert_eq!(h.state().store.design.name, "Valve 78");
 }
 
 #[test]
@@ -177,10 +177,10 @@ fn file_open_recent_reopens_a_file() {
     let f = Fixture::new();
     let mut h = f.opened();
     menu(&mut h, &["File", "Presets", "rectangular-1.38"]);
-    assert_eq!(h.state().design.name, "Rectangular slot 1.38 mm");
+    assert_eq!(h.state().store.design.name, "Rectangular slot 1.38 mm");
     let recent = f.path("valve.toml").display().to_string();
     menu(&mut h, &["File", "Open recent", &recent]);
-    assert_eq!(h.state().design.name, "Valve 78");
+    assert_eq!(h.state().store.design.name, "Valve 78");
 }
 
 #[test]
@@ -189,7 +189,7 @@ fn file_presets_load_each_shipped_design() {
     let mut h = common::harness();
     for p in presets::PRESETS {
         menu(&mut h, &["File", "Presets", p.name]);
-        assert_eq!(h.state().design, presets::load(p.name).unwrap());
+        assert_eq!(h.state().store.design, presets::load(p.name).unwrap());
         assert!(!h.state().unsaved());
         assert!(!h.state().stale(), "the results follow the preset");
     }
@@ -205,7 +205,7 @@ fn file_save_asks_for_a_file_once_then_writes_to_it() {
     shortcut(&mut h, Modifiers::COMMAND, Key::S);
     save_file(&mut h, "Save design");
     let path = f.path("Trapezoid_a_0.8_mm.toml");
-    assert_eq!(design_from(&path), h.state().design);
+    assert_eq!(design_from(&path), h.state().store.design);
     assert!(!h.state().title().contains('*'));
     // Now the design has a file: Save writes it without asking.
     slider(&mut h, "overlap c", 14.0);
@@ -228,7 +228,7 @@ fn file_save_as_writes_a_new_file() {
     save_file(&mut h, "Save design");
     let copy = f.path("Valve_78.toml");
     assert_eq!(design_from(&copy).edges.overlap_um[3], 30.0);
-    assert_eq!(h.state().path.as_deref(), Some(copy.as_path()));
+    assert_eq!(h.state().store.path.as_deref(), Some(copy.as_path()));
     assert_eq!(
         design_from(&f.path("valve.toml")).edges.overlap_um[3],
         20.0,
@@ -313,7 +313,7 @@ fn file_quit_discard_throws_the_edits_away_for_good() {
     assert!(shows(&h, "Unsaved changes"), "asks before discarding");
     click(&mut h, "Discard");
     assert_eq!(
-        h.state().design.edges.overlap_um[0],
+        h.state().store.design.edges.overlap_um[0],
         78.0,
         "the file as on disk"
     );
@@ -325,7 +325,7 @@ fn file_quit_discard_throws_the_edits_away_for_good() {
     );
     // Start again: the window shows the file, not the discarded edit.
     let h2 = restart(&mut h);
-    assert_eq!(h2.state().design.edges.overlap_um[0], 78.0);
+    assert_eq!(h2.state().store.design.edges.overlap_um[0], 78.0);
     assert!(!h2.state().title().contains('*'));
     assert!(shows(&h2, &f.path("valve.toml").display().to_string()));
     assert!(!shows(&h2, "unsaved changes"));
@@ -339,12 +339,18 @@ fn discarding_an_unsaved_new_design_goes_back_to_its_last_saved_state() {
     slider(&mut h, "overlap b", 44.0);
     // The session is stored and restored with the edit (eframe saves it periodically).
     let mut h = restart(&mut h);
-    assert_eq!(h.state().design.edges.overlap_um[1], 44.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[1], 44.0);
     menu(&mut h, &["File", "Quit"]);
     click(&mut h, "Discard");
-    assert_eq!(h.state().design, presets::load("trapezoid-a0.6").unwrap());
+    assert_eq!(
+        h.state().store.design,
+        presets::load("trapezoid-a0.6").unwrap()
+    );
     let h2 = restart(&mut h);
-    assert_eq!(h2.state().design, presets::load("trapezoid-a0.6").unwrap());
+    assert_eq!(
+        h2.state().store.design,
+        presets::load("trapezoid-a0.6").unwrap()
+    );
     assert!(!h2.state().unsaved());
 }
 
@@ -373,7 +379,7 @@ fn file_quit_save_without_a_file_asks_for_one_and_a_cancel_keeps_the_window() {
     assert!(shows(&h, "Save design"), "asks for a file");
     click(&mut h, "Cancel");
     assert!(h.state().unsaved());
-    assert_eq!(h.state().design.edges.overlap_um[0], 33.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[0], 33.0);
     assert!(!h.state().closing(), "the window stays");
     // Asked again, saved through the dialog: then it closes.
     menu(&mut h, &["File", "Quit"]);
@@ -398,7 +404,7 @@ fn file_quit_cancel_keeps_the_edits() {
     menu(&mut h, &["File", "Quit"]);
     click(&mut h, "Cancel");
     assert!(!shows(&h, "Unsaved changes"));
-    assert_eq!(h.state().design.edges.overlap_um[0], 31.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[0], 31.0);
     assert!(h.state().unsaved());
 }
 
@@ -418,7 +424,7 @@ fn closing_the_window_with_unsaved_edits_asks_first() {
     h.run();
     assert!(shows(&h, "Unsaved changes"));
     click(&mut h, "Cancel");
-    assert_eq!(h.state().design.edges.overlap_um[0], 31.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[0], 31.0);
 }
 
 #[test]
@@ -428,9 +434,9 @@ fn the_last_session_is_restored_at_start() {
     slider(&mut h, "overlap a", 33.0);
     click(&mut h, "Leakage");
     let h2 = restart(&mut h);
-    assert_eq!(h2.state().design.edges.overlap_um[0], 33.0);
+    assert_eq!(h2.state().store.design.edges.overlap_um[0], 33.0);
     assert!(h2.state().unsaved(), "still marked unsaved");
-    assert_eq!(h2.state().settings.tab, Tab::Leakage);
+    assert_eq!(h2.state().store.settings.tab, Tab::Leakage);
 }
 
 // ----- Edit ---------------------------------------------------------------------------
@@ -442,14 +448,14 @@ fn edit_undo_and_redo_by_menu_and_shortcut() {
     let mut h = common::harness();
     slider(&mut h, "overlap b", 35.0);
     menu(&mut h, &["Edit", "Undo"]);
-    assert_eq!(h.state().design.edges.overlap_um[1], 20.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[1], 20.0);
     assert!(!h.state().stale(), "results follow the undo");
     menu(&mut h, &["Edit", "Redo"]);
-    assert_eq!(h.state().design.edges.overlap_um[1], 35.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[1], 35.0);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
-    assert_eq!(h.state().design.edges.overlap_um[1], 20.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[1], 20.0);
     shortcut(&mut h, SHIFT_COMMAND, Key::Z);
-    assert_eq!(h.state().design.edges.overlap_um[1], 35.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[1], 35.0);
 }
 
 // ----- Recording ----------------------------------------------------------------------
@@ -593,8 +599,8 @@ fn recording_streams_live_to_a_viewer_listening_at_the_address() {
     h.get_by_label("viewer address")
         .set_text_value_accesskit(&url);
     h.run();
-    assert_eq!(h.state().settings.recording.viewer_url, url);
-    assert!(h.state().settings.recording.stream);
+    assert_eq!(h.state().store.settings.recording.viewer_url, url);
+    assert!(h.state().store.settings.recording.stream);
     click(&mut h, "Record session");
     common::settle(&mut h);
     h.run();
@@ -638,6 +644,7 @@ fn reference_menu_switches_between_shipped_preset_design_file_and_measured_curve
     let mut h = f.harness(|_| {});
     let worst = |h: &H| {
         h.state()
+            .store
             .results
             .as_ref()
             .unwrap()
@@ -705,6 +712,7 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     let mut h = f.harness(|_| {});
     let dead_item = |h: &H| {
         h.state()
+            .store
             .spec_items
             .iter()
             .find(|i| i.id == "dead_stroke")
@@ -720,7 +728,7 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     click(&mut h, "Limits (editable)");
     h.get_by_label("dead stroke max").set_value_accesskit(0.25);
     h.run();
-    assert_eq!(h.state().settings.limits.dead_stroke_max_mm, 0.25);
+    assert_eq!(h.state().store.settings.limits.dead_stroke_max_mm, 0.25);
     assert_eq!(dead(&h), valve_designer::analysis::Verdict::Pass);
     assert!(shows(
         &h,
@@ -733,10 +741,14 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     h.get_by_label("dead band flow threshold")
         .set_value_accesskit(0.5);
     h.run();
-    assert_eq!(h.state().settings.limits.dead_stroke_threshold_pct, 0.5);
+    assert_eq!(
+        h.state().store.settings.limits.dead_stroke_threshold_pct,
+        0.5
+    );
     // The figures are computed again on the recompute worker.
     common::run_until(&mut h, 60, |app| {
-        app.spec_items
+        app.store
+            .spec_items
             .iter()
             .any(|i| i.id == "dead_stroke" && i.value.is_some_and(|v| v < at_1_pct - 0.01))
     });
@@ -768,7 +780,7 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
         .set_value_accesskit(150.0);
     h.run();
     assert!(shows(&h, "not applied: temperature_min_c = 150"));
-    assert_eq!(h.state().settings.limits.temperature_min_c, -40.0);
+    assert_eq!(h.state().store.settings.limits.temperature_min_c, -40.0);
     h.get_by_label("oil temperature min")
         .set_value_accesskit(-40.0);
     h.run();
@@ -783,16 +795,16 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     );
     click(&mut h, "Reset to SPEC defaults");
     assert_eq!(
-        h.state().settings.limits,
+        h.state().store.settings.limits,
         valve_designer::analysis::SpecLimits::default()
     );
     assert_eq!(dead(&h), valve_designer::analysis::Verdict::Fail);
     click(&mut h, "Load limits…");
     pick_file(&mut h, "Load spec limits", "spec-limits.toml");
-    assert_eq!(h.state().settings.limits.dead_stroke_max_mm, 0.25);
+    assert_eq!(h.state().store.settings.limits.dead_stroke_max_mm, 0.25);
     // Kept with the session.
     let h2 = restart(&mut h);
-    assert_eq!(h2.state().settings.limits.dead_stroke_max_mm, 0.25);
+    assert_eq!(h2.state().store.settings.limits.dead_stroke_max_mm, 0.25);
 }
 
 // ----- Toolbar, pins, tabs ------------------------------------------------------------
@@ -802,7 +814,7 @@ fn pin_design_draws_the_pin_on_every_plot_including_load_speed() {
     // README: Toolbar → Pin design
     let mut h = common::harness();
     click(&mut h, "Pin design");
-    assert_eq!(h.state().pins.len(), 1);
+    assert_eq!(h.state().store.pins.len(), 1);
     slider(&mut h, "small base a", 0.6);
     let legend = "pin: Trapezoid a=0.8 mm #1";
     for tab in [
@@ -815,10 +827,16 @@ fn pin_design_draws_the_pin_on_every_plot_including_load_speed() {
         click(&mut h, tab);
         assert!(shows(&h, legend), "{tab} shows the pin");
     }
-    let pin = &h.state().pins[0];
+    let pin = &h.state().store.pins[0];
     assert_ne!(
         pin.load_speed,
-        h.state().results.as_ref().unwrap().analysis.load_speed,
+        h.state()
+            .store
+            .results
+            .as_ref()
+            .unwrap()
+            .analysis
+            .load_speed,
         "the pinned load/speed diagram is the pinned design's"
     );
 }
@@ -833,13 +851,13 @@ fn pinned_designs_can_be_hidden_renamed_and_removed() {
     h.get_by_label("pin name")
         .set_text_value_accesskit("first try");
     h.run();
-    assert_eq!(h.state().pins[0].name, "first try");
+    assert_eq!(h.state().store.pins[0].name, "first try");
     assert!(shows(&h, "pin: first try"));
     click(&mut h, "show");
-    assert!(!h.state().pins[0].visible);
+    assert!(!h.state().store.pins[0].visible);
     assert!(!shows(&h, "pin: first try"), "hidden pins leave the legend");
     click(&mut h, "x");
-    assert!(h.state().pins.is_empty());
+    assert!(h.state().store.pins.is_empty());
 }
 
 #[test]
@@ -887,7 +905,7 @@ fn every_tab_shows_its_view() {
     ];
     for (label, tab, content) in views {
         click(&mut h, label);
-        assert_eq!(h.state().settings.tab, tab);
+        assert_eq!(h.state().store.settings.tab, tab);
         assert!(shows(&h, content), "{label} shows {content}");
     }
     assert!(
@@ -904,6 +922,7 @@ fn design_sliders_take_typed_values_and_the_curves_follow() {
     let mut h = common::harness();
     let before = h
         .state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -912,9 +931,10 @@ fn design_sliders_take_typed_values_and_the_curves_follow() {
         .speed_m_s
         .clone();
     slider(&mut h, "small base a", 1.1);
-    assert_eq!(h.state().design.slot.small_base_mm, 1.1);
+    assert_eq!(h.state().store.design.slot.small_base_mm, 1.1);
     let after = &h
         .state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -933,30 +953,30 @@ fn slot_shape_rectangular_or_trapezoid_given_by_b_or_s_max() {
     // README: Design panel → rectangular / trapezoid, large base b / full-open area S_max
     let mut h = common::harness();
     click(&mut h, "rectangular");
-    let s = &h.state().design.slot;
+    let s = &h.state().store.design.slot;
     assert_eq!(s.large_base_mm, Some(s.small_base_mm), "a = b");
     click(&mut h, "trapezoid");
     slider(&mut h, "S_max (all slots)", 1.488);
     click(&mut h, "large base b");
-    assert!(h.state().design.slot.large_base_mm.is_some());
-    assert!(h.state().design.slot.full_open_area_mm2.is_none());
+    assert!(h.state().store.design.slot.large_base_mm.is_some());
+    assert!(h.state().store.design.slot.full_open_area_mm2.is_none());
     click(&mut h, "full-open area S_max");
-    assert!(h.state().design.slot.full_open_area_mm2.is_some());
+    assert!(h.state().store.design.slot.full_open_area_mm2.is_some());
 }
 
 #[test]
 fn locked_radii_move_together() {
     // README: Design panel → lock the four radii
     let mut h = common::harness();
-    if !h.state().settings.panel.lock_radii {
+    if !h.state().store.settings.panel.lock_radii {
         click(&mut h, "lock the four radii");
     }
-    assert!(h.state().settings.panel.lock_radii);
+    assert!(h.state().store.settings.panel.lock_radii);
     slider(&mut h, "edge radius (all)", 4.0);
-    assert_eq!(h.state().design.edges.radius_um, [4.0; 4]);
+    assert_eq!(h.state().store.design.edges.radius_um, [4.0; 4]);
     click(&mut h, "lock the four radii");
     slider(&mut h, "radius b", 7.0);
-    assert_eq!(h.state().design.edges.radius_um, [4.0, 7.0, 4.0, 4.0]);
+    assert_eq!(h.state().store.design.edges.radius_um, [4.0, 7.0, 4.0, 4.0]);
 }
 
 #[test]
@@ -965,6 +985,7 @@ fn profile_slot_vertices_are_dragged_added_removed_and_undone() {
     let mut h = common::harness();
     let speeds = |h: &H| {
         h.state()
+            .store
             .results
             .as_ref()
             .unwrap()
@@ -975,12 +996,12 @@ fn profile_slot_vertices_are_dragged_added_removed_and_undone() {
     };
     let trapezoid = speeds(&h);
     click(&mut h, "profile");
-    let p = h.state().design.slot.profile_mm.clone().unwrap();
+    let p = h.state().store.design.slot.profile_mm.clone().unwrap();
     assert_eq!(p.len(), 2);
     // The trapezoid as two vertices: the same valve, the same curves.
     assert_eq!(speeds(&h), trapezoid);
     click(&mut h, "Add vertex");
-    let p = h.state().design.slot.profile_mm.clone().unwrap();
+    let p = h.state().store.design.slot.profile_mm.clone().unwrap();
     assert_eq!(p.len(), 3);
     assert!(
         (p[1][0] - 0.465).abs() < 1e-12 && (p[1][1] - 1.6).abs() < 1e-9,
@@ -1001,7 +1022,7 @@ fn profile_slot_vertices_are_dragged_added_removed_and_undone() {
     h.run();
     h.drop_at(to);
     h.run();
-    let moved = h.state().design.slot.profile_mm.clone().unwrap();
+    let moved = h.state().store.design.slot.profile_mm.clone().unwrap();
     assert!(moved[1][1] > p[1][1] + 0.05, "{moved:?}");
     assert!(moved[1][0] > p[1][0], "{moved:?}");
     assert_eq!(
@@ -1015,13 +1036,23 @@ fn profile_slot_vertices_are_dragged_added_removed_and_undone() {
     );
     // Undo: the whole drag is one step.
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
-    assert_eq!(h.state().design.slot.profile_mm.clone().unwrap(), p);
+    assert_eq!(h.state().store.design.slot.profile_mm.clone().unwrap(), p);
     // Remove the inner vertex, then back to a trapezoid of the first and last widths.
     click(&mut h, "remove 1");
-    assert_eq!(h.state().design.slot.profile_mm.clone().unwrap().len(), 2);
+    assert_eq!(
+        h.state()
+            .store
+            .design
+            .slot
+            .profile_mm
+            .clone()
+            .unwrap()
+            .len(),
+        2
+    );
     click(&mut h, "trapezoid");
-    assert_eq!(h.state().design.slot.profile_mm, None);
-    assert!((h.state().design.large_base_mm() - 2.4).abs() < 1e-9);
+    assert_eq!(h.state().store.design.slot.profile_mm, None);
+    assert!((h.state().store.design.large_base_mm() - 2.4).abs() < 1e-9);
     assert_eq!(speeds(&h), trapezoid);
 }
 
@@ -1031,6 +1062,7 @@ fn restriction_fitted_switches_the_restriction() {
     let mut h = common::harness();
     let with = h
         .state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -1038,9 +1070,10 @@ fn restriction_fitted_switches_the_restriction() {
         .figures
         .seized_consumption_m3_s;
     click(&mut h, "restriction fitted");
-    assert!(!h.state().design.restriction.enabled);
+    assert!(!h.state().store.design.restriction.enabled);
     let without = h
         .state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -1056,12 +1089,12 @@ fn the_restriction_gets_its_own_flow_coefficient() {
     // README: Design panel → own C_q (else the edges' flow C_q), restriction C_q
     let mut h = common::harness();
     let figure = |h: &H| {
-        let f = &h.state().results.as_ref().unwrap().analysis.figures;
+        let f = &h.state().store.results.as_ref().unwrap().analysis.figures;
         (f.restriction_flow_m3_s.unwrap(), f.seized_consumption_m3_s)
     };
     let (q0, seized0) = figure(&h);
     click(&mut h, "own C_q (else the edges' flow C_q)");
-    assert_eq!(h.state().design.restriction.cq, Some(0.7));
+    assert_eq!(h.state().store.design.restriction.cq, Some(0.7));
     assert_eq!(
         figure(&h),
         (q0, seized0),
@@ -1077,7 +1110,7 @@ fn the_restriction_gets_its_own_flow_coefficient() {
     slider(&mut h, "C_q", 0.65);
     assert!((figure(&h).0 - q1).abs() < 1e-15);
     slider(&mut h, "restriction C_q", 2.0);
-    let e = h.state().errors.clone().unwrap();
+    let e = h.state().store.errors.clone().unwrap();
     assert!(e.for_key("restriction.cq").is_some(), "{e}");
 }
 
@@ -1090,20 +1123,20 @@ fn fluid_by_temperature_or_by_density_and_viscosity() {
         click(&mut h, section);
     }
     click(&mut h, "temperature (MIL-H-83282)");
-    let t = h.state().design.fluid.temperature_c.unwrap();
+    let t = h.state().store.design.fluid.temperature_c.unwrap();
     assert!(
         (t - 25.0).abs() < 1.0,
         "25 cSt is about 25 °C (Walther): {t}"
     );
-    let servo = h.state().design.to_servo().unwrap();
+    let servo = h.state().store.design.to_servo().unwrap();
     slider(&mut h, "oil temperature", -40.0);
-    let cold = h.state().design.to_servo().unwrap();
+    let cold = h.state().store.design.to_servo().unwrap();
     assert!(
         cold.fluid.viscosity_m2_s > 50.0 * servo.fluid.viscosity_m2_s,
         "Walther: about 2000 cSt at −40 °C"
     );
     click(&mut h, "density + viscosity");
-    let fluid = &h.state().design.fluid;
+    let fluid = &h.state().store.design.fluid;
     assert!(fluid.temperature_c.is_none());
     assert!(
         (fluid.viscosity_cst.unwrap() - 2000.0).abs() < 1.0,
@@ -1125,7 +1158,7 @@ fn closed_loop_model_quasi_static_or_dynamic() {
     }
     click(&mut h, "dynamic");
     assert_eq!(
-        h.state().design.dynamics.as_ref().unwrap().model,
+        h.state().store.design.dynamics.as_ref().unwrap().model,
         valve_designer::model::closed_loop::ModelKind::Dynamic
     );
     common::settle(&mut h);
@@ -1139,10 +1172,10 @@ fn an_error_banner_is_dismissed_by_its_button() {
     let f = Fixture::new();
     f.write("broken.toml", "format_version = 1\nname = \"x\"\n[slot\n");
     let mut h = f.harness(|_| {});
-    let before = h.state().design.clone();
+    let before = h.state().store.design.clone();
     menu(&mut h, &["File", "Open…"]);
     pick_file(&mut h, "Open design", "broken.toml");
-    assert_eq!(h.state().design, before, "the open design stays");
+    assert_eq!(h.state().store.design, before, "the open design stays");
     assert!(shows(&h, "cannot open"));
     click(&mut h, "dismiss");
     assert!(h.state().error_banner.is_none());
@@ -1155,14 +1188,14 @@ fn an_error_banner_is_dismissed_by_its_button() {
 fn trapezoid_sweep_runs_and_cancels() {
     // README: Trapezoid sweep → Run sweep / Cancel sweep
     let mut h = common::harness_with(|app| {
-        app.settings.sweep.steps = 5;
+        app.store.settings.sweep.steps = 5;
         app.set_tab(Tab::Sweep);
     });
     click(&mut h, "Run sweep");
     common::run_until(&mut h, 60, |app| app.sweep.running.is_none());
     assert_eq!(h.state().sweep.last.as_ref().unwrap().1.points.len(), 5);
     assert!(shows(&h, "best a ="));
-    h.state_mut().settings.sweep.steps = 101;
+    h.state_mut().store.settings.sweep.steps = 101;
     common::find(&h, "Run sweep").click();
     h.step();
     h.step();
@@ -1229,7 +1262,7 @@ fn bode_settings_change_the_transferometer() {
         .set_value_accesskit(0.35);
     h.run();
     common::settle(&mut h);
-    assert_eq!(h.state().settings.closed_loop.amplitude_mm, 0.35);
+    assert_eq!(h.state().store.settings.closed_loop.amplitude_mm, 0.35);
     assert!(h.state().closed_loop_result().is_some());
 }
 
@@ -1239,7 +1272,7 @@ fn time_response_step_or_sine() {
     let mut h = common::harness_with(|app| app.set_tab(Tab::TimeResponse));
     click(&mut h, "sine");
     assert_eq!(
-        h.state().settings.closed_loop.time_input,
+        h.state().store.settings.closed_loop.time_input,
         valve_designer::ui::closed_loop::TimeInputKind::Sine
     );
     h.get_by_role_and_label(Role::SpinButton, "duration")
@@ -1257,7 +1290,7 @@ fn time_response_step_or_sine() {
     assert!((last - 2.0).abs() < 0.05, "{last}");
     click(&mut h, "step");
     assert_eq!(
-        h.state().settings.closed_loop.time_input,
+        h.state().store.settings.closed_loop.time_input,
         valve_designer::ui::closed_loop::TimeInputKind::Step
     );
 }
@@ -1316,11 +1349,11 @@ fn test_bench_load_fit_cancel_and_apply() {
     }
     click(&mut h, "Run fit");
     common::run_until(&mut h, 60, |app| !app.bench.fitting());
-    let before = h.state().design.clone();
+    let before = h.state().store.design.clone();
     click(&mut h, "Apply to design");
-    assert!((h.state().design.edges.overlap_um[1] - 25.0).abs() < 2.0);
+    assert!((h.state().store.design.edges.overlap_um[1] - 25.0).abs() < 2.0);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
-    assert_eq!(h.state().design, before, "one undo");
+    assert_eq!(h.state().store.design, before, "one undo");
 }
 
 /// A valve flow-gain test (ports joined through a flowmeter) of `design`'s valve.
@@ -1449,11 +1482,11 @@ fn predesign_runs_and_applies_as_one_edit() {
     click(&mut h, "Run");
     common::run_until(&mut h, 60, |app| !app.explore.running());
     assert!(shows(&h, "result: a = 1.40 mm"));
-    let before = h.state().design.clone();
+    let before = h.state().store.design.clone();
     click(&mut h, "Apply to design");
-    assert!((h.state().design.slot.small_base_mm - 1.40).abs() < 1e-9);
+    assert!((h.state().store.design.slot.small_base_mm - 1.40).abs() < 1e-9);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
-    assert_eq!(h.state().design, before);
+    assert_eq!(h.state().store.design, before);
 }
 
 #[test]
@@ -1484,7 +1517,8 @@ fn design_of_experiments_plans_runs_and_applies_the_optimum() {
     assert!(shows(&h, "optimum (overall desirability"));
     click(&mut h, "Apply optimum to design");
     assert!(
-        (h.state().design.slot.small_base_mm - d.optimum.as_ref().unwrap().values[0]).abs() < 1e-9
+        (h.state().store.design.slot.small_base_mm - d.optimum.as_ref().unwrap().values[0]).abs()
+            < 1e-9
     );
 }
 
@@ -1550,7 +1584,7 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     let closed = mc.closed_loop.as_ref().unwrap();
     assert_eq!(
         closed.options.freqs_hz,
-        h.state().settings.closed_loop.freqs_hz()
+        h.state().store.settings.closed_loop.freqs_hz()
     );
     assert_eq!(closed.options.freqs_hz.len(), 5);
     assert!((closed.options.amplitude_m - 0.5e-3).abs() < 1e-12);
@@ -1636,7 +1670,7 @@ fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
     assert_eq!(o.template.as_deref(), Some("wide program template"));
     assert!(shows(&h, "against wide program template"));
     click(&mut h, "Apply to design");
-    assert!((h.state().design.slot.small_base_mm - o.a_mm).abs() < 1e-12);
+    assert!((h.state().store.design.slot.small_base_mm - o.a_mm).abs() < 1e-12);
 }
 
 #[test]
@@ -1676,19 +1710,20 @@ fn exploration_inverse_slot_design_runs_cancels_and_applies() {
     assert!(shows(&h, "3-segment profile"));
     assert!(shows(&h, &format!("{:.2}", r.rectangle.worst_dv_mm_s)));
     // Apply: one undoable edit each.
-    let before = h.state().design.clone();
+    let before = h.state().store.design.clone();
     click(&mut h, "Apply profile");
     assert_eq!(
-        h.state().design.slot.profile_mm,
+        h.state().store.design.slot.profile_mm,
         Some(r.profile.profile_mm.clone())
     );
     assert_eq!(
-        h.state().design.name,
+        h.state().store.design.name,
         before.name,
         "the design keeps its name"
     );
     let worst = h
         .state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -1703,7 +1738,7 @@ fn exploration_inverse_slot_design_runs_cancels_and_applies() {
         "the window's analysis agrees: {worst}"
     );
     click(&mut h, "Apply rectangle");
-    let rect = &h.state().design.slot;
+    let rect = &h.state().store.design.slot;
     assert_eq!(
         rect.profile_mm.as_ref().unwrap()[0][1],
         rect.profile_mm.as_ref().unwrap()[1][1]
@@ -1712,7 +1747,7 @@ fn exploration_inverse_slot_design_runs_cancels_and_applies() {
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
-    assert_eq!(h.state().design, before);
+    assert_eq!(h.state().store.design, before);
 }
 
 #[test]
@@ -1737,6 +1772,7 @@ fn redundancy(h: &H) -> &valve_designer::analysis::redundancy::Redundancy {
     // The redundancy analysis of the design shown (its own stage, tagged with the
     // revision it was computed for).
     h.state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -1750,7 +1786,7 @@ fn redundancy_mode_selector_switches_the_views() {
     use valve_designer::ui::panels::redundancy::Mode;
     let mut h = common::harness();
     click(&mut h, "Redundancy");
-    assert_eq!(h.state().settings.tab, Tab::Redundancy);
+    assert_eq!(h.state().store.settings.tab, Tab::Redundancy);
     assert!(shows(&h, "tandem, both bodies (δ = 0.0 µm)"));
     assert!(shows(&h, "fight force, rod at rest"));
     let views = [
@@ -1761,7 +1797,7 @@ fn redundancy_mode_selector_switches_the_views() {
     ];
     for (label, mode, legend) in views {
         click(&mut h, label);
-        assert_eq!(h.state().settings.redundancy.mode, mode);
+        assert_eq!(h.state().store.settings.redundancy.mode, mode);
         assert!(shows(&h, legend), "{label} shows {legend}");
     }
     // The lost modes show their own load/speed diagram with the one-body limits.
@@ -1782,13 +1818,13 @@ fn the_desync_slider_moves_the_fight_force_point() {
     assert!(shows(&h, "design: δ = 0.0 µm, 0.0 N"));
     slider(&mut h, "δ body 2 offset", 30.0);
     h.run();
-    assert!((h.state().design.desync_um() - 30.0).abs() < 1e-9);
+    assert!((h.state().store.design.desync_um() - 30.0).abs() < 1e-9);
     assert!(!h.state().stale());
     let r = redundancy(&h);
     let fight = r.fight.unwrap().fight_n;
     // The same number as the workflow computes for that design, and the curve's value.
     let alone = valve_designer::analysis::redundancy::redundancy(
-        &h.state().design,
+        &h.state().store.design,
         &valve_designer::analysis::redundancy::RedundancyOptions::default(),
     )
     .unwrap();
@@ -1806,14 +1842,14 @@ fn the_desync_slider_moves_the_fight_force_point() {
     assert!(shows(&h, &format!("design: δ = 30.0 µm, {fight:.1} N")));
     // Desynchronisation at the lever follows: G·|δ| for identical bodies, on the sheet.
     let lever = r.desync_lever_m.unwrap() * 1e6;
-    let ratio = h.state().design.stroke.lever_ratio;
+    let ratio = h.state().store.design.stroke.lever_ratio;
     assert!(
         (lever - ratio * 30.0).abs() < 0.5,
         "{lever} µm, G = {ratio}"
     );
     // Undo takes δ back.
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
-    assert!(h.state().design.desync_um().abs() < 1e-12);
+    assert!(h.state().store.design.desync_um().abs() < 1e-12);
 }
 
 #[test]
@@ -1822,12 +1858,12 @@ fn the_seized_position_slider_moves_the_degraded_curve() {
     let mut h = common::harness();
     click(&mut h, "Redundancy");
     click(&mut h, "main spool seized");
-    let x_max_mm = h.state().design.stroke.x_max_mm;
+    let x_max_mm = h.state().store.design.stroke.x_max_mm;
     assert!((redundancy(&h).seized.seized_at_m * 1e3 - x_max_mm).abs() < 1e-9);
     let before = redundancy(&h).seized.curves.speed_m_s.clone();
     slider(&mut h, "seized at X_s", 0.0);
     h.run();
-    assert_eq!(h.state().settings.redundancy.seized_mm, Some(0.0));
+    assert_eq!(h.state().store.settings.redundancy.seized_mm, Some(0.0));
     let s = &redundancy(&h).seized;
     assert!(s.seized_at_m.abs() < 1e-12);
     assert_ne!(s.curves.speed_m_s, before);
@@ -1842,12 +1878,15 @@ fn body_2_gets_its_own_values() {
     let mut h = common::harness();
     click(&mut h, "Redundancy");
     click(&mut h, "own restriction");
-    let body1 = h.state().design.restriction.diameter_mm;
-    assert_eq!(h.state().design.body2().restriction.diameter_mm, body1);
+    let body1 = h.state().store.design.restriction.diameter_mm;
+    assert_eq!(
+        h.state().store.design.body2().restriction.diameter_mm,
+        body1
+    );
     slider(&mut h, "body 2 diameter σ", 1.0);
     h.run();
-    assert!((h.state().design.body2().restriction.diameter_mm - 1.0).abs() < 1e-12);
-    assert!((h.state().design.restriction.diameter_mm - body1).abs() < 1e-12);
+    assert!((h.state().store.design.body2().restriction.diameter_mm - 1.0).abs() < 1e-12);
+    assert!((h.state().store.design.restriction.diameter_mm - body1).abs() < 1e-12);
     // The bodies now differ: the tandem is no longer one body's speed gain.
     let r = redundancy(&h);
     let end = r.tandem_speed_m_s.len() - 1;
@@ -1858,7 +1897,15 @@ fn body_2_gets_its_own_values() {
         ("own supply", "supply"),
     ] {
         click(&mut h, label);
-        let b2 = h.state().design.tandem.clone().unwrap().body2.unwrap();
+        let b2 = h
+            .state()
+            .store
+            .design
+            .tandem
+            .clone()
+            .unwrap()
+            .body2
+            .unwrap();
         assert!(
             b2.overridden().contains(table),
             "{label}: {}",
@@ -1867,28 +1914,29 @@ fn body_2_gets_its_own_values() {
     }
     // A body-2 value out of range is named by its key; the last valid result stays.
     slider(&mut h, "body 2 overlap a", 5000.0);
-    let errors = h.state().errors.clone().unwrap();
+    let errors = h.state().store.errors.clone().unwrap();
     assert!(
         errors.for_key("tandem.body2.edges.overlap_um[0]").is_some(),
         "{errors}"
     );
     assert!(h.state().stale());
     slider(&mut h, "body 2 overlap a", 20.0);
-    assert!(h.state().errors.is_none());
+    assert!(h.state().store.errors.is_none());
     // Dropping every override leaves no [tandem.body2].
     for label in ["own edges", "own flow", "own restriction", "own supply"] {
         click(&mut h, label);
     }
-    assert_eq!(h.state().design.tandem.clone().unwrap().body2, None);
+    assert_eq!(h.state().store.design.tandem.clone().unwrap().body2, None);
 }
 
 #[test]
 fn the_back_up_stage_is_switched_and_edited_in_the_design_panel() {
     // README: Design panel → two-stage valve (back-up stage)
     let mut h = common::harness();
-    assert!(h.state().design.backup.is_some());
+    assert!(h.state().store.design.backup.is_some());
     let leak_with = h
         .state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -1897,9 +1945,10 @@ fn the_back_up_stage_is_switched_and_edited_in_the_design_panel() {
         .max_leakage_m3_s;
     click(&mut h, "Back-up stage");
     click(&mut h, "two-stage valve (back-up stage)");
-    assert_eq!(h.state().design.backup, None);
+    assert_eq!(h.state().store.design.backup, None);
     let leak_without = h
         .state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -1910,12 +1959,12 @@ fn the_back_up_stage_is_switched_and_edited_in_the_design_panel() {
     assert!(leak_with > leak_without, "{leak_with} vs {leak_without}");
     assert!(redundancy(&h).backup_assumed);
     click(&mut h, "two-stage valve (back-up stage)");
-    assert!(h.state().design.backup.is_some());
+    assert!(h.state().store.design.backup.is_some());
     slider(&mut h, "safety overlap a", 300.0);
-    assert!((h.state().design.backup.as_ref().unwrap().overlap_um[0] - 300.0).abs() < 1e-12);
+    assert!((h.state().store.design.backup.as_ref().unwrap().overlap_um[0] - 300.0).abs() < 1e-12);
     // Below the primary overlap: named at its field, with the primary's value.
     slider(&mut h, "safety overlap a", 5.0);
-    let errors = h.state().errors.clone().unwrap();
+    let errors = h.state().store.errors.clone().unwrap();
     let e = errors.for_key("backup.overlap_um[0]").unwrap().to_string();
     assert!(e.contains("edges.overlap_um[0]"), "{e}");
 }

@@ -13,13 +13,13 @@ use valve_designer::design::presets;
 #[test]
 fn broken_file_shows_an_error_and_leaves_the_design() {
     let mut h = common::harness();
-    let before = h.state().design.clone();
+    let before = h.state().store.design.clone();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("broken.toml");
     std::fs::write(&path, "format_version = 1\nname = \"x\"\n[slot\n").unwrap();
     h.state_mut().open_path(&path);
     h.run();
-    assert_eq!(h.state().design, before);
+    assert_eq!(h.state().store.design, before);
     let banner = h.state().error_banner.clone().unwrap();
     assert!(
         banner.contains("cannot open") && banner.contains("line 3"),
@@ -36,7 +36,7 @@ fn broken_file_shows_an_error_and_leaves_the_design() {
     std::fs::write(&path, bad).unwrap();
     h.state_mut().open_path(&path);
     h.run();
-    assert_eq!(h.state().design, before);
+    assert_eq!(h.state().store.design, before);
     assert!(
         h.state()
             .error_banner
@@ -62,10 +62,10 @@ fn loading_a_preset_with_unsaved_edits_asks_first() {
         h.query_by_label("Unsaved changes").is_some(),
         "asks before discarding"
     );
-    assert_eq!(h.state().design.edges.overlap_um[0], 30.0);
+    assert_eq!(h.state().store.design.edges.overlap_um[0], 30.0);
     h.get_by_label("Discard").click();
     h.run();
-    assert_eq!(h.state().design.name, "Rectangular slot 1.38 mm");
+    assert_eq!(h.state().store.design.name, "Rectangular slot 1.38 mm");
     assert!(!h.state().unsaved());
 }
 
@@ -84,6 +84,7 @@ fn exported_curves_read_back_as_a_reference() {
     h.run();
     let mix = h
         .state()
+        .store
         .results
         .as_ref()
         .unwrap()
@@ -101,7 +102,7 @@ fn exported_curves_read_back_as_a_reference() {
 #[test]
 fn sweep_runs_on_a_worker_and_is_cancelled_by_a_design_change() {
     let mut h = common::harness();
-    h.state_mut().settings.sweep.steps = 5;
+    h.state_mut().store.settings.sweep.steps = 5;
     h.state_mut().set_tab(valve_designer::ui::Tab::Sweep);
     h.run();
     h.get_by_label("Run sweep").click();
@@ -111,7 +112,7 @@ fn sweep_runs_on_a_worker_and_is_cancelled_by_a_design_change() {
     assert_eq!(result.points.len(), 5);
     assert!(h.query_all_by_label_contains("best a =").next().is_some());
     // Restart, then change the design: the sweep is cancelled.
-    h.state_mut().settings.sweep.steps = 40;
+    h.state_mut().store.settings.sweep.steps = 40;
     h.get_by_label("Run sweep").click();
     h.step();
     assert!(h.state().sweep.running.is_some());
@@ -152,19 +153,22 @@ fn the_last_session_is_remembered() {
     h.get_by_role_and_label(Role::Slider, "overlap a")
         .set_value_accesskit(33.0);
     h.run();
-    h.state_mut().settings.tab = valve_designer::ui::Tab::Leakage;
+    h.state_mut().store.settings.tab = valve_designer::ui::Tab::Leakage;
     let mut storage = MemoryStorage::default();
     eframe::App::save(h.state_mut(), &mut storage);
     let settings: valve_designer::ui::Settings =
         eframe::get_value(&storage, eframe::APP_KEY).unwrap();
     let restored =
         valve_designer::ui::DesignerApp::with_settings(&egui::Context::default(), settings);
-    assert_eq!(restored.design, h.state().design);
+    assert_eq!(restored.store.design, h.state().store.design);
     assert!(
         restored.unsaved(),
         "the unsaved edit is still marked unsaved"
     );
-    assert_eq!(restored.settings.tab, valve_designer::ui::Tab::Leakage);
+    assert_eq!(
+        restored.store.settings.tab,
+        valve_designer::ui::Tab::Leakage
+    );
     // A corrupt stored design falls back to the default, is kept aside and said.
     let s = valve_designer::ui::Settings {
         design_toml: Some("not toml".into()),
@@ -173,7 +177,7 @@ fn the_last_session_is_remembered() {
     let dir = tempfile::tempdir().unwrap();
     let fallback =
         valve_designer::ui::DesignerApp::with_settings_in(&egui::Context::default(), s, dir.path());
-    assert_eq!(fallback.design, presets::default_design());
+    assert_eq!(fallback.store.design, presets::default_design());
     let kept = dir.path().join("session-design.toml.corrupt");
     assert_eq!(std::fs::read_to_string(&kept).unwrap(), "not toml");
     let said = fallback.error_banner.clone().unwrap();
@@ -189,6 +193,7 @@ fn bode_sweep_restarts_on_a_design_change_and_finishes_with_new_values() {
     let before = h.state().closed_loop_result().unwrap().main.clone();
     assert!(
         h.state()
+            .store
             .spec_items
             .iter()
             .all(|i| i.verdict != valve_designer::analysis::Verdict::NotComputed)
@@ -211,6 +216,7 @@ fn bode_sweep_restarts_on_a_design_change_and_finishes_with_new_values() {
     assert_ne!(after.points[0].phase_deg, before.points[0].phase_deg);
     let item = h
         .state()
+        .store
         .spec_items
         .iter()
         .find(|i| i.id == "small_amplitude")
@@ -237,7 +243,7 @@ fn a_bad_template_file_is_refused_and_the_shipped_one_stays() {
         .set_template(valve_designer::io::templates::TemplateChoice::File(path));
     h.run();
     assert_eq!(
-        h.state().settings.closed_loop.template,
+        h.state().store.settings.closed_loop.template,
         valve_designer::io::templates::TemplateChoice::Shipped
     );
     assert!(
@@ -281,7 +287,7 @@ fn the_design_panel_does_not_move_under_the_cursor_when_a_value_turns_invalid() 
     h.get_by_role_and_label(Role::Slider, "S_max (all slots)")
         .set_value_accesskit(0.3);
     h.run();
-    assert!(h.state().errors.is_some());
+    assert!(h.state().store.errors.is_some());
     assert!(common::shows(&h, "1 invalid value(s)"));
     assert_eq!(
         rect(&h, "S_max (all slots)"),

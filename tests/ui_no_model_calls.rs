@@ -101,7 +101,7 @@ fn no_model_call_while_drawing_an_unchanged_design() {
         h.state().flow_test.result.is_some(),
         "the flow test's prediction arrived"
     );
-    assert_eq!(h.state().pins.len(), 1);
+    assert_eq!(h.state().store.pins.len(), 1);
     for tab in TABS {
         h.state_mut().set_tab(tab);
         h.step();
@@ -130,7 +130,7 @@ fn a_slider_change_is_computed_off_the_ui_thread() {
     // the closed loop run on workers.
     let mut h = harness_with(|app| app.set_tab(Tab::Overview));
     let before = calls::on_this_thread();
-    h.state_mut().design.slot.small_base_mm = 0.9;
+    h.state_mut().store.design.slot.small_base_mm = 0.9;
     h.step();
     settle(&mut h);
     assert_eq!(calls::on_this_thread() - before, 1, "one validation");

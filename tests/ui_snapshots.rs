@@ -22,6 +22,7 @@ fn verdict(
     id: &str,
 ) -> valve_designer::analysis::Verdict {
     h.state()
+        .store
         .spec_items
         .iter()
         .find(|i| i.id == id)
@@ -79,6 +80,7 @@ fn window_on_the_trapezoid_a0_6_preset_speed_gain() {
     );
     assert!(
         h.state()
+            .store
             .results
             .as_ref()
             .unwrap()
@@ -120,7 +122,7 @@ fn window_on_the_rectangular_preset() {
 #[test]
 fn window_with_the_small_base_sweep() {
     let mut h = common::harness_with(|app| {
-        app.settings.sweep.steps = 9;
+        app.store.settings.sweep.steps = 9;
         app.set_tab(Tab::Sweep);
         app.run_sweep();
     });
@@ -136,7 +138,7 @@ fn window_in_an_error_state() {
     h.get_by_role_and_label(Role::Slider, "S_max (all slots)")
         .set_value_accesskit(0.3);
     h.run();
-    assert!(h.state().errors.is_some());
+    assert!(h.state().store.errors.is_some());
     assert!(shows(&h, "invalid: slot.full_open_area_mm2 = 0.3"));
     assert!(shows(&h, "showing the last valid result"));
     h.snapshot_options("window_error_state", &options());

@@ -16,7 +16,7 @@ pub mod worker;
 
 pub use app::{
     Command, DesignerApp, FrameBudget, RecordingSettings, ReferenceChoice, Results, Settings,
-    Status, Tab, Timings,
+    Status, Store, Tab, Timings,
 };
 pub use panels::design::DesignPanel;
 pub use plots::Pin;

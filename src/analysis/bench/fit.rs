@@ -168,9 +168,13 @@ pub enum FitError {
     /// Nothing to fit.
     #[error("no parameter chosen")]
     NoParams,
-    /// The starting design is invalid or its model fails.
-    #[error("the starting design cannot be evaluated: {0}")]
-    Start(String),
+    /// The starting design makes no valve.
+    #[error("the starting design is invalid: {0}")]
+    Invalid(#[from] crate::design::ValidationErrors),
+    /// The model fails on the (valid) starting design: a solver failure, not a design
+    /// space limit.
+    #[error("the model fails at the starting values: {0}")]
+    Solve(#[from] crate::analysis::AnalysisError),
     /// A cancel was asked for.
     #[error("cancelled")]
     Cancelled,
@@ -192,10 +196,11 @@ pub fn fit(
     if params.is_empty() {
         return Err(FitError::NoParams);
     }
-    let start_servo = design
-        .to_servo()
-        .map_err(|e| FitError::Start(e.to_string()))?;
+    let start_servo = design.to_servo()?;
     let openings = measured.opening_m(start_servo.valve.x_max_m);
+    // The model at the start, so that a failure there is named for what it is; during
+    // the iterations a step the model cannot evaluate is a rejected step.
+    curves_at(&start_servo, openings.clone())?;
     let quantities = measured.quantities();
     let full_scale: Vec<f64> = quantities
         .iter()
@@ -242,8 +247,8 @@ pub fn fit(
     if progress.cancelled() {
         return Err(FitError::Cancelled);
     }
-    let report =
-        report.ok_or_else(|| FitError::Start("the model fails at the starting values".into()))?;
+    // The start was evaluated above: only a cancel leaves no report.
+    let report = report.ok_or(FitError::Cancelled)?;
     progress.set_total(progress.get().0);
     let fitted = with(&report.params);
     let errors_of = |d: &Design| -> Vec<CurveError> {

@@ -1,8 +1,10 @@
 //! Applying the commands of menus, shortcuts and panels after the frame; the file dialogs
 //! they open and what a chosen file is for; the unsaved-changes answers.
 
-#[allow(clippy::wildcard_imports)]
-use super::*;
+use super::{
+    Backend, BenchAction, Command, Design, DesignerApp, ExploreAction, FlowTestAction, History,
+    Path, Pending, Purpose, ReferenceChoice, TemplateChoice, Ui, file_stem, presets, spec_panel,
+};
 
 impl DesignerApp {
     /// Applies a command (asking first when it would discard unsaved edits).
@@ -19,7 +21,7 @@ impl DesignerApp {
     }
 
     pub(super) fn apply_now(&mut self, ui: &Ui, command: Command) {
-        let stem = file_stem(&self.design.name);
+        let stem = file_stem(&self.store.design.name);
         match command {
             Command::New => self.replace_design(Design::default(), None, "new design"),
             Command::OpenDialog => self.ask_file(Purpose::OpenDesign, None),
@@ -28,7 +30,7 @@ impl DesignerApp {
                 Ok(d) => self.replace_design(d, None, &format!("preset {name}")),
                 Err(e) => self.fail(e.to_string()),
             },
-            Command::Save => match self.path.clone() {
+            Command::Save => match self.store.path.clone() {
                 Some(path) => {
                     self.save_to(&path);
                     self.after_saved();
@@ -40,14 +42,14 @@ impl DesignerApp {
                 self.ask_file(Purpose::ExportCurves, Some(format!("{stem}-curves.csv")));
             }
             Command::Undo => {
-                if let Some(d) = self.history.undo(&self.design) {
-                    self.design = d;
+                if let Some(d) = self.store.history.undo(&self.store.design) {
+                    self.store.design = d;
                     self.info("undo");
                 }
             }
             Command::Redo => {
-                if let Some(d) = self.history.redo(&self.design) {
-                    self.design = d;
+                if let Some(d) = self.store.history.redo(&self.store.design) {
+                    self.store.design = d;
                     self.info("redo");
                 }
             }
@@ -59,6 +61,21 @@ impl DesignerApp {
             Command::PickReferenceDesign => self.ask_file(Purpose::ReferenceDesign, None),
             Command::PickReferenceCsv => self.ask_file(Purpose::ReferenceCsv, None),
             Command::Pin => self.pin(),
+            Command::ShowPin(k, visible) => {
+                if let Some(p) = self.store.pins.get_mut(k) {
+                    p.visible = visible;
+                }
+            }
+            Command::RenamePin(k, name) => {
+                if let Some(p) = self.store.pins.get_mut(k) {
+                    p.name = name;
+                }
+            }
+            Command::RemovePin(k) => {
+                if k < self.store.pins.len() {
+                    self.store.pins.remove(k);
+                }
+            }
             Command::StartSweep => self.start_sweep(),
             Command::CancelSweep => self.sweep.cancel("cancelled"),
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
@@ -66,8 +83,8 @@ impl DesignerApp {
                 if self.recorder.is_some() {
                     self.stop_recording();
                 } else {
-                    let url = self.settings.recording.viewer_url.clone();
-                    let stream = self.settings.recording.stream.then_some(url.as_str());
+                    let url = self.store.settings.recording.viewer_url.clone();
+                    let stream = self.store.settings.recording.stream.then_some(url.as_str());
                     self.start_recording(stream);
                 }
             }
@@ -89,29 +106,30 @@ impl DesignerApp {
             }
             Command::SetFileDialogs(backend) => {
                 self.dialogs.backend = backend;
-                self.settings.file_dialogs = backend;
+                self.store.settings.file_dialogs = backend;
             }
             Command::Explore(ExploreAction::Run) => {
-                if self.errors.is_some() {
+                if self.store.errors.is_some() {
                     self.fail("fix the invalid values before running a tool");
                 } else {
                     let wake = self.wake.clone();
                     // The Monte Carlo checks the sheet as the window shows it: the Bode
                     // tab's frequencies and amplitude, the Redundancy tab's seized X_s.
-                    let cl = &self.settings.closed_loop;
+                    let cl = &self.store.settings.closed_loop;
                     let closed_loop = crate::analysis::dynamics::closed_loop::ClosedLoopOptions {
                         freqs_hz: cl.freqs_hz(),
                         amplitude_m: crate::units::mm_to_m(cl.amplitude_mm),
-                        ..crate::analysis::closed_loop_options(&self.design)
+                        ..crate::analysis::closed_loop_options(&self.store.design)
                     };
                     let seized = self
+                        .store
                         .settings
                         .redundancy
-                        .seized_at_m(self.design.stroke.x_max_mm);
+                        .seized_at_m(self.store.design.stroke.x_max_mm);
                     self.explore.start(
-                        &self.design,
-                        &self.reference,
-                        &self.template,
+                        &self.store.design,
+                        &self.store.reference,
+                        &self.store.template,
                         &closed_loop,
                         seized,
                         wake,
@@ -132,7 +150,7 @@ impl DesignerApp {
             Command::FlowTest(FlowTestAction::Load) => self.ask_file(Purpose::FlowTestCsv, None),
             Command::Bench(BenchAction::RunFit) => {
                 let wake = self.wake.clone();
-                self.bench.start_fit(&self.design, wake);
+                self.bench.start_fit(&self.store.design, wake);
             }
             Command::Bench(BenchAction::CancelFit) => self.bench.cancel_fit(),
             Command::Bench(BenchAction::ApplyFit) => self.apply_fit(),
@@ -172,7 +190,8 @@ impl DesignerApp {
 
     /// Does what the chosen file was asked for.
     pub fn file_chosen(&mut self, purpose: Purpose, path: &Path) {
-        self.settings
+        self.store
+            .settings
             .last_folder
             .clone_from(&self.dialogs.last_folder);
         match purpose {
@@ -233,19 +252,20 @@ impl DesignerApp {
     /// design. This is what the next session then restores.
     pub fn discard_edits(&mut self) {
         let on_disk = self
+            .store
             .path
             .as_ref()
             .and_then(|p| std::fs::read_to_string(p).ok())
             .and_then(|t| Design::from_toml_str(&t).ok());
-        let (design, path) = match (on_disk, self.saved.clone()) {
-            (Some(d), _) => (d, self.path.clone()),
+        let (design, path) = match (on_disk, self.store.saved.clone()) {
+            (Some(d), _) => (d, self.store.path.clone()),
             (None, Some(d)) => (d, None),
             (None, None) => (Design::default(), None),
         };
-        self.history = History::new(design.clone());
-        self.saved = Some(design.clone());
-        self.design = design;
-        self.path = path;
+        self.store.history = History::new(design.clone());
+        self.store.saved = Some(design.clone());
+        self.store.design = design;
+        self.store.path = path;
         self.info("discarded the unsaved changes");
     }
 }

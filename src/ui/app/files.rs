@@ -1,8 +1,10 @@
 //! Design files, references, templates, measured data and tool results: loading and
 //! saving, each failure said once in the status bar and the banner.
 
-#[allow(clippy::wildcard_imports)]
-use super::*;
+use super::{
+    AnalysisOptions, Arc, Design, DesignerApp, History, MAX_RECENT, Path, PathBuf, ReferenceChoice,
+    Tab, TemplateChoice, csv, write_atomic,
+};
 
 impl DesignerApp {
     /// Reads real test results (CSV) into the DOE; on failure says why (with the line)
@@ -13,6 +15,7 @@ impl DesignerApp {
             |n| n.to_string_lossy().into_owned(),
         );
         let known: Vec<String> = self
+            .store
             .design
             .numeric_parameters()
             .into_iter()
@@ -36,10 +39,10 @@ impl DesignerApp {
     }
 
     pub(super) fn replace_design(&mut self, design: Design, path: Option<PathBuf>, what: &str) {
-        self.history = History::new(design.clone());
-        self.saved = Some(design.clone());
-        self.design = design;
-        self.path = path;
+        self.store.history = History::new(design.clone());
+        self.store.saved = Some(design.clone());
+        self.store.design = design;
+        self.store.path = path;
         self.error_banner = None;
         self.info(format!("loaded {what}"));
     }
@@ -52,7 +55,7 @@ impl DesignerApp {
 
     /// Switches the central view.
     pub fn set_tab(&mut self, tab: Tab) {
-        self.settings.tab = tab;
+        self.store.settings.tab = tab;
     }
 
     /// Starts the small-base sweep (as the Run sweep button does).
@@ -74,10 +77,13 @@ impl DesignerApp {
 
     /// Saves the design atomically to `path`.
     pub fn save_to(&mut self, path: &Path) {
-        match crate::export::write_keeping_backup(path, self.design.to_toml_string().as_bytes()) {
+        match crate::export::write_keeping_backup(
+            path,
+            self.store.design.to_toml_string().as_bytes(),
+        ) {
             Ok(()) => {
-                self.saved = Some(self.design.clone());
-                self.path = Some(path.to_path_buf());
+                self.store.saved = Some(self.store.design.clone());
+                self.store.path = Some(path.to_path_buf());
                 self.remember(path);
                 self.info(format!("saved {}", path.display()));
             }
@@ -87,7 +93,7 @@ impl DesignerApp {
 
     /// Writes the current curves as CSV (the `curves` command's columns).
     pub fn export_csv(&mut self, path: &Path) {
-        let Some(results) = &self.results else {
+        let Some(results) = &self.store.results else {
             self.fail("no valid result to export");
             return;
         };
@@ -101,7 +107,7 @@ impl DesignerApp {
     }
 
     pub(super) fn remember(&mut self, path: &Path) {
-        let recent = &mut self.settings.recent;
+        let recent = &mut self.store.settings.recent;
         recent.retain(|p| p != path);
         recent.insert(0, path.to_path_buf());
         recent.truncate(MAX_RECENT);
@@ -114,11 +120,11 @@ impl DesignerApp {
     pub fn set_reference(&mut self, choice: &ReferenceChoice) -> Result<(), String> {
         let reference = crate::io::reference::load(choice, AnalysisOptions::default().points)
             .map_err(|e| e.to_string())?;
-        self.reference = Arc::new(reference);
-        self.settings.reference = choice.clone();
-        self.reference_error = None;
+        self.store.reference = Arc::new(reference);
+        self.store.settings.reference = choice.clone();
+        self.store.reference_error = None;
         // The mixability changes: recompute.
-        self.requested = None;
+        self.store.requested = None;
         Ok(())
     }
 
@@ -173,10 +179,10 @@ impl DesignerApp {
 
     /// Replaces the design by a tool's result, keeping its name: one undoable edit.
     pub fn apply_design(&mut self, mut d: Design, message: &str) {
-        d.name.clone_from(&self.design.name);
-        self.history.commit(&self.design);
-        self.design = d;
-        self.history.commit(&self.design);
+        d.name.clone_from(&self.store.design.name);
+        self.store.history.commit(&self.store.design);
+        self.store.design = d;
+        self.store.history.commit(&self.store.design);
         self.info(message);
     }
 
@@ -196,8 +202,8 @@ impl DesignerApp {
         match crate::io::templates::load(&choice).map_err(|e| e.to_string()) {
             Ok(t) => {
                 self.info(format!("Bode template: {}", t.name));
-                self.template = t;
-                self.settings.closed_loop.template = choice;
+                self.store.template = t;
+                self.store.settings.closed_loop.template = choice;
             }
             Err(e) => self.fail(e),
         }
@@ -207,13 +213,13 @@ impl DesignerApp {
     /// recomputed, the DOE goals that follow the spec follow them.
     pub fn set_limits(&mut self, limits: crate::analysis::SpecLimits) {
         self.explore.limits_changed(&limits);
-        self.settings.limits = limits;
-        self.requested = None;
+        self.store.settings.limits = limits;
+        self.store.requested = None;
     }
 
     /// Writes the limits in force as TOML (atomically).
     pub fn save_limits(&mut self, path: &Path) {
-        let written = crate::export::limits_toml(&self.settings.limits).and_then(|t| {
+        let written = crate::export::limits_toml(&self.store.settings.limits).and_then(|t| {
             crate::export::write_keeping_backup(path, t.as_bytes()).map_err(|e| e.to_string())
         });
         match written {

@@ -1,8 +1,11 @@
 //! One frame: shortcuts, menus, status bar, the side panels, the central view, the
 //! unsaved-changes question.
 
-#[allow(clippy::wildcard_imports)]
-use super::*;
+use super::{
+    Backend, Command, DesignerApp, Duration, ERROR, EXPORT_RRD, OPEN, PanelInputs, Pending,
+    PlotInputs, RECORD, REDO, ReferenceChoice, RichText, SAVE, SAVE_AS, Tab, UNDO, Ui, WARNING,
+    ZoomRequest, bode_view, plots, presets, redundancy_panel, sweep_view,
+};
 
 impl DesignerApp {
     pub(super) fn shortcuts(ui: &Ui, commands: &mut Vec<Command>) {
@@ -46,10 +49,10 @@ impl DesignerApp {
                     commands.push(Command::OpenDialog);
                 }
                 ui.menu_button("Open recent", |ui| {
-                    if self.settings.recent.is_empty() {
+                    if self.store.settings.recent.is_empty() {
                         ui.weak("no recent files");
                     }
-                    for path in &self.settings.recent {
+                    for path in &self.store.settings.recent {
                         if ui.button(path.display().to_string()).clicked() {
                             commands.push(Command::OpenPath(path.clone()));
                         }
@@ -98,7 +101,7 @@ impl DesignerApp {
             ui.menu_button("Edit", |ui| {
                 if ui
                     .add_enabled(
-                        self.history.can_undo(&self.design),
+                        self.store.history.can_undo(&self.store.design),
                         egui::Button::new("Undo").shortcut_text(ui.ctx().format_shortcut(&UNDO)),
                     )
                     .clicked()
@@ -107,7 +110,7 @@ impl DesignerApp {
                 }
                 if ui
                     .add_enabled(
-                        self.history.can_redo(),
+                        self.store.history.can_redo(),
                         egui::Button::new("Redo").shortcut_text(ui.ctx().format_shortcut(&REDO)),
                     )
                     .clicked()
@@ -201,7 +204,7 @@ impl DesignerApp {
                 commands.push(Command::SaveSession);
             }
             ui.separator();
-            let rec = &mut self.settings.recording;
+            let rec = &mut self.store.settings.recording;
             ui.add_enabled_ui(self.recorder.is_none(), |ui| {
                 ui.checkbox(&mut rec.stream, "Stream live to a running Rerun viewer");
                 ui.horizontal(|ui| {
@@ -215,7 +218,7 @@ impl DesignerApp {
 
     pub(super) fn status_ui(&self, ui: &mut Ui) {
         ui.horizontal(|ui| {
-            let file = self.path.as_ref().map_or_else(
+            let file = self.store.path.as_ref().map_or_else(
                 || "not saved to a file".to_string(),
                 |p| p.display().to_string(),
             );
@@ -254,107 +257,20 @@ impl DesignerApp {
                 if !self.show_timings {
                     return;
                 }
-                if let Some(ms) = self.timings.frame_ms {
+                if let Some(ms) = self.store.timings.frame_ms {
                     ui.weak(format!("frame {ms:.1} ms"));
                 }
-                let t = &self.timings;
+                let t = &self.store.timings;
                 ui.weak(format!(
                     "curves {:.2} ms · marks {:.1} ms · redundancy {:.1} ms",
                     t.statics_ms, t.marks_ms, t.redundancy_ms
                 ));
-                if let Some(r) = &self.results {
+                if let Some(r) = &self.store.results {
                     let s = r.analysis.curves.stats;
                     ui.weak(format!("{} solves, {} bracketed", s.solves, s.bracketed));
                 }
             });
         });
-    }
-
-    pub(super) fn right_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
-        egui::ScrollArea::vertical()
-            .id_salt("right")
-            .show(ui, |ui| {
-                ui.heading("Specification");
-                match &self.results {
-                    Some(_) => {
-                        ui.scope(|ui| {
-                            if self.stale() {
-                                ui.multiply_opacity(0.45);
-                            }
-                            spec_panel::spec_ui(ui, &self.spec_view);
-                        });
-                    }
-                    None => {
-                        ui.weak("no valid result yet");
-                    }
-                }
-                if let Some(a) = self.limits_editor.ui(ui, &self.settings.limits) {
-                    commands.push(Command::Limits(a));
-                }
-                ui.separator();
-                ui.heading("Reference");
-                let r = &self.reference;
-                ui.label(RichText::new(&r.name).strong());
-                match r.kind {
-                    ReferenceKind::ModelStandIn => {
-                        ui.label(
-                            RichText::new("MODEL STAND-IN — computed, not measured")
-                                .color(WARNING)
-                                .strong(),
-                        );
-                    }
-                    ReferenceKind::Measured => {
-                        ui.label(RichText::new("measured curve").color(color(palette::PASS)));
-                    }
-                    ReferenceKind::Design => {
-                        ui.label("computed from a design by this model");
-                    }
-                }
-                if let Some(e) = &self.reference_error {
-                    ui.label(RichText::new(e).color(ERROR));
-                }
-                ui.horizontal_wrapped(|ui| {
-                    if ui.small_button("shipped").clicked() {
-                        commands.push(Command::SetReference(ReferenceChoice::Shipped));
-                    }
-                    if ui.small_button("design file…").clicked() {
-                        commands.push(Command::PickReferenceDesign);
-                    }
-                    if ui.small_button("measured CSV…").clicked() {
-                        commands.push(Command::PickReferenceCsv);
-                    }
-                });
-                ui.separator();
-                ui.heading("Pinned designs");
-                if self.pins.is_empty() {
-                    ui.weak("none: Pin design keeps the current curves as a ghost overlay");
-                }
-                let mut remove = None;
-                for (k, pin) in self.pins.iter_mut().enumerate() {
-                    ui.horizontal(|ui| {
-                        ui.colored_label(color(pin.color), "——");
-                        ui.checkbox(&mut pin.visible, "show")
-                            .on_hover_text("draw this pin on the plots");
-                        let l = ui.weak("pin name");
-                        ui.add(
-                            egui::TextEdit::singleline(&mut pin.name)
-                                .desired_width(130.0)
-                                .hint_text("pin name"),
-                        )
-                        .labelled_by(l.id);
-                        if ui
-                            .small_button("x")
-                            .on_hover_text("remove this pin")
-                            .clicked()
-                        {
-                            remove = Some(k);
-                        }
-                    });
-                }
-                if let Some(k) = remove {
-                    self.pins.remove(k);
-                }
-            });
     }
 
     pub(super) fn central_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
@@ -373,23 +289,23 @@ impl DesignerApp {
         }
         ui.horizontal_wrapped(|ui| {
             for (tab, name) in Tab::ALL {
-                ui.selectable_value(&mut self.settings.tab, tab, name);
+                ui.selectable_value(&mut self.store.settings.tab, tab, name);
             }
         });
         ui.separator();
-        let Some(results) = &self.results else {
+        let Some(results) = &self.store.results else {
             ui.weak("no valid result yet");
             return;
         };
         let stale = self.stale();
-        let spec = &self.settings.limits;
+        let spec = &self.store.settings.limits;
         let measured = self.bench.measured_shared();
         let inputs = PlotInputs {
             analysis: &results.analysis,
             x_max_mm: results.design.stroke.x_max_mm,
-            reference: &self.reference,
+            reference: &self.store.reference,
             design_name: &results.design.name,
-            pins: &self.pins,
+            pins: &self.store.pins,
             spec,
             bodies: spec.bodies,
             cursor_pct: self.cursor_pct,
@@ -401,7 +317,7 @@ impl DesignerApp {
             ui.label(RichText::new("showing the last valid result (greyed): the current design is invalid or still computing").color(WARNING));
         }
         let mut hovered = None;
-        let tab = self.settings.tab;
+        let tab = self.store.settings.tab;
         let mut sweep_commands = Vec::new();
         ui.scope(|ui| {
             if stale {
@@ -428,28 +344,33 @@ impl DesignerApp {
                 Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
                 Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
                 Tab::Redundancy => {
-                    let before = (self.design.clone(), self.settings.redundancy.clone());
+                    let before = (
+                        self.store.design.clone(),
+                        self.store.settings.redundancy.clone(),
+                    );
                     hovered = redundancy_panel::ui(
                         ui,
-                        &mut self.settings.redundancy,
-                        &mut self.design,
+                        &mut self.store.settings.redundancy,
+                        &mut self.store.design,
                         &redundancy_panel::RedundancyInputs {
                             redundancy: results.redundancy.as_ref().map(|(_, r)| r),
                             current: results.current_redundancy().is_some(),
-                            message: self.redundancy_message.as_deref(),
+                            message: self.store.redundancy_message.as_deref(),
                             limits: spec,
-                            errors: self.errors.as_ref(),
+                            errors: self.store.errors.as_ref(),
                             cursor_pct: self.cursor_pct,
                         },
                         h,
                     );
                     // Edits made here are computed on the next frame.
-                    if (&self.design, &self.settings.redundancy) != (&before.0, &before.1) {
+                    if (&self.store.design, &self.store.settings.redundancy)
+                        != (&before.0, &before.1)
+                    {
                         ui.ctx().request_repaint();
                     }
                 }
                 Tab::Bode => {
-                    match bode_view::bode_controls_ui(ui, &mut self.settings.closed_loop) {
+                    match bode_view::bode_controls_ui(ui, &mut self.store.settings.closed_loop) {
                         Some(bode_view::TemplateAction::Pick) => {
                             sweep_commands.push(Command::PickTemplate);
                         }
@@ -463,11 +384,11 @@ impl DesignerApp {
                         .last
                         .as_ref()
                         .filter(|(k, _)| {
-                            k.design_revision == self.revision.design
-                                && k.settings == self.settings.closed_loop
+                            k.design_revision == self.store.revision.design
+                                && k.settings == self.store.settings.closed_loop
                         })
                         .map(|(_, o)| o);
-                    let template = Some(&self.template);
+                    let template = Some(&self.store.template);
                     let partial = self.closed_loop.partial();
                     if self.closed_loop.is_running() {
                         let done = partial.iter().filter(|p| p.is_some()).count();
@@ -489,27 +410,30 @@ impl DesignerApp {
                             output,
                             partial: &partial,
                             template,
-                            pins: &self.pins,
+                            pins: &self.store.pins,
                         },
                         h,
                     );
                 }
                 Tab::TimeResponse => {
-                    bode_view::time_controls_ui(ui, &mut self.settings.closed_loop);
+                    bode_view::time_controls_ui(ui, &mut self.store.settings.closed_loop);
                     let output = self
                         .closed_loop
                         .last
                         .as_ref()
                         .filter(|(k, _)| {
-                            k.design_revision == self.revision.design
-                                && k.settings == self.settings.closed_loop
+                            k.design_revision == self.store.revision.design
+                                && k.settings == self.store.settings.closed_loop
                         })
                         .map(|(_, o)| o);
                     let h = ui.available_height();
                     bode_view::time_ui(ui, output, h);
                 }
                 Tab::Exploration => {
-                    if let Some(a) = self.explore.ui(ui, &self.design, &self.template.name, h) {
+                    if let Some(a) =
+                        self.explore
+                            .ui(ui, &self.store.design, &self.store.template.name, h)
+                    {
                         sweep_commands.push(Command::Explore(a));
                     }
                 }
@@ -535,9 +459,9 @@ impl DesignerApp {
                 Tab::Sweep => {
                     sweep_commands = sweep_view(
                         ui,
-                        &mut self.settings.sweep,
+                        &mut self.store.settings.sweep,
                         &self.sweep,
-                        &self.design,
+                        &self.store.design,
                         &inputs,
                         h,
                     );
@@ -559,7 +483,7 @@ impl DesignerApp {
             ui.heading("Unsaved changes");
             ui.label(format!(
                 "Discard the unsaved changes to “{}”?",
-                self.design.name
+                self.store.design.name
             ));
             ui.horizontal(|ui| {
                 if ui.button("Save").clicked() {
@@ -602,7 +526,7 @@ impl DesignerApp {
 
     /// One frame of the whole window.
     pub fn frame_ui(&mut self, ui: &mut Ui, frame_cpu_s: Option<f32>) {
-        self.timings.frame_ms = frame_cpu_s.map(|s| f64::from(s) * 1e3);
+        self.store.timings.frame_ms = frame_cpu_s.map(|s| f64::from(s) * 1e3);
         let mut commands = std::mem::take(&mut self.queued);
         if !self.dialogs.is_open() {
             Self::shortcuts(ui, &mut commands);
@@ -619,22 +543,25 @@ impl DesignerApp {
                     .show(ui, |ui| {
                         ui.heading("Design");
                         let inputs = PanelInputs {
-                            errors: self.errors.as_ref(),
-                            figures: self.results.as_ref().map(|r| &r.analysis.figures),
+                            errors: self.store.errors.as_ref(),
+                            figures: self.store.results.as_ref().map(|r| &r.analysis.figures),
                             cursor_pct: cursor,
-                            marks: self.marks.as_deref(),
-                            servo: self.results.as_ref().map(|r| &r.servo),
+                            marks: self.store.marks.as_deref(),
+                            servo: self.store.results.as_ref().map(|r| &r.servo),
                         };
-                        self.settings.panel.ui(ui, &mut self.design, &inputs);
+                        self.store
+                            .settings
+                            .panel
+                            .ui(ui, &mut self.store.design, &inputs);
                     });
             });
         // Edits of this frame are computed before anything reads results.
         self.refresh();
-        self.sweep.update(&self.design);
+        self.sweep.update(&self.store.design);
         let key = self.closed_loop_key();
         self.closed_loop
-            .update(key, &self.design, &self.template, &self.wake);
-        self.bench.update(&self.design);
+            .update(key, &self.store.design, &self.store.template, &self.wake);
+        self.bench.update(&self.store.design);
         for (tool, summary) in self.explore.update() {
             if let Some(rec) = &self.recorder
                 && let Err(e) = rec.record_tool(tool, &summary)
@@ -647,7 +574,7 @@ impl DesignerApp {
             .resizable(true)
             .default_size(380.0)
             .max_size(460.0)
-            .show(ui, |ui| self.right_ui(ui, &mut commands));
+            .show(ui, |ui| commands.extend(self.sheet.ui(ui, &self.store)));
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
         self.confirm_ui(ui, &mut commands);
         if self.dialogs.is_open() {
@@ -666,7 +593,7 @@ impl DesignerApp {
         // A slider drag is one edit: commit when no button is held.
         let pointer_down = ui.input(|i| i.pointer.any_down());
         if !pointer_down {
-            self.history.commit(&self.design);
+            self.store.history.commit(&self.store.design);
         }
         self.record_session(pointer_down);
         if self.computing()

@@ -3,8 +3,9 @@
 //! redundancy analysis), the closed-loop job (stage 2), the sweep; the spec sheet that
 //! joins them; pins. Every result is tagged with the [`Revision`] it was computed for.
 
-#[allow(clippy::wildcard_imports)]
-use super::*;
+use super::{
+    Arc, ClosedLoopOutput, DesignerApp, Duration, JobKey, Pin, Results, palette, spec_panel,
+};
 use crate::ui::recompute::{Published, RedundancyRequest, Request, Revision};
 
 impl DesignerApp {
@@ -12,26 +13,25 @@ impl DesignerApp {
     /// app.revision()`, for every tab.
     #[must_use]
     pub fn revision(&self) -> Revision {
-        self.revision
+        self.store.revision
     }
 
     /// True while a stage of the current revision has not arrived (the worker wakes the
     /// window when it does).
     #[must_use]
     pub fn computing(&self) -> bool {
-        self.errors.is_none()
-            && self
-                .results
-                .as_ref()
-                .is_none_or(|r| r.revision != self.revision || r.current_redundancy().is_none())
+        self.store.errors.is_none()
+            && self.store.results.as_ref().is_none_or(|r| {
+                r.revision != self.store.revision || r.current_redundancy().is_none()
+            })
     }
 
     /// The closed-loop job key of the current design, if it is valid.
     #[must_use]
     pub fn closed_loop_key(&self) -> Option<JobKey> {
-        self.errors.is_none().then(|| JobKey {
-            design_revision: self.revision.design,
-            settings: self.settings.closed_loop.clone(),
+        self.store.errors.is_none().then(|| JobKey {
+            design_revision: self.store.revision.design,
+            settings: self.store.settings.closed_loop.clone(),
         })
     }
 
@@ -42,14 +42,15 @@ impl DesignerApp {
             .last
             .as_ref()
             .filter(|(k, _)| {
-                k.design_revision == self.revision.design && k.settings == self.settings.closed_loop
+                k.design_revision == self.store.revision.design
+                    && k.settings == self.store.settings.closed_loop
             })
             .map(|(_, o)| o)
     }
 
     /// The last closed-loop result of the shown results' design (whatever its settings).
     pub(super) fn closed_loop_of_results(&self) -> Option<&ClosedLoopOutput> {
-        let r = self.results.as_ref()?;
+        let r = self.store.results.as_ref()?;
         self.closed_loop
             .last
             .as_ref()
@@ -62,40 +63,43 @@ impl DesignerApp {
     pub(super) fn refresh_spec(&mut self) {
         let key = SpecKey {
             results: self
+                .store
                 .results
                 .as_ref()
                 .map(|r| (r.revision, r.redundancy.as_ref().map(|(rev, _)| *rev))),
             closed_loop: self.closed_loop.finished,
-            limits: self.settings.limits.clone(),
+            limits: self.store.settings.limits.clone(),
         };
-        if self.spec_key.as_ref() != Some(&key) {
+        if self.store.spec_key.as_ref() != Some(&key) {
             self.update_spec();
-            self.spec_key = Some(key);
+            self.store.spec_key = Some(key);
         }
     }
 
     fn update_spec(&mut self) {
-        let Some(r) = &self.results else {
-            self.spec_items.clear();
-            self.spec_view = spec_panel::SpecView::default();
+        let Some(r) = &self.store.results else {
+            self.store.spec_items.clear();
+            self.store.spec_view = spec_panel::SpecView::default();
             return;
         };
         let cl = self.closed_loop_of_results().map(|o| &o.main);
-        self.spec_items = crate::analysis::spec_sheet(
-            &self.settings.limits,
+        self.store.spec_items = crate::analysis::spec_sheet(
+            &self.store.settings.limits,
             &r.design,
             &r.analysis,
             cl,
             r.current_redundancy(),
         );
-        self.spec_view = spec_panel::SpecView::new(&self.spec_items);
+        self.store.spec_view = spec_panel::SpecView::new(&self.store.spec_items);
     }
 
     pub(super) fn pin(&mut self) {
         let bode = self.closed_loop_result().map(|o| o.main.points.clone());
-        let Some(results) = &self.results else { return };
-        let k = self.pins.len();
-        self.pins.push(Pin {
+        let Some(results) = &self.store.results else {
+            return;
+        };
+        let k = self.store.pins.len();
+        self.store.pins.push(Pin {
             name: format!("{} #{}", results.design.name, k + 1),
             visible: true,
             color: palette::PINS[k % palette::PINS.len()],
@@ -108,16 +112,16 @@ impl DesignerApp {
     }
 
     pub(super) fn start_sweep(&mut self) {
-        if self.errors.is_some() {
+        if self.store.errors.is_some() {
             self.fail("fix the invalid values before sweeping");
             return;
         }
         let wake = self.wake.clone();
-        let tolerance = crate::units::mm_s_to_m_s(self.settings.limits.mixability_max_mm_s);
+        let tolerance = crate::units::mm_s_to_m_s(self.store.settings.limits.mixability_max_mm_s);
         self.sweep.start(
-            &self.design,
-            self.reference.clone(),
-            self.settings.sweep,
+            &self.store.design,
+            self.store.reference.clone(),
+            self.store.settings.sweep,
             tolerance,
             wake,
         );
@@ -126,12 +130,13 @@ impl DesignerApp {
     /// The inputs besides the design that a stage-1 result depends on.
     fn inputs(&self) -> Inputs {
         Inputs {
-            limits: self.settings.limits.clone(),
-            reference: Arc::as_ptr(&self.reference) as usize,
+            limits: self.store.settings.limits.clone(),
+            reference: Arc::as_ptr(&self.store.reference) as usize,
             seized_mm: self
+                .store
                 .settings
                 .redundancy
-                .seized_at_m(self.design.stroke.x_max_mm),
+                .seized_at_m(self.store.design.stroke.x_max_mm),
             measured: self.bench.measured_revision(),
             flow_test: self.flow_test.test_revision(),
         }
@@ -142,30 +147,30 @@ impl DesignerApp {
     /// a later frame while the plots show the previous result greyed). Collects every
     /// stage that arrived.
     pub fn refresh(&mut self) {
-        if self.requested_design.as_ref() != Some(&self.design) {
-            self.revision.design += 1;
-            self.requested_design = Some(self.design.clone());
-            self.errors = self.design.validate().err();
+        if self.store.requested_design.as_ref() != Some(&self.store.design) {
+            self.store.revision.design += 1;
+            self.store.requested_design = Some(self.store.design.clone());
+            self.store.errors = self.store.design.validate().err();
         }
         let inputs = self.inputs();
-        if self.requested_inputs.as_ref() != Some(&inputs) {
-            self.revision.inputs += 1;
-            self.requested_inputs = Some(inputs);
+        if self.store.requested_inputs.as_ref() != Some(&inputs) {
+            self.store.revision.inputs += 1;
+            self.store.requested_inputs = Some(inputs);
         }
         let mut wait_for = None;
-        if self.requested != Some(self.revision) {
-            self.requested = Some(self.revision);
-            let valid = self.errors.is_none();
+        if self.store.requested != Some(self.store.revision) {
+            self.store.requested = Some(self.store.revision);
+            let valid = self.store.errors.is_none();
             self.pipeline_submit(Request {
-                revision: self.revision,
-                design: self.design.clone(),
+                revision: self.store.revision,
+                design: self.store.design.clone(),
                 valid,
-                reference: self.reference.clone(),
-                limits: self.settings.limits.clone(),
+                reference: self.store.reference.clone(),
+                limits: self.store.settings.limits.clone(),
                 measured: self.bench.measured_shared(),
                 flow_test: self.flow_test.test_shared(),
             });
-            wait_for = valid.then_some(self.revision);
+            wait_for = valid.then_some(self.store.revision);
         }
         let deadline = std::time::Instant::now() + self.budget.compute;
         let left = || deadline.saturating_duration_since(std::time::Instant::now());
@@ -187,12 +192,12 @@ impl DesignerApp {
         }
         // Tests (and screenshots) wait for every stage of the revision in its frame.
         if self.budget.every_stage && wait_for.is_some() {
-            let r = self.revision;
+            let r = self.store.revision;
             let Some(pipeline) = &self.pipeline else {
                 return;
             };
             let mut more = pipeline.wait_statics(left(), finished_of(r));
-            let computed = self.results.as_ref().is_some_and(|x| x.revision == r);
+            let computed = self.store.results.as_ref().is_some_and(|x| x.revision == r);
             if computed {
                 more.extend(pipeline.wait_redundancy(left(), redundancy_of(r)));
             }
@@ -220,21 +225,25 @@ impl DesignerApp {
     /// Takes one finished stage: kept when it is of the current revision (the statics
     /// also when newer than the shown ones: the last valid result), dropped otherwise.
     pub(super) fn accept(&mut self, message: Published) {
-        let now = self.revision;
+        let now = self.store.revision;
         match message {
             Published::Statics {
                 revision,
                 result,
                 elapsed,
             } => {
-                self.timings.statics_ms = elapsed.as_secs_f64() * 1e3;
-                let newer = self.results.as_ref().is_none_or(|r| r.revision != revision);
+                self.store.timings.statics_ms = elapsed.as_secs_f64() * 1e3;
+                let newer = self
+                    .store
+                    .results
+                    .as_ref()
+                    .is_none_or(|r| r.revision != revision);
                 match result {
                     Ok(s) if newer => {
                         // The redundancy of the previous result stays shown (greyed) until
                         // this one's arrives.
-                        let redundancy = self.results.take().and_then(|r| r.redundancy);
-                        self.results = Some(Results {
+                        let redundancy = self.store.results.take().and_then(|r| r.redundancy);
+                        self.store.results = Some(Results {
                             revision,
                             design: s.design,
                             servo: s.servo,
@@ -260,18 +269,23 @@ impl DesignerApp {
                 result,
                 elapsed,
             } => {
-                self.timings.redundancy_ms = elapsed.as_secs_f64() * 1e3;
-                let Some(r) = self.results.as_mut().filter(|r| r.revision == revision) else {
+                self.store.timings.redundancy_ms = elapsed.as_secs_f64() * 1e3;
+                let Some(r) = self
+                    .store
+                    .results
+                    .as_mut()
+                    .filter(|r| r.revision == revision)
+                else {
                     return;
                 };
                 match result {
                     Ok(red) => {
                         r.redundancy = Some((revision, *red));
-                        self.redundancy_message = None;
+                        self.store.redundancy_message = None;
                     }
                     Err(e) => {
                         r.redundancy = None;
-                        self.redundancy_message = Some(format!("redundancy analysis: {e}"));
+                        self.store.redundancy_message = Some(format!("redundancy analysis: {e}"));
                     }
                 }
             }
@@ -280,9 +294,9 @@ impl DesignerApp {
                 marks,
                 elapsed,
             } => {
-                self.timings.marks_ms = elapsed.as_secs_f64() * 1e3;
+                self.store.timings.marks_ms = elapsed.as_secs_f64() * 1e3;
                 if revision.design == now.design {
-                    self.marks = Some(marks);
+                    self.store.marks = Some(marks);
                 }
             }
             Published::Bench { revision, result } => {
@@ -303,12 +317,13 @@ impl DesignerApp {
         let Some(p) = &self.pipeline else { return };
         p.submit_redundancy(RedundancyRequest {
             revision,
-            design: self.design.clone(),
+            design: self.store.design.clone(),
             options: crate::analysis::redundancy::RedundancyOptions {
                 seized_at_m: self
+                    .store
                     .settings
                     .redundancy
-                    .seized_at_m(self.design.stroke.x_max_mm),
+                    .seized_at_m(self.store.design.stroke.x_max_mm),
                 ..crate::analysis::redundancy::RedundancyOptions::default()
             },
         });

@@ -14,25 +14,23 @@ mod files;
 mod frame;
 mod jobs;
 mod recording;
+mod store;
 
-use super::closed_loop::{
-    ClosedLoopOutput, ClosedLoopSettings, ClosedLoopState, JobKey, TemplateChoice,
-};
+pub use store::{RecordingSettings, Results, Settings, Store, Timings};
+
+use super::closed_loop::{ClosedLoopOutput, ClosedLoopState, JobKey, TemplateChoice};
 use super::dialogs::{Backend, FileDialogs, Purpose};
 use super::history::History;
 use super::plots::{self, Pin, PlotInputs, ZoomRequest};
-use super::widgets::{ERROR, WARNING, color};
+use super::widgets::{ERROR, WARNING};
 use crate::analysis::dynamics::templates::Template;
-use crate::analysis::statics::sweep::SweepSpec;
-use crate::analysis::{Analysis, AnalysisOptions, ReferenceKind, SpeedReference};
-use crate::design::{Design, ValidationErrors, presets};
-use crate::export::rerun::{
-    self as rerun_export, DEFAULT_VIEWER_URL, DesignExport, PinExport, SessionRecorder,
-};
+use crate::analysis::{AnalysisOptions, SpeedReference};
+use crate::design::{Design, presets};
+use crate::export::rerun::{self as rerun_export, DesignExport, PinExport, SessionRecorder};
 use crate::export::{csv, write_atomic};
 use crate::palette;
 use crate::ui::panels::bode as bode_view;
-use crate::ui::panels::design::{DesignPanel, PanelInputs};
+use crate::ui::panels::design::PanelInputs;
 use crate::ui::panels::explore::{ExploreAction, ExploreState};
 use crate::ui::panels::flow_test::{FlowTestAction, FlowTestState};
 use crate::ui::panels::redundancy as redundancy_panel;
@@ -53,62 +51,6 @@ const EXPORT_RRD: KeyboardShortcut =
 const MAX_RECENT: usize = 8;
 
 pub use crate::io::reference::ReferenceChoice;
-
-/// Session-recording settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct RecordingSettings {
-    /// Stream the session live to a Rerun viewer when one listens.
-    pub stream: bool,
-    /// The viewer's gRPC address.
-    pub viewer_url: String,
-}
-
-impl Default for RecordingSettings {
-    fn default() -> Self {
-        Self {
-            stream: true,
-            viewer_url: DEFAULT_VIEWER_URL.to_string(),
-        }
-    }
-}
-
-/// Settings kept between sessions (eframe persistence).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-#[serde(default)]
-pub struct Settings {
-    /// The design open at exit, as TOML.
-    pub design_toml: Option<String>,
-    /// Its file, if saved.
-    pub path: Option<PathBuf>,
-    /// Whether it had unsaved edits.
-    pub unsaved: bool,
-    /// The last saved (or loaded) state of the design, as TOML: what Discard goes back
-    /// to when the design has no file (or its file cannot be read any more).
-    pub saved_toml: Option<String>,
-    /// The folder of the last file chosen in a dialog.
-    pub last_folder: Option<PathBuf>,
-    /// Which file dialog to use.
-    pub file_dialogs: Backend,
-    /// Session recording.
-    pub recording: RecordingSettings,
-    /// The specification sheet's limits (the user's; SPEC §11 by default).
-    pub limits: crate::analysis::SpecLimits,
-    /// Recently opened or saved design files, newest first.
-    pub recent: Vec<PathBuf>,
-    /// The mixability reference.
-    pub reference: ReferenceChoice,
-    /// The small-base sweep's range.
-    pub sweep: SweepSpec,
-    /// Design panel options.
-    pub panel: DesignPanel,
-    /// Closed-loop tool settings.
-    pub closed_loop: ClosedLoopSettings,
-    /// The Redundancy tab's mode and seized position.
-    pub redundancy: crate::ui::panels::redundancy::RedundancySettings,
-    /// The central view.
-    pub tab: Tab,
-}
 
 /// Central views (also the command line's `screenshot --view`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -186,6 +128,12 @@ pub enum Command {
     PickReferenceCsv,
     /// Pin the current design.
     Pin,
+    /// Show (true) or hide pin `k`.
+    ShowPin(usize, bool),
+    /// Rename pin `k`.
+    RenamePin(usize, String),
+    /// Remove pin `k`.
+    RemovePin(usize),
     /// Start the small-base sweep.
     StartSweep,
     /// Cancel the sweep.
@@ -230,37 +178,6 @@ pub struct Status {
     pub error: bool,
 }
 
-/// Results of the last valid design, stage by stage.
-pub struct Results {
-    /// The inputs' revision they were computed for.
-    pub revision: crate::ui::recompute::Revision,
-    /// The design they belong to.
-    pub design: Design,
-    /// Its model (for the drawings).
-    pub servo: crate::model::Servo,
-    /// Its static analysis (curves, load/speed, figures, mixability).
-    pub analysis: Analysis,
-    /// The reference ± the mixability band at its openings.
-    pub band: plots::ReferenceBand,
-    /// The last redundancy analysis (SPEC §13) and the revision it was computed for: of
-    /// this result once it arrived, of an earlier one (shown greyed) until then.
-    pub redundancy: Option<(
-        crate::ui::recompute::Revision,
-        crate::analysis::redundancy::Redundancy,
-    )>,
-}
-
-impl Results {
-    /// The redundancy analysis of these results, once it arrived.
-    #[must_use]
-    pub fn current_redundancy(&self) -> Option<&crate::analysis::redundancy::Redundancy> {
-        self.redundancy
-            .as_ref()
-            .filter(|(r, _)| *r == self.revision)
-            .map(|(_, r)| r)
-    }
-}
-
 /// How long a frame that asks for a new revision waits for it.
 #[derive(Clone, Copy, Debug)]
 pub struct FrameBudget {
@@ -292,63 +209,16 @@ impl FrameBudget {
     }
 }
 
-/// Timings shown in the status bar, one per stage.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Timings {
-    /// The last statics stage: curves, load/speed, figures, mixability (ms).
-    pub statics_ms: f64,
-    /// The last redundancy stage (ms).
-    pub redundancy_ms: f64,
-    /// The last slider-marks stage (ms).
-    pub marks_ms: f64,
-    /// CPU time of the previous frame, layout + tessellation (ms), from eframe.
-    pub frame_ms: Option<f64>,
-}
-
 /// The application.
 pub struct DesignerApp {
-    /// The design being edited.
-    pub design: Design,
-    history: History,
-    saved: Option<Design>,
-    /// Its file.
-    pub path: Option<PathBuf>,
-    /// Persisted settings.
-    pub settings: Settings,
-    reference: Arc<SpeedReference>,
-    /// The reference could not be loaded (the previous one stays).
-    pub reference_error: Option<String>,
-    /// Last valid results.
-    pub results: Option<Results>,
-    /// Validation errors of the current design.
-    pub errors: Option<ValidationErrors>,
-    /// The inputs' revision (design edits, other inputs' changes).
-    revision: crate::ui::recompute::Revision,
-    /// The design the revision was last bumped for.
-    requested_design: Option<Design>,
-    /// The other inputs the revision was last bumped for.
-    requested_inputs: Option<jobs::Inputs>,
-    /// The revision last asked of the pipeline.
-    requested: Option<crate::ui::recompute::Revision>,
+    /// The one store: the design, its history, the settings and every result.
+    pub store: Store,
     /// The recompute workers (started with the first request).
     pipeline: Option<crate::ui::recompute::Pipeline>,
-    /// The slider marks of invalid ranges (of the current design, or the previous one
-    /// while they are computed).
-    marks: Option<Arc<crate::ui::recompute::Marks>>,
-    /// Why the last redundancy analysis failed.
-    redundancy_message: Option<String>,
-    /// The spec sheet's rows as drawn.
-    spec_view: spec_panel::SpecView,
-    /// What the spec sheet was last built from.
-    spec_key: Option<jobs::SpecKey>,
-    /// Pinned designs.
-    pub pins: Vec<Pin>,
     /// The small-base sweep.
     pub sweep: SweepState,
     /// The closed-loop job.
     pub closed_loop: ClosedLoopState,
-    /// The spec checklist shown (static items, plus the closed-loop ones when current).
-    pub spec_items: Vec<crate::analysis::SpecItem>,
     /// The session recording, while on.
     pub recorder: Option<SessionRecorder>,
     /// Where a session recording is saved on exit (None: eframe's storage folder,
@@ -367,10 +237,8 @@ pub struct DesignerApp {
     pub status: Option<Status>,
     /// The file dialogs (system picker or in-window).
     pub dialogs: FileDialogs,
-    /// The spec-limits editor.
-    limits_editor: spec_panel::LimitsEditor,
-    /// The Bode template in force (loaded when chosen, not per frame).
-    template: Template,
+    /// The right-hand panel: spec sheet, limits, reference, pins.
+    sheet: crate::ui::panels::sheet::SheetPanel,
     /// What waits for a save through the dialog (the answer "Save" to the unsaved-changes
     /// question): it runs once the design is saved, and is dropped if the dialog is
     /// cancelled.
@@ -382,8 +250,6 @@ pub struct DesignerApp {
     pending: Option<Pending>,
     allow_close: bool,
     last_title: String,
-    /// Timings.
-    pub timings: Timings,
     /// How long a frame waits for a recompute before showing the old result greyed.
     pub budget: FrameBudget,
     /// Show timings in the status bar (off for reproducible snapshots).
@@ -463,31 +329,36 @@ impl DesignerApp {
         }
         dialogs.last_folder.clone_from(&settings.last_folder);
         let mut app = Self {
-            history: History::new(design.clone()),
-            design,
-            saved,
-            path: if restored.is_some() {
-                settings.path.clone()
-            } else {
-                None
+            store: Store {
+                history: History::new(design.clone()),
+                design,
+                saved,
+                path: if restored.is_some() {
+                    settings.path.clone()
+                } else {
+                    None
+                },
+                reference: Arc::new(crate::io::reference::default_reference()),
+                reference_error: None,
+                results: None,
+                errors: None,
+                revision: crate::ui::recompute::Revision::default(),
+                requested_design: None,
+                requested_inputs: None,
+                requested: None,
+                marks: None,
+                redundancy_message: None,
+                spec_view: spec_panel::SpecView::default(),
+                spec_key: None,
+                pins: Vec::new(),
+                spec_items: Vec::new(),
+                template: Template::provisional_default(),
+                timings: Timings::default(),
+                settings,
             },
-            reference: Arc::new(crate::io::reference::default_reference()),
-            reference_error: None,
-            results: None,
-            errors: None,
-            revision: crate::ui::recompute::Revision::default(),
-            requested_design: None,
-            requested_inputs: None,
-            requested: None,
             pipeline: None,
-            marks: None,
-            redundancy_message: None,
-            spec_view: spec_panel::SpecView::default(),
-            spec_key: None,
-            pins: Vec::new(),
             sweep: SweepState::default(),
             closed_loop: ClosedLoopState::default(),
-            spec_items: Vec::new(),
             recorder: None,
             session_dir: None,
             bench: BenchState::default(),
@@ -498,26 +369,23 @@ impl DesignerApp {
             zoomed: false,
             status: None,
             dialogs,
-            limits_editor: spec_panel::LimitsEditor::default(),
-            template: Template::provisional_default(),
+            sheet: crate::ui::panels::sheet::SheetPanel::default(),
             after_save: None,
             queued: Vec::new(),
             error_banner: None,
             pending: None,
             allow_close: false,
             last_title: String::new(),
-            timings: Timings::default(),
             budget: FrameBudget::default(),
             show_timings: true,
             wake,
-            settings,
         };
-        let choice = app.settings.reference.clone();
+        let choice = app.store.settings.reference.clone();
         if let Err(e) = app.set_reference(&choice) {
-            app.reference_error = Some(e);
-            app.settings.reference = ReferenceChoice::Shipped;
+            app.store.reference_error = Some(e);
+            app.store.settings.reference = ReferenceChoice::Shipped;
         }
-        let limits = app.settings.limits.clone();
+        let limits = app.store.settings.limits.clone();
         app.explore.limits_changed(&limits);
         if let Some((why, kept)) = corrupt {
             app.fail(match kept {
@@ -528,10 +396,10 @@ impl DesignerApp {
                 Err(e) => format!("the saved design could not be read ({why}) nor kept aside: {e}"),
             });
         }
-        match crate::io::templates::load(&app.settings.closed_loop.template) {
-            Ok(t) => app.template = t,
+        match crate::io::templates::load(&app.store.settings.closed_loop.template) {
+            Ok(t) => app.store.template = t,
             Err(e) => {
-                app.settings.closed_loop.template = TemplateChoice::Shipped;
+                app.store.settings.closed_loop.template = TemplateChoice::Shipped;
                 app.fail(format!("{e}; using the shipped provisional template"));
             }
         }
@@ -546,13 +414,13 @@ impl DesignerApp {
     /// The Bode template in force.
     #[must_use]
     pub fn template(&self) -> &Template {
-        &self.template
+        self.store.template()
     }
 
     /// The mixability reference in use.
     #[must_use]
     pub fn reference(&self) -> &SpeedReference {
-        &self.reference
+        self.store.reference()
     }
 
     /// True once the window was asked to close and nothing holds it (no unsaved edits, or
@@ -565,25 +433,19 @@ impl DesignerApp {
     /// True when the design differs from the file (or was never saved).
     #[must_use]
     pub fn unsaved(&self) -> bool {
-        self.saved.as_ref() != Some(&self.design)
+        self.store.unsaved()
     }
 
     /// True when the shown results are not those of the current design and inputs.
     #[must_use]
     pub fn stale(&self) -> bool {
-        self.results.as_ref().is_none_or(|r| {
-            r.revision != self.revision || self.requested_design.as_ref() != Some(&self.design)
-        })
+        self.store.stale()
     }
 
     /// Window title: design name, unsaved mark.
     #[must_use]
     pub fn title(&self) -> String {
-        format!(
-            "{}{} — Servo valve designer",
-            self.design.name,
-            if self.unsaved() { " *" } else { "" }
-        )
+        self.store.title()
     }
 
     pub(super) fn info(&mut self, text: impl Into<String>) {
@@ -603,11 +465,11 @@ impl DesignerApp {
     /// The settings to persist now.
     #[must_use]
     pub fn persisted(&self) -> Settings {
-        let mut s = self.settings.clone();
-        s.design_toml = Some(self.design.to_toml_string());
-        s.path.clone_from(&self.path);
+        let mut s = self.store.settings.clone();
+        s.design_toml = Some(self.store.design.to_toml_string());
+        s.path.clone_from(&self.store.path);
         s.unsaved = self.unsaved();
-        s.saved_toml = self.saved.as_ref().map(Design::to_toml_string);
+        s.saved_toml = self.store.saved.as_ref().map(Design::to_toml_string);
         s.last_folder.clone_from(&self.dialogs.last_folder);
         s
     }

@@ -1,20 +1,20 @@
 //! Rerun recordings from the window: the design export and the session recording
 //! (recorded step by step, saved on demand, on stop and on exit, streamed live).
 
-#[allow(clippy::wildcard_imports)]
-use super::*;
+use super::{DesignExport, DesignerApp, Path, PathBuf, PinExport, SessionRecorder, rerun_export};
 
 impl DesignerApp {
     /// Exports the current design (last valid results, Bode when computed, pins) as an
     /// .rrd file, written atomically.
     pub fn export_rrd(&mut self, path: &Path) {
-        let Some(r) = &self.results else {
+        let Some(r) = &self.store.results else {
             self.fail("no valid result to export");
             return;
         };
-        let template = &self.template;
+        let template = &self.store.template;
         let cl = self.closed_loop_of_results().map(|o| &o.main);
         let pins: Vec<PinExport<'_>> = self
+            .store
             .pins
             .iter()
             .map(|p| PinExport {
@@ -27,8 +27,8 @@ impl DesignerApp {
         let export = DesignExport {
             design: &r.design,
             analysis: &r.analysis,
-            spec: &self.spec_items,
-            reference: &self.reference,
+            spec: &self.store.spec_items,
+            reference: &self.store.reference,
             closed_loop: cl.map(|c| (c, template)),
             pins: &pins,
             redundancy: r.current_redundancy(),
@@ -113,7 +113,7 @@ impl DesignerApp {
         if pointer_down || self.stale() || self.closed_loop.is_running() {
             return;
         }
-        let (Some(rec), Some(r)) = (self.recorder.as_mut(), self.results.as_ref()) else {
+        let (Some(rec), Some(r)) = (self.recorder.as_mut(), self.store.results.as_ref()) else {
             return;
         };
         let cl = self

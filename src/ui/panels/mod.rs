@@ -7,6 +7,7 @@ pub mod explore;
 pub mod flow_test;
 pub mod profile;
 pub mod redundancy;
+pub mod sheet;
 pub mod spec;
 pub mod sweep;
 pub mod test_bench;

@@ -1,0 +1,223 @@
+//! The window's one store: the design and its history, the settings, the reference and
+//! the template in force, and the results — every analysis result tagged with the
+//! [`Revision`] of the inputs it was computed for, and the views built from them (the
+//! spec sheet's rows, the slider marks). Panels read it; the app changes it by commands
+//! and by the results that arrive. "Is this result current?" is [`Store::is_current`].
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::{Tab, jobs};
+use crate::analysis::dynamics::templates::Template;
+use crate::analysis::statics::sweep::SweepSpec;
+use crate::analysis::{Analysis, SpeedReference};
+use crate::design::{Design, ValidationErrors};
+use crate::export::rerun::DEFAULT_VIEWER_URL;
+use crate::io::reference::ReferenceChoice;
+use crate::ui::closed_loop::ClosedLoopSettings;
+use crate::ui::dialogs::Backend;
+use crate::ui::history::History;
+use crate::ui::panels::design::DesignPanel;
+use crate::ui::panels::spec as spec_panel;
+use crate::ui::plots::{self, Pin};
+use crate::ui::recompute::Revision;
+
+/// Session-recording settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RecordingSettings {
+    /// Stream the session live to a Rerun viewer when one listens.
+    pub stream: bool,
+    /// The viewer's gRPC address.
+    pub viewer_url: String,
+}
+
+impl Default for RecordingSettings {
+    fn default() -> Self {
+        Self {
+            stream: true,
+            viewer_url: DEFAULT_VIEWER_URL.to_string(),
+        }
+    }
+}
+
+/// Settings kept between sessions (eframe persistence).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// The design open at exit, as TOML.
+    pub design_toml: Option<String>,
+    /// Its file, if saved.
+    pub path: Option<PathBuf>,
+    /// Whether it had unsaved edits.
+    pub unsaved: bool,
+    /// The last saved (or loaded) state of the design, as TOML: what Discard goes back
+    /// to when the design has no file (or its file cannot be read any more).
+    pub saved_toml: Option<String>,
+    /// The folder of the last file chosen in a dialog.
+    pub last_folder: Option<PathBuf>,
+    /// Which file dialog to use.
+    pub file_dialogs: Backend,
+    /// Session recording.
+    pub recording: RecordingSettings,
+    /// The specification sheet's limits (the user's; SPEC §11 by default).
+    pub limits: crate::analysis::SpecLimits,
+    /// Recently opened or saved design files, newest first.
+    pub recent: Vec<PathBuf>,
+    /// The mixability reference.
+    pub reference: ReferenceChoice,
+    /// The small-base sweep's range.
+    pub sweep: SweepSpec,
+    /// Design panel options.
+    pub panel: DesignPanel,
+    /// Closed-loop tool settings.
+    pub closed_loop: ClosedLoopSettings,
+    /// The Redundancy tab's mode and seized position.
+    pub redundancy: crate::ui::panels::redundancy::RedundancySettings,
+    /// The central view.
+    pub tab: Tab,
+}
+
+/// Results of the last valid design, stage by stage.
+pub struct Results {
+    /// The inputs' revision they were computed for.
+    pub revision: Revision,
+    /// The design they belong to.
+    pub design: Design,
+    /// Its model (for the drawings).
+    pub servo: crate::model::Servo,
+    /// Its static analysis (curves, load/speed, figures, mixability).
+    pub analysis: Analysis,
+    /// The reference ± the mixability band at its openings.
+    pub band: plots::ReferenceBand,
+    /// The last redundancy analysis (SPEC §13) and the revision it was computed for: of
+    /// this result once it arrived, of an earlier one (shown greyed) until then.
+    pub redundancy: Option<(Revision, crate::analysis::redundancy::Redundancy)>,
+}
+
+impl Results {
+    /// The redundancy analysis of these results, once it arrived.
+    #[must_use]
+    pub fn current_redundancy(&self) -> Option<&crate::analysis::redundancy::Redundancy> {
+        self.redundancy
+            .as_ref()
+            .filter(|(r, _)| *r == self.revision)
+            .map(|(_, r)| r)
+    }
+}
+
+/// Timings shown in the status bar, one per stage.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Timings {
+    /// The last statics stage: curves, load/speed, figures, mixability (ms).
+    pub statics_ms: f64,
+    /// The last redundancy stage (ms).
+    pub redundancy_ms: f64,
+    /// The last slider-marks stage (ms).
+    pub marks_ms: f64,
+    /// CPU time of the previous frame, layout + tessellation (ms), from eframe.
+    pub frame_ms: Option<f64>,
+}
+
+/// The store.
+pub struct Store {
+    /// The design being edited.
+    pub design: Design,
+    pub(super) history: History,
+    pub(super) saved: Option<Design>,
+    /// Its file.
+    pub path: Option<PathBuf>,
+    /// Persisted settings.
+    pub settings: Settings,
+    pub(super) reference: Arc<SpeedReference>,
+    /// The reference could not be loaded (the previous one stays).
+    pub reference_error: Option<String>,
+    /// Last valid results.
+    pub results: Option<Results>,
+    /// Validation errors of the current design.
+    pub errors: Option<ValidationErrors>,
+    /// The inputs' revision (design edits, other inputs' changes).
+    pub(super) revision: Revision,
+    /// The design the revision was last bumped for.
+    pub(super) requested_design: Option<Design>,
+    /// The other inputs the revision was last bumped for.
+    pub(super) requested_inputs: Option<jobs::Inputs>,
+    /// The revision last asked of the pipeline.
+    pub(super) requested: Option<Revision>,
+    /// The slider marks of invalid ranges (of the current design, or the previous one
+    /// while they are computed).
+    pub(super) marks: Option<Arc<crate::ui::recompute::Marks>>,
+    /// Why the last redundancy analysis failed.
+    pub(super) redundancy_message: Option<String>,
+    /// The spec sheet's rows as drawn.
+    pub(super) spec_view: spec_panel::SpecView,
+    /// What the spec sheet was last built from.
+    pub(super) spec_key: Option<jobs::SpecKey>,
+    /// Pinned designs.
+    pub pins: Vec<Pin>,
+    /// The spec checklist shown (static items, plus the closed-loop ones when current).
+    pub spec_items: Vec<crate::analysis::SpecItem>,
+    /// The Bode template in force (loaded when chosen, not per frame).
+    pub(super) template: Template,
+    /// Timings.
+    pub timings: Timings,
+}
+
+impl Store {
+    /// The inputs' revision now.
+    #[must_use]
+    pub fn revision(&self) -> Revision {
+        self.revision
+    }
+
+    /// True when a result tagged `revision` is of the current design and inputs: the one
+    /// test of every tab.
+    #[must_use]
+    pub fn is_current(&self, revision: Revision) -> bool {
+        revision == self.revision
+    }
+
+    /// The Bode template in force.
+    #[must_use]
+    pub fn template(&self) -> &Template {
+        &self.template
+    }
+
+    /// The mixability reference in use.
+    #[must_use]
+    pub fn reference(&self) -> &SpeedReference {
+        &self.reference
+    }
+
+    /// True when the design differs from the file (or was never saved).
+    #[must_use]
+    pub fn unsaved(&self) -> bool {
+        self.saved.as_ref() != Some(&self.design)
+    }
+
+    /// True when the shown results are not those of the current design and inputs.
+    #[must_use]
+    pub fn stale(&self) -> bool {
+        self.results.as_ref().is_none_or(|r| {
+            !self.is_current(r.revision) || self.requested_design.as_ref() != Some(&self.design)
+        })
+    }
+
+    /// The spec sheet's rows as drawn.
+    #[must_use]
+    pub fn spec_view(&self) -> &spec_panel::SpecView {
+        &self.spec_view
+    }
+
+    /// Window title: design name, unsaved mark.
+    #[must_use]
+    pub fn title(&self) -> String {
+        format!(
+            "{}{} — Servo valve designer",
+            self.design.name,
+            if self.unsaved() { " *" } else { "" }
+        )
+    }
+}
