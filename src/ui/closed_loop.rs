@@ -147,12 +147,15 @@ impl ClosedLoopState {
     }
 
     /// Starts (or restarts) the job for `key` (of `design`, against `template`) unless it
-    /// runs or finished already; collects a finished job. `wake` repaints the window.
+    /// runs or finished already; collects a finished job. `wake` repaints the window. A
+    /// job starts computing once the design has stayed unchanged for `quiet` (a drag
+    /// replaces it before that, so that the curves have the cores).
     pub fn update(
         &mut self,
         key: Option<JobKey>,
         design: &Design,
         template: &Template,
+        quiet: std::time::Duration,
         wake: &Wake,
     ) {
         if let Some(result) = self.running.as_ref().and_then(|r| r.job.poll())
@@ -178,11 +181,18 @@ impl ClosedLoopState {
             return;
         }
         self.running = None;
-        self.start(key, design.clone(), template.clone(), wake.clone());
+        self.start(key, design.clone(), template.clone(), quiet, wake.clone());
     }
 
     /// Starts the job; the design is converted to its model on the worker.
-    fn start(&mut self, key: JobKey, design: Design, template: Template, wake: Wake) {
+    fn start(
+        &mut self,
+        key: JobKey,
+        design: Design,
+        template: Template,
+        quiet: std::time::Duration,
+        wake: Wake,
+    ) {
         let settings = &key.settings;
         let options = StudyOptions {
             closed_loop: ClosedLoopOptions {
@@ -207,6 +217,14 @@ impl ClosedLoopState {
                 }
                 w();
             };
+            // A newer design replaces (cancels) this job while it waits.
+            let until = std::time::Instant::now() + quiet;
+            while std::time::Instant::now() < until {
+                if progress.cancelled() {
+                    return Err(bode::BodeError::Cancelled.into());
+                }
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
             let servo = design.to_servo()?;
             Ok(closed_loop_study(
                 &servo, &options, &template, progress, &on_point,

@@ -60,6 +60,9 @@ pub struct Request {
     pub measured: Option<Arc<MeasuredData>>,
     /// The flow-gain test, when loaded.
     pub flow_test: Option<Arc<FlowTest>>,
+    /// How long the design must stay unchanged before the slider marks are computed
+    /// (zero: at once).
+    pub quiet: Duration,
 }
 
 /// What the redundancy stage is asked for.
@@ -71,6 +74,9 @@ pub struct RedundancyRequest {
     pub design: Design,
     /// Points and the seized position.
     pub options: RedundancyOptions,
+    /// How long the design must stay unchanged before the analysis starts (zero: at
+    /// once, as when the Redundancy tab is shown).
+    pub quiet: Duration,
 }
 
 /// The statics stage's result.
@@ -237,21 +243,31 @@ fn statics_stages(r: &Request, stage: &Stage<'_, Published>) {
     } else {
         None
     };
-    if stage.superseded() {
+    if let Some(servo) = servo {
+        model_stages(r, &servo, stage);
+    }
+    // The marks follow once the design is quiet: a drag's next curves never wait.
+    if !stage.settle(r.quiet) {
         return;
     }
     let start = Instant::now();
-    let marks = Arc::new(crate::ui::panels::design::invalid_marks(&r.design));
+    let Some(marks) = crate::ui::panels::design::invalid_marks(&r.design, &|| stage.superseded())
+    else {
+        return;
+    };
     stage.publish(Published::Marks {
         revision: r.revision,
-        marks,
+        marks: Arc::new(marks),
         elapsed: start.elapsed(),
     });
-    let Some(servo) = servo else { return };
+}
+
+/// The test bench's model and the flow test's prediction (a few solves each).
+fn model_stages(r: &Request, servo: &Servo, stage: &Stage<'_, Published>) {
     if let Some(m) = &r.measured
         && !stage.superseded()
     {
-        let result = model_at_measured(&servo, m).map(|model| {
+        let result = model_at_measured(servo, m).map(|model| {
             let errors = model_errors(m, &model);
             let asymptotic = m.p1_pa.as_ref().zip(m.p2_pa.as_ref()).and_then(|(p1, p2)| {
                 fit_asymptotes(
@@ -279,7 +295,7 @@ fn statics_stages(r: &Request, stage: &Stage<'_, Published>) {
     {
         let tolerance = crate::units::mm_s_to_m_s(r.limits.mixability_max_mm_s);
         let result =
-            crate::analysis::bench::flow_test::speed_from_flow(&servo, t, &r.reference, tolerance)
+            crate::analysis::bench::flow_test::speed_from_flow(servo, t, &r.reference, tolerance)
                 .map(Box::new);
         stage.publish(Published::FlowTest {
             revision: r.revision,
@@ -289,6 +305,9 @@ fn statics_stages(r: &Request, stage: &Stage<'_, Published>) {
 }
 
 fn run_redundancy(r: &RedundancyRequest, stage: &Stage<'_, Published>) {
+    if !stage.settle(r.quiet) {
+        return;
+    }
     let start = Instant::now();
     let result = crate::analysis::redundancy::redundancy(&r.design, &r.options).map(Box::new);
     stage.publish(Published::Redundancy {

@@ -130,11 +130,27 @@ impl<R> Mailbox<R> {
         self.closed.load(std::sync::atomic::Ordering::Relaxed)
             || self.request.lock().is_ok_and(|r| r.is_some())
     }
+
+    /// Waits up to `quiet` for a newer request; true when none came (nor a close).
+    fn settle(&self, quiet: std::time::Duration) -> bool {
+        if quiet.is_zero() {
+            return !self.superseded();
+        }
+        let Ok(guard) = self.request.lock() else {
+            return false;
+        };
+        let waited = self.ready.wait_timeout_while(guard, quiet, |r| {
+            r.is_none() && !self.closed.load(std::sync::atomic::Ordering::Relaxed)
+        });
+        waited.is_ok_and(|(r, _)| r.is_none())
+            && !self.closed.load(std::sync::atomic::Ordering::Relaxed)
+    }
 }
 
 /// What a [`Latest`] worker's work is given besides its request.
 pub struct Stage<'a, M> {
     mailbox: &'a dyn Fn() -> bool,
+    settle: &'a dyn Fn(std::time::Duration) -> bool,
     publish: &'a dyn Fn(M),
 }
 
@@ -144,6 +160,14 @@ impl<M> Stage<'_, M> {
     #[must_use]
     pub fn superseded(&self) -> bool {
         (self.mailbox)()
+    }
+
+    /// Waits up to `quiet` for a newer request (a slider still moving); true when none
+    /// came: a later, costlier stage runs once the inputs are quiet for that long, and
+    /// never holds up the next request's first stage.
+    #[must_use]
+    pub fn settle(&self, quiet: std::time::Duration) -> bool {
+        (self.settle)(quiet)
     }
 
     /// Sends a finished stage's message to the UI and wakes it.
@@ -191,6 +215,7 @@ impl<R: Send + 'static, M: Send + 'static> Latest<R, M> {
                         }
                     };
                     let superseded = || mailbox.superseded();
+                    let settle = |quiet| mailbox.settle(quiet);
                     let publish = |m: M| {
                         if tx.send(m).is_ok() {
                             wake();
@@ -200,6 +225,7 @@ impl<R: Send + 'static, M: Send + 'static> Latest<R, M> {
                         request,
                         &Stage {
                             mailbox: &superseded,
+                            settle: &settle,
                             publish: &publish,
                         },
                     );

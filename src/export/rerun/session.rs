@@ -7,8 +7,11 @@ use std::time::SystemTime;
 use rerun::RecordingStream;
 use rerun::blueprint::Blueprint;
 
-#[allow(clippy::wildcard_imports)]
-use super::*;
+use super::{
+    APP_ID, Analysis, ClosedLoopResult, Design, Horizontal, RecordingError, Tabs, TextDocumentView,
+    TextLogView, TimePanel, TimeSeriesView, Vertical, log_curves, m_s_to_mm_s, m_to_mm,
+    m3_s_to_l_min, parameter_path, write_memory,
+};
 
 /// True when something accepts TCP connections at the viewer address (100 ms probe).
 ///

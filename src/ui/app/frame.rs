@@ -559,8 +559,15 @@ impl DesignerApp {
         self.refresh();
         self.sweep.update(&self.store.design);
         let key = self.closed_loop_key();
-        self.closed_loop
-            .update(key, &self.store.design, &self.store.template, &self.wake);
+        let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
+        let quiet = self.quiet(shown);
+        self.closed_loop.update(
+            key,
+            &self.store.design,
+            &self.store.template,
+            quiet,
+            &self.wake,
+        );
         self.bench.update(&self.store.design);
         for (tool, summary) in self.explore.update() {
             if let Some(rec) = &self.recorder

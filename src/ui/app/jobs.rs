@@ -169,6 +169,7 @@ impl DesignerApp {
                 limits: self.store.settings.limits.clone(),
                 measured: self.bench.measured_shared(),
                 flow_test: self.flow_test.test_shared(),
+                quiet: self.quiet(false),
             });
             wait_for = valid.then_some(self.store.revision);
         }
@@ -196,9 +197,15 @@ impl DesignerApp {
             let Some(pipeline) = &self.pipeline else {
                 return;
             };
-            let mut more = pipeline.wait_statics(left(), finished_of(r));
-            let computed = self.store.results.as_ref().is_some_and(|x| x.revision == r);
-            if computed {
+            // A stage may have come with the curves already (drained with them).
+            let mut more = if self.statics_finished == Some(r) {
+                Vec::new()
+            } else {
+                pipeline.wait_statics(left(), finished_of(r))
+            };
+            let results = self.store.results.as_ref();
+            let computed = results.is_some_and(|x| x.revision == r);
+            if computed && self.redundancy_arrived != Some(r) {
                 more.extend(pipeline.wait_redundancy(left(), redundancy_of(r)));
             }
             for message in more {
@@ -269,6 +276,7 @@ impl DesignerApp {
                 result,
                 elapsed,
             } => {
+                self.redundancy_arrived = Some(revision);
                 self.store.timings.redundancy_ms = elapsed.as_secs_f64() * 1e3;
                 let Some(r) = self
                     .store
@@ -304,12 +312,23 @@ impl DesignerApp {
                     self.bench.model_arrived(result.map(|b| *b));
                 }
             }
-            Published::Finished { .. } => {}
+            Published::Finished { revision } => self.statics_finished = Some(revision),
             Published::FlowTest { revision, result } => {
                 if revision == now {
                     self.flow_test.prediction_arrived(result.map(|p| *p));
                 }
             }
+        }
+    }
+
+    /// How long the design must stay unchanged before a later stage starts: none when a
+    /// frame waits for every stage (tests, screenshots) or the stage is what the shown
+    /// tab is about; else [`LATER_STAGES_QUIET`], so that a drag's curves have the cores.
+    pub(super) fn quiet(&self, shown: bool) -> Duration {
+        if self.budget.every_stage || shown {
+            Duration::ZERO
+        } else {
+            LATER_STAGES_QUIET
         }
     }
 
@@ -326,9 +345,14 @@ impl DesignerApp {
                     .seized_at_m(self.store.design.stroke.x_max_mm),
                 ..crate::analysis::redundancy::RedundancyOptions::default()
             },
+            quiet: self.quiet(self.store.settings.tab == crate::ui::Tab::Redundancy),
         });
     }
 }
+
+/// How long the design must stay unchanged (a slider at rest) before the slider marks and,
+/// off the Redundancy tab, the redundancy analysis start: a frame and a half at 60 Hz.
+const LATER_STAGES_QUIET: Duration = Duration::from_millis(25);
 
 /// The inputs besides the design that stage 1 reads.
 #[derive(Clone, Debug, PartialEq)]

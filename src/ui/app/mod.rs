@@ -215,6 +215,10 @@ pub struct DesignerApp {
     pub store: Store,
     /// The recompute workers (started with the first request).
     pipeline: Option<crate::ui::recompute::Pipeline>,
+    /// The last revision whose statics worker's stages were all done.
+    statics_finished: Option<crate::ui::recompute::Revision>,
+    /// The last revision whose redundancy analysis (or its error) arrived.
+    redundancy_arrived: Option<crate::ui::recompute::Revision>,
     /// The small-base sweep.
     pub sweep: SweepState,
     /// The closed-loop job.
@@ -357,6 +361,8 @@ impl DesignerApp {
                 settings,
             },
             pipeline: None,
+            statics_finished: None,
+            redundancy_arrived: None,
             sweep: SweepState::default(),
             closed_loop: ClosedLoopState::default(),
             recorder: None,

@@ -41,17 +41,25 @@ const CROSS_CONSTRAINED: [Param; 13] = [
 const MARK_SAMPLES: usize = 48;
 
 /// The invalid parts of the cross-constrained sliders' ranges for `design` (hundreds of
-/// validations: the recompute worker runs it, never a frame).
+/// validations: the recompute worker runs it, never a frame); `None` as soon as `stop()`
+/// says a newer design waits (checked between sliders, so that a drag's next curves
+/// never wait for this one's marks).
 #[must_use]
-pub fn invalid_marks(design: &Design) -> crate::ui::recompute::Marks {
-    CROSS_CONSTRAINED
-        .iter()
-        .filter_map(|p| {
-            let range = p.range()?;
+pub fn invalid_marks(
+    design: &Design,
+    stop: &dyn Fn() -> bool,
+) -> Option<crate::ui::recompute::Marks> {
+    let mut marks = crate::ui::recompute::Marks::new();
+    for p in CROSS_CONSTRAINED {
+        if stop() {
+            return None;
+        }
+        if let Some(range) = p.range() {
             let bad = design.invalid_intervals(p.key(), range.min, range.max, MARK_SAMPLES);
-            Some((p.key().to_string(), bad))
-        })
-        .collect()
+            marks.insert(p.key().to_string(), bad);
+        }
+    }
+    Some(marks)
 }
 
 /// What the panel shows besides the design.

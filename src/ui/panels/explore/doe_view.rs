@@ -1,8 +1,11 @@
 //! The design-of-experiments view: factors and levels, plan, responses with their goals,
 //! and the results (surfaces, optimum, desirability curve and contour).
 
-#[allow(clippy::wildcard_imports)]
-use super::*;
+use super::{
+    Corner, Design, Desirability, ERROR, ExploreAction, ExploreState, Factor, Goal, Grid, Heatmap,
+    Legend, Line, Plan, Plot, PlotPoint, Points, RichText, Ui, color, doe, field, levels_text,
+    palette,
+};
 
 impl ExploreState {
     pub(super) fn doe_controls(&mut self, ui: &mut Ui, design: &Design) {

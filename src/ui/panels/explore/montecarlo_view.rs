@@ -3,8 +3,10 @@
 //! samples (the drivers' rank sorts, the pass counts and every histogram), never in a
 //! frame.
 
-#[allow(clippy::wildcard_imports)]
-use super::*;
+use super::{
+    Bar, BarChart, Corner, Dist, ExploreState, Grid, Legend, McResult, Plot, RichText, ScrollArea,
+    Ui, color, field, palette,
+};
 use crate::units::format_sig;
 use egui_plot::{Span, VLine};
 
