@@ -66,20 +66,7 @@ fn frame(h: &mut H) -> Vec<egui::epaint::ClippedPrimitive> {
 fn idle(c: &mut Criterion) {
     let mut group = c.benchmark_group("frame_idle");
     let mut h = harness();
-    for tab in [
-        Tab::Overview,
-        Tab::SpeedGain,
-        Tab::FlowGain,
-        Tab::PressureGain,
-        Tab::Leakage,
-        Tab::LoadSpeed,
-        Tab::Redundancy,
-        Tab::Sweep,
-        Tab::Bode,
-        Tab::TimeResponse,
-        Tab::TestBench,
-        Tab::Exploration,
-    ] {
+    for (tab, _) in Tab::ALL {
         h.state_mut().set_tab(tab);
         settle(&mut h);
         group.bench_function(BenchmarkId::from_parameter(format!("{tab:?}")), |b| {

@@ -645,10 +645,8 @@ fn reference_menu_switches_between_shipped_preset_design_file_and_measured_curve
     let worst = |h: &H| {
         h.state()
             .store
-            .results
-            .as_ref()
+            .analysis()
             .unwrap()
-            .analysis
             .mixability
             .as_ref()
             .unwrap()
@@ -830,13 +828,7 @@ fn pin_design_draws_the_pin_on_every_plot_including_load_speed() {
     let pin = &h.state().store.pins[0];
     assert_ne!(
         pin.load_speed,
-        h.state()
-            .store
-            .results
-            .as_ref()
-            .unwrap()
-            .analysis
-            .load_speed,
+        h.state().store.analysis().unwrap().load_speed,
         "the pinned load/speed diagram is the pinned design's"
     );
 }
@@ -920,27 +912,10 @@ fn every_tab_shows_its_view() {
 fn design_sliders_take_typed_values_and_the_curves_follow() {
     // README: Design panel → sliders (drag or type a value)
     let mut h = common::harness();
-    let before = h
-        .state()
-        .store
-        .results
-        .as_ref()
-        .unwrap()
-        .analysis
-        .curves
-        .speed_m_s
-        .clone();
+    let before = h.state().store.analysis().unwrap().curves.speed_m_s.clone();
     slider(&mut h, "small base a", 1.1);
     assert_eq!(h.state().store.design.slot.small_base_mm, 1.1);
-    let after = &h
-        .state()
-        .store
-        .results
-        .as_ref()
-        .unwrap()
-        .analysis
-        .curves
-        .speed_m_s;
+    let after = &h.state().store.analysis().unwrap().curves.speed_m_s;
     assert!((after[240] - before[240]).abs() > 1e-3);
     // An impossible combination is named at its field and the last result stays.
     slider(&mut h, "S_max (all slots)", 0.3);
@@ -983,17 +958,7 @@ fn locked_radii_move_together() {
 fn profile_slot_vertices_are_dragged_added_removed_and_undone() {
     // README: Design panel → profile: drag a vertex, vertex table, Add vertex, remove
     let mut h = common::harness();
-    let speeds = |h: &H| {
-        h.state()
-            .store
-            .results
-            .as_ref()
-            .unwrap()
-            .analysis
-            .curves
-            .speed_m_s
-            .clone()
-    };
+    let speeds = |h: &H| h.state().store.analysis().unwrap().curves.speed_m_s.clone();
     let trapezoid = speeds(&h);
     click(&mut h, "profile");
     let p = h.state().store.design.slot.profile_mm.clone().unwrap();
@@ -1063,10 +1028,8 @@ fn restriction_fitted_switches_the_restriction() {
     let with = h
         .state()
         .store
-        .results
-        .as_ref()
+        .analysis()
         .unwrap()
-        .analysis
         .figures
         .seized_consumption_m3_s;
     click(&mut h, "restriction fitted");
@@ -1074,10 +1037,8 @@ fn restriction_fitted_switches_the_restriction() {
     let without = h
         .state()
         .store
-        .results
-        .as_ref()
+        .analysis()
         .unwrap()
-        .analysis
         .figures
         .seized_consumption_m3_s;
     assert!(without > with * 1.2, "{without} vs {with}");
@@ -1089,7 +1050,7 @@ fn the_restriction_gets_its_own_flow_coefficient() {
     // README: Design panel → own C_q (else the edges' flow C_q), restriction C_q
     let mut h = common::harness();
     let figure = |h: &H| {
-        let f = &h.state().store.results.as_ref().unwrap().analysis.figures;
+        let f = &h.state().store.analysis().unwrap().figures;
         (f.restriction_flow_m3_s.unwrap(), f.seized_consumption_m3_s)
     };
     let (q0, seized0) = figure(&h);
@@ -1724,10 +1685,8 @@ fn exploration_inverse_slot_design_runs_cancels_and_applies() {
     let worst = h
         .state()
         .store
-        .results
-        .as_ref()
+        .analysis()
         .unwrap()
-        .analysis
         .mixability
         .as_ref()
         .unwrap()
@@ -1934,27 +1893,11 @@ fn the_back_up_stage_is_switched_and_edited_in_the_design_panel() {
     // README: Design panel → two-stage valve (back-up stage)
     let mut h = common::harness();
     assert!(h.state().store.design.backup.is_some());
-    let leak_with = h
-        .state()
-        .store
-        .results
-        .as_ref()
-        .unwrap()
-        .analysis
-        .figures
-        .max_leakage_m3_s;
+    let leak_with = h.state().store.analysis().unwrap().figures.max_leakage_m3_s;
     click(&mut h, "Back-up stage");
     click(&mut h, "two-stage valve (back-up stage)");
     assert_eq!(h.state().store.design.backup, None);
-    let leak_without = h
-        .state()
-        .store
-        .results
-        .as_ref()
-        .unwrap()
-        .analysis
-        .figures
-        .max_leakage_m3_s;
+    let leak_without = h.state().store.analysis().unwrap().figures.max_leakage_m3_s;
     // The safety stage's clearance leaks too (SPEC §13).
     assert!(leak_with > leak_without, "{leak_with} vs {leak_without}");
     assert!(redundancy(&h).backup_assumed);

@@ -85,10 +85,8 @@ fn exported_curves_read_back_as_a_reference() {
     let mix = h
         .state()
         .store
-        .results
-        .as_ref()
+        .analysis()
         .unwrap()
-        .analysis
         .mixability
         .clone()
         .unwrap();

@@ -18,21 +18,6 @@ use valve_designer::model::calls;
 use valve_designer::ui::panels::explore::Tool;
 use valve_designer::ui::{Command, Tab};
 
-const TABS: [Tab; 12] = [
-    Tab::Overview,
-    Tab::SpeedGain,
-    Tab::FlowGain,
-    Tab::PressureGain,
-    Tab::Leakage,
-    Tab::LoadSpeed,
-    Tab::Redundancy,
-    Tab::Sweep,
-    Tab::Bode,
-    Tab::TimeResponse,
-    Tab::TestBench,
-    Tab::Exploration,
-];
-
 /// A measured CSV and a flow test of the default design, in a folder that lives as long
 /// as the returned guard.
 fn bench_files() -> (tempfile::TempDir, std::path::PathBuf, std::path::PathBuf) {
@@ -102,7 +87,7 @@ fn no_model_call_while_drawing_an_unchanged_design() {
         "the flow test's prediction arrived"
     );
     assert_eq!(h.state().store.pins.len(), 1);
-    for tab in TABS {
+    for (tab, _) in Tab::ALL {
         h.state_mut().set_tab(tab);
         h.step();
         settle(&mut h);

@@ -81,10 +81,8 @@ fn window_on_the_trapezoid_a0_6_preset_speed_gain() {
     assert!(
         h.state()
             .store
-            .results
-            .as_ref()
+            .analysis()
             .unwrap()
-            .analysis
             .mixability
             .as_ref()
             .unwrap()

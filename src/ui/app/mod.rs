@@ -83,7 +83,8 @@ pub enum Tab {
 }
 
 impl Tab {
-    const ALL: [(Self, &'static str); 12] = [
+    /// Every tab with its label, in the order of the tab bar.
+    pub const ALL: [(Self, &'static str); 12] = [
         (Self::Overview, "Overview"),
         (Self::SpeedGain, "Speed gain"),
         (Self::FlowGain, "Flow gain"),

@@ -205,6 +205,12 @@ impl Store {
         })
     }
 
+    /// The static analysis of the shown results (the last valid design's).
+    #[must_use]
+    pub fn analysis(&self) -> Option<&Analysis> {
+        self.results.as_ref().map(|r| &r.analysis)
+    }
+
     /// The spec sheet's rows as drawn.
     #[must_use]
     pub fn spec_view(&self) -> &spec_panel::SpecView {
