@@ -144,6 +144,8 @@ pub struct Evaluation {
 /// Stage 1 of the workflow: the static analysis and, when asked, the redundancy analysis.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Statics {
+    /// The design's model, as converted once for the stage.
+    pub servo: Servo,
     /// The static analysis; its `spec` includes the redundancy items when computed.
     pub analysis: Analysis,
     /// The redundancy analysis (SPEC §13).
@@ -235,6 +237,7 @@ pub fn statics(
         );
     }
     Ok(Statics {
+        servo,
         analysis,
         redundancy,
     })
@@ -254,12 +257,13 @@ pub fn evaluate(
     progress: &Progress,
 ) -> Result<Evaluation, EvaluateError> {
     let Statics {
+        servo,
         mut analysis,
         redundancy,
     } = statics(design, reference, options)?;
     let closed_loop = match &options.closed_loop {
         Some(o) => Some(dynamics::closed_loop::closed_loop_analysis(
-            &design.to_servo()?,
+            &servo,
             o,
             template,
             &progress.cancel,

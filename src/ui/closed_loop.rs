@@ -140,10 +140,20 @@ impl ClosedLoopState {
             .unwrap_or_default()
     }
 
-    /// The finished result if it belongs to `key`.
+    /// The finished result of design revision `design_revision` with `settings`; any
+    /// settings when `settings` is `None` (what the spec sheet and recordings join).
     #[must_use]
-    pub fn current(&self, key: &JobKey) -> Option<&ClosedLoopOutput> {
-        self.last.as_ref().filter(|(k, _)| k == key).map(|(_, o)| o)
+    pub fn result_for(
+        &self,
+        design_revision: u64,
+        settings: Option<&ClosedLoopSettings>,
+    ) -> Option<&ClosedLoopOutput> {
+        self.last
+            .as_ref()
+            .filter(|(k, _)| {
+                k.design_revision == design_revision && settings.is_none_or(|s| *s == k.settings)
+            })
+            .map(|(_, o)| o)
     }
 
     /// Starts (or restarts) the job for `key` (of `design`, against `template`) unless it

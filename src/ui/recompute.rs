@@ -218,20 +218,23 @@ fn run_statics(r: &Request, stage: &Stage<'_, Published>) {
 fn statics_stages(r: &Request, stage: &Stage<'_, Published>) {
     let servo = if r.valid {
         let start = Instant::now();
-        let mut options = EvaluateOptions::statics(&r.limits);
-        options.redundancy = None;
-        let result = crate::analysis::statics(&r.design, &r.reference, &options).and_then(|s| {
+        // The workflow's stage 1 without the redundancy (the other worker's stage).
+        let options = EvaluateOptions {
+            redundancy: None,
+            ..EvaluateOptions::statics(&r.limits)
+        };
+        let result = crate::analysis::statics(&r.design, &r.reference, &options).map(|s| {
             let band = crate::ui::plots::ReferenceBand::new(
                 &r.reference,
                 &s.analysis.curves.opening_pct,
                 r.limits.mixability_max_mm_s,
             );
-            Ok(Box::new(StaticsOutput {
-                servo: r.design.to_servo()?,
+            Box::new(StaticsOutput {
+                servo: s.servo,
                 design: r.design.clone(),
                 analysis: s.analysis,
                 band,
-            }))
+            })
         });
         let servo = result.as_ref().ok().map(|s| s.servo);
         stage.publish(Published::Statics {

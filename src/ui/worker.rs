@@ -72,12 +72,6 @@ impl<T: Send + 'static, E: Send + 'static> Job<T, E> {
         self.rx.try_recv().ok()
     }
 
-    /// The result, waiting at most `budget` for it.
-    #[must_use]
-    pub fn wait(&self, budget: std::time::Duration) -> Option<Result<T, JobError<E>>> {
-        self.rx.recv_timeout(budget).ok()
-    }
-
     /// Asks the thread to stop at its next step; it then reports "cancelled".
     pub fn cancel(&self) {
         self.progress.request_cancel();

@@ -379,15 +379,10 @@ impl DesignerApp {
                         }
                         None => {}
                     }
-                    let output = self
-                        .closed_loop
-                        .last
-                        .as_ref()
-                        .filter(|(k, _)| {
-                            k.design_revision == self.store.revision.design
-                                && k.settings == self.store.settings.closed_loop
-                        })
-                        .map(|(_, o)| o);
+                    let output = self.closed_loop.result_for(
+                        self.store.revision.design,
+                        Some(&self.store.settings.closed_loop),
+                    );
                     let template = Some(&self.store.template);
                     let partial = self.closed_loop.partial();
                     if self.closed_loop.is_running() {
@@ -417,15 +412,10 @@ impl DesignerApp {
                 }
                 Tab::TimeResponse => {
                     bode_view::time_controls_ui(ui, &mut self.store.settings.closed_loop);
-                    let output = self
-                        .closed_loop
-                        .last
-                        .as_ref()
-                        .filter(|(k, _)| {
-                            k.design_revision == self.store.revision.design
-                                && k.settings == self.store.settings.closed_loop
-                        })
-                        .map(|(_, o)| o);
+                    let output = self.closed_loop.result_for(
+                        self.store.revision.design,
+                        Some(&self.store.settings.closed_loop),
+                    );
                     let h = ui.available_height();
                     bode_view::time_ui(ui, output, h);
                 }

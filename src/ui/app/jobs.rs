@@ -38,24 +38,16 @@ impl DesignerApp {
     /// The closed-loop result of the current design and settings, once finished.
     #[must_use]
     pub fn closed_loop_result(&self) -> Option<&ClosedLoopOutput> {
-        self.closed_loop
-            .last
-            .as_ref()
-            .filter(|(k, _)| {
-                k.design_revision == self.store.revision.design
-                    && k.settings == self.store.settings.closed_loop
-            })
-            .map(|(_, o)| o)
+        self.closed_loop.result_for(
+            self.store.revision.design,
+            Some(&self.store.settings.closed_loop),
+        )
     }
 
     /// The last closed-loop result of the shown results' design (whatever its settings).
     pub(super) fn closed_loop_of_results(&self) -> Option<&ClosedLoopOutput> {
         let r = self.store.results.as_ref()?;
-        self.closed_loop
-            .last
-            .as_ref()
-            .filter(|(k, _)| k.design_revision == r.revision.design)
-            .map(|(_, o)| o)
+        self.closed_loop.result_for(r.revision.design, None)
     }
 
     /// Rebuilds the spec sheet's rows when what they join changed (a stage or the
@@ -127,16 +119,20 @@ impl DesignerApp {
         );
     }
 
+    /// Where the Redundancy tab seizes the main spool (m), within the current stroke.
+    fn seized_at_m(&self) -> Option<f64> {
+        self.store
+            .settings
+            .redundancy
+            .seized_at_m(self.store.design.stroke.x_max_mm)
+    }
+
     /// The inputs besides the design that a stage-1 result depends on.
     fn inputs(&self) -> Inputs {
         Inputs {
             limits: self.store.settings.limits.clone(),
             reference: Arc::as_ptr(&self.store.reference) as usize,
-            seized_mm: self
-                .store
-                .settings
-                .redundancy
-                .seized_at_m(self.store.design.stroke.x_max_mm),
+            seized_at_m: self.seized_at_m(),
             measured: self.bench.measured_revision(),
             flow_test: self.flow_test.test_revision(),
         }
@@ -338,11 +334,7 @@ impl DesignerApp {
             revision,
             design: self.store.design.clone(),
             options: crate::analysis::redundancy::RedundancyOptions {
-                seized_at_m: self
-                    .store
-                    .settings
-                    .redundancy
-                    .seized_at_m(self.store.design.stroke.x_max_mm),
+                seized_at_m: self.seized_at_m(),
                 ..crate::analysis::redundancy::RedundancyOptions::default()
             },
             quiet: self.quiet(self.store.settings.tab == crate::ui::Tab::Redundancy),
@@ -359,7 +351,7 @@ const LATER_STAGES_QUIET: Duration = Duration::from_millis(25);
 pub(super) struct Inputs {
     limits: crate::analysis::SpecLimits,
     reference: usize,
-    seized_mm: Option<f64>,
+    seized_at_m: Option<f64>,
     measured: u64,
     flow_test: u64,
 }

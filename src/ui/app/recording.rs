@@ -118,10 +118,8 @@ impl DesignerApp {
         };
         let cl = self
             .closed_loop
-            .last
-            .as_ref()
-            .filter(|(k, _)| k.design_revision == r.revision.design)
-            .map(|(_, o)| &o.main);
+            .result_for(r.revision.design, None)
+            .map(|o| &o.main);
         if let Err(e) = rec.record(&r.design, &r.analysis, cl) {
             self.recorder = None;
             self.fail(format!("session recording stopped: {e}"));
