@@ -17,6 +17,7 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::time::Duration;
 use valve_designer::analysis::explore::montecarlo::{McOptions, McResult, monte_carlo};
+use valve_designer::design::{EdgeIndex, Param};
 use valve_designer::ui::panels::explore::{McView, Tool};
 use valve_designer::ui::panels::redundancy::Mode;
 use valve_designer::ui::{DesignerApp, Tab};
@@ -223,16 +224,16 @@ fn frame_doe(c: &mut Criterion) {
     app.explore.tool = Tool::Doe;
     app.explore.plan = Plan::FullFactorial;
     app.explore.factors = [
-        ("slot.small_base_mm", [0.6, 0.8, 1.0]),
-        ("restriction.diameter_mm", [1.1, 1.15, 1.2]),
-        ("edges.diametral_clearance_um", [4.0, 6.0, 8.0]),
-        ("flow.cq", [0.65, 0.7, 0.75]),
-        ("edges.overlap_um[0]", [15.0, 20.0, 25.0]),
-        ("edges.overlap_um[1]", [15.0, 20.0, 25.0]),
+        (Param::SmallBaseMm, [0.6, 0.8, 1.0]),
+        (Param::DiameterMm, [1.1, 1.15, 1.2]),
+        (Param::ClearanceUm, [4.0, 6.0, 8.0]),
+        (Param::Cq, [0.65, 0.7, 0.75]),
+        (Param::Overlap(EdgeIndex::A), [15.0, 20.0, 25.0]),
+        (Param::Overlap(EdgeIndex::B), [15.0, 20.0, 25.0]),
     ]
     .iter()
-    .map(|(key, levels)| Factor {
-        key: (*key).to_string(),
+    .map(|(param, levels)| Factor {
+        param: *param,
         levels: levels.to_vec(),
         discrete: false,
     })

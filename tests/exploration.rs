@@ -89,6 +89,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize};
 use valve_designer::analysis::explore::doe::{self, Factor, Plan, Response};
 use valve_designer::analysis::explore::montecarlo::{self, Dist, McOptions, Tolerance};
 use valve_designer::analysis::spec::Verdict;
+use valve_designer::design::Param;
 use valve_designer::io::reference::default_reference;
 
 #[test]
@@ -96,12 +97,12 @@ fn doe_virtual_tests_fit_a_surface_and_find_an_optimum() {
     let base = presets::default_design();
     let factors = vec![
         Factor {
-            key: "slot.small_base_mm".into(),
+            param: Param::SmallBaseMm,
             levels: vec![0.6, 0.8, 1.0],
             discrete: false,
         },
         Factor {
-            key: "restriction.diameter_mm".into(),
+            param: Param::DiameterMm,
             levels: vec![1.1, 1.15, 1.2],
             discrete: false,
         },

@@ -284,8 +284,7 @@ fn templates_limits_and_doe_results() {
     });
     let doe = std::fs::read_to_string("tests/golden/inputs/doe_results.csv").unwrap();
     fuzz("doe results", &doe, |text| {
-        if let Ok(r) = valve_designer::io::doe_results::read_doe_results(text, |k| k.contains('.'))
-        {
+        if let Ok(r) = valve_designer::io::doe_results::read_doe_results(text, |_| true) {
             assert!(r.runs.iter().flatten().all(|v| v.is_finite()), "{text}");
         }
     });

@@ -175,7 +175,7 @@ fn monte_carlo_verdicts_follow_the_limits_drawn_on_the_histograms() {
 fn an_invalid_sample_keeps_the_items_the_run_does_not_compute() {
     // Small bases down to -1.2 mm: some samples make no valve.
     let tolerances = vec![montecarlo::Tolerance {
-        key: "slot.small_base_mm".into(),
+        param: valve_designer::design::Param::SmallBaseMm,
         dist: montecarlo::Dist::Uniform { lo: -2.0, hi: 0.0 },
     }];
     let mc = montecarlo::monte_carlo(

@@ -12,7 +12,7 @@ use super::args::{
 use super::{Failure, input, internal, load_design, load_reference, load_template, read_file};
 use crate::analysis::Progress;
 use crate::analysis::explore::{doe, montecarlo, predesign};
-use crate::design::Design;
+use crate::design::{Design, Param};
 use crate::export::csv;
 
 /// `valve-designer predesign`.
@@ -105,16 +105,9 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
     // Imported test results, or a plan and virtual tests: one study either way.
     let (study, source) = if let Some(path) = &results_csv {
         let text = read_file(path)?;
-        let known: Vec<String> = design
-            .numeric_parameters()
-            .into_iter()
-            .map(|(k, _)| k)
-            .collect();
-        let r = crate::io::doe_results::read_doe_results(&text, |c| {
-            known.iter().any(|k| k == c) || c == "fluid.temperature_c"
-        })
-        .with_context(|| format!("invalid test results {}", path.display()))
-        .map_err(input)?;
+        let r = crate::io::doe_results::read_doe_results(&text, |p| design.gives(p))
+            .with_context(|| format!("invalid test results {}", path.display()))
+            .map_err(input)?;
         let goals = parse_goals(&goals, &r.response_keys).map_err(input)?;
         let factors = doe::factors_from_runs(&r.factor_keys, &r.runs);
         let labels = r.response_keys.clone();
@@ -195,7 +188,7 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
     if let Some(o) = optimum {
         let _ = writeln!(s, "\noptimum (overall desirability {:.4}):", o.overall);
         for (f, v) in factors.iter().zip(&o.values) {
-            let _ = writeln!(s, "  {} = {v:.4}", f.key);
+            let _ = writeln!(s, "  {} = {v:.4}", f.param);
         }
         for ((label, p), d) in labels.iter().zip(&o.predicted).zip(&o.desirability) {
             let _ = writeln!(s, "  {label}: predicted {p:.4}, desirability {d:.3}");
@@ -230,7 +223,7 @@ pub fn montecarlo(args: MontecarloArgs) -> Result<String, Failure> {
     let mut tol = montecarlo::default_tolerances();
     for t in &tolerances {
         let parsed = parse_tolerance(t).map_err(input)?;
-        match tol.iter_mut().find(|x| x.key == parsed.key) {
+        match tol.iter_mut().find(|x| x.param == parsed.param) {
             Some(x) => *x = parsed,
             None => tol.push(parsed),
         }
@@ -376,10 +369,10 @@ pub fn optimize_trapezoid(args: OptimizeTrapezoidArgs) -> Result<String, Failure
 }
 
 fn parse_factors(specs: &[String], design: &Design) -> anyhow::Result<Vec<doe::Factor>> {
-    let known: Vec<String> = design
-        .numeric_parameters()
+    let known: Vec<&str> = Param::ALL
         .into_iter()
-        .map(|(k, _)| k)
+        .filter(|&p| design.gives(p))
+        .map(Param::key)
         .collect();
     specs
         .iter()
@@ -388,12 +381,12 @@ fn parse_factors(specs: &[String], design: &Design) -> anyhow::Result<Vec<doe::F
                 .split_once('=')
                 .ok_or_else(|| anyhow!("--factor {spec}: expected KEY=L1,L2,…"))?;
             let key = key.trim();
-            if !known.iter().any(|k| k == key) && key != "fluid.temperature_c" {
+            let Some(param) = Param::from_key(key).filter(|&p| design.gives(p)) else {
                 return Err(anyhow!(
                     "--factor {key}: not a numeric design parameter (known: {})",
                     known.join(", ")
                 ));
-            }
+            };
             let levels: Vec<f64> = levels
                 .split(',')
                 .map(|l| {
@@ -406,9 +399,9 @@ fn parse_factors(specs: &[String], design: &Design) -> anyhow::Result<Vec<doe::F
                 return Err(anyhow!("--factor {key}: give at least 2 increasing levels"));
             }
             Ok(doe::Factor {
-                key: key.to_string(),
+                param,
                 levels,
-                discrete: key == "slot.count",
+                discrete: param == Param::SlotCount,
             })
         })
         .collect()
@@ -494,6 +487,13 @@ fn parse_tolerance(spec: &str) -> anyhow::Result<montecarlo::Tolerance> {
     let (key, rest) = spec
         .split_once('=')
         .ok_or_else(|| anyhow!("--tolerance {spec}: expected KEY=DIST:…"))?;
+    let key = key.trim();
+    let param = Param::from_key(key).ok_or_else(|| {
+        anyhow!(
+            "--tolerance {key}: not a numeric design parameter (known: {})",
+            Param::ALL.map(Param::key).join(", ")
+        )
+    })?;
     let (kind, values) = rest
         .split_once(':')
         .ok_or_else(|| anyhow!("--tolerance {key}: expected DIST:values"))?;
@@ -517,10 +517,7 @@ fn parse_tolerance(spec: &str) -> anyhow::Result<montecarlo::Tolerance> {
             ));
         }
     };
-    Ok(montecarlo::Tolerance {
-        key: key.trim().to_string(),
-        dist,
-    })
+    Ok(montecarlo::Tolerance { param, dist })
 }
 
 fn montecarlo_text(r: &montecarlo::McResult, seed: u64) -> String {

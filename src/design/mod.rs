@@ -362,6 +362,13 @@ impl Design {
         out
     }
 
+    /// Whether the design gives `p` (a value to read, or the oil temperature, which a
+    /// design given by its viscosity has too): what a DOE factor or a tolerance may move.
+    #[must_use]
+    pub fn gives(&self, p: Param) -> bool {
+        p == Param::TemperatureC || p.get(self).is_some()
+    }
+
     /// Sets a numeric parameter by its file key (a [`Param`]'s; see [`Param::set`]).
     ///
     /// # Errors

@@ -103,6 +103,30 @@ pub enum Param {
 
 use EdgeIndex::{A, B, C, D};
 
+/// Written as its file key (`"edges.overlap_um[1]"`), so that a plan or a tolerance list
+/// in JSON or a recording reads as the design file does.
+impl serde::Serialize for Param {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.key())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Param {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let key = String::deserialize(d)?;
+        Self::from_key(&key).ok_or_else(|| {
+            serde::de::Error::custom(format!("'{key}' is not a numeric design parameter"))
+        })
+    }
+}
+
+impl std::fmt::Display for Param {
+    /// Its file key.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.key())
+    }
+}
+
 impl Param {
     /// Every parameter, in file order.
     pub const ALL: [Self; 38] = [
@@ -197,22 +221,28 @@ impl Param {
         Self::ALL.into_iter().find(|p| p.key() == key)
     }
 
-    /// The short label of its field in the window.
+    /// The short label of its field in the design panel (what a test clicks by).
     #[must_use]
     pub fn label(self) -> &'static str {
         match self {
             Self::TemperatureC => "oil temperature",
-            Self::DensityKgM3 => "density",
-            Self::ViscosityCst => "viscosity",
+            Self::DensityKgM3 => "density ρ",
+            Self::ViscosityCst => "viscosity ν",
             Self::SupplyBar => "supply",
             Self::ReturnBar => "return",
             Self::SlotCount => "slots n",
             Self::SmallBaseMm => "small base a",
             Self::LargeBaseMm => "large base b",
             Self::FullOpenAreaMm2 => "S_max (all slots)",
-            Self::LengthMm => "length h",
-            Self::Overlap(_) => "overlap u",
-            Self::Radius(_) => "radius r",
+            Self::LengthMm => "slot length h",
+            Self::Overlap(A) => "overlap a",
+            Self::Overlap(B) => "overlap b",
+            Self::Overlap(C) => "overlap c",
+            Self::Overlap(D) => "overlap d",
+            Self::Radius(A) => "radius a",
+            Self::Radius(B) => "radius b",
+            Self::Radius(C) => "radius c",
+            Self::Radius(D) => "radius d",
             Self::ClearanceUm => "diametral clearance",
             Self::Cq => "C_q",
             Self::LambdaT => "λ_t",
@@ -226,13 +256,13 @@ impl Param {
             Self::FrictionRetN => "friction, retraction",
             Self::LoadN => "load",
             Self::DynamicModel => "dynamic model",
-            Self::BulkModulusBar => "bulk modulus",
-            Self::DeadVolumeCm3 => "dead volume",
+            Self::BulkModulusBar => "bulk modulus β",
+            Self::DeadVolumeCm3 => "dead volume per chamber",
             Self::StrokeHalfMm => "half stroke",
             Self::MassKg => "moving mass",
             Self::FrictionSmoothingMmS => "friction smoothing",
-            Self::SpringNPerMm => "load spring",
-            Self::SupplyVolumeCm3 => "supply volume",
+            Self::SpringNPerMm => "spring",
+            Self::SupplyVolumeCm3 => "supply node volume",
         }
     }
 

@@ -157,7 +157,7 @@ pub fn doe_to_csv(
     use std::fmt::Write as _;
     let mut s = String::from("run");
     for f in factors {
-        let _ = write!(s, ",{}", f.key);
+        let _ = write!(s, ",{}", f.param);
     }
     for r in response_keys {
         let _ = write!(s, ",{r}");
@@ -179,7 +179,7 @@ pub fn montecarlo_to_csv(r: &crate::analysis::explore::montecarlo::McResult) -> 
     use std::fmt::Write as _;
     let mut s = String::from("sample");
     for t in &r.tolerances {
-        let _ = write!(s, ",d_{}", t.key);
+        let _ = write!(s, ",d_{}", t.param);
     }
     for item in &r.items {
         let _ = write!(s, ",{}_{}", item.id, unit_suffix(&item.unit));

@@ -2,13 +2,14 @@
 //! keys, the other columns responses.
 
 use super::table::{CsvError, read_table};
+use crate::design::Param;
 
 /// Results of real tests for a design of experiments: factor columns (design keys) and
 /// response columns (any other names), one row per test.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DoeResults {
-    /// Factor keys (design parameters), in column order.
-    pub factor_keys: Vec<String>,
+    /// Factors (design parameters), in column order.
+    pub factor_keys: Vec<Param>,
     /// Response names, in column order.
     pub response_keys: Vec<String>,
     /// Factor values per test.
@@ -17,16 +18,17 @@ pub struct DoeResults {
     pub y: Vec<Vec<f64>>,
 }
 
-/// Reads typed or imported test results for the DOE: columns for which `is_factor` holds
-/// are factors, the others responses (a `run` column is ignored). The tool's own DOE
-/// export reads back.
+/// Reads typed or imported test results for the DOE: columns named by a design
+/// parameter's key for which `is_factor` holds are factors, the others responses (a `run`
+/// column is ignored). The tool's own DOE export reads back.
 ///
 /// # Errors
 /// [`CsvError`] with the line; no factor or no response column is a missing column.
 pub fn read_doe_results(
     text: &str,
-    is_factor: impl Fn(&str) -> bool,
+    is_factor: impl Fn(Param) -> bool,
 ) -> Result<DoeResults, CsvError> {
+    let factor_of = |h: &str| Param::from_key(h).filter(|&p| is_factor(p));
     let first = text
         .lines()
         .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
@@ -39,10 +41,10 @@ pub fn read_doe_results(
     let allowed: Vec<&str> = header.iter().map(String::as_str).collect();
     let table = read_table(text, &allowed)?;
     let factors: Vec<usize> = (0..table.header.len())
-        .filter(|&i| is_factor(&table.header[i]))
+        .filter(|&i| factor_of(&table.header[i]).is_some())
         .collect();
     let responses: Vec<usize> = (0..table.header.len())
-        .filter(|&i| !is_factor(&table.header[i]) && table.header[i] != "run")
+        .filter(|&i| factor_of(&table.header[i]).is_none() && table.header[i] != "run")
         .collect();
     if factors.is_empty() {
         return Err(CsvError::MissingColumn {
@@ -64,7 +66,10 @@ pub fn read_doe_results(
         });
     }
     Ok(DoeResults {
-        factor_keys: factors.iter().map(|&i| table.header[i].clone()).collect(),
+        factor_keys: factors
+            .iter()
+            .filter_map(|&i| factor_of(&table.header[i]))
+            .collect(),
         response_keys: responses.iter().map(|&i| table.header[i].clone()).collect(),
         runs: table
             .rows

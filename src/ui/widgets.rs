@@ -2,8 +2,8 @@
 
 use egui::{Color32, RichText, SliderClamping, Ui};
 
-use crate::design::ValidationErrors;
 use crate::design::ranges::Range;
+use crate::design::{Param, ValidationErrors};
 use crate::palette::Rgb;
 
 /// egui colour of a palette entry.
@@ -53,7 +53,7 @@ fn mark_invalid(ui: &Ui, response: &egui::Response, min: f64, max: f64, invalid:
 /// that make no valid design are marked red under the track; the error of `key` is shown
 /// below the slider (so that the slider itself never moves while dragged). Returns true
 /// when the value changed.
-pub fn param(
+pub fn slider(
     ui: &mut Ui,
     label: &str,
     value: &mut f64,
@@ -83,20 +83,42 @@ pub fn param(
     response.changed()
 }
 
-/// Integer slider variant of [`param`].
-pub fn param_u32(
+/// A parameter's range on its slider (a boolean's is 0…1).
+fn slider_range(p: Param) -> Range {
+    p.range().unwrap_or(Range {
+        key: p.key(),
+        min: 0.0,
+        max: 1.0,
+        unit: "",
+    })
+}
+
+/// The slider of a design parameter: its label, unit, range and key from `p`.
+pub fn param(ui: &mut Ui, p: Param, value: &mut f64, fields: &Fields<'_>, hover: &str) -> bool {
+    param_as(ui, p, p.label(), value, fields, hover)
+}
+
+/// [`param`] under another label (the small base of a rectangular slot is its width).
+pub fn param_as(
     ui: &mut Ui,
+    p: Param,
     label: &str,
-    value: &mut u32,
-    range: &Range,
-    key: &str,
+    value: &mut f64,
     fields: &Fields<'_>,
     hover: &str,
 ) -> bool {
+    let range = slider_range(p);
+    slider(ui, label, value, &range, p.key(), fields, hover)
+}
+
+/// Integer slider variant of [`param`].
+pub fn param_u32(ui: &mut Ui, p: Param, value: &mut u32, fields: &Fields<'_>, hover: &str) -> bool {
+    let range = slider_range(p);
+    let key = p.key();
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let (lo, hi) = (range.min as u32, range.max as u32);
     let changed = ui
-        .add(egui::Slider::new(value, lo..=hi).text(label).integer())
+        .add(egui::Slider::new(value, lo..=hi).text(p.label()).integer())
         .on_hover_text(format!("{hover}\n{key}, allowed {}", range.describe()))
         .changed();
     error_line(ui, key, fields);

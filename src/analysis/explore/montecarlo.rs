@@ -16,7 +16,7 @@ use crate::analysis::redundancy::redundancy_figures;
 use crate::analysis::spec::{SheetInputs, SpecItem, SpecLimits, Verdict};
 use crate::analysis::statics::mixability::SpeedReference;
 use crate::analysis::{AnalysisOptions, analyze};
-use crate::design::Design;
+use crate::design::{Design, Param};
 use crate::model::closed_loop::{ClosedLoop, ModelKind, QuasiStatic};
 use crate::numerics::{Bins, spearman};
 
@@ -83,12 +83,13 @@ impl Dist {
     }
 }
 
-/// A tolerance on a design parameter (file key and unit).
+/// A tolerance on a design parameter (in its file unit).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tolerance {
-    /// Design key, e.g. `edges.overlap_um[1]`; `fluid.temperature_c` moves the oil
-    /// temperature (MIL-H-83282) around the design's.
-    pub key: String,
+    /// The parameter, e.g. `Param::Overlap(EdgeIndex::B)` (written as its file key);
+    /// `Param::TemperatureC` moves the oil temperature (MIL-H-83282) around the design's.
+    #[serde(rename = "key")]
+    pub param: Param,
     /// Deviation from nominal.
     pub dist: Dist,
 }
@@ -96,11 +97,8 @@ pub struct Tolerance {
 /// Typical tolerances of the source study's valve (file units).
 #[must_use]
 pub fn default_tolerances() -> Vec<Tolerance> {
-    use crate::design::{EdgeIndex, Param};
-    let t = |param: Param, dist| Tolerance {
-        key: param.key().to_string(),
-        dist,
-    };
+    use crate::design::EdgeIndex;
+    let t = |param: Param, dist| Tolerance { param, dist };
     let mut v = Vec::new();
     for e in EdgeIndex::ALL {
         v.push(t(
@@ -346,20 +344,20 @@ impl McResult {
     /// Spearman rank correlation of each tolerance with failing (1) / passing (0): the
     /// tolerances that drive failures most, strongest first.
     #[must_use]
-    pub fn failure_drivers(&self) -> Vec<(String, f64)> {
+    pub fn failure_drivers(&self) -> Vec<(Param, f64)> {
         let fail: Vec<f64> = self
             .samples
             .iter()
             .map(|s| f64::from(u8::from(!s.passes())))
             .collect();
-        let mut v: Vec<(String, f64)> = self
+        let mut v: Vec<(Param, f64)> = self
             .tolerances
             .iter()
             .enumerate()
             .filter(|(_, t)| !t.dist.is_zero())
             .map(|(i, t)| {
                 let x: Vec<f64> = self.samples.iter().map(|s| s.deviations[i]).collect();
-                (t.key.clone(), spearman(&x, &fail))
+                (t.param, spearman(&x, &fail))
             })
             .collect();
         v.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
@@ -370,24 +368,26 @@ impl McResult {
 /// The design of a sample: nominal plus the deviations.
 ///
 /// # Errors
-/// A tolerance key that is not a design parameter.
+/// A tolerance on a parameter the nominal design does not give (a large base of a slot
+/// given by its area, a dynamic parameter of a design without `[dynamics]`).
 pub fn sample_design(
     nominal: &Design,
     tolerances: &[Tolerance],
     deviations: &[f64],
 ) -> Result<Design, String> {
     let mut d = nominal.clone();
-    let params: std::collections::HashMap<String, f64> =
-        nominal.numeric_parameters().into_iter().collect();
     for (t, dev) in tolerances.iter().zip(deviations) {
-        let base = if t.key == "fluid.temperature_c" {
+        let base = if t.param == Param::TemperatureC {
             nominal.oil_temperature_c().unwrap_or(25.0)
         } else {
-            *params.get(&t.key).ok_or_else(|| {
-                format!("tolerance on '{}': not a numeric design parameter", t.key)
+            t.param.get(nominal).ok_or_else(|| {
+                format!(
+                    "tolerance on '{}': the design does not give this parameter",
+                    t.param
+                )
             })?
         };
-        d.set_parameter(&t.key, base + dev)?;
+        t.param.set(&mut d, base + dev);
     }
     Ok(d)
 }

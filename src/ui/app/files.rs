@@ -14,20 +14,12 @@ impl DesignerApp {
             || path.display().to_string(),
             |n| n.to_string_lossy().into_owned(),
         );
-        let known: Vec<String> = self
-            .store
-            .design
-            .numeric_parameters()
-            .into_iter()
-            .map(|(k, _)| k)
-            .collect();
+        let design = &self.store.design;
         let loaded = crate::io::read_text(path)
             .map_err(|e| e.to_string())
             .and_then(|t| {
-                crate::io::doe_results::read_doe_results(&t, |c| {
-                    known.iter().any(|k| k == c) || c == "fluid.temperature_c"
-                })
-                .map_err(|e| format!("invalid test results {}: {e}", path.display()))
+                crate::io::doe_results::read_doe_results(&t, |p| design.gives(p))
+                    .map_err(|e| format!("invalid test results {}: {e}", path.display()))
             });
         match loaded {
             Ok(r) => {

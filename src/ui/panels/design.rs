@@ -9,7 +9,7 @@ use crate::model::closed_loop::ModelKind;
 use crate::model::fluid::{density_at, temperature_for_viscosity_c, walther_viscosity_cst};
 use crate::ui::drawings;
 
-use crate::ui::widgets::{ERROR, Fields, error_line, param, param_u32};
+use crate::ui::widgets::{ERROR, Fields, error_line, param, param_as, param_u32, slider};
 
 /// Panel state that is not part of the design.
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
@@ -131,10 +131,8 @@ impl DesignPanel {
                 ui.add_enabled_ui(design.restriction.enabled, |ui| {
                     param(
                         ui,
-                        "diameter σ",
+                        Param::DiameterMm,
                         &mut design.restriction.diameter_mm,
-                        &ranges::DIAMETER_MM,
-                        "restriction.diameter_mm",
                         errors,
                         "Restriction bore diameter",
                     );
@@ -147,7 +145,7 @@ impl DesignPanel {
                         design.restriction.cq = own.then_some(design.flow.cq);
                     }
                     if let Some(cq) = design.restriction.cq.as_mut() {
-                        param(
+                        slider(
                             ui,
                             "restriction C_q",
                             cq,
@@ -178,19 +176,15 @@ impl DesignPanel {
             .show(ui, |ui| {
                 param(
                     ui,
-                    "supply",
+                    Param::SupplyBar,
                     &mut design.supply.supply_bar,
-                    &ranges::SUPPLY_BAR,
-                    "supply.supply_bar",
                     errors,
                     "Supply pressure upstream of the restriction (gauge)",
                 );
                 param(
                     ui,
-                    "return",
+                    Param::ReturnBar,
                     &mut design.supply.return_bar,
-                    &ranges::RETURN_BAR,
-                    "supply.return_bar",
                     errors,
                     "Return pressure (gauge)",
                 );
@@ -200,19 +194,15 @@ impl DesignPanel {
             .show(ui, |ui| {
                 param(
                     ui,
-                    "C_q",
+                    Param::Cq,
                     &mut design.flow.cq,
-                    &ranges::CQ,
-                    "flow.cq",
                     errors,
                     "Limit flow coefficient (turbulent)",
                 );
                 param(
                     ui,
-                    "λ_t",
+                    Param::LambdaT,
                     &mut design.flow.lambda_t,
-                    &ranges::LAMBDA_T,
-                    "flow.lambda_t",
                     errors,
                     "Transition flow number (laminar-turbulent)",
                 );
@@ -222,19 +212,15 @@ impl DesignPanel {
             .show(ui, |ui| {
                 param(
                     ui,
-                    "x_max",
+                    Param::XMaxMm,
                     &mut design.stroke.x_max_mm,
-                    &ranges::X_MAX_MM,
-                    "stroke.x_max_mm",
                     errors,
                     "Maximum spool opening",
                 );
                 param(
                     ui,
-                    "lever ratio G",
+                    Param::LeverRatio,
                     &mut design.stroke.lever_ratio,
-                    &ranges::LEVER_RATIO,
-                    "stroke.lever_ratio",
                     errors,
                     "Lever travel per spool travel",
                 );
@@ -252,46 +238,36 @@ impl DesignPanel {
             .show(ui, |ui| {
                 param(
                     ui,
-                    "S1 (extension)",
+                    Param::S1Mm2,
                     &mut design.jack.s1_mm2,
-                    &ranges::S1_MM2,
-                    "jack.s1_mm2",
                     errors,
                     "Extension (large) chamber area",
                 );
                 param(
                     ui,
-                    "S2 (retraction)",
+                    Param::S2Mm2,
                     &mut design.jack.s2_mm2,
-                    &ranges::S2_MM2,
-                    "jack.s2_mm2",
                     errors,
                     "Retraction (small) chamber area",
                 );
                 param(
                     ui,
-                    "friction, extension",
+                    Param::FrictionExtN,
                     &mut design.jack.friction_ext_n,
-                    &ranges::FRICTION_EXT_N,
-                    "jack.friction_ext_n",
                     errors,
                     "Seal friction opposing extension",
                 );
                 param(
                     ui,
-                    "friction, retraction",
+                    Param::FrictionRetN,
                     &mut design.jack.friction_ret_n,
-                    &ranges::FRICTION_RET_N,
-                    "jack.friction_ret_n",
                     errors,
                     "Seal friction opposing retraction",
                 );
                 param(
                     ui,
-                    "load",
+                    Param::LoadN,
                     &mut design.jack.load_n,
-                    &ranges::LOAD_N,
-                    "jack.load_n",
                     errors,
                     "External load, positive opposes extension",
                 );
@@ -336,10 +312,8 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawin
     if profile {
         param_u32(
             ui,
-            "slots n",
+            Param::SlotCount,
             &mut design.slot.count,
-            &ranges::SLOT_COUNT,
-            "slot.count",
             errors,
             "Identical slots per edge",
         );
@@ -353,20 +327,17 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawin
     }
     param_u32(
         ui,
-        "slots n",
+        Param::SlotCount,
         &mut design.slot.count,
-        &ranges::SLOT_COUNT,
-        "slot.count",
         errors,
         "Identical slots per edge",
     );
     if rectangular {
-        if param(
+        if param_as(
             ui,
+            Param::SmallBaseMm,
             "slot width a",
             &mut design.slot.small_base_mm,
-            &ranges::SMALL_BASE_MM,
-            "slot.small_base_mm",
             errors,
             "Width of the rectangular slot",
         ) {
@@ -375,10 +346,8 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawin
     } else {
         param(
             ui,
-            "small base a",
+            Param::SmallBaseMm,
             &mut design.slot.small_base_mm,
-            &ranges::SMALL_BASE_MM,
-            "slot.small_base_mm",
             errors,
             "Slot width at the metering edge",
         );
@@ -397,10 +366,8 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawin
         if let Some(b) = design.slot.large_base_mm.as_mut() {
             param(
                 ui,
-                "large base b",
+                Param::LargeBaseMm,
                 b,
-                &ranges::LARGE_BASE_MM,
-                "slot.large_base_mm",
                 errors,
                 "Slot width at full opening",
             );
@@ -408,10 +375,8 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawin
         if let Some(area) = design.slot.full_open_area_mm2.as_mut() {
             param(
                 ui,
-                "S_max (all slots)",
+                Param::FullOpenAreaMm2,
                 area,
-                &ranges::FULL_OPEN_AREA_MM2,
-                "slot.full_open_area_mm2",
                 errors,
                 "Total full-open area of all slots; b = 2·S_max/(n·h) − a (E2)",
             );
@@ -419,10 +384,8 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawin
     }
     param(
         ui,
-        "slot length h",
+        Param::LengthMm,
         &mut design.slot.length_mm,
-        &ranges::LENGTH_MM,
-        "slot.length_mm",
         errors,
         "Slot length along the stroke",
     );
@@ -449,13 +412,11 @@ fn edges_ui(
         "chamber 2 to return",
     ];
     for (i, (letter, path)) in letters.iter().zip(paths).enumerate() {
-        let key = format!("edges.overlap_um[{i}]");
+        let edge = EdgeIndex::ALL[i];
         param(
             ui,
-            &format!("overlap {letter}"),
+            Param::Overlap(edge),
             &mut design.edges.overlap_um[i],
-            &ranges::OVERLAP_UM,
-            &key,
             errors,
             &format!("Effective overlap of edge {letter} ({path}); negative = underlap"),
         );
@@ -473,7 +434,7 @@ fn edges_ui(
     ui.checkbox(lock_radii, "lock the four radii");
     if *lock_radii {
         let mut r = design.edges.radius_um[0];
-        if param(
+        if slider(
             ui,
             "edge radius (all)",
             &mut r,
@@ -486,13 +447,11 @@ fn edges_ui(
         }
     } else {
         for (i, letter) in letters.iter().enumerate() {
-            let key = format!("edges.radius_um[{i}]");
+            let edge = EdgeIndex::ALL[i];
             param(
                 ui,
-                &format!("radius {letter}"),
+                Param::Radius(edge),
                 &mut design.edges.radius_um[i],
-                &ranges::RADIUS_UM,
-                &key,
                 errors,
                 &format!("Rounded-edge radius of edge {letter}"),
             );
@@ -500,10 +459,8 @@ fn edges_ui(
     }
     param(
         ui,
-        "diametral clearance",
+        Param::ClearanceUm,
         &mut design.edges.diametral_clearance_um,
-        &ranges::CLEARANCE_UM,
-        "edges.diametral_clearance_um",
         errors,
         "Spool/sleeve diametral clearance (radial = half)",
     );
@@ -538,10 +495,8 @@ fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
     if let Some(t) = design.fluid.temperature_c.as_mut() {
         param(
             ui,
-            "oil temperature",
+            Param::TemperatureC,
             t,
-            &ranges::TEMPERATURE_C,
-            "fluid.temperature_c",
             errors,
             "Walther viscosity and linear density (SPEC §2)",
         );
@@ -553,26 +508,10 @@ fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
         ));
     }
     if let Some(rho) = design.fluid.density_kg_m3.as_mut() {
-        param(
-            ui,
-            "density ρ",
-            rho,
-            &ranges::DENSITY,
-            "fluid.density_kg_m3",
-            errors,
-            "Fluid density",
-        );
+        param(ui, Param::DensityKgM3, rho, errors, "Fluid density");
     }
     if let Some(nu) = design.fluid.viscosity_cst.as_mut() {
-        param(
-            ui,
-            "viscosity ν",
-            nu,
-            &ranges::VISCOSITY,
-            "fluid.viscosity_cst",
-            errors,
-            "Kinematic viscosity",
-        );
+        param(ui, Param::ViscosityCst, nu, errors, "Kinematic viscosity");
     }
     error_line(ui, "fluid", errors);
 }
@@ -592,64 +531,50 @@ fn dynamics_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
     ui.add_enabled_ui(d.model == ModelKind::Dynamic, |ui| {
         param(
             ui,
-            "bulk modulus β",
+            Param::BulkModulusBar,
             &mut d.bulk_modulus_bar,
-            &ranges::BULK_MODULUS_BAR,
-            "dynamics.bulk_modulus_bar",
             errors,
             "Effective bulk modulus of the oil in the chambers",
         );
         param(
             ui,
-            "dead volume per chamber",
+            Param::DeadVolumeCm3,
             &mut d.dead_volume_cm3,
-            &ranges::DEAD_VOLUME_CM3,
-            "dynamics.dead_volume_cm3",
             errors,
             "Chamber volume at the end of stroke",
         );
         param(
             ui,
-            "half stroke",
+            Param::StrokeHalfMm,
             &mut d.stroke_half_mm,
-            &ranges::STROKE_HALF_MM,
-            "dynamics.stroke_half_mm",
             errors,
             "Jack stroke is ± this; chambers equal at mid-stroke",
         );
         param(
             ui,
-            "moving mass",
+            Param::MassKg,
             &mut d.mass_kg,
-            &ranges::MASS_KG,
-            "dynamics.mass_kg",
             errors,
             "Mass of the moving body and what it carries",
         );
         param(
             ui,
-            "friction smoothing",
+            Param::FrictionSmoothingMmS,
             &mut d.friction_smoothing_mm_s,
-            &ranges::FRICTION_SMOOTHING_MM_S,
-            "dynamics.friction_smoothing_mm_s",
             errors,
             "Seal friction is F·tanh(v / this)",
         );
         param(
             ui,
-            "spring",
+            Param::SpringNPerMm,
             &mut d.spring_n_per_mm,
-            &ranges::SPRING_N_PER_MM,
-            "dynamics.spring_n_per_mm",
             errors,
             "Spring on the body (load)",
         );
         param(
             ui,
-            "supply node volume",
+            Param::SupplyVolumeCm3,
             &mut d.supply_volume_cm3,
-            &ranges::SUPPLY_VOLUME_CM3,
-            "dynamics.supply_volume_cm3",
             errors,
             "Volume between the restriction and the valve",
         );

@@ -18,13 +18,14 @@ pub use surface::*;
 
 use crate::analysis::statics::mixability::SpeedReference;
 use crate::analysis::{Analysis, AnalysisOptions, analyze};
-use crate::design::Design;
+use crate::design::{Design, Param};
 
-/// A factor: a design parameter (file key) and its levels (file units).
+/// A factor: a design parameter and its levels (file units).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Factor {
-    /// Design file key, e.g. `slot.small_base_mm`.
-    pub key: String,
+    /// The parameter, e.g. `Param::SmallBaseMm` (written as its file key).
+    #[serde(rename = "key")]
+    pub param: Param,
     /// Levels, increasing.
     pub levels: Vec<f64>,
     /// Only the given levels make sense (e.g. `slot.count`): enumerated, not optimised.
@@ -262,9 +263,6 @@ impl Response {
 /// Why a DOE step failed.
 #[derive(Debug, thiserror::Error)]
 pub enum DoeError {
-    /// A factor key is not a design parameter.
-    #[error("factor {0}")]
-    Factor(String),
     /// Cancelled.
     #[error("cancelled")]
     Cancelled,
@@ -281,15 +279,13 @@ pub enum DoeError {
 }
 
 /// The design at one run.
-///
-/// # Errors
-/// A factor key that is not a design parameter.
-pub fn run_design(base: &Design, factors: &[Factor], values: &[f64]) -> Result<Design, DoeError> {
+#[must_use]
+pub fn run_design(base: &Design, factors: &[Factor], values: &[f64]) -> Design {
     let mut d = base.clone();
     for (f, v) in factors.iter().zip(values) {
-        d.set_parameter(&f.key, *v).map_err(DoeError::Factor)?;
+        f.param.set(&mut d, *v);
     }
-    Ok(d)
+    d
 }
 
 /// Virtual tests: the model's responses at every run (rows × responses, display units;
@@ -317,7 +313,7 @@ pub fn virtual_tests(
             if cancel.load(Ordering::Relaxed) {
                 return Err(DoeError::Cancelled);
             }
-            let d = run_design(base, factors, values)?;
+            let d = run_design(base, factors, values);
             let row = match d.to_servo() {
                 Ok(servo) => {
                     match analyze(&servo, d.oil_temperature_c(), Some(reference), &options) {
@@ -336,17 +332,18 @@ pub fn virtual_tests(
 /// Factors from imported test results: levels are the distinct values of each column
 /// (`slot.count` is discrete).
 #[must_use]
-pub fn factors_from_runs(keys: &[String], runs: &[Vec<f64>]) -> Vec<Factor> {
-    keys.iter()
+pub fn factors_from_runs(params: &[Param], runs: &[Vec<f64>]) -> Vec<Factor> {
+    params
+        .iter()
         .enumerate()
-        .map(|(i, key)| {
+        .map(|(i, &param)| {
             let mut levels: Vec<f64> = runs.iter().map(|r| r[i]).collect();
             levels.sort_by(f64::total_cmp);
             levels.dedup();
             Factor {
-                key: key.clone(),
+                param,
                 levels,
-                discrete: key == "slot.count",
+                discrete: param == Param::SlotCount,
             }
         })
         .collect()
@@ -356,9 +353,10 @@ pub fn factors_from_runs(keys: &[String], runs: &[Vec<f64>]) -> Vec<Factor> {
 mod tests {
     use super::*;
 
-    fn factor(key: &str, levels: &[f64]) -> Factor {
+    /// A factor on the `i`-th parameter (the tests need distinct ones, not their meaning).
+    fn factor(i: usize, levels: &[f64]) -> Factor {
         Factor {
-            key: key.into(),
+            param: Param::ALL[i],
             levels: levels.to_vec(),
             discrete: false,
         }
@@ -366,10 +364,7 @@ mod tests {
 
     #[test]
     fn exact_quadratic_is_recovered_with_r2_one() {
-        let f = vec![
-            factor("x1", &[-1.0, 0.0, 1.0]),
-            factor("x2", &[10.0, 20.0, 30.0]),
-        ];
+        let f = vec![factor(0, &[-1.0, 0.0, 1.0]), factor(1, &[10.0, 20.0, 30.0])];
         let rows = runs(&f, Plan::FullFactorial);
         assert_eq!(rows.len(), 9);
         let truth =
@@ -396,9 +391,7 @@ mod tests {
 
     #[test]
     fn plans_have_the_expected_runs() {
-        let f: Vec<Factor> = (0..4)
-            .map(|i| factor(&format!("x{i}"), &[0.0, 1.0]))
-            .collect();
+        let f: Vec<Factor> = (0..4).map(|i| factor(i, &[0.0, 1.0])).collect();
         assert_eq!(runs(&f, Plan::FullFactorial).len(), 16);
         let half = runs(&f, Plan::HalfFraction);
         assert_eq!(half.len(), 8);
@@ -462,7 +455,7 @@ mod tests {
     #[test]
     fn optimum_of_a_known_surface() {
         // y = (x − 0.3)² on coded x; target y = 0 → optimum at x = 0.3 coded.
-        let f = vec![factor("x", &[0.0, 1.0, 2.0])];
+        let f = vec![factor(0, &[0.0, 1.0, 2.0])];
         let s = Surface {
             terms: vec![Term::Intercept, Term::Linear(0), Term::Square(0)],
             coefficients: vec![0.09, -0.6, 1.0],
@@ -489,10 +482,11 @@ mod tests {
 mod run_count_tests {
     use super::*;
 
+    /// `k` factors (counting needs only their levels: past the 38 parameters they repeat).
     fn factors(k: usize, levels: usize) -> Vec<Factor> {
         (0..k)
             .map(|i| Factor {
-                key: format!("f{i}"),
+                param: Param::ALL[i % Param::ALL.len()],
                 levels: (0..levels).map(|l| l as f64).collect(),
                 discrete: false,
             })

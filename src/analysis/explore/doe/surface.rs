@@ -31,7 +31,7 @@ impl Term {
     /// Readable name with factor keys.
     #[must_use]
     pub fn name(self, factors: &[Factor]) -> String {
-        let k = |i: usize| factors.get(i).map_or("?", |f| f.key.as_str());
+        let k = |i: usize| factors.get(i).map_or("?", |f| f.param.key());
         match self {
             Self::Intercept => "1".into(),
             Self::Linear(i) => k(i).into(),

@@ -3,26 +3,25 @@
 
 use super::{
     Corner, Design, Desirability, ERROR, ExploreAction, ExploreState, Factor, Goal, Grid, Heatmap,
-    Legend, Line, Plan, Plot, PlotPoint, Points, RichText, Ui, color, doe, field, levels_text,
-    palette,
+    Legend, Line, Param, Plan, Plot, PlotPoint, Points, RichText, Ui, color, doe, field,
+    levels_text, palette,
 };
 
 impl ExploreState {
     pub(super) fn doe_controls(&mut self, ui: &mut Ui, design: &Design) {
-        let keys: Vec<String> = design
-            .numeric_parameters()
+        let params: Vec<Param> = Param::ALL
             .into_iter()
-            .map(|(k, _)| k)
+            .filter(|&p| design.gives(p))
             .collect();
         let mut remove = None;
         for (i, f) in self.factors.iter_mut().enumerate() {
             ui.horizontal(|ui| {
                 egui::ComboBox::new(("factor", i), format!("factor {}", i + 1))
-                    .selected_text(&f.key)
+                    .selected_text(f.param.key())
                     .width(220.0)
                     .show_ui(ui, |ui| {
-                        for k in &keys {
-                            ui.selectable_value(&mut f.key, k.clone(), k);
+                        for &p in &params {
+                            ui.selectable_value(&mut f.param, p, p.key());
                         }
                     });
                 let l = ui.label("levels");
@@ -59,7 +58,7 @@ impl ExploreState {
         ui.horizontal(|ui| {
             if ui.button("Add factor").clicked() {
                 let f = Factor {
-                    key: "edges.diametral_clearance_um".into(),
+                    param: Param::ClearanceUm,
                     levels: vec![4.0, 6.0, 8.0],
                     discrete: false,
                 };
@@ -99,7 +98,7 @@ impl ExploreState {
                 .factors
                 .iter()
                 .zip(&optimum.values)
-                .map(|(f, v)| format!("{} = {v:.4}", f.key))
+                .map(|(f, v)| format!("{} = {v:.4}", f.param))
                 .collect();
             ui.label(
                 RichText::new(format!(
@@ -111,10 +110,8 @@ impl ExploreState {
             );
         });
         if ui.button("Apply optimum to design").clicked() {
-            match doe::run_design(design, &d.factors, &optimum.values) {
-                Ok(optimum) => action = Some(ExploreAction::Apply(Box::new(optimum))),
-                Err(e) => self.message = Some(e.to_string()),
-            }
+            let optimum = doe::run_design(design, &d.factors, &optimum.values);
+            action = Some(ExploreAction::Apply(Box::new(optimum)));
         }
         Grid::new("doe-surfaces")
             .striped(true)
@@ -149,7 +146,7 @@ impl ExploreState {
         ui.horizontal(|ui| {
             ui.label("desirability curve against");
             for (i, f) in d.factors.iter().enumerate() {
-                ui.selectable_value(&mut self.curve_factor, i, &f.key);
+                ui.selectable_value(&mut self.curve_factor, i, f.param.key());
             }
         });
         let i = self.curve_factor.min(d.factors.len().saturating_sub(1));
@@ -159,7 +156,7 @@ impl ExploreState {
         ui.columns(2, |cols| {
             Plot::new("doe-curve")
                 .height(plot_h)
-                .x_axis_label(format!("{} (others at the optimum)", f.key))
+                .x_axis_label(format!("{} (others at the optimum)", f.param))
                 .y_axis_label("overall desirability D")
                 .legend(Legend::default().position(Corner::LeftTop))
                 .include_y(0.0)
@@ -197,8 +194,8 @@ impl ExploreState {
                     .name("overall desirability D");
                 Plot::new("doe-contour")
                     .height(plot_h)
-                    .x_axis_label(d.factors[a].key.clone())
-                    .y_axis_label(d.factors[b].key.clone())
+                    .x_axis_label(d.factors[a].param.key())
+                    .y_axis_label(d.factors[b].param.key())
                     .allow_scroll(false)
                     .show(&mut cols[1], |p| {
                         p.heatmap(map);

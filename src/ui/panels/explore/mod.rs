@@ -130,12 +130,12 @@ impl Default for ExploreState {
     fn default() -> Self {
         let factors = vec![
             Factor {
-                key: Param::SmallBaseMm.key().into(),
+                param: Param::SmallBaseMm,
                 levels: vec![0.6, 0.8, 1.0],
                 discrete: false,
             },
             Factor {
-                key: Param::DiameterMm.key().into(),
+                param: Param::DiameterMm,
                 levels: vec![1.1, 1.15, 1.2],
                 discrete: false,
             },

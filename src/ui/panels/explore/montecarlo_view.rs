@@ -28,7 +28,7 @@ pub struct McView {
     pub samples: usize,
     /// The tolerances that drive failures most (Spearman ρ), strongest first; empty
     /// when no tolerance can be ranked (all or no samples fail).
-    pub drivers: Vec<(String, f64)>,
+    pub drivers: Vec<(crate::design::Param, f64)>,
     /// One plot per item, in sheet order.
     pub items: Vec<ItemView>,
 }
@@ -179,7 +179,7 @@ impl ExploreState {
                     .num_columns(2)
                     .show(ui, |ui| {
                         for (i, t) in self.tolerances.iter_mut().enumerate() {
-                            ui.label(&t.key);
+                            ui.label(t.param.key());
                             ui.horizontal(|ui| dist_ui(ui, i, &mut t.dist));
                             ui.end_row();
                         }
@@ -223,7 +223,7 @@ impl ExploreState {
                 .num_columns(2)
                 .show(&mut cols[0], |ui| {
                     for (key, rho) in &v.drivers {
-                        ui.label(key);
+                        ui.label(key.key());
                         ui.label(format!("{rho:+.3}"));
                         ui.end_row();
                     }

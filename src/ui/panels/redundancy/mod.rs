@@ -17,7 +17,7 @@ use crate::design::{
     SupplyOverride, TandemSection, ValidationErrors, ranges,
 };
 use crate::ui::drawings;
-use crate::ui::widgets::{ERROR, Fields, WARNING, param};
+use crate::ui::widgets::{ERROR, Fields, WARNING, slider};
 use crate::units::{m_s_to_mm_s, m3_s_to_l_min, mm_to_m, n_to_dan};
 
 /// What the tab shows.
@@ -174,7 +174,7 @@ pub fn ui(
 /// The desynchronisation slider: body 2's valve sees `X + δ`.
 fn desync_ui(ui: &mut Ui, design: &mut Design, fields: &Fields<'_>) {
     let mut delta = design.desync_um();
-    if param(
+    if slider(
         ui,
         "δ body 2 offset",
         &mut delta,
@@ -445,7 +445,7 @@ fn opt_param(
     fields: &Fields<'_>,
 ) -> bool {
     let mut v = value.unwrap_or(body1);
-    let changed = param(
+    let changed = slider(
         ui,
         label,
         &mut v,
@@ -470,7 +470,7 @@ fn edges_override_ui(
     let mut u = e.overlap_um.unwrap_or(body1.edges.overlap_um);
     let mut rad = e.radius_um.unwrap_or(body1.edges.radius_um);
     for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
-        changed |= param(
+        changed |= slider(
             ui,
             &format!("body 2 overlap {letter}"),
             &mut u[i],
@@ -481,7 +481,7 @@ fn edges_override_ui(
         );
     }
     for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
-        changed |= param(
+        changed |= slider(
             ui,
             &format!("body 2 radius {letter}"),
             &mut rad[i],
@@ -526,7 +526,7 @@ pub fn backup_ui(ui: &mut Ui, design: &mut Design, fields: &Fields<'_>) {
         return;
     };
     for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
-        param(
+        slider(
             ui,
             &format!("safety overlap {letter}"),
             &mut b.overlap_um[i],
@@ -539,7 +539,7 @@ pub fn backup_ui(ui: &mut Ui, design: &mut Design, fields: &Fields<'_>) {
         );
     }
     let mut r = b.radius_um[0];
-    if param(
+    if slider(
         ui,
         "safety radius (all)",
         &mut r,
@@ -550,7 +550,7 @@ pub fn backup_ui(ui: &mut Ui, design: &mut Design, fields: &Fields<'_>) {
     ) {
         b.radius_um = [r; 4];
     }
-    param(
+    slider(
         ui,
         "safety clearance",
         &mut b.diametral_clearance_um,
@@ -567,7 +567,7 @@ pub fn backup_ui(ui: &mut Ui, design: &mut Design, fields: &Fields<'_>) {
         b.stroke_mm = own_stroke.then_some(2.0 * x_max_mm);
     }
     if let Some(y) = &mut b.stroke_mm {
-        param(
+        slider(
             ui,
             "back-up stroke Y_max",
             y,
@@ -577,7 +577,7 @@ pub fn backup_ui(ui: &mut Ui, design: &mut Design, fields: &Fields<'_>) {
             "Stroke of the back-up spool in the sleeve",
         );
     }
-    param(
+    slider(
         ui,
         "spring preload (assumption)",
         &mut b.spring_preload_n,
@@ -586,7 +586,7 @@ pub fn backup_ui(ui: &mut Ui, design: &mut Design, fields: &Fields<'_>) {
         fields,
         "Spring box preload: an assumption unless measured",
     );
-    param(
+    slider(
         ui,
         "spring rate (assumption)",
         &mut b.spring_rate_n_per_mm,
