@@ -344,7 +344,7 @@ pub fn optimize_trapezoid(args: OptimizeTrapezoidArgs) -> Result<String, Failure
     )
     .map_err(internal)?;
     let mut s = format!(
-        "trapezoid optimum: a = {:.4} mm, S_max = {:.4} mm² (b = {:.4} mm)\n  worst |Δv| {:.2} mm/s, no-load speeds {:.1} / {:.1} mm/s{}\n  constraints {} ({} evaluations)\n",
+        "trapezoid optimum: a = {:.4} mm, S_max = {:.4} mm² (b = {:.4} mm)\n  worst |Δv| {:.2} mm/s, no-load speeds {:.1} / {:.1} mm/s{}\n  constraints {} ({} evaluations{})\n",
         o.a_mm,
         o.s_max_mm2,
         o.design.large_base_mm(),
@@ -355,7 +355,8 @@ pub fn optimize_trapezoid(args: OptimizeTrapezoidArgs) -> Result<String, Failure
             ", Bode margins {g:.2} dB / {p:.1}°"
         )),
         if o.feasible { "met" } else { "NOT met" },
-        o.evaluations
+        o.evaluations,
+        crate::analysis::explore::solve_failures_note(o.solve_failures)
     );
     if let Some(name) = &o.template {
         let _ = writeln!(s, "  Bode template: {name}");

@@ -94,6 +94,8 @@ pub struct InverseReport {
     pub trapezoid: SimpleSlot,
     /// Model evaluations.
     pub evaluations: usize,
+    /// Candidates the model's solve failed on (rejected; 0 in a well-posed search).
+    pub solve_failures: usize,
 }
 
 impl InverseReport {
@@ -114,6 +116,7 @@ impl InverseReport {
             rectangle: SimpleSlot::new(&r.rectangle),
             trapezoid: SimpleSlot::new(&r.trapezoid),
             evaluations: r.evaluations,
+            solve_failures: r.solve_failures,
         }
     }
 
@@ -147,8 +150,12 @@ impl InverseReport {
     #[must_use]
     pub fn to_text(&self) -> String {
         let mut s = format!(
-            "Inverse slot design: {} against {} ({} segments, {} model evaluations)\n\n",
-            self.design, self.reference, self.segments, self.evaluations
+            "Inverse slot design: {} against {} ({} segments, {} model evaluations{})\n\n",
+            self.design,
+            self.reference,
+            self.segments,
+            self.evaluations,
+            crate::analysis::explore::solve_failures_note(self.solve_failures)
         );
         let _ = writeln!(
             s,

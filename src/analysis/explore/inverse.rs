@@ -19,6 +19,7 @@ use crate::analysis::statics::mixability::SpeedReference;
 use crate::design::{Design, ranges};
 use crate::model::Servo;
 
+use super::Rejected;
 use super::predesign::size_restriction;
 
 /// Manufacturing limits of a slot (editable; SPEC §14 defaults).
@@ -118,6 +119,9 @@ pub struct InverseResult {
     pub segments: usize,
     /// Model evaluations in all.
     pub evaluations: usize,
+    /// Candidates where the model's solve failed on a valid design (rejected like those
+    /// that make no valve, but counted: a well-posed search has none).
+    pub solve_failures: usize,
 }
 
 /// Why there is no inverse design.
@@ -129,9 +133,17 @@ pub enum InverseError {
     /// Out-of-range options, named with their allowed range.
     #[error("{0}")]
     Options(String),
-    /// The design (or every candidate) cannot be evaluated.
+    /// The design cannot be evaluated.
     #[error("the model could not evaluate the design: {0}")]
     Evaluation(String),
+    /// The best candidate of a family has no score (why: [`Rejected`]).
+    #[error("the best {family} has no score: {why}")]
+    Best {
+        /// Which family's best (rectangle, trapezoid, profile).
+        family: &'static str,
+        /// Why it has no score.
+        why: Rejected,
+    },
 }
 
 impl From<Cancelled> for InverseError {
@@ -149,6 +161,17 @@ struct Family {
 }
 
 impl Family {
+    /// What the answer of this family is called.
+    fn name(self) -> &'static str {
+        if self.rectangle {
+            "rectangle"
+        } else if self.segments == 1 && !self.free {
+            "trapezoid"
+        } else {
+            "profile"
+        }
+    }
+
     /// Variables: w0, one slope per segment, and (free) one fraction per segment.
     fn dimension(self) -> usize {
         if self.rectangle {
@@ -254,16 +277,23 @@ struct Problem<'a> {
     options: &'a InverseOptions,
     grid_pct: &'a [f64],
     h_mm: f64,
+    /// Candidates the model failed on so far.
+    solve_failures: &'a std::cell::Cell<usize>,
 }
 
 impl Problem<'_> {
-    fn evaluate(&self, vertices: Vec<[f64; 2]>) -> Option<Scored> {
+    fn evaluate(&self, vertices: Vec<[f64; 2]>) -> Result<Scored, Rejected> {
         let mut d = self.design.clone();
         d.slot.set_profile(vertices.clone());
-        let (sigma, servo) = size_restriction(&mut d, self.options.q_max_m3_s).ok()?;
+        let (sigma, servo) = size_restriction(&mut d, self.options.q_max_m3_s)?;
         let x_max = servo.valve.x_max_m;
         let grid: Vec<f64> = self.grid_pct.iter().map(|p| p / 100.0 * x_max).collect();
-        let v = curves_at(&servo, grid).ok()?.speed_m_s;
+        let v = curves_at(&servo, grid)
+            .map_err(|e| {
+                self.solve_failures.set(self.solve_failures.get() + 1);
+                Rejected::solve(e)
+            })?
+            .speed_m_s;
         let n = v.len();
         let (mut worst, mut at, mut sum) = (0.0f64, 0.0, 0.0);
         for (k, pct) in self.grid_pct.iter().enumerate() {
@@ -282,7 +312,7 @@ impl Problem<'_> {
         let penalty = outside(ext) + outside(ret);
         let objective = sum.powf(1.0 / 8.0) + 50.0 * penalty;
         let seized = seized_l_min(&servo);
-        Some(Scored {
+        Ok(Scored {
             objective,
             candidate: Candidate {
                 design: d,
@@ -319,6 +349,8 @@ impl Problem<'_> {
                     *evaluations += 1;
                     progress.set_done(*evaluations);
                     let v = family.vertices(x, self.h_mm, &self.options.limits);
+                    // A candidate that makes no valve, or that the model failed on
+                    // (counted in `solve_failures`), is a rejected point.
                     self.evaluate(v).map_or(1e9, |s| s.objective)
                 },
                 &best_x,
@@ -335,12 +367,12 @@ impl Problem<'_> {
             }
         }
         let v = family.vertices(&best_x, self.h_mm, &self.options.limits);
-        self.report(v)
+        self.report(family, v)
     }
 
     /// The candidate as reported: on the analysis' own grid (401 openings), so that the
     /// worst |Δv| is the one `report` gives for the design.
-    fn report(&self, vertices: Vec<[f64; 2]>) -> Result<Candidate, InverseError> {
+    fn report(&self, family: Family, vertices: Vec<[f64; 2]>) -> Result<Candidate, InverseError> {
         let grid = opening_grid(100.0, crate::analysis::AnalysisOptions::default().points);
         let fine = Problem {
             grid_pct: &grid,
@@ -348,7 +380,10 @@ impl Problem<'_> {
         };
         fine.evaluate(vertices)
             .map(|s| s.candidate)
-            .ok_or_else(|| InverseError::Evaluation("the best candidate".into()))
+            .map_err(|why| InverseError::Best {
+                family: family.name(),
+                why,
+            })
     }
 }
 
@@ -402,12 +437,14 @@ pub fn inverse_slot(
         .validate()
         .map_err(|e| InverseError::Evaluation(e.to_string()))?;
     let grid = opening_grid(100.0, options.points.max(11));
+    let solve_failures = std::cell::Cell::new(0);
     let problem = Problem {
         design,
         reference,
         options,
         grid_pct: &grid,
         h_mm,
+        solve_failures: &solve_failures,
     };
     progress.set_total(3 * options.evaluations_per_search);
     let current = design.slot.as_profile();
@@ -462,6 +499,7 @@ pub fn inverse_slot(
         profile,
         segments: m,
         evaluations,
+        solve_failures: solve_failures.get(),
     })
 }
 
@@ -472,4 +510,56 @@ pub fn slope_and_shortest(p: &[[f64; 2]]) -> (f64, f64) {
         let len = w[1][0] - w[0][0];
         (k.max(((w[1][1] - w[0][1]) / len).abs()), l.min(len))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_candidate_that_makes_no_valve_is_rejected_as_invalid_not_as_a_failed_solve() {
+        let design = crate::design::presets::default_design();
+        let stand_in = crate::design::presets::load("trapezoid-a0.6").expect("preset");
+        let reference = SpeedReference::from_design(
+            &stand_in,
+            crate::analysis::ReferenceKind::ModelStandIn,
+            201,
+        )
+        .expect("computes");
+        let options = InverseOptions::from_limits(&crate::analysis::SpecLimits::default(), 2);
+        let grid = opening_grid(100.0, 21);
+        let failures = std::cell::Cell::new(0);
+        let problem = Problem {
+            design: &design,
+            reference: &reference,
+            options: &options,
+            grid_pct: &grid,
+            h_mm: design.slot.length_mm,
+            solve_failures: &failures,
+        };
+        let h = design.slot.length_mm;
+        // Wider than any slot may be: no valid design.
+        let wide = problem.evaluate(vec![[0.0, 50.0], [h, 50.0]]);
+        assert!(
+            matches!(wide, Err(Rejected::Invalid(_))),
+            "{:?}",
+            wide.err()
+        );
+        let fine = problem.evaluate(vec![[0.0, 0.8], [h, 1.2]]);
+        assert!(fine.is_ok(), "{:?}", fine.err());
+        assert_eq!(failures.get(), 0, "neither was a failed solve");
+        let best = problem.report(
+            Family {
+                segments: 1,
+                free: false,
+                rectangle: true,
+            },
+            vec![[0.0, 50.0], [h, 50.0]],
+        );
+        let e = best.expect_err("no valid design").to_string();
+        assert!(
+            e.starts_with("the best rectangle has no score: it makes no valid design:"),
+            "{e}"
+        );
+    }
 }

@@ -4,6 +4,7 @@
 //! equals Q_max, until both speeds are in the target band. Generalised to the trapezoid:
 //! for a given small base a, step the full-open area S_max instead.
 
+use super::Rejected;
 use crate::analysis::progress::{Cancelled, Progress};
 use crate::design::Design;
 use crate::model::Servo;
@@ -426,6 +427,9 @@ pub struct TrapezoidOptimum {
     pub feasible: bool,
     /// Model evaluations.
     pub evaluations: usize,
+    /// Points where the model's solve failed on a valid design (rejected like points that
+    /// make no valve, but counted: a well-posed search has none).
+    pub solve_failures: usize,
 }
 
 struct Evaluation {
@@ -442,9 +446,10 @@ fn evaluate_trapezoid(
     band_m_s: (f64, f64),
     template: Option<&crate::analysis::dynamics::templates::Template>,
     cancel: &std::sync::atomic::AtomicBool,
-) -> Option<Evaluation> {
-    let servo = design.to_servo().ok()?;
-    let curves = crate::analysis::statics::curves::static_curves(&servo, 201).ok()?;
+) -> Result<Evaluation, Rejected> {
+    let servo = design.to_servo()?;
+    let curves =
+        crate::analysis::statics::curves::static_curves(&servo, 201).map_err(Rejected::solve)?;
     let mix = crate::analysis::statics::mixability::mixability(&curves, reference, 0.01);
     let n = curves.len();
     let (ext, ret) = (curves.speed_m_s[n - 1], -curves.speed_m_s[0]);
@@ -459,7 +464,7 @@ fn evaluate_trapezoid(
             crate::model::closed_loop::ModelKind::QuasiStatic,
             crate::model::closed_loop::Dynamics::default(),
         )
-        .ok()?;
+        .map_err(Rejected::solve)?;
         let points = crate::analysis::dynamics::bode::bode_sweep(
             &model,
             &crate::analysis::dynamics::bode::default_freqs_hz(),
@@ -468,7 +473,7 @@ fn evaluate_trapezoid(
             cancel,
             &|_, _| {},
         )
-        .ok()?;
+        .map_err(Rejected::solve)?;
         let c = t.check(&points);
         let gm = c.worst_gain_margin.map_or(0.0, |m| m.0);
         let pm = c.worst_phase_margin.map_or(0.0, |m| m.0);
@@ -476,7 +481,7 @@ fn evaluate_trapezoid(
         feasible &= c.pass;
         bode = Some((gm, pm));
     }
-    Some(Evaluation {
+    Ok(Evaluation {
         objective,
         worst_dv_mm_s: 1e3 * mix.max_abs_dv_m_s,
         speeds_mm_s: (1e3 * ext, 1e3 * ret),
@@ -492,8 +497,8 @@ fn evaluate_trapezoid(
 /// stops it within one evaluation (the Bode sweep itself stops on it too).
 ///
 /// # Errors
-/// [`OptimizeError::Cancelled`], or [`OptimizeError::Evaluation`] when the best point
-/// cannot be evaluated.
+/// [`OptimizeError::Cancelled`], or [`OptimizeError::Best`] when the best point cannot
+/// be evaluated (it makes no valve, or the model failed on it).
 pub fn optimize_trapezoid(
     design: &Design,
     reference: &crate::analysis::statics::mixability::SpeedReference,
@@ -511,6 +516,7 @@ pub fn optimize_trapezoid(
     };
     progress.set_total(max_evaluations + 1);
     let mut evaluations = 0;
+    let mut solve_failures = 0;
     let (x, _, _) = crate::numerics::nelder_mead(
         |x| {
             if progress.cancelled() {
@@ -519,8 +525,14 @@ pub fn optimize_trapezoid(
             }
             evaluations += 1;
             progress.set_done(evaluations);
-            evaluate_trapezoid(&with(x), reference, band_m_s, template, &progress.cancel)
-                .map_or(1e9, |e| e.objective)
+            match evaluate_trapezoid(&with(x), reference, band_m_s, template, &progress.cancel) {
+                Ok(e) => e.objective,
+                Err(Rejected::Invalid(_)) => 1e9,
+                Err(Rejected::Solve(_)) => {
+                    solve_failures += 1;
+                    1e9
+                }
+            }
         },
         &[design.slot.small_base_mm, design.full_open_area_mm2()],
         0.1,
@@ -531,8 +543,7 @@ pub fn optimize_trapezoid(
     );
     progress.check()?;
     let best = with(&x);
-    let e = evaluate_trapezoid(&best, reference, band_m_s, template, &progress.cancel)
-        .ok_or(OptimizeError::Evaluation)?;
+    let e = evaluate_trapezoid(&best, reference, band_m_s, template, &progress.cancel)?;
     progress.check()?;
     progress.set_done(evaluations + 1);
     progress.set_total(evaluations + 1);
@@ -546,18 +557,19 @@ pub fn optimize_trapezoid(
         template: template.map(|t| t.name.clone()),
         feasible: e.feasible,
         evaluations,
+        solve_failures,
     })
 }
 
 /// Why the trapezoid optimiser gave no result.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum OptimizeError {
     /// A cancel was asked for.
     #[error("cancelled")]
     Cancelled,
-    /// The model could not evaluate the optimum.
-    #[error("the optimiser could not evaluate the design")]
-    Evaluation,
+    /// The best point has no score (why: [`Rejected`]).
+    #[error("the optimiser's best point has no score: {0}")]
+    Best(#[from] Rejected),
 }
 
 impl From<Cancelled> for OptimizeError {
@@ -608,6 +620,48 @@ mod tests {
             r.rows.len() > 3,
             "started far from the band: {} rows",
             r.rows.len()
+        );
+    }
+
+    #[test]
+    fn a_point_that_makes_no_valve_is_invalid_not_a_failed_solve() {
+        let stand_in = crate::design::presets::load("trapezoid-a0.6").expect("preset");
+        let reference = crate::analysis::SpeedReference::from_design(
+            &stand_in,
+            crate::analysis::ReferenceKind::ModelStandIn,
+            201,
+        )
+        .expect("computes");
+        let cancel = std::sync::atomic::AtomicBool::new(false);
+        let mut d = crate::design::presets::default_design();
+        // A small base wider than the large base: no trapezoid (b < 0).
+        d.slot.small_base_mm = 2.9;
+        d.slot.large_base_mm = None;
+        d.slot.full_open_area_mm2 = Some(0.1);
+        let e = evaluate_trapezoid(&d, &reference, (0.09, 0.13), None, &cancel);
+        assert!(matches!(e, Err(Rejected::Invalid(_))), "{:?}", e.err());
+        let ok = evaluate_trapezoid(
+            &crate::design::presets::default_design(),
+            &reference,
+            (0.09, 0.13),
+            None,
+            &cancel,
+        );
+        assert!(ok.is_ok());
+        // The optimiser starting there says which it was, and counts no failed solve.
+        let r = optimize_trapezoid(
+            &crate::design::presets::default_design(),
+            &reference,
+            (0.09, 0.13),
+            None,
+            60,
+            &Progress::new(0),
+        )
+        .expect("optimises");
+        assert_eq!(r.solve_failures, 0);
+        assert_eq!(
+            OptimizeError::Best(Rejected::Solve("no convergence".into())).to_string(),
+            "the optimiser's best point has no score: the model's solve failed: no convergence"
         );
     }
 

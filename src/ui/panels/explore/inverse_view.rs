@@ -125,12 +125,13 @@ impl InverseState {
             Ok(o) => {
                 let r = &o.result;
                 let summary = format!(
-                    "inverse slot: rectangle {:.2}, trapezoid {:.2}, {}-segment profile {:.2} mm/s worst |Δv| ({} evaluations)",
+                    "inverse slot: rectangle {:.2}, trapezoid {:.2}, {}-segment profile {:.2} mm/s worst |Δv| ({} evaluations{})",
                     r.rectangle.worst_dv_mm_s,
                     r.trapezoid.worst_dv_mm_s,
                     r.segments,
                     r.profile.worst_dv_mm_s,
-                    r.evaluations
+                    r.evaluations,
+                    crate::analysis::explore::solve_failures_note(r.solve_failures)
                 );
                 *message = None;
                 self.output = Some(o);
@@ -247,14 +248,15 @@ impl InverseState {
                 }
             });
         ui.label(format!(
-            "profile vertices [s, w] (mm): {} · {} model evaluations",
+            "profile vertices [s, w] (mm): {} · {} model evaluations{}",
             r.profile
                 .profile_mm
                 .iter()
                 .map(|v| format!("[{:.3}, {:.3}]", v[0], v[1]))
                 .collect::<Vec<_>>()
                 .join(" "),
-            r.evaluations
+            r.evaluations,
+            crate::analysis::explore::solve_failures_note(r.solve_failures)
         ));
         Self::plot_ui(
             ui,

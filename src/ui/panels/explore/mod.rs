@@ -251,8 +251,12 @@ impl ExploreState {
             optimum,
             "trapezoid_optimizer",
             |o: &TrapezoidOptimum| format!(
-                "optimum a = {:.4} mm, S_max = {:.4} mm², worst |Δv| {:.2} mm/s, feasible {}",
-                o.a_mm, o.s_max_mm2, o.worst_dv_mm_s, o.feasible
+                "optimum a = {:.4} mm, S_max = {:.4} mm², worst |Δv| {:.2} mm/s, feasible {}{}",
+                o.a_mm,
+                o.s_max_mm2,
+                o.worst_dv_mm_s,
+                o.feasible,
+                crate::analysis::explore::solve_failures_note(o.solve_failures)
             )
         );
         if let Some(summary) = self.inverse.poll(&mut self.message) {
