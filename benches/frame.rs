@@ -44,9 +44,9 @@ fn harness() -> H {
 fn settle(h: &mut H) {
     for _ in 0..6000 {
         let app = h.state();
-        if !(app.closed_loop.is_running()
-            || app.explore.running()
-            || app.bench.fitting()
+        if !(app.store.closed_loop.is_running()
+            || app.store.explore.running()
+            || app.store.bench.fitting()
             || app.computing())
         {
             break;
@@ -130,8 +130,8 @@ fn montecarlo(c: &mut Criterion) {
         let m = scaled(&base, n);
         // As the worker does: the view is built once with the result.
         let view = McView::new(&m);
-        h.state_mut().explore.mc = Some(m);
-        h.state_mut().explore.mc_view = Some(view);
+        h.state_mut().store.explore.mc = Some(m);
+        h.state_mut().store.explore.mc_view = Some(view);
         h.run_steps(2);
         group.bench_function(BenchmarkId::from_parameter(n), |b| {
             b.iter(|| frame(&mut h));
@@ -186,13 +186,28 @@ fn test_bench(c: &mut Criterion) {
     h.state_mut().set_tab(Tab::TestBench);
     h.state_mut().load_measured_path(&path);
     h.run_steps(2);
-    let design = h.state().store.design.clone();
-    let wake: valve_designer::ui::worker::Wake = std::sync::Arc::new(|| {});
-    h.state_mut().bench.start_fit(&design, wake);
+    // The fit of the parameters ticked by default, as Run fit asks for it.
+    let params = h
+        .state()
+        .bench
+        .selected
+        .iter()
+        .filter(|(_, on)| *on)
+        .map(|(p, _)| *p)
+        .collect();
+    h.state_mut().queue(valve_designer::ui::Command::Bench(
+        valve_designer::ui::panels::test_bench::BenchAction::RunFit(params),
+    ));
+    h.step();
     settle(&mut h);
-    assert!(h.state().bench.fit.is_some(), "a fit result is shown");
+    assert!(h.state().store.bench.fit.is_some(), "a fit result is shown");
     assert_eq!(
-        h.state().bench.measured.as_ref().map(|m| m.opening.len()),
+        h.state()
+            .store
+            .bench
+            .measured
+            .as_ref()
+            .map(|m| m.opening.len()),
         Some(400)
     );
     c.bench_function("frame_test_bench_400_rows_fit", |b| {
@@ -239,16 +254,16 @@ fn frame_doe(c: &mut Criterion) {
     })
     .collect();
     app.explore.level_text = vec![String::new(); 6];
-    let wake: valve_designer::ui::worker::Wake = std::sync::Arc::new(|| {});
-    let design = app.store.design.clone();
-    let reference = std::sync::Arc::new(valve_designer::io::reference::default_reference());
-    let template = valve_designer::analysis::dynamics::templates::Template::provisional_default();
-    let closed_loop = valve_designer::analysis::closed_loop_options(&design);
-    app.explore
-        .start(&design, &reference, &template, &closed_loop, None, wake);
+    // What Run asks for with these forms.
+    #[allow(clippy::unwrap_used)]
+    let request = app.explore.request(&app.store.settings.limits).unwrap();
+    app.queue(valve_designer::ui::Command::Explore(
+        valve_designer::ui::panels::explore::ExploreAction::Run(Box::new(request)),
+    ));
+    h.step();
     settle(&mut h);
     assert_eq!(
-        h.state().explore.doe.as_ref().map(|d| d.runs.len()),
+        h.state().store.explore.doe.as_ref().map(|d| d.runs.len()),
         Some(729)
     );
     c.bench_function("frame_doe_6x3", |b| {

@@ -518,7 +518,7 @@ fn recording_a_session_then_saving_it_gives_one_step_per_edit() {
     // An exploration tool's summary goes into the recording too.
     click(&mut h, "Exploration");
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.explore.running());
+    common::run_until(&mut h, 60, |app| !app.store.explore.running());
     menu(&mut h, &["Recording", "Save session recording…"]);
     save_file(&mut h, "Save session recording");
     let (paths, edits) = entities(&read_rrd(&f.path("session.rrd")));
@@ -1153,8 +1153,11 @@ fn trapezoid_sweep_runs_and_cancels() {
         app.set_tab(Tab::Sweep);
     });
     click(&mut h, "Run sweep");
-    common::run_until(&mut h, 60, |app| app.sweep.running.is_none());
-    assert_eq!(h.state().sweep.last.as_ref().unwrap().1.points.len(), 5);
+    common::run_until(&mut h, 60, |app| app.store.sweep.running.is_none());
+    assert_eq!(
+        h.state().store.sweep.last.as_ref().unwrap().1.points.len(),
+        5
+    );
     assert!(shows(&h, "best a ="));
     h.state_mut().store.settings.sweep.steps = 101;
     common::find(&h, "Run sweep").click();
@@ -1162,10 +1165,10 @@ fn trapezoid_sweep_runs_and_cancels() {
     h.step();
     common::find(&h, "Cancel sweep").click();
     h.run();
-    assert!(h.state().sweep.running.is_none());
+    assert!(h.state().store.sweep.running.is_none());
     assert!(shows(&h, "cancelled"));
     assert_eq!(
-        h.state().sweep.last.as_ref().unwrap().1.points.len(),
+        h.state().store.sweep.last.as_ref().unwrap().1.points.len(),
         5,
         "the previous sweep stays"
     );
@@ -1286,7 +1289,7 @@ fn test_bench_load_fit_cancel_and_apply() {
     let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
     click(&mut h, "Load measured CSV…");
     pick_file(&mut h, "Measured test-bench curves", "bench.csv");
-    assert_eq!(h.state().bench.errors.len(), 5);
+    assert_eq!(h.state().store.bench.errors.len(), 5);
     assert!(shows(&h, "bench.csv: 401 openings"));
     // Every parameter: a long fit, cancelled at once; nothing is applied.
     for p in EXTRA_FIT_PARAMS {
@@ -1295,13 +1298,13 @@ fn test_bench_load_fit_cancel_and_apply() {
     common::find(&h, "Run fit").click();
     h.step();
     h.step();
-    assert!(h.state().bench.fitting());
+    assert!(h.state().store.bench.fitting());
     assert!(shows(&h, "iteration"), "progress by iterations");
     common::find(&h, "Cancel fit").click();
-    common::run_until(&mut h, 10, |app| !app.bench.fitting());
+    common::run_until(&mut h, 10, |app| !app.store.bench.fitting());
     assert!(shows(&h, "cancelled"));
     assert!(
-        h.state().bench.fit.is_none(),
+        h.state().store.bench.fit.is_none(),
         "a cancelled fit gives no result"
     );
     // The dead stroke and slope parameters only: it converges and applies as one edit.
@@ -1309,7 +1312,7 @@ fn test_bench_load_fit_cancel_and_apply() {
         click(&mut h, p);
     }
     click(&mut h, "Run fit");
-    common::run_until(&mut h, 60, |app| !app.bench.fitting());
+    common::run_until(&mut h, 60, |app| !app.store.bench.fitting());
     let before = h.state().store.design.clone();
     click(&mut h, "Apply to design");
     assert!((h.state().store.design.edges.overlap_um[1] - 25.0).abs() < 2.0);
@@ -1343,7 +1346,7 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
     let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
     click(&mut h, "Speed gain from flow test…");
     pick_file(&mut h, "Valve flow-gain test", "flow.csv");
-    let r = h.state().flow_test.result.clone().unwrap().unwrap();
+    let r = h.state().store.flow_test.result.clone().unwrap().unwrap();
     assert_eq!(r.speed_m_s.len(), 17);
     // The valve's own flow test gives the model's speed gain back at the open end.
     for k in 0..17 {
@@ -1357,11 +1360,18 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
     assert!(shows(&h, "predicted from the flow test (E16)"));
     // P_v comes from the design's restriction: a smaller σ predicts a slower servo.
     slider(&mut h, "diameter σ", 1.05);
-    let slower = h.state().flow_test.result.clone().unwrap().unwrap();
+    let slower = h.state().store.flow_test.result.clone().unwrap().unwrap();
     assert!(slower.speed_m_s[16] < r.speed_m_s[16] - 1e-3);
     // One that cannot pass the measured flow from P at all is said so, with the row.
     slider(&mut h, "diameter σ", 0.9);
-    let e = h.state().flow_test.result.clone().unwrap().unwrap_err();
+    let e = h
+        .state()
+        .store
+        .flow_test
+        .result
+        .clone()
+        .unwrap()
+        .unwrap_err();
     assert!(
         e.contains("line 2") && e.contains("restriction σ = 0.900 mm cannot pass"),
         "{e}"
@@ -1372,7 +1382,10 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
     pick_file(&mut h, "Valve flow-gain test", "broken-flow.csv");
     let banner = h.state().error_banner.clone().unwrap();
     assert!(banner.contains("line 3"), "{banner}");
-    assert_eq!(h.state().flow_test.test.as_ref().unwrap().name, "flow.csv");
+    assert_eq!(
+        h.state().store.flow_test.test.as_ref().unwrap().name,
+        "flow.csv"
+    );
 }
 
 /// A pressure-gain test (P1, P2) of the default valve with these effective overlaps.
@@ -1414,7 +1427,7 @@ fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
     click(&mut h, "Load measured CSV…");
     pick_file(&mut h, "Measured test-bench curves", "pgain2.csv");
     click(&mut h, "Add step to the history");
-    let history = &h.state().bench.history;
+    let history = &h.state().store.bench.history;
     assert_eq!(history.len(), 2);
     assert_eq!(history[0].metrology_um, Some([40.0; 4]));
     assert_eq!(history[1].metrology_um, None, "step 2 had no metrology");
@@ -1428,7 +1441,10 @@ fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
     // A step with a new metrology ticks it and records it.
     click(&mut h, "measured in this step");
     click(&mut h, "Add step to the history");
-    assert_eq!(h.state().bench.history[2].metrology_um, Some([40.0; 4]));
+    assert_eq!(
+        h.state().store.bench.history[2].metrology_um,
+        Some([40.0; 4])
+    );
 }
 
 // ----- Exploration --------------------------------------------------------------------
@@ -1441,7 +1457,7 @@ fn predesign_runs_and_applies_as_one_edit() {
         app.set_tab(Tab::Exploration);
     });
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.explore.running());
+    common::run_until(&mut h, 60, |app| !app.store.explore.running());
     assert!(shows(&h, "result: a = 1.40 mm"));
     let before = h.state().store.design.clone();
     click(&mut h, "Apply to design");
@@ -1467,8 +1483,8 @@ fn design_of_experiments_plans_runs_and_applies_the_optimum() {
     click(&mut h, "full factorial");
     click(&mut h, "max leakage [L/min]");
     click(&mut h, "Run");
-    common::run_until(&mut h, 120, |app| !app.explore.running());
-    let d = h.state().explore.doe.clone().unwrap();
+    common::run_until(&mut h, 120, |app| !app.store.explore.running());
+    let d = h.state().store.explore.doe.clone().unwrap();
     assert_eq!(d.runs.len(), 9);
     assert_eq!(
         d.response_keys.len(),
@@ -1503,7 +1519,7 @@ fn design_of_experiments_from_real_test_results() {
     click(&mut h, "Design of experiments");
     click(&mut h, "Import real test results (CSV)…");
     pick_file(&mut h, "Real test results (DOE)", "tests.csv");
-    let d = h.state().explore.doe.clone().unwrap();
+    let d = h.state().store.explore.doe.clone().unwrap();
     assert_eq!(d.runs.len(), 9);
     assert_eq!(d.response_keys, vec!["speed_bench_mm_s".to_string()]);
     assert!(
@@ -1517,7 +1533,7 @@ fn design_of_experiments_from_real_test_results() {
     pick_file(&mut h, "Real test results (DOE)", "bad.csv");
     let banner = h.state().error_banner.clone().unwrap();
     assert!(banner.contains("a response"), "{banner}");
-    assert_eq!(h.state().explore.doe.as_ref().unwrap().runs.len(), 9);
+    assert_eq!(h.state().store.explore.doe.as_ref().unwrap().runs.len(), 9);
 }
 
 #[test]
@@ -1539,8 +1555,8 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     h.get_by_label("samples").set_value_accesskit(50.0);
     h.run();
     click(&mut h, "Run");
-    common::run_until(&mut h, 120, |app| !app.explore.running());
-    let mc = h.state().explore.mc.clone().unwrap();
+    common::run_until(&mut h, 120, |app| !app.store.explore.running());
+    let mc = h.state().store.explore.mc.clone().unwrap();
     assert_eq!(mc.samples.len(), 50);
     let closed = mc.closed_loop.as_ref().unwrap();
     assert_eq!(
@@ -1580,9 +1596,12 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     h.step();
     assert!(shows(&h, "/ 100000 samples"), "progress in samples");
     common::find(&h, "Cancel").click();
-    common::run_until(&mut h, 10, |app| !app.explore.running());
+    common::run_until(&mut h, 10, |app| !app.store.explore.running());
     assert!(shows(&h, "cancelled"));
-    assert_eq!(h.state().explore.mc.as_ref().unwrap().samples.len(), 50);
+    assert_eq!(
+        h.state().store.explore.mc.as_ref().unwrap().samples.len(),
+        50
+    );
 }
 
 #[test]
@@ -1606,8 +1625,8 @@ fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
     click(&mut h, "Trapezoid optimiser");
     // Without the Bode constraint first (quick).
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.explore.running());
-    let first = h.state().explore.optimum.clone().unwrap();
+    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    let first = h.state().store.explore.optimum.clone().unwrap();
     assert!(first.template.is_none());
     let label =
         "keep the Bode diagram inside the template in force: wide program template (slower)";
@@ -1617,17 +1636,22 @@ fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
     h.step();
     std::thread::sleep(std::time::Duration::from_millis(200));
     h.step();
-    let (done, total, what) = h.state().explore.progress().unwrap();
+    let (done, total, what) = h
+        .state()
+        .store
+        .explore
+        .progress(valve_designer::ui::panels::explore::Tool::Optimizer)
+        .unwrap();
     assert_eq!(what, "evaluations");
     assert!(done >= 1 && done < total, "{done} / {total}");
     common::find(&h, "Cancel").click();
-    common::run_until(&mut h, 10, |app| !app.explore.running());
+    common::run_until(&mut h, 10, |app| !app.store.explore.running());
     assert!(shows(&h, "cancelled"));
-    assert_eq!(h.state().explore.optimum.as_ref().unwrap(), &first);
+    assert_eq!(h.state().store.explore.optimum.as_ref().unwrap(), &first);
     // To the end: the result names the template it was held to.
     click(&mut h, "Run");
-    common::run_until(&mut h, 120, |app| !app.explore.running());
-    let o = h.state().explore.optimum.clone().unwrap();
+    common::run_until(&mut h, 120, |app| !app.store.explore.running());
+    let o = h.state().store.explore.optimum.clone().unwrap();
     assert_eq!(o.template.as_deref(), Some("wide program template"));
     assert!(shows(&h, "against wide program template"));
     click(&mut h, "Apply to design");
@@ -1645,22 +1669,27 @@ fn exploration_inverse_slot_design_runs_cancels_and_applies() {
     common::find(&h, "Run").click();
     h.step();
     h.step();
-    assert!(h.state().explore.running());
-    let (_, total, what) = h.state().explore.progress().unwrap();
+    assert!(h.state().store.explore.running());
+    let (_, total, what) = h
+        .state()
+        .store
+        .explore
+        .progress(valve_designer::ui::panels::explore::Tool::Inverse)
+        .unwrap();
     assert_eq!((what, total), ("model evaluations", 1200));
     common::find(&h, "Cancel").click();
-    common::run_until(&mut h, 10, |app| !app.explore.running());
+    common::run_until(&mut h, 10, |app| !app.store.explore.running());
     assert!(shows(&h, "cancelled"));
-    assert!(h.state().explore.inverse.output.is_none());
+    assert!(h.state().store.explore.inverse.is_none());
     // Equally spaced: to the end, the three slots side by side.
     click(&mut h, "free vertices (else equally spaced)");
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.explore.running());
+    common::run_until(&mut h, 60, |app| !app.store.explore.running());
     let r = h
         .state()
+        .store
         .explore
         .inverse
-        .output
         .as_ref()
         .unwrap()
         .result
@@ -1718,7 +1747,7 @@ fn exploration_results_export_as_csv() {
         app.set_tab(Tab::Exploration);
     });
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.explore.running());
+    common::run_until(&mut h, 60, |app| !app.store.explore.running());
     click(&mut h, "Export results as CSV…");
     save_file(&mut h, "Export results");
     let text = std::fs::read_to_string(f.path("results.csv")).unwrap();

@@ -70,20 +70,22 @@ fn no_model_call_while_drawing_an_unchanged_design() {
     });
     // A Monte Carlo result on the Exploration tab.
     h.state_mut().set_tab(Tab::Exploration);
-    h.state_mut().queue(Command::Explore(
-        valve_designer::ui::panels::explore::ExploreAction::Run,
-    ));
+    h.run_ok();
+    common::click(&mut h, "Run");
     h.step();
-    run_until(&mut h, 120, |app| !app.explore.running());
+    run_until(&mut h, 120, |app| !app.store.explore.running());
     assert_eq!(
-        h.state().explore.mc.as_ref().map(|m| m.samples.len()),
+        h.state().store.explore.mc.as_ref().map(|m| m.samples.len()),
         Some(20),
         "the Monte Carlo ran ({} default samples otherwise)",
         McOptions::default().samples
     );
-    assert!(h.state().bench.model.is_some(), "the bench's model arrived");
     assert!(
-        h.state().flow_test.result.is_some(),
+        h.state().store.bench.model.is_some(),
+        "the bench's model arrived"
+    );
+    assert!(
+        h.state().store.flow_test.result.is_some(),
         "the flow test's prediction arrived"
     );
     assert_eq!(h.state().store.pins.len(), 1);

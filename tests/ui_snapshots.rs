@@ -124,8 +124,8 @@ fn window_with_the_small_base_sweep() {
         app.set_tab(Tab::Sweep);
         app.run_sweep();
     });
-    common::run_until(&mut h, 120, |app| app.sweep.running.is_none());
-    assert!(h.state().sweep.last.is_some());
+    common::run_until(&mut h, 120, |app| app.store.sweep.running.is_none());
+    assert!(h.state().store.sweep.last.is_some());
     assert!(shows(&h, "best a ="));
     h.snapshot_options("window_sweep", &options());
 }
@@ -185,7 +185,7 @@ fn measured_overlay_on_the_plots() {
     let dir = tempfile::tempdir().unwrap();
     let path = bench_csv(dir.path());
     let mut h = common::harness_with(move |app| app.load_measured_path(&path));
-    assert!(h.state().bench.measured.is_some());
+    assert!(h.state().store.bench.measured.is_some());
     h.snapshot_options("measured_overlay", &options());
 }
 
@@ -199,13 +199,13 @@ fn test_bench_panel_with_fit_and_asymptotic_method() {
     });
     h.get_by_label("Run fit").click();
     h.run_ok();
-    common::run_until(&mut h, 60, |app| !app.bench.fitting());
-    assert!(h.state().bench.fit.is_some());
+    common::run_until(&mut h, 60, |app| !app.store.bench.fitting());
+    assert!(h.state().store.bench.fit.is_some());
     h.get_by_label("Calibrate offsets").click();
     h.run();
     h.get_by_label("Add step to the history").click();
     h.run();
-    assert_eq!(h.state().bench.history.len(), 1);
+    assert_eq!(h.state().store.bench.history.len(), 1);
     h.snapshot_options("test_bench_panel", &options());
 }
 
@@ -216,16 +216,19 @@ fn exploration_doe_and_monte_carlo() {
     h.run();
     h.get_by_label("Run").click();
     h.run_ok();
-    common::run_until(&mut h, 120, |app| !app.explore.running());
-    assert!(h.state().explore.doe.is_some());
+    common::run_until(&mut h, 120, |app| !app.store.explore.running());
+    assert!(h.state().store.explore.doe.is_some());
     h.snapshot_options("exploration_doe", &options());
     h.get_by_label("Tolerance Monte Carlo").click();
     h.run();
     h.state_mut().explore.samples = 200;
     h.get_by_label("Run").click();
     h.run_ok();
-    common::run_until(&mut h, 120, |app| !app.explore.running());
-    assert_eq!(h.state().explore.mc.as_ref().unwrap().samples.len(), 200);
+    common::run_until(&mut h, 120, |app| !app.store.explore.running());
+    assert_eq!(
+        h.state().store.explore.mc.as_ref().unwrap().samples.len(),
+        200
+    );
     h.snapshot_options("exploration_monte_carlo", &options());
 }
 
@@ -278,7 +281,7 @@ fn test_bench_speed_gain_from_a_flow_test() {
     let test = valve_designer::io::flow_test::read_flow_test(&csv, "rectangle-flow.csv").unwrap();
     let mut h = common::harness_with(move |app| {
         app.load_design(design, "preset rectangular-1.38");
-        app.flow_test.set_test(test);
+        app.store.flow_test.set_test(test);
         app.set_tab(Tab::TestBench);
     });
     h.run();
@@ -309,7 +312,7 @@ fn exploration_inverse_slot_design() {
     let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
     common::click(&mut h, "Inverse slot design");
     common::click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.explore.running());
+    common::run_until(&mut h, 60, |app| !app.store.explore.running());
     assert!(shows(&h, "3-segment profile"));
     h.snapshot_options("exploration_inverse", &options());
 }

@@ -42,8 +42,8 @@ pub enum Purpose {
     MeasuredCsv,
     /// A valve flow-gain test (SPEC E16).
     FlowTestCsv,
-    /// Export an exploration result as CSV.
-    ExploreCsv,
+    /// Export an exploration tool's result as CSV.
+    ExploreCsv(crate::ui::panels::explore::Tool),
     /// Real test results for the DOE.
     DoeResults,
     /// Save the spec limits.
@@ -71,7 +71,7 @@ impl Purpose {
             Self::SaveSession => ("Save session recording", true, "Rerun recording", &["rrd"]),
             Self::MeasuredCsv => ("Measured test-bench curves", false, "CSV", &["csv"]),
             Self::FlowTestCsv => ("Valve flow-gain test", false, "CSV", &["csv"]),
-            Self::ExploreCsv => ("Export results", true, "CSV", &["csv"]),
+            Self::ExploreCsv(_) => ("Export results", true, "CSV", &["csv"]),
             Self::DoeResults => ("Real test results (DOE)", false, "CSV", &["csv"]),
             Self::SaveLimits => ("Save spec limits", true, "Spec limits (TOML)", &["toml"]),
             Self::LoadLimits => ("Load spec limits", false, "Spec limits (TOML)", &["toml"]),

@@ -77,7 +77,7 @@ impl DesignerApp {
                 }
             }
             Command::StartSweep => self.start_sweep(),
-            Command::CancelSweep => self.sweep.cancel("cancelled"),
+            Command::CancelSweep => self.store.sweep.cancel("cancelled"),
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
             Command::ToggleRecording => {
                 if self.recorder.is_some() {
@@ -108,7 +108,7 @@ impl DesignerApp {
                 self.dialogs.backend = backend;
                 self.store.settings.file_dialogs = backend;
             }
-            Command::Explore(ExploreAction::Run) => {
+            Command::Explore(ExploreAction::Run(request)) => {
                 if self.store.errors.is_some() {
                     self.fail("fix the invalid values before running a tool");
                 } else {
@@ -126,36 +126,59 @@ impl DesignerApp {
                         .settings
                         .redundancy
                         .seized_at_m(self.store.design.stroke.x_max_mm);
-                    self.explore.start(
-                        &self.store.design,
-                        &self.store.reference,
-                        &self.store.template,
-                        &closed_loop,
-                        seized,
-                        wake,
-                    );
+                    let context = crate::ui::panels::explore::RunContext {
+                        reference: &self.store.reference,
+                        template: &self.store.template,
+                        closed_loop: &closed_loop,
+                        seized_at_m: seized,
+                        limits: &self.store.settings.limits,
+                    };
+                    self.store
+                        .explore
+                        .start(*request, &self.store.design, &context, wake);
                 }
             }
-            Command::Explore(ExploreAction::Cancel) => self.explore.cancel(),
+            Command::Explore(ExploreAction::Cancel(tool)) => self.store.explore.cancel(tool),
             Command::Explore(ExploreAction::Apply(d)) => {
                 self.apply_design(*d, "applied the exploration result (Ctrl+Z undoes)");
             }
-            Command::Explore(ExploreAction::ExportCsv) => {
-                self.ask_file(Purpose::ExploreCsv, Some("results.csv".into()));
+            Command::Explore(ExploreAction::ExportCsv(tool)) => {
+                self.ask_file(Purpose::ExploreCsv(tool), Some("results.csv".into()));
             }
             Command::Explore(ExploreAction::ImportDoeResults) => {
                 self.ask_file(Purpose::DoeResults, None);
             }
+            Command::SetDesign(d) => {
+                self.store.design = *d;
+                // Computed on the next frame (the design panel's edits are applied before
+                // this frame's recompute).
+                ui.ctx().request_repaint();
+            }
+            Command::SetRedundancy(r) => {
+                self.store.settings.redundancy = r;
+                ui.ctx().request_repaint();
+            }
+            Command::SetClosedLoop(c) => {
+                self.store.settings.closed_loop = *c;
+                ui.ctx().request_repaint();
+            }
+            Command::SetSweep(s) => self.store.settings.sweep = s,
+            Command::SetDesignPanel(p) => self.store.settings.panel = p,
+            Command::Hover(x) => self.store.cursor_pct = x.clamp(-100.0, 100.0),
             Command::Bench(BenchAction::Load) => self.ask_file(Purpose::MeasuredCsv, None),
             Command::FlowTest(FlowTestAction::Load) => self.ask_file(Purpose::FlowTestCsv, None),
-            Command::Bench(BenchAction::RunFit) => {
+            Command::Bench(BenchAction::RunFit(params)) => {
                 let wake = self.wake.clone();
-                self.bench.start_fit(&self.store.design, wake);
+                self.store.bench.start_fit(&self.store.design, params, wake);
             }
-            Command::Bench(BenchAction::CancelFit) => self.bench.cancel_fit(),
+            Command::Bench(BenchAction::CancelFit) => self.store.bench.cancel_fit(),
             Command::Bench(BenchAction::ApplyFit) => self.apply_fit(),
-            Command::Bench(BenchAction::Calibrate) => self.bench.calibrate(),
-            Command::Bench(BenchAction::AddStep) => self.bench.add_step(),
+            Command::Bench(BenchAction::Calibrate(metrology)) => {
+                self.store.bench.calibrate(metrology);
+            }
+            Command::Bench(BenchAction::AddStep(metrology)) => {
+                self.store.bench.add_step(metrology);
+            }
             Command::PickTemplate => self.ask_file(Purpose::Template, None),
             Command::ShippedTemplate => self.set_template(TemplateChoice::Shipped),
             Command::Quit => {
@@ -216,7 +239,7 @@ impl DesignerApp {
             Purpose::SaveSession => self.save_session(path),
             Purpose::MeasuredCsv => self.load_measured_path(path),
             Purpose::FlowTestCsv => self.load_flow_test_path(path),
-            Purpose::ExploreCsv => self.export_explore_csv(path),
+            Purpose::ExploreCsv(tool) => self.export_explore_csv(tool, path),
             Purpose::DoeResults => self.import_doe_results(path),
             Purpose::SaveLimits => self.save_limits(path),
             Purpose::LoadLimits => match crate::io::limits::load_file(path) {

@@ -23,7 +23,22 @@ impl DesignerApp {
             });
         match loaded {
             Ok(r) => {
-                self.explore.import_doe_results(r, &name);
+                let factors =
+                    crate::analysis::explore::doe::factors_from_runs(&r.factor_keys, &r.runs);
+                let goals = self.explore.imported_goals(&r);
+                self.explore.imported(&factors);
+                let source = format!("real tests from {name} ({} runs)", r.runs.len());
+                let labels = r.response_keys.clone();
+                self.store
+                    .explore
+                    .set_doe(crate::ui::panels::explore::DoeOutput::new(
+                        factors,
+                        (r.response_keys, labels),
+                        source,
+                        r.runs,
+                        r.y,
+                        goals,
+                    ));
                 self.info(format!("imported test results {name}"));
             }
             Err(e) => self.fail(e),
@@ -135,7 +150,9 @@ impl DesignerApp {
             });
         match loaded {
             Ok(m) => {
-                self.bench.set_measured(m);
+                self.store.bench.set_measured(m);
+                // A new test is a new grinding step: its metrology is not measured yet.
+                self.bench.metrology_measured = false;
                 self.info(format!("loaded measured curves {name}"));
             }
             Err(e) => self.fail(e),
@@ -154,7 +171,7 @@ impl DesignerApp {
             });
         match loaded {
             Ok(t) => {
-                self.flow_test.set_test(t);
+                self.store.flow_test.set_test(t);
                 self.info(format!("loaded flow-gain test {name}"));
             }
             Err(e) => self.fail(e),
@@ -163,7 +180,7 @@ impl DesignerApp {
 
     /// Puts the fitted values in the design: one undoable edit.
     pub fn apply_fit(&mut self) {
-        if let Some((_, r)) = &self.bench.fit {
+        if let Some((_, r)) = &self.store.bench.fit {
             let d = r.design.clone();
             self.apply_design(d, "applied the fitted values (Ctrl+Z undoes)");
         }
@@ -179,8 +196,8 @@ impl DesignerApp {
     }
 
     /// Writes the selected exploration tool's last result as CSV (atomically).
-    pub fn export_explore_csv(&mut self, path: &Path) {
-        match self.explore.csv() {
+    pub fn export_explore_csv(&mut self, tool: crate::ui::panels::explore::Tool, path: &Path) {
+        match self.store.explore.csv(tool) {
             Some(text) => match write_atomic(path, text.as_bytes()) {
                 Ok(()) => self.info(format!("exported {}", path.display())),
                 Err(e) => self.fail(e.to_string()),

@@ -2,10 +2,13 @@
 //! unsaved-changes question.
 
 use super::{
-    Backend, Command, DesignerApp, Duration, ERROR, EXPORT_RRD, OPEN, PanelInputs, Pending,
-    PlotInputs, RECORD, REDO, ReferenceChoice, RichText, SAVE, SAVE_AS, Tab, UNDO, Ui, WARNING,
-    ZoomRequest, bode_view, plots, presets, redundancy_panel, sweep_view,
+    Backend, Command, DesignerApp, Duration, ERROR, EXPORT_RRD, OPEN, Pending, PlotInputs, RECORD,
+    REDO, ReferenceChoice, RichText, SAVE, SAVE_AS, Tab, UNDO, Ui, WARNING, ZoomRequest, bode_view,
+    plots, presets, redundancy_panel,
 };
+use crate::ui::panels::design::design_panel;
+use crate::ui::panels::flow_test::flow_test_panel;
+use crate::ui::panels::sweep::sweep_panel;
 
 impl DesignerApp {
     pub(super) fn shortcuts(ui: &Ui, commands: &mut Vec<Command>) {
@@ -298,17 +301,18 @@ impl DesignerApp {
             return;
         };
         let stale = self.stale();
-        let spec = &self.store.settings.limits;
-        let measured = self.bench.measured_shared();
+        let store = &self.store;
+        let spec = &store.settings.limits;
+        let measured = store.bench.measured_shared();
         let inputs = PlotInputs {
             analysis: &results.analysis,
             x_max_mm: results.design.stroke.x_max_mm,
-            reference: &self.store.reference,
+            reference: &store.reference,
             design_name: &results.design.name,
-            pins: &self.store.pins,
+            pins: &store.pins,
             spec,
             bodies: spec.bodies,
-            cursor_pct: self.cursor_pct,
+            cursor_pct: store.cursor_pct,
             zoom: self.zoom.take(),
             measured: measured.as_deref(),
             band: &results.band,
@@ -317,8 +321,8 @@ impl DesignerApp {
             ui.label(RichText::new("showing the last valid result (greyed): the current design is invalid or still computing").color(WARNING));
         }
         let mut hovered = None;
-        let tab = self.store.settings.tab;
-        let mut sweep_commands = Vec::new();
+        let tab = store.settings.tab;
+        let (explore, bench) = (&mut self.explore, &mut self.bench);
         ui.scope(|ui| {
             if stale {
                 ui.multiply_opacity(0.45);
@@ -343,125 +347,21 @@ impl DesignerApp {
                 Tab::PressureGain => hovered = plots::pressure_gain_ui(ui, &inputs, full),
                 Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
                 Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
-                Tab::Redundancy => {
-                    let before = (
-                        self.store.design.clone(),
-                        self.store.settings.redundancy.clone(),
-                    );
-                    hovered = redundancy_panel::ui(
-                        ui,
-                        &mut self.store.settings.redundancy,
-                        &mut self.store.design,
-                        &redundancy_panel::RedundancyInputs {
-                            redundancy: results.redundancy.as_ref().map(|(_, r)| r),
-                            current: results.current_redundancy().is_some(),
-                            message: self.store.redundancy_message.as_deref(),
-                            limits: spec,
-                            errors: self.store.errors.as_ref(),
-                            cursor_pct: self.cursor_pct,
-                        },
-                        h,
-                    );
-                    // Edits made here are computed on the next frame.
-                    if (&self.store.design, &self.store.settings.redundancy)
-                        != (&before.0, &before.1)
-                    {
-                        ui.ctx().request_repaint();
-                    }
-                }
-                Tab::Bode => {
-                    match bode_view::bode_controls_ui(ui, &mut self.store.settings.closed_loop) {
-                        Some(bode_view::TemplateAction::Pick) => {
-                            sweep_commands.push(Command::PickTemplate);
-                        }
-                        Some(bode_view::TemplateAction::Shipped) => {
-                            sweep_commands.push(Command::ShippedTemplate);
-                        }
-                        None => {}
-                    }
-                    let output = self.closed_loop.result_for(
-                        self.store.revision.design,
-                        Some(&self.store.settings.closed_loop),
-                    );
-                    let template = Some(&self.store.template);
-                    let partial = self.closed_loop.partial();
-                    if self.closed_loop.is_running() {
-                        let done = partial.iter().filter(|p| p.is_some()).count();
-                        #[allow(clippy::cast_precision_loss)]
-                        let fraction = done as f32 / partial.len().max(1) as f32;
-                        ui.add(egui::ProgressBar::new(fraction).text(format!(
-                            "transferometer {done}/{} frequencies",
-                            partial.len()
-                        )));
-                    }
-                    if let Some(m) = &self.closed_loop.message {
-                        ui.label(RichText::new(m).color(ERROR));
-                    }
-                    bode_view::verdict_ui(ui, output, template);
-                    let h = ui.available_height();
-                    bode_view::bode_ui(
-                        ui,
-                        &bode_view::BodeInputs {
-                            output,
-                            partial: &partial,
-                            template,
-                            pins: &self.store.pins,
-                        },
-                        h,
-                    );
-                }
-                Tab::TimeResponse => {
-                    bode_view::time_controls_ui(ui, &mut self.store.settings.closed_loop);
-                    let output = self.closed_loop.result_for(
-                        self.store.revision.design,
-                        Some(&self.store.settings.closed_loop),
-                    );
-                    let h = ui.available_height();
-                    bode_view::time_ui(ui, output, h);
-                }
-                Tab::Exploration => {
-                    if let Some(a) =
-                        self.explore
-                            .ui(ui, &self.store.design, &self.store.template.name, h)
-                    {
-                        sweep_commands.push(Command::Explore(a));
-                    }
-                }
+                Tab::Redundancy => commands.extend(redundancy_panel::panel(ui, store, h)),
+                Tab::Bode => commands.extend(bode_view::bode_panel(ui, store)),
+                Tab::TimeResponse => commands.extend(bode_view::time_panel(ui, store)),
+                Tab::Exploration => commands.extend(explore.ui(ui, store, h)),
                 Tab::TestBench => {
-                    let x_max = results.design.stroke.x_max_mm;
                     let plot_h = (h * 0.3).max(180.0);
-                    let flow = self.flow_test.ui(
-                        ui,
-                        &results.analysis.curves,
-                        &results.band,
-                        x_max,
-                        plot_h,
-                    );
-                    if let Some(a) = flow {
-                        sweep_commands.push(Command::FlowTest(a));
-                    }
+                    commands.extend(flow_test_panel(ui, store, plot_h));
                     ui.separator();
                     let h = ui.available_height();
-                    if let Some(a) = self.bench.ui(ui, x_max, h) {
-                        sweep_commands.push(Command::Bench(a));
-                    }
+                    commands.extend(bench.ui(ui, store, h));
                 }
-                Tab::Sweep => {
-                    sweep_commands = sweep_view(
-                        ui,
-                        &mut self.store.settings.sweep,
-                        &self.sweep,
-                        &self.store.design,
-                        &inputs,
-                        h,
-                    );
-                }
+                Tab::Sweep => commands.extend(sweep_panel(ui, store, &inputs, h)),
             }
         });
-        commands.extend(sweep_commands);
-        if let Some(x) = hovered {
-            self.cursor_pct = x.clamp(-100.0, 100.0);
-        }
+        commands.extend(hovered.map(Command::Hover));
     }
 
     pub(super) fn confirm_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
@@ -523,7 +423,7 @@ impl DesignerApp {
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, &mut commands));
         egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
-        let cursor = self.cursor_pct;
+        let mut edits = Vec::new();
         egui::Panel::left("design")
             .resizable(true)
             .default_size(360.0)
@@ -532,34 +432,29 @@ impl DesignerApp {
                     .id_salt("design-scroll")
                     .show(ui, |ui| {
                         ui.heading("Design");
-                        let inputs = PanelInputs {
-                            errors: self.store.errors.as_ref(),
-                            figures: self.store.results.as_ref().map(|r| &r.analysis.figures),
-                            cursor_pct: cursor,
-                            marks: self.store.marks.as_deref(),
-                            servo: self.store.results.as_ref().map(|r| &r.servo),
-                        };
-                        self.store
-                            .settings
-                            .panel
-                            .ui(ui, &mut self.store.design, &inputs);
+                        edits = design_panel(ui, &self.store);
                     });
             });
-        // Edits of this frame are computed before anything reads results.
+        // The design panel's edits of this frame are computed before anything reads
+        // results.
+        for c in edits {
+            self.apply(ui, c);
+        }
         self.refresh();
-        self.sweep.update(&self.store.design);
+        self.store.sweep.update(&self.store.design);
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
         let quiet = self.quiet(shown);
-        self.closed_loop.update(
+        self.store.closed_loop.update(
             key,
             &self.store.design,
             &self.store.template,
             quiet,
             &self.wake,
         );
-        self.bench.update(&self.store.design);
-        for (tool, summary) in self.explore.update() {
+        let design = &self.store.design;
+        self.store.bench.update(design);
+        for (tool, summary) in self.store.explore.update() {
             if let Some(rec) = &self.recorder
                 && let Err(e) = rec.record_tool(tool, &summary)
             {
@@ -594,10 +489,10 @@ impl DesignerApp {
         }
         self.record_session(pointer_down);
         if self.computing()
-            || self.sweep.running.is_some()
-            || self.closed_loop.is_running()
-            || self.explore.running()
-            || self.bench.fitting()
+            || self.store.sweep.running.is_some()
+            || self.store.closed_loop.is_running()
+            || self.store.explore.running()
+            || self.store.bench.fitting()
             || !self.queued.is_empty()
         {
             ui.request_repaint_after(Duration::from_millis(30));

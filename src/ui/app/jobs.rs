@@ -38,7 +38,7 @@ impl DesignerApp {
     /// The closed-loop result of the current design and settings, once finished.
     #[must_use]
     pub fn closed_loop_result(&self) -> Option<&ClosedLoopOutput> {
-        self.closed_loop.result_for(
+        self.store.closed_loop.result_for(
             self.store.revision.design,
             Some(&self.store.settings.closed_loop),
         )
@@ -47,7 +47,7 @@ impl DesignerApp {
     /// The last closed-loop result of the shown results' design (whatever its settings).
     pub(super) fn closed_loop_of_results(&self) -> Option<&ClosedLoopOutput> {
         let r = self.store.results.as_ref()?;
-        self.closed_loop.result_for(r.revision.design, None)
+        self.store.closed_loop.result_for(r.revision.design, None)
     }
 
     /// Rebuilds the spec sheet's rows when what they join changed (a stage or the
@@ -59,7 +59,7 @@ impl DesignerApp {
                 .results
                 .as_ref()
                 .map(|r| (r.revision, r.redundancy.as_ref().map(|(rev, _)| *rev))),
-            closed_loop: self.closed_loop.finished,
+            closed_loop: self.store.closed_loop.finished,
             limits: self.store.settings.limits.clone(),
         };
         if self.store.spec_key.as_ref() != Some(&key) {
@@ -110,7 +110,7 @@ impl DesignerApp {
         }
         let wake = self.wake.clone();
         let tolerance = crate::units::mm_s_to_m_s(self.store.settings.limits.mixability_max_mm_s);
-        self.sweep.start(
+        self.store.sweep.start(
             &self.store.design,
             self.store.reference.clone(),
             self.store.settings.sweep,
@@ -133,8 +133,8 @@ impl DesignerApp {
             limits: self.store.settings.limits.clone(),
             reference: Arc::as_ptr(&self.store.reference) as usize,
             seized_at_m: self.seized_at_m(),
-            measured: self.bench.measured_revision(),
-            flow_test: self.flow_test.test_revision(),
+            measured: self.store.bench.measured_revision(),
+            flow_test: self.store.flow_test.test_revision(),
         }
     }
 
@@ -163,8 +163,8 @@ impl DesignerApp {
                 valid,
                 reference: self.store.reference.clone(),
                 limits: self.store.settings.limits.clone(),
-                measured: self.bench.measured_shared(),
-                flow_test: self.flow_test.test_shared(),
+                measured: self.store.bench.measured_shared(),
+                flow_test: self.store.flow_test.test_shared(),
                 quiet: self.quiet(false),
             });
             wait_for = valid.then_some(self.store.revision);
@@ -305,13 +305,13 @@ impl DesignerApp {
             }
             Published::Bench { revision, result } => {
                 if revision == now {
-                    self.bench.model_arrived(result.map(|b| *b));
+                    self.store.bench.model_arrived(result.map(|b| *b));
                 }
             }
             Published::Finished { revision } => self.statics_finished = Some(revision),
             Published::FlowTest { revision, result } => {
                 if revision == now {
-                    self.flow_test.prediction_arrived(result.map(|p| *p));
+                    self.store.flow_test.prediction_arrived(result.map(|p| *p));
                 }
             }
         }

@@ -30,12 +30,11 @@ use crate::export::rerun::{self as rerun_export, DesignExport, PinExport, Sessio
 use crate::export::{csv, write_atomic};
 use crate::palette;
 use crate::ui::panels::bode as bode_view;
-use crate::ui::panels::design::PanelInputs;
-use crate::ui::panels::explore::{ExploreAction, ExploreState};
+use crate::ui::panels::explore::{ExploreAction, ExplorePanel};
 use crate::ui::panels::flow_test::{FlowTestAction, FlowTestState};
 use crate::ui::panels::redundancy as redundancy_panel;
 use crate::ui::panels::spec as spec_panel;
-use crate::ui::panels::sweep::{SweepState, sweep_view};
+use crate::ui::panels::sweep::SweepState;
 use crate::ui::panels::test_bench::{BenchAction, BenchState};
 
 const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
@@ -161,6 +160,19 @@ pub enum Command {
     Explore(ExploreAction),
     /// Close the window (asking about unsaved edits).
     Quit,
+    /// A panel's edit of the design (a slider's step; a drag is committed to the history
+    /// as one edit when the pointer is released).
+    SetDesign(Box<Design>),
+    /// The Redundancy tab's mode and seized position.
+    SetRedundancy(crate::ui::panels::redundancy::RedundancySettings),
+    /// The Bode and Time response tabs' closed-loop settings.
+    SetClosedLoop(Box<crate::ui::closed_loop::ClosedLoopSettings>),
+    /// The small-base sweep's range.
+    SetSweep(crate::analysis::statics::sweep::SweepSpec),
+    /// The design panel's options.
+    SetDesignPanel(crate::ui::panels::design::DesignPanel),
+    /// The opening under the pointer on a plot (% of x_max), shared by the panels.
+    Hover(f64),
 }
 
 /// What waits for the user's answer about unsaved edits.
@@ -220,22 +232,15 @@ pub struct DesignerApp {
     statics_finished: Option<crate::ui::recompute::Revision>,
     /// The last revision whose redundancy analysis (or its error) arrived.
     redundancy_arrived: Option<crate::ui::recompute::Revision>,
-    /// The small-base sweep.
-    pub sweep: SweepState,
-    /// The closed-loop job.
-    pub closed_loop: ClosedLoopState,
     /// The session recording, while on.
     pub recorder: Option<SessionRecorder>,
     /// Where a session recording is saved on exit (None: eframe's storage folder,
     /// `sessions/`).
     pub session_dir: Option<PathBuf>,
-    /// The test-bench tab.
-    pub bench: BenchState,
-    /// The test bench's valve flow-gain test and its prediction (SPEC E16).
-    pub flow_test: FlowTestState,
-    /// The exploration tab.
-    pub explore: ExploreState,
-    cursor_pct: f64,
+    /// The exploration tab's forms (its jobs and results: `store.explore`).
+    pub explore: ExplorePanel,
+    /// The test-bench tab's forms (its data: `store.bench`).
+    pub bench: crate::ui::panels::test_bench::BenchPanel,
     zoom: Option<ZoomRequest>,
     zoomed: bool,
     /// Status bar message.
@@ -359,19 +364,21 @@ impl DesignerApp {
                 spec_items: Vec::new(),
                 template: Template::provisional_default(),
                 timings: Timings::default(),
+                explore: crate::ui::panels::explore::Exploration::default(),
+                cursor_pct: 20.0,
+                sweep: SweepState::default(),
+                closed_loop: ClosedLoopState::default(),
+                bench: BenchState::default(),
+                flow_test: FlowTestState::default(),
                 settings,
             },
             pipeline: None,
             statics_finished: None,
             redundancy_arrived: None,
-            sweep: SweepState::default(),
-            closed_loop: ClosedLoopState::default(),
             recorder: None,
             session_dir: None,
-            bench: BenchState::default(),
-            flow_test: FlowTestState::default(),
-            explore: ExploreState::default(),
-            cursor_pct: 20.0,
+            explore: ExplorePanel::default(),
+            bench: crate::ui::panels::test_bench::BenchPanel::default(),
             zoom: None,
             zoomed: false,
             status: None,

@@ -110,13 +110,14 @@ impl DesignerApp {
     /// Records the current design as a session step once its results (and the
     /// closed-loop job) are in and no slider is held.
     pub(super) fn record_session(&mut self, pointer_down: bool) {
-        if pointer_down || self.stale() || self.closed_loop.is_running() {
+        if pointer_down || self.stale() || self.store.closed_loop.is_running() {
             return;
         }
         let (Some(rec), Some(r)) = (self.recorder.as_mut(), self.store.results.as_ref()) else {
             return;
         };
         let cl = self
+            .store
             .closed_loop
             .result_for(r.revision.design, None)
             .map(|o| &o.main);

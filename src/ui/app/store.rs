@@ -148,9 +148,9 @@ pub struct Store {
     pub(super) requested: Option<Revision>,
     /// The slider marks of invalid ranges (of the current design, or the previous one
     /// while they are computed).
-    pub(super) marks: Option<Arc<crate::ui::recompute::Marks>>,
+    pub marks: Option<Arc<crate::ui::recompute::Marks>>,
     /// Why the last redundancy analysis failed.
-    pub(super) redundancy_message: Option<String>,
+    pub redundancy_message: Option<String>,
     /// The spec sheet's rows as drawn.
     pub(super) spec_view: spec_panel::SpecView,
     /// What the spec sheet was last built from.
@@ -163,6 +163,19 @@ pub struct Store {
     pub(super) template: Template,
     /// Timings.
     pub timings: Timings,
+    /// The opening under the pointer on the plots (% of x_max): the drawings' cursor.
+    pub cursor_pct: f64,
+    /// The exploration tools' jobs and last results.
+    pub explore: crate::ui::panels::explore::Exploration,
+    /// The small-base sweep's job and last result.
+    pub sweep: crate::ui::panels::sweep::SweepState,
+    /// The closed loop's job and last result (Bode, small-amplitude test, time response).
+    pub closed_loop: crate::ui::closed_loop::ClosedLoopState,
+    /// The test bench's measurement, the model at its openings, the fit and the grinding
+    /// history.
+    pub bench: crate::ui::panels::test_bench::BenchState,
+    /// The test bench's valve flow-gain test and its prediction (SPEC E16).
+    pub flow_test: crate::ui::panels::flow_test::FlowTestState,
 }
 
 impl Store {

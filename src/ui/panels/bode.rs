@@ -10,6 +10,7 @@ use egui_plot::{
 use crate::analysis::dynamics::bode::BodePoint;
 use crate::analysis::dynamics::templates::Template;
 use crate::palette;
+use crate::ui::app::{Command, Store};
 use crate::ui::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
 use crate::ui::plots::Pin;
 use crate::ui::widgets::{WARNING, color, hover_parts, number};
@@ -416,4 +417,64 @@ pub fn time_ui(ui: &mut Ui, output: Option<&ClosedLoopOutput>, height: f32) {
             );
         });
     }
+}
+
+/// The Bode tab: the transferometer's settings (as an intent), its progress, the verdict
+/// against the template in force and the diagram with the pins.
+#[must_use]
+pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
+    let mut out = Vec::new();
+    let (settings, template_action) =
+        super::edited(&store.settings.closed_loop, |s| bode_controls_ui(ui, s));
+    out.extend(settings.map(|s| Command::SetClosedLoop(Box::new(s))));
+    match template_action {
+        Some(TemplateAction::Pick) => out.push(Command::PickTemplate),
+        Some(TemplateAction::Shipped) => out.push(Command::ShippedTemplate),
+        None => {}
+    }
+    let state = &store.closed_loop;
+    let output = state.result_for(store.revision().design, Some(&store.settings.closed_loop));
+    let template = Some(store.template());
+    let partial = state.partial();
+    if state.is_running() {
+        let done = partial.iter().filter(|p| p.is_some()).count();
+        #[allow(clippy::cast_precision_loss)]
+        let fraction = done as f32 / partial.len().max(1) as f32;
+        ui.add(egui::ProgressBar::new(fraction).text(format!(
+            "transferometer {done}/{} frequencies",
+            partial.len()
+        )));
+    }
+    if let Some(m) = &state.message {
+        ui.label(RichText::new(m).color(crate::ui::widgets::ERROR));
+    }
+    verdict_ui(ui, output, template);
+    let h = ui.available_height();
+    bode_ui(
+        ui,
+        &BodeInputs {
+            output,
+            partial: &partial,
+            template,
+            pins: &store.pins,
+        },
+        h,
+    );
+    out
+}
+
+/// The Time response tab: its input (as an intent) and the response of the current
+/// design.
+#[must_use]
+pub fn time_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
+    let (settings, ()) = super::edited(&store.settings.closed_loop, |s| time_controls_ui(ui, s));
+    let output = store
+        .closed_loop
+        .result_for(store.revision().design, Some(&store.settings.closed_loop));
+    let h = ui.available_height();
+    time_ui(ui, output, h);
+    settings
+        .map(|s| Command::SetClosedLoop(Box::new(s)))
+        .into_iter()
+        .collect()
 }

@@ -12,7 +12,7 @@ use crate::ui::drawings;
 use crate::ui::widgets::{ERROR, Fields, error_line, param, param_as, param_u32, slider};
 
 /// Panel state that is not part of the design.
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct DesignPanel {
     /// The four radii move together.
@@ -77,9 +77,30 @@ pub struct PanelInputs<'a> {
     pub servo: Option<&'a crate::model::Servo>,
 }
 
+/// The design panel of the store's design: the edits as intents (a new design, the
+/// panel's options), the errors, marks and figures of the store's results.
+#[must_use]
+pub fn design_panel(ui: &mut Ui, store: &crate::ui::app::Store) -> Vec<crate::ui::app::Command> {
+    use crate::ui::app::Command;
+    let inputs = PanelInputs {
+        errors: store.errors.as_ref(),
+        figures: store.results.as_ref().map(|r| &r.analysis.figures),
+        cursor_pct: store.cursor_pct,
+        marks: store.marks.as_deref(),
+        servo: store.results.as_ref().map(|r| &r.servo),
+    };
+    let (panel, (design, ())) = super::edited(&store.settings.panel, |panel| {
+        super::edited(&store.design, |design| panel.ui(ui, design, &inputs))
+    });
+    let mut out = Vec::new();
+    out.extend(panel.map(Command::SetDesignPanel));
+    out.extend(design.map(|d| Command::SetDesign(Box::new(d))));
+    out
+}
+
 impl DesignPanel {
     /// Draws the panel; edits `design` in place.
-    pub fn ui(&mut self, ui: &mut Ui, design: &mut Design, inputs: &PanelInputs<'_>) {
+    fn ui(&mut self, ui: &mut Ui, design: &mut Design, inputs: &PanelInputs<'_>) {
         let Self { lock_radii } = self;
         let fields = Fields {
             errors: inputs.errors,

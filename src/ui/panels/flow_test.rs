@@ -61,7 +61,7 @@ impl FlowTestState {
     }
 
     /// The section: the load button, the figures, the plot.
-    pub fn ui(
+    fn ui(
         &self,
         ui: &mut Ui,
         model: &CurveSet,
@@ -175,4 +175,29 @@ fn prediction_plot(
                 .shape(MarkerShape::Circle),
         );
     });
+}
+
+/// The test bench's flow-gain section of the store's test and prediction, against the
+/// shown results' curves and band.
+#[must_use]
+pub fn flow_test_panel(
+    ui: &mut Ui,
+    store: &crate::ui::app::Store,
+    height: f32,
+) -> Vec<crate::ui::app::Command> {
+    let Some(results) = &store.results else {
+        return Vec::new();
+    };
+    store
+        .flow_test
+        .ui(
+            ui,
+            &results.analysis.curves,
+            &results.band,
+            results.design.stroke.x_max_mm,
+            height,
+        )
+        .map(crate::ui::app::Command::FlowTest)
+        .into_iter()
+        .collect()
 }

@@ -1,5 +1,7 @@
-//! The window's panels, one file each, each a struct owning its state with a
-//! `fn ui(&mut self, ui)` (as in egui_demo_lib) that reads results and returns intents.
+//! The window's panels, one file each, in egui_demo_lib's shape: a panel owns only its
+//! widget state, reads the store and returns intents,
+//! `fn ui(&mut self, ui, &Store) -> Vec<Command>` (a panel without widget state is a
+//! function of the same shape); the app applies the intents.
 
 pub mod bode;
 pub mod design;
@@ -11,3 +13,14 @@ pub mod sheet;
 pub mod spec;
 pub mod sweep;
 pub mod test_bench;
+
+/// Runs `edit` on a copy of `current`: the copy when the edit changed it (what a panel
+/// returns as an intent), and what `edit` returned.
+pub fn edited<T: Clone + PartialEq, R>(
+    current: &T,
+    edit: impl FnOnce(&mut T) -> R,
+) -> (Option<T>, R) {
+    let mut copy = current.clone();
+    let r = edit(&mut copy);
+    ((copy != *current).then_some(copy), r)
+}

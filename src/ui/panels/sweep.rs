@@ -9,7 +9,7 @@ use egui::{RichText, Ui};
 use crate::analysis::SpeedReference;
 use crate::analysis::statics::sweep::{SweepError, SweepResult, SweepSpec, small_base_sweep};
 use crate::design::Design;
-use crate::ui::Command;
+use crate::ui::app::{Command, Store};
 use crate::ui::plots::{self, PlotInputs};
 use crate::ui::widgets::{WARNING, number};
 use crate::ui::worker::{Job, Wake};
@@ -107,8 +107,24 @@ impl SweepState {
     }
 }
 
-/// The sweep view: range, run/cancel, progress, the family and the summary plots.
-pub fn sweep_view(
+/// The Sweep tab: the range (as an intent), run/cancel, progress, the family and the
+/// summary plots of the store's last sweep.
+#[must_use]
+pub fn sweep_panel(
+    ui: &mut Ui,
+    store: &Store,
+    inputs: &PlotInputs<'_>,
+    height: f32,
+) -> Vec<Command> {
+    let (spec, mut commands) = super::edited(&store.settings.sweep, |spec| {
+        sweep_view(ui, spec, &store.sweep, &store.design, inputs, height)
+    });
+    commands.extend(spec.map(Command::SetSweep));
+    commands
+}
+
+/// The sweep view; edits `spec` in place.
+fn sweep_view(
     ui: &mut Ui,
     spec: &mut SweepSpec,
     sweep: &SweepState,

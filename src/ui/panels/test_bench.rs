@@ -30,7 +30,10 @@ pub struct GrindStep {
     pub quality_pct: f64,
 }
 
-/// State of the test-bench tab.
+/// The test bench's data (held by the store): the measurement, the model at its
+/// openings, the fit's job and result, the asymptotic fit, the calibration and the
+/// grinding history.
+#[derive(Default)]
 pub struct BenchState {
     /// The loaded measured curves.
     pub measured: Option<Arc<MeasuredData>>,
@@ -43,8 +46,6 @@ pub struct BenchState {
     pub model_error: Option<String>,
     /// Model errors against the measurement.
     pub errors: Vec<CurveError>,
-    /// Parameters ticked for the fit.
-    pub selected: Vec<(FitParam, bool)>,
     running: Option<Job<FitResult, crate::analysis::bench::fit::FitError>>,
     /// The last fit and the design it started from.
     pub fit: Option<(Design, FitResult)>,
@@ -52,6 +53,17 @@ pub struct BenchState {
     pub fit_message: Option<String>,
     /// The asymptotic fit of the measured (or computed) pressure gain.
     pub asymptotic: Option<AsymptoticFit>,
+    /// Offsets calibrated from a metrology.
+    pub calibration: Option<Calibration>,
+    /// Grinding history.
+    pub history: Vec<GrindStep>,
+}
+
+/// The test-bench tab's forms: the parameters ticked for the fit, the typed metrology
+/// and the target overlaps.
+pub struct BenchPanel {
+    /// Parameters ticked for the fit.
+    pub selected: Vec<(FitParam, bool)>,
     /// Apparent overlaps typed from a metrology (µm).
     pub metrology_um: [f64; 4],
     /// The typed metrology was measured in the current grinding step (calibrating says
@@ -60,52 +72,38 @@ pub struct BenchState {
     pub metrology_measured: bool,
     /// Target apparent overlaps (µm).
     pub target_um: [f64; 4],
-    /// Offsets calibrated from a metrology.
-    pub calibration: Option<Calibration>,
-    /// Grinding history.
-    pub history: Vec<GrindStep>,
 }
 
-impl Default for BenchState {
+impl Default for BenchPanel {
     fn default() -> Self {
         Self {
-            measured: None,
-            measured_revision: 0,
-            model: None,
-            model_error: None,
-            errors: Vec::new(),
             selected: FitParam::ALL
                 .iter()
                 .map(|p| (*p, matches!(p, FitParam::Cq | FitParam::Overlap(_))))
                 .collect(),
-            running: None,
-            fit: None,
-            fit_message: None,
-            asymptotic: None,
             metrology_um: [20.0; 4],
             metrology_measured: false,
             target_um: [20.0; 4],
-            calibration: None,
-            history: Vec::new(),
         }
     }
 }
 
 /// What the tab asks the app to do.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum BenchAction {
     /// Pick a measured CSV.
     Load,
-    /// Start the fit.
-    RunFit,
+    /// Start the fit of these parameters.
+    RunFit(Vec<FitParam>),
     /// Cancel the running fit.
     CancelFit,
     /// Put the fitted values in the design.
     ApplyFit,
-    /// Calibrate the offsets from the typed metrology.
-    Calibrate,
-    /// Record the current step in the history.
-    AddStep,
+    /// Calibrate the offsets from this metrology (apparent overlaps a–d, µm).
+    Calibrate([f64; 4]),
+    /// Record the current step in the history, with its metrology when one was measured
+    /// in it.
+    AddStep(Option<[f64; 4]>),
 }
 
 impl BenchState {
@@ -124,8 +122,6 @@ impl BenchState {
         self.errors.clear();
         self.fit = None;
         self.asymptotic = None;
-        // A new test is a new grinding step: its metrology is not measured yet.
-        self.metrology_measured = false;
     }
 
     /// Loads so far: the recompute pipeline recomputes the model when it changes.
@@ -169,18 +165,12 @@ impl BenchState {
         }
     }
 
-    /// Starts the fit on a worker thread.
-    pub fn start_fit(&mut self, design: &Design, wake: Wake) {
+    /// Starts the fit of `params` on a worker thread.
+    pub fn start_fit(&mut self, design: &Design, params: Vec<FitParam>, wake: Wake) {
         let Some(measured) = self.measured.clone() else {
             self.fit_message = Some("load a measured CSV first".into());
             return;
         };
-        let params: Vec<FitParam> = self
-            .selected
-            .iter()
-            .filter(|(_, on)| *on)
-            .map(|(p, _)| *p)
-            .collect();
         let design = design.clone();
         let options = LmOptions::default();
         let spawned = Job::spawn("fit", options.max_iterations, wake, move |p| {
@@ -202,13 +192,13 @@ impl BenchState {
         }
     }
 
-    /// Calibrates the offsets from the typed metrology and the current asymptotic fit.
-    pub fn calibrate(&mut self) {
+    /// Calibrates the offsets from a metrology (apparent overlaps, µm) and the current
+    /// asymptotic fit.
+    pub fn calibrate(&mut self, metrology_um: [f64; 4]) {
         if let Some(f) = &self.asymptotic {
-            self.metrology_measured = true;
             self.calibration = Some(Calibration::from_metrology(
                 f,
-                self.metrology_um.map(crate::units::um_to_m),
+                metrology_um.map(crate::units::um_to_m),
             ));
         }
     }
@@ -221,9 +211,9 @@ impl BenchState {
         Some((crate::units::m_to_um(ab), crate::units::m_to_um(cd)))
     }
 
-    /// Adds the current step to the history, with its metrology only when one was
-    /// measured in this step.
-    pub fn add_step(&mut self) {
+    /// Adds the current step to the history, with `metrology_um` (the one measured in
+    /// this step, if any).
+    pub fn add_step(&mut self, metrology_um: Option<[f64; 4]>) {
         let Some(f) = self.asymptotic else { return };
         let name = self
             .measured
@@ -232,20 +222,41 @@ impl BenchState {
         self.history.push(GrindStep {
             label: format!("step {}: {name}", self.history.len() + 1),
             estimate_um: self.estimate_um(),
-            metrology_um: self.metrology_measured.then_some(self.metrology_um),
+            metrology_um,
             quality_pct: f.quality_pct,
         });
-        self.metrology_measured = false;
+    }
+}
+
+impl BenchPanel {
+    /// The tab: the store's measurement, model errors, fit and grinding history; the
+    /// forms; what it asks for.
+    pub fn ui(
+        &mut self,
+        ui: &mut Ui,
+        store: &crate::ui::app::Store,
+        height: f32,
+    ) -> Vec<crate::ui::app::Command> {
+        let x_max_mm = store.design.stroke.x_max_mm;
+        self.ui_bench(ui, &store.bench, x_max_mm, height)
+            .map(crate::ui::app::Command::Bench)
+            .into_iter()
+            .collect()
     }
 
-    /// The tab.
-    pub fn ui(&mut self, ui: &mut Ui, x_max_mm: f64, height: f32) -> Option<BenchAction> {
+    fn ui_bench(
+        &mut self,
+        ui: &mut Ui,
+        bench: &BenchState,
+        x_max_mm: f64,
+        height: f32,
+    ) -> Option<BenchAction> {
         let mut action = None;
         ui.horizontal(|ui| {
             if ui.button("Load measured CSV…").clicked() {
                 action = Some(BenchAction::Load);
             }
-            match &self.measured {
+            match &bench.measured {
                 Some(m) => {
                     let q: Vec<&str> = m.quantities().iter().map(|q| q.label()).collect();
                     ui.label(format!("{}: {} openings; {}", m.name, m.opening.len(), q.join(", ")));
@@ -255,10 +266,10 @@ impl BenchState {
                 }
             }
         });
-        if self.measured.is_none() {
+        if bench.measured.is_none() {
             return action;
         }
-        if let Some(e) = &self.model_error {
+        if let Some(e) = &bench.model_error {
             ui.label(RichText::new(e).color(ERROR));
         }
         ui.columns(2, |cols| {
@@ -270,7 +281,7 @@ impl BenchState {
                 ui.strong("RMS [% FS]");
                 ui.strong("worst at [mm]");
                 ui.end_row();
-                for e in &self.errors {
+                for e in &bench.errors {
                     ui.label(e.quantity.label());
                     ui.label(format!("{:.3}", e.max_pct_fs));
                     ui.label(format!("{:.3}", e.rms_pct_fs));
@@ -287,7 +298,7 @@ impl BenchState {
                 }
             });
             ui.horizontal(|ui| {
-                if let Some(job) = &self.running {
+                if let Some(job) = &bench.running {
                     if ui.button("Cancel fit").clicked() {
                         action = Some(BenchAction::CancelFit);
                     }
@@ -298,19 +309,25 @@ impl BenchState {
                             .desired_width(220.0),
                     );
                 } else if ui.button("Run fit").clicked() {
-                    action = Some(BenchAction::RunFit);
+                    let params = self
+                        .selected
+                        .iter()
+                        .filter(|(_, on)| *on)
+                        .map(|(p, _)| *p)
+                        .collect();
+                    action = Some(BenchAction::RunFit(params));
                 }
-                if let Some((_, r)) = &self.fit
+                if let Some((_, r)) = &bench.fit
                     && ui.button("Apply to design").on_hover_text("One undoable edit").clicked()
                 {
                     action = Some(BenchAction::ApplyFit);
                     let _ = r;
                 }
             });
-            if let Some(m) = &self.fit_message {
+            if let Some(m) = &bench.fit_message {
                 ui.label(RichText::new(m).color(ERROR));
             }
-            if let Some((_, r)) = &self.fit {
+            if let Some((_, r)) = &bench.fit {
                 ui.label(RichText::new(r.verdict()).strong());
                 Grid::new("fit-values").striped(true).num_columns(4).show(ui, |ui| {
                     ui.strong("parameter");
@@ -331,7 +348,7 @@ impl BenchState {
                 residual_plot(ui, r, x_max_mm, (height * 0.3).max(140.0));
             }
             let ui = &mut cols[1];
-            self.asymptotic_ui(ui, x_max_mm, height, &mut action);
+            self.asymptotic_ui(ui, bench, x_max_mm, height, &mut action);
         });
         action
     }
@@ -339,12 +356,13 @@ impl BenchState {
     fn asymptotic_ui(
         &mut self,
         ui: &mut Ui,
+        bench: &BenchState,
         x_max_mm: f64,
         height: f32,
         action: &mut Option<BenchAction>,
     ) {
         ui.heading("Asymptotic pressure-gain method");
-        let Some(f) = self.asymptotic else {
+        let Some(f) = bench.asymptotic else {
             ui.weak("needs a measured pressure gain (p1_bar and p2_bar)");
             return;
         };
@@ -367,7 +385,7 @@ impl BenchState {
                 RichText::new("fit not trusted (below 90 %): measure the flow gain").color(ERROR),
             );
         }
-        if let Some(m) = &self.measured {
+        if let Some(m) = &bench.measured {
             asymptote_plot(ui, m, &f, x_max_mm, (height * 0.35).max(160.0));
         }
         ui.horizontal_wrapped(|ui| {
@@ -391,10 +409,12 @@ impl BenchState {
             ui.checkbox(&mut self.metrology_measured, "measured in this step")
                 .on_hover_text("a step records the metrology only when one was measured in it");
             if ui.button("Calibrate offsets").clicked() {
-                *action = Some(BenchAction::Calibrate);
+                // Calibrating says the metrology was measured in this step.
+                self.metrology_measured = true;
+                *action = Some(BenchAction::Calibrate(self.metrology_um));
             }
         });
-        if let Some(c) = self.calibration {
+        if let Some(c) = bench.calibration {
             ui.label(format!(
                 "offsets: (a+b) {:.2} µm, (c+d) {:.2} µm",
                 um(c.offset_ab_m),
@@ -414,7 +434,7 @@ impl BenchState {
                 .labelled_by(label.id);
             }
         });
-        if let Some((ab, cd)) = self.estimate_um() {
+        if let Some((ab, cd)) = bench.estimate_um() {
             ui.label(
                 RichText::new(format!(
                     "estimated apparent sums: a+b = {ab:.1} µm, c+d = {cd:.1} µm"
@@ -441,9 +461,13 @@ impl BenchState {
             ui.weak("calibrate the offsets from one metrology of this valve to get estimates");
         }
         if ui.button("Add step to the history").clicked() {
-            *action = Some(BenchAction::AddStep);
+            *action = Some(BenchAction::AddStep(
+                self.metrology_measured.then_some(self.metrology_um),
+            ));
+            // The next step's metrology is not measured yet.
+            self.metrology_measured = false;
         }
-        if !self.history.is_empty() {
+        if !bench.history.is_empty() {
             Grid::new("grind-history")
                 .striped(true)
                 .num_columns(4)
@@ -453,7 +477,7 @@ impl BenchState {
                     ui.strong("metrology a+b / c+d [µm]");
                     ui.strong("quality");
                     ui.end_row();
-                    for s in &self.history {
+                    for s in &bench.history {
                         ui.label(&s.label);
                         ui.label(
                             s.estimate_um

@@ -2,12 +2,12 @@
 //! and the results (surfaces, optimum, desirability curve and contour).
 
 use super::{
-    Corner, Design, Desirability, ERROR, ExploreAction, ExploreState, Factor, Goal, Grid, Heatmap,
-    Legend, Line, Param, Plan, Plot, PlotPoint, Points, RichText, Ui, color, doe, field,
-    levels_text, palette,
+    Corner, Design, Desirability, DoeOutput, ERROR, ExploreAction, ExplorePanel, Factor, Goal,
+    Grid, Heatmap, Legend, Line, Param, Plan, Plot, PlotPoint, Points, RichText, Ui, color, doe,
+    field, levels_text, palette,
 };
 
-impl ExploreState {
+impl ExplorePanel {
     pub(super) fn doe_controls(&mut self, ui: &mut Ui, design: &Design) {
         let params: Vec<Param> = Param::ALL
             .into_iter()
@@ -87,10 +87,10 @@ impl ExploreState {
     pub(super) fn doe_results(
         &mut self,
         ui: &mut Ui,
+        d: &DoeOutput,
         design: &Design,
         height: f32,
     ) -> Option<ExploreAction> {
-        let d = self.doe.as_ref()?;
         let optimum = d.optimum.as_ref()?;
         let mut action = None;
         ui.horizontal_wrapped(|ui| {

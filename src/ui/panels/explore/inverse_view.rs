@@ -41,111 +41,79 @@ pub struct InverseOutput {
     pub band: ReferenceBand,
 }
 
-/// The inverse design's settings, job and result.
-pub struct InverseState {
+/// The inverse design's settings (the spec limits in force give its targets).
+pub struct InversePanel {
     /// Segments m of the profile.
     pub segments: usize,
     /// Inner vertices free along s.
     pub free_vertices: bool,
     /// Manufacturing limits.
     pub manufacturing: Manufacturing,
-    /// The spec limits in force (consumption target, speed band, mixability band).
-    pub limits: SpecLimits,
-    /// The running job.
-    pub job: Option<Job<InverseOutput, InverseError>>,
-    /// The last result.
-    pub output: Option<InverseOutput>,
 }
 
-impl Default for InverseState {
+impl Default for InversePanel {
     fn default() -> Self {
         Self {
             segments: 3,
             free_vertices: false,
             manufacturing: Manufacturing::default(),
-            limits: SpecLimits::default(),
-            job: None,
-            output: None,
         }
     }
 }
 
-impl InverseState {
-    /// Starts the design of `design`'s slot against `reference` on a worker.
-    ///
-    /// # Errors
-    /// The worker could not start.
-    pub fn start(
-        &mut self,
-        design: &Design,
-        reference: Arc<SpeedReference>,
-        wake: Wake,
-    ) -> Result<(), String> {
-        let options = InverseOptions {
+/// Starts the design of `design`'s slot against `reference` on a worker: the result and
+/// the three candidates' curves with the reference band (± `tol_mm_s`).
+///
+/// # Errors
+/// The worker could not start.
+pub fn start_inverse(
+    design: &Design,
+    reference: Arc<SpeedReference>,
+    options: InverseOptions,
+    tol_mm_s: f64,
+    wake: Wake,
+) -> Result<Job<InverseOutput, InverseError>, String> {
+    let d = design.clone();
+    let total = 3 * options.evaluations_per_search;
+    Job::spawn("inverse-slot", total, wake, move |p| {
+        let result = inverse_slot(&d, &reference, &options, p)?;
+        let mut speeds: [Vec<f64>; 3] = Default::default();
+        for (k, c) in [&result.rectangle, &result.trapezoid, &result.profile]
+            .into_iter()
+            .enumerate()
+        {
+            let servo = c
+                .design
+                .to_servo()
+                .map_err(|e| InverseError::Evaluation(e.to_string()))?;
+            speeds[k] = static_curves(&servo, CURVE_POINTS)
+                .map_err(|e| InverseError::Evaluation(e.to_string()))?
+                .speed_m_s;
+        }
+        let opening_pct = opening_grid(100.0, CURVE_POINTS);
+        Ok(InverseOutput {
+            band: ReferenceBand::new(&reference, &opening_pct, tol_mm_s),
+            opening_pct,
+            result,
+            speeds_m_s: speeds,
+            reference,
+        })
+    })
+}
+
+impl InversePanel {
+    /// The options of a run with these settings under the spec `limits`.
+    #[must_use]
+    pub fn options(&self, limits: &SpecLimits) -> InverseOptions {
+        InverseOptions {
             free_vertices: self.free_vertices,
             limits: self.manufacturing,
-            ..InverseOptions::from_limits(&self.limits, self.segments)
-        };
-        let d = design.clone();
-        let tol_mm_s = self.limits.mixability_max_mm_s;
-        let total = 3 * options.evaluations_per_search;
-        let job = Job::spawn("inverse-slot", total, wake, move |p| {
-            let result = inverse_slot(&d, &reference, &options, p)?;
-            let mut speeds: [Vec<f64>; 3] = Default::default();
-            for (k, c) in [&result.rectangle, &result.trapezoid, &result.profile]
-                .into_iter()
-                .enumerate()
-            {
-                let servo = c
-                    .design
-                    .to_servo()
-                    .map_err(|e| InverseError::Evaluation(e.to_string()))?;
-                speeds[k] = static_curves(&servo, CURVE_POINTS)
-                    .map_err(|e| InverseError::Evaluation(e.to_string()))?
-                    .speed_m_s;
-            }
-            let opening_pct = opening_grid(100.0, CURVE_POINTS);
-            Ok(InverseOutput {
-                band: ReferenceBand::new(&reference, &opening_pct, tol_mm_s),
-                opening_pct,
-                result,
-                speeds_m_s: speeds,
-                reference,
-            })
-        })?;
-        self.job = Some(job);
-        Ok(())
-    }
-
-    /// Collects a finished job: its one-line summary, or the error (`message`).
-    pub fn poll(&mut self, message: &mut Option<String>) -> Option<String> {
-        let r = self.job.as_ref().and_then(Job::poll)?;
-        self.job = None;
-        match r {
-            Ok(o) => {
-                let r = &o.result;
-                let summary = format!(
-                    "inverse slot: rectangle {:.2}, trapezoid {:.2}, {}-segment profile {:.2} mm/s worst |Δv| ({} evaluations{})",
-                    r.rectangle.worst_dv_mm_s,
-                    r.trapezoid.worst_dv_mm_s,
-                    r.segments,
-                    r.profile.worst_dv_mm_s,
-                    r.evaluations,
-                    crate::analysis::explore::solve_failures_note(r.solve_failures)
-                );
-                *message = None;
-                self.output = Some(o);
-                Some(summary)
-            }
-            Err(e) => {
-                *message = Some(e.to_string());
-                None
-            }
+            ..InverseOptions::from_limits(limits, self.segments)
         }
     }
 
     /// The settings row.
-    pub fn controls_ui(&mut self, ui: &mut Ui) {
+    pub fn controls_ui(&mut self, ui: &mut Ui, limits: &SpecLimits) {
         ui.horizontal_wrapped(|ui| {
             let l = ui.label("segments m");
             ui.add(egui::DragValue::new(&mut self.segments).range(1..=MAX_SEGMENTS))
@@ -181,139 +149,144 @@ impl InverseState {
         });
         ui.weak(format!(
             "σ sized for the seized consumption {:.1} L/min; no-load speeds in {:.0}…{:.0} mm/s (the spec limits)",
-            self.limits.seized_consumption_max_l_min,
-            self.limits.no_load_speed_min_mm_s,
-            self.limits.no_load_speed_max_mm_s
+            limits.seized_consumption_max_l_min,
+            limits.no_load_speed_min_mm_s,
+            limits.no_load_speed_max_mm_s
         ));
     }
+}
 
-    /// The three candidates side by side and their curves over the reference band.
-    pub fn results_ui(&self, ui: &mut Ui, x_max_mm: f64, height: f32) -> Option<ExploreAction> {
-        let o = self.output.as_ref()?;
-        let r = &o.result;
-        let mut action = None;
-        let rows: [(&str, &str, &Candidate); 3] = [
-            ("rectangle", "Apply rectangle", &r.rectangle),
-            ("trapezoid", "Apply trapezoid", &r.trapezoid),
-            ("profile", "Apply profile", &r.profile),
-        ];
-        Grid::new("inverse-results")
-            .striped(true)
-            .num_columns(7)
-            .show(ui, |ui| {
-                for h in [
-                    "slot",
-                    "worst |Δv| [mm/s]",
-                    "at [%]",
-                    "S_max [mm²]",
-                    "σ [mm]",
-                    "no-load ext / ret [mm/s]",
-                    "",
-                ] {
-                    ui.strong(h);
+/// The three candidates side by side and their curves over the reference band.
+pub fn results_ui(
+    ui: &mut Ui,
+    o: &InverseOutput,
+    limits: &SpecLimits,
+    x_max_mm: f64,
+    height: f32,
+) -> Option<ExploreAction> {
+    let r = &o.result;
+    let mut action = None;
+    let rows: [(&str, &str, &Candidate); 3] = [
+        ("rectangle", "Apply rectangle", &r.rectangle),
+        ("trapezoid", "Apply trapezoid", &r.trapezoid),
+        ("profile", "Apply profile", &r.profile),
+    ];
+    Grid::new("inverse-results")
+        .striped(true)
+        .num_columns(7)
+        .show(ui, |ui| {
+            for h in [
+                "slot",
+                "worst |Δv| [mm/s]",
+                "at [%]",
+                "S_max [mm²]",
+                "σ [mm]",
+                "no-load ext / ret [mm/s]",
+                "",
+            ] {
+                ui.strong(h);
+            }
+            ui.end_row();
+            for (name, apply, c) in rows {
+                let label = if name == "profile" {
+                    format!("{}-segment profile", r.segments)
+                } else {
+                    name.to_string()
+                };
+                ui.label(label);
+                let tol = limits.mixability_max_mm_s;
+                let dv = RichText::new(format!("{:.2}", c.worst_dv_mm_s));
+                ui.label(if c.worst_dv_mm_s < tol {
+                    dv.color(color(palette::PASS))
+                } else {
+                    dv.color(color(palette::FAIL))
+                });
+                ui.label(format!("{:.1}", c.at_opening_pct));
+                ui.label(format!("{:.3}", c.design.full_open_area_mm2()));
+                ui.label(c.sigma_mm.map_or("none".to_string(), |s| format!("{s:.3}")));
+                let speeds =
+                    RichText::new(format!("{:.1} / {:.1}", c.speeds_mm_s.0, c.speeds_mm_s.1));
+                ui.label(if c.in_band {
+                    speeds
+                } else {
+                    speeds.color(color(palette::FAIL))
+                });
+                if ui
+                    .button(apply)
+                    .on_hover_text("Make this slot (and its σ) the design: one undoable edit")
+                    .clicked()
+                {
+                    action = Some(ExploreAction::Apply(Box::new(c.design.clone())));
                 }
                 ui.end_row();
-                for (name, apply, c) in rows {
-                    let label = if name == "profile" {
-                        format!("{}-segment profile", r.segments)
-                    } else {
-                        name.to_string()
-                    };
-                    ui.label(label);
-                    let tol = self.limits.mixability_max_mm_s;
-                    let dv = RichText::new(format!("{:.2}", c.worst_dv_mm_s));
-                    ui.label(if c.worst_dv_mm_s < tol {
-                        dv.color(color(palette::PASS))
-                    } else {
-                        dv.color(color(palette::FAIL))
-                    });
-                    ui.label(format!("{:.1}", c.at_opening_pct));
-                    ui.label(format!("{:.3}", c.design.full_open_area_mm2()));
-                    ui.label(c.sigma_mm.map_or("none".to_string(), |s| format!("{s:.3}")));
-                    let speeds =
-                        RichText::new(format!("{:.1} / {:.1}", c.speeds_mm_s.0, c.speeds_mm_s.1));
-                    ui.label(if c.in_band {
-                        speeds
-                    } else {
-                        speeds.color(color(palette::FAIL))
-                    });
-                    if ui
-                        .button(apply)
-                        .on_hover_text("Make this slot (and its σ) the design: one undoable edit")
-                        .clicked()
-                    {
-                        action = Some(ExploreAction::Apply(Box::new(c.design.clone())));
-                    }
-                    ui.end_row();
-                }
-            });
-        ui.label(format!(
-            "profile vertices [s, w] (mm): {} · {} model evaluations{}",
-            r.profile
-                .profile_mm
-                .iter()
-                .map(|v| format!("[{:.3}, {:.3}]", v[0], v[1]))
-                .collect::<Vec<_>>()
-                .join(" "),
-            r.evaluations,
-            crate::analysis::explore::solve_failures_note(r.solve_failures)
-        ));
-        Self::plot_ui(
-            ui,
-            o,
-            x_max_mm,
-            ui.available_height().min(height).max(200.0),
-        );
-        action
-    }
-
-    fn plot_ui(ui: &mut Ui, o: &InverseOutput, x_max_mm: f64, height: f32) {
-        let ReferenceBand {
-            xs,
-            lo,
-            hi,
-            tol_mm_s: tol,
-        } = &o.band;
-        let tol = *tol;
-        let names = [
-            "rectangle".to_string(),
-            "trapezoid".to_string(),
-            format!("{}-segment profile", o.result.segments),
-        ];
-        let colours = [palette::RETRACTION, palette::DP, palette::SPEED];
-        opening_plot(
-            "inverse",
-            "jack speed v [mm/s]  (+ extension)",
-            "mm/s",
-            x_max_mm,
-            height,
-        )
-        .show(ui, |plot_ui| {
-            plot_ui.add(
-                FilledArea::new(format!("±{tol} mm/s mixability band"), xs, lo, hi)
-                    .fill_color(color(palette::BAND).gamma_multiply(0.18)),
-            );
-            plot_ui.line(
-                Line::new(
-                    format!("reference: {}", o.reference.name),
-                    series(xs, xs.iter().zip(lo).map(|(_, l)| l + tol)),
-                )
-                .color(color(palette::REFERENCE))
-                .style(LineStyle::dashed_dense()),
-            );
-            for k in 0..3 {
-                plot_ui.line(
-                    Line::new(
-                        names[k].clone(),
-                        series(
-                            &o.opening_pct,
-                            o.speeds_m_s[k].iter().map(|v| m_s_to_mm_s(*v)),
-                        ),
-                    )
-                    .color(color(colours[k]))
-                    .width(if k == 2 { 2.0 } else { 1.2 }),
-                );
             }
         });
-    }
+    ui.label(format!(
+        "profile vertices [s, w] (mm): {} · {} model evaluations{}",
+        r.profile
+            .profile_mm
+            .iter()
+            .map(|v| format!("[{:.3}, {:.3}]", v[0], v[1]))
+            .collect::<Vec<_>>()
+            .join(" "),
+        r.evaluations,
+        crate::analysis::explore::solve_failures_note(r.solve_failures)
+    ));
+    plot_ui(
+        ui,
+        o,
+        x_max_mm,
+        ui.available_height().min(height).max(200.0),
+    );
+    action
+}
+
+fn plot_ui(ui: &mut Ui, o: &InverseOutput, x_max_mm: f64, height: f32) {
+    let ReferenceBand {
+        xs,
+        lo,
+        hi,
+        tol_mm_s: tol,
+    } = &o.band;
+    let tol = *tol;
+    let names = [
+        "rectangle".to_string(),
+        "trapezoid".to_string(),
+        format!("{}-segment profile", o.result.segments),
+    ];
+    let colours = [palette::RETRACTION, palette::DP, palette::SPEED];
+    opening_plot(
+        "inverse",
+        "jack speed v [mm/s]  (+ extension)",
+        "mm/s",
+        x_max_mm,
+        height,
+    )
+    .show(ui, |plot_ui| {
+        plot_ui.add(
+            FilledArea::new(format!("±{tol} mm/s mixability band"), xs, lo, hi)
+                .fill_color(color(palette::BAND).gamma_multiply(0.18)),
+        );
+        plot_ui.line(
+            Line::new(
+                format!("reference: {}", o.reference.name),
+                series(xs, xs.iter().zip(lo).map(|(_, l)| l + tol)),
+            )
+            .color(color(palette::REFERENCE))
+            .style(LineStyle::dashed_dense()),
+        );
+        for k in 0..3 {
+            plot_ui.line(
+                Line::new(
+                    names[k].clone(),
+                    series(
+                        &o.opening_pct,
+                        o.speeds_m_s[k].iter().map(|v| m_s_to_mm_s(*v)),
+                    ),
+                )
+                .color(color(colours[k]))
+                .width(if k == 2 { 2.0 } else { 1.2 }),
+            );
+        }
+    });
 }

@@ -1,28 +1,27 @@
-//! The exploration tab: pre-design, design of experiments, tolerance Monte Carlo and the
-//! trapezoid optimiser, each on a worker thread with progress and cancel, results as CSV.
+//! The exploration tab: pre-design, design of experiments, tolerance Monte Carlo, the
+//! trapezoid optimiser and the inverse slot design. The tab ([`ExplorePanel`]) holds the
+//! forms and returns intents; Run starts the tool on a worker held by the store
+//! ([`Exploration`]) with progress and cancel; results export as CSV.
 
 mod doe_view;
 mod inverse_view;
 mod montecarlo_view;
+mod results;
 
-pub use inverse_view::{InverseOutput, InverseState};
+pub use inverse_view::{InverseOutput, InversePanel};
 pub use montecarlo_view::{Histogram, ItemView, McView};
-
-use crate::export::markdown::{doe_markdown, mc_markdown, predesign_markdown};
-use std::sync::Arc;
+pub use results::{Exploration, ExploreRequest, RunContext};
 
 use egui::{Grid, RichText, ScrollArea, Ui};
 use egui_plot::{Bar, BarChart, Corner, Heatmap, Legend, Line, Plot, PlotPoint, Points};
 
-use crate::analysis::SpeedReference;
-use crate::analysis::dynamics::templates::Template;
 use crate::analysis::explore::doe::{self, Desirability, Factor, Goal, Plan, Response};
-use crate::analysis::explore::montecarlo::{self, Dist, McOptions, McResult, Tolerance};
-use crate::analysis::explore::predesign::{self, PreDesign, Targets, TrapezoidOptimum};
+use crate::analysis::explore::montecarlo::{self, Dist, McResult, Tolerance};
+use crate::analysis::explore::predesign::PreDesign;
 use crate::design::{Design, Param};
 use crate::palette;
+use crate::ui::app::{Command, Store};
 use crate::ui::widgets::{ERROR, WARNING, color};
-use crate::ui::worker::{Job, Wake};
 
 /// Most model evaluations of the trapezoid optimiser.
 pub const OPTIMIZER_EVALUATIONS: usize = 300;
@@ -49,20 +48,21 @@ pub use crate::analysis::explore::doe::DoeStudy as DoeOutput;
 /// What the tab asks the app to do.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExploreAction {
-    /// Start the selected tool.
-    Run,
-    /// Cancel it.
-    Cancel,
+    /// Start a tool with these settings.
+    Run(Box<ExploreRequest>),
+    /// Cancel the tool's job.
+    Cancel(Tool),
     /// Make this the design (one undoable edit).
     Apply(Box<Design>),
-    /// Export the last result of the selected tool as CSV.
-    ExportCsv,
+    /// Export the last result of the tool as CSV.
+    ExportCsv(Tool),
     /// Import real test results for the DOE (CSV).
     ImportDoeResults,
 }
 
-/// State of the exploration tab.
-pub struct ExploreState {
+/// The exploration tab: what its forms hold (the tool shown, each tool's settings). Its
+/// jobs and results are the store's ([`Exploration`]); it draws them and returns intents.
+pub struct ExplorePanel {
     /// Shown tool.
     pub tool: Tool,
     /// Pre-design: trapezoid (with `a_mm`) instead of a rectangle.
@@ -89,28 +89,10 @@ pub struct ExploreState {
     pub with_bode: bool,
     /// Factor shown on the desirability curve.
     pub curve_factor: usize,
-    /// Running jobs.
-    pub predesign_job: Option<Job<PreDesign, predesign::PreDesignError>>,
-    /// DOE job.
-    pub doe_job: Option<Job<DoeOutput, doe::DoeError>>,
-    /// Monte Carlo job: the result and its view, built on the worker.
-    pub mc_job: Option<Job<(McResult, McView)>>,
-    /// Optimiser job.
-    pub opt_job: Option<Job<TrapezoidOptimum, predesign::OptimizeError>>,
-    /// Results.
-    pub predesign: Option<PreDesign>,
-    /// DOE result.
-    pub doe: Option<DoeOutput>,
-    /// Monte Carlo result.
-    pub mc: Option<McResult>,
-    /// What the Monte Carlo view draws, built once with the result.
-    pub mc_view: Option<McView>,
-    /// Optimiser result.
-    pub optimum: Option<TrapezoidOptimum>,
-    /// Inverse slot design.
-    pub inverse: InverseState,
-    /// Last error or cancellation.
-    pub message: Option<String>,
+    /// Inverse slot design's settings.
+    pub inverse: InversePanel,
+    /// Why the last Run started nothing (a DOE without factors, a plan too large).
+    pub refused: Option<String>,
 }
 
 /// A response of the DOE, whether it is used, and its desirability goal.
@@ -126,7 +108,7 @@ pub struct ResponseChoice {
     pub from_spec: bool,
 }
 
-impl Default for ExploreState {
+impl Default for ExplorePanel {
     fn default() -> Self {
         let factors = vec![
             Factor {
@@ -169,17 +151,8 @@ impl Default for ExploreState {
             tolerances: montecarlo::default_tolerances(),
             with_bode: false,
             curve_factor: 0,
-            predesign_job: None,
-            doe_job: None,
-            mc_job: None,
-            opt_job: None,
-            predesign: None,
-            doe: None,
-            mc: None,
-            mc_view: None,
-            optimum: None,
-            inverse: InverseState::default(),
-            message: None,
+            inverse: InversePanel::default(),
+            refused: None,
         }
     }
 }
@@ -192,192 +165,70 @@ fn levels_text(levels: &[f64]) -> String {
         .join(", ")
 }
 
-impl ExploreState {
+impl ExplorePanel {
     /// The spec limits changed: the DOE goals that follow them are derived again.
     pub fn limits_changed(&mut self, limits: &crate::analysis::SpecLimits) {
         for c in self.responses.iter_mut().filter(|c| c.from_spec) {
             c.goal = doe::default_goal(c.response, limits);
         }
-        self.inverse.limits = limits.clone();
     }
 
-    /// True while any tool runs.
-    #[must_use]
-    pub fn running(&self) -> bool {
-        self.predesign_job.is_some()
-            || self.doe_job.is_some()
-            || self.mc_job.is_some()
-            || self.opt_job.is_some()
-            || self.inverse.job.is_some()
-    }
-
-    /// Collects finished jobs; returns a one-line summary of each for the session log.
-    pub fn update(&mut self) -> Vec<(&'static str, String)> {
-        let mut done = Vec::new();
-        macro_rules! collect {
-            ($job:ident, $slot:ident, $name:literal, $summary:expr) => {
-                if let Some(r) = self.$job.as_ref().and_then(Job::poll) {
-                    self.$job = None;
-                    match r {
-                        Ok(v) => {
-                            let f: &dyn Fn(&_) -> String = &$summary;
-                            done.push(($name, f(&v)));
-                            self.$slot = Some(v);
-                            self.message = None;
-                        }
-                        Err(e) => self.message = Some(e.to_string()),
-                    }
-                }
-            };
-        }
-        collect!(predesign_job, predesign, "predesign", |p: &PreDesign| {
-            predesign_markdown(p)
-        });
-        collect!(doe_job, doe, "doe", |d: &DoeOutput| doe_markdown(d));
-        if let Some(r) = self.mc_job.as_ref().and_then(Job::poll) {
-            self.mc_job = None;
-            match r {
-                Ok((m, view)) => {
-                    done.push(("montecarlo", mc_markdown(&m)));
-                    self.mc = Some(m);
-                    self.mc_view = Some(view);
-                    self.message = None;
-                }
-                Err(e) => self.message = Some(e.to_string()),
-            }
-        }
-        collect!(
-            opt_job,
-            optimum,
-            "trapezoid_optimizer",
-            |o: &TrapezoidOptimum| format!(
-                "optimum a = {:.4} mm, S_max = {:.4} mm², worst |Δv| {:.2} mm/s, feasible {}{}",
-                o.a_mm,
-                o.s_max_mm2,
-                o.worst_dv_mm_s,
-                o.feasible,
-                crate::analysis::explore::solve_failures_note(o.solve_failures)
-            )
-        );
-        if let Some(summary) = self.inverse.poll(&mut self.message) {
-            done.push(("inverse_slot", summary));
-        }
-        done
-    }
-
-    /// Starts the selected tool; the optimiser's Bode constraint and the Monte Carlo use
-    /// `template`, the template in force in the Bode tab; the Monte Carlo also the Bode
-    /// tab's transferometer (`closed_loop`, run with the quasi-static model) and the
-    /// Redundancy tab's seized position `seized_at_m`.
-    pub fn start(
-        &mut self,
-        design: &Design,
-        reference: &Arc<SpeedReference>,
-        template: &Template,
-        closed_loop: &crate::analysis::dynamics::closed_loop::ClosedLoopOptions,
-        seized_at_m: Option<f64>,
-        wake: Wake,
-    ) {
-        let d = design.clone();
-        let r = reference.clone();
-        let started = match self.tool {
-            Tool::PreDesign => {
-                let targets = Targets {
-                    q_max_m3_s: crate::units::l_min_to_m3_s(self.q_max_l_min),
-                    ..Targets::default()
-                };
-                let (trap, a) = (self.trapezoid, self.a_mm);
-                Job::spawn("predesign", 2, wake, move |p| {
-                    if trap {
-                        predesign::trapezoid(&d, &targets, a, 2000, p)
-                    } else {
-                        predesign::rectangular(&d, &targets, d.slot.small_base_mm, 300, p)
-                    }
-                })
-                .map(|j| self.predesign_job = Some(j))
-            }
+    /// What Run starts: the shown tool with the forms' settings (`limits`: the spec
+    /// limits in force, for the inverse design's targets).
+    ///
+    /// # Errors
+    /// A DOE without a factor or a response, or a plan too large to run.
+    pub fn request(&self, limits: &crate::analysis::SpecLimits) -> Result<ExploreRequest, String> {
+        Ok(match self.tool {
+            Tool::PreDesign => ExploreRequest::PreDesign {
+                trapezoid: self.trapezoid,
+                a_mm: self.a_mm,
+                q_max_l_min: self.q_max_l_min,
+            },
             Tool::Doe => {
-                let factors = self.factors.clone();
                 let used: Vec<(Response, Desirability)> = self
                     .responses
                     .iter()
                     .filter(|c| c.used)
                     .map(|c| (c.response, c.goal))
                     .collect();
-                if used.is_empty() || factors.is_empty() {
-                    self.message = Some("choose at least one factor and one response".into());
-                    return;
+                if used.is_empty() || self.factors.is_empty() {
+                    return Err("choose at least one factor and one response".into());
                 }
-                let plan = self.plan;
-                if let Err(e) = doe::run_count(&factors, plan) {
-                    self.message = Some(e.to_string());
-                    return;
+                doe::run_count(&self.factors, self.plan).map_err(|e| e.to_string())?;
+                ExploreRequest::Doe {
+                    factors: self.factors.clone(),
+                    plan: self.plan,
+                    used,
                 }
-                let total = doe::run_count(&factors, plan).unwrap_or(0);
-                Job::spawn("doe", total, wake, move |p| {
-                    let responses: Vec<Response> = used.iter().map(|(r, _)| *r).collect();
-                    let goals: Vec<Desirability> = used.iter().map(|(_, g)| *g).collect();
-                    doe::virtual_study(&d, factors, plan, &responses, goals, &r, &p.cancel, &p.done)
-                })
-                .map(|j| self.doe_job = Some(j))
             }
-            Tool::MonteCarlo => {
-                // Every item of the sheet, against the user's limits and template.
-                let options = McOptions {
-                    samples: self.samples,
-                    seed: self.seed,
-                    tolerances: self.tolerances.clone(),
-                    limits: self.inverse.limits.clone(),
-                    closed_loop: Some(montecarlo::McClosedLoop {
-                        options: closed_loop.clone(),
-                        template: template.clone(),
-                    }),
-                    redundancy: true,
-                    seized_at_m,
-                    ..McOptions::default()
-                };
-                Job::spawn("montecarlo", self.samples, wake, move |p| {
-                    montecarlo::monte_carlo(&d, &r, &options, &p.cancel, &p.done).map(|m| {
-                        let view = McView::new(&m);
-                        (m, view)
-                    })
-                })
-                .map(|j| self.mc_job = Some(j))
-            }
-            Tool::Optimizer => {
-                let template = self.with_bode.then(|| template.clone());
-                // The spec limits' speed band (the user's).
-                let l = &self.inverse.limits;
-                let band = (
-                    crate::units::mm_s_to_m_s(l.no_load_speed_min_mm_s),
-                    crate::units::mm_s_to_m_s(l.no_load_speed_max_mm_s),
-                );
-                Job::spawn("optimiser", OPTIMIZER_EVALUATIONS, wake, move |p| {
-                    predesign::optimize_trapezoid(
-                        &d,
-                        &r,
-                        band,
-                        template.as_ref(),
-                        OPTIMIZER_EVALUATIONS,
-                        p,
-                    )
-                })
-                .map(|j| self.opt_job = Some(j))
-            }
-            Tool::Inverse => self.inverse.start(&d, r, wake),
-        };
-        match started {
-            Ok(()) => self.message = None,
-            Err(e) => self.message = Some(e),
-        }
+            Tool::MonteCarlo => ExploreRequest::MonteCarlo {
+                samples: self.samples,
+                seed: self.seed,
+                tolerances: self.tolerances.clone(),
+            },
+            Tool::Optimizer => ExploreRequest::Optimizer {
+                with_bode: self.with_bode,
+            },
+            Tool::Inverse => ExploreRequest::Inverse(self.inverse.options(limits)),
+        })
     }
 
-    /// Uses real test results (typed or imported) for the DOE: surfaces, desirability
-    /// (the model responses' goals where the column names match, else "keep within the
-    /// observed range") and the optimum.
-    pub fn import_doe_results(&mut self, results: crate::io::doe_results::DoeResults, name: &str) {
-        let factors = doe::factors_from_runs(&results.factor_keys, &results.runs);
-        let goals: Vec<Desirability> = results
+    /// Takes the factors of imported test results into the DOE form (their levels as
+    /// text); the goals of the responses whose names match the model's.
+    pub fn imported(&mut self, factors: &[Factor]) {
+        self.level_text = factors.iter().map(|f| levels_text(&f.levels)).collect();
+        self.factors = factors.to_vec();
+    }
+
+    /// The goal of each imported response: the model response's of the same name, else
+    /// "keep within the observed range".
+    #[must_use]
+    pub fn imported_goals(
+        &self,
+        results: &crate::io::doe_results::DoeResults,
+    ) -> Vec<Desirability> {
+        results
             .response_keys
             .iter()
             .enumerate()
@@ -402,95 +253,15 @@ impl ExploreState {
                     }
                 })
             })
-            .collect();
-        self.level_text = factors.iter().map(|f| levels_text(&f.levels)).collect();
-        self.factors.clone_from(&factors);
-        let source = format!("real tests from {name} ({} runs)", results.runs.len());
-        let labels = results.response_keys.clone();
-        self.doe = Some(DoeOutput::new(
-            factors,
-            (results.response_keys, labels),
-            source,
-            results.runs,
-            results.y,
-            goals,
-        ));
-        self.message = None;
+            .collect()
     }
 
-    /// Cancels the shown tool's job: it stops at its next step, then the tab says
-    /// "cancelled" and keeps the previous result.
-    pub fn cancel(&mut self) {
-        match self.tool {
-            Tool::PreDesign => self.predesign_job.as_ref().map(Job::cancel),
-            Tool::Doe => self.doe_job.as_ref().map(Job::cancel),
-            Tool::MonteCarlo => self.mc_job.as_ref().map(Job::cancel),
-            Tool::Optimizer => self.opt_job.as_ref().map(Job::cancel),
-            Tool::Inverse => self.inverse.job.as_ref().map(Job::cancel),
-        };
-        self.message = Some("cancelling…".into());
-    }
-
-    /// The shown tool's job progress: (done, total, what a step is), while it runs.
-    #[must_use]
-    pub fn progress(&self) -> Option<(usize, usize, &'static str)> {
-        match self.tool {
-            Tool::PreDesign => self.predesign_job.as_ref().map(|j| (j.progress(), "steps")),
-            Tool::Doe => self.doe_job.as_ref().map(|j| (j.progress(), "runs")),
-            Tool::MonteCarlo => self.mc_job.as_ref().map(|j| (j.progress(), "samples")),
-            Tool::Optimizer => self.opt_job.as_ref().map(|j| (j.progress(), "evaluations")),
-            Tool::Inverse => self
-                .inverse
-                .job
-                .as_ref()
-                .map(|j| (j.progress(), "model evaluations")),
-        }
-        .map(|((done, total), what)| (done, total, what))
-    }
-
-    /// True when the selected tool has a result to export (without building its CSV).
-    #[must_use]
-    pub fn has_result(&self) -> bool {
-        match self.tool {
-            Tool::PreDesign => self.predesign.is_some(),
-            Tool::Doe => self.doe.is_some(),
-            Tool::MonteCarlo => self.mc.is_some(),
-            Tool::Optimizer => self.optimum.is_some(),
-            Tool::Inverse => self.inverse.output.is_some(),
-        }
-    }
-
-    /// CSV of the selected tool's last result.
-    #[must_use]
-    pub fn csv(&self) -> Option<String> {
-        use crate::export::csv;
-        match self.tool {
-            Tool::PreDesign => self.predesign.as_ref().map(csv::predesign_to_csv),
-            Tool::Doe => self.doe.as_ref().map(|d| csv::doe_to_csv(&d.factors, &d.response_keys, &d.runs, &d.y)),
-            Tool::MonteCarlo => self.mc.as_ref().map(csv::montecarlo_to_csv),
-            Tool::Optimizer => self.optimum.as_ref().map(|o| {
-                format!(
-                    "a_mm,s_max_mm2,worst_dv_mm_s,speed_ext_mm_s,speed_ret_mm_s,feasible\n{},{},{},{},{},{}\n",
-                    o.a_mm, o.s_max_mm2, o.worst_dv_mm_s, o.speeds_mm_s.0, o.speeds_mm_s.1, o.feasible
-                )
-            }),
-            Tool::Inverse => self
-                .inverse
-                .output
-                .as_ref()
-                .map(|o| crate::export::inverse::to_csv(&o.result)),
-        }
-    }
-
-    /// The tab.
-    /// `template_name`: the Bode template in force, for the optimiser's constraint.
-    pub fn ui(
-        &mut self,
-        ui: &mut Ui,
-        design: &Design,
-        template_name: &str,
-        height: f32,
-    ) -> Option<ExploreAction> {
+    /// The tab: the shown tool's form, Run / Cancel with its progress, its last result
+    /// (the store's) and what it asks for.
+    pub fn ui(&mut self, ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
+        let design = &store.design;
+        let results = &store.explore;
+        let limits = &store.settings.limits;
         let mut action = None;
         ui.horizontal(|ui| {
             ui.selectable_value(&mut self.tool, Tool::PreDesign, "Pre-design");
@@ -500,17 +271,18 @@ impl ExploreState {
             ui.selectable_value(&mut self.tool, Tool::Inverse, "Inverse slot design");
         });
         ui.separator();
-        let progress = self.progress();
+        let progress = results.progress(self.tool);
         match self.tool {
             Tool::PreDesign => self.predesign_controls(ui),
             Tool::Doe => self.doe_controls(ui, design),
             Tool::MonteCarlo => self.mc_controls(ui),
-            Tool::Inverse => self.inverse.controls_ui(ui),
+            Tool::Inverse => self.inverse.controls_ui(ui, limits),
             Tool::Optimizer => {
                 ui.checkbox(
                     &mut self.with_bode,
                     format!(
-                        "keep the Bode diagram inside the template in force: {template_name} (slower)"
+                        "keep the Bode diagram inside the template in force: {} (slower)",
+                        store.template().name
                     ),
                 );
             }
@@ -518,7 +290,7 @@ impl ExploreState {
         ui.horizontal(|ui| {
             if let Some((done, total, what)) = progress {
                 if ui.button("Cancel").clicked() {
-                    action = Some(ExploreAction::Cancel);
+                    action = Some(ExploreAction::Cancel(self.tool));
                 }
                 #[allow(clippy::cast_precision_loss)]
                 let fraction = (done as f32 / total.max(1) as f32).min(1.0);
@@ -528,7 +300,13 @@ impl ExploreState {
                         .desired_width(240.0),
                 );
             } else if ui.button("Run").clicked() {
-                action = Some(ExploreAction::Run);
+                match self.request(limits) {
+                    Ok(r) => {
+                        self.refused = None;
+                        action = Some(ExploreAction::Run(Box::new(r)));
+                    }
+                    Err(why) => self.refused = Some(why),
+                }
             }
             if self.tool == Tool::Doe
                 && ui
@@ -540,34 +318,48 @@ impl ExploreState {
             {
                 action = Some(ExploreAction::ImportDoeResults);
             }
-            if self.has_result() && ui.button("Export results as CSV…").clicked() {
-                action = Some(ExploreAction::ExportCsv);
+            if results.has_result(self.tool) && ui.button("Export results as CSV…").clicked() {
+                action = Some(ExploreAction::ExportCsv(self.tool));
             }
         });
-        if let Some(m) = &self.message {
+        if let Some(m) = self.refused.as_ref().or(results.message.as_ref()) {
             ui.label(RichText::new(m).color(WARNING));
         }
         ui.separator();
         let rest = ui.available_height().min(height);
         match self.tool {
             Tool::PreDesign => {
-                if let Some(a) = self.predesign_results(ui) {
+                if let Some(a) = results
+                    .predesign
+                    .as_ref()
+                    .and_then(|p| predesign_results(ui, p))
+                {
                     action = Some(a);
                 }
             }
             Tool::Doe => {
-                if let Some(a) = self.doe_results(ui, design, rest) {
+                if let Some(a) = results
+                    .doe
+                    .as_ref()
+                    .and_then(|d| self.doe_results(ui, d, design, rest))
+                {
                     action = Some(a);
                 }
             }
-            Tool::MonteCarlo => self.mc_results(ui, rest),
+            Tool::MonteCarlo => {
+                if let Some(v) = &results.mc_view {
+                    montecarlo_view::mc_results(ui, v, rest);
+                }
+            }
             Tool::Inverse => {
-                if let Some(a) = self.inverse.results_ui(ui, design.stroke.x_max_mm, rest) {
+                if let Some(a) = results.inverse.as_ref().and_then(|o| {
+                    inverse_view::results_ui(ui, o, limits, design.stroke.x_max_mm, rest)
+                }) {
                     action = Some(a);
                 }
             }
             Tool::Optimizer => {
-                if let Some(o) = &self.optimum {
+                if let Some(o) = &results.optimum {
                     ui.label(RichText::new(format!(
                         "a = {:.4} mm, S_max = {:.4} mm² (b = {:.4} mm): worst |Δv| {:.2} mm/s, no-load speeds {:.1} / {:.1} mm/s{}; constraints {}",
                         o.a_mm, o.s_max_mm2, o.design.large_base_mm(), o.worst_dv_mm_s, o.speeds_mm_s.0, o.speeds_mm_s.1,
@@ -580,7 +372,7 @@ impl ExploreState {
                 }
             }
         }
-        action
+        action.map(Command::Explore).into_iter().collect()
     }
 
     fn predesign_controls(&mut self, ui: &mut Ui) {
@@ -612,76 +404,76 @@ impl ExploreState {
         });
         ui.label("speeds must reach the band centre ±10 % (99…121 mm/s for 90…130); σ solved so that the seized-spool consumption equals the target");
     }
+}
 
-    fn predesign_results(&self, ui: &mut Ui) -> Option<ExploreAction> {
-        let p = self.predesign.as_ref()?;
-        let mut action = None;
-        match &p.design {
-            Some(d) => {
-                ui.label(
-                    RichText::new(format!(
-                        "result: a = {:.2} mm, S_max = {:.3} mm², σ = {:.3} mm",
-                        d.slot.small_base_mm,
-                        d.full_open_area_mm2(),
-                        d.restriction.diameter_mm
-                    ))
-                    .color(color(palette::PASS))
-                    .strong(),
-                );
-                if ui.button("Apply to design").clicked() {
-                    action = Some(ExploreAction::Apply(Box::new(d.clone())));
-                }
-            }
-            None => {
-                let why = p
-                    .stop
-                    .as_ref()
-                    .map_or_else(String::new, |w| format!(": {w}"));
-                ui.label(
-                    RichText::new(format!("no step put both speeds in the band{why}")).color(ERROR),
-                );
+/// The pre-design's rows and its answer.
+fn predesign_results(ui: &mut Ui, p: &PreDesign) -> Option<ExploreAction> {
+    let mut action = None;
+    match &p.design {
+        Some(d) => {
+            ui.label(
+                RichText::new(format!(
+                    "result: a = {:.2} mm, S_max = {:.3} mm², σ = {:.3} mm",
+                    d.slot.small_base_mm,
+                    d.full_open_area_mm2(),
+                    d.restriction.diameter_mm
+                ))
+                .color(color(palette::PASS))
+                .strong(),
+            );
+            if ui.button("Apply to design").clicked() {
+                action = Some(ExploreAction::Apply(Box::new(d.clone())));
             }
         }
-        ScrollArea::vertical()
-            .id_salt("predesign-rows")
-            .max_height(420.0)
-            .show(ui, |ui| {
-                Grid::new("predesign")
-                    .striped(true)
-                    .num_columns(6)
-                    .show(ui, |ui| {
-                        for h in [
-                            "width a [mm]",
-                            "S_max [mm²]",
-                            "σ [mm]",
-                            "seized [L/min]",
-                            "v_ext / v_ret [mm/s]",
-                            "",
-                        ] {
-                            ui.strong(h);
-                        }
-                        ui.end_row();
-                        for r in &p.rows {
-                            ui.label(format!("{:.2}", r.width_mm));
-                            ui.label(format!("{:.3}", r.full_open_area_mm2));
-                            ui.label(r.sigma_mm.map_or("none".into(), |v| format!("{v:.3}")));
-                            ui.label(format!("{:.3}", crate::units::m3_s_to_l_min(r.seized_m3_s)));
-                            ui.label(format!(
-                                "{:.1} / {:.1}",
-                                crate::units::m_s_to_mm_s(r.speed_extension_m_s),
-                                crate::units::m_s_to_mm_s(r.speed_retraction_m_s)
-                            ));
-                            ui.label(if r.in_band {
-                                RichText::new("in band").color(color(palette::PASS))
-                            } else {
-                                RichText::new("")
-                            });
-                            ui.end_row();
-                        }
-                    });
-            });
-        action
+        None => {
+            let why = p
+                .stop
+                .as_ref()
+                .map_or_else(String::new, |w| format!(": {w}"));
+            ui.label(
+                RichText::new(format!("no step put both speeds in the band{why}")).color(ERROR),
+            );
+        }
     }
+    ScrollArea::vertical()
+        .id_salt("predesign-rows")
+        .max_height(420.0)
+        .show(ui, |ui| {
+            Grid::new("predesign")
+                .striped(true)
+                .num_columns(6)
+                .show(ui, |ui| {
+                    for h in [
+                        "width a [mm]",
+                        "S_max [mm²]",
+                        "σ [mm]",
+                        "seized [L/min]",
+                        "v_ext / v_ret [mm/s]",
+                        "",
+                    ] {
+                        ui.strong(h);
+                    }
+                    ui.end_row();
+                    for r in &p.rows {
+                        ui.label(format!("{:.2}", r.width_mm));
+                        ui.label(format!("{:.3}", r.full_open_area_mm2));
+                        ui.label(r.sigma_mm.map_or("none".into(), |v| format!("{v:.3}")));
+                        ui.label(format!("{:.3}", crate::units::m3_s_to_l_min(r.seized_m3_s)));
+                        ui.label(format!(
+                            "{:.1} / {:.1}",
+                            crate::units::m_s_to_mm_s(r.speed_extension_m_s),
+                            crate::units::m_s_to_mm_s(r.speed_retraction_m_s)
+                        ));
+                        ui.label(if r.in_band {
+                            RichText::new("in band").color(color(palette::PASS))
+                        } else {
+                            RichText::new("")
+                        });
+                        ui.end_row();
+                    }
+                });
+        });
+    action
 }
 
 /// A plain labelled number (goal limits, distribution parameters).

@@ -4,7 +4,7 @@
 //! frame.
 
 use super::{
-    Bar, BarChart, Corner, Dist, ExploreState, Grid, Legend, McResult, Plot, RichText, ScrollArea,
+    Bar, BarChart, Corner, Dist, ExplorePanel, Grid, Legend, McResult, Plot, RichText, ScrollArea,
     Ui, color, field, palette,
 };
 use crate::units::format_sig;
@@ -161,7 +161,7 @@ impl ItemView {
     }
 }
 
-impl ExploreState {
+impl ExplorePanel {
     pub(super) fn mc_controls(&mut self, ui: &mut Ui) {
         ui.horizontal(|ui| {
             let l = ui.label("samples");
@@ -186,58 +186,58 @@ impl ExploreState {
                     });
             });
     }
+}
 
-    pub(super) fn mc_results(&self, ui: &mut Ui, height: f32) {
-        let Some(v) = &self.mc_view else { return };
-        ui.label(RichText::new(&v.header).strong());
-        ui.columns(2, |cols| {
-            Grid::new("mc-rates")
-                .striped(true)
-                .num_columns(2)
-                .show(&mut cols[0], |ui| {
-                    for (text, rate) in &v.rates {
-                        ui.label(text);
-                        ui.label(rate.map_or(RichText::new("not computed").weak(), |r| {
-                            RichText::new(format!("{r:.1} %")).color(if r >= 99.9 {
-                                color(palette::PASS)
-                            } else {
-                                color(palette::FAIL)
-                            })
-                        }));
-                        ui.end_row();
-                    }
-                });
-            cols[0].separator();
-            cols[0].strong("what drives failures (Spearman rank correlation with failing)");
-            if v.failing == 0 || v.failing == v.samples {
-                cols[0].label(
-                    RichText::new(format!(
-                        "{} samples fail: no tolerance can be ranked against the others",
-                        if v.failing == 0 { "no" } else { "all" }
-                    ))
-                    .weak(),
-                );
-            }
-            Grid::new("mc-drivers")
-                .striped(true)
-                .num_columns(2)
-                .show(&mut cols[0], |ui| {
-                    for (key, rho) in &v.drivers {
-                        ui.label(key.key());
-                        ui.label(format!("{rho:+.3}"));
-                        ui.end_row();
-                    }
-                });
-            ScrollArea::vertical()
-                .id_salt("mc-histograms")
-                .max_height((height - 24.0).max(200.0))
-                .show(&mut cols[1], |ui| {
-                    for (k, item) in v.items.iter().enumerate() {
-                        item_plot(ui, k, item);
-                    }
-                });
-        });
-    }
+/// The Monte Carlo's result as its view says: pass rates, drivers, every histogram.
+pub(super) fn mc_results(ui: &mut Ui, v: &McView, height: f32) {
+    ui.label(RichText::new(&v.header).strong());
+    ui.columns(2, |cols| {
+        Grid::new("mc-rates")
+            .striped(true)
+            .num_columns(2)
+            .show(&mut cols[0], |ui| {
+                for (text, rate) in &v.rates {
+                    ui.label(text);
+                    ui.label(rate.map_or(RichText::new("not computed").weak(), |r| {
+                        RichText::new(format!("{r:.1} %")).color(if r >= 99.9 {
+                            color(palette::PASS)
+                        } else {
+                            color(palette::FAIL)
+                        })
+                    }));
+                    ui.end_row();
+                }
+            });
+        cols[0].separator();
+        cols[0].strong("what drives failures (Spearman rank correlation with failing)");
+        if v.failing == 0 || v.failing == v.samples {
+            cols[0].label(
+                RichText::new(format!(
+                    "{} samples fail: no tolerance can be ranked against the others",
+                    if v.failing == 0 { "no" } else { "all" }
+                ))
+                .weak(),
+            );
+        }
+        Grid::new("mc-drivers")
+            .striped(true)
+            .num_columns(2)
+            .show(&mut cols[0], |ui| {
+                for (key, rho) in &v.drivers {
+                    ui.label(key.key());
+                    ui.label(format!("{rho:+.3}"));
+                    ui.end_row();
+                }
+            });
+        ScrollArea::vertical()
+            .id_salt("mc-histograms")
+            .max_height((height - 24.0).max(200.0))
+            .show(&mut cols[1], |ui| {
+                for (k, item) in v.items.iter().enumerate() {
+                    item_plot(ui, k, item);
+                }
+            });
+    });
 }
 
 /// Height of one item's histogram or pass/fail bar (points).

@@ -81,9 +81,41 @@ pub struct RedundancyInputs<'a> {
     pub cursor_pct: f64,
 }
 
+/// The tab: its mode, δ and body 2's values as intents (a new design, new settings), the
+/// hovered opening.
+#[must_use]
+pub fn panel(
+    ui: &mut Ui,
+    store: &crate::ui::app::Store,
+    height: f32,
+) -> Vec<crate::ui::app::Command> {
+    use crate::ui::app::Command;
+    let results = store.results.as_ref();
+    let inputs = RedundancyInputs {
+        redundancy: results.and_then(|r| r.redundancy.as_ref()).map(|(_, r)| r),
+        current: results
+            .and_then(crate::ui::app::Results::current_redundancy)
+            .is_some(),
+        message: store.redundancy_message.as_deref(),
+        limits: &store.settings.limits,
+        errors: store.errors.as_ref(),
+        cursor_pct: store.cursor_pct,
+    };
+    let (settings, (design, hovered)) = super::edited(&store.settings.redundancy, |settings| {
+        super::edited(&store.design, |design| {
+            ui_edit(ui, settings, design, &inputs, height)
+        })
+    });
+    let mut out = Vec::new();
+    out.extend(settings.map(Command::SetRedundancy));
+    out.extend(design.map(|d| Command::SetDesign(Box::new(d))));
+    out.extend(hovered.map(Command::Hover));
+    out
+}
+
 /// Draws the tab; edits `design` (δ, body 2) and `settings` in place. Returns the hovered
 /// opening (% of x_max).
-pub fn ui(
+fn ui_edit(
     ui: &mut Ui,
     settings: &mut RedundancySettings,
     design: &mut Design,
