@@ -1,0 +1,165 @@
+//! The model against an independent implementation of docs/model.md §2–§7 (written apart
+//! from this code base, in another language): six design files and their curves at 41
+//! openings in `tests/reference/` (see its README). Every curve must agree within 0.1 % of
+//! its full scale (the largest |value| of the reference column) at every opening; the two
+//! implementations agreed to 1e-6 of full scale when the files were made (3.4e-9 at
+//! worst, the speed of random-4, when this test was written), so a failure here is a
+//! mistake in one of the two, not rounding.
+
+use valve_designer::analysis::statics::curves::curves_at;
+use valve_designer::design::Design;
+use valve_designer::units::{m_s_to_mm_s, m3_s_to_l_min, pa_to_bar};
+
+/// The designs of `tests/reference/`.
+const DESIGNS: [&str; 6] = [
+    "base", "random-1", "random-2", "random-3", "random-4", "random-5",
+];
+
+/// Allowed disagreement: 0.1 % of each curve's full scale.
+const TOLERANCE_OF_FULL_SCALE: f64 = 1e-3;
+
+/// The reference columns, in the file's order after the two opening columns.
+const COLUMNS: [&str; 5] = [
+    "flow_l_min",
+    "p1_bar",
+    "p2_bar",
+    "leakage_l_min",
+    "speed_mm_s",
+];
+
+/// The reference CSV of `name`: the openings (mm) and the five curves, column by column.
+fn reference(name: &str) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let path = format!("tests/reference/{name}.csv");
+    let mut reader = csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let header: Vec<String> = reader
+        .headers()
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let index = |column: &str| {
+        header
+            .iter()
+            .position(|h| h == column)
+            .unwrap_or_else(|| panic!("{path}: no column {column} in {header:?}"))
+    };
+    let opening = index("opening_mm");
+    let columns: Vec<usize> = COLUMNS.iter().map(|c| index(c)).collect();
+    let mut opening_mm = Vec::new();
+    let mut curves = vec![Vec::new(); COLUMNS.len()];
+    for row in reader.records() {
+        let row = row.unwrap_or_else(|e| panic!("{path}: {e}"));
+        let value = |i: usize| -> f64 {
+            row[i]
+                .trim()
+                .parse()
+                .unwrap_or_else(|e| panic!("{path}: '{}': {e}", &row[i]))
+        };
+        opening_mm.push(value(opening));
+        for (curve, &i) in curves.iter_mut().zip(&columns) {
+            curve.push(value(i));
+        }
+    }
+    (opening_mm, curves)
+}
+
+/// The design file `name` of `tests/reference/`.
+fn design(name: &str) -> Design {
+    let path = format!("tests/reference/{name}.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    Design::from_toml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// The model's five curves of `name`'s design at `opening_mm`, in the reference's units.
+fn model(name: &str, opening_mm: &[f64]) -> Vec<Vec<f64>> {
+    curves_of(&design(name), opening_mm)
+}
+
+/// The five curves of `design` at `opening_mm`, in the reference's units.
+fn curves_of(design: &Design, opening_mm: &[f64]) -> Vec<Vec<f64>> {
+    let path = &design.name;
+    let servo = design.to_servo().unwrap_or_else(|e| panic!("{path}: {e}"));
+    let openings = opening_mm.iter().map(|x| x * 1e-3).collect();
+    let c = curves_at(&servo, openings).unwrap_or_else(|e| panic!("{path}: {e}"));
+    vec![
+        c.load_flow_m3_s.iter().map(|q| m3_s_to_l_min(*q)).collect(),
+        c.p1_pa.iter().map(|p| pa_to_bar(*p)).collect(),
+        c.p2_pa.iter().map(|p| pa_to_bar(*p)).collect(),
+        c.leakage_m3_s.iter().map(|q| m3_s_to_l_min(*q)).collect(),
+        c.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)).collect(),
+    ]
+}
+
+#[test]
+fn every_curve_of_the_six_reference_designs_agrees_within_a_thousandth_of_full_scale() {
+    let mut worst = Vec::new();
+    let mut failures = Vec::new();
+    for name in DESIGNS {
+        let (opening_mm, expected) = reference(name);
+        assert_eq!(opening_mm.len(), 41, "{name}: 41 openings");
+        let got = model(name, &opening_mm);
+        for ((column, want), have) in COLUMNS.iter().zip(&expected).zip(&got) {
+            let full_scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(full_scale > 0.0, "{name} {column}: an all-zero reference");
+            let (k, err) = want
+                .iter()
+                .zip(have)
+                .map(|(w, h)| (h - w).abs() / full_scale)
+                .enumerate()
+                .fold(
+                    (0, 0.0f64),
+                    |(kb, eb), (k, e)| if e > eb { (k, e) } else { (kb, eb) },
+                );
+            worst.push(format!("{name} {column}: {err:.2e} of FS"));
+            if err > TOLERANCE_OF_FULL_SCALE {
+                failures.push(format!(
+                    "{name} {column} at {} mm: model {} vs reference {} ({:.3} % of FS {full_scale})",
+                    opening_mm[k],
+                    have[k],
+                    want[k],
+                    100.0 * err
+                ));
+            }
+        }
+    }
+    eprintln!("worst disagreement per curve: {}", worst.join(", "));
+    assert!(
+        failures.is_empty(),
+        "outside 0.1 % of full scale:\n{}\n(worst of each curve: {})",
+        failures.join("\n"),
+        worst.join(", ")
+    );
+}
+
+#[test]
+fn a_one_percent_change_of_the_flow_coefficient_is_outside_the_tolerance() {
+    // The comparison can fail: C_q 1 % off moves the flow gain by ~1 % of full scale.
+    let (opening_mm, expected) = reference("base");
+    let mut d = design("base");
+    d.flow.cq *= 1.01;
+    let got = curves_of(&d, &opening_mm);
+    let full_scale = expected[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = expected[0]
+        .iter()
+        .zip(&got[0])
+        .fold(0.0f64, |m, (w, h)| m.max((h - w).abs() / full_scale));
+    assert!(worst > TOLERANCE_OF_FULL_SCALE, "{worst:.2e} of FS");
+}
+
+#[test]
+fn the_reference_files_are_what_their_readme_says() {
+    // The base design is the SPEC base design: a check that the files were not swapped.
+    let base = design("base");
+    assert_eq!(base.slot.small_base_mm, 0.8);
+    assert_eq!(base.edges.overlap_um, [20.0; 4]);
+    assert!((base.full_open_area_mm2() - 1.488).abs() < 1e-9);
+    let (opening_mm, _) = reference("base");
+    let x_max = base.stroke.x_max_mm;
+    for (k, x) in opening_mm.iter().enumerate() {
+        let pct = -100.0 + 5.0 * k as f64;
+        assert!(
+            (x - pct / 100.0 * x_max).abs() < 1e-6,
+            "opening {k}: {x} mm"
+        );
+    }
+}
