@@ -1,10 +1,16 @@
-//! Every command's output on the presets, byte for byte, against files captured before the
-//! restructure (`tests/golden/*.out`): moving code must not change a number or a space.
-//! Regenerate (only when an output is meant to change, and say so in the commit) with
-//! `UPDATE_GOLDEN=1 cargo test --release --test golden`.
+//! A guard against *unintended* change, not a proof of correctness: every command's output
+//! on the presets, byte for byte, against files the program itself wrote
+//! (`tests/golden/*.out`), so that moving code cannot change a number or a space unseen.
+//! What the numbers should be is tested elsewhere, against what is true (the independent
+//! reference curves, closed forms, limits, the source study). Regenerate only when an
+//! output is meant to change, naming each file and why in the commit, with
+//! `UPDATE_GOLDEN=1 cargo test --release --test golden` (refused on CI: `CI` set).
 
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "common/guard.rs"]
+mod guard;
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -173,7 +179,7 @@ fn cases() -> Vec<(String, Vec<String>)> {
 #[test]
 fn every_command_prints_what_it_printed_before_the_restructure() {
     let dir = PathBuf::from("tests/golden");
-    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let update = guard::update_requested("UPDATE_GOLDEN");
     let mut differ = Vec::new();
     for (name, args) in cases() {
         let out = Command::new(env!("CARGO_BIN_EXE_valve-designer"))
@@ -198,4 +204,33 @@ fn every_command_prints_what_it_printed_before_the_restructure() {
         }
     }
     assert!(differ.is_empty(), "outputs changed:\n{}", differ.join("\n"));
+}
+
+#[test]
+fn an_update_asked_for_on_ci_fails_with_a_message() {
+    let env = |ci: Option<&str>, update: Option<&str>| {
+        let (ci, update) = (ci.map(String::from), update.map(String::from));
+        move |k: &str| match k {
+            "CI" => ci.clone(),
+            "UPDATE_GOLDEN" => update.clone(),
+            _ => None,
+        }
+    };
+    let e = guard::update_requested_in("UPDATE_GOLDEN", env(Some("1"), Some("1")))
+        .expect_err("refused on CI");
+    assert!(e.contains("never rewritten on CI"), "{e}");
+    assert_eq!(
+        guard::update_requested_in("UPDATE_GOLDEN", env(Some("true"), None)),
+        Ok(false),
+        "CI without an update: the test compares"
+    );
+    assert_eq!(
+        guard::update_requested_in("UPDATE_GOLDEN", env(None, Some("1"))),
+        Ok(true),
+        "an update on a developer's machine"
+    );
+    assert_eq!(
+        guard::update_requested_in("UPDATE_GOLDEN", env(Some("1"), Some("0"))),
+        Ok(false)
+    );
 }

@@ -1,5 +1,7 @@
-//! Snapshot tests of the whole window, rendered off-screen with wgpu (lavapipe on CPU).
-//! Update with `UPDATE_SNAPSHOTS=1 cargo test --release --test ui_snapshots`.
+//! Snapshot tests of the whole window, rendered off-screen with wgpu (lavapipe on CPU): a
+//! guard against *unintended* change of what the user sees (each test also asserts what
+//! the picture must show). Update with `UPDATE_SNAPSHOTS=1 cargo test --release --test
+//! ui_snapshots` (refused on CI), naming each regenerated snapshot and why in the commit.
 
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::format_push_string)]
@@ -31,6 +33,8 @@ fn verdict(
 }
 
 fn options() -> egui_kittest::SnapshotOptions {
+    // Snapshots are never rewritten on CI.
+    let _ = common::guard::update_requested("UPDATE_SNAPSHOTS");
     // CPU rasterisers agree to the pixel on the same machine kind; allow a sliver of
     // antialiasing noise across Mesa versions.
     egui_kittest::SnapshotOptions::new()

@@ -3,6 +3,8 @@
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
+pub mod guard;
+
 use std::time::Duration;
 
 use egui::accesskit::Role;
