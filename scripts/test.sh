@@ -32,5 +32,19 @@ cargo clippy --release --all-targets --locked -- -D warnings
 echo "== cargo check --no-default-features (the library without the screenshot harness)"
 cargo check --release --lib --locked --no-default-features
 echo "== cargo test"
+# A test that cannot run a check here (e.g. no Rerun CLI) passes but says so in this log;
+# it is listed after the run, passed or not, so that a skipped check is seen.
+skipped="$(mktemp)"
+export VALVE_DESIGNER_SKIPPED_LOG="$skipped"
+report_skipped() {
+  if [ -s "$skipped" ]; then
+    echo "== checks SKIPPED on this machine:"
+    sort -u "$skipped" | sed 's/^/   /'
+  else
+    echo "== no check skipped"
+  fi
+  rm -f "$skipped"
+}
+trap report_skipped EXIT
 cargo test --release --locked
 echo "== all checks passed"

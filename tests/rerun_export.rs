@@ -352,9 +352,20 @@ fn rerun_cli() -> Option<PathBuf> {
             std::env::var_os("VALVE_DESIGNER_REQUIRE_RERUN_CLI").is_none(),
             "the Rerun CLI (rerun-sdk==0.36.3) is required here but was not found"
         );
-        eprintln!(
-            "\n*** SKIPPING the rerun CLI checks: no `rerun` found (pip install rerun-sdk==0.36.3, or set RERUN_CLI) ***\n"
-        );
+        let why = "rerun_export: the .rrd checks against the real Rerun CLI (no `rerun` found: \
+                   pip install rerun-sdk==0.36.3, or set RERUN_CLI)";
+        eprintln!("\n*** SKIPPING {why} ***\n");
+        // libtest swallows a passing test's stderr: scripts/test.sh lists what this log
+        // holds after the run, so a skipped check is seen.
+        if let Some(log) = std::env::var_os("VALVE_DESIGNER_SKIPPED_LOG") {
+            use std::io::Write as _;
+            let appended = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&log)
+                .and_then(|mut f| writeln!(f, "{why}"));
+            assert!(appended.is_ok(), "the skipped-checks log {log:?}: {appended:?}");
+        }
     }
     found
 }
