@@ -364,7 +364,12 @@ fn rerun_cli() -> Option<PathBuf> {
                 .append(true)
                 .open(&log)
                 .and_then(|mut f| writeln!(f, "{why}"));
-            assert!(appended.is_ok(), "the skipped-checks log {log:?}: {appended:?}");
+            let log = std::path::PathBuf::from(log);
+            assert!(
+                appended.is_ok(),
+                "the skipped-checks log {}: {appended:?}",
+                log.display()
+            );
         }
     }
     found
