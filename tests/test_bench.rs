@@ -202,14 +202,43 @@ fn asymptotic_method_tracks_the_overlap_sums_over_a_grinding_sequence() {
     );
 }
 
-/// The restriction has its own C_q (SPEC §5: its own flow test): a design without
-/// `restriction.cq` is exactly the one with it equal to `flow.cq`, and fitting the edges'
-/// C_q holds the restriction where it was.
+/// The flow and speed gains of `truth` at the bench openings, noise-free.
+fn bench_curves(truth: &Design) -> MeasuredData {
+    let opening_mm = bench_openings_mm(truth.stroke.x_max_mm);
+    let servo = truth.to_servo().unwrap();
+    let c = curves_at(&servo, opening_mm.iter().map(|x| x * 1e-3).collect()).unwrap();
+    MeasuredData {
+        name: "bench".into(),
+        opening: opening_mm,
+        opening_unit: Some(OpeningUnit::Mm),
+        flow_m3_s: Some(c.load_flow_m3_s.clone()),
+        p1_pa: Some(c.p1_pa.clone()),
+        p2_pa: Some(c.p2_pa.clone()),
+        speed_m_s: Some(c.speed_m_s.clone()),
+        ..MeasuredData::default()
+    }
+}
+
+/// The restriction's flow alone at supply pressure (m³/s).
+fn restriction_flow(d: &Design) -> f64 {
+    use valve_designer::analysis::statics::curves::static_curves;
+    use valve_designer::analysis::statics::figures::{FigureOptions, figures};
+    let s = d.to_servo().unwrap();
+    let c = static_curves(&s, 21).unwrap();
+    figures(&s, &c, &FigureOptions::default())
+        .unwrap()
+        .restriction_flow_m3_s
+        .unwrap()
+}
+
+/// A design without `restriction.cq` is exactly the one with it equal to `flow.cq`
+/// (SPEC §5): the restriction shares the edges' C_q.
 #[test]
-fn fitting_the_edges_cq_holds_the_restriction() {
+fn a_design_without_restriction_cq_is_the_one_with_it_equal_to_flow_cq() {
     use valve_designer::analysis::statics::curves::static_curves;
     use valve_designer::analysis::statics::figures::{FigureOptions, figures};
     let start = presets::default_design();
+    assert_eq!(start.restriction.cq, None);
     let mut explicit = start.clone();
     explicit.restriction.cq = Some(explicit.flow.cq);
     let (a, b) = (start.to_servo().unwrap(), explicit.to_servo().unwrap());
@@ -222,24 +251,57 @@ fn fitting_the_edges_cq_holds_the_restriction() {
         figures(&a, &ca, &FigureOptions::default()).unwrap(),
         figures(&b, &cb, &FigureOptions::default()).unwrap()
     );
-    // The valve on the bench: edges at C_q 0.64, the restriction at 0.7.
-    let mut truth = explicit.clone();
-    truth.flow.cq = 0.64;
-    let x_max = truth.stroke.x_max_mm;
-    let opening_mm = bench_openings_mm(x_max);
-    let servo = truth.to_servo().unwrap();
-    let c = curves_at(&servo, opening_mm.iter().map(|x| x * 1e-3).collect()).unwrap();
-    let measured = MeasuredData {
-        name: "bench".into(),
-        opening: opening_mm,
-        opening_unit: Some(OpeningUnit::Mm),
-        flow_m3_s: Some(c.load_flow_m3_s.clone()),
-        speed_m_s: Some(c.speed_m_s.clone()),
-        ..MeasuredData::default()
-    };
+}
+
+/// A valve with one C_q (0.655 at the edges and the restriction, no `restriction.cq` in
+/// its file): fitting `cq` moves both and finds it, with the overlaps. Before, fitting
+/// `cq` pinned the restriction at the starting 0.7 and returned 0.6385.
+#[test]
+fn fitting_cq_of_a_one_cq_valve_moves_the_restriction_with_the_edges() {
+    let mut truth = presets::default_design();
+    truth.flow.cq = 0.655;
+    truth.edges.overlap_um = [17.0, 23.0, 18.5, 21.0];
+    let measured = bench_curves(&truth);
+    let start = presets::default_design();
     let r = fit(
         &start,
         &measured,
+        &params(),
+        &LmOptions::default(),
+        &Progress::default(),
+    )
+    .unwrap();
+    assert_eq!(r.termination, LmTermination::Converged, "{}", r.verdict());
+    let fitted = &r.design;
+    assert!(
+        (fitted.flow.cq - 0.655).abs() < 0.005,
+        "C_q {}",
+        fitted.flow.cq
+    );
+    for i in 0..4 {
+        let (got, want) = (fitted.edges.overlap_um[i], truth.edges.overlap_um[i]);
+        assert!((got - want).abs() < 1.0, "overlap {i}: {got} vs {want}");
+    }
+    assert_eq!(fitted.restriction.cq, None, "still one C_q");
+    let moved = r.cq_moved().unwrap();
+    assert!(
+        moved.contains("of the edges and of the restriction"),
+        "{moved}"
+    );
+}
+
+/// A restriction with its own C_q (its own flow test) stays where it is when the edges'
+/// C_q is fitted; `restriction_cq` fits it.
+#[test]
+fn a_restriction_with_its_own_cq_stays_unless_restriction_cq_is_fitted() {
+    // The valve on the bench: edges at C_q 0.64, the restriction at 0.7.
+    let mut start = presets::default_design();
+    start.restriction.cq = Some(0.7);
+    let mut truth = start.clone();
+    truth.flow.cq = 0.64;
+    let r = fit(
+        &start,
+        &bench_curves(&truth),
         &[FitParam::Cq],
         &LmOptions::default(),
         &Progress::default(),
@@ -248,13 +310,24 @@ fn fitting_the_edges_cq_holds_the_restriction() {
     let fitted = &r.design;
     assert!((fitted.flow.cq - 0.64).abs() < 1e-4, "{}", fitted.flow.cq);
     assert_eq!(fitted.restriction.cq, Some(0.7), "the restriction is held");
-    let restriction_flow = |d: &Design| {
-        let s = d.to_servo().unwrap();
-        let c = static_curves(&s, 21).unwrap();
-        figures(&s, &c, &FigureOptions::default())
-            .unwrap()
-            .restriction_flow_m3_s
-            .unwrap()
-    };
     assert_eq!(restriction_flow(fitted), restriction_flow(&start));
+    assert!(r.cq_moved().unwrap().contains("keeps its own C_q 0.7"));
+    // The restriction itself at 0.66: fitted on its own, beside the edges'.
+    truth.restriction.cq = Some(0.66);
+    let r = fit(
+        &start,
+        &bench_curves(&truth),
+        &[FitParam::Cq, FitParam::RestrictionCq],
+        &LmOptions::default(),
+        &Progress::default(),
+    )
+    .unwrap();
+    let fitted = &r.design;
+    assert!(
+        (fitted.flow.cq - 0.64).abs() < 1e-3,
+        "edges {}",
+        fitted.flow.cq
+    );
+    let own = fitted.restriction.cq.unwrap();
+    assert!((own - 0.66).abs() < 1e-3, "restriction {own}");
 }

@@ -167,7 +167,11 @@ fn load_measured(path: &Path) -> Result<crate::analysis::bench::measured::Measur
 }
 
 fn fit_text(r: &fit::FitResult, out: Option<&Path>) -> String {
-    let mut s = format!("Model update: {}\n\n", r.verdict());
+    let mut s = format!("Model update: {}\n", r.verdict());
+    if let Some(cq) = r.cq_moved() {
+        let _ = writeln!(s, "fitted: {cq}");
+    }
+    s.push('\n');
     let _ = writeln!(
         s,
         "  {:<12} {:>12} {:>12} {:>12}",
@@ -223,6 +227,7 @@ fn fit_json(r: &fit::FitResult) -> String {
     };
     let v = serde_json::json!({
         "verdict": r.verdict(),
+        "cq_moved": r.cq_moved(),
         "converged": r.termination == LmTermination::Converged,
         "iterations": r.iterations,
         "values": values,

@@ -11,8 +11,11 @@ use crate::numerics::lm::{LmOptions, LmTermination, levenberg_marquardt};
 /// A design parameter the fit may move.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum FitParam {
-    /// Limit flow coefficient.
+    /// Limit flow coefficient of the metering edges (`flow.cq`); also the restriction's
+    /// when the design gives the restriction no C_q of its own (SPEC §5).
     Cq,
+    /// The restriction's own limit flow coefficient (`restriction.cq`).
+    RestrictionCq,
     /// Transition flow number.
     LambdaT,
     /// Effective overlap of an edge (0 = a … 3 = d).
@@ -25,8 +28,9 @@ pub enum FitParam {
 
 impl FitParam {
     /// Every fittable parameter.
-    pub const ALL: [Self; 11] = [
+    pub const ALL: [Self; 12] = [
         Self::Cq,
+        Self::RestrictionCq,
         Self::Overlap(0),
         Self::Overlap(1),
         Self::Overlap(2),
@@ -45,6 +49,7 @@ impl FitParam {
         let letter = |i: usize| ['a', 'b', 'c', 'd'][i.min(3)];
         match self {
             Self::Cq => "cq".into(),
+            Self::RestrictionCq => "restriction_cq".into(),
             Self::LambdaT => "lambda_t".into(),
             Self::Overlap(i) => format!("overlap_{}", letter(i)),
             Self::Radius(i) => format!("radius_{}", letter(i)),
@@ -62,7 +67,7 @@ impl FitParam {
     #[must_use]
     pub fn range(self) -> ranges::Range {
         match self {
-            Self::Cq => ranges::CQ,
+            Self::Cq | Self::RestrictionCq => ranges::CQ,
             Self::LambdaT => ranges::LAMBDA_T,
             Self::Overlap(_) => ranges::OVERLAP_UM,
             Self::Radius(_) => ranges::RADIUS_UM,
@@ -75,6 +80,7 @@ impl FitParam {
     pub fn get(self, d: &Design) -> f64 {
         match self {
             Self::Cq => d.flow.cq,
+            Self::RestrictionCq => d.restriction.cq.unwrap_or(d.flow.cq),
             Self::LambdaT => d.flow.lambda_t,
             Self::Overlap(i) => d.edges.overlap_um[i],
             Self::Radius(i) => d.edges.radius_um[i],
@@ -85,14 +91,10 @@ impl FitParam {
     /// Sets the value in the design (file units).
     pub fn set(self, d: &mut Design, v: f64) {
         match self {
-            Self::Cq => {
-                // The metering edges' C_q: the restriction keeps the one it had (its own
-                // flow test, SPEC §5), so fitting the edges does not move it.
-                if d.restriction.cq.is_none() {
-                    d.restriction.cq = Some(d.flow.cq);
-                }
-                d.flow.cq = v;
-            }
+            // A design without `restriction.cq` says the restriction shares the edges'
+            // C_q: it moves with them. One with its own keeps it (SPEC §5).
+            Self::Cq => d.flow.cq = v,
+            Self::RestrictionCq => d.restriction.cq = Some(v),
             Self::LambdaT => d.flow.lambda_t = v,
             Self::Overlap(i) => d.edges.overlap_um[i] = v,
             Self::Radius(i) => d.edges.radius_um[i] = v,
@@ -138,6 +140,27 @@ pub struct FitResult {
 }
 
 impl FitResult {
+    /// Which C_q the fit moved, when it fitted one: the edges' alone, the edges' and the
+    /// restriction's (a design whose restriction has no C_q of its own), the
+    /// restriction's.
+    #[must_use]
+    pub fn cq_moved(&self) -> Option<String> {
+        let fitted = |p: FitParam| self.values.iter().any(|v| v.param == p);
+        let d = &self.design;
+        let (edges, restriction) = (fitted(FitParam::Cq), fitted(FitParam::RestrictionCq));
+        let text = match (edges, restriction, d.restriction.enabled, d.restriction.cq) {
+            (false, false, ..) => return None,
+            (true, false, false, _) => "C_q of the edges (no restriction fitted)".to_string(),
+            (true, false, true, None) => "C_q of the edges and of the restriction (the design gives the restriction no C_q of its own)".to_string(),
+            (true, false, true, Some(cq)) => {
+                format!("C_q of the edges; the restriction keeps its own C_q {cq}")
+            }
+            (false, true, ..) => "C_q of the restriction alone".to_string(),
+            (true, true, ..) => "C_q of the edges and, on its own, of the restriction".to_string(),
+        };
+        Some(text)
+    }
+
     /// A sentence saying whether the fit can be trusted.
     #[must_use]
     pub fn verdict(&self) -> String {

@@ -329,6 +329,9 @@ impl BenchPanel {
             }
             if let Some((_, r)) = &bench.fit {
                 ui.label(RichText::new(r.verdict()).strong());
+                if let Some(cq) = r.cq_moved() {
+                    ui.label(format!("fitted: {cq}"));
+                }
                 Grid::new("fit-values").striped(true).num_columns(4).show(ui, |ui| {
                     ui.strong("parameter");
                     ui.strong("start");
