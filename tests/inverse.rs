@@ -132,3 +132,32 @@ fn bad_options_are_named_and_a_cancel_stops_it() {
     let e = inverse_slot(&d, &reference, &o, &p).unwrap_err();
     assert_eq!(e.to_string(), "cancelled");
 }
+
+#[test]
+fn the_text_gives_every_row_the_area_of_all_slots() {
+    // Two slots per edge: each row's S_max is that of both (the profile row gave one
+    // slot's area before).
+    let (_, reference) = reference_of(vec![[0.0, 0.6], [0.93, 2.2]]);
+    let mut d = presets::default_design();
+    d.slot.count = 2;
+    d.slot.small_base_mm = 0.4;
+    d.slot.full_open_area_mm2 = Some(1.488);
+    let options = InverseOptions::from_limits(&SpecLimits::default(), 1);
+    let r = inverse_slot(&d, &reference, &options, &Progress::new(0)).unwrap();
+    let report = valve_designer::export::inverse::InverseReport::new("d", "r", &r);
+    let text = report.to_text();
+    for (name, c) in [("trapezoid", &r.trapezoid), ("1-segment profile", &r.profile)] {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(name))
+            .unwrap_or_else(|| panic!("no {name} row in\n{text}"));
+        let area = format!("{:.3} mm²", c.design.full_open_area_mm2());
+        assert!(line.contains(&area), "{name}: {line} (want {area})");
+        let one_slot: f64 = c
+            .profile_mm
+            .windows(2)
+            .map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0] - w[0][0]))
+            .sum();
+        assert!((c.design.full_open_area_mm2() - 2.0 * one_slot).abs() < 1e-9);
+    }
+}

@@ -299,15 +299,48 @@ pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
     if let Some(key) = report.non_finite_key() {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
     }
-    if let Some(path) = &out {
-        let mut d = r.profile.design.clone();
-        d.name = format!("{} ({}-segment inverse design)", design.name, r.segments);
-        crate::export::write_keeping_backup(path, d.to_toml_string().as_bytes())
-            .map_err(internal)?;
-    }
+    let written = match &out {
+        Some(path) => {
+            let mut d = r.profile.design.clone();
+            d.name = format!("{} ({}-segment inverse design)", design.name, r.segments);
+            // The vertices to 0.1 µm (what a drawing gives), not 16 digits.
+            let round = |v: f64| (v * 1e4).round() / 1e4;
+            if let Some(p) = d.slot.profile_mm.as_mut() {
+                for v in p.iter_mut() {
+                    *v = [round(v[0]), round(v[1])];
+                }
+            }
+            d.restriction.diameter_mm = round(d.restriction.diameter_mm);
+            crate::export::write_keeping_backup(path, d.to_toml_string().as_bytes())
+                .map_err(internal)?;
+            Some(format!(
+                "written to {}: the {}-segment profile design (vertices and σ to 0.1 µm)",
+                path.display(),
+                r.segments
+            ))
+        }
+        None => None,
+    };
     Ok(match format {
-        ReportFormat::Text => report.to_text(),
-        ReportFormat::Json => format!("{}\n", report.to_json()),
+        ReportFormat::Text => {
+            let mut s = report.to_text();
+            if let Some(w) = written {
+                s.push_str(&w);
+                s.push('\n');
+            }
+            s
+        }
+        ReportFormat::Json => match &out {
+            None => format!("{}\n", report.to_json()),
+            Some(path) => {
+                let mut v = serde_json::to_value(&report).map_err(internal)?;
+                v["written_to"] = serde_json::json!(path.display().to_string());
+                format!(
+                    "{}\n",
+                    serde_json::to_string_pretty(&v).map_err(internal)?
+                )
+            }
+        },
     })
 }
 

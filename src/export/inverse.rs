@@ -82,6 +82,8 @@ pub struct InverseReport {
     pub at_opening_pct: f64,
     /// The profile's vertices `[s, w]` (mm).
     pub profile_mm: Vec<[f64; 2]>,
+    /// Its full-open area, all slots (mm²).
+    pub full_open_area_mm2: f64,
     /// Its σ (mm), 0 when none is needed.
     pub restriction_diameter_mm: f64,
     /// Its no-load speeds (mm/s): extension, retraction.
@@ -110,6 +112,7 @@ impl InverseReport {
             worst_dv_mm_s: p.worst_dv_mm_s,
             at_opening_pct: p.at_opening_pct,
             profile_mm: p.profile_mm.clone(),
+            full_open_area_mm2: p.design.full_open_area_mm2(),
             restriction_diameter_mm: p.sigma_mm.unwrap_or(0.0),
             no_load_speed_mm_s: [p.speeds_mm_s.0, p.speeds_mm_s.1],
             seized_l_min: p.seized_l_min,
@@ -185,17 +188,12 @@ impl InverseReport {
             t.full_open_area_mm2,
             t.restriction_diameter_mm,
         );
-        let area: f64 = self
-            .profile_mm
-            .windows(2)
-            .map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0] - w[0][0]))
-            .sum();
         row(
             &mut s,
             &format!("{}-segment profile", self.segments),
             self.worst_dv_mm_s,
             self.at_opening_pct,
-            area,
+            self.full_open_area_mm2,
             self.restriction_diameter_mm,
         );
         let _ = writeln!(

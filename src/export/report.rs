@@ -499,10 +499,15 @@ impl Report {
             );
         }
         if let Some(m) = &self.mixability {
-            row(
-                "mixability reference",
-                format!("{} ({})", m.reference, m.reference_kind),
-            );
+            // The shipped reference's name already says it is a model stand-in.
+            let kind = m.reference_kind.as_str();
+            let reference = match kind.strip_prefix("model stand-in ") {
+                Some(rest) if m.reference.contains("model stand-in") => {
+                    format!("{} {rest}", m.reference)
+                }
+                _ => format!("{} ({kind})", m.reference),
+            };
+            row("mixability reference", reference);
             row(
                 "mixability worst |Δv|",
                 format!(

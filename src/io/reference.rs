@@ -104,9 +104,10 @@ pub enum ReferenceChoice {
 /// Why a reference cannot be used (the previous one stays).
 #[derive(Debug, thiserror::Error)]
 pub enum ReferenceError {
-    /// The file cannot be read.
+    /// The file cannot be read. (The read error is in the message, not a source, so that
+    /// a chain printed with `{:#}` says the cause once.)
     #[error("cannot read reference: {0}")]
-    Read(#[from] super::ReadError),
+    Read(super::ReadError),
     /// The reference design is not valid.
     #[error("invalid reference design {path}: {error}")]
     Design {
@@ -123,6 +124,12 @@ pub enum ReferenceError {
         /// What is wrong, with the line.
         error: CsvError,
     },
+}
+
+impl From<super::ReadError> for ReferenceError {
+    fn from(e: super::ReadError) -> Self {
+        Self::Read(e)
+    }
 }
 
 /// The chosen reference; a design (file or preset) is computed by the model on `points`
