@@ -267,3 +267,24 @@ fn trapezoid_optimizer_meets_the_band_and_beats_the_start() {
     );
     assert!((90.0..=130.0).contains(&o.speeds_mm_s.0) && (90.0..=130.0).contains(&o.speeds_mm_s.1));
 }
+
+#[test]
+fn the_slot_tools_on_a_profile_design_work_on_a_trapezoid_of_its_area() {
+    use valve_designer::analysis::statics::sweep::with_small_base;
+    // Before, the tools set the bases and the model kept metering the profile: nothing
+    // changed, silently.
+    let mut d = presets::default_design();
+    d.slot
+        .set_profile(vec![[0.0, 0.7], [0.5, 1.3], [0.93, 2.4]]);
+    let area = d.full_open_area_mm2();
+    let (t, _) = with_small_base(&d, 0.6).unwrap();
+    assert_eq!(t.slot.profile_mm, None);
+    assert!((t.full_open_area_mm2() - area).abs() < 1e-12);
+    assert_eq!(t.slot.small_base_mm, 0.6);
+    let speed = |d: &valve_designer::design::Design| {
+        valve_designer::analysis::statics::curves::static_curves(&d.to_servo().unwrap(), 41)
+            .unwrap()
+            .speed_m_s
+    };
+    assert_ne!(speed(&t), speed(&d), "the sweep's design is another slot");
+}

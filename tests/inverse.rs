@@ -146,7 +146,10 @@ fn the_text_gives_every_row_the_area_of_all_slots() {
     let r = inverse_slot(&d, &reference, &options, &Progress::new(0)).unwrap();
     let report = valve_designer::export::inverse::InverseReport::new("d", "r", &r);
     let text = report.to_text();
-    for (name, c) in [("trapezoid", &r.trapezoid), ("1-segment profile", &r.profile)] {
+    for (name, c) in [
+        ("trapezoid", &r.trapezoid),
+        ("1-segment profile", &r.profile),
+    ] {
         let line = text
             .lines()
             .find(|l| l.trim_start().starts_with(name))

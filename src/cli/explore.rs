@@ -335,10 +335,7 @@ pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
             Some(path) => {
                 let mut v = serde_json::to_value(&report).map_err(internal)?;
                 v["written_to"] = serde_json::json!(path.display().to_string());
-                format!(
-                    "{}\n",
-                    serde_json::to_string_pretty(&v).map_err(internal)?
-                )
+                format!("{}\n", serde_json::to_string_pretty(&v).map_err(internal)?)
             }
         },
     })

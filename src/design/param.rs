@@ -311,13 +311,20 @@ impl Param {
     }
 
     /// Its value in `d` (file units); `None` where `d` does not give it (the fluid by
-    /// temperature has no density, the slot by its area no large base, a design without
+    /// temperature has no density, the slot by its area no large base, a profile slot no
+    /// bases, area or length — its vertices are its shape —, a design without
     /// `[dynamics]` no dynamic parameters).
     #[must_use]
     pub fn get(self, d: &Design) -> Option<f64> {
         let dy = d.dynamics.as_ref();
         let bool01 = |b: bool| if b { 1.0 } else { 0.0 };
+        let profile = d.slot.profile_mm.is_some();
         match self {
+            Self::SmallBaseMm | Self::LargeBaseMm | Self::FullOpenAreaMm2 | Self::LengthMm
+                if profile =>
+            {
+                None
+            }
             Self::TemperatureC => d.fluid.temperature_c,
             Self::DensityKgM3 => d.fluid.density_kg_m3,
             Self::ViscosityCst => d.fluid.viscosity_cst,
@@ -445,5 +452,35 @@ mod tests {
             }
         }
         assert_eq!(Param::from_key("slot.small_base"), None);
+    }
+
+    #[test]
+    fn a_profile_slot_gives_no_bases_so_no_tool_moves_them_for_nothing() {
+        // The model meters a profile slot through its vertices: a DOE factor or a
+        // tolerance on a base would change nothing, so the design does not give them.
+        let mut d = crate::design::presets::default_design();
+        assert!(d.gives(Param::SmallBaseMm));
+        d.slot
+            .set_profile(vec![[0.0, 0.8], [0.5, 1.4], [0.93, 2.4]]);
+        for p in [
+            Param::SmallBaseMm,
+            Param::LargeBaseMm,
+            Param::FullOpenAreaMm2,
+            Param::LengthMm,
+        ] {
+            assert_eq!(p.get(&d), None, "{}", p.key());
+            assert!(!d.gives(p), "{}", p.key());
+        }
+        assert!(d.gives(Param::SlotCount));
+        let e = crate::analysis::explore::montecarlo::sample_design(
+            &d,
+            &[crate::analysis::explore::montecarlo::Tolerance {
+                param: Param::SmallBaseMm,
+                dist: crate::analysis::explore::montecarlo::Dist::Normal { sd: 0.01 },
+            }],
+            &[0.01],
+        )
+        .expect_err("no base to move");
+        assert!(e.contains("does not give"), "{e}");
     }
 }

@@ -26,6 +26,24 @@ pub struct SlotSection {
 }
 
 impl SlotSection {
+    /// Makes the slot the rectangle of width `width_mm` (a profile slot becomes a
+    /// rectangle of its length).
+    pub fn set_rectangle(&mut self, width_mm: f64) {
+        self.small_base_mm = width_mm;
+        self.large_base_mm = Some(width_mm);
+        self.full_open_area_mm2 = None;
+        self.profile_mm = None;
+    }
+
+    /// Makes the slot the trapezoid of small base `a_mm` and full-open area (all slots)
+    /// `area_mm2` (a profile slot becomes a trapezoid of its length).
+    pub fn set_trapezoid_by_area(&mut self, a_mm: f64, area_mm2: f64) {
+        self.small_base_mm = a_mm;
+        self.large_base_mm = None;
+        self.full_open_area_mm2 = Some(area_mm2);
+        self.profile_mm = None;
+    }
+
     /// Makes the slot the profile through `vertices` `[s, w]` (mm): the bases and the
     /// length follow it (first width, last width, last `s`).
     pub fn set_profile(&mut self, vertices: Vec<[f64; 2]>) {

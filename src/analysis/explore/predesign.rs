@@ -292,9 +292,7 @@ pub fn rectangular(
     for _ in 0..max_steps {
         progress.check()?;
         let mut d = design.clone();
-        d.slot.small_base_mm = width;
-        d.slot.large_base_mm = Some(width);
-        d.slot.full_open_area_mm2 = None;
+        d.slot.set_rectangle(width);
         let (row, candidate) = match step(&d, targets) {
             Ok(r) => r,
             Err(e) => {
@@ -367,9 +365,7 @@ pub fn trapezoid(
     for _ in 0..max_steps {
         progress.check()?;
         let mut d = design.clone();
-        d.slot.small_base_mm = a_mm;
-        d.slot.large_base_mm = None;
-        d.slot.full_open_area_mm2 = Some(area);
+        d.slot.set_trapezoid_by_area(a_mm, area);
         let (row, candidate) = match step(&d, targets) {
             Ok(r) => r,
             Err(e) => {
@@ -509,9 +505,7 @@ pub fn optimize_trapezoid(
 ) -> Result<TrapezoidOptimum, OptimizeError> {
     let with = |x: &[f64]| {
         let mut d = design.clone();
-        d.slot.small_base_mm = x[0];
-        d.slot.large_base_mm = None;
-        d.slot.full_open_area_mm2 = Some(x[1]);
+        d.slot.set_trapezoid_by_area(x[0], x[1]);
         d
     };
     progress.set_total(max_evaluations + 1);

@@ -87,7 +87,8 @@ pub enum SweepError {
     Analysis(#[from] AnalysisError),
 }
 
-/// The design with small base `a` (mm), keeping its full-open area (SPEC E2).
+/// The design with small base `a` (mm), keeping its full-open area (SPEC E2): a
+/// trapezoid, also when the design had a profile slot (the sweep varies a trapezoid).
 ///
 /// # Errors
 /// The validation errors when that `a` makes no geometry.
@@ -97,9 +98,7 @@ pub fn with_small_base(
 ) -> Result<(Design, Servo), ValidationErrors> {
     let mut d = design.clone();
     let area = d.full_open_area_mm2();
-    d.slot.small_base_mm = small_base_mm;
-    d.slot.large_base_mm = None;
-    d.slot.full_open_area_mm2 = Some(area);
+    d.slot.set_trapezoid_by_area(small_base_mm, area);
     let servo = d.to_servo()?;
     Ok((d, servo))
 }
