@@ -310,6 +310,9 @@ pub struct Dynamic {
     servo: Servo,
     dynamics: Dynamics,
     initial: SVector<f64, 5>,
+    /// The bridge at X = 0: what does not move with the spool (the safety stage at
+    /// Y = 0, the restriction, the supply), computed once.
+    rest_bridge: super::bridge::Bridge,
 }
 
 impl Dynamic {
@@ -318,17 +321,93 @@ impl Dynamic {
     /// # Errors
     /// A failed static solve for the initial pressures.
     pub fn new(servo: &Servo, dynamics: Dynamics) -> Result<Self, BridgeError> {
-        let b = servo.bridge_at(0.0).solve_blocked(None)?;
+        let rest_bridge = servo.bridge_at(0.0);
+        let b = rest_bridge.solve_blocked(None)?;
         Ok(Self {
             servo: *servo,
             dynamics,
             initial: SVector::<f64, 5>::new(0.0, 0.0, b.p1_pa, b.p2_pa, b.ps_pa),
+            rest_bridge,
         })
+    }
+
+    /// The bridge at spool opening `x`: `Servo::bridge_at(x)` (E14 at Y = 0, the back-up
+    /// spool centred), with only the primary edges computed anew.
+    fn bridge_at(&self, x: f64) -> super::bridge::Bridge {
+        let primary = self.servo.valve.bridge_coeffs(x, &self.servo.fluid);
+        let mut b = self.rest_bridge;
+        for (arm, p) in b.edges.iter_mut().zip(primary) {
+            arm.primary = p;
+        }
+        b
     }
 
     /// Time derivative of the state `[y, ẏ, P1, P2, Ps]` under lever input `lever_m`.
     #[must_use]
     pub fn derivative(&self, lever_m: f64, z: &SVector<f64, 5>) -> SVector<f64, 5> {
+        self.derivative_with(lever_m, z, &|x| self.bridge_at(x))
+    }
+
+    /// `∂f/∂z` of [`Self::derivative`] in the velocity and the three pressures (columns
+    /// 1–4), from the orifices' own conductances `dQ/dΔp`; column 0 (the rod position,
+    /// which moves the spool and the chamber volumes) is left to the caller.
+    fn jacobian_columns_1_to_4(
+        &self,
+        lever_m: f64,
+        z: &SVector<f64, 5>,
+        bridge_at: &dyn Fn(f64) -> super::bridge::Bridge,
+    ) -> SMatrix<f64, 5, 5> {
+        let s = &self.servo;
+        let d = &self.dynamics;
+        let (y, u, p1, p2) = (z[0], z[1], z[2], z[3]);
+        let restricted = s.restriction.is_some();
+        let ps = if restricted { z[4] } else { s.supply_pa };
+        let x = spool_opening_m(lever_m, y, s.lever_ratio, s.valve.x_max_m);
+        let f = bridge_at(x).flows(ps, p1, p2);
+        let (ga, gb, gc, gd) = (f.g(Edge::A), f.g(Edge::B), f.g(Edge::C), f.g(Edge::D));
+        let j = &s.jack;
+        let travel = y.clamp(-d.stroke_half_m, d.stroke_half_m);
+        let v1 = d.dead_volume_m3 + j.s1_m2 * (d.stroke_half_m + travel);
+        let v2 = d.dead_volume_m3 + j.s2_m2 * (d.stroke_half_m - travel);
+        let (k1, k2) = (d.bulk_modulus_pa / v1, d.bulk_modulus_pa / v2);
+        let seal = if u >= 0.0 {
+            j.friction_ext_n
+        } else {
+            j.friction_ret_n
+        };
+        let t = (u / d.friction_smoothing_m_s).tanh();
+        let mut m = SMatrix::<f64, 5, 5>::zeros();
+        // ẏ = u
+        m[(0, 1)] = 1.0;
+        // u̇ = (P1·S1 − P2·S2 − F·tanh(u/v_s) − F_L − k·y)/m
+        m[(1, 1)] = -seal * (1.0 - t * t) / d.friction_smoothing_m_s / d.mass_kg;
+        m[(1, 2)] = j.s1_m2 / d.mass_kg;
+        m[(1, 3)] = -j.s2_m2 / d.mass_kg;
+        // Ṗ1 = β/V1·(Q_b − Q_a − S1·u): Q_b = Q(Ps − P1), Q_a = Q(P1 − R)
+        m[(2, 1)] = -k1 * j.s1_m2;
+        m[(2, 2)] = -k1 * (gb + ga);
+        // Ṗ2 = β/V2·(Q_c − Q_d + S2·u): Q_c = Q(Ps − P2), Q_d = Q(P2 − R)
+        m[(3, 1)] = k2 * j.s2_m2;
+        m[(3, 3)] = -k2 * (gc + gd);
+        if let Some(sigma) = f.restriction {
+            // Ṗs = β/Vs·(Q_σ(P − Ps) − Q_b − Q_c)
+            let ks = d.bulk_modulus_pa / d.supply_volume_m3;
+            m[(2, 4)] = k1 * gb;
+            m[(3, 4)] = k2 * gc;
+            m[(4, 2)] = ks * gb;
+            m[(4, 3)] = ks * gc;
+            m[(4, 4)] = -ks * (sigma.conductance_m3_s_pa + gb + gc);
+        }
+        m
+    }
+
+    /// [`Self::derivative`] with the bridge of an opening from `bridge_at` (a cache).
+    fn derivative_with(
+        &self,
+        lever_m: f64,
+        z: &SVector<f64, 5>,
+        bridge_at: &dyn Fn(f64) -> super::bridge::Bridge,
+    ) -> SVector<f64, 5> {
         let s = &self.servo;
         let d = &self.dynamics;
         let (y, u, p1, p2) = (z[0], z[1], z[2], z[3]);
@@ -338,7 +417,7 @@ impl Dynamic {
             s.supply_pa
         };
         let x = spool_opening_m(lever_m, y, s.lever_ratio, s.valve.x_max_m);
-        let bridge = s.bridge_at(x);
+        let bridge = bridge_at(x);
         let f = bridge.flows(ps, p1, p2);
         let q1 = f.q(Edge::B) - f.q(Edge::A);
         let q2 = f.q(Edge::C) - f.q(Edge::D);
@@ -372,11 +451,44 @@ impl Dynamic {
 struct DynamicOde<'a> {
     model: &'a Dynamic,
     input: Input,
+    /// The bridge of the last opening: the Jacobian's columns of the velocity and the
+    /// pressures evaluate at the opening of the step's first evaluation.
+    last_bridge: std::cell::Cell<Option<(u64, super::bridge::Bridge)>>,
+}
+
+impl DynamicOde<'_> {
+    /// The bridge at opening `x`, from the last one when the opening is the same.
+    fn bridge(&self, x: f64) -> super::bridge::Bridge {
+        match self.last_bridge.get() {
+            Some((bits, b)) if bits == x.to_bits() => b,
+            _ => {
+                let b = self.model.bridge_at(x);
+                self.last_bridge.set(Some((x.to_bits(), b)));
+                b
+            }
+        }
+    }
 }
 
 impl OdeSystem<5> for DynamicOde<'_> {
     fn rhs(&self, t: f64, z: &SVector<f64, 5>) -> SVector<f64, 5> {
-        self.model.derivative(self.input.value(t), z)
+        let cached = |x: f64| self.bridge(x);
+        self.model.derivative_with(self.input.value(t), z, &cached)
+    }
+
+    /// Column 0 (the rod position moves the spool and the volumes) by a forward
+    /// difference as the default does; the others from the orifices' conductances: one
+    /// right-hand side instead of five.
+    fn jacobian(&self, t: f64, z: &SVector<f64, 5>, f0: &SVector<f64, 5>) -> SMatrix<f64, 5, 5> {
+        let cached = |x: f64| self.bridge(x);
+        let lever = self.input.value(t);
+        let mut j = self.model.jacobian_columns_1_to_4(lever, z, &cached);
+        let h = 1e-7 * z[0].abs().max(self.typical(0));
+        let mut zp = *z;
+        zp[0] += h;
+        let fp = self.model.derivative_with(lever, &zp, &cached);
+        j.set_column(0, &((fp - f0) / h));
+        j
     }
 
     fn typical(&self, c: usize) -> f64 {
@@ -509,6 +621,7 @@ impl ClosedLoop {
                 let ode = DynamicOde {
                     model: d,
                     input: *input,
+                    last_bridge: std::cell::Cell::new(None),
                 };
                 let (z, stats) = integrator::integrate(
                     &ode,
@@ -522,6 +635,66 @@ impl ClosedLoop {
                 run.state = [z[0], z[1], z[2], z[3], z[4]];
                 run.t_s = t_end;
                 Ok(stats)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The conductance Jacobian against forward differences of the right-hand side, on
+    /// the base design (with its back-up stage and restriction) at states across the
+    /// stroke, both directions of motion and unequal pressures.
+    #[test]
+    fn the_analytic_jacobian_agrees_with_forward_differences() {
+        let servo = crate::design::presets::default_design()
+            .to_servo()
+            .unwrap_or_else(|e| {
+                panic!("{e}");
+            });
+        assert!(servo.restriction.is_some() && servo.backup.is_some());
+        let model = Dynamic::new(&servo, Dynamics::default()).unwrap_or_else(|e| panic!("{e}"));
+        let ode = DynamicOde {
+            model: &model,
+            input: Input::Step {
+                amplitude_m: 1e-3,
+                at_s: 0.0,
+            },
+            last_bridge: std::cell::Cell::new(None),
+        };
+        let forward_differences = |z: &SVector<f64, 5>, f0: &SVector<f64, 5>| {
+            // The trait's forward differences, column by column.
+            let mut j = SMatrix::<f64, 5, 5>::zeros();
+            for c in 0..5 {
+                let h = 1e-7 * z[c].abs().max(ode.typical(c));
+                let mut zp = *z;
+                zp[c] += h;
+                j.set_column(c, &((ode.rhs(0.1, &zp) - f0) / h));
+            }
+            j
+        };
+        let p = servo.supply_pa;
+        for z in [
+            SVector::<f64, 5>::new(0.0, 0.0, 0.5 * p, 0.5 * p, 0.9 * p),
+            SVector::<f64, 5>::new(1e-3, 0.02, 0.7 * p, 0.2 * p, 0.8 * p),
+            SVector::<f64, 5>::new(-2e-3, -0.05, 0.1 * p, 0.6 * p, 0.95 * p),
+        ] {
+            let f0 = ode.rhs(0.1, &z);
+            let analytic = ode.jacobian(0.1, &z, &f0);
+            let numeric = forward_differences(&z, &f0);
+            for r in 0..5 {
+                for c in 1..5 {
+                    let scale = numeric.row(r).abs().max().max(1e-12);
+                    let err = (analytic[(r, c)] - numeric[(r, c)]).abs() / scale;
+                    assert!(
+                        err < 1e-4,
+                        "∂f{r}/∂z{c} at {z:?}: {} vs {}",
+                        analytic[(r, c)],
+                        numeric[(r, c)]
+                    );
+                }
             }
         }
     }

@@ -98,20 +98,29 @@ pub fn closed_loop_with_model(
     cancel: &AtomicBool,
     on_point: &(dyn Fn(usize, &BodePoint) + Sync),
 ) -> Result<ClosedLoopResult, BodeError> {
-    let points = bode::bode_sweep(
-        model,
-        &options.freqs_hz,
-        options.amplitude_m,
-        &options.run,
-        cancel,
-        on_point,
-    )?;
-    let small = bode::small_amplitude_pct(
-        model,
-        options.small_amplitude_pp_m,
-        options.small_amplitude_freq_hz,
-    )
-    .map_err(|cause| BodeError::Run {
+    // The small-amplitude run beside the sweep's frequencies, on the same cores (it is
+    // one more transferometer point).
+    let (points, small) = rayon::join(
+        || {
+            bode::bode_sweep(
+                model,
+                &options.freqs_hz,
+                options.amplitude_m,
+                &options.run,
+                cancel,
+                on_point,
+            )
+        },
+        || {
+            bode::small_amplitude_pct(
+                model,
+                options.small_amplitude_pp_m,
+                options.small_amplitude_freq_hz,
+            )
+        },
+    );
+    let points = points?;
+    let small = small.map_err(|cause| BodeError::Run {
         freq_hz: options.small_amplitude_freq_hz,
         cause,
     })?;
