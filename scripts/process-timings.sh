@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Whole-process timings of the commands a user waits for (what the README's table of
+# measured figures reports): hyperfine, median of at least 7 runs, after a warm-up.
+# Needs `hyperfine` (cargo install hyperfine --version 1.20.0 --locked) and a release
+# build (cargo build --release).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=target/release/valve-designer
+command -v hyperfine >/dev/null || { echo "install hyperfine: cargo install hyperfine --version 1.20.0 --locked" >&2; exit 1; }
+[ -x "$bin" ] || { echo "build first: cargo build --release" >&2; exit 1; }
+hyperfine -N --warmup 3 --runs 15 --export-markdown /dev/stdout \
+  "$bin bode --model dynamic" \
+  "$bin bode" \
+  "$bin report" \
+  "$bin curves"
+hyperfine -N --warmup 1 --runs 7 --export-markdown /dev/stdout \
+  "$bin montecarlo --samples 10000"
