@@ -42,18 +42,21 @@ fn linear_limit_is_a_first_order_lag() {
     let qs = QuasiStatic::new(&s, 801).unwrap();
     let tau = s.lever_ratio / qs.slope_at_null();
     let model = ClosedLoop::QuasiStatic(qs);
+    // The transferometer (fundamental of the settled cycles, SPEC §9.5) agrees with the
+    // exact lag to 6.9e-4 dB and 1.2e-3° at worst over the 21 frequencies (measured when
+    // this test was written): the bounds are about three times that.
     for f in default_freqs_hz() {
         let p = transferometer_point(&model, f, 0.05e-3, &RunOptions::default()).unwrap();
         let wt = 2.0 * std::f64::consts::PI * f * tau;
         let gain = -10.0 * (1.0 + wt * wt).log10();
         let phase = -wt.atan().to_degrees();
         assert!(
-            (p.gain_db - gain).abs() < 0.2,
+            (p.gain_db - gain).abs() < 0.002,
             "{f} Hz: {} dB vs {gain} dB",
             p.gain_db
         );
         assert!(
-            (p.phase_deg - phase).abs() < 2.0,
+            (p.phase_deg - phase).abs() < 0.005,
             "{f} Hz: {}° vs {phase}°",
             p.phase_deg
         );

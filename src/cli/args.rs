@@ -16,7 +16,8 @@ use crate::ui::Tab;
 #[command(
     name = "valve-designer",
     version,
-    about = "Servo valve designer: metering valve, speed gain and spec sheet of a hydro-mechanical servoactuator"
+    about = "Servo valve designer: metering valve, speed gain and spec sheet of a hydro-mechanical servoactuator",
+    after_help = "Without a command it opens the window (it needs a Vulkan or GL driver). No command opens the window: each prints its result (text, CSV or JSON) and exits."
 )]
 pub struct Cli {
     /// The command; none opens the window.
