@@ -1214,48 +1214,88 @@ fn bode_amplitude_sweep_overlays_four_amplitudes() {
 }
 
 #[test]
-fn bode_settings_change_the_transferometer() {
+fn bode_amplitude_frequencies_and_points_are_the_ones_the_transferometer_runs() {
     // README: Bode → lever amplitude, frequencies from / to, points
     let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
     h.get_by_label("points").set_value_accesskit(5.0);
+    h.get_by_role_and_label(Role::SpinButton, "frequencies from")
+        .set_value_accesskit(0.2);
+    h.get_by_role_and_label(Role::SpinButton, "to")
+        .set_value_accesskit(5.0);
     h.run();
     common::settle(&mut h);
     let out = h.state().closed_loop_result().unwrap();
-    assert_eq!(out.main.points.len(), 5);
+    let freqs: Vec<f64> = out.main.points.iter().map(|p| p.freq_hz).collect();
+    assert_eq!(freqs.len(), 5);
+    assert!((freqs[0] - 0.2).abs() < 1e-12, "{freqs:?}");
+    assert!((freqs[4] - 5.0).abs() < 1e-9, "{freqs:?}");
+    // Log-spaced: equal ratios between neighbours.
+    let ratio = (5.0f64 / 0.2).powf(0.25);
+    for w in freqs.windows(2) {
+        assert!((w[1] / w[0] - ratio).abs() < 1e-9, "{freqs:?}");
+    }
+    let gain_at_1mm: Vec<f64> = out.main.points.iter().map(|p| p.gain_db).collect();
     h.get_by_role_and_label(Role::SpinButton, "lever amplitude")
         .set_value_accesskit(0.35);
     h.run();
     common::settle(&mut h);
-    assert_eq!(h.state().store.settings.closed_loop.amplitude_mm, 0.35);
-    assert!(h.state().closed_loop_result().is_some());
+    let out = h.state().closed_loop_result().unwrap();
+    assert!(
+        (out.main.amplitude_m - 0.35e-3).abs() < 1e-15,
+        "the run's amplitude"
+    );
+    let gain_at_035: Vec<f64> = out.main.points.iter().map(|p| p.gain_db).collect();
+    // The loop is not linear (dead zone, saturation): another amplitude, another gain.
+    assert_ne!(gain_at_1mm, gain_at_035);
 }
 
 #[test]
-fn time_response_step_or_sine() {
+fn time_response_follows_a_step_or_a_sine_for_the_duration_asked() {
     // README: Time response → step / sine, amplitude, duration
     let mut h = common::harness_with(|app| app.set_tab(Tab::TimeResponse));
     click(&mut h, "sine");
-    assert_eq!(
-        h.state().store.settings.closed_loop.time_input,
-        valve_designer::ui::closed_loop::TimeInputKind::Sine
-    );
     h.get_by_role_and_label(Role::SpinButton, "duration")
         .set_value_accesskit(2.0);
     h.run();
     common::settle(&mut h);
-    let t = h
-        .state()
-        .closed_loop_result()
-        .unwrap()
-        .time
-        .clone()
-        .unwrap();
-    let last = t.samples.last().unwrap().t_s;
+    let response = |h: &egui_kittest::Harness<'static, valve_designer::ui::DesignerApp>| {
+        h.state()
+            .closed_loop_result()
+            .unwrap()
+            .time
+            .clone()
+            .unwrap()
+    };
+    let sine = response(&h);
+    let last = sine.samples.last().unwrap().t_s;
     assert!((last - 2.0).abs() < 0.05, "{last}");
+    // A sine at the lever: it goes both ways, up to the amplitude (1 mm by default).
+    let lever = |t: &valve_designer::analysis::dynamics::bode::TimeResponse| {
+        t.samples
+            .iter()
+            .map(|s| s.lever_m)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    };
+    let (lo, hi) = lever(&sine);
+    assert!(
+        lo < -0.9e-3 && hi > 0.9e-3 && hi <= 1.0e-3 + 1e-12,
+        "{lo} … {hi}"
+    );
     click(&mut h, "step");
-    assert_eq!(
-        h.state().store.settings.closed_loop.time_input,
-        valve_designer::ui::closed_loop::TimeInputKind::Step
+    h.run();
+    common::settle(&mut h);
+    let step = response(&h);
+    // A step: the lever goes one way and stays; the body follows it to the end.
+    let (lo, hi) = lever(&step);
+    assert!(lo >= -1e-12 && (hi - 1.0e-3).abs() < 1e-12, "{lo} … {hi}");
+    let end = step.samples.last().unwrap();
+    assert!(
+        (end.body_m - end.lever_m).abs() < 0.05 * end.lever_m,
+        "the body reached the lever: {} vs {}",
+        end.body_m,
+        end.lever_m
     );
 }
 
