@@ -23,11 +23,46 @@ fn figures(limits: &SpecLimits) -> valve_designer::analysis::Figures {
 fn the_default_threshold_gives_the_spec_dead_stroke_and_its_split() {
     let servo = presets::default_design().to_servo().unwrap();
     let f = figures(&SpecLimits::default());
-    // The selected design fails by 4 µm at the lever with the SPEC's 1 %.
+    // The definition (SPEC §6), checked on the flow gain itself rather than on the number
+    // printed: the threshold is 1 % of max |Q_L| over the stroke, Q_L crosses ∓threshold
+    // at the band's ends, and the dead stroke is the band × G.
+    let curves = valve_designer::analysis::statics::curves::static_curves(&servo, 2001).unwrap();
+    let max_ql = curves
+        .load_flow_m3_s
+        .iter()
+        .fold(0.0f64, |m, q| m.max(q.abs()));
     assert!(
-        (f.dead_stroke_lever_m - 0.2041e-3).abs() < 0.05e-6,
-        "{}",
-        f.dead_stroke_lever_m
+        (f.dead_band_threshold_m3_s - 0.01 * max_ql).abs() < 1e-6 * max_ql,
+        "threshold {} vs 1 % of {max_ql}",
+        f.dead_band_threshold_m3_s
+    );
+    let at = valve_designer::analysis::statics::curves::curves_at(
+        &servo,
+        vec![f.dead_band_lower_m, f.dead_band_upper_m],
+    )
+    .unwrap();
+    let t = f.dead_band_threshold_m3_s;
+    assert!(
+        (at.load_flow_m3_s[0] + t).abs() < 1e-3 * t,
+        "{:?}",
+        at.load_flow_m3_s
+    );
+    assert!(
+        (at.load_flow_m3_s[1] - t).abs() < 1e-3 * t,
+        "{:?}",
+        at.load_flow_m3_s
+    );
+    let band = f.dead_band_upper_m - f.dead_band_lower_m;
+    assert!((f.dead_stroke_lever_m - band * servo.lever_ratio).abs() < 1e-12);
+    // Inside the band |Q_L| stays under the threshold (monotone flow gain).
+    let inside: Vec<f64> = (1..10)
+        .map(|k| f.dead_band_lower_m + band * f64::from(k) / 10.0)
+        .collect();
+    let q = valve_designer::analysis::statics::curves::curves_at(&servo, inside).unwrap();
+    assert!(
+        q.load_flow_m3_s.iter().all(|v| v.abs() < t),
+        "{:?}",
+        q.load_flow_m3_s
     );
     // Overlap part: the lapped travel of both flow paths × G.
     let u = servo.valve.overlap_m;
@@ -39,10 +74,19 @@ fn the_default_threshold_gives_the_spec_dead_stroke_and_its_split() {
     let items =
         SpecLimits::default().check(&f, &valve_designer::analysis::spec::SheetInputs::default());
     let item = items.iter().find(|i| i.id == "dead_stroke").unwrap();
+    // The item says the figures' own values: the total, its two parts and the speed
+    // reading (each formatted from the figures, not copied from a run).
+    let mm = |m: f64| m * 1e3;
+    let text = format!(
+        "{:.4} mm (overlaps {:.3} + threshold {:.4}; |v| < 1 mm/s: {:.4} mm)",
+        mm(f.dead_stroke_lever_m),
+        mm(f.dead_stroke_overlap_lever_m),
+        mm(f.dead_stroke_lever_m - f.dead_stroke_overlap_lever_m),
+        mm(f.speed_dead_stroke_lever_m)
+    );
     assert!(
-        item.value_text
-            .starts_with("0.2041 mm (overlaps 0.120 + threshold 0.0841; |v| < 1 mm/s: 0.2057 mm)"),
-        "{}",
+        item.value_text.starts_with(&text),
+        "{} vs {text}",
         item.value_text
     );
     assert_eq!(item.requirement, "≤ 0.2 mm (dead band at 1 % of max |Q_L|)");

@@ -62,19 +62,45 @@ fn predesign_of_a_trapezoid_finds_s_max_and_sigma() {
     let r =
         predesign::trapezoid(&design, &Targets::default(), 0.8, 500, &Progress::default()).unwrap();
     let d = r.design.expect("converges");
-    // S_max stepped by 0.01 mm² from n·a·h = 0.744 mm² up to the first in the band, σ sized
-    // for 4 L/min seized (the values `valve-designer predesign --a-mm 0.8` prints).
+    // What pre-design is (SPEC §10.3), checked on the model rather than on the numbers it
+    // printed: S_max stepped by 0.01 mm² from the first step above n·a·h = 0.744 mm², the
+    // answer the first step whose no-load speeds (solved again here) are both within
+    // ±10 % of the band centre, σ sized by the closed formula for 4 L/min seized.
     assert!(
-        (d.full_open_area_mm2() - 1.32).abs() < 1e-9,
-        "S_max {}",
-        d.full_open_area_mm2()
+        (r.rows[0].full_open_area_mm2 - 0.75).abs() < 1e-9,
+        "{:?}",
+        r.rows[0]
     );
+    for w in r.rows.windows(2) {
+        assert!(((w[1].full_open_area_mm2 - w[0].full_open_area_mm2) - 0.01).abs() < 1e-9);
+    }
+    let last = r.rows.last().unwrap();
+    assert!((d.full_open_area_mm2() - last.full_open_area_mm2).abs() < 1e-9);
+    assert!(last.in_band && r.rows[..r.rows.len() - 1].iter().all(|row| !row.in_band));
+    let centre = 0.5 * (0.090 + 0.130);
+    let in_band = |v: f64| (v - centre).abs() <= 0.10 * centre + 1e-12;
+    let speeds = |d: &valve_designer::design::Design| {
+        let c =
+            valve_designer::analysis::statics::curves::static_curves(&d.to_servo().unwrap(), 201)
+                .unwrap();
+        (c.speed_m_s[200], -c.speed_m_s[0])
+    };
+    let (ext, ret) = speeds(&d);
+    assert!(in_band(ext) && in_band(ret), "{ext} / {ret} m/s");
+    let previous = r.rows[r.rows.len() - 2];
     assert!(
-        (d.restriction.diameter_mm - 1.271).abs() < 0.0005,
-        "σ {}",
-        d.restriction.diameter_mm
+        !(in_band(previous.speed_extension_m_s) && in_band(previous.speed_retraction_m_s)),
+        "{previous:?}"
     );
-    assert_eq!(r.rows.len(), 58, "0.75…1.32 mm² in 0.01 steps");
+    let servo = d.to_servo().unwrap();
+    let q = seized_consumption_m3_s(
+        servo.valve.cq,
+        servo.valve.slot.full_open_area_m2(),
+        servo.restriction.map(|r| r.area_m2()),
+        servo.supply_pa - servo.return_pa,
+        servo.fluid.density_kg_m3,
+    );
+    assert!((q * 6e4 - 4.0).abs() < 1e-3, "seized {} L/min", q * 6e4);
     assert!(d.restriction.enabled);
     eprintln!(
         "trapezoid a = 0.8: S_max {:.2} mm², σ {:.3} mm in {} steps",

@@ -76,7 +76,10 @@ fn window_on_the_trapezoid_a0_6_preset_speed_gain() {
         );
         app.set_tab(Tab::SpeedGain);
     });
-    // The stand-in is this preset: the speed gain lies on the reference.
+    // A round trip, true by construction: the shipped stand-in reference is computed from
+    // this very preset, so its speed gain lies on the reference to rounding. It checks
+    // that the window compares the shown design with the reference in force (the
+    // pipeline), not the model (tests/independent_reference.rs does that).
     assert!(shows(&h, "speed gain: Trapezoid a=0.6 mm"));
     assert_eq!(
         verdict(&h, "mixability"),
