@@ -464,11 +464,21 @@ fn fit_and_asymptotic_refuse_bad_input() {
 fn exploration_commands() {
     let o = run(&["predesign", "--preset", "rectangular-1.38"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        stdout(&o).contains("result: slot a = 1.40 mm"),
-        "{}",
-        stdout(&o)
-    );
+    // The command prints the workflow's answer (whose properties tests/exploration.rs
+    // checks on the model), not a number of its own.
+    let preset = valve_designer::design::presets::load("rectangular-1.38").unwrap();
+    let answer = valve_designer::analysis::explore::predesign::rectangular(
+        &preset,
+        &valve_designer::analysis::explore::predesign::Targets::default(),
+        preset.slot.small_base_mm,
+        300,
+        &valve_designer::analysis::Progress::default(),
+    )
+    .unwrap()
+    .design
+    .unwrap();
+    let line = format!("result: slot a = {:.2} mm", answer.slot.small_base_mm);
+    assert!(stdout(&o).contains(&line), "{line} in\n{}", stdout(&o));
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("doe.csv");
     let o = run(&[
