@@ -166,3 +166,50 @@ fn dynamic_model_tends_to_the_quasi_static_one() {
         );
     }
 }
+
+/// The dynamic model's Jacobian (the velocity and pressure columns from the orifices'
+/// conductances) against forward differences of its right-hand side, on the base design
+/// (back-up stage and restriction) at states across the stroke, both directions of
+/// motion and unequal pressures.
+#[test]
+fn the_dynamic_models_jacobian_agrees_with_forward_differences() {
+    use nalgebra::{SMatrix, SVector};
+    use valve_designer::model::closed_loop::Dynamic;
+    let servo = preset("trapezoid-a0.8");
+    assert!(servo.restriction.is_some() && servo.backup.is_some());
+    let model = Dynamic::new(&servo, Dynamics::default()).unwrap();
+    let lever = 1e-3;
+    let typical = |c: usize| match c {
+        0 => servo.valve.x_max_m * servo.lever_ratio,
+        1 => 0.1,
+        _ => (servo.supply_pa - servo.return_pa).abs().max(1e5),
+    };
+    let p = servo.supply_pa;
+    for z in [
+        SVector::<f64, 5>::new(0.0, 0.0, 0.5 * p, 0.5 * p, 0.9 * p),
+        SVector::<f64, 5>::new(1e-3, 0.02, 0.7 * p, 0.2 * p, 0.8 * p),
+        SVector::<f64, 5>::new(-2e-3, -0.05, 0.1 * p, 0.6 * p, 0.95 * p),
+    ] {
+        let f0 = model.derivative(lever, &z);
+        let analytic = model.jacobian(lever, &z, &f0);
+        let mut numeric = SMatrix::<f64, 5, 5>::zeros();
+        for c in 0..5 {
+            let h = 1e-7 * z[c].abs().max(typical(c));
+            let mut zp = z;
+            zp[c] += h;
+            numeric.set_column(c, &((model.derivative(lever, &zp) - f0) / h));
+        }
+        for r in 0..5 {
+            let scale = numeric.row(r).abs().max().max(1e-12);
+            for c in 0..5 {
+                let err = (analytic[(r, c)] - numeric[(r, c)]).abs() / scale;
+                assert!(
+                    err < 1e-4,
+                    "∂f{r}/∂z{c} at {z:?}: {} vs {}",
+                    analytic[(r, c)],
+                    numeric[(r, c)]
+                );
+            }
+        }
+    }
+}

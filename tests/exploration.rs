@@ -314,3 +314,23 @@ fn the_slot_tools_on_a_profile_design_work_on_a_trapezoid_of_its_area() {
     };
     assert_ne!(speed(&t), speed(&d), "the sweep's design is another slot");
 }
+
+#[test]
+fn a_tolerance_on_a_base_of_a_profile_slot_is_refused_by_name() {
+    let mut d = presets::default_design();
+    d.slot
+        .set_profile(vec![[0.0, 0.8], [0.5, 1.4], [0.93, 2.4]]);
+    let e = montecarlo::sample_design(
+        &d,
+        &[Tolerance {
+            param: Param::SmallBaseMm,
+            dist: Dist::Normal { sd: 0.01 },
+        }],
+        &[0.01],
+    )
+    .expect_err("no base to move");
+    assert!(
+        e.contains("slot.small_base_mm") && e.contains("does not give"),
+        "{e}"
+    );
+}

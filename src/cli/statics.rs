@@ -67,6 +67,11 @@ pub fn screenshot(args: ScreenshotArgs) -> Result<String, Failure> {
         tab: if sweep { Tab::Sweep } else { view },
         sweep,
     };
+    // `--out screenshots/main.png` in a fresh folder: the folder is made, as a user expects.
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| input(anyhow!("cannot create {}: {e}", dir.display())))?;
+    }
     screenshot::screenshot(&spec, &out).map_err(internal)?;
     Ok(format!("wrote {}\n", out.display()))
 }

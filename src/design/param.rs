@@ -472,15 +472,5 @@ mod tests {
             assert!(!d.gives(p), "{}", p.key());
         }
         assert!(d.gives(Param::SlotCount));
-        let e = crate::analysis::explore::montecarlo::sample_design(
-            &d,
-            &[crate::analysis::explore::montecarlo::Tolerance {
-                param: Param::SmallBaseMm,
-                dist: crate::analysis::explore::montecarlo::Dist::Normal { sd: 0.01 },
-            }],
-            &[0.01],
-        )
-        .expect_err("no base to move");
-        assert!(e.contains("does not give"), "{e}");
     }
 }

@@ -401,6 +401,36 @@ impl Dynamic {
         m
     }
 
+    /// `∂f/∂z` of [`Self::derivative`] at `z` (`f0` = the derivative there): the rod
+    /// position's column (it moves the spool and the chamber volumes) by a forward
+    /// difference, the others from the orifices' conductances.
+    #[must_use]
+    pub fn jacobian(
+        &self,
+        lever_m: f64,
+        z: &SVector<f64, 5>,
+        f0: &SVector<f64, 5>,
+    ) -> SMatrix<f64, 5, 5> {
+        self.jacobian_with(lever_m, z, f0, &|x| self.bridge_at(x))
+    }
+
+    fn jacobian_with(
+        &self,
+        lever_m: f64,
+        z: &SVector<f64, 5>,
+        f0: &SVector<f64, 5>,
+        bridge_at: &dyn Fn(f64) -> super::bridge::Bridge,
+    ) -> SMatrix<f64, 5, 5> {
+        let mut j = self.jacobian_columns_1_to_4(lever_m, z, bridge_at);
+        let typical = self.servo.valve.x_max_m * self.servo.lever_ratio;
+        let h = 1e-7 * z[0].abs().max(typical);
+        let mut zp = *z;
+        zp[0] += h;
+        let fp = self.derivative_with(lever_m, &zp, bridge_at);
+        j.set_column(0, &((fp - f0) / h));
+        j
+    }
+
     /// [`Self::derivative`] with the bridge of an opening from `bridge_at` (a cache).
     fn derivative_with(
         &self,
@@ -481,14 +511,8 @@ impl OdeSystem<5> for DynamicOde<'_> {
     /// right-hand side instead of five.
     fn jacobian(&self, t: f64, z: &SVector<f64, 5>, f0: &SVector<f64, 5>) -> SMatrix<f64, 5, 5> {
         let cached = |x: f64| self.bridge(x);
-        let lever = self.input.value(t);
-        let mut j = self.model.jacobian_columns_1_to_4(lever, z, &cached);
-        let h = 1e-7 * z[0].abs().max(self.typical(0));
-        let mut zp = *z;
-        zp[0] += h;
-        let fp = self.model.derivative_with(lever, &zp, &cached);
-        j.set_column(0, &((fp - f0) / h));
-        j
+        self.model
+            .jacobian_with(self.input.value(t), z, f0, &cached)
     }
 
     fn typical(&self, c: usize) -> f64 {
@@ -635,66 +659,6 @@ impl ClosedLoop {
                 run.state = [z[0], z[1], z[2], z[3], z[4]];
                 run.t_s = t_end;
                 Ok(stats)
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The conductance Jacobian against forward differences of the right-hand side, on
-    /// the base design (with its back-up stage and restriction) at states across the
-    /// stroke, both directions of motion and unequal pressures.
-    #[test]
-    fn the_analytic_jacobian_agrees_with_forward_differences() {
-        let servo = crate::design::presets::default_design()
-            .to_servo()
-            .unwrap_or_else(|e| {
-                panic!("{e}");
-            });
-        assert!(servo.restriction.is_some() && servo.backup.is_some());
-        let model = Dynamic::new(&servo, Dynamics::default()).unwrap_or_else(|e| panic!("{e}"));
-        let ode = DynamicOde {
-            model: &model,
-            input: Input::Step {
-                amplitude_m: 1e-3,
-                at_s: 0.0,
-            },
-            last_bridge: std::cell::Cell::new(None),
-        };
-        let forward_differences = |z: &SVector<f64, 5>, f0: &SVector<f64, 5>| {
-            // The trait's forward differences, column by column.
-            let mut j = SMatrix::<f64, 5, 5>::zeros();
-            for c in 0..5 {
-                let h = 1e-7 * z[c].abs().max(ode.typical(c));
-                let mut zp = *z;
-                zp[c] += h;
-                j.set_column(c, &((ode.rhs(0.1, &zp) - f0) / h));
-            }
-            j
-        };
-        let p = servo.supply_pa;
-        for z in [
-            SVector::<f64, 5>::new(0.0, 0.0, 0.5 * p, 0.5 * p, 0.9 * p),
-            SVector::<f64, 5>::new(1e-3, 0.02, 0.7 * p, 0.2 * p, 0.8 * p),
-            SVector::<f64, 5>::new(-2e-3, -0.05, 0.1 * p, 0.6 * p, 0.95 * p),
-        ] {
-            let f0 = ode.rhs(0.1, &z);
-            let analytic = ode.jacobian(0.1, &z, &f0);
-            let numeric = forward_differences(&z, &f0);
-            for r in 0..5 {
-                for c in 1..5 {
-                    let scale = numeric.row(r).abs().max().max(1e-12);
-                    let err = (analytic[(r, c)] - numeric[(r, c)]).abs() / scale;
-                    assert!(
-                        err < 1e-4,
-                        "∂f{r}/∂z{c} at {z:?}: {} vs {}",
-                        analytic[(r, c)],
-                        numeric[(r, c)]
-                    );
-                }
             }
         }
     }
