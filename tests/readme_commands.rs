@@ -158,7 +158,7 @@ fn the_readme_screenshot_commands_write_their_pictures() {
     let end = start + text[start..].find("```").unwrap();
     let lines: Vec<String> = text[start..end].lines().map(str::to_string).collect();
     let commands = commands(&lines);
-    assert_eq!(commands.len(), 3, "{commands:?}");
+    assert_eq!(commands.len(), 4, "{commands:?}");
     let dir = workdir();
     for words in commands {
         let o = run(&words, dir.path());

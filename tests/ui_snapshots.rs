@@ -349,3 +349,43 @@ fn exploration_inverse_slot_design() {
     assert!(shows(&h, "3-segment profile"));
     h.snapshot_options("exploration_inverse", &options());
 }
+
+/// The README's pictures are the current window: each one rendered as its `screenshot`
+/// command renders it (the same harness) and compared with `screenshots/` like any
+/// snapshot. Stale pictures fail here; `UPDATE_SNAPSHOTS=1 cargo test --release --test
+/// ui_snapshots readme` renders them again (name each in the commit).
+#[test]
+fn the_readme_screenshots_are_the_current_window() {
+    use valve_designer::ui::screenshot::{ScreenshotSpec, harness};
+    let spec = |design: valve_designer::design::Design, tab, sweep| ScreenshotSpec {
+        design,
+        size: common::SIZE,
+        tab,
+        sweep,
+    };
+    let default = presets::default_design;
+    let mut stale = Vec::new();
+    for (name, spec) in [
+        ("main", spec(default(), Tab::Overview, false)),
+        ("sweep", spec(default(), Tab::Sweep, true)),
+        (
+            "speed-gain-rectangular",
+            spec(
+                presets::load("rectangular-1.38").unwrap(),
+                Tab::SpeedGain,
+                false,
+            ),
+        ),
+        ("bode", spec(default(), Tab::Bode, false)),
+    ] {
+        let mut h = harness(&spec).unwrap();
+        if let Err(e) = h.try_snapshot_options(name, &options().output_path("screenshots")) {
+            stale.push(format!("screenshots/{name}.png: {e}"));
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "stale README pictures:\n{}",
+        stale.join("\n")
+    );
+}
