@@ -11,7 +11,18 @@ use valve_designer::design::{
     BackupSection, Body2Section, Design, EdgesOverride, FlowOverride, RestrictionOverride,
     SupplyOverride, TandemSection, presets, ranges,
 };
-use valve_designer::model::{MotionRegime, SolveMethod};
+use valve_designer::model::{MotionRegime, SolveMethod, SolveReport};
+
+/// A solve that says it converged meets its tolerance (ratio ≤ 1); one that stopped with
+/// its step at the rounding level of the unknowns may sit at the rounding floor, which
+/// the tolerance includes once more (ratio ≤ 2, SolveReport's contract).
+fn within_tolerance(r: &SolveReport) -> bool {
+    use valve_designer::model::solver::Termination;
+    match r.termination {
+        Termination::Converged => r.residual_ratio <= 1.0,
+        Termination::StepAtRoundoff => r.residual_ratio <= 2.0,
+    }
+}
 
 /// Case count: the default, or `PROPTEST_CASES` for a longer soak.
 fn cases(default: u32) -> u32 {
@@ -132,24 +143,24 @@ proptest! {
             let x = opening * servo.valve.x_max_m;
             let two = servo.two_stage_bridge_at(x, backup_pos * b.stroke_m());
             let blocked = two.solve_blocked(None).unwrap();
-            prop_assert!(blocked.report.residual_ratio <= 2.0, "{:?}", blocked.report);
+            prop_assert!(within_tolerance(&blocked.report), "{:?}", blocked.report);
             prop_assert!(blocked.leakage_m3_s().is_finite() && blocked.leakage_m3_s() >= 0.0);
             let shorted = two.solve_shorted(None).unwrap();
-            prop_assert!(shorted.report.residual_ratio <= 2.0 && shorted.load_flow_m3_s().is_finite());
+            prop_assert!(within_tolerance(&shorted.report) && shorted.load_flow_m3_s().is_finite());
             let m = two.solve_motion(&servo.jack, 0.0, &blocked, None).unwrap();
-            prop_assert!(m.speed_m_s.is_finite() && m.report.residual_ratio <= 2.0, "{:?}", m.report);
+            prop_assert!(m.speed_m_s.is_finite() && within_tolerance(&m.report), "{:?}", m.report);
         }
         let x = opening * servo.valve.x_max_m;
         let bridge = servo.bridge_at(x);
         let (p, r) = (servo.supply_pa, servo.return_pa);
         let blocked = bridge.solve_blocked(None).unwrap();
-        prop_assert!(blocked.report.residual_ratio <= 2.0, "{:?}", blocked.report);
+        prop_assert!(within_tolerance(&blocked.report), "{:?}", blocked.report);
         for v in [blocked.ps_pa, blocked.p1_pa, blocked.p2_pa] {
             prop_assert!(v.is_finite() && v >= r - 1e-6 && v <= p + 1e-6, "pressure {v}");
         }
         prop_assert!(blocked.leakage_m3_s().is_finite() && blocked.leakage_m3_s() >= 0.0);
         let shorted = bridge.solve_shorted(None).unwrap();
-        prop_assert!(shorted.report.residual_ratio <= 2.0, "{:?}", shorted.report);
+        prop_assert!(within_tolerance(&shorted.report), "{:?}", shorted.report);
         prop_assert!(shorted.load_flow_m3_s().is_finite());
         // The flow gain is monotone in X (SPEC §4: flow monotone in X) for a slot that does
         // not narrow and is not shorter than the stroke: where a profile's width falls, or
@@ -162,7 +173,7 @@ proptest! {
         let load = load_scale * p * servo.jack.s1_m2;
         let m = bridge.solve_motion(&servo.jack, load, &blocked, None).unwrap();
         prop_assert!(m.speed_m_s.is_finite() && m.p1_pa.is_finite() && m.p2_pa.is_finite());
-        prop_assert!(m.report.residual_ratio <= 2.0, "{:?}", m.report);
+        prop_assert!(within_tolerance(&m.report), "{:?}", m.report);
         match m.regime {
             MotionRegime::Extending => prop_assert!(m.speed_m_s >= 0.0),
             MotionRegime::Retracting => prop_assert!(m.speed_m_s <= 0.0),
