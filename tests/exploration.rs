@@ -8,6 +8,18 @@ use valve_designer::analysis::explore::predesign::{self, Targets};
 use valve_designer::design::presets;
 use valve_designer::model::restriction::seized_consumption_m3_s;
 
+/// The seized-spool consumption of `d` by the closed formula (SPEC §10.1), m³/s.
+fn seized_m3_s(d: &valve_designer::design::Design) -> f64 {
+    let servo = d.to_servo().unwrap();
+    seized_consumption_m3_s(
+        servo.valve.cq,
+        servo.valve.slot.full_open_area_m2(),
+        servo.restriction.map(|r| r.area_m2()),
+        servo.supply_pa - servo.return_pa,
+        servo.fluid.density_kg_m3,
+    )
+}
+
 #[test]
 fn predesign_of_the_rectangular_slot_meets_the_band_and_the_consumption() {
     let design = presets::load("rectangular-1.38").unwrap();
@@ -37,14 +49,7 @@ fn predesign_of_the_rectangular_slot_meets_the_band_and_the_consumption() {
         (lo..=hi).contains(&last.speed_extension_m_s)
             && (lo..=hi).contains(&last.speed_retraction_m_s)
     );
-    let servo = d.to_servo().unwrap();
-    let q = seized_consumption_m3_s(
-        servo.valve.cq,
-        servo.valve.slot.full_open_area_m2(),
-        servo.restriction.map(|r| r.area_m2()),
-        servo.supply_pa - servo.return_pa,
-        servo.fluid.density_kg_m3,
-    );
+    let q = seized_m3_s(&d);
     assert!(
         (q * 6e4 - 4.0).abs() < 0.05,
         "seized consumption {} L/min",
@@ -92,14 +97,7 @@ fn predesign_of_a_trapezoid_finds_s_max_and_sigma() {
         !(in_band(previous.speed_extension_m_s) && in_band(previous.speed_retraction_m_s)),
         "{previous:?}"
     );
-    let servo = d.to_servo().unwrap();
-    let q = seized_consumption_m3_s(
-        servo.valve.cq,
-        servo.valve.slot.full_open_area_m2(),
-        servo.restriction.map(|r| r.area_m2()),
-        servo.supply_pa - servo.return_pa,
-        servo.fluid.density_kg_m3,
-    );
+    let q = seized_m3_s(&d);
     assert!((q * 6e4 - 4.0).abs() < 1e-3, "seized {} L/min", q * 6e4);
     assert!(d.restriction.enabled);
     eprintln!(

@@ -68,6 +68,21 @@ fn synthetic(truth: &Design, noise_fs: f64, seed: u64) -> MeasuredData {
     }
 }
 
+/// The fit of C_q and the four overlaps of `start` to `measured`, default options.
+fn fit_default(
+    start: &Design,
+    measured: &MeasuredData,
+) -> valve_designer::analysis::bench::fit::FitResult {
+    fit(
+        start,
+        measured,
+        &params(),
+        &LmOptions::default(),
+        &Progress::default(),
+    )
+    .unwrap()
+}
+
 fn params() -> Vec<FitParam> {
     vec![
         FitParam::Cq,
@@ -87,14 +102,7 @@ fn fit_recovers_cq_and_overlaps_from_noisy_measurements() {
     truth.edges.overlap_um = [12.0, 27.0, 15.0, 22.0];
     let measured = synthetic(&truth, 0.003, 42);
     let start = presets::default_design();
-    let r = fit(
-        &start,
-        &measured,
-        &params(),
-        &LmOptions::default(),
-        &Progress::default(),
-    )
-    .unwrap();
+    let r = fit_default(&start, &measured);
     assert_eq!(r.termination, LmTermination::Converged, "{}", r.verdict());
     let cq = r.values[0].value;
     assert!((cq - 0.72).abs() < 0.01 * 0.72, "C_q = {cq}");
@@ -263,14 +271,7 @@ fn fitting_cq_of_a_one_cq_valve_moves_the_restriction_with_the_edges() {
     truth.edges.overlap_um = [17.0, 23.0, 18.5, 21.0];
     let measured = bench_curves(&truth);
     let start = presets::default_design();
-    let r = fit(
-        &start,
-        &measured,
-        &params(),
-        &LmOptions::default(),
-        &Progress::default(),
-    )
-    .unwrap();
+    let r = fit_default(&start, &measured);
     assert_eq!(r.termination, LmTermination::Converged, "{}", r.verdict());
     let fitted = &r.design;
     assert!(

@@ -576,6 +576,17 @@ impl From<Cancelled> for OptimizeError {
 mod tests {
     use super::*;
 
+    /// The shipped reference's stand-in: the trapezoid a = 0.6 mm computed by the model.
+    fn stand_in_reference() -> crate::analysis::SpeedReference {
+        let stand_in = crate::design::presets::load("trapezoid-a0.6").expect("preset");
+        crate::analysis::SpeedReference::from_design(
+            &stand_in,
+            crate::analysis::ReferenceKind::ModelStandIn,
+            201,
+        )
+        .expect("computes")
+    }
+
     #[test]
     fn a_cancel_asked_before_the_start_stops_every_search_at_once() {
         let d = crate::design::presets::default_design();
@@ -590,13 +601,7 @@ mod tests {
             trapezoid(&d, &targets, 0.8, 2000, &p),
             Err(PreDesignError::Cancelled)
         ));
-        let stand_in = crate::design::presets::load("trapezoid-a0.6").expect("preset");
-        let reference = crate::analysis::SpeedReference::from_design(
-            &stand_in,
-            crate::analysis::ReferenceKind::ModelStandIn,
-            201,
-        )
-        .expect("computes");
+        let reference = stand_in_reference();
         let r = optimize_trapezoid(&d, &reference, (0.09, 0.13), None, 300, &p);
         assert_eq!(r.err(), Some(OptimizeError::Cancelled));
         assert_eq!(p.get().0, 0, "no model evaluation after the cancel");
@@ -619,13 +624,7 @@ mod tests {
 
     #[test]
     fn a_point_that_makes_no_valve_is_invalid_not_a_failed_solve() {
-        let stand_in = crate::design::presets::load("trapezoid-a0.6").expect("preset");
-        let reference = crate::analysis::SpeedReference::from_design(
-            &stand_in,
-            crate::analysis::ReferenceKind::ModelStandIn,
-            201,
-        )
-        .expect("computes");
+        let reference = stand_in_reference();
         let cancel = std::sync::atomic::AtomicBool::new(false);
         let mut d = crate::design::presets::default_design();
         // A small base wider than the large base: no trapezoid (b < 0).
