@@ -303,18 +303,12 @@ pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
         Some(path) => {
             let mut d = r.profile.design.clone();
             d.name = format!("{} ({}-segment inverse design)", design.name, r.segments);
-            // The vertices to 0.1 µm (what a drawing gives), not 16 digits.
-            let round = |v: f64| (v * 1e4).round() / 1e4;
-            if let Some(p) = d.slot.profile_mm.as_mut() {
-                for v in p.iter_mut() {
-                    *v = [round(v[0]), round(v[1])];
-                }
-            }
-            d.restriction.diameter_mm = round(d.restriction.diameter_mm);
+            // Written as evaluated (full precision): the written design re-evaluates to
+            // the figures reported (a rounded profile moved the worst |Δv| by 3e-3 mm/s).
             crate::export::write_keeping_backup(path, d.to_toml_string().as_bytes())
                 .map_err(internal)?;
             Some(format!(
-                "written to {}: the {}-segment profile design (vertices and σ to 0.1 µm)",
+                "written to {}: the {}-segment profile design",
                 path.display(),
                 r.segments
             ))
