@@ -172,8 +172,33 @@ fn doe_virtual_tests_fit_a_surface_and_find_an_optimum() {
             importance: 2.0,
         },
     ];
-    let o = doe::optimize(&factors, &[s, s2], &goals);
-    assert!(o.overall > 0.3, "{o:?}");
+    let surfaces = [s, s2];
+    let o = doe::optimize(&factors, &surfaces, &goals);
+    // The optimum is the maximum of D over the factor box: its own D is what it reports,
+    // no point of a 41 × 41 grid of the box beats it, and the best grid point comes
+    // within what the grid's spacing (0.05 coded) can miss of it.
+    let at = |v: &[f64]| doe::desirability_at(&factors, &surfaces, &goals, v).2;
+    assert!((at(&o.values) - o.overall).abs() < 1e-12, "{o:?}");
+    for (v, f) in o.values.iter().zip(&factors) {
+        assert!(f.code(*v).abs() <= 1.0 + 1e-12, "{o:?} outside the box");
+    }
+    let mut grid_best = 0.0_f64;
+    for i in 0..=40 {
+        for j in 0..=40 {
+            let coded = [-1.0 + 0.05 * f64::from(i), -1.0 + 0.05 * f64::from(j)];
+            let v = [factors[0].decode(coded[0]), factors[1].decode(coded[1])];
+            let d = at(&v);
+            assert!(
+                d <= o.overall + 1e-9,
+                "grid point {v:?}: D {d} > optimum {o:?}"
+            );
+            grid_best = grid_best.max(d);
+        }
+    }
+    assert!(
+        o.overall > 0.0 && grid_best > o.overall - 0.02,
+        "{grid_best} vs {o:?}"
+    );
     // The stand-in reference is the a = 0.6 mm trapezoid: the optimum leans that way.
     assert!(o.values[0] < 0.8, "{o:?}");
 }

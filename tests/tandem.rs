@@ -112,19 +112,26 @@ fn a_closed_safety_stage_changes_nothing_and_the_default_one_adds_its_clearance_
     // At null the extra leakage is the safety stage's own clearance flow: its four covered
     // edges leaking between supply, the chambers and return at the blocked pressures.
     let k0 = w.len() / 2;
-    let extra = w.leakage_m3_s[k0] - single.leakage_m3_s[k0];
     let b = servo
         .two_stage_bridge_at(0.0, 0.0)
         .solve_blocked(None)
         .unwrap();
     let safety = servo.backup.unwrap().valve.bridge_coeffs(0.0, &servo.fluid);
+    let primary = servo.valve.bridge_coeffs(0.0, &servo.fluid);
     let rho = servo.fluid.density_kg_m3;
-    let through_safety = safety[1].flow(b.ps_pa - b.p1_pa, rho).flow_m3_s
-        + safety[2].flow(b.ps_pa - b.p2_pa, rho).flow_m3_s;
+    let supply_edges = |c: &[valve_designer::model::orifice::OrificeCoeffs; 4]| {
+        c[1].flow(b.ps_pa - b.p1_pa, rho).flow_m3_s + c[2].flow(b.ps_pa - b.p2_pa, rho).flow_m3_s
+    };
+    let through_safety = supply_edges(&safety);
     assert!(through_safety > 0.0);
+    // The leakage at null is what leaves the supply node through both stages' supply
+    // edges (E14: each arm the primary edge in parallel with the safety edge), at the
+    // pressures the blocked solve found: exact up to the solve's residual.
+    let both = supply_edges(&primary) + through_safety;
     assert!(
-        (extra - through_safety).abs() < 0.2 * through_safety,
-        "extra {extra:e} vs safety-stage flow {through_safety:e}"
+        (w.leakage_m3_s[k0] - both).abs() < 1e-9 * both,
+        "leakage {:e} vs primary + safety {both:e}",
+        w.leakage_m3_s[k0]
     );
 }
 
