@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Whole-process timings of the commands a user waits for (what the README's table of
-# measured figures reports): hyperfine, median of at least 7 runs, after a warm-up.
-# Needs `hyperfine` (cargo install hyperfine --version 1.20.0 --locked) and a release
+# measured figures reports): hyperfine, the mean (and range) of at least 7 runs after a warm-up.
+# Needs `hyperfine` (apt-get install hyperfine, or cargo install hyperfine --version 1.20.0 --locked) and a release
 # build (cargo build --release).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -83,11 +83,12 @@ fn default_design_passes_the_provisional_template_and_both_models_agree() {
     assert!(r.points.windows(2).all(|w| w[1].phase_deg < w[0].phase_deg));
     assert!(r.check.pass, "{:?}", r.check);
     assert_eq!(r.check.checked, 21);
-    // 20 µm overlaps cost the 0.35 mm p-p test a good part of its travel.
-    assert!(
-        (40.0..80.0).contains(&r.small_amplitude_pct),
-        "{}",
-        r.small_amplitude_pct
+    // The small-amplitude result is the test's own run at the SPEC's input (its limit
+    // is checked in `small_amplitude_tends_to_the_travel_beyond_the_dead_band`).
+    let m = ClosedLoop::new(&servo, ModelKind::QuasiStatic, Dynamics::default()).unwrap();
+    assert_eq!(
+        r.small_amplitude_pct,
+        bode::small_amplitude_pct(&m, 0.35e-3, 1.0).unwrap()
     );
     let options = ClosedLoopOptions {
         model: ModelKind::Dynamic,
@@ -211,5 +212,64 @@ fn the_dynamic_models_jacobian_agrees_with_forward_differences() {
                 );
             }
         }
+    }
+}
+
+/// The small-amplitude test (SPEC §9) against its exact low-frequency limit, on a loop
+/// with a pure dead band: a speed gain 0 for |X| ≤ u and `K·(|X| − u)` beyond (the table
+/// has points at ±u, so its interpolation is that function exactly). As f → 0 the body
+/// follows the lever up to the band at each turning point, so its travel is the input's
+/// minus the band at the lever, `2·G·u`. At 0.01 Hz the lever moves at most 0.011 mm/s;
+/// the body's lag behind a turning point is that speed × the loop's time constant
+/// `G/K` = 30 ms, 3e-7 mm, < 0.001 % of the travel: the limit is met to 0.01 %-points.
+/// Lag eats more of it as the frequency rises (checked at 0.1, 1 and 3 Hz, and on the
+/// presets, whose leakage lets the body creep inside the laps).
+#[test]
+fn small_amplitude_tends_to_the_travel_beyond_the_dead_band() {
+    let (x_max, points, lever_ratio, gain_per_s) = (0.93e-3, 801_usize, 3.0, 100.0);
+    let step = 2.0 * x_max / (points - 1) as f64;
+    let u = 8.0 * step;
+    let table: Vec<f64> = (0..points)
+        .map(|k| {
+            let x = -x_max + step * k as f64;
+            gain_per_s * (x.abs() - u).max(0.0) * x.signum()
+        })
+        .collect();
+    let m = ClosedLoop::QuasiStatic(QuasiStatic::from_table(x_max, lever_ratio, table));
+    let pp = 0.35e-3;
+    let limit_pct = 100.0 * (1.0 - 2.0 * lever_ratio * u / pp);
+    // Integrated tightly, the limit to 0.01 %-points; as the test runs it (relative
+    // tolerance 2e-3 of the measured cycles), to that tolerance of the travel.
+    let tight = RunOptions {
+        settle_cycles: 2,
+        rtol: 1e-7,
+        transient_rtol: 1e-5,
+        ..RunOptions::default()
+    };
+    let exact = transferometer_point(&m, 0.01, pp / 2.0, &tight)
+        .unwrap()
+        .pp_ratio_pct;
+    assert!(
+        (exact - limit_pct).abs() < 0.01,
+        "{exact} % at 0.01 Hz vs the limit {limit_pct} %"
+    );
+    let slow = bode::small_amplitude_pct(&m, pp, 0.01).unwrap();
+    assert!(
+        (slow - limit_pct).abs() < 0.2,
+        "{slow} % at 0.01 Hz vs the limit {limit_pct} %"
+    );
+    let decreasing = |m: &ClosedLoop, what: &str| {
+        let mut previous = f64::INFINITY;
+        for f in [0.1, 1.0, 3.0] {
+            let r = bode::small_amplitude_pct(m, pp, f).unwrap();
+            assert!(r < previous, "{what}: {r} % at {f} Hz ≥ {previous} %");
+            previous = r;
+        }
+    };
+    decreasing(&m, "pure dead band");
+    for name in ["trapezoid-a0.8", "rectangular-1.38"] {
+        let servo = preset(name);
+        let qs = ClosedLoop::new(&servo, ModelKind::QuasiStatic, Dynamics::default()).unwrap();
+        decreasing(&qs, name);
     }
 }

@@ -54,41 +54,7 @@ impl Default for Dynamics {
     }
 }
 
-/// The lever input `x_e(t)` (m).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Input {
-    /// `A·sin(2πft)`.
-    Sine {
-        /// Amplitude A (m).
-        amplitude_m: f64,
-        /// Frequency f (Hz).
-        freq_hz: f64,
-    },
-    /// A step of height `amplitude_m` at `at_s`, smoothed over 1 ms (a real lever).
-    Step {
-        /// Height (m).
-        amplitude_m: f64,
-        /// Time of the step (s).
-        at_s: f64,
-    },
-}
-
-impl Input {
-    /// `x_e(t)` (m).
-    #[must_use]
-    pub fn value(&self, t: f64) -> f64 {
-        match *self {
-            Self::Sine {
-                amplitude_m,
-                freq_hz,
-            } => amplitude_m * (2.0 * std::f64::consts::PI * freq_hz * t).sin(),
-            Self::Step { amplitude_m, at_s } => {
-                let ramp = 1e-3;
-                amplitude_m * ((t - at_s) / ramp).clamp(0.0, 1.0)
-            }
-        }
-    }
-}
+pub use super::input::Input;
 
 /// A common view of the state of either model.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -260,8 +226,9 @@ impl QuasiStatic {
     pub fn speed_at(&self, opening_m: f64) -> (f64, f64) {
         let n = self.speed_m_s.len();
         let s = ((opening_m + self.x_max_m) / self.step_m).clamp(0.0, (n - 1) as f64);
+        // s ≥ 0: the cast truncates as floor() would (without a libm call per step).
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let k = (s.floor() as usize).min(n - 2);
+        let k = (s as usize).min(n - 2);
         let t = s - k as f64;
         let (v0, v1) = (self.speed_m_s[k], self.speed_m_s[k + 1]);
         (v0 + t * (v1 - v0), (v1 - v0) / self.step_m)
@@ -279,28 +246,85 @@ impl QuasiStatic {
 struct QuasiStaticOde<'a> {
     model: &'a QuasiStatic,
     input: Input,
+    /// The input at the last time asked, `(t, x_e, ẋ_e)`: a step asks for the same time
+    /// up to four times (its end, the next step's Jacobian and ∂f/∂t, the observer).
+    last_input: std::cell::Cell<(f64, f64, f64)>,
+}
+
+impl<'a> QuasiStaticOde<'a> {
+    fn new(model: &'a QuasiStatic, input: Input) -> Self {
+        Self {
+            model,
+            input,
+            last_input: std::cell::Cell::new((f64::NAN, 0.0, 0.0)),
+        }
+    }
+
+    /// `(x_e(t), ẋ_e(t))`, from the cache when `t` was the last time asked.
+    fn input_at(&self, t: f64) -> (f64, f64) {
+        let (t0, x, v) = self.last_input.get();
+        if t0 == t {
+            return (x, v);
+        }
+        let (x, v) = self.input.value_and_rate(t);
+        self.last_input.set((t, x, v));
+        (x, v)
+    }
+
+    /// `dv/dX` at the opening of lever `lever_m` and body `body_m` (1/s), 0 where the
+    /// opening is saturated.
+    fn slope(&self, lever_m: f64, body_m: f64) -> f64 {
+        let m = self.model;
+        let raw = (lever_m - body_m) / m.lever_ratio;
+        if raw.abs() < m.x_max_m {
+            m.speed_at(raw).1
+        } else {
+            0.0
+        }
+    }
 }
 
 impl OdeSystem<1> for QuasiStaticOde<'_> {
     fn rhs(&self, t: f64, y: &Vector1<f64>) -> Vector1<f64> {
         let m = self.model;
-        let x = spool_opening_m(self.input.value(t), y[0], m.lever_ratio, m.x_max_m);
+        let x = spool_opening_m(self.input_at(t).0, y[0], m.lever_ratio, m.x_max_m);
         Vector1::new(m.speed_at(x).0)
     }
 
     fn jacobian(&self, t: f64, y: &Vector1<f64>, _f0: &Vector1<f64>) -> SMatrix<f64, 1, 1> {
-        let m = self.model;
-        let raw = (self.input.value(t) - y[0]) / m.lever_ratio;
-        let slope = if raw.abs() < m.x_max_m {
-            m.speed_at(raw).1
-        } else {
-            0.0
-        };
-        SMatrix::<f64, 1, 1>::new(-slope / m.lever_ratio)
+        SMatrix::<f64, 1, 1>::new(-self.slope(self.input_at(t).0, y[0]) / self.model.lever_ratio)
+    }
+
+    /// `∂f/∂t = v'(X)·ẋ_e/G` (0 where the opening is saturated), exact for the
+    /// interpolated table (the forward difference of the default cost one more solve).
+    fn time_derivative(
+        &self,
+        t: f64,
+        y: &Vector1<f64>,
+        _f0: &Vector1<f64>,
+        _step: f64,
+    ) -> Vector1<f64> {
+        let (lever, rate) = self.input_at(t);
+        Vector1::new(self.slope(lever, y[0]) * rate / self.model.lever_ratio)
     }
 
     fn typical(&self, _c: usize) -> f64 {
         self.model.x_max_m * self.model.lever_ratio
+    }
+}
+
+/// The state of the quasi-static loop at `t` with lever `lever_m` and body `body_m`.
+fn quasi_static_view(m: &QuasiStatic, lever_m: f64, t: f64, body_m: f64) -> LoopState {
+    let x = spool_opening_m(lever_m, body_m, m.lever_ratio, m.x_max_m);
+    LoopState {
+        t_s: t,
+        lever_m,
+        body_m,
+        speed_m_s: m.speed_at(x).0,
+        opening_m: x,
+        p1_pa: 0.0,
+        p2_pa: 0.0,
+        has_pressures: false,
     }
 }
 
@@ -575,20 +599,7 @@ impl ClosedLoop {
 
     fn view(&self, input: &Input, t: f64, z: &[f64]) -> LoopState {
         match self {
-            Self::QuasiStatic(m) => {
-                let lever = input.value(t);
-                let x = spool_opening_m(lever, z[0], m.lever_ratio, m.x_max_m);
-                LoopState {
-                    t_s: t,
-                    lever_m: lever,
-                    body_m: z[0],
-                    speed_m_s: m.speed_at(x).0,
-                    opening_m: x,
-                    p1_pa: 0.0,
-                    p2_pa: 0.0,
-                    has_pressures: false,
-                }
-            }
+            Self::QuasiStatic(m) => quasi_static_view(m, input.value(t), t, z[0]),
             Self::Dynamic(d) => {
                 let lever = input.value(t);
                 let s = &d.servo;
@@ -624,10 +635,7 @@ impl ClosedLoop {
         let tol = *tol;
         match self {
             Self::QuasiStatic(m) => {
-                let ode = QuasiStaticOde {
-                    model: m,
-                    input: *input,
-                };
+                let ode = QuasiStaticOde::new(m, *input);
                 let (z, stats) = integrator::integrate(
                     &ode,
                     run.t_s,
@@ -635,7 +643,7 @@ impl ClosedLoop {
                     t_end,
                     &mut run.step_s,
                     &tol,
-                    |t, z| observe(&self.view(input, t, z.as_slice())),
+                    |t, z| observe(&quasi_static_view(m, ode.input_at(t).0, t, z[0])),
                 )?;
                 run.state[0] = z[0];
                 run.t_s = t_end;

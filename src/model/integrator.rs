@@ -23,6 +23,19 @@ pub trait OdeSystem<const N: usize> {
         j
     }
 
+    /// `∂f/∂t` at `(t, y)`, where `f0 = f(t, y)` (the lever input depends on time); by
+    /// default a forward difference.
+    fn time_derivative(
+        &self,
+        t: f64,
+        y: &SVector<f64, N>,
+        f0: &SVector<f64, N>,
+        step: f64,
+    ) -> SVector<f64, N> {
+        let dt = 1e-7 * step.max(1e-9);
+        (self.rhs(t + dt, y) - f0) / dt
+    }
+
     /// Typical magnitude of state `c` (absolute error scale and difference step).
     fn typical(&self, c: usize) -> f64;
 }
@@ -141,9 +154,7 @@ where
         }
         let jac = system.jacobian(t, &y, &f0);
         stats.evaluations += N;
-        // ∂f/∂t by a forward difference (the lever input depends on time).
-        let dt = 1e-7 * step.max(1e-9);
-        let ft = (system.rhs(t + dt, &y) - f0) / dt;
+        let ft = system.time_derivative(t, &y, &f0, step);
         stats.evaluations += 1;
         let w = SMatrix::<f64, N, N>::identity() - jac * (step * d);
         let lu = w.lu();
@@ -183,13 +194,15 @@ where
         } else {
             stats.rejected += 1;
         }
-        // Third-order error estimate: factor (1/ratio)^(1/3), safeguarded.
-        let factor = if ratio > 0.0 {
-            0.8 * ratio.powf(-1.0 / 3.0)
+        // Third-order error estimate: factor 0.8·(1/ratio)^(1/3), safeguarded. At the
+        // step limit with the factor ≥ 1 (ratio ≤ 0.8³) the step stays at the limit: no
+        // cube root (a closed-loop run takes most of its steps there).
+        step = if step >= h_max && ratio <= 0.512 {
+            h_max
         } else {
-            5.0
+            let factor = if ratio > 0.0 { 0.8 / ratio.cbrt() } else { 5.0 };
+            (step * factor.clamp(0.2, 5.0)).min(h_max)
         };
-        step = (step * factor.clamp(0.2, 5.0)).min(h_max);
     }
     Ok((y, stats))
 }

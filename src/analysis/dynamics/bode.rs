@@ -37,12 +37,16 @@ pub const SWEEP_AMPLITUDES_M: [f64; 4] = [0.1e-3, 0.35e-3, 1e-3, 3e-3];
 pub fn fundamental(t_s: &[f64], y: &[f64], freq_hz: f64) -> (f64, f64) {
     let w = 2.0 * PI * freq_hz;
     let (mut a, mut b) = (0.0, 0.0);
-    for k in 1..t_s.len().min(y.len()) {
-        let h = t_s[k] - t_s[k - 1];
-        let (s0, c0) = (w * t_s[k - 1]).sin_cos();
-        let (s1, c1) = (w * t_s[k]).sin_cos();
-        a += 0.5 * h * (y[k - 1] * s0 + y[k] * s1);
-        b += 0.5 * h * (y[k - 1] * c0 + y[k] * c1);
+    let n = t_s.len().min(y.len());
+    if n >= 2 {
+        let (mut s0, mut c0) = (w * t_s[0]).sin_cos();
+        for k in 1..n {
+            let h = t_s[k] - t_s[k - 1];
+            let (s1, c1) = (w * t_s[k]).sin_cos();
+            a += 0.5 * h * (y[k - 1] * s0 + y[k] * s1);
+            b += 0.5 * h * (y[k - 1] * c0 + y[k] * c1);
+            (s0, c0) = (s1, c1);
+        }
     }
     let span = t_s.last().copied().unwrap_or(0.0) - t_s.first().copied().unwrap_or(0.0);
     if span <= 0.0 {
@@ -93,6 +97,9 @@ const RTOL: f64 = 2e-3;
 /// Integrator relative tolerance of the settling cycles: they only set where the measured
 /// cycles start.
 const TRANSIENT_RTOL: f64 = 2e-2;
+/// Most step of the quasi-static loop's settling cycles: a period over this (the measured
+/// cycles keep `samples_per_cycle`).
+const ONE_STATE_TRANSIENT_SAMPLES_PER_CYCLE: u32 = 50;
 
 /// One frequency of the Bode diagram.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -132,8 +139,18 @@ pub fn transferometer_point(
         h_max,
         ..Tolerances::default()
     };
+    // The quasi-static loop's start-up cycles take coarse steps: one state whose speed
+    // gain rises with the opening forgets where it started (two solutions never cross and
+    // their distance never grows), and the two measured cycles that must agree follow.
+    // The dynamic model keeps the measured step (its pressures ring at coarse steps).
+    let one_state = matches!(model, ClosedLoop::QuasiStatic(_));
     let transient = Tolerances {
         rtol: options.transient_rtol,
+        h_max: if one_state {
+            period / f64::from(ONE_STATE_TRANSIENT_SAMPLES_PER_CYCLE)
+        } else {
+            h_max
+        },
         ..measured
     };
     // The start-up transient dies at the looser tolerance; the measured cycles then

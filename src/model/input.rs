@@ -1,0 +1,63 @@
+//! The lever input of the closed loop (SPEC §9): a sine of the transferometer or a step.
+
+/// The ramp of a step input (s): 1 ms.
+const STEP_RAMP_S: f64 = 1e-3;
+
+/// The lever input `x_e(t)` (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Input {
+    /// `A·sin(2πft)`.
+    Sine {
+        /// Amplitude A (m).
+        amplitude_m: f64,
+        /// Frequency f (Hz).
+        freq_hz: f64,
+    },
+    /// A step of height `amplitude_m` at `at_s`, smoothed over 1 ms (a real lever).
+    Step {
+        /// Height (m).
+        amplitude_m: f64,
+        /// Time of the step (s).
+        at_s: f64,
+    },
+}
+
+impl Input {
+    /// `x_e(t)` (m).
+    #[must_use]
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Self::Sine {
+                amplitude_m,
+                freq_hz,
+            } => amplitude_m * (2.0 * std::f64::consts::PI * freq_hz * t).sin(),
+            Self::Step { amplitude_m, at_s } => {
+                amplitude_m * ((t - at_s) / STEP_RAMP_S).clamp(0.0, 1.0)
+            }
+        }
+    }
+
+    /// `(x_e(t), ẋ_e(t))` (m, m/s); the step's rate is its ramp's slope inside the ramp.
+    #[must_use]
+    pub fn value_and_rate(&self, t: f64) -> (f64, f64) {
+        match *self {
+            Self::Sine {
+                amplitude_m,
+                freq_hz,
+            } => {
+                let w = 2.0 * std::f64::consts::PI * freq_hz;
+                let (s, c) = (w * t).sin_cos();
+                (amplitude_m * s, amplitude_m * w * c)
+            }
+            Self::Step { amplitude_m, at_s } => {
+                let u = (t - at_s) / STEP_RAMP_S;
+                let rate = if (0.0..1.0).contains(&u) {
+                    amplitude_m / STEP_RAMP_S
+                } else {
+                    0.0
+                };
+                (self.value(t), rate)
+            }
+        }
+    }
+}
