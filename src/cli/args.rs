@@ -74,6 +74,10 @@ pub enum Command {
     /// The main spool seized in its back-up spool (SPEC §13): seized consumption cases 3
     /// and 4, the degraded speed gain, no-load speeds, pilot force, whether a null exists.
     Degraded(DegradedArgs),
+    /// The reachable amplitude–frequency domain of the rod (SPEC §15, E17): the stroke,
+    /// speed and acceleration limits, the low-amplitude limit, the hydraulic natural
+    /// frequency and the largest amplitude per frequency.
+    Reachable(ReachableArgs),
 }
 
 /// Arguments of `tandem`.
@@ -474,6 +478,24 @@ pub struct BodeArgs {
     /// comment lines. Without it the CSV is plain: a header and one row per frequency.
     #[arg(long)]
     pub comments: bool,
+}
+
+/// Arguments of `reachable`.
+#[derive(Args)]
+pub struct ReachableArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Frequencies (Hz), increasing, comma-separated; default 31 log-spaced 0.1…100 Hz.
+    #[arg(long, value_name = "F1,F2,…", value_delimiter = ',')]
+    pub freqs_hz: Option<Vec<f64>>,
+    /// Also find the boundary with the dynamic model at each frequency: the rod amplitude
+    /// where the response falls 3 dB below its 1 mm one (about 0.1 s per frequency).
+    #[arg(long)]
+    pub boundary: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
 }
 
 /// The DOE plan.

@@ -1,13 +1,14 @@
-//! The closed-loop command: bode.
+//! The closed-loop commands: bode, reachable.
 
 use std::sync::atomic::AtomicBool;
 
 use anyhow::anyhow;
 
-use super::args::{BodeArgs, CurvesFormat, ModelArg};
+use super::args::{BodeArgs, CurvesFormat, ModelArg, ReachableArgs, ReportFormat};
 use super::{Failure, input, internal, load_design, load_template};
 use crate::analysis::dynamics::bode;
 use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use crate::analysis::redundancy::RedundancyError;
 use crate::export::report::BodeTable;
 use crate::model::closed_loop::ModelKind;
 
@@ -78,4 +79,52 @@ fn check_freqs(freqs: &[f64]) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// `valve-designer reachable`.
+///
+/// # Errors
+/// A design that is not valid, a frequency out of range, or a failed solve.
+pub fn reachable(args: ReachableArgs) -> Result<String, Failure> {
+    let ReachableArgs {
+        design,
+        freqs_hz,
+        boundary,
+        format,
+    } = args;
+    let design = load_design(&design)?;
+    let freqs = freqs_hz.unwrap_or_else(|| bode::log_spaced(0.1, 100.0, 31));
+    check_freqs(&freqs).map_err(input)?;
+    let r = crate::analysis::dynamics::reachable::reachable(&design).map_err(|e| match e {
+        RedundancyError::Invalid(v) => input(v),
+        e => internal(e),
+    })?;
+    let boundary = if boundary {
+        Some(
+            crate::analysis::dynamics::reachable::dynamic_boundary(
+                &design,
+                &freqs,
+                &AtomicBool::new(false),
+                &std::sync::atomic::AtomicUsize::new(0),
+            )
+            .map_err(internal)?,
+        )
+    } else {
+        None
+    };
+    let view = crate::export::reachable::Domain {
+        design_name: &design.name,
+        reachable: &r,
+        freqs_hz: &freqs,
+        boundary: boundary.as_deref(),
+    };
+    Ok(match format {
+        ReportFormat::Text => view.to_text(),
+        ReportFormat::Json => {
+            format!(
+                "{}\n",
+                serde_json::to_string_pretty(&view.to_json()).map_err(internal)?
+            )
+        }
+    })
 }

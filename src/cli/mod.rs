@@ -124,6 +124,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Bode(a)) => dynamics::bode(a),
         Some(Command::Tandem(a)) => redundancy::tandem(a),
         Some(Command::Degraded(a)) => redundancy::degraded(a),
+        Some(Command::Reachable(a)) => dynamics::reachable(a),
     }
 }
 

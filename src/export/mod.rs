@@ -6,6 +6,7 @@ pub mod csv;
 pub mod flow_test;
 pub mod inverse;
 pub mod markdown;
+pub mod reachable;
 pub mod redundancy;
 pub mod report;
 pub mod rerun;

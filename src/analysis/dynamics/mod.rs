@@ -1,6 +1,7 @@
 //! The closed loop: the transferometer (Bode sweep, small-amplitude test, time response),
-//! its run against a template, and the templates themselves.
+//! its run against a template, the templates themselves, and the reachable domain.
 
 pub mod bode;
 pub mod closed_loop;
+pub mod reachable;
 pub mod templates;
