@@ -1498,10 +1498,25 @@ fn predesign_runs_and_applies_as_one_edit() {
     });
     click(&mut h, "Run");
     common::run_until(&mut h, 60, |app| !app.store.explore.running());
-    assert!(shows(&h, "result: a = 1.40 mm"));
+    // The window shows and applies the workflow's answer (whose properties
+    // tests/exploration.rs checks on the model), not a number of its own.
+    let preset = presets::load("rectangular-1.38").unwrap();
+    let answer = valve_designer::analysis::explore::predesign::rectangular(
+        &preset,
+        &valve_designer::analysis::explore::predesign::Targets::default(),
+        preset.slot.small_base_mm,
+        300,
+        &valve_designer::analysis::Progress::default(),
+    )
+    .unwrap()
+    .design
+    .unwrap();
+    let a = answer.slot.small_base_mm;
+    assert!(shows(&h, &format!("result: a = {a:.2} mm")));
     let before = h.state().store.design.clone();
     click(&mut h, "Apply to design");
-    assert!((h.state().store.design.slot.small_base_mm - 1.40).abs() < 1e-9);
+    assert_eq!(h.state().store.design.slot.small_base_mm, a);
+    assert_eq!(h.state().store.design.restriction, answer.restriction);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().store.design, before);
 }
@@ -2022,4 +2037,57 @@ fn the_readme_and_these_tests_name_the_same_features() {
         untested.is_empty() && unlisted.is_empty(),
         "in the README without a test: {untested:#?}\ntested but not in the README: {unlisted:#?}"
     );
+}
+
+/// The README's features that are a behaviour of the window rather than one labelled
+/// widget: their tests close the window, restart it, stream, or drag every slider.
+const BEHAVIOURS: [&str; 5] = [
+    "Window → close (title shows * while unsaved)",
+    "Window → last session restored at start",
+    "Recording → saved on exit",
+    "Recording → Stream live to a running Rerun viewer",
+    "Design panel → sliders (drag or type a value)",
+];
+
+/// Each feature's test works the widget the README names and checks an effect: its body
+/// (from the `README` line to the next test) quotes one of the feature's labels as a
+/// string — the label it clicks, types into or picks from a menu — and asserts. A tag
+/// on a test that never touches the widget, or checks nothing, fails here.
+#[test]
+fn each_features_test_works_its_widget_and_asserts() {
+    let source = std::fs::read_to_string("tests/readme_claims.rs").unwrap();
+    let marker = ["// README", ": "].concat();
+    let lines: Vec<&str> = source.lines().collect();
+    let mut failures = Vec::new();
+    for (k, line) in lines.iter().enumerate() {
+        let Some(feature) = line.trim().strip_prefix(marker.as_str()) else {
+            continue;
+        };
+        let end = lines[k + 1..]
+            .iter()
+            .position(|l| l.trim() == "#[test]")
+            .map_or(lines.len(), |p| k + 1 + p);
+        let body = lines[k + 1..end].join("\n");
+        let (_, what) = feature.split_once(" → ").unwrap();
+        let labels: Vec<String> = what
+            .split([',', '/', ':', '(', ')'])
+            .map(|l| l.trim().trim_end_matches('…').trim().to_string())
+            .filter(|l| l.len() >= 2)
+            .collect();
+        let quoted = BEHAVIOURS.contains(&feature)
+            || labels.iter().any(|l| body.contains(&format!("\"{l}")));
+        let asserts = body.contains("assert");
+        if !(quoted && asserts) {
+            failures.push(format!(
+                "{feature}: {}{}",
+                if quoted {
+                    ""
+                } else {
+                    "quotes none of its labels; "
+                },
+                if asserts { "" } else { "asserts nothing" }
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
