@@ -162,14 +162,24 @@ fn the_command_prints_the_domain_and_refuses_a_bad_frequency() {
     }
     assert!(v.get("boundary").is_none(), "no --boundary, no boundary");
     let o = Command::new(bin)
-        .args(["reachable", "--boundary", "--format", "json", "--freqs-hz", "2"])
+        .args([
+            "reachable",
+            "--boundary",
+            "--format",
+            "json",
+            "--freqs-hz",
+            "2",
+        ])
         .output()
         .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let b = &v["boundary"][0];
     assert_eq!(b["freq_hz"].as_f64(), Some(2.0));
     assert_eq!(b["stroke_limited"].as_bool(), Some(false));
-    assert!(b["amplitude_mm"].as_f64().unwrap() > 1e3 * r.max_amplitude_m(2.0), "{b}");
+    assert!(
+        b["amplitude_mm"].as_f64().unwrap() > 1e3 * r.max_amplitude_m(2.0),
+        "{b}"
+    );
     assert!(b["input_amplitude_mm"].as_f64().unwrap() > b["amplitude_mm"].as_f64().unwrap());
     let text = Command::new(bin).args(["reachable"]).output().unwrap();
     let text = String::from_utf8(text.stdout).unwrap();

@@ -879,9 +879,9 @@ fn zoom_around_null_and_back_to_the_full_stroke() {
 
 #[test]
 fn every_tab_shows_its_view() {
-    // README: Tabs → Overview, Speed gain, Flow gain, Pressure gain, Leakage, Load/speed, Redundancy, Trapezoid sweep, Bode, Time response, Test bench, Exploration
+    // README: Tabs → Overview, Speed gain, Flow gain, Pressure gain, Leakage, Load/speed, Redundancy, Trapezoid sweep, Bode, Time response, Reachable domain, Test bench, Exploration
     let mut h = common::harness();
-    let views: [(&str, Tab, &str); 12] = [
+    let views: [(&str, Tab, &str); 13] = [
         ("Speed gain", Tab::SpeedGain, "mixability band"),
         ("Flow gain", Tab::FlowGain, "flow gain (ports shorted)"),
         ("Pressure gain", Tab::PressureGain, "P1 (chamber 1)"),
@@ -891,6 +891,11 @@ fn every_tab_shows_its_view() {
         ("Trapezoid sweep", Tab::Sweep, "Run sweep"),
         ("Bode", Tab::Bode, "Template file…"),
         ("Time response", Tab::TimeResponse, "amplitude at the lever"),
+        (
+            "Reachable domain",
+            Tab::Reachable,
+            "Find the dynamic boundary",
+        ),
         ("Test bench", Tab::TestBench, "Load measured CSV…"),
         ("Exploration", Tab::Exploration, "Pre-design"),
         ("Overview", Tab::Overview, "extension, X = +x_max"),
@@ -1172,6 +1177,49 @@ fn trapezoid_sweep_runs_and_cancels() {
         5,
         "the previous sweep stays"
     );
+}
+
+#[test]
+fn the_reachable_domain_shows_its_limits_and_finds_the_dynamic_boundary() {
+    // README: Reachable domain → Find the dynamic boundary / Cancel boundary search
+    use valve_designer::analysis::dynamics::reachable::{dynamic_boundary, reachable};
+    let mut h = common::harness();
+    click(&mut h, "Reachable domain");
+    // The limits shown are the analysis' own (SPEC E17), in the panel's units.
+    let design = h.state().store.design.clone();
+    let r = reachable(&design).unwrap();
+    let f_h = valve_designer::units::format_sig(r.natural_frequency_hz, 4);
+    assert!(
+        shows(&h, &format!("natural frequency f_h = {f_h} Hz")),
+        "f_h {f_h}"
+    );
+    assert!(shows(
+        &h,
+        "small-amplitude test (0.35 mm p-p, 1 Hz), inside"
+    ));
+    click(&mut h, "Find the dynamic boundary");
+    common::run_until(&mut h, 60, |app| app.store.boundary.running.is_none());
+    let (searched, points) = h.state().store.boundary.last.clone().unwrap();
+    assert_eq!(searched, design);
+    let freqs = valve_designer::ui::panels::reachable::boundary_freqs_hz();
+    let expected = dynamic_boundary(
+        &design,
+        &freqs,
+        &std::sync::atomic::AtomicBool::new(false),
+        &std::sync::atomic::AtomicUsize::new(0),
+    )
+    .unwrap();
+    assert_eq!(points, expected, "the window's boundary is the analysis'");
+    assert!(shows(&h, "dynamic boundary at 10 frequencies"));
+    // Cancel: the search stops and the previous boundary stays.
+    common::find(&h, "Find the dynamic boundary").click();
+    h.step();
+    h.step();
+    common::find(&h, "Cancel boundary search").click();
+    h.run();
+    assert!(h.state().store.boundary.running.is_none());
+    assert!(shows(&h, "boundary search cancelled"));
+    assert_eq!(h.state().store.boundary.last.as_ref().unwrap().1, expected);
 }
 
 #[test]

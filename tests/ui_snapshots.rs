@@ -199,6 +199,17 @@ fn time_response_on_the_dynamic_model() {
     h.snapshot_options("time_response_dynamic", &options());
 }
 
+#[test]
+fn reachable_domain_with_the_dynamic_boundary() {
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Reachable));
+    common::find(&h, "Find the dynamic boundary").click();
+    h.run();
+    common::run_until(&mut h, 60, |app| app.store.boundary.running.is_none());
+    assert!(h.state().store.boundary.last.is_some());
+    h.run();
+    h.snapshot_options("reachable_domain", &options());
+}
+
 /// A bench measurement of the measured-edges preset (the model's own curves, as a bench
 /// would give them), written where the app can load it.
 fn bench_csv(dir: &std::path::Path) -> std::path::PathBuf {

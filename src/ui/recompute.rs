@@ -8,6 +8,7 @@
 //!                       └► test bench: model at the measured openings     ─► published
 //!                       └► flow test: speed gain from the valve test      ─► published
 //! statics arrived ────► redundancy: tandem, fight, lost, seized (SPEC §13)─► published
+//!                       └► reachable domain's asymptotes (SPEC §15, E17)  ─► (with it)
 //! ```
 //!
 //! Every message carries the [`Revision`] it was computed for; the app keeps a result
@@ -151,6 +152,9 @@ pub enum Published {
         revision: Revision,
         /// The result or the analysis' own error.
         result: Result<Box<Redundancy>, RedundancyError>,
+        /// The reachable domain's asymptotes (SPEC §15, E17; the tandem's too), as the
+        /// Reachable domain tab draws them.
+        reachable: Result<Box<crate::ui::panels::reachable::ReachableView>, RedundancyError>,
         /// Wall time of the stage.
         elapsed: Duration,
     },
@@ -313,9 +317,12 @@ fn run_redundancy(r: &RedundancyRequest, stage: &Stage<'_, Published>) {
     }
     let start = Instant::now();
     let result = crate::analysis::redundancy::redundancy(&r.design, &r.options).map(Box::new);
+    let reachable = crate::analysis::dynamics::reachable::reachable(&r.design)
+        .map(|x| Box::new(crate::ui::panels::reachable::ReachableView::new(x)));
     stage.publish(Published::Redundancy {
         revision: r.revision,
         result,
+        reachable,
         elapsed: start.elapsed(),
     });
 }

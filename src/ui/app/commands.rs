@@ -78,6 +78,16 @@ impl DesignerApp {
             }
             Command::StartSweep => self.start_sweep(),
             Command::CancelSweep => self.store.sweep.cancel("cancelled"),
+            Command::StartBoundary => {
+                if self.store.errors.is_some() {
+                    self.fail("fix the invalid values before the boundary search");
+                } else {
+                    self.store
+                        .boundary
+                        .start(&self.store.design, self.wake.clone());
+                }
+            }
+            Command::CancelBoundary => self.store.boundary.cancel("cancelled"),
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
             Command::ToggleRecording => {
                 if self.recorder.is_some() {

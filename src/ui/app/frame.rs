@@ -350,6 +350,9 @@ impl DesignerApp {
                 Tab::Redundancy => commands.extend(redundancy_panel::panel(ui, store, h)),
                 Tab::Bode => commands.extend(bode_view::bode_panel(ui, store)),
                 Tab::TimeResponse => commands.extend(bode_view::time_panel(ui, store)),
+                Tab::Reachable => {
+                    commands.extend(crate::ui::panels::reachable::reachable_panel(ui, store, h));
+                }
                 Tab::Exploration => commands.extend(explore.ui(ui, store, h)),
                 Tab::TestBench => {
                     let plot_h = (h * 0.3).max(180.0);
@@ -442,6 +445,7 @@ impl DesignerApp {
         }
         self.refresh();
         self.store.sweep.update(&self.store.design);
+        self.store.boundary.update(&self.store.design);
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
         let quiet = self.quiet(shown);
@@ -490,6 +494,7 @@ impl DesignerApp {
         self.record_session(pointer_down);
         if self.computing()
             || self.store.sweep.running.is_some()
+            || self.store.boundary.running.is_some()
             || self.store.closed_loop.is_running()
             || self.store.explore.running()
             || self.store.bench.fitting()

@@ -245,7 +245,11 @@ impl DesignerApp {
                     Ok(s) if newer => {
                         // The redundancy of the previous result stays shown (greyed) until
                         // this one's arrives.
-                        let redundancy = self.store.results.take().and_then(|r| r.redundancy);
+                        let (redundancy, reachable) = self
+                            .store
+                            .results
+                            .take()
+                            .map_or((None, None), |r| (r.redundancy, r.reachable));
                         self.store.results = Some(Results {
                             revision,
                             design: s.design,
@@ -253,6 +257,7 @@ impl DesignerApp {
                             analysis: s.analysis,
                             band: s.band,
                             redundancy,
+                            reachable,
                         });
                         if revision == now {
                             self.submit_redundancy(revision);
@@ -270,6 +275,7 @@ impl DesignerApp {
             Published::Redundancy {
                 revision,
                 result,
+                reachable,
                 elapsed,
             } => {
                 self.redundancy_arrived = Some(revision);
@@ -282,6 +288,7 @@ impl DesignerApp {
                 else {
                     return;
                 };
+                r.reachable = reachable.ok().map(|v| (revision, *v));
                 match result {
                     Ok(red) => {
                         r.redundancy = Some((revision, *red));

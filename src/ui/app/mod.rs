@@ -75,6 +75,8 @@ pub enum Tab {
     Bode,
     /// Closed-loop time response.
     TimeResponse,
+    /// The reachable amplitude–frequency domain (SPEC §15, E17).
+    Reachable,
     /// Measured curves, model update, asymptotic method.
     TestBench,
     /// Pre-design, DOE, Monte Carlo, trapezoid optimiser.
@@ -83,7 +85,7 @@ pub enum Tab {
 
 impl Tab {
     /// Every tab with its label, in the order of the tab bar.
-    pub const ALL: [(Self, &'static str); 12] = [
+    pub const ALL: [(Self, &'static str); 13] = [
         (Self::Overview, "Overview"),
         (Self::SpeedGain, "Speed gain"),
         (Self::FlowGain, "Flow gain"),
@@ -94,6 +96,7 @@ impl Tab {
         (Self::Sweep, "Trapezoid sweep"),
         (Self::Bode, "Bode"),
         (Self::TimeResponse, "Time response"),
+        (Self::Reachable, "Reachable domain"),
         (Self::TestBench, "Test bench"),
         (Self::Exploration, "Exploration"),
     ];
@@ -138,6 +141,10 @@ pub enum Command {
     StartSweep,
     /// Cancel the sweep.
     CancelSweep,
+    /// Start the reachable domain's dynamic-boundary search.
+    StartBoundary,
+    /// Cancel it.
+    CancelBoundary,
     /// Pick a Bode template file through a dialog.
     PickTemplate,
     /// Use the shipped provisional template.
@@ -367,6 +374,7 @@ impl DesignerApp {
                 explore: crate::ui::panels::explore::Exploration::default(),
                 cursor_pct: 20.0,
                 sweep: SweepState::default(),
+                boundary: crate::ui::panels::reachable::BoundaryState::default(),
                 closed_loop: ClosedLoopState::default(),
                 bench: BenchState::default(),
                 flow_test: FlowTestState::default(),

@@ -95,9 +95,20 @@ pub struct Results {
     /// The last redundancy analysis (SPEC §13) and the revision it was computed for: of
     /// this result once it arrived, of an earlier one (shown greyed) until then.
     pub redundancy: Option<(Revision, crate::analysis::redundancy::Redundancy)>,
+    /// The reachable domain's view (SPEC §15, E17), with the redundancy and like it.
+    pub reachable: Option<(Revision, crate::ui::panels::reachable::ReachableView)>,
 }
 
 impl Results {
+    /// The reachable domain of these results, once it arrived.
+    #[must_use]
+    pub fn current_reachable(&self) -> Option<&crate::ui::panels::reachable::ReachableView> {
+        self.reachable
+            .as_ref()
+            .filter(|(r, _)| *r == self.revision)
+            .map(|(_, r)| r)
+    }
+
     /// The redundancy analysis of these results, once it arrived.
     #[must_use]
     pub fn current_redundancy(&self) -> Option<&crate::analysis::redundancy::Redundancy> {
@@ -169,6 +180,8 @@ pub struct Store {
     pub explore: crate::ui::panels::explore::Exploration,
     /// The small-base sweep's job and last result.
     pub sweep: crate::ui::panels::sweep::SweepState,
+    /// The reachable domain's dynamic-boundary search and its last result.
+    pub boundary: crate::ui::panels::reachable::BoundaryState,
     /// The closed loop's job and last result (Bode, small-amplitude test, time response).
     pub closed_loop: crate::ui::closed_loop::ClosedLoopState,
     /// The test bench's measurement, the model at its openings, the fit and the grinding

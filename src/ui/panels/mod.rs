@@ -8,6 +8,7 @@ pub mod design;
 pub mod explore;
 pub mod flow_test;
 pub mod profile;
+pub mod reachable;
 pub mod redundancy;
 pub mod sheet;
 pub mod spec;

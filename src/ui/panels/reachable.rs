@@ -1,0 +1,365 @@
+//! The Reachable domain tab (SPEC §15, E17; the source study's Figure 20): the rod's
+//! amplitude–frequency domain on log–log axes — the stroke, speed and acceleration
+//! limits, the low-amplitude limit, the hydraulic natural frequency — with the Bode test
+//! amplitudes and the small-amplitude test as points inside or outside, and the boundary
+//! the dynamic model finds (on a worker: progress, cancel, cancelled when the design
+//! changes).
+
+use egui::{RichText, Ui};
+use egui_plot::{Corner, HoverPosition, Legend, Line, LineStyle, MarkerShape, Plot, Points, VLine};
+
+use crate::analysis::dynamics::bode::{SWEEP_AMPLITUDES_M, log_spaced};
+use crate::analysis::dynamics::closed_loop::{SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M};
+use crate::analysis::dynamics::reachable::{
+    BoundaryError, BoundaryPoint, Reachable, dynamic_boundary,
+};
+use crate::design::Design;
+use crate::palette;
+use crate::ui::app::{Command, Store};
+use crate::ui::widgets::{WARNING, color, hover_parts};
+use crate::ui::worker::{Job, Wake};
+use crate::units::format_sig;
+
+/// The frequencies of the domain's plot and of the boundary search (Hz): 0.1…100 Hz,
+/// ten of them, the benchmark.
+#[must_use]
+pub fn boundary_freqs_hz() -> Vec<f64> {
+    log_spaced(0.1, 100.0, 10)
+}
+
+/// The domain's lines, built once when the asymptotes arrive (log10 of Hz and of mm).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReachableView {
+    /// The asymptotes.
+    pub reachable: Reachable,
+    /// `A ≤ L`.
+    pub stroke: Vec<[f64; 2]>,
+    /// `A ≤ v_lim/(2πf)`.
+    pub speed: Vec<[f64; 2]>,
+    /// `A ≤ a_lim/(2πf)²`.
+    pub acceleration: Vec<[f64; 2]>,
+    /// `A ≥ A_min`.
+    pub low: Vec<[f64; 2]>,
+    /// The least of the upper asymptotes.
+    pub max: Vec<[f64; 2]>,
+}
+
+impl ReachableView {
+    /// The lines of `reachable` over 0.1…100 Hz.
+    #[must_use]
+    pub fn new(reachable: Reachable) -> Self {
+        let freqs = log_spaced(0.1, 100.0, 61);
+        // Each line where it can bound the domain: up to 4 × the stroke (the speed and
+        // acceleration asymptotes run off to 10⁶ mm at 0.1 Hz).
+        let top = 4.0 * reachable.position_limit_m;
+        let line = |a: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
+            freqs
+                .iter()
+                .filter(|&&f| a(f) <= top)
+                .map(|&f| [f.log10(), (1e3 * a(f)).log10()])
+                .collect()
+        };
+        let w = |f: f64| 2.0 * std::f64::consts::PI * f;
+        let r = &reachable;
+        Self {
+            stroke: line(&|_| r.position_limit_m),
+            speed: line(&|f| r.speed_limit_m_s / w(f)),
+            acceleration: line(&|f| r.acceleration_limit_m_s2 / (w(f) * w(f))),
+            low: line(&|_| r.low_amplitude_limit_m),
+            max: line(&|f| r.max_amplitude_m(f)),
+            reachable,
+        }
+    }
+}
+
+/// A running boundary search.
+pub struct RunningBoundary {
+    /// The design it searches.
+    pub design: Design,
+    job: Job<Vec<BoundaryPoint>, BoundaryError>,
+}
+
+/// The boundary tool: the job and the last result.
+#[derive(Default)]
+pub struct BoundaryState {
+    /// The search running now.
+    pub running: Option<RunningBoundary>,
+    /// The last finished search and the design it belongs to.
+    pub last: Option<(Design, Vec<BoundaryPoint>)>,
+    /// Why the last search did not finish.
+    pub message: Option<String>,
+}
+
+impl BoundaryState {
+    /// Starts the search on `design` (cancelling one that runs).
+    pub fn start(&mut self, design: &Design, wake: Wake) {
+        self.cancel("restarted");
+        let d = design.clone();
+        let freqs = boundary_freqs_hz();
+        let w = wake.clone();
+        let spawned = Job::spawn("boundary", freqs.len(), wake, move |p| {
+            let r = dynamic_boundary(&d, &freqs, &p.cancel, &p.done);
+            w();
+            r
+        });
+        match spawned {
+            Ok(job) => {
+                self.message = None;
+                self.running = Some(RunningBoundary {
+                    design: design.clone(),
+                    job,
+                });
+            }
+            Err(e) => self.message = Some(e),
+        }
+    }
+
+    /// Cancels the running search, if any, saying why (the previous result stays).
+    pub fn cancel(&mut self, why: &str) {
+        if self.running.take().is_some() {
+            self.message = Some(format!("boundary search {why}"));
+        }
+    }
+
+    /// Progress of the running search (done, total).
+    #[must_use]
+    pub fn progress(&self) -> Option<(usize, usize)> {
+        self.running.as_ref().map(|r| r.job.progress())
+    }
+
+    /// Collects a finished search; cancels it if `current` is not the design it started
+    /// from.
+    pub fn update(&mut self, current: &Design) {
+        let Some(run) = &self.running else { return };
+        if run.design != *current {
+            self.cancel("cancelled: the design changed");
+            return;
+        }
+        if let Some(result) = run.job.poll() {
+            let design = run.design.clone();
+            self.running = None;
+            match result {
+                Ok(points) => self.last = Some((design, points)),
+                Err(e) => self.message = Some(format!("boundary search: {e}")),
+            }
+        }
+    }
+}
+
+fn log_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    format_sig(10f64.powf(mark.value), 2)
+}
+
+/// The Reachable domain tab.
+#[must_use]
+pub fn reachable_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
+    let mut commands = Vec::new();
+    let results = store.results.as_ref();
+    let Some(view) = results
+        .and_then(|r| r.current_reachable())
+        .or_else(|| results.and_then(|r| r.reachable.as_ref()).map(|(_, v)| v))
+    else {
+        ui.weak("the reachable domain is computed with the redundancy stage: not yet");
+        return commands;
+    };
+    let r = &view.reachable;
+    let design = &store.design;
+    ui.label(format!(
+        "Rod amplitude against frequency (SPEC §15, E17): both bodies on the rod, δ = {} µm, load {} N",
+        format_sig(design.desync_um(), 3),
+        format_sig(design.jack.load_n, 4)
+    ));
+    ui.horizontal_wrapped(|ui| {
+        ui.label(format!(
+            "stroke L = {} mm",
+            format_sig(1e3 * r.position_limit_m, 4)
+        ));
+        ui.separator();
+        ui.label(format!(
+            "speed limit v_lim = {} mm/s",
+            format_sig(1e3 * r.speed_limit_m_s, 4)
+        ));
+        ui.separator();
+        ui.label(format!(
+            "acceleration limit a_lim = {} m/s²",
+            format_sig(r.acceleration_limit_m_s2, 4)
+        ));
+        ui.separator();
+        ui.label(format!(
+            "low-amplitude limit A_min = {} mm",
+            format_sig(1e3 * r.low_amplitude_limit_m, 3)
+        ));
+        ui.separator();
+        ui.label(format!(
+            "natural frequency f_h = {} Hz",
+            format_sig(r.natural_frequency_hz, 4)
+        ));
+    });
+    let boundary = &store.boundary;
+    ui.horizontal(|ui| {
+        if boundary.running.is_none() {
+            if ui.button("Find the dynamic boundary").clicked() {
+                commands.push(Command::StartBoundary);
+            }
+        } else if ui.button("Cancel boundary search").clicked() {
+            commands.push(Command::CancelBoundary);
+        }
+        if let Some((done, total)) = boundary.progress() {
+            #[allow(clippy::cast_possible_truncation)]
+            let fraction = (done as f64 / total.max(1) as f64) as f32;
+            ui.add(
+                egui::ProgressBar::new(fraction)
+                    .desired_width(200.0)
+                    .text(format!("boundary {done}/{total} frequencies")),
+            );
+        }
+    });
+    if let Some(m) = &boundary.message {
+        ui.label(RichText::new(m).color(WARNING));
+    }
+    let found = boundary.last.as_ref();
+    if let Some((searched, points)) = found {
+        let text = format!(
+            "dynamic boundary at {} frequencies: the rod amplitude where the response falls 3 dB below its 1 mm one",
+            points.len()
+        );
+        if searched == design {
+            ui.label(text);
+        } else {
+            ui.label(
+                RichText::new(format!("{text} — of an earlier design: find it again"))
+                    .color(WARNING),
+            );
+        }
+    }
+    // The Bode test's lever amplitudes at its frequencies, and the small-amplitude test.
+    let settings = &store.settings.closed_loop;
+    let mut amplitudes_m = vec![settings.amplitude_mm * 1e-3];
+    if settings.amplitude_sweep {
+        amplitudes_m.extend(SWEEP_AMPLITUDES_M);
+    }
+    let (mut inside, mut outside) = (Vec::new(), Vec::new());
+    for f in settings.freqs_hz() {
+        for &a in &amplitudes_m {
+            let p = [f.log10(), (1e3 * a).log10()];
+            if r.contains(f, a) {
+                inside.push(p);
+            } else {
+                outside.push(p);
+            }
+        }
+    }
+    let small = [
+        SMALL_AMPLITUDE_FREQ_HZ.log10(),
+        (1e3 * SMALL_AMPLITUDE_PP_M / 2.0).log10(),
+    ];
+    let small_inside = r.contains(SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M / 2.0);
+    Plot::new("reachable")
+        .height((height - 90.0).max(200.0))
+        .x_axis_label("frequency [Hz] (log)")
+        .y_axis_label("rod amplitude [mm] (log)")
+        .x_axis_formatter(log_label)
+        .y_axis_formatter(log_label)
+        .legend(Legend::default().position(Corner::RightTop))
+        .allow_scroll(false)
+        .label_formatter(|pos: &HoverPosition<'_>| {
+            let (name, p) = hover_parts(pos);
+            let head = if name.is_empty() {
+                String::new()
+            } else {
+                format!("{name}\n")
+            };
+            Some(format!(
+                "{head}f = {} Hz\nA = {} mm",
+                format_sig(10f64.powf(p.x), 3),
+                format_sig(10f64.powf(p.y), 3)
+            ))
+        })
+        .show(ui, |plot_ui| {
+            let faint = |c: [u8; 3]| color(c).gamma_multiply(0.6);
+            plot_ui.line(
+                Line::new("stroke limit L", view.stroke.clone())
+                    .color(faint(palette::REFERENCE))
+                    .style(LineStyle::dashed_loose()),
+            );
+            plot_ui.line(
+                Line::new("speed limit v_lim/(2πf)", view.speed.clone())
+                    .color(faint(palette::SPEED))
+                    .style(LineStyle::dashed_loose()),
+            );
+            plot_ui.line(
+                Line::new("acceleration limit a_lim/(2πf)²", view.acceleration.clone())
+                    .color(faint(palette::DP))
+                    .style(LineStyle::dashed_loose()),
+            );
+            plot_ui.line(
+                Line::new("low-amplitude limit A_min", view.low.clone())
+                    .color(faint(palette::LEAKAGE))
+                    .style(LineStyle::dashed_loose()),
+            );
+            plot_ui.line(
+                Line::new("reachable (least upper limit)", view.max.clone())
+                    .color(color(palette::SPEED))
+                    .width(2.0),
+            );
+            if r.natural_frequency_hz <= 1000.0 {
+                plot_ui.vline(
+                    VLine::new(
+                        "hydraulic natural frequency f_h",
+                        r.natural_frequency_hz.log10(),
+                    )
+                    .color(color(palette::FAIL)),
+                );
+            }
+            if let Some((_, points)) = found {
+                let line: Vec<[f64; 2]> = points
+                    .iter()
+                    .map(|p| [p.freq_hz.log10(), (1e3 * p.amplitude_m).log10()])
+                    .collect();
+                plot_ui.line(
+                    Line::new("dynamic boundary (−3 dB)", line.clone())
+                        .color(color(palette::PASS))
+                        .width(1.5),
+                );
+                plot_ui.points(
+                    Points::new("dynamic boundary (−3 dB)", line)
+                        .color(color(palette::PASS))
+                        .radius(3.0),
+                );
+            }
+            if !inside.is_empty() {
+                plot_ui.points(
+                    Points::new("Bode test points, inside", inside)
+                        .color(color(palette::PASS))
+                        .shape(MarkerShape::Diamond)
+                        .radius(3.5),
+                );
+            }
+            if !outside.is_empty() {
+                plot_ui.points(
+                    Points::new("Bode test points, outside", outside)
+                        .color(color(palette::FAIL))
+                        .shape(MarkerShape::Cross)
+                        .radius(4.5),
+                );
+            }
+            plot_ui.points(
+                Points::new(
+                    if small_inside {
+                        "small-amplitude test (0.35 mm p-p, 1 Hz), inside"
+                    } else {
+                        "small-amplitude test (0.35 mm p-p, 1 Hz), outside"
+                    },
+                    vec![small],
+                )
+                .color(color(if small_inside {
+                    palette::PASS
+                } else {
+                    palette::FAIL
+                }))
+                .shape(MarkerShape::Square)
+                .radius(5.0),
+            );
+        });
+    commands
+}
