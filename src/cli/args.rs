@@ -471,6 +471,28 @@ pub struct BodeArgs {
     /// Bode template (TOML or CSV); default: the shipped provisional one.
     #[arg(long, value_name = "FILE")]
     pub template: Option<PathBuf>,
+    /// The whole servo in a mode of SPEC §13 (quasi-static model, on the mode's rod speed
+    /// gain, SPEC §15); default: body 1 alone, as the valve's own loop.
+    #[arg(long, value_enum)]
+    pub mode: Option<ServoModeArg>,
+    /// With `--mode tandem`: desynchronisation at the spool δ (µm, −100…100); default:
+    /// the design's `[tandem] desync_um`.
+    #[arg(
+        long,
+        value_name = "UM",
+        allow_negative_numbers = true,
+        requires = "mode"
+    )]
+    pub desync_um: Option<f64>,
+    /// With `--mode seized`: where the main spool is seized, X_s (mm, ±x_max); default
+    /// +x_max.
+    #[arg(
+        long,
+        value_name = "MM",
+        allow_negative_numbers = true,
+        requires = "mode"
+    )]
+    pub seized_mm: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
     pub format: CurvesFormat,
@@ -505,6 +527,16 @@ pub enum PlanArg {
     Full,
     Half,
     Ccd,
+}
+
+/// The servo's mode in the closed loop (SPEC §15).
+#[derive(Clone, Copy, ValueEnum)]
+#[allow(missing_docs)] // the variants are the command-line values, shown by --help
+pub enum ServoModeArg {
+    Tandem,
+    Body1Lost,
+    Body2Lost,
+    Seized,
 }
 
 /// The closed-loop model.

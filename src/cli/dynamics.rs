@@ -4,10 +4,11 @@ use std::sync::atomic::AtomicBool;
 
 use anyhow::anyhow;
 
-use super::args::{BodeArgs, CurvesFormat, ModelArg, ReachableArgs, ReportFormat};
+use super::args::{BodeArgs, CurvesFormat, ModelArg, ReachableArgs, ReportFormat, ServoModeArg};
 use super::{Failure, input, internal, load_design, load_template};
 use crate::analysis::dynamics::bode;
 use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
+use crate::analysis::dynamics::modes;
 use crate::analysis::redundancy::RedundancyError;
 use crate::export::report::BodeTable;
 use crate::model::closed_loop::ModelKind;
@@ -20,6 +21,9 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         amplitude_mm,
         freqs_hz,
         template,
+        mode,
+        desync_um,
+        seized_mm,
         format,
         comments,
     } = args;
@@ -45,15 +49,42 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         amplitude_m: crate::units::mm_to_m(amplitude_mm),
         ..ClosedLoopOptions::default()
     };
-    let result = closed_loop_analysis(
-        &servo,
-        &options,
-        &template,
-        &AtomicBool::new(false),
-        &|_, _| {},
-    )
-    .map_err(internal)?;
-    let table = BodeTable::new(&design.name, &result);
+    let mode = servo_mode(mode, desync_um, seized_mm, &design).map_err(input)?;
+    let result = match mode {
+        None => closed_loop_analysis(
+            &servo,
+            &options,
+            &template,
+            &AtomicBool::new(false),
+            &|_, _| {},
+        )
+        .map_err(internal)?,
+        Some(mode) => {
+            if options.model == ModelKind::Dynamic {
+                return Err(input(anyhow!(
+                    "--mode {} with the dynamic model: the dynamic model of both bodies on the rod (SPEC §15) is not built yet; use --model quasi-static",
+                    mode.key()
+                )));
+            }
+            let table = modes::mode_loop(&design, mode).map_err(|e| match e {
+                RedundancyError::Invalid(v) => input(v),
+                e @ RedundancyError::SeizedOutOfRange { .. } => input(e),
+                e => internal(e),
+            })?;
+            crate::analysis::dynamics::closed_loop::closed_loop_with_model(
+                &crate::model::closed_loop::ClosedLoop::QuasiStatic(table),
+                ModelKind::QuasiStatic,
+                &options,
+                &template,
+                &AtomicBool::new(false),
+                &|_, _| {},
+            )
+            .map_err(internal)?
+        }
+    };
+    let mut table = BodeTable::new(&design.name, &result);
+    table.summary.mode = mode.map(|m| m.key().to_string());
+    table.summary.mode_description = mode.map(modes::ServoMode::describe);
     if let Some(key) = table.non_finite_key() {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
     }
@@ -61,6 +92,38 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         CurvesFormat::Csv => table.to_csv(comments),
         CurvesFormat::Json => format!("{}\n", table.to_json()),
     })
+}
+
+/// The `--mode` of `bode`, with its parameter checked (named with its value and range).
+fn servo_mode(
+    mode: Option<ServoModeArg>,
+    desync_um: Option<f64>,
+    seized_mm: Option<f64>,
+    design: &crate::design::Design,
+) -> anyhow::Result<Option<modes::ServoMode>> {
+    let Some(mode) = mode else { return Ok(None) };
+    if desync_um.is_some() && !matches!(mode, ServoModeArg::Tandem) {
+        return Err(anyhow!("--desync-um goes with --mode tandem"));
+    }
+    if seized_mm.is_some() && !matches!(mode, ServoModeArg::Seized) {
+        return Err(anyhow!("--seized-mm goes with --mode seized"));
+    }
+    Ok(Some(match mode {
+        ServoModeArg::Tandem => {
+            let d = desync_um.unwrap_or_else(|| design.desync_um());
+            if !(d.is_finite() && d.abs() <= 100.0) {
+                return Err(anyhow!("--desync-um = {d}: must be in −100…100 µm"));
+            }
+            modes::ServoMode::Tandem {
+                desync_m: crate::units::um_to_m(d),
+            }
+        }
+        ServoModeArg::Body1Lost => modes::ServoMode::Body1Lost,
+        ServoModeArg::Body2Lost => modes::ServoMode::Body2Lost,
+        ServoModeArg::Seized => modes::ServoMode::Seized {
+            at_m: seized_mm.map(crate::units::mm_to_m),
+        },
+    }))
 }
 
 fn check_freqs(freqs: &[f64]) -> anyhow::Result<()> {

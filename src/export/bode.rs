@@ -40,6 +40,13 @@ pub struct BodeSummary {
     pub worst_phase_margin_at_hz: Option<f64>,
     /// Small-amplitude response (%).
     pub small_amplitude_pct: f64,
+    /// The servo mode of the loop (`bode --mode`, SPEC §15), when one was asked for:
+    /// `tandem`, `body1-lost`, `body2-lost` or `seized`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode: Option<String>,
+    /// The mode and its parameter in words.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode_description: Option<String>,
 }
 
 fn model_name(kind: ModelKind) -> String {
@@ -65,6 +72,8 @@ impl BodeSummary {
             worst_phase_margin_deg: r.check.worst_phase_margin.map(|w| w.0),
             worst_phase_margin_at_hz: r.check.worst_phase_margin.map(|w| w.1),
             small_amplitude_pct: r.small_amplitude_pct,
+            mode: None,
+            mode_description: None,
         }
     }
 }
@@ -166,6 +175,9 @@ impl BodeTable {
             "# model: {}, lever amplitude {} mm",
             s.model, s.amplitude_mm
         );
+        if let Some(m) = &s.mode_description {
+            let _ = writeln!(out, "# mode: {m} (the whole servo, SPEC §15)");
+        }
         let _ = writeln!(
             out,
             "# template: {}{}: {}; worst gain margin {}; worst phase margin {}; small-amplitude response {:.1} %",

@@ -3,5 +3,6 @@
 
 pub mod bode;
 pub mod closed_loop;
+pub mod modes;
 pub mod reachable;
 pub mod templates;

@@ -295,7 +295,10 @@ impl Redundancy {
 }
 
 /// The main spool's seized position `X_s` (`None`: `+x_max`), checked against the stroke.
-fn seized_position(x_max: f64, seized_at_m: Option<f64>) -> Result<f64, RedundancyError> {
+pub(crate) fn seized_position(
+    x_max: f64,
+    seized_at_m: Option<f64>,
+) -> Result<f64, RedundancyError> {
     let seized_at = seized_at_m.unwrap_or(x_max);
     if seized_at.is_nan() || seized_at.abs() > x_max * (1.0 + 1e-12) {
         return Err(RedundancyError::SeizedOutOfRange {
