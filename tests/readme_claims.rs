@@ -1223,6 +1223,60 @@ fn the_reachable_domain_shows_its_limits_and_finds_the_dynamic_boundary() {
 }
 
 #[test]
+fn the_bode_tab_runs_the_servo_mode_chosen() {
+    // README: Bode → servo mode
+    use valve_designer::analysis::dynamics::closed_loop::{
+        ClosedLoopOptions, closed_loop_with_model,
+    };
+    use valve_designer::analysis::dynamics::modes::{ServoMode, mode_loop};
+    use valve_designer::model::closed_loop::{ClosedLoop, ModelKind};
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
+    common::run_until(&mut h, 60, |app| app.store.closed_loop.current().is_some());
+    h.run();
+    assert!(shows(&h, "servo: body 1 alone"));
+    let small_item = |h: &H| {
+        h.state()
+            .store
+            .spec_items
+            .iter()
+            .find(|i| i.item.contains("small-amplitude"))
+            .unwrap()
+            .value
+    };
+    let one_body = h
+        .state()
+        .store
+        .closed_loop
+        .current()
+        .unwrap()
+        .main
+        .small_amplitude_pct;
+    assert_eq!(small_item(&h), Some(one_body));
+    click(&mut h, "servo mode");
+    click(&mut h, "body 1's circuit lost");
+    common::run_until(&mut h, 60, |app| app.store.closed_loop.current().is_some());
+    h.run();
+    assert!(shows(&h, "servo: body 1's circuit lost (SPEC §15"));
+    // The window's loop is the analysis' loop of that mode.
+    let design = h.state().store.design.clone();
+    let expected = closed_loop_with_model(
+        &ClosedLoop::QuasiStatic(mode_loop(&design, ServoMode::Body1Lost).unwrap()),
+        ModelKind::QuasiStatic,
+        &ClosedLoopOptions::default(),
+        h.state().store.template(),
+        &std::sync::atomic::AtomicBool::new(false),
+        &|_, _| {},
+    )
+    .unwrap();
+    let got = &h.state().store.closed_loop.current().unwrap().main;
+    assert_eq!(got.points, expected.points);
+    assert_eq!(got.small_amplitude_pct, expected.small_amplitude_pct);
+    // The spec sheet keeps the valve's own loop, not the degraded mode's.
+    assert_ne!(one_body, expected.small_amplitude_pct);
+    assert_eq!(small_item(&h), Some(one_body));
+}
+
+#[test]
 fn bode_template_from_a_file_and_back_to_the_shipped_one() {
     // README: Bode → Template file… / Shipped template
     let f = Fixture::new();

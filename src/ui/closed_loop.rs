@@ -10,10 +10,14 @@ pub use crate::io::templates::TemplateChoice;
 
 use super::worker::{Job, Wake};
 use crate::analysis::dynamics::bode::{self, BodePoint};
-use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, StudyOptions, closed_loop_study};
+use crate::analysis::dynamics::closed_loop::{
+    ClosedLoopOptions, StudyOptions, closed_loop_study, closed_loop_study_with_model,
+};
+use crate::analysis::dynamics::modes::{ServoMode, mode_loop};
 use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
 use crate::model::closed_loop::Input;
+use crate::model::closed_loop::{ClosedLoop, ModelKind};
 
 /// Input of the time-response view.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -49,6 +53,63 @@ pub struct ClosedLoopSettings {
     pub time_freq_hz: f64,
     /// Time-response duration (s).
     pub time_duration_s: f64,
+    /// The servo mode of the loop (SPEC §15): body 1 alone, or a mode of the whole servo
+    /// (quasi-static, on the mode's rod speed gain).
+    pub mode: LoopModeChoice,
+}
+
+/// Which servo the Bode and Time response tabs run (SPEC §15).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LoopModeChoice {
+    /// Body 1 alone: the valve's own loop, in the design's closed-loop model.
+    #[default]
+    OneBody,
+    /// Both bodies on the rod, body 2 at X + δ (the design's `[tandem] desync_um`).
+    Tandem,
+    /// Body 1's circuit lost.
+    Body1Lost,
+    /// Body 2's circuit lost.
+    Body2Lost,
+    /// The main spool seized at the Redundancy tab's X_s.
+    Seized,
+}
+
+impl LoopModeChoice {
+    /// Every choice with its label, in the selector's order.
+    pub const ALL: [(Self, &'static str); 5] = [
+        (Self::OneBody, "body 1 alone"),
+        (Self::Tandem, "both bodies (tandem, δ of the design)"),
+        (Self::Body1Lost, "body 1's circuit lost"),
+        (Self::Body2Lost, "body 2's circuit lost"),
+        (
+            Self::Seized,
+            "main spool seized (X_s of the Redundancy tab)",
+        ),
+    ];
+
+    /// Its label.
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(c, _)| *c == self)
+            .map_or("", |(_, l)| *l)
+    }
+
+    /// The servo mode of `design` (δ from the design, `seized_at_m` from the Redundancy
+    /// tab); `None` for body 1 alone.
+    #[must_use]
+    pub fn mode(self, design: &Design, seized_at_m: Option<f64>) -> Option<ServoMode> {
+        match self {
+            Self::OneBody => None,
+            Self::Tandem => Some(ServoMode::Tandem {
+                desync_m: crate::units::um_to_m(design.desync_um()),
+            }),
+            Self::Body1Lost => Some(ServoMode::Body1Lost),
+            Self::Body2Lost => Some(ServoMode::Body2Lost),
+            Self::Seized => Some(ServoMode::Seized { at_m: seized_at_m }),
+        }
+    }
 }
 
 impl Default for ClosedLoopSettings {
@@ -64,6 +125,7 @@ impl Default for ClosedLoopSettings {
             time_amplitude_mm: 1.0,
             time_freq_hz: 1.0,
             time_duration_s: 0.5,
+            mode: LoopModeChoice::OneBody,
         }
     }
 }
@@ -96,6 +158,29 @@ impl ClosedLoopSettings {
 
 pub use crate::analysis::dynamics::closed_loop::ClosedLoopOutput;
 
+/// Why a closed-loop job gave no result.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// The design or the run failed.
+    #[error(transparent)]
+    Evaluate(#[from] crate::analysis::EvaluateError),
+    /// The mode's speed gain could not be tabulated.
+    #[error("the servo mode's speed gain: {0}")]
+    Mode(crate::analysis::redundancy::RedundancyError),
+}
+
+impl From<crate::analysis::dynamics::bode::BodeError> for StudyError {
+    fn from(e: crate::analysis::dynamics::bode::BodeError) -> Self {
+        Self::Evaluate(e.into())
+    }
+}
+
+impl From<crate::design::ValidationErrors> for StudyError {
+    fn from(e: crate::design::ValidationErrors) -> Self {
+        Self::Evaluate(e.into())
+    }
+}
+
 /// What the job was started for: the design's revision (its edit count in the window)
 /// and the tool's settings.
 #[derive(Clone, Debug, PartialEq)]
@@ -104,11 +189,13 @@ pub struct JobKey {
     pub design_revision: u64,
     /// The settings.
     pub settings: ClosedLoopSettings,
+    /// The servo mode the settings' choice gives for this design (`None`: body 1 alone).
+    pub mode: Option<ServoMode>,
 }
 
 struct Running {
     key: JobKey,
-    job: Job<ClosedLoopOutput, crate::analysis::EvaluateError>,
+    job: Job<ClosedLoopOutput, StudyError>,
     partial: Arc<Mutex<Vec<Option<BodePoint>>>>,
 }
 
@@ -122,9 +209,29 @@ pub struct ClosedLoopState {
     pub message: Option<String>,
     /// Jobs finished so far (what joins their results rebuilds when this changes).
     pub finished: u64,
+    /// What the window asks for now (the last `update`'s key).
+    wanted: Option<JobKey>,
+    /// The last finished run of body 1 alone (what the sheet and the recordings join,
+    /// kept while the tabs show a mode of the whole servo).
+    one_body: Option<(JobKey, ClosedLoopOutput)>,
 }
 
 impl ClosedLoopState {
+    /// The finished result of what the window asks for now (design, settings and mode).
+    #[must_use]
+    pub fn current(&self) -> Option<&ClosedLoopOutput> {
+        self.last
+            .as_ref()
+            .filter(|(k, _)| self.wanted.as_ref() == Some(k))
+            .map(|(_, o)| o)
+    }
+
+    /// The servo mode of what the window asks for now (`None`: body 1 alone).
+    #[must_use]
+    pub fn wanted_mode(&self) -> Option<ServoMode> {
+        self.wanted.as_ref().and_then(|k| k.mode)
+    }
+
     /// True while a job runs.
     #[must_use]
     pub fn is_running(&self) -> bool {
@@ -148,12 +255,19 @@ impl ClosedLoopState {
         design_revision: u64,
         settings: Option<&ClosedLoopSettings>,
     ) -> Option<&ClosedLoopOutput> {
-        self.last
-            .as_ref()
-            .filter(|(k, _)| {
-                k.design_revision == design_revision && settings.is_none_or(|s| *s == k.settings)
-            })
-            .map(|(_, o)| o)
+        match settings {
+            Some(s) => self
+                .last
+                .as_ref()
+                .filter(|(k, _)| k.design_revision == design_revision && *s == k.settings),
+            // The sheet and the recordings join the valve's own loop only, never a
+            // degraded mode's: the last run of body 1 alone.
+            None => self
+                .one_body
+                .as_ref()
+                .filter(|(k, _)| k.design_revision == design_revision),
+        }
+        .map(|(_, o)| o)
     }
 
     /// Starts (or restarts) the job for `key` (of `design`, against `template`) unless it
@@ -175,11 +289,15 @@ impl ClosedLoopState {
             match result {
                 Ok(out) => {
                     self.message = None;
+                    if run.key.mode.is_none() {
+                        self.one_body = Some((run.key.clone(), out.clone()));
+                    }
                     self.last = Some((run.key, out));
                 }
                 Err(e) => self.message = Some(e.to_string()),
             }
         }
+        self.wanted.clone_from(&key);
         let Some(key) = key else {
             // Dropping the job cancels it.
             self.running = None;
@@ -215,6 +333,7 @@ impl ClosedLoopState {
             time_duration_s: settings.time_duration_s,
         };
         let total = options.closed_loop.freqs_hz.len();
+        let mode = key.mode;
         let partial = Arc::new(Mutex::new(vec![None; total]));
         let p = partial.clone();
         let w = wake.clone();
@@ -236,9 +355,24 @@ impl ClosedLoopState {
                 std::thread::sleep(std::time::Duration::from_millis(2));
             }
             let servo = design.to_servo()?;
-            Ok(closed_loop_study(
-                &servo, &options, &template, progress, &on_point,
-            )?)
+            Ok(match mode {
+                None => closed_loop_study(&servo, &options, &template, progress, &on_point)?,
+                // A mode of the whole servo runs the quasi-static loop on its rod speed
+                // gain (the dynamic model of both bodies is not built yet).
+                Some(mode) => {
+                    let table = mode_loop(&design, mode).map_err(StudyError::Mode)?;
+                    let mut options = options;
+                    options.closed_loop.model = ModelKind::QuasiStatic;
+                    closed_loop_study_with_model(
+                        &ClosedLoop::QuasiStatic(table),
+                        ModelKind::QuasiStatic,
+                        &options,
+                        &template,
+                        progress,
+                        &on_point,
+                    )?
+                }
+            })
         });
         match spawned {
             Ok(job) => self.running = Some(Running { key, job, partial }),

@@ -177,7 +177,24 @@ pub fn closed_loop_study(
         freq_hz: 0.0,
         cause: e.into(),
     })?;
-    let time = bode::time_response(&model, &options.time_input, options.time_duration_s, 2000)
+    closed_loop_study_with_model(&model, o.model, options, template, progress, on_point)
+}
+
+/// [`closed_loop_study`] on a model already built (`kind` says which), e.g. the
+/// quasi-static loop of a servo mode (SPEC §15, [`super::modes::mode_loop`]).
+///
+/// # Errors
+/// [`BodeError`] on cancel or failure.
+pub fn closed_loop_study_with_model(
+    model: &ClosedLoop,
+    kind: ModelKind,
+    options: &StudyOptions,
+    template: &Template,
+    progress: &crate::analysis::Progress,
+    on_point: &(dyn Fn(usize, &BodePoint) + Sync),
+) -> Result<ClosedLoopOutput, BodeError> {
+    let o = &options.closed_loop;
+    let time = bode::time_response(model, &options.time_input, options.time_duration_s, 2000)
         .map_err(|cause| BodeError::Run {
             freq_hz: 0.0,
             cause,
@@ -186,12 +203,12 @@ pub fn closed_loop_study(
         progress.advance();
         on_point(k, p);
     };
-    let main = closed_loop_analysis(servo, o, template, &progress.cancel, &count)?;
+    let main = closed_loop_with_model(model, kind, o, template, &progress.cancel, &count)?;
     let mut sweep = Vec::new();
     if options.amplitude_sweep {
         for &a in &bode::SWEEP_AMPLITUDES_M {
             let pts =
-                bode::bode_sweep(&model, &o.freqs_hz, a, &o.run, &progress.cancel, &|_, _| {})?;
+                bode::bode_sweep(model, &o.freqs_hz, a, &o.run, &progress.cancel, &|_, _| {})?;
             sweep.push((a, pts));
         }
     }

@@ -32,6 +32,12 @@ impl DesignerApp {
         self.store.errors.is_none().then(|| JobKey {
             design_revision: self.store.revision.design,
             settings: self.store.settings.closed_loop.clone(),
+            mode: self
+                .store
+                .settings
+                .closed_loop
+                .mode
+                .mode(&self.store.design, self.seized_at_m()),
         })
     }
 

@@ -8,10 +8,11 @@ use egui_plot::{
 };
 
 use crate::analysis::dynamics::bode::BodePoint;
+use crate::analysis::dynamics::modes::ServoMode;
 use crate::analysis::dynamics::templates::Template;
 use crate::palette;
 use crate::ui::app::{Command, Store};
-use crate::ui::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
+use crate::ui::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, LoopModeChoice, TimeInputKind};
 use crate::ui::plots::Pin;
 use crate::ui::widgets::{WARNING, color, hover_parts, number};
 use crate::units::{format_sig, m_to_mm, pa_to_bar};
@@ -263,6 +264,7 @@ pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> Option<Templ
             &mut s.amplitude_sweep,
             "amplitude sweep (0.1, 0.35, 1, 3 mm)",
         );
+        mode_selector(ui, s);
         if ui.button("Template file…").clicked() {
             pick = Some(TemplateAction::Pick);
         }
@@ -273,6 +275,20 @@ pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> Option<Templ
         }
     });
     pick
+}
+
+/// Which servo the loop runs: body 1 alone, or a mode of the whole servo (SPEC §15).
+fn mode_ui(ui: &mut Ui, mode: Option<ServoMode>) {
+    match mode {
+        None => ui.weak("servo: body 1 alone (the valve's own loop, the design's closed-loop model)"),
+        Some(m) => ui.label(
+            RichText::new(format!(
+                "servo: {} (SPEC §15, quasi-static loop on the mode's rod speed gain; the spec sheet keeps body 1 alone)",
+                m.describe()
+            ))
+            .color(WARNING),
+        ),
+    };
 }
 
 /// The verdict line under the Bode plots.
@@ -316,9 +332,21 @@ pub fn verdict_ui(ui: &mut Ui, output: Option<&ClosedLoopOutput>, template: Opti
     );
 }
 
+/// The servo-mode selector, shared by the Bode and Time response controls.
+fn mode_selector(ui: &mut Ui, s: &mut ClosedLoopSettings) {
+    egui::ComboBox::new("servo-mode", "servo mode")
+        .selected_text(s.mode.label())
+        .show_ui(ui, |ui| {
+            for (choice, label) in LoopModeChoice::ALL {
+                ui.selectable_value(&mut s.mode, choice, label);
+            }
+        });
+}
+
 /// Time-response controls.
 pub fn time_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) {
     ui.horizontal_wrapped(|ui| {
+        mode_selector(ui, s);
         ui.selectable_value(&mut s.time_input, TimeInputKind::Step, "step");
         ui.selectable_value(&mut s.time_input, TimeInputKind::Sine, "sine");
         number(
@@ -433,7 +461,8 @@ pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
         None => {}
     }
     let state = &store.closed_loop;
-    let output = state.result_for(store.revision().design, Some(&store.settings.closed_loop));
+    let output = state.current();
+    mode_ui(ui, state.wanted_mode());
     let template = Some(store.template());
     let partial = state.partial();
     if state.is_running() {
@@ -468,9 +497,8 @@ pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
 #[must_use]
 pub fn time_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
     let (settings, ()) = super::edited(&store.settings.closed_loop, |s| time_controls_ui(ui, s));
-    let output = store
-        .closed_loop
-        .result_for(store.revision().design, Some(&store.settings.closed_loop));
+    let output = store.closed_loop.current();
+    mode_ui(ui, store.closed_loop.wanted_mode());
     let h = ui.available_height();
     time_ui(ui, output, h);
     settings
