@@ -12,6 +12,7 @@ hyperfine -N --warmup 3 --runs 15 --export-markdown /dev/stdout \
   "$bin bode --model dynamic" \
   "$bin bode" \
   "$bin report" \
-  "$bin curves"
+  "$bin curves" \
+  "$bin reachable --boundary --freqs-hz 0.1,0.2154,0.4642,1,2.154,4.642,10,21.54,46.42,100"
 hyperfine -N --warmup 1 --runs 7 --export-markdown /dev/stdout \
   "$bin montecarlo --samples 10000"
