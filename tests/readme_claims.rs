@@ -1299,6 +1299,32 @@ fn bode_template_from_a_file_and_back_to_the_shipped_one() {
 }
 
 #[test]
+fn a_measured_frequency_response_is_loaded_over_the_bode_plots_and_cleared() {
+    // README: Bode → Measured Bode CSV… / Clear measured
+    let f = Fixture::new();
+    f.write(
+        "servo.csv",
+        "freq_hz,gain_db,phase_deg\n0.1,-0.15,-5.5\n1,-0.32,-12.3\n10,-5.4,-57.6\n",
+    );
+    f.write("wrong.csv", "freq_hz,gain\n0.1,-0.15\n1,-0.3\n");
+    let mut h = f.harness(|app| app.set_tab(Tab::Bode));
+    click(&mut h, "Measured Bode CSV…");
+    pick_file(&mut h, "Measured frequency response", "servo.csv");
+    let m = h.state().store.measured_bode.clone().unwrap();
+    assert_eq!(m.freq_hz, vec![0.1, 1.0, 10.0]);
+    assert_eq!(m.phase_deg, vec![-5.5, -12.3, -57.6]);
+    assert!(shows(&h, "measured: servo.csv"));
+    // A wrong file is named with its column and the loaded response stays.
+    click(&mut h, "Measured Bode CSV…");
+    pick_file(&mut h, "Measured frequency response", "wrong.csv");
+    assert!(shows(&h, "unknown column 'gain'"));
+    assert_eq!(h.state().store.measured_bode.as_ref(), Some(&m));
+    click(&mut h, "Clear measured");
+    assert!(h.state().store.measured_bode.is_none());
+    assert!(!shows(&h, "measured: servo.csv"));
+}
+
+#[test]
 fn bode_amplitude_sweep_overlays_four_amplitudes() {
     // README: Bode → amplitude sweep (0.1, 0.35, 1, 3 mm)
     let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));

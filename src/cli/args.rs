@@ -493,6 +493,17 @@ pub struct BodeArgs {
         requires = "mode"
     )]
     pub seized_mm: Option<f64>,
+    /// A measured frequency response (CSV `freq_hz, gain_db, phase_deg`, optional
+    /// `amplitude_mm`), printed beside the model's: CSV columns `measured_gain_db`,
+    /// `measured_phase_deg` at the model's frequencies; JSON `measured` with the model
+    /// minus the measurement at each measured frequency.
+    #[arg(long, value_name = "FILE.csv")]
+    pub measured_bode: Option<PathBuf>,
+    /// Build the template's lower limit from this measured frequency response (same CSV):
+    /// its gain and phase at each of its frequencies inside the template, the template's
+    /// upper limits kept (the source study's lower limit is the existing servo's response).
+    #[arg(long, value_name = "FILE.csv")]
+    pub template_lower_from: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = CurvesFormat::Csv)]
     pub format: CurvesFormat,

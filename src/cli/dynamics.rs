@@ -2,7 +2,7 @@
 
 use std::sync::atomic::AtomicBool;
 
-use anyhow::anyhow;
+use anyhow::{Context as _, anyhow};
 
 use super::args::{BodeArgs, CurvesFormat, ModelArg, ReachableArgs, ReportFormat, ServoModeArg};
 use super::{Failure, input, internal, load_design, load_template};
@@ -24,6 +24,8 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         mode,
         desync_um,
         seized_mm,
+        measured_bode,
+        template_lower_from,
         format,
         comments,
     } = args;
@@ -36,7 +38,34 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
     }
     let freqs = freqs_hz.unwrap_or_else(bode::default_freqs_hz);
     check_freqs(&freqs).map_err(input)?;
-    let template = load_template(template.as_deref())?;
+    let mut template = load_template(template.as_deref())?;
+    let read_measured = |path: &std::path::Path, flag: &str| -> Result<_, Failure> {
+        let text = super::read_file(path)?;
+        crate::io::measured_bode::read_measured_bode(&text, &crate::io::file_label(path))
+            .with_context(|| {
+                format!(
+                    "{flag} {}: not a measured frequency response",
+                    path.display()
+                )
+            })
+            .map_err(input)
+    };
+    if let Some(path) = &template_lower_from {
+        let m = read_measured(path, "--template-lower-from")?;
+        template = crate::analysis::dynamics::measured::template_with_lower_from(&template, &m)
+            .with_context(|| {
+                format!(
+                    "--template-lower-from {}: no template from it and {}",
+                    path.display(),
+                    template.name
+                )
+            })
+            .map_err(input)?;
+    }
+    let measured = match &measured_bode {
+        Some(path) => Some(read_measured(path, "--measured-bode")?),
+        None => None,
+    };
     let dynamics = design.dynamics_or_default();
     let options = ClosedLoopOptions {
         model: match model {
@@ -85,6 +114,9 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
     let mut table = BodeTable::new(&design.name, &result);
     table.summary.mode = mode.map(|m| m.key().to_string());
     table.summary.mode_description = mode.map(modes::ServoMode::describe);
+    if let Some(m) = &measured {
+        table.set_measured(m);
+    }
     if let Some(key) = table.non_finite_key() {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
     }

@@ -101,6 +101,31 @@ pub struct BodeRow {
     pub settled: bool,
 }
 
+/// One measured point beside the model (`bode --measured-bode`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MeasuredRow {
+    /// Frequency (Hz).
+    pub freq_hz: f64,
+    /// Measured gain (dB).
+    pub gain_db: f64,
+    /// Measured phase (deg).
+    pub phase_deg: f64,
+    /// The model's gain minus the measured one (dB), linear in log f between the model's
+    /// frequencies; `null` outside them.
+    pub model_minus_measured_gain_db: Option<f64>,
+    /// The model's phase minus the measured one (deg).
+    pub model_minus_measured_phase_deg: Option<f64>,
+}
+
+/// A measured frequency response beside the model's.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MeasuredTable {
+    /// Its name (file).
+    pub name: String,
+    /// Its points.
+    pub points: Vec<MeasuredRow>,
+}
+
 /// The output of `valve-designer bode`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BodeTable {
@@ -110,6 +135,12 @@ pub struct BodeTable {
     pub summary: BodeSummary,
     /// One row per frequency.
     pub points: Vec<BodeRow>,
+    /// A measured frequency response beside the model's, when given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measured: Option<MeasuredTable>,
+    /// The measured response at the model's frequencies (CSV columns), when given.
+    #[serde(skip)]
+    measured_at_model: Vec<Option<(f64, f64)>>,
 }
 
 impl BodeTable {
@@ -136,7 +167,37 @@ impl BodeTable {
             design: design.to_string(),
             summary: BodeSummary::new(r),
             points,
+            measured: None,
+            measured_at_model: Vec::new(),
         }
+    }
+
+    /// Sets the measured response beside the model's.
+    pub fn set_measured(&mut self, m: &crate::analysis::dynamics::measured::MeasuredBode) {
+        let model = crate::analysis::dynamics::measured::MeasuredBode {
+            name: String::new(),
+            freq_hz: self.points.iter().map(|p| p.freq_hz).collect(),
+            gain_db: self.points.iter().map(|p| p.gain_db).collect(),
+            phase_deg: self.points.iter().map(|p| p.phase_deg).collect(),
+            amplitude_mm: None,
+        };
+        let points = (0..m.freq_hz.len())
+            .map(|k| {
+                let at = model.at(m.freq_hz[k]);
+                MeasuredRow {
+                    freq_hz: m.freq_hz[k],
+                    gain_db: m.gain_db[k],
+                    phase_deg: m.phase_deg[k],
+                    model_minus_measured_gain_db: at.map(|(g, _)| g - m.gain_db[k]),
+                    model_minus_measured_phase_deg: at.map(|(_, p)| p - m.phase_deg[k]),
+                }
+            })
+            .collect();
+        self.measured = Some(MeasuredTable {
+            name: m.name.clone(),
+            points,
+        });
+        self.measured_at_model = self.points.iter().map(|p| m.at(p.freq_hz)).collect();
     }
 
     /// The first non-finite value, if any.
@@ -162,7 +223,11 @@ impl BodeTable {
         if comments {
             self.comments(&mut out);
         }
-        out.push_str("freq_hz,gain_db,phase_deg,gain_lower_db,gain_upper_db,phase_lower_deg,phase_upper_deg,inside\n");
+        out.push_str("freq_hz,gain_db,phase_deg,gain_lower_db,gain_upper_db,phase_lower_deg,phase_upper_deg,inside");
+        if self.measured.is_some() {
+            out.push_str(",measured_gain_db,measured_phase_deg");
+        }
+        out.push('\n');
         self.rows(&mut out);
         out
     }
@@ -196,8 +261,8 @@ impl BodeTable {
 
     fn rows(&self, out: &mut String) {
         let cell = |v: Option<f64>| v.map_or_else(String::new, |v| format!("{v:.6}"));
-        for p in &self.points {
-            let _ = writeln!(
+        for (k, p) in self.points.iter().enumerate() {
+            let _ = write!(
                 out,
                 "{:.6},{:.6},{:.6},{},{},{},{},{}",
                 p.freq_hz,
@@ -209,6 +274,11 @@ impl BodeTable {
                 cell(p.phase_upper_deg),
                 p.inside.map_or("", |i| if i { "true" } else { "false" })
             );
+            if self.measured.is_some() {
+                let m = self.measured_at_model.get(k).copied().flatten();
+                let _ = write!(out, ",{},{}", cell(m.map(|v| v.0)), cell(m.map(|v| v.1)));
+            }
+            out.push('\n');
         }
     }
 

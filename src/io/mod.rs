@@ -7,6 +7,7 @@ pub mod doe_results;
 pub mod flow_test;
 pub mod limits;
 pub mod measured;
+pub mod measured_bode;
 pub mod reference;
 pub mod table;
 pub mod templates;

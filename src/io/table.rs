@@ -59,6 +59,20 @@ pub enum CsvError {
         /// The previous value.
         previous: f64,
     },
+    /// Another column that must be positive and strictly increasing.
+    #[error(
+        "line {line}: {column} = {value} does not increase (previous {previous}); it must be positive and strictly increasing"
+    )]
+    ColumnNotIncreasing {
+        /// Line number.
+        line: usize,
+        /// Column name.
+        column: &'static str,
+        /// The value.
+        value: f64,
+        /// The previous value.
+        previous: f64,
+    },
     /// Too few rows.
     #[error("{rows} data rows: at least 2 are needed")]
     TooFewRows {

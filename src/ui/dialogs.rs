@@ -50,6 +50,8 @@ pub enum Purpose {
     SaveLimits,
     /// Load spec limits.
     LoadLimits,
+    /// A measured frequency response (SPEC §15).
+    MeasuredBode,
 }
 
 impl Purpose {
@@ -75,6 +77,7 @@ impl Purpose {
             Self::DoeResults => ("Real test results (DOE)", false, "CSV", &["csv"]),
             Self::SaveLimits => ("Save spec limits", true, "Spec limits (TOML)", &["toml"]),
             Self::LoadLimits => ("Load spec limits", false, "Spec limits (TOML)", &["toml"]),
+            Self::MeasuredBode => ("Measured frequency response", false, "CSV", &["csv"]),
         }
     }
 

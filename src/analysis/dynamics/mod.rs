@@ -3,6 +3,7 @@
 
 pub mod bode;
 pub mod closed_loop;
+pub mod measured;
 pub mod modes;
 pub mod reachable;
 pub mod templates;

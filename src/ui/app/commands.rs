@@ -191,6 +191,8 @@ impl DesignerApp {
             }
             Command::PickTemplate => self.ask_file(Purpose::Template, None),
             Command::ShippedTemplate => self.set_template(TemplateChoice::Shipped),
+            Command::PickMeasuredBode => self.ask_file(Purpose::MeasuredBode, None),
+            Command::ClearMeasuredBode => self.store.measured_bode = None,
             Command::Quit => {
                 if self.unsaved() && !self.allow_close {
                     self.pending = Some(Pending::Close);
@@ -249,6 +251,7 @@ impl DesignerApp {
             Purpose::SaveSession => self.save_session(path),
             Purpose::MeasuredCsv => self.load_measured_path(path),
             Purpose::FlowTestCsv => self.load_flow_test_path(path),
+            Purpose::MeasuredBode => self.load_measured_bode_path(path),
             Purpose::ExploreCsv(tool) => self.export_explore_csv(tool, path),
             Purpose::DoeResults => self.import_doe_results(path),
             Purpose::SaveLimits => self.save_limits(path),

@@ -178,6 +178,29 @@ impl DesignerApp {
         }
     }
 
+    /// Loads a measured frequency response (CSV) to draw over the Bode plots; a bad file
+    /// is named with its line and the previous one stays.
+    pub fn load_measured_bode_path(&mut self, path: &Path) {
+        let name = crate::io::file_label(path);
+        let loaded = crate::io::read_text(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| {
+                crate::io::measured_bode::read_measured_bode(&t, &name).map_err(|e| {
+                    format!(
+                        "invalid measured frequency response {}: {e}",
+                        path.display()
+                    )
+                })
+            });
+        match loaded {
+            Ok(m) => {
+                self.store.measured_bode = Some(m);
+                self.info(format!("loaded measured frequency response {name}"));
+            }
+            Err(e) => self.fail(e),
+        }
+    }
+
     /// Puts the fitted values in the design: one undoable edit.
     pub fn apply_fit(&mut self) {
         if let Some((_, r)) = &self.store.bench.fit {

@@ -149,6 +149,10 @@ pub enum Command {
     PickTemplate,
     /// Use the shipped provisional template.
     ShippedTemplate,
+    /// Load a measured frequency response through a dialog (drawn over the Bode plots).
+    PickMeasuredBode,
+    /// Take the measured frequency response off the Bode plots.
+    ClearMeasuredBode,
     /// Export the current design as a Rerun recording through a dialog.
     ExportRrd,
     /// Start or stop recording the session.
@@ -375,6 +379,7 @@ impl DesignerApp {
                 cursor_pct: 20.0,
                 sweep: SweepState::default(),
                 boundary: crate::ui::panels::reachable::BoundaryState::default(),
+                measured_bode: None,
                 closed_loop: ClosedLoopState::default(),
                 bench: BenchState::default(),
                 flow_test: FlowTestState::default(),

@@ -180,6 +180,8 @@ pub struct Store {
     pub explore: crate::ui::panels::explore::Exploration,
     /// The small-base sweep's job and last result.
     pub sweep: crate::ui::panels::sweep::SweepState,
+    /// A measured frequency response drawn over the Bode plots (SPEC §15).
+    pub measured_bode: Option<crate::analysis::dynamics::measured::MeasuredBode>,
     /// The reachable domain's dynamic-boundary search and its last result.
     pub boundary: crate::ui::panels::reachable::BoundaryState,
     /// The closed loop's job and last result (Bode, small-amplitude test, time response).

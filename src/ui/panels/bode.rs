@@ -117,6 +117,8 @@ pub struct BodeInputs<'a> {
     pub template: Option<&'a Template>,
     /// Pins (with their Bode points if they have some).
     pub pins: &'a [Pin],
+    /// A measured frequency response, drawn as points.
+    pub measured: Option<&'a crate::analysis::dynamics::measured::MeasuredBode>,
 }
 
 fn points_of(p: &[BodePoint], value: fn(&BodePoint) -> f64) -> Vec<[f64; 2]> {
@@ -198,6 +200,25 @@ pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
                     );
                 }
             }
+            if let Some(m) = inputs.measured {
+                let values = if id == "bode_gain" {
+                    &m.gain_db
+                } else {
+                    &m.phase_deg
+                };
+                let pts: Vec<[f64; 2]> = m
+                    .freq_hz
+                    .iter()
+                    .zip(values)
+                    .map(|(f, v)| [f.log10(), *v])
+                    .collect();
+                plot_ui.points(
+                    Points::new(format!("measured: {}", m.name), pts)
+                        .color(color(palette::RETRACTION))
+                        .shape(MarkerShape::Diamond)
+                        .radius(4.0),
+                );
+            }
             plot_ui.line(
                 Line::new("design", points_of(&main, value))
                     .color(color(palette::SPEED))
@@ -232,10 +253,19 @@ pub enum TemplateAction {
     Pick,
     /// Go back to the shipped one.
     Shipped,
+    /// Load a measured frequency response.
+    PickMeasured,
+    /// Take it off the plots.
+    ClearMeasured,
 }
 
-/// Bode controls; returns what to do with the template, if anything.
-pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> Option<TemplateAction> {
+/// Bode controls; returns what to do with the template (or the measured response), if
+/// anything.
+pub fn bode_controls_ui(
+    ui: &mut Ui,
+    s: &mut ClosedLoopSettings,
+    measured: bool,
+) -> Option<TemplateAction> {
     let mut pick = None;
     ui.horizontal_wrapped(|ui| {
         number(
@@ -272,6 +302,12 @@ pub fn bode_controls_ui(ui: &mut Ui, s: &mut ClosedLoopSettings) -> Option<Templ
             && ui.button("Shipped template").clicked()
         {
             pick = Some(TemplateAction::Shipped);
+        }
+        if ui.button("Measured Bode CSV…").clicked() {
+            pick = Some(TemplateAction::PickMeasured);
+        }
+        if measured && ui.button("Clear measured").clicked() {
+            pick = Some(TemplateAction::ClearMeasured);
         }
     });
     pick
@@ -452,12 +488,15 @@ pub fn time_ui(ui: &mut Ui, output: Option<&ClosedLoopOutput>, height: f32) {
 #[must_use]
 pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
     let mut out = Vec::new();
-    let (settings, template_action) =
-        super::edited(&store.settings.closed_loop, |s| bode_controls_ui(ui, s));
+    let (settings, template_action) = super::edited(&store.settings.closed_loop, |s| {
+        bode_controls_ui(ui, s, store.measured_bode.is_some())
+    });
     out.extend(settings.map(|s| Command::SetClosedLoop(Box::new(s))));
     match template_action {
         Some(TemplateAction::Pick) => out.push(Command::PickTemplate),
         Some(TemplateAction::Shipped) => out.push(Command::ShippedTemplate),
+        Some(TemplateAction::PickMeasured) => out.push(Command::PickMeasuredBode),
+        Some(TemplateAction::ClearMeasured) => out.push(Command::ClearMeasuredBode),
         None => {}
     }
     let state = &store.closed_loop;
@@ -486,6 +525,7 @@ pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
             partial: &partial,
             template,
             pins: &store.pins,
+            measured: store.measured_bode.as_ref(),
         },
         h,
     );
