@@ -8,6 +8,9 @@
     clippy::format_push_string
 )]
 
+#[path = "common/answers.rs"]
+mod answers;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -466,17 +469,7 @@ fn exploration_commands() {
     assert!(o.status.success(), "{}", stderr(&o));
     // The command prints the workflow's answer (whose properties tests/exploration.rs
     // checks on the model), not a number of its own.
-    let preset = valve_designer::design::presets::load("rectangular-1.38").unwrap();
-    let answer = valve_designer::analysis::explore::predesign::rectangular(
-        &preset,
-        &valve_designer::analysis::explore::predesign::Targets::default(),
-        preset.slot.small_base_mm,
-        300,
-        &valve_designer::analysis::Progress::default(),
-    )
-    .unwrap()
-    .design
-    .unwrap();
+    let answer = answers::rectangular_predesign("rectangular-1.38");
     let line = format!("result: slot a = {:.2} mm", answer.slot.small_base_mm);
     assert!(stdout(&o).contains(&line), "{line} in\n{}", stdout(&o));
     let dir = tempfile::tempdir().unwrap();

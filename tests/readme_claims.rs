@@ -1253,7 +1253,7 @@ fn the_bode_tab_runs_the_servo_mode_chosen() {
         .small_amplitude_pct;
     assert_eq!(small_item(&h), Some(one_body));
     click(&mut h, "servo mode");
-    click(&mut h, "body 1's circuit lost");
+    click(&mut h, "body 1 lost");
     common::run_until(&mut h, 60, |app| app.store.closed_loop.current().is_some());
     h.run();
     assert!(shows(&h, "servo: body 1's circuit lost (SPEC §15"));
@@ -1628,17 +1628,7 @@ fn predesign_runs_and_applies_as_one_edit() {
     common::run_until(&mut h, 60, |app| !app.store.explore.running());
     // The window shows and applies the workflow's answer (whose properties
     // tests/exploration.rs checks on the model), not a number of its own.
-    let preset = presets::load("rectangular-1.38").unwrap();
-    let answer = valve_designer::analysis::explore::predesign::rectangular(
-        &preset,
-        &valve_designer::analysis::explore::predesign::Targets::default(),
-        preset.slot.small_base_mm,
-        300,
-        &valve_designer::analysis::Progress::default(),
-    )
-    .unwrap()
-    .design
-    .unwrap();
+    let answer = common::answers::rectangular_predesign("rectangular-1.38");
     let a = answer.slot.small_base_mm;
     assert!(shows(&h, &format!("result: a = {a:.2} mm")));
     let before = h.state().store.design.clone();

@@ -18,6 +18,7 @@ use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
 use crate::model::closed_loop::Input;
 use crate::model::closed_loop::{ClosedLoop, ModelKind};
+use crate::ui::panels::redundancy::Mode;
 
 /// Input of the time-response view.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -53,63 +54,10 @@ pub struct ClosedLoopSettings {
     pub time_freq_hz: f64,
     /// Time-response duration (s).
     pub time_duration_s: f64,
-    /// The servo mode of the loop (SPEC §15): body 1 alone, or a mode of the whole servo
-    /// (quasi-static, on the mode's rod speed gain).
-    pub mode: LoopModeChoice,
-}
-
-/// Which servo the Bode and Time response tabs run (SPEC §15).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum LoopModeChoice {
-    /// Body 1 alone: the valve's own loop, in the design's closed-loop model.
-    #[default]
-    OneBody,
-    /// Both bodies on the rod, body 2 at X + δ (the design's `[tandem] desync_um`).
-    Tandem,
-    /// Body 1's circuit lost.
-    Body1Lost,
-    /// Body 2's circuit lost.
-    Body2Lost,
-    /// The main spool seized at the Redundancy tab's X_s.
-    Seized,
-}
-
-impl LoopModeChoice {
-    /// Every choice with its label, in the selector's order.
-    pub const ALL: [(Self, &'static str); 5] = [
-        (Self::OneBody, "body 1 alone"),
-        (Self::Tandem, "both bodies (tandem, δ of the design)"),
-        (Self::Body1Lost, "body 1's circuit lost"),
-        (Self::Body2Lost, "body 2's circuit lost"),
-        (
-            Self::Seized,
-            "main spool seized (X_s of the Redundancy tab)",
-        ),
-    ];
-
-    /// Its label.
-    #[must_use]
-    pub fn label(self) -> &'static str {
-        Self::ALL
-            .iter()
-            .find(|(c, _)| *c == self)
-            .map_or("", |(_, l)| *l)
-    }
-
-    /// The servo mode of `design` (δ from the design, `seized_at_m` from the Redundancy
-    /// tab); `None` for body 1 alone.
-    #[must_use]
-    pub fn mode(self, design: &Design, seized_at_m: Option<f64>) -> Option<ServoMode> {
-        match self {
-            Self::OneBody => None,
-            Self::Tandem => Some(ServoMode::Tandem {
-                desync_m: crate::units::um_to_m(design.desync_um()),
-            }),
-            Self::Body1Lost => Some(ServoMode::Body1Lost),
-            Self::Body2Lost => Some(ServoMode::Body2Lost),
-            Self::Seized => Some(ServoMode::Seized { at_m: seized_at_m }),
-        }
-    }
+    /// The servo mode of the loop (SPEC §15): `None`, body 1 alone; else a mode of the
+    /// whole servo (the Redundancy tab's modes; quasi-static, on the mode's rod speed
+    /// gain).
+    pub mode: Option<Mode>,
 }
 
 impl Default for ClosedLoopSettings {
@@ -125,7 +73,7 @@ impl Default for ClosedLoopSettings {
             time_amplitude_mm: 1.0,
             time_freq_hz: 1.0,
             time_duration_s: 0.5,
-            mode: LoopModeChoice::OneBody,
+            mode: None,
         }
     }
 }

@@ -7,7 +7,7 @@ use egui_plot::{
     PlotBounds, PlotPoints, Points, VLine,
 };
 
-use super::widgets::{color, hover_parts};
+use super::widgets::{color, hover_parts, hover_text};
 use crate::analysis::bench::measured::Quantity;
 use crate::analysis::statics::sweep::SweepResult;
 use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecLimits, SpeedReference};
@@ -113,18 +113,14 @@ pub(crate) fn opening_plot(
         .link_cursor(egui::Id::unique(LINK), [true, false])
         .allow_scroll(false)
         .label_formatter(move |pos: &HoverPosition<'_>| {
-            let (name, p) = hover_parts(pos);
-            let head = if name.is_empty() {
-                String::new()
-            } else {
-                format!("{name}\n")
-            };
-            Some(format!(
-                "{head}X = {:.2} % ({:.4} mm)\n{:.4} {unit}",
-                p.x,
-                p.x / 100.0 * x_max_mm,
-                p.y
-            ))
+            Some(hover_text(pos, |p| {
+                format!(
+                    "X = {:.2} % ({:.4} mm)\n{:.4} {unit}",
+                    p.x,
+                    p.x / 100.0 * x_max_mm,
+                    p.y
+                )
+            }))
         })
 }
 

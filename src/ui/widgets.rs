@@ -147,6 +147,20 @@ pub fn hover_parts<'a>(
     }
 }
 
+/// A plot's hover text: the curve's name on its own line (when the pointer is near one),
+/// then `body` of the point.
+pub fn hover_text(
+    pos: &egui_plot::HoverPosition<'_>,
+    body: impl FnOnce(&egui_plot::PlotPoint) -> String,
+) -> String {
+    let (name, p) = hover_parts(pos);
+    if name.is_empty() {
+        body(p)
+    } else {
+        format!("{name}\n{}", body(p))
+    }
+}
+
 /// A typed number with its label (accessible name), range, unit suffix and decimals.
 pub fn number<N: egui::emath::Numeric>(
     ui: &mut Ui,

@@ -31,6 +31,50 @@ impl<E: std::fmt::Display> std::fmt::Display for JobError<E> {
 
 impl<E: std::fmt::Debug + std::fmt::Display> std::error::Error for JobError<E> {}
 
+/// A job started for one design (a sweep, a boundary search): the design it computes for
+/// beside it, so that a changed design cancels it.
+pub struct DesignJob<T, E> {
+    /// The design it computes for.
+    pub design: crate::design::Design,
+    job: Job<T, E>,
+}
+
+/// What a [`DesignJob`] says when polled.
+pub enum DesignJobPoll<T, E> {
+    /// Still computing.
+    Running,
+    /// The design is no longer the one it computes for: drop it (that cancels it).
+    DesignChanged,
+    /// Finished (for [`DesignJob::design`]).
+    Done(Result<T, JobError<E>>),
+}
+
+impl<T: Send + 'static, E: Send + 'static> DesignJob<T, E> {
+    /// `job`, computing for `design`.
+    #[must_use]
+    pub fn new(design: crate::design::Design, job: Job<T, E>) -> Self {
+        Self { design, job }
+    }
+
+    /// Steps done of the total.
+    #[must_use]
+    pub fn progress(&self) -> (usize, usize) {
+        self.job.progress()
+    }
+
+    /// Its state against the `current` design.
+    #[must_use]
+    pub fn poll(&self, current: &crate::design::Design) -> DesignJobPoll<T, E> {
+        if self.design != *current {
+            return DesignJobPoll::DesignChanged;
+        }
+        match self.job.poll() {
+            Some(r) => DesignJobPoll::Done(r),
+            None => DesignJobPoll::Running,
+        }
+    }
+}
+
 /// A job on a worker thread producing `T`, or the analysis' own error `E`.
 pub struct Job<T, E = String> {
     rx: Receiver<Result<T, JobError<E>>>,

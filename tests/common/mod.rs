@@ -3,6 +3,7 @@
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
+pub mod answers;
 pub mod guard;
 
 use std::time::Duration;

@@ -37,7 +37,7 @@ impl DesignerApp {
                 .settings
                 .closed_loop
                 .mode
-                .mode(&self.store.design, self.seized_at_m()),
+                .map(|m| m.servo_mode(&self.store.design, self.seized_at_m())),
         })
     }
 

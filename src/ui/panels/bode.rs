@@ -12,9 +12,10 @@ use crate::analysis::dynamics::modes::ServoMode;
 use crate::analysis::dynamics::templates::Template;
 use crate::palette;
 use crate::ui::app::{Command, Store};
-use crate::ui::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, LoopModeChoice, TimeInputKind};
+use crate::ui::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
+use crate::ui::panels::redundancy::Mode;
 use crate::ui::plots::Pin;
-use crate::ui::widgets::{WARNING, color, hover_parts, number};
+use crate::ui::widgets::{WARNING, color, hover_parts, hover_text, number};
 use crate::units::{format_sig, m_to_mm, pa_to_bar};
 
 /// Grid marks at 1…9 × 10^k for an axis in log10 units.
@@ -69,17 +70,13 @@ fn bode_plot(
         .link_cursor(egui::Id::unique("bode-plots"), [true, false])
         .allow_scroll(false)
         .label_formatter(move |pos: &HoverPosition<'_>| {
-            let (name, p) = hover_parts(pos);
-            let head = if name.is_empty() {
-                String::new()
-            } else {
-                format!("{name}\n")
-            };
-            Some(format!(
-                "{head}f = {} Hz\n{:.2} {unit}",
-                format_sig(10f64.powf(p.x), 3),
-                p.y
-            ))
+            Some(hover_text(pos, |p| {
+                format!(
+                    "f = {} Hz\n{:.2} {unit}",
+                    format_sig(10f64.powf(p.x), 3),
+                    p.y
+                )
+            }))
         })
 }
 
@@ -368,13 +365,18 @@ pub fn verdict_ui(ui: &mut Ui, output: Option<&ClosedLoopOutput>, template: Opti
     );
 }
 
-/// The servo-mode selector, shared by the Bode and Time response controls.
+/// The servo-mode selector's entry for the valve's own loop.
+const ONE_BODY: &str = "body 1 alone";
+
+/// The servo-mode selector, shared by the Bode and Time response controls: body 1 alone
+/// or one of the Redundancy tab's modes.
 fn mode_selector(ui: &mut Ui, s: &mut ClosedLoopSettings) {
     egui::ComboBox::new("servo-mode", "servo mode")
-        .selected_text(s.mode.label())
+        .selected_text(s.mode.map_or(ONE_BODY, Mode::label))
         .show_ui(ui, |ui| {
-            for (choice, label) in LoopModeChoice::ALL {
-                ui.selectable_value(&mut s.mode, choice, label);
+            ui.selectable_value(&mut s.mode, None, ONE_BODY);
+            for (mode, label) in Mode::ALL {
+                ui.selectable_value(&mut s.mode, Some(mode), label);
             }
         });
 }

@@ -16,8 +16,8 @@ use crate::analysis::dynamics::reachable::{
 use crate::design::Design;
 use crate::palette;
 use crate::ui::app::{Command, Store};
-use crate::ui::widgets::{WARNING, color, hover_parts};
-use crate::ui::worker::{Job, Wake};
+use crate::ui::widgets::{WARNING, color, hover_text};
+use crate::ui::worker::{DesignJob, DesignJobPoll, Job, Wake};
 use crate::units::format_sig;
 
 /// The frequencies of the domain's plot and of the boundary search (Hz): 0.1…100 Hz,
@@ -72,18 +72,11 @@ impl ReachableView {
     }
 }
 
-/// A running boundary search.
-pub struct RunningBoundary {
-    /// The design it searches.
-    pub design: Design,
-    job: Job<Vec<BoundaryPoint>, BoundaryError>,
-}
-
 /// The boundary tool: the job and the last result.
 #[derive(Default)]
 pub struct BoundaryState {
     /// The search running now.
-    pub running: Option<RunningBoundary>,
+    pub running: Option<DesignJob<Vec<BoundaryPoint>, BoundaryError>>,
     /// The last finished search and the design it belongs to.
     pub last: Option<(Design, Vec<BoundaryPoint>)>,
     /// Why the last search did not finish.
@@ -105,10 +98,7 @@ impl BoundaryState {
         match spawned {
             Ok(job) => {
                 self.message = None;
-                self.running = Some(RunningBoundary {
-                    design: design.clone(),
-                    job,
-                });
+                self.running = Some(DesignJob::new(design.clone(), job));
             }
             Err(e) => self.message = Some(e),
         }
@@ -124,23 +114,23 @@ impl BoundaryState {
     /// Progress of the running search (done, total).
     #[must_use]
     pub fn progress(&self) -> Option<(usize, usize)> {
-        self.running.as_ref().map(|r| r.job.progress())
+        self.running.as_ref().map(DesignJob::progress)
     }
 
     /// Collects a finished search; cancels it if `current` is not the design it started
     /// from.
     pub fn update(&mut self, current: &Design) {
         let Some(run) = &self.running else { return };
-        if run.design != *current {
-            self.cancel("cancelled: the design changed");
-            return;
-        }
-        if let Some(result) = run.job.poll() {
-            let design = run.design.clone();
-            self.running = None;
-            match result {
-                Ok(points) => self.last = Some((design, points)),
-                Err(e) => self.message = Some(format!("boundary search: {e}")),
+        match run.poll(current) {
+            DesignJobPoll::Running => {}
+            DesignJobPoll::DesignChanged => self.cancel("cancelled: the design changed"),
+            DesignJobPoll::Done(result) => {
+                let design = run.design.clone();
+                self.running = None;
+                match result {
+                    Ok(points) => self.last = Some((design, points)),
+                    Err(e) => self.message = Some(format!("boundary search: {e}")),
+                }
             }
         }
     }
@@ -263,17 +253,13 @@ pub fn reachable_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
         .legend(Legend::default().position(Corner::RightTop))
         .allow_scroll(false)
         .label_formatter(|pos: &HoverPosition<'_>| {
-            let (name, p) = hover_parts(pos);
-            let head = if name.is_empty() {
-                String::new()
-            } else {
-                format!("{name}\n")
-            };
-            Some(format!(
-                "{head}f = {} Hz\nA = {} mm",
-                format_sig(10f64.powf(p.x), 3),
-                format_sig(10f64.powf(p.y), 3)
-            ))
+            Some(hover_text(pos, |p| {
+                format!(
+                    "f = {} Hz\nA = {} mm",
+                    format_sig(10f64.powf(p.x), 3),
+                    format_sig(10f64.powf(p.y), 3)
+                )
+            }))
         })
         .show(ui, |plot_ui| {
             let faint = |c: [u8; 3]| color(c).gamma_multiply(0.6);

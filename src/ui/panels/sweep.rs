@@ -12,20 +12,13 @@ use crate::design::Design;
 use crate::ui::app::{Command, Store};
 use crate::ui::plots::{self, PlotInputs};
 use crate::ui::widgets::{WARNING, number};
-use crate::ui::worker::{Job, Wake};
-
-/// A running sweep.
-pub struct RunningSweep {
-    /// The design it sweeps around.
-    pub design: Design,
-    job: Job<SweepResult, SweepError>,
-}
+use crate::ui::worker::{DesignJob, DesignJobPoll, Job, Wake};
 
 /// State of the sweep tool.
 #[derive(Default)]
 pub struct SweepState {
     /// The sweep running now.
-    pub running: Option<RunningSweep>,
+    pub running: Option<DesignJob<SweepResult, SweepError>>,
     /// The last finished sweep and the design it belongs to.
     pub last: Option<(Design, SweepResult)>,
     /// Why the last sweep did not finish.
@@ -62,10 +55,7 @@ impl SweepState {
         match spawned {
             Ok(job) => {
                 self.message = None;
-                self.running = Some(RunningSweep {
-                    design: design.clone(),
-                    job,
-                });
+                self.running = Some(DesignJob::new(design.clone(), job));
             }
             Err(e) => self.message = Some(e),
         }
@@ -81,27 +71,27 @@ impl SweepState {
     /// Progress of the running sweep (done, total).
     #[must_use]
     pub fn progress(&self) -> Option<(usize, usize)> {
-        self.running.as_ref().map(|r| r.job.progress())
+        self.running.as_ref().map(DesignJob::progress)
     }
 
     /// Collects a finished sweep; cancels it if `current` is not the design it started from.
     pub fn update(&mut self, current: &Design) {
         let Some(run) = &self.running else { return };
-        if run.design != *current {
-            self.cancel("cancelled: the design changed");
-            return;
-        }
-        if let Some(result) = run.job.poll() {
-            let design = run.design.clone();
-            self.running = None;
-            match result {
-                Ok(r) => {
-                    self.message = (!r.skipped.is_empty()).then(|| {
-                        format!("{} value(s) skipped: no valid geometry", r.skipped.len())
-                    });
-                    self.last = Some((design, r));
+        match run.poll(current) {
+            DesignJobPoll::Running => {}
+            DesignJobPoll::DesignChanged => self.cancel("cancelled: the design changed"),
+            DesignJobPoll::Done(result) => {
+                let design = run.design.clone();
+                self.running = None;
+                match result {
+                    Ok(r) => {
+                        self.message = (!r.skipped.is_empty()).then(|| {
+                            format!("{} value(s) skipped: no valid geometry", r.skipped.len())
+                        });
+                        self.last = Some((design, r));
+                    }
+                    Err(e) => self.message = Some(format!("sweep {e}")),
                 }
-                Err(e) => self.message = Some(format!("sweep {e}")),
             }
         }
     }

@@ -42,6 +42,34 @@ impl Mode {
         (Self::Body2Lost, "body 2 lost"),
         (Self::Seized, "main spool seized"),
     ];
+
+    /// Its label.
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(m, _)| *m == self)
+            .map_or("", |(_, l)| *l)
+    }
+
+    /// The analysis' servo mode of `design` in this mode (δ from the design, `seized_at_m`
+    /// as the tab sets it), for the closed loop (SPEC §15).
+    #[must_use]
+    pub fn servo_mode(
+        self,
+        design: &crate::design::Design,
+        seized_at_m: Option<f64>,
+    ) -> crate::analysis::dynamics::modes::ServoMode {
+        use crate::analysis::dynamics::modes::ServoMode;
+        match self {
+            Self::Tandem => ServoMode::Tandem {
+                desync_m: crate::units::um_to_m(design.desync_um()),
+            },
+            Self::Body1Lost => ServoMode::Body1Lost,
+            Self::Body2Lost => ServoMode::Body2Lost,
+            Self::Seized => ServoMode::Seized { at_m: seized_at_m },
+        }
+    }
 }
 
 /// The tab's settings (kept with the session).
