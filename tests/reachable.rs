@@ -235,3 +235,21 @@ fn the_dynamic_boundary_lies_between_the_speed_asymptote_and_the_triangle_wave()
     let cancel = AtomicBool::new(true);
     assert!(dynamic_boundary(&design, &freqs, &cancel, &AtomicUsize::new(0)).is_err());
 }
+
+#[test]
+fn a_load_beyond_the_drive_force_draws_no_acceleration_line() {
+    use valve_designer::ui::panels::reachable::ReachableView;
+    let mut r = reachable(&presets::default_design()).unwrap();
+    r.drive_forces_n.1 = -100.0;
+    r.acceleration_limit_m_s2 = r.drive_forces_n.1 / r.mass_kg;
+    let view = ReachableView::new(r);
+    assert!(view.acceleration.is_empty());
+    // The least upper limit is then ≤ 0 everywhere: nothing reachable, nothing drawn.
+    assert!(view.max.is_empty());
+    assert!(
+        view.stroke
+            .iter()
+            .chain(&view.speed)
+            .all(|p| p[1].is_finite())
+    );
+}

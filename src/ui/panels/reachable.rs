@@ -50,12 +50,13 @@ impl ReachableView {
     pub fn new(reachable: Reachable) -> Self {
         let freqs = log_spaced(0.1, 100.0, 61);
         // Each line where it can bound the domain: up to 4 × the stroke (the speed and
-        // acceleration asymptotes run off to 10⁶ mm at 0.1 Hz).
+        // acceleration asymptotes run off to 10⁶ mm at 0.1 Hz), and above 0 (a load
+        // beyond the drive force leaves no acceleration: no line, not a log of it).
         let top = 4.0 * reachable.position_limit_m;
         let line = |a: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
             freqs
                 .iter()
-                .filter(|&&f| a(f) <= top)
+                .filter(|&&f| a(f) > 0.0 && a(f) <= top)
                 .map(|&f| [f.log10(), (1e3 * a(f)).log10()])
                 .collect()
         };
