@@ -273,3 +273,87 @@ fn small_amplitude_tends_to_the_travel_beyond_the_dead_band() {
         decreasing(&qs, name);
     }
 }
+
+/// The lever backlash (SPEC §15) on the same pure dead band: the play `b_L` is taken up at
+/// each turning point before the spool moves, so the low-frequency travel loses `b_L` more:
+/// `pp − 2·G·u − b_L` (to 0.01 %-points integrated tightly). Without play the loop is the
+/// one without backlash, bit for bit.
+#[test]
+fn the_lever_backlash_takes_its_width_off_the_small_amplitude_travel() {
+    let (x_max, points, lever_ratio, gain_per_s) = (0.93e-3, 801_usize, 3.0, 100.0);
+    let step = 2.0 * x_max / (points - 1) as f64;
+    let u = 8.0 * step;
+    let table: Vec<f64> = (0..points)
+        .map(|k| {
+            let x = -x_max + step * k as f64;
+            gain_per_s * (x.abs() - u).max(0.0) * x.signum()
+        })
+        .collect();
+    let pp = 0.35e-3;
+    let tight = RunOptions {
+        settle_cycles: 2,
+        rtol: 1e-7,
+        transient_rtol: 1e-5,
+        ..RunOptions::default()
+    };
+    let plain = QuasiStatic::from_table(x_max, lever_ratio, table);
+    for b_um in [20.0, 60.0] {
+        let b = b_um * 1e-6;
+        let m = ClosedLoop::QuasiStatic(plain.clone().with_backlash(b));
+        let limit_pct = 100.0 * (1.0 - (2.0 * lever_ratio * u + b) / pp);
+        let got = transferometer_point(&m, 0.01, pp / 2.0, &tight)
+            .unwrap()
+            .pp_ratio_pct;
+        assert!(
+            (got - limit_pct).abs() < 0.01,
+            "b_L {b_um} µm: {got} % vs {limit_pct} %"
+        );
+    }
+    let none = ClosedLoop::QuasiStatic(plain.clone().with_backlash(0.0));
+    let without = ClosedLoop::QuasiStatic(plain);
+    for f in [0.1, 1.0, 5.0] {
+        assert_eq!(
+            transferometer_point(&none, f, 1e-3, &RunOptions::default()).unwrap(),
+            transferometer_point(&without, f, 1e-3, &RunOptions::default()).unwrap()
+        );
+    }
+}
+
+#[test]
+fn the_design_files_lever_backlash_reaches_the_loop_and_the_domain() {
+    use valve_designer::analysis::dynamics::reachable::reachable;
+    let base = presets::default_design();
+    let mut d = base.clone();
+    let mut dy = d.dynamics_or_default();
+    dy.lever_backlash_um = 50.0;
+    d.dynamics = Some(dy.clone());
+    // The low-amplitude limit gains half the play.
+    let (r0, r1) = (reachable(&base).unwrap(), reachable(&d).unwrap());
+    assert!((r1.low_amplitude_limit_m - r0.low_amplitude_limit_m - 25e-6).abs() < 1e-15);
+    // The small-amplitude test loses travel; the file keeps the key; a value out of range
+    // is named with the key and the range.
+    let small = |d: &valve_designer::design::Design| {
+        let m = ClosedLoop::new(
+            &d.to_servo().unwrap(),
+            ModelKind::QuasiStatic,
+            d.dynamics_or_default().to_model(),
+        )
+        .unwrap();
+        bode::small_amplitude_pct(&m, 0.35e-3, 1.0).unwrap()
+    };
+    assert!(
+        small(&d) < small(&base) - 5.0,
+        "{} vs {}",
+        small(&d),
+        small(&base)
+    );
+    assert!(d.to_toml_string().contains("lever_backlash_um = 50"));
+    assert!(!base.to_toml_string().contains("lever_backlash_um"));
+    dy.lever_backlash_um = 600.0;
+    d.dynamics = Some(dy);
+    let e = d.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("dynamics.lever_backlash_um") && e.contains("500"),
+        "{e}"
+    );
+}

@@ -83,6 +83,15 @@ pub struct DynamicsSection {
     pub spring_n_per_mm: f64,
     /// Volume of the valve supply node behind the restriction (cm³).
     pub supply_volume_cm3: f64,
+    /// Lever backlash `b_L` at the lever (µm, SPEC §15; default 0): the quasi-static
+    /// loop's play. Written only when set.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub lever_backlash_um: f64,
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)] // the signature serde's skip_serializing_if takes
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Default for DynamicsSection {
@@ -97,6 +106,7 @@ impl Default for DynamicsSection {
             friction_smoothing_mm_s: 1.0,
             spring_n_per_mm: 0.0,
             supply_volume_cm3: 0.5,
+            lever_backlash_um: 0.0,
         }
     }
 }
@@ -113,6 +123,7 @@ impl DynamicsSection {
             friction_smoothing_m_s: mm_s_to_m_s(self.friction_smoothing_mm_s),
             spring_n_m: self.spring_n_per_mm * 1e3,
             supply_volume_m3: self.supply_volume_cm3 * 1e-6,
+            lever_backlash_m: crate::units::um_to_m(self.lever_backlash_um),
         }
     }
 }

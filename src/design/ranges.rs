@@ -289,6 +289,15 @@ range!(
 );
 
 range!(
+    LEVER_BACKLASH_UM,
+    "dynamics.lever_backlash_um",
+    0.0,
+    500.0,
+    "µm",
+    "Lever backlash at the lever (SPEC §15; default 0)."
+);
+
+range!(
     BACKUP_OVERLAP_UM,
     "backup.overlap_um",
     0.0,

@@ -164,6 +164,7 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
         c.range(&ranges::FRICTION_SMOOTHING_MM_S, dy.friction_smoothing_mm_s);
         c.range(&ranges::SPRING_N_PER_MM, dy.spring_n_per_mm);
         c.range(&ranges::SUPPLY_VOLUME_CM3, dy.supply_volume_cm3);
+        c.range(&ranges::LEVER_BACKLASH_UM, dy.lever_backlash_um);
     }
 
     if let Some(b) = &d.backup {

@@ -1,4 +1,5 @@
-//! The lever input of the closed loop (SPEC §9): a sine of the transferometer or a step.
+//! The lever input of the closed loop (SPEC §9): a sine of the transferometer or a step;
+//! and the state of the loop as observed, common to both closed-loop models.
 
 /// The ramp of a step input (s): 1 ms.
 const STEP_RAMP_S: f64 = 1e-3;
@@ -60,4 +61,26 @@ impl Input {
             }
         }
     }
+}
+
+/// A common view of the state of either model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LoopState {
+    /// Time (s).
+    pub t_s: f64,
+    /// Lever input x_e (m).
+    pub lever_m: f64,
+    /// Body position y (m).
+    pub body_m: f64,
+    /// Body speed (m/s).
+    pub speed_m_s: f64,
+    /// Spool opening X (m).
+    pub opening_m: f64,
+    /// Chamber 1 pressure (Pa); the quasi-static model gives none (NaN is never used:
+    /// see [`LoopState::has_pressures`]).
+    pub p1_pa: f64,
+    /// Chamber 2 pressure (Pa).
+    pub p2_pa: f64,
+    /// Whether p1/p2 are meaningful (dynamic model).
+    pub has_pressures: bool,
 }

@@ -9,6 +9,7 @@ pub mod input;
 pub mod integrator;
 pub mod jack;
 pub mod orifice;
+pub mod quasi_static;
 pub mod restriction;
 pub mod slot;
 pub mod solver;

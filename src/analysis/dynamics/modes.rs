@@ -70,12 +70,17 @@ impl ServoMode {
 
 /// The quasi-static loop of `design` in `mode`: its rod speed gain tabulated on
 /// [`MODE_TABLE_POINTS`] openings of body 1's valve over ±x_max (the grid of
-/// `QuasiStatic::new`), body 1's lever ratio.
+/// `QuasiStatic::new`), body 1's lever ratio and the design's lever backlash.
 ///
 /// # Errors
 /// [`RedundancyError`]: a body that is not valid, a seized position beyond the stroke, a
 /// failed solve.
 pub fn mode_loop(design: &Design, mode: ServoMode) -> Result<QuasiStatic, RedundancyError> {
+    let backlash_m = design.dynamics_or_default().to_model().lever_backlash_m;
+    Ok(mode_table(design, mode)?.with_backlash(backlash_m))
+}
+
+fn mode_table(design: &Design, mode: ServoMode) -> Result<QuasiStatic, RedundancyError> {
     let n = MODE_TABLE_POINTS;
     match mode {
         ServoMode::Tandem { desync_m } => {

@@ -27,7 +27,8 @@ pub struct Reachable {
     pub mass_kg: f64,
     /// Acceleration limit `a_lim = min(F_d,ext, F_d,ret)/M` (m/s²): `A ≤ a_lim/(2πf)²`.
     pub acceleration_limit_m_s2: f64,
-    /// Low-amplitude limit `A_min`, half the dead stroke at the lever (m): `A ≥ A_min`.
+    /// Low-amplitude limit `A_min`, half the dead stroke at the lever plus half the lever
+    /// backlash (m): `A ≥ A_min`.
     pub low_amplitude_limit_m: f64,
     /// Hydraulic stiffness `k_h = Σ β·(S1²/V1 + S2²/V2)` at mid-stroke (N/m).
     pub hydraulic_stiffness_n_m: f64,
@@ -133,7 +134,8 @@ pub fn reachable(design: &Design) -> Result<Reachable, RedundancyError> {
         drive_forces_n: (drive_ext, drive_ret),
         mass_kg: mass,
         acceleration_limit_m_s2: drive_ext.min(drive_ret) / mass,
-        low_amplitude_limit_m: 0.5 * statics.figures.dead_stroke_lever_m,
+        low_amplitude_limit_m: 0.5
+            * (statics.figures.dead_stroke_lever_m + dynamics.lever_backlash_m),
         hydraulic_stiffness_n_m: stiffness,
         natural_frequency_hz: (stiffness / mass).sqrt() / (2.0 * PI),
     })

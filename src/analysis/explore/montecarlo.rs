@@ -445,12 +445,15 @@ fn sheet(
     };
     let closed = match &options.closed_loop {
         Some(c) => {
-            let model = ClosedLoop::QuasiStatic(QuasiStatic::refined(
-                &servo,
-                &a.curves.speed_m_s,
-                REFINE_FACTOR,
-                REFINE_TOLERANCE_M_S,
-            )?);
+            let model = ClosedLoop::QuasiStatic(
+                QuasiStatic::refined(
+                    &servo,
+                    &a.curves.speed_m_s,
+                    REFINE_FACTOR,
+                    REFINE_TOLERANCE_M_S,
+                )?
+                .with_backlash(c.options.dynamics.lever_backlash_m),
+            );
             let mut o = c.options.clone();
             o.freqs_hz.retain(|&f| c.template.limits_at(f).is_some());
             Some(closed_loop_with_model(
