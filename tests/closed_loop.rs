@@ -215,6 +215,26 @@ fn the_dynamic_models_jacobian_agrees_with_forward_differences() {
     }
 }
 
+/// A quasi-static loop with a pure dead band: a speed gain 0 for |X| ≤ u and
+/// `K·(|X| − u)` beyond, K = 100 /s, on the 801 openings of ±0.93 mm (points at ±u, so the
+/// interpolation is that function exactly), G = 3. Returns the loop, G and u.
+fn pure_dead_band() -> (QuasiStatic, f64, f64) {
+    let (x_max, points, lever_ratio, gain_per_s) = (0.93e-3, 801_u32, 3.0, 100.0);
+    let step = 2.0 * x_max / f64::from(points - 1);
+    let u = 8.0 * step;
+    let table: Vec<f64> = (0..points)
+        .map(|k| {
+            let x = -x_max + step * f64::from(k);
+            gain_per_s * (x.abs() - u).max(0.0) * x.signum()
+        })
+        .collect();
+    (
+        QuasiStatic::from_table(x_max, lever_ratio, table),
+        lever_ratio,
+        u,
+    )
+}
+
 /// The small-amplitude test (SPEC §9) against its exact low-frequency limit, on a loop
 /// with a pure dead band: a speed gain 0 for |X| ≤ u and `K·(|X| − u)` beyond (the table
 /// has points at ±u, so its interpolation is that function exactly). As f → 0 the body
@@ -226,16 +246,8 @@ fn the_dynamic_models_jacobian_agrees_with_forward_differences() {
 /// presets, whose leakage lets the body creep inside the laps).
 #[test]
 fn small_amplitude_tends_to_the_travel_beyond_the_dead_band() {
-    let (x_max, points, lever_ratio, gain_per_s) = (0.93e-3, 801_usize, 3.0, 100.0);
-    let step = 2.0 * x_max / (points - 1) as f64;
-    let u = 8.0 * step;
-    let table: Vec<f64> = (0..points)
-        .map(|k| {
-            let x = -x_max + step * k as f64;
-            gain_per_s * (x.abs() - u).max(0.0) * x.signum()
-        })
-        .collect();
-    let m = ClosedLoop::QuasiStatic(QuasiStatic::from_table(x_max, lever_ratio, table));
+    let (plain, lever_ratio, u) = pure_dead_band();
+    let m = ClosedLoop::QuasiStatic(plain);
     let pp = 0.35e-3;
     let limit_pct = 100.0 * (1.0 - 2.0 * lever_ratio * u / pp);
     // Integrated tightly, the limit to 0.01 %-points; as the test runs it (relative
@@ -280,15 +292,7 @@ fn small_amplitude_tends_to_the_travel_beyond_the_dead_band() {
 /// one without backlash, bit for bit.
 #[test]
 fn the_lever_backlash_takes_its_width_off_the_small_amplitude_travel() {
-    let (x_max, points, lever_ratio, gain_per_s) = (0.93e-3, 801_usize, 3.0, 100.0);
-    let step = 2.0 * x_max / (points - 1) as f64;
-    let u = 8.0 * step;
-    let table: Vec<f64> = (0..points)
-        .map(|k| {
-            let x = -x_max + step * k as f64;
-            gain_per_s * (x.abs() - u).max(0.0) * x.signum()
-        })
-        .collect();
+    let (plain, lever_ratio, u) = pure_dead_band();
     let pp = 0.35e-3;
     let tight = RunOptions {
         settle_cycles: 2,
@@ -296,7 +300,6 @@ fn the_lever_backlash_takes_its_width_off_the_small_amplitude_travel() {
         transient_rtol: 1e-5,
         ..RunOptions::default()
     };
-    let plain = QuasiStatic::from_table(x_max, lever_ratio, table);
     for b_um in [20.0, 60.0] {
         let b = b_um * 1e-6;
         let m = ClosedLoop::QuasiStatic(plain.clone().with_backlash(b));
