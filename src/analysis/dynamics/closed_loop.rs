@@ -77,12 +77,24 @@ pub fn closed_loop_analysis(
     cancel: &AtomicBool,
     on_point: &(dyn Fn(usize, &BodePoint) + Sync),
 ) -> Result<ClosedLoopResult, BodeError> {
-    let model =
-        ClosedLoop::new(servo, options.model, options.dynamics).map_err(|e| BodeError::Run {
-            freq_hz: 0.0,
-            cause: e.into(),
-        })?;
+    let model = build_model(servo, options.model, options.dynamics)?;
     closed_loop_with_model(&model, options.model, options, template, cancel, on_point)
+}
+
+/// The closed-loop model of `servo`, a failed tabulation as a run error at 0 Hz (before
+/// any frequency).
+///
+/// # Errors
+/// [`BodeError::Run`].
+pub fn build_model(
+    servo: &Servo,
+    kind: ModelKind,
+    dynamics: Dynamics,
+) -> Result<ClosedLoop, BodeError> {
+    ClosedLoop::new(servo, kind, dynamics).map_err(|e| BodeError::Run {
+        freq_hz: 0.0,
+        cause: e.into(),
+    })
 }
 
 /// [`closed_loop_analysis`] on a model already built (`kind` says which, for the
@@ -173,10 +185,7 @@ pub fn closed_loop_study(
     on_point: &(dyn Fn(usize, &BodePoint) + Sync),
 ) -> Result<ClosedLoopOutput, BodeError> {
     let o = &options.closed_loop;
-    let model = ClosedLoop::new(servo, o.model, o.dynamics).map_err(|e| BodeError::Run {
-        freq_hz: 0.0,
-        cause: e.into(),
-    })?;
+    let model = build_model(servo, o.model, o.dynamics)?;
     closed_loop_study_with_model(&model, o.model, options, template, progress, on_point)
 }
 

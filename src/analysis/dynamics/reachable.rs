@@ -190,14 +190,13 @@ pub fn dynamic_boundary(
     progress: &std::sync::atomic::AtomicUsize,
 ) -> Result<Vec<BoundaryPoint>, BoundaryError> {
     use super::bode::{BodeError, RunOptions, transferometer_point};
-    use crate::model::closed_loop::{ClosedLoop, ModelKind};
+    use crate::model::closed_loop::ModelKind;
     use rayon::prelude::*;
     use std::sync::atomic::Ordering;
     let run_error = |freq_hz: f64| move |cause| BodeError::Run { freq_hz, cause };
     let servo = design.to_servo()?;
     let dynamics = design.dynamics_or_default().to_model();
-    let model = ClosedLoop::new(&servo, ModelKind::Dynamic, dynamics)
-        .map_err(|e| run_error(0.0)(e.into()))?;
+    let model = super::closed_loop::build_model(&servo, ModelKind::Dynamic, dynamics)?;
     let half_stroke = dynamics.stroke_half_m;
     let options = RunOptions::default();
     let points: Result<Vec<BoundaryPoint>, BodeError> = freqs_hz
