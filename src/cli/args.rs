@@ -78,6 +78,10 @@ pub enum Command {
     /// speed and acceleration limits, the low-amplitude limit, the hydraulic natural
     /// frequency and the largest amplitude per frequency.
     Reachable(ReachableArgs),
+    /// The stability matrix (SPEC §15): the dynamic model under steps, sines and moves
+    /// onto the end stops, with the anchorage, mass and load of `[stability]`; each run
+    /// settles or holds a limit cycle (amplitude, frequency).
+    Stability(StabilityArgs),
 }
 
 /// Arguments of `tandem`.
@@ -526,6 +530,21 @@ pub struct ReachableArgs {
     /// where the response falls 3 dB below its 1 mm one (about 0.1 s per frequency).
     #[arg(long)]
     pub boundary: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+}
+
+/// Arguments of `stability`.
+#[derive(Args)]
+pub struct StabilityArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Print run K's time trace (1-based, as the table numbers them) as CSV
+    /// `t_s,lever_mm,rod_mm` instead of the table.
+    #[arg(long, value_name = "K")]
+    pub trace: Option<usize>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     pub format: ReportFormat,

@@ -4,7 +4,9 @@ use std::sync::atomic::AtomicBool;
 
 use anyhow::{Context as _, anyhow};
 
-use super::args::{BodeArgs, CurvesFormat, ModelArg, ReachableArgs, ReportFormat, ServoModeArg};
+use super::args::{
+    BodeArgs, CurvesFormat, ModelArg, ReachableArgs, ReportFormat, ServoModeArg, StabilityArgs,
+};
 use super::{Failure, input, internal, load_design, load_template};
 use crate::analysis::dynamics::bode;
 use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
@@ -221,5 +223,44 @@ pub fn reachable(args: ReachableArgs) -> Result<String, Failure> {
                 serde_json::to_string_pretty(&view.to_json()).map_err(internal)?
             )
         }
+    })
+}
+
+/// `valve-designer stability`.
+///
+/// # Errors
+/// A design that is not valid (its `[stability]` section included), a run number out of
+/// range, or a failed run.
+pub fn stability(args: StabilityArgs) -> Result<String, Failure> {
+    use crate::analysis::dynamics::stability::{StabilityError, stability_matrix};
+    let StabilityArgs {
+        design,
+        trace,
+        format,
+    } = args;
+    let design = load_design(&design)?;
+    let progress = crate::analysis::Progress::new(0);
+    let matrix = stability_matrix(&design, &progress).map_err(|e| match e {
+        StabilityError::Invalid(v) => input(v),
+        e => internal(e),
+    })?;
+    let view = crate::export::stability::Matrix {
+        design_name: &design.name,
+        matrix: &matrix,
+    };
+    if let Some(k) = trace {
+        return view.trace_csv(k).ok_or_else(|| {
+            input(anyhow::anyhow!(
+                "--trace = {k}: must be a run number in 1…{}",
+                matrix.runs.len()
+            ))
+        });
+    }
+    Ok(match format {
+        ReportFormat::Text => view.to_text(),
+        ReportFormat::Json => format!(
+            "{}\n",
+            serde_json::to_string_pretty(&view.to_json()).map_err(internal)?
+        ),
     })
 }

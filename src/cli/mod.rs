@@ -125,6 +125,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Tandem(a)) => redundancy::tandem(a),
         Some(Command::Degraded(a)) => redundancy::degraded(a),
         Some(Command::Reachable(a)) => dynamics::reachable(a),
+        Some(Command::Stability(a)) => dynamics::stability(a),
     }
 }
 

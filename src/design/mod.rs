@@ -8,6 +8,7 @@ pub mod presets;
 pub mod ranges;
 mod redundancy;
 mod slot;
+mod stability;
 mod validate;
 
 use serde::{Deserialize, Serialize};
@@ -19,6 +20,7 @@ pub use redundancy::{
 };
 use slot::model_slot;
 pub use slot::{SlotSection, slot_large_base_mm};
+pub use stability::{CaseInput, CaseSection, StabilitySection, StrokeEnd};
 pub use validate::{FieldError, ValidationErrors};
 
 use crate::model::closed_loop::{Dynamics, ModelKind};
@@ -61,6 +63,9 @@ pub struct Design {
     /// The second body of the tandem jack (SPEC §13); absent: the same design, δ = 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tandem: Option<TandemSection>,
+    /// The stability matrix's conditions and cases (SPEC §15); absent: the SPEC's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stability: Option<StabilitySection>,
 }
 
 /// `[dynamics]`: which closed-loop model, and the dynamic model's parameters (SPEC §9).
@@ -87,6 +92,27 @@ pub struct DynamicsSection {
     /// loop's play. Written only when set.
     #[serde(skip_serializing_if = "is_zero")]
     pub lever_backlash_um: f64,
+    /// Anchorage stiffness `k_a` between the rod and the structure (N/mm, SPEC §15).
+    /// Absent: a rigid anchorage in the Bode and the time response, and
+    /// [`DEFAULT_ANCHORAGE_N_PER_MM`] as the stability matrix's nominal one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub anchorage_stiffness_n_per_mm: Option<f64>,
+    /// Stiffness of the end stops at the stroke's ends (N/mm, SPEC §15; default
+    /// 10⁶ N/mm). Written only when changed.
+    #[serde(skip_serializing_if = "is_default_end_stop")]
+    pub end_stop_stiffness_n_per_mm: f64,
+}
+
+/// The stability matrix's nominal anchorage when the design gives none (N/mm): SPEC
+/// §15's 1e8 N/m.
+pub const DEFAULT_ANCHORAGE_N_PER_MM: f64 =
+    crate::model::closed_loop::DEFAULT_ANCHORAGE_STIFFNESS_N_M * 1e-3;
+const DEFAULT_END_STOP_N_PER_MM: f64 =
+    crate::model::closed_loop::DEFAULT_END_STOP_STIFFNESS_N_M * 1e-3;
+
+#[allow(clippy::trivially_copy_pass_by_ref)] // the signature serde's skip_serializing_if takes
+fn is_default_end_stop(v: &f64) -> bool {
+    *v == DEFAULT_END_STOP_N_PER_MM
 }
 
 #[allow(clippy::trivially_copy_pass_by_ref)] // the signature serde's skip_serializing_if takes
@@ -107,6 +133,8 @@ impl Default for DynamicsSection {
             spring_n_per_mm: 0.0,
             supply_volume_cm3: 0.5,
             lever_backlash_um: 0.0,
+            anchorage_stiffness_n_per_mm: None,
+            end_stop_stiffness_n_per_mm: DEFAULT_END_STOP_N_PER_MM,
         }
     }
 }
@@ -124,6 +152,10 @@ impl DynamicsSection {
             spring_n_m: self.spring_n_per_mm * 1e3,
             supply_volume_m3: self.supply_volume_cm3 * 1e-6,
             lever_backlash_m: crate::units::um_to_m(self.lever_backlash_um),
+            anchorage_stiffness_n_m: self
+                .anchorage_stiffness_n_per_mm
+                .map_or(f64::INFINITY, |k| k * 1e3),
+            end_stop_stiffness_n_m: self.end_stop_stiffness_n_per_mm * 1e3,
         }
     }
 }
@@ -416,6 +448,12 @@ impl Design {
     #[must_use]
     pub fn dynamics_or_default(&self) -> DynamicsSection {
         self.dynamics.clone().unwrap_or_default()
+    }
+
+    /// The `[stability]` table, or the SPEC's matrix when absent.
+    #[must_use]
+    pub fn stability_or_default(&self) -> StabilitySection {
+        self.stability.clone().unwrap_or_default()
     }
 
     /// The design's oil temperature (°C): given, or the MIL-H-83282 temperature of its

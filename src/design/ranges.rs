@@ -296,6 +296,87 @@ range!(
     "µm",
     "Lever backlash at the lever (SPEC §15; default 0)."
 );
+range!(
+    ANCHORAGE_N_PER_MM,
+    "dynamics.anchorage_stiffness_n_per_mm",
+    100.0,
+    1.0e7,
+    "N/mm",
+    "Anchorage stiffness between rod and structure (SPEC §15; absent: rigid, 1e5 N/mm in the stability matrix)."
+);
+range!(
+    END_STOP_N_PER_MM,
+    "dynamics.end_stop_stiffness_n_per_mm",
+    1000.0,
+    1.0e8,
+    "N/mm",
+    "End-stop stiffness at the stroke's ends (SPEC §15; default 1e6 N/mm)."
+);
+
+range!(
+    STABILITY_FACTOR,
+    "stability.anchorage_factors",
+    0.01,
+    100.0,
+    "",
+    "A factor of the stability matrix on the nominal anchorage or mass (SPEC §15)."
+);
+range!(
+    STABILITY_LOAD_FRACTION,
+    "stability.load_fractions",
+    -1.0,
+    1.0,
+    "",
+    "A load of the stability matrix, as a fraction of one body's reversibility load."
+);
+range!(
+    STABILITY_HOLD_S,
+    "stability.hold_s",
+    0.1,
+    20.0,
+    "s",
+    "How long the stability matrix watches the response once the input has stopped."
+);
+range!(
+    CASE_AMPLITUDE_MM,
+    "stability.cases.amplitude_mm",
+    0.001,
+    1000.0,
+    "mm",
+    "A stability case's step height or sine amplitude at the lever (its magnitude)."
+);
+range!(
+    CASE_RISE_S,
+    "stability.cases.rise_s",
+    1e-4,
+    10.0,
+    "s",
+    "A stability case's rise time."
+);
+range!(
+    CASE_FREQ_HZ,
+    "stability.cases.freq_hz",
+    0.01,
+    200.0,
+    "Hz",
+    "A stability case's sine frequency."
+);
+range!(
+    CASE_CYCLES,
+    "stability.cases.cycles",
+    1.0,
+    100.0,
+    "",
+    "A stability case's whole sine periods."
+);
+range!(
+    CASE_BEYOND_MM,
+    "stability.cases.beyond_mm",
+    0.1,
+    100.0,
+    "mm",
+    "How far past the stop a stability case's lever asks."
+);
 
 range!(
     BACKUP_OVERLAP_UM,
@@ -339,7 +420,7 @@ range!(
 );
 
 /// Every range, in file order.
-pub const ALL: [Range; 35] = [
+pub const ALL: [Range; 38] = [
     TEMPERATURE_C,
     DENSITY,
     VISCOSITY,
@@ -370,6 +451,9 @@ pub const ALL: [Range; 35] = [
     FRICTION_SMOOTHING_MM_S,
     SPRING_N_PER_MM,
     SUPPLY_VOLUME_CM3,
+    LEVER_BACKLASH_UM,
+    ANCHORAGE_N_PER_MM,
+    END_STOP_N_PER_MM,
     BACKUP_OVERLAP_UM,
     BACKUP_STROKE_MM,
     SPRING_PRELOAD_N,

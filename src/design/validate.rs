@@ -165,8 +165,15 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
         c.range(&ranges::SPRING_N_PER_MM, dy.spring_n_per_mm);
         c.range(&ranges::SUPPLY_VOLUME_CM3, dy.supply_volume_cm3);
         c.range(&ranges::LEVER_BACKLASH_UM, dy.lever_backlash_um);
+        if let Some(k) = dy.anchorage_stiffness_n_per_mm {
+            c.range(&ranges::ANCHORAGE_N_PER_MM, k);
+        }
+        c.range(&ranges::END_STOP_N_PER_MM, dy.end_stop_stiffness_n_per_mm);
     }
 
+    if let Some(st) = &d.stability {
+        check_stability(st, &mut c);
+    }
     if let Some(b) = &d.backup {
         check_backup(d, b, &mut c);
     }
@@ -392,5 +399,78 @@ fn format_fluid(f: &super::FluidSection) -> String {
         "{}".to_string()
     } else {
         format!("{{ {} }}", parts.join(", "))
+    }
+}
+
+/// `[stability]`: every factor and case within its range, at least one of each.
+fn check_stability(st: &super::StabilitySection, c: &mut Checker) {
+    use super::CaseInput;
+    let lists = [
+        (
+            "stability.anchorage_factors",
+            &st.anchorage_factors,
+            &ranges::STABILITY_FACTOR,
+        ),
+        (
+            "stability.mass_factors",
+            &st.mass_factors,
+            &ranges::STABILITY_FACTOR,
+        ),
+        (
+            "stability.load_fractions",
+            &st.load_fractions,
+            &ranges::STABILITY_LOAD_FRACTION,
+        ),
+    ];
+    for (key, values, range) in lists {
+        if values.is_empty() {
+            c.fail(key, "[]", "must hold at least one value".to_string());
+        }
+        for (i, &v) in values.iter().enumerate() {
+            c.range_at(range, format!("{key}[{i}]"), v);
+        }
+    }
+    c.range(&ranges::STABILITY_HOLD_S, st.hold_s);
+    if st.cases.is_empty() {
+        c.fail(
+            "stability.cases",
+            "[]",
+            "must hold at least one case".to_string(),
+        );
+    }
+    for (i, case) in st.cases.iter().enumerate() {
+        let key = |field: &str| format!("stability.cases[{i}].{field}");
+        if case.name.trim().is_empty() {
+            c.fail(key("name"), "\"\"", "must not be empty".to_string());
+        }
+        match case.input {
+            CaseInput::Step {
+                amplitude_mm,
+                rise_s,
+            } => {
+                c.range_at(
+                    &ranges::CASE_AMPLITUDE_MM,
+                    key("amplitude_mm"),
+                    amplitude_mm.abs(),
+                );
+                c.range_at(&ranges::CASE_RISE_S, key("rise_s"), rise_s);
+            }
+            CaseInput::Sine {
+                amplitude_mm,
+                freq_hz,
+                cycles,
+            } => {
+                c.range_at(
+                    &ranges::CASE_AMPLITUDE_MM,
+                    key("amplitude_mm"),
+                    amplitude_mm.abs(),
+                );
+                c.range_at(&ranges::CASE_FREQ_HZ, key("freq_hz"), freq_hz);
+                c.range_at(&ranges::CASE_CYCLES, key("cycles"), f64::from(cycles));
+            }
+            CaseInput::Stop { beyond_mm, .. } => {
+                c.range_at(&ranges::CASE_BEYOND_MM, key("beyond_mm"), beyond_mm);
+            }
+        }
     }
 }

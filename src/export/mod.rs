@@ -10,6 +10,7 @@ pub mod reachable;
 pub mod redundancy;
 pub mod report;
 pub mod rerun;
+pub mod stability;
 
 /// A pair of values for the two directions of motion (the report and the redundancy
 /// summary both write them).

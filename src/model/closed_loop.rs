@@ -41,7 +41,23 @@ pub struct Dynamics {
     /// Lever backlash `b_L` at the lever (m, SPEC §15): the quasi-static loop's play
     /// (the dynamic model does not take it yet).
     pub lever_backlash_m: f64,
+    /// Anchorage stiffness `k_a` (N/m, SPEC §15): a spring between the jack's rod and the
+    /// structure; `f64::INFINITY` is a rigid anchorage (the model of SPEC §9).
+    pub anchorage_stiffness_n_m: f64,
+    /// Stiffness of the end stops at `|y| = L` (N/m, SPEC §15: the stroke ends as stiff
+    /// stops, between the moving mass and the structure), damped at
+    /// [`END_STOP_DAMPING_RATIO`] on the moving mass.
+    pub end_stop_stiffness_n_m: f64,
 }
+
+/// Damping ratio of the end stops on the moving mass (an assumption: a stop that does
+/// not bounce back more than a few per cent of the impact speed).
+pub const END_STOP_DAMPING_RATIO: f64 = 0.7;
+/// Default end-stop stiffness (N/m): steel on steel over a few mm² of contact.
+pub const DEFAULT_END_STOP_STIFFNESS_N_M: f64 = 1e9;
+/// The anchorage stiffness of the stability matrix when the design gives none (N/m,
+/// SPEC §15).
+pub const DEFAULT_ANCHORAGE_STIFFNESS_N_M: f64 = 1e8;
 
 impl Default for Dynamics {
     fn default() -> Self {
@@ -54,8 +70,23 @@ impl Default for Dynamics {
             spring_n_m: 0.0,
             supply_volume_m3: 0.5e-6,
             lever_backlash_m: 0.0,
+            anchorage_stiffness_n_m: f64::INFINITY,
+            end_stop_stiffness_n_m: DEFAULT_END_STOP_STIFFNESS_N_M,
         }
     }
+}
+
+/// The mechanics of the dynamic model at one state, SPEC §9 and §15: the jack's
+/// extension rate under the anchorage's deflection, the chambers' stiffnesses, the stops.
+#[derive(Clone, Copy, Debug)]
+struct Mechanics {
+    /// `ė` (m/s).
+    extension_rate_m_s: f64,
+    /// `β/V1`, `β/V2` (Pa/m³).
+    k1: f64,
+    k2: f64,
+    /// The end stops' force on the moving mass, opposing the penetration (N).
+    stop_n: f64,
 }
 
 pub use super::input::{Input, LoopState};
@@ -160,8 +191,13 @@ impl Dynamic {
         let mut m = SMatrix::<f64, 5, 5>::zeros();
         // ẏ = u
         m[(0, 1)] = 1.0;
-        // u̇ = (P1·S1 − P2·S2 − F·tanh(u/v_s) − F_L − k·y)/m
+        // u̇ = (P1·S1 − P2·S2 − F·tanh(u/v_s) − F_stop − F_L − k·y)/m
         m[(1, 1)] = -seal * (1.0 - t * t) / d.friction_smoothing_m_s / d.mass_kg;
+        if y.abs() > d.stroke_half_m {
+            let damping =
+                2.0 * END_STOP_DAMPING_RATIO * (d.end_stop_stiffness_n_m * d.mass_kg).sqrt();
+            m[(1, 1)] -= damping / d.mass_kg;
+        }
         m[(1, 2)] = j.s1_m2 / d.mass_kg;
         m[(1, 3)] = -j.s2_m2 / d.mass_kg;
         // Ṗ1 = β/V1·(Q_b − Q_a − S1·u): Q_b = Q(Ps − P1), Q_a = Q(P1 − R)
@@ -202,14 +238,72 @@ impl Dynamic {
         f0: &SVector<f64, 5>,
         bridge_at: &dyn Fn(f64) -> super::bridge::Bridge,
     ) -> SMatrix<f64, 5, 5> {
-        let mut j = self.jacobian_columns_1_to_4(lever_m, z, bridge_at);
         let typical = self.servo.valve.x_max_m * self.servo.lever_ratio;
-        let h = 1e-7 * z[0].abs().max(typical);
-        let mut zp = *z;
-        zp[0] += h;
-        let fp = self.derivative_with(lever_m, &zp, bridge_at);
-        j.set_column(0, &((fp - f0) / h));
+        let column = |c: usize, scale: f64| {
+            let h = 1e-7 * z[c].abs().max(scale);
+            let mut zp = *z;
+            zp[c] += h;
+            (self.derivative_with(lever_m, &zp, bridge_at) - f0) / h
+        };
+        if self.dynamics.anchorage_stiffness_n_m.is_finite() {
+            // The anchorage couples every column through `ė`: forward differences.
+            let scales = [typical, 0.1, 1e5, 1e5, 1e5];
+            let mut j = SMatrix::<f64, 5, 5>::zeros();
+            for (c, scale) in scales.into_iter().enumerate() {
+                j.set_column(c, &column(c, scale));
+            }
+            return j;
+        }
+        let mut j = self.jacobian_columns_1_to_4(lever_m, z, bridge_at);
+        j.set_column(0, &column(0, typical));
         j
+    }
+
+    /// The mechanics at `(y, u, P1, P2)` with the chambers' net inflows `q1`, `q2`
+    /// (SPEC §15): a massless anchorage of stiffness `k_a` carries the chambers' force,
+    /// `z_a = −(P1·S1 − P2·S2)/k_a`, so `ė = u − ż_a` solves
+    /// `ė·(k_a + K) = u·k_a + β/V1·S1·q1 − β/V2·S2·q2` with `K = β·(S1²/V1 + S2²/V2)`
+    /// (the seal friction is not carried by the anchorage: its share of the deflection,
+    /// a few per cent of the chambers' force, is neglected). A rigid anchorage gives
+    /// `e = y`, `ė = u`. The end stops at `|y| = L` hold the moving mass against the
+    /// structure.
+    fn mechanics(&self, y: f64, u: f64, p1: f64, p2: f64, q1: f64, q2: f64) -> Mechanics {
+        let d = &self.dynamics;
+        let j = &self.servo.jack;
+        let k_a = d.anchorage_stiffness_n_m;
+        let rigid = !k_a.is_finite();
+        let extension = if rigid {
+            y
+        } else {
+            y + (p1 * j.s1_m2 - p2 * j.s2_m2) / k_a
+        };
+        let travel = extension.clamp(-d.stroke_half_m, d.stroke_half_m);
+        let v1 = d.dead_volume_m3 + j.s1_m2 * (d.stroke_half_m + travel);
+        let v2 = d.dead_volume_m3 + j.s2_m2 * (d.stroke_half_m - travel);
+        let (k1, k2) = (d.bulk_modulus_pa / v1, d.bulk_modulus_pa / v2);
+        let rate = if rigid {
+            u
+        } else {
+            let stiffness = k1 * j.s1_m2 * j.s1_m2 + k2 * j.s2_m2 * j.s2_m2;
+            (u * k_a + k1 * j.s1_m2 * q1 - k2 * j.s2_m2 * q2) / (k_a + stiffness)
+        };
+        // The stops hold the moving mass at |y| = L against the structure, so the
+        // anchorage carries the chambers' force there too.
+        let penetration = y.abs() - d.stroke_half_m;
+        let stop_n = if penetration > 0.0 {
+            let damping =
+                2.0 * END_STOP_DAMPING_RATIO * (d.end_stop_stiffness_n_m * d.mass_kg).sqrt();
+            let outward = y.signum();
+            outward * (d.end_stop_stiffness_n_m * penetration + damping * outward * u).max(0.0)
+        } else {
+            0.0
+        };
+        Mechanics {
+            extension_rate_m_s: rate,
+            k1,
+            k2,
+            stop_n,
+        }
     }
 
     /// [`Self::derivative`] with the bridge of an opening from `bridge_at` (a cache).
@@ -233,15 +327,14 @@ impl Dynamic {
         let q1 = f.q(Edge::B) - f.q(Edge::A);
         let q2 = f.q(Edge::C) - f.q(Edge::D);
         let j = &s.jack;
-        let travel = y.clamp(-d.stroke_half_m, d.stroke_half_m);
-        let v1 = d.dead_volume_m3 + j.s1_m2 * (d.stroke_half_m + travel);
-        let v2 = d.dead_volume_m3 + j.s2_m2 * (d.stroke_half_m - travel);
-        let friction = if u >= 0.0 {
+        let m = self.mechanics(y, u, p1, p2, q1, q2);
+        let rate = m.extension_rate_m_s;
+        let friction = if rate >= 0.0 {
             j.friction_ext_n
         } else {
             j.friction_ret_n
-        } * (u / d.friction_smoothing_m_s).tanh();
-        let force = p1 * j.s1_m2 - p2 * j.s2_m2 - friction - j.load_n - d.spring_n_m * y;
+        } * (rate / d.friction_smoothing_m_s).tanh();
+        let force = p1 * j.s1_m2 - p2 * j.s2_m2 - friction - m.stop_n - j.load_n - d.spring_n_m * y;
         let dps = match f.restriction {
             Some(sigma) => {
                 d.bulk_modulus_pa / d.supply_volume_m3
@@ -252,8 +345,8 @@ impl Dynamic {
         SVector::<f64, 5>::new(
             u,
             force / d.mass_kg,
-            d.bulk_modulus_pa / v1 * (q1 - j.s1_m2 * u),
-            d.bulk_modulus_pa / v2 * (q2 + j.s2_m2 * u),
+            m.k1 * (q1 - j.s1_m2 * rate),
+            m.k2 * (q2 + j.s2_m2 * rate),
             dps,
         )
     }

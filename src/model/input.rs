@@ -21,6 +21,37 @@ pub enum Input {
         /// Time of the step (s).
         at_s: f64,
     },
+    /// A ramp from 0 to `amplitude_m` from `at_s` over `rise_s`, then held (a slow step
+    /// of the stability matrix, SPEC §15).
+    Ramp {
+        /// Height (m).
+        amplitude_m: f64,
+        /// Start (s).
+        at_s: f64,
+        /// Rise time (s), > 0.
+        rise_s: f64,
+    },
+    /// `A·sin(2πft)` for `cycles` whole periods from t = 0, then 0 (a sine of the
+    /// stability matrix, SPEC §15: the response is judged once the input has stopped).
+    Burst {
+        /// Amplitude A (m).
+        amplitude_m: f64,
+        /// Frequency f (Hz).
+        freq_hz: f64,
+        /// Whole periods.
+        cycles: u32,
+    },
+}
+
+/// `(value, rate)` of a ramp of `height` from `at_s` over `rise_s`.
+fn ramp(height: f64, at_s: f64, rise_s: f64, t: f64) -> (f64, f64) {
+    let u = (t - at_s) / rise_s;
+    let rate = if (0.0..1.0).contains(&u) {
+        height / rise_s
+    } else {
+        0.0
+    };
+    (height * u.clamp(0.0, 1.0), rate)
 }
 
 impl Input {
@@ -35,6 +66,34 @@ impl Input {
             Self::Step { amplitude_m, at_s } => {
                 amplitude_m * ((t - at_s) / STEP_RAMP_S).clamp(0.0, 1.0)
             }
+            Self::Ramp {
+                amplitude_m,
+                at_s,
+                rise_s,
+            } => ramp(amplitude_m, at_s, rise_s, t).0,
+            Self::Burst { .. } => self.value_and_rate(t).0,
+        }
+    }
+
+    /// When the input stops changing (s): the end of the step's ramp, or of the burst.
+    #[must_use]
+    pub fn end_s(&self) -> f64 {
+        match *self {
+            Self::Sine { .. } => f64::INFINITY,
+            Self::Step { at_s, .. } => at_s + STEP_RAMP_S,
+            Self::Ramp { at_s, rise_s, .. } => at_s + rise_s,
+            Self::Burst {
+                freq_hz, cycles, ..
+            } => f64::from(cycles) / freq_hz,
+        }
+    }
+
+    /// The input's last value, once it has stopped changing (m).
+    #[must_use]
+    pub fn final_m(&self) -> f64 {
+        match *self {
+            Self::Sine { .. } | Self::Burst { .. } => 0.0,
+            Self::Step { amplitude_m, .. } | Self::Ramp { amplitude_m, .. } => amplitude_m,
         }
     }
 
@@ -58,6 +117,23 @@ impl Input {
                     0.0
                 };
                 (self.value(t), rate)
+            }
+            Self::Ramp {
+                amplitude_m,
+                at_s,
+                rise_s,
+            } => ramp(amplitude_m, at_s, rise_s, t),
+            Self::Burst {
+                amplitude_m,
+                freq_hz,
+                cycles,
+            } => {
+                if t < 0.0 || t >= f64::from(cycles) / freq_hz {
+                    return (0.0, 0.0);
+                }
+                let w = 2.0 * std::f64::consts::PI * freq_hz;
+                let (s, c) = (w * t).sin_cos();
+                (amplitude_m * s, amplitude_m * w * c)
             }
         }
     }

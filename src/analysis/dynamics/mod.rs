@@ -6,4 +6,5 @@ pub mod closed_loop;
 pub mod measured;
 pub mod modes;
 pub mod reachable;
+pub mod stability;
 pub mod templates;
