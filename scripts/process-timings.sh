@@ -15,4 +15,6 @@ hyperfine -N --warmup 3 --runs 15 --export-markdown /dev/stdout \
   "$bin curves" \
   "$bin reachable --boundary --freqs-hz 0.1,0.2154,0.4642,1,2.154,4.642,10,21.54,46.42,100"
 hyperfine -N --warmup 1 --runs 7 --export-markdown /dev/stdout \
+  "$bin stability"
+hyperfine -N --warmup 1 --runs 7 --export-markdown /dev/stdout \
   "$bin montecarlo --samples 10000"

@@ -879,9 +879,9 @@ fn zoom_around_null_and_back_to_the_full_stroke() {
 
 #[test]
 fn every_tab_shows_its_view() {
-    // README: Tabs → Overview, Speed gain, Flow gain, Pressure gain, Leakage, Load/speed, Redundancy, Trapezoid sweep, Bode, Time response, Reachable domain, Test bench, Exploration
+    // README: Tabs → Overview, Speed gain, Flow gain, Pressure gain, Leakage, Load/speed, Redundancy, Trapezoid sweep, Bode, Time response, Reachable domain, Stability, Test bench, Exploration
     let mut h = common::harness();
-    let views: [(&str, Tab, &str); 13] = [
+    let views: [(&str, Tab, &str); 14] = [
         ("Speed gain", Tab::SpeedGain, "mixability band"),
         ("Flow gain", Tab::FlowGain, "flow gain (ports shorted)"),
         ("Pressure gain", Tab::PressureGain, "P1 (chamber 1)"),
@@ -896,6 +896,7 @@ fn every_tab_shows_its_view() {
             Tab::Reachable,
             "Find the dynamic boundary",
         ),
+        ("Stability", Tab::Stability, "Run the stability matrix"),
         ("Test bench", Tab::TestBench, "Load measured CSV…"),
         ("Exploration", Tab::Exploration, "Pre-design"),
         ("Overview", Tab::Overview, "extension, X = +x_max"),
@@ -1220,6 +1221,81 @@ fn the_reachable_domain_shows_its_limits_and_finds_the_dynamic_boundary() {
     assert!(h.state().store.boundary.running.is_none());
     assert!(shows(&h, "boundary search cancelled"));
     assert_eq!(h.state().store.boundary.last.as_ref().unwrap().1, expected);
+}
+
+#[test]
+fn the_stability_tab_runs_the_matrix_and_shows_a_run_clicked() {
+    // README: Stability → Run the stability matrix / Cancel stability matrix / nominal anchorage k_a
+    use valve_designer::analysis::Progress;
+    use valve_designer::analysis::dynamics::stability::stability_matrix;
+    let mut h = common::harness();
+    click(&mut h, "Stability");
+    assert!(shows(&h, "not run yet for this design"));
+    // A soft anchorage, typed in the tab's field, under a heavy mass: a limit cycle.
+    let mut soft = h.state().store.design.clone();
+    let mut d = soft.dynamics_or_default();
+    d.mass_kg = 500.0;
+    soft.dynamics = Some(d);
+    soft.stability = Some(valve_designer::design::StabilitySection {
+        anchorage_factors: vec![1.0],
+        mass_factors: vec![1.0],
+        load_fractions: vec![0.0],
+        hold_s: 1.0,
+        cases: vec![valve_designer::design::CaseSection {
+            name: "probe step".into(),
+            input: valve_designer::design::CaseInput::Step {
+                amplitude_mm: 1.0,
+                rise_s: 1e-3,
+            },
+        }],
+    });
+    h.state_mut().load_design(soft, "soft");
+    h.run();
+    // Click the field (it opens for typing with its text selected), type, Enter.
+    common::find(&h, "nominal anchorage k_a").click();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.event(egui::Event::Text("1000".into()));
+    h.key_press(egui::Key::Enter);
+    h.run();
+    let design = h.state().store.design.clone();
+    assert_eq!(
+        design
+            .dynamics
+            .as_ref()
+            .unwrap()
+            .anchorage_stiffness_n_per_mm,
+        Some(1000.0)
+    );
+    click(&mut h, "Run the stability matrix");
+    common::run_until(&mut h, 60, |app| app.store.stability.running.is_none());
+    let (ran, view) = h.state().store.stability.last.clone().unwrap();
+    assert_eq!(ran, design);
+    let expected = stability_matrix(&design, &Progress::new(0)).unwrap();
+    assert_eq!(
+        view.matrix, expected,
+        "the window's matrix is the analysis'"
+    );
+    assert!(shows(&h, "1 runs: 1 limit cycle(s)"));
+    assert!(shows(&h, "limit cycle"));
+    // Its trace is drawn: the run's label above the plot.
+    click(&mut h, "probe step");
+    assert!(shows(&h, "run 1: probe step"));
+    // Back to the default design: the whole matrix, then a cancel keeps the last one.
+    h.state_mut()
+        .load_design(valve_designer::design::presets::default_design(), "default");
+    h.run();
+    common::find(&h, "Run the stability matrix").click();
+    h.step();
+    h.step();
+    common::find(&h, "Cancel stability matrix").click();
+    h.run();
+    assert!(h.state().store.stability.running.is_none());
+    assert!(shows(&h, "stability matrix cancelled"));
+    assert_eq!(
+        h.state().store.stability.last.as_ref().unwrap().1.matrix,
+        expected
+    );
 }
 
 #[test]

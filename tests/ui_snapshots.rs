@@ -210,6 +210,21 @@ fn reachable_domain_with_the_dynamic_boundary() {
     h.snapshot_options("reachable_domain", &options());
 }
 
+#[test]
+fn stability_matrix_with_a_run_selected() {
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Stability));
+    common::find(&h, "Run the stability matrix").click();
+    h.run();
+    common::run_until(&mut h, 120, |app| app.store.stability.running.is_none());
+    assert!(h.state().store.stability.last.is_some());
+    // The small fast step without load, anchorage ⅓, mass ×2: a creep into the dead band.
+    common::find(&h, "23").scroll_to_me();
+    h.run();
+    common::find(&h, "23").click();
+    h.run();
+    h.snapshot_options("stability_matrix", &options());
+}
+
 /// A bench measurement of the measured-edges preset (the model's own curves, as a bench
 /// would give them), written where the app can load it.
 fn bench_csv(dir: &std::path::Path) -> std::path::PathBuf {

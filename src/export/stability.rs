@@ -35,11 +35,9 @@ pub fn verdict_detail(v: &Verdict) -> String {
             amplitude_m,
             freq_hz,
         } => format!("±{:.1} µm at {:.2} Hz", 1e6 * amplitude_m, freq_hz),
-        Verdict::Creeps { spread_m, rate_m_s } => format!(
-            "{:.1} µm/s at the end ({:.1} µm over the watch's last fifth), no oscillation",
-            1e6 * rate_m_s,
-            1e6 * spread_m
-        ),
+        Verdict::Creeps { rate_m_s, .. } => {
+            format!("{:.1} µm/s at the end, no oscillation", 1e6 * rate_m_s)
+        }
     }
 }
 

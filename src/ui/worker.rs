@@ -323,3 +323,79 @@ impl<R, M> Drop for Latest<R, M> {
         self.slot.ready.notify_all();
     }
 }
+
+/// A tool that runs one [`DesignJob`] at a time for the design in the window (a
+/// boundary search, the stability matrix): the running job, the last result with the
+/// design it belongs to, and why the last run did not finish.
+pub struct DesignTool<T, E> {
+    /// What the tool is called in its messages ("boundary search").
+    what: &'static str,
+    /// The job running now.
+    pub running: Option<DesignJob<T, E>>,
+    /// The last finished result and the design it belongs to.
+    pub last: Option<(crate::design::Design, T)>,
+    /// Why the last run did not finish.
+    pub message: Option<String>,
+}
+
+impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignTool<T, E> {
+    /// A tool called `what`, nothing run yet.
+    #[must_use]
+    pub fn new(what: &'static str) -> Self {
+        Self {
+            what,
+            running: None,
+            last: None,
+            message: None,
+        }
+    }
+
+    /// Starts `work` of `total` steps on `design` (cancelling a run in progress).
+    pub fn start(
+        &mut self,
+        design: &crate::design::Design,
+        total: usize,
+        wake: Wake,
+        work: impl FnOnce(&Progress) -> Result<T, E> + Send + 'static,
+    ) {
+        self.cancel("restarted");
+        match Job::spawn(self.what, total, wake, work) {
+            Ok(job) => {
+                self.message = None;
+                self.running = Some(DesignJob::new(design.clone(), job));
+            }
+            Err(e) => self.message = Some(e),
+        }
+    }
+
+    /// Cancels the running job, if any, saying why (the previous result stays).
+    pub fn cancel(&mut self, why: &str) {
+        if self.running.take().is_some() {
+            self.message = Some(format!("{} {why}", self.what));
+        }
+    }
+
+    /// Progress of the running job (done, total).
+    #[must_use]
+    pub fn progress(&self) -> Option<(usize, usize)> {
+        self.running.as_ref().map(DesignJob::progress)
+    }
+
+    /// Collects a finished job; cancels it if `current` is not the design it started
+    /// from.
+    pub fn update(&mut self, current: &crate::design::Design) {
+        let Some(run) = &self.running else { return };
+        match run.poll(current) {
+            DesignJobPoll::Running => {}
+            DesignJobPoll::DesignChanged => self.cancel("cancelled: the design changed"),
+            DesignJobPoll::Done(result) => {
+                let design = run.design.clone();
+                self.running = None;
+                match result {
+                    Ok(r) => self.last = Some((design, r)),
+                    Err(e) => self.message = Some(format!("{}: {e}", self.what)),
+                }
+            }
+        }
+    }
+}

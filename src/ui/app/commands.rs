@@ -84,10 +84,22 @@ impl DesignerApp {
                 } else {
                     self.store
                         .boundary
-                        .start(&self.store.design, self.wake.clone());
+                        .start_search(&self.store.design, self.wake.clone());
                 }
             }
             Command::CancelBoundary => self.store.boundary.cancel("cancelled"),
+            Command::StartStability => {
+                if self.store.errors.is_some() {
+                    self.fail("fix the invalid values before the stability matrix");
+                } else {
+                    self.store.stability_run = 0;
+                    self.store
+                        .stability
+                        .start_matrix(&self.store.design, self.wake.clone());
+                }
+            }
+            Command::CancelStability => self.store.stability.cancel("cancelled"),
+            Command::SelectStabilityRun(k) => self.store.stability_run = k,
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
             Command::ToggleRecording => {
                 if self.recorder.is_some() {

@@ -353,6 +353,9 @@ impl DesignerApp {
                 Tab::Reachable => {
                     commands.extend(crate::ui::panels::reachable::reachable_panel(ui, store, h));
                 }
+                Tab::Stability => {
+                    commands.extend(crate::ui::panels::stability::stability_panel(ui, store, h));
+                }
                 Tab::Exploration => commands.extend(explore.ui(ui, store, h)),
                 Tab::TestBench => {
                     let plot_h = (h * 0.3).max(180.0);
@@ -446,6 +449,7 @@ impl DesignerApp {
         self.refresh();
         self.store.sweep.update(&self.store.design);
         self.store.boundary.update(&self.store.design);
+        self.store.stability.update(&self.store.design);
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
         let quiet = self.quiet(shown);
@@ -495,6 +499,7 @@ impl DesignerApp {
         if self.computing()
             || self.store.sweep.running.is_some()
             || self.store.boundary.running.is_some()
+            || self.store.stability.running.is_some()
             || self.store.closed_loop.is_running()
             || self.store.explore.running()
             || self.store.bench.fitting()

@@ -77,6 +77,8 @@ pub enum Tab {
     TimeResponse,
     /// The reachable amplitude–frequency domain (SPEC §15, E17).
     Reachable,
+    /// The stability matrix (SPEC §15).
+    Stability,
     /// Measured curves, model update, asymptotic method.
     TestBench,
     /// Pre-design, DOE, Monte Carlo, trapezoid optimiser.
@@ -85,7 +87,7 @@ pub enum Tab {
 
 impl Tab {
     /// Every tab with its label, in the order of the tab bar.
-    pub const ALL: [(Self, &'static str); 13] = [
+    pub const ALL: [(Self, &'static str); 14] = [
         (Self::Overview, "Overview"),
         (Self::SpeedGain, "Speed gain"),
         (Self::FlowGain, "Flow gain"),
@@ -97,6 +99,7 @@ impl Tab {
         (Self::Bode, "Bode"),
         (Self::TimeResponse, "Time response"),
         (Self::Reachable, "Reachable domain"),
+        (Self::Stability, "Stability"),
         (Self::TestBench, "Test bench"),
         (Self::Exploration, "Exploration"),
     ];
@@ -143,6 +146,12 @@ pub enum Command {
     CancelSweep,
     /// Start the reachable domain's dynamic-boundary search.
     StartBoundary,
+    /// Run the stability matrix.
+    StartStability,
+    /// Cancel the stability matrix.
+    CancelStability,
+    /// Show run K's time trace on the Stability tab.
+    SelectStabilityRun(usize),
     /// Cancel it.
     CancelBoundary,
     /// Pick a Bode template file through a dialog.
@@ -379,6 +388,8 @@ impl DesignerApp {
                 cursor_pct: 20.0,
                 sweep: SweepState::default(),
                 boundary: crate::ui::panels::reachable::BoundaryState::default(),
+                stability: crate::ui::panels::stability::StabilityState::default(),
+                stability_run: 0,
                 measured_bode: None,
                 closed_loop: ClosedLoopState::default(),
                 bench: BenchState::default(),

@@ -184,6 +184,10 @@ pub struct Store {
     pub measured_bode: Option<crate::analysis::dynamics::measured::MeasuredBode>,
     /// The reachable domain's dynamic-boundary search and its last result.
     pub boundary: crate::ui::panels::reachable::BoundaryState,
+    /// The stability matrix's job and last result.
+    pub stability: crate::ui::panels::stability::StabilityState,
+    /// The run of the stability matrix whose trace the tab shows.
+    pub stability_run: usize,
     /// The closed loop's job and last result (Bode, small-amplitude test, time response).
     pub closed_loop: crate::ui::closed_loop::ClosedLoopState,
     /// The test bench's measurement, the model at its openings, the fit and the grinding

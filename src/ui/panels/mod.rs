@@ -12,6 +12,7 @@ pub mod reachable;
 pub mod redundancy;
 pub mod sheet;
 pub mod spec;
+pub mod stability;
 pub mod sweep;
 pub mod test_bench;
 

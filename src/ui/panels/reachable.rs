@@ -17,7 +17,7 @@ use crate::design::Design;
 use crate::palette;
 use crate::ui::app::{Command, Store};
 use crate::ui::widgets::{WARNING, color, hover_text};
-use crate::ui::worker::{DesignJob, DesignJobPoll, Job, Wake};
+use crate::ui::worker::{DesignTool, Wake};
 use crate::units::format_sig;
 
 /// The frequencies of the domain's plot and of the boundary search (Hz): 0.1…100 Hz,
@@ -74,66 +74,25 @@ impl ReachableView {
 }
 
 /// The boundary tool: the job and the last result.
-#[derive(Default)]
-pub struct BoundaryState {
-    /// The search running now.
-    pub running: Option<DesignJob<Vec<BoundaryPoint>, BoundaryError>>,
-    /// The last finished search and the design it belongs to.
-    pub last: Option<(Design, Vec<BoundaryPoint>)>,
-    /// Why the last search did not finish.
-    pub message: Option<String>,
+pub type BoundaryState = DesignTool<Vec<BoundaryPoint>, BoundaryError>;
+
+impl Default for BoundaryState {
+    fn default() -> Self {
+        Self::new("boundary search")
+    }
 }
 
 impl BoundaryState {
     /// Starts the search on `design` (cancelling one that runs).
-    pub fn start(&mut self, design: &Design, wake: Wake) {
-        self.cancel("restarted");
+    pub fn start_search(&mut self, design: &Design, wake: Wake) {
         let d = design.clone();
         let freqs = boundary_freqs_hz();
         let w = wake.clone();
-        let spawned = Job::spawn("boundary", freqs.len(), wake, move |p| {
+        self.start(design, freqs.len(), wake, move |p| {
             let r = dynamic_boundary(&d, &freqs, &p.cancel, &p.done);
             w();
             r
         });
-        match spawned {
-            Ok(job) => {
-                self.message = None;
-                self.running = Some(DesignJob::new(design.clone(), job));
-            }
-            Err(e) => self.message = Some(e),
-        }
-    }
-
-    /// Cancels the running search, if any, saying why (the previous result stays).
-    pub fn cancel(&mut self, why: &str) {
-        if self.running.take().is_some() {
-            self.message = Some(format!("boundary search {why}"));
-        }
-    }
-
-    /// Progress of the running search (done, total).
-    #[must_use]
-    pub fn progress(&self) -> Option<(usize, usize)> {
-        self.running.as_ref().map(DesignJob::progress)
-    }
-
-    /// Collects a finished search; cancels it if `current` is not the design it started
-    /// from.
-    pub fn update(&mut self, current: &Design) {
-        let Some(run) = &self.running else { return };
-        match run.poll(current) {
-            DesignJobPoll::Running => {}
-            DesignJobPoll::DesignChanged => self.cancel("cancelled: the design changed"),
-            DesignJobPoll::Done(result) => {
-                let design = run.design.clone();
-                self.running = None;
-                match result {
-                    Ok(points) => self.last = Some((design, points)),
-                    Err(e) => self.message = Some(format!("boundary search: {e}")),
-                }
-            }
-        }
     }
 }
 

@@ -1,0 +1,320 @@
+//! The Stability tab (SPEC §15, the source study's stability tests): the matrix of
+//! dynamic-model runs of the design's `[stability]` (each case under each anchorage,
+//! mass and load) on a worker (progress, cancel, cancelled when the design changes),
+//! the table of verdicts, and the time trace of the run clicked.
+
+use egui::{RichText, Ui};
+use egui_plot::{Corner, HoverPosition, Legend, Line, Plot, VLine};
+
+use crate::analysis::dynamics::stability::{
+    StabilityError, StabilityMatrix, Verdict, run_count, stability_matrix,
+};
+use crate::design::{CaseInput, Design, StrokeEnd};
+use crate::export::stability::verdict_detail;
+use crate::palette;
+use crate::ui::app::{Command, Store};
+use crate::ui::widgets::{WARNING, color, hover_text, number};
+use crate::ui::worker::{DesignTool, Wake};
+use crate::units::format_sig;
+
+/// The matrix with what the tab draws, built on the worker once.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StabilityView {
+    /// The runs.
+    pub matrix: StabilityMatrix,
+    /// Each run's lever and rod traces `[t s, mm]`.
+    pub traces: Vec<([Vec<[f64; 2]>; 2], f64)>,
+}
+
+impl StabilityView {
+    /// The view of `matrix`.
+    #[must_use]
+    pub fn new(matrix: StabilityMatrix) -> Self {
+        let traces = matrix
+            .runs
+            .iter()
+            .map(|r| {
+                let lever = r.trace.iter().map(|p| [p[0], 1e3 * p[1]]).collect();
+                let rod = r.trace.iter().map(|p| [p[0], 1e3 * p[2]]).collect();
+                ([lever, rod], r.input_end_s)
+            })
+            .collect();
+        Self { matrix, traces }
+    }
+}
+
+/// The stability tool: the job and the last matrix.
+pub type StabilityState = DesignTool<StabilityView, StabilityError>;
+
+impl Default for StabilityState {
+    fn default() -> Self {
+        Self::new("stability matrix")
+    }
+}
+
+impl StabilityState {
+    /// Runs the matrix of `design` (cancelling one that runs).
+    pub fn start_matrix(&mut self, design: &Design, wake: Wake) {
+        let d = design.clone();
+        let total = run_count(&design.stability_or_default());
+        self.start(design, total, wake, move |p| {
+            stability_matrix(&d, p).map(StabilityView::new)
+        });
+    }
+}
+
+fn case_text(input: &CaseInput) -> String {
+    match *input {
+        CaseInput::Step {
+            amplitude_mm,
+            rise_s,
+        } => format!(
+            "step {} mm in {} s",
+            format_sig(amplitude_mm, 3),
+            format_sig(rise_s, 3)
+        ),
+        CaseInput::Sine {
+            amplitude_mm,
+            freq_hz,
+            cycles,
+        } => format!(
+            "sine ±{} mm at {} Hz, {cycles} periods",
+            format_sig(amplitude_mm, 3),
+            format_sig(freq_hz, 3)
+        ),
+        CaseInput::Stop { end, beyond_mm } => format!(
+            "onto the {} stop, {} mm past it",
+            match end {
+                StrokeEnd::Extension => "extension",
+                StrokeEnd::Retraction => "retraction",
+            },
+            format_sig(beyond_mm, 3)
+        ),
+    }
+}
+
+fn list(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format_sig(*v, 3))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The Stability tab.
+#[must_use]
+pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
+    let mut commands = Vec::new();
+    let design = &store.design;
+    let section = design.stability_or_default();
+    let dynamics = design.dynamics_or_default();
+    ui.label(
+        "Stability matrix (SPEC §15): the dynamic model, one body, under each case of the design's [stability] \
+         with each anchorage, mass and load. A run settles (within 2 % of its move), holds a limit cycle \
+         (above 1 µm, sustained over 10 periods) or creeps (no oscillation, still moving at the end).",
+    );
+    ui.horizontal_wrapped(|ui| {
+        let mut k = dynamics
+            .anchorage_stiffness_n_per_mm
+            .unwrap_or(crate::design::DEFAULT_ANCHORAGE_N_PER_MM);
+        if number(
+            ui,
+            "nominal anchorage k_a",
+            &mut k,
+            100.0..=1.0e7,
+            1000.0,
+            " N/mm",
+            0,
+        )
+        .changed()
+        {
+            let mut d = design.clone();
+            let mut dy = dynamics.clone();
+            dy.anchorage_stiffness_n_per_mm = Some(k);
+            d.dynamics = Some(dy);
+            commands.push(Command::SetDesign(Box::new(d)));
+        }
+        if dynamics.anchorage_stiffness_n_per_mm.is_some() {
+            ui.weak("(the dynamic Bode and time response take it too)");
+            if ui.button("Rigid anchorage").clicked() {
+                let mut d = design.clone();
+                let mut dy = dynamics.clone();
+                dy.anchorage_stiffness_n_per_mm = None;
+                d.dynamics = Some(dy);
+                commands.push(Command::SetDesign(Box::new(d)));
+            }
+        } else {
+            ui.weak("(SPEC default; the Bode keeps a rigid anchorage)");
+        }
+        ui.separator();
+        let mut hold = section.hold_s;
+        if number(
+            ui,
+            "watch after the input",
+            &mut hold,
+            0.1..=20.0,
+            0.05,
+            " s",
+            2,
+        )
+        .changed()
+        {
+            let mut d = design.clone();
+            let mut st = section.clone();
+            st.hold_s = hold;
+            d.stability = Some(st);
+            commands.push(Command::SetDesign(Box::new(d)));
+        }
+    });
+    ui.label(format!(
+        "anchorage × {} · mass × {} (of {} kg) · load × {} of one body's reversibility load · {} cases: {} runs",
+        list(&section.anchorage_factors),
+        list(&section.mass_factors),
+        format_sig(dynamics.mass_kg, 4),
+        list(&section.load_fractions),
+        section.cases.len(),
+        run_count(&section)
+    ));
+    egui::CollapsingHeader::new("Cases (the design file's [[stability.cases]])")
+        .default_open(false)
+        .show(ui, |ui| {
+            for c in &section.cases {
+                ui.label(format!("{}: {}", c.name, case_text(&c.input)));
+            }
+        });
+    let tool = &store.stability;
+    ui.horizontal(|ui| {
+        if tool.running.is_none() {
+            if ui.button("Run the stability matrix").clicked() {
+                commands.push(Command::StartStability);
+            }
+        } else if ui.button("Cancel stability matrix").clicked() {
+            commands.push(Command::CancelStability);
+        }
+        if let Some((done, total)) = tool.progress() {
+            #[allow(clippy::cast_possible_truncation)]
+            let fraction = (done as f64 / total.max(1) as f64) as f32;
+            ui.add(
+                egui::ProgressBar::new(fraction)
+                    .desired_width(200.0)
+                    .text(format!("{done}/{total} runs")),
+            );
+        }
+    });
+    if let Some(m) = &tool.message {
+        ui.label(RichText::new(m).color(WARNING));
+    }
+    let Some((ran, view)) = tool.last.as_ref() else {
+        ui.weak("not run yet for this design: about a second on two cores");
+        return commands;
+    };
+    let m = &view.matrix;
+    let cycles = m.limit_cycles();
+    let summary = format!(
+        "{} runs: {} limit cycle(s) · nominal anchorage {} N/mm · load base {} N",
+        m.runs.len(),
+        cycles,
+        format_sig(1e-3 * m.nominal_anchorage_n_m, 4),
+        format_sig(m.reversibility_load_n, 4)
+    );
+    let tint = if cycles == 0 {
+        color(palette::PASS)
+    } else {
+        color(palette::FAIL)
+    };
+    if ran == design {
+        ui.label(RichText::new(summary).color(tint));
+    } else {
+        ui.label(
+            RichText::new(format!("{summary} — of an earlier design: run it again")).color(WARNING),
+        );
+    }
+    let selected = store.stability_run.min(m.runs.len().saturating_sub(1));
+    egui::ScrollArea::both()
+        .max_height((height * 0.4).max(160.0))
+        .auto_shrink([false, true])
+        .show(ui, |ui| {
+            egui::Grid::new("stability-table")
+                .striped(true)
+                .num_columns(7)
+                .show(ui, |ui| {
+                    for h in [
+                        "run",
+                        "case",
+                        "anchorage [N/mm]",
+                        "mass [kg]",
+                        "load [N]",
+                        "verdict",
+                        "figures",
+                    ] {
+                        ui.strong(h);
+                    }
+                    ui.end_row();
+                    for (k, r) in m.runs.iter().enumerate() {
+                        if ui
+                            .selectable_label(k == selected, format!("{}", k + 1))
+                            .clicked()
+                        {
+                            commands.push(Command::SelectStabilityRun(k));
+                        }
+                        if ui.selectable_label(k == selected, &r.name).clicked() {
+                            commands.push(Command::SelectStabilityRun(k));
+                        }
+                        let c = &r.condition;
+                        ui.label(format_sig(1e-3 * c.anchorage_n_m, 4));
+                        ui.label(format_sig(c.mass_kg, 4));
+                        ui.label(format_sig(c.load_n, 4));
+                        let verdict_color = match r.verdict {
+                            Verdict::LimitCycle { .. } => color(palette::FAIL),
+                            Verdict::Settles { .. } => color(palette::PASS),
+                            Verdict::Creeps { .. } => WARNING,
+                        };
+                        ui.label(RichText::new(r.verdict.label()).color(verdict_color));
+                        ui.label(verdict_detail(&r.verdict));
+                        ui.end_row();
+                    }
+                });
+        });
+    let Some((lines, input_end)) = view.traces.get(selected) else {
+        return commands;
+    };
+    let run = &m.runs[selected];
+    ui.label(format!(
+        "run {}: {} — anchorage {} N/mm, mass {} kg, load {} N: {} {}",
+        selected + 1,
+        run.name,
+        format_sig(1e-3 * run.condition.anchorage_n_m, 4),
+        format_sig(run.condition.mass_kg, 4),
+        format_sig(run.condition.load_n, 4),
+        run.verdict.label(),
+        verdict_detail(&run.verdict)
+    ));
+    Plot::new("stability-trace")
+        .height(ui.available_height().max(160.0))
+        .x_axis_label("time [s]")
+        .y_axis_label("position [mm]")
+        .legend(Legend::default().position(Corner::RightBottom))
+        .allow_scroll(false)
+        .label_formatter(|pos: &HoverPosition<'_>| {
+            Some(hover_text(pos, |p| {
+                format!("t = {:.4} s\n{:.4} mm", p.x, p.y)
+            }))
+        })
+        .show(ui, |plot_ui| {
+            plot_ui.line(
+                Line::new("lever input x_e", lines[0].clone()).color(color(palette::REFERENCE)),
+            );
+            plot_ui.line(
+                Line::new("rod position y", lines[1].clone())
+                    .color(color(palette::SPEED))
+                    .width(1.5),
+            );
+            if input_end.is_finite() {
+                plot_ui.vline(
+                    VLine::new("input stops: the watch begins", *input_end)
+                        .color(color(palette::SPEC)),
+                );
+            }
+        });
+    commands
+}
