@@ -127,7 +127,11 @@ fn report_json_has_the_fixed_keys() {
         "model stand-in (not measured)"
     );
     let spec = v["spec"].as_array().unwrap();
-    assert_eq!(spec.len(), 14, "SPEC §11 and the three §13 items");
+    assert_eq!(
+        spec.len(),
+        18,
+        "SPEC §11, the three §13 items, %pilot and the three §15 servo items"
+    );
     for item in spec {
         for key in ["item", "value", "requirement", "pass"] {
             assert!(item.get(key).is_some(), "{key} in {item}");

@@ -197,8 +197,16 @@ fn an_invalid_sample_keeps_the_items_the_run_does_not_compute() {
         "some samples make no valve"
     );
     for (id, rate) in mc.pass_rates() {
-        let closed_or_redundancy = ["small_amplitude", "bode", "desync_lever"]
-            .contains(&id.as_str())
+        // The closed loop's, and those that need the redundancy figures (§13, and the
+        // servo-level items of §15).
+        let closed_or_redundancy = [
+            "small_amplitude",
+            "bode",
+            "desync_lever",
+            "end_stop_load",
+            "pump_flow_budget",
+        ]
+        .contains(&id.as_str())
             || id.starts_with("one_body_");
         assert_eq!(rate.is_none(), closed_or_redundancy, "{id}: {rate:?}");
     }

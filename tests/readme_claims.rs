@@ -757,6 +757,36 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     h.get_by_label("dead band flow threshold")
         .set_value_accesskit(1.0);
     h.run();
+    // The servo-level speed ratio (SPEC §15) is timed at the maximum load in force: a
+    // lighter one, the redundancy stage runs again on its worker and the ratio falls.
+    let ratio = |h: &H| {
+        h.state()
+            .store
+            .spec_items
+            .iter()
+            .find(|i| i.id == "one_body_speed_ratio")
+            .and_then(|i| i.value)
+    };
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "one_body_speed_ratio" && i.value.is_some())
+    });
+    let at_150 = ratio(&h).unwrap();
+    h.get_by_label("one body failed: maximum load")
+        .set_value_accesskit(130.0);
+    h.run();
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "one_body_speed_ratio" && i.value.is_some_and(|v| v < at_150 - 0.5))
+    });
+    assert!(shows(&h, "required 3…4 at 130 daN"));
+    h.get_by_label("one body failed: maximum load")
+        .set_value_accesskit(150.0);
+    h.run();
     // The DOE goal of the dead stroke follows the limit.
     let goal = h
         .state()

@@ -213,7 +213,7 @@ proptest! {
         }
         prop_assert!(a.spec.iter().all(|s| s.value.is_none_or(f64::is_finite)));
         // The redundancy analysis (tandem, lost circuits, seized spool) of the same design.
-        let options = RedundancyOptions { points: 21, desync_points: 5, load_points: 7, seized_at_m: None };
+        let options = RedundancyOptions { points: 21, desync_points: 5, load_points: 7, ..RedundancyOptions::default() };
         let r = redundancy(&d, &options).unwrap();
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         prop_assert!(finite(&r.tandem_speed_m_s) && finite(&r.single_speed_m_s));

@@ -193,13 +193,14 @@ pub fn spec_sheet(
     closed_loop: Option<&dynamics::closed_loop::ClosedLoopResult>,
     redundancy: Option<&redundancy::Redundancy>,
 ) -> Vec<SpecItem> {
+    let redundancy = redundancy.map(redundancy::Redundancy::figures);
     limits.check(
         &analysis.figures,
         &spec::SheetInputs {
             mixability: analysis.mixability.as_ref(),
             oil_temperature_c: design.oil_temperature_c(),
             closed_loop,
-            redundancy: redundancy.map(redundancy::Redundancy::figures),
+            redundancy: redundancy.as_ref(),
         },
     )
 }
@@ -224,7 +225,14 @@ pub fn statics(
         &options.analysis,
     )?;
     let redundancy = match &options.redundancy {
-        Some(o) => Some(redundancy::redundancy(design, o)?),
+        // The lone body is timed at the maximum load of the limits in force.
+        Some(o) => Some(redundancy::redundancy(
+            design,
+            &redundancy::RedundancyOptions {
+                one_body_max_load_n: 10.0 * options.analysis.limits.one_body_max_load_dan,
+                ..*o
+            },
+        )?),
         None => None,
     };
     if redundancy.is_some() {

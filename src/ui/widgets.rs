@@ -181,3 +181,36 @@ pub fn number<N: egui::emath::Numeric>(
     )
     .labelled_by(l.id)
 }
+
+/// A design tool's run button, or its cancel button while it runs, with the progress bar
+/// (`done/total unit`) beside: `Some(true)` when run was clicked, `Some(false)` cancel.
+pub fn run_or_cancel<T, E>(
+    ui: &mut Ui,
+    tool: &crate::ui::worker::DesignTool<T, E>,
+    run: &str,
+    cancel: &str,
+    unit: &str,
+) -> Option<bool>
+where
+    T: Send + 'static,
+    E: Send + std::fmt::Display + 'static,
+{
+    let mut clicked = None;
+    if tool.running.is_none() {
+        if ui.button(run).clicked() {
+            clicked = Some(true);
+        }
+    } else if ui.button(cancel).clicked() {
+        clicked = Some(false);
+    }
+    if let Some((done, total)) = tool.progress() {
+        #[allow(clippy::cast_possible_truncation)]
+        let fraction = (done as f64 / total.max(1) as f64) as f32;
+        ui.add(
+            egui::ProgressBar::new(fraction)
+                .desired_width(200.0)
+                .text(format!("{done}/{total} {unit}")),
+        );
+    }
+    clicked
+}

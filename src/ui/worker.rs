@@ -382,18 +382,29 @@ impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignTool<T, E> 
     }
 
     /// Collects a finished job; cancels it if `current` is not the design it started
-    /// from.
-    pub fn update(&mut self, current: &crate::design::Design) {
-        let Some(run) = &self.running else { return };
+    /// from. True when a result has just arrived.
+    pub fn update(&mut self, current: &crate::design::Design) -> bool {
+        let Some(run) = &self.running else {
+            return false;
+        };
         match run.poll(current) {
-            DesignJobPoll::Running => {}
-            DesignJobPoll::DesignChanged => self.cancel("cancelled: the design changed"),
+            DesignJobPoll::Running => false,
+            DesignJobPoll::DesignChanged => {
+                self.cancel("cancelled: the design changed");
+                false
+            }
             DesignJobPoll::Done(result) => {
                 let design = run.design.clone();
                 self.running = None;
                 match result {
-                    Ok(r) => self.last = Some((design, r)),
-                    Err(e) => self.message = Some(format!("{}: {e}", self.what)),
+                    Ok(r) => {
+                        self.last = Some((design, r));
+                        true
+                    }
+                    Err(e) => {
+                        self.message = Some(format!("{}: {e}", self.what));
+                        false
+                    }
                 }
             }
         }

@@ -439,7 +439,11 @@ fn sheet(
         &analysis_options,
     )?;
     let redundancy = if options.redundancy {
-        Some(redundancy_figures(design, options.seized_at_m)?)
+        Some(redundancy_figures(
+            design,
+            options.seized_at_m,
+            10.0 * options.limits.one_body_max_load_dan,
+        )?)
     } else {
         None
     };
@@ -473,7 +477,7 @@ fn sheet(
             mixability: a.mixability.as_ref(),
             oil_temperature_c: design.oil_temperature_c(),
             closed_loop: closed.as_ref(),
-            redundancy,
+            redundancy: redundancy.as_ref(),
         },
     ))
 }

@@ -20,6 +20,9 @@ pub struct RedundancyOptions {
     pub load_points: usize,
     /// Main spool seized at `X_s` (m) in its back-up spool; `None`: `+x_max`.
     pub seized_at_m: Option<f64>,
+    /// The rod load in extension at which each body driving alone is timed for the
+    /// servo-level speed ratio (N, SPEC §15): the sheet's `one_body_max_load_dan`.
+    pub one_body_max_load_n: f64,
 }
 
 impl Default for RedundancyOptions {
@@ -29,6 +32,8 @@ impl Default for RedundancyOptions {
             desync_points: 21,
             load_points: 41,
             seized_at_m: None,
+            one_body_max_load_n: 10.0
+                * crate::analysis::SpecLimits::default().one_body_max_load_dan,
         }
     }
 }
@@ -103,6 +108,15 @@ pub struct RedundancyFigures {
     pub seized_consumption: SeizedConsumption,
     /// The design has no `[backup]`: the seized modes use the SPEC §13 defaults.
     pub backup_assumed: bool,
+    /// The body driving alone when body 1 is lost (body 2) and when body 2 is lost (body
+    /// 1), against both bodies' seals, at full opening in extension: its speed with no
+    /// load and under the maximum load (SPEC §15).
+    pub lost_loaded: [LoadedSpeed; 2],
+    /// Body 1's piston area S1 (m²): the pump budget's speed per flow.
+    pub s1_m2: f64,
+    /// The spring box's force at the spool with the back-up spool at full stroke (N):
+    /// the pilot load the end stops carry (SPEC §15).
+    pub pilot_force_spool_n: f64,
 }
 
 /// Everything the redundancy analysis says about one design.
@@ -137,6 +151,42 @@ pub struct Redundancy {
     pub seized_consumption: SeizedConsumption,
     /// The design has no `[backup]`: the seized modes use the SPEC §13 defaults.
     pub backup_assumed: bool,
+    /// The bodies driving alone, [`RedundancyFigures::lost_loaded`].
+    pub lost_loaded: [LoadedSpeed; 2],
+    /// The spring box at full back-up stroke (N), [`RedundancyFigures::pilot_force_spool_n`].
+    pub pilot_force_full_stroke_n: f64,
+    /// Body 1's S1 (m²).
+    pub s1_m2: f64,
+}
+
+/// A body driving alone at full opening in extension: its speed with no load and under
+/// `load_n` (m/s; ≤ 0 when the load holds it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoadedSpeed {
+    /// The load (N), positive opposes extension.
+    pub load_n: f64,
+    /// Speed with no load (m/s).
+    pub no_load_m_s: f64,
+    /// Speed under the load (m/s).
+    pub loaded_m_s: f64,
+}
+
+/// `driver` moving the rod alone against both bodies' seals (`lost`'s too): its
+/// [`LoadedSpeed`] under `load_n`.
+fn loaded_speed(driver: &Servo, lost: &Servo, load_n: f64) -> Result<LoadedSpeed, AnalysisError> {
+    let alone = Servo::driving_alone(driver, lost);
+    Ok(LoadedSpeed {
+        load_n,
+        no_load_m_s: figures::extension_speed_at_load(&alone, 0.0)?,
+        loaded_m_s: figures::extension_speed_at_load(&alone, load_n)?,
+    })
+}
+
+/// The spring box's force with the back-up spool at full stroke (N).
+fn pilot_force_full_stroke_n(with_backup: &Servo) -> f64 {
+    with_backup
+        .backup
+        .map_or(0.0, |b| b.spring_force_n(b.stroke_m()))
 }
 
 /// Why the redundancy analysis failed.
@@ -290,6 +340,9 @@ impl Redundancy {
             ],
             seized_consumption: self.seized_consumption,
             backup_assumed: self.backup_assumed,
+            lost_loaded: self.lost_loaded,
+            s1_m2: self.s1_m2,
+            pilot_force_spool_n: self.pilot_force_full_stroke_n,
         }
     }
 }
@@ -317,6 +370,7 @@ pub(crate) fn seized_position(
 pub fn redundancy_figures(
     design: &Design,
     seized_at_m: Option<f64>,
+    one_body_max_load_n: f64,
 ) -> Result<RedundancyFigures, RedundancyError> {
     let tandem = tandem_of(design)?;
     let with_backup = design.with_backup_or_default().to_servo()?;
@@ -332,6 +386,12 @@ pub fn redundancy_figures(
         ],
         seized_consumption: seized_consumption(&with_backup, seized_at)?,
         backup_assumed: design.backup.is_none(),
+        lost_loaded: [
+            loaded_speed(&tandem.body2, &tandem.body1, one_body_max_load_n)?,
+            loaded_speed(&tandem.body1, &tandem.body2, one_body_max_load_n)?,
+        ],
+        s1_m2: tandem.body1.jack.s1_m2,
+        pilot_force_spool_n: pilot_force_full_stroke_n(&with_backup),
     })
 }
 
@@ -395,5 +455,11 @@ pub fn redundancy(
         seized: seized_spool(&with_backup, seized_at, options.points)?,
         seized_consumption: seized_consumption(&with_backup, seized_at)?,
         backup_assumed: design.backup.is_none(),
+        lost_loaded: [
+            loaded_speed(&tandem.body2, &tandem.body1, options.one_body_max_load_n)?,
+            loaded_speed(&tandem.body1, &tandem.body2, options.one_body_max_load_n)?,
+        ],
+        pilot_force_full_stroke_n: pilot_force_full_stroke_n(&with_backup),
+        s1_m2: tandem.body1.jack.s1_m2,
     })
 }

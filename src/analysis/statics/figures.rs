@@ -219,6 +219,21 @@ pub fn full_opening(servo: &Servo) -> Result<FullOpening, AnalysisError> {
     Ok(f)
 }
 
+/// The rod speed at `X = +x_max` under `load_n` opposing extension (m/s; ≤ 0 when the
+/// load holds or back-drives the rod), SPEC E12–E13.
+///
+/// # Errors
+/// [`AnalysisError::Solve`] if a solve fails.
+pub fn extension_speed_at_load(servo: &Servo, load_n: f64) -> Result<f64, AnalysisError> {
+    let x = servo.valve.x_max_m;
+    let bridge = servo.bridge_at(x);
+    let stall = bridge.solve_blocked(None).map_err(solve_err(x))?;
+    let motion = bridge
+        .solve_motion(&servo.jack, load_n, &stall, None)
+        .map_err(solve_err(x))?;
+    Ok(motion.speed_m_s)
+}
+
 /// %pilot, SPEC E11: % of stroke where edge b's open area reaches `area_m2`.
 fn pct_pilot(servo: &Servo, area_m2: f64) -> f64 {
     let v = &servo.valve;

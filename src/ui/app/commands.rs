@@ -119,7 +119,7 @@ impl DesignerApp {
                     );
                 }
             }
-            Command::Limits(spec_panel::LimitsAction::Apply(limits)) => self.set_limits(limits),
+            Command::Limits(spec_panel::LimitsAction::Apply(limits)) => self.set_limits(*limits),
             Command::Limits(spec_panel::LimitsAction::Save) => {
                 self.ask_file(Purpose::SaveLimits, Some("spec-limits.toml".into()));
             }

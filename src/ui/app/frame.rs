@@ -447,9 +447,9 @@ impl DesignerApp {
             self.apply(ui, c);
         }
         self.refresh();
-        self.store.sweep.update(&self.store.design);
-        self.store.boundary.update(&self.store.design);
-        self.store.stability.update(&self.store.design);
+        self.store.sweep.update_sweep(&self.store.design);
+        let _ = self.store.boundary.update(&self.store.design);
+        let _ = self.store.stability.update(&self.store.design);
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
         let quiet = self.quiet(shown);

@@ -116,7 +116,7 @@ impl DesignerApp {
         }
         let wake = self.wake.clone();
         let tolerance = crate::units::mm_s_to_m_s(self.store.settings.limits.mixability_max_mm_s);
-        self.store.sweep.start(
+        self.store.sweep.start_sweep(
             &self.store.design,
             self.store.reference.clone(),
             self.store.settings.sweep,
@@ -348,6 +348,7 @@ impl DesignerApp {
             design: self.store.design.clone(),
             options: crate::analysis::redundancy::RedundancyOptions {
                 seized_at_m: self.seized_at_m(),
+                one_body_max_load_n: 10.0 * self.store.settings.limits.one_body_max_load_dan,
                 ..crate::analysis::redundancy::RedundancyOptions::default()
             },
             quiet: self.quiet(self.store.settings.tab == crate::ui::Tab::Redundancy),

@@ -16,7 +16,7 @@ use crate::analysis::dynamics::reachable::{
 use crate::design::Design;
 use crate::palette;
 use crate::ui::app::{Command, Store};
-use crate::ui::widgets::{WARNING, color, hover_text};
+use crate::ui::widgets::{WARNING, color, hover_text, run_or_cancel};
 use crate::ui::worker::{DesignTool, Wake};
 use crate::units::format_sig;
 
@@ -147,21 +147,17 @@ pub fn reachable_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
     });
     let boundary = &store.boundary;
     ui.horizontal(|ui| {
-        if boundary.running.is_none() {
-            if ui.button("Find the dynamic boundary").clicked() {
-                commands.push(Command::StartBoundary);
-            }
-        } else if ui.button("Cancel boundary search").clicked() {
-            commands.push(Command::CancelBoundary);
-        }
-        if let Some((done, total)) = boundary.progress() {
-            #[allow(clippy::cast_possible_truncation)]
-            let fraction = (done as f64 / total.max(1) as f64) as f32;
-            ui.add(
-                egui::ProgressBar::new(fraction)
-                    .desired_width(200.0)
-                    .text(format!("boundary {done}/{total} frequencies")),
-            );
+        let clicked = run_or_cancel(
+            ui,
+            boundary,
+            "Find the dynamic boundary",
+            "Cancel boundary search",
+            "frequencies",
+        );
+        match clicked {
+            Some(true) => commands.push(Command::StartBoundary),
+            Some(false) => commands.push(Command::CancelBoundary),
+            None => {}
         }
     });
     if let Some(m) = &boundary.message {

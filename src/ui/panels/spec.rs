@@ -87,7 +87,7 @@ pub fn spec_ui(ui: &mut Ui, view: &SpecView) {
 #[derive(Clone, Debug, PartialEq)]
 pub enum LimitsAction {
     /// Use these (valid) limits.
-    Apply(SpecLimits),
+    Apply(Box<SpecLimits>),
     /// Save the limits in force to a TOML file.
     Save,
     /// Load limits from a TOML file.
@@ -222,6 +222,39 @@ impl LimitsEditor {
                         );
                         row(ui, "oil temperature min", &mut d.temperature_min_c, " °C");
                         row(ui, "oil temperature max", &mut d.temperature_max_c, " °C");
+                        row(
+                            ui,
+                            "one body failed: maximum load",
+                            &mut d.one_body_max_load_dan,
+                            " daN",
+                        );
+                        row(
+                            ui,
+                            "one body failed: speed ratio min",
+                            &mut d.one_body_speed_ratio_min,
+                            "",
+                        );
+                        row(
+                            ui,
+                            "one body failed: speed ratio max",
+                            &mut d.one_body_speed_ratio_max,
+                            "",
+                        );
+                        row(ui, "end stops' rating", &mut d.end_stop_rating_dan, " daN");
+                        row(ui, "pump flow", &mut d.pump_flow_l_min, " L/min");
+                        row(
+                            ui,
+                            "speed left each other servo min",
+                            &mut d.pump_speed_min_mm_s,
+                            " mm/s",
+                        );
+                        row(ui, "%pilot min", &mut d.pilot_min_pct, " %");
+                        let l = ui.label("servos per pump");
+                        changed |= ui
+                            .add(egui::DragValue::new(&mut d.servos_per_pump).range(2..=20))
+                            .labelled_by(l.id)
+                            .changed();
+                        ui.end_row();
                         let l = ui.label("bodies");
                         changed |= ui
                             .add(egui::DragValue::new(&mut d.bodies).range(1..=4))
@@ -234,7 +267,7 @@ impl LimitsEditor {
                     match d.validate() {
                         Ok(()) => {
                             *error = None;
-                            action = Some(LimitsAction::Apply(d.clone()));
+                            action = Some(LimitsAction::Apply(Box::new(d.clone())));
                         }
                         Err(e) => *error = Some(e),
                     }
@@ -248,7 +281,7 @@ impl LimitsEditor {
                     if ui.button("Reset to SPEC defaults").clicked() {
                         *d = SpecLimits::default();
                         *error = None;
-                        action = Some(LimitsAction::Apply(SpecLimits::default()));
+                        action = Some(LimitsAction::Apply(Box::default()));
                     }
                     if ui.button("Save limits…").clicked() {
                         action = Some(LimitsAction::Save);

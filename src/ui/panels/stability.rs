@@ -13,7 +13,7 @@ use crate::design::{CaseInput, Design, StrokeEnd};
 use crate::export::stability::verdict_detail;
 use crate::palette;
 use crate::ui::app::{Command, Store};
-use crate::ui::widgets::{WARNING, color, hover_text, number};
+use crate::ui::widgets::{WARNING, color, hover_text, number, run_or_cancel};
 use crate::ui::worker::{DesignTool, Wake};
 use crate::units::format_sig;
 
@@ -184,21 +184,17 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
         });
     let tool = &store.stability;
     ui.horizontal(|ui| {
-        if tool.running.is_none() {
-            if ui.button("Run the stability matrix").clicked() {
-                commands.push(Command::StartStability);
-            }
-        } else if ui.button("Cancel stability matrix").clicked() {
-            commands.push(Command::CancelStability);
-        }
-        if let Some((done, total)) = tool.progress() {
-            #[allow(clippy::cast_possible_truncation)]
-            let fraction = (done as f64 / total.max(1) as f64) as f32;
-            ui.add(
-                egui::ProgressBar::new(fraction)
-                    .desired_width(200.0)
-                    .text(format!("{done}/{total} runs")),
-            );
+        let clicked = run_or_cancel(
+            ui,
+            tool,
+            "Run the stability matrix",
+            "Cancel stability matrix",
+            "runs",
+        );
+        match clicked {
+            Some(true) => commands.push(Command::StartStability),
+            Some(false) => commands.push(Command::CancelStability),
+            None => {}
         }
     });
     if let Some(m) = &tool.message {

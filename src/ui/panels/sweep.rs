@@ -11,23 +11,21 @@ use crate::analysis::statics::sweep::{SweepError, SweepResult, SweepSpec, small_
 use crate::design::Design;
 use crate::ui::app::{Command, Store};
 use crate::ui::plots::{self, PlotInputs};
-use crate::ui::widgets::{WARNING, number};
-use crate::ui::worker::{DesignJob, DesignJobPoll, Job, Wake};
+use crate::ui::widgets::{WARNING, number, run_or_cancel};
+use crate::ui::worker::{DesignTool, Wake};
 
 /// State of the sweep tool.
-#[derive(Default)]
-pub struct SweepState {
-    /// The sweep running now.
-    pub running: Option<DesignJob<SweepResult, SweepError>>,
-    /// The last finished sweep and the design it belongs to.
-    pub last: Option<(Design, SweepResult)>,
-    /// Why the last sweep did not finish.
-    pub message: Option<String>,
+pub type SweepState = DesignTool<SweepResult, SweepError>;
+
+impl Default for SweepState {
+    fn default() -> Self {
+        Self::new("sweep")
+    }
 }
 
 impl SweepState {
     /// Starts a sweep (cancelling one that runs); `wake` repaints the window on progress.
-    pub fn start(
+    pub fn start_sweep(
         &mut self,
         design: &Design,
         reference: Arc<SpeedReference>,
@@ -35,11 +33,10 @@ impl SweepState {
         tolerance_m_s: f64,
         wake: Wake,
     ) {
-        self.cancel("restarted");
         let base = design.clone();
         let total = spec.values_mm().len();
         let w = wake.clone();
-        let spawned = Job::spawn("sweep", total, wake, move |p| {
+        self.start(design, total, wake, move |p| {
             small_base_sweep(
                 &base,
                 &reference,
@@ -52,47 +49,19 @@ impl SweepState {
                 },
             )
         });
-        match spawned {
-            Ok(job) => {
-                self.message = None;
-                self.running = Some(DesignJob::new(design.clone(), job));
-            }
-            Err(e) => self.message = Some(e),
-        }
     }
 
-    /// Cancels the running sweep, if any, saying why (the previous sweep stays).
-    pub fn cancel(&mut self, why: &str) {
-        if self.running.take().is_some() {
-            self.message = Some(format!("sweep {why}"));
-        }
-    }
-
-    /// Progress of the running sweep (done, total).
-    #[must_use]
-    pub fn progress(&self) -> Option<(usize, usize)> {
-        self.running.as_ref().map(DesignJob::progress)
-    }
-
-    /// Collects a finished sweep; cancels it if `current` is not the design it started from.
-    pub fn update(&mut self, current: &Design) {
-        let Some(run) = &self.running else { return };
-        match run.poll(current) {
-            DesignJobPoll::Running => {}
-            DesignJobPoll::DesignChanged => self.cancel("cancelled: the design changed"),
-            DesignJobPoll::Done(result) => {
-                let design = run.design.clone();
-                self.running = None;
-                match result {
-                    Ok(r) => {
-                        self.message = (!r.skipped.is_empty()).then(|| {
-                            format!("{} value(s) skipped: no valid geometry", r.skipped.len())
-                        });
-                        self.last = Some((design, r));
-                    }
-                    Err(e) => self.message = Some(format!("sweep {e}")),
-                }
-            }
+    /// Collects a finished sweep (saying how many values made no valid geometry);
+    /// cancels it if `current` is not the design it started from.
+    pub fn update_sweep(&mut self, current: &Design) {
+        if self.update(current)
+            && let Some((_, r)) = &self.last
+            && !r.skipped.is_empty()
+        {
+            self.message = Some(format!(
+                "{} value(s) skipped: no valid geometry",
+                r.skipped.len()
+            ));
         }
     }
 }
@@ -144,19 +113,12 @@ fn sweep_view(
             "S_max kept at {:.3} mm²",
             design.full_open_area_mm2()
         ));
-        if idle {
-            if ui.button("Run sweep").clicked() {
-                commands.push(Command::StartSweep);
-            }
-        } else if ui.button("Cancel sweep").clicked() {
-            commands.push(Command::CancelSweep);
+        match run_or_cancel(ui, sweep, "Run sweep", "Cancel sweep", "values") {
+            Some(true) => commands.push(Command::StartSweep),
+            Some(false) => commands.push(Command::CancelSweep),
+            None => {}
         }
     });
-    if let Some((done, total)) = sweep.progress() {
-        #[allow(clippy::cast_possible_truncation)]
-        let fraction = (done as f64 / total.max(1) as f64) as f32;
-        ui.add(egui::ProgressBar::new(fraction).text(format!("sweep {done}/{total}")));
-    }
     if let Some(m) = &sweep.message {
         ui.label(RichText::new(m).color(WARNING));
     }

@@ -1,6 +1,8 @@
 //! The specification sheet (SPEC §11) as pass/fail items. Requirements are editable;
 //! defaults are the SPEC's. Values are shown in engineering units, as on the sheet.
 
+mod servo;
+
 use crate::analysis::statics::figures::Figures;
 use crate::analysis::statics::mixability::Mixability;
 use crate::units::{format_sig, m_s_to_mm_s, m_to_mm, m3_s_to_l_min, n_to_dan};
@@ -52,6 +54,26 @@ pub struct SpecLimits {
     pub temperature_min_c: f64,
     /// Upper end of the oil temperature range (°C).
     pub temperature_max_c: f64,
+    /// The largest rod load in extension with one body failed (daN, SPEC §15). An
+    /// assumption: the study gives the ratio (3…4), not the load; 150 daN is where a body
+    /// like the study's (stall ≈ 165 daN alone against both seals) gives it.
+    pub one_body_max_load_dan: f64,
+    /// Ratio of the no-load speed to the speed at that load, one body failed (study 3…4).
+    pub one_body_speed_ratio_min: f64,
+    /// Upper end of the ratio.
+    pub one_body_speed_ratio_max: f64,
+    /// The end stops' rated load (daN; an assumption): the end-stop design load
+    /// `1.2 × (servo force + pilot load)` must not exceed it (SPEC §15).
+    pub end_stop_rating_dan: f64,
+    /// Pump flow (L/min, SPEC §15: 6 L/min for 3 servos).
+    pub pump_flow_l_min: f64,
+    /// Servos the pump feeds (one circuit of each).
+    pub servos_per_pump: u32,
+    /// The speed the pump must leave each other servo when one is seized (mm/s; 0: the
+    /// pump is not exhausted).
+    pub pump_speed_min_mm_s: f64,
+    /// Smallest %pilot (SPEC E11; the study's limit, its eq. 55).
+    pub pilot_min_pct: f64,
 }
 
 impl Default for SpecLimits {
@@ -76,6 +98,14 @@ impl Default for SpecLimits {
             one_body_reversibility_retraction_min_dan: 110.0,
             temperature_min_c: -40.0,
             temperature_max_c: 110.0,
+            one_body_max_load_dan: 150.0,
+            one_body_speed_ratio_min: 3.0,
+            one_body_speed_ratio_max: 4.0,
+            end_stop_rating_dan: 1000.0,
+            pump_flow_l_min: 6.0,
+            servos_per_pump: 3,
+            pump_speed_min_mm_s: 0.0,
+            pilot_min_pct: 70.0,
         }
     }
 }
@@ -121,6 +151,13 @@ impl SpecLimits {
             ),
             ("temperature_min_c", self.temperature_min_c),
             ("temperature_max_c", self.temperature_max_c),
+            ("one_body_max_load_dan", self.one_body_max_load_dan),
+            ("one_body_speed_ratio_min", self.one_body_speed_ratio_min),
+            ("one_body_speed_ratio_max", self.one_body_speed_ratio_max),
+            ("end_stop_rating_dan", self.end_stop_rating_dan),
+            ("pump_flow_l_min", self.pump_flow_l_min),
+            ("pump_speed_min_mm_s", self.pump_speed_min_mm_s),
+            ("pilot_min_pct", self.pilot_min_pct),
         ];
         for (key, v) in values {
             if !v.is_finite() {
@@ -129,6 +166,12 @@ impl SpecLimits {
         }
         if !(1..=4).contains(&self.bodies) {
             return Err(format!("bodies = {}: must be in 1…4", self.bodies));
+        }
+        if !(2..=20).contains(&self.servos_per_pump) {
+            return Err(format!(
+                "servos_per_pump = {}: must be in 2…20",
+                self.servos_per_pump
+            ));
         }
         for (lo_key, lo, hi_key, hi) in [
             (
@@ -148,6 +191,12 @@ impl SpecLimits {
                 self.temperature_min_c,
                 "temperature_max_c",
                 self.temperature_max_c,
+            ),
+            (
+                "one_body_speed_ratio_min",
+                self.one_body_speed_ratio_min,
+                "one_body_speed_ratio_max",
+                self.one_body_speed_ratio_max,
             ),
         ] {
             if lo > hi {
@@ -170,6 +219,9 @@ impl SpecLimits {
                 self.seized_consumption_max_l_min,
             ),
             ("desync_lever_max_um", self.desync_lever_max_um),
+            ("one_body_max_load_dan", self.one_body_max_load_dan),
+            ("end_stop_rating_dan", self.end_stop_rating_dan),
+            ("pump_flow_l_min", self.pump_flow_l_min),
         ] {
             if v <= 0.0 {
                 return Err(format!("{key} = {v}: must be > 0"));
@@ -208,6 +260,13 @@ impl SpecLimits {
                 (Some(self.one_body_reversibility_retraction_min_dan), None)
             }
             "oil_temperature" => (Some(self.temperature_min_c), Some(self.temperature_max_c)),
+            "one_body_speed_ratio" => (
+                Some(self.one_body_speed_ratio_min),
+                Some(self.one_body_speed_ratio_max),
+            ),
+            "end_stop_load" => (None, Some(self.end_stop_rating_dan)),
+            "pump_flow_budget" => (Some(self.pump_speed_min_mm_s), None),
+            "pct_pilot" => (Some(self.pilot_min_pct), None),
             _ => return None,
         })
     }
@@ -280,7 +339,7 @@ pub struct SheetInputs<'a> {
     /// The closed-loop result, once computed.
     pub closed_loop: Option<&'a crate::analysis::dynamics::closed_loop::ClosedLoopResult>,
     /// The redundancy figures (SPEC §13), once computed.
-    pub redundancy: Option<crate::analysis::redundancy::RedundancyFigures>,
+    pub redundancy: Option<&'a crate::analysis::redundancy::RedundancyFigures>,
 }
 
 fn item(
@@ -359,7 +418,7 @@ impl SpecLimits {
     fn seized_item(
         &self,
         closed_l_min: f64,
-        redundancy: Option<crate::analysis::redundancy::RedundancyFigures>,
+        redundancy: Option<&crate::analysis::redundancy::RedundancyFigures>,
     ) -> SpecItem {
         let requirement = format!("≤ {} L/min", self.seized_consumption_max_l_min);
         match redundancy.filter(|r| !r.backup_assumed) {
@@ -398,7 +457,7 @@ impl SpecLimits {
     /// with one circuit lost (the worse of the two bodies driving alone).
     fn redundancy_items(
         &self,
-        redundancy: Option<crate::analysis::redundancy::RedundancyFigures>,
+        redundancy: Option<&crate::analysis::redundancy::RedundancyFigures>,
     ) -> Vec<SpecItem> {
         let desync_req = format!("≤ {} µm", self.desync_lever_max_um);
         let desync_text = "desynchronisation at the lever";
@@ -582,8 +641,11 @@ impl SpecLimits {
             format!("≤ {} L/min", self.leakage_max_l_min),
             leak <= self.leakage_max_l_min,
         ));
-        items.push(self.seized_item(seized, inputs.redundancy));
-        items.extend(self.redundancy_items(inputs.redundancy));
+        let redundancy = inputs.redundancy;
+        items.push(self.seized_item(seized, redundancy));
+        items.extend(self.pilot_item(f));
+        items.extend(self.redundancy_items(redundancy));
+        items.extend(self.servo_items(f, redundancy));
         items.push(match inputs.closed_loop {
             Some(cl) => bode_item(cl),
             None => pending(
