@@ -714,3 +714,49 @@ fn an_error_is_said_once() {
         "{e}"
     );
 }
+
+#[test]
+fn report_corners_give_the_sheet_at_each_oil_temperature() {
+    // The middle column is the report's own sheet; the others are the report of the design
+    // with its oil at −40 °C and +110 °C (MIL-H-83282), by the same command.
+    let bin = env!("CARGO_BIN_EXE_valve-designer");
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = std::process::Command::new(bin).args(args).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let v = json(&["report", "--corners", "--format", "json"]);
+    let corners = v["corners"].as_array().unwrap();
+    assert_eq!(corners.len(), 3);
+    assert_eq!(corners[0]["temperature_c"], -40.0);
+    assert_eq!(corners[2]["temperature_c"], 110.0);
+    assert_eq!(corners[1]["design_oil"], true);
+    assert_eq!(corners[1]["spec"], v["spec"]);
+    let dir = tempfile::tempdir().unwrap();
+    let mut design = valve_designer::design::presets::default_design();
+    design.fluid = valve_designer::design::FluidSection {
+        temperature_c: Some(-40.0),
+        density_kg_m3: None,
+        viscosity_cst: None,
+    };
+    let path = dir.path().join("cold.toml");
+    std::fs::write(&path, toml::to_string(&design).unwrap()).unwrap();
+    let cold = json(&[
+        "report",
+        "--format",
+        "json",
+        "--design",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(corners[0]["spec"], cold["spec"]);
+    assert_eq!(
+        corners[0]["pass"], false,
+        "the cold oil slows the servo below its band"
+    );
+    // Without --corners the JSON has no corners key (the report is as before).
+    assert!(
+        json(&["report", "--format", "json"])
+            .get("corners")
+            .is_none()
+    );
+}

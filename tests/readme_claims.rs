@@ -1329,6 +1329,57 @@ fn the_stability_tab_runs_the_matrix_and_shows_a_run_clicked() {
 }
 
 #[test]
+fn the_sheet_at_the_temperature_corners_follows_the_design() {
+    // README: Specification → sheet at the temperature corners
+    use valve_designer::analysis::corners::at_temperature;
+    let mut h = common::harness();
+    click(&mut h, "sheet at the temperature corners");
+    common::run_until(&mut h, 60, |app| {
+        app.store.corners.running.is_none() && app.store.corners.last.is_some()
+    });
+    assert!(shows(&h, "-40.0 °C"));
+    assert!(shows(&h, "+110.0 °C"));
+    // The cold column is the one workflow's sheet of the design with its oil at −40 °C.
+    let design = h.state().store.design.clone();
+    let cold = valve_designer::analysis::evaluate(
+        &at_temperature(&design, -40.0),
+        h.state().store.reference(),
+        &valve_designer::analysis::dynamics::templates::Template::provisional_default(),
+        &{
+            let mut o = valve_designer::analysis::EvaluateOptions::statics(
+                &valve_designer::analysis::SpecLimits::default(),
+            );
+            o.closed_loop = Some(valve_designer::analysis::closed_loop_options(&design));
+            o
+        },
+        &valve_designer::analysis::Progress::default(),
+    )
+    .unwrap();
+    let v_ext = cold.analysis.spec[0].value.unwrap();
+    let (_, view) = h.state().store.corners.last.clone().unwrap();
+    assert_eq!(
+        view.rows[0].1[0].1,
+        format!("{} mm/s", valve_designer::units::format_sig(v_ext, 3))
+    );
+    assert!(shows(&h, &view.rows[0].1[0].1));
+    // A new design: computed again once the slider is let go.
+    h.state_mut().store.design.slot.small_base_mm = 0.9;
+    h.run();
+    common::run_until(&mut h, 60, |app| {
+        app.store.corners.running.is_none()
+            && app
+                .store
+                .corners
+                .last
+                .as_ref()
+                .is_some_and(|(d, _)| d.slot.small_base_mm == 0.9)
+    });
+    // Hidden: the table goes.
+    click(&mut h, "sheet at the temperature corners");
+    assert!(!shows(&h, "+110.0 °C"));
+}
+
+#[test]
 fn the_bode_tab_runs_the_servo_mode_chosen() {
     // README: Bode → servo mode
     use valve_designer::analysis::dynamics::closed_loop::{

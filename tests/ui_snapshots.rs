@@ -225,6 +225,17 @@ fn stability_matrix_with_a_run_selected() {
     h.snapshot_options("stability_matrix", &options());
 }
 
+#[test]
+fn sheet_at_the_temperature_corners() {
+    let mut h = common::harness();
+    common::click(&mut h, "sheet at the temperature corners");
+    common::run_until(&mut h, 120, |app| {
+        app.store.corners.running.is_none() && app.store.corners.last.is_some()
+    });
+    h.run();
+    h.snapshot_options("sheet_temperature_corners", &options());
+}
+
 /// A bench measurement of the measured-edges preset (the model's own curves, as a bench
 /// would give them), written where the app can load it.
 fn bench_csv(dir: &std::path::Path) -> std::path::PathBuf {

@@ -14,6 +14,7 @@
 //! [`EvaluateOptions`] and [`Evaluation`], not a second pipeline.
 
 pub mod bench;
+pub mod corners;
 pub mod dynamics;
 pub mod explore;
 pub mod progress;
@@ -111,6 +112,8 @@ pub struct EvaluateOptions {
     /// The tandem and its degraded modes, SPEC §13 (`None`: the desynchronisation and
     /// one-circuit-lost items stay "not computed", the seized item is the closed formula).
     pub redundancy: Option<redundancy::RedundancyOptions>,
+    /// Also the whole sheet at the temperature corners, −40 °C and +110 °C (SPEC §15).
+    pub corners: bool,
 }
 
 impl EvaluateOptions {
@@ -125,6 +128,7 @@ impl EvaluateOptions {
             },
             closed_loop: None,
             redundancy: Some(redundancy::RedundancyOptions::default()),
+            corners: false,
         }
     }
 }
@@ -139,6 +143,8 @@ pub struct Evaluation {
     pub closed_loop: Option<dynamics::closed_loop::ClosedLoopResult>,
     /// The redundancy analysis, when asked for.
     pub redundancy: Option<redundancy::Redundancy>,
+    /// The sheet at −40 °C, the design's oil and +110 °C, when asked for.
+    pub corners: Option<Vec<corners::CornerSheet>>,
 }
 
 /// Stage 1 of the workflow: the static analysis and, when asked, the redundancy analysis.
@@ -288,9 +294,22 @@ pub fn evaluate(
             redundancy.as_ref(),
         );
     }
+    let corners = if options.corners {
+        Some(corners::corner_sheets(
+            design,
+            reference,
+            template,
+            options,
+            progress,
+            &analysis.spec,
+        )?)
+    } else {
+        None
+    };
     Ok(Evaluation {
         analysis,
         closed_loop,
         redundancy,
+        corners,
     })
 }

@@ -218,6 +218,10 @@ pub struct ReportArgs {
     /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
     #[arg(long, value_name = "FILE")]
     pub spec: Option<PathBuf>,
+    /// Also the whole sheet at the temperature corners (SPEC §15): −40 °C, the design's
+    /// oil and +110 °C (MIL-H-83282), one column each (JSON: `corners`).
+    #[arg(long)]
+    pub corners: bool,
 }
 
 /// Arguments of `export`.

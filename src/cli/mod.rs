@@ -168,6 +168,7 @@ fn evaluate(
     template: &Template,
     limits: &crate::analysis::SpecLimits,
     closed: bool,
+    corners: bool,
 ) -> Result<analysis::Evaluation, Failure> {
     let options = analysis::EvaluateOptions {
         analysis: AnalysisOptions {
@@ -176,6 +177,7 @@ fn evaluate(
         },
         closed_loop: closed.then(|| analysis::closed_loop_options(design)),
         redundancy: Some(analysis::redundancy::RedundancyOptions::default()),
+        corners,
     };
     Ok(analysis::evaluate(
         design,

@@ -35,7 +35,8 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         analysis,
         closed_loop,
         redundancy,
-    } = evaluate(&design, &reference, &template, &limits, with_bode)?;
+        ..
+    } = evaluate(&design, &reference, &template, &limits, with_bode, false)?;
     let export = rerun_export::DesignExport {
         design: &design,
         analysis: &analysis,
@@ -155,6 +156,7 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         template,
         format,
         spec,
+        corners,
     } = args;
     let design = load_design(&design)?;
     let reference = load_reference(&reference)?;
@@ -164,7 +166,8 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         analysis,
         closed_loop,
         redundancy,
-    } = evaluate(&design, &reference, &template, &limits, true)?;
+        corners,
+    } = evaluate(&design, &reference, &template, &limits, true, corners)?;
     let closed_loop = closed_loop.ok_or_else(|| internal(anyhow!("closed loop missing")))?;
     let mut report = Report::new(
         &design.name,
@@ -178,6 +181,9 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
     report.redundancy = redundancy
         .as_ref()
         .map(|r| crate::export::redundancy::RedundancySummary::new(&design, r));
+    if let Some(c) = &corners {
+        report = report.with_corners(c);
+    }
     if let Some(key) = report.non_finite_key() {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
     }

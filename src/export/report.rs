@@ -122,8 +122,40 @@ pub struct Report {
     pub slot: Option<SlotReport>,
     /// The specification sheet.
     pub spec: Vec<SpecRow>,
+    /// The sheet at the temperature corners (SPEC §15), when asked for
+    /// ([`Report::with_corners`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corners: Option<Vec<CornerReport>>,
     /// Solver health.
     pub solver: SolverReport,
+}
+
+impl From<&crate::analysis::spec::SpecItem> for SpecRow {
+    fn from(s: &crate::analysis::spec::SpecItem) -> Self {
+        Self {
+            id: s.id.to_string(),
+            item: s.item.clone(),
+            value: s.value,
+            unit: s.unit.to_string(),
+            value_text: s.value_text.clone(),
+            requirement: s.requirement.clone(),
+            pass: s.verdict.passed(),
+            status: s.verdict.badge().to_string(),
+        }
+    }
+}
+
+/// The sheet at one temperature corner (SPEC §15).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CornerReport {
+    /// Oil temperature (°C); `null` for a design oil outside MIL-H-83282's table.
+    pub temperature_c: Option<f64>,
+    /// Whether this is the design's own oil.
+    pub design_oil: bool,
+    /// Every item that passes.
+    pub pass: bool,
+    /// The whole sheet.
+    pub spec: Vec<SpecRow>,
 }
 
 /// The slot: its shape, count, vertices `[s, w]` (mm) and full-open area.
@@ -228,20 +260,8 @@ impl Report {
             bode: None,
             redundancy: None,
             slot: None,
-            spec: analysis
-                .spec
-                .iter()
-                .map(|s| SpecRow {
-                    id: s.id.to_string(),
-                    item: s.item.clone(),
-                    value: s.value,
-                    unit: s.unit.to_string(),
-                    value_text: s.value_text.clone(),
-                    requirement: s.requirement.clone(),
-                    pass: s.verdict.passed(),
-                    status: s.verdict.badge().to_string(),
-                })
-                .collect(),
+            spec: analysis.spec.iter().map(SpecRow::from).collect(),
+            corners: None,
             solver: SolverReport {
                 solves: analysis.curves.stats.solves,
                 bracketed: analysis.curves.stats.bracketed,
@@ -583,6 +603,71 @@ impl Report {
                 r.status, r.item, r.value_text, r.requirement
             );
         }
+        if let Some(corners) = &self.corners {
+            corners_text(&mut s, corners);
+        }
         s
     }
+
+    /// Adds the sheet at the temperature corners.
+    #[must_use]
+    pub fn with_corners(mut self, corners: &[crate::analysis::corners::CornerSheet]) -> Self {
+        self.corners = Some(
+            corners
+                .iter()
+                .map(|c| CornerReport {
+                    temperature_c: c.temperature_c,
+                    design_oil: c.design_oil,
+                    pass: c.spec.iter().all(|i| i.verdict.passed() != Some(false)),
+                    spec: c.spec.iter().map(SpecRow::from).collect(),
+                })
+                .collect(),
+        );
+        self
+    }
+}
+
+/// The corners' table: one row per item, one column per corner (verdict and value).
+fn corners_text(s: &mut String, corners: &[CornerReport]) {
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "Specification sheet at the temperature corners (MIL-H-83282)"
+    );
+    let _ = write!(s, "  {:<52}", "item");
+    for c in corners {
+        let t = c
+            .temperature_c
+            .map_or_else(|| "design oil".to_string(), |t| format!("{t:+.1} °C"));
+        let head = if c.design_oil {
+            format!("{t} (design)")
+        } else {
+            t
+        };
+        let _ = write!(s, " {head:<24}");
+    }
+    let _ = writeln!(s);
+    let Some(first) = corners.first() else { return };
+    for (k, row) in first.spec.iter().enumerate() {
+        let _ = write!(s, "  {:<52}", row.item);
+        for c in corners {
+            let cell = c.spec.get(k).filter(|r| r.id == row.id).map_or_else(
+                || "—".to_string(),
+                |r| {
+                    let value = r.value.map_or_else(
+                        || "—".to_string(),
+                        |v| format!("{} {}", crate::units::format_sig(v, 4), r.unit),
+                    );
+                    format!("{} {}", r.status, value.trim_end())
+                },
+            );
+            let _ = write!(s, " {cell:<24}");
+        }
+        let _ = writeln!(s);
+    }
+    let verdicts: Vec<&str> = corners
+        .iter()
+        .map(|c| if c.pass { "PASS" } else { "FAIL" })
+        .collect();
+    let _ = writeln!(s, "  {:<52} {}", "whole sheet", verdicts.join(" / "));
 }

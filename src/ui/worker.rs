@@ -336,6 +336,8 @@ pub struct DesignTool<T, E> {
     pub last: Option<(crate::design::Design, T)>,
     /// Why the last run did not finish.
     pub message: Option<String>,
+    /// The design the last run was started for (finished, failed or running).
+    pub started_for: Option<crate::design::Design>,
 }
 
 impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignTool<T, E> {
@@ -347,6 +349,7 @@ impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignTool<T, E> 
             running: None,
             last: None,
             message: None,
+            started_for: None,
         }
     }
 
@@ -359,6 +362,7 @@ impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignTool<T, E> 
         work: impl FnOnce(&Progress) -> Result<T, E> + Send + 'static,
     ) {
         self.cancel("restarted");
+        self.started_for = Some(design.clone());
         match Job::spawn(self.what, total, wake, work) {
             Ok(job) => {
                 self.message = None;

@@ -171,13 +171,19 @@ pub struct LoadedSpeed {
     pub loaded_m_s: f64,
 }
 
-/// `driver` moving the rod alone against both bodies' seals (`lost`'s too): its
+/// `driver` moving the rod alone against both bodies' seals (`lost`'s too), whose
+/// no-load extension speed is `no_load_m_s` (its full-opening figures): its
 /// [`LoadedSpeed`] under `load_n`.
-fn loaded_speed(driver: &Servo, lost: &Servo, load_n: f64) -> Result<LoadedSpeed, AnalysisError> {
+fn loaded_speed(
+    driver: &Servo,
+    lost: &Servo,
+    no_load_m_s: f64,
+    load_n: f64,
+) -> Result<LoadedSpeed, AnalysisError> {
     let alone = Servo::driving_alone(driver, lost);
     Ok(LoadedSpeed {
         load_n,
-        no_load_m_s: figures::extension_speed_at_load(&alone, 0.0)?,
+        no_load_m_s,
         loaded_m_s: figures::extension_speed_at_load(&alone, load_n)?,
     })
 }
@@ -375,20 +381,33 @@ pub fn redundancy_figures(
     let tandem = tandem_of(design)?;
     let with_backup = design.with_backup_or_default().to_servo()?;
     let seized_at = seized_position(tandem.body1.valve.x_max_m, seized_at_m)?;
-    let lost = |driver: &Servo, lost: &Servo| {
-        figures::full_opening(&Servo::driving_alone(driver, lost)).map(|f| f.reversibility_load_n)
-    };
+    let full =
+        |driver: &Servo, lost: &Servo| figures::full_opening(&Servo::driving_alone(driver, lost));
+    let lost_full = [
+        full(&tandem.body2, &tandem.body1)?,
+        full(&tandem.body1, &tandem.body2)?,
+    ];
     Ok(RedundancyFigures {
         desync_lever_m: tandem.desync_at_lever_m()?,
         lost_reversibility_load_n: [
-            lost(&tandem.body2, &tandem.body1)?,
-            lost(&tandem.body1, &tandem.body2)?,
+            lost_full[0].reversibility_load_n,
+            lost_full[1].reversibility_load_n,
         ],
         seized_consumption: seized_consumption(&with_backup, seized_at)?,
         backup_assumed: design.backup.is_none(),
         lost_loaded: [
-            loaded_speed(&tandem.body2, &tandem.body1, one_body_max_load_n)?,
-            loaded_speed(&tandem.body1, &tandem.body2, one_body_max_load_n)?,
+            loaded_speed(
+                &tandem.body2,
+                &tandem.body1,
+                lost_full[0].no_load_speed_extension_m_s,
+                one_body_max_load_n,
+            )?,
+            loaded_speed(
+                &tandem.body1,
+                &tandem.body2,
+                lost_full[1].no_load_speed_extension_m_s,
+                one_body_max_load_n,
+            )?,
         ],
         s1_m2: tandem.body1.jack.s1_m2,
         pilot_force_spool_n: pilot_force_full_stroke_n(&with_backup),
@@ -427,6 +446,34 @@ pub fn redundancy(
         .collect::<Result<Vec<_>, BridgeError>>()?;
     let with_backup = design.with_backup_or_default().to_servo()?;
     let seized_at = seized_position(x_max, options.seized_at_m)?;
+    let lost = [
+        lost_circuit(
+            &tandem.body2,
+            &tandem.body1,
+            options.points,
+            options.load_points,
+        )?,
+        lost_circuit(
+            &tandem.body1,
+            &tandem.body2,
+            options.points,
+            options.load_points,
+        )?,
+    ];
+    let lost_loaded = [
+        loaded_speed(
+            &tandem.body2,
+            &tandem.body1,
+            lost[0].no_load_speed_m_s.0,
+            options.one_body_max_load_n,
+        )?,
+        loaded_speed(
+            &tandem.body1,
+            &tandem.body2,
+            lost[1].no_load_speed_m_s.0,
+            options.one_body_max_load_n,
+        )?,
+    ];
     Ok(Redundancy {
         opening_m: grid,
         opening_pct,
@@ -438,27 +485,11 @@ pub fn redundancy(
         desync_lever_m: tandem.desync_at_lever_m()?,
         fight: tandem.fight()?,
         fight_curve,
-        lost: [
-            lost_circuit(
-                &tandem.body2,
-                &tandem.body1,
-                options.points,
-                options.load_points,
-            )?,
-            lost_circuit(
-                &tandem.body1,
-                &tandem.body2,
-                options.points,
-                options.load_points,
-            )?,
-        ],
+        lost,
         seized: seized_spool(&with_backup, seized_at, options.points)?,
         seized_consumption: seized_consumption(&with_backup, seized_at)?,
         backup_assumed: design.backup.is_none(),
-        lost_loaded: [
-            loaded_speed(&tandem.body2, &tandem.body1, options.one_body_max_load_n)?,
-            loaded_speed(&tandem.body1, &tandem.body2, options.one_body_max_load_n)?,
-        ],
+        lost_loaded,
         pilot_force_full_stroke_n: pilot_force_full_stroke_n(&with_backup),
         s1_m2: tandem.body1.jack.s1_m2,
     })

@@ -167,6 +167,8 @@ impl SpecLimits {
         text: &str,
         requirement: String,
     ) -> SpecItem {
+        // The seized consumption of the sheet's own item: the mean of cases 3 and 4 with
+        // a back-up stage, the closed formula without.
         let seized_l_min = if r.backup_assumed {
             m3_s_to_l_min(f.seized_consumption_m3_s)
         } else {

@@ -100,6 +100,13 @@ impl DesignerApp {
             }
             Command::CancelStability => self.store.stability.cancel("cancelled"),
             Command::SelectStabilityRun(k) => self.store.stability_run = k,
+            Command::ShowCorners(shown) => {
+                self.store.corners_shown = shown;
+                if !shown {
+                    self.store.corners.cancel("hidden");
+                    self.store.corners.started_for = None;
+                }
+            }
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
             Command::ToggleRecording => {
                 if self.recorder.is_some() {

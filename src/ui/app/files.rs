@@ -247,6 +247,8 @@ impl DesignerApp {
         self.explore.limits_changed(&limits);
         self.store.settings.limits = limits;
         self.store.requested = None;
+        // The corners follow the limits in force.
+        self.store.corners.started_for = None;
     }
 
     /// Writes the limits in force as TOML (atomically).

@@ -450,6 +450,7 @@ impl DesignerApp {
         self.store.sweep.update_sweep(&self.store.design);
         let _ = self.store.boundary.update(&self.store.design);
         let _ = self.store.stability.update(&self.store.design);
+        let _ = self.store.corners.update(&self.store.design);
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
         let quiet = self.quiet(shown);
@@ -494,12 +495,14 @@ impl DesignerApp {
         let pointer_down = ui.input(|i| i.pointer.any_down());
         if !pointer_down {
             self.store.history.commit(&self.store.design);
+            self.follow_corners();
         }
         self.record_session(pointer_down);
         if self.computing()
             || self.store.sweep.running.is_some()
             || self.store.boundary.running.is_some()
             || self.store.stability.running.is_some()
+            || self.store.corners.running.is_some()
             || self.store.closed_loop.is_running()
             || self.store.explore.running()
             || self.store.bench.fitting()

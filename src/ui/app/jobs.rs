@@ -9,6 +9,22 @@ use super::{
 use crate::ui::recompute::{Published, RedundancyRequest, Request, Revision};
 
 impl DesignerApp {
+    /// While the corners are shown, computes them for the design in the window once (a
+    /// run started for it, finished or failed, is not started again); not while the
+    /// design's values are invalid.
+    pub(super) fn follow_corners(&mut self) {
+        let s = &self.store;
+        let tried = s.corners.started_for.as_ref() == Some(&s.design);
+        if !s.corners_shown || tried || s.corners.running.is_some() || s.errors.is_some() {
+            return;
+        }
+        let (design, limits) = (s.design.clone(), s.settings.limits.clone());
+        let (reference, template) = (s.reference.clone(), s.template.clone());
+        self.store
+            .corners
+            .start_corners(&design, &limits, reference, template, self.wake.clone());
+    }
+
     /// The inputs' revision: "is this result current?" is `result.revision ==
     /// app.revision()`, for every tab.
     #[must_use]

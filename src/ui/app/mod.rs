@@ -152,6 +152,8 @@ pub enum Command {
     CancelStability,
     /// Show run K's time trace on the Stability tab.
     SelectStabilityRun(usize),
+    /// Show (and compute) the sheet at the temperature corners, or hide it.
+    ShowCorners(bool),
     /// Cancel it.
     CancelBoundary,
     /// Pick a Bode template file through a dialog.
@@ -390,6 +392,8 @@ impl DesignerApp {
                 boundary: crate::ui::panels::reachable::BoundaryState::default(),
                 stability: crate::ui::panels::stability::StabilityState::default(),
                 stability_run: 0,
+                corners: crate::ui::panels::corners::CornersState::default(),
+                corners_shown: false,
                 measured_bode: None,
                 closed_loop: ClosedLoopState::default(),
                 bench: BenchState::default(),

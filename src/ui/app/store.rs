@@ -188,6 +188,10 @@ pub struct Store {
     pub stability: crate::ui::panels::stability::StabilityState,
     /// The run of the stability matrix whose trace the tab shows.
     pub stability_run: usize,
+    /// The sheet at the temperature corners: its job and last table.
+    pub corners: crate::ui::panels::corners::CornersState,
+    /// Whether the sheet panel shows (and keeps computing) the corners.
+    pub corners_shown: bool,
     /// The closed loop's job and last result (Bode, small-amplitude test, time response).
     pub closed_loop: crate::ui::closed_loop::ClosedLoopState,
     /// The test bench's measurement, the model at its openings, the fit and the grinding

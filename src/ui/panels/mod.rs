@@ -4,6 +4,7 @@
 //! function of the same shape); the app applies the intents.
 
 pub mod bode;
+pub mod corners;
 pub mod design;
 pub mod explore;
 pub mod flow_test;

@@ -35,6 +35,7 @@ impl SheetPanel {
                 } else {
                     ui.weak("no valid result yet");
                 }
+                crate::ui::panels::corners::corners_ui(ui, store, &mut commands);
                 if let Some(a) = self.limits_editor.ui(ui, &store.settings.limits) {
                     commands.push(Command::Limits(a));
                 }

@@ -1,0 +1,101 @@
+//! The specification sheet at the temperature corners (SPEC §15): the whole sheet of the
+//! one workflow at −40 °C, at the design's temperature and at +110 °C (MIL-H-83282, §2),
+//! one column each. Only the oil changes: the geometry, the reference curve and the
+//! template are the design's.
+
+use super::{EvaluateError, EvaluateOptions, Evaluation, Progress, SpeedReference, evaluate};
+use crate::analysis::dynamics::templates::Template;
+use crate::analysis::spec::SpecItem;
+use crate::design::Design;
+
+/// The corners beside the design's own temperature (°C): the qualified range's ends.
+pub const CORNER_TEMPERATURES_C: [f64; 2] = [-40.0, 110.0];
+
+/// The sheet at one corner.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CornerSheet {
+    /// The oil temperature (°C); `None` for the design's own oil when it is given by
+    /// density and viscosity outside MIL-H-83282's table.
+    pub temperature_c: Option<f64>,
+    /// Whether this is the design's own oil.
+    pub design_oil: bool,
+    /// The whole sheet.
+    pub spec: Vec<SpecItem>,
+}
+
+impl CornerSheet {
+    /// The column's heading: `−40 °C`, `24.6 °C (design)`, `+110 °C`.
+    #[must_use]
+    pub fn heading(&self) -> String {
+        let t = self
+            .temperature_c
+            .map_or_else(|| "design oil".to_string(), |t| format!("{t:+.1} °C"));
+        if self.design_oil && self.temperature_c.is_some() {
+            format!("{t} (design)")
+        } else {
+            t
+        }
+    }
+}
+
+/// `design` with its oil at `temperature_c` (MIL-H-83282: density and viscosity from
+/// the temperature).
+#[must_use]
+pub fn at_temperature(design: &Design, temperature_c: f64) -> Design {
+    let mut d = design.clone();
+    d.fluid.temperature_c = Some(temperature_c);
+    d.fluid.density_kg_m3 = None;
+    d.fluid.viscosity_cst = None;
+    d
+}
+
+/// The sheets at −40 °C, at the design's oil (`design_sheet`, already computed) and at
+/// +110 °C, by the one workflow with `options` (the corners asked again are not).
+///
+/// # Errors
+/// [`EvaluateError`] of a corner (cancel included).
+pub fn corner_sheets(
+    design: &Design,
+    reference: &SpeedReference,
+    template: &Template,
+    options: &EvaluateOptions,
+    progress: &Progress,
+    design_sheet: &[SpecItem],
+) -> Result<Vec<CornerSheet>, EvaluateError> {
+    let options = EvaluateOptions {
+        corners: false,
+        ..options.clone()
+    };
+    let at = |t: f64| -> Result<Evaluation, EvaluateError> {
+        let e = evaluate(
+            &at_temperature(design, t),
+            reference,
+            template,
+            &options,
+            progress,
+        );
+        progress.advance();
+        e
+    };
+    let (cold, hot) = rayon::join(
+        || at(CORNER_TEMPERATURES_C[0]),
+        || at(CORNER_TEMPERATURES_C[1]),
+    );
+    Ok(vec![
+        CornerSheet {
+            temperature_c: Some(CORNER_TEMPERATURES_C[0]),
+            design_oil: false,
+            spec: cold?.analysis.spec,
+        },
+        CornerSheet {
+            temperature_c: design.oil_temperature_c(),
+            design_oil: true,
+            spec: design_sheet.to_vec(),
+        },
+        CornerSheet {
+            temperature_c: Some(CORNER_TEMPERATURES_C[1]),
+            design_oil: false,
+            spec: hot?.analysis.spec,
+        },
+    ])
+}
