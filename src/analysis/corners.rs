@@ -24,17 +24,27 @@ pub struct CornerSheet {
 }
 
 impl CornerSheet {
-    /// The column's heading: `−40 °C`, `24.6 °C (design)`, `+110 °C`.
+    /// The column's heading, [`corner_heading`].
     #[must_use]
     pub fn heading(&self) -> String {
-        let t = self
-            .temperature_c
-            .map_or_else(|| "design oil".to_string(), |t| format!("{t:+.1} °C"));
-        if self.design_oil && self.temperature_c.is_some() {
-            format!("{t} (design)")
-        } else {
-            t
-        }
+        corner_heading(self.temperature_c, self.design_oil)
+    }
+
+    /// No item of the sheet fails (pending ones do not count).
+    #[must_use]
+    pub fn passes(&self) -> bool {
+        self.spec.iter().all(|i| i.verdict.passed() != Some(false))
+    }
+}
+
+/// A corner's column heading: `-40.0 °C`, `+24.6 °C (design)`, `+110.0 °C`, or
+/// `design oil` when its temperature is not known.
+#[must_use]
+pub fn corner_heading(temperature_c: Option<f64>, design_oil: bool) -> String {
+    match temperature_c {
+        None => "design oil".to_string(),
+        Some(t) if design_oil => format!("{t:+.1} °C (design)"),
+        Some(t) => format!("{t:+.1} °C"),
     }
 }
 

@@ -235,7 +235,9 @@ pub fn statics(
         Some(o) => Some(redundancy::redundancy(
             design,
             &redundancy::RedundancyOptions {
-                one_body_max_load_n: 10.0 * options.analysis.limits.one_body_max_load_dan,
+                one_body_max_load_n: crate::units::dan_to_n(
+                    options.analysis.limits.one_body_max_load_dan,
+                ),
                 ..*o
             },
         )?),

@@ -618,7 +618,7 @@ impl Report {
                 .map(|c| CornerReport {
                     temperature_c: c.temperature_c,
                     design_oil: c.design_oil,
-                    pass: c.spec.iter().all(|i| i.verdict.passed() != Some(false)),
+                    pass: c.passes(),
                     spec: c.spec.iter().map(SpecRow::from).collect(),
                 })
                 .collect(),
@@ -636,14 +636,7 @@ fn corners_text(s: &mut String, corners: &[CornerReport]) {
     );
     let _ = write!(s, "  {:<52}", "item");
     for c in corners {
-        let t = c
-            .temperature_c
-            .map_or_else(|| "design oil".to_string(), |t| format!("{t:+.1} °C"));
-        let head = if c.design_oil {
-            format!("{t} (design)")
-        } else {
-            t
-        };
+        let head = crate::analysis::corners::corner_heading(c.temperature_c, c.design_oil);
         let _ = write!(s, " {head:<24}");
     }
     let _ = writeln!(s);

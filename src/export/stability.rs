@@ -12,16 +12,6 @@ pub struct Matrix<'a> {
     pub matrix: &'a StabilityMatrix,
 }
 
-/// The verdict's key in the JSON: `settles`, `limit_cycle`, `creeps`.
-#[must_use]
-pub fn verdict_key(v: &Verdict) -> &'static str {
-    match v {
-        Verdict::Settles { .. } => "settles",
-        Verdict::LimitCycle { .. } => "limit_cycle",
-        Verdict::Creeps { .. } => "creeps",
-    }
-}
-
 /// The verdict's figures in words: final position and settling time, or the limit
 /// cycle's amplitude and frequency, or the spread left.
 #[must_use]
@@ -30,13 +20,24 @@ pub fn verdict_detail(v: &Verdict) -> String {
         Verdict::Settles {
             final_m,
             settling_s,
-        } => format!("at {:.3} mm after {:.3} s", 1e3 * final_m, settling_s),
+        } => format!(
+            "at {:.3} mm after {:.3} s",
+            crate::units::m_to_mm(final_m),
+            settling_s
+        ),
         Verdict::LimitCycle {
             amplitude_m,
             freq_hz,
-        } => format!("±{:.1} µm at {:.2} Hz", 1e6 * amplitude_m, freq_hz),
+        } => format!(
+            "±{:.1} µm at {:.2} Hz",
+            crate::units::m_to_um(amplitude_m),
+            freq_hz
+        ),
         Verdict::Creeps { rate_m_s, .. } => {
-            format!("{:.1} µm/s at the end, no oscillation", 1e6 * rate_m_s)
+            format!(
+                "{:.1} µm/s at the end, no oscillation",
+                crate::units::m_to_um(rate_m_s)
+            )
         }
     }
 }
@@ -52,26 +53,26 @@ fn run_json(r: &CaseRun) -> serde_json::Value {
         "load_fraction": c.load_fraction,
         "load_n": c.load_n,
         "input_end_s": r.input_end_s,
-        "verdict": verdict_key(&r.verdict),
+        "verdict": r.verdict.key(),
     });
     match r.verdict {
         Verdict::Settles {
             final_m,
             settling_s,
         } => {
-            v["final_mm"] = (1e3 * final_m).into();
+            v["final_mm"] = crate::units::m_to_mm(final_m).into();
             v["settling_s"] = settling_s.into();
         }
         Verdict::LimitCycle {
             amplitude_m,
             freq_hz,
         } => {
-            v["amplitude_um"] = (1e6 * amplitude_m).into();
+            v["amplitude_um"] = crate::units::m_to_um(amplitude_m).into();
             v["freq_hz"] = freq_hz.into();
         }
         Verdict::Creeps { spread_m, rate_m_s } => {
-            v["spread_um"] = (1e6 * spread_m).into();
-            v["rate_um_s"] = (1e6 * rate_m_s).into();
+            v["spread_um"] = crate::units::m_to_um(spread_m).into();
+            v["rate_um_s"] = crate::units::m_to_um(rate_m_s).into();
         }
     }
     v
@@ -139,7 +140,13 @@ impl Matrix<'_> {
         let r = self.matrix.runs.get(k.checked_sub(1)?)?;
         let mut s = String::from("t_s,lever_mm,rod_mm\n");
         for p in &r.trace {
-            let _ = writeln!(s, "{},{},{}", p[0], 1e3 * p[1], 1e3 * p[2]);
+            let _ = writeln!(
+                s,
+                "{},{},{}",
+                p[0],
+                crate::units::m_to_mm(p[1]),
+                crate::units::m_to_mm(p[2])
+            );
         }
         Some(s)
     }

@@ -50,6 +50,15 @@ pub struct Dynamics {
     pub end_stop_stiffness_n_m: f64,
 }
 
+impl Dynamics {
+    /// The end stops' damper (N·s/m): [`END_STOP_DAMPING_RATIO`] of the critical damping
+    /// of the moving mass on the stop, `2·ζ·√(k_stop·M)`.
+    #[must_use]
+    pub fn end_stop_damping_n_s_m(&self) -> f64 {
+        2.0 * END_STOP_DAMPING_RATIO * (self.end_stop_stiffness_n_m * self.mass_kg).sqrt()
+    }
+}
+
 /// Damping ratio of the end stops on the moving mass (an assumption: a stop that does
 /// not bounce back more than a few per cent of the impact speed).
 pub const END_STOP_DAMPING_RATIO: f64 = 0.7;
@@ -194,8 +203,7 @@ impl Dynamic {
         // u̇ = (P1·S1 − P2·S2 − F·tanh(u/v_s) − F_stop − F_L − k·y)/m
         m[(1, 1)] = -seal * (1.0 - t * t) / d.friction_smoothing_m_s / d.mass_kg;
         if y.abs() > d.stroke_half_m {
-            let damping =
-                2.0 * END_STOP_DAMPING_RATIO * (d.end_stop_stiffness_n_m * d.mass_kg).sqrt();
+            let damping = d.end_stop_damping_n_s_m();
             m[(1, 1)] -= damping / d.mass_kg;
         }
         m[(1, 2)] = j.s1_m2 / d.mass_kg;
@@ -291,8 +299,7 @@ impl Dynamic {
         // anchorage carries the chambers' force there too.
         let penetration = y.abs() - d.stroke_half_m;
         let stop_n = if penetration > 0.0 {
-            let damping =
-                2.0 * END_STOP_DAMPING_RATIO * (d.end_stop_stiffness_n_m * d.mass_kg).sqrt();
+            let damping = d.end_stop_damping_n_s_m();
             let outward = y.signum();
             outward * (d.end_stop_stiffness_n_m * penetration + damping * outward * u).max(0.0)
         } else {

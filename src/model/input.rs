@@ -88,15 +88,6 @@ impl Input {
         }
     }
 
-    /// The input's last value, once it has stopped changing (m).
-    #[must_use]
-    pub fn final_m(&self) -> f64 {
-        match *self {
-            Self::Sine { .. } | Self::Burst { .. } => 0.0,
-            Self::Step { amplitude_m, .. } | Self::Ramp { amplitude_m, .. } => amplitude_m,
-        }
-    }
-
     /// `(x_e(t), ẋ_e(t))` (m, m/s); the step's rate is its ramp's slope inside the ramp.
     #[must_use]
     pub fn value_and_rate(&self, t: f64) -> (f64, f64) {

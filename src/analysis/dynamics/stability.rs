@@ -10,8 +10,8 @@ use std::f64::consts::PI;
 
 use rayon::prelude::*;
 
+use crate::analysis::AnalysisError;
 use crate::analysis::progress::{Cancelled, Progress};
-use crate::analysis::{AnalysisError, AnalysisOptions, analyze};
 use crate::design::{CaseInput, Design, StabilitySection, StrokeEnd, ValidationErrors};
 use crate::model::closed_loop::{
     ClosedLoop, DEFAULT_ANCHORAGE_STIFFNESS_N_M, Input, LoopError, ModelKind,
@@ -83,6 +83,16 @@ pub enum Verdict {
 }
 
 impl Verdict {
+    /// Its key in the JSON: `settles`, `limit_cycle`, `creeps`.
+    #[must_use]
+    pub fn key(&self) -> &'static str {
+        match self {
+            Self::Settles { .. } => "settles",
+            Self::LimitCycle { .. } => "limit_cycle",
+            Self::Creeps { .. } => "creeps",
+        }
+    }
+
     /// `settles`, `limit cycle` or `creeps`.
     #[must_use]
     pub fn label(&self) -> &'static str {
@@ -218,8 +228,9 @@ pub fn stability_matrix(
     } else {
         DEFAULT_ANCHORAGE_STIFFNESS_N_M
     };
-    let statics = analyze(&servo, None, None, &AnalysisOptions::default())?;
-    let reversibility = statics.figures.reversibility_load_extension_n;
+    let reversibility = crate::analysis::statics::figures::full_opening(&servo)?
+        .reversibility_load_n
+        .0;
     let mut jobs = Vec::new();
     for (case, c) in section.cases.iter().enumerate() {
         for &fa in &section.anchorage_factors {
@@ -249,7 +260,7 @@ pub fn stability_matrix(
             d.anchorage_stiffness_n_m = condition.anchorage_n_m;
             d.mass_kg = condition.mass_kg;
             let input = case_input(&c.input, d.stroke_half_m);
-            let size_m = mm_to_m(c.input.size_mm(1e3 * d.stroke_half_m));
+            let size_m = mm_to_m(c.input.size_mm(crate::units::m_to_mm(d.stroke_half_m)));
             let run = run_case(&s, d, &input, section.hold_s, size_m).map_err(|cause| {
                 StabilityError::Run {
                     case: c.name.clone(),
@@ -308,7 +319,8 @@ fn run_case(
         match oscillation(&watch) {
             Some(o) if o.periods < LIMIT_CYCLE_PERIODS && watched < MAX_WATCH_S => {
                 let more = (LIMIT_CYCLE_PERIODS + 2 - o.periods) as f64 * o.period_s;
-                let more = more.clamp(0.1 * hold_s, MAX_WATCH_S - watched);
+                // At least a tenth of the watch, at most what is left of 20 s.
+                let more = more.max(0.1 * hold_s).min(MAX_WATCH_S - watched);
                 watched += more;
                 t_end += more;
             }
@@ -413,11 +425,13 @@ fn oscillation(watch: &[(f64, f64)]) -> Option<Oscillation> {
     }
     amplitudes_m.reverse();
     let periods = amplitudes_m.len();
+    // The mean period over the last 10 (all of them when fewer).
+    let counted = periods.min(LIMIT_CYCLE_PERIODS);
     let last = crossings[crossings.len() - 1];
-    let first = crossings[crossings.len() - 1 - periods];
+    let first = crossings[crossings.len() - 1 - counted];
     Some(Oscillation {
         periods,
-        period_s: (watch[last].0 - watch[first].0) / periods as f64,
+        period_s: (watch[last].0 - watch[first].0) / counted as f64,
         amplitudes_m,
     })
 }
@@ -433,7 +447,6 @@ fn sustained_oscillation(watch: &[(f64, f64)]) -> Option<(f64, f64)> {
     if last[LIMIT_CYCLE_PERIODS - 1] < SUSTAINED_RATIO * last[0] {
         return None;
     }
-    // The mean period over the last 10 (all of them when it is steady).
     let amplitude = last.iter().sum::<f64>() / LIMIT_CYCLE_PERIODS as f64;
     Some((amplitude, 1.0 / o.period_s))
 }

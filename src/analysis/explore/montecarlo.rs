@@ -442,7 +442,7 @@ fn sheet(
         Some(redundancy_figures(
             design,
             options.seized_at_m,
-            10.0 * options.limits.one_body_max_load_dan,
+            crate::units::dan_to_n(options.limits.one_body_max_load_dan),
         )?)
     } else {
         None

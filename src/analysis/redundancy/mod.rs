@@ -32,8 +32,9 @@ impl Default for RedundancyOptions {
             desync_points: 21,
             load_points: 41,
             seized_at_m: None,
-            one_body_max_load_n: 10.0
-                * crate::analysis::SpecLimits::default().one_body_max_load_dan,
+            one_body_max_load_n: crate::units::dan_to_n(
+                crate::analysis::SpecLimits::default().one_body_max_load_dan,
+            ),
         }
     }
 }

@@ -82,7 +82,7 @@ impl SpecLimits {
     /// must lie in the band.
     fn ratio_item(&self, r: &RedundancyFigures, text: &str, requirement: String) -> SpecItem {
         let id = "one_body_speed_ratio";
-        let load_n = 10.0 * self.one_body_max_load_dan;
+        let load_n = crate::units::dan_to_n(self.one_body_max_load_dan);
         if r.lost_loaded.iter().any(|l| l.load_n != load_n) {
             // The redundancy figures of another maximum load: recomputing.
             return pending(id, text, "", requirement);
@@ -177,8 +177,9 @@ impl SpecLimits {
         let others = f64::from(self.servos_per_pump - 1);
         let each_l_min = ((self.pump_flow_l_min - seized_l_min) / others).max(0.0);
         let s1_m2 = r.s1_m2;
-        let speed_mm_s =
-            m_s_to_mm_s((each_l_min / 60_000.0 / s1_m2).min(f.no_load_speed_extension_m_s));
+        let speed_mm_s = m_s_to_mm_s(
+            (crate::units::l_min_to_m3_s(each_l_min) / s1_m2).min(f.no_load_speed_extension_m_s),
+        );
         let mut it = item(
             "pump_flow_budget",
             text,

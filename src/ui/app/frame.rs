@@ -448,9 +448,9 @@ impl DesignerApp {
         }
         self.refresh();
         self.store.sweep.update_sweep(&self.store.design);
-        let _ = self.store.boundary.update(&self.store.design);
-        let _ = self.store.stability.update(&self.store.design);
-        let _ = self.store.corners.update(&self.store.design);
+        self.store.boundary.update(&self.store.design);
+        self.store.stability.update(&self.store.design);
+        self.store.corners.update(&self.store.design);
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
         let quiet = self.quiet(shown);

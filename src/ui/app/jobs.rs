@@ -364,7 +364,9 @@ impl DesignerApp {
             design: self.store.design.clone(),
             options: crate::analysis::redundancy::RedundancyOptions {
                 seized_at_m: self.seized_at_m(),
-                one_body_max_load_n: 10.0 * self.store.settings.limits.one_body_max_load_dan,
+                one_body_max_load_n: crate::units::dan_to_n(
+                    self.store.settings.limits.one_body_max_load_dan,
+                ),
                 ..crate::analysis::redundancy::RedundancyOptions::default()
             },
             quiet: self.quiet(self.store.settings.tab == crate::ui::Tab::Redundancy),

@@ -146,6 +146,8 @@ pub enum Command {
     CancelSweep,
     /// Start the reachable domain's dynamic-boundary search.
     StartBoundary,
+    /// Cancel it.
+    CancelBoundary,
     /// Run the stability matrix.
     StartStability,
     /// Cancel the stability matrix.
@@ -154,8 +156,6 @@ pub enum Command {
     SelectStabilityRun(usize),
     /// Show (and compute) the sheet at the temperature corners, or hide it.
     ShowCorners(bool),
-    /// Cancel it.
-    CancelBoundary,
     /// Pick a Bode template file through a dialog.
     PickTemplate,
     /// Use the shipped provisional template.

@@ -60,10 +60,7 @@ impl CornersView {
         Self {
             headings: corners.iter().map(CornerSheet::heading).collect(),
             rows,
-            pass: corners
-                .iter()
-                .map(|c| c.spec.iter().all(|i| i.verdict.passed() != Some(false)))
-                .collect(),
+            pass: corners.iter().map(CornerSheet::passes).collect(),
         }
     }
 }
@@ -89,11 +86,9 @@ impl CornersState {
         wake: Wake,
     ) {
         let d = design.clone();
+        // The workflow times the lone body at the limits' maximum load itself.
         let mut options = EvaluateOptions::statics(limits);
         options.closed_loop = Some(crate::analysis::closed_loop_options(design));
-        if let Some(r) = options.redundancy.as_mut() {
-            r.one_body_max_load_n = 10.0 * limits.one_body_max_load_dan;
-        }
         options.corners = true;
         self.start(design, 2, wake, move |p| {
             let e = crate::analysis::evaluate(&d, &reference, &template, &options, p)?;
@@ -126,7 +121,9 @@ pub fn corners_ui(ui: &mut Ui, store: &Store, commands: &mut Vec<Command>) {
     }
     let tool = &store.corners;
     if let Some((done, total)) = tool.progress() {
-        ui.add(egui::ProgressBar::new(0.0).text(format!("corners {done}/{total}")));
+        #[allow(clippy::cast_possible_truncation)]
+        let fraction = (done as f64 / total.max(1) as f64) as f32;
+        ui.add(egui::ProgressBar::new(fraction).text(format!("corners {done}/{total}")));
     }
     if let Some(m) = &tool.message {
         ui.label(RichText::new(m).color(WARNING));
@@ -134,8 +131,8 @@ pub fn corners_ui(ui: &mut Ui, store: &Store, commands: &mut Vec<Command>) {
     let Some((computed, view)) = &tool.last else {
         return;
     };
-    if computed != &store.design {
-        ui.label(RichText::new("of an earlier design: computing again").color(WARNING));
+    if computed != &store.design || tool.running.is_some() {
+        ui.label(RichText::new("of an earlier design or limits: computing again").color(WARNING));
     }
     // Its own horizontal scroll: the table never widens the panel.
     egui::ScrollArea::horizontal()

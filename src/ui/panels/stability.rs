@@ -9,7 +9,7 @@ use egui_plot::{Corner, HoverPosition, Legend, Line, Plot, VLine};
 use crate::analysis::dynamics::stability::{
     StabilityError, StabilityMatrix, Verdict, run_count, stability_matrix,
 };
-use crate::design::{CaseInput, Design, StrokeEnd};
+use crate::design::{CaseInput, Design, StrokeEnd, ranges};
 use crate::export::stability::verdict_detail;
 use crate::palette;
 use crate::ui::app::{Command, Store};
@@ -34,8 +34,16 @@ impl StabilityView {
             .runs
             .iter()
             .map(|r| {
-                let lever = r.trace.iter().map(|p| [p[0], 1e3 * p[1]]).collect();
-                let rod = r.trace.iter().map(|p| [p[0], 1e3 * p[2]]).collect();
+                let lever = r
+                    .trace
+                    .iter()
+                    .map(|p| [p[0], crate::units::m_to_mm(p[1])])
+                    .collect();
+                let rod = r
+                    .trace
+                    .iter()
+                    .map(|p| [p[0], crate::units::m_to_mm(p[2])])
+                    .collect();
                 ([lever, rod], r.input_end_s)
             })
             .collect();
@@ -121,7 +129,7 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
             ui,
             "nominal anchorage k_a",
             &mut k,
-            100.0..=1.0e7,
+            ranges::ANCHORAGE_N_PER_MM.min..=ranges::ANCHORAGE_N_PER_MM.max,
             1000.0,
             " N/mm",
             0,
@@ -152,7 +160,7 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
             ui,
             "watch after the input",
             &mut hold,
-            0.1..=20.0,
+            ranges::STABILITY_HOLD_S.min..=ranges::STABILITY_HOLD_S.max,
             0.05,
             " s",
             2,
