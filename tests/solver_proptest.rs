@@ -11,7 +11,8 @@ use valve_designer::design::{
     BackupSection, Body2Section, Design, EdgesOverride, FlowOverride, RestrictionOverride,
     SupplyOverride, TandemSection, presets, ranges,
 };
-use valve_designer::model::{MotionRegime, SolveMethod, SolveReport};
+use valve_designer::model::bridge::FLOW_REL_TOL;
+use valve_designer::model::{Edge, MotionRegime, SolveMethod, SolveReport};
 
 /// A solve that says it converged meets its tolerance (ratio ≤ 1); one that stopped with
 /// its step at the rounding level of the unknowns may sit at the rounding floor, which
@@ -163,13 +164,28 @@ proptest! {
         prop_assert!(within_tolerance(&shorted.report), "{:?}", shorted.report);
         prop_assert!(shorted.load_flow_m3_s().is_finite());
         // The flow gain is monotone in X (SPEC §4: flow monotone in X) for a slot that does
-        // not narrow and is not shorter than the stroke: where a profile's width falls, or
-        // beyond the slot's end, E3's mean width A1(s)/s falls, lowering D_h and so the flow
-        // number while the area barely grows (a property of E3, not of the solver).
-        let widening = d.slot.length_mm >= d.stroke.x_max_mm
+        // not narrow, while no edge meters past the slot's end: where a profile's width
+        // falls, or beyond the slot's end, E3's mean width A1(s)/s falls, lowering D_h and so
+        // the flow number while the area barely grows (a property of E3, not of the solver).
+        // An underlapped edge (u < 0) meters x − u + c, so it passes the end of a slot as
+        // long as the stroke before the spool does (found by CI: u_b = −27.6 µm, L = x_max).
+        let x_further = x + 1e-3 * servo.valve.x_max_m;
+        let within_slot = [x, x_further].iter().all(|&at| {
+            Edge::ALL.iter().all(|&e| {
+                servo.valve.edge_geometry(e, at).metering_length_m <= servo.valve.slot.length_m
+            })
+        });
+        let widening = within_slot
             && d.slot.profile_mm.as_ref().is_none_or(|p| p.windows(2).all(|w| w[1][1] >= w[0][1]));
-        let further = servo.bridge_at(x + 1e-3 * servo.valve.x_max_m).solve_shorted(None).unwrap();
-        prop_assert!(!widening || further.load_flow_m3_s() >= shorted.load_flow_m3_s() - 1e-9 * shorted.load_flow_m3_s().abs() - 1e-18);
+        let further = servo.bridge_at(x_further).solve_shorted(None).unwrap();
+        // Within the solves' own accuracy: Q_L = Q_b − Q_a is a difference of edge flows,
+        // each solved to FLOW_REL_TOL of the largest (twice that at the rounding floor,
+        // SolveReport's contract) — near a balance of underlapped edges Q_L is ~0 and only
+        // that absolute accuracy holds (found by a soak: Q_L ~ 1e-14 m³/s).
+        let largest = shorted.edge_flows_m3_s.iter().chain(&further.edge_flows_m3_s).fold(0.0f64, |m, q| m.max(q.abs()));
+        let accuracy = 2.0 * 2.0 * FLOW_REL_TOL * largest + 1e-18;
+        prop_assert!(!widening || further.load_flow_m3_s() >= shorted.load_flow_m3_s() - accuracy,
+            "{} then {} (accuracy {accuracy})", shorted.load_flow_m3_s(), further.load_flow_m3_s());
         let load = load_scale * p * servo.jack.s1_m2;
         let m = bridge.solve_motion(&servo.jack, load, &blocked, None).unwrap();
         prop_assert!(m.speed_m_s.is_finite() && m.p1_pa.is_finite() && m.p2_pa.is_finite());
