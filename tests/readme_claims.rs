@@ -1434,6 +1434,50 @@ fn the_bode_tab_runs_the_servo_mode_chosen() {
 }
 
 #[test]
+fn the_servo_mode_runs_in_the_dynamic_model_when_the_design_asks() {
+    // README: Bode → servo mode (dynamic model)
+    use valve_designer::analysis::dynamics::closed_loop::{
+        ClosedLoopOptions, closed_loop_with_model,
+    };
+    use valve_designer::analysis::dynamics::modes::{ServoMode, mode_model};
+    use valve_designer::model::closed_loop::{ClosedLoop, ModelKind};
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
+    for section in ["Slot", "Edges", "Restriction", "Closed loop"] {
+        click(&mut h, section);
+    }
+    click(&mut h, "dynamic");
+    click(&mut h, "servo mode");
+    click(&mut h, "body 1 lost");
+    common::run_until(&mut h, 120, |app| {
+        app.store.closed_loop.current().is_some() && !app.store.closed_loop.is_running()
+    });
+    h.run();
+    assert!(shows(&h, "dynamic loop of the whole servo's rod"));
+    // The window's loop is the analysis' dynamic loop of that mode: the driver's chambers
+    // on the whole rod, against both bodies' seals.
+    let design = h.state().store.design.clone();
+    let model = mode_model(&design, ServoMode::Body1Lost, ModelKind::Dynamic).unwrap();
+    assert!(matches!(model, ClosedLoop::Dynamic(_)));
+    let expected = closed_loop_with_model(
+        &model,
+        ModelKind::Dynamic,
+        &ClosedLoopOptions::default(),
+        h.state().store.template(),
+        &std::sync::atomic::AtomicBool::new(false),
+        &|_, _| {},
+    )
+    .unwrap();
+    let got = &h.state().store.closed_loop.current().unwrap().main;
+    assert_eq!(got.model, ModelKind::Dynamic);
+    assert_eq!(got.points, expected.points);
+    // Not the quasi-static loop of the same mode.
+    let quasi = mode_model(&design, ServoMode::Body1Lost, ModelKind::QuasiStatic).unwrap();
+    let q = valve_designer::analysis::dynamics::bode::small_amplitude_pct(&quasi, 0.35e-3, 1.0)
+        .unwrap();
+    assert_ne!(got.small_amplitude_pct, q);
+}
+
+#[test]
 fn bode_template_from_a_file_and_back_to_the_shipped_one() {
     // README: Bode → Template file… / Shipped template
     let f = Fixture::new();
@@ -1479,6 +1523,52 @@ fn a_measured_frequency_response_is_loaded_over_the_bode_plots_and_cleared() {
     click(&mut h, "Clear measured");
     assert!(h.state().store.measured_bode.is_none());
     assert!(!shows(&h, "measured: servo.csv"));
+}
+
+#[test]
+fn the_templates_lower_limit_is_built_from_the_measured_response() {
+    // README: Bode → Lower limit from measured
+    use valve_designer::analysis::dynamics::measured::template_with_lower_from;
+    use valve_designer::analysis::dynamics::templates::Template;
+    let f = Fixture::new();
+    // The existing servo's response, inside the shipped template's upper limits.
+    f.write(
+        "servo.csv",
+        "freq_hz,gain_db,phase_deg\n0.1,-0.6,-12\n1,-1.2,-25\n3,-2.5,-45\n10,-8,-80\n",
+    );
+    // Above the shipped upper limit (+0.5 dB) at 1 Hz: refused, named with its frequency.
+    f.write(
+        "hot.csv",
+        "freq_hz,gain_db,phase_deg\n0.1,-0.6,-12\n1,2.0,-25\n10,-8,-80\n",
+    );
+    let mut h = f.harness(|app| app.set_tab(Tab::Bode));
+    assert!(
+        !shows(&h, "Lower limit from measured"),
+        "only with a measured response"
+    );
+    click(&mut h, "Measured Bode CSV…");
+    pick_file(&mut h, "Measured frequency response", "servo.csv");
+    click(&mut h, "Lower limit from measured");
+    let measured = h.state().store.measured_bode.clone().unwrap();
+    let expected = template_with_lower_from(&Template::provisional_default(), &measured).unwrap();
+    assert_eq!(h.state().template(), &expected);
+    assert!(shows(&h, "with the lower limit from servo.csv"));
+    // The Bode check runs again against it.
+    common::run_until(&mut h, 120, |app| {
+        app.store.closed_loop.current().is_some() && !app.store.closed_loop.is_running()
+    });
+    let got = &h.state().store.closed_loop.current().unwrap().main;
+    assert_eq!(got.template_name, expected.name);
+    assert_eq!(got.check, expected.check(&got.points));
+    // A measurement the template cannot take is named; the template in force stays.
+    click(&mut h, "Measured Bode CSV…");
+    pick_file(&mut h, "Measured frequency response", "hot.csv");
+    click(&mut h, "Lower limit from measured");
+    assert!(shows(&h, "1 Hz"), "the refused frequency is named");
+    assert_eq!(h.state().template(), &expected);
+    // Back to the shipped template.
+    click(&mut h, "Shipped template");
+    assert_eq!(h.state().template(), &Template::provisional_default());
 }
 
 #[test]

@@ -162,10 +162,6 @@ fn bode_mode_on_the_command_line() {
     assert_eq!(s["summary"]["mode"], "seized");
     for (args, named) in [
         (
-            vec!["bode", "--mode", "tandem", "--model", "dynamic"],
-            "--mode tandem with the dynamic model",
-        ),
-        (
             vec!["bode", "--mode", "tandem", "--desync-um", "150"],
             "--desync-um = 150",
         ),

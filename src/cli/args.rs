@@ -479,8 +479,9 @@ pub struct BodeArgs {
     /// Bode template (TOML or CSV); default: the shipped provisional one.
     #[arg(long, value_name = "FILE")]
     pub template: Option<PathBuf>,
-    /// The whole servo in a mode of SPEC §13 (quasi-static model, on the mode's rod speed
-    /// gain, SPEC §15); default: body 1 alone, as the valve's own loop.
+    /// The whole servo in a mode of SPEC §13 with either model (SPEC §15): quasi-static on
+    /// the mode's rod speed gain, or dynamic with both bodies' chambers on the rod;
+    /// default: body 1 alone, as the valve's own loop.
     #[arg(long, value_enum)]
     pub mode: Option<ServoModeArg>,
     /// With `--mode tandem`: desynchronisation at the spool δ (µm, −100…100); default:

@@ -91,20 +91,14 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         )
         .map_err(internal)?,
         Some(mode) => {
-            if options.model == ModelKind::Dynamic {
-                return Err(input(anyhow!(
-                    "--mode {} with the dynamic model: the dynamic model of both bodies on the rod (SPEC §15) is not built yet; use --model quasi-static",
-                    mode.key()
-                )));
-            }
-            let table = modes::mode_loop(&design, mode).map_err(|e| match e {
+            let model = modes::mode_model(&design, mode, options.model).map_err(|e| match e {
                 RedundancyError::Invalid(v) => input(v),
                 e @ RedundancyError::SeizedOutOfRange { .. } => input(e),
                 e => internal(e),
             })?;
             crate::analysis::dynamics::closed_loop::closed_loop_with_model(
-                &crate::model::closed_loop::ClosedLoop::QuasiStatic(table),
-                ModelKind::QuasiStatic,
+                &model,
+                options.model,
                 &options,
                 &template,
                 &AtomicBool::new(false),

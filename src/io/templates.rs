@@ -132,6 +132,27 @@ pub enum TemplateChoice {
     Shipped,
     /// A template file (TOML, or CSV by its extension).
     File(PathBuf),
+    /// `base` with its lower limits from a measured frequency response (SPEC §15: the
+    /// source study's lower limit is the existing servo's response; CSV `freq_hz,
+    /// gain_db, phase_deg`), as `bode --template-lower-from` builds it.
+    LowerFromMeasured {
+        /// The template whose upper limits are kept.
+        base: Box<TemplateChoice>,
+        /// The measured frequency response.
+        measured: PathBuf,
+    },
+}
+
+impl TemplateChoice {
+    /// The template whose upper limits this one keeps: itself unless its lower limits come
+    /// from a measurement.
+    #[must_use]
+    pub fn base(&self) -> &Self {
+        match self {
+            Self::LowerFromMeasured { base, .. } => base.base(),
+            c => c,
+        }
+    }
 }
 
 /// A template file that cannot be used, with its path.
@@ -147,6 +168,15 @@ pub enum TemplateLoadError {
         path: String,
         /// What is wrong.
         error: TemplateReadError,
+    },
+    /// The measured response cannot give the template's lower limit.
+    #[error("lower limit from {path}: {error}")]
+    LowerFrom {
+        /// The measured response's file.
+        path: String,
+        /// What is wrong: a file that is not a measured response, or a measurement the
+        /// template cannot take (named with its frequency).
+        error: String,
     },
 }
 
@@ -178,6 +208,18 @@ pub fn load(choice: &TemplateChoice) -> Result<Template, TemplateLoadError> {
     match choice {
         TemplateChoice::Shipped => Ok(Template::provisional_default()),
         TemplateChoice::File(path) => load_file(path),
+        TemplateChoice::LowerFromMeasured { base, measured } => {
+            let base = load(base)?;
+            let text = super::read_text(measured)?;
+            let failed = |error: String| TemplateLoadError::LowerFrom {
+                path: measured.display().to_string(),
+                error,
+            };
+            let m = super::measured_bode::read_measured_bode(&text, &super::file_label(measured))
+                .map_err(|e| failed(format!("not a measured frequency response: {e}")))?;
+            crate::analysis::dynamics::measured::template_with_lower_from(&base, &m)
+                .map_err(|e| failed(format!("no template from it and {}: {e}", base.name)))
+        }
     }
 }
 

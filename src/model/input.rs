@@ -151,3 +151,53 @@ pub struct LoopState {
     /// Whether p1/p2 are meaningful (dynamic model).
     pub has_pressures: bool,
 }
+
+/// The lever backlash `b_L` (SPEC §15): a play of width `b_L` centred in the input
+/// linkage, with its memory (the lever input the spool saw last). The spool follows
+/// `x_e` only once the play is taken up; the feedback from the body is not through it.
+/// The memory moves only at accepted integration steps ([`LeverPlay::accept`]).
+#[derive(Debug)]
+pub(super) struct LeverPlay {
+    backlash_m: f64,
+    played: std::cell::Cell<f64>,
+}
+
+impl LeverPlay {
+    /// A play of width `backlash_m` (m, ≥ 0) whose spool side is at `played_m`.
+    pub(super) fn new(backlash_m: f64, played_m: f64) -> Self {
+        Self {
+            backlash_m,
+            played: std::cell::Cell::new(played_m),
+        }
+    }
+
+    /// The lever input the spool sees for the lever at `x_e` (m), and whether the play is
+    /// taken up (the spool then follows the lever): without backlash, `x_e` itself.
+    pub(super) fn transmitted(&self, x_e: f64) -> (f64, bool) {
+        let b = self.backlash_m;
+        if b == 0.0 {
+            return (x_e, true);
+        }
+        let p = self.played.get();
+        let (lo, hi) = (x_e - 0.5 * b, x_e + 0.5 * b);
+        if p < lo {
+            (lo, true)
+        } else if p > hi {
+            (hi, true)
+        } else {
+            (p, false)
+        }
+    }
+
+    /// Keeps the memory at an accepted step where the lever is at `x_e`.
+    pub(super) fn accept(&self, x_e: f64) {
+        if self.backlash_m > 0.0 {
+            self.played.set(self.transmitted(x_e).0);
+        }
+    }
+
+    /// The memory: the lever input the spool saw last (m).
+    pub(super) fn played(&self) -> f64 {
+        self.played.get()
+    }
+}

@@ -4,10 +4,12 @@
 pub mod bridge;
 pub mod calls;
 pub mod closed_loop;
+pub mod dynamic;
 pub mod fluid;
 pub mod input;
 pub mod integrator;
 pub mod jack;
+pub mod loop_parameters;
 pub mod orifice;
 pub mod quasi_static;
 pub mod restriction;

@@ -7,7 +7,7 @@ use nalgebra::{SMatrix, Vector1};
 
 use super::Servo;
 use super::bridge::BridgeError;
-use super::input::{Input, LoopState};
+use super::input::{Input, LeverPlay, LoopState};
 use super::integrator::OdeSystem;
 
 /// Steady speed at the design load (E13) at successive openings, each solve warm-started
@@ -170,9 +170,8 @@ pub(super) struct QuasiStaticOde<'a> {
     /// The input at the last time asked, `(t, x_e, ẋ_e)`: a step asks for the same time
     /// up to four times (its end, the next step's Jacobian and ∂f/∂t, the observer).
     last_input: Cell<(f64, f64, f64)>,
-    /// The error the backlash passed on at the last accepted step (m at the lever): the
-    /// play's memory.
-    played: Cell<f64>,
+    /// The lever backlash and its memory.
+    play: LeverPlay,
 }
 
 impl<'a> QuasiStaticOde<'a> {
@@ -182,39 +181,24 @@ impl<'a> QuasiStaticOde<'a> {
             model,
             input,
             last_input: Cell::new((f64::NAN, 0.0, 0.0)),
-            played: Cell::new(played_m),
+            play: LeverPlay::new(model.backlash_m, played_m),
         }
     }
 
     /// The lever input the spool sees for the lever at `x_e` (m), and whether the play is
-    /// taken up (the spool then follows the lever): without backlash, `x_e` itself. The
-    /// play is in the input linkage: the feedback from the body is not through it.
+    /// taken up.
     fn transmitted(&self, x_e: f64) -> (f64, bool) {
-        let b = self.model.backlash_m;
-        if b == 0.0 {
-            return (x_e, true);
-        }
-        let p = self.played.get();
-        let (lo, hi) = (x_e - 0.5 * b, x_e + 0.5 * b);
-        if p < lo {
-            (lo, true)
-        } else if p > hi {
-            (hi, true)
-        } else {
-            (p, false)
-        }
+        self.play.transmitted(x_e)
     }
 
     /// Keeps the backlash's memory at an accepted step.
     pub(super) fn accept(&self, t: f64) {
-        if self.model.backlash_m > 0.0 {
-            self.played.set(self.transmitted(self.input_at(t).0).0);
-        }
+        self.play.accept(self.input_at(t).0);
     }
 
     /// The backlash's memory: the lever input the spool saw last (m).
     pub(super) fn played(&self) -> f64 {
-        self.played.get()
+        self.play.played()
     }
 
     /// The spool opening at lever `lever_m` and body `body_m` (m).

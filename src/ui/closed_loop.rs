@@ -13,11 +13,10 @@ use crate::analysis::dynamics::bode::{self, BodePoint};
 use crate::analysis::dynamics::closed_loop::{
     ClosedLoopOptions, StudyOptions, closed_loop_study, closed_loop_study_with_model,
 };
-use crate::analysis::dynamics::modes::{ServoMode, mode_loop};
+use crate::analysis::dynamics::modes::{ServoMode, mode_model};
 use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
 use crate::model::closed_loop::Input;
-use crate::model::closed_loop::{ClosedLoop, ModelKind};
 use crate::ui::panels::redundancy::Mode;
 
 /// Input of the time-response view.
@@ -305,19 +304,12 @@ impl ClosedLoopState {
             let servo = design.to_servo()?;
             Ok(match mode {
                 None => closed_loop_study(&servo, &options, &template, progress, &on_point)?,
-                // A mode of the whole servo runs the quasi-static loop on its rod speed
-                // gain (the dynamic model of both bodies is not built yet).
+                // A mode of the whole servo: the mode's loop with the chosen model.
                 Some(mode) => {
-                    let table = mode_loop(&design, mode).map_err(StudyError::Mode)?;
-                    let mut options = options;
-                    options.closed_loop.model = ModelKind::QuasiStatic;
+                    let kind = options.closed_loop.model;
+                    let model = mode_model(&design, mode, kind).map_err(StudyError::Mode)?;
                     closed_loop_study_with_model(
-                        &ClosedLoop::QuasiStatic(table),
-                        ModelKind::QuasiStatic,
-                        &options,
-                        &template,
-                        progress,
-                        &on_point,
+                        &model, kind, &options, &template, progress, &on_point,
                     )?
                 }
             })

@@ -1,13 +1,18 @@
-//! The closed loop of the whole servo in each mode of §13 (SPEC §15): the quasi-static
-//! loop `dy/dt = v(X)` on the mode's rod speed gain — both bodies on the rod with body 2
-//! at `X + δ` (E15), one circuit lost (the other body drives against both bodies' seals),
-//! or the main spool seized at `X_s` (the degraded speed gain). The rod load is body 1's
-//! `jack.load_n`, shared by the bodies as in E15.
+//! The closed loop of the whole servo in each mode of §13 (SPEC §15), with either model:
+//! both bodies on the rod with body 2 at `X + δ` (E15), one circuit lost (the other body
+//! drives against both bodies' seals), or the main spool seized at `X_s`. The quasi-static
+//! loop `dy/dt = v(X)` runs on the mode's rod speed gain; the dynamic loop has both
+//! bodies' chambers on the rod in tandem ([`DynamicTandem`]), the driver's alone when a
+//! circuit is lost, the seized valve's bridge when the spool is seized. The rod load is
+//! body 1's `jack.load_n`, shared by the bodies as in E15; the rod's mass, spring,
+//! anchorage and stops are the design's `[dynamics]`.
 
 use crate::analysis::redundancy::{RedundancyError, seized_position, seized_spool, tandem_of};
 use crate::design::Design;
 use crate::model::Servo;
-use crate::model::closed_loop::QuasiStatic;
+use crate::model::closed_loop::{
+    ClosedLoop, Dynamic, DynamicTandem, Dynamics, ModelKind, QuasiStatic,
+};
 
 /// Openings of a mode's speed-gain table: the quasi-static loop's 801 of
 /// `ClosedLoop::new`.
@@ -78,6 +83,57 @@ impl ServoMode {
 pub fn mode_loop(design: &Design, mode: ServoMode) -> Result<QuasiStatic, RedundancyError> {
     let backlash_m = design.dynamics_or_default().to_model().lever_backlash_m;
     Ok(mode_table(design, mode)?.with_backlash(backlash_m))
+}
+
+/// The closed loop of `design` in `mode` with the model `kind`: the quasi-static loop of
+/// [`mode_loop`], or the dynamic loop with the design's `[dynamics]` (lever backlash
+/// included).
+///
+/// # Errors
+/// [`RedundancyError`]: a body that is not valid, a seized position beyond the stroke, a
+/// failed solve.
+pub fn mode_model(
+    design: &Design,
+    mode: ServoMode,
+    kind: ModelKind,
+) -> Result<ClosedLoop, RedundancyError> {
+    if kind == ModelKind::QuasiStatic {
+        return Ok(ClosedLoop::QuasiStatic(mode_loop(design, mode)?));
+    }
+    mode_dynamic(design, mode, design.dynamics_or_default().to_model())
+}
+
+/// The dynamic loop of `design` in `mode` with the rod's `dynamics` (SPEC §15).
+///
+/// # Errors
+/// As [`mode_model`].
+pub fn mode_dynamic(
+    design: &Design,
+    mode: ServoMode,
+    dynamics: Dynamics,
+) -> Result<ClosedLoop, RedundancyError> {
+    Ok(match mode {
+        ServoMode::Tandem { desync_m } => {
+            let mut tandem = tandem_of(design)?;
+            tandem.desync_m = desync_m;
+            ClosedLoop::DynamicTandem(DynamicTandem::new(&tandem, dynamics)?)
+        }
+        ServoMode::Body1Lost | ServoMode::Body2Lost => {
+            let tandem = tandem_of(design)?;
+            let (driver, lost) = if mode == ServoMode::Body1Lost {
+                (&tandem.body2, &tandem.body1)
+            } else {
+                (&tandem.body1, &tandem.body2)
+            };
+            let alone = Servo::driving_alone(driver, lost);
+            ClosedLoop::Dynamic(Dynamic::new(&alone, dynamics)?)
+        }
+        ServoMode::Seized { at_m } => {
+            let servo = design.with_backup_or_default().to_servo()?;
+            let at = seized_position(servo.valve.x_max_m, at_m)?;
+            ClosedLoop::Dynamic(Dynamic::seized(&servo, dynamics, at)?)
+        }
+    })
 }
 
 fn mode_table(design: &Design, mode: ServoMode) -> Result<QuasiStatic, RedundancyError> {

@@ -209,8 +209,8 @@ pub fn case_input(input: &CaseInput, half_stroke_m: f64) -> Input {
     }
 }
 
-/// Runs the matrix of `design`'s `[stability]` section on the dynamic model (one body,
-/// the lever backlash aside: SPEC §9 with §15's anchorage and end stops), the runs over
+/// Runs the matrix of `design`'s `[stability]` section on the dynamic model (one body:
+/// SPEC §9 with §15's anchorage, end stops and lever backlash), the runs over
 /// the cores; `progress` counts runs and cancels between them.
 ///
 /// # Errors

@@ -211,7 +211,20 @@ impl DesignerApp {
             Command::PickTemplate => self.ask_file(Purpose::Template, None),
             Command::ShippedTemplate => self.set_template(TemplateChoice::Shipped),
             Command::PickMeasuredBode => self.ask_file(Purpose::MeasuredBode, None),
-            Command::ClearMeasuredBode => self.store.measured_bode = None,
+            Command::ClearMeasuredBode => {
+                self.store.measured_bode = None;
+                self.store.measured_bode_path = None;
+            }
+            Command::TemplateLowerFromMeasured => match self.store.measured_bode_path.clone() {
+                Some(measured) => {
+                    let base = self.store.settings.closed_loop.template.base().clone();
+                    self.set_template(TemplateChoice::LowerFromMeasured {
+                        base: Box::new(base),
+                        measured,
+                    });
+                }
+                None => self.fail("no measured frequency response loaded"),
+            },
             Command::Quit => {
                 if self.unsaved() && !self.allow_close {
                     self.pending = Some(Pending::Close);

@@ -195,6 +195,7 @@ impl DesignerApp {
         match loaded {
             Ok(m) => {
                 self.store.measured_bode = Some(m);
+                self.store.measured_bode_path = Some(path.to_path_buf());
                 self.info(format!("loaded measured frequency response {name}"));
             }
             Err(e) => self.fail(e),

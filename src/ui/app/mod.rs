@@ -164,6 +164,8 @@ pub enum Command {
     PickMeasuredBode,
     /// Take the measured frequency response off the Bode plots.
     ClearMeasuredBode,
+    /// Use the template in force with its lower limits from the measured response.
+    TemplateLowerFromMeasured,
     /// Export the current design as a Rerun recording through a dialog.
     ExportRrd,
     /// Start or stop recording the session.
@@ -395,6 +397,7 @@ impl DesignerApp {
                 corners: crate::ui::panels::corners::CornersState::default(),
                 corners_shown: false,
                 measured_bode: None,
+                measured_bode_path: None,
                 closed_loop: ClosedLoopState::default(),
                 bench: BenchState::default(),
                 flow_test: FlowTestState::default(),

@@ -182,6 +182,8 @@ pub struct Store {
     pub sweep: crate::ui::panels::sweep::SweepState,
     /// A measured frequency response drawn over the Bode plots (SPEC §15).
     pub measured_bode: Option<crate::analysis::dynamics::measured::MeasuredBode>,
+    /// Its file (what *Lower limit from measured* builds the template from).
+    pub measured_bode_path: Option<PathBuf>,
     /// The reachable domain's dynamic-boundary search and its last result.
     pub boundary: crate::ui::panels::reachable::BoundaryState,
     /// The stability matrix's job and last result.

@@ -10,6 +10,7 @@ use egui_plot::{
 use crate::analysis::dynamics::bode::BodePoint;
 use crate::analysis::dynamics::modes::ServoMode;
 use crate::analysis::dynamics::templates::Template;
+use crate::model::closed_loop::ModelKind;
 use crate::palette;
 use crate::ui::app::{Command, Store};
 use crate::ui::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
@@ -254,6 +255,8 @@ pub enum TemplateAction {
     PickMeasured,
     /// Take it off the plots.
     ClearMeasured,
+    /// Build the template's lower limit from it.
+    LowerFromMeasured,
 }
 
 /// Bode controls; returns what to do with the template (or the measured response), if
@@ -306,21 +309,41 @@ pub fn bode_controls_ui(
         if measured && ui.button("Clear measured").clicked() {
             pick = Some(TemplateAction::ClearMeasured);
         }
+        if measured
+            && ui
+                .button("Lower limit from measured")
+                .on_hover_text(
+                    "The template in force with its lower limits at the measured gain and phase \
+                     (the source study's lower limit is the existing servo's response)",
+                )
+                .clicked()
+        {
+            pick = Some(TemplateAction::LowerFromMeasured);
+        }
     });
     pick
 }
 
-/// Which servo the loop runs: body 1 alone, or a mode of the whole servo (SPEC §15).
-fn mode_ui(ui: &mut Ui, mode: Option<ServoMode>) {
+/// Which servo the loop runs: body 1 alone, or a mode of the whole servo (SPEC §15), with
+/// the design's closed-loop model.
+fn mode_ui(ui: &mut Ui, mode: Option<ServoMode>, model: ModelKind) {
     match mode {
-        None => ui.weak("servo: body 1 alone (the valve's own loop, the design's closed-loop model)"),
-        Some(m) => ui.label(
-            RichText::new(format!(
-                "servo: {} (SPEC §15, quasi-static loop on the mode's rod speed gain; the spec sheet keeps body 1 alone)",
-                m.describe()
-            ))
-            .color(WARNING),
-        ),
+        None => {
+            ui.weak("servo: body 1 alone (the valve's own loop, the design's closed-loop model)")
+        }
+        Some(m) => {
+            let loop_of = match model {
+                ModelKind::QuasiStatic => "quasi-static loop on the mode's rod speed gain",
+                ModelKind::Dynamic => "dynamic loop of the whole servo's rod",
+            };
+            ui.label(
+                RichText::new(format!(
+                    "servo: {} (SPEC §15, {loop_of}; the spec sheet keeps body 1 alone)",
+                    m.describe()
+                ))
+                .color(WARNING),
+            )
+        }
     };
 }
 
@@ -499,11 +522,16 @@ pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
         Some(TemplateAction::Shipped) => out.push(Command::ShippedTemplate),
         Some(TemplateAction::PickMeasured) => out.push(Command::PickMeasuredBode),
         Some(TemplateAction::ClearMeasured) => out.push(Command::ClearMeasuredBode),
+        Some(TemplateAction::LowerFromMeasured) => out.push(Command::TemplateLowerFromMeasured),
         None => {}
     }
     let state = &store.closed_loop;
     let output = state.current();
-    mode_ui(ui, state.wanted_mode());
+    mode_ui(
+        ui,
+        state.wanted_mode(),
+        store.design.dynamics_or_default().model,
+    );
     let template = Some(store.template());
     let partial = state.partial();
     if state.is_running() {
@@ -540,7 +568,11 @@ pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
 pub fn time_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
     let (settings, ()) = super::edited(&store.settings.closed_loop, |s| time_controls_ui(ui, s));
     let output = store.closed_loop.current();
-    mode_ui(ui, store.closed_loop.wanted_mode());
+    mode_ui(
+        ui,
+        store.closed_loop.wanted_mode(),
+        store.design.dynamics_or_default().model,
+    );
     let h = ui.available_height();
     time_ui(ui, output, h);
     settings
