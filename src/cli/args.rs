@@ -532,7 +532,7 @@ pub struct ReachableArgs {
     #[arg(long, value_name = "F1,F2,…", value_delimiter = ',')]
     pub freqs_hz: Option<Vec<f64>>,
     /// Also find the boundary with the dynamic model at each frequency: the rod amplitude
-    /// where the response falls 3 dB below its 1 mm one (about 0.1 s per frequency).
+    /// where the response falls 3 dB below its 1 mm one (both bodies on the rod; about 0.15 s per frequency on two cores).
     #[arg(long)]
     pub boundary: bool,
     /// Output format.

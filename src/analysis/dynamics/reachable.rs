@@ -165,6 +165,9 @@ pub enum BoundaryError {
     /// A transferometer run failed or was cancelled.
     #[error(transparent)]
     Loop(#[from] super::bode::BodeError),
+    /// Body 2 is not valid, or the loop's rest could not be solved.
+    #[error(transparent)]
+    Servo(#[from] RedundancyError),
 }
 
 /// The lever amplitude of the small-signal reference (m): the Bode test's 1 mm, above
@@ -175,7 +178,9 @@ pub const BOUNDARY_REFERENCE_AMPLITUDE_M: f64 = 1e-3;
 /// amplitude to 0.1 % of itself.
 const BOUNDARY_BISECTIONS: u32 = 12;
 
-/// The boundary of the reachable domain found by the dynamic model (SPEC §15): at each
+/// The boundary of the reachable domain found by the dynamic model of the whole servo
+/// (SPEC §15: both bodies' chambers on the rod with the design's δ, as the asymptotes'
+/// bodies in the loop): at each
 /// frequency, the lever amplitude where the gain has fallen 3 dB below its value at
 /// [`BOUNDARY_REFERENCE_AMPLITUDE_M`] (the spool saturating), by bisection on the
 /// logarithm of the amplitude up to the half stroke; the point is the rod's output
@@ -194,10 +199,13 @@ pub fn dynamic_boundary(
     use rayon::prelude::*;
     use std::sync::atomic::Ordering;
     let run_error = |freq_hz: f64| move |cause| BodeError::Run { freq_hz, cause };
-    let servo = design.to_servo()?;
-    let dynamics = design.dynamics_or_default().to_model();
-    let model = super::closed_loop::build_model(&servo, ModelKind::Dynamic, dynamics)?;
-    let half_stroke = dynamics.stroke_half_m;
+    design.to_servo()?;
+    // The whole servo, as the asymptotes: both bodies on the rod with the design's δ.
+    let mode = super::modes::ServoMode::Tandem {
+        desync_m: crate::units::um_to_m(design.desync_um()),
+    };
+    let model = super::modes::mode_model(design, mode, ModelKind::Dynamic)?;
+    let half_stroke = design.dynamics_or_default().to_model().stroke_half_m;
     let options = RunOptions::default();
     let points: Result<Vec<BoundaryPoint>, BodeError> = freqs_hz
         .par_iter()
