@@ -119,14 +119,7 @@ pub fn mode_dynamic(
             ClosedLoop::DynamicTandem(DynamicTandem::new(&tandem, dynamics)?)
         }
         ServoMode::Body1Lost | ServoMode::Body2Lost => {
-            let tandem = tandem_of(design)?;
-            let (driver, lost) = if mode == ServoMode::Body1Lost {
-                (&tandem.body2, &tandem.body1)
-            } else {
-                (&tandem.body1, &tandem.body2)
-            };
-            let alone = Servo::driving_alone(driver, lost);
-            ClosedLoop::Dynamic(Dynamic::new(&alone, dynamics)?)
+            ClosedLoop::Dynamic(Dynamic::new(&lost_circuit_driver(design, mode)?, dynamics)?)
         }
         ServoMode::Seized { at_m } => {
             let servo = design.with_backup_or_default().to_servo()?;
@@ -134,6 +127,18 @@ pub fn mode_dynamic(
             ClosedLoop::Dynamic(Dynamic::seized(&servo, dynamics, at)?)
         }
     })
+}
+
+/// With one circuit lost (`mode` Body1Lost or Body2Lost), the other body driving the rod
+/// against both bodies' seals (SPEC §13).
+fn lost_circuit_driver(design: &Design, mode: ServoMode) -> Result<Servo, RedundancyError> {
+    let tandem = tandem_of(design)?;
+    let (driver, lost) = if mode == ServoMode::Body1Lost {
+        (&tandem.body2, &tandem.body1)
+    } else {
+        (&tandem.body1, &tandem.body2)
+    };
+    Ok(Servo::driving_alone(driver, lost))
 }
 
 fn mode_table(design: &Design, mode: ServoMode) -> Result<QuasiStatic, RedundancyError> {
@@ -155,13 +160,7 @@ fn mode_table(design: &Design, mode: ServoMode) -> Result<QuasiStatic, Redundanc
             ))
         }
         ServoMode::Body1Lost | ServoMode::Body2Lost => {
-            let tandem = tandem_of(design)?;
-            let (driver, lost) = if mode == ServoMode::Body1Lost {
-                (&tandem.body2, &tandem.body1)
-            } else {
-                (&tandem.body1, &tandem.body2)
-            };
-            Ok(QuasiStatic::new(&Servo::driving_alone(driver, lost), n)?)
+            Ok(QuasiStatic::new(&lost_circuit_driver(design, mode)?, n)?)
         }
         ServoMode::Seized { at_m } => {
             let servo = design.with_backup_or_default().to_servo()?;
