@@ -41,12 +41,11 @@ fn with_dynamics(anchorage_n_per_mm: Option<f64>, mass_kg: f64) -> Design {
 
 #[test]
 fn a_soft_anchorage_under_a_large_mass_holds_a_limit_cycle_at_its_resonance() {
-    // The default design's one-body hydraulic stiffness (the reachable domain's k_h is
-    // both bodies').
+    // The matrix runs the whole servo: both bodies' chambers in series with the
+    // anchorage, the reachable domain's k_h.
     let k_h = reachable(&presets::default_design())
         .unwrap()
-        .hydraulic_stiffness_n_m
-        / 2.0;
+        .hydraulic_stiffness_n_m;
     for (k_a_n_per_mm, mass_kg) in [(1000.0, 500.0), (1000.0, 100.0), (300.0, 500.0)] {
         let mut design = with_dynamics(Some(k_a_n_per_mm), mass_kg);
         one_case(
@@ -87,6 +86,13 @@ fn the_default_design_holds_no_limit_cycle_in_the_whole_matrix() {
     assert_eq!(m.limit_cycles(), 0, "{:?}", m.runs);
     // The nominal anchorage is SPEC §15's 1e8 N/m when the design gives none.
     assert_eq!(m.nominal_anchorage_n_m, 1e8);
+    // The load base is the whole servo's: two identical bodies' reversibility loads.
+    let one_body =
+        valve_designer::analysis::statics::figures::full_opening(&design.to_servo().unwrap())
+            .unwrap()
+            .reversibility_load_n
+            .0;
+    assert!((m.reversibility_load_n - 2.0 * one_body).abs() < 1e-9 * one_body);
     // Every large step settles within 2 % of its move near the lever's 10 mm (the dead
     // band and the load keep it short by a few tens of µm).
     for r in m.runs.iter().filter(|r| r.name == "large fast step") {

@@ -102,7 +102,7 @@ impl Matrix<'_> {
         let _ = writeln!(s, "Stability matrix of {} (SPEC §15)", self.design_name);
         let _ = writeln!(
             s,
-            "  nominal anchorage {:.0} N/mm, load base: one body's reversibility load {:.0} N",
+            "  nominal anchorage {:.0} N/mm, load base: the servo's reversibility load (both bodies) {:.0} N",
             1e-3 * m.nominal_anchorage_n_m,
             m.reversibility_load_n
         );

@@ -1,5 +1,6 @@
 //! The stability matrix (SPEC §15, the source study's stability tests): the dynamic
-//! model under every case of `[stability]` (steps and sines, large and small, fast and
+//! model of the whole servo (both bodies' chambers on the rod with the design's δ) under
+//! every case of `[stability]` (steps and sines, large and small, fast and
 //! slow, onto the end stops) and every combination of its anchorage, mass and load
 //! factors, each judged once its input has stopped: it **settles** (stays within 2 % of
 //! its final value) or holds a **limit cycle** (an oscillation above 1 µm sustained over
@@ -14,7 +15,7 @@ use crate::analysis::AnalysisError;
 use crate::analysis::progress::{Cancelled, Progress};
 use crate::design::{CaseInput, Design, StabilitySection, StrokeEnd, ValidationErrors};
 use crate::model::closed_loop::{
-    ClosedLoop, DEFAULT_ANCHORAGE_STIFFNESS_N_M, Input, LoopError, ModelKind,
+    ClosedLoop, DEFAULT_ANCHORAGE_STIFFNESS_N_M, DynamicTandem, Input, LoopError,
 };
 use crate::model::integrator::Tolerances;
 use crate::units::mm_to_m;
@@ -126,7 +127,8 @@ pub struct CaseRun {
 pub struct StabilityMatrix {
     /// Nominal anchorage stiffness (N/m): the design's, or SPEC §15's 1e8 N/m.
     pub nominal_anchorage_n_m: f64,
-    /// One body's reversibility load in extension (N), the base of the load fractions.
+    /// The servo's reversibility load in extension (N, both bodies'), the base of the
+    /// load fractions.
     pub reversibility_load_n: f64,
     /// Every run, case-major, then anchorage, mass and load.
     pub runs: Vec<CaseRun>,
@@ -152,6 +154,9 @@ pub enum StabilityError {
     /// The static analysis (reversibility load) failed.
     #[error("static analysis: {0}")]
     Statics(#[from] AnalysisError),
+    /// Body 2 is not valid.
+    #[error(transparent)]
+    Servo(#[from] crate::analysis::redundancy::RedundancyError),
     /// A run failed.
     #[error("case \"{case}\": {cause}")]
     Run {
@@ -209,8 +214,9 @@ pub fn case_input(input: &CaseInput, half_stroke_m: f64) -> Input {
     }
 }
 
-/// Runs the matrix of `design`'s `[stability]` section on the dynamic model (one body:
-/// SPEC §9 with §15's anchorage, end stops and lever backlash), the runs over
+/// Runs the matrix of `design`'s `[stability]` section on the dynamic model of the whole
+/// servo (SPEC §15: both bodies' chambers on the rod with the design's δ, the rod's mass,
+/// anchorage and end stops, the lever backlash; the load on the rod), the runs over
 /// the cores; `progress` counts runs and cancels between them.
 ///
 /// # Errors
@@ -221,16 +227,23 @@ pub fn stability_matrix(
 ) -> Result<StabilityMatrix, StabilityError> {
     let section = design.stability_or_default();
     // `to_servo` validates the design, `[stability]` included.
-    let servo = design.to_servo()?;
+    design.to_servo()?;
+    let tandem = crate::analysis::redundancy::tandem_of(design)?;
     let dynamics = design.dynamics_or_default().to_model();
     let nominal = if dynamics.anchorage_stiffness_n_m.is_finite() {
         dynamics.anchorage_stiffness_n_m
     } else {
         DEFAULT_ANCHORAGE_STIFFNESS_N_M
     };
-    let reversibility = crate::analysis::statics::figures::full_opening(&servo)?
-        .reversibility_load_n
-        .0;
+    // The servo's: both bodies' reversibility loads in extension (the sheet's item).
+    let reversibility = [&tandem.body1, &tandem.body2]
+        .into_iter()
+        .map(|b| {
+            Ok(crate::analysis::statics::figures::full_opening(b)?
+                .reversibility_load_n
+                .0)
+        })
+        .sum::<Result<f64, AnalysisError>>()?;
     let mut jobs = Vec::new();
     for (case, c) in section.cases.iter().enumerate() {
         for &fa in &section.anchorage_factors {
@@ -254,8 +267,9 @@ pub fn stability_matrix(
         .par_iter()
         .map(|&(case, c, condition)| {
             progress.check()?;
-            let mut s = servo;
-            s.jack.load_n = condition.load_n;
+            // The rod load is body 1's (E15).
+            let mut s = tandem;
+            s.body1.jack.load_n = condition.load_n;
             let mut d = dynamics;
             d.anchorage_stiffness_n_m = condition.anchorage_n_m;
             d.mass_kg = condition.mass_kg;
@@ -287,13 +301,13 @@ pub fn stability_matrix(
 
 /// One run: the input, then `hold_s` of watch; the verdict on the watch.
 fn run_case(
-    servo: &crate::model::Servo,
+    servo: &crate::model::Tandem,
     dynamics: crate::model::closed_loop::Dynamics,
     input: &Input,
     hold_s: f64,
     size_m: f64,
 ) -> Result<(Verdict, Vec<[f64; 3]>), LoopError> {
-    let model = ClosedLoop::new(servo, ModelKind::Dynamic, dynamics)?;
+    let model = ClosedLoop::DynamicTandem(DynamicTandem::new(servo, dynamics)?);
     let mut run = model.start();
     let input_end = input.end_s();
     let end = input_end + hold_s;

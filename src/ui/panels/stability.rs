@@ -117,7 +117,7 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
     let section = design.stability_or_default();
     let dynamics = design.dynamics_or_default();
     ui.label(
-        "Stability matrix (SPEC §15): the dynamic model, one body, under each case of the design's [stability] \
+        "Stability matrix (SPEC §15): the dynamic model of the whole servo (both bodies on the rod, the design's δ) under each case of the design's [stability] \
          with each anchorage, mass and load. A run settles (within 2 % of its move), holds a limit cycle \
          (above 1 µm, sustained over 10 periods) or creeps (no oscillation, still moving at the end).",
     );
@@ -175,7 +175,7 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
         }
     });
     ui.label(format!(
-        "anchorage × {} · mass × {} (of {} kg) · load × {} of one body's reversibility load · {} cases: {} runs",
+        "anchorage × {} · mass × {} (of {} kg) · load × {} of the servo's reversibility load · {} cases: {} runs",
         list(&section.anchorage_factors),
         list(&section.mass_factors),
         format_sig(dynamics.mass_kg, 4),
