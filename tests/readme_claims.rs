@@ -1824,6 +1824,33 @@ fn pgain_csv(overlaps_um: [f64; 4]) -> String {
 }
 
 #[test]
+fn the_grinding_campaign_is_simulated_for_the_designs_overlaps() {
+    // README: Test bench → Simulate the grinding campaign
+    use valve_designer::analysis::bench::campaign::grinding_campaign;
+    let mut h = common::harness_with(|app| app.set_tab(Tab::TestBench));
+    h.get_by_label("estimation error σ_e")
+        .set_value_accesskit(4.0);
+    h.run();
+    click(&mut h, "Simulate the grinding campaign");
+    let design = h.state().store.design.clone();
+    let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
+        panic!("no campaign");
+    };
+    // The targets are the design's overlaps; the result is the analysis' campaign.
+    assert_eq!(got.options.target_um, design.edges.overlap_um);
+    assert_eq!(got.options.estimate_sd_um, 4.0);
+    assert_eq!(got, grinding_campaign(&got.options).unwrap());
+    assert!(shows(
+        &h,
+        &format!("{:.2} tests per valve", got.at_margin.tests_per_valve_mean)
+    ));
+    assert!(shows(&h, "least cost at margin"));
+    // A design change leaves the result, marked as not of the design any more.
+    slider(&mut h, "overlap a", 15.0);
+    assert!(shows(&h, "simulate again"));
+}
+
+#[test]
 fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
     // README: Test bench → Calibrate offsets / measured in this step / Add step to the history
     let f = Fixture::new();

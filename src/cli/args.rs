@@ -82,6 +82,10 @@ pub enum Command {
     /// onto the end stops, with the anchorage, mass and load of `[stability]`; each run
     /// settles or holds a limit cycle (amplitude, frequency).
     Stability(StabilityArgs),
+    /// The grinding campaign (SPEC §16): valves machined with oversized overlaps, ground
+    /// by the asymptotic method until every overlap is within its target; tests per valve
+    /// (mean, 95th percentile), scrap, and the safety margin that minimises their cost.
+    GrindingCampaign(super::campaign::GrindingCampaignArgs),
 }
 
 /// Arguments of `tandem`.
@@ -636,13 +640,7 @@ pub fn parse_size(text: &str) -> Result<[f32; 2], String> {
     }
 }
 
-/// Output format of reports.
-#[derive(Clone, Copy, ValueEnum)]
-#[allow(missing_docs)] // the variants are the command-line values, shown by --help
-pub enum ReportFormat {
-    Text,
-    Json,
-}
+pub use super::formats::ReportFormat;
 
 impl DesignArgs {
     /// Where the design comes from.

@@ -4,8 +4,10 @@
 
 pub mod args;
 mod bench;
+pub mod campaign;
 mod dynamics;
 mod explore;
+mod formats;
 mod redundancy;
 mod statics;
 
@@ -126,6 +128,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Degraded(a)) => redundancy::degraded(a),
         Some(Command::Reachable(a)) => dynamics::reachable(a),
         Some(Command::Stability(a)) => dynamics::stability(a),
+        Some(Command::GrindingCampaign(a)) => campaign::grinding_campaign_command(a),
     }
 }
 

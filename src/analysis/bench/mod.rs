@@ -2,6 +2,7 @@
 //! asymptotic pressure-gain method and its grinding assistant.
 
 pub mod asymptotic;
+pub mod campaign;
 pub mod fit;
 pub mod flow_test;
 pub mod measured;

@@ -205,6 +205,13 @@ impl DesignerApp {
             Command::Bench(BenchAction::Calibrate(metrology)) => {
                 self.store.bench.calibrate(metrology);
             }
+            Command::Bench(BenchAction::Campaign(options)) => {
+                // At most WINDOW_MAX_VALVES valves: tens of milliseconds, on the click.
+                self.store.bench.campaign = Some(
+                    crate::analysis::bench::campaign::grinding_campaign(&options)
+                        .map_err(|e| format!("grinding campaign: {e}")),
+                );
+            }
             Command::Bench(BenchAction::AddStep(metrology)) => {
                 self.store.bench.add_step(metrology);
             }

@@ -4,6 +4,7 @@
 //! function of the same shape); the app applies the intents.
 
 pub mod bode;
+pub mod campaign;
 pub mod corners;
 pub mod design;
 pub mod explore;

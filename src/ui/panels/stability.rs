@@ -209,7 +209,7 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
         ui.label(RichText::new(m).color(WARNING));
     }
     let Some((ran, view)) = tool.last.as_ref() else {
-        ui.weak("not run yet for this design: about a second on two cores");
+        ui.weak("not run yet for this design: about 2.5 s on two cores");
         return commands;
     };
     let m = &view.matrix;

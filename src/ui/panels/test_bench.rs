@@ -57,6 +57,8 @@ pub struct BenchState {
     pub calibration: Option<Calibration>,
     /// Grinding history.
     pub history: Vec<GrindStep>,
+    /// The last grinding campaign simulated (SPEC §16), or why it could not be.
+    pub campaign: Option<Result<crate::analysis::bench::campaign::Campaign, String>>,
 }
 
 /// The test-bench tab's forms: the parameters ticked for the fit, the typed metrology
@@ -72,6 +74,8 @@ pub struct BenchPanel {
     pub metrology_measured: bool,
     /// Target apparent overlaps (µm).
     pub target_um: [f64; 4],
+    /// The grinding campaign's form.
+    pub campaign: super::campaign::CampaignForm,
 }
 
 impl Default for BenchPanel {
@@ -84,6 +88,7 @@ impl Default for BenchPanel {
             metrology_um: [20.0; 4],
             metrology_measured: false,
             target_um: [20.0; 4],
+            campaign: super::campaign::CampaignForm::default(),
         }
     }
 }
@@ -104,6 +109,8 @@ pub enum BenchAction {
     /// Record the current step in the history, with its metrology when one was measured
     /// in it.
     AddStep(Option<[f64; 4]>),
+    /// Simulate the grinding campaign with these options (SPEC §16).
+    Campaign(Box<crate::analysis::bench::campaign::CampaignOptions>),
 }
 
 impl BenchState {
@@ -237,8 +244,7 @@ impl BenchPanel {
         store: &crate::ui::app::Store,
         height: f32,
     ) -> Vec<crate::ui::app::Command> {
-        let x_max_mm = store.design.stroke.x_max_mm;
-        self.ui_bench(ui, &store.bench, x_max_mm, height)
+        self.ui_bench(ui, &store.bench, &store.design, height)
             .map(crate::ui::app::Command::Bench)
             .into_iter()
             .collect()
@@ -248,11 +254,12 @@ impl BenchPanel {
         &mut self,
         ui: &mut Ui,
         bench: &BenchState,
-        x_max_mm: f64,
+        design: &Design,
         height: f32,
     ) -> Option<BenchAction> {
+        let x_max_mm = design.stroke.x_max_mm;
         let mut action = None;
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             if ui.button("Load measured CSV…").clicked() {
                 action = Some(BenchAction::Load);
             }
@@ -267,6 +274,9 @@ impl BenchPanel {
             }
         });
         if bench.measured.is_none() {
+            // The campaign needs no measurement: the process from the design's overlaps.
+            ui.separator();
+            self.campaign_ui(ui, bench, design, height, &mut action);
             return action;
         }
         if let Some(e) = &bench.model_error {
@@ -352,8 +362,29 @@ impl BenchPanel {
             }
             let ui = &mut cols[1];
             self.asymptotic_ui(ui, bench, x_max_mm, height, &mut action);
+            ui.separator();
+            self.campaign_ui(ui, bench, design, height, &mut action);
         });
         action
+    }
+
+    /// The grinding campaign, beside the grinding assistant: the design's overlaps are its
+    /// targets.
+    fn campaign_ui(
+        &mut self,
+        ui: &mut Ui,
+        bench: &BenchState,
+        design: &Design,
+        height: f32,
+        action: &mut Option<BenchAction>,
+    ) {
+        let target = design.edges.overlap_um;
+        if let Some(o) = self
+            .campaign
+            .ui(ui, target, bench.campaign.as_ref(), height)
+        {
+            *action = Some(BenchAction::Campaign(Box::new(o)));
+        }
     }
 
     fn asymptotic_ui(
@@ -471,27 +502,33 @@ impl BenchPanel {
             self.metrology_measured = false;
         }
         if !bench.history.is_empty() {
-            Grid::new("grind-history")
-                .striped(true)
-                .num_columns(4)
+            // Scrolled sideways inside its column rather than widening it.
+            egui::ScrollArea::horizontal()
+                .id_salt("grind-history-scroll")
                 .show(ui, |ui| {
-                    ui.strong("step");
-                    ui.strong("estimate a+b / c+d [µm]");
-                    ui.strong("metrology a+b / c+d [µm]");
-                    ui.strong("quality");
-                    ui.end_row();
-                    for s in &bench.history {
-                        ui.label(&s.label);
-                        ui.label(
-                            s.estimate_um
-                                .map_or("—".into(), |(ab, cd)| format!("{ab:.1} / {cd:.1}")),
-                        );
-                        ui.label(s.metrology_um.map_or("—".into(), |m| {
-                            format!("{:.1} / {:.1}", m[0] + m[1], m[2] + m[3])
-                        }));
-                        ui.label(format!("{:.1} %", s.quality_pct));
-                        ui.end_row();
-                    }
+                    Grid::new("grind-history")
+                        .striped(true)
+                        .num_columns(4)
+                        .show(ui, |ui| {
+                            ui.strong("step");
+                            ui.strong("estimate a+b / c+d [µm]");
+                            ui.strong("metrology a+b / c+d [µm]");
+                            ui.strong("quality");
+                            ui.end_row();
+                            for s in &bench.history {
+                                ui.label(&s.label);
+                                ui.label(
+                                    s.estimate_um.map_or("—".into(), |(ab, cd)| {
+                                        format!("{ab:.1} / {cd:.1}")
+                                    }),
+                                );
+                                ui.label(s.metrology_um.map_or("—".into(), |m| {
+                                    format!("{:.1} / {:.1}", m[0] + m[1], m[2] + m[3])
+                                }));
+                                ui.label(format!("{:.1} %", s.quality_pct));
+                                ui.end_row();
+                            }
+                        });
                 });
         }
     }
