@@ -295,3 +295,27 @@ fn bode_mode_with_the_dynamic_model_on_the_command_line() {
     let gain = v["points"][0]["gain_db"].as_f64().unwrap();
     assert!((gain - expected.points[0].gain_db).abs() < 1e-9);
 }
+
+#[test]
+fn a_seized_valve_without_a_back_up_stage_stays_where_it_seized() {
+    let mut design = presets::default_design();
+    design.backup = None;
+    let servo = design.to_servo().unwrap();
+    let at = 0.3e-3;
+    let seized = Dynamic::seized(&servo, Dynamics::default(), at).unwrap();
+    let healthy = Dynamic::new(&servo, Dynamics::default()).unwrap();
+    let p = servo.supply_pa;
+    let z = SVector::<f64, 5>::from([1e-4, 0.01, 0.6 * p, 0.4 * p, 0.9 * p]);
+    // Whatever the lever does, the valve meters at X_s: the healthy valve's derivative
+    // where the lever and the rod give X = X_s.
+    let at_x_s = healthy.derivative(z[0] + servo.lever_ratio * at, &z);
+    for lever in [-3e-3, 0.0, 2e-3] {
+        let d = seized.derivative(lever, &z);
+        for k in 0..5 {
+            assert!(
+                close(d[k], at_x_s[k], [1e-3, 1.0, p * 1e3, p * 1e3, p * 1e3][k]),
+                "lever {lever}: state {k}"
+            );
+        }
+    }
+}

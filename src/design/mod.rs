@@ -88,8 +88,8 @@ pub struct DynamicsSection {
     pub spring_n_per_mm: f64,
     /// Volume of the valve supply node behind the restriction (cm³).
     pub supply_volume_cm3: f64,
-    /// Lever backlash `b_L` at the lever (µm, SPEC §15; default 0): the quasi-static
-    /// loop's play. Written only when set.
+    /// Lever backlash `b_L` at the lever (µm, SPEC §15; default 0): the play in the
+    /// lever's input linkage, in both closed-loop models. Written only when set.
     #[serde(skip_serializing_if = "is_zero")]
     pub lever_backlash_um: f64,
     /// Anchorage stiffness `k_a` between the rod and the structure (N/mm, SPEC §15).

@@ -80,6 +80,11 @@ impl LoopBody {
                 }
                 b
             }
+            // Without a back-up stage nothing meters around the seized spool: the valve
+            // stays where it seized.
+            Metering::Seized { at_m, .. } if self.servo.backup.is_none() => {
+                self.servo.bridge_at(at_m)
+            }
             Metering::Seized { at_m, y_max_m } => self
                 .servo
                 .two_stage_bridge_at(x, (x - at_m).clamp(-y_max_m, y_max_m)),
@@ -291,8 +296,8 @@ impl Dynamic {
 
     /// The loop of `servo` with its main spool seized in its back-up spool at `at_m`
     /// (SPEC §13 and §15): the lever drives the back-up spool through the seized main
-    /// spool, `Y = clamp(X − X_s, ±Y_max)` (E14). A servo without a back-up stage has
-    /// `Y_max = 0`: its valve stays where it seized.
+    /// spool, `Y = clamp(X − X_s, ±Y_max)` (E14). A servo without a back-up stage keeps
+    /// its valve where it seized, `X_s`, whatever the lever does.
     ///
     /// # Errors
     /// A failed static solve for the initial pressures.

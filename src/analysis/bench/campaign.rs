@@ -17,6 +17,7 @@ use rand::RngExt as _;
 use rand::SeedableRng as _;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution as _, StandardNormal};
+use rayon::prelude::*;
 
 use super::asymptotic::grind_plan;
 
@@ -198,39 +199,28 @@ pub fn margin_sweep_um(target_tolerance_um: f64) -> Vec<f64> {
         .collect()
 }
 
-/// One valve's draws: its machined overlaps and a standard normal per test and pair.
-struct ValveDraws {
-    start_um: [f64; 4],
-    errors: Vec<[f64; 2]>,
-}
-
-fn draws(o: &CampaignOptions) -> Vec<ValveDraws> {
+/// Valve `k`'s own random stream: its machined overlaps, then a standard normal per test
+/// and pair, drawn as the valve needs them. The same stream at every margin (common
+/// random numbers) without storing it: a million valves draw no more memory than one.
+fn valve_rng(o: &CampaignOptions, k: usize) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
-    (0..o.valves)
-        .map(|_| {
-            let start_um = std::array::from_fn(|i| {
-                o.start_um[i] + o.start_tolerance_um * (2.0 * rng.random::<f64>() - 1.0)
-            });
-            let errors = (0..MAX_TESTS)
-                .map(|_| {
-                    [
-                        StandardNormal.sample(&mut rng),
-                        StandardNormal.sample(&mut rng),
-                    ]
-                })
-                .collect();
-            ValveDraws { start_um, errors }
-        })
-        .collect()
+    rng.set_stream(k as u64);
+    rng
 }
 
-/// How one valve ends: its tests and whether it is scrap.
-fn one_valve(o: &CampaignOptions, margin_um: f64, v: &ValveDraws) -> (u32, bool) {
+/// How valve `k` ends at `margin_um`: its tests and whether it is scrap.
+fn one_valve(o: &CampaignOptions, margin_um: f64, k: usize) -> (u32, bool) {
+    let mut rng = valve_rng(o, k);
+    let mut overlap: [f64; 4] = std::array::from_fn(|i| {
+        o.start_um[i] + o.start_tolerance_um * (2.0 * rng.random::<f64>() - 1.0)
+    });
     let (lo, hi) = (-o.target_tolerance_um, o.target_tolerance_um);
-    let mut overlap = v.start_um;
     let within = |u: &[f64; 4]| (0..4).all(|i| (lo..=hi).contains(&(u[i] - o.target_um[i])));
-    for (k, e) in v.errors.iter().enumerate() {
-        let tests = u32::try_from(k + 1).unwrap_or(MAX_TESTS);
+    for tests in 1..=MAX_TESTS {
+        let e: [f64; 2] = [
+            StandardNormal.sample(&mut rng),
+            StandardNormal.sample(&mut rng),
+        ];
         let estimate = (
             overlap[0] + overlap[1] + o.estimate_sd_um * e[0],
             overlap[2] + overlap[3] + o.estimate_sd_um * e[1],
@@ -250,17 +240,17 @@ fn one_valve(o: &CampaignOptions, margin_um: f64, v: &ValveDraws) -> (u32, bool)
     (MAX_TESTS, true)
 }
 
-fn figures(o: &CampaignOptions, margin_um: f64, valves: &[ValveDraws]) -> CampaignFigures {
-    let mut tests: Vec<u32> = Vec::with_capacity(valves.len());
+fn figures(o: &CampaignOptions, margin_um: f64) -> CampaignFigures {
+    let mut tests: Vec<u32> = Vec::with_capacity(o.valves);
     let mut scrapped = 0usize;
-    for v in valves {
-        let (t, scrap) = one_valve(o, margin_um, v);
+    for k in 0..o.valves {
+        let (t, scrap) = one_valve(o, margin_um, k);
         tests.push(t);
         scrapped += usize::from(scrap);
     }
     tests.sort_unstable();
     #[allow(clippy::cast_precision_loss)]
-    let n = valves.len() as f64;
+    let n = o.valves as f64;
     let mean = tests.iter().map(|&t| f64::from(t)).sum::<f64>() / n;
     // The 95th percentile: the smallest count at least 95 % of the valves need no more of.
     #[allow(
@@ -268,7 +258,7 @@ fn figures(o: &CampaignOptions, margin_um: f64, valves: &[ValveDraws]) -> Campai
         clippy::cast_sign_loss,
         clippy::cast_precision_loss
     )]
-    let rank = ((0.95 * n).ceil() as usize).clamp(1, valves.len()) - 1;
+    let rank = ((0.95 * n).ceil() as usize).clamp(1, o.valves) - 1;
     #[allow(clippy::cast_precision_loss)]
     let scrap_pct = 100.0 * scrapped as f64 / n;
     CampaignFigures {
@@ -288,11 +278,11 @@ fn figures(o: &CampaignOptions, margin_um: f64, valves: &[ValveDraws]) -> Campai
 /// [`CampaignError`] for an option out of its range.
 pub fn grinding_campaign(options: &CampaignOptions) -> Result<Campaign, CampaignError> {
     options.validate()?;
-    let valves = draws(options);
-    let at_margin = figures(options, options.margin_um, &valves);
+    let at_margin = figures(options, options.margin_um);
+    // The margins over the cores.
     let sweep: Vec<CampaignFigures> = margin_sweep_um(options.target_tolerance_um)
-        .into_iter()
-        .map(|m| figures(options, m, &valves))
+        .into_par_iter()
+        .map(|m| figures(options, m))
         .collect();
     let best = *sweep
         .iter()
