@@ -7,7 +7,7 @@ use anyhow::{Context as _, anyhow};
 use super::args::{
     BodeArgs, CurvesFormat, ModelArg, ReachableArgs, ReportFormat, ServoModeArg, StabilityArgs,
 };
-use super::{Failure, input, internal, load_design, load_template};
+use super::{Failure, input, internal, load_design};
 use crate::analysis::dynamics::bode;
 use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
 use crate::analysis::dynamics::modes;
@@ -40,7 +40,17 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
     }
     let freqs = freqs_hz.unwrap_or_else(bode::default_freqs_hz);
     check_freqs(&freqs).map_err(input)?;
-    let mut template = load_template(template.as_deref())?;
+    // The template in force, with its lower limit from a measurement: the window's
+    // TemplateChoice::LowerFromMeasured, one composition for both.
+    let base = super::args::template_choice(template.as_deref());
+    let choice = match &template_lower_from {
+        Some(path) => crate::io::templates::TemplateChoice::LowerFromMeasured {
+            base: Box::new(base),
+            measured: path.clone(),
+        },
+        None => base,
+    };
+    let template = crate::io::templates::load(&choice)?;
     let read_measured = |path: &std::path::Path, flag: &str| -> Result<_, Failure> {
         let text = super::read_file(path)?;
         crate::io::measured_bode::read_measured_bode(&text, &crate::io::file_label(path))
@@ -52,18 +62,6 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
             })
             .map_err(input)
     };
-    if let Some(path) = &template_lower_from {
-        let m = read_measured(path, "--template-lower-from")?;
-        template = crate::analysis::dynamics::measured::template_with_lower_from(&template, &m)
-            .with_context(|| {
-                format!(
-                    "--template-lower-from {}: no template from it and {}",
-                    path.display(),
-                    template.name
-                )
-            })
-            .map_err(input)?;
-    }
     let measured = match &measured_bode {
         Some(path) => Some(read_measured(path, "--measured-bode")?),
         None => None,
