@@ -11,6 +11,8 @@ use crate::io::reference::ReferenceChoice;
 use crate::io::templates::TemplateChoice;
 use crate::ui::Tab;
 
+pub use super::shared_args::{DesignArgs, ReferenceArgs};
+
 /// The command line.
 #[derive(Parser)]
 #[command(
@@ -57,7 +59,11 @@ pub enum Command {
     /// desirability optimum.
     Doe(DoeArgs),
     /// Tolerance Monte Carlo: pass rate per spec item, histograms' data, failure drivers.
-    Montecarlo(MontecarloArgs),
+    Montecarlo(super::montecarlo::MontecarloArgs),
+    /// Tolerance allocation (SPEC §16): the cheapest manufacturing tolerances (cost
+    /// A + B/t each) whose Monte Carlo yield over every spec item reaches a target; the
+    /// cost–yield curve; written as a tolerance file for `montecarlo --tolerances`.
+    Allocate(super::montecarlo::AllocateArgs),
     /// Trapezoid explorer: optimise a and S_max for the smallest worst |Δv| with the
     /// no-load speeds in the band (and the Bode template with --with-bode).
     OptimizeTrapezoid(OptimizeTrapezoidArgs),
@@ -407,41 +413,6 @@ pub struct DoeArgs {
     pub csv: Option<PathBuf>,
 }
 
-/// Arguments of `montecarlo`.
-#[derive(Args)]
-pub struct MontecarloArgs {
-    /// See the flattened arguments.
-    #[command(flatten)]
-    pub design: DesignArgs,
-    /// Samples.
-    #[arg(long, default_value_t = 1000)]
-    pub samples: usize,
-    /// Seed (results are identical for the same seed on any number of threads).
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Override or add a tolerance: KEY=uniform:LO,HI | normal:SD | tnormal:SD,LIMIT
-    /// (deviation from nominal, file units; repeat).
-    #[arg(long = "tolerance", value_name = "KEY=DIST:…")]
-    pub tolerances: Vec<String>,
-    /// Write every sample (deviations, the value of every spec item, pass) as CSV.
-    #[arg(long, value_name = "FILE.csv")]
-    pub csv: Option<PathBuf>,
-    /// See the flattened arguments.
-    #[command(flatten)]
-    pub reference: ReferenceArgs,
-    /// Bode template (TOML or CSV) of the closed-loop items; default: the shipped
-    /// provisional one.
-    #[arg(long, value_name = "FILE")]
-    pub template: Option<PathBuf>,
-    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
-    #[arg(long, value_name = "FILE")]
-    pub spec: Option<PathBuf>,
-    /// The static items only (faster): the closed-loop and redundancy items stay "not
-    /// computed" and the seized consumption is the closed formula.
-    #[arg(long)]
-    pub statics_only: bool,
-}
-
 /// Arguments of `optimize-trapezoid`.
 #[derive(Args)]
 pub struct OptimizeTrapezoidArgs {
@@ -584,32 +555,6 @@ pub enum ServoModeArg {
 pub enum ModelArg {
     QuasiStatic,
     Dynamic,
-}
-
-/// `--design FILE | --preset NAME`.
-#[derive(Args)]
-pub struct DesignArgs {
-    /// Design file (TOML).
-    #[arg(long, value_name = "FILE", conflicts_with = "preset")]
-    pub design: Option<PathBuf>,
-    /// Preset name (see `valve-designer presets`); default: the selected design.
-    #[arg(long, value_name = "NAME")]
-    pub preset: Option<String>,
-}
-
-/// The mixability reference: `--reference FILE | --reference-preset NAME | --reference-csv FILE`.
-#[derive(Args)]
-#[group(multiple = false)]
-pub struct ReferenceArgs {
-    /// Reference design file (TOML), computed by the same model.
-    #[arg(long, value_name = "FILE")]
-    pub reference: Option<PathBuf>,
-    /// Reference preset name.
-    #[arg(long, value_name = "NAME")]
-    pub reference_preset: Option<String>,
-    /// Measured reference speed gain (CSV with columns opening_pct, speed_mm_s).
-    #[arg(long, value_name = "FILE")]
-    pub reference_csv: Option<PathBuf>,
 }
 
 /// Output format of tables.

@@ -6,12 +6,11 @@ use std::sync::atomic::AtomicBool;
 use anyhow::{Context as _, anyhow};
 
 use super::args::{
-    DoeArgs, InverseSlotArgs, MontecarloArgs, OptimizeTrapezoidArgs, PlanArg, PredesignArgs,
-    ReportFormat,
+    DoeArgs, InverseSlotArgs, OptimizeTrapezoidArgs, PlanArg, PredesignArgs, ReportFormat,
 };
 use super::{Failure, input, internal, load_design, load_reference, load_template, read_file};
 use crate::analysis::Progress;
-use crate::analysis::explore::{doe, montecarlo, predesign};
+use crate::analysis::explore::{doe, predesign};
 use crate::design::{Design, Param};
 use crate::export::csv;
 
@@ -195,64 +194,6 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
         }
     }
     Ok(s)
-}
-
-/// `valve-designer montecarlo`.
-pub fn montecarlo(args: MontecarloArgs) -> Result<String, Failure> {
-    let MontecarloArgs {
-        design,
-        samples,
-        seed,
-        tolerances,
-        csv: csv_path,
-        reference,
-        template,
-        spec,
-        statics_only,
-    } = args;
-    let design = load_design(&design)?;
-    design.validate()?;
-    let reference = load_reference(&reference)?;
-    let limits = super::load_limits(spec.as_deref())?;
-    let template = load_template(template.as_deref())?;
-    if !(1..=1_000_000).contains(&samples) {
-        return Err(input(anyhow!(
-            "--samples = {samples}: must be in 1…1000000"
-        )));
-    }
-    let mut tol = montecarlo::default_tolerances();
-    for t in &tolerances {
-        let parsed = parse_tolerance(t).map_err(input)?;
-        match tol.iter_mut().find(|x| x.param == parsed.param) {
-            Some(x) => *x = parsed,
-            None => tol.push(parsed),
-        }
-    }
-    let options = montecarlo::McOptions {
-        samples,
-        seed,
-        tolerances: tol,
-        limits,
-        closed_loop: (!statics_only).then(|| montecarlo::McClosedLoop {
-            options: crate::analysis::closed_loop_options(&design),
-            template,
-        }),
-        redundancy: !statics_only,
-        ..montecarlo::McOptions::default()
-    };
-    let r = montecarlo::monte_carlo(
-        &design,
-        &reference,
-        &options,
-        &AtomicBool::new(false),
-        &std::sync::atomic::AtomicUsize::new(0),
-    )
-    .map_err(|e| input(anyhow!(e)))?;
-    if let Some(path) = &csv_path {
-        crate::export::write_atomic(path, csv::montecarlo_to_csv(&r).as_bytes())
-            .map_err(internal)?;
-    }
-    Ok(montecarlo_text(&r, seed))
 }
 
 /// `valve-designer inverse-slot` (SPEC §14).
@@ -506,82 +447,4 @@ fn parse_goals(specs: &[String], responses: &[String]) -> anyhow::Result<Vec<doe
             })
             .collect()
     })
-}
-
-fn parse_tolerance(spec: &str) -> anyhow::Result<montecarlo::Tolerance> {
-    let (key, rest) = spec
-        .split_once('=')
-        .ok_or_else(|| anyhow!("--tolerance {spec}: expected KEY=DIST:…"))?;
-    let key = key.trim();
-    let param = Param::from_key(key).ok_or_else(|| {
-        anyhow!(
-            "--tolerance {key}: not a numeric design parameter (known: {})",
-            Param::ALL.map(Param::key).join(", ")
-        )
-    })?;
-    let (kind, values) = rest
-        .split_once(':')
-        .ok_or_else(|| anyhow!("--tolerance {key}: expected DIST:values"))?;
-    let v: Vec<f64> = values
-        .split(',')
-        .map(|x| x.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| anyhow!("--tolerance {key}: values must be numbers"))?;
-    let dist = match (kind.trim(), v.as_slice()) {
-        ("uniform", [lo, hi]) if lo <= hi => montecarlo::Dist::Uniform { lo: *lo, hi: *hi },
-        ("normal", [sd]) if *sd >= 0.0 => montecarlo::Dist::Normal { sd: *sd },
-        ("tnormal", [sd, limit]) if *sd >= 0.0 && *limit >= 0.0 => {
-            montecarlo::Dist::TruncatedNormal {
-                sd: *sd,
-                limit: *limit,
-            }
-        }
-        _ => {
-            return Err(anyhow!(
-                "--tolerance {key}: expected uniform:LO,HI (LO ≤ HI) | normal:SD | tnormal:SD,LIMIT"
-            ));
-        }
-    };
-    Ok(montecarlo::Tolerance { param, dist })
-}
-
-fn montecarlo_text(r: &montecarlo::McResult, seed: u64) -> String {
-    let mut s = format!(
-        "Tolerance Monte Carlo: {} samples, seed {seed}; overall pass rate {:.1} %\n\
-         (every item of the sheet; the closed-loop items with the quasi-static model)\n\n",
-        r.samples.len(),
-        r.overall_pass_rate()
-    );
-    let _ = writeln!(
-        s,
-        "  {:<46} {:>12} {:>10} {:>10} {:>10}  unit",
-        "item", "pass", "mean", "min", "max"
-    );
-    for (k, ((_, rate), item)) in r.pass_rates().iter().zip(&r.items).enumerate() {
-        let rate = rate.map_or("not computed".to_string(), |v| format!("{v:.1} %"));
-        let v = r.values(k);
-        if v.is_empty() {
-            let _ = writeln!(s, "  {:<46} {rate:>12}", item.text);
-            continue;
-        }
-        let mean = v.iter().sum::<f64>() / v.len() as f64;
-        let (lo, hi) = v
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-                (a.min(*x), b.max(*x))
-            });
-        let _ = writeln!(
-            s,
-            "  {:<46} {rate:>12} {mean:>10.4} {lo:>10.4} {hi:>10.4}  {}",
-            item.text, item.unit
-        );
-    }
-    let _ = writeln!(
-        s,
-        "\n  what drives failures (Spearman rank correlation with failing)"
-    );
-    for (key, rho) in r.failure_drivers() {
-        let _ = writeln!(s, "  {key:<32} {rho:>+7.3}");
-    }
-    s
 }

@@ -8,7 +8,9 @@ pub mod campaign;
 mod dynamics;
 mod explore;
 mod formats;
+pub mod montecarlo;
 mod redundancy;
+mod shared_args;
 mod statics;
 
 use std::path::Path;
@@ -120,7 +122,8 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::SpeedFromFlow(a)) => bench::speed_from_flow(a),
         Some(Command::Predesign(a)) => explore::predesign(a),
         Some(Command::Doe(a)) => explore::doe(a),
-        Some(Command::Montecarlo(a)) => explore::montecarlo(a),
+        Some(Command::Montecarlo(a)) => montecarlo::montecarlo(&a),
+        Some(Command::Allocate(a)) => montecarlo::allocate_command(&a),
         Some(Command::OptimizeTrapezoid(a)) => explore::optimize_trapezoid(a),
         Some(Command::InverseSlot(a)) => explore::inverse_slot(a),
         Some(Command::Bode(a)) => dynamics::bode(a),

@@ -173,30 +173,60 @@ pub fn doe_to_csv(
     s
 }
 
-/// Every Monte Carlo sample: the deviations drawn, the outputs and pass/fail.
+/// The Monte Carlo's sample table: `sample`, `d_<key>` per tolerance, `<item>_<unit>`
+/// per spec item, `pass`, `verdicts` (one letter per item in sheet order: `P` pass, `F`
+/// fail, `-` not computed) and `invalid` (why a sample made no valve). Numbers are in
+/// their shortest exact form, so a table reads back bit for bit (`montecarlo --merge`).
 #[must_use]
 pub fn montecarlo_to_csv(r: &crate::analysis::explore::montecarlo::McResult) -> String {
     use std::fmt::Write as _;
-    let mut s = String::from("sample");
-    for t in &r.tolerances {
-        let _ = write!(s, ",d_{}", t.param);
-    }
-    for item in &r.items {
-        let _ = write!(s, ",{}_{}", item.id, unit_suffix(&item.unit));
-    }
-    s.push_str(",pass\n");
+    let mut s = montecarlo_header(&r.tolerances, &r.items);
+    s.push('\n');
     for (k, smp) in r.samples.iter().enumerate() {
-        let _ = write!(s, "{k}");
+        let _ = write!(s, "{}", r.first_sample + k);
         for v in smp.deviations.iter().chain(smp.values.iter()) {
             // Empty where an item was not computed (or the sample made no geometry).
             if v.is_finite() {
-                let _ = write!(s, ",{}", format_number(*v));
+                let _ = write!(s, ",{v}");
             } else {
                 s.push(',');
             }
         }
-        let _ = writeln!(s, ",{}", smp.passes());
+        let verdicts: String = smp
+            .verdicts
+            .iter()
+            .map(|v| match v {
+                crate::analysis::spec::Verdict::Pass => 'P',
+                crate::analysis::spec::Verdict::Fail => 'F',
+                crate::analysis::spec::Verdict::NotComputed => '-',
+            })
+            .collect();
+        let invalid = smp.invalid.as_deref().map_or(String::new(), |why| {
+            format!(
+                "\"{}\"",
+                why.replace('"', "\"\"").replace(['\n', '\r'], " ")
+            )
+        });
+        let _ = writeln!(s, ",{},{verdicts},{invalid}", smp.passes());
     }
+    s
+}
+
+/// The sample table's header line (without the newline).
+#[must_use]
+pub fn montecarlo_header(
+    tolerances: &[crate::analysis::explore::montecarlo::Tolerance],
+    items: &[crate::analysis::explore::montecarlo::McItem],
+) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("sample");
+    for t in tolerances {
+        let _ = write!(s, ",d_{}", t.param);
+    }
+    for item in items {
+        let _ = write!(s, ",{}_{}", item.id, unit_suffix(&item.unit));
+    }
+    s.push_str(",pass,verdicts,invalid");
     s
 }
 

@@ -11,6 +11,7 @@ pub mod redundancy;
 pub mod report;
 pub mod rerun;
 pub mod stability;
+pub mod tolerances;
 
 /// A pair of values for the two directions of motion (the report and the redundancy
 /// summary both write them).

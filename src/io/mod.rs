@@ -8,9 +8,11 @@ pub mod flow_test;
 pub mod limits;
 pub mod measured;
 pub mod measured_bode;
+pub mod montecarlo_csv;
 pub mod reference;
 pub mod table;
 pub mod templates;
+pub mod tolerances;
 
 use std::path::Path;
 

@@ -99,6 +99,23 @@ pub fn histogram(values: &[f64], bins: usize) -> (Vec<f64>, Vec<usize>) {
     (b.centres(), counts)
 }
 
+/// The one-sided 95 % lower confidence bound of a proportion (Wilson score interval,
+/// z = 1.6449): `successes` of `n` trials, as a fraction in 0…1 (0 when n = 0).
+#[must_use]
+pub fn wilson_lower_95(successes: usize, n: usize) -> f64 {
+    /// The standard normal's 95th percentile.
+    const Z: f64 = 1.644_853_626_951_472_2;
+    if n == 0 {
+        return 0.0;
+    }
+    let n = n as f64;
+    let p = successes as f64 / n;
+    let z2 = Z * Z;
+    let centre = p + z2 / (2.0 * n);
+    let spread = Z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    ((centre - spread) / (1.0 + z2 / n)).max(0.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -109,6 +126,16 @@ mod tests {
         assert!((spearman(&[1.0, 2.0, 3.0], &[3.0, 2.0, 1.0]) + 1.0).abs() < 1e-12);
         assert_eq!(spearman(&[1.0, 2.0, 3.0], &[1.0, 1.0, 1.0]), 0.0);
         assert_eq!(ranks(&[5.0, 1.0, 5.0]), vec![2.5, 1.0, 2.5]);
+    }
+
+    /// The Wilson bound by hand (z = Φ⁻¹(0.95)): 95 of 100 → 0.900839; all of n → n/(n+z²).
+    #[test]
+    fn wilson_lower_bound_of_known_proportions() {
+        assert!((wilson_lower_95(95, 100) - 0.900_838_914_7).abs() < 1e-9);
+        let z2 = 1.644_853_626_951_472_2_f64.powi(2);
+        assert!((wilson_lower_95(2000, 2000) - 2000.0 / (2000.0 + z2)).abs() < 1e-12);
+        assert_eq!(wilson_lower_95(0, 50), 0.0);
+        assert_eq!(wilson_lower_95(0, 0), 0.0);
     }
 
     #[test]

@@ -1,10 +1,12 @@
 //! Design exploration: pre-design and the trapezoid optimiser, inverse slot design,
 //! design of experiments, tolerance Monte Carlo.
 
+pub mod allocate;
 pub mod doe;
 pub mod inverse;
 pub mod montecarlo;
 pub mod predesign;
+pub mod tolerances;
 
 /// Why a search's candidate has no score. The search treats both as a rejected point,
 /// but says which it was: a candidate that makes no valve is infeasible, a model that

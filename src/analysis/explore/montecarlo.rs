@@ -185,6 +185,9 @@ pub struct McOptions {
     /// Where the main spool is seized for the seized-consumption cases (m); `None`:
     /// `+x_max`, as in the redundancy analysis.
     pub seized_at_m: Option<f64>,
+    /// The run's first sample: a shard computes samples `first_sample ..` of the whole
+    /// run, the same draws (`montecarlo --sample-range`).
+    pub first_sample: usize,
 }
 
 impl Default for McOptions {
@@ -201,6 +204,7 @@ impl Default for McOptions {
             }),
             redundancy: true,
             seized_at_m: None,
+            first_sample: 0,
         }
     }
 }
@@ -248,6 +252,8 @@ pub struct McResult {
     pub items: Vec<McItem>,
     /// Samples in index order.
     pub samples: Vec<Sample>,
+    /// The index of the first sample in the whole run (0 unless a shard).
+    pub first_sample: usize,
     /// The tolerances used.
     pub tolerances: Vec<Tolerance>,
     /// The closed loop the samples ran (transferometer and template), when they did.
@@ -482,17 +488,25 @@ fn sheet(
     ))
 }
 
-/// Runs the Monte Carlo. `progress` counts finished samples.
+/// The deviations of sample `k` of a run with `seed`: sample k draws from its own ChaCha
+/// stream seeded by (seed, k), one draw per tolerance in order, so a sample does not
+/// depend on the number of threads nor on which samples a shard computes.
+#[must_use]
+pub fn draw_deviations(seed: u64, k: usize, tolerances: &[Tolerance]) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    tolerances.iter().map(|t| t.dist.sample(&mut rng)).collect()
+}
+
+/// The run's sheet items, from the nominal design's sheet.
 ///
 /// # Errors
-/// A tolerance key that is not a design parameter, or cancellation.
-pub fn monte_carlo(
+/// A tolerance key that is not a design parameter, limits that make no sense, or the
+/// nominal design's evaluation failing.
+pub fn prepare(
     nominal: &Design,
     reference: &SpeedReference,
     options: &McOptions,
-    cancel: &AtomicBool,
-    progress: &AtomicUsize,
-) -> Result<McResult, String> {
+) -> Result<Prepared, String> {
     sample_design(
         nominal,
         &options.tolerances,
@@ -503,7 +517,7 @@ pub fn monte_carlo(
         .validate()
         .map_err(|e| format!("spec limits: {e}"))?;
     let nominal_sheet = sample_sheet(nominal, reference, options)?;
-    let items: Vec<McItem> = nominal_sheet
+    let items = nominal_sheet
         .iter()
         .map(|s| McItem {
             id: s.id.to_string(),
@@ -512,37 +526,83 @@ pub fn monte_carlo(
             bounds: options.limits.bounds(s.id),
         })
         .collect();
-    let samples: Result<Vec<Sample>, String> = (0..options.samples)
+    Ok(Prepared {
+        items,
+        nominal_sheet,
+    })
+}
+
+/// What every sample of a run shares: the sheet's items and the nominal's sheet.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// Spec items, in sheet order.
+    pub items: Vec<McItem>,
+    /// The nominal design's sheet.
+    pub nominal_sheet: Vec<SpecItem>,
+}
+
+/// One sample with the given deviations (of `tolerances`): its sheet, or an invalid
+/// sample when its design makes no valve.
+///
+/// # Errors
+/// A tolerance on a parameter the nominal design does not give.
+pub fn evaluate_sample(
+    nominal: &Design,
+    reference: &SpeedReference,
+    options: &McOptions,
+    prepared: &Prepared,
+    tolerances: &[Tolerance],
+    deviations: Vec<f64>,
+) -> Result<Sample, String> {
+    let d = sample_design(nominal, tolerances, &deviations)?;
+    Ok(match sheet(&d, reference, options) {
+        Ok(sheet) => Sample {
+            deviations,
+            values: sheet.iter().map(|s| s.value.unwrap_or(f64::NAN)).collect(),
+            verdicts: sheet.iter().map(|s| s.verdict).collect(),
+            invalid: None,
+        },
+        Err(e) => invalid(deviations, &prepared.nominal_sheet, e.to_string()),
+    })
+}
+
+/// Runs the Monte Carlo: samples `options.first_sample ..` `+ options.samples` of the run
+/// with `options.seed`. `progress` counts finished samples.
+///
+/// # Errors
+/// A tolerance key that is not a design parameter, or cancellation.
+pub fn monte_carlo(
+    nominal: &Design,
+    reference: &SpeedReference,
+    options: &McOptions,
+    cancel: &AtomicBool,
+    progress: &AtomicUsize,
+) -> Result<McResult, String> {
+    let prepared = prepare(nominal, reference, options)?;
+    let first = options.first_sample;
+    let samples: Result<Vec<Sample>, String> = (first..first + options.samples)
         .into_par_iter()
         .map(|k| {
             if cancel.load(Ordering::Relaxed) {
                 return Err("cancelled".to_string());
             }
-            let mut rng = ChaCha8Rng::seed_from_u64(
-                options.seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
-            );
-            let deviations: Vec<f64> = options
-                .tolerances
-                .iter()
-                .map(|t| t.dist.sample(&mut rng))
-                .collect();
-            let d = sample_design(nominal, &options.tolerances, &deviations)?;
-            let sample = match sheet(&d, reference, options) {
-                Ok(sheet) => Sample {
-                    deviations,
-                    values: sheet.iter().map(|s| s.value.unwrap_or(f64::NAN)).collect(),
-                    verdicts: sheet.iter().map(|s| s.verdict).collect(),
-                    invalid: None,
-                },
-                Err(e) => invalid(deviations, &nominal_sheet, e.to_string()),
-            };
+            let deviations = draw_deviations(options.seed, k, &options.tolerances);
+            let sample = evaluate_sample(
+                nominal,
+                reference,
+                options,
+                &prepared,
+                &options.tolerances,
+                deviations,
+            )?;
             progress.fetch_add(1, Ordering::Relaxed);
             Ok(sample)
         })
         .collect();
     Ok(McResult {
-        items,
+        items: prepared.items,
         samples: samples?,
+        first_sample: first,
         tolerances: options.tolerances.clone(),
         closed_loop: options.closed_loop.clone(),
     })

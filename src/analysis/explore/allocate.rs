@@ -1,0 +1,700 @@
+//! Tolerance allocation (SPEC §16): the cheapest manufacturing tolerances (E18,
+//! `Σ a_i + b_i/t_i` within each process capability) whose yield — the share of valves
+//! that pass every item of the sheet in force, closed loop and redundancy included, as
+//! the Monte Carlo evaluates them — reaches a target.
+//!
+//! **Common random numbers.** One fixed set of draws (the Monte Carlo's at the baseline
+//! tolerances, `options.mc.seed`): a tolerance of width `t_i` moves a sample by its
+//! baseline deviation times `t_i / t_base,i`, the same random numbers at every `t`, so
+//! the yield is a smooth function of `t` up to the sampling's granularity.
+//!
+//! **The search.** Along a path `t(s) = clamp(s·w, t_min, t_max)`, nondecreasing in the
+//! scale `s`, the largest `s` whose yield holds the target is found by bisection; the
+//! cheapest of two paths is kept: the baseline's own proportions (`w = t_base`: when the
+//! baseline exceeds the target, this answer costs no more than the baseline), and the
+//! proportions that minimise `Σ b_i/t_i` for a root-sum-square stack-up,
+//! `w_i = (b_i / g_i²)^⅓`, with `g_i` the share of the tightest item's margin that a unit
+//! of `t_i` takes at the nominal design (finite differences to the ends of the baseline
+//! deviation). **Assumption**: a sample that passes at a scale passes at every smaller one
+//! along the path (the passing region is star-shaped around the nominal), so a sample
+//! already seen passing at a larger, or failing at a smaller scale, is not evaluated
+//! again. The answer is then re-checked without that assumption: every sample of an
+//! independent seed is evaluated at the allocated tolerances, with the 95 % Wilson lower
+//! bound.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+
+use super::montecarlo::{
+    McOptions, Prepared, Sample, Tolerance, draw_deviations, evaluate_sample, prepare,
+};
+use super::tolerances::{ToleranceClass, ToleranceSet};
+use crate::analysis::spec::Verdict;
+use crate::analysis::statics::mixability::SpeedReference;
+use crate::design::{Design, Param};
+use crate::numerics::spearman;
+use crate::numerics::stats::wilson_lower_95;
+
+/// The targets of the cost–yield curve (%).
+pub const CURVE_TARGETS_PCT: [f64; 4] = [90.0, 95.0, 99.0, 99.9];
+
+/// Bisection steps along a path (on the log of the scale).
+const BISECTION_STEPS: usize = 14;
+
+/// Options of an allocation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AllocateOptions {
+    /// The yield to reach (%).
+    pub target_yield_pct: f64,
+    /// The Monte Carlo of each yield estimate: samples, seed (of the common random
+    /// numbers), limits, closed loop, redundancy. Its `tolerances` are ignored: the set's
+    /// are used.
+    pub mc: McOptions,
+    /// The seed of the independent re-check.
+    pub check_seed: u64,
+    /// The tolerances it starts from, with their classes and costs.
+    pub set: ToleranceSet,
+    /// The cost–yield curve's targets (%); empty: no curve.
+    pub curve_targets_pct: Vec<f64>,
+}
+
+/// One point of the cost–yield curve.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct CurvePoint {
+    /// The target (%).
+    pub target_yield_pct: f64,
+    /// The target can be reached.
+    pub feasible: bool,
+    /// The cheapest cost found for it (cost units); the tightest tolerances' when not
+    /// feasible.
+    pub cost: f64,
+    /// Its yield on the common random numbers (%).
+    pub yield_pct: f64,
+}
+
+/// One manufacturing tolerance: baseline against allocated.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct AllocatedTolerance {
+    /// The parameter's file key.
+    pub key: String,
+    /// Baseline tolerance t (file unit).
+    pub t_baseline: f64,
+    /// Allocated tolerance t (file unit).
+    pub t: f64,
+    /// Baseline cost (cost units).
+    pub cost_baseline: f64,
+    /// Allocated cost (cost units).
+    pub cost: f64,
+    /// The spec item whose margin this tolerance takes most of at the nominal design.
+    pub drives: Option<String>,
+}
+
+/// The answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Allocation {
+    /// The target is reached (on the common random numbers).
+    pub feasible: bool,
+    /// The target (%).
+    pub target_yield_pct: f64,
+    /// The allocated tolerances' yield on the common random numbers (%).
+    pub crn_yield_pct: f64,
+    /// The allocated tolerances' yield on the independent seed (%).
+    pub yield_pct: f64,
+    /// Its 95 % lower confidence bound (Wilson, %).
+    pub yield_lower_pct: f64,
+    /// The allocated cost (cost units).
+    pub cost: f64,
+    /// The baseline's cost (cost units).
+    pub baseline_cost: f64,
+    /// The baseline's yield on the common random numbers (%).
+    pub baseline_yield_pct: f64,
+    /// The allocated set; when infeasible, the tightest one (every manufacturing
+    /// tolerance at t_min), the best yield reachable.
+    pub set: ToleranceSet,
+    /// Manufacturing tolerances, baseline against allocated.
+    pub table: Vec<AllocatedTolerance>,
+    /// Spec item ids that fail at the allocation, most failures first.
+    pub binding_items: Vec<String>,
+    /// Why the target cannot be reached.
+    pub reason: Option<String>,
+    /// The cost–yield curve.
+    pub curve: Vec<CurvePoint>,
+    /// Sheets evaluated.
+    pub evaluations: usize,
+}
+
+/// What stops an allocation.
+#[derive(Debug, thiserror::Error)]
+pub enum AllocateError {
+    /// Bad input: the set, the target, the design.
+    #[error("{0}")]
+    Input(String),
+    /// Cancelled.
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// The draws and the evaluator shared by every yield estimate.
+struct Evaluator<'a> {
+    nominal: &'a Design,
+    reference: &'a SpeedReference,
+    options: &'a McOptions,
+    prepared: Prepared,
+    tolerances: Vec<Tolerance>,
+    /// Baseline deviations per sample.
+    base: Vec<Vec<f64>>,
+    /// Indices of the allocatable tolerances and their baseline t.
+    allocatable: Vec<(usize, f64)>,
+    cancel: &'a AtomicBool,
+    progress: &'a AtomicUsize,
+}
+
+impl Evaluator<'_> {
+    fn deviations(&self, k: usize, t: &[f64]) -> Vec<f64> {
+        let mut d = self.base[k].clone();
+        for (&(i, t0), &ti) in self.allocatable.iter().zip(t) {
+            d[i] *= ti / t0;
+        }
+        d
+    }
+
+    fn sample(&self, k: usize, t: &[f64]) -> Result<Sample, AllocateError> {
+        if self.cancel.load(Ordering::Relaxed) {
+            return Err(AllocateError::Cancelled);
+        }
+        let s = evaluate_sample(
+            self.nominal,
+            self.reference,
+            self.options,
+            &self.prepared,
+            &self.tolerances,
+            self.deviations(k, t),
+        )
+        .map_err(AllocateError::Input)?;
+        self.progress.fetch_add(1, Ordering::Relaxed);
+        Ok(s)
+    }
+}
+
+/// What is known of one sample along a path.
+#[derive(Clone, Debug)]
+struct Known {
+    /// Largest scale it was seen passing at.
+    pass_at: f64,
+    /// Smallest scale it was seen failing at, and the items it failed there.
+    fail_at: f64,
+    failed_items: Vec<usize>,
+}
+
+/// A path `t(s) = clamp(s·w, t_min, t_max)` with what is known of each sample on it.
+struct Path {
+    w: Vec<f64>,
+    bounds: Vec<(f64, f64)>,
+    known: Vec<Known>,
+}
+
+impl Path {
+    fn new(w: Vec<f64>, bounds: Vec<(f64, f64)>, n: usize) -> Self {
+        Self {
+            w,
+            bounds,
+            known: vec![
+                Known {
+                    pass_at: f64::NEG_INFINITY,
+                    fail_at: f64::INFINITY,
+                    failed_items: Vec::new(),
+                };
+                n
+            ],
+        }
+    }
+
+    fn t(&self, s: f64) -> Vec<f64> {
+        self.w
+            .iter()
+            .zip(&self.bounds)
+            .map(|(w, &(lo, hi))| (s * w).clamp(lo, hi))
+            .collect()
+    }
+
+    /// The scales below which every t is at t_min and above which every t is at t_max.
+    fn span(&self) -> (f64, f64) {
+        let lo = self
+            .w
+            .iter()
+            .zip(&self.bounds)
+            .map(|(w, b)| b.0 / w)
+            .fold(f64::INFINITY, f64::min);
+        let hi = self
+            .w
+            .iter()
+            .zip(&self.bounds)
+            .map(|(w, b)| b.1 / w)
+            .fold(0.0, f64::max);
+        (lo, hi.max(lo))
+    }
+
+    /// Passing samples at scale `s`, evaluating only those not yet decided.
+    fn passing(&mut self, ev: &Evaluator<'_>, s: f64) -> Result<usize, AllocateError> {
+        let t = self.t(s);
+        let todo: Vec<usize> = (0..self.known.len())
+            .filter(|&k| s > self.known[k].pass_at && s < self.known[k].fail_at)
+            .collect();
+        let results: Result<Vec<(usize, Sample)>, AllocateError> = todo
+            .par_iter()
+            .map(|&k| ev.sample(k, &t).map(|smp| (k, smp)))
+            .collect();
+        for (k, smp) in results? {
+            let known = &mut self.known[k];
+            if smp.passes() {
+                known.pass_at = s;
+            } else {
+                known.fail_at = s;
+                known.failed_items = failed_items(&smp);
+            }
+        }
+        Ok(self.known.iter().filter(|k| s <= k.pass_at).count())
+    }
+
+    /// The largest scale whose yield holds `target_pct`, with its yield (%); `None`
+    /// when even the smallest scale does not.
+    fn largest_scale(
+        &mut self,
+        ev: &Evaluator<'_>,
+        target_pct: f64,
+    ) -> Result<Option<(f64, f64)>, AllocateError> {
+        let n = self.known.len() as f64;
+        let pct = |passing: usize| 100.0 * passing as f64 / n;
+        let (mut lo, mut hi) = self.span();
+        let y_lo = pct(self.passing(ev, lo)?);
+        if y_lo < target_pct {
+            return Ok(None);
+        }
+        let y_hi = pct(self.passing(ev, hi)?);
+        if y_hi >= target_pct {
+            return Ok(Some((hi, y_hi)));
+        }
+        let mut y_best = y_lo;
+        for _ in 0..BISECTION_STEPS {
+            let mid = (lo * hi).sqrt();
+            let y = pct(self.passing(ev, mid)?);
+            if y >= target_pct {
+                lo = mid;
+                y_best = y;
+            } else {
+                hi = mid;
+            }
+        }
+        Ok(Some((lo, y_best)))
+    }
+
+    /// Item failure counts at scale `s` (from what is known: a sample failing at a
+    /// smaller scale counts with the items it failed there).
+    fn failure_counts(&self, s: f64, items: usize) -> Vec<usize> {
+        let mut counts = vec![0; items];
+        for k in &self.known {
+            if s >= k.fail_at {
+                for &i in &k.failed_items {
+                    counts[i] += 1;
+                }
+            }
+        }
+        counts
+    }
+}
+
+fn failed_items(s: &Sample) -> Vec<usize> {
+    s.verdicts
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v == Verdict::Fail)
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// Allocates the tolerances. `progress` counts the sheets evaluated.
+///
+/// # Errors
+/// [`AllocateError::Input`]: a target outside 0…100, a set without an allocatable
+/// tolerance, a manufacturing tolerance of zero width or a cost model out of range, the
+/// nominal design's evaluation failing; [`AllocateError::Cancelled`].
+#[allow(clippy::too_many_lines)]
+pub fn allocate(
+    nominal: &Design,
+    reference: &SpeedReference,
+    options: &AllocateOptions,
+    cancel: &AtomicBool,
+    progress: &AtomicUsize,
+) -> Result<Allocation, AllocateError> {
+    let input = AllocateError::Input;
+    let target = options.target_yield_pct;
+    if !(target > 0.0 && target < 100.0) {
+        return Err(input(format!(
+            "target yield = {target} %: must be in 0…100 % (both excluded)"
+        )));
+    }
+    if options.mc.samples == 0 {
+        return Err(input("samples = 0: must be at least 1".to_string()));
+    }
+    options.set.validate().map_err(input)?;
+    let tolerances = options.set.tolerances();
+    let mut allocatable = Vec::new();
+    let mut costs = Vec::new();
+    for (i, e) in options.set.entries.iter().enumerate() {
+        if let Some(c) = e.manufacturing_cost() {
+            let t0 = e.t();
+            if t0 <= 0.0 {
+                return Err(input(format!(
+                    "tolerance on {}: {} has no width; give it a shape (e.g. normal:1) to \
+                     allocate it, or make it an uncertainty",
+                    e.tolerance.param, e.tolerance.dist
+                )));
+            }
+            allocatable.push((i, t0));
+            costs.push(*c);
+        }
+    }
+    if allocatable.is_empty() {
+        return Err(input(
+            "no manufacturing tolerance to allocate: every tolerance is an uncertainty".into(),
+        ));
+    }
+    let mc = McOptions {
+        tolerances: tolerances.clone(),
+        first_sample: 0,
+        ..options.mc.clone()
+    };
+    let prepared = prepare(nominal, reference, &mc).map_err(input)?;
+    let n = mc.samples;
+    let base: Vec<Vec<f64>> = (0..n)
+        .map(|k| draw_deviations(mc.seed, k, &tolerances))
+        .collect();
+    let ev = Evaluator {
+        nominal,
+        reference,
+        options: &mc,
+        prepared,
+        tolerances: tolerances.clone(),
+        base,
+        allocatable: allocatable.clone(),
+        cancel,
+        progress,
+    };
+    let items = ev.prepared.items.len();
+    let bounds: Vec<(f64, f64)> = costs.iter().map(|c| (c.t_min, c.t_max)).collect();
+    let t_base: Vec<f64> = allocatable.iter().map(|a| a.1).collect();
+    let cost_of = |t: &[f64]| -> f64 { costs.iter().zip(t).map(|(c, &t)| c.cost(t)).sum() };
+    let baseline_cost = options.set.cost();
+
+    // The baseline's yield: every sample at the baseline tolerances.
+    let baseline_samples: Result<Vec<Sample>, AllocateError> = (0..n)
+        .into_par_iter()
+        .map(|k| ev.sample(k, &t_base))
+        .collect();
+    let baseline_samples = baseline_samples?;
+    let baseline_pass = baseline_samples.iter().filter(|s| s.passes()).count();
+    let baseline_yield_pct = 100.0 * baseline_pass as f64 / n as f64;
+
+    // Sensitivities at the nominal: the share of the tightest item's margin per unit t.
+    let (g, drives) = sensitivities(&ev, &allocatable)?;
+    let w_rss: Vec<f64> = costs
+        .iter()
+        .zip(&g)
+        .map(|(c, &g)| {
+            if g > 0.0 {
+                (c.b.max(1e-12) / (g * g)).cbrt()
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
+    // An infinite weight (no sensitivity) is the widest tolerance at every scale.
+    let w_rss: Vec<f64> = w_rss
+        .iter()
+        .zip(&bounds)
+        .map(|(&w, b)| if w.is_finite() { w } else { b.1 * 1e9 })
+        .collect();
+    let mut paths = [
+        Path::new(t_base.clone(), bounds.clone(), n),
+        Path::new(w_rss, bounds.clone(), n),
+    ];
+    let mut best: Option<(usize, f64, f64, f64)> = None; // (path, scale, crn yield, cost)
+    for (p, path) in paths.iter_mut().enumerate() {
+        if let Some((s, y)) = path.largest_scale(&ev, target)? {
+            let c = cost_of(&path.t(s));
+            if best.is_none_or(|b| c < b.3) {
+                best = Some((p, s, y, c));
+            }
+        }
+    }
+    let items_text = |i: usize| ev.prepared.items[i].text.clone();
+    let set_with = |t: &[f64]| {
+        let mut set = options.set.clone();
+        for (&(i, _), &ti) in allocatable.iter().zip(t) {
+            let e = &mut set.entries[i];
+            e.tolerance.dist = e.tolerance.dist.with_half_width(ti).rounded();
+        }
+        set
+    };
+
+    let (feasible, t_alloc, crn_yield_pct, binding, reason) = match best {
+        Some((p, s, y, _)) => {
+            // Three significant digits, rounded towards tighter (never wider than found).
+            let t: Vec<f64> = paths[p]
+                .t(s)
+                .iter()
+                .zip(&bounds)
+                .map(|(&t, b)| round_down_3(t).clamp(b.0, b.1))
+                .collect();
+            let counts = paths[p].failure_counts(s, items);
+            (true, t, y, ranked(&counts), None)
+        }
+        None => {
+            // The smallest scale: every manufacturing tolerance at its tightest.
+            let path = &paths[1];
+            let s = path.span().0;
+            let t = path.t(s);
+            let passing = path.known.iter().filter(|k| s <= k.pass_at).count();
+            let y = 100.0 * passing as f64 / n as f64;
+            let counts = path.failure_counts(s, items);
+            let binding = ranked(&counts);
+            let nominal_fails: Vec<String> = ev
+                .prepared
+                .nominal_sheet
+                .iter()
+                .filter(|i| i.verdict == Verdict::Fail)
+                .map(|i| format!("'{}'", i.item))
+                .collect();
+            let why = if nominal_fails.is_empty() {
+                let holder = uncertainty_holding(&ev, &options.set, path, s);
+                let item = binding.first().map_or_else(
+                    || "no item".to_string(),
+                    |&i| format!("'{}' ({} of {n} samples fail it)", items_text(i), counts[i]),
+                );
+                format!(
+                    "the target {target} % cannot be reached: with every manufacturing \
+                     tolerance at its tightest (t_min) the yield is {y:.2} %, the best \
+                     reachable; {item} holds it down{}",
+                    holder.map_or(String::new(), |(key, rho)| format!(
+                        ", driven by the uncertainty {key} (Spearman ρ = {rho:+.2} with failing)"
+                    ))
+                )
+            } else {
+                format!(
+                    "the target {target} % cannot be reached: the nominal design itself fails \
+                     {}; no tolerance makes it pass (the best yield reachable, every \
+                     manufacturing tolerance at its tightest: {y:.2} %). Change the design.",
+                    nominal_fails.join(" and ")
+                )
+            };
+            (false, t, y, binding, Some(why))
+        }
+    };
+    // Infeasible: the answer is the tightest set, the best it can do.
+    let set = set_with(&t_alloc);
+
+    // The curve, on the cheaper path of the answer (the paths' knowledge is reused).
+    let mut curve = Vec::new();
+    let curve_path = best.map_or(1, |b| b.0);
+    let _ = &baseline_samples;
+    for &target in &options.curve_targets_pct {
+        let path = &mut paths[curve_path];
+        let point = match path.largest_scale(&ev, target)? {
+            Some((s, y)) => CurvePoint {
+                target_yield_pct: target,
+                feasible: true,
+                cost: cost_of(&path.t(s)),
+                yield_pct: y,
+            },
+            None => {
+                let s = path.span().0;
+                let passing = path.known.iter().filter(|k| s <= k.pass_at).count();
+                CurvePoint {
+                    target_yield_pct: target,
+                    feasible: false,
+                    cost: cost_of(&path.t(s)),
+                    yield_pct: 100.0 * passing as f64 / n as f64,
+                }
+            }
+        };
+        curve.push(point);
+    }
+
+    // The independent re-check: every sample of another seed, no assumption.
+    let check_tolerances = set.tolerances();
+    let check: Result<Vec<bool>, AllocateError> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(AllocateError::Cancelled);
+            }
+            let d = draw_deviations(options.check_seed, k, &check_tolerances);
+            let s = evaluate_sample(nominal, reference, &mc, &ev.prepared, &check_tolerances, d)
+                .map_err(AllocateError::Input)?;
+            progress.fetch_add(1, Ordering::Relaxed);
+            Ok(s.passes())
+        })
+        .collect();
+    let check_pass = check?.iter().filter(|p| **p).count();
+
+    let table = allocatable
+        .iter()
+        .zip(&costs)
+        .zip(t_alloc.iter().zip(&drives))
+        .map(|((&(i, t0), c), (&t, d))| AllocatedTolerance {
+            key: options.set.entries[i].tolerance.param.key().to_string(),
+            t_baseline: t0,
+            t,
+            cost_baseline: c.cost(t0),
+            cost: c.cost(t),
+            drives: d.map(|k| ev.prepared.items[k].id.clone()),
+        })
+        .collect();
+    Ok(Allocation {
+        feasible,
+        target_yield_pct: target,
+        crn_yield_pct,
+        yield_pct: 100.0 * check_pass as f64 / n as f64,
+        yield_lower_pct: 100.0 * wilson_lower_95(check_pass, n),
+        cost: cost_of(&t_alloc),
+        baseline_cost,
+        baseline_yield_pct,
+        set,
+        table,
+        binding_items: binding
+            .iter()
+            .map(|&i| ev.prepared.items[i].id.clone())
+            .collect(),
+        reason,
+        curve,
+        evaluations: progress.load(Ordering::Relaxed),
+    })
+}
+
+/// `t` rounded down to three significant digits.
+fn round_down_3(t: f64) -> f64 {
+    if t <= 0.0 || !t.is_finite() {
+        return t;
+    }
+    let step = 10f64.powf(t.log10().floor() - 2.0);
+    let r = (t / step).floor() * step;
+    // The division can land a hair below an integer: keep the printed value exact.
+    crate::units::format_sig(r, 3).parse().unwrap_or(r)
+}
+
+/// Item indices with failures, most first.
+fn ranked(counts: &[usize]) -> Vec<usize> {
+    let mut v: Vec<usize> = (0..counts.len()).filter(|&i| counts[i] > 0).collect();
+    v.sort_by(|a, b| counts[*b].cmp(&counts[*a]).then(a.cmp(b)));
+    v
+}
+
+/// The uncertainty most correlated with failing at scale `s` of `path`.
+fn uncertainty_holding(
+    ev: &Evaluator<'_>,
+    set: &ToleranceSet,
+    path: &Path,
+    s: f64,
+) -> Option<(Param, f64)> {
+    let fail: Vec<f64> = path
+        .known
+        .iter()
+        .map(|k| f64::from(u8::from(s >= k.fail_at)))
+        .collect();
+    set.entries
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.class == ToleranceClass::Uncertainty && !e.tolerance.dist.is_zero())
+        .map(|(i, e)| {
+            let x: Vec<f64> = ev.base.iter().map(|d| d[i]).collect();
+            (e.tolerance.param, spearman(&x, &fail))
+        })
+        .filter(|(_, rho)| rho.is_finite() && rho.abs() >= 0.05)
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+}
+
+/// Per allocatable tolerance: the largest share of an item's margin at the nominal that
+/// one unit of t takes (the nominal moved alone to each end of the baseline deviation),
+/// and that item.
+fn sensitivities(
+    ev: &Evaluator<'_>,
+    allocatable: &[(usize, f64)],
+) -> Result<(Vec<f64>, Vec<Option<usize>>), AllocateError> {
+    let nominal = &ev.prepared.nominal_sheet;
+    let margins: Vec<Option<f64>> = nominal
+        .iter()
+        .zip(&ev.prepared.items)
+        .map(|(s, item)| {
+            let v = s.value?;
+            let (lo, hi) = item.bounds?;
+            let m = [lo.map(|l| v - l), hi.map(|h| h - v)]
+                .into_iter()
+                .flatten()
+                .fold(f64::INFINITY, f64::min);
+            let scale = [lo, hi]
+                .into_iter()
+                .flatten()
+                .map(f64::abs)
+                .fold(0.0, f64::max);
+            m.is_finite().then(|| m.max(1e-3 * scale.max(1e-12)))
+        })
+        .collect();
+    let results: Result<Vec<(f64, Option<usize>)>, AllocateError> = allocatable
+        .par_iter()
+        .map(|&(i, t0)| {
+            let (lo, hi) = deviation_ends(&ev.tolerances[i].dist);
+            let mut worst = (0.0, None);
+            for end in [lo, hi] {
+                if end == 0.0 {
+                    continue;
+                }
+                let mut d = vec![0.0; ev.tolerances.len()];
+                d[i] = end;
+                let s = evaluate_sample(
+                    ev.nominal,
+                    ev.reference,
+                    ev.options,
+                    &ev.prepared,
+                    &ev.tolerances,
+                    d,
+                )
+                .map_err(AllocateError::Input)?;
+                ev.progress.fetch_add(1, Ordering::Relaxed);
+                if s.invalid.is_some() {
+                    // No valve at that end: the whole margin, whichever item.
+                    if 1.0 / t0 > worst.0 {
+                        worst = (1.0 / t0, None);
+                    }
+                    continue;
+                }
+                for (k, m) in margins.iter().enumerate() {
+                    let (Some(m), Some(v0), v) = (m, nominal[k].value, s.values[k]) else {
+                        continue;
+                    };
+                    if !v.is_finite() {
+                        continue;
+                    }
+                    let share = (v - v0).abs() / m / t0;
+                    if share > worst.0 {
+                        worst = (share, Some(k));
+                    }
+                }
+            }
+            Ok(worst)
+        })
+        .collect();
+    Ok(results?.into_iter().unzip())
+}
+
+/// The ends of a deviation: a uniform's `lo, hi`, ± the half-width of a normal one.
+fn deviation_ends(d: &super::montecarlo::Dist) -> (f64, f64) {
+    use super::montecarlo::Dist;
+    match *d {
+        Dist::Uniform { lo, hi } => (lo, hi),
+        Dist::Normal { .. } | Dist::TruncatedNormal { .. } => {
+            let t = d.half_width();
+            (-t, t)
+        }
+    }
+}

@@ -1,0 +1,504 @@
+//! The tolerance commands (SPEC §16): `montecarlo` (with a tolerance file, shards and
+//! their merge) and `allocate`.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicUsize};
+
+use anyhow::anyhow;
+use clap::Args;
+
+use super::formats::ReportFormat;
+use super::shared_args::{DesignArgs, ReferenceArgs};
+use super::{Failure, input, internal, load_design, load_reference, load_template};
+use crate::analysis::explore::allocate::{self, AllocateOptions, Allocation};
+use crate::analysis::explore::montecarlo::{self, McResult, Tolerance};
+use crate::analysis::explore::tolerances::{COST_ASSUMPTION, ToleranceSet};
+use crate::design::{Design, Param};
+use crate::export::csv;
+
+/// The most samples of one run.
+const MAX_SAMPLES: usize = 1_000_000;
+
+/// Arguments of `montecarlo`.
+#[derive(Args)]
+pub struct MontecarloArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Samples.
+    #[arg(long, default_value_t = 1000, conflicts_with = "sample_range")]
+    pub samples: usize,
+    /// Seed (results are identical for the same seed on any number of threads).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// The tolerance file (TOML: `[tolerances]` KEY = "DIST:…", `[cost.KEY]`); default:
+    /// the shipped tolerances.
+    #[arg(long = "tolerances", value_name = "FILE")]
+    pub tolerance_file: Option<PathBuf>,
+    /// Override or add a tolerance: KEY=uniform:LO,HI | normal:SD | tnormal:SD,LIMIT
+    /// (deviation from nominal, file units; repeat).
+    #[arg(long = "tolerance", value_name = "KEY=DIST:…")]
+    pub tolerances: Vec<String>,
+    /// Compute only samples A..B (A included, B not) of the run with this seed: the same
+    /// draws and rows as the whole run, for a shard on a batch engine.
+    #[arg(long, value_name = "A..B", value_parser = parse_range)]
+    pub sample_range: Option<(usize, usize)>,
+    /// Merge shard tables (`--csv` of `--sample-range` runs with the same design, seed,
+    /// tolerances and spec): the same summary, pass rates and drivers as the whole run;
+    /// nothing is recomputed but the nominal's sheet.
+    #[arg(long, value_name = "SHARD.csv", num_args = 1.., conflicts_with_all = ["sample_range", "samples"])]
+    pub merge: Vec<PathBuf>,
+    /// Write every sample (deviations, the value and verdict of every spec item, pass) as
+    /// CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// Bode template (TOML or CSV) of the closed-loop items; default: the shipped
+    /// provisional one.
+    #[arg(long, value_name = "FILE")]
+    pub template: Option<PathBuf>,
+    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
+    /// The static items only (faster): the closed-loop and redundancy items stay "not
+    /// computed" and the seized consumption is the closed formula.
+    #[arg(long)]
+    pub statics_only: bool,
+}
+
+/// Arguments of `allocate`.
+#[derive(Args)]
+pub struct AllocateArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// The yield to reach (%): the share of valves passing every item of the sheet.
+    #[arg(long, value_name = "PCT", default_value_t = 99.0)]
+    pub target_yield_pct: f64,
+    /// Samples per yield estimate (the common random numbers, and the re-check).
+    #[arg(long, default_value_t = 2000)]
+    pub samples: usize,
+    /// Seed of the common random numbers.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Seed of the independent re-check; default: seed + 1.
+    #[arg(long)]
+    pub check_seed: Option<u64>,
+    /// The tolerances it starts from (TOML); default: the shipped ones.
+    #[arg(long = "tolerances", value_name = "FILE")]
+    pub tolerance_file: Option<PathBuf>,
+    /// Specification limits (TOML); default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
+    /// Bode template (TOML or CSV); default: the shipped provisional one.
+    #[arg(long, value_name = "FILE")]
+    pub template: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// Write the allocated tolerances here (the tolerance file, read by `montecarlo
+    /// --tolerances`; written atomically).
+    #[arg(long, value_name = "FILE.toml")]
+    pub out: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: ReportFormat,
+}
+
+fn parse_range(text: &str) -> Result<(usize, usize), String> {
+    let err = || format!("--sample-range = {text}: expected A..B with 0 ≤ A < B ≤ {MAX_SAMPLES}");
+    let (a, b) = text.split_once("..").ok_or_else(err)?;
+    let a: usize = a.trim().parse().map_err(|_| err())?;
+    let b: usize = b.trim().parse().map_err(|_| err())?;
+    (a < b && b <= MAX_SAMPLES)
+        .then_some((a, b))
+        .ok_or_else(err)
+}
+
+/// The tolerance set of `--tolerances FILE` (or the shipped one) with each
+/// `--tolerance` applied.
+fn tolerance_set(
+    file: Option<&std::path::Path>,
+    overrides: &[String],
+) -> Result<ToleranceSet, Failure> {
+    let mut set = match file {
+        Some(path) => crate::io::tolerances::load_file(path).map_err(input)?,
+        None => ToleranceSet::default(),
+    };
+    for t in overrides {
+        set.set(parse_tolerance(t).map_err(input)?);
+    }
+    Ok(set)
+}
+
+/// The Monte Carlo options of the sheet in force.
+fn mc_options(
+    design: &Design,
+    spec: Option<&std::path::Path>,
+    template: Option<&std::path::Path>,
+    statics_only: bool,
+) -> Result<montecarlo::McOptions, Failure> {
+    let limits = super::load_limits(spec)?;
+    let template = load_template(template)?;
+    Ok(montecarlo::McOptions {
+        limits,
+        closed_loop: (!statics_only).then(|| montecarlo::McClosedLoop {
+            options: crate::analysis::closed_loop_options(design),
+            template,
+        }),
+        redundancy: !statics_only,
+        ..montecarlo::McOptions::default()
+    })
+}
+
+/// `valve-designer montecarlo`.
+///
+/// # Errors
+/// An argument or file out of range (exit code 2), named with its value.
+pub fn montecarlo(args: &MontecarloArgs) -> Result<String, Failure> {
+    let design = load_design(&args.design)?;
+    design.validate()?;
+    let reference = load_reference(&args.reference)?;
+    let set = tolerance_set(args.tolerance_file.as_deref(), &args.tolerances)?;
+    let (first, samples) = match args.sample_range {
+        Some((a, b)) => (a, b - a),
+        None => (0, args.samples),
+    };
+    if args.merge.is_empty() && !(1..=MAX_SAMPLES).contains(&samples) {
+        return Err(input(anyhow!(
+            "--samples = {samples}: must be in 1…{MAX_SAMPLES}"
+        )));
+    }
+    let options = montecarlo::McOptions {
+        samples,
+        seed: args.seed,
+        tolerances: set.tolerances(),
+        first_sample: first,
+        ..mc_options(
+            &design,
+            args.spec.as_deref(),
+            args.template.as_deref(),
+            args.statics_only,
+        )?
+    };
+    let r = if args.merge.is_empty() {
+        montecarlo::monte_carlo(
+            &design,
+            &reference,
+            &options,
+            &AtomicBool::new(false),
+            &AtomicUsize::new(0),
+        )
+        .map_err(|e| input(anyhow!(e)))?
+    } else {
+        merge(&design, &reference, &options, &args.merge)?
+    };
+    if let Some(path) = &args.csv {
+        crate::export::write_atomic(path, csv::montecarlo_to_csv(&r).as_bytes())
+            .map_err(internal)?;
+    }
+    Ok(montecarlo_text(&r, args.seed, args.sample_range.is_some()))
+}
+
+/// The shards as one run: in the order of their first sample, contiguous from sample 0,
+/// each row's deviations the draws of this seed and tolerances.
+fn merge(
+    design: &Design,
+    reference: &crate::analysis::statics::mixability::SpeedReference,
+    options: &montecarlo::McOptions,
+    shards: &[PathBuf],
+) -> Result<McResult, Failure> {
+    let prepared =
+        montecarlo::prepare(design, reference, options).map_err(|e| input(anyhow!(e)))?;
+    let header = csv::montecarlo_header(&options.tolerances, &prepared.items);
+    let mut tables = Vec::new();
+    for path in shards {
+        let text = crate::io::read_text(path).map_err(input)?;
+        let table = crate::io::montecarlo_csv::read(
+            &text,
+            &header,
+            options.tolerances.len(),
+            prepared.items.len(),
+        )
+        .map_err(|e| input(anyhow!("{}: {e}", path.display())))?;
+        for (k, s) in table.samples.iter().enumerate() {
+            let index = table.first_sample + k;
+            let drawn = montecarlo::draw_deviations(options.seed, index, &options.tolerances);
+            if drawn != s.deviations {
+                return Err(input(anyhow!(
+                    "{}: sample {index}'s deviations are not the draws of seed {} with these \
+                     tolerances (another seed or tolerance set?)",
+                    path.display(),
+                    options.seed
+                )));
+            }
+        }
+        tables.push((path, table));
+    }
+    tables.sort_by_key(|(_, t)| t.first_sample);
+    let mut samples = Vec::new();
+    for (path, table) in tables {
+        if table.first_sample != samples.len() {
+            return Err(input(anyhow!(
+                "{}: starts at sample {}, expected {} (the shards must cover 0..N without \
+                 gaps or overlaps)",
+                path.display(),
+                table.first_sample,
+                samples.len()
+            )));
+        }
+        samples.extend(table.samples);
+    }
+    Ok(McResult {
+        items: prepared.items,
+        samples,
+        first_sample: 0,
+        tolerances: options.tolerances.clone(),
+        closed_loop: options.closed_loop.clone(),
+    })
+}
+
+/// `valve-designer allocate`.
+///
+/// # Errors
+/// An argument or file out of range (exit code 2), named with its value; the output file
+/// that cannot be written.
+pub fn allocate_command(args: &AllocateArgs) -> Result<String, Failure> {
+    let design = load_design(&args.design)?;
+    design.validate()?;
+    let reference = load_reference(&args.reference)?;
+    let set = tolerance_set(args.tolerance_file.as_deref(), &[])?;
+    if !(1..=MAX_SAMPLES).contains(&args.samples) {
+        return Err(input(anyhow!(
+            "--samples = {}: must be in 1…{MAX_SAMPLES}",
+            args.samples
+        )));
+    }
+    let options = AllocateOptions {
+        target_yield_pct: args.target_yield_pct,
+        mc: montecarlo::McOptions {
+            samples: args.samples,
+            seed: args.seed,
+            ..mc_options(
+                &design,
+                args.spec.as_deref(),
+                args.template.as_deref(),
+                false,
+            )?
+        },
+        check_seed: args.check_seed.unwrap_or(args.seed.wrapping_add(1)),
+        set,
+        curve_targets_pct: allocate::CURVE_TARGETS_PCT.to_vec(),
+    };
+    let a = allocate::allocate(
+        &design,
+        &reference,
+        &options,
+        &AtomicBool::new(false),
+        &AtomicUsize::new(0),
+    )
+    .map_err(input)?;
+    let comment = format!(
+        "Tolerances allocated by `valve-designer allocate` for a {} % yield: {}.\n\
+         Yield {:.2} % (95 % lower bound {:.2} %) on seed {}, {} samples; cost {:.2} \
+         (the starting tolerances: {:.2}).",
+        a.target_yield_pct,
+        if a.feasible {
+            "feasible"
+        } else {
+            "NOT FEASIBLE, these are the tightest tolerances (the best yield reachable)"
+        },
+        a.yield_pct,
+        a.yield_lower_pct,
+        options.check_seed,
+        options.mc.samples,
+        a.cost,
+        a.baseline_cost
+    );
+    crate::export::write_atomic(
+        &args.out,
+        crate::export::tolerances::to_toml(&a.set, &comment).as_bytes(),
+    )
+    .map_err(internal)?;
+    Ok(match args.format {
+        ReportFormat::Json => allocation_json(&a, &options),
+        ReportFormat::Text => allocation_text(&a, &options),
+    })
+}
+
+fn allocation_json(a: &Allocation, o: &AllocateOptions) -> String {
+    let tolerances: serde_json::Map<String, serde_json::Value> = a
+        .set
+        .entries
+        .iter()
+        .map(|e| {
+            (
+                e.tolerance.param.key().to_string(),
+                serde_json::Value::String(e.tolerance.dist.to_string()),
+            )
+        })
+        .collect();
+    let mut v = serde_json::json!({
+        "feasible": a.feasible,
+        "target_yield_pct": a.target_yield_pct,
+        "yield_pct": a.yield_pct,
+        "yield_lower_pct": a.yield_lower_pct,
+        "crn_yield_pct": a.crn_yield_pct,
+        "cost": a.cost,
+        "baseline": {"cost": a.baseline_cost, "yield_pct": a.baseline_yield_pct},
+        "tolerances": tolerances,
+        "binding_items": a.binding_items,
+        "table": a.table,
+        "curve": a.curve,
+        "samples": o.mc.samples,
+        "seed": o.mc.seed,
+        "check_seed": o.check_seed,
+        "evaluations": a.evaluations,
+        "cost_assumption": COST_ASSUMPTION,
+    });
+    if let Some(reason) = &a.reason {
+        v["reason"] = serde_json::Value::String(reason.clone());
+    }
+    format!("{v:#}\n")
+}
+
+fn allocation_text(a: &Allocation, o: &AllocateOptions) -> String {
+    let mut s = format!(
+        "Tolerance allocation for a {} % yield (every item of the sheet; the closed loop \
+         quasi-static): {}\n",
+        a.target_yield_pct,
+        if a.feasible {
+            "feasible"
+        } else {
+            "NOT FEASIBLE"
+        }
+    );
+    if let Some(r) = &a.reason {
+        let _ = writeln!(s, "  {r}");
+    }
+    let _ = writeln!(
+        s,
+        "  yield {:.2} % (95 % lower bound {:.2} %) on an independent seed ({}), {:.2} % on \
+         the common random numbers (seed {}), {} samples each\n  cost {:.2}, the starting \
+         tolerances {:.2} (yield {:.2} %)\n  {COST_ASSUMPTION}\n",
+        a.yield_pct,
+        a.yield_lower_pct,
+        o.check_seed,
+        a.crn_yield_pct,
+        o.mc.seed,
+        o.mc.samples,
+        a.cost,
+        a.baseline_cost,
+        a.baseline_yield_pct
+    );
+    let _ = writeln!(
+        s,
+        "  {:<30} {:>10} {:>10} {:>9} {:>9}  drives",
+        "tolerance (file unit)", "t start", "t", "cost 0", "cost"
+    );
+    for t in &a.table {
+        let _ = writeln!(
+            s,
+            "  {:<30} {:>10.4} {:>10.4} {:>9.2} {:>9.2}  {}",
+            t.key,
+            t.t_baseline,
+            t.t,
+            t.cost_baseline,
+            t.cost,
+            t.drives.as_deref().unwrap_or("-")
+        );
+    }
+    let _ = writeln!(s, "\n  binding items: {}", a.binding_items.join(", "));
+    let _ = writeln!(
+        s,
+        "\n  cost–yield curve\n  {:>8} {:>10} {:>10}",
+        "target", "cost", "yield"
+    );
+    for p in &a.curve {
+        let _ = writeln!(
+            s,
+            "  {:>6} % {:>10} {:>8.2} %",
+            p.target_yield_pct,
+            if p.feasible {
+                format!("{:.2}", p.cost)
+            } else {
+                "infeasible".to_string()
+            },
+            p.yield_pct
+        );
+    }
+    let _ = writeln!(s, "\n  {} sheets evaluated", a.evaluations);
+    s
+}
+
+fn parse_tolerance(spec: &str) -> anyhow::Result<Tolerance> {
+    let (key, rest) = spec
+        .split_once('=')
+        .ok_or_else(|| anyhow!("--tolerance {spec}: expected KEY=DIST:…"))?;
+    let key = key.trim();
+    let param = Param::from_key(key).ok_or_else(|| {
+        anyhow!(
+            "--tolerance {key}: not a numeric design parameter (known: {})",
+            Param::ALL.map(Param::key).join(", ")
+        )
+    })?;
+    let dist = rest
+        .trim()
+        .parse()
+        .map_err(|e: String| anyhow!("--tolerance {key}: {e}"))?;
+    Ok(Tolerance { param, dist })
+}
+
+fn montecarlo_text(r: &McResult, seed: u64, shard: bool) -> String {
+    let mut s = if shard {
+        format!(
+            "Tolerance Monte Carlo: samples {}..{} of the run with seed {seed} (a shard); \
+             pass rate {:.1} %\n",
+            r.first_sample,
+            r.first_sample + r.samples.len(),
+            r.overall_pass_rate()
+        )
+    } else {
+        format!(
+            "Tolerance Monte Carlo: {} samples, seed {seed}; overall pass rate {:.1} %\n",
+            r.samples.len(),
+            r.overall_pass_rate()
+        )
+    };
+    s.push_str("(every item of the sheet; the closed-loop items with the quasi-static model)\n\n");
+    let _ = writeln!(
+        s,
+        "  {:<46} {:>12} {:>10} {:>10} {:>10}  unit",
+        "item", "pass", "mean", "min", "max"
+    );
+    for (k, ((_, rate), item)) in r.pass_rates().iter().zip(&r.items).enumerate() {
+        let rate = rate.map_or("not computed".to_string(), |v| format!("{v:.1} %"));
+        let v = r.values(k);
+        if v.is_empty() {
+            let _ = writeln!(s, "  {:<46} {rate:>12}", item.text);
+            continue;
+        }
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            });
+        let _ = writeln!(
+            s,
+            "  {:<46} {rate:>12} {mean:>10.4} {lo:>10.4} {hi:>10.4}  {}",
+            item.text, item.unit
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n  what drives failures (Spearman rank correlation with failing)"
+    );
+    for (key, rho) in r.failure_drivers() {
+        let _ = writeln!(s, "  {key:<32} {rho:>+7.3}");
+    }
+    s
+}
