@@ -2052,6 +2052,77 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
 }
 
 #[test]
+fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
+    // README: Exploration → Tolerance Monte Carlo: target yield / Allocate tolerances / Cancel allocation / Apply allocated tolerances / Undo apply / Save tolerances… / Open tolerances…
+    use valve_designer::analysis::explore::tolerances::ToleranceSet;
+    let f = Fixture::new();
+    let mut six = presets::default_design();
+    six.name = "Six".into();
+    six.edges.overlap_um = [6.0; 4];
+    f.write("six.toml", &six.to_toml_string());
+    let mut h = f.harness(|app| app.set_tab(Tab::Exploration));
+    menu(&mut h, &["File", "Open…"]);
+    pick_file(&mut h, "Open design", "six.toml");
+    click(&mut h, "Tolerance Monte Carlo");
+    h.get_by_label("samples").set_value_accesskit(60.0);
+    h.get_by_label("target yield").set_value_accesskit(50.0);
+    h.run();
+    click(&mut h, "Allocate tolerances");
+    common::run_until(&mut h, 300, |app| !app.store.explore.running());
+    let a = h.state().store.explore.allocation.clone().unwrap();
+    assert!(a.feasible, "{:?}", a.reason);
+    assert_eq!(a.target_yield_pct, 50.0);
+    // The shipped tolerances pass more than half of the 6 µm valves: the allocation
+    // opens tolerances and costs less.
+    assert!(a.baseline_yield_pct > 50.0 && a.cost < a.baseline_cost);
+    assert!(shows(&h, "allocation for 50 %: yield"));
+    assert!(shows(&h, "t allocated") && shows(&h, "cost allocated"));
+    assert_eq!(
+        a.curve.len(),
+        4,
+        "the cost–yield curve at 90, 95, 99, 99.9 %"
+    );
+    click(&mut h, "Apply allocated tolerances");
+    assert_eq!(h.state().explore.tolerances, a.set);
+    click(&mut h, "Undo apply");
+    assert_eq!(h.state().explore.tolerances, ToleranceSet::default());
+    // Saved as a tolerance file, opened back.
+    click(&mut h, "Apply allocated tolerances");
+    click(&mut h, "Save tolerances…");
+    save_file(&mut h, "Save tolerances");
+    let saved = f.path("tolerances.toml");
+    assert_eq!(
+        valve_designer::io::tolerances::load_file(&saved).unwrap(),
+        a.set
+    );
+    click(&mut h, "Undo apply");
+    click(&mut h, "Open tolerances…");
+    pick_file(&mut h, "Open tolerances", "tolerances.toml");
+    assert_eq!(h.state().explore.tolerances, a.set);
+    // A broken file is refused with the key and value; the tolerances stay.
+    f.write("broken.toml", "[tolerances]\n\"flow.cq\" = \"normal:-1\"\n");
+    click(&mut h, "Open tolerances…");
+    pick_file(&mut h, "Open tolerances", "broken.toml");
+    let banner = h.state().error_banner.clone().unwrap_or_default();
+    assert!(
+        banner.contains("broken.toml") && banner.contains("flow.cq"),
+        "{banner}"
+    );
+    assert_eq!(h.state().explore.tolerances, a.set);
+    // A long allocation shows its progress and cancels, keeping the previous answer.
+    h.get_by_label("samples").set_value_accesskit(100_000.0);
+    h.run();
+    click(&mut h, "Allocate tolerances");
+    h.step();
+    h.step();
+    assert!(shows(&h, "sheets"), "progress in sheets evaluated");
+    common::find(&h, "Cancel allocation").click();
+    common::run_until(&mut h, 30, |app| !app.store.explore.running());
+    assert!(shows(&h, "cancelled"));
+    assert_eq!(h.state().store.explore.allocation, Some(a));
+}
+
+#[test]
 fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
     // README: Exploration → Trapezoid optimiser: Bode inside the template in force / Run / Cancel / Apply to design
     let f = Fixture::new();

@@ -50,6 +50,10 @@ pub enum Purpose {
     SaveLimits,
     /// Load spec limits.
     LoadLimits,
+    /// Save the Monte Carlo's tolerances.
+    SaveTolerances,
+    /// Open a tolerance file.
+    OpenTolerances,
     /// A measured frequency response (SPEC §15).
     MeasuredBode,
 }
@@ -77,6 +81,8 @@ impl Purpose {
             Self::DoeResults => ("Real test results (DOE)", false, "CSV", &["csv"]),
             Self::SaveLimits => ("Save spec limits", true, "Spec limits (TOML)", &["toml"]),
             Self::LoadLimits => ("Load spec limits", false, "Spec limits (TOML)", &["toml"]),
+            Self::SaveTolerances => ("Save tolerances", true, "Tolerances (TOML)", &["toml"]),
+            Self::OpenTolerances => ("Open tolerances", false, "Tolerances (TOML)", &["toml"]),
             Self::MeasuredBode => ("Measured frequency response", false, "CSV", &["csv"]),
         }
     }

@@ -142,19 +142,7 @@ impl DesignerApp {
                     self.fail("fix the invalid values before running a tool");
                 } else {
                     let wake = self.wake.clone();
-                    // The Monte Carlo checks the sheet as the window shows it: the Bode
-                    // tab's frequencies and amplitude, the Redundancy tab's seized X_s.
-                    let cl = &self.store.settings.closed_loop;
-                    let closed_loop = crate::analysis::dynamics::closed_loop::ClosedLoopOptions {
-                        freqs_hz: cl.freqs_hz(),
-                        amplitude_m: crate::units::mm_to_m(cl.amplitude_mm),
-                        ..crate::analysis::closed_loop_options(&self.store.design)
-                    };
-                    let seized = self
-                        .store
-                        .settings
-                        .redundancy
-                        .seized_at_m(self.store.design.stroke.x_max_mm);
+                    let (closed_loop, seized) = self.run_settings();
                     let context = crate::ui::panels::explore::RunContext {
                         reference: &self.store.reference,
                         template: &self.store.template,
@@ -166,6 +154,49 @@ impl DesignerApp {
                         .explore
                         .start(*request, &self.store.design, &context, wake);
                 }
+            }
+            Command::Explore(ExploreAction::Allocate(request)) => {
+                if self.store.errors.is_some() {
+                    self.fail("fix the invalid values before allocating");
+                } else {
+                    let wake = self.wake.clone();
+                    let (closed_loop, seized) = self.run_settings();
+                    let context = crate::ui::panels::explore::RunContext {
+                        reference: &self.store.reference,
+                        template: &self.store.template,
+                        closed_loop: &closed_loop,
+                        seized_at_m: seized,
+                        limits: &self.store.settings.limits,
+                    };
+                    self.store.explore.start_allocation(
+                        *request,
+                        &self.store.design,
+                        &context,
+                        wake,
+                    );
+                }
+            }
+            Command::Explore(ExploreAction::CancelAllocation) => {
+                self.store.explore.cancel_allocation();
+            }
+            Command::Explore(ExploreAction::ApplyTolerances(set)) => {
+                let before = std::mem::replace(&mut self.explore.tolerances, *set);
+                self.explore.tolerances_before_apply = Some(before);
+                self.info(
+                    "applied the allocated tolerances (Undo apply restores the previous ones)",
+                );
+            }
+            Command::Explore(ExploreAction::UndoTolerances) => {
+                if let Some(before) = self.explore.tolerances_before_apply.take() {
+                    self.explore.tolerances = before;
+                    self.info("restored the tolerances from before the apply");
+                }
+            }
+            Command::Explore(ExploreAction::SaveTolerances) => {
+                self.ask_file(Purpose::SaveTolerances, Some("tolerances.toml".into()));
+            }
+            Command::Explore(ExploreAction::OpenTolerances) => {
+                self.ask_file(Purpose::OpenTolerances, None);
             }
             Command::Explore(ExploreAction::Cancel(tool)) => self.store.explore.cancel(tool),
             Command::Explore(ExploreAction::Apply(d)) => {
@@ -294,6 +325,15 @@ impl DesignerApp {
             Purpose::ExploreCsv(tool) => self.export_explore_csv(tool, path),
             Purpose::DoeResults => self.import_doe_results(path),
             Purpose::SaveLimits => self.save_limits(path),
+            Purpose::SaveTolerances => self.save_tolerances(path),
+            Purpose::OpenTolerances => match crate::io::tolerances::load_file(path) {
+                Ok(set) => {
+                    self.explore.tolerances = set;
+                    self.explore.tolerances_before_apply = None;
+                    self.info(format!("opened tolerances {}", path.display()));
+                }
+                Err(e) => self.fail(e.to_string()),
+            },
             Purpose::LoadLimits => match crate::io::limits::load_file(path) {
                 Ok(limits) => {
                     self.set_limits(limits);

@@ -262,4 +262,42 @@ impl DesignerApp {
             Err(e) => self.fail(e),
         }
     }
+
+    /// Writes the Monte Carlo's tolerances as a tolerance file (atomically, the previous
+    /// file kept as a backup).
+    pub fn save_tolerances(&mut self, path: &Path) {
+        let text = crate::export::tolerances::to_toml(
+            &self.explore.tolerances,
+            &format!(
+                "Tolerances of {} (servo valve designer)",
+                self.store.design.name
+            ),
+        );
+        match crate::export::write_keeping_backup(path, text.as_bytes()) {
+            Ok(()) => self.info(format!("saved tolerances {}", path.display())),
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    /// The Bode tab's transferometer and the Redundancy tab's seized position: what the
+    /// Monte Carlo and the allocation check the sheet with, as the window shows it.
+    pub(super) fn run_settings(
+        &self,
+    ) -> (
+        crate::analysis::dynamics::closed_loop::ClosedLoopOptions,
+        Option<f64>,
+    ) {
+        let cl = &self.store.settings.closed_loop;
+        let closed_loop = crate::analysis::dynamics::closed_loop::ClosedLoopOptions {
+            freqs_hz: cl.freqs_hz(),
+            amplitude_m: crate::units::mm_to_m(cl.amplitude_mm),
+            ..crate::analysis::closed_loop_options(&self.store.design)
+        };
+        let seized = self
+            .store
+            .settings
+            .redundancy
+            .seized_at_m(self.store.design.stroke.x_max_mm);
+        (closed_loop, seized)
+    }
 }

@@ -3,6 +3,7 @@
 //! forms and returns intents; Run starts the tool on a worker held by the store
 //! ([`Exploration`]) with progress and cancel; results export as CSV.
 
+mod allocation_view;
 mod doe_view;
 mod inverse_view;
 mod montecarlo_view;
@@ -10,14 +11,15 @@ mod results;
 
 pub use inverse_view::{InverseOutput, InversePanel};
 pub use montecarlo_view::{Histogram, ItemView, McView};
-pub use results::{Exploration, ExploreRequest, RunContext};
+pub use results::{AllocateRequest, Exploration, ExploreRequest, RunContext};
 
 use egui::{Grid, RichText, ScrollArea, Ui};
 use egui_plot::{Bar, BarChart, Corner, Heatmap, Legend, Line, Plot, PlotPoint, Points};
 
 use crate::analysis::explore::doe::{self, Desirability, Factor, Goal, Plan, Response};
-use crate::analysis::explore::montecarlo::{self, Dist, McResult, Tolerance};
+use crate::analysis::explore::montecarlo::{Dist, McResult};
 use crate::analysis::explore::predesign::PreDesign;
+use crate::analysis::explore::tolerances::ToleranceSet;
 use crate::design::{Design, Param};
 use crate::palette;
 use crate::ui::app::{Command, Store};
@@ -58,6 +60,18 @@ pub enum ExploreAction {
     ExportCsv(Tool),
     /// Import real test results for the DOE (CSV).
     ImportDoeResults,
+    /// Allocate the tolerances (SPEC §16) on a worker.
+    Allocate(Box<AllocateRequest>),
+    /// Cancel the allocation.
+    CancelAllocation,
+    /// Make these the Monte Carlo's tolerances (one edit, undone by *Undo apply*).
+    ApplyTolerances(Box<ToleranceSet>),
+    /// Restore the tolerances from before the last *Apply*.
+    UndoTolerances,
+    /// Save the tolerances as a tolerance file (TOML).
+    SaveTolerances,
+    /// Open a tolerance file (TOML).
+    OpenTolerances,
 }
 
 /// The exploration tab: what its forms hold (the tool shown, each tool's settings). Its
@@ -83,8 +97,13 @@ pub struct ExplorePanel {
     pub samples: usize,
     /// Monte Carlo seed.
     pub seed: u64,
-    /// Tolerances.
-    pub tolerances: Vec<Tolerance>,
+    /// Tolerances, with their classes and costs (SPEC §16).
+    pub tolerances: ToleranceSet,
+    /// The allocation's target yield (%).
+    pub target_yield_pct: f64,
+    /// The tolerances before the last *Apply allocated tolerances* (what *Undo apply*
+    /// restores).
+    pub tolerances_before_apply: Option<ToleranceSet>,
     /// Optimiser: keep the Bode diagram inside the template.
     pub with_bode: bool,
     /// Factor shown on the desirability curve.
@@ -148,7 +167,9 @@ impl Default for ExplorePanel {
                 .collect(),
             samples: 1000,
             seed: 1,
-            tolerances: montecarlo::default_tolerances(),
+            tolerances: ToleranceSet::default(),
+            target_yield_pct: 99.0,
+            tolerances_before_apply: None,
             with_bode: false,
             curve_factor: 0,
             inverse: InversePanel::default(),
@@ -205,7 +226,7 @@ impl ExplorePanel {
             Tool::MonteCarlo => ExploreRequest::MonteCarlo {
                 samples: self.samples,
                 seed: self.seed,
-                tolerances: self.tolerances.clone(),
+                tolerances: self.tolerances.tolerances(),
             },
             Tool::Optimizer => ExploreRequest::Optimizer {
                 with_bode: self.with_bode,
@@ -275,7 +296,12 @@ impl ExplorePanel {
         match self.tool {
             Tool::PreDesign => self.predesign_controls(ui),
             Tool::Doe => self.doe_controls(ui, design),
-            Tool::MonteCarlo => self.mc_controls(ui),
+            Tool::MonteCarlo => {
+                self.mc_controls(ui);
+                if let Some(a) = self.allocation_controls(ui, results, limits) {
+                    action = Some(a);
+                }
+            }
             Tool::Inverse => self.inverse.controls_ui(ui, limits),
             Tool::Optimizer => {
                 ui.checkbox(
@@ -347,6 +373,11 @@ impl ExplorePanel {
                 }
             }
             Tool::MonteCarlo => {
+                if let Some(a) = results.allocation.as_ref().and_then(|a| {
+                    allocation_view::results_ui(ui, a, self.tolerances_before_apply.is_some())
+                }) {
+                    action = Some(a);
+                }
                 if let Some(v) = &results.mc_view {
                     montecarlo_view::mc_results(ui, v, rest);
                 }

@@ -7,6 +7,7 @@ use super::{
     Bar, BarChart, Corner, Dist, ExplorePanel, Grid, Legend, McResult, Plot, RichText, ScrollArea,
     Ui, color, field, palette,
 };
+use crate::analysis::explore::tolerances::{COST_ASSUMPTION, ToleranceClass, ToleranceEntry};
 use crate::units::format_sig;
 use egui_plot::{Span, VLine};
 
@@ -171,21 +172,61 @@ impl ExplorePanel {
             ui.add(egui::DragValue::new(&mut self.seed))
                 .labelled_by(l.id);
         });
-        egui::CollapsingHeader::new("Tolerances (deviation from nominal, file units)")
-            .default_open(false)
-            .show(ui, |ui| {
-                Grid::new("tolerances")
-                    .striped(true)
-                    .num_columns(2)
-                    .show(ui, |ui| {
-                        for (i, t) in self.tolerances.iter_mut().enumerate() {
-                            ui.label(t.param.key());
-                            ui.horizontal(|ui| dist_ui(ui, i, &mut t.dist));
+        egui::CollapsingHeader::new(format!(
+            "Tolerances (deviation from nominal, file units): cost {:.2}",
+            self.tolerances.cost()
+        ))
+        .default_open(false)
+        .show(ui, |ui| {
+            ui.label(RichText::new(COST_ASSUMPTION).weak());
+            ScrollArea::horizontal()
+                .id_salt("tolerances-scroll")
+                .show(ui, |ui| {
+                    Grid::new("tolerances")
+                        .striped(true)
+                        .num_columns(5)
+                        .show(ui, |ui| {
+                            for h in ["parameter", "deviation", "", "t [file unit]", "cost"] {
+                                ui.strong(h);
+                            }
                             ui.end_row();
-                        }
-                    });
-            });
+                            for (i, e) in self.tolerances.entries.iter_mut().enumerate() {
+                                ui.label(e.tolerance.param.key());
+                                ui.horizontal(|ui| dist_ui(ui, i, &mut e.tolerance.dist));
+                                class_ui(ui, i, e);
+                                ui.label(format_sig(e.t(), 3));
+                                match e.manufacturing_cost() {
+                                    Some(c) => ui
+                                        .label(format!("{:.2}", c.cost(e.t())))
+                                        .on_hover_text(format!(
+                                            "A + B/t = {} + {}/t, capability t {}…{}",
+                                            c.a, c.b, c.t_min, c.t_max
+                                        )),
+                                    None => ui.label(RichText::new("—").weak()),
+                                };
+                                ui.end_row();
+                            }
+                        });
+                });
+        });
     }
+}
+
+/// A tolerance's class: a parameter with a cost model can be either; one without stays
+/// an uncertainty (its cost would have to come from a tolerance file).
+fn class_ui(ui: &mut Ui, i: usize, e: &mut ToleranceEntry) {
+    if e.cost.is_none() {
+        ui.label(ToleranceClass::Uncertainty.key());
+        return;
+    }
+    egui::ComboBox::new(("tolerance-class", i), "class")
+        .width(110.0)
+        .selected_text(e.class.key())
+        .show_ui(ui, |ui| {
+            for c in [ToleranceClass::Manufacturing, ToleranceClass::Uncertainty] {
+                ui.selectable_value(&mut e.class, c, c.key());
+            }
+        });
 }
 
 /// The Monte Carlo's result as its view says: pass rates, drivers, every histogram.

@@ -8,10 +8,12 @@ use crate::analysis::SpecLimits;
 use crate::analysis::SpeedReference;
 use crate::analysis::dynamics::closed_loop::ClosedLoopOptions;
 use crate::analysis::dynamics::templates::Template;
+use crate::analysis::explore::allocate::{self, AllocateError, AllocateOptions, Allocation};
 use crate::analysis::explore::doe::{self, Desirability, Factor, Plan, Response};
 use crate::analysis::explore::inverse::{InverseError, InverseOptions};
 use crate::analysis::explore::montecarlo::{self, McOptions, McResult, Tolerance};
 use crate::analysis::explore::predesign::{self, PreDesign, Targets, TrapezoidOptimum};
+use crate::analysis::explore::tolerances::ToleranceSet;
 use crate::design::Design;
 use crate::export::markdown::{doe_markdown, mc_markdown, predesign_markdown};
 use crate::ui::worker::{Job, Wake};
@@ -73,6 +75,23 @@ impl ExploreRequest {
     }
 }
 
+/// What *Allocate tolerances* starts (SPEC §16): the Monte Carlo's samples and seed, the
+/// tolerances it starts from, the target.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AllocateRequest {
+    /// Samples per yield estimate.
+    pub samples: usize,
+    /// Seed of the common random numbers (the re-check uses seed + 1).
+    pub seed: u64,
+    /// The tolerances it starts from.
+    pub set: ToleranceSet,
+    /// The target yield (%).
+    pub target_yield_pct: f64,
+}
+
+/// The sheets an allocation evaluates, about, per sample (the progress bar's total).
+const ALLOCATION_SHEETS_PER_SAMPLE: usize = 8;
+
 /// What a run is checked against besides the design: the sheet as the window shows it.
 pub struct RunContext<'a> {
     /// The mixability reference in force.
@@ -95,6 +114,9 @@ pub struct Exploration {
     mc_job: Option<Job<(McResult, McView)>>,
     opt_job: Option<Job<TrapezoidOptimum, predesign::OptimizeError>>,
     inverse_job: Option<Job<InverseOutput, InverseError>>,
+    alloc_job: Option<Job<Allocation, AllocateError>>,
+    /// The last allocation (SPEC §16).
+    pub allocation: Option<Allocation>,
     /// Pre-design result.
     pub predesign: Option<PreDesign>,
     /// DOE result (virtual or from imported tests).
@@ -120,6 +142,62 @@ impl Exploration {
             || self.mc_job.is_some()
             || self.opt_job.is_some()
             || self.inverse_job.is_some()
+            || self.alloc_job.is_some()
+    }
+
+    /// The allocation's progress (sheets evaluated, estimated total) while it runs.
+    #[must_use]
+    pub fn allocation_progress(&self) -> Option<(usize, usize)> {
+        self.alloc_job.as_ref().map(Job::progress)
+    }
+
+    /// Cancels the allocation: it stops at its next sheet; the previous one stays.
+    pub fn cancel_allocation(&mut self) {
+        if let Some(j) = &self.alloc_job {
+            j.cancel();
+            self.message = Some("cancelling…".into());
+        }
+    }
+
+    /// Starts an allocation on `design` against `context` on a worker.
+    pub fn start_allocation(
+        &mut self,
+        request: AllocateRequest,
+        design: &Design,
+        context: &RunContext<'_>,
+        wake: Wake,
+    ) {
+        let d = design.clone();
+        let r = context.reference.clone();
+        let options = AllocateOptions {
+            target_yield_pct: request.target_yield_pct,
+            mc: McOptions {
+                samples: request.samples,
+                seed: request.seed,
+                limits: context.limits.clone(),
+                closed_loop: Some(montecarlo::McClosedLoop {
+                    options: context.closed_loop.clone(),
+                    template: context.template.clone(),
+                }),
+                redundancy: true,
+                seized_at_m: context.seized_at_m,
+                ..McOptions::default()
+            },
+            check_seed: request.seed.wrapping_add(1),
+            set: request.set,
+            curve_targets_pct: allocate::CURVE_TARGETS_PCT.to_vec(),
+        };
+        let total = request.samples * ALLOCATION_SHEETS_PER_SAMPLE;
+        let started = Job::spawn("allocate", total, wake, move |p| {
+            allocate::allocate(&d, &r, &options, &p.cancel, &p.done)
+        });
+        match started {
+            Ok(j) => {
+                self.alloc_job = Some(j);
+                self.message = None;
+            }
+            Err(e) => self.message = Some(e),
+        }
     }
 
     /// Collects finished jobs; returns a one-line summary of each for the session log.
@@ -140,6 +218,23 @@ impl Exploration {
                 }
             };
         }
+        collect!(alloc_job, "allocate", |s: &mut Self, a: Allocation| {
+            let summary = format!(
+                "tolerance allocation for {} %: {}, yield {:.2} % (lower bound {:.2} %), cost {:.2} (start {:.2})",
+                a.target_yield_pct,
+                if a.feasible {
+                    "feasible"
+                } else {
+                    "not feasible"
+                },
+                a.yield_pct,
+                a.yield_lower_pct,
+                a.cost,
+                a.baseline_cost
+            );
+            s.allocation = Some(a);
+            summary
+        });
         collect!(predesign_job, "predesign", |s: &mut Self, p: PreDesign| {
             let summary = predesign_markdown(&p);
             s.predesign = Some(p);

@@ -1,0 +1,209 @@
+//! The tolerance allocation in the Monte Carlo tool (SPEC §16): the target, *Allocate
+//! tolerances* on a worker with its progress and cancel, the tolerance file, and the
+//! answer as the analysis gave it — current against allocated tolerances, the cost–yield
+//! curve, *Apply*. Nothing here computes: the table and curve are the result's.
+
+use egui_plot::{HoverPosition, Legend, Line, Plot, Points};
+
+use super::{AllocateRequest, ExploreAction, ExplorePanel, Grid, RichText, Ui, color, palette};
+use crate::analysis::SpecLimits;
+use crate::analysis::explore::allocate::Allocation;
+use crate::analysis::explore::tolerances::COST_ASSUMPTION;
+use crate::ui::widgets::{ERROR, WARNING, hover_text};
+use crate::units::format_sig;
+
+impl ExplorePanel {
+    /// The allocation's row: target, *Allocate tolerances* (or its progress and *Cancel
+    /// allocation*), *Save tolerances…*, *Open tolerances…*.
+    pub(super) fn allocation_controls(
+        &mut self,
+        ui: &mut Ui,
+        results: &super::Exploration,
+        _limits: &SpecLimits,
+    ) -> Option<ExploreAction> {
+        let mut action = None;
+        ui.horizontal_wrapped(|ui| {
+            let l = ui.label("target yield");
+            ui.add(
+                egui::DragValue::new(&mut self.target_yield_pct)
+                    .range(1.0..=99.99)
+                    .speed(0.1)
+                    .max_decimals(2)
+                    .suffix(" %"),
+            )
+            .labelled_by(l.id)
+            .on_hover_text("the share of valves that pass every item of the sheet in force");
+            if let Some((done, total)) = results.allocation_progress() {
+                if ui.button("Cancel allocation").clicked() {
+                    action = Some(ExploreAction::CancelAllocation);
+                }
+                #[allow(clippy::cast_precision_loss)]
+                let fraction = (done as f32 / total.max(1) as f32).min(1.0);
+                ui.add(
+                    egui::ProgressBar::new(fraction)
+                        .text(format!("{done} / about {total} sheets"))
+                        .desired_width(240.0),
+                );
+            } else if ui
+                .button("Allocate tolerances")
+                .on_hover_text(
+                    "the cheapest manufacturing tolerances (cost A + B/t each) whose yield \
+                     reaches the target, with the samples and seed above",
+                )
+                .clicked()
+            {
+                action = Some(ExploreAction::Allocate(Box::new(AllocateRequest {
+                    samples: self.samples,
+                    seed: self.seed,
+                    set: self.tolerances.clone(),
+                    target_yield_pct: self.target_yield_pct,
+                })));
+            }
+            if ui.button("Save tolerances…").clicked() {
+                action = Some(ExploreAction::SaveTolerances);
+            }
+            if ui.button("Open tolerances…").clicked() {
+                action = Some(ExploreAction::OpenTolerances);
+            }
+        });
+        action
+    }
+}
+
+/// The allocation's answer: its verdict, the table, the curve, *Apply allocated
+/// tolerances* (when feasible) and *Undo apply* (when an apply can be undone).
+pub(super) fn results_ui(ui: &mut Ui, a: &Allocation, can_undo: bool) -> Option<ExploreAction> {
+    let mut action = None;
+    let verdict = if a.feasible {
+        let short = a.yield_pct < a.target_yield_pct;
+        RichText::new(format!(
+            "allocation for {} %: yield {:.2} % (95 % lower bound {:.2} %, independent seed), cost {:.2} against {:.2} now (yield {:.2} %){}",
+            a.target_yield_pct, a.yield_pct, a.yield_lower_pct, a.cost, a.baseline_cost, a.baseline_yield_pct,
+            if short { "; below the target on the independent seed: more samples make the estimate surer" } else { "" }
+        ))
+        .color(if short { WARNING } else { color(palette::PASS) })
+    } else {
+        RichText::new(format!(
+            "allocation for {} %: not feasible; the tightest tolerances give {:.2} %",
+            a.target_yield_pct, a.yield_pct
+        ))
+        .color(ERROR)
+    };
+    ui.label(verdict.strong());
+    if let Some(r) = &a.reason {
+        ui.label(RichText::new(r).color(WARNING));
+    }
+    ui.label(RichText::new(COST_ASSUMPTION).weak());
+    {
+        {
+            Grid::new("allocation")
+                .striped(true)
+                .num_columns(6)
+                .show(ui, |ui| {
+                    for h in [
+                        "tolerance",
+                        "t now",
+                        "t allocated",
+                        "cost now",
+                        "cost allocated",
+                        "drives",
+                    ] {
+                        ui.strong(h);
+                    }
+                    ui.end_row();
+                    for t in &a.table {
+                        ui.label(&t.key);
+                        ui.label(format_sig(t.t_baseline, 3));
+                        let opened = t.t > t.t_baseline;
+                        ui.label(RichText::new(format_sig(t.t, 3)).color(if opened {
+                            color(palette::PASS)
+                        } else {
+                            WARNING
+                        }))
+                        .on_hover_text(if opened {
+                            "opened (cheaper)"
+                        } else {
+                            "closed"
+                        });
+                        ui.label(format!("{:.2}", t.cost_baseline));
+                        ui.label(format!("{:.2}", t.cost));
+                        ui.label(t.drives.as_deref().unwrap_or("—"));
+                        ui.end_row();
+                    }
+                });
+            if !a.binding_items.is_empty() {
+                ui.label(format!("binding items: {}", a.binding_items.join(", ")));
+            }
+            ui.horizontal(|ui| {
+                if a.feasible
+                    && ui
+                        .button("Apply allocated tolerances")
+                        .on_hover_text(
+                            "the Monte Carlo's tolerances become these (Undo apply restores)",
+                        )
+                        .clicked()
+                {
+                    action = Some(ExploreAction::ApplyTolerances(Box::new(a.set.clone())));
+                }
+                if can_undo && ui.button("Undo apply").clicked() {
+                    action = Some(ExploreAction::UndoTolerances);
+                }
+            });
+        }
+        curve_plot(ui, a);
+    }
+    ui.separator();
+    action
+}
+
+/// Cost against target yield (90, 95, 99, 99.9 %), the feasible targets joined.
+fn curve_plot(ui: &mut Ui, a: &Allocation) {
+    let feasible: Vec<[f64; 2]> = a
+        .curve
+        .iter()
+        .filter(|p| p.feasible)
+        .map(|p| [p.target_yield_pct, p.cost])
+        .collect();
+    Plot::new("cost-yield")
+        .height(170.0)
+        .width(ui.available_width().min(640.0))
+        .x_axis_label("target yield [%]")
+        .y_axis_label("cost [cost units]")
+        .legend(Legend::default())
+        .label_formatter(|pos: &HoverPosition<'_>| {
+            Some(hover_text(pos, |p| {
+                format!("yield {:.2} %\ncost {:.2}", p.x, p.y)
+            }))
+        })
+        .show(ui, |p| {
+            if !feasible.is_empty() {
+                p.line(
+                    Line::new("cost–yield curve", feasible.clone()).color(color(palette::SPEED)),
+                );
+                p.points(Points::new("feasible targets", feasible).radius(3.0));
+            }
+            let infeasible: Vec<[f64; 2]> = a
+                .curve
+                .iter()
+                .filter(|p| !p.feasible)
+                .map(|p| [p.target_yield_pct, p.cost])
+                .collect();
+            if a.feasible {
+                p.points(
+                    Points::new(
+                        format!("this allocation ({} %)", a.target_yield_pct),
+                        vec![[a.target_yield_pct, a.cost]],
+                    )
+                    .radius(4.0)
+                    .color(color(palette::PASS)),
+                );
+            }
+            if !infeasible.is_empty() {
+                p.points(
+                    Points::new("not reachable (tightest tolerances' cost)", infeasible)
+                        .radius(3.0)
+                        .color(ERROR),
+                );
+            }
+        });
+}
