@@ -704,6 +704,36 @@ fn reference_panel_buttons_do_what_the_menu_does() {
 }
 
 #[test]
+fn manufacturing_rules_warn_beside_the_design_with_the_users_limits() {
+    // README: Design panel → manufacturing rules: warnings
+    let mut h = common::harness();
+    common::settle(&mut h);
+    // The study's valve has one slot per edge: the one warning.
+    click(&mut h, "manufacturing rules: 1 warning(s)");
+    assert!(shows(&h, "1 slot per edge"));
+    slider(&mut h, "radius b", 12.0);
+    common::settle(&mut h);
+    assert!(shows(&h, "manufacturing rules: 2 warning(s)"));
+    assert!(shows(&h, "edge b: radius 12 µm is not a sharp edge"));
+    // The limit is the user's: with sharp edges up to 15 µm the warning goes.
+    click(&mut h, "Limits (editable)");
+    h.get_by_label("sharp edge: radius max")
+        .set_value_accesskit(15.0);
+    h.run();
+    assert_eq!(
+        h.state()
+            .store
+            .settings
+            .limits
+            .manufacturing
+            .sharp_edge_max_um,
+        15.0
+    );
+    assert!(shows(&h, "manufacturing rules: 1 warning(s)"));
+    assert!(!shows(&h, "is not a sharp edge"));
+}
+
+#[test]
 fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals() {
     // README: Specification → Limits (editable): every limit, Reset to SPEC defaults, Save limits…, Load limits…
     let f = Fixture::new();
@@ -1893,7 +1923,7 @@ fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
 
 #[test]
 fn predesign_runs_and_applies_as_one_edit() {
-    // README: Exploration → Pre-design: Run / Apply to design
+    // README: Exploration → Pre-design: Run / Apply to design / Apply buildable design
     let mut h = common::harness_with(|app| {
         app.load_design(presets::load("rectangular-1.38").unwrap(), "rectangular");
         app.set_tab(Tab::Exploration);
@@ -1911,6 +1941,11 @@ fn predesign_runs_and_applies_as_one_edit() {
     assert_eq!(h.state().store.design.restriction, answer.restriction);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().store.design, before);
+    // σ = 1.275 mm is not a drill size: the buildable design (0.05 mm steps) beside it.
+    assert!(shows(&h, "buildable: σ = 1.3 mm"));
+    click(&mut h, "Apply buildable design");
+    assert_eq!(h.state().store.design.restriction.diameter_mm, 1.3);
+    assert_eq!(h.state().store.design.slot.small_base_mm, a);
 }
 
 #[test]
@@ -2178,7 +2213,7 @@ fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
 
 #[test]
 fn exploration_inverse_slot_design_runs_cancels_and_applies() {
-    // README: Exploration → Inverse slot design: segments, free vertices, limits / Run / Cancel / Apply rectangle / Apply trapezoid / Apply profile
+    // README: Exploration → Inverse slot design: segments, free vertices, limits / Run / Cancel / Apply rectangle / Apply trapezoid / Apply profile / Apply buildable profile
     let mut h = common::harness();
     click(&mut h, "Exploration");
     click(&mut h, "Inverse slot design");
@@ -2254,6 +2289,21 @@ fn exploration_inverse_slot_design_runs_cancels_and_applies() {
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().store.design, before);
+    // The profile with σ rounded to the manufacturing rules' step (0.05 mm), its figures
+    // beside the exact ones.
+    let b = r.profile.buildable.as_ref().unwrap();
+    let sigma = b.design.restriction.diameter_mm;
+    assert!(
+        (sigma / 0.05 - (sigma / 0.05).round()).abs() < 1e-9,
+        "{sigma}"
+    );
+    assert!(shows(&h, &format!("{:.2}", b.worst_dv_mm_s)));
+    click(&mut h, "Apply buildable profile");
+    assert_eq!(h.state().store.design.restriction.diameter_mm, sigma);
+    assert_eq!(
+        h.state().store.design.slot.profile_mm,
+        Some(r.profile.profile_mm.clone())
+    );
 }
 
 #[test]

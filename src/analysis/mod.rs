@@ -145,6 +145,8 @@ pub struct Evaluation {
     pub redundancy: Option<redundancy::Redundancy>,
     /// The sheet at −40 °C, the design's oil and +110 °C, when asked for.
     pub corners: Option<Vec<corners::CornerSheet>>,
+    /// The manufacturing rules the design breaks, with the limits in force (SPEC §16).
+    pub manufacturing: Vec<spec::manufacturing::RuleWarning>,
 }
 
 /// Stage 1 of the workflow: the static analysis and, when asked, the redundancy analysis.
@@ -313,5 +315,6 @@ pub fn evaluate(
         closed_loop,
         redundancy,
         corners,
+        manufacturing: options.analysis.limits.manufacturing.check(design),
     })
 }

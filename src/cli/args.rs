@@ -377,6 +377,12 @@ pub struct PredesignArgs {
     /// Write the pre-designed design here.
     #[arg(long, value_name = "FILE.toml")]
     pub out: Option<PathBuf>,
+    /// Write the buildable design instead (σ rounded to the manufacturing rules' step).
+    #[arg(long, requires = "out")]
+    pub buildable: bool,
+    /// Specification limits (TOML): the manufacturing rules' restriction step.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
 }
 
 /// Arguments of `doe`.

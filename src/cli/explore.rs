@@ -22,11 +22,15 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
         start_mm,
         q_max_l_min,
         out,
+        buildable,
+        spec,
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
+    let limits = super::load_limits(spec.as_deref())?;
     let targets = predesign::Targets {
         q_max_m3_s: crate::units::l_min_to_m3_s(q_max_l_min),
+        restriction_step_mm: limits.manufacturing.restriction_step_mm,
         ..predesign::Targets::default()
     };
     let progress = Progress::default();
@@ -66,8 +70,28 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
                 d.full_open_area_mm2(),
                 d.restriction.diameter_mm
             );
+            if let Some((b, row)) = &result.buildable {
+                let _ = writeln!(
+                    s,
+                    "buildable (σ in steps of {} mm): σ = {} mm, seized {:.3} L/min, v_ext / v_ret {:.1} / {:.1} mm/s, {}",
+                    targets.restriction_step_mm,
+                    b.restriction.diameter_mm,
+                    crate::units::m3_s_to_l_min(row.seized_m3_s),
+                    crate::units::m_s_to_mm_s(row.speed_extension_m_s),
+                    crate::units::m_s_to_mm_s(row.speed_retraction_m_s),
+                    if row.in_band {
+                        "in band"
+                    } else {
+                        "NOT in band"
+                    }
+                );
+            }
             if let Some(path) = &out {
-                crate::export::write_keeping_backup(path, d.to_toml_string().as_bytes())
+                let written = match (&result.buildable, buildable) {
+                    (Some((b, _)), true) => b,
+                    _ => d,
+                };
+                crate::export::write_keeping_backup(path, written.to_toml_string().as_bytes())
                     .map_err(internal)?;
                 let _ = writeln!(s, "written to {}", path.display());
             }

@@ -167,6 +167,7 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         closed_loop,
         redundancy,
         corners,
+        manufacturing,
     } = evaluate(&design, &reference, &template, &limits, true, corners)?;
     let closed_loop = closed_loop.ok_or_else(|| internal(anyhow!("closed loop missing")))?;
     let mut report = Report::new(
@@ -184,6 +185,7 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
     if let Some(c) = &corners {
         report = report.with_corners(c);
     }
+    report.manufacturing_warnings = manufacturing;
     if let Some(key) = report.non_finite_key() {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
     }

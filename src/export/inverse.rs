@@ -40,6 +40,36 @@ pub fn to_csv(r: &InverseResult) -> String {
     s
 }
 
+/// A slot with σ rounded to the buildable step (SPEC §16), and its figures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BuildableSlot {
+    /// σ on the step (mm).
+    pub restriction_diameter_mm: f64,
+    /// Worst |v − v_ref| (mm/s).
+    pub worst_dv_mm_s: f64,
+    /// Where (% of x_max).
+    pub at_opening_pct: f64,
+    /// No-load speeds (mm/s): extension, retraction.
+    pub no_load_speed_mm_s: [f64; 2],
+    /// Seized consumption by the closed formula (L/min).
+    pub seized_l_min: f64,
+    /// Both speeds in the band.
+    pub in_band: bool,
+}
+
+impl BuildableSlot {
+    fn of(c: &Candidate) -> Option<Self> {
+        c.buildable.as_ref().map(|b| Self {
+            restriction_diameter_mm: b.design.restriction.diameter_mm,
+            worst_dv_mm_s: b.worst_dv_mm_s,
+            at_opening_pct: b.at_opening_pct,
+            no_load_speed_mm_s: [b.speeds_mm_s.0, b.speeds_mm_s.1],
+            seized_l_min: b.seized_l_min,
+            in_band: b.in_band,
+        })
+    }
+}
+
 /// One simplified slot of the comparison.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SimpleSlot {
@@ -53,6 +83,8 @@ pub struct SimpleSlot {
     pub full_open_area_mm2: f64,
     /// σ (mm), 0 when none is needed.
     pub restriction_diameter_mm: f64,
+    /// The same slot with σ buildable.
+    pub buildable: Option<BuildableSlot>,
 }
 
 impl SimpleSlot {
@@ -63,6 +95,7 @@ impl SimpleSlot {
             small_base_mm: c.profile_mm[0][1],
             full_open_area_mm2: c.design.full_open_area_mm2(),
             restriction_diameter_mm: c.sigma_mm.unwrap_or(0.0),
+            buildable: BuildableSlot::of(c),
         }
     }
 }
@@ -90,6 +123,8 @@ pub struct InverseReport {
     pub no_load_speed_mm_s: [f64; 2],
     /// Its seized consumption by the closed formula (L/min).
     pub seized_l_min: f64,
+    /// The profile with σ rounded to the manufacturing rules' step, and its figures.
+    pub buildable: Option<BuildableSlot>,
     /// The best rectangle.
     pub rectangle: SimpleSlot,
     /// The best trapezoid.
@@ -116,6 +151,7 @@ impl InverseReport {
             restriction_diameter_mm: p.sigma_mm.unwrap_or(0.0),
             no_load_speed_mm_s: [p.speeds_mm_s.0, p.speeds_mm_s.1],
             seized_l_min: p.seized_l_min,
+            buildable: BuildableSlot::of(p),
             rectangle: SimpleSlot::new(&r.rectangle),
             trapezoid: SimpleSlot::new(&r.trapezoid),
             evaluations: r.evaluations,
@@ -209,6 +245,34 @@ impl InverseReport {
             "  profile no-load speeds {:.2} / {:.2} mm/s, seized consumption {:.3} L/min",
             self.no_load_speed_mm_s[0], self.no_load_speed_mm_s[1], self.seized_l_min
         );
+        let _ = writeln!(
+            s,
+            "\n  buildable σ (the manufacturing rules' step), each slot's figures with it:"
+        );
+        for (name, b) in [
+            ("rectangle", &r.buildable),
+            ("trapezoid", &t.buildable),
+            ("profile", &self.buildable),
+        ] {
+            match b {
+                Some(b) => {
+                    let _ = writeln!(
+                        s,
+                        "    {name:<10} σ = {} mm: worst |Δv| {:.2} mm/s at {:.1} %, speeds {:.2} / {:.2} mm/s{}, seized {:.3} L/min",
+                        b.restriction_diameter_mm,
+                        b.worst_dv_mm_s,
+                        b.at_opening_pct,
+                        b.no_load_speed_mm_s[0],
+                        b.no_load_speed_mm_s[1],
+                        if b.in_band { "" } else { " (NOT in band)" },
+                        b.seized_l_min
+                    );
+                }
+                None => {
+                    let _ = writeln!(s, "    {name:<10} no restriction");
+                }
+            }
+        }
         s
     }
 

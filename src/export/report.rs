@@ -126,6 +126,9 @@ pub struct Report {
     /// ([`Report::with_corners`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub corners: Option<Vec<CornerReport>>,
+    /// The manufacturing rules the design breaks (SPEC §16; warnings, not sheet items):
+    /// `rule` and `text`.
+    pub manufacturing_warnings: Vec<crate::analysis::spec::manufacturing::RuleWarning>,
     /// Solver health.
     pub solver: SolverReport,
 }
@@ -262,6 +265,7 @@ impl Report {
             slot: None,
             spec: analysis.spec.iter().map(SpecRow::from).collect(),
             corners: None,
+            manufacturing_warnings: Vec::new(),
             solver: SolverReport {
                 solves: analysis.curves.stats.solves,
                 bracketed: analysis.curves.stats.bracketed,
@@ -602,6 +606,16 @@ impl Report {
                 "  [{:^12}] {:<44} {:<22} required {}",
                 r.status, r.item, r.value_text, r.requirement
             );
+        }
+        let _ = writeln!(
+            s,
+            "\nManufacturing rules (warnings; limits with the spec limits)"
+        );
+        if self.manufacturing_warnings.is_empty() {
+            let _ = writeln!(s, "  all met");
+        }
+        for w in &self.manufacturing_warnings {
+            let _ = writeln!(s, "  [  WARNING   ] {}", w.text);
         }
         if let Some(corners) = &self.corners {
             corners_text(&mut s, corners);

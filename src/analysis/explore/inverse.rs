@@ -64,6 +64,9 @@ pub struct InverseOptions {
     pub points: usize,
     /// Model evaluations per search (one search per restart).
     pub evaluations_per_search: usize,
+    /// The step of buildable restriction diameters (mm; the manufacturing rules',
+    /// SPEC §16): each answer is also given with σ rounded to it.
+    pub restriction_step_mm: f64,
 }
 
 impl InverseOptions {
@@ -75,6 +78,7 @@ impl InverseOptions {
             free_vertices: false,
             limits: Manufacturing::default(),
             q_max_m3_s: crate::units::l_min_to_m3_s(limits.seized_consumption_max_l_min),
+            restriction_step_mm: limits.manufacturing.restriction_step_mm,
             band_m_s: (
                 crate::units::mm_s_to_m_s(limits.no_load_speed_min_mm_s),
                 crate::units::mm_s_to_m_s(limits.no_load_speed_max_mm_s),
@@ -104,6 +108,9 @@ pub struct Candidate {
     pub seized_l_min: f64,
     /// Both speeds in the band.
     pub in_band: bool,
+    /// The same slot with σ rounded to the buildable step, and its figures (SPEC §16);
+    /// `None` without a restriction, or when its solve failed.
+    pub buildable: Option<Box<Candidate>>,
 }
 
 /// The three answers side by side.
@@ -286,9 +293,39 @@ impl Problem<'_> {
         let mut d = self.design.clone();
         d.slot.set_profile(vertices.clone());
         let (sigma, servo) = size_restriction(&mut d, self.options.q_max_m3_s)?;
+        self.score(d, &servo, vertices, sigma)
+    }
+
+    /// `c` with σ rounded to the buildable step, scored as it is.
+    fn buildable(&self, c: &Candidate) -> Option<Box<Candidate>> {
+        let step = self.options.restriction_step_mm;
+        if !c.design.restriction.enabled || step <= 0.0 {
+            return None;
+        }
+        let rules = crate::analysis::spec::manufacturing::ManufacturingRules {
+            restriction_step_mm: step,
+            ..Default::default()
+        };
+        let mut d = c.design.clone();
+        d.restriction.diameter_mm = rules.buildable_diameter_mm(d.restriction.diameter_mm);
+        let servo = d.to_servo().ok()?;
+        let sigma = Some(d.restriction.diameter_mm * 1e-3);
+        self.score(d, &servo, c.profile_mm.clone(), sigma)
+            .ok()
+            .map(|s| Box::new(s.candidate))
+    }
+
+    /// The figures of design `d` (its servo `servo`, slot `vertices`, σ in m).
+    fn score(
+        &self,
+        d: Design,
+        servo: &crate::model::Servo,
+        vertices: Vec<[f64; 2]>,
+        sigma: Option<f64>,
+    ) -> Result<Scored, Rejected> {
         let x_max = servo.valve.x_max_m;
         let grid: Vec<f64> = self.grid_pct.iter().map(|p| p / 100.0 * x_max).collect();
-        let v = curves_at(&servo, grid)
+        let v = curves_at(servo, grid)
             .map_err(|e| {
                 self.solve_failures.set(self.solve_failures.get() + 1);
                 Rejected::solve(e)
@@ -311,7 +348,7 @@ impl Problem<'_> {
         let outside = |s: f64| ((lo - s).max(0.0) + (s - hi).max(0.0)) * 1e3;
         let penalty = outside(ext) + outside(ret);
         let objective = sum.powf(1.0 / 8.0) + 50.0 * penalty;
-        let seized = seized_l_min(&servo);
+        let seized = seized_l_min(servo);
         Ok(Scored {
             objective,
             candidate: Candidate {
@@ -323,6 +360,7 @@ impl Problem<'_> {
                 speeds_mm_s: (ext * 1e3, ret * 1e3),
                 seized_l_min: seized,
                 in_band: penalty == 0.0,
+                buildable: None,
             },
         })
     }
@@ -493,10 +531,14 @@ pub fn inverse_slot(
     let profile = problem.search(profile_family, start, progress, &mut evaluations)?;
     progress.set_total(evaluations);
     progress.set_done(evaluations);
+    let with_buildable = |mut c: Candidate| {
+        c.buildable = problem.buildable(&c);
+        c
+    };
     Ok(InverseResult {
-        rectangle,
-        trapezoid,
-        profile,
+        rectangle: with_buildable(rectangle),
+        trapezoid: with_buildable(trapezoid),
+        profile: with_buildable(profile),
         segments: m,
         evaluations,
         solve_failures: solve_failures.get(),

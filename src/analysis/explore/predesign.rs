@@ -21,6 +21,9 @@ pub struct Targets {
     pub speed_max_m_s: f64,
     /// Tolerance around the band centre (fraction): 10 %.
     pub tolerance: f64,
+    /// The step of buildable restriction diameters (mm; the manufacturing rules',
+    /// SPEC §16): the answer's σ is also given rounded to it, with that design's figures.
+    pub restriction_step_mm: f64,
 }
 
 impl Default for Targets {
@@ -30,6 +33,7 @@ impl Default for Targets {
             speed_min_m_s: 0.090,
             speed_max_m_s: 0.130,
             tolerance: 0.10,
+            restriction_step_mm: 0.05,
         }
     }
 }
@@ -75,6 +79,10 @@ pub struct PreDesign {
     pub design: Option<Design>,
     /// Why the stepping ended without a design in the band (`None` when one was found).
     pub stop: Option<Stop>,
+    /// The design with σ rounded to the buildable step, and its figures (SPEC §16):
+    /// beside the exact one, whether it still puts both speeds in the band. `None`
+    /// without a design, without a restriction, or when its solve failed.
+    pub buildable: Option<(Design, PreDesignRow)>,
 }
 
 /// Why the pre-design ended without a design in the band: the design space, not the
@@ -246,6 +254,32 @@ fn step(design: &Design, targets: &Targets) -> Result<(PreDesignRow, Design), St
     Ok((row, d))
 }
 
+/// `design` with its σ rounded to the buildable step, and its figures as a row.
+fn buildable(design: &Design, targets: &Targets) -> Option<(Design, PreDesignRow)> {
+    if !design.restriction.enabled || targets.restriction_step_mm <= 0.0 {
+        return None;
+    }
+    let rules = crate::analysis::spec::manufacturing::ManufacturingRules {
+        restriction_step_mm: targets.restriction_step_mm,
+        ..Default::default()
+    };
+    let mut d = design.clone();
+    d.restriction.diameter_mm = rules.buildable_diameter_mm(d.restriction.diameter_mm);
+    let servo = d.to_servo().ok()?;
+    let (ext, ret) = no_load_speeds(&servo).ok()?;
+    let (lo, hi) = targets.band_m_s();
+    let row = PreDesignRow {
+        width_mm: d.slot.small_base_mm,
+        full_open_area_mm2: d.full_open_area_mm2(),
+        sigma_mm: Some(d.restriction.diameter_mm),
+        seized_m3_s: servo.seized_consumption_closed_m3_s(),
+        speed_extension_m_s: ext,
+        speed_retraction_m_s: ret,
+        in_band: (lo..=hi).contains(&ext) && (lo..=hi).contains(&ret),
+    };
+    Some((d, row))
+}
+
 /// Steps still needed (an estimate for the progress bar): the gap from `value` to the
 /// band `(lo, hi)` over the change per step, from the last two steps when there are two,
 /// else from `value` being proportional to the stepped quantity `x` (step `dx`).
@@ -307,6 +341,7 @@ pub fn rectangular(
         if row.in_band {
             return Ok(PreDesign {
                 rows,
+                buildable: buildable(&candidate, targets),
                 design: Some(candidate),
                 stop: None,
             });
@@ -339,6 +374,7 @@ pub fn rectangular(
         rows,
         design: None,
         stop: Some(stop),
+        buildable: None,
     })
 }
 
@@ -380,6 +416,7 @@ pub fn trapezoid(
         if row.in_band {
             return Ok(PreDesign {
                 rows,
+                buildable: buildable(&candidate, targets),
                 design: Some(candidate),
                 stop: None,
             });
@@ -397,6 +434,7 @@ pub fn trapezoid(
         rows,
         design: None,
         stop: Some(stop),
+        buildable: None,
     })
 }
 

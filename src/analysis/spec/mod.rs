@@ -1,6 +1,7 @@
 //! The specification sheet (SPEC §11) as pass/fail items. Requirements are editable;
 //! defaults are the SPEC's. Values are shown in engineering units, as on the sheet.
 
+pub mod manufacturing;
 mod servo;
 
 use crate::analysis::statics::figures::Figures;
@@ -74,6 +75,8 @@ pub struct SpecLimits {
     pub pump_speed_min_mm_s: f64,
     /// Smallest %pilot (SPEC E11; the study's limit, its eq. 55).
     pub pilot_min_pct: f64,
+    /// The manufacturing rules' limits (SPEC §16; warnings, not sheet items).
+    pub manufacturing: manufacturing::ManufacturingRules,
 }
 
 impl Default for SpecLimits {
@@ -106,6 +109,7 @@ impl Default for SpecLimits {
             servos_per_pump: 3,
             pump_speed_min_mm_s: 0.0,
             pilot_min_pct: 70.0,
+            manufacturing: manufacturing::ManufacturingRules::default(),
         }
     }
 }
@@ -164,6 +168,7 @@ impl SpecLimits {
                 return Err(format!("{key} = {v}: must be a finite number"));
             }
         }
+        self.manufacturing.validate()?;
         if !(1..=4).contains(&self.bodies) {
             return Err(format!("bodies = {}: must be in 1…4", self.bodies));
         }

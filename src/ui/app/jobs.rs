@@ -93,6 +93,7 @@ impl DesignerApp {
     fn update_spec(&mut self) {
         let Some(r) = &self.store.results else {
             self.store.spec_items.clear();
+            self.store.manufacturing_warnings.clear();
             self.store.spec_view = spec_panel::SpecView::default();
             return;
         };
@@ -105,6 +106,8 @@ impl DesignerApp {
             r.current_redundancy(),
         );
         self.store.spec_view = spec_panel::SpecView::new(&self.store.spec_items);
+        self.store.manufacturing_warnings =
+            self.store.settings.limits.manufacturing.check(&r.design);
     }
 
     pub(super) fn pin(&mut self) {

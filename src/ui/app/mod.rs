@@ -386,6 +386,7 @@ impl DesignerApp {
                 spec_key: None,
                 pins: Vec::new(),
                 spec_items: Vec::new(),
+                manufacturing_warnings: Vec::new(),
                 template: Template::provisional_default(),
                 timings: Timings::default(),
                 explore: crate::ui::panels::explore::Exploration::default(),

@@ -170,6 +170,9 @@ pub struct Store {
     pub pins: Vec<Pin>,
     /// The spec checklist shown (static items, plus the closed-loop ones when current).
     pub spec_items: Vec<crate::analysis::SpecItem>,
+    /// The manufacturing rules the shown results' design breaks (SPEC §16), with the
+    /// limits in force: rebuilt with the spec sheet, never in a frame.
+    pub manufacturing_warnings: Vec<crate::analysis::spec::manufacturing::RuleWarning>,
     /// The Bode template in force (loaded when chosen, not per frame).
     pub(super) template: Template,
     /// Timings.

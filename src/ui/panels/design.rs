@@ -75,6 +75,8 @@ pub struct PanelInputs<'a> {
     pub marks: Option<&'a crate::ui::recompute::Marks>,
     /// The model of the last valid design, for the drawings' open part.
     pub servo: Option<&'a crate::model::Servo>,
+    /// The manufacturing rules that design breaks (SPEC §16).
+    pub warnings: &'a [crate::analysis::spec::manufacturing::RuleWarning],
 }
 
 /// The design panel of the store's design: the edits as intents (a new design, the
@@ -88,6 +90,7 @@ pub fn design_panel(ui: &mut Ui, store: &crate::ui::app::Store) -> Vec<crate::ui
         cursor_pct: store.cursor_pct,
         marks: store.marks.as_deref(),
         servo: store.results.as_ref().map(|r| &r.servo),
+        warnings: &store.manufacturing_warnings,
     };
     let (panel, (design, ())) = super::edited(&store.settings.panel, |panel| {
         super::edited(&store.design, |design| panel.ui(ui, design, &inputs))
@@ -125,6 +128,7 @@ impl DesignPanel {
             ),
             None => ui.weak("all values valid · red under a slider: values that make no valve"),
         };
+        manufacturing_ui(ui, inputs.warnings);
 
         CollapsingHeader::new("Slot")
             .default_open(true)
@@ -603,4 +607,29 @@ fn dynamics_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
     if d != before || design.dynamics.is_some() {
         design.dynamics = Some(d);
     }
+}
+
+/// The manufacturing rules' line (SPEC §16): one collapsed line, its warnings inside.
+fn manufacturing_ui(ui: &mut Ui, warnings: &[crate::analysis::spec::manufacturing::RuleWarning]) {
+    if warnings.is_empty() {
+        ui.weak("manufacturing rules: all met (limits with the spec limits)");
+        return;
+    }
+    CollapsingHeader::new(
+        RichText::new(format!(
+            "manufacturing rules: {} warning(s)",
+            warnings.len()
+        ))
+        .color(crate::ui::widgets::WARNING),
+    )
+    .id_salt("manufacturing-rules")
+    .default_open(false)
+    .show(ui, |ui| {
+        for w in warnings {
+            ui.label(RichText::new(&w.text).color(crate::ui::widgets::WARNING));
+        }
+        ui.weak(
+            "the limits are edited with the spec limits (Specification panel, Limits (editable))",
+        );
+    });
 }

@@ -249,9 +249,42 @@ impl LimitsEditor {
                             " mm/s",
                         );
                         row(ui, "%pilot min", &mut d.pilot_min_pct, " %");
+                        ui.strong("manufacturing rules (warnings)");
+                        ui.end_row();
+                        let m = &mut d.manufacturing;
+                        row(
+                            ui,
+                            "sharp edge: radius max",
+                            &mut m.sharp_edge_max_um,
+                            " µm",
+                        );
+                        row(
+                            ui,
+                            "lapping clearance min",
+                            &mut m.lapping_clearance_min_um,
+                            " µm",
+                        );
+                        row(
+                            ui,
+                            "lapping clearance max",
+                            &mut m.lapping_clearance_max_um,
+                            " µm",
+                        );
+                        row(
+                            ui,
+                            "restriction diameter step",
+                            &mut m.restriction_step_mm,
+                            " mm",
+                        );
                         let l = ui.label("servos per pump");
                         changed |= ui
                             .add(egui::DragValue::new(&mut d.servos_per_pump).range(2..=20))
+                            .labelled_by(l.id)
+                            .changed();
+                        ui.end_row();
+                        let l = ui.label("slots per edge max");
+                        changed |= ui
+                            .add(egui::DragValue::new(&mut m.slot_count_max).range(1..=16))
                             .labelled_by(l.id)
                             .changed();
                         ui.end_row();

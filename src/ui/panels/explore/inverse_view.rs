@@ -219,6 +219,34 @@ pub fn results_ui(
                     action = Some(ExploreAction::Apply(Box::new(c.design.clone())));
                 }
                 ui.end_row();
+                if let Some(b) = &c.buildable {
+                    ui.weak("  with σ buildable");
+                    let dv = RichText::new(format!("{:.2}", b.worst_dv_mm_s));
+                    ui.label(if b.worst_dv_mm_s < tol {
+                        dv.color(color(palette::PASS))
+                    } else {
+                        dv.color(color(palette::FAIL))
+                    });
+                    ui.label(format!("{:.1}", b.at_opening_pct));
+                    ui.label(format!("{:.3}", b.design.full_open_area_mm2()));
+                    ui.label(format!("{}", b.design.restriction.diameter_mm))
+                        .on_hover_text("σ rounded to the manufacturing rules' step (Limits)");
+                    let speeds =
+                        RichText::new(format!("{:.1} / {:.1}", b.speeds_mm_s.0, b.speeds_mm_s.1));
+                    ui.label(if b.in_band {
+                        speeds
+                    } else {
+                        speeds.color(color(palette::FAIL))
+                    });
+                    if ui
+                        .button(format!("Apply buildable {name}"))
+                        .on_hover_text("this slot with the buildable σ: one undoable edit")
+                        .clicked()
+                    {
+                        action = Some(ExploreAction::Apply(Box::new(b.design.clone())));
+                    }
+                    ui.end_row();
+                }
             }
         });
     ui.label(format!(

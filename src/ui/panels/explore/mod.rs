@@ -455,6 +455,22 @@ fn predesign_results(ui: &mut Ui, p: &PreDesign) -> Option<ExploreAction> {
             if ui.button("Apply to design").clicked() {
                 action = Some(ExploreAction::Apply(Box::new(d.clone())));
             }
+            if let Some((b, row)) = &p.buildable {
+                ui.label(
+                    RichText::new(format!(
+                        "buildable: σ = {} mm (manufacturing rules' step): seized {:.3} L/min, v_ext / v_ret {:.1} / {:.1} mm/s, {}",
+                        b.restriction.diameter_mm,
+                        crate::units::m3_s_to_l_min(row.seized_m3_s),
+                        crate::units::m_s_to_mm_s(row.speed_extension_m_s),
+                        crate::units::m_s_to_mm_s(row.speed_retraction_m_s),
+                        if row.in_band { "in band" } else { "NOT in band" }
+                    ))
+                    .color(if row.in_band { color(palette::PASS) } else { WARNING }),
+                );
+                if ui.button("Apply buildable design").clicked() {
+                    action = Some(ExploreAction::Apply(Box::new(b.clone())));
+                }
+            }
         }
         None => {
             let why = p

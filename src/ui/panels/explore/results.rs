@@ -311,6 +311,7 @@ impl Exploration {
             } => {
                 let targets = Targets {
                     q_max_m3_s: crate::units::l_min_to_m3_s(q_max_l_min),
+                    restriction_step_mm: context.limits.manufacturing.restriction_step_mm,
                     ..Targets::default()
                 };
                 Job::spawn("predesign", 2, wake, move |p| {
