@@ -66,7 +66,7 @@ fn each_rule_warns_exactly_past_its_limit() {
     let w = r.check(&e);
     assert_eq!(w[0].rule, "restriction_step");
     assert!(
-        w[0].text.contains("the nearest is 1.15 mm"),
+        w[0].text.contains("either side are 1.15 and 1.2 mm"),
         "{}",
         w[0].text
     );
@@ -75,8 +75,11 @@ fn each_rule_warns_exactly_past_its_limit() {
         rules_of(&e, &r).is_empty(),
         "no restriction, no size to build"
     );
-    assert_eq!(r.buildable_diameter_mm(1.176), 1.2);
+    // The σ sized for the seized consumption rounds down: the consumption stays below.
+    assert_eq!(r.buildable_diameter_mm(1.176), 1.15);
     assert_eq!(r.buildable_diameter_mm(1.124), 1.1);
+    assert_eq!(r.buildable_diameter_mm(1.15), 1.15);
+    assert_eq!(r.buildable_diameters_mm(1.176), (1.15, 1.2));
 }
 
 #[test]
@@ -92,7 +95,11 @@ fn the_limits_are_the_users_and_named_when_wrong() {
     let w = limits.manufacturing.check(&d);
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(w[0].text.contains("steps of 0.1 mm"), "{}", w[0].text);
-    assert!(w[0].text.contains("nearest is 1.1 mm") || w[0].text.contains("nearest is 1.2 mm"));
+    assert!(
+        w[0].text.contains("either side are 1.1 and 1.2 mm"),
+        "{}",
+        w[0].text
+    );
     // Saved and read back with the spec limits.
     let text = valve_designer::export::limits_toml(&limits).unwrap();
     assert_eq!(
@@ -147,7 +154,7 @@ fn report_lists_the_warnings_with_the_limits_in_force() {
 }
 
 /// Pre-design gives the buildable design beside the exact one: σ on the rules' step,
-/// nearest to the exact σ, with that design's own figures.
+/// the step below the exact σ, with that design's own figures.
 #[test]
 fn predesign_gives_the_buildable_design_and_its_figures() {
     use valve_designer::analysis::explore::predesign;
@@ -168,7 +175,9 @@ fn predesign_gives_the_buildable_design_and_its_figures() {
         (sigma / 0.05 - (sigma / 0.05).round()).abs() < 1e-9,
         "{sigma}"
     );
-    assert!((sigma - exact).abs() <= 0.025 + 1e-12, "{sigma} vs {exact}");
+    // The step below the exact σ: the seized consumption it was sized for holds.
+    assert!(sigma <= exact && exact - sigma < 0.05, "{sigma} vs {exact}");
+    assert!(row.seized_m3_s <= targets.q_max_m3_s * (1.0 + 1e-9));
     assert!(
         ManufacturingRules::default()
             .check(&b)

@@ -109,6 +109,12 @@ fn four_shards_merged_equal_the_whole_run_bit_for_bit() {
     ];
     more.extend(common);
     refuse(&more, "the header is not this run's");
+    // Other spec limits: the same draws and header, another sheet.
+    let spec = path("limits.toml");
+    std::fs::write(&spec, "small_amplitude_min_pct = 10.0\n").unwrap();
+    let mut other = vec!["montecarlo", "--spec", &spec, "--merge", &shards[0]];
+    other.extend(common);
+    refuse(&other, "sample 0 computed again does not give its row");
     refuse(
         &["montecarlo", "--sample-range", "5..5"],
         "--sample-range = 5..5: expected A..B",

@@ -1941,10 +1941,11 @@ fn predesign_runs_and_applies_as_one_edit() {
     assert_eq!(h.state().store.design.restriction, answer.restriction);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().store.design, before);
-    // σ = 1.275 mm is not a drill size: the buildable design (0.05 mm steps) beside it.
-    assert!(shows(&h, "buildable: σ = 1.3 mm"));
+    // σ = 1.275 mm is not a drill size: the buildable design (the 0.05 mm step below, so
+    // that the seized consumption stays within its target) beside it.
+    assert!(shows(&h, "buildable: σ = 1.25 mm"));
     click(&mut h, "Apply buildable design");
-    assert_eq!(h.state().store.design.restriction.diameter_mm, 1.3);
+    assert_eq!(h.state().store.design.restriction.diameter_mm, 1.25);
     assert_eq!(h.state().store.design.slot.small_base_mm, a);
 }
 
@@ -2121,6 +2122,12 @@ fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
     assert_eq!(h.state().explore.tolerances, a.set);
     click(&mut h, "Undo apply");
     assert_eq!(h.state().explore.tolerances, ToleranceSet::default());
+    // Ctrl+Z takes the apply back while it is the last edit, and then the design's edits.
+    let design = h.state().store.design.clone();
+    click(&mut h, "Apply allocated tolerances");
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().explore.tolerances, ToleranceSet::default());
+    assert_eq!(h.state().store.design, design, "the design stays");
     // Saved as a tolerance file, opened back.
     click(&mut h, "Apply allocated tolerances");
     click(&mut h, "Save tolerances…");

@@ -236,6 +236,32 @@ fn merge(
                 )));
             }
         }
+        // One row computed again: a shard of another design, spec limits, template or
+        // transferometer draws the same deviations but does not give the same sheet.
+        if let Some(row) = table.samples.first() {
+            let again = montecarlo::evaluate_sample(
+                design,
+                reference,
+                options,
+                &prepared,
+                &options.tolerances,
+                row.deviations.clone(),
+            )
+            .map_err(|e| input(anyhow!(e)))?;
+            let same_values = again
+                .values
+                .iter()
+                .zip(&row.values)
+                .all(|(a, b)| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+            if !same_values || again.verdicts != row.verdicts {
+                return Err(input(anyhow!(
+                    "{}: sample {} computed again does not give its row (a shard of another \
+                     design, spec limits, template or transferometer?)",
+                    path.display(),
+                    table.first_sample
+                )));
+            }
+        }
         tables.push((path, table));
     }
     tables.sort_by_key(|(_, t)| t.first_sample);
@@ -378,6 +404,13 @@ fn allocation_text(a: &Allocation, o: &AllocateOptions) -> String {
     );
     if let Some(r) = &a.reason {
         let _ = writeln!(s, "  {r}");
+    }
+    if a.feasible && a.yield_pct < a.target_yield_pct {
+        let _ = writeln!(
+            s,
+            "  WARNING: below the target on the independent seed; more --samples make the \
+             estimate surer"
+        );
     }
     let _ = writeln!(
         s,

@@ -68,3 +68,65 @@ pub fn mc_markdown(m: &McResult) -> String {
     }
     s
 }
+
+/// The tolerance allocation (SPEC §16): verdict, yields, costs, the table and the curve.
+#[must_use]
+pub fn allocation_markdown(a: &crate::analysis::explore::allocate::Allocation) -> String {
+    let mut s = format!(
+        "# Tolerance allocation for a {} % yield: {}\n\nYield {:.2} % (95 % lower bound \
+         {:.2} %) on an independent seed, {:.2} % on the common random numbers; cost \
+         {:.2} against {:.2} for the starting tolerances (yield {:.2} %).\n\n_{}_\n\n",
+        a.target_yield_pct,
+        if a.feasible {
+            "feasible"
+        } else {
+            "not feasible"
+        },
+        a.yield_pct,
+        a.yield_lower_pct,
+        a.crn_yield_pct,
+        a.cost,
+        a.baseline_cost,
+        a.baseline_yield_pct,
+        crate::analysis::explore::tolerances::COST_ASSUMPTION
+    );
+    if let Some(r) = &a.reason {
+        let _ = writeln!(s, "{r}\n");
+    }
+    s.push_str("| tolerance | t now | t allocated | cost now | cost allocated | drives |\n|---|---|---|---|---|---|\n");
+    for t in &a.table {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.2} | {:.2} | {} |",
+            t.key,
+            crate::units::format_sig(t.t_baseline, 3),
+            crate::units::format_sig(t.t, 3),
+            t.cost_baseline,
+            t.cost,
+            t.drives.as_deref().unwrap_or("—")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nBinding items: {}\n\n| target yield | cost | yield |\n|---|---|---|",
+        if a.binding_items.is_empty() {
+            "none".to_string()
+        } else {
+            a.binding_items.join(", ")
+        }
+    );
+    for p in &a.curve {
+        let _ = writeln!(
+            s,
+            "| {} % | {} | {:.2} % |",
+            p.target_yield_pct,
+            if p.feasible {
+                format!("{:.2}", p.cost)
+            } else {
+                "not reachable".to_string()
+            },
+            p.yield_pct
+        );
+    }
+    s
+}

@@ -45,6 +45,11 @@ pub struct RuleWarning {
 /// Within a part in 10⁶ of a step: on it.
 const ON_STEP: f64 = 1e-6;
 
+/// A multiple of a step through its decimal text, so that 23 × 0.05 is 1.15.
+fn on_step(v: f64) -> f64 {
+    crate::units::format_sig(v, 10).parse().unwrap_or(v)
+}
+
 impl ManufacturingRules {
     /// Checks the limits: finite, positive, the lapping band in order.
     ///
@@ -83,17 +88,31 @@ impl ManufacturingRules {
         Ok(())
     }
 
-    /// The nearest buildable restriction diameter (mm): a multiple of the step (the
-    /// diameter itself when the step is 0).
+    /// The buildable restriction diameters either side of `diameter_mm` (mm): the
+    /// multiples of the step below and above (both the diameter itself when it is on a
+    /// step, or when the step is 0; the one below is at least one step).
     #[must_use]
-    pub fn buildable_diameter_mm(&self, diameter_mm: f64) -> f64 {
+    pub fn buildable_diameters_mm(&self, diameter_mm: f64) -> (f64, f64) {
         let step = self.restriction_step_mm;
         if step <= 0.0 {
-            return diameter_mm;
+            return (diameter_mm, diameter_mm);
         }
-        // Rounded through its decimal text so that 23 × 0.05 prints as 1.15.
-        let r = (diameter_mm / step).round().max(1.0) * step;
-        crate::units::format_sig(r, 10).parse().unwrap_or(r)
+        let q = diameter_mm / step;
+        if (q - q.round()).abs() <= ON_STEP * q.abs().max(1.0) {
+            let r = on_step(q.round().max(1.0) * step);
+            return (r, r);
+        }
+        (
+            on_step(q.floor().max(1.0) * step),
+            on_step(q.ceil().max(1.0) * step),
+        )
+    }
+
+    /// The buildable diameter for a σ sized for the seized consumption: the step below,
+    /// so that the consumption it was sized for is not exceeded (mm).
+    #[must_use]
+    pub fn buildable_diameter_mm(&self, diameter_mm: f64) -> f64 {
+        self.buildable_diameters_mm(diameter_mm).0
     }
 
     /// The rules `design` breaks, in the order: edges (sharp, no underlap), clearance,
@@ -156,15 +175,14 @@ impl ManufacturingRules {
         }
         if design.restriction.enabled && self.restriction_step_mm > 0.0 {
             let d = design.restriction.diameter_mm;
-            let steps = d / self.restriction_step_mm;
-            if (steps - steps.round()).abs() > ON_STEP * steps.abs().max(1.0) {
+            let (below, above) = self.buildable_diameters_mm(d);
+            if below != above {
                 w.push(RuleWarning {
                     rule: "restriction_step",
                     text: format!(
                         "restriction diameter σ = {d} mm is not a buildable size (steps of \
-                         {} mm): the nearest is {} mm",
-                        self.restriction_step_mm,
-                        self.buildable_diameter_mm(d)
+                         {} mm): the sizes either side are {below} and {above} mm",
+                        self.restriction_step_mm
                     ),
                 });
             }

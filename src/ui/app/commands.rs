@@ -42,7 +42,13 @@ impl DesignerApp {
                 self.ask_file(Purpose::ExportCurves, Some(format!("{stem}-curves.csv")));
             }
             Command::Undo => {
-                if let Some(d) = self.store.history.undo(&self.store.design) {
+                let mark = self.tolerance_apply_mark.take();
+                if self.explore.tolerances_before_apply.is_some()
+                    && mark.as_ref() == Some(&self.store.design)
+                {
+                    // The apply of the allocated tolerances is the last edit.
+                    self.apply_now(ui, Command::Explore(ExploreAction::UndoTolerances));
+                } else if let Some(d) = self.store.history.undo(&self.store.design) {
                     self.store.design = d;
                     self.info("undo");
                 }
@@ -182,11 +188,13 @@ impl DesignerApp {
             Command::Explore(ExploreAction::ApplyTolerances(set)) => {
                 let before = std::mem::replace(&mut self.explore.tolerances, *set);
                 self.explore.tolerances_before_apply = Some(before);
+                self.tolerance_apply_mark = Some(self.store.design.clone());
                 self.info(
-                    "applied the allocated tolerances (Undo apply restores the previous ones)",
+                    "applied the allocated tolerances (Ctrl+Z or Undo apply restores the previous ones)",
                 );
             }
             Command::Explore(ExploreAction::UndoTolerances) => {
+                self.tolerance_apply_mark = None;
                 if let Some(before) = self.explore.tolerances_before_apply.take() {
                     self.explore.tolerances = before;
                     self.info("restored the tolerances from before the apply");

@@ -281,6 +281,9 @@ pub struct DesignerApp {
     queued: Vec<Command>,
     /// An error to show until dismissed (e.g. a file that failed to open).
     pub error_banner: Option<String>,
+    /// The design when the allocated tolerances were applied: while it is still the
+    /// design, Edit → Undo takes the apply back first (it is the last edit).
+    tolerance_apply_mark: Option<Design>,
     pending: Option<Pending>,
     allow_close: bool,
     last_title: String,
@@ -419,6 +422,7 @@ impl DesignerApp {
             after_save: None,
             queued: Vec::new(),
             error_banner: None,
+            tolerance_apply_mark: None,
             pending: None,
             allow_close: false,
             last_title: String::new(),

@@ -84,8 +84,8 @@ pub(super) fn results_ui(ui: &mut Ui, a: &Allocation, can_undo: bool) -> Option<
         .color(if short { WARNING } else { color(palette::PASS) })
     } else {
         RichText::new(format!(
-            "allocation for {} %: not feasible; the tightest tolerances give {:.2} %",
-            a.target_yield_pct, a.yield_pct
+            "allocation for {} %: not feasible; the tightest tolerances give {:.2} % on an independent seed ({:.2} % on the common random numbers)",
+            a.target_yield_pct, a.yield_pct, a.crn_yield_pct
         ))
         .color(ERROR)
     };

@@ -219,19 +219,7 @@ impl Exploration {
             };
         }
         collect!(alloc_job, "allocate", |s: &mut Self, a: Allocation| {
-            let summary = format!(
-                "tolerance allocation for {} %: {}, yield {:.2} % (lower bound {:.2} %), cost {:.2} (start {:.2})",
-                a.target_yield_pct,
-                if a.feasible {
-                    "feasible"
-                } else {
-                    "not feasible"
-                },
-                a.yield_pct,
-                a.yield_lower_pct,
-                a.cost,
-                a.baseline_cost
-            );
+            let summary = crate::export::markdown::allocation_markdown(&a);
             s.allocation = Some(a);
             summary
         });

@@ -22,6 +22,9 @@
 //! independent seed is evaluated at the allocated tolerances, with the 95 % Wilson lower
 //! bound.
 
+mod path;
+mod sensitivity;
+
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
@@ -29,18 +32,14 @@ use rayon::prelude::*;
 use super::montecarlo::{
     McOptions, Prepared, Sample, Tolerance, draw_deviations, evaluate_sample, prepare,
 };
-use super::tolerances::{ToleranceClass, ToleranceSet};
+use super::tolerances::ToleranceSet;
 use crate::analysis::spec::Verdict;
 use crate::analysis::statics::mixability::SpeedReference;
-use crate::design::{Design, Param};
-use crate::numerics::spearman;
+use crate::design::Design;
 use crate::numerics::stats::wilson_lower_95;
 
 /// The targets of the cost–yield curve (%).
 pub const CURVE_TARGETS_PCT: [f64; 4] = [90.0, 95.0, 99.0, 99.9];
-
-/// Bisection steps along a path (on the log of the scale).
-const BISECTION_STEPS: usize = 14;
 
 /// Options of an allocation.
 #[derive(Clone, Debug, PartialEq)]
@@ -135,6 +134,9 @@ pub enum AllocateError {
     Cancelled,
 }
 
+use path::{Path, ranked};
+use sensitivity::{round_down_3, sensitivities, uncertainty_holding};
+
 /// The draws and the evaluator shared by every yield estimate.
 struct Evaluator<'a> {
     nominal: &'a Design,
@@ -175,142 +177,6 @@ impl Evaluator<'_> {
         self.progress.fetch_add(1, Ordering::Relaxed);
         Ok(s)
     }
-}
-
-/// What is known of one sample along a path.
-#[derive(Clone, Debug)]
-struct Known {
-    /// Largest scale it was seen passing at.
-    pass_at: f64,
-    /// Smallest scale it was seen failing at, and the items it failed there.
-    fail_at: f64,
-    failed_items: Vec<usize>,
-}
-
-/// A path `t(s) = clamp(s·w, t_min, t_max)` with what is known of each sample on it.
-struct Path {
-    w: Vec<f64>,
-    bounds: Vec<(f64, f64)>,
-    known: Vec<Known>,
-}
-
-impl Path {
-    fn new(w: Vec<f64>, bounds: Vec<(f64, f64)>, n: usize) -> Self {
-        Self {
-            w,
-            bounds,
-            known: vec![
-                Known {
-                    pass_at: f64::NEG_INFINITY,
-                    fail_at: f64::INFINITY,
-                    failed_items: Vec::new(),
-                };
-                n
-            ],
-        }
-    }
-
-    fn t(&self, s: f64) -> Vec<f64> {
-        self.w
-            .iter()
-            .zip(&self.bounds)
-            .map(|(w, &(lo, hi))| (s * w).clamp(lo, hi))
-            .collect()
-    }
-
-    /// The scales below which every t is at t_min and above which every t is at t_max.
-    fn span(&self) -> (f64, f64) {
-        let lo = self
-            .w
-            .iter()
-            .zip(&self.bounds)
-            .map(|(w, b)| b.0 / w)
-            .fold(f64::INFINITY, f64::min);
-        let hi = self
-            .w
-            .iter()
-            .zip(&self.bounds)
-            .map(|(w, b)| b.1 / w)
-            .fold(0.0, f64::max);
-        (lo, hi.max(lo))
-    }
-
-    /// Passing samples at scale `s`, evaluating only those not yet decided.
-    fn passing(&mut self, ev: &Evaluator<'_>, s: f64) -> Result<usize, AllocateError> {
-        let t = self.t(s);
-        let todo: Vec<usize> = (0..self.known.len())
-            .filter(|&k| s > self.known[k].pass_at && s < self.known[k].fail_at)
-            .collect();
-        let results: Result<Vec<(usize, Sample)>, AllocateError> = todo
-            .par_iter()
-            .map(|&k| ev.sample(k, &t).map(|smp| (k, smp)))
-            .collect();
-        for (k, smp) in results? {
-            let known = &mut self.known[k];
-            if smp.passes() {
-                known.pass_at = s;
-            } else {
-                known.fail_at = s;
-                known.failed_items = failed_items(&smp);
-            }
-        }
-        Ok(self.known.iter().filter(|k| s <= k.pass_at).count())
-    }
-
-    /// The largest scale whose yield holds `target_pct`, with its yield (%); `None`
-    /// when even the smallest scale does not.
-    fn largest_scale(
-        &mut self,
-        ev: &Evaluator<'_>,
-        target_pct: f64,
-    ) -> Result<Option<(f64, f64)>, AllocateError> {
-        let n = self.known.len() as f64;
-        let pct = |passing: usize| 100.0 * passing as f64 / n;
-        let (mut lo, mut hi) = self.span();
-        let y_lo = pct(self.passing(ev, lo)?);
-        if y_lo < target_pct {
-            return Ok(None);
-        }
-        let y_hi = pct(self.passing(ev, hi)?);
-        if y_hi >= target_pct {
-            return Ok(Some((hi, y_hi)));
-        }
-        let mut y_best = y_lo;
-        for _ in 0..BISECTION_STEPS {
-            let mid = (lo * hi).sqrt();
-            let y = pct(self.passing(ev, mid)?);
-            if y >= target_pct {
-                lo = mid;
-                y_best = y;
-            } else {
-                hi = mid;
-            }
-        }
-        Ok(Some((lo, y_best)))
-    }
-
-    /// Item failure counts at scale `s` (from what is known: a sample failing at a
-    /// smaller scale counts with the items it failed there).
-    fn failure_counts(&self, s: f64, items: usize) -> Vec<usize> {
-        let mut counts = vec![0; items];
-        for k in &self.known {
-            if s >= k.fail_at {
-                for &i in &k.failed_items {
-                    counts[i] += 1;
-                }
-            }
-        }
-        counts
-    }
-}
-
-fn failed_items(s: &Sample) -> Vec<usize> {
-    s.verdicts
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| **v == Verdict::Fail)
-        .map(|(i, _)| i)
-        .collect()
 }
 
 /// Allocates the tolerances. `progress` counts the sheets evaluated.
@@ -392,8 +258,7 @@ pub fn allocate(
         .into_par_iter()
         .map(|k| ev.sample(k, &t_base))
         .collect();
-    let baseline_samples = baseline_samples?;
-    let baseline_pass = baseline_samples.iter().filter(|s| s.passes()).count();
+    let baseline_pass = baseline_samples?.iter().filter(|s| s.passes()).count();
     let baseline_yield_pct = 100.0 * baseline_pass as f64 / n as f64;
 
     // Sensitivities at the nominal: the share of the tightest item's margin per unit t.
@@ -494,32 +359,50 @@ pub fn allocate(
     // Infeasible: the answer is the tightest set, the best it can do.
     let set = set_with(&t_alloc);
 
-    // The curve, on the cheaper path of the answer (the paths' knowledge is reused).
+    // The curve: per target the cheaper of the two paths (their knowledge is reused).
     let mut curve = Vec::new();
-    let curve_path = best.map_or(1, |b| b.0);
-    let _ = &baseline_samples;
     for &target in &options.curve_targets_pct {
-        let path = &mut paths[curve_path];
-        let point = match path.largest_scale(&ev, target)? {
-            Some((s, y)) => CurvePoint {
-                target_yield_pct: target,
-                feasible: true,
-                cost: cost_of(&path.t(s)),
-                yield_pct: y,
-            },
-            None => {
-                let s = path.span().0;
-                let passing = path.known.iter().filter(|k| s <= k.pass_at).count();
-                CurvePoint {
+        let mut point: Option<CurvePoint> = None;
+        for path in &mut paths {
+            let p = match path.largest_scale(&ev, target)? {
+                Some((s, y)) => CurvePoint {
                     target_yield_pct: target,
-                    feasible: false,
+                    feasible: true,
                     cost: cost_of(&path.t(s)),
-                    yield_pct: 100.0 * passing as f64 / n as f64,
+                    yield_pct: y,
+                },
+                None => {
+                    let s = path.span().0;
+                    let passing = path.known.iter().filter(|k| s <= k.pass_at).count();
+                    CurvePoint {
+                        target_yield_pct: target,
+                        feasible: false,
+                        cost: cost_of(&path.t(s)),
+                        yield_pct: 100.0 * passing as f64 / n as f64,
+                    }
                 }
+            };
+            let better = point.as_ref().is_none_or(|q| {
+                (p.feasible && !q.feasible) || (p.feasible == q.feasible && p.cost < q.cost)
+            });
+            if better {
+                point = Some(p);
             }
-        };
-        curve.push(point);
+        }
+        curve.extend(point);
     }
+
+    // The answer's own yield on the common random numbers: every sample at the rounded
+    // tolerances (off the paths, so without the cache).
+    let crn_yield_pct = if feasible {
+        let rounded: Result<Vec<bool>, AllocateError> = (0..n)
+            .into_par_iter()
+            .map(|k| ev.sample(k, &t_alloc).map(|s| s.passes()))
+            .collect();
+        100.0 * rounded?.iter().filter(|p| **p).count() as f64 / n as f64
+    } else {
+        crn_yield_pct
+    };
 
     // The independent re-check: every sample of another seed, no assumption.
     let check_tolerances = set.tolerances();
@@ -570,131 +453,4 @@ pub fn allocate(
         curve,
         evaluations: progress.load(Ordering::Relaxed),
     })
-}
-
-/// `t` rounded down to three significant digits.
-fn round_down_3(t: f64) -> f64 {
-    if t <= 0.0 || !t.is_finite() {
-        return t;
-    }
-    let step = 10f64.powf(t.log10().floor() - 2.0);
-    let r = (t / step).floor() * step;
-    // The division can land a hair below an integer: keep the printed value exact.
-    crate::units::format_sig(r, 3).parse().unwrap_or(r)
-}
-
-/// Item indices with failures, most first.
-fn ranked(counts: &[usize]) -> Vec<usize> {
-    let mut v: Vec<usize> = (0..counts.len()).filter(|&i| counts[i] > 0).collect();
-    v.sort_by(|a, b| counts[*b].cmp(&counts[*a]).then(a.cmp(b)));
-    v
-}
-
-/// The uncertainty most correlated with failing at scale `s` of `path`.
-fn uncertainty_holding(
-    ev: &Evaluator<'_>,
-    set: &ToleranceSet,
-    path: &Path,
-    s: f64,
-) -> Option<(Param, f64)> {
-    let fail: Vec<f64> = path
-        .known
-        .iter()
-        .map(|k| f64::from(u8::from(s >= k.fail_at)))
-        .collect();
-    set.entries
-        .iter()
-        .enumerate()
-        .filter(|(_, e)| e.class == ToleranceClass::Uncertainty && !e.tolerance.dist.is_zero())
-        .map(|(i, e)| {
-            let x: Vec<f64> = ev.base.iter().map(|d| d[i]).collect();
-            (e.tolerance.param, spearman(&x, &fail))
-        })
-        .filter(|(_, rho)| rho.is_finite() && rho.abs() >= 0.05)
-        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-}
-
-/// Per allocatable tolerance: the largest share of an item's margin at the nominal that
-/// one unit of t takes (the nominal moved alone to each end of the baseline deviation),
-/// and that item.
-fn sensitivities(
-    ev: &Evaluator<'_>,
-    allocatable: &[(usize, f64)],
-) -> Result<(Vec<f64>, Vec<Option<usize>>), AllocateError> {
-    let nominal = &ev.prepared.nominal_sheet;
-    let margins: Vec<Option<f64>> = nominal
-        .iter()
-        .zip(&ev.prepared.items)
-        .map(|(s, item)| {
-            let v = s.value?;
-            let (lo, hi) = item.bounds?;
-            let m = [lo.map(|l| v - l), hi.map(|h| h - v)]
-                .into_iter()
-                .flatten()
-                .fold(f64::INFINITY, f64::min);
-            let scale = [lo, hi]
-                .into_iter()
-                .flatten()
-                .map(f64::abs)
-                .fold(0.0, f64::max);
-            m.is_finite().then(|| m.max(1e-3 * scale.max(1e-12)))
-        })
-        .collect();
-    let results: Result<Vec<(f64, Option<usize>)>, AllocateError> = allocatable
-        .par_iter()
-        .map(|&(i, t0)| {
-            let (lo, hi) = deviation_ends(&ev.tolerances[i].dist);
-            let mut worst = (0.0, None);
-            for end in [lo, hi] {
-                if end == 0.0 {
-                    continue;
-                }
-                let mut d = vec![0.0; ev.tolerances.len()];
-                d[i] = end;
-                let s = evaluate_sample(
-                    ev.nominal,
-                    ev.reference,
-                    ev.options,
-                    &ev.prepared,
-                    &ev.tolerances,
-                    d,
-                )
-                .map_err(AllocateError::Input)?;
-                ev.progress.fetch_add(1, Ordering::Relaxed);
-                if s.invalid.is_some() {
-                    // No valve at that end: the whole margin, whichever item.
-                    if 1.0 / t0 > worst.0 {
-                        worst = (1.0 / t0, None);
-                    }
-                    continue;
-                }
-                for (k, m) in margins.iter().enumerate() {
-                    let (Some(m), Some(v0), v) = (m, nominal[k].value, s.values[k]) else {
-                        continue;
-                    };
-                    if !v.is_finite() {
-                        continue;
-                    }
-                    let share = (v - v0).abs() / m / t0;
-                    if share > worst.0 {
-                        worst = (share, Some(k));
-                    }
-                }
-            }
-            Ok(worst)
-        })
-        .collect();
-    Ok(results?.into_iter().unzip())
-}
-
-/// The ends of a deviation: a uniform's `lo, hi`, ± the half-width of a normal one.
-fn deviation_ends(d: &super::montecarlo::Dist) -> (f64, f64) {
-    use super::montecarlo::Dist;
-    match *d {
-        Dist::Uniform { lo, hi } => (lo, hi),
-        Dist::Normal { .. } | Dist::TruncatedNormal { .. } => {
-            let t = d.half_width();
-            (-t, t)
-        }
-    }
 }
