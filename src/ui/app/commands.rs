@@ -144,43 +144,14 @@ impl DesignerApp {
                 self.store.settings.file_dialogs = backend;
             }
             Command::Explore(ExploreAction::Run(request)) => {
-                if self.store.errors.is_some() {
-                    self.fail("fix the invalid values before running a tool");
-                } else {
-                    let wake = self.wake.clone();
-                    let (closed_loop, seized) = self.run_settings();
-                    let context = crate::ui::panels::explore::RunContext {
-                        reference: &self.store.reference,
-                        template: &self.store.template,
-                        closed_loop: &closed_loop,
-                        seized_at_m: seized,
-                        limits: &self.store.settings.limits,
-                    };
-                    self.store
-                        .explore
-                        .start(*request, &self.store.design, &context, wake);
-                }
+                self.start_explore(|explore, design, context, wake| {
+                    explore.start(*request, design, context, wake);
+                });
             }
             Command::Explore(ExploreAction::Allocate(request)) => {
-                if self.store.errors.is_some() {
-                    self.fail("fix the invalid values before allocating");
-                } else {
-                    let wake = self.wake.clone();
-                    let (closed_loop, seized) = self.run_settings();
-                    let context = crate::ui::panels::explore::RunContext {
-                        reference: &self.store.reference,
-                        template: &self.store.template,
-                        closed_loop: &closed_loop,
-                        seized_at_m: seized,
-                        limits: &self.store.settings.limits,
-                    };
-                    self.store.explore.start_allocation(
-                        *request,
-                        &self.store.design,
-                        &context,
-                        wake,
-                    );
-                }
+                self.start_explore(|explore, design, context, wake| {
+                    explore.start_allocation(*request, design, context, wake);
+                });
             }
             Command::Explore(ExploreAction::CancelAllocation) => {
                 self.store.explore.cancel_allocation();

@@ -279,9 +279,38 @@ impl DesignerApp {
         }
     }
 
+    /// Starts an exploration job with the sheet as the window shows it (the Bode tab's
+    /// transferometer, the Redundancy tab's seized X_s, the reference, template and
+    /// limits in force); refused while the design has invalid values.
+    pub(super) fn start_explore(
+        &mut self,
+        start: impl FnOnce(
+            &mut crate::ui::panels::explore::Exploration,
+            &Design,
+            &crate::ui::panels::explore::RunContext<'_>,
+            crate::ui::worker::Wake,
+        ),
+    ) {
+        if self.store.errors.is_some() {
+            self.fail("fix the invalid values before running a tool");
+            return;
+        }
+        let wake = self.wake.clone();
+        let (closed_loop, seized) = self.run_settings();
+        let store = &mut self.store;
+        let context = crate::ui::panels::explore::RunContext {
+            reference: &store.reference,
+            template: &store.template,
+            closed_loop: &closed_loop,
+            seized_at_m: seized,
+            limits: &store.settings.limits,
+        };
+        start(&mut store.explore, &store.design, &context, wake);
+    }
+
     /// The Bode tab's transferometer and the Redundancy tab's seized position: what the
     /// Monte Carlo and the allocation check the sheet with, as the window shows it.
-    pub(super) fn run_settings(
+    fn run_settings(
         &self,
     ) -> (
         crate::analysis::dynamics::closed_loop::ClosedLoopOptions,

@@ -92,6 +92,30 @@ pub struct AllocateRequest {
 /// The sheets an allocation evaluates, about, per sample (the progress bar's total).
 const ALLOCATION_SHEETS_PER_SAMPLE: usize = 8;
 
+/// The Monte Carlo of `samples` and `seed` over `tolerances`, every item of the sheet as
+/// the window shows it (the limits and template in force, the Bode tab's transferometer
+/// run quasi-statically, the Redundancy tab's seized X_s).
+fn mc_options(
+    samples: usize,
+    seed: u64,
+    tolerances: Vec<Tolerance>,
+    context: &RunContext<'_>,
+) -> McOptions {
+    McOptions {
+        samples,
+        seed,
+        tolerances,
+        limits: context.limits.clone(),
+        closed_loop: Some(montecarlo::McClosedLoop {
+            options: context.closed_loop.clone(),
+            template: context.template.clone(),
+        }),
+        redundancy: true,
+        seized_at_m: context.seized_at_m,
+        ..McOptions::default()
+    }
+}
+
 /// What a run is checked against besides the design: the sheet as the window shows it.
 pub struct RunContext<'a> {
     /// The mixability reference in force.
@@ -171,18 +195,7 @@ impl Exploration {
         let r = context.reference.clone();
         let options = AllocateOptions {
             target_yield_pct: request.target_yield_pct,
-            mc: McOptions {
-                samples: request.samples,
-                seed: request.seed,
-                limits: context.limits.clone(),
-                closed_loop: Some(montecarlo::McClosedLoop {
-                    options: context.closed_loop.clone(),
-                    template: context.template.clone(),
-                }),
-                redundancy: true,
-                seized_at_m: context.seized_at_m,
-                ..McOptions::default()
-            },
+            mc: mc_options(request.samples, request.seed, Vec::new(), context),
             check_seed: request.seed.wrapping_add(1),
             set: request.set,
             curve_targets_pct: allocate::CURVE_TARGETS_PCT.to_vec(),
@@ -330,19 +343,7 @@ impl Exploration {
                 tolerances,
             } => {
                 // Every item of the sheet, against the user's limits and template.
-                let options = McOptions {
-                    samples,
-                    seed,
-                    tolerances,
-                    limits: context.limits.clone(),
-                    closed_loop: Some(montecarlo::McClosedLoop {
-                        options: context.closed_loop.clone(),
-                        template: context.template.clone(),
-                    }),
-                    redundancy: true,
-                    seized_at_m: context.seized_at_m,
-                    ..McOptions::default()
-                };
+                let options = mc_options(samples, seed, tolerances, context);
                 Job::spawn("montecarlo", samples, wake, move |p| {
                     montecarlo::monte_carlo(&d, &r, &options, &p.cancel, &p.done).map(|m| {
                         let view = McView::new(&m);
