@@ -2118,6 +2118,11 @@ fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
         4,
         "the cost–yield curve at 90, 95, 99, 99.9 %"
     );
+    // The design review's recording carries it as a document.
+    menu(&mut h, &["Recording", "Export design to Rerun (.rrd)…"]);
+    save_file(&mut h, "Export design recording");
+    let (paths, _) = entities(&read_rrd(&f.path("Six.rrd")));
+    assert!(paths.contains("/design/six/allocation"), "{paths:?}");
     click(&mut h, "Apply allocated tolerances");
     assert_eq!(h.state().explore.tolerances, a.set);
     click(&mut h, "Undo apply");

@@ -125,6 +125,24 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
         },
     )
     .unwrap();
+    // A tolerance allocation (SPEC §16) goes in as a document of the review.
+    let allocation = analysis::explore::allocate::allocate(
+        &design,
+        &reference,
+        &analysis::explore::allocate::AllocateOptions {
+            target_yield_pct: 90.0,
+            mc: analysis::explore::montecarlo::McOptions {
+                samples: 12,
+                ..Default::default()
+            },
+            check_seed: 2,
+            set: analysis::explore::tolerances::ToleranceSet::default(),
+            curve_targets_pct: vec![90.0],
+        },
+        &AtomicBool::new(false),
+        &std::sync::atomic::AtomicUsize::new(0),
+    )
+    .unwrap();
     let export = DesignExport {
         design: &design,
         analysis: &a,
@@ -133,6 +151,7 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
         closed_loop: Some((&cl, &template)),
         pins: &pins,
         redundancy: Some(&modes),
+        allocation: Some(&allocation),
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let r = read_back(
@@ -166,6 +185,7 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
         "modes/speed_gain/seized",
         "modes/fight_force",
         "modes/summary",
+        "allocation",
     ] {
         assert!(
             r.paths.contains(&format!("{root}/{p}")),
@@ -227,6 +247,7 @@ fn exported_toml_rebuilds_the_design() {
         closed_loop: None,
         pins: &[],
         redundancy: None,
+        allocation: None,
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let doc_id = rerun::TextDocument::descriptor_text().component;
@@ -312,6 +333,7 @@ fn unwritable_paths_give_a_clear_error_and_leave_nothing() {
         closed_loop: None,
         pins: &[],
         redundancy: None,
+        allocation: None,
     };
     let e = rr::export_design(&export, std::path::Path::new("/nonexistent-dir/x.rrd")).unwrap_err();
     assert!(
@@ -452,6 +474,7 @@ fn a_profile_slot_is_drawn_and_tabled_in_the_recording() {
         closed_loop: None,
         pins: &[],
         redundancy: None,
+        allocation: None,
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let doc_id = rerun::TextDocument::descriptor_text().component;

@@ -45,6 +45,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         closed_loop: closed_loop.as_ref().map(|c| (c, &template)),
         pins: &[],
         redundancy: redundancy.as_ref(),
+        allocation: None,
     };
     rerun_export::export_design(&export, &rrd).map_err(internal)?;
     Ok(format!("wrote {}\n", rrd.display()))

@@ -91,6 +91,8 @@ pub struct DesignExport<'a> {
     pub pins: &'a [PinExport<'a>],
     /// The tandem and its degraded modes (SPEC §13), when computed: the `modes` part.
     pub redundancy: Option<&'a Redundancy>,
+    /// The last tolerance allocation (SPEC §16), when one was made: a document.
+    pub allocation: Option<&'a crate::analysis::explore::allocate::Allocation>,
 }
 
 /// An entity-path-safe form of a name: lower case, `[a-z0-9._-]`, others as `_`.
@@ -472,6 +474,12 @@ pub fn log_design(rec: &RecordingStream, e: &DesignExport<'_>) -> RecordingStrea
         format!("{root}/spec").as_str(),
         &rerun::TextDocument::from_markdown(spec_markdown(&e.design.name, e.spec)),
     )?;
+    if let Some(a) = e.allocation {
+        rec.log_static(
+            format!("{root}/allocation").as_str(),
+            &rerun::TextDocument::from_markdown(super::markdown::allocation_markdown(a)),
+        )?;
+    }
     rec.set_time_sequence("edit", 0);
     for (k, v) in e.design.numeric_parameters() {
         rec.log(
@@ -533,15 +541,14 @@ pub fn log_design(rec: &RecordingStream, e: &DesignExport<'_>) -> RecordingStrea
 }
 
 /// The layout of a design export, like the window: static curves, load/speed, Bode,
-/// the redundancy modes and the documents in tabs.
+/// the redundancy modes and the documents in tabs (each part when `e` has it).
 #[must_use]
-pub fn design_blueprint(
-    design: &Design,
-    with_bode: bool,
-    with_pins: bool,
-    with_modes: bool,
-) -> Blueprint {
-    let root = design_root(design);
+pub fn design_blueprint(e: &DesignExport<'_>) -> Blueprint {
+    let with_bode = e.closed_loop.is_some();
+    let with_pins = !e.pins.is_empty();
+    let with_modes = e.redundancy.is_some();
+    let with_allocation = e.allocation.is_some();
+    let root = design_root(e.design);
     let pins = |path: &str| {
         if with_pins {
             vec![format!("+ pins/*/curves/{path}")]
@@ -608,21 +615,25 @@ pub fn design_blueprint(
         tabs.push(modes::modes_tab(&root));
     }
     tabs.push(slot::slot_tab(&root));
-    tabs.push(
-        Horizontal::new([
-            TextDocumentView::new("Specification sheet")
-                .with_origin(format!("{root}/spec"))
+    let mut documents: Vec<rerun::blueprint::ContainerLike> = vec![
+        TextDocumentView::new("Specification sheet")
+            .with_origin(format!("{root}/spec"))
+            .into(),
+        TextDocumentView::new("Parameters")
+            .with_origin(format!("{root}/parameters"))
+            .into(),
+        TextDocumentView::new("Design TOML")
+            .with_origin(format!("{root}/design_toml"))
+            .into(),
+    ];
+    if with_allocation {
+        documents.push(
+            TextDocumentView::new("Tolerance allocation")
+                .with_origin(format!("{root}/allocation"))
                 .into(),
-            TextDocumentView::new("Parameters")
-                .with_origin(format!("{root}/parameters"))
-                .into(),
-            TextDocumentView::new("Design TOML")
-                .with_origin(format!("{root}/design_toml"))
-                .into(),
-        ])
-        .with_name("Documents")
-        .into(),
-    );
+        );
+    }
+    tabs.push(Horizontal::new(documents).with_name("Documents").into());
     Blueprint::new(Tabs::new(tabs))
         .with_time_panel(TimePanel::new().with_timeline("opening_um"))
         .with_auto_views(false)
@@ -657,12 +668,7 @@ pub fn export_to_memory(
 ) -> Result<rerun::sink::MemorySinkStorage, RecordingError> {
     let (rec, storage) = rerun::RecordingStreamBuilder::new(APP_ID)
         .recording_name(format!("design review: {}", e.design.name))
-        .with_blueprint(design_blueprint(
-            e.design,
-            e.closed_loop.is_some(),
-            !e.pins.is_empty(),
-            e.redundancy.is_some(),
-        ))
+        .with_blueprint(design_blueprint(e))
         .memory()?;
     log_design(&rec, e)?;
     rec.flush_blocking()

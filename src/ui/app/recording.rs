@@ -32,6 +32,7 @@ impl DesignerApp {
             closed_loop: cl.map(|c| (c, template)),
             pins: &pins,
             redundancy: r.current_redundancy(),
+            allocation: self.store.explore.allocation.as_ref(),
         };
         match rerun_export::export_design(&export, path) {
             Ok(()) => self.info(format!("exported {}", path.display())),
