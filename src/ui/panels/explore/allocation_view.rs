@@ -6,7 +6,6 @@
 use egui_plot::{HoverPosition, Legend, Line, Plot, Points};
 
 use super::{AllocateRequest, ExploreAction, ExplorePanel, Grid, RichText, Ui, color, palette};
-use crate::analysis::SpecLimits;
 use crate::analysis::explore::allocate::Allocation;
 use crate::analysis::explore::tolerances::COST_ASSUMPTION;
 use crate::ui::widgets::{ERROR, WARNING, hover_text};
@@ -19,7 +18,6 @@ impl ExplorePanel {
         &mut self,
         ui: &mut Ui,
         results: &super::Exploration,
-        _limits: &SpecLimits,
     ) -> Option<ExploreAction> {
         let mut action = None;
         ui.horizontal_wrapped(|ui| {

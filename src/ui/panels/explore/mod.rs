@@ -298,7 +298,7 @@ impl ExplorePanel {
             Tool::Doe => self.doe_controls(ui, design),
             Tool::MonteCarlo => {
                 self.mc_controls(ui);
-                if let Some(a) = self.allocation_controls(ui, results, limits) {
+                if let Some(a) = self.allocation_controls(ui, results) {
                     action = Some(a);
                 }
             }
