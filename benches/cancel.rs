@@ -76,7 +76,14 @@ fn cancel(c: &mut Criterion) {
                 let m = m.clone();
                 Box::new(move |p| {
                     let d = presets::default_design();
-                    let _ = fit(&d, &m, &FitParam::ALL, &LmOptions::default(), p);
+                    let _ = fit(
+                        &d,
+                        &m,
+                        &FitParam::ALL,
+                        &LmOptions::default(),
+                        &valve_designer::analysis::bench::accuracy::BenchAccuracy::default(),
+                        p,
+                    );
                 })
             })
         });

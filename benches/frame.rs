@@ -196,7 +196,10 @@ fn test_bench(c: &mut Criterion) {
         .map(|(p, _)| *p)
         .collect();
     h.state_mut().queue(valve_designer::ui::Command::Bench(
-        valve_designer::ui::panels::test_bench::BenchAction::RunFit(params),
+        valve_designer::ui::panels::test_bench::BenchAction::RunFit(
+            params,
+            valve_designer::analysis::bench::accuracy::BenchAccuracy::default(),
+        ),
     ));
     h.step();
     settle(&mut h);

@@ -1,7 +1,8 @@
 //! The grinding campaign (SPEC §16): exact limits (no estimation error and no margin: one
 //! test per valve, no scrap; with a margin above the acceptance band, no valve is done),
 //! the trends a process engineer expects (a larger σ_e costs tests; no margin under a
-//! large σ_e scraps), common random numbers over the sweep, and the command.
+//! large σ_e scraps), common random numbers over the sweep, and the command (with the
+//! bench's accuracy in σ_e; a perfect bench and method need one test per valve).
 
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -95,9 +96,18 @@ fn the_command_prints_the_campaign_and_names_a_bad_option() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The bench's accuracy (Table 8 by default) is carried into σ_e: one test's ramp
+    // width at the 40 µm target, √2 · 5 µm/√3 with the pressure's small part.
+    let bench_sd_um = v["options"]["bench_sd_um"].as_f64().unwrap();
+    assert!(
+        (bench_sd_um - 2f64.sqrt() * 5.0 / 3f64.sqrt()).abs() < 0.01,
+        "{bench_sd_um}"
+    );
+    assert!((v["sigma_e_um"].as_f64().unwrap() - 4f64.hypot(bench_sd_um)).abs() < 1e-12);
     let lib = grinding_campaign(&CampaignOptions {
         valves: 500,
         estimate_sd_um: 4.0,
+        bench_sd_um,
         ..CampaignOptions::default()
     })
     .unwrap();
@@ -128,4 +138,40 @@ fn the_command_prints_the_campaign_and_names_a_bad_option() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(named), "{args:?}: {err}");
     }
+}
+
+/// Through the command: a perfect method on a perfect bench, no margin: one test per valve.
+#[test]
+fn the_command_with_a_perfect_bench_and_method_needs_one_test_per_valve() {
+    let o = Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+        .args([
+            "grinding-campaign",
+            "--estimate-sd-um",
+            "0",
+            "--margin-um",
+            "0",
+            "--displacement-accuracy-um",
+            "0",
+            "--pressure-accuracy-pct-fs",
+            "0",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["sigma_e_um"], 0.0);
+    assert_eq!(v["tests_per_valve_mean"], 1.0);
+    assert_eq!(v["scrap_pct"], 0.0);
+    let o = Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+        .args(["grinding-campaign", "--displacement-accuracy-um=-1"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("displacement accuracy = -1 µm: must be in 0…50"),
+        "{e}"
+    );
 }

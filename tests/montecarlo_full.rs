@@ -50,6 +50,7 @@ fn monte_carlo_verdicts_equal_the_full_computation_on_200_samples() {
         ),
         redundancy: Some(RedundancyOptions::default()),
         corners: false,
+        allocation: None,
     };
     let ids: Vec<&str> = mc.items.iter().map(|i| i.id.as_str()).collect();
     for id in [

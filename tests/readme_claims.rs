@@ -1881,6 +1881,37 @@ fn the_grinding_campaign_is_simulated_for_the_designs_overlaps() {
 }
 
 #[test]
+fn the_bench_accuracy_carries_into_the_campaign_and_the_fit() {
+    // README: Test bench → Bench accuracy / Table 8
+    let mut h = common::harness_with(|app| app.set_tab(Tab::TestBench));
+    // A perfect displacement and pressure: the campaign's σ_e is the method's own.
+    h.get_by_label("displacement accuracy")
+        .set_value_accesskit(0.0);
+    h.get_by_label("pressure accuracy").set_value_accesskit(0.0);
+    h.run();
+    click(&mut h, "Simulate the grinding campaign");
+    let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
+        panic!("no campaign");
+    };
+    assert_eq!(got.options.bench_sd_um, 0.0);
+    assert_eq!(got.options.sigma_e_um(), got.options.estimate_sd_um);
+    // Table 8 again: one test's width, √2 · 5 µm/√3 at the design's overlaps (the
+    // pressure's part, 6 kPa over the ramp's slope, adds about 0.002 µm).
+    click(&mut h, "Table 8");
+    click(&mut h, "Simulate the grinding campaign");
+    let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
+        panic!("no campaign");
+    };
+    let want = 2f64.sqrt() * 5.0 / 3f64.sqrt();
+    assert!(
+        (got.options.bench_sd_um - want).abs() < 0.01,
+        "{}",
+        got.options.bench_sd_um
+    );
+    assert!(shows(&h, "σ_e in force"));
+}
+
+#[test]
 fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
     // README: Test bench → Calibrate offsets / measured in this step / Add step to the history
     let f = Fixture::new();
@@ -2089,7 +2120,7 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
 
 #[test]
 fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
-    // README: Exploration → Tolerance Monte Carlo: target yield / Allocate tolerances / Cancel allocation / Apply allocated tolerances / Undo apply / Save tolerances… / Open tolerances…
+    // README: Exploration → Tolerance Monte Carlo: target yield / importance widening / Allocate tolerances / Cancel allocation / Apply allocated tolerances / Undo apply / Save tolerances… / Open tolerances…
     use valve_designer::analysis::explore::tolerances::ToleranceSet;
     let f = Fixture::new();
     let mut six = presets::default_design();
@@ -2167,6 +2198,17 @@ fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
     common::run_until(&mut h, 30, |app| !app.store.explore.running());
     assert!(shows(&h, "cancelled"));
     assert_eq!(h.state().store.explore.allocation, Some(a));
+    // Importance sampling: the answer says its effective sample size.
+    h.get_by_label("samples").set_value_accesskit(60.0);
+    h.get_by_label("importance widening")
+        .set_value_accesskit(1.5);
+    h.run();
+    click(&mut h, "Allocate tolerances");
+    common::run_until(&mut h, 300, |app| !app.store.explore.running());
+    let b = h.state().store.explore.allocation.clone().unwrap();
+    assert_eq!(b.importance.widening, 1.5);
+    assert!(b.effective_sample_size < 60.0 && b.effective_sample_size > 10.0);
+    assert!(shows(&h, "effective sample size"));
 }
 
 #[test]

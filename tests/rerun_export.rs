@@ -138,6 +138,7 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
             check_seed: 2,
             set: analysis::explore::tolerances::ToleranceSet::default(),
             curve_targets_pct: vec![90.0],
+            importance: valve_designer::analysis::explore::allocate::Importance::OFF,
         },
         &AtomicBool::new(false),
         &std::sync::atomic::AtomicUsize::new(0),
@@ -404,6 +405,8 @@ fn exported_file_passes_the_real_rerun_cli() {
     let rrd = dir.path().join("review.rrd");
     let o = Command::new(env!("CARGO_BIN_EXE_valve-designer"))
         .args(["export", "--with-bode", "--rrd", rrd.to_str().unwrap()])
+        // The allocation (SPEC §16) as the review's document: few samples, any verdict.
+        .args(["--allocate", "--samples", "40", "--target-yield-pct", "50"])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -431,6 +434,7 @@ fn exported_file_passes_the_real_rerun_cli() {
         "/design/trapezoid_a_0.8_mm/bode/gain_db",
         "/design/trapezoid_a_0.8_mm/spec",
         "/design/trapezoid_a_0.8_mm/design_toml",
+        "/design/trapezoid_a_0.8_mm/allocation",
         "/template/gain_lower_db",
     ] {
         assert!(

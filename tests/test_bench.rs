@@ -6,6 +6,7 @@
 
 use valve_designer::analysis::Progress;
 
+use valve_designer::analysis::bench::accuracy::BenchAccuracy;
 use valve_designer::analysis::bench::asymptotic::{Calibration, fit_asymptotes};
 use valve_designer::analysis::bench::fit::{FitParam, fit};
 use valve_designer::analysis::bench::measured::{MeasuredData, OpeningUnit};
@@ -78,6 +79,7 @@ fn fit_default(
         measured,
         &params(),
         &LmOptions::default(),
+        &BenchAccuracy::default(),
         &Progress::default(),
     )
     .unwrap()
@@ -114,9 +116,13 @@ fn fit_recovers_cq_and_overlaps_from_noisy_measurements() {
             truth.edges.overlap_um[i]
         );
         assert!(
-            v.std_error.is_finite() && v.std_error < 1.0,
+            v.std_error_fit.is_finite() && v.std_error_fit < 1.0,
             "σ of overlap {i}: {}",
-            v.std_error
+            v.std_error_fit
+        );
+        assert!(
+            v.std_error > v.std_error_fit,
+            "the bench's accuracy adds to the ±"
         );
     }
     assert!(r.rms_pct_fs.1 < r.rms_pct_fs.0 / 3.0, "{:?}", r.rms_pct_fs);
@@ -142,6 +148,7 @@ fn a_fit_started_far_away_stays_in_bounds_and_says_how_it_ended() {
         &measured,
         &params(),
         &LmOptions::default(),
+        &BenchAccuracy::default(),
         &Progress::default(),
     )
     .unwrap();
@@ -305,6 +312,7 @@ fn a_restriction_with_its_own_cq_stays_unless_restriction_cq_is_fitted() {
         &bench_curves(&truth),
         &[FitParam::Cq],
         &LmOptions::default(),
+        &BenchAccuracy::default(),
         &Progress::default(),
     )
     .unwrap();
@@ -320,6 +328,7 @@ fn a_restriction_with_its_own_cq_stays_unless_restriction_cq_is_fitted() {
         &bench_curves(&truth),
         &[FitParam::Cq, FitParam::RestrictionCq],
         &LmOptions::default(),
+        &BenchAccuracy::default(),
         &Progress::default(),
     )
     .unwrap();
@@ -331,4 +340,45 @@ fn a_restriction_with_its_own_cq_stays_unless_restriction_cq_is_fitted() {
     );
     let own = fitted.restriction.cq.unwrap();
     assert!((own - 0.66).abs() < 1e-3, "restriction {own}");
+}
+
+/// The bench's accuracy in the fit's ±1σ (SPEC §16), against closed forms: a perfect bench
+/// adds nothing; a displacement error alone (a shift δ of every opening) moves each
+/// fitted overlap by δ (one side's dead zone grows, the other's shrinks), so each
+/// overlap's bench part is the displacement's standard uncertainty, 5 µm/√3.
+#[test]
+fn the_bench_accuracy_carries_into_the_fit_uncertainty() {
+    let mut truth = presets::default_design();
+    truth.edges.overlap_um = [12.0, 27.0, 15.0, 22.0];
+    let measured = synthetic(&truth, 0.003, 42);
+    let start = presets::default_design();
+    let go = |accuracy: &BenchAccuracy| {
+        fit(
+            &start,
+            &measured,
+            &params(),
+            &LmOptions::default(),
+            accuracy,
+            &Progress::default(),
+        )
+        .unwrap()
+    };
+    let exact = go(&BenchAccuracy::EXACT);
+    for v in &exact.values {
+        assert_eq!(v.std_error_bench, 0.0, "{v:?}");
+        assert_eq!(v.std_error, v.std_error_fit);
+    }
+    let displacement = go(&BenchAccuracy {
+        displacement_um: 5.0,
+        ..BenchAccuracy::EXACT
+    });
+    let want = 5.0 / 3f64.sqrt();
+    for v in &displacement.values[1..] {
+        assert!(
+            (v.std_error_bench - want).abs() < 0.1 * want,
+            "{}: {} vs {want}",
+            v.param.key(),
+            v.std_error_bench
+        );
+    }
 }

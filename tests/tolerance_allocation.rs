@@ -226,6 +226,42 @@ fn montecarlo_with_the_shipped_set_as_a_file_is_the_default_run() {
 /// samples gives 90 % within 1.5 points.
 #[test]
 fn allocated_tolerances_reach_the_target_on_an_independent_seed() {
+    let v = allocate_and_rerun(&[]);
+    assert_eq!(
+        v["effective_sample_size"], 2000.0,
+        "plain sampling: every sample weighs 1"
+    );
+}
+
+/// The same with importance sampling (tolerances 1.6 times wider for half the samples,
+/// weighted): a wrong weight biases the yield, and the plain re-run on another seed would
+/// miss the target. The effective sample size is reported, below the samples.
+#[test]
+fn importance_sampled_allocation_reaches_the_target_on_an_independent_seed() {
+    let v = allocate_and_rerun(&["--importance-widening", "1.6"]);
+    let ess = v["effective_sample_size"].as_f64().unwrap();
+    assert!(ess > 500.0 && ess < 2000.0, "{ess}");
+    assert_eq!(v["importance"]["widening"], 1.6);
+    let o = run(&[
+        "allocate",
+        "--importance-widening",
+        "0.5",
+        "--samples",
+        "10",
+        "--out",
+        "/nonexistent/never.toml",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("importance widening = 0.5: must be in 1…5"),
+        "{e}"
+    );
+}
+
+/// Allocates for 90 % on the 6 µm design (`extra` arguments to `allocate`), re-runs the
+/// file by `montecarlo --tolerances` on another seed with 20 000 samples; the JSON.
+fn allocate_and_rerun(extra: &[&str]) -> serde_json::Value {
     let dir = tempfile::tempdir().unwrap();
     let design = dir.path().join("six.toml");
     std::fs::write(&design, six_um().to_toml_string()).unwrap();
@@ -240,7 +276,11 @@ fn allocated_tolerances_reach_the_target_on_an_independent_seed() {
         out.to_str().unwrap(),
         "--format",
         "json",
-    ]);
+    ]
+    .iter()
+    .chain(extra)
+    .copied()
+    .collect::<Vec<_>>());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["feasible"], true, "{v:#}");
@@ -284,6 +324,7 @@ fn allocated_tolerances_reach_the_target_on_an_independent_seed() {
         .parse()
         .unwrap();
     assert!((rate - 90.0).abs() <= 1.5, "{rate} %");
+    v
 }
 
 /// Starting above the target, the allocation opens tolerances and costs less; a target
@@ -300,6 +341,7 @@ fn allocation_saves_when_it_can_and_says_why_when_it_cannot() {
         check_seed: 99,
         set: ToleranceSet::default(),
         curve_targets_pct: vec![],
+        importance: valve_designer::analysis::explore::allocate::Importance::OFF,
     };
     let go = |design: &Design, target: f64| {
         allocate(
@@ -341,4 +383,44 @@ fn allocation_saves_when_it_can_and_says_why_when_it_cannot() {
     assert!(why.contains("the nominal design itself fails"), "{why}");
     assert!(why.contains("dead stroke"), "{why}");
     assert_eq!(failing.yield_pct, 0.0);
+}
+
+/// `report --allocate` runs the allocation of the one workflow and reports it: JSON
+/// `allocation` with `allocate`'s keys, and the text's closing section; without the flag
+/// the report has none.
+#[test]
+fn report_carries_the_allocation_when_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    let design = dir.path().join("six.toml");
+    std::fs::write(&design, six_um().to_toml_string()).unwrap();
+    let d = design.to_str().unwrap();
+    let args = [
+        "report",
+        "--design",
+        d,
+        "--allocate",
+        "--samples",
+        "200",
+        "--target-yield-pct",
+        "80",
+    ];
+    let o = run(&[&args[..], &["--format", "json"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let a = &v["allocation"];
+    assert_eq!(a["target_yield_pct"], 80.0, "{a:#}");
+    assert_eq!(a["samples"], 200);
+    assert_eq!(a["feasible"], true, "{a:#}");
+    let yield_pct = a["crn_yield_pct"].as_f64().unwrap();
+    assert!(yield_pct >= 80.0, "{yield_pct}");
+    assert!(a["tolerances"]["edges.overlap_um[0]"].is_string(), "{a:#}");
+    let o = run(&args);
+    let text = stdout(&o);
+    assert!(
+        text.contains("Tolerance allocation for a 80 % yield") && text.contains("cost–yield curve"),
+        "{text}"
+    );
+    let o = run(&["report", "--design", d, "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v.get("allocation").is_none());
 }

@@ -74,6 +74,7 @@ pub fn corner_sheets(
 ) -> Result<Vec<CornerSheet>, EvaluateError> {
     let options = EvaluateOptions {
         corners: false,
+        allocation: None,
         ..options.clone()
     };
     let at = |t: f64| -> Result<Evaluation, EvaluateError> {

@@ -114,6 +114,8 @@ pub struct EvaluateOptions {
     pub redundancy: Option<redundancy::RedundancyOptions>,
     /// Also the whole sheet at the temperature corners, −40 °C and +110 °C (SPEC §15).
     pub corners: bool,
+    /// Also the tolerance allocation (SPEC §16; tens of seconds).
+    pub allocation: Option<explore::allocate::AllocateOptions>,
 }
 
 impl EvaluateOptions {
@@ -129,6 +131,7 @@ impl EvaluateOptions {
             closed_loop: None,
             redundancy: Some(redundancy::RedundancyOptions::default()),
             corners: false,
+            allocation: None,
         }
     }
 }
@@ -147,6 +150,8 @@ pub struct Evaluation {
     pub corners: Option<Vec<corners::CornerSheet>>,
     /// The manufacturing rules the design breaks, with the limits in force (SPEC §16).
     pub manufacturing: Vec<spec::manufacturing::RuleWarning>,
+    /// The tolerance allocation, when asked for (SPEC §16).
+    pub allocation: Option<explore::allocate::Allocation>,
 }
 
 /// Stage 1 of the workflow: the static analysis and, when asked, the redundancy analysis.
@@ -175,6 +180,9 @@ pub enum EvaluateError {
     /// The redundancy analysis failed.
     #[error("redundancy analysis: {0}")]
     Redundancy(#[from] redundancy::RedundancyError),
+    /// The tolerance allocation failed or was cancelled.
+    #[error("tolerance allocation: {0}")]
+    Allocation(#[from] explore::allocate::AllocateError),
 }
 
 /// The closed-loop options of `design`: its `[dynamics]` model and parameters, the
@@ -310,11 +318,22 @@ pub fn evaluate(
     } else {
         None
     };
+    let allocation = match &options.allocation {
+        Some(o) => Some(explore::allocate::allocate(
+            design,
+            reference,
+            o,
+            &progress.cancel,
+            &progress.done,
+        )?),
+        None => None,
+    };
     Ok(Evaluation {
         analysis,
         closed_loop,
         redundancy,
         corners,
         manufacturing: options.analysis.limits.manufacturing.check(design),
+        allocation,
     })
 }

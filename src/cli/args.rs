@@ -232,6 +232,13 @@ pub struct ReportArgs {
     /// oil and +110 °C (MIL-H-83282), one column each (JSON: `corners`).
     #[arg(long)]
     pub corners: bool,
+    /// Also allocate the tolerances (SPEC §16, as `allocate`, tens of seconds; JSON:
+    /// `allocation`), with the allocation arguments below.
+    #[arg(long)]
+    pub allocate: bool,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub allocation: super::montecarlo::AllocationArgs,
 }
 
 /// Arguments of `export`.
@@ -255,6 +262,13 @@ pub struct ExportArgs {
     /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
     #[arg(long, value_name = "FILE")]
     pub spec: Option<PathBuf>,
+    /// Also allocate the tolerances (SPEC §16, as `allocate`, tens of seconds): the
+    /// recording's *Tolerance allocation* document, with the allocation arguments below.
+    #[arg(long)]
+    pub allocate: bool,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub allocation: super::montecarlo::AllocationArgs,
 }
 
 /// Arguments of `fit`.
@@ -273,6 +287,9 @@ pub struct FitArgs {
     /// Write the fitted design (TOML) here.
     #[arg(long, value_name = "FILE.toml")]
     pub out: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub accuracy: super::shared_args::BenchAccuracyArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     pub format: ReportFormat,
@@ -296,6 +313,9 @@ pub struct AsymptoticArgs {
     /// Target apparent overlaps a,b,c,d (µm) → how much to grind on each flank.
     #[arg(long, value_name = "A,B,C,D", value_delimiter = ',')]
     pub target_um: Option<Vec<f64>>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub accuracy: super::shared_args::BenchAccuracyArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     pub format: ReportFormat,

@@ -8,6 +8,7 @@ use anyhow::{Context as _, anyhow};
 use super::args::{AsymptoticArgs, CurvesFormat, FitArgs, ReportFormat, SpeedFromFlowArgs};
 use super::{Failure, input, internal, load_design, load_limits, load_reference, read_file};
 use crate::analysis::Progress;
+use crate::analysis::bench::accuracy::BenchAccuracy;
 use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
 use crate::analysis::bench::fit::{self, FitParam};
 use crate::numerics::lm::{LmOptions, LmTermination};
@@ -19,10 +20,12 @@ pub fn fit(args: FitArgs) -> Result<String, Failure> {
         measured,
         params,
         out,
+        accuracy,
         format,
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
+    let accuracy = accuracy.accuracy().map_err(|e| input(anyhow!(e)))?;
     let data = load_measured(&measured)?;
     let params: Vec<FitParam> = params
         .iter()
@@ -42,6 +45,7 @@ pub fn fit(args: FitArgs) -> Result<String, Failure> {
         &data,
         &params,
         &LmOptions::default(),
+        &accuracy,
         &Progress::default(),
     )
     .map_err(input)?;
@@ -63,10 +67,12 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
         metrology_um,
         offsets_um,
         target_um,
+        accuracy,
         format,
     } = args;
     let design = load_design(&design)?;
     let servo = design.to_servo()?;
+    let accuracy = accuracy.accuracy().map_err(|e| input(anyhow!(e)))?;
     let data = load_measured(&measured)?;
     let (Some(p1), Some(p2)) = (&data.p1_pa, &data.p2_pa) else {
         return Err(input(anyhow!(
@@ -102,7 +108,9 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
         servo.return_pa,
     )
     .map_err(input)?;
-    Ok(asymptotic_output(&fit, metrology, offsets, target, format))
+    Ok(asymptotic_output(
+        &fit, &accuracy, metrology, offsets, target, format,
+    ))
 }
 
 /// `valve-designer speed-from-flow` (SPEC E16).
@@ -177,15 +185,22 @@ fn fit_text(r: &fit::FitResult, out: Option<&Path>) -> String {
         "  {:<12} {:>12} {:>12} {:>12}",
         "parameter", "start", "fitted", "± 1σ"
     );
+    let _ = writeln!(
+        s,
+        "  (± 1σ = √(fit² + bench²): the residuals' scatter and the {})",
+        crate::analysis::bench::accuracy::ASSUMPTION
+    );
     for v in &r.values {
         let unit = v.param.range().unit;
         let _ = writeln!(
             s,
-            "  {:<12} {:>12.4} {:>12.4} {:>12.4} {unit}{}",
+            "  {:<12} {:>12.4} {:>12.4} {:>12.4} {unit} (fit {:.4}, bench {:.4}){}",
             v.param.key(),
             v.initial,
             v.value,
             v.std_error,
+            v.std_error_fit,
+            v.std_error_bench,
             if v.at_bound { "  (at a bound)" } else { "" }
         );
     }
@@ -216,11 +231,16 @@ fn fit_text(r: &fit::FitResult, out: Option<&Path>) -> String {
     s
 }
 
+/// A finite value, or JSON null.
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
 fn fit_json(r: &fit::FitResult) -> String {
     let values: Vec<serde_json::Value> = r
         .values
         .iter()
-        .map(|v| serde_json::json!({"param": v.param.key(), "unit": v.param.range().unit, "initial": v.initial, "value": v.value, "std_error": if v.std_error.is_finite() { Some(v.std_error) } else { None }, "at_bound": v.at_bound}))
+        .map(|v| serde_json::json!({"param": v.param.key(), "unit": v.param.range().unit, "initial": v.initial, "value": v.value, "std_error": finite(v.std_error), "std_error_fit": finite(v.std_error_fit), "std_error_bench": finite(v.std_error_bench), "at_bound": v.at_bound}))
         .collect();
     let errors = |e: &[crate::analysis::bench::measured::CurveError]| -> Vec<serde_json::Value> {
         e.iter().map(|c| serde_json::json!({"quantity": c.quantity.label(), "max_pct_fs": c.max_pct_fs, "rms_pct_fs": c.rms_pct_fs, "worst_at_mm": crate::units::m_to_mm(c.worst_at_m)})).collect()
@@ -240,6 +260,7 @@ fn fit_json(r: &fit::FitResult) -> String {
 
 fn asymptotic_output(
     f: &AsymptoticFit,
+    accuracy: &BenchAccuracy,
     metrology: Option<[f64; 4]>,
     offsets: Option<(f64, f64)>,
     target: Option<[f64; 4]>,
@@ -255,6 +276,9 @@ fn asymptotic_output(
             })
         });
     let estimate = calibration.map(|c| c.estimate(f));
+    // The estimate's standard uncertainty per pair (SPEC §16): the bench's accuracy.
+    let sd = |w: f64| accuracy.estimate_sd_m(w, f.supply_pa, f.return_pa);
+    let estimate_sd = (sd(f.width_ab_m()), sd(f.width_cd_m()));
     let plan = estimate.zip(target).map(|(e, t)| {
         grind_plan(
             e,
@@ -271,6 +295,8 @@ fn asymptotic_output(
                 "quality_pct": f.quality_pct, "trusted": f.trusted(),
                 "offsets_um": calibration.map(|c| [um(c.offset_ab_m), um(c.offset_cd_m)]),
                 "estimated_sums_um": estimate.map(|e| [um(e.0), um(e.1)]),
+                "estimated_sums_sd_um": estimate.map(|_| [um(estimate_sd.0), um(estimate_sd.1)]),
+                "bench_accuracy": accuracy,
                 "grind_um": plan.map(|p| p.map(um)),
             });
             format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
@@ -324,9 +350,12 @@ fn asymptotic_output(
             if let Some((ab, cd)) = estimate {
                 let _ = writeln!(
                     s,
-                    "  estimated sums          a+b = {:.2} µm, c+d = {:.2} µm",
+                    "  estimated sums          a+b = {:.2} ± {:.2} µm, c+d = {:.2} ± {:.2} µm (±1σ: {})",
                     um(ab),
-                    um(cd)
+                    um(estimate_sd.0),
+                    um(cd),
+                    um(estimate_sd.1),
+                    crate::analysis::bench::accuracy::ASSUMPTION
                 );
             }
             if let Some(p) = plan {

@@ -38,6 +38,9 @@ pub struct GrindingCampaignArgs {
     /// Seed of the draws.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// See the flattened arguments (the bench's part of σ_e).
+    #[command(flatten)]
+    pub accuracy: super::shared_args::BenchAccuracyArgs,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: ReportFormat,
@@ -48,7 +51,21 @@ pub struct GrindingCampaignArgs {
 /// # Errors
 /// An option out of its range (exit code 2), named with its value and range.
 pub fn grinding_campaign_command(a: GrindingCampaignArgs) -> Result<String, Failure> {
+    let accuracy = a
+        .accuracy
+        .accuracy()
+        .map_err(|e| input(anyhow::anyhow!(e)))?;
+    // The bench's part at the target ramp width (two flanks), on the default design's
+    // supply and return.
+    let servo = crate::design::presets::default_design()
+        .to_servo()
+        .map_err(|e| super::internal(anyhow::anyhow!(e)))?;
     let options = CampaignOptions {
+        bench_sd_um: accuracy.campaign_bench_sd_um(
+            2.0 * a.target_um,
+            servo.supply_pa,
+            servo.return_pa,
+        ),
         valves: a.valves,
         start_um: [a.start_um; 4],
         start_tolerance_um: a.start_tol_um,
@@ -87,7 +104,9 @@ pub fn json(c: &Campaign) -> serde_json::Value {
         "best": c.best,
         "sweep": c.sweep,
         "options": c.options,
+        "sigma_e_um": c.options.sigma_e_um(),
         "assumptions": ASSUMPTIONS,
+        "bench_accuracy_assumption": crate::analysis::bench::accuracy::ASSUMPTION,
     })
 }
 
@@ -97,13 +116,15 @@ fn text(c: &Campaign) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "Grinding campaign (SPEC §16): {} valves, machined {} ± {} µm, target {} ± {} µm, σ_e {} µm",
+        "Grinding campaign (SPEC §16): {} valves, machined {} ± {} µm, target {} ± {} µm, σ_e {:.2} µm (the method's {} µm with the bench's {:.2} µm)",
         o.valves,
         o.start_um[0],
         o.start_tolerance_um,
         o.target_um[0],
         o.target_tolerance_um,
-        o.estimate_sd_um
+        o.sigma_e_um(),
+        o.estimate_sd_um,
+        o.bench_sd_um
     );
     let f = &c.at_margin;
     let _ = writeln!(

@@ -175,6 +175,7 @@ fn evaluate(
     limits: &crate::analysis::SpecLimits,
     closed: bool,
     corners: bool,
+    allocation: Option<crate::analysis::explore::allocate::AllocateOptions>,
 ) -> Result<analysis::Evaluation, Failure> {
     let options = analysis::EvaluateOptions {
         analysis: AnalysisOptions {
@@ -184,6 +185,7 @@ fn evaluate(
         closed_loop: closed.then(|| analysis::closed_loop_options(design)),
         redundancy: Some(analysis::redundancy::RedundancyOptions::default()),
         corners,
+        allocation,
     };
     Ok(analysis::evaluate(
         design,

@@ -11,9 +11,9 @@ use clap::Args;
 use super::formats::ReportFormat;
 use super::shared_args::{DesignArgs, ReferenceArgs};
 use super::{Failure, input, internal, load_design, load_reference, load_template};
-use crate::analysis::explore::allocate::{self, AllocateOptions, Allocation};
+use crate::analysis::explore::allocate::{self, AllocateOptions};
 use crate::analysis::explore::montecarlo::{self, McResult, Tolerance};
-use crate::analysis::explore::tolerances::{COST_ASSUMPTION, ToleranceSet};
+use crate::analysis::explore::tolerances::ToleranceSet;
 use crate::design::{Design, Param};
 use crate::export::csv;
 
@@ -69,12 +69,9 @@ pub struct MontecarloArgs {
     pub statics_only: bool,
 }
 
-/// Arguments of `allocate`.
+/// The allocation's own arguments, shared by `allocate` and `report`/`export --allocate`.
 #[derive(Args)]
-pub struct AllocateArgs {
-    /// See the flattened arguments.
-    #[command(flatten)]
-    pub design: DesignArgs,
+pub struct AllocationArgs {
     /// The yield to reach (%): the share of valves passing every item of the sheet.
     #[arg(long, value_name = "PCT", default_value_t = 99.0)]
     pub target_yield_pct: f64,
@@ -90,6 +87,23 @@ pub struct AllocateArgs {
     /// The tolerances it starts from (TOML); default: the shipped ones.
     #[arg(long = "tolerances", value_name = "FILE")]
     pub tolerance_file: Option<PathBuf>,
+    /// Importance sampling near the failure boundary: half the samples drawn from
+    /// tolerances K times wider (1…5; normal ones, a truncated one within its limit),
+    /// each weighted by its likelihood ratio; 1 is the plain Monte Carlo. The output
+    /// gives the effective sample size.
+    #[arg(long, value_name = "K", default_value_t = 1.0)]
+    pub importance_widening: f64,
+}
+
+/// Arguments of `allocate`.
+#[derive(Args)]
+pub struct AllocateArgs {
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub allocation: AllocationArgs,
     /// Specification limits (TOML); default: the SPEC's.
     #[arg(long, value_name = "FILE")]
     pub spec: Option<PathBuf>,
@@ -292,10 +306,17 @@ fn merge(
 /// # Errors
 /// An argument or file out of range (exit code 2), named with its value; the output file
 /// that cannot be written.
-pub fn allocate_command(args: &AllocateArgs) -> Result<String, Failure> {
-    let design = load_design(&args.design)?;
-    design.validate()?;
-    let reference = load_reference(&args.reference)?;
+/// The options of an allocation of `design` (the sheet of `spec` and `template`, the
+/// quasi-static closed loop and the redundancy items, as the Monte Carlo).
+///
+/// # Errors
+/// A file that cannot be read, `--samples` out of range (exit code 2).
+pub fn allocation_options(
+    design: &Design,
+    args: &AllocationArgs,
+    spec: Option<&std::path::Path>,
+    template: Option<&std::path::Path>,
+) -> Result<AllocateOptions, Failure> {
     let set = tolerance_set(args.tolerance_file.as_deref(), &[])?;
     if !(1..=MAX_SAMPLES).contains(&args.samples) {
         return Err(input(anyhow!(
@@ -303,22 +324,34 @@ pub fn allocate_command(args: &AllocateArgs) -> Result<String, Failure> {
             args.samples
         )));
     }
-    let options = AllocateOptions {
+    Ok(AllocateOptions {
         target_yield_pct: args.target_yield_pct,
         mc: montecarlo::McOptions {
             samples: args.samples,
             seed: args.seed,
-            ..mc_options(
-                &design,
-                args.spec.as_deref(),
-                args.template.as_deref(),
-                false,
-            )?
+            ..mc_options(design, spec, template, false)?
         },
         check_seed: args.check_seed.unwrap_or(args.seed.wrapping_add(1)),
         set,
         curve_targets_pct: allocate::CURVE_TARGETS_PCT.to_vec(),
-    };
+        importance: allocate::Importance::widened(args.importance_widening),
+    })
+}
+
+/// `valve-designer allocate`.
+///
+/// # Errors
+/// An argument or file out of range, a target that is not a yield (exit code 2).
+pub fn allocate_command(args: &AllocateArgs) -> Result<String, Failure> {
+    let design = load_design(&args.design)?;
+    design.validate()?;
+    let reference = load_reference(&args.reference)?;
+    let options = allocation_options(
+        &design,
+        &args.allocation,
+        args.spec.as_deref(),
+        args.template.as_deref(),
+    )?;
     let a = allocate::allocate(
         &design,
         &reference,
@@ -350,121 +383,9 @@ pub fn allocate_command(args: &AllocateArgs) -> Result<String, Failure> {
     )
     .map_err(internal)?;
     Ok(match args.format {
-        ReportFormat::Json => allocation_json(&a, &options),
-        ReportFormat::Text => allocation_text(&a, &options),
+        ReportFormat::Json => format!("{:#}\n", crate::export::allocation::to_json(&a)),
+        ReportFormat::Text => crate::export::allocation::to_text(&a),
     })
-}
-
-fn allocation_json(a: &Allocation, o: &AllocateOptions) -> String {
-    let tolerances: serde_json::Map<String, serde_json::Value> = a
-        .set
-        .entries
-        .iter()
-        .map(|e| {
-            (
-                e.tolerance.param.key().to_string(),
-                serde_json::Value::String(e.tolerance.dist.to_string()),
-            )
-        })
-        .collect();
-    let mut v = serde_json::json!({
-        "feasible": a.feasible,
-        "target_yield_pct": a.target_yield_pct,
-        "yield_pct": a.yield_pct,
-        "yield_lower_pct": a.yield_lower_pct,
-        "crn_yield_pct": a.crn_yield_pct,
-        "cost": a.cost,
-        "baseline": {"cost": a.baseline_cost, "yield_pct": a.baseline_yield_pct},
-        "tolerances": tolerances,
-        "binding_items": a.binding_items,
-        "table": a.table,
-        "curve": a.curve,
-        "samples": o.mc.samples,
-        "seed": o.mc.seed,
-        "check_seed": o.check_seed,
-        "evaluations": a.evaluations,
-        "cost_assumption": COST_ASSUMPTION,
-    });
-    if let Some(reason) = &a.reason {
-        v["reason"] = serde_json::Value::String(reason.clone());
-    }
-    format!("{v:#}\n")
-}
-
-fn allocation_text(a: &Allocation, o: &AllocateOptions) -> String {
-    let mut s = format!(
-        "Tolerance allocation for a {} % yield (every item of the sheet; the closed loop \
-         quasi-static): {}\n",
-        a.target_yield_pct,
-        if a.feasible {
-            "feasible"
-        } else {
-            "NOT FEASIBLE"
-        }
-    );
-    if let Some(r) = &a.reason {
-        let _ = writeln!(s, "  {r}");
-    }
-    if a.feasible && a.yield_pct < a.target_yield_pct {
-        let _ = writeln!(
-            s,
-            "  WARNING: below the target on the independent seed; more --samples make the \
-             estimate surer"
-        );
-    }
-    let _ = writeln!(
-        s,
-        "  yield {:.2} % (95 % lower bound {:.2} %) on an independent seed ({}), {:.2} % on \
-         the common random numbers (seed {}), {} samples each\n  cost {:.2}, the starting \
-         tolerances {:.2} (yield {:.2} %)\n  {COST_ASSUMPTION}\n",
-        a.yield_pct,
-        a.yield_lower_pct,
-        o.check_seed,
-        a.crn_yield_pct,
-        o.mc.seed,
-        o.mc.samples,
-        a.cost,
-        a.baseline_cost,
-        a.baseline_yield_pct
-    );
-    let _ = writeln!(
-        s,
-        "  {:<30} {:>10} {:>10} {:>9} {:>9}  drives",
-        "tolerance (file unit)", "t start", "t", "cost 0", "cost"
-    );
-    for t in &a.table {
-        let _ = writeln!(
-            s,
-            "  {:<30} {:>10.4} {:>10.4} {:>9.2} {:>9.2}  {}",
-            t.key,
-            t.t_baseline,
-            t.t,
-            t.cost_baseline,
-            t.cost,
-            t.drives.as_deref().unwrap_or("-")
-        );
-    }
-    let _ = writeln!(s, "\n  binding items: {}", a.binding_items.join(", "));
-    let _ = writeln!(
-        s,
-        "\n  cost–yield curve\n  {:>8} {:>10} {:>10}",
-        "target", "cost", "yield"
-    );
-    for p in &a.curve {
-        let _ = writeln!(
-            s,
-            "  {:>6} % {:>10} {:>8.2} %",
-            p.target_yield_pct,
-            if p.feasible {
-                format!("{:.2}", p.cost)
-            } else {
-                "infeasible".to_string()
-            },
-            p.yield_pct
-        );
-    }
-    let _ = writeln!(s, "\n  {} sheets evaluated", a.evaluations);
-    s
 }
 
 fn parse_tolerance(spec: &str) -> anyhow::Result<Tolerance> {

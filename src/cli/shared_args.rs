@@ -29,3 +29,37 @@ pub struct ReferenceArgs {
     #[arg(long, value_name = "FILE")]
     pub reference_csv: Option<PathBuf>,
 }
+
+/// The bench's accuracy (SPEC §16, the study's Table 8), carried into the ± of the fit,
+/// of the asymptotic estimate and into the campaign's σ_e.
+#[derive(Args, Clone, Copy)]
+pub struct BenchAccuracyArgs {
+    /// Pressure transducers' accuracy (% of full scale, the supply pressure).
+    #[arg(long, value_name = "PCT", default_value_t = 0.3)]
+    pub pressure_accuracy_pct_fs: f64,
+    /// Flowmeter's accuracy (% of full scale, the largest measured value).
+    #[arg(long, value_name = "PCT", default_value_t = 0.3)]
+    pub flow_accuracy_pct_fs: f64,
+    /// Spool displacement's accuracy (µm).
+    #[arg(long, value_name = "UM", default_value_t = 5.0)]
+    pub displacement_accuracy_um: f64,
+    /// Overlap metrology's accuracy (µm).
+    #[arg(long, value_name = "UM", default_value_t = 3.0)]
+    pub metrology_accuracy_um: f64,
+}
+
+impl BenchAccuracyArgs {
+    /// The accuracy, checked.
+    ///
+    /// # Errors
+    /// A figure out of range, named with the flag, its value and the range.
+    pub fn accuracy(&self) -> Result<crate::analysis::bench::accuracy::BenchAccuracy, String> {
+        let a = crate::analysis::bench::accuracy::BenchAccuracy {
+            pressure_pct_fs: self.pressure_accuracy_pct_fs,
+            flow_pct_fs: self.flow_accuracy_pct_fs,
+            displacement_um: self.displacement_accuracy_um,
+            metrology_um: self.metrology_accuracy_um,
+        };
+        a.validate().map(|()| a)
+    }
+}

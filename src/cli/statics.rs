@@ -24,19 +24,31 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         design,
         reference,
         with_bode,
-        template,
+        template: template_file,
         spec,
+        allocate,
+        allocation: allocation_args,
     } = args;
     let design = load_design(&design)?;
     let reference = load_reference(&reference)?;
-    let template = load_template(template.as_deref())?;
+    let template = load_template(template_file.as_deref())?;
     let limits = load_limits(spec.as_deref())?;
+    let allocation = allocation_request(
+        allocate,
+        &design,
+        &allocation_args,
+        spec.as_deref(),
+        template_file.as_deref(),
+    )?;
     let analysis::Evaluation {
         analysis,
         closed_loop,
         redundancy,
+        allocation,
         ..
-    } = evaluate(&design, &reference, &template, &limits, with_bode, false)?;
+    } = evaluate(
+        &design, &reference, &template, &limits, with_bode, false, allocation,
+    )?;
     let export = rerun_export::DesignExport {
         design: &design,
         analysis: &analysis,
@@ -45,7 +57,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         closed_loop: closed_loop.as_ref().map(|c| (c, &template)),
         pins: &[],
         redundancy: redundancy.as_ref(),
-        allocation: None,
+        allocation: allocation.as_ref(),
     };
     rerun_export::export_design(&export, &rrd).map_err(internal)?;
     Ok(format!("wrote {}\n", rrd.display()))
@@ -158,9 +170,18 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         format,
         spec,
         corners,
+        allocate,
+        allocation: allocation_args,
     } = args;
     let design = load_design(&design)?;
     let reference = load_reference(&reference)?;
+    let allocation = allocation_request(
+        allocate,
+        &design,
+        &allocation_args,
+        spec.as_deref(),
+        template.as_deref(),
+    )?;
     let template = load_template(template.as_deref())?;
     let limits = load_limits(spec.as_deref())?;
     let analysis::Evaluation {
@@ -169,7 +190,10 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         redundancy,
         corners,
         manufacturing,
-    } = evaluate(&design, &reference, &template, &limits, true, corners)?;
+        allocation,
+    } = evaluate(
+        &design, &reference, &template, &limits, true, corners, allocation,
+    )?;
     let closed_loop = closed_loop.ok_or_else(|| internal(anyhow!("closed loop missing")))?;
     let mut report = Report::new(
         &design.name,
@@ -187,6 +211,7 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         report = report.with_corners(c);
     }
     report.manufacturing_warnings = manufacturing;
+    report.allocation = allocation.map(crate::export::allocation::AllocationReport);
     if let Some(key) = report.non_finite_key() {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
     }
@@ -194,6 +219,23 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         ReportFormat::Text => report.to_text(),
         ReportFormat::Json => format!("{}\n", report.to_json()),
     })
+}
+
+/// The allocation's options when `--allocate` asks for one.
+fn allocation_request(
+    allocate: bool,
+    design: &crate::design::Design,
+    args: &super::montecarlo::AllocationArgs,
+    spec: Option<&std::path::Path>,
+    template: Option<&std::path::Path>,
+) -> Result<Option<crate::analysis::explore::allocate::AllocateOptions>, Failure> {
+    if !allocate {
+        return Ok(None);
+    }
+    design.validate()?;
+    Ok(Some(super::montecarlo::allocation_options(
+        design, args, spec, template,
+    )?))
 }
 
 fn table_json(columns: &[&str], rows: &[Vec<f64>]) -> anyhow::Result<String> {

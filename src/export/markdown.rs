@@ -75,7 +75,7 @@ pub fn allocation_markdown(a: &crate::analysis::explore::allocate::Allocation) -
     let mut s = format!(
         "# Tolerance allocation for a {} % yield: {}\n\nYield {:.2} % (95 % lower bound \
          {:.2} %) on an independent seed, {:.2} % on the common random numbers; cost \
-         {:.2} against {:.2} for the starting tolerances (yield {:.2} %).\n\n_{}_\n\n",
+         {:.2} against {:.2} for the starting tolerances (yield {:.2} %); {}.\n\n_{}_\n\n",
         a.target_yield_pct,
         if a.feasible {
             "feasible"
@@ -88,6 +88,7 @@ pub fn allocation_markdown(a: &crate::analysis::explore::allocate::Allocation) -
         a.cost,
         a.baseline_cost,
         a.baseline_yield_pct,
+        a.sampling_text(),
         crate::analysis::explore::tolerances::COST_ASSUMPTION
     );
     if let Some(r) = &a.reason {

@@ -1,6 +1,7 @@
 //! Every writer: CSV tables, the engineering-unit report (text and JSON), Rerun
 //! recordings, the spec limits as TOML; all files are written atomically.
 
+pub mod allocation;
 pub mod bode;
 pub mod csv;
 pub mod flow_test;

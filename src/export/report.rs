@@ -129,6 +129,10 @@ pub struct Report {
     /// The manufacturing rules the design breaks (SPEC §16; warnings, not sheet items):
     /// `rule` and `text`.
     pub manufacturing_warnings: Vec<crate::analysis::spec::manufacturing::RuleWarning>,
+    /// The tolerance allocation (SPEC §16), when asked for (`report --allocate`): the keys
+    /// of `allocate --format json`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub allocation: Option<super::allocation::AllocationReport>,
     /// Solver health.
     pub solver: SolverReport,
 }
@@ -266,6 +270,7 @@ impl Report {
             spec: analysis.spec.iter().map(SpecRow::from).collect(),
             corners: None,
             manufacturing_warnings: Vec::new(),
+            allocation: None,
             solver: SolverReport {
                 solves: analysis.curves.stats.solves,
                 bracketed: analysis.curves.stats.bracketed,
@@ -619,6 +624,10 @@ impl Report {
         }
         if let Some(corners) = &self.corners {
             corners_text(&mut s, corners);
+        }
+        if let Some(a) = &self.allocation {
+            let _ = writeln!(s);
+            s.push_str(&super::allocation::to_text(&a.0));
         }
         s
     }

@@ -68,6 +68,10 @@ pub struct LmReport {
     pub termination: LmTermination,
     /// Residuals at the end.
     pub residuals: Vec<f64>,
+    /// How a change of the residuals moves the solution: `(JᵀJ)⁻¹Jᵀ` (parameters ×
+    /// residuals), so that a systematic error `e` of the data moves the parameters by
+    /// `gain·e`; `None` when not identifiable.
+    pub gain: Option<nalgebra::DMatrix<f64>>,
 }
 
 /// Minimises `Σ r(p)²` over `lower ≤ p ≤ upper` from `p0`. `residuals(p)` returns `None`
@@ -191,16 +195,17 @@ pub fn levenberg_marquardt(
             (p[i] - lower[i]).abs() <= 1e-9 * width[i] || (upper[i] - p[i]).abs() <= 1e-9 * width[i]
         })
         .collect();
-    let std_errors = jacobian(&p, &r, &mut residuals)
-        .and_then(|j| (j.transpose() * &j).try_inverse())
-        .map_or_else(
-            || vec![f64::NAN; n],
-            |cov| {
-                let dof = (m as f64 - n as f64).max(1.0);
-                let s2 = cost / dof;
-                (0..n).map(|i| (s2 * cov[(i, i)]).max(0.0).sqrt()).collect()
-            },
-        );
+    let j = jacobian(&p, &r, &mut residuals);
+    let cov = j.as_ref().and_then(|j| (j.transpose() * j).try_inverse());
+    let gain = j.as_ref().zip(cov.as_ref()).map(|(j, c)| c * j.transpose());
+    let std_errors = cov.map_or_else(
+        || vec![f64::NAN; n],
+        |cov| {
+            let dof = (m as f64 - n as f64).max(1.0);
+            let s2 = cost / dof;
+            (0..n).map(|i| (s2 * cov[(i, i)]).max(0.0).sqrt()).collect()
+        },
+    );
     Some(LmReport {
         params: p,
         std_errors,
@@ -210,6 +215,7 @@ pub fn levenberg_marquardt(
         iterations,
         termination,
         residuals: r.iter().copied().collect(),
+        gain,
     })
 }
 

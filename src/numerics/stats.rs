@@ -103,13 +103,21 @@ pub fn histogram(values: &[f64], bins: usize) -> (Vec<f64>, Vec<usize>) {
 /// z = 1.6449): `successes` of `n` trials, as a fraction in 0…1 (0 when n = 0).
 #[must_use]
 pub fn wilson_lower_95(successes: usize, n: usize) -> f64 {
-    /// The standard normal's 95th percentile.
-    const Z: f64 = 1.644_853_626_951_472_2;
     if n == 0 {
         return 0.0;
     }
-    let n = n as f64;
-    let p = successes as f64 / n;
+    wilson_lower_95_of(successes as f64 / n as f64, n as f64)
+}
+
+/// [`wilson_lower_95`] of an estimated proportion `p` (0…1) on `n` trials, `n` real: the
+/// effective sample size of a weighted (importance-sampled) estimate.
+#[must_use]
+pub fn wilson_lower_95_of(p: f64, n: f64) -> f64 {
+    /// The standard normal's 95th percentile.
+    const Z: f64 = 1.644_853_626_951_472_2;
+    if n <= 0.0 {
+        return 0.0;
+    }
     let z2 = Z * Z;
     let centre = p + z2 / (2.0 * n);
     let spread = Z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();

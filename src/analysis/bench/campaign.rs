@@ -41,8 +41,12 @@ pub struct CampaignOptions {
     /// Acceptance half-width `tol` (µm): done when every overlap is within
     /// `u_target ± tol`.
     pub target_tolerance_um: f64,
-    /// The method's estimation error on each pair's sum, standard deviation `σ_e` (µm).
+    /// The method's own estimation error on each pair's sum, standard deviation (µm).
     pub estimate_sd_um: f64,
+    /// The bench's part of each test's error (µm; 0: none): one test's ramp-width
+    /// uncertainty from the bench's accuracy (`BenchAccuracy::width_sd_m`). The
+    /// campaign's σ_e is `√(estimate_sd² + bench_sd²)` ([`CampaignOptions::sigma_e_um`]).
+    pub bench_sd_um: f64,
     /// Safety margin `m` left on each flank at each grinding (µm).
     pub margin_um: f64,
     /// What a scrapped valve costs, in tests (the margin sweep's objective: tests per
@@ -63,10 +67,19 @@ impl Default for CampaignOptions {
             target_um: [20.0; 4],
             target_tolerance_um: 5.0,
             estimate_sd_um: 2.0,
+            bench_sd_um: 0.0,
             margin_um: 5.0,
             scrap_cost_tests: 10.0,
             seed: 1,
         }
+    }
+}
+
+impl CampaignOptions {
+    /// The σ_e in force (µm): the method's own error with the bench's part.
+    #[must_use]
+    pub fn sigma_e_um(&self) -> f64 {
+        self.estimate_sd_um.hypot(self.bench_sd_um)
     }
 }
 
@@ -172,6 +185,13 @@ impl CampaignOptions {
             (0.0..=20.0).contains(&s),
             "must be in 0…20 µm",
         )?;
+        let b = self.bench_sd_um;
+        check(
+            "bench_sd_um",
+            b,
+            (0.0..=50.0).contains(&b),
+            "must be in 0…50 µm (the bench's accuracy)",
+        )?;
         let m = self.margin_um;
         check(
             "margin_um",
@@ -222,8 +242,8 @@ fn one_valve(o: &CampaignOptions, margin_um: f64, k: usize) -> (u32, bool) {
             StandardNormal.sample(&mut rng),
         ];
         let estimate = (
-            overlap[0] + overlap[1] + o.estimate_sd_um * e[0],
-            overlap[2] + overlap[3] + o.estimate_sd_um * e[1],
+            overlap[0] + overlap[1] + o.sigma_e_um() * e[0],
+            overlap[2] + overlap[3] + o.sigma_e_um() * e[1],
         );
         // The individual overlaps are the metrology's less what was ground since: known.
         let plan = grind_plan(estimate, o.target_um, Some(overlap));

@@ -2,6 +2,7 @@
 //! effective overlaps and edge radii; then the slope, by C_q): a bounded
 //! Levenberg–Marquardt fit of chosen design parameters to one or more measured curves.
 
+use super::accuracy::BenchAccuracy;
 use crate::analysis::bench::measured::{CurveError, MeasuredData, Quantity, model_errors};
 use crate::analysis::progress::Progress;
 use crate::analysis::statics::curves::curves_at;
@@ -112,8 +113,14 @@ pub struct FittedValue {
     pub initial: f64,
     /// Fitted value (file units).
     pub value: f64,
-    /// Standard uncertainty (file units); NaN when not identifiable from the data.
+    /// Standard uncertainty (file units), `√(fit² + bench²)`; NaN when not identifiable
+    /// from the data.
     pub std_error: f64,
+    /// Its part from the residuals' scatter, `s²·(JᵀJ)⁻¹` (file units).
+    pub std_error_fit: f64,
+    /// Its part from the bench's accuracy (file units): each sensor's error, the same on
+    /// every point of a curve, moves the solution by `(JᵀJ)⁻¹Jᵀ·e`.
+    pub std_error_bench: f64,
     /// The value sits on a bound.
     pub at_bound: bool,
 }
@@ -204,7 +211,8 @@ pub enum FitError {
 }
 
 /// Fits `params` of `design` to `measured` (every quantity it holds, each scaled by its
-/// full scale), within the SPEC ranges. `progress` counts the iterations (of at most
+/// full scale), within the SPEC ranges; the ±1σ carries the bench's `accuracy` (SPEC §16,
+/// [`BenchAccuracy`]). `progress` counts the iterations (of at most
 /// `options.max_iterations`); a cancel stops it within one model evaluation.
 ///
 /// # Errors
@@ -214,6 +222,7 @@ pub fn fit(
     measured: &MeasuredData,
     params: &[FitParam],
     options: &LmOptions,
+    accuracy: &BenchAccuracy,
     progress: &Progress,
 ) -> Result<FitResult, FitError> {
     if params.is_empty() {
@@ -294,6 +303,18 @@ pub fn fit(
         offset += n;
     }
     let m = report.residuals.len().max(1) as f64;
+    let bench = bench_std_errors(
+        report.gain.as_ref(),
+        &bench_errors(
+            measured,
+            &quantities,
+            &full_scale,
+            &openings,
+            accuracy,
+            start_servo.supply_pa,
+        ),
+        params.len(),
+    );
     Ok(FitResult {
         values: params
             .iter()
@@ -302,7 +323,9 @@ pub fn fit(
                 param: *p,
                 initial: p0[i],
                 value: report.params[i],
-                std_error: report.std_errors[i],
+                std_error: report.std_errors[i].hypot(bench[i]),
+                std_error_fit: report.std_errors[i],
+                std_error_bench: bench[i],
                 at_bound: report.at_bound[i],
             })
             .collect(),
@@ -317,4 +340,83 @@ pub fn fit(
             100.0 * (report.final_cost / m).sqrt(),
         ),
     })
+}
+
+/// The bench's systematic errors, one vector of scaled residual changes per source: each
+/// pressure transducer (its error over the curve's full scale on its rows), each flow-like
+/// sensor (its share of full scale), and the displacement (each row's measured slope
+/// times the displacement error, every curve at once).
+fn bench_errors(
+    measured: &MeasuredData,
+    quantities: &[Quantity],
+    full_scale: &[f64],
+    openings: &[f64],
+    accuracy: &BenchAccuracy,
+    supply_pa: f64,
+) -> Vec<Vec<f64>> {
+    let rows: usize = quantities
+        .iter()
+        .map(|q| measured.values(*q).map_or(0, <[f64]>::len))
+        .sum();
+    let mut sources = Vec::new();
+    let mut displacement = vec![0.0; rows];
+    let mut offset = 0;
+    for (q, fs) in quantities.iter().zip(full_scale) {
+        let Some(data) = measured.values(*q) else {
+            continue;
+        };
+        let sensor = match q {
+            Quantity::P1 | Quantity::P2 => accuracy.pressure_sd_pa(supply_pa) / fs,
+            Quantity::Flow | Quantity::Leakage | Quantity::Speed => {
+                accuracy.flow_sd_fraction() * full_scale_of(data) / fs
+            }
+        };
+        let mut e = vec![0.0; rows];
+        for k in 0..data.len() {
+            e[offset + k] = sensor;
+            // The measured slope (central differences, one-sided at the ends).
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(data.len() - 1));
+            let dx = openings[b] - openings[a];
+            if dx > 0.0 {
+                displacement[offset + k] =
+                    (data[b] - data[a]) / dx * accuracy.displacement_sd_m() / fs;
+            }
+        }
+        sources.push(e);
+        offset += data.len();
+    }
+    sources.push(displacement);
+    sources
+}
+
+/// The largest magnitude of a curve: a flow-like sensor's full scale.
+fn full_scale_of(data: &[f64]) -> f64 {
+    data.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// Per parameter, the root-sum-square over sources of `gain·e` (NaN when the fit is not
+/// identifiable).
+fn bench_std_errors(
+    gain: Option<&nalgebra::DMatrix<f64>>,
+    sources: &[Vec<f64>],
+    n: usize,
+) -> Vec<f64> {
+    let Some(g) = gain else {
+        return vec![f64::NAN; n];
+    };
+    (0..n)
+        .map(|i| {
+            sources
+                .iter()
+                .map(|e| {
+                    e.iter()
+                        .enumerate()
+                        .map(|(k, v)| g[(i, k)] * v)
+                        .sum::<f64>()
+                        .powi(2)
+                })
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect()
 }

@@ -3,6 +3,7 @@
 
 pub mod allocate;
 pub mod doe;
+pub mod importance;
 pub mod inverse;
 pub mod montecarlo;
 pub mod predesign;

@@ -206,9 +206,11 @@ impl DesignerApp {
             Command::Hover(x) => self.store.cursor_pct = x.clamp(-100.0, 100.0),
             Command::Bench(BenchAction::Load) => self.ask_file(Purpose::MeasuredCsv, None),
             Command::FlowTest(FlowTestAction::Load) => self.ask_file(Purpose::FlowTestCsv, None),
-            Command::Bench(BenchAction::RunFit(params)) => {
+            Command::Bench(BenchAction::RunFit(params, accuracy)) => {
                 let wake = self.wake.clone();
-                self.store.bench.start_fit(&self.store.design, params, wake);
+                self.store
+                    .bench
+                    .start_fit(&self.store.design, params, accuracy, wake);
             }
             Command::Bench(BenchAction::CancelFit) => self.store.bench.cancel_fit(),
             Command::Bench(BenchAction::ApplyFit) => self.apply_fit(),

@@ -48,7 +48,8 @@ impl Default for CampaignForm {
 impl CampaignForm {
     /// The campaign's options with the design's overlaps `target_um` as targets.
     #[must_use]
-    pub fn options(&self, target_um: [f64; 4]) -> CampaignOptions {
+    /// `bench_sd_um`: the bench's part of σ_e (µm).
+    pub fn options(&self, target_um: [f64; 4], bench_sd_um: f64) -> CampaignOptions {
         CampaignOptions {
             valves: self.valves,
             start_um: [self.start_um; 4],
@@ -56,6 +57,7 @@ impl CampaignForm {
             target_um,
             target_tolerance_um: self.target_tolerance_um,
             estimate_sd_um: self.estimate_sd_um,
+            bench_sd_um,
             margin_um: self.margin_um,
             ..CampaignOptions::default()
         }
@@ -67,6 +69,7 @@ impl CampaignForm {
         &mut self,
         ui: &mut Ui,
         target_um: [f64; 4],
+        bench_sd_um: f64,
         last: Option<&Result<Campaign, String>>,
         height: f32,
     ) -> Option<CampaignOptions> {
@@ -88,13 +91,17 @@ impl CampaignForm {
                 .on_hover_text("the asymptotic estimate's error on each pair's sum (2 µm: the study's figure for sharp edges)");
             field(ui, "margin m", &mut self.margin_um, 0.0..=50.0)
                 .on_hover_text("left on each flank at each grinding, against an overestimate");
+            ui.label(format!(
+                "σ_e in force {:.2} µm (the bench's part {bench_sd_um:.2} µm: one test's ramp width, bench accuracy)",
+                self.estimate_sd_um.hypot(bench_sd_um)
+            ));
             if ui.button("Simulate the grinding campaign").clicked() {
-                run = Some(self.options(target_um));
+                run = Some(self.options(target_um, bench_sd_um));
             }
         });
         match last {
             Some(Ok(c)) => {
-                if c.options != self.options(target_um) {
+                if c.options != self.options(target_um, bench_sd_um) {
                     ui.weak("the form or the design's overlaps changed since: simulate again");
                 }
                 result_ui(ui, c, height);

@@ -2,6 +2,7 @@
 //! (a fit on a worker thread, applied as one undoable edit) and the asymptotic
 //! pressure-gain method with its grinding assistant.
 
+use crate::analysis::bench::accuracy::BenchAccuracy;
 use egui::{Grid, RichText, Ui};
 use egui_plot::{Corner, Legend, Line, LineStyle, Plot, Points};
 
@@ -76,6 +77,8 @@ pub struct BenchPanel {
     pub target_um: [f64; 4],
     /// The grinding campaign's form.
     pub campaign: super::campaign::CampaignForm,
+    /// The bench's accuracy (Table 8; SPEC §16).
+    pub accuracy: BenchAccuracy,
 }
 
 impl Default for BenchPanel {
@@ -89,6 +92,7 @@ impl Default for BenchPanel {
             metrology_measured: false,
             target_um: [20.0; 4],
             campaign: super::campaign::CampaignForm::default(),
+            accuracy: BenchAccuracy::default(),
         }
     }
 }
@@ -98,8 +102,8 @@ impl Default for BenchPanel {
 pub enum BenchAction {
     /// Pick a measured CSV.
     Load,
-    /// Start the fit of these parameters.
-    RunFit(Vec<FitParam>),
+    /// Start the fit of these parameters, its ±1σ with this bench accuracy.
+    RunFit(Vec<FitParam>, BenchAccuracy),
     /// Cancel the running fit.
     CancelFit,
     /// Put the fitted values in the design.
@@ -173,7 +177,13 @@ impl BenchState {
     }
 
     /// Starts the fit of `params` on a worker thread.
-    pub fn start_fit(&mut self, design: &Design, params: Vec<FitParam>, wake: Wake) {
+    pub fn start_fit(
+        &mut self,
+        design: &Design,
+        params: Vec<FitParam>,
+        accuracy: BenchAccuracy,
+        wake: Wake,
+    ) {
         let Some(measured) = self.measured.clone() else {
             self.fit_message = Some("load a measured CSV first".into());
             return;
@@ -181,7 +191,7 @@ impl BenchState {
         let design = design.clone();
         let options = LmOptions::default();
         let spawned = Job::spawn("fit", options.max_iterations, wake, move |p| {
-            fit(&design, &measured, &params, &options, p)
+            fit(&design, &measured, &params, &options, &accuracy, p)
         });
         match spawned {
             Ok(job) => {
@@ -273,6 +283,7 @@ impl BenchPanel {
                 }
             }
         });
+        super::bench_accuracy::ui(ui, &mut self.accuracy);
         if bench.measured.is_none() {
             // The campaign needs no measurement: the process from the design's overlaps.
             ui.separator();
@@ -325,7 +336,7 @@ impl BenchPanel {
                         .filter(|(_, on)| *on)
                         .map(|(p, _)| *p)
                         .collect();
-                    action = Some(BenchAction::RunFit(params));
+                    action = Some(BenchAction::RunFit(params, self.accuracy));
                 }
                 if let Some((_, r)) = &bench.fit
                     && ui.button("Apply to design").on_hover_text("One undoable edit").clicked()
@@ -352,7 +363,8 @@ impl BenchPanel {
                         let unit = v.param.range().unit;
                         ui.label(v.param.key());
                         ui.label(format!("{:.4} {unit}", v.initial));
-                        ui.label(format!("{:.4} ± {:.4} {unit}", v.value, v.std_error));
+                        ui.label(format!("{:.4} ± {:.4} {unit}", v.value, v.std_error))
+                            .on_hover_text(format!("± 1σ = √(fit² + bench²): fit {:.4}, bench {:.4} {unit}", v.std_error_fit, v.std_error_bench));
                         ui.label(if v.at_bound { RichText::new("at bound").color(WARNING) } else { RichText::new("") });
                         ui.end_row();
                     }
@@ -379,9 +391,16 @@ impl BenchPanel {
         action: &mut Option<BenchAction>,
     ) {
         let target = design.edges.overlap_um;
+        // The bench's part of σ_e at the target ramp width (the wider pair).
+        let width_um = (target[0] + target[1]).max(target[2] + target[3]);
+        let bench_sd_um = self.accuracy.campaign_bench_sd_um(
+            width_um,
+            design.supply.supply_bar * 1e5,
+            design.supply.return_bar * 1e5,
+        );
         if let Some(o) = self
             .campaign
-            .ui(ui, target, bench.campaign.as_ref(), height)
+            .ui(ui, target, bench_sd_um, bench.campaign.as_ref(), height)
         {
             *action = Some(BenchAction::Campaign(Box::new(o)));
         }
@@ -471,10 +490,13 @@ impl BenchPanel {
         if let Some((ab, cd)) = bench.estimate_um() {
             ui.label(
                 RichText::new(format!(
-                    "estimated apparent sums: a+b = {ab:.1} µm, c+d = {cd:.1} µm"
+                    "estimated apparent sums: a+b = {ab:.1} ± {:.1} µm, c+d = {cd:.1} ± {:.1} µm (±1σ, bench accuracy)",
+                    um(self.accuracy.estimate_sd_m(f.width_ab_m(), f.supply_pa, f.return_pa)),
+                    um(self.accuracy.estimate_sd_m(f.width_cd_m(), f.supply_pa, f.return_pa)),
                 ))
                 .strong(),
-            );
+            )
+            .on_hover_text(crate::analysis::bench::accuracy::ASSUMPTION);
             let plan = grind_plan(
                 (crate::units::um_to_m(ab), crate::units::um_to_m(cd)),
                 self.target_um.map(crate::units::um_to_m),

@@ -21,6 +21,11 @@
 //! again. The answer is then re-checked without that assumption: every sample of an
 //! independent seed is evaluated at the allocated tolerances, with the 95 % Wilson lower
 //! bound.
+//!
+//! **Importance sampling** (optional, [`Importance`]): the draws, of the common random
+//! numbers and of the re-check, come from a defensive mixture widened towards the failure
+//! boundary; every yield is then weighted, and the Wilson bound takes the effective sample
+//! size in place of N. Off, the draws are the Monte Carlo's and every weight is 1.
 
 mod path;
 mod sensitivity;
@@ -29,14 +34,14 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-use super::montecarlo::{
-    McOptions, Prepared, Sample, Tolerance, draw_deviations, evaluate_sample, prepare,
-};
+pub use super::importance::Importance;
+use super::importance::{effective_sample_size, weighted_share};
+use super::montecarlo::{McOptions, Prepared, Sample, Tolerance, evaluate_sample, prepare};
 use super::tolerances::ToleranceSet;
 use crate::analysis::spec::Verdict;
 use crate::analysis::statics::mixability::SpeedReference;
 use crate::design::Design;
-use crate::numerics::stats::wilson_lower_95;
+use crate::numerics::stats::wilson_lower_95_of;
 
 /// The targets of the cost–yield curve (%).
 pub const CURVE_TARGETS_PCT: [f64; 4] = [90.0, 95.0, 99.0, 99.9];
@@ -56,6 +61,8 @@ pub struct AllocateOptions {
     pub set: ToleranceSet,
     /// The cost–yield curve's targets (%); empty: no curve.
     pub curve_targets_pct: Vec<f64>,
+    /// The proposal of the draws ([`Importance::OFF`]: plain Monte Carlo).
+    pub importance: Importance,
 }
 
 /// One point of the cost–yield curve.
@@ -100,8 +107,15 @@ pub struct Allocation {
     pub crn_yield_pct: f64,
     /// The allocated tolerances' yield on the independent seed (%).
     pub yield_pct: f64,
-    /// Its 95 % lower confidence bound (Wilson, %).
+    /// Its 95 % lower confidence bound (Wilson on the effective sample size, %).
     pub yield_lower_pct: f64,
+    /// The re-check's effective sample size (Kish; the samples when not importance
+    /// sampled).
+    pub effective_sample_size: f64,
+    /// The common random numbers' effective sample size.
+    pub crn_effective_sample_size: f64,
+    /// The proposal the draws came from.
+    pub importance: Importance,
     /// The allocated cost (cost units).
     pub cost: f64,
     /// The baseline's cost (cost units).
@@ -121,6 +135,34 @@ pub struct Allocation {
     pub curve: Vec<CurvePoint>,
     /// Sheets evaluated.
     pub evaluations: usize,
+    /// Samples per yield estimate.
+    pub samples: usize,
+    /// Seed of the common random numbers.
+    pub seed: u64,
+    /// Seed of the independent re-check.
+    pub check_seed: u64,
+}
+
+impl Allocation {
+    /// How the yields were sampled: plain, or importance sampling with the effective
+    /// sample sizes, of `samples` each.
+    #[must_use]
+    pub fn sampling_text(&self) -> String {
+        if self.importance.is_off() {
+            format!(
+                "plain Monte Carlo: {:.0} samples per yield estimate",
+                self.effective_sample_size
+            )
+        } else {
+            format!(
+                "importance sampling (half the samples {} times wider, weighted): effective \
+                 sample size {:.0} on the independent seed, {:.0} on the common random numbers",
+                self.importance.widening,
+                self.effective_sample_size,
+                self.crn_effective_sample_size
+            )
+        }
+    }
 }
 
 /// What stops an allocation.
@@ -146,6 +188,8 @@ struct Evaluator<'a> {
     tolerances: Vec<Tolerance>,
     /// Baseline deviations per sample.
     base: Vec<Vec<f64>>,
+    /// Each sample's importance weight (1 without importance sampling).
+    weights: Vec<f64>,
     /// Indices of the allocatable tolerances and their baseline t.
     allocatable: Vec<(usize, f64)>,
     cancel: &'a AtomicBool,
@@ -153,6 +197,11 @@ struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
+    /// The weighted yield (%) of the samples' verdicts, in sample order.
+    fn yield_pct(&self, passes: impl Iterator<Item = bool>) -> f64 {
+        100.0 * weighted_share(&self.weights, passes)
+    }
+
     fn deviations(&self, k: usize, t: &[f64]) -> Vec<f64> {
         let mut d = self.base[k].clone();
         for (&(i, t0), &ti) in self.allocatable.iter().zip(t) {
@@ -204,6 +253,8 @@ pub fn allocate(
         return Err(input("samples = 0: must be at least 1".to_string()));
     }
     options.set.validate().map_err(input)?;
+    options.importance.validate().map_err(input)?;
+    let importance = options.importance;
     let tolerances = options.set.tolerances();
     let mut allocatable = Vec::new();
     let mut costs = Vec::new();
@@ -233,9 +284,10 @@ pub fn allocate(
     };
     let prepared = prepare(nominal, reference, &mc).map_err(input)?;
     let n = mc.samples;
-    let base: Vec<Vec<f64>> = (0..n)
-        .map(|k| draw_deviations(mc.seed, k, &tolerances))
-        .collect();
+    let (base, weights): (Vec<Vec<f64>>, Vec<f64>) = (0..n)
+        .map(|k| importance.draw(mc.seed, k, &tolerances))
+        .unzip();
+    let crn_effective_sample_size = effective_sample_size(&weights);
     let ev = Evaluator {
         nominal,
         reference,
@@ -243,6 +295,7 @@ pub fn allocate(
         prepared,
         tolerances: tolerances.clone(),
         base,
+        weights,
         allocatable: allocatable.clone(),
         cancel,
         progress,
@@ -258,8 +311,7 @@ pub fn allocate(
         .into_par_iter()
         .map(|k| ev.sample(k, &t_base))
         .collect();
-    let baseline_pass = baseline_samples?.iter().filter(|s| s.passes()).count();
-    let baseline_yield_pct = 100.0 * baseline_pass as f64 / n as f64;
+    let baseline_yield_pct = ev.yield_pct(baseline_samples?.iter().map(Sample::passes));
 
     // Sensitivities at the nominal: the share of the tightest item's margin per unit t.
     let (g, drives) = sensitivities(&ev, &allocatable)?;
@@ -320,8 +372,7 @@ pub fn allocate(
             let path = &paths[1];
             let s = path.span().0;
             let t = path.t(s);
-            let passing = path.known.iter().filter(|k| s <= k.pass_at).count();
-            let y = 100.0 * passing as f64 / n as f64;
+            let y = path.known_yield_pct(&ev, s);
             let counts = path.failure_counts(s, items);
             let binding = ranked(&counts);
             let nominal_fails: Vec<String> = ev
@@ -373,12 +424,11 @@ pub fn allocate(
                 },
                 None => {
                     let s = path.span().0;
-                    let passing = path.known.iter().filter(|k| s <= k.pass_at).count();
                     CurvePoint {
                         target_yield_pct: target,
                         feasible: false,
                         cost: cost_of(&path.t(s)),
-                        yield_pct: 100.0 * passing as f64 / n as f64,
+                        yield_pct: path.known_yield_pct(&ev, s),
                     }
                 }
             };
@@ -399,27 +449,29 @@ pub fn allocate(
             .into_par_iter()
             .map(|k| ev.sample(k, &t_alloc).map(|s| s.passes()))
             .collect();
-        100.0 * rounded?.iter().filter(|p| **p).count() as f64 / n as f64
+        ev.yield_pct(rounded?.into_iter())
     } else {
         crn_yield_pct
     };
 
     // The independent re-check: every sample of another seed, no assumption.
     let check_tolerances = set.tolerances();
-    let check: Result<Vec<bool>, AllocateError> = (0..n)
+    let check: Result<Vec<(f64, bool)>, AllocateError> = (0..n)
         .into_par_iter()
         .map(|k| {
             if cancel.load(Ordering::Relaxed) {
                 return Err(AllocateError::Cancelled);
             }
-            let d = draw_deviations(options.check_seed, k, &check_tolerances);
+            let (d, w) = importance.draw(options.check_seed, k, &check_tolerances);
             let s = evaluate_sample(nominal, reference, &mc, &ev.prepared, &check_tolerances, d)
                 .map_err(AllocateError::Input)?;
             progress.fetch_add(1, Ordering::Relaxed);
-            Ok(s.passes())
+            Ok((w, s.passes()))
         })
         .collect();
-    let check_pass = check?.iter().filter(|p| **p).count();
+    let (check_weights, check_passes): (Vec<f64>, Vec<bool>) = check?.into_iter().unzip();
+    let check_share = weighted_share(&check_weights, check_passes.into_iter());
+    let effective_sample_size = effective_sample_size(&check_weights);
 
     let table = allocatable
         .iter()
@@ -438,8 +490,11 @@ pub fn allocate(
         feasible,
         target_yield_pct: target,
         crn_yield_pct,
-        yield_pct: 100.0 * check_pass as f64 / n as f64,
-        yield_lower_pct: 100.0 * wilson_lower_95(check_pass, n),
+        yield_pct: 100.0 * check_share,
+        yield_lower_pct: 100.0 * wilson_lower_95_of(check_share, effective_sample_size),
+        effective_sample_size,
+        crn_effective_sample_size,
+        importance,
         cost: cost_of(&t_alloc),
         baseline_cost,
         baseline_yield_pct,
@@ -452,5 +507,8 @@ pub fn allocate(
         reason,
         curve,
         evaluations: progress.load(Ordering::Relaxed),
+        samples: n,
+        seed: mc.seed,
+        check_seed: options.check_seed,
     })
 }

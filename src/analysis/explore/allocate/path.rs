@@ -69,8 +69,14 @@ impl Path {
         (lo, hi.max(lo))
     }
 
-    /// Passing samples at scale `s`, evaluating only those not yet decided.
-    pub(super) fn passing(&mut self, ev: &Evaluator<'_>, s: f64) -> Result<usize, AllocateError> {
+    /// The yield (%, weighted) at scale `s` from what is known: the samples seen passing
+    /// at `s` or a larger scale.
+    pub(super) fn known_yield_pct(&self, ev: &Evaluator<'_>, s: f64) -> f64 {
+        ev.yield_pct(self.known.iter().map(|k| s <= k.pass_at))
+    }
+
+    /// The yield (%, weighted) at scale `s`, evaluating only the samples not yet decided.
+    pub(super) fn yield_pct(&mut self, ev: &Evaluator<'_>, s: f64) -> Result<f64, AllocateError> {
         let t = self.t(s);
         let todo: Vec<usize> = (0..self.known.len())
             .filter(|&k| s > self.known[k].pass_at && s < self.known[k].fail_at)
@@ -88,7 +94,7 @@ impl Path {
                 known.failed_items = failed_items(&smp);
             }
         }
-        Ok(self.known.iter().filter(|k| s <= k.pass_at).count())
+        Ok(self.known_yield_pct(ev, s))
     }
 
     /// The largest scale whose yield holds `target_pct`, with its yield (%); `None`
@@ -98,21 +104,19 @@ impl Path {
         ev: &Evaluator<'_>,
         target_pct: f64,
     ) -> Result<Option<(f64, f64)>, AllocateError> {
-        let n = self.known.len() as f64;
-        let pct = |passing: usize| 100.0 * passing as f64 / n;
         let (mut lo, mut hi) = self.span();
-        let y_lo = pct(self.passing(ev, lo)?);
+        let y_lo = self.yield_pct(ev, lo)?;
         if y_lo < target_pct {
             return Ok(None);
         }
-        let y_hi = pct(self.passing(ev, hi)?);
+        let y_hi = self.yield_pct(ev, hi)?;
         if y_hi >= target_pct {
             return Ok(Some((hi, y_hi)));
         }
         let mut y_best = y_lo;
         for _ in 0..BISECTION_STEPS {
             let mid = (lo * hi).sqrt();
-            let y = pct(self.passing(ev, mid)?);
+            let y = self.yield_pct(ev, mid)?;
             if y >= target_pct {
                 lo = mid;
                 y_best = y;

@@ -6,7 +6,7 @@
 use egui_plot::{HoverPosition, Legend, Line, Plot, Points};
 
 use super::{AllocateRequest, ExploreAction, ExplorePanel, Grid, RichText, Ui, color, palette};
-use crate::analysis::explore::allocate::Allocation;
+use crate::analysis::explore::allocate::{Allocation, Importance};
 use crate::analysis::explore::tolerances::COST_ASSUMPTION;
 use crate::ui::widgets::{ERROR, WARNING, hover_text};
 use crate::units::format_sig;
@@ -31,6 +31,20 @@ impl ExplorePanel {
             )
             .labelled_by(l.id)
             .on_hover_text("the share of valves that pass every item of the sheet in force");
+            let l = ui.label("importance widening");
+            ui.add(
+                egui::DragValue::new(&mut self.importance_widening)
+                    .range(1.0..=Importance::MAX_WIDENING)
+                    .speed(0.05)
+                    .max_decimals(2)
+                    .prefix("× "),
+            )
+            .labelled_by(l.id)
+            .on_hover_text(
+                "importance sampling near the failure boundary: half the samples drawn from \
+                 tolerances this many times wider, each weighted by its likelihood ratio; \
+                 × 1 is the plain Monte Carlo. The answer gives the effective sample size.",
+            );
             if let Some((done, total)) = results.allocation_progress() {
                 if ui.button("Cancel allocation").clicked() {
                     action = Some(ExploreAction::CancelAllocation);
@@ -55,6 +69,7 @@ impl ExplorePanel {
                     seed: self.seed,
                     set: self.tolerances.clone(),
                     target_yield_pct: self.target_yield_pct,
+                    importance: Importance::widened(self.importance_widening),
                 })));
             }
             if ui.button("Save tolerances…").clicked() {
@@ -91,6 +106,7 @@ pub(super) fn results_ui(ui: &mut Ui, a: &Allocation, can_undo: bool) -> Option<
     if let Some(r) = &a.reason {
         ui.label(RichText::new(r).color(WARNING));
     }
+    ui.label(a.sampling_text());
     ui.label(RichText::new(COST_ASSUMPTION).weak());
     {
         {

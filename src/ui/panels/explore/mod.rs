@@ -101,6 +101,8 @@ pub struct ExplorePanel {
     pub tolerances: ToleranceSet,
     /// The allocation's target yield (%).
     pub target_yield_pct: f64,
+    /// The allocation's importance widening (1: plain sampling; SPEC §16).
+    pub importance_widening: f64,
     /// The tolerances before the last *Apply allocated tolerances* (what *Undo apply*
     /// restores).
     pub tolerances_before_apply: Option<ToleranceSet>,
@@ -169,6 +171,7 @@ impl Default for ExplorePanel {
             seed: 1,
             tolerances: ToleranceSet::default(),
             target_yield_pct: 99.0,
+            importance_widening: 1.0,
             tolerances_before_apply: None,
             with_bode: false,
             curve_factor: 0,

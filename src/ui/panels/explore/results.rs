@@ -87,6 +87,8 @@ pub struct AllocateRequest {
     pub set: ToleranceSet,
     /// The target yield (%).
     pub target_yield_pct: f64,
+    /// The proposal of the draws (plain or importance sampling).
+    pub importance: allocate::Importance,
 }
 
 /// The sheets an allocation evaluates, about, per sample (the progress bar's total).
@@ -199,6 +201,7 @@ impl Exploration {
             check_seed: request.seed.wrapping_add(1),
             set: request.set,
             curve_targets_pct: allocate::CURVE_TARGETS_PCT.to_vec(),
+            importance: request.importance,
         };
         let total = request.samples * ALLOCATION_SHEETS_PER_SAMPLE;
         let started = Job::spawn("allocate", total, wake, move |p| {
