@@ -1194,6 +1194,24 @@ fn closed_loop_model_quasi_static_or_dynamic() {
 }
 
 #[test]
+fn the_jack_section_shows_the_areas_the_spec_needs() {
+    // README: Design panel → Jack (one body)
+    let mut h = common::harness_with(|_| {});
+    for section in ["Slot", "Edges", "Restriction", "Jack (one body)"] {
+        click(&mut h, section);
+    }
+    let Some(Ok(j)) = h.state().store.jack_check else {
+        panic!("no jack check");
+    };
+    // E19 for 350 / 220 daN over 2 bodies at 35 bar: S1 500 mm² exactly.
+    assert!((j.needed.s1_m2 - 500e-6).abs() < 1e-15);
+    assert!(shows(&h, "needed for the spec loads"));
+    assert!(shows(&h, "S1 500.0 mm², S2 314.3 mm²"));
+    assert!(shows(&h, "this design: S1 500.0 mm², S2 317.0 mm²"));
+    assert!(shows(&h, &format!("{:+.1} daN", j.margin_extension_dan)));
+}
+
+#[test]
 fn an_error_banner_is_dismissed_by_its_button() {
     // README: Error banner → dismiss
     let f = Fixture::new();

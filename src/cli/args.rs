@@ -92,6 +92,9 @@ pub enum Command {
     /// by the asymptotic method until every overlap is within its target; tests per valve
     /// (mean, 95th percentile), scrap, and the safety margin that minimises their cost.
     GrindingCampaign(super::campaign::GrindingCampaignArgs),
+    /// The chamber areas one body needs for required forces at full pressure (SPEC §17,
+    /// E19): S1, S2 and α = S1/S2.
+    JackSize(super::jack::JackSizeArgs),
 }
 
 /// Arguments of `tandem`.

@@ -8,6 +8,7 @@ pub mod campaign;
 mod dynamics;
 mod explore;
 mod formats;
+pub mod jack;
 pub mod montecarlo;
 mod redundancy;
 mod shared_args;
@@ -132,6 +133,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Reachable(a)) => dynamics::reachable(a),
         Some(Command::Stability(a)) => dynamics::stability(a),
         Some(Command::GrindingCampaign(a)) => campaign::grinding_campaign_command(a),
+        Some(Command::JackSize(a)) => jack::jack_size_command(a),
     }
 }
 

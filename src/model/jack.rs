@@ -31,6 +31,61 @@ impl Jack {
     }
 }
 
+/// Chamber areas that hold required forces at full pressure (SPEC E19, the study's eqs
+/// 5–9). SI units.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct JackSizing {
+    /// Extension chamber area `S1` (m²).
+    pub s1_m2: f64,
+    /// Retraction chamber area `S2` (m²).
+    pub s2_m2: f64,
+}
+
+impl JackSizing {
+    /// The asymmetry ratio `α = S1/S2`.
+    #[must_use]
+    pub fn alpha(&self) -> f64 {
+        self.s1_m2 / self.s2_m2
+    }
+}
+
+/// E19: the areas of one body whose full-pressure forces are `f_ext_n` (extension,
+/// `S1·P − S2·R`) and `f_ret_n` (retraction, `S2·P − S1·R`), supply `P`, return `R`:
+/// `S1 = (F_ext·P + F_ret·R)/(P² − R²)`, `S2 = (F_ret·P + F_ext·R)/(P² − R²)`.
+///
+/// # Errors
+/// A supply not above the return's magnitude (`P² − R² ≤ 0`), or forces that give an
+/// area ≤ 0, each named with its value.
+pub fn size_jack(
+    f_ext_n: f64,
+    f_ret_n: f64,
+    supply_pa: f64,
+    return_pa: f64,
+) -> Result<JackSizing, String> {
+    let (p, r) = (supply_pa, return_pa);
+    let det = p * p - r * r;
+    if !(det > 0.0 && p > 0.0) {
+        return Err(format!(
+            "supply {} bar, return {} bar: the supply must exceed the return's magnitude",
+            p / 1e5,
+            r / 1e5
+        ));
+    }
+    let s = JackSizing {
+        s1_m2: (f_ext_n * p + f_ret_n * r) / det,
+        s2_m2: (f_ret_n * p + f_ext_n * r) / det,
+    };
+    if !(s.s1_m2 > 0.0 && s.s2_m2 > 0.0 && s.s1_m2.is_finite() && s.s2_m2.is_finite()) {
+        return Err(format!(
+            "forces {f_ext_n} N extension, {f_ret_n} N retraction give S1 = {:.4} mm², \
+             S2 = {:.4} mm²: both must be positive",
+            s.s1_m2 * 1e6,
+            s.s2_m2 * 1e6
+        ));
+    }
+    Ok(s)
+}
+
 /// Which branch of E13 holds at an operating point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MotionRegime {

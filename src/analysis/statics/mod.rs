@@ -4,5 +4,6 @@
 
 pub mod curves;
 pub mod figures;
+pub mod jack_sizing;
 pub mod mixability;
 pub mod sweep;

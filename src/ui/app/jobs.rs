@@ -94,6 +94,7 @@ impl DesignerApp {
         let Some(r) = &self.store.results else {
             self.store.spec_items.clear();
             self.store.manufacturing_warnings.clear();
+            self.store.jack_check = None;
             self.store.spec_view = spec_panel::SpecView::default();
             return;
         };
@@ -108,6 +109,11 @@ impl DesignerApp {
         self.store.spec_view = spec_panel::SpecView::new(&self.store.spec_items);
         self.store.manufacturing_warnings =
             self.store.settings.limits.manufacturing.check(&r.design);
+        self.store.jack_check = Some(crate::analysis::statics::jack_sizing::jack_check(
+            &r.design,
+            &r.analysis.figures,
+            &self.store.settings.limits,
+        ));
     }
 
     pub(super) fn pin(&mut self) {

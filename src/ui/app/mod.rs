@@ -390,6 +390,7 @@ impl DesignerApp {
                 pins: Vec::new(),
                 spec_items: Vec::new(),
                 manufacturing_warnings: Vec::new(),
+                jack_check: None,
                 template: Template::provisional_default(),
                 timings: Timings::default(),
                 explore: crate::ui::panels::explore::Exploration::default(),

@@ -173,6 +173,9 @@ pub struct Store {
     /// The manufacturing rules the shown results' design breaks (SPEC §16), with the
     /// limits in force: rebuilt with the spec sheet, never in a frame.
     pub manufacturing_warnings: Vec<crate::analysis::spec::manufacturing::RuleWarning>,
+    /// The jack against the spec's reversibility loads (SPEC §17, E19) of the shown
+    /// results' design: rebuilt with the spec sheet.
+    pub jack_check: Option<Result<crate::analysis::statics::jack_sizing::JackCheck, String>>,
     /// The Bode template in force (loaded when chosen, not per frame).
     pub(super) template: Template,
     /// Timings.

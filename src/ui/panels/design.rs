@@ -77,6 +77,8 @@ pub struct PanelInputs<'a> {
     pub servo: Option<&'a crate::model::Servo>,
     /// The manufacturing rules that design breaks (SPEC §16).
     pub warnings: &'a [crate::analysis::spec::manufacturing::RuleWarning],
+    /// That design's jack against the spec (SPEC §17, E19).
+    pub jack: Option<&'a Result<crate::analysis::statics::jack_sizing::JackCheck, String>>,
 }
 
 /// The design panel of the store's design: the edits as intents (a new design, the
@@ -91,6 +93,7 @@ pub fn design_panel(ui: &mut Ui, store: &crate::ui::app::Store) -> Vec<crate::ui
         marks: store.marks.as_deref(),
         servo: store.results.as_ref().map(|r| &r.servo),
         warnings: &store.manufacturing_warnings,
+        jack: store.jack_check.as_ref(),
     };
     let (panel, (design, ())) = super::edited(&store.settings.panel, |panel| {
         super::edited(&store.design, |design| panel.ui(ui, design, &inputs))
@@ -296,6 +299,9 @@ impl DesignPanel {
                     errors,
                     "External load, positive opposes extension",
                 );
+                if let Some(j) = inputs.jack {
+                    super::jack_check::ui(ui, j);
+                }
             });
     }
 }

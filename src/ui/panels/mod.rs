@@ -10,6 +10,7 @@ pub mod corners;
 pub mod design;
 pub mod explore;
 pub mod flow_test;
+pub mod jack_check;
 pub mod profile;
 pub mod reachable;
 pub mod redundancy;
