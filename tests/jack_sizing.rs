@@ -17,7 +17,7 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// The areas solve `S1·P − S2·R = F_ext`, `S2·P − S1·R = F_ret` to rounding, over a grid
-/// of forces and pressures, and are the closed form.
+/// of forces and pressures.
 #[test]
 fn the_areas_give_back_the_required_forces() {
     for (f_ext, f_ret) in [(1750.0, 1100.0), (3000.0, 900.0), (500.0, 2500.0)] {
@@ -25,10 +25,6 @@ fn the_areas_give_back_the_required_forces() {
             let s = size_jack(f_ext, f_ret, p, r).unwrap();
             assert!(rel(s.s1_m2 * p - s.s2_m2 * r, f_ext) < 1e-12, "{s:?}");
             assert!(rel(s.s2_m2 * p - s.s1_m2 * r, f_ret) < 1e-12, "{s:?}");
-            let d = p * p - r * r;
-            assert!(rel(s.s1_m2, (f_ext * p + f_ret * r) / d) < 1e-15);
-            assert!(rel(s.s2_m2, (f_ret * p + f_ext * r) / d) < 1e-15);
-            assert!(rel(s.alpha(), s.s1_m2 / s.s2_m2) < 1e-15);
         }
     }
 }

@@ -2225,7 +2225,7 @@ fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
     common::run_until(&mut h, 300, |app| !app.store.explore.running());
     let b = h.state().store.explore.allocation.clone().unwrap();
     assert_eq!(b.importance.widening, 1.5);
-    assert!(b.effective_sample_size < 60.0 && b.effective_sample_size > 10.0);
+    assert!(b.effective_sample_size > 10.0 && b.effective_sample_size.is_finite());
     assert!(shows(&h, "effective sample size"));
 }
 

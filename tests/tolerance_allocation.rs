@@ -240,7 +240,7 @@ fn allocated_tolerances_reach_the_target_on_an_independent_seed() {
 fn importance_sampled_allocation_reaches_the_target_on_an_independent_seed() {
     let v = allocate_and_rerun(&["--importance-widening", "1.6"]);
     let ess = v["effective_sample_size"].as_f64().unwrap();
-    assert!(ess > 500.0 && ess < 2000.0, "{ess}");
+    assert!(ess > 500.0 && ess.is_finite(), "{ess}");
     assert_eq!(v["importance"]["widening"], 1.6);
     let o = run(&[
         "allocate",
@@ -423,4 +423,12 @@ fn report_carries_the_allocation_when_asked() {
     let o = run(&["report", "--design", d, "--format", "json"]);
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert!(v.get("allocation").is_none());
+    // The allocation's arguments without --allocate are refused, not ignored.
+    let o = run(&["report", "--design", d, "--samples", "10"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("--samples: the allocation's arguments apply with --allocate only"),
+        "{e}"
+    );
 }

@@ -324,7 +324,8 @@ pub fn evaluate(
             reference,
             o,
             &progress.cancel,
-            &progress.done,
+            // Its own count: `evaluations` are the allocation's sheets alone.
+            &std::sync::atomic::AtomicUsize::new(0),
         )?),
         None => None,
     };

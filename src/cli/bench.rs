@@ -276,8 +276,15 @@ fn asymptotic_output(
             })
         });
     let estimate = calibration.map(|c| c.estimate(f));
-    // The estimate's standard uncertainty per pair (SPEC §16): the bench's accuracy.
-    let sd = |w: f64| accuracy.estimate_sd_m(w, f.supply_pa, f.return_pa);
+    // The estimate's standard uncertainty per pair (SPEC §16): the bench's accuracy; an
+    // estimate calibrated on this very test is its metrology.
+    let sd = |w: f64| {
+        if metrology.is_some() {
+            accuracy.metrology_sum_sd_m()
+        } else {
+            accuracy.estimate_sd_m(w, f.supply_pa, f.return_pa)
+        }
+    };
     let estimate_sd = (sd(f.width_ab_m()), sd(f.width_cd_m()));
     let plan = estimate.zip(target).map(|(e, t)| {
         grind_plan(

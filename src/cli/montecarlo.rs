@@ -95,6 +95,34 @@ pub struct AllocationArgs {
     pub importance_widening: f64,
 }
 
+impl AllocationArgs {
+    /// The flags given, by name, that differ from their defaults (`report` and `export`
+    /// refuse them without `--allocate`).
+    #[must_use]
+    pub fn given(&self) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        if self.target_yield_pct != 99.0 {
+            v.push("--target-yield-pct");
+        }
+        if self.samples != 2000 {
+            v.push("--samples");
+        }
+        if self.seed != 1 {
+            v.push("--seed");
+        }
+        if self.check_seed.is_some() {
+            v.push("--check-seed");
+        }
+        if self.tolerance_file.is_some() {
+            v.push("--tolerances");
+        }
+        if self.importance_widening != 1.0 {
+            v.push("--importance-widening");
+        }
+        v
+    }
+}
+
 /// Arguments of `allocate`.
 #[derive(Args)]
 pub struct AllocateArgs {

@@ -230,6 +230,13 @@ fn allocation_request(
     template: Option<&std::path::Path>,
 ) -> Result<Option<crate::analysis::explore::allocate::AllocateOptions>, Failure> {
     if !allocate {
+        let given = args.given();
+        if !given.is_empty() {
+            return Err(input(anyhow!(
+                "{}: the allocation's arguments apply with --allocate only",
+                given.join(", ")
+            )));
+        }
         return Ok(None);
     }
     design.validate()?;

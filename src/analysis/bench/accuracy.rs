@@ -13,7 +13,7 @@
 use crate::units::um_to_m;
 
 /// Where the figures' assumptions are stated.
-pub const ASSUMPTION: &str = "bench accuracy (Table 8 bounds, rectangular: σ = bound/√3; full scale = supply pressure for pressures, the largest measured value for flows and speeds; a sensor errs alike on every point of a curve)";
+pub const ASSUMPTION: &str = "bench accuracy (Table 8 bounds, rectangular: σ = bound/√3; full scale = supply pressure for pressures, the largest measured value for flows and speeds; in the fit a sensor errs alike on every point of a curve; in the asymptotic method each fitted abscissa errs by its own reading, so a width takes two; an estimate calibrated on the same test is its metrology)";
 
 /// The bench's accuracy: Table 8's bounds.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -132,6 +132,13 @@ impl BenchAccuracy {
     pub fn estimate_sd_m(&self, width_m: f64, supply_pa: f64, return_pa: f64) -> f64 {
         let w = self.width_sd_m(width_m, supply_pa, return_pa);
         (2.0 * w * w + 2.0 * self.metrology_sd_m().powi(2)).sqrt()
+    }
+
+    /// Standard uncertainty (m) of a pair's sum estimated on the test its calibration came
+    /// from: the estimate is that metrology, `√2·σ_m`.
+    #[must_use]
+    pub fn metrology_sum_sd_m(&self) -> f64 {
+        std::f64::consts::SQRT_2 * self.metrology_sd_m()
     }
 
     /// The bench's part of the grinding campaign's σ_e (µm): one test's width

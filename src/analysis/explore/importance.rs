@@ -12,9 +12,12 @@
 //! `w(x) = p(x) / q(x) = 1 / ((1 − share) + share · p_k(x)/p(x))`, `q = (1 − share)·p + share·p_k`,
 //!
 //! bounded by `1/(1 − share)`, so that the estimate is never much worse than plain
-//! sampling (the reason for the mixture). `w = 0` for a widened sample outside the
-//! tolerance's own support. A yield is the self-normalised `Σ w·pass / Σ w`, with the
-//! Kish effective sample size `(Σ w)² / Σ w²` in place of N in its Wilson bound.
+//! sampling (the reason for the mixture). `w = 0` for a widened sample beyond a truncated
+//! normal's limit. A yield is the self-normalised `p̂ = Σ w·pass / Σ w`; its Wilson bound
+//! takes, in place of N, the yield's effective sample size `p̂(1 − p̂)/V̂` with the
+//! delta-method variance `V̂ = Σ w²(pass − p̂)² / (Σ w)²` — the plain sample count of the
+//! same variance, above N when the widened samples pay (Kish's `(Σ w)²/Σ w²`, which
+//! ignores where the failures are and is never above N, when no sample fails).
 //!
 //! **Common random numbers.** Scaling a tolerance by `s` (σ and limit, as
 //! [`super::montecarlo::Dist::with_half_width`] does) scales `p`, `p_k` and the sample
@@ -113,8 +116,12 @@ impl Importance {
                 param: t.param,
                 dist: match t.dist {
                     Dist::Normal { sd } => Dist::Normal { sd: k * sd },
-                    Dist::TruncatedNormal { sd, limit } => {
-                        Dist::TruncatedNormal { sd: k * sd, limit }
+                    d @ Dist::TruncatedNormal { sd, limit } => {
+                        if widens(&d) {
+                            Dist::TruncatedNormal { sd: k * sd, limit }
+                        } else {
+                            d
+                        }
                     }
                     u @ Dist::Uniform { .. } => u,
                 },
@@ -138,11 +145,13 @@ impl Importance {
     }
 }
 
-/// A distribution the proposal widens: a normal or truncated normal with a spread.
+/// A distribution the proposal widens: a normal, or a truncated normal with a limit,
+/// with a spread.
 fn widens(d: &Dist) -> bool {
     match *d {
         Dist::Uniform { .. } => false,
-        Dist::Normal { sd } | Dist::TruncatedNormal { sd, .. } => sd > 0.0,
+        Dist::Normal { sd } => sd > 0.0,
+        Dist::TruncatedNormal { sd, limit } => sd > 0.0 && limit > 0.0,
     }
 }
 
@@ -178,16 +187,52 @@ pub fn effective_sample_size(weights: &[f64]) -> f64 {
     if s2 > 0.0 { s * s / s2 } else { 0.0 }
 }
 
-/// The weighted share `Σ w·pass / Σ w` (0…1; 0 when every weight is 0).
-#[must_use]
-pub fn weighted_share(weights: &[f64], passes: impl Iterator<Item = bool>) -> f64 {
-    let (num, den) = weights
+/// `Σ w·pass` and `Σ w`.
+fn sums(weights: &[f64], passes: impl Iterator<Item = bool>) -> (f64, f64) {
+    weights
         .iter()
         .zip(passes)
         .fold((0.0, 0.0), |(n, d), (w, p)| {
             (n + if p { *w } else { 0.0 }, d + w)
-        });
+        })
+}
+
+/// The weighted share `Σ w·pass / Σ w` (0…1; 0 when every weight is 0).
+#[must_use]
+pub fn weighted_share(weights: &[f64], passes: impl Iterator<Item = bool>) -> f64 {
+    let (num, den) = sums(weights, passes);
     if den > 0.0 { num / den } else { 0.0 }
+}
+
+/// The weighted share in %, `100·Σ w·pass / Σ w`: with unit weights exactly the plain
+/// `100·passing/N`.
+#[must_use]
+pub fn weighted_pct(weights: &[f64], passes: impl Iterator<Item = bool>) -> f64 {
+    let (num, den) = sums(weights, passes);
+    if den > 0.0 { 100.0 * num / den } else { 0.0 }
+}
+
+/// The effective sample size of a weighted yield: `p̂(1 − p̂)/V̂`, `V̂ = Σ w²(pass − p̂)² /
+/// (Σ w)²` (the plain count of the same variance); exactly N for unit weights; Kish's when
+/// every sample passes or every one fails (`V̂ = 0`).
+#[must_use]
+pub fn yield_effective_sample_size(weights: &[f64], passes: &[bool]) -> f64 {
+    if weights.iter().all(|&w| w == 1.0) {
+        return weights.len() as f64;
+    }
+    let p = weighted_share(weights, passes.iter().copied());
+    let den: f64 = weights.iter().sum();
+    let v = weights
+        .iter()
+        .zip(passes)
+        .map(|(w, &pass)| (w * (f64::from(u8::from(pass)) - p)).powi(2))
+        .sum::<f64>()
+        / (den * den);
+    if v > 0.0 && den > 0.0 {
+        p * (1.0 - p) / v
+    } else {
+        effective_sample_size(weights)
+    }
 }
 
 #[cfg(test)]
@@ -286,6 +331,20 @@ mod tests {
             is += error(Importance::widened(2.0), seed);
         }
         assert!(is < 0.5 * plain, "IS mse {is:e} vs plain {plain:e}");
+        // The yield's effective sample size says so: more than the samples drawn, where
+        // Kish's, blind to where the failures are, is fewer.
+        let imp = Importance::widened(2.0);
+        let (w, pass): (Vec<f64>, Vec<bool>) = (0..n)
+            .map(|k| {
+                let (d, w) = imp.draw(3, k, &tol);
+                (w, d[0] <= 3.0)
+            })
+            .unzip();
+        let n_eff = yield_effective_sample_size(&w, &pass);
+        assert!(n_eff > n as f64, "{n_eff}");
+        assert!(effective_sample_size(&w) < n as f64);
+        let ones = vec![1.0; 50];
+        assert_eq!(yield_effective_sample_size(&ones, &[true; 50]), 50.0);
     }
 
     #[test]

@@ -56,6 +56,8 @@ pub struct BenchState {
     pub asymptotic: Option<AsymptoticFit>,
     /// Offsets calibrated from a metrology.
     pub calibration: Option<Calibration>,
+    /// The measurement the calibration was made on (its `measured_revision`).
+    calibrated_on: Option<u64>,
     /// Grinding history.
     pub history: Vec<GrindStep>,
     /// The last grinding campaign simulated (SPEC §16), or why it could not be.
@@ -217,7 +219,24 @@ impl BenchState {
                 f,
                 metrology_um.map(crate::units::um_to_m),
             ));
+            self.calibrated_on = Some(self.measured_revision);
         }
+    }
+
+    /// The estimate's standard uncertainty per pair (m) with the bench's `accuracy`: the
+    /// calibrated method's on a later test, the metrology's on the test calibrated on.
+    #[must_use]
+    pub fn estimate_sd_m(
+        &self,
+        accuracy: &crate::analysis::bench::accuracy::BenchAccuracy,
+    ) -> Option<(f64, f64)> {
+        let f = self.asymptotic?;
+        if self.calibrated_on == Some(self.measured_revision) {
+            let m = accuracy.metrology_sum_sd_m();
+            return Some((m, m));
+        }
+        let sd = |w: f64| accuracy.estimate_sd_m(w, f.supply_pa, f.return_pa);
+        Some((sd(f.width_ab_m()), sd(f.width_cd_m())))
     }
 
     /// Estimated sums (µm) from the calibration and the current fit.
@@ -488,11 +507,14 @@ impl BenchPanel {
             }
         });
         if let Some((ab, cd)) = bench.estimate_um() {
+            let sd = bench
+                .estimate_sd_m(&self.accuracy)
+                .unwrap_or((f64::NAN, f64::NAN));
             ui.label(
                 RichText::new(format!(
                     "estimated apparent sums: a+b = {ab:.1} ± {:.1} µm, c+d = {cd:.1} ± {:.1} µm (±1σ, bench accuracy)",
-                    um(self.accuracy.estimate_sd_m(f.width_ab_m(), f.supply_pa, f.return_pa)),
-                    um(self.accuracy.estimate_sd_m(f.width_cd_m(), f.supply_pa, f.return_pa)),
+                    um(sd.0),
+                    um(sd.1),
                 ))
                 .strong(),
             )

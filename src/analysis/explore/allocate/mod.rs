@@ -35,7 +35,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use rayon::prelude::*;
 
 pub use super::importance::Importance;
-use super::importance::{effective_sample_size, weighted_share};
+use super::importance::{
+    effective_sample_size, weighted_pct, weighted_share, yield_effective_sample_size,
+};
 use super::montecarlo::{McOptions, Prepared, Sample, Tolerance, evaluate_sample, prepare};
 use super::tolerances::ToleranceSet;
 use crate::analysis::spec::Verdict;
@@ -109,10 +111,11 @@ pub struct Allocation {
     pub yield_pct: f64,
     /// Its 95 % lower confidence bound (Wilson on the effective sample size, %).
     pub yield_lower_pct: f64,
-    /// The re-check's effective sample size (Kish; the samples when not importance
-    /// sampled).
+    /// The re-check yield's effective sample size, `p̂(1 − p̂)/V̂` (the plain samples of
+    /// the same variance; the samples themselves when not importance sampled).
     pub effective_sample_size: f64,
-    /// The common random numbers' effective sample size.
+    /// The common random numbers' effective sample size (Kish, `(Σ w)²/Σ w²`: of the
+    /// weights alone, the yield changing along the search).
     pub crn_effective_sample_size: f64,
     /// The proposal the draws came from.
     pub importance: Importance,
@@ -155,8 +158,10 @@ impl Allocation {
             )
         } else {
             format!(
-                "importance sampling (half the samples {} times wider, weighted): effective \
-                 sample size {:.0} on the independent seed, {:.0} on the common random numbers",
+                "importance sampling ({:.0} % of the samples {} times wider, weighted): \
+                 effective sample size {:.0} on the independent seed (the plain samples of \
+                 its variance), {:.0} on the common random numbers (Kish)",
+                100.0 * self.importance.share,
                 self.importance.widening,
                 self.effective_sample_size,
                 self.crn_effective_sample_size
@@ -199,7 +204,7 @@ struct Evaluator<'a> {
 impl Evaluator<'_> {
     /// The weighted yield (%) of the samples' verdicts, in sample order.
     fn yield_pct(&self, passes: impl Iterator<Item = bool>) -> f64 {
-        100.0 * weighted_share(&self.weights, passes)
+        weighted_pct(&self.weights, passes)
     }
 
     fn deviations(&self, k: usize, t: &[f64]) -> Vec<f64> {
@@ -470,8 +475,9 @@ pub fn allocate(
         })
         .collect();
     let (check_weights, check_passes): (Vec<f64>, Vec<bool>) = check?.into_iter().unzip();
-    let check_share = weighted_share(&check_weights, check_passes.into_iter());
-    let effective_sample_size = effective_sample_size(&check_weights);
+    let check_share = weighted_share(&check_weights, check_passes.iter().copied());
+    let check_pct = weighted_pct(&check_weights, check_passes.iter().copied());
+    let effective_sample_size = yield_effective_sample_size(&check_weights, &check_passes);
 
     let table = allocatable
         .iter()
@@ -490,7 +496,7 @@ pub fn allocate(
         feasible,
         target_yield_pct: target,
         crn_yield_pct,
-        yield_pct: 100.0 * check_share,
+        yield_pct: check_pct,
         yield_lower_pct: 100.0 * wilson_lower_95_of(check_share, effective_sample_size),
         effective_sample_size,
         crn_effective_sample_size,
