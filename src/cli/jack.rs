@@ -5,7 +5,7 @@ use clap::Args;
 use super::formats::ReportFormat;
 use super::{Failure, input};
 use crate::model::jack::size_jack;
-use crate::units::{bar_to_pa, m2_to_mm2};
+use crate::units::{bar_to_pa, dan_to_n, m2_to_mm2, n_to_dan};
 
 /// Arguments of `jack-size`.
 #[derive(Args, Clone, Copy)]
@@ -43,7 +43,7 @@ pub fn jack_size_command(a: JackSizeArgs) -> Result<String, Failure> {
         )));
     }
     let n = f64::from(a.bodies);
-    let (ext_n, ret_n) = (10.0 * a.ext_dan / n, 10.0 * a.ret_dan / n);
+    let (ext_n, ret_n) = (dan_to_n(a.ext_dan) / n, dan_to_n(a.ret_dan) / n);
     let s = size_jack(
         ext_n,
         ret_n,
@@ -60,7 +60,7 @@ pub fn jack_size_command(a: JackSizeArgs) -> Result<String, Failure> {
                 "s2_mm2": s2,
                 "alpha": s.alpha(),
                 "bodies": a.bodies,
-                "per_body": {"ext_dan": ext_n / 10.0, "ret_dan": ret_n / 10.0},
+                "per_body": {"ext_dan": n_to_dan(ext_n), "ret_dan": n_to_dan(ret_n)},
                 "supply_bar": a.supply_bar,
                 "return_bar": a.return_bar,
             })
@@ -68,8 +68,8 @@ pub fn jack_size_command(a: JackSizeArgs) -> Result<String, Failure> {
         ReportFormat::Text => format!(
             "Jack sizing (E19), per body ({} bodies share the forces): {:.1} daN extension, {:.1} daN retraction at {} bar supply, {} bar return\n  S1 = {s1:.3} mm², S2 = {s2:.3} mm², α = S1/S2 = {:.4}\n",
             a.bodies,
-            ext_n / 10.0,
-            ret_n / 10.0,
+            n_to_dan(ext_n),
+            n_to_dan(ret_n),
             a.supply_bar,
             a.return_bar,
             s.alpha()

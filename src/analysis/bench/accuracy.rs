@@ -10,7 +10,7 @@
 //! error over the ramp's slope; a sensor's error is the same on every point of a curve (a
 //! calibration error), so it moves a fit as a whole rather than averaging out.
 
-use crate::units::um_to_m;
+use crate::units::{m_to_um, um_to_m};
 
 /// Where the figures' assumptions are stated.
 pub const ASSUMPTION: &str = "bench accuracy (Table 8 bounds, rectangular: σ = bound/√3; full scale = supply pressure for pressures, the largest measured value for flows and speeds; in the fit a sensor errs alike on every point of a curve; in the asymptotic method each fitted abscissa errs by its own reading, so a width takes two; an estimate calibrated on the same test is its metrology)";
@@ -147,7 +147,7 @@ impl BenchAccuracy {
     /// method's own figure.
     #[must_use]
     pub fn campaign_bench_sd_um(&self, width_um: f64, supply_pa: f64, return_pa: f64) -> f64 {
-        1e6 * self.width_sd_m(um_to_m(width_um), supply_pa, return_pa)
+        m_to_um(self.width_sd_m(um_to_m(width_um), supply_pa, return_pa))
     }
 }
 

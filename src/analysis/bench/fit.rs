@@ -367,9 +367,8 @@ fn bench_errors(
         };
         let sensor = match q {
             Quantity::P1 | Quantity::P2 => accuracy.pressure_sd_pa(supply_pa) / fs,
-            Quantity::Flow | Quantity::Leakage | Quantity::Speed => {
-                accuracy.flow_sd_fraction() * full_scale_of(data) / fs
-            }
+            // Their full scale is the curve's own (`fs`): the share itself.
+            Quantity::Flow | Quantity::Leakage | Quantity::Speed => accuracy.flow_sd_fraction(),
         };
         let mut e = vec![0.0; rows];
         for k in 0..data.len() {
@@ -387,11 +386,6 @@ fn bench_errors(
     }
     sources.push(displacement);
     sources
-}
-
-/// The largest magnitude of a curve: a flow-like sensor's full scale.
-fn full_scale_of(data: &[f64]) -> f64 {
-    data.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
 /// Per parameter, the root-sum-square over sources of `gain·e` (NaN when the fit is not

@@ -6,7 +6,7 @@ use crate::analysis::spec::SpecLimits;
 use crate::analysis::statics::figures::Figures;
 use crate::design::Design;
 use crate::model::jack::{JackSizing, size_jack};
-use crate::units::{bar_to_pa, mm2_to_m2, n_to_dan};
+use crate::units::{bar_to_pa, dan_to_n, mm2_to_m2, n_to_dan};
 
 /// The areas the spec needs and the design's, per body.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -45,8 +45,8 @@ pub fn jack_check(
         per_body(limits.reversibility_retraction_min_dan),
     );
     let needed = size_jack(
-        10.0 * ext,
-        10.0 * ret,
+        dan_to_n(ext),
+        dan_to_n(ret),
         bar_to_pa(design.supply.supply_bar),
         bar_to_pa(design.supply.return_bar),
     )?;

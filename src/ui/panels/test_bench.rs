@@ -414,8 +414,8 @@ impl BenchPanel {
         let width_um = (target[0] + target[1]).max(target[2] + target[3]);
         let bench_sd_um = self.accuracy.campaign_bench_sd_um(
             width_um,
-            design.supply.supply_bar * 1e5,
-            design.supply.return_bar * 1e5,
+            crate::units::bar_to_pa(design.supply.supply_bar),
+            crate::units::bar_to_pa(design.supply.return_bar),
         );
         if let Some(o) = self
             .campaign
