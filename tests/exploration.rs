@@ -13,7 +13,7 @@ fn seized_m3_s(d: &valve_designer::design::Design) -> f64 {
     let servo = d.to_servo().unwrap();
     seized_consumption_m3_s(
         servo.valve.cq,
-        servo.valve.slot.full_open_area_m2(),
+        servo.valve.full_open_areas_m2(),
         servo.restriction.map(|r| r.area_m2()),
         servo.supply_pa - servo.return_pa,
         servo.fluid.density_kg_m3,

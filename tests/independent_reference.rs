@@ -1,6 +1,9 @@
-//! The model against an independent implementation of docs/model.md §2–§7 (written apart
+//! The model against independent implementations of docs/model.md §2–§7 (written apart
 //! from this code base, in another language): six design files and their curves at 41
-//! openings in `tests/reference/` (see its README). Every curve must agree within 0.1 % of
+//! openings in `tests/reference/` (see its README), and four adapted valves (E20, a slot
+//! of chamber 2's own) in `tests/reference_adapted/`, made by a second implementation in
+//! Python (`tools/reference-adapted/curves.py`; its README gives how it reproduces the
+//! first's six files, to 4.4e-9 of full scale). Every curve must agree within 0.1 % of
 //! its full scale (the largest |value| of the reference column) at every opening; the two
 //! implementations agreed to 1e-6 of full scale when the files were made (3.4e-9 at
 //! worst, the speed of random-4, when this test was written), so a failure here is a
@@ -15,6 +18,9 @@ const DESIGNS: [&str; 6] = [
     "base", "random-1", "random-2", "random-3", "random-4", "random-5",
 ];
 
+/// The adapted designs of `tests/reference_adapted/` (SPEC E20).
+const ADAPTED: [&str; 4] = ["study-adapted", "adapted-1", "adapted-2", "adapted-3"];
+
 /// Allowed disagreement: 0.1 % of each curve's full scale.
 const TOLERANCE_OF_FULL_SCALE: f64 = 1e-3;
 
@@ -27,9 +33,18 @@ const COLUMNS: [&str; 5] = [
     "speed_mm_s",
 ];
 
+/// The directory of a reference design's files.
+fn directory(name: &str) -> &'static str {
+    if ADAPTED.contains(&name) {
+        "tests/reference_adapted"
+    } else {
+        "tests/reference"
+    }
+}
+
 /// The reference CSV of `name`: the openings (mm) and the five curves, column by column.
 fn reference(name: &str) -> (Vec<f64>, Vec<Vec<f64>>) {
-    let path = format!("tests/reference/{name}.csv");
+    let path = format!("{}/{name}.csv", directory(name));
     let mut reader = csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let header: Vec<String> = reader
         .headers()
@@ -63,9 +78,9 @@ fn reference(name: &str) -> (Vec<f64>, Vec<Vec<f64>>) {
     (opening_mm, curves)
 }
 
-/// The design file `name` of `tests/reference/`.
+/// The design file `name` of `tests/reference/` or `tests/reference_adapted/`.
 fn design(name: &str) -> Design {
-    let path = format!("tests/reference/{name}.toml");
+    let path = format!("{}/{name}.toml", directory(name));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     Design::from_toml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
@@ -92,9 +107,29 @@ fn curves_of(design: &Design, opening_mm: &[f64]) -> Vec<Vec<f64>> {
 
 #[test]
 fn every_curve_of_the_six_reference_designs_agrees_within_a_thousandth_of_full_scale() {
+    agree_within_a_thousandth_of_full_scale(&DESIGNS);
+}
+
+#[test]
+fn every_curve_of_the_four_adapted_valves_agrees_within_a_thousandth_of_full_scale() {
+    // SPEC §17 asks 0.5 % of full scale of the flow and speed gains; this holds all five
+    // curves to 0.1 %. Each design gives chamber 2 a slot of its own (E20).
+    for name in ADAPTED {
+        let d = design(name);
+        let c2 = d.slot.chamber2.as_deref().expect("a [slot.chamber2] table");
+        assert_ne!(
+            c2,
+            &d.slot.with_widths_scaled(1.0),
+            "{name}: chamber 2 differs"
+        );
+    }
+    agree_within_a_thousandth_of_full_scale(&ADAPTED);
+}
+
+fn agree_within_a_thousandth_of_full_scale(designs: &[&str]) {
     let mut worst = Vec::new();
     let mut failures = Vec::new();
-    for name in DESIGNS {
+    for &name in designs {
         let (opening_mm, expected) = reference(name);
         assert_eq!(opening_mm.len(), 41, "{name}: 41 openings");
         let got = model(name, &opening_mm);
@@ -162,4 +197,21 @@ fn the_reference_files_are_what_their_readme_says() {
             "opening {k}: {x} mm"
         );
     }
+}
+
+#[test]
+fn a_wrong_chamber_2_slot_is_outside_the_tolerance() {
+    // The comparison sees chamber 2's slot: metering c and d through chamber 1's slot
+    // (the adapted table ignored) is far off the study's adapted valve.
+    let (opening_mm, expected) = reference("study-adapted");
+    let mut d = design("study-adapted");
+    d.slot.chamber2 = None;
+    let got = curves_of(&d, &opening_mm);
+    let speed = 4;
+    let full_scale = expected[speed].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = expected[speed]
+        .iter()
+        .zip(&got[speed])
+        .fold(0.0f64, |m, (w, h)| m.max((h - w).abs() / full_scale));
+    assert!(worst > 0.05, "{worst:.2e} of FS");
 }

@@ -20,7 +20,7 @@ fn reference_of(profile: Vec<[f64; 2]>) -> (Design, SpeedReference) {
     d.slot.set_profile(profile);
     let servo = d.to_servo().unwrap();
     let q = SpecLimits::default().seized_consumption_max_l_min / 60_000.0;
-    let sigma = sigma_for_consumption(&servo, servo.valve.slot.full_open_area_m2(), q).unwrap();
+    let sigma = sigma_for_consumption(&servo, servo.valve.full_open_areas_m2(), q).unwrap();
     d.restriction.diameter_mm = sigma * 1e3;
     let r = SpeedReference::from_design(&d, ReferenceKind::ModelStandIn, 401).unwrap();
     (d, r)

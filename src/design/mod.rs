@@ -18,8 +18,8 @@ pub use redundancy::{
     BackupSection, Body2Section, EdgesOverride, FlowOverride, RestrictionOverride, SupplyOverride,
     TandemSection,
 };
-use slot::model_slot;
-pub use slot::{SlotSection, slot_large_base_mm};
+pub use slot::{SlotSection, slot_full_open_area_mm2, slot_large_base_mm};
+use slot::{model_chamber2_slot, model_slot};
 pub use stability::{CaseInput, CaseSection, StabilitySection, StrokeEnd};
 pub use validate::{FieldError, ValidationErrors};
 
@@ -306,19 +306,7 @@ impl Design {
     /// model's E1 at full opening; for a profile, summed over its segments, §14).
     #[must_use]
     pub fn full_open_area_mm2(&self) -> f64 {
-        use crate::model::slot::trapezoid_area;
-        let s = &self.slot;
-        let n = f64::from(s.count);
-        if let Some(p) = &s.profile_mm {
-            let one: f64 = p
-                .windows(2)
-                .map(|w| trapezoid_area(w[0][1], w[1][1], w[1][0] - w[0][0]))
-                .sum();
-            return n * one;
-        }
-        s.full_open_area_mm2.unwrap_or_else(|| {
-            n * trapezoid_area(s.small_base_mm, self.large_base_mm(), s.length_mm)
-        })
+        slot_full_open_area_mm2(&self.slot)
     }
 
     /// Every numeric parameter as (file key, value) in the file's units, in file order
@@ -511,6 +499,30 @@ impl Design {
         d
     }
 
+    /// *Adapt to the jack* (SPEC E20): chamber 2 gets its own slot, chamber 1's with every
+    /// width divided by `α = S1/S2` (the same count and length), so that its open area
+    /// is chamber 1's over α at every opening and the valve passes `Q1/Q2 ≈ α`.
+    pub fn adapt_chamber2_to_jack(&mut self) {
+        let alpha = self.jack.s1_mm2 / self.jack.s2_mm2;
+        self.slot.chamber2 = Some(Box::new(self.slot.with_widths_scaled(1.0 / alpha)));
+    }
+
+    /// Moves the valve's zero so that it behaves at `X = 0` as it did at `opening_mm`:
+    /// every overlap `u_i ← u_i − ε_i·X` (SPEC E4: each metering opening `ε_i·X − u_i` is
+    /// then the one it had there). At the zero-force opening (SPEC §17) this nulls the
+    /// rest force: the lap asymmetry that centres an unequal-area jack's force null.
+    pub fn centre_on_opening(&mut self, opening_mm: f64) {
+        let x_um = opening_mm * 1e3;
+        for (u, edge) in self
+            .edges
+            .overlap_um
+            .iter_mut()
+            .zip(crate::model::Edge::ALL)
+        {
+            *u -= edge.sign() * x_um;
+        }
+    }
+
     /// The design with a back-up stage: its own, or the SPEC §13 defaults (for the
     /// degraded modes of a design that does not say).
     #[must_use]
@@ -529,6 +541,7 @@ impl Design {
             return_pa: bar_to_pa(self.supply.return_bar),
             valve: Valve {
                 slot: model_slot(&self.slot),
+                chamber2_slot: model_chamber2_slot(&self.slot),
                 overlap_m: e.overlap_um.map(um_to_m),
                 radius_m: e.radius_um.map(um_to_m),
                 diametral_clearance_m: um_to_m(e.diametral_clearance_um),
@@ -549,10 +562,11 @@ impl Design {
             },
             lever_ratio: self.stroke.lever_ratio,
             backup: self.backup.as_ref().map(|b| {
-                let slot = b.slot.as_ref().map_or(model_slot(&self.slot), model_slot);
+                let slot = b.slot.as_ref().unwrap_or(&self.slot);
                 BackupStage {
                     valve: Valve {
-                        slot,
+                        slot: model_slot(slot),
+                        chamber2_slot: model_chamber2_slot(slot),
                         overlap_m: b.overlap_um.map(um_to_m),
                         radius_m: b.radius_um.map(um_to_m),
                         diametral_clearance_m: um_to_m(b.diametral_clearance_um),

@@ -5,7 +5,7 @@
 //! `--factor` argument) are parsed once at the edge with [`Param::from_key`].
 
 use super::ranges::{self, Range};
-use super::{Design, DynamicsSection, FluidSection};
+use super::{Design, DynamicsSection, FluidSection, SlotSection};
 use crate::model::closed_loop::ModelKind;
 
 /// One of the four metering edges a–d (the index of `edges.overlap_um[i]`).
@@ -55,6 +55,16 @@ pub enum Param {
     FullOpenAreaMm2,
     /// Slot length along the stroke h (mm).
     LengthMm,
+    /// Chamber 2's own slot (SPEC E20): identical slots per edge c, d.
+    Chamber2SlotCount,
+    /// Chamber 2's slot width at the metering edge a (mm).
+    Chamber2SmallBaseMm,
+    /// Chamber 2's slot width at full opening b (mm); its slot given by its bases.
+    Chamber2LargeBaseMm,
+    /// Chamber 2's full-open area of all slots S_max (mm²); its slot given by its area.
+    Chamber2FullOpenAreaMm2,
+    /// Chamber 2's slot length h (mm).
+    Chamber2LengthMm,
     /// Overlap u of an edge (µm).
     Overlap(EdgeIndex),
     /// Edge radius r of an edge (µm).
@@ -129,7 +139,7 @@ impl std::fmt::Display for Param {
 
 impl Param {
     /// Every parameter, in file order.
-    pub const ALL: [Self; 38] = [
+    pub const ALL: [Self; 43] = [
         Self::TemperatureC,
         Self::DensityKgM3,
         Self::ViscosityCst,
@@ -140,6 +150,11 @@ impl Param {
         Self::LargeBaseMm,
         Self::FullOpenAreaMm2,
         Self::LengthMm,
+        Self::Chamber2SlotCount,
+        Self::Chamber2SmallBaseMm,
+        Self::Chamber2LargeBaseMm,
+        Self::Chamber2FullOpenAreaMm2,
+        Self::Chamber2LengthMm,
         Self::Overlap(A),
         Self::Overlap(B),
         Self::Overlap(C),
@@ -184,6 +199,11 @@ impl Param {
             Self::LargeBaseMm => "slot.large_base_mm",
             Self::FullOpenAreaMm2 => "slot.full_open_area_mm2",
             Self::LengthMm => "slot.length_mm",
+            Self::Chamber2SlotCount => "slot.chamber2.count",
+            Self::Chamber2SmallBaseMm => "slot.chamber2.small_base_mm",
+            Self::Chamber2LargeBaseMm => "slot.chamber2.large_base_mm",
+            Self::Chamber2FullOpenAreaMm2 => "slot.chamber2.full_open_area_mm2",
+            Self::Chamber2LengthMm => "slot.chamber2.length_mm",
             Self::Overlap(A) => "edges.overlap_um[0]",
             Self::Overlap(B) => "edges.overlap_um[1]",
             Self::Overlap(C) => "edges.overlap_um[2]",
@@ -235,6 +255,11 @@ impl Param {
             Self::LargeBaseMm => "large base b",
             Self::FullOpenAreaMm2 => "S_max (all slots)",
             Self::LengthMm => "slot length h",
+            Self::Chamber2SlotCount => "chamber 2 slots n",
+            Self::Chamber2SmallBaseMm => "chamber 2 small base a",
+            Self::Chamber2LargeBaseMm => "chamber 2 large base b",
+            Self::Chamber2FullOpenAreaMm2 => "chamber 2 S_max (all slots)",
+            Self::Chamber2LengthMm => "chamber 2 slot length h",
             Self::Overlap(A) => "overlap a",
             Self::Overlap(B) => "overlap b",
             Self::Overlap(C) => "overlap c",
@@ -275,11 +300,11 @@ impl Param {
             Self::ViscosityCst => ranges::VISCOSITY,
             Self::SupplyBar => ranges::SUPPLY_BAR,
             Self::ReturnBar => ranges::RETURN_BAR,
-            Self::SlotCount => ranges::SLOT_COUNT,
-            Self::SmallBaseMm => ranges::SMALL_BASE_MM,
-            Self::LargeBaseMm => ranges::LARGE_BASE_MM,
-            Self::FullOpenAreaMm2 => ranges::FULL_OPEN_AREA_MM2,
-            Self::LengthMm => ranges::LENGTH_MM,
+            Self::SlotCount | Self::Chamber2SlotCount => ranges::SLOT_COUNT,
+            Self::SmallBaseMm | Self::Chamber2SmallBaseMm => ranges::SMALL_BASE_MM,
+            Self::LargeBaseMm | Self::Chamber2LargeBaseMm => ranges::LARGE_BASE_MM,
+            Self::FullOpenAreaMm2 | Self::Chamber2FullOpenAreaMm2 => ranges::FULL_OPEN_AREA_MM2,
+            Self::LengthMm | Self::Chamber2LengthMm => ranges::LENGTH_MM,
             Self::Overlap(_) => ranges::OVERLAP_UM,
             Self::Radius(_) => ranges::RADIUS_UM,
             Self::ClearanceUm => ranges::CLEARANCE_UM,
@@ -319,12 +344,27 @@ impl Param {
         let dy = d.dynamics.as_ref();
         let bool01 = |b: bool| if b { 1.0 } else { 0.0 };
         let profile = d.slot.profile_mm.is_some();
+        let chamber2 = d.slot.chamber2.as_deref();
+        let chamber2_profile = chamber2.is_some_and(|c| c.profile_mm.is_some());
         match self {
             Self::SmallBaseMm | Self::LargeBaseMm | Self::FullOpenAreaMm2 | Self::LengthMm
                 if profile =>
             {
                 None
             }
+            Self::Chamber2SmallBaseMm
+            | Self::Chamber2LargeBaseMm
+            | Self::Chamber2FullOpenAreaMm2
+            | Self::Chamber2LengthMm
+                if chamber2_profile =>
+            {
+                None
+            }
+            Self::Chamber2SlotCount => chamber2.map(|c| f64::from(c.count)),
+            Self::Chamber2SmallBaseMm => chamber2.map(|c| c.small_base_mm),
+            Self::Chamber2LargeBaseMm => chamber2.and_then(|c| c.large_base_mm),
+            Self::Chamber2FullOpenAreaMm2 => chamber2.and_then(|c| c.full_open_area_mm2),
+            Self::Chamber2LengthMm => chamber2.map(|c| c.length_mm),
             Self::TemperatureC => d.fluid.temperature_c,
             Self::DensityKgM3 => d.fluid.density_kg_m3,
             Self::ViscosityCst => d.fluid.viscosity_cst,
@@ -363,12 +403,22 @@ impl Param {
     /// Sets it in `d` (file units). `LargeBaseMm` / `FullOpenAreaMm2` switch the slot to
     /// that form, `TemperatureC` the fluid to the temperature form; a small base of a
     /// rectangular slot moves both bases; a dynamic parameter adds `[dynamics]` with the
-    /// SPEC's defaults if `d` had none. Validation is the design's, afterwards.
+    /// SPEC's defaults if `d` had none, a chamber 2 parameter `[slot.chamber2]` as a copy
+    /// of `[slot]`. Validation is the design's, afterwards.
     pub fn set(self, d: &mut Design, v: f64) {
         fn dynamics(d: &mut Design) -> &mut DynamicsSection {
             d.dynamics.get_or_insert_with(DynamicsSection::default)
         }
+        fn chamber2(d: &mut Design) -> &mut SlotSection {
+            let shared = d.slot.with_widths_scaled(1.0);
+            d.slot.chamber2.get_or_insert_with(|| Box::new(shared))
+        }
         match self {
+            Self::Chamber2SlotCount => set_slot_count(chamber2(d), v),
+            Self::Chamber2SmallBaseMm => set_small_base(chamber2(d), v),
+            Self::Chamber2LargeBaseMm => set_large_base(chamber2(d), v),
+            Self::Chamber2FullOpenAreaMm2 => set_full_open_area(chamber2(d), v),
+            Self::Chamber2LengthMm => chamber2(d).length_mm = v,
             Self::TemperatureC => {
                 d.fluid = FluidSection {
                     temperature_c: Some(v),
@@ -380,23 +430,10 @@ impl Param {
             Self::ViscosityCst => d.fluid.viscosity_cst = Some(v),
             Self::SupplyBar => d.supply.supply_bar = v,
             Self::ReturnBar => d.supply.return_bar = v,
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            Self::SlotCount => d.slot.count = v.round().clamp(0.0, 64.0) as u32,
-            Self::SmallBaseMm => {
-                let rectangular = d.slot.large_base_mm == Some(d.slot.small_base_mm);
-                d.slot.small_base_mm = v;
-                if rectangular {
-                    d.slot.large_base_mm = Some(v);
-                }
-            }
-            Self::LargeBaseMm => {
-                d.slot.large_base_mm = Some(v);
-                d.slot.full_open_area_mm2 = None;
-            }
-            Self::FullOpenAreaMm2 => {
-                d.slot.full_open_area_mm2 = Some(v);
-                d.slot.large_base_mm = None;
-            }
+            Self::SlotCount => set_slot_count(&mut d.slot, v),
+            Self::SmallBaseMm => set_small_base(&mut d.slot, v),
+            Self::LargeBaseMm => set_large_base(&mut d.slot, v),
+            Self::FullOpenAreaMm2 => set_full_open_area(&mut d.slot, v),
             Self::LengthMm => d.slot.length_mm = v,
             Self::Overlap(e) => d.edges.overlap_um[e.index()] = v,
             Self::Radius(e) => d.edges.radius_um[e.index()] = v,
@@ -430,6 +467,30 @@ impl Param {
     }
 }
 
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+fn set_slot_count(s: &mut SlotSection, v: f64) {
+    s.count = v.round().clamp(0.0, 64.0) as u32;
+}
+
+/// A rectangular slot's small base moves both bases.
+fn set_small_base(s: &mut SlotSection, v: f64) {
+    let rectangular = s.large_base_mm == Some(s.small_base_mm);
+    s.small_base_mm = v;
+    if rectangular {
+        s.large_base_mm = Some(v);
+    }
+}
+
+fn set_large_base(s: &mut SlotSection, v: f64) {
+    s.large_base_mm = Some(v);
+    s.full_open_area_mm2 = None;
+}
+
+fn set_full_open_area(s: &mut SlotSection, v: f64) {
+    s.full_open_area_mm2 = Some(v);
+    s.large_base_mm = None;
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -447,7 +508,11 @@ mod tests {
                 let mut e = d.clone();
                 p.set(&mut e, v);
                 let back = p.get(&e).unwrap_or(f64::NAN);
-                let expected = if p == Param::SlotCount { v.round() } else { v };
+                let expected = if matches!(p, Param::SlotCount | Param::Chamber2SlotCount) {
+                    v.round()
+                } else {
+                    v
+                };
                 assert_eq!(back, expected, "{}", p.key());
             }
         }

@@ -465,5 +465,8 @@ pub const ALL: [Range; 38] = [
 #[must_use]
 pub fn for_key(key: &str) -> Option<Range> {
     let base = key.split_once('[').map_or(key, |(b, _)| b);
+    // Chamber 2's slot (SPEC E20) has `[slot]`'s ranges.
+    let base = base.replace("slot.chamber2.", "slot.");
+    let base = base.as_str();
     ALL.iter().copied().find(|r| r.key == base)
 }

@@ -1,5 +1,6 @@
 //! `[slot]` (SPEC §3, §14): the trapezoid by its bases (or its full-open area), or a
-//! general profile `profile_mm = [[s, w], …]` instead; the model's slot of either.
+//! general profile `profile_mm = [[s, w], …]` instead; the model's slot of either; and
+//! `[slot.chamber2]`, chamber 2's own slot of the adapted valve (SPEC E20).
 
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +24,9 @@ pub struct SlotSection {
     pub length_mm: f64,
     /// The profile's vertices `[s, w]` (mm), SPEC §14; `None`: the trapezoid.
     pub profile_mm: Option<Vec<[f64; 2]>>,
+    /// `[slot.chamber2]`: chamber 2's own slot, metering edges c and d (the adapted
+    /// valve, SPEC E20); `None`: this slot meters all four edges. Never nested.
+    pub chamber2: Option<Box<SlotSection>>,
 }
 
 impl SlotSection {
@@ -54,6 +58,31 @@ impl SlotSection {
         self.profile_mm = Some(vertices);
     }
 
+    /// Chamber 2's slot (SPEC E20): its own table, or this one when it has none.
+    #[must_use]
+    pub fn chamber2_or_shared(&self) -> &SlotSection {
+        self.chamber2.as_deref().unwrap_or(self)
+    }
+
+    /// This slot with every width multiplied by `factor`, the same count and length, and
+    /// no chamber 2 of its own: its open area times `factor` at every opening (E1, §14
+    /// are linear in the widths). *Adapt to the jack* (SPEC E20) is `factor = 1/α`.
+    #[must_use]
+    pub fn with_widths_scaled(&self, factor: f64) -> SlotSection {
+        SlotSection {
+            count: self.count,
+            small_base_mm: self.small_base_mm * factor,
+            large_base_mm: self.large_base_mm.map(|b| b * factor),
+            full_open_area_mm2: self.full_open_area_mm2.map(|a| a * factor),
+            length_mm: self.length_mm,
+            profile_mm: self
+                .profile_mm
+                .as_ref()
+                .map(|p| p.iter().map(|v| [v[0], v[1] * factor]).collect()),
+            chamber2: None,
+        }
+    }
+
     /// The trapezoid (or rectangle) as a two-vertex profile `[[0, a], [h, b]]` (mm).
     #[must_use]
     pub fn as_profile(&self) -> Vec<[f64; 2]> {
@@ -81,12 +110,35 @@ struct SlotFile {
     length_mm: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     profile_mm: Option<Vec<[f64; 2]>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    chamber2: Option<Box<SlotFile>>,
 }
 
 impl TryFrom<SlotFile> for SlotSection {
     type Error = String;
 
-    fn try_from(f: SlotFile) -> Result<Self, String> {
+    fn try_from(mut f: SlotFile) -> Result<Self, String> {
+        let chamber2 = match f.chamber2.take() {
+            Some(c) if c.chamber2.is_some() => {
+                return Err(
+                    "slot.chamber2: a chamber2 table inside [slot.chamber2] is refused (chamber 2 has one slot)"
+                        .into(),
+                );
+            }
+            Some(c) => Some(Box::new(
+                Self::try_from(*c).map_err(|e| format!("slot.chamber2: {e}"))?,
+            )),
+            None => None,
+        };
+        let mut s = Self::one_table(f)?;
+        s.chamber2 = chamber2;
+        Ok(s)
+    }
+}
+
+impl SlotSection {
+    /// One table as written, without its `chamber2`.
+    fn one_table(f: SlotFile) -> Result<Self, String> {
         match f.profile_mm {
             Some(profile) => {
                 if f.small_base_mm.is_some()
@@ -103,6 +155,7 @@ impl TryFrom<SlotFile> for SlotSection {
                     full_open_area_mm2: None,
                     length_mm: f64::NAN,
                     profile_mm: None,
+                    chamber2: None,
                 };
                 s.set_profile(profile);
                 Ok(s)
@@ -116,6 +169,7 @@ impl TryFrom<SlotFile> for SlotSection {
                 full_open_area_mm2: f.full_open_area_mm2,
                 length_mm: f.length_mm.ok_or("missing field `length_mm`")?,
                 profile_mm: None,
+                chamber2: None,
             }),
         }
     }
@@ -123,6 +177,7 @@ impl TryFrom<SlotFile> for SlotSection {
 
 impl From<SlotSection> for SlotFile {
     fn from(s: SlotSection) -> Self {
+        let chamber2 = s.chamber2.map(|c| Box::new(SlotFile::from(*c)));
         match s.profile_mm {
             Some(profile) => Self {
                 count: s.count,
@@ -131,6 +186,7 @@ impl From<SlotSection> for SlotFile {
                 full_open_area_mm2: None,
                 length_mm: None,
                 profile_mm: Some(profile),
+                chamber2,
             },
             None => Self {
                 count: s.count,
@@ -139,6 +195,7 @@ impl From<SlotSection> for SlotFile {
                 full_open_area_mm2: s.full_open_area_mm2,
                 length_mm: Some(s.length_mm),
                 profile_mm: None,
+                chamber2,
             },
         }
     }
@@ -160,6 +217,28 @@ pub(super) fn model_slot(s: &SlotSection) -> Slot {
             profile: None,
         },
     }
+}
+
+/// Chamber 2's own model slot (SPEC E20), when the table has one.
+pub(super) fn model_chamber2_slot(s: &SlotSection) -> Option<Slot> {
+    s.chamber2.as_deref().map(model_slot)
+}
+
+/// Total full-open area of all slots of a table `S_max` (mm²): given, or
+/// `n·(a + b)·h/2` (E1 at full opening; for a profile, summed over its segments, §14).
+#[must_use]
+pub fn slot_full_open_area_mm2(s: &SlotSection) -> f64 {
+    use crate::model::slot::trapezoid_area;
+    let n = f64::from(s.count);
+    if let Some(p) = &s.profile_mm {
+        let one: f64 = p
+            .windows(2)
+            .map(|w| trapezoid_area(w[0][1], w[1][1], w[1][0] - w[0][0]))
+            .sum();
+        return n * one;
+    }
+    s.full_open_area_mm2
+        .unwrap_or_else(|| n * trapezoid_area(s.small_base_mm, slot_large_base_mm(s), s.length_mm))
 }
 
 /// Large base `b` (mm) of a slot table, given or from its full-open area (SPEC E2); NaN

@@ -255,7 +255,23 @@ fn check_slot(d: &Design, c: &mut Checker) {
     check_slot_table("slot", &d.slot, c);
 }
 
+/// A `[slot]`-like table and its `chamber2` (SPEC E20), each key named under `prefix`.
 fn check_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
+    check_one_slot_table(prefix, s, c);
+    if let Some(chamber2) = &s.chamber2 {
+        let prefix = format!("{prefix}.chamber2");
+        if chamber2.chamber2.is_some() {
+            c.fail(
+                prefix.clone(),
+                "a chamber2 table inside it",
+                "chamber 2 has one slot; remove the nested table".to_string(),
+            );
+        }
+        check_one_slot_table(&prefix, chamber2, c);
+    }
+}
+
+fn check_one_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
     let key = |k: &str| format!("{prefix}.{k}");
     if let Some(p) = &s.profile_mm {
         c.range_at(&ranges::SLOT_COUNT, key("count"), f64::from(s.count));

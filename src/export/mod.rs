@@ -10,6 +10,7 @@ pub mod markdown;
 pub mod reachable;
 pub mod redundancy;
 pub mod report;
+mod report_text;
 pub mod rerun;
 pub mod stability;
 pub mod tolerances;

@@ -136,8 +136,11 @@ impl OrificeCoeffs {
 /// Metering-edge geometry and flow constants: the valve part of the model. SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Valve {
-    /// Slot geometry shared by the four edges.
+    /// Slot geometry of chamber 1's edges a and b, and of all four edges when
+    /// `chamber2_slot` is `None`.
     pub slot: Slot,
+    /// Chamber 2's own slot, metering edges c and d: the adapted valve, SPEC E20.
+    pub chamber2_slot: Option<Slot>,
     /// Effective overlap `u_i` per edge a, b, c, d (m); positive overlap, negative underlap.
     pub overlap_m: [f64; 4],
     /// Rounded-edge radius `r_i` per edge a, b, c, d (m).
@@ -193,17 +196,39 @@ impl Valve {
         }
     }
 
-    /// Geometry of one edge at spool opening `X` (m), SPEC E4–E6.
+    /// The slot that meters `edge`, SPEC E20: chamber 2's own slot for c and d when the
+    /// valve has one, else the shared slot.
+    #[must_use]
+    pub fn slot_of(&self, edge: Edge) -> &Slot {
+        match (edge, &self.chamber2_slot) {
+            (Edge::C | Edge::D, Some(s)) => s,
+            _ => &self.slot,
+        }
+    }
+
+    /// Full-open area of one edge of chamber 1 and of chamber 2, all slots (m²): equal
+    /// unless the valve is adapted (SPEC E20).
+    #[must_use]
+    pub fn full_open_areas_m2(&self) -> [f64; 2] {
+        [
+            self.slot.full_open_area_m2(),
+            self.slot_of(Edge::C).full_open_area_m2(),
+        ]
+    }
+
+    /// Geometry of one edge at spool opening `X` (m), SPEC E4–E6, through its chamber's
+    /// slot (E20).
     #[must_use]
     pub fn edge_geometry(&self, edge: Edge, spool_opening_m: f64) -> EdgeGeometry {
         let i = edge as usize;
         let opening_m = edge.sign() * spool_opening_m - self.overlap_m[i];
         let metering_length_m = self.metering_length_m(opening_m, self.radius_m[i]);
+        let slot = self.slot_of(edge);
         EdgeGeometry {
             opening_m,
             metering_length_m,
-            area_m2: self.slot.area_m2(metering_length_m),
-            hydraulic_diameter_m: self.slot.hydraulic_diameter_m(metering_length_m),
+            area_m2: slot.area_m2(metering_length_m),
+            hydraulic_diameter_m: slot.hydraulic_diameter_m(metering_length_m),
             covered_length_m: (-opening_m).max(0.0),
         }
     }
@@ -245,6 +270,7 @@ mod tests {
                 length_m: 0.93e-3,
                 profile: None,
             },
+            chamber2_slot: None,
             overlap_m: [20e-6; 4],
             radius_m: [0.0; 4],
             diametral_clearance_m: 6e-6,

@@ -43,20 +43,29 @@ pub fn series_area_m2(areas_m2: &[f64]) -> f64 {
     1.0 / inv.sqrt()
 }
 
+/// The valve's section of the seized spool (m²), SPEC §10 with E20: two parallel paths,
+/// each one full-open edge of chamber 1 in series with one of chamber 2,
+/// `S_valve = 2·S1max·S2max/√(S1max² + S2max²)` (`√2·S_max` when they are equal).
+/// `full_open_areas_m2` is one edge's full-open slot area (all slots) per chamber.
+#[must_use]
+pub fn seized_valve_area_m2(full_open_areas_m2: [f64; 2]) -> f64 {
+    2.0 * series_area_m2(&full_open_areas_m2)
+}
+
 /// Seized-spool consumption (m³/s), SPEC §10: spool seized at full opening, lever at
-/// neutral; supply → restriction → two parallel paths of two full-open sections each →
-/// return. `Q = C_q·S_eq·sqrt(2(P − R)/ρ)`. `full_open_area_m2` is one edge's full-open
-/// slot area (all slots), `restriction_area_m2` is `None` without restriction.
+/// neutral; supply → restriction → the valve's two parallel paths
+/// ([`seized_valve_area_m2`]) → return. `Q = C_q·S_eq·sqrt(2(P − R)/ρ)`.
+/// `full_open_areas_m2` is one edge's full-open slot area (all slots) of chamber 1 and of
+/// chamber 2, `restriction_area_m2` is `None` without restriction.
 #[must_use]
 pub fn seized_consumption_m3_s(
     cq: f64,
-    full_open_area_m2: f64,
+    full_open_areas_m2: [f64; 2],
     restriction_area_m2: Option<f64>,
     supply_minus_return_pa: f64,
     density_kg_m3: f64,
 ) -> f64 {
-    let path = series_area_m2(&[full_open_area_m2, full_open_area_m2]);
-    let parallel = 2.0 * path;
+    let parallel = seized_valve_area_m2(full_open_areas_m2);
     let total = match restriction_area_m2 {
         Some(area) => series_area_m2(&[area, parallel]),
         None => parallel,
@@ -71,20 +80,20 @@ pub fn seized_consumption_m3_s(
 #[must_use]
 pub fn seized_consumption_two_cq_m3_s(
     cq_valve: f64,
-    full_open_area_m2: f64,
+    full_open_areas_m2: [f64; 2],
     restriction: Option<(f64, f64)>,
     supply_minus_return_pa: f64,
     density_kg_m3: f64,
 ) -> f64 {
     match restriction {
         Some((area, cq_restriction)) if cq_restriction != cq_valve => {
-            let parallel = 2.0 * series_area_m2(&[full_open_area_m2, full_open_area_m2]);
+            let parallel = seized_valve_area_m2(full_open_areas_m2);
             let total = series_area_m2(&[cq_restriction * area, cq_valve * parallel]);
             total * (2.0 * supply_minus_return_pa.max(0.0) / density_kg_m3).sqrt()
         }
         other => seized_consumption_m3_s(
             cq_valve,
-            full_open_area_m2,
+            full_open_areas_m2,
             other.map(|(area, _)| area),
             supply_minus_return_pa,
             density_kg_m3,
@@ -99,7 +108,7 @@ impl super::Servo {
     pub fn seized_consumption_closed_m3_s(&self) -> f64 {
         seized_consumption_two_cq_m3_s(
             self.valve.cq,
-            self.valve.slot.full_open_area_m2(),
+            self.valve.full_open_areas_m2(),
             self.restriction.map(|r| (r.area_m2(), r.cq)),
             self.supply_pa - self.return_pa,
             self.fluid.density_kg_m3,
@@ -124,7 +133,7 @@ mod tests {
 
     #[test]
     fn the_restrictions_own_cq_enters_as_an_effective_area() {
-        let (cq, a, ar, dp, rho) = (0.7, 1.2e-6, 1.0e-6, 35e5, 850.0);
+        let (cq, a, ar, dp, rho) = (0.7, [1.2e-6; 2], 1.0e-6, 35e5, 850.0);
         let same = seized_consumption_two_cq_m3_s(cq, a, Some((ar, cq)), dp, rho);
         assert_eq!(same, seized_consumption_m3_s(cq, a, Some(ar), dp, rho));
         // A restriction twice as good a nozzle is a restriction of twice the area.
@@ -138,8 +147,19 @@ mod tests {
 
     #[test]
     fn seized_consumption_without_restriction_is_two_paths() {
-        let q = seized_consumption_m3_s(0.7, 1e-6, None, 35e5, 850.0);
+        let q = seized_consumption_m3_s(0.7, [1e-6; 2], None, 35e5, 850.0);
         let expected = 0.7 * 2f64.sqrt() * 1e-6 * (2.0 * 35e5 / 850.0f64).sqrt();
         assert_relative_eq!(q, expected, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn an_adapted_valves_paths_are_one_section_of_each_chamber_in_series() {
+        // 3-4-5: S1max = 3, S2max = 4 in series give 12/5 per path, two paths 24/5.
+        assert_relative_eq!(seized_valve_area_m2([3.0, 4.0]), 4.8, max_relative = 1e-15);
+        assert_relative_eq!(
+            seized_valve_area_m2([2.0, 2.0]),
+            2.0 * 2f64.sqrt(),
+            max_relative = 1e-15
+        );
     }
 }

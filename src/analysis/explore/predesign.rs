@@ -8,7 +8,7 @@ use super::Rejected;
 use crate::analysis::progress::{Cancelled, Progress};
 use crate::design::Design;
 use crate::model::Servo;
-use crate::model::restriction::series_area_m2;
+use crate::model::restriction::seized_valve_area_m2;
 
 /// Targets of the pre-design.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -165,15 +165,16 @@ impl StepError {
 }
 
 /// σ (m) for which the seized-spool consumption (SPEC §10) equals `q_max`, given one
-/// edge's full-open area; `None` when even without restriction the consumption is lower.
+/// edge's full-open area per chamber (E20); `None` when even without restriction the
+/// consumption is lower.
 #[must_use]
 pub fn sigma_for_consumption(
     servo: &Servo,
-    full_open_area_m2: f64,
+    full_open_areas_m2: [f64; 2],
     q_max_m3_s: f64,
 ) -> Option<f64> {
     let v = (2.0 * (servo.supply_pa - servo.return_pa).max(0.0) / servo.fluid.density_kg_m3).sqrt();
-    let parallel = 2.0 * series_area_m2(&[full_open_area_m2, full_open_area_m2]);
+    let parallel = seized_valve_area_m2(full_open_areas_m2);
     let cq = servo.valve.cq;
     // The restriction's own C_q (its flow test, SPEC §5), when it has one.
     let area = match servo.restriction.map(|r| r.cq) {
@@ -221,8 +222,8 @@ pub(crate) fn size_restriction(
     // Fitted while sizing, so that its own C_q (if any) is the one used.
     d.restriction.enabled = true;
     let servo = d.to_servo()?;
-    let area = servo.valve.slot.full_open_area_m2();
-    let sigma = sigma_for_consumption(&servo, area, q_max_m3_s);
+    let areas = servo.valve.full_open_areas_m2();
+    let sigma = sigma_for_consumption(&servo, areas, q_max_m3_s);
     let range = crate::design::ranges::DIAMETER_MM;
     let sigma = sigma.map(|s| (s * 1e3).clamp(range.min, range.max) * 1e-3);
     match sigma {

@@ -106,6 +106,12 @@ pub struct Figures {
     pub flow_gain_slope_m2_s: f64,
     /// A chamber cavitates (below −1 bar gauge) somewhere on the speed curve.
     pub cavitation: bool,
+    /// Rest force at null `P1·S1 − P2·S2` at X = 0, ports blocked, no load (N), SPEC
+    /// §17: what the jack pushes with at rest; 0 for an ideally adapted valve.
+    pub rest_force_n: f64,
+    /// Zero-force opening (m): where `P1·S1 − P2·S2 = 0` with ports blocked, SPEC §17;
+    /// `None` if the force does not change sign over the stroke.
+    pub zero_force_opening_m: Option<f64>,
 }
 
 fn solve_err(opening_m: f64) -> impl Fn(crate::model::bridge::BridgeError) -> AnalysisError {
@@ -157,6 +163,7 @@ pub fn figures(
     f.max_leakage_at_m = curves.opening_m[k_max];
 
     hydraulic_null(servo, curves, &mut f)?;
+    rest_force(servo, curves, &mut f)?;
     dead_band(servo, curves, *options, &mut f)?;
     speed_dead_band(servo, curves, options.dead_band_speed_m_s, &mut f)?;
 
@@ -293,6 +300,50 @@ fn hydraulic_null(servo: &Servo, curves: &CurveSet, f: &mut Figures) -> Result<(
     f.equilibrium_pressure_pa = Some(0.5 * (at_null.p1_pa + at_null.p2_pa));
     f.pressure_gain_slope_pa_m = Some(slope);
     f.pressure_gain_pct_per_pct = (dp_max > 0.0).then(|| slope * servo.valve.x_max_m / dp_max);
+    Ok(())
+}
+
+/// Rest force at null and the zero-force opening (SPEC §17): the blocked-ports force
+/// `P1·S1 − P2·S2` at X = 0, and its root on the first grid interval where it passes
+/// from ≤ 0 to ≥ 0, refined by Brent on fresh ports-blocked solves.
+fn rest_force(servo: &Servo, curves: &CurveSet, f: &mut Figures) -> Result<(), AnalysisError> {
+    let jack = &servo.jack;
+    let force_at = |xi: f64| {
+        servo
+            .bridge_at(xi)
+            .solve_blocked(None)
+            .map(|b| jack.net_force_n(b.p1_pa, b.p2_pa, 0.0))
+    };
+    f.rest_force_n = force_at(0.0).map_err(solve_err(0.0))?;
+    let x = &curves.opening_m;
+    let force: Vec<f64> = curves
+        .p1_pa
+        .iter()
+        .zip(&curves.p2_pa)
+        .map(|(p1, p2)| jack.net_force_n(*p1, *p2, 0.0))
+        .collect();
+    let Some(k) = (1..force.len()).find(|&k| force[k - 1] <= 0.0 && force[k] >= 0.0) else {
+        return Ok(());
+    };
+    let mut failure = None;
+    let mut g = |xi: f64| match force_at(xi) {
+        Ok(v) => v,
+        Err(e) => {
+            failure = Some((xi, e));
+            f64::NAN
+        }
+    };
+    let root = if force[k - 1] == 0.0 {
+        Ok(x[k - 1])
+    } else if force[k] == 0.0 {
+        Ok(x[k])
+    } else {
+        solver::brent(&mut g, x[k - 1], x[k], servo.valve.x_max_m * 1e-12, 0.0).map(|r| r.root)
+    };
+    if let Some((xi, e)) = failure {
+        return Err(solve_err(xi)(e));
+    }
+    f.zero_force_opening_m = root.ok();
     Ok(())
 }
 

@@ -1,0 +1,310 @@
+//! The text form of the report of `valve-designer report` (its JSON is `report.rs`).
+
+use std::fmt::Write as _;
+
+use super::bode::opt_at;
+use super::report::{CornerReport, Report};
+
+impl Report {
+    /// Human-readable text.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let opt = |v: Option<f64>, digits: usize, unit: &str| {
+            v.map_or_else(|| "—".to_string(), |v| format!("{v:.digits$} {unit}"))
+        };
+        let _ = writeln!(
+            s,
+            "Design: {}   (figures per body; spec items for {} bodies)",
+            self.design, self.bodies
+        );
+        let _ = writeln!(s);
+        let mut row = |label: &str, value: String| {
+            let _ = writeln!(s, "  {label:<44} {value}");
+        };
+        if let Some(slot) = &self.slot {
+            let shape = |slot: &super::report::SlotReport| {
+                let vertices: Vec<String> = slot
+                    .profile_mm
+                    .iter()
+                    .map(|v| format!("[{:.3}, {:.3}]", v[0], v[1]))
+                    .collect();
+                format!("{} × {}: {}", slot.count, slot.shape, vertices.join(" "))
+            };
+            match &slot.chamber2 {
+                None => row("slot, vertices [s, w] (mm)", shape(slot)),
+                Some(c2) => {
+                    row("slot of chamber 1 (a, b), [s, w] (mm)", shape(slot));
+                    row("slot of chamber 2 (c, d), [s, w] (mm)", shape(c2));
+                }
+            }
+        }
+        row(
+            "no-load speed, extension / retraction",
+            format!(
+                "{:.2} / {:.2} mm/s",
+                self.no_load_speed_mm_s.extension, self.no_load_speed_mm_s.retraction
+            ),
+        );
+        row(
+            "flow at full opening (ports shorted)",
+            format!(
+                "{:.3} / {:.3} L/min",
+                self.full_open_flow_l_min.extension, self.full_open_flow_l_min.retraction
+            ),
+        );
+        row(
+            "mean flow gain",
+            format!("{:.3} L/min/mm", self.flow_gain_l_min_per_mm),
+        );
+        row(
+            "restriction alone at supply pressure",
+            opt(self.restriction_flow_l_min, 3, "L/min"),
+        );
+        row(
+            "%pilot (slot area = restriction area)",
+            opt(self.pct_pilot, 1, "%"),
+        );
+        row(
+            "max internal leakage",
+            format!(
+                "{:.5} L/min at {:.1} %",
+                self.max_leakage_l_min, self.max_leakage_at_pct
+            ),
+        );
+        row("hydraulic null", opt(self.hydraulic_null_pct, 3, "%"));
+        row(
+            "equilibrium pressure",
+            opt(self.equilibrium_pressure_bar, 2, "bar"),
+        );
+        row(
+            "pressure-gain slope at null",
+            opt(self.pressure_gain_slope_bar_per_um, 3, "bar/µm"),
+        );
+        row(
+            "pressure-gain slope at null",
+            opt(self.pressure_gain_pct_per_pct, 1, "% ΔPmax per % opening"),
+        );
+        row(
+            "flow dead band (spool)",
+            format!(
+                "{:.2} µm (|Q_L| < {:.4} L/min)",
+                self.flow_dead_band_um, self.dead_band_threshold_l_min
+            ),
+        );
+        row(
+            "dead stroke at the lever",
+            format!(
+                "{:.3} mm (overlaps {:.3} + threshold {:.3} mm)",
+                self.dead_stroke_lever_mm,
+                self.dead_stroke_overlap_lever_mm,
+                self.dead_stroke_lever_mm - self.dead_stroke_overlap_lever_mm
+            ),
+        );
+        row(
+            "speed-based dead stroke",
+            format!("{:.3} mm at the lever", self.speed_dead_stroke_lever_mm),
+        );
+        row(
+            "seized-spool consumption",
+            format!("{:.3} L/min", self.seized_consumption_l_min),
+        );
+        row(
+            "rest force at null (X = 0, ports blocked)",
+            format!("{:.1} N", self.rest_force_at_null_n),
+        );
+        row(
+            "zero-force opening",
+            opt(self.zero_force_opening_um, 3, "µm"),
+        );
+        row(
+            "reversibility load, extension / retraction",
+            format!(
+                "{:.1} / {:.1} daN",
+                self.reversibility_load_dan.extension, self.reversibility_load_dan.retraction
+            ),
+        );
+        row(
+            "stall load, extension / retraction",
+            format!(
+                "{:.1} / {:.1} daN",
+                self.stall_load_dan.extension, self.stall_load_dan.retraction
+            ),
+        );
+        if self.cavitation_warning {
+            row(
+                "WARNING",
+                "a chamber drops below −1 bar gauge (cavitation)".to_string(),
+            );
+        }
+        if let Some(b) = &self.bode {
+            row("closed-loop model", b.model.clone());
+            row(
+                "Bode vs template",
+                format!(
+                    "{}{}: {}",
+                    b.template,
+                    if b.template_provisional {
+                        " (provisional)"
+                    } else {
+                        ""
+                    },
+                    if b.pass { "PASS" } else { "FAIL" }
+                ),
+            );
+            row(
+                "worst gain margin",
+                opt_at(b.worst_gain_margin_db, b.worst_gain_margin_at_hz, "dB"),
+            );
+            row(
+                "worst phase margin",
+                opt_at(b.worst_phase_margin_deg, b.worst_phase_margin_at_hz, "°"),
+            );
+            row(
+                "small-amplitude response (0.35 mm p-p, 1 Hz)",
+                format!("{:.1} %", b.small_amplitude_pct),
+            );
+        }
+        if let Some(m) = &self.mixability {
+            // The shipped reference's name already says it is a model stand-in.
+            let kind = m.reference_kind.as_str();
+            let reference = match kind.strip_prefix("model stand-in ") {
+                Some(rest) if m.reference.contains("model stand-in") => {
+                    format!("{} {rest}", m.reference)
+                }
+                _ => format!("{} ({kind})", m.reference),
+            };
+            row("mixability reference", reference);
+            row(
+                "mixability worst |Δv|",
+                format!(
+                    "{:.2} mm/s at {:.1} % → {}",
+                    m.max_abs_dv_mm_s,
+                    m.at_opening_pct,
+                    if m.pass { "PASS" } else { "FAIL" }
+                ),
+            );
+        }
+        if let Some(r) = &self.redundancy {
+            row(
+                "tandem: desynchronisation at the lever",
+                r.desync_lever_um.map_or_else(
+                    || "— (a body has no zero-force opening)".to_string(),
+                    |d| format!("{d:.2} µm (δ = {:.1} µm at the spool)", r.desync_um),
+                ),
+            );
+            row(
+                "tandem: fight force at δ",
+                r.fight_force_n
+                    .map_or_else(|| "—".to_string(), |f| format!("{f:.1} N")),
+            );
+            row(
+                "tandem: no-load speed, extension / retraction",
+                format!(
+                    "{:.2} / {:.2} mm/s",
+                    r.tandem_no_load_speed_mm_s.extension, r.tandem_no_load_speed_mm_s.retraction
+                ),
+            );
+            let l = &r.one_body_lost;
+            row(
+                "one circuit lost: no-load speed ext / ret",
+                format!(
+                    "{:.2} / {:.2} mm/s",
+                    l.no_load_speed_mm_s.extension, l.no_load_speed_mm_s.retraction
+                ),
+            );
+            row(
+                "one circuit lost: reversibility ext / ret",
+                format!(
+                    "{:.1} / {:.1} daN",
+                    l.reversibility_load_dan.extension, l.reversibility_load_dan.retraction
+                ),
+            );
+            row(
+                "seized consumption, cases 3 / 4 / mean",
+                format!(
+                    "{:.3} / {:.3} / {:.3} L/min{}",
+                    r.seized_case3_l_min,
+                    r.seized_case4_l_min,
+                    r.seized_mean_l_min,
+                    if r.backup_assumed {
+                        " (no [backup]: SPEC defaults assumed)"
+                    } else {
+                        ""
+                    }
+                ),
+            );
+            if !r.degraded_null_exists {
+                row(
+                    "FINDING",
+                    "main spool seized: the degraded loop has no null (runs one way)".to_string(),
+                );
+            }
+        }
+        let _ = writeln!(s);
+        let _ = writeln!(s, "Specification sheet");
+        for r in &self.spec {
+            let _ = writeln!(
+                s,
+                "  [{:^12}] {:<44} {:<22} required {}",
+                r.status, r.item, r.value_text, r.requirement
+            );
+        }
+        let _ = writeln!(
+            s,
+            "\nManufacturing rules (warnings; limits with the spec limits)"
+        );
+        if self.manufacturing_warnings.is_empty() {
+            let _ = writeln!(s, "  all met");
+        }
+        for w in &self.manufacturing_warnings {
+            let _ = writeln!(s, "  [  WARNING   ] {}", w.text);
+        }
+        if let Some(corners) = &self.corners {
+            corners_text(&mut s, corners);
+        }
+        if let Some(a) = &self.allocation {
+            let _ = writeln!(s);
+            s.push_str(&super::allocation::to_text(&a.0));
+        }
+        s
+    }
+}
+
+/// The corners' table: one row per item, one column per corner (verdict and value).
+fn corners_text(s: &mut String, corners: &[CornerReport]) {
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "Specification sheet at the temperature corners (MIL-H-83282)"
+    );
+    let _ = write!(s, "  {:<52}", "item");
+    for c in corners {
+        let head = crate::analysis::corners::corner_heading(c.temperature_c, c.design_oil);
+        let _ = write!(s, " {head:<24}");
+    }
+    let _ = writeln!(s);
+    let Some(first) = corners.first() else { return };
+    for (k, row) in first.spec.iter().enumerate() {
+        let _ = write!(s, "  {:<52}", row.item);
+        for c in corners {
+            let cell = c.spec.get(k).filter(|r| r.id == row.id).map_or_else(
+                || "—".to_string(),
+                |r| {
+                    let value = r.value.map_or_else(
+                        || "—".to_string(),
+                        |v| format!("{} {}", crate::units::format_sig(v, 4), r.unit),
+                    );
+                    format!("{} {}", r.status, value.trim_end())
+                },
+            );
+            let _ = write!(s, " {cell:<24}");
+        }
+        let _ = writeln!(s);
+    }
+    let verdicts: Vec<&str> = corners
+        .iter()
+        .map(|c| if c.pass { "PASS" } else { "FAIL" })
+        .collect();
+    let _ = writeln!(s, "  {:<52} {}", "whole sheet", verdicts.join(" / "));
+}
