@@ -1212,6 +1212,50 @@ fn the_jack_section_shows_the_areas_the_spec_needs() {
 }
 
 #[test]
+fn the_adapted_valve_section_gives_chamber_2_its_slot_and_nulls_the_rest_force() {
+    // README: Design panel → Adapted valve (chamber 2)
+    let mut h = common::harness_with(|_| {});
+    for section in ["Slot", "Edges", "Restriction", "Adapted valve (chamber 2)"] {
+        click(&mut h, section);
+    }
+    // Its own slot: a copy of chamber 1's, then edited by its own fields.
+    click(&mut h, "chamber 2 has its own slot");
+    let one = h.state().store.design.slot.clone();
+    let c2 = one.chamber2.as_deref().expect("chamber 2's slot");
+    assert_eq!(c2.small_base_mm, one.small_base_mm);
+    slider(&mut h, "chamber 2 small base a", 0.6);
+    let c2 = h.state().store.design.slot.chamber2.clone().unwrap();
+    assert_eq!(c2.small_base_mm, 0.6);
+    // Adapt to the jack: every width of chamber 1's slot over α = S1/S2.
+    click(&mut h, "adapt to the jack");
+    let d = h.state().store.design.clone();
+    let alpha = d.jack.s1_mm2 / d.jack.s2_mm2;
+    let c2 = d.slot.chamber2.as_deref().unwrap();
+    assert!((c2.small_base_mm - d.slot.small_base_mm / alpha).abs() < 1e-12);
+    let settled = |app: &DesignerApp, d: &valve_designer::design::Design| {
+        app.store.results.as_ref().is_some_and(|r| &r.design == d)
+    };
+    let target = d.clone();
+    common::run_until(&mut h, 60, move |app| settled(app, &target));
+    let f = h.state().store.results.as_ref().unwrap().analysis.figures.clone();
+    assert!(f.rest_force_n > 100.0);
+    assert!(shows(&h, &format!("{:.1} N", f.rest_force_n)));
+    // Null the rest force: the overlaps move by the zero-force opening, and the new
+    // result pushes nothing at X = 0.
+    let x0_um = f.zero_force_opening_m.unwrap() * 1e6;
+    click(&mut h, "null the rest force");
+    let d = h.state().store.design.clone();
+    assert!((d.edges.overlap_um[1] - (20.0 - x0_um)).abs() < 1e-9, "{:?}", d.edges.overlap_um);
+    let target = d.clone();
+    common::run_until(&mut h, 60, move |app| settled(app, &target));
+    let f = &h.state().store.results.as_ref().unwrap().analysis.figures;
+    assert!(f.rest_force_n.abs() < 1e-3, "{} N", f.rest_force_n);
+    // Off again: one slot meters all four edges.
+    click(&mut h, "chamber 2 has its own slot");
+    assert!(h.state().store.design.slot.chamber2.is_none());
+}
+
+#[test]
 fn an_error_banner_is_dismissed_by_its_button() {
     // README: Error banner → dismiss
     let f = Fixture::new();

@@ -146,6 +146,11 @@ impl DesignPanel {
                     },
                 );
             });
+        CollapsingHeader::new("Adapted valve (chamber 2)")
+            .default_open(false)
+            .show(ui, |ui| {
+                super::chamber2::ui(ui, design, errors, inputs.figures);
+            });
         CollapsingHeader::new("Edges")
             .default_open(true)
             .show(ui, |ui| {
@@ -307,6 +312,9 @@ impl DesignPanel {
 }
 
 fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawings::Cursor<'_>) {
+    if design.slot.chamber2.is_some() {
+        ui.weak("chamber 1's slot (edges a, b); chamber 2's is under Adapted valve");
+    }
     let profile = design.slot.profile_mm.is_some();
     let rectangular = !profile && design.slot.large_base_mm == Some(design.slot.small_base_mm);
     ui.horizontal(|ui| {
