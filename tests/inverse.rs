@@ -164,3 +164,65 @@ fn the_text_gives_every_row_the_area_of_all_slots() {
         assert!((c.design.full_open_area_mm2() - 2.0 * one_slot).abs() < 1e-9);
     }
 }
+
+/// `--adapted` designs the pair (SPEC §17, E20): every candidate's chamber 2 is its
+/// chamber 1 with every width / α, chamber 2's widths hold the smallest width, and the
+/// reported worst |Δv| is what a fresh analysis of the pair finds.
+#[test]
+fn the_adapted_pair_has_chamber_2_at_chamber_1_over_alpha_and_holds_the_limits() {
+    let d = presets::default_design();
+    let reference = SpeedReference::from_design(
+        &presets::load("trapezoid-a0.6").unwrap(),
+        ReferenceKind::ModelStandIn,
+        401,
+    )
+    .unwrap();
+    let options = InverseOptions {
+        adapted: true,
+        ..InverseOptions::from_limits(&SpecLimits::default(), 3)
+    };
+    let r = inverse_slot(&d, &reference, &options, &Progress::new(0)).unwrap();
+    let alpha = d.jack.s1_mm2 / d.jack.s2_mm2;
+    for c in [&r.rectangle, &r.trapezoid, &r.profile] {
+        let c2 = c.design.slot.chamber2.as_deref().expect("the pair");
+        let (p1, p2) = (c.design.slot.as_profile(), c2.as_profile());
+        assert_eq!(p1.len(), p2.len());
+        for (v1, v2) in p1.iter().zip(&p2) {
+            assert_eq!(v1[0], v2[0]);
+            assert!((v2[1] - v1[1] / alpha).abs() < 1e-12, "{v1:?} {v2:?}");
+            assert!(v2[1] >= 0.1 - 1e-12, "chamber 2's width {} mm", v2[1]);
+        }
+        let curves = static_curves(&c.design.to_servo().unwrap(), 401).unwrap();
+        let m = mixability(&curves, &reference, 0.01);
+        assert!((m.max_abs_dv_m_s * 1e3 - c.worst_dv_mm_s).abs() < 1e-9);
+    }
+    // The command: the pair's chamber 2 in the JSON, and in the written design.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("pair.toml");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+        .args(["inverse-slot", "--adapted", "--format", "json", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let c2 = json["chamber2_profile_mm"]
+        .as_array()
+        .expect("chamber2_profile_mm");
+    let c1 = json["profile_mm"].as_array().unwrap();
+    let w = |v: &serde_json::Value| v[1].as_f64().unwrap();
+    assert!((w(&c2[0]) - w(&c1[0]) / alpha).abs() < 1e-9);
+    let written = Design::from_toml_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert!(written.slot.chamber2.is_some());
+    // Without the flag there is no chamber 2.
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+        .args(["inverse-slot", "--format", "json"])
+        .output()
+        .unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(json["chamber2_profile_mm"].is_null());
+}

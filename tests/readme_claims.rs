@@ -1237,7 +1237,15 @@ fn the_adapted_valve_section_gives_chamber_2_its_slot_and_nulls_the_rest_force()
     };
     let target = d.clone();
     common::run_until(&mut h, 60, move |app| settled(app, &target));
-    let f = h.state().store.results.as_ref().unwrap().analysis.figures.clone();
+    let f = h
+        .state()
+        .store
+        .results
+        .as_ref()
+        .unwrap()
+        .analysis
+        .figures
+        .clone();
     assert!(f.rest_force_n > 100.0);
     assert!(shows(&h, &format!("{:.1} N", f.rest_force_n)));
     // Null the rest force: the overlaps move by the zero-force opening, and the new
@@ -1245,7 +1253,11 @@ fn the_adapted_valve_section_gives_chamber_2_its_slot_and_nulls_the_rest_force()
     let x0_um = f.zero_force_opening_m.unwrap() * 1e6;
     click(&mut h, "null the rest force");
     let d = h.state().store.design.clone();
-    assert!((d.edges.overlap_um[1] - (20.0 - x0_um)).abs() < 1e-9, "{:?}", d.edges.overlap_um);
+    assert!(
+        (d.edges.overlap_um[1] - (20.0 - x0_um)).abs() < 1e-9,
+        "{:?}",
+        d.edges.overlap_um
+    );
     let target = d.clone();
     common::run_until(&mut h, 60, move |app| settled(app, &target));
     let f = &h.state().store.results.as_ref().unwrap().analysis.figures;
@@ -2420,6 +2432,35 @@ fn exploration_inverse_slot_design_runs_cancels_and_applies() {
         h.state().store.design.slot.profile_mm,
         Some(r.profile.profile_mm.clone())
     );
+}
+
+#[test]
+fn the_inverse_design_designs_the_adapted_pair() {
+    // README: Exploration → Inverse slot design: adapted pair (chamber 2 = chamber 1 / α)
+    let mut h = common::harness();
+    click(&mut h, "Exploration");
+    click(&mut h, "Inverse slot design");
+    click(&mut h, "adapted pair (chamber 2 = chamber 1 / α)");
+    click(&mut h, "Run");
+    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    let r = h
+        .state()
+        .store
+        .explore
+        .inverse
+        .as_ref()
+        .unwrap()
+        .result
+        .clone();
+    let d = h.state().store.design.clone();
+    let alpha = d.jack.s1_mm2 / d.jack.s2_mm2;
+    let c2 = r.profile.design.slot.chamber2.as_deref().expect("the pair");
+    assert!((c2.as_profile()[0][1] - r.profile.profile_mm[0][1] / alpha).abs() < 1e-12);
+    // Apply: the pair in one edit.
+    click(&mut h, "Apply profile");
+    assert_eq!(h.state().store.design.slot, r.profile.design.slot);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().store.design, d);
 }
 
 #[test]

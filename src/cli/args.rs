@@ -380,6 +380,10 @@ pub struct InverseSlotArgs {
     /// the SPEC's.
     #[arg(long, value_name = "FILE")]
     pub spec: Option<PathBuf>,
+    /// Design the adapted pair (SPEC §17, E20): chamber 2's slot is each candidate's with
+    /// every width / α = S1/S2; the smallest width holds for chamber 2's.
+    #[arg(long)]
+    pub adapted: bool,
 }
 
 /// Arguments of `predesign`.

@@ -235,6 +235,7 @@ pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
         out,
         format,
         spec,
+        adapted,
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
@@ -243,6 +244,7 @@ pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
     let options = InverseOptions {
         segments,
         free_vertices,
+        adapted,
         limits: Manufacturing {
             min_width_mm,
             max_slope,
@@ -267,7 +269,12 @@ pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
     let written = match &out {
         Some(path) => {
             let mut d = r.profile.design.clone();
-            d.name = format!("{} ({}-segment inverse design)", design.name, r.segments);
+            d.name = format!(
+                "{} ({}-segment inverse design{})",
+                design.name,
+                r.segments,
+                if adapted { ", adapted pair" } else { "" }
+            );
             // Written as evaluated (full precision): the written design re-evaluates to
             // the figures reported (a rounded profile moved the worst |Δv| by 3e-3 mm/s).
             crate::export::write_keeping_backup(path, d.to_toml_string().as_bytes())

@@ -113,8 +113,11 @@ pub struct InverseReport {
     pub worst_dv_mm_s: f64,
     /// Where (% of x_max).
     pub at_opening_pct: f64,
-    /// The profile's vertices `[s, w]` (mm).
+    /// The profile's vertices `[s, w]` (mm): chamber 1's slot (every edge's unless
+    /// `chamber2_profile_mm` is given).
     pub profile_mm: Vec<[f64; 2]>,
+    /// Chamber 2's slot `[s, w]` (mm) when it has its own (the adapted pair, SPEC E20).
+    pub chamber2_profile_mm: Option<Vec<[f64; 2]>>,
     /// Its full-open area, all slots (mm²).
     pub full_open_area_mm2: f64,
     /// Its σ (mm), 0 when none is needed.
@@ -147,6 +150,7 @@ impl InverseReport {
             worst_dv_mm_s: p.worst_dv_mm_s,
             at_opening_pct: p.at_opening_pct,
             profile_mm: p.profile_mm.clone(),
+            chamber2_profile_mm: p.design.slot.chamber2.as_deref().map(|c| c.as_profile()),
             full_open_area_mm2: p.design.full_open_area_mm2(),
             restriction_diameter_mm: p.sigma_mm.unwrap_or(0.0),
             no_load_speed_mm_s: [p.speeds_mm_s.0, p.speeds_mm_s.1],
@@ -239,6 +243,15 @@ impl InverseReport {
         );
         for v in &self.profile_mm {
             let _ = writeln!(s, "    [{:.4}, {:.4}]", v[0], v[1]);
+        }
+        if let Some(c2) = &self.chamber2_profile_mm {
+            let _ = writeln!(
+                s,
+                "  chamber 2's slot (the adapted pair: every width / α), [s, w] (mm):"
+            );
+            for v in c2 {
+                let _ = writeln!(s, "    [{:.4}, {:.4}]", v[0], v[1]);
+            }
         }
         let _ = writeln!(
             s,

@@ -67,6 +67,11 @@ pub struct InverseOptions {
     /// The step of buildable restriction diameters (mm; the manufacturing rules',
     /// SPEC §16): each answer is also given with σ rounded to it.
     pub restriction_step_mm: f64,
+    /// Design the adapted pair (SPEC §17, E20): each candidate is chamber 1's slot, and
+    /// chamber 2's is it with every width / α (`Design::adapt_chamber2_to_jack`); the
+    /// smallest width then holds for chamber 2's, so chamber 1's is at least α times it.
+    /// Off: chamber 1's slot is designed, chamber 2's (if the design has one) kept.
+    pub adapted: bool,
 }
 
 impl InverseOptions {
@@ -85,6 +90,7 @@ impl InverseOptions {
             ),
             points: 61,
             evaluations_per_search: 400,
+            adapted: false,
         }
     }
 }
@@ -292,6 +298,9 @@ impl Problem<'_> {
     fn evaluate(&self, vertices: Vec<[f64; 2]>) -> Result<Scored, Rejected> {
         let mut d = self.design.clone();
         d.slot.set_profile(vertices.clone());
+        if self.options.adapted {
+            d.adapt_chamber2_to_jack();
+        }
         let (sigma, servo) = size_restriction(&mut d, self.options.q_max_m3_s)?;
         self.score(d, &servo, vertices, sigma)
     }
@@ -474,6 +483,21 @@ pub fn inverse_slot(
     design
         .validate()
         .map_err(|e| InverseError::Evaluation(e.to_string()))?;
+    // The adapted pair: chamber 2's widths (chamber 1's / α) hold the smallest width.
+    let pair;
+    let options = if options.adapted {
+        pair = InverseOptions {
+            limits: Manufacturing {
+                min_width_mm: l.min_width_mm * design.jack.s1_mm2 / design.jack.s2_mm2,
+                ..*l
+            },
+            ..*options
+        };
+        &pair
+    } else {
+        options
+    };
+    let l = &options.limits;
     let grid = opening_grid(100.0, options.points.max(11));
     let solve_failures = std::cell::Cell::new(0);
     let problem = Problem {

@@ -135,7 +135,10 @@ fn rest_force_ui(ui: &mut Ui, design: &mut Design, figures: Option<&Figures>) {
     ui.label(format!(
         "rest force at null (X = 0, ports blocked): {:.1} N · zero-force opening: {}",
         f.rest_force_n,
-        zero.map_or_else(|| "none over the stroke".to_string(), |x| format!("{x:+.3} µm"))
+        zero.map_or_else(
+            || "none over the stroke".to_string(),
+            |x| format!("{x:+.3} µm")
+        )
     ))
     .on_hover_text(
         "P1·S1 − P2·S2 with the ports blocked (SPEC §17). Each chamber's null pressure is \

@@ -49,6 +49,8 @@ pub struct InversePanel {
     pub free_vertices: bool,
     /// Manufacturing limits.
     pub manufacturing: Manufacturing,
+    /// Design the adapted pair (SPEC §17, E20): chamber 2's slot = each candidate / α.
+    pub adapted: bool,
 }
 
 impl Default for InversePanel {
@@ -57,6 +59,7 @@ impl Default for InversePanel {
             segments: 3,
             free_vertices: false,
             manufacturing: Manufacturing::default(),
+            adapted: false,
         }
     }
 }
@@ -108,6 +111,7 @@ impl InversePanel {
         InverseOptions {
             free_vertices: self.free_vertices,
             limits: self.manufacturing,
+            adapted: self.adapted,
             ..InverseOptions::from_limits(limits, self.segments)
         }
     }
@@ -121,6 +125,14 @@ impl InversePanel {
             ui.checkbox(
                 &mut self.free_vertices,
                 "free vertices (else equally spaced)",
+            );
+            ui.checkbox(
+                &mut self.adapted,
+                "adapted pair (chamber 2 = chamber 1 / α)",
+            )
+            .on_hover_text(
+                "SPEC §17, E20: each candidate is chamber 1's slot and chamber 2's is it with \
+                     every width divided by α = S1/S2; the min width holds for chamber 2's",
             );
             let m = &mut self.manufacturing;
             let l = ui.label("min width");
