@@ -511,3 +511,59 @@ fn a_profile_slot_is_drawn_and_tabled_in_the_recording() {
     }
     assert_eq!(strip_points, Some(1), "one closed outline");
 }
+
+#[test]
+fn an_adapted_valve_draws_and_tables_both_slots_in_the_recording() {
+    // SPEC §17, E20: chamber 2's own slot beside chamber 1's.
+    let mut design = presets::default_design();
+    design.name = "Adapted".into();
+    design.adapt_chamber2_to_jack();
+    let servo = design.to_servo().unwrap();
+    let reference = default_reference();
+    let a = analysis::analyze(&servo, None, Some(&reference), &AnalysisOptions::default()).unwrap();
+    let export = DesignExport {
+        design: &design,
+        analysis: &a,
+        spec: &a.spec,
+        reference: &reference,
+        closed_loop: None,
+        pins: &[],
+        redundancy: None,
+        allocation: None,
+    };
+    let storage = rr::export_to_memory(&export).unwrap();
+    let doc_id = rerun::TextDocument::descriptor_text().component;
+    let (mut table, mut outlines) = (None, Vec::new());
+    for msg in storage.take() {
+        let LogMsg::ArrowMsg(store_id, arrow) = &msg else {
+            continue;
+        };
+        if store_id.kind() != StoreKind::Recording {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+        let path = chunk.entity_path().to_string();
+        if path == "/design/adapted/slot/table" {
+            table = chunk
+                .iter_slices::<String>(doc_id)
+                .next()
+                .and_then(|v| v.first().map(ToString::to_string));
+        }
+        if path.ends_with("/outline") && path.starts_with("/design/adapted/slot") {
+            outlines.push(path);
+        }
+    }
+    outlines.sort();
+    assert_eq!(
+        outlines,
+        [
+            "/design/adapted/slot/chamber2/outline",
+            "/design/adapted/slot/outline"
+        ]
+    );
+    let table = table.expect("the vertex table is logged");
+    assert!(table.contains("chamber 1 (edges a, b)"), "{table}");
+    assert!(table.contains("chamber 2 (edges c, d)"), "{table}");
+    // Chamber 2's small base is a / α = 0.8·317/500 mm.
+    assert!(table.contains("| 0 | 0.0000 | 0.5072 |"), "{table}");
+}
