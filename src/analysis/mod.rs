@@ -14,6 +14,7 @@
 //! [`EvaluateOptions`] and [`Evaluation`], not a second pipeline.
 
 pub mod bench;
+pub mod compare;
 pub mod corners;
 pub mod dynamics;
 pub mod explore;

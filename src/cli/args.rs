@@ -95,6 +95,11 @@ pub enum Command {
     /// The chamber areas one body needs for required forces at full pressure (SPEC §17,
     /// E19): S1, S2 and α = S1/S2.
     JackSize(super::jack::JackSizeArgs),
+    /// Two designs side by side (SPEC §17), for a design review: the parameters that
+    /// differ, both spec sheets with each item's change, the curves' largest
+    /// differences, speeds both ways and their symmetry, the rest force at null and the
+    /// zero-force opening, leakage, seized consumption, slot geometries to make.
+    Compare(super::compare::CompareArgs),
 }
 
 /// Arguments of `tandem`.

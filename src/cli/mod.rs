@@ -5,6 +5,7 @@
 pub mod args;
 mod bench;
 pub mod campaign;
+mod compare;
 mod dynamics;
 mod explore;
 mod formats;
@@ -134,6 +135,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Stability(a)) => dynamics::stability(a),
         Some(Command::GrindingCampaign(a)) => campaign::grinding_campaign_command(a),
         Some(Command::JackSize(a)) => jack::jack_size_command(a),
+        Some(Command::Compare(a)) => compare::compare_command(a),
     }
 }
 

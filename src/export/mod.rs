@@ -3,6 +3,7 @@
 
 pub mod allocation;
 pub mod bode;
+pub mod compare;
 pub mod csv;
 pub mod flow_test;
 pub mod inverse;

@@ -27,7 +27,12 @@ pub(super) fn log_slot(
     let mut slots = vec![("slot", "", &design.slot, palette::SPEED)];
     if let Some(c2) = chamber2 {
         slots[0].1 = "chamber 1 (edges a, b): ";
-        slots.push(("slot/chamber2", "chamber 2 (edges c, d): ", c2, palette::RETRACTION));
+        slots.push((
+            "slot/chamber2",
+            "chamber 2 (edges c, d): ",
+            c2,
+            palette::RETRACTION,
+        ));
     }
     for (path, title, slot, [r, g, b]) in slots {
         let p = slot.as_profile();

@@ -1,0 +1,177 @@
+//! Two designs side by side (SPEC §17): the comparison against what is true of it (a
+//! design against itself changes nothing; the adapted valve differs by exactly its
+//! chamber 2 keys; each change is B − A of the two sheets), and the command as a user
+//! runs it.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::process::Command;
+
+use valve_designer::analysis::compare::{Comparison, compare};
+use valve_designer::analysis::dynamics::templates::Template;
+use valve_designer::analysis::{
+    EvaluateOptions, Progress, ReferenceKind, SpecLimits, SpeedReference,
+};
+use valve_designer::design::{Design, presets};
+
+fn compared(a: &Design, b: &Design) -> Comparison {
+    let reference = SpeedReference::from_design(
+        &presets::load("trapezoid-a0.6").unwrap(),
+        ReferenceKind::ModelStandIn,
+        401,
+    )
+    .unwrap();
+    compare(
+        a,
+        b,
+        &reference,
+        &Template::provisional_default(),
+        &EvaluateOptions::statics(&SpecLimits::default()),
+        &Progress::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_design_against_itself_changes_nothing() {
+    let d = presets::default_design();
+    let c = compared(&d, &d);
+    assert!(c.parameters.is_empty(), "{:?}", c.parameters);
+    assert_eq!(c.speed.difference, 0.0);
+    assert_eq!(c.flow.difference, 0.0);
+    assert_eq!(c.pressure.difference, 0.0);
+    assert_eq!(c.leakage.difference, 0.0);
+    assert!(!c.sheet.is_empty());
+    for item in &c.sheet {
+        assert!(!item.verdict_changed(), "{}", item.id);
+        assert!(item.change().is_none_or(|v| v == 0.0), "{}", item.id);
+    }
+}
+
+#[test]
+fn the_adapted_valve_differs_by_its_chamber_2_and_is_more_symmetric() {
+    let a = presets::default_design();
+    let mut b = a.clone();
+    b.adapt_chamber2_to_jack();
+    let c = compared(&a, &b);
+    let keys: Vec<&str> = c.parameters.iter().map(|p| p.key.as_str()).collect();
+    assert_eq!(
+        keys,
+        [
+            "slot.chamber2.count",
+            "slot.chamber2.small_base_mm",
+            "slot.chamber2.full_open_area_mm2",
+            "slot.chamber2.length_mm"
+        ]
+    );
+    assert!(c.parameters.iter().all(|p| p.a.is_none() && p.b.is_some()));
+    assert_eq!((c.a.slot_geometries(), c.b.slot_geometries()), (1, 2));
+    assert!(c.b.speed_symmetry_m_s().abs() < c.a.speed_symmetry_m_s().abs());
+    // Each change is B's value less A's, item by item.
+    for item in &c.sheet {
+        if let (Some(x), Some(y)) = (&item.a, &item.b)
+            && let (Some(va), Some(vb)) = (x.value, y.value)
+        {
+            assert_eq!(item.change(), Some(vb - va), "{}", item.id);
+        }
+    }
+    // The largest speed difference is B − A of the speed curves at its opening.
+    let (ca, cb) = (
+        &c.a.evaluation.analysis.curves,
+        &c.b.evaluation.analysis.curves,
+    );
+    let k = ca
+        .opening_pct
+        .iter()
+        .position(|x| *x == c.speed.at_opening_pct)
+        .unwrap();
+    assert_eq!(c.speed.difference, cb.speed_m_s[k] - ca.speed_m_s[k]);
+    let largest = ca
+        .speed_m_s
+        .iter()
+        .zip(&cb.speed_m_s)
+        .fold(0.0f64, |m, (x, y)| m.max((y - x).abs()));
+    assert_eq!(c.speed.difference.abs(), largest);
+}
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_command_compares_two_files_or_presets_in_text_and_json() {
+    let out = run(&[
+        "compare",
+        "--design",
+        "preset:trapezoid-a0.8",
+        "--design",
+        "examples/adapted_valve.toml",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["a"]["slot_geometries"], 1);
+    assert_eq!(j["b"]["slot_geometries"], 2);
+    assert_eq!(j["parameters"].as_array().unwrap().len(), 4);
+    let sym = |s: &str| j[s]["speed_symmetry_mm_s"].as_f64().unwrap().abs();
+    assert!(sym("b") < sym("a"));
+    // The closed loop is computed for both: the Bode item has a verdict on each side.
+    let bode = j["sheet"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == "bode")
+        .expect("the Bode item");
+    assert_ne!(bode["a_verdict"], "not computed");
+    assert_ne!(bode["b_verdict"], "not computed");
+    let text = run(&[
+        "compare",
+        "--design",
+        "preset:trapezoid-a0.8",
+        "--design",
+        "examples/adapted_valve.toml",
+    ]);
+    let text = String::from_utf8(text.stdout).unwrap();
+    for line in [
+        "rest force at null (X = 0, ports blocked)",
+        "slot geometries to make",
+        "slot.chamber2.small_base_mm",
+        "specification sheet:",
+    ] {
+        assert!(text.contains(line), "{line} in\n{text}");
+    }
+}
+
+#[test]
+fn the_command_refuses_other_than_two_designs_and_names_a_bad_one() {
+    let one = run(&["compare", "--design", "preset:trapezoid-a0.8"]);
+    assert_eq!(one.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&one.stderr).contains("exactly two designs"));
+    let missing = run(&[
+        "compare",
+        "--design",
+        "preset:trapezoid-a0.8",
+        "--design",
+        "no/such.toml",
+    ]);
+    assert_ne!(missing.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("no/such.toml"));
+    let preset = run(&[
+        "compare",
+        "--design",
+        "preset:nope",
+        "--design",
+        "preset:trapezoid-a0.8",
+    ]);
+    assert_ne!(preset.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&preset.stderr).contains("nope"));
+}
