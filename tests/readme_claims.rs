@@ -1268,6 +1268,80 @@ fn the_adapted_valve_section_gives_chamber_2_its_slot_and_nulls_the_rest_force()
 }
 
 #[test]
+fn the_compare_tab_sets_the_design_beside_a_pin_a_preset_a_file_and_its_adapted_valve() {
+    // README: Compare → pin / a preset / a file… / its adapted valve / Apply B (the adapted valve)
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    let done = |app: &DesignerApp| app.store.compare.running.is_none();
+    // A pin of the design, then an edit: the comparison names the overlap that moved.
+    click(&mut h, "Pin design");
+    slider(&mut h, "overlap a", 25.0);
+    click(&mut h, "Compare");
+    click(&mut h, "pin: Trapezoid a=0.8 mm #1");
+    common::run_until(&mut h, 60, done);
+    let view = &h
+        .state()
+        .store
+        .compare
+        .last
+        .as_ref()
+        .expect("a comparison")
+        .1;
+    let keys: Vec<&str> = view
+        .report
+        .parameters
+        .iter()
+        .map(|p| p.key.as_str())
+        .collect();
+    assert_eq!(keys, ["edges.overlap_um[0]"]);
+    assert_eq!(view.report.parameters[0].a, Some(20.0));
+    assert_eq!(view.report.parameters[0].b, Some(25.0));
+    assert!(shows(&h, "edges.overlap_um[0]"));
+    // A preset, from its menu.
+    click(&mut h, "a preset");
+    click(&mut h, "rectangular-1.38");
+    common::run_until(&mut h, 60, done);
+    let view = &h.state().store.compare.last.as_ref().unwrap().1;
+    assert_eq!(view.report.a.design, "Rectangular slot 1.38 mm");
+    // A file, through the dialog.
+    click(&mut h, "a file…");
+    pick_file(&mut h, "Compare with design", "valve.toml");
+    common::run_until(&mut h, 60, done);
+    let view = &h.state().store.compare.last.as_ref().unwrap().1;
+    assert_eq!(view.report.a.design, "Valve 78");
+    // Its adapted valve: A the design, B adapted; more symmetric speeds, two slots.
+    click(&mut h, "its adapted valve");
+    common::run_until(&mut h, 60, done);
+    let view = h.state().store.compare.last.as_ref().unwrap().1.clone();
+    assert_eq!(
+        (view.report.a.slot_geometries, view.report.b.slot_geometries),
+        (1, 2)
+    );
+    assert!(view.report.b.speed_symmetry_mm_s.abs() < view.report.a.speed_symmetry_mm_s.abs());
+    assert!(shows(&h, "slot geometries to make"));
+    assert!(shows(
+        &h,
+        &format!("{:.2} mm/s", view.report.b.no_load_speed_mm_s.extension)
+    ));
+    // The design review's recording carries it as its Review tab.
+    menu(&mut h, &["Recording", "Export design to Rerun (.rrd)…"]);
+    save_file(&mut h, "Export design recording");
+    let (paths, _) = entities(&read_rrd(&f.path("Trapezoid_a_0.8_mm.rrd")));
+    for p in [
+        "/design/trapezoid_a_0.8_mm/review/document",
+        "/design/trapezoid_a_0.8_mm/review/speed/difference",
+    ] {
+        assert!(paths.contains(p), "{p} in {paths:?}");
+    }
+    // One click to the adapted valve, one undo back.
+    let before = h.state().store.design.clone();
+    click(&mut h, "Apply B (the adapted valve)");
+    assert_eq!(h.state().store.design.slot, view.comparison.b.design.slot);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().store.design, before);
+}
+
+#[test]
 fn an_error_banner_is_dismissed_by_its_button() {
     // README: Error banner → dismiss
     let f = Fixture::new();

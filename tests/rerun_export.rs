@@ -153,6 +153,7 @@ fn export_logs_every_panel_and_the_speed_curve_matches_the_model() {
         pins: &pins,
         redundancy: Some(&modes),
         allocation: Some(&allocation),
+        comparison: None,
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let r = read_back(
@@ -249,6 +250,7 @@ fn exported_toml_rebuilds_the_design() {
         pins: &[],
         redundancy: None,
         allocation: None,
+        comparison: None,
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let doc_id = rerun::TextDocument::descriptor_text().component;
@@ -335,6 +337,7 @@ fn unwritable_paths_give_a_clear_error_and_leave_nothing() {
         pins: &[],
         redundancy: None,
         allocation: None,
+        comparison: None,
     };
     let e = rr::export_design(&export, std::path::Path::new("/nonexistent-dir/x.rrd")).unwrap_err();
     assert!(
@@ -479,6 +482,7 @@ fn a_profile_slot_is_drawn_and_tabled_in_the_recording() {
         pins: &[],
         redundancy: None,
         allocation: None,
+        comparison: None,
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let doc_id = rerun::TextDocument::descriptor_text().component;
@@ -530,6 +534,7 @@ fn an_adapted_valve_draws_and_tables_both_slots_in_the_recording() {
         pins: &[],
         redundancy: None,
         allocation: None,
+        comparison: None,
     };
     let storage = rr::export_to_memory(&export).unwrap();
     let doc_id = rerun::TextDocument::descriptor_text().component;

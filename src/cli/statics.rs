@@ -58,6 +58,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         pins: &[],
         redundancy: redundancy.as_ref(),
         allocation: allocation.as_ref(),
+        comparison: None,
     };
     rerun_export::export_design(&export, &rrd).map_err(internal)?;
     Ok(format!("wrote {}\n", rrd.display()))

@@ -56,6 +56,8 @@ pub enum Purpose {
     OpenTolerances,
     /// A measured frequency response (SPEC §15).
     MeasuredBode,
+    /// A design to compare the current one with (SPEC §17).
+    CompareDesign,
 }
 
 impl Purpose {
@@ -84,6 +86,7 @@ impl Purpose {
             Self::SaveTolerances => ("Save tolerances", true, "Tolerances (TOML)", &["toml"]),
             Self::OpenTolerances => ("Open tolerances", false, "Tolerances (TOML)", &["toml"]),
             Self::MeasuredBode => ("Measured frequency response", false, "CSV", &["csv"]),
+            Self::CompareDesign => ("Compare with design", false, "Design (TOML)", &["toml"]),
         }
     }
 

@@ -28,6 +28,7 @@ use crate::palette::{self, Rgb};
 use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};
 
 mod modes;
+mod review;
 mod session;
 mod slot;
 
@@ -93,6 +94,8 @@ pub struct DesignExport<'a> {
     pub redundancy: Option<&'a Redundancy>,
     /// The last tolerance allocation (SPEC §16), when one was made: a document.
     pub allocation: Option<&'a crate::analysis::explore::allocate::Allocation>,
+    /// The last comparison of two designs (SPEC §17), when one was made: the Review tab.
+    pub comparison: Option<&'a crate::analysis::compare::Comparison>,
 }
 
 /// An entity-path-safe form of a name: lower case, `[a-z0-9._-]`, others as `_`.
@@ -489,6 +492,9 @@ pub fn log_design(rec: &RecordingStream, e: &DesignExport<'_>) -> RecordingStrea
     }
     rec.reset_time();
     slot::log_slot(rec, &root, e.design)?;
+    if let Some(c) = e.comparison {
+        review::log_review(rec, &root, c)?;
+    }
     log_curves(rec, &root, &e.analysis.curves, false)?;
     let tolerance = e
         .analysis
@@ -634,6 +640,9 @@ pub fn design_blueprint(e: &DesignExport<'_>) -> Blueprint {
         );
     }
     tabs.push(Horizontal::new(documents).with_name("Documents").into());
+    if e.comparison.is_some() {
+        tabs.push(review::review_tab(&root));
+    }
     Blueprint::new(Tabs::new(tabs))
         .with_time_panel(TimePanel::new().with_timeline("opening_um"))
         .with_auto_views(false)

@@ -65,6 +65,9 @@ impl DesignerApp {
                 }
             }
             Command::PickReferenceDesign => self.ask_file(Purpose::ReferenceDesign, None),
+            Command::Compare(with) => self.start_compare(with),
+            Command::PickCompareFile => self.ask_file(Purpose::CompareDesign, None),
+            Command::CancelCompare => self.store.compare.cancel("cancelled"),
             Command::PickReferenceCsv => self.ask_file(Purpose::ReferenceCsv, None),
             Command::Pin => self.pin(),
             Command::ShowPin(k, visible) => {
@@ -298,6 +301,9 @@ impl DesignerApp {
                 }
             }
             Purpose::Template => self.set_template(TemplateChoice::File(path.into())),
+            Purpose::CompareDesign => {
+                self.start_compare(crate::ui::panels::compare::CompareWith::File(path.into()))
+            }
             Purpose::ExportRrd => self.export_rrd(path),
             Purpose::SaveSession => self.save_session(path),
             Purpose::MeasuredCsv => self.load_measured_path(path),

@@ -356,6 +356,9 @@ impl DesignerApp {
                 Tab::Stability => {
                     commands.extend(crate::ui::panels::stability::stability_panel(ui, store, h));
                 }
+                Tab::Compare => {
+                    commands.extend(crate::ui::panels::compare::compare_panel(ui, store, h));
+                }
                 Tab::Exploration => commands.extend(explore.ui(ui, store, h)),
                 Tab::TestBench => {
                     let plot_h = (h * 0.3).max(180.0);
@@ -450,6 +453,7 @@ impl DesignerApp {
         self.store.sweep.update_sweep(&self.store.design);
         self.store.boundary.update(&self.store.design);
         self.store.stability.update(&self.store.design);
+        self.store.compare.update(&self.store.design);
         self.store.corners.update(&self.store.design);
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
@@ -502,6 +506,7 @@ impl DesignerApp {
             || self.store.sweep.running.is_some()
             || self.store.boundary.running.is_some()
             || self.store.stability.running.is_some()
+            || self.store.compare.running.is_some()
             || self.store.corners.running.is_some()
             || self.store.closed_loop.is_running()
             || self.store.explore.running()

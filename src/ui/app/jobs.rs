@@ -25,6 +25,53 @@ impl DesignerApp {
             .start_corners(&design, &limits, reference, template, self.wake.clone());
     }
 
+    /// Compares the current design with a pin, a preset, a file or its adapted valve on
+    /// a worker (SPEC §17); a design that cannot be loaded, or an invalid current one, is
+    /// named in the error banner and nothing else changes.
+    pub(super) fn start_compare(&mut self, with: crate::ui::panels::compare::CompareWith) {
+        use crate::ui::panels::compare::{CompareInputs, CompareWith};
+        if self.store.errors.is_some() {
+            self.fail("fix the invalid values before comparing");
+            return;
+        }
+        let current = self.store.design.clone();
+        let other = match &with {
+            CompareWith::Pin(k) => match self.store.pins.get(*k) {
+                Some(p) => Ok(p.design.clone()),
+                None => Err(format!("no pin {k}")),
+            },
+            CompareWith::Preset(name) => {
+                crate::design::presets::load(name).map_err(|e| e.to_string())
+            }
+            CompareWith::File(path) => {
+                crate::io::design::load(&crate::io::design::DesignSource::File(path.clone()))
+                    .map_err(|e| e.to_string())
+            }
+            CompareWith::Adapted => {
+                let mut adapted = current.clone();
+                adapted.adapt_chamber2_to_jack();
+                adapted.name = format!("{} (adapted)", current.name);
+                Ok(adapted)
+            }
+        };
+        let (a, b) = match (with, other) {
+            (_, Err(e)) => {
+                self.fail(format!("cannot compare: {e}"));
+                return;
+            }
+            (CompareWith::Adapted, Ok(adapted)) => (current.clone(), adapted),
+            (_, Ok(other)) => (other, current.clone()),
+        };
+        let inputs = CompareInputs {
+            reference: self.store.reference.clone(),
+            template: self.store.template.clone(),
+            limits: self.store.settings.limits.clone(),
+        };
+        self.store
+            .compare
+            .start_compare(&current, a, b, inputs, self.wake.clone());
+    }
+
     /// The inputs' revision: "is this result current?" is `result.revision ==
     /// app.revision()`, for every tab.
     #[must_use]

@@ -83,11 +83,13 @@ pub enum Tab {
     TestBench,
     /// Pre-design, DOE, Monte Carlo, trapezoid optimiser.
     Exploration,
+    /// Two designs side by side (SPEC §17).
+    Compare,
 }
 
 impl Tab {
     /// Every tab with its label, in the order of the tab bar.
-    pub const ALL: [(Self, &'static str); 14] = [
+    pub const ALL: [(Self, &'static str); 15] = [
         (Self::Overview, "Overview"),
         (Self::SpeedGain, "Speed gain"),
         (Self::FlowGain, "Flow gain"),
@@ -102,6 +104,7 @@ impl Tab {
         (Self::Stability, "Stability"),
         (Self::TestBench, "Test bench"),
         (Self::Exploration, "Exploration"),
+        (Self::Compare, "Compare"),
     ];
 }
 
@@ -134,6 +137,12 @@ pub enum Command {
     PickReferenceCsv,
     /// Pin the current design.
     Pin,
+    /// Compare the current design with a pin, a preset, a file or its adapted valve.
+    Compare(crate::ui::panels::compare::CompareWith),
+    /// Pick the design file to compare with through a dialog.
+    PickCompareFile,
+    /// Cancel the comparison.
+    CancelCompare,
     /// Show (true) or hide pin `k`.
     ShowPin(usize, bool),
     /// Rename pin `k`.
@@ -398,6 +407,7 @@ impl DesignerApp {
                 sweep: SweepState::default(),
                 boundary: crate::ui::panels::reachable::BoundaryState::default(),
                 stability: crate::ui::panels::stability::StabilityState::default(),
+                compare: crate::ui::panels::compare::CompareState::default(),
                 stability_run: 0,
                 corners: crate::ui::panels::corners::CornersState::default(),
                 corners_shown: false,

@@ -33,6 +33,14 @@ impl DesignerApp {
             pins: &pins,
             redundancy: r.current_redundancy(),
             allocation: self.store.explore.allocation.as_ref(),
+            // The last comparison made for this design: the Review tab.
+            comparison: self
+                .store
+                .compare
+                .last
+                .as_ref()
+                .filter(|(d, _)| d == &r.design)
+                .map(|(_, v)| &v.comparison),
         };
         match rerun_export::export_design(&export, path) {
             Ok(()) => self.info(format!("exported {}", path.display())),

@@ -192,6 +192,8 @@ pub struct Store {
     pub measured_bode_path: Option<PathBuf>,
     /// The reachable domain's dynamic-boundary search and its last result.
     pub boundary: crate::ui::panels::reachable::BoundaryState,
+    /// The comparison of two designs (SPEC §17): its job and last view.
+    pub compare: crate::ui::panels::compare::CompareState,
     /// The stability matrix's job and last result.
     pub stability: crate::ui::panels::stability::StabilityState,
     /// The run of the stability matrix whose trace the tab shows.

@@ -7,6 +7,7 @@ pub mod bench_accuracy;
 pub mod bode;
 pub mod campaign;
 pub mod chamber2;
+pub mod compare;
 pub mod corners;
 pub mod design;
 pub mod explore;
