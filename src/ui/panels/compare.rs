@@ -315,6 +315,10 @@ fn view_ui(ui: &mut Ui, view: &CompareView, height: f32) {
             egui::Grid::new("compare_parameters")
                 .striped(true)
                 .show(ui, |ui| {
+                    for h in ["key (file units)", "A", "B"] {
+                        ui.label(RichText::new(h).strong());
+                    }
+                    ui.end_row();
                     for p in &r.parameters {
                         ui.label(&p.key);
                         ui.label(cell(p.a));
