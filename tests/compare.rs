@@ -175,3 +175,65 @@ fn the_command_refuses_other_than_two_designs_and_names_a_bad_one() {
     assert_ne!(preset.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&preset.stderr).contains("nope"));
 }
+
+/// `export --compare-with`: the recording carries the comparison as its Review tab.
+#[test]
+fn export_compare_with_writes_the_review_into_the_recording() {
+    use rerun::log::{Chunk, LogMsg};
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("review.rrd");
+    let out = run(&[
+        "export",
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--design",
+        "examples/adapted_valve.toml",
+        "--compare-with",
+        "preset:trapezoid-a0.8",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let file = std::io::BufReader::new(std::fs::File::open(&rrd).unwrap());
+    let doc = rerun::TextDocument::descriptor_text().component;
+    let mut review = None;
+    for m in rerun::external::re_log_encoding::DecoderApp::decode_eager(file).unwrap() {
+        let LogMsg::ArrowMsg(id, arrow) = m.unwrap() else {
+            continue;
+        };
+        if id.kind() != rerun::StoreKind::Recording {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+        if chunk
+            .entity_path()
+            .to_string()
+            .ends_with("/review/document")
+        {
+            review = chunk
+                .iter_slices::<String>(doc)
+                .next()
+                .and_then(|v| v.first().map(ToString::to_string));
+        }
+    }
+    let review = review.expect("the review document");
+    assert!(
+        review.contains("A = Trapezoid a=0.8 mm, B = Trapezoid a=0.8 mm, adapted"),
+        "{review}"
+    );
+    assert!(review.contains("slot.chamber2.small_base_mm"), "{review}");
+    // A design that cannot be read is named, and nothing is written.
+    let bad = dir.path().join("bad.rrd");
+    let out = run(&[
+        "export",
+        "--rrd",
+        bad.to_str().unwrap(),
+        "--compare-with",
+        "no/such.toml",
+    ]);
+    assert_ne!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such.toml"));
+    assert!(!bad.exists());
+}

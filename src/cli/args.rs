@@ -277,6 +277,10 @@ pub struct ExportArgs {
     /// See the flattened arguments.
     #[command(flatten)]
     pub allocation: super::montecarlo::AllocationArgs,
+    /// Also compare with this design (A; the exported one is B), as `compare` does: the
+    /// recording's *Review* tab (SPEC §17). A file, or `preset:NAME`.
+    #[arg(long, value_name = "FILE")]
+    pub compare_with: Option<String>,
 }
 
 /// Arguments of `fit`.

@@ -34,7 +34,7 @@ pub struct CompareArgs {
 }
 
 /// One `--design` value: a file, or `preset:NAME`.
-fn source(value: &str) -> DesignSource {
+pub(super) fn source(value: &str) -> DesignSource {
     match value.strip_prefix("preset:") {
         Some(name) => DesignSource::Preset(name.to_string()),
         None => DesignSource::File(PathBuf::from(value)),
@@ -62,22 +62,7 @@ pub fn compare_command(args: CompareArgs) -> Result<String, Failure> {
     let reference = load_reference(&reference)?;
     let template = load_template(template.as_deref())?;
     let limits = load_limits(spec.as_deref())?;
-    let options = crate::analysis::EvaluateOptions {
-        closed_loop: Some(crate::analysis::closed_loop_options(&a)),
-        ..crate::analysis::EvaluateOptions::statics(&limits)
-    };
-    let c = compare(
-        &a,
-        &b,
-        &reference,
-        &template,
-        &options,
-        &crate::analysis::Progress::default(),
-    )
-    .map_err(|e| match &e.cause {
-        crate::analysis::EvaluateError::Invalid(_) => input(anyhow!("{e}")),
-        _ => internal(anyhow!("{e}")),
-    })?;
+    let c = compare_designs(&a, &b, &reference, &template, &limits)?;
     let report = CompareReport::new(&c);
     if let Some(key) = report.non_finite_key() {
         return Err(internal(anyhow!("internal error: {key} is not finite")));
@@ -85,5 +70,32 @@ pub fn compare_command(args: CompareArgs) -> Result<String, Failure> {
     Ok(match format {
         ReportFormat::Text => report.to_text(),
         ReportFormat::Json => format!("{}\n", report.to_json()),
+    })
+}
+
+/// `a` and `b` side by side through the one workflow, each with its own closed loop and
+/// the redundancy analysis, under `limits` (an invalid design is the user's error).
+pub(super) fn compare_designs(
+    a: &crate::design::Design,
+    b: &crate::design::Design,
+    reference: &crate::analysis::SpeedReference,
+    template: &crate::analysis::dynamics::templates::Template,
+    limits: &crate::analysis::SpecLimits,
+) -> Result<crate::analysis::compare::Comparison, Failure> {
+    let options = crate::analysis::EvaluateOptions {
+        closed_loop: Some(crate::analysis::closed_loop_options(a)),
+        ..crate::analysis::EvaluateOptions::statics(limits)
+    };
+    compare(
+        a,
+        b,
+        reference,
+        template,
+        &options,
+        &crate::analysis::Progress::default(),
+    )
+    .map_err(|e| match &e.cause {
+        crate::analysis::EvaluateError::Invalid(_) => input(anyhow!("{e}")),
+        _ => internal(anyhow!("{e}")),
     })
 }

@@ -28,11 +28,22 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         spec,
         allocate,
         allocation: allocation_args,
+        compare_with,
     } = args;
     let design = load_design(&design)?;
     let reference = load_reference(&reference)?;
     let template = load_template(template_file.as_deref())?;
     let limits = load_limits(spec.as_deref())?;
+    let comparison = match &compare_with {
+        Some(other) => Some(super::compare::compare_designs(
+            &crate::io::design::load(&super::compare::source(other))?,
+            &design,
+            &reference,
+            &template,
+            &limits,
+        )?),
+        None => None,
+    };
     let allocation = allocation_request(
         allocate,
         &design,
@@ -58,7 +69,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         pins: &[],
         redundancy: redundancy.as_ref(),
         allocation: allocation.as_ref(),
-        comparison: None,
+        comparison: comparison.as_ref(),
     };
     rerun_export::export_design(&export, &rrd).map_err(internal)?;
     Ok(format!("wrote {}\n", rrd.display()))
