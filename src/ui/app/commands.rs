@@ -302,7 +302,7 @@ impl DesignerApp {
             }
             Purpose::Template => self.set_template(TemplateChoice::File(path.into())),
             Purpose::CompareDesign => {
-                self.start_compare(crate::ui::panels::compare::CompareWith::File(path.into()))
+                self.start_compare(crate::ui::panels::compare::CompareWith::File(path.into()));
             }
             Purpose::ExportRrd => self.export_rrd(path),
             Purpose::SaveSession => self.save_session(path),

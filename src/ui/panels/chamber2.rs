@@ -152,7 +152,7 @@ fn rest_force_ui(ui: &mut Ui, design: &mut Design, figures: Option<&Figures>) {
             "Shifts the four overlaps by the zero-force opening (u_i − ε_i·X0: a and c {}, b and \
              d {}), so that the valve behaves at X = 0 as it did at X0 and the jack pushes \
              nothing at rest; the flow gain moves by X0 too.",
-            zero.map_or_else(String::new, |x| format!("{:+.3} µm", x)),
+            zero.map_or_else(String::new, |x| format!("{x:+.3} µm")),
             zero.map_or_else(String::new, |x| format!("{:+.3} µm", -x)),
         )))
         .clicked()
