@@ -150,7 +150,12 @@ impl InverseReport {
             worst_dv_mm_s: p.worst_dv_mm_s,
             at_opening_pct: p.at_opening_pct,
             profile_mm: p.profile_mm.clone(),
-            chamber2_profile_mm: p.design.slot.chamber2.as_deref().map(crate::design::SlotSection::as_profile),
+            chamber2_profile_mm: p
+                .design
+                .slot
+                .chamber2
+                .as_deref()
+                .map(crate::design::SlotSection::as_profile),
             full_open_area_mm2: p.design.full_open_area_mm2(),
             restriction_diameter_mm: p.sigma_mm.unwrap_or(0.0),
             no_load_speed_mm_s: [p.speeds_mm_s.0, p.speeds_mm_s.1],
