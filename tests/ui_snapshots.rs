@@ -226,6 +226,18 @@ fn stability_matrix_with_a_run_selected() {
 }
 
 #[test]
+fn compare_tab_against_the_adapted_valve() {
+    // The design review of SPEC §17: the default design against its adapted valve.
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Compare));
+    common::find(&h, "its adapted valve").click();
+    h.run();
+    common::run_until(&mut h, 120, |app| app.store.compare.running.is_none());
+    assert!(h.state().store.compare.last.is_some());
+    h.run();
+    h.snapshot_options("compare_adapted", &options());
+}
+
+#[test]
 fn sheet_at_the_temperature_corners() {
     let mut h = common::harness();
     common::click(&mut h, "sheet at the temperature corners");
