@@ -215,3 +215,64 @@ fn a_wrong_chamber_2_slot_is_outside_the_tolerance() {
         .fold(0.0f64, |m, (w, h)| m.max((h - w).abs() / full_scale));
     assert!(worst > 0.05, "{worst:.2e} of FS");
 }
+
+/// The figures of SPEC §17 (rest force at null, zero-force opening, seized consumption by
+/// the closed formula with each chamber's own area) against the second implementation's
+/// `NAME.figures.csv`, on the four adapted designs and the symmetric base.
+#[test]
+fn the_rest_force_zero_force_opening_and_seized_consumption_agree_with_the_second_reference() {
+    use valve_designer::analysis::statics::curves::static_curves;
+    use valve_designer::analysis::statics::figures::{FigureOptions, figures};
+    for name in [
+        "base",
+        "study-adapted",
+        "adapted-1",
+        "adapted-2",
+        "adapted-3",
+    ] {
+        let path = format!("tests/reference_adapted/{name}.figures.csv");
+        let mut reader = csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let header: Vec<String> = reader
+            .headers()
+            .unwrap()
+            .iter()
+            .map(str::to_string)
+            .collect();
+        assert_eq!(
+            header,
+            [
+                "rest_force_n",
+                "zero_force_opening_um",
+                "seized_consumption_l_min"
+            ]
+        );
+        let row = reader.records().next().unwrap().unwrap();
+        let want: Vec<f64> = row.iter().map(|v| v.trim().parse().unwrap()).collect();
+        let d = design(name);
+        let servo = d.to_servo().unwrap();
+        let f = figures(
+            &servo,
+            &static_curves(&servo, 401).unwrap(),
+            &FigureOptions::default(),
+        )
+        .unwrap();
+        let rest = f.rest_force_n;
+        let zero_um = f.zero_force_opening_m.unwrap() * 1e6;
+        let seized = m3_s_to_l_min(f.seized_consumption_m3_s);
+        assert!(
+            (rest - want[0]).abs() < 1e-6 * want[0].abs().max(1.0),
+            "{name}: rest force {rest} vs {}",
+            want[0]
+        );
+        assert!(
+            (zero_um - want[1]).abs() < 1e-4,
+            "{name}: zero-force opening {zero_um} vs {} µm",
+            want[1]
+        );
+        assert!(
+            (seized - want[2]).abs() < 1e-9 * want[2],
+            "{name}: seized {seized} vs {} L/min",
+            want[2]
+        );
+    }
+}

@@ -44,12 +44,16 @@ pub fn series_area_m2(areas_m2: &[f64]) -> f64 {
 }
 
 /// The valve's section of the seized spool (m²), SPEC §10 with E20: two parallel paths,
-/// each one full-open edge of chamber 1 in series with one of chamber 2,
-/// `S_valve = 2·S1max·S2max/√(S1max² + S2max²)` (`√2·S_max` when they are equal).
-/// `full_open_areas_m2` is one edge's full-open slot area (all slots) per chamber.
+/// each through one chamber's own two full-open edges in series (P → b → chamber 1 → a →
+/// R, and P → c → chamber 2 → d → R), `S_valve = S1max/√2 + S2max/√2` (`√2·S_max` when
+/// they are equal). `full_open_areas_m2` is one edge's full-open slot area (all slots)
+/// per chamber.
 #[must_use]
 pub fn seized_valve_area_m2(full_open_areas_m2: [f64; 2]) -> f64 {
-    2.0 * series_area_m2(&full_open_areas_m2)
+    full_open_areas_m2
+        .iter()
+        .map(|&a| series_area_m2(&[a, a]))
+        .sum()
 }
 
 /// Seized-spool consumption (m³/s), SPEC §10: spool seized at full opening, lever at
@@ -153,9 +157,13 @@ mod tests {
     }
 
     #[test]
-    fn an_adapted_valves_paths_are_one_section_of_each_chamber_in_series() {
-        // 3-4-5: S1max = 3, S2max = 4 in series give 12/5 per path, two paths 24/5.
-        assert_relative_eq!(seized_valve_area_m2([3.0, 4.0]), 4.8, max_relative = 1e-15);
+    fn an_adapted_valves_paths_are_each_chambers_two_edges_in_series() {
+        // S1max = 3, S2max = 4: each chamber's path is its area over √2, 7/√2 in all.
+        assert_relative_eq!(
+            seized_valve_area_m2([3.0, 4.0]),
+            7.0 / 2f64.sqrt(),
+            max_relative = 1e-15
+        );
         assert_relative_eq!(
             seized_valve_area_m2([2.0, 2.0]),
             2.0 * 2f64.sqrt(),

@@ -6,6 +6,7 @@ text of docs/model.md and not from the Rust code, for tests that compare the pro
 with an independent computation.
 
 Usage:  python3 tools/reference-adapted/curves.py DESIGN.toml > DESIGN.csv
+        python3 tools/reference-adapted/curves.py --figures DESIGN.toml > DESIGN.figures.csv
 
 The design file is in the project's format (one body, no back-up stage). An optional
 [slot.chamber2] table gives the slot of edges c and d (E20); [slot] is then the slot
@@ -15,6 +16,16 @@ Output: 41 openings, -100...100 % of x_max in steps of 5 %, with the columns
   opening_pct, opening_mm, flow_l_min      (ports shorted, load flow Q_L = Q_b - Q_a)
   p1_bar, p2_bar, leakage_l_min            (ports blocked, Q_s = Q_b + Q_c)
   speed_mm_s                               (steady motion, seals, design load)
+
+With --figures, one row instead, with the columns
+  rest_force_n               P1*S1 - P2*S2 at X = 0, ports blocked, no load (§17)
+  zero_force_opening_um      X where P1*S1 - P2*S2 = 0, ports blocked (empty if the
+                             force keeps one sign over +-x_max)
+  seized_consumption_l_min   the closed formula of §10.1 for an adapted valve: the
+                             paths P -> b -> 1 -> a -> R and P -> c -> 2 -> d -> R in
+                             parallel, each two full-open edges of its own chamber in
+                             series, S_valve = (S1max + S2max)/sqrt(2), in series with
+                             the restriction (see seized_consumption)
 
 Every solve is a nested bracketed root (Brent-Dekker on a sign change, falling back
 to bisection), each level refined to about machine precision: every residual is
@@ -534,6 +545,80 @@ def curves(d):
     return rows
 
 
+# ---------------------------------------------------------------------------
+# Figures (§17 "The figures of the comparison", §10.1)
+# ---------------------------------------------------------------------------
+
+
+def blocked_force(d, X):
+    """P1*S1 - P2*S2 (N) with the ports blocked at opening X, no load."""
+    _, p1, p2, _, _ = ports_blocked(d, X)
+    return p1 * d.S1 - p2 * d.S2
+
+
+def zero_force_opening(d):
+    """Opening X (m) where the blocked force is 0, or None if it keeps one sign over
+    [-x_max, x_max]. The force rises with X (P1 rises, P2 falls, §6.5), so a sign
+    change at the ends brackets the one root; Brent to 1e-12 m (1e-6 um)."""
+    lo, hi = -d.xmax, d.xmax
+    flo, fhi = blocked_force(d, lo), blocked_force(d, hi)
+    if flo == 0.0:
+        return lo
+    if fhi == 0.0:
+        return hi
+    if (flo > 0.0) == (fhi > 0.0):
+        return None
+    return brent(lambda x: blocked_force(d, x), lo, hi, flo, fhi, xtol=1e-12)
+
+
+def series(*sections):
+    """Sections in series: 1/S_eq^2 = sum 1/S_k^2; a zero section closes the path."""
+    if any(s <= 0.0 for s in sections):
+        return 0.0
+    return 1.0 / math.sqrt(sum(1.0 / (s * s) for s in sections))
+
+
+def seized_consumption(d):
+    """Seized-spool consumption (m3/s), closed formula of §10.1 for an adapted valve.
+
+    Chamber 1's two edges (a, b) are full open at S1max = n1*A1(h1), chamber 2's (c, d)
+    at S2max. The two chambers' paths P -> b -> 1 -> a -> R and P -> c -> 2 -> d -> R
+    are each two sections in series, in parallel with each other:
+        S_valve = S1max/sqrt(2) + S2max/sqrt(2)        (sqrt(2)*S_max when equal)
+    and the valve is in series with the restriction. Written with effective sections
+    C*S, so that the restriction may have its own cq (§5):
+        1/(C S)_tot^2 = 1/(cq_sigma*pi*sigma^2/4)^2 + 1/(cq*S_valve)^2
+        Q = (C S)_tot * sqrt(2(P - R)/rho)
+    which is §10.1's C_q*S_tot*sqrt(2(P - R)/rho) when cq_sigma = cq. Without a
+    restriction (C S)_tot = cq*S_valve. Purely turbulent (no tanh), as in §10.1.
+    """
+    s1max = d.slots[0].full_area()
+    s2max = d.slots[2].full_area()
+    s_valve = series(s1max, s1max) + series(s2max, s2max)
+    cs_valve = d.cq * s_valve
+    if d.restricted:
+        cs_sigma = d.cq_sigma * math.pi * d.sigma ** 2 / 4.0
+        cs_tot = series(cs_sigma, cs_valve)
+    else:
+        cs_tot = cs_valve
+    return cs_tot * math.sqrt(2.0 * (d.P - d.R) / d.rho)
+
+
+def g10(x):
+    if x == 0.0:
+        return "0"
+    return "%.10g" % x
+
+
+def write_figures(d, out):
+    f0 = blocked_force(d, 0.0)
+    x0 = zero_force_opening(d)
+    qs = seized_consumption(d)
+    out.write("rest_force_n,zero_force_opening_um,seized_consumption_l_min\n")
+    out.write("%s,%s,%s\n" % (g10(f0), "" if x0 is None else g10(x0 * 1e6),
+                               g10(qs * 6e4)))
+
+
 def g9(x):
     if x == 0.0:
         return "0"
@@ -553,15 +638,23 @@ def load(path):
 
 
 def main(argv):
-    if len(argv) != 2:
-        sys.stderr.write("usage: curves.py DESIGN.toml > DESIGN.csv\n")
+    args = argv[1:]
+    figures = False
+    if args and args[0] == "--figures":
+        figures = True
+        args = args[1:]
+    if len(args) != 1:
+        sys.stderr.write("usage: curves.py [--figures] DESIGN.toml > DESIGN.csv\n")
         return 2
     try:
-        d = load(argv[1])
+        d = load(args[0])
     except (DesignError, KeyError) as exc:
-        sys.stderr.write(f"{argv[1]}: invalid design: {exc}\n")
+        sys.stderr.write(f"{args[0]}: invalid design: {exc}\n")
         return 1
-    write_csv(curves(d), sys.stdout)
+    if figures:
+        write_figures(d, sys.stdout)
+    else:
+        write_csv(curves(d), sys.stdout)
     return 0
 
 
