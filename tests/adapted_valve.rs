@@ -219,3 +219,45 @@ fn the_chamber_2_keys_are_design_parameters() {
         "{keys:?}"
     );
 }
+
+/// Chamber 2's slot in the rest of the tools: the shop's slot-count rule, the
+/// parameters a recording and a comparison name (a profile's vertices), and the centring
+/// of both bodies of a tandem.
+#[test]
+fn chamber_2_counts_in_the_rules_the_parameters_and_the_centring() {
+    use valve_designer::analysis::spec::manufacturing::ManufacturingRules;
+    let mut d = presets::default_design();
+    d.adapt_chamber2_to_jack();
+    let c2 = d.slot.chamber2.as_deref_mut().unwrap();
+    c2.count = 6;
+    let warnings = ManufacturingRules::default().check(&d);
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.rule == "slot_count" && w.text.starts_with("chamber 2: 6 slots")),
+        "{warnings:?}"
+    );
+    // A profile of chamber 2's: its vertices are named parameters.
+    let c2 = d.slot.chamber2.as_deref_mut().unwrap();
+    c2.count = 2;
+    c2.set_profile(vec![[0.0, 0.5], [0.5, 0.9], [0.93, 1.5]]);
+    let keys: Vec<String> = d.numeric_parameters().into_iter().map(|(k, _)| k).collect();
+    assert!(
+        keys.contains(&"slot.chamber2.profile_mm.v1.w_mm".to_string()),
+        "{keys:?}"
+    );
+    // Centring moves body 2's own overlaps by the same X0.
+    let mut t = presets::default_design();
+    let text = format!(
+        "{}\n[tandem]\ndesync_um = 0.0\n[tandem.body2.edges]\noverlap_um = [22.0, 22.0, 22.0, 22.0]\n",
+        t.to_toml_string()
+    );
+    t = Design::from_toml_str(&text).unwrap();
+    t.centre_on_opening(-0.005);
+    assert_eq!(t.edges.overlap_um, [15.0, 25.0, 15.0, 25.0]);
+    let body2 = t.tandem.as_ref().unwrap().body2.as_ref().unwrap();
+    assert_eq!(
+        body2.edges.as_ref().unwrap().overlap_um,
+        Some([17.0, 27.0, 17.0, 27.0])
+    );
+}

@@ -68,31 +68,40 @@ fn the_adapted_valve_differs_by_its_chamber_2_and_is_more_symmetric() {
     assert!(c.parameters.iter().all(|p| p.a.is_none() && p.b.is_some()));
     assert_eq!((c.a.slot_geometries(), c.b.slot_geometries()), (1, 2));
     assert!(c.b.speed_symmetry_m_s().abs() < c.a.speed_symmetry_m_s().abs());
-    // Each change is B's value less A's, item by item.
-    for item in &c.sheet {
-        if let (Some(x), Some(y)) = (&item.a, &item.b)
-            && let (Some(va), Some(vb)) = (x.value, y.value)
-        {
-            assert_eq!(item.change(), Some(vb - va), "{}", item.id);
-        }
-    }
-    // The largest speed difference is B − A of the speed curves at its opening.
-    let (ca, cb) = (
-        &c.a.evaluation.analysis.curves,
-        &c.b.evaluation.analysis.curves,
+    // The sheet's speed items against the speeds of each design's own analysis, made
+    // apart from the comparison.
+    let figures = |d: &Design| {
+        let servo = d.to_servo().unwrap();
+        let curves = valve_designer::analysis::statics::curves::static_curves(&servo, 401).unwrap();
+        valve_designer::analysis::statics::figures::figures(
+            &servo,
+            &curves,
+            &valve_designer::analysis::statics::figures::FigureOptions::default(),
+        )
+        .unwrap()
+    };
+    let (fa, fb) = (figures(&a), figures(&b));
+    let item = c
+        .sheet
+        .iter()
+        .find(|i| i.id == "no_load_speed_extension")
+        .expect("the item");
+    let expected = (fb.no_load_speed_extension_m_s - fa.no_load_speed_extension_m_s) * 1e3;
+    assert!(
+        (item.change().unwrap() - expected).abs() < 1e-9,
+        "{:?} vs {expected}",
+        item.change()
     );
-    let k = ca
-        .opening_pct
-        .iter()
-        .position(|x| *x == c.speed.at_opening_pct)
-        .unwrap();
-    assert_eq!(c.speed.difference, cb.speed_m_s[k] - ca.speed_m_s[k]);
-    let largest = ca
-        .speed_m_s
-        .iter()
-        .zip(&cb.speed_m_s)
-        .fold(0.0f64, |m, (x, y)| m.max((y - x).abs()));
-    assert_eq!(c.speed.difference.abs(), largest);
+    // The largest speed difference against a fresh ±x_max solve of each design: at full
+    // retraction the adapted valve's narrower supply edge c slows the rod most.
+    assert_eq!(c.speed.at_opening_pct, -100.0);
+    let expected = fb.no_load_speed_retraction_m_s - fa.no_load_speed_retraction_m_s;
+    assert!(
+        (c.speed.difference - (-expected)).abs() < 1e-12,
+        "{} vs {}",
+        c.speed.difference,
+        -expected
+    );
 }
 
 fn run(args: &[&str]) -> std::process::Output {

@@ -398,7 +398,7 @@ fn parse_factors(specs: &[String], design: &Design) -> anyhow::Result<Vec<doe::F
             Ok(doe::Factor {
                 param,
                 levels,
-                discrete: param == Param::SlotCount,
+                discrete: matches!(param, Param::SlotCount | Param::Chamber2SlotCount),
             })
         })
         .collect()

@@ -325,6 +325,18 @@ impl Design {
                     p.push((format!("slot.profile_mm.v{j}.w_mm"), v[1]));
                 }
             }
+            if param == Param::Chamber2LengthMm {
+                let c2 = self.slot.chamber2.as_deref();
+                for (j, v) in c2
+                    .and_then(|c| c.profile_mm.as_ref())
+                    .into_iter()
+                    .flatten()
+                    .enumerate()
+                {
+                    p.push((format!("slot.chamber2.profile_mm.v{j}.s_mm"), v[0]));
+                    p.push((format!("slot.chamber2.profile_mm.v{j}.w_mm"), v[1]));
+                }
+            }
         }
         p
     }
@@ -501,7 +513,7 @@ impl Design {
 
     /// *Adapt to the jack* (SPEC E20): chamber 2 gets its own slot, chamber 1's with every
     /// width divided by `α = S1/S2` (the same count and length), so that its open area
-    /// is chamber 1's over α at every opening and the valve passes `Q1/Q2 ≈ α`.
+    /// is chamber 1's over α at every opening (the supply drop then splits alike over inlet and outlet edges).
     pub fn adapt_chamber2_to_jack(&mut self) {
         let alpha = self.jack.s1_mm2 / self.jack.s2_mm2;
         self.slot.chamber2 = Some(Box::new(self.slot.with_widths_scaled(1.0 / alpha)));
@@ -511,15 +523,22 @@ impl Design {
     /// every overlap `u_i ← u_i − ε_i·X` (SPEC E4: each metering opening `ε_i·X − u_i` is
     /// then the one it had there). At the zero-force opening (SPEC §17) this nulls the
     /// rest force: the lap asymmetry that centres an unequal-area jack's force null.
+    /// A tandem's body 2 with overlaps of its own (`[tandem.body2.edges]`) is shifted
+    /// alike: both bodies' valves are centred by the same lever.
     pub fn centre_on_opening(&mut self, opening_mm: f64) {
         let x_um = opening_mm * 1e3;
-        for (u, edge) in self
-            .edges
-            .overlap_um
-            .iter_mut()
-            .zip(crate::model::Edge::ALL)
+        let shift = |overlaps: &mut [f64; 4]| {
+            for (u, edge) in overlaps.iter_mut().zip(crate::model::Edge::ALL) {
+                *u -= edge.sign() * x_um;
+            }
+        };
+        shift(&mut self.edges.overlap_um);
+        let body2 = self.tandem.as_mut().and_then(|t| t.body2.as_mut());
+        if let Some(u) = body2
+            .and_then(|b| b.edges.as_mut())
+            .and_then(|e| e.overlap_um.as_mut())
         {
-            *u -= edge.sign() * x_um;
+            shift(u);
         }
     }
 

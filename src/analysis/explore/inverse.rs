@@ -498,6 +498,14 @@ pub fn inverse_slot(
         options
     };
     let l = &options.limits;
+    if l.min_width_mm >= ranges::LARGE_BASE_MM.max {
+        return Err(InverseError::Options(format!(
+            "min width = {:.3} mm for chamber 2's slot: chamber 1's would be at least {:.3} mm, not below {} mm",
+            l.min_width_mm * design.jack.s2_mm2 / design.jack.s1_mm2,
+            l.min_width_mm,
+            ranges::LARGE_BASE_MM.max
+        )));
+    }
     let grid = opening_grid(100.0, options.points.max(11));
     let solve_failures = std::cell::Cell::new(0);
     let problem = Problem {

@@ -114,7 +114,10 @@ pub fn shipped_cost(param: Param) -> Option<CostModel> {
         Param::Overlap(_) => c(10.0, 1.0, 20.0),
         Param::Radius(_) => c(5.0, 1.0, 10.0),
         Param::ClearanceUm => c(8.0, 0.5, 3.0),
-        Param::SmallBaseMm | Param::LargeBaseMm => c(0.06, 0.005, 0.05),
+        Param::SmallBaseMm
+        | Param::LargeBaseMm
+        | Param::Chamber2SmallBaseMm
+        | Param::Chamber2LargeBaseMm => c(0.06, 0.005, 0.05),
         Param::DiameterMm => c(0.04, 0.005, 0.05),
         _ => None,
     }

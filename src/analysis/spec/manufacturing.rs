@@ -156,22 +156,32 @@ impl ManufacturingRules {
                 ),
             });
         }
-        let n = design.slot.count;
-        if n > self.slot_count_max {
-            w.push(RuleWarning {
-                rule: "slot_count",
-                text: format!(
-                    "{n} slots per edge: more than the {} the shop cuts",
-                    self.slot_count_max
-                ),
-            });
-        } else if n == 1 {
-            w.push(RuleWarning {
-                rule: "single_slot",
-                text: "1 slot per edge: the flow force is not balanced around the spool \
-                       (radial imbalance, sticking)"
-                    .into(),
-            });
+        // Each chamber's slots (an adapted valve's chamber 2 has its own, SPEC E20).
+        let chambers = [
+            ("", Some(&design.slot)),
+            ("chamber 2: ", design.slot.chamber2.as_deref()),
+        ];
+        for (which, slot) in chambers {
+            let Some(n) = slot.map(|s| s.count) else {
+                continue;
+            };
+            if n > self.slot_count_max {
+                w.push(RuleWarning {
+                    rule: "slot_count",
+                    text: format!(
+                        "{which}{n} slots per edge: more than the {} the shop cuts",
+                        self.slot_count_max
+                    ),
+                });
+            } else if n == 1 {
+                w.push(RuleWarning {
+                    rule: "single_slot",
+                    text: format!(
+                        "{which}1 slot per edge: the flow force is not balanced around the \
+                         spool (radial imbalance, sticking)"
+                    ),
+                });
+            }
         }
         if design.restriction.enabled && self.restriction_step_mm > 0.0 {
             let d = design.restriction.diameter_mm;

@@ -54,13 +54,13 @@ impl DesignerApp {
                 Ok(adapted)
             }
         };
-        let (a, b) = match (with, other) {
+        let sides = match (with, other) {
             (_, Err(e)) => {
                 self.fail(format!("cannot compare: {e}"));
                 return;
             }
-            (CompareWith::Adapted, Ok(adapted)) => (current.clone(), adapted),
-            (_, Ok(other)) => (other, current.clone()),
+            (CompareWith::Adapted, Ok(adapted)) => (current.clone(), adapted, CompareWith::Adapted),
+            (with, Ok(other)) => (other, current.clone(), with),
         };
         let inputs = CompareInputs {
             reference: self.store.reference.clone(),
@@ -69,7 +69,7 @@ impl DesignerApp {
         };
         self.store
             .compare
-            .start_compare(&current, a, b, inputs, self.wake.clone());
+            .start_compare(&current, sides, inputs, self.wake.clone());
     }
 
     /// The inputs' revision: "is this result current?" is `result.revision ==

@@ -10,8 +10,15 @@ use crate::ui::widgets::{Fields, param, param_u32};
 use crate::units::{m_s_to_mm_s, m_to_um};
 
 /// The section's body: the checkbox, chamber 2's slot editor, *adapt to the jack*, and
-/// the rest force with *null the rest force*.
-pub fn ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, figures: Option<&Figures>) {
+/// the rest force with *null the rest force*. `figures` are the last valid result's,
+/// `current` the same when they are this design's (the only ones a button may apply).
+pub fn ui(
+    ui: &mut Ui,
+    design: &mut Design,
+    errors: &Fields<'_>,
+    figures: Option<&Figures>,
+    current: Option<&Figures>,
+) {
     let mut own = design.slot.chamber2.is_some();
     if ui
         .checkbox(&mut own, "chamber 2 has its own slot")
@@ -29,7 +36,8 @@ pub fn ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, figures: Option
         .on_hover_text(format!(
             "Chamber 2's slot = chamber 1's with every width divided by α = S1/S2 = {alpha:.3} \
              (same count and length): its area is chamber 1's / α at every opening, so the \
-             valve passes Q1/Q2 ≈ α and the speeds both ways come closer (E20)."
+             supply drop splits alike over the inlet and outlet edges both ways (E20). How \
+             much closer the speeds come depends on the restriction: see Compare."
         ))
         .clicked()
     {
@@ -45,7 +53,7 @@ pub fn ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, figures: Option
         ));
         ui.weak("two slot geometries to make instead of one");
     }
-    rest_force_ui(ui, design, figures);
+    rest_force_ui(ui, design, figures, current);
 }
 
 /// Chamber 2's slot: its count, and its trapezoid's bases (or area) and length, or its
@@ -118,7 +126,12 @@ fn chamber2_slot_ui(ui: &mut Ui, c2: &mut SlotSection, errors: &Fields<'_>) {
 
 /// The rest force at null, the zero-force opening and the speeds both ways, with *null
 /// the rest force* (the valve centred on its zero-force opening).
-fn rest_force_ui(ui: &mut Ui, design: &mut Design, figures: Option<&Figures>) {
+fn rest_force_ui(
+    ui: &mut Ui,
+    design: &mut Design,
+    figures: Option<&Figures>,
+    current: Option<&Figures>,
+) {
     let Some(f) = figures else {
         ui.weak("rest force: no valid result yet");
         return;
@@ -145,7 +158,12 @@ fn rest_force_ui(ui: &mut Ui, design: &mut Design, figures: Option<&Figures>) {
          set by its own pair of edges, so a slot alone does not move it: the lap asymmetry \
          does.",
     );
-    let can = zero.is_some_and(|x| x != 0.0);
+    // Only this design's own figures: a shift computed for an earlier design (or applied
+    // once already, its result not back yet) would move the laps by the wrong amount.
+    let can = current.is_some() && zero.is_some_and(|x| x != 0.0);
+    if current.is_none() {
+        ui.weak("null the rest force waits for this design's result");
+    }
     if ui
         .add_enabled(can, egui::Button::new("null the rest force"))
         .on_hover_text(RichText::new(format!(

@@ -37,6 +37,8 @@ pub enum CompareWith {
 /// The comparison with what the tab draws, built on the worker once.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CompareView {
+    /// What the current design was compared with.
+    pub with: CompareWith,
     /// The comparison.
     pub comparison: Comparison,
     /// Its report (the text and the rows the tab shows).
@@ -48,9 +50,9 @@ pub struct CompareView {
 }
 
 impl CompareView {
-    /// The view of `comparison`.
+    /// The view of `comparison`, made against `with`.
     #[must_use]
-    pub fn new(comparison: Comparison) -> Self {
+    pub fn new(comparison: Comparison, with: CompareWith) -> Self {
         let curve = |v: &[f64], x: &[f64]| -> Vec<[f64; 2]> {
             x.iter()
                 .zip(v)
@@ -69,6 +71,7 @@ impl CompareView {
             .map(|(a, b)| [a[0], b[1] - a[1]])
             .collect();
         Self {
+            with,
             report: CompareReport::new(&comparison),
             comparison,
             speeds,
@@ -102,8 +105,7 @@ impl CompareState {
     pub fn start_compare(
         &mut self,
         current: &Design,
-        a: Design,
-        b: Design,
+        (a, b, with): (Design, Design, CompareWith),
         inputs: CompareInputs,
         wake: Wake,
     ) {
@@ -112,7 +114,8 @@ impl CompareState {
                 closed_loop: Some(crate::analysis::closed_loop_options(&a)),
                 ..EvaluateOptions::statics(&inputs.limits)
             };
-            compare(&a, &b, &inputs.reference, &inputs.template, &options, p).map(CompareView::new)
+            compare(&a, &b, &inputs.reference, &inputs.template, &options, p)
+                .map(|c| CompareView::new(c, with))
         });
     }
 }
@@ -169,8 +172,9 @@ pub fn compare_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
     if design != &store.design {
         ui.label(RichText::new("made for an earlier design: compare again").color(ERROR));
     }
-    if view.comparison.b.slot_geometries() == 2
-        && view.comparison.a.slot_geometries() == 1
+    // Only a comparison with its own adapted valve, made for the design as it is now.
+    if view.with == CompareWith::Adapted
+        && design == &store.design
         && ui
             .button("Apply B (the adapted valve)")
             .on_hover_text("B becomes the current design: one undoable edit")

@@ -68,6 +68,8 @@ pub struct PanelInputs<'a> {
     pub errors: Option<&'a ValidationErrors>,
     /// Figures of the last valid result (for %pilot and friends).
     pub figures: Option<&'a Figures>,
+    /// The design of that result (a button that applies a figure needs it current).
+    pub figures_design: Option<&'a Design>,
     /// Cursor opening (% of x_max) for the schematic.
     pub cursor_pct: f64,
     /// The invalid parts of the sliders' ranges (of this design or, while the worker
@@ -89,6 +91,7 @@ pub fn design_panel(ui: &mut Ui, store: &crate::ui::app::Store) -> Vec<crate::ui
     let inputs = PanelInputs {
         errors: store.errors.as_ref(),
         figures: store.results.as_ref().map(|r| &r.analysis.figures),
+        figures_design: store.results.as_ref().map(|r| &r.design),
         cursor_pct: store.cursor_pct,
         marks: store.marks.as_deref(),
         servo: store.results.as_ref().map(|r| &r.servo),
@@ -149,7 +152,10 @@ impl DesignPanel {
         CollapsingHeader::new("Adapted valve (chamber 2)")
             .default_open(false)
             .show(ui, |ui| {
-                super::chamber2::ui(ui, design, errors, inputs.figures);
+                let current = inputs
+                    .figures
+                    .filter(|_| inputs.figures_design == Some(&*design));
+                super::chamber2::ui(ui, design, errors, inputs.figures, current);
             });
         CollapsingHeader::new("Edges")
             .default_open(true)

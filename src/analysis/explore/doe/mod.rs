@@ -343,7 +343,7 @@ pub fn factors_from_runs(params: &[Param], runs: &[Vec<f64>]) -> Vec<Factor> {
             Factor {
                 param,
                 levels,
-                discrete: param == Param::SlotCount,
+                discrete: matches!(param, Param::SlotCount | Param::Chamber2SlotCount),
             }
         })
         .collect()
