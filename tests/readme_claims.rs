@@ -1262,6 +1262,12 @@ fn the_adapted_valve_section_gives_chamber_2_its_slot_and_nulls_the_rest_force()
     common::run_until(&mut h, 60, move |app| settled(app, &target));
     let f = &h.state().store.results.as_ref().unwrap().analysis.figures;
     assert!(f.rest_force_n.abs() < 1e-3, "{} N", f.rest_force_n);
+    // The tools that vary chamber 1's slot alone say they keep chamber 2's.
+    click(&mut h, "Trapezoid sweep");
+    assert!(shows(
+        &h,
+        "this tool varies chamber 1's slot and keeps chamber 2's"
+    ));
     // Off again: one slot meters all four edges.
     click(&mut h, "chamber 2 has its own slot");
     assert!(h.state().store.design.slot.chamber2.is_none());

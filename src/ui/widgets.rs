@@ -14,6 +14,13 @@ pub fn color(rgb: Rgb) -> Color32 {
 
 /// Colour of error text.
 pub const ERROR: Color32 = Color32::from_rgb(235, 90, 80);
+
+/// What the slot tools that vary chamber 1's slot alone (pre-design, the trapezoid
+/// optimiser, the small-base sweep) say of an adapted valve (SPEC E20).
+pub const CHAMBER2_KEPT: &str = "this design's chamber 2 has its own slot: this tool varies chamber 1's \
+     slot and keeps chamber 2's as it is (after Apply, press adapt to the jack again to keep \
+     the pair adapted, or use the inverse design's adapted pair)";
+
 /// Colour of warnings (e.g. the model stand-in reference).
 pub const WARNING: Color32 = Color32::from_rgb(235, 170, 60);
 

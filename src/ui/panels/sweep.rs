@@ -93,6 +93,12 @@ fn sweep_view(
 ) -> Vec<Command> {
     let mut commands = Vec::new();
     let idle = sweep.running.is_none();
+    if design.slot.chamber2.is_some() {
+        ui.label(
+            egui::RichText::new(crate::ui::widgets::CHAMBER2_KEPT)
+                .color(crate::ui::widgets::WARNING),
+        );
+    }
     ui.horizontal(|ui| {
         ui.add_enabled_ui(idle, |ui| {
             number(

@@ -295,6 +295,13 @@ impl ExplorePanel {
             ui.selectable_value(&mut self.tool, Tool::Inverse, "Inverse slot design");
         });
         ui.separator();
+        if design.slot.chamber2.is_some() && matches!(self.tool, Tool::PreDesign | Tool::Optimizer)
+        {
+            ui.label(
+                egui::RichText::new(crate::ui::widgets::CHAMBER2_KEPT)
+                    .color(crate::ui::widgets::WARNING),
+            );
+        }
         let progress = results.progress(self.tool);
         match self.tool {
             Tool::PreDesign => self.predesign_controls(ui),
