@@ -10,6 +10,7 @@ pub mod measured;
 pub mod measured_bode;
 pub mod montecarlo_csv;
 pub mod reference;
+pub mod servo_bench;
 pub mod table;
 pub mod templates;
 pub mod tolerances;

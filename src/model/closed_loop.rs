@@ -84,7 +84,7 @@ fn advance_dynamic<M: LoopModel<N>, const N: usize>(
 where
     nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>,
 {
-    let ode = DynamicOde::new(model, *input, run.played_m);
+    let ode = DynamicOde::new(model, input.clone(), run.played_m);
     let z0 = SVector::<f64, N>::from_fn(|i, _| run.state[i]);
     let (z, stats) =
         integrator::integrate(&ode, run.t_s, z0, t_end, &mut run.step_s, tol, |t, z| {
@@ -153,7 +153,7 @@ impl ClosedLoop {
         super::calls::count();
         match self {
             Self::QuasiStatic(m) => {
-                let ode = QuasiStaticOde::new(m, *input, run.played_m);
+                let ode = QuasiStaticOde::new(m, input.clone(), run.played_m);
                 let (z, stats) = integrator::integrate(
                     &ode,
                     run.t_s,

@@ -5,7 +5,7 @@
 const STEP_RAMP_S: f64 = 1e-3;
 
 /// The lever input `x_e(t)` (m).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Input {
     /// `A·sin(2πft)`.
     Sine {
@@ -41,6 +41,28 @@ pub enum Input {
         /// Whole periods.
         cycles: u32,
     },
+    /// A measured lever signal (a servo bench's time response, SPEC §17): `(t_s, x_e_m)`
+    /// samples, times strictly increasing, linear between them and held beyond the ends.
+    Samples(std::sync::Arc<[(f64, f64)]>),
+}
+
+/// `(value, rate)` of the piecewise-linear signal `samples` at `t`, held beyond its ends.
+fn sampled(samples: &[(f64, f64)], t: f64) -> (f64, f64) {
+    let (Some(&(t0, x0)), Some(&(t1, x1))) = (samples.first(), samples.last()) else {
+        return (0.0, 0.0);
+    };
+    if t <= t0 {
+        return (x0, 0.0);
+    }
+    if t >= t1 {
+        return (x1, 0.0);
+    }
+    let k = samples
+        .partition_point(|&(ts, _)| ts <= t)
+        .clamp(1, samples.len() - 1);
+    let ((ta, xa), (tb, xb)) = (samples[k - 1], samples[k]);
+    let rate = (xb - xa) / (tb - ta);
+    (xa + rate * (t - ta), rate)
 }
 
 /// `(value, rate)` of a ramp of `height` from `at_s` over `rise_s`.
@@ -71,7 +93,7 @@ impl Input {
                 at_s,
                 rise_s,
             } => ramp(amplitude_m, at_s, rise_s, t).0,
-            Self::Burst { .. } => self.value_and_rate(t).0,
+            Self::Burst { .. } | Self::Samples(_) => self.value_and_rate(t).0,
         }
     }
 
@@ -85,6 +107,7 @@ impl Input {
             Self::Burst {
                 freq_hz, cycles, ..
             } => f64::from(cycles) / freq_hz,
+            Self::Samples(ref s) => s.last().map_or(0.0, |&(t, _)| t),
         }
     }
 
@@ -126,6 +149,7 @@ impl Input {
                 let (s, c) = (w * t).sin_cos();
                 (amplitude_m * s, amplitude_m * w * c)
             }
+            Self::Samples(ref s) => sampled(s, t),
         }
     }
 }

@@ -1,0 +1,159 @@
+//! What a servo bench measures (SPEC §17, the study's Tables 14–15): rod speeds at held
+//! openings (or lever positions), with a load or none, with both bodies of a tandem
+//! driving or one alone; and a time response of the rod to a lever signal.
+
+/// Which bodies drive on a row (the `body` column: 0 both, 1 body 1 alone, 2 body 2
+/// alone). A body alone is the other's circuit off (SPEC §13): its seals still rub.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Bodies {
+    /// Both bodies pressurised (a tandem as it flies); a single-body servo's only case.
+    Both,
+    /// Body 1 alone, body 2's circuit off.
+    Body1,
+    /// Body 2 alone, body 1's circuit off.
+    Body2,
+}
+
+impl Bodies {
+    /// The `body` column's code: 0, 1 or 2.
+    #[must_use]
+    pub fn from_code(v: f64) -> Option<Self> {
+        match v {
+            0.0 => Some(Self::Both),
+            1.0 => Some(Self::Body1),
+            2.0 => Some(Self::Body2),
+            _ => None,
+        }
+    }
+
+    /// Its code in the `body` column.
+    #[must_use]
+    pub fn code(self) -> u8 {
+        match self {
+            Self::Both => 0,
+            Self::Body1 => 1,
+            Self::Body2 => 2,
+        }
+    }
+
+    /// Short text.
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Both => "both bodies",
+            Self::Body1 => "body 1 alone",
+            Self::Body2 => "body 2 alone",
+        }
+    }
+}
+
+/// The bench's input axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ServoAxis {
+    /// Spool opening in % of `x_max` (`opening_pct`): the lever ratio does not enter.
+    OpeningPct,
+    /// Lever input (`lever_mm`): the spool opening is `lever / G`, stopped at ±x_max.
+    LeverMm,
+}
+
+impl ServoAxis {
+    /// The CSV column.
+    #[must_use]
+    pub fn column(self) -> &'static str {
+        match self {
+            Self::OpeningPct => "opening_pct",
+            Self::LeverMm => "lever_mm",
+        }
+    }
+
+    /// The unit of its values.
+    #[must_use]
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::OpeningPct => "%",
+            Self::LeverMm => "mm",
+        }
+    }
+}
+
+/// Rod speeds measured on a servo bench, one row per held input.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ServoSpeeds {
+    /// Name (the file's).
+    pub name: String,
+    /// Each row's line in the file.
+    pub line: Vec<usize>,
+    /// What the input column is.
+    pub axis: ServoAxis,
+    /// Each row's input, in the axis' unit (% or mm).
+    pub input: Vec<f64>,
+    /// Each row's rod speed (m/s), positive extension.
+    pub speed_m_s: Vec<f64>,
+    /// Each row's load (N, positive opposes extension); `None`: no load column (0 N).
+    pub load_n: Option<Vec<f64>>,
+    /// Each row's driving bodies; `None`: no `body` column (both).
+    pub bodies: Option<Vec<Bodies>>,
+}
+
+impl ServoSpeeds {
+    /// Rows.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.speed_m_s.len()
+    }
+
+    /// No rows.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.speed_m_s.is_empty()
+    }
+
+    /// Row `k`'s load (N).
+    #[must_use]
+    pub fn load_at(&self, k: usize) -> f64 {
+        self.load_n.as_ref().map_or(0.0, |l| l[k])
+    }
+
+    /// Row `k`'s driving bodies.
+    #[must_use]
+    pub fn bodies_at(&self, k: usize) -> Bodies {
+        self.bodies.as_ref().map_or(Bodies::Both, |b| b[k])
+    }
+
+    /// Row `k`'s spool opening (m) for a stroke `x_max_m` and a lever ratio `G`.
+    #[must_use]
+    pub fn opening_m(&self, k: usize, x_max_m: f64, lever_ratio: f64) -> f64 {
+        match self.axis {
+            ServoAxis::OpeningPct => self.input[k] / 100.0 * x_max_m,
+            ServoAxis::LeverMm => (self.input[k] * 1e-3 / lever_ratio).clamp(-x_max_m, x_max_m),
+        }
+    }
+
+    /// The configurations the rows hold, in first-seen order.
+    #[must_use]
+    pub fn configurations(&self) -> Vec<Bodies> {
+        let mut seen = Vec::new();
+        for k in 0..self.len() {
+            let b = self.bodies_at(k);
+            if !seen.contains(&b) {
+                seen.push(b);
+            }
+        }
+        seen
+    }
+}
+
+/// A time response measured on the servo bench: the lever signal and the rod's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeasuredResponse {
+    /// Name (the file's).
+    pub name: String,
+    /// Each row's line in the file.
+    pub line: Vec<usize>,
+    /// Times (s), strictly increasing.
+    pub t_s: Vec<f64>,
+    /// Lever input (m).
+    pub lever_m: Vec<f64>,
+    /// Rod (body) position (m).
+    pub rod_m: Vec<f64>,
+}

@@ -1,0 +1,793 @@
+//! Servo-level model update (SPEC §17, the study's Tables 14–15): a bounded
+//! Levenberg–Marquardt fit of the seal frictions, the supply pressure of each body, the
+//! lever ratio and the moving mass to servo-bench speeds (E12–E13, E15 for a tandem) and
+//! a time response (the dynamic loop, §15), with the valve's overlaps held to a metrology
+//! (`u = m − 2r`, the apparent overlap `m` of E4's rounded edge).
+//!
+//! What speeds can tell apart: in steady motion the force balance reads
+//! `P·S1 − R·S2 − Δ(v, X) = F_L + F_ext` (extending), the pressure drops `Δ` set by the
+//! flow, hence by the speed, alone (up to the leakages). So one body's speeds fix
+//! `P·S1 − F_ext` and `P·S2 − F_ret`, not the supply and the frictions apart. A tandem
+//! tested with each body alone and both separates them: both bodies give
+//! `(P₁ + P₂)·S1 − ΣF`, each alone `P_k·S1 − ΣF` (the seals of both rub). The fit says
+//! which parameters trade against each other (their correlation), and why.
+
+use super::servo_data::{Bodies, MeasuredResponse, ServoAxis, ServoSpeeds};
+use crate::analysis::dynamics::modes::{ServoMode, mode_dynamic};
+use crate::analysis::progress::Progress;
+use crate::analysis::redundancy::tandem_of;
+use crate::design::{Design, Param, ranges};
+use crate::model::Servo;
+use crate::model::bridge::BridgeError;
+use crate::model::closed_loop::{ClosedLoop, Input};
+use crate::model::integrator::Tolerances;
+use crate::model::tandem::Tandem;
+use crate::numerics::lm::{LmOptions, LmTermination, levenberg_marquardt};
+use std::sync::Arc;
+
+/// A servo parameter the fit may move.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ServoFitParam {
+    /// Seal friction opposing extension, each body's (`jack.friction_ext_n`).
+    FrictionExt,
+    /// Seal friction opposing retraction, each body's (`jack.friction_ret_n`).
+    FrictionRet,
+    /// Body 1's supply pressure (`supply.supply_bar`).
+    Supply,
+    /// Body 2's supply pressure (`tandem.body2.supply.supply_bar`).
+    SupplyBody2,
+    /// Lever ratio G (`stroke.lever_ratio`): needs lever positions.
+    LeverRatio,
+    /// Moving mass (`dynamics.mass_kg`): needs a time response.
+    Mass,
+}
+
+impl ServoFitParam {
+    /// Every one.
+    pub const ALL: [Self; 6] = [
+        Self::FrictionExt,
+        Self::FrictionRet,
+        Self::Supply,
+        Self::SupplyBody2,
+        Self::LeverRatio,
+        Self::Mass,
+    ];
+
+    /// Its name on the command line.
+    #[must_use]
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::FrictionExt => "friction_ext",
+            Self::FrictionRet => "friction_ret",
+            Self::Supply => "supply",
+            Self::SupplyBody2 => "supply_body2",
+            Self::LeverRatio => "lever_ratio",
+            Self::Mass => "mass",
+        }
+    }
+
+    /// Parses a command-line name.
+    #[must_use]
+    pub fn parse(key: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.key() == key)
+    }
+
+    /// What it is, for a table (what a test clicks by).
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::FrictionExt => "seal friction, extension",
+            Self::FrictionRet => "seal friction, retraction",
+            Self::Supply => "supply, body 1",
+            Self::SupplyBody2 => "supply, body 2",
+            Self::LeverRatio => "lever ratio G",
+            Self::Mass => "moving mass",
+        }
+    }
+
+    /// The design parameter it moves (body 2's supply is its own key).
+    fn param(self) -> Option<Param> {
+        match self {
+            Self::FrictionExt => Some(Param::FrictionExtN),
+            Self::FrictionRet => Some(Param::FrictionRetN),
+            Self::Supply => Some(Param::SupplyBar),
+            Self::LeverRatio => Some(Param::LeverRatio),
+            Self::Mass => Some(Param::MassKg),
+            Self::SupplyBody2 => None,
+        }
+    }
+
+    /// The bounds (SPEC ranges) and unit.
+    #[must_use]
+    pub fn range(self) -> ranges::Range {
+        self.param()
+            .and_then(Param::range)
+            .unwrap_or(ranges::SUPPLY_BAR)
+    }
+
+    /// Value in the design (file units).
+    #[must_use]
+    pub fn get(self, d: &Design) -> f64 {
+        match self.param() {
+            Some(p) => p
+                .get(d)
+                .unwrap_or_else(|| Param::MassKg.get(&with_dynamics(d)).unwrap_or(0.0)),
+            None => d.body2().supply.supply_bar,
+        }
+    }
+
+    /// Sets the value in the design (file units); body 2's supply becomes an override.
+    pub fn set(self, d: &mut Design, v: f64) {
+        match self.param() {
+            Some(p) => p.set(d, v),
+            None => {
+                let body2 = d
+                    .tandem
+                    .get_or_insert_with(Default::default)
+                    .body2
+                    .get_or_insert_with(Default::default);
+                body2.supply.get_or_insert_with(Default::default).supply_bar = Some(v);
+            }
+        }
+    }
+}
+
+fn with_dynamics(d: &Design) -> Design {
+    let mut d = d.clone();
+    d.dynamics = Some(d.dynamics_or_default());
+    d
+}
+
+/// What the fit is asked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ServoFitOptions {
+    /// Parameters to fit.
+    pub params: Vec<ServoFitParam>,
+    /// Apparent overlaps a–d measured on body 1's valve (µm), and on body 2's for a
+    /// tandem whose body 2 has a valve of its own; the overlaps are held to
+    /// `u = m − 2r` (SPEC E4).
+    pub metrology_um: Option<Vec<f64>>,
+    /// The solver's options.
+    pub lm: LmOptions,
+}
+
+/// One fitted parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoFittedValue {
+    /// Parameter.
+    pub param: ServoFitParam,
+    /// Value before the fit (file units).
+    pub initial: f64,
+    /// Fitted value (file units).
+    pub value: f64,
+    /// Standard uncertainty from the residuals' scatter, `s²·(JᵀJ)⁻¹` (file units); NaN
+    /// when the data cannot tell it.
+    pub std_error: f64,
+    /// The value sits on a bound.
+    pub at_bound: bool,
+}
+
+/// Two parameters the data cannot tell apart well.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TradeOff {
+    /// The pair.
+    pub params: (ServoFitParam, ServoFitParam),
+    /// Their correlation at the solution (±1: indistinguishable).
+    pub correlation: f64,
+}
+
+/// One speed row after the fit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedResidual {
+    /// The row's input (% or mm, the axis').
+    pub input: f64,
+    /// Its load (N).
+    pub load_n: f64,
+    /// Its driving bodies.
+    pub bodies: Bodies,
+    /// Measured speed (mm/s).
+    pub measured_mm_s: f64,
+    /// The model's before the fit (mm/s).
+    pub before_mm_s: f64,
+    /// The model's after the fit (mm/s).
+    pub after_mm_s: f64,
+}
+
+/// One time-response sample after the fit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResponseResidual {
+    /// Time (s).
+    pub t_s: f64,
+    /// Measured rod position (mm).
+    pub measured_mm: f64,
+    /// The model's before the fit (mm).
+    pub before_mm: f64,
+    /// The model's after the fit (mm).
+    pub after_mm: f64,
+}
+
+/// The result of a servo fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ServoFitResult {
+    /// The fitted design: the input design with the metrology's overlaps and the fitted
+    /// values.
+    pub design: Design,
+    /// Per parameter.
+    pub values: Vec<ServoFittedValue>,
+    /// The overlaps the metrology set, body 1's then body 2's (µm).
+    pub overlaps_um: Option<Vec<f64>>,
+    /// Speed rows.
+    pub speeds: Vec<SpeedResidual>,
+    /// Time-response samples.
+    pub response: Vec<ResponseResidual>,
+    /// RMS of the speed residuals before and after (mm/s).
+    pub rms_speed_mm_s: Option<(f64, f64)>,
+    /// RMS of the rod-position residuals before and after (mm).
+    pub rms_rod_mm: Option<(f64, f64)>,
+    /// Pairs whose correlation exceeds 0.98 in magnitude.
+    pub trade_offs: Vec<TradeOff>,
+    /// Iterations.
+    pub iterations: usize,
+    /// Why it stopped.
+    pub termination: LmTermination,
+}
+
+/// Correlation above which two parameters are said to trade against each other.
+pub const TRADE_OFF_CORRELATION: f64 = 0.98;
+
+impl ServoFitResult {
+    /// A sentence saying whether the fit can be trusted, and why not.
+    #[must_use]
+    pub fn verdict(&self) -> String {
+        let mut s = match self.termination {
+            LmTermination::Converged => format!("converged in {} iterations", self.iterations),
+            LmTermination::MaxIterations => {
+                format!("did NOT converge within {} iterations", self.iterations)
+            }
+            LmTermination::Stalled => "stopped: no step reduces the error further".to_string(),
+            LmTermination::Cancelled => "cancelled".to_string(),
+        };
+        let bound: Vec<&str> = self
+            .values
+            .iter()
+            .filter(|v| v.at_bound)
+            .map(|v| v.param.key())
+            .collect();
+        if !bound.is_empty() {
+            s.push_str("; at a bound: ");
+            s.push_str(&bound.join(", "));
+        }
+        if self.values.iter().any(|v| !v.std_error.is_finite()) {
+            s.push_str("; some values cannot be told from these data (± 1σ not finite)");
+        }
+        for t in &self.trade_offs {
+            s.push_str(&format!(
+                "; {} and {} trade against each other (correlation {:+.3})",
+                t.params.0.key(),
+                t.params.1.key(),
+                t.correlation
+            ));
+        }
+        let supply =
+            |p: ServoFitParam| matches!(p, ServoFitParam::Supply | ServoFitParam::SupplyBody2);
+        let friction =
+            |p: ServoFitParam| matches!(p, ServoFitParam::FrictionExt | ServoFitParam::FrictionRet);
+        if self.trade_offs.iter().any(|t| {
+            (supply(t.params.0) && friction(t.params.1))
+                || (friction(t.params.0) && supply(t.params.1))
+        }) {
+            s.push_str(SUPPLY_FRICTION_HINT);
+        }
+        s
+    }
+}
+
+/// Why supply and friction trade, and what separates them.
+pub const SUPPLY_FRICTION_HINT: &str = ": a body's speeds fix P·S1 − F_ext and P·S2 − F_ret only (E12–E13); hold the supply at the bench gauge's reading, or test a tandem with each body alone and both (`body` column 1, 2, 0)";
+
+/// Errors of a servo fit, each naming what is wrong.
+#[derive(Debug, thiserror::Error)]
+pub enum ServoFitError {
+    /// Nothing to fit.
+    #[error("no parameter chosen")]
+    NoParams,
+    /// No data.
+    #[error(
+        "no servo-bench data: give speeds (CSV with opening_pct or lever_mm, speed_mm_s) or a time response (t_s, lever_mm, rod_mm)"
+    )]
+    NoData,
+    /// A parameter the data cannot move, or the design does not have.
+    #[error("{param}: {why}")]
+    Unusable {
+        /// Its key.
+        param: &'static str,
+        /// Why.
+        why: &'static str,
+    },
+    /// Rows for body 2 or both bodies on a one-body design.
+    #[error(
+        "line {line}: body = {code} needs a tandem design ([tandem]); this design has one body (use 1, or no body column)"
+    )]
+    NotTandem {
+        /// Line in the file.
+        line: usize,
+        /// The code.
+        code: u8,
+    },
+    /// A metrology that gives an overlap outside its range.
+    #[error(
+        "--metrology-um: {which} edge {edge}: apparent overlap {measured_um} µm − 2 × radius {radius_um} µm = {overlap_um} µm: the overlap must be in {min}…{max} µm"
+    )]
+    Metrology {
+        /// Body 1 or body 2.
+        which: &'static str,
+        /// The edge letter.
+        edge: char,
+        /// The measured apparent overlap (µm).
+        measured_um: f64,
+        /// The edge radius (µm).
+        radius_um: f64,
+        /// The overlap it gives (µm).
+        overlap_um: f64,
+        /// Allowed range.
+        min: f64,
+        /// Allowed range.
+        max: f64,
+    },
+    /// A metrology of the wrong length.
+    #[error(
+        "--metrology-um needs 4 values a,b,c,d (µm), or 8 for a tandem whose body 2 has its own valve; got {0}"
+    )]
+    MetrologyLength(usize),
+    /// The starting design makes no servo.
+    #[error("the starting design is invalid: {0}")]
+    Invalid(#[from] crate::design::ValidationErrors),
+    /// The model fails at the start.
+    #[error("the model fails at the starting values: {0}")]
+    Solve(String),
+    /// A cancel was asked for.
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// The overlaps of `design` held to a metrology: `u = m − 2r` per edge (SPEC E4), body 1
+/// from the first four values, body 2 (its own overlaps) from the next four.
+///
+/// # Errors
+/// [`ServoFitError::Metrology`] naming the edge; [`ServoFitError::MetrologyLength`].
+pub fn hold_to_metrology(
+    design: &Design,
+    metrology_um: &[f64],
+) -> Result<(Design, Vec<f64>), ServoFitError> {
+    let mut d = design.clone();
+    let held = |which: &'static str, m: &[f64], r: [f64; 4]| -> Result<[f64; 4], ServoFitError> {
+        let mut u = [0.0; 4];
+        for i in 0..4 {
+            u[i] = m[i] - 2.0 * r[i];
+            let range = ranges::OVERLAP_UM;
+            if !(range.min..=range.max).contains(&u[i]) {
+                return Err(ServoFitError::Metrology {
+                    which,
+                    edge: ['a', 'b', 'c', 'd'][i],
+                    measured_um: m[i],
+                    radius_um: r[i],
+                    overlap_um: u[i],
+                    min: range.min,
+                    max: range.max,
+                });
+            }
+        }
+        Ok(u)
+    };
+    let mut overlaps = Vec::new();
+    match metrology_um.len() {
+        4 => {
+            d.edges.overlap_um = held("body 1", metrology_um, d.edges.radius_um)?;
+            overlaps.extend(d.edges.overlap_um);
+        }
+        8 if design.tandem.is_some() => {
+            d.edges.overlap_um = held("body 1", &metrology_um[..4], d.edges.radius_um)?;
+            overlaps.extend(d.edges.overlap_um);
+            let r2 = design.body2().edges.radius_um;
+            let u2 = held("body 2", &metrology_um[4..], r2)?;
+            let body2 = d
+                .tandem
+                .get_or_insert_with(Default::default)
+                .body2
+                .get_or_insert_with(Default::default);
+            body2.edges.get_or_insert_with(Default::default).overlap_um = Some(u2);
+            overlaps.extend(u2);
+        }
+        n => return Err(ServoFitError::MetrologyLength(n)),
+    }
+    Ok((d, overlaps))
+}
+
+/// The servo on the bench: one body, or the tandem.
+enum Bench {
+    One(Servo),
+    Two(Tandem),
+}
+
+impl Bench {
+    fn of(d: &Design) -> Result<Self, crate::design::ValidationErrors> {
+        Ok(if d.tandem.is_some() {
+            Self::Two(tandem_of(d)?)
+        } else {
+            Self::One(d.to_servo()?)
+        })
+    }
+
+    fn body1(&self) -> &Servo {
+        match self {
+            Self::One(s) => s,
+            Self::Two(t) => &t.body1,
+        }
+    }
+
+    /// The rod speed (m/s) at body 1's opening `x_m` under `load_n`, `bodies` driving.
+    fn speed(&self, x_m: f64, load_n: f64, bodies: Bodies) -> Result<f64, BridgeError> {
+        let alone = |driver: &Servo, lost: Option<&Servo>, x: f64| -> Result<f64, BridgeError> {
+            let s = lost.map_or(*driver, |l| Servo::driving_alone(driver, l));
+            let b = s.bridge_at(x);
+            let stall = b.solve_blocked(None)?;
+            Ok(b.solve_motion(&s.jack, load_n, &stall, None)?.speed_m_s)
+        };
+        match (self, bodies) {
+            (Self::One(s), _) => alone(s, None, x_m),
+            (Self::Two(t), Bodies::Both) => {
+                let mut t = *t;
+                t.body1.jack.load_n = load_n;
+                Ok(t.motion(x_m)?.speed_m_s)
+            }
+            (Self::Two(t), Bodies::Body1) => alone(&t.body1, Some(&t.body2), x_m),
+            (Self::Two(t), Bodies::Body2) => {
+                alone(&t.body2, Some(&t.body1), t.body2_opening_m(x_m))
+            }
+        }
+    }
+}
+
+/// The model's rod speeds (m/s) at every row of `data`.
+fn model_speeds(d: &Design, data: &ServoSpeeds) -> Result<Vec<f64>, String> {
+    let bench = Bench::of(d).map_err(|e| e.to_string())?;
+    let s = bench.body1();
+    (0..data.len())
+        .map(|k| {
+            let x = data.opening_m(k, s.valve.x_max_m, s.lever_ratio);
+            bench
+                .speed(x, data.load_at(k), data.bodies_at(k))
+                .map_err(|e| format!("line {}: {e}", data.line[k]))
+        })
+        .collect()
+}
+
+/// The dynamic loop's rod positions (m) at the response's times, its lever signal the
+/// input.
+fn model_response(d: &Design, r: &MeasuredResponse) -> Result<Vec<f64>, String> {
+    let dynamics = d.dynamics_or_default().to_model();
+    let model = if d.tandem.is_some() {
+        mode_dynamic(
+            d,
+            ServoMode::Tandem {
+                desync_m: crate::units::um_to_m(d.desync_um()),
+            },
+            dynamics,
+        )
+        .map_err(|e| e.to_string())?
+    } else {
+        let servo = d.to_servo().map_err(|e| e.to_string())?;
+        ClosedLoop::new(
+            &servo,
+            crate::model::closed_loop::ModelKind::Dynamic,
+            dynamics,
+        )
+        .map_err(|e| e.to_string())?
+    };
+    let t0 = r.t_s[0];
+    let samples: Arc<[(f64, f64)]> = r
+        .t_s
+        .iter()
+        .zip(&r.lever_m)
+        .map(|(t, x)| (t - t0, *x))
+        .collect();
+    let input = Input::Samples(samples);
+    let end = r.t_s[r.t_s.len() - 1] - t0;
+    let mut run = model.start();
+    let mut states: Vec<(f64, f64)> = Vec::new();
+    let min_dt = r
+        .t_s
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
+    // Tight tolerances and a step no longer than the sampling: the residuals must move
+    // smoothly with the parameters for the finite-difference Jacobian.
+    let tol = Tolerances {
+        rtol: 1e-8,
+        atol_fraction: 1e-9,
+        h_max: min_dt,
+        ..Tolerances::default()
+    };
+    model
+        .advance(&mut run, &input, end, &tol, |s| {
+            states.push((s.t_s, s.body_m))
+        })
+        .map_err(|e| e.to_string())?;
+    // The rod starts where it was measured first, at rest: the model's from 0.
+    let y0 = r.rod_m[0];
+    Ok(r.t_s
+        .iter()
+        .map(|t| y0 + interpolate(&states, t - t0))
+        .collect())
+}
+
+/// Linear interpolation in `(t, y)` samples, held beyond the ends.
+fn interpolate(samples: &[(f64, f64)], t: f64) -> f64 {
+    let k = samples.partition_point(|&(ts, _)| ts <= t);
+    match (
+        k.checked_sub(1).and_then(|i| samples.get(i)),
+        samples.get(k),
+    ) {
+        (Some(&(ta, ya)), Some(&(tb, yb))) if tb > ta => ya + (yb - ya) * (t - ta) / (tb - ta),
+        (Some(&(_, y)), _) | (None, Some(&(_, y))) => y,
+        (None, None) => 0.0,
+    }
+}
+
+/// Checks the chosen parameters against the data and the design.
+fn check(
+    design: &Design,
+    speeds: Option<&ServoSpeeds>,
+    response: Option<&MeasuredResponse>,
+    params: &[ServoFitParam],
+) -> Result<(), ServoFitError> {
+    if params.is_empty() {
+        return Err(ServoFitError::NoParams);
+    }
+    if speeds.is_none() && response.is_none() {
+        return Err(ServoFitError::NoData);
+    }
+    let lever = speeds.is_some_and(|s| s.axis == ServoAxis::LeverMm) || response.is_some();
+    for p in params {
+        let why = match p {
+            ServoFitParam::LeverRatio if !lever => {
+                "needs lever positions: speeds against lever_mm, or a time response (with opening_pct the lever does not enter)"
+            }
+            ServoFitParam::Mass if response.is_none() => {
+                "needs a time response (t_s, lever_mm, rod_mm): steady speeds do not depend on the mass"
+            }
+            ServoFitParam::SupplyBody2 if design.tandem.is_none() => {
+                "needs a tandem design ([tandem]): this design has one body"
+            }
+            ServoFitParam::FrictionExt
+            | ServoFitParam::FrictionRet
+            | ServoFitParam::Supply
+            | ServoFitParam::SupplyBody2
+                if speeds.is_none() =>
+            {
+                "needs speeds (a time response alone hardly depends on it)"
+            }
+            _ => continue,
+        };
+        return Err(ServoFitError::Unusable {
+            param: p.key(),
+            why,
+        });
+    }
+    if design.tandem.is_none()
+        && let Some(s) = speeds
+        && let Some(k) = (0..s.len()).find(|&k| {
+            s.bodies_at(k) == Bodies::Body2
+                || (s.bodies.is_some() && s.bodies_at(k) == Bodies::Both)
+        })
+    {
+        return Err(ServoFitError::NotTandem {
+            line: s.line[k],
+            code: s.bodies_at(k).code(),
+        });
+    }
+    Ok(())
+}
+
+/// Fits `options.params` of `design` to the servo bench's `speeds` and `response`
+/// (either or both), each residual scaled by its data's full scale, within the SPEC
+/// ranges. `progress` counts the iterations; a cancel stops it within one model
+/// evaluation.
+///
+/// # Errors
+/// [`ServoFitError`], naming the parameter, the row or the edge.
+pub fn fit_servo(
+    design: &Design,
+    speeds: Option<&ServoSpeeds>,
+    response: Option<&MeasuredResponse>,
+    options: &ServoFitOptions,
+    progress: &Progress,
+) -> Result<ServoFitResult, ServoFitError> {
+    let params = &options.params;
+    check(design, speeds, response, params)?;
+    let (start, overlaps_um) = match &options.metrology_um {
+        Some(m) => {
+            let (d, u) = hold_to_metrology(design, m)?;
+            (d, Some(u))
+        }
+        None => (design.clone(), None),
+    };
+    let start = if params.contains(&ServoFitParam::Mass) || response.is_some() {
+        with_dynamics(&start)
+    } else {
+        start
+    };
+    start.validate()?;
+    let evaluate = |d: &Design| -> Result<(Vec<f64>, Vec<f64>), String> {
+        let v = speeds
+            .map(|s| model_speeds(d, s))
+            .transpose()?
+            .unwrap_or_default();
+        let y = response
+            .map(|r| model_response(d, r))
+            .transpose()?
+            .unwrap_or_default();
+        Ok((v, y))
+    };
+    let (v0, y0) = evaluate(&start).map_err(ServoFitError::Solve)?;
+    let full_scale = |v: &[f64]| {
+        v.iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+            .max(f64::MIN_POSITIVE)
+    };
+    let fs_speed = speeds.map_or(1.0, |s| full_scale(&s.speed_m_s));
+    let fs_rod = response.map_or(1.0, |r| {
+        let (lo, hi) = r
+            .rod_m
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                (a.min(*y), b.max(*y))
+            });
+        (hi - lo).max(f64::MIN_POSITIVE)
+    });
+    let with = |p: &[f64]| {
+        let mut d = start.clone();
+        for (param, v) in params.iter().zip(p) {
+            param.set(&mut d, *v);
+        }
+        d
+    };
+    let scaled = |v: &[f64], y: &[f64]| -> Vec<f64> {
+        let mut r: Vec<f64> = speeds.map_or_else(Vec::new, |s| {
+            v.iter()
+                .zip(&s.speed_m_s)
+                .map(|(m, d)| (m - d) / fs_speed)
+                .collect()
+        });
+        if let Some(resp) = response {
+            r.extend(y.iter().zip(&resp.rod_m).map(|(m, d)| (m - d) / fs_rod));
+        }
+        r
+    };
+    let residuals = |p: &[f64]| -> Option<Vec<f64>> {
+        if progress.cancelled() {
+            return None;
+        }
+        let (v, y) = evaluate(&with(p)).ok()?;
+        Some(scaled(&v, &y))
+    };
+    let p0: Vec<f64> = params.iter().map(|p| p.get(&start)).collect();
+    let lower: Vec<f64> = params.iter().map(|p| p.range().min).collect();
+    let upper: Vec<f64> = params.iter().map(|p| p.range().max).collect();
+    progress.set_total(options.lm.max_iterations);
+    let report = levenberg_marquardt(residuals, &p0, &lower, &upper, &options.lm, || {
+        progress.advance();
+        progress.cancelled()
+    });
+    if progress.cancelled() {
+        return Err(ServoFitError::Cancelled);
+    }
+    let report = report.ok_or(ServoFitError::Cancelled)?;
+    progress.set_total(progress.get().0);
+    let fitted = with(&report.params);
+    let (v1, y1) = evaluate(&fitted).map_err(ServoFitError::Solve)?;
+    let rms = |a: &[f64], b: &[f64], scale: f64| {
+        (a.iter()
+            .zip(b)
+            .map(|(x, y)| ((x - y) * scale).powi(2))
+            .sum::<f64>()
+            / a.len().max(1) as f64)
+            .sqrt()
+    };
+    let speed_rows = speeds.map_or_else(Vec::new, |s| {
+        (0..s.len())
+            .map(|k| SpeedResidual {
+                input: s.input[k],
+                load_n: s.load_at(k),
+                bodies: s.bodies_at(k),
+                measured_mm_s: s.speed_m_s[k] * 1e3,
+                before_mm_s: v0[k] * 1e3,
+                after_mm_s: v1[k] * 1e3,
+            })
+            .collect()
+    });
+    let response_rows = response.map_or_else(Vec::new, |r| {
+        (0..r.t_s.len())
+            .map(|k| ResponseResidual {
+                t_s: r.t_s[k],
+                measured_mm: r.rod_m[k] * 1e3,
+                before_mm: y0[k] * 1e3,
+                after_mm: y1[k] * 1e3,
+            })
+            .collect()
+    });
+    Ok(ServoFitResult {
+        values: params
+            .iter()
+            .enumerate()
+            .map(|(i, p)| ServoFittedValue {
+                param: *p,
+                initial: p0[i],
+                value: report.params[i],
+                std_error: report.std_errors[i],
+                at_bound: report.at_bound[i],
+            })
+            .collect(),
+        trade_offs: trade_offs(params, report.gain.as_ref()),
+        design: fitted,
+        overlaps_um,
+        rms_speed_mm_s: speeds.map(|s| (rms(&v0, &s.speed_m_s, 1e3), rms(&v1, &s.speed_m_s, 1e3))),
+        rms_rod_mm: response.map(|r| (rms(&y0, &r.rod_m, 1e3), rms(&y1, &r.rod_m, 1e3))),
+        speeds: speed_rows,
+        response: response_rows,
+        iterations: report.iterations,
+        termination: report.termination,
+    })
+}
+
+/// The pairs whose correlation `C_ij/√(C_ii·C_jj)`, `C = gain·gainᵀ ∝ (JᵀJ)⁻¹`, exceeds
+/// [`TRADE_OFF_CORRELATION`]; without a gain (a singular problem) every pair is said
+/// to trade, at correlation NaN.
+fn trade_offs(params: &[ServoFitParam], gain: Option<&nalgebra::DMatrix<f64>>) -> Vec<TradeOff> {
+    let mut out = Vec::new();
+    let c = gain.map(|g| g * g.transpose());
+    for i in 0..params.len() {
+        for j in i + 1..params.len() {
+            let rho = c
+                .as_ref()
+                .map_or(f64::NAN, |c| c[(i, j)] / (c[(i, i)] * c[(j, j)]).sqrt());
+            if !rho.is_finite() || rho.abs() > TRADE_OFF_CORRELATION {
+                out.push(TradeOff {
+                    params: (params[i], params[j]),
+                    correlation: rho,
+                });
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_is_linear_and_held() {
+        let s = [(0.0, 1.0), (1.0, 3.0)];
+        assert!((interpolate(&s, 0.25) - 1.5).abs() < 1e-12);
+        assert!((interpolate(&s, -1.0) - 1.0).abs() < 1e-12);
+        assert!((interpolate(&s, 2.0) - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn metrology_sets_u_from_m_minus_2r_and_names_a_bad_edge() {
+        let d = Design::default();
+        let r = d.edges.radius_um;
+        let (held, u) = hold_to_metrology(&d, &[30.0, 31.0, 32.0, 33.0]).unwrap();
+        for i in 0..4 {
+            assert!((held.edges.overlap_um[i] - (30.0 + i as f64 - 2.0 * r[i])).abs() < 1e-12);
+            assert!((u[i] - held.edges.overlap_um[i]).abs() < 1e-12);
+        }
+        let e = hold_to_metrology(&d, &[30.0, 1e4, 32.0, 33.0])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("edge b") && e.contains("10000"), "{e}");
+        let e = hold_to_metrology(&d, &[1.0, 2.0]).unwrap_err().to_string();
+        assert!(e.contains("needs 4 values"), "{e}");
+    }
+}
