@@ -239,3 +239,270 @@ fn a_tandem_tested_each_body_alone_and_both_gives_frictions_and_each_supply() {
     );
     assert!((r.design.body2().supply.supply_bar - value(&r, p[3])).abs() < 1e-12);
 }
+
+#[test]
+fn the_lever_ratio_is_recovered_from_speeds_against_the_lever() {
+    let mut truth = truth_one_body();
+    truth.stroke.lever_ratio = 3.3;
+    let mut data = speeds(&truth, &[Bodies::Both], 0.1);
+    // The same rows, read at the lever: lever = G·X, beyond full opening the spool stops.
+    let x_max_mm = truth.stroke.x_max_mm;
+    data.axis = ServoAxis::LeverMm;
+    data.input = data
+        .input
+        .iter()
+        .map(|pct| pct / 100.0 * x_max_mm * 3.3)
+        .collect();
+    let mut start = truth.clone();
+    start.stroke.lever_ratio = 4.0;
+    let p = [ServoFitParam::LeverRatio];
+    let r = fit_servo(
+        &start,
+        Some(&data),
+        None,
+        &options(&p),
+        &Progress::default(),
+    )
+    .unwrap();
+    assert!((value(&r, p[0]) - 3.3).abs() < 0.01, "{:?}", r.values);
+    // With openings, the lever does not enter: refused, naming why.
+    let e = fit_servo(
+        &start,
+        Some(&speeds(&truth, &[Bodies::Both], 0.1)),
+        None,
+        &options(&p),
+        &Progress::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("lever_ratio: needs lever positions"), "{e}");
+}
+
+#[test]
+fn the_overlaps_are_held_to_the_metrology_while_the_frictions_are_fitted() {
+    let truth = truth_one_body();
+    let data = speeds(&truth, &[Bodies::Both], 0.1);
+    // The metrology of the true valve: m = u + 2r.
+    let m: Vec<f64> = (0..4)
+        .map(|i| truth.edges.overlap_um[i] + 2.0 * truth.edges.radius_um[i])
+        .collect();
+    let mut start = truth.clone();
+    start.edges.overlap_um = [40.0; 4];
+    start.jack.friction_ext_n = 300.0;
+    let mut o = options(&[ServoFitParam::FrictionExt]);
+    o.metrology_um = Some(m);
+    let r = fit_servo(&start, Some(&data), None, &o, &Progress::default()).unwrap();
+    assert_eq!(r.design.edges.overlap_um, truth.edges.overlap_um);
+    assert!(
+        (value(&r, ServoFitParam::FrictionExt) - 180.0).abs() < 2.0,
+        "{:?}",
+        r.values
+    );
+    // Without it, the wrong overlaps pull the friction away.
+    let wrong = fit_servo(
+        &start,
+        Some(&data),
+        None,
+        &options(&[ServoFitParam::FrictionExt]),
+        &Progress::default(),
+    )
+    .unwrap();
+    assert!(
+        (value(&wrong, ServoFitParam::FrictionExt) - 180.0).abs() > 2.0,
+        "{:?}",
+        wrong.values
+    );
+}
+
+#[test]
+fn a_one_body_design_refuses_rows_of_body_2() {
+    let truth = truth_one_body();
+    let mut data = speeds(&truth, &[Bodies::Both], 0.1);
+    let n = data.len();
+    let mut b = vec![Bodies::Body1; n];
+    b[3] = Bodies::Body2;
+    data.bodies = Some(b);
+    let e = fit_servo(
+        &truth,
+        Some(&data),
+        None,
+        &options(&[ServoFitParam::FrictionExt]),
+        &Progress::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("line 5: body = 2 needs a tandem design"), "{e}");
+    let e = fit_servo(
+        &truth,
+        Some(&data),
+        None,
+        &options(&[ServoFitParam::SupplyBody2]),
+        &Progress::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("supply_body2: needs a tandem design"), "{e}");
+}
+
+#[test]
+fn the_moving_mass_is_recovered_from_a_time_response() {
+    use valve_designer::analysis::bench::servo_data::MeasuredResponse;
+    use valve_designer::model::closed_loop::{ClosedLoop, Input, ModelKind};
+    let mut truth = truth_one_body();
+    let mut dynamics = truth.dynamics_or_default();
+    dynamics.mass_kg = 40.0;
+    truth.dynamics = Some(dynamics.clone());
+    // A lever step of 1 mm ramped over 2 ms at 5 ms, sampled at 2 kHz for 60 ms.
+    let t: Vec<f64> = (0..=120).map(|k| f64::from(k) * 5e-4).collect();
+    let lever: Vec<f64> = t
+        .iter()
+        .map(|t| 1e-3 * ((t - 5e-3) / 2e-3).clamp(0.0, 1.0))
+        .collect();
+    let input = Input::Samples(t.iter().copied().zip(lever.iter().copied()).collect());
+    let model = ClosedLoop::new(
+        &truth.to_servo().unwrap(),
+        ModelKind::Dynamic,
+        dynamics.to_model(),
+    )
+    .unwrap();
+    let response =
+        valve_designer::analysis::dynamics::bode::time_response(&model, &input, 0.06, 100_000)
+            .unwrap();
+    let at = |time: f64| {
+        let s = &response.samples;
+        let k = s.partition_point(|x| x.t_s <= time).clamp(1, s.len() - 1);
+        let (a, b) = (s[k - 1], s[k]);
+        a.body_m + (b.body_m - a.body_m) * (time - a.t_s) / (b.t_s - a.t_s).max(1e-15)
+    };
+    let mut noise = Noise(11);
+    let rod: Vec<f64> = t.iter().map(|&time| at(time) + noise.next(1e-6)).collect();
+    let measured = MeasuredResponse {
+        name: "step".into(),
+        line: (2..t.len() + 2).collect(),
+        t_s: t,
+        lever_m: lever,
+        rod_m: rod,
+    };
+    let mut start = truth.clone();
+    start.dynamics.as_mut().unwrap().mass_kg = 10.0;
+    let p = [ServoFitParam::Mass];
+    let r = fit_servo(
+        &start,
+        None,
+        Some(&measured),
+        &options(&p),
+        &Progress::default(),
+    )
+    .unwrap();
+    let m = value(&r, p[0]);
+    let sd = r.values[0].std_error;
+    assert!(
+        (m - 40.0).abs() < 2.0 && (m - 40.0).abs() < 3.0 * sd.max(0.1),
+        "{m} ± {sd}: {}",
+        r.verdict()
+    );
+    let (before, after) = r.rms_rod_mm.unwrap();
+    assert!(after < before, "{before} → {after}");
+}
+
+fn cli(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+/// The shipped examples are model-made from the default design with frictions 180 N /
+/// 140 N and a 40 kg moving mass (examples/README.md): the command finds them.
+#[test]
+fn fit_servo_finds_the_examples_truth_and_writes_the_fitted_design() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fitted.toml");
+    let o = cli(&[
+        "fit-servo",
+        "--measured",
+        "examples/servo_bench.csv",
+        "--params",
+        "friction_ext,friction_ret",
+        "--format",
+        "json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let got = |k: usize| v["values"][k]["value"].as_f64().unwrap();
+    assert!(
+        (got(0) - 180.0).abs() < 2.0 && (got(1) - 140.0).abs() < 2.0,
+        "{v}"
+    );
+    assert_eq!(v["converged"], true);
+    let fitted = valve_designer::io::design::load_file(&out).unwrap();
+    assert!((fitted.jack.friction_ext_n - got(0)).abs() < 1e-9);
+
+    let o = cli(&[
+        "fit-servo",
+        "--measured",
+        "examples/servo_bench.csv",
+        "--response",
+        "examples/servo_step.csv",
+        "--params",
+        "friction_ext,friction_ret,mass",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mass_line = text.lines().find(|l| l.contains("(mass)")).unwrap();
+    let mass: f64 = mass_line
+        .split_whitespace()
+        .nth(4)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((mass - 40.0).abs() < 0.5, "{text}");
+    assert!(text.contains("rod position residuals RMS"), "{text}");
+}
+
+#[test]
+fn fit_servo_refuses_bad_input_with_code_2_naming_it() {
+    let bad = |args: &[&str], says: &str| {
+        let o = cli(args);
+        let e = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains(says), "{args:?}: {e}");
+    };
+    let m = [
+        "fit-servo",
+        "--measured",
+        "examples/servo_bench.csv",
+        "--params",
+    ];
+    bad(
+        &[&m[..], &["stiction"]].concat(),
+        "unknown parameter 'stiction': choose from friction_ext",
+    );
+    bad(
+        &[&m[..], &["lever_ratio"]].concat(),
+        "lever_ratio: needs lever positions",
+    );
+    bad(&[&m[..], &["mass"]].concat(), "mass: needs a time response");
+    bad(
+        &[&m[..], &["supply_body2"]].concat(),
+        "supply_body2: needs a tandem design",
+    );
+    bad(
+        &[&m[..], &["friction_ext", "--metrology-um", "1,2,3"]].concat(),
+        "needs 4 values",
+    );
+    bad(&["fit-servo", "--params", "mass"], "no servo-bench data");
+    bad(
+        &[
+            "fit-servo",
+            "--measured",
+            "examples/flow_test.csv",
+            "--params",
+            "friction_ext",
+        ],
+        "unknown column",
+    );
+}

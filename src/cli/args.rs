@@ -100,6 +100,9 @@ pub enum Command {
     /// differences, speeds both ways and their symmetry, the rest force at null and the
     /// zero-force opening, leakage, seized consumption, slot geometries to make.
     Compare(super::compare::CompareArgs),
+    /// Servo-level model update (SPEC §17): seal frictions, each body's supply, lever
+    /// ratio, moving mass, fitted to servo-bench speeds and a time response.
+    FitServo(super::servo_fit::FitServoArgs),
 }
 
 /// Arguments of `tandem`.

@@ -12,6 +12,7 @@ mod formats;
 pub mod jack;
 pub mod montecarlo;
 mod redundancy;
+mod servo_fit;
 mod shared_args;
 mod statics;
 
@@ -136,6 +137,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::GrindingCampaign(a)) => campaign::grinding_campaign_command(a),
         Some(Command::JackSize(a)) => jack::jack_size_command(a),
         Some(Command::Compare(a)) => compare::compare_command(a),
+        Some(Command::FitServo(a)) => servo_fit::fit_servo_command(a),
     }
 }
 

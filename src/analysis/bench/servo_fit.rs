@@ -232,6 +232,10 @@ pub struct ServoFitResult {
     pub termination: LmTermination,
 }
 
+/// Intervals of the mass's log-spaced starting scan (each a factor 1.27 over
+/// 0.01…1000 kg).
+const MASS_SCAN_POINTS: usize = 48;
+
 /// Correlation above which two parameters are said to trade against each other.
 pub const TRADE_OFF_CORRELATION: f64 = 0.98;
 
@@ -671,7 +675,27 @@ pub fn fit_servo(
         let (v, y) = evaluate(&with(p)).ok()?;
         Some(scaled(&v, &y))
     };
-    let p0: Vec<f64> = params.iter().map(|p| p.get(&start)).collect();
+    let initial: Vec<f64> = params.iter().map(|p| p.get(&start)).collect();
+    let mut p0 = initial.clone();
+    // The response rings at the hydraulic natural frequency, whose period moves with the
+    // mass: the cost has a valley per ringing phase. The mass starts at the best of a
+    // log-spaced scan over its range (the other parameters at their start).
+    if let Some(i) = params.iter().position(|p| *p == ServoFitParam::Mass) {
+        let range = ServoFitParam::Mass.range();
+        let cost = |m: f64| {
+            let mut p = p0.clone();
+            p[i] = m;
+            residuals(&p).map_or(f64::INFINITY, |r| r.iter().map(|x| x * x).sum())
+        };
+        let ratio = range.max / range.min;
+        let scan = (0..=MASS_SCAN_POINTS)
+            .map(|k| range.min * ratio.powf(k as f64 / MASS_SCAN_POINTS as f64));
+        p0[i] = scan
+            .chain([p0[i]])
+            .map(|m| (cost(m), m))
+            .fold((f64::INFINITY, p0[i]), |a, b| if b.0 < a.0 { b } else { a })
+            .1;
+    }
     let lower: Vec<f64> = params.iter().map(|p| p.range().min).collect();
     let upper: Vec<f64> = params.iter().map(|p| p.range().max).collect();
     progress.set_total(options.lm.max_iterations);
@@ -722,7 +746,7 @@ pub fn fit_servo(
             .enumerate()
             .map(|(i, p)| ServoFittedValue {
                 param: *p,
-                initial: p0[i],
+                initial: initial[i],
                 value: report.params[i],
                 std_error: report.std_errors[i],
                 at_bound: report.at_bound[i],
