@@ -118,7 +118,7 @@ fn text(r: &ServoFitResult, out: Option<&Path>) -> String {
     }
     let _ = writeln!(
         s,
-        "  {:<28} {:>12} {:>12} {:>12}",
+        "  {:<44} {:>12} {:>12} {:>12}",
         "parameter", "start", "fitted", "± 1σ"
     );
     for v in &r.values {
