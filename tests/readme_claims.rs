@@ -2841,3 +2841,108 @@ fn each_features_test_works_its_widget_and_asserts() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+#[test]
+fn servo_bench_fits_frictions_and_mass_and_applies_them_as_one_edit() {
+    // README: Test bench → Servo bench: Load servo speeds CSV… / Load time response CSV… / Fit servo / Apply servo fit to design
+    let f = Fixture::new();
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for name in ["servo_bench.csv", "servo_step.csv"] {
+        f.write(name, &std::fs::read_to_string(examples.join(name)).unwrap());
+    }
+    f.write(
+        "broken-servo.csv",
+        "opening_pct,speed_mm_s,body\n10,1,0\n20,2,7\n",
+    );
+    let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
+    click(&mut h, "Servo bench (servo-level model update)");
+    click(&mut h, "Load servo speeds CSV…");
+    pick_file(&mut h, "Servo-bench speeds", "servo_bench.csv");
+    assert!(shows(&h, "servo_bench.csv: 60 rows against opening_pct"));
+    // A broken file is named with its line; the loaded one stays.
+    click(&mut h, "Load servo speeds CSV…");
+    pick_file(&mut h, "Servo-bench speeds", "broken-servo.csv");
+    let banner = h.state().error_banner.clone().unwrap();
+    assert!(banner.contains("line 3: body = 7"), "{banner}");
+    assert_eq!(
+        h.state().store.servo_bench.speeds.as_ref().unwrap().name,
+        "servo_bench.csv"
+    );
+    // The frictions (ticked by default) from the speeds.
+    click(&mut h, "Fit servo");
+    let done = |app: &DesignerApp| app.store.servo_bench.tool.running.is_none();
+    common::run_until(&mut h, 60, done);
+    let r = h
+        .state()
+        .store
+        .servo_bench
+        .tool
+        .last
+        .as_ref()
+        .unwrap()
+        .1
+        .result
+        .clone();
+    assert!(
+        (r.values[0].value - 180.0).abs() < 2.0 && (r.values[1].value - 140.0).abs() < 2.0,
+        "{:?}",
+        r.values
+    );
+    assert!(shows(
+        &h,
+        &format!("{:.4} ± {:.4} N", r.values[0].value, r.values[0].std_error)
+    ));
+    // With the time response, the moving mass too.
+    click(&mut h, "Load time response CSV…");
+    pick_file(&mut h, "Servo-bench time response", "servo_step.csv");
+    click(&mut h, "moving mass");
+    click(&mut h, "Fit servo");
+    common::run_until(&mut h, 120, done);
+    let view = h
+        .state()
+        .store
+        .servo_bench
+        .tool
+        .last
+        .as_ref()
+        .unwrap()
+        .1
+        .clone();
+    let mass = view
+        .result
+        .values
+        .iter()
+        .find(|v| v.param.key() == "mass")
+        .unwrap()
+        .value;
+    assert!((mass - 40.0).abs() < 0.5, "{mass}");
+    assert!(view.response.is_some() && shows(&h, "rod position residuals RMS"));
+    // One click applies every fitted value, one undo takes them back.
+    let before = h.state().store.design.clone();
+    click(&mut h, "Apply servo fit to design");
+    let d = &h.state().store.design;
+    assert_eq!(
+        d.jack.friction_ext_n,
+        view.result.design.jack.friction_ext_n
+    );
+    assert_eq!(d.dynamics.as_ref().unwrap().mass_kg, mass);
+    assert_eq!(d.name, before.name);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().store.design, before);
+    // Holding the overlaps to a metrology: the fit says which ones it used.
+    click(&mut h, "hold the overlaps to the metrology");
+    click(&mut h, "Fit servo");
+    common::run_until(&mut h, 120, done);
+    let r = &h
+        .state()
+        .store
+        .servo_bench
+        .tool
+        .last
+        .as_ref()
+        .unwrap()
+        .1
+        .result;
+    assert_eq!(r.overlaps_um.as_ref().unwrap().len(), 4);
+    assert!(shows(&h, "overlaps held to the metrology"));
+}

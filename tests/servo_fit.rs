@@ -213,8 +213,10 @@ fn a_tandem_tested_each_body_alone_and_both_gives_frictions_and_each_supply() {
     ];
     ServoFitParam::SupplyBody2.set(&mut truth, 35.6);
     let data = speeds(&truth, &[Bodies::Both, Bodies::Body1, Bodies::Body2], 0.1);
-    let mut start = Design::default();
-    start.tandem = Some(TandemSection::default());
+    let start = Design {
+        tandem: Some(TandemSection::default()),
+        ..Design::default()
+    };
     let r = fit_servo(
         &start,
         Some(&data),

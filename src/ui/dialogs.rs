@@ -58,6 +58,10 @@ pub enum Purpose {
     MeasuredBode,
     /// A design to compare the current one with (SPEC §17).
     CompareDesign,
+    /// Servo-bench speeds (SPEC §17).
+    ServoSpeedsCsv,
+    /// A servo-bench time response (SPEC §17).
+    ServoResponseCsv,
 }
 
 impl Purpose {
@@ -87,6 +91,8 @@ impl Purpose {
             Self::OpenTolerances => ("Open tolerances", false, "Tolerances (TOML)", &["toml"]),
             Self::MeasuredBode => ("Measured frequency response", false, "CSV", &["csv"]),
             Self::CompareDesign => ("Compare with design", false, "Design (TOML)", &["toml"]),
+            Self::ServoSpeedsCsv => ("Servo-bench speeds", false, "CSV", &["csv"]),
+            Self::ServoResponseCsv => ("Servo-bench time response", false, "CSV", &["csv"]),
         }
     }
 

@@ -23,6 +23,7 @@ use crate::model::closed_loop::{ClosedLoop, Input};
 use crate::model::integrator::Tolerances;
 use crate::model::tandem::Tandem;
 use crate::numerics::lm::{LmOptions, LmTermination, levenberg_marquardt};
+use std::fmt::Write as _;
 use std::sync::Arc;
 
 /// A servo parameter the fit may move.
@@ -265,12 +266,13 @@ impl ServoFitResult {
             s.push_str("; some values cannot be told from these data (± 1σ not finite)");
         }
         for t in &self.trade_offs {
-            s.push_str(&format!(
+            let _ = write!(
+                s,
                 "; {} and {} trade against each other (correlation {:+.3})",
                 t.params.0.key(),
                 t.params.1.key(),
                 t.correlation
-            ));
+            );
         }
         let supply =
             |p: ServoFitParam| matches!(p, ServoFitParam::Supply | ServoFitParam::SupplyBody2);
@@ -408,6 +410,7 @@ pub fn hold_to_metrology(
 }
 
 /// The servo on the bench: one body, or the tandem.
+#[allow(clippy::large_enum_variant)] // one per fit evaluation
 enum Bench {
     One(Servo),
     Two(Tandem),
@@ -514,7 +517,7 @@ fn model_response(d: &Design, r: &MeasuredResponse) -> Result<Vec<f64>, String> 
     };
     model
         .advance(&mut run, &input, end, &tol, |s| {
-            states.push((s.t_s, s.body_m))
+            states.push((s.t_s, s.body_m));
         })
         .map_err(|e| e.to_string())?;
     // The rod starts where it was measured first, at rest: the model's from 0.

@@ -209,6 +209,7 @@ impl DesignerApp {
             Command::Hover(x) => self.store.cursor_pct = x.clamp(-100.0, 100.0),
             Command::Bench(BenchAction::Load) => self.ask_file(Purpose::MeasuredCsv, None),
             Command::FlowTest(FlowTestAction::Load) => self.ask_file(Purpose::FlowTestCsv, None),
+            Command::ServoBench(a) => self.servo_bench(a),
             Command::Bench(BenchAction::RunFit(params, accuracy)) => {
                 let wake = self.wake.clone();
                 self.store
@@ -308,6 +309,9 @@ impl DesignerApp {
             Purpose::SaveSession => self.save_session(path),
             Purpose::MeasuredCsv => self.load_measured_path(path),
             Purpose::FlowTestCsv => self.load_flow_test_path(path),
+            Purpose::ServoSpeedsCsv | Purpose::ServoResponseCsv => {
+                self.load_servo_bench_path(purpose, path);
+            }
             Purpose::MeasuredBode => self.load_measured_bode_path(path),
             Purpose::ExploreCsv(tool) => self.export_explore_csv(tool, path),
             Purpose::DoeResults => self.import_doe_results(path),

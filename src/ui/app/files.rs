@@ -330,3 +330,57 @@ impl DesignerApp {
         (closed_loop, seized)
     }
 }
+
+impl DesignerApp {
+    /// The test bench's servo-bench section (SPEC §17): its files, its fit, *Apply*.
+    pub(super) fn servo_bench(&mut self, action: crate::ui::panels::servo_bench::ServoBenchAction) {
+        use crate::ui::dialogs::Purpose;
+        use crate::ui::panels::servo_bench::ServoBenchAction;
+        match action {
+            ServoBenchAction::LoadSpeeds => self.ask_file(Purpose::ServoSpeedsCsv, None),
+            ServoBenchAction::LoadResponse => self.ask_file(Purpose::ServoResponseCsv, None),
+            ServoBenchAction::Fit(options) => {
+                let wake = self.wake.clone();
+                self.store
+                    .servo_bench
+                    .start(&self.store.design, options, wake);
+            }
+            ServoBenchAction::Cancel => self.store.servo_bench.tool.cancel("cancelled"),
+            ServoBenchAction::Apply => {
+                if let Some(d) = self
+                    .store
+                    .servo_bench
+                    .applicable(&self.store.design)
+                    .cloned()
+                {
+                    self.apply_design(d, "applied the servo fit (Ctrl+Z undoes)");
+                }
+            }
+        }
+    }
+
+    /// Loads servo-bench speeds or a time response; a broken file is named with its line
+    /// and the previous one stays.
+    pub(super) fn load_servo_bench_path(
+        &mut self,
+        purpose: crate::ui::dialogs::Purpose,
+        path: &Path,
+    ) {
+        use crate::io::servo_bench::{read_response, read_servo_speeds};
+        let name = crate::io::file_label(path);
+        let text = match crate::io::read_text(path) {
+            Ok(t) => t,
+            Err(e) => return self.fail(e.to_string()),
+        };
+        let state = &mut self.store.servo_bench;
+        let loaded = if purpose == crate::ui::dialogs::Purpose::ServoResponseCsv {
+            read_response(&text, &name).map(|r| state.response = Some(Arc::new(r)))
+        } else {
+            read_servo_speeds(&text, &name).map(|s| state.speeds = Some(Arc::new(s)))
+        };
+        match loaded {
+            Ok(()) => self.info(format!("loaded servo-bench data {name}")),
+            Err(e) => self.fail(format!("invalid servo-bench CSV {}: {e}", path.display())),
+        }
+    }
+}

@@ -362,6 +362,12 @@ impl DesignerApp {
                 Tab::Exploration => commands.extend(explore.ui(ui, store, h)),
                 Tab::TestBench => {
                     let plot_h = (h * 0.3).max(180.0);
+                    commands.extend(
+                        bench
+                            .servo
+                            .ui(ui, &store.servo_bench, &store.design, h)
+                            .map(Command::ServoBench),
+                    );
                     commands.extend(flow_test_panel(ui, store, plot_h));
                     ui.separator();
                     let h = ui.available_height();
@@ -454,6 +460,7 @@ impl DesignerApp {
         self.store.boundary.update(&self.store.design);
         self.store.stability.update(&self.store.design);
         self.store.compare.update(&self.store.design);
+        self.store.servo_bench.tool.update(&self.store.design);
         self.store.corners.update(&self.store.design);
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);

@@ -189,6 +189,8 @@ pub enum Command {
     Bench(BenchAction),
     /// The test bench's valve flow-gain section (SPEC E16).
     FlowTest(FlowTestAction),
+    /// The test bench's servo-bench section (SPEC §17).
+    ServoBench(crate::ui::panels::servo_bench::ServoBenchAction),
     /// An exploration tab action.
     Explore(ExploreAction),
     /// Close the window (asking about unsaved edits).
@@ -416,6 +418,7 @@ impl DesignerApp {
                 closed_loop: ClosedLoopState::default(),
                 bench: BenchState::default(),
                 flow_test: FlowTestState::default(),
+                servo_bench: crate::ui::panels::servo_bench::ServoBenchState::default(),
                 settings,
             },
             pipeline: None,

@@ -209,6 +209,8 @@ pub struct Store {
     pub bench: crate::ui::panels::test_bench::BenchState,
     /// The test bench's valve flow-gain test and its prediction (SPEC E16).
     pub flow_test: crate::ui::panels::flow_test::FlowTestState,
+    /// The test bench's servo-bench data and fit (SPEC §17).
+    pub servo_bench: crate::ui::panels::servo_bench::ServoBenchState,
 }
 
 impl Store {

@@ -16,6 +16,7 @@ pub mod jack_check;
 pub mod profile;
 pub mod reachable;
 pub mod redundancy;
+pub mod servo_bench;
 pub mod sheet;
 pub mod spec;
 pub mod stability;

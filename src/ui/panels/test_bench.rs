@@ -81,6 +81,8 @@ pub struct BenchPanel {
     pub campaign: super::campaign::CampaignForm,
     /// The bench's accuracy (Table 8; SPEC §16).
     pub accuracy: BenchAccuracy,
+    /// The servo bench's form (SPEC §17).
+    pub servo: super::servo_bench::ServoBenchForm,
 }
 
 impl Default for BenchPanel {
@@ -95,6 +97,7 @@ impl Default for BenchPanel {
             target_um: [20.0; 4],
             campaign: super::campaign::CampaignForm::default(),
             accuracy: BenchAccuracy::default(),
+            servo: super::servo_bench::ServoBenchForm::default(),
         }
     }
 }

@@ -1,0 +1,399 @@
+//! The Test bench tab's *Servo bench* section (SPEC §17, the study's Tables 14–15): load
+//! servo-bench speeds and a time response, fit the seal frictions, each body's supply,
+//! the lever ratio and the moving mass on a worker (the overlaps held to a metrology),
+//! see the values ± 1σ, the trade-offs and the residuals, and apply them as one undoable
+//! edit. The plotted series are built on the worker once.
+
+use std::sync::Arc;
+
+use egui::{Grid, RichText, Ui};
+use egui_plot::{Legend, Line, Plot, Points};
+
+use crate::analysis::bench::servo_data::{MeasuredResponse, ServoSpeeds};
+use crate::analysis::bench::servo_fit::{
+    ServoFitError, ServoFitOptions, ServoFitParam, ServoFitResult, fit_servo,
+};
+use crate::design::Design;
+use crate::numerics::lm::LmOptions;
+use crate::palette;
+use crate::ui::widgets::{ERROR, WARNING, color, run_or_cancel};
+use crate::ui::worker::{DesignTool, Wake};
+
+/// What the section asks of the app.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ServoBenchAction {
+    /// Pick a servo-speed CSV.
+    LoadSpeeds,
+    /// Pick a time-response CSV.
+    LoadResponse,
+    /// Fit with these options.
+    Fit(ServoFitOptions),
+    /// Cancel the running fit.
+    Cancel,
+    /// Put the fitted values in the design.
+    Apply,
+}
+
+/// One plotted series `[x, y]`: measured points and the fitted model's line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Measured points.
+    pub measured: Vec<[f64; 2]>,
+    /// The model after the fit, at the same inputs.
+    pub model: Vec<[f64; 2]>,
+}
+
+/// A fit with what the section draws.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ServoFitView {
+    /// The fit.
+    pub result: ServoFitResult,
+    /// Speed against input, one series per (bodies, load).
+    pub speeds: Vec<Series>,
+    /// The input axis' label.
+    pub input_axis: String,
+    /// Rod position against time (ms, mm).
+    pub response: Option<Series>,
+}
+
+impl ServoFitView {
+    /// The view of `result`, the speeds' input axis named by `speeds`.
+    #[must_use]
+    pub fn new(result: ServoFitResult, speeds: Option<&ServoSpeeds>) -> Self {
+        let mut series: Vec<Series> = Vec::new();
+        for p in &result.speeds {
+            let label = format!("{}, {} N", p.bodies.label(), p.load_n);
+            let i = series
+                .iter()
+                .position(|s| s.label == label)
+                .unwrap_or_else(|| {
+                    series.push(Series {
+                        label,
+                        measured: vec![],
+                        model: vec![],
+                    });
+                    series.len() - 1
+                });
+            series[i].measured.push([p.input, p.measured_mm_s]);
+            series[i].model.push([p.input, p.after_mm_s]);
+        }
+        for s in &mut series {
+            s.model.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        }
+        let response = (!result.response.is_empty()).then(|| Series {
+            label: "rod".into(),
+            measured: result
+                .response
+                .iter()
+                .map(|r| [r.t_s * 1e3, r.measured_mm])
+                .collect(),
+            model: result
+                .response
+                .iter()
+                .map(|r| [r.t_s * 1e3, r.after_mm])
+                .collect(),
+        });
+        Self {
+            input_axis: speeds.map_or_else(String::new, |s| {
+                format!("{} [{}]", s.axis.column(), s.axis.unit())
+            }),
+            speeds: series,
+            response,
+            result,
+        }
+    }
+}
+
+/// The section's data (held by the store): the loaded files and the fit.
+pub struct ServoBenchState {
+    /// Loaded speeds.
+    pub speeds: Option<Arc<ServoSpeeds>>,
+    /// Loaded time response.
+    pub response: Option<Arc<MeasuredResponse>>,
+    /// The fit's worker and last result (with the design it started from).
+    pub tool: DesignTool<ServoFitView, ServoFitError>,
+}
+
+impl Default for ServoBenchState {
+    fn default() -> Self {
+        Self {
+            speeds: None,
+            response: None,
+            tool: DesignTool::new("servo fit"),
+        }
+    }
+}
+
+impl ServoBenchState {
+    /// Starts the fit of `options` on `design` (cancelled if the design changes).
+    pub fn start(&mut self, design: &Design, options: ServoFitOptions, wake: Wake) {
+        let (speeds, response, d) = (self.speeds.clone(), self.response.clone(), design.clone());
+        self.tool
+            .start(design, options.lm.max_iterations, wake, move |p| {
+                fit_servo(&d, speeds.as_deref(), response.as_deref(), &options, p)
+                    .map(|r| ServoFitView::new(r, speeds.as_deref()))
+            });
+    }
+
+    /// The fitted design to apply, only for a fit made on `current` as it is (a fit of
+    /// an earlier design would undo the edits since).
+    #[must_use]
+    pub fn applicable(&self, current: &Design) -> Option<&Design> {
+        self.tool
+            .last
+            .as_ref()
+            .filter(|(d, _)| d == current)
+            .map(|(_, v)| &v.result.design)
+    }
+}
+
+/// The section's form: the parameters ticked, the metrology.
+pub struct ServoBenchForm {
+    /// Parameters ticked.
+    pub selected: Vec<(ServoFitParam, bool)>,
+    /// Hold the overlaps to the metrology.
+    pub hold_overlaps: bool,
+    /// Apparent overlaps a–d measured (µm).
+    pub metrology_um: [f64; 4],
+}
+
+impl Default for ServoBenchForm {
+    fn default() -> Self {
+        Self {
+            selected: ServoFitParam::ALL
+                .iter()
+                .map(|p| {
+                    (
+                        *p,
+                        matches!(p, ServoFitParam::FrictionExt | ServoFitParam::FrictionRet),
+                    )
+                })
+                .collect(),
+            hold_overlaps: false,
+            metrology_um: [40.0; 4],
+        }
+    }
+}
+
+impl ServoBenchForm {
+    /// The section, collapsed until opened.
+    pub fn ui(
+        &mut self,
+        ui: &mut Ui,
+        state: &ServoBenchState,
+        design: &Design,
+        height: f32,
+    ) -> Option<ServoBenchAction> {
+        let mut action = None;
+        egui::CollapsingHeader::new("Servo bench (servo-level model update)")
+            .id_salt("servo-bench")
+            .show(ui, |ui| action = self.body(ui, state, design, height));
+        action
+    }
+
+    fn body(
+        &mut self,
+        ui: &mut Ui,
+        state: &ServoBenchState,
+        design: &Design,
+        height: f32,
+    ) -> Option<ServoBenchAction> {
+        let mut action = None;
+        ui.label("Seal frictions, each body's supply, lever ratio and moving mass from servo-bench speeds and a time response (SPEC §17).");
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .button("Load servo speeds CSV…")
+                .on_hover_text("opening_pct or lever_mm, speed_mm_s (+ extension), optional load_n (+ opposes extension) and body (0 both, 1 body 1 alone, 2 body 2 alone)")
+                .clicked()
+            {
+                action = Some(ServoBenchAction::LoadSpeeds);
+            }
+            match &state.speeds {
+                Some(s) => {
+                    let configurations: Vec<&str> = s.configurations().iter().map(|b| b.label()).collect();
+                    ui.label(format!("{}: {} rows against {}; {}", s.name, s.len(), s.axis.column(), configurations.join(", ")));
+                }
+                None => {
+                    ui.weak("no speeds loaded");
+                }
+            }
+            if ui
+                .button("Load time response CSV…")
+                .on_hover_text("t_s, lever_mm, rod_mm: the dynamic loop (SPEC §15) is driven by the lever signal; for the moving mass")
+                .clicked()
+            {
+                action = Some(ServoBenchAction::LoadResponse);
+            }
+            match &state.response {
+                Some(r) => {
+                    ui.label(format!("{}: {} samples over {:.1} ms", r.name, r.t_s.len(), (r.t_s[r.t_s.len() - 1] - r.t_s[0]) * 1e3));
+                }
+                None => {
+                    ui.weak("no time response loaded");
+                }
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.label("fit:");
+            for (p, on) in &mut self.selected {
+                ui.checkbox(on, p.label()).on_hover_text(format!(
+                    "{} ({})",
+                    p.key(),
+                    p.range().unit
+                ));
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.hold_overlaps, "hold the overlaps to the metrology")
+                .on_hover_text("u = m − 2r on each edge (SPEC E4): the measured apparent overlap m less twice the edge's radius");
+            for (v, l) in self.metrology_um.iter_mut().zip(["m_a", "m_b", "m_c", "m_d"]) {
+                let label = ui.label(l);
+                ui.add_enabled(self.hold_overlaps, egui::DragValue::new(v).range(-50.0..=200.0).speed(0.1).suffix(" µm"))
+                    .labelled_by(label.id);
+            }
+        });
+        ui.horizontal(|ui| {
+            match run_or_cancel(
+                ui,
+                &state.tool,
+                "Fit servo",
+                "Cancel servo fit",
+                "iterations",
+            ) {
+                Some(true) => {
+                    action = Some(ServoBenchAction::Fit(ServoFitOptions {
+                        params: self
+                            .selected
+                            .iter()
+                            .filter(|(_, on)| *on)
+                            .map(|(p, _)| *p)
+                            .collect(),
+                        metrology_um: self.hold_overlaps.then(|| self.metrology_um.to_vec()),
+                        lm: LmOptions::default(),
+                    }));
+                }
+                Some(false) => action = Some(ServoBenchAction::Cancel),
+                None => {}
+            }
+            if state.applicable(design).is_some()
+                && ui
+                    .button("Apply servo fit to design")
+                    .on_hover_text("One undoable edit")
+                    .clicked()
+            {
+                action = Some(ServoBenchAction::Apply);
+            }
+        });
+        if let Some(m) = &state.tool.message {
+            ui.label(RichText::new(m).color(ERROR));
+        }
+        if let Some((fitted_on, view)) = &state.tool.last {
+            if fitted_on != design {
+                ui.label(
+                    RichText::new("this fit was made on an earlier design: fit again to apply it")
+                        .color(WARNING),
+                );
+            }
+            results(ui, view, height);
+        }
+        action
+    }
+}
+
+fn results(ui: &mut Ui, view: &ServoFitView, height: f32) {
+    let r = &view.result;
+    let verdict = RichText::new(r.verdict()).strong();
+    ui.label(if r.trade_offs.is_empty() {
+        verdict
+    } else {
+        verdict.color(WARNING)
+    });
+    if let Some(u) = &r.overlaps_um {
+        let list: Vec<String> = u.iter().map(|v| format!("{v:.2}")).collect();
+        ui.label(format!(
+            "overlaps held to the metrology: {} µm",
+            list.join(", ")
+        ));
+    }
+    Grid::new("servo-fit-values")
+        .striped(true)
+        .num_columns(3)
+        .show(ui, |ui| {
+            ui.strong("parameter");
+            ui.strong("start");
+            ui.strong("fitted ± 1σ");
+            ui.end_row();
+            for v in &r.values {
+                let unit = v.param.range().unit;
+                ui.label(v.param.label());
+                ui.label(format!("{:.4} {unit}", v.initial));
+                let text = format!(
+                    "{:.4} ± {:.4} {unit}{}",
+                    v.value,
+                    v.std_error,
+                    if v.at_bound { " (at a bound)" } else { "" }
+                );
+                ui.label(if v.at_bound {
+                    RichText::new(text).color(WARNING)
+                } else {
+                    RichText::new(text)
+                });
+                ui.end_row();
+            }
+        });
+    if let Some((b, a)) = r.rms_speed_mm_s {
+        ui.label(format!("speed residuals RMS: {b:.3} to {a:.3} mm/s"));
+    }
+    if let Some((b, a)) = r.rms_rod_mm {
+        ui.label(format!(
+            "rod position residuals RMS: {:.2} to {:.2} µm",
+            b * 1e3,
+            a * 1e3
+        ));
+    }
+    let plot_h = (height * 0.35).max(160.0);
+    ui.columns(if view.response.is_some() { 2 } else { 1 }, |cols| {
+        if !view.speeds.is_empty() {
+            series_plot(
+                &mut cols[0],
+                "servo-fit-speeds",
+                &view.speeds,
+                &view.input_axis,
+                "speed [mm/s]",
+                plot_h,
+            );
+        }
+        if let Some(s) = &view.response {
+            let k = cols.len() - 1;
+            series_plot(
+                &mut cols[k],
+                "servo-fit-response",
+                std::slice::from_ref(s),
+                "t [ms]",
+                "rod [mm]",
+                plot_h,
+            );
+        }
+    });
+}
+
+fn series_plot(ui: &mut Ui, id: &str, series: &[Series], x: &str, y: &str, height: f32) {
+    Plot::new(id)
+        .height(height)
+        .x_axis_label(x)
+        .y_axis_label(y)
+        .legend(Legend::default())
+        .show(ui, |plot| {
+            for (k, s) in series.iter().enumerate() {
+                let c = color(palette::PINS[k % palette::PINS.len()]);
+                plot.points(
+                    Points::new(format!("{} measured", s.label), s.measured.clone())
+                        .color(c)
+                        .radius(2.5),
+                );
+                plot.line(Line::new(format!("{} model", s.label), s.model.clone()).color(c));
+            }
+        });
+}
