@@ -438,3 +438,33 @@ fn the_readme_screenshots_are_the_current_window() {
         stale.join("\n")
     );
 }
+
+/// The Test bench's Servo bench section after a fit of the frictions and the mass to the
+/// shipped examples (speeds and a time response).
+#[test]
+fn test_bench_servo_bench_fit() {
+    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let read = |n: &str| std::fs::read_to_string(examples.join(n)).unwrap();
+    let speeds = valve_designer::io::servo_bench::read_servo_speeds(
+        &read("servo_bench.csv"),
+        "servo_bench.csv",
+    )
+    .unwrap();
+    let response =
+        valve_designer::io::servo_bench::read_response(&read("servo_step.csv"), "servo_step.csv")
+            .unwrap();
+    let mut h = common::harness_with(move |app| {
+        app.store.servo_bench.speeds = Some(std::sync::Arc::new(speeds));
+        app.store.servo_bench.response = Some(std::sync::Arc::new(response));
+        app.set_tab(Tab::TestBench);
+    });
+    h.run();
+    common::click(&mut h, "Servo bench (servo-level model update)");
+    common::click(&mut h, "moving mass");
+    common::click(&mut h, "Fit servo");
+    common::run_until(&mut h, 120, |app| {
+        app.store.servo_bench.tool.running.is_none()
+    });
+    assert!(shows(&h, "rod position residuals RMS"));
+    h.snapshot_options("test_bench_servo_fit", &options());
+}

@@ -10,3 +10,4 @@ pub mod flow_test;
 pub mod measured;
 pub mod servo_data;
 pub mod servo_fit;
+pub mod servo_model;

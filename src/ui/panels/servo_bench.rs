@@ -7,7 +7,7 @@
 use std::sync::Arc;
 
 use egui::{Grid, RichText, Ui};
-use egui_plot::{Legend, Line, Plot, Points};
+use egui_plot::{Corner, Legend, Line, Plot, Points};
 
 use crate::analysis::bench::servo_data::{MeasuredResponse, ServoSpeeds};
 use crate::analysis::bench::servo_fit::{
@@ -379,12 +379,18 @@ fn results(ui: &mut Ui, view: &ServoFitView, height: f32) {
     });
 }
 
+/// Measured points and fitted lines; the legend where the data are not (speeds rise to
+/// the right, the rod from the bottom left).
 fn series_plot(ui: &mut Ui, id: &str, series: &[Series], x: &str, y: &str, height: f32) {
     Plot::new(id)
         .height(height)
         .x_axis_label(x)
         .y_axis_label(y)
-        .legend(Legend::default())
+        .legend(Legend::default().position(if series.len() > 1 {
+            Corner::LeftTop
+        } else {
+            Corner::RightBottom
+        }))
         .show(ui, |plot| {
             for (k, s) in series.iter().enumerate() {
                 let c = color(palette::PINS[k % palette::PINS.len()]);
