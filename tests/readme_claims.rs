@@ -2927,6 +2927,7 @@ fn servo_bench_fits_frictions_and_mass_and_applies_them_as_one_edit() {
     );
     assert_eq!(d.dynamics.as_ref().unwrap().mass_kg, mass);
     assert_eq!(d.name, before.name);
+    assert!(shows(&h, "applied to the design"));
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().store.design, before);
     // Holding the overlaps to a metrology: the fit says which ones it used.
@@ -2945,4 +2946,9 @@ fn servo_bench_fits_frictions_and_mass_and_applies_them_as_one_edit() {
         .result;
     assert_eq!(r.overlaps_um.as_ref().unwrap().len(), 4);
     assert!(shows(&h, "overlaps held to the metrology"));
+    // New data: the fit of the old ones can no longer be applied.
+    click(&mut h, "Load servo speeds CSV…");
+    pick_file(&mut h, "Servo-bench speeds", "servo_bench.csv");
+    assert!(h.state().store.servo_bench.tool.last.is_none());
+    assert!(h.query_by_label("Apply servo fit to design").is_none());
 }

@@ -204,7 +204,11 @@ fn one_body_cannot_tell_the_supply_from_the_frictions_and_says_why() {
 #[test]
 fn a_tandem_tested_each_body_alone_and_both_gives_frictions_and_each_supply() {
     let mut truth = truth_one_body();
-    truth.tandem = Some(TandemSection::default());
+    // Body 2's valve 15 µm ahead (δ): body 2's rows are at its own opening X + δ.
+    truth.tandem = Some(TandemSection {
+        desync_um: 15.0,
+        ..TandemSection::default()
+    });
     let p = [
         ServoFitParam::FrictionExt,
         ServoFitParam::FrictionRet,
@@ -214,9 +218,11 @@ fn a_tandem_tested_each_body_alone_and_both_gives_frictions_and_each_supply() {
     ServoFitParam::SupplyBody2.set(&mut truth, 35.6);
     let data = speeds(&truth, &[Bodies::Both, Bodies::Body1, Bodies::Body2], 0.1);
     let start = Design {
-        tandem: Some(TandemSection::default()),
+        tandem: truth.tandem.clone(),
         ..Design::default()
     };
+    let mut start = start;
+    ServoFitParam::SupplyBody2.set(&mut start, 35.0);
     let r = fit_servo(
         &start,
         Some(&data),
@@ -255,6 +261,16 @@ fn the_lever_ratio_is_recovered_from_speeds_against_the_lever() {
         .iter()
         .map(|pct| pct / 100.0 * x_max_mm * 3.3)
         .collect();
+    // Beyond G·x_max the spool stops: the lever at 1.25 × full opening gives full speed.
+    for k in 0..data.len() {
+        if (data.input[k].abs() - x_max_mm * 3.3).abs() < 1e-9 {
+            data.input.push(data.input[k] * 1.25);
+            data.speed_m_s.push(data.speed_m_s[k]);
+            let load = data.load_at(k);
+            data.load_n.as_mut().unwrap().push(load);
+            data.line.push(data.line.len() + 2);
+        }
+    }
     let mut start = truth.clone();
     start.stroke.lever_ratio = 4.0;
     let p = [ServoFitParam::LeverRatio];
@@ -346,38 +362,63 @@ fn a_one_body_design_refuses_rows_of_body_2() {
     assert!(e.starts_with("supply_body2: needs a tandem design"), "{e}");
 }
 
-#[test]
-fn the_moving_mass_is_recovered_from_a_time_response() {
-    use valve_designer::analysis::bench::servo_data::MeasuredResponse;
+/// A model-made time response of `truth` to `lever` (m) at times `t` (s): the loop left
+/// to settle for 0.3 s with the lever held (its rest force moves the rod to where the
+/// spool balances it), then driven; the rod from where it settled, with noise `sd_m`.
+fn model_made_response(truth: &Design, t: &[f64], lever: &[f64], sd_m: f64) -> Vec<f64> {
     use valve_designer::model::closed_loop::{ClosedLoop, Input, ModelKind};
-    let mut truth = truth_one_body();
-    let mut dynamics = truth.dynamics_or_default();
-    dynamics.mass_kg = 40.0;
-    truth.dynamics = Some(dynamics.clone());
-    // A lever step of 1 mm ramped over 2 ms at 5 ms, sampled at 2 kHz for 60 ms.
-    let t: Vec<f64> = (0..=120).map(|k| f64::from(k) * 5e-4).collect();
-    let lever: Vec<f64> = t
-        .iter()
-        .map(|t| 1e-3 * ((t - 5e-3) / 2e-3).clamp(0.0, 1.0))
-        .collect();
-    let input = Input::Samples(t.iter().copied().zip(lever.iter().copied()).collect());
+    let settle = 0.3;
+    let input = Input::Samples(
+        t.iter()
+            .map(|t| t + settle)
+            .zip(lever.iter().copied())
+            .collect(),
+    );
     let model = ClosedLoop::new(
         &truth.to_servo().unwrap(),
         ModelKind::Dynamic,
-        dynamics.to_model(),
+        truth.dynamics_or_default().to_model(),
     )
     .unwrap();
+    let end = settle + t[t.len() - 1];
     let response =
-        valve_designer::analysis::dynamics::bode::time_response(&model, &input, 0.06, 100_000)
+        valve_designer::analysis::dynamics::bode::time_response(&model, &input, end, 1_000_000)
             .unwrap();
+    let s = &response.samples;
     let at = |time: f64| {
-        let s = &response.samples;
         let k = s.partition_point(|x| x.t_s <= time).clamp(1, s.len() - 1);
         let (a, b) = (s[k - 1], s[k]);
         a.body_m + (b.body_m - a.body_m) * (time - a.t_s) / (b.t_s - a.t_s).max(1e-15)
     };
+    let rest = at(settle);
+    // Settled: only the leakage-limited creep is left, under 0.5 µm over the last 50 ms
+    // of the hold.
+    assert!((at(settle - 0.05) - rest).abs() < 5e-7, "not settled");
     let mut noise = Noise(11);
-    let rod: Vec<f64> = t.iter().map(|&time| at(time) + noise.next(1e-6)).collect();
+    t.iter()
+        .map(|&time| at(time + settle) - rest + noise.next(sd_m))
+        .collect()
+}
+
+/// A lever step of 1 mm ramped over 2 ms at 5 ms, sampled at 2 kHz for 60 ms.
+fn step_lever() -> (Vec<f64>, Vec<f64>) {
+    let t: Vec<f64> = (0..=120).map(|k| f64::from(k) * 5e-4).collect();
+    let lever = t
+        .iter()
+        .map(|t| 1e-3 * ((t - 5e-3) / 2e-3).clamp(0.0, 1.0))
+        .collect();
+    (t, lever)
+}
+
+#[test]
+fn the_moving_mass_is_recovered_from_a_time_response() {
+    use valve_designer::analysis::bench::servo_data::MeasuredResponse;
+    let mut truth = truth_one_body();
+    let mut dynamics = truth.dynamics_or_default();
+    dynamics.mass_kg = 40.0;
+    truth.dynamics = Some(dynamics);
+    let (t, lever) = step_lever();
+    let rod = model_made_response(&truth, &t, &lever, 1e-6);
     let measured = MeasuredResponse {
         name: "step".into(),
         line: (2..t.len() + 2).collect(),
@@ -399,12 +440,16 @@ fn the_moving_mass_is_recovered_from_a_time_response() {
     let m = value(&r, p[0]);
     let sd = r.values[0].std_error;
     assert!(
-        (m - 40.0).abs() < 2.0 && (m - 40.0).abs() < 3.0 * sd.max(0.1),
+        (m - 40.0).abs() < 0.5 && (m - 40.0).abs() < 3.0 * sd.max(0.1),
         "{m} ± {sd}: {}",
         r.verdict()
     );
+    // Every other parameter true: the residuals are the noise's (1 µm).
     let (before, after) = r.rms_rod_mm.unwrap();
-    assert!(after < before, "{before} → {after}");
+    assert!(
+        after < 1.5e-3 && before > 10.0 * after,
+        "{before} → {after} mm"
+    );
 }
 
 fn cli(args: &[&str]) -> std::process::Output {
@@ -494,7 +539,7 @@ fn fit_servo_refuses_bad_input_with_code_2_naming_it() {
     );
     bad(
         &[&m[..], &["friction_ext", "--metrology-um", "1,2,3"]].concat(),
-        "needs 4 values",
+        "metrology: 3 values given: this design has one body: give 4 values a–d",
     );
     bad(&["fit-servo", "--params", "mass"], "no servo-bench data");
     bad(
@@ -507,4 +552,43 @@ fn fit_servo_refuses_bad_input_with_code_2_naming_it() {
         ],
         "unknown column",
     );
+}
+
+#[test]
+fn the_response_is_taken_from_where_lever_and_rod_rest() {
+    use valve_designer::analysis::bench::servo_data::MeasuredResponse;
+    // The shipped step with the transducers' zeros elsewhere: lever +2 mm, rod −5 mm.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/servo_step.csv"
+    ))
+    .unwrap();
+    let r = valve_designer::io::servo_bench::read_response(&text, "step").unwrap();
+    let shifted = MeasuredResponse {
+        lever_m: r.lever_m.iter().map(|x| x + 2e-3).collect(),
+        rod_m: r.rod_m.iter().map(|y| y - 5e-3).collect(),
+        ..r.clone()
+    };
+    let mut start = Design::default();
+    start.jack.friction_ext_n = 180.0;
+    start.jack.friction_ret_n = 140.0;
+    let p = [ServoFitParam::Mass];
+    let a = fit_servo(&start, None, Some(&r), &options(&p), &Progress::default()).unwrap();
+    let b = fit_servo(
+        &start,
+        None,
+        Some(&shifted),
+        &options(&p),
+        &Progress::default(),
+    )
+    .unwrap();
+    assert!((value(&a, p[0]) - 40.0).abs() < 0.5, "{:?}", a.values);
+    assert!(
+        (value(&a, p[0]) - value(&b, p[0])).abs() < 0.01,
+        "{:?} {:?}",
+        a.values,
+        b.values
+    );
+    let (_, after) = b.rms_rod_mm.unwrap();
+    assert!(after < 2e-3, "{after} mm");
 }

@@ -155,6 +155,28 @@ fn text(r: &ServoFitResult, out: Option<&Path>) -> String {
                 w.after_mm_s
             );
         }
+        let axis = r.input_axis.map_or("input", |a| a.column());
+        let _ = writeln!(
+            s,
+            "\n  {:>11} {:>9} {:<14} {:>12} {:>12} {:>12}",
+            axis, "load [N]", "bodies", "measured", "model", "residual"
+        );
+        for p in &r.speeds {
+            let _ = writeln!(
+                s,
+                "  {:>11} {:>9} {:<14} {:>12.3} {:>12.3} {:>12.3}",
+                p.input,
+                p.load_n,
+                p.bodies.label(),
+                p.measured_mm_s,
+                p.after_mm_s,
+                p.after_mm_s - p.measured_mm_s
+            );
+        }
+        let _ = writeln!(
+            s,
+            "  (speeds in mm/s; residual = model − measured after the fit)"
+        );
     }
     if let Some((b, a)) = r.rms_rod_mm {
         let _ = writeln!(
@@ -164,6 +186,7 @@ fn text(r: &ServoFitResult, out: Option<&Path>) -> String {
             a * 1e3,
             r.response.len()
         );
+        let _ = writeln!(s, "  (each sample in the JSON output: --format json)");
     }
     if let Some(p) = out {
         let _ = writeln!(s, "\nfitted design written to {}", p.display());
@@ -188,6 +211,11 @@ fn json(r: &ServoFitResult) -> String {
         .iter()
         .map(|p| serde_json::json!({"input": p.input, "load_n": p.load_n, "body": p.bodies.code(), "measured_mm_s": p.measured_mm_s, "before_mm_s": p.before_mm_s, "after_mm_s": p.after_mm_s}))
         .collect();
+    let response: Vec<serde_json::Value> = r
+        .response
+        .iter()
+        .map(|p| serde_json::json!({"t_s": p.t_s, "measured_mm": p.measured_mm, "before_mm": p.before_mm, "after_mm": p.after_mm}))
+        .collect();
     let v = serde_json::json!({
         "verdict": r.verdict(),
         "converged": r.termination == LmTermination::Converged,
@@ -198,6 +226,7 @@ fn json(r: &ServoFitResult) -> String {
         "rms_speed_mm_s": r.rms_speed_mm_s.map(|(b, a)| serde_json::json!({"before": b, "after": a})),
         "rms_rod_mm": r.rms_rod_mm.map(|(b, a)| serde_json::json!({"before": b, "after": a})),
         "speeds": speeds,
+        "response": response,
     });
     serde_json::to_string_pretty(&v).unwrap_or_default()
 }

@@ -69,6 +69,17 @@ pub fn read_servo_speeds(text: &str, name: &str) -> Result<ServoSpeeds, CsvError
         Err(_) => None,
     };
     let input = required(&table, axis.column())?;
+    if axis == ServoAxis::OpeningPct
+        && let Some((line, v)) = table.rows.iter().find(|(_, v)| v[input].abs() > 100.0)
+    {
+        return Err(CsvError::Malformed {
+            line: *line,
+            message: format!(
+                "opening_pct = {}: must be in −100…100 (% of x_max; the spool stops there)",
+                v[input]
+            ),
+        });
+    }
     Ok(ServoSpeeds {
         name: name.to_string(),
         line: table.rows.iter().map(|(l, _)| *l).collect(),
@@ -150,6 +161,12 @@ mod tests {
         );
         let e = read_servo_speeds("opening_pct,speed_mm_s,body\n1,1,0\n2,2,3\n", "s").unwrap_err();
         assert!(e.to_string().contains("line 3: body = 3"), "{e}");
+        let e = read_servo_speeds("opening_pct,speed_mm_s\n1,1\n120,2\n", "s").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 3: opening_pct = 120: must be in −100…100"),
+            "{e}"
+        );
         let e = read_servo_speeds("opening_pct,speed\n1,1\n2,2\n", "s").unwrap_err();
         assert!(e.to_string().contains("unknown column 'speed'"), "{e}");
         let e = read_response("t_s,lever_mm,rod_mm\n0,0,0\n0,1,0\n", "r").unwrap_err();

@@ -225,3 +225,19 @@ impl LeverPlay {
         self.played.get()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Input;
+
+    #[test]
+    fn samples_are_linear_between_points_and_held_beyond() {
+        let input = Input::Samples(vec![(0.0, 0.0), (1.0, 2.0), (3.0, 2.0)].into());
+        assert_eq!(input.value_and_rate(-1.0), (0.0, 0.0));
+        let (x, rate) = input.value_and_rate(0.25);
+        assert!((x - 0.5).abs() < 1e-15 && (rate - 2.0).abs() < 1e-15);
+        assert_eq!(input.value_and_rate(2.0), (2.0, 0.0));
+        assert_eq!(input.value(5.0), 2.0);
+        assert_eq!(input.end_s(), 3.0);
+    }
+}

@@ -157,3 +157,27 @@ pub struct MeasuredResponse {
     /// Rod (body) position (m).
     pub rod_m: Vec<f64>,
 }
+
+impl MeasuredResponse {
+    /// Where the lever and the rod rest before the lever moves (m): their means over the
+    /// samples until the lever first leaves its first value by more than 1 % of its
+    /// range (the first sample alone when it moves at once).
+    #[must_use]
+    pub fn rest(&self) -> (f64, f64) {
+        let (lo, hi) = self
+            .lever_m
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            });
+        let first = self.lever_m[0];
+        let n = self
+            .lever_m
+            .iter()
+            .position(|x| (x - first).abs() > 0.01 * (hi - lo))
+            .unwrap_or(self.lever_m.len())
+            .max(1);
+        let mean = |v: &[f64]| v[..n].iter().sum::<f64>() / n as f64;
+        (mean(&self.lever_m), mean(&self.rod_m))
+    }
+}

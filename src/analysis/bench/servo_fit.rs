@@ -2,7 +2,7 @@
 //! Levenberg–Marquardt fit of the seal frictions, the supply pressure of each body, the
 //! lever ratio and the moving mass to servo-bench speeds (E12–E13, E15 for a tandem) and
 //! a time response (the dynamic loop, §15), with the valve's overlaps held to a metrology
-//! (`u = m − 2r`, the apparent overlap `m` of E4's rounded edge).
+//! (`u = m − 2r`, the apparent overlap `m` of E10).
 //!
 //! What speeds can tell apart: in steady motion the force balance reads
 //! `P·S1 − R·S2 − Δ(v, X) = F_L + F_ext` (extending), the pressure drops `Δ` set by the
@@ -27,7 +27,7 @@ pub struct ServoFitOptions {
     pub params: Vec<ServoFitParam>,
     /// Apparent overlaps a–d measured on body 1's valve (µm), and on body 2's for a
     /// tandem whose body 2 has a valve of its own; the overlaps are held to
-    /// `u = m − 2r` (SPEC E4).
+    /// `u = m − 2r` (SPEC E10).
     pub metrology_um: Option<Vec<f64>>,
     /// The solver's options.
     pub lm: LmOptions,
@@ -98,6 +98,8 @@ pub struct ServoFitResult {
     pub values: Vec<ServoFittedValue>,
     /// The overlaps the metrology set, body 1's then body 2's (µm).
     pub overlaps_um: Option<Vec<f64>>,
+    /// What the speed rows' input is.
+    pub input_axis: Option<ServoAxis>,
     /// Speed rows.
     pub speeds: Vec<SpeedResidual>,
     /// Time-response samples.
@@ -203,7 +205,7 @@ pub enum ServoFitError {
     },
     /// A metrology that gives an overlap outside its range.
     #[error(
-        "--metrology-um: {which} edge {edge}: apparent overlap {measured_um} µm − 2 × radius {radius_um} µm = {overlap_um} µm: the overlap must be in {min}…{max} µm"
+        "metrology: {which} edge {edge}: apparent overlap {measured_um} µm − 2 × radius {radius_um} µm = {overlap_um} µm: the overlap must be in {min}…{max} µm"
     )]
     Metrology {
         /// Body 1 or body 2.
@@ -221,23 +223,29 @@ pub enum ServoFitError {
         /// Allowed range.
         max: f64,
     },
-    /// A metrology of the wrong length.
-    #[error(
-        "--metrology-um needs 4 values a,b,c,d (µm), or 8 for a tandem whose body 2 has its own valve; got {0}"
-    )]
-    MetrologyLength(usize),
+    /// A metrology of the wrong length for the design.
+    #[error("metrology: {got} values given: {design_has}")]
+    MetrologyLength {
+        /// Values given.
+        got: usize,
+        /// What this design needs.
+        design_has: &'static str,
+    },
     /// The starting design makes no servo.
     #[error("the starting design is invalid: {0}")]
     Invalid(#[from] crate::design::ValidationErrors),
     /// The model fails at the start.
     #[error("the model fails at the starting values: {0}")]
     Solve(String),
+    /// Data with nothing to fit to.
+    #[error("{0}")]
+    NoSignal(&'static str),
     /// A cancel was asked for.
     #[error("cancelled")]
     Cancelled,
 }
 
-/// The overlaps of `design` held to a metrology: `u = m − 2r` per edge (SPEC E4), body 1
+/// The overlaps of `design` held to a metrology: `u = m − 2r` per edge (SPEC E10), body 1
 /// from the first four values, body 2 (its own overlaps) from the next four.
 ///
 /// # Errors
@@ -267,8 +275,14 @@ pub fn hold_to_metrology(
         Ok(u)
     };
     let mut overlaps = Vec::new();
+    let body2_own = design
+        .tandem
+        .as_ref()
+        .and_then(|t| t.body2.as_ref())
+        .and_then(|b| b.edges.as_ref())
+        .is_some_and(|e| e.overlap_um.is_some());
     match metrology_um.len() {
-        4 => {
+        4 if !body2_own => {
             d.edges.overlap_um = held("body 1", metrology_um, d.edges.radius_um)?;
             overlaps.extend(d.edges.overlap_um);
         }
@@ -285,7 +299,16 @@ pub fn hold_to_metrology(
             body2.edges.get_or_insert_with(Default::default).overlap_um = Some(u2);
             overlaps.extend(u2);
         }
-        n => return Err(ServoFitError::MetrologyLength(n)),
+        n => {
+            let design_has = if body2_own {
+                "this tandem's body 2 has overlaps of its own: give 8 values, body 1's a–d then body 2's"
+            } else if design.tandem.is_some() {
+                "give 4 values a–d (body 2 shares body 1's overlaps)"
+            } else {
+                "this design has one body: give 4 values a–d"
+            };
+            return Err(ServoFitError::MetrologyLength { got: n, design_has });
+        }
     }
     Ok((d, overlaps))
 }
@@ -303,6 +326,18 @@ fn check(
     if speeds.is_none() && response.is_none() {
         return Err(ServoFitError::NoData);
     }
+    if speeds.is_some_and(|s| s.speed_m_s.iter().all(|v| *v == 0.0)) {
+        return Err(ServoFitError::NoSignal(
+            "the servo speeds are all 0: nothing to fit to",
+        ));
+    }
+    if let Some(r) = response
+        && r.rod_m.iter().all(|y| *y == r.rod_m[0])
+    {
+        return Err(ServoFitError::NoSignal(
+            "the time response's rod never moves: nothing to fit to",
+        ));
+    }
     let lever = speeds.is_some_and(|s| s.axis == ServoAxis::LeverMm) || response.is_some();
     for p in params {
         let why = match p {
@@ -314,14 +349,6 @@ fn check(
             }
             ServoFitParam::SupplyBody2 if design.tandem.is_none() => {
                 "needs a tandem design ([tandem]): this design has one body"
-            }
-            ServoFitParam::FrictionExt
-            | ServoFitParam::FrictionRet
-            | ServoFitParam::Supply
-            | ServoFitParam::SupplyBody2
-                if speeds.is_none() =>
-            {
-                "needs speeds (a time response alone hardly depends on it)"
             }
             _ => continue,
         };
@@ -347,8 +374,8 @@ fn check(
 
 /// Fits `options.params` of `design` to the servo bench's `speeds` and `response`
 /// (either or both), each residual scaled by its data's full scale, within the SPEC
-/// ranges. `progress` counts the iterations; a cancel stops it within one model
-/// evaluation.
+/// ranges. `progress` counts the mass scan's runs (when the mass is fitted), then the
+/// iterations; a cancel stops it within one model evaluation.
 ///
 /// # Errors
 /// [`ServoFitError`], naming the parameter, the row or the edge.
@@ -368,11 +395,20 @@ pub fn fit_servo(
         }
         None => (design.clone(), None),
     };
-    let start = if params.contains(&ServoFitParam::Mass) || response.is_some() {
+    let mut start = if params.contains(&ServoFitParam::Mass) {
         with_dynamics(&start)
     } else {
         start
     };
+    // Body 1's supply is body 1's: on a tandem whose body 2 takes body 1's, body 2 keeps
+    // its value as its own while body 1's moves.
+    if start.tandem.is_some()
+        && params.contains(&ServoFitParam::Supply)
+        && !params.contains(&ServoFitParam::SupplyBody2)
+    {
+        let p2 = ServoFitParam::SupplyBody2.get(&start);
+        ServoFitParam::SupplyBody2.set(&mut start, p2);
+    }
     start.validate()?;
     let evaluate = |d: &Design| -> Result<(Vec<f64>, Vec<f64>), String> {
         let v = speeds
@@ -432,9 +468,17 @@ pub fn fit_servo(
     // The response rings at the hydraulic natural frequency, whose period moves with the
     // mass: the cost has a valley per ringing phase. The mass starts at the best of a
     // log-spaced scan over its range (the other parameters at their start).
-    if let Some(i) = params.iter().position(|p| *p == ServoFitParam::Mass) {
+    let mass = params.iter().position(|p| *p == ServoFitParam::Mass);
+    let scan_steps = if mass.is_some() {
+        MASS_SCAN_POINTS + 2
+    } else {
+        0
+    };
+    progress.set_total(scan_steps + options.lm.max_iterations);
+    if let Some(i) = mass {
         let range = ServoFitParam::Mass.range();
         let cost = |m: f64| {
+            progress.advance();
             let mut p = p0.clone();
             p[i] = m;
             residuals(&p).map_or(f64::INFINITY, |r| r.iter().map(|x| x * x).sum())
@@ -450,7 +494,6 @@ pub fn fit_servo(
     }
     let lower: Vec<f64> = params.iter().map(|p| p.range().min).collect();
     let upper: Vec<f64> = params.iter().map(|p| p.range().max).collect();
-    progress.set_total(options.lm.max_iterations);
     let report = levenberg_marquardt(residuals, &p0, &lower, &upper, &options.lm, || {
         progress.advance();
         progress.cancelled()
@@ -458,7 +501,18 @@ pub fn fit_servo(
     if progress.cancelled() {
         return Err(ServoFitError::Cancelled);
     }
-    let report = report.ok_or(ServoFitError::Cancelled)?;
+    // The start was evaluated above; a start the bounds moved may not be.
+    let report = report.ok_or_else(|| {
+        ServoFitError::Solve(format!(
+            "the model fails at the start clamped into the ranges: {}",
+            params
+                .iter()
+                .zip(&p0)
+                .map(|(p, v)| format!("{} = {v}", p.key()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+    })?;
     progress.set_total(progress.get().0);
     let fitted = with(&report.params);
     let (v1, y1) = evaluate(&fitted).map_err(ServoFitError::Solve)?;
@@ -509,6 +563,7 @@ pub fn fit_servo(
         overlaps_um,
         rms_speed_mm_s: speeds.map(|s| (rms(&v0, &s.speed_m_s, 1e3), rms(&v1, &s.speed_m_s, 1e3))),
         rms_rod_mm: response.map(|r| (rms(&y0, &r.rod_m, 1e3), rms(&y1, &r.rod_m, 1e3))),
+        input_axis: speeds.map(|s| s.axis),
         speeds: speed_rows,
         response: response_rows,
         iterations: report.iterations,
@@ -556,6 +611,24 @@ mod tests {
             .to_string();
         assert!(e.contains("edge b") && e.contains("10000"), "{e}");
         let e = hold_to_metrology(&d, &[1.0, 2.0]).unwrap_err().to_string();
-        assert!(e.contains("needs 4 values"), "{e}");
+        assert!(e.contains("this design has one body: give 4 values"), "{e}");
+        let mut t = d.clone();
+        t.tandem = Some(crate::design::TandemSection::default());
+        t.tandem.as_mut().unwrap().body2 = Some(crate::design::Body2Section::default());
+        let b2 = t.tandem.as_mut().unwrap().body2.as_mut().unwrap();
+        b2.edges = Some(crate::design::EdgesOverride {
+            overlap_um: Some([10.0; 4]),
+            ..Default::default()
+        });
+        let e = hold_to_metrology(&t, &[30.0; 4]).unwrap_err().to_string();
+        assert!(
+            e.contains("body 2 has overlaps of its own: give 8 values"),
+            "{e}"
+        );
+        let (held, u) =
+            hold_to_metrology(&t, &[30.0, 30.0, 30.0, 30.0, 24.0, 24.0, 24.0, 24.0]).unwrap();
+        assert_eq!(u.len(), 8);
+        let r2 = held.body2().edges.radius_um;
+        assert!((held.body2().edges.overlap_um[1] - (24.0 - 2.0 * r2[1])).abs() < 1e-12);
     }
 }

@@ -209,42 +209,52 @@ pub(super) fn model_response(d: &Design, r: &MeasuredResponse) -> Result<Vec<f64
         )
         .map_err(|e| e.to_string())?
     };
-    let t0 = r.t_s[0];
+    // The model starts centred (lever, rod and spool at 0, the blocked pressures of
+    // X = 0) and is first left to settle with the lever held: an unequal-area jack's rest
+    // force moves the rod to where the spool balances it within the seals' friction. The
+    // measured signals are taken from where they rest before the lever moves, the
+    // model's from where it settled.
+    let t0 = r.t_s[0] - SETTLE_S;
+    let (lever0, rod0) = r.rest();
     let samples: Arc<[(f64, f64)]> = r
         .t_s
         .iter()
         .zip(&r.lever_m)
-        .map(|(t, x)| (t - t0, *x))
+        .map(|(t, x)| (t - t0, x - lever0))
         .collect();
     let input = Input::Samples(samples);
     let end = r.t_s[r.t_s.len() - 1] - t0;
     let mut run = model.start();
     let mut states: Vec<(f64, f64)> = Vec::new();
-    let min_dt = r
-        .t_s
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::INFINITY, f64::min);
-    // Tight tolerances and a step no longer than the sampling: the residuals must move
-    // smoothly with the parameters for the finite-difference Jacobian.
+    let mut dt: Vec<f64> = r.t_s.windows(2).map(|w| w[1] - w[0]).collect();
+    dt.sort_by(f64::total_cmp);
+    // Tight tolerances and a step no longer than the typical sampling (the median: one
+    // close pair of samples must not slow every run): the residuals must move smoothly
+    // with the parameters for the finite-difference Jacobian.
     let tol = Tolerances {
         rtol: 1e-8,
         atol_fraction: 1e-9,
-        h_max: min_dt,
+        h_max: dt[dt.len() / 2],
         ..Tolerances::default()
     };
+    let mut settled = 0.0;
+    model
+        .advance(&mut run, &input, SETTLE_S, &tol, |s| settled = s.body_m)
+        .map_err(|e| e.to_string())?;
+    states.push((SETTLE_S, settled));
     model
         .advance(&mut run, &input, end, &tol, |s| {
             states.push((s.t_s, s.body_m));
         })
         .map_err(|e| e.to_string())?;
-    // The rod starts where it was measured first, at rest: the model's from 0.
-    let y0 = r.rod_m[0];
     Ok(r.t_s
         .iter()
-        .map(|t| y0 + interpolate(&states, t - t0))
+        .map(|t| rod0 + interpolate(&states, t - t0) - settled)
         .collect())
 }
+
+/// How long the model settles with the lever held before the measured response (s).
+pub const SETTLE_S: f64 = 0.3;
 
 /// Linear interpolation in `(t, y)` samples, held beyond the ends.
 fn interpolate(samples: &[(f64, f64)], t: f64) -> f64 {

@@ -379,7 +379,12 @@ impl DesignerApp {
             read_servo_speeds(&text, &name).map(|s| state.speeds = Some(Arc::new(s)))
         };
         match loaded {
-            Ok(()) => self.info(format!("loaded servo-bench data {name}")),
+            Ok(()) => {
+                // A fit of the data it replaces no longer applies.
+                state.tool.cancel("cancelled: new data loaded");
+                state.tool.last = None;
+                self.info(format!("loaded servo-bench data {name}"));
+            }
             Err(e) => self.fail(format!("invalid servo-bench CSV {}: {e}", path.display())),
         }
     }

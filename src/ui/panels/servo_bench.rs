@@ -247,7 +247,7 @@ impl ServoBenchForm {
         });
         ui.horizontal_wrapped(|ui| {
             ui.checkbox(&mut self.hold_overlaps, "hold the overlaps to the metrology")
-                .on_hover_text("u = m − 2r on each edge (SPEC E4): the measured apparent overlap m less twice the edge's radius");
+                .on_hover_text("u = m − 2r on each edge (SPEC E10): the measured apparent overlap m less twice the edge's radius");
             for (v, l) in self.metrology_um.iter_mut().zip(["m_a", "m_b", "m_c", "m_d"]) {
                 let label = ui.label(l);
                 ui.add_enabled(self.hold_overlaps, egui::DragValue::new(v).range(-50.0..=200.0).speed(0.1).suffix(" µm"))
@@ -290,7 +290,9 @@ impl ServoBenchForm {
             ui.label(RichText::new(m).color(ERROR));
         }
         if let Some((fitted_on, view)) = &state.tool.last {
-            if fitted_on != design {
+            if *design == view.result.design {
+                ui.label(RichText::new("applied to the design").color(color(palette::PASS)));
+            } else if fitted_on != design {
                 ui.label(
                     RichText::new("this fit was made on an earlier design: fit again to apply it")
                         .color(WARNING),
