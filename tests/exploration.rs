@@ -139,6 +139,7 @@ fn doe_virtual_tests_fit_a_surface_and_find_an_optimum() {
         &runs,
         &responses,
         &default_reference(),
+        &valve_designer::analysis::SpecLimits::default(),
         &AtomicBool::new(false),
         &AtomicUsize::new(0),
     )

@@ -51,6 +51,7 @@ fn monte_carlo_verdicts_equal_the_full_computation_on_200_samples() {
         redundancy: Some(RedundancyOptions::default()),
         corners: false,
         allocation: None,
+        to_pass: false,
     };
     let ids: Vec<&str> = mc.items.iter().map(|i| i.id.as_str()).collect();
     for id in [

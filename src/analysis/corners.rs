@@ -75,6 +75,7 @@ pub fn corner_sheets(
     let options = EvaluateOptions {
         corners: false,
         allocation: None,
+        to_pass: false,
         ..options.clone()
     };
     let at = |t: f64| -> Result<Evaluation, EvaluateError> {

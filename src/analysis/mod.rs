@@ -22,9 +22,10 @@ pub mod progress;
 pub mod redundancy;
 pub mod spec;
 pub mod statics;
+pub mod to_pass;
 
 pub use progress::{Cancelled, Progress};
-pub use spec::{SpecItem, SpecLimits, Verdict};
+pub use spec::{SpecItem, SpecLimits, ToPass, Verdict};
 pub use statics::curves::{AnalysisError, CurveSet, LoadSpeed, SolveStats};
 pub use statics::figures::{FigureOptions, Figures};
 pub use statics::mixability::{Mixability, ReferenceKind, SpeedReference};
@@ -103,6 +104,25 @@ pub fn analyze(
     })
 }
 
+/// [`analyze`] of a design on its servo, with what only the design knows: the dead
+/// stroke per side (E21) of both bodies of a `[tandem]` and of the lever backlash
+/// (`[dynamics] lever_backlash_um`). The workflow, the Monte Carlo and the DOE read a
+/// design through it, so that the sheet is the same wherever it is made.
+///
+/// # Errors
+/// [`AnalysisError`] if a solve fails or the grid size is out of range.
+pub fn analyze_design(
+    design: &crate::design::Design,
+    servo: &Servo,
+    reference: Option<&SpeedReference>,
+    options: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
+    let mut a = analyze(servo, design.oil_temperature_c(), reference, options)?;
+    a.figures.dead_stroke_sides = statics::dead_stroke::of_design(design);
+    a.spec = spec_sheet(&options.limits, design, &a, None, None);
+    Ok(a)
+}
+
 /// What [`evaluate`] computes beyond the static suite.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct EvaluateOptions {
@@ -117,6 +137,9 @@ pub struct EvaluateOptions {
     pub corners: bool,
     /// Also the tolerance allocation (SPEC §16; tens of seconds).
     pub allocation: Option<explore::allocate::AllocateOptions>,
+    /// Also what would make each failing item pass (SPEC §18, [`to_pass`]): each failing
+    /// item's `to_pass`.
+    pub to_pass: bool,
 }
 
 impl EvaluateOptions {
@@ -133,6 +156,7 @@ impl EvaluateOptions {
             redundancy: Some(redundancy::RedundancyOptions::default()),
             corners: false,
             allocation: None,
+            to_pass: false,
         }
     }
 }
@@ -184,6 +208,9 @@ pub enum EvaluateError {
     /// The tolerance allocation failed or was cancelled.
     #[error("tolerance allocation: {0}")]
     Allocation(#[from] explore::allocate::AllocateError),
+    /// The search for what would pass was cancelled.
+    #[error("what would pass: cancelled")]
+    ToPassCancelled,
 }
 
 /// The closed-loop options of `design`: its `[dynamics]` model and parameters, the
@@ -235,12 +262,7 @@ pub fn statics(
     options: &EvaluateOptions,
 ) -> Result<Statics, EvaluateError> {
     let servo = design.to_servo()?;
-    let mut analysis = analyze(
-        &servo,
-        design.oil_temperature_c(),
-        Some(reference),
-        &options.analysis,
-    )?;
+    let mut analysis = analyze_design(design, &servo, Some(reference), &options.analysis)?;
     let redundancy = match &options.redundancy {
         // The lone body is timed at the maximum load of the limits in force.
         Some(o) => Some(redundancy::redundancy(
@@ -306,6 +328,20 @@ pub fn evaluate(
             closed_loop.as_ref(),
             redundancy.as_ref(),
         );
+    }
+    if options.to_pass {
+        to_pass::find_to_pass(
+            design,
+            reference,
+            template,
+            options,
+            &mut analysis.spec,
+            progress,
+        )
+        .map_err(|e| match e {
+            to_pass::ToPassError::Evaluate(e) => e,
+            to_pass::ToPassError::Cancelled => EvaluateError::ToPassCancelled,
+        })?;
     }
     let corners = if options.corners {
         Some(corners::corner_sheets(

@@ -11,7 +11,7 @@ use crate::io::reference::ReferenceChoice;
 use crate::io::templates::TemplateChoice;
 use crate::ui::Tab;
 
-pub use super::shared_args::{DesignArgs, ReferenceArgs};
+pub use super::shared_args::{DesignArgs, ReferenceArgs, SpecArgs};
 
 /// The command line.
 #[derive(Parser)]
@@ -236,9 +236,9 @@ pub struct ReportArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     pub format: ReportFormat,
-    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
-    #[arg(long, value_name = "FILE")]
-    pub spec: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub spec: SpecArgs,
     /// Also the whole sheet at the temperature corners (SPEC §15): −40 °C, the design's
     /// oil and +110 °C (MIL-H-83282), one column each (JSON: `corners`).
     #[arg(long)]
@@ -250,6 +250,10 @@ pub struct ReportArgs {
     /// See the flattened arguments.
     #[command(flatten)]
     pub allocation: super::montecarlo::AllocationArgs,
+    /// Skip the search for what would make each failing item pass (SPEC §18; by default
+    /// each failing item has its `to_pass`: a few seconds on the quasi-static loop).
+    #[arg(long)]
+    pub no_to_pass: bool,
 }
 
 /// Arguments of `export`.
@@ -270,9 +274,9 @@ pub struct ExportArgs {
     /// Bode template (TOML or CSV) for --with-bode; default: the shipped provisional one.
     #[arg(long, value_name = "FILE")]
     pub template: Option<PathBuf>,
-    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
-    #[arg(long, value_name = "FILE")]
-    pub spec: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub spec: SpecArgs,
     /// Also allocate the tolerances (SPEC §16, as `allocate`, tens of seconds): the
     /// recording's *Tolerance allocation* document, with the allocation arguments below.
     #[arg(long)]
@@ -456,6 +460,10 @@ pub struct DoeArgs {
     /// Write the runs and responses as CSV.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
+    /// See the flattened arguments: the limits the goals default to, and the dead
+    /// stroke's reading that `dead_stroke_mm` follows.
+    #[command(flatten)]
+    pub spec: SpecArgs,
 }
 
 /// Arguments of `optimize-trapezoid`.

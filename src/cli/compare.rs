@@ -7,7 +7,7 @@ use clap::Args;
 
 use super::formats::ReportFormat;
 use super::shared_args::ReferenceArgs;
-use super::{Failure, input, internal, load_limits, load_reference, load_template};
+use super::{Failure, input, internal, load_reference, load_template};
 use crate::analysis::compare::compare;
 use crate::export::compare::CompareReport;
 use crate::io::design::DesignSource;
@@ -25,9 +25,9 @@ pub struct CompareArgs {
     /// Bode template (TOML); default: the shipped provisional one.
     #[arg(long, value_name = "FILE")]
     pub template: Option<PathBuf>,
-    /// Specification limits (TOML); default: the SPEC's.
-    #[arg(long, value_name = "FILE")]
-    pub spec: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub spec: super::shared_args::SpecArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     pub format: ReportFormat,
@@ -61,7 +61,7 @@ pub fn compare_command(args: CompareArgs) -> Result<String, Failure> {
     let b = crate::io::design::load(&source(b))?;
     let reference = load_reference(&reference)?;
     let template = load_template(template.as_deref())?;
-    let limits = load_limits(spec.as_deref())?;
+    let limits = spec.limits()?;
     let c = compare_designs(&a, &b, &reference, &template, &limits)?;
     let report = CompareReport::new(&c);
     if let Some(key) = report.non_finite_key() {

@@ -117,9 +117,11 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
         goals,
         results_csv,
         csv: csv_path,
+        spec,
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
+    let limits = spec.limits()?;
     let plan = match plan {
         PlanArg::Full => doe::Plan::FullFactorial,
         PlanArg::Half => doe::Plan::HalfFraction,
@@ -168,6 +170,7 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
             &responses,
             goals,
             &crate::io::reference::default_reference(),
+            &limits,
             &AtomicBool::new(false),
             &std::sync::atomic::AtomicUsize::new(0),
         )

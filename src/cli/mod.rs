@@ -172,32 +172,39 @@ fn load_limits(path: Option<&Path>) -> Result<crate::analysis::SpecLimits, Failu
     })
 }
 
-/// The one workflow ([`analysis::evaluate`]) with the default grid, the user's spec
-/// limits, the redundancy analysis and, when `closed`, the design's closed loop.
-fn evaluate(
+/// The one workflow's options ([`analysis::EvaluateOptions`]) of the commands: the
+/// default grid, the user's spec limits, the redundancy analysis and, when `closed`,
+/// the design's closed loop; no corners, allocation or search for what would pass.
+fn workflow_options(
     design: &Design,
-    reference: &SpeedReference,
-    template: &Template,
     limits: &crate::analysis::SpecLimits,
     closed: bool,
-    corners: bool,
-    allocation: Option<crate::analysis::explore::allocate::AllocateOptions>,
-) -> Result<analysis::Evaluation, Failure> {
-    let options = analysis::EvaluateOptions {
+) -> analysis::EvaluateOptions {
+    analysis::EvaluateOptions {
         analysis: AnalysisOptions {
             limits: limits.clone(),
             ..AnalysisOptions::default()
         },
         closed_loop: closed.then(|| analysis::closed_loop_options(design)),
         redundancy: Some(analysis::redundancy::RedundancyOptions::default()),
-        corners,
-        allocation,
-    };
+        corners: false,
+        allocation: None,
+        to_pass: false,
+    }
+}
+
+/// The one workflow ([`analysis::evaluate`]) with `options`.
+fn evaluate(
+    design: &Design,
+    reference: &SpeedReference,
+    template: &Template,
+    options: &analysis::EvaluateOptions,
+) -> Result<analysis::Evaluation, Failure> {
     Ok(analysis::evaluate(
         design,
         reference,
         template,
-        &options,
+        options,
         &analysis::Progress::default(),
     )?)
 }

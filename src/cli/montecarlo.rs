@@ -60,9 +60,9 @@ pub struct MontecarloArgs {
     /// provisional one.
     #[arg(long, value_name = "FILE")]
     pub template: Option<PathBuf>,
-    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
-    #[arg(long, value_name = "FILE")]
-    pub spec: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub spec: super::shared_args::SpecArgs,
     /// The static items only (faster): the closed-loop and redundancy items stay "not
     /// computed" and the seized consumption is the closed formula.
     #[arg(long)]
@@ -132,9 +132,9 @@ pub struct AllocateArgs {
     /// See the flattened arguments.
     #[command(flatten)]
     pub allocation: AllocationArgs,
-    /// Specification limits (TOML); default: the SPEC's.
-    #[arg(long, value_name = "FILE")]
-    pub spec: Option<PathBuf>,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub spec: super::shared_args::SpecArgs,
     /// Bode template (TOML or CSV); default: the shipped provisional one.
     #[arg(long, value_name = "FILE")]
     pub template: Option<PathBuf>,
@@ -179,11 +179,11 @@ fn tolerance_set(
 /// The Monte Carlo options of the sheet in force.
 fn mc_options(
     design: &Design,
-    spec: Option<&std::path::Path>,
+    spec: &super::shared_args::SpecArgs,
     template: Option<&std::path::Path>,
     statics_only: bool,
 ) -> Result<montecarlo::McOptions, Failure> {
-    let limits = super::load_limits(spec)?;
+    let limits = spec.limits()?;
     let template = load_template(template)?;
     Ok(montecarlo::McOptions {
         limits,
@@ -221,7 +221,7 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<String, Failure> {
         first_sample: first,
         ..mc_options(
             &design,
-            args.spec.as_deref(),
+            &args.spec,
             args.template.as_deref(),
             args.statics_only,
         )?
@@ -342,7 +342,7 @@ fn merge(
 pub fn allocation_options(
     design: &Design,
     args: &AllocationArgs,
-    spec: Option<&std::path::Path>,
+    spec: &super::shared_args::SpecArgs,
     template: Option<&std::path::Path>,
 ) -> Result<AllocateOptions, Failure> {
     let set = tolerance_set(args.tolerance_file.as_deref(), &[])?;
@@ -377,7 +377,7 @@ pub fn allocate_command(args: &AllocateArgs) -> Result<String, Failure> {
     let options = allocation_options(
         &design,
         &args.allocation,
-        args.spec.as_deref(),
+        &args.spec,
         args.template.as_deref(),
     )?;
     let a = allocate::allocate(

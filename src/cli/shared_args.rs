@@ -63,3 +63,47 @@ impl BenchAccuracyArgs {
         a.validate().map(|()| a)
     }
 }
+
+/// The specification sheet's limits and readings: `--spec FILE` and the readings of
+/// SPEC §18 over the file's (`--dead-stroke-reading` …), for every command that builds
+/// the sheet.
+#[derive(Args, Clone, Default)]
+pub struct SpecArgs {
+    /// Specification limits (TOML, the keys of docs/model.md §11); default: the SPEC's.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
+    /// How the dead stroke is read (SPEC §18), over the limits file's
+    /// `dead_stroke_reading`: overlap (the study's, per side, E21; default) |
+    /// flow-threshold | speed-threshold.
+    #[arg(long, value_name = "READING")]
+    pub dead_stroke_reading: Option<crate::analysis::spec::DeadStrokeReading>,
+    /// How the small-amplitude response is read (SPEC §18): peak-to-peak (default) |
+    /// fundamental.
+    #[arg(long, value_name = "READING")]
+    pub small_amplitude_reading: Option<crate::analysis::spec::SmallAmplitudeReading>,
+    /// How the reversibility loads are read (SPEC §18): hydraulic (the study's,
+    /// seal-free; default) | less-seals | back-driving.
+    #[arg(long, value_name = "READING")]
+    pub reversibility_reading: Option<crate::analysis::spec::ReversibilityReading>,
+}
+
+impl SpecArgs {
+    /// The limits of `--spec FILE` (or the SPEC's) with the readings given on the
+    /// command line.
+    ///
+    /// # Errors
+    /// The limits file's error (bad input).
+    pub fn limits(&self) -> Result<crate::analysis::SpecLimits, super::Failure> {
+        let mut limits = super::load_limits(self.spec.as_deref())?;
+        if let Some(r) = self.dead_stroke_reading {
+            limits.dead_stroke_reading = r;
+        }
+        if let Some(r) = self.small_amplitude_reading {
+            limits.small_amplitude_reading = r;
+        }
+        if let Some(r) = self.reversibility_reading {
+            limits.reversibility_reading = r;
+        }
+        Ok(limits)
+    }
+}

@@ -7,9 +7,7 @@ use anyhow::anyhow;
 #[cfg(feature = "screenshot")]
 use super::args::ScreenshotArgs;
 use super::args::{CurvesArgs, CurvesFormat, CurvesMode, ExportArgs, ReportArgs, ReportFormat};
-use super::{
-    Failure, evaluate, input, internal, load_design, load_limits, load_reference, load_template,
-};
+use super::{Failure, evaluate, input, internal, load_design, load_reference, load_template};
 use crate::analysis::{self};
 use crate::design::presets;
 use crate::export::report::{BodeSummary, Report};
@@ -33,7 +31,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
     let design = load_design(&design)?;
     let reference = load_reference(&reference)?;
     let template = load_template(template_file.as_deref())?;
-    let limits = load_limits(spec.as_deref())?;
+    let limits = spec.limits()?;
     let comparison = match &compare_with {
         Some(other) => Some(super::compare::compare_designs(
             &crate::io::design::load(&super::compare::source(other))?,
@@ -48,7 +46,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         allocate,
         &design,
         &allocation_args,
-        spec.as_deref(),
+        &spec,
         template_file.as_deref(),
     )?;
     let analysis::Evaluation {
@@ -58,7 +56,14 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         allocation,
         ..
     } = evaluate(
-        &design, &reference, &template, &limits, with_bode, false, allocation,
+        &design,
+        &reference,
+        &template,
+        &analysis::EvaluateOptions {
+            allocation,
+            to_pass: true,
+            ..super::workflow_options(&design, &limits, with_bode)
+        },
     )?;
     let export = rerun_export::DesignExport {
         design: &design,
@@ -184,6 +189,7 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         corners,
         allocate,
         allocation: allocation_args,
+        no_to_pass,
     } = args;
     let design = load_design(&design)?;
     let reference = load_reference(&reference)?;
@@ -191,11 +197,11 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         allocate,
         &design,
         &allocation_args,
-        spec.as_deref(),
+        &spec,
         template.as_deref(),
     )?;
     let template = load_template(template.as_deref())?;
-    let limits = load_limits(spec.as_deref())?;
+    let limits = spec.limits()?;
     let analysis::Evaluation {
         analysis,
         closed_loop,
@@ -204,7 +210,15 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         manufacturing,
         allocation,
     } = evaluate(
-        &design, &reference, &template, &limits, true, corners, allocation,
+        &design,
+        &reference,
+        &template,
+        &analysis::EvaluateOptions {
+            corners,
+            allocation,
+            to_pass: !no_to_pass,
+            ..super::workflow_options(&design, &limits, true)
+        },
     )?;
     let closed_loop = closed_loop.ok_or_else(|| internal(anyhow!("closed loop missing")))?;
     let mut report = Report::new(
@@ -238,7 +252,7 @@ fn allocation_request(
     allocate: bool,
     design: &crate::design::Design,
     args: &super::montecarlo::AllocationArgs,
-    spec: Option<&std::path::Path>,
+    spec: &super::args::SpecArgs,
     template: Option<&std::path::Path>,
 ) -> Result<Option<crate::analysis::explore::allocate::AllocateOptions>, Failure> {
     if !allocate {

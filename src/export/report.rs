@@ -48,6 +48,57 @@ pub struct SpecRow {
     pub pass: Option<bool>,
     /// `PASS`, `FAIL` or `not computed`.
     pub status: String,
+    /// The item's definition, one sentence with its SPEC reference (§18).
+    pub definition: String,
+    /// The reading in force.
+    pub reading: String,
+    /// The figure that decides the verdict.
+    pub reason: String,
+    /// The item's other readings, each with its value and verdict.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub other_readings: Vec<OtherReadingRow>,
+    /// The dead stroke's sides `[extension, retraction]` (mm, E21).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sides_mm: Option<[f64; 2]>,
+    /// For a failing item: the changes that would make it pass, each parameter alone
+    /// (empty: none within the slider range).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub to_pass: Option<Vec<PassRow>>,
+    /// The same in words ("none within the slider range" when empty).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub to_pass_text: Option<String>,
+}
+
+/// Another reading of a sheet item (SPEC §18).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OtherReadingRow {
+    /// The reading's key (the limits file's and the command line's).
+    pub reading: String,
+    /// What it reads.
+    pub label: String,
+    /// Its value in the item's unit, `null` when not computed.
+    pub value: Option<f64>,
+    /// Its value as shown, with its own limit.
+    pub value_text: String,
+    /// `true`/`false` against its own limit, `null` when not computed.
+    pub pass: Option<bool>,
+}
+
+/// One change that makes a failing item pass (SPEC §18).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PassRow {
+    /// The parameter's design-file key (`edges.overlap_um` alone: the four together).
+    pub param: String,
+    /// Its label in the window.
+    pub label: String,
+    /// The value nearest the current one at which the item passes.
+    pub value: f64,
+    /// The current value (the four together: their mean).
+    pub current: f64,
+    /// The file unit.
+    pub unit: String,
+    /// The items that value makes fail.
+    pub breaks: Vec<String>,
 }
 
 /// Solver health of the analysis.
@@ -151,6 +202,35 @@ impl From<&crate::analysis::spec::SpecItem> for SpecRow {
             requirement: s.requirement.clone(),
             pass: s.verdict.passed(),
             status: s.verdict.badge().to_string(),
+            definition: s.definition.to_string(),
+            reading: s.reading.clone(),
+            reason: s.reason.clone(),
+            other_readings: s
+                .other_readings
+                .iter()
+                .map(|o| OtherReadingRow {
+                    reading: o.key.to_string(),
+                    label: o.reading.to_string(),
+                    value: o.value,
+                    value_text: o.value_text.clone(),
+                    pass: o.verdict.passed(),
+                })
+                .collect(),
+            sides_mm: s.sides.filter(|_| s.unit == "mm"),
+            to_pass: s.to_pass.as_ref().map(|t| {
+                t.changes
+                    .iter()
+                    .map(|c| PassRow {
+                        param: c.param.clone(),
+                        label: c.label.clone(),
+                        value: c.value,
+                        current: c.current,
+                        unit: c.unit.to_string(),
+                        breaks: c.breaks.iter().map(|b| (*b).to_string()).collect(),
+                    })
+                    .collect()
+            }),
+            to_pass_text: s.to_pass.as_ref().map(crate::analysis::ToPass::summary),
         }
     }
 }
@@ -386,6 +466,17 @@ impl Report {
         for r in &self.spec {
             if let Some(v) = r.value {
                 values.push((format!("spec.{}", r.id), v));
+            }
+            for o in &r.other_readings {
+                if let Some(v) = o.value {
+                    values.push((format!("spec.{}.other_readings.{}", r.id, o.reading), v));
+                }
+            }
+            for (k, v) in r.sides_mm.iter().flatten().enumerate() {
+                values.push((format!("spec.{}.sides_mm[{k}]", r.id), *v));
+            }
+            for p in r.to_pass.iter().flatten() {
+                values.push((format!("spec.{}.to_pass.{}", r.id, p.param), p.value));
             }
         }
         values

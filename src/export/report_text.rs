@@ -93,7 +93,7 @@ impl Report {
             ),
         );
         row(
-            "dead stroke at the lever",
+            "flow-threshold dead band at the lever",
             format!(
                 "{:.3} mm (overlaps {:.3} + threshold {:.3} mm)",
                 self.dead_stroke_lever_mm,
@@ -102,7 +102,7 @@ impl Report {
             ),
         );
         row(
-            "speed-based dead stroke",
+            "speed-threshold dead band",
             format!("{:.3} mm at the lever", self.speed_dead_stroke_lever_mm),
         );
         row(
@@ -118,7 +118,7 @@ impl Report {
             opt(self.zero_force_opening_um, 3, "µm"),
         );
         row(
-            "reversibility load, extension / retraction",
+            "back-driving load, extension / retraction",
             format!(
                 "{:.1} / {:.1} daN",
                 self.reversibility_load_dan.extension, self.reversibility_load_dan.retraction
@@ -249,6 +249,22 @@ impl Report {
                 "  [{:^12}] {:<44} {:<22} required {}",
                 r.status, r.item, r.value_text, r.requirement
             );
+            let _ = writeln!(s, "{:17}reading: {}", "", r.reading);
+            let _ = writeln!(s, "{:17}why: {}", "", r.reason);
+            for o in &r.other_readings {
+                let _ = writeln!(
+                    s,
+                    "{:17}other reading, {}: {} {}",
+                    "",
+                    o.label,
+                    o.value_text,
+                    o.pass
+                        .map_or("(not computed)", |p| if p { "PASS" } else { "FAIL" })
+                );
+            }
+            if let Some(t) = &r.to_pass_text {
+                let _ = writeln!(s, "{:17}to pass: {t}", "");
+            }
         }
         let _ = writeln!(
             s,

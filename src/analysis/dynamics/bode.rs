@@ -271,11 +271,24 @@ pub fn unwrap_phases(points: &mut [BodePoint]) {
 /// # Errors
 /// [`LoopError`].
 pub fn small_amplitude_pct(model: &ClosedLoop, pp_m: f64, freq_hz: f64) -> Result<f64, LoopError> {
+    Ok(small_amplitude_point(model, pp_m, freq_hz)?.pp_ratio_pct)
+}
+
+/// The small-amplitude test's transferometer point (SPEC §9, §18): its `pp_ratio_pct`
+/// is the peak-to-peak reading, its `gain_db` the fundamentals' ratio.
+///
+/// # Errors
+/// [`LoopError`].
+pub fn small_amplitude_point(
+    model: &ClosedLoop,
+    pp_m: f64,
+    freq_hz: f64,
+) -> Result<BodePoint, LoopError> {
     let options = RunOptions {
         settle_cycles: 2,
         ..RunOptions::default()
     };
-    Ok(transferometer_point(model, freq_hz, pp_m / 2.0, &options)?.pp_ratio_pct)
+    transferometer_point(model, freq_hz, pp_m / 2.0, &options)
 }
 
 /// Samples of a time response.

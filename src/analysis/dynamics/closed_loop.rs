@@ -63,6 +63,10 @@ pub struct ClosedLoopResult {
     pub check: TemplateCheck,
     /// Small-amplitude response: output p-p / input p-p (%).
     pub small_amplitude_pct: f64,
+    /// The same read as the ratio of the fundamentals (%, SPEC §18's option).
+    pub small_amplitude_fundamental_pct: f64,
+    /// The small-amplitude test's input, peak to peak (m).
+    pub small_amplitude_pp_m: f64,
 }
 
 /// Builds the model, runs the Bode sweep (frequencies over the cores) and the
@@ -124,7 +128,7 @@ pub fn closed_loop_with_model(
             )
         },
         || {
-            bode::small_amplitude_pct(
+            bode::small_amplitude_point(
                 model,
                 options.small_amplitude_pp_m,
                 options.small_amplitude_freq_hz,
@@ -143,7 +147,9 @@ pub fn closed_loop_with_model(
         points,
         template_name: template.name.clone(),
         template_provisional: template.provisional,
-        small_amplitude_pct: small,
+        small_amplitude_pct: small.pp_ratio_pct,
+        small_amplitude_fundamental_pct: 100.0 * 10f64.powf(small.gain_db / 20.0),
+        small_amplitude_pp_m: options.small_amplitude_pp_m,
     })
 }
 

@@ -15,7 +15,7 @@ use crate::analysis::dynamics::templates::Template;
 use crate::analysis::redundancy::redundancy_figures;
 use crate::analysis::spec::{SheetInputs, SpecItem, SpecLimits, Verdict};
 use crate::analysis::statics::mixability::SpeedReference;
-use crate::analysis::{AnalysisOptions, analyze};
+use crate::analysis::{AnalysisOptions, analyze_design};
 use crate::design::{Design, Param};
 use crate::model::closed_loop::{ClosedLoop, ModelKind, QuasiStatic};
 use crate::numerics::{Bins, spearman};
@@ -438,12 +438,7 @@ fn sheet(
         load_points: 11,
         limits: options.limits.clone(),
     };
-    let a = analyze(
-        &servo,
-        design.oil_temperature_c(),
-        Some(reference),
-        &analysis_options,
-    )?;
+    let a = analyze_design(design, &servo, Some(reference), &analysis_options)?;
     let redundancy = if options.redundancy {
         Some(redundancy_figures(
             design,

@@ -2,6 +2,7 @@
 //! fighting, a lost circuit, the main spool seized in its back-up spool, and the
 //! seized-spool consumption as the source study measured it (cases 3 and 4).
 
+use crate::analysis::spec::readings::ReversibilityLoads;
 use crate::analysis::statics::curves::CurveSet;
 use crate::analysis::statics::curves::{self, AnalysisError, LoadSpeed, opening_grid};
 use crate::analysis::statics::figures::{self, FigureOptions};
@@ -50,8 +51,12 @@ pub struct LostCircuit {
     pub curves: CurveSet,
     /// No-load speeds at full opening, extension and retraction (m/s, both ≥ 0).
     pub no_load_speed_m_s: (f64, f64),
-    /// Reversibility loads of the driving body, extension and retraction (N).
+    /// Reversibility loads of the driving body, extension and retraction (N; the
+    /// back-driving reading).
     pub reversibility_load_n: (f64, f64),
+    /// Its reversibility loads in every reading (SPEC §18): its hydraulic force and
+    /// both bodies' seals.
+    pub reversibility: ReversibilityLoads,
     /// Load/speed diagram at full opening.
     pub load_speed: LoadSpeed,
 }
@@ -102,9 +107,9 @@ pub struct SeizedConsumption {
 pub struct RedundancyFigures {
     /// Desynchronisation at the lever (m), when both bodies have a zero-force opening.
     pub desync_lever_m: Option<f64>,
-    /// Reversibility loads (extension, retraction) (N) with body 1 lost (body 2 drives)
-    /// and with body 2 lost.
-    pub lost_reversibility_load_n: [(f64, f64); 2],
+    /// Reversibility loads in every reading with body 1 lost (body 2 drives against
+    /// both bodies' seals) and with body 2 lost.
+    pub lost_reversibility: [ReversibilityLoads; 2],
     /// Seized consumption, cases 3 and 4.
     pub seized_consumption: SeizedConsumption,
     /// The design has no `[backup]`: the seized modes use the SPEC §13 defaults.
@@ -254,6 +259,7 @@ pub fn lost_circuit(
             f.reversibility_load_extension_n,
             f.reversibility_load_retraction_n,
         ),
+        reversibility: f.reversibility,
         load_speed: curves::load_speed(&alone, load_points)?,
     })
 }
@@ -341,10 +347,7 @@ impl Redundancy {
     pub fn figures(&self) -> RedundancyFigures {
         RedundancyFigures {
             desync_lever_m: self.desync_lever_m,
-            lost_reversibility_load_n: [
-                self.lost[0].reversibility_load_n,
-                self.lost[1].reversibility_load_n,
-            ],
+            lost_reversibility: [self.lost[0].reversibility, self.lost[1].reversibility],
             seized_consumption: self.seized_consumption,
             backup_assumed: self.backup_assumed,
             lost_loaded: self.lost_loaded,
@@ -390,10 +393,7 @@ pub fn redundancy_figures(
     ];
     Ok(RedundancyFigures {
         desync_lever_m: tandem.desync_at_lever_m()?,
-        lost_reversibility_load_n: [
-            lost_full[0].reversibility_load_n,
-            lost_full[1].reversibility_load_n,
-        ],
+        lost_reversibility: [lost_full[0].reversibility, lost_full[1].reversibility],
         seized_consumption: seized_consumption(&with_backup, seized_at)?,
         backup_assumed: design.backup.is_none(),
         lost_loaded: [

@@ -1,12 +1,19 @@
 //! The specification sheet (SPEC §11) as pass/fail items. Requirements are editable;
 //! defaults are the SPEC's. Values are shown in engineering units, as on the sheet.
 
+mod item;
 pub mod manufacturing;
+pub mod reading_items;
+pub mod readings;
 mod servo;
+
+pub use item::{OtherReading, PassChange, SpecItem, ToPass, Verdict, bound_reason};
+use item::{as_other, failed, item, pending};
+pub use readings::{DeadStrokeReading, ReversibilityReading, SmallAmplitudeReading};
 
 use crate::analysis::statics::figures::Figures;
 use crate::analysis::statics::mixability::Mixability;
-use crate::units::{format_sig, m_s_to_mm_s, m_to_mm, m3_s_to_l_min, n_to_dan};
+use crate::units::{format_sig, m_s_to_mm_s, m3_s_to_l_min};
 
 /// The limits of the specification sheet, SPEC §11 (engineering units, as written on
 /// the sheet). They belong to the user: edited in the window, kept with the session,
@@ -22,8 +29,18 @@ pub struct SpecLimits {
     pub no_load_speed_max_mm_s: f64,
     /// Target no-load speed (mm/s).
     pub no_load_speed_target_mm_s: f64,
-    /// Largest dead stroke at the lever (mm).
+    /// Largest dead stroke at the lever, both ways together (mm; study Table 2: 0.2 mm,
+    /// i.e. 0.1 mm per side in the study's reading).
     pub dead_stroke_max_mm: f64,
+    /// How the dead stroke is read (SPEC §18): the study's overlap per side (E21, against
+    /// half the limit) by default, or a flow- or speed-threshold band.
+    pub dead_stroke_reading: DeadStrokeReading,
+    /// How the small-amplitude response is read (SPEC §18): peak to peak by default, or
+    /// the fundamentals' ratio.
+    pub small_amplitude_reading: SmallAmplitudeReading,
+    /// How the reversibility loads are read (SPEC §18): the study's seal-free hydraulic
+    /// force by default, less the seals, or plus the opposite seal (back-driving).
+    pub reversibility_reading: ReversibilityReading,
     /// Flow threshold that defines the dead band: |Q_L| below this % of its largest value
     /// (SPEC §6: 1 %).
     pub dead_stroke_threshold_pct: f64,
@@ -87,6 +104,9 @@ impl Default for SpecLimits {
             no_load_speed_max_mm_s: 130.0,
             no_load_speed_target_mm_s: 106.0,
             dead_stroke_max_mm: 0.2,
+            dead_stroke_reading: DeadStrokeReading::default(),
+            small_amplitude_reading: SmallAmplitudeReading::default(),
+            reversibility_reading: ReversibilityReading::default(),
             dead_stroke_threshold_pct: 1.0,
             dead_stroke_speed_mm_s: 1.0,
             mixability_max_mm_s: 10.0,
@@ -247,7 +267,10 @@ impl SpecLimits {
                 Some(self.no_load_speed_min_mm_s),
                 Some(self.no_load_speed_max_mm_s),
             ),
-            "dead_stroke" => (None, Some(self.dead_stroke_max_mm)),
+            "dead_stroke" => (
+                None,
+                Some(self.dead_stroke_limit_mm(self.dead_stroke_reading)),
+            ),
             "mixability" => (None, Some(self.mixability_max_mm_s)),
             "reversibility_extension" => (Some(self.reversibility_extension_min_dan), None),
             "reversibility_retraction" => (Some(self.reversibility_retraction_min_dan), None),
@@ -277,62 +300,6 @@ impl SpecLimits {
     }
 }
 
-/// Outcome of one item.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Verdict {
-    /// Requirement met.
-    Pass,
-    /// Requirement not met.
-    Fail,
-    /// Not computed yet (e.g. the Bode items before the closed-loop analysis).
-    NotComputed,
-}
-
-impl Verdict {
-    fn of(pass: bool) -> Self {
-        if pass { Self::Pass } else { Self::Fail }
-    }
-
-    /// `Some(pass)` or `None` when not computed.
-    #[must_use]
-    pub fn passed(self) -> Option<bool> {
-        match self {
-            Self::Pass => Some(true),
-            Self::Fail => Some(false),
-            Self::NotComputed => None,
-        }
-    }
-
-    /// Short badge text.
-    #[must_use]
-    pub fn badge(self) -> &'static str {
-        match self {
-            Self::Pass => "PASS",
-            Self::Fail => "FAIL",
-            Self::NotComputed => "not computed",
-        }
-    }
-}
-
-/// One line of the specification sheet.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SpecItem {
-    /// Stable identifier, e.g. `dead_stroke`.
-    pub id: &'static str,
-    /// Item text as on the sheet.
-    pub item: String,
-    /// Value in `unit`; `None` when not computed.
-    pub value: Option<f64>,
-    /// Unit of `value`.
-    pub unit: &'static str,
-    /// Value as shown, with unit.
-    pub value_text: String,
-    /// Requirement as shown, with unit.
-    pub requirement: String,
-    /// Outcome.
-    pub verdict: Verdict,
-}
-
 /// Inputs of the sheet beyond the static figures.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SheetInputs<'a> {
@@ -345,37 +312,6 @@ pub struct SheetInputs<'a> {
     pub closed_loop: Option<&'a crate::analysis::dynamics::closed_loop::ClosedLoopResult>,
     /// The redundancy figures (SPEC §13), once computed.
     pub redundancy: Option<&'a crate::analysis::redundancy::RedundancyFigures>,
-}
-
-fn item(
-    id: &'static str,
-    text: &str,
-    value: f64,
-    unit: &'static str,
-    requirement: String,
-    pass: bool,
-) -> SpecItem {
-    SpecItem {
-        id,
-        item: text.to_string(),
-        value: Some(value),
-        unit,
-        value_text: format!("{} {unit}", format_sig(value, 4)),
-        requirement,
-        verdict: Verdict::of(pass),
-    }
-}
-
-fn pending(id: &'static str, text: &str, unit: &'static str, requirement: String) -> SpecItem {
-    SpecItem {
-        id,
-        item: text.to_string(),
-        value: None,
-        unit,
-        value_text: "not computed".to_string(),
-        requirement,
-        verdict: Verdict::NotComputed,
-    }
 }
 
 /// The Bode item: value = the worst gain margin (dB), with the phase margin in the text.
@@ -494,38 +430,26 @@ impl SpecLimits {
                     um <= self.desync_lever_max_um,
                 )
             }
-            None => SpecItem {
-                id: "desync_lever",
-                item: desync_text.to_string(),
-                value: None,
-                unit: "µm",
-                value_text: "a body has no zero-force opening within ±x_max".to_string(),
-                requirement: desync_req,
-                verdict: Verdict::Fail,
-            },
+            None => failed(
+                "desync_lever",
+                desync_text,
+                "µm",
+                desync_req,
+                "a body has no zero-force opening within ±x_max".to_string(),
+            ),
         };
-        let [a, b] = r.lost_reversibility_load_n;
-        let ext = n_to_dan(a.0.min(b.0));
-        let ret = n_to_dan(a.1.min(b.1));
-        vec![
-            desync,
-            item(
-                "one_body_reversibility_extension",
-                ext_text,
-                ext,
-                "daN",
-                ext_req,
-                ext >= self.one_body_reversibility_extension_min_dan,
-            ),
-            item(
-                "one_body_reversibility_retraction",
-                ret_text,
-                ret,
-                "daN",
-                ret_req,
-                ret >= self.one_body_reversibility_retraction_min_dan,
-            ),
-        ]
+        // The worse of the two bodies driving alone, in the reading in force (its loads
+        // give the other readings too).
+        let [a, b] = r.lost_reversibility;
+        let pick = |k: usize| {
+            let (ae, ar) = a.read(self.reversibility_reading);
+            let (be, br) = b.read(self.reversibility_reading);
+            let a_worse = if k == 0 { ae <= be } else { ar <= br };
+            if a_worse { a } else { b }
+        };
+        let [ext, _] = self.reversibility_items(&pick(0), true);
+        let [_, ret] = self.reversibility_items(&pick(1), true);
+        vec![desync, ext, ret]
     }
 
     /// Checks every item of SPEC §11.
@@ -542,10 +466,6 @@ impl SpecLimits {
             |v: f64| (self.no_load_speed_min_mm_s..=self.no_load_speed_max_mm_s).contains(&v);
         let v_ext = m_s_to_mm_s(f.no_load_speed_extension_m_s);
         let v_ret = m_s_to_mm_s(f.no_load_speed_retraction_m_s);
-        let dead = m_to_mm(f.dead_stroke_lever_m);
-        let overlap_part = m_to_mm(f.dead_stroke_overlap_lever_m);
-        let rev_ext = n_to_dan(f.reversibility_load_extension_n) * bodies;
-        let rev_ret = n_to_dan(f.reversibility_load_retraction_n) * bodies;
         let leak = m3_s_to_l_min(f.max_leakage_m3_s) * bodies;
         let seized = m3_s_to_l_min(f.seized_consumption_m3_s);
         let n = self.bodies;
@@ -566,27 +486,7 @@ impl SpecLimits {
                 band,
                 in_band(v_ret),
             ),
-            SpecItem {
-                value_text: format!(
-                    "{} mm (overlaps {} + threshold {}; |v| < {} mm/s: {} mm)",
-                    format_sig(dead, 4),
-                    format_sig(overlap_part, 3),
-                    format_sig(dead - overlap_part, 3),
-                    self.dead_stroke_speed_mm_s,
-                    format_sig(m_to_mm(f.speed_dead_stroke_lever_m), 4),
-                ),
-                ..item(
-                    "dead_stroke",
-                    "dead stroke at the lever",
-                    dead,
-                    "mm",
-                    format!(
-                        "≤ {} mm (dead band at {} % of max |Q_L|)",
-                        self.dead_stroke_max_mm, self.dead_stroke_threshold_pct
-                    ),
-                    dead <= self.dead_stroke_max_mm,
-                )
-            },
+            self.dead_stroke_item(f),
         ];
         let mix_req = format!("|Δv| < {} mm/s at all openings", self.mixability_max_mm_s);
         items.push(match inputs.mixability {
@@ -605,39 +505,12 @@ impl SpecLimits {
             }
             None => pending("mixability", "mixability (worst |Δv|)", "mm/s", mix_req),
         });
-        items.push(item(
-            "reversibility_extension",
-            &format!("reversibility load, extension ({n} bodies)"),
-            rev_ext,
-            "daN",
-            format!("≥ {} daN", self.reversibility_extension_min_dan),
-            rev_ext >= self.reversibility_extension_min_dan,
+        items.extend(self.reversibility_items(&f.reversibility.times(bodies), false));
+        items.push(self.small_amplitude_item(
+            &f.dead_stroke_sides,
+            f.dead_stroke_sides.lever_ratio,
+            inputs.closed_loop,
         ));
-        items.push(item(
-            "reversibility_retraction",
-            &format!("reversibility load, retraction ({n} bodies)"),
-            rev_ret,
-            "daN",
-            format!("≥ {} daN", self.reversibility_retraction_min_dan),
-            rev_ret >= self.reversibility_retraction_min_dan,
-        ));
-        let sa_req = format!(
-            "{}…{} %",
-            self.small_amplitude_min_pct, self.small_amplitude_max_pct
-        );
-        let sa_text = "small-amplitude response (0.35 mm p-p)";
-        items.push(match inputs.closed_loop {
-            Some(cl) => item(
-                "small_amplitude",
-                sa_text,
-                cl.small_amplitude_pct,
-                "%",
-                sa_req,
-                (self.small_amplitude_min_pct..=self.small_amplitude_max_pct)
-                    .contains(&cl.small_amplitude_pct),
-            ),
-            None => pending("small_amplitude", sa_text, "%", sa_req),
-        });
         items.push(item(
             "internal_leakage",
             &format!("internal leakage ({n} bodies)"),
@@ -677,6 +550,36 @@ impl SpecLimits {
                 t_req,
             ),
         });
+        for it in &mut items {
+            self.explain(it);
+        }
         items
+    }
+
+    /// Fills what every item says of itself (SPEC §18): its definition, its reading when
+    /// it has no options, and the figure that decides it when its builder gave none.
+    fn explain(&self, it: &mut SpecItem) {
+        it.definition = readings::definition(it.id);
+        if it.reading.is_empty() {
+            it.reading = readings::fixed_reading(it.id).to_string();
+        }
+        if it.reason.is_empty() {
+            it.reason = if it.id == "bode" {
+                match it.verdict {
+                    Verdict::NotComputed => "not computed yet".to_string(),
+                    v => format!(
+                        "{}: worst margins {}",
+                        if v == Verdict::Pass {
+                            "inside the template"
+                        } else {
+                            "outside the template"
+                        },
+                        it.value_text
+                    ),
+                }
+            } else {
+                bound_reason(it, self.bounds(it.id))
+            };
+        }
     }
 }

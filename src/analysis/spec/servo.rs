@@ -1,29 +1,10 @@
 //! The servo-level items of the sheet (SPEC §15): the speed ratio with one body failed,
 //! the end-stop design load, the pump's flow budget when one servo seizes, and %pilot.
 
-use super::{SpecItem, SpecLimits, Verdict, item, pending};
+use super::{SpecItem, SpecLimits, failed, item, pending};
 use crate::analysis::redundancy::RedundancyFigures;
 use crate::analysis::statics::figures::Figures;
 use crate::units::{format_sig, m_s_to_mm_s, m3_s_to_l_min, n_to_dan};
-
-/// An item that could not be computed for a reason the sheet shows (a fail).
-fn failed(
-    id: &'static str,
-    text: &str,
-    unit: &'static str,
-    requirement: String,
-    why: String,
-) -> SpecItem {
-    SpecItem {
-        id,
-        item: text.to_string(),
-        value: None,
-        unit,
-        value_text: why,
-        requirement,
-        verdict: Verdict::Fail,
-    }
-}
 
 impl SpecLimits {
     /// %pilot ≥ the study's limit (SPEC E11): the share of the stroke where the slot's

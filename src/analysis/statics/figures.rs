@@ -2,6 +2,7 @@
 //! slope, leakage, flow dead band and dead stroke, %pilot (E11), seized-spool
 //! consumption, reversibility loads.
 
+use crate::analysis::spec::readings::{ReversibilityLoads, ReversibilityReading};
 use crate::analysis::statics::curves::{AnalysisError, CurveSet};
 use crate::model::solver;
 use crate::model::{Edge, Servo};
@@ -98,6 +99,12 @@ pub struct Figures {
     pub reversibility_load_extension_n: f64,
     /// Reversibility load in retraction (N, magnitude): |stall force| + F_ext.
     pub reversibility_load_retraction_n: f64,
+    /// The reversibility loads of one body in every reading (SPEC §18).
+    pub reversibility: ReversibilityLoads,
+    /// The dead stroke per side at the lever, SPEC E21: of the servo alone here
+    /// ([`super::dead_stroke::of_servo`]); the design's ([`super::dead_stroke::of_design`],
+    /// with the tandem's body 2 and the lever backlash) once the workflow has the design.
+    pub dead_stroke_sides: super::dead_stroke::DeadStrokeSides,
     /// Load flow at X = +x_max, ports shorted (m³/s).
     pub full_open_flow_extension_m3_s: f64,
     /// Load flow magnitude at X = −x_max, ports shorted (m³/s).
@@ -142,6 +149,8 @@ pub fn figures(
     f.reversibility_load_extension_n = full.reversibility_load_n.0;
     f.stall_load_retraction_n = -f.stall_force_retraction_n - jack.friction_ret_n;
     f.reversibility_load_retraction_n = full.reversibility_load_n.1;
+    f.reversibility = full.reversibility;
+    f.dead_stroke_sides = super::dead_stroke::of_servo(servo);
     f.flow_gain_slope_m2_s = f.full_open_flow_extension_m3_s / x_max;
 
     // Restriction alone, and %pilot (E11).
@@ -188,8 +197,11 @@ pub struct FullOpening {
     /// Load flow magnitude at `−x_max`, ports shorted (m³/s).
     pub full_open_flow_retraction_m3_s: f64,
     /// Reversibility loads (extension, retraction magnitude) (N): the stall force plus
-    /// the friction that resists being back-driven (SPEC §7).
+    /// the friction that resists being back-driven (SPEC §7; the back-driving reading).
     pub reversibility_load_n: (f64, f64),
+    /// The reversibility loads in every reading (SPEC §18): the blocked hydraulic force
+    /// and the seals.
+    pub reversibility: ReversibilityLoads,
 }
 
 /// No-load speeds, stall forces, full-open flows and reversibility loads at `X = ±x_max`.
@@ -219,10 +231,11 @@ pub fn full_opening(servo: &Servo) -> Result<FullOpening, AnalysisError> {
             f.full_open_flow_retraction_m3_s = -shorted.load_flow_m3_s();
         }
     }
-    f.reversibility_load_n = (
-        f.stall_force_extension_n + jack.friction_ret_n,
-        -f.stall_force_retraction_n + jack.friction_ext_n,
-    );
+    f.reversibility = ReversibilityLoads {
+        hydraulic_n: (f.stall_force_extension_n, -f.stall_force_retraction_n),
+        seals_n: (jack.friction_ext_n, jack.friction_ret_n),
+    };
+    f.reversibility_load_n = f.reversibility.read(ReversibilityReading::BackDriving);
     Ok(f)
 }
 

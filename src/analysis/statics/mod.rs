@@ -3,6 +3,7 @@
 //! reference and the small-base sweep.
 
 pub mod curves;
+pub mod dead_stroke;
 pub mod figures;
 pub mod jack_sizing;
 pub mod mixability;

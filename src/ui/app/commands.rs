@@ -108,6 +108,20 @@ impl DesignerApp {
                 }
             }
             Command::CancelStability => self.store.stability.cancel("cancelled"),
+            Command::FindToPass => {
+                if self.store.errors.is_some() {
+                    self.fail("fix the invalid values before searching what would pass");
+                } else {
+                    self.store.to_pass.start_search(
+                        &self.store.design,
+                        &self.store.settings.limits,
+                        self.store.reference.clone(),
+                        self.store.template.clone(),
+                        self.wake.clone(),
+                    );
+                }
+            }
+            Command::CancelToPass => self.store.to_pass.cancel("cancelled"),
             Command::SelectStabilityRun(k) => self.store.stability_run = k,
             Command::ShowCorners(shown) => {
                 self.store.corners_shown = shown;

@@ -462,6 +462,10 @@ impl DesignerApp {
         self.store.compare.update(&self.store.design);
         self.store.servo_bench.tool.update(&self.store.design);
         self.store.corners.update(&self.store.design);
+        if self.store.to_pass.update(&self.store.design) {
+            // The search arrived: the checklist's rows carry it.
+            self.store.spec_key = None;
+        }
         let key = self.closed_loop_key();
         let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
         let quiet = self.quiet(shown);

@@ -153,6 +153,19 @@ impl DesignerApp {
             cl,
             r.current_redundancy(),
         );
+        if let Some(found) = self
+            .store
+            .to_pass
+            .current(&r.design, &self.store.settings.limits)
+        {
+            for item in &mut self.store.spec_items {
+                item.to_pass = found
+                    .items
+                    .iter()
+                    .find(|(id, _)| *id == item.id)
+                    .map(|(_, t)| t.clone());
+            }
+        }
         self.store.spec_view = spec_panel::SpecView::new(&self.store.spec_items);
         self.store.manufacturing_warnings =
             self.store.settings.limits.manufacturing.check(&r.design);

@@ -165,6 +165,10 @@ pub enum Command {
     SelectStabilityRun(usize),
     /// Show (and compute) the sheet at the temperature corners, or hide it.
     ShowCorners(bool),
+    /// Search what would make each failing item pass (SPEC §18), on a worker.
+    FindToPass,
+    /// Cancel that search.
+    CancelToPass,
     /// Pick a Bode template file through a dialog.
     PickTemplate,
     /// Use the shipped provisional template.
@@ -412,6 +416,7 @@ impl DesignerApp {
                 compare: crate::ui::panels::compare::CompareState::default(),
                 stability_run: 0,
                 corners: crate::ui::panels::corners::CornersState::default(),
+                to_pass: crate::ui::panels::to_pass::ToPassState::default(),
                 corners_shown: false,
                 measured_bode: None,
                 measured_bode_path: None,

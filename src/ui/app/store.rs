@@ -202,6 +202,8 @@ pub struct Store {
     pub corners: crate::ui::panels::corners::CornersState,
     /// Whether the sheet panel shows (and keeps computing) the corners.
     pub corners_shown: bool,
+    /// What would make each failing item pass (SPEC §18): its job and last result.
+    pub to_pass: crate::ui::panels::to_pass::ToPassState,
     /// The closed loop's job and last result (Bode, small-amplitude test, time response).
     pub closed_loop: crate::ui::closed_loop::ClosedLoopState,
     /// The test bench's measurement, the model at its openings, the fit and the grinding

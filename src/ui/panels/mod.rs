@@ -22,6 +22,7 @@ pub mod spec;
 pub mod stability;
 pub mod sweep;
 pub mod test_bench;
+pub mod to_pass;
 
 /// Runs `edit` on a copy of `current`: the copy when the edit changed it (what a panel
 /// returns as an intent), and what `edit` returned.

@@ -25,6 +25,10 @@ impl SheetPanel {
             .id_salt("right")
             .show(ui, |ui| {
                 ui.heading("Specification");
+                if let Some(a) = spec_panel::readings_ui(ui, &store.settings.limits) {
+                    commands.push(Command::Limits(a));
+                }
+                crate::ui::panels::to_pass::to_pass_ui(ui, store, &mut commands);
                 if store.results.is_some() {
                     ui.scope(|ui| {
                         if store.stale() {

@@ -20,16 +20,28 @@ pub struct SpecView {
 /// One item of the checklist as drawn.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpecRow {
+    /// The item's id.
+    pub id: &'static str,
     /// Its verdict.
     pub verdict: Verdict,
     /// The item's text.
     pub item: String,
-    /// Hover text: id and requirement.
+    /// Hover text: the definition, the reading and the figure that decides it.
     pub hover: String,
     /// The value as text.
     pub value: String,
     /// "required …".
     pub required: String,
+    /// The definition, with its SPEC reference.
+    pub definition: String,
+    /// "reading: …".
+    pub reading: String,
+    /// "why: …": the figure that decides the verdict.
+    pub reason: String,
+    /// The other readings, each "label: value (limit)" with its verdict.
+    pub others: Vec<(String, Verdict)>,
+    /// "to pass: …" once searched, for a failing item.
+    pub to_pass: Option<String>,
 }
 
 impl SpecView {
@@ -44,26 +56,53 @@ impl SpecView {
             rows: items
                 .iter()
                 .map(|i| SpecRow {
+                    id: i.id,
                     verdict: i.verdict,
                     item: i.item.clone(),
-                    hover: format!("{}: {}", i.id, i.requirement),
+                    hover: format!(
+                        "{}\nreading: {}\nwhy: {}\n({}: {})",
+                        i.definition, i.reading, i.reason, i.id, i.requirement
+                    ),
                     value: i.value_text.clone(),
                     required: format!("required {}", i.requirement),
+                    definition: i.definition.to_string(),
+                    reading: format!("reading: {}", i.reading),
+                    reason: format!("why: {}", i.reason),
+                    others: i
+                        .other_readings
+                        .iter()
+                        .map(|o| (format!("{}: {}", o.reading, o.value_text), o.verdict))
+                        .collect(),
+                    to_pass: i
+                        .to_pass
+                        .as_ref()
+                        .map(|t| format!("to pass: {}", t.summary())),
                 })
                 .collect(),
         }
     }
 }
 
-/// Draws the checklist.
+fn verdict_color(ui: &Ui, verdict: Verdict) -> egui::Color32 {
+    match verdict {
+        Verdict::Pass => color(palette::PASS),
+        Verdict::Fail => color(palette::FAIL),
+        Verdict::NotComputed => ui.visuals().weak_text_color(),
+    }
+}
+
+/// Draws the checklist: per item its badge, text (hover: definition, reading, why),
+/// value and requirement, and an expandable "why" with the other readings and, once
+/// searched, what would make a failing item pass.
 pub fn spec_ui(ui: &mut Ui, view: &SpecView) {
     ui.label(&view.counts);
     for row in &view.rows {
-        let (text, c) = match row.verdict {
-            Verdict::Pass => ("PASS", color(palette::PASS)),
-            Verdict::Fail => ("FAIL", color(palette::FAIL)),
-            Verdict::NotComputed => ("pending", ui.visuals().weak_text_color()),
+        let text = match row.verdict {
+            Verdict::Pass => "PASS",
+            Verdict::Fail => "FAIL",
+            Verdict::NotComputed => "pending",
         };
+        let c = verdict_color(ui, row.verdict);
         ui.horizontal(|ui| {
             ui.add_sized(
                 [58.0, 16.0],
@@ -77,6 +116,24 @@ pub fn spec_ui(ui: &mut Ui, view: &SpecView) {
             ui.vertical(|ui| {
                 ui.label(RichText::new(&row.value).color(c));
                 ui.label(RichText::new(&row.required).small().weak());
+                egui::CollapsingHeader::new(RichText::new("why").small())
+                    .id_salt(("spec-why", row.id))
+                    .default_open(false)
+                    .show(ui, |ui| {
+                        ui.label(RichText::new(&row.definition).small());
+                        ui.label(RichText::new(&row.reading).small());
+                        ui.label(RichText::new(&row.reason).small());
+                        for (other, verdict) in &row.others {
+                            ui.label(
+                                RichText::new(format!("other reading, {other}"))
+                                    .small()
+                                    .color(verdict_color(ui, *verdict)),
+                            );
+                        }
+                        if let Some(t) = &row.to_pass {
+                            ui.label(RichText::new(t).small().strong());
+                        }
+                    });
             });
         });
         ui.add_space(2.0);
@@ -330,4 +387,51 @@ impl LimitsEditor {
         }
         action
     }
+}
+
+/// The readings of SPEC §18 as combo boxes ("dead stroke reading", …): the study's by
+/// default; a change is applied as new limits.
+pub fn readings_ui(ui: &mut Ui, limits: &SpecLimits) -> Option<LimitsAction> {
+    use crate::analysis::spec::readings::Reading;
+    fn combo<R: Reading>(ui: &mut Ui, label: &str, value: &mut R) -> bool {
+        let mut changed = false;
+        ui.horizontal(|ui| {
+            let l = ui.label(label);
+            egui::ComboBox::from_id_salt(R::OPTION)
+                .selected_text(value.key())
+                .width(130.0)
+                .show_ui(ui, |ui| {
+                    for r in R::ALL {
+                        changed |= ui
+                            .selectable_value(value, *r, r.key())
+                            .on_hover_text(r.label())
+                            .changed();
+                    }
+                })
+                .response
+                .labelled_by(l.id)
+                .on_hover_text(value.label());
+        });
+        changed
+    }
+    let mut d = limits.clone();
+    let mut changed = false;
+    egui::CollapsingHeader::new("Readings (SPEC §18)")
+        .id_salt("spec-readings")
+        .default_open(true)
+        .show(ui, |ui| {
+            changed |= combo(ui, "dead stroke reading", &mut d.dead_stroke_reading);
+            changed |= combo(
+                ui,
+                "small amplitude reading",
+                &mut d.small_amplitude_reading,
+            );
+            changed |= combo(ui, "reversibility reading", &mut d.reversibility_reading);
+            ui.label(
+                RichText::new("the source study's reading is the default; the others are shown under each item's \"why\"")
+                    .small()
+                    .weak(),
+            );
+        });
+    changed.then(|| LimitsAction::Apply(Box::new(d)))
 }

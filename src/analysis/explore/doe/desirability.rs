@@ -280,10 +280,14 @@ pub fn default_goal(r: Response, limits: &crate::analysis::SpecLimits) -> Desira
             target: limits.no_load_speed_target_mm_s,
             upper: limits.no_load_speed_max_mm_s,
         },
-        Response::DeadStroke => Goal::Minimize {
-            target: 0.5 * limits.dead_stroke_max_mm,
-            upper: limits.dead_stroke_max_mm,
-        },
+        Response::DeadStroke => {
+            // The limit of the reading in force (SPEC §18: per side by default).
+            let upper = limits.dead_stroke_limit_mm(limits.dead_stroke_reading);
+            Goal::Minimize {
+                target: 0.5 * upper,
+                upper,
+            }
+        }
         Response::WorstDv => Goal::Minimize {
             target: 0.0,
             upper: limits.mixability_max_mm_s,

@@ -17,7 +17,7 @@ pub use study::*;
 pub use surface::*;
 
 use crate::analysis::statics::mixability::SpeedReference;
-use crate::analysis::{Analysis, AnalysisOptions, analyze};
+use crate::analysis::{Analysis, AnalysisOptions, analyze_design};
 use crate::design::{Design, Param};
 
 /// A factor: a design parameter and its levels (file units).
@@ -219,6 +219,17 @@ impl Response {
         }
     }
 
+    /// Name with unit, and the reading in force for a response a sheet item reads
+    /// (the dead stroke, SPEC §18).
+    #[must_use]
+    pub fn label_in(self, limits: &crate::analysis::SpecLimits) -> String {
+        use crate::analysis::spec::readings::Reading as _;
+        match self {
+            Self::DeadStroke => format!("dead stroke, {} [mm]", limits.dead_stroke_reading.label()),
+            other => other.label().to_string(),
+        }
+    }
+
     /// Short key for files and the command line.
     #[must_use]
     pub fn key(self) -> &'static str {
@@ -243,12 +254,19 @@ impl Response {
     /// no restriction).
     #[must_use]
     pub fn value(self, a: &Analysis) -> f64 {
-        use crate::units::{m_s_to_mm_s, m_to_mm, m3_s_to_l_min};
+        use crate::units::{m_s_to_mm_s, m3_s_to_l_min};
         let f = &a.figures;
         match self {
             Self::NoLoadSpeedExtension => m_s_to_mm_s(f.no_load_speed_extension_m_s),
             Self::NoLoadSpeedRetraction => m_s_to_mm_s(f.no_load_speed_retraction_m_s),
-            Self::DeadStroke => m_to_mm(f.dead_stroke_lever_m),
+            // The sheet's own item, so that the response follows the reading in force
+            // (SPEC §18: the overlap per side by default).
+            Self::DeadStroke => a
+                .spec
+                .iter()
+                .find(|i| i.id == "dead_stroke")
+                .and_then(|i| i.value)
+                .unwrap_or(f64::NAN),
             Self::WorstDv => a
                 .mixability
                 .as_ref()
@@ -293,19 +311,21 @@ pub fn run_design(base: &Design, factors: &[Factor], values: &[f64]) -> Design {
 ///
 /// # Errors
 /// [`DoeError`].
+#[allow(clippy::too_many_arguments)]
 pub fn virtual_tests(
     base: &Design,
     factors: &[Factor],
     plan_runs: &[Vec<f64>],
     responses: &[Response],
     reference: &SpeedReference,
+    limits: &crate::analysis::SpecLimits,
     cancel: &AtomicBool,
     progress: &AtomicUsize,
 ) -> Result<Vec<Vec<f64>>, DoeError> {
     let options = AnalysisOptions {
         points: 201,
         load_points: 11,
-        ..AnalysisOptions::default()
+        limits: limits.clone(),
     };
     plan_runs
         .par_iter()
@@ -315,12 +335,10 @@ pub fn virtual_tests(
             }
             let d = run_design(base, factors, values);
             let row = match d.to_servo() {
-                Ok(servo) => {
-                    match analyze(&servo, d.oil_temperature_c(), Some(reference), &options) {
-                        Ok(a) => responses.iter().map(|r| r.value(&a)).collect(),
-                        Err(_) => vec![f64::NAN; responses.len()],
-                    }
-                }
+                Ok(servo) => match analyze_design(&d, &servo, Some(reference), &options) {
+                    Ok(a) => responses.iter().map(|r| r.value(&a)).collect(),
+                    Err(_) => vec![f64::NAN; responses.len()],
+                },
                 Err(_) => vec![f64::NAN; responses.len()],
             };
             progress.fetch_add(1, Ordering::Relaxed);

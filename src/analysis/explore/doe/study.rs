@@ -100,16 +100,17 @@ pub fn virtual_study(
     responses: &[Response],
     goals: Vec<Desirability>,
     reference: &SpeedReference,
+    limits: &crate::analysis::SpecLimits,
     cancel: &AtomicBool,
     progress: &AtomicUsize,
 ) -> Result<DoeStudy, DoeError> {
     run_count(&factors, plan)?;
     let runs = runs(&factors, plan);
     let y = virtual_tests(
-        base, &factors, &runs, responses, reference, cancel, progress,
+        base, &factors, &runs, responses, reference, limits, cancel, progress,
     )?;
     let keys = responses.iter().map(|r| r.key().to_string()).collect();
-    let labels = responses.iter().map(|r| r.label().to_string()).collect();
+    let labels = responses.iter().map(|r| r.label_in(limits)).collect();
     let source = format!("virtual tests ({} runs)", runs.len());
     Ok(DoeStudy::new(
         factors,

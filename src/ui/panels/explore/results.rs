@@ -333,10 +333,13 @@ impl Exploration {
                 used,
             } => {
                 let total = doe::run_count(&factors, plan).unwrap_or(0);
+                let limits = context.limits.clone();
                 Job::spawn("doe", total, wake, move |p| {
                     let responses: Vec<Response> = used.iter().map(|(r, _)| *r).collect();
                     let goals: Vec<Desirability> = used.iter().map(|(_, g)| *g).collect();
-                    doe::virtual_study(&d, factors, plan, &responses, goals, &r, &p.cancel, &p.done)
+                    doe::virtual_study(
+                        &d, factors, plan, &responses, goals, &r, &limits, &p.cancel, &p.done,
+                    )
                 })
                 .map(|j| self.doe_job = Some(j))
             }

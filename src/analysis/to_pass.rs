@@ -1,0 +1,382 @@
+//! What would make a failing item pass (SPEC §18): for each design parameter that moves
+//! it — the four overlaps together and each alone, the four radii together, the
+//! clearance, the slot's small base and full-open area, the restriction σ and the lever
+//! ratio — the value nearest the current one at which the item passes, the others held,
+//! and the items that value makes fail.
+//!
+//! Method: 41 values over the parameter's slider range (and the current one), then a
+//! bisection of the pass/fail change nearest the current value down to 1e-4 of the
+//! range; the value given is the bracket's passing end, so applying it passes. The scan
+//! evaluates only the stages the failing items need (the static suite always; the
+//! redundancy figures for the tandem's items; the small-amplitude test or the Bode sweep
+//! of the closed loop in force — the quasi-static loop unless the design's dynamic model
+//! is), and the value found is checked by the whole workflow, whose sheet gives `breaks`.
+
+use std::sync::atomic::Ordering;
+
+use rayon::prelude::*;
+
+use super::dynamics::bode;
+use super::dynamics::closed_loop::{ClosedLoopResult, build_model, closed_loop_with_model};
+use super::dynamics::templates::Template;
+use super::spec::{PassChange, SpecItem, ToPass, Verdict};
+use super::{EvaluateError, EvaluateOptions, Progress, SpeedReference};
+use crate::design::{Design, EdgeIndex, Param};
+
+/// Values of the scan over each parameter's range.
+pub const SCAN_POINTS: usize = 41;
+
+/// The bisection stops when the bracket is narrower than this share of the range.
+pub const BISECT_TOLERANCE: f64 = 1e-4;
+
+/// Bisection steps from a scan step (1/40 of the range) to [`BISECT_TOLERANCE`]:
+/// `⌈log2(250)⌉` (the progress bar's estimate).
+const BISECT_STEPS: usize = 8;
+
+/// A design parameter the search moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Knob {
+    /// One parameter alone.
+    One(Param),
+    /// The four overlaps set to one value.
+    AllOverlaps,
+    /// The four edge radii set to one value.
+    AllRadii,
+}
+
+impl Knob {
+    /// The key: the design-file key, or `edges.overlap_um` / `edges.radius_um` for the
+    /// four together.
+    #[must_use]
+    pub fn key(self) -> String {
+        match self {
+            Self::One(p) => p.key().to_string(),
+            Self::AllOverlaps => "edges.overlap_um".to_string(),
+            Self::AllRadii => "edges.radius_um".to_string(),
+        }
+    }
+
+    /// The label, as the design panel names it.
+    #[must_use]
+    pub fn label(self) -> String {
+        match self {
+            Self::One(p) => p.label().to_string(),
+            Self::AllOverlaps => "overlaps (all four)".to_string(),
+            Self::AllRadii => "radii (all four)".to_string(),
+        }
+    }
+
+    fn param(self) -> Param {
+        match self {
+            Self::One(p) => p,
+            Self::AllOverlaps => Param::Overlap(EdgeIndex::A),
+            Self::AllRadii => Param::Radius(EdgeIndex::A),
+        }
+    }
+
+    /// Its slider range and file unit.
+    #[must_use]
+    pub fn range(self) -> Option<crate::design::ranges::Range> {
+        self.param().range()
+    }
+
+    /// Its value in `d` (the mean of the four for the four together).
+    #[must_use]
+    pub fn get(self, d: &Design) -> Option<f64> {
+        match self {
+            Self::One(p) => p.get(d),
+            Self::AllOverlaps => Some(d.edges.overlap_um.iter().sum::<f64>() / 4.0),
+            Self::AllRadii => Some(d.edges.radius_um.iter().sum::<f64>() / 4.0),
+        }
+    }
+
+    /// Sets it in `d`.
+    pub fn set(self, d: &mut Design, v: f64) {
+        match self {
+            Self::One(p) => p.set(d, v),
+            Self::AllOverlaps => d.edges.overlap_um = [v; 4],
+            Self::AllRadii => d.edges.radius_um = [v; 4],
+        }
+    }
+}
+
+/// The parameters the search moves on `design` (those it gives).
+#[must_use]
+pub fn knobs(design: &Design) -> Vec<Knob> {
+    let mut k = vec![Knob::AllOverlaps];
+    k.extend(EdgeIndex::ALL.map(|e| Knob::One(Param::Overlap(e))));
+    k.push(Knob::AllRadii);
+    for p in [
+        Param::ClearanceUm,
+        Param::SmallBaseMm,
+        Param::FullOpenAreaMm2,
+        Param::DiameterMm,
+        Param::LeverRatio,
+    ] {
+        let given = design.gives(p) && p.get(design).is_some();
+        let restriction = p != Param::DiameterMm || design.restriction.enabled;
+        if given && restriction {
+            k.push(Knob::One(p));
+        }
+    }
+    k
+}
+
+/// What the stages of an item are.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Needs {
+    redundancy: bool,
+    small_amplitude: bool,
+    bode: bool,
+}
+
+impl Needs {
+    fn of(ids: &[&str], design_has_backup: bool) -> Self {
+        let mut n = Self::default();
+        for id in ids {
+            match *id {
+                "desync_lever"
+                | "one_body_reversibility_extension"
+                | "one_body_reversibility_retraction"
+                | "one_body_speed_ratio"
+                | "end_stop_load"
+                | "pump_flow_budget" => n.redundancy = true,
+                "seized_consumption" if design_has_backup => n.redundancy = true,
+                "small_amplitude" => n.small_amplitude = true,
+                "bode" => n.bode = true,
+                _ => {}
+            }
+        }
+        n
+    }
+}
+
+/// Why the search could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ToPassError {
+    /// The design itself could not be evaluated.
+    #[error(transparent)]
+    Evaluate(#[from] EvaluateError),
+    /// Cancelled.
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// The sheet of `design` with only the stages `needs` asks for (the others pending).
+fn partial_sheet(
+    design: &Design,
+    reference: &SpeedReference,
+    template: &Template,
+    options: &EvaluateOptions,
+    needs: Needs,
+) -> Option<Vec<SpecItem>> {
+    let stage_options = EvaluateOptions {
+        redundancy: if needs.redundancy {
+            Some(options.redundancy.unwrap_or_default())
+        } else {
+            None
+        },
+        closed_loop: None,
+        corners: false,
+        allocation: None,
+        to_pass: false,
+        ..options.clone()
+    };
+    let statics = super::statics(design, reference, &stage_options).ok()?;
+    let closed = match &options.closed_loop {
+        Some(o) if needs.bode => {
+            let model = build_model(&statics.servo, o.model, o.dynamics).ok()?;
+            let never = std::sync::atomic::AtomicBool::new(false);
+            Some(closed_loop_with_model(&model, o.model, o, template, &never, &|_, _| {}).ok()?)
+        }
+        Some(o) if needs.small_amplitude => {
+            let model = build_model(&statics.servo, o.model, o.dynamics).ok()?;
+            let p = bode::small_amplitude_point(
+                &model,
+                o.small_amplitude_pp_m,
+                o.small_amplitude_freq_hz,
+            )
+            .ok()?;
+            Some(ClosedLoopResult {
+                model: o.model,
+                amplitude_m: o.amplitude_m,
+                points: Vec::new(),
+                template_name: template.name.clone(),
+                template_provisional: template.provisional,
+                check: template.check(&[]),
+                small_amplitude_pct: p.pp_ratio_pct,
+                small_amplitude_fundamental_pct: 100.0 * 10f64.powf(p.gain_db / 20.0),
+                small_amplitude_pp_m: o.small_amplitude_pp_m,
+            })
+        }
+        _ => None,
+    };
+    Some(super::spec_sheet(
+        &options.analysis.limits,
+        design,
+        &statics.analysis,
+        closed.as_ref(),
+        statics.redundancy.as_ref(),
+    ))
+}
+
+fn passes(sheet: Option<&Vec<SpecItem>>, id: &str) -> bool {
+    sheet.is_some_and(|s| s.iter().any(|i| i.id == id && i.verdict == Verdict::Pass))
+}
+
+/// The search for every failing item of `sheet` (the workflow's sheet of `design` with
+/// `options`): fills each failing item's `to_pass`. `progress` counts evaluations and can
+/// cancel.
+///
+/// # Errors
+/// [`ToPassError::Cancelled`], or the whole workflow failing at a value found.
+pub fn find_to_pass(
+    design: &Design,
+    reference: &SpeedReference,
+    template: &Template,
+    options: &EvaluateOptions,
+    sheet: &mut [SpecItem],
+    progress: &Progress,
+) -> Result<(), ToPassError> {
+    let failing: Vec<&'static str> = sheet
+        .iter()
+        .filter(|i| i.verdict == Verdict::Fail)
+        .map(|i| i.id)
+        .collect();
+    if failing.is_empty() {
+        return Ok(());
+    }
+    let needs = Needs::of(&failing, design.backup.is_some());
+    let knobs = knobs(design);
+    progress.set_total(knobs.len() * (SCAN_POINTS + failing.len() * (BISECT_STEPS + 1)));
+    let model = options
+        .closed_loop
+        .as_ref()
+        .filter(|_| needs.small_amplitude || needs.bode)
+        .map(|o| match o.model {
+            crate::model::closed_loop::ModelKind::QuasiStatic => "quasi-static",
+            crate::model::closed_loop::ModelKind::Dynamic => "dynamic",
+        });
+    let mut found: Vec<Vec<PassChange>> = vec![Vec::new(); failing.len()];
+    for knob in &knobs {
+        let (Some(range), Some(current)) = (knob.range(), knob.get(design)) else {
+            continue;
+        };
+        let at = |v: f64| {
+            let mut d = design.clone();
+            knob.set(&mut d, v);
+            partial_sheet(&d, reference, template, options, needs)
+        };
+        let mut values: Vec<f64> = (0..SCAN_POINTS)
+            .map(|k| range.min + (range.max - range.min) * k as f64 / (SCAN_POINTS - 1) as f64)
+            .collect();
+        let sheets: Vec<Option<Vec<SpecItem>>> = values
+            .par_iter()
+            .map(|&v| {
+                if progress.cancel.load(Ordering::Relaxed) {
+                    return None;
+                }
+                let s = at(v);
+                progress.advance();
+                s
+            })
+            .collect();
+        progress.check().map_err(|_| ToPassError::Cancelled)?;
+        let mut scan: Vec<(f64, Option<Vec<SpecItem>>)> = values.drain(..).zip(sheets).collect();
+        for (k, id) in failing.iter().enumerate() {
+            let tolerance = BISECT_TOLERANCE * (range.max - range.min);
+            // The passing scan value nearest the current one, and the failing one before
+            // it towards the current value (the current value itself at the worst).
+            let nearest = scan
+                .iter()
+                .filter(|(_, s)| passes(s.as_ref(), id))
+                .map(|(v, _)| *v)
+                .min_by(|a, b| (a - current).abs().total_cmp(&(b - current).abs()));
+            let Some(pass_v) = nearest else {
+                continue;
+            };
+            let mut fail_v = scan
+                .iter()
+                .map(|(v, _)| *v)
+                .filter(|v| {
+                    (pass_v > current && *v < pass_v && *v >= current)
+                        || (pass_v < current && *v > pass_v && *v <= current)
+                })
+                .min_by(|a, b| (a - pass_v).abs().total_cmp(&(b - pass_v).abs()))
+                .unwrap_or(current);
+            let mut pass_v = pass_v;
+            while (pass_v - fail_v).abs() > tolerance {
+                progress.check().map_err(|_| ToPassError::Cancelled)?;
+                let mid = 0.5 * (pass_v + fail_v);
+                let s = at(mid);
+                progress.advance();
+                if passes(s.as_ref(), id) {
+                    pass_v = mid;
+                } else {
+                    fail_v = mid;
+                }
+                scan.push((mid, s));
+            }
+            found[k].push(PassChange {
+                param: knob.key(),
+                label: knob.label(),
+                value: pass_v,
+                current,
+                unit: range.unit,
+                breaks: Vec::new(),
+            });
+        }
+    }
+    // Each value found, through the whole workflow: it must pass there, and the items
+    // that pass now and fail there are what it breaks.
+    let whole = EvaluateOptions {
+        corners: false,
+        allocation: None,
+        to_pass: false,
+        ..options.clone()
+    };
+    for (k, id) in failing.iter().enumerate() {
+        let mut checked = Vec::new();
+        for mut change in std::mem::take(&mut found[k]) {
+            progress.check().map_err(|_| ToPassError::Cancelled)?;
+            let knob = knobs
+                .iter()
+                .copied()
+                .find(|n| n.key() == change.param)
+                .unwrap_or(Knob::AllOverlaps);
+            let mut d = design.clone();
+            knob.set(&mut d, change.value);
+            let Ok(e) = super::evaluate(&d, reference, template, &whole, &Progress::default())
+            else {
+                continue;
+            };
+            let after = &e.analysis.spec;
+            if !passes(Some(after), id) {
+                continue;
+            }
+            change.breaks = sheet
+                .iter()
+                .filter(|i| i.verdict == Verdict::Pass)
+                .filter(|i| {
+                    after
+                        .iter()
+                        .any(|a| a.id == i.id && a.verdict == Verdict::Fail)
+                })
+                .map(|i| i.id)
+                .collect();
+            checked.push(change);
+        }
+        found[k] = checked;
+    }
+    let tried: Vec<String> = knobs.iter().map(|k| k.key()).collect();
+    for (k, id) in failing.iter().enumerate() {
+        if let Some(item) = sheet.iter_mut().find(|i| i.id == *id) {
+            item.to_pass = Some(ToPass {
+                changes: std::mem::take(&mut found[k]),
+                tried: tried.clone(),
+                closed_loop_model: model,
+            });
+        }
+    }
+    Ok(())
+}
