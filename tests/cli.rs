@@ -591,7 +591,17 @@ fn exploration_commands() {
 
 #[test]
 fn report_uses_the_spec_limits_of_a_file() {
-    let default = stdout(&run(&["report", "--format", "json"]));
+    // The flow-threshold reading of the dead stroke (SPEC §18's option), from a limits
+    // file: the selected design's 0.204 mm band fails 0.2 mm, passes 0.25 mm.
+    let (_d, flow) = temp_file("flow.toml", "dead_stroke_reading = \"flow-threshold\"\n");
+    let default = stdout(&run(&[
+        "report",
+        "--format",
+        "json",
+        "--no-to-pass",
+        "--spec",
+        flow.to_str().unwrap(),
+    ]));
     let dead = |json: &str| -> bool {
         let v: serde_json::Value = serde_json::from_str(json).unwrap();
         v["spec"]
@@ -604,7 +614,10 @@ fn report_uses_the_spec_limits_of_a_file() {
             .unwrap()
     };
     assert!(!dead(&default), "0.204 mm fails the SPEC's 0.2 mm");
-    let (_dir, path) = temp_file("limits.toml", "dead_stroke_max_mm = 0.25\n");
+    let (_dir, path) = temp_file(
+        "limits.toml",
+        "dead_stroke_max_mm = 0.25\ndead_stroke_reading = \"flow-threshold\"\n",
+    );
     let o = run(&[
         "report",
         "--format",
@@ -725,7 +738,8 @@ fn report_corners_give_the_sheet_at_each_oil_temperature() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         serde_json::from_slice(&o.stdout).unwrap()
     };
-    let v = json(&["report", "--corners", "--format", "json"]);
+    // The corner sheets carry no search for what would pass: compared without it.
+    let v = json(&["report", "--corners", "--format", "json", "--no-to-pass"]);
     let corners = v["corners"].as_array().unwrap();
     assert_eq!(corners.len(), 3);
     assert_eq!(corners[0]["temperature_c"], -40.0);
@@ -745,6 +759,7 @@ fn report_corners_give_the_sheet_at_each_oil_temperature() {
         "report",
         "--format",
         "json",
+        "--no-to-pass",
         "--design",
         path.to_str().unwrap(),
     ]);

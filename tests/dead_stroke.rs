@@ -70,26 +70,45 @@ fn the_default_threshold_gives_the_spec_dead_stroke_and_its_split() {
         u[Edge::B as usize].max(u[Edge::D as usize]) + u[Edge::A as usize].max(u[Edge::C as usize]);
     assert_eq!(f.dead_stroke_overlap_lever_m, lapped * servo.lever_ratio);
     assert!((f.dead_stroke_overlap_lever_m - 0.12e-3).abs() < 1e-12);
-    // The item says both parts and the speed-based reading.
-    let items =
-        SpecLimits::default().check(&f, &valve_designer::analysis::spec::SheetInputs::default());
+    // Read as the flow-threshold band (SPEC §18's option), the item says both parts, and
+    // the speed-threshold band stands beside it.
+    let flow = SpecLimits {
+        dead_stroke_reading: valve_designer::analysis::spec::DeadStrokeReading::FlowThreshold,
+        ..SpecLimits::default()
+    };
+    let items = flow.check(&f, &valve_designer::analysis::spec::SheetInputs::default());
     let item = items.iter().find(|i| i.id == "dead_stroke").unwrap();
     // The item says the figures' own values: the total, its two parts and the speed
     // reading (each formatted from the figures, not copied from a run).
     let mm = |m: f64| m * 1e3;
     let text = format!(
-        "{:.4} mm (overlaps {:.3} + threshold {:.4}; |v| < 1 mm/s: {:.4} mm)",
+        "{:.4} mm (overlaps {:.3} + threshold {:.4})",
         mm(f.dead_stroke_lever_m),
         mm(f.dead_stroke_overlap_lever_m),
         mm(f.dead_stroke_lever_m - f.dead_stroke_overlap_lever_m),
-        mm(f.speed_dead_stroke_lever_m)
     );
+    assert_eq!(item.value_text, text);
+    assert_eq!(item.requirement, "≤ 0.2 mm (band at 1 % of max |Q_L|)");
+    let speed = item
+        .other_readings
+        .iter()
+        .find(|o| o.key == "speed-threshold")
+        .unwrap();
+    assert_eq!(speed.value, Some(mm(f.speed_dead_stroke_lever_m)));
     assert!(
-        item.value_text.starts_with(&text),
-        "{} vs {text}",
-        item.value_text
+        speed
+            .value_text
+            .starts_with(&format!("{:.4} mm", mm(f.speed_dead_stroke_lever_m))),
+        "{}",
+        speed.value_text
     );
-    assert_eq!(item.requirement, "≤ 0.2 mm (dead band at 1 % of max |Q_L|)");
+    // The study's reading, per side, beside it: the overlaps × G each way (E21).
+    let overlap = item
+        .other_readings
+        .iter()
+        .find(|o| o.key == "overlap")
+        .unwrap();
+    assert!((overlap.value.unwrap() - 0.06).abs() < 1e-12);
 }
 
 #[test]

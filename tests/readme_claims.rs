@@ -748,6 +748,15 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
             .clone()
     };
     let dead = |h: &H| dead_item(h).verdict;
+    // The study's reading (the overlap per side) passes; the flow-threshold band, chosen
+    // in the readings (SPEC §18), is 0.204 mm > 0.2 mm.
+    assert_eq!(dead(&h), valve_designer::analysis::Verdict::Pass);
+    click(&mut h, "dead stroke reading");
+    click(&mut h, "flow-threshold");
+    assert_eq!(
+        h.state().store.settings.limits.dead_stroke_reading,
+        valve_designer::analysis::spec::DeadStrokeReading::FlowThreshold
+    );
     assert_eq!(
         dead(&h),
         valve_designer::analysis::Verdict::Fail,
@@ -758,10 +767,7 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
     h.run();
     assert_eq!(h.state().store.settings.limits.dead_stroke_max_mm, 0.25);
     assert_eq!(dead(&h), valve_designer::analysis::Verdict::Pass);
-    assert!(shows(
-        &h,
-        "required ≤ 0.25 mm (dead band at 1 % of max |Q_L|)"
-    ));
+    assert!(shows(&h, "required ≤ 0.25 mm (band at 1 % of max |Q_L|)"));
     // The dead band's flow threshold is the user's too: a lower one, a shorter dead stroke
     // (the overlap part stays).
     let dead_value = |h: &H| dead_item(h).value.unwrap();
@@ -780,10 +786,7 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
             .iter()
             .any(|i| i.id == "dead_stroke" && i.value.is_some_and(|v| v < at_1_pct - 0.01))
     });
-    assert!(shows(
-        &h,
-        "required ≤ 0.25 mm (dead band at 0.5 % of max |Q_L|)"
-    ));
+    assert!(shows(&h, "required ≤ 0.25 mm (band at 0.5 % of max |Q_L|)"));
     h.get_by_label("dead band flow threshold")
         .set_value_accesskit(1.0);
     h.run();
@@ -856,13 +859,90 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
         h.state().store.settings.limits,
         valve_designer::analysis::SpecLimits::default()
     );
-    assert_eq!(dead(&h), valve_designer::analysis::Verdict::Fail);
+    // Back to the study's reading: 0.060 mm per side passes.
+    assert_eq!(dead(&h), valve_designer::analysis::Verdict::Pass);
     click(&mut h, "Load limits…");
     pick_file(&mut h, "Load spec limits", "spec-limits.toml");
     assert_eq!(h.state().store.settings.limits.dead_stroke_max_mm, 0.25);
+    assert_eq!(
+        h.state().store.settings.limits.dead_stroke_reading,
+        valve_designer::analysis::spec::DeadStrokeReading::FlowThreshold,
+        "the reading is saved with the limits"
+    );
     // Kept with the session.
     let h2 = restart(&mut h);
     assert_eq!(h2.state().store.settings.limits.dead_stroke_max_mm, 0.25);
+}
+
+#[test]
+fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_would_pass() {
+    // README: Specification → Readings (SPEC §18): dead stroke reading, small amplitude reading, reversibility reading / an item's name (its why) / Find what would pass / Cancel search
+    let mut h = common::harness();
+    let item = |h: &H, id: &str| {
+        h.state()
+            .store
+            .spec_items
+            .iter()
+            .find(|i| i.id == id)
+            .unwrap()
+            .clone()
+    };
+    use valve_designer::analysis::Verdict;
+    // The dead stroke per side, found by its row: 0.060 mm each way, PASS.
+    assert_eq!(item(&h, "dead_stroke").verdict, Verdict::Pass);
+    assert!(shows(
+        &h,
+        "0.0600 mm per side (extension 0.0600, retraction 0.0600"
+    ));
+    // Its why, opened by clicking the row's name: the definition, the reading, the figure,
+    // and the flow-threshold band beside it (FAIL).
+    click(&mut h, "dead stroke at the lever");
+    assert!(shows(&h, "reading: overlap per side (E21, the study's)"));
+    assert!(shows(
+        &h,
+        "other reading, flow-threshold band (SPEC §6): 0.2041 mm"
+    ));
+    // The reversibility loads read as the study's hydraulic force: 350.0 / 221.9 daN.
+    assert_eq!(item(&h, "reversibility_extension").verdict, Verdict::Pass);
+    assert!(shows(&h, "350.0 daN"));
+    assert!(shows(&h, "221.9 daN"));
+    // The small-amplitude response fails, and its why says the lost-motion bound.
+    common::run_until(&mut h, 120, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "small_amplitude" && i.verdict == Verdict::Fail)
+    });
+    click(&mut h, "small-amplitude response (0.35 mm p-p)");
+    assert!(shows(&h, "lost-motion bound (pp − L)/pp = 65.7 %"));
+    // Find what would pass, on a worker with its progress; a cancel keeps the sheet as it
+    // was, a second run finds the four overlaps together, breaking nothing.
+    click(&mut h, "Find what would pass");
+    assert!(h.state().store.to_pass.running.is_some());
+    click(&mut h, "Cancel search");
+    assert!(h.state().store.to_pass.running.is_none());
+    assert!(shows(&h, "search for what would pass cancelled"));
+    assert!(item(&h, "small_amplitude").to_pass.is_none());
+    click(&mut h, "Find what would pass");
+    common::run_until(&mut h, 300, |app| app.store.to_pass.running.is_none());
+    let sa = item(&h, "small_amplitude");
+    let found = sa.to_pass.expect("searched");
+    let overlaps = found
+        .changes
+        .iter()
+        .find(|c| c.param == "edges.overlap_um")
+        .expect("the overlaps reach 80 %");
+    assert!(overlaps.value < 11.7, "{overlaps:?}");
+    assert!(shows(&h, "to pass: overlaps (all four) = "));
+    // The readings are the user's: less the seals, the extension load fails.
+    click(&mut h, "reversibility reading");
+    click(&mut h, "less-seals");
+    assert_eq!(item(&h, "reversibility_extension").verdict, Verdict::Fail);
+    assert!(
+        !shows(&h, "to pass: overlaps (all four)"),
+        "a search of other limits is not shown as current"
+    );
+    assert!(shows(&h, "the last search was of another design or limits"));
 }
 
 // ----- Toolbar, pins, tabs ------------------------------------------------------------

@@ -381,7 +381,7 @@ fn allocation_saves_when_it_can_and_says_why_when_it_cannot() {
     assert!(!failing.feasible);
     let why = failing.reason.unwrap();
     assert!(why.contains("the nominal design itself fails"), "{why}");
-    assert!(why.contains("dead stroke"), "{why}");
+    assert!(why.contains("small-amplitude"), "{why}");
     assert_eq!(failing.yield_pct, 0.0);
 }
 

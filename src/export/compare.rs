@@ -76,6 +76,8 @@ pub struct ItemRow {
     pub b_verdict: &'static str,
     /// `B − A` when both are computed.
     pub change: Option<f64>,
+    /// The reading in force (SPEC §18; the same limits on both sides).
+    pub reading: String,
 }
 
 /// A curve's largest difference, engineering units.
@@ -146,6 +148,11 @@ impl CompareReport {
                     a_verdict: verdict(i.a.as_ref()),
                     b_verdict: verdict(i.b.as_ref()),
                     change: i.change(),
+                    reading: i
+                        .b
+                        .as_ref()
+                        .or(i.a.as_ref())
+                        .map_or_else(String::new, |x| x.reading.clone()),
                 })
                 .collect(),
             largest_difference: Differences {
@@ -327,6 +334,15 @@ impl CompareReport {
             );
         }
         let _ = writeln!(s, "  (* the verdict changes)");
+        let _ = writeln!(s, "  readings (SPEC §18):");
+        for r in self.sheet.iter().filter(|r| {
+            matches!(
+                r.id,
+                "dead_stroke" | "reversibility_extension" | "small_amplitude"
+            )
+        }) {
+            let _ = writeln!(s, "    {:<40} {}", r.item, r.reading);
+        }
         s
     }
 }

@@ -1,10 +1,60 @@
-//! Markdown summaries of the exploration tools, for the session recording's documents.
+//! Markdown documents of the recordings: the spec sheet with each item's reading and
+//! reason, and the summaries of the exploration tools.
 
 use std::fmt::Write as _;
 
 use crate::analysis::explore::doe::DoeStudy;
 use crate::analysis::explore::montecarlo::McResult;
 use crate::analysis::explore::predesign::PreDesign;
+use crate::analysis::spec::SpecItem;
+
+/// The spec sheet in Markdown: a table of every item (verdict, value, requirement, the
+/// reading in force and the figure that decides it), then each item's definition, its
+/// other readings and, for a failing item once searched, what would make it pass
+/// (SPEC §18).
+#[must_use]
+pub fn spec_markdown(name: &str, spec: &[SpecItem]) -> String {
+    // A `|` inside a cell (|Q_L|, |Δv|) would end it.
+    let cell = |t: &str| t.replace('|', "\\|");
+    let mut s = format!(
+        "# Specification sheet — {name}\n\n| | item | value | requirement | reading | why |\n|---|---|---|---|---|---|\n"
+    );
+    for i in spec {
+        let _ = writeln!(
+            s,
+            "| **{}** | {} | {} | {} | {} | {} |",
+            i.verdict.badge(),
+            cell(&i.item),
+            cell(&i.value_text),
+            cell(&i.requirement),
+            cell(&i.reading),
+            cell(&i.reason)
+        );
+    }
+    s.push_str("\n## Each item\n");
+    for i in spec {
+        let _ = writeln!(
+            s,
+            "\n**{}** ({}): {}",
+            i.item,
+            i.verdict.badge(),
+            i.definition
+        );
+        for o in &i.other_readings {
+            let _ = writeln!(
+                s,
+                "- other reading, {}: {} ({})",
+                o.reading,
+                o.value_text,
+                o.verdict.badge()
+            );
+        }
+        if let Some(t) = &i.to_pass {
+            let _ = writeln!(s, "- to pass: {}", t.summary());
+        }
+    }
+    s
+}
 
 /// The pre-design iteration table.
 #[must_use]

@@ -516,7 +516,12 @@ pub fn prepare(
         .iter()
         .map(|s| McItem {
             id: s.id.to_string(),
-            text: s.item.clone(),
+            // An item with readings names the one in force (SPEC §18).
+            text: if s.other_readings.is_empty() {
+                s.item.clone()
+            } else {
+                format!("{} ({})", s.item, s.reading)
+            },
             unit: s.unit.to_string(),
             bounds: options.limits.bounds(s.id),
         })

@@ -108,10 +108,10 @@ impl ToPass {
                     format!(" {}", c.unit)
                 };
                 format!(
-                    "{} {} → {}{unit} ({breaks})",
+                    "{} = {}{unit} (now {}; {breaks})",
                     c.label,
-                    trimmed(c.current),
                     trimmed(c.value),
+                    trimmed(c.current),
                 )
             })
             .collect::<Vec<_>>()
@@ -221,7 +221,7 @@ pub(super) fn as_other(key: &'static str, reading: &'static str, it: &SpecItem) 
 }
 
 /// `x` to 4 significant figures without trailing zeros (`90`, `0.4`, `100.9`).
-fn trimmed(x: f64) -> String {
+pub(super) fn trimmed(x: f64) -> String {
     let t = format_sig(x, 4);
     if t.contains('.') && !t.contains('e') {
         t.trim_end_matches('0').trim_end_matches('.').to_string()

@@ -8,7 +8,7 @@ pub mod readings;
 mod servo;
 
 pub use item::{OtherReading, PassChange, SpecItem, ToPass, Verdict, bound_reason};
-use item::{as_other, failed, item, pending};
+use item::{as_other, failed, item, pending, trimmed};
 pub use readings::{DeadStrokeReading, ReversibilityReading, SmallAmplitudeReading};
 
 use crate::analysis::statics::figures::Figures;
@@ -262,6 +262,7 @@ impl SpecLimits {
     /// template) or an unknown id.
     #[must_use]
     pub fn bounds(&self, id: &str) -> Option<(Option<f64>, Option<f64>)> {
+        let r = reading_items::REVERSIBILITY_RESOLUTION_DAN;
         Some(match id {
             "no_load_speed_extension" | "no_load_speed_retraction" => (
                 Some(self.no_load_speed_min_mm_s),
@@ -272,8 +273,9 @@ impl SpecLimits {
                 Some(self.dead_stroke_limit_mm(self.dead_stroke_reading)),
             ),
             "mixability" => (None, Some(self.mixability_max_mm_s)),
-            "reversibility_extension" => (Some(self.reversibility_extension_min_dan), None),
-            "reversibility_retraction" => (Some(self.reversibility_retraction_min_dan), None),
+            // Held at the sheet's resolution (reading_items::REVERSIBILITY_RESOLUTION_DAN).
+            "reversibility_extension" => (Some(self.reversibility_extension_min_dan - r), None),
+            "reversibility_retraction" => (Some(self.reversibility_retraction_min_dan - r), None),
             "small_amplitude" => (
                 Some(self.small_amplitude_min_pct),
                 Some(self.small_amplitude_max_pct),
@@ -281,12 +283,14 @@ impl SpecLimits {
             "internal_leakage" => (None, Some(self.leakage_max_l_min)),
             "seized_consumption" => (None, Some(self.seized_consumption_max_l_min)),
             "desync_lever" => (None, Some(self.desync_lever_max_um)),
-            "one_body_reversibility_extension" => {
-                (Some(self.one_body_reversibility_extension_min_dan), None)
-            }
-            "one_body_reversibility_retraction" => {
-                (Some(self.one_body_reversibility_retraction_min_dan), None)
-            }
+            "one_body_reversibility_extension" => (
+                Some(self.one_body_reversibility_extension_min_dan - r),
+                None,
+            ),
+            "one_body_reversibility_retraction" => (
+                Some(self.one_body_reversibility_retraction_min_dan - r),
+                None,
+            ),
             "oil_temperature" => (Some(self.temperature_min_c), Some(self.temperature_max_c)),
             "one_body_speed_ratio" => (
                 Some(self.one_body_speed_ratio_min),

@@ -7,7 +7,7 @@ use super::readings::{
     DeadStrokeReading, Reading as _, ReversibilityLoads, ReversibilityReading,
     SmallAmplitudeReading,
 };
-use super::{SpecItem, SpecLimits, as_other, item, pending};
+use super::{SpecItem, SpecLimits, as_other, item, pending, trimmed};
 use crate::analysis::dynamics::closed_loop::{ClosedLoopResult, SMALL_AMPLITUDE_PP_M};
 use crate::analysis::statics::dead_stroke::DeadStrokeSides;
 use crate::analysis::statics::figures::Figures;
@@ -327,12 +327,9 @@ impl SpecLimits {
             Some(u) => format!(
                 "{} % needs L ≤ {} mm (overlaps ≤ {} µm at G = {})",
                 self.small_amplitude_min_pct,
-                format_sig(
-                    (1.0 - self.small_amplitude_min_pct / 100.0) * m_to_mm(pp_m),
-                    3
-                ),
+                trimmed((1.0 - self.small_amplitude_min_pct / 100.0) * m_to_mm(pp_m)),
                 format_sig(u, 3),
-                format_sig(lever_ratio, 3)
+                trimmed(lever_ratio)
             ),
             None => format!(
                 "{} % is out of reach: the lever backlash alone exceeds the lost motion it allows",

@@ -1,8 +1,9 @@
 //! The jack against the spec (SPEC §17, E19): the chamber areas the spec's reversibility
 //! loads need at full pressure, beside the design's, and the design's own margin on those
-//! items (its reversibility loads, seals included, §7).
+//! items (its reversibility loads in the sheet's reading, SPEC §18).
 
 use crate::analysis::spec::SpecLimits;
+use crate::analysis::spec::readings::Reading as _;
 use crate::analysis::statics::figures::Figures;
 use crate::design::Design;
 use crate::model::jack::{JackSizing, size_jack};
@@ -22,11 +23,21 @@ pub struct JackCheck {
     pub needed: JackSizing,
     /// The design's areas.
     pub design: JackSizing,
-    /// The design's reversibility load in extension (all bodies, seals included) less
-    /// the spec's (daN): ≥ 0 passes.
+    /// The design's reversibility load in extension (all bodies, in the sheet's reading,
+    /// SPEC §18) less the spec's (daN): it passes from −0.05 daN, the sheet's resolution.
     pub margin_extension_dan: f64,
     /// The same in retraction (daN).
     pub margin_retraction_dan: f64,
+    /// The reading of the reversibility loads the margins are taken in.
+    pub reading: &'static str,
+}
+
+impl JackCheck {
+    /// Whether a margin meets its limit (at the sheet's 0.05 daN resolution).
+    #[must_use]
+    pub fn meets(margin_dan: f64) -> bool {
+        margin_dan + crate::analysis::spec::reading_items::REVERSIBILITY_RESOLUTION_DAN >= 0.0
+    }
 }
 
 /// The check of `design` (its `figures`, per body) against `limits`.
@@ -50,7 +61,12 @@ pub fn jack_check(
         bar_to_pa(design.supply.supply_bar),
         bar_to_pa(design.supply.return_bar),
     )?;
-    let b = f64::from(bodies);
+    // The sheet's own reading of the loads (SPEC §18: the seal-free hydraulic force by
+    // default), all bodies.
+    let loads = figures
+        .reversibility
+        .times(f64::from(bodies))
+        .read(limits.reversibility_reading);
     Ok(JackCheck {
         bodies,
         required_extension_dan: ext,
@@ -60,9 +76,8 @@ pub fn jack_check(
             s1_m2: mm2_to_m2(design.jack.s1_mm2),
             s2_m2: mm2_to_m2(design.jack.s2_mm2),
         },
-        margin_extension_dan: n_to_dan(figures.reversibility_load_extension_n) * b
-            - limits.reversibility_extension_min_dan,
-        margin_retraction_dan: n_to_dan(figures.reversibility_load_retraction_n) * b
-            - limits.reversibility_retraction_min_dan,
+        margin_extension_dan: n_to_dan(loads.0) - limits.reversibility_extension_min_dan,
+        margin_retraction_dan: n_to_dan(loads.1) - limits.reversibility_retraction_min_dan,
+        reading: limits.reversibility_reading.label(),
     })
 }

@@ -25,7 +25,7 @@ use crate::analysis::redundancy::Redundancy;
 use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecItem, SpeedReference};
 use crate::design::Design;
 use crate::palette::{self, Rgb};
-use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};
+use crate::units::{m_s_to_mm_s, m_to_um, m3_s_to_l_min, n_to_dan, pa_to_bar};
 
 mod modes;
 mod review;
@@ -440,25 +440,6 @@ pub fn parameters_markdown(design: &Design) -> String {
     s
 }
 
-/// Markdown table of the spec sheet.
-#[must_use]
-pub fn spec_markdown(name: &str, spec: &[SpecItem]) -> String {
-    let mut s = format!(
-        "# Specification sheet — {name}\n\n| | item | value | requirement |\n|---|---|---|---|\n"
-    );
-    for i in spec {
-        let _ = writeln!(
-            s,
-            "| **{}** | {} | {} | {} |",
-            i.verdict.badge(),
-            i.item,
-            i.value_text,
-            i.requirement
-        );
-    }
-    s
-}
-
 /// Logs one design's export into `rec` (static curves, figures, spec, TOML, Bode, pins).
 ///
 /// # Errors
@@ -475,7 +456,7 @@ pub fn log_design(rec: &RecordingStream, e: &DesignExport<'_>) -> RecordingStrea
     )?;
     rec.log_static(
         format!("{root}/spec").as_str(),
-        &rerun::TextDocument::from_markdown(spec_markdown(&e.design.name, e.spec)),
+        &rerun::TextDocument::from_markdown(super::markdown::spec_markdown(&e.design.name, e.spec)),
     )?;
     if let Some(a) = e.allocation {
         rec.log_static(

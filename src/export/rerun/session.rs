@@ -9,8 +9,8 @@ use rerun::blueprint::Blueprint;
 
 use super::{
     APP_ID, Analysis, ClosedLoopResult, Design, Horizontal, RecordingError, Tabs, TextDocumentView,
-    TextLogView, TimePanel, TimeSeriesView, Vertical, log_curves, m_s_to_mm_s, m_to_mm,
-    m3_s_to_l_min, parameter_path, write_memory,
+    TextLogView, TimePanel, TimeSeriesView, Vertical, log_curves, m_s_to_mm_s, m3_s_to_l_min,
+    parameter_path, write_memory,
 };
 
 /// True when something accepts TCP connections at the viewer address (100 ms probe).
@@ -41,34 +41,43 @@ pub fn viewer_listens(url: &str) -> Result<bool, RecordingError> {
 fn figures(
     analysis: &Analysis,
     closed_loop: Option<&ClosedLoopResult>,
-) -> Vec<(&'static str, &'static str, f64)> {
+) -> Vec<(&'static str, String, f64)> {
     let f = &analysis.figures;
     let mut v = vec![
         (
             "no_load_speed_extension_mm_s",
-            "no-load speed, extension [mm/s]",
+            "no-load speed, extension [mm/s]".to_string(),
             m_s_to_mm_s(f.no_load_speed_extension_m_s),
         ),
         (
             "no_load_speed_retraction_mm_s",
-            "no-load speed, retraction [mm/s]",
+            "no-load speed, retraction [mm/s]".to_string(),
             m_s_to_mm_s(f.no_load_speed_retraction_m_s),
         ),
         (
             "max_leakage_l_min",
-            "max internal leakage [L/min]",
+            "max internal leakage [L/min]".to_string(),
             m3_s_to_l_min(f.max_leakage_m3_s),
         ),
-        (
-            "dead_stroke_lever_mm",
-            "dead stroke at the lever [mm]",
-            m_to_mm(f.dead_stroke_lever_m),
-        ),
     ];
+    // The dead stroke as the sheet reads it (SPEC §18: the larger side by default),
+    // named with its reading.
+    if let Some((value, reading)) = analysis
+        .spec
+        .iter()
+        .find(|i| i.id == "dead_stroke")
+        .and_then(|i| i.value.map(|v| (v, i.reading.clone())))
+    {
+        v.push((
+            "dead_stroke_mm",
+            format!("dead stroke at the lever, {reading} [mm]"),
+            value,
+        ));
+    }
     if let Some(m) = &analysis.mixability {
         v.push((
             "worst_dv_mm_s",
-            "mixability worst |Δv| [mm/s]",
+            "mixability worst |Δv| [mm/s]".to_string(),
             m_s_to_mm_s(m.max_abs_dv_m_s),
         ));
     }
@@ -76,20 +85,20 @@ fn figures(
         if let Some((g, _)) = cl.check.worst_gain_margin {
             v.push((
                 "bode_worst_gain_margin_db",
-                "Bode worst gain margin [dB]",
+                "Bode worst gain margin [dB]".to_string(),
                 g,
             ));
         }
         if let Some((p, _)) = cl.check.worst_phase_margin {
             v.push((
                 "bode_worst_phase_margin_deg",
-                "Bode worst phase margin [deg]",
+                "Bode worst phase margin [deg]".to_string(),
                 p,
             ));
         }
         v.push((
             "small_amplitude_pct",
-            "small-amplitude response [%]",
+            "small-amplitude response, rod p-p / lever p-p [%]".to_string(),
             cl.small_amplitude_pct,
         ));
     }

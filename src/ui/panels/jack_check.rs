@@ -8,7 +8,7 @@ use crate::ui::widgets::{ERROR, color};
 use crate::units::m2_to_mm2;
 
 /// The areas the spec's reversibility loads need (E19) beside the design's, and the
-/// design's margins on those items (seals included).
+/// design's margins on those items, in the sheet's reading (SPEC §18).
 pub fn ui(ui: &mut Ui, j: &Result<JackCheck, String>) {
     match j {
         Ok(j) => {
@@ -28,7 +28,7 @@ pub fn ui(ui: &mut Ui, j: &Result<JackCheck, String>) {
             ));
             let margin = |m: f64| {
                 let text = format!("{m:+.1} daN");
-                if m >= 0.0 {
+                if JackCheck::meets(m) {
                     RichText::new(text).color(color(palette::PASS))
                 } else {
                     RichText::new(text).color(ERROR)
@@ -36,8 +36,8 @@ pub fn ui(ui: &mut Ui, j: &Result<JackCheck, String>) {
             };
             ui.horizontal_wrapped(|ui| {
                 ui.label(format!(
-                    "reversibility margins ({} bodies, seals included):",
-                    j.bodies
+                    "reversibility margins ({} bodies, {}):",
+                    j.bodies, j.reading
                 ));
                 ui.label("extension");
                 ui.label(margin(j.margin_extension_dan));

@@ -91,10 +91,12 @@ fn verdict_color(ui: &Ui, verdict: Verdict) -> egui::Color32 {
     }
 }
 
-/// Draws the checklist: per item its badge, text (hover: definition, reading, why),
-/// value and requirement, and an expandable "why" with the other readings and, once
-/// searched, what would make a failing item pass.
+/// Draws the checklist: per item its badge, its name (hover: definition, reading, why;
+/// a click opens its "why": the definition, the reading, the figure that decides it, the
+/// other readings and, once searched, what would make a failing item pass), its value
+/// and its requirement.
 pub fn spec_ui(ui: &mut Ui, view: &SpecView) {
+    use egui::collapsing_header::CollapsingState;
     ui.label(&view.counts);
     for row in &view.rows {
         let text = match row.verdict {
@@ -103,39 +105,44 @@ pub fn spec_ui(ui: &mut Ui, view: &SpecView) {
             Verdict::NotComputed => "pending",
         };
         let c = verdict_color(ui, row.verdict);
+        let id = ui.make_persistent_id(("spec-why", row.id));
+        let mut state = CollapsingState::load_with_default_open(ui.ctx(), id, false);
         ui.horizontal(|ui| {
             ui.add_sized(
                 [58.0, 16.0],
                 egui::Label::new(RichText::new(text).color(c).strong().monospace()),
             );
-            ui.label(RichText::new(&row.item).strong())
+            ui.weak(if state.is_open() { "−" } else { "+" });
+            let name = ui
+                .add(egui::Button::new(RichText::new(&row.item).strong()).frame(false))
                 .on_hover_text(&row.hover);
+            if name.clicked() {
+                state.toggle(ui);
+            }
         });
         ui.horizontal(|ui| {
             ui.add_space(64.0);
             ui.vertical(|ui| {
                 ui.label(RichText::new(&row.value).color(c));
                 ui.label(RichText::new(&row.required).small().weak());
-                egui::CollapsingHeader::new(RichText::new("why").small())
-                    .id_salt(("spec-why", row.id))
-                    .default_open(false)
-                    .show(ui, |ui| {
-                        ui.label(RichText::new(&row.definition).small());
-                        ui.label(RichText::new(&row.reading).small());
-                        ui.label(RichText::new(&row.reason).small());
-                        for (other, verdict) in &row.others {
-                            ui.label(
-                                RichText::new(format!("other reading, {other}"))
-                                    .small()
-                                    .color(verdict_color(ui, *verdict)),
-                            );
-                        }
-                        if let Some(t) = &row.to_pass {
-                            ui.label(RichText::new(t).small().strong());
-                        }
-                    });
+                if state.is_open() {
+                    ui.label(RichText::new(&row.definition).small());
+                    ui.label(RichText::new(&row.reading).small());
+                    ui.label(RichText::new(&row.reason).small());
+                    for (other, verdict) in &row.others {
+                        ui.label(
+                            RichText::new(format!("other reading, {other}"))
+                                .small()
+                                .color(verdict_color(ui, *verdict)),
+                        );
+                    }
+                    if let Some(t) = &row.to_pass {
+                        ui.label(RichText::new(t).small().strong());
+                    }
+                }
             });
         });
+        state.store(ui.ctx());
         ui.add_space(2.0);
     }
 }
