@@ -68,13 +68,11 @@ fn options() -> egui_kittest::SnapshotOptions {
 fn window_on_the_default_design() {
     use valve_designer::analysis::Verdict::{Fail, Pass};
     let mut h = common::harness();
-    // What the picture must show: the checklist (the dead stroke 0.204 mm and the small
-    // amplitude fail), the speed gain with the stand-in reference, all five plots.
-    assert_eq!(
-        header_counts_its_items(&h),
-        ["dead_stroke", "small_amplitude"]
-    );
-    assert_eq!(verdict(&h, "dead_stroke"), Fail);
+    // What the picture must show: the checklist read as the study reads it (the dead
+    // stroke 0.060 mm per side passes, the small amplitude fails), the readings above it,
+    // the speed gain with the stand-in reference, all five plots.
+    assert_eq!(header_counts_its_items(&h), ["small_amplitude"]);
+    assert_eq!(verdict(&h, "dead_stroke"), Pass);
     assert_eq!(verdict(&h, "small_amplitude"), Fail);
     assert_eq!(verdict(&h, "mixability"), Pass);
     for legend in [
