@@ -517,10 +517,10 @@ pub fn prepare(
         .map(|s| McItem {
             id: s.id.to_string(),
             // An item with readings names the one in force (SPEC §18).
-            text: if s.other_readings.is_empty() {
+            text: if s.reading_key.is_empty() {
                 s.item.clone()
             } else {
-                format!("{} ({})", s.item, s.reading)
+                format!("{} [{}]", s.item, s.reading_key)
             },
             unit: s.unit.to_string(),
             bounds: options.limits.bounds(s.id),

@@ -140,6 +140,8 @@ pub struct SpecItem {
     pub definition: &'static str,
     /// The reading in force.
     pub reading: String,
+    /// Its key when the item has reading options (`overlap`, `hydraulic`, …), else empty.
+    pub reading_key: &'static str,
     /// The figure that decides the verdict.
     pub reason: String,
     /// The item's other readings, each with its value and verdict.

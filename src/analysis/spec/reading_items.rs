@@ -167,6 +167,7 @@ impl SpecLimits {
     pub(super) fn dead_stroke_item(&self, f: &Figures) -> SpecItem {
         let mut it = self.dead_stroke_as(f, self.dead_stroke_reading);
         it.reading = self.dead_stroke_reading.label().to_string();
+        it.reading_key = self.dead_stroke_reading.key();
         it.other_readings = DeadStrokeReading::ALL
             .iter()
             .filter(|r| **r != self.dead_stroke_reading)
@@ -266,6 +267,7 @@ impl SpecLimits {
                 format!("{figure} meets {min} daN at the sheet's 0.1 daN resolution")
             };
             it.reading = reading.label().to_string();
+            it.reading_key = reading.key();
             it.other_readings = ReversibilityReading::ALL
                 .iter()
                 .filter(|r| **r != reading)
@@ -310,6 +312,7 @@ impl SpecLimits {
         let reading = self.small_amplitude_reading;
         let mut it = build(reading);
         it.reading = reading.label().to_string();
+        it.reading_key = reading.key();
         it.other_readings = SmallAmplitudeReading::ALL
             .iter()
             .filter(|r| **r != reading)

@@ -132,17 +132,22 @@ pub fn fit_quadratic(factors: &[Factor], x: &[Vec<f64>], y: &[f64]) -> Surface {
     let rank = a.rank(1e-9 * a.norm().max(1.0));
     let df_reg = rank.saturating_sub(1);
     let df_res = n.saturating_sub(rank);
-    let r2 = if ss_total > 0.0 {
+    // A response constant to round-off (a dead stroke per side that no factor moves) is
+    // fitted exactly by the intercept: R² 1, not the ratio of two round-off sums.
+    let constant = ss_total <= n as f64 * (1e-12 * mean.abs()).powi(2);
+    let r2 = if ss_total > 0.0 && !constant {
         1.0 - ss_res / ss_total
     } else {
         1.0
     };
-    let adjusted_r2 = if df_res > 0 && n > 1 {
+    let adjusted_r2 = if constant {
+        1.0
+    } else if df_res > 0 && n > 1 {
         1.0 - (ss_res / df_res as f64) / (ss_total / (n - 1) as f64).max(f64::MIN_POSITIVE)
     } else {
         f64::NAN
     };
-    let ms_reg = (df_reg > 0).then(|| ss_reg / df_reg as f64);
+    let ms_reg = (df_reg > 0 && !constant).then(|| ss_reg / df_reg as f64);
     let ms_res = (df_res > 0).then(|| ss_res / df_res as f64);
     let f = ms_reg
         .zip(ms_res)
