@@ -877,6 +877,7 @@ fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals
 #[test]
 fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_would_pass() {
     // README: Specification → Readings (SPEC §18): dead stroke reading, small amplitude reading, reversibility reading / an item's name (its why) / Find what would pass / Cancel search
+    use valve_designer::analysis::Verdict;
     let mut h = common::harness();
     let item = |h: &H, id: &str| {
         h.state()
@@ -887,7 +888,6 @@ fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_woul
             .unwrap()
             .clone()
     };
-    use valve_designer::analysis::Verdict;
     // The dead stroke per side, found by its row: 0.060 mm each way, PASS.
     assert_eq!(item(&h, "dead_stroke").verdict, Verdict::Pass);
     assert!(shows(
