@@ -429,3 +429,104 @@ fn a_wrong_reading_is_refused_naming_the_choices() {
     assert!(e.contains("reversibility_reading"), "{e}");
     assert!(e.contains("hydraulic | less-seals | back-driving"), "{e}");
 }
+
+#[test]
+fn a_pending_small_amplitude_item_states_its_bound_but_no_verdict_of_its_own() {
+    let items = sheet(&selected(), &SpecLimits::default(), false, false);
+    let sa = item(&items, "small_amplitude");
+    assert_eq!(sa.verdict, Verdict::NotComputed);
+    assert!(sa.reason.contains("65.7 %"), "{}", sa.reason);
+    assert!(!sa.reason.contains("by geometry"), "{}", sa.reason);
+}
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn every_command_that_builds_the_sheet_takes_the_readings() {
+    // A wrong reading is refused by each, naming the choices.
+    for command in [
+        &["report"][..],
+        &["montecarlo"],
+        &["allocate"],
+        &["doe", "--factor", "slot.small_base_mm=0.6,1.0"],
+        &[
+            "compare",
+            "--design",
+            "preset:trapezoid-a0.8",
+            "--design",
+            "preset:trapezoid-a0.6",
+        ],
+        &["export", "--rrd", "never.rrd"],
+    ] {
+        let mut args = command.to_vec();
+        args.extend(["--small-amplitude-reading", "rms"]);
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{command:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains("peak-to-peak | fundamental"), "{command:?}: {e}");
+    }
+    // And each follows a right one, naming it.
+    let out = |args: &[&str]| {
+        let o = run(args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let mc = out(&[
+        "montecarlo",
+        "--samples",
+        "8",
+        "--statics-only",
+        "--dead-stroke-reading",
+        "flow-threshold",
+    ]);
+    assert!(
+        mc.contains("dead stroke at the lever [flow-threshold]"),
+        "{mc}"
+    );
+    let doe = out(&[
+        "doe",
+        "--factor",
+        "slot.small_base_mm=0.6,1.0",
+        "--responses",
+        "dead_stroke_mm",
+        "--dead-stroke-reading",
+        "speed-threshold",
+    ]);
+    assert!(
+        doe.contains("dead stroke, speed-threshold band at the design load [mm]"),
+        "{doe}"
+    );
+    let compare = out(&[
+        "compare",
+        "--design",
+        "preset:trapezoid-a0.8",
+        "--design",
+        "preset:trapezoid-a0.6",
+        "--reversibility-reading",
+        "less-seals",
+    ]);
+    assert!(
+        compare.contains("less the seal opposing the motion"),
+        "{compare}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("review.rrd");
+    let o = run(&[
+        "export",
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--reversibility-reading",
+        "back-driving",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(rrd.exists());
+}

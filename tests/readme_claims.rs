@@ -934,6 +934,22 @@ fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_woul
         .expect("the overlaps reach 80 %");
     assert!(overlaps.value < 11.7, "{overlaps:?}");
     assert!(shows(&h, "to pass: overlaps (all four) = "));
+    // Searched against another reference, it is not shown as current.
+    menu(&mut h, &["Reference", "Preset", "rectangular-1.38"]);
+    common::settle(&mut h);
+    assert!(item(&h, "small_amplitude").to_pass.is_none());
+    menu(
+        &mut h,
+        &["Reference", "Existing servo (shipped, model stand-in)"],
+    );
+    common::settle(&mut h);
+    assert!(
+        item(&h, "small_amplitude").to_pass.is_none(),
+        "a new reference is a new sheet: search again"
+    );
+    click(&mut h, "Find what would pass");
+    common::run_until(&mut h, 300, |app| app.store.to_pass.running.is_none());
+    assert!(item(&h, "small_amplitude").to_pass.is_some());
     // The readings are the user's: less the seals, the extension load fails.
     click(&mut h, "reversibility reading");
     click(&mut h, "less-seals");
@@ -942,7 +958,10 @@ fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_woul
         !shows(&h, "to pass: overlaps (all four)"),
         "a search of other limits is not shown as current"
     );
-    assert!(shows(&h, "the last search was of another design or limits"));
+    assert!(shows(
+        &h,
+        "the last search was of another design, limits, reference"
+    ));
 }
 
 // ----- Toolbar, pins, tabs ------------------------------------------------------------

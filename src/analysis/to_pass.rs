@@ -4,9 +4,10 @@
 //! ratio — the value nearest the current one at which the item passes, the others held,
 //! and the items that value makes fail.
 //!
-//! Method: 41 values over the parameter's slider range (and the current one), then a
-//! bisection of the pass/fail change nearest the current value down to 1e-4 of the
-//! range; the value given is the bracket's passing end, so applying it passes. The scan
+//! Method: 41 values over the parameter's slider range, then on each side of the current
+//! value a bisection of the pass/fail change nearest it down to 1e-4 of the range, the
+//! nearer of the two kept; the value given is the bracket's passing end, so applying it
+//! passes. The scan
 //! evaluates only the stages the failing items need (the static suite always; the
 //! redundancy figures for the tandem's items; the small-amplitude test or the Bode sweep
 //! of the closed loop in force — the quasi-static loop unless the design's dynamic model
@@ -224,6 +225,57 @@ fn passes(sheet: Option<&Vec<SpecItem>>, id: &str) -> bool {
     sheet.is_some_and(|s| s.iter().any(|i| i.id == id && i.verdict == Verdict::Pass))
 }
 
+/// The passing value nearest `current` from a scan `(value, passes)`: on each side of
+/// `current`, the passing scan value nearest it is bisected against the scan value before
+/// it towards `current` (`current` itself when there is none) down to `tolerance`, and
+/// the closer of the two sides' boundaries is kept — the passing end of its bracket, so
+/// that it passes. `passes_at` evaluates a value the scan does not hold. `None` when no
+/// scan value passes.
+///
+/// # Errors
+/// What `passes_at` returns (a cancel).
+pub fn nearest_pass<E>(
+    scan: &[(f64, bool)],
+    current: f64,
+    tolerance: f64,
+    mut passes_at: impl FnMut(f64) -> Result<bool, E>,
+) -> Result<Option<f64>, E> {
+    let mut best: Option<f64> = None;
+    for above in [false, true] {
+        let side = |v: f64| if above { v >= current } else { v < current };
+        let Some(mut pass_v) = scan
+            .iter()
+            .filter(|(v, p)| *p && side(*v))
+            .map(|(v, _)| *v)
+            .min_by(|a, b| (a - current).abs().total_cmp(&(b - current).abs()))
+        else {
+            continue;
+        };
+        let mut fail_v = scan
+            .iter()
+            .map(|(v, _)| *v)
+            .filter(|v| side(*v) && (*v - current).abs() < (pass_v - current).abs())
+            .min_by(|a, b| (a - pass_v).abs().total_cmp(&(b - pass_v).abs()))
+            .unwrap_or(current);
+        // A side whose nearest boundary cannot beat the best found needs no bisection.
+        if best.is_some_and(|b| (b - current).abs() <= (fail_v - current).abs()) {
+            continue;
+        }
+        while (pass_v - fail_v).abs() > tolerance {
+            let mid = 0.5 * (pass_v + fail_v);
+            if passes_at(mid)? {
+                pass_v = mid;
+            } else {
+                fail_v = mid;
+            }
+        }
+        if best.is_none_or(|b| (pass_v - current).abs() < (b - current).abs()) {
+            best = Some(pass_v);
+        }
+    }
+    Ok(best)
+}
+
 /// The search for every failing item of `sheet` (the workflow's sheet of `design` with
 /// `options`): fills each failing item's `to_pass`. `progress` counts evaluations and can
 /// cancel.
@@ -248,7 +300,8 @@ pub fn find_to_pass(
     }
     let needs = Needs::of(&failing, design.backup.is_some());
     let knobs = knobs(design);
-    progress.set_total(knobs.len() * (SCAN_POINTS + failing.len() * (BISECT_STEPS + 1)));
+    // The scan, both sides' bisections and the whole workflow's check of each value.
+    progress.set_total(knobs.len() * (SCAN_POINTS + failing.len() * (2 * BISECT_STEPS + 1)));
     let model = options
         .closed_loop
         .as_ref()
@@ -282,41 +335,22 @@ pub fn find_to_pass(
             })
             .collect();
         progress.check().map_err(|_| ToPassError::Cancelled)?;
-        let mut scan: Vec<(f64, Option<Vec<SpecItem>>)> = values.drain(..).zip(sheets).collect();
+        let scan: Vec<(f64, Option<Vec<SpecItem>>)> = values.drain(..).zip(sheets).collect();
         for (k, id) in failing.iter().enumerate() {
             let tolerance = BISECT_TOLERANCE * (range.max - range.min);
-            // The passing scan value nearest the current one, and the failing one before
-            // it towards the current value (the current value itself at the worst).
-            let nearest = scan
+            let on_scan: Vec<(f64, bool)> = scan
                 .iter()
-                .filter(|(_, s)| passes(s.as_ref(), id))
-                .map(|(v, _)| *v)
-                .min_by(|a, b| (a - current).abs().total_cmp(&(b - current).abs()));
-            let Some(pass_v) = nearest else {
+                .map(|(v, s)| (*v, passes(s.as_ref(), id)))
+                .collect();
+            let found_value = nearest_pass(&on_scan, current, tolerance, |v| {
+                progress.check().map_err(|_| ToPassError::Cancelled)?;
+                let s = at(v);
+                progress.advance();
+                Ok::<bool, ToPassError>(passes(s.as_ref(), id))
+            })?;
+            let Some(pass_v) = found_value else {
                 continue;
             };
-            let mut fail_v = scan
-                .iter()
-                .map(|(v, _)| *v)
-                .filter(|v| {
-                    (pass_v > current && *v < pass_v && *v >= current)
-                        || (pass_v < current && *v > pass_v && *v <= current)
-                })
-                .min_by(|a, b| (a - pass_v).abs().total_cmp(&(b - pass_v).abs()))
-                .unwrap_or(current);
-            let mut pass_v = pass_v;
-            while (pass_v - fail_v).abs() > tolerance {
-                progress.check().map_err(|_| ToPassError::Cancelled)?;
-                let mid = 0.5 * (pass_v + fail_v);
-                let s = at(mid);
-                progress.advance();
-                if passes(s.as_ref(), id) {
-                    pass_v = mid;
-                } else {
-                    fail_v = mid;
-                }
-                scan.push((mid, s));
-            }
             found[k].push(PassChange {
                 param: knob.key(),
                 label: knob.label(),
@@ -346,9 +380,14 @@ pub fn find_to_pass(
                 .unwrap_or(Knob::AllOverlaps);
             let mut d = design.clone();
             knob.set(&mut d, change.value);
-            let Ok(e) = super::evaluate(&d, reference, template, &whole, &Progress::default())
-            else {
-                continue;
+            let checked_value = super::evaluate(&d, reference, template, &whole, progress);
+            progress.advance();
+            let e = match checked_value {
+                Ok(e) => e,
+                Err(EvaluateError::ClosedLoop(super::dynamics::bode::BodeError::Cancelled)) => {
+                    return Err(ToPassError::Cancelled);
+                }
+                Err(_) => continue,
             };
             let after = &e.analysis.spec;
             if !passes(Some(after), id) {
@@ -379,4 +418,51 @@ pub fn find_to_pass(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scan_of(pass: impl Fn(f64) -> bool) -> Vec<(f64, bool)> {
+        (0..SCAN_POINTS)
+            .map(|k| {
+                let v = k as f64 / (SCAN_POINTS - 1) as f64;
+                (v, pass(v))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_nearer_boundary_wins_though_the_other_sides_scan_point_is_nearer() {
+        // Passes below 0.2999 and above 0.6999; at 0.49 the nearest passing scan values
+        // are 0.275 (0.215 away) and 0.700 (0.210 away), but the true boundaries are
+        // 0.2999 (0.1901 away) and 0.6999 (0.2099 away): the lower one is nearest.
+        let pass = |v: f64| !(0.2999..0.6999).contains(&v);
+        let found = nearest_pass(&scan_of(pass), 0.49, 1e-4, |v| Ok::<_, ()>(pass(v)))
+            .unwrap()
+            .unwrap();
+        assert!((found - 0.2999).abs() <= 1e-4, "{found}");
+        assert!(pass(found), "the passing end is given");
+    }
+
+    #[test]
+    fn one_sided_empty_and_next_to_the_current_value() {
+        let pass = |v: f64| v >= 0.6123;
+        let found = nearest_pass(&scan_of(pass), 0.2, 1e-4, |v| Ok::<_, ()>(pass(v)))
+            .unwrap()
+            .unwrap();
+        assert!(found >= 0.6123 && found - 0.6123 <= 1e-4, "{found}");
+        // The boundary between the current value and its scan neighbour.
+        let pass = |v: f64| v <= 0.4937;
+        let found = nearest_pass(&scan_of(pass), 0.495, 1e-4, |v| Ok::<_, ()>(pass(v)))
+            .unwrap()
+            .unwrap();
+        assert!(found <= 0.4937 && 0.4937 - found <= 1e-4, "{found}");
+        let never = nearest_pass(&scan_of(|_: f64| false), 0.5, 1e-4, |_| Ok::<_, ()>(false));
+        assert_eq!(never, Ok(None));
+        // A cancel from the evaluation stops the search.
+        let cancelled = nearest_pass(&scan_of(pass), 0.9, 1e-4, |_| Err::<bool, _>("cancelled"));
+        assert_eq!(cancelled, Err("cancelled"));
+    }
 }

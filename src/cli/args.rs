@@ -460,8 +460,8 @@ pub struct DoeArgs {
     /// Write the runs and responses as CSV.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
-    /// See the flattened arguments: the limits the goals default to, and the dead
-    /// stroke's reading that `dead_stroke_mm` follows.
+    /// See the flattened arguments: the limits of the virtual tests' sheet, whose
+    /// dead-stroke reading `dead_stroke_mm` follows (SPEC §18).
     #[command(flatten)]
     pub spec: SpecArgs,
 }

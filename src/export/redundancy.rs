@@ -16,7 +16,9 @@ use crate::units::{m_s_to_mm_s, m_to_mm, m_to_um, m3_s_to_l_min, n_to_dan};
 pub struct LostReport {
     /// No-load speeds at full opening (mm/s, both ≥ 0).
     pub no_load_speed_mm_s: Directions,
-    /// Reversibility loads (daN).
+    /// Reversibility loads, back-driving reading: the driving body's force plus the
+    /// opposite seals of both bodies (daN; the sheet's items follow
+    /// `reversibility_reading`, SPEC §18).
     pub reversibility_load_dan: Directions,
 }
 
@@ -205,7 +207,7 @@ impl TandemReport {
                 ),
             );
             row(
-                &format!("{label}: reversibility ext / ret"),
+                &format!("{label}: back-driving load ext / ret"),
                 format!(
                     "{:.1} / {:.1} daN",
                     l.reversibility_load_dan.extension, l.reversibility_load_dan.retraction

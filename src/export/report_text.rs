@@ -214,7 +214,7 @@ impl Report {
                 ),
             );
             row(
-                "one circuit lost: reversibility ext / ret",
+                "one circuit lost: back-driving load ext / ret",
                 format!(
                     "{:.1} / {:.1} daN",
                     l.reversibility_load_dan.extension, l.reversibility_load_dan.retraction

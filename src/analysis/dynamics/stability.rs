@@ -235,7 +235,9 @@ pub fn stability_matrix(
     } else {
         DEFAULT_ANCHORAGE_STIFFNESS_N_M
     };
-    // The servo's: both bodies' reversibility loads in extension (the sheet's item).
+    // The servo's: both bodies' back-driving loads in extension (the reversibility load
+    // plus the opposite seal, SPEC §7). A load case of the matrix, not a verdict: it does
+    // not follow the sheet's reading (docs/model.md §18.3).
     let reversibility = [&tandem.body1, &tandem.body2]
         .into_iter()
         .map(|b| {

@@ -28,18 +28,19 @@ pub fn lost_motion_bound_pct(total_lost_motion_m: f64, pp_m: f64) -> f64 {
     (100.0 * (pp_m - total_lost_motion_m) / pp_m).max(0.0)
 }
 
-/// The common overlap of the four edges at which the lost-motion bound reaches `min_pct`
-/// (µm): `L = 2·G·u + b_L ≤ (1 − min/100)·pp`; `None` when the backlash alone is too
-/// much.
+/// The common overlap of the four edges (of both bodies) at which the lost-motion bound
+/// reaches `min_pct` (µm): `L = 2·G·u + G·|δ| + b_L ≤ (1 − min/100)·pp` (E21: in the
+/// tandem body 2's laps shifted by δ add `G·|δ|`), `fixed_m` being `G·|δ| + b_L`; `None`
+/// when the fixed part alone is too much.
 #[must_use]
 pub fn overlap_for_bound_um(
     min_pct: f64,
     pp_m: f64,
     lever_ratio: f64,
-    backlash_m: f64,
+    fixed_m: f64,
 ) -> Option<f64> {
     let lost_max_m = (1.0 - min_pct / 100.0) * pp_m;
-    let overlaps_m = lost_max_m - backlash_m;
+    let overlaps_m = lost_max_m - fixed_m;
     (overlaps_m >= 0.0).then(|| 1e6 * overlaps_m / (2.0 * lever_ratio))
 }
 
@@ -324,7 +325,7 @@ impl SpecLimits {
             self.small_amplitude_min_pct,
             pp_m,
             lever_ratio,
-            sides.backlash_m,
+            sides.backlash_m + lever_ratio * sides.desync_m.abs(),
         );
         let need_text = match needed {
             Some(u) => format!(
@@ -335,7 +336,7 @@ impl SpecLimits {
                 trimmed(lever_ratio)
             ),
             None => format!(
-                "{} % is out of reach: the lever backlash alone exceeds the lost motion it allows",
+                "{} % is out of reach: the lever backlash and the bodies' desynchronisation alone exceed the lost motion it allows",
                 self.small_amplitude_min_pct
             ),
         };
@@ -345,9 +346,10 @@ impl SpecLimits {
             Some(v) if v > bound => {
                 "the response exceeds it: the clearance's leakage moves the rod inside the laps; "
             }
-            _ if bound < self.small_amplitude_min_pct => {
+            Some(v) if v < self.small_amplitude_min_pct && bound < self.small_amplitude_min_pct => {
                 "the item fails by geometry, not by dynamics; "
             }
+            None if bound < self.small_amplitude_min_pct => "the bound is under the band; ",
             _ => "",
         };
         it.reason = format!(
@@ -371,5 +373,30 @@ mod tests {
         assert!((u - 70.0 / 6.0).abs() < 1e-9, "{u}");
         assert!(overlap_for_bound_um(80.0, 0.35e-3, 3.0, 0.08e-3).is_none());
         assert_eq!(lost_motion_bound_pct(0.5e-3, 0.35e-3), 0.0);
+    }
+
+    #[test]
+    fn the_overlap_for_the_bound_takes_the_tandems_delta_and_the_backlash() {
+        use crate::analysis::statics::dead_stroke::{BodyLaps, dead_stroke_sides};
+        // δ = 5 µm, backlash 10 µm, G = 3: the overlap quoted, given to both bodies,
+        // makes E21's total exactly the 0.07 mm that 80 % allows.
+        let (g, delta, backlash) = (3.0, 5e-6, 10e-6);
+        let u = overlap_for_bound_um(80.0, 0.35e-3, g, backlash + g * delta).unwrap() * 1e-6;
+        let sides = dead_stroke_sides(
+            &[
+                BodyLaps {
+                    overlap_m: [u; 4],
+                    desync_m: 0.0,
+                },
+                BodyLaps {
+                    overlap_m: [u; 4],
+                    desync_m: delta,
+                },
+            ],
+            g,
+            backlash,
+        );
+        assert!((sides.total_m() - 0.07e-3).abs() < 1e-15, "{sides:?}");
+        assert!((sides.desync_m - delta).abs() < 1e-18);
     }
 }

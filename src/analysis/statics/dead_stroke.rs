@@ -37,6 +37,9 @@ pub struct DeadStrokeSides {
     pub bodies: usize,
     /// The lever ratio `G` the sides were taken at.
     pub lever_ratio: f64,
+    /// Body 2's spool offset δ in the tandem (m at the spool; 0 for one body): with equal
+    /// overlaps it adds `G·|δ|` to the total.
+    pub desync_m: f64,
 }
 
 impl DeadStrokeSides {
@@ -87,6 +90,10 @@ pub fn dead_stroke_sides(
         backlash_m,
         bodies: bodies.len(),
         lever_ratio,
+        desync_m: bodies
+            .iter()
+            .map(|b| b.desync_m)
+            .fold(0.0, |m: f64, d| if d.abs() > m.abs() { d } else { m }),
     }
 }
 

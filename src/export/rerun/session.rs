@@ -96,10 +96,16 @@ fn figures(
                 p,
             ));
         }
+        // Both readings of the small-amplitude response (SPEC §18), each named.
         v.push((
             "small_amplitude_pct",
             "small-amplitude response, rod p-p / lever p-p [%]".to_string(),
             cl.small_amplitude_pct,
+        ));
+        v.push((
+            "small_amplitude_fundamental_pct",
+            "small-amplitude response, ratio of the fundamentals [%]".to_string(),
+            cl.small_amplitude_fundamental_pct,
         ));
     }
     v

@@ -112,13 +112,10 @@ impl DesignerApp {
                 if self.store.errors.is_some() {
                     self.fail("fix the invalid values before searching what would pass");
                 } else {
-                    self.store.to_pass.start_search(
-                        &self.store.design,
-                        &self.store.settings.limits,
-                        self.store.reference.clone(),
-                        self.store.template.clone(),
-                        self.wake.clone(),
-                    );
+                    let inputs = self.store.to_pass_inputs();
+                    self.store
+                        .to_pass
+                        .start_search(&self.store.design, inputs, self.wake.clone());
                 }
             }
             Command::CancelToPass => self.store.to_pass.cancel("cancelled"),

@@ -153,11 +153,8 @@ impl DesignerApp {
             cl,
             r.current_redundancy(),
         );
-        if let Some(found) = self
-            .store
-            .to_pass
-            .current(&r.design, &self.store.settings.limits)
-        {
+        let inputs = self.store.to_pass_inputs();
+        if let Some(found) = self.store.to_pass.current(&r.design, &inputs) {
             for item in &mut self.store.spec_items {
                 item.to_pass = found
                     .items

@@ -267,6 +267,24 @@ impl Store {
         &self.spec_view
     }
 
+    /// What the window's sheet is made of besides the design: the inputs a search for
+    /// what would pass runs against, and is current for.
+    #[must_use]
+    pub fn to_pass_inputs(&self) -> crate::ui::panels::to_pass::ToPassInputs {
+        let c = &self.settings.closed_loop;
+        crate::ui::panels::to_pass::ToPassInputs {
+            limits: self.settings.limits.clone(),
+            reference: self.reference.clone(),
+            template: self.template.clone(),
+            freqs_hz: c.freqs_hz(),
+            amplitude_m: crate::units::mm_to_m(c.amplitude_mm),
+            seized_at_m: self
+                .settings
+                .redundancy
+                .seized_at_m(self.design.stroke.x_max_mm),
+        }
+    }
+
     /// Window title: design name, unsaved mark.
     #[must_use]
     pub fn title(&self) -> String {

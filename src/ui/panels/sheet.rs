@@ -28,7 +28,12 @@ impl SheetPanel {
                 if let Some(a) = spec_panel::readings_ui(ui, &store.settings.limits) {
                     commands.push(Command::Limits(a));
                 }
-                crate::ui::panels::to_pass::to_pass_ui(ui, store, &mut commands);
+                crate::ui::panels::to_pass::to_pass_ui(
+                    ui,
+                    store,
+                    &store.to_pass_inputs(),
+                    &mut commands,
+                );
                 if store.results.is_some() {
                     ui.scope(|ui| {
                         if store.stale() {

@@ -8,7 +8,9 @@ use std::sync::Arc;
 
 use egui::{RichText, Ui};
 
+use crate::analysis::dynamics::closed_loop::ClosedLoopOptions;
 use crate::analysis::dynamics::templates::Template;
+use crate::analysis::redundancy::RedundancyOptions;
 use crate::analysis::spec::ToPass;
 use crate::analysis::{EvaluateError, EvaluateOptions, SpecLimits, SpeedReference};
 use crate::design::Design;
@@ -16,11 +18,40 @@ use crate::ui::app::{Command, Store};
 use crate::ui::widgets::run_or_cancel;
 use crate::ui::worker::{DesignTool, Wake};
 
-/// What the search found: per failing item id, its changes; and the limits it ran with.
+/// What a search ran against besides the design: what the window's sheet is made of.
+#[derive(Clone, Debug)]
+pub struct ToPassInputs {
+    /// The limits in force (their readings).
+    pub limits: SpecLimits,
+    /// The mixability reference in force.
+    pub reference: Arc<SpeedReference>,
+    /// The Bode template in force.
+    pub template: Template,
+    /// The Bode tab's frequencies (Hz) and lever amplitude (m).
+    pub freqs_hz: Vec<f64>,
+    /// The Bode tab's lever amplitude (m).
+    pub amplitude_m: f64,
+    /// The Redundancy tab's seized position (m; `None`: +x_max).
+    pub seized_at_m: Option<f64>,
+}
+
+impl PartialEq for ToPassInputs {
+    /// The same inputs: equal limits, template and settings, and the same reference.
+    fn eq(&self, other: &Self) -> bool {
+        self.limits == other.limits
+            && Arc::ptr_eq(&self.reference, &other.reference)
+            && self.template == other.template
+            && self.freqs_hz == other.freqs_hz
+            && self.amplitude_m == other.amplitude_m
+            && self.seized_at_m == other.seized_at_m
+    }
+}
+
+/// What the search found: per failing item id, its changes; and what it ran against.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ToPassView {
-    /// The limits in force when it ran (a change of readings or limits makes it stale).
-    pub limits: SpecLimits,
+    /// The inputs it ran with (a change of any makes it stale).
+    pub inputs: ToPassInputs,
     /// Per failing item: what would make it pass.
     pub items: Vec<(&'static str, ToPass)>,
 }
@@ -35,26 +66,29 @@ impl Default for ToPassState {
 }
 
 impl ToPassState {
-    /// Searches what would make each failing item of `design` pass, with the limits,
-    /// reference and template in force and the design's own closed loop (the
-    /// quasi-static loop unless its `[dynamics]` asks for the dynamic model).
-    pub fn start_search(
-        &mut self,
-        design: &Design,
-        limits: &SpecLimits,
-        reference: Arc<SpeedReference>,
-        template: Template,
-        wake: Wake,
-    ) {
+    /// Searches what would make each failing item of `design` pass, against the inputs
+    /// of the window's sheet: the limits, reference and template in force, the Bode tab's
+    /// frequencies and amplitude with the design's own model (the quasi-static loop
+    /// unless its `[dynamics]` asks for the dynamic one), the Redundancy tab's seized
+    /// position.
+    pub fn start_search(&mut self, design: &Design, inputs: ToPassInputs, wake: Wake) {
         let d = design.clone();
-        let mut options = EvaluateOptions::statics(limits);
-        options.closed_loop = Some(crate::analysis::closed_loop_options(design));
+        let mut options = EvaluateOptions::statics(&inputs.limits);
+        options.closed_loop = Some(ClosedLoopOptions {
+            freqs_hz: inputs.freqs_hz.clone(),
+            amplitude_m: inputs.amplitude_m,
+            ..crate::analysis::closed_loop_options(design)
+        });
+        options.redundancy = Some(RedundancyOptions {
+            seized_at_m: inputs.seized_at_m,
+            ..RedundancyOptions::default()
+        });
         options.to_pass = true;
-        let limits = limits.clone();
         self.start(design, 1, wake, move |p| {
-            let e = crate::analysis::evaluate(&d, &reference, &template, &options, p)?;
+            let e =
+                crate::analysis::evaluate(&d, &inputs.reference, &inputs.template, &options, p)?;
             Ok(ToPassView {
-                limits,
+                inputs,
                 items: e
                     .analysis
                     .spec
@@ -65,18 +99,18 @@ impl ToPassState {
         });
     }
 
-    /// The result for `design` and `limits`, if the last search was theirs.
+    /// The result for `design` and `inputs`, if the last search was theirs.
     #[must_use]
-    pub fn current(&self, design: &Design, limits: &SpecLimits) -> Option<&ToPassView> {
+    pub fn current(&self, design: &Design, inputs: &ToPassInputs) -> Option<&ToPassView> {
         self.last
             .as_ref()
-            .filter(|(d, v)| d == design && v.limits == *limits)
+            .filter(|(d, v)| d == design && v.inputs == *inputs)
             .map(|(_, v)| v)
     }
 }
 
 /// The button (*Find what would pass* / *Cancel search*), its progress and its state.
-pub fn to_pass_ui(ui: &mut Ui, store: &Store, commands: &mut Vec<Command>) {
+pub fn to_pass_ui(ui: &mut Ui, store: &Store, inputs: &ToPassInputs, commands: &mut Vec<Command>) {
     let tool = &store.to_pass;
     ui.horizontal_wrapped(|ui| {
         match run_or_cancel(
@@ -92,7 +126,7 @@ pub fn to_pass_ui(ui: &mut Ui, store: &Store, commands: &mut Vec<Command>) {
         }
     });
     if tool.running.is_none() {
-        let text = match tool.current(&store.design, &store.settings.limits) {
+        let text = match tool.current(&store.design, inputs) {
             Some(v) if v.items.is_empty() => "no item fails".to_string(),
             Some(v) => format!(
                 "searched: {} failing item{} (under each item's \"why\")",
@@ -100,7 +134,7 @@ pub fn to_pass_ui(ui: &mut Ui, store: &Store, commands: &mut Vec<Command>) {
                 if v.items.len() == 1 { "" } else { "s" }
             ),
             None if tool.last.is_some() => {
-                "the last search was of another design or limits: search again".to_string()
+                "the last search was of another design, limits, reference, template or Bode or Redundancy settings: search again".to_string()
             }
             None => {
                 "each failing item: the nearest value of each parameter that passes".to_string()

@@ -280,18 +280,23 @@ fn summary_ui(ui: &mut Ui, settings: &RedundancySettings, r: &Redundancy, limits
         Mode::Body1Lost | Mode::Body2Lost => {
             let k = usize::from(settings.mode == Mode::Body2Lost);
             let lost = &r.lost[k];
-            let (fe, fr) = lost.reversibility_load_n;
+            // The sheet's reading of the reversibility load (SPEC §18).
+            let (fe, fr) = lost.reversibility.read(limits.reversibility_reading);
             ui.label(format!(
                 "body {} lost: body {} drives the rod against both bodies' seals",
                 k + 1,
                 2 - k
             ));
             ui.label(format!(
-                "no-load speed, extension / retraction {:.2} / {:.2} mm/s · reversibility {:.1} / {:.1} daN (limits ≥ {:.0} / {:.0} daN)",
+                "no-load speed, extension / retraction {:.2} / {:.2} mm/s · reversibility {:.1} / {:.1} daN, {} (limits ≥ {:.0} / {:.0} daN, the study's per-body halves)",
                 m_s_to_mm_s(lost.no_load_speed_m_s.0),
                 m_s_to_mm_s(lost.no_load_speed_m_s.1),
                 n_to_dan(fe),
                 n_to_dan(fr),
+                {
+                    use crate::analysis::spec::readings::Reading as _;
+                    limits.reversibility_reading.label()
+                },
                 limits.one_body_reversibility_extension_min_dan,
                 limits.one_body_reversibility_retraction_min_dan,
             ));

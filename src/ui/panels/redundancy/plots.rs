@@ -165,13 +165,15 @@ pub fn lost_load_speed_ui(ui: &mut Ui, r: &Redundancy, k: usize, limits: &SpecLi
         })
         .show(ui, |plot_ui| {
             load_speed_lines(plot_ui, ls, (ext, ret), "one body");
-            let (fe, fr) = lost.reversibility_load_n;
+            // The sheet's reading of the reversibility load (SPEC §18).
+            let (fe, fr) = lost.reversibility.read(limits.reversibility_reading);
             plot_ui.points(
                 Points::new(
                     format!(
-                        "reversibility {:.0} / {:.0} daN",
+                        "reversibility {:.0} / {:.0} daN ({})",
                         n_to_dan(fe),
-                        n_to_dan(fr)
+                        n_to_dan(fr),
+                        limits.reversibility_reading
                     ),
                     vec![[n_to_dan(fe), 0.0], [-n_to_dan(fr), 0.0]],
                 )
