@@ -537,7 +537,22 @@ fn exploration_commands() {
             row[column(name)]
         );
     }
-    assert!(stdout(&o).contains("small-amplitude response (0.35 mm p-p)                0.0 %"));
+    // The item names its reading (SPEC §18) and its pass rate in the table.
+    let rate = |out: &str| -> String {
+        out.lines()
+            .find_map(|l| {
+                l.trim()
+                    .strip_prefix("small-amplitude response (0.35 mm p-p) [peak-to-peak]")
+            })
+            .map(|rest| {
+                rest.split_whitespace()
+                    .take(2)
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+            .unwrap_or_default()
+    };
+    assert_eq!(rate(&stdout(&o)), "0.0 %", "{}", stdout(&o));
     let spec = dir.path().join("low-band.toml");
     std::fs::write(&spec, "small_amplitude_min_pct = 40.0\n").unwrap();
     let low = run(&[
@@ -547,11 +562,7 @@ fn exploration_commands() {
         "--spec",
         spec.to_str().unwrap(),
     ]);
-    assert!(
-        stdout(&low).contains("small-amplitude response (0.35 mm p-p)              100.0 %"),
-        "{}",
-        stdout(&low)
-    );
+    assert_eq!(rate(&stdout(&low)), "100.0 %", "{}", stdout(&low));
     let statics = dir.path().join("statics.csv");
     let o = run(&[
         "montecarlo",

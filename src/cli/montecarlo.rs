@@ -453,14 +453,14 @@ fn montecarlo_text(r: &McResult, seed: u64, shard: bool) -> String {
     s.push_str("(every item of the sheet; the closed-loop items with the quasi-static model)\n\n");
     let _ = writeln!(
         s,
-        "  {:<46} {:>12} {:>10} {:>10} {:>10}  unit",
+        "  {:<56} {:>12} {:>10} {:>10} {:>10}  unit",
         "item", "pass", "mean", "min", "max"
     );
     for (k, ((_, rate), item)) in r.pass_rates().iter().zip(&r.items).enumerate() {
         let rate = rate.map_or("not computed".to_string(), |v| format!("{v:.1} %"));
         let v = r.values(k);
         if v.is_empty() {
-            let _ = writeln!(s, "  {:<46} {rate:>12}", item.text);
+            let _ = writeln!(s, "  {:<56} {rate:>12}", item.text);
             continue;
         }
         let mean = v.iter().sum::<f64>() / v.len() as f64;
@@ -471,7 +471,7 @@ fn montecarlo_text(r: &McResult, seed: u64, shard: bool) -> String {
             });
         let _ = writeln!(
             s,
-            "  {:<46} {rate:>12} {mean:>10.4} {lo:>10.4} {hi:>10.4}  {}",
+            "  {:<56} {rate:>12} {mean:>10.4} {lo:>10.4} {hi:>10.4}  {}",
             item.text, item.unit
         );
     }
