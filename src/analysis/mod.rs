@@ -338,10 +338,7 @@ pub fn evaluate(
             &mut analysis.spec,
             progress,
         )
-        .map_err(|e| match e {
-            to_pass::ToPassError::Evaluate(e) => e,
-            to_pass::ToPassError::Cancelled => EvaluateError::ToPassCancelled,
-        })?;
+        .map_err(|Cancelled| EvaluateError::ToPassCancelled)?;
     }
     let corners = if options.corners {
         Some(corners::corner_sheets(

@@ -17,11 +17,10 @@ use std::sync::atomic::Ordering;
 
 use rayon::prelude::*;
 
-use super::dynamics::bode;
-use super::dynamics::closed_loop::{ClosedLoopResult, build_model, closed_loop_with_model};
+use super::dynamics::closed_loop::{build_model, closed_loop_with_model, small_amplitude_only};
 use super::dynamics::templates::Template;
 use super::spec::{PassChange, SpecItem, ToPass, Verdict};
-use super::{EvaluateError, EvaluateOptions, Progress, SpeedReference};
+use super::{Cancelled, EvaluateError, EvaluateOptions, Progress, SpeedReference};
 use crate::design::{Design, EdgeIndex, Param};
 
 /// Values of the scan over each parameter's range.
@@ -152,17 +151,6 @@ impl Needs {
     }
 }
 
-/// Why the search could not run.
-#[derive(Debug, thiserror::Error)]
-pub enum ToPassError {
-    /// The design itself could not be evaluated.
-    #[error(transparent)]
-    Evaluate(#[from] EvaluateError),
-    /// Cancelled.
-    #[error("cancelled")]
-    Cancelled,
-}
-
 /// The sheet of `design` with only the stages `needs` asks for (the others pending).
 fn partial_sheet(
     design: &Design,
@@ -192,23 +180,7 @@ fn partial_sheet(
         }
         Some(o) if needs.small_amplitude => {
             let model = build_model(&statics.servo, o.model, o.dynamics).ok()?;
-            let p = bode::small_amplitude_point(
-                &model,
-                o.small_amplitude_pp_m,
-                o.small_amplitude_freq_hz,
-            )
-            .ok()?;
-            Some(ClosedLoopResult {
-                model: o.model,
-                amplitude_m: o.amplitude_m,
-                points: Vec::new(),
-                template_name: template.name.clone(),
-                template_provisional: template.provisional,
-                check: template.check(&[]),
-                small_amplitude_pct: p.pp_ratio_pct,
-                small_amplitude_fundamental_pct: 100.0 * 10f64.powf(p.gain_db / 20.0),
-                small_amplitude_pp_m: o.small_amplitude_pp_m,
-            })
+            Some(small_amplitude_only(&model, o.model, o, template).ok()?)
         }
         _ => None,
     };
@@ -281,7 +253,7 @@ pub fn nearest_pass<E>(
 /// cancel.
 ///
 /// # Errors
-/// [`ToPassError::Cancelled`], or the whole workflow failing at a value found.
+/// [`Cancelled`]; a value the whole workflow cannot evaluate is dropped, not an error.
 pub fn find_to_pass(
     design: &Design,
     reference: &SpeedReference,
@@ -289,7 +261,7 @@ pub fn find_to_pass(
     options: &EvaluateOptions,
     sheet: &mut [SpecItem],
     progress: &Progress,
-) -> Result<(), ToPassError> {
+) -> Result<(), Cancelled> {
     let failing: Vec<&'static str> = sheet
         .iter()
         .filter(|i| i.verdict == Verdict::Fail)
@@ -334,7 +306,7 @@ pub fn find_to_pass(
                 s
             })
             .collect();
-        progress.check().map_err(|_| ToPassError::Cancelled)?;
+        progress.check()?;
         let scan: Vec<(f64, Option<Vec<SpecItem>>)> = values.drain(..).zip(sheets).collect();
         for (k, id) in failing.iter().enumerate() {
             let tolerance = BISECT_TOLERANCE * (range.max - range.min);
@@ -343,10 +315,10 @@ pub fn find_to_pass(
                 .map(|(v, s)| (*v, passes(s.as_ref(), id)))
                 .collect();
             let found_value = nearest_pass(&on_scan, current, tolerance, |v| {
-                progress.check().map_err(|_| ToPassError::Cancelled)?;
+                progress.check()?;
                 let s = at(v);
                 progress.advance();
-                Ok::<bool, ToPassError>(passes(s.as_ref(), id))
+                Ok::<bool, Cancelled>(passes(s.as_ref(), id))
             })?;
             let Some(pass_v) = found_value else {
                 continue;
@@ -372,7 +344,7 @@ pub fn find_to_pass(
     for (k, id) in failing.iter().enumerate() {
         let mut checked = Vec::new();
         for mut change in std::mem::take(&mut found[k]) {
-            progress.check().map_err(|_| ToPassError::Cancelled)?;
+            progress.check()?;
             let knob = knobs
                 .iter()
                 .copied()
@@ -385,7 +357,7 @@ pub fn find_to_pass(
             let e = match checked_value {
                 Ok(e) => e,
                 Err(EvaluateError::ClosedLoop(super::dynamics::bode::BodeError::Cancelled)) => {
-                    return Err(ToPassError::Cancelled);
+                    return Err(Cancelled);
                 }
                 Err(_) => continue,
             };

@@ -118,6 +118,15 @@ pub struct BodePoint {
     pub settled: bool,
 }
 
+impl BodePoint {
+    /// The fundamentals' ratio (%), `100·10^(gain_db/20)`: the small-amplitude test's
+    /// other reading (SPEC §18).
+    #[must_use]
+    pub fn fundamental_ratio_pct(&self) -> f64 {
+        100.0 * 10f64.powf(self.gain_db / 20.0)
+    }
+}
+
 /// Runs the transferometer at one frequency and amplitude (m at the lever).
 ///
 /// # Errors

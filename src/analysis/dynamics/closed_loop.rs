@@ -140,7 +140,42 @@ pub fn closed_loop_with_model(
         freq_hz: options.small_amplitude_freq_hz,
         cause,
     })?;
-    Ok(ClosedLoopResult {
+    Ok(result_of(kind, options, template, points, &small))
+}
+
+/// The small-amplitude test alone on `model` (SPEC §9): a result without Bode points,
+/// whose template check has nothing to check — what a search that needs the
+/// small-amplitude item only runs ([`crate::analysis::to_pass`]).
+///
+/// # Errors
+/// [`BodeError::Run`] at the test's frequency.
+pub fn small_amplitude_only(
+    model: &ClosedLoop,
+    kind: ModelKind,
+    options: &ClosedLoopOptions,
+    template: &Template,
+) -> Result<ClosedLoopResult, BodeError> {
+    let small = bode::small_amplitude_point(
+        model,
+        options.small_amplitude_pp_m,
+        options.small_amplitude_freq_hz,
+    )
+    .map_err(|cause| BodeError::Run {
+        freq_hz: options.small_amplitude_freq_hz,
+        cause,
+    })?;
+    Ok(result_of(kind, options, template, Vec::new(), &small))
+}
+
+/// The result of a sweep's `points` and the small-amplitude test's point `small`.
+fn result_of(
+    kind: ModelKind,
+    options: &ClosedLoopOptions,
+    template: &Template,
+    points: Vec<BodePoint>,
+    small: &BodePoint,
+) -> ClosedLoopResult {
+    ClosedLoopResult {
         model: kind,
         amplitude_m: options.amplitude_m,
         check: template.check(&points),
@@ -148,9 +183,9 @@ pub fn closed_loop_with_model(
         template_name: template.name.clone(),
         template_provisional: template.provisional,
         small_amplitude_pct: small.pp_ratio_pct,
-        small_amplitude_fundamental_pct: 100.0 * 10f64.powf(small.gain_db / 20.0),
+        small_amplitude_fundamental_pct: small.fundamental_ratio_pct(),
         small_amplitude_pp_m: options.small_amplitude_pp_m,
-    })
+    }
 }
 
 /// A closed-loop study as the window runs it: the Bode sweep against the template, an

@@ -120,45 +120,45 @@ impl SpecLimits {
                 );
                 it
             }
-            DeadStrokeReading::FlowThreshold => {
-                let band = m_to_mm(f.dead_stroke_lever_m + sides.backlash_m);
-                let overlap_part = m_to_mm(f.dead_stroke_overlap_lever_m);
+            DeadStrokeReading::FlowThreshold | DeadStrokeReading::SpeedThreshold => {
+                // A band at the lever, plus the lever backlash, against the whole limit.
+                let (band_m, threshold) = if reading == DeadStrokeReading::FlowThreshold {
+                    (
+                        f.dead_stroke_lever_m,
+                        format!("band at {} % of max |Q_L|", self.dead_stroke_threshold_pct),
+                    )
+                } else {
+                    (
+                        f.speed_dead_stroke_lever_m,
+                        format!(
+                            "|v| < {} mm/s at the design load",
+                            self.dead_stroke_speed_mm_s
+                        ),
+                    )
+                };
+                let band = m_to_mm(band_m + sides.backlash_m);
                 let mut it = item(
                     "dead_stroke",
                     text,
                     band,
                     "mm",
-                    format!(
-                        "≤ {limit} mm (band at {} % of max |Q_L|)",
-                        self.dead_stroke_threshold_pct
-                    ),
+                    format!("≤ {limit} mm ({threshold})"),
                     band <= limit,
                 );
-                it.value_text = format!(
-                    "{} mm ({})",
-                    format_sig(band, 4),
-                    with_backlash(format!(
-                        "overlaps {} + threshold {}",
-                        format_sig(overlap_part, 3),
-                        format_sig(m_to_mm(f.dead_stroke_lever_m) - overlap_part, 3)
-                    ))
-                );
-                it
-            }
-            DeadStrokeReading::SpeedThreshold => {
-                let band = m_to_mm(f.speed_dead_stroke_lever_m + sides.backlash_m);
-                let mut it = item(
-                    "dead_stroke",
-                    text,
-                    band,
-                    "mm",
+                it.value_text = if reading == DeadStrokeReading::FlowThreshold {
+                    let overlap_part = m_to_mm(f.dead_stroke_overlap_lever_m);
                     format!(
-                        "≤ {limit} mm (|v| < {} mm/s at the design load)",
-                        self.dead_stroke_speed_mm_s
-                    ),
-                    band <= limit,
-                );
-                it.value_text = with_backlash(format!("{} mm", format_sig(band, 4)));
+                        "{} mm ({})",
+                        format_sig(band, 4),
+                        with_backlash(format!(
+                            "overlaps {} + threshold {}",
+                            format_sig(overlap_part, 3),
+                            format_sig(m_to_mm(f.dead_stroke_lever_m) - overlap_part, 3)
+                        ))
+                    )
+                } else {
+                    with_backlash(format!("{} mm", format_sig(band, 4)))
+                };
                 it
             }
         }
