@@ -3,7 +3,9 @@
 //! preset with either model: gains within 0.01 dB, phases within 0.1°, the same template
 //! verdicts. `tests/golden/bode_before/` holds the results of the slower sweep at commit
 //! 042a6b2 (`bode --model dynamic --format json`, and the quasi-static CSV of
-//! `tests/golden/bode-<preset>.out`).
+//! `tests/golden/bode-<preset>.out`). Those presets had 60 / 120 N seals: the designs
+//! here keep them ([`as_recorded`]), since the seals of today's presets (Table 4's 30 /
+//! 60 N) are not what the comparison is about.
 
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -14,6 +16,14 @@ use valve_designer::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_
 use valve_designer::analysis::dynamics::templates::Template;
 use valve_designer::design::presets;
 use valve_designer::model::closed_loop::ModelKind;
+
+/// The preset as `tests/golden/bode_before/` recorded it: with 60 / 120 N seals.
+fn as_recorded(name: &str) -> valve_designer::design::Design {
+    let mut d = presets::load(name).unwrap();
+    d.jack.friction_ext_n = 60.0;
+    d.jack.friction_ret_n = 120.0;
+    d
+}
 
 #[test]
 fn the_dynamic_sweep_gives_todays_gains_phases_and_verdicts_on_every_preset() {
@@ -29,7 +39,7 @@ fn the_dynamic_sweep_gives_todays_gains_phases_and_verdicts_on_every_preset() {
                 .unwrap(),
         )
         .unwrap();
-        let design = presets::load(name).unwrap();
+        let design = as_recorded(name);
         let options = ClosedLoopOptions {
             model: ModelKind::Dynamic,
             dynamics: design.dynamics_or_default().to_model(),
@@ -84,7 +94,7 @@ fn the_quasi_static_sweep_gives_todays_gains_phases_and_verdicts_on_every_preset
         let before =
             std::fs::read_to_string(format!("tests/golden/bode_before/quasi-static-{name}.csv"))
                 .unwrap();
-        let design = presets::load(name).unwrap();
+        let design = as_recorded(name);
         let r = closed_loop_analysis(
             &design.to_servo().unwrap(),
             &ClosedLoopOptions::default(),

@@ -129,8 +129,8 @@ fn report_json_has_the_fixed_keys() {
     let spec = v["spec"].as_array().unwrap();
     assert_eq!(
         spec.len(),
-        18,
-        "SPEC §11, the three §13 items, %pilot and the three §15 servo items"
+        24,
+        "SPEC §11, the three §13 items, %pilot, the three §15 servo items, the two input loads, the rated flow and the three declared items (§18)"
     );
     for item in spec {
         for key in ["item", "value", "requirement", "pass"] {

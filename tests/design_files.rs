@@ -24,7 +24,7 @@ fn replace(text: &str, from: &str, to: &str) -> String {
 
 #[test]
 fn every_preset_loads_and_validates() {
-    assert_eq!(presets::PRESETS.len(), 4);
+    assert_eq!(presets::PRESETS.len(), 5);
     for p in presets::PRESETS {
         let d = presets::load(p.name).unwrap();
         d.to_servo().unwrap();

@@ -242,6 +242,10 @@ fn monte_carlo_with_zero_tolerances_is_the_nominal_design() {
             Verdict::Pass => assert_eq!(*rate, Some(100.0), "{id}"),
             Verdict::Fail => assert_eq!(*rate, Some(0.0), "{id}"),
             Verdict::NotComputed => assert_eq!(*rate, None, "{id}"),
+            // The Monte Carlo never keeps the rows no computation judges.
+            Verdict::Info | Verdict::Declared | Verdict::Stated => {
+                panic!("{id}: an unjudged row in the Monte Carlo")
+            }
         }
     }
     // The nominal design fails the dead stroke (0.204 mm): 0 % overall.

@@ -83,7 +83,13 @@ fn monte_carlo_verdicts_equal_the_full_computation_on_200_samples() {
         };
         assert!(sample.invalid.is_none(), "sample {k}: {:?}", sample.invalid);
         compared += 1;
-        let sheet = &full.analysis.spec;
+        // The Monte Carlo keeps the rows the computation judges (not INFO, DECLARED).
+        let sheet: Vec<_> = full
+            .analysis
+            .spec
+            .iter()
+            .filter(|i| i.verdict.is_judged())
+            .collect();
         assert_eq!(sheet.len(), mc.items.len());
         for (i, item) in sheet.iter().enumerate() {
             assert_eq!(item.id, mc.items[i].id);
@@ -210,7 +216,7 @@ fn an_invalid_sample_keeps_the_items_the_run_does_not_compute() {
             "pump_flow_budget",
         ]
         .contains(&id.as_str())
-            || id.starts_with("one_body_");
+            || (id.starts_with("one_body_") && id != "one_body_input_load");
         assert_eq!(rate.is_none(), closed_or_redundancy, "{id}: {rate:?}");
     }
 }

@@ -386,7 +386,7 @@ fn the_report_reads_the_selected_design_as_the_study_does() {
         }
         assert!(it["definition"].as_str().unwrap().contains("SPEC "), "{it}");
     }
-    // Less the seals: 2 × (60 N, 120 N) off the hydraulic force.
+    // Less the seals: 2 × (30 N, 60 N), Table 4's, off the hydraulic force.
     let less = report_json(&["--reversibility-reading", "less-seals", "--no-to-pass"]);
     let ext = row(&less, "reversibility_extension");
     assert!(
@@ -394,7 +394,7 @@ fn the_report_reads_the_selected_design_as_the_study_does() {
             - (row(&r, "reversibility_extension")["value"]
                 .as_f64()
                 .unwrap()
-                - 12.0))
+                - 6.0))
             .abs()
             < 1e-9,
         "{ext}"

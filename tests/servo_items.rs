@@ -71,10 +71,11 @@ fn the_pump_budget_is_the_flow_left_over_the_other_servos_through_s1() {
     let design = presets::default_design();
     let items = sheet(&design, &SpecLimits::default());
     let r = redundancy(&design, &RedundancyOptions::default()).unwrap();
-    // 6 L/min for 3 servos, one seized at the mean of cases 3 and 4: the others share the
-    // rest, each body's flow moving the rod at Q/S1 in extension.
+    // 6 L/min for 4 servos (the study's §4.5.2: three main and the tail), one seized at
+    // the mean of cases 3 and 4: the three others share the rest, each body's flow moving
+    // the rod at Q/S1 in extension.
     let seized_l_min = r.seized_consumption.mean_m3_s * 60_000.0;
-    let each_l_min = (6.0 - seized_l_min) / 2.0;
+    let each_l_min = (6.0 - seized_l_min) / 3.0;
     let s1_mm2 = design.jack.s1_mm2;
     let want = each_l_min * 1e6 / 60.0 / s1_mm2; // (cm³/s → mm³/s) / mm² = mm/s
     let got = value(&items, "pump_flow_budget");
@@ -180,7 +181,7 @@ fn the_new_limits_are_read_from_a_limits_file_and_checked() {
         toml::from_str("pump_flow_l_min = 9.0\nservos_per_pump = 4\n").unwrap();
     assert_eq!(limits.pump_flow_l_min, 9.0);
     assert_eq!(limits.servos_per_pump, 4);
-    assert_eq!(limits.one_body_max_load_dan, 150.0);
+    assert_eq!(limits.one_body_max_load_dan, 155.0);
     assert!(limits.validate().is_ok());
     let bad = SpecLimits {
         servos_per_pump: 1,

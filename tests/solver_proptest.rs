@@ -123,6 +123,7 @@ prop_compose! {
                 flow: cq2.map(|c| FlowOverride { cq: Some(c), ..Default::default() }),
                 restriction: sigma2.map(|s| RestrictionOverride { diameter_mm: Some(s), ..Default::default() }),
                 supply: supply2.map(|p| SupplyOverride { supply_bar: Some(p), ..Default::default() }),
+                jack: None,
             };
             TandemSection { desync_um: desync, body2: (body2 != Body2Section::default()).then_some(body2) }
         });

@@ -382,3 +382,65 @@ fn the_bench_accuracy_carries_into_the_fit_uncertainty() {
         );
     }
 }
+
+/// Eq 49 (SPEC §18): calibrated once on a metrology, the four relations recover a valve
+/// ground to other, unequal overlaps — the four sums, the opposite-chamber differences
+/// (which flank to grind) and, with one edge's metrology, each overlap alone — within the
+/// method's error on sharp edges (the within-chamber sums' 3 µm above).
+#[test]
+fn eq_49_recovers_planted_overlaps_from_model_made_pressure_gains() {
+    let fitted = |u: [f64; 4]| {
+        let mut d = presets::default_design();
+        d.backup = None;
+        d.edges.overlap_um = u;
+        d.edges.radius_um = [0.0; 4];
+        let (x, p1, p2) = pressure_curve(&d);
+        let f = fit_asymptotes(&x, &p1, &p2, d.supply.supply_bar * 1e5, 0.0).unwrap();
+        assert!(f.trusted(), "{u:?}: quality {}", f.quality_pct);
+        f
+    };
+    let m = |u: [f64; 4]| u.map(|v| v * 1e-6);
+    let metrology = [40.0, 34.0, 30.0, 44.0];
+    let cal = Calibration::from_metrology(&fitted(metrology), m(metrology));
+    // Ground unevenly since: b now 9 µm above d, a 4 µm below c.
+    let planted = [18.0, 27.0, 22.0, 18.0];
+    let f = fitted(planted);
+    let x = cal.cross_estimate(&f, Some((1, 27e-6))).unwrap();
+    let [a, b, c, d] = planted;
+    for (got, want, what) in [
+        (x.sums_m[0], a + b, "a+b"),
+        (x.sums_m[1], c + d, "c+d"),
+        (x.sums_m[2], a + d, "a+d"),
+        (x.sums_m[3], b + c, "b+c"),
+        (x.b_minus_d_m, b - d, "b−d"),
+        (x.a_minus_c_m, a - c, "a−c"),
+    ] {
+        assert!(
+            (got * 1e6 - want).abs() < 3.0,
+            "{what}: {} µm vs {want}",
+            got * 1e6
+        );
+    }
+    // The differences point to the flank to grind: b (not d) to reach equal targets,
+    // c (not a).
+    assert_eq!(x.flank_to_grind(0, [15e-6; 4]), Some(1));
+    assert_eq!(x.flank_to_grind(1, [15e-6; 4]), Some(2));
+    let each = x.individual_m.unwrap();
+    for (k, (got, want)) in each.iter().zip(planted).enumerate() {
+        assert!(
+            (got * 1e6 - want).abs() < 3.0,
+            "edge {k}: {} µm vs {want}",
+            got * 1e6
+        );
+    }
+    // The four sums have rank 3: the two pairs add to the same total.
+    let s = x.sums_m;
+    assert!(((s[0] + s[1]) - (s[2] + s[3])).abs() < 1e-12);
+    // Without the cross offsets (a calibration typed as two values) there is no estimate.
+    let two = Calibration {
+        offset_ad_m: None,
+        offset_bc_m: None,
+        ..cal
+    };
+    assert!(two.cross_estimate(&f, None).is_none());
+}

@@ -119,6 +119,14 @@ pub fn analyze_design(
 ) -> Result<Analysis, AnalysisError> {
     let mut a = analyze(servo, design.oil_temperature_c(), reference, options)?;
     a.figures.dead_stroke_sides = statics::dead_stroke::of_design(design);
+    a.figures.input_load = Some(statics::input_load::input_load(
+        design,
+        statics::input_load::POINTS,
+    )?);
+    if design.tandem.as_ref().is_some_and(|t| t.body2.is_some()) {
+        let body2 = statics::figures::full_opening(&design.body2().to_servo_unchecked())?;
+        a.figures.body2_reversibility = Some(body2.reversibility);
+    }
     a.spec = spec_sheet(&options.limits, design, &a, None, None);
     Ok(a)
 }

@@ -326,9 +326,15 @@ pub struct AsymptoticArgs {
     /// Metrology of this valve in this state: apparent overlaps a,b,c,d (µm) → calibrates.
     #[arg(long, value_name = "A,B,C,D", value_delimiter = ',')]
     pub metrology_um: Option<Vec<f64>>,
-    /// A previous calibration: offsets (a+b),(c+d) (µm) → estimates the sums.
-    #[arg(long, value_name = "AB,CD", value_delimiter = ',')]
+    /// A previous calibration: offsets (a+b),(c+d) (µm) → estimates the sums; with eq 49's
+    /// cross offsets (a+d),(b+c) too (4 values, as a metrology run prints them) → the
+    /// opposite-chamber differences.
+    #[arg(long, value_name = "AB,CD[,AD,BC]", value_delimiter = ',')]
     pub offsets_um: Option<Vec<f64>>,
+    /// One edge's apparent overlap measured in this step, e.g. `b=22.5` (µm): with eq 49's
+    /// four relations it gives each apparent overlap alone (SPEC §18).
+    #[arg(long, value_name = "EDGE=UM")]
+    pub edge_metrology_um: Option<String>,
     /// Target apparent overlaps a,b,c,d (µm) → how much to grind on each flank.
     #[arg(long, value_name = "A,B,C,D", value_delimiter = ',')]
     pub target_um: Option<Vec<f64>>,

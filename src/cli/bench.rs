@@ -66,6 +66,7 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
         measured,
         metrology_um,
         offsets_um,
+        edge_metrology_um,
         target_um,
         accuracy,
         format,
@@ -90,16 +91,33 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
     };
     let metrology = four(&metrology_um, "--metrology-um").map_err(input)?;
     let target = four(&target_um, "--target-um").map_err(input)?;
-    let offsets = match &offsets_um {
-        Some(v) if v.len() == 2 => Some((v[0], v[1])),
+    let um_m = crate::units::um_to_m;
+    let offsets = match offsets_um.as_deref() {
+        Some([ab, cd]) => Some(Calibration {
+            offset_ab_m: um_m(*ab),
+            offset_cd_m: um_m(*cd),
+            offset_ad_m: None,
+            offset_bc_m: None,
+        }),
+        Some([ab, cd, ad, bc]) => Some(Calibration {
+            offset_ab_m: um_m(*ab),
+            offset_cd_m: um_m(*cd),
+            offset_ad_m: Some(um_m(*ad)),
+            offset_bc_m: Some(um_m(*bc)),
+        }),
         Some(v) => {
             return Err(input(anyhow!(
-                "--offsets-um needs 2 values (a+b),(c+d) in µm, got {}",
+                "--offsets-um needs 2 values (a+b),(c+d) or 4 with eq 49's (a+d),(b+c), in µm; got {}",
                 v.len()
             )));
         }
         None => None,
     };
+    let known = edge_metrology_um
+        .as_deref()
+        .map(parse_edge_value)
+        .transpose()
+        .map_err(input)?;
     let fit = fit_asymptotes(
         &data.opening_m(servo.valve.x_max_m),
         p1,
@@ -109,8 +127,27 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
     )
     .map_err(input)?;
     Ok(asymptotic_output(
-        &fit, &accuracy, metrology, offsets, target, format,
+        &fit, &accuracy, metrology, offsets, known, target, format,
     ))
+}
+
+/// `EDGE=UM` (e.g. `b=22.5`) as (edge index, m).
+fn parse_edge_value(text: &str) -> anyhow::Result<(usize, f64)> {
+    let bad = || {
+        anyhow!(
+            "--edge-metrology-um = '{text}': must be EDGE=UM with EDGE one of a, b, c, d (e.g. b=22.5)"
+        )
+    };
+    let (edge, value) = text.split_once('=').ok_or_else(bad)?;
+    let k = ["a", "b", "c", "d"]
+        .iter()
+        .position(|e| *e == edge.trim())
+        .ok_or_else(bad)?;
+    let v: f64 = value.trim().parse().map_err(|_| bad())?;
+    if !v.is_finite() {
+        return Err(bad());
+    }
+    Ok((k, crate::units::um_to_m(v)))
 }
 
 /// `valve-designer speed-from-flow` (SPEC E16).
@@ -262,20 +299,25 @@ fn asymptotic_output(
     f: &AsymptoticFit,
     accuracy: &BenchAccuracy,
     metrology: Option<[f64; 4]>,
-    offsets: Option<(f64, f64)>,
+    offsets: Option<Calibration>,
+    known: Option<(usize, f64)>,
     target: Option<[f64; 4]>,
     format: ReportFormat,
 ) -> String {
+    use crate::analysis::bench::asymptotic::with_study_letter;
     let um = crate::units::m_to_um;
     let calibration = metrology
         .map(|m| Calibration::from_metrology(f, m.map(crate::units::um_to_m)))
-        .or_else(|| {
-            offsets.map(|(ab, cd)| Calibration {
-                offset_ab_m: crate::units::um_to_m(ab),
-                offset_cd_m: crate::units::um_to_m(cd),
-            })
-        });
+        .or(offsets);
     let estimate = calibration.map(|c| c.estimate(f));
+    let cross = calibration.and_then(|c| c.cross_estimate(f, known));
+    let flank = |pair: usize| {
+        let t = target.map_or([0.0; 4], |t| t.map(crate::units::um_to_m));
+        cross.map(|x| {
+            x.flank_to_grind(pair, t)
+                .map_or("balanced".to_string(), with_study_letter)
+        })
+    };
     // The estimate's standard uncertainty per pair (SPEC §16): the bench's accuracy; an
     // estimate calibrated on this very test is its metrology.
     let sd = |w: f64| {
@@ -300,7 +342,17 @@ fn asymptotic_output(
                 "width_ab_um": um(f.width_ab_m()), "width_cd_um": um(f.width_cd_m()),
                 "hydraulic_null_um": um(f.x_eq_m), "equilibrium_pressure_bar": crate::units::pa_to_bar(f.p_eq_pa),
                 "quality_pct": f.quality_pct, "trusted": f.trusted(),
+                "study_letters": {"a": "c", "b": "d", "c": "a", "d": "b",
+                    "note": "the study's x11, x12 belong to the edges it calls c and d (ours a, b)"},
+                "width_ad_um": um(f.width_ad_m()), "width_bc_um": um(f.width_bc_m()),
                 "offsets_um": calibration.map(|c| [um(c.offset_ab_m), um(c.offset_cd_m)]),
+                "cross_offsets_um": calibration.and_then(|c| Some([um(c.offset_ad_m?), um(c.offset_bc_m?)])),
+                "estimated_cross_sums_um": cross.map(|x| [um(x.sums_m[2]), um(x.sums_m[3])]),
+                "b_minus_d_um": cross.map(|x| um(x.b_minus_d_m)),
+                "a_minus_c_um": cross.map(|x| um(x.a_minus_c_m)),
+                "grind_first_of_b_d": flank(0),
+                "grind_first_of_a_c": flank(1),
+                "estimated_overlaps_um": cross.and_then(|x| x.individual_m).map(|v| v.map(um)),
                 "estimated_sums_um": estimate.map(|e| [um(e.0), um(e.1)]),
                 "estimated_sums_sd_um": estimate.map(|_| [um(estimate_sd.0), um(estimate_sd.1)]),
                 "bench_accuracy": accuracy,
@@ -313,17 +365,23 @@ fn asymptotic_output(
             let _ = writeln!(s, "Asymptotic pressure-gain fit (SPEC §10)");
             let _ = writeln!(
                 s,
-                "  P1 ramp x11 → x12       {:.2} → {:.2} µm (width {:.2} µm ~ X_a,app + X_b,app)",
+                "  P1 ramp x11 → x12       {:.2} → {:.2} µm (width {:.2} µm ~ X_a,app + X_b,app; the study's edges c, d)",
                 um(f.x11_m),
                 um(f.x12_m),
                 um(f.width_ab_m())
             );
             let _ = writeln!(
                 s,
-                "  P2 ramp x21 → x22       {:.2} → {:.2} µm (width {:.2} µm ~ X_c,app + X_d,app)",
+                "  P2 ramp x21 → x22       {:.2} → {:.2} µm (width {:.2} µm ~ X_c,app + X_d,app; the study's edges a, b)",
                 um(f.x21_m),
                 um(f.x22_m),
                 um(f.width_cd_m())
+            );
+            let _ = writeln!(
+                s,
+                "  cross widths (eq 49)    x22 − x11 = {:.2} µm ~ a+d, x12 − x21 = {:.2} µm ~ b+c",
+                um(f.width_ad_m()),
+                um(f.width_bc_m())
             );
             let _ = writeln!(s, "  hydraulic null          {:.2} µm", um(f.x_eq_m));
             let _ = writeln!(
@@ -348,7 +406,7 @@ fn asymptotic_output(
                     um(c.offset_ab_m),
                     um(c.offset_cd_m),
                     if metrology.is_some() {
-                        " (calibrated from this metrology: pass them with --offsets-um next time)"
+                        " (calibrated from this metrology: pass them with --offsets-um next time, with the cross offsets below)"
                     } else {
                         ""
                     }
@@ -364,6 +422,53 @@ fn asymptotic_output(
                     um(estimate_sd.1),
                     crate::analysis::bench::accuracy::ASSUMPTION
                 );
+            }
+            if let Some(c) = calibration
+                && let (Some(ad), Some(bc)) = (c.offset_ad_m, c.offset_bc_m)
+            {
+                let _ = writeln!(
+                    s,
+                    "  cross offsets (a+d), (b+c) {:.2}, {:.2} µm",
+                    um(ad),
+                    um(bc)
+                );
+            }
+            if let Some(x) = cross {
+                let _ = writeln!(
+                    s,
+                    "  opposite chambers       b − d = {:.2} µm → grind {} first; a − c = {:.2} µm → grind {} first{}",
+                    um(x.b_minus_d_m),
+                    flank(0).unwrap_or_default(),
+                    um(x.a_minus_c_m),
+                    flank(1).unwrap_or_default(),
+                    if target.is_some() {
+                        " (against the targets)"
+                    } else {
+                        ""
+                    }
+                );
+                match x.individual_m {
+                    Some(v) => {
+                        let _ = writeln!(
+                            s,
+                            "  each overlap (eq 49 + {})  a {:.2}, b {:.2}, c {:.2}, d {:.2} µm",
+                            known.map_or(String::new(), |(k, _)| format!(
+                                "edge {} measured",
+                                with_study_letter(k)
+                            )),
+                            um(v[0]),
+                            um(v[1]),
+                            um(v[2]),
+                            um(v[3])
+                        );
+                    }
+                    None => {
+                        let _ = writeln!(
+                            s,
+                            "  each overlap            give one edge's metrology (--edge-metrology-um EDGE=UM) to have each alone"
+                        );
+                    }
+                }
             }
             if let Some(p) = plan {
                 let _ = writeln!(

@@ -15,8 +15,8 @@ use serde::{Deserialize, Serialize};
 
 pub use param::{EdgeIndex, Param};
 pub use redundancy::{
-    BackupSection, Body2Section, EdgesOverride, FlowOverride, RestrictionOverride, SupplyOverride,
-    TandemSection,
+    BackupSection, Body2Section, EdgesOverride, FlowOverride, JackOverride, RestrictionOverride,
+    SupplyOverride, TandemSection,
 };
 pub use slot::{SlotSection, slot_full_open_area_mm2, slot_large_base_mm};
 use slot::{model_chamber2_slot, model_slot};
@@ -206,6 +206,18 @@ pub struct FlowSection {
     pub cq: f64,
     /// Transition flow number `λ_t`.
     pub lambda_t: f64,
+    /// Jet angle θ of the open edges' steady flow force (°, SPEC E22): an assumption
+    /// (the study gives no input-load model), 69° by default.
+    #[serde(default = "default_jet_angle_deg")]
+    pub jet_angle_deg: f64,
+}
+
+fn default_jet_angle_deg() -> f64 {
+    69.0
+}
+
+fn default_spool_friction_n() -> f64 {
+    1.0
 }
 
 /// `[restriction]`: the supply restriction; `enabled = false` removes it.
@@ -229,6 +241,10 @@ pub struct StrokeSection {
     pub x_max_mm: f64,
     /// Lever ratio `G` (lever travel per spool travel).
     pub lever_ratio: f64,
+    /// Friction of each main spool, opposing its motion (N, SPEC E22): an assumption,
+    /// 1 N by default.
+    #[serde(default = "default_spool_friction_n")]
+    pub spool_friction_n: f64,
 }
 
 /// `[jack]`: one body of the tandem jack.
@@ -500,13 +516,20 @@ impl Design {
     }
 
     /// Body 2 as a design of its own: body 1 with `[tandem.body2]`'s overrides (its edges,
-    /// flow, restriction, supply), the same slot, stroke, jack and back-up stage.
+    /// flow, restriction, supply, jack areas and seals), the same slot, stroke, rod load
+    /// and back-up stage.
     #[must_use]
     pub fn body2(&self) -> Design {
         let mut d = self.clone();
         d.tandem = None;
         if let Some(b2) = self.tandem.as_ref().and_then(|t| t.body2.as_ref()) {
-            b2.apply(&mut d.edges, &mut d.flow, &mut d.restriction, &mut d.supply);
+            b2.apply(
+                &mut d.edges,
+                &mut d.flow,
+                &mut d.restriction,
+                &mut d.supply,
+                &mut d.jack,
+            );
         }
         d
     }

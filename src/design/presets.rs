@@ -12,7 +12,7 @@ pub struct Preset {
 }
 
 /// Every shipped preset, the default (selected) design first.
-pub const PRESETS: [Preset; 4] = [
+pub const PRESETS: [Preset; 5] = [
     Preset {
         name: "trapezoid-a0.8",
         toml: include_str!("../../assets/designs/trapezoid-a0.8.toml"),
@@ -28,6 +28,10 @@ pub const PRESETS: [Preset; 4] = [
     Preset {
         name: "measured-edges",
         toml: include_str!("../../assets/designs/measured-edges.toml"),
+    },
+    Preset {
+        name: "tandem-as-built",
+        toml: include_str!("../../assets/designs/tandem-as-built.toml"),
     },
 ];
 

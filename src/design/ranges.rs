@@ -192,6 +192,22 @@ range!(
     "Lever ratio G."
 );
 range!(
+    JET_ANGLE_DEG,
+    "flow.jet_angle_deg",
+    0.0,
+    90.0,
+    "°",
+    "Jet angle θ of the metering edges' flow force (SPEC E22; an assumption, default 69°)."
+);
+range!(
+    SPOOL_FRICTION_N,
+    "stroke.spool_friction_n",
+    0.0,
+    50.0,
+    "N",
+    "Friction of each main spool in its back-up spool (SPEC E22; an assumption, default 1 N)."
+);
+range!(
     S1_MM2,
     "jack.s1_mm2",
     10.0,
@@ -420,7 +436,7 @@ range!(
 );
 
 /// Every range, in file order.
-pub const ALL: [Range; 38] = [
+pub const ALL: [Range; 40] = [
     TEMPERATURE_C,
     DENSITY,
     VISCOSITY,
@@ -439,6 +455,8 @@ pub const ALL: [Range; 38] = [
     DIAMETER_MM,
     X_MAX_MM,
     LEVER_RATIO,
+    JET_ANGLE_DEG,
+    SPOOL_FRICTION_N,
     S1_MM2,
     S2_MM2,
     FRICTION_EXT_N,

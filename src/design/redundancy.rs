@@ -5,7 +5,9 @@
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use super::{EdgesSection, FlowSection, RestrictionSection, SlotSection, SupplySection};
+use super::{
+    EdgesSection, FlowSection, JackSection, RestrictionSection, SlotSection, SupplySection,
+};
 
 /// `[backup]`: the back-up spool's edges in the sleeve and its spring box (SPEC §13).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,7 +61,8 @@ pub struct TandemSection {
 }
 
 /// `[tandem.body2]`: the keys of body 2 that differ from body 1 (any of its edges, flow,
-/// restriction and supply keys; the slot, jack and stroke are the rod's and body 1's).
+/// restriction and supply keys, and its jack's areas and seals — the study's Table 3
+/// gives each body its own areas, SPEC §18; the slot, stroke and rod load are body 1's).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Body2Section {
@@ -75,6 +78,27 @@ pub struct Body2Section {
     /// Body 2's supply (its own hydraulic circuit).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub supply: Option<SupplyOverride>,
+    /// Body 2's jack: its chamber areas and seals (the load is the rod's, body 1's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jack: Option<JackOverride>,
+}
+
+/// Body 2's `[jack]` keys (each optional; the rod load stays body 1's `load_n`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JackOverride {
+    /// Extension chamber area `S1` (mm²).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub s1_mm2: Option<f64>,
+    /// Retraction chamber area `S2` (mm²).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub s2_mm2: Option<f64>,
+    /// Seal friction in extension (N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_ext_n: Option<f64>,
+    /// Seal friction in retraction (N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_ret_n: Option<f64>,
 }
 
 /// Body 2's `[edges]` keys (each optional).
@@ -129,7 +153,8 @@ pub struct SupplyOverride {
 }
 
 impl Body2Section {
-    /// Every body-2 key from another design (its edges, flow, restriction and supply).
+    /// Every body-2 key from another design (its edges, flow, restriction, supply and its
+    /// jack's areas and seals).
     #[must_use]
     pub fn from_design(other: &super::Design) -> Self {
         Self {
@@ -150,6 +175,12 @@ impl Body2Section {
                 supply_bar: Some(other.supply.supply_bar),
                 return_bar: Some(other.supply.return_bar),
             }),
+            jack: Some(JackOverride {
+                s1_mm2: Some(other.jack.s1_mm2),
+                s2_mm2: Some(other.jack.s2_mm2),
+                friction_ext_n: Some(other.jack.friction_ext_n),
+                friction_ret_n: Some(other.jack.friction_ret_n),
+            }),
         }
     }
 
@@ -161,6 +192,7 @@ impl Body2Section {
             ("flow", self.flow.is_some()),
             ("restriction", self.restriction.is_some()),
             ("supply", self.supply.is_some()),
+            ("jack", self.jack.is_some()),
         ]
         .iter()
         .filter(|(_, on)| *on)
@@ -176,7 +208,20 @@ impl Body2Section {
         flow: &mut FlowSection,
         restriction: &mut RestrictionSection,
         supply: &mut SupplySection,
+        jack: &mut JackSection,
     ) {
+        if let Some(j) = &self.jack {
+            for (value, given) in [
+                (&mut jack.s1_mm2, j.s1_mm2),
+                (&mut jack.s2_mm2, j.s2_mm2),
+                (&mut jack.friction_ext_n, j.friction_ext_n),
+                (&mut jack.friction_ret_n, j.friction_ret_n),
+            ] {
+                if let Some(v) = given {
+                    *value = v;
+                }
+            }
+        }
         if let Some(e) = &self.edges {
             if let Some(v) = e.overlap_um {
                 edges.overlap_um = v;

@@ -148,6 +148,8 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
         c.range_at(&ranges::CQ, "restriction.cq".to_string(), cq);
     }
     c.range(&ranges::LEVER_RATIO, d.stroke.lever_ratio);
+    c.range(&ranges::JET_ANGLE_DEG, d.flow.jet_angle_deg);
+    c.range(&ranges::SPOOL_FRICTION_N, d.stroke.spool_friction_n);
 
     let j = &d.jack;
     c.range(&ranges::S1_MM2, j.s1_mm2);
@@ -183,9 +185,16 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
             // Body 2's own values, named as its keys.
             if let Err(e) = validate(&d.body2()) {
                 for f in e.0 {
-                    let overridable = ["edges.", "flow.", "restriction.", "supply."]
-                        .iter()
-                        .any(|p| f.key.starts_with(p));
+                    let overridable = [
+                        "edges.",
+                        "flow.",
+                        "restriction.",
+                        "supply.",
+                        "jack.s",
+                        "jack.friction",
+                    ]
+                    .iter()
+                    .any(|p| f.key.starts_with(p));
                     if overridable {
                         c.0.push(FieldError {
                             key: format!("tandem.body2.{}", f.key),

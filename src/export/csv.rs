@@ -198,7 +198,10 @@ pub fn montecarlo_to_csv(r: &crate::analysis::explore::montecarlo::McResult) -> 
             .map(|v| match v {
                 crate::analysis::spec::Verdict::Pass => 'P',
                 crate::analysis::spec::Verdict::Fail => 'F',
-                crate::analysis::spec::Verdict::NotComputed => '-',
+                crate::analysis::spec::Verdict::NotComputed
+                | crate::analysis::spec::Verdict::Info
+                | crate::analysis::spec::Verdict::Declared
+                | crate::analysis::spec::Verdict::Stated => '-',
             })
             .collect();
         let invalid = smp.invalid.as_deref().map_or(String::new(), |why| {

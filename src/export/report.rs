@@ -174,6 +174,11 @@ pub struct Report {
     pub redundancy: Option<super::redundancy::RedundancySummary>,
     /// The slot's shape (set with [`Report::with_slot`]).
     pub slot: Option<SlotReport>,
+    /// The jack of each body and the input-load assumptions (set with
+    /// [`Report::with_slot`]).
+    pub jack: Option<JackReport>,
+    /// Rated flow `Q_N` at 70 bar, ports shorted, no restriction (L/min, SPEC §18).
+    pub rated_flow_70bar_l_min: f64,
     /// The specification sheet.
     pub spec: Vec<SpecRow>,
     /// The sheet at the temperature corners (SPEC §15), when asked for
@@ -264,6 +269,51 @@ pub struct SlotReport {
     pub chamber2: Option<Box<SlotReport>>,
 }
 
+/// One body's jack: its areas and seals (SPEC §7; the study's Tables 3–4).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BodyJack {
+    /// Extension chamber area `S1` (mm²).
+    pub s1_mm2: f64,
+    /// Retraction chamber area `S2` (mm²).
+    pub s2_mm2: f64,
+    /// Seal friction, extension and retraction (N).
+    pub seal_friction_n: Directions,
+}
+
+/// The jack of each body, and the assumptions of the input load (SPEC E22).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JackReport {
+    /// Body 1.
+    pub body1: BodyJack,
+    /// Body 2 (its own with `[tandem.body2.jack]`, else body 1's).
+    pub body2: BodyJack,
+    /// The input load's assumed jet angle θ (°) — an assumption.
+    pub assumed_jet_angle_deg: f64,
+    /// The input load's assumed friction of each main spool (N) — an assumption.
+    pub assumed_spool_friction_n: f64,
+}
+
+impl JackReport {
+    /// The jack of `design`.
+    #[must_use]
+    pub fn new(design: &crate::design::Design) -> Self {
+        let body = |d: &crate::design::Design| BodyJack {
+            s1_mm2: d.jack.s1_mm2,
+            s2_mm2: d.jack.s2_mm2,
+            seal_friction_n: Directions {
+                extension: d.jack.friction_ext_n,
+                retraction: d.jack.friction_ret_n,
+            },
+        };
+        Self {
+            body1: body(design),
+            body2: body(&design.body2()),
+            assumed_jet_angle_deg: design.flow.jet_angle_deg,
+            assumed_spool_friction_n: design.stroke.spool_friction_n,
+        }
+    }
+}
+
 impl SlotReport {
     /// The slot of `design`, and chamber 2's when it has its own.
     #[must_use]
@@ -298,10 +348,11 @@ impl SlotReport {
 }
 
 impl Report {
-    /// The report with the slot of `design`.
+    /// The report with the slot and the jack of `design`.
     #[must_use]
     pub fn with_slot(mut self, design: &crate::design::Design) -> Self {
         self.slot = Some(SlotReport::new(design));
+        self.jack = Some(JackReport::new(design));
         self
     }
 
@@ -367,6 +418,8 @@ impl Report {
             bode: None,
             redundancy: None,
             slot: None,
+            jack: None,
+            rated_flow_70bar_l_min: m3_s_to_l_min(f.rated_flow_70bar_m3_s),
             spec: analysis.spec.iter().map(SpecRow::from).collect(),
             corners: None,
             manufacturing_warnings: Vec::new(),

@@ -39,12 +39,41 @@ impl Report {
                 }
             }
         }
+        if let Some(j) = &self.jack {
+            let body = |b: &super::report::BodyJack| {
+                format!(
+                    "S1 {} / S2 {} mm², seals {} / {} N",
+                    crate::units::format_sig(b.s1_mm2, 5),
+                    crate::units::format_sig(b.s2_mm2, 5),
+                    crate::units::format_sig(b.seal_friction_n.extension, 3),
+                    crate::units::format_sig(b.seal_friction_n.retraction, 3)
+                )
+            };
+            if j.body1 == j.body2 {
+                row("jack, each body (ext / ret)", body(&j.body1));
+            } else {
+                row("jack, body 1 (ext / ret)", body(&j.body1));
+                row("jack, body 2 (ext / ret)", body(&j.body2));
+            }
+            row(
+                "input load: ASSUMED jet angle, spool friction",
+                format!(
+                    "{}°, {} N per spool",
+                    crate::units::format_sig(j.assumed_jet_angle_deg, 3),
+                    crate::units::format_sig(j.assumed_spool_friction_n, 3)
+                ),
+            );
+        }
         row(
             "no-load speed, extension / retraction",
             format!(
                 "{:.2} / {:.2} mm/s",
                 self.no_load_speed_mm_s.extension, self.no_load_speed_mm_s.retraction
             ),
+        );
+        row(
+            "rated flow Q_N (70 bar, no restriction)",
+            format!("{:.3} L/min", self.rated_flow_70bar_l_min),
         );
         row(
             "flow at full opening (ports shorted)",

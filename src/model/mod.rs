@@ -5,6 +5,7 @@ pub mod bridge;
 pub mod calls;
 pub mod closed_loop;
 pub mod dynamic;
+pub mod flow_force;
 pub mod fluid;
 pub mod input;
 pub mod integrator;

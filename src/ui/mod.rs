@@ -6,6 +6,7 @@ pub mod closed_loop;
 pub mod dialogs;
 pub(crate) mod drawings;
 mod history;
+mod input_load_plot;
 pub mod panels;
 mod plots;
 pub mod recompute;

@@ -50,6 +50,29 @@ impl AsymptoticFit {
         self.x22_m - self.x21_m
     }
 
+    /// Cross width `x22 − x11` (m): tracks `X_a,app + X_d,app` (eq 49, SPEC §18).
+    #[must_use]
+    pub fn width_ad_m(&self) -> f64 {
+        self.x22_m - self.x11_m
+    }
+
+    /// Cross width `x12 − x21` (m): tracks `X_b,app + X_c,app` (eq 49, SPEC §18).
+    #[must_use]
+    pub fn width_bc_m(&self) -> f64 {
+        self.x12_m - self.x21_m
+    }
+
+    /// The four widths of eq 49 (m): a+b, c+d, a+d, b+c.
+    #[must_use]
+    pub fn widths_m(&self) -> [f64; 4] {
+        [
+            self.width_ab_m(),
+            self.width_cd_m(),
+            self.width_ad_m(),
+            self.width_bc_m(),
+        ]
+    }
+
     /// The asymptote of P1 at `x` (Pa).
     #[must_use]
     pub fn p1_at(&self, x: f64) -> f64 {
@@ -191,6 +214,20 @@ pub fn fit_asymptotes(
     Ok(fit)
 }
 
+/// The study's own letters for our edges a, b, c, d (SPEC §18): its x11, x12 (our P1
+/// ramp, edges a and b) belong to the edges it calls c and d.
+pub const STUDY_LETTERS: [char; 4] = ['c', 'd', 'a', 'b'];
+
+/// Our edge letters with the study's beside them, e.g. `"a (study c)"`.
+#[must_use]
+pub fn with_study_letter(edge: usize) -> String {
+    format!(
+        "{} (study {})",
+        ['a', 'b', 'c', 'd'][edge],
+        STUDY_LETTERS[edge]
+    )
+}
+
 /// The offsets between ramp widths and apparent-overlap sums, from one metrology.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Calibration {
@@ -198,17 +235,106 @@ pub struct Calibration {
     pub offset_ab_m: f64,
     /// `(x22 − x21) − (X_c,app + X_d,app)` (m).
     pub offset_cd_m: f64,
+    /// `(x22 − x11) − (X_a,app + X_d,app)` (m), eq 49's cross width; `None` when the
+    /// calibration was given as the two within-chamber offsets only.
+    pub offset_ad_m: Option<f64>,
+    /// `(x12 − x21) − (X_b,app + X_c,app)` (m), eq 49's other cross width.
+    pub offset_bc_m: Option<f64>,
+}
+
+/// What eq 49's four relations give beyond the two sums (SPEC §18): the four sums have
+/// rank 3 (`(a+b) + (c+d) = (a+d) + (b+c)`), so they tell the difference between
+/// opposite chambers' edges — which flank to grind — and, with one edge's metrology,
+/// each apparent overlap alone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CrossEstimate {
+    /// Estimated sums (m): a+b, c+d, a+d, b+c.
+    pub sums_m: [f64; 4],
+    /// `X_b − X_d` (m): the edges that open for X > 0, chamber 1's against chamber 2's.
+    pub b_minus_d_m: f64,
+    /// `X_a − X_c` (m): the edges that open for X < 0.
+    pub a_minus_c_m: f64,
+    /// Each apparent overlap a, b, c, d (m), when one edge's metrology was given.
+    pub individual_m: Option<[f64; 4]>,
+}
+
+/// Below this (m) an opposite-chamber difference is said to be balanced.
+pub const BALANCED_M: f64 = 0.1e-6;
+
+impl CrossEstimate {
+    /// The flank an opposite-chamber difference points to against the targets: the one
+    /// whose apparent overlap exceeds its target by more (grinding lowers an overlap);
+    /// `None` when balanced within [`BALANCED_M`]. `pair` 0: b against d, 1: a against c.
+    #[must_use]
+    pub fn flank_to_grind(&self, pair: usize, target_m: [f64; 4]) -> Option<usize> {
+        let (first, second, diff) = if pair == 0 {
+            (1, 3, self.b_minus_d_m)
+        } else {
+            (0, 2, self.a_minus_c_m)
+        };
+        let excess = diff - (target_m[first] - target_m[second]);
+        if excess.abs() < BALANCED_M {
+            None
+        } else if excess > 0.0 {
+            Some(first)
+        } else {
+            Some(second)
+        }
+    }
 }
 
 impl Calibration {
     /// Calibrates from a fit and the measured apparent overlaps a, b, c, d (m) of the same
-    /// valve.
+    /// valve: the four offsets of eq 49.
     #[must_use]
     pub fn from_metrology(fit: &AsymptoticFit, apparent_m: [f64; 4]) -> Self {
+        let [a, b, c, d] = apparent_m;
         Self {
-            offset_ab_m: fit.width_ab_m() - (apparent_m[0] + apparent_m[1]),
-            offset_cd_m: fit.width_cd_m() - (apparent_m[2] + apparent_m[3]),
+            offset_ab_m: fit.width_ab_m() - (a + b),
+            offset_cd_m: fit.width_cd_m() - (c + d),
+            offset_ad_m: Some(fit.width_ad_m() - (a + d)),
+            offset_bc_m: Some(fit.width_bc_m() - (b + c)),
         }
+    }
+
+    /// Eq 49's estimate from a new fit: the four sums, the opposite-chamber differences
+    /// and, with `known` = (edge 0…3, its apparent overlap in m), each overlap alone.
+    /// `None` without the cross offsets.
+    #[must_use]
+    pub fn cross_estimate(
+        &self,
+        fit: &AsymptoticFit,
+        known: Option<(usize, f64)>,
+    ) -> Option<CrossEstimate> {
+        let (o_ad, o_bc) = (self.offset_ad_m?, self.offset_bc_m?);
+        let [w_ab, w_cd, w_ad, w_bc] = fit.widths_m();
+        let sums_m = [
+            w_ab - self.offset_ab_m,
+            w_cd - self.offset_cd_m,
+            w_ad - o_ad,
+            w_bc - o_bc,
+        ];
+        let [ab, cd, ad, bc] = sums_m;
+        // The two pairs add to the same total (rank 3): take each difference as the
+        // mean of its two expressions, exact when the offsets are one metrology's.
+        let b_minus_d_m = 0.5 * ((ab - ad) + (bc - cd));
+        let a_minus_c_m = 0.5 * ((ab - bc) + (ad - cd));
+        let individual_m = known.filter(|(k, _)| *k < 4).map(|(k, v)| {
+            // Edge a from the known one, then the others from the sums through a.
+            let a = match k {
+                0 => v,
+                1 => ab - v,
+                2 => v + a_minus_c_m,
+                _ => ad - v,
+            };
+            [a, ab - a, a - a_minus_c_m, ad - a]
+        });
+        Some(CrossEstimate {
+            sums_m,
+            b_minus_d_m,
+            a_minus_c_m,
+            individual_m,
+        })
     }
 
     /// Estimated apparent-overlap sums (a + b, c + d) (m) from a new pressure-gain fit.

@@ -341,7 +341,7 @@ impl McResult {
             match verdict {
                 Verdict::Pass => pass[b] += 1,
                 Verdict::Fail => fail[b] += 1,
-                Verdict::NotComputed => {}
+                Verdict::NotComputed | Verdict::Info | Verdict::Declared | Verdict::Stated => {}
             }
         }
         (edges.centres(), pass, fail)
@@ -472,7 +472,7 @@ fn sheet(
         }
         None => None,
     };
-    Ok(options.limits.check(
+    let mut items = options.limits.check(
         &a.figures,
         &SheetInputs {
             mixability: a.mixability.as_ref(),
@@ -480,7 +480,10 @@ fn sheet(
             closed_loop: closed.as_ref(),
             redundancy: redundancy.as_ref(),
         },
-    ))
+    );
+    // The rows no computation judges (INFO, DECLARED, STATED) are never counted.
+    items.retain(|i| i.verdict.is_judged());
+    Ok(items)
 }
 
 /// The deviations of sample `k` of a run with `seed`: sample k draws from its own ChaCha
@@ -617,7 +620,7 @@ fn invalid(deviations: Vec<f64>, nominal_sheet: &[SpecItem], why: String) -> Sam
         verdicts: nominal_sheet
             .iter()
             .map(|s| match s.verdict {
-                Verdict::NotComputed => Verdict::NotComputed,
+                v if !v.is_judged() || v == Verdict::NotComputed => v,
                 _ => Verdict::Fail,
             })
             .collect(),

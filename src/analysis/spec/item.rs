@@ -15,6 +15,12 @@ pub enum Verdict {
     /// Not computed yet (e.g. the Bode items before the closed-loop analysis).
     #[default]
     NotComputed,
+    /// A figure shown without a limit (e.g. the rated flow until a limit is set).
+    Info,
+    /// A requirement the designer must state, not computable (SPEC §18): not stated yet.
+    Declared,
+    /// A declared requirement, stated by the designer (the statement is the value).
+    Stated,
 }
 
 impl Verdict {
@@ -22,14 +28,23 @@ impl Verdict {
         if pass { Self::Pass } else { Self::Fail }
     }
 
-    /// `Some(pass)` or `None` when not computed.
+    /// `Some(pass)`, or `None` when not computed or never judged by computation (INFO,
+    /// DECLARED, STATED).
     #[must_use]
     pub fn passed(self) -> Option<bool> {
         match self {
             Self::Pass => Some(true),
             Self::Fail => Some(false),
-            Self::NotComputed => None,
+            Self::NotComputed | Self::Info | Self::Declared | Self::Stated => None,
         }
+    }
+
+    /// Whether the item is a requirement the computation judges (pass, fail, or not
+    /// computed yet): false for the INFO, DECLARED and STATED rows, which the Monte Carlo
+    /// and the allocation never count.
+    #[must_use]
+    pub fn is_judged(self) -> bool {
+        matches!(self, Self::Pass | Self::Fail | Self::NotComputed)
     }
 
     /// Short badge text.
@@ -39,6 +54,9 @@ impl Verdict {
             Self::Pass => "PASS",
             Self::Fail => "FAIL",
             Self::NotComputed => "not computed",
+            Self::Info => "INFO",
+            Self::Declared => "DECLARED",
+            Self::Stated => "STATED",
         }
     }
 }

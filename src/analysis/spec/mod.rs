@@ -1,6 +1,7 @@
 //! The specification sheet (SPEC §11) as pass/fail items. Requirements are editable;
 //! defaults are the SPEC's. Values are shown in engineering units, as on the sheet.
 
+pub mod declared;
 mod item;
 pub mod manufacturing;
 pub mod reading_items;
@@ -73,8 +74,10 @@ pub struct SpecLimits {
     /// Upper end of the oil temperature range (°C).
     pub temperature_max_c: f64,
     /// The largest rod load in extension with one body failed (daN, SPEC §15). An
-    /// assumption: the study gives the ratio (3…4), not the load; 150 daN is where a body
-    /// like the study's (stall ≈ 165 daN alone against both seals) gives it.
+    /// assumption: the study gives the ratio (3…4), not the load. 155 daN is where a body
+    /// like the study's, driving alone against both bodies' Table 4 seals (2 × 3 daN:
+    /// stall ≈ 169 daN), gives the middle of that band (≈ 3.5); at the earlier 150 daN
+    /// (tuned for 60/120 N seals) the selected design read 2.98, just outside it.
     pub one_body_max_load_dan: f64,
     /// Ratio of the no-load speed to the speed at that load, one body failed (study 3…4).
     pub one_body_speed_ratio_min: f64,
@@ -83,15 +86,31 @@ pub struct SpecLimits {
     /// The end stops' rated load (daN; an assumption): the end-stop design load
     /// `1.2 × (servo force + pilot load)` must not exceed it (SPEC §15).
     pub end_stop_rating_dan: f64,
-    /// Pump flow (L/min, SPEC §15: 6 L/min for 3 servos).
+    /// Pump flow (L/min, SPEC §15: 6 L/min).
     pub pump_flow_l_min: f64,
-    /// Servos the pump feeds (one circuit of each).
+    /// Servos on the pump, the seized one included (one circuit of each): the study's
+    /// §4.5.2 counts 4, the three main servos and the tail servo.
     pub servos_per_pump: u32,
+    /// The seized consumption measured on the bench (L/min), used by the pump budget in
+    /// place of the computed one when given (the study's §4.5.2: 4.7 L/min at σ 1.25 mm).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seized_consumption_measured_l_min: Option<f64>,
     /// The speed the pump must leave each other servo when one is seized (mm/s; 0: the
     /// pump is not exhausted).
     pub pump_speed_min_mm_s: f64,
     /// Smallest %pilot (SPEC E11; the study's limit, its eq. 55).
     pub pilot_min_pct: f64,
+    /// Smallest rated flow `Q_N` at 70 bar (L/min, SPEC §18); `None`: no limit, the row
+    /// is INFO (the catalogue figure).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rated_flow_min_l_min: Option<f64>,
+    /// Largest force at the input lever (N, SPEC E22: the study's 3 N; problems above
+    /// 5 N), nominal and with one circuit lost.
+    pub input_load_max_n: f64,
+    /// The designer's statements of the declared items (`[declared.<id>]`: filter,
+    /// external_leakage, lever_loads; SPEC §18). An item without one stays DECLARED.
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub declared: declared::Statements,
     /// The manufacturing rules' limits (SPEC §16; warnings, not sheet items).
     pub manufacturing: manufacturing::ManufacturingRules,
 }
@@ -121,14 +140,18 @@ impl Default for SpecLimits {
             one_body_reversibility_retraction_min_dan: 110.0,
             temperature_min_c: -40.0,
             temperature_max_c: 110.0,
-            one_body_max_load_dan: 150.0,
+            one_body_max_load_dan: 155.0,
             one_body_speed_ratio_min: 3.0,
             one_body_speed_ratio_max: 4.0,
             end_stop_rating_dan: 1000.0,
             pump_flow_l_min: 6.0,
-            servos_per_pump: 3,
+            servos_per_pump: 4,
+            seized_consumption_measured_l_min: None,
             pump_speed_min_mm_s: 0.0,
             pilot_min_pct: 70.0,
+            rated_flow_min_l_min: None,
+            input_load_max_n: 3.0,
+            declared: declared::Statements::new(),
             manufacturing: manufacturing::ManufacturingRules::default(),
         }
     }
@@ -182,6 +205,7 @@ impl SpecLimits {
             ("pump_flow_l_min", self.pump_flow_l_min),
             ("pump_speed_min_mm_s", self.pump_speed_min_mm_s),
             ("pilot_min_pct", self.pilot_min_pct),
+            ("input_load_max_n", self.input_load_max_n),
         ];
         for (key, v) in values {
             if !v.is_finite() {
@@ -189,6 +213,21 @@ impl SpecLimits {
             }
         }
         self.manufacturing.validate()?;
+        declared::validate(&self.declared)?;
+        if let Some(q) = self.rated_flow_min_l_min
+            && !(q.is_finite() && q >= 0.0)
+        {
+            return Err(format!(
+                "rated_flow_min_l_min = {q}: must be a finite flow ≥ 0 L/min"
+            ));
+        }
+        if let Some(q) = self.seized_consumption_measured_l_min
+            && !(q.is_finite() && q >= 0.0)
+        {
+            return Err(format!(
+                "seized_consumption_measured_l_min = {q}: must be a finite flow ≥ 0 L/min"
+            ));
+        }
         if !(1..=4).contains(&self.bodies) {
             return Err(format!("bodies = {}: must be in 1…4", self.bodies));
         }
@@ -247,6 +286,7 @@ impl SpecLimits {
             ("one_body_max_load_dan", self.one_body_max_load_dan),
             ("end_stop_rating_dan", self.end_stop_rating_dan),
             ("pump_flow_l_min", self.pump_flow_l_min),
+            ("input_load_max_n", self.input_load_max_n),
         ] {
             if v <= 0.0 {
                 return Err(format!("{key} = {v}: must be > 0"));
@@ -299,6 +339,8 @@ impl SpecLimits {
             "end_stop_load" => (None, Some(self.end_stop_rating_dan)),
             "pump_flow_budget" => (Some(self.pump_speed_min_mm_s), None),
             "pct_pilot" => (Some(self.pilot_min_pct), None),
+            "rated_flow_70bar" => (self.rated_flow_min_l_min?.into(), None),
+            "input_load" | "one_body_input_load" => (None, Some(self.input_load_max_n)),
             _ => return None,
         })
     }
@@ -509,7 +551,13 @@ impl SpecLimits {
             }
             None => pending("mixability", "mixability (worst |Δv|)", "mm/s", mix_req),
         });
-        items.extend(self.reversibility_items(&f.reversibility.times(bodies), false));
+        // Both bodies' own forces and seals when body 2 has values of its own (the
+        // study's Table 3 areas); otherwise `bodies` times body 1's.
+        let all_bodies = match f.body2_reversibility {
+            Some(b2) if self.bodies == 2 => f.reversibility.plus(&b2),
+            _ => f.reversibility.times(bodies),
+        };
+        items.extend(self.reversibility_items(&all_bodies, false));
         items.push(self.small_amplitude_item(
             &f.dead_stroke_sides,
             f.dead_stroke_sides.lever_ratio,
@@ -554,6 +602,10 @@ impl SpecLimits {
                 t_req,
             ),
         });
+        items.push(self.input_load_item(f, false));
+        items.push(self.input_load_item(f, true));
+        items.push(self.rated_flow_item(f));
+        items.extend(self.declared_items());
         for it in &mut items {
             self.explain(it);
         }

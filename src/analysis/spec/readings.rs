@@ -156,6 +156,21 @@ impl ReversibilityLoads {
         }
     }
 
+    /// Two bodies side by side, each its own (the tandem adding forces and seals).
+    #[must_use]
+    pub fn plus(&self, other: &Self) -> Self {
+        Self {
+            hydraulic_n: (
+                self.hydraulic_n.0 + other.hydraulic_n.0,
+                self.hydraulic_n.1 + other.hydraulic_n.1,
+            ),
+            seals_n: (
+                self.seals_n.0 + other.seals_n.0,
+                self.seals_n.1 + other.seals_n.1,
+            ),
+        }
+    }
+
     /// `k` of them side by side (the bodies of the tandem adding their forces and seals).
     #[must_use]
     pub fn times(&self, k: f64) -> Self {
@@ -219,6 +234,24 @@ pub fn definition(id: &str) -> &'static str {
         "oil_temperature" => {
             "The design's oil temperature against the qualified range, MIL-H-83282 (SPEC §2, §11)."
         }
+        "input_load" => {
+            "The force to move the input lever, both bodies working (study Table 2: ≤ 3 N; problems above 5 N; SPEC E22, §18)."
+        }
+        "one_body_input_load" => {
+            "The force to move the input lever with one circuit lost, the worse body (study Table 2: ≤ 3 N; SPEC E22, §18)."
+        }
+        "rated_flow_70bar" => {
+            "The load flow at full opening under a 70 bar valve pressure drop, ports shorted, no restriction: the valve's catalogue figure (study §2.4.1; SPEC §18)."
+        }
+        "filter" => {
+            "The protection filter of the servo's supply (study Table 2: 100 µm), stated by the designer (SPEC §18)."
+        }
+        "external_leakage" => {
+            "The external leakage at the rod seals (study Table 2: 1 drop per 100 full-stroke movements new, 1 per 25 in use), stated by the designer (SPEC §18)."
+        }
+        "lever_loads" => {
+            "The input lever's and the stops' strength loads per FAR/JAR (study Table 2), stated by the designer (SPEC §18)."
+        }
         _ => "",
     }
 }
@@ -242,6 +275,13 @@ pub fn fixed_reading(id: &str) -> &'static str {
         "pump_flow_budget" => "extension speed Q/S1, at most the no-load speed",
         "bode" => "worst gain and phase margins over the template's frequencies",
         "oil_temperature" => "given, or MIL-H-83282's temperature of the viscosity",
+        "input_load" | "one_body_input_load" => {
+            "the largest over the openings of both spools' flow forces (no-load steady motion) and frictions over G; θ and the spool friction are assumptions"
+        }
+        "rated_flow_70bar" => "Q_L at +x_max, P − R = 70 bar, ports shorted, no restriction",
+        "filter" | "external_leakage" | "lever_loads" => {
+            "stated by the designer, never judged by computation"
+        }
         _ => "",
     }
 }

@@ -38,7 +38,7 @@ impl SpecLimits {
         let n = self.servos_per_pump;
         let pump_text = "pump flow budget (one servo seized)";
         let pump_req = format!(
-            "> {} mm/s for each of the other {} servos ({} L/min for {n})",
+            "> {} mm/s for each of the other {} servos ({} L/min for {n}, the seized one included)",
             self.pump_speed_min_mm_s,
             n - 1,
             self.pump_flow_l_min
@@ -148,12 +148,13 @@ impl SpecLimits {
         text: &str,
         requirement: String,
     ) -> SpecItem {
-        // The seized consumption of the sheet's own item: the mean of cases 3 and 4 with
-        // a back-up stage, the closed formula without.
-        let seized_l_min = if r.backup_assumed {
-            m3_s_to_l_min(f.seized_consumption_m3_s)
-        } else {
-            m3_s_to_l_min(r.seized_consumption.mean_m3_s)
+        // The measured seized consumption when the sheet has one (the study's way,
+        // §4.5.2); otherwise the sheet's own item: the mean of cases 3 and 4 with a
+        // back-up stage, the closed formula without.
+        let (seized_l_min, seized_source) = match self.seized_consumption_measured_l_min {
+            Some(q) => (q, "measured"),
+            None if r.backup_assumed => (m3_s_to_l_min(f.seized_consumption_m3_s), "seized"),
+            None => (m3_s_to_l_min(r.seized_consumption.mean_m3_s), "seized"),
         };
         let others = f64::from(self.servos_per_pump - 1);
         let each_l_min = ((self.pump_flow_l_min - seized_l_min) / others).max(0.0);
@@ -170,9 +171,11 @@ impl SpecLimits {
             speed_mm_s > self.pump_speed_min_mm_s,
         );
         it.value_text = format!(
-            "{} mm/s each ({} L/min each of {} − {} seized)",
+            "{} mm/s each ({} L/min left, {} L/min each of the other {}: {} − {} {seized_source})",
             format_sig(speed_mm_s, 3),
+            format_sig((self.pump_flow_l_min - seized_l_min).max(0.0), 3),
             format_sig(each_l_min, 3),
+            self.servos_per_pump - 1,
             format_sig(self.pump_flow_l_min, 3),
             format_sig(seized_l_min, 3)
         );

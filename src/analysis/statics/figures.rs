@@ -105,6 +105,19 @@ pub struct Figures {
     /// ([`super::dead_stroke::of_servo`]); the design's ([`super::dead_stroke::of_design`],
     /// with the tandem's body 2 and the lever backlash) once the workflow has the design.
     pub dead_stroke_sides: super::dead_stroke::DeadStrokeSides,
+    /// Body 2's own reversibility loads when the design gives body 2 values of its own
+    /// (`[tandem.body2]`, e.g. the study's Table 3 areas): the sheet's all-body items
+    /// then add both bodies' instead of counting body 1 twice. Set by the workflow
+    /// ([`crate::analysis::analyze_design`]); `None` otherwise.
+    pub body2_reversibility: Option<ReversibilityLoads>,
+    /// The force at the input lever against opening (SPEC E22), nominal and with one
+    /// circuit lost: set by the workflow ([`crate::analysis::analyze_design`], which has
+    /// the design's tandem and assumptions); `None` for a servo alone.
+    pub input_load: Option<super::input_load::InputLoad>,
+    /// Rated flow `Q_N` (m³/s): the load flow at `X = +x_max` under a 70 bar valve
+    /// pressure drop, ports shorted, no restriction — the valve's catalogue figure
+    /// (SPEC §18, the study's §2.4.1).
+    pub rated_flow_70bar_m3_s: f64,
     /// Load flow at X = +x_max, ports shorted (m³/s).
     pub full_open_flow_extension_m3_s: f64,
     /// Load flow magnitude at X = −x_max, ports shorted (m³/s).
@@ -177,8 +190,30 @@ pub fn figures(
     speed_dead_band(servo, curves, options.dead_band_speed_m_s, &mut f)?;
 
     f.seized_consumption_m3_s = servo.seized_consumption_closed_m3_s();
+    f.rated_flow_70bar_m3_s = rated_flow_m3_s(servo)?;
     f.cavitation = curves.cavitation.iter().any(|&c| c);
     Ok(f)
+}
+
+/// The valve pressure drop of the catalogue's rated flow (Pa): 70 bar.
+pub const RATED_FLOW_DROP_PA: f64 = 70e5;
+
+/// Rated flow `Q_N` (m³/s), SPEC §18: the load flow at `X = +x_max`, ports shorted,
+/// with `P − R` = 70 bar across the valve and no restriction (the same edges, fluid and
+/// flow law as every curve).
+///
+/// # Errors
+/// [`AnalysisError::Solve`] if the shorted solve fails.
+pub fn rated_flow_m3_s(servo: &Servo) -> Result<f64, AnalysisError> {
+    let mut catalogue = *servo;
+    catalogue.restriction = None;
+    catalogue.supply_pa = servo.return_pa + RATED_FLOW_DROP_PA;
+    let x = servo.valve.x_max_m;
+    let shorted = catalogue
+        .bridge_at(x)
+        .solve_shorted(None)
+        .map_err(solve_err(x))?;
+    Ok(shorted.load_flow_m3_s())
 }
 
 /// The figures at full opening `X = ±x_max`: what needs no curve.

@@ -5,6 +5,7 @@
 pub mod curves;
 pub mod dead_stroke;
 pub mod figures;
+pub mod input_load;
 pub mod jack_sizing;
 pub mod mixability;
 pub mod sweep;

@@ -343,7 +343,15 @@ impl DesignerApp {
                     });
                 }
                 Tab::SpeedGain => hovered = plots::speed_gain_ui(ui, &inputs, full),
-                Tab::FlowGain => hovered = plots::flow_gain_ui(ui, &inputs, full),
+                Tab::FlowGain => {
+                    // The valve tab: the flow gain and the force at the input lever (E22).
+                    hovered = plots::flow_gain_ui(ui, &inputs, 0.6 * full - 6.0);
+                    hovered = hovered.or(crate::ui::input_load_plot::input_load_ui(
+                        ui,
+                        &inputs,
+                        0.4 * full - 6.0,
+                    ));
+                }
                 Tab::PressureGain => hovered = plots::pressure_gain_ui(ui, &inputs, full),
                 Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
                 Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),

@@ -101,7 +101,9 @@ fn badge(ui: &mut Ui, verdict: Verdict, value: &str) {
     let c = match verdict {
         Verdict::Pass => color(palette::PASS),
         Verdict::Fail => color(palette::FAIL),
-        Verdict::NotComputed => ui.visuals().weak_text_color(),
+        Verdict::NotComputed | Verdict::Info | Verdict::Declared | Verdict::Stated => {
+            ui.visuals().weak_text_color()
+        }
     };
     ui.label(RichText::new(value).color(c));
 }

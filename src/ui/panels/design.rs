@@ -509,6 +509,18 @@ fn edges_ui(
         errors,
         "Spool/sleeve diametral clearance (radial = half)",
     );
+    // The study gives both: "radial clearance 0…10 µm" in its model ranges, "6 µm on the
+    // spool diameter" for the design (SPEC §18).
+    let c = design.edges.diametral_clearance_um;
+    ui.label(
+        RichText::new(format!(
+            "clearance: diametral {} µm · radial {} µm",
+            crate::units::format_sig(c, 3),
+            crate::units::format_sig(0.5 * c, 3)
+        ))
+        .small()
+        .weak(),
+    );
     drawings::spool_ui(ui, design, cursor_pct);
 }
 

@@ -8,13 +8,14 @@ use crate::analysis::ReferenceKind;
 use crate::io::reference::ReferenceChoice;
 use crate::palette;
 use crate::ui::app::{Command, Store};
-use crate::ui::panels::spec::{self as spec_panel, LimitsEditor};
+use crate::ui::panels::spec::{self as spec_panel, DeclaredEditor, LimitsEditor};
 use crate::ui::widgets::{ERROR, WARNING, color};
 
 /// The panel's own state.
 #[derive(Default)]
 pub struct SheetPanel {
     limits_editor: LimitsEditor,
+    declared_editor: DeclaredEditor,
 }
 
 impl SheetPanel {
@@ -46,6 +47,9 @@ impl SheetPanel {
                 }
                 crate::ui::panels::corners::corners_ui(ui, store, &mut commands);
                 if let Some(a) = self.limits_editor.ui(ui, &store.settings.limits) {
+                    commands.push(Command::Limits(a));
+                }
+                if let Some(a) = self.declared_editor.ui(ui, &store.settings.limits) {
                     commands.push(Command::Limits(a));
                 }
                 ui.separator();

@@ -50,9 +50,12 @@ impl SpecView {
     pub fn new(items: &[SpecItem]) -> Self {
         let passed = items.iter().filter(|i| i.verdict == Verdict::Pass).count();
         let failed = items.iter().filter(|i| i.verdict == Verdict::Fail).count();
-        let pending = items.len() - passed - failed;
+        let unjudged = items.iter().filter(|i| !i.verdict.is_judged()).count();
+        let pending = items.len() - passed - failed - unjudged;
         Self {
-            counts: format!("{passed} pass · {failed} fail · {pending} pending"),
+            counts: format!(
+                "{passed} pass · {failed} fail · {pending} pending · {unjudged} info / declared"
+            ),
             rows: items
                 .iter()
                 .map(|i| SpecRow {
@@ -87,7 +90,9 @@ fn verdict_color(ui: &Ui, verdict: Verdict) -> egui::Color32 {
     match verdict {
         Verdict::Pass => color(palette::PASS),
         Verdict::Fail => color(palette::FAIL),
-        Verdict::NotComputed => ui.visuals().weak_text_color(),
+        Verdict::NotComputed | Verdict::Info | Verdict::Declared | Verdict::Stated => {
+            ui.visuals().weak_text_color()
+        }
     }
 }
 
@@ -103,6 +108,7 @@ pub fn spec_ui(ui: &mut Ui, view: &SpecView) {
             Verdict::Pass => "PASS",
             Verdict::Fail => "FAIL",
             Verdict::NotComputed => "pending",
+            v => v.badge(),
         };
         let c = verdict_color(ui, row.verdict);
         let id = ui.make_persistent_id(("spec-why", row.id));
@@ -312,6 +318,7 @@ impl LimitsEditor {
                             &mut d.pump_speed_min_mm_s,
                             " mm/s",
                         );
+                        row(ui, "input load max", &mut d.input_load_max_n, " N");
                         row(ui, "%pilot min", &mut d.pilot_min_pct, " %");
                         ui.strong("manufacturing rules (warnings)");
                         ui.end_row();
@@ -358,6 +365,41 @@ impl LimitsEditor {
                             .labelled_by(l.id)
                             .on_hover_text("bodies of the tandem jack the 2-body items add up")
                             .changed();
+                        ui.end_row();
+                        let mut measured = d.seized_consumption_measured_l_min.is_some();
+                        changed |= ui
+                            .checkbox(&mut measured, "seized consumption measured")
+                            .on_hover_text(
+                                "the pump budget takes the bench's figure in place of the \
+                                 computed seized consumption (the study's §4.5.2: 4.7 L/min \
+                                 at σ 1.25 mm)",
+                            )
+                            .changed();
+                        if measured {
+                            let q = d.seized_consumption_measured_l_min.get_or_insert(4.7);
+                            changed |= ui
+                                .add(egui::DragValue::new(q).range(0.0..=20.0).suffix(" L/min"))
+                                .changed();
+                        } else {
+                            d.seized_consumption_measured_l_min = None;
+                        }
+                        ui.end_row();
+                        let mut rated = d.rated_flow_min_l_min.is_some();
+                        changed |= ui
+                            .checkbox(&mut rated, "rated flow min")
+                            .on_hover_text(
+                                "a limit on Q_N at 70 bar; without one the row is INFO (the \
+                                 catalogue figure)",
+                            )
+                            .changed();
+                        if rated {
+                            let q = d.rated_flow_min_l_min.get_or_insert(5.0);
+                            changed |= ui
+                                .add(egui::DragValue::new(q).range(0.0..=100.0).suffix(" L/min"))
+                                .changed();
+                        } else {
+                            d.rated_flow_min_l_min = None;
+                        }
                         ui.end_row();
                     });
                 if changed {
@@ -441,4 +483,81 @@ pub fn readings_ui(ui: &mut Ui, limits: &SpecLimits) -> Option<LimitsAction> {
             );
         });
     changed.then(|| LimitsAction::Apply(Box::new(d)))
+}
+
+/// The declared items' editor (SPEC §18): per item its statement being typed; *State …*
+/// applies it as new limits (`[declared.<id>]`), *Clear …* takes it back.
+#[derive(Default)]
+pub struct DeclaredEditor {
+    drafts: std::collections::BTreeMap<&'static str, String>,
+}
+
+impl DeclaredEditor {
+    /// Draws the editor; a statement made or cleared comes back as new limits.
+    pub fn ui(&mut self, ui: &mut Ui, limits: &SpecLimits) -> Option<LimitsAction> {
+        use crate::analysis::spec::declared::{DECLARED, Statement};
+        let mut next = None;
+        egui::CollapsingHeader::new("Declared items (SPEC §18)")
+            .id_salt("spec-declared")
+            .default_open(false)
+            .show(ui, |ui| {
+                ui.label(
+                    RichText::new(
+                        "not computable: each stays DECLARED until you state it, then STATED; \
+                         never pass or fail, never counted by the Monte Carlo",
+                    )
+                    .small()
+                    .weak(),
+                );
+                for (id, text, requirement) in DECLARED {
+                    ui.label(RichText::new(format!("{text} — {requirement}")).strong());
+                    let stated = limits.declared.get(id);
+                    let draft = self
+                        .drafts
+                        .entry(id)
+                        .or_insert_with(|| stated.map(|s| s.text.clone()).unwrap_or_default());
+                    ui.horizontal(|ui| {
+                        let l = ui.label("statement");
+                        ui.add(
+                            egui::TextEdit::singleline(draft)
+                                .hint_text("the part, the test or the reference")
+                                .desired_width(180.0),
+                        )
+                        .labelled_by(l.id);
+                        let text = draft.trim().to_string();
+                        let state = ui.add_enabled(
+                            !text.is_empty() && stated.is_none_or(|s| s.text != text),
+                            egui::Button::new(format!(
+                                "State {text_label}",
+                                text_label = text_of(id)
+                            )),
+                        );
+                        if state.clicked() {
+                            let mut d = limits.clone();
+                            let value = stated.and_then(|s| s.value);
+                            let unit = stated.and_then(|s| s.unit.clone());
+                            d.declared
+                                .insert(id.to_string(), Statement { text, value, unit });
+                            next = Some(LimitsAction::Apply(Box::new(d)));
+                        }
+                        if stated.is_some() && ui.button(format!("Clear {}", text_of(id))).clicked()
+                        {
+                            let mut d = limits.clone();
+                            d.declared.remove(id);
+                            draft.clear();
+                            next = Some(LimitsAction::Apply(Box::new(d)));
+                        }
+                    });
+                }
+            });
+        next
+    }
+}
+
+/// The declared item's sheet text, for its buttons' labels.
+fn text_of(id: &str) -> &'static str {
+    crate::analysis::spec::declared::DECLARED
+        .iter()
+        .find(|d| d.0 == id)
+        .map_or("", |d| d.1)
 }

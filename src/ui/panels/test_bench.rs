@@ -4,10 +4,10 @@
 
 use crate::analysis::bench::accuracy::BenchAccuracy;
 use egui::{Grid, RichText, Ui};
-use egui_plot::{Corner, Legend, Line, LineStyle, Plot, Points};
+use egui_plot::{Corner, Legend, Plot, Points};
 
 use crate::analysis::CurveSet;
-use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, grind_plan};
+use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration};
 use crate::analysis::bench::fit::{FitParam, FitResult, fit};
 use crate::analysis::bench::measured::{CurveError, MeasuredData, Quantity};
 use crate::design::Design;
@@ -77,6 +77,9 @@ pub struct BenchPanel {
     pub metrology_measured: bool,
     /// Target apparent overlaps (µm).
     pub target_um: [f64; 4],
+    /// One edge's apparent overlap measured in this step (edge 0…3, µm): with eq 49 it
+    /// gives each overlap alone (SPEC §18).
+    pub edge_known_um: Option<(usize, f64)>,
     /// The grinding campaign's form.
     pub campaign: super::campaign::CampaignForm,
     /// The bench's accuracy (Table 8; SPEC §16).
@@ -95,6 +98,7 @@ impl Default for BenchPanel {
             metrology_um: [20.0; 4],
             metrology_measured: false,
             target_um: [20.0; 4],
+            edge_known_um: None,
             campaign: super::campaign::CampaignForm::default(),
             accuracy: BenchAccuracy::default(),
             servo: super::servo_bench::ServoBenchForm::default(),
@@ -427,161 +431,9 @@ impl BenchPanel {
             *action = Some(BenchAction::Campaign(Box::new(o)));
         }
     }
-
-    fn asymptotic_ui(
-        &mut self,
-        ui: &mut Ui,
-        bench: &BenchState,
-        x_max_mm: f64,
-        height: f32,
-        action: &mut Option<BenchAction>,
-    ) {
-        ui.heading("Asymptotic pressure-gain method");
-        let Some(f) = bench.asymptotic else {
-            ui.weak("needs a measured pressure gain (p1_bar and p2_bar)");
-            return;
-        };
-        let um = crate::units::m_to_um;
-        ui.label(format!(
-            "P1 ramp {:.1} to {:.1} µm (width {:.1} µm ~ a+b apparent), P2 ramp {:.1} to {:.1} µm (width {:.1} µm ~ c+d)",
-            um(f.x11_m), um(f.x12_m), um(f.width_ab_m()), um(f.x21_m), um(f.x22_m), um(f.width_cd_m())
-        ));
-        ui.label(format!(
-            "hydraulic null {:.2} µm, equilibrium pressure {:.2} bar",
-            um(f.x_eq_m),
-            crate::units::pa_to_bar(f.p_eq_pa)
-        ));
-        let q = RichText::new(format!("quality {:.1} %", f.quality_pct));
-        if f.trusted() {
-            ui.label(q.color(color(palette::PASS)));
-        } else {
-            ui.label(q.color(ERROR).strong());
-            ui.label(
-                RichText::new("fit not trusted (below 90 %): measure the flow gain").color(ERROR),
-            );
-        }
-        if let Some(m) = &bench.measured {
-            asymptote_plot(ui, m, &f, x_max_mm, (height * 0.35).max(160.0));
-        }
-        ui.horizontal_wrapped(|ui| {
-            ui.label("metrology (apparent, µm)");
-            for (v, l) in self.metrology_um.iter_mut().zip(["a", "b", "c", "d"]) {
-                let label = ui.label(l);
-                if ui
-                    .add(
-                        egui::DragValue::new(v)
-                            .range(-50.0..=200.0)
-                            .speed(0.1)
-                            .suffix(" µm"),
-                    )
-                    .labelled_by(label.id)
-                    .changed()
-                {
-                    // Typing a metrology means one was measured in this step.
-                    self.metrology_measured = true;
-                }
-            }
-            ui.checkbox(&mut self.metrology_measured, "measured in this step")
-                .on_hover_text("a step records the metrology only when one was measured in it");
-            if ui.button("Calibrate offsets").clicked() {
-                // Calibrating says the metrology was measured in this step.
-                self.metrology_measured = true;
-                *action = Some(BenchAction::Calibrate(self.metrology_um));
-            }
-        });
-        if let Some(c) = bench.calibration {
-            ui.label(format!(
-                "offsets: (a+b) {:.2} µm, (c+d) {:.2} µm",
-                um(c.offset_ab_m),
-                um(c.offset_cd_m)
-            ));
-        }
-        ui.horizontal_wrapped(|ui| {
-            ui.label("target (apparent, µm)");
-            for (v, l) in self.target_um.iter_mut().zip(["a", "b", "c", "d"]) {
-                let label = ui.label(format!("target {l}"));
-                ui.add(
-                    egui::DragValue::new(v)
-                        .range(-50.0..=200.0)
-                        .speed(0.1)
-                        .suffix(" µm"),
-                )
-                .labelled_by(label.id);
-            }
-        });
-        if let Some((ab, cd)) = bench.estimate_um() {
-            let sd = bench
-                .estimate_sd_m(&self.accuracy)
-                .unwrap_or((f64::NAN, f64::NAN));
-            ui.label(
-                RichText::new(format!(
-                    "estimated apparent sums: a+b = {ab:.1} ± {:.1} µm, c+d = {cd:.1} ± {:.1} µm (±1σ, bench accuracy)",
-                    um(sd.0),
-                    um(sd.1),
-                ))
-                .strong(),
-            )
-            .on_hover_text(crate::analysis::bench::accuracy::ASSUMPTION);
-            let plan = grind_plan(
-                (crate::units::um_to_m(ab), crate::units::um_to_m(cd)),
-                self.target_um.map(crate::units::um_to_m),
-                Some(self.metrology_um.map(crate::units::um_to_m)),
-            );
-            ui.label(
-                RichText::new(format!(
-                    "grind: a {:.1} µm, b {:.1} µm, c {:.1} µm, d {:.1} µm",
-                    um(plan[0]),
-                    um(plan[1]),
-                    um(plan[2]),
-                    um(plan[3])
-                ))
-                .color(color(palette::LEAKAGE))
-                .strong(),
-            );
-        } else {
-            ui.weak("calibrate the offsets from one metrology of this valve to get estimates");
-        }
-        if ui.button("Add step to the history").clicked() {
-            *action = Some(BenchAction::AddStep(
-                self.metrology_measured.then_some(self.metrology_um),
-            ));
-            // The next step's metrology is not measured yet.
-            self.metrology_measured = false;
-        }
-        if !bench.history.is_empty() {
-            // Scrolled sideways inside its column rather than widening it.
-            egui::ScrollArea::horizontal()
-                .id_salt("grind-history-scroll")
-                .show(ui, |ui| {
-                    Grid::new("grind-history")
-                        .striped(true)
-                        .num_columns(4)
-                        .show(ui, |ui| {
-                            ui.strong("step");
-                            ui.strong("estimate a+b / c+d [µm]");
-                            ui.strong("metrology a+b / c+d [µm]");
-                            ui.strong("quality");
-                            ui.end_row();
-                            for s in &bench.history {
-                                ui.label(&s.label);
-                                ui.label(
-                                    s.estimate_um.map_or("—".into(), |(ab, cd)| {
-                                        format!("{ab:.1} / {cd:.1}")
-                                    }),
-                                );
-                                ui.label(s.metrology_um.map_or("—".into(), |m| {
-                                    format!("{:.1} / {:.1}", m[0] + m[1], m[2] + m[3])
-                                }));
-                                ui.label(format!("{:.1} %", s.quality_pct));
-                                ui.end_row();
-                            }
-                        });
-                });
-        }
-    }
 }
 
-fn pct(x_m: f64, x_max_mm: f64) -> f64 {
+pub(super) fn pct(x_m: f64, x_max_mm: f64) -> f64 {
     100.0 * x_m / (crate::units::mm_to_m(x_max_mm))
 }
 
@@ -601,69 +453,6 @@ fn residual_plot(ui: &mut Ui, r: &FitResult, x_max_mm: f64, height: f32) {
                         .radius(2.0),
                 );
             }
-        });
-}
-
-fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f64, height: f32) {
-    let x = m.opening_m(crate::units::mm_to_m(x_max_mm));
-    let (lo_ramp, hi_ramp) = (f.x11_m.min(f.x21_m), f.x12_m.max(f.x22_m));
-    let margin = (hi_ramp - lo_ramp).max(1e-6);
-    Plot::new("asymptotes")
-        .height(height)
-        .default_x_bounds(
-            pct(lo_ramp - margin, x_max_mm),
-            pct(hi_ramp + margin, x_max_mm),
-        )
-        .x_axis_label("spool opening X [% of x_max]")
-        .y_axis_label("pressure [bar]")
-        .legend(Legend::default().position(Corner::RightBottom))
-        .allow_scroll(false)
-        .show(ui, |p| {
-            for (name, values, rgb) in [
-                ("P1 measured", m.p1_pa.as_ref(), palette::P1),
-                ("P2 measured", m.p2_pa.as_ref(), palette::P2),
-            ] {
-                if let Some(v) = values {
-                    let pts: Vec<[f64; 2]> = x
-                        .iter()
-                        .zip(v)
-                        .map(|(x, v)| [pct(*x, x_max_mm), crate::units::pa_to_bar(*v)])
-                        .collect();
-                    p.points(Points::new(name, pts).color(color(rgb)).radius(2.0));
-                }
-            }
-            let lo = x.first().copied().unwrap_or(0.0);
-            let hi = x.last().copied().unwrap_or(0.0);
-            let line = |g: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
-                let xs = [lo, f.x11_m, f.x12_m, f.x21_m, f.x22_m, hi];
-                let mut xs: Vec<f64> = xs
-                    .iter()
-                    .copied()
-                    .filter(|v| *v >= lo && *v <= hi)
-                    .collect();
-                xs.sort_by(f64::total_cmp);
-                xs.iter()
-                    .map(|x| [pct(*x, x_max_mm), crate::units::pa_to_bar(g(*x))])
-                    .collect()
-            };
-            p.line(
-                Line::new("P1 asymptotes", line(&|x| f.p1_at(x)))
-                    .color(color(palette::P1))
-                    .style(LineStyle::dashed_dense()),
-            );
-            p.line(
-                Line::new("P2 asymptotes", line(&|x| f.p2_at(x)))
-                    .color(color(palette::P2))
-                    .style(LineStyle::dashed_dense()),
-            );
-            p.points(
-                Points::new(
-                    "hydraulic null",
-                    vec![[pct(f.x_eq_m, x_max_mm), crate::units::pa_to_bar(f.p_eq_pa)]],
-                )
-                .color(color(palette::DP))
-                .radius(5.0),
-            );
         });
 }
 

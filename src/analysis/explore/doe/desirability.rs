@@ -270,7 +270,8 @@ pub fn desirability_map(
 
 /// The desirability goal of a response that the spec limits imply: the no-load speeds
 /// on target in the band, the dead stroke, |Δv|, leakage (per body) and the seized
-/// consumption minimised under their limits, %pilot kept in 50…100 %.
+/// consumption minimised under their limits, %pilot maximised from the sheet's limit (70 %)
+/// up to 100 %.
 #[must_use]
 pub fn default_goal(r: Response, limits: &crate::analysis::SpecLimits) -> Desirability {
     let per_body = f64::from(limits.bodies.max(1));
@@ -300,14 +301,38 @@ pub fn default_goal(r: Response, limits: &crate::analysis::SpecLimits) -> Desira
             target: 0.75 * limits.seized_consumption_max_l_min,
             upper: limits.seized_consumption_max_l_min,
         },
-        Response::PctPilot => Goal::Range {
-            lower: 50.0,
-            upper: 100.0,
+        // The study's goal (SPEC §18, eq 55): at least the limit (70 %) and as large as
+        // possible; over 100 % behaves as 100 % (fully desirable from there on).
+        Response::PctPilot => Goal::Maximize {
+            lower: limits.pilot_min_pct,
+            target: 100.0,
         },
     };
     Desirability {
         goal,
         shape: 1.0,
         importance: 1.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pct_pilot_is_maximised_from_the_studys_70_and_capped_at_100() {
+        let g = default_goal(Response::PctPilot, &crate::analysis::SpecLimits::default());
+        assert_eq!(
+            g.goal,
+            Goal::Maximize {
+                lower: 70.0,
+                target: 100.0
+            }
+        );
+        assert_eq!(g.of(70.0), 0.0);
+        assert!((g.of(85.0) - 0.5).abs() < 1e-12);
+        // Over 100 % behaves as 100 % (the slot never reaches the restriction's area).
+        assert_eq!(g.of(100.0), 1.0);
+        assert_eq!(g.of(140.0), 1.0);
     }
 }
