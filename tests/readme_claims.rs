@@ -734,6 +734,149 @@ fn manufacturing_rules_warn_beside_the_design_with_the_users_limits() {
 }
 
 #[test]
+fn declared_items_are_stated_and_cleared_in_the_specification_panel() {
+    // README: Specification → Declared items (SPEC §18): State protection filter / Clear protection filter
+    use valve_designer::analysis::Verdict;
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    let verdict = |h: &H, id: &str| {
+        h.state()
+            .store
+            .spec_items
+            .iter()
+            .find(|i| i.id == id)
+            .map(|i| i.verdict)
+    };
+    assert_eq!(verdict(&h, "filter"), Some(Verdict::Declared));
+    assert!(shows(&h, "DECLARED"));
+    click(&mut h, "Declared items (SPEC §18)");
+    common::find(&h, "protection filter — 100 µm (Table 2)").focus();
+    h.run();
+    common::find(&h, "protection filter — 100 µm (Table 2)")
+        .type_text("Pall HC9600, 100 µm absolute");
+    h.run();
+    click(&mut h, "State protection filter");
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "filter" && i.verdict == Verdict::Stated)
+    });
+    assert_eq!(
+        h.state().store.settings.limits.declared["filter"].text,
+        "Pall HC9600, 100 µm absolute"
+    );
+    assert!(shows(&h, "STATED"));
+    assert_eq!(verdict(&h, "lever_loads"), Some(Verdict::Declared));
+    click(&mut h, "Clear protection filter");
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "filter" && i.verdict == Verdict::Declared)
+    });
+    assert!(h.state().store.settings.limits.declared.is_empty());
+}
+
+#[test]
+fn the_pump_budget_takes_a_measured_seized_flow_and_the_rated_flow_a_limit() {
+    // README: Specification → seized consumption measured / rated flow min / input load max
+    use valve_designer::analysis::Verdict;
+    let f = Fixture::new();
+    let mut h = f.harness(|_| {});
+    let item = |h: &H, id: &str| {
+        h.state()
+            .store
+            .spec_items
+            .iter()
+            .find(|i| i.id == id)
+            .cloned()
+            .unwrap()
+    };
+    assert_eq!(item(&h, "rated_flow_70bar").verdict, Verdict::Info);
+    click(&mut h, "Limits (editable)");
+    click(&mut h, "seized consumption measured");
+    assert_eq!(
+        h.state()
+            .store
+            .settings
+            .limits
+            .seized_consumption_measured_l_min,
+        Some(4.7)
+    );
+    common::run_until(&mut h, 120, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "pump_flow_budget" && i.value_text.contains("4.70 measured"))
+    });
+    click(&mut h, "rated flow min");
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "rated_flow_70bar" && i.verdict == Verdict::Pass)
+    });
+    // 5.49 L/min against the 5 L/min a new limit starts at.
+    assert!(shows(&h, "≥ 5 L/min"));
+    h.get_by_label("input load max").set_value_accesskit(1.0);
+    h.run();
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "input_load" && i.verdict == Verdict::Fail)
+    });
+    assert_eq!(h.state().store.settings.limits.input_load_max_n, 1.0);
+}
+
+#[test]
+fn the_input_load_assumptions_are_design_fields() {
+    // README: Design panel → Input load (assumptions, E22): jet angle θ (assumed), spool friction (assumed)
+    let mut h = common::harness_with(|_| {});
+    let before = h
+        .state()
+        .store
+        .spec_items
+        .iter()
+        .find(|i| i.id == "input_load")
+        .unwrap()
+        .value
+        .unwrap();
+    click(&mut h, "Input load (assumptions, E22)");
+    h.get_by_label("jet angle θ (assumed)")
+        .set_value_accesskit(45.0);
+    h.get_by_label("spool friction (assumed)")
+        .set_value_accesskit(3.0);
+    h.run();
+    let d = &h.state().store.design;
+    assert_eq!(
+        (d.flow.jet_angle_deg, d.stroke.spool_friction_n),
+        (45.0, 3.0)
+    );
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .spec_items
+            .iter()
+            .any(|i| i.id == "input_load" && i.value.is_some_and(|v| v > before + 1.0))
+    });
+    assert!(shows(&h, "assumed θ = 45"));
+}
+
+#[test]
+fn the_flow_gain_tab_draws_the_force_at_the_input_lever() {
+    // README: Plots → Flow gain: force at the input lever (E22)
+    let mut h = common::harness_with(|_| {});
+    click(&mut h, "Flow gain");
+    assert!(shows(
+        &h,
+        "both bodies (assumed: jet angle 69°, spool friction 1 N each)"
+    ));
+    assert!(shows(&h, "body 1 lost"));
+    assert!(shows(&h, "spec ≤ 3 N"));
+}
+
+#[test]
 fn spec_limits_are_edited_saved_loaded_and_drive_the_checklist_and_the_doe_goals() {
     // README: Specification → Limits (editable): every limit, Reset to SPEC defaults, Save limits…, Load limits…
     let f = Fixture::new();
@@ -2203,6 +2346,52 @@ fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
     );
 }
 
+#[test]
+fn eq_49_says_which_flank_to_grind_and_each_overlap_with_one_edge_measured() {
+    // README: Test bench → one edge measured in this step (eq 49)
+    let f = Fixture::new();
+    f.write("pgain1.csv", &pgain_csv([40.0, 40.0, 40.0, 40.0]));
+    f.write("pgain2.csv", &pgain_csv([30.0, 38.0, 34.0, 26.0]));
+    let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
+    click(&mut h, "Load measured CSV…");
+    pick_file(&mut h, "Measured test-bench curves", "pgain1.csv");
+    for l in ["a", "b", "c", "d"] {
+        h.get_by_label(l).set_value_accesskit(40.0);
+    }
+    h.run();
+    click(&mut h, "Calibrate offsets");
+    // Ground unevenly: b 12 µm above d, a 4 µm below c.
+    click(&mut h, "Load measured CSV…");
+    pick_file(&mut h, "Measured test-bench curves", "pgain2.csv");
+    assert!(shows(&h, "cross widths (eq 49)"));
+    assert!(
+        shows(&h, "the study's edges c, d"),
+        "the study's letters beside ours"
+    );
+    assert!(shows(&h, "µm: grind b (study d) first"));
+    assert!(shows(&h, "µm: grind c (study a) first"));
+    assert!(!shows(&h, "each apparent overlap (eq 49)"));
+    click(&mut h, "one edge measured in this step");
+    // Edge b by default: its metrology, 38 µm.
+    h.get_by_label("its apparent overlap")
+        .set_value_accesskit(38.0);
+    h.run();
+    assert!(shows(&h, "each apparent overlap (eq 49)"));
+    let text = h
+        .query_all_by_label_contains("each apparent overlap (eq 49)")
+        .next()
+        .and_then(|n| n.value())
+        .unwrap();
+    let values: Vec<f64> = text
+        .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+        .filter_map(|t| t.parse().ok())
+        .collect();
+    let each = &values[values.len() - 4..];
+    for (got, want) in each.iter().zip([30.0, 38.0, 34.0, 26.0]) {
+        assert!((got - want).abs() < 3.0, "{text}");
+    }
+}
+
 // ----- Exploration --------------------------------------------------------------------
 
 #[test]
@@ -2695,11 +2884,13 @@ fn redundancy_mode_selector_switches_the_views() {
     // The lost modes show their own load/speed diagram with the one-body limits.
     click(&mut h, "body 2 lost");
     assert!(shows(&h, "spec: reversibility ≥ 175 daN ext (one body)"));
-    // The seized mode says where the servo stalls, and that this loop has no null.
+    // The seized mode says where the servo stalls, and that this loop has no null: with
+    // Table 4's seals (30/60 N) the selected design's degraded loop stalls nowhere.
     click(&mut h, "main spool seized");
-    assert!(shows(&h, "stalled"));
     assert!(!redundancy(&h).seized.null_exists);
+    assert!(!redundancy(&h).seized.stalled.iter().any(|&b| b));
     assert!(shows(&h, "finding: the degraded loop has no null"));
+    assert!(shows(&h, "nor be stopped: stalled nowhere"));
 }
 
 #[test]

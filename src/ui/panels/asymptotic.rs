@@ -98,6 +98,7 @@ impl BenchPanel {
                 .on_hover_text("eq 49's fourth datum: with it, each apparent overlap alone");
             if on {
                 let (k, v) = self.edge_known_um.get_or_insert((1, 20.0));
+                let edge_label = ui.label("edge");
                 egui::ComboBox::from_id_salt("eq49-edge")
                     .selected_text(crate::analysis::bench::asymptotic::with_study_letter(*k))
                     .show_ui(ui, |ui| {
@@ -108,7 +109,9 @@ impl BenchPanel {
                                 crate::analysis::bench::asymptotic::with_study_letter(e),
                             );
                         }
-                    });
+                    })
+                    .response
+                    .labelled_by(edge_label.id);
                 let l = ui.label("its apparent overlap");
                 ui.add(
                     egui::DragValue::new(v)
@@ -136,7 +139,7 @@ impl BenchPanel {
                 )
             };
             ui.label(format!(
-                "opposite chambers (eq 49): b − d = {:.1} µm → grind {} first; a − c = {:.1} µm → grind {} first (against the targets)",
+                "opposite chambers (eq 49): b − d = {:.1} µm: grind {} first; a − c = {:.1} µm: grind {} first (against the targets)",
                 um(x.b_minus_d_m),
                 flank(0),
                 um(x.a_minus_c_m),

@@ -510,27 +510,24 @@ impl DeclaredEditor {
                     .weak(),
                 );
                 for (id, text, requirement) in DECLARED {
-                    ui.label(RichText::new(format!("{text} — {requirement}")).strong());
+                    let heading =
+                        ui.label(RichText::new(format!("{text} — {requirement}")).strong());
                     let stated = limits.declared.get(id);
                     let draft = self
                         .drafts
                         .entry(id)
                         .or_insert_with(|| stated.map(|s| s.text.clone()).unwrap_or_default());
-                    ui.horizontal(|ui| {
-                        let l = ui.label("statement");
+                    ui.horizontal_wrapped(|ui| {
                         ui.add(
                             egui::TextEdit::singleline(draft)
                                 .hint_text("the part, the test or the reference")
-                                .desired_width(180.0),
+                                .desired_width(160.0),
                         )
-                        .labelled_by(l.id);
+                        .labelled_by(heading.id);
                         let text = draft.trim().to_string();
                         let state = ui.add_enabled(
                             !text.is_empty() && stated.is_none_or(|s| s.text != text),
-                            egui::Button::new(format!(
-                                "State {text_label}",
-                                text_label = text_of(id)
-                            )),
+                            egui::Button::new(format!("State {}", text_of(id))),
                         );
                         if state.clicked() {
                             let mut d = limits.clone();

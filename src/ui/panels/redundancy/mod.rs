@@ -321,10 +321,16 @@ fn summary_ui(ui: &mut Ui, settings: &RedundancySettings, r: &Redundancy, limits
                 m3_s_to_l_min(c.simplified_m3_s),
             ));
             if !s.null_exists {
+                // As the `degraded` command says it: held in the stalled band, or not at all.
+                let held = if s.stalled.iter().any(|&b| b) {
+                    "though it can be held in the stalled band"
+                } else {
+                    "nor be stopped: stalled nowhere"
+                };
                 ui.label(
-                    RichText::new(
-                        "finding: the degraded loop has no null — the servo can only run one way with the spool seized here",
-                    )
+                    RichText::new(format!(
+                        "finding: the degraded loop has no null — the servo can only run one way with the spool seized here, {held}"
+                    ))
                     .color(ERROR),
                 );
             }
