@@ -162,6 +162,15 @@ fn window_with_the_small_base_sweep() {
 }
 
 #[test]
+fn flow_gain_tab_with_the_input_load() {
+    // The valve tab: the flow gain over the force at the input lever (SPEC E22).
+    let mut h = common::harness_with(|app| app.set_tab(Tab::FlowGain));
+    assert!(shows(&h, "body 2 lost"));
+    assert!(shows(&h, "spec ≤ 3 N"));
+    h.snapshot_options("flow_gain_input_load", &options());
+}
+
+#[test]
 fn window_in_an_error_state() {
     let mut h = common::harness();
     h.get_by_role_and_label(Role::Slider, "S_max (all slots)")
