@@ -293,3 +293,25 @@ fn the_flow_force_of_the_open_edges_is_e22_by_hand() {
     let full = load.nominal_n.last().copied().unwrap();
     assert!((full - (2.0 * f.abs() + 2.0) / 3.0).abs() < 1e-9, "{full}");
 }
+
+/// The shipped stand-in reference is the a = 0.6 mm preset's own speed gain at today's
+/// seals (SPEC §8): regenerated with Table 4's, it must not drift from the preset.
+#[test]
+fn the_shipped_stand_in_is_the_a06_presets_own_curve() {
+    use valve_designer::analysis::statics::curves::static_curves;
+    let r = default_reference();
+    let d = presets::load(presets::REFERENCE_STAND_IN_PRESET).unwrap();
+    let c = static_curves(&d.to_servo().unwrap(), r.opening_pct.len()).unwrap();
+    assert_eq!(c.opening_pct.len(), r.opening_pct.len());
+    for k in 0..c.opening_pct.len() {
+        assert!((c.opening_pct[k] - r.opening_pct[k]).abs() < 1e-6);
+        // The CSV keeps 10 significant figures.
+        assert!(
+            (c.speed_m_s[k] - r.speed_m_s[k]).abs() < 1e-9,
+            "at {} %: {} vs {} m/s",
+            c.opening_pct[k],
+            c.speed_m_s[k],
+            r.speed_m_s[k]
+        );
+    }
+}
