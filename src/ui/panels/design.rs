@@ -266,38 +266,7 @@ impl DesignPanel {
             });
         CollapsingHeader::new("Input load (assumptions, E22)")
             .default_open(false)
-            .show(ui, |ui| {
-                // The study gives no input-load model: the tool's rests on these two
-                // assumptions, kept in the design file (SPEC §18).
-                for (label, value, range, unit, hover) in [
-                    (
-                        "jet angle θ (assumed)",
-                        &mut design.flow.jet_angle_deg,
-                        ranges::JET_ANGLE_DEG,
-                        " °",
-                        "the angle of the metering edges' jets: F_i = 2·C_qi·A_i·|Δp_i|·cos θ ([flow] jet_angle_deg; 69° by default, an assumption)",
-                    ),
-                    (
-                        "spool friction (assumed)",
-                        &mut design.stroke.spool_friction_n,
-                        ranges::SPOOL_FRICTION_N,
-                        " N",
-                        "each main spool's friction, opposing its motion ([stroke] spool_friction_n; 1 N by default, an assumption)",
-                    ),
-                ] {
-                    ui.horizontal(|ui| {
-                        let l = ui.label(label);
-                        ui.add(
-                            egui::DragValue::new(value)
-                                .range(range.min..=range.max)
-                                .speed(0.1)
-                                .suffix(unit),
-                        )
-                        .labelled_by(l.id)
-                        .on_hover_text(hover);
-                    });
-                }
-            });
+            .show(ui, |ui| super::assumptions::input_load_ui(ui, design));
         CollapsingHeader::new("Back-up stage")
             .default_open(false)
             .show(ui, |ui| {
@@ -543,18 +512,7 @@ fn edges_ui(
         errors,
         "Spool/sleeve diametral clearance (radial = half)",
     );
-    // The study gives both: "radial clearance 0…10 µm" in its model ranges, "6 µm on the
-    // spool diameter" for the design (SPEC §18).
-    let c = design.edges.diametral_clearance_um;
-    ui.label(
-        RichText::new(format!(
-            "clearance: diametral {} µm · radial {} µm",
-            crate::units::format_sig(c, 3),
-            crate::units::format_sig(0.5 * c, 3)
-        ))
-        .small()
-        .weak(),
-    );
+    super::assumptions::clearance_line(ui, design.edges.diametral_clearance_um);
     drawings::spool_ui(ui, design, cursor_pct);
 }
 

@@ -3,6 +3,7 @@
 //! `fn ui(&mut self, ui, &Store) -> Vec<Command>` (a panel without widget state is a
 //! function of the same shape); the app applies the intents.
 
+mod assumptions;
 mod asymptotic;
 pub mod bench_accuracy;
 pub mod bode;

@@ -366,41 +366,22 @@ impl LimitsEditor {
                             .on_hover_text("bodies of the tandem jack the 2-body items add up")
                             .changed();
                         ui.end_row();
-                        let mut measured = d.seized_consumption_measured_l_min.is_some();
-                        changed |= ui
-                            .checkbox(&mut measured, "seized consumption measured")
-                            .on_hover_text(
-                                "the pump budget takes the bench's figure in place of the \
-                                 computed seized consumption (the study's §4.5.2: 4.7 L/min \
-                                 at σ 1.25 mm)",
-                            )
-                            .changed();
-                        if measured {
-                            let q = d.seized_consumption_measured_l_min.get_or_insert(4.7);
-                            changed |= ui
-                                .add(egui::DragValue::new(q).range(0.0..=20.0).suffix(" L/min"))
-                                .changed();
-                        } else {
-                            d.seized_consumption_measured_l_min = None;
-                        }
-                        ui.end_row();
-                        let mut rated = d.rated_flow_min_l_min.is_some();
-                        changed |= ui
-                            .checkbox(&mut rated, "rated flow min")
-                            .on_hover_text(
-                                "a limit on Q_N at 70 bar; without one the row is INFO (the \
-                                 catalogue figure)",
-                            )
-                            .changed();
-                        if rated {
-                            let q = d.rated_flow_min_l_min.get_or_insert(5.0);
-                            changed |= ui
-                                .add(egui::DragValue::new(q).range(0.0..=100.0).suffix(" L/min"))
-                                .changed();
-                        } else {
-                            d.rated_flow_min_l_min = None;
-                        }
-                        ui.end_row();
+                        changed |= optional_limit(
+                            ui,
+                            "seized consumption measured",
+                            "the pump budget takes the bench's figure in place of the computed \
+                             seized consumption (the study's §4.5.2: 4.7 L/min at σ 1.25 mm)",
+                            &mut d.seized_consumption_measured_l_min,
+                            (4.7, 20.0),
+                        );
+                        changed |= optional_limit(
+                            ui,
+                            "rated flow min",
+                            "a limit on Q_N at 70 bar; without one the row is INFO (the catalogue \
+                             figure)",
+                            &mut d.rated_flow_min_l_min,
+                            (5.0, 100.0),
+                        );
                     });
                 if changed {
                     match d.validate() {
@@ -557,4 +538,27 @@ fn text_of(id: &str) -> &'static str {
         .iter()
         .find(|d| d.0 == id)
         .map_or("", |d| d.1)
+}
+
+/// A limit that may be absent (L/min): a tick box, and its value while ticked, starting at
+/// `start` in 0…`max`. True when it changed.
+fn optional_limit(
+    ui: &mut Ui,
+    label: &str,
+    hover: &str,
+    value: &mut Option<f64>,
+    (start, max): (f64, f64),
+) -> bool {
+    let mut on = value.is_some();
+    let mut changed = ui.checkbox(&mut on, label).on_hover_text(hover).changed();
+    if on {
+        let q = value.get_or_insert(start);
+        changed |= ui
+            .add(egui::DragValue::new(q).range(0.0..=max).suffix(" L/min"))
+            .changed();
+    } else {
+        *value = None;
+    }
+    ui.end_row();
+    changed
 }
