@@ -139,9 +139,10 @@ fn parse_edge_value(text: &str) -> anyhow::Result<(usize, f64)> {
         )
     };
     let (edge, value) = text.split_once('=').ok_or_else(bad)?;
-    let k = ["a", "b", "c", "d"]
+    let edge = edge.trim();
+    let k = crate::model::Edge::ALL
         .iter()
-        .position(|e| *e == edge.trim())
+        .position(|e| edge.len() == 1 && edge.starts_with(e.letter()))
         .ok_or_else(bad)?;
     let v: f64 = value.trim().parse().map_err(|_| bad())?;
     if !v.is_finite() {
@@ -313,10 +314,7 @@ fn asymptotic_output(
     let cross = calibration.and_then(|c| c.cross_estimate(f, known));
     let flank = |pair: usize| {
         let t = target.map_or([0.0; 4], |t| t.map(crate::units::um_to_m));
-        cross.map(|x| {
-            x.flank_to_grind(pair, t)
-                .map_or("balanced".to_string(), with_study_letter)
-        })
+        cross.map(|x| x.flank_text(pair, t))
     };
     // The estimate's standard uncertainty per pair (SPEC §16): the bench's accuracy; an
     // estimate calibrated on this very test is its metrology.

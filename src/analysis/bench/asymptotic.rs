@@ -223,7 +223,7 @@ pub const STUDY_LETTERS: [char; 4] = ['c', 'd', 'a', 'b'];
 pub fn with_study_letter(edge: usize) -> String {
     format!(
         "{} (study {})",
-        ['a', 'b', 'c', 'd'][edge],
+        crate::model::Edge::ALL[edge].letter(),
         STUDY_LETTERS[edge]
     )
 }
@@ -262,6 +262,13 @@ pub struct CrossEstimate {
 pub const BALANCED_M: f64 = 0.1e-6;
 
 impl CrossEstimate {
+    /// The flank [`Self::flank_to_grind`] names, with the study's letter, or "balanced".
+    #[must_use]
+    pub fn flank_text(&self, pair: usize, target_m: [f64; 4]) -> String {
+        self.flank_to_grind(pair, target_m)
+            .map_or("balanced".to_string(), with_study_letter)
+    }
+
     /// The flank an opposite-chamber difference points to against the targets: the one
     /// whose apparent overlap exceeds its target by more (grinding lowers an overlap);
     /// `None` when balanced within [`BALANCED_M`]. `pair` 0: b against d, 1: a against c.

@@ -620,7 +620,7 @@ fn invalid(deviations: Vec<f64>, nominal_sheet: &[SpecItem], why: String) -> Sam
         verdicts: nominal_sheet
             .iter()
             .map(|s| match s.verdict {
-                v if !v.is_judged() || v == Verdict::NotComputed => v,
+                Verdict::NotComputed => Verdict::NotComputed,
                 _ => Verdict::Fail,
             })
             .collect(),

@@ -102,8 +102,10 @@ pub fn input_load(design: &Design, points: usize) -> Result<InputLoad, AnalysisE
         Servo::driving_alone(&body1, &body2),
     ];
     let mut nominal_n = Vec::with_capacity(opening_m.len());
-    let mut lost_n = [Vec::with_capacity(opening_m.len()), Vec::new()];
-    lost_n[1].reserve(opening_m.len());
+    let mut lost_n = [
+        Vec::with_capacity(opening_m.len()),
+        Vec::with_capacity(opening_m.len()),
+    ];
     // Two like bodies without desynchronisation: body 2 is body 1 (half the solves).
     let alike = body1 == body2 && desync_m == 0.0;
     for &x in &opening_m {

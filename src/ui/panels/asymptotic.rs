@@ -132,12 +132,7 @@ impl BenchPanel {
             )
         {
             let target = self.target_um.map(crate::units::um_to_m);
-            let flank = |pair| {
-                x.flank_to_grind(pair, target).map_or(
-                    "balanced".to_string(),
-                    crate::analysis::bench::asymptotic::with_study_letter,
-                )
-            };
+            let flank = |pair| x.flank_text(pair, target);
             ui.label(format!(
                 "opposite chambers (eq 49): b − d = {:.1} µm: grind {} first; a − c = {:.1} µm: grind {} first (against the targets)",
                 um(x.b_minus_d_m),
