@@ -208,3 +208,55 @@ fn nothing_points_outside_the_repository() {
     );
     assert!(Path::new("docs/model.md").is_file());
 }
+
+mod module_graph;
+
+#[test]
+fn the_cycle_finder_finds_a_planted_cycle() {
+    // A test of the test: a → b::c → d → a planted in a fixture, with decoys (a path in a
+    // comment, one in a string, `super::*` in an inline test module).
+    let g = module_graph::graph(Path::new("tests/fixtures/planted_cycle/src"));
+    assert_eq!(
+        g.cycles(),
+        vec![vec!["a".to_string(), "b::c".into(), "d".into(), "a".into()]]
+    );
+    assert!(g.edges["a"].contains("b::c") && !g.edges["a"].contains("e"));
+    assert_eq!(g.edges["d"].iter().collect::<Vec<_>>(), ["a", "e"]);
+    assert!(g.edges["e"].is_empty() && g.edges[""].is_empty());
+}
+
+#[test]
+fn no_import_cycle_of_any_length() {
+    let sets = module_graph::graph(Path::new("src")).strongly_connected();
+    assert!(
+        sets.is_empty(),
+        "{} sets of src/ modules import each other in a circle (one cycle through each, \
+         then all its modules):\n{}",
+        sets.len(),
+        sets.iter()
+            .map(|(cycle, all)| format!(
+                "{}\n    ({} modules: {})",
+                cycle.join(" → "),
+                all.len(),
+                all.join(", ")
+            ))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}
+
+#[test]
+#[ignore = "a tool: prints the edges inside each circle"]
+fn print_circles() {
+    let g = module_graph::graph(Path::new("src"));
+    for (_, all) in g.strongly_connected() {
+        println!("--");
+        for m in &all {
+            for to in &g.edges[m] {
+                if all.contains(to) {
+                    println!("{m} -> {to}");
+                }
+            }
+        }
+    }
+}
