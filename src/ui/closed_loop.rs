@@ -316,7 +316,7 @@ impl ClosedLoopState {
         });
         match spawned {
             Ok(job) => self.running = Some(Running { key, job, partial }),
-            Err(e) => self.message = Some(e),
+            Err(e) => self.message = Some(e.to_string()),
         }
     }
 }

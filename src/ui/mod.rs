@@ -2,6 +2,7 @@
 //! reads analysis results; the recompute runs on a worker thread.
 
 mod app;
+pub mod apply;
 pub mod closed_loop;
 pub mod dialogs;
 pub(crate) mod drawings;

@@ -140,6 +140,16 @@ pub enum Published {
         /// The result or the analysis' own error.
         result: Result<Box<SpeedFromFlow>, SpeedFromFlowError>,
     },
+    /// A stage panicked (a bug): the worker goes on with the next request; the window
+    /// says so and counts the revision's stages as done.
+    Panicked {
+        /// Inputs it was computed for.
+        revision: Revision,
+        /// The worker ("recompute", "redundancy").
+        stage: &'static str,
+        /// The panic's message.
+        message: String,
+    },
     /// Every stage of the statics worker for this revision is done (or was skipped: a
     /// newer request came).
     Finished {
@@ -171,12 +181,28 @@ impl Pipeline {
     ///
     /// # Errors
     /// The operating system refused a thread.
-    pub fn spawn(wake: &Wake) -> Result<Self, String> {
+    pub fn spawn(wake: &Wake) -> Result<Self, crate::ui::worker::SpawnError> {
         Ok(Self {
-            statics: Latest::spawn("recompute", wake.clone(), |r, stage| run_statics(&r, stage))?,
-            redundancy: Latest::spawn("redundancy", wake.clone(), |r, stage| {
-                run_redundancy(&r, stage);
-            })?,
+            statics: Latest::spawn(
+                "recompute",
+                wake.clone(),
+                run_statics,
+                |r: &Request, message| Published::Panicked {
+                    revision: r.revision,
+                    stage: "recompute",
+                    message,
+                },
+            )?,
+            redundancy: Latest::spawn(
+                "redundancy",
+                wake.clone(),
+                run_redundancy,
+                |r: &RedundancyRequest, message| Published::Panicked {
+                    revision: r.revision,
+                    stage: "redundancy",
+                    message,
+                },
+            )?,
         })
     }
 

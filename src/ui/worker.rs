@@ -10,26 +10,72 @@ use crate::analysis::Progress;
 /// Wakes the UI (requests a repaint) from a worker thread.
 pub type Wake = Arc<dyn Fn() + Send + Sync>;
 
-/// Why a job gave no result: it was cancelled before it started, or its analysis
-/// failed with the analysis' own error `E` (which may itself say "cancelled").
-#[derive(Debug)]
+/// Why a job gave no result: it was cancelled before it started, its analysis failed
+/// with the analysis' own error `E` (which may itself say "cancelled"), or it panicked.
+#[derive(Debug, thiserror::Error)]
 pub enum JobError<E> {
     /// Cancelled before the work began.
+    #[error("cancelled")]
     Cancelled,
     /// The work's own error.
+    #[error("{0}")]
     Failed(E),
+    /// The work panicked (a bug): the job's name and the panic's message. The window
+    /// goes on; the job's tool shows this as its error.
+    #[error("the {job} job stopped on an internal error: {message}")]
+    Panicked {
+        /// The job's (thread's) name.
+        job: String,
+        /// The panic's message.
+        message: String,
+    },
 }
 
-impl<E: std::fmt::Display> std::fmt::Display for JobError<E> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Cancelled => f.write_str("cancelled"),
-            Self::Failed(e) => e.fmt(f),
+/// The operating system refused a worker thread.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot start the {name} thread: {source}")]
+pub struct SpawnError {
+    /// The thread's name.
+    pub name: String,
+    /// The system's error.
+    #[source]
+    pub source: std::io::Error,
+}
+
+thread_local! {
+    /// The name of a job whose next start, from this thread, panics: how the tests prove
+    /// that a panicking job is reported, not hung ([`inject_panic`]).
+    static PANIC_NEXT: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Makes the next job named `job` started from this thread panic as it begins (a test
+/// hook: the window's tests click a tool's button and see its error). Thread-local, so
+/// tests running beside it are not affected.
+#[doc(hidden)]
+pub fn inject_panic(job: &str) {
+    PANIC_NEXT.with(|p| *p.borrow_mut() = Some(job.to_string()));
+}
+
+fn take_injected_panic(job: &str) -> bool {
+    PANIC_NEXT.with(|p| {
+        let mut p = p.borrow_mut();
+        let hit = p.as_deref() == Some(job);
+        if hit {
+            *p = None;
         }
-    }
+        hit
+    })
 }
 
-impl<E: std::fmt::Debug + std::fmt::Display> std::error::Error for JobError<E> {}
+/// The message of a caught panic's payload (`panic!("…")` gives a `&str` or a `String`).
+#[must_use]
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic without a message".into())
+}
 
 /// A job started for one design (a sweep, a boundary search): the design it computes for
 /// beside it, so that a changed design cancels it.
@@ -49,7 +95,7 @@ pub enum DesignJobPoll<T, E> {
     Done(Result<T, JobError<E>>),
 }
 
-impl<T: Send + 'static, E: Send + 'static> DesignJob<T, E> {
+impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignJob<T, E> {
     /// `job`, computing for `design`.
     #[must_use]
     pub fn new(design: crate::design::Design, job: Job<T, E>) -> Self {
@@ -76,13 +122,16 @@ impl<T: Send + 'static, E: Send + 'static> DesignJob<T, E> {
 }
 
 /// A job on a worker thread producing `T`, or the analysis' own error `E`.
-pub struct Job<T, E = String> {
+pub struct Job<T, E> {
     rx: Receiver<Result<T, JobError<E>>>,
     progress: Arc<Progress>,
 }
 
-impl<T: Send + 'static, E: Send + 'static> Job<T, E> {
-    /// Starts `work` on a named thread; `total` is the first estimate of its steps.
+impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> Job<T, E> {
+    /// Starts `work` on a named thread; `total` is the first estimate of its steps. A
+    /// panic in `work` is caught and reported as [`JobError::Panicked`]; the window is
+    /// woken when the job ends and, while it runs, each time its progress moves (at most
+    /// every 100 ms), so that every job's progress bar moves.
     ///
     /// # Errors
     /// The operating system refused the thread (shown to the user).
@@ -91,22 +140,58 @@ impl<T: Send + 'static, E: Send + 'static> Job<T, E> {
         total: usize,
         wake: Wake,
         work: impl FnOnce(&Progress) -> Result<T, E> + Send + 'static,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, SpawnError> {
         let (tx, rx) = channel();
         let progress = Arc::new(Progress::new(total));
         let p = progress.clone();
+        let job = name.to_string();
+        let injected = take_injected_panic(name);
+        let running = Arc::new(std::sync::atomic::AtomicBool::new(true));
+        let ticking = running.clone();
+        let ticker_progress = progress.clone();
+        let ticker_wake = wake.clone();
         std::thread::Builder::new()
             .name(name.into())
             .spawn(move || {
                 let r = if p.cancelled() {
                     Err(JobError::Cancelled)
                 } else {
-                    work(&p).map_err(JobError::Failed)
+                    let run = || {
+                        if injected {
+                            std::panic::panic_any("injected panic (test hook)");
+                        }
+                        work(&p)
+                    };
+                    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
+                        Ok(r) => r.map_err(JobError::Failed),
+                        Err(payload) => Err(JobError::Panicked {
+                            job,
+                            message: panic_message(payload.as_ref()),
+                        }),
+                    }
                 };
+                running.store(false, std::sync::atomic::Ordering::Relaxed);
                 let _ = tx.send(r);
                 wake();
             })
-            .map_err(|e| format!("cannot start the {name} thread: {e}"))?;
+            .map_err(|source| SpawnError {
+                name: name.into(),
+                source,
+            })?;
+        // The progress wake-up: a light thread that repaints while the steps move.
+        let _ = std::thread::Builder::new()
+            .name(format!("{name}-progress"))
+            .spawn(move || {
+                let mut last = ticker_progress.get();
+                while ticking.load(std::sync::atomic::Ordering::Relaxed) {
+                    std::thread::sleep(std::time::Duration::from_millis(100));
+                    let now = ticker_progress.get();
+                    if now != last {
+                        last = now;
+                        ticker_wake();
+                    }
+                }
+            });
         Ok(Self { rx, progress })
     }
 
@@ -215,15 +300,18 @@ impl<M> Stage<'_, M> {
 }
 
 impl<R: Send + 'static, M: Send + 'static> Latest<R, M> {
-    /// Starts the worker thread `name` running `work` on each newest request.
+    /// Starts the worker thread `name` running `work` on each newest request. A panic in
+    /// `work` is caught: `on_panic` turns the request and the panic's message into the
+    /// message published for it, and the worker goes on with the next request.
     ///
     /// # Errors
     /// The operating system refused the thread (shown to the user).
     pub fn spawn(
         name: &str,
         wake: Wake,
-        mut work: impl FnMut(R, &Stage<'_, M>) + Send + 'static,
-    ) -> Result<Self, String> {
+        mut work: impl FnMut(&R, &Stage<'_, M>) + Send + 'static,
+        on_panic: impl Fn(&R, String) -> M + Send + 'static,
+    ) -> Result<Self, SpawnError> {
         let (tx, rx) = channel();
         let slot = Arc::new(Mailbox {
             request: std::sync::Mutex::new(None),
@@ -259,17 +347,23 @@ impl<R: Send + 'static, M: Send + 'static> Latest<R, M> {
                             wake();
                         }
                     };
-                    work(
-                        request,
-                        &Stage {
-                            mailbox: &superseded,
-                            settle: &settle,
-                            publish: &publish,
-                        },
-                    );
+                    let stage = Stage {
+                        mailbox: &superseded,
+                        settle: &settle,
+                        publish: &publish,
+                    };
+                    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        work(&request, &stage);
+                    }));
+                    if let Err(payload) = run {
+                        publish(on_panic(&request, panic_message(payload.as_ref())));
+                    }
                 }
             })
-            .map_err(|e| format!("cannot start the {name} thread: {e}"))?;
+            .map_err(|source| SpawnError {
+                name: name.into(),
+                source,
+            })?;
         Ok(Self { slot, rx })
     }
 
@@ -368,7 +462,7 @@ impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignTool<T, E> 
                 self.message = None;
                 self.running = Some(DesignJob::new(design.clone(), job));
             }
-            Err(e) => self.message = Some(e),
+            Err(e) => self.message = Some(e.to_string()),
         }
     }
 
@@ -412,5 +506,108 @@ impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignTool<T, E> 
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn no_wake() -> Wake {
+        Arc::new(|| {})
+    }
+
+    fn wait<T: Send + 'static, E: Send + std::fmt::Display + 'static>(
+        job: &Job<T, E>,
+    ) -> Result<T, JobError<E>> {
+        let start = std::time::Instant::now();
+        loop {
+            if let Some(r) = job.poll() {
+                return r;
+            }
+            assert!(start.elapsed().as_secs() < 10, "the job never ended");
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+    }
+
+    #[test]
+    fn a_panicking_job_ends_with_its_name_and_message() {
+        let job: Job<u32, String> =
+            Job::spawn("sweep", 1, no_wake(), |_| panic!("index out of range")).unwrap();
+        match wait(&job) {
+            Err(JobError::Panicked { job, message }) => {
+                assert_eq!(job, "sweep");
+                assert_eq!(message, "index out of range");
+            }
+            other => panic!("{other:?}"),
+        }
+        let job: Job<u32, String> =
+            Job::spawn("doe", 1, no_wake(), |_| panic!("{} runs", 3)).unwrap();
+        assert_eq!(
+            wait(&job).unwrap_err().to_string(),
+            "the doe job stopped on an internal error: 3 runs"
+        );
+    }
+
+    #[test]
+    fn an_injected_panic_hits_the_named_job_once_and_only_on_its_thread() {
+        inject_panic("fit");
+        let other: Job<u32, String> = Job::spawn("doe", 1, no_wake(), |_| Ok(1)).unwrap();
+        assert_eq!(wait(&other).unwrap(), 1);
+        let hit: Job<u32, String> = Job::spawn("fit", 1, no_wake(), |_| Ok(2)).unwrap();
+        assert!(matches!(wait(&hit), Err(JobError::Panicked { .. })));
+        let again: Job<u32, String> = Job::spawn("fit", 1, no_wake(), |_| Ok(3)).unwrap();
+        assert_eq!(wait(&again).unwrap(), 3);
+        let elsewhere = std::thread::spawn(|| {
+            inject_panic("fit");
+        });
+        elsewhere.join().unwrap();
+        let mine: Job<u32, String> = Job::spawn("fit", 1, no_wake(), |_| Ok(4)).unwrap();
+        assert_eq!(wait(&mine).unwrap(), 4);
+    }
+
+    #[test]
+    fn progress_wakes_the_window_while_a_job_runs() {
+        let wakes = Arc::new(std::sync::atomic::AtomicUsize::new(0));
+        let w = wakes.clone();
+        let wake: Wake = Arc::new(move || {
+            w.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        });
+        let job: Job<(), String> = Job::spawn("slow", 5, wake, |p| {
+            for _ in 0..5 {
+                std::thread::sleep(std::time::Duration::from_millis(150));
+                p.advance();
+            }
+            Ok(())
+        })
+        .unwrap();
+        wait(&job).unwrap();
+        // One wake at the end; the others are the progress ticks (one per ~100 ms tick
+        // that saw a step).
+        assert!(
+            wakes.load(std::sync::atomic::Ordering::Relaxed) >= 4,
+            "{}",
+            wakes.load(std::sync::atomic::Ordering::Relaxed)
+        );
+    }
+
+    #[test]
+    fn a_panicking_request_is_reported_and_the_worker_goes_on() {
+        let latest: Latest<u32, Result<u32, String>> = Latest::spawn(
+            "recompute",
+            no_wake(),
+            |r: &u32, stage: &Stage<'_, Result<u32, String>>| {
+                assert!(*r != 7, "seven");
+                stage.publish(Ok(*r));
+            },
+            |r: &u32, message| Err(format!("{r}: {message}")),
+        )
+        .unwrap();
+        latest.submit(7);
+        let first = latest.wait_for(std::time::Duration::from_secs(10), |_| true);
+        assert_eq!(first, vec![Err("7: seven".to_string())]);
+        latest.submit(8);
+        let second = latest.wait_for(std::time::Duration::from_secs(10), |_| true);
+        assert_eq!(second, vec![Ok(8)]);
     }
 }

@@ -192,8 +192,19 @@ impl DesignerApp {
                 self.ask_file(Purpose::OpenTolerances, None);
             }
             Command::Explore(ExploreAction::Cancel(tool)) => self.store.explore.cancel(tool),
-            Command::Explore(ExploreAction::Apply(d)) => {
-                self.apply_design(*d, "applied the exploration result (Ctrl+Z undoes)");
+            Command::ApplyResult(result) => self.apply_result(*result),
+            Command::Explore(ExploreAction::Apply(tool, result)) => {
+                let computed_for = self
+                    .store
+                    .explore
+                    .computed_for(tool)
+                    .unwrap_or(&self.store.design)
+                    .clone();
+                self.apply_result(crate::ui::apply::DesignResult {
+                    tool: tool.noun(),
+                    computed_for,
+                    result: *result,
+                });
             }
             Command::Explore(ExploreAction::ExportCsv(tool)) => {
                 self.ask_file(Purpose::ExploreCsv(tool), Some("results.csv".into()));

@@ -29,16 +29,15 @@ impl DesignerApp {
                 self.explore.imported(&factors);
                 let source = format!("real tests from {name} ({} runs)", r.runs.len());
                 let labels = r.response_keys.clone();
-                self.store
-                    .explore
-                    .set_doe(crate::ui::panels::explore::DoeOutput::new(
-                        factors,
-                        (r.response_keys, labels),
-                        source,
-                        r.runs,
-                        r.y,
-                        goals,
-                    ));
+                let study = crate::ui::panels::explore::DoeOutput::new(
+                    factors,
+                    (r.response_keys, labels),
+                    source,
+                    r.runs,
+                    r.y,
+                    goals,
+                );
+                self.store.explore.set_doe(study, &self.store.design);
                 self.info(format!("imported test results {name}"));
             }
             Err(e) => self.fail(e),
@@ -202,11 +201,12 @@ impl DesignerApp {
         }
     }
 
-    /// Puts the fitted values in the design: one undoable edit.
+    /// Puts the fitted values in the design: one undoable edit (asked first when the
+    /// design changed since the fit started).
     pub fn apply_fit(&mut self) {
-        if let Some((_, r)) = &self.store.bench.fit {
-            let d = r.design.clone();
-            self.apply_design(d, "applied the fitted values (Ctrl+Z undoes)");
+        if let Some((computed_for, r)) = &self.store.bench.fit {
+            let result = crate::ui::apply::DesignResult::new("curve fit", computed_for, &r.design);
+            self.apply_result(result);
         }
     }
 
@@ -347,13 +347,13 @@ impl DesignerApp {
             }
             ServoBenchAction::Cancel => self.store.servo_bench.tool.cancel("cancelled"),
             ServoBenchAction::Apply => {
-                if let Some(d) = self
-                    .store
-                    .servo_bench
-                    .applicable(&self.store.design)
-                    .cloned()
-                {
-                    self.apply_design(d, "applied the servo fit (Ctrl+Z undoes)");
+                if let Some((computed_for, fit)) = &self.store.servo_bench.tool.last {
+                    let result = crate::ui::apply::DesignResult::new(
+                        "servo fit",
+                        computed_for,
+                        &fit.result.design,
+                    );
+                    self.apply_result(result);
                 }
             }
         }

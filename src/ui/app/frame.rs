@@ -373,7 +373,7 @@ impl DesignerApp {
                     commands.extend(
                         bench
                             .servo
-                            .ui(ui, &store.servo_bench, &store.design, h)
+                            .ui(ui, &store.servo_bench, store.baseline(), h)
                             .map(Command::ServoBench),
                     );
                     commands.extend(flow_test_panel(ui, store, plot_h));
@@ -484,8 +484,7 @@ impl DesignerApp {
             quiet,
             &self.wake,
         );
-        let design = &self.store.design;
-        self.store.bench.update(design);
+        self.store.bench.update();
         for (tool, summary) in self.store.explore.update() {
             if let Some(rec) = &self.recorder
                 && let Err(e) = rec.record_tool(tool, &summary)
@@ -501,6 +500,7 @@ impl DesignerApp {
             .show(ui, |ui| commands.extend(self.sheet.ui(ui, &self.store)));
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
         self.confirm_ui(ui, &mut commands);
+        self.stale_apply_ui(ui);
         if self.dialogs.is_open() {
             if let Some((purpose, path)) = self.dialogs.show(ui.ctx()) {
                 self.file_chosen(purpose, &path);

@@ -303,7 +303,7 @@ impl DesignerApp {
             match crate::ui::recompute::Pipeline::spawn(&self.wake) {
                 Ok(p) => self.pipeline = Some(p),
                 Err(e) => {
-                    self.fail(e);
+                    self.fail(e.to_string());
                     return;
                 }
             }
@@ -404,6 +404,20 @@ impl DesignerApp {
                 }
             }
             Published::Finished { revision } => self.statics_finished = Some(revision),
+            Published::Panicked {
+                revision,
+                stage,
+                message,
+            } => {
+                if stage == "redundancy" {
+                    self.redundancy_arrived = Some(revision);
+                } else {
+                    self.statics_finished = Some(revision);
+                }
+                self.fail(format!(
+                    "the {stage} worker stopped on an internal error (the previous results stay): {message}"
+                ));
+            }
             Published::FlowTest { revision, result } => {
                 if revision == now {
                     self.store.flow_test.prediction_arrived(result.map(|p| *p));

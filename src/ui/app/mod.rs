@@ -9,6 +9,7 @@ use std::time::Duration;
 use egui::{Key, KeyboardShortcut, Modifiers, RichText, Ui};
 use serde::{Deserialize, Serialize};
 
+mod apply;
 mod commands;
 mod files;
 mod frame;
@@ -113,6 +114,8 @@ impl Tab {
 pub enum Command {
     /// Start from the default design.
     New,
+    /// Put a tool's design result in the design (asked first when stale).
+    ApplyResult(Box<crate::ui::apply::DesignResult>),
     /// Open a design through a dialog.
     OpenDialog,
     /// Open this design file.
@@ -300,6 +303,8 @@ pub struct DesignerApp {
     /// design, Edit → Undo takes the apply back first (it is the last edit).
     tolerance_apply_mark: Option<Design>,
     pending: Option<Pending>,
+    /// A stale tool result waiting for the user's answer (apply anyway or keep the edits).
+    stale_apply: Option<crate::ui::apply::DesignResult>,
     allow_close: bool,
     last_title: String,
     /// How long a frame waits for a recompute before showing the old result greyed.
@@ -424,6 +429,7 @@ impl DesignerApp {
                 bench: BenchState::default(),
                 flow_test: FlowTestState::default(),
                 servo_bench: crate::ui::panels::servo_bench::ServoBenchState::default(),
+                last_applied: None,
                 settings,
             },
             pipeline: None,
@@ -443,6 +449,7 @@ impl DesignerApp {
             error_banner: None,
             tolerance_apply_mark: None,
             pending: None,
+            stale_apply: None,
             allow_close: false,
             last_title: String::new(),
             budget: FrameBudget::default(),

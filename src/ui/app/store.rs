@@ -213,9 +213,21 @@ pub struct Store {
     pub flow_test: crate::ui::panels::flow_test::FlowTestState,
     /// The test bench's servo-bench data and fit (SPEC §17).
     pub servo_bench: crate::ui::panels::servo_bench::ServoBenchState,
+    /// The last applied tool result's start design and the design it made (the one
+    /// Apply rule, [`crate::ui::apply::Baseline`]).
+    pub last_applied: Option<(Design, Design)>,
 }
 
 impl Store {
+    /// What a tool's result is current against (the one Apply rule).
+    #[must_use]
+    pub fn baseline(&self) -> crate::ui::apply::Baseline<'_> {
+        crate::ui::apply::Baseline {
+            current: &self.design,
+            last_applied: self.last_applied.as_ref(),
+        }
+    }
+
     /// The inputs' revision now.
     #[must_use]
     pub fn revision(&self) -> Revision {

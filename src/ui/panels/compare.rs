@@ -172,16 +172,16 @@ pub fn compare_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
     if design != &store.design {
         ui.label(RichText::new("made for an earlier design: compare again").color(ERROR));
     }
-    // Only a comparison with its own adapted valve, made for the design as it is now.
+    // Only a comparison with its own adapted valve; asked first when made for an
+    // earlier design.
     if view.with == CompareWith::Adapted
-        && design == &store.design
         && ui
             .button("Apply B (the adapted valve)")
             .on_hover_text("B becomes the current design: one undoable edit")
             .clicked()
     {
-        commands.push(Command::SetDesign(Box::new(
-            view.comparison.b.design.clone(),
+        commands.push(Command::ApplyResult(Box::new(
+            crate::ui::apply::DesignResult::new("adapted valve", design, &view.comparison.b.design),
         )));
     }
     egui::ScrollArea::vertical()

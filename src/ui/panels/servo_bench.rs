@@ -136,17 +136,6 @@ impl ServoBenchState {
                     .map(|r| ServoFitView::new(r, speeds.as_deref()))
             });
     }
-
-    /// The fitted design to apply, only for a fit made on `current` as it is (a fit of
-    /// an earlier design would undo the edits since).
-    #[must_use]
-    pub fn applicable(&self, current: &Design) -> Option<&Design> {
-        self.tool
-            .last
-            .as_ref()
-            .filter(|(d, _)| d == current)
-            .map(|(_, v)| &v.result.design)
-    }
 }
 
 /// The section's form: the parameters ticked, the metrology.
@@ -183,13 +172,13 @@ impl ServoBenchForm {
         &mut self,
         ui: &mut Ui,
         state: &ServoBenchState,
-        design: &Design,
+        baseline: crate::ui::apply::Baseline<'_>,
         height: f32,
     ) -> Option<ServoBenchAction> {
         let mut action = None;
         egui::CollapsingHeader::new("Servo bench (servo-level model update)")
             .id_salt("servo-bench")
-            .show(ui, |ui| action = self.body(ui, state, design, height));
+            .show(ui, |ui| action = self.body(ui, state, baseline, height));
         action
     }
 
@@ -197,9 +186,10 @@ impl ServoBenchForm {
         &mut self,
         ui: &mut Ui,
         state: &ServoBenchState,
-        design: &Design,
+        baseline: crate::ui::apply::Baseline<'_>,
         height: f32,
     ) -> Option<ServoBenchAction> {
+        let design = baseline.current;
         let mut action = None;
         ui.label("Seal frictions, each body's supply, lever ratio and moving mass from servo-bench speeds and a time response (SPEC §17).");
         ui.horizontal_wrapped(|ui| {
@@ -277,15 +267,20 @@ impl ServoBenchForm {
                 Some(false) => action = Some(ServoBenchAction::Cancel),
                 None => {}
             }
-            if state.applicable(design).is_some()
+            if state.tool.last.is_some()
                 && ui
                     .button("Apply servo fit to design")
-                    .on_hover_text("One undoable edit")
+                    .on_hover_text(
+                        "One undoable edit; asks first when the design changed since the fit started",
+                    )
                     .clicked()
             {
                 action = Some(ServoBenchAction::Apply);
             }
         });
+        if let Some((computed_for, _)) = &state.tool.last {
+            crate::ui::apply::stale_note(ui, computed_for, baseline);
+        }
         if let Some(m) = &state.tool.message {
             ui.label(RichText::new(m).color(ERROR));
         }

@@ -48,6 +48,8 @@ pub struct BenchState {
     /// Model errors against the measurement.
     pub errors: Vec<CurveError>,
     running: Option<Job<FitResult, crate::analysis::bench::fit::FitError>>,
+    /// The design the running fit started from: its result's design.
+    running_for: Option<Design>,
     /// The last fit and the design it started from.
     pub fit: Option<(Design, FitResult)>,
     /// Why the last fit failed.
@@ -171,14 +173,15 @@ impl BenchState {
         }
     }
 
-    /// Collects a finished fit (of `design`, the design it started from).
-    pub fn update(&mut self, design: &Design) {
+    /// Collects a finished fit, tagged with the design it started from.
+    pub fn update(&mut self) {
         if let Some(result) = self.running.as_ref().and_then(Job::poll) {
             self.running = None;
+            let started_for = self.running_for.take();
             match result {
                 Ok(r) => {
                     self.fit_message = None;
-                    self.fit = Some((design.clone(), r));
+                    self.fit = started_for.map(|d| (d, r));
                 }
                 Err(e) => self.fit_message = Some(e.to_string()),
             }
@@ -197,6 +200,7 @@ impl BenchState {
             self.fit_message = Some("load a measured CSV first".into());
             return;
         };
+        self.running_for = Some(design.clone());
         let design = design.clone();
         let options = LmOptions::default();
         let spawned = Job::spawn("fit", options.max_iterations, wake, move |p| {
@@ -207,7 +211,7 @@ impl BenchState {
                 self.fit_message = None;
                 self.running = Some(job);
             }
-            Err(e) => self.fit_message = Some(e),
+            Err(e) => self.fit_message = Some(e.to_string()),
         }
     }
 
@@ -280,7 +284,7 @@ impl BenchPanel {
         store: &crate::ui::app::Store,
         height: f32,
     ) -> Vec<crate::ui::app::Command> {
-        self.ui_bench(ui, &store.bench, &store.design, height)
+        self.ui_bench(ui, &store.bench, store.baseline(), height)
             .map(crate::ui::app::Command::Bench)
             .into_iter()
             .collect()
@@ -290,9 +294,10 @@ impl BenchPanel {
         &mut self,
         ui: &mut Ui,
         bench: &BenchState,
-        design: &Design,
+        baseline: crate::ui::apply::Baseline<'_>,
         height: f32,
     ) -> Option<BenchAction> {
+        let design = baseline.current;
         let x_max_mm = design.stroke.x_max_mm;
         let mut action = None;
         ui.horizontal_wrapped(|ui| {
@@ -364,13 +369,20 @@ impl BenchPanel {
                         .collect();
                     action = Some(BenchAction::RunFit(params, self.accuracy));
                 }
-                if let Some((_, r)) = &bench.fit
-                    && ui.button("Apply to design").on_hover_text("One undoable edit").clicked()
+                if bench.fit.is_some()
+                    && ui
+                        .button("Apply to design")
+                        .on_hover_text(
+                            "One undoable edit; asks first when the design changed since the fit started",
+                        )
+                        .clicked()
                 {
                     action = Some(BenchAction::ApplyFit);
-                    let _ = r;
                 }
             });
+            if let Some((computed_for, _)) = &bench.fit {
+                crate::ui::apply::stale_note(ui, computed_for, baseline);
+            }
             if let Some(m) = &bench.fit_message {
                 ui.label(RichText::new(m).color(ERROR));
             }

@@ -3,8 +3,8 @@
 
 use super::{
     Corner, Design, Desirability, DoeOutput, ERROR, ExploreAction, ExplorePanel, Factor, Goal,
-    Grid, Heatmap, Legend, Line, Param, Plan, Plot, PlotPoint, Points, RichText, Ui, color, doe,
-    field, levels_text, palette,
+    Grid, Heatmap, Legend, Line, Param, Plan, Plot, PlotPoint, Points, RichText, Tool, Ui, color,
+    doe, field, levels_text, palette,
 };
 
 impl ExplorePanel {
@@ -111,7 +111,7 @@ impl ExplorePanel {
         });
         if ui.button("Apply optimum to design").clicked() {
             let optimum = doe::run_design(design, &d.factors, &optimum.values);
-            action = Some(ExploreAction::Apply(Box::new(optimum)));
+            action = Some(ExploreAction::Apply(Tool::Doe, Box::new(optimum)));
         }
         Grid::new("doe-surfaces")
             .striped(true)

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use egui::{Grid, RichText, Ui};
 use egui_plot::{FilledArea, Line, LineStyle};
 
-use super::ExploreAction;
+use super::{ExploreAction, Tool};
 use crate::analysis::explore::inverse::{
     Candidate, InverseError, InverseOptions, InverseResult, MAX_SEGMENTS, Manufacturing,
     inverse_slot,
@@ -75,7 +75,7 @@ pub fn start_inverse(
     options: InverseOptions,
     tol_mm_s: f64,
     wake: Wake,
-) -> Result<Job<InverseOutput, InverseError>, String> {
+) -> Result<Job<InverseOutput, InverseError>, crate::ui::worker::SpawnError> {
     let d = design.clone();
     let total = 3 * options.evaluations_per_search;
     Job::spawn("inverse-slot", total, wake, move |p| {
@@ -228,7 +228,10 @@ pub fn results_ui(
                     .on_hover_text("Make this slot (and its σ) the design: one undoable edit")
                     .clicked()
                 {
-                    action = Some(ExploreAction::Apply(Box::new(c.design.clone())));
+                    action = Some(ExploreAction::Apply(
+                        Tool::Inverse,
+                        Box::new(c.design.clone()),
+                    ));
                 }
                 ui.end_row();
                 if let Some(b) = &c.buildable {
@@ -255,7 +258,10 @@ pub fn results_ui(
                         .on_hover_text("this slot with the buildable σ: one undoable edit")
                         .clicked()
                     {
-                        action = Some(ExploreAction::Apply(Box::new(b.design.clone())));
+                        action = Some(ExploreAction::Apply(
+                            Tool::Inverse,
+                            Box::new(b.design.clone()),
+                        ));
                     }
                     ui.end_row();
                 }

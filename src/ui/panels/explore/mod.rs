@@ -44,6 +44,20 @@ pub enum Tool {
     Inverse,
 }
 
+impl Tool {
+    /// What its result is called in messages ("pre-design result").
+    #[must_use]
+    pub fn noun(self) -> &'static str {
+        match self {
+            Self::PreDesign => "pre-design result",
+            Self::Doe => "DOE optimum",
+            Self::MonteCarlo => "Monte Carlo result",
+            Self::Optimizer => "optimiser result",
+            Self::Inverse => "inverse design",
+        }
+    }
+}
+
 /// A finished DOE (the analysis' study).
 pub use crate::analysis::explore::doe::DoeStudy as DoeOutput;
 
@@ -54,8 +68,9 @@ pub enum ExploreAction {
     Run(Box<ExploreRequest>),
     /// Cancel the tool's job.
     Cancel(Tool),
-    /// Make this the design (one undoable edit).
-    Apply(Box<Design>),
+    /// Make this tool's result the design (one undoable edit; asked first when the
+    /// design changed since the tool's job started).
+    Apply(Tool, Box<Design>),
     /// Export the last result of the tool as CSV.
     ExportCsv(Tool),
     /// Import real test results for the DOE (CSV).
@@ -361,6 +376,11 @@ impl ExplorePanel {
         if let Some(m) = self.refused.as_ref().or(results.message.as_ref()) {
             ui.label(RichText::new(m).color(WARNING));
         }
+        if results.has_result(self.tool)
+            && let Some(computed_for) = results.computed_for(self.tool)
+        {
+            crate::ui::apply::stale_note(ui, computed_for, store.baseline());
+        }
         ui.separator();
         let rest = ui.available_height().min(height);
         match self.tool {
@@ -408,7 +428,10 @@ impl ExplorePanel {
                         if o.feasible { "met" } else { "NOT met" }
                     )).strong());
                     if ui.button("Apply to design").clicked() {
-                        action = Some(ExploreAction::Apply(Box::new(o.design.clone())));
+                        action = Some(ExploreAction::Apply(
+                            Tool::Optimizer,
+                            Box::new(o.design.clone()),
+                        ));
                     }
                 }
             }
@@ -463,7 +486,7 @@ fn predesign_results(ui: &mut Ui, p: &PreDesign) -> Option<ExploreAction> {
                 .strong(),
             );
             if ui.button("Apply to design").clicked() {
-                action = Some(ExploreAction::Apply(Box::new(d.clone())));
+                action = Some(ExploreAction::Apply(Tool::PreDesign, Box::new(d.clone())));
             }
             if let Some((b, row)) = &p.buildable {
                 ui.label(
@@ -478,7 +501,7 @@ fn predesign_results(ui: &mut Ui, p: &PreDesign) -> Option<ExploreAction> {
                     .color(if row.in_band { color(palette::PASS) } else { WARNING }),
                 );
                 if ui.button("Apply buildable design").clicked() {
-                    action = Some(ExploreAction::Apply(Box::new(b.clone())));
+                    action = Some(ExploreAction::Apply(Tool::PreDesign, Box::new(b.clone())));
                 }
             }
         }

@@ -137,7 +137,7 @@ pub struct RunContext<'a> {
 pub struct Exploration {
     predesign_job: Option<Job<PreDesign, predesign::PreDesignError>>,
     doe_job: Option<Job<DoeOutput, doe::DoeError>>,
-    mc_job: Option<Job<(McResult, McView)>>,
+    mc_job: Option<Job<(McResult, McView), String>>,
     opt_job: Option<Job<TrapezoidOptimum, predesign::OptimizeError>>,
     inverse_job: Option<Job<InverseOutput, InverseError>>,
     alloc_job: Option<Job<Allocation, AllocateError>>,
@@ -157,6 +157,10 @@ pub struct Exploration {
     pub inverse: Option<InverseOutput>,
     /// Last error or cancellation.
     pub message: Option<String>,
+    /// The design each running tool's job started from.
+    started_for: Vec<(Tool, Design)>,
+    /// The design each tool's last result was computed for (its job's start).
+    computed_for: Vec<(Tool, Design)>,
 }
 
 impl Exploration {
@@ -212,7 +216,29 @@ impl Exploration {
                 self.alloc_job = Some(j);
                 self.message = None;
             }
-            Err(e) => self.message = Some(e),
+            Err(e) => self.message = Some(e.to_string()),
+        }
+    }
+
+    /// The design `tool`'s last result was computed for (its job's start).
+    #[must_use]
+    pub fn computed_for(&self, tool: Tool) -> Option<&Design> {
+        self.computed_for
+            .iter()
+            .find(|(t, _)| *t == tool)
+            .map(|(_, d)| d)
+    }
+
+    fn started(&mut self, tool: Tool, design: &Design) {
+        self.started_for.retain(|(t, _)| *t != tool);
+        self.started_for.push((tool, design.clone()));
+    }
+
+    fn arrived(&mut self, tool: Tool) {
+        if let Some(k) = self.started_for.iter().position(|(t, _)| *t == tool) {
+            let (_, d) = self.started_for.remove(k);
+            self.computed_for.retain(|(t, _)| *t != tool);
+            self.computed_for.push((tool, d));
         }
     }
 
@@ -221,10 +247,16 @@ impl Exploration {
         let mut done = Vec::new();
         macro_rules! collect {
             ($job:ident, $name:literal, $store:expr) => {
+                collect!($job, $name, None, $store)
+            };
+            ($job:ident, $name:literal, $tool:expr, $store:expr) => {
                 if let Some(r) = self.$job.as_ref().and_then(Job::poll) {
                     self.$job = None;
                     match r {
                         Ok(v) => {
+                            if let Some(tool) = $tool {
+                                self.arrived(tool);
+                            }
                             let summary = ($store)(self, v);
                             done.push(($name, summary));
                             self.message = None;
@@ -239,19 +271,30 @@ impl Exploration {
             s.allocation = Some(a);
             summary
         });
-        collect!(predesign_job, "predesign", |s: &mut Self, p: PreDesign| {
-            let summary = predesign_markdown(&p);
-            s.predesign = Some(p);
-            summary
-        });
-        collect!(doe_job, "doe", |s: &mut Self, d: DoeOutput| {
-            let summary = doe_markdown(&d);
-            s.doe = Some(d);
-            summary
-        });
+        collect!(
+            predesign_job,
+            "predesign",
+            Some(Tool::PreDesign),
+            |s: &mut Self, p: PreDesign| {
+                let summary = predesign_markdown(&p);
+                s.predesign = Some(p);
+                summary
+            }
+        );
+        collect!(
+            doe_job,
+            "doe",
+            Some(Tool::Doe),
+            |s: &mut Self, d: DoeOutput| {
+                let summary = doe_markdown(&d);
+                s.doe = Some(d);
+                summary
+            }
+        );
         collect!(
             mc_job,
             "montecarlo",
+            Some(Tool::MonteCarlo),
             |s: &mut Self, (m, view): (McResult, McView)| {
                 let summary = mc_markdown(&m);
                 s.mc = Some(m);
@@ -262,6 +305,7 @@ impl Exploration {
         collect!(
             opt_job,
             "trapezoid_optimizer",
+            Some(Tool::Optimizer),
             |s: &mut Self, o: TrapezoidOptimum| {
                 let summary = format!(
                     "optimum a = {:.4} mm, S_max = {:.4} mm², worst |Δv| {:.2} mm/s, feasible {}{}",
@@ -278,6 +322,7 @@ impl Exploration {
         collect!(
             inverse_job,
             "inverse_slot",
+            Some(Tool::Inverse),
             |s: &mut Self, o: InverseOutput| {
                 let r = &o.result;
                 let summary = format!(
@@ -307,6 +352,7 @@ impl Exploration {
     ) {
         let d = design.clone();
         let r = context.reference.clone();
+        self.started(request.tool(), design);
         let started = match request {
             ExploreRequest::PreDesign {
                 trapezoid,
@@ -383,11 +429,14 @@ impl Exploration {
                     .map(|j| self.inverse_job = Some(j))
             }
         };
-        self.message = started.err();
+        self.message = started.err().map(|e| e.to_string());
     }
 
-    /// A DOE study of real test results (imported): it replaces the DOE result.
-    pub fn set_doe(&mut self, study: DoeOutput) {
+    /// A DOE study of real test results (imported for `design`): it replaces the DOE
+    /// result.
+    pub fn set_doe(&mut self, study: DoeOutput, design: &Design) {
+        self.computed_for.retain(|(t, _)| *t != Tool::Doe);
+        self.computed_for.push((Tool::Doe, design.clone()));
         self.doe = Some(study);
         self.message = None;
     }
