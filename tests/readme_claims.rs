@@ -2258,6 +2258,7 @@ fn the_grinding_campaign_is_simulated_for_the_designs_overlaps() {
         .set_value_accesskit(4.0);
     h.run();
     click(&mut h, "Simulate the grinding campaign");
+    common::run_until(&mut h, 20, |app| !app.store.bench.simulating());
     let design = h.state().store.design.clone();
     let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
         panic!("no campaign");
@@ -2286,6 +2287,7 @@ fn the_bench_accuracy_carries_into_the_campaign_and_the_fit() {
     h.get_by_label("pressure accuracy").set_value_accesskit(0.0);
     h.run();
     click(&mut h, "Simulate the grinding campaign");
+    common::run_until(&mut h, 20, |app| !app.store.bench.simulating());
     let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
         panic!("no campaign");
     };
@@ -2295,6 +2297,7 @@ fn the_bench_accuracy_carries_into_the_campaign_and_the_fit() {
     // pressure's part, 6 kPa over the ramp's slope, adds about 0.002 µm).
     click(&mut h, "Table 8");
     click(&mut h, "Simulate the grinding campaign");
+    common::run_until(&mut h, 20, |app| !app.store.bench.simulating());
     let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
         panic!("no campaign");
     };

@@ -244,11 +244,8 @@ impl DesignerApp {
                 self.store.bench.calibrate(metrology);
             }
             Command::Bench(BenchAction::Campaign(options)) => {
-                // At most WINDOW_MAX_VALVES valves: tens of milliseconds, on the click.
-                self.store.bench.campaign = Some(
-                    crate::analysis::bench::campaign::grinding_campaign(&options)
-                        .map_err(|e| format!("grinding campaign: {e}")),
-                );
+                let wake = self.wake.clone();
+                self.store.bench.start_campaign(*options, wake);
             }
             Command::Bench(BenchAction::AddStep(metrology)) => {
                 self.store.bench.add_step(metrology);

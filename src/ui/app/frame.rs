@@ -485,6 +485,7 @@ impl DesignerApp {
             &self.wake,
         );
         self.store.bench.update();
+        self.store.bench.update_campaign();
         for (tool, summary) in self.store.explore.update() {
             if let Some(rec) = &self.recorder
                 && let Err(e) = rec.record_tool(tool, &summary)

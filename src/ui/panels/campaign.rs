@@ -9,9 +9,9 @@ use crate::analysis::bench::campaign::{ASSUMPTIONS, Campaign, CampaignOptions};
 use crate::palette;
 use crate::ui::widgets::{ERROR, color};
 
-/// The most valves the window simulates on a click (about 20 ms: 100 000 take 0.1 s as
-/// a whole command); the command line takes up to 1 000 000.
-pub const WINDOW_MAX_VALVES: usize = 20_000;
+/// The most valves the window simulates (on a worker: 100 000 take about 0.1 s), as many
+/// as the command line takes.
+pub const WINDOW_MAX_VALVES: usize = 1_000_000;
 
 /// The campaign's form (µm): what the process gives; the targets are the design's
 /// overlaps.
@@ -70,7 +70,7 @@ impl CampaignForm {
         ui: &mut Ui,
         target_um: [f64; 4],
         bench_sd_um: f64,
-        last: Option<&Result<Campaign, String>>,
+        (last, simulating): (Option<&Result<Campaign, String>>, bool),
         height: f32,
     ) -> Option<CampaignOptions> {
         ui.heading("Grinding campaign");
@@ -95,7 +95,10 @@ impl CampaignForm {
                 "σ_e in force {:.2} µm (the bench's part {bench_sd_um:.2} µm: one test's ramp width, bench accuracy)",
                 self.estimate_sd_um.hypot(bench_sd_um)
             ));
-            if ui.button("Simulate the grinding campaign").clicked() {
+            if simulating {
+                ui.spinner();
+                ui.label("simulating the campaign…");
+            } else if ui.button("Simulate the grinding campaign").clicked() {
                 run = Some(self.options(target_um, bench_sd_um));
             }
         });

@@ -64,6 +64,13 @@ pub struct BenchState {
     pub history: Vec<GrindStep>,
     /// The last grinding campaign simulated (SPEC §16), or why it could not be.
     pub campaign: Option<Result<crate::analysis::bench::campaign::Campaign, String>>,
+    /// The campaign being simulated, on a worker.
+    campaign_job: Option<
+        Job<
+            crate::analysis::bench::campaign::Campaign,
+            crate::analysis::bench::campaign::CampaignError,
+        >,
+    >,
 }
 
 /// The test-bench tab's forms: the parameters ticked for the fit, the typed metrology
@@ -212,6 +219,36 @@ impl BenchState {
                 self.running = Some(job);
             }
             Err(e) => self.fit_message = Some(e.to_string()),
+        }
+    }
+
+    /// Starts the grinding campaign on a worker (SPEC §16); the last one stays shown
+    /// until it ends.
+    pub fn start_campaign(
+        &mut self,
+        options: crate::analysis::bench::campaign::CampaignOptions,
+        wake: Wake,
+    ) {
+        let spawned = Job::spawn("grinding campaign", options.valves, wake, move |_| {
+            crate::analysis::bench::campaign::grinding_campaign(&options)
+        });
+        match spawned {
+            Ok(job) => self.campaign_job = Some(job),
+            Err(e) => self.campaign = Some(Err(e.to_string())),
+        }
+    }
+
+    /// True while the campaign is simulated.
+    #[must_use]
+    pub fn simulating(&self) -> bool {
+        self.campaign_job.is_some()
+    }
+
+    /// Collects a finished campaign.
+    pub fn update_campaign(&mut self) {
+        if let Some(r) = self.campaign_job.as_ref().and_then(Job::poll) {
+            self.campaign_job = None;
+            self.campaign = Some(r.map_err(|e| format!("grinding campaign: {e}")));
         }
     }
 
@@ -436,10 +473,13 @@ impl BenchPanel {
             crate::units::bar_to_pa(design.supply.supply_bar),
             crate::units::bar_to_pa(design.supply.return_bar),
         );
-        if let Some(o) = self
-            .campaign
-            .ui(ui, target, bench_sd_um, bench.campaign.as_ref(), height)
-        {
+        if let Some(o) = self.campaign.ui(
+            ui,
+            target,
+            bench_sd_um,
+            (bench.campaign.as_ref(), bench.simulating()),
+            height,
+        ) {
             *action = Some(BenchAction::Campaign(Box::new(o)));
         }
     }
