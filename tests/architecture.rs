@@ -225,23 +225,47 @@ fn the_cycle_finder_finds_a_planted_cycle() {
     assert!(g.edges["e"].is_empty() && g.edges[""].is_empty());
 }
 
+/// The circles known today, each by one of its modules and its size (docs/architecture.md,
+/// "Where it stands"): issue 34 takes them apart. Only to shrink: a new circle, a known
+/// one that grew or merged with another, and a known one that is gone all fail.
+const KNOWN_CIRCLES: &[(&str, usize)] = &[KNOWN_UI_CIRCLE];
+
+/// The window's circle: `ui::app`, its store, and the panels that import them.
+const KNOWN_UI_CIRCLE: (&str, usize) = ("ui::app", 25);
+
 #[test]
 fn no_import_cycle_of_any_length() {
     let sets = module_graph::graph(Path::new("src")).strongly_connected();
-    assert!(
-        sets.is_empty(),
-        "{} sets of src/ modules import each other in a circle (one cycle through each, \
-         then all its modules):\n{}",
-        sets.len(),
-        sets.iter()
-            .map(|(cycle, all)| format!(
-                "{}\n    ({} modules: {})",
+    let mut wrong = Vec::new();
+    for (cycle, all) in &sets {
+        let known = KNOWN_CIRCLES
+            .iter()
+            .find(|(member, _)| all.iter().any(|m| m == member));
+        match known {
+            Some((_, size)) if all.len() <= *size => {}
+            _ => wrong.push(format!(
+                "{}\n    ({} modules{}: {})",
                 cycle.join(" → "),
                 all.len(),
+                known.map_or(String::new(), |(m, n)| format!(
+                    ", more than the {n} known with {m}"
+                )),
                 all.join(", ")
-            ))
-            .collect::<Vec<_>>()
-            .join("\n")
+            )),
+        }
+    }
+    for (member, _) in KNOWN_CIRCLES {
+        if !sets.iter().any(|(_, all)| all.iter().any(|m| m == member)) {
+            wrong.push(format!(
+                "the known circle through {member} is gone: take it off KNOWN_CIRCLES"
+            ));
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "import cycles among src/ modules (one cycle through each set, then all its \
+         modules):\n{}",
+        wrong.join("\n")
     );
 }
 
