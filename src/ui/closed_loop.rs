@@ -17,7 +17,7 @@ use crate::analysis::dynamics::modes::{ServoMode, mode_model};
 use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
 use crate::model::closed_loop::Input;
-use crate::ui::panels::redundancy::Mode;
+use crate::ui::tools::redundancy::Mode;
 
 /// Input of the time-response view.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

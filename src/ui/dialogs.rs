@@ -43,7 +43,7 @@ pub enum Purpose {
     /// A valve flow-gain test (SPEC E16).
     FlowTestCsv,
     /// Export an exploration tool's result as CSV.
-    ExploreCsv(crate::ui::panels::explore::Tool),
+    ExploreCsv(crate::ui::tools::explore::Tool),
     /// Real test results for the DOE.
     DoeResults,
     /// Save the spec limits.

@@ -8,11 +8,13 @@ pub mod dialogs;
 pub(crate) mod drawings;
 mod history;
 mod input_load_plot;
+pub mod marks;
 pub mod panels;
 mod plots;
 pub mod recompute;
 #[cfg(feature = "screenshot")]
 pub mod screenshot;
+pub mod tools;
 mod widgets;
 pub mod worker;
 

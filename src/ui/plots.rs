@@ -76,7 +76,7 @@ fn measured_overlay(
     rgb: Rgb,
 ) {
     if let Some(m) = p.measured
-        && let Some(pts) = crate::ui::panels::test_bench::measured_points(m, q, p.x_max_mm)
+        && let Some(pts) = measured_points(m, q, p.x_max_mm)
     {
         plot_ui.points(
             Points::new(format!("measured {} ({})", q.label(), m.name), pts)
@@ -642,4 +642,26 @@ pub fn sweep_summary_ui(ui: &mut Ui, sweep: &SweepResult, spec: &SpecLimits, hei
                 );
             }
         });
+}
+
+/// Measured points of `q` in display units against the opening in %, for the overlays.
+#[must_use]
+pub fn measured_points(
+    m: &crate::analysis::bench::measured::MeasuredData,
+    q: crate::analysis::bench::measured::Quantity,
+    x_max_mm: f64,
+) -> Option<Vec<[f64; 2]>> {
+    let v = m.values(q)?;
+    let x = m.opening_m(crate::units::mm_to_m(x_max_mm));
+    let scale = match q {
+        Quantity::Flow | Quantity::Leakage => 1.0 / crate::units::M3_S_PER_L_MIN,
+        Quantity::P1 | Quantity::P2 => 1.0 / crate::units::PA_PER_BAR,
+        Quantity::Speed => crate::units::m_s_to_mm_s(1.0),
+    };
+    Some(
+        x.iter()
+            .zip(v)
+            .map(|(x, v)| [100.0 * *x / crate::units::mm_to_m(x_max_mm), v * scale])
+            .collect(),
+    )
 }

@@ -15,7 +15,6 @@
 //! only while [`Revision`] says it is current (or shows it greyed as the last valid one).
 //! Nothing here runs on the UI thread.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -41,8 +40,7 @@ pub struct Revision {
     pub inputs: u64,
 }
 
-/// The invalid parts of the cross-constrained sliders' ranges, by file key.
-pub type Marks = HashMap<String, Vec<(f64, f64)>>;
+pub use crate::ui::marks::Marks;
 
 /// What stage 1 is asked for.
 #[derive(Clone)]
@@ -164,7 +162,7 @@ pub enum Published {
         result: Result<Box<Redundancy>, RedundancyError>,
         /// The reachable domain's asymptotes (SPEC §15, E17; the tandem's too), as the
         /// Reachable domain tab draws them.
-        reachable: Result<Box<crate::ui::panels::reachable::ReachableView>, RedundancyError>,
+        reachable: Result<Box<crate::ui::tools::reachable::ReachableView>, RedundancyError>,
         /// Wall time of the stage.
         elapsed: Duration,
     },
@@ -284,8 +282,7 @@ fn statics_stages(r: &Request, stage: &Stage<'_, Published>) {
         return;
     }
     let start = Instant::now();
-    let Some(marks) = crate::ui::panels::design::invalid_marks(&r.design, &|| stage.superseded())
-    else {
+    let Some(marks) = crate::ui::marks::invalid_marks(&r.design, &|| stage.superseded()) else {
         return;
     };
     stage.publish(Published::Marks {
@@ -344,7 +341,7 @@ fn run_redundancy(r: &RedundancyRequest, stage: &Stage<'_, Published>) {
     let start = Instant::now();
     let result = crate::analysis::redundancy::redundancy(&r.design, &r.options).map(Box::new);
     let reachable = crate::analysis::dynamics::reachable::reachable(&r.design)
-        .map(|x| Box::new(crate::ui::panels::reachable::ReachableView::new(x)));
+        .map(|x| Box::new(crate::ui::tools::reachable::ReachableView::new(x)));
     stage.publish(Published::Redundancy {
         revision: r.revision,
         result,

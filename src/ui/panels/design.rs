@@ -19,49 +19,6 @@ pub struct DesignPanel {
     pub lock_radii: bool,
 }
 
-/// The keys whose valid range depends on other parameters (b ≥ 0 and within its range,
-/// |overlap| < x_max, supply above return): only these get marks on their track.
-const CROSS_CONSTRAINED: [Param; 13] = [
-    Param::SlotCount,
-    Param::SmallBaseMm,
-    Param::LargeBaseMm,
-    Param::FullOpenAreaMm2,
-    Param::LengthMm,
-    Param::Overlap(EdgeIndex::A),
-    Param::Overlap(EdgeIndex::B),
-    Param::Overlap(EdgeIndex::C),
-    Param::Overlap(EdgeIndex::D),
-    Param::XMaxMm,
-    Param::SupplyBar,
-    Param::ReturnBar,
-    Param::ClearanceUm,
-];
-
-/// Samples per slider for the invalid-range marks.
-const MARK_SAMPLES: usize = 48;
-
-/// The invalid parts of the cross-constrained sliders' ranges for `design` (hundreds of
-/// validations: the recompute worker runs it, never a frame); `None` as soon as `stop()`
-/// says a newer design waits (checked between sliders, so that a drag's next curves
-/// never wait for this one's marks).
-#[must_use]
-pub fn invalid_marks(
-    design: &Design,
-    stop: &dyn Fn() -> bool,
-) -> Option<crate::ui::recompute::Marks> {
-    let mut marks = crate::ui::recompute::Marks::new();
-    for p in CROSS_CONSTRAINED {
-        if stop() {
-            return None;
-        }
-        if let Some(range) = p.range() {
-            let bad = design.invalid_intervals(p.key(), range.min, range.max, MARK_SAMPLES);
-            marks.insert(p.key().to_string(), bad);
-        }
-    }
-    Some(marks)
-}
-
 /// What the panel shows besides the design.
 pub struct PanelInputs<'a> {
     /// Validation errors of the design, if any.

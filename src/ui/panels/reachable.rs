@@ -8,93 +8,13 @@
 use egui::{RichText, Ui};
 use egui_plot::{Corner, HoverPosition, Legend, Line, LineStyle, MarkerShape, Plot, Points, VLine};
 
-use crate::analysis::dynamics::bode::{SWEEP_AMPLITUDES_M, log_spaced};
+use crate::analysis::dynamics::bode::SWEEP_AMPLITUDES_M;
 use crate::analysis::dynamics::closed_loop::{SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M};
-use crate::analysis::dynamics::reachable::{
-    BoundaryError, BoundaryPoint, Reachable, dynamic_boundary,
-};
-use crate::design::Design;
 use crate::palette;
 use crate::ui::app::{Command, Store};
+pub use crate::ui::tools::reachable::{BoundaryState, ReachableView, boundary_freqs_hz};
 use crate::ui::widgets::{WARNING, color, hover_text, run_or_cancel};
-use crate::ui::worker::{DesignTool, Wake};
 use crate::units::format_sig;
-
-/// The frequencies of the domain's plot and of the boundary search (Hz): 0.1…100 Hz,
-/// ten of them, the benchmark.
-#[must_use]
-pub fn boundary_freqs_hz() -> Vec<f64> {
-    log_spaced(0.1, 100.0, 10)
-}
-
-/// The domain's lines, built once when the asymptotes arrive (log10 of Hz and of mm).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReachableView {
-    /// The asymptotes.
-    pub reachable: Reachable,
-    /// `A ≤ L`.
-    pub stroke: Vec<[f64; 2]>,
-    /// `A ≤ v_lim/(2πf)`.
-    pub speed: Vec<[f64; 2]>,
-    /// `A ≤ a_lim/(2πf)²`.
-    pub acceleration: Vec<[f64; 2]>,
-    /// `A ≥ A_min`.
-    pub low: Vec<[f64; 2]>,
-    /// The least of the upper asymptotes.
-    pub max: Vec<[f64; 2]>,
-}
-
-impl ReachableView {
-    /// The lines of `reachable` over 0.1…100 Hz.
-    #[must_use]
-    pub fn new(reachable: Reachable) -> Self {
-        let freqs = log_spaced(0.1, 100.0, 61);
-        // Each line where it can bound the domain: up to 4 × the stroke (the speed and
-        // acceleration asymptotes run off to 10⁶ mm at 0.1 Hz), and above 0 (a load
-        // beyond the drive force leaves no acceleration: no line, not a log of it).
-        let top = 4.0 * reachable.position_limit_m;
-        let line = |a: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
-            freqs
-                .iter()
-                .filter(|&&f| a(f) > 0.0 && a(f) <= top)
-                .map(|&f| [f.log10(), (1e3 * a(f)).log10()])
-                .collect()
-        };
-        let w = |f: f64| 2.0 * std::f64::consts::PI * f;
-        let r = &reachable;
-        Self {
-            stroke: line(&|_| r.position_limit_m),
-            speed: line(&|f| r.speed_limit_m_s / w(f)),
-            acceleration: line(&|f| r.acceleration_limit_m_s2 / (w(f) * w(f))),
-            low: line(&|_| r.low_amplitude_limit_m),
-            max: line(&|f| r.max_amplitude_m(f)),
-            reachable,
-        }
-    }
-}
-
-/// The boundary tool: the job and the last result.
-pub type BoundaryState = DesignTool<Vec<BoundaryPoint>, BoundaryError>;
-
-impl Default for BoundaryState {
-    fn default() -> Self {
-        Self::new("boundary search")
-    }
-}
-
-impl BoundaryState {
-    /// Starts the search on `design` (cancelling one that runs).
-    pub fn start_search(&mut self, design: &Design, wake: Wake) {
-        let d = design.clone();
-        let freqs = boundary_freqs_hz();
-        let w = wake.clone();
-        self.start(design, freqs.len(), wake, move |p| {
-            let r = dynamic_boundary(&d, &freqs, &p.cancel, &p.done);
-            w();
-            r
-        });
-    }
-}
 
 fn log_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
     format_sig(10f64.powf(mark.value), 2)

@@ -9,7 +9,7 @@ use egui_plot::{Corner, Legend, Plot, Points};
 use crate::analysis::CurveSet;
 use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration};
 use crate::analysis::bench::fit::{FitParam, FitResult, fit};
-use crate::analysis::bench::measured::{CurveError, MeasuredData, Quantity};
+use crate::analysis::bench::measured::{CurveError, MeasuredData};
 use crate::design::Design;
 use crate::numerics::lm::LmOptions;
 use crate::palette;
@@ -506,22 +506,4 @@ fn residual_plot(ui: &mut Ui, r: &FitResult, x_max_mm: f64, height: f32) {
                 );
             }
         });
-}
-
-/// Measured points of `q` in display units against the opening in %, for the overlays.
-#[must_use]
-pub fn measured_points(m: &MeasuredData, q: Quantity, x_max_mm: f64) -> Option<Vec<[f64; 2]>> {
-    let v = m.values(q)?;
-    let x = m.opening_m(crate::units::mm_to_m(x_max_mm));
-    let scale = match q {
-        Quantity::Flow | Quantity::Leakage => 1.0 / crate::units::M3_S_PER_L_MIN,
-        Quantity::P1 | Quantity::P2 => 1.0 / crate::units::PA_PER_BAR,
-        Quantity::Speed => crate::units::m_s_to_mm_s(1.0),
-    };
-    Some(
-        x.iter()
-            .zip(v)
-            .map(|(x, v)| [pct(*x, x_max_mm), v * scale])
-            .collect(),
-    )
 }

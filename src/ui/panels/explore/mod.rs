@@ -28,35 +28,7 @@ use crate::ui::widgets::{ERROR, WARNING, color};
 /// Most model evaluations of the trapezoid optimiser.
 pub const OPTIMIZER_EVALUATIONS: usize = 300;
 
-/// Which tool is shown.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Tool {
-    /// Pre-design.
-    #[default]
-    PreDesign,
-    /// Design of experiments.
-    Doe,
-    /// Tolerance Monte Carlo.
-    MonteCarlo,
-    /// Trapezoid optimiser.
-    Optimizer,
-    /// Inverse slot design (SPEC §14).
-    Inverse,
-}
-
-impl Tool {
-    /// What its result is called in messages ("pre-design result").
-    #[must_use]
-    pub fn noun(self) -> &'static str {
-        match self {
-            Self::PreDesign => "pre-design result",
-            Self::Doe => "DOE optimum",
-            Self::MonteCarlo => "Monte Carlo result",
-            Self::Optimizer => "optimiser result",
-            Self::Inverse => "inverse design",
-        }
-    }
-}
+pub use crate::ui::tools::explore::Tool;
 
 /// A finished DOE (the analysis' study).
 pub use crate::analysis::explore::doe::DoeStudy as DoeOutput;

@@ -1,0 +1,32 @@
+//! The Exploration tab's tools (pre-design, DOE, Monte Carlo, optimiser, inverse design):
+//! which one, and what its result is called.
+
+/// Which tool is shown.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Tool {
+    /// Pre-design.
+    #[default]
+    PreDesign,
+    /// Design of experiments.
+    Doe,
+    /// Tolerance Monte Carlo.
+    MonteCarlo,
+    /// Trapezoid optimiser.
+    Optimizer,
+    /// Inverse slot design (SPEC §14).
+    Inverse,
+}
+
+impl Tool {
+    /// What its result is called in messages ("pre-design result").
+    #[must_use]
+    pub fn noun(self) -> &'static str {
+        match self {
+            Self::PreDesign => "pre-design result",
+            Self::Doe => "DOE optimum",
+            Self::MonteCarlo => "Monte Carlo result",
+            Self::Optimizer => "optimiser result",
+            Self::Inverse => "inverse design",
+        }
+    }
+}

@@ -1,0 +1,7 @@
+//! The tools' own rooms, below the store and the panels (docs/architecture.md): each
+//! tool's settings, job and result, importing neither the app shell, the store nor a
+//! panel. Issue 34 moves every tool here; these are the first.
+
+pub mod explore;
+pub mod reachable;
+pub mod redundancy;
