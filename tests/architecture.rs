@@ -231,7 +231,7 @@ fn the_cycle_finder_finds_a_planted_cycle() {
 const KNOWN_CIRCLES: &[(&str, usize)] = &[KNOWN_UI_CIRCLE];
 
 /// The window's circle: `ui::app`, its store, and the panels that import them.
-const KNOWN_UI_CIRCLE: (&str, usize) = ("ui::app", 19);
+const KNOWN_UI_CIRCLE: (&str, usize) = ("ui::app", 15);
 
 #[test]
 fn no_import_cycle_of_any_length() {

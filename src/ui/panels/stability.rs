@@ -6,70 +6,15 @@
 use egui::{RichText, Ui};
 use egui_plot::{Corner, HoverPosition, Legend, Line, Plot, VLine};
 
-use crate::analysis::dynamics::stability::{
-    StabilityError, StabilityMatrix, Verdict, run_count, stability_matrix,
-};
-use crate::design::{CaseInput, Design, StrokeEnd, ranges};
+use crate::analysis::dynamics::stability::{Verdict, run_count};
+use crate::design::{CaseInput, StrokeEnd, ranges};
 use crate::export::stability::verdict_detail;
 use crate::palette;
 use crate::ui::app::{Command, Store};
 use crate::ui::widgets::{WARNING, color, hover_text, number, run_or_cancel};
-use crate::ui::worker::{DesignTool, Wake};
 use crate::units::format_sig;
 
-/// The matrix with what the tab draws, built on the worker once.
-#[derive(Clone, Debug, PartialEq)]
-pub struct StabilityView {
-    /// The runs.
-    pub matrix: StabilityMatrix,
-    /// Each run's lever and rod traces `[t s, mm]`.
-    pub traces: Vec<([Vec<[f64; 2]>; 2], f64)>,
-}
-
-impl StabilityView {
-    /// The view of `matrix`.
-    #[must_use]
-    pub fn new(matrix: StabilityMatrix) -> Self {
-        let traces = matrix
-            .runs
-            .iter()
-            .map(|r| {
-                let lever = r
-                    .trace
-                    .iter()
-                    .map(|p| [p[0], crate::units::m_to_mm(p[1])])
-                    .collect();
-                let rod = r
-                    .trace
-                    .iter()
-                    .map(|p| [p[0], crate::units::m_to_mm(p[2])])
-                    .collect();
-                ([lever, rod], r.input_end_s)
-            })
-            .collect();
-        Self { matrix, traces }
-    }
-}
-
-/// The stability tool: the job and the last matrix.
-pub type StabilityState = DesignTool<StabilityView, StabilityError>;
-
-impl Default for StabilityState {
-    fn default() -> Self {
-        Self::new("stability matrix")
-    }
-}
-
-impl StabilityState {
-    /// Runs the matrix of `design` (cancelling one that runs).
-    pub fn start_matrix(&mut self, design: &Design, wake: Wake) {
-        let d = design.clone();
-        let total = run_count(&design.stability_or_default());
-        self.start(design, total, wake, move |p| {
-            stability_matrix(&d, p).map(StabilityView::new)
-        });
-    }
-}
+pub use crate::ui::tools::stability::{StabilityState, StabilityView};
 
 fn case_text(input: &CaseInput) -> String {
     match *input {

@@ -2,69 +2,15 @@
 //! cancel, cancelled when the design it started from changes), the family of speed-gain
 //! curves and the summary plots.
 
-use std::sync::Arc;
-
 use egui::{RichText, Ui};
 
-use crate::analysis::SpeedReference;
-use crate::analysis::statics::sweep::{SweepError, SweepResult, SweepSpec, small_base_sweep};
+use crate::analysis::statics::sweep::SweepSpec;
 use crate::design::Design;
 use crate::ui::app::{Command, Store};
 use crate::ui::plots::{self, PlotInputs};
 use crate::ui::widgets::{WARNING, number, run_or_cancel};
-use crate::ui::worker::{DesignTool, Wake};
 
-/// State of the sweep tool.
-pub type SweepState = DesignTool<SweepResult, SweepError>;
-
-impl Default for SweepState {
-    fn default() -> Self {
-        Self::new("sweep")
-    }
-}
-
-impl SweepState {
-    /// Starts a sweep (cancelling one that runs); `wake` repaints the window on progress.
-    pub fn start_sweep(
-        &mut self,
-        design: &Design,
-        reference: Arc<SpeedReference>,
-        spec: SweepSpec,
-        tolerance_m_s: f64,
-        wake: Wake,
-    ) {
-        let base = design.clone();
-        let total = spec.values_mm().len();
-        let w = wake.clone();
-        self.start(design, total, wake, move |p| {
-            small_base_sweep(
-                &base,
-                &reference,
-                &spec,
-                tolerance_m_s,
-                &p.cancel,
-                |k, _| {
-                    p.set_done(k);
-                    w();
-                },
-            )
-        });
-    }
-
-    /// Collects a finished sweep (saying how many values made no valid geometry);
-    /// cancels it if `current` is not the design it started from.
-    pub fn update_sweep(&mut self, current: &Design) {
-        if self.update(current)
-            && let Some((_, r)) = &self.last
-            && !r.skipped.is_empty()
-        {
-            self.message = Some(format!(
-                "{} value(s) skipped: no valid geometry",
-                r.skipped.len()
-            ));
-        }
-    }
-}
+pub use crate::ui::tools::sweep::SweepState;
 
 /// The Sweep tab: the range (as an intent), run/cancel, progress, the family and the
 /// summary plots of the store's last sweep.

@@ -2,6 +2,12 @@
 //! tool's settings, job and result, importing neither the app shell, the store nor a
 //! panel. Issue 34 moves every tool here; these are the first.
 
+pub mod compare;
+pub mod corners;
 pub mod explore;
+pub mod flow_test;
 pub mod reachable;
 pub mod redundancy;
+pub mod stability;
+pub mod sweep;
+pub mod to_pass;

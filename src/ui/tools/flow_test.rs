@@ -1,0 +1,173 @@
+//! The valve flow-gain test (SPEC E16): its file, the prediction of the speed gain from it, and its actions.
+
+use crate::analysis::CurveSet;
+use crate::analysis::bench::flow_test::{FlowTest, SpeedFromFlow, SpeedFromFlowError};
+use crate::palette;
+use crate::ui::plots::{ReferenceBand, opening_plot, series};
+use crate::ui::widgets::{ERROR, color};
+use crate::units::m_s_to_mm_s;
+use egui::{RichText, Ui};
+use egui_plot::{FilledArea, Line, LineStyle, MarkerShape, Points};
+use std::sync::Arc;
+
+/// What the section asks of the app.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FlowTestAction {
+    /// Pick a flow-test CSV.
+    Load,
+}
+
+/// The loaded test and its prediction.
+#[derive(Default)]
+pub struct FlowTestState {
+    /// The loaded flow-gain test.
+    pub test: Option<Arc<FlowTest>>,
+    /// Loads so far (the recompute pipeline's input revision follows it).
+    test_revision: u64,
+    /// The prediction for the current design (or why there is none), from the recompute
+    /// worker.
+    pub result: Option<Result<SpeedFromFlow, String>>,
+}
+
+impl FlowTestState {
+    /// Uses a new test (the prediction follows from the recompute worker).
+    pub fn set_test(&mut self, test: FlowTest) {
+        self.test = Some(Arc::new(test));
+        self.test_revision += 1;
+        self.result = None;
+    }
+
+    /// Loads so far: the recompute pipeline predicts again when it changes.
+    #[must_use]
+    pub fn test_revision(&self) -> u64 {
+        self.test_revision
+    }
+
+    /// The test, shared with the recompute worker.
+    #[must_use]
+    pub fn test_shared(&self) -> Option<Arc<FlowTest>> {
+        self.test.clone()
+    }
+
+    /// The recompute worker's prediction for the current design, test, reference and
+    /// band.
+    pub fn prediction_arrived(&mut self, result: Result<SpeedFromFlow, SpeedFromFlowError>) {
+        self.result = Some(result.map_err(|e| e.to_string()));
+    }
+
+    /// The section: the load button, the figures, the plot.
+    pub(crate) fn ui(
+        &self,
+        ui: &mut Ui,
+        model: &CurveSet,
+        band: &ReferenceBand,
+        x_max_mm: f64,
+        height: f32,
+    ) -> Option<FlowTestAction> {
+        let mut action = None;
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .button("Speed gain from flow test…")
+                .on_hover_text(
+                    "A valve flow-gain test (ports joined through a flowmeter): CSV with opening_mm or opening_pct, flow_l_min (signed), optional pc_bar and pv_bar (SPEC E16)",
+                )
+                .clicked()
+            {
+                action = Some(FlowTestAction::Load);
+            }
+            match (&self.test, &self.result) {
+                (None, _) => {
+                    ui.weak("no flow-gain test loaded: predicts the servo's speed gain and mixability from the valve test alone");
+                }
+                (Some(t), Some(Ok(r))) => {
+                    let m = &r.mixability;
+                    let pressures = match (t.port_pa.is_some(), t.valve_supply_pa.is_some()) {
+                        (true, true) => "P_c and P_v measured",
+                        (true, false) => "P_c measured, P_v from the restriction",
+                        (false, true) => "P_v measured, P_c = (P_v + R)/2",
+                        (false, false) => "P_v from the restriction, P_c = (P_v + R)/2",
+                    };
+                    let verdict = if m.pass { "mixes" } else { "does not mix" };
+                    ui.label(format!(
+                        "{}: {} openings ({pressures}) · predicted worst |Δv| {:.2} mm/s at {:.1} %: {verdict} (limit {:.0} mm/s)",
+                        t.name,
+                        t.opening.len(),
+                        m_s_to_mm_s(m.max_abs_dv_m_s),
+                        m.at_opening_pct,
+                        m_s_to_mm_s(m.tolerance_m_s),
+                    ));
+                }
+                (Some(t), Some(Err(e))) => {
+                    ui.label(RichText::new(format!("{}: {e}", t.name)).color(ERROR));
+                }
+                (Some(t), None) => {
+                    ui.weak(format!("{}: waiting for a valid design", t.name));
+                }
+            }
+        });
+        if let Some(Ok(r)) = &self.result {
+            prediction_plot(ui, r, model, band, x_max_mm, height);
+        }
+        action
+    }
+}
+
+fn prediction_plot(
+    ui: &mut Ui,
+    r: &SpeedFromFlow,
+    model: &CurveSet,
+    band: &ReferenceBand,
+    x_max_mm: f64,
+    height: f32,
+) {
+    let ReferenceBand {
+        tol_mm_s,
+        xs,
+        lo,
+        hi,
+    } = band;
+    let predicted: Vec<[f64; 2]> = r
+        .opening_pct
+        .iter()
+        .zip(&r.speed_m_s)
+        .map(|(x, v)| [*x, m_s_to_mm_s(*v)])
+        .collect();
+    opening_plot(
+        "speed_from_flow",
+        "jack speed v [mm/s]  (+ extension)",
+        "mm/s",
+        x_max_mm,
+        height,
+    )
+    .show(ui, |plot_ui| {
+        if !xs.is_empty() {
+            plot_ui.add(
+                FilledArea::new(format!("±{tol_mm_s} mm/s mixability band"), xs, lo, hi)
+                    .fill_color(color(palette::BAND).gamma_multiply(0.18)),
+            );
+        }
+        plot_ui.line(
+            Line::new(
+                "model speed gain",
+                series(
+                    &model.opening_pct,
+                    model.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)),
+                ),
+            )
+            .color(color(palette::SPEED))
+            .width(1.5)
+            .style(LineStyle::dashed_dense()),
+        );
+        plot_ui.line(
+            Line::new("predicted from the flow test (E16)", predicted.clone())
+                .color(color(palette::LEAKAGE).gamma_multiply(0.8))
+                .width(1.0),
+        );
+        plot_ui.points(
+            Points::new("tested openings", predicted)
+                .color(color(palette::LEAKAGE))
+                .radius(3.0)
+                .shape(MarkerShape::Circle),
+        );
+    });
+}
