@@ -8,6 +8,8 @@ pub mod explore;
 pub mod flow_test;
 pub mod reachable;
 pub mod redundancy;
+pub mod servo_bench;
 pub mod stability;
 pub mod sweep;
+pub mod test_bench;
 pub mod to_pass;
