@@ -343,8 +343,7 @@ fn module_named(abs: &[String], modules: &BTreeSet<String>, reexports: &Reexport
     for _ in 0..16 {
         let (n, m) = (0..=abs.len())
             .map(|n| (n, abs[..n].join("::")))
-            .filter(|(_, m)| modules.contains(m))
-            .last()
+            .rfind(|(_, m)| modules.contains(m))
             .unwrap_or((0, String::new()));
         match abs
             .get(n)
