@@ -11,9 +11,9 @@
 
 use nalgebra::{SVector, Vector1};
 
-use super::Servo;
 use super::bridge::BridgeError;
 use super::integrator::{self, IntegrationError, Tolerances};
+use super::servo::Servo;
 
 pub use super::input::{Input, LoopState};
 pub use super::loop_parameters::{

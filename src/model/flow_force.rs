@@ -4,9 +4,9 @@
 //! `Σ_open −ε_i·F_i`; the lever travels `G` times the spool, so the lever sees the spool
 //! force over `G`.
 
-use super::Servo;
 use super::bridge::BridgeError;
 use super::orifice::Edge;
+use super::servo::Servo;
 
 impl Servo {
     /// The steady flow force on the spool at opening `x_m` (N, along +X), SPEC E22: the

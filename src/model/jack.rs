@@ -3,10 +3,12 @@
 
 use nalgebra::{Matrix4, Vector4};
 
-use super::CAVITATION_GAUGE_PA;
 use super::bridge::{BlockedPorts, Bridge, BridgeError, SolveMethod, SolveReport, report_of};
 use super::orifice::Edge;
 use super::solver::{self, SystemEval, Termination};
+
+/// Gauge pressure below which a chamber is reported as cavitating (Pa), SPEC §7.
+pub const CAVITATION_GAUGE_PA: f64 = -1.0e5;
 
 /// One jack body. SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]

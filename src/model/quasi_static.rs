@@ -5,10 +5,10 @@ use std::cell::Cell;
 
 use nalgebra::{SMatrix, Vector1};
 
-use super::Servo;
 use super::bridge::BridgeError;
 use super::input::{Input, LeverPlay, LoopState};
 use super::integrator::OdeSystem;
+use super::servo::Servo;
 
 /// Steady speed at the design load (E13) at successive openings, each solve warm-started
 /// from the previous one: the tabulation of [`QuasiStatic`].

@@ -105,21 +105,6 @@ pub fn seized_consumption_two_cq_m3_s(
     }
 }
 
-impl super::Servo {
-    /// The seized-spool consumption of this servo by the closed formula (m³/s), SPEC §10,
-    /// with the restriction's own `C_q`.
-    #[must_use]
-    pub fn seized_consumption_closed_m3_s(&self) -> f64 {
-        seized_consumption_two_cq_m3_s(
-            self.valve.cq,
-            self.valve.full_open_areas_m2(),
-            self.restriction.map(|r| (r.area_m2(), r.cq)),
-            self.supply_pa - self.return_pa,
-            self.fluid.density_kg_m3,
-        )
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

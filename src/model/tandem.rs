@@ -5,10 +5,10 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::bridge::{BridgeError, FLOW_REL_TOL};
-use super::jack::MotionRegime;
+use super::bridge::{Bridge, BridgeError, FLOW_REL_TOL};
+use super::jack::{Jack, MotionRegime};
+use super::servo::Servo;
 use super::solver::{self, SystemEval};
-use super::{Jack, Servo};
 
 /// Newton iterations before the bracketed fallback takes over.
 const NEWTON_MAX_ITER: u32 = 60;
@@ -242,7 +242,7 @@ impl Tandem {
     fn motion_newton(
         &self,
         bodies: &[(Servo, f64); 2],
-        bridges: &[super::Bridge; 2],
+        bridges: &[Bridge; 2],
         start: [f64; 7],
         target_n: f64,
         direction: f64,

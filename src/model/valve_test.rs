@@ -4,7 +4,7 @@
 //! the inlet and outlet edges; the jack's force balance with those conductances gives the
 //! speed the servo will have at that opening, before it is assembled.
 
-use super::Servo;
+use super::servo::Servo;
 use super::solver::{self, SolveError};
 
 /// One opening of a valve flow-gain test (SI units).
