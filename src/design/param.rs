@@ -4,8 +4,10 @@
 //! so that a misspelt key in the code is a compile error; text keys (a CSV column, a
 //! `--factor` argument) are parsed once at the edge with [`Param::from_key`].
 
+use super::file::Design;
 use super::ranges::{self, Range};
-use super::{Design, DynamicsSection, FluidSection, SlotSection};
+use super::sections::{DynamicsSection, FluidSection};
+use super::slot::SlotSection;
 use crate::model::closed_loop::ModelKind;
 
 /// One of the four metering edges a–d (the index of `edges.overlap_um[i]`).
@@ -489,6 +491,79 @@ fn set_large_base(s: &mut SlotSection, v: f64) {
 fn set_full_open_area(s: &mut SlotSection, v: f64) {
     s.full_open_area_mm2 = Some(v);
     s.large_base_mm = None;
+}
+
+impl Design {
+    /// Every numeric parameter as (file key, value) in the file's units, in file order
+    /// (the [`Param`]s the design gives, the profile's vertices after the slot length);
+    /// booleans as 0/1. Used for recordings and to name what an edit changed.
+    #[must_use]
+    pub fn numeric_parameters(&self) -> Vec<(String, f64)> {
+        let mut p: Vec<(String, f64)> = Vec::new();
+        for param in Param::ALL {
+            if let Some(v) = param.get(self) {
+                p.push((param.key().to_string(), v));
+            }
+            if param == Param::LengthMm {
+                for (j, v) in self.slot.profile_mm.iter().flatten().enumerate() {
+                    p.push((format!("slot.profile_mm.v{j}.s_mm"), v[0]));
+                    p.push((format!("slot.profile_mm.v{j}.w_mm"), v[1]));
+                }
+            }
+            if param == Param::Chamber2LengthMm {
+                let c2 = self.slot.chamber2.as_deref();
+                for (j, v) in c2
+                    .and_then(|c| c.profile_mm.as_ref())
+                    .into_iter()
+                    .flatten()
+                    .enumerate()
+                {
+                    p.push((format!("slot.chamber2.profile_mm.v{j}.s_mm"), v[0]));
+                    p.push((format!("slot.chamber2.profile_mm.v{j}.w_mm"), v[1]));
+                }
+            }
+        }
+        p
+    }
+
+    /// Whether the design gives `p` (a value to read, or the oil temperature, which a
+    /// design given by its viscosity has too): what a DOE factor or a tolerance may move.
+    #[must_use]
+    pub fn gives(&self, p: Param) -> bool {
+        p == Param::TemperatureC || p.get(self).is_some()
+    }
+
+    /// Sets a numeric parameter by its file key (a [`Param`]'s; see [`Param::set`]).
+    ///
+    /// # Errors
+    /// The key is not a numeric design parameter.
+    pub fn set_parameter(&mut self, key: &str, v: f64) -> Result<(), String> {
+        let param = Param::from_key(key)
+            .ok_or_else(|| format!("'{key}' is not a numeric design parameter"))?;
+        param.set(self, v);
+        Ok(())
+    }
+
+    /// What changed from `before` to `self`: (key, old value, new value), plus `name` when
+    /// renamed (values NaN).
+    #[must_use]
+    pub fn changes_from(&self, before: &Self) -> Vec<(String, f64, f64)> {
+        let old: std::collections::HashMap<String, f64> =
+            before.numeric_parameters().into_iter().collect();
+        let mut out: Vec<(String, f64, f64)> = self
+            .numeric_parameters()
+            .into_iter()
+            .filter_map(|(k, v)| match old.get(&k) {
+                Some(&o) if o == v => None,
+                Some(&o) => Some((k, o, v)),
+                None => Some((k, f64::NAN, v)),
+            })
+            .collect();
+        if self.name != before.name {
+            out.push(("name".to_string(), f64::NAN, f64::NAN));
+        }
+        out
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! The presets of SPEC §12, shipped in `assets/designs/` and embedded in the binary.
 
-use super::Design;
+use super::file::Design;
 
 /// A named preset design file.
 #[derive(Clone, Copy, Debug)]
@@ -98,4 +98,11 @@ pub fn load(name: &str) -> Result<Design, PresetError> {
 pub fn default_design() -> Design {
     #[allow(clippy::expect_used)]
     load(DEFAULT_PRESET).expect("the default preset loads (tested)")
+}
+
+impl Default for Design {
+    /// The selected design: trapezoid a = 0.8 mm (SPEC §12).
+    fn default() -> Self {
+        default_design()
+    }
 }

@@ -5,9 +5,8 @@
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use super::{
-    EdgesSection, FlowSection, JackSection, RestrictionSection, SlotSection, SupplySection,
-};
+use super::sections::{EdgesSection, FlowSection, JackSection, RestrictionSection, SupplySection};
+use super::slot::SlotSection;
 
 /// `[backup]`: the back-up spool's edges in the sleeve and its spring box (SPEC §13).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -153,37 +152,6 @@ pub struct SupplyOverride {
 }
 
 impl Body2Section {
-    /// Every body-2 key from another design (its edges, flow, restriction, supply and its
-    /// jack's areas and seals).
-    #[must_use]
-    pub fn from_design(other: &super::Design) -> Self {
-        Self {
-            edges: Some(EdgesOverride {
-                overlap_um: Some(other.edges.overlap_um),
-                radius_um: Some(other.edges.radius_um),
-                diametral_clearance_um: Some(other.edges.diametral_clearance_um),
-            }),
-            flow: Some(FlowOverride {
-                cq: Some(other.flow.cq),
-                lambda_t: Some(other.flow.lambda_t),
-            }),
-            restriction: Some(RestrictionOverride {
-                enabled: Some(other.restriction.enabled),
-                diameter_mm: Some(other.restriction.diameter_mm),
-            }),
-            supply: Some(SupplyOverride {
-                supply_bar: Some(other.supply.supply_bar),
-                return_bar: Some(other.supply.return_bar),
-            }),
-            jack: Some(JackOverride {
-                s1_mm2: Some(other.jack.s1_mm2),
-                s2_mm2: Some(other.jack.s2_mm2),
-                friction_ext_n: Some(other.jack.friction_ext_n),
-                friction_ret_n: Some(other.jack.friction_ret_n),
-            }),
-        }
-    }
-
     /// The tables it overrides, e.g. `"edges, restriction"`; empty when none.
     #[must_use]
     pub fn overridden(&self) -> String {

@@ -3,51 +3,13 @@
 
 use std::fmt;
 
+use super::errors::{FieldError, ValidationErrors};
+use super::file::{Design, FORMAT_VERSION};
 use super::ranges::{self, Range};
-use super::{Design, FORMAT_VERSION};
-
-/// One invalid value: `key = value: requirement`.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct FieldError {
-    /// Key path in the design file, e.g. `edges.overlap_um[1]`.
-    pub key: String,
-    /// The offending value as written.
-    pub value: String,
-    /// What is allowed, e.g. `must be in 0.1…3 mm`.
-    pub requirement: String,
-}
-
-impl fmt::Display for FieldError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} = {}: {}", self.key, self.value, self.requirement)
-    }
-}
-
-/// Every problem found in a design (never empty).
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub struct ValidationErrors(pub Vec<FieldError>);
-
-impl fmt::Display for ValidationErrors {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, e) in self.0.iter().enumerate() {
-            if i > 0 {
-                writeln!(f)?;
-            }
-            write!(f, "{e}")?;
-        }
-        Ok(())
-    }
-}
-
-impl ValidationErrors {
-    /// The first problem whose key is `key` or starts with `key[` (array elements).
-    #[must_use]
-    pub fn for_key(&self, key: &str) -> Option<&FieldError> {
-        self.0.iter().find(|e| {
-            e.key == key || (e.key.starts_with(key) && e.key[key.len()..].starts_with('['))
-        })
-    }
-}
+use super::redundancy::BackupSection;
+use super::sections::FluidSection;
+use super::slot::{SlotSection, slot_large_base_mm};
+use super::stability::{CaseInput, StabilitySection};
 
 struct Checker(Vec<FieldError>);
 
@@ -75,6 +37,81 @@ impl Checker {
         };
         self.fail(key, value, requirement);
         false
+    }
+}
+
+impl Design {
+    /// Checks every value and combination; returns all problems at once.
+    ///
+    /// # Errors
+    /// [`ValidationErrors`] listing each offending key, its value and the allowed range.
+    pub fn validate(&self) -> Result<(), ValidationErrors> {
+        crate::model::calls::count();
+        validate(self)
+    }
+
+    /// The parts of `[min, max]` where setting `key` (the others as they are) makes the
+    /// design invalid — an error on `key` itself, or on another key that is valid now:
+    /// `samples` evenly spaced values, the invalid runs returned as `(from, to)` intervals
+    /// (the window marks them on the slider's track).
+    #[must_use]
+    pub fn invalid_intervals(
+        &self,
+        key: &str,
+        min: f64,
+        max: f64,
+        samples: usize,
+    ) -> Vec<(f64, f64)> {
+        // Errors that other values cause already (the slider's own key is never excused).
+        let baseline: Vec<String> = match self.validate() {
+            Ok(()) => Vec::new(),
+            Err(e) => {
+                e.0.into_iter()
+                    .map(|f| f.key)
+                    .filter(|k| k != key)
+                    .collect()
+            }
+        };
+        let mut trial = self.clone();
+        let mut bad_at = |v: f64| {
+            trial.set_parameter(key, v).is_err()
+                || trial
+                    .validate()
+                    .err()
+                    .is_some_and(|e| e.0.iter().any(|f| !baseline.contains(&f.key)))
+        };
+        let n = samples.max(2);
+        let step = (max - min) / (n - 1) as f64;
+        let values: Vec<f64> = (0..n).map(|k| min + step * k as f64).collect();
+        let bad: Vec<bool> = values.iter().map(|&v| bad_at(v)).collect();
+        // Each change between two samples located by bisection (a 1/1000 of a step).
+        let mut edge = |lo: f64, hi: f64, bad_lo: bool| {
+            let (mut a, mut b) = (lo, hi);
+            for _ in 0..10 {
+                let mid = 0.5 * (a + b);
+                if bad_at(mid) == bad_lo {
+                    a = mid;
+                } else {
+                    b = mid;
+                }
+            }
+            0.5 * (a + b)
+        };
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        let mut start = bad[0].then_some(min);
+        for k in 1..n {
+            if bad[k] != bad[k - 1] {
+                let x = edge(values[k - 1], values[k], bad[k - 1]);
+                match start.take() {
+                    Some(s0) => out.push((s0, x)),
+                    None => start = Some(x),
+                }
+            }
+        }
+        if let Some(s0) = start {
+            out.push((s0, max));
+        }
+        out
     }
 }
 
@@ -225,7 +262,7 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
 
 /// `[backup]`: each safety overlap at least the primary's (the back-up spool must not
 /// open before the main spool), radii, clearance, its slot, stroke and spring box.
-fn check_backup(d: &Design, b: &super::BackupSection, c: &mut Checker) {
+fn check_backup(d: &Design, b: &BackupSection, c: &mut Checker) {
     for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
         let key = format!("backup.overlap_um[{i}]");
         let u = b.overlap_um[i];
@@ -265,7 +302,7 @@ fn check_slot(d: &Design, c: &mut Checker) {
 }
 
 /// A `[slot]`-like table and its `chamber2` (SPEC E20), each key named under `prefix`.
-fn check_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
+fn check_slot_table(prefix: &str, s: &SlotSection, c: &mut Checker) {
     check_one_slot_table(prefix, s, c);
     if let Some(chamber2) = &s.chamber2 {
         let prefix = format!("{prefix}.chamber2");
@@ -280,7 +317,7 @@ fn check_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
     }
 }
 
-fn check_one_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
+fn check_one_slot_table(prefix: &str, s: &SlotSection, c: &mut Checker) {
     let key = |k: &str| format!("{prefix}.{k}");
     if let Some(p) = &s.profile_mm {
         c.range_at(&ranges::SLOT_COUNT, key("count"), f64::from(s.count));
@@ -305,7 +342,7 @@ fn check_one_slot_table(prefix: &str, s: &super::SlotSection, c: &mut Checker) {
                 && h_ok
             {
                 // SPEC E2: b = 2·S_max/(n·h) − a must be ≥ 0 (and within its range).
-                let b = super::slot_large_base_mm(s);
+                let b = slot_large_base_mm(s);
                 let n = f64::from(s.count);
                 let min_area = n * s.small_base_mm * s.length_mm / 2.0;
                 let max_area =
@@ -409,7 +446,7 @@ fn check_profile(key: &str, p: &[[f64; 2]], c: &mut Checker) {
     }
 }
 
-fn format_fluid(f: &super::FluidSection) -> String {
+fn format_fluid(f: &FluidSection) -> String {
     let mut parts = Vec::new();
     if let Some(t) = f.temperature_c {
         parts.push(format!("temperature_c = {t}"));
@@ -428,8 +465,7 @@ fn format_fluid(f: &super::FluidSection) -> String {
 }
 
 /// `[stability]`: every factor and case within its range, at least one of each.
-fn check_stability(st: &super::StabilitySection, c: &mut Checker) {
-    use super::CaseInput;
+fn check_stability(st: &StabilitySection, c: &mut Checker) {
     let lists = [
         (
             "stability.anchorage_factors",
