@@ -3,22 +3,17 @@
 //! built in the reading in force, with its other readings beside it and the figure that
 //! decides it.
 
+use super::item::{SpecItem, Verdict, as_other, item, pending, trimmed};
+pub use super::limits::REVERSIBILITY_RESOLUTION_DAN;
+use super::limits::SpecLimits;
 use super::readings::{
     DeadStrokeReading, Reading as _, ReversibilityLoads, ReversibilityReading,
     SmallAmplitudeReading,
 };
-use super::{SpecItem, SpecLimits, as_other, item, pending, trimmed};
 use crate::analysis::dynamics::closed_loop::{ClosedLoopResult, SMALL_AMPLITUDE_PP_M};
 use crate::analysis::statics::dead_stroke::DeadStrokeSides;
 use crate::analysis::statics::figures::Figures;
 use crate::units::{format_sig, m_to_mm, n_to_dan};
-
-/// The reversibility loads are held to their limits at the sheet's resolution (daN):
-/// half the 0.1 daN it shows. The study sized its chambers to give the loads exactly
-/// (S1 = 1750 N / 35 bar = 500 mm², E19), and the model's blocked force at full opening
-/// falls short of `P·S1` by what the covered edges leak (0.016 N of 1750 N on the
-/// selected design), which must not turn a sizing that meets the load into a FAIL.
-pub const REVERSIBILITY_RESOLUTION_DAN: f64 = 0.05;
 
 /// The small-amplitude bound of a lost motion (SPEC §18): a slow sine of `pp_m` peak to
 /// peak through a total lost motion `L` at the lever moves the rod at most `pp − L`, so
@@ -51,18 +46,6 @@ fn h_or_read(loads: &ReversibilityLoads, reading: ReversibilityReading, k: usize
 }
 
 impl SpecLimits {
-    /// The limit the dead stroke's value is held to in `reading` (mm): half the limit
-    /// per side for the study's overlap reading, the whole limit for a band.
-    #[must_use]
-    pub fn dead_stroke_limit_mm(&self, reading: DeadStrokeReading) -> f64 {
-        match reading {
-            DeadStrokeReading::Overlap => 0.5 * self.dead_stroke_max_mm,
-            DeadStrokeReading::FlowThreshold | DeadStrokeReading::SpeedThreshold => {
-                self.dead_stroke_max_mm
-            }
-        }
-    }
-
     /// The dead stroke in `reading`.
     fn dead_stroke_as(&self, f: &Figures, reading: DeadStrokeReading) -> SpecItem {
         let sides = f.dead_stroke_sides;
@@ -112,7 +95,7 @@ impl SpecLimits {
                 it.reason = format!(
                     "the {side} side's lapped travel {} mm {} {limit} mm per side",
                     format_sig(larger, 3),
-                    if it.verdict == super::Verdict::Pass {
+                    if it.verdict == Verdict::Pass {
                         "≤"
                     } else {
                         ">"
@@ -260,7 +243,7 @@ impl SpecLimits {
                 ),
             };
             let min = mins[k];
-            it.reason = if it.verdict != super::Verdict::Pass {
+            it.reason = if it.verdict != Verdict::Pass {
                 format!("{figure} < {min} daN")
             } else if dan >= min {
                 format!("{figure} ≥ {min} daN")

@@ -1,7 +1,8 @@
 //! The servo-level items of the sheet (SPEC §15): the speed ratio with one body failed,
 //! the end-stop design load, the pump's flow budget when one servo seizes, and %pilot.
 
-use super::{SpecItem, SpecLimits, failed, item, pending};
+use super::item::{SpecItem, failed, item, pending};
+use super::limits::SpecLimits;
 use crate::analysis::redundancy::RedundancyFigures;
 use crate::analysis::statics::figures::Figures;
 use crate::units::{format_sig, m_s_to_mm_s, m3_s_to_l_min, n_to_dan};

@@ -36,7 +36,7 @@ impl JackCheck {
     /// Whether a margin meets its limit (at the sheet's 0.05 daN resolution).
     #[must_use]
     pub fn meets(margin_dan: f64) -> bool {
-        margin_dan + crate::analysis::spec::reading_items::REVERSIBILITY_RESOLUTION_DAN >= 0.0
+        margin_dan + crate::analysis::spec::limits::REVERSIBILITY_RESOLUTION_DAN >= 0.0
     }
 }
 
