@@ -2,12 +2,15 @@
 //! differ, both specification sheets with the change of each item, the curves overlaid
 //! with their difference, the speeds both ways and their symmetry, the rest force at null
 //! and the zero-force opening, leakage, seized consumption and the slot geometries to
-//! make. Both sides come from the one workflow ([`super::evaluate`]) with the same
+//! make. Both sides come from the one workflow ([`evaluate`]) with the same
 //! options; this module only sets them side by side.
 
+use super::evaluate::{Evaluation, evaluate};
+use super::progress::Progress;
 use super::spec::{SpecItem, Verdict};
 use super::statics::figures::Figures;
-use super::{EvaluateError, EvaluateOptions, Evaluation, Progress, SpeedReference};
+use super::statics::mixability::SpeedReference;
+use super::workflow::{EvaluateError, EvaluateOptions, closed_loop_options};
 use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
 
@@ -232,7 +235,7 @@ fn sheet_changes(a: &[SpecItem], b: &[SpecItem]) -> Vec<ItemChange> {
 
 /// Evaluates `a` and `b` with the same `options` through the one workflow and sets them
 /// side by side; when `options` asks for the closed loop, each side's is its own
-/// design's (`[dynamics]`, [`super::closed_loop_options`]). `progress` counts the two
+/// design's (`[dynamics]`, [`closed_loop_options`]). `progress` counts the two
 /// sides and can cancel either's closed loop.
 ///
 /// # Errors
@@ -248,13 +251,10 @@ pub fn compare(
     progress.set_total(2);
     let side = |d: &Design, which: &'static str| -> Result<Side, CompareError> {
         let own = EvaluateOptions {
-            closed_loop: options
-                .closed_loop
-                .as_ref()
-                .map(|_| super::closed_loop_options(d)),
+            closed_loop: options.closed_loop.as_ref().map(|_| closed_loop_options(d)),
             ..options.clone()
         };
-        let evaluation = super::evaluate(d, reference, template, &own, progress)
+        let evaluation = evaluate(d, reference, template, &own, progress)
             .map_err(|cause| CompareError { which, cause })?;
         Ok(Side {
             design: d.clone(),

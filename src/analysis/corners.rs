@@ -3,9 +3,12 @@
 //! one column each. Only the oil changes: the geometry, the reference curve and the
 //! template are the design's.
 
-use super::{EvaluateError, EvaluateOptions, Evaluation, Progress, SpeedReference, evaluate};
-use crate::analysis::dynamics::templates::Template;
-use crate::analysis::spec::SpecItem;
+use super::dynamics::closed_loop::ClosedLoopResult;
+use super::dynamics::templates::Template;
+use super::progress::Progress;
+use super::spec::SpecItem;
+use super::statics::mixability::SpeedReference;
+use super::workflow::{EvaluateError, EvaluateOptions, Statics, both_stages};
 use crate::design::Design;
 
 /// The corners beside the design's own temperature (°C): the qualified range's ends.
@@ -78,8 +81,8 @@ pub fn corner_sheets(
         to_pass: false,
         ..options.clone()
     };
-    let at = |t: f64| -> Result<Evaluation, EvaluateError> {
-        let e = evaluate(
+    let at = |t: f64| -> Result<(Statics, Option<ClosedLoopResult>), EvaluateError> {
+        let e = both_stages(
             &at_temperature(design, t),
             reference,
             template,
@@ -97,7 +100,7 @@ pub fn corner_sheets(
         CornerSheet {
             temperature_c: Some(CORNER_TEMPERATURES_C[0]),
             design_oil: false,
-            spec: cold?.analysis.spec,
+            spec: cold?.0.analysis.spec,
         },
         CornerSheet {
             temperature_c: design.oil_temperature_c(),
@@ -107,7 +110,7 @@ pub fn corner_sheets(
         CornerSheet {
             temperature_c: Some(CORNER_TEMPERATURES_C[1]),
             design_oil: false,
-            spec: hot?.analysis.spec,
+            spec: hot?.0.analysis.spec,
         },
     ])
 }

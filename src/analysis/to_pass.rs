@@ -17,10 +17,14 @@ use std::sync::atomic::Ordering;
 
 use rayon::prelude::*;
 
+use super::analyze::spec_sheet;
+use super::dynamics::bode::BodeError;
 use super::dynamics::closed_loop::{build_model, closed_loop_with_model, small_amplitude_only};
 use super::dynamics::templates::Template;
+use super::progress::{Cancelled, Progress};
 use super::spec::{PassChange, SpecItem, ToPass, Verdict};
-use super::{Cancelled, EvaluateError, EvaluateOptions, Progress, SpeedReference};
+use super::statics::mixability::SpeedReference;
+use super::workflow::{EvaluateError, EvaluateOptions, both_stages, statics};
 use crate::design::{Design, EdgeIndex, Param};
 
 /// Values of the scan over each parameter's range.
@@ -171,7 +175,7 @@ fn partial_sheet(
         to_pass: false,
         ..options.clone()
     };
-    let statics = super::statics(design, reference, &stage_options).ok()?;
+    let statics = statics(design, reference, &stage_options).ok()?;
     let closed = match &options.closed_loop {
         Some(o) if needs.bode => {
             let model = build_model(&statics.servo, o.model, o.dynamics).ok()?;
@@ -184,7 +188,7 @@ fn partial_sheet(
         }
         _ => None,
     };
-    Some(super::spec_sheet(
+    Some(spec_sheet(
         &options.analysis.limits,
         design,
         &statics.analysis,
@@ -352,16 +356,16 @@ pub fn find_to_pass(
                 .unwrap_or(Knob::AllOverlaps);
             let mut d = design.clone();
             knob.set(&mut d, change.value);
-            let checked_value = super::evaluate(&d, reference, template, &whole, progress);
+            let checked_value = both_stages(&d, reference, template, &whole, progress);
             progress.advance();
             let e = match checked_value {
                 Ok(e) => e,
-                Err(EvaluateError::ClosedLoop(super::dynamics::bode::BodeError::Cancelled)) => {
+                Err(EvaluateError::ClosedLoop(BodeError::Cancelled)) => {
                     return Err(Cancelled);
                 }
                 Err(_) => continue,
             };
-            let after = &e.analysis.spec;
+            let after = &e.0.analysis.spec;
             if !passes(Some(after), id) {
                 continue;
             }

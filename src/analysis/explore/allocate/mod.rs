@@ -27,6 +27,7 @@
 //! boundary; every yield is then weighted, and the Wilson bound takes the effective sample
 //! size in place of N. Off, the draws are the Monte Carlo's and every weight is 1.
 
+mod evaluator;
 mod path;
 mod sensitivity;
 
@@ -38,12 +39,16 @@ pub use super::importance::Importance;
 use super::importance::{
     effective_sample_size, weighted_pct, weighted_share, yield_effective_sample_size,
 };
-use super::montecarlo::{McOptions, Prepared, Sample, Tolerance, evaluate_sample, prepare};
+use super::montecarlo::{McOptions, Sample, evaluate_sample, prepare};
 use super::tolerances::ToleranceSet;
 use crate::analysis::spec::Verdict;
 use crate::analysis::statics::mixability::SpeedReference;
 use crate::design::Design;
 use crate::numerics::stats::wilson_lower_95_of;
+pub use evaluator::AllocateError;
+use evaluator::Evaluator;
+use path::{Path, ranked};
+use sensitivity::{round_down_3, sensitivities, uncertainty_holding};
 
 /// The targets of the cost–yield curve (%).
 pub const CURVE_TARGETS_PCT: [f64; 4] = [90.0, 95.0, 99.0, 99.9];
@@ -167,69 +172,6 @@ impl Allocation {
                 self.crn_effective_sample_size
             )
         }
-    }
-}
-
-/// What stops an allocation.
-#[derive(Debug, thiserror::Error)]
-pub enum AllocateError {
-    /// Bad input: the set, the target, the design.
-    #[error("{0}")]
-    Input(String),
-    /// Cancelled.
-    #[error("cancelled")]
-    Cancelled,
-}
-
-use path::{Path, ranked};
-use sensitivity::{round_down_3, sensitivities, uncertainty_holding};
-
-/// The draws and the evaluator shared by every yield estimate.
-struct Evaluator<'a> {
-    nominal: &'a Design,
-    reference: &'a SpeedReference,
-    options: &'a McOptions,
-    prepared: Prepared,
-    tolerances: Vec<Tolerance>,
-    /// Baseline deviations per sample.
-    base: Vec<Vec<f64>>,
-    /// Each sample's importance weight (1 without importance sampling).
-    weights: Vec<f64>,
-    /// Indices of the allocatable tolerances and their baseline t.
-    allocatable: Vec<(usize, f64)>,
-    cancel: &'a AtomicBool,
-    progress: &'a AtomicUsize,
-}
-
-impl Evaluator<'_> {
-    /// The weighted yield (%) of the samples' verdicts, in sample order.
-    fn yield_pct(&self, passes: impl Iterator<Item = bool>) -> f64 {
-        weighted_pct(&self.weights, passes)
-    }
-
-    fn deviations(&self, k: usize, t: &[f64]) -> Vec<f64> {
-        let mut d = self.base[k].clone();
-        for (&(i, t0), &ti) in self.allocatable.iter().zip(t) {
-            d[i] *= ti / t0;
-        }
-        d
-    }
-
-    fn sample(&self, k: usize, t: &[f64]) -> Result<Sample, AllocateError> {
-        if self.cancel.load(Ordering::Relaxed) {
-            return Err(AllocateError::Cancelled);
-        }
-        let s = evaluate_sample(
-            self.nominal,
-            self.reference,
-            self.options,
-            &self.prepared,
-            &self.tolerances,
-            self.deviations(k, t),
-        )
-        .map_err(AllocateError::Input)?;
-        self.progress.fetch_add(1, Ordering::Relaxed);
-        Ok(s)
     }
 }
 

@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use super::{AllocateError, Evaluator};
+use super::evaluator::{AllocateError, Evaluator};
 use crate::analysis::explore::montecarlo::Sample;
 use crate::analysis::spec::Verdict;
 

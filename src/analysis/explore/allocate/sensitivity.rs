@@ -6,8 +6,8 @@ use std::sync::atomic::Ordering;
 
 use rayon::prelude::*;
 
+use super::evaluator::{AllocateError, Evaluator};
 use super::path::Path;
-use super::{AllocateError, Evaluator};
 use crate::analysis::explore::montecarlo::{Dist, evaluate_sample};
 use crate::analysis::explore::tolerances::{ToleranceClass, ToleranceSet};
 use crate::design::Param;
