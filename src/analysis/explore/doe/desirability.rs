@@ -2,7 +2,9 @@
 //! Nelder–Mead on the surfaces (discrete factors enumerated), the desirability curve and
 //! map the window draws, and the goals that the spec limits imply.
 
-use super::{Factor, Response, Surface};
+use super::plan::Factor;
+use super::response::Response;
+use super::surface::Surface;
 use crate::numerics::nelder_mead;
 
 /// A Derringer desirability function.

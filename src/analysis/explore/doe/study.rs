@@ -5,10 +5,10 @@
 
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
-use super::{
-    Desirability, DoeError, Factor, Optimum, Plan, Response, Surface, desirability_curve,
-    desirability_map, fit_all, optimize, run_count, runs, virtual_tests,
-};
+use super::desirability::{Desirability, Optimum, desirability_curve, desirability_map, optimize};
+use super::plan::{DoeError, Factor, Plan, run_count, runs};
+use super::response::{Response, virtual_tests};
+use super::surface::{Surface, fit_all};
 use crate::analysis::SpeedReference;
 use crate::design::Design;
 

@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::Factor;
+use super::plan::Factor;
 
 /// One term of the quadratic model in coded variables.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
