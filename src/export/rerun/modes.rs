@@ -5,7 +5,7 @@ use rerun::RecordingStream;
 use rerun::RecordingStreamResult;
 use rerun::blueprint::{Horizontal, TextDocumentView, TimeSeriesView, Vertical};
 
-use super::{round_i64, series, style};
+use super::series::{round_i64, series, style};
 use crate::analysis::redundancy::Redundancy;
 use crate::design::Design;
 use crate::palette;

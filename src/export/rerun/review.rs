@@ -5,7 +5,7 @@
 use rerun::blueprint::{Horizontal, TextDocumentView, TimeSeriesView};
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use super::{series, style};
+use super::series::{series, style};
 use crate::analysis::compare::Comparison;
 use crate::export::compare::CompareReport;
 use crate::palette;

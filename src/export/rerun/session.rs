@@ -7,11 +7,17 @@ use std::time::SystemTime;
 use rerun::RecordingStream;
 use rerun::blueprint::Blueprint;
 
-use super::{
-    APP_ID, Analysis, ClosedLoopResult, Design, Horizontal, RecordingError, Tabs, TextDocumentView,
-    TextLogView, TimePanel, TimeSeriesView, Vertical, log_curves, m_s_to_mm_s, m3_s_to_l_min,
-    parameter_path, write_memory,
+use rerun::blueprint::{
+    Horizontal, Tabs, TextDocumentView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
+
+use super::design_export::log_curves;
+use super::paths::parameter_path;
+use super::recording::{APP_ID, RecordingError, write_memory};
+use crate::analysis::Analysis;
+use crate::analysis::dynamics::closed_loop::ClosedLoopResult;
+use crate::design::Design;
+use crate::units::{m_s_to_mm_s, m3_s_to_l_min};
 
 /// True when something accepts TCP connections at the viewer address (100 ms probe).
 ///
