@@ -8,9 +8,9 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use crate::analysis;
 use crate::io::design::DesignSource;
 use crate::io::reference::ReferenceChoice;
-use crate::io::templates::TemplateChoice;
 use crate::ui::Tab;
 
+pub use super::inputs::template_choice;
 pub use super::shared_args::{DesignArgs, ReferenceArgs, SpecArgs};
 
 /// The command line.
@@ -672,12 +672,4 @@ impl ReferenceArgs {
             ReferenceChoice::Shipped
         }
     }
-}
-
-/// The template of `--template FILE`, or the shipped one.
-#[must_use]
-pub fn template_choice(path: Option<&std::path::Path>) -> TemplateChoice {
-    path.map_or(TemplateChoice::Shipped, |p| {
-        TemplateChoice::File(p.to_path_buf())
-    })
 }

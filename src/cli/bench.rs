@@ -6,7 +6,9 @@ use std::path::Path;
 use anyhow::{Context as _, anyhow};
 
 use super::args::{AsymptoticArgs, CurvesFormat, FitArgs, ReportFormat, SpeedFromFlowArgs};
-use super::{Failure, input, internal, load_design, load_limits, load_reference, read_file};
+use super::failure::{Failure, input, internal};
+use super::inputs::{load_limits, read_file};
+use super::shared_args::{load_design, load_reference};
 use crate::analysis::Progress;
 use crate::analysis::bench::accuracy::BenchAccuracy;
 use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};

@@ -2,8 +2,8 @@
 
 use clap::Args;
 
+use super::failure::{Failure, input};
 use super::formats::ReportFormat;
-use super::{Failure, input};
 use crate::analysis::bench::campaign::{ASSUMPTIONS, Campaign, CampaignOptions, grinding_campaign};
 
 /// Arguments of `grinding-campaign`.
@@ -59,7 +59,7 @@ pub fn grinding_campaign_command(a: GrindingCampaignArgs) -> Result<String, Fail
     // supply and return.
     let servo = crate::design::presets::default_design()
         .to_servo()
-        .map_err(|e| super::internal(anyhow::anyhow!(e)))?;
+        .map_err(|e| super::failure::internal(anyhow::anyhow!(e)))?;
     let options = CampaignOptions {
         bench_sd_um: accuracy.campaign_bench_sd_um(
             2.0 * a.target_um,

@@ -5,9 +5,11 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::Args;
 
+use super::failure::{Failure, input, internal};
 use super::formats::ReportFormat;
+use super::inputs::load_template;
 use super::shared_args::ReferenceArgs;
-use super::{Failure, input, internal, load_reference, load_template};
+use super::shared_args::load_reference;
 use crate::analysis::compare::compare;
 use crate::export::compare::CompareReport;
 use crate::io::design::DesignSource;

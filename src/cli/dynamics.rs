@@ -7,7 +7,8 @@ use anyhow::{Context as _, anyhow};
 use super::args::{
     BodeArgs, CurvesFormat, ModelArg, ReachableArgs, ReportFormat, ServoModeArg, StabilityArgs,
 };
-use super::{Failure, input, internal, load_design};
+use super::failure::{Failure, input, internal};
+use super::shared_args::load_design;
 use crate::analysis::dynamics::bode;
 use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_analysis};
 use crate::analysis::dynamics::modes;
@@ -42,7 +43,7 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
     check_freqs(&freqs).map_err(input)?;
     // The template in force, with its lower limit from a measurement: the window's
     // TemplateChoice::LowerFromMeasured, one composition for both.
-    let base = super::args::template_choice(template.as_deref());
+    let base = super::inputs::template_choice(template.as_deref());
     let choice = match &template_lower_from {
         Some(path) => crate::io::templates::TemplateChoice::LowerFromMeasured {
             base: Box::new(base),
@@ -52,7 +53,7 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
     };
     let template = crate::io::templates::load(&choice)?;
     let read_measured = |path: &std::path::Path, flag: &str| -> Result<_, Failure> {
-        let text = super::read_file(path)?;
+        let text = super::inputs::read_file(path)?;
         crate::io::measured_bode::read_measured_bode(&text, &crate::io::file_label(path))
             .with_context(|| {
                 format!(

@@ -8,7 +8,9 @@ use anyhow::{Context as _, anyhow};
 use super::args::{
     DoeArgs, InverseSlotArgs, OptimizeTrapezoidArgs, PlanArg, PredesignArgs, ReportFormat,
 };
-use super::{Failure, input, internal, load_design, load_reference, load_template, read_file};
+use super::failure::{Failure, input, internal};
+use super::inputs::{load_template, read_file};
+use super::shared_args::{load_design, load_reference};
 use crate::analysis::Progress;
 use crate::analysis::explore::{doe, predesign};
 use crate::design::{Design, Param};
@@ -27,7 +29,7 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
-    let limits = super::load_limits(spec.as_deref())?;
+    let limits = super::inputs::load_limits(spec.as_deref())?;
     let targets = predesign::Targets {
         q_max_m3_s: crate::units::l_min_to_m3_s(q_max_l_min),
         restriction_step_mm: limits.manufacturing.restriction_step_mm,
@@ -243,7 +245,7 @@ pub fn inverse_slot(args: InverseSlotArgs) -> Result<String, Failure> {
     let design = load_design(&design)?;
     design.validate()?;
     let reference = load_reference(&reference)?;
-    let limits = super::load_limits(spec.as_deref())?;
+    let limits = super::inputs::load_limits(spec.as_deref())?;
     let options = InverseOptions {
         segments,
         free_vertices,
@@ -323,7 +325,7 @@ pub fn optimize_trapezoid(args: OptimizeTrapezoidArgs) -> Result<String, Failure
     let design = load_design(&design)?;
     design.validate()?;
     let reference = load_reference(&reference)?;
-    let limits = super::load_limits(spec.as_deref())?;
+    let limits = super::inputs::load_limits(spec.as_deref())?;
     let band = (
         crate::units::mm_s_to_m_s(limits.no_load_speed_min_mm_s),
         crate::units::mm_s_to_m_s(limits.no_load_speed_max_mm_s),

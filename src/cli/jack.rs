@@ -2,8 +2,8 @@
 
 use clap::Args;
 
+use super::failure::{Failure, input};
 use super::formats::ReportFormat;
-use super::{Failure, input};
 use crate::model::jack::size_jack;
 use crate::units::{bar_to_pa, dan_to_n, m2_to_mm2, n_to_dan};
 

@@ -8,9 +8,11 @@ use std::sync::atomic::{AtomicBool, AtomicUsize};
 use anyhow::anyhow;
 use clap::Args;
 
+use super::failure::{Failure, input, internal};
 use super::formats::ReportFormat;
+use super::inputs::load_template;
 use super::shared_args::{DesignArgs, ReferenceArgs};
-use super::{Failure, input, internal, load_design, load_reference, load_template};
+use super::shared_args::{load_design, load_reference};
 use crate::analysis::explore::allocate::{self, AllocateOptions};
 use crate::analysis::explore::montecarlo::{self, McResult, Tolerance};
 use crate::analysis::explore::tolerances::ToleranceSet;

@@ -3,7 +3,8 @@
 use anyhow::anyhow;
 
 use super::args::{DegradedArgs, ReportFormat, TandemArgs};
-use super::{Failure, input, internal, load_design};
+use super::failure::{Failure, input, internal};
+use super::shared_args::load_design;
 use crate::analysis::redundancy::{self, Redundancy, RedundancyError, RedundancyOptions};
 use crate::design::{Body2Section, Design, TandemSection};
 use crate::export::redundancy::{DegradedReport, TandemReport};

@@ -7,9 +7,11 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context as _, anyhow};
 use clap::Args;
 
+use super::failure::{Failure, input, internal};
 use super::formats::ReportFormat;
+use super::inputs::read_file;
 use super::shared_args::DesignArgs;
-use super::{Failure, input, internal, load_design, read_file};
+use super::shared_args::load_design;
 use crate::analysis::Progress;
 use crate::analysis::bench::servo_fit::{
     ServoFitOptions, ServoFitParam, ServoFitResult, fit_servo,

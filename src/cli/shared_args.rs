@@ -1,8 +1,14 @@
-//! The arguments several commands share: the design and the mixability reference.
+//! The arguments several commands share (the design, the mixability reference, the spec
+//! limits and their readings, the bench accuracy) and the design and reference they name.
 
 use std::path::PathBuf;
 
 use clap::Args;
+
+use super::failure::Failure;
+use super::inputs::load_limits;
+use crate::analysis::{AnalysisOptions, SpeedReference};
+use crate::design::Design;
 
 /// `--design FILE | --preset NAME`.
 #[derive(Args)]
@@ -93,8 +99,8 @@ impl SpecArgs {
     ///
     /// # Errors
     /// The limits file's error (bad input).
-    pub fn limits(&self) -> Result<crate::analysis::SpecLimits, super::Failure> {
-        let mut limits = super::load_limits(self.spec.as_deref())?;
+    pub fn limits(&self) -> Result<crate::analysis::SpecLimits, Failure> {
+        let mut limits = load_limits(self.spec.as_deref())?;
         if let Some(r) = self.dead_stroke_reading {
             limits.dead_stroke_reading = r;
         }
@@ -106,4 +112,17 @@ impl SpecArgs {
         }
         Ok(limits)
     }
+}
+
+/// The design of `--design FILE | --preset NAME`.
+pub(super) fn load_design(args: &DesignArgs) -> Result<Design, Failure> {
+    Ok(crate::io::design::load(&args.source())?)
+}
+
+/// The reference of `--reference… `, on the default grid.
+pub(super) fn load_reference(args: &ReferenceArgs) -> Result<SpeedReference, Failure> {
+    Ok(crate::io::reference::load(
+        &args.choice(),
+        AnalysisOptions::default().points,
+    )?)
 }

@@ -7,7 +7,10 @@ use anyhow::anyhow;
 #[cfg(feature = "screenshot")]
 use super::args::ScreenshotArgs;
 use super::args::{CurvesArgs, CurvesFormat, CurvesMode, ExportArgs, ReportArgs, ReportFormat};
-use super::{Failure, evaluate, input, internal, load_design, load_reference, load_template};
+use super::failure::{Failure, input, internal};
+use super::inputs::load_template;
+use super::shared_args::{load_design, load_reference};
+use super::workflow::evaluate;
 use crate::analysis::{self};
 use crate::design::presets;
 use crate::export::report::{BodeSummary, Report};
@@ -62,7 +65,7 @@ pub fn export(args: ExportArgs) -> Result<String, Failure> {
         &analysis::EvaluateOptions {
             allocation,
             to_pass: true,
-            ..super::workflow_options(&design, &limits, with_bode)
+            ..super::workflow::workflow_options(&design, &limits, with_bode)
         },
     )?;
     let export = rerun_export::DesignExport {
@@ -217,7 +220,7 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
             corners,
             allocation,
             to_pass: !no_to_pass,
-            ..super::workflow_options(&design, &limits, true)
+            ..super::workflow::workflow_options(&design, &limits, true)
         },
     )?;
     let closed_loop = closed_loop.ok_or_else(|| internal(anyhow!("closed loop missing")))?;
