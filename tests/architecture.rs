@@ -225,46 +225,54 @@ fn the_cycle_finder_finds_a_planted_cycle() {
     assert!(g.edges["e"].is_empty() && g.edges[""].is_empty());
 }
 
-/// The circles known today, each by one of its modules and its size (docs/architecture.md,
-/// "Where it stands"): issue 34 takes them apart. Only to shrink: a new circle, a known
-/// one that grew or merged with another, and a known one that is gone all fail.
-const KNOWN_CIRCLES: &[(&str, usize)] = &[KNOWN_UI_CIRCLE];
-
-/// The window's circle: `ui::app`, its store, and the panels that import them.
-const KNOWN_UI_CIRCLE: (&str, usize) = ("ui::app", 15);
-
 #[test]
 fn no_import_cycle_of_any_length() {
     let sets = module_graph::graph(Path::new("src")).strongly_connected();
-    let mut wrong = Vec::new();
-    for (cycle, all) in &sets {
-        let known = KNOWN_CIRCLES
-            .iter()
-            .find(|(member, _)| all.iter().any(|m| m == member));
-        match known {
-            Some((_, size)) if all.len() <= *size => {}
-            _ => wrong.push(format!(
-                "{}\n    ({} modules{}: {})",
+    assert!(
+        sets.is_empty(),
+        "import cycles among src/ modules (one cycle through each set, then all its \
+         modules):\n{}",
+        sets.iter()
+            .map(|(cycle, all)| format!(
+                "{}\n    ({} modules: {})",
                 cycle.join(" → "),
                 all.len(),
-                known.map_or(String::new(), |(m, n)| format!(
-                    ", more than the {n} known with {m}"
-                )),
                 all.join(", ")
-            )),
-        }
-    }
-    for (member, _) in KNOWN_CIRCLES {
-        if !sets.iter().any(|(_, all)| all.iter().any(|m| m == member)) {
-            wrong.push(format!(
-                "the known circle through {member} is gone: take it off KNOWN_CIRCLES"
-            ));
+            ))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}
+
+#[test]
+fn the_window_layers_point_down() {
+    // docs/architecture.md: panels and tools never reach the app shell; tools see no
+    // panel and not the store; the store sees no panel and not the shell; commands are
+    // plain data below the panels (naming the store's plain settings types, as Tab).
+    let g = module_graph::graph(Path::new("src"));
+    let under = |m: &str, root: &str| m == root || m.starts_with(&format!("{root}::"));
+    let rules: [(&str, &[&str]); 4] = [
+        ("ui::panels", &["ui::app"]),
+        ("ui::tools", &["ui::app", "ui::panels", "ui::store"]),
+        ("ui::store", &["ui::app", "ui::panels"]),
+        ("ui::command", &["ui::app", "ui::panels"]),
+    ];
+    let mut wrong = Vec::new();
+    for (from, edges) in &g.edges {
+        for (layer, forbidden) in &rules {
+            if !under(from, layer) {
+                continue;
+            }
+            for to in edges {
+                if forbidden.iter().any(|f| under(to, f)) {
+                    wrong.push(format!("{from} → {to}"));
+                }
+            }
         }
     }
     assert!(
         wrong.is_empty(),
-        "import cycles among src/ modules (one cycle through each set, then all its \
-         modules):\n{}",
+        "imports against the window's layers:\n{}",
         wrong.join("\n")
     );
 }

@@ -4,6 +4,7 @@
 mod app;
 pub mod apply;
 pub mod closed_loop;
+pub mod command;
 pub mod dialogs;
 pub(crate) mod drawings;
 mod history;
@@ -14,6 +15,8 @@ mod plots;
 pub mod recompute;
 #[cfg(feature = "screenshot")]
 pub mod screenshot;
+pub mod sheet_view;
+pub mod store;
 pub mod tools;
 mod widgets;
 pub mod worker;

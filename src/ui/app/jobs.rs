@@ -7,6 +7,7 @@ use super::{
     Arc, ClosedLoopOutput, DesignerApp, Duration, JobKey, Pin, Results, palette, spec_panel,
 };
 use crate::ui::recompute::{Published, RedundancyRequest, Request, Revision};
+use crate::ui::store::{Inputs, SpecKey};
 
 impl DesignerApp {
     /// While the corners are shown, computes them for the design in the window once (a
@@ -457,21 +458,3 @@ impl DesignerApp {
 /// How long the design must stay unchanged (a slider at rest) before the slider marks and,
 /// off the Redundancy tab, the redundancy analysis start: a frame and a half at 60 Hz.
 const LATER_STAGES_QUIET: Duration = Duration::from_millis(25);
-
-/// The inputs besides the design that stage 1 reads.
-#[derive(Clone, Debug, PartialEq)]
-pub(super) struct Inputs {
-    limits: crate::analysis::SpecLimits,
-    reference: usize,
-    seized_at_m: Option<f64>,
-    measured: u64,
-    flow_test: u64,
-}
-
-/// What the spec sheet joins: it is rebuilt when this changes.
-#[derive(Clone, Debug, PartialEq)]
-pub(super) struct SpecKey {
-    results: Option<(Revision, Option<Revision>)>,
-    closed_loop: u64,
-    limits: crate::analysis::SpecLimits,
-}

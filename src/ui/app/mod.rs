@@ -7,7 +7,6 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use egui::{Key, KeyboardShortcut, Modifiers, RichText, Ui};
-use serde::{Deserialize, Serialize};
 
 mod apply;
 mod commands;
@@ -15,9 +14,9 @@ mod files;
 mod frame;
 mod jobs;
 mod recording;
-mod store;
 
-pub use store::{RecordingSettings, Results, Settings, Store, Timings};
+pub use crate::ui::command::Command;
+pub use crate::ui::store::{RecordingSettings, Results, Settings, Store, Tab, Timings};
 
 use super::closed_loop::{ClosedLoopOutput, ClosedLoopState, JobKey, TemplateChoice};
 use super::dialogs::{Backend, FileDialogs, Purpose};
@@ -51,171 +50,6 @@ const EXPORT_RRD: KeyboardShortcut =
 const MAX_RECENT: usize = 8;
 
 pub use crate::io::reference::ReferenceChoice;
-
-/// Central views (also the command line's `screenshot --view`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-pub enum Tab {
-    /// All plots.
-    #[default]
-    Overview,
-    /// Speed gain and mixability.
-    SpeedGain,
-    /// Flow gain.
-    FlowGain,
-    /// Pressure gain.
-    PressureGain,
-    /// Internal leakage.
-    Leakage,
-    /// Load/speed diagram.
-    LoadSpeed,
-    /// Tandem bodies and degraded modes (SPEC §13).
-    Redundancy,
-    /// Small-base sweep.
-    Sweep,
-    /// Closed-loop Bode diagram.
-    Bode,
-    /// Closed-loop time response.
-    TimeResponse,
-    /// The reachable amplitude–frequency domain (SPEC §15, E17).
-    Reachable,
-    /// The stability matrix (SPEC §15).
-    Stability,
-    /// Measured curves, model update, asymptotic method.
-    TestBench,
-    /// Pre-design, DOE, Monte Carlo, trapezoid optimiser.
-    Exploration,
-    /// Two designs side by side (SPEC §17).
-    Compare,
-}
-
-impl Tab {
-    /// Every tab with its label, in the order of the tab bar.
-    pub const ALL: [(Self, &'static str); 15] = [
-        (Self::Overview, "Overview"),
-        (Self::SpeedGain, "Speed gain"),
-        (Self::FlowGain, "Flow gain"),
-        (Self::PressureGain, "Pressure gain"),
-        (Self::Leakage, "Leakage"),
-        (Self::LoadSpeed, "Load/speed"),
-        (Self::Redundancy, "Redundancy"),
-        (Self::Sweep, "Trapezoid sweep"),
-        (Self::Bode, "Bode"),
-        (Self::TimeResponse, "Time response"),
-        (Self::Reachable, "Reachable domain"),
-        (Self::Stability, "Stability"),
-        (Self::TestBench, "Test bench"),
-        (Self::Exploration, "Exploration"),
-        (Self::Compare, "Compare"),
-    ];
-}
-
-/// Intents from menus, shortcuts and panels, applied after the frame.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Command {
-    /// Start from the default design.
-    New,
-    /// Put a tool's design result in the design (asked first when stale).
-    ApplyResult(Box<crate::ui::apply::DesignResult>),
-    /// Open a design through a dialog.
-    OpenDialog,
-    /// Open this design file.
-    OpenPath(PathBuf),
-    /// Load a preset.
-    LoadPreset(String),
-    /// Save to the current file (or ask for one).
-    Save,
-    /// Save under a new name.
-    SaveAs,
-    /// Export the current curves as CSV through a dialog.
-    ExportCsv,
-    /// Undo the last edit.
-    Undo,
-    /// Redo.
-    Redo,
-    /// Use this reference.
-    SetReference(ReferenceChoice),
-    /// Pick a reference design file through a dialog.
-    PickReferenceDesign,
-    /// Pick a measured reference CSV through a dialog.
-    PickReferenceCsv,
-    /// Pin the current design.
-    Pin,
-    /// Compare the current design with a pin, a preset, a file or its adapted valve.
-    Compare(crate::ui::panels::compare::CompareWith),
-    /// Pick the design file to compare with through a dialog.
-    PickCompareFile,
-    /// Cancel the comparison.
-    CancelCompare,
-    /// Show (true) or hide pin `k`.
-    ShowPin(usize, bool),
-    /// Rename pin `k`.
-    RenamePin(usize, String),
-    /// Remove pin `k`.
-    RemovePin(usize),
-    /// Start the small-base sweep.
-    StartSweep,
-    /// Cancel the sweep.
-    CancelSweep,
-    /// Start the reachable domain's dynamic-boundary search.
-    StartBoundary,
-    /// Cancel it.
-    CancelBoundary,
-    /// Run the stability matrix.
-    StartStability,
-    /// Cancel the stability matrix.
-    CancelStability,
-    /// Show run K's time trace on the Stability tab.
-    SelectStabilityRun(usize),
-    /// Show (and compute) the sheet at the temperature corners, or hide it.
-    ShowCorners(bool),
-    /// Search what would make each failing item pass (SPEC §18), on a worker.
-    FindToPass,
-    /// Cancel that search.
-    CancelToPass,
-    /// Pick a Bode template file through a dialog.
-    PickTemplate,
-    /// Use the shipped provisional template.
-    ShippedTemplate,
-    /// Load a measured frequency response through a dialog (drawn over the Bode plots).
-    PickMeasuredBode,
-    /// Take the measured frequency response off the Bode plots.
-    ClearMeasuredBode,
-    /// Use the template in force with its lower limits from the measured response.
-    TemplateLowerFromMeasured,
-    /// Export the current design as a Rerun recording through a dialog.
-    ExportRrd,
-    /// Start or stop recording the session.
-    ToggleRecording,
-    /// Save the session recording through a dialog.
-    SaveSession,
-    /// Use this kind of file dialog.
-    SetFileDialogs(Backend),
-    /// A spec-limits editor action.
-    Limits(spec_panel::LimitsAction),
-    /// A test-bench tab action.
-    Bench(BenchAction),
-    /// The test bench's valve flow-gain section (SPEC E16).
-    FlowTest(FlowTestAction),
-    /// The test bench's servo-bench section (SPEC §17).
-    ServoBench(crate::ui::panels::servo_bench::ServoBenchAction),
-    /// An exploration tab action.
-    Explore(ExploreAction),
-    /// Close the window (asking about unsaved edits).
-    Quit,
-    /// A panel's edit of the design (a slider's step; a drag is committed to the history
-    /// as one edit when the pointer is released).
-    SetDesign(Box<Design>),
-    /// The Redundancy tab's mode and seized position.
-    SetRedundancy(crate::ui::panels::redundancy::RedundancySettings),
-    /// The Bode and Time response tabs' closed-loop settings.
-    SetClosedLoop(Box<crate::ui::closed_loop::ClosedLoopSettings>),
-    /// The small-base sweep's range.
-    SetSweep(crate::analysis::statics::sweep::SweepSpec),
-    /// The design panel's options.
-    SetDesignPanel(crate::ui::panels::design::DesignPanel),
-    /// The opening under the pointer on a plot (% of x_max), shared by the panels.
-    Hover(f64),
-}
 
 /// What waits for the user's answer about unsaved edits.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,6 +1,7 @@
 //! The design panel (left): every design parameter, grouped and collapsible, with units,
 //! typed values, error lines, the live slot drawing and the spool/sleeve schematic.
 
+pub use crate::ui::store::DesignPanel;
 use egui::{CollapsingHeader, RichText, Ui};
 
 use crate::analysis::Figures;
@@ -10,14 +11,6 @@ use crate::model::fluid::{density_at, temperature_for_viscosity_c, walther_visco
 use crate::ui::drawings;
 
 use crate::ui::widgets::{ERROR, Fields, error_line, param, param_as, param_u32, slider};
-
-/// Panel state that is not part of the design.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct DesignPanel {
-    /// The four radii move together.
-    pub lock_radii: bool,
-}
 
 /// What the panel shows besides the design.
 pub struct PanelInputs<'a> {

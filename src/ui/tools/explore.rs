@@ -1,5 +1,5 @@
 //! The Exploration tab's tools (pre-design, DOE, Monte Carlo, optimiser, inverse design):
-//! which one, and what its result is called.
+//! which one and what its result is called.
 
 /// Which tool is shown.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -30,3 +30,6 @@ impl Tool {
         }
     }
 }
+
+/// Most model evaluations of the trapezoid optimiser.
+pub const OPTIMIZER_EVALUATIONS: usize = 300;

@@ -4,8 +4,11 @@
 
 pub mod compare;
 pub mod corners;
+pub mod exploration;
 pub mod explore;
 pub mod flow_test;
+pub mod inverse;
+pub mod montecarlo;
 pub mod reachable;
 pub mod redundancy;
 pub mod servo_bench;

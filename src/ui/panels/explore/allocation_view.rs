@@ -5,11 +5,16 @@
 
 use egui_plot::{HoverPosition, Legend, Line, Plot, Points};
 
-use super::{AllocateRequest, ExploreAction, ExplorePanel, Grid, RichText, Ui, color, palette};
+use super::form::ExplorePanel;
 use crate::analysis::explore::allocate::{Allocation, Importance};
 use crate::analysis::explore::tolerances::COST_ASSUMPTION;
+use crate::palette;
+use crate::ui::tools::exploration::AllocateRequest;
+use crate::ui::tools::exploration::ExploreAction;
+use crate::ui::widgets::color;
 use crate::ui::widgets::{ERROR, WARNING, hover_text};
 use crate::units::format_sig;
+use egui::{Grid, RichText, Ui};
 
 impl ExplorePanel {
     /// The allocation's row: target, *Allocate tolerances* (or its progress and *Cancel

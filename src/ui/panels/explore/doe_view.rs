@@ -1,11 +1,17 @@
 //! The design-of-experiments view: factors and levels, plan, responses with their goals,
 //! and the results (surfaces, optimum, desirability curve and contour).
 
-use super::{
-    Corner, Design, Desirability, DoeOutput, ERROR, ExploreAction, ExplorePanel, Factor, Goal,
-    Grid, Heatmap, Legend, Line, Param, Plan, Plot, PlotPoint, Points, RichText, Tool, Ui, color,
-    doe, field, levels_text, palette,
+use super::form::{ExplorePanel, field, levels_text};
+use crate::analysis::explore::doe::{
+    self, Desirability, DoeStudy as DoeOutput, Factor, Goal, Plan,
 };
+use crate::design::{Design, Param};
+use crate::palette;
+use crate::ui::tools::exploration::ExploreAction;
+use crate::ui::tools::explore::Tool;
+use crate::ui::widgets::{ERROR, color};
+use egui::{Grid, RichText, Ui};
+use egui_plot::{Corner, Heatmap, Legend, Line, Plot, PlotPoint, Points};
 
 impl ExplorePanel {
     pub(super) fn doe_controls(&mut self, ui: &mut Ui, design: &Design) {

@@ -5,176 +5,30 @@
 
 mod allocation_view;
 mod doe_view;
+mod form;
 mod inverse_view;
 mod montecarlo_view;
-mod results;
 
-pub use inverse_view::{InverseOutput, InversePanel};
-pub use montecarlo_view::{Histogram, ItemView, McView};
-pub use results::{AllocateRequest, Exploration, ExploreRequest, RunContext};
+pub use crate::ui::tools::exploration::{AllocateRequest, Exploration, ExploreRequest, RunContext};
+pub use crate::ui::tools::inverse::InverseOutput;
+pub use crate::ui::tools::montecarlo::{Histogram, ItemView, McView};
+use form::levels_text;
+pub use form::{ExplorePanel, ResponseChoice};
+pub use inverse_view::InversePanel;
 
 use egui::{Grid, RichText, ScrollArea, Ui};
-use egui_plot::{Bar, BarChart, Corner, Heatmap, Legend, Line, Plot, PlotPoint, Points};
 
-use crate::analysis::explore::doe::{self, Desirability, Factor, Goal, Plan, Response};
-use crate::analysis::explore::montecarlo::{Dist, McResult};
+use crate::analysis::explore::doe::{self, Desirability, Factor, Goal, Response};
 use crate::analysis::explore::predesign::PreDesign;
-use crate::analysis::explore::tolerances::ToleranceSet;
-use crate::design::{Design, Param};
 use crate::palette;
 use crate::ui::app::{Command, Store};
 use crate::ui::widgets::{ERROR, WARNING, color};
 
-/// Most model evaluations of the trapezoid optimiser.
-pub const OPTIMIZER_EVALUATIONS: usize = 300;
-
-pub use crate::ui::tools::explore::Tool;
+pub use crate::ui::tools::exploration::ExploreAction;
+pub use crate::ui::tools::explore::{OPTIMIZER_EVALUATIONS, Tool};
 
 /// A finished DOE (the analysis' study).
 pub use crate::analysis::explore::doe::DoeStudy as DoeOutput;
-
-/// What the tab asks the app to do.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ExploreAction {
-    /// Start a tool with these settings.
-    Run(Box<ExploreRequest>),
-    /// Cancel the tool's job.
-    Cancel(Tool),
-    /// Make this tool's result the design (one undoable edit; asked first when the
-    /// design changed since the tool's job started).
-    Apply(Tool, Box<Design>),
-    /// Export the last result of the tool as CSV.
-    ExportCsv(Tool),
-    /// Import real test results for the DOE (CSV).
-    ImportDoeResults,
-    /// Allocate the tolerances (SPEC §16) on a worker.
-    Allocate(Box<AllocateRequest>),
-    /// Cancel the allocation.
-    CancelAllocation,
-    /// Make these the Monte Carlo's tolerances (one edit, undone by *Undo apply*).
-    ApplyTolerances(Box<ToleranceSet>),
-    /// Restore the tolerances from before the last *Apply*.
-    UndoTolerances,
-    /// Save the tolerances as a tolerance file (TOML).
-    SaveTolerances,
-    /// Open a tolerance file (TOML).
-    OpenTolerances,
-}
-
-/// The exploration tab: what its forms hold (the tool shown, each tool's settings). Its
-/// jobs and results are the store's ([`Exploration`]); it draws them and returns intents.
-pub struct ExplorePanel {
-    /// Shown tool.
-    pub tool: Tool,
-    /// Pre-design: trapezoid (with `a_mm`) instead of a rectangle.
-    pub trapezoid: bool,
-    /// Pre-design: small base of the trapezoid (mm).
-    pub a_mm: f64,
-    /// Pre-design: seized consumption target (L/min).
-    pub q_max_l_min: f64,
-    /// DOE factors.
-    pub factors: Vec<Factor>,
-    /// Level text being edited per factor.
-    pub level_text: Vec<String>,
-    /// DOE plan.
-    pub plan: Plan,
-    /// DOE responses with their goals (None: not used).
-    pub responses: Vec<ResponseChoice>,
-    /// Monte Carlo samples.
-    pub samples: usize,
-    /// Monte Carlo seed.
-    pub seed: u64,
-    /// Tolerances, with their classes and costs (SPEC §16).
-    pub tolerances: ToleranceSet,
-    /// The allocation's target yield (%).
-    pub target_yield_pct: f64,
-    /// The allocation's importance widening (1: plain sampling; SPEC §16).
-    pub importance_widening: f64,
-    /// The tolerances before the last *Apply allocated tolerances* (what *Undo apply*
-    /// restores).
-    pub tolerances_before_apply: Option<ToleranceSet>,
-    /// Optimiser: keep the Bode diagram inside the template.
-    pub with_bode: bool,
-    /// Factor shown on the desirability curve.
-    pub curve_factor: usize,
-    /// Inverse slot design's settings.
-    pub inverse: InversePanel,
-    /// Why the last Run started nothing (a DOE without factors, a plan too large).
-    pub refused: Option<String>,
-}
-
-/// A response of the DOE, whether it is used, and its desirability goal.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ResponseChoice {
-    /// The response.
-    pub response: Response,
-    /// Used in the DOE.
-    pub used: bool,
-    /// Its goal.
-    pub goal: Desirability,
-    /// The goal is the spec limits' default and follows them (false once edited).
-    pub from_spec: bool,
-}
-
-impl Default for ExplorePanel {
-    fn default() -> Self {
-        let factors = vec![
-            Factor {
-                param: Param::SmallBaseMm,
-                levels: vec![0.6, 0.8, 1.0],
-                discrete: false,
-            },
-            Factor {
-                param: Param::DiameterMm,
-                levels: vec![1.1, 1.15, 1.2],
-                discrete: false,
-            },
-        ];
-        let level_text = factors.iter().map(|f| levels_text(&f.levels)).collect();
-        Self {
-            tool: Tool::PreDesign,
-            trapezoid: false,
-            a_mm: 0.8,
-            q_max_l_min: 4.0,
-            factors,
-            level_text,
-            plan: Plan::FullFactorial,
-            responses: Response::ALL
-                .iter()
-                .map(|r| ResponseChoice {
-                    response: *r,
-                    used: matches!(
-                        r,
-                        Response::NoLoadSpeedExtension
-                            | Response::NoLoadSpeedRetraction
-                            | Response::WorstDv
-                            | Response::DeadStroke
-                    ),
-                    goal: doe::default_goal(*r, &crate::analysis::SpecLimits::default()),
-                    from_spec: true,
-                })
-                .collect(),
-            samples: 1000,
-            seed: 1,
-            tolerances: ToleranceSet::default(),
-            target_yield_pct: 99.0,
-            importance_widening: 1.0,
-            tolerances_before_apply: None,
-            with_bode: false,
-            curve_factor: 0,
-            inverse: InversePanel::default(),
-            refused: None,
-        }
-    }
-}
-
-fn levels_text(levels: &[f64]) -> String {
-    levels
-        .iter()
-        .map(ToString::to_string)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
 
 impl ExplorePanel {
     /// The spec limits changed: the DOE goals that follow them are derived again.
@@ -526,11 +380,4 @@ fn predesign_results(ui: &mut Ui, p: &PreDesign) -> Option<ExploreAction> {
                 });
         });
     action
-}
-
-/// A plain labelled number (goal limits, distribution parameters).
-pub(super) fn field(ui: &mut Ui, name: &str, v: &mut f64) {
-    let l = ui.label(name);
-    ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
-        .labelled_by(l.id);
 }

@@ -18,8 +18,10 @@ use crate::design::Design;
 use crate::export::markdown::{doe_markdown, mc_markdown, predesign_markdown};
 use crate::ui::worker::{Job, Wake};
 
-use super::inverse_view::{InverseOutput, start_inverse};
-use super::{DoeOutput, McView, OPTIMIZER_EVALUATIONS, Tool};
+use super::explore::{OPTIMIZER_EVALUATIONS, Tool};
+use super::inverse::{InverseOutput, start_inverse};
+use super::montecarlo::McView;
+use crate::analysis::explore::doe::DoeStudy as DoeOutput;
 
 /// A tool to run with its settings (from the tab's forms).
 #[derive(Clone, Debug, PartialEq)]
@@ -505,4 +507,32 @@ impl Exploration {
                 .map(|o| crate::export::inverse::to_csv(&o.result)),
         }
     }
+}
+
+/// What the tab asks the app to do.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExploreAction {
+    /// Start a tool with these settings.
+    Run(Box<ExploreRequest>),
+    /// Cancel the tool's job.
+    Cancel(Tool),
+    /// Make this tool's result the design (one undoable edit; asked first when the
+    /// design changed since the tool's job started).
+    Apply(Tool, Box<Design>),
+    /// Export the last result of the tool as CSV.
+    ExportCsv(Tool),
+    /// Import real test results for the DOE (CSV).
+    ImportDoeResults,
+    /// Allocate the tolerances (SPEC §16) on a worker.
+    Allocate(Box<AllocateRequest>),
+    /// Cancel the allocation.
+    CancelAllocation,
+    /// Make these the Monte Carlo's tolerances (one edit, undone by *Undo apply*).
+    ApplyTolerances(Box<ToleranceSet>),
+    /// Restore the tolerances from before the last *Apply*.
+    UndoTolerances,
+    /// Save the tolerances as a tolerance file (TOML).
+    SaveTolerances,
+    /// Open a tolerance file (TOML).
+    OpenTolerances,
 }

@@ -9,7 +9,6 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Tab, jobs};
 use crate::analysis::dynamics::templates::Template;
 use crate::analysis::statics::sweep::SweepSpec;
 use crate::analysis::{Analysis, SpeedReference};
@@ -19,8 +18,6 @@ use crate::io::reference::ReferenceChoice;
 use crate::ui::closed_loop::ClosedLoopSettings;
 use crate::ui::dialogs::Backend;
 use crate::ui::history::History;
-use crate::ui::panels::design::DesignPanel;
-use crate::ui::panels::spec as spec_panel;
 use crate::ui::plots::{self, Pin};
 use crate::ui::recompute::Revision;
 
@@ -75,7 +72,7 @@ pub struct Settings {
     /// Closed-loop tool settings.
     pub closed_loop: ClosedLoopSettings,
     /// The Redundancy tab's mode and seized position.
-    pub redundancy: crate::ui::panels::redundancy::RedundancySettings,
+    pub redundancy: crate::ui::tools::redundancy::RedundancySettings,
     /// The central view.
     pub tab: Tab,
 }
@@ -96,13 +93,13 @@ pub struct Results {
     /// this result once it arrived, of an earlier one (shown greyed) until then.
     pub redundancy: Option<(Revision, crate::analysis::redundancy::Redundancy)>,
     /// The reachable domain's view (SPEC §15, E17), with the redundancy and like it.
-    pub reachable: Option<(Revision, crate::ui::panels::reachable::ReachableView)>,
+    pub reachable: Option<(Revision, crate::ui::tools::reachable::ReachableView)>,
 }
 
 impl Results {
     /// The reachable domain of these results, once it arrived.
     #[must_use]
-    pub fn current_reachable(&self) -> Option<&crate::ui::panels::reachable::ReachableView> {
+    pub fn current_reachable(&self) -> Option<&crate::ui::tools::reachable::ReachableView> {
         self.reachable
             .as_ref()
             .filter(|(r, _)| *r == self.revision)
@@ -136,13 +133,13 @@ pub struct Timings {
 pub struct Store {
     /// The design being edited.
     pub design: Design,
-    pub(super) history: History,
-    pub(super) saved: Option<Design>,
+    pub(crate) history: History,
+    pub(crate) saved: Option<Design>,
     /// Its file.
     pub path: Option<PathBuf>,
     /// Persisted settings.
     pub settings: Settings,
-    pub(super) reference: Arc<SpeedReference>,
+    pub(crate) reference: Arc<SpeedReference>,
     /// The reference could not be loaded (the previous one stays).
     pub reference_error: Option<String>,
     /// Last valid results.
@@ -150,22 +147,22 @@ pub struct Store {
     /// Validation errors of the current design.
     pub errors: Option<ValidationErrors>,
     /// The inputs' revision (design edits, other inputs' changes).
-    pub(super) revision: Revision,
+    pub(crate) revision: Revision,
     /// The design the revision was last bumped for.
-    pub(super) requested_design: Option<Design>,
+    pub(crate) requested_design: Option<Design>,
     /// The other inputs the revision was last bumped for.
-    pub(super) requested_inputs: Option<jobs::Inputs>,
+    pub(crate) requested_inputs: Option<Inputs>,
     /// The revision last asked of the pipeline.
-    pub(super) requested: Option<Revision>,
+    pub(crate) requested: Option<Revision>,
     /// The slider marks of invalid ranges (of the current design, or the previous one
     /// while they are computed).
     pub marks: Option<Arc<crate::ui::recompute::Marks>>,
     /// Why the last redundancy analysis failed.
     pub redundancy_message: Option<String>,
     /// The spec sheet's rows as drawn.
-    pub(super) spec_view: spec_panel::SpecView,
+    pub(crate) spec_view: crate::ui::sheet_view::SpecView,
     /// What the spec sheet was last built from.
-    pub(super) spec_key: Option<jobs::SpecKey>,
+    pub(crate) spec_key: Option<SpecKey>,
     /// Pinned designs.
     pub pins: Vec<Pin>,
     /// The spec checklist shown (static items, plus the closed-loop ones when current).
@@ -177,42 +174,42 @@ pub struct Store {
     /// results' design: rebuilt with the spec sheet.
     pub jack_check: Option<Result<crate::analysis::statics::jack_sizing::JackCheck, String>>,
     /// The Bode template in force (loaded when chosen, not per frame).
-    pub(super) template: Template,
+    pub(crate) template: Template,
     /// Timings.
     pub timings: Timings,
     /// The opening under the pointer on the plots (% of x_max): the drawings' cursor.
     pub cursor_pct: f64,
     /// The exploration tools' jobs and last results.
-    pub explore: crate::ui::panels::explore::Exploration,
+    pub explore: crate::ui::tools::exploration::Exploration,
     /// The small-base sweep's job and last result.
-    pub sweep: crate::ui::panels::sweep::SweepState,
+    pub sweep: crate::ui::tools::sweep::SweepState,
     /// A measured frequency response drawn over the Bode plots (SPEC §15).
     pub measured_bode: Option<crate::analysis::dynamics::measured::MeasuredBode>,
     /// Its file (what *Lower limit from measured* builds the template from).
     pub measured_bode_path: Option<PathBuf>,
     /// The reachable domain's dynamic-boundary search and its last result.
-    pub boundary: crate::ui::panels::reachable::BoundaryState,
+    pub boundary: crate::ui::tools::reachable::BoundaryState,
     /// The comparison of two designs (SPEC §17): its job and last view.
-    pub compare: crate::ui::panels::compare::CompareState,
+    pub compare: crate::ui::tools::compare::CompareState,
     /// The stability matrix's job and last result.
-    pub stability: crate::ui::panels::stability::StabilityState,
+    pub stability: crate::ui::tools::stability::StabilityState,
     /// The run of the stability matrix whose trace the tab shows.
     pub stability_run: usize,
     /// The sheet at the temperature corners: its job and last table.
-    pub corners: crate::ui::panels::corners::CornersState,
+    pub corners: crate::ui::tools::corners::CornersState,
     /// Whether the sheet panel shows (and keeps computing) the corners.
     pub corners_shown: bool,
     /// What would make each failing item pass (SPEC §18): its job and last result.
-    pub to_pass: crate::ui::panels::to_pass::ToPassState,
+    pub to_pass: crate::ui::tools::to_pass::ToPassState,
     /// The closed loop's job and last result (Bode, small-amplitude test, time response).
     pub closed_loop: crate::ui::closed_loop::ClosedLoopState,
     /// The test bench's measurement, the model at its openings, the fit and the grinding
     /// history.
-    pub bench: crate::ui::panels::test_bench::BenchState,
+    pub bench: crate::ui::tools::test_bench::BenchState,
     /// The test bench's valve flow-gain test and its prediction (SPEC E16).
-    pub flow_test: crate::ui::panels::flow_test::FlowTestState,
+    pub flow_test: crate::ui::tools::flow_test::FlowTestState,
     /// The test bench's servo-bench data and fit (SPEC §17).
-    pub servo_bench: crate::ui::panels::servo_bench::ServoBenchState,
+    pub servo_bench: crate::ui::tools::servo_bench::ServoBenchState,
     /// The last applied tool result's start design and the design it made (the one
     /// Apply rule, [`crate::ui::apply::Baseline`]).
     pub last_applied: Option<(Design, Design)>,
@@ -275,16 +272,16 @@ impl Store {
 
     /// The spec sheet's rows as drawn.
     #[must_use]
-    pub fn spec_view(&self) -> &spec_panel::SpecView {
+    pub fn spec_view(&self) -> &crate::ui::sheet_view::SpecView {
         &self.spec_view
     }
 
     /// What the window's sheet is made of besides the design: the inputs a search for
     /// what would pass runs against, and is current for.
     #[must_use]
-    pub fn to_pass_inputs(&self) -> crate::ui::panels::to_pass::ToPassInputs {
+    pub fn to_pass_inputs(&self) -> crate::ui::tools::to_pass::ToPassInputs {
         let c = &self.settings.closed_loop;
-        crate::ui::panels::to_pass::ToPassInputs {
+        crate::ui::tools::to_pass::ToPassInputs {
             limits: self.settings.limits.clone(),
             reference: self.reference.clone(),
             template: self.template.clone(),
@@ -306,4 +303,87 @@ impl Store {
             if self.unsaved() { " *" } else { "" }
         )
     }
+}
+
+/// Central views (also the command line's `screenshot --view`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+pub enum Tab {
+    /// All plots.
+    #[default]
+    Overview,
+    /// Speed gain and mixability.
+    SpeedGain,
+    /// Flow gain.
+    FlowGain,
+    /// Pressure gain.
+    PressureGain,
+    /// Internal leakage.
+    Leakage,
+    /// Load/speed diagram.
+    LoadSpeed,
+    /// Tandem bodies and degraded modes (SPEC §13).
+    Redundancy,
+    /// Small-base sweep.
+    Sweep,
+    /// Closed-loop Bode diagram.
+    Bode,
+    /// Closed-loop time response.
+    TimeResponse,
+    /// The reachable amplitude–frequency domain (SPEC §15, E17).
+    Reachable,
+    /// The stability matrix (SPEC §15).
+    Stability,
+    /// Measured curves, model update, asymptotic method.
+    TestBench,
+    /// Pre-design, DOE, Monte Carlo, trapezoid optimiser.
+    Exploration,
+    /// Two designs side by side (SPEC §17).
+    Compare,
+}
+
+impl Tab {
+    /// Every tab with its label, in the order of the tab bar.
+    pub const ALL: [(Self, &'static str); 15] = [
+        (Self::Overview, "Overview"),
+        (Self::SpeedGain, "Speed gain"),
+        (Self::FlowGain, "Flow gain"),
+        (Self::PressureGain, "Pressure gain"),
+        (Self::Leakage, "Leakage"),
+        (Self::LoadSpeed, "Load/speed"),
+        (Self::Redundancy, "Redundancy"),
+        (Self::Sweep, "Trapezoid sweep"),
+        (Self::Bode, "Bode"),
+        (Self::TimeResponse, "Time response"),
+        (Self::Reachable, "Reachable domain"),
+        (Self::Stability, "Stability"),
+        (Self::TestBench, "Test bench"),
+        (Self::Exploration, "Exploration"),
+        (Self::Compare, "Compare"),
+    ];
+}
+
+/// The inputs besides the design that stage 1 reads.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Inputs {
+    pub(crate) limits: crate::analysis::SpecLimits,
+    pub(crate) reference: usize,
+    pub(crate) seized_at_m: Option<f64>,
+    pub(crate) measured: u64,
+    pub(crate) flow_test: u64,
+}
+
+/// What the spec sheet joins: it is rebuilt when this changes.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct SpecKey {
+    pub(crate) results: Option<(Revision, Option<Revision>)>,
+    pub(crate) closed_loop: u64,
+    pub(crate) limits: crate::analysis::SpecLimits,
+}
+
+/// The design panel's own settings (not part of the design), kept with the session.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct DesignPanel {
+    /// The four radii move together.
+    pub lock_radii: bool,
 }
