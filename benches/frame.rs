@@ -44,9 +44,9 @@ fn harness() -> H {
 fn settle(h: &mut H) {
     for _ in 0..6000 {
         let app = h.state();
-        if !(app.store.closed_loop.is_running()
-            || app.store.explore.running()
-            || app.store.bench.fitting()
+        if !(app.tools.closed_loop.is_running()
+            || app.tools.explore.running()
+            || app.tools.bench.fitting()
             || app.computing())
         {
             break;
@@ -130,8 +130,8 @@ fn montecarlo(c: &mut Criterion) {
         let m = scaled(&base, n);
         // As the worker does: the view is built once with the result.
         let view = McView::new(&m);
-        h.state_mut().store.explore.mc = Some(m);
-        h.state_mut().store.explore.mc_view = Some(view);
+        h.state_mut().tools.explore.mc = Some(m);
+        h.state_mut().tools.explore.mc_view = Some(view);
         h.run_steps(2);
         group.bench_function(BenchmarkId::from_parameter(n), |b| {
             b.iter(|| frame(&mut h));
@@ -203,10 +203,10 @@ fn test_bench(c: &mut Criterion) {
     ));
     h.step();
     settle(&mut h);
-    assert!(h.state().store.bench.fit.is_some(), "a fit result is shown");
+    assert!(h.state().tools.bench.fit.is_some(), "a fit result is shown");
     assert_eq!(
         h.state()
-            .store
+            .tools
             .bench
             .measured
             .as_ref()
@@ -266,7 +266,7 @@ fn frame_doe(c: &mut Criterion) {
     h.step();
     settle(&mut h);
     assert_eq!(
-        h.state().store.explore.doe.as_ref().map(|d| d.runs.len()),
+        h.state().tools.explore.doe.as_ref().map(|d| d.runs.len()),
         Some(729)
     );
     c.bench_function("frame_doe_6x3", |b| {

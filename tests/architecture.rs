@@ -247,14 +247,14 @@ fn no_import_cycle_of_any_length() {
 #[test]
 fn the_window_layers_point_down() {
     // docs/architecture.md: panels and tools never reach the app shell; tools see no
-    // panel and not the store; the store sees no panel and not the shell; commands are
+    // panel and not the store; the store sees no panel, no tool and not the shell; commands are
     // plain data below the panels (naming the store's plain settings types, as Tab).
     let g = module_graph::graph(Path::new("src"));
     let under = |m: &str, root: &str| m == root || m.starts_with(&format!("{root}::"));
     let rules: [(&str, &[&str]); 4] = [
         ("ui::panels", &["ui::app"]),
         ("ui::tools", &["ui::app", "ui::panels", "ui::store"]),
-        ("ui::store", &["ui::app", "ui::panels"]),
+        ("ui::store", &["ui::app", "ui::panels", "ui::tools"]),
         ("ui::command", &["ui::app", "ui::panels"]),
     ];
     let mut wrong = Vec::new();
@@ -275,6 +275,51 @@ fn the_window_layers_point_down() {
         "imports against the window's layers:\n{}",
         wrong.join("\n")
     );
+}
+
+/// The field names of `pub struct NAME { … }` in `text`.
+fn struct_fields(text: &str, name: &str) -> Vec<String> {
+    let start = text
+        .find(&format!("pub struct {name} {{"))
+        .unwrap_or_else(|| panic!("no struct {name}"));
+    let body = &text[start..];
+    let body = &body[..body.find("\n}").expect("the struct ends")];
+    body.lines()
+        .filter_map(|l| {
+            let l = l.trim();
+            let l = l.strip_prefix("pub(crate) ").or(l.strip_prefix("pub ")).unwrap_or(l);
+            let (field, _) = l.split_once(':')?;
+            (!l.starts_with("//") && field.chars().all(|c| c.is_alphanumeric() || c == '_'))
+                .then(|| field.to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn no_store_field_is_named_after_a_tool() {
+    // The store keeps the design, its history, the limits and the view models; every
+    // tool's job and result lives in the app's `Tools` (docs/architecture.md).
+    let store = std::fs::read_to_string("src/ui/store.rs").unwrap();
+    let tools = std::fs::read_to_string("src/ui/tools/set.rs").unwrap();
+    let mut names: Vec<String> = struct_fields(&tools, "Tools");
+    for entry in std::fs::read_dir("src/ui/tools").unwrap() {
+        let path = entry.unwrap().path();
+        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+        if stem != "mod" {
+            names.push(stem);
+        }
+    }
+    assert!(names.len() > 20, "{names:?}");
+    let fields = struct_fields(&store, "Store");
+    assert!(fields.contains(&"design".to_string()), "{fields:?}");
+    let wrong: Vec<&String> = fields.iter().filter(|f| names.contains(f)).collect();
+    assert!(
+        wrong.is_empty(),
+        "store fields named after a tool: {wrong:?}"
+    );
+    // The test can tell: the struct reader sees a planted tool field.
+    let planted = "pub struct Store {\n    /// x\n    pub sweep: Sweep,\n}\n";
+    assert_eq!(struct_fields(planted, "Store"), ["sweep"]);
 }
 
 #[test]

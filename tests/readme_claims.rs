@@ -518,7 +518,7 @@ fn recording_a_session_then_saving_it_gives_one_step_per_edit() {
     // An exploration tool's summary goes into the recording too.
     click(&mut h, "Exploration");
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
     menu(&mut h, &["Recording", "Save session recording…"]);
     save_file(&mut h, "Save session recording");
     let (paths, edits) = entities(&read_rrd(&f.path("session.rrd")));
@@ -1061,13 +1061,13 @@ fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_woul
     // Find what would pass, on a worker with its progress; a cancel keeps the sheet as it
     // was, a second run finds the four overlaps together, breaking nothing.
     click(&mut h, "Find what would pass");
-    assert!(h.state().store.to_pass.running.is_some());
+    assert!(h.state().tools.to_pass.running.is_some());
     click(&mut h, "Cancel search");
-    assert!(h.state().store.to_pass.running.is_none());
+    assert!(h.state().tools.to_pass.running.is_none());
     assert!(shows(&h, "search for what would pass cancelled"));
     assert!(item(&h, "small_amplitude").to_pass.is_none());
     click(&mut h, "Find what would pass");
-    common::run_until(&mut h, 300, |app| app.store.to_pass.running.is_none());
+    common::run_until(&mut h, 300, |app| app.tools.to_pass.running.is_none());
     let sa = item(&h, "small_amplitude");
     let found = sa.to_pass.expect("searched");
     let overlaps = found
@@ -1091,7 +1091,7 @@ fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_woul
         "a new reference is a new sheet: search again"
     );
     click(&mut h, "Find what would pass");
-    common::run_until(&mut h, 300, |app| app.store.to_pass.running.is_none());
+    common::run_until(&mut h, 300, |app| app.tools.to_pass.running.is_none());
     assert!(item(&h, "small_amplitude").to_pass.is_some());
     // The readings are the user's: less the seals, the extension load fails.
     click(&mut h, "reversibility reading");
@@ -1520,7 +1520,7 @@ fn the_compare_tab_sets_the_design_beside_a_pin_a_preset_a_file_and_its_adapted_
     // README: Compare → pin / a preset / a file… / its adapted valve / Apply B (the adapted valve)
     let f = Fixture::new();
     let mut h = f.harness(|_| {});
-    let done = |app: &DesignerApp| app.store.compare.running.is_none();
+    let done = |app: &DesignerApp| app.tools.compare.running.is_none();
     // A pin of the design, then an edit: the comparison names the overlap that moved.
     click(&mut h, "Pin design");
     slider(&mut h, "overlap a", 25.0);
@@ -1529,7 +1529,7 @@ fn the_compare_tab_sets_the_design_beside_a_pin_a_preset_a_file_and_its_adapted_
     common::run_until(&mut h, 60, done);
     let view = &h
         .state()
-        .store
+        .tools
         .compare
         .last
         .as_ref()
@@ -1549,18 +1549,18 @@ fn the_compare_tab_sets_the_design_beside_a_pin_a_preset_a_file_and_its_adapted_
     click(&mut h, "a preset");
     click(&mut h, "rectangular-1.38");
     common::run_until(&mut h, 60, done);
-    let view = &h.state().store.compare.last.as_ref().unwrap().1;
+    let view = &h.state().tools.compare.last.as_ref().unwrap().1;
     assert_eq!(view.report.a.design, "Rectangular slot 1.38 mm");
     // A file, through the dialog.
     click(&mut h, "a file…");
     pick_file(&mut h, "Compare with design", "valve.toml");
     common::run_until(&mut h, 60, done);
-    let view = &h.state().store.compare.last.as_ref().unwrap().1;
+    let view = &h.state().tools.compare.last.as_ref().unwrap().1;
     assert_eq!(view.report.a.design, "Valve 78");
     // Its adapted valve: A the design, B adapted; more symmetric speeds, two slots.
     click(&mut h, "its adapted valve");
     common::run_until(&mut h, 60, done);
-    let view = h.state().store.compare.last.as_ref().unwrap().1.clone();
+    let view = h.state().tools.compare.last.as_ref().unwrap().1.clone();
     assert_eq!(
         (view.report.a.slot_geometries, view.report.b.slot_geometries),
         (1, 2)
@@ -1615,9 +1615,9 @@ fn trapezoid_sweep_runs_and_cancels() {
         app.set_tab(Tab::Sweep);
     });
     click(&mut h, "Run sweep");
-    common::run_until(&mut h, 60, |app| app.store.sweep.running.is_none());
+    common::run_until(&mut h, 60, |app| app.tools.sweep.running.is_none());
     assert_eq!(
-        h.state().store.sweep.last.as_ref().unwrap().1.points.len(),
+        h.state().tools.sweep.last.as_ref().unwrap().1.points.len(),
         5
     );
     assert!(shows(&h, "best a ="));
@@ -1627,10 +1627,10 @@ fn trapezoid_sweep_runs_and_cancels() {
     h.step();
     common::find(&h, "Cancel sweep").click();
     h.run();
-    assert!(h.state().store.sweep.running.is_none());
+    assert!(h.state().tools.sweep.running.is_none());
     assert!(shows(&h, "cancelled"));
     assert_eq!(
-        h.state().store.sweep.last.as_ref().unwrap().1.points.len(),
+        h.state().tools.sweep.last.as_ref().unwrap().1.points.len(),
         5,
         "the previous sweep stays"
     );
@@ -1655,8 +1655,8 @@ fn the_reachable_domain_shows_its_limits_and_finds_the_dynamic_boundary() {
         "small-amplitude test (0.35 mm p-p, 1 Hz), inside"
     ));
     click(&mut h, "Find the dynamic boundary");
-    common::run_until(&mut h, 60, |app| app.store.boundary.running.is_none());
-    let (searched, points) = h.state().store.boundary.last.clone().unwrap();
+    common::run_until(&mut h, 60, |app| app.tools.boundary.running.is_none());
+    let (searched, points) = h.state().tools.boundary.last.clone().unwrap();
     assert_eq!(searched, design);
     let freqs = valve_designer::ui::panels::reachable::boundary_freqs_hz();
     let expected = dynamic_boundary(
@@ -1674,9 +1674,9 @@ fn the_reachable_domain_shows_its_limits_and_finds_the_dynamic_boundary() {
     h.step();
     common::find(&h, "Cancel boundary search").click();
     h.run();
-    assert!(h.state().store.boundary.running.is_none());
+    assert!(h.state().tools.boundary.running.is_none());
     assert!(shows(&h, "boundary search cancelled"));
-    assert_eq!(h.state().store.boundary.last.as_ref().unwrap().1, expected);
+    assert_eq!(h.state().tools.boundary.last.as_ref().unwrap().1, expected);
 }
 
 #[test]
@@ -1724,8 +1724,8 @@ fn the_stability_tab_runs_the_matrix_and_shows_a_run_clicked() {
         Some(1000.0)
     );
     click(&mut h, "Run the stability matrix");
-    common::run_until(&mut h, 60, |app| app.store.stability.running.is_none());
-    let (ran, view) = h.state().store.stability.last.clone().unwrap();
+    common::run_until(&mut h, 60, |app| app.tools.stability.running.is_none());
+    let (ran, view) = h.state().tools.stability.last.clone().unwrap();
     assert_eq!(ran, design);
     let expected = stability_matrix(&design, &Progress::new(0)).unwrap();
     assert_eq!(
@@ -1746,10 +1746,10 @@ fn the_stability_tab_runs_the_matrix_and_shows_a_run_clicked() {
     h.step();
     common::find(&h, "Cancel stability matrix").click();
     h.run();
-    assert!(h.state().store.stability.running.is_none());
+    assert!(h.state().tools.stability.running.is_none());
     assert!(shows(&h, "stability matrix cancelled"));
     assert_eq!(
-        h.state().store.stability.last.as_ref().unwrap().1.matrix,
+        h.state().tools.stability.last.as_ref().unwrap().1.matrix,
         expected
     );
 }
@@ -1761,7 +1761,7 @@ fn the_sheet_at_the_temperature_corners_follows_the_design() {
     let mut h = common::harness();
     click(&mut h, "sheet at the temperature corners");
     common::run_until(&mut h, 60, |app| {
-        app.store.corners.running.is_none() && app.store.corners.last.is_some()
+        app.tools.corners.running.is_none() && app.tools.corners.last.is_some()
     });
     assert!(shows(&h, "-40.0 °C"));
     assert!(shows(&h, "+110.0 °C"));
@@ -1782,7 +1782,7 @@ fn the_sheet_at_the_temperature_corners_follows_the_design() {
     )
     .unwrap();
     let v_ext = cold.analysis.spec[0].value.unwrap();
-    let (_, view) = h.state().store.corners.last.clone().unwrap();
+    let (_, view) = h.state().tools.corners.last.clone().unwrap();
     assert_eq!(
         view.rows[0].1[0].1,
         format!("{} mm/s", valve_designer::units::format_sig(v_ext, 3))
@@ -1792,9 +1792,9 @@ fn the_sheet_at_the_temperature_corners_follows_the_design() {
     h.state_mut().store.design.slot.small_base_mm = 0.9;
     h.run();
     common::run_until(&mut h, 60, |app| {
-        app.store.corners.running.is_none()
+        app.tools.corners.running.is_none()
             && app
-                .store
+                .tools
                 .corners
                 .last
                 .as_ref()
@@ -1814,7 +1814,7 @@ fn the_bode_tab_runs_the_servo_mode_chosen() {
     use valve_designer::analysis::dynamics::modes::{ServoMode, mode_loop};
     use valve_designer::model::closed_loop::{ClosedLoop, ModelKind};
     let mut h = common::harness_with(|app| app.set_tab(Tab::Bode));
-    common::run_until(&mut h, 60, |app| app.store.closed_loop.current().is_some());
+    common::run_until(&mut h, 60, |app| app.tools.closed_loop.current().is_some());
     h.run();
     assert!(shows(&h, "servo: body 1 alone"));
     let small_item = |h: &H| {
@@ -1828,7 +1828,7 @@ fn the_bode_tab_runs_the_servo_mode_chosen() {
     };
     let one_body = h
         .state()
-        .store
+        .tools
         .closed_loop
         .current()
         .unwrap()
@@ -1837,7 +1837,7 @@ fn the_bode_tab_runs_the_servo_mode_chosen() {
     assert_eq!(small_item(&h), Some(one_body));
     click(&mut h, "servo mode");
     click(&mut h, "body 1 lost");
-    common::run_until(&mut h, 60, |app| app.store.closed_loop.current().is_some());
+    common::run_until(&mut h, 60, |app| app.tools.closed_loop.current().is_some());
     h.run();
     assert!(shows(&h, "servo: body 1's circuit lost (SPEC §15"));
     // The window's loop is the analysis' loop of that mode.
@@ -1851,7 +1851,7 @@ fn the_bode_tab_runs_the_servo_mode_chosen() {
         &|_, _| {},
     )
     .unwrap();
-    let got = &h.state().store.closed_loop.current().unwrap().main;
+    let got = &h.state().tools.closed_loop.current().unwrap().main;
     assert_eq!(got.points, expected.points);
     assert_eq!(got.small_amplitude_pct, expected.small_amplitude_pct);
     // The spec sheet keeps the valve's own loop, not the degraded mode's.
@@ -1875,7 +1875,7 @@ fn the_servo_mode_runs_in_the_dynamic_model_when_the_design_asks() {
     click(&mut h, "servo mode");
     click(&mut h, "body 1 lost");
     common::run_until(&mut h, 120, |app| {
-        app.store.closed_loop.current().is_some() && !app.store.closed_loop.is_running()
+        app.tools.closed_loop.current().is_some() && !app.tools.closed_loop.is_running()
     });
     h.run();
     assert!(shows(&h, "dynamic loop of the whole servo's rod"));
@@ -1893,7 +1893,7 @@ fn the_servo_mode_runs_in_the_dynamic_model_when_the_design_asks() {
         &|_, _| {},
     )
     .unwrap();
-    let got = &h.state().store.closed_loop.current().unwrap().main;
+    let got = &h.state().tools.closed_loop.current().unwrap().main;
     assert_eq!(got.model, ModelKind::Dynamic);
     assert_eq!(got.points, expected.points);
     // Not the quasi-static loop of the same mode.
@@ -1981,9 +1981,9 @@ fn the_templates_lower_limit_is_built_from_the_measured_response() {
     assert!(shows(&h, "with the lower limit from servo.csv"));
     // The Bode check runs again against it.
     common::run_until(&mut h, 120, |app| {
-        app.store.closed_loop.current().is_some() && !app.store.closed_loop.is_running()
+        app.tools.closed_loop.current().is_some() && !app.tools.closed_loop.is_running()
     });
-    let got = &h.state().store.closed_loop.current().unwrap().main;
+    let got = &h.state().tools.closed_loop.current().unwrap().main;
     assert_eq!(got.template_name, expected.name);
     assert_eq!(got.check, expected.check(&got.points));
     // A measurement the template cannot take is named; the template in force stays.
@@ -2130,7 +2130,7 @@ fn test_bench_load_fit_cancel_and_apply() {
     let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
     click(&mut h, "Load measured CSV…");
     pick_file(&mut h, "Measured test-bench curves", "bench.csv");
-    assert_eq!(h.state().store.bench.errors.len(), 5);
+    assert_eq!(h.state().tools.bench.errors.len(), 5);
     assert!(shows(&h, "bench.csv: 401 openings"));
     // Every parameter: a long fit, cancelled at once; nothing is applied.
     for p in EXTRA_FIT_PARAMS {
@@ -2139,13 +2139,13 @@ fn test_bench_load_fit_cancel_and_apply() {
     common::find(&h, "Run fit").click();
     h.step();
     h.step();
-    assert!(h.state().store.bench.fitting());
+    assert!(h.state().tools.bench.fitting());
     assert!(shows(&h, "iteration"), "progress by iterations");
     common::find(&h, "Cancel fit").click();
-    common::run_until(&mut h, 10, |app| !app.store.bench.fitting());
+    common::run_until(&mut h, 10, |app| !app.tools.bench.fitting());
     assert!(shows(&h, "cancelled"));
     assert!(
-        h.state().store.bench.fit.is_none(),
+        h.state().tools.bench.fit.is_none(),
         "a cancelled fit gives no result"
     );
     // The dead stroke and slope parameters only: it converges and applies as one edit.
@@ -2153,7 +2153,7 @@ fn test_bench_load_fit_cancel_and_apply() {
         click(&mut h, p);
     }
     click(&mut h, "Run fit");
-    common::run_until(&mut h, 60, |app| !app.store.bench.fitting());
+    common::run_until(&mut h, 60, |app| !app.tools.bench.fitting());
     let before = h.state().store.design.clone();
     click(&mut h, "Apply to design");
     assert!((h.state().store.design.edges.overlap_um[1] - 25.0).abs() < 2.0);
@@ -2187,7 +2187,7 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
     let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
     click(&mut h, "Speed gain from flow test…");
     pick_file(&mut h, "Valve flow-gain test", "flow.csv");
-    let r = h.state().store.flow_test.result.clone().unwrap().unwrap();
+    let r = h.state().tools.flow_test.result.clone().unwrap().unwrap();
     assert_eq!(r.speed_m_s.len(), 17);
     // The valve's own flow test gives the model's speed gain back at the open end.
     for k in 0..17 {
@@ -2201,13 +2201,13 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
     assert!(shows(&h, "predicted from the flow test (E16)"));
     // P_v comes from the design's restriction: a smaller σ predicts a slower servo.
     slider(&mut h, "diameter σ", 1.05);
-    let slower = h.state().store.flow_test.result.clone().unwrap().unwrap();
+    let slower = h.state().tools.flow_test.result.clone().unwrap().unwrap();
     assert!(slower.speed_m_s[16] < r.speed_m_s[16] - 1e-3);
     // One that cannot pass the measured flow from P at all is said so, with the row.
     slider(&mut h, "diameter σ", 0.9);
     let e = h
         .state()
-        .store
+        .tools
         .flow_test
         .result
         .clone()
@@ -2224,7 +2224,7 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
     let banner = h.state().error_banner.clone().unwrap();
     assert!(banner.contains("line 3"), "{banner}");
     assert_eq!(
-        h.state().store.flow_test.test.as_ref().unwrap().name,
+        h.state().tools.flow_test.test.as_ref().unwrap().name,
         "flow.csv"
     );
 }
@@ -2258,9 +2258,9 @@ fn the_grinding_campaign_is_simulated_for_the_designs_overlaps() {
         .set_value_accesskit(4.0);
     h.run();
     click(&mut h, "Simulate the grinding campaign");
-    common::run_until(&mut h, 20, |app| !app.store.bench.simulating());
+    common::run_until(&mut h, 20, |app| !app.tools.bench.simulating());
     let design = h.state().store.design.clone();
-    let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
+    let Some(Ok(got)) = h.state().tools.bench.campaign.clone() else {
         panic!("no campaign");
     };
     // The targets are the design's overlaps; the result is the analysis' campaign.
@@ -2287,8 +2287,8 @@ fn the_bench_accuracy_carries_into_the_campaign_and_the_fit() {
     h.get_by_label("pressure accuracy").set_value_accesskit(0.0);
     h.run();
     click(&mut h, "Simulate the grinding campaign");
-    common::run_until(&mut h, 20, |app| !app.store.bench.simulating());
-    let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
+    common::run_until(&mut h, 20, |app| !app.tools.bench.simulating());
+    let Some(Ok(got)) = h.state().tools.bench.campaign.clone() else {
         panic!("no campaign");
     };
     assert_eq!(got.options.bench_sd_um, 0.0);
@@ -2297,8 +2297,8 @@ fn the_bench_accuracy_carries_into_the_campaign_and_the_fit() {
     // pressure's part, 6 kPa over the ramp's slope, adds about 0.002 µm).
     click(&mut h, "Table 8");
     click(&mut h, "Simulate the grinding campaign");
-    common::run_until(&mut h, 20, |app| !app.store.bench.simulating());
-    let Some(Ok(got)) = h.state().store.bench.campaign.clone() else {
+    common::run_until(&mut h, 20, |app| !app.tools.bench.simulating());
+    let Some(Ok(got)) = h.state().tools.bench.campaign.clone() else {
         panic!("no campaign");
     };
     let want = 2f64.sqrt() * 5.0 / 3f64.sqrt();
@@ -2329,7 +2329,7 @@ fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
     click(&mut h, "Load measured CSV…");
     pick_file(&mut h, "Measured test-bench curves", "pgain2.csv");
     click(&mut h, "Add step to the history");
-    let history = &h.state().store.bench.history;
+    let history = &h.state().tools.bench.history;
     assert_eq!(history.len(), 2);
     assert_eq!(history[0].metrology_um, Some([40.0; 4]));
     assert_eq!(history[1].metrology_um, None, "step 2 had no metrology");
@@ -2344,7 +2344,7 @@ fn grinding_history_records_a_metrology_only_in_the_step_that_measured_one() {
     click(&mut h, "measured in this step");
     click(&mut h, "Add step to the history");
     assert_eq!(
-        h.state().store.bench.history[2].metrology_um,
+        h.state().tools.bench.history[2].metrology_um,
         Some([40.0; 4])
     );
 }
@@ -2405,7 +2405,7 @@ fn predesign_runs_and_applies_as_one_edit() {
         app.set_tab(Tab::Exploration);
     });
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
     // The window shows and applies the workflow's answer (whose properties
     // tests/exploration.rs checks on the model), not a number of its own.
     let answer = common::answers::rectangular_predesign("rectangular-1.38");
@@ -2442,8 +2442,8 @@ fn design_of_experiments_plans_runs_and_applies_the_optimum() {
     click(&mut h, "full factorial");
     click(&mut h, "max leakage [L/min]");
     click(&mut h, "Run");
-    common::run_until(&mut h, 120, |app| !app.store.explore.running());
-    let d = h.state().store.explore.doe.clone().unwrap();
+    common::run_until(&mut h, 120, |app| !app.tools.explore.running());
+    let d = h.state().tools.explore.doe.clone().unwrap();
     assert_eq!(d.runs.len(), 9);
     assert_eq!(
         d.response_keys.len(),
@@ -2478,7 +2478,7 @@ fn design_of_experiments_from_real_test_results() {
     click(&mut h, "Design of experiments");
     click(&mut h, "Import real test results (CSV)…");
     pick_file(&mut h, "Real test results (DOE)", "tests.csv");
-    let d = h.state().store.explore.doe.clone().unwrap();
+    let d = h.state().tools.explore.doe.clone().unwrap();
     assert_eq!(d.runs.len(), 9);
     assert_eq!(d.response_keys, vec!["speed_bench_mm_s".to_string()]);
     assert!(
@@ -2492,7 +2492,7 @@ fn design_of_experiments_from_real_test_results() {
     pick_file(&mut h, "Real test results (DOE)", "bad.csv");
     let banner = h.state().error_banner.clone().unwrap();
     assert!(banner.contains("a response"), "{banner}");
-    assert_eq!(h.state().store.explore.doe.as_ref().unwrap().runs.len(), 9);
+    assert_eq!(h.state().tools.explore.doe.as_ref().unwrap().runs.len(), 9);
 }
 
 #[test]
@@ -2514,8 +2514,8 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     h.get_by_label("samples").set_value_accesskit(50.0);
     h.run();
     click(&mut h, "Run");
-    common::run_until(&mut h, 120, |app| !app.store.explore.running());
-    let mc = h.state().store.explore.mc.clone().unwrap();
+    common::run_until(&mut h, 120, |app| !app.tools.explore.running());
+    let mc = h.state().tools.explore.mc.clone().unwrap();
     assert_eq!(mc.samples.len(), 50);
     let closed = mc.closed_loop.as_ref().unwrap();
     assert_eq!(
@@ -2555,10 +2555,10 @@ fn tolerance_monte_carlo_runs_and_cancels_keeping_the_previous_result() {
     h.step();
     assert!(shows(&h, "/ 100000 samples"), "progress in samples");
     common::find(&h, "Cancel").click();
-    common::run_until(&mut h, 10, |app| !app.store.explore.running());
+    common::run_until(&mut h, 10, |app| !app.tools.explore.running());
     assert!(shows(&h, "cancelled"));
     assert_eq!(
-        h.state().store.explore.mc.as_ref().unwrap().samples.len(),
+        h.state().tools.explore.mc.as_ref().unwrap().samples.len(),
         50
     );
 }
@@ -2580,8 +2580,8 @@ fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
     h.get_by_label("target yield").set_value_accesskit(50.0);
     h.run();
     click(&mut h, "Allocate tolerances");
-    common::run_until(&mut h, 300, |app| !app.store.explore.running());
-    let a = h.state().store.explore.allocation.clone().unwrap();
+    common::run_until(&mut h, 300, |app| !app.tools.explore.running());
+    let a = h.state().tools.explore.allocation.clone().unwrap();
     assert!(a.feasible, "{:?}", a.reason);
     assert_eq!(a.target_yield_pct, 50.0);
     // The shipped tolerances pass more than half of the 6 µm valves: the allocation
@@ -2640,17 +2640,17 @@ fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
     h.step();
     assert!(shows(&h, "sheets"), "progress in sheets evaluated");
     common::find(&h, "Cancel allocation").click();
-    common::run_until(&mut h, 30, |app| !app.store.explore.running());
+    common::run_until(&mut h, 30, |app| !app.tools.explore.running());
     assert!(shows(&h, "cancelled"));
-    assert_eq!(h.state().store.explore.allocation, Some(a));
+    assert_eq!(h.state().tools.explore.allocation, Some(a));
     // Importance sampling: the answer says its effective sample size.
     h.get_by_label("samples").set_value_accesskit(60.0);
     h.get_by_label("importance widening")
         .set_value_accesskit(1.5);
     h.run();
     click(&mut h, "Allocate tolerances");
-    common::run_until(&mut h, 300, |app| !app.store.explore.running());
-    let b = h.state().store.explore.allocation.clone().unwrap();
+    common::run_until(&mut h, 300, |app| !app.tools.explore.running());
+    let b = h.state().tools.explore.allocation.clone().unwrap();
     assert_eq!(b.importance.widening, 1.5);
     assert!(b.effective_sample_size > 10.0 && b.effective_sample_size.is_finite());
     assert!(shows(&h, "effective sample size"));
@@ -2677,8 +2677,8 @@ fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
     click(&mut h, "Trapezoid optimiser");
     // Without the Bode constraint first (quick).
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.store.explore.running());
-    let first = h.state().store.explore.optimum.clone().unwrap();
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
+    let first = h.state().tools.explore.optimum.clone().unwrap();
     assert!(first.template.is_none());
     let label =
         "keep the Bode diagram inside the template in force: wide program template (slower)";
@@ -2690,20 +2690,20 @@ fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
     h.step();
     let (done, total, what) = h
         .state()
-        .store
+        .tools
         .explore
         .progress(valve_designer::ui::panels::explore::Tool::Optimizer)
         .unwrap();
     assert_eq!(what, "evaluations");
     assert!(done >= 1 && done < total, "{done} / {total}");
     common::find(&h, "Cancel").click();
-    common::run_until(&mut h, 10, |app| !app.store.explore.running());
+    common::run_until(&mut h, 10, |app| !app.tools.explore.running());
     assert!(shows(&h, "cancelled"));
-    assert_eq!(h.state().store.explore.optimum.as_ref().unwrap(), &first);
+    assert_eq!(h.state().tools.explore.optimum.as_ref().unwrap(), &first);
     // To the end: the result names the template it was held to.
     click(&mut h, "Run");
-    common::run_until(&mut h, 120, |app| !app.store.explore.running());
-    let o = h.state().store.explore.optimum.clone().unwrap();
+    common::run_until(&mut h, 120, |app| !app.tools.explore.running());
+    let o = h.state().tools.explore.optimum.clone().unwrap();
     assert_eq!(o.template.as_deref(), Some("wide program template"));
     assert!(shows(&h, "against wide program template"));
     click(&mut h, "Apply to design");
@@ -2721,25 +2721,25 @@ fn exploration_inverse_slot_design_runs_cancels_and_applies() {
     common::find(&h, "Run").click();
     h.step();
     h.step();
-    assert!(h.state().store.explore.running());
+    assert!(h.state().tools.explore.running());
     let (_, total, what) = h
         .state()
-        .store
+        .tools
         .explore
         .progress(valve_designer::ui::panels::explore::Tool::Inverse)
         .unwrap();
     assert_eq!((what, total), ("model evaluations", 1200));
     common::find(&h, "Cancel").click();
-    common::run_until(&mut h, 10, |app| !app.store.explore.running());
+    common::run_until(&mut h, 10, |app| !app.tools.explore.running());
     assert!(shows(&h, "cancelled"));
-    assert!(h.state().store.explore.inverse.is_none());
+    assert!(h.state().tools.explore.inverse.is_none());
     // Equally spaced: to the end, the three slots side by side.
     click(&mut h, "free vertices (else equally spaced)");
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
     let r = h
         .state()
-        .store
+        .tools
         .explore
         .inverse
         .as_ref()
@@ -2813,10 +2813,10 @@ fn the_inverse_design_designs_the_adapted_pair() {
     click(&mut h, "Inverse slot design");
     click(&mut h, "adapted pair (chamber 2 = chamber 1 / α)");
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
     let r = h
         .state()
-        .store
+        .tools
         .explore
         .inverse
         .as_ref()
@@ -2843,7 +2843,7 @@ fn exploration_results_export_as_csv() {
         app.set_tab(Tab::Exploration);
     });
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
     click(&mut h, "Export results as CSV…");
     save_file(&mut h, "Export results");
     let text = std::fs::read_to_string(f.path("results.csv")).unwrap();
@@ -3158,16 +3158,16 @@ fn servo_bench_fits_frictions_and_mass_and_applies_them_as_one_edit() {
     let banner = h.state().error_banner.clone().unwrap();
     assert!(banner.contains("line 3: body = 7"), "{banner}");
     assert_eq!(
-        h.state().store.servo_bench.speeds.as_ref().unwrap().name,
+        h.state().tools.servo_bench.speeds.as_ref().unwrap().name,
         "servo_bench.csv"
     );
     // The frictions (ticked by default) from the speeds.
     click(&mut h, "Fit servo");
-    let done = |app: &DesignerApp| app.store.servo_bench.tool.running.is_none();
+    let done = |app: &DesignerApp| app.tools.servo_bench.tool.running.is_none();
     common::run_until(&mut h, 60, done);
     let r = h
         .state()
-        .store
+        .tools
         .servo_bench
         .tool
         .last
@@ -3193,7 +3193,7 @@ fn servo_bench_fits_frictions_and_mass_and_applies_them_as_one_edit() {
     common::run_until(&mut h, 120, done);
     let view = h
         .state()
-        .store
+        .tools
         .servo_bench
         .tool
         .last
@@ -3229,7 +3229,7 @@ fn servo_bench_fits_frictions_and_mass_and_applies_them_as_one_edit() {
     common::run_until(&mut h, 120, done);
     let r = &h
         .state()
-        .store
+        .tools
         .servo_bench
         .tool
         .last
@@ -3242,6 +3242,66 @@ fn servo_bench_fits_frictions_and_mass_and_applies_them_as_one_edit() {
     // New data: the fit of the old ones can no longer be applied.
     click(&mut h, "Load servo speeds CSV…");
     pick_file(&mut h, "Servo-bench speeds", "servo_bench.csv");
-    assert!(h.state().store.servo_bench.tool.last.is_none());
+    assert!(h.state().tools.servo_bench.tool.last.is_none());
     assert!(h.query_by_label("Apply servo fit to design").is_none());
+}
+
+#[test]
+fn a_stale_apply_asks_and_keep_my_edits_keeps_them() {
+    // README: Any tool's Apply → Apply a stale …?: Keep my edits / Apply anyway
+    let f = Fixture::new();
+    f.write(
+        "bench.csv",
+        &bench_csv(&presets::load("measured-edges").unwrap()),
+    );
+    let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
+    click(&mut h, "Load measured CSV…");
+    pick_file(&mut h, "Measured test-bench curves", "bench.csv");
+    click(&mut h, "Run fit");
+    common::run_until(&mut h, 60, |app| !app.tools.bench.fitting());
+    let fitted = h.state().tools.bench.fit.as_ref().unwrap().1.design.clone();
+    // An edit after the fit: Apply asks, naming the edited key.
+    let c = h.state().store.design.edges.overlap_um[2] + 3.0;
+    h.get_by_role_and_label(Role::Slider, "overlap c")
+        .set_value_accesskit(c);
+    h.run();
+    let edited = h.state().store.design.clone();
+    click(&mut h, "Apply to design");
+    assert!(shows(&h, "Apply a stale curve fit?"));
+    assert!(shows(&h, "edges.overlap_um[2]"));
+    click(&mut h, "Keep my edits");
+    assert_eq!(h.state().store.design, edited, "the edit survives");
+    click(&mut h, "Apply to design");
+    click(&mut h, "Apply anyway");
+    assert_eq!(
+        h.state().store.design.edges.overlap_um,
+        fitted.edges.overlap_um
+    );
+}
+
+#[test]
+fn the_status_bar_lists_running_tools_and_stop_jobs_stops_them() {
+    // README: Status bar → running: tool n/N / Stop jobs
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Stability));
+    common::settle(&mut h);
+    assert!(!shows(&h, "running:"), "nothing runs at first");
+    assert!(!shows(&h, "Stop jobs"));
+    click(&mut h, "Run the stability matrix");
+    assert!(h.state().tools.stability.running.is_some(), "the matrix runs");
+    assert!(
+        shows(&h, "running: stability matrix"),
+        "the status bar names the running tool"
+    );
+    click(&mut h, "Stop jobs");
+    common::run_until(&mut h, 30, |app| app.tools.stability.running.is_none());
+    assert_eq!(
+        h.state().tools.stability.message.as_deref(),
+        Some("stability matrix stopped")
+    );
+    assert!(shows(&h, "stability matrix stopped"), "the tab says so");
+    assert!(!shows(&h, "Stop jobs"), "nothing left to stop");
+    assert!(
+        h.state().tools.stability.last.is_none(),
+        "a stopped run leaves no result"
+    );
 }

@@ -47,8 +47,8 @@ fn bench_loaded() -> (tempfile::TempDir, H) {
 fn fit_edit_apply_keeps_the_edit_until_the_user_says_otherwise() {
     let (_dir, mut h) = bench_loaded();
     click(&mut h, "Run fit");
-    common::run_until(&mut h, 60, |app| !app.store.bench.fitting());
-    let fitted = h.state().store.bench.fit.as_ref().unwrap().1.design.clone();
+    common::run_until(&mut h, 60, |app| !app.tools.bench.fitting());
+    let fitted = h.state().tools.bench.fit.as_ref().unwrap().1.design.clone();
     let fitted_b = fitted.edges.overlap_um[1];
     assert!((fitted_b - 25.0).abs() < 2.0, "{fitted_b}");
     // The user edits overlap c after the fit: the fit is drawn as stale.
@@ -89,7 +89,7 @@ fn fit_edit_apply_keeps_the_edit_until_the_user_says_otherwise() {
 fn a_current_fit_applies_at_once() {
     let (_dir, mut h) = bench_loaded();
     click(&mut h, "Run fit");
-    common::run_until(&mut h, 60, |app| !app.store.bench.fitting());
+    common::run_until(&mut h, 60, |app| !app.tools.bench.fitting());
     assert!(!shows(&h, "Stale: computed for an earlier design"));
     click(&mut h, "Apply to design");
     assert!(!shows(&h, "Apply a stale curve fit?"));
@@ -104,8 +104,8 @@ fn an_edit_while_the_fit_runs_makes_its_result_stale() {
     click(&mut h, "Run fit");
     let c = h.state().store.design.edges.overlap_um[2];
     slider(&mut h, "overlap c", c + 2.0);
-    common::run_until(&mut h, 60, |app| !app.store.bench.fitting());
-    let (computed_for, _) = h.state().store.bench.fit.clone().unwrap();
+    common::run_until(&mut h, 60, |app| !app.tools.bench.fitting());
+    let (computed_for, _) = h.state().tools.bench.fit.clone().unwrap();
     assert_eq!(computed_for.edges.overlap_um[2], c);
     assert!(shows(&h, "Stale: computed for an earlier design"));
     click(&mut h, "Apply to design");
@@ -120,7 +120,7 @@ fn exploration_apply_follows_the_same_rule() {
         app.set_tab(Tab::Exploration);
     });
     click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
     let a = h.state().store.design.edges.overlap_um[0];
     slider(&mut h, "overlap a", a + 4.0);
     let edited = h.state().store.design.clone();
@@ -137,14 +137,14 @@ fn a_panicking_job_is_an_error_with_its_name_not_a_run_that_never_ends() {
     // The test hook: the next "fit" job started from this (the window's) thread panics.
     valve_designer::ui::worker::inject_panic("fit");
     click(&mut h, "Run fit");
-    common::run_until(&mut h, 20, |app| !app.store.bench.fitting());
+    common::run_until(&mut h, 20, |app| !app.tools.bench.fitting());
     assert!(shows(
         &h,
         "the fit job stopped on an internal error: injected panic (test hook)"
     ));
-    assert!(h.state().store.bench.fit.is_none());
+    assert!(h.state().tools.bench.fit.is_none());
     // The window goes on: the next fit runs.
     click(&mut h, "Run fit");
-    common::run_until(&mut h, 60, |app| !app.store.bench.fitting());
-    assert!(h.state().store.bench.fit.is_some());
+    common::run_until(&mut h, 60, |app| !app.tools.bench.fitting());
+    assert!(h.state().tools.bench.fit.is_some());
 }

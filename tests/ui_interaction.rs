@@ -105,22 +105,22 @@ fn sweep_runs_on_a_worker_and_is_cancelled_by_a_design_change() {
     h.run();
     h.get_by_label("Run sweep").click();
     h.run_ok();
-    common::run_until(&mut h, 60, |app| app.store.sweep.running.is_none());
-    let (_, result) = h.state().store.sweep.last.clone().unwrap();
+    common::run_until(&mut h, 60, |app| app.tools.sweep.running.is_none());
+    let (_, result) = h.state().tools.sweep.last.clone().unwrap();
     assert_eq!(result.points.len(), 5);
     assert!(h.query_all_by_label_contains("best a =").next().is_some());
     // Restart, then change the design: the sweep is cancelled.
     h.state_mut().store.settings.sweep.steps = 40;
     h.get_by_label("Run sweep").click();
     h.step();
-    assert!(h.state().store.sweep.running.is_some());
+    assert!(h.state().tools.sweep.running.is_some());
     h.get_by_role_and_label(Role::Slider, "overlap d")
         .set_value_accesskit(25.0);
     h.run_ok();
-    assert!(h.state().store.sweep.running.is_none());
+    assert!(h.state().tools.sweep.running.is_none());
     assert!(
         h.state()
-            .store
+            .tools
             .sweep
             .message
             .as_ref()
@@ -202,7 +202,7 @@ fn bode_sweep_restarts_on_a_design_change_and_finishes_with_new_values() {
     h.step();
     // The change restarts the job for the new design; the old result is not shown as its.
     assert!(
-        h.state().store.closed_loop.is_running(),
+        h.state().tools.closed_loop.is_running(),
         "restarted for the new design"
     );
     assert!(
@@ -264,8 +264,8 @@ fn a_ten_factor_full_factorial_is_refused_with_a_message_not_attempted() {
     assert_eq!(h.state().explore.factors.len(), 10);
     assert!(common::shows(&h, "59049 runs: more than 10000 are refused"));
     common::click(&mut h, "Run");
-    assert!(!h.state().store.explore.running(), "not attempted");
-    assert!(h.state().store.explore.doe.is_none());
+    assert!(!h.state().tools.explore.running(), "not attempted");
+    assert!(h.state().tools.explore.doe.is_none());
     assert!(
         h.state()
             .explore

@@ -73,19 +73,19 @@ fn no_model_call_while_drawing_an_unchanged_design() {
     h.run_ok();
     common::click(&mut h, "Run");
     h.step();
-    run_until(&mut h, 120, |app| !app.store.explore.running());
+    run_until(&mut h, 120, |app| !app.tools.explore.running());
     assert_eq!(
-        h.state().store.explore.mc.as_ref().map(|m| m.samples.len()),
+        h.state().tools.explore.mc.as_ref().map(|m| m.samples.len()),
         Some(20),
         "the Monte Carlo ran ({} default samples otherwise)",
         McOptions::default().samples
     );
     assert!(
-        h.state().store.bench.model.is_some(),
+        h.state().tools.bench.model.is_some(),
         "the bench's model arrived"
     );
     assert!(
-        h.state().store.flow_test.result.is_some(),
+        h.state().tools.flow_test.result.is_some(),
         "the flow test's prediction arrived"
     );
     assert_eq!(h.state().store.pins.len(), 1);

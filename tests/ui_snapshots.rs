@@ -155,8 +155,8 @@ fn window_with_the_small_base_sweep() {
         app.set_tab(Tab::Sweep);
         app.run_sweep();
     });
-    common::run_until(&mut h, 120, |app| app.store.sweep.running.is_none());
-    assert!(h.state().store.sweep.last.is_some());
+    common::run_until(&mut h, 120, |app| app.tools.sweep.running.is_none());
+    assert!(h.state().tools.sweep.last.is_some());
     assert!(shows(&h, "best a ="));
     h.snapshot_options("window_sweep", &options());
 }
@@ -211,8 +211,8 @@ fn reachable_domain_with_the_dynamic_boundary() {
     let mut h = common::harness_with(|app| app.set_tab(Tab::Reachable));
     common::find(&h, "Find the dynamic boundary").click();
     h.run();
-    common::run_until(&mut h, 60, |app| app.store.boundary.running.is_none());
-    assert!(h.state().store.boundary.last.is_some());
+    common::run_until(&mut h, 60, |app| app.tools.boundary.running.is_none());
+    assert!(h.state().tools.boundary.last.is_some());
     h.run();
     h.snapshot_options("reachable_domain", &options());
 }
@@ -222,8 +222,8 @@ fn stability_matrix_with_a_run_selected() {
     let mut h = common::harness_with(|app| app.set_tab(Tab::Stability));
     common::find(&h, "Run the stability matrix").click();
     h.run();
-    common::run_until(&mut h, 120, |app| app.store.stability.running.is_none());
-    assert!(h.state().store.stability.last.is_some());
+    common::run_until(&mut h, 120, |app| app.tools.stability.running.is_none());
+    assert!(h.state().tools.stability.last.is_some());
     // The small fast step without load, anchorage ⅓, mass ×2: a creep into the dead band.
     common::find(&h, "23").scroll_to_me();
     h.run();
@@ -238,8 +238,8 @@ fn compare_tab_against_the_adapted_valve() {
     let mut h = common::harness_with(|app| app.set_tab(Tab::Compare));
     common::find(&h, "its adapted valve").click();
     h.run();
-    common::run_until(&mut h, 120, |app| app.store.compare.running.is_none());
-    assert!(h.state().store.compare.last.is_some());
+    common::run_until(&mut h, 120, |app| app.tools.compare.running.is_none());
+    assert!(h.state().tools.compare.last.is_some());
     h.run();
     h.snapshot_options("compare_adapted", &options());
 }
@@ -249,7 +249,7 @@ fn sheet_at_the_temperature_corners() {
     let mut h = common::harness();
     common::click(&mut h, "sheet at the temperature corners");
     common::run_until(&mut h, 120, |app| {
-        app.store.corners.running.is_none() && app.store.corners.last.is_some()
+        app.tools.corners.running.is_none() && app.tools.corners.last.is_some()
     });
     h.run();
     h.snapshot_options("sheet_temperature_corners", &options());
@@ -274,7 +274,7 @@ fn measured_overlay_on_the_plots() {
     let dir = tempfile::tempdir().unwrap();
     let path = bench_csv(dir.path());
     let mut h = common::harness_with(move |app| app.load_measured_path(&path));
-    assert!(h.state().store.bench.measured.is_some());
+    assert!(h.state().tools.bench.measured.is_some());
     h.snapshot_options("measured_overlay", &options());
 }
 
@@ -288,13 +288,13 @@ fn test_bench_panel_with_fit_and_asymptotic_method() {
     });
     h.get_by_label("Run fit").click();
     h.run_ok();
-    common::run_until(&mut h, 60, |app| !app.store.bench.fitting());
-    assert!(h.state().store.bench.fit.is_some());
+    common::run_until(&mut h, 60, |app| !app.tools.bench.fitting());
+    assert!(h.state().tools.bench.fit.is_some());
     h.get_by_label("Calibrate offsets").click();
     h.run();
     h.get_by_label("Add step to the history").click();
     h.run();
-    assert_eq!(h.state().store.bench.history.len(), 1);
+    assert_eq!(h.state().tools.bench.history.len(), 1);
     h.snapshot_options("test_bench_panel", &options());
 }
 
@@ -305,17 +305,17 @@ fn exploration_doe_and_monte_carlo() {
     h.run();
     h.get_by_label("Run").click();
     h.run_ok();
-    common::run_until(&mut h, 120, |app| !app.store.explore.running());
-    assert!(h.state().store.explore.doe.is_some());
+    common::run_until(&mut h, 120, |app| !app.tools.explore.running());
+    assert!(h.state().tools.explore.doe.is_some());
     h.snapshot_options("exploration_doe", &options());
     h.get_by_label("Tolerance Monte Carlo").click();
     h.run();
     h.state_mut().explore.samples = 200;
     h.get_by_label("Run").click();
     h.run_ok();
-    common::run_until(&mut h, 120, |app| !app.store.explore.running());
+    common::run_until(&mut h, 120, |app| !app.tools.explore.running());
     assert_eq!(
-        h.state().store.explore.mc.as_ref().unwrap().samples.len(),
+        h.state().tools.explore.mc.as_ref().unwrap().samples.len(),
         200
     );
     h.snapshot_options("exploration_monte_carlo", &options());
@@ -370,7 +370,7 @@ fn test_bench_speed_gain_from_a_flow_test() {
     let test = valve_designer::io::flow_test::read_flow_test(&csv, "rectangle-flow.csv").unwrap();
     let mut h = common::harness_with(move |app| {
         app.load_design(design, "preset rectangular-1.38");
-        app.store.flow_test.set_test(test);
+        app.tools.flow_test.set_test(test);
         app.set_tab(Tab::TestBench);
     });
     h.run();
@@ -401,7 +401,7 @@ fn exploration_inverse_slot_design() {
     let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
     common::click(&mut h, "Inverse slot design");
     common::click(&mut h, "Run");
-    common::run_until(&mut h, 60, |app| !app.store.explore.running());
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
     assert!(shows(&h, "3-segment profile"));
     h.snapshot_options("exploration_inverse", &options());
 }
@@ -461,8 +461,8 @@ fn test_bench_servo_bench_fit() {
         valve_designer::io::servo_bench::read_response(&read("servo_step.csv"), "servo_step.csv")
             .unwrap();
     let mut h = common::harness_with(move |app| {
-        app.store.servo_bench.speeds = Some(std::sync::Arc::new(speeds));
-        app.store.servo_bench.response = Some(std::sync::Arc::new(response));
+        app.tools.servo_bench.speeds = Some(std::sync::Arc::new(speeds));
+        app.tools.servo_bench.response = Some(std::sync::Arc::new(response));
         app.set_tab(Tab::TestBench);
     });
     h.run();
@@ -470,7 +470,7 @@ fn test_bench_servo_bench_fit() {
     common::click(&mut h, "moving mass");
     common::click(&mut h, "Fit servo");
     common::run_until(&mut h, 120, |app| {
-        app.store.servo_bench.tool.running.is_none()
+        app.tools.servo_bench.tool.running.is_none()
     });
     assert!(shows(&h, "rod position residuals RMS"));
     h.snapshot_options("test_bench_servo_fit", &options());

@@ -100,6 +100,8 @@ pub enum Command {
     FlowTest(FlowTestAction),
     /// The test bench's servo-bench section (SPEC §17).
     ServoBench(crate::ui::tools::servo_bench::ServoBenchAction),
+    /// Stop every running tool (the status bar's *Stop jobs*).
+    StopJobs,
     /// An exploration tab action.
     Explore(ExploreAction),
     /// Close the window (asking about unsaved edits).
@@ -108,7 +110,7 @@ pub enum Command {
     /// as one edit when the pointer is released).
     SetDesign(Box<Design>),
     /// The Redundancy tab's mode and seized position.
-    SetRedundancy(crate::ui::tools::redundancy::RedundancySettings),
+    SetRedundancy(crate::ui::redundancy::RedundancySettings),
     /// The Bode and Time response tabs' closed-loop settings.
     SetClosedLoop(Box<crate::ui::closed_loop::ClosedLoopSettings>),
     /// The small-base sweep's range.

@@ -11,8 +11,10 @@ mod history;
 mod input_load_plot;
 pub mod marks;
 pub mod panels;
+pub mod reachable_view;
 mod plots;
 pub mod recompute;
+pub mod redundancy;
 #[cfg(feature = "screenshot")]
 pub mod screenshot;
 pub mod sheet_view;

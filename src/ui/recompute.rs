@@ -162,7 +162,7 @@ pub enum Published {
         result: Result<Box<Redundancy>, RedundancyError>,
         /// The reachable domain's asymptotes (SPEC §15, E17; the tandem's too), as the
         /// Reachable domain tab draws them.
-        reachable: Result<Box<crate::ui::tools::reachable::ReachableView>, RedundancyError>,
+        reachable: Result<Box<crate::ui::reachable_view::ReachableView>, RedundancyError>,
         /// Wall time of the stage.
         elapsed: Duration,
     },
@@ -341,7 +341,7 @@ fn run_redundancy(r: &RedundancyRequest, stage: &Stage<'_, Published>) {
     let start = Instant::now();
     let result = crate::analysis::redundancy::redundancy(&r.design, &r.options).map(Box::new);
     let reachable = crate::analysis::dynamics::reachable::reachable(&r.design)
-        .map(|x| Box::new(crate::ui::tools::reachable::ReachableView::new(x)));
+        .map(|x| Box::new(crate::ui::reachable_view::ReachableView::new(x)));
     stage.publish(Published::Redundancy {
         revision: r.revision,
         result,

@@ -54,7 +54,7 @@ pub fn harness(
     if spec.sweep {
         h.state_mut().run_sweep();
         let start = Instant::now();
-        while h.state().store.sweep.running.is_some() {
+        while h.state().tools.sweep.running.is_some() {
             if start.elapsed() > Duration::from_mins(2) {
                 return Err(anyhow!("the sweep did not finish within 120 s"));
             }
@@ -63,7 +63,7 @@ pub fn harness(
         }
     }
     let start = Instant::now();
-    while h.state().store.closed_loop.is_running() {
+    while h.state().tools.closed_loop.is_running() {
         if start.elapsed() > Duration::from_mins(2) {
             return Err(anyhow!(
                 "the closed-loop analysis did not finish within 120 s"

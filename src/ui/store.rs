@@ -72,7 +72,7 @@ pub struct Settings {
     /// Closed-loop tool settings.
     pub closed_loop: ClosedLoopSettings,
     /// The Redundancy tab's mode and seized position.
-    pub redundancy: crate::ui::tools::redundancy::RedundancySettings,
+    pub redundancy: crate::ui::redundancy::RedundancySettings,
     /// The central view.
     pub tab: Tab,
 }
@@ -93,13 +93,13 @@ pub struct Results {
     /// this result once it arrived, of an earlier one (shown greyed) until then.
     pub redundancy: Option<(Revision, crate::analysis::redundancy::Redundancy)>,
     /// The reachable domain's view (SPEC §15, E17), with the redundancy and like it.
-    pub reachable: Option<(Revision, crate::ui::tools::reachable::ReachableView)>,
+    pub reachable: Option<(Revision, crate::ui::reachable_view::ReachableView)>,
 }
 
 impl Results {
     /// The reachable domain of these results, once it arrived.
     #[must_use]
-    pub fn current_reachable(&self) -> Option<&crate::ui::tools::reachable::ReachableView> {
+    pub fn current_reachable(&self) -> Option<&crate::ui::reachable_view::ReachableView> {
         self.reachable
             .as_ref()
             .filter(|(r, _)| *r == self.revision)
@@ -179,37 +179,10 @@ pub struct Store {
     pub timings: Timings,
     /// The opening under the pointer on the plots (% of x_max): the drawings' cursor.
     pub cursor_pct: f64,
-    /// The exploration tools' jobs and last results.
-    pub explore: crate::ui::tools::exploration::Exploration,
-    /// The small-base sweep's job and last result.
-    pub sweep: crate::ui::tools::sweep::SweepState,
     /// A measured frequency response drawn over the Bode plots (SPEC §15).
     pub measured_bode: Option<crate::analysis::dynamics::measured::MeasuredBode>,
     /// Its file (what *Lower limit from measured* builds the template from).
     pub measured_bode_path: Option<PathBuf>,
-    /// The reachable domain's dynamic-boundary search and its last result.
-    pub boundary: crate::ui::tools::reachable::BoundaryState,
-    /// The comparison of two designs (SPEC §17): its job and last view.
-    pub compare: crate::ui::tools::compare::CompareState,
-    /// The stability matrix's job and last result.
-    pub stability: crate::ui::tools::stability::StabilityState,
-    /// The run of the stability matrix whose trace the tab shows.
-    pub stability_run: usize,
-    /// The sheet at the temperature corners: its job and last table.
-    pub corners: crate::ui::tools::corners::CornersState,
-    /// Whether the sheet panel shows (and keeps computing) the corners.
-    pub corners_shown: bool,
-    /// What would make each failing item pass (SPEC §18): its job and last result.
-    pub to_pass: crate::ui::tools::to_pass::ToPassState,
-    /// The closed loop's job and last result (Bode, small-amplitude test, time response).
-    pub closed_loop: crate::ui::closed_loop::ClosedLoopState,
-    /// The test bench's measurement, the model at its openings, the fit and the grinding
-    /// history.
-    pub bench: crate::ui::tools::test_bench::BenchState,
-    /// The test bench's valve flow-gain test and its prediction (SPEC E16).
-    pub flow_test: crate::ui::tools::flow_test::FlowTestState,
-    /// The test bench's servo-bench data and fit (SPEC §17).
-    pub servo_bench: crate::ui::tools::servo_bench::ServoBenchState,
     /// The last applied tool result's start design and the design it made (the one
     /// Apply rule, [`crate::ui::apply::Baseline`]).
     pub last_applied: Option<(Design, Design)>,
@@ -244,6 +217,12 @@ impl Store {
         &self.template
     }
 
+    /// The mixability reference in use, shared (a job's input, compared by pointer).
+    #[must_use]
+    pub fn reference_shared(&self) -> Arc<SpeedReference> {
+        self.reference.clone()
+    }
+
     /// The mixability reference in use.
     #[must_use]
     pub fn reference(&self) -> &SpeedReference {
@@ -274,24 +253,6 @@ impl Store {
     #[must_use]
     pub fn spec_view(&self) -> &crate::ui::sheet_view::SpecView {
         &self.spec_view
-    }
-
-    /// What the window's sheet is made of besides the design: the inputs a search for
-    /// what would pass runs against, and is current for.
-    #[must_use]
-    pub fn to_pass_inputs(&self) -> crate::ui::tools::to_pass::ToPassInputs {
-        let c = &self.settings.closed_loop;
-        crate::ui::tools::to_pass::ToPassInputs {
-            limits: self.settings.limits.clone(),
-            reference: self.reference.clone(),
-            template: self.template.clone(),
-            freqs_hz: c.freqs_hz(),
-            amplitude_m: crate::units::mm_to_m(c.amplitude_mm),
-            seized_at_m: self
-                .settings
-                .redundancy
-                .seized_at_m(self.design.stroke.x_max_mm),
-        }
     }
 
     /// Window title: design name, unsaved mark.

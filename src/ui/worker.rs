@@ -447,6 +447,12 @@ impl<T: Send + 'static, E: Send + std::fmt::Display + 'static> DesignTool<T, E> 
         }
     }
 
+    /// What the tool is called in its messages.
+    #[must_use]
+    pub fn what(&self) -> &'static str {
+        self.what
+    }
+
     /// Starts `work` of `total` steps on `design` (cancelling a run in progress).
     pub fn start(
         &mut self,

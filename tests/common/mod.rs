@@ -53,7 +53,7 @@ pub fn harness_with(
 /// Runs frames until the worker threads (closed-loop job) have finished, so that what
 /// is shown no longer changes.
 pub fn settle(h: &mut Harness<'static, DesignerApp>) {
-    run_until(h, 120, |app| !app.store.closed_loop.is_running());
+    run_until(h, 120, |app| !app.tools.closed_loop.is_running());
 }
 
 /// Steps frames until `done` holds (worker threads), at most `seconds`.

@@ -67,7 +67,7 @@ impl DesignerApp {
             Command::PickReferenceDesign => self.ask_file(Purpose::ReferenceDesign, None),
             Command::Compare(with) => self.start_compare(with),
             Command::PickCompareFile => self.ask_file(Purpose::CompareDesign, None),
-            Command::CancelCompare => self.store.compare.cancel("cancelled"),
+            Command::CancelCompare => self.tools.compare.cancel("cancelled"),
             Command::PickReferenceCsv => self.ask_file(Purpose::ReferenceCsv, None),
             Command::Pin => self.pin(),
             Command::ShowPin(k, visible) => {
@@ -86,45 +86,45 @@ impl DesignerApp {
                 }
             }
             Command::StartSweep => self.start_sweep(),
-            Command::CancelSweep => self.store.sweep.cancel("cancelled"),
+            Command::CancelSweep => self.tools.sweep.cancel("cancelled"),
             Command::StartBoundary => {
                 if self.store.errors.is_some() {
                     self.fail("fix the invalid values before the boundary search");
                 } else {
-                    self.store
+                    self.tools
                         .boundary
                         .start_search(&self.store.design, self.wake.clone());
                 }
             }
-            Command::CancelBoundary => self.store.boundary.cancel("cancelled"),
+            Command::CancelBoundary => self.tools.boundary.cancel("cancelled"),
             Command::StartStability => {
                 if self.store.errors.is_some() {
                     self.fail("fix the invalid values before the stability matrix");
                 } else {
-                    self.store.stability_run = 0;
-                    self.store
+                    self.tools.stability_run = 0;
+                    self.tools
                         .stability
                         .start_matrix(&self.store.design, self.wake.clone());
                 }
             }
-            Command::CancelStability => self.store.stability.cancel("cancelled"),
+            Command::CancelStability => self.tools.stability.cancel("cancelled"),
             Command::FindToPass => {
                 if self.store.errors.is_some() {
                     self.fail("fix the invalid values before searching what would pass");
                 } else {
-                    let inputs = self.store.to_pass_inputs();
-                    self.store
+                    let inputs = crate::ui::panels::to_pass::to_pass_inputs(&self.store);
+                    self.tools
                         .to_pass
                         .start_search(&self.store.design, inputs, self.wake.clone());
                 }
             }
-            Command::CancelToPass => self.store.to_pass.cancel("cancelled"),
-            Command::SelectStabilityRun(k) => self.store.stability_run = k,
+            Command::CancelToPass => self.tools.to_pass.cancel("cancelled"),
+            Command::SelectStabilityRun(k) => self.tools.stability_run = k,
             Command::ShowCorners(shown) => {
-                self.store.corners_shown = shown;
+                self.tools.corners_shown = shown;
                 if !shown {
-                    self.store.corners.cancel("hidden");
-                    self.store.corners.started_for = None;
+                    self.tools.corners.cancel("hidden");
+                    self.tools.corners.started_for = None;
                 }
             }
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
@@ -168,7 +168,7 @@ impl DesignerApp {
                 });
             }
             Command::Explore(ExploreAction::CancelAllocation) => {
-                self.store.explore.cancel_allocation();
+                self.tools.explore.cancel_allocation();
             }
             Command::Explore(ExploreAction::ApplyTolerances(set)) => {
                 let before = std::mem::replace(&mut self.explore.tolerances, *set);
@@ -191,11 +191,11 @@ impl DesignerApp {
             Command::Explore(ExploreAction::OpenTolerances) => {
                 self.ask_file(Purpose::OpenTolerances, None);
             }
-            Command::Explore(ExploreAction::Cancel(tool)) => self.store.explore.cancel(tool),
+            Command::Explore(ExploreAction::Cancel(tool)) => self.tools.explore.cancel(tool),
             Command::ApplyResult(result) => self.apply_result(*result),
             Command::Explore(ExploreAction::Apply(tool, result)) => {
                 let computed_for = self
-                    .store
+                    .tools
                     .explore
                     .computed_for(tool)
                     .unwrap_or(&self.store.design)
@@ -232,23 +232,27 @@ impl DesignerApp {
             Command::Bench(BenchAction::Load) => self.ask_file(Purpose::MeasuredCsv, None),
             Command::FlowTest(FlowTestAction::Load) => self.ask_file(Purpose::FlowTestCsv, None),
             Command::ServoBench(a) => self.servo_bench(a),
+            Command::StopJobs => {
+                self.tools.stop_all();
+                self.info("stopping every running tool: the last results stay");
+            }
             Command::Bench(BenchAction::RunFit(params, accuracy)) => {
                 let wake = self.wake.clone();
-                self.store
+                self.tools
                     .bench
                     .start_fit(&self.store.design, params, accuracy, wake);
             }
-            Command::Bench(BenchAction::CancelFit) => self.store.bench.cancel_fit(),
+            Command::Bench(BenchAction::CancelFit) => self.tools.bench.cancel_fit(),
             Command::Bench(BenchAction::ApplyFit) => self.apply_fit(),
             Command::Bench(BenchAction::Calibrate(metrology)) => {
-                self.store.bench.calibrate(metrology);
+                self.tools.bench.calibrate(metrology);
             }
             Command::Bench(BenchAction::Campaign(options)) => {
                 let wake = self.wake.clone();
-                self.store.bench.start_campaign(*options, wake);
+                self.tools.bench.start_campaign(*options, wake);
             }
             Command::Bench(BenchAction::AddStep(metrology)) => {
-                self.store.bench.add_step(metrology);
+                self.tools.bench.add_step(metrology);
             }
             Command::PickTemplate => self.ask_file(Purpose::Template, None),
             Command::ShippedTemplate => self.set_template(TemplateChoice::Shipped),

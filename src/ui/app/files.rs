@@ -37,7 +37,7 @@ impl DesignerApp {
                     r.y,
                     goals,
                 );
-                self.store.explore.set_doe(study, &self.store.design);
+                self.tools.explore.set_doe(study, &self.store.design);
                 self.info(format!("imported test results {name}"));
             }
             Err(e) => self.fail(e),
@@ -149,7 +149,7 @@ impl DesignerApp {
             });
         match loaded {
             Ok(m) => {
-                self.store.bench.set_measured(m);
+                self.tools.bench.set_measured(m);
                 // A new test is a new grinding step: its metrology is not measured yet.
                 self.bench.metrology_measured = false;
                 self.info(format!("loaded measured curves {name}"));
@@ -170,7 +170,7 @@ impl DesignerApp {
             });
         match loaded {
             Ok(t) => {
-                self.store.flow_test.set_test(t);
+                self.tools.flow_test.set_test(t);
                 self.info(format!("loaded flow-gain test {name}"));
             }
             Err(e) => self.fail(e),
@@ -204,7 +204,7 @@ impl DesignerApp {
     /// Puts the fitted values in the design: one undoable edit (asked first when the
     /// design changed since the fit started).
     pub fn apply_fit(&mut self) {
-        if let Some((computed_for, r)) = &self.store.bench.fit {
+        if let Some((computed_for, r)) = &self.tools.bench.fit {
             let result = crate::ui::apply::DesignResult::new("curve fit", computed_for, &r.design);
             self.apply_result(result);
         }
@@ -221,7 +221,7 @@ impl DesignerApp {
 
     /// Writes the selected exploration tool's last result as CSV (atomically).
     pub fn export_explore_csv(&mut self, tool: crate::ui::panels::explore::Tool, path: &Path) {
-        match self.store.explore.csv(tool) {
+        match self.tools.explore.csv(tool) {
             Some(text) => match write_atomic(path, text.as_bytes()) {
                 Ok(()) => self.info(format!("exported {}", path.display())),
                 Err(e) => self.fail(e.to_string()),
@@ -249,7 +249,7 @@ impl DesignerApp {
         self.store.settings.limits = limits;
         self.store.requested = None;
         // The corners follow the limits in force.
-        self.store.corners.started_for = None;
+        self.tools.corners.started_for = None;
     }
 
     /// Writes the limits in force as TOML (atomically).
@@ -297,7 +297,7 @@ impl DesignerApp {
         }
         let wake = self.wake.clone();
         let (closed_loop, seized) = self.run_settings();
-        let store = &mut self.store;
+        let store = &self.store;
         let context = crate::ui::panels::explore::RunContext {
             reference: &store.reference,
             template: &store.template,
@@ -305,7 +305,7 @@ impl DesignerApp {
             seized_at_m: seized,
             limits: &store.settings.limits,
         };
-        start(&mut store.explore, &store.design, &context, wake);
+        start(&mut self.tools.explore, &store.design, &context, wake);
     }
 
     /// The Bode tab's transferometer and the Redundancy tab's seized position: what the
@@ -341,13 +341,13 @@ impl DesignerApp {
             ServoBenchAction::LoadResponse => self.ask_file(Purpose::ServoResponseCsv, None),
             ServoBenchAction::Fit(options) => {
                 let wake = self.wake.clone();
-                self.store
+                self.tools
                     .servo_bench
                     .start(&self.store.design, options, wake);
             }
-            ServoBenchAction::Cancel => self.store.servo_bench.tool.cancel("cancelled"),
+            ServoBenchAction::Cancel => self.tools.servo_bench.tool.cancel("cancelled"),
             ServoBenchAction::Apply => {
-                if let Some((computed_for, fit)) = &self.store.servo_bench.tool.last {
+                if let Some((computed_for, fit)) = &self.tools.servo_bench.tool.last {
                     let result = crate::ui::apply::DesignResult::new(
                         "servo fit",
                         computed_for,
@@ -372,7 +372,7 @@ impl DesignerApp {
             Ok(t) => t,
             Err(e) => return self.fail(e.to_string()),
         };
-        let state = &mut self.store.servo_bench;
+        let state = &mut self.tools.servo_bench;
         let loaded = if purpose == crate::ui::dialogs::Purpose::ServoResponseCsv {
             read_response(&text, &name).map(|r| state.response = Some(Arc::new(r)))
         } else {

@@ -9,6 +9,7 @@ use super::{
 use crate::ui::panels::design::design_panel;
 use crate::ui::panels::flow_test::flow_test_panel;
 use crate::ui::panels::sweep::sweep_panel;
+use crate::ui::tools::ToolEvent;
 
 impl DesignerApp {
     pub(super) fn shortcuts(ui: &Ui, commands: &mut Vec<Command>) {
@@ -219,7 +220,7 @@ impl DesignerApp {
         });
     }
 
-    pub(super) fn status_ui(&self, ui: &mut Ui) {
+    pub(super) fn status_ui(&self, ui: &mut Ui, commands: &mut Vec<Command>) {
         ui.horizontal(|ui| {
             let file = self.store.path.as_ref().map_or_else(
                 || "not saved to a file".to_string(),
@@ -248,6 +249,7 @@ impl DesignerApp {
                     .color(ERROR),
                 );
             }
+            self.jobs_ui(ui, commands);
             if let Some(s) = &self.status {
                 ui.separator();
                 ui.label(RichText::new(&s.text).color(if s.error {
@@ -276,6 +278,33 @@ impl DesignerApp {
         });
     }
 
+    /// The status bar's jobs: each running tool's name and progress, and one *Stop jobs*
+    /// for all of them (the closed loop, which follows the design, is listed, not stopped).
+    fn jobs_ui(&self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        let running = self.tools.running();
+        if running.is_empty() {
+            return;
+        }
+        ui.separator();
+        let text: Vec<String> = running
+            .iter()
+            .map(|(name, progress)| match progress {
+                Some((done, total)) => format!("{name} {done}/{total}"),
+                None => (*name).to_string(),
+            })
+            .collect();
+        ui.label(format!("running: {}", text.join(" · ")));
+        let stoppable = running.iter().any(|(name, _)| *name != "closed loop");
+        if stoppable
+            && ui
+                .small_button("Stop jobs")
+                .on_hover_text("stop every running tool at its next step; the last results stay")
+                .clicked()
+        {
+            commands.push(Command::StopJobs);
+        }
+    }
+
     pub(super) fn central_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
         if let Some(e) = self.error_banner.clone() {
             egui::Frame::new()
@@ -302,8 +331,9 @@ impl DesignerApp {
         };
         let stale = self.stale();
         let store = &self.store;
+        let tools = &self.tools;
         let spec = &store.settings.limits;
-        let measured = store.bench.measured_shared();
+        let measured = tools.bench.measured_shared();
         let inputs = PlotInputs {
             analysis: &results.analysis,
             x_max_mm: results.design.stroke.x_max_mm,
@@ -356,32 +386,32 @@ impl DesignerApp {
                 Tab::Leakage => hovered = plots::leakage_ui(ui, &inputs, full),
                 Tab::LoadSpeed => plots::load_speed_ui(ui, &inputs, full),
                 Tab::Redundancy => commands.extend(redundancy_panel::panel(ui, store, h)),
-                Tab::Bode => commands.extend(bode_view::bode_panel(ui, store)),
-                Tab::TimeResponse => commands.extend(bode_view::time_panel(ui, store)),
+                Tab::Bode => commands.extend(bode_view::bode_panel(ui, store, tools)),
+                Tab::TimeResponse => commands.extend(bode_view::time_panel(ui, store, tools)),
                 Tab::Reachable => {
-                    commands.extend(crate::ui::panels::reachable::reachable_panel(ui, store, h));
+                    commands.extend(crate::ui::panels::reachable::reachable_panel(ui, store, tools, h));
                 }
                 Tab::Stability => {
-                    commands.extend(crate::ui::panels::stability::stability_panel(ui, store, h));
+                    commands.extend(crate::ui::panels::stability::stability_panel(ui, store, tools, h));
                 }
                 Tab::Compare => {
-                    commands.extend(crate::ui::panels::compare::compare_panel(ui, store, h));
+                    commands.extend(crate::ui::panels::compare::compare_panel(ui, store, tools, h));
                 }
-                Tab::Exploration => commands.extend(explore.ui(ui, store, h)),
+                Tab::Exploration => commands.extend(explore.ui(ui, store, tools, h)),
                 Tab::TestBench => {
                     let plot_h = (h * 0.3).max(180.0);
                     commands.extend(
                         bench
                             .servo
-                            .ui(ui, &store.servo_bench, store.baseline(), h)
+                            .ui(ui, &tools.servo_bench, store.baseline(), h)
                             .map(Command::ServoBench),
                     );
-                    commands.extend(flow_test_panel(ui, store, plot_h));
+                    commands.extend(flow_test_panel(ui, store, tools, plot_h));
                     ui.separator();
                     let h = ui.available_height();
-                    commands.extend(bench.ui(ui, store, h));
+                    commands.extend(bench.ui(ui, store, tools, h));
                 }
-                Tab::Sweep => commands.extend(sweep_panel(ui, store, &inputs, h)),
+                Tab::Sweep => commands.extend(sweep_panel(ui, store, tools, &inputs, h)),
             }
         });
         commands.extend(hovered.map(Command::Hover));
@@ -445,7 +475,7 @@ impl DesignerApp {
             Self::shortcuts(ui, &mut commands);
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui, &mut commands));
-        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui, &mut commands));
         let mut edits = Vec::new();
         egui::Panel::left("design")
             .resizable(true)
@@ -464,33 +494,27 @@ impl DesignerApp {
             self.apply(ui, c);
         }
         self.refresh();
-        self.store.sweep.update_sweep(&self.store.design);
-        self.store.boundary.update(&self.store.design);
-        self.store.stability.update(&self.store.design);
-        self.store.compare.update(&self.store.design);
-        self.store.servo_bench.tool.update(&self.store.design);
-        self.store.corners.update(&self.store.design);
-        if self.store.to_pass.update(&self.store.design) {
-            // The search arrived: the checklist's rows carry it.
-            self.store.spec_key = None;
-        }
-        let key = self.closed_loop_key();
-        let shown = matches!(self.store.settings.tab, Tab::Bode | Tab::TimeResponse);
-        let quiet = self.quiet(shown);
-        self.store.closed_loop.update(
-            key,
-            &self.store.design,
-            &self.store.template,
-            quiet,
-            &self.wake,
-        );
-        self.store.bench.update();
-        self.store.bench.update_campaign();
-        for (tool, summary) in self.store.explore.update() {
-            if let Some(rec) = &self.recorder
-                && let Err(e) = rec.record_tool(tool, &summary)
-            {
-                self.fail(format!("session recording: {e}"));
+        let tick = crate::ui::tools::Tick {
+            design: &self.store.design,
+            template: &self.store.template,
+            closed_loop: self.closed_loop_key(),
+            quiet: self.quiet(matches!(
+                self.store.settings.tab,
+                Tab::Bode | Tab::TimeResponse
+            )),
+            wake: &self.wake,
+        };
+        for event in self.tools.poll(&tick) {
+            match event {
+                // The search for what would pass arrived: the checklist's rows carry it.
+                ToolEvent::SheetChanged => self.store.spec_key = None,
+                ToolEvent::Record { tool, summary } => {
+                    if let Some(rec) = &self.recorder
+                        && let Err(e) = rec.record_tool(tool, &summary)
+                    {
+                        self.fail(format!("session recording: {e}"));
+                    }
+                }
             }
         }
         self.refresh_spec();
@@ -498,7 +522,7 @@ impl DesignerApp {
             .resizable(true)
             .default_size(380.0)
             .max_size(460.0)
-            .show(ui, |ui| commands.extend(self.sheet.ui(ui, &self.store)));
+            .show(ui, |ui| commands.extend(self.sheet.ui(ui, &self.store, &self.tools)));
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
         self.confirm_ui(ui, &mut commands);
         self.stale_apply_ui(ui);
@@ -522,16 +546,7 @@ impl DesignerApp {
             self.follow_corners();
         }
         self.record_session(pointer_down);
-        if self.computing()
-            || self.store.sweep.running.is_some()
-            || self.store.boundary.running.is_some()
-            || self.store.stability.running.is_some()
-            || self.store.compare.running.is_some()
-            || self.store.corners.running.is_some()
-            || self.store.closed_loop.is_running()
-            || self.store.explore.running()
-            || self.store.bench.fitting()
-            || !self.queued.is_empty()
+        if self.computing() || self.tools.busy() || !self.queued.is_empty()
         {
             ui.request_repaint_after(Duration::from_millis(30));
         }

@@ -15,13 +15,14 @@ impl DesignerApp {
     /// design's values are invalid.
     pub(super) fn follow_corners(&mut self) {
         let s = &self.store;
-        let tried = s.corners.started_for.as_ref() == Some(&s.design);
-        if !s.corners_shown || tried || s.corners.running.is_some() || s.errors.is_some() {
+        let corners = &self.tools.corners;
+        let tried = corners.started_for.as_ref() == Some(&s.design);
+        if !self.tools.corners_shown || tried || corners.running.is_some() || s.errors.is_some() {
             return;
         }
         let (design, limits) = (s.design.clone(), s.settings.limits.clone());
         let (reference, template) = (s.reference.clone(), s.template.clone());
-        self.store
+        self.tools
             .corners
             .start_corners(&design, &limits, reference, template, self.wake.clone());
     }
@@ -68,7 +69,7 @@ impl DesignerApp {
             template: self.store.template.clone(),
             limits: self.store.settings.limits.clone(),
         };
-        self.store
+        self.tools
             .compare
             .start_compare(&current, sides, inputs, self.wake.clone());
     }
@@ -108,7 +109,7 @@ impl DesignerApp {
     /// The closed-loop result of the current design and settings, once finished.
     #[must_use]
     pub fn closed_loop_result(&self) -> Option<&ClosedLoopOutput> {
-        self.store.closed_loop.result_for(
+        self.tools.closed_loop.result_for(
             self.store.revision.design,
             Some(&self.store.settings.closed_loop),
         )
@@ -117,7 +118,7 @@ impl DesignerApp {
     /// The last closed-loop result of the shown results' design (whatever its settings).
     pub(super) fn closed_loop_of_results(&self) -> Option<&ClosedLoopOutput> {
         let r = self.store.results.as_ref()?;
-        self.store.closed_loop.result_for(r.revision.design, None)
+        self.tools.closed_loop.result_for(r.revision.design, None)
     }
 
     /// Rebuilds the spec sheet's rows when what they join changed (a stage or the
@@ -129,7 +130,7 @@ impl DesignerApp {
                 .results
                 .as_ref()
                 .map(|r| (r.revision, r.redundancy.as_ref().map(|(rev, _)| *rev))),
-            closed_loop: self.store.closed_loop.finished,
+            closed_loop: self.tools.closed_loop.finished,
             limits: self.store.settings.limits.clone(),
         };
         if self.store.spec_key.as_ref() != Some(&key) {
@@ -154,8 +155,8 @@ impl DesignerApp {
             cl,
             r.current_redundancy(),
         );
-        let inputs = self.store.to_pass_inputs();
-        if let Some(found) = self.store.to_pass.current(&r.design, &inputs) {
+        let inputs = crate::ui::panels::to_pass::to_pass_inputs(&self.store);
+        if let Some(found) = self.tools.to_pass.current(&r.design, &inputs) {
             for item in &mut self.store.spec_items {
                 item.to_pass = found
                     .items
@@ -199,7 +200,7 @@ impl DesignerApp {
         }
         let wake = self.wake.clone();
         let tolerance = crate::units::mm_s_to_m_s(self.store.settings.limits.mixability_max_mm_s);
-        self.store.sweep.start_sweep(
+        self.tools.sweep.start_sweep(
             &self.store.design,
             self.store.reference.clone(),
             self.store.settings.sweep,
@@ -222,8 +223,8 @@ impl DesignerApp {
             limits: self.store.settings.limits.clone(),
             reference: Arc::as_ptr(&self.store.reference) as usize,
             seized_at_m: self.seized_at_m(),
-            measured: self.store.bench.measured_revision(),
-            flow_test: self.store.flow_test.test_revision(),
+            measured: self.tools.bench.measured_revision(),
+            flow_test: self.tools.flow_test.test_revision(),
         }
     }
 
@@ -252,8 +253,8 @@ impl DesignerApp {
                 valid,
                 reference: self.store.reference.clone(),
                 limits: self.store.settings.limits.clone(),
-                measured: self.store.bench.measured_shared(),
-                flow_test: self.store.flow_test.test_shared(),
+                measured: self.tools.bench.measured_shared(),
+                flow_test: self.tools.flow_test.test_shared(),
                 quiet: self.quiet(false),
             });
             wait_for = valid.then_some(self.store.revision);
@@ -401,7 +402,7 @@ impl DesignerApp {
             }
             Published::Bench { revision, result } => {
                 if revision == now {
-                    self.store.bench.model_arrived(result.map(|b| *b));
+                    self.tools.bench.model_arrived(result.map(|b| *b));
                 }
             }
             Published::Finished { revision } => self.statics_finished = Some(revision),
@@ -421,7 +422,7 @@ impl DesignerApp {
             }
             Published::FlowTest { revision, result } => {
                 if revision == now {
-                    self.store.flow_test.prediction_arrived(result.map(|p| *p));
+                    self.tools.flow_test.prediction_arrived(result.map(|p| *p));
                 }
             }
         }

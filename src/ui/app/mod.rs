@@ -18,7 +18,8 @@ mod recording;
 pub use crate::ui::command::Command;
 pub use crate::ui::store::{RecordingSettings, Results, Settings, Store, Tab, Timings};
 
-use super::closed_loop::{ClosedLoopOutput, ClosedLoopState, JobKey, TemplateChoice};
+use super::closed_loop::TemplateChoice;
+use super::tools::closed_loop::{ClosedLoopOutput, JobKey};
 use super::dialogs::{Backend, FileDialogs, Purpose};
 use super::history::History;
 use super::plots::{self, Pin, PlotInputs, ZoomRequest};
@@ -29,13 +30,13 @@ use crate::design::{Design, presets};
 use crate::export::rerun::{self as rerun_export, DesignExport, PinExport, SessionRecorder};
 use crate::export::{csv, write_atomic};
 use crate::palette;
+use crate::ui::tools::Tools;
 use crate::ui::panels::bode as bode_view;
 use crate::ui::panels::explore::{ExploreAction, ExplorePanel};
-use crate::ui::panels::flow_test::{FlowTestAction, FlowTestState};
+use crate::ui::panels::flow_test::FlowTestAction;
 use crate::ui::panels::redundancy as redundancy_panel;
 use crate::ui::panels::spec as spec_panel;
-use crate::ui::panels::sweep::SweepState;
-use crate::ui::panels::test_bench::{BenchAction, BenchState};
+use crate::ui::panels::test_bench::BenchAction;
 
 const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
 const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
@@ -102,6 +103,8 @@ impl FrameBudget {
 pub struct DesignerApp {
     /// The one store: the design, its history, the settings and every result.
     pub store: Store,
+    /// Every tool: its job, its last result and the design it was computed for.
+    pub tools: Tools,
     /// The recompute workers (started with the first request).
     pipeline: Option<crate::ui::recompute::Pipeline>,
     /// The last revision whose statics worker's stages were all done.
@@ -113,9 +116,9 @@ pub struct DesignerApp {
     /// Where a session recording is saved on exit (None: eframe's storage folder,
     /// `sessions/`).
     pub session_dir: Option<PathBuf>,
-    /// The exploration tab's forms (its jobs and results: `store.explore`).
+    /// The exploration tab's forms (its jobs and results: `tools.explore`).
     pub explore: ExplorePanel,
-    /// The test-bench tab's forms (its data: `store.bench`).
+    /// The test-bench tab's forms (its data: `tools.bench`).
     pub bench: crate::ui::panels::test_bench::BenchPanel,
     zoom: Option<ZoomRequest>,
     zoomed: bool,
@@ -247,25 +250,13 @@ impl DesignerApp {
                 jack_check: None,
                 template: Template::provisional_default(),
                 timings: Timings::default(),
-                explore: crate::ui::panels::explore::Exploration::default(),
                 cursor_pct: 20.0,
-                sweep: SweepState::default(),
-                boundary: crate::ui::panels::reachable::BoundaryState::default(),
-                stability: crate::ui::panels::stability::StabilityState::default(),
-                compare: crate::ui::panels::compare::CompareState::default(),
-                stability_run: 0,
-                corners: crate::ui::panels::corners::CornersState::default(),
-                to_pass: crate::ui::panels::to_pass::ToPassState::default(),
-                corners_shown: false,
                 measured_bode: None,
                 measured_bode_path: None,
-                closed_loop: ClosedLoopState::default(),
-                bench: BenchState::default(),
-                flow_test: FlowTestState::default(),
-                servo_bench: crate::ui::panels::servo_bench::ServoBenchState::default(),
                 last_applied: None,
                 settings,
             },
+            tools: Tools::default(),
             pipeline: None,
             statics_finished: None,
             redundancy_arrived: None,

@@ -32,10 +32,10 @@ impl DesignerApp {
             closed_loop: cl.map(|c| (c, template)),
             pins: &pins,
             redundancy: r.current_redundancy(),
-            allocation: self.store.explore.allocation.as_ref(),
+            allocation: self.tools.explore.allocation.as_ref(),
             // The last comparison made for this design: the Review tab.
             comparison: self
-                .store
+                .tools
                 .compare
                 .last
                 .as_ref()
@@ -119,14 +119,14 @@ impl DesignerApp {
     /// Records the current design as a session step once its results (and the
     /// closed-loop job) are in and no slider is held.
     pub(super) fn record_session(&mut self, pointer_down: bool) {
-        if pointer_down || self.stale() || self.store.closed_loop.is_running() {
+        if pointer_down || self.stale() || self.tools.closed_loop.is_running() {
             return;
         }
         let (Some(rec), Some(r)) = (self.recorder.as_mut(), self.store.results.as_ref()) else {
             return;
         };
         let cl = self
-            .store
+            .tools
             .closed_loop
             .result_for(r.revision.design, None)
             .map(|o| &o.main);

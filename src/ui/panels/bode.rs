@@ -1,6 +1,7 @@
 //! The Bode and time-response views: log-frequency plots with the template bands shaded,
 //! failing points marked, pins and the amplitude sweep overlaid.
 
+use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 use egui_plot::{
     Corner, FilledArea, GridInput, GridMark, HoverPosition, Legend, Line, LineStyle, MarkerShape,
@@ -13,7 +14,8 @@ use crate::analysis::dynamics::templates::Template;
 use crate::model::closed_loop::ModelKind;
 use crate::palette;
 use crate::ui::app::{Command, Store};
-use crate::ui::closed_loop::{ClosedLoopOutput, ClosedLoopSettings, TimeInputKind};
+use crate::ui::closed_loop::{ClosedLoopSettings, TimeInputKind};
+use crate::ui::tools::closed_loop::ClosedLoopOutput;
 use crate::ui::panels::redundancy::Mode;
 use crate::ui::plots::Pin;
 use crate::ui::widgets::{WARNING, color, hover_parts, hover_text, number};
@@ -511,7 +513,7 @@ pub fn time_ui(ui: &mut Ui, output: Option<&ClosedLoopOutput>, height: f32) {
 /// The Bode tab: the transferometer's settings (as an intent), its progress, the verdict
 /// against the template in force and the diagram with the pins.
 #[must_use]
-pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
+pub fn bode_panel(ui: &mut Ui, store: &Store, tools: &Tools) -> Vec<Command> {
     let mut out = Vec::new();
     let (settings, template_action) = super::edited(&store.settings.closed_loop, |s| {
         bode_controls_ui(ui, s, store.measured_bode.is_some())
@@ -525,7 +527,7 @@ pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
         Some(TemplateAction::LowerFromMeasured) => out.push(Command::TemplateLowerFromMeasured),
         None => {}
     }
-    let state = &store.closed_loop;
+    let state = &tools.closed_loop;
     let output = state.current();
     mode_ui(
         ui,
@@ -565,12 +567,12 @@ pub fn bode_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
 /// The Time response tab: its input (as an intent) and the response of the current
 /// design.
 #[must_use]
-pub fn time_panel(ui: &mut Ui, store: &Store) -> Vec<Command> {
+pub fn time_panel(ui: &mut Ui, store: &Store, tools: &Tools) -> Vec<Command> {
     let (settings, ()) = super::edited(&store.settings.closed_loop, |s| time_controls_ui(ui, s));
-    let output = store.closed_loop.current();
+    let output = tools.closed_loop.current();
     mode_ui(
         ui,
-        store.closed_loop.wanted_mode(),
+        tools.closed_loop.wanted_mode(),
         store.design.dynamics_or_default().model,
     );
     let h = ui.available_height();

@@ -4,6 +4,7 @@
 //! the parameters that differ and both spec sheets item by item. The view is built on the
 //! worker once; the tab only draws it.
 
+use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 use egui_plot::{Legend, Line, Plot};
 
@@ -15,7 +16,7 @@ use crate::units::format_sig;
 pub use crate::ui::tools::compare::{CompareInputs, CompareState, CompareView, CompareWith};
 
 /// The tab.
-pub fn compare_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
+pub fn compare_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -> Vec<Command> {
     let mut commands = Vec::new();
     ui.label(
         "Two designs side by side (SPEC §17), what a design review does: both through the whole \
@@ -50,7 +51,7 @@ pub fn compare_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
             commands.push(Command::Compare(CompareWith::Adapted));
         }
     });
-    let tool = &store.compare;
+    let tool = &tools.compare;
     if tool.running.is_some()
         && run_or_cancel(ui, tool, "", "Cancel comparison", "designs") == Some(false)
     {

@@ -3,6 +3,7 @@
 //! workflow on a worker (again each time the design has changed and no slider is held),
 //! one column each.
 
+use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 
 use crate::analysis::spec::Verdict;
@@ -24,8 +25,8 @@ fn badge(ui: &mut Ui, verdict: Verdict, value: &str) {
 }
 
 /// The tick box and, when ticked, the table.
-pub fn corners_ui(ui: &mut Ui, store: &Store, commands: &mut Vec<Command>) {
-    let mut shown = store.corners_shown;
+pub fn corners_ui(ui: &mut Ui, store: &Store, tools: &Tools, commands: &mut Vec<Command>) {
+    let mut shown = tools.corners_shown;
     if ui
         .checkbox(&mut shown, "sheet at the temperature corners")
         .on_hover_text("the whole sheet at −40 °C, the design's oil and +110 °C (MIL-H-83282)")
@@ -36,7 +37,7 @@ pub fn corners_ui(ui: &mut Ui, store: &Store, commands: &mut Vec<Command>) {
     if !shown {
         return;
     }
-    let tool = &store.corners;
+    let tool = &tools.corners;
     if let Some((done, total)) = tool.progress() {
         #[allow(clippy::cast_possible_truncation)]
         let fraction = (done as f64 / total.max(1) as f64) as f32;

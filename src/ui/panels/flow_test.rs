@@ -13,12 +13,13 @@ pub use crate::ui::tools::flow_test::{FlowTestAction, FlowTestState};
 pub fn flow_test_panel(
     ui: &mut Ui,
     store: &crate::ui::app::Store,
+    tools: &crate::ui::tools::Tools,
     height: f32,
 ) -> Vec<crate::ui::app::Command> {
     let Some(results) = &store.results else {
         return Vec::new();
     };
-    store
+    tools
         .flow_test
         .ui(
             ui,

@@ -5,6 +5,7 @@
 //! the dynamic model finds (on a worker: progress, cancel, cancelled when the design
 //! changes).
 
+use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 use egui_plot::{Corner, HoverPosition, Legend, Line, LineStyle, MarkerShape, Plot, Points, VLine};
 
@@ -12,7 +13,8 @@ use crate::analysis::dynamics::bode::SWEEP_AMPLITUDES_M;
 use crate::analysis::dynamics::closed_loop::{SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M};
 use crate::palette;
 use crate::ui::app::{Command, Store};
-pub use crate::ui::tools::reachable::{BoundaryState, ReachableView, boundary_freqs_hz};
+pub use crate::ui::reachable_view::ReachableView;
+pub use crate::ui::tools::reachable::{BoundaryState, boundary_freqs_hz};
 use crate::ui::widgets::{WARNING, color, hover_text, run_or_cancel};
 use crate::units::format_sig;
 
@@ -22,7 +24,7 @@ fn log_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) 
 
 /// The Reachable domain tab.
 #[must_use]
-pub fn reachable_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
+pub fn reachable_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -> Vec<Command> {
     let mut commands = Vec::new();
     let results = store.results.as_ref();
     let Some(view) = results
@@ -65,7 +67,7 @@ pub fn reachable_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
             format_sig(r.natural_frequency_hz, 4)
         ));
     });
-    let boundary = &store.boundary;
+    let boundary = &tools.boundary;
     ui.horizontal(|ui| {
         let clicked = run_or_cancel(
             ui,

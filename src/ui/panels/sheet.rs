@@ -2,6 +2,7 @@
 //! reference in use and the pinned designs. It reads the store and returns intents
 //! (egui_demo_lib's shape); the only state it owns is the limits editor's draft.
 
+use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 
 use crate::analysis::ReferenceKind;
@@ -20,7 +21,7 @@ pub struct SheetPanel {
 
 impl SheetPanel {
     /// Draws the panel from `store`; what the user asked for comes back as commands.
-    pub fn ui(&mut self, ui: &mut Ui, store: &Store) -> Vec<Command> {
+    pub fn ui(&mut self, ui: &mut Ui, store: &Store, tools: &Tools) -> Vec<Command> {
         let mut commands = Vec::new();
         egui::ScrollArea::vertical()
             .id_salt("right")
@@ -32,7 +33,8 @@ impl SheetPanel {
                 crate::ui::panels::to_pass::to_pass_ui(
                     ui,
                     store,
-                    &store.to_pass_inputs(),
+                    tools,
+                    &crate::ui::panels::to_pass::to_pass_inputs(store),
                     &mut commands,
                 );
                 if store.results.is_some() {
@@ -45,7 +47,7 @@ impl SheetPanel {
                 } else {
                     ui.weak("no valid result yet");
                 }
-                crate::ui::panels::corners::corners_ui(ui, store, &mut commands);
+                crate::ui::panels::corners::corners_ui(ui, store, tools, &mut commands);
                 if let Some(a) = self.limits_editor.ui(ui, &store.settings.limits) {
                     commands.push(Command::Limits(a));
                 }

@@ -3,6 +3,7 @@
 //! mass and load) on a worker (progress, cancel, cancelled when the design changes),
 //! the table of verdicts, and the time trace of the run clicked.
 
+use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 use egui_plot::{Corner, HoverPosition, Legend, Line, Plot, VLine};
 
@@ -56,7 +57,7 @@ fn list(values: &[f64]) -> String {
 
 /// The Stability tab.
 #[must_use]
-pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
+pub fn stability_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -> Vec<Command> {
     let mut commands = Vec::new();
     let design = &store.design;
     let section = design.stability_or_default();
@@ -135,7 +136,7 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
                 ui.label(format!("{}: {}", c.name, case_text(&c.input)));
             }
         });
-    let tool = &store.stability;
+    let tool = &tools.stability;
     ui.horizontal(|ui| {
         let clicked = run_or_cancel(
             ui,
@@ -178,7 +179,7 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> 
             RichText::new(format!("{summary} — of an earlier design: run it again")).color(WARNING),
         );
     }
-    let selected = store.stability_run.min(m.runs.len().saturating_sub(1));
+    let selected = tools.stability_run.min(m.runs.len().saturating_sub(1));
     egui::ScrollArea::both()
         .max_height((height * 0.4).max(160.0))
         .auto_shrink([false, true])

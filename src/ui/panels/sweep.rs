@@ -2,6 +2,7 @@
 //! cancel, cancelled when the design it started from changes), the family of speed-gain
 //! curves and the summary plots.
 
+use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 
 use crate::analysis::statics::sweep::SweepSpec;
@@ -18,11 +19,12 @@ pub use crate::ui::tools::sweep::SweepState;
 pub fn sweep_panel(
     ui: &mut Ui,
     store: &Store,
+    tools: &Tools,
     inputs: &PlotInputs<'_>,
     height: f32,
 ) -> Vec<Command> {
     let (spec, mut commands) = super::edited(&store.settings.sweep, |spec| {
-        sweep_view(ui, spec, &store.sweep, &store.design, inputs, height)
+        sweep_view(ui, spec, &tools.sweep, &store.design, inputs, height)
     });
     commands.extend(spec.map(Command::SetSweep));
     commands

@@ -2,6 +2,7 @@
 //! (a fit on a worker thread, applied as one undoable edit) and the asymptotic
 //! pressure-gain method with its grinding assistant.
 
+use crate::ui::tools::Tools;
 use crate::analysis::bench::accuracy::BenchAccuracy;
 use egui::{Grid, RichText, Ui};
 use egui_plot::{Corner, Legend, Plot, Points};
@@ -62,9 +63,10 @@ impl BenchPanel {
         &mut self,
         ui: &mut Ui,
         store: &crate::ui::app::Store,
+        tools: &Tools,
         height: f32,
     ) -> Vec<crate::ui::app::Command> {
-        self.ui_bench(ui, &store.bench, store.baseline(), height)
+        self.ui_bench(ui, &tools.bench, store.baseline(), height)
             .map(crate::ui::app::Command::Bench)
             .into_iter()
             .collect()

@@ -7,13 +7,38 @@
 use egui::{RichText, Ui};
 
 use crate::ui::app::{Command, Store};
+use crate::ui::tools::Tools;
 use crate::ui::widgets::run_or_cancel;
 
 pub use crate::ui::tools::to_pass::{ToPassInputs, ToPassState, ToPassView};
 
+/// What the window's sheet is made of besides the design: the inputs a search for what
+/// would pass runs against, and is current for.
+#[must_use]
+pub fn to_pass_inputs(store: &Store) -> ToPassInputs {
+    let c = &store.settings.closed_loop;
+    ToPassInputs {
+        limits: store.settings.limits.clone(),
+        reference: store.reference_shared(),
+        template: store.template().clone(),
+        freqs_hz: c.freqs_hz(),
+        amplitude_m: crate::units::mm_to_m(c.amplitude_mm),
+        seized_at_m: store
+            .settings
+            .redundancy
+            .seized_at_m(store.design.stroke.x_max_mm),
+    }
+}
+
 /// The button (*Find what would pass* / *Cancel search*), its progress and its state.
-pub fn to_pass_ui(ui: &mut Ui, store: &Store, inputs: &ToPassInputs, commands: &mut Vec<Command>) {
-    let tool = &store.to_pass;
+pub fn to_pass_ui(
+    ui: &mut Ui,
+    store: &Store,
+    tools: &Tools,
+    inputs: &ToPassInputs,
+    commands: &mut Vec<Command>,
+) {
+    let tool = &tools.to_pass;
     ui.horizontal_wrapped(|ui| {
         match run_or_cancel(
             ui,

@@ -108,3 +108,5 @@ impl CompareState {
         });
     }
 }
+
+super::design_tool!(CompareState);

@@ -87,3 +87,5 @@ impl CornersState {
         });
     }
 }
+
+super::design_tool!(CornersState);

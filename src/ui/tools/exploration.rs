@@ -177,6 +177,12 @@ impl Exploration {
             || self.alloc_job.is_some()
     }
 
+    /// The first tool whose job runs (not the allocation).
+    #[must_use]
+    pub fn running_tool(&self) -> Option<Tool> {
+        Tool::ALL.into_iter().find(|&t| self.progress(t).is_some())
+    }
+
     /// The allocation's progress (sheets evaluated, estimated total) while it runs.
     #[must_use]
     pub fn allocation_progress(&self) -> Option<(usize, usize)> {
@@ -535,4 +541,38 @@ pub enum ExploreAction {
     SaveTolerances,
     /// Open a tolerance file (TOML).
     OpenTolerances,
+}
+
+impl super::WindowTool for Exploration {
+    fn name(&self) -> &'static str {
+        if self.alloc_job.is_some() {
+            "tolerance allocation"
+        } else {
+            self.running_tool().map_or("exploration", Tool::name)
+        }
+    }
+    /// Collects finished jobs; each result is logged by the session recording.
+    fn poll(&mut self, _: &super::Tick<'_>) -> Vec<super::ToolEvent> {
+        self.update()
+            .into_iter()
+            .map(|(tool, summary)| super::ToolEvent::Record { tool, summary })
+            .collect()
+    }
+    fn busy(&self) -> bool {
+        self.running()
+    }
+    fn progress(&self) -> Option<(usize, usize)> {
+        self.running_tool()
+            .and_then(|t| self.progress(t))
+            .map(|(done, total, _)| (done, total))
+            .or_else(|| self.allocation_progress())
+    }
+    fn cancel(&mut self) {
+        for tool in Tool::ALL {
+            if self.progress(tool).is_some() {
+                Exploration::cancel(self, tool);
+            }
+        }
+        self.cancel_allocation();
+    }
 }

@@ -18,6 +18,27 @@ pub enum Tool {
 }
 
 impl Tool {
+    /// Every tool.
+    pub const ALL: [Self; 5] = [
+        Self::PreDesign,
+        Self::Doe,
+        Self::MonteCarlo,
+        Self::Optimizer,
+        Self::Inverse,
+    ];
+
+    /// Its name in the status bar ("Monte Carlo").
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::PreDesign => "pre-design",
+            Self::Doe => "DOE",
+            Self::MonteCarlo => "Monte Carlo",
+            Self::Optimizer => "trapezoid optimiser",
+            Self::Inverse => "inverse design",
+        }
+    }
+
     /// What its result is called in messages ("pre-design result").
     #[must_use]
     pub fn noun(self) -> &'static str {

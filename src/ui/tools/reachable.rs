@@ -1,10 +1,8 @@
-//! The reachable domain's tool (SPEC §15, E17): the asymptotes' view, built once on the
-//! recompute worker, and the dynamic-boundary search with its job and last result.
+//! The reachable domain's tool (SPEC §15, E17): the dynamic-boundary search with its job
+//! and last result (the asymptotes' view is the pipeline's: `ui::reachable_view`).
 
 use crate::analysis::dynamics::bode::log_spaced;
-use crate::analysis::dynamics::reachable::{
-    BoundaryError, BoundaryPoint, Reachable, dynamic_boundary,
-};
+use crate::analysis::dynamics::reachable::{BoundaryError, BoundaryPoint, dynamic_boundary};
 use crate::design::Design;
 use crate::ui::worker::{DesignTool, Wake};
 
@@ -13,52 +11,6 @@ use crate::ui::worker::{DesignTool, Wake};
 #[must_use]
 pub fn boundary_freqs_hz() -> Vec<f64> {
     log_spaced(0.1, 100.0, 10)
-}
-
-/// The domain's lines, built once when the asymptotes arrive (log10 of Hz and of mm).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReachableView {
-    /// The asymptotes.
-    pub reachable: Reachable,
-    /// `A ≤ L`.
-    pub stroke: Vec<[f64; 2]>,
-    /// `A ≤ v_lim/(2πf)`.
-    pub speed: Vec<[f64; 2]>,
-    /// `A ≤ a_lim/(2πf)²`.
-    pub acceleration: Vec<[f64; 2]>,
-    /// `A ≥ A_min`.
-    pub low: Vec<[f64; 2]>,
-    /// The least of the upper asymptotes.
-    pub max: Vec<[f64; 2]>,
-}
-
-impl ReachableView {
-    /// The lines of `reachable` over 0.1…100 Hz.
-    #[must_use]
-    pub fn new(reachable: Reachable) -> Self {
-        let freqs = log_spaced(0.1, 100.0, 61);
-        // Each line where it can bound the domain: up to 4 × the stroke (the speed and
-        // acceleration asymptotes run off to 10⁶ mm at 0.1 Hz), and above 0 (a load
-        // beyond the drive force leaves no acceleration: no line, not a log of it).
-        let top = 4.0 * reachable.position_limit_m;
-        let line = |a: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
-            freqs
-                .iter()
-                .filter(|&&f| a(f) > 0.0 && a(f) <= top)
-                .map(|&f| [f.log10(), (1e3 * a(f)).log10()])
-                .collect()
-        };
-        let w = |f: f64| 2.0 * std::f64::consts::PI * f;
-        let r = &reachable;
-        Self {
-            stroke: line(&|_| r.position_limit_m),
-            speed: line(&|f| r.speed_limit_m_s / w(f)),
-            acceleration: line(&|f| r.acceleration_limit_m_s2 / (w(f) * w(f))),
-            low: line(&|_| r.low_amplitude_limit_m),
-            max: line(&|f| r.max_amplitude_m(f)),
-            reachable,
-        }
-    }
 }
 
 /// The boundary tool: the job and the last result.
@@ -83,3 +35,5 @@ impl BoundaryState {
         });
     }
 }
+
+super::design_tool!(BoundaryState);

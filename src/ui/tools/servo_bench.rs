@@ -126,3 +126,22 @@ impl ServoBenchState {
             });
     }
 }
+
+impl super::WindowTool for ServoBenchState {
+    fn name(&self) -> &'static str {
+        self.tool.what()
+    }
+    fn poll(&mut self, tick: &super::Tick<'_>) -> Vec<super::ToolEvent> {
+        self.tool.update(tick.design);
+        Vec::new()
+    }
+    fn busy(&self) -> bool {
+        self.tool.running.is_some()
+    }
+    fn progress(&self) -> Option<(usize, usize)> {
+        self.tool.progress()
+    }
+    fn cancel(&mut self) {
+        self.tool.cancel("stopped");
+    }
+}

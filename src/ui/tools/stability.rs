@@ -59,3 +59,5 @@ impl StabilityState {
         });
     }
 }
+
+super::design_tool!(StabilityState);

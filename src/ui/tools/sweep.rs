@@ -57,3 +57,22 @@ impl SweepState {
         }
     }
 }
+
+impl super::WindowTool for SweepState {
+    fn name(&self) -> &'static str {
+        self.what()
+    }
+    fn poll(&mut self, tick: &super::Tick<'_>) -> Vec<super::ToolEvent> {
+        self.update_sweep(tick.design);
+        Vec::new()
+    }
+    fn busy(&self) -> bool {
+        self.running.is_some()
+    }
+    fn progress(&self) -> Option<(usize, usize)> {
+        DesignTool::progress(self)
+    }
+    fn cancel(&mut self) {
+        DesignTool::cancel(self, "stopped");
+    }
+}

@@ -268,3 +268,31 @@ impl BenchState {
         });
     }
 }
+
+impl super::WindowTool for BenchState {
+    fn name(&self) -> &'static str {
+        if self.simulating() && !self.fitting() {
+            "grinding campaign"
+        } else {
+            "curve fit"
+        }
+    }
+    fn poll(&mut self, _: &super::Tick<'_>) -> Vec<super::ToolEvent> {
+        self.update();
+        self.update_campaign();
+        Vec::new()
+    }
+    fn busy(&self) -> bool {
+        self.fitting() || self.simulating()
+    }
+    fn progress(&self) -> Option<(usize, usize)> {
+        self.running
+            .as_ref()
+            .map(Job::progress)
+            .or_else(|| self.campaign_job.as_ref().map(Job::progress))
+    }
+    /// Stops the fit (the campaign, a few seconds at most, runs to its end).
+    fn cancel(&mut self) {
+        self.cancel_fit();
+    }
+}

@@ -12,6 +12,7 @@ mod montecarlo_view;
 pub use crate::ui::tools::exploration::{AllocateRequest, Exploration, ExploreRequest, RunContext};
 pub use crate::ui::tools::inverse::InverseOutput;
 pub use crate::ui::tools::montecarlo::{Histogram, ItemView, McView};
+use crate::ui::tools::Tools;
 use form::levels_text;
 pub use form::{ExplorePanel, ResponseChoice};
 pub use inverse_view::InversePanel;
@@ -123,9 +124,9 @@ impl ExplorePanel {
 
     /// The tab: the shown tool's form, Run / Cancel with its progress, its last result
     /// (the store's) and what it asks for.
-    pub fn ui(&mut self, ui: &mut Ui, store: &Store, height: f32) -> Vec<Command> {
+    pub fn ui(&mut self, ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -> Vec<Command> {
         let design = &store.design;
-        let results = &store.explore;
+        let results = &tools.explore;
         let limits = &store.settings.limits;
         let mut action = None;
         ui.horizontal(|ui| {

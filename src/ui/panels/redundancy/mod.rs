@@ -19,7 +19,7 @@ use crate::ui::drawings;
 use crate::ui::widgets::{ERROR, Fields, WARNING, slider};
 use crate::units::{m_s_to_mm_s, m3_s_to_l_min, mm_to_m, n_to_dan};
 
-pub use crate::ui::tools::redundancy::{Mode, RedundancySettings};
+pub use crate::ui::redundancy::{Mode, RedundancySettings};
 
 /// What the tab reads besides the design.
 pub struct RedundancyInputs<'a> {
