@@ -7,6 +7,8 @@
 //!   100 000 samples (200 real samples of the default design repeated with their values
 //!   and deviations spread, so that every histogram and the drivers' rank sorts have the
 //!   real shape at that size);
+//! - `frame_montecarlo_running_10000`: the Exploration tab while a 10 000-sample Monte
+//!   Carlo runs on every core but one, drawing its result so far as it grows;
 //! - `frame_bode_amplitude_sweep_3_pins`: the Bode tab with the amplitude sweep and three
 //!   pins;
 //! - `frame_test_bench_400_rows_fit`: the Test bench with a measured CSV of 400 rows and a
@@ -138,6 +140,48 @@ fn montecarlo(c: &mut Criterion) {
         });
     }
     group.finish();
+}
+
+/// Frames while a 10 000-sample Monte Carlo runs (on every core but one), the Exploration
+/// tab drawing its growing result: the partial views arrive from the worker every 0.2 s.
+fn montecarlo_running(c: &mut Criterion) {
+    use valve_designer::ui::panels::explore::{ExploreAction, ExploreRequest};
+    let mut h = harness();
+    h.state_mut().set_tab(Tab::Exploration);
+    h.state_mut().explore.tool = Tool::MonteCarlo;
+    h.state_mut()
+        .queue(valve_designer::ui::Command::Explore(ExploreAction::Run(
+            Box::new(ExploreRequest::MonteCarlo {
+                samples: 10_000,
+                seed: 1,
+                tolerances: valve_designer::analysis::explore::montecarlo::default_tolerances(),
+            }),
+        )));
+    for _ in 0..500 {
+        h.step();
+        if h.state().tools.explore.mc_growing.is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert!(
+        h.state().tools.explore.mc_growing.is_some(),
+        "a partial view came"
+    );
+    c.bench_function("frame_montecarlo_running_10000", |b| {
+        b.iter(|| frame(&mut h));
+    });
+    let shown = h
+        .state()
+        .tools
+        .explore
+        .mc_growing
+        .as_ref()
+        .map(|v| v.samples);
+    assert!(
+        h.state().tools.explore.running(),
+        "the run was still going at the end of the measurement ({shown:?} samples shown)"
+    );
 }
 
 fn bode(c: &mut Criterion) {
@@ -284,6 +328,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = idle, slider_change, montecarlo, bode, test_bench, redundancy, frame_doe
+    targets = idle, slider_change, montecarlo, montecarlo_running, bode, test_bench, redundancy, frame_doe
 }
 criterion_main!(benches);

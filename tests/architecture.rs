@@ -287,7 +287,10 @@ fn struct_fields(text: &str, name: &str) -> Vec<String> {
     body.lines()
         .filter_map(|l| {
             let l = l.trim();
-            let l = l.strip_prefix("pub(crate) ").or(l.strip_prefix("pub ")).unwrap_or(l);
+            let l = l
+                .strip_prefix("pub(crate) ")
+                .or(l.strip_prefix("pub "))
+                .unwrap_or(l);
             let (field, _) = l.split_once(':')?;
             (!l.starts_with("//") && field.chars().all(|c| c.is_alphanumeric() || c == '_'))
                 .then(|| field.to_string())

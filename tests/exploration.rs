@@ -358,7 +358,114 @@ fn a_tolerance_on_a_base_of_a_profile_slot_is_refused_by_name() {
     )
     .expect_err("no base to move");
     assert!(
+        matches!(e, montecarlo::McError::NotInDesign(Param::SmallBaseMm)),
+        "{e:?}"
+    );
+    let e = e.to_string();
+    assert!(
         e.contains("slot.small_base_mm") && e.contains("does not give"),
         "{e}"
     );
+}
+
+#[test]
+fn the_monte_carlo_streams_its_rows_in_index_order_on_any_pool() {
+    use valve_designer::analysis::explore::montecarlo::{McError, McRow, Threads};
+    let design = presets::default_design();
+    let reference = default_reference();
+    // A shard (its first sample 100), statics and redundancy only: quick.
+    let options = montecarlo::McOptions {
+        samples: 24,
+        seed: 3,
+        first_sample: 100,
+        closed_loop: None,
+        ..montecarlo::McOptions::default()
+    };
+    let run = |threads, cancel: bool| {
+        montecarlo::stream(
+            &design,
+            &reference,
+            &options,
+            threads,
+            &std::sync::atomic::AtomicBool::new(cancel),
+            &std::sync::atomic::AtomicUsize::new(0),
+            |_, rows| rows.collect::<Vec<McRow>>(),
+        )
+    };
+    let whole = montecarlo::monte_carlo(
+        &design,
+        &reference,
+        &options,
+        &std::sync::atomic::AtomicBool::new(false),
+        &std::sync::atomic::AtomicUsize::new(0),
+    )
+    .unwrap();
+    assert_eq!(whole.samples.len(), 24);
+    for threads in [Threads::Own(1), Threads::Own(3), Threads::All] {
+        let rows = run(threads, false).unwrap();
+        let index: Vec<usize> = rows.iter().map(|r| r.index).collect();
+        assert_eq!(index, (100..124).collect::<Vec<_>>(), "{threads:?}");
+        let samples: Vec<_> = rows.into_iter().map(|r| r.sample).collect();
+        assert!(
+            same(&samples, &whole.samples),
+            "the same draws on {threads:?}"
+        );
+    }
+    // A reader may stop early: what it read is the answer.
+    let first = montecarlo::stream(
+        &design,
+        &reference,
+        &options,
+        Threads::Own(1),
+        &std::sync::atomic::AtomicBool::new(false),
+        &std::sync::atomic::AtomicUsize::new(0),
+        |_, rows| rows.take(5).map(|r| r.index).collect::<Vec<_>>(),
+    )
+    .unwrap();
+    assert_eq!(first, [100, 101, 102, 103, 104]);
+    // Cancelled: an error, not a short result.
+    assert!(matches!(
+        run(Threads::Own(1), true),
+        Err(McError::Cancelled)
+    ));
+    // Collected with a partial at every row: each is a prefix of the whole run.
+    let mut sizes = Vec::new();
+    let collected = montecarlo::stream(
+        &design,
+        &reference,
+        &options,
+        Threads::Own(2),
+        &std::sync::atomic::AtomicBool::new(false),
+        &std::sync::atomic::AtomicUsize::new(0),
+        |prepared, rows| {
+            montecarlo::collect(
+                prepared,
+                &options,
+                rows,
+                Some(std::time::Duration::ZERO),
+                &mut |so_far| {
+                    let n = so_far.samples.len();
+                    assert!(same(&so_far.samples, &whole.samples[..n]), "a prefix");
+                    assert_eq!(so_far.first_sample, 100);
+                    sizes.push(n);
+                },
+            )
+        },
+    )
+    .unwrap();
+    assert!(same(&collected.samples, &whole.samples));
+    assert_eq!(collected.items, whole.items);
+    assert_eq!(sizes, (1..=24).collect::<Vec<_>>());
+}
+
+/// The same samples, bit for bit (a value not computed is NaN, which `==` never equals).
+fn same(a: &[montecarlo::Sample], b: &[montecarlo::Sample]) -> bool {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            bits(&x.deviations) == bits(&y.deviations)
+                && bits(&x.values) == bits(&y.values)
+                && x.verdicts == y.verdicts
+                && x.invalid == y.invalid
+        })
 }

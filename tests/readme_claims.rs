@@ -3287,7 +3287,10 @@ fn the_status_bar_lists_running_tools_and_stop_jobs_stops_them() {
     assert!(!shows(&h, "running:"), "nothing runs at first");
     assert!(!shows(&h, "Stop jobs"));
     click(&mut h, "Run the stability matrix");
-    assert!(h.state().tools.stability.running.is_some(), "the matrix runs");
+    assert!(
+        h.state().tools.stability.running.is_some(),
+        "the matrix runs"
+    );
     assert!(
         shows(&h, "running: stability matrix"),
         "the status bar names the running tool"
@@ -3304,4 +3307,39 @@ fn the_status_bar_lists_running_tools_and_stop_jobs_stops_them() {
         h.state().tools.stability.last.is_none(),
         "a stopped run leaves no result"
     );
+}
+
+#[test]
+fn the_monte_carlo_shows_its_result_growing_while_it_runs() {
+    // README: Exploration → Tolerance Monte Carlo: Run / Cancel
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
+    common::settle(&mut h);
+    click(&mut h, "Tolerance Monte Carlo");
+    h.get_by_label("samples").set_value_accesskit(4000.0);
+    h.run();
+    click(&mut h, "Run");
+    // The view of the samples so far comes while the run goes on, and grows.
+    common::run_until(&mut h, 60, |app| app.tools.explore.mc_growing.is_some());
+    assert!(h.state().tools.explore.running(), "still running");
+    let first = h.state().tools.explore.mc_growing.as_ref().unwrap().samples;
+    assert!(first > 0 && first < 4000, "{first}");
+    assert!(shows(&h, "so far ("), "the tab says the view is partial");
+    assert!(
+        shows(&h, "samples: overall pass rate"),
+        "the partial view is drawn"
+    );
+    common::run_until(&mut h, 60, |app| {
+        app.tools
+            .explore
+            .mc_growing
+            .as_ref()
+            .is_some_and(|v| v.samples > first)
+    });
+    // Cancel: no result is made of a cancelled run, and the partial view goes.
+    click(&mut h, "Cancel");
+    common::run_until(&mut h, 30, |app| !app.tools.explore.running());
+    assert!(h.state().tools.explore.mc.is_none());
+    assert!(h.state().tools.explore.mc_growing.is_none());
+    assert!(!shows(&h, "so far ("));
+    assert!(shows(&h, "cancelled"));
 }

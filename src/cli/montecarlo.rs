@@ -228,21 +228,42 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<String, Failure> {
             args.statics_only,
         )?
     };
-    let r = if args.merge.is_empty() {
-        montecarlo::monte_carlo(
+    let (r, table) = if args.merge.is_empty() {
+        // The run's rows as they finish, in index order: the CSV is written from the
+        // stream, row by row, while the summary's result is collected.
+        let mut table = args.csv.as_ref().map(|_| String::new());
+        let r = montecarlo::stream(
             &design,
             &reference,
             &options,
+            montecarlo::Threads::All,
             &AtomicBool::new(false),
             &AtomicUsize::new(0),
+            |prepared, rows| {
+                if let Some(t) = &mut table {
+                    t.push_str(&csv::montecarlo_header(
+                        &options.tolerances,
+                        &prepared.items,
+                    ));
+                    t.push('\n');
+                }
+                let mut rows = rows.inspect(|row| {
+                    if let Some(t) = &mut table {
+                        csv::montecarlo_row(t, row.index, &row.sample);
+                    }
+                });
+                montecarlo::collect(prepared, &options, &mut rows, None, &mut |_| {})
+            },
         )
-        .map_err(|e| input(anyhow!(e)))?
+        .map_err(|e| input(anyhow!(e)))?;
+        (r, table)
     } else {
-        merge(&design, &reference, &options, &args.merge)?
+        let r = merge(&design, &reference, &options, &args.merge)?;
+        let table = args.csv.as_ref().map(|_| csv::montecarlo_to_csv(&r));
+        (r, table)
     };
-    if let Some(path) = &args.csv {
-        crate::export::write_atomic(path, csv::montecarlo_to_csv(&r).as_bytes())
-            .map_err(internal)?;
+    if let (Some(path), Some(table)) = (&args.csv, table) {
+        crate::export::write_atomic(path, table.as_bytes()).map_err(internal)?;
     }
     Ok(montecarlo_text(&r, args.seed, args.sample_range.is_some()))
 }

@@ -175,44 +175,56 @@ pub fn doe_to_csv(
 
 /// The Monte Carlo's sample table: `sample`, `d_<key>` per tolerance, `<item>_<unit>`
 /// per spec item, `pass`, `verdicts` (one letter per item in sheet order: `P` pass, `F`
-/// fail, `-` not computed) and `invalid` (why a sample made no valve). Numbers are in
-/// their shortest exact form, so a table reads back bit for bit (`montecarlo --merge`).
+/// fail, `-` not computed) and `invalid` (why a sample made no valve), one row per
+/// sample ([`montecarlo_row`]). Numbers are in their shortest exact form, so a table
+/// reads back bit for bit (`montecarlo --merge`).
 #[must_use]
 pub fn montecarlo_to_csv(r: &crate::analysis::explore::montecarlo::McResult) -> String {
-    use std::fmt::Write as _;
     let mut s = montecarlo_header(&r.tolerances, &r.items);
     s.push('\n');
     for (k, smp) in r.samples.iter().enumerate() {
-        let _ = write!(s, "{}", r.first_sample + k);
-        for v in smp.deviations.iter().chain(smp.values.iter()) {
-            // Empty where an item was not computed (or the sample made no geometry).
-            if v.is_finite() {
-                let _ = write!(s, ",{v}");
-            } else {
-                s.push(',');
-            }
-        }
-        let verdicts: String = smp
-            .verdicts
-            .iter()
-            .map(|v| match v {
-                crate::analysis::spec::Verdict::Pass => 'P',
-                crate::analysis::spec::Verdict::Fail => 'F',
-                crate::analysis::spec::Verdict::NotComputed
-                | crate::analysis::spec::Verdict::Info
-                | crate::analysis::spec::Verdict::Declared
-                | crate::analysis::spec::Verdict::Stated => '-',
-            })
-            .collect();
-        let invalid = smp.invalid.as_deref().map_or(String::new(), |why| {
-            format!(
-                "\"{}\"",
-                why.replace('"', "\"\"").replace(['\n', '\r'], " ")
-            )
-        });
-        let _ = writeln!(s, ",{},{verdicts},{invalid}", smp.passes());
+        montecarlo_row(&mut s, r.first_sample + k, smp);
     }
     s
+}
+
+/// One row of the sample table (with its newline): the sample's index in the whole run,
+/// its deviations and values, pass, the verdicts (P, F, -) and why it made no valve. The
+/// command line writes the rows as the run's stream gives them.
+pub fn montecarlo_row(
+    s: &mut String,
+    index: usize,
+    smp: &crate::analysis::explore::montecarlo::Sample,
+) {
+    use std::fmt::Write as _;
+    let _ = write!(s, "{index}");
+    for v in smp.deviations.iter().chain(smp.values.iter()) {
+        // Empty where an item was not computed (or the sample made no geometry).
+        if v.is_finite() {
+            let _ = write!(s, ",{v}");
+        } else {
+            s.push(',');
+        }
+    }
+    let verdicts: String = smp
+        .verdicts
+        .iter()
+        .map(|v| match v {
+            crate::analysis::spec::Verdict::Pass => 'P',
+            crate::analysis::spec::Verdict::Fail => 'F',
+            crate::analysis::spec::Verdict::NotComputed
+            | crate::analysis::spec::Verdict::Info
+            | crate::analysis::spec::Verdict::Declared
+            | crate::analysis::spec::Verdict::Stated => '-',
+        })
+        .collect();
+    let invalid = smp.invalid.as_deref().map_or(String::new(), |why| {
+        format!(
+            "\"{}\"",
+            why.replace('"', "\"\"").replace(['\n', '\r'], " ")
+        )
+    });
+    let _ = writeln!(s, ",{},{verdicts},{invalid}", smp.passes());
 }
 
 /// The sample table's header line (without the newline).

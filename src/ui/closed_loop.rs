@@ -2,7 +2,6 @@
 //! and amplitude, the time response's input, the servo mode. The job that runs them is
 //! `ui::tools::closed_loop`.
 
-
 use serde::{Deserialize, Serialize};
 
 pub use crate::io::templates::TemplateChoice;

@@ -11,8 +11,8 @@ mod history;
 mod input_load_plot;
 pub mod marks;
 pub mod panels;
-pub mod reachable_view;
 mod plots;
+pub mod reachable_view;
 pub mod recompute;
 pub mod redundancy;
 #[cfg(feature = "screenshot")]

@@ -389,13 +389,19 @@ impl DesignerApp {
                 Tab::Bode => commands.extend(bode_view::bode_panel(ui, store, tools)),
                 Tab::TimeResponse => commands.extend(bode_view::time_panel(ui, store, tools)),
                 Tab::Reachable => {
-                    commands.extend(crate::ui::panels::reachable::reachable_panel(ui, store, tools, h));
+                    commands.extend(crate::ui::panels::reachable::reachable_panel(
+                        ui, store, tools, h,
+                    ));
                 }
                 Tab::Stability => {
-                    commands.extend(crate::ui::panels::stability::stability_panel(ui, store, tools, h));
+                    commands.extend(crate::ui::panels::stability::stability_panel(
+                        ui, store, tools, h,
+                    ));
                 }
                 Tab::Compare => {
-                    commands.extend(crate::ui::panels::compare::compare_panel(ui, store, tools, h));
+                    commands.extend(crate::ui::panels::compare::compare_panel(
+                        ui, store, tools, h,
+                    ));
                 }
                 Tab::Exploration => commands.extend(explore.ui(ui, store, tools, h)),
                 Tab::TestBench => {
@@ -522,7 +528,9 @@ impl DesignerApp {
             .resizable(true)
             .default_size(380.0)
             .max_size(460.0)
-            .show(ui, |ui| commands.extend(self.sheet.ui(ui, &self.store, &self.tools)));
+            .show(ui, |ui| {
+                commands.extend(self.sheet.ui(ui, &self.store, &self.tools));
+            });
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
         self.confirm_ui(ui, &mut commands);
         self.stale_apply_ui(ui);
@@ -546,8 +554,7 @@ impl DesignerApp {
             self.follow_corners();
         }
         self.record_session(pointer_down);
-        if self.computing() || self.tools.busy() || !self.queued.is_empty()
-        {
+        if self.computing() || self.tools.busy() || !self.queued.is_empty() {
             ui.request_repaint_after(Duration::from_millis(30));
         }
         // Title and the close guard.

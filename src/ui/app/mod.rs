@@ -19,10 +19,10 @@ pub use crate::ui::command::Command;
 pub use crate::ui::store::{RecordingSettings, Results, Settings, Store, Tab, Timings};
 
 use super::closed_loop::TemplateChoice;
-use super::tools::closed_loop::{ClosedLoopOutput, JobKey};
 use super::dialogs::{Backend, FileDialogs, Purpose};
 use super::history::History;
 use super::plots::{self, Pin, PlotInputs, ZoomRequest};
+use super::tools::closed_loop::{ClosedLoopOutput, JobKey};
 use super::widgets::{ERROR, WARNING};
 use crate::analysis::dynamics::templates::Template;
 use crate::analysis::{AnalysisOptions, SpeedReference};
@@ -30,13 +30,13 @@ use crate::design::{Design, presets};
 use crate::export::rerun::{self as rerun_export, DesignExport, PinExport, SessionRecorder};
 use crate::export::{csv, write_atomic};
 use crate::palette;
-use crate::ui::tools::Tools;
 use crate::ui::panels::bode as bode_view;
 use crate::ui::panels::explore::{ExploreAction, ExplorePanel};
 use crate::ui::panels::flow_test::FlowTestAction;
 use crate::ui::panels::redundancy as redundancy_panel;
 use crate::ui::panels::spec as spec_panel;
 use crate::ui::panels::test_bench::BenchAction;
+use crate::ui::tools::Tools;
 
 const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
 const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);

@@ -15,9 +15,9 @@ use crate::model::closed_loop::ModelKind;
 use crate::palette;
 use crate::ui::app::{Command, Store};
 use crate::ui::closed_loop::{ClosedLoopSettings, TimeInputKind};
-use crate::ui::tools::closed_loop::ClosedLoopOutput;
 use crate::ui::panels::redundancy::Mode;
 use crate::ui::plots::Pin;
+use crate::ui::tools::closed_loop::ClosedLoopOutput;
 use crate::ui::widgets::{WARNING, color, hover_parts, hover_text, number};
 use crate::units::{format_sig, m_to_mm, pa_to_bar};
 

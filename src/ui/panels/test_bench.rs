@@ -2,8 +2,8 @@
 //! (a fit on a worker thread, applied as one undoable edit) and the asymptotic
 //! pressure-gain method with its grinding assistant.
 
-use crate::ui::tools::Tools;
 use crate::analysis::bench::accuracy::BenchAccuracy;
+use crate::ui::tools::Tools;
 use egui::{Grid, RichText, Ui};
 use egui_plot::{Corner, Legend, Plot, Points};
 

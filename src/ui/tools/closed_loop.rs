@@ -11,8 +11,8 @@ use crate::analysis::dynamics::closed_loop::{
 use crate::analysis::dynamics::modes::{ServoMode, mode_model};
 use crate::analysis::dynamics::templates::Template;
 use crate::design::Design;
-pub use crate::ui::closed_loop::JobKey;
 use crate::ui::closed_loop::ClosedLoopSettings;
+pub use crate::ui::closed_loop::JobKey;
 use crate::ui::worker::{Job, Wake};
 
 pub use crate::analysis::dynamics::closed_loop::ClosedLoopOutput;

@@ -20,7 +20,7 @@ use crate::ui::worker::{Job, Wake};
 
 use super::explore::{OPTIMIZER_EVALUATIONS, Tool};
 use super::inverse::{InverseOutput, start_inverse};
-use super::montecarlo::McView;
+use super::montecarlo::{McView, run_growing};
 use crate::analysis::explore::doe::DoeStudy as DoeOutput;
 
 /// A tool to run with its settings (from the tab's forms).
@@ -139,7 +139,12 @@ pub struct RunContext<'a> {
 pub struct Exploration {
     predesign_job: Option<Job<PreDesign, predesign::PreDesignError>>,
     doe_job: Option<Job<DoeOutput, doe::DoeError>>,
-    mc_job: Option<Job<(McResult, McView), String>>,
+    mc_job: Option<Job<(McResult, McView), montecarlo::McError>>,
+    /// Where the running Monte Carlo's worker puts its result so far.
+    mc_growing_slot: Option<Arc<std::sync::Mutex<Option<Arc<McView>>>>>,
+    /// The running Monte Carlo's result so far (taken from its slot once a frame): what
+    /// the tab draws while it runs.
+    pub mc_growing: Option<Arc<McView>>,
     opt_job: Option<Job<TrapezoidOptimum, predesign::OptimizeError>>,
     inverse_job: Option<Job<InverseOutput, InverseError>>,
     alloc_job: Option<Job<Allocation, AllocateError>>,
@@ -252,6 +257,17 @@ impl Exploration {
 
     /// Collects finished jobs; returns a one-line summary of each for the session log.
     pub fn update(&mut self) -> Vec<(&'static str, String)> {
+        // The running Monte Carlo's result so far: the newest view its worker built.
+        if let Some(slot) = &self.mc_growing_slot
+            && let Ok(mut latest) = slot.lock()
+            && let Some(view) = latest.take()
+        {
+            self.mc_growing = Some(view);
+        }
+        if self.mc_job.is_none() {
+            self.mc_growing_slot = None;
+            self.mc_growing = None;
+        }
         let mut done = Vec::new();
         macro_rules! collect {
             ($job:ident, $name:literal, $store:expr) => {
@@ -307,6 +323,8 @@ impl Exploration {
                 let summary = mc_markdown(&m);
                 s.mc = Some(m);
                 s.mc_view = Some(view);
+                s.mc_growing = None;
+                s.mc_growing_slot = None;
                 summary
             }
         );
@@ -404,10 +422,16 @@ impl Exploration {
             } => {
                 // Every item of the sheet, against the user's limits and template.
                 let options = mc_options(samples, seed, tolerances, context);
+                let growing = Arc::new(std::sync::Mutex::new(None));
+                self.mc_growing = None;
+                self.mc_growing_slot = Some(growing.clone());
+                let w = wake.clone();
                 Job::spawn("montecarlo", samples, wake, move |p| {
-                    montecarlo::monte_carlo(&d, &r, &options, &p.cancel, &p.done).map(|m| {
-                        let view = McView::new(&m);
-                        (m, view)
+                    run_growing(&d, &r, &options, p, &|view| {
+                        if let Ok(mut slot) = growing.lock() {
+                            *slot = Some(Arc::new(view));
+                        }
+                        w();
                     })
                 })
                 .map(|j| self.mc_job = Some(j))

@@ -1,12 +1,55 @@
 //! The tolerance Monte Carlo's view model: the drivers' rank sorts, the pass counts and
 //! every histogram, built once on the worker that ran the samples, never in a frame.
 
-use crate::analysis::explore::montecarlo::McResult;
+use std::time::Duration;
+
+use crate::analysis::Progress;
+use crate::analysis::SpeedReference;
+use crate::analysis::explore::montecarlo::{self, McError, McOptions, McResult, Threads};
+use crate::design::Design;
 
 /// Bins of each item's histogram.
 const HISTOGRAM_BINS: usize = 30;
 /// Tolerances shown in the drivers table.
 const DRIVERS_SHOWN: usize = 8;
+
+/// How often a running Monte Carlo's result so far is rebuilt for the tab (within the
+/// 250 ms the window promises).
+pub const GROWING_EVERY: Duration = Duration::from_millis(200);
+
+/// Runs the Monte Carlo of `nominal` on every core but one (the window keeps one to draw),
+/// handing `growing` the view of the samples so far every [`GROWING_EVERY`] (built here,
+/// on the worker, never in a frame); the whole result and its view at the end.
+///
+/// # Errors
+/// The run's ([`montecarlo::stream`]), [`McError::Cancelled`] when cancelled.
+pub fn run_growing(
+    nominal: &Design,
+    reference: &SpeedReference,
+    options: &McOptions,
+    progress: &Progress,
+    growing: &dyn Fn(McView),
+) -> Result<(McResult, McView), McError> {
+    let m = montecarlo::stream(
+        nominal,
+        reference,
+        options,
+        Threads::all_but_one(),
+        &progress.cancel,
+        &progress.done,
+        |prepared, rows| {
+            montecarlo::collect(
+                prepared,
+                options,
+                rows,
+                Some(GROWING_EVERY),
+                &mut |so_far| growing(McView::new(so_far)),
+            )
+        },
+    )?;
+    let view = McView::new(&m);
+    Ok((m, view))
+}
 
 /// Everything the Monte Carlo view draws, built once from a result.
 #[derive(Clone, Debug, PartialEq)]

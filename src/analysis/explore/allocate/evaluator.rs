@@ -17,6 +17,9 @@ pub enum AllocateError {
     /// Bad input: the set, the target, the design.
     #[error("{0}")]
     Input(String),
+    /// A Monte Carlo run of the allocation could not be made.
+    #[error(transparent)]
+    MonteCarlo(#[from] crate::analysis::explore::montecarlo::McError),
     /// Cancelled.
     #[error("cancelled")]
     Cancelled,
@@ -65,7 +68,7 @@ impl Evaluator<'_> {
             &self.tolerances,
             self.deviations(k, t),
         )
-        .map_err(AllocateError::Input)?;
+        .map_err(AllocateError::MonteCarlo)?;
         self.progress.fetch_add(1, Ordering::Relaxed);
         Ok(s)
     }

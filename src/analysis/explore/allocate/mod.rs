@@ -229,7 +229,7 @@ pub fn allocate(
         first_sample: 0,
         ..options.mc.clone()
     };
-    let prepared = prepare(nominal, reference, &mc).map_err(input)?;
+    let prepared = prepare(nominal, reference, &mc)?;
     let n = mc.samples;
     let (base, weights): (Vec<Vec<f64>>, Vec<f64>) = (0..n)
         .map(|k| importance.draw(mc.seed, k, &tolerances))
@@ -411,7 +411,7 @@ pub fn allocate(
             }
             let (d, w) = importance.draw(options.check_seed, k, &check_tolerances);
             let s = evaluate_sample(nominal, reference, &mc, &ev.prepared, &check_tolerances, d)
-                .map_err(AllocateError::Input)?;
+                .map_err(AllocateError::MonteCarlo)?;
             progress.fetch_add(1, Ordering::Relaxed);
             Ok((w, s.passes()))
         })

@@ -82,7 +82,7 @@ pub(super) fn sensitivities(
                     &ev.tolerances,
                     d,
                 )
-                .map_err(AllocateError::Input)?;
+                .map_err(AllocateError::MonteCarlo)?;
                 ev.progress.fetch_add(1, Ordering::Relaxed);
                 if s.invalid.is_some() {
                     // No valve at that end: the whole margin, whichever item.

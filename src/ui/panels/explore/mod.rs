@@ -9,10 +9,10 @@ mod form;
 mod inverse_view;
 mod montecarlo_view;
 
+use crate::ui::tools::Tools;
 pub use crate::ui::tools::exploration::{AllocateRequest, Exploration, ExploreRequest, RunContext};
 pub use crate::ui::tools::inverse::InverseOutput;
 pub use crate::ui::tools::montecarlo::{Histogram, ItemView, McView};
-use crate::ui::tools::Tools;
 use form::levels_text;
 pub use form::{ExplorePanel, ResponseChoice};
 pub use inverse_view::InversePanel;
@@ -235,7 +235,17 @@ impl ExplorePanel {
                 }) {
                     action = Some(a);
                 }
-                if let Some(v) = &results.mc_view {
+                if let Some(v) = &results.mc_growing {
+                    ui.label(
+                        RichText::new(format!(
+                            "so far ({} of {} samples; the view grows as they finish)",
+                            v.samples,
+                            progress.map_or(v.samples, |(_, total, _)| total)
+                        ))
+                        .color(WARNING),
+                    );
+                    montecarlo_view::mc_results(ui, v, rest);
+                } else if let Some(v) = &results.mc_view {
                     montecarlo_view::mc_results(ui, v, rest);
                 }
             }
