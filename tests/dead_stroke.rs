@@ -174,7 +174,7 @@ fn a_threshold_out_of_range_is_named() {
             dead_stroke_speed_mm_s: speed,
             ..SpecLimits::default()
         };
-        let e = limits.validate().unwrap_err();
+        let e = limits.validate().unwrap_err().to_string();
         assert!(e.contains("dead_stroke_"), "{e}");
     }
 }

@@ -108,13 +108,15 @@ fn the_limits_are_the_users_and_named_when_wrong() {
     );
     let e =
         valve_designer::io::limits::from_toml("[manufacturing]\nlapping_clearance_min_um = 9.0\n")
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
     assert!(
         e.contains("manufacturing.lapping_clearance_min_um = 9: must not exceed"),
         "{e}"
     );
-    let e =
-        valve_designer::io::limits::from_toml("[manufacturing]\nsharp_edges = 1.0\n").unwrap_err();
+    let e = valve_designer::io::limits::from_toml("[manufacturing]\nsharp_edges = 1.0\n")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("sharp_edges"), "{e}");
 }
 

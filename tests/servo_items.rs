@@ -188,7 +188,7 @@ fn the_new_limits_are_read_from_a_limits_file_and_checked() {
         ..SpecLimits::default()
     };
     assert_eq!(
-        bad.validate().unwrap_err(),
+        bad.validate().unwrap_err().to_string(),
         "servos_per_pump = 1: must be in 2…20"
     );
     let bad = SpecLimits {
@@ -198,6 +198,7 @@ fn the_new_limits_are_read_from_a_limits_file_and_checked() {
     assert!(
         bad.validate()
             .unwrap_err()
+            .to_string()
             .starts_with("one_body_speed_ratio_min = 5")
     );
 }

@@ -32,9 +32,9 @@ use std::path::Path;
 /// The spec limits as a TOML file (every key, with the SPEC's meaning in a header).
 ///
 /// # Errors
-/// Never for finite limits; the serializer's message otherwise.
-pub fn limits_toml(limits: &crate::analysis::SpecLimits) -> Result<String, String> {
-    let body = toml::to_string(limits).map_err(|e| e.to_string())?;
+/// Never for finite limits; the serializer's error otherwise.
+pub fn limits_toml(limits: &crate::analysis::SpecLimits) -> Result<String, toml::ser::Error> {
+    let body = toml::to_string(limits)?;
     Ok(format!(
         "# Specification sheet limits (docs/model.md §11), engineering units as on the sheet.\n\
          # Every key is optional: a missing one keeps the SPEC's default.\n{body}"

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use crate::analysis::SpecLimits;
+use crate::analysis::spec::limits::SpecLimitsError;
 
 /// A limits file that cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -17,16 +18,27 @@ pub enum LimitsError {
         /// The file.
         path: String,
         /// What is wrong.
-        error: String,
+        error: LimitsTextError,
     },
+}
+
+/// Limits text that cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum LimitsTextError {
+    /// TOML syntax, an unknown key or a wrong type (with its line).
+    #[error(transparent)]
+    Toml(#[from] toml::de::Error),
+    /// A limit that makes no sense.
+    #[error(transparent)]
+    Invalid(#[from] SpecLimitsError),
 }
 
 /// Reads limits from TOML text.
 ///
 /// # Errors
 /// The TOML error (line, key) or the limit that makes no sense.
-pub fn from_toml(text: &str) -> Result<SpecLimits, String> {
-    let limits: SpecLimits = toml::from_str(text).map_err(|e| e.to_string())?;
+pub fn from_toml(text: &str) -> Result<SpecLimits, LimitsTextError> {
+    let limits: SpecLimits = toml::from_str(text)?;
     limits.validate()?;
     Ok(limits)
 }

@@ -36,30 +36,56 @@ pub const DECLARED: [(&str, &str, &str); 3] = [
 /// The statements of the declared items, by id.
 pub type Statements = BTreeMap<String, Statement>;
 
+/// A statement that names no declared item or says nothing, named with its key.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DeclaredError {
+    /// `[declared.<id>]` of no declared item.
+    #[error("declared.{id}: not a declared item; must be one of {}", declared_ids().join(" | "))]
+    Unknown {
+        /// The id given.
+        id: String,
+    },
+    /// A statement with no text.
+    #[error("declared.{id}.text = '': must state the part or the test")]
+    NoText {
+        /// The item's id.
+        id: String,
+    },
+    /// A figure that is not a number.
+    #[error("declared.{id}.value = {value}: must be a finite number")]
+    NotFinite {
+        /// The item's id.
+        id: String,
+        /// The figure given.
+        value: f64,
+    },
+}
+
+/// The ids of the declared items, in the study's order.
+fn declared_ids() -> Vec<&'static str> {
+    DECLARED.iter().map(|d| d.0).collect()
+}
+
 /// Checks that every statement names a declared item and says something.
 ///
 /// # Errors
 /// The first statement that is wrong, named with its key.
-pub fn validate(statements: &Statements) -> Result<(), String> {
-    let ids: Vec<&str> = DECLARED.iter().map(|d| d.0).collect();
+pub fn validate(statements: &Statements) -> Result<(), DeclaredError> {
+    let ids = declared_ids();
     for (id, s) in statements {
         if !ids.contains(&id.as_str()) {
-            return Err(format!(
-                "declared.{id}: not a declared item; must be one of {}",
-                ids.join(" | ")
-            ));
+            return Err(DeclaredError::Unknown { id: id.clone() });
         }
         if s.text.trim().is_empty() {
-            return Err(format!(
-                "declared.{id}.text = '': must state the part or the test"
-            ));
+            return Err(DeclaredError::NoText { id: id.clone() });
         }
-        if let Some(v) = s.value
-            && !v.is_finite()
+        if let Some(value) = s.value
+            && !value.is_finite()
         {
-            return Err(format!(
-                "declared.{id}.value = {v}: must be a finite number"
-            ));
+            return Err(DeclaredError::NotFinite {
+                id: id.clone(),
+                value,
+            });
         }
     }
     Ok(())
@@ -83,7 +109,7 @@ mod tests {
         assert_eq!(validate(&s), Ok(()));
         s.insert("pump".to_string(), Statement::default());
         assert_eq!(
-            validate(&s).unwrap_err(),
+            validate(&s).unwrap_err().to_string(),
             "declared.pump: not a declared item; must be one of filter | external_leakage | lever_loads"
         );
         s.remove("pump");
@@ -91,6 +117,7 @@ mod tests {
         assert!(
             validate(&s)
                 .unwrap_err()
+                .to_string()
                 .starts_with("declared.lever_loads.text")
         );
     }

@@ -154,13 +154,78 @@ impl Default for SpecLimits {
     }
 }
 
+/// A spec limit that makes no sense, named with its key, its value and what is allowed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SpecLimitsError {
+    /// A limit that is not a number.
+    #[error("{key} = {value}: must be a finite number")]
+    NotFinite {
+        /// Its key.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A `[manufacturing]` limit.
+    #[error(transparent)]
+    Manufacturing(#[from] super::manufacturing::ManufacturingLimitError),
+    /// A `[declared.<id>]` statement.
+    #[error(transparent)]
+    Declared(#[from] super::declared::DeclaredError),
+    /// A flow that is negative or not a number.
+    #[error("{key} = {value_l_min}: must be a finite flow ≥ 0 L/min")]
+    NegativeFlow {
+        /// Its key.
+        key: &'static str,
+        /// Its value (L/min).
+        value_l_min: f64,
+    },
+    /// A count outside its range.
+    #[error("{key} = {value}: must be in {min}…{max}")]
+    CountOutOfRange {
+        /// Its key.
+        key: &'static str,
+        /// Its value.
+        value: u32,
+        /// Smallest allowed.
+        min: u32,
+        /// Largest allowed.
+        max: u32,
+    },
+    /// A band whose lower end is above its upper end.
+    #[error("{lo_key} = {lo}: must not exceed {hi_key} = {hi}")]
+    Inverted {
+        /// The lower end's key.
+        lo_key: &'static str,
+        /// The lower end.
+        lo: f64,
+        /// The upper end's key.
+        hi_key: &'static str,
+        /// The upper end.
+        hi: f64,
+    },
+    /// The dead band's flow threshold outside (0, 100) %.
+    #[error("dead_stroke_threshold_pct = {value_pct}: must be in (0, 100) % of the largest |Q_L|")]
+    DeadStrokeThreshold {
+        /// Its value (%).
+        value_pct: f64,
+    },
+    /// A limit that must be positive and is not.
+    #[error("{key} = {value}: must be > 0")]
+    NotPositive {
+        /// Its key.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
 impl SpecLimits {
     /// Checks that every band has its lower end below its upper end and that every limit
     /// is a finite number.
     ///
     /// # Errors
     /// The first limit that is wrong, named with its value.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SpecLimitsError> {
         let values = [
             ("no_load_speed_min_mm_s", self.no_load_speed_min_mm_s),
             ("no_load_speed_max_mm_s", self.no_load_speed_max_mm_s),
@@ -204,35 +269,38 @@ impl SpecLimits {
             ("pilot_min_pct", self.pilot_min_pct),
             ("input_load_max_n", self.input_load_max_n),
         ];
-        for (key, v) in values {
-            if !v.is_finite() {
-                return Err(format!("{key} = {v}: must be a finite number"));
+        for (key, value) in values {
+            if !value.is_finite() {
+                return Err(SpecLimitsError::NotFinite { key, value });
             }
         }
         self.manufacturing.validate()?;
         declared::validate(&self.declared)?;
-        if let Some(q) = self.rated_flow_min_l_min
-            && !(q.is_finite() && q >= 0.0)
-        {
-            return Err(format!(
-                "rated_flow_min_l_min = {q}: must be a finite flow ≥ 0 L/min"
-            ));
+        for (key, flow) in [
+            ("rated_flow_min_l_min", self.rated_flow_min_l_min),
+            (
+                "seized_consumption_measured_l_min",
+                self.seized_consumption_measured_l_min,
+            ),
+        ] {
+            if let Some(value_l_min) = flow
+                && !(value_l_min.is_finite() && value_l_min >= 0.0)
+            {
+                return Err(SpecLimitsError::NegativeFlow { key, value_l_min });
+            }
         }
-        if let Some(q) = self.seized_consumption_measured_l_min
-            && !(q.is_finite() && q >= 0.0)
-        {
-            return Err(format!(
-                "seized_consumption_measured_l_min = {q}: must be a finite flow ≥ 0 L/min"
-            ));
-        }
-        if !(1..=4).contains(&self.bodies) {
-            return Err(format!("bodies = {}: must be in 1…4", self.bodies));
-        }
-        if !(2..=20).contains(&self.servos_per_pump) {
-            return Err(format!(
-                "servos_per_pump = {}: must be in 2…20",
-                self.servos_per_pump
-            ));
+        for (key, value, min, max) in [
+            ("bodies", self.bodies, 1, 4),
+            ("servos_per_pump", self.servos_per_pump, 2, 20),
+        ] {
+            if !(min..=max).contains(&value) {
+                return Err(SpecLimitsError::CountOutOfRange {
+                    key,
+                    value,
+                    min,
+                    max,
+                });
+            }
         }
         for (lo_key, lo, hi_key, hi) in [
             (
@@ -261,16 +329,20 @@ impl SpecLimits {
             ),
         ] {
             if lo > hi {
-                return Err(format!("{lo_key} = {lo}: must not exceed {hi_key} = {hi}"));
+                return Err(SpecLimitsError::Inverted {
+                    lo_key,
+                    lo,
+                    hi_key,
+                    hi,
+                });
             }
         }
         if !(self.dead_stroke_threshold_pct > 0.0 && self.dead_stroke_threshold_pct < 100.0) {
-            return Err(format!(
-                "dead_stroke_threshold_pct = {}: must be in (0, 100) % of the largest |Q_L|",
-                self.dead_stroke_threshold_pct
-            ));
+            return Err(SpecLimitsError::DeadStrokeThreshold {
+                value_pct: self.dead_stroke_threshold_pct,
+            });
         }
-        for (key, v) in [
+        for (key, value) in [
             ("dead_stroke_max_mm", self.dead_stroke_max_mm),
             ("dead_stroke_speed_mm_s", self.dead_stroke_speed_mm_s),
             ("mixability_max_mm_s", self.mixability_max_mm_s),
@@ -285,8 +357,8 @@ impl SpecLimits {
             ("pump_flow_l_min", self.pump_flow_l_min),
             ("input_load_max_n", self.input_load_max_n),
         ] {
-            if v <= 0.0 {
-                return Err(format!("{key} = {v}: must be > 0"));
+            if value <= 0.0 {
+                return Err(SpecLimitsError::NotPositive { key, value });
             }
         }
         Ok(())

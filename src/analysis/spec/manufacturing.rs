@@ -32,6 +32,34 @@ impl Default for ManufacturingRules {
     }
 }
 
+/// A manufacturing limit that makes no sense (`[manufacturing]` of the limits file),
+/// named with its key and value.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ManufacturingLimitError {
+    /// A limit that is negative or not a number.
+    #[error("{key} = {value}: must be a number ≥ 0")]
+    Negative {
+        /// Its key, e.g. `manufacturing.sharp_edge_max_um`.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The lapping band upside down.
+    #[error(
+        "manufacturing.lapping_clearance_min_um = {min_um}: must not exceed \
+         manufacturing.lapping_clearance_max_um = {max_um}"
+    )]
+    LappingBand {
+        /// Its lower end (µm).
+        min_um: f64,
+        /// Its upper end (µm).
+        max_um: f64,
+    },
+    /// No slot allowed at all.
+    #[error("manufacturing.slot_count_max = 0: must be at least 1")]
+    NoSlot,
+}
+
 /// A rule the design breaks.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct RuleWarning {
@@ -55,8 +83,8 @@ impl ManufacturingRules {
     ///
     /// # Errors
     /// The first limit that is wrong, named with its key and value.
-    pub fn validate(&self) -> Result<(), String> {
-        for (key, v) in [
+    pub fn validate(&self) -> Result<(), ManufacturingLimitError> {
+        for (key, value) in [
             ("manufacturing.sharp_edge_max_um", self.sharp_edge_max_um),
             (
                 "manufacturing.lapping_clearance_min_um",
@@ -71,19 +99,18 @@ impl ManufacturingRules {
                 self.restriction_step_mm,
             ),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{key} = {v}: must be a number ≥ 0"));
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ManufacturingLimitError::Negative { key, value });
             }
         }
         if self.lapping_clearance_min_um > self.lapping_clearance_max_um {
-            return Err(format!(
-                "manufacturing.lapping_clearance_min_um = {}: must not exceed \
-                 manufacturing.lapping_clearance_max_um = {}",
-                self.lapping_clearance_min_um, self.lapping_clearance_max_um
-            ));
+            return Err(ManufacturingLimitError::LappingBand {
+                min_um: self.lapping_clearance_min_um,
+                max_um: self.lapping_clearance_max_um,
+            });
         }
         if self.slot_count_max == 0 {
-            return Err("manufacturing.slot_count_max = 0: must be at least 1".into());
+            return Err(ManufacturingLimitError::NoSlot);
         }
         Ok(())
     }

@@ -30,19 +30,29 @@ pub trait Reading: Copy + Eq + Default + 'static {
     ///
     /// # Errors
     /// The option, the key and the keys allowed.
-    fn parse_key(key: &str) -> Result<Self, String> {
+    fn parse_key(key: &str) -> Result<Self, ReadingError> {
         Self::ALL
             .iter()
             .copied()
             .find(|r| r.key() == key)
-            .ok_or_else(|| {
-                format!(
-                    "{} = '{key}': must be one of {}",
-                    Self::OPTION,
-                    Self::keys()
-                )
+            .ok_or_else(|| ReadingError {
+                option: Self::OPTION,
+                key: key.to_string(),
+                allowed: Self::keys(),
             })
     }
+}
+
+/// A reading's key that names none of its options.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{option} = '{key}': must be one of {allowed}")]
+pub struct ReadingError {
+    /// The option, e.g. `dead_stroke_reading`.
+    pub option: &'static str,
+    /// The key given.
+    pub key: String,
+    /// The keys allowed: `overlap | flow-threshold | …`.
+    pub allowed: String,
 }
 
 macro_rules! reading_enum {
@@ -71,8 +81,8 @@ macro_rules! reading_enum {
         }
 
         impl FromStr for $name {
-            type Err = String;
-            fn from_str(s: &str) -> Result<Self, String> {
+            type Err = ReadingError;
+            fn from_str(s: &str) -> Result<Self, ReadingError> {
                 Self::parse_key(s)
             }
         }
@@ -297,7 +307,7 @@ mod tests {
         }
         let e = "band".parse::<DeadStrokeReading>().unwrap_err();
         assert_eq!(
-            e,
+            e.to_string(),
             "dead_stroke_reading = 'band': must be one of overlap | flow-threshold | speed-threshold"
         );
         assert_eq!(

@@ -254,9 +254,11 @@ impl DesignerApp {
 
     /// Writes the limits in force as TOML (atomically).
     pub fn save_limits(&mut self, path: &Path) {
-        let written = crate::export::limits_toml(&self.store.settings.limits).and_then(|t| {
-            crate::export::write_keeping_backup(path, t.as_bytes()).map_err(|e| e.to_string())
-        });
+        let written = crate::export::limits_toml(&self.store.settings.limits)
+            .map_err(|e| e.to_string())
+            .and_then(|t| {
+                crate::export::write_keeping_backup(path, t.as_bytes()).map_err(|e| e.to_string())
+            });
         match written {
             Ok(()) => self.info(format!("saved spec limits {}", path.display())),
             Err(e) => self.fail(e),

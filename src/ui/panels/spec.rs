@@ -301,7 +301,7 @@ impl LimitsEditor {
                             *error = None;
                             action = Some(LimitsAction::Apply(Box::new(d.clone())));
                         }
-                        Err(e) => *error = Some(e),
+                        Err(e) => *error = Some(e.to_string()),
                     }
                 }
                 if let Some(e) = error.as_ref() {
