@@ -67,9 +67,11 @@ fn the_spec_loads_need_the_studys_large_chamber() {
 
 #[test]
 fn impossible_requirements_are_named() {
-    let e = size_jack(1750.0, 1100.0, 1e5, 2e5).unwrap_err();
+    let e = size_jack(1750.0, 1100.0, 1e5, 2e5).unwrap_err().to_string();
     assert!(e.contains("supply 1 bar, return 2 bar"), "{e}");
-    let e = size_jack(-1750.0, 1100.0, 35e5, 0.0).unwrap_err();
+    let e = size_jack(-1750.0, 1100.0, 35e5, 0.0)
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("-1750 N") && e.contains("must be positive"),
         "{e}"

@@ -50,7 +50,7 @@ pub fn jack_size_command(a: JackSizeArgs) -> Result<String, Failure> {
         bar_to_pa(a.supply_bar),
         bar_to_pa(a.return_bar),
     )
-    .map_err(|e| input(anyhow::anyhow!("{e}")))?;
+    .map_err(input)?;
     let (s1, s2) = (m2_to_mm2(s.s1_m2), m2_to_mm2(s.s2_m2));
     Ok(match a.format {
         ReportFormat::Json => format!(

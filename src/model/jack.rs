@@ -63,29 +63,62 @@ pub fn size_jack(
     f_ret_n: f64,
     supply_pa: f64,
     return_pa: f64,
-) -> Result<JackSizing, String> {
+) -> Result<JackSizing, JackSizingError> {
     let (p, r) = (supply_pa, return_pa);
     let det = p * p - r * r;
     if !(det > 0.0 && p > 0.0) {
-        return Err(format!(
-            "supply {} bar, return {} bar: the supply must exceed the return's magnitude",
-            p / 1e5,
-            r / 1e5
-        ));
+        return Err(JackSizingError::Supply {
+            supply_pa: p,
+            return_pa: r,
+        });
     }
     let s = JackSizing {
         s1_m2: (f_ext_n * p + f_ret_n * r) / det,
         s2_m2: (f_ret_n * p + f_ext_n * r) / det,
     };
     if !(s.s1_m2 > 0.0 && s.s2_m2 > 0.0 && s.s1_m2.is_finite() && s.s2_m2.is_finite()) {
-        return Err(format!(
-            "forces {f_ext_n} N extension, {f_ret_n} N retraction give S1 = {:.4} mm², \
-             S2 = {:.4} mm²: both must be positive",
-            s.s1_m2 * 1e6,
-            s.s2_m2 * 1e6
-        ));
+        return Err(JackSizingError::Areas {
+            f_ext_n,
+            f_ret_n,
+            s1_m2: s.s1_m2,
+            s2_m2: s.s2_m2,
+        });
     }
     Ok(s)
+}
+
+/// Why E19 gives no jack, each figure named with its value.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum JackSizingError {
+    /// A supply not above the return's magnitude (`P² − R² ≤ 0`).
+    #[error(
+        "supply {} bar, return {} bar: the supply must exceed the return's magnitude",
+        .supply_pa / 1e5,
+        .return_pa / 1e5
+    )]
+    Supply {
+        /// Supply pressure (Pa).
+        supply_pa: f64,
+        /// Return pressure (Pa).
+        return_pa: f64,
+    },
+    /// Forces that give an area ≤ 0.
+    #[error(
+        "forces {f_ext_n} N extension, {f_ret_n} N retraction give S1 = {:.4} mm², \
+         S2 = {:.4} mm²: both must be positive",
+        .s1_m2 * 1e6,
+        .s2_m2 * 1e6
+    )]
+    Areas {
+        /// Extension force (N).
+        f_ext_n: f64,
+        /// Retraction force (N).
+        f_ret_n: f64,
+        /// The extension area it gives (m²).
+        s1_m2: f64,
+        /// The retraction area it gives (m²).
+        s2_m2: f64,
+    },
 }
 
 /// Which branch of E13 holds at an operating point.

@@ -6,7 +6,7 @@ use crate::analysis::spec::SpecLimits;
 use crate::analysis::spec::readings::Reading as _;
 use crate::analysis::statics::figures::Figures;
 use crate::design::Design;
-use crate::model::jack::{JackSizing, size_jack};
+use crate::model::jack::{JackSizing, JackSizingError, size_jack};
 use crate::units::{bar_to_pa, dan_to_n, mm2_to_m2, n_to_dan};
 
 /// The areas the spec needs and the design's, per body.
@@ -48,7 +48,7 @@ pub fn jack_check(
     design: &Design,
     figures: &Figures,
     limits: &SpecLimits,
-) -> Result<JackCheck, String> {
+) -> Result<JackCheck, JackSizingError> {
     let bodies = limits.bodies.max(1);
     let per_body = |total_dan: f64| total_dan / f64::from(bodies);
     let (ext, ret) = (

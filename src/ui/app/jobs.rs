@@ -167,11 +167,14 @@ impl DesignerApp {
         self.store.spec_view = spec_panel::SpecView::new(&self.store.spec_items);
         self.store.manufacturing_warnings =
             self.store.settings.limits.manufacturing.check(&r.design);
-        self.store.jack_check = Some(crate::analysis::statics::jack_sizing::jack_check(
-            &r.design,
-            &r.analysis.figures,
-            &self.store.settings.limits,
-        ));
+        self.store.jack_check = Some(
+            crate::analysis::statics::jack_sizing::jack_check(
+                &r.design,
+                &r.analysis.figures,
+                &self.store.settings.limits,
+            )
+            .map_err(|e| e.to_string()),
+        );
     }
 
     pub(super) fn pin(&mut self) {
