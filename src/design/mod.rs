@@ -17,7 +17,7 @@ mod validate;
 
 pub use errors::{DesignError, FieldError, ValidationErrors};
 pub use file::{Design, FORMAT_VERSION};
-pub use param::{EdgeIndex, Param};
+pub use param::{EdgeIndex, Param, UnknownParam};
 pub use redundancy::{
     BackupSection, Body2Section, EdgesOverride, FlowOverride, JackOverride, RestrictionOverride,
     SupplyOverride, TandemSection,

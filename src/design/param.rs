@@ -126,10 +126,16 @@ impl serde::Serialize for Param {
 impl<'de> serde::Deserialize<'de> for Param {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let key = String::deserialize(d)?;
-        Self::from_key(&key).ok_or_else(|| {
-            serde::de::Error::custom(format!("'{key}' is not a numeric design parameter"))
-        })
+        Self::parse(&key).map_err(serde::de::Error::custom)
     }
+}
+
+/// A text key that names no numeric design parameter.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("'{key}' is not a numeric design parameter")]
+pub struct UnknownParam {
+    /// The key given.
+    pub key: String,
 }
 
 impl std::fmt::Display for Param {
@@ -241,6 +247,16 @@ impl Param {
     #[must_use]
     pub fn from_key(key: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|p| p.key() == key)
+    }
+
+    /// The parameter of a file key.
+    ///
+    /// # Errors
+    /// [`UnknownParam`] for a key that names none.
+    pub fn parse(key: &str) -> Result<Self, UnknownParam> {
+        Self::from_key(key).ok_or_else(|| UnknownParam {
+            key: key.to_string(),
+        })
     }
 
     /// The short label of its field in the design panel (what a test clicks by).
@@ -536,11 +552,9 @@ impl Design {
     /// Sets a numeric parameter by its file key (a [`Param`]'s; see [`Param::set`]).
     ///
     /// # Errors
-    /// The key is not a numeric design parameter.
-    pub fn set_parameter(&mut self, key: &str, v: f64) -> Result<(), String> {
-        let param = Param::from_key(key)
-            .ok_or_else(|| format!("'{key}' is not a numeric design parameter"))?;
-        param.set(self, v);
+    /// [`UnknownParam`]: the key is not a numeric design parameter.
+    pub fn set_parameter(&mut self, key: &str, v: f64) -> Result<(), UnknownParam> {
+        Param::parse(key)?.set(self, v);
         Ok(())
     }
 

@@ -114,19 +114,39 @@ struct SlotFile {
     chamber2: Option<Box<SlotFile>>,
 }
 
-impl TryFrom<SlotFile> for SlotSection {
-    type Error = String;
+/// A `[slot]` table that gives no slot: its forms mixed, a field missing, or a
+/// `chamber2` table inside chamber 2's.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SlotTableError {
+    /// `[slot.chamber2]` holding a `chamber2` table of its own.
+    #[error(
+        "slot.chamber2: a chamber2 table inside [slot.chamber2] is refused (chamber 2 has one slot)"
+    )]
+    NestedChamber2,
+    /// What is wrong with `[slot.chamber2]`.
+    #[error("slot.chamber2: {0}")]
+    Chamber2(Box<SlotTableError>),
+    /// A profile given with the bases, area or length it replaces.
+    #[error(
+        "slot: profile_mm replaces small_base_mm, large_base_mm, full_open_area_mm2 and length_mm; give one form"
+    )]
+    ProfileAndBases,
+    /// A trapezoid without its small base.
+    #[error("missing field `small_base_mm` (or give profile_mm)")]
+    MissingSmallBase,
+    /// A trapezoid without its length.
+    #[error("missing field `length_mm`")]
+    MissingLength,
+}
 
-    fn try_from(mut f: SlotFile) -> Result<Self, String> {
+impl TryFrom<SlotFile> for SlotSection {
+    type Error = SlotTableError;
+
+    fn try_from(mut f: SlotFile) -> Result<Self, SlotTableError> {
         let chamber2 = match f.chamber2.take() {
-            Some(c) if c.chamber2.is_some() => {
-                return Err(
-                    "slot.chamber2: a chamber2 table inside [slot.chamber2] is refused (chamber 2 has one slot)"
-                        .into(),
-                );
-            }
+            Some(c) if c.chamber2.is_some() => return Err(SlotTableError::NestedChamber2),
             Some(c) => Some(Box::new(
-                Self::try_from(*c).map_err(|e| format!("slot.chamber2: {e}"))?,
+                Self::try_from(*c).map_err(|e| SlotTableError::Chamber2(Box::new(e)))?,
             )),
             None => None,
         };
@@ -138,7 +158,7 @@ impl TryFrom<SlotFile> for SlotSection {
 
 impl SlotSection {
     /// One table as written, without its `chamber2`.
-    fn one_table(f: SlotFile) -> Result<Self, String> {
+    fn one_table(f: SlotFile) -> Result<Self, SlotTableError> {
         match f.profile_mm {
             Some(profile) => {
                 if f.small_base_mm.is_some()
@@ -146,7 +166,7 @@ impl SlotSection {
                     || f.full_open_area_mm2.is_some()
                     || f.length_mm.is_some()
                 {
-                    return Err("slot: profile_mm replaces small_base_mm, large_base_mm, full_open_area_mm2 and length_mm; give one form".into());
+                    return Err(SlotTableError::ProfileAndBases);
                 }
                 let mut s = Self {
                     count: f.count,
@@ -162,12 +182,10 @@ impl SlotSection {
             }
             None => Ok(Self {
                 count: f.count,
-                small_base_mm: f
-                    .small_base_mm
-                    .ok_or("missing field `small_base_mm` (or give profile_mm)")?,
+                small_base_mm: f.small_base_mm.ok_or(SlotTableError::MissingSmallBase)?,
                 large_base_mm: f.large_base_mm,
                 full_open_area_mm2: f.full_open_area_mm2,
-                length_mm: f.length_mm.ok_or("missing field `length_mm`")?,
+                length_mm: f.length_mm.ok_or(SlotTableError::MissingLength)?,
                 profile_mm: None,
                 chamber2: None,
             }),
