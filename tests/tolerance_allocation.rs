@@ -155,7 +155,9 @@ fn a_tolerance_file_reads_back_to_the_same_set_and_names_what_is_wrong() {
     assert_eq!(back, set);
 
     let bad = |text: &str, needle: &str| {
-        let e = valve_designer::io::tolerances::from_toml(text).unwrap_err();
+        let e = valve_designer::io::tolerances::from_toml(text)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(needle), "{e}");
     };
     bad(

@@ -429,10 +429,12 @@ fn parse_tolerance(spec: &str) -> anyhow::Result<Tolerance> {
             Param::ALL.map(Param::key).join(", ")
         )
     })?;
-    let dist = rest
-        .trim()
-        .parse()
-        .map_err(|e: String| anyhow!("--tolerance {key}: {e}"))?;
+    let dist =
+        rest.trim()
+            .parse()
+            .map_err(|e: crate::analysis::explore::tolerances::DistError| {
+                anyhow!("--tolerance {key}: {e}")
+            })?;
     Ok(Tolerance { param, dist })
 }
 

@@ -10,7 +10,8 @@ use std::path::Path;
 
 use crate::analysis::explore::montecarlo::{Dist, Tolerance};
 use crate::analysis::explore::tolerances::{
-    CostModel, ToleranceClass, ToleranceEntry, ToleranceSet, shipped_cost,
+    CostModel, DistError, ToleranceClass, ToleranceEntry, ToleranceSet, ToleranceSetError,
+    shipped_cost,
 };
 use crate::design::Param;
 
@@ -26,28 +27,125 @@ pub enum TolerancesError {
         /// The file.
         path: String,
         /// What is wrong.
-        error: String,
+        error: ToleranceTextError,
     },
+}
+
+/// Tolerance text that cannot be used: each error names the table, the key and the value
+/// that is wrong, and what is expected.
+#[derive(Debug, thiserror::Error)]
+pub enum ToleranceTextError {
+    /// TOML syntax (with its line).
+    #[error(transparent)]
+    Toml(#[from] toml::de::Error),
+    /// A table other than `[tolerances]` and `[cost]`.
+    #[error("unknown table [{table}]: expected [tolerances] and [cost.KEY]")]
+    UnknownTable {
+        /// Its name.
+        table: String,
+    },
+    /// No `[tolerances]`.
+    #[error("missing [tolerances]: one KEY = \"DIST:…\" per toleranced parameter")]
+    MissingTolerances,
+    /// `tolerances` that is not a table.
+    #[error("[tolerances] must be a table")]
+    TolerancesNotTable,
+    /// A key that names no numeric design parameter.
+    #[error(
+        "{table} {key}: not a numeric design parameter (known: {})",
+        Param::ALL.map(Param::key).join(", ")
+    )]
+    NotAParameter {
+        /// `[tolerances]` or `[cost]`.
+        table: &'static str,
+        /// The key given.
+        key: String,
+    },
+    /// A parameter given twice in `[tolerances]`.
+    #[error("[tolerances] {param}: given twice")]
+    Twice {
+        /// The parameter.
+        param: Param,
+    },
+    /// A deviation that is not a string.
+    #[error("[tolerances] {param} = {value}: must be a string \"DIST:…\"")]
+    NotString {
+        /// The parameter.
+        param: Param,
+        /// The value as written (TOML).
+        value: String,
+    },
+    /// A deviation that is none of its forms.
+    #[error("[tolerances] {param} = {error}")]
+    Dist {
+        /// The parameter.
+        param: Param,
+        /// What is wrong with it.
+        error: DistError,
+    },
+    /// `cost` that is not a table of tables.
+    #[error("[cost] must hold [cost.KEY] tables")]
+    CostNotTables,
+    /// A cost for a parameter without a tolerance.
+    #[error("[cost.\"{param}\"]: {param} has no tolerance in [tolerances]")]
+    CostWithoutTolerance {
+        /// The parameter.
+        param: Param,
+    },
+    /// `[cost.KEY]` that is not a table.
+    #[error("[cost.\"{param}\"] must be a table")]
+    CostNotTable {
+        /// The parameter.
+        param: Param,
+    },
+    /// A cost field that is not a number.
+    #[error("[cost.\"{param}\"] {field} = {value}: must be a number")]
+    CostNotNumber {
+        /// The parameter.
+        param: Param,
+        /// The field.
+        field: String,
+        /// The value as written (TOML).
+        value: String,
+    },
+    /// A class that is neither.
+    #[error("[cost.\"{param}\"] class = {value}: must be \"manufacturing\" or \"uncertainty\"")]
+    Class {
+        /// The parameter.
+        param: Param,
+        /// The value as written (TOML).
+        value: String,
+    },
+    /// An unknown field of `[cost.KEY]`.
+    #[error("[cost.\"{param}\"] {field}: unknown field (expected class, a, b, t_min, t_max)")]
+    UnknownCostField {
+        /// The parameter.
+        param: Param,
+        /// The field.
+        field: String,
+    },
+    /// A manufacturing tolerance without a usable cost.
+    #[error(transparent)]
+    Set(#[from] ToleranceSetError),
 }
 
 /// Reads a tolerance set from TOML text.
 ///
 /// # Errors
 /// The TOML error (line), or the key, value and allowed range that is wrong.
-pub fn from_toml(text: &str) -> Result<ToleranceSet, String> {
-    let table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+pub fn from_toml(text: &str) -> Result<ToleranceSet, ToleranceTextError> {
+    use ToleranceTextError as E;
+    let table: toml::Table = toml::from_str(text)?;
     for key in table.keys() {
         if key != "tolerances" && key != "cost" {
-            return Err(format!(
-                "unknown table [{key}]: expected [tolerances] and [cost.KEY]"
-            ));
+            return Err(E::UnknownTable { table: key.clone() });
         }
     }
     let tolerances = table
         .get("tolerances")
-        .ok_or("missing [tolerances]: one KEY = \"DIST:…\" per toleranced parameter")?
+        .ok_or(E::MissingTolerances)?
         .as_table()
-        .ok_or("[tolerances] must be a table")?;
+        .ok_or(E::TolerancesNotTable)?;
     let mut entries = Vec::new();
     for (key, value) in tolerances {
         let param = param_of(key, "[tolerances]")?;
@@ -55,32 +153,25 @@ pub fn from_toml(text: &str) -> Result<ToleranceSet, String> {
             .iter()
             .any(|e: &ToleranceEntry| e.tolerance.param == param)
         {
-            return Err(format!("[tolerances] {key}: given twice"));
+            return Err(E::Twice { param });
         }
-        let text = value
-            .as_str()
-            .ok_or_else(|| format!("[tolerances] {key} = {value}: must be a string \"DIST:…\""))?;
-        let dist: Dist = text
-            .parse()
-            .map_err(|e: String| format!("[tolerances] {key} = {e}"))?;
+        let text = value.as_str().ok_or_else(|| E::NotString {
+            param,
+            value: value.to_string(),
+        })?;
+        let dist: Dist = text.parse().map_err(|error| E::Dist { param, error })?;
         entries.push(ToleranceEntry::shipped(Tolerance { param, dist }));
     }
     if let Some(cost) = table.get("cost") {
-        let cost = cost
-            .as_table()
-            .ok_or("[cost] must hold [cost.KEY] tables")?;
+        let cost = cost.as_table().ok_or(E::CostNotTables)?;
         for (key, value) in cost {
             let param = param_of(key, "[cost]")?;
             let entry = entries
                 .iter_mut()
                 .find(|e| e.tolerance.param == param)
-                .ok_or_else(|| {
-                    format!("[cost.\"{key}\"]: {key} has no tolerance in [tolerances]")
-                })?;
-            let fields = value
-                .as_table()
-                .ok_or_else(|| format!("[cost.\"{key}\"] must be a table"))?;
-            apply_cost(entry, key, fields)?;
+                .ok_or(E::CostWithoutTolerance { param })?;
+            let fields = value.as_table().ok_or(E::CostNotTable { param })?;
+            apply_cost(entry, fields)?;
         }
     }
     let set = ToleranceSet { entries };
@@ -88,23 +179,27 @@ pub fn from_toml(text: &str) -> Result<ToleranceSet, String> {
     Ok(set)
 }
 
-fn param_of(key: &str, table: &str) -> Result<Param, String> {
-    Param::from_key(key).ok_or_else(|| {
-        format!(
-            "{table} {key}: not a numeric design parameter (known: {})",
-            Param::ALL.map(Param::key).join(", ")
-        )
+fn param_of(key: &str, table: &'static str) -> Result<Param, ToleranceTextError> {
+    Param::from_key(key).ok_or_else(|| ToleranceTextError::NotAParameter {
+        table,
+        key: key.to_string(),
     })
 }
 
-fn apply_cost(entry: &mut ToleranceEntry, key: &str, fields: &toml::Table) -> Result<(), String> {
-    let mut cost = entry.cost.or_else(|| shipped_cost(entry.tolerance.param));
+fn apply_cost(entry: &mut ToleranceEntry, fields: &toml::Table) -> Result<(), ToleranceTextError> {
+    use ToleranceTextError as E;
+    let param = entry.tolerance.param;
+    let mut cost = entry.cost.or_else(|| shipped_cost(param));
     for (field, value) in fields {
         let number = || {
             value
                 .as_float()
                 .or_else(|| value.as_integer().map(|i| i as f64))
-                .ok_or_else(|| format!("[cost.\"{key}\"] {field} = {value}: must be a number"))
+                .ok_or_else(|| E::CostNotNumber {
+                    param,
+                    field: field.clone(),
+                    value: value.to_string(),
+                })
         };
         match field.as_str() {
             "class" => {
@@ -112,9 +207,10 @@ fn apply_cost(entry: &mut ToleranceEntry, key: &str, fields: &toml::Table) -> Re
                     Some("manufacturing") => ToleranceClass::Manufacturing,
                     Some("uncertainty") => ToleranceClass::Uncertainty,
                     _ => {
-                        return Err(format!(
-                            "[cost.\"{key}\"] class = {value}: must be \"manufacturing\" or \"uncertainty\""
-                        ));
+                        return Err(E::Class {
+                            param,
+                            value: value.to_string(),
+                        });
                     }
                 }
             }
@@ -123,9 +219,10 @@ fn apply_cost(entry: &mut ToleranceEntry, key: &str, fields: &toml::Table) -> Re
             "t_min" => new_cost(&mut cost).t_min = number()?,
             "t_max" => new_cost(&mut cost).t_max = number()?,
             other => {
-                return Err(format!(
-                    "[cost.\"{key}\"] {other}: unknown field (expected class, a, b, t_min, t_max)"
-                ));
+                return Err(E::UnknownCostField {
+                    param,
+                    field: other.to_string(),
+                });
             }
         }
     }

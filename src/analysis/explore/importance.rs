@@ -29,6 +29,25 @@ use rand_chacha::ChaCha8Rng;
 
 use super::montecarlo::{Dist, Tolerance, draw_deviations};
 
+/// A proposal out of its range, named with its value and the range.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ImportanceError {
+    /// A widening below 1 or above [`Importance::MAX_WIDENING`].
+    #[error("importance widening = {value}: must be in 1…{max} (1: plain sampling)")]
+    Widening {
+        /// The widening given.
+        value: f64,
+        /// The largest accepted.
+        max: f64,
+    },
+    /// A share outside 0…1 (1 excluded).
+    #[error("importance share = {value}: must be in 0…1 (1 excluded)")]
+    Share {
+        /// The share given.
+        value: f64,
+    },
+}
+
 /// The proposal of an importance-sampled run.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Importance {
@@ -69,19 +88,15 @@ impl Importance {
     ///
     /// # Errors
     /// The field, its value and the allowed range.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ImportanceError> {
         if !(1.0..=Self::MAX_WIDENING).contains(&self.widening) {
-            return Err(format!(
-                "importance widening = {}: must be in 1…{} (1: plain sampling)",
-                self.widening,
-                Self::MAX_WIDENING
-            ));
+            return Err(ImportanceError::Widening {
+                value: self.widening,
+                max: Self::MAX_WIDENING,
+            });
         }
         if !(0.0..1.0).contains(&self.share) {
-            return Err(format!(
-                "importance share = {}: must be in 0…1 (1 excluded)",
-                self.share
-            ));
+            return Err(ImportanceError::Share { value: self.share });
         }
         Ok(())
     }
@@ -349,14 +364,15 @@ mod tests {
 
     #[test]
     fn bad_proposals_are_refused_with_their_range() {
-        let e = Importance::widened(0.5).validate().unwrap_err();
+        let e = Importance::widened(0.5).validate().unwrap_err().to_string();
         assert!(e.contains("widening = 0.5") && e.contains("1…5"), "{e}");
         let e = Importance {
             widening: 2.0,
             share: 1.0,
         }
         .validate()
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("share = 1"), "{e}");
     }
 }

@@ -32,6 +32,67 @@ impl ToleranceClass {
     }
 }
 
+/// A cost model out of range, named with its field and value.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CostModelError {
+    /// A field not given (for a parameter without a shipped cost).
+    #[error("{field}: missing (a parameter without a shipped cost needs b, t_min and t_max)")]
+    Missing {
+        /// `a`, `b`, `t_min` or `t_max`.
+        field: &'static str,
+    },
+    /// A field that is not finite.
+    #[error("{field} = {value}: must be a finite number")]
+    NotFinite {
+        /// `a`, `b`, `t_min` or `t_max`.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A negative `b`.
+    #[error("b = {b}: must be ≥ 0")]
+    NegativeB {
+        /// Its value.
+        b: f64,
+    },
+    /// A `t_min` not above 0.
+    #[error("t_min = {t_min}: must be > 0")]
+    TMin {
+        /// Its value.
+        t_min: f64,
+    },
+    /// A `t_max` below `t_min`.
+    #[error("t_max = {t_max}: must be ≥ t_min = {t_min}")]
+    TMax {
+        /// Its value.
+        t_max: f64,
+        /// The `t_min` it must reach.
+        t_min: f64,
+    },
+}
+
+/// A tolerance set whose costs do not allow an allocation, named by the parameter's key.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ToleranceSetError {
+    /// A manufacturing tolerance without a cost model.
+    #[error(
+        "[cost.\"{param}\"]: a manufacturing tolerance needs its cost \
+         (a, b, t_min, t_max); this parameter has no shipped one"
+    )]
+    NoCost {
+        /// The parameter.
+        param: Param,
+    },
+    /// A cost model out of range.
+    #[error("[cost.\"{param}\"] {error}")]
+    Cost {
+        /// The parameter.
+        param: Param,
+        /// What is wrong with its cost.
+        error: CostModelError,
+    },
+}
+
 /// The cost of one manufacturing tolerance, E18: `c(t) = a + b/t` in cost units, for
 /// `t_min ≤ t ≤ t_max` (the process capability), `t` in the parameter's file unit.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -63,33 +124,31 @@ impl CostModel {
     ///
     /// # Errors
     /// The first field out of range, named with its value.
-    pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [
+    pub fn validate(&self) -> Result<(), CostModelError> {
+        for (field, value) in [
             ("a", self.a),
             ("b", self.b),
             ("t_min", self.t_min),
             ("t_max", self.t_max),
         ] {
-            if v.is_nan() {
-                return Err(format!(
-                    "{name}: missing (a parameter without a shipped cost needs b, t_min and t_max)"
-                ));
+            if value.is_nan() {
+                return Err(CostModelError::Missing { field });
             }
-            if !v.is_finite() {
-                return Err(format!("{name} = {v}: must be a finite number"));
+            if !value.is_finite() {
+                return Err(CostModelError::NotFinite { field, value });
             }
         }
         if self.b < 0.0 {
-            return Err(format!("b = {}: must be ≥ 0", self.b));
+            return Err(CostModelError::NegativeB { b: self.b });
         }
         if self.t_min <= 0.0 {
-            return Err(format!("t_min = {}: must be > 0", self.t_min));
+            return Err(CostModelError::TMin { t_min: self.t_min });
         }
         if self.t_max < self.t_min {
-            return Err(format!(
-                "t_max = {}: must be ≥ t_min = {}",
-                self.t_max, self.t_min
-            ));
+            return Err(CostModelError::TMax {
+                t_max: self.t_max,
+                t_min: self.t_min,
+            });
         }
         Ok(())
     }
@@ -194,23 +253,50 @@ impl fmt::Display for Dist {
     }
 }
 
+/// The forms a deviation is written in, for the errors.
+const DIST_EXPECTED: &str =
+    "expected uniform:LO,HI (LO ≤ HI) | normal:SD (SD ≥ 0) | tnormal:SD,LIMIT (≥ 0)";
+
+/// A deviation's text that is none of its forms, quoted in the message.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum DistError {
+    /// Not `KIND:VALUES`, an unknown kind, the wrong count of values or a value out of
+    /// range.
+    #[error("'{text}': {DIST_EXPECTED}")]
+    Form {
+        /// The text given.
+        text: String,
+    },
+    /// A value that is not a number.
+    #[error("'{text}': the values must be numbers; {DIST_EXPECTED}")]
+    NotNumbers {
+        /// The text given.
+        text: String,
+    },
+    /// A value that is not finite.
+    #[error("'{text}': the values must be finite; {DIST_EXPECTED}")]
+    NotFinite {
+        /// The text given.
+        text: String,
+    },
+}
+
 impl FromStr for Dist {
-    type Err = String;
+    type Err = DistError;
 
     /// Reads `uniform:LO,HI` (LO ≤ HI), `normal:SD` (SD ≥ 0), `tnormal:SD,LIMIT` (both ≥ 0).
-    fn from_str(s: &str) -> Result<Self, String> {
-        const EXPECTED: &str =
-            "expected uniform:LO,HI (LO ≤ HI) | normal:SD (SD ≥ 0) | tnormal:SD,LIMIT (≥ 0)";
+    fn from_str(s: &str) -> Result<Self, DistError> {
+        let text = || s.to_string();
         let (kind, values) = s
             .split_once(':')
-            .ok_or_else(|| format!("'{s}': {EXPECTED}"))?;
+            .ok_or_else(|| DistError::Form { text: text() })?;
         let v: Vec<f64> = values
             .split(',')
             .map(|x| x.trim().parse::<f64>())
             .collect::<Result<_, _>>()
-            .map_err(|_| format!("'{s}': the values must be numbers; {EXPECTED}"))?;
+            .map_err(|_| DistError::NotNumbers { text: text() })?;
         if v.iter().any(|x| !x.is_finite()) {
-            return Err(format!("'{s}': the values must be finite; {EXPECTED}"));
+            return Err(DistError::NotFinite { text: text() });
         }
         match (kind.trim(), v.as_slice()) {
             ("uniform", [lo, hi]) if lo <= hi => Ok(Self::Uniform { lo: *lo, hi: *hi }),
@@ -219,7 +305,7 @@ impl FromStr for Dist {
                 sd: *sd,
                 limit: *limit,
             }),
-            _ => Err(format!("'{s}': {EXPECTED}")),
+            _ => Err(DistError::Form { text: text() }),
         }
     }
 }
@@ -318,17 +404,16 @@ impl ToleranceSet {
     ///
     /// # Errors
     /// The first entry that does not, named by its key.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ToleranceSetError> {
         for e in &self.entries {
-            let key = e.tolerance.param.key();
+            let param = e.tolerance.param;
             match (e.class, &e.cost) {
                 (ToleranceClass::Manufacturing, None) => {
-                    return Err(format!(
-                        "[cost.\"{key}\"]: a manufacturing tolerance needs its cost \
-                         (a, b, t_min, t_max); this parameter has no shipped one"
-                    ));
+                    return Err(ToleranceSetError::NoCost { param });
                 }
-                (_, Some(c)) => c.validate().map_err(|m| format!("[cost.\"{key}\"] {m}"))?,
+                (_, Some(c)) => c
+                    .validate()
+                    .map_err(|error| ToleranceSetError::Cost { param, error })?,
                 (ToleranceClass::Uncertainty, None) => {}
             }
         }

@@ -17,6 +17,12 @@ pub enum AllocateError {
     /// Bad input: the set, the target, the design.
     #[error("{0}")]
     Input(String),
+    /// Bad input: a manufacturing tolerance without a usable cost model.
+    #[error(transparent)]
+    Tolerances(#[from] crate::analysis::explore::tolerances::ToleranceSetError),
+    /// Bad input: an importance proposal out of its range.
+    #[error(transparent)]
+    Importance(#[from] crate::analysis::explore::importance::ImportanceError),
     /// Cancelled.
     #[error("cancelled")]
     Cancelled,

@@ -179,8 +179,9 @@ impl Allocation {
 ///
 /// # Errors
 /// [`AllocateError::Input`]: a target outside 0…100, a set without an allocatable
-/// tolerance, a manufacturing tolerance of zero width or a cost model out of range, the
-/// nominal design's evaluation failing; [`AllocateError::Cancelled`].
+/// tolerance, a manufacturing tolerance of zero width, the nominal design's evaluation
+/// failing; [`AllocateError::Tolerances`]: a cost model missing or out of range;
+/// [`AllocateError::Importance`]: a proposal out of range; [`AllocateError::Cancelled`].
 #[allow(clippy::too_many_lines)]
 pub fn allocate(
     nominal: &Design,
@@ -199,8 +200,8 @@ pub fn allocate(
     if options.mc.samples == 0 {
         return Err(input("samples = 0: must be at least 1".to_string()));
     }
-    options.set.validate().map_err(input)?;
-    options.importance.validate().map_err(input)?;
+    options.set.validate()?;
+    options.importance.validate()?;
     let importance = options.importance;
     let tolerances = options.set.tolerances();
     let mut allocatable = Vec::new();
