@@ -624,12 +624,22 @@ pub enum CurvesFormat {
     Json,
 }
 
+/// A `--size` that is not `WxH` within the range.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("--size = {text}: expected WxH with each in 320…8192, e.g. 1600x1000")]
+pub struct SizeError {
+    /// The text given.
+    pub text: String,
+}
+
 /// `--size WxH`.
 ///
 /// # Errors
-/// The expected form and range.
-pub fn parse_size(text: &str) -> Result<[f32; 2], String> {
-    let err = || format!("--size = {text}: expected WxH with each in 320…8192, e.g. 1600x1000");
+/// [`SizeError`]: the expected form and range.
+pub fn parse_size(text: &str) -> Result<[f32; 2], SizeError> {
+    let err = || SizeError {
+        text: text.to_string(),
+    };
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(err)?;
     let parse = |v: &str| {
         v.trim()

@@ -27,7 +27,7 @@ pub fn fit(args: FitArgs) -> Result<String, Failure> {
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
-    let accuracy = accuracy.accuracy().map_err(|e| input(anyhow!(e)))?;
+    let accuracy = accuracy.accuracy().map_err(input)?;
     let data = load_measured(&measured)?;
     let params: Vec<FitParam> = params
         .iter()
@@ -75,7 +75,7 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
     } = args;
     let design = load_design(&design)?;
     let servo = design.to_servo()?;
-    let accuracy = accuracy.accuracy().map_err(|e| input(anyhow!(e)))?;
+    let accuracy = accuracy.accuracy().map_err(input)?;
     let data = load_measured(&measured)?;
     let (Some(p1), Some(p2)) = (&data.p1_pa, &data.p2_pa) else {
         return Err(input(anyhow!(

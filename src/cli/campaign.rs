@@ -51,10 +51,7 @@ pub struct GrindingCampaignArgs {
 /// # Errors
 /// An option out of its range (exit code 2), named with its value and range.
 pub fn grinding_campaign_command(a: GrindingCampaignArgs) -> Result<String, Failure> {
-    let accuracy = a
-        .accuracy
-        .accuracy()
-        .map_err(|e| input(anyhow::anyhow!(e)))?;
+    let accuracy = a.accuracy.accuracy().map_err(input)?;
     // The bench's part at the target ramp width (two flanks), on the default design's
     // supply and return.
     let servo = crate::design::presets::default_design()

@@ -59,7 +59,12 @@ impl BenchAccuracyArgs {
     ///
     /// # Errors
     /// A figure out of range, named with the flag, its value and the range.
-    pub fn accuracy(&self) -> Result<crate::analysis::bench::accuracy::BenchAccuracy, String> {
+    pub fn accuracy(
+        &self,
+    ) -> Result<
+        crate::analysis::bench::accuracy::BenchAccuracy,
+        crate::analysis::bench::accuracy::AccuracyError,
+    > {
         let a = crate::analysis::bench::accuracy::BenchAccuracy {
             pressure_pct_fs: self.pressure_accuracy_pct_fs,
             flow_pct_fs: self.flow_accuracy_pct_fs,

@@ -40,6 +40,20 @@ impl Default for BenchAccuracy {
     }
 }
 
+/// A figure of the bench's accuracy out of its range.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{name} = {value} {unit}: must be in 0…{max} {unit}")]
+pub struct AccuracyError {
+    /// Which figure, e.g. `pressure accuracy`.
+    pub name: &'static str,
+    /// Its value, in `unit`.
+    pub value: f64,
+    /// The widest accepted, in `unit`.
+    pub max: f64,
+    /// `% FS` or `µm`.
+    pub unit: &'static str,
+}
+
 /// `bound/√3`: the standard uncertainty of a rectangular error within ±bound.
 fn rectangular(bound: f64) -> f64 {
     bound / 3f64.sqrt()
@@ -62,8 +76,8 @@ impl BenchAccuracy {
     ///
     /// # Errors
     /// The field, its value and the allowed range.
-    pub fn validate(&self) -> Result<(), String> {
-        for (name, v, max, unit) in [
+    pub fn validate(&self) -> Result<(), AccuracyError> {
+        for (name, value, max, unit) in [
             (
                 "pressure accuracy",
                 self.pressure_pct_fs,
@@ -79,8 +93,13 @@ impl BenchAccuracy {
             ),
             ("metrology accuracy", self.metrology_um, Self::MAX_UM, "µm"),
         ] {
-            if !(0.0..=max).contains(&v) {
-                return Err(format!("{name} = {v} {unit}: must be in 0…{max} {unit}"));
+            if !(0.0..=max).contains(&value) {
+                return Err(AccuracyError {
+                    name,
+                    value,
+                    max,
+                    unit,
+                });
             }
         }
         Ok(())
@@ -189,7 +208,8 @@ mod tests {
             ..BenchAccuracy::default()
         }
         .validate()
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(
             e.contains("displacement accuracy = -1 µm") && e.contains("0…50"),
             "{e}"
