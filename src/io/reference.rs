@@ -139,8 +139,12 @@ impl From<super::ReadError> for ReferenceError {
 /// [`ReferenceError`] naming the file and what is wrong.
 pub fn load(choice: &ReferenceChoice, points: usize) -> Result<SpeedReference, ReferenceError> {
     let from_design = |d: &crate::design::Design, path: String| {
-        SpeedReference::from_design(d, ReferenceKind::Design, points)
-            .map_err(|error| ReferenceError::Design { path, error })
+        SpeedReference::from_design(d, ReferenceKind::Design, points).map_err(|e| {
+            ReferenceError::Design {
+                path,
+                error: e.to_string(),
+            }
+        })
     };
     match choice {
         ReferenceChoice::Shipped => Ok(default_reference()),

@@ -14,7 +14,7 @@
 
 use super::servo_data::{Bodies, MeasuredResponse, ServoAxis, ServoSpeeds};
 pub use super::servo_model::ServoFitParam;
-use super::servo_model::{model_response, model_speeds, with_dynamics};
+use super::servo_model::{ServoModelError, model_response, model_speeds, with_dynamics};
 use crate::analysis::progress::Progress;
 use crate::design::{Design, ranges};
 use crate::numerics::lm::{LmOptions, LmTermination, levenberg_marquardt};
@@ -234,9 +234,18 @@ pub enum ServoFitError {
     /// The starting design makes no servo.
     #[error("the starting design is invalid: {0}")]
     Invalid(#[from] crate::design::ValidationErrors),
-    /// The model fails at the start.
+    /// The model fails at the start (or at the fitted values).
     #[error("the model fails at the starting values: {0}")]
-    Solve(String),
+    Solve(ServoModelError),
+    /// The model fails at the start once clamped into the parameters' ranges.
+    #[error(
+        "the model fails at the starting values: the model fails at the start clamped into \
+         the ranges: {values}"
+    )]
+    ClampedStart {
+        /// Each parameter's clamped value, `key = value`, joined by commas.
+        values: String,
+    },
     /// Data with nothing to fit to.
     #[error("{0}")]
     NoSignal(&'static str),
@@ -410,7 +419,7 @@ pub fn fit_servo(
         ServoFitParam::SupplyBody2.set(&mut start, p2);
     }
     start.validate()?;
-    let evaluate = |d: &Design| -> Result<(Vec<f64>, Vec<f64>), String> {
+    let evaluate = |d: &Design| -> Result<(Vec<f64>, Vec<f64>), ServoModelError> {
         let v = speeds
             .map(|s| model_speeds(d, s))
             .transpose()?
@@ -502,16 +511,13 @@ pub fn fit_servo(
         return Err(ServoFitError::Cancelled);
     }
     // The start was evaluated above; a start the bounds moved may not be.
-    let report = report.ok_or_else(|| {
-        ServoFitError::Solve(format!(
-            "the model fails at the start clamped into the ranges: {}",
-            params
-                .iter()
-                .zip(&p0)
-                .map(|(p, v)| format!("{} = {v}", p.key()))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ))
+    let report = report.ok_or_else(|| ServoFitError::ClampedStart {
+        values: params
+            .iter()
+            .zip(&p0)
+            .map(|(p, v)| format!("{} = {v}", p.key()))
+            .collect::<Vec<_>>()
+            .join(", "),
     })?;
     progress.set_total(progress.get().0);
     let fitted = with(&report.params);

@@ -173,23 +173,54 @@ impl Bench {
     }
 }
 
+/// Why the model gives no answer to the bench's data, for a design the fit tries.
+#[derive(Debug, thiserror::Error)]
+pub enum ServoModelError {
+    /// The design makes no servo.
+    #[error(transparent)]
+    Invalid(#[from] crate::design::ValidationErrors),
+    /// A row's rod speed cannot be solved.
+    #[error("line {line}: {error}")]
+    Speed {
+        /// The row's line in the file.
+        line: usize,
+        /// The solve's error.
+        error: BridgeError,
+    },
+    /// The tandem's dynamic model cannot be built.
+    #[error(transparent)]
+    Tandem(#[from] crate::analysis::redundancy::RedundancyError),
+    /// The dynamic loop's speed gain table cannot be built.
+    #[error(transparent)]
+    Table(#[from] BridgeError),
+    /// The dynamic loop's integration fails.
+    #[error(transparent)]
+    Loop(#[from] crate::model::closed_loop::LoopError),
+}
+
 /// The model's rod speeds (m/s) at every row of `data`.
-pub(super) fn model_speeds(d: &Design, data: &ServoSpeeds) -> Result<Vec<f64>, String> {
-    let bench = Bench::of(d).map_err(|e| e.to_string())?;
+pub(super) fn model_speeds(d: &Design, data: &ServoSpeeds) -> Result<Vec<f64>, ServoModelError> {
+    let bench = Bench::of(d)?;
     let s = bench.body1();
     (0..data.len())
         .map(|k| {
             let x = data.opening_m(k, s.valve.x_max_m, s.lever_ratio);
             bench
                 .speed(x, data.load_at(k), data.bodies_at(k))
-                .map_err(|e| format!("line {}: {e}", data.line[k]))
+                .map_err(|error| ServoModelError::Speed {
+                    line: data.line[k],
+                    error,
+                })
         })
         .collect()
 }
 
 /// The dynamic loop's rod positions (m) at the response's times, its lever signal the
 /// input.
-pub(super) fn model_response(d: &Design, r: &MeasuredResponse) -> Result<Vec<f64>, String> {
+pub(super) fn model_response(
+    d: &Design,
+    r: &MeasuredResponse,
+) -> Result<Vec<f64>, ServoModelError> {
     let dynamics = d.dynamics_or_default().to_model();
     let model = if d.tandem.is_some() {
         mode_dynamic(
@@ -198,16 +229,14 @@ pub(super) fn model_response(d: &Design, r: &MeasuredResponse) -> Result<Vec<f64
                 desync_m: crate::units::um_to_m(d.desync_um()),
             },
             dynamics,
-        )
-        .map_err(|e| e.to_string())?
+        )?
     } else {
-        let servo = d.to_servo().map_err(|e| e.to_string())?;
+        let servo = d.to_servo()?;
         ClosedLoop::new(
             &servo,
             crate::model::closed_loop::ModelKind::Dynamic,
             dynamics,
-        )
-        .map_err(|e| e.to_string())?
+        )?
     };
     // The model starts centred (lever, rod and spool at 0, the blocked pressures of
     // X = 0) and is first left to settle with the lever held: an unequal-area jack's rest
@@ -238,15 +267,11 @@ pub(super) fn model_response(d: &Design, r: &MeasuredResponse) -> Result<Vec<f64
         ..Tolerances::default()
     };
     let mut settled = 0.0;
-    model
-        .advance(&mut run, &input, SETTLE_S, &tol, |s| settled = s.body_m)
-        .map_err(|e| e.to_string())?;
+    model.advance(&mut run, &input, SETTLE_S, &tol, |s| settled = s.body_m)?;
     states.push((SETTLE_S, settled));
-    model
-        .advance(&mut run, &input, end, &tol, |s| {
-            states.push((s.t_s, s.body_m));
-        })
-        .map_err(|e| e.to_string())?;
+    model.advance(&mut run, &input, end, &tol, |s| {
+        states.push((s.t_s, s.body_m));
+    })?;
     Ok(r.t_s
         .iter()
         .map(|t| rod0 + interpolate(&states, t - t0) - settled)

@@ -27,6 +27,17 @@ impl ReferenceKind {
     }
 }
 
+/// Why a design gives no reference curve.
+#[derive(Debug, thiserror::Error)]
+pub enum ReferenceDesignError {
+    /// Its values make no valve (each key, value and range named).
+    #[error(transparent)]
+    Invalid(#[from] crate::design::ValidationErrors),
+    /// Its curves cannot be computed.
+    #[error(transparent)]
+    Curves(#[from] crate::analysis::statics::curves::AnalysisError),
+}
+
 /// A reference speed-gain curve: speed vs opening %.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpeedReference {
@@ -45,15 +56,15 @@ impl SpeedReference {
     /// the design.
     ///
     /// # Errors
-    /// Why the design cannot be computed (invalid values, a failed solve).
+    /// [`ReferenceDesignError`]: why the design cannot be computed (invalid values, a
+    /// failed solve).
     pub fn from_design(
         design: &crate::design::Design,
         kind: ReferenceKind,
         points: usize,
-    ) -> Result<Self, String> {
-        let servo = design.to_servo().map_err(|e| e.to_string())?;
-        let curves = crate::analysis::statics::curves::static_curves(&servo, points)
-            .map_err(|e| e.to_string())?;
+    ) -> Result<Self, ReferenceDesignError> {
+        let servo = design.to_servo()?;
+        let curves = crate::analysis::statics::curves::static_curves(&servo, points)?;
         Ok(Self::from_curves(design.name.clone(), kind, &curves))
     }
 
