@@ -25,6 +25,10 @@ pub struct SideReport {
     pub rest_force_at_null_n: f64,
     /// Zero-force opening (µm); `null` if none over the stroke.
     pub zero_force_opening_um: Option<f64>,
+    /// Why its zero-force opening could not be found although the force changes sign
+    /// (the refining solve failed); absent from the JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub zero_force_opening_error: Option<String>,
     /// Largest internal leakage (L/min).
     pub max_leakage_l_min: f64,
     /// Seized-spool consumption, closed formula (L/min).
@@ -49,6 +53,7 @@ impl SideReport {
             speed_symmetry_mm_s: m_s_to_mm_s(s.speed_symmetry_m_s()),
             rest_force_at_null_n: f.rest_force_n,
             zero_force_opening_um: f.zero_force_opening_m.map(m_to_um),
+            zero_force_opening_error: f.zero_force_opening_error.as_ref().map(ToString::to_string),
             max_leakage_l_min: m3_s_to_l_min(f.max_leakage_m3_s),
             seized_consumption_l_min: m3_s_to_l_min(f.seized_consumption_m3_s),
             sheet_pass: pass,
@@ -286,6 +291,15 @@ impl CompareReport {
             0,
             "",
         );
+        for side in [a, b] {
+            if let Some(e) = &side.zero_force_opening_error {
+                let _ = writeln!(
+                    s,
+                    "  zero-force opening of {}: its solve failed: {e}",
+                    side.design
+                );
+            }
+        }
         let _ = writeln!(
             s,
             "  {:<44} {:>14} {:>14}",

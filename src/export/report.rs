@@ -158,8 +158,13 @@ pub struct Report {
     /// SPEC §17.
     pub rest_force_at_null_n: f64,
     /// Zero-force opening: where `P1·S1 − P2·S2 = 0` with ports blocked (µm of spool
-    /// opening), SPEC §17; `null` if the force keeps one sign over the stroke.
+    /// opening), SPEC §17; `null` if the force keeps one sign over the stroke, or if its
+    /// solve failed (then `zero_force_opening_error` says why).
     pub zero_force_opening_um: Option<f64>,
+    /// Why the zero-force opening could not be found although the force changes sign
+    /// (the refining solve failed); absent from the JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub zero_force_opening_error: Option<String>,
     /// Load at which the jack is back-driven at full opening, one body (daN).
     pub reversibility_load_dan: Directions,
     /// Load at which the jack stops at full opening, one body (daN).
@@ -395,6 +400,7 @@ impl Report {
             seized_consumption_l_min: m3_s_to_l_min(f.seized_consumption_m3_s),
             rest_force_at_null_n: f.rest_force_n,
             zero_force_opening_um: f.zero_force_opening_m.map(m_to_um),
+            zero_force_opening_error: f.zero_force_opening_error.as_ref().map(ToString::to_string),
             reversibility_load_dan: Directions {
                 extension: n_to_dan(f.reversibility_load_extension_n),
                 retraction: n_to_dan(f.reversibility_load_retraction_n),

@@ -144,7 +144,10 @@ impl Report {
         );
         row(
             "zero-force opening",
-            opt(self.zero_force_opening_um, 3, "µm"),
+            match &self.zero_force_opening_error {
+                Some(e) => format!("— (its solve failed: {e})"),
+                None => opt(self.zero_force_opening_um, 3, "µm"),
+            },
         );
         row(
             "back-driving load, extension / retraction",

@@ -88,6 +88,10 @@ impl Servo {
 }
 
 /// The root in `[lo, hi]` of an increasing `f`, `None` when `f` keeps one sign there.
+///
+/// # Errors
+/// `f`'s own [`BridgeError`], or [`BridgeError::NotConverged`] when the root search
+/// fails on a bracket that has a root (not expected).
 fn opening_where(
     mut f: impl FnMut(f64) -> Result<f64, BridgeError>,
     lo: f64,
@@ -114,7 +118,11 @@ fn opening_where(
     if let Some(e) = failure {
         return Err(e);
     }
-    Ok(root.ok().map(|r| r.root))
+    root.map(|r| Some(r.root))
+        .map_err(|source| BridgeError::NotConverged {
+            what: "ports-blocked force balance",
+            source,
+        })
 }
 
 impl Tandem {

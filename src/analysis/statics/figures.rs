@@ -4,7 +4,7 @@
 
 use crate::analysis::spec::readings::{ReversibilityLoads, ReversibilityReading};
 use crate::analysis::statics::curves::{AnalysisError, CurveSet};
-use crate::model::solver;
+use crate::model::solver::{self, SolveError};
 use crate::model::{Edge, Servo};
 
 /// Options of the derived figures.
@@ -130,8 +130,13 @@ pub struct Figures {
     /// §17: what the jack pushes with at rest; 0 for an ideally adapted valve.
     pub rest_force_n: f64,
     /// Zero-force opening (m): where `P1·S1 − P2·S2 = 0` with ports blocked, SPEC §17;
-    /// `None` if the force does not change sign over the stroke.
+    /// `None` if the force does not change sign over the stroke, or if the solve that
+    /// refines it failed ([`Self::zero_force_opening_error`] then says why).
     pub zero_force_opening_m: Option<f64>,
+    /// Why the zero-force opening is missing although the force changes sign on the grid:
+    /// the refining root search failed (not expected on a valid design). `None` when the
+    /// opening was found or the force keeps one sign.
+    pub zero_force_opening_error: Option<SolveError>,
 }
 
 fn solve_err(opening_m: f64) -> impl Fn(crate::model::bridge::BridgeError) -> AnalysisError {
@@ -391,7 +396,10 @@ fn rest_force(servo: &Servo, curves: &CurveSet, f: &mut Figures) -> Result<(), A
     if let Some((xi, e)) = failure {
         return Err(solve_err(xi)(e));
     }
-    f.zero_force_opening_m = root.ok();
+    match root {
+        Ok(x) => f.zero_force_opening_m = Some(x),
+        Err(e) => f.zero_force_opening_error = Some(e),
+    }
     Ok(())
 }
 
