@@ -9,7 +9,7 @@
 
 use valve_designer::analysis::statics::curves::static_curves;
 use valve_designer::analysis::statics::figures::{FigureOptions, Figures, figures};
-use valve_designer::design::{Design, DesignError, presets};
+use valve_designer::design::{Design, DesignError, DesignKey, presets};
 use valve_designer::model::Edge;
 
 fn design_file(path: &str) -> Design {
@@ -178,13 +178,15 @@ fn a_bad_chamber_2_slot_is_refused_by_key_value_and_range() {
             panic!("{key}: accepted");
         };
         let e = errors
-            .for_key(key)
+            .for_key(DesignKey::parse(key).unwrap())
             .unwrap_or_else(|| panic!("{key}: {errors}"));
         let line = e.to_string();
         assert!(line.contains(key), "{line}");
         // Chamber 1's keys are not blamed.
         assert!(
-            errors.for_key(&key.replace("chamber2.", "")).is_none(),
+            errors
+                .for_key(DesignKey::parse(&key.replace("chamber2.", "")).unwrap())
+                .is_none(),
             "{errors}"
         );
     }

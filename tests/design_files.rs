@@ -4,7 +4,7 @@
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::default_trait_access)]
 
-use valve_designer::design::{Design, DesignError, presets};
+use valve_designer::design::{Design, DesignError, EdgeIndex, Field, Param, presets};
 
 fn default_text() -> String {
     presets::PRESETS[0].toml.to_string()
@@ -268,9 +268,9 @@ fn all_problems_are_reported_at_once_and_located_by_key() {
     match Design::from_toml_str(&text) {
         Err(DesignError::Invalid(errors)) => {
             assert_eq!(errors.0.len(), 2, "{errors}");
-            assert!(errors.for_key("flow.cq").is_some());
-            assert!(errors.for_key("stroke.lever_ratio").is_some());
-            assert!(errors.for_key("jack.load_n").is_none());
+            assert!(errors.for_key(Param::Cq).is_some());
+            assert!(errors.for_key(Param::LeverRatio).is_some());
+            assert!(errors.for_key(Param::LoadN).is_none());
         }
         other => panic!("{other:?}"),
     }
@@ -282,7 +282,7 @@ fn all_problems_are_reported_at_once_and_located_by_key() {
     match Design::from_toml_str(&text) {
         Err(DesignError::Invalid(errors)) => {
             assert_eq!(
-                errors.for_key("edges.radius_um").unwrap().key,
+                errors.for_key(Field::RadiusUm).unwrap().key.to_string(),
                 "edges.radius_um[2]"
             );
         }
@@ -350,7 +350,7 @@ fn invalid_intervals_mark_where_a_slider_makes_no_geometry() {
     // above (a + 6)·h/2 = 3.162 mm² b beyond its 6 mm.
     let d = presets::default_design();
     let r = valve_designer::design::ranges::FULL_OPEN_AREA_MM2;
-    let bad = d.invalid_intervals("slot.full_open_area_mm2", r.min, r.max, 48);
+    let bad = d.invalid_intervals(Param::FullOpenAreaMm2, r.min, r.max, 48);
     assert_eq!(bad.len(), 2, "{bad:?}");
     assert!(
         (bad[0].0 - r.min).abs() < 1e-12 && (bad[0].1 - 0.372).abs() < 0.002,
@@ -363,13 +363,13 @@ fn invalid_intervals_mark_where_a_slider_makes_no_geometry() {
     // The current value is valid, and the small base is fine everywhere that keeps b ≥ 0.
     assert!(bad[0].1 < d.full_open_area_mm2() && d.full_open_area_mm2() < bad[1].0);
     let a = valve_designer::design::ranges::SMALL_BASE_MM;
-    let bad_a = d.invalid_intervals("slot.small_base_mm", a.min, a.max, 200);
+    let bad_a = d.invalid_intervals(Param::SmallBaseMm, a.min, a.max, 200);
     // b = 2·S_max/(n·h) − a ≥ 0 ⇒ a ≤ 3.2 mm: inside the range, all valid.
     assert!(bad_a.is_empty(), "{bad_a:?}");
     // An overlap must stay below x_max = 930 µm: the whole overlap range is valid.
     let o = valve_designer::design::ranges::OVERLAP_UM;
     assert!(
-        d.invalid_intervals("edges.overlap_um[0]", o.min, o.max, 50)
+        d.invalid_intervals(Param::Overlap(EdgeIndex::A), o.min, o.max, 50)
             .is_empty()
     );
 }

@@ -94,6 +94,11 @@ fn slider(h: &mut H, label: &str, value: f64) {
     h.run();
 }
 
+/// A design key by the path a message writes.
+fn key(path: &str) -> valve_designer::design::DesignKey {
+    valve_designer::design::DesignKey::parse(path).unwrap()
+}
+
 fn design_from(path: &Path) -> Design {
     Design::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -1380,7 +1385,11 @@ fn the_restriction_gets_its_own_flow_coefficient() {
     assert!((figure(&h).0 - q1).abs() < 1e-15);
     slider(&mut h, "restriction C_q", 2.0);
     let e = h.state().store.errors.clone().unwrap();
-    assert!(e.for_key("restriction.cq").is_some(), "{e}");
+    assert!(
+        e.for_key(valve_designer::design::Field::RestrictionCq)
+            .is_some(),
+        "{e}"
+    );
 }
 
 #[test]
@@ -3002,7 +3011,9 @@ fn body_2_gets_its_own_values() {
     slider(&mut h, "body 2 overlap a", 5000.0);
     let errors = h.state().store.errors.clone().unwrap();
     assert!(
-        errors.for_key("tandem.body2.edges.overlap_um[0]").is_some(),
+        errors
+            .for_key(key("tandem.body2.edges.overlap_um[0]"))
+            .is_some(),
         "{errors}"
     );
     assert!(h.state().stale());
@@ -3035,7 +3046,10 @@ fn the_back_up_stage_is_switched_and_edited_in_the_design_panel() {
     // Below the primary overlap: named at its field, with the primary's value.
     slider(&mut h, "safety overlap a", 5.0);
     let errors = h.state().store.errors.clone().unwrap();
-    let e = errors.for_key("backup.overlap_um[0]").unwrap().to_string();
+    let e = errors
+        .for_key(key("backup.overlap_um[0]"))
+        .unwrap()
+        .to_string();
     assert!(e.contains("edges.overlap_um[0]"), "{e}");
 }
 

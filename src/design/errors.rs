@@ -4,11 +4,13 @@
 
 use std::fmt;
 
+use super::key::DesignKey;
+
 /// One invalid value: `key = value: requirement`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FieldError {
-    /// Key path in the design file, e.g. `edges.overlap_um[1]`.
-    pub key: String,
+    /// Its key in the design file, written e.g. `edges.overlap_um[1]`.
+    pub key: DesignKey,
     /// The offending value as written.
     pub value: String,
     /// What is allowed, e.g. `must be in 0.1…3 mm`.
@@ -38,12 +40,12 @@ impl fmt::Display for ValidationErrors {
 }
 
 impl ValidationErrors {
-    /// The first problem whose key is `key` or starts with `key[` (array elements).
+    /// The first problem whose key is `key` or, for a key without an index, one of its
+    /// array's elements (see [`DesignKey::is_under`]).
     #[must_use]
-    pub fn for_key(&self, key: &str) -> Option<&FieldError> {
-        self.0.iter().find(|e| {
-            e.key == key || (e.key.starts_with(key) && e.key[key.len()..].starts_with('['))
-        })
+    pub fn for_key(&self, key: impl Into<DesignKey>) -> Option<&FieldError> {
+        let key = key.into();
+        self.0.iter().find(|e| e.key.is_under(key))
     }
 }
 

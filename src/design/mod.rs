@@ -6,7 +6,9 @@
 
 mod errors;
 mod file;
+mod key;
 mod param;
+mod param_key;
 pub mod presets;
 pub mod ranges;
 mod redundancy;
@@ -17,6 +19,7 @@ mod validate;
 
 pub use errors::{DesignError, FieldError, ValidationErrors};
 pub use file::{Design, FORMAT_VERSION};
+pub use key::{DesignKey, Field, SlotField, SlotTable};
 pub use param::{EdgeIndex, Param, UnknownParam};
 pub use redundancy::{
     BackupSection, Body2Section, EdgesOverride, FlowOverride, JackOverride, RestrictionOverride,

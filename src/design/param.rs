@@ -592,7 +592,7 @@ mod tests {
             assert_eq!(Param::from_key(p.key()), Some(p), "{}", p.key());
             if let Some(r) = p.range() {
                 // Its range is the one the file validation uses for that key.
-                assert_eq!(ranges::for_key(p.key()), Some(r), "{}", p.key());
+                assert_eq!(ranges::for_key(p.into()), Some(r), "{}", p.key());
                 let v = 0.5 * (r.min + r.max);
                 let mut e = d.clone();
                 p.set(&mut e, v);

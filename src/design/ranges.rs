@@ -3,11 +3,13 @@
 //! gives a slider range it is used as is; elsewhere the range is what the model is
 //! physically meaningful and tested over.
 
+use super::key::{DesignKey, Field, SlotField, SlotTable};
+
 /// A closed range `min…max` of a design key, in the key's unit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
-    /// Key path in the design file, e.g. `slot.small_base_mm`.
-    pub key: &'static str,
+    /// Its key in the design file, e.g. `slot.small_base_mm` (an array's without index).
+    pub key: DesignKey,
     /// Smallest allowed value.
     pub min: f64,
     /// Largest allowed value.
@@ -36,10 +38,10 @@ impl Range {
 }
 
 macro_rules! range {
-    ($name:ident, $key:literal, $min:expr, $max:expr, $unit:literal, $doc:literal) => {
+    ($name:ident, $field:expr, $min:expr, $max:expr, $unit:literal, $doc:literal) => {
         #[doc = $doc]
         pub const $name: Range = Range {
-            key: $key,
+            key: DesignKey::of($field),
             min: $min,
             max: $max,
             unit: $unit,
@@ -49,7 +51,7 @@ macro_rules! range {
 
 range!(
     TEMPERATURE_C,
-    "fluid.temperature_c",
+    Field::TemperatureC,
     -40.0,
     110.0,
     "°C",
@@ -57,7 +59,7 @@ range!(
 );
 range!(
     DENSITY,
-    "fluid.density_kg_m3",
+    Field::DensityKgM3,
     600.0,
     1200.0,
     "kg/m³",
@@ -65,7 +67,7 @@ range!(
 );
 range!(
     VISCOSITY,
-    "fluid.viscosity_cst",
+    Field::ViscosityCst,
     0.5,
     5000.0,
     "cSt",
@@ -73,7 +75,7 @@ range!(
 );
 range!(
     SUPPLY_BAR,
-    "supply.supply_bar",
+    Field::SupplyBar,
     1.0,
     400.0,
     "bar",
@@ -81,7 +83,7 @@ range!(
 );
 range!(
     RETURN_BAR,
-    "supply.return_bar",
+    Field::ReturnBar,
     0.0,
     50.0,
     "bar",
@@ -89,7 +91,7 @@ range!(
 );
 range!(
     SLOT_COUNT,
-    "slot.count",
+    Field::Slot(SlotTable::Slot, SlotField::Count),
     1.0,
     4.0,
     "",
@@ -97,7 +99,7 @@ range!(
 );
 range!(
     SMALL_BASE_MM,
-    "slot.small_base_mm",
+    Field::Slot(SlotTable::Slot, SlotField::SmallBaseMm),
     0.1,
     3.0,
     "mm",
@@ -105,7 +107,7 @@ range!(
 );
 range!(
     LARGE_BASE_MM,
-    "slot.large_base_mm",
+    Field::Slot(SlotTable::Slot, SlotField::LargeBaseMm),
     0.0,
     6.0,
     "mm",
@@ -113,7 +115,7 @@ range!(
 );
 range!(
     FULL_OPEN_AREA_MM2,
-    "slot.full_open_area_mm2",
+    Field::Slot(SlotTable::Slot, SlotField::FullOpenAreaMm2),
     0.01,
     30.0,
     "mm²",
@@ -121,7 +123,7 @@ range!(
 );
 range!(
     LENGTH_MM,
-    "slot.length_mm",
+    Field::Slot(SlotTable::Slot, SlotField::LengthMm),
     0.1,
     5.0,
     "mm",
@@ -129,7 +131,7 @@ range!(
 );
 range!(
     OVERLAP_UM,
-    "edges.overlap_um",
+    Field::OverlapUm,
     -50.0,
     100.0,
     "µm",
@@ -137,7 +139,7 @@ range!(
 );
 range!(
     RADIUS_UM,
-    "edges.radius_um",
+    Field::RadiusUm,
     0.0,
     100.0,
     "µm",
@@ -145,7 +147,7 @@ range!(
 );
 range!(
     CLEARANCE_UM,
-    "edges.diametral_clearance_um",
+    Field::ClearanceUm,
     0.0,
     20.0,
     "µm",
@@ -153,7 +155,7 @@ range!(
 );
 range!(
     CQ,
-    "flow.cq",
+    Field::Cq,
     0.5,
     1.0,
     "",
@@ -161,7 +163,7 @@ range!(
 );
 range!(
     LAMBDA_T,
-    "flow.lambda_t",
+    Field::LambdaT,
     20.0,
     500.0,
     "",
@@ -169,7 +171,7 @@ range!(
 );
 range!(
     DIAMETER_MM,
-    "restriction.diameter_mm",
+    Field::DiameterMm,
     0.5,
     3.0,
     "mm",
@@ -177,7 +179,7 @@ range!(
 );
 range!(
     X_MAX_MM,
-    "stroke.x_max_mm",
+    Field::XMaxMm,
     0.1,
     5.0,
     "mm",
@@ -185,7 +187,7 @@ range!(
 );
 range!(
     LEVER_RATIO,
-    "stroke.lever_ratio",
+    Field::LeverRatio,
     0.5,
     20.0,
     "",
@@ -193,7 +195,7 @@ range!(
 );
 range!(
     JET_ANGLE_DEG,
-    "flow.jet_angle_deg",
+    Field::JetAngleDeg,
     0.0,
     90.0,
     "°",
@@ -201,7 +203,7 @@ range!(
 );
 range!(
     SPOOL_FRICTION_N,
-    "stroke.spool_friction_n",
+    Field::SpoolFrictionN,
     0.0,
     50.0,
     "N",
@@ -209,7 +211,7 @@ range!(
 );
 range!(
     S1_MM2,
-    "jack.s1_mm2",
+    Field::S1Mm2,
     10.0,
     10000.0,
     "mm²",
@@ -217,7 +219,7 @@ range!(
 );
 range!(
     S2_MM2,
-    "jack.s2_mm2",
+    Field::S2Mm2,
     10.0,
     10000.0,
     "mm²",
@@ -225,7 +227,7 @@ range!(
 );
 range!(
     FRICTION_EXT_N,
-    "jack.friction_ext_n",
+    Field::FrictionExtN,
     0.0,
     5000.0,
     "N",
@@ -233,7 +235,7 @@ range!(
 );
 range!(
     FRICTION_RET_N,
-    "jack.friction_ret_n",
+    Field::FrictionRetN,
     0.0,
     5000.0,
     "N",
@@ -241,7 +243,7 @@ range!(
 );
 range!(
     LOAD_N,
-    "jack.load_n",
+    Field::LoadN,
     -50000.0,
     50000.0,
     "N",
@@ -249,7 +251,7 @@ range!(
 );
 range!(
     BULK_MODULUS_BAR,
-    "dynamics.bulk_modulus_bar",
+    Field::BulkModulusBar,
     1000.0,
     30000.0,
     "bar",
@@ -257,7 +259,7 @@ range!(
 );
 range!(
     DEAD_VOLUME_CM3,
-    "dynamics.dead_volume_cm3",
+    Field::DeadVolumeCm3,
     0.01,
     1000.0,
     "cm³",
@@ -265,23 +267,16 @@ range!(
 );
 range!(
     STROKE_HALF_MM,
-    "dynamics.stroke_half_mm",
+    Field::StrokeHalfMm,
     1.0,
     500.0,
     "mm",
     "Half stroke of the jack."
 );
-range!(
-    MASS_KG,
-    "dynamics.mass_kg",
-    0.01,
-    1000.0,
-    "kg",
-    "Moving mass."
-);
+range!(MASS_KG, Field::MassKg, 0.01, 1000.0, "kg", "Moving mass.");
 range!(
     FRICTION_SMOOTHING_MM_S,
-    "dynamics.friction_smoothing_mm_s",
+    Field::FrictionSmoothingMmS,
     0.01,
     100.0,
     "mm/s",
@@ -289,7 +284,7 @@ range!(
 );
 range!(
     SPRING_N_PER_MM,
-    "dynamics.spring_n_per_mm",
+    Field::SpringNPerMm,
     0.0,
     100_000.0,
     "N/mm",
@@ -297,7 +292,7 @@ range!(
 );
 range!(
     SUPPLY_VOLUME_CM3,
-    "dynamics.supply_volume_cm3",
+    Field::SupplyVolumeCm3,
     0.01,
     100.0,
     "cm³",
@@ -306,7 +301,7 @@ range!(
 
 range!(
     LEVER_BACKLASH_UM,
-    "dynamics.lever_backlash_um",
+    Field::LeverBacklashUm,
     0.0,
     500.0,
     "µm",
@@ -314,7 +309,7 @@ range!(
 );
 range!(
     ANCHORAGE_N_PER_MM,
-    "dynamics.anchorage_stiffness_n_per_mm",
+    Field::AnchorageStiffnessNPerMm,
     100.0,
     1.0e7,
     "N/mm",
@@ -322,7 +317,7 @@ range!(
 );
 range!(
     END_STOP_N_PER_MM,
-    "dynamics.end_stop_stiffness_n_per_mm",
+    Field::EndStopStiffnessNPerMm,
     1000.0,
     1.0e8,
     "N/mm",
@@ -331,7 +326,7 @@ range!(
 
 range!(
     STABILITY_FACTOR,
-    "stability.anchorage_factors",
+    Field::AnchorageFactors,
     0.01,
     100.0,
     "",
@@ -339,7 +334,7 @@ range!(
 );
 range!(
     STABILITY_LOAD_FRACTION,
-    "stability.load_fractions",
+    Field::LoadFractions,
     -1.0,
     1.0,
     "",
@@ -347,7 +342,7 @@ range!(
 );
 range!(
     STABILITY_HOLD_S,
-    "stability.hold_s",
+    Field::HoldS,
     0.1,
     20.0,
     "s",
@@ -355,7 +350,7 @@ range!(
 );
 range!(
     CASE_AMPLITUDE_MM,
-    "stability.cases.amplitude_mm",
+    Field::CaseAmplitudeMm,
     0.001,
     1000.0,
     "mm",
@@ -363,7 +358,7 @@ range!(
 );
 range!(
     CASE_RISE_S,
-    "stability.cases.rise_s",
+    Field::CaseRiseS,
     1e-4,
     10.0,
     "s",
@@ -371,7 +366,7 @@ range!(
 );
 range!(
     CASE_FREQ_HZ,
-    "stability.cases.freq_hz",
+    Field::CaseFreqHz,
     0.01,
     200.0,
     "Hz",
@@ -379,7 +374,7 @@ range!(
 );
 range!(
     CASE_CYCLES,
-    "stability.cases.cycles",
+    Field::CaseCycles,
     1.0,
     100.0,
     "",
@@ -387,7 +382,7 @@ range!(
 );
 range!(
     CASE_BEYOND_MM,
-    "stability.cases.beyond_mm",
+    Field::CaseBeyondMm,
     0.1,
     100.0,
     "mm",
@@ -396,7 +391,7 @@ range!(
 
 range!(
     BACKUP_OVERLAP_UM,
-    "backup.overlap_um",
+    Field::BackupOverlapUm,
     0.0,
     2000.0,
     "µm",
@@ -404,7 +399,7 @@ range!(
 );
 range!(
     BACKUP_STROKE_MM,
-    "backup.stroke_mm",
+    Field::BackupStrokeMm,
     0.1,
     10.0,
     "mm",
@@ -412,7 +407,7 @@ range!(
 );
 range!(
     SPRING_PRELOAD_N,
-    "backup.spring_preload_n",
+    Field::SpringPreloadN,
     0.0,
     1000.0,
     "N",
@@ -420,7 +415,7 @@ range!(
 );
 range!(
     SPRING_RATE_N_PER_MM,
-    "backup.spring_rate_n_per_mm",
+    Field::SpringRateNPerMm,
     0.0,
     1000.0,
     "N/mm",
@@ -428,7 +423,7 @@ range!(
 );
 range!(
     DESYNC_UM,
-    "tandem.desync_um",
+    Field::DesyncUm,
     -100.0,
     100.0,
     "µm",
@@ -481,10 +476,14 @@ pub const ALL: [Range; 40] = [
 
 /// The range of a design key; an array element (`edges.overlap_um[1]`) has its array's.
 #[must_use]
-pub fn for_key(key: &str) -> Option<Range> {
-    let base = key.split_once('[').map_or(key, |(b, _)| b);
+pub fn for_key(key: DesignKey) -> Option<Range> {
     // Chamber 2's slot (SPEC E20) has `[slot]`'s ranges.
-    let base = base.replace("slot.chamber2.", "slot.");
-    let base = base.as_str();
-    ALL.iter().copied().find(|r| r.key == base)
+    let base = match key.field {
+        Field::Slot(SlotTable::Chamber2, f) => DesignKey {
+            field: Field::Slot(SlotTable::Slot, f),
+            ..key
+        },
+        _ => key,
+    };
+    ALL.iter().copied().find(|r| r.key == base.whole())
 }

@@ -5,6 +5,8 @@ use std::fmt;
 
 use super::errors::{FieldError, ValidationErrors};
 use super::file::{Design, FORMAT_VERSION};
+use super::key::{DesignKey, Field, SlotField, SlotTable};
+use super::param::Param;
 use super::ranges::{self, Range};
 use super::redundancy::BackupSection;
 use super::sections::FluidSection;
@@ -14,7 +16,7 @@ use super::stability::{CaseInput, StabilitySection};
 struct Checker(Vec<FieldError>);
 
 impl Checker {
-    fn fail(&mut self, key: impl Into<String>, value: impl fmt::Display, requirement: String) {
+    fn fail(&mut self, key: impl Into<DesignKey>, value: impl fmt::Display, requirement: String) {
         self.0.push(FieldError {
             key: key.into(),
             value: value.to_string(),
@@ -23,10 +25,10 @@ impl Checker {
     }
 
     fn range(&mut self, range: &Range, value: f64) -> bool {
-        self.range_at(range, range.key.to_string(), value)
+        self.range_at(range, range.key, value)
     }
 
-    fn range_at(&mut self, range: &Range, key: String, value: f64) -> bool {
+    fn range_at(&mut self, range: &Range, key: DesignKey, value: f64) -> bool {
         if range.contains(value) {
             return true;
         }
@@ -50,35 +52,36 @@ impl Design {
         validate(self)
     }
 
-    /// The parts of `[min, max]` where setting `key` (the others as they are) makes the
-    /// design invalid — an error on `key` itself, or on another key that is valid now:
+    /// The parts of `[min, max]` where setting `param` (the others as they are) makes the
+    /// design invalid — an error on `param` itself, or on another key that is valid now:
     /// `samples` evenly spaced values, the invalid runs returned as `(from, to)` intervals
     /// (the window marks them on the slider's track).
     #[must_use]
     pub fn invalid_intervals(
         &self,
-        key: &str,
+        param: Param,
         min: f64,
         max: f64,
         samples: usize,
     ) -> Vec<(f64, f64)> {
+        let key = DesignKey::from(param);
         // Errors that other values cause already (the slider's own key is never excused).
-        let baseline: Vec<String> = match self.validate() {
+        let baseline: Vec<DesignKey> = match self.validate() {
             Ok(()) => Vec::new(),
             Err(e) => {
                 e.0.into_iter()
                     .map(|f| f.key)
-                    .filter(|k| k != key)
+                    .filter(|k| *k != key)
                     .collect()
             }
         };
         let mut trial = self.clone();
         let mut bad_at = |v: f64| {
-            trial.set_parameter(key, v).is_err()
-                || trial
-                    .validate()
-                    .err()
-                    .is_some_and(|e| e.0.iter().any(|f| !baseline.contains(&f.key)))
+            param.set(&mut trial, v);
+            trial
+                .validate()
+                .err()
+                .is_some_and(|e| e.0.iter().any(|f| !baseline.contains(&f.key)))
         };
         let n = samples.max(2);
         let step = (max - min) / (n - 1) as f64;
@@ -119,13 +122,13 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     let mut c = Checker(Vec::new());
     if d.format_version != FORMAT_VERSION {
         c.fail(
-            "format_version",
+            Field::FormatVersion,
             d.format_version,
             format!("must be {FORMAT_VERSION} (this build reads version {FORMAT_VERSION})"),
         );
     }
     if d.name.trim().is_empty() {
-        c.fail("name", "\"\"", "must not be empty".to_string());
+        c.fail(Field::Name, "\"\"", "must not be empty".to_string());
     }
 
     let fl = &d.fluid;
@@ -138,7 +141,7 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
             c.range(&ranges::VISCOSITY, nu);
         }
         _ => c.fail(
-            "fluid",
+            Field::Fluid,
             format_fluid(fl),
             "give either temperature_c, or density_kg_m3 and viscosity_cst".to_string(),
         ),
@@ -149,7 +152,7 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     let return_ok = c.range(&ranges::RETURN_BAR, s.return_bar);
     if supply_ok && return_ok && s.supply_bar <= s.return_bar {
         c.fail(
-            "supply.supply_bar",
+            Field::SupplyBar,
             s.supply_bar,
             format!("must be above supply.return_bar = {} bar", s.return_bar),
         );
@@ -161,9 +164,9 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     let x_max_ok = c.range(&ranges::X_MAX_MM, d.stroke.x_max_mm);
     let x_max_um = d.stroke.x_max_mm * 1000.0;
     for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
-        let key = format!("edges.overlap_um[{i}]");
+        let key = DesignKey::of(Field::OverlapUm).at(i);
         let u = e.overlap_um[i];
-        if c.range_at(&ranges::OVERLAP_UM, key.clone(), u) && x_max_ok && u.abs() >= x_max_um {
+        if c.range_at(&ranges::OVERLAP_UM, key, u) && x_max_ok && u.abs() >= x_max_um {
             c.fail(
                 key,
                 u,
@@ -172,7 +175,7 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
         }
         c.range_at(
             &ranges::RADIUS_UM,
-            format!("edges.radius_um[{i}]"),
+            DesignKey::of(Field::RadiusUm).at(i),
             e.radius_um[i],
         );
     }
@@ -182,7 +185,7 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     c.range(&ranges::LAMBDA_T, d.flow.lambda_t);
     c.range(&ranges::DIAMETER_MM, d.restriction.diameter_mm);
     if let Some(cq) = d.restriction.cq {
-        c.range_at(&ranges::CQ, "restriction.cq".to_string(), cq);
+        c.range_at(&ranges::CQ, Field::RestrictionCq.into(), cq);
     }
     c.range(&ranges::LEVER_RATIO, d.stroke.lever_ratio);
     c.range(&ranges::JET_ANGLE_DEG, d.flow.jet_angle_deg);
@@ -222,22 +225,12 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
             // Body 2's own values, named as its keys.
             if let Err(e) = validate(&d.body2()) {
                 for f in e.0 {
-                    let overridable = [
-                        "edges.",
-                        "flow.",
-                        "restriction.",
-                        "supply.",
-                        "jack.s",
-                        "jack.friction",
-                    ]
-                    .iter()
-                    .any(|p| f.key.starts_with(p));
-                    if overridable {
+                    if f.key.field.body2_overridable() {
                         c.0.push(FieldError {
-                            key: format!("tandem.body2.{}", f.key),
+                            key: f.key.of_body2(),
                             ..f
                         });
-                    } else if f.key.starts_with("backup.") {
+                    } else if f.key.field.is_backup() {
                         // The one back-up stage serves both bodies: it must suit body 2's
                         // own overlaps too.
                         c.0.push(FieldError {
@@ -264,10 +257,10 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
 /// open before the main spool), radii, clearance, its slot, stroke and spring box.
 fn check_backup(d: &Design, b: &BackupSection, c: &mut Checker) {
     for (i, letter) in ['a', 'b', 'c', 'd'].iter().enumerate() {
-        let key = format!("backup.overlap_um[{i}]");
+        let key = DesignKey::of(Field::BackupOverlapUm).at(i);
         let u = b.overlap_um[i];
         let primary = d.edges.overlap_um[i];
-        if c.range_at(&ranges::BACKUP_OVERLAP_UM, key.clone(), u) && u < primary {
+        if c.range_at(&ranges::BACKUP_OVERLAP_UM, key, u) && u < primary {
             c.fail(
                 key,
                 u,
@@ -278,17 +271,17 @@ fn check_backup(d: &Design, b: &BackupSection, c: &mut Checker) {
         }
         c.range_at(
             &ranges::RADIUS_UM,
-            format!("backup.radius_um[{i}]"),
+            DesignKey::of(Field::BackupRadiusUm).at(i),
             b.radius_um[i],
         );
     }
     c.range_at(
         &ranges::CLEARANCE_UM,
-        "backup.diametral_clearance_um".to_string(),
+        Field::BackupClearanceUm.into(),
         b.diametral_clearance_um,
     );
     if let Some(slot) = &b.slot {
-        check_slot_table("backup.slot", slot, c);
+        check_slot_table(SlotTable::Backup, slot, c);
     }
     if let Some(y) = b.stroke_mm {
         c.range(&ranges::BACKUP_STROKE_MM, y);
@@ -298,46 +291,57 @@ fn check_backup(d: &Design, b: &BackupSection, c: &mut Checker) {
 }
 
 fn check_slot(d: &Design, c: &mut Checker) {
-    check_slot_table("slot", &d.slot, c);
+    check_slot_table(SlotTable::Slot, &d.slot, c);
 }
 
-/// A `[slot]`-like table and its `chamber2` (SPEC E20), each key named under `prefix`.
-fn check_slot_table(prefix: &str, s: &SlotSection, c: &mut Checker) {
-    check_one_slot_table(prefix, s, c);
+/// A `[slot]`-like table and its `chamber2` (SPEC E20), each key named under `table`.
+fn check_slot_table(table: SlotTable, s: &SlotSection, c: &mut Checker) {
+    check_one_slot_table(table, s, c);
     if let Some(chamber2) = &s.chamber2 {
-        let prefix = format!("{prefix}.chamber2");
+        let table = table.chamber2();
         if chamber2.chamber2.is_some() {
             c.fail(
-                prefix.clone(),
+                DesignKey::slot(table, SlotField::Table),
                 "a chamber2 table inside it",
                 "chamber 2 has one slot; remove the nested table".to_string(),
             );
         }
-        check_one_slot_table(&prefix, chamber2, c);
+        check_one_slot_table(table, chamber2, c);
     }
 }
 
-fn check_one_slot_table(prefix: &str, s: &SlotSection, c: &mut Checker) {
-    let key = |k: &str| format!("{prefix}.{k}");
+fn check_one_slot_table(table: SlotTable, s: &SlotSection, c: &mut Checker) {
+    let key = |k: SlotField| DesignKey::slot(table, k);
     if let Some(p) = &s.profile_mm {
-        c.range_at(&ranges::SLOT_COUNT, key("count"), f64::from(s.count));
-        check_profile(&key("profile_mm"), p, c);
+        c.range_at(
+            &ranges::SLOT_COUNT,
+            key(SlotField::Count),
+            f64::from(s.count),
+        );
+        check_profile(key(SlotField::ProfileMm), p, c);
         return;
     }
-    let count_ok = c.range_at(&ranges::SLOT_COUNT, key("count"), f64::from(s.count));
+    let count_ok = c.range_at(
+        &ranges::SLOT_COUNT,
+        key(SlotField::Count),
+        f64::from(s.count),
+    );
     let a_ok = c.range_at(
         &ranges::SMALL_BASE_MM,
-        key("small_base_mm"),
+        key(SlotField::SmallBaseMm),
         s.small_base_mm,
     );
-    let h_ok = c.range_at(&ranges::LENGTH_MM, key("length_mm"), s.length_mm);
+    let h_ok = c.range_at(&ranges::LENGTH_MM, key(SlotField::LengthMm), s.length_mm);
     match (s.large_base_mm, s.full_open_area_mm2) {
         (Some(b), None) => {
-            c.range_at(&ranges::LARGE_BASE_MM, key("large_base_mm"), b);
+            c.range_at(&ranges::LARGE_BASE_MM, key(SlotField::LargeBaseMm), b);
         }
         (None, Some(area)) => {
-            if c.range_at(&ranges::FULL_OPEN_AREA_MM2, key("full_open_area_mm2"), area)
-                && count_ok
+            if c.range_at(
+                &ranges::FULL_OPEN_AREA_MM2,
+                key(SlotField::FullOpenAreaMm2),
+                area,
+            ) && count_ok
                 && a_ok
                 && h_ok
             {
@@ -349,7 +353,7 @@ fn check_one_slot_table(prefix: &str, s: &SlotSection, c: &mut Checker) {
                     n * (s.small_base_mm + ranges::LARGE_BASE_MM.max) * s.length_mm / 2.0;
                 if !ranges::LARGE_BASE_MM.contains(b) {
                     c.fail(
-                        key("full_open_area_mm2"),
+                        key(SlotField::FullOpenAreaMm2),
                         area,
                         format!(
                             "gives large base b = {b:.4} mm (SPEC E2), outside {}; with \
@@ -365,12 +369,12 @@ fn check_one_slot_table(prefix: &str, s: &SlotSection, c: &mut Checker) {
             }
         }
         (Some(_), Some(_)) => c.fail(
-            prefix,
+            key(SlotField::Table),
             "large_base_mm and full_open_area_mm2",
             "give one of large_base_mm or full_open_area_mm2, not both".to_string(),
         ),
         (None, None) => c.fail(
-            prefix,
+            key(SlotField::Table),
             "neither large_base_mm nor full_open_area_mm2",
             "give large_base_mm or full_open_area_mm2".to_string(),
         ),
@@ -379,7 +383,7 @@ fn check_one_slot_table(prefix: &str, s: &SlotSection, c: &mut Checker) {
 
 /// A profile slot, SPEC §14: 2…9 vertices `[s, w]`, `s` strictly increasing from 0 to
 /// the slot length h (within its range), widths in 0…(the large base's maximum), some area.
-fn check_profile(key: &str, p: &[[f64; 2]], c: &mut Checker) {
+fn check_profile(key: DesignKey, p: &[[f64; 2]], c: &mut Checker) {
     let max = crate::model::slot::MAX_PROFILE_VERTICES;
     if !(2..=max).contains(&p.len()) {
         c.fail(
@@ -389,7 +393,7 @@ fn check_profile(key: &str, p: &[[f64; 2]], c: &mut Checker) {
         );
         return;
     }
-    let at = |j: usize| format!("{key}[{j}]");
+    let at = |j: usize| key.at(j);
     let shown = |v: &[f64; 2]| format!("[{}, {}]", v[0], v[1]);
     for (j, v) in p.iter().enumerate() {
         if !(v[0].is_finite() && v[1].is_finite()) {
@@ -468,41 +472,45 @@ fn format_fluid(f: &FluidSection) -> String {
 fn check_stability(st: &StabilitySection, c: &mut Checker) {
     let lists = [
         (
-            "stability.anchorage_factors",
+            Field::AnchorageFactors,
             &st.anchorage_factors,
             &ranges::STABILITY_FACTOR,
         ),
         (
-            "stability.mass_factors",
+            Field::MassFactors,
             &st.mass_factors,
             &ranges::STABILITY_FACTOR,
         ),
         (
-            "stability.load_fractions",
+            Field::LoadFractions,
             &st.load_fractions,
             &ranges::STABILITY_LOAD_FRACTION,
         ),
     ];
-    for (key, values, range) in lists {
+    for (field, values, range) in lists {
         if values.is_empty() {
-            c.fail(key, "[]", "must hold at least one value".to_string());
+            c.fail(field, "[]", "must hold at least one value".to_string());
         }
         for (i, &v) in values.iter().enumerate() {
-            c.range_at(range, format!("{key}[{i}]"), v);
+            c.range_at(range, DesignKey::of(field).at(i), v);
         }
     }
     c.range(&ranges::STABILITY_HOLD_S, st.hold_s);
     if st.cases.is_empty() {
         c.fail(
-            "stability.cases",
+            Field::Cases,
             "[]",
             "must hold at least one case".to_string(),
         );
     }
     for (i, case) in st.cases.iter().enumerate() {
-        let key = |field: &str| format!("stability.cases[{i}].{field}");
+        let key = |field: Field| DesignKey::of(field).at(i);
         if case.name.trim().is_empty() {
-            c.fail(key("name"), "\"\"", "must not be empty".to_string());
+            c.fail(
+                key(Field::CaseName),
+                "\"\"",
+                "must not be empty".to_string(),
+            );
         }
         match case.input {
             CaseInput::Step {
@@ -511,10 +519,10 @@ fn check_stability(st: &StabilitySection, c: &mut Checker) {
             } => {
                 c.range_at(
                     &ranges::CASE_AMPLITUDE_MM,
-                    key("amplitude_mm"),
+                    key(Field::CaseAmplitudeMm),
                     amplitude_mm.abs(),
                 );
-                c.range_at(&ranges::CASE_RISE_S, key("rise_s"), rise_s);
+                c.range_at(&ranges::CASE_RISE_S, key(Field::CaseRiseS), rise_s);
             }
             CaseInput::Sine {
                 amplitude_mm,
@@ -523,14 +531,18 @@ fn check_stability(st: &StabilitySection, c: &mut Checker) {
             } => {
                 c.range_at(
                     &ranges::CASE_AMPLITUDE_MM,
-                    key("amplitude_mm"),
+                    key(Field::CaseAmplitudeMm),
                     amplitude_mm.abs(),
                 );
-                c.range_at(&ranges::CASE_FREQ_HZ, key("freq_hz"), freq_hz);
-                c.range_at(&ranges::CASE_CYCLES, key("cycles"), f64::from(cycles));
+                c.range_at(&ranges::CASE_FREQ_HZ, key(Field::CaseFreqHz), freq_hz);
+                c.range_at(
+                    &ranges::CASE_CYCLES,
+                    key(Field::CaseCycles),
+                    f64::from(cycles),
+                );
             }
             CaseInput::Stop { beyond_mm, .. } => {
-                c.range_at(&ranges::CASE_BEYOND_MM, key("beyond_mm"), beyond_mm);
+                c.range_at(&ranges::CASE_BEYOND_MM, key(Field::CaseBeyondMm), beyond_mm);
             }
         }
     }

@@ -3,10 +3,10 @@
 
 use std::collections::HashMap;
 
-use crate::design::{Design, EdgeIndex, Param};
+use crate::design::{Design, DesignKey, EdgeIndex, Param};
 
-/// The invalid parts of the cross-constrained sliders' ranges, by file key.
-pub type Marks = HashMap<String, Vec<(f64, f64)>>;
+/// The invalid parts of the cross-constrained sliders' ranges, by design key.
+pub type Marks = HashMap<DesignKey, Vec<(f64, f64)>>;
 
 /// The keys whose valid range depends on other parameters (b ≥ 0 and within its range,
 /// |overlap| < x_max, supply above return): only these get marks on their track.
@@ -41,8 +41,8 @@ pub fn invalid_marks(design: &Design, stop: &dyn Fn() -> bool) -> Option<Marks> 
             return None;
         }
         if let Some(range) = p.range() {
-            let bad = design.invalid_intervals(p.key(), range.min, range.max, MARK_SAMPLES);
-            marks.insert(p.key().to_string(), bad);
+            let bad = design.invalid_intervals(p, range.min, range.max, MARK_SAMPLES);
+            marks.insert(p.into(), bad);
         }
     }
     Some(marks)

@@ -3,7 +3,7 @@
 use egui::{Color32, RichText, SliderClamping, Ui};
 
 use crate::design::ranges::Range;
-use crate::design::{Param, ValidationErrors};
+use crate::design::{DesignKey, Param, ValidationErrors};
 use crate::palette::Rgb;
 
 /// egui colour of a palette entry.
@@ -32,7 +32,7 @@ pub struct Fields<'a> {
     /// Validation errors of the design, if any.
     pub errors: Option<&'a ValidationErrors>,
     /// Invalid parts of a slider's range, by key.
-    pub invalid: Option<&'a std::collections::HashMap<String, Vec<(f64, f64)>>>,
+    pub invalid: Option<&'a crate::ui::marks::Marks>,
 }
 
 /// Marks under the slider track of `response` the parts of `min…max` in `invalid`.
@@ -69,6 +69,32 @@ pub fn slider(
     fields: &Fields<'_>,
     hover: &str,
 ) -> bool {
+    // A key by its text (the panels that name keys so): parsed once, here.
+    keyed_slider(
+        ui,
+        label,
+        value,
+        range,
+        key,
+        DesignKey::parse(key),
+        fields,
+        hover,
+    )
+}
+
+/// [`slider`] with its key typed (`None`: a text that names no key, neither marks nor
+/// error), `shown` in the hover text.
+#[allow(clippy::too_many_arguments)]
+fn keyed_slider(
+    ui: &mut Ui,
+    label: &str,
+    value: &mut f64,
+    range: &Range,
+    shown: &str,
+    key: Option<DesignKey>,
+    fields: &Fields<'_>,
+    hover: &str,
+) -> bool {
     let suffix = if range.unit.is_empty() {
         String::new()
     } else {
@@ -82,18 +108,20 @@ pub fn slider(
                 .clamping(SliderClamping::Never)
                 .max_decimals(4),
         )
-        .on_hover_text(format!("{hover}\n{key}, allowed {}", range.describe()));
-    if let Some(bad) = fields.invalid.and_then(|m| m.get(key)) {
+        .on_hover_text(format!("{hover}\n{shown}, allowed {}", range.describe()));
+    if let Some(bad) = key.zip(fields.invalid).and_then(|(k, m)| m.get(&k)) {
         mark_invalid(ui, &response, range.min, range.max, bad);
     }
-    error_line(ui, key, fields);
+    if let Some(key) = key {
+        key_error_line(ui, key, fields);
+    }
     response.changed()
 }
 
 /// A parameter's range on its slider (a boolean's is 0…1).
 fn slider_range(p: Param) -> Range {
     p.range().unwrap_or(Range {
-        key: p.key(),
+        key: p.into(),
         min: 0.0,
         max: 1.0,
         unit: "",
@@ -115,7 +143,16 @@ pub fn param_as(
     hover: &str,
 ) -> bool {
     let range = slider_range(p);
-    slider(ui, label, value, &range, p.key(), fields, hover)
+    keyed_slider(
+        ui,
+        label,
+        value,
+        &range,
+        p.key(),
+        Some(p.into()),
+        fields,
+        hover,
+    )
 }
 
 /// Integer slider variant of [`param`].
@@ -128,12 +165,20 @@ pub fn param_u32(ui: &mut Ui, p: Param, value: &mut u32, fields: &Fields<'_>, ho
         .add(egui::Slider::new(value, lo..=hi).text(p.label()).integer())
         .on_hover_text(format!("{hover}\n{key}, allowed {}", range.describe()))
         .changed();
-    error_line(ui, key, fields);
+    key_error_line(ui, p.into(), fields);
     changed
 }
 
-/// The validation error of `key` (or of its array elements), in red, if any.
+/// The validation error of the key written `key` (or of its array elements), in red, if
+/// any.
 pub fn error_line(ui: &mut Ui, key: &str, fields: &Fields<'_>) {
+    if let Some(key) = DesignKey::parse(key) {
+        key_error_line(ui, key, fields);
+    }
+}
+
+/// The validation error of `key` (or of its array elements), in red, if any.
+pub fn key_error_line(ui: &mut Ui, key: DesignKey, fields: &Fields<'_>) {
     if let Some(e) = fields.errors.and_then(|e| e.for_key(key)) {
         ui.label(RichText::new(format!("invalid: {e}")).color(ERROR).small());
     }

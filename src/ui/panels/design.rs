@@ -5,12 +5,12 @@ pub use crate::ui::store::DesignPanel;
 use egui::{CollapsingHeader, RichText, Ui};
 
 use crate::analysis::Figures;
-use crate::design::{Design, EdgeIndex, Param, ValidationErrors, ranges};
+use crate::design::{Design, EdgeIndex, Field, Param, ValidationErrors, ranges};
 use crate::model::closed_loop::ModelKind;
 use crate::model::fluid::{density_at, temperature_for_viscosity_c, walther_viscosity_cst};
 use crate::ui::drawings;
 
-use crate::ui::widgets::{ERROR, Fields, error_line, param, param_as, param_u32, slider};
+use crate::ui::widgets::{ERROR, Fields, key_error_line, param, param_as, param_u32, slider};
 
 /// What the panel shows besides the design.
 pub struct PanelInputs<'a> {
@@ -72,7 +72,7 @@ impl DesignPanel {
             ui.text_edit_singleline(&mut design.name)
                 .labelled_by(label.id);
         });
-        error_line(ui, "name", errors);
+        key_error_line(ui, Field::Name.into(), errors);
         // Always one line, so that nothing below moves when a value turns invalid.
         match inputs.errors {
             Some(e) => ui.label(
@@ -512,7 +512,7 @@ fn fluid_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
     if let Some(nu) = design.fluid.viscosity_cst.as_mut() {
         param(ui, Param::ViscosityCst, nu, errors, "Kinematic viscosity");
     }
-    error_line(ui, "fluid", errors);
+    key_error_line(ui, Field::Fluid.into(), errors);
 }
 
 fn dynamics_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {

@@ -6,7 +6,7 @@
 
 use egui::{Align2, FontId, Grid, Id, Sense, Shape, Stroke, Ui, pos2, vec2};
 
-use crate::design::{Design, ranges};
+use crate::design::{Design, DesignKey, SlotField, SlotTable, ranges};
 use crate::model::Edge;
 use crate::model::slot::MAX_PROFILE_VERTICES;
 use crate::palette;
@@ -125,10 +125,9 @@ fn table_ui(ui: &mut Ui, vertices: &mut Vec<[f64; 2]>, fields: &Fields<'_>) -> b
                     ui.label("");
                 }
                 ui.end_row();
-                if let Some(e) = fields
-                    .errors
-                    .and_then(|e| e.for_key(&format!("slot.profile_mm[{k}]")))
-                {
+                if let Some(e) = fields.errors.and_then(|e| {
+                    e.for_key(DesignKey::slot(SlotTable::Slot, SlotField::ProfileMm).at(k))
+                }) {
                     ui.label("");
                     ui.colored_label(ERROR, format!("invalid: {e}"));
                     ui.end_row();
