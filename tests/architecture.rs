@@ -1,6 +1,7 @@
 //! The house rules, read from the sources: data flows one way (design | io → model →
 //! analysis → ui | export | cli), `main.rs` stays a few lines, no file grows past 700
-//! lines, and nothing in the repository points at a SPEC outside it.
+//! lines, nothing in the repository points at a SPEC outside it, and no error below the
+//! window is a bare `String`.
 
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -291,4 +292,119 @@ fn print_circles() {
             }
         }
     }
+}
+
+/// `text` with every `//` comment blanked (newlines kept, so lines still count), for the
+/// scans that must not read prose.
+fn without_comments(text: &str) -> String {
+    text.lines()
+        .map(|l| l.find("//").map_or(l, |i| &l[..i]))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The 1-based lines of `text` (comments ignored) where a `Result<…>` has `String` as its
+/// error type — its second type argument at depth 1, however nested the first is
+/// (`Result<Vec<(f64, f64)>, String>`, a closure's `-> Result<_, String>`, an
+/// `Option<Result<_, String>>`) — or where a `FromStr`/`TryFrom` says `type Err = String`.
+fn string_errors(text: &str) -> Vec<usize> {
+    let code = without_comments(text);
+    let bytes = code.as_bytes();
+    let line_of = |i: usize| code[..i].matches('\n').count() + 1;
+    let mut found = Vec::new();
+    for (start, _) in code.match_indices("Result<") {
+        if start > 0 && (bytes[start - 1].is_ascii_alphanumeric() || bytes[start - 1] == b'_') {
+            continue;
+        }
+        let mut depth = 1;
+        let mut args = vec![String::new()];
+        let mut i = start + "Result<".len();
+        while i < bytes.len() {
+            let c = bytes[i] as char;
+            match c {
+                '<' | '(' | '[' => depth += 1,
+                // The arrow of a `Fn(…) -> T` closes nothing.
+                '>' if bytes[i - 1] == b'-' => {}
+                '>' | ')' | ']' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        break;
+                    }
+                }
+                _ => {}
+            }
+            if c == ',' && depth == 1 {
+                args.push(String::new());
+            } else if let Some(arg) = args.last_mut() {
+                arg.push(c);
+            }
+            i += 1;
+        }
+        let error = args
+            .get(1)
+            .map(|a| a.split_whitespace().collect::<String>());
+        if error.is_some_and(|e| {
+            ["String", "std::string::String", "alloc::string::String"].contains(&e.as_str())
+        }) {
+            found.push(line_of(start));
+        }
+    }
+    for (k, line) in code.lines().enumerate() {
+        let squeezed: String = line.split_whitespace().collect::<Vec<_>>().join(" ");
+        if squeezed.contains("type Err = String;") || squeezed.contains("type Error = String;") {
+            found.push(k + 1);
+        }
+    }
+    found.sort_unstable();
+    found
+}
+
+#[test]
+fn the_string_error_finder_finds_planted_ones_and_nothing_else() {
+    // A test of the test: nested generics, a closure, an Option around, lines apart.
+    let planted = "fn a() -> Result<Vec<(f64, f64)>, String> {}\n\
+                   let f = |d: &D| -> Result<(Vec<f64>, Vec<f64>), String> { x };\n\
+                   fn b() -> Option<Result<u8,\n    String>> {}\n\
+                   impl FromStr for X {\n    type Err = String;\n}\n";
+    assert_eq!(string_errors(planted), vec![1, 2, 3, 6]);
+    // Decoys: a String as the value, inside the value, a one-argument alias, an arrow in
+    // the value's type, a longer name, and the same text in comments.
+    let decoys = "fn a() -> Result<String, MyError> {}\n\
+                  fn b() -> Result<Vec<String>, MyError> {}\n\
+                  fn c() -> anyhow::Result<String> {}\n\
+                  fn d() -> Result<Box<dyn Fn(u8) -> String>, E> {}\n\
+                  fn e() -> LoopResult<u8, String> {}\n\
+                  // fn f() -> Result<(), String>\n\
+                  /// type Err = String;\n";
+    assert_eq!(string_errors(decoys), Vec::<usize>::new());
+}
+
+#[test]
+fn no_string_errors_outside_the_window() {
+    // Errors are typed (thiserror enums) below the window; `main.rs`'s last formatting
+    // (through the CLI's Failure) is where one becomes text. The window and the Monte
+    // Carlo's three files are typed separately.
+    let excluded = [
+        "src/main.rs",
+        "src/analysis/explore/montecarlo.rs",
+        "src/io/montecarlo_csv.rs",
+        "src/cli/montecarlo.rs",
+    ];
+    let mut found = Vec::new();
+    for f in rust_files(Path::new("src")) {
+        let name = f.to_string_lossy().replace('\\', "/");
+        if name.starts_with("src/ui/") || excluded.contains(&name.as_str()) {
+            continue;
+        }
+        let text = std::fs::read_to_string(&f).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for n in string_errors(&text) {
+            found.push(format!("{name}:{n}: {}", lines[n - 1].trim()));
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "String errors (give them a thiserror type):\n{}",
+        found.join("\n")
+    );
 }
