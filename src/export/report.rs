@@ -133,8 +133,13 @@ pub struct Report {
     pub max_leakage_l_min: f64,
     /// Opening of the largest leakage (%).
     pub max_leakage_at_pct: f64,
-    /// Hydraulic null (% of x_max).
+    /// Hydraulic null (% of x_max); `null` if ΔP keeps one sign, or if its solve failed
+    /// (then `hydraulic_null_error` says why).
     pub hydraulic_null_pct: Option<f64>,
+    /// Why the hydraulic null could not be found although ΔP changes sign (the refining
+    /// solve failed); absent from the JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hydraulic_null_error: Option<String>,
     /// Pressure in both chambers at the null (bar).
     pub equilibrium_pressure_bar: Option<f64>,
     /// Pressure-gain slope at null (bar/µm).
@@ -389,6 +394,7 @@ impl Report {
             max_leakage_l_min: m3_s_to_l_min(f.max_leakage_m3_s),
             max_leakage_at_pct: pct(f.max_leakage_at_m),
             hydraulic_null_pct: f.hydraulic_null_m.map(pct),
+            hydraulic_null_error: f.hydraulic_null_error.as_ref().map(ToString::to_string),
             equilibrium_pressure_bar: f.equilibrium_pressure_pa.map(pa_to_bar),
             pressure_gain_slope_bar_per_um: f.pressure_gain_slope_pa_m.map(|s| pa_to_bar(s) * 1e-6),
             pressure_gain_pct_per_pct: f.pressure_gain_pct_per_pct,

@@ -101,7 +101,13 @@ impl Report {
                 self.max_leakage_l_min, self.max_leakage_at_pct
             ),
         );
-        row("hydraulic null", opt(self.hydraulic_null_pct, 3, "%"));
+        row(
+            "hydraulic null",
+            match &self.hydraulic_null_error {
+                Some(e) => format!("— (its solve failed: {e})"),
+                None => opt(self.hydraulic_null_pct, 3, "%"),
+            },
+        );
         row(
             "equilibrium pressure",
             opt(self.equilibrium_pressure_bar, 2, "bar"),
@@ -355,4 +361,54 @@ fn corners_text(s: &mut String, corners: &[CornerReport]) {
         .map(|c| if c.pass { "PASS" } else { "FAIL" })
         .collect();
     let _ = writeln!(s, "  {:<52} {}", "whole sheet", verdicts.join(" / "));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::solver::SolveError;
+
+    #[test]
+    fn a_figure_whose_solve_failed_says_why_in_the_text_and_the_json() {
+        let design = crate::design::presets::default_design();
+        let servo = design.to_servo().expect("valid");
+        let mut analysis = crate::analysis::analyze(
+            &servo,
+            None,
+            None,
+            &crate::analysis::AnalysisOptions::default(),
+        )
+        .expect("analyses");
+        let report = |a: &crate::analysis::Analysis| {
+            Report::new(&design.name, servo.valve.x_max_m, 2, a, None)
+        };
+        let plain = report(&analysis);
+        assert!(!plain.to_text().contains("solve failed"));
+        assert!(!plain.to_json().contains("_error"));
+        analysis.figures.zero_force_opening_m = None;
+        analysis.figures.zero_force_opening_error = Some(SolveError::NotFinite);
+        analysis.figures.hydraulic_null_m = None;
+        analysis.figures.hydraulic_null_error = Some(SolveError::NotFinite);
+        let failed = report(&analysis);
+        let text = failed.to_text();
+        for label in ["zero-force opening", "hydraulic null"] {
+            let line = text
+                .lines()
+                .find(|l| l.trim_start().starts_with(label))
+                .unwrap_or_else(|| panic!("{label}: {text}"));
+            assert!(
+                line.ends_with("— (its solve failed: non-finite value while solving)"),
+                "{line}"
+            );
+        }
+        let json: serde_json::Value = serde_json::from_str(&failed.to_json()).expect("JSON");
+        assert_eq!(
+            json["zero_force_opening_error"],
+            "non-finite value while solving"
+        );
+        assert_eq!(
+            json["hydraulic_null_error"],
+            "non-finite value while solving"
+        );
+    }
 }

@@ -51,8 +51,13 @@ pub struct Figures {
     /// Opening of the largest leakage (m).
     pub max_leakage_at_m: f64,
     /// Hydraulic null: opening where P1 = P2 with ports blocked (m); `None` if ΔP does not
-    /// change sign over the stroke.
+    /// change sign over the stroke, or if the solve that refines it failed
+    /// ([`Self::hydraulic_null_error`] then says why).
     pub hydraulic_null_m: Option<f64>,
+    /// Why the hydraulic null (and its pressure and slope) is missing although ΔP changes
+    /// sign on the grid: the refining root search failed (not expected on a valid
+    /// design). `None` when the null was found or ΔP keeps one sign.
+    pub hydraulic_null_error: Option<SolveError>,
     /// Chamber pressure at the hydraulic null (Pa).
     pub equilibrium_pressure_pa: Option<f64>,
     /// Pressure-gain slope dΔP/dX at the null (Pa/m).
@@ -340,8 +345,12 @@ fn hydraulic_null(servo: &Servo, curves: &CurveSet, f: &mut Figures) -> Result<(
     if let Some((xi, e)) = failure {
         return Err(solve_err(xi)(e));
     }
-    let Ok(x_eq) = root else {
-        return Ok(());
+    let x_eq = match root {
+        Ok(x) => x,
+        Err(e) => {
+            f.hydraulic_null_error = Some(e);
+            return Ok(());
+        }
     };
     let at_null = blocked(x_eq).map_err(solve_err(x_eq))?;
     let h = servo.valve.x_max_m * 1e-4;
@@ -497,4 +506,44 @@ fn speed_dead_band(
     f.speed_dead_band_upper_m = upper;
     f.speed_dead_stroke_lever_m = (upper - lower).max(0.0) * servo.lever_ratio;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_refining_solve_that_fails_is_said_not_dropped() {
+        // A grid that says the force and ΔP change sign next to −x_max, where the fresh
+        // ports-blocked solves keep one sign: the root searches fail, and the figures say
+        // why instead of showing no zero-force opening and no hydraulic null.
+        let servo = crate::design::presets::default_design()
+            .to_servo()
+            .expect("valid");
+        let mut curves =
+            crate::analysis::statics::curves::static_curves(&servo, 101).expect("computes");
+        let f = figures(&servo, &curves, &FigureOptions::default()).expect("figures");
+        assert!(f.zero_force_opening_m.is_some() && f.zero_force_opening_error.is_none());
+        assert!(f.hydraulic_null_m.is_some() && f.hydraulic_null_error.is_none());
+        curves.p1_pa[1] = servo.supply_pa;
+        curves.p2_pa[1] = servo.return_pa;
+        let f = figures(&servo, &curves, &FigureOptions::default()).expect("figures");
+        assert_eq!(f.zero_force_opening_m, None);
+        assert!(
+            matches!(
+                f.zero_force_opening_error,
+                Some(SolveError::NotBracketed { .. })
+            ),
+            "{f:?}"
+        );
+        assert_eq!(f.hydraulic_null_m, None);
+        assert!(
+            matches!(
+                f.hydraulic_null_error,
+                Some(SolveError::NotBracketed { .. })
+            ),
+            "{:?}",
+            f.hydraulic_null_error
+        );
+    }
 }
