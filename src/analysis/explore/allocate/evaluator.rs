@@ -20,6 +20,12 @@ pub enum AllocateError {
     /// A Monte Carlo run of the allocation could not be made.
     #[error(transparent)]
     MonteCarlo(#[from] crate::analysis::explore::montecarlo::McError),
+    /// Bad input: a manufacturing tolerance without a usable cost model.
+    #[error(transparent)]
+    Tolerances(#[from] crate::analysis::explore::tolerances::ToleranceSetError),
+    /// Bad input: an importance proposal out of its range.
+    #[error(transparent)]
+    Importance(#[from] crate::analysis::explore::importance::ImportanceError),
     /// Cancelled.
     #[error("cancelled")]
     Cancelled,

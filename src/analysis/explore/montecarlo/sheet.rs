@@ -54,7 +54,7 @@ pub enum McError {
     NotInDesign(Param),
     /// The limits in force do not make sense.
     #[error("spec limits: {0}")]
-    Limits(String),
+    Limits(crate::analysis::spec::limits::SpecLimitsError),
     /// The nominal design's own sheet could not be evaluated.
     #[error(transparent)]
     Nominal(#[from] SheetError),
@@ -175,10 +175,7 @@ pub fn prepare(
         &options.tolerances,
         &vec![0.0; options.tolerances.len()],
     )?;
-    options
-        .limits
-        .validate()
-        .map_err(McError::Limits)?;
+    options.limits.validate().map_err(McError::Limits)?;
     let nominal_sheet = sample_sheet(nominal, reference, options)?;
     let items = nominal_sheet
         .iter()
