@@ -428,20 +428,13 @@ fn the_string_error_finder_finds_planted_ones_and_nothing_else() {
 }
 
 #[test]
-fn no_string_errors_outside_the_window() {
-    // Errors are typed (thiserror enums) below the window; `main.rs`'s last formatting
-    // (through the CLI's Failure) is where one becomes text. The window and the Monte
-    // Carlo's three files are typed separately.
-    let excluded = [
-        "src/main.rs",
-        "src/analysis/explore/montecarlo.rs",
-        "src/io/montecarlo_csv.rs",
-        "src/cli/montecarlo.rs",
-    ];
+fn no_string_errors_in_src() {
+    // Errors are typed (thiserror enums) in every layer, the window's included; `main.rs`'s
+    // last formatting (through the CLI's Failure) is where one becomes text.
     let mut found = Vec::new();
     for f in rust_files(Path::new("src")) {
         let name = f.to_string_lossy().replace('\\', "/");
-        if name.starts_with("src/ui/") || excluded.contains(&name.as_str()) {
+        if name == "src/main.rs" {
             continue;
         }
         let text = std::fs::read_to_string(&f).unwrap();

@@ -2196,7 +2196,16 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
     let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
     click(&mut h, "Speed gain from flow test…");
     pick_file(&mut h, "Valve flow-gain test", "flow.csv");
-    let r = h.state().tools.flow_test.result.clone().unwrap().unwrap();
+    let r = h
+        .state()
+        .tools
+        .flow_test
+        .result
+        .as_ref()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .clone();
     assert_eq!(r.speed_m_s.len(), 17);
     // The valve's own flow test gives the model's speed gain back at the open end.
     for k in 0..17 {
@@ -2210,7 +2219,16 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
     assert!(shows(&h, "predicted from the flow test (E16)"));
     // P_v comes from the design's restriction: a smaller σ predicts a slower servo.
     slider(&mut h, "diameter σ", 1.05);
-    let slower = h.state().tools.flow_test.result.clone().unwrap().unwrap();
+    let slower = h
+        .state()
+        .tools
+        .flow_test
+        .result
+        .as_ref()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .clone();
     assert!(slower.speed_m_s[16] < r.speed_m_s[16] - 1e-3);
     // One that cannot pass the measured flow from P at all is said so, with the row.
     slider(&mut h, "diameter σ", 0.9);
@@ -2219,9 +2237,11 @@ fn speed_gain_predicted_from_a_valve_flow_test() {
         .tools
         .flow_test
         .result
-        .clone()
+        .as_ref()
         .unwrap()
-        .unwrap_err();
+        .as_ref()
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("line 2") && e.contains("restriction σ = 0.900 mm cannot pass"),
         "{e}"
@@ -2269,7 +2289,14 @@ fn the_grinding_campaign_is_simulated_for_the_designs_overlaps() {
     click(&mut h, "Simulate the grinding campaign");
     common::run_until(&mut h, 20, |app| !app.tools.bench.simulating());
     let design = h.state().store.design.clone();
-    let Some(Ok(got)) = h.state().tools.bench.campaign.clone() else {
+    let Some(Ok(got)) = h
+        .state()
+        .tools
+        .bench
+        .campaign
+        .as_ref()
+        .map(|r| r.as_ref().cloned())
+    else {
         panic!("no campaign");
     };
     // The targets are the design's overlaps; the result is the analysis' campaign.
@@ -2297,7 +2324,14 @@ fn the_bench_accuracy_carries_into_the_campaign_and_the_fit() {
     h.run();
     click(&mut h, "Simulate the grinding campaign");
     common::run_until(&mut h, 20, |app| !app.tools.bench.simulating());
-    let Some(Ok(got)) = h.state().tools.bench.campaign.clone() else {
+    let Some(Ok(got)) = h
+        .state()
+        .tools
+        .bench
+        .campaign
+        .as_ref()
+        .map(|r| r.as_ref().cloned())
+    else {
         panic!("no campaign");
     };
     assert_eq!(got.options.bench_sd_um, 0.0);
@@ -2307,7 +2341,14 @@ fn the_bench_accuracy_carries_into_the_campaign_and_the_fit() {
     click(&mut h, "Table 8");
     click(&mut h, "Simulate the grinding campaign");
     common::run_until(&mut h, 20, |app| !app.tools.bench.simulating());
-    let Some(Ok(got)) = h.state().tools.bench.campaign.clone() else {
+    let Some(Ok(got)) = h
+        .state()
+        .tools
+        .bench
+        .campaign
+        .as_ref()
+        .map(|r| r.as_ref().cloned())
+    else {
         panic!("no campaign");
     };
     let want = 2f64.sqrt() * 5.0 / 3f64.sqrt();

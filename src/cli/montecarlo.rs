@@ -152,8 +152,13 @@ pub struct AllocateArgs {
     pub format: ReportFormat,
 }
 
-fn parse_range(text: &str) -> Result<(usize, usize), String> {
-    let err = || format!("--sample-range = {text}: expected A..B with 0 ≤ A < B ≤ {MAX_SAMPLES}");
+/// A `--sample-range` that does not read.
+#[derive(Debug, thiserror::Error)]
+#[error("--sample-range = {0}: expected A..B with 0 ≤ A < B ≤ {MAX_SAMPLES}")]
+pub struct SampleRangeError(String);
+
+fn parse_range(text: &str) -> Result<(usize, usize), SampleRangeError> {
+    let err = || SampleRangeError(text.to_string());
     let (a, b) = text.split_once("..").ok_or_else(err)?;
     let a: usize = a.trim().parse().map_err(|_| err())?;
     let b: usize = b.trim().parse().map_err(|_| err())?;

@@ -14,6 +14,102 @@ pub struct SampleTable {
     pub samples: Vec<Sample>,
 }
 
+/// Why a sample table does not read: each names its line (and column).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SampleTableError {
+    /// No header line.
+    #[error("empty file: expected the sample table's header")]
+    Empty,
+    /// A header that is not the run's.
+    #[error(
+        "line 1: the header is not this run's (another design, tolerance set or spec sheet?)\n  found:    {found}\n  expected: {expected}"
+    )]
+    Header {
+        /// The file's header.
+        found: String,
+        /// The run's.
+        expected: String,
+    },
+    /// The CSV itself (quoting, encoding).
+    #[error("line {line}: {message}")]
+    Csv {
+        /// The line.
+        line: usize,
+        /// The CSV reader's message.
+        message: String,
+    },
+    /// A row of the wrong width.
+    #[error("line {line}: {found} columns, expected {expected}")]
+    Columns {
+        /// The line.
+        line: usize,
+        /// Its columns.
+        found: usize,
+        /// The table's.
+        expected: usize,
+    },
+    /// A sample index that does not read.
+    #[error("line {line}, column sample: '{cell}' is not an index")]
+    Index {
+        /// The line.
+        line: usize,
+        /// The cell.
+        cell: String,
+    },
+    /// A row that does not follow the one before.
+    #[error(
+        "line {line}, column sample: {index}, expected {expected} (rows must be consecutive samples)"
+    )]
+    NotConsecutive {
+        /// The line.
+        line: usize,
+        /// Its index.
+        index: usize,
+        /// The index that follows the row before.
+        expected: usize,
+    },
+    /// A cell that is not a number.
+    #[error("line {line}, column {column}: '{cell}' is not a number")]
+    Number {
+        /// The line.
+        line: usize,
+        /// The column (1-based).
+        column: usize,
+        /// The cell.
+        cell: String,
+    },
+    /// A verdicts cell of the wrong length.
+    #[error("line {line}, column verdicts: '{letters}' has {found} letters, expected {expected}")]
+    VerdictCount {
+        /// The line.
+        line: usize,
+        /// The cell.
+        letters: String,
+        /// Its letters.
+        found: usize,
+        /// The items.
+        expected: usize,
+    },
+    /// A verdict letter that is not P, F or -.
+    #[error("line {line}, column verdicts: '{letter}' is not P, F or -")]
+    Verdict {
+        /// The line.
+        line: usize,
+        /// The letter.
+        letter: char,
+    },
+    /// A pass cell that disagrees with the verdicts.
+    #[error("line {line}, column pass: '{pass}' disagrees with the verdicts '{letters}'")]
+    Pass {
+        /// The line.
+        line: usize,
+        /// The pass cell.
+        pass: String,
+        /// The verdicts cell.
+        letters: String,
+    },
+}
+
 /// Reads a sample table whose header must be `header` (the table the same run writes),
 /// with `tolerances` deviation columns and `items` item columns.
 ///
@@ -26,16 +122,14 @@ pub fn read(
     header: &str,
     tolerances: usize,
     items: usize,
-) -> Result<SampleTable, String> {
+) -> Result<SampleTable, SampleTableError> {
     let mut lines = text.lines();
-    let first = lines
-        .next()
-        .ok_or("empty file: expected the sample table's header")?;
+    let first = lines.next().ok_or(SampleTableError::Empty)?;
     if first != header {
-        return Err(format!(
-            "line 1: the header is not this run's (another design, tolerance set or spec \
-             sheet?)\n  found:    {first}\n  expected: {header}"
-        ));
+        return Err(SampleTableError::Header {
+            found: first.to_string(),
+            expected: header.to_string(),
+        });
     }
     let columns = 1 + tolerances + items + 3;
     let mut reader = csv::ReaderBuilder::new()
@@ -45,34 +139,40 @@ pub fn read(
     let mut samples = Vec::new();
     for (row, record) in reader.records().enumerate() {
         let line = row + 2;
-        let record = record.map_err(|e| format!("line {line}: {e}"))?;
+        let record = record.map_err(|e| SampleTableError::Csv {
+            line,
+            message: e.to_string(),
+        })?;
         if record.len() != columns {
-            return Err(format!(
-                "line {line}: {} columns, expected {columns}",
-                record.len()
-            ));
+            return Err(SampleTableError::Columns {
+                line,
+                found: record.len(),
+                expected: columns,
+            });
         }
-        let index: usize = record[0].parse().map_err(|_| {
-            format!(
-                "line {line}, column sample: '{}' is not an index",
-                &record[0]
-            )
+        let index: usize = record[0].parse().map_err(|_| SampleTableError::Index {
+            line,
+            cell: record[0].to_string(),
         })?;
         let expected = first_sample.map_or(index, |f: usize| f + samples.len());
         if index != expected {
-            return Err(format!(
-                "line {line}, column sample: {index}, expected {expected} (rows must be \
-                 consecutive samples)"
-            ));
+            return Err(SampleTableError::NotConsecutive {
+                line,
+                index,
+                expected,
+            });
         }
         first_sample.get_or_insert(index);
-        let number = |c: usize| -> Result<f64, String> {
+        let number = |c: usize| -> Result<f64, SampleTableError> {
             let cell = &record[c];
             if cell.is_empty() {
                 return Ok(f64::NAN);
             }
-            cell.parse()
-                .map_err(|_| format!("line {line}, column {}: '{cell}' is not a number", c + 1))
+            cell.parse().map_err(|_| SampleTableError::Number {
+                line,
+                column: c + 1,
+                cell: cell.to_string(),
+            })
         };
         let deviations = (1..=tolerances)
             .map(number)
@@ -83,10 +183,12 @@ pub fn read(
         let v = 1 + tolerances + items + 1;
         let letters = &record[v];
         if letters.chars().count() != items {
-            return Err(format!(
-                "line {line}, column verdicts: '{letters}' has {} letters, expected {items}",
-                letters.chars().count()
-            ));
+            return Err(SampleTableError::VerdictCount {
+                line,
+                letters: letters.to_string(),
+                found: letters.chars().count(),
+                expected: items,
+            });
         }
         let verdicts = letters
             .chars()
@@ -94,9 +196,7 @@ pub fn read(
                 'P' => Ok(Verdict::Pass),
                 'F' => Ok(Verdict::Fail),
                 '-' => Ok(Verdict::NotComputed),
-                other => Err(format!(
-                    "line {line}, column verdicts: '{other}' is not P, F or -"
-                )),
+                letter => Err(SampleTableError::Verdict { line, letter }),
             })
             .collect::<Result<Vec<_>, _>>()?;
         let invalid = (!record[v + 1].is_empty()).then(|| record[v + 1].to_string());
@@ -108,9 +208,11 @@ pub fn read(
         };
         let pass = &record[v - 1];
         if pass != sample.passes().to_string() {
-            return Err(format!(
-                "line {line}, column pass: '{pass}' disagrees with the verdicts '{letters}'"
-            ));
+            return Err(SampleTableError::Pass {
+                line,
+                pass: pass.to_string(),
+                letters: letters.to_string(),
+            });
         }
         samples.push(sample);
     }

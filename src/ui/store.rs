@@ -159,6 +159,8 @@ pub struct Store {
     pub marks: Option<Arc<crate::ui::recompute::Marks>>,
     /// Why the last redundancy analysis failed.
     pub redundancy_message: Option<String>,
+    /// Why the last reachable domain (computed with the redundancy stage) failed.
+    pub reachable_message: Option<String>,
     /// The spec sheet's rows as drawn.
     pub(crate) spec_view: crate::ui::sheet_view::SpecView,
     /// What the spec sheet was last built from.
@@ -172,7 +174,12 @@ pub struct Store {
     pub manufacturing_warnings: Vec<crate::analysis::spec::manufacturing::RuleWarning>,
     /// The jack against the spec's reversibility loads (SPEC §17, E19) of the shown
     /// results' design: rebuilt with the spec sheet.
-    pub jack_check: Option<Result<crate::analysis::statics::jack_sizing::JackCheck, String>>,
+    pub jack_check: Option<
+        Result<
+            crate::analysis::statics::jack_sizing::JackCheck,
+            crate::model::jack::JackSizingError,
+        >,
+    >,
     /// The Bode template in force (loaded when chosen, not per frame).
     pub(crate) template: Template,
     /// Timings.

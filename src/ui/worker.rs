@@ -599,19 +599,36 @@ mod tests {
 
     #[test]
     fn a_panicking_request_is_reported_and_the_worker_goes_on() {
-        let latest: Latest<u32, Result<u32, String>> = Latest::spawn(
+        /// What the test's worker publishes for a request that panicked.
+        #[derive(Debug, PartialEq)]
+        struct Panicked {
+            request: u32,
+            message: String,
+        }
+        let latest: Latest<u32, Result<u32, Panicked>> = Latest::spawn(
             "recompute",
             no_wake(),
-            |r: &u32, stage: &Stage<'_, Result<u32, String>>| {
+            |r: &u32, stage: &Stage<'_, Result<u32, Panicked>>| {
                 assert!(*r != 7, "seven");
                 stage.publish(Ok(*r));
             },
-            |r: &u32, message| Err(format!("{r}: {message}")),
+            |r: &u32, message| {
+                Err(Panicked {
+                    request: *r,
+                    message,
+                })
+            },
         )
         .unwrap();
         latest.submit(7);
         let first = latest.wait_for(std::time::Duration::from_secs(10), |_| true);
-        assert_eq!(first, vec![Err("7: seven".to_string())]);
+        assert_eq!(
+            first,
+            vec![Err(Panicked {
+                request: 7,
+                message: "seven".into()
+            })]
+        );
         latest.submit(8);
         let second = latest.wait_for(std::time::Duration::from_secs(10), |_| true);
         assert_eq!(second, vec![Ok(8)]);

@@ -61,7 +61,7 @@ impl DesignerApp {
             }
             Command::SetReference(choice) => {
                 if let Err(e) = self.set_reference(&choice) {
-                    self.fail(e);
+                    self.fail(e.to_string());
                 }
             }
             Command::PickReferenceDesign => self.ask_file(Purpose::ReferenceDesign, None),
@@ -316,12 +316,12 @@ impl DesignerApp {
             Purpose::ExportCurves => self.export_csv(path),
             Purpose::ReferenceDesign => {
                 if let Err(e) = self.set_reference(&ReferenceChoice::DesignFile(path.into())) {
-                    self.fail(e);
+                    self.fail(e.to_string());
                 }
             }
             Purpose::ReferenceCsv => {
                 if let Err(e) = self.set_reference(&ReferenceChoice::MeasuredCsv(path.into())) {
-                    self.fail(e);
+                    self.fail(e.to_string());
                 }
             }
             Purpose::Template => self.set_template(TemplateChoice::File(path.into())),

@@ -123,9 +123,11 @@ impl DesignerApp {
     ///
     /// # Errors
     /// Why the reference could not be loaded.
-    pub fn set_reference(&mut self, choice: &ReferenceChoice) -> Result<(), String> {
-        let reference = crate::io::reference::load(choice, AnalysisOptions::default().points)
-            .map_err(|e| e.to_string())?;
+    pub fn set_reference(
+        &mut self,
+        choice: &ReferenceChoice,
+    ) -> Result<(), crate::io::reference::ReferenceError> {
+        let reference = crate::io::reference::load(choice, AnalysisOptions::default().points)?;
         self.store.reference = Arc::new(reference);
         self.store.settings.reference = choice.clone();
         self.store.reference_error = None;

@@ -168,14 +168,11 @@ impl DesignerApp {
         self.store.spec_view = spec_panel::SpecView::new(&self.store.spec_items);
         self.store.manufacturing_warnings =
             self.store.settings.limits.manufacturing.check(&r.design);
-        self.store.jack_check = Some(
-            crate::analysis::statics::jack_sizing::jack_check(
-                &r.design,
-                &r.analysis.figures,
-                &self.store.settings.limits,
-            )
-            .map_err(|e| e.to_string()),
-        );
+        self.store.jack_check = Some(crate::analysis::statics::jack_sizing::jack_check(
+            &r.design,
+            &r.analysis.figures,
+            &self.store.settings.limits,
+        ));
     }
 
     pub(super) fn pin(&mut self) {
@@ -381,7 +378,16 @@ impl DesignerApp {
                 else {
                     return;
                 };
-                r.reachable = reachable.ok().map(|v| (revision, *v));
+                match reachable {
+                    Ok(v) => {
+                        r.reachable = Some((revision, *v));
+                        self.store.reachable_message = None;
+                    }
+                    Err(e) => {
+                        r.reachable = None;
+                        self.store.reachable_message = Some(format!("reachable domain: {e}"));
+                    }
+                }
                 match result {
                     Ok(red) => {
                         r.redundancy = Some((revision, *red));

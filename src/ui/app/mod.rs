@@ -242,6 +242,7 @@ impl DesignerApp {
                 requested: None,
                 marks: None,
                 redundancy_message: None,
+                reachable_message: None,
                 spec_view: spec_panel::SpecView::default(),
                 spec_key: None,
                 pins: Vec::new(),
@@ -283,7 +284,7 @@ impl DesignerApp {
         };
         let choice = app.store.settings.reference.clone();
         if let Err(e) = app.set_reference(&choice) {
-            app.store.reference_error = Some(e);
+            app.store.reference_error = Some(e.to_string());
             app.store.settings.reference = ReferenceChoice::Shipped;
         }
         let limits = app.store.settings.limits.clone();
@@ -398,12 +399,11 @@ fn recovery_dir() -> PathBuf {
 }
 
 /// Writes `text` to `dir/<name>.corrupt` (atomically), for the user to recover by hand.
-fn keep_aside(dir: &Path, name: &str, text: &str) -> Result<PathBuf, String> {
+fn keep_aside(dir: &Path, name: &str, text: &str) -> std::io::Result<PathBuf> {
     let path = dir.join(format!("{name}.corrupt"));
     std::fs::create_dir_all(dir)
         .and_then(|()| write_atomic(&path, text.as_bytes()))
         .map(|()| path)
-        .map_err(|e| e.to_string())
 }
 
 fn file_stem(name: &str) -> String {

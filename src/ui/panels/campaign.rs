@@ -7,6 +7,7 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 
 use crate::analysis::bench::campaign::{ASSUMPTIONS, Campaign, CampaignOptions};
 use crate::palette;
+use crate::ui::tools::test_bench::CampaignRunError;
 use crate::ui::widgets::{ERROR, color};
 
 /// The most valves the window simulates (on a worker: 100 000 take about 0.1 s), as many
@@ -70,7 +71,7 @@ impl CampaignForm {
         ui: &mut Ui,
         target_um: [f64; 4],
         bench_sd_um: f64,
-        (last, simulating): (Option<&Result<Campaign, String>>, bool),
+        (last, simulating): (Option<&Result<Campaign, CampaignRunError>>, bool),
         height: f32,
     ) -> Option<CampaignOptions> {
         ui.heading("Grinding campaign");
@@ -110,7 +111,7 @@ impl CampaignForm {
                 result_ui(ui, c, height);
             }
             Some(Err(e)) => {
-                ui.label(RichText::new(e).color(ERROR));
+                ui.label(RichText::new(e.to_string()).color(ERROR));
             }
             None => {}
         }

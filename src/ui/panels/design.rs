@@ -30,7 +30,12 @@ pub struct PanelInputs<'a> {
     /// The manufacturing rules that design breaks (SPEC §16).
     pub warnings: &'a [crate::analysis::spec::manufacturing::RuleWarning],
     /// That design's jack against the spec (SPEC §17, E19).
-    pub jack: Option<&'a Result<crate::analysis::statics::jack_sizing::JackCheck, String>>,
+    pub jack: Option<
+        &'a Result<
+            crate::analysis::statics::jack_sizing::JackCheck,
+            crate::model::jack::JackSizingError,
+        >,
+    >,
 }
 
 /// The design panel of the store's design: the edits as intents (a new design, the

@@ -3,13 +3,14 @@
 use egui::{RichText, Ui};
 
 use crate::analysis::statics::jack_sizing::JackCheck;
+use crate::model::jack::JackSizingError;
 use crate::palette;
 use crate::ui::widgets::{ERROR, color};
 use crate::units::m2_to_mm2;
 
 /// The areas the spec's reversibility loads need (E19) beside the design's, and the
 /// design's margins on those items, in the sheet's reading (SPEC §18).
-pub fn ui(ui: &mut Ui, j: &Result<JackCheck, String>) {
+pub fn ui(ui: &mut Ui, j: &Result<JackCheck, JackSizingError>) {
     match j {
         Ok(j) => {
             ui.label(format!(

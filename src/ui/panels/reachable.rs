@@ -31,7 +31,14 @@ pub fn reachable_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
         .and_then(|r| r.current_reachable())
         .or_else(|| results.and_then(|r| r.reachable.as_ref()).map(|(_, v)| v))
     else {
-        ui.weak("the reachable domain is computed with the redundancy stage: not yet");
+        match &store.reachable_message {
+            Some(e) => {
+                ui.label(RichText::new(e).color(crate::ui::widgets::ERROR));
+            }
+            None => {
+                ui.weak("the reachable domain is computed with the redundancy stage: not yet");
+            }
+        }
         return commands;
     };
     let r = &view.reachable;

@@ -26,7 +26,7 @@ pub struct FlowTestState {
     test_revision: u64,
     /// The prediction for the current design (or why there is none), from the recompute
     /// worker.
-    pub result: Option<Result<SpeedFromFlow, String>>,
+    pub result: Option<Result<SpeedFromFlow, SpeedFromFlowError>>,
 }
 
 impl FlowTestState {
@@ -52,7 +52,7 @@ impl FlowTestState {
     /// The recompute worker's prediction for the current design, test, reference and
     /// band.
     pub fn prediction_arrived(&mut self, result: Result<SpeedFromFlow, SpeedFromFlowError>) {
-        self.result = Some(result.map_err(|e| e.to_string()));
+        self.result = Some(result);
     }
 
     /// The section: the load button, the figures, the plot.

@@ -56,7 +56,7 @@ pub struct BenchState {
     /// Grinding history.
     pub history: Vec<GrindStep>,
     /// The last grinding campaign simulated (SPEC §16), or why it could not be.
-    pub campaign: Option<Result<crate::analysis::bench::campaign::Campaign, String>>,
+    pub campaign: Option<Result<crate::analysis::bench::campaign::Campaign, CampaignRunError>>,
     /// The campaign being simulated, on a worker.
     campaign_job: Option<
         Job<
@@ -64,6 +64,17 @@ pub struct BenchState {
             crate::analysis::bench::campaign::CampaignError,
         >,
     >,
+}
+
+/// Why a grinding campaign gave no result: its thread could not start, or the run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignRunError {
+    /// The operating system refused the thread.
+    #[error(transparent)]
+    Spawn(#[from] crate::ui::worker::SpawnError),
+    /// The campaign's own error, or a panic.
+    #[error("grinding campaign: {0}")]
+    Job(#[from] crate::ui::worker::JobError<crate::analysis::bench::campaign::CampaignError>),
 }
 
 /// What the tab asks the app to do.
@@ -191,7 +202,7 @@ impl BenchState {
         });
         match spawned {
             Ok(job) => self.campaign_job = Some(job),
-            Err(e) => self.campaign = Some(Err(e.to_string())),
+            Err(e) => self.campaign = Some(Err(e.into())),
         }
     }
 
@@ -205,7 +216,7 @@ impl BenchState {
     pub fn update_campaign(&mut self) {
         if let Some(r) = self.campaign_job.as_ref().and_then(Job::poll) {
             self.campaign_job = None;
-            self.campaign = Some(r.map_err(|e| format!("grinding campaign: {e}")));
+            self.campaign = Some(r.map_err(CampaignRunError::from));
         }
     }
 

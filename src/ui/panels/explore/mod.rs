@@ -31,6 +31,17 @@ pub use crate::ui::tools::explore::{OPTIMIZER_EVALUATIONS, Tool};
 /// A finished DOE (the analysis' study).
 pub use crate::analysis::explore::doe::DoeStudy as DoeOutput;
 
+/// Why Run refuses the forms' settings.
+#[derive(Debug, thiserror::Error)]
+pub enum RequestError {
+    /// A DOE without a factor or a response.
+    #[error("choose at least one factor and one response")]
+    NoFactorOrResponse,
+    /// A plan too large to run.
+    #[error(transparent)]
+    Plan(#[from] doe::DoeError),
+}
+
 impl ExplorePanel {
     /// The spec limits changed: the DOE goals that follow them are derived again.
     pub fn limits_changed(&mut self, limits: &crate::analysis::SpecLimits) {
@@ -44,7 +55,10 @@ impl ExplorePanel {
     ///
     /// # Errors
     /// A DOE without a factor or a response, or a plan too large to run.
-    pub fn request(&self, limits: &crate::analysis::SpecLimits) -> Result<ExploreRequest, String> {
+    pub fn request(
+        &self,
+        limits: &crate::analysis::SpecLimits,
+    ) -> Result<ExploreRequest, RequestError> {
         Ok(match self.tool {
             Tool::PreDesign => ExploreRequest::PreDesign {
                 trapezoid: self.trapezoid,
@@ -59,9 +73,9 @@ impl ExplorePanel {
                     .map(|c| (c.response, c.goal))
                     .collect();
                 if used.is_empty() || self.factors.is_empty() {
-                    return Err("choose at least one factor and one response".into());
+                    return Err(RequestError::NoFactorOrResponse);
                 }
-                doe::run_count(&self.factors, self.plan).map_err(|e| e.to_string())?;
+                doe::run_count(&self.factors, self.plan)?;
                 ExploreRequest::Doe {
                     factors: self.factors.clone(),
                     plan: self.plan,
@@ -183,7 +197,7 @@ impl ExplorePanel {
                         self.refused = None;
                         action = Some(ExploreAction::Run(Box::new(r)));
                     }
-                    Err(why) => self.refused = Some(why),
+                    Err(why) => self.refused = Some(why.to_string()),
                 }
             }
             if self.tool == Tool::Doe
