@@ -40,7 +40,7 @@ use super::importance::{
     effective_sample_size, weighted_pct, weighted_share, yield_effective_sample_size,
 };
 use super::montecarlo::{McOptions, Sample, evaluate_sample, prepare};
-use super::tolerances::ToleranceSet;
+use super::tolerances::{CostModel, ToleranceSet};
 use crate::analysis::spec::Verdict;
 use crate::analysis::statics::mixability::SpeedReference;
 use crate::design::Design;
@@ -182,7 +182,6 @@ impl Allocation {
 /// tolerance, a manufacturing tolerance of zero width, the nominal design's evaluation
 /// failing; [`AllocateError::Tolerances`]: a cost model missing or out of range;
 /// [`AllocateError::Importance`]: a proposal out of range; [`AllocateError::Cancelled`].
-#[allow(clippy::too_many_lines)]
 pub fn allocate(
     nominal: &Design,
     reference: &SpeedReference,
@@ -190,6 +189,142 @@ pub fn allocate(
     cancel: &AtomicBool,
     progress: &AtomicUsize,
 ) -> Result<Allocation, AllocateError> {
+    let (allocatable, costs) = allocatable_tolerances(options)?;
+    let importance = options.importance;
+    let tolerances = options.set.tolerances();
+    let mc = McOptions {
+        tolerances: tolerances.clone(),
+        first_sample: 0,
+        ..options.mc.clone()
+    };
+    let prepared = prepare(nominal, reference, &mc)?;
+    let n = mc.samples;
+    let (base, weights): (Vec<Vec<f64>>, Vec<f64>) = (0..n)
+        .map(|k| importance.draw(mc.seed, k, &tolerances))
+        .unzip();
+    let ev = Evaluator {
+        nominal,
+        reference,
+        options: &mc,
+        prepared,
+        tolerances: tolerances.clone(),
+        base,
+        weights,
+        allocatable,
+        cancel,
+        progress,
+    };
+    allocate_on(&ev, options, &costs)
+}
+
+/// The allocation on the common random numbers of `ev`: the baseline's yield, the
+/// search along both paths, the cost–yield curve, the independent re-check, the table.
+fn allocate_on(
+    ev: &Evaluator<'_>,
+    options: &AllocateOptions,
+    costs: &[CostModel],
+) -> Result<Allocation, AllocateError> {
+    let target = options.target_yield_pct;
+    let importance = options.importance;
+    let (n, allocatable, progress) = (ev.options.samples, &ev.allocatable, ev.progress);
+    let crn_effective_sample_size = effective_sample_size(&ev.weights);
+    let items = ev.prepared.items.len();
+    let bounds: Vec<(f64, f64)> = costs.iter().map(|c| (c.t_min, c.t_max)).collect();
+    let t_base: Vec<f64> = allocatable.iter().map(|a| a.1).collect();
+    let baseline_cost = options.set.cost();
+
+    // The baseline's yield: every sample at the baseline tolerances.
+    let baseline_samples: Result<Vec<Sample>, AllocateError> = (0..n)
+        .into_par_iter()
+        .map(|k| ev.sample(k, &t_base))
+        .collect();
+    let baseline_yield_pct = ev.yield_pct(baseline_samples?.iter().map(Sample::passes));
+
+    // Sensitivities at the nominal: the share of the tightest item's margin per unit t.
+    let (g, drives) = sensitivities(ev, allocatable)?;
+    let w_rss = rss_weights(costs, &g, &bounds);
+    let mut paths = [
+        Path::new(t_base.clone(), bounds.clone(), n),
+        Path::new(w_rss, bounds.clone(), n),
+    ];
+    let best = cheapest_path(&mut paths, ev, costs, target)?;
+
+    let (feasible, t_alloc, crn_yield_pct, binding, reason) = match best {
+        Some((p, s, y, _)) => {
+            // Three significant digits, rounded towards tighter (never wider than found).
+            let t: Vec<f64> = paths[p]
+                .t(s)
+                .iter()
+                .zip(&bounds)
+                .map(|(&t, b)| round_down_3(t).clamp(b.0, b.1))
+                .collect();
+            let counts = paths[p].failure_counts(s, items);
+            (true, t, y, ranked(&counts), None)
+        }
+        None => {
+            let (t, y, binding, why) = tightest_set(&paths[1], ev, &options.set, target);
+            (false, t, y, binding, Some(why))
+        }
+    };
+    // Infeasible: the answer is the tightest set, the best it can do.
+    let set = set_with(&options.set, allocatable, &t_alloc);
+
+    let curve = cost_yield_curve(&mut paths, ev, costs, &options.curve_targets_pct)?;
+
+    // The answer's own yield on the common random numbers: every sample at the rounded
+    // tolerances (off the paths, so without the cache).
+    let crn_yield_pct = if feasible {
+        let rounded: Result<Vec<bool>, AllocateError> = (0..n)
+            .into_par_iter()
+            .map(|k| ev.sample(k, &t_alloc).map(|s| s.passes()))
+            .collect();
+        ev.yield_pct(rounded?.into_iter())
+    } else {
+        crn_yield_pct
+    };
+
+    let (check_weights, check_passes) =
+        independent_check(ev, importance, options.check_seed, &set)?;
+    let check_share = weighted_share(&check_weights, check_passes.iter().copied());
+    let check_pct = weighted_pct(&check_weights, check_passes.iter().copied());
+    let effective_sample_size = yield_effective_sample_size(&check_weights, &check_passes);
+
+    let table = tolerance_table(ev, &options.set, costs, &t_alloc, &drives);
+    Ok(Allocation {
+        feasible,
+        target_yield_pct: target,
+        crn_yield_pct,
+        yield_pct: check_pct,
+        yield_lower_pct: 100.0 * wilson_lower_95_of(check_share, effective_sample_size),
+        effective_sample_size,
+        crn_effective_sample_size,
+        importance,
+        cost: cost_of(costs, &t_alloc),
+        baseline_cost,
+        baseline_yield_pct,
+        set,
+        table,
+        binding_items: binding
+            .iter()
+            .map(|&i| ev.prepared.items[i].id.clone())
+            .collect(),
+        reason,
+        curve,
+        evaluations: progress.load(Ordering::Relaxed),
+        samples: n,
+        seed: ev.options.seed,
+        check_seed: options.check_seed,
+    })
+}
+
+/// An allocatable tolerance: its index in the set and its baseline t (file unit).
+type Allocatable = (usize, f64);
+
+/// The options checked, and the allocatable tolerances: (index in the set, baseline t)
+/// with their cost models.
+fn allocatable_tolerances(
+    options: &AllocateOptions,
+) -> Result<(Vec<Allocatable>, Vec<CostModel>), AllocateError> {
     let input = AllocateError::Input;
     let target = options.target_yield_pct;
     if !(target > 0.0 && target < 100.0) {
@@ -202,8 +337,6 @@ pub fn allocate(
     }
     options.set.validate()?;
     options.importance.validate()?;
-    let importance = options.importance;
-    let tolerances = options.set.tolerances();
     let mut allocatable = Vec::new();
     let mut costs = Vec::new();
     for (i, e) in options.set.entries.iter().enumerate() {
@@ -225,47 +358,19 @@ pub fn allocate(
             "no manufacturing tolerance to allocate: every tolerance is an uncertainty".into(),
         ));
     }
-    let mc = McOptions {
-        tolerances: tolerances.clone(),
-        first_sample: 0,
-        ..options.mc.clone()
-    };
-    let prepared = prepare(nominal, reference, &mc)?;
-    let n = mc.samples;
-    let (base, weights): (Vec<Vec<f64>>, Vec<f64>) = (0..n)
-        .map(|k| importance.draw(mc.seed, k, &tolerances))
-        .unzip();
-    let crn_effective_sample_size = effective_sample_size(&weights);
-    let ev = Evaluator {
-        nominal,
-        reference,
-        options: &mc,
-        prepared,
-        tolerances: tolerances.clone(),
-        base,
-        weights,
-        allocatable: allocatable.clone(),
-        cancel,
-        progress,
-    };
-    let items = ev.prepared.items.len();
-    let bounds: Vec<(f64, f64)> = costs.iter().map(|c| (c.t_min, c.t_max)).collect();
-    let t_base: Vec<f64> = allocatable.iter().map(|a| a.1).collect();
-    let cost_of = |t: &[f64]| -> f64 { costs.iter().zip(t).map(|(c, &t)| c.cost(t)).sum() };
-    let baseline_cost = options.set.cost();
+    Ok((allocatable, costs))
+}
 
-    // The baseline's yield: every sample at the baseline tolerances.
-    let baseline_samples: Result<Vec<Sample>, AllocateError> = (0..n)
-        .into_par_iter()
-        .map(|k| ev.sample(k, &t_base))
-        .collect();
-    let baseline_yield_pct = ev.yield_pct(baseline_samples?.iter().map(Sample::passes));
+/// The cost (cost units) of the allocatable tolerances at widths `t`.
+fn cost_of(costs: &[CostModel], t: &[f64]) -> f64 {
+    costs.iter().zip(t).map(|(c, &t)| c.cost(t)).sum()
+}
 
-    // Sensitivities at the nominal: the share of the tightest item's margin per unit t.
-    let (g, drives) = sensitivities(&ev, &allocatable)?;
+/// The root-sum-square path's proportions, `w_i = (b_i / g_i²)^⅓`.
+fn rss_weights(costs: &[CostModel], g: &[f64], bounds: &[(f64, f64)]) -> Vec<f64> {
     let w_rss: Vec<f64> = costs
         .iter()
-        .zip(&g)
+        .zip(g)
         .map(|(c, &g)| {
             if g > 0.0 {
                 (c.b.max(1e-12) / (g * g)).cbrt()
@@ -275,99 +380,108 @@ pub fn allocate(
         })
         .collect();
     // An infinite weight (no sensitivity) is the widest tolerance at every scale.
-    let w_rss: Vec<f64> = w_rss
+    w_rss
         .iter()
-        .zip(&bounds)
+        .zip(bounds)
         .map(|(&w, b)| if w.is_finite() { w } else { b.1 * 1e9 })
-        .collect();
-    let mut paths = [
-        Path::new(t_base.clone(), bounds.clone(), n),
-        Path::new(w_rss, bounds.clone(), n),
-    ];
+        .collect()
+}
+
+/// The cheapest of the paths whose yield reaches the target: (path, scale, crn yield %,
+/// cost).
+fn cheapest_path(
+    paths: &mut [Path],
+    ev: &Evaluator<'_>,
+    costs: &[CostModel],
+    target: f64,
+) -> Result<Option<(usize, f64, f64, f64)>, AllocateError> {
     let mut best: Option<(usize, f64, f64, f64)> = None; // (path, scale, crn yield, cost)
     for (p, path) in paths.iter_mut().enumerate() {
-        if let Some((s, y)) = path.largest_scale(&ev, target)? {
-            let c = cost_of(&path.t(s));
+        if let Some((s, y)) = path.largest_scale(ev, target)? {
+            let c = cost_of(costs, &path.t(s));
             if best.is_none_or(|b| c < b.3) {
                 best = Some((p, s, y, c));
             }
         }
     }
+    Ok(best)
+}
+
+/// The infeasible answer, the path's smallest scale: its tolerances, crn yield (%), the
+/// items binding it, and why the target cannot be reached.
+fn tightest_set(
+    path: &Path,
+    ev: &Evaluator<'_>,
+    set: &ToleranceSet,
+    target: f64,
+) -> (Vec<f64>, f64, Vec<usize>, String) {
+    let n = ev.options.samples;
     let items_text = |i: usize| ev.prepared.items[i].text.clone();
-    let set_with = |t: &[f64]| {
-        let mut set = options.set.clone();
-        for (&(i, _), &ti) in allocatable.iter().zip(t) {
-            let e = &mut set.entries[i];
-            e.tolerance.dist = e.tolerance.dist.with_half_width(ti).rounded();
-        }
-        set
+    // The smallest scale: every manufacturing tolerance at its tightest.
+    let s = path.span().0;
+    let t = path.t(s);
+    let y = path.known_yield_pct(ev, s);
+    let counts = path.failure_counts(s, ev.prepared.items.len());
+    let binding = ranked(&counts);
+    let nominal_fails: Vec<String> = ev
+        .prepared
+        .nominal_sheet
+        .iter()
+        .filter(|i| i.verdict == Verdict::Fail)
+        .map(|i| format!("'{}'", i.item))
+        .collect();
+    let why = if nominal_fails.is_empty() {
+        let holder = uncertainty_holding(ev, set, path, s);
+        let item = binding.first().map_or_else(
+            || "no item".to_string(),
+            |&i| format!("'{}' ({} of {n} samples fail it)", items_text(i), counts[i]),
+        );
+        format!(
+            "the target {target} % cannot be reached: with every manufacturing \
+             tolerance at its tightest (t_min) the yield is {y:.2} %, the best \
+             reachable; {item} holds it down{}",
+            holder.map_or(String::new(), |(key, rho)| format!(
+                ", driven by the uncertainty {key} (Spearman ρ = {rho:+.2} with failing)"
+            ))
+        )
+    } else {
+        format!(
+            "the target {target} % cannot be reached: the nominal design itself fails \
+             {}; no tolerance makes it pass (the best yield reachable, every \
+             manufacturing tolerance at its tightest: {y:.2} %). Change the design.",
+            nominal_fails.join(" and ")
+        )
     };
+    (t, y, binding, why)
+}
 
-    let (feasible, t_alloc, crn_yield_pct, binding, reason) = match best {
-        Some((p, s, y, _)) => {
-            // Three significant digits, rounded towards tighter (never wider than found).
-            let t: Vec<f64> = paths[p]
-                .t(s)
-                .iter()
-                .zip(&bounds)
-                .map(|(&t, b)| round_down_3(t).clamp(b.0, b.1))
-                .collect();
-            let counts = paths[p].failure_counts(s, items);
-            (true, t, y, ranked(&counts), None)
-        }
-        None => {
-            // The smallest scale: every manufacturing tolerance at its tightest.
-            let path = &paths[1];
-            let s = path.span().0;
-            let t = path.t(s);
-            let y = path.known_yield_pct(&ev, s);
-            let counts = path.failure_counts(s, items);
-            let binding = ranked(&counts);
-            let nominal_fails: Vec<String> = ev
-                .prepared
-                .nominal_sheet
-                .iter()
-                .filter(|i| i.verdict == Verdict::Fail)
-                .map(|i| format!("'{}'", i.item))
-                .collect();
-            let why = if nominal_fails.is_empty() {
-                let holder = uncertainty_holding(&ev, &options.set, path, s);
-                let item = binding.first().map_or_else(
-                    || "no item".to_string(),
-                    |&i| format!("'{}' ({} of {n} samples fail it)", items_text(i), counts[i]),
-                );
-                format!(
-                    "the target {target} % cannot be reached: with every manufacturing \
-                     tolerance at its tightest (t_min) the yield is {y:.2} %, the best \
-                     reachable; {item} holds it down{}",
-                    holder.map_or(String::new(), |(key, rho)| format!(
-                        ", driven by the uncertainty {key} (Spearman ρ = {rho:+.2} with failing)"
-                    ))
-                )
-            } else {
-                format!(
-                    "the target {target} % cannot be reached: the nominal design itself fails \
-                     {}; no tolerance makes it pass (the best yield reachable, every \
-                     manufacturing tolerance at its tightest: {y:.2} %). Change the design.",
-                    nominal_fails.join(" and ")
-                )
-            };
-            (false, t, y, binding, Some(why))
-        }
-    };
-    // Infeasible: the answer is the tightest set, the best it can do.
-    let set = set_with(&t_alloc);
+/// The set with the allocatable tolerances at widths `t` (rounded).
+fn set_with(set: &ToleranceSet, allocatable: &[(usize, f64)], t: &[f64]) -> ToleranceSet {
+    let mut set = set.clone();
+    for (&(i, _), &ti) in allocatable.iter().zip(t) {
+        let e = &mut set.entries[i];
+        e.tolerance.dist = e.tolerance.dist.with_half_width(ti).rounded();
+    }
+    set
+}
 
-    // The curve: per target the cheaper of the two paths (their knowledge is reused).
+/// The cost–yield curve: per target the cheaper of the two paths (their knowledge is
+/// reused).
+fn cost_yield_curve(
+    paths: &mut [Path],
+    ev: &Evaluator<'_>,
+    costs: &[CostModel],
+    targets_pct: &[f64],
+) -> Result<Vec<CurvePoint>, AllocateError> {
     let mut curve = Vec::new();
-    for &target in &options.curve_targets_pct {
+    for &target in targets_pct {
         let mut point: Option<CurvePoint> = None;
-        for path in &mut paths {
-            let p = match path.largest_scale(&ev, target)? {
+        for path in paths.iter_mut() {
+            let p = match path.largest_scale(ev, target)? {
                 Some((s, y)) => CurvePoint {
                     target_yield_pct: target,
                     feasible: true,
-                    cost: cost_of(&path.t(s)),
+                    cost: cost_of(costs, &path.t(s)),
                     yield_pct: y,
                 },
                 None => {
@@ -375,8 +489,8 @@ pub fn allocate(
                     CurvePoint {
                         target_yield_pct: target,
                         feasible: false,
-                        cost: cost_of(&path.t(s)),
-                        yield_pct: path.known_yield_pct(&ev, s),
+                        cost: cost_of(costs, &path.t(s)),
+                        yield_pct: path.known_yield_pct(ev, s),
                     }
                 }
             };
@@ -389,75 +503,61 @@ pub fn allocate(
         }
         curve.extend(point);
     }
+    Ok(curve)
+}
 
-    // The answer's own yield on the common random numbers: every sample at the rounded
-    // tolerances (off the paths, so without the cache).
-    let crn_yield_pct = if feasible {
-        let rounded: Result<Vec<bool>, AllocateError> = (0..n)
-            .into_par_iter()
-            .map(|k| ev.sample(k, &t_alloc).map(|s| s.passes()))
-            .collect();
-        ev.yield_pct(rounded?.into_iter())
-    } else {
-        crn_yield_pct
-    };
-
-    // The independent re-check: every sample of another seed, no assumption.
+/// The independent re-check: every sample of another seed at the set's tolerances, no
+/// assumption; each sample's importance weight and verdict.
+fn independent_check(
+    ev: &Evaluator<'_>,
+    importance: Importance,
+    check_seed: u64,
+    set: &ToleranceSet,
+) -> Result<(Vec<f64>, Vec<bool>), AllocateError> {
     let check_tolerances = set.tolerances();
-    let check: Result<Vec<(f64, bool)>, AllocateError> = (0..n)
+    let check: Result<Vec<(f64, bool)>, AllocateError> = (0..ev.options.samples)
         .into_par_iter()
         .map(|k| {
-            if cancel.load(Ordering::Relaxed) {
+            if ev.cancel.load(Ordering::Relaxed) {
                 return Err(AllocateError::Cancelled);
             }
-            let (d, w) = importance.draw(options.check_seed, k, &check_tolerances);
-            let s = evaluate_sample(nominal, reference, &mc, &ev.prepared, &check_tolerances, d)
-                .map_err(AllocateError::MonteCarlo)?;
-            progress.fetch_add(1, Ordering::Relaxed);
+            let (d, w) = importance.draw(check_seed, k, &check_tolerances);
+            let s = evaluate_sample(
+                ev.nominal,
+                ev.reference,
+                ev.options,
+                &ev.prepared,
+                &check_tolerances,
+                d,
+            )
+            .map_err(AllocateError::MonteCarlo)?;
+            ev.progress.fetch_add(1, Ordering::Relaxed);
             Ok((w, s.passes()))
         })
         .collect();
-    let (check_weights, check_passes): (Vec<f64>, Vec<bool>) = check?.into_iter().unzip();
-    let check_share = weighted_share(&check_weights, check_passes.iter().copied());
-    let check_pct = weighted_pct(&check_weights, check_passes.iter().copied());
-    let effective_sample_size = yield_effective_sample_size(&check_weights, &check_passes);
+    Ok(check?.into_iter().unzip())
+}
 
-    let table = allocatable
+/// The manufacturing tolerances' table, baseline against allocated (`t`), with the item
+/// each drives.
+fn tolerance_table(
+    ev: &Evaluator<'_>,
+    set: &ToleranceSet,
+    costs: &[CostModel],
+    t: &[f64],
+    drives: &[Option<usize>],
+) -> Vec<AllocatedTolerance> {
+    ev.allocatable
         .iter()
-        .zip(&costs)
-        .zip(t_alloc.iter().zip(&drives))
+        .zip(costs)
+        .zip(t.iter().zip(drives))
         .map(|((&(i, t0), c), (&t, d))| AllocatedTolerance {
-            key: options.set.entries[i].tolerance.param.key().to_string(),
+            key: set.entries[i].tolerance.param.key().to_string(),
             t_baseline: t0,
             t,
             cost_baseline: c.cost(t0),
             cost: c.cost(t),
             drives: d.map(|k| ev.prepared.items[k].id.clone()),
         })
-        .collect();
-    Ok(Allocation {
-        feasible,
-        target_yield_pct: target,
-        crn_yield_pct,
-        yield_pct: check_pct,
-        yield_lower_pct: 100.0 * wilson_lower_95_of(check_share, effective_sample_size),
-        effective_sample_size,
-        crn_effective_sample_size,
-        importance,
-        cost: cost_of(&t_alloc),
-        baseline_cost,
-        baseline_yield_pct,
-        set,
-        table,
-        binding_items: binding
-            .iter()
-            .map(|&i| ev.prepared.items[i].id.clone())
-            .collect(),
-        reason,
-        curve,
-        evaluations: progress.load(Ordering::Relaxed),
-        samples: n,
-        seed: mc.seed,
-        check_seed: options.check_seed,
-    })
+        .collect()
 }
