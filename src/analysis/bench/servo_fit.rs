@@ -17,7 +17,7 @@ pub use super::servo_model::ServoFitParam;
 use super::servo_model::{ServoModelError, model_response, model_speeds, with_dynamics};
 use crate::analysis::progress::Progress;
 use crate::design::{Design, ranges};
-use crate::numerics::lm::{LmOptions, LmTermination, levenberg_marquardt};
+use crate::numerics::lm::{LmOptions, LmReport, LmTermination, levenberg_marquardt};
 use std::fmt::Write as _;
 
 /// What the fit is asked.
@@ -397,55 +397,11 @@ pub fn fit_servo(
 ) -> Result<ServoFitResult, ServoFitError> {
     let params = &options.params;
     check(design, speeds, response, params)?;
-    let (start, overlaps_um) = match &options.metrology_um {
-        Some(m) => {
-            let (d, u) = hold_to_metrology(design, m)?;
-            (d, Some(u))
-        }
-        None => (design.clone(), None),
-    };
-    let mut start = if params.contains(&ServoFitParam::Mass) {
-        with_dynamics(&start)
-    } else {
-        start
-    };
-    // Body 1's supply is body 1's: on a tandem whose body 2 takes body 1's, body 2 keeps
-    // its value as its own while body 1's moves.
-    if start.tandem.is_some()
-        && params.contains(&ServoFitParam::Supply)
-        && !params.contains(&ServoFitParam::SupplyBody2)
-    {
-        let p2 = ServoFitParam::SupplyBody2.get(&start);
-        ServoFitParam::SupplyBody2.set(&mut start, p2);
-    }
-    start.validate()?;
-    let evaluate = |d: &Design| -> Result<(Vec<f64>, Vec<f64>), ServoModelError> {
-        let v = speeds
-            .map(|s| model_speeds(d, s))
-            .transpose()?
-            .unwrap_or_default();
-        let y = response
-            .map(|r| model_response(d, r))
-            .transpose()?
-            .unwrap_or_default();
-        Ok((v, y))
-    };
+    let (start, overlaps_um) = fit_start(design, options)?;
+    let evaluate = |d: &Design| model_outputs(d, speeds, response);
     let (v0, y0) = evaluate(&start).map_err(ServoFitError::Solve)?;
-    let full_scale = |v: &[f64]| {
-        v.iter()
-            .fold(0.0f64, |m, x| m.max(x.abs()))
-            .max(f64::MIN_POSITIVE)
-    };
     let fs_speed = speeds.map_or(1.0, |s| full_scale(&s.speed_m_s));
-    let fs_rod = response.map_or(1.0, |r| {
-        let (lo, hi) = r
-            .rod_m
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-                (a.min(*y), b.max(*y))
-            });
-        (hi - lo).max(f64::MIN_POSITIVE)
-    });
+    let fs_rod = response.map_or(1.0, rod_span_m);
     let with = |p: &[f64]| {
         let mut d = start.clone();
         for (param, v) in params.iter().zip(p) {
@@ -485,21 +441,7 @@ pub fn fit_servo(
     };
     progress.set_total(scan_steps + options.lm.max_iterations);
     if let Some(i) = mass {
-        let range = ServoFitParam::Mass.range();
-        let cost = |m: f64| {
-            progress.advance();
-            let mut p = p0.clone();
-            p[i] = m;
-            residuals(&p).map_or(f64::INFINITY, |r| r.iter().map(|x| x * x).sum())
-        };
-        let ratio = range.max / range.min;
-        let scan = (0..=MASS_SCAN_POINTS)
-            .map(|k| range.min * ratio.powf(k as f64 / MASS_SCAN_POINTS as f64));
-        p0[i] = scan
-            .chain([p0[i]])
-            .map(|m| (cost(m), m))
-            .fold((f64::INFINITY, p0[i]), |a, b| if b.0 < a.0 { b } else { a })
-            .1;
+        p0[i] = scanned_mass_kg(&p0, i, &residuals, progress);
     }
     let lower: Vec<f64> = params.iter().map(|p| p.range().min).collect();
     let upper: Vec<f64> = params.iter().map(|p| p.range().max).collect();
@@ -522,15 +464,146 @@ pub fn fit_servo(
     progress.set_total(progress.get().0);
     let fitted = with(&report.params);
     let (v1, y1) = evaluate(&fitted).map_err(ServoFitError::Solve)?;
-    let rms = |a: &[f64], b: &[f64], scale: f64| {
-        (a.iter()
-            .zip(b)
-            .map(|(x, y)| ((x - y) * scale).powi(2))
-            .sum::<f64>()
-            / a.len().max(1) as f64)
-            .sqrt()
+    Ok(ServoFitResult {
+        values: fitted_values(params, &initial, &report),
+        trade_offs: trade_offs(params, report.gain.as_ref()),
+        design: fitted,
+        overlaps_um,
+        rms_speed_mm_s: speeds.map(|s| (rms(&v0, &s.speed_m_s, 1e3), rms(&v1, &s.speed_m_s, 1e3))),
+        rms_rod_mm: response.map(|r| (rms(&y0, &r.rod_m, 1e3), rms(&y1, &r.rod_m, 1e3))),
+        input_axis: speeds.map(|s| s.axis),
+        speeds: speed_rows(speeds, &v0, &v1),
+        response: response_rows(response, &y0, &y1),
+        iterations: report.iterations,
+        termination: report.termination,
+    })
+}
+
+/// Each fitted parameter: its start, value, uncertainty, and whether it sits on a bound.
+fn fitted_values(
+    params: &[ServoFitParam],
+    initial: &[f64],
+    report: &LmReport,
+) -> Vec<ServoFittedValue> {
+    params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| ServoFittedValue {
+            param: *p,
+            initial: initial[i],
+            value: report.params[i],
+            std_error: report.std_errors[i],
+            at_bound: report.at_bound[i],
+        })
+        .collect()
+}
+
+/// The fit's start: the design held to the metrology (with the overlaps it sets, µm),
+/// with dynamics when the mass is fitted, body 2 keeping its supply when only body 1's
+/// moves; validated.
+fn fit_start(
+    design: &Design,
+    options: &ServoFitOptions,
+) -> Result<(Design, Option<Vec<f64>>), ServoFitError> {
+    let params = &options.params;
+    let (start, overlaps_um) = match &options.metrology_um {
+        Some(m) => {
+            let (d, u) = hold_to_metrology(design, m)?;
+            (d, Some(u))
+        }
+        None => (design.clone(), None),
     };
-    let speed_rows = speeds.map_or_else(Vec::new, |s| {
+    let mut start = if params.contains(&ServoFitParam::Mass) {
+        with_dynamics(&start)
+    } else {
+        start
+    };
+    // Body 1's supply is body 1's: on a tandem whose body 2 takes body 1's, body 2 keeps
+    // its value as its own while body 1's moves.
+    if start.tandem.is_some()
+        && params.contains(&ServoFitParam::Supply)
+        && !params.contains(&ServoFitParam::SupplyBody2)
+    {
+        let p2 = ServoFitParam::SupplyBody2.get(&start);
+        ServoFitParam::SupplyBody2.set(&mut start, p2);
+    }
+    start.validate()?;
+    Ok((start, overlaps_um))
+}
+
+/// The model's outputs for design `d`: the speeds at the speed rows (m/s) and the rod
+/// at the response's times (m), each empty without its data.
+fn model_outputs(
+    d: &Design,
+    speeds: Option<&ServoSpeeds>,
+    response: Option<&MeasuredResponse>,
+) -> Result<(Vec<f64>, Vec<f64>), ServoModelError> {
+    let v = speeds
+        .map(|s| model_speeds(d, s))
+        .transpose()?
+        .unwrap_or_default();
+    let y = response
+        .map(|r| model_response(d, r))
+        .transpose()?
+        .unwrap_or_default();
+    Ok((v, y))
+}
+
+/// The largest magnitude of `v` (its unit), never zero.
+fn full_scale(v: &[f64]) -> f64 {
+    v.iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()))
+        .max(f64::MIN_POSITIVE)
+}
+
+/// The measured rod's span, max − min (m), never zero.
+fn rod_span_m(r: &MeasuredResponse) -> f64 {
+    let (lo, hi) = r
+        .rod_m
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+            (a.min(*y), b.max(*y))
+        });
+    (hi - lo).max(f64::MIN_POSITIVE)
+}
+
+/// The mass (kg) of least cost on a log-spaced scan over its range, parameter `i` of
+/// `p0` (the others held), `p0[i]` itself included; each run advances `progress`.
+fn scanned_mass_kg(
+    p0: &[f64],
+    i: usize,
+    residuals: &impl Fn(&[f64]) -> Option<Vec<f64>>,
+    progress: &Progress,
+) -> f64 {
+    let range = ServoFitParam::Mass.range();
+    let cost = |m: f64| {
+        progress.advance();
+        let mut p = p0.to_vec();
+        p[i] = m;
+        residuals(&p).map_or(f64::INFINITY, |r| r.iter().map(|x| x * x).sum())
+    };
+    let ratio = range.max / range.min;
+    let scan =
+        (0..=MASS_SCAN_POINTS).map(|k| range.min * ratio.powf(k as f64 / MASS_SCAN_POINTS as f64));
+    scan.chain([p0[i]])
+        .map(|m| (cost(m), m))
+        .fold((f64::INFINITY, p0[i]), |a, b| if b.0 < a.0 { b } else { a })
+        .1
+}
+
+/// The root-mean-square difference of `a` and `b`, times `scale`.
+fn rms(a: &[f64], b: &[f64], scale: f64) -> f64 {
+    (a.iter()
+        .zip(b)
+        .map(|(x, y)| ((x - y) * scale).powi(2))
+        .sum::<f64>()
+        / a.len().max(1) as f64)
+        .sqrt()
+}
+
+/// The speed rows: measured, before and after the fit (`v0`, `v1` in m/s).
+fn speed_rows(speeds: Option<&ServoSpeeds>, v0: &[f64], v1: &[f64]) -> Vec<SpeedResidual> {
+    speeds.map_or_else(Vec::new, |s| {
         (0..s.len())
             .map(|k| SpeedResidual {
                 input: s.input[k],
@@ -541,8 +614,16 @@ pub fn fit_servo(
                 after_mm_s: v1[k] * 1e3,
             })
             .collect()
-    });
-    let response_rows = response.map_or_else(Vec::new, |r| {
+    })
+}
+
+/// The time response's rows: measured, before and after the fit (`y0`, `y1` in m).
+fn response_rows(
+    response: Option<&MeasuredResponse>,
+    y0: &[f64],
+    y1: &[f64],
+) -> Vec<ResponseResidual> {
+    response.map_or_else(Vec::new, |r| {
         (0..r.t_s.len())
             .map(|k| ResponseResidual {
                 t_s: r.t_s[k],
@@ -551,29 +632,6 @@ pub fn fit_servo(
                 after_mm: y1[k] * 1e3,
             })
             .collect()
-    });
-    Ok(ServoFitResult {
-        values: params
-            .iter()
-            .enumerate()
-            .map(|(i, p)| ServoFittedValue {
-                param: *p,
-                initial: initial[i],
-                value: report.params[i],
-                std_error: report.std_errors[i],
-                at_bound: report.at_bound[i],
-            })
-            .collect(),
-        trade_offs: trade_offs(params, report.gain.as_ref()),
-        design: fitted,
-        overlaps_um,
-        rms_speed_mm_s: speeds.map(|s| (rms(&v0, &s.speed_m_s, 1e3), rms(&v1, &s.speed_m_s, 1e3))),
-        rms_rod_mm: response.map(|r| (rms(&y0, &r.rod_m, 1e3), rms(&y1, &r.rod_m, 1e3))),
-        input_axis: speeds.map(|s| s.axis),
-        speeds: speed_rows,
-        response: response_rows,
-        iterations: report.iterations,
-        termination: report.termination,
     })
 }
 
