@@ -11,7 +11,9 @@ use super::inputs::{load_limits, read_file};
 use super::shared_args::{load_design, load_reference};
 use crate::analysis::Progress;
 use crate::analysis::bench::accuracy::BenchAccuracy;
-use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration, fit_asymptotes, grind_plan};
+use crate::analysis::bench::asymptotic::{
+    AsymptoticFit, Calibration, CrossEstimate, fit_asymptotes, grind_plan,
+};
 use crate::analysis::bench::fit::{self, FitParam};
 use crate::numerics::lm::{LmOptions, LmTermination};
 
@@ -307,17 +309,11 @@ fn asymptotic_output(
     target: Option<[f64; 4]>,
     format: ReportFormat,
 ) -> String {
-    use crate::analysis::bench::asymptotic::with_study_letter;
-    let um = crate::units::m_to_um;
     let calibration = metrology
         .map(|m| Calibration::from_metrology(f, m.map(crate::units::um_to_m)))
         .or(offsets);
     let estimate = calibration.map(|c| c.estimate(f));
     let cross = calibration.and_then(|c| c.cross_estimate(f, known));
-    let flank = |pair: usize| {
-        let t = target.map_or([0.0; 4], |t| t.map(crate::units::um_to_m));
-        cross.map(|x| x.flank_text(pair, t))
-    };
     // The estimate's standard uncertainty per pair (SPEC §16): the bench's accuracy; an
     // estimate calibrated on this very test is its metrology.
     let sd = |w: f64| {
@@ -327,160 +323,230 @@ fn asymptotic_output(
             accuracy.estimate_sd_m(w, f.supply_pa, f.return_pa)
         }
     };
-    let estimate_sd = (sd(f.width_ab_m()), sd(f.width_cd_m()));
-    let plan = estimate.zip(target).map(|(e, t)| {
+    let estimate_sd_m = (sd(f.width_ab_m()), sd(f.width_cd_m()));
+    let plan_m = estimate.zip(target).map(|(e, t)| {
         grind_plan(
             e,
             t.map(crate::units::um_to_m),
             metrology.map(|m| m.map(crate::units::um_to_m)),
         )
     });
+    let out = AsymptoticOutput {
+        f,
+        accuracy,
+        metrology,
+        known,
+        target,
+        calibration,
+        estimate_m: estimate,
+        cross,
+        estimate_sd_m,
+        plan_m,
+    };
     match format {
-        ReportFormat::Json => {
-            let v = serde_json::json!({
-                "x11_um": um(f.x11_m), "x12_um": um(f.x12_m), "x21_um": um(f.x21_m), "x22_um": um(f.x22_m),
-                "width_ab_um": um(f.width_ab_m()), "width_cd_um": um(f.width_cd_m()),
-                "hydraulic_null_um": um(f.x_eq_m), "equilibrium_pressure_bar": crate::units::pa_to_bar(f.p_eq_pa),
-                "quality_pct": f.quality_pct, "trusted": f.trusted(),
-                "study_letters": {"a": "c", "b": "d", "c": "a", "d": "b",
-                    "note": "the study's x11, x12 belong to the edges it calls c and d (ours a, b)"},
-                "width_ad_um": um(f.width_ad_m()), "width_bc_um": um(f.width_bc_m()),
-                "offsets_um": calibration.map(|c| [um(c.offset_ab_m), um(c.offset_cd_m)]),
-                "cross_offsets_um": calibration.and_then(|c| Some([um(c.offset_ad_m?), um(c.offset_bc_m?)])),
-                "estimated_cross_sums_um": cross.map(|x| [um(x.sums_m[2]), um(x.sums_m[3])]),
-                "b_minus_d_um": cross.map(|x| um(x.b_minus_d_m)),
-                "a_minus_c_um": cross.map(|x| um(x.a_minus_c_m)),
-                "grind_first_of_b_d": flank(0),
-                "grind_first_of_a_c": flank(1),
-                "estimated_overlaps_um": cross.and_then(|x| x.individual_m).map(|v| v.map(um)),
-                "estimated_sums_um": estimate.map(|e| [um(e.0), um(e.1)]),
-                "estimated_sums_sd_um": estimate.map(|_| [um(estimate_sd.0), um(estimate_sd.1)]),
-                "bench_accuracy": accuracy,
-                "grind_um": plan.map(|p| p.map(um)),
-            });
-            format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
-        }
+        ReportFormat::Json => out.json(),
         ReportFormat::Text => {
             let mut s = String::new();
-            let _ = writeln!(s, "Asymptotic pressure-gain fit (SPEC §10)");
-            let _ = writeln!(
-                s,
-                "  P1 ramp x11 → x12       {:.2} → {:.2} µm (width {:.2} µm ~ X_a,app + X_b,app; the study's edges c, d)",
-                um(f.x11_m),
-                um(f.x12_m),
-                um(f.width_ab_m())
-            );
-            let _ = writeln!(
-                s,
-                "  P2 ramp x21 → x22       {:.2} → {:.2} µm (width {:.2} µm ~ X_c,app + X_d,app; the study's edges a, b)",
-                um(f.x21_m),
-                um(f.x22_m),
-                um(f.width_cd_m())
-            );
-            let _ = writeln!(
-                s,
-                "  cross widths (eq 49)    x22 − x11 = {:.2} µm ~ a+d, x12 − x21 = {:.2} µm ~ b+c",
-                um(f.width_ad_m()),
-                um(f.width_bc_m())
-            );
-            let _ = writeln!(s, "  hydraulic null          {:.2} µm", um(f.x_eq_m));
-            let _ = writeln!(
-                s,
-                "  equilibrium pressure    {:.2} bar",
-                crate::units::pa_to_bar(f.p_eq_pa)
-            );
-            let _ = writeln!(
-                s,
-                "  quality                 {:.1} %{}",
-                f.quality_pct,
-                if f.trusted() {
-                    ""
-                } else {
-                    "  — fit not trusted, measure the flow gain"
-                }
-            );
-            if let Some(c) = calibration {
-                let _ = writeln!(
-                    s,
-                    "  offsets (a+b), (c+d)    {:.2}, {:.2} µm{}",
-                    um(c.offset_ab_m),
-                    um(c.offset_cd_m),
-                    if metrology.is_some() {
-                        " (calibrated from this metrology: pass them with --offsets-um next time, with the cross offsets below)"
-                    } else {
-                        ""
-                    }
-                );
-            }
-            if let Some((ab, cd)) = estimate {
-                let _ = writeln!(
-                    s,
-                    "  estimated sums          a+b = {:.2} ± {:.2} µm, c+d = {:.2} ± {:.2} µm (±1σ: {})",
-                    um(ab),
-                    um(estimate_sd.0),
-                    um(cd),
-                    um(estimate_sd.1),
-                    crate::analysis::bench::accuracy::ASSUMPTION
-                );
-            }
-            if let Some(c) = calibration
-                && let (Some(ad), Some(bc)) = (c.offset_ad_m, c.offset_bc_m)
-            {
-                let _ = writeln!(
-                    s,
-                    "  cross offsets (a+d), (b+c) {:.2}, {:.2} µm",
-                    um(ad),
-                    um(bc)
-                );
-            }
-            if let Some(x) = cross {
-                let _ = writeln!(
-                    s,
-                    "  opposite chambers       b − d = {:.2} µm → grind {} first; a − c = {:.2} µm → grind {} first{}",
-                    um(x.b_minus_d_m),
-                    flank(0).unwrap_or_default(),
-                    um(x.a_minus_c_m),
-                    flank(1).unwrap_or_default(),
-                    if target.is_some() {
-                        " (against the targets)"
-                    } else {
-                        ""
-                    }
-                );
-                match x.individual_m {
-                    Some(v) => {
-                        let _ = writeln!(
-                            s,
-                            "  each overlap (eq 49 + {})  a {:.2}, b {:.2}, c {:.2}, d {:.2} µm",
-                            known.map_or(String::new(), |(k, _)| format!(
-                                "edge {} measured",
-                                with_study_letter(k)
-                            )),
-                            um(v[0]),
-                            um(v[1]),
-                            um(v[2]),
-                            um(v[3])
-                        );
-                    }
-                    None => {
-                        let _ = writeln!(
-                            s,
-                            "  each overlap            give one edge's metrology (--edge-metrology-um EDGE=UM) to have each alone"
-                        );
-                    }
-                }
-            }
-            if let Some(p) = plan {
-                let _ = writeln!(
-                    s,
-                    "  grind                   a {:.1}, b {:.1}, c {:.1}, d {:.1} µm",
-                    um(p[0]),
-                    um(p[1]),
-                    um(p[2]),
-                    um(p[3])
-                );
-            }
+            out.fit_text(&mut s);
+            out.estimate_text(&mut s);
+            out.cross_text(&mut s);
             s
+        }
+    }
+}
+
+/// What `valve-designer asymptotic` reports: the fit, its calibration and what follows
+/// from it.
+struct AsymptoticOutput<'a> {
+    f: &'a AsymptoticFit,
+    accuracy: &'a BenchAccuracy,
+    /// The metrology the offsets were calibrated from (µm).
+    metrology: Option<[f64; 4]>,
+    /// One edge measured alone: (edge 0…3, its apparent overlap in m).
+    known: Option<(usize, f64)>,
+    /// The target overlaps (µm).
+    target: Option<[f64; 4]>,
+    calibration: Option<Calibration>,
+    /// The estimated sums a+b, c+d (m).
+    estimate_m: Option<(f64, f64)>,
+    cross: Option<CrossEstimate>,
+    /// The estimated sums' standard uncertainties (m).
+    estimate_sd_m: (f64, f64),
+    /// What to grind off each edge (m).
+    plan_m: Option<[f64; 4]>,
+}
+
+impl AsymptoticOutput<'_> {
+    /// Which flank of a pair of opposite chambers to grind first (against the targets).
+    fn flank(&self, pair: usize) -> Option<String> {
+        let t = self
+            .target
+            .map_or([0.0; 4], |t| t.map(crate::units::um_to_m));
+        self.cross.map(|x| x.flank_text(pair, t))
+    }
+
+    /// The JSON form.
+    fn json(&self) -> String {
+        let um = crate::units::m_to_um;
+        let (f, calibration, cross, estimate) =
+            (self.f, self.calibration, self.cross, self.estimate_m);
+        let estimate_sd = self.estimate_sd_m;
+        let v = serde_json::json!({
+            "x11_um": um(f.x11_m), "x12_um": um(f.x12_m), "x21_um": um(f.x21_m), "x22_um": um(f.x22_m),
+            "width_ab_um": um(f.width_ab_m()), "width_cd_um": um(f.width_cd_m()),
+            "hydraulic_null_um": um(f.x_eq_m), "equilibrium_pressure_bar": crate::units::pa_to_bar(f.p_eq_pa),
+            "quality_pct": f.quality_pct, "trusted": f.trusted(),
+            "study_letters": {"a": "c", "b": "d", "c": "a", "d": "b",
+                "note": "the study's x11, x12 belong to the edges it calls c and d (ours a, b)"},
+            "width_ad_um": um(f.width_ad_m()), "width_bc_um": um(f.width_bc_m()),
+            "offsets_um": calibration.map(|c| [um(c.offset_ab_m), um(c.offset_cd_m)]),
+            "cross_offsets_um": calibration.and_then(|c| Some([um(c.offset_ad_m?), um(c.offset_bc_m?)])),
+            "estimated_cross_sums_um": cross.map(|x| [um(x.sums_m[2]), um(x.sums_m[3])]),
+            "b_minus_d_um": cross.map(|x| um(x.b_minus_d_m)),
+            "a_minus_c_um": cross.map(|x| um(x.a_minus_c_m)),
+            "grind_first_of_b_d": self.flank(0),
+            "grind_first_of_a_c": self.flank(1),
+            "estimated_overlaps_um": cross.and_then(|x| x.individual_m).map(|v| v.map(um)),
+            "estimated_sums_um": estimate.map(|e| [um(e.0), um(e.1)]),
+            "estimated_sums_sd_um": estimate.map(|_| [um(estimate_sd.0), um(estimate_sd.1)]),
+            "bench_accuracy": self.accuracy,
+            "grind_um": self.plan_m.map(|p| p.map(um)),
+        });
+        format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
+    }
+
+    /// The text's fit: the ramps, the cross widths, the null, the quality.
+    fn fit_text(&self, s: &mut String) {
+        let um = crate::units::m_to_um;
+        let f = self.f;
+        let _ = writeln!(s, "Asymptotic pressure-gain fit (SPEC §10)");
+        let _ = writeln!(
+            s,
+            "  P1 ramp x11 → x12       {:.2} → {:.2} µm (width {:.2} µm ~ X_a,app + X_b,app; the study's edges c, d)",
+            um(f.x11_m),
+            um(f.x12_m),
+            um(f.width_ab_m())
+        );
+        let _ = writeln!(
+            s,
+            "  P2 ramp x21 → x22       {:.2} → {:.2} µm (width {:.2} µm ~ X_c,app + X_d,app; the study's edges a, b)",
+            um(f.x21_m),
+            um(f.x22_m),
+            um(f.width_cd_m())
+        );
+        let _ = writeln!(
+            s,
+            "  cross widths (eq 49)    x22 − x11 = {:.2} µm ~ a+d, x12 − x21 = {:.2} µm ~ b+c",
+            um(f.width_ad_m()),
+            um(f.width_bc_m())
+        );
+        let _ = writeln!(s, "  hydraulic null          {:.2} µm", um(f.x_eq_m));
+        let _ = writeln!(
+            s,
+            "  equilibrium pressure    {:.2} bar",
+            crate::units::pa_to_bar(f.p_eq_pa)
+        );
+        let _ = writeln!(
+            s,
+            "  quality                 {:.1} %{}",
+            f.quality_pct,
+            if f.trusted() {
+                ""
+            } else {
+                "  — fit not trusted, measure the flow gain"
+            }
+        );
+    }
+
+    /// The text's calibration: the offsets, the estimated sums, the cross offsets.
+    fn estimate_text(&self, s: &mut String) {
+        let um = crate::units::m_to_um;
+        if let Some(c) = self.calibration {
+            let _ = writeln!(
+                s,
+                "  offsets (a+b), (c+d)    {:.2}, {:.2} µm{}",
+                um(c.offset_ab_m),
+                um(c.offset_cd_m),
+                if self.metrology.is_some() {
+                    " (calibrated from this metrology: pass them with --offsets-um next time, with the cross offsets below)"
+                } else {
+                    ""
+                }
+            );
+        }
+        if let Some((ab, cd)) = self.estimate_m {
+            let _ = writeln!(
+                s,
+                "  estimated sums          a+b = {:.2} ± {:.2} µm, c+d = {:.2} ± {:.2} µm (±1σ: {})",
+                um(ab),
+                um(self.estimate_sd_m.0),
+                um(cd),
+                um(self.estimate_sd_m.1),
+                crate::analysis::bench::accuracy::ASSUMPTION
+            );
+        }
+        if let Some(c) = self.calibration
+            && let (Some(ad), Some(bc)) = (c.offset_ad_m, c.offset_bc_m)
+        {
+            let _ = writeln!(
+                s,
+                "  cross offsets (a+d), (b+c) {:.2}, {:.2} µm",
+                um(ad),
+                um(bc)
+            );
+        }
+    }
+
+    /// The text's eq 49: the opposite chambers, each overlap alone, the grind.
+    fn cross_text(&self, s: &mut String) {
+        use crate::analysis::bench::asymptotic::with_study_letter;
+        let um = crate::units::m_to_um;
+        if let Some(x) = self.cross {
+            let _ = writeln!(
+                s,
+                "  opposite chambers       b − d = {:.2} µm → grind {} first; a − c = {:.2} µm → grind {} first{}",
+                um(x.b_minus_d_m),
+                self.flank(0).unwrap_or_default(),
+                um(x.a_minus_c_m),
+                self.flank(1).unwrap_or_default(),
+                if self.target.is_some() {
+                    " (against the targets)"
+                } else {
+                    ""
+                }
+            );
+            match x.individual_m {
+                Some(v) => {
+                    let _ = writeln!(
+                        s,
+                        "  each overlap (eq 49 + {})  a {:.2}, b {:.2}, c {:.2}, d {:.2} µm",
+                        self.known.map_or(String::new(), |(k, _)| format!(
+                            "edge {} measured",
+                            with_study_letter(k)
+                        )),
+                        um(v[0]),
+                        um(v[1]),
+                        um(v[2]),
+                        um(v[3])
+                    );
+                }
+                None => {
+                    let _ = writeln!(
+                        s,
+                        "  each overlap            give one edge's metrology (--edge-metrology-um EDGE=UM) to have each alone"
+                    );
+                }
+            }
+        }
+        if let Some(p) = self.plan_m {
+            let _ = writeln!(
+                s,
+                "  grind                   a {:.1}, b {:.1}, c {:.1}, d {:.1} µm",
+                um(p[0]),
+                um(p[1]),
+                um(p[2]),
+                um(p[3])
+            );
         }
     }
 }
