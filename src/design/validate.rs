@@ -120,6 +120,31 @@ impl Design {
 
 pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     let mut c = Checker(Vec::new());
+    check_header(d, &mut c);
+    check_fluid(d, &mut c);
+    check_supply(d, &mut c);
+    check_slot(d, &mut c);
+    check_edges(d, &mut c);
+    check_flow_and_stroke(d, &mut c);
+    check_jack(d, &mut c);
+    check_dynamics(d, &mut c);
+    if let Some(st) = &d.stability {
+        check_stability(st, &mut c);
+    }
+    if let Some(b) = &d.backup {
+        check_backup(d, b, &mut c);
+    }
+    check_tandem(d, &mut c);
+
+    if c.0.is_empty() {
+        Ok(())
+    } else {
+        Err(ValidationErrors(c.0))
+    }
+}
+
+/// The file's format version and the design's name.
+fn check_header(d: &Design, c: &mut Checker) {
     if d.format_version != FORMAT_VERSION {
         c.fail(
             Field::FormatVersion,
@@ -130,7 +155,10 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     if d.name.trim().is_empty() {
         c.fail(Field::Name, "\"\"", "must not be empty".to_string());
     }
+}
 
+/// `[fluid]`: a temperature, or a density and a viscosity.
+fn check_fluid(d: &Design, c: &mut Checker) {
     let fl = &d.fluid;
     match (fl.temperature_c, fl.density_kg_m3, fl.viscosity_cst) {
         (Some(t), None, None) => {
@@ -146,7 +174,10 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
             "give either temperature_c, or density_kg_m3 and viscosity_cst".to_string(),
         ),
     }
+}
 
+/// `[supply]`: the supply and return pressures, the supply above the return.
+fn check_supply(d: &Design, c: &mut Checker) {
     let s = &d.supply;
     let supply_ok = c.range(&ranges::SUPPLY_BAR, s.supply_bar);
     let return_ok = c.range(&ranges::RETURN_BAR, s.return_bar);
@@ -157,9 +188,10 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
             format!("must be above supply.return_bar = {} bar", s.return_bar),
         );
     }
+}
 
-    check_slot(d, &mut c);
-
+/// `[edges]`: each overlap within the stroke, the radii, the clearance.
+fn check_edges(d: &Design, c: &mut Checker) {
     let e = &d.edges;
     let x_max_ok = c.range(&ranges::X_MAX_MM, d.stroke.x_max_mm);
     let x_max_um = d.stroke.x_max_mm * 1000.0;
@@ -180,7 +212,11 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
         );
     }
     c.range(&ranges::CLEARANCE_UM, e.diametral_clearance_um);
+}
 
+/// `[flow]`, `[restriction]`, `[stroke]`: the discharge coefficients, the restriction,
+/// the lever, the jet angle, the spool friction.
+fn check_flow_and_stroke(d: &Design, c: &mut Checker) {
     c.range(&ranges::CQ, d.flow.cq);
     c.range(&ranges::LAMBDA_T, d.flow.lambda_t);
     c.range(&ranges::DIAMETER_MM, d.restriction.diameter_mm);
@@ -190,14 +226,20 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
     c.range(&ranges::LEVER_RATIO, d.stroke.lever_ratio);
     c.range(&ranges::JET_ANGLE_DEG, d.flow.jet_angle_deg);
     c.range(&ranges::SPOOL_FRICTION_N, d.stroke.spool_friction_n);
+}
 
+/// `[jack]`: the areas, the seal frictions, the load.
+fn check_jack(d: &Design, c: &mut Checker) {
     let j = &d.jack;
     c.range(&ranges::S1_MM2, j.s1_mm2);
     c.range(&ranges::S2_MM2, j.s2_mm2);
     c.range(&ranges::FRICTION_EXT_N, j.friction_ext_n);
     c.range(&ranges::FRICTION_RET_N, j.friction_ret_n);
     c.range(&ranges::LOAD_N, j.load_n);
+}
 
+/// `[dynamics]`, when given.
+fn check_dynamics(d: &Design, c: &mut Checker) {
     if let Some(dy) = &d.dynamics {
         c.range(&ranges::BULK_MODULUS_BAR, dy.bulk_modulus_bar);
         c.range(&ranges::DEAD_VOLUME_CM3, dy.dead_volume_cm3);
@@ -212,13 +254,10 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
         }
         c.range(&ranges::END_STOP_N_PER_MM, dy.end_stop_stiffness_n_per_mm);
     }
+}
 
-    if let Some(st) = &d.stability {
-        check_stability(st, &mut c);
-    }
-    if let Some(b) = &d.backup {
-        check_backup(d, b, &mut c);
-    }
+/// `[tandem]`: the desynchronisation, and body 2's own values named as its keys.
+fn check_tandem(d: &Design, c: &mut Checker) {
     if let Some(t) = &d.tandem {
         c.range(&ranges::DESYNC_UM, t.desync_um);
         if t.body2.is_some() {
@@ -244,12 +283,6 @@ pub(super) fn validate(d: &Design) -> Result<(), ValidationErrors> {
                 }
             }
         }
-    }
-
-    if c.0.is_empty() {
-        Ok(())
-    } else {
-        Err(ValidationErrors(c.0))
     }
 }
 
