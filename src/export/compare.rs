@@ -219,20 +219,25 @@ impl CompareReport {
             a.design, b.design
         );
         let _ = writeln!(s, "  {:<44} {:>14} {:>14} {:>12}", "", "A", "B", "B − A");
+        self.figure_rows(&mut s);
+        let _ = writeln!(
+            s,
+            "  {:<44} {:>14} {:>14}",
+            "sheet: items passing",
+            format!("{} of {}", a.sheet_pass, a.sheet_computed),
+            format!("{} of {}", b.sheet_pass, b.sheet_computed)
+        );
+        self.curves_text(&mut s);
+        self.parameters_text(&mut s);
+        self.sheet_text(&mut s);
+        s
+    }
+
+    /// The figures' rows, A against B, and the figures whose solve failed.
+    fn figure_rows(&self, s: &mut String) {
+        let (a, b) = (&self.a, &self.b);
         let mut row = |label: &str, va: f64, vb: f64, digits: usize, unit: &str| {
-            // A figure one side does not have (a zero-force opening outside the stroke).
-            let cell = |v: f64, width: usize, sign: bool| match (v.is_finite(), sign) {
-                (false, _) => format!("{:>width$}", "—"),
-                (true, false) => format!("{v:>width$.digits$}"),
-                (true, true) => format!("{v:>+width$.digits$}"),
-            };
-            let _ = writeln!(
-                s,
-                "  {label:<44} {} {} {} {unit}",
-                cell(va, 14, false),
-                cell(vb, 14, false),
-                cell(vb - va, 12, true)
-            );
+            figure_row(s, label, va, vb, digits, unit);
         };
         row(
             "no-load speed, extension",
@@ -300,13 +305,10 @@ impl CompareReport {
                 );
             }
         }
-        let _ = writeln!(
-            s,
-            "  {:<44} {:>14} {:>14}",
-            "sheet: items passing",
-            format!("{} of {}", a.sheet_pass, a.sheet_computed),
-            format!("{} of {}", b.sheet_pass, b.sheet_computed)
-        );
+    }
+
+    /// The largest differences of the curves, B − A, with where they occur.
+    fn curves_text(&self, s: &mut String) {
         let d = &self.largest_difference;
         let _ = writeln!(s, "\n  largest difference of the curves (B − A):");
         for (name, x, unit) in [
@@ -322,12 +324,20 @@ impl CompareReport {
                 x.at_opening_pct
             );
         }
+    }
+
+    /// The parameters that differ, A against B.
+    fn parameters_text(&self, s: &mut String) {
         let _ = writeln!(s, "\n  parameters that differ ({}):", self.parameters.len());
         let opt =
             |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| crate::units::format_sig(v, 6));
         for p in &self.parameters {
             let _ = writeln!(s, "    {:<40} {:>14} {:>14}", p.key, opt(p.a), opt(p.b));
         }
+    }
+
+    /// Both specification sheets side by side, with the readings.
+    fn sheet_text(&self, s: &mut String) {
         let _ = writeln!(s, "\n  specification sheet:");
         for r in &self.sheet {
             let value = |v: Option<f64>| {
@@ -357,6 +367,23 @@ impl CompareReport {
         }) {
             let _ = writeln!(s, "    {:<40} {}", r.item, r.reading);
         }
-        s
     }
+}
+
+/// One figure's row: A, B and B − A with `digits` decimals ("—" for a figure one side
+/// does not have).
+fn figure_row(s: &mut String, label: &str, va: f64, vb: f64, digits: usize, unit: &str) {
+    // A figure one side does not have (a zero-force opening outside the stroke).
+    let cell = |v: f64, width: usize, sign: bool| match (v.is_finite(), sign) {
+        (false, _) => format!("{:>width$}", "—"),
+        (true, false) => format!("{v:>width$.digits$}"),
+        (true, true) => format!("{v:>+width$.digits$}"),
+    };
+    let _ = writeln!(
+        s,
+        "  {label:<44} {} {} {} {unit}",
+        cell(va, 14, false),
+        cell(vb, 14, false),
+        cell(vb - va, 12, true)
+    );
 }
