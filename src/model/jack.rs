@@ -208,28 +208,11 @@ impl Bridge {
         use_newton: bool,
     ) -> Result<Motion, BridgeError> {
         super::calls::count();
-        let at_rest = |regime| Motion {
-            speed_m_s: 0.0,
-            ps_pa: stall.ps_pa,
-            p1_pa: stall.p1_pa,
-            p2_pa: stall.p2_pa,
-            regime,
-            cavitation: false,
-            report: SolveReport {
-                method: SolveMethod::Direct,
-                ..stall.report
-            },
-        };
         if self.chamber_sealed(1) || self.chamber_sealed(2) {
-            return Ok(at_rest(MotionRegime::Locked));
+            return Ok(at_rest(stall, MotionRegime::Locked));
         }
-        let stall_force = jack.net_force_n(stall.p1_pa, stall.p2_pa, load_n);
-        let (regime, target_n) = if stall_force > jack.friction_ext_n {
-            (MotionRegime::Extending, jack.friction_ext_n)
-        } else if stall_force < -jack.friction_ret_n {
-            (MotionRegime::Retracting, -jack.friction_ret_n)
-        } else {
-            return Ok(at_rest(MotionRegime::Stalled));
+        let Some((regime, target_n)) = moving_regime(jack, load_n, stall) else {
+            return Ok(at_rest(stall, MotionRegime::Stalled));
         };
         let direction = if regime == MotionRegime::Extending {
             1.0
@@ -245,45 +228,15 @@ impl Bridge {
 
         let q_scale = self.flow_scale_m3_s();
         let drop = (self.supply_pa - self.return_pa).abs().max(1.0);
-        let force_scale = drop * jack.s1_m2.max(jack.s2_m2) + load_n.abs() + target_n.abs();
-        // Force row scaled into flow units so that one merit weighs every row alike.
-        let force_to_flow = q_scale / force_scale;
-        let (s1, s2) = (jack.s1_m2, jack.s2_m2);
-        let eval = |z: &Vector4<f64>| {
-            let (p1, p2, v) = (z[1], z[2], z[3]);
-            let rows = self.moving_rows(jack, z[0], p1, p2, v);
-            let force_tol = super::bridge::FLOW_REL_TOL * force_scale
-                + 64.0 * f64::EPSILON * rows.pressure_magnitude_pa * (s1 + s2);
-            let (r, j, t) = (rows.residual, rows.jacobian, rows.tolerance);
-            SystemEval {
-                // E12 and E13.
-                residual: Vector4::new(
-                    r[0],
-                    r[1],
-                    r[2],
-                    (jack.net_force_n(p1, p2, load_n) - target_n) * force_to_flow,
-                ),
-                jacobian: Matrix4::new(
-                    j[0][0],
-                    j[0][1],
-                    j[0][2],
-                    j[0][3],
-                    j[1][0],
-                    j[1][1],
-                    j[1][2],
-                    j[1][3],
-                    j[2][0],
-                    j[2][1],
-                    j[2][2],
-                    j[2][3],
-                    0.0,
-                    s1 * force_to_flow,
-                    -s2 * force_to_flow,
-                    0.0,
-                ),
-                tolerance: Vector4::new(t[0], t[1], t[2], force_tol * force_to_flow),
-            }
+        let force_scale_n = drop * jack.s1_m2.max(jack.s2_m2) + load_n.abs() + target_n.abs();
+        let force = ForceRow {
+            load_n,
+            target_n,
+            force_scale_n,
+            // Force row scaled into flow units so that one merit weighs every row alike.
+            force_to_flow: q_scale / force_scale_n,
         };
+        let eval = |z: &Vector4<f64>| self.motion_system(jack, &force, z);
         let weight = Vector4::repeat(1.0 / q_scale);
         // Without restriction the supply node is the supply: Ps = P exactly.
         let pinned = self.restriction.is_none().then_some(self.supply_pa);
@@ -394,6 +347,47 @@ impl Bridge {
         Ok([ps, p1, p2])
     }
 
+    /// The motion system at `z` = (Ps, P1, P2, v): the bridge's flow rows and the force
+    /// balance (E12 and E13), the force row scaled into flow units, with its Jacobian and
+    /// tolerances.
+    fn motion_system(&self, jack: &Jack, force: &ForceRow, z: &Vector4<f64>) -> SystemEval<4> {
+        let (s1, s2) = (jack.s1_m2, jack.s2_m2);
+        let (load_n, target_n, force_to_flow) = (force.load_n, force.target_n, force.force_to_flow);
+        let (p1, p2, v) = (z[1], z[2], z[3]);
+        let rows = self.moving_rows(jack, z[0], p1, p2, v);
+        let force_tol = super::bridge::FLOW_REL_TOL * force.force_scale_n
+            + 64.0 * f64::EPSILON * rows.pressure_magnitude_pa * (s1 + s2);
+        let (r, j, t) = (rows.residual, rows.jacobian, rows.tolerance);
+        SystemEval {
+            // E12 and E13.
+            residual: Vector4::new(
+                r[0],
+                r[1],
+                r[2],
+                (jack.net_force_n(p1, p2, load_n) - target_n) * force_to_flow,
+            ),
+            jacobian: Matrix4::new(
+                j[0][0],
+                j[0][1],
+                j[0][2],
+                j[0][3],
+                j[1][0],
+                j[1][1],
+                j[1][2],
+                j[1][3],
+                j[2][0],
+                j[2][1],
+                j[2][2],
+                j[2][3],
+                0.0,
+                s1 * force_to_flow,
+                -s2 * force_to_flow,
+                0.0,
+            ),
+            tolerance: Vector4::new(t[0], t[1], t[2], force_tol * force_to_flow),
+        }
+    }
+
     /// Nested bracketed motion solve: outer speed v (the net force is decreasing in v),
     /// inner supply node and chambers with the jack's flow demands.
     fn motion_bracketed(
@@ -439,5 +433,45 @@ impl Bridge {
             .root;
         let [ps, p1, p2] = state(v, &mut evals)?;
         Ok(([ps, p1, p2, v], evals))
+    }
+}
+
+/// The jack at rest at the stall pressures (`regime`: locked or stalled).
+fn at_rest(stall: &BlockedPorts, regime: MotionRegime) -> Motion {
+    Motion {
+        speed_m_s: 0.0,
+        ps_pa: stall.ps_pa,
+        p1_pa: stall.p1_pa,
+        p2_pa: stall.p2_pa,
+        regime,
+        cavitation: false,
+        report: SolveReport {
+            method: SolveMethod::Direct,
+            ..stall.report
+        },
+    }
+}
+
+/// The force row of the motion system: the load, the friction the net force balances
+/// in motion, and the scales that bring the row to flow units.
+struct ForceRow {
+    load_n: f64,
+    /// The seal friction the net force equals in motion, signed as the motion (N).
+    target_n: f64,
+    force_scale_n: f64,
+    /// The force row's scale into flow units, q_scale / force_scale_n (m³/s per N).
+    force_to_flow: f64,
+}
+
+/// The direction the jack moves from the stall pressures, with the friction the net
+/// force balances then (N); `None` when the net force is within the seals' friction.
+fn moving_regime(jack: &Jack, load_n: f64, stall: &BlockedPorts) -> Option<(MotionRegime, f64)> {
+    let stall_force = jack.net_force_n(stall.p1_pa, stall.p2_pa, load_n);
+    if stall_force > jack.friction_ext_n {
+        Some((MotionRegime::Extending, jack.friction_ext_n))
+    } else if stall_force < -jack.friction_ret_n {
+        Some((MotionRegime::Retracting, -jack.friction_ret_n))
+    } else {
+        None
     }
 }
