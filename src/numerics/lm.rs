@@ -90,96 +90,37 @@ pub fn levenberg_marquardt(
     let width: Vec<f64> = (0..n)
         .map(|i| (upper[i] - lower[i]).abs().max(1e-300))
         .collect();
-    let clamp = |p: &mut [f64]| {
-        for i in 0..n {
-            p[i] = p[i].clamp(lower[i], upper[i]);
-        }
-    };
     let mut p = p0.to_vec();
-    clamp(&mut p);
-    let mut r = DVector::from_vec(residuals(&p)?);
-    let m = r.len();
+    clamp(&mut p, lower, upper);
+    let r = DVector::from_vec(residuals(&p)?);
+    let bounds = Bounds {
+        lower,
+        upper,
+        width,
+        options,
+        m: r.len(),
+    };
     let initial_cost = r.norm_squared();
-    let mut cost = initial_cost;
-    let mut lambda = 1e-3;
-    let mut nu = 2.0;
+    let mut state = State {
+        p,
+        r,
+        cost: initial_cost,
+        lambda: 1e-3,
+        nu: 2.0,
+    };
     let mut iterations = 0;
     let mut termination = LmTermination::MaxIterations;
-    let jacobian = |p: &[f64],
-                    r: &DVector<f64>,
-                    residuals: &mut dyn FnMut(&[f64]) -> Option<Vec<f64>>|
-     -> Option<DMatrix<f64>> {
-        let mut j = DMatrix::zeros(m, n);
-        for c in 0..n {
-            let mut q = p.to_vec();
-            let h = options.fd_step * width[c];
-            // Step away from the nearer bound so that the difference stays inside.
-            let h = if q[c] + h > upper[c] { -h } else { h };
-            q[c] += h;
-            let rq = DVector::from_vec(residuals(&q)?);
-            if rq.len() != m {
-                return None;
-            }
-            j.set_column(c, &((rq - r) / h));
-        }
-        Some(j)
-    };
     while iterations < options.max_iterations {
         if cancel() {
             termination = LmTermination::Cancelled;
             break;
         }
         iterations += 1;
-        let Some(j) = jacobian(&p, &r, &mut residuals) else {
+        let Some(j) = bounds.jacobian(&state.p, &state.r, &mut residuals) else {
             termination = LmTermination::Stalled;
             break;
         };
-        let jtj = j.transpose() * &j;
-        let g = j.transpose() * &r;
-        let mut accepted = false;
-        let mut tiny_step = false;
-        for _ in 0..30 {
-            let mut a = jtj.clone();
-            for i in 0..n {
-                a[(i, i)] += lambda * jtj[(i, i)].max(1e-12 / (width[i] * width[i]));
-            }
-            let Some(step) = a.lu().solve(&(-&g)) else {
-                lambda *= nu;
-                nu *= 2.0;
-                continue;
-            };
-            let mut q: Vec<f64> = (0..n).map(|i| p[i] + step[i]).collect();
-            clamp(&mut q);
-            let moved = (0..n)
-                .map(|i| ((q[i] - p[i]) / width[i]).abs())
-                .fold(0.0, f64::max);
-            if moved < options.step_tolerance {
-                tiny_step = true;
-                break;
-            }
-            let Some(rq) = residuals(&q) else {
-                lambda *= nu;
-                nu *= 2.0;
-                continue;
-            };
-            let rq = DVector::from_vec(rq);
-            let new_cost = rq.norm_squared();
-            if new_cost < cost {
-                let decrease = (cost - new_cost) / cost.max(1e-300);
-                p = q;
-                r = rq;
-                cost = new_cost;
-                lambda = (lambda / 3.0).max(1e-12);
-                nu = 2.0;
-                accepted = true;
-                if decrease < options.cost_tolerance {
-                    tiny_step = true;
-                }
-                break;
-            }
-            lambda *= nu;
-            nu *= 2.0;
-        }
+        let (accepted, tiny_step) = bounds.damped_step(&mut state, &j, &mut residuals);
         if tiny_step {
             termination = LmTermination::Converged;
             break;
@@ -189,23 +130,16 @@ pub fn levenberg_marquardt(
             break;
         }
     }
+    let State { p, r, cost, .. } = state;
     // Uncertainties from the Jacobian at the solution.
     let at_bound: Vec<bool> = (0..n)
         .map(|i| {
+            let width = &bounds.width;
             (p[i] - lower[i]).abs() <= 1e-9 * width[i] || (upper[i] - p[i]).abs() <= 1e-9 * width[i]
         })
         .collect();
-    let j = jacobian(&p, &r, &mut residuals);
-    let cov = j.as_ref().and_then(|j| (j.transpose() * j).try_inverse());
-    let gain = j.as_ref().zip(cov.as_ref()).map(|(j, c)| c * j.transpose());
-    let std_errors = cov.map_or_else(
-        || vec![f64::NAN; n],
-        |cov| {
-            let dof = (m as f64 - n as f64).max(1.0);
-            let s2 = cost / dof;
-            (0..n).map(|i| (s2 * cov[(i, i)]).max(0.0).sqrt()).collect()
-        },
-    );
+    let j = bounds.jacobian(&p, &r, &mut residuals);
+    let (std_errors, gain) = uncertainties(j.as_ref(), cost, bounds.m, n);
     Some(LmReport {
         params: p,
         std_errors,
@@ -217,6 +151,140 @@ pub fn levenberg_marquardt(
         residuals: r.iter().copied().collect(),
         gain,
     })
+}
+
+/// Each parameter clamped into its bounds.
+fn clamp(p: &mut [f64], lower: &[f64], upper: &[f64]) {
+    for (i, x) in p.iter_mut().enumerate() {
+        *x = x.clamp(lower[i], upper[i]);
+    }
+}
+
+/// The problem's box, its widths, the options and the number of residuals `m`.
+struct Bounds<'a> {
+    lower: &'a [f64],
+    upper: &'a [f64],
+    width: Vec<f64>,
+    options: &'a LmOptions,
+    m: usize,
+}
+
+/// The iterate: parameters, residuals and cost, and the damping (λ, ν).
+struct State {
+    p: Vec<f64>,
+    r: DVector<f64>,
+    cost: f64,
+    lambda: f64,
+    nu: f64,
+}
+
+impl Bounds<'_> {
+    /// The finite-difference Jacobian (m × n) at `p`, whose residuals are `r`; `None`
+    /// when the model cannot be evaluated at a step or returns another number of
+    /// residuals.
+    fn jacobian(
+        &self,
+        p: &[f64],
+        r: &DVector<f64>,
+        residuals: &mut dyn FnMut(&[f64]) -> Option<Vec<f64>>,
+    ) -> Option<DMatrix<f64>> {
+        let (m, n) = (self.m, p.len());
+        let mut j = DMatrix::zeros(m, n);
+        for c in 0..n {
+            let mut q = p.to_vec();
+            let h = self.options.fd_step * self.width[c];
+            // Step away from the nearer bound so that the difference stays inside.
+            let h = if q[c] + h > self.upper[c] { -h } else { h };
+            q[c] += h;
+            let rq = DVector::from_vec(residuals(&q)?);
+            if rq.len() != m {
+                return None;
+            }
+            j.set_column(c, &((rq - r) / h));
+        }
+        Some(j)
+    }
+
+    /// One iteration's damped step from the Jacobian `j`: up to 30 dampings until the
+    /// cost decreases (the state then moves). Returns (accepted, converged: the step or
+    /// the cost's relative decrease below tolerance).
+    fn damped_step(
+        &self,
+        state: &mut State,
+        j: &DMatrix<f64>,
+        residuals: &mut dyn FnMut(&[f64]) -> Option<Vec<f64>>,
+    ) -> (bool, bool) {
+        let (n, width, options) = (state.p.len(), &self.width, self.options);
+        let jtj = j.transpose() * j;
+        let g = j.transpose() * &state.r;
+        let mut accepted = false;
+        let mut tiny_step = false;
+        for _ in 0..30 {
+            let mut a = jtj.clone();
+            for i in 0..n {
+                a[(i, i)] += state.lambda * jtj[(i, i)].max(1e-12 / (width[i] * width[i]));
+            }
+            let Some(step) = a.lu().solve(&(-&g)) else {
+                state.lambda *= state.nu;
+                state.nu *= 2.0;
+                continue;
+            };
+            let p = &state.p;
+            let mut q: Vec<f64> = (0..n).map(|i| p[i] + step[i]).collect();
+            clamp(&mut q, self.lower, self.upper);
+            let moved = (0..n)
+                .map(|i| ((q[i] - p[i]) / width[i]).abs())
+                .fold(0.0, f64::max);
+            if moved < options.step_tolerance {
+                tiny_step = true;
+                break;
+            }
+            let Some(rq) = residuals(&q) else {
+                state.lambda *= state.nu;
+                state.nu *= 2.0;
+                continue;
+            };
+            let rq = DVector::from_vec(rq);
+            let new_cost = rq.norm_squared();
+            if new_cost < state.cost {
+                let decrease = (state.cost - new_cost) / state.cost.max(1e-300);
+                state.p = q;
+                state.r = rq;
+                state.cost = new_cost;
+                state.lambda = (state.lambda / 3.0).max(1e-12);
+                state.nu = 2.0;
+                accepted = true;
+                if decrease < options.cost_tolerance {
+                    tiny_step = true;
+                }
+                break;
+            }
+            state.lambda *= state.nu;
+            state.nu *= 2.0;
+        }
+        (accepted, tiny_step)
+    }
+}
+
+/// The parameters' standard uncertainties from `s²·(JᵀJ)⁻¹` (NaN when not identifiable)
+/// and the gain `(JᵀJ)⁻¹Jᵀ`, from the Jacobian `j` (m × n) at the solution of `cost`.
+fn uncertainties(
+    j: Option<&DMatrix<f64>>,
+    cost: f64,
+    m: usize,
+    n: usize,
+) -> (Vec<f64>, Option<DMatrix<f64>>) {
+    let cov = j.and_then(|j| (j.transpose() * j).try_inverse());
+    let gain = j.zip(cov.as_ref()).map(|(j, c)| c * j.transpose());
+    let std_errors = cov.map_or_else(
+        || vec![f64::NAN; n],
+        |cov| {
+            let dof = (m as f64 - n as f64).max(1.0);
+            let s2 = cost / dof;
+            (0..n).map(|i| (s2 * cov[(i, i)]).max(0.0).sqrt()).collect()
+        },
+    );
+    (std_errors, gain)
 }
 
 #[cfg(test)]
