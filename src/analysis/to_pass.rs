@@ -286,15 +286,70 @@ pub fn find_to_pass(
             crate::model::closed_loop::ModelKind::QuasiStatic => "quasi-static",
             crate::model::closed_loop::ModelKind::Dynamic => "dynamic",
         });
+    let trial = Trial {
+        design,
+        reference,
+        template,
+        options,
+        needs,
+        progress,
+    };
     let mut found: Vec<Vec<PassChange>> = vec![Vec::new(); failing.len()];
-    for knob in &knobs {
+    for &knob in &knobs {
+        trial.scan_knob(knob, &failing, &mut found)?;
+    }
+    // Each value found, through the whole workflow: it must pass there, and the items
+    // that pass now and fail there are what it breaks.
+    let whole = EvaluateOptions {
+        corners: false,
+        allocation: None,
+        to_pass: false,
+        ..options.clone()
+    };
+    for (k, id) in failing.iter().enumerate() {
+        found[k] = trial.checked(&whole, sheet, &knobs, id, std::mem::take(&mut found[k]))?;
+    }
+    let tried: Vec<String> = knobs.iter().map(|k| k.key()).collect();
+    for (k, id) in failing.iter().enumerate() {
+        if let Some(item) = sheet.iter_mut().find(|i| i.id == *id) {
+            item.to_pass = Some(ToPass {
+                changes: std::mem::take(&mut found[k]),
+                tried: tried.clone(),
+                closed_loop_model: model,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// What every trial of a knob's value shares: the design, its speed reference and
+/// template, the options, the stages the failing items need, the progress.
+struct Trial<'a> {
+    design: &'a Design,
+    reference: &'a SpeedReference,
+    template: &'a Template,
+    options: &'a EvaluateOptions,
+    needs: Needs,
+    progress: &'a Progress,
+}
+
+impl Trial<'_> {
+    /// One knob: a scan over its range, then per failing item the passing value nearest
+    /// the current one (bisected), pushed to that item's `found`.
+    fn scan_knob(
+        &self,
+        knob: Knob,
+        failing: &[&'static str],
+        found: &mut [Vec<PassChange>],
+    ) -> Result<(), Cancelled> {
+        let (design, progress) = (self.design, self.progress);
         let (Some(range), Some(current)) = (knob.range(), knob.get(design)) else {
-            continue;
+            return Ok(());
         };
         let at = |v: f64| {
             let mut d = design.clone();
             knob.set(&mut d, v);
-            partial_sheet(&d, reference, template, options, needs)
+            partial_sheet(&d, self.reference, self.template, self.options, self.needs)
         };
         let mut values: Vec<f64> = (0..SCAN_POINTS)
             .map(|k| range.min + (range.max - range.min) * k as f64 / (SCAN_POINTS - 1) as f64)
@@ -336,27 +391,31 @@ pub fn find_to_pass(
                 breaks: Vec::new(),
             });
         }
+        Ok(())
     }
-    // Each value found, through the whole workflow: it must pass there, and the items
-    // that pass now and fail there are what it breaks.
-    let whole = EvaluateOptions {
-        corners: false,
-        allocation: None,
-        to_pass: false,
-        ..options.clone()
-    };
-    for (k, id) in failing.iter().enumerate() {
+
+    /// Item `id`'s changes that pass it through the whole workflow (`whole`), each with
+    /// the items of `sheet` it breaks.
+    fn checked(
+        &self,
+        whole: &EvaluateOptions,
+        sheet: &[SpecItem],
+        knobs: &[Knob],
+        id: &str,
+        changes: Vec<PassChange>,
+    ) -> Result<Vec<PassChange>, Cancelled> {
+        let progress = self.progress;
         let mut checked = Vec::new();
-        for mut change in std::mem::take(&mut found[k]) {
+        for mut change in changes {
             progress.check()?;
             let knob = knobs
                 .iter()
                 .copied()
                 .find(|n| n.key() == change.param)
                 .unwrap_or(Knob::AllOverlaps);
-            let mut d = design.clone();
+            let mut d = self.design.clone();
             knob.set(&mut d, change.value);
-            let checked_value = both_stages(&d, reference, template, &whole, progress);
+            let checked_value = both_stages(&d, self.reference, self.template, whole, progress);
             progress.advance();
             let e = match checked_value {
                 Ok(e) => e,
@@ -381,19 +440,8 @@ pub fn find_to_pass(
                 .collect();
             checked.push(change);
         }
-        found[k] = checked;
+        Ok(checked)
     }
-    let tried: Vec<String> = knobs.iter().map(|k| k.key()).collect();
-    for (k, id) in failing.iter().enumerate() {
-        if let Some(item) = sheet.iter_mut().find(|i| i.id == *id) {
-            item.to_pass = Some(ToPass {
-                changes: std::mem::take(&mut found[k]),
-                tried: tried.clone(),
-                closed_loop_model: model,
-            });
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]
