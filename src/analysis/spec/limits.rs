@@ -226,6 +226,15 @@ impl SpecLimits {
     /// # Errors
     /// The first limit that is wrong, named with its value.
     pub fn validate(&self) -> Result<(), SpecLimitsError> {
+        self.check_finite()?;
+        self.manufacturing.validate()?;
+        declared::validate(&self.declared)?;
+        self.check_flows_and_counts()?;
+        self.check_order_and_signs()
+    }
+
+    /// Every limit is a finite number.
+    fn check_finite(&self) -> Result<(), SpecLimitsError> {
         let values = [
             ("no_load_speed_min_mm_s", self.no_load_speed_min_mm_s),
             ("no_load_speed_max_mm_s", self.no_load_speed_max_mm_s),
@@ -274,8 +283,11 @@ impl SpecLimits {
                 return Err(SpecLimitsError::NotFinite { key, value });
             }
         }
-        self.manufacturing.validate()?;
-        declared::validate(&self.declared)?;
+        Ok(())
+    }
+
+    /// The optional flows are not negative, the counts within their ranges.
+    fn check_flows_and_counts(&self) -> Result<(), SpecLimitsError> {
         for (key, flow) in [
             ("rated_flow_min_l_min", self.rated_flow_min_l_min),
             (
@@ -302,6 +314,12 @@ impl SpecLimits {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// Each min is at most its max, the dead-stroke threshold within 0…100 %, the
+    /// maxima and ratings positive.
+    fn check_order_and_signs(&self) -> Result<(), SpecLimitsError> {
         for (lo_key, lo, hi_key, hi) in [
             (
                 "no_load_speed_min_mm_s",
