@@ -452,60 +452,11 @@ pub fn inverse_slot(
     options: &InverseOptions,
     progress: &Progress,
 ) -> Result<InverseResult, InverseError> {
+    check_options(design, options)?;
     let m = options.segments;
-    if !(1..=MAX_SEGMENTS).contains(&m) {
-        return Err(InverseError::Options(format!(
-            "segments = {m}: must be in 1…{MAX_SEGMENTS}"
-        )));
-    }
-    let l = &options.limits;
-    if !(l.min_width_mm > 0.0 && l.min_width_mm < ranges::LARGE_BASE_MM.max) {
-        return Err(InverseError::Options(format!(
-            "min width = {} mm: must be in 0…{} mm (exclusive)",
-            l.min_width_mm,
-            ranges::LARGE_BASE_MM.max
-        )));
-    }
-    if !(l.max_slope > 0.0 && l.max_slope.is_finite()) {
-        return Err(InverseError::Options(format!(
-            "max slope = {}: must be above 0",
-            l.max_slope
-        )));
-    }
     let h_mm = design.slot.length_mm;
-    #[allow(clippy::cast_precision_loss)]
-    if !(l.min_segment_mm >= 0.0 && l.min_segment_mm * m as f64 <= h_mm) {
-        return Err(InverseError::Options(format!(
-            "min segment = {} mm: {m} segments of at least that do not fit in the slot length h = {h_mm} mm",
-            l.min_segment_mm
-        )));
-    }
-    design
-        .validate()
-        .map_err(|e| InverseError::Evaluation(e.to_string()))?;
-    // The adapted pair: chamber 2's widths (chamber 1's / α) hold the smallest width.
-    let pair;
-    let options = if options.adapted {
-        pair = InverseOptions {
-            limits: Manufacturing {
-                min_width_mm: l.min_width_mm * design.jack.s1_mm2 / design.jack.s2_mm2,
-                ..*l
-            },
-            ..*options
-        };
-        &pair
-    } else {
-        options
-    };
+    let options = &searched_options(design, options)?;
     let l = &options.limits;
-    if l.min_width_mm >= ranges::LARGE_BASE_MM.max {
-        return Err(InverseError::Options(format!(
-            "min width = {:.3} mm for chamber 2's slot: chamber 1's would be at least {:.3} mm, not below {} mm",
-            l.min_width_mm * design.jack.s2_mm2 / design.jack.s1_mm2,
-            l.min_width_mm,
-            ranges::LARGE_BASE_MM.max
-        )));
-    }
     let grid = opening_grid(100.0, options.points.max(11));
     let solve_failures = std::cell::Cell::new(0);
     let problem = Problem {
@@ -575,6 +526,75 @@ pub fn inverse_slot(
         evaluations,
         solve_failures: solve_failures.get(),
     })
+}
+
+/// The options' segments and limits against the design's slot, and the design itself.
+fn check_options(design: &Design, options: &InverseOptions) -> Result<(), InverseError> {
+    let m = options.segments;
+    if !(1..=MAX_SEGMENTS).contains(&m) {
+        return Err(InverseError::Options(format!(
+            "segments = {m}: must be in 1…{MAX_SEGMENTS}"
+        )));
+    }
+    let l = &options.limits;
+    if !(l.min_width_mm > 0.0 && l.min_width_mm < ranges::LARGE_BASE_MM.max) {
+        return Err(InverseError::Options(format!(
+            "min width = {} mm: must be in 0…{} mm (exclusive)",
+            l.min_width_mm,
+            ranges::LARGE_BASE_MM.max
+        )));
+    }
+    if !(l.max_slope > 0.0 && l.max_slope.is_finite()) {
+        return Err(InverseError::Options(format!(
+            "max slope = {}: must be above 0",
+            l.max_slope
+        )));
+    }
+    let h_mm = design.slot.length_mm;
+    #[allow(clippy::cast_precision_loss)]
+    if !(l.min_segment_mm >= 0.0 && l.min_segment_mm * m as f64 <= h_mm) {
+        return Err(InverseError::Options(format!(
+            "min segment = {} mm: {m} segments of at least that do not fit in the slot length h = {h_mm} mm",
+            l.min_segment_mm
+        )));
+    }
+    design
+        .validate()
+        .map_err(|e| InverseError::Evaluation(e.to_string()))?;
+    Ok(())
+}
+
+/// The options the search runs with: for the adapted pair, chamber 2's (its smallest
+/// width scaled so that chamber 1's, its widths times α, holds the limit).
+fn searched_options(
+    design: &Design,
+    options: &InverseOptions,
+) -> Result<InverseOptions, InverseError> {
+    let l = &options.limits;
+    // The adapted pair: chamber 2's widths (chamber 1's / α) hold the smallest width.
+    let pair;
+    let options = if options.adapted {
+        pair = InverseOptions {
+            limits: Manufacturing {
+                min_width_mm: l.min_width_mm * design.jack.s1_mm2 / design.jack.s2_mm2,
+                ..*l
+            },
+            ..*options
+        };
+        &pair
+    } else {
+        options
+    };
+    let l = &options.limits;
+    if l.min_width_mm >= ranges::LARGE_BASE_MM.max {
+        return Err(InverseError::Options(format!(
+            "min width = {:.3} mm for chamber 2's slot: chamber 1's would be at least {:.3} mm, not below {} mm",
+            l.min_width_mm * design.jack.s2_mm2 / design.jack.s1_mm2,
+            l.min_width_mm,
+            ranges::LARGE_BASE_MM.max
+        )));
+    }
+    Ok(*options)
 }
 
 /// The largest |dw/ds| of a profile and its shortest segment (mm).
