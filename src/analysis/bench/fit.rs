@@ -7,7 +7,7 @@ use crate::analysis::bench::measured::{CurveError, MeasuredData, Quantity, model
 use crate::analysis::progress::Progress;
 use crate::analysis::statics::curves::curves_at;
 use crate::design::{Design, ranges};
-use crate::numerics::lm::{LmOptions, LmTermination, levenberg_marquardt};
+use crate::numerics::lm::{LmOptions, LmReport, LmTermination, levenberg_marquardt};
 
 /// A design parameter the fit may move.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -234,16 +234,7 @@ pub fn fit(
     // the iterations a step the model cannot evaluate is a rejected step.
     curves_at(&start_servo, openings.clone())?;
     let quantities = measured.quantities();
-    let full_scale: Vec<f64> = quantities
-        .iter()
-        .map(|q| {
-            measured.values(*q).map_or(1.0, |v| {
-                v.iter()
-                    .fold(0.0f64, |m, x| m.max(x.abs()))
-                    .max(f64::MIN_POSITIVE)
-            })
-        })
-        .collect();
+    let full_scale = full_scales(measured, &quantities);
     let with = |p: &[f64]| {
         let mut d = design.clone();
         for (param, v) in params.iter().zip(p) {
@@ -292,16 +283,8 @@ pub fn fit(
     };
     let before = errors_of(design);
     let after = errors_of(&fitted);
-    let mut residuals_by_q = Vec::new();
-    let mut offset = 0;
-    for q in &quantities {
-        let n = measured.values(*q).map_or(0, <[f64]>::len);
-        let pts = (0..n)
-            .map(|k| (openings[k], 100.0 * report.residuals[offset + k]))
-            .collect();
-        residuals_by_q.push((*q, pts));
-        offset += n;
-    }
+    let residuals_by_q =
+        residuals_pct_by_quantity(measured, &quantities, &openings, &report.residuals);
     let m = report.residuals.len().max(1) as f64;
     let bench = bench_std_errors(
         report.gain.as_ref(),
@@ -316,19 +299,7 @@ pub fn fit(
         params.len(),
     );
     Ok(FitResult {
-        values: params
-            .iter()
-            .enumerate()
-            .map(|(i, p)| FittedValue {
-                param: *p,
-                initial: p0[i],
-                value: report.params[i],
-                std_error: report.std_errors[i].hypot(bench[i]),
-                std_error_fit: report.std_errors[i],
-                std_error_bench: bench[i],
-                at_bound: report.at_bound[i],
-            })
-            .collect(),
+        values: fitted_values(params, &p0, &report, &bench),
         design: fitted,
         before,
         after,
@@ -340,6 +311,63 @@ pub fn fit(
             100.0 * (report.final_cost / m).sqrt(),
         ),
     })
+}
+
+/// Per quantity, the largest magnitude of its data (its unit, never zero); 1 without data.
+fn full_scales(measured: &MeasuredData, quantities: &[Quantity]) -> Vec<f64> {
+    quantities
+        .iter()
+        .map(|q| {
+            measured.values(*q).map_or(1.0, |v| {
+                v.iter()
+                    .fold(0.0f64, |m, x| m.max(x.abs()))
+                    .max(f64::MIN_POSITIVE)
+            })
+        })
+        .collect()
+}
+
+/// The fit's residuals split per quantity: (opening (m), residual (% of full scale)).
+fn residuals_pct_by_quantity(
+    measured: &MeasuredData,
+    quantities: &[Quantity],
+    openings: &[f64],
+    residuals: &[f64],
+) -> Vec<(Quantity, Vec<(f64, f64)>)> {
+    let mut residuals_by_q = Vec::new();
+    let mut offset = 0;
+    for q in quantities {
+        let n = measured.values(*q).map_or(0, <[f64]>::len);
+        let pts = (0..n)
+            .map(|k| (openings[k], 100.0 * residuals[offset + k]))
+            .collect();
+        residuals_by_q.push((*q, pts));
+        offset += n;
+    }
+    residuals_by_q
+}
+
+/// Each fitted parameter: start `p0`, value, and its uncertainty, the fit's and the
+/// bench's (`bench`) combined.
+fn fitted_values(
+    params: &[FitParam],
+    p0: &[f64],
+    report: &LmReport,
+    bench: &[f64],
+) -> Vec<FittedValue> {
+    params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| FittedValue {
+            param: *p,
+            initial: p0[i],
+            value: report.params[i],
+            std_error: report.std_errors[i].hypot(bench[i]),
+            std_error_fit: report.std_errors[i],
+            std_error_bench: bench[i],
+            at_bound: report.at_bound[i],
+        })
+        .collect()
 }
 
 /// The bench's systematic errors, one vector of scaled residual changes per source: each
