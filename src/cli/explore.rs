@@ -131,53 +131,9 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
     };
     // Imported test results, or a plan and virtual tests: one study either way.
     let (study, source) = if let Some(path) = &results_csv {
-        let text = read_file(path)?;
-        let r = crate::io::doe_results::read_doe_results(&text, |p| design.gives(p))
-            .with_context(|| format!("invalid test results {}", path.display()))
-            .map_err(input)?;
-        let goals = parse_goals(&goals, &r.response_keys).map_err(input)?;
-        let factors = doe::factors_from_runs(&r.factor_keys, &r.runs);
-        let labels = r.response_keys.clone();
-        let source = format!("tests from {}", path.display());
-        let study = doe::DoeStudy::new(
-            factors,
-            (r.response_keys, labels),
-            source.clone(),
-            r.runs,
-            r.y,
-            goals,
-        );
-        (study, source)
+        imported_study(path, &design, &goals)?
     } else {
-        if factors.is_empty() {
-            return Err(input(anyhow!(
-                "give --factor KEY=L1,L2,… (or --results-csv FILE)"
-            )));
-        }
-        let factors = parse_factors(&factors, &design).map_err(input)?;
-        let responses: Vec<doe::Response> = responses
-            .iter()
-            .map(|r| {
-                doe::Response::parse(r.trim())
-                    .ok_or_else(|| anyhow!("--responses: unknown response '{r}'"))
-            })
-            .collect::<anyhow::Result<_>>()
-            .map_err(input)?;
-        let keys: Vec<String> = responses.iter().map(|r| r.key().to_string()).collect();
-        let goals = parse_goals(&goals, &keys).map_err(input)?;
-        let study = doe::virtual_study(
-            &design,
-            factors,
-            plan,
-            &responses,
-            goals,
-            &crate::io::reference::default_reference(),
-            &limits,
-            &AtomicBool::new(false),
-            &std::sync::atomic::AtomicUsize::new(0),
-        )
-        .map_err(input)?;
-        (study, format!("virtual tests, {plan:?}"))
+        planned_study(&design, &factors, plan, &responses, &goals, &limits)?
     };
     let doe::DoeStudy {
         factors,
@@ -223,6 +179,71 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
         }
     }
     Ok(s)
+}
+
+/// The study of imported test results, with where they come from.
+fn imported_study(
+    path: &std::path::Path,
+    design: &Design,
+    goals: &[String],
+) -> Result<(doe::DoeStudy, String), Failure> {
+    let text = read_file(path)?;
+    let r = crate::io::doe_results::read_doe_results(&text, |p| design.gives(p))
+        .with_context(|| format!("invalid test results {}", path.display()))
+        .map_err(input)?;
+    let goals = parse_goals(goals, &r.response_keys).map_err(input)?;
+    let factors = doe::factors_from_runs(&r.factor_keys, &r.runs);
+    let labels = r.response_keys.clone();
+    let source = format!("tests from {}", path.display());
+    let study = doe::DoeStudy::new(
+        factors,
+        (r.response_keys, labels),
+        source.clone(),
+        r.runs,
+        r.y,
+        goals,
+    );
+    Ok((study, source))
+}
+
+/// The study of a plan and its virtual tests, with what they are.
+fn planned_study(
+    design: &Design,
+    factors: &[String],
+    plan: doe::Plan,
+    responses: &[String],
+    goals: &[String],
+    limits: &crate::analysis::SpecLimits,
+) -> Result<(doe::DoeStudy, String), Failure> {
+    if factors.is_empty() {
+        return Err(input(anyhow!(
+            "give --factor KEY=L1,L2,… (or --results-csv FILE)"
+        )));
+    }
+    let factors = parse_factors(factors, design).map_err(input)?;
+    let responses: Vec<doe::Response> = responses
+        .iter()
+        .map(|r| {
+            doe::Response::parse(r.trim())
+                .ok_or_else(|| anyhow!("--responses: unknown response '{r}'"))
+        })
+        .collect::<anyhow::Result<_>>()
+        .map_err(input)?;
+    let keys: Vec<String> = responses.iter().map(|r| r.key().to_string()).collect();
+    let goals = parse_goals(goals, &keys).map_err(input)?;
+    let study = doe::virtual_study(
+        design,
+        factors,
+        plan,
+        &responses,
+        goals,
+        &crate::io::reference::default_reference(),
+        limits,
+        &AtomicBool::new(false),
+        &std::sync::atomic::AtomicUsize::new(0),
+    )
+    .map_err(input)?;
+    Ok((study, format!("virtual tests, {plan:?}")))
 }
 
 /// `valve-designer inverse-slot` (SPEC §14).
