@@ -164,6 +164,50 @@ impl SpecLimits {
     #[must_use]
     pub fn check(&self, f: &Figures, inputs: &SheetInputs<'_>) -> Vec<SpecItem> {
         let bodies = f64::from(self.bodies);
+        let seized = m3_s_to_l_min(f.seized_consumption_m3_s);
+        let [ext, ret] = self.no_load_speed_items(f);
+        let mut items = vec![ext, ret, self.dead_stroke_item(f)];
+        items.push(self.mixability_item(inputs.mixability));
+        // Both bodies' own forces and seals when body 2 has values of its own (the
+        // study's Table 3 areas); otherwise `bodies` times body 1's.
+        let all_bodies = match f.body2_reversibility {
+            Some(b2) if self.bodies == 2 => f.reversibility.plus(&b2),
+            _ => f.reversibility.times(bodies),
+        };
+        items.extend(self.reversibility_items(&all_bodies, false));
+        items.push(self.small_amplitude_item(
+            &f.dead_stroke_sides,
+            f.dead_stroke_sides.lever_ratio,
+            inputs.closed_loop,
+        ));
+        items.push(self.internal_leakage_item(f));
+        let redundancy = inputs.redundancy;
+        items.push(self.seized_item(seized, redundancy));
+        items.extend(self.pilot_item(f));
+        items.extend(self.redundancy_items(redundancy));
+        items.extend(self.servo_items(f, redundancy));
+        items.push(match inputs.closed_loop {
+            Some(cl) => bode_item(cl),
+            None => pending(
+                "bode",
+                "Bode response",
+                "dB",
+                "inside the templates".to_string(),
+            ),
+        });
+        items.push(self.oil_temperature_item(inputs.oil_temperature_c));
+        items.push(self.input_load_item(f, false));
+        items.push(self.input_load_item(f, true));
+        items.push(self.rated_flow_item(f));
+        items.extend(self.declared_items());
+        for it in &mut items {
+            self.explain(it);
+        }
+        items
+    }
+
+    /// The no-load speeds, extension and retraction, against their band.
+    fn no_load_speed_items(&self, f: &Figures) -> [SpecItem; 2] {
         let band = format!(
             "{}…{} mm/s (target {})",
             self.no_load_speed_min_mm_s,
@@ -174,10 +218,7 @@ impl SpecLimits {
             |v: f64| (self.no_load_speed_min_mm_s..=self.no_load_speed_max_mm_s).contains(&v);
         let v_ext = m_s_to_mm_s(f.no_load_speed_extension_m_s);
         let v_ret = m_s_to_mm_s(f.no_load_speed_retraction_m_s);
-        let leak = m3_s_to_l_min(f.max_leakage_m3_s) * bodies;
-        let seized = m3_s_to_l_min(f.seized_consumption_m3_s);
-        let n = self.bodies;
-        let mut items = vec![
+        [
             item(
                 "no_load_speed_extension",
                 "no-load speed, extension",
@@ -194,10 +235,13 @@ impl SpecLimits {
                 band,
                 in_band(v_ret),
             ),
-            self.dead_stroke_item(f),
-        ];
+        ]
+    }
+
+    /// Mixability: the worst speed difference against the reference, pending without it.
+    fn mixability_item(&self, mixability: Option<&Mixability>) -> SpecItem {
         let mix_req = format!("|Δv| < {} mm/s at all openings", self.mixability_max_mm_s);
-        items.push(match inputs.mixability {
+        match mixability {
             Some(m) => {
                 let dv = m_s_to_mm_s(m.max_abs_dv_m_s);
                 let mut it = item(
@@ -212,43 +256,27 @@ impl SpecLimits {
                 it
             }
             None => pending("mixability", "mixability (worst |Δv|)", "mm/s", mix_req),
-        });
-        // Both bodies' own forces and seals when body 2 has values of its own (the
-        // study's Table 3 areas); otherwise `bodies` times body 1's.
-        let all_bodies = match f.body2_reversibility {
-            Some(b2) if self.bodies == 2 => f.reversibility.plus(&b2),
-            _ => f.reversibility.times(bodies),
-        };
-        items.extend(self.reversibility_items(&all_bodies, false));
-        items.push(self.small_amplitude_item(
-            &f.dead_stroke_sides,
-            f.dead_stroke_sides.lever_ratio,
-            inputs.closed_loop,
-        ));
-        items.push(item(
+        }
+    }
+
+    /// The internal leakage of all the bodies.
+    fn internal_leakage_item(&self, f: &Figures) -> SpecItem {
+        let leak = m3_s_to_l_min(f.max_leakage_m3_s) * f64::from(self.bodies);
+        let n = self.bodies;
+        item(
             "internal_leakage",
             &format!("internal leakage ({n} bodies)"),
             leak,
             "L/min",
             format!("≤ {} L/min", self.leakage_max_l_min),
             leak <= self.leakage_max_l_min,
-        ));
-        let redundancy = inputs.redundancy;
-        items.push(self.seized_item(seized, redundancy));
-        items.extend(self.pilot_item(f));
-        items.extend(self.redundancy_items(redundancy));
-        items.extend(self.servo_items(f, redundancy));
-        items.push(match inputs.closed_loop {
-            Some(cl) => bode_item(cl),
-            None => pending(
-                "bode",
-                "Bode response",
-                "dB",
-                "inside the templates".to_string(),
-            ),
-        });
+        )
+    }
+
+    /// The design's oil temperature within the temperature range, pending without it.
+    fn oil_temperature_item(&self, oil_temperature_c: Option<f64>) -> SpecItem {
         let t_req = format!("{}…{} °C", self.temperature_min_c, self.temperature_max_c);
-        items.push(match inputs.oil_temperature_c {
+        match oil_temperature_c {
             Some(t) => item(
                 "oil_temperature",
                 "oil temperature of the design",
@@ -263,15 +291,7 @@ impl SpecLimits {
                 "°C",
                 t_req,
             ),
-        });
-        items.push(self.input_load_item(f, false));
-        items.push(self.input_load_item(f, true));
-        items.push(self.rated_flow_item(f));
-        items.extend(self.declared_items());
-        for it in &mut items {
-            self.explain(it);
         }
-        items
     }
 
     /// Fills what every item says of itself (SPEC §18): its definition, its reading when
