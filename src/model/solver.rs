@@ -128,21 +128,7 @@ pub fn brent<F: FnMut(f64) -> f64>(
             return done(b, fb, iteration + 3, Termination::StepAtRoundoff);
         }
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * xm * s;
-                q = 1.0 - s;
-            } else {
-                let qq = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if p > 0.0 {
-                q = -q;
-            }
-            p = p.abs();
+            let (p, q) = interpolation_step((a, fa), (b, fb), (c, fc), xm);
             let min1 = 3.0 * xm * q - (tol1 * q).abs();
             let min2 = (e * q).abs();
             if 2.0 * p < min1.min(min2) {
@@ -168,6 +154,33 @@ pub fn brent<F: FnMut(f64) -> f64>(
         iterations: MAX_ITER,
         residual: fb,
     })
+}
+
+/// Brent's interpolation step from `b` as `p / q`, `p ≥ 0`: the secant through `a` and
+/// `b` when `a == c`, the inverse quadratic through the three points otherwise (`xm` the
+/// half-interval from `b` towards `c`).
+fn interpolation_step(
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
+    (c, fc): (f64, f64),
+    xm: f64,
+) -> (f64, f64) {
+    let s = fb / fa;
+    let (mut p, mut q);
+    if a == c {
+        p = 2.0 * xm * s;
+        q = 1.0 - s;
+    } else {
+        let qq = fa / fc;
+        let r = fb / fc;
+        p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+        q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+    }
+    if p > 0.0 {
+        q = -q;
+    }
+    p = p.abs();
+    (p, q)
 }
 
 /// Grows `[lo, hi]` (moving the end whose value has the same sign as the other end's,
