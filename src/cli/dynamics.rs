@@ -52,17 +52,6 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         None => base,
     };
     let template = crate::io::templates::load(&choice)?;
-    let read_measured = |path: &std::path::Path, flag: &str| -> Result<_, Failure> {
-        let text = super::inputs::read_file(path)?;
-        crate::io::measured_bode::read_measured_bode(&text, &crate::io::file_label(path))
-            .with_context(|| {
-                format!(
-                    "{flag} {}: not a measured frequency response",
-                    path.display()
-                )
-            })
-            .map_err(input)
-    };
     let measured = match &measured_bode {
         Some(path) => Some(read_measured(path, "--measured-bode")?),
         None => None,
@@ -80,32 +69,7 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
         ..ClosedLoopOptions::default()
     };
     let mode = servo_mode(mode, desync_um, seized_mm, &design).map_err(input)?;
-    let result = match mode {
-        None => closed_loop_analysis(
-            &servo,
-            &options,
-            &template,
-            &AtomicBool::new(false),
-            &|_, _| {},
-        )
-        .map_err(internal)?,
-        Some(mode) => {
-            let model = modes::mode_model(&design, mode, options.model).map_err(|e| match e {
-                RedundancyError::Invalid(v) => input(v),
-                e @ RedundancyError::SeizedOutOfRange { .. } => input(e),
-                e => internal(e),
-            })?;
-            crate::analysis::dynamics::closed_loop::closed_loop_with_model(
-                &model,
-                options.model,
-                &options,
-                &template,
-                &AtomicBool::new(false),
-                &|_, _| {},
-            )
-            .map_err(internal)?
-        }
-    };
+    let result = closed_loop_result(&design, &servo, mode, &options, &template)?;
     let mut table = BodeTable::new(&design.name, &result);
     table.summary.mode = mode.map(|m| m.key().to_string());
     table.summary.mode_description = mode.map(modes::ServoMode::describe);
@@ -118,6 +82,58 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
     Ok(match format {
         CurvesFormat::Csv => table.to_csv(comments),
         CurvesFormat::Json => format!("{}\n", table.to_json()),
+    })
+}
+
+/// A measured frequency response read from `path`, `flag` naming it in errors.
+fn read_measured(
+    path: &std::path::Path,
+    flag: &str,
+) -> Result<crate::analysis::dynamics::measured::MeasuredBode, Failure> {
+    let text = super::inputs::read_file(path)?;
+    crate::io::measured_bode::read_measured_bode(&text, &crate::io::file_label(path))
+        .with_context(|| {
+            format!(
+                "{flag} {}: not a measured frequency response",
+                path.display()
+            )
+        })
+        .map_err(input)
+}
+
+/// The closed loop of the servo, or of its degraded `mode`'s model, against `template`.
+fn closed_loop_result(
+    design: &crate::design::Design,
+    servo: &crate::model::Servo,
+    mode: Option<modes::ServoMode>,
+    options: &ClosedLoopOptions,
+    template: &crate::analysis::dynamics::templates::Template,
+) -> Result<crate::analysis::dynamics::closed_loop::ClosedLoopResult, Failure> {
+    Ok(match mode {
+        None => closed_loop_analysis(
+            servo,
+            options,
+            template,
+            &AtomicBool::new(false),
+            &|_, _| {},
+        )
+        .map_err(internal)?,
+        Some(mode) => {
+            let model = modes::mode_model(design, mode, options.model).map_err(|e| match e {
+                RedundancyError::Invalid(v) => input(v),
+                e @ RedundancyError::SeizedOutOfRange { .. } => input(e),
+                e => internal(e),
+            })?;
+            crate::analysis::dynamics::closed_loop::closed_loop_with_model(
+                &model,
+                options.model,
+                options,
+                template,
+                &AtomicBool::new(false),
+                &|_, _| {},
+            )
+            .map_err(internal)?
+        }
     })
 }
 
