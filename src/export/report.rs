@@ -448,6 +448,17 @@ impl Report {
     /// print a report with one (no NaN may reach the user).
     #[must_use]
     pub fn non_finite_key(&self) -> Option<String> {
+        let mut values = self.figure_values();
+        values.extend(self.spec_values());
+        values
+            .into_iter()
+            .find(|(_, v)| !v.is_finite())
+            .map(|(k, _)| k)
+    }
+
+    /// The figures' values, each with its JSON key: the figures, the optional ones that
+    /// are there, the closed loop's and the mixability's.
+    fn figure_values(&self) -> Vec<(String, f64)> {
         let mut values: Vec<(String, f64)> = vec![
             (
                 "no_load_speed_mm_s.extension".into(),
@@ -528,6 +539,13 @@ impl Report {
             values.push(("mixability.max_abs_dv_mm_s".into(), m.max_abs_dv_mm_s));
             values.push(("mixability.at_opening_pct".into(), m.at_opening_pct));
         }
+        values
+    }
+
+    /// The sheet's values, each with its JSON key: every item's value, other readings,
+    /// dead-stroke sides and values to pass.
+    fn spec_values(&self) -> Vec<(String, f64)> {
+        let mut values = Vec::new();
         for r in &self.spec {
             if let Some(v) = r.value {
                 values.push((format!("spec.{}", r.id), v));
@@ -545,9 +563,6 @@ impl Report {
             }
         }
         values
-            .into_iter()
-            .find(|(_, v)| !v.is_finite())
-            .map(|(k, _)| k)
     }
 
     /// Pretty JSON.
