@@ -92,22 +92,7 @@ impl Surface {
 /// is NaN are left out.
 #[must_use]
 pub fn fit_quadratic(factors: &[Factor], x: &[Vec<f64>], y: &[f64]) -> Surface {
-    let k = factors.len();
-    let mut terms = vec![Term::Intercept];
-    terms.extend((0..k).map(Term::Linear));
-    for (i, f) in factors.iter().enumerate() {
-        let mut distinct = f.levels.clone();
-        distinct.sort_by(f64::total_cmp);
-        distinct.dedup();
-        if distinct.len() >= 3 {
-            terms.push(Term::Square(i));
-        }
-    }
-    for i in 0..k {
-        for j in i + 1..k {
-            terms.push(Term::Interaction(i, j));
-        }
-    }
+    let terms = model_terms(factors);
     let rows: Vec<usize> = (0..y.len().min(x.len()))
         .filter(|&r| y[r].is_finite())
         .collect();
@@ -191,6 +176,28 @@ pub fn fit_quadratic(factors: &[Factor], x: &[Vec<f64>], y: &[f64]) -> Surface {
         ],
         runs_used: n,
     }
+}
+
+/// The quadratic model's terms: the intercept, each factor's linear term, its square
+/// when it has three levels or more, and every interaction of two factors.
+fn model_terms(factors: &[Factor]) -> Vec<Term> {
+    let k = factors.len();
+    let mut terms = vec![Term::Intercept];
+    terms.extend((0..k).map(Term::Linear));
+    for (i, f) in factors.iter().enumerate() {
+        let mut distinct = f.levels.clone();
+        distinct.sort_by(f64::total_cmp);
+        distinct.dedup();
+        if distinct.len() >= 3 {
+            terms.push(Term::Square(i));
+        }
+    }
+    for i in 0..k {
+        for j in i + 1..k {
+            terms.push(Term::Interaction(i, j));
+        }
+    }
+    terms
 }
 
 /// Surfaces of every response column over coded runs.
