@@ -347,7 +347,7 @@ fn asymptotic_output(
         ReportFormat::Json => out.json(),
         ReportFormat::Text => {
             let mut s = String::new();
-            out.fit_text(&mut s);
+            out.asymptotes_text(&mut s);
             out.estimate_text(&mut s);
             out.cross_text(&mut s);
             s
@@ -416,7 +416,7 @@ impl AsymptoticOutput<'_> {
     }
 
     /// The text's fit: the ramps, the cross widths, the null, the quality.
-    fn fit_text(&self, s: &mut String) {
+    fn asymptotes_text(&self, s: &mut String) {
         let um = crate::units::m_to_um;
         let f = self.f;
         let _ = writeln!(s, "Asymptotic pressure-gain fit (SPEC §10)");
