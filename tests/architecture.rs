@@ -449,3 +449,170 @@ fn no_string_errors_in_src() {
         found.join("\n")
     );
 }
+
+/// `text` with every comment and every string or char literal's content blanked
+/// (newlines kept), so that braces are the code's own.
+fn code_only(text: &str) -> String {
+    let c: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    let blank = |ch: char| if ch == '\n' { '\n' } else { ' ' };
+    while i < c.len() {
+        let next = c.get(i + 1).copied();
+        if c[i] == '/' && next == Some('/') {
+            while i < c.len() && c[i] != '\n' {
+                out.push(' ');
+                i += 1;
+            }
+        } else if c[i] == '/' && next == Some('*') {
+            while i < c.len() && !(c[i] == '*' && c.get(i + 1) == Some(&'/')) {
+                out.push(blank(c[i]));
+                i += 1;
+            }
+            out.push_str("  ");
+            i += 2;
+        } else if c[i] == 'r' && (next == Some('"') || next == Some('#')) && {
+            let mut j = i + 1;
+            while c.get(j) == Some(&'#') {
+                j += 1;
+            }
+            c.get(j) == Some(&'"') && (i == 0 || !(c[i - 1].is_alphanumeric() || c[i - 1] == '_'))
+        } {
+            let mut hashes = 0;
+            i += 1;
+            while c[i] == '#' {
+                hashes += 1;
+                i += 1;
+            }
+            i += 1;
+            out.push_str("r\"");
+            loop {
+                if i >= c.len() {
+                    break;
+                }
+                if c[i] == '"' && (0..hashes).all(|h| c.get(i + 1 + h) == Some(&'#')) {
+                    i += 1 + hashes;
+                    break;
+                }
+                out.push(blank(c[i]));
+                i += 1;
+            }
+            out.push('"');
+        } else if c[i] == '"' {
+            out.push('"');
+            i += 1;
+            while i < c.len() && c[i] != '"' {
+                if c[i] == '\\' {
+                    out.push(' ');
+                    i += 1;
+                }
+                if i < c.len() {
+                    out.push(blank(c[i]));
+                    i += 1;
+                }
+            }
+            out.push('"');
+            i += 1;
+        } else if c[i] == '\''
+            && (c.get(i + 2) == Some(&'\'') || (next == Some('\\') && c.get(i + 3) == Some(&'\'')))
+        {
+            // A char literal ('x', '\n'); a lifetime ('a) is left as it is.
+            let len = if next == Some('\\') { 4 } else { 3 };
+            out.push_str(&" ".repeat(len));
+            i += len;
+        } else {
+            out.push(c[i]);
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Each function of `text` longer than `limit` lines, from its `fn` line to its closing
+/// brace: (name, first line, lines).
+fn long_functions(text: &str, limit: usize) -> Vec<(String, usize, usize)> {
+    let code = code_only(text);
+    let lines: Vec<&str> = code.lines().collect();
+    let mut found = Vec::new();
+    for (k, line) in lines.iter().enumerate() {
+        let Some(at) = line.find("fn ") else {
+            continue;
+        };
+        if at > 0 && line.as_bytes()[at - 1].is_ascii_alphanumeric() {
+            continue;
+        }
+        let name: String = line[at + 3..]
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        if name.is_empty() {
+            continue;
+        }
+        // The body: from the first `{` after the signature (none before a `;`: a
+        // declaration) to the brace that closes it.
+        let mut depth = 0usize;
+        let mut opened = false;
+        let mut end = None;
+        'scan: for (j, l) in lines.iter().enumerate().skip(k) {
+            let from = if j == k { at } else { 0 };
+            for ch in l[from..].chars() {
+                match ch {
+                    ';' if !opened => break 'scan,
+                    '{' => {
+                        depth += 1;
+                        opened = true;
+                    }
+                    '}' if opened => {
+                        depth -= 1;
+                        if depth == 0 {
+                            end = Some(j);
+                            break 'scan;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        if let Some(end) = end
+            && end - k + 1 > limit
+        {
+            found.push((name, k + 1, end - k + 1));
+        }
+    }
+    found
+}
+
+#[test]
+fn no_function_over_100_lines_outside_the_window() {
+    // Functions are split where a reader would name the parts. The window's (src/ui/)
+    // are the next step of this rule.
+    let mut found = Vec::new();
+    for f in rust_files(Path::new("src")) {
+        let name = f.to_string_lossy().replace('\\', "/");
+        if name.starts_with("src/ui/") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&f).unwrap();
+        for (func, line, n) in long_functions(&text, 100) {
+            found.push(format!("{name}:{line}: fn {func}: {n} lines"));
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "functions over 100 lines:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_function_measure_sees_a_planted_long_function_and_no_decoy() {
+    let body = "    let x = 1;\n".repeat(100);
+    let planted = format!(
+        "/// fn in_a_comment() {{\nfn long() {{\n    let s = \"}} {{ fn fake() {{\";\n    let c = '}}';\n    let r = r#\"}}\"#;\n{body}}}\nfn short<'a>(x: &'a str) -> &'a str {{\n    x\n}}\nfn declared();\n"
+    );
+    assert_eq!(
+        long_functions(&planted, 100),
+        [("long".to_string(), 2, 105)]
+    );
+    assert!(long_functions(&planted, 200).is_empty());
+}

@@ -163,61 +163,73 @@ pub fn read(
             });
         }
         first_sample.get_or_insert(index);
-        let number = |c: usize| -> Result<f64, SampleTableError> {
-            let cell = &record[c];
-            if cell.is_empty() {
-                return Ok(f64::NAN);
-            }
-            cell.parse().map_err(|_| SampleTableError::Number {
-                line,
-                column: c + 1,
-                cell: cell.to_string(),
-            })
-        };
-        let deviations = (1..=tolerances)
-            .map(number)
-            .collect::<Result<Vec<_>, _>>()?;
-        let values = (1 + tolerances..1 + tolerances + items)
-            .map(number)
-            .collect::<Result<Vec<_>, _>>()?;
-        let v = 1 + tolerances + items + 1;
-        let letters = &record[v];
-        if letters.chars().count() != items {
-            return Err(SampleTableError::VerdictCount {
-                line,
-                letters: letters.to_string(),
-                found: letters.chars().count(),
-                expected: items,
-            });
-        }
-        let verdicts = letters
-            .chars()
-            .map(|c| match c {
-                'P' => Ok(Verdict::Pass),
-                'F' => Ok(Verdict::Fail),
-                '-' => Ok(Verdict::NotComputed),
-                letter => Err(SampleTableError::Verdict { line, letter }),
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let invalid = (!record[v + 1].is_empty()).then(|| record[v + 1].to_string());
-        let sample = Sample {
-            deviations,
-            values,
-            verdicts,
-            invalid,
-        };
-        let pass = &record[v - 1];
-        if pass != sample.passes().to_string() {
-            return Err(SampleTableError::Pass {
-                line,
-                pass: pass.to_string(),
-                letters: letters.to_string(),
-            });
-        }
+        let sample = read_row(&record, line, tolerances, items)?;
         samples.push(sample);
     }
     Ok(SampleTable {
         first_sample: first_sample.unwrap_or(0),
         samples,
     })
+}
+
+/// One row's sample: its deviations, values (empty: not computed), verdicts and why it
+/// made no valve, checked against its `pass` cell.
+fn read_row(
+    record: &csv::StringRecord,
+    line: usize,
+    tolerances: usize,
+    items: usize,
+) -> Result<Sample, SampleTableError> {
+    let number = |c: usize| -> Result<f64, SampleTableError> {
+        let cell = &record[c];
+        if cell.is_empty() {
+            return Ok(f64::NAN);
+        }
+        cell.parse().map_err(|_| SampleTableError::Number {
+            line,
+            column: c + 1,
+            cell: cell.to_string(),
+        })
+    };
+    let deviations = (1..=tolerances)
+        .map(number)
+        .collect::<Result<Vec<_>, _>>()?;
+    let values = (1 + tolerances..1 + tolerances + items)
+        .map(number)
+        .collect::<Result<Vec<_>, _>>()?;
+    let v = 1 + tolerances + items + 1;
+    let letters = &record[v];
+    if letters.chars().count() != items {
+        return Err(SampleTableError::VerdictCount {
+            line,
+            letters: letters.to_string(),
+            found: letters.chars().count(),
+            expected: items,
+        });
+    }
+    let verdicts = letters
+        .chars()
+        .map(|c| match c {
+            'P' => Ok(Verdict::Pass),
+            'F' => Ok(Verdict::Fail),
+            '-' => Ok(Verdict::NotComputed),
+            letter => Err(SampleTableError::Verdict { line, letter }),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let invalid = (!record[v + 1].is_empty()).then(|| record[v + 1].to_string());
+    let sample = Sample {
+        deviations,
+        values,
+        verdicts,
+        invalid,
+    };
+    let pass = &record[v - 1];
+    if pass != sample.passes().to_string() {
+        return Err(SampleTableError::Pass {
+            line,
+            pass: pass.to_string(),
+            letters: letters.to_string(),
+        });
+    }
+    Ok(sample)
 }

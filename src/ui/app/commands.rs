@@ -41,24 +41,8 @@ impl DesignerApp {
             Command::ExportCsv => {
                 self.ask_file(Purpose::ExportCurves, Some(format!("{stem}-curves.csv")));
             }
-            Command::Undo => {
-                let mark = self.tolerance_apply_mark.take();
-                if self.explore.tolerances_before_apply.is_some()
-                    && mark.as_ref() == Some(&self.store.design)
-                {
-                    // The apply of the allocated tolerances is the last edit.
-                    self.apply_now(ui, Command::Explore(ExploreAction::UndoTolerances));
-                } else if let Some(d) = self.store.history.undo(&self.store.design) {
-                    self.store.design = d;
-                    self.info("undo");
-                }
-            }
-            Command::Redo => {
-                if let Some(d) = self.store.history.redo(&self.store.design) {
-                    self.store.design = d;
-                    self.info("redo");
-                }
-            }
+            Command::Undo => self.undo(ui),
+            Command::Redo => self.redo(),
             Command::SetReference(choice) => {
                 if let Err(e) = self.set_reference(&choice) {
                     self.fail(e.to_string());
@@ -70,16 +54,8 @@ impl DesignerApp {
             Command::CancelCompare => self.tools.compare.cancel("cancelled"),
             Command::PickReferenceCsv => self.ask_file(Purpose::ReferenceCsv, None),
             Command::Pin => self.pin(),
-            Command::ShowPin(k, visible) => {
-                if let Some(p) = self.store.pins.get_mut(k) {
-                    p.visible = visible;
-                }
-            }
-            Command::RenamePin(k, name) => {
-                if let Some(p) = self.store.pins.get_mut(k) {
-                    p.name = name;
-                }
-            }
+            Command::ShowPin(k, visible) => self.edit_pin(k, |p| p.visible = visible),
+            Command::RenamePin(k, name) => self.edit_pin(k, |p| p.name = name),
             Command::RemovePin(k) => {
                 if k < self.store.pins.len() {
                     self.store.pins.remove(k);
@@ -87,131 +63,24 @@ impl DesignerApp {
             }
             Command::StartSweep => self.start_sweep(),
             Command::CancelSweep => self.tools.sweep.cancel("cancelled"),
-            Command::StartBoundary => {
-                if self.store.errors.is_some() {
-                    self.fail("fix the invalid values before the boundary search");
-                } else {
-                    self.tools
-                        .boundary
-                        .start_search(&self.store.design, self.wake.clone());
-                }
-            }
+            Command::StartBoundary => self.start_boundary(),
             Command::CancelBoundary => self.tools.boundary.cancel("cancelled"),
-            Command::StartStability => {
-                if self.store.errors.is_some() {
-                    self.fail("fix the invalid values before the stability matrix");
-                } else {
-                    self.tools.stability_run = 0;
-                    self.tools
-                        .stability
-                        .start_matrix(&self.store.design, self.wake.clone());
-                }
-            }
+            Command::StartStability => self.start_stability(),
             Command::CancelStability => self.tools.stability.cancel("cancelled"),
-            Command::FindToPass => {
-                if self.store.errors.is_some() {
-                    self.fail("fix the invalid values before searching what would pass");
-                } else {
-                    let inputs = crate::ui::panels::to_pass::to_pass_inputs(&self.store);
-                    self.tools
-                        .to_pass
-                        .start_search(&self.store.design, inputs, self.wake.clone());
-                }
-            }
+            Command::FindToPass => self.start_to_pass(),
             Command::CancelToPass => self.tools.to_pass.cancel("cancelled"),
             Command::SelectStabilityRun(k) => self.tools.stability_run = k,
-            Command::ShowCorners(shown) => {
-                self.tools.corners_shown = shown;
-                if !shown {
-                    self.tools.corners.cancel("hidden");
-                    self.tools.corners.started_for = None;
-                }
-            }
+            Command::ShowCorners(shown) => self.show_corners(shown),
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
-            Command::ToggleRecording => {
-                if self.recorder.is_some() {
-                    self.stop_recording();
-                } else {
-                    let url = self.store.settings.recording.viewer_url.clone();
-                    let stream = self.store.settings.recording.stream.then_some(url.as_str());
-                    self.start_recording(stream);
-                }
-            }
-            Command::SaveSession => {
-                if self.recorder.is_some() {
-                    self.ask_file(Purpose::SaveSession, Some("session.rrd".into()));
-                } else {
-                    self.fail(
-                        "no session is being recorded: Record session (Recording menu) starts one",
-                    );
-                }
-            }
-            Command::Limits(spec_panel::LimitsAction::Apply(limits)) => self.set_limits(*limits),
-            Command::Limits(spec_panel::LimitsAction::Save) => {
-                self.ask_file(Purpose::SaveLimits, Some("spec-limits.toml".into()));
-            }
-            Command::Limits(spec_panel::LimitsAction::Load) => {
-                self.ask_file(Purpose::LoadLimits, None);
-            }
+            Command::ToggleRecording => self.toggle_recording(),
+            Command::SaveSession => self.ask_save_session(),
+            Command::Limits(a) => self.limits_action(a),
             Command::SetFileDialogs(backend) => {
                 self.dialogs.backend = backend;
                 self.store.settings.file_dialogs = backend;
             }
-            Command::Explore(ExploreAction::Run(request)) => {
-                self.start_explore(|explore, design, context, wake| {
-                    explore.start(*request, design, context, wake);
-                });
-            }
-            Command::Explore(ExploreAction::Allocate(request)) => {
-                self.start_explore(|explore, design, context, wake| {
-                    explore.start_allocation(*request, design, context, wake);
-                });
-            }
-            Command::Explore(ExploreAction::CancelAllocation) => {
-                self.tools.explore.cancel_allocation();
-            }
-            Command::Explore(ExploreAction::ApplyTolerances(set)) => {
-                let before = std::mem::replace(&mut self.explore.tolerances, *set);
-                self.explore.tolerances_before_apply = Some(before);
-                self.tolerance_apply_mark = Some(self.store.design.clone());
-                self.info(
-                    "applied the allocated tolerances (Ctrl+Z or Undo apply restores the previous ones)",
-                );
-            }
-            Command::Explore(ExploreAction::UndoTolerances) => {
-                self.tolerance_apply_mark = None;
-                if let Some(before) = self.explore.tolerances_before_apply.take() {
-                    self.explore.tolerances = before;
-                    self.info("restored the tolerances from before the apply");
-                }
-            }
-            Command::Explore(ExploreAction::SaveTolerances) => {
-                self.ask_file(Purpose::SaveTolerances, Some("tolerances.toml".into()));
-            }
-            Command::Explore(ExploreAction::OpenTolerances) => {
-                self.ask_file(Purpose::OpenTolerances, None);
-            }
-            Command::Explore(ExploreAction::Cancel(tool)) => self.tools.explore.cancel(tool),
+            Command::Explore(a) => self.explore_action(a),
             Command::ApplyResult(result) => self.apply_result(*result),
-            Command::Explore(ExploreAction::Apply(tool, result)) => {
-                let computed_for = self
-                    .tools
-                    .explore
-                    .computed_for(tool)
-                    .unwrap_or(&self.store.design)
-                    .clone();
-                self.apply_result(crate::ui::apply::DesignResult {
-                    tool: tool.noun(),
-                    computed_for,
-                    result: *result,
-                });
-            }
-            Command::Explore(ExploreAction::ExportCsv(tool)) => {
-                self.ask_file(Purpose::ExploreCsv(tool), Some("results.csv".into()));
-            }
-            Command::Explore(ExploreAction::ImportDoeResults) => {
-                self.ask_file(Purpose::DoeResults, None);
-            }
             Command::SetDesign(d) => {
                 self.store.design = *d;
                 // Computed on the next frame (the design panel's edits are applied before
@@ -229,30 +98,12 @@ impl DesignerApp {
             Command::SetSweep(s) => self.store.settings.sweep = s,
             Command::SetDesignPanel(p) => self.store.settings.panel = p,
             Command::Hover(x) => self.store.cursor_pct = x.clamp(-100.0, 100.0),
-            Command::Bench(BenchAction::Load) => self.ask_file(Purpose::MeasuredCsv, None),
+            Command::Bench(a) => self.bench_action(a),
             Command::FlowTest(FlowTestAction::Load) => self.ask_file(Purpose::FlowTestCsv, None),
             Command::ServoBench(a) => self.servo_bench(a),
             Command::StopJobs => {
                 self.tools.stop_all();
                 self.info("stopping every running tool: the last results stay");
-            }
-            Command::Bench(BenchAction::RunFit(params, accuracy)) => {
-                let wake = self.wake.clone();
-                self.tools
-                    .bench
-                    .start_fit(&self.store.design, params, accuracy, wake);
-            }
-            Command::Bench(BenchAction::CancelFit) => self.tools.bench.cancel_fit(),
-            Command::Bench(BenchAction::ApplyFit) => self.apply_fit(),
-            Command::Bench(BenchAction::Calibrate(metrology)) => {
-                self.tools.bench.calibrate(metrology);
-            }
-            Command::Bench(BenchAction::Campaign(options)) => {
-                let wake = self.wake.clone();
-                self.tools.bench.start_campaign(*options, wake);
-            }
-            Command::Bench(BenchAction::AddStep(metrology)) => {
-                self.tools.bench.add_step(metrology);
             }
             Command::PickTemplate => self.ask_file(Purpose::Template, None),
             Command::ShippedTemplate => self.set_template(TemplateChoice::Shipped),
@@ -261,23 +112,223 @@ impl DesignerApp {
                 self.store.measured_bode = None;
                 self.store.measured_bode_path = None;
             }
-            Command::TemplateLowerFromMeasured => match self.store.measured_bode_path.clone() {
-                Some(measured) => {
-                    let base = self.store.settings.closed_loop.template.base().clone();
-                    self.set_template(TemplateChoice::LowerFromMeasured {
-                        base: Box::new(base),
-                        measured,
-                    });
+            Command::TemplateLowerFromMeasured => self.template_lower_from_measured(),
+            Command::Quit => self.quit(ui),
+        }
+    }
+
+    /// Edit → Undo: the allocated tolerances' apply first while it is the last edit.
+    fn undo(&mut self, ui: &Ui) {
+        let mark = self.tolerance_apply_mark.take();
+        if self.explore.tolerances_before_apply.is_some()
+            && mark.as_ref() == Some(&self.store.design)
+        {
+            // The apply of the allocated tolerances is the last edit.
+            self.apply_now(ui, Command::Explore(ExploreAction::UndoTolerances));
+        } else if let Some(d) = self.store.history.undo(&self.store.design) {
+            self.store.design = d;
+            self.info("undo");
+        }
+    }
+
+    /// Changes pin `k` (nothing when there is no such pin).
+    fn edit_pin(&mut self, k: usize, edit: impl FnOnce(&mut crate::ui::plots::Pin)) {
+        if let Some(p) = self.store.pins.get_mut(k) {
+            edit(p);
+        }
+    }
+
+    /// Edit → Redo.
+    fn redo(&mut self) {
+        if let Some(d) = self.store.history.redo(&self.store.design) {
+            self.store.design = d;
+            self.info("redo");
+        }
+    }
+
+    /// Starts the reachable domain's boundary search (not on invalid values).
+    fn start_boundary(&mut self) {
+        if self.store.errors.is_some() {
+            self.fail("fix the invalid values before the boundary search");
+        } else {
+            self.tools
+                .boundary
+                .start_search(&self.store.design, self.wake.clone());
+        }
+    }
+
+    /// Starts the stability matrix (not on invalid values).
+    fn start_stability(&mut self) {
+        if self.store.errors.is_some() {
+            self.fail("fix the invalid values before the stability matrix");
+        } else {
+            self.tools.stability_run = 0;
+            self.tools
+                .stability
+                .start_matrix(&self.store.design, self.wake.clone());
+        }
+    }
+
+    /// Starts the search for what would pass (not on invalid values).
+    fn start_to_pass(&mut self) {
+        if self.store.errors.is_some() {
+            self.fail("fix the invalid values before searching what would pass");
+        } else {
+            let inputs = crate::ui::panels::to_pass::to_pass_inputs(&self.store);
+            self.tools
+                .to_pass
+                .start_search(&self.store.design, inputs, self.wake.clone());
+        }
+    }
+
+    /// Shows (and keeps computing) the sheet at the temperature corners, or hides it.
+    fn show_corners(&mut self, shown: bool) {
+        self.tools.corners_shown = shown;
+        if !shown {
+            self.tools.corners.cancel("hidden");
+            self.tools.corners.started_for = None;
+        }
+    }
+
+    /// Recording → Record session / Stop recording.
+    fn toggle_recording(&mut self) {
+        if self.recorder.is_some() {
+            self.stop_recording();
+        } else {
+            let url = self.store.settings.recording.viewer_url.clone();
+            let stream = self.store.settings.recording.stream.then_some(url.as_str());
+            self.start_recording(stream);
+        }
+    }
+
+    /// Recording → Save session recording… (only while one is recorded).
+    fn ask_save_session(&mut self) {
+        if self.recorder.is_some() {
+            self.ask_file(Purpose::SaveSession, Some("session.rrd".into()));
+        } else {
+            self.fail("no session is being recorded: Record session (Recording menu) starts one");
+        }
+    }
+
+    /// Bode → Lower limit from measured: the template in force, its lower limit from the
+    /// measured frequency response.
+    fn template_lower_from_measured(&mut self) {
+        match self.store.measured_bode_path.clone() {
+            Some(measured) => {
+                let base = self.store.settings.closed_loop.template.base().clone();
+                self.set_template(TemplateChoice::LowerFromMeasured {
+                    base: Box::new(base),
+                    measured,
+                });
+            }
+            None => self.fail("no measured frequency response loaded"),
+        }
+    }
+
+    /// File → Quit, asking first about unsaved edits.
+    fn quit(&mut self, ui: &Ui) {
+        if self.unsaved() && !self.allow_close {
+            self.pending = Some(Pending::Close);
+        } else {
+            self.allow_close = true;
+            ui.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    /// The Exploration tab's actions.
+    fn explore_action(&mut self, action: ExploreAction) {
+        match action {
+            ExploreAction::Run(request) => {
+                self.start_explore(|explore, design, context, wake| {
+                    explore.start(*request, design, context, wake);
+                });
+            }
+            ExploreAction::Allocate(request) => {
+                self.start_explore(|explore, design, context, wake| {
+                    explore.start_allocation(*request, design, context, wake);
+                });
+            }
+            ExploreAction::CancelAllocation => {
+                self.tools.explore.cancel_allocation();
+            }
+            ExploreAction::ApplyTolerances(set) => {
+                let before = std::mem::replace(&mut self.explore.tolerances, *set);
+                self.explore.tolerances_before_apply = Some(before);
+                self.tolerance_apply_mark = Some(self.store.design.clone());
+                self.info(
+                "applied the allocated tolerances (Ctrl+Z or Undo apply restores the previous ones)",
+            );
+            }
+            ExploreAction::UndoTolerances => {
+                self.tolerance_apply_mark = None;
+                if let Some(before) = self.explore.tolerances_before_apply.take() {
+                    self.explore.tolerances = before;
+                    self.info("restored the tolerances from before the apply");
                 }
-                None => self.fail("no measured frequency response loaded"),
-            },
-            Command::Quit => {
-                if self.unsaved() && !self.allow_close {
-                    self.pending = Some(Pending::Close);
-                } else {
-                    self.allow_close = true;
-                    ui.send_viewport_cmd(egui::ViewportCommand::Close);
-                }
+            }
+            ExploreAction::SaveTolerances => {
+                self.ask_file(Purpose::SaveTolerances, Some("tolerances.toml".into()));
+            }
+            ExploreAction::OpenTolerances => {
+                self.ask_file(Purpose::OpenTolerances, None);
+            }
+            ExploreAction::Cancel(tool) => self.tools.explore.cancel(tool),
+            ExploreAction::Apply(tool, result) => {
+                let computed_for = self
+                    .tools
+                    .explore
+                    .computed_for(tool)
+                    .unwrap_or(&self.store.design)
+                    .clone();
+                self.apply_result(crate::ui::apply::DesignResult {
+                    tool: tool.noun(),
+                    computed_for,
+                    result: *result,
+                });
+            }
+            ExploreAction::ExportCsv(tool) => {
+                self.ask_file(Purpose::ExploreCsv(tool), Some("results.csv".into()));
+            }
+            ExploreAction::ImportDoeResults => {
+                self.ask_file(Purpose::DoeResults, None);
+            }
+        }
+    }
+
+    /// The Test bench tab's actions (the curve fit, the grinding assistant, the campaign).
+    fn bench_action(&mut self, action: BenchAction) {
+        match action {
+            BenchAction::Load => self.ask_file(Purpose::MeasuredCsv, None),
+            BenchAction::RunFit(params, accuracy) => {
+                let wake = self.wake.clone();
+                self.tools
+                    .bench
+                    .start_fit(&self.store.design, params, accuracy, wake);
+            }
+            BenchAction::CancelFit => self.tools.bench.cancel_fit(),
+            BenchAction::ApplyFit => self.apply_fit(),
+            BenchAction::Calibrate(metrology) => {
+                self.tools.bench.calibrate(metrology);
+            }
+            BenchAction::Campaign(options) => {
+                let wake = self.wake.clone();
+                self.tools.bench.start_campaign(*options, wake);
+            }
+            BenchAction::AddStep(metrology) => {
+                self.tools.bench.add_step(metrology);
+            }
+        }
+    }
+
+    /// The spec limits editor's actions.
+    fn limits_action(&mut self, action: spec_panel::LimitsAction) {
+        match action {
+            spec_panel::LimitsAction::Apply(limits) => self.set_limits(*limits),
+            spec_panel::LimitsAction::Save => {
+                self.ask_file(Purpose::SaveLimits, Some("spec-limits.toml".into()));
+            }
+            spec_panel::LimitsAction::Load => {
+                self.ask_file(Purpose::LoadLimits, None);
             }
         }
     }
