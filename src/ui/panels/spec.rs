@@ -94,207 +94,7 @@ impl LimitsEditor {
             .default_open(false)
             .show(ui, |ui| {
                 let d = draft.get_or_insert_with(|| limits.clone());
-                let mut changed = false;
-                egui::Grid::new("limits-grid")
-                    .num_columns(2)
-                    .show(ui, |ui| {
-                        let mut row = |ui: &mut Ui, label: &str, v: &mut f64, unit: &str| {
-                            let l = ui.label(label);
-                            changed |= ui
-                                .add(
-                                    egui::DragValue::new(v)
-                                        .speed(0.1)
-                                        .suffix(unit)
-                                        .max_decimals(3),
-                                )
-                                .labelled_by(l.id)
-                                .changed();
-                            ui.end_row();
-                        };
-                        row(
-                            ui,
-                            "no-load speed min",
-                            &mut d.no_load_speed_min_mm_s,
-                            " mm/s",
-                        );
-                        row(
-                            ui,
-                            "no-load speed max",
-                            &mut d.no_load_speed_max_mm_s,
-                            " mm/s",
-                        );
-                        row(
-                            ui,
-                            "no-load speed target",
-                            &mut d.no_load_speed_target_mm_s,
-                            " mm/s",
-                        );
-                        row(ui, "dead stroke max", &mut d.dead_stroke_max_mm, " mm");
-                        row(
-                            ui,
-                            "dead band flow threshold",
-                            &mut d.dead_stroke_threshold_pct,
-                            " % of max |Q_L|",
-                        );
-                        row(
-                            ui,
-                            "dead band speed threshold",
-                            &mut d.dead_stroke_speed_mm_s,
-                            " mm/s",
-                        );
-                        row(
-                            ui,
-                            "mixability |Δv| max",
-                            &mut d.mixability_max_mm_s,
-                            " mm/s",
-                        );
-                        row(
-                            ui,
-                            "reversibility ext min",
-                            &mut d.reversibility_extension_min_dan,
-                            " daN",
-                        );
-                        row(
-                            ui,
-                            "reversibility ret min",
-                            &mut d.reversibility_retraction_min_dan,
-                            " daN",
-                        );
-                        row(
-                            ui,
-                            "small amplitude min",
-                            &mut d.small_amplitude_min_pct,
-                            " %",
-                        );
-                        row(
-                            ui,
-                            "small amplitude max",
-                            &mut d.small_amplitude_max_pct,
-                            " %",
-                        );
-                        row(
-                            ui,
-                            "internal leakage max",
-                            &mut d.leakage_max_l_min,
-                            " L/min",
-                        );
-                        row(
-                            ui,
-                            "seized consumption max",
-                            &mut d.seized_consumption_max_l_min,
-                            " L/min",
-                        );
-                        row(
-                            ui,
-                            "desync at the lever max",
-                            &mut d.desync_lever_max_um,
-                            " µm",
-                        );
-                        row(
-                            ui,
-                            "one-body reversibility ext min",
-                            &mut d.one_body_reversibility_extension_min_dan,
-                            " daN",
-                        );
-                        row(
-                            ui,
-                            "one-body reversibility ret min",
-                            &mut d.one_body_reversibility_retraction_min_dan,
-                            " daN",
-                        );
-                        row(ui, "oil temperature min", &mut d.temperature_min_c, " °C");
-                        row(ui, "oil temperature max", &mut d.temperature_max_c, " °C");
-                        row(
-                            ui,
-                            "one body failed: maximum load",
-                            &mut d.one_body_max_load_dan,
-                            " daN",
-                        );
-                        row(
-                            ui,
-                            "one body failed: speed ratio min",
-                            &mut d.one_body_speed_ratio_min,
-                            "",
-                        );
-                        row(
-                            ui,
-                            "one body failed: speed ratio max",
-                            &mut d.one_body_speed_ratio_max,
-                            "",
-                        );
-                        row(ui, "end stops' rating", &mut d.end_stop_rating_dan, " daN");
-                        row(ui, "pump flow", &mut d.pump_flow_l_min, " L/min");
-                        row(
-                            ui,
-                            "speed left each other servo min",
-                            &mut d.pump_speed_min_mm_s,
-                            " mm/s",
-                        );
-                        row(ui, "input load max", &mut d.input_load_max_n, " N");
-                        row(ui, "%pilot min", &mut d.pilot_min_pct, " %");
-                        ui.strong("manufacturing rules (warnings)");
-                        ui.end_row();
-                        let m = &mut d.manufacturing;
-                        row(
-                            ui,
-                            "sharp edge: radius max",
-                            &mut m.sharp_edge_max_um,
-                            " µm",
-                        );
-                        row(
-                            ui,
-                            "lapping clearance min",
-                            &mut m.lapping_clearance_min_um,
-                            " µm",
-                        );
-                        row(
-                            ui,
-                            "lapping clearance max",
-                            &mut m.lapping_clearance_max_um,
-                            " µm",
-                        );
-                        row(
-                            ui,
-                            "restriction diameter step",
-                            &mut m.restriction_step_mm,
-                            " mm",
-                        );
-                        let l = ui.label("servos per pump");
-                        changed |= ui
-                            .add(egui::DragValue::new(&mut d.servos_per_pump).range(2..=20))
-                            .labelled_by(l.id)
-                            .changed();
-                        ui.end_row();
-                        let l = ui.label("slots per edge max");
-                        changed |= ui
-                            .add(egui::DragValue::new(&mut m.slot_count_max).range(1..=16))
-                            .labelled_by(l.id)
-                            .changed();
-                        ui.end_row();
-                        let l = ui.label("bodies");
-                        changed |= ui
-                            .add(egui::DragValue::new(&mut d.bodies).range(1..=4))
-                            .labelled_by(l.id)
-                            .on_hover_text("bodies of the tandem jack the 2-body items add up")
-                            .changed();
-                        ui.end_row();
-                        changed |= optional_limit(
-                            ui,
-                            "seized consumption measured",
-                            "the pump budget takes the bench's figure in place of the computed \
-                             seized consumption (the study's §4.5.2: 4.7 L/min at σ 1.25 mm)",
-                            &mut d.seized_consumption_measured_l_min,
-                            (4.7, 20.0),
-                        );
-                        changed |= optional_limit(
-                            ui,
-                            "rated flow min",
-                            "a limit on Q_N at 70 bar; without one the row is INFO (the catalogue \
-                             figure)",
-                            &mut d.rated_flow_min_l_min,
-                            (5.0, 100.0),
-                        );
-                    });
+                let changed = limits_grid(ui, d);
                 if changed {
                     match d.validate() {
                         Ok(()) => {
@@ -472,5 +272,207 @@ fn optional_limit(
         *value = None;
     }
     ui.end_row();
+    changed
+}
+
+/// A limit edited as a plain number: its label, its field, its unit.
+type LimitRow = (&'static str, fn(&mut SpecLimits) -> &mut f64, &'static str);
+
+/// The limits of the sheet's items, in the editor's order.
+const LIMIT_ROWS: [LimitRow; 26] = [
+    (
+        "no-load speed min",
+        |d| &mut d.no_load_speed_min_mm_s,
+        " mm/s",
+    ),
+    (
+        "no-load speed max",
+        |d| &mut d.no_load_speed_max_mm_s,
+        " mm/s",
+    ),
+    (
+        "no-load speed target",
+        |d| &mut d.no_load_speed_target_mm_s,
+        " mm/s",
+    ),
+    ("dead stroke max", |d| &mut d.dead_stroke_max_mm, " mm"),
+    (
+        "dead band flow threshold",
+        |d| &mut d.dead_stroke_threshold_pct,
+        " % of max |Q_L|",
+    ),
+    (
+        "dead band speed threshold",
+        |d| &mut d.dead_stroke_speed_mm_s,
+        " mm/s",
+    ),
+    (
+        "mixability |Δv| max",
+        |d| &mut d.mixability_max_mm_s,
+        " mm/s",
+    ),
+    (
+        "reversibility ext min",
+        |d| &mut d.reversibility_extension_min_dan,
+        " daN",
+    ),
+    (
+        "reversibility ret min",
+        |d| &mut d.reversibility_retraction_min_dan,
+        " daN",
+    ),
+    (
+        "small amplitude min",
+        |d| &mut d.small_amplitude_min_pct,
+        " %",
+    ),
+    (
+        "small amplitude max",
+        |d| &mut d.small_amplitude_max_pct,
+        " %",
+    ),
+    (
+        "internal leakage max",
+        |d| &mut d.leakage_max_l_min,
+        " L/min",
+    ),
+    (
+        "seized consumption max",
+        |d| &mut d.seized_consumption_max_l_min,
+        " L/min",
+    ),
+    (
+        "desync at the lever max",
+        |d| &mut d.desync_lever_max_um,
+        " µm",
+    ),
+    (
+        "one-body reversibility ext min",
+        |d| &mut d.one_body_reversibility_extension_min_dan,
+        " daN",
+    ),
+    (
+        "one-body reversibility ret min",
+        |d| &mut d.one_body_reversibility_retraction_min_dan,
+        " daN",
+    ),
+    ("oil temperature min", |d| &mut d.temperature_min_c, " °C"),
+    ("oil temperature max", |d| &mut d.temperature_max_c, " °C"),
+    (
+        "one body failed: maximum load",
+        |d| &mut d.one_body_max_load_dan,
+        " daN",
+    ),
+    (
+        "one body failed: speed ratio min",
+        |d| &mut d.one_body_speed_ratio_min,
+        "",
+    ),
+    (
+        "one body failed: speed ratio max",
+        |d| &mut d.one_body_speed_ratio_max,
+        "",
+    ),
+    ("end stops' rating", |d| &mut d.end_stop_rating_dan, " daN"),
+    ("pump flow", |d| &mut d.pump_flow_l_min, " L/min"),
+    (
+        "speed left each other servo min",
+        |d| &mut d.pump_speed_min_mm_s,
+        " mm/s",
+    ),
+    ("input load max", |d| &mut d.input_load_max_n, " N"),
+    ("%pilot min", |d| &mut d.pilot_min_pct, " %"),
+];
+
+/// The shop's manufacturing rules (SPEC §16), edited with the limits.
+const MANUFACTURING_ROWS: [LimitRow; 4] = [
+    (
+        "sharp edge: radius max",
+        |d| &mut d.manufacturing.sharp_edge_max_um,
+        " µm",
+    ),
+    (
+        "lapping clearance min",
+        |d| &mut d.manufacturing.lapping_clearance_min_um,
+        " µm",
+    ),
+    (
+        "lapping clearance max",
+        |d| &mut d.manufacturing.lapping_clearance_max_um,
+        " µm",
+    ),
+    (
+        "restriction diameter step",
+        |d| &mut d.manufacturing.restriction_step_mm,
+        " mm",
+    ),
+];
+
+/// One number row of the grid, labelled for the accessibility tree; true when changed.
+fn number_row(ui: &mut Ui, label: &str, v: &mut f64, unit: &str) -> bool {
+    let l = ui.label(label);
+    let changed = ui
+        .add(
+            egui::DragValue::new(v)
+                .speed(0.1)
+                .suffix(unit)
+                .max_decimals(3),
+        )
+        .labelled_by(l.id)
+        .changed();
+    ui.end_row();
+    changed
+}
+
+/// The editable limits' grid, one row per limit with its unit; true when one changed.
+fn limits_grid(ui: &mut Ui, d: &mut SpecLimits) -> bool {
+    let mut changed = false;
+    egui::Grid::new("limits-grid")
+        .num_columns(2)
+        .show(ui, |ui| {
+            for (label, field, unit) in LIMIT_ROWS {
+                changed |= number_row(ui, label, field(d), unit);
+            }
+            ui.strong("manufacturing rules (warnings)");
+            ui.end_row();
+            for (label, field, unit) in MANUFACTURING_ROWS {
+                changed |= number_row(ui, label, field(d), unit);
+            }
+            let l = ui.label("servos per pump");
+            changed |= ui
+                .add(egui::DragValue::new(&mut d.servos_per_pump).range(2..=20))
+                .labelled_by(l.id)
+                .changed();
+            ui.end_row();
+            let l = ui.label("slots per edge max");
+            changed |= ui
+                .add(egui::DragValue::new(&mut d.manufacturing.slot_count_max).range(1..=16))
+                .labelled_by(l.id)
+                .changed();
+            ui.end_row();
+            let l = ui.label("bodies");
+            changed |= ui
+                .add(egui::DragValue::new(&mut d.bodies).range(1..=4))
+                .labelled_by(l.id)
+                .on_hover_text("bodies of the tandem jack the 2-body items add up")
+                .changed();
+            ui.end_row();
+            changed |= optional_limit(
+                ui,
+                "seized consumption measured",
+                "the pump budget takes the bench's figure in place of the computed \
+                 seized consumption (the study's §4.5.2: 4.7 L/min at σ 1.25 mm)",
+                &mut d.seized_consumption_measured_l_min,
+                (4.7, 20.0),
+            );
+            changed |= optional_limit(
+                ui,
+                "rated flow min",
+                "a limit on Q_N at 70 bar; without one the row is INFO (the catalogue \
+                 figure)",
+                &mut d.rated_flow_min_l_min,
+                (5.0, 100.0),
+            );
+        });
     changed
 }
