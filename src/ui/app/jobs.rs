@@ -315,6 +315,53 @@ impl DesignerApp {
         }
     }
 
+    /// The redundancy stage's result and the reachable domain's, of `revision`: kept with
+    /// the results when they are still that revision's, their errors said on their tabs.
+    fn redundancy_stage(
+        &mut self,
+        revision: Revision,
+        result: Result<
+            Box<crate::analysis::redundancy::Redundancy>,
+            crate::analysis::redundancy::RedundancyError,
+        >,
+        reachable: Result<
+            Box<crate::ui::reachable_view::ReachableView>,
+            crate::analysis::redundancy::RedundancyError,
+        >,
+        elapsed: Duration,
+    ) {
+        self.redundancy_arrived = Some(revision);
+        self.store.timings.redundancy_ms = elapsed.as_secs_f64() * 1e3;
+        let Some(r) = self
+            .store
+            .results
+            .as_mut()
+            .filter(|r| r.revision == revision)
+        else {
+            return;
+        };
+        match reachable {
+            Ok(v) => {
+                r.reachable = Some((revision, *v));
+                self.store.reachable_message = None;
+            }
+            Err(e) => {
+                r.reachable = None;
+                self.store.reachable_message = Some(format!("reachable domain: {e}"));
+            }
+        }
+        match result {
+            Ok(red) => {
+                r.redundancy = Some((revision, *red));
+                self.store.redundancy_message = None;
+            }
+            Err(e) => {
+                r.redundancy = None;
+                self.store.redundancy_message = Some(format!("redundancy analysis: {e}"));
+            }
+        }
+    }
+
     /// Takes one finished stage: kept when it is of the current revision (the statics
     /// also when newer than the shown ones: the last valid result), dropped otherwise.
     pub(super) fn accept(&mut self, message: Published) {
@@ -367,38 +414,7 @@ impl DesignerApp {
                 result,
                 reachable,
                 elapsed,
-            } => {
-                self.redundancy_arrived = Some(revision);
-                self.store.timings.redundancy_ms = elapsed.as_secs_f64() * 1e3;
-                let Some(r) = self
-                    .store
-                    .results
-                    .as_mut()
-                    .filter(|r| r.revision == revision)
-                else {
-                    return;
-                };
-                match reachable {
-                    Ok(v) => {
-                        r.reachable = Some((revision, *v));
-                        self.store.reachable_message = None;
-                    }
-                    Err(e) => {
-                        r.reachable = None;
-                        self.store.reachable_message = Some(format!("reachable domain: {e}"));
-                    }
-                }
-                match result {
-                    Ok(red) => {
-                        r.redundancy = Some((revision, *red));
-                        self.store.redundancy_message = None;
-                    }
-                    Err(e) => {
-                        r.redundancy = None;
-                        self.store.redundancy_message = Some(format!("redundancy analysis: {e}"));
-                    }
-                }
-            }
+            } => self.redundancy_stage(revision, result, reachable, elapsed),
             Published::Marks {
                 revision,
                 marks,

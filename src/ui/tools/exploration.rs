@@ -255,9 +255,9 @@ impl Exploration {
         }
     }
 
-    /// Collects finished jobs; returns a one-line summary of each for the session log.
-    pub fn update(&mut self) -> Vec<(&'static str, String)> {
-        // The running Monte Carlo's result so far: the newest view its worker built.
+    /// The running Monte Carlo's result so far: the newest view its worker built (none
+    /// once no Monte Carlo runs).
+    fn take_growing(&mut self) {
         if let Some(slot) = &self.mc_growing_slot
             && let Ok(mut latest) = slot.lock()
             && let Some(view) = latest.take()
@@ -268,6 +268,11 @@ impl Exploration {
             self.mc_growing_slot = None;
             self.mc_growing = None;
         }
+    }
+
+    /// Collects finished jobs; returns a one-line summary of each for the session log.
+    pub fn update(&mut self) -> Vec<(&'static str, String)> {
+        self.take_growing();
         let mut done = Vec::new();
         macro_rules! collect {
             ($job:ident, $name:literal, $store:expr) => {
