@@ -196,6 +196,46 @@ pub struct Store {
 }
 
 impl Store {
+    /// A store on `design` (its file `path`, its last saved state `saved`) with
+    /// `settings`, nothing computed yet.
+    pub(crate) fn new(
+        design: Design,
+        saved: Option<Design>,
+        path: Option<PathBuf>,
+        settings: Settings,
+    ) -> Self {
+        Self {
+            history: History::new(design.clone()),
+            design,
+            saved,
+            path,
+            reference: Arc::new(crate::io::reference::default_reference()),
+            reference_error: None,
+            results: None,
+            errors: None,
+            revision: crate::ui::recompute::Revision::default(),
+            requested_design: None,
+            requested_inputs: None,
+            requested: None,
+            marks: None,
+            redundancy_message: None,
+            reachable_message: None,
+            spec_view: crate::ui::sheet_view::SpecView::default(),
+            spec_key: None,
+            pins: Vec::new(),
+            spec_items: Vec::new(),
+            manufacturing_warnings: Vec::new(),
+            jack_check: None,
+            template: Template::provisional_default(),
+            timings: Timings::default(),
+            cursor_pct: 20.0,
+            measured_bode: None,
+            measured_bode_path: None,
+            last_applied: None,
+            settings,
+        }
+    }
+
     /// What a tool's result is current against (the one Apply rule).
     #[must_use]
     pub fn baseline(&self) -> crate::ui::apply::Baseline<'_> {

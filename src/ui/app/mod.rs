@@ -223,40 +223,16 @@ impl DesignerApp {
         }
         dialogs.last_folder.clone_from(&settings.last_folder);
         let mut app = Self {
-            store: Store {
-                history: History::new(design.clone()),
+            store: Store::new(
                 design,
                 saved,
-                path: if restored.is_some() {
+                if restored.is_some() {
                     settings.path.clone()
                 } else {
                     None
                 },
-                reference: Arc::new(crate::io::reference::default_reference()),
-                reference_error: None,
-                results: None,
-                errors: None,
-                revision: crate::ui::recompute::Revision::default(),
-                requested_design: None,
-                requested_inputs: None,
-                requested: None,
-                marks: None,
-                redundancy_message: None,
-                reachable_message: None,
-                spec_view: spec_panel::SpecView::default(),
-                spec_key: None,
-                pins: Vec::new(),
-                spec_items: Vec::new(),
-                manufacturing_warnings: Vec::new(),
-                jack_check: None,
-                template: Template::provisional_default(),
-                timings: Timings::default(),
-                cursor_pct: 20.0,
-                measured_bode: None,
-                measured_bode_path: None,
-                last_applied: None,
                 settings,
-            },
+            ),
             tools: Tools::default(),
             pipeline: None,
             statics_finished: None,
