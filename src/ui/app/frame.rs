@@ -304,8 +304,8 @@ impl DesignerApp {
             commands.push(Command::StopJobs);
         }
     }
-
-    pub(super) fn central_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+    /// The error to show until dismissed, above the central view.
+    fn error_banner_ui(&mut self, ui: &mut Ui) {
         if let Some(e) = self.error_banner.clone() {
             egui::Frame::new()
                 .fill(ERROR.gamma_multiply(0.25))
@@ -319,6 +319,10 @@ impl DesignerApp {
                     });
                 });
         }
+    }
+
+    pub(super) fn central_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        self.error_banner_ui(ui);
         ui.horizontal_wrapped(|ui| {
             for (tab, name) in Tab::ALL {
                 ui.selectable_value(&mut self.store.settings.tab, tab, name);
@@ -360,18 +364,7 @@ impl DesignerApp {
             let h = ui.available_height();
             let full = (h - 10.0).max(200.0);
             match tab {
-                Tab::Overview => {
-                    let row = ((h - 24.0) / 2.0).max(160.0);
-                    ui.columns(2, |cols| {
-                        hovered = hovered.or(plots::speed_gain_ui(&mut cols[0], &inputs, row));
-                        plots::load_speed_ui(&mut cols[1], &inputs, row);
-                    });
-                    ui.columns(3, |cols| {
-                        hovered = hovered.or(plots::flow_gain_ui(&mut cols[0], &inputs, row));
-                        hovered = hovered.or(plots::pressure_gain_ui(&mut cols[1], &inputs, row));
-                        hovered = hovered.or(plots::leakage_ui(&mut cols[2], &inputs, row));
-                    });
-                }
+                Tab::Overview => hovered = overview_ui(ui, &inputs, h),
                 Tab::SpeedGain => hovered = plots::speed_gain_ui(ui, &inputs, full),
                 Tab::FlowGain => {
                     // The valve tab: the flow gain and the force at the input lever (E22).
@@ -568,4 +561,21 @@ impl DesignerApp {
             self.pending = Some(Pending::Close);
         }
     }
+}
+
+/// The Overview tab: the speed gain and the load/speed diagram above, the flow gain, the
+/// pressure gain and the leakage below; the opening under the pointer, if any.
+fn overview_ui(ui: &mut Ui, inputs: &PlotInputs<'_>, h: f32) -> Option<f64> {
+    let mut hovered = None;
+    let row = ((h - 24.0) / 2.0).max(160.0);
+    ui.columns(2, |cols| {
+        hovered = hovered.or(plots::speed_gain_ui(&mut cols[0], inputs, row));
+        plots::load_speed_ui(&mut cols[1], inputs, row);
+    });
+    ui.columns(3, |cols| {
+        hovered = hovered.or(plots::flow_gain_ui(&mut cols[0], inputs, row));
+        hovered = hovered.or(plots::pressure_gain_ui(&mut cols[1], inputs, row));
+        hovered = hovered.or(plots::leakage_ui(&mut cols[2], inputs, row));
+    });
+    hovered
 }
