@@ -40,68 +40,68 @@ impl DesignerApp {
         });
     }
 
+    /// The File menu: new, open, recent, presets, save, export, the dialogs, quit.
+    fn file_menu_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
+        if ui.button("New (default design)").clicked() {
+            commands.push(Command::New);
+        }
+        if ui
+            .add(egui::Button::new("Open…").shortcut_text(ui.ctx().format_shortcut(&OPEN)))
+            .clicked()
+        {
+            commands.push(Command::OpenDialog);
+        }
+        ui.menu_button("Open recent", |ui| {
+            if self.store.settings.recent.is_empty() {
+                ui.weak("no recent files");
+            }
+            for path in &self.store.settings.recent {
+                if ui.button(path.display().to_string()).clicked() {
+                    commands.push(Command::OpenPath(path.clone()));
+                }
+            }
+        });
+        ui.menu_button("Presets", |ui| {
+            for p in presets::PRESETS {
+                if ui.button(p.name).clicked() {
+                    commands.push(Command::LoadPreset(p.name.to_string()));
+                }
+            }
+        });
+        ui.separator();
+        if ui
+            .add(egui::Button::new("Save").shortcut_text(ui.ctx().format_shortcut(&SAVE)))
+            .clicked()
+        {
+            commands.push(Command::Save);
+        }
+        if ui
+            .add(egui::Button::new("Save as…").shortcut_text(ui.ctx().format_shortcut(&SAVE_AS)))
+            .clicked()
+        {
+            commands.push(Command::SaveAs);
+        }
+        if ui.button("Export curves as CSV…").clicked() {
+            commands.push(Command::ExportCsv);
+        }
+        ui.separator();
+        ui.menu_button("File dialogs", |ui| {
+            for (backend, label) in Backend::ALL {
+                if ui.radio(self.dialogs.backend == backend, label).clicked() {
+                    commands.push(Command::SetFileDialogs(backend));
+                }
+            }
+            ui.weak("the system picker needs an xdg desktop portal or zenity");
+        });
+        ui.separator();
+        if ui.button("Quit").clicked() {
+            commands.push(Command::Quit);
+        }
+    }
+
     pub(super) fn menu_ui(&mut self, ui: &mut Ui, commands: &mut Vec<Command>) {
         egui::MenuBar::new().ui(ui, |ui| {
-            ui.menu_button("File", |ui| {
-                if ui.button("New (default design)").clicked() {
-                    commands.push(Command::New);
-                }
-                if ui
-                    .add(egui::Button::new("Open…").shortcut_text(ui.ctx().format_shortcut(&OPEN)))
-                    .clicked()
-                {
-                    commands.push(Command::OpenDialog);
-                }
-                ui.menu_button("Open recent", |ui| {
-                    if self.store.settings.recent.is_empty() {
-                        ui.weak("no recent files");
-                    }
-                    for path in &self.store.settings.recent {
-                        if ui.button(path.display().to_string()).clicked() {
-                            commands.push(Command::OpenPath(path.clone()));
-                        }
-                    }
-                });
-                ui.menu_button("Presets", |ui| {
-                    for p in presets::PRESETS {
-                        if ui.button(p.name).clicked() {
-                            commands.push(Command::LoadPreset(p.name.to_string()));
-                        }
-                    }
-                });
-                ui.separator();
-                if ui
-                    .add(egui::Button::new("Save").shortcut_text(ui.ctx().format_shortcut(&SAVE)))
-                    .clicked()
-                {
-                    commands.push(Command::Save);
-                }
-                if ui
-                    .add(
-                        egui::Button::new("Save as…")
-                            .shortcut_text(ui.ctx().format_shortcut(&SAVE_AS)),
-                    )
-                    .clicked()
-                {
-                    commands.push(Command::SaveAs);
-                }
-                if ui.button("Export curves as CSV…").clicked() {
-                    commands.push(Command::ExportCsv);
-                }
-                ui.separator();
-                ui.menu_button("File dialogs", |ui| {
-                    for (backend, label) in Backend::ALL {
-                        if ui.radio(self.dialogs.backend == backend, label).clicked() {
-                            commands.push(Command::SetFileDialogs(backend));
-                        }
-                    }
-                    ui.weak("the system picker needs an xdg desktop portal or zenity");
-                });
-                ui.separator();
-                if ui.button("Quit").clicked() {
-                    commands.push(Command::Quit);
-                }
-            });
+            ui.menu_button("File", |ui| self.file_menu_ui(ui, commands));
             ui.menu_button("Edit", |ui| {
                 if ui
                     .add_enabled(
