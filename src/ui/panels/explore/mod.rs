@@ -224,6 +224,22 @@ impl ExplorePanel {
         }
         ui.separator();
         let rest = ui.available_height().min(height);
+        if let Some(a) = self.results_ui(ui, results, progress, (design, limits), rest) {
+            action = Some(a);
+        }
+        action.map(Command::Explore).into_iter().collect()
+    }
+
+    /// The shown tool's last result, drawn in `rest` points of height; what it asks for.
+    fn results_ui(
+        &mut self,
+        ui: &mut Ui,
+        results: &Exploration,
+        progress: Option<(usize, usize, &'static str)>,
+        (design, limits): (&crate::design::Design, &crate::analysis::SpecLimits),
+        rest: f32,
+    ) -> Option<ExploreAction> {
+        let mut action = None;
         match self.tool {
             Tool::PreDesign => {
                 if let Some(a) = results
@@ -287,7 +303,7 @@ impl ExplorePanel {
                 }
             }
         }
-        action.map(Command::Explore).into_iter().collect()
+        action
     }
 
     fn predesign_controls(&mut self, ui: &mut Ui) {
