@@ -294,8 +294,7 @@ impl DesignerApp {
             })
             .collect();
         ui.label(format!("running: {}", text.join(" · ")));
-        let stoppable = running.iter().any(|(name, _)| *name != "closed loop");
-        if stoppable
+        if self.tools.stoppable()
             && ui
                 .small_button("Stop jobs")
                 .on_hover_text("stop every running tool at its next step; the last results stay")

@@ -247,4 +247,8 @@ impl super::WindowTool for ClosedLoopState {
             r.job.cancel();
         }
     }
+    /// It follows the design: stopped, it would start again.
+    fn stoppable(&self) -> bool {
+        false
+    }
 }

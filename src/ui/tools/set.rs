@@ -98,11 +98,17 @@ impl Tools {
             .collect()
     }
 
+    /// True while a tool that *Stop jobs* stops runs.
+    #[must_use]
+    pub fn stoppable(&self) -> bool {
+        self.all().iter().any(|t| t.busy() && t.stoppable())
+    }
+
     /// Stops every running job (the status bar's *Stop*); the last results stay. The
     /// closed loop, which follows the design, is not stopped: it would restart.
     pub fn stop_all(&mut self) {
-        for t in self.all_mut().into_iter().skip(1) {
-            if t.busy() {
+        for t in self.all_mut() {
+            if t.busy() && t.stoppable() {
                 t.cancel();
             }
         }

@@ -48,12 +48,21 @@ pub trait WindowTool {
     fn progress(&self) -> Option<(usize, usize)>;
     /// Stops the running job at its next step; the last result stays.
     fn cancel(&mut self);
+    /// False for a tool that follows the window's inputs (the closed loop): *Stop jobs*
+    /// leaves it, since it would start again on the next frame.
+    fn stoppable(&self) -> bool {
+        true
+    }
 }
 
-/// The [`WindowTool`] of a [`crate::ui::worker::DesignTool`] that needs nothing on a poll
-/// but the design: collect a finished job, cancel one whose design changed.
+/// The [`WindowTool`] of a [`crate::ui::worker::DesignTool`]: a poll collects a finished
+/// job and cancels one whose design changed (`design_tool!(Ty)`), then, given
+/// `on_arrival = |tool| events`, says what a result that has just arrived tells the shell.
 macro_rules! design_tool {
     ($ty:ty) => {
+        $crate::ui::tools::design_tool!($ty, on_arrival = |_tool| Vec::new());
+    };
+    ($ty:ty, on_arrival = |$tool:ident| $events:expr) => {
         impl $crate::ui::tools::WindowTool for $ty {
             fn name(&self) -> &'static str {
                 self.what()
@@ -62,8 +71,12 @@ macro_rules! design_tool {
                 &mut self,
                 tick: &$crate::ui::tools::Tick<'_>,
             ) -> Vec<$crate::ui::tools::ToolEvent> {
-                self.update(tick.design);
-                Vec::new()
+                if self.update(tick.design) {
+                    let $tool = &mut *self;
+                    $events
+                } else {
+                    Vec::new()
+                }
             }
             fn busy(&self) -> bool {
                 self.running.is_some()

@@ -43,11 +43,9 @@ impl SweepState {
         });
     }
 
-    /// Collects a finished sweep (saying how many values made no valid geometry);
-    /// cancels it if `current` is not the design it started from.
-    pub fn update_sweep(&mut self, current: &Design) {
-        if self.update(current)
-            && let Some((_, r)) = &self.last
+    /// Says how many values of the sweep that has just arrived made no valid geometry.
+    fn note_skipped(&mut self) {
+        if let Some((_, r)) = &self.last
             && !r.skipped.is_empty()
         {
             self.message = Some(format!(
@@ -58,21 +56,10 @@ impl SweepState {
     }
 }
 
-impl super::WindowTool for SweepState {
-    fn name(&self) -> &'static str {
-        self.what()
-    }
-    fn poll(&mut self, tick: &super::Tick<'_>) -> Vec<super::ToolEvent> {
-        self.update_sweep(tick.design);
+super::design_tool!(
+    SweepState,
+    on_arrival = |tool| {
+        tool.note_skipped();
         Vec::new()
     }
-    fn busy(&self) -> bool {
-        self.running.is_some()
-    }
-    fn progress(&self) -> Option<(usize, usize)> {
-        DesignTool::progress(self)
-    }
-    fn cancel(&mut self) {
-        DesignTool::cancel(self, "stopped");
-    }
-}
+);

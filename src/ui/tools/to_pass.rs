@@ -100,25 +100,8 @@ impl ToPassState {
     }
 }
 
-impl super::WindowTool for ToPassState {
-    fn name(&self) -> &'static str {
-        self.what()
-    }
-    /// The search's result is joined by the sheet's rows: rebuilt when it arrives.
-    fn poll(&mut self, tick: &super::Tick<'_>) -> Vec<super::ToolEvent> {
-        if self.update(tick.design) {
-            vec![super::ToolEvent::SheetChanged]
-        } else {
-            Vec::new()
-        }
-    }
-    fn busy(&self) -> bool {
-        self.running.is_some()
-    }
-    fn progress(&self) -> Option<(usize, usize)> {
-        DesignTool::progress(self)
-    }
-    fn cancel(&mut self) {
-        DesignTool::cancel(self, "stopped");
-    }
-}
+// The search's result is joined by the sheet's rows: rebuilt when it arrives.
+super::design_tool!(
+    ToPassState,
+    on_arrival = |_tool| vec![super::ToolEvent::SheetChanged]
+);
