@@ -583,15 +583,11 @@ fn long_functions(text: &str, limit: usize) -> Vec<(String, usize, usize)> {
 }
 
 #[test]
-fn no_function_over_100_lines_outside_the_window() {
-    // Functions are split where a reader would name the parts. The window's (src/ui/)
-    // are the next step of this rule.
+fn no_function_over_100_lines() {
+    // Functions are split where a reader would name the parts, the window's too.
     let mut found = Vec::new();
     for f in rust_files(Path::new("src")) {
         let name = f.to_string_lossy().replace('\\', "/");
-        if name.starts_with("src/ui/") {
-            continue;
-        }
         let text = std::fs::read_to_string(&f).unwrap();
         for (func, line, n) in long_functions(&text, 100) {
             found.push(format!("{name}:{line}: fn {func}: {n} lines"));
