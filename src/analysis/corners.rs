@@ -79,6 +79,7 @@ pub fn corner_sheets(
         corners: false,
         allocation: None,
         to_pass: false,
+        base_study: None,
         ..options.clone()
     };
     let at = |t: f64| -> Result<(Statics, Option<ClosedLoopResult>), EvaluateError> {

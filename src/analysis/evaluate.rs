@@ -5,6 +5,7 @@
 use std::sync::atomic::AtomicUsize;
 
 use super::analyze::Analysis;
+use super::base_study::{BaseStudy, base_study};
 use super::corners::{self, CornerSheet};
 use super::dynamics::closed_loop::ClosedLoopResult;
 use super::dynamics::templates::Template;
@@ -33,6 +34,8 @@ pub struct Evaluation {
     pub manufacturing: Vec<RuleWarning>,
     /// The tolerance allocation, when asked for (SPEC §16).
     pub allocation: Option<Allocation>,
+    /// The base study, when asked for (SPEC §18.1).
+    pub base_study: Option<BaseStudy>,
 }
 
 /// The one workflow: [`statics`](super::statics()) (stage 1), then the closed loop against
@@ -90,6 +93,12 @@ pub fn evaluate(
         )?),
         None => None,
     };
+    let base_study = match &options.base_study {
+        Some(study) => Some(base_study(
+            design, reference, template, options, study, progress,
+        )?),
+        None => None,
+    };
     Ok(Evaluation {
         analysis,
         closed_loop,
@@ -97,5 +106,6 @@ pub fn evaluate(
         corners,
         manufacturing: options.analysis.limits.manufacturing.check(design),
         allocation,
+        base_study,
     })
 }

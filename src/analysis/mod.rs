@@ -14,6 +14,7 @@
 //! [`EvaluateOptions`] and [`Evaluation`], not a second pipeline.
 
 mod analyze;
+pub mod base_study;
 pub mod bench;
 pub mod compare;
 pub mod corners;

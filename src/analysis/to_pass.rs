@@ -173,6 +173,7 @@ fn partial_sheet(
         corners: false,
         allocation: None,
         to_pass: false,
+        base_study: None,
         ..options.clone()
     };
     let statics = statics(design, reference, &stage_options).ok()?;
@@ -304,6 +305,7 @@ pub fn find_to_pass(
         corners: false,
         allocation: None,
         to_pass: false,
+        base_study: None,
         ..options.clone()
     };
     for (k, id) in failing.iter().enumerate() {

@@ -33,6 +33,9 @@ pub struct EvaluateOptions {
     /// Also what would make each failing item pass (SPEC §18, [`to_pass`](super::to_pass)): each failing
     /// item's `to_pass`.
     pub to_pass: bool,
+    /// Also the base study (SPEC §18.1): the small base swept at S_max and σ, each base
+    /// through stages 1 and 2, and the rule's pick.
+    pub base_study: Option<super::base_study::BaseStudyOptions>,
 }
 
 impl EvaluateOptions {
@@ -50,6 +53,7 @@ impl EvaluateOptions {
             corners: false,
             allocation: None,
             to_pass: false,
+            base_study: None,
         }
     }
 }
@@ -86,6 +90,9 @@ pub enum EvaluateError {
     /// The search for what would pass was cancelled.
     #[error("what would pass: cancelled")]
     ToPassCancelled,
+    /// The base study was cancelled.
+    #[error("base study: cancelled")]
+    BaseStudyCancelled,
 }
 
 /// The closed-loop options of `design`: its `[dynamics]` model and parameters, the

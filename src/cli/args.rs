@@ -100,6 +100,11 @@ pub enum Command {
     /// differences, speeds both ways and their symmetry, the rest force at null and the
     /// zero-force opening, leakage, seized consumption, slot geometries to make.
     Compare(super::compare::CompareArgs),
+    /// The base study (SPEC §18.1): the small base swept at the design's S_max and σ,
+    /// each base through the workflow (worst |Δv|, speeds and slopes at 5/10/20 %,
+    /// linearity, Bode margins to the templates, small amplitude, the sheet), and the
+    /// pick of a rule with why: mixability (smallest |Δv|) or control (the study's).
+    SweepBase(super::base_study::SweepBaseArgs),
     /// Servo-level model update (SPEC §17): seal frictions, each body's supply, lever
     /// ratio, moving mass, fitted to servo-bench speeds and a time response.
     FitServo(super::servo_fit::FitServoArgs),

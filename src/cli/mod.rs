@@ -3,6 +3,7 @@
 //! naming the field, its value and the allowed range; nothing partial is printed.
 
 pub mod args;
+pub mod base_study;
 mod bench;
 pub mod campaign;
 mod compare;

@@ -8,7 +8,8 @@ use clap::Parser as _;
 use super::args::{Cli, Command};
 use super::failure::Failure;
 use super::{
-    bench, campaign, compare, dynamics, explore, jack, montecarlo, redundancy, servo_fit, statics,
+    base_study, bench, campaign, compare, dynamics, explore, jack, montecarlo, redundancy,
+    servo_fit, statics,
 };
 
 /// Parses the command line and runs it: no command opens the window.
@@ -67,5 +68,6 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::JackSize(a)) => jack::jack_size_command(a),
         Some(Command::Compare(a)) => compare::compare_command(a),
         Some(Command::FitServo(a)) => servo_fit::fit_servo_command(a),
+        Some(Command::SweepBase(a)) => base_study::sweep_base(a),
     }
 }

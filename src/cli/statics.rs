@@ -212,6 +212,7 @@ pub fn report(args: ReportArgs) -> Result<String, Failure> {
         corners,
         manufacturing,
         allocation,
+        ..
     } = evaluate(
         &design,
         &reference,

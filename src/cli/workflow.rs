@@ -24,6 +24,7 @@ pub(super) fn workflow_options(
         corners: false,
         allocation: None,
         to_pass: false,
+        base_study: None,
     }
 }
 

@@ -2,6 +2,7 @@
 //! recordings, the spec limits as TOML; all files are written atomically.
 
 pub mod allocation;
+pub mod base_study;
 pub mod bode;
 pub mod compare;
 pub mod csv;

@@ -82,23 +82,7 @@ impl SpeedReference {
     /// Linear interpolation at `opening_pct`; `None` outside the reference's range.
     #[must_use]
     pub fn speed_at(&self, opening_pct: f64) -> Option<f64> {
-        let x = &self.opening_pct;
-        let (first, last) = (*x.first()?, *x.last()?);
-        if !(first..=last).contains(&opening_pct) {
-            return None;
-        }
-        let k = x.partition_point(|&xi| xi < opening_pct);
-        if k == 0 {
-            return Some(self.speed_m_s[0]);
-        }
-        let (x0, x1) = (x[k - 1], x[k]);
-        let (v0, v1) = (self.speed_m_s[k - 1], self.speed_m_s[k]);
-        let t = if x1 > x0 {
-            (opening_pct - x0) / (x1 - x0)
-        } else {
-            0.0
-        };
-        Some(v0 + t * (v1 - v0))
+        crate::numerics::line::interpolate(&self.opening_pct, &self.speed_m_s, opening_pct)
     }
 }
 
