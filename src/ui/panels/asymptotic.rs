@@ -13,6 +13,9 @@ use crate::palette;
 use crate::ui::widgets::{ERROR, color};
 
 impl BenchPanel {
+    /// The asymptotic method's section: the fit, its plot, the calibration, the
+    /// opposite chambers, the grinding plan and the history; what the engineer asks for
+    /// goes to `action`.
     pub(super) fn asymptotic_ui(
         &mut self,
         ui: &mut Ui,
@@ -26,37 +29,34 @@ impl BenchPanel {
             ui.weak("needs a measured pressure gain (p1_bar and p2_bar)");
             return;
         };
-        let um = crate::units::m_to_um;
-        ui.label(format!(
-            "P1 ramp x11 {:.1} to x12 {:.1} µm (width {:.1} µm ~ a+b apparent; the study's edges c, d), P2 ramp x21 {:.1} to x22 {:.1} µm (width {:.1} µm ~ c+d; the study's a, b)",
-            um(f.x11_m), um(f.x12_m), um(f.width_ab_m()), um(f.x21_m), um(f.x22_m), um(f.width_cd_m())
-        ))
-        .on_hover_text(
-            "the study names the abscissae by its own edge letters: its x11, x12 belong to \
-             the edges it calls c and d (ours a, b)",
-        );
-        ui.label(format!(
-            "cross widths (eq 49): x22 − x11 {:.1} µm ~ a+d, x12 − x21 {:.1} µm ~ b+c",
-            um(f.width_ad_m()),
-            um(f.width_bc_m())
-        ));
-        ui.label(format!(
-            "hydraulic null {:.2} µm, equilibrium pressure {:.2} bar",
-            um(f.x_eq_m),
-            crate::units::pa_to_bar(f.p_eq_pa)
-        ));
-        let q = RichText::new(format!("quality {:.1} %", f.quality_pct));
-        if f.trusted() {
-            ui.label(q.color(color(palette::PASS)));
-        } else {
-            ui.label(q.color(ERROR).strong());
-            ui.label(
-                RichText::new("fit not trusted (below 90 %): measure the flow gain").color(ERROR),
-            );
-        }
+        fit_summary_ui(ui, &f);
         if let Some(m) = &bench.measured {
             asymptote_plot(ui, m, &f, x_max_mm, (height * 0.35).max(160.0));
         }
+        self.calibration_ui(ui, bench, action);
+        self.cross_ui(ui, bench);
+        self.grind_plan_ui(ui, bench);
+        if ui.button("Add step to the history").clicked() {
+            *action = Some(BenchAction::AddStep(
+                self.metrology_measured.then_some(self.metrology_um),
+            ));
+            // The next step's metrology is not measured yet.
+            self.metrology_measured = false;
+        }
+        if !bench.history.is_empty() {
+            history_ui(ui, bench);
+        }
+    }
+
+    /// The metrology form (the four apparent overlaps, "measured in this step", the
+    /// Calibrate button) and the offsets it calibrated.
+    fn calibration_ui(
+        &mut self,
+        ui: &mut Ui,
+        bench: &BenchState,
+        action: &mut Option<BenchAction>,
+    ) {
+        let um = crate::units::m_to_um;
         ui.horizontal_wrapped(|ui| {
             ui.label("metrology (apparent, µm)");
             for (v, l) in self.metrology_um.iter_mut().zip(["a", "b", "c", "d"]) {
@@ -92,6 +92,12 @@ impl BenchPanel {
                 c.offset_bc_m.map_or(f64::NAN, um)
             ));
         }
+    }
+
+    /// Eq 49's fourth datum (one edge measured in this step) and what it gives: the
+    /// opposite chambers' differences, the flank to grind first, each overlap alone.
+    fn cross_ui(&mut self, ui: &mut Ui, bench: &BenchState) {
+        let um = crate::units::m_to_um;
         ui.horizontal_wrapped(|ui| {
             let mut on = self.edge_known_um.is_some();
             ui.checkbox(&mut on, "one edge measured in this step")
@@ -153,6 +159,12 @@ impl BenchPanel {
                 );
             }
         }
+    }
+
+    /// The target overlaps' form, the estimated sums with their ±1σ and the grinding
+    /// plan towards the targets.
+    fn grind_plan_ui(&mut self, ui: &mut Ui, bench: &BenchState) {
+        let um = crate::units::m_to_um;
         ui.horizontal_wrapped(|ui| {
             ui.label("target (apparent, µm)");
             for (v, l) in self.target_um.iter_mut().zip(["a", "b", "c", "d"]) {
@@ -198,44 +210,69 @@ impl BenchPanel {
         } else {
             ui.weak("calibrate the offsets from one metrology of this valve to get estimates");
         }
-        if ui.button("Add step to the history").clicked() {
-            *action = Some(BenchAction::AddStep(
-                self.metrology_measured.then_some(self.metrology_um),
-            ));
-            // The next step's metrology is not measured yet.
-            self.metrology_measured = false;
-        }
-        if !bench.history.is_empty() {
-            // Scrolled sideways inside its column rather than widening it.
-            egui::ScrollArea::horizontal()
-                .id_salt("grind-history-scroll")
-                .show(ui, |ui| {
-                    Grid::new("grind-history")
-                        .striped(true)
-                        .num_columns(4)
-                        .show(ui, |ui| {
-                            ui.strong("step");
-                            ui.strong("estimate a+b / c+d [µm]");
-                            ui.strong("metrology a+b / c+d [µm]");
-                            ui.strong("quality");
-                            ui.end_row();
-                            for s in &bench.history {
-                                ui.label(&s.label);
-                                ui.label(
-                                    s.estimate_um.map_or("—".into(), |(ab, cd)| {
-                                        format!("{ab:.1} / {cd:.1}")
-                                    }),
-                                );
-                                ui.label(s.metrology_um.map_or("—".into(), |m| {
-                                    format!("{:.1} / {:.1}", m[0] + m[1], m[2] + m[3])
-                                }));
-                                ui.label(format!("{:.1} %", s.quality_pct));
-                                ui.end_row();
-                            }
-                        });
-                });
-        }
     }
+}
+
+/// The fit's abscissae (with the study's letters), its cross widths, the hydraulic
+/// null and the fit's quality.
+fn fit_summary_ui(ui: &mut Ui, f: &AsymptoticFit) {
+    let um = crate::units::m_to_um;
+    ui.label(format!(
+        "P1 ramp x11 {:.1} to x12 {:.1} µm (width {:.1} µm ~ a+b apparent; the study's edges c, d), P2 ramp x21 {:.1} to x22 {:.1} µm (width {:.1} µm ~ c+d; the study's a, b)",
+        um(f.x11_m), um(f.x12_m), um(f.width_ab_m()), um(f.x21_m), um(f.x22_m), um(f.width_cd_m())
+    ))
+    .on_hover_text(
+        "the study names the abscissae by its own edge letters: its x11, x12 belong to \
+         the edges it calls c and d (ours a, b)",
+    );
+    ui.label(format!(
+        "cross widths (eq 49): x22 − x11 {:.1} µm ~ a+d, x12 − x21 {:.1} µm ~ b+c",
+        um(f.width_ad_m()),
+        um(f.width_bc_m())
+    ));
+    ui.label(format!(
+        "hydraulic null {:.2} µm, equilibrium pressure {:.2} bar",
+        um(f.x_eq_m),
+        crate::units::pa_to_bar(f.p_eq_pa)
+    ));
+    let q = RichText::new(format!("quality {:.1} %", f.quality_pct));
+    if f.trusted() {
+        ui.label(q.color(color(palette::PASS)));
+    } else {
+        ui.label(q.color(ERROR).strong());
+        ui.label(RichText::new("fit not trusted (below 90 %): measure the flow gain").color(ERROR));
+    }
+}
+
+/// The grinding history: one row a step, its estimate, its metrology, its quality;
+/// scrolled sideways inside its column rather than widening it.
+fn history_ui(ui: &mut Ui, bench: &BenchState) {
+    egui::ScrollArea::horizontal()
+        .id_salt("grind-history-scroll")
+        .show(ui, |ui| {
+            Grid::new("grind-history")
+                .striped(true)
+                .num_columns(4)
+                .show(ui, |ui| {
+                    ui.strong("step");
+                    ui.strong("estimate a+b / c+d [µm]");
+                    ui.strong("metrology a+b / c+d [µm]");
+                    ui.strong("quality");
+                    ui.end_row();
+                    for s in &bench.history {
+                        ui.label(&s.label);
+                        ui.label(
+                            s.estimate_um
+                                .map_or("—".into(), |(ab, cd)| format!("{ab:.1} / {cd:.1}")),
+                        );
+                        ui.label(s.metrology_um.map_or("—".into(), |m| {
+                            format!("{:.1} / {:.1}", m[0] + m[1], m[2] + m[3])
+                        }));
+                        ui.label(format!("{:.1} %", s.quality_pct));
+                        ui.end_row();
+                    }
+                });
+        });
 }
 
 fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f64, height: f32) {
