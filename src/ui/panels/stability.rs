@@ -7,8 +7,8 @@ use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 use egui_plot::{Corner, HoverPosition, Legend, Line, Plot, VLine};
 
-use crate::analysis::dynamics::stability::{Verdict, run_count};
-use crate::design::{CaseInput, StrokeEnd, ranges};
+use crate::analysis::dynamics::stability::{CaseRun, StabilityMatrix, Verdict, run_count};
+use crate::design::{CaseInput, Design, DynamicsSection, StabilitySection, StrokeEnd, ranges};
 use crate::export::stability::verdict_detail;
 use crate::palette;
 use crate::ui::app::{Command, Store};
@@ -67,6 +67,48 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
          with each anchorage, mass and load. A run settles (within 2 % of its move), holds a limit cycle \
          (above 1 µm, sustained over 10 periods) or creeps (no oscillation, still moving at the end).",
     );
+    settings_ui(ui, design, (&section, &dynamics), &mut commands);
+    matrix_ui(ui, &section, &dynamics);
+    let tool = &tools.stability;
+    ui.horizontal(|ui| {
+        let clicked = run_or_cancel(
+            ui,
+            tool,
+            "Run the stability matrix",
+            "Cancel stability matrix",
+            "runs",
+        );
+        match clicked {
+            Some(true) => commands.push(Command::StartStability),
+            Some(false) => commands.push(Command::CancelStability),
+            None => {}
+        }
+    });
+    if let Some(m) = &tool.message {
+        ui.label(RichText::new(m).color(WARNING));
+    }
+    let Some((ran, view)) = tool.last.as_ref() else {
+        ui.weak("not run yet for this design: about 2.5 s on two cores");
+        return commands;
+    };
+    let m = &view.matrix;
+    verdicts_summary_ui(ui, m, ran == design);
+    let selected = tools.stability_run.min(m.runs.len().saturating_sub(1));
+    runs_table_ui(ui, m, selected, (height * 0.4).max(160.0), &mut commands);
+    if let Some((lines, input_end)) = view.traces.get(selected) {
+        trace_ui(ui, &m.runs[selected], selected, lines, *input_end);
+    }
+    commands
+}
+
+/// The settings the matrix runs with: the nominal anchorage (or back to rigid) and
+/// the watch after the input; each change is a new design in `commands`.
+fn settings_ui(
+    ui: &mut Ui,
+    design: &Design,
+    (section, dynamics): (&StabilitySection, &DynamicsSection),
+    commands: &mut Vec<Command>,
+) {
     ui.horizontal_wrapped(|ui| {
         let mut k = dynamics
             .anchorage_stiffness_n_per_mm
@@ -120,6 +162,10 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
             commands.push(Command::SetDesign(Box::new(d)));
         }
     });
+}
+
+/// What the matrix runs: its factors, its run count and its cases (folded).
+fn matrix_ui(ui: &mut Ui, section: &StabilitySection, dynamics: &DynamicsSection) {
     ui.label(format!(
         "anchorage × {} · mass × {} (of {} kg) · load × {} of the servo's reversibility load · {} cases: {} runs",
         list(&section.anchorage_factors),
@@ -127,7 +173,7 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
         format_sig(dynamics.mass_kg, 4),
         list(&section.load_fractions),
         section.cases.len(),
-        run_count(&section)
+        run_count(section)
     ));
     egui::CollapsingHeader::new("Cases (the design file's [[stability.cases]])")
         .default_open(false)
@@ -136,29 +182,11 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
                 ui.label(format!("{}: {}", c.name, case_text(&c.input)));
             }
         });
-    let tool = &tools.stability;
-    ui.horizontal(|ui| {
-        let clicked = run_or_cancel(
-            ui,
-            tool,
-            "Run the stability matrix",
-            "Cancel stability matrix",
-            "runs",
-        );
-        match clicked {
-            Some(true) => commands.push(Command::StartStability),
-            Some(false) => commands.push(Command::CancelStability),
-            None => {}
-        }
-    });
-    if let Some(m) = &tool.message {
-        ui.label(RichText::new(m).color(WARNING));
-    }
-    let Some((ran, view)) = tool.last.as_ref() else {
-        ui.weak("not run yet for this design: about 2.5 s on two cores");
-        return commands;
-    };
-    let m = &view.matrix;
+}
+
+/// The last matrix's one line: runs and limit cycles, green when none cycles,
+/// flagged when it was run on an earlier design (`current` false).
+fn verdicts_summary_ui(ui: &mut Ui, m: &StabilityMatrix, current: bool) {
     let cycles = m.limit_cycles();
     let summary = format!(
         "{} runs: {} limit cycle(s) · nominal anchorage {} N/mm · load base {} N",
@@ -172,16 +200,26 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
     } else {
         color(palette::FAIL)
     };
-    if ran == design {
+    if current {
         ui.label(RichText::new(summary).color(tint));
     } else {
         ui.label(
             RichText::new(format!("{summary} — of an earlier design: run it again")).color(WARNING),
         );
     }
-    let selected = tools.stability_run.min(m.runs.len().saturating_sub(1));
+}
+
+/// The table of runs in `max_height_pt` points (scrolled): each run's condition,
+/// verdict and figures; clicking a run selects it (`commands`).
+fn runs_table_ui(
+    ui: &mut Ui,
+    m: &StabilityMatrix,
+    selected: usize,
+    max_height_pt: f32,
+    commands: &mut Vec<Command>,
+) {
     egui::ScrollArea::both()
-        .max_height((height * 0.4).max(160.0))
+        .max_height(max_height_pt)
         .auto_shrink([false, true])
         .show(ui, |ui| {
             egui::Grid::new("stability-table")
@@ -225,10 +263,17 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
                     }
                 });
         });
-    let Some((lines, input_end)) = view.traces.get(selected) else {
-        return commands;
-    };
-    let run = &m.runs[selected];
+}
+
+/// The selected run (number `selected`, from 0): its line and its lever and rod
+/// traces `lines` `[t s, mm]`, with where the input stops (`input_end_s`).
+fn trace_ui(
+    ui: &mut Ui,
+    run: &CaseRun,
+    selected: usize,
+    lines: &[Vec<[f64; 2]>; 2],
+    input_end_s: f64,
+) {
     ui.label(format!(
         "run {}: {} — anchorage {} N/mm, mass {} kg, load {} N: {} {}",
         selected + 1,
@@ -259,12 +304,11 @@ pub fn stability_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
                     .color(color(palette::SPEED))
                     .width(1.5),
             );
-            if input_end.is_finite() {
+            if input_end_s.is_finite() {
                 plot_ui.vline(
-                    VLine::new("input stops: the watch begins", *input_end)
+                    VLine::new("input stops: the watch begins", input_end_s)
                         .color(color(palette::SPEC)),
                 );
             }
         });
-    commands
 }
