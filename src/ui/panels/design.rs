@@ -5,9 +5,11 @@ pub use crate::ui::store::DesignPanel;
 use egui::{CollapsingHeader, RichText, Ui};
 
 use crate::analysis::Figures;
+use crate::analysis::statics::jack_sizing::JackCheck;
 use crate::design::{Design, EdgeIndex, Field, Param, ValidationErrors, ranges};
 use crate::model::closed_loop::ModelKind;
 use crate::model::fluid::{density_at, temperature_for_viscosity_c, walther_viscosity_cst};
+use crate::model::jack::JackSizingError;
 use crate::ui::drawings;
 
 use crate::ui::widgets::{ERROR, Fields, key_error_line, param, param_as, param_u32, slider};
@@ -119,106 +121,19 @@ impl DesignPanel {
             });
         CollapsingHeader::new("Restriction")
             .default_open(true)
-            .show(ui, |ui| {
-                ui.checkbox(&mut design.restriction.enabled, "restriction fitted")
-                    .on_hover_text("Flow-limiting orifice upstream of the supply port (SPEC §5)");
-                ui.add_enabled_ui(design.restriction.enabled, |ui| {
-                    param(
-                        ui,
-                        Param::DiameterMm,
-                        &mut design.restriction.diameter_mm,
-                        errors,
-                        "Restriction bore diameter",
-                    );
-                    let mut own = design.restriction.cq.is_some();
-                    if ui
-                        .checkbox(&mut own, "own C_q (else the edges' flow C_q)")
-                        .on_hover_text("The restriction's limit flow coefficient from its own flow test (SPEC §5)")
-                        .changed()
-                    {
-                        design.restriction.cq = own.then_some(design.flow.cq);
-                    }
-                    if let Some(cq) = design.restriction.cq.as_mut() {
-                        slider(
-                            ui,
-                            "restriction C_q",
-                            cq,
-                            &ranges::CQ,
-                            "restriction.cq",
-                            errors,
-                            "Limit flow coefficient of the restriction alone",
-                        );
-                    }
-                });
-                let pilot = inputs.figures.and_then(|f| f.pct_pilot);
-                ui.label(match pilot {
-                    Some(p) => format!("%pilot (slot area = πσ²/4, E11): {p:.1} %"),
-                    None => "%pilot: no restriction".to_string(),
-                });
-                if let Some(q) = inputs.figures.and_then(|f| f.restriction_flow_m3_s) {
-                    ui.label(format!(
-                        "restriction alone at supply pressure: {:.3} L/min",
-                        crate::units::m3_s_to_l_min(q)
-                    ));
-                }
-            });
+            .show(ui, |ui| restriction_ui(ui, design, errors, inputs.figures));
         CollapsingHeader::new("Fluid")
             .default_open(false)
             .show(ui, |ui| fluid_ui(ui, design, errors));
         CollapsingHeader::new("Supply")
             .default_open(false)
-            .show(ui, |ui| {
-                param(
-                    ui,
-                    Param::SupplyBar,
-                    &mut design.supply.supply_bar,
-                    errors,
-                    "Supply pressure upstream of the restriction (gauge)",
-                );
-                param(
-                    ui,
-                    Param::ReturnBar,
-                    &mut design.supply.return_bar,
-                    errors,
-                    "Return pressure (gauge)",
-                );
-            });
+            .show(ui, |ui| supply_ui(ui, design, errors));
         CollapsingHeader::new("Flow constants")
             .default_open(false)
-            .show(ui, |ui| {
-                param(
-                    ui,
-                    Param::Cq,
-                    &mut design.flow.cq,
-                    errors,
-                    "Limit flow coefficient (turbulent)",
-                );
-                param(
-                    ui,
-                    Param::LambdaT,
-                    &mut design.flow.lambda_t,
-                    errors,
-                    "Transition flow number (laminar-turbulent)",
-                );
-            });
+            .show(ui, |ui| flow_constants_ui(ui, design, errors));
         CollapsingHeader::new("Stroke and lever")
             .default_open(false)
-            .show(ui, |ui| {
-                param(
-                    ui,
-                    Param::XMaxMm,
-                    &mut design.stroke.x_max_mm,
-                    errors,
-                    "Maximum spool opening",
-                );
-                param(
-                    ui,
-                    Param::LeverRatio,
-                    &mut design.stroke.lever_ratio,
-                    errors,
-                    "Lever travel per spool travel",
-                );
-            });
+            .show(ui, |ui| stroke_ui(ui, design, errors));
         CollapsingHeader::new("Input load (assumptions, E22)")
             .default_open(false)
             .show(ui, |ui| super::assumptions::input_load_ui(ui, design));
@@ -232,86 +147,174 @@ impl DesignPanel {
             .show(ui, |ui| dynamics_ui(ui, design, errors));
         CollapsingHeader::new("Jack (one body)")
             .default_open(false)
-            .show(ui, |ui| {
-                param(
-                    ui,
-                    Param::S1Mm2,
-                    &mut design.jack.s1_mm2,
-                    errors,
-                    "Extension (large) chamber area",
-                );
-                param(
-                    ui,
-                    Param::S2Mm2,
-                    &mut design.jack.s2_mm2,
-                    errors,
-                    "Retraction (small) chamber area",
-                );
-                param(
-                    ui,
-                    Param::FrictionExtN,
-                    &mut design.jack.friction_ext_n,
-                    errors,
-                    "Seal friction opposing extension",
-                );
-                param(
-                    ui,
-                    Param::FrictionRetN,
-                    &mut design.jack.friction_ret_n,
-                    errors,
-                    "Seal friction opposing retraction",
-                );
-                param(
-                    ui,
-                    Param::LoadN,
-                    &mut design.jack.load_n,
-                    errors,
-                    "External load, positive opposes extension",
-                );
-                if let Some(j) = inputs.jack {
-                    super::jack_check::ui(ui, j);
-                }
-            });
+            .show(ui, |ui| jack_ui(ui, design, errors, inputs.jack));
     }
 }
 
+/// The Restriction section: fitted or not, its bore, its own C_q (else the edges'),
+/// and what the last result says of it (`figures`): %pilot, its flow alone.
+fn restriction_ui(
+    ui: &mut Ui,
+    design: &mut Design,
+    errors: &Fields<'_>,
+    figures: Option<&Figures>,
+) {
+    ui.checkbox(&mut design.restriction.enabled, "restriction fitted")
+        .on_hover_text("Flow-limiting orifice upstream of the supply port (SPEC §5)");
+    ui.add_enabled_ui(design.restriction.enabled, |ui| {
+        param(
+            ui,
+            Param::DiameterMm,
+            &mut design.restriction.diameter_mm,
+            errors,
+            "Restriction bore diameter",
+        );
+        let mut own = design.restriction.cq.is_some();
+        if ui
+            .checkbox(&mut own, "own C_q (else the edges' flow C_q)")
+            .on_hover_text(
+                "The restriction's limit flow coefficient from its own flow test (SPEC §5)",
+            )
+            .changed()
+        {
+            design.restriction.cq = own.then_some(design.flow.cq);
+        }
+        if let Some(cq) = design.restriction.cq.as_mut() {
+            slider(
+                ui,
+                "restriction C_q",
+                cq,
+                &ranges::CQ,
+                "restriction.cq",
+                errors,
+                "Limit flow coefficient of the restriction alone",
+            );
+        }
+    });
+    let pilot = figures.and_then(|f| f.pct_pilot);
+    ui.label(match pilot {
+        Some(p) => format!("%pilot (slot area = πσ²/4, E11): {p:.1} %"),
+        None => "%pilot: no restriction".to_string(),
+    });
+    if let Some(q) = figures.and_then(|f| f.restriction_flow_m3_s) {
+        ui.label(format!(
+            "restriction alone at supply pressure: {:.3} L/min",
+            crate::units::m3_s_to_l_min(q)
+        ));
+    }
+}
+
+/// The Supply section: the supply and return pressures.
+fn supply_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
+    param(
+        ui,
+        Param::SupplyBar,
+        &mut design.supply.supply_bar,
+        errors,
+        "Supply pressure upstream of the restriction (gauge)",
+    );
+    param(
+        ui,
+        Param::ReturnBar,
+        &mut design.supply.return_bar,
+        errors,
+        "Return pressure (gauge)",
+    );
+}
+
+/// The Flow constants section: the limit flow coefficient and the transition number.
+fn flow_constants_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
+    param(
+        ui,
+        Param::Cq,
+        &mut design.flow.cq,
+        errors,
+        "Limit flow coefficient (turbulent)",
+    );
+    param(
+        ui,
+        Param::LambdaT,
+        &mut design.flow.lambda_t,
+        errors,
+        "Transition flow number (laminar-turbulent)",
+    );
+}
+
+/// The Stroke and lever section: the maximum opening and the lever ratio.
+fn stroke_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
+    param(
+        ui,
+        Param::XMaxMm,
+        &mut design.stroke.x_max_mm,
+        errors,
+        "Maximum spool opening",
+    );
+    param(
+        ui,
+        Param::LeverRatio,
+        &mut design.stroke.lever_ratio,
+        errors,
+        "Lever travel per spool travel",
+    );
+}
+
+/// The Jack section: one body's areas, frictions and load, and the jack's check
+/// against the spec (`jack`, of the last valid design).
+fn jack_ui(
+    ui: &mut Ui,
+    design: &mut Design,
+    errors: &Fields<'_>,
+    jack: Option<&Result<JackCheck, JackSizingError>>,
+) {
+    param(
+        ui,
+        Param::S1Mm2,
+        &mut design.jack.s1_mm2,
+        errors,
+        "Extension (large) chamber area",
+    );
+    param(
+        ui,
+        Param::S2Mm2,
+        &mut design.jack.s2_mm2,
+        errors,
+        "Retraction (small) chamber area",
+    );
+    param(
+        ui,
+        Param::FrictionExtN,
+        &mut design.jack.friction_ext_n,
+        errors,
+        "Seal friction opposing extension",
+    );
+    param(
+        ui,
+        Param::FrictionRetN,
+        &mut design.jack.friction_ret_n,
+        errors,
+        "Seal friction opposing retraction",
+    );
+    param(
+        ui,
+        Param::LoadN,
+        &mut design.jack.load_n,
+        errors,
+        "External load, positive opposes extension",
+    );
+    if let Some(j) = jack {
+        super::jack_check::ui(ui, j);
+    }
+}
+
+/// The Slot section: its shape (rectangular, trapezoid or profile), its count and
+/// dimensions, the derived b and S_max, and the live slot drawing at `cursor`.
 fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawings::Cursor<'_>) {
     if design.slot.chamber2.is_some() {
         ui.weak("chamber 1's slot (edges a, b); chamber 2's is under Adapted valve");
     }
     let profile = design.slot.profile_mm.is_some();
     let rectangular = !profile && design.slot.large_base_mm == Some(design.slot.small_base_mm);
-    ui.horizontal(|ui| {
-        if ui.selectable_label(rectangular, "rectangular").clicked() && !rectangular {
-            // From a profile: its first width (and its length).
-            design.slot.profile_mm = None;
-            design.slot.large_base_mm = Some(design.slot.small_base_mm);
-            design.slot.full_open_area_mm2 = None;
-        }
-        if ui
-            .selectable_label(!rectangular && !profile, "trapezoid")
-            .clicked()
-            && (rectangular || profile)
-        {
-            if profile {
-                // The profile's first and last widths as the bases.
-                design.slot.profile_mm = None;
-            } else {
-                let area = design.full_open_area_mm2();
-                design.slot.large_base_mm = None;
-                design.slot.full_open_area_mm2 = Some(area);
-            }
-        }
-        if ui
-            .selectable_label(profile, "profile")
-            .on_hover_text("Any piecewise-linear slot: 2…9 vertices (SPEC §14)")
-            .clicked()
-            && !profile
-        {
-            let vertices = design.slot.as_profile();
-            design.slot.set_profile(vertices);
-        }
-    });
+    slot_shape_ui(ui, design, rectangular, profile);
     if profile {
         param_u32(
             ui,
@@ -347,43 +350,7 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawin
             design.slot.large_base_mm = Some(design.slot.small_base_mm);
         }
     } else {
-        param(
-            ui,
-            Param::SmallBaseMm,
-            &mut design.slot.small_base_mm,
-            errors,
-            "Slot width at the metering edge",
-        );
-        let by_area = design.slot.full_open_area_mm2.is_some();
-        ui.horizontal(|ui| {
-            ui.label("give");
-            if ui.radio(!by_area, "large base b").clicked() && by_area {
-                design.slot.large_base_mm = Some(design.large_base_mm());
-                design.slot.full_open_area_mm2 = None;
-            }
-            if ui.radio(by_area, "full-open area S_max").clicked() && !by_area {
-                design.slot.full_open_area_mm2 = Some(design.full_open_area_mm2());
-                design.slot.large_base_mm = None;
-            }
-        });
-        if let Some(b) = design.slot.large_base_mm.as_mut() {
-            param(
-                ui,
-                Param::LargeBaseMm,
-                b,
-                errors,
-                "Slot width at full opening",
-            );
-        }
-        if let Some(area) = design.slot.full_open_area_mm2.as_mut() {
-            param(
-                ui,
-                Param::FullOpenAreaMm2,
-                area,
-                errors,
-                "Total full-open area of all slots; b = 2·S_max/(n·h) − a (E2)",
-            );
-        }
+        trapezoid_ui(ui, design, errors);
     }
     param(
         ui,
@@ -398,6 +365,84 @@ fn slot_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>, cursor: drawin
         design.full_open_area_mm2()
     ));
     drawings::slot_ui(ui, design, cursor);
+}
+
+/// The slot's three shapes as a choice; a change keeps what it can of the old shape.
+/// `rectangular` and `profile` tell the current shape (neither: a trapezoid).
+fn slot_shape_ui(ui: &mut Ui, design: &mut Design, rectangular: bool, profile: bool) {
+    ui.horizontal(|ui| {
+        if ui.selectable_label(rectangular, "rectangular").clicked() && !rectangular {
+            // From a profile: its first width (and its length).
+            design.slot.profile_mm = None;
+            design.slot.large_base_mm = Some(design.slot.small_base_mm);
+            design.slot.full_open_area_mm2 = None;
+        }
+        if ui
+            .selectable_label(!rectangular && !profile, "trapezoid")
+            .clicked()
+            && (rectangular || profile)
+        {
+            if profile {
+                // The profile's first and last widths as the bases.
+                design.slot.profile_mm = None;
+            } else {
+                let area = design.full_open_area_mm2();
+                design.slot.large_base_mm = None;
+                design.slot.full_open_area_mm2 = Some(area);
+            }
+        }
+        if ui
+            .selectable_label(profile, "profile")
+            .on_hover_text("Any piecewise-linear slot: 2…9 vertices (SPEC §14)")
+            .clicked()
+            && !profile
+        {
+            let vertices = design.slot.as_profile();
+            design.slot.set_profile(vertices);
+        }
+    });
+}
+
+/// A trapezoidal slot's bases: the width at the metering edge, and either the large
+/// base b or the full-open area S_max, as chosen.
+fn trapezoid_ui(ui: &mut Ui, design: &mut Design, errors: &Fields<'_>) {
+    param(
+        ui,
+        Param::SmallBaseMm,
+        &mut design.slot.small_base_mm,
+        errors,
+        "Slot width at the metering edge",
+    );
+    let by_area = design.slot.full_open_area_mm2.is_some();
+    ui.horizontal(|ui| {
+        ui.label("give");
+        if ui.radio(!by_area, "large base b").clicked() && by_area {
+            design.slot.large_base_mm = Some(design.large_base_mm());
+            design.slot.full_open_area_mm2 = None;
+        }
+        if ui.radio(by_area, "full-open area S_max").clicked() && !by_area {
+            design.slot.full_open_area_mm2 = Some(design.full_open_area_mm2());
+            design.slot.large_base_mm = None;
+        }
+    });
+    if let Some(b) = design.slot.large_base_mm.as_mut() {
+        param(
+            ui,
+            Param::LargeBaseMm,
+            b,
+            errors,
+            "Slot width at full opening",
+        );
+    }
+    if let Some(area) = design.slot.full_open_area_mm2.as_mut() {
+        param(
+            ui,
+            Param::FullOpenAreaMm2,
+            area,
+            errors,
+            "Total full-open area of all slots; b = 2·S_max/(n·h) − a (E2)",
+        );
+    }
 }
 
 fn edges_ui(
