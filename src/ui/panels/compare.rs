@@ -8,6 +8,7 @@ use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 use egui_plot::{Legend, Line, Plot};
 
+use crate::export::compare::CompareReport;
 use crate::palette;
 use crate::ui::app::{Command, Store};
 use crate::ui::widgets::{ERROR, color, run_or_cancel};
@@ -90,6 +91,14 @@ pub fn compare_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -> 
 fn view_ui(ui: &mut Ui, view: &CompareView, height: f32) {
     let r = &view.report;
     ui.label(RichText::new(format!("A = {}   B = {}", r.a.design, r.b.design)).strong());
+    figures_ui(ui, r);
+    speed_plots_ui(ui, view, (height * 0.35).max(160.0));
+    parameters_ui(ui, r);
+    sheets_ui(ui, r);
+}
+
+/// The figures side by side: A, B and B − A, and each sheet's items passing.
+fn figures_ui(ui: &mut Ui, r: &CompareReport) {
     egui::Grid::new("compare_figures")
         .striped(true)
         .show(ui, |ui| {
@@ -97,67 +106,57 @@ fn view_ui(ui: &mut Ui, view: &CompareView, height: f32) {
                 ui.label(RichText::new(h).strong());
             }
             ui.end_row();
-            let mut row =
-                |label: &str, a: Option<f64>, b: Option<f64>, unit: &str, digits: usize| {
-                    let cell = |v: Option<f64>| {
-                        v.filter(|v| v.is_finite())
-                            .map_or_else(|| "—".to_string(), |v| format!("{v:.digits$} {unit}"))
-                    };
-                    ui.label(label);
-                    ui.label(cell(a));
-                    ui.label(cell(b));
-                    ui.label(
-                        a.zip(b)
-                            .map(|(a, b)| b - a)
-                            .filter(|v| v.is_finite())
-                            .map_or_else(|| "—".to_string(), |d| format!("{d:+.digits$} {unit}")),
-                    );
-                    ui.end_row();
-                };
             let (a, b) = (&r.a, &r.b);
-            row(
+            figure_row(
+                ui,
                 "no-load speed, extension",
                 Some(a.no_load_speed_mm_s.extension),
                 Some(b.no_load_speed_mm_s.extension),
                 "mm/s",
                 2,
             );
-            row(
+            figure_row(
+                ui,
                 "no-load speed, retraction",
                 Some(a.no_load_speed_mm_s.retraction),
                 Some(b.no_load_speed_mm_s.retraction),
                 "mm/s",
                 2,
             );
-            row(
+            figure_row(
+                ui,
                 "|v_ext| − |v_ret| (symmetry)",
                 Some(a.speed_symmetry_mm_s),
                 Some(b.speed_symmetry_mm_s),
                 "mm/s",
                 2,
             );
-            row(
+            figure_row(
+                ui,
                 "rest force at null",
                 Some(a.rest_force_at_null_n),
                 Some(b.rest_force_at_null_n),
                 "N",
                 1,
             );
-            row(
+            figure_row(
+                ui,
                 "zero-force opening",
                 a.zero_force_opening_um,
                 b.zero_force_opening_um,
                 "µm",
                 3,
             );
-            row(
+            figure_row(
+                ui,
                 "max internal leakage",
                 Some(a.max_leakage_l_min),
                 Some(b.max_leakage_l_min),
                 "L/min",
                 5,
             );
-            row(
+            figure_row(
+                ui,
                 "seized-spool consumption",
                 Some(a.seized_consumption_l_min),
                 Some(b.seized_consumption_l_min),
@@ -165,7 +164,8 @@ fn view_ui(ui: &mut Ui, view: &CompareView, height: f32) {
                 3,
             );
             #[allow(clippy::cast_precision_loss)]
-            row(
+            figure_row(
+                ui,
                 "slot geometries to make",
                 Some(a.slot_geometries as f64),
                 Some(b.slot_geometries as f64),
@@ -177,10 +177,34 @@ fn view_ui(ui: &mut Ui, view: &CompareView, height: f32) {
             ui.label(format!("{} of {}", b.sheet_pass, b.sheet_computed));
             ui.end_row();
         });
-    let plot_h = (height * 0.35).max(160.0);
+}
+
+/// One figure's row: its `label`, A's and B's values in `unit` with `digits`
+/// decimals, and B − A (a dash where a value is missing or not finite).
+fn figure_row(ui: &mut Ui, label: &str, a: Option<f64>, b: Option<f64>, unit: &str, digits: usize) {
+    let cell = |v: Option<f64>| {
+        v.filter(|v| v.is_finite())
+            .map_or_else(|| "—".to_string(), |v| format!("{v:.digits$} {unit}"))
+    };
+    ui.label(label);
+    ui.label(cell(a));
+    ui.label(cell(b));
+    ui.label(
+        a.zip(b)
+            .map(|(a, b)| b - a)
+            .filter(|v| v.is_finite())
+            .map_or_else(|| "—".to_string(), |d| format!("{d:+.digits$} {unit}")),
+    );
+    ui.end_row();
+}
+
+/// The speed gains of A and B overlaid, and their difference B − A beside them, both
+/// `plot_height_pt` points high.
+fn speed_plots_ui(ui: &mut Ui, view: &CompareView, plot_height_pt: f32) {
+    let r = &view.report;
     ui.columns(2, |cols| {
         Plot::new("compare_speeds")
-            .height(plot_h)
+            .height(plot_height_pt)
             .legend(Legend::default())
             .x_axis_label("spool opening X [% of x_max]")
             .y_axis_label("jack speed v [mm/s]")
@@ -195,7 +219,7 @@ fn view_ui(ui: &mut Ui, view: &CompareView, height: f32) {
                 );
             });
         Plot::new("compare_speed_difference")
-            .height(plot_h)
+            .height(plot_height_pt)
             .legend(Legend::default())
             .x_axis_label("spool opening X [% of x_max]")
             .y_axis_label("B − A [mm/s]")
@@ -206,6 +230,10 @@ fn view_ui(ui: &mut Ui, view: &CompareView, height: f32) {
                 );
             });
     });
+}
+
+/// The parameters that differ (file keys and units), A beside B.
+fn parameters_ui(ui: &mut Ui, r: &CompareReport) {
     egui::CollapsingHeader::new(format!("parameters that differ ({})", r.parameters.len()))
         .id_salt("compare_parameters_header")
         .default_open(true)
@@ -226,6 +254,11 @@ fn view_ui(ui: &mut Ui, view: &CompareView, height: f32) {
                     }
                 });
         });
+}
+
+/// Both specification sheets item by item: each side's verdict and value, and the
+/// change B − A; an item whose verdict changed is red.
+fn sheets_ui(ui: &mut Ui, r: &CompareReport) {
     egui::CollapsingHeader::new("both specification sheets")
         .default_open(true)
         .show(ui, |ui| {
