@@ -1,7 +1,9 @@
 //! Live drawings next to the sliders: the slot shape to scale with its open part at the
 //! cursor opening, and a spool/sleeve schematic of edges a–d.
 
-use egui::{Align2, FontId, Rect, RichText, Sense, Shape, Stroke, Ui, pos2, vec2};
+use egui::{
+    Align2, Color32, FontId, Painter, Rect, RichText, Sense, Shape, Stroke, Ui, pos2, vec2,
+};
 
 use super::widgets::{ERROR, color};
 use crate::design::Design;
@@ -146,14 +148,84 @@ fn stage_ui(ui: &mut Ui, x_um: f64, u: [f64; 4], rad: [f64; 4], footer: &str) {
     // Pixels per µm: the largest of overlaps and opening spans ~40 px.
     #[allow(clippy::cast_possible_truncation)]
     let k = (40.0 / biggest) as f32;
-    let text = ui.visuals().text_color();
-    let weak = ui.visuals().weak_text_color();
-    let font = FontId::proportional(11.0);
-    let sleeve_top = r.top() + 34.0;
-    let sleeve_bottom = r.top() + 80.0;
-    let port_w = 50.0;
-    let c1 = r.left() + width * 0.28;
-    let c2 = r.left() + width * 0.72;
+    let frame = StageFrame {
+        r,
+        sleeve_top: r.top() + 34.0,
+        sleeve_bottom: r.top() + 80.0,
+        port_w: 50.0,
+        c1: r.left() + width * 0.28,
+        c2: r.left() + width * 0.72,
+        text: ui.visuals().text_color(),
+        weak: ui.visuals().weak_text_color(),
+        font: FontId::proportional(11.0),
+    };
+    sleeve_shapes(&painter, &frame);
+    let StageFrame {
+        sleeve_top,
+        sleeve_bottom,
+        port_w,
+        c1,
+        c2,
+        weak,
+        ..
+    } = frame;
+    // Lands, shifted by −X.
+    #[allow(clippy::cast_possible_truncation)]
+    let shift = -(x_um as f32) * k;
+    let land = |centre: f32, left_u: f64, right_u: f64| {
+        #[allow(clippy::cast_possible_truncation)]
+        Rect::from_min_max(
+            pos2(
+                centre - port_w / 2.0 - (left_u as f32) * k + shift,
+                sleeve_top + 3.0,
+            ),
+            pos2(
+                centre + port_w / 2.0 + (right_u as f32) * k + shift,
+                sleeve_bottom - 3.0,
+            ),
+        )
+    };
+    let lands = [land(c1, u[0], u[1]), land(c2, u[2], u[3])];
+    for l in &lands {
+        painter.rect_filled(*l, 2.0, weak.gamma_multiply(0.6));
+    }
+    edge_markers(&painter, &frame, lands, (x_um, u, rad));
+    painter.text(
+        pos2(r.center().x, r.bottom() - 6.0),
+        Align2::CENTER_CENTER,
+        footer,
+        frame.font,
+        weak,
+    );
+}
+
+/// Where one stage is drawn (px): its frame `r`, the sleeve's top and bottom, the two
+/// ports' centres `c1`, `c2` and width, and the colours and font of its text.
+struct StageFrame {
+    r: Rect,
+    sleeve_top: f32,
+    sleeve_bottom: f32,
+    port_w: f32,
+    c1: f32,
+    c2: f32,
+    text: Color32,
+    weak: Color32,
+    font: FontId,
+}
+
+/// The sleeve bore, its ports C1 and C2, and the port names R, P, R above it.
+fn sleeve_shapes(painter: &Painter, frame: &StageFrame) {
+    let &StageFrame {
+        r,
+        sleeve_top,
+        sleeve_bottom,
+        port_w,
+        c1,
+        c2,
+        text,
+        weak,
+        ref font,
+    } = frame;
     // Sleeve bore and ports.
     let bore = Rect::from_min_max(
         pos2(r.left() + 4.0, sleeve_top),
@@ -198,26 +270,27 @@ fn stage_ui(ui: &mut Ui, x_um: f64, u: [f64; 4], rad: [f64; 4], footer: &str) {
         font.clone(),
         text,
     );
-    // Lands, shifted by −X.
-    #[allow(clippy::cast_possible_truncation)]
-    let shift = -(x_um as f32) * k;
-    let land = |centre: f32, left_u: f64, right_u: f64| {
-        #[allow(clippy::cast_possible_truncation)]
-        Rect::from_min_max(
-            pos2(
-                centre - port_w / 2.0 - (left_u as f32) * k + shift,
-                sleeve_top + 3.0,
-            ),
-            pos2(
-                centre + port_w / 2.0 + (right_u as f32) * k + shift,
-                sleeve_bottom - 3.0,
-            ),
-        )
-    };
-    let lands = [land(c1, u[0], u[1]), land(c2, u[2], u[3])];
-    for l in &lands {
-        painter.rect_filled(*l, 2.0, weak.gamma_multiply(0.6));
-    }
+}
+
+/// Each edge's marker on the `lands` (px): green open, red covered, with its metering
+/// opening `x_i = ε_i·X − u_i` (E4) of the spool at `x_um` with overlaps `u`, and a
+/// ring where the edge has a radius (`rad`, µm).
+fn edge_markers(
+    painter: &Painter,
+    frame: &StageFrame,
+    lands: [Rect; 2],
+    (x_um, u, rad): (f64, [f64; 4], [f64; 4]),
+) {
+    let &StageFrame {
+        sleeve_top,
+        sleeve_bottom,
+        port_w,
+        c1,
+        c2,
+        weak,
+        ref font,
+        ..
+    } = frame;
     // Edge markers with their metering opening x_i = ε_i·X − u_i (E4).
     let edges = [
         (Edge::A, lands[0].left(), c1 - port_w / 2.0),
@@ -262,11 +335,4 @@ fn stage_ui(ui: &mut Ui, x_um: f64, u: [f64; 4], rad: [f64; 4], footer: &str) {
             painter.circle_stroke(pos2(land_x, sleeve_top + 6.0), 3.0, Stroke::new(1.0, weak));
         }
     }
-    painter.text(
-        pos2(r.center().x, r.bottom() - 6.0),
-        Align2::CENTER_CENTER,
-        footer,
-        font,
-        weak,
-    );
 }
