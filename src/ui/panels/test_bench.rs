@@ -72,6 +72,9 @@ impl BenchPanel {
             .collect()
     }
 
+    /// The tab's body: the measurement's line, the bench accuracy and, with a
+    /// measurement, the model's errors and its update beside the asymptotic method and
+    /// the campaign (without one, the campaign alone); what it asks for.
     fn ui_bench(
         &mut self,
         ui: &mut Ui,
@@ -82,20 +85,7 @@ impl BenchPanel {
         let design = baseline.current;
         let x_max_mm = design.stroke.x_max_mm;
         let mut action = None;
-        ui.horizontal_wrapped(|ui| {
-            if ui.button("Load measured CSV…").clicked() {
-                action = Some(BenchAction::Load);
-            }
-            match &bench.measured {
-                Some(m) => {
-                    let q: Vec<&str> = m.quantities().iter().map(|q| q.label()).collect();
-                    ui.label(format!("{}: {} openings; {}", m.name, m.opening.len(), q.join(", ")));
-                }
-                None => {
-                    ui.weak("no measurement loaded (CSV: opening_mm or opening_pct, and flow_l_min, p1_bar + p2_bar, leakage_l_min, speed_mm_s)");
-                }
-            }
-        });
+        measurement_ui(ui, bench, &mut action);
         super::bench_accuracy::ui(ui, &mut self.accuracy);
         if bench.measured.is_none() {
             // The campaign needs no measurement: the process from the design's overlaps.
@@ -109,95 +99,86 @@ impl BenchPanel {
         ui.columns(2, |cols| {
             let ui = &mut cols[0];
             ui.heading("Model against the measurement");
-            Grid::new("bench-errors").striped(true).num_columns(4).show(ui, |ui| {
-                ui.strong("quantity");
-                ui.strong("max error [% FS]");
-                ui.strong("RMS [% FS]");
-                ui.strong("worst at [mm]");
-                ui.end_row();
-                for e in &bench.errors {
-                    ui.label(e.quantity.label());
-                    ui.label(format!("{:.3}", e.max_pct_fs));
-                    ui.label(format!("{:.3}", e.rms_pct_fs));
-                    ui.label(format!("{:.4}", crate::units::m_to_mm(e.worst_at_m)));
-                    ui.end_row();
-                }
-            });
+            model_errors_ui(ui, bench);
             ui.separator();
-            ui.heading("Model update (Levenberg-Marquardt)");
-            ui.label("first the dead stroke (overlaps, radii), then the slope (C_q); bounds are the SPEC ranges");
-            ui.horizontal_wrapped(|ui| {
-                for (p, on) in &mut self.selected {
-                    ui.checkbox(on, p.key());
-                }
-            });
-            ui.horizontal(|ui| {
-                if let Some(job) = bench.running_fit() {
-                    if ui.button("Cancel fit").clicked() {
-                        action = Some(BenchAction::CancelFit);
-                    }
-                    let (done, most) = job.progress();
-                    ui.add(
-                        egui::ProgressBar::new(job.fraction())
-                            .text(format!("iteration {done} of at most {most}"))
-                            .desired_width(220.0),
-                    );
-                } else if ui.button("Run fit").clicked() {
-                    let params = self
-                        .selected
-                        .iter()
-                        .filter(|(_, on)| *on)
-                        .map(|(p, _)| *p)
-                        .collect();
-                    action = Some(BenchAction::RunFit(params, self.accuracy));
-                }
-                if bench.fit.is_some()
-                    && ui
-                        .button("Apply to design")
-                        .on_hover_text(
-                            "One undoable edit; asks first when the design changed since the fit started",
-                        )
-                        .clicked()
-                {
-                    action = Some(BenchAction::ApplyFit);
-                }
-            });
-            if let Some((computed_for, _)) = &bench.fit {
-                crate::ui::apply::stale_note(ui, computed_for, baseline);
-            }
-            if let Some(m) = &bench.fit_message {
-                ui.label(RichText::new(m).color(ERROR));
-            }
-            if let Some((_, r)) = &bench.fit {
-                ui.label(RichText::new(r.verdict()).strong());
-                if let Some(cq) = r.cq_moved() {
-                    ui.label(format!("fitted: {cq}"));
-                }
-                Grid::new("fit-values").striped(true).num_columns(4).show(ui, |ui| {
-                    ui.strong("parameter");
-                    ui.strong("start");
-                    ui.strong("fitted ± 1σ");
-                    ui.strong("");
-                    ui.end_row();
-                    for v in &r.values {
-                        let unit = v.param.range().unit;
-                        ui.label(v.param.key());
-                        ui.label(format!("{:.4} {unit}", v.initial));
-                        ui.label(format!("{:.4} ± {:.4} {unit}", v.value, v.std_error))
-                            .on_hover_text(format!("± 1σ = √(fit² + bench²): fit {:.4}, bench {:.4} {unit}", v.std_error_fit, v.std_error_bench));
-                        ui.label(if v.at_bound { RichText::new("at bound").color(WARNING) } else { RichText::new("") });
-                        ui.end_row();
-                    }
-                });
-                ui.label(format!("RMS of all residuals: {:.3} % to {:.3} % of full scale", r.rms_pct_fs.0, r.rms_pct_fs.1));
-                residual_plot(ui, r, x_max_mm, (height * 0.3).max(140.0));
-            }
+            self.fit_ui(ui, bench, baseline, (x_max_mm, height), &mut action);
             let ui = &mut cols[1];
             self.asymptotic_ui(ui, bench, x_max_mm, height, &mut action);
             ui.separator();
             self.campaign_ui(ui, bench, design, height, &mut action);
         });
         action
+    }
+
+    /// The model update (Levenberg-Marquardt): its parameters and buttons, whether the
+    /// fit is stale against `baseline`, its message and its result (`x_max_mm` and the
+    /// tab's `height` size the residuals' plot).
+    fn fit_ui(
+        &mut self,
+        ui: &mut Ui,
+        bench: &BenchState,
+        baseline: crate::ui::apply::Baseline<'_>,
+        (x_max_mm, height): (f64, f32),
+        action: &mut Option<BenchAction>,
+    ) {
+        ui.heading("Model update (Levenberg-Marquardt)");
+        ui.label("first the dead stroke (overlaps, radii), then the slope (C_q); bounds are the SPEC ranges");
+        self.fit_controls_ui(ui, bench, action);
+        if let Some((computed_for, _)) = &bench.fit {
+            crate::ui::apply::stale_note(ui, computed_for, baseline);
+        }
+        if let Some(m) = &bench.fit_message {
+            ui.label(RichText::new(m).color(ERROR));
+        }
+        if let Some((_, r)) = &bench.fit {
+            fit_result_ui(ui, r, x_max_mm, height);
+        }
+    }
+
+    /// The parameters ticked for the fit, Run fit (or Cancel with its progress) and
+    /// Apply to design.
+    fn fit_controls_ui(
+        &mut self,
+        ui: &mut Ui,
+        bench: &BenchState,
+        action: &mut Option<BenchAction>,
+    ) {
+        ui.horizontal_wrapped(|ui| {
+            for (p, on) in &mut self.selected {
+                ui.checkbox(on, p.key());
+            }
+        });
+        ui.horizontal(|ui| {
+            if let Some(job) = bench.running_fit() {
+                if ui.button("Cancel fit").clicked() {
+                    *action = Some(BenchAction::CancelFit);
+                }
+                let (done, most) = job.progress();
+                ui.add(
+                    egui::ProgressBar::new(job.fraction())
+                        .text(format!("iteration {done} of at most {most}"))
+                        .desired_width(220.0),
+                );
+            } else if ui.button("Run fit").clicked() {
+                let params = self
+                    .selected
+                    .iter()
+                    .filter(|(_, on)| *on)
+                    .map(|(p, _)| *p)
+                    .collect();
+                *action = Some(BenchAction::RunFit(params, self.accuracy));
+            }
+            if bench.fit.is_some()
+                && ui
+                    .button("Apply to design")
+                    .on_hover_text(
+                        "One undoable edit; asks first when the design changed since the fit started",
+                    )
+                    .clicked()
+            {
+                *action = Some(BenchAction::ApplyFit);
+            }
+        });
     }
 
     /// The grinding campaign, beside the grinding assistant: the design's overlaps are its
@@ -228,6 +209,85 @@ impl BenchPanel {
             *action = Some(BenchAction::Campaign(Box::new(o)));
         }
     }
+}
+
+/// The Load button and the loaded measurement's line (its openings and quantities).
+fn measurement_ui(ui: &mut Ui, bench: &BenchState, action: &mut Option<BenchAction>) {
+    ui.horizontal_wrapped(|ui| {
+        if ui.button("Load measured CSV…").clicked() {
+            *action = Some(BenchAction::Load);
+        }
+        match &bench.measured {
+            Some(m) => {
+                let q: Vec<&str> = m.quantities().iter().map(|q| q.label()).collect();
+                ui.label(format!("{}: {} openings; {}", m.name, m.opening.len(), q.join(", ")));
+            }
+            None => {
+                ui.weak("no measurement loaded (CSV: opening_mm or opening_pct, and flow_l_min, p1_bar + p2_bar, leakage_l_min, speed_mm_s)");
+            }
+        }
+    });
+}
+
+/// The model's error against the measurement, one row a quantity.
+fn model_errors_ui(ui: &mut Ui, bench: &BenchState) {
+    Grid::new("bench-errors")
+        .striped(true)
+        .num_columns(4)
+        .show(ui, |ui| {
+            ui.strong("quantity");
+            ui.strong("max error [% FS]");
+            ui.strong("RMS [% FS]");
+            ui.strong("worst at [mm]");
+            ui.end_row();
+            for e in &bench.errors {
+                ui.label(e.quantity.label());
+                ui.label(format!("{:.3}", e.max_pct_fs));
+                ui.label(format!("{:.3}", e.rms_pct_fs));
+                ui.label(format!("{:.4}", crate::units::m_to_mm(e.worst_at_m)));
+                ui.end_row();
+            }
+        });
+}
+
+/// The fit's verdict, its values (start, fitted ± 1σ, at a bound), the RMS of its
+/// residuals and their plot (`x_max_mm`; the tab's `height`).
+fn fit_result_ui(ui: &mut Ui, r: &FitResult, x_max_mm: f64, height: f32) {
+    ui.label(RichText::new(r.verdict()).strong());
+    if let Some(cq) = r.cq_moved() {
+        ui.label(format!("fitted: {cq}"));
+    }
+    Grid::new("fit-values")
+        .striped(true)
+        .num_columns(4)
+        .show(ui, |ui| {
+            ui.strong("parameter");
+            ui.strong("start");
+            ui.strong("fitted ± 1σ");
+            ui.strong("");
+            ui.end_row();
+            for v in &r.values {
+                let unit = v.param.range().unit;
+                ui.label(v.param.key());
+                ui.label(format!("{:.4} {unit}", v.initial));
+                ui.label(format!("{:.4} ± {:.4} {unit}", v.value, v.std_error))
+                    .on_hover_text(format!(
+                        "± 1σ = √(fit² + bench²): fit {:.4}, bench {:.4} {unit}",
+                        v.std_error_fit, v.std_error_bench
+                    ));
+                ui.label(if v.at_bound {
+                    RichText::new("at bound").color(WARNING)
+                } else {
+                    RichText::new("")
+                });
+                ui.end_row();
+            }
+        });
+    ui.label(format!(
+        "RMS of all residuals: {:.3} % to {:.3} % of full scale",
+        r.rms_pct_fs.0, r.rms_pct_fs.1
+    ));
+    residual_plot(ui, r, x_max_mm, (height * 0.3).max(140.0));
 }
 
 pub(super) fn pct(x_m: f64, x_max_mm: f64) -> f64 {
