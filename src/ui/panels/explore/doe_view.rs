@@ -3,7 +3,7 @@
 
 use super::form::{ExplorePanel, field, levels_text};
 use crate::analysis::explore::doe::{
-    self, Desirability, DoeStudy as DoeOutput, Factor, Goal, Plan,
+    self, Desirability, DoeStudy as DoeOutput, Factor, Goal, Optimum, Plan,
 };
 use crate::design::{Design, Param};
 use crate::palette;
@@ -90,6 +90,9 @@ impl ExplorePanel {
         }
     }
 
+    /// The study's results: the optimum (and Apply), the surfaces, the desirability
+    /// curve along the factor chosen and the contour over the first two factors; what
+    /// it asks for.
     pub(super) fn doe_results(
         &mut self,
         ui: &mut Ui,
@@ -99,56 +102,12 @@ impl ExplorePanel {
     ) -> Option<ExploreAction> {
         let optimum = d.optimum.as_ref()?;
         let mut action = None;
-        ui.horizontal_wrapped(|ui| {
-            let values: Vec<String> = d
-                .factors
-                .iter()
-                .zip(&optimum.values)
-                .map(|(f, v)| format!("{} = {v:.4}", f.param))
-                .collect();
-            ui.label(
-                RichText::new(format!(
-                    "optimum (overall desirability {:.3}): {}",
-                    optimum.overall,
-                    values.join(", ")
-                ))
-                .strong(),
-            );
-        });
+        optimum_ui(ui, d, optimum);
         if ui.button("Apply optimum to design").clicked() {
             let optimum = doe::run_design(design, &d.factors, &optimum.values);
             action = Some(ExploreAction::Apply(Tool::Doe, Box::new(optimum)));
         }
-        Grid::new("doe-surfaces")
-            .striped(true)
-            .num_columns(4)
-            .show(ui, |ui| {
-                for h in [
-                    "response",
-                    "R² (adjusted)",
-                    "predicted at optimum",
-                    "ANOVA F / p",
-                ] {
-                    ui.strong(h);
-                }
-                ui.end_row();
-                for (k, label) in d.response_labels.iter().enumerate() {
-                    let s = &d.surfaces[k];
-                    ui.label(label);
-                    ui.label(format!("{:.4} ({:.4})", s.r2, s.adjusted_r2));
-                    ui.label(format!(
-                        "{:.4} (d = {:.3})",
-                        optimum.predicted[k], optimum.desirability[k]
-                    ));
-                    let reg = &s.anova[0];
-                    ui.label(format!(
-                        "{} / {}",
-                        reg.f.map_or("—".into(), |v| format!("{v:.3}")),
-                        reg.p.map_or("—".into(), |v| format!("{v:.2e}"))
-                    ));
-                    ui.end_row();
-                }
-            });
+        surfaces_ui(ui, d, optimum);
         ui.horizontal(|ui| {
             ui.label("desirability curve against");
             for (i, f) in d.factors.iter().enumerate() {
@@ -160,61 +119,146 @@ impl ExplorePanel {
         let curve = d.curves.get(i).cloned().unwrap_or_default();
         let plot_h = ((height - 40.0) / 2.0).max(140.0);
         ui.columns(2, |cols| {
-            Plot::new("doe-curve")
-                .height(plot_h)
-                .x_axis_label(format!("{} (others at the optimum)", f.param))
-                .y_axis_label("overall desirability D")
-                .legend(Legend::default().position(Corner::LeftTop))
-                .include_y(0.0)
-                .include_y(1.0)
-                .allow_scroll(false)
-                .show(&mut cols[0], |p| {
-                    p.line(
-                        Line::new("D", curve)
-                            .color(color(palette::SPEED))
-                            .width(2.0),
-                    );
-                    p.points(
-                        Points::new("optimum", vec![[optimum.values[i], optimum.overall]])
-                            .color(color(palette::PASS))
-                            .radius(5.0),
-                    );
-                });
+            curve_ui(
+                &mut cols[0],
+                f,
+                curve,
+                [optimum.values[i], optimum.overall],
+                plot_h,
+            );
             if let Some(values) = d.contour.clone() {
-                let (a, b) = (0usize, 1usize);
-                let n = doe::CONTOUR_CELLS;
-                let (ca, ha) = d.factors[a].coding();
-                let (cb, hb) = d.factors[b].coding();
-                #[allow(clippy::cast_possible_truncation)]
-                let map = Heatmap::new(values, n)
-                    .range(0.0, 1.0)
-                    .show_labels(false)
-                    .palette(&[
-                        egui::Color32::from_rgb(25, 25, 60),
-                        egui::Color32::from_rgb(40, 90, 160),
-                        egui::Color32::from_rgb(60, 170, 110),
-                        egui::Color32::from_rgb(235, 220, 80),
-                    ])
-                    .at(PlotPoint::new(ca - ha, cb - hb))
-                    .size((2.0 * ha) as f32, (2.0 * hb) as f32)
-                    .name("overall desirability D");
-                Plot::new("doe-contour")
-                    .height(plot_h)
-                    .x_axis_label(d.factors[a].param.key())
-                    .y_axis_label(d.factors[b].param.key())
-                    .allow_scroll(false)
-                    .show(&mut cols[1], |p| {
-                        p.heatmap(map);
-                        p.points(
-                            Points::new("optimum", vec![[optimum.values[a], optimum.values[b]]])
-                                .color(egui::Color32::WHITE)
-                                .radius(5.0),
-                        );
-                    });
+                contour_ui(&mut cols[1], d, values, optimum, plot_h);
             }
         });
         action
     }
+}
+
+/// The optimum's line: its overall desirability and each factor's value.
+fn optimum_ui(ui: &mut Ui, d: &DoeOutput, optimum: &Optimum) {
+    ui.horizontal_wrapped(|ui| {
+        let values: Vec<String> = d
+            .factors
+            .iter()
+            .zip(&optimum.values)
+            .map(|(f, v)| format!("{} = {v:.4}", f.param))
+            .collect();
+        ui.label(
+            RichText::new(format!(
+                "optimum (overall desirability {:.3}): {}",
+                optimum.overall,
+                values.join(", ")
+            ))
+            .strong(),
+        );
+    });
+}
+
+/// The fitted surfaces, one row a response: R² (adjusted), the prediction and its
+/// desirability at the optimum, the regression's ANOVA F and p.
+fn surfaces_ui(ui: &mut Ui, d: &DoeOutput, optimum: &Optimum) {
+    Grid::new("doe-surfaces")
+        .striped(true)
+        .num_columns(4)
+        .show(ui, |ui| {
+            for h in [
+                "response",
+                "R² (adjusted)",
+                "predicted at optimum",
+                "ANOVA F / p",
+            ] {
+                ui.strong(h);
+            }
+            ui.end_row();
+            for (k, label) in d.response_labels.iter().enumerate() {
+                let s = &d.surfaces[k];
+                ui.label(label);
+                ui.label(format!("{:.4} ({:.4})", s.r2, s.adjusted_r2));
+                ui.label(format!(
+                    "{:.4} (d = {:.3})",
+                    optimum.predicted[k], optimum.desirability[k]
+                ));
+                let reg = &s.anova[0];
+                ui.label(format!(
+                    "{} / {}",
+                    reg.f.map_or("—".into(), |v| format!("{v:.3}")),
+                    reg.p.map_or("—".into(), |v| format!("{v:.2e}"))
+                ));
+                ui.end_row();
+            }
+        });
+}
+
+/// The overall desirability `curve` along factor `f` (the others at the optimum),
+/// `plot_height_pt` points high, with the optimum `[value, D]` marked.
+fn curve_ui(
+    ui: &mut Ui,
+    f: &Factor,
+    curve: Vec<[f64; 2]>,
+    at_optimum: [f64; 2],
+    plot_height_pt: f32,
+) {
+    Plot::new("doe-curve")
+        .height(plot_height_pt)
+        .x_axis_label(format!("{} (others at the optimum)", f.param))
+        .y_axis_label("overall desirability D")
+        .legend(Legend::default().position(Corner::LeftTop))
+        .include_y(0.0)
+        .include_y(1.0)
+        .allow_scroll(false)
+        .show(ui, |p| {
+            p.line(
+                Line::new("D", curve)
+                    .color(color(palette::SPEED))
+                    .width(2.0),
+            );
+            p.points(
+                Points::new("optimum", vec![at_optimum])
+                    .color(color(palette::PASS))
+                    .radius(5.0),
+            );
+        });
+}
+
+/// The overall desirability map `values` over the first two factors,
+/// `plot_height_pt` points high, with the optimum marked.
+fn contour_ui(
+    ui: &mut Ui,
+    d: &DoeOutput,
+    values: Vec<f64>,
+    optimum: &Optimum,
+    plot_height_pt: f32,
+) {
+    let (a, b) = (0usize, 1usize);
+    let n = doe::CONTOUR_CELLS;
+    let (ca, ha) = d.factors[a].coding();
+    let (cb, hb) = d.factors[b].coding();
+    #[allow(clippy::cast_possible_truncation)]
+    let map = Heatmap::new(values, n)
+        .range(0.0, 1.0)
+        .show_labels(false)
+        .palette(&[
+            egui::Color32::from_rgb(25, 25, 60),
+            egui::Color32::from_rgb(40, 90, 160),
+            egui::Color32::from_rgb(60, 170, 110),
+            egui::Color32::from_rgb(235, 220, 80),
+        ])
+        .at(PlotPoint::new(ca - ha, cb - hb))
+        .size((2.0 * ha) as f32, (2.0 * hb) as f32)
+        .name("overall desirability D");
+    Plot::new("doe-contour")
+        .height(plot_height_pt)
+        .x_axis_label(d.factors[a].param.key())
+        .y_axis_label(d.factors[b].param.key())
+        .allow_scroll(false)
+        .show(ui, |p| {
+            p.heatmap(map);
+            p.points(
+                Points::new("optimum", vec![[optimum.values[a], optimum.values[b]]])
+                    .color(egui::Color32::WHITE)
+                    .radius(5.0),
+            );
+        });
 }
 
 /// The goal editor; true when the user changed it.
