@@ -5,7 +5,7 @@ use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 use egui_plot::{
     Corner, FilledArea, GridInput, GridMark, HoverPosition, Legend, Line, LineStyle, MarkerShape,
-    Plot, Points,
+    Plot, PlotUi, Points,
 };
 
 use crate::analysis::dynamics::bode::BodePoint;
@@ -131,19 +131,7 @@ pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
         Some(o) => o.main.points.clone(),
         None => inputs.partial.iter().flatten().copied().collect(),
     };
-    let failing: Vec<usize> = inputs
-        .output
-        .map(|o| {
-            o.main
-                .check
-                .rows
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| r.pass == Some(false))
-                .map(|(k, _)| k)
-                .collect()
-        })
-        .unwrap_or_default();
+    let failing = failing_rows(inputs.output);
     let template_label = inputs.template.map(|t| {
         format!(
             "template: {}{}",
@@ -178,71 +166,109 @@ pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
                         .fill_color(color(palette::BAND).gamma_multiply(0.2)),
                 );
             }
-            for pin in inputs.pins.iter().filter(|p| p.visible) {
-                if let Some(b) = &pin.bode {
-                    plot_ui.line(
-                        Line::new(format!("pin: {}", pin.name), points_of(b, value))
-                            .color(color(pin.color).gamma_multiply(0.7))
-                            .style(LineStyle::dashed_loose()),
-                    );
-                }
-            }
-            if let Some(o) = inputs.output {
-                let n = o.amplitude_sweep.len();
-                for (k, (a, pts)) in o.amplitude_sweep.iter().enumerate() {
-                    plot_ui.line(
-                        Line::new(
-                            format!("amplitude {} mm", format_sig(m_to_mm(*a), 2)),
-                            points_of(pts, value),
-                        )
-                        .color(color(palette::ramp(k, n)))
-                        .width(1.2),
-                    );
-                }
-            }
+            overlay_lines(plot_ui, inputs, value);
             if let Some(m) = inputs.measured {
-                let values = if id == "bode_gain" {
-                    &m.gain_db
-                } else {
-                    &m.phase_deg
-                };
-                let pts: Vec<[f64; 2]> = m
-                    .freq_hz
-                    .iter()
-                    .zip(values)
-                    .map(|(f, v)| [f.log10(), *v])
-                    .collect();
-                plot_ui.points(
-                    Points::new(format!("measured: {}", m.name), pts)
-                        .color(color(palette::RETRACTION))
-                        .shape(MarkerShape::Diamond)
-                        .radius(4.0),
-                );
+                measured_points(plot_ui, m, id == "bode_gain");
             }
-            plot_ui.line(
-                Line::new("design", points_of(&main, value))
-                    .color(color(palette::SPEED))
-                    .width(2.0),
-            );
-            plot_ui.points(
-                Points::new("design", points_of(&main, value))
-                    .color(color(palette::SPEED))
-                    .radius(2.5),
-            );
-            let bad: Vec<[f64; 2]> = failing
-                .iter()
-                .filter_map(|&k| main.get(k))
-                .map(|p| [p.freq_hz.log10(), value(p)])
-                .collect();
-            if !bad.is_empty() {
-                plot_ui.points(
-                    Points::new("outside the template", bad)
-                        .color(color(palette::FAIL))
-                        .radius(5.0)
-                        .shape(MarkerShape::Cross),
-                );
-            }
+            design_lines(plot_ui, &main, &failing, value);
         });
+    }
+}
+
+/// The rows of the finished result's check (`output`) outside the template.
+fn failing_rows(output: Option<&ClosedLoopOutput>) -> Vec<usize> {
+    output
+        .map(|o| {
+            o.main
+                .check
+                .rows
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.pass == Some(false))
+                .map(|(k, _)| k)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The visible pins' responses (dashed) and the amplitude sweep's (one colour an
+/// amplitude), of the quantity `value`.
+fn overlay_lines(plot_ui: &mut PlotUi<'_>, inputs: &BodeInputs<'_>, value: fn(&BodePoint) -> f64) {
+    for pin in inputs.pins.iter().filter(|p| p.visible) {
+        if let Some(b) = &pin.bode {
+            plot_ui.line(
+                Line::new(format!("pin: {}", pin.name), points_of(b, value))
+                    .color(color(pin.color).gamma_multiply(0.7))
+                    .style(LineStyle::dashed_loose()),
+            );
+        }
+    }
+    if let Some(o) = inputs.output {
+        let n = o.amplitude_sweep.len();
+        for (k, (a, pts)) in o.amplitude_sweep.iter().enumerate() {
+            plot_ui.line(
+                Line::new(
+                    format!("amplitude {} mm", format_sig(m_to_mm(*a), 2)),
+                    points_of(pts, value),
+                )
+                .color(color(palette::ramp(k, n)))
+                .width(1.2),
+            );
+        }
+    }
+}
+
+/// The measured frequency response `m` as points: its gain (`gain`) or its phase.
+fn measured_points(
+    plot_ui: &mut PlotUi<'_>,
+    m: &crate::analysis::dynamics::measured::MeasuredBode,
+    gain: bool,
+) {
+    let values = if gain { &m.gain_db } else { &m.phase_deg };
+    let pts: Vec<[f64; 2]> = m
+        .freq_hz
+        .iter()
+        .zip(values)
+        .map(|(f, v)| [f.log10(), *v])
+        .collect();
+    plot_ui.points(
+        Points::new(format!("measured: {}", m.name), pts)
+            .color(color(palette::RETRACTION))
+            .shape(MarkerShape::Diamond)
+            .radius(4.0),
+    );
+}
+
+/// The design's response `main` of the quantity `value` (line and points), the
+/// points of the `failing` rows crossed as outside the template.
+fn design_lines(
+    plot_ui: &mut PlotUi<'_>,
+    main: &[BodePoint],
+    failing: &[usize],
+    value: fn(&BodePoint) -> f64,
+) {
+    plot_ui.line(
+        Line::new("design", points_of(main, value))
+            .color(color(palette::SPEED))
+            .width(2.0),
+    );
+    plot_ui.points(
+        Points::new("design", points_of(main, value))
+            .color(color(palette::SPEED))
+            .radius(2.5),
+    );
+    let bad: Vec<[f64; 2]> = failing
+        .iter()
+        .filter_map(|&k| main.get(k))
+        .map(|p| [p.freq_hz.log10(), value(p)])
+        .collect();
+    if !bad.is_empty() {
+        plot_ui.points(
+            Points::new("outside the template", bad)
+                .color(color(palette::FAIL))
+                .radius(5.0)
+                .shape(MarkerShape::Cross),
+        );
     }
 }
 
