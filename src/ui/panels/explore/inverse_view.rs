@@ -7,7 +7,9 @@ use egui::{Grid, RichText, Ui};
 use egui_plot::{FilledArea, Line, LineStyle};
 
 use crate::analysis::SpecLimits;
-use crate::analysis::explore::inverse::{Candidate, InverseOptions, MAX_SEGMENTS, Manufacturing};
+use crate::analysis::explore::inverse::{
+    Candidate, InverseOptions, InverseResult, MAX_SEGMENTS, Manufacturing,
+};
 use crate::palette;
 use crate::ui::plots::{ReferenceBand, opening_plot, series};
 use crate::ui::tools::exploration::ExploreAction;
@@ -112,6 +114,30 @@ pub fn results_ui(
     height: f32,
 ) -> Option<ExploreAction> {
     let r = &o.result;
+    let action = candidates_ui(ui, r, limits.mixability_max_mm_s);
+    ui.label(format!(
+        "profile vertices [s, w] (mm): {} · {} model evaluations{}",
+        r.profile
+            .profile_mm
+            .iter()
+            .map(|v| format!("[{:.3}, {:.3}]", v[0], v[1]))
+            .collect::<Vec<_>>()
+            .join(" "),
+        r.evaluations,
+        crate::analysis::explore::solve_failures_note(r.solve_failures)
+    ));
+    plot_ui(
+        ui,
+        o,
+        x_max_mm,
+        ui.available_height().min(height).max(200.0),
+    );
+    action
+}
+
+/// The three candidates' table (each with its buildable σ when it has one), a
+/// worst |Δv| under `tol_mm_s` green; the candidate asked to be applied.
+fn candidates_ui(ui: &mut Ui, r: &InverseResult, tol_mm_s: f64) -> Option<ExploreAction> {
     let mut action = None;
     let rows: [(&str, &str, &Candidate); 3] = [
         ("rectangle", "Apply rectangle", &r.rectangle),
@@ -141,85 +167,78 @@ pub fn results_ui(
                     name.to_string()
                 };
                 ui.label(label);
-                let tol = limits.mixability_max_mm_s;
-                let dv = RichText::new(format!("{:.2}", c.worst_dv_mm_s));
-                ui.label(if c.worst_dv_mm_s < tol {
-                    dv.color(color(palette::PASS))
-                } else {
-                    dv.color(color(palette::FAIL))
-                });
-                ui.label(format!("{:.1}", c.at_opening_pct));
-                ui.label(format!("{:.3}", c.design.full_open_area_mm2()));
-                ui.label(c.sigma_mm.map_or("none".to_string(), |s| format!("{s:.3}")));
-                let speeds =
-                    RichText::new(format!("{:.1} / {:.1}", c.speeds_mm_s.0, c.speeds_mm_s.1));
-                ui.label(if c.in_band {
-                    speeds
-                } else {
-                    speeds.color(color(palette::FAIL))
-                });
-                if ui
-                    .button(apply)
-                    .on_hover_text("Make this slot (and its σ) the design: one undoable edit")
-                    .clicked()
-                {
+                if candidate_row(ui, c, tol_mm_s, apply) {
                     action = Some(ExploreAction::Apply(
                         Tool::Inverse,
                         Box::new(c.design.clone()),
                     ));
                 }
-                ui.end_row();
-                if let Some(b) = &c.buildable {
-                    ui.weak("  with σ buildable");
-                    let dv = RichText::new(format!("{:.2}", b.worst_dv_mm_s));
-                    ui.label(if b.worst_dv_mm_s < tol {
-                        dv.color(color(palette::PASS))
-                    } else {
-                        dv.color(color(palette::FAIL))
-                    });
-                    ui.label(format!("{:.1}", b.at_opening_pct));
-                    ui.label(format!("{:.3}", b.design.full_open_area_mm2()));
-                    ui.label(format!("{}", b.design.restriction.diameter_mm))
-                        .on_hover_text("σ rounded to the manufacturing rules' step (Limits)");
-                    let speeds =
-                        RichText::new(format!("{:.1} / {:.1}", b.speeds_mm_s.0, b.speeds_mm_s.1));
-                    ui.label(if b.in_band {
-                        speeds
-                    } else {
-                        speeds.color(color(palette::FAIL))
-                    });
-                    if ui
-                        .button(format!("Apply buildable {name}"))
-                        .on_hover_text("this slot with the buildable σ: one undoable edit")
-                        .clicked()
-                    {
-                        action = Some(ExploreAction::Apply(
-                            Tool::Inverse,
-                            Box::new(b.design.clone()),
-                        ));
-                    }
-                    ui.end_row();
+                if let Some(b) = &c.buildable
+                    && buildable_row(ui, b, tol_mm_s, name)
+                {
+                    action = Some(ExploreAction::Apply(
+                        Tool::Inverse,
+                        Box::new(b.design.clone()),
+                    ));
                 }
             }
         });
-    ui.label(format!(
-        "profile vertices [s, w] (mm): {} · {} model evaluations{}",
-        r.profile
-            .profile_mm
-            .iter()
-            .map(|v| format!("[{:.3}, {:.3}]", v[0], v[1]))
-            .collect::<Vec<_>>()
-            .join(" "),
-        r.evaluations,
-        crate::analysis::explore::solve_failures_note(r.solve_failures)
-    ));
-    plot_ui(
-        ui,
-        o,
-        x_max_mm,
-        ui.available_height().min(height).max(200.0),
-    );
     action
+}
+
+/// One candidate's cells after its name: worst |Δv| (green under `tol_mm_s`), where,
+/// S_max, σ, the no-load speeds (red out of the band) and its Apply button (labelled
+/// `apply`), then the row's end; true when Apply was clicked.
+fn candidate_row(ui: &mut Ui, c: &Candidate, tol_mm_s: f64, apply: &str) -> bool {
+    let dv = RichText::new(format!("{:.2}", c.worst_dv_mm_s));
+    ui.label(if c.worst_dv_mm_s < tol_mm_s {
+        dv.color(color(palette::PASS))
+    } else {
+        dv.color(color(palette::FAIL))
+    });
+    ui.label(format!("{:.1}", c.at_opening_pct));
+    ui.label(format!("{:.3}", c.design.full_open_area_mm2()));
+    ui.label(c.sigma_mm.map_or("none".to_string(), |s| format!("{s:.3}")));
+    let speeds = RichText::new(format!("{:.1} / {:.1}", c.speeds_mm_s.0, c.speeds_mm_s.1));
+    ui.label(if c.in_band {
+        speeds
+    } else {
+        speeds.color(color(palette::FAIL))
+    });
+    let clicked = ui
+        .button(apply)
+        .on_hover_text("Make this slot (and its σ) the design: one undoable edit")
+        .clicked();
+    ui.end_row();
+    clicked
+}
+
+/// The row under candidate `name` with σ rounded to the manufacturing step (`b`):
+/// the same cells (σ's bore for σ) and its own Apply; true when Apply was clicked.
+fn buildable_row(ui: &mut Ui, b: &Candidate, tol_mm_s: f64, name: &str) -> bool {
+    ui.weak("  with σ buildable");
+    let dv = RichText::new(format!("{:.2}", b.worst_dv_mm_s));
+    ui.label(if b.worst_dv_mm_s < tol_mm_s {
+        dv.color(color(palette::PASS))
+    } else {
+        dv.color(color(palette::FAIL))
+    });
+    ui.label(format!("{:.1}", b.at_opening_pct));
+    ui.label(format!("{:.3}", b.design.full_open_area_mm2()));
+    ui.label(format!("{}", b.design.restriction.diameter_mm))
+        .on_hover_text("σ rounded to the manufacturing rules' step (Limits)");
+    let speeds = RichText::new(format!("{:.1} / {:.1}", b.speeds_mm_s.0, b.speeds_mm_s.1));
+    ui.label(if b.in_band {
+        speeds
+    } else {
+        speeds.color(color(palette::FAIL))
+    });
+    let clicked = ui
+        .button(format!("Apply buildable {name}"))
+        .on_hover_text("this slot with the buildable σ: one undoable edit")
+        .clicked();
+    ui.end_row();
+    clicked
 }
 
 fn plot_ui(ui: &mut Ui, o: &InverseOutput, x_max_mm: f64, height: f32) {
