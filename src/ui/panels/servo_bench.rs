@@ -58,6 +58,8 @@ impl ServoBenchForm {
         action
     }
 
+    /// The section's body: the loaded data, the form, the fit's buttons, whether the
+    /// fit is stale or applied, and its results; what it asks for.
     fn body(
         &mut self,
         ui: &mut Ui,
@@ -68,92 +70,9 @@ impl ServoBenchForm {
         let design = baseline.current;
         let mut action = None;
         ui.label("Seal frictions, each body's supply, lever ratio and moving mass from servo-bench speeds and a time response (SPEC §17).");
-        ui.horizontal_wrapped(|ui| {
-            if ui
-                .button("Load servo speeds CSV…")
-                .on_hover_text("opening_pct or lever_mm, speed_mm_s (+ extension), optional load_n (+ opposes extension) and body (0 both, 1 body 1 alone, 2 body 2 alone)")
-                .clicked()
-            {
-                action = Some(ServoBenchAction::LoadSpeeds);
-            }
-            match &state.speeds {
-                Some(s) => {
-                    let configurations: Vec<&str> = s.configurations().iter().map(|b| b.label()).collect();
-                    ui.label(format!("{}: {} rows against {}; {}", s.name, s.len(), s.axis.column(), configurations.join(", ")));
-                }
-                None => {
-                    ui.weak("no speeds loaded");
-                }
-            }
-            if ui
-                .button("Load time response CSV…")
-                .on_hover_text("t_s, lever_mm, rod_mm: the dynamic loop (SPEC §15) is driven by the lever signal; for the moving mass")
-                .clicked()
-            {
-                action = Some(ServoBenchAction::LoadResponse);
-            }
-            match &state.response {
-                Some(r) => {
-                    ui.label(format!("{}: {} samples over {:.1} ms", r.name, r.t_s.len(), (r.t_s[r.t_s.len() - 1] - r.t_s[0]) * 1e3));
-                }
-                None => {
-                    ui.weak("no time response loaded");
-                }
-            }
-        });
-        ui.horizontal_wrapped(|ui| {
-            ui.label("fit:");
-            for (p, on) in &mut self.selected {
-                ui.checkbox(on, p.label()).on_hover_text(format!(
-                    "{} ({})",
-                    p.key(),
-                    p.range().unit
-                ));
-            }
-        });
-        ui.horizontal_wrapped(|ui| {
-            ui.checkbox(&mut self.hold_overlaps, "hold the overlaps to the metrology")
-                .on_hover_text("u = m − 2r on each edge (SPEC E10): the measured apparent overlap m less twice the edge's radius");
-            for (v, l) in self.metrology_um.iter_mut().zip(["m_a", "m_b", "m_c", "m_d"]) {
-                let label = ui.label(l);
-                ui.add_enabled(self.hold_overlaps, egui::DragValue::new(v).range(-50.0..=200.0).speed(0.1).suffix(" µm"))
-                    .labelled_by(label.id);
-            }
-        });
-        ui.horizontal(|ui| {
-            match run_or_cancel(
-                ui,
-                &state.tool,
-                "Fit servo",
-                "Cancel servo fit",
-                "iterations",
-            ) {
-                Some(true) => {
-                    action = Some(ServoBenchAction::Fit(ServoFitOptions {
-                        params: self
-                            .selected
-                            .iter()
-                            .filter(|(_, on)| *on)
-                            .map(|(p, _)| *p)
-                            .collect(),
-                        metrology_um: self.hold_overlaps.then(|| self.metrology_um.to_vec()),
-                        lm: LmOptions::default(),
-                    }));
-                }
-                Some(false) => action = Some(ServoBenchAction::Cancel),
-                None => {}
-            }
-            if state.tool.last.is_some()
-                && ui
-                    .button("Apply servo fit to design")
-                    .on_hover_text(
-                        "One undoable edit; asks first when the design changed since the fit started",
-                    )
-                    .clicked()
-            {
-                action = Some(ServoBenchAction::Apply);
-            }
-        });
+        data_ui(ui, state, &mut action);
+        self.form_ui(ui);
+        self.fit_buttons_ui(ui, state, &mut action);
         if let Some((computed_for, _)) = &state.tool.last {
             crate::ui::apply::stale_note(ui, computed_for, baseline);
         }
@@ -173,6 +92,111 @@ impl ServoBenchForm {
         }
         action
     }
+
+    /// The parameters ticked for the fit, and the metrology the overlaps are held to
+    /// (when held).
+    fn form_ui(&mut self, ui: &mut Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.label("fit:");
+            for (p, on) in &mut self.selected {
+                ui.checkbox(on, p.label()).on_hover_text(format!(
+                    "{} ({})",
+                    p.key(),
+                    p.range().unit
+                ));
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.hold_overlaps, "hold the overlaps to the metrology")
+                .on_hover_text("u = m − 2r on each edge (SPEC E10): the measured apparent overlap m less twice the edge's radius");
+            for (v, l) in self.metrology_um.iter_mut().zip(["m_a", "m_b", "m_c", "m_d"]) {
+                let label = ui.label(l);
+                ui.add_enabled(self.hold_overlaps, egui::DragValue::new(v).range(-50.0..=200.0).speed(0.1).suffix(" µm"))
+                    .labelled_by(label.id);
+            }
+        });
+    }
+
+    /// Fit servo (or Cancel with its progress) and Apply servo fit to design.
+    fn fit_buttons_ui(
+        &self,
+        ui: &mut Ui,
+        state: &ServoBenchState,
+        action: &mut Option<ServoBenchAction>,
+    ) {
+        ui.horizontal(|ui| {
+            match run_or_cancel(
+                ui,
+                &state.tool,
+                "Fit servo",
+                "Cancel servo fit",
+                "iterations",
+            ) {
+                Some(true) => {
+                    *action = Some(ServoBenchAction::Fit(ServoFitOptions {
+                        params: self
+                            .selected
+                            .iter()
+                            .filter(|(_, on)| *on)
+                            .map(|(p, _)| *p)
+                            .collect(),
+                        metrology_um: self.hold_overlaps.then(|| self.metrology_um.to_vec()),
+                        lm: LmOptions::default(),
+                    }));
+                }
+                Some(false) => *action = Some(ServoBenchAction::Cancel),
+                None => {}
+            }
+            if state.tool.last.is_some()
+                && ui
+                    .button("Apply servo fit to design")
+                    .on_hover_text(
+                        "One undoable edit; asks first when the design changed since the fit started",
+                    )
+                    .clicked()
+            {
+                *action = Some(ServoBenchAction::Apply);
+            }
+        });
+    }
+}
+
+/// The servo-bench data: Load buttons for the speeds and the time response, each
+/// with the line of what is loaded.
+fn data_ui(ui: &mut Ui, state: &ServoBenchState, action: &mut Option<ServoBenchAction>) {
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .button("Load servo speeds CSV…")
+            .on_hover_text("opening_pct or lever_mm, speed_mm_s (+ extension), optional load_n (+ opposes extension) and body (0 both, 1 body 1 alone, 2 body 2 alone)")
+            .clicked()
+        {
+            *action = Some(ServoBenchAction::LoadSpeeds);
+        }
+        match &state.speeds {
+            Some(s) => {
+                let configurations: Vec<&str> = s.configurations().iter().map(|b| b.label()).collect();
+                ui.label(format!("{}: {} rows against {}; {}", s.name, s.len(), s.axis.column(), configurations.join(", ")));
+            }
+            None => {
+                ui.weak("no speeds loaded");
+            }
+        }
+        if ui
+            .button("Load time response CSV…")
+            .on_hover_text("t_s, lever_mm, rod_mm: the dynamic loop (SPEC §15) is driven by the lever signal; for the moving mass")
+            .clicked()
+        {
+            *action = Some(ServoBenchAction::LoadResponse);
+        }
+        match &state.response {
+            Some(r) => {
+                ui.label(format!("{}: {} samples over {:.1} ms", r.name, r.t_s.len(), (r.t_s[r.t_s.len() - 1] - r.t_s[0]) * 1e3));
+            }
+            None => {
+                ui.weak("no time response loaded");
+            }
+        }
+    });
 }
 
 fn results(ui: &mut Ui, view: &ServoFitView, height: f32) {
