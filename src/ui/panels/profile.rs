@@ -4,7 +4,7 @@
 //! the design in place, so the curves follow live and undo covers vertex edits (a drag
 //! is one step).
 
-use egui::{Align2, FontId, Grid, Id, Sense, Shape, Stroke, Ui, pos2, vec2};
+use egui::{Align2, FontId, Grid, Id, Painter, Pos2, Sense, Shape, Stroke, Ui, pos2, vec2};
 
 use crate::design::{Design, DesignKey, SlotField, SlotTable, ranges};
 use crate::model::Edge;
@@ -175,44 +175,17 @@ fn drawing_ui(
         (f64::from(rect.width()) / h) as f32,
         (f64::from(rect.height()) / widest) as f32,
     );
-    let x0 = rect.left();
-    let cy = rect.center().y;
-    #[allow(clippy::cast_possible_truncation)]
-    let to = |s_mm: f64, w_mm: f64| pos2(x0 + (s_mm as f32) * sx, cy - (w_mm as f32) * sy / 2.0);
+    let scale = SlotScale {
+        x0: rect.left(),
+        cy: rect.center().y,
+        sx,
+        sy,
+    };
+    let to = |s_mm: f64, w_mm: f64| scale.point(s_mm, w_mm);
     let top: Vec<_> = vertices.iter().map(|v| to(v[0], v[1])).collect();
     let bottom: Vec<_> = vertices.iter().rev().map(|v| to(v[0], -v[1])).collect();
-    // Open part through edge b at the cursor: metering length s (E4–E5).
     if let Some(servo) = cursor.servo {
-        let x = cursor.pct / 100.0 * servo.valve.x_max_m;
-        let g = servo.valve.edge_geometry(Edge::B, x);
-        let s_open = crate::units::m_to_mm(g.metering_length_m).min(h);
-        if g.opening_m > 0.0 && s_open > 0.0 {
-            let slot = &servo.valve.slot;
-            let w_at = |s_mm: f64| {
-                slot.profile
-                    .map_or(0.0, |p| crate::units::m_to_mm(p.width_m(s_mm * 1e-3)))
-            };
-            // One strip per segment up to the open length (each convex).
-            let mut cuts: Vec<f64> = vertices
-                .iter()
-                .map(|v| v[0])
-                .filter(|s| *s < s_open)
-                .collect();
-            cuts.push(s_open);
-            for w in cuts.windows(2) {
-                let (s0, s1) = (w[0], w[1]);
-                painter.add(Shape::convex_polygon(
-                    vec![
-                        to(s0, w_at(s0)),
-                        to(s1, w_at(s1)),
-                        to(s1, -w_at(s1)),
-                        to(s0, -w_at(s0)),
-                    ],
-                    color(palette::PASS).gamma_multiply(0.5),
-                    Stroke::NONE,
-                ));
-            }
-        }
+        open_part(&painter, vertices, (servo, cursor.pct), scale, h);
     }
     let outline: Vec<_> = top.iter().chain(bottom.iter()).copied().collect();
     painter.add(Shape::closed_line(
@@ -224,50 +197,134 @@ fn drawing_ui(
     let n = vertices.len();
     let font = FontId::proportional(11.0);
     for k in 0..n {
-        let centre = to(vertices[k][0], vertices[k][1]);
-        let handle = egui::Rect::from_center_size(centre, vec2(12.0, 12.0));
-        let id = Id::unique(("profile-vertex", k));
-        let r = ui.interact(handle, id, Sense::drag());
-        let label = format!("profile vertex {k}");
-        r.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Unknown, true, label.clone()));
-        let r = r.on_hover_text(format!(
-            "vertex {k}: s = {:.3} mm, w = {:.3} mm — drag to change",
-            vertices[k][0], vertices[k][1]
-        ));
-        if r.dragged() {
-            let d = r.drag_delta();
-            if d != egui::Vec2::ZERO {
-                let w = (vertices[k][1] - 2.0 * f64::from(d.y) / f64::from(sy))
-                    .clamp(0.0, ranges::LARGE_BASE_MM.max);
-                vertices[k][1] = w;
-                if k > 0 && k + 1 < n {
-                    let (lo, hi) = s_bounds(vertices, k);
-                    vertices[k][0] =
-                        (vertices[k][0] + f64::from(d.x) / f64::from(sx)).clamp(lo, hi);
-                }
-                changed = true;
-            }
-        }
-        let active = r.hovered() || r.dragged();
-        painter.circle(
-            centre,
-            if active { 5.5 } else { 4.0 },
-            color(palette::SPEED).gamma_multiply(if active { 1.0 } else { 0.8 }),
-            Stroke::new(1.0, ui.visuals().text_color()),
-        );
-        painter.text(
-            centre + vec2(0.0, -9.0),
-            Align2::CENTER_BOTTOM,
-            format!("{k}"),
-            font.clone(),
-            ui.visuals().weak_text_color(),
-        );
+        changed |= handle_ui(ui, &painter, vertices, k, scale, &font);
     }
     painter.text(
         pos2(rect.center().x, rect.bottom() + 12.0),
         Align2::CENTER_CENTER,
         format!("h = {h:.3} mm (stroke to the right); s stretched, not to scale"),
         font,
+        ui.visuals().weak_text_color(),
+    );
+    changed
+}
+
+/// The profile drawing's scale: the slot's start `x0` and axis `cy` (px), and px per mm
+/// along s (`sx`) and across (`sy`).
+#[derive(Clone, Copy)]
+struct SlotScale {
+    x0: f32,
+    cy: f32,
+    sx: f32,
+    sy: f32,
+}
+
+impl SlotScale {
+    /// Where the slot's side is at `s_mm` for a width `w_mm` (a negative width: the
+    /// other side).
+    #[allow(clippy::cast_possible_truncation)]
+    fn point(self, s_mm: f64, w_mm: f64) -> Pos2 {
+        pos2(
+            self.x0 + (s_mm as f32) * self.sx,
+            self.cy - (w_mm as f32) * self.sy / 2.0,
+        )
+    }
+}
+
+/// The part open through edge b of `servo` at the cursor (`pct`, % of x_max), filled:
+/// its metering length s (E4–E5), one strip a segment of `vertices` (slot length
+/// `h` mm).
+fn open_part(
+    painter: &Painter,
+    vertices: &[[f64; 2]],
+    (servo, pct): (&crate::model::Servo, f64),
+    scale: SlotScale,
+    h: f64,
+) {
+    let to = |s_mm: f64, w_mm: f64| scale.point(s_mm, w_mm);
+    // Open part through edge b at the cursor: metering length s (E4–E5).
+    let x = pct / 100.0 * servo.valve.x_max_m;
+    let g = servo.valve.edge_geometry(Edge::B, x);
+    let s_open = crate::units::m_to_mm(g.metering_length_m).min(h);
+    if g.opening_m > 0.0 && s_open > 0.0 {
+        let slot = &servo.valve.slot;
+        let w_at = |s_mm: f64| {
+            slot.profile
+                .map_or(0.0, |p| crate::units::m_to_mm(p.width_m(s_mm * 1e-3)))
+        };
+        // One strip per segment up to the open length (each convex).
+        let mut cuts: Vec<f64> = vertices
+            .iter()
+            .map(|v| v[0])
+            .filter(|s| *s < s_open)
+            .collect();
+        cuts.push(s_open);
+        for w in cuts.windows(2) {
+            let (s0, s1) = (w[0], w[1]);
+            painter.add(Shape::convex_polygon(
+                vec![
+                    to(s0, w_at(s0)),
+                    to(s1, w_at(s1)),
+                    to(s1, -w_at(s1)),
+                    to(s0, -w_at(s0)),
+                ],
+                color(palette::PASS).gamma_multiply(0.5),
+                Stroke::NONE,
+            ));
+        }
+    }
+}
+
+/// Vertex `k`'s handle: drag it to change its width and, for an inner vertex, its
+/// position (kept between its neighbours); drawn larger when hovered or dragged, with
+/// its number. True when it moved.
+fn handle_ui(
+    ui: &mut Ui,
+    painter: &Painter,
+    vertices: &mut [[f64; 2]],
+    k: usize,
+    scale: SlotScale,
+    font: &FontId,
+) -> bool {
+    let SlotScale { sx, sy, .. } = scale;
+    let to = |s_mm: f64, w_mm: f64| scale.point(s_mm, w_mm);
+    let n = vertices.len();
+    let mut changed = false;
+    let centre = to(vertices[k][0], vertices[k][1]);
+    let handle = egui::Rect::from_center_size(centre, vec2(12.0, 12.0));
+    let id = Id::unique(("profile-vertex", k));
+    let r = ui.interact(handle, id, Sense::drag());
+    let label = format!("profile vertex {k}");
+    r.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Unknown, true, label.clone()));
+    let r = r.on_hover_text(format!(
+        "vertex {k}: s = {:.3} mm, w = {:.3} mm — drag to change",
+        vertices[k][0], vertices[k][1]
+    ));
+    if r.dragged() {
+        let d = r.drag_delta();
+        if d != egui::Vec2::ZERO {
+            let w = (vertices[k][1] - 2.0 * f64::from(d.y) / f64::from(sy))
+                .clamp(0.0, ranges::LARGE_BASE_MM.max);
+            vertices[k][1] = w;
+            if k > 0 && k + 1 < n {
+                let (lo, hi) = s_bounds(vertices, k);
+                vertices[k][0] = (vertices[k][0] + f64::from(d.x) / f64::from(sx)).clamp(lo, hi);
+            }
+            changed = true;
+        }
+    }
+    let active = r.hovered() || r.dragged();
+    painter.circle(
+        centre,
+        if active { 5.5 } else { 4.0 },
+        color(palette::SPEED).gamma_multiply(if active { 1.0 } else { 0.8 }),
+        Stroke::new(1.0, ui.visuals().text_color()),
+    );
+    painter.text(
+        centre + vec2(0.0, -9.0),
+        Align2::CENTER_BOTTOM,
+        format!("{k}"),
+        font.clone(),
         ui.visuals().weak_text_color(),
     );
     changed
