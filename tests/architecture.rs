@@ -548,16 +548,20 @@ fn long_functions(text: &str, limit: usize) -> Vec<(String, usize, usize)> {
         if name.is_empty() {
             continue;
         }
-        // The body: from the first `{` after the signature (none before a `;`: a
-        // declaration) to the brace that closes it.
+        // The body: from the first `{` after the signature (none before a `;` outside
+        // brackets: a declaration; `[f64; 4]` in a signature is a type) to the brace
+        // that closes it.
         let mut depth = 0usize;
+        let mut brackets = 0usize;
         let mut opened = false;
         let mut end = None;
         'scan: for (j, l) in lines.iter().enumerate().skip(k) {
             let from = if j == k { at } else { 0 };
             for ch in l[from..].chars() {
                 match ch {
-                    ';' if !opened => break 'scan,
+                    '[' if !opened => brackets += 1,
+                    ']' if !opened => brackets = brackets.saturating_sub(1),
+                    ';' if !opened && brackets == 0 => break 'scan,
                     '{' => {
                         depth += 1;
                         opened = true;
@@ -604,11 +608,14 @@ fn no_function_over_100_lines() {
 fn the_function_measure_sees_a_planted_long_function_and_no_decoy() {
     let body = "    let x = 1;\n".repeat(100);
     let planted = format!(
-        "/// fn in_a_comment() {{\nfn long() {{\n    let s = \"}} {{ fn fake() {{\";\n    let c = '}}';\n    let r = r#\"}}\"#;\n{body}}}\nfn short<'a>(x: &'a str) -> &'a str {{\n    x\n}}\nfn declared();\n"
+        "/// fn in_a_comment() {{\nfn long() {{\n    let s = \"}} {{ fn fake() {{\";\n    let c = '}}';\n    let r = r#\"}}\"#;\n{body}}}\nfn short<'a>(x: &'a str) -> &'a str {{\n    x\n}}\nfn declared();\nfn typed(p: [f64; 2], q: &mut [[f64; 2]]) {{\n{body}}}\n"
     );
     assert_eq!(
         long_functions(&planted, 100),
-        [("long".to_string(), 2, 105)]
+        [
+            ("long".to_string(), 2, 105),
+            ("typed".to_string(), 111, 102)
+        ]
     );
     assert!(long_functions(&planted, 200).is_empty());
 }
