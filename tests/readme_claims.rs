@@ -1617,20 +1617,90 @@ fn an_error_banner_is_dismissed_by_its_button() {
 // ----- Sweep and closed loop ----------------------------------------------------------
 
 #[test]
-fn trapezoid_sweep_runs_and_cancels() {
-    // README: Trapezoid sweep → Run sweep / Cancel sweep
+fn a_base_study_row_makes_that_base_the_design_in_one_undoable_edit() {
+    // README: Trapezoid sweep → use a = … (a row of the table)
     let mut h = common::harness_with(|app| {
-        app.store.settings.sweep.steps = 5;
+        app.store.settings.sweep.sweep.steps = 5;
         app.set_tab(Tab::Sweep);
     });
     click(&mut h, "Run sweep");
     common::run_until(&mut h, 60, |app| app.tools.sweep.running.is_none());
+    h.run();
+    let before = h.state().store.design.clone();
+    assert!((before.slot.small_base_mm - 0.8).abs() < 1e-12);
+    // The bases are 0.4, 0.6, 0.8, 1.0 and 1.2 mm; take 1.0 at the same S_max.
+    click(&mut h, "use a = 1.000 mm");
+    h.run();
+    let after = h.state().store.design.clone();
+    assert!((after.slot.small_base_mm - 1.0).abs() < 1e-12);
+    assert!((after.full_open_area_mm2() - before.full_open_area_mm2()).abs() < 1e-12);
+    assert_eq!(after.name, before.name);
+    // One edit: one undo brings the study's design back.
+    menu(&mut h, &["Edit", "Undo"]);
+    h.run();
+    assert_eq!(h.state().store.design, before);
+}
+
+#[test]
+fn the_base_studys_rule_margin_and_bode_model_are_its_settings() {
+    // README: Trapezoid sweep → rule / Δv margin / Bode model / criterion
+    let mut h = common::harness_with(|app| {
+        app.store.settings.sweep.sweep.steps = 5;
+        app.set_tab(Tab::Sweep);
+    });
+    click(&mut h, "rule");
+    click(&mut h, "mixability (smallest |Δv|)");
+    click(&mut h, "Bode model");
+    click(&mut h, "dynamic");
+    h.get_by_role_and_label(Role::SpinButton, "|Δv| margin")
+        .set_value_accesskit(2.5);
+    h.run();
+    let settings = h.state().store.settings.sweep;
     assert_eq!(
-        h.state().tools.sweep.last.as_ref().unwrap().1.points.len(),
-        5
+        settings.rule,
+        valve_designer::analysis::base_study::BaseRule::Mixability
     );
-    assert!(shows(&h, "best a ="));
-    h.state_mut().store.settings.sweep.steps = 101;
+    assert_eq!(
+        settings.bode_model,
+        valve_designer::model::closed_loop::ModelKind::Dynamic
+    );
+    assert!((settings.dv_margin_mm_s - 2.5).abs() < 1e-12);
+    click(&mut h, "Run sweep");
+    common::run_until(&mut h, 120, |app| app.tools.sweep.running.is_none());
+    h.run();
+    // The asked-for rule comes first; the dynamic loop gave each base its Bode.
+    let (_, study) = h.state().tools.sweep.last.clone().unwrap();
+    assert!(study.rows.iter().all(|r| {
+        r.closed_loop
+            .as_ref()
+            .is_some_and(|c| c.model == valve_designer::model::closed_loop::ModelKind::Dynamic)
+    }));
+    assert!(shows(&h, "mixability rule: a = 0.600 mm"));
+    // The criterion plot follows the selector.
+    click(&mut h, "criterion");
+    click(
+        &mut h,
+        "linearity: largest deviation from a line [% of full speed]",
+    );
+    h.run();
+    assert!(shows(
+        &h,
+        "linearity: largest deviation from a line [% of full speed]"
+    ));
+}
+
+#[test]
+fn trapezoid_sweep_runs_and_cancels() {
+    // README: Trapezoid sweep → Run sweep / Cancel sweep
+    let mut h = common::harness_with(|app| {
+        app.store.settings.sweep.sweep.steps = 5;
+        app.set_tab(Tab::Sweep);
+    });
+    click(&mut h, "Run sweep");
+    common::run_until(&mut h, 60, |app| app.tools.sweep.running.is_none());
+    assert_eq!(h.state().tools.sweep.last.as_ref().unwrap().1.rows.len(), 5);
+    assert!(shows(&h, "control rule:"));
+    h.state_mut().store.settings.sweep.sweep.steps = 101;
     common::find(&h, "Run sweep").click();
     h.step();
     h.step();
@@ -1639,7 +1709,7 @@ fn trapezoid_sweep_runs_and_cancels() {
     assert!(h.state().tools.sweep.running.is_none());
     assert!(shows(&h, "cancelled"));
     assert_eq!(
-        h.state().tools.sweep.last.as_ref().unwrap().1.points.len(),
+        h.state().tools.sweep.last.as_ref().unwrap().1.rows.len(),
         5,
         "the previous sweep stays"
     );

@@ -12,7 +12,7 @@ use valve_designer::analysis::base_study::{BaseRule, BaseStudy, BaseStudyOptions
 use valve_designer::analysis::dynamics::templates::Template;
 use valve_designer::analysis::statics::sweep::SweepSpec;
 use valve_designer::analysis::{
-    EvaluateOptions, Progress, ReferenceKind, SpecLimits, SpeedReference, closed_loop_options,
+    EvaluateOptions, Progress, ReferenceKind, SpecLimits, SpeedReference,
 };
 use valve_designer::design::{Design, presets};
 
@@ -26,10 +26,8 @@ fn reference_of(preset: &str) -> SpeedReference {
 }
 
 fn study(design: &Design, reference: &SpeedReference, margin_mm_s: f64) -> BaseStudy {
-    let options = EvaluateOptions {
-        closed_loop: Some(closed_loop_options(design)),
-        ..EvaluateOptions::statics(&SpecLimits::default())
-    };
+    // No closed loop asked: the base study computes each base's own.
+    let options = EvaluateOptions::statics(&SpecLimits::default());
     base_study(
         design,
         reference,
@@ -39,6 +37,7 @@ fn study(design: &Design, reference: &SpeedReference, margin_mm_s: f64) -> BaseS
             sweep: SweepSpec::default(),
             rule: BaseRule::Control,
             dv_margin_mm_s: margin_mm_s,
+            ..BaseStudyOptions::default()
         },
         &Progress::default(),
     )

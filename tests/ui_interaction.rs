@@ -100,17 +100,21 @@ fn exported_curves_read_back_as_a_reference() {
 #[test]
 fn sweep_runs_on_a_worker_and_is_cancelled_by_a_design_change() {
     let mut h = common::harness();
-    h.state_mut().store.settings.sweep.steps = 5;
+    h.state_mut().store.settings.sweep.sweep.steps = 5;
     h.state_mut().set_tab(valve_designer::ui::Tab::Sweep);
     h.run();
     h.get_by_label("Run sweep").click();
     h.run_ok();
     common::run_until(&mut h, 60, |app| app.tools.sweep.running.is_none());
     let (_, result) = h.state().tools.sweep.last.clone().unwrap();
-    assert_eq!(result.points.len(), 5);
-    assert!(h.query_all_by_label_contains("best a =").next().is_some());
+    assert_eq!(result.rows.len(), 5);
+    assert!(
+        h.query_all_by_label_contains("control rule:")
+            .next()
+            .is_some()
+    );
     // Restart, then change the design: the sweep is cancelled.
-    h.state_mut().store.settings.sweep.steps = 40;
+    h.state_mut().store.settings.sweep.sweep.steps = 40;
     h.get_by_label("Run sweep").click();
     h.step();
     assert!(h.state().tools.sweep.running.is_some());

@@ -151,13 +151,13 @@ fn window_on_the_rectangular_preset() {
 #[test]
 fn window_with_the_small_base_sweep() {
     let mut h = common::harness_with(|app| {
-        app.store.settings.sweep.steps = 9;
+        app.store.settings.sweep.sweep.steps = 9;
         app.set_tab(Tab::Sweep);
         app.run_sweep();
     });
     common::run_until(&mut h, 120, |app| app.tools.sweep.running.is_none());
     assert!(h.state().tools.sweep.last.is_some());
-    assert!(shows(&h, "best a ="));
+    assert!(shows(&h, "control rule:"));
     h.snapshot_options("window_sweep", &options());
 }
 

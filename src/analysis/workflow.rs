@@ -35,7 +35,7 @@ pub struct EvaluateOptions {
     pub to_pass: bool,
     /// Also the base study (SPEC §18.1): the small base swept at S_max and σ, each base
     /// through stages 1 and 2, and the rule's pick.
-    pub base_study: Option<super::base_study::BaseStudyOptions>,
+    pub base_study: Option<super::base_study::options::BaseStudyOptions>,
 }
 
 impl EvaluateOptions {

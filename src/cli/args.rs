@@ -613,13 +613,7 @@ pub enum ServoModeArg {
     Seized,
 }
 
-/// The closed-loop model.
-#[derive(Clone, Copy, ValueEnum)]
-#[allow(missing_docs)] // the variants are the command-line values, shown by --help
-pub enum ModelArg {
-    QuasiStatic,
-    Dynamic,
-}
+pub use super::shared_args::ModelArg;
 
 /// Output format of tables.
 #[derive(Clone, Copy, ValueEnum)]

@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::{Args, ValueEnum};
 
-use super::args::ModelArg;
 use super::failure::{Failure, input, internal};
 use super::inputs::load_template;
-use super::shared_args::{DesignArgs, ReferenceArgs, SpecArgs, load_design, load_reference};
+use super::shared_args::{
+    DesignArgs, ModelArg, ReferenceArgs, SpecArgs, load_design, load_reference,
+};
 use crate::analysis::base_study::{BaseRule, BaseStudyOptions};
 use crate::analysis::spec::SmallAmplitudeReading;
 use crate::analysis::statics::sweep::SweepSpec;
@@ -102,6 +103,10 @@ fn sweep_spec(args: &SweepBaseArgs) -> Result<SweepSpec, Failure> {
 
 /// `valve-designer sweep-base`: every base through the one workflow's stages, the rule's
 /// pick and why.
+///
+/// # Errors
+/// A flag out of range or an unreadable input (exit code 2), a failed solve (1).
+#[allow(clippy::needless_pass_by_value)] // the commands take their arguments by value
 pub fn sweep_base(args: SweepBaseArgs) -> Result<String, Failure> {
     let sweep = sweep_spec(&args)?;
     let design = load_design(&args.design)?;
@@ -115,14 +120,9 @@ pub fn sweep_base(args: SweepBaseArgs) -> Result<String, Failure> {
             args.dv_margin_mm_s
         )));
     }
-    let bode_model = match args.bode_model {
-        ModelArg::QuasiStatic => ModelKind::QuasiStatic,
-        ModelArg::Dynamic => ModelKind::Dynamic,
-    };
-    let mut options = super::workflow::workflow_options(&design, &limits, true);
-    if let Some(c) = options.closed_loop.as_mut() {
-        c.model = bode_model;
-    }
+    let bode_model = args.bode_model.kind();
+    // The base study computes each base's closed loop; the design's own is not needed.
+    let mut options = super::workflow::workflow_options(&design, &limits, false);
     options.base_study = Some(BaseStudyOptions {
         sweep,
         rule: match args.rule {
@@ -130,6 +130,7 @@ pub fn sweep_base(args: SweepBaseArgs) -> Result<String, Failure> {
             RuleArg::Control => BaseRule::Control,
         },
         dv_margin_mm_s: args.dv_margin_mm_s,
+        bode_model,
     });
     let evaluation = super::workflow::evaluate(&design, &reference, &template, &options)?;
     let study = evaluation

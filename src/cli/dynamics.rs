@@ -14,7 +14,6 @@ use crate::analysis::dynamics::closed_loop::{ClosedLoopOptions, closed_loop_anal
 use crate::analysis::dynamics::modes;
 use crate::analysis::redundancy::RedundancyError;
 use crate::export::report::BodeTable;
-use crate::model::closed_loop::ModelKind;
 
 /// `valve-designer bode`.
 pub fn bode(args: BodeArgs) -> Result<String, Failure> {
@@ -58,11 +57,7 @@ pub fn bode(args: BodeArgs) -> Result<String, Failure> {
     };
     let dynamics = design.dynamics_or_default();
     let options = ClosedLoopOptions {
-        model: match model {
-            Some(ModelArg::QuasiStatic) => ModelKind::QuasiStatic,
-            Some(ModelArg::Dynamic) => ModelKind::Dynamic,
-            None => dynamics.model,
-        },
+        model: model.map_or(dynamics.model, ModelArg::kind),
         dynamics: dynamics.to_model(),
         freqs_hz: freqs,
         amplitude_m: crate::units::mm_to_m(amplitude_mm),

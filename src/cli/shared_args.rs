@@ -3,12 +3,31 @@
 
 use std::path::PathBuf;
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 
 use super::failure::Failure;
 use super::inputs::load_limits;
 use crate::analysis::{AnalysisOptions, SpeedReference};
 use crate::design::Design;
+
+/// The closed-loop model.
+#[derive(Clone, Copy, ValueEnum)]
+#[allow(missing_docs)] // the variants are the command-line values, shown by --help
+pub enum ModelArg {
+    QuasiStatic,
+    Dynamic,
+}
+
+impl ModelArg {
+    /// The model it names.
+    #[must_use]
+    pub fn kind(self) -> crate::model::closed_loop::ModelKind {
+        match self {
+            Self::QuasiStatic => crate::model::closed_loop::ModelKind::QuasiStatic,
+            Self::Dynamic => crate::model::closed_loop::ModelKind::Dynamic,
+        }
+    }
+}
 
 /// `--design FILE | --preset NAME`.
 #[derive(Args)]

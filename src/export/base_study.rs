@@ -219,6 +219,9 @@ impl BaseStudyReport {
     }
 
     /// Pretty JSON.
+    ///
+    /// # Panics
+    /// Never: plain data.
     #[must_use]
     pub fn to_json(&self) -> String {
         #[allow(clippy::expect_used)]
@@ -373,7 +376,7 @@ impl BaseStudyReport {
             ]);
             w.write_record(&row)?;
         }
-        let bytes = w.into_inner().map_err(|e| e.into_error())?;
+        let bytes = w.into_inner().map_err(csv::IntoInnerError::into_error)?;
         Ok(String::from_utf8_lossy(&bytes).into_owned())
     }
 }

@@ -54,9 +54,9 @@ pub enum Command {
     RenamePin(usize, String),
     /// Remove pin `k`.
     RemovePin(usize),
-    /// Start the small-base sweep.
+    /// Start the base study (the small-base sweep).
     StartSweep,
-    /// Cancel the sweep.
+    /// Cancel the base study.
     CancelSweep,
     /// Start the reachable domain's dynamic-boundary search.
     StartBoundary,
@@ -113,8 +113,8 @@ pub enum Command {
     SetRedundancy(crate::ui::redundancy::RedundancySettings),
     /// The Bode and Time response tabs' closed-loop settings.
     SetClosedLoop(Box<crate::ui::closed_loop::ClosedLoopSettings>),
-    /// The small-base sweep's range.
-    SetSweep(crate::analysis::statics::sweep::SweepSpec),
+    /// The base study's range, rule, margin and Bode model.
+    SetSweep(crate::analysis::base_study::BaseStudyOptions),
     /// The design panel's options.
     SetDesignPanel(crate::ui::store::DesignPanel),
     /// The opening under the pointer on a plot (% of x_max), shared by the panels.

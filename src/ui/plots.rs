@@ -9,7 +9,6 @@ use egui_plot::{
 
 use super::widgets::{color, hover_parts, hover_text};
 use crate::analysis::bench::measured::Quantity;
-use crate::analysis::statics::sweep::SweepResult;
 use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecLimits, SpeedReference};
 use crate::design::Design;
 use crate::palette::{self, Rgb};
@@ -522,124 +521,6 @@ pub fn load_speed_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) {
                         .style(LineStyle::dashed_loose()),
                     );
                 }
-            }
-        });
-}
-
-/// The sweep: speed-gain family vs small base with the reference.
-pub fn sweep_family_ui(
-    ui: &mut Ui,
-    sweep: &SweepResult,
-    reference: &SpeedReference,
-    x_max_mm: f64,
-    height: f32,
-) {
-    let n = sweep.points.len();
-    opening_plot(
-        "sweep_family",
-        "jack speed v [mm/s]",
-        "mm/s",
-        x_max_mm,
-        height,
-    )
-    .show(ui, |plot_ui| {
-        plot_ui.line(
-            Line::new(
-                format!("reference: {}", reference.name),
-                series(
-                    &reference.opening_pct,
-                    reference.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)),
-                ),
-            )
-            .color(color(palette::REFERENCE))
-            .style(LineStyle::dashed_dense()),
-        );
-        for (k, member) in sweep.points.iter().enumerate() {
-            let best = sweep.best == Some(k);
-            plot_ui.line(
-                Line::new(
-                    format!(
-                        "a = {:.3} mm{}",
-                        member.small_base_mm,
-                        if best { " (best)" } else { "" }
-                    ),
-                    series(
-                        &member.opening_pct,
-                        member.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)),
-                    ),
-                )
-                .color(color(palette::ramp(k, n)))
-                .width(if best { 3.0 } else { 1.2 }),
-            );
-        }
-    });
-}
-
-/// The sweep: worst |Δv| and no-load speeds vs small base, best marked.
-pub fn sweep_summary_ui(ui: &mut Ui, sweep: &SweepResult, spec: &SpecLimits, height: f32) {
-    let a: Vec<f64> = sweep.points.iter().map(|p| p.small_base_mm).collect();
-    let dv: Vec<f64> = sweep
-        .points
-        .iter()
-        .map(|p| m_s_to_mm_s(p.max_abs_dv_m_s))
-        .collect();
-    let ext: Vec<f64> = sweep
-        .points
-        .iter()
-        .map(|p| m_s_to_mm_s(p.no_load_speed_extension_m_s))
-        .collect();
-    let ret: Vec<f64> = sweep
-        .points
-        .iter()
-        .map(|p| m_s_to_mm_s(p.no_load_speed_retraction_m_s))
-        .collect();
-    Plot::new("sweep_summary")
-        .height(height)
-        .x_axis_label("small base a [mm]")
-        .y_axis_label("[mm/s]")
-        .legend(Legend::default().position(Corner::LeftTop))
-        .allow_scroll(false)
-        .label_formatter(|pos: &HoverPosition<'_>| {
-            let (name, q) = hover_parts(pos);
-            Some(format!("{name}\na = {:.3} mm\n{:.2} mm/s", q.x, q.y))
-        })
-        .show(ui, |plot_ui| {
-            plot_ui.hline(
-                HLine::new(
-                    format!("mixability limit {} mm/s", spec.mixability_max_mm_s),
-                    spec.mixability_max_mm_s,
-                )
-                .color(color(palette::FAIL).gamma_multiply(0.6))
-                .style(LineStyle::dashed_dense()),
-            );
-            plot_ui.line(
-                Line::new("worst |Δv| vs reference", series(&a, dv.iter().copied()))
-                    .color(color(palette::SPEED))
-                    .width(2.0),
-            );
-            plot_ui.points(
-                Points::new("worst |Δv| vs reference", series(&a, dv.iter().copied()))
-                    .color(color(palette::SPEED))
-                    .radius(2.5),
-            );
-            plot_ui.line(
-                Line::new("no-load speed, extension", series(&a, ext.iter().copied()))
-                    .color(color(palette::EXTENSION).gamma_multiply(0.6)),
-            );
-            plot_ui.line(
-                Line::new("no-load speed, retraction", series(&a, ret.iter().copied()))
-                    .color(color(palette::RETRACTION).gamma_multiply(0.8)),
-            );
-            if let Some(best) = sweep.best {
-                plot_ui.points(
-                    Points::new(
-                        format!("best a = {:.3} mm", a[best]),
-                        vec![[a[best], dv[best]]],
-                    )
-                    .color(color(palette::PASS))
-                    .radius(6.0)
-                    .shape(MarkerShape::Diamond),
-                );
             }
         });
 }

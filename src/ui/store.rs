@@ -9,8 +9,8 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::base_study::BaseStudyOptions;
 use crate::analysis::dynamics::templates::Template;
-use crate::analysis::statics::sweep::SweepSpec;
 use crate::analysis::{Analysis, SpeedReference};
 use crate::design::{Design, ValidationErrors};
 use crate::export::rerun::DEFAULT_VIEWER_URL;
@@ -65,8 +65,8 @@ pub struct Settings {
     pub recent: Vec<PathBuf>,
     /// The mixability reference.
     pub reference: ReferenceChoice,
-    /// The small-base sweep's range.
-    pub sweep: SweepSpec,
+    /// The base study's range, rule, margin and Bode model.
+    pub sweep: BaseStudyOptions,
     /// Design panel options.
     pub panel: DesignPanel,
     /// Closed-loop tool settings.

@@ -64,7 +64,7 @@ impl DesignerApp {
         self.store.settings.tab = tab;
     }
 
-    /// Starts the small-base sweep (as the Run sweep button does).
+    /// Starts the base study (as the Run base study button does).
     pub fn run_sweep(&mut self) {
         self.start_sweep();
     }

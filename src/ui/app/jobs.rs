@@ -198,14 +198,16 @@ impl DesignerApp {
             self.fail("fix the invalid values before sweeping");
             return;
         }
-        let wake = self.wake.clone();
-        let tolerance = crate::units::mm_s_to_m_s(self.store.settings.limits.mixability_max_mm_s);
+        let inputs = crate::ui::tools::sweep::SweepInputs {
+            reference: self.store.reference.clone(),
+            template: self.store.template.clone(),
+            limits: self.store.settings.limits.clone(),
+        };
         self.tools.sweep.start_sweep(
             &self.store.design,
-            self.store.reference.clone(),
+            inputs,
             self.store.settings.sweep,
-            tolerance,
-            wake,
+            self.wake.clone(),
         );
     }
 

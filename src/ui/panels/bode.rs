@@ -57,7 +57,7 @@ fn hz_label(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
     }
 }
 
-fn bode_plot(
+pub(crate) fn bode_plot(
     id: &'static str,
     y_label: &'static str,
     unit: &'static str,
@@ -83,7 +83,7 @@ fn bode_plot(
         })
 }
 
-fn band(
+pub(crate) fn band(
     template: &Template,
     lower: fn(&crate::analysis::dynamics::templates::Limits) -> f64,
     upper: fn(&crate::analysis::dynamics::templates::Limits) -> f64,

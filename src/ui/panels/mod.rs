@@ -23,6 +23,7 @@ pub mod sheet;
 pub mod spec;
 pub mod stability;
 pub mod sweep;
+pub mod sweep_plots;
 pub mod test_bench;
 pub mod to_pass;
 

@@ -1,56 +1,66 @@
-//! The small-base sweep tool: its job and last result.
+//! The base-study tool (SPEC §18.1, the Sweep tab): its job and last result.
 
-use crate::analysis::SpeedReference;
-use crate::analysis::statics::sweep::{SweepError, SweepResult, SweepSpec, small_base_sweep};
+use crate::analysis::base_study::{BaseStudy, BaseStudyOptions, base_study};
+use crate::analysis::dynamics::templates::Template;
+use crate::analysis::{EvaluateError, EvaluateOptions, SpecLimits, SpeedReference};
 use crate::design::Design;
 use crate::ui::worker::{DesignTool, Wake};
 use std::sync::Arc;
 
-/// State of the sweep tool.
-pub type SweepState = DesignTool<SweepResult, SweepError>;
+/// State of the base-study tool.
+pub type SweepState = DesignTool<BaseStudy, EvaluateError>;
 
 impl Default for SweepState {
     fn default() -> Self {
-        Self::new("sweep")
+        Self::new("base study")
     }
 }
 
+/// What the base study reads besides the design.
+pub struct SweepInputs {
+    /// The mixability reference in use.
+    pub reference: Arc<SpeedReference>,
+    /// The Bode template in force.
+    pub template: Template,
+    /// The spec limits in force.
+    pub limits: SpecLimits,
+}
+
 impl SweepState {
-    /// Starts a sweep (cancelling one that runs); `wake` repaints the window on progress.
+    /// Starts the base study of `design` (cancelling one that runs): each base through
+    /// the workflow's stages 1 and 2, as `sweep-base` runs it; `wake` repaints the window
+    /// on progress.
     pub fn start_sweep(
         &mut self,
         design: &Design,
-        reference: Arc<SpeedReference>,
-        spec: SweepSpec,
-        tolerance_m_s: f64,
+        inputs: SweepInputs,
+        study: BaseStudyOptions,
         wake: Wake,
     ) {
         let base = design.clone();
-        let total = spec.values_mm().len();
-        let w = wake.clone();
+        let total = study.sweep.values_mm().len();
         self.start(design, total, wake, move |p| {
-            small_base_sweep(
+            base_study(
                 &base,
-                &reference,
-                &spec,
-                tolerance_m_s,
-                &p.cancel,
-                |k, _| {
-                    p.set_done(k);
-                    w();
-                },
+                &inputs.reference,
+                &inputs.template,
+                &EvaluateOptions::statics(&inputs.limits),
+                &study,
+                p,
             )
         });
     }
 
-    /// Says how many values of the sweep that has just arrived made no valid geometry.
+    /// Says how many bases of the study that has just arrived made no valid geometry.
     fn note_skipped(&mut self) {
         if let Some((_, r)) = &self.last
             && !r.skipped.is_empty()
         {
             self.message = Some(format!(
-                "{} value(s) skipped: no valid geometry",
-                r.skipped.len()
+                "{} base(s) skipped: no valid geometry (first: a = {:.3} mm, {})",
+                r.skipped.len(),
+                r.skipped[0].0,
+                r.skipped[0].1
             ));
         }
     }

@@ -1,84 +1,23 @@
-//! The base study (SPEC §18.1, the study's §4.4.2): the trapezoid's small base `a` swept
-//! at the design's full-open area S_max and σ, each base through the one workflow's
-//! stages (statics, closed loop, the whole sheet), with the figures the study chose its
-//! base on — worst |Δv|, speed and speed-gain slope at small openings, linearity, the
-//! Bode's margins to the templates, small amplitude, the sheet's verdicts — and a stated
-//! rule that picks a base: *mixability* (the smallest worst |Δv|) or *control* (the
-//! fastest at 10 % opening among the bases inside the mixability band less a margin and
-//! inside the templates, then the most linear within 1 % of that speed).
+//! The base study's computation: each base through the workflow's stages, its row, the
+//! linearity figure and the two rules' picks.
 
 use rayon::prelude::*;
 
-use super::dynamics::closed_loop::ClosedLoopResult;
-use super::dynamics::templates::Template;
-use super::progress::Progress;
-use super::spec::Verdict;
-use super::statics::curves::CurveSet;
-use super::statics::mixability::SpeedReference;
-use super::statics::sweep::{SweepSpec, with_small_base};
-use super::workflow::{EvaluateError, EvaluateOptions, both_stages};
+use super::options::{
+    BaseRule, BaseStudyOptions, CONTROL_OPENING_PCT, CONTROL_SPEED_SHARE, SLOPE_STEP_PCT,
+    SMALL_OPENINGS_PCT,
+};
+use crate::analysis::dynamics::closed_loop::ClosedLoopResult;
+use crate::analysis::dynamics::templates::Template;
+use crate::analysis::progress::Progress;
+use crate::analysis::spec::Verdict;
+use crate::analysis::statics::curves::CurveSet;
+use crate::analysis::statics::mixability::SpeedReference;
+use crate::analysis::statics::sweep::with_small_base;
+use crate::analysis::workflow::{EvaluateError, EvaluateOptions, both_stages};
 use crate::design::{Design, ValidationErrors};
 use crate::numerics::line::{interpolate, largest_residual_from_line};
 use crate::units::m_s_to_mm_s;
-
-/// The openings (% of x_max) at which the speed and its slope are read: the small
-/// openings of the study's "faster at small openings".
-pub const SMALL_OPENINGS_PCT: [f64; 3] = [5.0, 10.0, 20.0];
-
-/// The opening (%) whose speed the control rule maximises.
-pub const CONTROL_OPENING_PCT: f64 = 10.0;
-
-/// The control rule's second step: the bases within this share of the fastest speed at
-/// [`CONTROL_OPENING_PCT`] are ranked by linearity.
-pub const CONTROL_SPEED_SHARE: f64 = 0.01;
-
-/// Half-width (% of opening) of the central difference of the speed-gain slope.
-pub const SLOPE_STEP_PCT: f64 = 1.0;
-
-/// Which rule picks the base.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BaseRule {
-    /// The smallest worst |Δv| against the reference (best mixability).
-    Mixability,
-    /// The study's choice "from a control point of view": fastest at small openings
-    /// within the mixability band less a margin and inside the templates, then the most
-    /// linear.
-    #[default]
-    Control,
-}
-
-impl BaseRule {
-    /// The rule's name as on the command line and in the JSON.
-    #[must_use]
-    pub fn key(self) -> &'static str {
-        match self {
-            Self::Mixability => "mixability",
-            Self::Control => "control",
-        }
-    }
-}
-
-/// What the base study sweeps and how it picks.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BaseStudyOptions {
-    /// The bases swept (mm) and the grid of each base's curves.
-    pub sweep: SweepSpec,
-    /// The rule that gives `picked`.
-    pub rule: BaseRule,
-    /// The control rule keeps the bases whose worst |Δv| ≤ (limit − margin), mm/s.
-    pub dv_margin_mm_s: f64,
-}
-
-impl Default for BaseStudyOptions {
-    fn default() -> Self {
-        Self {
-            sweep: SweepSpec::default(),
-            rule: BaseRule::Control,
-            dv_margin_mm_s: 5.0,
-        }
-    }
-}
 
 /// The speed gain at one small opening, each direction (magnitudes).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -197,9 +136,9 @@ impl BaseStudy {
 }
 
 /// The base study of `design` against `reference` and `template`: every base of
-/// `study.sweep` through [`both_stages`] with `options` (its closed loop, when set, is
-/// each base's; its grid is the sweep's), in parallel; `progress` counts bases and
-/// cancels between them.
+/// `study.sweep` through [`both_stages`] with `options`, on the sweep's grid and with
+/// each base's closed loop (`options`' closed loop, or the design's, in
+/// `study.bode_model`), in parallel; `progress` counts bases and cancels between them.
 ///
 /// # Errors
 /// [`EvaluateError::BaseStudyCancelled`] or a base's failed solve.
@@ -217,6 +156,12 @@ pub fn base_study(
     per_base.allocation = None;
     per_base.to_pass = false;
     per_base.base_study = None;
+    let mut closed_loop = options
+        .closed_loop
+        .clone()
+        .unwrap_or_else(|| crate::analysis::workflow::closed_loop_options(design));
+    closed_loop.model = study.bode_model;
+    per_base.closed_loop = Some(closed_loop);
     let values = study.sweep.values_mm();
     progress.set_total(values.len());
     let outcomes: Vec<Result<Result<BaseRow, ValidationErrors>, EvaluateError>> = values
@@ -264,7 +209,7 @@ pub fn base_study(
 fn row_of(
     design: &Design,
     small_base_mm: f64,
-    analysis: &super::Analysis,
+    analysis: &crate::analysis::Analysis,
     closed_loop: Option<ClosedLoopResult>,
 ) -> BaseRow {
     let curves = &analysis.curves;
