@@ -325,9 +325,20 @@ pub struct AsymptoticArgs {
     /// See the flattened arguments.
     #[command(flatten)]
     pub design: DesignArgs,
-    /// Measured pressure gain (CSV with opening and p1_bar, p2_bar).
-    #[arg(long, value_name = "FILE")]
-    pub measured: PathBuf,
+    /// Measured pressure gain (CSV with opening and p1_bar, p2_bar); not needed with
+    /// `--sensitivity`.
+    #[arg(long, value_name = "FILE", required_unless_present = "sensitivity")]
+    pub measured: Option<PathBuf>,
+    /// The method's sensitivity instead (§18.1, the study's Figs 43–44): the estimate's
+    /// error on each pair's overlap sum against the edge radius (0…10 µm) and the
+    /// clearance, from model-made curves, the offset calibrated at the design's radius
+    /// and clearance; with `--tolerances`, σ_e over their distributions.
+    #[arg(long)]
+    pub sensitivity: bool,
+    /// With `--sensitivity`: the tolerance file whose radius and clearance distributions
+    /// give σ_e (the RMS of the error over them); default: the shipped tolerances.
+    #[arg(long, value_name = "FILE", requires = "sensitivity")]
+    pub tolerances: Option<PathBuf>,
     /// Metrology of this valve in this state: apparent overlaps a,b,c,d (µm) → calibrates.
     #[arg(long, value_name = "A,B,C,D", value_delimiter = ',')]
     pub metrology_um: Option<Vec<f64>>,
@@ -475,6 +486,17 @@ pub struct DoeArgs {
     /// dead-stroke reading `dead_stroke_mm` follows (SPEC §18).
     #[command(flatten)]
     pub spec: SpecArgs,
+    /// A factor whose levels are the only candidates of the optimum (σ, the slot count),
+    /// by its key (repeat for more).
+    #[arg(long = "discrete", value_name = "KEY")]
+    pub discrete: Vec<String>,
+    /// The flat interval: for each continuous factor, the others at the optimum, where
+    /// D ≥ (1 − share)·D* (%).
+    #[arg(long, value_name = "PCT", default_value_t = 1.5)]
+    pub flat_share_pct: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = super::formats::ReportFormat::Text)]
+    pub format: super::formats::ReportFormat,
 }
 
 /// Arguments of `optimize-trapezoid`.

@@ -74,10 +74,16 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
         target_um,
         accuracy,
         format,
+        sensitivity: _,
+        tolerances: _,
     } = args;
     let design = load_design(&design)?;
     let servo = design.to_servo()?;
     let accuracy = accuracy.accuracy().map_err(input)?;
+    // clap asks for `--measured` unless `--sensitivity` is given.
+    let Some(measured) = measured else {
+        return Err(input(anyhow!("give --measured FILE (or --sensitivity)")));
+    };
     let data = load_measured(&measured)?;
     let (Some(p1), Some(p2)) = (&data.p1_pa, &data.p2_pa) else {
         return Err(input(anyhow!(

@@ -120,6 +120,9 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
         results_csv,
         csv: csv_path,
         spec,
+        discrete: _,
+        flat_share_pct: _,
+        format: _,
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
