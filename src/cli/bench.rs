@@ -74,10 +74,13 @@ pub fn asymptotic(args: AsymptoticArgs) -> Result<String, Failure> {
         target_um,
         accuracy,
         format,
-        sensitivity: _,
-        tolerances: _,
+        sensitivity,
+        tolerances,
     } = args;
     let design = load_design(&design)?;
+    if sensitivity {
+        return super::campaign::sensitivity_command(&design, tolerances.as_deref(), format);
+    }
     let servo = design.to_servo()?;
     let accuracy = accuracy.accuracy().map_err(input)?;
     // clap asks for `--measured` unless `--sensitivity` is given.

@@ -1,14 +1,37 @@
-//! `grinding-campaign`: the grinding campaign of SPEC §16, simulated.
+//! `grinding-campaign`: the grinding campaign of SPEC §16, simulated; and `asymptotic
+//! --sensitivity`, the method's error against the edge radius and the clearance (SPEC
+//! §18.1) whose σ_e the campaign can take.
+
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
 use super::failure::{Failure, input};
 use super::formats::ReportFormat;
-use crate::analysis::bench::campaign::{ASSUMPTIONS, Campaign, CampaignOptions, grinding_campaign};
+use crate::analysis::bench::campaign::{
+    ASSUMPTIONS, Campaign, CampaignOptions, SigmaESource, grinding_campaign,
+};
+use crate::analysis::bench::sensitivity::{
+    CURVE_POINTS, RADII_UM, Sensitivity, grinding_sensitivity,
+};
+use crate::design::Design;
 
 /// Arguments of `grinding-campaign`.
-#[derive(Args, Clone, Copy)]
+#[derive(Args)]
 pub struct GrindingCampaignArgs {
+    /// See the flattened arguments (the design: its supply and return for the bench's
+    /// part of σ_e, and the design studied with `--sigma-e-from-model`).
+    #[command(flatten)]
+    pub design: super::shared_args::DesignArgs,
+    /// The method's σ_e from the model (SPEC §18.1): the RMS of the asymptotic estimate's
+    /// error over the tolerances' radius and clearance distributions, the offsets
+    /// calibrated at the design's radius and clearance (as `asymptotic --sensitivity`).
+    #[arg(long, conflicts_with = "estimate_sd_um")]
+    pub sigma_e_from_model: bool,
+    /// With `--sigma-e-from-model`: the tolerance file whose radius and clearance
+    /// distributions are sampled; default: the shipped tolerances.
+    #[arg(long, value_name = "FILE", requires = "sigma_e_from_model")]
+    pub tolerances: Option<PathBuf>,
     /// Valves simulated (1…1 000 000).
     #[arg(long, value_name = "N", default_value_t = 1000)]
     pub valves: usize,
@@ -52,11 +75,23 @@ pub struct GrindingCampaignArgs {
 /// An option out of its range (exit code 2), named with its value and range.
 pub fn grinding_campaign_command(a: GrindingCampaignArgs) -> Result<String, Failure> {
     let accuracy = a.accuracy.accuracy().map_err(input)?;
-    // The bench's part at the target ramp width (two flanks), on the default design's
-    // supply and return.
-    let servo = crate::design::presets::default_design()
-        .to_servo()
-        .map_err(|e| super::failure::internal(anyhow::anyhow!(e)))?;
+    // The bench's part at the target ramp width (two flanks), on the design's supply and
+    // return.
+    let design = super::shared_args::load_design(&a.design)?;
+    let servo = design.to_servo()?;
+    let tolerance_file = a.tolerances;
+    let (estimate_sd_um, estimate_sd_source) = if a.sigma_e_from_model {
+        let (s, tolerances) = model_sensitivity(&design, tolerance_file.as_deref())?;
+        (
+            s.sigma_e.sigma_e_um,
+            SigmaESource::Model {
+                design: design.name.clone(),
+                tolerances,
+            },
+        )
+    } else {
+        (a.estimate_sd_um, SigmaESource::Typed)
+    };
     let options = CampaignOptions {
         bench_sd_um: accuracy.campaign_bench_sd_um(
             2.0 * a.target_um,
@@ -68,7 +103,8 @@ pub fn grinding_campaign_command(a: GrindingCampaignArgs) -> Result<String, Fail
         start_tolerance_um: a.start_tol_um,
         target_um: [a.target_um; 4],
         target_tolerance_um: a.target_tol_um,
-        estimate_sd_um: a.estimate_sd_um,
+        estimate_sd_um,
+        estimate_sd_source,
         margin_um: a.margin_um,
         scrap_cost_tests: a.scrap_cost_tests,
         seed: a.seed,
@@ -102,6 +138,7 @@ pub fn json(c: &Campaign) -> serde_json::Value {
         "sweep": c.sweep,
         "options": c.options,
         "sigma_e_um": c.options.sigma_e_um(),
+        "estimate_sd_from": c.options.estimate_sd_source.describe(c.options.estimate_sd_um),
         "assumptions": ASSUMPTIONS,
         "bench_accuracy_assumption": crate::analysis::bench::accuracy::ASSUMPTION,
     })
@@ -113,7 +150,7 @@ fn text(c: &Campaign) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "Grinding campaign (SPEC §16): {} valves, machined {} ± {} µm, target {} ± {} µm, σ_e {:.2} µm (the method's {} µm with the bench's {:.2} µm)",
+        "Grinding campaign (SPEC §16): {} valves, machined {} ± {} µm, target {} ± {} µm, σ_e {:.2} µm (the method's {:.2} µm with the bench's {:.2} µm)",
         o.valves,
         o.start_um[0],
         o.start_tolerance_um,
@@ -122,6 +159,11 @@ fn text(c: &Campaign) -> String {
         o.sigma_e_um(),
         o.estimate_sd_um,
         o.bench_sd_um
+    );
+    let _ = writeln!(
+        s,
+        "  the method's σ_e {}",
+        o.estimate_sd_source.describe(o.estimate_sd_um)
     );
     let f = &c.at_margin;
     let _ = writeln!(
@@ -151,4 +193,113 @@ fn text(c: &Campaign) -> String {
     }
     let _ = writeln!(s, "  assumptions: {ASSUMPTIONS}");
     s
+}
+
+/// The sensitivity study of `design` over the tolerances of `path` (or the shipped ones),
+/// and the tolerances' label.
+///
+/// # Errors
+/// An unreadable or invalid tolerance file, named with `--tolerances` (exit code 2); a
+/// point whose model or fit failed (exit code 1).
+pub fn model_sensitivity(
+    design: &Design,
+    path: Option<&Path>,
+) -> Result<(Sensitivity, String), Failure> {
+    let (set, label) = match path {
+        Some(p) => (
+            crate::io::tolerances::load_file(p)
+                .map_err(|e| input(anyhow::anyhow!("--tolerances {}: {e}", p.display())))?,
+            crate::io::file_label(p),
+        ),
+        None => (
+            crate::analysis::explore::tolerances::ToleranceSet::default(),
+            "the shipped tolerances".to_string(),
+        ),
+    };
+    design.validate()?;
+    let s = grinding_sensitivity(
+        design,
+        &set.tolerances(),
+        &crate::analysis::Progress::default(),
+    )
+    .map_err(|e| super::failure::internal(anyhow::anyhow!(e)))?;
+    Ok((s, label))
+}
+
+/// `asymptotic --sensitivity`: the table of the error against r and the clearance, and
+/// σ_e with where it came from.
+///
+/// # Errors
+/// As [`model_sensitivity`].
+pub fn sensitivity_command(
+    design: &Design,
+    tolerances: Option<&Path>,
+    format: ReportFormat,
+) -> Result<String, Failure> {
+    let (s, label) = model_sensitivity(design, tolerances)?;
+    Ok(match format {
+        ReportFormat::Text => sensitivity_text(&design.name, &s, &label),
+        ReportFormat::Json => format!("{}\n", sensitivity_json(&design.name, &s, &label)),
+    })
+}
+
+/// What the study computes, printed with it.
+pub const SENSITIVITY_METHOD: &str = "error = the asymptotic estimate of each pair's apparent overlap sum − the true sum (u + 2r, E10), from the model's pressure gain; the offsets calibrated once at the design's radii and clearance; every edge at the table's r";
+
+/// The sensitivity's JSON: the calibration, the table and σ_e with its tolerances.
+#[must_use]
+pub fn sensitivity_json(design: &str, s: &Sensitivity, tolerances: &str) -> serde_json::Value {
+    serde_json::json!({
+        "design": design,
+        "method": SENSITIVITY_METHOD,
+        "curve_points": CURVE_POINTS,
+        "radii_um": RADII_UM,
+        "clearances_um": s.clearances_um,
+        "calibration_radius_um": s.calibration_radius_um,
+        "calibration_clearance_um": s.calibration_clearance_um,
+        "offsets_um": s.offsets_um,
+        "points": s.points,
+        "sigma_e_um": s.sigma_e.sigma_e_um,
+        "sigma_e": s.sigma_e,
+        "tolerances": tolerances,
+        "sigma_e_from": format!(
+            "the RMS of the error over {} Latin-hypercube draws of the radius and clearance distributions of {tolerances}",
+            s.sigma_e.draws
+        ),
+    })
+}
+
+fn sensitivity_text(design: &str, s: &Sensitivity, tolerances: &str) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let r = s.calibration_radius_um;
+    let _ = writeln!(
+        out,
+        "Grinding method's sensitivity (SPEC §18.1, the study's Figs 43–44): {design}, offsets calibrated at r = {}/{}/{}/{} µm, clearance {} µm (a+b {:.2} µm, c+d {:.2} µm)",
+        r[0], r[1], r[2], r[3], s.calibration_clearance_um, s.offsets_um[0], s.offsets_um[1]
+    );
+    let _ = writeln!(out, "  {SENSITIVITY_METHOD}");
+    let _ = writeln!(
+        out,
+        "  clearance_um  radius_um  error_ab_um  error_cd_um  quality_pct"
+    );
+    for p in &s.points {
+        let _ = writeln!(
+            out,
+            "  {:>12.2}  {:>9.1}  {:>11.2}  {:>11.2}  {:>11.2}",
+            p.clearance_um, p.radius_um, p.error_um[0], p.error_um[1], p.quality_pct
+        );
+    }
+    let g = &s.sigma_e;
+    let _ = writeln!(
+        out,
+        "  σ_e {:.2} µm from the model's sensitivity at the design's tolerances: the RMS over {} Latin-hypercube draws of the radius and clearance distributions of {tolerances} (a+b RMS {:.2}, mean {:.2} µm; c+d RMS {:.2}, mean {:.2} µm)",
+        g.sigma_e_um,
+        g.draws,
+        g.pair_rms_um[0],
+        g.pair_mean_um[0],
+        g.pair_rms_um[1],
+        g.pair_mean_um[1]
+    );
+    out
 }

@@ -54,6 +54,40 @@ pub struct CampaignOptions {
     pub scrap_cost_tests: f64,
     /// Seed of the draws.
     pub seed: u64,
+    /// Where `estimate_sd_um` came from: typed, or the model's sensitivity (§18.1).
+    pub estimate_sd_source: SigmaESource,
+}
+
+/// Where the method's σ_e of a campaign came from.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SigmaESource {
+    /// Typed by the user (or the default, the study's 2 µm for sharp edges).
+    #[default]
+    Typed,
+    /// The RMS of the asymptotic estimate's error over a tolerance file's radius and
+    /// clearance distributions, from the model's sensitivity study
+    /// (`analysis::bench::sensitivity`).
+    Model {
+        /// The design studied.
+        design: String,
+        /// The tolerances whose distributions were sampled.
+        tolerances: String,
+    },
+}
+
+impl SigmaESource {
+    /// One phrase for the figures: `typed: 2 µm` or `from the model's sensitivity at the
+    /// design's tolerances (…): 3.41 µm`; `estimate_sd_um` in µm.
+    #[must_use]
+    pub fn describe(&self, estimate_sd_um: f64) -> String {
+        match self {
+            Self::Typed => format!("typed: {estimate_sd_um} µm"),
+            Self::Model { design, tolerances } => format!(
+                "from the model's sensitivity at the design's tolerances ({design}, {tolerances}): {estimate_sd_um:.2} µm"
+            ),
+        }
+    }
 }
 
 impl Default for CampaignOptions {
@@ -71,6 +105,7 @@ impl Default for CampaignOptions {
             margin_um: 5.0,
             scrap_cost_tests: 10.0,
             seed: 1,
+            estimate_sd_source: SigmaESource::Typed,
         }
     }
 }

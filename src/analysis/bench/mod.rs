@@ -8,6 +8,7 @@ pub mod campaign;
 pub mod fit;
 pub mod flow_test;
 pub mod measured;
+pub mod sensitivity;
 pub mod servo_data;
 pub mod servo_fit;
 pub mod servo_model;
