@@ -6,6 +6,7 @@
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use std::fmt::Write as _;
 use std::process::Command;
 
 use valve_designer::analysis::base_study::{BaseRule, BaseStudy, BaseStudyOptions, base_study};
@@ -245,4 +246,228 @@ fn sweep_base_names_a_bad_flag_its_value_and_range() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+// ----- The DOE: confirmation at the optimum, flatness, discrete factors ---------------
+
+use valve_designer::analysis::explore::doe::{
+    self, Desirability, DropReason, Factor, Goal, Surface, Term,
+};
+use valve_designer::design::Param;
+
+/// D = 1 − (x − 0.3)² in coded x over levels 0, 1, 2 (x = v − 1): a quadratic surface
+/// y = (x − 0.3)² minimised from 0 to 1.
+fn parabola() -> (Vec<Factor>, Vec<Surface>, Vec<Desirability>) {
+    let factors = vec![Factor {
+        param: Param::SmallBaseMm,
+        levels: vec![0.0, 1.0, 2.0],
+        discrete: false,
+    }];
+    let surface = Surface {
+        terms: vec![Term::Intercept, Term::Linear(0), Term::Square(0)],
+        coefficients: vec![0.09, -0.6, 1.0],
+        r2: 1.0,
+        adjusted_r2: 1.0,
+        anova: Vec::new(),
+        runs_used: 3,
+        dropped: Vec::new(),
+    };
+    let goal = Desirability {
+        goal: Goal::Minimize {
+            target: 0.0,
+            upper: 1.0,
+        },
+        shape: 1.0,
+        importance: 1.0,
+    };
+    (factors, vec![surface], vec![goal])
+}
+
+#[test]
+fn the_flat_interval_of_a_known_desirability_is_its_closed_form() {
+    let (f, s, g) = parabola();
+    let o = doe::optimize(&f, &s, &g);
+    assert!((o.values[0] - 1.3).abs() < 1e-4, "{:?}", o.values);
+    for share in [0.015, 0.1] {
+        // 1 − (x − 0.3)² ≥ (1 − share)·1  ⇔  |x − 0.3| ≤ √share.
+        let [lo, hi] = doe::flat_interval(&f, &s, &g, &o, 0, share).unwrap();
+        let half = share.sqrt();
+        assert!((lo - (1.3 - half)).abs() < 1e-4, "{share}: {lo}");
+        assert!((hi - (1.3 + half)).abs() < 1e-4, "{share}: {hi}");
+    }
+    // Past the range's end on one side: the interval stops there (1.3 + √0.99 > 2).
+    let [lo, hi] = doe::flat_interval(&f, &s, &g, &o, 0, 0.99).unwrap();
+    assert!((lo - (1.3 - 0.99f64.sqrt())).abs() < 1e-4, "{lo}");
+    assert_eq!(hi, 2.0);
+    // A discrete factor has none.
+    let mut discrete = f.clone();
+    discrete[0].discrete = true;
+    assert!(doe::flat_interval(&discrete, &s, &g, &o, 0, 0.015).is_none());
+}
+
+#[test]
+fn a_surface_drops_the_terms_its_runs_cannot_estimate_and_says_why() {
+    let factors = vec![
+        Factor {
+            param: Param::SmallBaseMm,
+            levels: vec![0.6, 0.8, 1.0],
+            discrete: false,
+        },
+        Factor {
+            param: Param::DiameterMm,
+            levels: vec![1.15, 1.25],
+            discrete: true,
+        },
+    ];
+    let runs: Vec<Vec<f64>> = [0.6, 0.8, 1.0]
+        .iter()
+        .flat_map(|&a| [1.15, 1.25].map(|d| vec![a, d]))
+        .collect();
+    let truth =
+        |a: f64, d: f64| 100.0 + 50.0 * (a - 0.8) - 20.0 * (d - 1.2) + 30.0 * (a - 0.8).powi(2);
+    let y: Vec<Vec<f64>> = runs.iter().map(|r| vec![truth(r[0], r[1])]).collect();
+    let s = &doe::fit_all(&factors, &runs, &y)[0];
+    assert_eq!(s.dropped, [(Term::Square(1), DropReason::TwoLevels)]);
+    assert!((s.r2 - 1.0).abs() < 1e-12);
+    // A half fraction of three two-level factors aliases every interaction.
+    let three: Vec<Factor> = [Param::SmallBaseMm, Param::DiameterMm, Param::LengthMm]
+        .into_iter()
+        .map(|param| Factor {
+            param,
+            levels: vec![0.0, 1.0],
+            discrete: false,
+        })
+        .collect();
+    let half = doe::runs(&three, doe::Plan::HalfFraction);
+    let y: Vec<Vec<f64>> = half
+        .iter()
+        .map(|r| vec![r[0] + 2.0 * r[1] - r[2]])
+        .collect();
+    let s = &doe::fit_all(&three, &half, &y)[0];
+    let aliased: Vec<Term> = s
+        .dropped
+        .iter()
+        .filter(|(_, why)| *why == DropReason::Aliased)
+        .map(|(t, _)| *t)
+        .collect();
+    assert_eq!(aliased.len(), 3, "{:?}", s.dropped);
+    assert!(aliased.iter().all(|t| matches!(t, Term::Interaction(..))));
+}
+
+#[test]
+fn doe_confirms_its_optimum_by_a_model_run_and_gives_the_flat_interval() {
+    let out = cli(&[
+        "doe",
+        "--factor",
+        "slot.small_base_mm=0.6,0.8,1.0",
+        "--factor",
+        "restriction.diameter_mm=1.15,1.20,1.25",
+        "--discrete",
+        "restriction.diameter_mm",
+        "--responses",
+        "speed_ext_mm_s,speed_ret_mm_s,worst_dv_mm_s,pressure_gain_pct_per_pct",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["plan"]["factors"][1]["discrete"], true);
+    assert_eq!(j["plan"]["runs"].as_array().unwrap().len(), 9);
+    // The discrete factor's optimum is one of its levels.
+    let d = j["optimum"]["factors"]["restriction.diameter_mm"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        [1.15, 1.20, 1.25].iter().any(|l| (d - l).abs() < 1e-12),
+        "{d}"
+    );
+    let a = j["optimum"]["factors"]["slot.small_base_mm"]
+        .as_f64()
+        .unwrap();
+    // The model run at the optimum: predicted against obtained for every response; the
+    // speeds' surfaces fit the model to far better than 1 %.
+    for key in [
+        "speed_ext_mm_s",
+        "speed_ret_mm_s",
+        "worst_dv_mm_s",
+        "pressure_gain_pct_per_pct",
+    ] {
+        let c = &j["confirmation"][key];
+        let (p, o) = (
+            c["predicted"].as_f64().unwrap(),
+            c["obtained"].as_f64().unwrap(),
+        );
+        assert!(o.is_finite() && p.is_finite(), "{key}: {c}");
+        if key.starts_with("speed") {
+            assert!((p - o).abs() < 0.01 * o, "{key}: {p} vs {o}");
+        }
+    }
+    assert!(j["confirmation_overall"]["obtained"].as_f64().unwrap() > 0.0);
+    // The flat interval holds the optimum, only for the continuous factor.
+    let flat = j["flat_interval"]["slot.small_base_mm"].as_array().unwrap();
+    let (lo, hi) = (flat[0].as_f64().unwrap(), flat[1].as_f64().unwrap());
+    assert!(lo <= a + 1e-9 && a <= hi + 1e-9 && hi > lo, "{lo} {a} {hi}");
+    assert!(j["flat_interval"].get("restriction.diameter_mm").is_none());
+    assert_eq!(j["flat_share_pct"], 1.5);
+    // The pressure-gain slope is a response with its surface.
+    assert!(
+        j["surfaces"][3]["r2"].as_f64().unwrap() > 0.9,
+        "{}",
+        j["surfaces"][3]
+    );
+}
+
+#[test]
+fn doe_with_real_tests_at_two_levels_says_which_terms_it_left_out() {
+    let dir = std::env::temp_dir().join(format!("doe-two-levels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("tests.csv");
+    let mut text = String::from("slot.small_base_mm,restriction.diameter_mm,speed_ext_mm_s\n");
+    for (a, d, v) in [
+        (0.6, 1.15, 101.0),
+        (0.8, 1.15, 103.5),
+        (1.0, 1.15, 104.9),
+        (0.6, 1.25, 104.0),
+        (0.8, 1.25, 106.1),
+        (1.0, 1.25, 107.9),
+    ] {
+        let _ = writeln!(text, "{a},{d},{v}");
+    }
+    std::fs::write(&csv, text).unwrap();
+    let path = csv.to_str().unwrap();
+    let out = cli(&["doe", "--results-csv", path, "--format", "json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let dropped = j["surfaces"][0]["dropped"].as_array().unwrap();
+    assert_eq!(dropped.len(), 1, "{dropped:?}");
+    assert_eq!(dropped[0]["term"], "restriction.diameter_mm²");
+    assert!(
+        dropped[0]["why"]
+            .as_str()
+            .unwrap()
+            .contains("fewer than three levels")
+    );
+    let out = cli(&["doe", "--results-csv", path]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("term restriction.diameter_mm² left out"),
+        "{text}"
+    );
+    // A discrete key that is not a factor is named with the factors.
+    let out = cli(&["doe", "--results-csv", path, "--discrete", "slot.count"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--discrete slot.count") && err.contains("restriction.diameter_mm"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -463,7 +463,7 @@ pub struct DoeArgs {
     #[arg(long, value_enum, default_value_t = PlanArg::Full)]
     pub plan: PlanArg,
     /// Responses (speed_ext_mm_s, speed_ret_mm_s, dead_stroke_mm, worst_dv_mm_s,
-    /// max_leakage_l_min, seized_l_min, pct_pilot).
+    /// max_leakage_l_min, seized_l_min, pct_pilot, pressure_gain_pct_per_pct).
     #[arg(
         long,
         value_delimiter = ',',
@@ -472,7 +472,10 @@ pub struct DoeArgs {
     /// See the flattened arguments.
     pub responses: Vec<String>,
     /// A desirability goal per response: KEY=min:T,U | max:L,T | target:L,T,U |
-    /// range:L,U, optionally @IMPORTANCE (repeat). Without goals: no optimum.
+    /// range:L,U, optionally @IMPORTANCE (repeat). Without goals: each response's default
+    /// goal from the spec limits (the no-load speeds on target in the band, |Δv|, dead
+    /// stroke, leakage and seized consumption minimised under their limits, %pilot and
+    /// the pressure-gain slope maximised), as the window starts.
     #[arg(long = "goal", value_name = "KEY=KIND:…")]
     pub goals: Vec<String>,
     /// Results of real tests instead of virtual ones: a CSV whose design-key columns are

@@ -120,40 +120,75 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
         results_csv,
         csv: csv_path,
         spec,
-        discrete: _,
-        flat_share_pct: _,
-        format: _,
+        discrete,
+        flat_share_pct,
+        format,
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
     let limits = spec.limits()?;
+    if !flat_share_pct.is_finite()
+        || !(0.0..100.0).contains(&flat_share_pct)
+        || flat_share_pct == 0.0
+    {
+        return Err(input(anyhow!(
+            "--flat-share-pct = {flat_share_pct}: give a share of D* within 0…100 % (exclusive)"
+        )));
+    }
     let plan = match plan {
         PlanArg::Full => doe::Plan::FullFactorial,
         PlanArg::Half => doe::Plan::HalfFraction,
         PlanArg::Ccd => doe::Plan::CentralComposite,
     };
-    // Imported test results, or a plan and virtual tests: one study either way.
+    // Imported test results, or a plan and virtual tests: one study either way; the
+    // optimum confirmed by a model run either way.
     let (study, source) = if let Some(path) = &results_csv {
-        imported_study(path, &design, &goals)?
+        let (mut study, source) = imported_study(path, &design, (&goals, &discrete), &limits)?;
+        study.confirm(&design, &crate::io::reference::default_reference(), &limits);
+        (study, source)
     } else {
-        planned_study(&design, &factors, plan, &responses, &goals, &limits)?
+        planned_study(
+            &design,
+            (&factors, &discrete),
+            plan,
+            &responses,
+            &goals,
+            &limits,
+        )?
     };
-    let doe::DoeStudy {
-        factors,
-        response_keys: keys,
-        response_labels: labels,
-        runs,
-        y,
-        surfaces,
-        optimum,
-        ..
-    } = &study;
-    let table = csv::doe_to_csv(factors, keys, runs, y);
+    let study = study.with_flat_share(flat_share_pct / 100.0);
+    let table = csv::doe_to_csv(&study.factors, &study.response_keys, &study.runs, &study.y);
     if let Some(path) = &csv_path {
         crate::export::write_atomic(path, table.as_bytes()).map_err(internal)?;
     }
-    let mut s = format!("{} runs ({source})\n\n{table}\n", runs.len());
-    for (label, surf) in labels.iter().zip(surfaces) {
+    Ok(match format {
+        ReportFormat::Json => format!("{}\n", crate::export::doe::DoeReport::new(&study).to_json()),
+        ReportFormat::Text => doe_text(&study, &source, &table),
+    })
+}
+
+/// Marks the factors named by `--discrete` (each must be a factor of the study).
+fn mark_discrete(factors: &mut [doe::Factor], discrete: &[String]) -> anyhow::Result<()> {
+    for key in discrete {
+        let key = key.trim();
+        let Some(f) = factors.iter_mut().find(|f| f.param.key() == key) else {
+            let known: Vec<&str> = factors.iter().map(|f| f.param.key()).collect();
+            return Err(anyhow!(
+                "--discrete {key}: not a factor of this study (factors: {})",
+                known.join(", ")
+            ));
+        };
+        f.discrete = true;
+    }
+    Ok(())
+}
+
+/// The study as text: the runs, each surface with its ANOVA and the terms it left out,
+/// the optimum, its confirmation and the flat intervals.
+fn doe_text(study: &doe::DoeStudy, source: &str, table: &str) -> String {
+    let labels = &study.response_labels;
+    let mut s = format!("{} runs ({source})\n\n{table}\n", study.runs.len());
+    for (label, surf) in labels.iter().zip(&study.surfaces) {
         let _ = writeln!(
             s,
             "{label}: R² = {:.5}, adjusted {:.5}",
@@ -171,31 +206,92 @@ pub fn doe(args: DoeArgs) -> Result<String, Failure> {
                 row.p.map_or("—".into(), |v| format!("{v:.3e}"))
             );
         }
+        for (t, why) in &surf.dropped {
+            let _ = writeln!(
+                s,
+                "  term {} left out: {}",
+                t.name(&study.factors),
+                why.text()
+            );
+        }
     }
-    if let Some(o) = optimum {
+    if let Some(o) = &study.optimum {
         let _ = writeln!(s, "\noptimum (overall desirability {:.4}):", o.overall);
-        for (f, v) in factors.iter().zip(&o.values) {
-            let _ = writeln!(s, "  {} = {v:.4}", f.param);
+        for (f, v) in study.factors.iter().zip(&o.values) {
+            let kind = if f.discrete {
+                " (discrete: its levels only)"
+            } else {
+                ""
+            };
+            let _ = writeln!(s, "  {} = {v:.4}{kind}", f.param);
         }
         for ((label, p), d) in labels.iter().zip(&o.predicted).zip(&o.desirability) {
             let _ = writeln!(s, "  {label}: predicted {p:.4}, desirability {d:.3}");
         }
     }
-    Ok(s)
+    if let Some(c) = &study.confirmation {
+        let _ = writeln!(s, "\nconfirmation: a run of the model at the optimum");
+        for ((label, p), o) in labels.iter().zip(&c.predicted).zip(&c.obtained) {
+            if o.is_finite() {
+                let _ = writeln!(s, "  {label}: predicted {p:.4}, obtained {o:.4}");
+            } else {
+                let _ = writeln!(s, "  {label}: predicted {p:.4}, not computed by the model");
+            }
+        }
+        let _ = writeln!(
+            s,
+            "  overall desirability: predicted {:.4}, obtained {:.4}",
+            c.predicted_overall, c.obtained_overall
+        );
+    }
+    if study.optimum.is_some() {
+        let _ = writeln!(
+            s,
+            "\nflatness: where D ≥ (1 − {:.1} %)·D*, the others at the optimum",
+            100.0 * study.flat_share
+        );
+        for (f, i) in study.factors.iter().zip(&study.flat) {
+            match i {
+                Some([lo, hi]) => {
+                    let (c, h) = f.coding();
+                    let edge = |v: f64, e: f64| {
+                        if (v - e).abs() <= 1e-9 * h {
+                            " (the range's end)"
+                        } else {
+                            ""
+                        }
+                    };
+                    let _ = writeln!(
+                        s,
+                        "  {}: {lo:.4}{} … {hi:.4}{}",
+                        f.param,
+                        edge(*lo, c - h),
+                        edge(*hi, c + h)
+                    );
+                }
+                None => {
+                    let _ = writeln!(s, "  {}: discrete (its levels only)", f.param);
+                }
+            }
+        }
+    }
+    s
 }
 
 /// The study of imported test results, with where they come from.
 fn imported_study(
     path: &std::path::Path,
     design: &Design,
-    goals: &[String],
+    (goals, discrete): (&[String], &[String]),
+    limits: &crate::analysis::SpecLimits,
 ) -> Result<(doe::DoeStudy, String), Failure> {
     let text = read_file(path)?;
     let r = crate::io::doe_results::read_doe_results(&text, |p| design.gives(p))
         .with_context(|| format!("invalid test results {}", path.display()))
         .map_err(input)?;
-    let goals = parse_goals(goals, &r.response_keys).map_err(input)?;
-    let factors = doe::factors_from_runs(&r.factor_keys, &r.runs);
+    let goals = parse_goals(goals, &r.response_keys, limits).map_err(input)?;
+    let mut factors = doe::factors_from_runs(&r.factor_keys, &r.runs);
+    mark_discrete(&mut factors, discrete).map_err(input)?;
     let labels = r.response_keys.clone();
     let source = format!("tests from {}", path.display());
     let study = doe::DoeStudy::new(
@@ -212,7 +308,7 @@ fn imported_study(
 /// The study of a plan and its virtual tests, with what they are.
 fn planned_study(
     design: &Design,
-    factors: &[String],
+    (factors, discrete): (&[String], &[String]),
     plan: doe::Plan,
     responses: &[String],
     goals: &[String],
@@ -223,7 +319,8 @@ fn planned_study(
             "give --factor KEY=L1,L2,… (or --results-csv FILE)"
         )));
     }
-    let factors = parse_factors(factors, design).map_err(input)?;
+    let mut factors = parse_factors(factors, design).map_err(input)?;
+    mark_discrete(&mut factors, discrete).map_err(input)?;
     let responses: Vec<doe::Response> = responses
         .iter()
         .map(|r| {
@@ -233,7 +330,7 @@ fn planned_study(
         .collect::<anyhow::Result<_>>()
         .map_err(input)?;
     let keys: Vec<String> = responses.iter().map(|r| r.key().to_string()).collect();
-    let goals = parse_goals(goals, &keys).map_err(input)?;
+    let goals = parse_goals(goals, &keys, limits).map_err(input)?;
     let study = doe::virtual_study(
         design,
         factors,
@@ -433,7 +530,13 @@ fn parse_factors(specs: &[String], design: &Design) -> anyhow::Result<Vec<doe::F
         .collect()
 }
 
-fn parse_goals(specs: &[String], responses: &[String]) -> anyhow::Result<Vec<doe::Desirability>> {
+/// The goals of `--goal`; without any, each model response's default goal from the
+/// limits (as the window starts), a response the model does not know none.
+fn parse_goals(
+    specs: &[String],
+    responses: &[String],
+    limits: &crate::analysis::SpecLimits,
+) -> anyhow::Result<Vec<doe::Desirability>> {
     let mut goals = vec![None; responses.len()];
     for spec in specs {
         let (key, rest) = spec
@@ -489,6 +592,12 @@ fn parse_goals(specs: &[String], responses: &[String]) -> anyhow::Result<Vec<doe
             shape: 1.0,
             importance,
         });
+    }
+    if goals.iter().all(Option::is_none) {
+        goals = responses
+            .iter()
+            .map(|r| doe::Response::parse(r).map(|r| doe::default_goal(r, limits)))
+            .collect();
     }
     Ok(if goals.iter().all(Option::is_none) {
         Vec::new()

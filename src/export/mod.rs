@@ -6,6 +6,7 @@ pub mod base_study;
 pub mod bode;
 pub mod compare;
 pub mod csv;
+pub mod doe;
 pub mod flow_test;
 pub mod inverse;
 pub mod markdown;

@@ -99,6 +99,10 @@ impl Desirability {
     }
 }
 
+/// The pressure-gain slope's default goal, maximised from the first to the second
+/// (%/%): an assumption, the sheet has no limit on it.
+pub const PRESSURE_GAIN_GOAL_PCT_PER_PCT: (f64, f64) = (5.0, 50.0);
+
 /// Overall desirability: the importance-weighted geometric mean of the individual ones.
 #[must_use]
 pub fn overall(d: &[f64], importance: &[f64]) -> f64 {
@@ -234,17 +238,138 @@ pub fn desirability_curve(
     i: usize,
     points: usize,
 ) -> Vec<[f64; 2]> {
+    curve_through(factors, surfaces, goals, &optimum.values, i, points)
+}
+
+/// The overall desirability along factor `i` through the point `at` (file units).
+fn curve_through(
+    factors: &[Factor],
+    surfaces: &[Surface],
+    goals: &[Desirability],
+    at: &[f64],
+    i: usize,
+    points: usize,
+) -> Vec<[f64; 2]> {
     let f = &factors[i];
     let (c, h) = f.coding();
     let last = points.max(2) - 1;
     (0..=last)
         .map(|k| {
             let x = c + h * (-1.0 + 2.0 * k as f64 / last as f64);
-            let mut v = optimum.values.clone();
+            let mut v = at.to_vec();
             v[i] = x;
             [x, desirability_at(factors, surfaces, goals, &v).2]
         })
         .collect()
+}
+
+/// One desirability curve along a continuous factor, at one level of a discrete factor
+/// (the others at the optimum).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LevelCurve {
+    /// The discrete factor and its level (`None`: no discrete factor, the optimum's curve).
+    pub level: Option<(usize, f64)>,
+    /// (factor value, D).
+    pub points: Vec<[f64; 2]>,
+}
+
+/// The desirability curves along factor `i`: one per level of each discrete factor (the
+/// others at the optimum), or the optimum's alone when no factor is discrete or `i` is.
+#[must_use]
+pub fn curves_by_level(
+    factors: &[Factor],
+    surfaces: &[Surface],
+    goals: &[Desirability],
+    optimum: &Optimum,
+    i: usize,
+    points: usize,
+) -> Vec<LevelCurve> {
+    let mut curves = Vec::new();
+    if !factors[i].discrete {
+        for (j, f) in factors
+            .iter()
+            .enumerate()
+            .filter(|(j, f)| *j != i && f.discrete)
+        {
+            for &level in &f.levels {
+                let mut at = optimum.values.clone();
+                at[j] = level;
+                curves.push(LevelCurve {
+                    level: Some((j, level)),
+                    points: curve_through(factors, surfaces, goals, &at, i, points),
+                });
+            }
+        }
+    }
+    if curves.is_empty() {
+        curves.push(LevelCurve {
+            level: None,
+            points: desirability_curve(factors, surfaces, goals, optimum, i, points),
+        });
+    }
+    curves
+}
+
+/// Steps of the flat interval's scan over a factor's range.
+const FLAT_SCAN_STEPS: usize = 400;
+
+/// The flatness of the optimum along continuous factor `i` (the others held at the
+/// optimum): the interval around it where D ≥ (1 − `share`)·D*, each end found on a scan
+/// of the level range and refined by bisection (to 1e-9 of the range). `None` for a
+/// discrete factor or D* = 0.
+#[must_use]
+pub fn flat_interval(
+    factors: &[Factor],
+    surfaces: &[Surface],
+    goals: &[Desirability],
+    optimum: &Optimum,
+    i: usize,
+    share: f64,
+) -> Option<[f64; 2]> {
+    if factors[i].discrete || optimum.overall <= 0.0 || optimum.values.len() != factors.len() {
+        return None;
+    }
+    let threshold = (1.0 - share) * optimum.overall;
+    let d = |x: f64| {
+        let mut v = optimum.values.clone();
+        v[i] = x;
+        desirability_at(factors, surfaces, goals, &v).2
+    };
+    let (c, h) = factors[i].coding();
+    let x0 = optimum.values[i];
+    let step = 2.0 * h / FLAT_SCAN_STEPS as f64;
+    // From the optimum towards `edge` (−1 or +1): the last x inside, refined.
+    let end = |sign: f64| {
+        let edge = c + sign * h;
+        let mut inside = x0;
+        loop {
+            let next = inside + sign * step;
+            if (next - edge) * sign > 0.0 {
+                if d(edge) >= threshold {
+                    return edge;
+                }
+                return bisect(&d, threshold, inside, edge);
+            }
+            if d(next) < threshold {
+                return bisect(&d, threshold, inside, next);
+            }
+            inside = next;
+        }
+    };
+    Some([end(-1.0), end(1.0)])
+}
+
+/// The crossing of `d = threshold` between `inside` (d ≥ threshold) and `outside`.
+fn bisect(d: &dyn Fn(f64) -> f64, threshold: f64, mut inside: f64, mut outside: f64) -> f64 {
+    for _ in 0..60 {
+        let mid = 0.5 * (inside + outside);
+        if d(mid) >= threshold {
+            inside = mid;
+        } else {
+            outside = mid;
+        }
+    }
+    inside
 }
 
 /// The overall desirability over factors `a` (columns) and `b` (rows, from the highest
@@ -308,6 +433,12 @@ pub fn default_goal(r: Response, limits: &crate::analysis::SpecLimits) -> Desira
         Response::PctPilot => Goal::Maximize {
             lower: limits.pilot_min_pct,
             target: 100.0,
+        },
+        // No sheet limit: a stiffer null is better for the loop (an assumption, said in
+        // docs/model.md §10.6): from 5 %/% up to 50 %/% (the default design: 22 %/%).
+        Response::PressureGain => Goal::Maximize {
+            lower: PRESSURE_GAIN_GOAL_PCT_PER_PCT.0,
+            target: PRESSURE_GAIN_GOAL_PCT_PER_PCT.1,
         },
     };
     Desirability {

@@ -11,13 +11,16 @@ mod study;
 mod surface;
 
 pub use desirability::{
-    Desirability, Goal, Optimum, default_goal, desirability_at, desirability_curve,
-    desirability_map, optimize, overall,
+    Desirability, Goal, LevelCurve, Optimum, PRESSURE_GAIN_GOAL_PCT_PER_PCT, curves_by_level,
+    default_goal, desirability_at, desirability_curve, desirability_map, flat_interval, optimize,
+    overall,
 };
 pub use plan::{DoeError, Factor, MAX_RUNS, Plan, factors_from_runs, run_count, run_design, runs};
-pub use response::{Response, virtual_tests};
-pub use study::{CONTOUR_CELLS, CURVE_POINTS, DoeStudy, virtual_study};
-pub use surface::{AnovaRow, Surface, Term, fit_all, fit_quadratic};
+pub use response::{Response, model_responses, virtual_tests};
+pub use study::{
+    CONTOUR_CELLS, CURVE_POINTS, Confirmation, DEFAULT_FLAT_SHARE, DoeStudy, virtual_study,
+};
+pub use surface::{AnovaRow, DropReason, Surface, Term, fit_all, fit_quadratic};
 
 #[cfg(test)]
 mod tests {
@@ -134,6 +137,7 @@ mod tests {
             adjusted_r2: 1.0,
             anova: Vec::new(),
             runs_used: 3,
+            dropped: Vec::new(),
         };
         let g = Desirability {
             goal: Goal::Minimize {

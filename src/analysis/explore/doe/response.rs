@@ -27,11 +27,14 @@ pub enum Response {
     SeizedConsumption,
     /// %pilot.
     PctPilot,
+    /// Pressure-gain slope at the null, % of ΔP_max per % of opening (E9 through the
+    /// static curves).
+    PressureGain,
 }
 
 impl Response {
     /// Every response.
-    pub const ALL: [Self; 7] = [
+    pub const ALL: [Self; 8] = [
         Self::NoLoadSpeedExtension,
         Self::NoLoadSpeedRetraction,
         Self::DeadStroke,
@@ -39,6 +42,7 @@ impl Response {
         Self::MaxLeakage,
         Self::SeizedConsumption,
         Self::PctPilot,
+        Self::PressureGain,
     ];
 
     /// Name with unit.
@@ -52,6 +56,7 @@ impl Response {
             Self::MaxLeakage => "max leakage [L/min]",
             Self::SeizedConsumption => "seized consumption [L/min]",
             Self::PctPilot => "%pilot [%]",
+            Self::PressureGain => "pressure-gain slope at null [%/%]",
         }
     }
 
@@ -77,6 +82,7 @@ impl Response {
             Self::MaxLeakage => "max_leakage_l_min",
             Self::SeizedConsumption => "seized_l_min",
             Self::PctPilot => "pct_pilot",
+            Self::PressureGain => "pressure_gain_pct_per_pct",
         }
     }
 
@@ -110,6 +116,7 @@ impl Response {
             Self::MaxLeakage => m3_s_to_l_min(f.max_leakage_m3_s),
             Self::SeizedConsumption => m3_s_to_l_min(f.seized_consumption_m3_s),
             Self::PctPilot => f.pct_pilot.unwrap_or(f64::NAN),
+            Self::PressureGain => f.pressure_gain_pct_per_pct.unwrap_or(f64::NAN),
         }
     }
 }
@@ -130,27 +137,43 @@ pub fn virtual_tests(
     cancel: &AtomicBool,
     progress: &AtomicUsize,
 ) -> Result<Vec<Vec<f64>>, DoeError> {
-    let options = AnalysisOptions {
-        points: 201,
-        load_points: 11,
-        limits: limits.clone(),
-    };
     plan_runs
         .par_iter()
         .map(|values| {
             if cancel.load(Ordering::Relaxed) {
                 return Err(DoeError::Cancelled);
             }
-            let d = run_design(base, factors, values);
-            let row = match d.to_servo() {
-                Ok(servo) => match analyze_design(&d, &servo, Some(reference), &options) {
-                    Ok(a) => responses.iter().map(|r| r.value(&a)).collect(),
-                    Err(_) => vec![f64::NAN; responses.len()],
-                },
-                Err(_) => vec![f64::NAN; responses.len()],
-            };
+            let row = model_responses(
+                &run_design(base, factors, values),
+                responses,
+                reference,
+                limits,
+            );
             progress.fetch_add(1, Ordering::Relaxed);
             Ok(row)
         })
         .collect()
+}
+
+/// One virtual test: `design`'s `responses` by the static analysis (display units; NaN
+/// for all when the design makes no valid geometry or a solve fails).
+#[must_use]
+pub fn model_responses(
+    design: &Design,
+    responses: &[Response],
+    reference: &SpeedReference,
+    limits: &crate::analysis::SpecLimits,
+) -> Vec<f64> {
+    let options = AnalysisOptions {
+        points: 201,
+        load_points: 11,
+        limits: limits.clone(),
+    };
+    match design.to_servo() {
+        Ok(servo) => match analyze_design(design, &servo, Some(reference), &options) {
+            Ok(a) => responses.iter().map(|r| r.value(&a)).collect(),
+            Err(_) => vec![f64::NAN; responses.len()],
+        },
+        Err(_) => vec![f64::NAN; responses.len()],
+    }
 }

@@ -41,6 +41,26 @@ impl Term {
     }
 }
 
+/// Why a term of the full quadratic model is not in a surface.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DropReason {
+    /// A square of a factor with fewer than three distinct levels: not estimable.
+    TwoLevels,
+    /// Aliased with the terms before it on these runs (the design matrix gains no rank).
+    Aliased,
+}
+
+impl DropReason {
+    /// Said in words.
+    #[must_use]
+    pub fn text(self) -> &'static str {
+        match self {
+            Self::TwoLevels => "its factor has fewer than three levels",
+            Self::Aliased => "aliased with the other terms on these runs",
+        }
+    }
+}
+
 /// A row of the ANOVA table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnovaRow {
@@ -73,6 +93,8 @@ pub struct Surface {
     pub anova: Vec<AnovaRow>,
     /// Runs used (rows with a finite response).
     pub runs_used: usize,
+    /// The full quadratic model's terms this surface cannot estimate, and why.
+    pub dropped: Vec<(Term, DropReason)>,
 }
 
 impl Surface {
@@ -92,10 +114,10 @@ impl Surface {
 /// is NaN are left out.
 #[must_use]
 pub fn fit_quadratic(factors: &[Factor], x: &[Vec<f64>], y: &[f64]) -> Surface {
-    let terms = model_terms(factors);
     let rows: Vec<usize> = (0..y.len().min(x.len()))
         .filter(|&r| y[r].is_finite())
         .collect();
+    let (terms, dropped) = estimable_terms(factors, x, &rows);
     let n = rows.len();
     let p = terms.len();
     let a = DMatrix::from_fn(n, p, |r, c| terms[c].eval(&x[rows[r]]));
@@ -175,29 +197,52 @@ pub fn fit_quadratic(factors: &[Factor], x: &[Vec<f64>], y: &[f64]) -> Surface {
             },
         ],
         runs_used: n,
+        dropped,
     }
 }
 
-/// The quadratic model's terms: the intercept, each factor's linear term, its square
-/// when it has three levels or more, and every interaction of two factors.
-fn model_terms(factors: &[Factor]) -> Vec<Term> {
+/// The terms of the full quadratic model these runs can estimate: the intercept, each
+/// factor's linear term, its square when it has three levels or more, every interaction
+/// of two factors — each kept only when it adds rank to the design matrix of `rows`
+/// (in that order), the others returned with why.
+fn estimable_terms(
+    factors: &[Factor],
+    x: &[Vec<f64>],
+    rows: &[usize],
+) -> (Vec<Term>, Vec<(Term, DropReason)>) {
     let k = factors.len();
-    let mut terms = vec![Term::Intercept];
-    terms.extend((0..k).map(Term::Linear));
-    for (i, f) in factors.iter().enumerate() {
-        let mut distinct = f.levels.clone();
-        distinct.sort_by(f64::total_cmp);
-        distinct.dedup();
-        if distinct.len() >= 3 {
-            terms.push(Term::Square(i));
-        }
-    }
+    let mut candidates = vec![Term::Intercept];
+    candidates.extend((0..k).map(Term::Linear));
+    candidates.extend((0..k).map(Term::Square));
     for i in 0..k {
         for j in i + 1..k {
-            terms.push(Term::Interaction(i, j));
+            candidates.push(Term::Interaction(i, j));
         }
     }
-    terms
+    let mut kept: Vec<Term> = Vec::new();
+    let mut dropped = Vec::new();
+    let mut rank = 0;
+    for t in candidates {
+        if let Term::Square(i) = t {
+            let mut distinct = factors[i].levels.clone();
+            distinct.sort_by(f64::total_cmp);
+            distinct.dedup();
+            if distinct.len() < 3 {
+                dropped.push((t, DropReason::TwoLevels));
+                continue;
+            }
+        }
+        kept.push(t);
+        let a = DMatrix::from_fn(rows.len(), kept.len(), |r, c| kept[c].eval(&x[rows[r]]));
+        let r = a.rank(1e-9 * a.norm().max(1.0));
+        if r > rank {
+            rank = r;
+        } else {
+            kept.pop();
+            dropped.push((t, DropReason::Aliased));
+        }
+    }
+    (kept, dropped)
 }
 
 /// Surfaces of every response column over coded runs.

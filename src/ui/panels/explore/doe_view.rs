@@ -108,6 +108,8 @@ impl ExplorePanel {
             action = Some(ExploreAction::Apply(Tool::Doe, Box::new(optimum)));
         }
         surfaces_ui(ui, d, optimum);
+        confirmation_ui(ui, d);
+        flat_ui(ui, d);
         ui.horizontal(|ui| {
             ui.label("desirability curve against");
             for (i, f) in d.factors.iter().enumerate() {
@@ -115,14 +117,12 @@ impl ExplorePanel {
             }
         });
         let i = self.curve_factor.min(d.factors.len().saturating_sub(1));
-        let f = &d.factors[i];
-        let curve = d.curves.get(i).cloned().unwrap_or_default();
         let plot_h = ((height - 40.0) / 2.0).max(140.0);
         ui.columns(2, |cols| {
             curve_ui(
                 &mut cols[0],
-                f,
-                curve,
+                d,
+                i,
                 [optimum.values[i], optimum.overall],
                 plot_h,
             );
@@ -154,18 +154,84 @@ fn optimum_ui(ui: &mut Ui, d: &DoeOutput, optimum: &Optimum) {
     });
 }
 
+/// The model run at the optimum (a collapsing section): per response the surface's
+/// prediction, the model's value and their difference; both overall desirabilities.
+fn confirmation_ui(ui: &mut Ui, d: &DoeOutput) {
+    let Some(c) = &d.confirmation else {
+        return;
+    };
+    egui::CollapsingHeader::new("Confirmation: a model run at the optimum")
+        .default_open(false)
+        .show(ui, |ui| {
+            Grid::new("doe-confirmation")
+                .striped(true)
+                .num_columns(4)
+                .show(ui, |ui| {
+                    for h in [
+                        "response",
+                        "predicted",
+                        "obtained (model)",
+                        "obtained − predicted",
+                    ] {
+                        ui.strong(h);
+                    }
+                    ui.end_row();
+                    for (k, label) in d.response_labels.iter().enumerate() {
+                        let (p, o) = (c.predicted[k], c.obtained[k]);
+                        ui.label(label);
+                        ui.label(format!("{p:.4}"));
+                        ui.label(if o.is_finite() {
+                            format!("{o:.4}")
+                        } else {
+                            "not computed".into()
+                        });
+                        ui.label(if o.is_finite() {
+                            format!("{:+.4}", o - p)
+                        } else {
+                            "—".into()
+                        });
+                        ui.end_row();
+                    }
+                    ui.label("overall desirability D");
+                    ui.label(format!("{:.4}", c.predicted_overall));
+                    ui.label(format!("{:.4}", c.obtained_overall));
+                    ui.label(format!("{:+.4}", c.obtained_overall - c.predicted_overall));
+                    ui.end_row();
+                });
+        });
+}
+
+/// The flat interval of each continuous factor, in one line.
+fn flat_ui(ui: &mut Ui, d: &DoeOutput) {
+    let parts: Vec<String> = d
+        .factors
+        .iter()
+        .zip(&d.flat)
+        .map(|(f, i)| match i {
+            Some([lo, hi]) => format!("{} {lo:.4} … {hi:.4}", f.param),
+            None => format!("{} discrete", f.param),
+        })
+        .collect();
+    ui.label(format!(
+        "flat (D ≥ (1 − {:.1} %)·D*, the others at the optimum): {}",
+        100.0 * d.flat_share,
+        parts.join(" · ")
+    ));
+}
+
 /// The fitted surfaces, one row a response: R² (adjusted), the prediction and its
-/// desirability at the optimum, the regression's ANOVA F and p.
+/// desirability at the optimum, the regression's ANOVA F and p, the terms left out.
 fn surfaces_ui(ui: &mut Ui, d: &DoeOutput, optimum: &Optimum) {
     Grid::new("doe-surfaces")
         .striped(true)
-        .num_columns(4)
+        .num_columns(5)
         .show(ui, |ui| {
             for h in [
                 "response",
                 "R² (adjusted)",
                 "predicted at optimum",
                 "ANOVA F / p",
+                "terms left out",
             ] {
                 ui.strong(h);
             }
@@ -184,20 +250,30 @@ fn surfaces_ui(ui: &mut Ui, d: &DoeOutput, optimum: &Optimum) {
                     reg.f.map_or("—".into(), |v| format!("{v:.3}")),
                     reg.p.map_or("—".into(), |v| format!("{v:.2e}"))
                 ));
+                let dropped: Vec<String> =
+                    s.dropped.iter().map(|(t, _)| t.name(&d.factors)).collect();
+                let cell = ui.label(if dropped.is_empty() {
+                    "none".into()
+                } else {
+                    dropped.join(", ")
+                });
+                if let Some((_, why)) = s.dropped.first() {
+                    cell.on_hover_text(why.text());
+                }
                 ui.end_row();
             }
         });
 }
 
-/// The overall desirability `curve` along factor `f` (the others at the optimum),
-/// `plot_height_pt` points high, with the optimum `[value, D]` marked.
-fn curve_ui(
-    ui: &mut Ui,
-    f: &Factor,
-    curve: Vec<[f64; 2]>,
-    at_optimum: [f64; 2],
-    plot_height_pt: f32,
-) {
+/// The overall desirability along factor `i` (the others at the optimum), one curve per
+/// level of a discrete factor, `plot_height_pt` points high, with the optimum `[value, D]`
+/// marked and its flat interval drawn (where D ≥ (1 − share)·D*).
+fn curve_ui(ui: &mut Ui, d: &DoeOutput, i: usize, at_optimum: [f64; 2], plot_height_pt: f32) {
+    let f = &d.factors[i];
+    let curves = d.level_curves.get(i).cloned().unwrap_or_default();
+    let n = curves.len();
+    let flat = d.flat.get(i).copied().flatten();
+    let threshold = (1.0 - d.flat_share) * at_optimum[1];
     Plot::new("doe-curve")
         .height(plot_height_pt)
         .x_axis_label(format!("{} (others at the optimum)", f.param))
@@ -207,11 +283,29 @@ fn curve_ui(
         .include_y(1.0)
         .allow_scroll(false)
         .show(ui, |p| {
-            p.line(
-                Line::new("D", curve)
-                    .color(color(palette::SPEED))
-                    .width(2.0),
-            );
+            for (k, c) in curves.into_iter().enumerate() {
+                let name = match c.level {
+                    Some((j, level)) => format!("D at {} = {level}", d.factors[j].param),
+                    None => "D".to_string(),
+                };
+                let rgb = if n > 1 {
+                    palette::ramp(k, n)
+                } else {
+                    palette::SPEED
+                };
+                p.line(Line::new(name, c.points).color(color(rgb)).width(2.0));
+            }
+            if let Some([lo, hi]) = flat {
+                let name = format!("flat: D ≥ (1 − {:.1} %)·D*", 100.0 * d.flat_share);
+                p.line(
+                    Line::new(name.clone(), vec![[lo, threshold], [hi, threshold]])
+                        .color(color(palette::PASS))
+                        .width(4.0),
+                );
+                for x in [lo, hi] {
+                    p.vline(egui_plot::VLine::new(name.clone(), x).color(color(palette::PASS)));
+                }
+            }
             p.points(
                 Points::new("optimum", vec![at_optimum])
                     .color(color(palette::PASS))
