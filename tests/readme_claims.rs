@@ -2579,6 +2579,35 @@ fn design_of_experiments_plans_runs_and_applies_the_optimum() {
 }
 
 #[test]
+fn the_doe_confirms_its_optimum_and_draws_its_flat_interval() {
+    // README: Exploration → Design of experiments: discrete / Confirmation: a model run at the optimum / flat interval
+    let mut h = common::harness_with(|app| app.set_tab(Tab::Exploration));
+    click(&mut h, "Design of experiments");
+    // The second factor (restriction diameter by default) made discrete: its levels only.
+    h.get_all_by_label("discrete").nth(1).unwrap().click();
+    h.run();
+    assert!(h.state().explore.factors[1].discrete);
+    click(&mut h, "pressure-gain slope at null [%/%]");
+    click(&mut h, "Run");
+    common::run_until(&mut h, 120, |app| !app.tools.explore.running());
+    h.run();
+    let d = h.state().tools.explore.doe.clone().unwrap();
+    let o = d.optimum.clone().unwrap();
+    assert!(d.factors[1].levels.contains(&o.values[1]), "{:?}", o.values);
+    // One desirability curve per level of the discrete factor, and its flat interval.
+    assert_eq!(d.level_curves[0].len(), d.factors[1].levels.len());
+    let [lo, hi] = d.flat[0].unwrap();
+    assert!(lo <= o.values[0] && o.values[0] <= hi);
+    assert!(d.flat[1].is_none());
+    assert!(shows(&h, "flat (D ≥ (1 − 1.5 %)·D*"));
+    // The model run at the optimum, opened by its header.
+    let c = d.confirmation.clone().unwrap();
+    assert!(c.obtained.iter().all(|v| v.is_finite()));
+    click(&mut h, "Confirmation: a model run at the optimum");
+    assert!(shows(&h, "obtained (model)"));
+}
+
+#[test]
 fn design_of_experiments_from_real_test_results() {
     // README: Exploration → Import real test results (CSV)…
     let f = Fixture::new();
