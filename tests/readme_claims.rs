@@ -2384,6 +2384,76 @@ fn the_grinding_campaign_is_simulated_for_the_designs_overlaps() {
 }
 
 #[test]
+fn the_grinding_methods_sensitivity_is_studied_on_a_worker_and_feeds_the_campaign() {
+    // README: Test bench → Grinding sensitivity / Use this σ_e in the campaign
+    use valve_designer::analysis::bench::campaign::SigmaESource;
+    use valve_designer::analysis::bench::sensitivity::grinding_sensitivity;
+    let mut h = common::harness_with(|app| app.set_tab(Tab::TestBench));
+    // Clicked without waiting for the frames to settle: the spinner repaints while the
+    // study runs.
+    common::find(&h, "Grinding sensitivity").scroll_to_me();
+    h.run();
+    common::find(&h, "Grinding sensitivity").click();
+    h.step();
+    h.step();
+    assert!(h.state().tools.bench.studying_sensitivity(), "on a worker");
+    common::run_until(&mut h, 60, |app| !app.tools.bench.studying_sensitivity());
+    let design = h.state().store.design.clone();
+    let (studied, got) = h
+        .state()
+        .tools
+        .bench
+        .sensitivity
+        .as_ref()
+        .and_then(|r| r.as_ref().ok())
+        .cloned()
+        .expect("a sensitivity study");
+    assert_eq!(studied, design);
+    // The analysis' study over the shipped tolerances, drawn with its σ_e.
+    let shipped = valve_designer::analysis::explore::tolerances::ToleranceSet::default();
+    let lib = grinding_sensitivity(
+        &design,
+        &shipped.tolerances(),
+        &valve_designer::analysis::Progress::default(),
+    )
+    .unwrap();
+    assert_eq!(got, lib);
+    let sigma = got.sigma_e.sigma_e_um;
+    assert!(shows(
+        &h,
+        &format!("σ_e {sigma:.2} µm from the model's sensitivity")
+    ));
+    // The campaign takes it and says where it came from.
+    click(&mut h, "Use this σ_e in the campaign");
+    assert!(shows(&h, "the method's σ_e from the model's sensitivity"));
+    click(&mut h, "Simulate the grinding campaign");
+    common::run_until(&mut h, 20, |app| !app.tools.bench.simulating());
+    let Some(Ok(c)) = h
+        .state()
+        .tools
+        .bench
+        .campaign
+        .as_ref()
+        .map(|r| r.as_ref().cloned())
+    else {
+        panic!("no campaign");
+    };
+    assert_eq!(c.options.estimate_sd_um, sigma);
+    assert!(matches!(
+        c.options.estimate_sd_source,
+        SigmaESource::Model { .. }
+    ));
+    // Typing σ_e makes it typed again.
+    h.get_by_label("estimation error σ_e")
+        .set_value_accesskit(3.0);
+    h.run();
+    assert!(shows(&h, "the method's σ_e typed: 3 µm"));
+    // A design change leaves the study, marked as not of the design any more.
+    slider(&mut h, "overlap a", 15.0);
+    assert!(shows(&h, "study again"));
+}
+
+#[test]
 fn the_bench_accuracy_carries_into_the_campaign_and_the_fit() {
     // README: Test bench → Bench accuracy / Table 8
     let mut h = common::harness_with(|app| app.set_tab(Tab::TestBench));

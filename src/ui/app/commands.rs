@@ -314,6 +314,10 @@ impl DesignerApp {
                 let wake = self.wake.clone();
                 self.tools.bench.start_campaign(*options, wake);
             }
+            BenchAction::Sensitivity => {
+                let wake = self.wake.clone();
+                self.tools.bench.start_sensitivity(&self.store.design, wake);
+            }
             BenchAction::AddStep(metrology) => {
                 self.tools.bench.add_step(metrology);
             }

@@ -1,14 +1,20 @@
 //! The Test bench's grinding campaign (SPEC §16): the asymptotic method as a process,
 //! simulated for the design's overlaps as targets — tests per valve, scrap, and the
-//! safety margin that minimises their cost.
+//! safety margin that minimises their cost; and the method's sensitivity to the edge
+//! radius and the clearance (SPEC §18.1), whose σ_e the campaign can take.
 
 use egui::{RichText, Ui};
-use egui_plot::{Legend, Line, Plot, PlotPoints};
+use egui_plot::{Corner, HoverPosition, Legend, Line, LineStyle, Plot, PlotPoints};
 
-use crate::analysis::bench::campaign::{ASSUMPTIONS, Campaign, CampaignOptions};
+use crate::analysis::bench::campaign::{ASSUMPTIONS, Campaign, CampaignOptions, SigmaESource};
+use crate::analysis::bench::sensitivity::{SIGMA_E_DRAWS, Sensitivity};
+use crate::design::Design;
 use crate::palette;
-use crate::ui::tools::test_bench::CampaignRunError;
-use crate::ui::widgets::{ERROR, color};
+use crate::ui::tools::test_bench::{CampaignRunError, SensitivityRunError};
+use crate::ui::widgets::{ERROR, color, hover_parts};
+
+/// The tolerances the window's sensitivity study samples σ_e from.
+pub const WINDOW_TOLERANCES: &str = "the shipped tolerances";
 
 /// The most valves the window simulates (on a worker: 100 000 take about 0.1 s), as many
 /// as the command line takes.
@@ -30,6 +36,8 @@ pub struct CampaignForm {
     pub estimate_sd_um: f64,
     /// Safety margin m (µm).
     pub margin_um: f64,
+    /// Where `estimate_sd_um` came from: typed, or the sensitivity study.
+    pub estimate_sd_source: SigmaESource,
 }
 
 impl Default for CampaignForm {
@@ -42,6 +50,7 @@ impl Default for CampaignForm {
             target_tolerance_um: o.target_tolerance_um,
             estimate_sd_um: o.estimate_sd_um,
             margin_um: o.margin_um,
+            estimate_sd_source: SigmaESource::Typed,
         }
     }
 }
@@ -60,6 +69,7 @@ impl CampaignForm {
             estimate_sd_um: self.estimate_sd_um,
             bench_sd_um,
             margin_um: self.margin_um,
+            estimate_sd_source: self.estimate_sd_source.clone(),
             ..CampaignOptions::default()
         }
     }
@@ -88,13 +98,18 @@ impl CampaignForm {
             field(ui, "machined u_0", &mut self.start_um, 0.0..=500.0);
             field(ui, "±", &mut self.start_tolerance_um, 0.0..=100.0);
             field(ui, "acceptance ±", &mut self.target_tolerance_um, 0.1..=50.0);
-            field(ui, "estimation error σ_e", &mut self.estimate_sd_um, 0.0..=20.0)
-                .on_hover_text("the asymptotic estimate's error on each pair's sum (2 µm: the study's figure for sharp edges)");
+            if field(ui, "estimation error σ_e", &mut self.estimate_sd_um, 0.0..=20.0)
+                .on_hover_text("the asymptotic estimate's error on each pair's sum (2 µm: the study's figure for sharp edges)")
+                .changed()
+            {
+                self.estimate_sd_source = SigmaESource::Typed;
+            }
             field(ui, "margin m", &mut self.margin_um, 0.0..=50.0)
                 .on_hover_text("left on each flank at each grinding, against an overestimate");
             ui.label(format!(
-                "σ_e in force {:.2} µm (the bench's part {bench_sd_um:.2} µm: one test's ramp width, bench accuracy)",
-                self.estimate_sd_um.hypot(bench_sd_um)
+                "σ_e in force {:.2} µm (the method's σ_e {}; the bench's part {bench_sd_um:.2} µm: one test's ramp width, bench accuracy)",
+                self.estimate_sd_um.hypot(bench_sd_um),
+                self.estimate_sd_source.describe(self.estimate_sd_um)
             ));
             if simulating {
                 ui.spinner();
@@ -117,6 +132,133 @@ impl CampaignForm {
         }
         run
     }
+}
+
+/// A sensitivity study and whether it runs, with its progress (curves solved of all).
+pub type SensitivityView<'a> = (
+    Option<&'a Result<(Design, Sensitivity), SensitivityRunError>>,
+    Option<(usize, usize)>,
+);
+
+impl CampaignForm {
+    /// The grinding method's sensitivity (SPEC §18.1): *Grinding sensitivity*, the error
+    /// against r per pair and clearance, σ_e and *Use this σ_e in the campaign*. True when
+    /// the study is asked for.
+    pub fn sensitivity_ui(
+        &mut self,
+        ui: &mut Ui,
+        design: &Design,
+        (last, running): SensitivityView<'_>,
+        height: f32,
+    ) -> bool {
+        ui.heading("Grinding method's sensitivity");
+        ui.label(
+            "the asymptotic estimate of each pair's apparent sum minus the true sum (u + 2r), from the model's \
+             pressure gains, the offsets calibrated at the design's radii and clearance (the study's Figs 43–44)",
+        );
+        let mut asked = false;
+        ui.horizontal_wrapped(|ui| {
+            if let Some((done, total)) = running {
+                ui.spinner();
+                ui.label(format!("solving the model's curves… {done} of {total}"));
+            } else if ui
+                .button("Grinding sensitivity")
+                .on_hover_text(format!(
+                    "every edge at r = 0…10 µm, the clearance ± 2 µm, and σ_e over {SIGMA_E_DRAWS} draws of {WINDOW_TOLERANCES}' radius and clearance"
+                ))
+                .clicked()
+            {
+                asked = true;
+            }
+        });
+        match last {
+            Some(Ok((studied, s))) => self.sensitivity_result_ui(ui, design, studied, s, height),
+            Some(Err(e)) => {
+                ui.label(RichText::new(e.to_string()).color(ERROR));
+            }
+            None => {}
+        }
+        asked
+    }
+
+    /// The study's plot, its σ_e and *Use this σ_e in the campaign* (only while the study
+    /// is of the current design).
+    fn sensitivity_result_ui(
+        &mut self,
+        ui: &mut Ui,
+        design: &Design,
+        studied: &Design,
+        s: &Sensitivity,
+        height: f32,
+    ) {
+        let current = studied == design;
+        if !current {
+            ui.weak("the design changed since: study again");
+        }
+        sensitivity_plot(ui, s, (height * 0.3).max(160.0));
+        let g = &s.sigma_e;
+        ui.label(
+            RichText::new(format!(
+                "σ_e {:.2} µm from the model's sensitivity at the design's tolerances",
+                g.sigma_e_um
+            ))
+            .strong(),
+        )
+        .on_hover_text(format!(
+            "the RMS over {} Latin-hypercube draws of {WINDOW_TOLERANCES}' radius and clearance: a+b RMS {:.2} µm (mean {:.2}), c+d RMS {:.2} µm (mean {:.2})",
+            g.draws, g.pair_rms_um[0], g.pair_mean_um[0], g.pair_rms_um[1], g.pair_mean_um[1]
+        ));
+        let use_it = ui
+            .add_enabled(current, egui::Button::new("Use this σ_e in the campaign"))
+            .on_hover_text("the campaign's estimation error σ_e becomes this figure, and says so");
+        if use_it.clicked() {
+            self.estimate_sd_um = g.sigma_e_um;
+            self.estimate_sd_source = SigmaESource::Model {
+                design: studied.name.clone(),
+                tolerances: WINDOW_TOLERANCES.to_string(),
+            };
+        }
+    }
+}
+
+/// The error against the edge radius, one line per pair and clearance (a+b solid, c+d
+/// dashed), with hover readouts.
+fn sensitivity_plot(ui: &mut Ui, s: &Sensitivity, height: f32) {
+    let n = s.clearances_um.len();
+    Plot::new("grinding-sensitivity")
+        .height(height)
+        .x_axis_label("edge radius r, all four edges [µm]")
+        .y_axis_label("estimate − true apparent sum [µm]")
+        .legend(Legend::default().position(Corner::LeftBottom))
+        .allow_scroll(false)
+        .label_formatter(|pos: &HoverPosition<'_>| {
+            let (name, q) = hover_parts(pos);
+            Some(format!("{name}\nr {:.1} µm\nerror {:.2} µm", q.x, q.y))
+        })
+        .show(ui, |p| {
+            for (k, c) in s.clearances_um.iter().enumerate() {
+                let points = s.at_clearance(*c);
+                let rgb = color(palette::ramp(k, n));
+                let design = if (c - s.calibration_clearance_um).abs() < 1e-9 {
+                    " (the design's)"
+                } else {
+                    ""
+                };
+                for (pair, name) in [(0, "a+b"), (1, "c+d")] {
+                    let pts: PlotPoints = points
+                        .iter()
+                        .map(|q| [q.radius_um, q.error_um[pair]])
+                        .collect();
+                    let line =
+                        Line::new(format!("{name}, clearance {c:.1} µm{design}"), pts).color(rgb);
+                    p.line(if pair == 1 {
+                        line.style(LineStyle::dashed_dense())
+                    } else {
+                        line
+                    });
+                }
+            }
+        });
 }
 
 fn field(

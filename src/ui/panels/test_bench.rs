@@ -199,6 +199,14 @@ impl BenchPanel {
             crate::units::bar_to_pa(design.supply.supply_bar),
             crate::units::bar_to_pa(design.supply.return_bar),
         );
+        let sensitivity = (bench.sensitivity.as_ref(), bench.sensitivity_progress());
+        if self
+            .campaign
+            .sensitivity_ui(ui, design, sensitivity, height)
+        {
+            *action = Some(BenchAction::Sensitivity);
+        }
+        ui.separator();
         if let Some(o) = self.campaign.ui(
             ui,
             target,

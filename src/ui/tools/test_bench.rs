@@ -1,10 +1,11 @@
-//! The test bench tool (SPEC §9): the measurement, the model at its openings, the curve fit and its job, the grinding history and the campaign on a worker; the tab's actions.
+//! The test bench tool (SPEC §9): the measurement, the model at its openings, the curve fit and its job, the grinding history, the campaign and the grinding method's sensitivity (SPEC §18.1) on workers; the tab's actions.
 
 use crate::analysis::CurveSet;
 use crate::analysis::bench::accuracy::BenchAccuracy;
 use crate::analysis::bench::asymptotic::{AsymptoticFit, Calibration};
 use crate::analysis::bench::fit::{FitParam, FitResult, fit};
 use crate::analysis::bench::measured::{CurveError, MeasuredData};
+use crate::analysis::bench::sensitivity::{Sensitivity, SensitivityError, grinding_sensitivity};
 use crate::design::Design;
 use crate::numerics::lm::LmOptions;
 use crate::ui::recompute::BenchOutput;
@@ -64,6 +65,22 @@ pub struct BenchState {
             crate::analysis::bench::campaign::CampaignError,
         >,
     >,
+    /// The grinding method's last sensitivity study (SPEC §18.1) and the design it was
+    /// made for, or why it could not be.
+    pub sensitivity: Option<Result<(Design, Sensitivity), SensitivityRunError>>,
+    /// The study being made, on a worker, and the design it started from.
+    sensitivity_job: Option<(Design, Job<Sensitivity, SensitivityError>)>,
+}
+
+/// Why the sensitivity study gave no result: its thread could not start, or it failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SensitivityRunError {
+    /// The operating system refused the thread.
+    #[error(transparent)]
+    Spawn(#[from] crate::ui::worker::SpawnError),
+    /// The study's own error, a cancel or a panic.
+    #[error("grinding sensitivity: {0}")]
+    Job(#[from] crate::ui::worker::JobError<SensitivityError>),
 }
 
 /// Why a grinding campaign gave no result: its thread could not start, or the run failed.
@@ -95,6 +112,9 @@ pub enum BenchAction {
     AddStep(Option<[f64; 4]>),
     /// Simulate the grinding campaign with these options (SPEC §16).
     Campaign(Box<crate::analysis::bench::campaign::CampaignOptions>),
+    /// Study the grinding method's sensitivity for the current design (SPEC §18.1), σ_e
+    /// over the shipped tolerances.
+    Sensitivity,
 }
 
 impl BenchState {
@@ -220,6 +240,44 @@ impl BenchState {
         }
     }
 
+    /// Starts the grinding method's sensitivity study of `design` on a worker (SPEC
+    /// §18.1), σ_e over the shipped tolerances (the Monte Carlo's defaults); the last
+    /// one stays shown until it ends.
+    pub fn start_sensitivity(&mut self, design: &Design, wake: Wake) {
+        let d = design.clone();
+        let total = crate::analysis::bench::sensitivity::curves_needed(design);
+        let spawned = Job::spawn("grinding sensitivity", total, wake, move |p| {
+            let tolerances = crate::analysis::explore::tolerances::ToleranceSet::default();
+            grinding_sensitivity(&d, &tolerances.tolerances(), p)
+        });
+        match spawned {
+            Ok(job) => self.sensitivity_job = Some((design.clone(), job)),
+            Err(e) => self.sensitivity = Some(Err(e.into())),
+        }
+    }
+
+    /// True while the sensitivity study runs.
+    #[must_use]
+    pub fn studying_sensitivity(&self) -> bool {
+        self.sensitivity_job.is_some()
+    }
+
+    /// The running sensitivity study's progress (curves solved of all).
+    #[must_use]
+    pub fn sensitivity_progress(&self) -> Option<(usize, usize)> {
+        self.sensitivity_job.as_ref().map(|(_, j)| j.progress())
+    }
+
+    /// Collects a finished sensitivity study, tagged with its design.
+    pub fn update_sensitivity(&mut self) {
+        let Some(r) = self.sensitivity_job.as_ref().and_then(|(_, j)| j.poll()) else {
+            return;
+        };
+        if let Some((design, _)) = self.sensitivity_job.take() {
+            self.sensitivity = Some(r.map(|s| (design, s)).map_err(SensitivityRunError::from));
+        }
+    }
+
     /// Cancels the running fit: the previous fit stays, the tab says "cancelled".
     pub fn cancel_fit(&mut self) {
         if let Some(job) = &self.running {
@@ -282,7 +340,9 @@ impl BenchState {
 
 impl super::WindowTool for BenchState {
     fn name(&self) -> &'static str {
-        if self.simulating() && !self.fitting() {
+        if self.studying_sensitivity() && !self.fitting() && !self.simulating() {
+            "grinding sensitivity"
+        } else if self.simulating() && !self.fitting() {
             "grinding campaign"
         } else {
             "curve fit"
@@ -291,19 +351,25 @@ impl super::WindowTool for BenchState {
     fn poll(&mut self, _: &super::Tick<'_>) -> Vec<super::ToolEvent> {
         self.update();
         self.update_campaign();
+        self.update_sensitivity();
         Vec::new()
     }
     fn busy(&self) -> bool {
-        self.fitting() || self.simulating()
+        self.fitting() || self.simulating() || self.studying_sensitivity()
     }
     fn progress(&self) -> Option<(usize, usize)> {
         self.running
             .as_ref()
             .map(Job::progress)
             .or_else(|| self.campaign_job.as_ref().map(Job::progress))
+            .or_else(|| self.sensitivity_progress())
     }
-    /// Stops the fit (the campaign, a few seconds at most, runs to its end).
+    /// Stops the fit and the sensitivity study (the campaign, a few seconds at most, runs
+    /// to its end).
     fn cancel(&mut self) {
         self.cancel_fit();
+        if let Some((_, job)) = &self.sensitivity_job {
+            job.cancel();
+        }
     }
 }
