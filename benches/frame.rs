@@ -14,7 +14,9 @@
 //! - `frame_test_bench_400_rows_fit`: the Test bench with a measured CSV of 400 rows and a
 //!   fit result;
 //! - `frame_redundancy/<mode>`: the Redundancy tab in each mode;
-//! - `frame_doe_6x3`: the exploration tab showing a 6-factor × 3-level DOE (729 runs).
+//! - `frame_doe_6x3`: the exploration tab showing a 6-factor × 3-level DOE (729 runs);
+//! - `frame_base_study_17`: the Trapezoid sweep tab showing the 17-base study (the
+//!   family, the criterion, the picks' Bodes and the table).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::time::Duration;
@@ -325,9 +327,33 @@ fn config() -> Criterion {
         .measurement_time(Duration::from_secs(2))
 }
 
+fn frame_base_study(c: &mut Criterion) {
+    let mut h = harness();
+    h.state_mut().set_tab(Tab::Sweep);
+    h.state_mut().run_sweep();
+    for _ in 0..6000 {
+        if h.state().tools.sweep.running.is_none() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+        h.step();
+    }
+    assert_eq!(
+        h.state()
+            .tools
+            .sweep
+            .last
+            .as_ref()
+            .map(|(_, s)| s.rows.len()),
+        Some(17)
+    );
+    settle(&mut h);
+    c.bench_function("frame_base_study_17", |b| b.iter(|| frame(&mut h)));
+}
+
 criterion_group! {
     name = benches;
     config = config();
-    targets = idle, slider_change, montecarlo, montecarlo_running, bode, test_bench, redundancy, frame_doe
+    targets = idle, slider_change, montecarlo, montecarlo_running, bode, test_bench, redundancy, frame_doe, frame_base_study
 }
 criterion_main!(benches);
