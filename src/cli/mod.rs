@@ -7,6 +7,7 @@ pub mod base_study;
 mod bench;
 pub mod campaign;
 mod compare;
+mod doe_args;
 mod dynamics;
 mod explore;
 mod failure;
