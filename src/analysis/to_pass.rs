@@ -283,10 +283,7 @@ pub fn find_to_pass(
         .closed_loop
         .as_ref()
         .filter(|_| needs.small_amplitude || needs.bode)
-        .map(|o| match o.model {
-            crate::model::closed_loop::ModelKind::QuasiStatic => "quasi-static",
-            crate::model::closed_loop::ModelKind::Dynamic => "dynamic",
-        });
+        .map(|o| o.model.label());
     let trial = Trial {
         design,
         reference,

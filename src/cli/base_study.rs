@@ -15,7 +15,6 @@ use crate::analysis::base_study::{BaseRule, BaseStudyOptions};
 use crate::analysis::spec::SmallAmplitudeReading;
 use crate::analysis::statics::sweep::SweepSpec;
 use crate::export::base_study::{BaseStudyContext, BaseStudyReport};
-use crate::model::closed_loop::ModelKind;
 
 /// The rule that picks the base.
 #[derive(Clone, Copy, ValueEnum)]
@@ -141,10 +140,7 @@ pub fn sweep_base(args: SweepBaseArgs) -> Result<String, Failure> {
         &BaseStudyContext {
             design: &design,
             reference: &reference,
-            bode_model: match bode_model {
-                ModelKind::QuasiStatic => "quasi_static",
-                ModelKind::Dynamic => "dynamic",
-            },
+            bode_model: bode_model.key(),
             small_amplitude_fundamental: limits.small_amplitude_reading
                 == SmallAmplitudeReading::Fundamental,
         },

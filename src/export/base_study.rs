@@ -7,8 +7,8 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use super::Directions;
+use crate::analysis::SpeedReference;
 use crate::analysis::base_study::{BaseRow, BaseStudy, Pick, SMALL_OPENINGS_PCT};
-use crate::analysis::{ReferenceKind, SpeedReference};
 
 /// The reference the study compared against.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -170,14 +170,6 @@ pub struct BaseStudyContext<'a> {
     pub small_amplitude_fundamental: bool,
 }
 
-fn kind_key(kind: ReferenceKind) -> &'static str {
-    match kind {
-        ReferenceKind::ModelStandIn => "model_stand_in",
-        ReferenceKind::Design => "design",
-        ReferenceKind::Measured => "measured",
-    }
-}
-
 impl BaseStudyReport {
     /// The report of `study`.
     #[must_use]
@@ -192,7 +184,7 @@ impl BaseStudyReport {
             full_open_area_mm2: cx.design.full_open_area_mm2(),
             reference: ReferenceReport {
                 name: cx.reference.name.clone(),
-                kind: kind_key(cx.reference.kind),
+                kind: cx.reference.kind.key(),
                 label: cx.reference.kind.label(),
             },
             bode_model: cx.bode_model,

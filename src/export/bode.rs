@@ -50,11 +50,7 @@ pub struct BodeSummary {
 }
 
 fn model_name(kind: ModelKind) -> String {
-    match kind {
-        ModelKind::QuasiStatic => "quasi_static",
-        ModelKind::Dynamic => "dynamic",
-    }
-    .to_string()
+    kind.key().to_string()
 }
 
 impl BodeSummary {

@@ -32,6 +32,26 @@ pub enum ModelKind {
     Dynamic,
 }
 
+impl ModelKind {
+    /// Its key in files and JSON (`quasi_static`, `dynamic`: the serde name).
+    #[must_use]
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::QuasiStatic => "quasi_static",
+            Self::Dynamic => "dynamic",
+        }
+    }
+
+    /// Its name in words (`quasi-static`, `dynamic`).
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::QuasiStatic => "quasi-static",
+            Self::Dynamic => "dynamic",
+        }
+    }
+}
+
 /// Errors of building or running a closed-loop model.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LoopError {

@@ -16,6 +16,16 @@ pub enum ReferenceKind {
 }
 
 impl ReferenceKind {
+    /// Its key in JSON (`model_stand_in`, `design`, `measured`).
+    #[must_use]
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::ModelStandIn => "model_stand_in",
+            Self::Design => "design",
+            Self::Measured => "measured",
+        }
+    }
+
     /// Short label for reports and legends.
     #[must_use]
     pub fn label(self) -> &'static str {

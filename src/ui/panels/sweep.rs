@@ -123,10 +123,10 @@ fn settings_ui(
             )
             .on_hover_text("the control rule keeps the bases whose worst |Δv| ≤ limit − margin");
             egui::ComboBox::new("base_bode_model", "Bode model")
-                .selected_text(model_label(spec.bode_model))
+                .selected_text(spec.bode_model.label())
                 .show_ui(ui, |ui| {
                     for m in [ModelKind::QuasiStatic, ModelKind::Dynamic] {
-                        ui.selectable_value(&mut spec.bode_model, m, model_label(m));
+                        ui.selectable_value(&mut spec.bode_model, m, m.label());
                     }
                 });
         });
@@ -143,13 +143,6 @@ fn rule_label(r: BaseRule) -> &'static str {
     match r {
         BaseRule::Control => "control (the study's)",
         BaseRule::Mixability => "mixability (smallest |Δv|)",
-    }
-}
-
-fn model_label(m: ModelKind) -> &'static str {
-    match m {
-        ModelKind::QuasiStatic => "quasi-static",
-        ModelKind::Dynamic => "dynamic",
     }
 }
 
