@@ -3,11 +3,29 @@
 //! openings in `tests/reference/` (see its README), and four adapted valves (E20, a slot
 //! of chamber 2's own) in `tests/reference_adapted/`, made by a second implementation in
 //! Python (`tools/reference-adapted/curves.py`; its README gives how it reproduces the
-//! first's six files, to 4.4e-9 of full scale). Every curve must agree within 0.1 % of
-//! its full scale (the largest |value| of the reference column) at every opening; the two
-//! implementations agreed to 1e-6 of full scale when the files were made (3.4e-9 at
-//! worst, the speed of random-4, when this test was written), so a failure here is a
-//! mistake in one of the two, not rounding.
+//! first's six files, to 4.4e-9 of full scale). Every curve of every design file must
+//! agree within 1e-8 of its full scale (the largest |value| of the reference column) at
+//! every opening: the files print 9 significant digits, so their rounding alone is up to
+//! 5e-9 of full scale, and the model's solvers converge far below that. Measured when
+//! this test was tightened (worst over the 41 openings, of full scale; flow, p1, p2,
+//! leakage, speed):
+//!
+//! | design | flow | p1 | p2 | leakage | speed |
+//! |---|---|---|---|---|---|
+//! | base | 1.41e-9 | 1.37e-9 | 1.37e-9 | 1.43e-9 | 2.34e-9 |
+//! | random-1 | 2.14e-9 | 5.34e-10 | 5.00e-10 | 1.75e-9 | 2.72e-9 |
+//! | random-2 | 1.98e-9 | 1.67e-9 | 1.94e-9 | 6.06e-10 | 3.36e-9 |
+//! | random-3 | 1.45e-9 | 7.10e-10 | 6.16e-10 | 2.13e-9 | 2.86e-9 |
+//! | random-4 | 1.35e-9 | 1.30e-9 | 1.42e-9 | 1.07e-9 | 3.39e-9 |
+//! | random-5 | 1.16e-9 | 8.96e-10 | 9.50e-10 | 1.35e-9 | 3.15e-9 |
+//! | study-adapted | 1.99e-9 | 1.39e-9 | 1.36e-9 | 2.31e-9 | 5.42e-10 |
+//! | adapted-1 | 1.85e-9 | 4.79e-10 | 5.39e-10 | 9.24e-10 | 5.41e-10 |
+//! | adapted-2 | 8.87e-10 | 7.10e-10 | 6.64e-10 | 3.26e-9 | 2.94e-9 |
+//! | adapted-3 | 1.27e-9 | 8.96e-10 | 9.28e-10 | 9.83e-10 | 2.56e-9 |
+//!
+//! 3.4e-9 at worst (the speed of random-4): the printing's rounding. A failure here is a
+//! mistake in one of the two implementations, not rounding; a change of 1 ppm in C_q
+//! fails it (a test below).
 
 use valve_designer::analysis::statics::curves::curves_at;
 use valve_designer::design::Design;
@@ -21,8 +39,9 @@ const DESIGNS: [&str; 6] = [
 /// The adapted designs of `tests/reference_adapted/` (SPEC E20).
 const ADAPTED: [&str; 4] = ["study-adapted", "adapted-1", "adapted-2", "adapted-3"];
 
-/// Allowed disagreement: 0.1 % of each curve's full scale.
-const TOLERANCE_OF_FULL_SCALE: f64 = 1e-3;
+/// Allowed disagreement: 1e-8 of each curve's full scale, twice the files' rounding (9
+/// significant digits: ≤ 5e-9 of full scale); 3.4e-9 measured at worst (see above).
+const TOLERANCE_OF_FULL_SCALE: f64 = 1e-8;
 
 /// The reference columns, in the file's order after the two opening columns.
 const COLUMNS: [&str; 5] = [
@@ -106,14 +125,14 @@ fn curves_of(design: &Design, opening_mm: &[f64]) -> Vec<Vec<f64>> {
 }
 
 #[test]
-fn every_curve_of_the_six_reference_designs_agrees_within_a_thousandth_of_full_scale() {
-    agree_within_a_thousandth_of_full_scale(&DESIGNS);
+fn every_curve_of_the_six_reference_designs_agrees_within_1e_8_of_full_scale() {
+    agree_within_tolerance(&DESIGNS);
 }
 
 #[test]
-fn every_curve_of_the_four_adapted_valves_agrees_within_a_thousandth_of_full_scale() {
+fn every_curve_of_the_four_adapted_valves_agrees_within_1e_8_of_full_scale() {
     // SPEC §17 asks 0.5 % of full scale of the flow and speed gains; this holds all five
-    // curves to 0.1 %. Each design gives chamber 2 a slot of its own (E20).
+    // curves to 1e-8 (the files' rounding). Each design gives chamber 2 a slot of its own (E20).
     for name in ADAPTED {
         let d = design(name);
         let c2 = d.slot.chamber2.as_deref().expect("a [slot.chamber2] table");
@@ -123,10 +142,12 @@ fn every_curve_of_the_four_adapted_valves_agrees_within_a_thousandth_of_full_sca
             "{name}: chamber 2 differs"
         );
     }
-    agree_within_a_thousandth_of_full_scale(&ADAPTED);
+    agree_within_tolerance(&ADAPTED);
 }
 
-fn agree_within_a_thousandth_of_full_scale(designs: &[&str]) {
+/// Every curve of every design of `designs` within [`TOLERANCE_OF_FULL_SCALE`], each
+/// curve of each file on its own full scale; prints the worst of each.
+fn agree_within_tolerance(designs: &[&str]) {
     let mut worst = Vec::new();
     let mut failures = Vec::new();
     for &name in designs {
@@ -148,11 +169,10 @@ fn agree_within_a_thousandth_of_full_scale(designs: &[&str]) {
             worst.push(format!("{name} {column}: {err:.2e} of FS"));
             if err > TOLERANCE_OF_FULL_SCALE {
                 failures.push(format!(
-                    "{name} {column} at {} mm: model {} vs reference {} ({:.3} % of FS {full_scale})",
+                    "{name} {column} at {} mm: model {} vs reference {} ({err:.2e} of FS {full_scale})",
                     opening_mm[k],
                     have[k],
-                    want[k],
-                    100.0 * err
+                    want[k]
                 ));
             }
         }
@@ -160,25 +180,26 @@ fn agree_within_a_thousandth_of_full_scale(designs: &[&str]) {
     eprintln!("worst disagreement per curve: {}", worst.join(", "));
     assert!(
         failures.is_empty(),
-        "outside 0.1 % of full scale:\n{}\n(worst of each curve: {})",
+        "outside {TOLERANCE_OF_FULL_SCALE:e} of full scale:\n{}\n(worst of each curve: {})",
         failures.join("\n"),
         worst.join(", ")
     );
 }
 
 #[test]
-fn a_one_percent_change_of_the_flow_coefficient_is_outside_the_tolerance() {
-    // The comparison can fail: C_q 1 % off moves the flow gain by ~1 % of full scale.
+fn a_one_ppm_change_of_the_flow_coefficient_is_outside_the_tolerance() {
+    // The comparison can fail: C_q 1 ppm off moves the flow gain by ~1e-6 of full scale,
+    // a hundred times the tolerance.
     let (opening_mm, expected) = reference("base");
     let mut d = design("base");
-    d.flow.cq *= 1.01;
+    d.flow.cq *= 1.0 + 1e-6;
     let got = curves_of(&d, &opening_mm);
     let full_scale = expected[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let worst = expected[0]
         .iter()
         .zip(&got[0])
         .fold(0.0f64, |m, (w, h)| m.max((h - w).abs() / full_scale));
-    assert!(worst > TOLERANCE_OF_FULL_SCALE, "{worst:.2e} of FS");
+    assert!(worst > 50.0 * TOLERANCE_OF_FULL_SCALE, "{worst:.2e} of FS");
 }
 
 #[test]

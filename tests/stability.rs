@@ -1,7 +1,8 @@
 //! The stability matrix (SPEC §15): a limit cycle provoked on purpose (a soft anchorage
 //! under a large mass) and detected at the anchorage–mass resonance, none on the default
-//! design; the anchorage and the end stops against their exact limits; the `stability`
-//! command.
+//! design; with a stiff anchorage, the chambers' resonance (SPEC's k_h in series with k_a)
+//! and the verdict it decides; the anchorage and the end stops against their exact
+//! limits; the `stability` command.
 
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -73,6 +74,81 @@ fn a_soft_anchorage_under_a_large_mass_holds_a_limit_cycle_at_its_resonance() {
         assert!(amplitude_m > 1e-4, "{amplitude_m}");
         assert_eq!(m.limit_cycles(), 1);
     }
+}
+
+/// SPEC §15's `k_h = Σ_bodies β·(S1²/V1 + S2²/V2)` at mid-stroke (`V = V0 + S·L`), from
+/// the design file's own numbers (β bar → Pa, V0 cm³ → m³, S mm² → m², L mm → m), both
+/// bodies the design's.
+fn hydraulic_stiffness_of(design: &Design) -> f64 {
+    let d = design.dynamics_or_default();
+    let (beta, v0, l) = (
+        d.bulk_modulus_bar * 1e5,
+        d.dead_volume_cm3 * 1e-6,
+        d.stroke_half_mm * 1e-3,
+    );
+    let (s1, s2) = (design.jack.s1_mm2 * 1e-6, design.jack.s2_mm2 * 1e-6);
+    2.0 * beta * (s1 * s1 / (v0 + s1 * l) + s2 * s2 / (v0 + s2 * l))
+}
+
+/// A stiff anchorage (1e7 N/mm, the range's top: k_a ≈ 1750·k_h) and a soft oil (β =
+/// 2000 bar, k_h ≈ 5.7e6 N/m), so that the chambers, not the anchorage, set the rod's
+/// resonance: `f_n = √(k/M)/2π` with `k = k_a·k_h/(k_a + k_h)` ≈ 0.9994·k_h (the closed
+/// form of SPEC §15, `k_h` from the file's numbers, not from the program). The loop holds
+/// a 1 mm step while f_n is above ≈ 30 Hz (50 and 100 kg: 53.7 and 38.0 Hz settle) and
+/// cycles at its resonance below (200, 400, 1000 kg: 26.9, 19.0, 12.0 Hz; the cycles
+/// measured 0.3 %, 0.5 %, 1.5 % below f_n when this was written). With `k_h` halved in
+/// the dynamic model (tried: β/V ×½ in `model::dynamic::mechanics`) every f_n falls by
+/// √2 and 100 kg cycles too: both the frequencies and the verdicts fail.
+#[test]
+fn with_a_stiff_anchorage_the_chambers_set_the_resonance_and_the_verdict() {
+    let k_a_n_per_mm = 1e7;
+    let mut failures = Vec::new();
+    for (mass_kg, cycles) in [
+        (50.0, false),
+        (100.0, false),
+        (200.0, true),
+        (400.0, true),
+        (1000.0, true),
+    ] {
+        let mut design = with_dynamics(Some(k_a_n_per_mm), mass_kg);
+        design.dynamics.as_mut().unwrap().bulk_modulus_bar = 2000.0;
+        one_case(
+            &mut design,
+            CaseInput::Step {
+                amplitude_mm: 1.0,
+                rise_s: 1e-3,
+            },
+        );
+        let k_h = hydraulic_stiffness_of(&design);
+        let k_a = k_a_n_per_mm * 1e3;
+        assert!(
+            k_a > 1000.0 * k_h,
+            "the anchorage dominates: {k_a} vs {k_h}"
+        );
+        let f_n = series_natural_frequency_hz(k_h, k_a, mass_kg);
+        let k = k_a * k_h / (k_a + k_h);
+        assert!((f_n - (k / mass_kg).sqrt() / (2.0 * std::f64::consts::PI)).abs() < 1e-12 * f_n);
+        let m = stability_matrix(&design, &Progress::new(0)).unwrap();
+        let verdict = m.runs[0].verdict;
+        match (cycles, verdict) {
+            (true, Verdict::LimitCycle { freq_hz, .. }) => {
+                // The loop's phase lag and damping pull the cycle a little below f_n.
+                if !(freq_hz <= f_n && freq_hz > 0.97 * f_n) {
+                    failures.push(format!(
+                        "{mass_kg} kg: cycle at {freq_hz} Hz, f_n {f_n} Hz (0.97…1)"
+                    ));
+                }
+            }
+            (false, Verdict::Settles { final_m, .. }) => {
+                assert!((final_m - 1e-3).abs() < 0.05e-3, "{mass_kg} kg: {final_m}");
+            }
+            _ => failures.push(format!(
+                "{mass_kg} kg (f_n {f_n:.1} Hz): {verdict:?}, expected {}",
+                if cycles { "a limit cycle" } else { "settles" }
+            )),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
