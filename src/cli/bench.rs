@@ -189,7 +189,8 @@ pub fn speed_from_flow(args: SpeedFromFlowArgs) -> Result<String, Failure> {
         crate::units::mm_s_to_m_s(limits.mixability_max_mm_s),
     )
     .map_err(|e| match e {
-        crate::analysis::bench::flow_test::SpeedFromFlowError::Point { .. } => input(e),
+        crate::analysis::bench::flow_test::SpeedFromFlowError::Point { .. }
+        | crate::analysis::bench::flow_test::SpeedFromFlowError::Data(_) => input(e),
         crate::analysis::bench::flow_test::SpeedFromFlowError::Curves(_) => internal(e),
     })?;
     match format {

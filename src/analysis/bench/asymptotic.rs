@@ -106,6 +106,19 @@ pub enum AsymptoticError {
     /// The curve never crosses the middle pressure: no ramp to fit.
     #[error("{0} never crosses the mid pressure: no ramp to fit")]
     NoRamp(&'static str),
+    /// Openings or pressures that are not a curve (not finite, not increasing).
+    #[error(transparent)]
+    Data(#[from] super::data_check::DataError),
+    /// A supply not above the return.
+    #[error(
+        "supply_pa = {supply_pa}, return_pa = {return_pa}: both must be finite, the supply above the return"
+    )]
+    Pressures {
+        /// Supply pressure (Pa).
+        supply_pa: f64,
+        /// Return pressure (Pa).
+        return_pa: f64,
+    },
 }
 
 /// First opening where `y` crosses `level` (linear interpolation).
@@ -181,6 +194,20 @@ pub fn fit_asymptotes(
         return Err(AsymptoticError::TooFew(n));
     }
     let (x, p1, p2) = (&opening_m[..n], &p1_pa[..n], &p2_pa[..n]);
+    if !(supply_pa.is_finite() && return_pa.is_finite() && supply_pa > return_pa) {
+        return Err(AsymptoticError::Pressures {
+            supply_pa,
+            return_pa,
+        });
+    }
+    let curve = super::data_check::Table {
+        data: "pressure-gain curve",
+        rows_field: "opening_m",
+        rows: n,
+    };
+    curve.increasing("opening_m", x, 0.0, "m")?;
+    curve.finite("p1_pa", p1)?;
+    curve.finite("p2_pa", p2)?;
     let (x11, x12) = fit_ramp(x, p1, return_pa, supply_pa, "P1")?;
     let (x21, x22) = fit_ramp(x, p2, supply_pa, return_pa, "P2")?;
     let denominator = x12 - x11 + x22 - x21;

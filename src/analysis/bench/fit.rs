@@ -208,6 +208,12 @@ pub enum FitError {
     /// A cancel was asked for.
     #[error("cancelled")]
     Cancelled,
+    /// Measured data whose fields disagree or hold unusable values.
+    #[error(transparent)]
+    Data(#[from] super::data_check::DataError),
+    /// A bench accuracy out of its range.
+    #[error(transparent)]
+    Accuracy(#[from] super::accuracy::AccuracyError),
 }
 
 /// Fits `params` of `design` to `measured` (every quantity it holds, each scaled by its
@@ -228,6 +234,8 @@ pub fn fit(
     if params.is_empty() {
         return Err(FitError::NoParams);
     }
+    measured.validate()?;
+    accuracy.validate()?;
     let start_servo = design.to_servo()?;
     let openings = measured.opening_m(start_servo.valve.x_max_m);
     // The model at the start, so that a failure there is named for what it is; during

@@ -1,6 +1,7 @@
 //! The servo's speed gain and mixability predicted from a valve flow-gain test alone,
 //! SPEC E16 (the source study's annex 1), beside the model's speed gain.
 
+use super::data_check::{DataError, Table};
 use super::measured::OpeningUnit;
 use crate::analysis::statics::curves::{AnalysisError, curves_at};
 use crate::analysis::statics::mixability::{Mixability, SpeedReference, mixability_of};
@@ -34,6 +35,36 @@ impl FlowTest {
             OpeningUnit::Pct => self.opening.iter().map(|p| p / 100.0 * x_max_m).collect(),
             OpeningUnit::Mm => self.opening.iter().map(|mm| mm * 1e-3).collect(),
         }
+    }
+
+    /// Checks the fields built in code (the reader's checks): at least 2 rows, openings
+    /// finite and strictly increasing, one line and one finite value of each field per
+    /// opening.
+    ///
+    /// # Errors
+    /// [`DataError`] naming the field, the row's value and what is allowed.
+    pub fn validate(&self) -> Result<(), DataError> {
+        let data = format!("flow test '{}'", self.name);
+        let t = Table {
+            data: &data,
+            rows_field: "opening",
+            rows: self.opening.len(),
+        };
+        t.at_least(2)?;
+        let unit = match self.opening_unit {
+            OpeningUnit::Mm => "mm",
+            OpeningUnit::Pct => "%",
+        };
+        t.increasing("opening", &self.opening, 0.0, unit)?;
+        t.one_per_row("line", self.line.len())?;
+        t.finite("flow_m3_s", &self.flow_m3_s)?;
+        if let Some(v) = &self.port_pa {
+            t.finite("port_pa", v)?;
+        }
+        if let Some(v) = &self.valve_supply_pa {
+            t.finite("valve_supply_pa", v)?;
+        }
+        Ok(())
     }
 
     /// Row `k` as a test point.
@@ -87,6 +118,9 @@ pub enum SpeedFromFlowError {
     /// The model's speed gain failed (not on a valid design).
     #[error(transparent)]
     Curves(#[from] AnalysisError),
+    /// A test whose fields disagree or hold unusable values.
+    #[error(transparent)]
+    Data(#[from] DataError),
 }
 
 /// SPEC E16 at every tested opening with `servo`'s jack, seals, load and restriction;
@@ -101,6 +135,7 @@ pub fn speed_from_flow(
     reference: &SpeedReference,
     tolerance_m_s: f64,
 ) -> Result<SpeedFromFlow, SpeedFromFlowError> {
+    test.validate()?;
     let x_max_m = servo.valve.x_max_m;
     let opening_m = test.opening_m(x_max_m);
     let opening_pct: Vec<f64> = opening_m.iter().map(|x| x / x_max_m * 100.0).collect();

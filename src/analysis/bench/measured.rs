@@ -1,6 +1,7 @@
 //! Measured curves from the valve test bench (flow gain, pressure gain, leakage, speed
 //! gain), and the error of the model against them.
 
+use super::data_check::{DataError, Table};
 use crate::analysis::statics::curves::{AnalysisError, CurveSet, curves_at};
 use crate::model::Servo;
 
@@ -98,6 +99,42 @@ impl MeasuredData {
             Quantity::Leakage => self.leakage_m3_s.as_deref(),
             Quantity::Speed => self.speed_m_s.as_deref(),
         }
+    }
+
+    /// Checks the fields built in code (the reader's checks): at least 2 rows, openings
+    /// finite and strictly increasing, one finite value of each quantity per opening.
+    ///
+    /// # Errors
+    /// [`DataError`] naming the field, the row's value and what is allowed.
+    pub fn validate(&self) -> Result<(), DataError> {
+        let data = format!("measured curves '{}'", self.name);
+        let t = Table {
+            data: &data,
+            rows_field: "opening",
+            rows: self.opening.len(),
+        };
+        t.at_least(2)?;
+        t.increasing(
+            "opening",
+            &self.opening,
+            0.0,
+            self.opening_unit.map_or("mm", |u| match u {
+                OpeningUnit::Mm => "mm",
+                OpeningUnit::Pct => "%",
+            }),
+        )?;
+        for (field, values) in [
+            ("flow_m3_s", &self.flow_m3_s),
+            ("p1_pa", &self.p1_pa),
+            ("p2_pa", &self.p2_pa),
+            ("leakage_m3_s", &self.leakage_m3_s),
+            ("speed_m_s", &self.speed_m_s),
+        ] {
+            if let Some(v) = values {
+                t.finite(field, v)?;
+            }
+        }
+        Ok(())
     }
 
     /// Quantities present.

@@ -5,6 +5,7 @@
 pub mod accuracy;
 pub mod asymptotic;
 pub mod campaign;
+pub mod data_check;
 pub mod fit;
 pub mod flow_test;
 pub mod measured;

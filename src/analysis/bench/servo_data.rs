@@ -2,6 +2,8 @@
 //! openings (or lever positions), with a load or none, with both bodies of a tandem
 //! driving or one alone; and a time response of the rod to a lever signal.
 
+use super::data_check::{DataError, Table};
+
 /// Which bodies drive on a row (the `body` column: 0 both, 1 body 1 alone, 2 body 2
 /// alone). A body alone is the other's circuit off (SPEC §13): its seals still rub.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -129,6 +131,34 @@ impl ServoSpeeds {
         }
     }
 
+    /// Checks the fields built in code (the reader's checks): at least 2 rows, one
+    /// value of each field per row, finite values, `opening_pct` within ±100 %.
+    ///
+    /// # Errors
+    /// [`DataError`] naming the field, the row's value and what is allowed.
+    pub fn validate(&self) -> Result<(), DataError> {
+        let data = format!("servo speeds '{}'", self.name);
+        let t = Table {
+            data: &data,
+            rows_field: "speed_m_s",
+            rows: self.speed_m_s.len(),
+        };
+        t.at_least(2)?;
+        t.finite("speed_m_s", &self.speed_m_s)?;
+        t.one_per_row("line", self.line.len())?;
+        t.finite("input", &self.input)?;
+        if let Some(load) = &self.load_n {
+            t.finite("load_n", load)?;
+        }
+        if let Some(bodies) = &self.bodies {
+            t.one_per_row("bodies", bodies.len())?;
+        }
+        if self.axis == ServoAxis::OpeningPct {
+            t.within("input", &self.input, (-100.0, 100.0), "% (opening_pct)")?;
+        }
+        Ok(())
+    }
+
     /// The configurations the rows hold, in first-seen order.
     #[must_use]
     pub fn configurations(&self) -> Vec<Bodies> {
@@ -158,7 +188,40 @@ pub struct MeasuredResponse {
     pub rod_m: Vec<f64>,
 }
 
+/// The shortest step between a time response's samples (s): 1 µs, a 1 MHz sampling.
+pub const MIN_SAMPLE_STEP_S: f64 = 1e-6;
+
+/// The longest time response (s) from its first sample to its last.
+pub const MAX_RESPONSE_S: f64 = 100.0;
+
 impl MeasuredResponse {
+    /// Checks the fields built in code: at least 2 samples, one value of each field per
+    /// time, finite values, times increasing by at least [`MIN_SAMPLE_STEP_S`] over at
+    /// most [`MAX_RESPONSE_S`].
+    ///
+    /// # Errors
+    /// [`DataError`] naming the field, the sample's value and what is allowed.
+    pub fn validate(&self) -> Result<(), DataError> {
+        let data = format!("time response '{}'", self.name);
+        let t = Table {
+            data: &data,
+            rows_field: "t_s",
+            rows: self.t_s.len(),
+        };
+        t.at_least(2)?;
+        t.one_per_row("line", self.line.len())?;
+        t.increasing("t_s", &self.t_s, MIN_SAMPLE_STEP_S, "s")?;
+        let t0 = self.t_s[0];
+        t.within(
+            "t_s",
+            &self.t_s,
+            (t0, t0 + MAX_RESPONSE_S),
+            "s (the first sample's time + 100 s at most)",
+        )?;
+        t.finite("lever_m", &self.lever_m)?;
+        t.finite("rod_m", &self.rod_m)
+    }
+
     /// Where the lever and the rod rest before the lever moves (m): their means over the
     /// samples until the lever first leaves its first value by more than 1 % of its
     /// range (the first sample alone when it moves at once).
@@ -170,14 +233,20 @@ impl MeasuredResponse {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
                 (a.min(*x), b.max(*x))
             });
-        let first = self.lever_m[0];
+        let Some(&first) = self.lever_m.first() else {
+            return (0.0, self.rod_m.first().copied().unwrap_or(0.0));
+        };
         let n = self
             .lever_m
             .iter()
             .position(|x| (x - first).abs() > 0.01 * (hi - lo))
             .unwrap_or(self.lever_m.len())
             .max(1);
-        let mean = |v: &[f64]| v[..n].iter().sum::<f64>() / n as f64;
+        // Each mean over its own samples when the fields disagree (see `validate`).
+        let mean = |v: &[f64]| {
+            let v = &v[..n.min(v.len())];
+            v.iter().sum::<f64>() / v.len().max(1) as f64
+        };
         (mean(&self.lever_m), mean(&self.rod_m))
     }
 }
