@@ -198,17 +198,18 @@ fn the_command_prints_the_domain_and_refuses_a_bad_frequency() {
 
 /// The dynamic model's boundary against what a rate limit allows: a rod whose speed
 /// never exceeds `v` has a fundamental of at most `(4/π)·v/(2πf)` (the triangle wave's),
-/// so where the speed limit sets the domain, well below f_h (≤ 20 Hz here, f_h ≈ 380 Hz),
+/// so where the speed limit sets the domain, below f_h (≤ 50 Hz here, f_h ≈ 380 Hz),
 /// the −3 dB point lies between the asymptote and 4/π of it, with `v` the mean of the two
-/// full-opening speeds (the wave runs both ways). At low frequency the stroke ends the
-/// search: the rod follows ±L within its small-signal gain.
+/// full-opening speeds (the wave runs both ways), up to 50 Hz (0.97…0.99 of the triangle
+/// from 10 to 50 Hz measured). At low frequency the stroke ends the search: the rod
+/// follows ±L within its small-signal gain.
 #[test]
 fn the_dynamic_boundary_lies_between_the_speed_asymptote_and_the_triangle_wave() {
     use std::sync::atomic::{AtomicBool, AtomicUsize};
     use valve_designer::analysis::dynamics::reachable::{Limit, dynamic_boundary};
     let design = presets::default_design();
     let r = reachable(&design).unwrap();
-    let freqs = [0.1, 1.0, 3.0, 10.0, 20.0];
+    let freqs = [0.1, 1.0, 3.0, 10.0, 20.0, 30.0, 50.0];
     let progress = AtomicUsize::new(0);
     let b = dynamic_boundary(&design, &freqs, &AtomicBool::new(false), &progress).unwrap();
     assert_eq!(progress.into_inner(), freqs.len());
@@ -231,6 +232,21 @@ fn the_dynamic_boundary_lies_between_the_speed_asymptote_and_the_triangle_wave()
         );
         // The output, not the lever input: the input is larger (the gain fell 3 dB).
         assert!(p.input_amplitude_m > p.amplitude_m, "{p:?}");
+    }
+    // Past 20 Hz the chambers' compressibility lifts the rate-limited response as a
+    // spring–mass below its resonance, 1/(1 − (f/f_h)²) (f_h of E17, ≈ 380 Hz): A·f,
+    // constant where the speed alone decides, follows that factor from 10 Hz to 50 Hz
+    // within 1 % (0.46 % at 50 Hz measured when this was written, A·f up 2.2 %).
+    let lift = |f: f64| 1.0 / (1.0 - (f / r.natural_frequency_hz).powi(2));
+    let at_10 = b.iter().find(|p| p.freq_hz == 10.0).unwrap();
+    for p in b.iter().filter(|p| p.freq_hz > 10.0) {
+        let got = p.amplitude_m * p.freq_hz / (at_10.amplitude_m * at_10.freq_hz);
+        let want = lift(p.freq_hz) / lift(10.0);
+        assert!(
+            (got - want).abs() < 0.01,
+            "{} Hz: A·f ×{got:.4} of 10 Hz's, the compressibility's ×{want:.4}",
+            p.freq_hz
+        );
     }
     let cancel = AtomicBool::new(true);
     assert!(dynamic_boundary(&design, &freqs, &cancel, &AtomicUsize::new(0)).is_err());

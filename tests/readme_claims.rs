@@ -1036,11 +1036,23 @@ fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_woul
             .unwrap()
             .clone()
     };
+    // The expected figures from their sources (the design's numbers and SPEC §18's
+    // closed forms), not copied from the window.
+    let d = presets::default_design();
+    let [ua, ub, uc, ud] = d.edges.overlap_um;
+    let backlash_um = d.dynamics_or_default().lever_backlash_um;
+    // E21: d_ext = G·max(0, u_b, u_d) + b_L/2, d_ret = G·max(0, u_a, u_c) + b_L/2 (mm).
+    let g = d.stroke.lever_ratio;
+    let d_ext = 1e-3 * (g * ub.max(ud).max(0.0) + 0.5 * backlash_um);
+    let d_ret = 1e-3 * (g * ua.max(uc).max(0.0) + 0.5 * backlash_um);
     // The dead stroke per side, found by its row: 0.060 mm each way, PASS.
     assert_eq!(item(&h, "dead_stroke").verdict, Verdict::Pass);
     assert!(shows(
         &h,
-        "0.0600 mm per side (extension 0.0600, retraction 0.0600"
+        &format!(
+            "{:.4} mm per side (extension {d_ext:.4}, retraction {d_ret:.4}",
+            d_ext.max(d_ret)
+        )
     ));
     // Its why, opened by clicking the row's name: the definition, the reading, the figure,
     // and the flow-threshold band beside it (FAIL).
@@ -1050,10 +1062,18 @@ fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_woul
         &h,
         "other reading, flow-threshold band (SPEC §6): 0.2041 mm"
     ));
-    // The reversibility loads read as the study's hydraulic force: 350.0 / 221.9 daN.
+    // The reversibility loads read as the study's hydraulic force, both bodies' P·S1 and
+    // P·S2 (bar·mm² = 0.1 N; daN): 350.0 / 221.9 daN.
     assert_eq!(item(&h, "reversibility_extension").verdict, Verdict::Pass);
-    assert!(shows(&h, "350.0 daN"));
-    assert!(shows(&h, "221.9 daN"));
+    let hydraulic_dan = |s_mm2: f64| 2.0 * d.supply.supply_bar * s_mm2 * 0.1 / 10.0;
+    assert!(shows(
+        &h,
+        &format!("{:.1} daN", hydraulic_dan(d.jack.s1_mm2))
+    ));
+    assert!(shows(
+        &h,
+        &format!("{:.1} daN", hydraulic_dan(d.jack.s2_mm2))
+    ));
     // The small-amplitude response fails, and its why says the lost-motion bound.
     common::run_until(&mut h, 120, |app| {
         app.store
@@ -1062,7 +1082,12 @@ fn the_checklist_reads_the_selected_design_as_the_study_does_and_finds_what_woul
             .any(|i| i.id == "small_amplitude" && i.verdict == Verdict::Fail)
     });
     click(&mut h, "small-amplitude response (0.35 mm p-p)");
-    assert!(shows(&h, "lost-motion bound (pp − L)/pp = 65.7 %"));
+    // SPEC §18: through a lost motion L = d_ext + d_ret, at most (0.35 − L)/0.35.
+    let bound_pct = 100.0 * (0.35 - (d_ext + d_ret)) / 0.35;
+    assert!(shows(
+        &h,
+        &format!("lost-motion bound (pp − L)/pp = {bound_pct:.1} %")
+    ));
     // Find what would pass, on a worker with its progress; a cancel keeps the sheet as it
     // was, a second run finds the four overlaps together, breaking nothing.
     click(&mut h, "Find what would pass");
@@ -1454,11 +1479,25 @@ fn the_jack_section_shows_the_areas_the_spec_needs() {
     let Some(Ok(j)) = h.state().store.jack_check else {
         panic!("no jack check");
     };
-    // E19 for 350 / 220 daN over 2 bodies at 35 bar: S1 500 mm² exactly.
-    assert!((j.needed.s1_m2 - 500e-6).abs() < 1e-15);
+    // E19 for 350 / 220 daN over 2 bodies at 35 bar: S = F/(2·P), S1 500 mm² exactly.
+    let d = presets::default_design();
+    let limits = valve_designer::analysis::spec::SpecLimits::default();
+    // daN → N over 2 bodies and bar → Pa, in mm².
+    let needed_mm2 = |f_dan: f64| 10.0 * f_dan / (2.0 * d.supply.supply_bar * 1e5) * 1e6;
+    let (s1, s2) = (
+        needed_mm2(limits.reversibility_extension_min_dan),
+        needed_mm2(limits.reversibility_retraction_min_dan),
+    );
+    assert!((j.needed.s1_m2 - s1 * 1e-6).abs() < 1e-15);
     assert!(shows(&h, "needed for the spec loads"));
-    assert!(shows(&h, "S1 500.0 mm², S2 314.3 mm²"));
-    assert!(shows(&h, "this design: S1 500.0 mm², S2 317.0 mm²"));
+    assert!(shows(&h, &format!("S1 {s1:.1} mm², S2 {s2:.1} mm²")));
+    assert!(shows(
+        &h,
+        &format!(
+            "this design: S1 {:.1} mm², S2 {:.1} mm²",
+            d.jack.s1_mm2, d.jack.s2_mm2
+        )
+    ));
     assert!(shows(&h, &format!("{:+.1} daN", j.margin_extension_dan)));
 }
 
@@ -2607,11 +2646,22 @@ fn predesign_runs_and_applies_as_one_edit() {
     assert_eq!(h.state().store.design.restriction, answer.restriction);
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().store.design, before);
-    // σ = 1.275 mm is not a drill size: the buildable design (the 0.05 mm step below, so
-    // that the seized consumption stays within its target) beside it.
-    assert!(shows(&h, "buildable: σ = 1.25 mm"));
+    // The answer's σ (1.275 mm) is not a drill size: the buildable design (the step of
+    // the targets below it, so that the seized consumption stays within its target)
+    // beside it, computed here from the answer and the step, not copied from the window.
+    use valve_designer::analysis::explore::predesign::Targets;
+    let step = Targets::default().restriction_step_mm;
+    let sigma = answer.restriction.diameter_mm;
+    let q = sigma / step;
+    assert!((q - q.round()).abs() > 1e-6, "σ = {sigma} mm is on a step");
+    let buildable = q.floor() * step;
+    assert!(shows(&h, &format!("buildable: σ = {buildable:.2} mm")));
     click(&mut h, "Apply buildable design");
-    assert_eq!(h.state().store.design.restriction.diameter_mm, 1.25);
+    let applied = h.state().store.design.restriction.diameter_mm;
+    assert!(
+        (applied - buildable).abs() < 1e-12,
+        "{applied} vs {buildable}"
+    );
     assert_eq!(h.state().store.design.slot.small_base_mm, a);
 }
 
@@ -2806,7 +2856,19 @@ fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
     // The shipped tolerances pass more than half of the 6 µm valves: the allocation
     // opens tolerances and costs less.
     assert!(a.baseline_yield_pct > 50.0 && a.cost < a.baseline_cost);
-    assert!(shows(&h, "allocation for 50 %: yield"));
+    // The verdict is the re-check's: met only when its lower bound holds 50 %, on a
+    // 1-point Wilson re-check (9 604 samples at 50 %), not on the 60 searched on.
+    assert_eq!(a.met, a.yield_lower_pct >= 50.0, "{a:?}");
+    assert!(a.recheck_samples >= 9604, "{}", a.recheck_samples);
+    assert!(shows(
+        &h,
+        if a.met {
+            "allocation for 50 %: met"
+        } else {
+            "allocation for 50 %: NOT MET"
+        }
+    ));
+    assert!(shows(&h, "re-checked on an independent seed"));
     assert!(shows(&h, "t allocated") && shows(&h, "cost allocated"));
     assert_eq!(
         a.curve.len(),
