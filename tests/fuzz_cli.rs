@@ -1,100 +1,22 @@
-//! CLI exit codes under mutated inputs: every command reading a file exits 0 with finite
-//! output, or 2 with a message and nothing on stdout — never 1 (an internal error), never
-//! a panic (101). `FUZZ_CLI_CASES` sets the mutated files per command (default 150); the
-//! mutations are the same on every run (a fixed seed).
+//! CLI exit codes under mutated input files: every command reading a file exits 0 with
+//! finite output, or 2 with a message and nothing on stdout — never 1 (an internal
+//! error), never a panic (101). `FUZZ_CLI_CASES` sets the mutated files per command
+//! (default 150; a slow command runs a share of them); the mutations are the same on
+//! every run (a fixed seed). The harness is in `tests/fuzz_cli_harness/`, tested here on
+//! a fake command with a planted panic.
 
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::process::Command;
+mod fuzz_cli_harness;
 
-use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use fuzz_cli_harness::{Outcome, fuzz_args, fuzz_command, fuzz_files};
 use valve_designer::design::presets;
 
-fn cases() -> u32 {
-    std::env::var("FUZZ_CLI_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(150)
-}
+const REFERENCE: &str = "opening_pct,speed_mm_s\n-100,-104.2\n-50,-43.8\n0,0\n50,53.4\n100,100.9\n";
 
-/// A few byte-level and line-level edits of `seed`.
-fn mutate(seed: &str, edits: &[(f64, u8, bool)]) -> String {
-    let mut b = seed.as_bytes().to_vec();
-    for (f, byte, cut) in edits {
-        #[allow(
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss,
-            clippy::cast_precision_loss
-        )]
-        let k = ((f * b.len() as f64) as usize).min(b.len().saturating_sub(1));
-        if b.is_empty() {
-            break;
-        }
-        if *cut {
-            b.truncate(k);
-        } else {
-            b[k] = *byte;
-        }
-    }
-    String::from_utf8_lossy(&b).into_owned()
-}
-
-/// Runs `args` with `{}` replaced by a file holding each mutated `seed`.
-fn fuzz_command(name: &str, seed: &str, args: &[&str]) {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join(name);
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: cases(),
-            failure_persistence: None,
-            ..Config::default()
-        },
-        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
-    );
-    let edit = (
-        0.0..1.0f64,
-        prop_oneof![any::<u8>(), Just(b'x'), Just(b'-'), Just(b'9'), Just(b',')],
-        prop::bool::weighted(0.2),
-    );
-    runner
-        .run(&prop::collection::vec(edit, 1..4), |edits| {
-            let text = mutate(seed, &edits);
-            std::fs::write(&path, &text).unwrap();
-            let p = path.to_str().unwrap();
-            let argv: Vec<&str> = args
-                .iter()
-                .map(|a| if *a == "{}" { p } else { a })
-                .collect();
-            let o = Command::new(env!("CARGO_BIN_EXE_valve-designer"))
-                .args(&argv)
-                .output()
-                .unwrap();
-            let out = String::from_utf8_lossy(&o.stdout);
-            let err = String::from_utf8_lossy(&o.stderr);
-            match o.status.code() {
-                Some(0) => {
-                    prop_assert!(!out.is_empty(), "{argv:?}: empty output");
-                    let non_finite = out
-                        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '.'))
-                        .any(|t| matches!(t.to_lowercase().as_str(), "nan" | "inf" | "infinity"));
-                    // JSON writes a non-finite number as null (text says "hydraulic null").
-                    let json_null = out.starts_with('{') && out.contains(": null");
-                    prop_assert!(
-                        !non_finite && !json_null,
-                        "{argv:?}: non-finite output\n{out}\ninput:\n{text}"
-                    );
-                }
-                Some(2) => {
-                    prop_assert!(out.is_empty(), "{argv:?}: partial output on exit 2\n{out}");
-                    prop_assert!(err.contains("error"), "{argv:?}: no message");
-                }
-                code => prop_assert!(false, "{argv:?}: exit {code:?}\n{err}\ninput:\n{text}"),
-            }
-            Ok(())
-        })
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+fn example(name: &str) -> String {
+    std::fs::read_to_string(format!("examples/{name}")).unwrap()
 }
 
 #[test]
@@ -104,21 +26,67 @@ fn commands_on_mutated_design_files() {
         "d.toml",
         &seed,
         &["curves", "--design", "{}", "--points", "11"],
+        1,
+    );
+    let tandem = presets::load("tandem-as-built").unwrap().to_toml_string();
+    fuzz_command(
+        "d.toml",
+        &tandem,
+        &["tandem", "--design", "{}", "--format", "json"],
+        1,
+    );
+    fuzz_command("d.toml", &seed, &["predesign", "--design", "{}"], 1);
+    fuzz_command(
+        "b.toml",
+        &seed,
+        &["tandem", "--body2", "{}", "--format", "json"],
+        5,
+    );
+    let other = presets::load("trapezoid-a0.6").unwrap().to_toml_string();
+    let dir = tempfile::tempdir().unwrap();
+    let b = dir.path().join("b.toml");
+    std::fs::write(&b, &other).unwrap();
+    let b = b.to_str().unwrap();
+    fuzz_command(
+        "a.toml",
+        &seed,
+        &["compare", "--design", "{}", "--design", b],
+        5,
     );
     fuzz_command(
         "d.toml",
         &seed,
-        &["tandem", "--design", "{}", "--format", "json"],
+        &[
+            "sweep-base",
+            "--design",
+            "{}",
+            "--steps",
+            "2",
+            "--format",
+            "json",
+        ],
+        5,
     );
-    fuzz_command("d.toml", &seed, &["predesign", "--design", "{}"]);
+    fuzz_command(
+        "d.toml",
+        &seed,
+        &[
+            "grinding-campaign",
+            "--design",
+            "{}",
+            "--valves",
+            "20",
+            "--sigma-e-from-model",
+        ],
+        15,
+    );
 }
 
 #[test]
 fn commands_on_mutated_csv_and_template_files() {
-    let reference = "opening_pct,speed_mm_s\n-100,-104.2\n-50,-43.8\n0,0\n50,53.4\n100,100.9\n";
     fuzz_command(
         "r.csv",
-        reference,
+        REFERENCE,
         &[
             "curves",
             "--points",
@@ -128,15 +96,201 @@ fn commands_on_mutated_csv_and_template_files() {
             "--reference-csv",
             "{}",
         ],
+        1,
     );
     let flow = "opening_mm,flow_l_min\n-0.93,-2.77\n-0.4,-1.1\n0,0\n0.4,1.1\n0.93,2.77\n";
-    fuzz_command("f.csv", flow, &["speed-from-flow", "--measured", "{}"]);
+    fuzz_command("f.csv", flow, &["speed-from-flow", "--measured", "{}"], 1);
     let pgain = std::fs::read_to_string("tests/golden/inputs/pgain.csv").unwrap();
-    fuzz_command("p.csv", &pgain, &["asymptotic", "--measured", "{}"]);
+    fuzz_command("p.csv", &pgain, &["asymptotic", "--measured", "{}"], 1);
     let template = valve_designer::io::templates::DEFAULT_TEMPLATE_TOML;
     fuzz_command(
         "t.toml",
         template,
         &["bode", "--freqs-hz", "0.1,1", "--template", "{}"],
+        1,
+    );
+    fuzz_command(
+        "m.csv",
+        &example("bench.csv"),
+        &["fit", "--measured", "{}", "--params", "cq"],
+        3,
+    );
+    let limits = example("my_limits.toml");
+    fuzz_command(
+        "l.toml",
+        &limits,
+        &[
+            "speed-from-flow",
+            "--measured",
+            "examples/flow_test.csv",
+            "--spec",
+            "{}",
+        ],
+        3,
+    );
+}
+
+/// The readers added with the servo bench, the measured Bode and the tolerance files.
+#[test]
+fn commands_on_mutated_bench_bode_and_doe_files() {
+    let speeds = example("servo_bench.csv");
+    let fit = [
+        "fit-servo",
+        "--measured",
+        "{}",
+        "--params",
+        "friction_ext,friction_ret",
+    ];
+    fuzz_command("s.csv", &speeds, &fit, 3);
+    // A short response (the first 20 ms), the frictions fitted: each run is the
+    // dynamic loop's.
+    let step = example("servo_step.csv")
+        .lines()
+        .take(42)
+        .collect::<Vec<_>>()
+        .join("\n");
+    fuzz_command(
+        "r.csv",
+        &step,
+        &["fit-servo", "--response", "{}", "--params", "friction_ext"],
+        30,
+    );
+    let bode = example("measured_bode.csv");
+    let freqs = ["--freqs-hz", "0.1,1,3"];
+    fuzz_command(
+        "b.csv",
+        &bode,
+        &[&["bode", "--measured-bode", "{}"][..], &freqs].concat(),
+        3,
+    );
+    fuzz_command(
+        "b.csv",
+        &bode,
+        &[&["bode", "--template-lower-from", "{}"][..], &freqs].concat(),
+        3,
+    );
+}
+
+#[test]
+fn commands_on_mutated_tolerance_and_sample_files() {
+    use valve_designer::analysis::explore::tolerances::ToleranceSet;
+    let set = valve_designer::export::tolerances::to_toml(&ToleranceSet::default(), "shipped");
+    let mc = [
+        "montecarlo",
+        "--tolerances",
+        "{}",
+        "--samples",
+        "4",
+        "--statics-only",
+    ];
+    fuzz_command("t.toml", &set, &mc, 3);
+    let sensitivity = ["asymptotic", "--sensitivity", "--tolerances", "{}"];
+    fuzz_command("t.toml", &set, &sensitivity, 15);
+    let grinding = [
+        "grinding-campaign",
+        "--sigma-e-from-model",
+        "--tolerances",
+        "{}",
+        "--valves",
+        "20",
+    ];
+    fuzz_command("t.toml", &set, &grinding, 15);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.toml");
+    let allocate = [
+        "allocate",
+        "--tolerances",
+        "{}",
+        "--samples",
+        "10",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    fuzz_command("t.toml", &set, &allocate, 30);
+    let shard = dir.path().join("s.csv");
+    let o = fuzz_cli_harness::binary(&[
+        "montecarlo".into(),
+        "--samples".into(),
+        "6".into(),
+        "--statics-only".into(),
+        "--csv".into(),
+        shard.to_str().unwrap().into(),
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    let shard = std::fs::read_to_string(&shard).unwrap();
+    fuzz_command(
+        "s.csv",
+        &shard,
+        &["montecarlo", "--merge", "{}", "--statics-only"],
+        1,
+    );
+}
+
+/// A test of the harness: a fake command that panics (exit 101) when its file was cut
+/// right after a digit, or prints NaN, must make the harness fail, naming the case; a
+/// fake that exits 2 naming the flag must not.
+#[test]
+fn the_harness_catches_a_planted_panicking_command() {
+    let seed = "opening_pct,speed_mm_s\n-100,-104.2\n0,0\n100,100.9\n";
+    let file = |argv: &[String]| std::fs::read_to_string(&argv[2]).unwrap();
+    let outcome = |code, stdout: &str, stderr: &str| Outcome {
+        code: Some(code),
+        stdout: stdout.into(),
+        stderr: stderr.into(),
+    };
+    let panicking = |argv: &[String]| {
+        let text = file(argv);
+        if text.len() < seed.len() && text.ends_with(|c: char| c.is_ascii_digit()) {
+            outcome(101, "", "thread 'main' panicked: planted")
+        } else {
+            outcome(0, "ok\n", "")
+        }
+    };
+    let nan = |_: &[String]| outcome(0, "speed_mm_s\nNaN\n", "");
+    for (name, fake) in [
+        ("panicking", &panicking as &dyn Fn(&[String]) -> Outcome),
+        ("nan", &nan),
+    ] {
+        let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            fuzz_files("r.csv", seed, &["fake", "--reference-csv", "{}"], 200, fake);
+        }));
+        assert!(caught.is_err(), "the harness let the {name} command pass");
+    }
+    let sound = |_: &[String]| outcome(2, "", "error: --points: must be ≥ 2");
+    fuzz_args(&["fake", "--points", "11"], 50, sound);
+    let vague = |_: &[String]| outcome(2, "", "error: something is wrong");
+    let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        fuzz_args(&["fake", "--points", "11"], 50, vague);
+    }));
+    assert!(
+        caught.is_err(),
+        "the harness let a message naming no flag pass"
+    );
+}
+
+/// Mutated DOE results that break the command today (issue 36): a table cut to fewer runs
+/// than the surface's terms prints `"adjusted_r2": null` (R² adjusted with no residual
+/// degree of freedom, in the DOE analysis, not the reader). Run with `--ignored`.
+#[test]
+#[ignore = "known failure of issue 36, outside the reader: see the doc comment"]
+fn known_failures_on_mutated_doe_results() {
+    let doe = std::fs::read_to_string("tests/golden/inputs/doe_results.csv").unwrap();
+    fuzz_command(
+        "d.csv",
+        &doe,
+        &["doe", "--results-csv", "{}", "--format", "json"],
+        3,
+    );
+    fuzz_command(
+        "d.csv",
+        &doe,
+        &[
+            "doe",
+            "--results-csv",
+            "{}",
+            "--discrete",
+            "restriction.diameter_mm",
+        ],
+        3,
     );
 }

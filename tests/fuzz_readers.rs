@@ -312,3 +312,130 @@ fn saved_sessions() {
         }
     });
 }
+
+/// The servo bench's speeds and time response (SPEC §17): what reads is what the fit
+/// takes (its `validate`), or for a response, finite samples at increasing times.
+#[test]
+fn servo_bench_csv() {
+    let speeds = std::fs::read_to_string("examples/servo_bench.csv").unwrap();
+    fuzz("servo speeds", &speeds, |text| {
+        if let Ok(s) = valve_designer::io::servo_bench::read_servo_speeds(text, "t") {
+            assert!(s.validate().is_ok(), "{:?}\n{text}", s.validate());
+        }
+    });
+    let step = std::fs::read_to_string("examples/servo_step.csv").unwrap();
+    fuzz("servo response", &step, |text| {
+        if let Ok(r) = valve_designer::io::servo_bench::read_response(text, "t") {
+            assert!(
+                r.t_s.len() >= 2 && r.t_s.windows(2).all(|w| w[1] > w[0]),
+                "{text}"
+            );
+            assert!(r.lever_m.len() == r.t_s.len() && r.rod_m.len() == r.t_s.len());
+            assert!(finite(
+                r.t_s.iter().chain(&r.lever_m).chain(&r.rod_m).copied()
+            ));
+        }
+    });
+}
+
+/// The tolerance file (SPEC §16): what reads is a valid set of finite distributions.
+#[test]
+fn tolerance_files() {
+    use valve_designer::analysis::explore::montecarlo::Dist;
+    use valve_designer::analysis::explore::tolerances::ToleranceSet;
+    let seed = valve_designer::export::tolerances::to_toml(&ToleranceSet::default(), "shipped");
+    fuzz("tolerances", &seed, |text| {
+        if let Ok(set) = valve_designer::io::tolerances::from_toml(text) {
+            assert!(set.validate().is_ok(), "{text}");
+            for e in &set.entries {
+                let ok = match e.tolerance.dist {
+                    Dist::Uniform { lo, hi } => finite([lo, hi]) && lo <= hi,
+                    Dist::Normal { sd } => sd.is_finite() && sd >= 0.0,
+                    Dist::TruncatedNormal { sd, limit } => finite([sd, limit]) && sd >= 0.0,
+                };
+                assert!(ok, "{:?}\n{text}", e.tolerance);
+            }
+        }
+    });
+}
+
+/// A measured frequency response (`bode --measured-bode`, `--template-lower-from`).
+#[test]
+fn measured_bode_csv() {
+    let seed = std::fs::read_to_string("examples/measured_bode.csv").unwrap();
+    fuzz("measured bode", &seed, |text| {
+        if let Ok(m) = valve_designer::io::measured_bode::read_measured_bode(text, "t") {
+            assert!(m.freq_hz.first().is_some_and(|f| *f > 0.0), "{text}");
+            assert!(m.freq_hz.windows(2).all(|w| w[1] > w[0]), "{text}");
+            let n = m.freq_hz.len();
+            assert!(m.gain_db.len() == n && m.phase_deg.len() == n);
+            let a = m.amplitude_mm.iter().flatten();
+            assert!(finite(
+                m.gain_db.iter().chain(&m.phase_deg).chain(a).copied()
+            ));
+        }
+    });
+}
+
+/// A Monte Carlo sample table read back by `montecarlo --merge`: what reads has finite
+/// deviations, one value and verdict per item (a value not computed is empty: NaN, never
+/// an infinity).
+#[test]
+fn montecarlo_sample_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("shard.csv");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_valve-designer"))
+        .args(["montecarlo", "--samples", "6", "--statics-only", "--csv"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let seed = std::fs::read_to_string(&csv).unwrap();
+    let header = seed.lines().next().unwrap();
+    let columns = header.split(',').count();
+    let tolerances = header.split(',').filter(|c| c.starts_with("d_")).count();
+    let items = columns - 1 - tolerances - 3;
+    fuzz("montecarlo csv", &seed, |text| {
+        if let Ok(t) = valve_designer::io::montecarlo_csv::read(text, header, tolerances, items) {
+            for s in &t.samples {
+                assert!(s.deviations.len() == tolerances && finite(s.deviations.clone()));
+                assert!(
+                    s.values.len() == items && s.verdicts.len() == items,
+                    "{text}"
+                );
+                assert!(s.values.iter().all(|v| !v.is_infinite()), "{text}");
+            }
+        }
+    });
+}
+
+/// A test of the harness: a reader with a planted panic (on a text cut short right after
+/// a digit) must make [`fuzz_n`] fail, naming the reader; a sound reader must not.
+#[test]
+fn the_harness_catches_a_planted_panicking_reader() {
+    let seed = "opening_pct,speed_mm_s\n-100,-104.2\n0,0\n100,100.9\n";
+    let planted = |text: &str| {
+        let cut_after_digit = text.len() < seed.len()
+            && seed.starts_with(text)
+            && text.ends_with(|c: char| c.is_ascii_digit());
+        assert!(!cut_after_digit, "planted panic");
+    };
+    let caught = std::panic::catch_unwind(|| fuzz_n("planted reader", seed, 200, planted));
+    let message = caught
+        .expect_err("the harness let a panicking reader pass")
+        .downcast::<String>()
+        .map(|m| *m)
+        .unwrap_or_default();
+    assert!(
+        message.contains("planted reader") && message.contains("planted panic"),
+        "{message}"
+    );
+    fuzz_n("sound reader", seed, 200, |text| {
+        let _ =
+            valve_designer::io::reference::read_speed_reference(text, "t", ReferenceKind::Measured);
+    });
+}

@@ -11,7 +11,7 @@ pub const MEASURED_BODE_COLUMNS: [&str; 4] = ["freq_hz", "gain_db", "phase_deg",
 ///
 /// # Errors
 /// [`CsvError`] with the line: a missing or unknown column, text in a number cell, a
-/// short row, frequencies that are not positive and increasing.
+/// short row, no rows, frequencies that are not positive and increasing.
 pub fn read_measured_bode(text: &str, name: &str) -> Result<MeasuredBode, CsvError> {
     let table = read_table(text, &MEASURED_BODE_COLUMNS)?;
     let column = |c: &str| -> Option<Vec<f64>> {
@@ -28,6 +28,12 @@ pub fn read_measured_bode(text: &str, name: &str) -> Result<MeasuredBode, CsvErr
     let freq_hz = required("freq_hz")?;
     let gain_db = required("gain_db")?;
     let phase_deg = required("phase_deg")?;
+    if freq_hz.is_empty() {
+        return Err(CsvError::Malformed {
+            line: table.header_line,
+            message: "no data rows: at least one frequency is needed".into(),
+        });
+    }
     let mut previous = 0.0;
     for (k, &f) in freq_hz.iter().enumerate() {
         if f <= previous {
@@ -64,5 +70,7 @@ mod tests {
         assert!(e.to_string().contains("missing column 'phase_deg'"), "{e}");
         let e = read_measured_bode("freq_hz,gain_db,phase_deg\n1,0,0\n1,0,0\n", "m").unwrap_err();
         assert!(e.to_string().contains("line 3"), "{e}");
+        let e = read_measured_bode("freq_hz,gain_db,phase_deg\n", "m").unwrap_err();
+        assert!(e.to_string().contains("at least one frequency"), "{e}");
     }
 }

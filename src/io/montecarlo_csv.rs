@@ -68,8 +68,9 @@ pub enum SampleTableError {
         /// The index that follows the row before.
         expected: usize,
     },
-    /// A cell that is not a number.
-    #[error("line {line}, column {column}: '{cell}' is not a number")]
+    /// A cell that is not a finite number (a value not computed is written empty; a
+    /// deviation never is).
+    #[error("line {line}, column {column}: '{cell}' is not a finite number")]
     Number {
         /// The line.
         line: usize,
@@ -180,22 +181,27 @@ fn read_row(
     tolerances: usize,
     items: usize,
 ) -> Result<Sample, SampleTableError> {
-    let number = |c: usize| -> Result<f64, SampleTableError> {
+    // `empty`: what an empty cell reads as (NaN for a value not computed), or an error.
+    let number = |c: usize, empty: Option<f64>| -> Result<f64, SampleTableError> {
         let cell = &record[c];
-        if cell.is_empty() {
-            return Ok(f64::NAN);
-        }
-        cell.parse().map_err(|_| SampleTableError::Number {
+        let bad = || SampleTableError::Number {
             line,
             column: c + 1,
             cell: cell.to_string(),
-        })
+        };
+        if cell.is_empty() {
+            return empty.ok_or_else(bad);
+        }
+        cell.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(bad)
     };
     let deviations = (1..=tolerances)
-        .map(number)
+        .map(|c| number(c, None))
         .collect::<Result<Vec<_>, _>>()?;
     let values = (1 + tolerances..1 + tolerances + items)
-        .map(number)
+        .map(|c| number(c, Some(f64::NAN)))
         .collect::<Result<Vec<_>, _>>()?;
     let v = 1 + tolerances + items + 1;
     let letters = &record[v];

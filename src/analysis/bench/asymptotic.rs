@@ -108,7 +108,7 @@ pub enum AsymptoticError {
     NoRamp(&'static str),
     /// Openings or pressures that are not a curve (not finite, not increasing).
     #[error(transparent)]
-    Data(#[from] super::data_check::DataError),
+    Data(Box<super::data_check::DataError>),
     /// A supply not above the return.
     #[error(
         "supply_pa = {supply_pa}, return_pa = {return_pa}: both must be finite, the supply above the return"
@@ -205,9 +205,11 @@ pub fn fit_asymptotes(
         rows_field: "opening_m",
         rows: n,
     };
-    curve.increasing("opening_m", x, 0.0, "m")?;
-    curve.finite("p1_pa", p1)?;
-    curve.finite("p2_pa", p2)?;
+    curve
+        .increasing("opening_m", x, 0.0, "m")
+        .and_then(|()| curve.finite("p1_pa", p1))
+        .and_then(|()| curve.finite("p2_pa", p2))
+        .map_err(|e| AsymptoticError::Data(Box::new(e)))?;
     let (x11, x12) = fit_ramp(x, p1, return_pa, supply_pa, "P1")?;
     let (x21, x22) = fit_ramp(x, p2, supply_pa, return_pa, "P2")?;
     let denominator = x12 - x11 + x22 - x21;

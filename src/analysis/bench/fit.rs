@@ -211,6 +211,9 @@ pub enum FitError {
     /// Measured data whose fields disagree or hold unusable values.
     #[error(transparent)]
     Data(#[from] super::data_check::DataError),
+    /// A parameter asked for twice.
+    #[error("params: {0} given twice (each parameter is fitted once)")]
+    Twice(String),
     /// A bench accuracy out of its range.
     #[error(transparent)]
     Accuracy(#[from] super::accuracy::AccuracyError),
@@ -231,11 +234,7 @@ pub fn fit(
     accuracy: &BenchAccuracy,
     progress: &Progress,
 ) -> Result<FitResult, FitError> {
-    if params.is_empty() {
-        return Err(FitError::NoParams);
-    }
-    measured.validate()?;
-    accuracy.validate()?;
+    check_inputs(measured, params, accuracy)?;
     let start_servo = design.to_servo()?;
     let openings = measured.opening_m(start_servo.valve.x_max_m);
     // The model at the start, so that a failure there is named for what it is; during
@@ -319,6 +318,28 @@ pub fn fit(
             100.0 * (report.final_cost / m).sqrt(),
         ),
     })
+}
+
+/// The fit's inputs checked: parameters (at least one, each once), the measured data
+/// (built in code, [`MeasuredData::validate`]) and the bench's accuracy.
+fn check_inputs(
+    measured: &MeasuredData,
+    params: &[FitParam],
+    accuracy: &BenchAccuracy,
+) -> Result<(), FitError> {
+    if params.is_empty() {
+        return Err(FitError::NoParams);
+    }
+    if let Some(p) = params
+        .iter()
+        .enumerate()
+        .find_map(|(i, p)| params[..i].contains(p).then_some(p))
+    {
+        return Err(FitError::Twice(p.key()));
+    }
+    measured.validate()?;
+    accuracy.validate()?;
+    Ok(())
 }
 
 /// Per quantity, the largest magnitude of its data (its unit, never zero); 1 without data.

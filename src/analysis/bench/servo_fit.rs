@@ -182,7 +182,7 @@ pub enum ServoFitError {
     NoParams,
     /// No data.
     #[error(
-        "no servo-bench data: give speeds (CSV with opening_pct or lever_mm, speed_mm_s) or a time response (t_s, lever_mm, rod_mm)"
+        "no servo-bench data: give the measured speeds (CSV with opening_pct or lever_mm, speed_mm_s) or a time response (t_s, lever_mm, rod_mm)"
     )]
     NoData,
     /// A parameter the data cannot move, or the design does not have.
@@ -353,7 +353,13 @@ fn check(
         ));
     }
     let lever = speeds.is_some_and(|s| s.axis == ServoAxis::LeverMm) || response.is_some();
-    for p in params {
+    for (i, p) in params.iter().enumerate() {
+        if params[..i].contains(p) {
+            return Err(ServoFitError::Unusable {
+                param: p.key(),
+                why: "given twice in the params (each parameter is fitted once)",
+            });
+        }
         let why = match p {
             ServoFitParam::LeverRatio if !lever => {
                 "needs lever positions: speeds against lever_mm, or a time response (with opening_pct the lever does not enter)"

@@ -29,6 +29,10 @@ impl MeasuredBode {
         if !(first..=last).contains(&freq_hz) {
             return None;
         }
+        if f.len() == 1 {
+            // One point: `freq_hz` is it.
+            return Some((*self.gain_db.first()?, *self.phase_deg.first()?));
+        }
         let k = f.partition_point(|q| *q < freq_hz).clamp(1, f.len() - 1);
         let t = (freq_hz.log10() - f[k - 1].log10()) / (f[k].log10() - f[k - 1].log10());
         let lerp = |v: &[f64]| v[k - 1] + t * (v[k] - v[k - 1]);
