@@ -223,9 +223,9 @@ fn montecarlo_with_the_shipped_set_as_a_file_is_the_default_run() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/t.toml"));
 }
 
-/// The done-when of the allocation: on the 6 µm design, a 90 % target is reached; the
+/// The done-when of the allocation: on the 6 µm design, a 90 % target is met; the
 /// allocated file re-run by `montecarlo --tolerances` on an independent seed with 20 000
-/// samples gives 90 % within 1.5 points.
+/// samples gives 90 % within 1 point below.
 #[test]
 fn allocated_tolerances_reach_the_target_on_an_independent_seed() {
     let v = allocate_and_rerun(&[]);
@@ -325,7 +325,11 @@ fn allocate_and_rerun(extra: &[&str]) -> serde_json::Value {
         .unwrap()
         .parse()
         .unwrap();
-    assert!((rate - 90.0).abs() <= 1.5, "{rate} %");
+    // Met means the re-check's lower bound holds the target: an independent run of the
+    // answer is then at the target within 1 point (and not far above it).
+    assert_eq!(v["met"], true, "{v:#}");
+    assert!(v["recheck_lower_pct"].as_f64().unwrap() >= 90.0, "{v:#}");
+    assert!((89.0..=95.0).contains(&rate), "{rate} %");
     v
 }
 

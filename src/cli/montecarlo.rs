@@ -418,18 +418,18 @@ pub fn allocate_command(args: &AllocateArgs) -> Result<String, Failure> {
     .map_err(input)?;
     let comment = format!(
         "Tolerances allocated by `valve-designer allocate` for a {} % yield: {}.\n\
-         Yield {:.2} % (95 % lower bound {:.2} %) on seed {}, {} samples; cost {:.2} \
-         (the starting tolerances: {:.2}).",
+         Yield {:.2} % (95 % lower bound {:.2} %) re-checked on seed {}, {} samples; cost \
+         {:.2} (the starting tolerances: {:.2}).",
         a.target_yield_pct,
         if a.feasible {
-            "feasible"
+            crate::export::allocation::verdict_text(&a)
         } else {
-            "NOT FEASIBLE, these are the tightest tolerances (the best yield reachable)"
+            "NOT MET, NOT FEASIBLE: these are the tightest tolerances (the best yield reachable)"
         },
         a.yield_pct,
         a.yield_lower_pct,
-        options.check_seed,
-        options.mc.samples,
+        a.check_seed,
+        a.recheck_samples,
         a.cost,
         a.baseline_cost
     );

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use crate::analysis::explore::allocate::Allocation;
+use crate::analysis::explore::allocate::{Allocation, CurvePoint};
 use crate::analysis::explore::tolerances::COST_ASSUMPTION;
 
 /// The allocation as JSON: the keys of `allocate --format json` (and of `report`'s
@@ -23,7 +23,14 @@ pub fn to_json(a: &Allocation) -> serde_json::Value {
         .collect();
     let mut v = serde_json::json!({
         "feasible": a.feasible,
+        "met": a.met,
         "target_yield_pct": a.target_yield_pct,
+        "internal_target_pct": a.internal_target_pct,
+        "internal_yield_pct": a.crn_yield_pct,
+        "recheck_yield_pct": a.yield_pct,
+        "recheck_lower_pct": a.yield_lower_pct,
+        "recheck_samples": a.recheck_samples,
+        "rounds": a.rounds,
         "yield_pct": a.yield_pct,
         "yield_lower_pct": a.yield_lower_pct,
         "crn_yield_pct": a.crn_yield_pct,
@@ -48,6 +55,17 @@ pub fn to_json(a: &Allocation) -> serde_json::Value {
     v
 }
 
+/// The verdict of an allocation in words: *met* only when the independent re-check's
+/// lower bound reaches the target.
+#[must_use]
+pub fn verdict_text(a: &Allocation) -> &'static str {
+    match (a.feasible, a.met) {
+        (true, true) => "met",
+        (true, false) => "NOT MET (reachable on its own samples, not on an independent seed)",
+        (false, _) => "NOT MET, NOT FEASIBLE",
+    }
+}
+
 /// The allocation as text: the verdict, yields and costs, the table, the curve.
 #[must_use]
 pub fn to_text(a: &Allocation) -> String {
@@ -55,33 +73,26 @@ pub fn to_text(a: &Allocation) -> String {
         "Tolerance allocation for a {} % yield (every item of the sheet; the closed loop \
          quasi-static): {}\n",
         a.target_yield_pct,
-        if a.feasible {
-            "feasible"
-        } else {
-            "NOT FEASIBLE"
-        }
+        verdict_text(a)
     );
     if let Some(r) = &a.reason {
         let _ = writeln!(s, "  {r}");
     }
-    if a.feasible && a.yield_pct < a.target_yield_pct {
-        let _ = writeln!(
-            s,
-            "  WARNING: below the target on the independent seed; more --samples make the \
-             estimate surer"
-        );
-    }
     let _ = writeln!(
         s,
-        "  yield {:.2} % (95 % lower bound {:.2} %) on an independent seed ({}), {:.2} % on \
-         the common random numbers (seed {}), {} samples each\n  cost {:.2}, the starting \
+        "  re-checked on an independent seed ({}): yield {:.2} % (95 % lower bound {:.2} %), \
+         {} samples (a 1-point Wilson half-width); {:.2} % on the {} samples it was searched \
+         on (seed {}, internal target {:.2} %), {} round(s)\n  cost {:.2}, the starting \
          tolerances {:.2} (yield {:.2} %)\n  {}\n  {COST_ASSUMPTION}\n",
+        a.check_seed,
         a.yield_pct,
         a.yield_lower_pct,
-        a.check_seed,
+        a.recheck_samples,
         a.crn_yield_pct,
-        a.seed,
         a.samples,
+        a.seed,
+        a.internal_target_pct,
+        a.rounds,
         a.cost,
         a.baseline_cost,
         a.baseline_yield_pct,
@@ -107,24 +118,41 @@ pub fn to_text(a: &Allocation) -> String {
     let _ = writeln!(s, "\n  binding items: {}", a.binding_items.join(", "));
     let _ = writeln!(
         s,
-        "\n  cost–yield curve\n  {:>8} {:>10} {:>10}",
-        "target", "cost", "yield"
+        "\n  cost–yield curve\n  {:>8} {:>10} {:>10} {:>10} {:>10}  verdict",
+        "target", "cost", "internal", "re-check", "lower"
     );
     for p in &a.curve {
+        let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2} %"));
         let _ = writeln!(
             s,
-            "  {:>6} % {:>10} {:>8.2} %",
+            "  {:>6} % {:>10} {:>8.2} % {:>10} {:>10}  {}",
             p.target_yield_pct,
             if p.feasible {
                 format!("{:.2}", p.cost)
             } else {
                 "infeasible".to_string()
             },
-            p.yield_pct
+            p.yield_pct,
+            pct(p.recheck_yield_pct),
+            pct(p.recheck_lower_pct),
+            curve_verdict(p)
         );
     }
     let _ = writeln!(s, "\n  {} sheets evaluated", a.evaluations);
     s
+}
+
+/// A curve point's verdict in words.
+#[must_use]
+pub fn curve_verdict(p: &CurvePoint) -> String {
+    match (p.feasible, p.met) {
+        (true, true) => format!("met ({} samples, {} round(s))", p.recheck_samples, p.rounds),
+        (true, false) => format!(
+            "NOT MET ({} samples, {} round(s))",
+            p.recheck_samples, p.rounds
+        ),
+        (false, _) => "NOT MET, not reachable".to_string(),
+    }
 }
 
 /// An allocation in a report: serialised as [`to_json`].

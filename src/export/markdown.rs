@@ -124,17 +124,17 @@ pub fn mc_markdown(m: &McResult) -> String {
 pub fn allocation_markdown(a: &crate::analysis::explore::allocate::Allocation) -> String {
     let mut s = format!(
         "# Tolerance allocation for a {} % yield: {}\n\nYield {:.2} % (95 % lower bound \
-         {:.2} %) on an independent seed, {:.2} % on the common random numbers; cost \
+         {:.2} %) on an independent seed ({} samples), {:.2} % on the common random numbers \
+         it was searched on (internal target {:.2} %, {} round(s)); cost \
          {:.2} against {:.2} for the starting tolerances (yield {:.2} %); {}.\n\n_{}_\n\n",
         a.target_yield_pct,
-        if a.feasible {
-            "feasible"
-        } else {
-            "not feasible"
-        },
+        crate::export::allocation::verdict_text(a),
         a.yield_pct,
         a.yield_lower_pct,
+        a.recheck_samples,
         a.crn_yield_pct,
+        a.internal_target_pct,
+        a.rounds,
         a.cost,
         a.baseline_cost,
         a.baseline_yield_pct,
@@ -159,7 +159,7 @@ pub fn allocation_markdown(a: &crate::analysis::explore::allocate::Allocation) -
     }
     let _ = writeln!(
         s,
-        "\nBinding items: {}\n\n| target yield | cost | yield |\n|---|---|---|",
+        "\nBinding items: {}\n\n| target yield | cost | yield (searched on) | re-check | lower bound | verdict |\n|---|---|---|---|---|---|",
         if a.binding_items.is_empty() {
             "none".to_string()
         } else {
@@ -169,14 +169,19 @@ pub fn allocation_markdown(a: &crate::analysis::explore::allocate::Allocation) -
     for p in &a.curve {
         let _ = writeln!(
             s,
-            "| {} % | {} | {:.2} % |",
+            "| {} % | {} | {:.2} % | {} | {} | {} |",
             p.target_yield_pct,
             if p.feasible {
                 format!("{:.2}", p.cost)
             } else {
                 "not reachable".to_string()
             },
-            p.yield_pct
+            p.yield_pct,
+            p.recheck_yield_pct
+                .map_or("—".to_string(), |v| format!("{v:.2} %")),
+            p.recheck_lower_pct
+                .map_or("—".to_string(), |v| format!("{v:.2} %")),
+            crate::export::allocation::curve_verdict(p)
         );
     }
     s

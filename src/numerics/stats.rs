@@ -124,6 +124,49 @@ pub fn wilson_lower_95_of(p: f64, n: f64) -> f64 {
     ((centre - spread) / (1.0 + z2 / n)).max(0.0)
 }
 
+/// The half-width of the two-sided 95 % Wilson score interval (z = 1.9600) of a proportion
+/// `p` (0…1) on `n` trials, as a fraction: `z/(1 + z²/n)·√(p(1 − p)/n + z²/(4n²))`
+/// (1 when n = 0).
+#[must_use]
+pub fn wilson_half_width_95(p: f64, n: f64) -> f64 {
+    /// The standard normal's 97.5th percentile.
+    const Z: f64 = 1.959_963_984_540_054;
+    if n <= 0.0 {
+        return 1.0;
+    }
+    let z2 = Z * Z;
+    Z / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt()
+}
+
+/// The fewest trials whose two-sided 95 % Wilson half-width at proportion `p` (0…1) is at
+/// most `half_width` (a fraction, > 0): the half-width falls with n, so a doubling then a
+/// bisection on the integers. `p` outside 0…1 is clamped.
+#[must_use]
+pub fn wilson_samples_for_half_width_95(p: f64, half_width: f64) -> usize {
+    let p = if p.is_finite() {
+        p.clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    if half_width.is_nan() || half_width <= 0.0 {
+        return usize::MAX;
+    }
+    let fits = |n: usize| wilson_half_width_95(p, n as f64) <= half_width;
+    let mut hi = 1usize;
+    while !fits(hi) {
+        hi = hi.saturating_mul(2);
+        if hi == usize::MAX {
+            return hi;
+        }
+    }
+    let mut lo = hi / 2; // does not fit (or 0)
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if fits(mid) { hi = mid } else { lo = mid }
+    }
+    hi
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -151,5 +194,25 @@ mod tests {
         let (c, n) = histogram(&[0.0, 0.1, 0.5, 0.9, 1.0], 2);
         assert_eq!(n, vec![2, 3]);
         assert!((c[0] - 0.25).abs() < 1e-12);
+    }
+
+    /// The half-width by hand at p = ½, n = 100: z/(1 + z²/100)·√(1/400 + z²/40000)
+    /// = 0.096 2; the n for 1 point at p = 0.9 is near the normal approximation's
+    /// z²·p(1 − p)/0.01² = 3457.3, and is the first n whose half-width fits.
+    #[test]
+    fn wilson_half_width_and_the_samples_it_takes() {
+        let z = 1.959_963_984_540_054_f64;
+        let by_hand = z / (1.0 + z * z / 100.0) * (0.25 / 100.0 + z * z / 40_000.0).sqrt();
+        assert!((wilson_half_width_95(0.5, 100.0) - by_hand).abs() < 1e-15);
+        assert!((by_hand - 0.0962).abs() < 1e-4, "{by_hand}");
+        let n = wilson_samples_for_half_width_95(0.9, 0.01);
+        assert!(wilson_half_width_95(0.9, n as f64) <= 0.01);
+        assert!(wilson_half_width_95(0.9, (n - 1) as f64) > 0.01);
+        let normal = z * z * 0.09 / 1e-4;
+        assert!((n as f64 - normal).abs() < 10.0, "{n} against {normal}");
+        // p = ½ takes the most; p = 1 the fewest (z²/(4·h²)·… small).
+        assert!(wilson_samples_for_half_width_95(0.5, 0.01) > n);
+        assert!(wilson_samples_for_half_width_95(1.0, 0.01) < 200);
+        assert_eq!(wilson_samples_for_half_width_95(0.5, 0.0), usize::MAX);
     }
 }

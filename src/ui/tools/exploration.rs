@@ -220,7 +220,8 @@ impl Exploration {
             curve_targets_pct: allocate::CURVE_TARGETS_PCT.to_vec(),
             importance: request.importance,
         };
-        let total = request.samples * ALLOCATION_SHEETS_PER_SAMPLE;
+        let total = request.samples * ALLOCATION_SHEETS_PER_SAMPLE
+            + allocate::expected_recheck_sheets(&options);
         let started = Job::spawn("allocate", total, wake, move |p| {
             allocate::allocate(&d, &r, &options, &p.cancel, &p.done)
         });

@@ -18,9 +18,13 @@
 //! deviation). **Assumption**: a sample that passes at a scale passes at every smaller one
 //! along the path (the passing region is star-shaped around the nominal), so a sample
 //! already seen passing at a larger, or failing at a smaller scale, is not evaluated
-//! again. The answer is then re-checked without that assumption: every sample of an
-//! independent seed is evaluated at the allocated tolerances, with the 95 % Wilson lower
-//! bound.
+//! again.
+//!
+//! **The word kept** ([`recheck`]): the answer is re-checked without that assumption and
+//! on draws it was not chosen on — every sample of an independent seed, as many as a
+//! 1-point Wilson half-width takes — and is *met* only when the re-check's 95 % lower
+//! bound reaches the target; otherwise the search runs again for a target raised by the
+//! shortfall, at most [`MAX_ROUNDS`] rounds, and answers *not met* with the figures.
 //!
 //! **Importance sampling** (optional, [`Importance`]): the draws, of the common random
 //! numbers and of the re-check, come from a defensive mixture widened towards the failure
@@ -29,26 +33,24 @@
 
 mod evaluator;
 mod path;
+pub mod recheck;
 mod sensitivity;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use rayon::prelude::*;
-
 pub use super::importance::Importance;
-use super::importance::{
-    effective_sample_size, weighted_pct, weighted_share, yield_effective_sample_size,
-};
-use super::montecarlo::{McOptions, Sample, evaluate_sample, prepare};
+use super::importance::effective_sample_size;
+use super::montecarlo::{McOptions, prepare};
 use super::tolerances::{CostModel, ToleranceSet};
 use crate::analysis::spec::Verdict;
 use crate::analysis::statics::mixability::SpeedReference;
 use crate::design::Design;
-use crate::numerics::stats::wilson_lower_95_of;
 pub use evaluator::AllocateError;
 use evaluator::Evaluator;
 use path::{Path, ranked};
-use sensitivity::{round_down_3, sensitivities, uncertainty_holding};
+pub use recheck::{HALF_WIDTH, MAX_ROUNDS, Recheck};
+use recheck::{Kept, Search, cost_of, set_with};
+use sensitivity::{sensitivities, uncertainty_holding};
 
 /// The targets of the cost–yield curve (%).
 pub const CURVE_TARGETS_PCT: [f64; 4] = [90.0, 95.0, 99.0, 99.9];
@@ -72,18 +74,32 @@ pub struct AllocateOptions {
     pub importance: Importance,
 }
 
-/// One point of the cost–yield curve.
+/// One point of the cost–yield curve, its word kept as the answer's is ([`recheck`]).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CurvePoint {
     /// The target (%).
     pub target_yield_pct: f64,
-    /// The target can be reached.
+    /// The target can be reached on the common random numbers.
     pub feasible: bool,
+    /// The re-check's lower bound reaches the target (false when not feasible).
+    pub met: bool,
     /// The cheapest cost found for it (cost units); the tightest tolerances' when not
     /// feasible.
     pub cost: f64,
     /// Its yield on the common random numbers (%).
     pub yield_pct: f64,
+    /// The same: its yield on the samples it was searched on (%).
+    pub internal_yield_pct: f64,
+    /// The internal target of the round kept (%); the target when not feasible.
+    pub internal_target_pct: f64,
+    /// The re-check's yield on an independent seed (%); `None` when not feasible.
+    pub recheck_yield_pct: Option<f64>,
+    /// Its 95 % lower bound (%); `None` when not feasible.
+    pub recheck_lower_pct: Option<f64>,
+    /// The re-check's draws; 0 when not feasible.
+    pub recheck_samples: usize,
+    /// Searches run for this target (0 when not feasible).
+    pub rounds: usize,
 }
 
 /// One manufacturing tolerance: baseline against allocated.
@@ -106,16 +122,27 @@ pub struct AllocatedTolerance {
 /// The answer.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Allocation {
-    /// The target is reached (on the common random numbers).
+    /// The target can be reached at all (on the common random numbers).
     pub feasible: bool,
+    /// The answer keeps its word: its independent re-check's 95 % lower bound reaches the
+    /// target ([`recheck`]).
+    pub met: bool,
     /// The target (%).
     pub target_yield_pct: f64,
-    /// The allocated tolerances' yield on the common random numbers (%).
+    /// The internal target the answer was searched for (%): the target, raised by each
+    /// round's shortfall.
+    pub internal_target_pct: f64,
+    /// The allocated tolerances' yield on the common random numbers (%): the internal
+    /// yield, on the samples it was chosen on.
     pub crn_yield_pct: f64,
-    /// The allocated tolerances' yield on the independent seed (%).
+    /// The allocated tolerances' yield on the independent seed (%): the re-check's.
     pub yield_pct: f64,
     /// Its 95 % lower confidence bound (Wilson on the effective sample size, %).
     pub yield_lower_pct: f64,
+    /// The re-check's draws: `max(samples, the n of a 1-point Wilson half-width)`.
+    pub recheck_samples: usize,
+    /// Searches run (1…[`MAX_ROUNDS`]).
+    pub rounds: usize,
     /// The re-check yield's effective sample size, `p̂(1 − p̂)/V̂` (the plain samples of
     /// the same variance; the samples themselves when not importance sampled).
     pub effective_sample_size: f64,
@@ -143,11 +170,12 @@ pub struct Allocation {
     pub curve: Vec<CurvePoint>,
     /// Sheets evaluated.
     pub evaluations: usize,
-    /// Samples per yield estimate.
+    /// Samples per yield estimate on the common random numbers.
     pub samples: usize,
     /// Seed of the common random numbers.
     pub seed: u64,
-    /// Seed of the independent re-check.
+    /// Seed of the independent re-check of the answer (the options' `check_seed` plus
+    /// the rounds before its own).
     pub check_seed: u64,
 }
 
@@ -173,6 +201,29 @@ impl Allocation {
             )
         }
     }
+}
+
+/// The sheets the re-checks are expected to evaluate, for a progress bar: one re-check
+/// per target (the answer's and the curve's) at its Wilson size, `max(samples, n₁)` at
+/// the target's yield (a repeated round adds one more).
+#[must_use]
+pub fn expected_recheck_sheets(options: &AllocateOptions) -> usize {
+    let mut targets = options.curve_targets_pct.clone();
+    if !targets.contains(&options.target_yield_pct) {
+        targets.push(options.target_yield_pct);
+    }
+    targets
+        .iter()
+        .map(|t| {
+            options
+                .mc
+                .samples
+                .max(crate::numerics::stats::wilson_samples_for_half_width_95(
+                    t / 100.0,
+                    HALF_WIDTH,
+                ))
+        })
+        .sum()
 }
 
 /// Allocates the tolerances. `progress` counts the sheets evaluated.
@@ -218,103 +269,140 @@ pub fn allocate(
 }
 
 /// The allocation on the common random numbers of `ev`: the baseline's yield, the
-/// search along both paths, the cost–yield curve, the independent re-check, the table.
+/// search along both paths with its word kept ([`recheck`]), the cost–yield curve, the
+/// table.
 fn allocate_on(
     ev: &Evaluator<'_>,
     options: &AllocateOptions,
     costs: &[CostModel],
 ) -> Result<Allocation, AllocateError> {
     let target = options.target_yield_pct;
-    let importance = options.importance;
     let (n, allocatable, progress) = (ev.options.samples, &ev.allocatable, ev.progress);
-    let crn_effective_sample_size = effective_sample_size(&ev.weights);
-    let items = ev.prepared.items.len();
     let bounds: Vec<(f64, f64)> = costs.iter().map(|c| (c.t_min, c.t_max)).collect();
     let t_base: Vec<f64> = allocatable.iter().map(|a| a.1).collect();
-    let baseline_cost = options.set.cost();
+    let search = Search {
+        ev,
+        costs,
+        bounds: &bounds,
+        set: &options.set,
+        importance: options.importance,
+        crn_effective_sample_size: effective_sample_size(&ev.weights),
+    };
 
     // The baseline's yield: every sample at the baseline tolerances.
-    let baseline_samples: Result<Vec<Sample>, AllocateError> = (0..n)
-        .into_par_iter()
-        .map(|k| ev.sample(k, &t_base))
-        .collect();
-    let baseline_yield_pct = ev.yield_pct(baseline_samples?.iter().map(Sample::passes));
+    let baseline_yield_pct = search.crn_yield_pct(&t_base)?;
 
     // Sensitivities at the nominal: the share of the tightest item's margin per unit t.
     let (g, drives) = sensitivities(ev, allocatable)?;
     let w_rss = rss_weights(costs, &g, &bounds);
     let mut paths = [
-        Path::new(t_base.clone(), bounds.clone(), n),
+        Path::new(t_base, bounds.clone(), n),
         Path::new(w_rss, bounds.clone(), n),
     ];
-    let best = cheapest_path(&mut paths, ev, costs, target)?;
-
-    let (feasible, t_alloc, crn_yield_pct, binding, reason) = match best {
-        Some((p, s, y, _)) => {
-            // Three significant digits, rounded towards tighter (never wider than found).
-            let t: Vec<f64> = paths[p]
-                .t(s)
-                .iter()
-                .zip(&bounds)
-                .map(|(&t, b)| round_down_3(t).clamp(b.0, b.1))
-                .collect();
-            let counts = paths[p].failure_counts(s, items);
-            (true, t, y, ranked(&counts), None)
-        }
-        None => {
-            let (t, y, binding, why) = tightest_set(&paths[1], ev, &options.set, target);
-            (false, t, y, binding, Some(why))
-        }
+    let kept = search.keep_word(&mut paths, target, options.check_seed)?;
+    let answer = match &kept {
+        Some(k) => Answer::found(&search, &paths, k),
+        None => Answer::tightest(&search, &paths, options.check_seed, target)?,
     };
-    // Infeasible: the answer is the tightest set, the best it can do.
-    let set = set_with(&options.set, allocatable, &t_alloc);
-
-    let curve = cost_yield_curve(&mut paths, ev, costs, &options.curve_targets_pct)?;
-
-    // The answer's own yield on the common random numbers: every sample at the rounded
-    // tolerances (off the paths, so without the cache).
-    let crn_yield_pct = if feasible {
-        let rounded: Result<Vec<bool>, AllocateError> = (0..n)
-            .into_par_iter()
-            .map(|k| ev.sample(k, &t_alloc).map(|s| s.passes()))
-            .collect();
-        ev.yield_pct(rounded?.into_iter())
-    } else {
-        crn_yield_pct
-    };
-
-    let (check_weights, check_passes) =
-        independent_check(ev, importance, options.check_seed, &set)?;
-    let check_share = weighted_share(&check_weights, check_passes.iter().copied());
-    let check_pct = weighted_pct(&check_weights, check_passes.iter().copied());
-    let effective_sample_size = yield_effective_sample_size(&check_weights, &check_passes);
-
-    let table = tolerance_table(ev, &options.set, costs, &t_alloc, &drives);
+    let curve = cost_yield_curve(
+        &search,
+        &mut paths,
+        &options.curve_targets_pct,
+        kept.as_ref(),
+        target,
+        options.check_seed,
+    )?;
+    let table = tolerance_table(ev, &options.set, costs, &answer.t, &drives);
+    let r = &answer.recheck;
     Ok(Allocation {
-        feasible,
+        feasible: kept.is_some(),
+        met: kept.as_ref().is_some_and(|k| k.met),
         target_yield_pct: target,
-        crn_yield_pct,
-        yield_pct: check_pct,
-        yield_lower_pct: 100.0 * wilson_lower_95_of(check_share, effective_sample_size),
-        effective_sample_size,
-        crn_effective_sample_size,
-        importance,
-        cost: cost_of(costs, &t_alloc),
-        baseline_cost,
+        internal_target_pct: kept.as_ref().map_or(target, |k| k.internal_target_pct),
+        crn_yield_pct: answer.internal_yield_pct,
+        yield_pct: r.yield_pct,
+        yield_lower_pct: r.lower_pct,
+        recheck_samples: r.samples,
+        rounds: kept.as_ref().map_or(1, |k| k.rounds),
+        effective_sample_size: r.effective_sample_size,
+        crn_effective_sample_size: search.crn_effective_sample_size,
+        importance: options.importance,
+        cost: cost_of(costs, &answer.t),
+        baseline_cost: options.set.cost(),
         baseline_yield_pct,
-        set,
+        set: set_with(&options.set, allocatable, &answer.t),
         table,
-        binding_items: binding
+        binding_items: answer
+            .binding
             .iter()
             .map(|&i| ev.prepared.items[i].id.clone())
             .collect(),
-        reason,
+        reason: answer.reason,
         curve,
         evaluations: progress.load(Ordering::Relaxed),
         samples: n,
         seed: ev.options.seed,
-        check_seed: options.check_seed,
+        check_seed: r.seed,
     })
+}
+
+/// The answer's tolerances and figures: the kept round's, or (not feasible) the tightest
+/// set's with why.
+struct Answer {
+    t: Vec<f64>,
+    internal_yield_pct: f64,
+    recheck: Recheck,
+    binding: Vec<usize>,
+    reason: Option<String>,
+}
+
+impl Answer {
+    fn found(search: &Search<'_, '_>, paths: &[Path], k: &Kept) -> Self {
+        let counts = paths[k.path].failure_counts(k.scale, search.ev.prepared.items.len());
+        let reason = (!k.met).then(|| not_met_reason(k));
+        Self {
+            t: k.t.clone(),
+            internal_yield_pct: k.internal_yield_pct,
+            recheck: k.recheck.clone(),
+            binding: ranked(&counts),
+            reason,
+        }
+    }
+
+    /// Infeasible: the tightest set, the best it can do, re-checked all the same.
+    fn tightest(
+        search: &Search<'_, '_>,
+        paths: &[Path],
+        check_seed: u64,
+        target: f64,
+    ) -> Result<Self, AllocateError> {
+        let (t, y, binding, why) = tightest_set(&paths[1], search.ev, search.set, target);
+        let set = set_with(search.set, &search.ev.allocatable, &t);
+        let recheck = search.recheck(&set, check_seed, search.recheck_samples(y))?;
+        Ok(Self {
+            t,
+            internal_yield_pct: y,
+            recheck,
+            binding,
+            reason: Some(why),
+        })
+    }
+}
+
+/// Why a feasible answer is not met: its figures after its rounds.
+fn not_met_reason(k: &Kept) -> String {
+    format!(
+        "not met: after {} round(s) the best answer's yield on an independent seed is \
+         {:.2} % (95 % lower bound {:.2} %, {} samples) against {:.2} % on the samples \
+         it was searched on (internal target {:.2} %); more --samples make the search \
+         surer",
+        k.rounds,
+        k.recheck.yield_pct,
+        k.recheck.lower_pct,
+        k.recheck.samples,
+        k.internal_yield_pct,
+        k.internal_target_pct
+    )
 }
 
 /// An allocatable tolerance: its index in the set and its baseline t (file unit).
@@ -361,11 +449,6 @@ fn allocatable_tolerances(
     Ok((allocatable, costs))
 }
 
-/// The cost (cost units) of the allocatable tolerances at widths `t`.
-fn cost_of(costs: &[CostModel], t: &[f64]) -> f64 {
-    costs.iter().zip(t).map(|(c, &t)| c.cost(t)).sum()
-}
-
 /// The root-sum-square path's proportions, `w_i = (b_i / g_i²)^⅓`.
 fn rss_weights(costs: &[CostModel], g: &[f64], bounds: &[(f64, f64)]) -> Vec<f64> {
     let w_rss: Vec<f64> = costs
@@ -385,26 +468,6 @@ fn rss_weights(costs: &[CostModel], g: &[f64], bounds: &[(f64, f64)]) -> Vec<f64
         .zip(bounds)
         .map(|(&w, b)| if w.is_finite() { w } else { b.1 * 1e9 })
         .collect()
-}
-
-/// The cheapest of the paths whose yield reaches the target: (path, scale, crn yield %,
-/// cost).
-fn cheapest_path(
-    paths: &mut [Path],
-    ev: &Evaluator<'_>,
-    costs: &[CostModel],
-    target: f64,
-) -> Result<Option<(usize, f64, f64, f64)>, AllocateError> {
-    let mut best: Option<(usize, f64, f64, f64)> = None; // (path, scale, crn yield, cost)
-    for (p, path) in paths.iter_mut().enumerate() {
-        if let Some((s, y)) = path.largest_scale(ev, target)? {
-            let c = cost_of(costs, &path.t(s));
-            if best.is_none_or(|b| c < b.3) {
-                best = Some((p, s, y, c));
-            }
-        }
-    }
-    Ok(best)
 }
 
 /// The infeasible answer, the path's smallest scale: its tolerances, crn yield (%), the
@@ -455,87 +518,72 @@ fn tightest_set(
     (t, y, binding, why)
 }
 
-/// The set with the allocatable tolerances at widths `t` (rounded).
-fn set_with(set: &ToleranceSet, allocatable: &[(usize, f64)], t: &[f64]) -> ToleranceSet {
-    let mut set = set.clone();
-    for (&(i, _), &ti) in allocatable.iter().zip(t) {
-        let e = &mut set.entries[i];
-        e.tolerance.dist = e.tolerance.dist.with_half_width(ti).rounded();
-    }
-    set
-}
-
 /// The cost–yield curve: per target the cheaper of the two paths (their knowledge is
-/// reused).
+/// reused), its word kept as the answer's; the answer's own target is not searched again.
 fn cost_yield_curve(
+    search: &Search<'_, '_>,
     paths: &mut [Path],
-    ev: &Evaluator<'_>,
-    costs: &[CostModel],
     targets_pct: &[f64],
+    answer: Option<&Kept>,
+    answer_target: f64,
+    check_seed: u64,
 ) -> Result<Vec<CurvePoint>, AllocateError> {
     let mut curve = Vec::new();
     for &target in targets_pct {
-        let mut point: Option<CurvePoint> = None;
-        for path in paths.iter_mut() {
-            let p = match path.largest_scale(ev, target)? {
-                Some((s, y)) => CurvePoint {
+        let kept = if target == answer_target {
+            answer.cloned()
+        } else {
+            search.keep_word(paths, target, check_seed)?
+        };
+        curve.push(match kept {
+            Some(k) => CurvePoint {
+                target_yield_pct: target,
+                feasible: true,
+                met: k.met,
+                cost: cost_of(search.costs, &k.t),
+                yield_pct: k.internal_yield_pct,
+                internal_yield_pct: k.internal_yield_pct,
+                internal_target_pct: k.internal_target_pct,
+                recheck_yield_pct: Some(k.recheck.yield_pct),
+                recheck_lower_pct: Some(k.recheck.lower_pct),
+                recheck_samples: k.recheck.samples,
+                rounds: k.rounds,
+            },
+            None => {
+                // Every path: its tightest scale's known yield; the better one.
+                let (cost, y) = paths
+                    .iter()
+                    .map(|p| {
+                        let s = p.span().0;
+                        (
+                            cost_of(search.costs, &p.t(s)),
+                            p.known_yield_pct(search.ev, s),
+                        )
+                    })
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |b, c| {
+                        if c.1 > b.1 || (c.1 == b.1 && c.0 < b.0) {
+                            c
+                        } else {
+                            b
+                        }
+                    });
+                CurvePoint {
                     target_yield_pct: target,
-                    feasible: true,
-                    cost: cost_of(costs, &path.t(s)),
+                    feasible: false,
+                    met: false,
+                    cost,
                     yield_pct: y,
-                },
-                None => {
-                    let s = path.span().0;
-                    CurvePoint {
-                        target_yield_pct: target,
-                        feasible: false,
-                        cost: cost_of(costs, &path.t(s)),
-                        yield_pct: path.known_yield_pct(ev, s),
-                    }
+                    internal_yield_pct: y,
+                    internal_target_pct: target,
+                    recheck_yield_pct: None,
+                    recheck_lower_pct: None,
+                    recheck_samples: 0,
+                    rounds: 0,
                 }
-            };
-            let better = point.as_ref().is_none_or(|q| {
-                (p.feasible && !q.feasible) || (p.feasible == q.feasible && p.cost < q.cost)
-            });
-            if better {
-                point = Some(p);
             }
-        }
-        curve.extend(point);
+        });
     }
     Ok(curve)
-}
-
-/// The independent re-check: every sample of another seed at the set's tolerances, no
-/// assumption; each sample's importance weight and verdict.
-fn independent_check(
-    ev: &Evaluator<'_>,
-    importance: Importance,
-    check_seed: u64,
-    set: &ToleranceSet,
-) -> Result<(Vec<f64>, Vec<bool>), AllocateError> {
-    let check_tolerances = set.tolerances();
-    let check: Result<Vec<(f64, bool)>, AllocateError> = (0..ev.options.samples)
-        .into_par_iter()
-        .map(|k| {
-            if ev.cancel.load(Ordering::Relaxed) {
-                return Err(AllocateError::Cancelled);
-            }
-            let (d, w) = importance.draw(check_seed, k, &check_tolerances);
-            let s = evaluate_sample(
-                ev.nominal,
-                ev.reference,
-                ev.options,
-                &ev.prepared,
-                &check_tolerances,
-                d,
-            )
-            .map_err(AllocateError::MonteCarlo)?;
-            ev.progress.fetch_add(1, Ordering::Relaxed);
-            Ok((w, s.passes()))
-        })
-        .collect();
-    Ok(check?.into_iter().unzip())
 }
 
 /// The manufacturing tolerances' table, baseline against allocated (`t`), with the item

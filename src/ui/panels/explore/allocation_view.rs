@@ -92,22 +92,37 @@ impl ExplorePanel {
 /// tolerances* (when feasible) and *Undo apply* (when an apply can be undone).
 pub(super) fn results_ui(ui: &mut Ui, a: &Allocation, can_undo: bool) -> Option<ExploreAction> {
     let mut action = None;
-    let verdict = if a.feasible {
-        let short = a.yield_pct < a.target_yield_pct;
+    let recheck = format!(
+        "re-checked on an independent seed: {:.2} % (95 % lower bound {:.2} %, {} samples); {:.2} % on the {} samples searched on (internal target {:.2} %, {} round(s))",
+        a.yield_pct,
+        a.yield_lower_pct,
+        a.recheck_samples,
+        a.crn_yield_pct,
+        a.samples,
+        a.internal_target_pct,
+        a.rounds
+    );
+    let verdict = if a.met {
         RichText::new(format!(
-            "allocation for {} %: yield {:.2} % (95 % lower bound {:.2} %, independent seed), cost {:.2} against {:.2} now (yield {:.2} %){}",
-            a.target_yield_pct, a.yield_pct, a.yield_lower_pct, a.cost, a.baseline_cost, a.baseline_yield_pct,
-            if short { "; below the target on the independent seed: more samples make the estimate surer" } else { "" }
+            "allocation for {} %: met. Cost {:.2} against {:.2} now (yield {:.2} %)",
+            a.target_yield_pct, a.cost, a.baseline_cost, a.baseline_yield_pct
         ))
-        .color(if short { WARNING } else { color(palette::PASS) })
+        .color(color(palette::PASS))
+    } else if a.feasible {
+        RichText::new(format!(
+            "allocation for {} %: NOT MET on an independent seed (reachable on its own samples). Cost {:.2} against {:.2} now",
+            a.target_yield_pct, a.cost, a.baseline_cost
+        ))
+        .color(WARNING)
     } else {
         RichText::new(format!(
-            "allocation for {} %: not feasible; the tightest tolerances give {:.2} % on an independent seed ({:.2} % on the common random numbers)",
+            "allocation for {} %: NOT MET, not feasible; the tightest tolerances give {:.2} % on an independent seed ({:.2} % on the common random numbers)",
             a.target_yield_pct, a.yield_pct, a.crn_yield_pct
         ))
         .color(ERROR)
     };
     ui.label(verdict.strong());
+    ui.label(recheck);
     if let Some(r) = &a.reason {
         ui.label(RichText::new(r).color(WARNING));
     }
@@ -183,6 +198,15 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
         .filter(|p| p.feasible)
         .map(|p| [p.target_yield_pct, p.cost])
         .collect();
+    let points_where = |keep: fn(&crate::analysis::explore::allocate::CurvePoint) -> bool| {
+        a.curve
+            .iter()
+            .filter(|p| keep(p))
+            .map(|p| [p.target_yield_pct, p.cost])
+            .collect::<Vec<[f64; 2]>>()
+    };
+    let met = points_where(|p| p.met);
+    let not_met = points_where(|p| p.feasible && !p.met);
     Plot::new("cost-yield")
         .height(170.0)
         .width(ui.available_width().min(640.0))
@@ -199,7 +223,20 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
                 p.line(
                     Line::new("cost–yield curve", feasible.clone()).color(color(palette::SPEED)),
                 );
-                p.points(Points::new("feasible targets", feasible).radius(3.0));
+            }
+            if !met.is_empty() {
+                p.points(
+                    Points::new("met on an independent seed", met.clone())
+                        .radius(3.0)
+                        .color(color(palette::PASS)),
+                );
+            }
+            if !not_met.is_empty() {
+                p.points(
+                    Points::new("reachable, not met on an independent seed", not_met.clone())
+                        .radius(3.0)
+                        .color(WARNING),
+                );
             }
             let infeasible: Vec<[f64; 2]> = a
                 .curve
@@ -210,7 +247,11 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
             if a.feasible {
                 p.points(
                     Points::new(
-                        format!("this allocation ({} %)", a.target_yield_pct),
+                        format!(
+                            "this allocation ({} %, {})",
+                            a.target_yield_pct,
+                            if a.met { "met" } else { "not met" }
+                        ),
                         vec![[a.target_yield_pct, a.cost]],
                     )
                     .radius(4.0)
