@@ -50,17 +50,61 @@ pub fn limits_toml(limits: &crate::analysis::SpecLimits) -> Result<String, toml:
 /// # Errors
 /// The I/O error, with the path in its message.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    persist(temp_beside(path, bytes)?, path)
+    write_atomic_with(path, bytes, &mut |_| Ok(()))
+}
+
+/// The steps of a save, in order, where [`write_atomic_with`] and
+/// [`write_keeping_backup_with`] call their `step` (a test stops a save there, as a
+/// crash, a kill or a full disk would).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SaveStep {
+    /// The temporary file beside the target exists, empty.
+    Created,
+    /// This many bytes are in the temporary file (after each [`SAVE_CHUNK_BYTES`]).
+    Wrote(usize),
+    /// The file replaced is kept as `<path>.bak` (a save keeping a backup).
+    BackupKept,
+    /// Everything written; the rename over the target comes next.
+    BeforeRename,
+}
+
+/// The bytes of a save are written in chunks of this size, a [`SaveStep::Wrote`] after
+/// each.
+pub const SAVE_CHUNK_BYTES: usize = 4096;
+
+/// [`write_atomic`] calling `step` at each [`SaveStep`]: an error from it stops the save
+/// there, and the target is untouched.
+///
+/// # Errors
+/// The I/O error (or `step`'s), with the path in its message.
+pub fn write_atomic_with(
+    path: &Path,
+    bytes: &[u8],
+    step: &mut dyn FnMut(SaveStep) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let tmp = temp_beside(path, bytes, step)?;
+    step(SaveStep::BeforeRename).map_err(|e| with_path(path, &e))?;
+    persist(tmp, path)
 }
 
 /// A temporary file in `path`'s folder holding `bytes`, to be renamed over `path`.
-fn temp_beside(path: &Path, bytes: &[u8]) -> std::io::Result<tempfile::NamedTempFile> {
+fn temp_beside(
+    path: &Path,
+    bytes: &[u8],
+    step: &mut dyn FnMut(SaveStep) -> std::io::Result<()>,
+) -> std::io::Result<tempfile::NamedTempFile> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| with_path(path, &e))?;
-    tmp.write_all(bytes).map_err(|e| with_path(path, &e))?;
+    step(SaveStep::Created).map_err(|e| with_path(path, &e))?;
+    let mut written = 0;
+    for chunk in bytes.chunks(SAVE_CHUNK_BYTES) {
+        tmp.write_all(chunk).map_err(|e| with_path(path, &e))?;
+        written += chunk.len();
+        step(SaveStep::Wrote(written)).map_err(|e| with_path(path, &e))?;
+    }
     Ok(tmp)
 }
 
@@ -84,23 +128,30 @@ pub fn backup_path(path: &Path) -> std::path::PathBuf {
 /// # Errors
 /// The I/O error, with the path in its message; the target is then untouched.
 pub fn write_keeping_backup(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    write_keeping_backup_with(path, bytes, || Ok(()))
+    write_keeping_backup_with(path, bytes, &mut |_| Ok(()))
 }
 
-/// [`write_keeping_backup`] with a step run just before the rename (the tests make it
-/// fail, as a crash or a full disk would at that point).
-fn write_keeping_backup_with(
+/// [`write_keeping_backup`] calling `step` at each [`SaveStep`] (the backup's own write
+/// is one step, [`SaveStep::BackupKept`] after it): an error from it stops the save
+/// there, and the target is untouched.
+///
+/// # Errors
+/// The I/O error (or `step`'s), with the path in its message.
+pub fn write_keeping_backup_with(
     path: &Path,
     bytes: &[u8],
-    before_rename: impl FnOnce() -> std::io::Result<()>,
+    step: &mut dyn FnMut(SaveStep) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    let tmp = temp_beside(path, bytes)?;
+    let tmp = temp_beside(path, bytes, step)?;
     match std::fs::read(path) {
-        Ok(old) => write_atomic(&backup_path(path), &old)?,
+        Ok(old) => {
+            write_atomic(&backup_path(path), &old)?;
+            step(SaveStep::BackupKept).map_err(|e| with_path(path, &e))?;
+        }
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
         Err(e) => return Err(with_path(path, &e)),
     }
-    before_rename().map_err(|e| with_path(path, &e))?;
+    step(SaveStep::BeforeRename).map_err(|e| with_path(path, &e))?;
     persist(tmp, path)
 }
 
@@ -187,8 +238,12 @@ mod backup_tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("design.toml");
         std::fs::write(&path, b"the good design").unwrap();
-        let e = write_keeping_backup_with(&path, b"half a new design", || {
-            Err(std::io::Error::other("killed"))
+        let e = write_keeping_backup_with(&path, b"half a new design", &mut |s| {
+            if s == SaveStep::BeforeRename {
+                Err(std::io::Error::other("killed"))
+            } else {
+                Ok(())
+            }
         })
         .unwrap_err();
         assert!(e.to_string().contains("killed"), "{e}");
@@ -200,5 +255,131 @@ mod backup_tests {
             .collect();
         names.sort();
         assert_eq!(names, ["design.toml", "design.toml.bak"]);
+    }
+}
+
+#[cfg(test)]
+mod interrupted_saves {
+    //! A save stopped at every one of its steps, and a disk that fills mid-file: the
+    //! target holds the old bytes or the new ones, whole, and no temporary file stays.
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    /// The old file (two chunks and a bit) and the new one (three and a bit), different
+    /// at every byte.
+    fn contents() -> (Vec<u8>, Vec<u8>) {
+        let old: Vec<u8> = (0..2 * SAVE_CHUNK_BYTES + 100)
+            .map(|k| b"abcdefghijklm"[k % 13])
+            .collect();
+        let new: Vec<u8> = (0..3 * SAVE_CHUNK_BYTES + 7)
+            .map(|k| b"ABCDEFGHIJK"[k % 11])
+            .collect();
+        (old, new)
+    }
+
+    type Save =
+        fn(&Path, &[u8], &mut dyn FnMut(SaveStep) -> std::io::Result<()>) -> std::io::Result<()>;
+
+    /// Every step a whole save of `new` over `old` goes through.
+    fn steps_of(save: Save, new: &[u8]) -> Vec<SaveStep> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("design.toml");
+        std::fs::write(&path, b"old").unwrap();
+        let mut steps = Vec::new();
+        save(&path, new, &mut |s| {
+            steps.push(s);
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), new);
+        steps
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    fn stopped_at_every_step(save: Save, with_backup: bool) {
+        let (old, new) = contents();
+        let steps = steps_of(save, &new);
+        let mut expected = vec![SaveStep::Created];
+        expected.extend((1..=4).map(|k| SaveStep::Wrote((k * SAVE_CHUNK_BYTES).min(new.len()))));
+        if with_backup {
+            expected.push(SaveStep::BackupKept);
+        }
+        expected.push(SaveStep::BeforeRename);
+        assert_eq!(steps, expected);
+        for (i, at) in steps.iter().enumerate() {
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("design.toml");
+            std::fs::write(&path, &old).unwrap();
+            let mut seen = 0;
+            let e = save(&path, &new, &mut |s| {
+                seen += 1;
+                if seen == i + 1 {
+                    Err(std::io::Error::other(format!("stopped at {s:?}")))
+                } else {
+                    Ok(())
+                }
+            })
+            .unwrap_err();
+            assert!(e.to_string().contains(&format!("stopped at {at:?}")), "{e}");
+            assert!(e.to_string().contains("design.toml"), "{e}");
+            assert_eq!(
+                std::fs::read(&path).unwrap(),
+                old,
+                "stopped at {at:?}: the old file, whole"
+            );
+            let left = names(dir.path());
+            let backup_made =
+                with_backup && matches!(at, SaveStep::BackupKept | SaveStep::BeforeRename);
+            if backup_made {
+                assert_eq!(left, ["design.toml", "design.toml.bak"], "{at:?}");
+                assert_eq!(std::fs::read(backup_path(&path)).unwrap(), old);
+            } else {
+                assert_eq!(left, ["design.toml"], "{at:?}: no temporary file stays");
+            }
+        }
+    }
+
+    #[test]
+    fn an_atomic_save_stopped_at_any_step_leaves_the_old_file_whole() {
+        stopped_at_every_step(write_atomic_with, false);
+    }
+
+    #[test]
+    fn a_save_with_backup_stopped_at_any_step_leaves_the_old_file_whole() {
+        stopped_at_every_step(write_keeping_backup_with, true);
+    }
+
+    /// A full disk: the writer fails after the first chunk with "no storage space". The
+    /// error says so, with the path; the old file stays whole.
+    #[test]
+    fn a_disk_that_fills_mid_file_says_so_and_keeps_the_old_file() {
+        let (old, new) = contents();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("design.toml");
+        std::fs::write(&path, &old).unwrap();
+        let e = write_keeping_backup_with(&path, &new, &mut |s| match s {
+            SaveStep::Wrote(n) if n >= SAVE_CHUNK_BYTES => {
+                Err(std::io::Error::from(std::io::ErrorKind::StorageFull))
+            }
+            _ => Ok(()),
+        })
+        .unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::StorageFull);
+        let text = e.to_string();
+        assert!(
+            text.contains("cannot write") && text.contains("design.toml"),
+            "{text}"
+        );
+        assert!(text.contains("no storage space"), "{text}");
+        assert_eq!(std::fs::read(&path).unwrap(), old);
+        assert_eq!(names(dir.path()), ["design.toml"]);
     }
 }
