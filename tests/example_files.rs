@@ -61,7 +61,10 @@ fn the_readme_of_examples_names_every_generated_file_as_made_by_the_generator() 
     // Every CSV of examples/ is either made or named hand-written.
     for entry in std::fs::read_dir("examples").unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();
-        if name.ends_with(".csv") && !make_examples::MADE.contains(&name.as_str()) {
+        let csv = std::path::Path::new(&name)
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+        if csv && !make_examples::MADE.contains(&name.as_str()) {
             assert_eq!(name, "bench_tests.csv", "{name}: made by whom?");
         }
     }

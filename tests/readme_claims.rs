@@ -2649,8 +2649,7 @@ fn predesign_runs_and_applies_as_one_edit() {
     // The answer's σ (1.275 mm) is not a drill size: the buildable design (the step of
     // the targets below it, so that the seized consumption stays within its target)
     // beside it, computed here from the answer and the step, not copied from the window.
-    use valve_designer::analysis::explore::predesign::Targets;
-    let step = Targets::default().restriction_step_mm;
+    let step = valve_designer::analysis::explore::predesign::Targets::default().restriction_step_mm;
     let sigma = answer.restriction.diameter_mm;
     let q = sigma / step;
     assert!((q - q.round()).abs() > 1e-6, "σ = {sigma} mm is on a step");
