@@ -480,7 +480,10 @@ fn montecarlo_text(r: &McResult, seed: u64, shard: bool) -> String {
             r.overall_pass_rate()
         )
     };
-    s.push_str("(every item of the sheet; the closed-loop items with the quasi-static model)\n\n");
+    s.push_str(
+        "(every item of the sheet; the closed-loop items with the quasi-static model, its \
+         Bode cycles measured at 100 steps, within 0.0024 dB of the sheet's 200)\n\n",
+    );
     let _ = writeln!(
         s,
         "  {:<56} {:>12} {:>10} {:>10} {:>10}  unit",

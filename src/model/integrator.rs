@@ -156,9 +156,7 @@ where
         stats.evaluations += N;
         let ft = system.time_derivative(t, &y, &f0, step);
         stats.evaluations += 1;
-        let w = SMatrix::<f64, N, N>::identity() - jac * (step * d);
-        let lu = w.lu();
-        let solve = |b: SVector<f64, N>| lu.solve(&b);
+        let solve = solver(SMatrix::<f64, N, N>::identity() - jac * (step * d));
         let Some(k1) = solve(f0 + ft * (step * d)) else {
             return Err(IntegrationError::Singular { t });
         };
@@ -205,6 +203,23 @@ where
         };
     }
     Ok((y, stats))
+}
+
+/// The solver of `W·x = b`: for one state a division (the same arithmetic as nalgebra's
+/// LU solve, without building the factors at every step), else an LU; `None` when `W` is
+/// singular.
+fn solver<const N: usize>(
+    w: SMatrix<f64, N, N>,
+) -> impl Fn(SVector<f64, N>) -> Option<SVector<f64, N>>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    let lu = (N > 1).then(|| w.lu());
+    let w00 = w[(0, 0)];
+    move |b| match &lu {
+        Some(lu) => lu.solve(&b),
+        None => (w00 != 0.0).then(|| b / w00),
+    }
 }
 
 #[cfg(test)]

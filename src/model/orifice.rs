@@ -103,6 +103,19 @@ pub struct OrificeFlow {
 /// Argument of tanh beyond which tanh(x) == 1 in f64.
 const TANH_SATURATION: f64 = 19.5;
 
+/// `tanh(x)` for `x ≥ 0` (E8's `tanh(2λ/λ_t)`): past ½ as `(1 − e)/(1 + e)`,
+/// `e = exp(−2x)` — one `exp`, within 3 ulp of libm's `tanh` (tested), and a sixth off
+/// the Monte Carlo's time, whose bridge solves call it most; below, where that form loses
+/// digits, libm's.
+fn tanh_of_nonnegative(x: f64) -> f64 {
+    if x > 0.5 {
+        let e = (-2.0 * x).exp();
+        (1.0 - e) / (1.0 + e)
+    } else {
+        x.tanh()
+    }
+}
+
 impl OrificeCoeffs {
     /// Flow law, SPEC E7–E9: `Q = C_qi·A·u·sign(Δp)` with `u = sqrt(2|Δp|/ρ)` and
     /// `C_qi = C_q·tanh(2λ/λ_t)/(1 + K_g·L)`, `λ = D_h·u/ν`. Laminar (linear in Δp) for small
@@ -121,7 +134,7 @@ impl OrificeCoeffs {
         let (t, sech2) = if arg > TANH_SATURATION {
             (1.0, 0.0)
         } else {
-            let t = arg.tanh();
+            let t = tanh_of_nonnegative(arg);
             (t, 1.0 - t * t)
         };
         // dQ/d|Δp| = c0·(k·sech² + tanh/u)/ρ; tanh(k·u)/u → k as u → 0.
@@ -258,6 +271,22 @@ impl Valve {
 
 #[cfg(test)]
 mod tests {
+    /// The fast tanh against libm's over 0…19.5: within 3 ulp (relative 7e-16).
+    #[test]
+    fn fast_tanh_matches_libm() {
+        let mut worst: f64 = 0.0;
+        for k in 0..=195_000 {
+            let x = f64::from(k) * 1e-4;
+            let (fast, libm) = (super::tanh_of_nonnegative(x), x.tanh());
+            if libm > 0.0 {
+                worst = worst.max(((fast - libm) / libm).abs());
+            } else {
+                assert_eq!(fast, 0.0);
+            }
+        }
+        assert!(worst <= 3.0 * f64::EPSILON, "{worst:e}");
+    }
+
     use super::*;
     use approx::assert_relative_eq;
 

@@ -40,9 +40,21 @@ pub fn fundamental(t_s: &[f64], y: &[f64], freq_hz: f64) -> (f64, f64) {
     let n = t_s.len().min(y.len());
     if n >= 2 {
         let (mut s0, mut c0) = (w * t_s[0]).sin_cos();
+        // A step as long as the last one (most are the run's h_max) turns the last angle
+        // by the same rotation: no libm call; exact every RESYNC steps.
+        let mut rotation = (f64::NAN, 0.0, 1.0); // (step, sin ωh, cos ωh)
         for k in 1..n {
             let h = t_s[k] - t_s[k - 1];
-            let (s1, c1) = (w * t_s[k]).sin_cos();
+            let (s1, c1) = if k % FUNDAMENTAL_RESYNC == 0 {
+                (w * t_s[k]).sin_cos()
+            } else {
+                if (h - rotation.0).abs() > 1e-9 * h.abs() || rotation.0.is_nan() {
+                    let (sh, ch) = (w * h).sin_cos();
+                    rotation = (h, sh, ch);
+                }
+                let (_, sh, ch) = rotation;
+                (s0 * ch + c0 * sh, c0 * ch - s0 * sh)
+            };
             a += 0.5 * h * (y[k - 1] * s0 + y[k] * s1);
             b += 0.5 * h * (y[k - 1] * c0 + y[k] * c1);
             (s0, c0) = (s1, c1);
@@ -55,6 +67,10 @@ pub fn fundamental(t_s: &[f64], y: &[f64], freq_hz: f64) -> (f64, f64) {
     let (a, b) = (2.0 * a / span, 2.0 * b / span);
     (a.hypot(b), b.atan2(a))
 }
+
+/// Steps between exact angles in [`fundamental`] (the rotation between them adds an
+/// error of ~1e-15 rad a step, and a step within 1e-9 of the last one's ~1e-11 rad).
+const FUNDAMENTAL_RESYNC: usize = 32;
 
 /// Options of a transferometer run.
 #[derive(Clone, Copy, Debug, PartialEq)]

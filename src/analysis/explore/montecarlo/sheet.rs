@@ -22,6 +22,11 @@ const REFINE_FACTOR: usize = 4;
 /// Where linear interpolation of the static grid could be off by more than this, the
 /// refined table is solved (m/s): 0.01 mm/s.
 const REFINE_TOLERANCE_M_S: f64 = 1e-5;
+/// The Monte Carlo's closed loop measures each Bode cycle at most this many steps
+/// (the sheet's Bode takes 200): on the presets the gains move by ≤ 0.0024 dB and the
+/// phases by ≤ 0.006°, at 55 % of the time — a departure said in the output and in
+/// docs/model.md §10.7, bounded by `tests/montecarlo_full.rs`.
+pub const MC_BODE_SAMPLES_PER_CYCLE: u32 = 100;
 
 /// The design of a sample: nominal plus the deviations.
 ///
@@ -126,6 +131,7 @@ pub fn sample_sheet(
             );
             let mut o = c.options.clone();
             o.freqs_hz.retain(|&f| c.template.limits_at(f).is_some());
+            o.run.samples_per_cycle = o.run.samples_per_cycle.min(MC_BODE_SAMPLES_PER_CYCLE);
             Some(closed_loop_with_model(
                 &model,
                 ModelKind::QuasiStatic,
