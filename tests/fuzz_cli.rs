@@ -268,12 +268,10 @@ fn the_harness_catches_a_planted_panicking_command() {
     );
 }
 
-/// Mutated DOE results that break the command today (issue 36): a table cut to fewer runs
-/// than the surface's terms prints `"adjusted_r2": null` (R² adjusted with no residual
-/// degree of freedom, in the DOE analysis, not the reader). Run with `--ignored`.
+/// Mutated DOE results: a table cut to as few runs as the surface's terms has no residual
+/// degree of freedom; its adjusted R² is `null` in JSON and said to be absent in text.
 #[test]
-#[ignore = "known failure of issue 36, outside the reader: see the doc comment"]
-fn known_failures_on_mutated_doe_results() {
+fn mutated_doe_results() {
     let doe = std::fs::read_to_string("tests/golden/inputs/doe_results.csv").unwrap();
     fuzz_command(
         "d.csv",

@@ -375,13 +375,12 @@ fn exploration_commands() {
     ]);
 }
 
-/// Argument sets that the mutations break today (issue 36), outside the readers and fits:
-/// run with `--ignored` to see them. `predesign --a-mm=NaN` prints a NaN table (exit
-/// 0), and so does `--start-mm=NaN`; a DOE surface with no residual degree of freedom prints `adjusted NaN` (and
-/// `"adjusted_r2": null`).
+/// Argument sets the mutations once broke (issue 36): `predesign --a-mm=NaN` (and
+/// `--start-mm=NaN`) printed a NaN table with exit 0, now exit 2 naming the flag and the
+/// small base's range; a DOE surface with no residual degree of freedom printed
+/// `adjusted NaN`, now says it has none (`"adjusted_r2": null` in JSON).
 #[test]
-#[ignore = "known failures of issue 36, outside the readers: see the doc comment"]
-fn known_failures() {
+fn predesign_and_a_saturated_doe() {
     fuzz_all(&[
         (
             &[

@@ -29,6 +29,20 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
+    // The slot's small base, given or the start of the rectangular search: within its
+    // range (a NaN would run the search on no valve).
+    let base = crate::design::ranges::SMALL_BASE_MM;
+    for (flag, value) in [("--a-mm", a_mm), ("--start-mm", start_mm)] {
+        if let Some(v) = value
+            && !base.contains(v)
+        {
+            return Err(super::failure::input(anyhow::anyhow!(
+                "{flag} {v}: must be a finite number in {}…{} mm (the slot's small base)",
+                base.min,
+                base.max
+            )));
+        }
+    }
     let limits = super::inputs::load_limits(spec.as_deref())?;
     let targets = predesign::Targets {
         q_max_m3_s: crate::units::l_min_to_m3_s(q_max_l_min),
@@ -189,11 +203,13 @@ fn doe_text(study: &doe::DoeStudy, source: &str, table: &str) -> String {
     let labels = &study.response_labels;
     let mut s = format!("{} runs ({source})\n\n{table}\n", study.runs.len());
     for (label, surf) in labels.iter().zip(&study.surfaces) {
-        let _ = writeln!(
-            s,
-            "{label}: R² = {:.5}, adjusted {:.5}",
-            surf.r2, surf.adjusted_r2
-        );
+        // No residual degree of freedom (as many terms as runs): no adjusted R².
+        let adjusted = if surf.adjusted_r2.is_finite() {
+            format!("{:.5}", surf.adjusted_r2)
+        } else {
+            "— (no residual degree of freedom)".to_string()
+        };
+        let _ = writeln!(s, "{label}: R² = {:.5}, adjusted {adjusted}", surf.r2);
         for row in &surf.anova {
             let _ = writeln!(
                 s,

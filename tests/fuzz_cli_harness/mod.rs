@@ -92,8 +92,9 @@ pub fn judge(argv: &[String], o: &Outcome, flags: &[String]) -> Result<(), Strin
 }
 
 /// JSON keys whose value may be null: a result that is absent (an item not computed, no
-/// optimum), not a number.
-const OPTIONAL_KEYS: [&str; 6] = [
+/// optimum, an adjusted R² with no residual degree of freedom), not a number.
+const OPTIONAL_KEYS: [&str; 7] = [
+    "adjusted_r2",
     "optimum",
     "confirmation",
     "confirmation_overall",
