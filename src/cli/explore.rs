@@ -16,6 +16,24 @@ use crate::analysis::explore::{doe, predesign};
 use crate::design::{Design, Param};
 use crate::export::csv;
 
+/// The slot's small base, given (`--a-mm`) or the start of the rectangular search
+/// (`--start-mm`): within its range (a NaN would run the search on no valve).
+fn small_base_flags_in_range(a_mm: Option<f64>, start_mm: Option<f64>) -> Result<(), Failure> {
+    let base = crate::design::ranges::SMALL_BASE_MM;
+    for (flag, value) in [("--a-mm", a_mm), ("--start-mm", start_mm)] {
+        if let Some(v) = value
+            && !base.contains(v)
+        {
+            return Err(super::failure::input(anyhow::anyhow!(
+                "{flag} {v}: must be a finite number in {}…{} mm (the slot's small base)",
+                base.min,
+                base.max
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// `valve-designer predesign`.
 pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
     let PredesignArgs {
@@ -29,20 +47,7 @@ pub fn predesign(args: PredesignArgs) -> Result<String, Failure> {
     } = args;
     let design = load_design(&design)?;
     design.validate()?;
-    // The slot's small base, given or the start of the rectangular search: within its
-    // range (a NaN would run the search on no valve).
-    let base = crate::design::ranges::SMALL_BASE_MM;
-    for (flag, value) in [("--a-mm", a_mm), ("--start-mm", start_mm)] {
-        if let Some(v) = value
-            && !base.contains(v)
-        {
-            return Err(super::failure::input(anyhow::anyhow!(
-                "{flag} {v}: must be a finite number in {}…{} mm (the slot's small base)",
-                base.min,
-                base.max
-            )));
-        }
-    }
+    small_base_flags_in_range(a_mm, start_mm)?;
     let limits = super::inputs::load_limits(spec.as_deref())?;
     let targets = predesign::Targets {
         q_max_m3_s: crate::units::l_min_to_m3_s(q_max_l_min),
