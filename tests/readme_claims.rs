@@ -2856,9 +2856,15 @@ fn tolerance_allocation_runs_on_a_worker_applies_undoes_saves_and_opens() {
     // opens tolerances and costs less.
     assert!(a.baseline_yield_pct > 50.0 && a.cost < a.baseline_cost);
     // The verdict is the re-check's: met only when its lower bound holds 50 %, on a
-    // 1-point Wilson re-check (9 604 samples at 50 %), not on the 60 searched on.
+    // 1-point Wilson re-check at the answer's own yield (9 604 samples at 50 %, fewer
+    // above), not on the 60 searched on.
     assert_eq!(a.met, a.yield_lower_pct >= 50.0, "{a:?}");
-    assert!(a.recheck_samples >= 9604, "{}", a.recheck_samples);
+    let n1 = valve_designer::numerics::stats::wilson_samples_for_half_width_95(
+        a.crn_yield_pct / 100.0,
+        valve_designer::analysis::explore::allocate::HALF_WIDTH,
+    );
+    assert_eq!(a.recheck_samples, n1.max(60), "{a:?}");
+    assert!(a.recheck_samples > 9000, "{}", a.recheck_samples);
     assert!(shows(
         &h,
         if a.met {
@@ -2977,7 +2983,10 @@ fn trapezoid_optimiser_uses_the_template_in_force_and_cancels() {
     assert_eq!(what, "evaluations");
     assert!(done >= 1 && done < total, "{done} / {total}");
     common::find(&h, "Cancel").click();
-    common::run_until(&mut h, 10, |app| !app.tools.explore.running());
+    // The optimiser's evaluations queue on the process's rayon pool, which the
+    // allocation test of this binary fills with its re-checks (some 20 000 sheets): the
+    // stop comes at the next evaluation, which may wait behind them.
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
     assert!(shows(&h, "cancelled"));
     assert_eq!(h.state().tools.explore.optimum.as_ref().unwrap(), &first);
     // To the end: the result names the template it was held to.

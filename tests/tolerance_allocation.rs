@@ -229,10 +229,14 @@ fn montecarlo_with_the_shipped_set_as_a_file_is_the_default_run() {
 #[test]
 fn allocated_tolerances_reach_the_target_on_an_independent_seed() {
     let v = allocate_and_rerun(&[]);
+    // Plain sampling: every sample of the re-check weighs 1 (its 1-point Wilson size,
+    // above the 2 000 searched on at 90 %).
     assert_eq!(
-        v["effective_sample_size"], 2000.0,
+        v["effective_sample_size"].as_f64().unwrap(),
+        v["recheck_samples"].as_f64().unwrap(),
         "plain sampling: every sample weighs 1"
     );
+    assert!(v["recheck_samples"].as_u64().unwrap() > 2000, "{v:#}");
 }
 
 /// The same with importance sampling (tolerances 1.6 times wider for half the samples,
