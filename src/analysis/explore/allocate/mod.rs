@@ -186,8 +186,9 @@ impl Allocation {
     pub fn sampling_text(&self) -> String {
         if self.importance.is_off() {
             format!(
-                "plain Monte Carlo: {:.0} samples per yield estimate",
-                self.effective_sample_size
+                "plain Monte Carlo: {} samples per yield estimate of the search, {} in the \
+                 re-check",
+                self.samples, self.recheck_samples
             )
         } else {
             format!(
