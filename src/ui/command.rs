@@ -86,6 +86,8 @@ pub enum Command {
     TemplateLowerFromMeasured,
     /// Export the current design as a Rerun recording through a dialog.
     ExportRrd,
+    /// Save a plot as PNG or SVG through a dialog (SPEC §19).
+    SavePlot(Box<crate::ui::plot_save::PlotSave>),
     /// Start or stop recording the session.
     ToggleRecording,
     /// Save the session recording through a dialog.

@@ -62,6 +62,10 @@ pub enum Purpose {
     ServoSpeedsCsv,
     /// A servo-bench time response (SPEC §17).
     ServoResponseCsv,
+    /// Save a plot as PNG (SPEC §19).
+    SavePlotPng,
+    /// Save a plot as SVG (SPEC §19).
+    SavePlotSvg,
 }
 
 impl Purpose {
@@ -93,6 +97,8 @@ impl Purpose {
             Self::CompareDesign => ("Compare with design", false, "Design (TOML)", &["toml"]),
             Self::ServoSpeedsCsv => ("Servo-bench speeds", false, "CSV", &["csv"]),
             Self::ServoResponseCsv => ("Servo-bench time response", false, "CSV", &["csv"]),
+            Self::SavePlotPng => ("Save plot as PNG", true, "PNG image", &["png"]),
+            Self::SavePlotSvg => ("Save plot as SVG", true, "SVG image", &["svg"]),
         }
     }
 

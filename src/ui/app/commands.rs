@@ -72,6 +72,7 @@ impl DesignerApp {
             Command::SelectStabilityRun(k) => self.tools.stability_run = k,
             Command::ShowCorners(shown) => self.show_corners(shown),
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
+            Command::SavePlot(save) => self.ask_save_plot(*save),
             Command::ToggleRecording => self.toggle_recording(),
             Command::SaveSession => self.ask_save_session(),
             Command::Limits(a) => self.limits_action(a),
@@ -384,6 +385,7 @@ impl DesignerApp {
                 self.start_compare(crate::ui::panels::compare::CompareWith::File(path.into()));
             }
             Purpose::ExportRrd => self.export_rrd(path),
+            Purpose::SavePlotPng | Purpose::SavePlotSvg => self.save_plot(path),
             Purpose::SaveSession => self.save_session(path),
             Purpose::MeasuredCsv => self.load_measured_path(path),
             Purpose::FlowTestCsv => self.load_flow_test_path(path),

@@ -112,6 +112,41 @@ impl DesignerApp {
         }
     }
 
+    /// Asks where to save a plot (SPEC §19); the plot waits for the answer.
+    pub(super) fn ask_save_plot(&mut self, save: crate::ui::plot_save::PlotSave) {
+        use crate::ui::dialogs::Purpose;
+        use crate::ui::plot_save::PlotFormat;
+        let purpose = match save.format {
+            PlotFormat::Png => Purpose::SavePlotPng,
+            PlotFormat::Svg => Purpose::SavePlotSvg,
+        };
+        let name = save.file_name();
+        self.plot_to_save = Some(save);
+        self.ask_file(purpose, Some(name));
+    }
+
+    /// Writes the plot waiting for its file: SVG at its size on screen, PNG at the
+    /// window's pixel density; atomically.
+    pub fn save_plot(&mut self, path: &Path) {
+        use crate::export::figure::{png, svg};
+        use crate::ui::plot_save::PlotFormat;
+        let Some(save) = self.plot_to_save.take() else {
+            self.fail("no plot to save");
+            return;
+        };
+        let bytes = match save.format {
+            PlotFormat::Svg => Ok(svg::to_svg(&save.figure, save.size).into_bytes()),
+            PlotFormat::Png => {
+                png::to_png(&save.figure, save.size, f64::from(save.pixels_per_point))
+                    .map_err(|e| e.to_string())
+            }
+        };
+        match bytes.and_then(|b| write_atomic(path, &b).map_err(|e| e.to_string())) {
+            Ok(()) => self.info(format!("saved plot {}", path.display())),
+            Err(e) => self.fail(format!("could not save the plot {}: {e}", path.display())),
+        }
+    }
+
     pub(super) fn remember(&mut self, path: &Path) {
         let recent = &mut self.store.settings.recent;
         recent.retain(|p| p != path);

@@ -524,6 +524,9 @@ impl DesignerApp {
                 commands.extend(self.sheet.ui(ui, &self.store, &self.tools));
             });
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, &mut commands));
+        // A plot's Save plot as… (asked from within its panel, SPEC §19).
+        commands
+            .extend(crate::ui::plot_save::take(ui.ctx()).map(|s| Command::SavePlot(Box::new(s))));
         self.confirm_ui(ui, &mut commands);
         self.stale_apply_ui(ui);
         if self.dialogs.is_open() {

@@ -134,6 +134,8 @@ pub struct DesignerApp {
     after_save: Option<Pending>,
     /// Commands for the next frame.
     queued: Vec<Command>,
+    /// The plot waiting for its file (Save plot as PNG / SVG).
+    plot_to_save: Option<crate::ui::plot_save::PlotSave>,
     /// An error to show until dismissed (e.g. a file that failed to open).
     pub error_banner: Option<String>,
     /// The design when the allocated tolerances were applied: while it is still the
@@ -248,6 +250,7 @@ impl DesignerApp {
             sheet: crate::ui::panels::sheet::SheetPanel::default(),
             after_save: None,
             queued: Vec::new(),
+            plot_to_save: None,
             error_banner: None,
             tolerance_apply_mark: None,
             pending: None,

@@ -1,0 +1,201 @@
+//! *Save plot as PNG / SVG* on every plot of the window (SPEC §19): each test opens a
+//! tab, clicks the plot's *Save …* button, then *Save plot as SVG…* (or PNG), answers the
+//! in-window dialog, parses the SVG and checks that its series hold the plotted numbers
+//! (the results' own, within 1e-9), and that a PNG is a PNG of the plot's size.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::too_many_lines)]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{click, save_file};
+use egui_kittest::Harness;
+use valve_designer::ui::{DesignerApp, Tab};
+
+type H = Harness<'static, DesignerApp>;
+
+/// The window with its dialogs in a throw-away folder.
+fn window(setup: impl FnOnce(&mut DesignerApp) + 'static) -> (H, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().to_path_buf();
+    let h = common::harness_with(move |app| {
+        app.dialogs.last_folder = Some(folder);
+        setup(app);
+    });
+    (h, dir)
+}
+
+fn tab(h: &mut H, tab: Tab) {
+    h.state_mut().store.settings.tab = tab;
+    h.run();
+}
+
+/// Saves the plot of button `button` in `format` ("SVG" or "PNG") through its menu and
+/// the in-window dialog; the file written.
+fn save(h: &mut H, button: &str, format: &str) -> PathBuf {
+    click(h, button);
+    click(h, &format!("Save plot as {format}…"));
+    save_file(h, &format!("Save plot as {format}"));
+    let status = h.state().status.clone().expect("a status line");
+    assert!(!status.error, "{}", status.text);
+    let path = status
+        .text
+        .strip_prefix("saved plot ")
+        .unwrap_or_else(|| panic!("{}", status.text));
+    PathBuf::from(path)
+}
+
+/// One series of a saved SVG: its name and points.
+#[derive(Debug)]
+struct Saved {
+    name: String,
+    points: Vec<[f64; 2]>,
+}
+
+fn numbers(text: &str) -> Vec<f64> {
+    text.split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect()
+}
+
+/// Every series of the SVG at `path`, and its title text.
+fn read_svg(path: &Path) -> Vec<Saved> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("series"))
+        .map(|n| {
+            let x = numbers(n.attribute("data-x").unwrap());
+            let y = numbers(n.attribute("data-y").unwrap());
+            assert_eq!(x.len(), y.len());
+            Saved {
+                name: n.attribute("data-name").unwrap().to_string(),
+                points: x.into_iter().zip(y).map(|(a, b)| [a, b]).collect(),
+            }
+        })
+        .collect()
+}
+
+/// The series named `name` (the first of that name).
+fn series<'a>(saved: &'a [Saved], name: &str) -> &'a Saved {
+    saved.iter().find(|s| s.name == name).unwrap_or_else(|| {
+        panic!(
+            "no series {name:?} in {:?}",
+            saved.iter().map(|s| &s.name).collect::<Vec<_>>()
+        )
+    })
+}
+
+/// The points of `s` equal `expected` (finite ones) within 1e-9.
+fn same_points(s: &Saved, expected: &[[f64; 2]]) {
+    let expected: Vec<[f64; 2]> = expected
+        .iter()
+        .copied()
+        .filter(|p| p[0].is_finite() && p[1].is_finite())
+        .collect();
+    assert_eq!(s.points.len(), expected.len(), "{}", s.name);
+    assert!(!expected.is_empty(), "{} has points", s.name);
+    for (a, b) in s.points.iter().zip(&expected) {
+        assert!(
+            (a[0] - b[0]).abs() <= 1e-9 && (a[1] - b[1]).abs() <= 1e-9,
+            "{}: {a:?} vs {b:?}",
+            s.name
+        );
+    }
+}
+
+fn zip(x: &[f64], y: impl Iterator<Item = f64>) -> Vec<[f64; 2]> {
+    x.iter().copied().zip(y).map(|(a, b)| [a, b]).collect()
+}
+
+/// The PNG at `path` has the signature and `width × height` pixels.
+fn png_of_size(path: &Path, size: [u32; 2]) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    let be = |k: usize| u32::from_be_bytes(bytes[k..k + 4].try_into().unwrap());
+    assert_eq!(&bytes[12..16], b"IHDR");
+    assert_eq!([be(16), be(20)], size, "the plot's size at 1 px per point");
+}
+
+/// The `width`/`height` of the SVG at `path` (CSS px).
+fn svg_size(path: &Path) -> [u32; 2] {
+    let text = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let root = doc.root_element();
+    let px = |a: &str| -> u32 {
+        let v: f64 = root
+            .attribute(a)
+            .unwrap()
+            .trim_end_matches("px")
+            .parse()
+            .unwrap();
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = v.round() as u32;
+        n
+    };
+    [px("width"), px("height")]
+}
+
+#[test]
+fn static_plots_save_their_curves() {
+    let (mut h, _dir) = window(|_| {});
+    let (analysis, design_name) = {
+        let r = h.state().store.results.as_ref().unwrap();
+        (r.analysis.clone(), r.design.name.clone())
+    };
+    let c = &analysis.curves;
+    tab(&mut h, Tab::SpeedGain);
+    let svg = save(&mut h, "Save speed gain…", "SVG");
+    let saved = read_svg(&svg);
+    let name = format!("speed gain: {design_name}");
+    same_points(
+        series(&saved, &name),
+        &zip(&c.opening_pct, c.speed_m_s.iter().map(|v| v * 1e3)),
+    );
+    assert!(
+        saved.iter().any(|s| s.name.starts_with("reference (")),
+        "the reference is saved"
+    );
+    let png = save(&mut h, "Save speed gain…", "PNG");
+    png_of_size(&png, svg_size(&svg));
+
+    tab(&mut h, Tab::FlowGain);
+    let saved = read_svg(&save(&mut h, "Save flow gain…", "SVG"));
+    same_points(
+        series(&saved, "flow gain (ports shorted)"),
+        &zip(&c.opening_pct, c.load_flow_m3_s.iter().map(|q| q * 6e4)),
+    );
+
+    tab(&mut h, Tab::PressureGain);
+    let saved = read_svg(&save(&mut h, "Save pressure gain…", "SVG"));
+    same_points(
+        series(&saved, "P1 (chamber 1)"),
+        &zip(&c.opening_pct, c.p1_pa.iter().map(|p| p / 1e5)),
+    );
+    same_points(
+        series(&saved, "P2 (chamber 2)"),
+        &zip(&c.opening_pct, c.p2_pa.iter().map(|p| p / 1e5)),
+    );
+
+    tab(&mut h, Tab::Leakage);
+    let saved = read_svg(&save(&mut h, "Save leakage…", "SVG"));
+    same_points(
+        series(&saved, "leakage (ports blocked)"),
+        &zip(&c.opening_pct, c.leakage_m3_s.iter().map(|q| q * 6e4)),
+    );
+
+    tab(&mut h, Tab::LoadSpeed);
+    let saved = read_svg(&save(&mut h, "Save load/speed…", "SVG"));
+    let ls = &analysis.load_speed;
+    let loads: Vec<f64> = ls.load_n.iter().map(|f| f / 10.0).collect();
+    same_points(
+        series(&saved, "extension, X = +x_max"),
+        &zip(&loads, ls.speed_extension_m_s.iter().map(|v| v * 1e3)),
+    );
+    same_points(
+        series(&saved, "retraction, X = −x_max"),
+        &zip(&loads, ls.speed_retraction_m_s.iter().map(|v| v * 1e3)),
+    );
+}
