@@ -53,6 +53,7 @@ fn monte_carlo_verdicts_equal_the_full_computation_on_200_samples() {
         allocation: None,
         to_pass: false,
         base_study: None,
+        review_figures: false,
     };
     let ids: Vec<&str> = mc.items.iter().map(|i| i.id.as_str()).collect();
     for id in [

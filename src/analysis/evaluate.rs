@@ -7,7 +7,9 @@ use std::sync::atomic::AtomicUsize;
 use super::analyze::Analysis;
 use super::base_study::{BaseStudy, base_study};
 use super::corners::{self, CornerSheet};
-use super::dynamics::closed_loop::ClosedLoopResult;
+use super::dynamics::bode::TimeResponse;
+use super::dynamics::closed_loop::{ClosedLoopResult, small_amplitude_trace};
+use super::dynamics::reachable::{Reachable, reachable};
 use super::dynamics::templates::Template;
 use super::explore::allocate::{self, Allocation};
 use super::progress::{Cancelled, Progress};
@@ -36,6 +38,11 @@ pub struct Evaluation {
     pub allocation: Option<Allocation>,
     /// The base study, when asked for (SPEC §18.1).
     pub base_study: Option<BaseStudy>,
+    /// The small-amplitude test's time response, when the review's figures are asked
+    /// for with the closed loop (SPEC §19).
+    pub small_amplitude_trace: Option<TimeResponse>,
+    /// The reachable domain (E17), when the review's figures are asked for.
+    pub reachable: Option<Reachable>,
 }
 
 /// The one workflow: [`statics`](super::statics()) (stage 1), then the closed loop against
@@ -99,7 +106,14 @@ pub fn evaluate(
         )?),
         None => None,
     };
+    let (small_amplitude_trace, reachable) = if options.review_figures {
+        review_figures(design, options)?
+    } else {
+        (None, None)
+    };
     Ok(Evaluation {
+        small_amplitude_trace,
+        reachable,
         analysis,
         closed_loop,
         redundancy,
@@ -108,4 +122,17 @@ pub fn evaluate(
         allocation,
         base_study,
     })
+}
+
+/// The review's figure data (SPEC §19): the small-amplitude trace when the closed loop
+/// is asked for, and the reachable domain.
+fn review_figures(
+    design: &Design,
+    options: &EvaluateOptions,
+) -> Result<(Option<TimeResponse>, Option<Reachable>), EvaluateError> {
+    let trace = match &options.closed_loop {
+        Some(c) => Some(small_amplitude_trace(&design.to_servo()?, c)?),
+        None => None,
+    };
+    Ok((trace, Some(reachable(design)?)))
 }

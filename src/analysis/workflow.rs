@@ -36,6 +36,10 @@ pub struct EvaluateOptions {
     /// Also the base study (SPEC §18.1): the small base swept at S_max and σ, each base
     /// through stages 1 and 2, and the rule's pick.
     pub base_study: Option<super::base_study::options::BaseStudyOptions>,
+    /// Also the data of the review's figures that the sheet does not keep (SPEC §19):
+    /// the small-amplitude test's time response (with the closed loop) and the reachable
+    /// domain (E17).
+    pub review_figures: bool,
 }
 
 impl EvaluateOptions {
@@ -54,6 +58,7 @@ impl EvaluateOptions {
             allocation: None,
             to_pass: false,
             base_study: None,
+            review_figures: false,
         }
     }
 }

@@ -45,6 +45,13 @@ pub enum Command {
     /// Export the design as a Rerun recording (.rrd) for a design review: parameters,
     /// every static curve, load/speed, spec sheet, design TOML (and Bode with --with-bode).
     Export(ExportArgs),
+    /// One figure as SVG or PNG (SPEC §19): the same curves, axes and legend as the
+    /// window's plot, `--compare-with` overlaid dashed.
+    Plot(super::review::PlotArgs),
+    /// The design review (SPEC §19): one self-contained HTML file with the provenance, the
+    /// parameters, the slot, every curve, the sheet with its reasons, and with
+    /// `--compare-with` both designs overlaid and their differences.
+    Review(super::review::ReviewArgs),
     /// Model update: fit design parameters to measured test-bench curves (CSV).
     Fit(FitArgs),
     /// Asymptotic pressure-gain method (SPEC §10): asymptotes, hydraulic null, quality;

@@ -16,6 +16,7 @@ mod inputs;
 pub mod jack;
 pub mod montecarlo;
 mod redundancy;
+pub mod review;
 mod run;
 mod servo_fit;
 mod shared_args;

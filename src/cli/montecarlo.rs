@@ -20,7 +20,7 @@ use crate::design::{Design, Param};
 use crate::export::csv;
 
 /// The most samples of one run.
-const MAX_SAMPLES: usize = 1_000_000;
+pub(super) const MAX_SAMPLES: usize = 1_000_000;
 
 /// Arguments of `montecarlo`.
 #[derive(Args)]
@@ -184,7 +184,7 @@ fn tolerance_set(
 }
 
 /// The Monte Carlo options of the sheet in force.
-fn mc_options(
+pub(super) fn mc_options(
     design: &Design,
     spec: &super::shared_args::SpecArgs,
     template: Option<&std::path::Path>,

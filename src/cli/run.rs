@@ -50,6 +50,8 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Screenshot(a)) => statics::screenshot(a),
         Some(Command::Report(a)) => statics::report(a),
         Some(Command::Export(a)) => statics::export(a),
+        Some(Command::Plot(a)) => super::review::plot(&a),
+        Some(Command::Review(a)) => super::review::review(&a),
         Some(Command::Fit(a)) => bench::fit(a),
         Some(Command::Asymptotic(a)) => bench::asymptotic(a),
         Some(Command::SpeedFromFlow(a)) => bench::speed_from_flow(a),

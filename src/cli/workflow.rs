@@ -25,6 +25,7 @@ pub(super) fn workflow_options(
         allocation: None,
         to_pass: false,
         base_study: None,
+        review_figures: false,
     }
 }
 

@@ -167,6 +167,27 @@ pub fn small_amplitude_only(
     Ok(result_of(kind, options, template, Vec::new(), &small))
 }
 
+/// The small-amplitude test's time response (SPEC §19's figure): the servo's loop from
+/// rest under the test's sine (`options.small_amplitude_pp_m` peak to peak at
+/// `options.small_amplitude_freq_hz`), over the settling cycles the reading takes and
+/// the two measured ones, ≤ 600 samples.
+///
+/// # Errors
+/// [`BodeError`] when the model cannot be built or the run fails.
+pub fn small_amplitude_trace(
+    servo: &Servo,
+    options: &ClosedLoopOptions,
+) -> Result<bode::TimeResponse, BodeError> {
+    let model = build_model(servo, options.model, options.dynamics)?;
+    let freq_hz = options.small_amplitude_freq_hz;
+    let input = crate::model::input::Input::Sine {
+        amplitude_m: options.small_amplitude_pp_m / 2.0,
+        freq_hz,
+    };
+    bode::time_response(&model, &input, 4.0 / freq_hz, 600)
+        .map_err(|cause| BodeError::Run { freq_hz, cause })
+}
+
 /// The result of a sweep's `points` and the small-amplitude test's point `small`.
 fn result_of(
     kind: ModelKind,

@@ -167,13 +167,38 @@ fn frame(figure: &Figure, size: Size) -> Frame {
     }
 }
 
-fn tick_label(t: f64, log: bool) -> String {
+/// A tick's label: decades by their value; linear ticks with the decimals their
+/// spacing `step` needs (50 → "50", 0.05 → "0.05", 2.5 → "2.5").
+fn tick_label(t: f64, log: bool, step: f64) -> String {
     if log {
-        format_sig(10f64.powf(t), 2)
-    } else if t.abs() < 1e-12 {
-        "0".to_string()
+        return format_sig(10f64.powf(t), 2);
+    }
+    if t.abs() < 1e-9 * step.abs().max(f64::MIN_POSITIVE) {
+        return "0".to_string();
+    }
+    if !(1e-5..1e7).contains(&t.abs()) {
+        return format!("{t:.2e}");
+    }
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let decimals = (-(step.abs().log10()) + 0.999).floor().clamp(0.0, 10.0) as usize;
+    format!("{t:.decimals$}")
+}
+
+/// The spacing of `ticks` (1 when fewer than two).
+fn spacing(ticks: &[f64]) -> f64 {
+    match ticks {
+        [a, b, ..] => b - a,
+        _ => 1.0,
+    }
+}
+
+/// A legend entry's text: at most 38 characters (the full name stays in the series'
+/// `data-name`).
+fn legend_text(name: &str) -> String {
+    if name.chars().count() > 38 {
+        format!("{}…", name.chars().take(37).collect::<String>())
     } else {
-        format_sig(t, 4)
+        name.to_string()
     }
 }
 
@@ -196,6 +221,7 @@ fn axes(out: &mut String, f: &Frame, figure: &Figure) {
         linear_ticks(y0, y1)
     };
     out.push_str("<g class=\"ticks\" font-size=\"11\" fill=\"#333333\">");
+    let (xs, ys) = (spacing(&xt), spacing(&yt));
     for t in xt {
         let x = f.left + (t - x0) / (x1 - x0) * f.width;
         let _ = write!(
@@ -203,7 +229,7 @@ fn axes(out: &mut String, f: &Frame, figure: &Figure) {
             "<line x1=\"{x:.2}\" y1=\"{:.2}\" x2=\"{x:.2}\" y2=\"{bottom:.2}\" stroke=\"#e0e0e0\"/><text x=\"{x:.2}\" y=\"{:.2}\" text-anchor=\"middle\">{}</text>",
             f.top,
             bottom + 15.0,
-            escape(&tick_label(t, f.log[0]))
+            escape(&tick_label(t, f.log[0], xs))
         );
     }
     for t in yt {
@@ -214,7 +240,7 @@ fn axes(out: &mut String, f: &Frame, figure: &Figure) {
             f.left,
             f.left - 6.0,
             y + 4.0,
-            escape(&tick_label(t, f.log[1]))
+            escape(&tick_label(t, f.log[1], ys))
         );
     }
     out.push_str("</g>");
@@ -361,7 +387,7 @@ fn legend(out: &mut String, f: &Frame, figure: &Figure) {
             "{swatch}<text x=\"{:.2}\" y=\"{:.2}\">{}</text>",
             x + 28.0,
             y + 4.0,
-            escape(&s.name)
+            escape(&legend_text(&s.name))
         );
     }
     out.push_str("</g>");
@@ -434,6 +460,16 @@ mod tests {
         );
         assert_eq!(svg.matches("<polyline").count(), 2);
         assert!(svg.contains("a &lt;b&gt;"));
+    }
+
+    #[test]
+    fn tick_labels_carry_the_decimals_of_their_spacing() {
+        assert_eq!(tick_label(50.0, false, 50.0), "50");
+        assert_eq!(tick_label(-100.0, false, 50.0), "-100");
+        assert_eq!(tick_label(0.15, false, 0.05), "0.15");
+        assert_eq!(tick_label(2.5, false, 0.5), "2.5");
+        assert_eq!(tick_label(1e-17, false, 0.1), "0");
+        assert_eq!(tick_label(1.0, true, 1.0), "10");
     }
 
     #[test]
