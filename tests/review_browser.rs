@@ -344,7 +344,7 @@ fn assert_same_verdicts(f: &Findings, section: &str, report: &str) {
 #[test]
 fn the_review_renders_offline_in_chromium_with_reports_verdicts() {
     let Some(chromium) = system_tool::required(
-        Path::new(CHROMIUM),
+        CHROMIUM,
         "chromium",
         "review_browser: the review document in headless Chromium",
     ) else {
@@ -399,7 +399,7 @@ fn the_review_renders_offline_in_chromium_with_reports_verdicts() {
 #[test]
 fn the_check_catches_a_planted_faulty_page() {
     let Some(chromium) = system_tool::required(
-        Path::new(CHROMIUM),
+        CHROMIUM,
         "chromium",
         "review_browser: the planted faulty page in headless Chromium",
     ) else {
