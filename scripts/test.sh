@@ -25,6 +25,23 @@ if [ ${#missing[@]} -gt 0 ]; then
   fi
 fi
 
+# Headless Chromium (Debian's chromium, /usr/bin/chromium) for the review's browser test
+# and GNU parallel for the README's sharded Monte Carlo recipe: installed as root when
+# missing; otherwise those tests skip here (listed after the run) and fail on CI.
+tools=()
+[ -x /usr/bin/chromium ] || tools+=(chromium)
+command -v parallel >/dev/null || tools+=(parallel)
+if [ ${#tools[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "test.sh: installing ${tools[*]}"
+    DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${tools[@]}" >/dev/null
+  else
+    echo "test.sh: missing ${tools[*]}: the browser test and the parallel recipe will be skipped" >&2
+    echo "test.sh: install them with: sudo apt-get install -y ${tools[*]}" >&2
+  fi
+fi
+
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy --all-targets -- -D warnings"
