@@ -199,3 +199,65 @@ fn static_plots_save_their_curves() {
         &zip(&loads, ls.speed_retraction_m_s.iter().map(|v| v * 1e3)),
     );
 }
+
+#[test]
+fn closed_loop_plots_save_their_curves() {
+    let (mut h, _dir) = window(|_| {});
+    let name = h.state().store.design.name.clone();
+    let out = h.state().tools.closed_loop.current().unwrap().clone();
+    tab(&mut h, Tab::Bode);
+    let gain: Vec<[f64; 2]> = out
+        .main
+        .points
+        .iter()
+        .map(|p| [p.freq_hz, p.gain_db])
+        .collect();
+    let phase: Vec<[f64; 2]> = out
+        .main
+        .points
+        .iter()
+        .map(|p| [p.freq_hz, p.phase_deg])
+        .collect();
+    let svg = save(&mut h, "Save Bode gain…", "SVG");
+    same_points(series(&read_svg(&svg), &format!("design: {name}")), &gain);
+    let png = save(&mut h, "Save Bode gain…", "PNG");
+    png_of_size(&png, svg_size(&svg));
+    let saved = read_svg(&save(&mut h, "Save Bode phase…", "SVG"));
+    same_points(series(&saved, &format!("design: {name}")), &phase);
+    assert!(
+        saved.iter().any(|s| s.name.starts_with("template: ")),
+        "the template is saved"
+    );
+
+    tab(&mut h, Tab::TimeResponse);
+    let tr = out.time.as_ref().unwrap();
+    let body: Vec<[f64; 2]> = tr.samples.iter().map(|s| [s.t_s, s.body_m * 1e3]).collect();
+    let opening: Vec<[f64; 2]> = tr
+        .samples
+        .iter()
+        .map(|s| [s.t_s, s.opening_m * 1e3])
+        .collect();
+    let saved = read_svg(&save(&mut h, "Save position…", "SVG"));
+    same_points(series(&saved, "body position y"), &body);
+    let saved = read_svg(&save(&mut h, "Save spool opening…", "SVG"));
+    same_points(series(&saved, "spool opening X"), &opening);
+
+    tab(&mut h, Tab::Reachable);
+    let max = h
+        .state()
+        .store
+        .results
+        .as_ref()
+        .unwrap()
+        .current_reachable()
+        .unwrap()
+        .max
+        .clone();
+    let svg = save(&mut h, "Save reachable domain…", "SVG");
+    same_points(
+        series(&read_svg(&svg), "reachable (least upper limit)"),
+        &max,
+    );
+    let png = save(&mut h, "Save reachable domain…", "PNG");
+    png_of_size(&png, svg_size(&svg));
+}

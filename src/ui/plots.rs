@@ -154,10 +154,9 @@ pub(crate) fn cursor_line(plot_ui: &mut egui_plot::PlotUi<'_>, cursor_pct: f64) 
     );
 }
 
-/// The static figures' inputs (`export::figure::curves`) of these plot inputs: the
-/// visible pins as ghosts, named `pin: …`.
-fn with_static<R>(p: &PlotInputs<'_>, f: impl FnOnce(&StaticInputs<'_>) -> R) -> R {
-    let visible: Vec<&Pin> = p.pins.iter().filter(|pin| pin.visible).collect();
+/// The visible pins as the figures' ghosts (named `pin: …`), handed to `f`.
+pub(crate) fn with_pin_ghosts<R>(pins: &[Pin], f: impl FnOnce(&[Ghost<'_>]) -> R) -> R {
+    let visible: Vec<&Pin> = pins.iter().filter(|pin| pin.visible).collect();
     let names: Vec<String> = visible
         .iter()
         .map(|pin| format!("pin: {}", pin.name))
@@ -173,15 +172,23 @@ fn with_static<R>(p: &PlotInputs<'_>, f: impl FnOnce(&StaticInputs<'_>) -> R) ->
             bode: pin.bode.as_deref(),
         })
         .collect();
-    f(&StaticInputs {
-        name: p.design_name,
-        analysis: p.analysis,
-        reference: Some((p.reference, p.band.tol_mm_s)),
-        limits: p.spec,
-        bodies: p.bodies,
-        x_max_m: crate::units::mm_to_m(p.x_max_mm),
-        ghosts: &ghosts,
-        measured: p.measured,
+    f(&ghosts)
+}
+
+/// The static figures' inputs (`export::figure::curves`) of these plot inputs, the
+/// visible pins as ghosts.
+fn with_static<R>(p: &PlotInputs<'_>, f: impl FnOnce(&StaticInputs<'_>) -> R) -> R {
+    with_pin_ghosts(p.pins, |ghosts| {
+        f(&StaticInputs {
+            name: p.design_name,
+            analysis: p.analysis,
+            reference: Some((p.reference, p.band.tol_mm_s)),
+            limits: p.spec,
+            bodies: p.bodies,
+            x_max_m: crate::units::mm_to_m(p.x_max_mm),
+            ghosts,
+            measured: p.measured,
+        })
     })
 }
 

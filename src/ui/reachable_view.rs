@@ -1,10 +1,11 @@
-//! The reachable domain's view (SPEC §15, E17): the asymptotes' lines, built once on the
+//! The reachable domain's view (SPEC §15, E17): the asymptotes and their lines (the
+//! figure builder's, `export::figure::curves::reachable_lines`), built once on the
 //! recompute worker with the redundancy stage and kept in the store's results.
 
-use crate::analysis::dynamics::bode::log_spaced;
 use crate::analysis::dynamics::reachable::Reachable;
+use crate::export::figure::curves::reachable_lines;
 
-/// The domain's lines, built once when the asymptotes arrive (log10 of Hz and of mm).
+/// The domain's lines, built once when the asymptotes arrive (`(Hz, mm)`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReachableView {
     /// The asymptotes.
@@ -22,30 +23,17 @@ pub struct ReachableView {
 }
 
 impl ReachableView {
-    /// The lines of `reachable` over 0.1…100 Hz.
+    /// The lines of `reachable` over 0.1…100 Hz, each where it can bound the domain.
     #[must_use]
     pub fn new(reachable: Reachable) -> Self {
-        let freqs = log_spaced(0.1, 100.0, 61);
-        // Each line where it can bound the domain: up to 4 × the stroke (the speed and
-        // acceleration asymptotes run off to 10⁶ mm at 0.1 Hz), and above 0 (a load
-        // beyond the drive force leaves no acceleration: no line, not a log of it).
-        let top = 4.0 * reachable.position_limit_m;
-        let line = |a: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
-            freqs
-                .iter()
-                .filter(|&&f| a(f) > 0.0 && a(f) <= top)
-                .map(|&f| [f.log10(), (1e3 * a(f)).log10()])
-                .collect()
-        };
-        let w = |f: f64| 2.0 * std::f64::consts::PI * f;
-        let r = &reachable;
+        let [stroke, speed, acceleration, low, max] = reachable_lines(&reachable);
         Self {
-            stroke: line(&|_| r.position_limit_m),
-            speed: line(&|f| r.speed_limit_m_s / w(f)),
-            acceleration: line(&|f| r.acceleration_limit_m_s2 / (w(f) * w(f))),
-            low: line(&|_| r.low_amplitude_limit_m),
-            max: line(&|f| r.max_amplitude_m(f)),
             reachable,
+            stroke,
+            speed,
+            acceleration,
+            low,
+            max,
         }
     }
 }

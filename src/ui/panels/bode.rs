@@ -4,19 +4,22 @@
 use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
 use egui_plot::{
-    Corner, FilledArea, GridInput, GridMark, HoverPosition, Legend, Line, LineStyle, MarkerShape,
-    Plot, PlotUi, Points,
+    Corner, GridInput, GridMark, HoverPosition, Legend, MarkerShape, Plot, PlotUi, Points,
 };
 
 use crate::analysis::dynamics::bode::BodePoint;
 use crate::analysis::dynamics::modes::ServoMode;
 use crate::analysis::dynamics::templates::Template;
+use crate::export::figure::curves;
+use crate::export::figure::model::{Axis, Mark, Series};
 use crate::model::closed_loop::ModelKind;
 use crate::palette;
 use crate::ui::app::{Command, Store};
 use crate::ui::closed_loop::{ClosedLoopSettings, TimeInputKind};
+use crate::ui::figure_plot::{self, Recorder};
 use crate::ui::panels::redundancy::Mode;
-use crate::ui::plots::Pin;
+use crate::ui::plot_save;
+use crate::ui::plots::{Pin, with_pin_ghosts};
 use crate::ui::tools::closed_loop::ClosedLoopOutput;
 use crate::ui::widgets::{WARNING, color, hover_parts, hover_text, number};
 use crate::units::{format_sig, m_to_mm, pa_to_bar};
@@ -109,6 +112,8 @@ pub(crate) fn band(
 
 /// What the Bode view reads.
 pub struct BodeInputs<'a> {
+    /// The design's name (legends, the saved figure's title).
+    pub name: &'a str,
     /// Finished result of the current design, if any.
     pub output: Option<&'a ClosedLoopOutput>,
     /// Points of the running job.
@@ -121,57 +126,38 @@ pub struct BodeInputs<'a> {
     pub measured: Option<&'a crate::analysis::dynamics::measured::MeasuredBode>,
 }
 
-fn points_of(p: &[BodePoint], value: fn(&BodePoint) -> f64) -> Vec<[f64; 2]> {
-    p.iter().map(|q| [q.freq_hz.log10(), value(q)]).collect()
-}
-
-/// Gain and phase plots.
+/// Gain and phase plots, drawn from `export::figure::curves::bode` (the figure `plot`
+/// and `review` draw), the points outside the template crossed.
 pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
     let main: Vec<BodePoint> = match inputs.output {
         Some(o) => o.main.points.clone(),
         None => inputs.partial.iter().flatten().copied().collect(),
     };
     let failing = failing_rows(inputs.output);
-    let template_label = inputs.template.map(|t| {
-        format!(
-            "template: {}{}",
-            t.name,
-            if t.provisional { " (provisional)" } else { "" }
-        )
+    let figures = with_pin_ghosts(inputs.pins, |ghosts| {
+        curves::bode(&curves::BodeInputs {
+            name: inputs.name,
+            points: &main,
+            template: inputs.template,
+            amplitude_sweep: inputs.output.map_or(&[], |o| o.amplitude_sweep.as_slice()),
+            ghosts,
+            measured: inputs.measured,
+        })
     });
     let each = (height - 8.0) / 2.0;
-    for (id, label, unit, value, lower, upper) in [
-        (
-            "bode_gain",
-            "gain [dB]",
-            "dB",
-            (|p: &BodePoint| p.gain_db) as fn(&BodePoint) -> f64,
-            (|l: &crate::analysis::dynamics::templates::Limits| l.gain_lower_db) as fn(&_) -> f64,
-            (|l: &crate::analysis::dynamics::templates::Limits| l.gain_upper_db) as fn(&_) -> f64,
-        ),
-        (
-            "bode_phase",
-            "phase [deg]",
-            "deg",
-            |p: &BodePoint| p.phase_deg,
-            |l| l.phase_lower_deg,
-            |l| l.phase_upper_deg,
-        ),
-    ] {
-        bode_plot(id, label, unit, each).show(ui, |plot_ui| {
-            if let (Some(t), Some(name)) = (inputs.template, &template_label) {
-                let (xs, lo, hi) = band(t, lower, upper);
-                plot_ui.add(
-                    FilledArea::new(name.clone(), &xs, &lo, &hi)
-                        .fill_color(color(palette::BAND).gamma_multiply(0.2)),
-                );
-            }
-            overlay_lines(plot_ui, inputs, value);
-            if let Some(m) = inputs.measured {
-                measured_points(plot_ui, m, id == "bode_gain");
-            }
-            design_lines(plot_ui, &main, &failing, value);
-        });
+    let panes: [(&str, &str, &str, fn(&BodePoint) -> f64); 2] = [
+        ("bode_gain", "dB", "Bode gain", |p| p.gain_db),
+        ("bode_phase", "deg", "Bode phase", |p| p.phase_deg),
+    ];
+    for ((id, unit, name, value), figure) in panes.into_iter().zip(&figures) {
+        let y_label = figure.y.label.clone();
+        let shown = bode_plot(id, "", unit, each)
+            .y_axis_label(y_label)
+            .show(ui, |plot_ui| {
+                figure_plot::draw(plot_ui, figure);
+                failing_points(plot_ui, &main, &failing, value);
+            });
+        plot_save::offer(ui, &shown.response, name, figure);
     }
 }
 
@@ -191,72 +177,13 @@ fn failing_rows(output: Option<&ClosedLoopOutput>) -> Vec<usize> {
         .unwrap_or_default()
 }
 
-/// The visible pins' responses (dashed) and the amplitude sweep's (one colour an
-/// amplitude), of the quantity `value`.
-fn overlay_lines(plot_ui: &mut PlotUi<'_>, inputs: &BodeInputs<'_>, value: fn(&BodePoint) -> f64) {
-    for pin in inputs.pins.iter().filter(|p| p.visible) {
-        if let Some(b) = &pin.bode {
-            plot_ui.line(
-                Line::new(format!("pin: {}", pin.name), points_of(b, value))
-                    .color(color(pin.color).gamma_multiply(0.7))
-                    .style(LineStyle::dashed_loose()),
-            );
-        }
-    }
-    if let Some(o) = inputs.output {
-        let n = o.amplitude_sweep.len();
-        for (k, (a, pts)) in o.amplitude_sweep.iter().enumerate() {
-            plot_ui.line(
-                Line::new(
-                    format!("amplitude {} mm", format_sig(m_to_mm(*a), 2)),
-                    points_of(pts, value),
-                )
-                .color(color(palette::ramp(k, n)))
-                .width(1.2),
-            );
-        }
-    }
-}
-
-/// The measured frequency response `m` as points: its gain (`gain`) or its phase.
-fn measured_points(
-    plot_ui: &mut PlotUi<'_>,
-    m: &crate::analysis::dynamics::measured::MeasuredBode,
-    gain: bool,
-) {
-    let values = if gain { &m.gain_db } else { &m.phase_deg };
-    let pts: Vec<[f64; 2]> = m
-        .freq_hz
-        .iter()
-        .zip(values)
-        .map(|(f, v)| [f.log10(), *v])
-        .collect();
-    plot_ui.points(
-        Points::new(format!("measured: {}", m.name), pts)
-            .color(color(palette::RETRACTION))
-            .shape(MarkerShape::Diamond)
-            .radius(4.0),
-    );
-}
-
-/// The design's response `main` of the quantity `value` (line and points), the
-/// points of the `failing` rows crossed as outside the template.
-fn design_lines(
+/// The points of the `failing` rows of `main` crossed as outside the template.
+fn failing_points(
     plot_ui: &mut PlotUi<'_>,
     main: &[BodePoint],
     failing: &[usize],
     value: fn(&BodePoint) -> f64,
 ) {
-    plot_ui.line(
-        Line::new("design", points_of(main, value))
-            .color(color(palette::SPEED))
-            .width(2.0),
-    );
-    plot_ui.points(
-        Points::new("design", points_of(main, value))
-            .color(color(palette::SPEED))
-            .radius(2.5),
-    );
     let bad: Vec<[f64; 2]> = failing
         .iter()
         .filter_map(|&k| main.get(k))
@@ -503,36 +430,79 @@ pub fn time_ui(ui: &mut Ui, output: Option<&ClosedLoopOutput>, height: f32) {
     let series = |f: fn(&crate::model::closed_loop::LoopState) -> f64| -> Vec<[f64; 2]> {
         s.iter().map(|x| [x.t_s, f(x)]).collect()
     };
-    time_plot("time_position", "position [mm]", "mm", each).show(ui, |p| {
-        p.line(
-            Line::new("lever input x_e", series(|x| m_to_mm(x.lever_m)))
-                .color(color(palette::REFERENCE))
-                .style(LineStyle::dashed_dense()),
+    let time = || Axis::linear("time [s]");
+    let mut position = Recorder::new(
+        "Time response: position",
+        time(),
+        Axis::linear("position [mm]"),
+    );
+    let shown = time_plot("time_position", "position [mm]", "mm", each).show(ui, |p| {
+        position.add(
+            p,
+            Series::dashed(
+                "lever input x_e",
+                palette::REFERENCE,
+                series(|x| m_to_mm(x.lever_m)),
+            ),
         );
-        p.line(
-            Line::new("body position y", series(|x| m_to_mm(x.body_m)))
-                .color(color(palette::SPEED))
-                .width(2.0),
+        position.add(
+            p,
+            Series::line(
+                "body position y",
+                palette::SPEED,
+                series(|x| m_to_mm(x.body_m)),
+            ),
         );
     });
-    time_plot("time_opening", "spool opening X [mm]", "mm", each).show(ui, |p| {
-        p.line(
-            Line::new("spool opening X", series(|x| m_to_mm(x.opening_m)))
-                .color(color(palette::FLOW))
-                .width(1.5),
+    plot_save::offer(ui, &shown.response, "position", &position.figure);
+    let mut opening = Recorder::new(
+        "Time response: spool opening",
+        time(),
+        Axis::linear("spool opening X [mm]"),
+    );
+    let shown = time_plot("time_opening", "spool opening X [mm]", "mm", each).show(ui, |p| {
+        opening.add(
+            p,
+            Series {
+                mark: Mark::Line {
+                    width: 1.5,
+                    dashed: false,
+                },
+                ..Series::line(
+                    "spool opening X",
+                    palette::FLOW,
+                    series(|x| m_to_mm(x.opening_m)),
+                )
+            },
         );
     });
+    plot_save::offer(ui, &shown.response, "spool opening", &opening.figure);
     if pressures {
-        time_plot("time_pressure", "chamber pressure [bar]", "bar", each).show(ui, |p| {
-            p.line(
-                Line::new("P1 (chamber 1)", series(|x| pa_to_bar(x.p1_pa)))
-                    .color(color(palette::P1)),
-            );
-            p.line(
-                Line::new("P2 (chamber 2)", series(|x| pa_to_bar(x.p2_pa)))
-                    .color(color(palette::P2)),
-            );
-        });
+        let mut chambers = Recorder::new(
+            "Time response: chamber pressures",
+            time(),
+            Axis::linear("chamber pressure [bar]"),
+        );
+        let shown =
+            time_plot("time_pressure", "chamber pressure [bar]", "bar", each).show(ui, |p| {
+                chambers.add(
+                    p,
+                    Series::line(
+                        "P1 (chamber 1)",
+                        palette::P1,
+                        series(|x| pa_to_bar(x.p1_pa)),
+                    ),
+                );
+                chambers.add(
+                    p,
+                    Series::line(
+                        "P2 (chamber 2)",
+                        palette::P2,
+                        series(|x| pa_to_bar(x.p2_pa)),
+                    ),
+                );
+            });
+        plot_save::offer(ui, &shown.response, "chamber pressures", &chambers.figure);
     }
 }
 
@@ -579,6 +549,7 @@ pub fn bode_panel(ui: &mut Ui, store: &Store, tools: &Tools) -> Vec<Command> {
     bode_ui(
         ui,
         &BodeInputs {
+            name: &store.design.name,
             output,
             partial: &partial,
             template,

@@ -7,20 +7,20 @@
 
 use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
-use egui_plot::{
-    Corner, HoverPosition, Legend, Line, LineStyle, MarkerShape, Plot, PlotUi, Points, VLine,
-};
+use egui_plot::{Corner, HoverPosition, Legend, Plot};
 
 use crate::analysis::dynamics::bode::SWEEP_AMPLITUDES_M;
-use crate::analysis::dynamics::closed_loop::{SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M};
+use crate::analysis::dynamics::closed_loop::SMALL_AMPLITUDE_PP_M;
 use crate::analysis::dynamics::reachable::{BoundaryPoint, Reachable};
 use crate::design::Design;
-use crate::palette;
+use crate::export::figure::curves::{reachable, reachable_test_points};
 use crate::ui::app::{Command, Store};
 use crate::ui::closed_loop::ClosedLoopSettings;
+use crate::ui::figure_plot;
+use crate::ui::plot_save;
 pub use crate::ui::reachable_view::ReachableView;
 pub use crate::ui::tools::reachable::{BoundaryState, boundary_freqs_hz};
-use crate::ui::widgets::{WARNING, color, hover_text, run_or_cancel};
+use crate::ui::widgets::{WARNING, hover_text, run_or_cancel};
 use crate::units::format_sig;
 
 fn log_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
@@ -60,7 +60,7 @@ pub fn reachable_panel(ui: &mut Ui, store: &Store, tools: &Tools, height: f32) -
     let (inside, outside) = bode_test_points(&store.settings.closed_loop, r);
     domain_plot_ui(
         ui,
-        view,
+        (&design.name, view),
         found,
         (inside, outside),
         (height - 90.0).max(200.0),
@@ -140,8 +140,8 @@ fn boundary_ui(
     }
 }
 
-/// The Bode test's lever amplitudes at its frequencies as log–log points `[log10 Hz,
-/// log10 mm]`, split into those inside the domain `r` and those outside.
+/// The Bode test's lever amplitudes at its frequencies and the small-amplitude test, as
+/// `(Hz, mm)` points inside the domain `r` and outside it (the figure's builder).
 fn bode_test_points(
     settings: &ClosedLoopSettings,
     r: &Reachable,
@@ -150,35 +150,29 @@ fn bode_test_points(
     if settings.amplitude_sweep {
         amplitudes_m.extend(SWEEP_AMPLITUDES_M);
     }
-    let (mut inside, mut outside) = (Vec::new(), Vec::new());
-    for f in settings.freqs_hz() {
-        for &a in &amplitudes_m {
-            let p = [f.log10(), (1e3 * a).log10()];
-            if r.contains(f, a) {
-                inside.push(p);
-            } else {
-                outside.push(p);
-            }
-        }
-    }
-    (inside, outside)
+    reachable_test_points(
+        r,
+        &settings.freqs_hz(),
+        &amplitudes_m,
+        SMALL_AMPLITUDE_PP_M / 2.0,
+    )
 }
 
-/// The log–log domain plot, `height_pt` points high: the limits, the reachable
-/// domain, the dynamic boundary `found` (if searched) and the Bode test points
-/// `(inside, outside)` with the small-amplitude test.
+/// The log–log domain plot, `height_pt` points high, drawn from the figure
+/// `export::figure::curves::reachable` builds: the limits, the reachable domain, the
+/// dynamic boundary `found` (if searched) and the test points `(inside, outside)`.
 fn domain_plot_ui(
     ui: &mut Ui,
-    view: &ReachableView,
+    (name, view): (&str, &ReachableView),
     found: Option<&[BoundaryPoint]>,
     (inside, outside): (Vec<[f64; 2]>, Vec<[f64; 2]>),
     height_pt: f32,
 ) {
-    let r = &view.reachable;
-    Plot::new("reachable")
+    let figure = reachable(name, &view.reachable, found, (&inside, &outside));
+    let shown = Plot::new("reachable")
         .height(height_pt)
-        .x_axis_label("frequency [Hz] (log)")
-        .y_axis_label("rod amplitude [mm] (log)")
+        .x_axis_label(figure.x.label.clone())
+        .y_axis_label(figure.y.label.clone())
         .x_axis_formatter(log_label)
         .y_axis_formatter(log_label)
         .legend(Legend::default().position(Corner::RightTop))
@@ -192,118 +186,6 @@ fn domain_plot_ui(
                 )
             }))
         })
-        .show(ui, |plot_ui| {
-            limit_lines(plot_ui, view);
-            if let Some(points) = found {
-                boundary_lines(plot_ui, points);
-            }
-            test_points(plot_ui, r, inside, outside);
-        });
-}
-
-/// The domain's limits (faint, dashed), the reachable domain's upper limit and the
-/// hydraulic natural frequency (when within 1 kHz).
-fn limit_lines(plot_ui: &mut PlotUi<'_>, view: &ReachableView) {
-    let r = &view.reachable;
-    let faint = |c: [u8; 3]| color(c).gamma_multiply(0.6);
-    plot_ui.line(
-        Line::new("stroke limit L", view.stroke.clone())
-            .color(faint(palette::REFERENCE))
-            .style(LineStyle::dashed_loose()),
-    );
-    plot_ui.line(
-        Line::new("speed limit v_lim/(2πf)", view.speed.clone())
-            .color(faint(palette::SPEED))
-            .style(LineStyle::dashed_loose()),
-    );
-    plot_ui.line(
-        Line::new("acceleration limit a_lim/(2πf)²", view.acceleration.clone())
-            .color(faint(palette::DP))
-            .style(LineStyle::dashed_loose()),
-    );
-    plot_ui.line(
-        Line::new("low-amplitude limit A_min", view.low.clone())
-            .color(faint(palette::LEAKAGE))
-            .style(LineStyle::dashed_loose()),
-    );
-    plot_ui.line(
-        Line::new("reachable (least upper limit)", view.max.clone())
-            .color(color(palette::SPEED))
-            .width(2.0),
-    );
-    if r.natural_frequency_hz <= 1000.0 {
-        plot_ui.vline(
-            VLine::new(
-                "hydraulic natural frequency f_h",
-                r.natural_frequency_hz.log10(),
-            )
-            .color(color(palette::FAIL)),
-        );
-    }
-}
-
-/// The dynamic boundary (−3 dB) the model found, as a line through its points.
-fn boundary_lines(plot_ui: &mut PlotUi<'_>, points: &[BoundaryPoint]) {
-    let line: Vec<[f64; 2]> = points
-        .iter()
-        .map(|p| [p.freq_hz.log10(), (1e3 * p.amplitude_m).log10()])
-        .collect();
-    plot_ui.line(
-        Line::new("dynamic boundary (−3 dB)", line.clone())
-            .color(color(palette::PASS))
-            .width(1.5),
-    );
-    plot_ui.points(
-        Points::new("dynamic boundary (−3 dB)", line)
-            .color(color(palette::PASS))
-            .radius(3.0),
-    );
-}
-
-/// The Bode test points `inside` and `outside` the domain `r`, and the small-amplitude
-/// test's point, green inside, red outside.
-fn test_points(
-    plot_ui: &mut PlotUi<'_>,
-    r: &Reachable,
-    inside: Vec<[f64; 2]>,
-    outside: Vec<[f64; 2]>,
-) {
-    let small = [
-        SMALL_AMPLITUDE_FREQ_HZ.log10(),
-        (1e3 * SMALL_AMPLITUDE_PP_M / 2.0).log10(),
-    ];
-    let small_inside = r.contains(SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M / 2.0);
-    if !inside.is_empty() {
-        plot_ui.points(
-            Points::new("Bode test points, inside", inside)
-                .color(color(palette::PASS))
-                .shape(MarkerShape::Diamond)
-                .radius(3.5),
-        );
-    }
-    if !outside.is_empty() {
-        plot_ui.points(
-            Points::new("Bode test points, outside", outside)
-                .color(color(palette::FAIL))
-                .shape(MarkerShape::Cross)
-                .radius(4.5),
-        );
-    }
-    plot_ui.points(
-        Points::new(
-            if small_inside {
-                "small-amplitude test (0.35 mm p-p, 1 Hz), inside"
-            } else {
-                "small-amplitude test (0.35 mm p-p, 1 Hz), outside"
-            },
-            vec![small],
-        )
-        .color(color(if small_inside {
-            palette::PASS
-        } else {
-            palette::FAIL
-        }))
-        .shape(MarkerShape::Square)
-        .radius(5.0),
-    );
+        .show(ui, |plot_ui| figure_plot::draw(plot_ui, &figure));
+    plot_save::offer(ui, &shown.response, "reachable domain", &figure);
 }
