@@ -26,7 +26,7 @@ const README_RUN: &str = "SAMPLES=100000 SHARDS=10 SEED=1";
 const TEST_RUN: &str = "SAMPLES=40 SHARDS=4 SEED=1";
 
 /// How long the recipe may take here.
-const TIMEOUT: Duration = Duration::from_secs(60);
+const TIMEOUT: Duration = Duration::from_mins(1);
 
 /// The recipe's `sh` block, as the README shows it.
 fn recipe() -> String {

@@ -59,7 +59,7 @@ const CHROMIUM_FLAGS: &[&str] = &[
 ];
 
 /// How long Chromium may take on one page before the test gives up on it.
-const CHROMIUM_TIMEOUT: Duration = Duration::from_secs(120);
+const CHROMIUM_TIMEOUT: Duration = Duration::from_mins(2);
 
 /// The figures SPEC §19 lists for a review, and with a compared design.
 const FIGURES: &[&str] = &[
