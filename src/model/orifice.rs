@@ -103,16 +103,21 @@ pub struct OrificeFlow {
 /// Argument of tanh beyond which tanh(x) == 1 in f64.
 const TANH_SATURATION: f64 = 19.5;
 
-/// `tanh(x)` for `x ≥ 0` (E8's `tanh(2λ/λ_t)`): past ½ as `(1 − e)/(1 + e)`,
-/// `e = exp(−2x)` — one `exp`, within 3 ulp of libm's `tanh` (tested), and a sixth off
-/// the Monte Carlo's time, whose bridge solves call it most; below, where that form loses
-/// digits, libm's.
+/// `tanh(x)` for `x ≥ 0` (E8's `tanh(2λ/λ_t)`), within 3 ulp of libm's `tanh` (tested)
+/// at a fraction of its cost: the Monte Carlo's bridge solves call it most.
+/// - Past ½: `(1 − e)/(1 + e)`, `e = exp(−2x)`, one `exp`.
+/// - Up to ½, where that form loses digits: the \[9/8\] Padé approximant of Lambert's
+///   continued fraction, `x·P(x²)/Q(x²)`, whose truncation error is below 2e-22 relative
+///   there (what remains is the rounding of two short Horner chains and a division).
 fn tanh_of_nonnegative(x: f64) -> f64 {
     if x > 0.5 {
         let e = (-2.0 * x).exp();
         (1.0 - e) / (1.0 + e)
     } else {
-        x.tanh()
+        let x2 = x * x;
+        let p = (((x2 + 990.0) * x2 + 135_135.0) * x2 + 4_729_725.0) * x2 + 34_459_425.0;
+        let q = (((45.0 * x2 + 13_860.0) * x2 + 945_945.0) * x2 + 16_216_200.0) * x2 + 34_459_425.0;
+        x * p / q
     }
 }
 
@@ -271,12 +276,15 @@ impl Valve {
 
 #[cfg(test)]
 mod tests {
-    /// The fast tanh against libm's over 0…19.5: within 3 ulp (relative 7e-16).
+    /// The fast tanh against libm's over 0…19.5 (and densely over the Padé's 0…½, with
+    /// its tiny arguments): within 3 ulp (relative 7e-16).
     #[test]
     fn fast_tanh_matches_libm() {
         let mut worst: f64 = 0.0;
-        for k in 0..=195_000 {
-            let x = f64::from(k) * 1e-4;
+        let tiny = (0..=400).map(|k| 1e-300 * 10f64.powf(f64::from(k) * 0.75));
+        let dense = (0..=500_000).map(|k| f64::from(k) * 1e-6);
+        let wide = (0..=195_000).map(|k| f64::from(k) * 1e-4);
+        for x in tiny.filter(|&x| x < 0.5).chain(dense).chain(wide) {
             let (fast, libm) = (super::tanh_of_nonnegative(x), x.tanh());
             if libm > 0.0 {
                 worst = worst.max(((fast - libm) / libm).abs());

@@ -7,6 +7,7 @@ use crate::analysis::AnalysisError;
 use crate::analysis::statics::curves::opening_grid;
 use crate::design::Design;
 use crate::model::Servo;
+use crate::model::flow_force::FlowForceWarm;
 
 /// Openings of the lever-force curve over ±x_max (every 10 % of the stroke: the
 /// workflow, the Monte Carlo and the DOE compute it for every design).
@@ -89,9 +90,11 @@ pub fn input_load(design: &Design, points: usize) -> Result<InputLoad, AnalysisE
     let friction = design.stroke.spool_friction_n;
     let g = design.stroke.lever_ratio;
     let opening_m = opening_grid(body1.valve.x_max_m, points);
-    let force = |servo: &Servo, x: f64| {
+    // One warm start per walk: body 1, body 2, each driving alone.
+    let mut warm = [FlowForceWarm::default(); 4];
+    let mut force = |k: usize, servo: &Servo, x: f64| {
         servo
-            .spool_flow_force_n(x, theta)
+            .spool_flow_force_warm_n(x, theta, &mut warm[k])
             .map_err(|cause| AnalysisError::Solve {
                 opening_m: x,
                 cause,
@@ -113,15 +116,15 @@ pub fn input_load(design: &Design, points: usize) -> Result<InputLoad, AnalysisE
         // The flow forces resist opening (they tend to close the open edges); the
         // spools' friction resists any motion: to open further both add.
         let lever = |flow_n: f64| (flow_n.abs() + 2.0 * friction) / g;
-        let f1 = force(&body1, x)?;
-        let f2 = if alike { f1 } else { force(&body2, x2)? };
+        let f1 = force(0, &body1, x)?;
+        let f2 = if alike { f1 } else { force(1, &body2, x2)? };
         nominal_n.push(lever(f1 + f2));
         // Body 1 lost: body 2 drives alone at its opening; and the other way round.
-        let lost1 = lever(force(&alone[0], x2)?);
+        let lost1 = lever(force(2, &alone[0], x2)?);
         let lost2 = if alike {
             lost1
         } else {
-            lever(force(&alone[1], x)?)
+            lever(force(3, &alone[1], x)?)
         };
         lost_n[0].push(lost1);
         lost_n[1].push(lost2);
