@@ -117,7 +117,7 @@ const STYLE: &str = "body{font-family:Ubuntu,'DejaVu Sans',Arial,sans-serif;max-
 h1{font-size:1.6em}h2{border-bottom:1px solid #999;margin-top:2em}\
 table{border-collapse:collapse;margin:.5em 0;font-size:.9em}td,th{border:1px solid #bbb;padding:3px 6px;vertical-align:top;text-align:left}\
 th{background:#eee}.pass{color:#176b2c;font-weight:bold}.fail{color:#b3161b;font-weight:bold}.other{color:#555}\
-figure{margin:1.5em 0}figure svg{width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:.9em;color:#333}\
+figure{margin:1.5em 0}figure svg{width:100%;height:auto;border:1px solid #ddd}figure svg.slot{width:420px;max-width:100%}figcaption{font-size:.9em;color:#333}\
 code{font-size:.95em}pre{background:#f6f6f6;padding:.6em;overflow-x:auto;font-size:.85em}.why{color:#333;font-size:.9em}\
 @media print{body{max-width:none;margin:0}figure{break-inside:avoid;page-break-inside:avoid;width:100%}\
 figure svg{width:100%;border:none}h2{break-after:avoid}table{break-inside:auto}tr{break-inside:avoid}}";
@@ -240,7 +240,8 @@ fn parameters(h: &mut String, r: &ReviewInputs<'_>) {
     }
     for k in keys {
         let b = find(&main, &k);
-        let text = |v: Option<f64>| v.map_or("—".to_string(), |v| format_sig(v, 6));
+        // The file's own digits (Rust's shortest round-trip decimals).
+        let text = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v}"));
         let _ = write!(
             h,
             "<tr><td><code>{}</code></td><td>{}</td>",

@@ -31,7 +31,7 @@ impl Default for Size {
 const MARGIN_LEFT: f64 = 78.0;
 const MARGIN_TOP: f64 = 34.0;
 const MARGIN_BOTTOM: f64 = 52.0;
-const LEGEND_WIDTH: f64 = 250.0;
+const LEGEND_WIDTH: f64 = 270.0;
 const FONT: &str = "Ubuntu, 'Ubuntu Light', 'DejaVu Sans', Arial, sans-serif";
 
 /// The plot area in px and the data range it maps.
@@ -192,11 +192,11 @@ fn spacing(ticks: &[f64]) -> f64 {
     }
 }
 
-/// A legend entry's text: at most 38 characters (the full name stays in the series'
-/// `data-name`).
+/// A legend entry's text: at most 34 characters, so that it fits its column in any
+/// sans-serif font (the full name stays in the series' `data-name`).
 fn legend_text(name: &str) -> String {
-    if name.chars().count() > 38 {
-        format!("{}…", name.chars().take(37).collect::<String>())
+    if name.chars().count() > 34 {
+        format!("{}…", name.chars().take(33).collect::<String>())
     } else {
         name.to_string()
     }
