@@ -4,10 +4,16 @@
 //! `review` draw the same series from the same numbers. A [`Recorder`] draws a plot's
 //! series and keeps them as its figure, for the plots without a builder of their own.
 
-use egui_plot::{FilledArea, Line, LineStyle, MarkerShape, PlotPoints, PlotUi, Points};
+use egui_plot::{
+    FilledArea, HLine, Line, LineStyle, MarkerShape, Plot, PlotPoints, PlotUi, Points, VLine,
+};
 
+use egui::Ui;
+
+use super::plot_save;
 use super::widgets::color;
 use crate::export::figure::model::{Axis, Figure, Mark, Series};
+use crate::palette::Rgb;
 
 /// How much of its colour a band's fill keeps (the band behind the curves).
 const AREA_ALPHA: f32 = 0.2;
@@ -101,11 +107,67 @@ pub fn draw_series(plot_ui: &mut PlotUi<'_>, x: &Axis, y: &Axis, s: &Series) {
     }
 }
 
+/// Points `[x, y]` of two columns.
+#[must_use]
+pub fn zip(x: &[f64], y: &[f64]) -> Vec<[f64; 2]> {
+    x.iter().zip(y).map(|(a, b)| [*a, *b]).collect()
+}
+
+fn plot_x(figure: &Figure, x: f64) -> f64 {
+    if figure.x.log { x.log10() } else { x }
+}
+
+/// A line of `width` (a [`Series::line`] of another width).
+#[must_use]
+pub fn line_of_width(
+    name: impl Into<String>,
+    rgb: Rgb,
+    points: Vec<[f64; 2]>,
+    width: f32,
+) -> Series {
+    Series {
+        mark: Mark::Line {
+            width,
+            dashed: false,
+        },
+        ..Series::line(name, rgb, points)
+    }
+}
+
+/// Markers of `radius`, filled discs or open squares.
+#[must_use]
+pub fn markers(
+    name: impl Into<String>,
+    rgb: Rgb,
+    points: Vec<[f64; 2]>,
+    radius: f32,
+    filled: bool,
+) -> Series {
+    Series {
+        mark: Mark::Points { radius, filled },
+        ..Series::line(name, rgb, points)
+    }
+}
+
 /// Draws every series of `figure`, first below.
 pub fn draw(plot_ui: &mut PlotUi<'_>, figure: &Figure) {
     for s in &figure.series {
         draw_series(plot_ui, &figure.x, &figure.y, s);
     }
+}
+
+/// Shows `plot`, its series drawn and recorded by `add` into `recorder`, then offers
+/// *Save {name}…* of what was recorded; returns what `add` returns.
+pub fn show_recorded<R>(
+    ui: &mut Ui,
+    plot: Plot<'_>,
+    mut recorder: Recorder,
+    name: &str,
+    add: impl FnOnce(&mut PlotUi<'_>, &mut Recorder) -> R,
+) -> R {
+    let shown = plot.show(ui, |plot_ui| add(plot_ui, &mut recorder));
+    plot_save::offer(ui, &shown.response, name, &recorder.figure);
+    shown.inner
 }
 
 /// A plot's figure as it is drawn: each series is drawn and recorded, so that a plot
@@ -131,16 +193,36 @@ impl Recorder {
         self.figure.series.push(series);
     }
 
-    /// Draws and records a vertical line at `x` over `y_range` (the figure has no
-    /// unbounded lines: a segment where the data are).
-    pub fn vline(&mut self, plot_ui: &mut PlotUi<'_>, series: Series, x: f64, y_range: [f64; 2]) {
-        self.add(
-            plot_ui,
-            Series {
-                points: vec![[x, y_range[0]], [x, y_range[1]]],
-                ..series
-            },
+    /// Draws a dashed vertical line at `x` across the plot and records it as a dashed
+    /// segment over the y range recorded so far (a figure has no unbounded line: call it
+    /// after the data).
+    pub fn vline(&mut self, plot_ui: &mut PlotUi<'_>, name: impl Into<String>, rgb: Rgb, x: f64) {
+        let name = name.into();
+        let [y0, y1] = self.y_range();
+        plot_ui.vline(
+            VLine::new(name.clone(), plot_x(&self.figure, x))
+                .color(color(rgb))
+                .style(LineStyle::dashed_dense()),
         );
+        self.figure
+            .series
+            .push(Series::dashed(name, rgb, vec![[x, y0], [x, y1]]));
+    }
+
+    /// Draws a dashed horizontal line at `y` across the plot and records it as a dashed
+    /// segment over the x range recorded so far (call it after the data).
+    pub fn hline(&mut self, plot_ui: &mut PlotUi<'_>, name: impl Into<String>, rgb: Rgb, y: f64) {
+        let name = name.into();
+        let [x0, x1] = self.x_range();
+        let on_plot = if self.figure.y.log { y.log10() } else { y };
+        plot_ui.hline(
+            HLine::new(name.clone(), on_plot)
+                .color(color(rgb))
+                .style(LineStyle::dashed_dense()),
+        );
+        self.figure
+            .series
+            .push(Series::dashed(name, rgb, vec![[x0, y], [x1, y]]));
     }
 
     /// The y range of what has been recorded (for [`Self::vline`]), `[0, 1]` when empty.

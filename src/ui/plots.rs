@@ -3,19 +3,18 @@
 
 use egui::{Color32, Ui};
 use egui_plot::{
-    Corner, HLine, HoverPosition, Legend, Line, LineStyle, Plot, PlotBounds, PlotPoints, VLine,
+    Corner, HLine, HoverPosition, Legend, LineStyle, Plot, PlotBounds, PlotPoints, VLine,
 };
 
 use super::figure_plot;
 use super::plot_save;
-use super::widgets::{color, hover_parts, hover_text};
+use super::widgets::{hover_parts, hover_text};
 use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecLimits, SpeedReference};
 use crate::design::Design;
 pub use crate::export::figure::curves::ReferenceBand;
 use crate::export::figure::curves::{self, Ghost, StaticInputs};
 use crate::export::figure::model::Figure;
-use crate::palette::{self, Rgb};
-use crate::units::{m_s_to_mm_s, n_to_dan};
+use crate::palette::Rgb;
 
 /// A design pinned as a ghost overlay.
 #[derive(Clone, Debug)]
@@ -242,52 +241,6 @@ pub fn leakage_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64> {
 pub fn speed_gain_ui(ui: &mut Ui, p: &PlotInputs<'_>, height: f32) -> Option<f64> {
     let figure = with_static(p, curves::speed_gain);
     opening_figure_ui(ui, p, ("speed_gain", "mm/s", "speed gain"), &figure, height)
-}
-
-/// The reversibility limits (daN, `who` says for how many bodies), the zero-speed line
-/// and both branches of a load/speed diagram.
-pub(crate) fn load_speed_lines(
-    plot_ui: &mut egui_plot::PlotUi<'_>,
-    ls: &LoadSpeed,
-    (rev_ext, rev_ret): (f64, f64),
-    who: &str,
-) {
-    plot_ui.vline(
-        VLine::new(
-            format!("spec: reversibility ≥ {rev_ext:.0} daN ext ({who})"),
-            rev_ext,
-        )
-        .color(color(palette::EXTENSION).gamma_multiply(0.6))
-        .style(LineStyle::dashed_dense()),
-    );
-    plot_ui.vline(
-        VLine::new(
-            format!("spec: reversibility ≥ {rev_ret:.0} daN ret ({who})"),
-            -rev_ret,
-        )
-        .color(color(palette::RETRACTION).gamma_multiply(0.6))
-        .style(LineStyle::dashed_dense()),
-    );
-    plot_ui.hline(HLine::new("", 0.0).color(Color32::from_gray(110)));
-    let loads: Vec<f64> = ls.load_n.iter().map(|f| n_to_dan(*f)).collect();
-    for (name, speeds, rgb) in [
-        (
-            "extension, X = +x_max",
-            &ls.speed_extension_m_s,
-            palette::EXTENSION,
-        ),
-        (
-            "retraction, X = −x_max",
-            &ls.speed_retraction_m_s,
-            palette::RETRACTION,
-        ),
-    ] {
-        plot_ui.line(
-            Line::new(name, series(&loads, speeds.iter().map(|v| m_s_to_mm_s(*v))))
-                .color(color(rgb))
-                .width(2.0),
-        );
-    }
 }
 
 /// Load/speed diagram at full opening with the spec domain.

@@ -392,8 +392,10 @@ pub struct BodeInputs<'a> {
     pub measured: Option<&'a MeasuredBode>,
 }
 
-/// The template's band of one quantity over its frequencies, 120 points log-spaced.
-fn template_band(
+/// The template's band of one quantity over its frequencies (Hz), 120 points
+/// log-spaced: `(freqs, lower, upper)`.
+#[must_use]
+pub fn template_band(
     t: &Template,
     lower: fn(&Limits) -> f64,
     upper: fn(&Limits) -> f64,

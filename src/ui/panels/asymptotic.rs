@@ -4,12 +4,15 @@
 //! overlap alone with one edge's metrology, the grinding plan and its history.
 
 use egui::{Grid, RichText, Ui};
-use egui_plot::{Corner, Legend, Line, LineStyle, Plot, Points};
+use egui_plot::{Corner, Legend, Plot};
 
 use super::test_bench::{BenchAction, BenchPanel, BenchState, pct};
 use crate::analysis::bench::asymptotic::{AsymptoticFit, grind_plan};
 use crate::analysis::bench::measured::MeasuredData;
+use crate::export::figure::curves::OPENING_AXIS;
+use crate::export::figure::model::{Axis, Series};
 use crate::palette;
+use crate::ui::figure_plot::{Recorder, markers, show_recorded};
 use crate::ui::widgets::{ERROR, color};
 
 impl BenchPanel {
@@ -279,7 +282,7 @@ fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f6
     let x = m.opening_m(crate::units::mm_to_m(x_max_mm));
     let (lo_ramp, hi_ramp) = (f.x11_m.min(f.x21_m), f.x12_m.max(f.x22_m));
     let margin = (hi_ramp - lo_ramp).max(1e-6);
-    Plot::new("asymptotes")
+    let plot = Plot::new("asymptotes")
         .height(height)
         .default_x_bounds(
             pct(lo_ramp - margin, x_max_mm),
@@ -288,52 +291,57 @@ fn asymptote_plot(ui: &mut Ui, m: &MeasuredData, f: &AsymptoticFit, x_max_mm: f6
         .x_axis_label("spool opening X [% of x_max]")
         .y_axis_label("pressure [bar]")
         .legend(Legend::default().position(Corner::RightBottom))
-        .allow_scroll(false)
-        .show(ui, |p| {
-            for (name, values, rgb) in [
-                ("P1 measured", m.p1_pa.as_ref(), palette::P1),
-                ("P2 measured", m.p2_pa.as_ref(), palette::P2),
-            ] {
-                if let Some(v) = values {
-                    let pts: Vec<[f64; 2]> = x
-                        .iter()
-                        .zip(v)
-                        .map(|(x, v)| [pct(*x, x_max_mm), crate::units::pa_to_bar(*v)])
-                        .collect();
-                    p.points(Points::new(name, pts).color(color(rgb)).radius(2.0));
-                }
-            }
-            let lo = x.first().copied().unwrap_or(0.0);
-            let hi = x.last().copied().unwrap_or(0.0);
-            let line = |g: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
-                let xs = [lo, f.x11_m, f.x12_m, f.x21_m, f.x22_m, hi];
-                let mut xs: Vec<f64> = xs
+        .allow_scroll(false);
+    let recorder = Recorder::new(
+        "Asymptotic method: pressure gain and its asymptotes",
+        Axis::linear(OPENING_AXIS),
+        Axis::linear("pressure [bar]"),
+    );
+    show_recorded(ui, plot, recorder, "asymptotes", |p, rec| {
+        for (name, values, rgb) in [
+            ("P1 measured", m.p1_pa.as_ref(), palette::P1),
+            ("P2 measured", m.p2_pa.as_ref(), palette::P2),
+        ] {
+            if let Some(v) = values {
+                let pts: Vec<[f64; 2]> = x
                     .iter()
-                    .copied()
-                    .filter(|v| *v >= lo && *v <= hi)
+                    .zip(v)
+                    .map(|(x, v)| [pct(*x, x_max_mm), crate::units::pa_to_bar(*v)])
                     .collect();
-                xs.sort_by(f64::total_cmp);
-                xs.iter()
-                    .map(|x| [pct(*x, x_max_mm), crate::units::pa_to_bar(g(*x))])
-                    .collect()
-            };
-            p.line(
-                Line::new("P1 asymptotes", line(&|x| f.p1_at(x)))
-                    .color(color(palette::P1))
-                    .style(LineStyle::dashed_dense()),
-            );
-            p.line(
-                Line::new("P2 asymptotes", line(&|x| f.p2_at(x)))
-                    .color(color(palette::P2))
-                    .style(LineStyle::dashed_dense()),
-            );
-            p.points(
-                Points::new(
-                    "hydraulic null",
-                    vec![[pct(f.x_eq_m, x_max_mm), crate::units::pa_to_bar(f.p_eq_pa)]],
-                )
-                .color(color(palette::DP))
-                .radius(5.0),
-            );
-        });
+                rec.add(p, markers(name, rgb, pts, 2.0, true));
+            }
+        }
+        let lo = x.first().copied().unwrap_or(0.0);
+        let hi = x.last().copied().unwrap_or(0.0);
+        let line = |g: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
+            let xs = [lo, f.x11_m, f.x12_m, f.x21_m, f.x22_m, hi];
+            let mut xs: Vec<f64> = xs
+                .iter()
+                .copied()
+                .filter(|v| *v >= lo && *v <= hi)
+                .collect();
+            xs.sort_by(f64::total_cmp);
+            xs.iter()
+                .map(|x| [pct(*x, x_max_mm), crate::units::pa_to_bar(g(*x))])
+                .collect()
+        };
+        rec.add(
+            p,
+            Series::dashed("P1 asymptotes", palette::P1, line(&|x| f.p1_at(x))),
+        );
+        rec.add(
+            p,
+            Series::dashed("P2 asymptotes", palette::P2, line(&|x| f.p2_at(x))),
+        );
+        rec.add(
+            p,
+            markers(
+                "hydraulic null",
+                palette::DP,
+                vec![[pct(f.x_eq_m, x_max_mm), crate::units::pa_to_bar(f.p_eq_pa)]],
+                5.0,
+                true,
+            ),
+        );
+    });
 }

@@ -86,30 +86,6 @@ pub(crate) fn bode_plot(
         })
 }
 
-pub(crate) fn band(
-    template: &Template,
-    lower: fn(&crate::analysis::dynamics::templates::Limits) -> f64,
-    upper: fn(&crate::analysis::dynamics::templates::Limits) -> f64,
-) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let (f0, f1) = (
-        template.points[0].freq_hz,
-        template.points[template.points.len() - 1].freq_hz,
-    );
-    let n = 120;
-    let mut xs = Vec::with_capacity(n);
-    let mut lo = Vec::with_capacity(n);
-    let mut hi = Vec::with_capacity(n);
-    for k in 0..n {
-        let f = f0 * (f1 / f0).powf(k as f64 / (n - 1) as f64);
-        if let Some(l) = template.limits_at(f.clamp(f0, f1)) {
-            xs.push(f.log10());
-            lo.push(lower(&l));
-            hi.push(upper(&l));
-        }
-    }
-    (xs, lo, hi)
-}
-
 /// What the Bode view reads.
 pub struct BodeInputs<'a> {
     /// The design's name (legends, the saved figure's title).

@@ -4,14 +4,16 @@
 //! radius and the clearance (SPEC §18.1), whose σ_e the campaign can take.
 
 use egui::{RichText, Ui};
-use egui_plot::{Corner, HoverPosition, Legend, Line, LineStyle, Plot, PlotPoints};
+use egui_plot::{Corner, HoverPosition, Legend, Plot};
 
 use crate::analysis::bench::campaign::{ASSUMPTIONS, Campaign, CampaignOptions, SigmaESource};
 use crate::analysis::bench::sensitivity::{SIGMA_E_DRAWS, Sensitivity};
 use crate::design::Design;
+use crate::export::figure::model::{Axis, Series};
 use crate::palette;
+use crate::ui::figure_plot::{Recorder, line_of_width, show_recorded};
 use crate::ui::tools::test_bench::{CampaignRunError, SensitivityRunError};
-use crate::ui::widgets::{ERROR, color, hover_parts};
+use crate::ui::widgets::{ERROR, hover_parts};
 
 /// The tolerances the window's sensitivity study samples σ_e from.
 pub const WINDOW_TOLERANCES: &str = "the shipped tolerances";
@@ -225,7 +227,7 @@ impl CampaignForm {
 /// dashed), with hover readouts.
 fn sensitivity_plot(ui: &mut Ui, s: &Sensitivity, height: f32) {
     let n = s.clearances_um.len();
-    Plot::new("grinding-sensitivity")
+    let plot = Plot::new("grinding-sensitivity")
         .height(height)
         .x_axis_label("edge radius r, all four edges [µm]")
         .y_axis_label("estimate − true apparent sum [µm]")
@@ -234,31 +236,36 @@ fn sensitivity_plot(ui: &mut Ui, s: &Sensitivity, height: f32) {
         .label_formatter(|pos: &HoverPosition<'_>| {
             let (name, q) = hover_parts(pos);
             Some(format!("{name}\nr {:.1} µm\nerror {:.2} µm", q.x, q.y))
-        })
-        .show(ui, |p| {
-            for (k, c) in s.clearances_um.iter().enumerate() {
-                let points = s.at_clearance(*c);
-                let rgb = color(palette::ramp(k, n));
-                let design = if (c - s.calibration_clearance_um).abs() < 1e-9 {
-                    " (the design's)"
-                } else {
-                    ""
-                };
-                for (pair, name) in [(0, "a+b"), (1, "c+d")] {
-                    let pts: PlotPoints = points
-                        .iter()
-                        .map(|q| [q.radius_um, q.error_um[pair]])
-                        .collect();
-                    let line =
-                        Line::new(format!("{name}, clearance {c:.1} µm{design}"), pts).color(rgb);
-                    p.line(if pair == 1 {
-                        line.style(LineStyle::dashed_dense())
-                    } else {
-                        line
-                    });
-                }
-            }
         });
+    let recorder = Recorder::new(
+        "Grinding: the asymptotic estimate's error against the edge radius",
+        Axis::linear("edge radius r, all four edges [µm]"),
+        Axis::linear("estimate − true apparent sum [µm]"),
+    );
+    show_recorded(ui, plot, recorder, "sensitivity", |p, rec| {
+        for (k, c) in s.clearances_um.iter().enumerate() {
+            let points = s.at_clearance(*c);
+            let rgb = palette::ramp(k, n);
+            let design = if (c - s.calibration_clearance_um).abs() < 1e-9 {
+                " (the design's)"
+            } else {
+                ""
+            };
+            for (pair, name) in [(0, "a+b"), (1, "c+d")] {
+                let pts: Vec<[f64; 2]> = points
+                    .iter()
+                    .map(|q| [q.radius_um, q.error_um[pair]])
+                    .collect();
+                let name = format!("{name}, clearance {c:.1} µm{design}");
+                let series = if pair == 1 {
+                    Series::dashed(name, rgb, pts)
+                } else {
+                    line_of_width(name, rgb, pts, 1.5)
+                };
+                rec.add(p, series);
+            }
+        }
+    });
 }
 
 fn field(
@@ -291,19 +298,27 @@ fn result_ui(ui: &mut Ui, c: &Campaign, height: f32) {
         c.best.margin_um, c.best.tests_per_valve_mean, c.best.scrap_pct, c.best.cost_tests, c.options.scrap_cost_tests
     ));
     ui.weak(format!("assumptions: {ASSUMPTIONS}"));
-    let tests: PlotPoints = c
+    let tests: Vec<[f64; 2]> = c
         .sweep
         .iter()
         .map(|p| [p.margin_um, p.tests_per_valve_mean])
         .collect();
-    let scrap: PlotPoints = c.sweep.iter().map(|p| [p.margin_um, p.scrap_pct]).collect();
-    Plot::new("campaign-sweep")
+    let scrap: Vec<[f64; 2]> = c.sweep.iter().map(|p| [p.margin_um, p.scrap_pct]).collect();
+    let plot = Plot::new("campaign-sweep")
         .height((height * 0.25).max(140.0))
         .legend(Legend::default().position(egui_plot::Corner::LeftTop))
         .x_axis_label("safety margin m [µm]")
-        .y_axis_label("tests per valve · scrap [%]")
-        .show(ui, |p| {
-            p.line(Line::new("tests per valve (mean)", tests).color(color(palette::FLOW)));
-            p.line(Line::new("scrap [%]", scrap).color(color(palette::LEAKAGE)));
-        });
+        .y_axis_label("tests per valve · scrap [%]");
+    let recorder = Recorder::new(
+        "Grinding campaign: tests per valve and scrap against the margin",
+        Axis::linear("safety margin m [µm]"),
+        Axis::linear("tests per valve · scrap [%]"),
+    );
+    show_recorded(ui, plot, recorder, "campaign", |p, rec| {
+        rec.add(
+            p,
+            line_of_width("tests per valve (mean)", palette::FLOW, tests, 1.5),
+        );
+        rec.add(p, line_of_width("scrap [%]", palette::LEAKAGE, scrap, 1.5));
+    });
 }

@@ -6,12 +6,15 @@
 
 use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
-use egui_plot::{Legend, Line, Plot};
+use egui_plot::{Legend, Plot};
 
 use crate::export::compare::CompareReport;
+use crate::export::figure::curves::OPENING_AXIS;
+use crate::export::figure::model::Axis;
 use crate::palette;
 use crate::ui::app::{Command, Store};
-use crate::ui::widgets::{ERROR, color, run_or_cancel};
+use crate::ui::figure_plot::{Recorder, line_of_width, show_recorded};
+use crate::ui::widgets::{ERROR, run_or_cancel};
 use crate::units::format_sig;
 
 pub use crate::ui::tools::compare::{CompareInputs, CompareState, CompareView, CompareWith};
@@ -203,32 +206,57 @@ fn figure_row(ui: &mut Ui, label: &str, a: Option<f64>, b: Option<f64>, unit: &s
 fn speed_plots_ui(ui: &mut Ui, view: &CompareView, plot_height_pt: f32) {
     let r = &view.report;
     ui.columns(2, |cols| {
-        Plot::new("compare_speeds")
+        let plot = Plot::new("compare_speeds")
             .height(plot_height_pt)
             .legend(Legend::default())
-            .x_axis_label("spool opening X [% of x_max]")
-            .y_axis_label("jack speed v [mm/s]")
-            .show(&mut cols[0], |p| {
-                p.line(
-                    Line::new(format!("A: {}", r.a.design), view.speeds[0].clone())
-                        .color(color(palette::REFERENCE)),
-                );
-                p.line(
-                    Line::new(format!("B: {}", r.b.design), view.speeds[1].clone())
-                        .color(color(palette::SPEED)),
-                );
-            });
-        Plot::new("compare_speed_difference")
+            .x_axis_label(OPENING_AXIS)
+            .y_axis_label("jack speed v [mm/s]");
+        let recorder = Recorder::new(
+            format!("Speed gain: A {} and B {}", r.a.design, r.b.design),
+            Axis::linear(OPENING_AXIS),
+            Axis::linear("jack speed v [mm/s]"),
+        );
+        show_recorded(&mut cols[0], plot, recorder, "A and B", |p, rec| {
+            rec.add(
+                p,
+                line_of_width(
+                    format!("A: {}", r.a.design),
+                    palette::REFERENCE,
+                    view.speeds[0].clone(),
+                    1.5,
+                ),
+            );
+            rec.add(
+                p,
+                line_of_width(
+                    format!("B: {}", r.b.design),
+                    palette::SPEED,
+                    view.speeds[1].clone(),
+                    1.5,
+                ),
+            );
+        });
+        let plot = Plot::new("compare_speed_difference")
             .height(plot_height_pt)
             .legend(Legend::default())
-            .x_axis_label("spool opening X [% of x_max]")
-            .y_axis_label("B − A [mm/s]")
-            .show(&mut cols[1], |p| {
-                p.line(
-                    Line::new("speed gain B − A", view.speed_difference.clone())
-                        .color(color(palette::DP)),
-                );
-            });
+            .x_axis_label(OPENING_AXIS)
+            .y_axis_label("B − A [mm/s]");
+        let recorder = Recorder::new(
+            format!("Speed gain B − A: {} − {}", r.b.design, r.a.design),
+            Axis::linear(OPENING_AXIS),
+            Axis::linear("B − A [mm/s]"),
+        );
+        show_recorded(&mut cols[1], plot, recorder, "B − A", |p, rec| {
+            rec.add(
+                p,
+                line_of_width(
+                    "speed gain B − A",
+                    palette::DP,
+                    view.speed_difference.clone(),
+                    1.5,
+                ),
+            );
+        });
     });
 }
 

@@ -2,15 +2,18 @@
 //! against the small base, the Bodes of the two rules' picks inside the templates.
 
 use egui::Ui;
-use egui_plot::{Corner, FilledArea, HLine, HoverPosition, Legend, Line, LineStyle, Plot, Points};
+use egui_plot::{Corner, HoverPosition, Legend, Plot};
 
 use crate::analysis::SpeedReference;
 use crate::analysis::base_study::{BaseRow, BaseStudy};
 use crate::analysis::dynamics::bode::BodePoint;
 use crate::analysis::dynamics::templates::{Limits, Template};
+use crate::export::figure::curves::{OPENING_AXIS, template_band};
+use crate::export::figure::model::{Axis, Series};
 use crate::palette;
-use crate::ui::plots::{opening_plot, series};
-use crate::ui::widgets::{color, hover_parts};
+use crate::ui::figure_plot::{Recorder, line_of_width, markers, show_recorded, zip};
+use crate::ui::plots::opening_plot;
+use crate::ui::widgets::hover_parts;
 use crate::units::m_s_to_mm_s;
 
 /// The control pick's colour.
@@ -112,24 +115,31 @@ pub fn family_ui(
     let n = study.rows.len();
     let first = study.rows.first().map_or(0.0, |r| r.small_base_mm);
     let last = study.rows.last().map_or(0.0, |r| r.small_base_mm);
-    opening_plot(
+    let plot = opening_plot(
         "sweep_family",
         "jack speed v [mm/s]",
         "mm/s",
         x_max_mm,
         height,
-    )
-    .show(ui, |plot_ui| {
-        plot_ui.line(
-            Line::new(
+    );
+    let recorder = Recorder::new(
+        "Base study: speed gain of every base",
+        Axis::linear(OPENING_AXIS),
+        Axis::linear("jack speed v [mm/s]"),
+    );
+    show_recorded(ui, plot, recorder, "speed gains", |plot_ui, rec| {
+        let speeds: Vec<f64> = reference
+            .speed_m_s
+            .iter()
+            .map(|v| m_s_to_mm_s(*v))
+            .collect();
+        rec.add(
+            plot_ui,
+            Series::dashed(
                 format!("reference: {}", reference.name),
-                series(
-                    &reference.opening_pct,
-                    reference.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)),
-                ),
-            )
-            .color(color(palette::REFERENCE))
-            .style(LineStyle::dashed_dense()),
+                palette::REFERENCE,
+                zip(&reference.opening_pct, &speeds),
+            ),
         );
         for (k, row) in study.rows.iter().enumerate() {
             // The other bases share one legend entry (a ramp from the smallest, blue, to
@@ -144,13 +154,9 @@ pub fn family_ui(
                     1.2,
                 ),
             };
-            plot_ui.line(
-                Line::new(
-                    name,
-                    series(&row.opening_pct, row.speed_mm_s.iter().copied()),
-                )
-                .color(color(rgb))
-                .width(width),
+            rec.add(
+                plot_ui,
+                line_of_width(name, rgb, zip(&row.opening_pct, &row.speed_mm_s), width),
             );
         }
     });
@@ -176,7 +182,7 @@ pub fn criterion_ui(ui: &mut Ui, study: &BaseStudy, criterion: Criterion, height
         .filter_map(|r| criterion.of(r).map(|v| [r.small_base_mm, v]))
         .collect();
     let unit = criterion.unit();
-    Plot::new("sweep_criterion")
+    let plot = Plot::new("sweep_criterion")
         .height(height)
         .x_axis_label("small base a [mm]")
         .y_axis_label(criterion.label())
@@ -185,53 +191,56 @@ pub fn criterion_ui(ui: &mut Ui, study: &BaseStudy, criterion: Criterion, height
         .label_formatter(move |pos: &HoverPosition<'_>| {
             let (name, q) = hover_parts(pos);
             Some(format!("{name}\na = {:.3} mm\n{:.3} {unit}", q.x, q.y))
-        })
-        .show(ui, |plot_ui| {
-            if criterion == Criterion::WorstDv {
-                plot_ui.hline(
-                    HLine::new(
-                        format!("mixability limit {} mm/s", study.dv_limit_mm_s),
-                        study.dv_limit_mm_s,
-                    )
-                    .color(color(palette::FAIL).gamma_multiply(0.6))
-                    .style(LineStyle::dashed_dense()),
-                );
-                let band = study.dv_limit_mm_s - study.dv_margin_mm_s;
-                plot_ui.hline(
-                    HLine::new(format!("control band {band} mm/s (limit − margin)"), band)
-                        .color(color(CONTROL).gamma_multiply(0.6))
-                        .style(LineStyle::dashed_loose()),
-                );
-            }
-            plot_ui.line(
-                Line::new(criterion.label(), points.clone())
-                    .color(color(palette::SPEED))
-                    .width(2.0),
-            );
-            plot_ui.points(
-                Points::new(criterion.label(), points)
-                    .color(color(palette::SPEED))
-                    .radius(2.5),
-            );
-            for (pick, name, rgb) in [
-                (&study.control, "control pick", CONTROL),
-                (&study.mixability, "mixability pick", MIXABILITY),
-            ] {
-                if let Some(r) = pick.row.map(|k| &study.rows[k])
-                    && let Some(v) = criterion.of(r)
-                {
-                    plot_ui.points(
-                        Points::new(
-                            format!("{name}: a = {:.3} mm", r.small_base_mm),
-                            vec![[r.small_base_mm, v]],
-                        )
-                        .color(color(rgb))
-                        .radius(6.0)
-                        .shape(egui_plot::MarkerShape::Diamond),
-                    );
-                }
-            }
         });
+    let recorder = Recorder::new(
+        format!("Base study: {}", criterion.label()),
+        Axis::linear("small base a [mm]"),
+        Axis::linear(criterion.label()),
+    );
+    show_recorded(ui, plot, recorder, "criterion", |plot_ui, rec| {
+        rec.add(
+            plot_ui,
+            Series::line(criterion.label(), palette::SPEED, points.clone()),
+        );
+        rec.add(
+            plot_ui,
+            markers(criterion.label(), palette::SPEED, points, 2.5, true),
+        );
+        for (pick, name, rgb) in [
+            (&study.control, "control pick", CONTROL),
+            (&study.mixability, "mixability pick", MIXABILITY),
+        ] {
+            if let Some(r) = pick.row.map(|k| &study.rows[k])
+                && let Some(v) = criterion.of(r)
+            {
+                rec.add(
+                    plot_ui,
+                    markers(
+                        format!("{name}: a = {:.3} mm", r.small_base_mm),
+                        rgb,
+                        vec![[r.small_base_mm, v]],
+                        6.0,
+                        true,
+                    ),
+                );
+            }
+        }
+        if criterion == Criterion::WorstDv {
+            rec.hline(
+                plot_ui,
+                format!("mixability limit {} mm/s", study.dv_limit_mm_s),
+                palette::FAIL,
+                study.dv_limit_mm_s,
+            );
+            let band = study.dv_limit_mm_s - study.dv_margin_mm_s;
+            rec.hline(
+                plot_ui,
+                format!("control band {band} mm/s (limit − margin)"),
+                CONTROL,
+                band,
+            );
+        }
+    });
 }
 
 /// One Bode plot: its id, axis title, unit, the value of a point and the band's edges.
@@ -294,18 +303,27 @@ pub fn picks_bode_ui(ui: &mut Ui, study: &BaseStudy, template: &Template, height
     ];
     ui.columns(2, |columns| {
         for ((id, label, unit, value, lower, upper), ui) in views.into_iter().zip(columns) {
-            super::bode::bode_plot(id, label, unit, height).show(ui, |plot_ui| {
-                let (xs, lo, hi) = super::bode::band(template, lower, upper);
-                plot_ui.add(
-                    FilledArea::new(band_name.clone(), &xs, &lo, &hi)
-                        .fill_color(color(palette::BAND).gamma_multiply(0.2)),
+            let plot = super::bode::bode_plot(id, label, unit, height);
+            let recorder = Recorder::new(
+                format!("Base study: the picks' Bode {}", &id["sweep_bode_".len()..]),
+                Axis::log("frequency [Hz] (log)"),
+                Axis::linear(label),
+            );
+            let name = if id == "sweep_bode_gain" {
+                "picks' gain"
+            } else {
+                "picks' phase"
+            };
+            show_recorded(ui, plot, recorder, name, |plot_ui, rec| {
+                let (xs, lo, hi) = template_band(template, lower, upper);
+                rec.add(
+                    plot_ui,
+                    Series::band(band_name.clone(), palette::BAND, &xs, &lo, &hi),
                 );
                 for (name, rgb, points) in &picks {
-                    let line: Vec<[f64; 2]> = points
-                        .iter()
-                        .map(|q| [q.freq_hz.log10(), value(q)])
-                        .collect();
-                    plot_ui.line(Line::new(name.clone(), line).color(color(*rgb)).width(2.0));
+                    let line: Vec<[f64; 2]> =
+                        points.iter().map(|q| [q.freq_hz, value(q)]).collect();
+                    rec.add(plot_ui, Series::line(name.clone(), *rgb, line));
                 }
             });
         }

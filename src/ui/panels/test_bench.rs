@@ -5,12 +5,15 @@
 use crate::analysis::bench::accuracy::BenchAccuracy;
 use crate::ui::tools::Tools;
 use egui::{Grid, RichText, Ui};
-use egui_plot::{Corner, Legend, Plot, Points};
+use egui_plot::{Corner, Legend, Plot};
 
 use crate::analysis::bench::fit::{FitParam, FitResult};
 use crate::design::Design;
+use crate::export::figure::curves::OPENING_AXIS;
+use crate::export::figure::model::Axis;
 use crate::palette;
-use crate::ui::widgets::{ERROR, WARNING, color};
+use crate::ui::figure_plot::{Recorder, markers, show_recorded};
+use crate::ui::widgets::{ERROR, WARNING};
 
 pub use crate::ui::tools::test_bench::{BenchAction, BenchState, GrindStep};
 
@@ -303,20 +306,30 @@ pub(super) fn pct(x_m: f64, x_max_mm: f64) -> f64 {
 }
 
 fn residual_plot(ui: &mut Ui, r: &FitResult, x_max_mm: f64, height: f32) {
-    Plot::new("fit-residuals")
+    let plot = Plot::new("fit-residuals")
         .height(height)
-        .x_axis_label("spool opening X [% of x_max]")
+        .x_axis_label(OPENING_AXIS)
         .y_axis_label("residual, model − measured [% FS]")
         .legend(Legend::default().position(Corner::LeftTop))
-        .allow_scroll(false)
-        .show(ui, |p| {
-            for (k, (q, pts)) in r.residuals.iter().enumerate() {
-                let pts: Vec<[f64; 2]> = pts.iter().map(|(x, v)| [pct(*x, x_max_mm), *v]).collect();
-                p.points(
-                    Points::new(format!("{} after the fit", q.label()), pts)
-                        .color(color(palette::ramp(k, r.residuals.len())))
-                        .radius(2.0),
-                );
-            }
-        });
+        .allow_scroll(false);
+    let recorder = Recorder::new(
+        "Model update: residuals after the fit",
+        Axis::linear(OPENING_AXIS),
+        Axis::linear("residual, model − measured [% FS]"),
+    );
+    show_recorded(ui, plot, recorder, "residuals", |p, rec| {
+        for (k, (q, pts)) in r.residuals.iter().enumerate() {
+            let pts: Vec<[f64; 2]> = pts.iter().map(|(x, v)| [pct(*x, x_max_mm), *v]).collect();
+            rec.add(
+                p,
+                markers(
+                    format!("{} after the fit", q.label()),
+                    palette::ramp(k, r.residuals.len()),
+                    pts,
+                    2.0,
+                    true,
+                ),
+            );
+        }
+    });
 }
