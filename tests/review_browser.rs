@@ -153,9 +153,10 @@ fn run(args: &[&str]) -> String {
     String::from_utf8(o.stdout).unwrap()
 }
 
-/// The byte offsets and texts of the references in `html` that point outside it: the
-/// values of `src=`, `href=` (`xlink:href=` too), `srcset=`, `url(` and `@import`, and
-/// the `<link>` and `<script src>` tags, unless the value starts with `data:` or `#`.
+/// The references in `html` that point outside it (each as its byte offset and text):
+/// the values of the attributes `src`, `href` (`xlink:href` too) and `srcset`, of `url(`
+/// and `@import`, and the `<link>` and `<script src>` tags, unless the value starts with
+/// `data:` or `#`. Case and spaces around `=` do not matter.
 fn external_references(html: &str) -> Vec<String> {
     let lower = html.to_ascii_lowercase();
     let bytes = lower.as_bytes();
@@ -172,14 +173,25 @@ fn external_references(html: &str) -> Vec<String> {
         format!("at byte {at}: {}", &html[at..end])
     };
     let mut found = Vec::new();
-    for needle in ["src=", "href=", "srcset=", "url(", "@import"] {
-        for (at, _) in lower.match_indices(needle) {
-            // An attribute starts a word (`data-src=` is no reference).
-            let word_start =
-                at == 0 || !(bytes[at - 1].is_ascii_alphanumeric() || bytes[at - 1] == b'-');
-            if needle.ends_with('=') && !word_start {
+    for name in ["src", "href", "srcset"] {
+        for (at, _) in lower.match_indices(name) {
+            // An attribute's name is a whole word (`data-src`, `srcset` for `src`: not
+            // this one), then `=`.
+            let before = at.checked_sub(1).map(|k| bytes[k]);
+            if before.is_some_and(|b| b.is_ascii_alphanumeric() || b == b'-') {
                 continue;
             }
+            let rest = &lower[at + name.len()..];
+            let Some(value) = rest.trim_start().strip_prefix('=') else {
+                continue;
+            };
+            if !allowed(lower.len() - value.len()) {
+                found.push(snippet(at));
+            }
+        }
+    }
+    for needle in ["url(", "@import"] {
+        for (at, _) in lower.match_indices(needle) {
             if !allowed(at + needle.len()) {
                 found.push(snippet(at));
             }
@@ -367,6 +379,11 @@ fn the_review_renders_offline_in_chromium_with_reports_verdicts() {
     let html = std::fs::read_to_string(&page).unwrap();
     let external = external_references(&html);
     assert!(external.is_empty(), "external references:\n{external:#?}");
+    // SPEC §19: the document runs no script (the checker is added to a copy).
+    assert!(
+        !html.to_ascii_lowercase().contains("<script"),
+        "a <script> in the review"
+    );
 
     let rendered = render(&chromium, &page);
     let wrong = problems(&rendered);
@@ -449,11 +466,11 @@ fn the_reference_finder_finds_planted_references_and_nothing_else() {
     let planted = "<img src=\"http://a/x.png\"><use xlink:href='http://b/s.svg#s'/>\
                    <div style=\"background:url( 'http://c/y.png')\"></div>\
                    <style>@import \"d.css\";</style><LINK REL=stylesheet HREF=e.css>\
-                   <script src=f.js></script><link rel=preload>";
+                   <script src=f.js></script><link rel=preload><img alt=x SRC = \"g.png\">";
     let found = external_references(planted);
-    assert_eq!(found.len(), 7, "{found:#?}");
+    assert_eq!(found.len(), 8, "{found:#?}");
     for needle in [
-        "http://a", "http://b", "http://c", "d.css", "e.css", "f.js", "preload",
+        "http://a", "http://b", "http://c", "d.css", "e.css", "f.js", "preload", "g.png",
     ] {
         assert!(
             found.iter().any(|f| f.contains(needle)),
@@ -462,7 +479,7 @@ fn the_reference_finder_finds_planted_references_and_nothing_else() {
     }
     let decoys = "<svg xmlns=\"http://www.w3.org/2000/svg\"><use href=\"#marker\"/>\
                   <rect fill=\"url(#grad)\"/></svg><img src=\"data:image/png;base64,AAAA\">\
-                  <a href='#sheet'>sheet</a><i data-src=\"x\">a src of truth</i>\
+                  <a href='#sheet'>sheet</a><i data-src=\"x\">a src of truth, srcs, href</i>\
                   <link rel=icon href=\"data:,\">";
     assert_eq!(external_references(decoys), Vec::<String>::new());
 }
