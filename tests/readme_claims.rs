@@ -263,6 +263,77 @@ fn file_export_curves_writes_the_curves_command_columns() {
 }
 
 #[test]
+fn file_export_review_writes_the_windows_design_review() {
+    // README: File → Export review…
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().to_path_buf();
+    let mut h = common::harness_with(move |app| {
+        app.dialogs.last_folder = Some(folder);
+        app.set_tab(valve_designer::ui::Tab::Bode);
+    });
+    assert!(
+        h.state().closed_loop_result().is_some(),
+        "the closed loop ran"
+    );
+    // A recording first: the review names it.
+    menu(&mut h, &["Recording", "Export design to Rerun (.rrd)…"]);
+    save_file(&mut h, "Export design recording");
+    menu(&mut h, &["File", "Export review…"]);
+    save_file(&mut h, "Export design review");
+    let status = h.state().status.clone().expect("a status line");
+    assert!(!status.error, "{}", status.text);
+    assert!(
+        status.text.starts_with("wrote the review"),
+        "{}",
+        status.text
+    );
+    let html = std::fs::read_to_string(dir.path().join("Trapezoid_a_0.8_mm-review.html"))
+        .or_else(|_| {
+            let found = std::fs::read_dir(dir.path())
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .find(|p| p.extension().is_some_and(|e| e == "html"))
+                .expect("an .html file");
+            std::fs::read_to_string(found)
+        })
+        .unwrap();
+    for id in [
+        "fig-flow",
+        "fig-pressure",
+        "fig-leakage",
+        "fig-speed-gain",
+        "fig-load-speed",
+        "fig-bode-gain",
+        "fig-bode-phase",
+        "fig-small-amplitude",
+        "fig-slot",
+    ] {
+        assert!(
+            html.contains(&format!("id=\"{id}\"")),
+            "{id} is in the review"
+        );
+    }
+    assert!(html.contains(".rrd"), "the recording's file name");
+    // Each sheet row of the review carries the window's verdict for that item.
+    let items = &h.state().store.spec_items;
+    assert!(!items.is_empty());
+    for item in items {
+        let pass = match item.verdict.passed() {
+            Some(true) => "true",
+            Some(false) => "false",
+            None => "null",
+        };
+        let row = format!(
+            "data-id=\"{}\" data-status=\"{}\" data-pass=\"{pass}\"",
+            item.id,
+            item.verdict.badge()
+        );
+        assert!(html.contains(&row), "{row}");
+    }
+    assert_eq!(html.matches("<tr class=\"item\"").count(), items.len());
+}
+
+#[test]
 fn file_dialogs_choose_the_system_picker_or_the_in_window_dialog() {
     // README: File → File dialogs
     let mut h = common::harness();

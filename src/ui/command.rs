@@ -86,6 +86,8 @@ pub enum Command {
     TemplateLowerFromMeasured,
     /// Export the current design as a Rerun recording through a dialog.
     ExportRrd,
+    /// Export the design review (one HTML file, SPEC §19) through a dialog.
+    ExportReview,
     /// Save a plot as PNG or SVG through a dialog (SPEC §19).
     SavePlot(Box<crate::ui::plot_save::PlotSave>),
     /// Start or stop recording the session.

@@ -66,6 +66,8 @@ pub enum Purpose {
     SavePlotPng,
     /// Save a plot as SVG (SPEC §19).
     SavePlotSvg,
+    /// Export the design review (SPEC §19).
+    ExportReview,
 }
 
 impl Purpose {
@@ -98,6 +100,7 @@ impl Purpose {
             Self::ServoSpeedsCsv => ("Servo-bench speeds", false, "CSV", &["csv"]),
             Self::ServoResponseCsv => ("Servo-bench time response", false, "CSV", &["csv"]),
             Self::SavePlotPng => ("Save plot as PNG", true, "PNG image", &["png"]),
+            Self::ExportReview => ("Export design review", true, "HTML document", &["html"]),
             Self::SavePlotSvg => ("Save plot as SVG", true, "SVG image", &["svg"]),
         }
     }

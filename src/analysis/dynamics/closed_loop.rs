@@ -178,13 +178,23 @@ pub fn small_amplitude_trace(
     servo: &Servo,
     options: &ClosedLoopOptions,
 ) -> Result<bode::TimeResponse, BodeError> {
-    let model = build_model(servo, options.model, options.dynamics)?;
+    small_amplitude_trace_with_model(&build_model(servo, options.model, options.dynamics)?, options)
+}
+
+/// [`small_amplitude_trace`] on a model already built.
+///
+/// # Errors
+/// [`BodeError::Run`] when the run fails.
+pub fn small_amplitude_trace_with_model(
+    model: &ClosedLoop,
+    options: &ClosedLoopOptions,
+) -> Result<bode::TimeResponse, BodeError> {
     let freq_hz = options.small_amplitude_freq_hz;
     let input = crate::model::input::Input::Sine {
         amplitude_m: options.small_amplitude_pp_m / 2.0,
         freq_hz,
     };
-    bode::time_response(&model, &input, 4.0 / freq_hz, 600)
+    bode::time_response(model, &input, 4.0 / freq_hz, 600)
         .map_err(|cause| BodeError::Run { freq_hz, cause })
 }
 
@@ -232,6 +242,8 @@ pub struct ClosedLoopOutput {
     pub amplitude_sweep: Vec<(f64, Vec<BodePoint>)>,
     /// Time response.
     pub time: Option<bode::TimeResponse>,
+    /// The small-amplitude test's time response (the review's figure, SPEC §19).
+    pub small_amplitude: Option<bode::TimeResponse>,
 }
 
 /// Runs the study: time response, main sweep (each point reported to `on_point` as it
@@ -287,5 +299,6 @@ pub fn closed_loop_study_with_model(
         main,
         amplitude_sweep: sweep,
         time: Some(time),
+        small_amplitude: Some(small_amplitude_trace_with_model(model, o)?),
     })
 }

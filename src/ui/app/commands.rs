@@ -72,6 +72,9 @@ impl DesignerApp {
             Command::SelectStabilityRun(k) => self.tools.stability_run = k,
             Command::ShowCorners(shown) => self.show_corners(shown),
             Command::ExportRrd => self.ask_file(Purpose::ExportRrd, Some(format!("{stem}.rrd"))),
+            Command::ExportReview => {
+                self.ask_file(Purpose::ExportReview, Some(format!("{stem}-review.html")));
+            }
             Command::SavePlot(save) => self.ask_save_plot(*save),
             Command::ToggleRecording => self.toggle_recording(),
             Command::SaveSession => self.ask_save_session(),
@@ -385,6 +388,7 @@ impl DesignerApp {
                 self.start_compare(crate::ui::panels::compare::CompareWith::File(path.into()));
             }
             Purpose::ExportRrd => self.export_rrd(path),
+            Purpose::ExportReview => self.export_review(path),
             Purpose::SavePlotPng | Purpose::SavePlotSvg => self.save_plot(path),
             Purpose::SaveSession => self.save_session(path),
             Purpose::MeasuredCsv => self.load_measured_path(path),

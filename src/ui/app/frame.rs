@@ -81,6 +81,13 @@ impl DesignerApp {
         {
             commands.push(Command::SaveAs);
         }
+        if ui
+            .button("Export review…")
+            .on_hover_text("one HTML file for the design review: provenance, parameters, slot, every curve, the sheet with its reasons, the compared design, the Monte Carlo and the allocation when run")
+            .clicked()
+        {
+            commands.push(Command::ExportReview);
+        }
         if ui.button("Export curves as CSV…").clicked() {
             commands.push(Command::ExportCsv);
         }

@@ -14,6 +14,7 @@ mod files;
 mod frame;
 mod jobs;
 mod recording;
+mod review;
 
 pub use crate::ui::command::Command;
 pub use crate::ui::store::{RecordingSettings, Results, Settings, Store, Tab, Timings};
@@ -136,6 +137,9 @@ pub struct DesignerApp {
     queued: Vec<Command>,
     /// The plot waiting for its file (Save plot as PNG / SVG).
     plot_to_save: Option<crate::ui::plot_save::PlotSave>,
+    /// The last Rerun recording written (the design's export or the session): the
+    /// review names it.
+    last_recording: Option<PathBuf>,
     /// An error to show until dismissed (e.g. a file that failed to open).
     pub error_banner: Option<String>,
     /// The design when the allocated tolerances were applied: while it is still the
@@ -251,6 +255,7 @@ impl DesignerApp {
             after_save: None,
             queued: Vec::new(),
             plot_to_save: None,
+            last_recording: None,
             error_banner: None,
             tolerance_apply_mark: None,
             pending: None,

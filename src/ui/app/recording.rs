@@ -43,7 +43,10 @@ impl DesignerApp {
                 .map(|(_, v)| &v.comparison),
         };
         match rerun_export::export_design(&export, path) {
-            Ok(()) => self.info(format!("exported {}", path.display())),
+            Ok(()) => {
+                self.last_recording = Some(path.to_path_buf());
+                self.info(format!("exported {}", path.display()));
+            }
             Err(e) => self.fail(e.to_string()),
         }
     }
@@ -80,11 +83,14 @@ impl DesignerApp {
             return;
         };
         match rec.save(path) {
-            Ok(()) => self.info(format!(
-                "saved the session ({} edits) to {}",
-                rec.edits(),
-                path.display()
-            )),
+            Ok(()) => {
+                let edits = rec.edits();
+                self.last_recording = Some(path.to_path_buf());
+                self.info(format!(
+                    "saved the session ({edits} edits) to {}",
+                    path.display()
+                ));
+            }
             Err(e) => self.fail(e.to_string()),
         }
     }
