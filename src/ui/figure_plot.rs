@@ -193,6 +193,12 @@ impl Recorder {
         self.figure.series.push(series);
     }
 
+    /// Records `series` for an item the plot draws itself (a heatmap's cells as
+    /// markers): the figure holds what the item shows.
+    pub fn record(&mut self, series: Series) {
+        self.figure.series.push(series);
+    }
+
     /// Draws a dashed vertical line at `x` across the plot and records it as a dashed
     /// segment over the y range recorded so far (a figure has no unbounded line: call it
     /// after the data).

@@ -2,9 +2,7 @@
 //! readout; every axis has a title with its unit.
 
 use egui::{Color32, Ui};
-use egui_plot::{
-    Corner, HLine, HoverPosition, Legend, LineStyle, Plot, PlotBounds, PlotPoints, VLine,
-};
+use egui_plot::{Corner, HLine, HoverPosition, Legend, LineStyle, Plot, PlotBounds, VLine};
 
 use super::figure_plot;
 use super::plot_save;
@@ -72,10 +70,6 @@ pub struct PlotInputs<'a> {
 
 const LINK: &str = "opening-plots";
 const NULL_HALF_WIDTH_PCT: f64 = 5.0;
-
-pub(crate) fn series(x: &[f64], y: impl Iterator<Item = f64>) -> PlotPoints<'static> {
-    x.iter().copied().zip(y).map(|(a, b)| [a, b]).collect()
-}
 
 pub(crate) fn opening_plot(
     id: &'static str,

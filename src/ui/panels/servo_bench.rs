@@ -5,11 +5,13 @@
 //! edit. The plotted series are built on the worker once.
 
 use egui::{Grid, RichText, Ui};
-use egui_plot::{Corner, Legend, Line, Plot, Points};
+use egui_plot::{Corner, Legend, Plot};
 
 use crate::analysis::bench::servo_fit::{ServoFitOptions, ServoFitParam};
+use crate::export::figure::model::Axis;
 use crate::numerics::lm::LmOptions;
 use crate::palette;
+use crate::ui::figure_plot::{Recorder, line_of_width, markers, show_recorded};
 use crate::ui::widgets::{ERROR, WARNING, color, run_or_cancel};
 
 pub use crate::ui::tools::servo_bench::{Series, ServoBenchAction, ServoBenchState, ServoFitView};
@@ -279,7 +281,7 @@ fn results(ui: &mut Ui, view: &ServoFitView, height: f32) {
 /// Measured points and fitted lines; the legend where the data are not (speeds rise to
 /// the right, the rod from the bottom left).
 fn series_plot(ui: &mut Ui, id: &str, series: &[Series], x: &str, y: &str, height: f32) {
-    Plot::new(id)
+    let plot = Plot::new(id)
         .height(height)
         .x_axis_label(x)
         .y_axis_label(y)
@@ -287,16 +289,34 @@ fn series_plot(ui: &mut Ui, id: &str, series: &[Series], x: &str, y: &str, heigh
             Corner::LeftTop
         } else {
             Corner::RightBottom
-        }))
-        .show(ui, |plot| {
-            for (k, s) in series.iter().enumerate() {
-                let c = color(palette::PINS[k % palette::PINS.len()]);
-                plot.points(
-                    Points::new(format!("{} measured", s.label), s.measured.clone())
-                        .color(c)
-                        .radius(2.5),
-                );
-                plot.line(Line::new(format!("{} model", s.label), s.model.clone()).color(c));
-            }
-        });
+        }));
+    let recorder = Recorder::new(
+        format!("Servo bench: {y} against {x}"),
+        Axis::linear(x),
+        Axis::linear(y),
+    );
+    let name = if series.len() > 1 {
+        "servo speeds"
+    } else {
+        "servo response"
+    };
+    show_recorded(ui, plot, recorder, name, |plot, rec| {
+        for (k, s) in series.iter().enumerate() {
+            let c = palette::PINS[k % palette::PINS.len()];
+            rec.add(
+                plot,
+                markers(
+                    format!("{} measured", s.label),
+                    c,
+                    s.measured.clone(),
+                    2.5,
+                    true,
+                ),
+            );
+            rec.add(
+                plot,
+                line_of_width(format!("{} model", s.label), c, s.model.clone(), 1.5),
+            );
+        }
+    });
 }

@@ -5,13 +5,15 @@
 
 use crate::ui::tools::Tools;
 use egui::{RichText, Ui};
-use egui_plot::{Corner, HoverPosition, Legend, Line, Plot, VLine};
+use egui_plot::{Corner, HoverPosition, Legend, Plot};
 
 use crate::analysis::dynamics::stability::{CaseRun, StabilityMatrix, Verdict, run_count};
 use crate::design::{CaseInput, Design, DynamicsSection, StabilitySection, StrokeEnd, ranges};
+use crate::export::figure::model::Axis;
 use crate::export::stability::verdict_detail;
 use crate::palette;
 use crate::ui::app::{Command, Store};
+use crate::ui::figure_plot::{Recorder, line_of_width, show_recorded};
 use crate::ui::widgets::{WARNING, color, hover_text, number, run_or_cancel};
 use crate::units::format_sig;
 
@@ -284,7 +286,7 @@ fn trace_ui(
         run.verdict.label(),
         verdict_detail(&run.verdict)
     ));
-    Plot::new("stability-trace")
+    let plot = Plot::new("stability-trace")
         .height(ui.available_height().max(160.0))
         .x_axis_label("time [s]")
         .y_axis_label("position [mm]")
@@ -294,21 +296,28 @@ fn trace_ui(
             Some(hover_text(pos, |p| {
                 format!("t = {:.4} s\n{:.4} mm", p.x, p.y)
             }))
-        })
-        .show(ui, |plot_ui| {
-            plot_ui.line(
-                Line::new("lever input x_e", lines[0].clone()).color(color(palette::REFERENCE)),
-            );
-            plot_ui.line(
-                Line::new("rod position y", lines[1].clone())
-                    .color(color(palette::SPEED))
-                    .width(1.5),
-            );
-            if input_end_s.is_finite() {
-                plot_ui.vline(
-                    VLine::new("input stops: the watch begins", input_end_s)
-                        .color(color(palette::SPEC)),
-                );
-            }
         });
+    let recorder = Recorder::new(
+        format!("Stability run {}: {}", selected + 1, run.name),
+        Axis::linear("time [s]"),
+        Axis::linear("position [mm]"),
+    );
+    show_recorded(ui, plot, recorder, "stability trace", |plot_ui, rec| {
+        rec.add(
+            plot_ui,
+            line_of_width("lever input x_e", palette::REFERENCE, lines[0].clone(), 1.0),
+        );
+        rec.add(
+            plot_ui,
+            line_of_width("rod position y", palette::SPEED, lines[1].clone(), 1.5),
+        );
+        if input_end_s.is_finite() {
+            rec.vline(
+                plot_ui,
+                "input stops: the watch begins",
+                palette::SPEC,
+                input_end_s,
+            );
+        }
+    });
 }

@@ -2,12 +2,14 @@
 
 use crate::analysis::CurveSet;
 use crate::analysis::bench::flow_test::{FlowTest, SpeedFromFlow, SpeedFromFlowError};
+use crate::export::figure::curves::OPENING_AXIS;
+use crate::export::figure::model::{Axis, Series};
 use crate::palette;
-use crate::ui::plots::{ReferenceBand, opening_plot, series};
-use crate::ui::widgets::{ERROR, color};
+use crate::ui::figure_plot::{Recorder, line_of_width, markers, show_recorded, zip};
+use crate::ui::plots::{ReferenceBand, opening_plot};
+use crate::ui::widgets::ERROR;
 use crate::units::m_s_to_mm_s;
 use egui::{RichText, Ui};
-use egui_plot::{FilledArea, Line, LineStyle, MarkerShape, Points};
 use std::sync::Arc;
 
 /// What the section asks of the app.
@@ -132,42 +134,52 @@ fn prediction_plot(
         .zip(&r.speed_m_s)
         .map(|(x, v)| [*x, m_s_to_mm_s(*v)])
         .collect();
-    opening_plot(
+    let plot = opening_plot(
         "speed_from_flow",
         "jack speed v [mm/s]  (+ extension)",
         "mm/s",
         x_max_mm,
         height,
-    )
-    .show(ui, |plot_ui| {
+    );
+    let recorder = Recorder::new(
+        "Speed gain predicted from the valve flow-gain test (E16)",
+        Axis::linear(OPENING_AXIS),
+        Axis::linear("jack speed v [mm/s]  (+ extension)"),
+    );
+    show_recorded(ui, plot, recorder, "speed from flow", |plot_ui, rec| {
         if !xs.is_empty() {
-            plot_ui.add(
-                FilledArea::new(format!("±{tol_mm_s} mm/s mixability band"), xs, lo, hi)
-                    .fill_color(color(palette::BAND).gamma_multiply(0.18)),
+            rec.add(
+                plot_ui,
+                Series::band(
+                    format!("±{tol_mm_s} mm/s mixability band"),
+                    palette::BAND,
+                    xs,
+                    lo,
+                    hi,
+                ),
             );
         }
-        plot_ui.line(
-            Line::new(
+        let v: Vec<f64> = model.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)).collect();
+        rec.add(
+            plot_ui,
+            Series::dashed(
                 "model speed gain",
-                series(
-                    &model.opening_pct,
-                    model.speed_m_s.iter().map(|v| m_s_to_mm_s(*v)),
-                ),
-            )
-            .color(color(palette::SPEED))
-            .width(1.5)
-            .style(LineStyle::dashed_dense()),
+                palette::SPEED,
+                zip(&model.opening_pct, &v),
+            ),
         );
-        plot_ui.line(
-            Line::new("predicted from the flow test (E16)", predicted.clone())
-                .color(color(palette::LEAKAGE).gamma_multiply(0.8))
-                .width(1.0),
+        rec.add(
+            plot_ui,
+            line_of_width(
+                "predicted from the flow test (E16)",
+                palette::LEAKAGE,
+                predicted.clone(),
+                1.0,
+            ),
         );
-        plot_ui.points(
-            Points::new("tested openings", predicted)
-                .color(color(palette::LEAKAGE))
-                .radius(3.0)
-                .shape(MarkerShape::Circle),
+        rec.add(
+            plot_ui,
+            markers("tested openings", palette::LEAKAGE, predicted, 3.0, true),
         );
     });
 }

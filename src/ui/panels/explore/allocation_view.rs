@@ -3,12 +3,14 @@
 //! answer as the analysis gave it — current against allocated tolerances, the cost–yield
 //! curve, *Apply*. Nothing here computes: the table and curve are the result's.
 
-use egui_plot::{HoverPosition, Legend, Line, Plot, Points};
+use egui_plot::{HoverPosition, Legend, Plot};
 
 use super::form::ExplorePanel;
 use crate::analysis::explore::allocate::{Allocation, Importance};
 use crate::analysis::explore::tolerances::COST_ASSUMPTION;
+use crate::export::figure::model::Axis;
 use crate::palette;
+use crate::ui::figure_plot::{Recorder, line_of_width, markers, show_recorded};
 use crate::ui::tools::exploration::AllocateRequest;
 use crate::ui::tools::exploration::ExploreAction;
 use crate::ui::widgets::color;
@@ -207,7 +209,7 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
     };
     let met = points_where(|p| p.met);
     let not_met = points_where(|p| p.feasible && !p.met);
-    Plot::new("cost-yield")
+    let plot = Plot::new("cost-yield")
         .height(170.0)
         .width(ui.available_width().min(640.0))
         .x_axis_label("target yield [%]")
@@ -217,53 +219,76 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
             Some(hover_text(pos, |p| {
                 format!("yield {:.2} %\ncost {:.2}", p.x, p.y)
             }))
-        })
-        .show(ui, |p| {
-            if !feasible.is_empty() {
-                p.line(
-                    Line::new("cost–yield curve", feasible.clone()).color(color(palette::SPEED)),
-                );
-            }
-            if !met.is_empty() {
-                p.points(
-                    Points::new("met on an independent seed", met.clone())
-                        .radius(3.0)
-                        .color(color(palette::PASS)),
-                );
-            }
-            if !not_met.is_empty() {
-                p.points(
-                    Points::new("reachable, not met on an independent seed", not_met.clone())
-                        .radius(3.0)
-                        .color(WARNING),
-                );
-            }
-            let infeasible: Vec<[f64; 2]> = a
-                .curve
-                .iter()
-                .filter(|p| !p.feasible)
-                .map(|p| [p.target_yield_pct, p.cost])
-                .collect();
-            if a.feasible {
-                p.points(
-                    Points::new(
-                        format!(
-                            "this allocation ({} %, {})",
-                            a.target_yield_pct,
-                            if a.met { "met" } else { "not met" }
-                        ),
-                        vec![[a.target_yield_pct, a.cost]],
-                    )
-                    .radius(4.0)
-                    .color(color(palette::PASS)),
-                );
-            }
-            if !infeasible.is_empty() {
-                p.points(
-                    Points::new("not reachable (tightest tolerances' cost)", infeasible)
-                        .radius(3.0)
-                        .color(ERROR),
-                );
-            }
         });
+    let recorder = Recorder::new(
+        "Tolerance allocation: cost against the target yield",
+        Axis::linear("target yield [%]"),
+        Axis::linear("cost [cost units]"),
+    );
+    show_recorded(ui, plot, recorder, "cost–yield", |p, rec| {
+        if !feasible.is_empty() {
+            rec.add(
+                p,
+                line_of_width("cost–yield curve", palette::SPEED, feasible.clone(), 1.5),
+            );
+        }
+        if !met.is_empty() {
+            rec.add(
+                p,
+                markers(
+                    "met on an independent seed",
+                    palette::PASS,
+                    met.clone(),
+                    3.0,
+                    true,
+                ),
+            );
+        }
+        if !not_met.is_empty() {
+            rec.add(
+                p,
+                markers(
+                    "reachable, not met on an independent seed",
+                    palette::LEAKAGE,
+                    not_met.clone(),
+                    3.0,
+                    true,
+                ),
+            );
+        }
+        let infeasible: Vec<[f64; 2]> = a
+            .curve
+            .iter()
+            .filter(|p| !p.feasible)
+            .map(|p| [p.target_yield_pct, p.cost])
+            .collect();
+        if a.feasible {
+            rec.add(
+                p,
+                markers(
+                    format!(
+                        "this allocation ({} %, {})",
+                        a.target_yield_pct,
+                        if a.met { "met" } else { "not met" }
+                    ),
+                    palette::PASS,
+                    vec![[a.target_yield_pct, a.cost]],
+                    4.0,
+                    true,
+                ),
+            );
+        }
+        if !infeasible.is_empty() {
+            rec.add(
+                p,
+                markers(
+                    "not reachable (tightest tolerances' cost)",
+                    palette::FAIL,
+                    infeasible,
+                    3.0,
+                    true,
+                ),
+            );
+        }
+    });
 }

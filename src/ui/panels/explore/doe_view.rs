@@ -6,12 +6,14 @@ use crate::analysis::explore::doe::{
     self, Desirability, DoeStudy as DoeOutput, Factor, Goal, Optimum, Plan,
 };
 use crate::design::{Design, Param};
+use crate::export::figure::model::{Axis, Series};
 use crate::palette;
+use crate::ui::figure_plot::{Recorder, line_of_width, markers, show_recorded};
 use crate::ui::tools::exploration::ExploreAction;
 use crate::ui::tools::explore::Tool;
-use crate::ui::widgets::{ERROR, color};
+use crate::ui::widgets::ERROR;
 use egui::{Grid, RichText, Ui};
-use egui_plot::{Corner, Heatmap, Legend, Line, Plot, PlotPoint, Points};
+use egui_plot::{Corner, Heatmap, Legend, Plot, PlotPoint};
 
 impl ExplorePanel {
     pub(super) fn doe_controls(&mut self, ui: &mut Ui, design: &Design) {
@@ -274,44 +276,52 @@ fn curve_ui(ui: &mut Ui, d: &DoeOutput, i: usize, at_optimum: [f64; 2], plot_hei
     let n = curves.len();
     let flat = d.flat.get(i).copied().flatten();
     let threshold = (1.0 - d.flat_share) * at_optimum[1];
-    Plot::new("doe-curve")
+    let plot = Plot::new("doe-curve")
         .height(plot_height_pt)
         .x_axis_label(format!("{} (others at the optimum)", f.param))
         .y_axis_label("overall desirability D")
         .legend(Legend::default().position(Corner::LeftTop))
         .include_y(0.0)
         .include_y(1.0)
-        .allow_scroll(false)
-        .show(ui, |p| {
-            for (k, c) in curves.into_iter().enumerate() {
-                let name = match c.level {
-                    Some((j, level)) => format!("D at {} = {level}", d.factors[j].param),
-                    None => "D".to_string(),
-                };
-                let rgb = if n > 1 {
-                    palette::ramp(k, n)
-                } else {
-                    palette::SPEED
-                };
-                p.line(Line::new(name, c.points).color(color(rgb)).width(2.0));
-            }
-            if let Some([lo, hi]) = flat {
-                let name = format!("flat: D ≥ (1 − {:.1} %)·D*", 100.0 * d.flat_share);
-                p.line(
-                    Line::new(name.clone(), vec![[lo, threshold], [hi, threshold]])
-                        .color(color(palette::PASS))
-                        .width(4.0),
-                );
-                for x in [lo, hi] {
-                    p.vline(egui_plot::VLine::new(name.clone(), x).color(color(palette::PASS)));
-                }
-            }
-            p.points(
-                Points::new("optimum", vec![at_optimum])
-                    .color(color(palette::PASS))
-                    .radius(5.0),
+        .allow_scroll(false);
+    let recorder = Recorder::new(
+        format!("DOE: overall desirability along {}", f.param),
+        Axis::linear(format!("{} (others at the optimum)", f.param)),
+        Axis::linear("overall desirability D"),
+    );
+    show_recorded(ui, plot, recorder, "desirability curve", |p, rec| {
+        for (k, c) in curves.into_iter().enumerate() {
+            let name = match c.level {
+                Some((j, level)) => format!("D at {} = {level}", d.factors[j].param),
+                None => "D".to_string(),
+            };
+            let rgb = if n > 1 {
+                palette::ramp(k, n)
+            } else {
+                palette::SPEED
+            };
+            rec.add(p, Series::line(name, rgb, c.points));
+        }
+        if let Some([lo, hi]) = flat {
+            let name = format!("flat: D ≥ (1 − {:.1} %)·D*", 100.0 * d.flat_share);
+            rec.add(
+                p,
+                line_of_width(
+                    name.clone(),
+                    palette::PASS,
+                    vec![[lo, threshold], [hi, threshold]],
+                    4.0,
+                ),
             );
-        });
+            for x in [lo, hi] {
+                rec.vline(p, name.clone(), palette::PASS, x);
+            }
+        }
+        rec.add(
+            p,
+            markers("optimum", palette::PASS, vec![at_optimum], 5.0, true),
+        );
+    });
 }
 
 /// The overall desirability map `values` over the first two factors,
@@ -327,32 +337,71 @@ fn contour_ui(
     let n = doe::CONTOUR_CELLS;
     let (ca, ha) = d.factors[a].coding();
     let (cb, hb) = d.factors[b].coding();
+    let recorder = Recorder::new(
+        "DOE: overall desirability map",
+        Axis::linear(d.factors[a].param.key()),
+        Axis::linear(d.factors[b].param.key()),
+    );
+    let cells = map_cells(&values, n, (ca, ha), (cb, hb));
     #[allow(clippy::cast_possible_truncation)]
     let map = Heatmap::new(values, n)
         .range(0.0, 1.0)
         .show_labels(false)
-        .palette(&[
-            egui::Color32::from_rgb(25, 25, 60),
-            egui::Color32::from_rgb(40, 90, 160),
-            egui::Color32::from_rgb(60, 170, 110),
-            egui::Color32::from_rgb(235, 220, 80),
-        ])
+        .palette(&MAP_PALETTE.map(|c| egui::Color32::from_rgb(c[0], c[1], c[2])))
         .at(PlotPoint::new(ca - ha, cb - hb))
         .size((2.0 * ha) as f32, (2.0 * hb) as f32)
         .name("overall desirability D");
-    Plot::new("doe-contour")
+    let plot = Plot::new("doe-contour")
         .height(plot_height_pt)
         .x_axis_label(d.factors[a].param.key())
         .y_axis_label(d.factors[b].param.key())
-        .allow_scroll(false)
-        .show(ui, |p| {
-            p.heatmap(map);
-            p.points(
-                Points::new("optimum", vec![[optimum.values[a], optimum.values[b]]])
-                    .color(egui::Color32::WHITE)
-                    .radius(5.0),
-            );
-        });
+        .allow_scroll(false);
+    show_recorded(ui, plot, recorder, "desirability map", |p, rec| {
+        p.heatmap(map);
+        for s in cells {
+            rec.record(s);
+        }
+        rec.add(
+            p,
+            markers(
+                "optimum",
+                [255, 255, 255],
+                vec![[optimum.values[a], optimum.values[b]]],
+                5.0,
+                true,
+            ),
+        );
+    });
+}
+
+/// The desirability map's colours, low to high.
+const MAP_PALETTE: [palette::Rgb; 4] =
+    [[25, 25, 60], [40, 90, 160], [60, 170, 110], [235, 220, 80]];
+
+/// The map's cells (`values` row by row from the top, `n` a row, over the coded ranges
+/// `(centre, half-width)` of the two factors) as markers at their centres, one series per
+/// quarter of D in its colour: what a saved figure shows of the heatmap.
+fn map_cells(values: &[f64], n: usize, (ca, ha): (f64, f64), (cb, hb): (f64, f64)) -> Vec<Series> {
+    let mut quarters: [Vec<[f64; 2]>; 4] = Default::default();
+    #[allow(clippy::cast_precision_loss)]
+    let centre = |k: usize| -1.0 + 2.0 * (k as f64 + 0.5) / n as f64;
+    for (k, v) in values.iter().enumerate() {
+        let (row, col) = (k / n.max(1), k % n.max(1));
+        let p = [ca + ha * centre(col), cb + hb * centre(n - 1 - row)];
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let q = ((v.clamp(0.0, 1.0) * 4.0) as usize).min(3);
+        quarters[q].push(p);
+    }
+    quarters
+        .into_iter()
+        .enumerate()
+        .filter(|(_, pts)| !pts.is_empty())
+        .map(|(q, pts)| {
+            #[allow(clippy::cast_precision_loss)]
+            let (lo, hi) = (q as f64 / 4.0, (q + 1) as f64 / 4.0);
+            markers(format!("D {lo:.2}…{hi:.2}"), MAP_PALETTE[q], pts, 3.0, true)
+        })
+        .collect()
 }
 
 /// The goal editor; true when the user changed it.

@@ -4,14 +4,16 @@
 //! side with their curves over the reference band, each applicable as one undoable edit.
 
 use egui::{Grid, RichText, Ui};
-use egui_plot::{FilledArea, Line, LineStyle};
 
 use crate::analysis::SpecLimits;
 use crate::analysis::explore::inverse::{
     Candidate, InverseOptions, InverseResult, MAX_SEGMENTS, Manufacturing,
 };
+use crate::export::figure::curves::OPENING_AXIS;
+use crate::export::figure::model::{Axis, Series};
 use crate::palette;
-use crate::ui::plots::{ReferenceBand, opening_plot, series};
+use crate::ui::figure_plot::{Recorder, line_of_width, show_recorded, zip};
+use crate::ui::plots::{ReferenceBand, opening_plot};
 use crate::ui::tools::exploration::ExploreAction;
 use crate::ui::tools::explore::Tool;
 pub use crate::ui::tools::inverse::InverseOutput;
@@ -255,37 +257,48 @@ fn plot_ui(ui: &mut Ui, o: &InverseOutput, x_max_mm: f64, height: f32) {
         format!("{}-segment profile", o.result.segments),
     ];
     let colours = [palette::RETRACTION, palette::DP, palette::SPEED];
-    opening_plot(
+    let plot = opening_plot(
         "inverse",
         "jack speed v [mm/s]  (+ extension)",
         "mm/s",
         x_max_mm,
         height,
-    )
-    .show(ui, |plot_ui| {
-        plot_ui.add(
-            FilledArea::new(format!("±{tol} mm/s mixability band"), xs, lo, hi)
-                .fill_color(color(palette::BAND).gamma_multiply(0.18)),
+    );
+    let recorder = Recorder::new(
+        format!("Inverse design against {}", o.reference.name),
+        Axis::linear(OPENING_AXIS),
+        Axis::linear("jack speed v [mm/s]  (+ extension)"),
+    );
+    show_recorded(ui, plot, recorder, "inverse design", |plot_ui, rec| {
+        rec.add(
+            plot_ui,
+            Series::band(
+                format!("±{tol} mm/s mixability band"),
+                palette::BAND,
+                xs,
+                lo,
+                hi,
+            ),
         );
-        plot_ui.line(
-            Line::new(
+        let mid: Vec<f64> = lo.iter().map(|l| l + tol).collect();
+        rec.add(
+            plot_ui,
+            Series::dashed(
                 format!("reference: {}", o.reference.name),
-                series(xs, xs.iter().zip(lo).map(|(_, l)| l + tol)),
-            )
-            .color(color(palette::REFERENCE))
-            .style(LineStyle::dashed_dense()),
+                palette::REFERENCE,
+                zip(xs, &mid),
+            ),
         );
         for k in 0..3 {
-            plot_ui.line(
-                Line::new(
+            let v: Vec<f64> = o.speeds_m_s[k].iter().map(|v| m_s_to_mm_s(*v)).collect();
+            rec.add(
+                plot_ui,
+                line_of_width(
                     names[k].clone(),
-                    series(
-                        &o.opening_pct,
-                        o.speeds_m_s[k].iter().map(|v| m_s_to_mm_s(*v)),
-                    ),
-                )
-                .color(color(colours[k]))
-                .width(if k == 2 { 2.0 } else { 1.2 }),
+                    colours[k],
+                    zip(&o.opening_pct, &v),
+                    if k == 2 { 2.0 } else { 1.2 },
+                ),
             );
         }
     });

@@ -6,7 +6,9 @@
 use super::form::{ExplorePanel, field};
 use crate::analysis::explore::montecarlo::Dist;
 use crate::analysis::explore::tolerances::{COST_ASSUMPTION, ToleranceClass, ToleranceEntry};
+use crate::export::figure::model::{Axis, Series};
 use crate::palette;
+use crate::ui::figure_plot::{Recorder, show_recorded};
 use crate::ui::widgets::color;
 use crate::units::format_sig;
 use egui::{Grid, RichText, ScrollArea, Ui};
@@ -168,7 +170,13 @@ fn item_plot(ui: &mut Ui, k: usize, item: &ItemView) {
         40,
     );
     let (view_lo, view_hi) = h.view;
-    Plot::new(("mc-hist", k))
+    let top = h
+        .pass
+        .iter()
+        .map(|(_, n)| *n)
+        .chain(h.fail.iter().map(|(_, n, b)| n + b))
+        .fold(0.0, f64::max);
+    let plot = Plot::new(("mc-hist", k))
         .height(ITEM_PLOT_HEIGHT)
         .x_axis_label(format!("{} [{unit}]", h.text))
         .y_axis_label("samples")
@@ -188,23 +196,57 @@ fn item_plot(ui: &mut Ui, k: usize, item: &ItemView) {
                     format_sig(q.x, 4)
                 )
             })
-        })
-        .show(ui, |p| {
-            if let Some(b) = h.bounds.0 {
-                p.span(Span::new("", view_lo..=b).fill(shade));
-                p.vline(VLine::new("limit", b).color(color(palette::SPEC)));
-            }
-            if let Some(b) = h.bounds.1 {
-                p.span(Span::new("", b..=view_hi).fill(shade));
-                p.vline(VLine::new("limit", b).color(color(palette::SPEC)));
-            }
-            p.bar_chart(BarChart::new("pass", ok_bars).color(color(palette::PASS)));
-            p.bar_chart(BarChart::new("fail", bad_bars).color(color(palette::FAIL)));
         });
+    let recorder = Recorder::new(
+        format!("Monte Carlo: {}", h.text),
+        Axis::linear(format!("{} [{unit}]", h.text)),
+        Axis::linear("samples"),
+    );
+    let pass_steps: Vec<(f64, f64, f64)> = h.pass.iter().map(|(c, n)| (*c, *n, 0.0)).collect();
+    let fail_steps: Vec<(f64, f64, f64)> = h.fail.iter().map(|(c, n, b)| (*c, *n, *b)).collect();
+    show_recorded(ui, plot, recorder, &h.text, |p, rec| {
+        if let Some(b) = h.bounds.0 {
+            p.span(Span::new("", view_lo..=b).fill(shade));
+            p.vline(VLine::new("limit", b).color(color(palette::SPEC)));
+            rec.record(Series::dashed(
+                "limit",
+                palette::SPEC,
+                vec![[b, 0.0], [b, top]],
+            ));
+        }
+        if let Some(b) = h.bounds.1 {
+            p.span(Span::new("", b..=view_hi).fill(shade));
+            p.vline(VLine::new("limit", b).color(color(palette::SPEC)));
+            rec.record(Series::dashed(
+                "limit",
+                palette::SPEC,
+                vec![[b, 0.0], [b, top]],
+            ));
+        }
+        p.bar_chart(BarChart::new("pass", ok_bars).color(color(palette::PASS)));
+        p.bar_chart(BarChart::new("fail", bad_bars).color(color(palette::FAIL)));
+        rec.record(bars("pass", palette::PASS, &pass_steps, h.bar_width));
+        rec.record(bars("fail", palette::FAIL, &fail_steps, h.bar_width));
+    });
 }
+/// Bars `(centre, height, base)` of `width` as one filled outline (bar by bar, each from
+/// its base to its top): what a saved figure shows of a bar chart.
+fn bars(name: &str, rgb: palette::Rgb, bars: &[(f64, f64, f64)], width: f64) -> Series {
+    let mut xs = Vec::with_capacity(2 * bars.len());
+    let (mut lo, mut hi) = (Vec::new(), Vec::new());
+    for (c, n, base) in bars {
+        for x in [c - width / 2.0, c + width / 2.0] {
+            xs.push(x);
+            lo.push(*base);
+            hi.push(base + n);
+        }
+    }
+    Series::band(name, rgb, &xs, &lo, &hi)
+}
+
 /// One horizontal bar: the passing and the failing samples of an item.
 fn pass_fail_bar(ui: &mut Ui, k: usize, text: &str, pass: usize, fail: usize) {
-    Plot::new(("mc-passfail", k))
+    let plot = Plot::new(("mc-passfail", k))
         .height(ITEM_PLOT_HEIGHT * 0.55)
         .x_axis_label(format!("{text}: samples passing / failing"))
         .show_y(false)
@@ -212,28 +254,52 @@ fn pass_fail_bar(ui: &mut Ui, k: usize, text: &str, pass: usize, fail: usize) {
         .include_x(0.0)
         .include_x((pass + fail) as f64)
         .allow_scroll(false)
-        .legend(Legend::default().position(Corner::RightTop))
-        .show(ui, |p| {
-            p.bar_chart(
-                BarChart::new(
-                    format!("pass {pass}"),
-                    vec![Bar::new(0.0, pass as f64).width(0.6).horizontal()],
-                )
-                .color(color(palette::PASS)),
-            );
-            p.bar_chart(
-                BarChart::new(
-                    format!("fail {fail}"),
-                    vec![
-                        Bar::new(0.0, fail as f64)
-                            .width(0.6)
-                            .base_offset(pass as f64)
-                            .horizontal(),
-                    ],
-                )
-                .color(color(palette::FAIL)),
-            );
-        });
+        .legend(Legend::default().position(Corner::RightTop));
+    let recorder = Recorder::new(
+        format!("Monte Carlo: {text}"),
+        Axis::linear(format!("{text}: samples passing / failing")),
+        Axis::linear(""),
+    );
+    #[allow(clippy::cast_precision_loss)]
+    let (pass_n, fail_n) = (pass as f64, fail as f64);
+    show_recorded(ui, plot, recorder, text, |p, rec| {
+        for (name, rgb, from, to) in [
+            (format!("pass {pass}"), palette::PASS, 0.0, pass_n),
+            (
+                format!("fail {fail}"),
+                palette::FAIL,
+                pass_n,
+                pass_n + fail_n,
+            ),
+        ] {
+            rec.record(Series::band(
+                name,
+                rgb,
+                &[from, to],
+                &[-0.3, -0.3],
+                &[0.3, 0.3],
+            ));
+        }
+        p.bar_chart(
+            BarChart::new(
+                format!("pass {pass}"),
+                vec![Bar::new(0.0, pass as f64).width(0.6).horizontal()],
+            )
+            .color(color(palette::PASS)),
+        );
+        p.bar_chart(
+            BarChart::new(
+                format!("fail {fail}"),
+                vec![
+                    Bar::new(0.0, fail as f64)
+                        .width(0.6)
+                        .base_offset(pass as f64)
+                        .horizontal(),
+                ],
+            )
+            .color(color(palette::FAIL)),
+        );
+    });
 }
 
 pub(super) fn dist_ui(ui: &mut Ui, i: usize, d: &mut Dist) {
