@@ -162,16 +162,16 @@ pub fn review_html(r: &ReviewInputs<'_>) -> String {
         differences(&mut h, m, o);
     }
     if let Some(mc) = r.montecarlo {
-        let _ = write!(
+        let _ = writeln!(
             h,
-            "<section id=\"montecarlo\"><h2>Tolerance Monte Carlo</h2><pre>{}</pre></section>\n",
+            "<section id=\"montecarlo\"><h2>Tolerance Monte Carlo</h2><pre>{}</pre></section>",
             escape(&super::markdown::mc_markdown(mc))
         );
     }
     if let Some(a) = r.allocation {
-        let _ = write!(
+        let _ = writeln!(
             h,
-            "<section id=\"allocation\"><h2>Tolerance allocation</h2><pre>{}</pre></section>\n",
+            "<section id=\"allocation\"><h2>Tolerance allocation</h2><pre>{}</pre></section>",
             escape(&super::markdown::allocation_markdown(a))
         );
     }
@@ -327,9 +327,9 @@ fn slot(h: &mut String, r: &ReviewInputs<'_>) {
 }
 
 fn figure(h: &mut String, id: &str, fig: &Figure, caption: &str) {
-    let _ = write!(
+    let _ = writeln!(
         h,
-        "<figure id=\"fig-{id}\">{}<figcaption>{}</figcaption></figure>\n",
+        "<figure id=\"fig-{id}\">{}<figcaption>{}</figcaption></figure>",
         to_svg(fig, FIGURE),
         escape(caption)
     );
@@ -373,8 +373,8 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
         ("speed-gain".into(), curves::speed_gain(&inputs), format!("Speed gain against the reference with the ±{} mm/s mixability band (the mixability requirement); failing openings marked.", r.reference.1)),
         ("load-speed".into(), curves::load_speed(&inputs), "Load/speed at full opening with the spec domain (no-load speeds, reversibility per body).".into()),
     ];
-    match m.closed_loop {
-        Some(c) => {
+    if let Some(c) = m.closed_loop {
+        {
             let [gain, phase] = curves::bode(&BodeInputs {
                 name: &m.design.name,
                 points: &c.points,
@@ -391,10 +391,9 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
                 "Closed-loop Bode phase against the template.".into(),
             ));
             if let Some(trace) = m.small_amplitude {
-                out.push(("small-amplitude".into(), curves::small_amplitude(&m.design.name, trace, c.small_amplitude_pct), format!("Small-amplitude test: {} mm peak to peak at {} Hz; the reading is the rod's p-p over the lever's.", format_sig(c.small_amplitude_pp_m * 1e3, 3), 1)));
+                out.push(("small-amplitude".into(), curves::small_amplitude(&m.design.name, trace, c.small_amplitude_pct), format!("Small-amplitude test: {} mm peak to peak at 1 Hz from rest; the reading is the rod's p-p over the lever's, on the settled cycles.", format_sig(c.small_amplitude_pp_m * 1e3, 3))));
             }
         }
-        None => {}
     }
     if let Some(reach) = m.reachable {
         let tests = match m.closed_loop {

@@ -654,9 +654,9 @@ pub fn reachable_test_points(
     for (f, a) in all {
         let p = [f, m_to_mm(a)];
         if r.contains(f, a) {
-            inside.push(p)
+            inside.push(p);
         } else {
-            outside.push(p)
+            outside.push(p);
         }
     }
     (inside, outside)

@@ -103,27 +103,25 @@ fn linear_ticks(lo: f64, hi: f64) -> Vec<f64> {
         .map(|m| m * decade)
         .find(|s| *s >= raw)
         .unwrap_or(10.0 * decade);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
+    // Finite and ≤ about six steps apart: the casts keep every value.
+    #[allow(clippy::cast_possible_truncation)]
+    let (first, last) = ((lo / step).ceil() as i64, (hi / step).floor() as i64);
     #[allow(clippy::cast_precision_loss)]
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
 /// Decades (and 2, 5 within a range under two decades) across `lo…hi` (log10 units).
 fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let (first, last) = (lo.floor() as i64, hi.ceil() as i64);
+    // Decades of finite plotted values: well inside i32.
+    #[allow(clippy::cast_possible_truncation)]
+    let (first, last) = (lo.floor() as i32, hi.ceil() as i32);
     let mantissas: &[f64] = if hi - lo < 2.0 {
         &[1.0, 2.0, 5.0]
     } else {
         &[1.0]
     };
-    #[allow(clippy::cast_precision_loss)]
     (first..=last)
-        .flat_map(|k| {
-            mantissas
-                .iter()
-                .map(move |m| (m * 10f64.powi(k as i32)).log10())
-        })
+        .flat_map(|k| mantissas.iter().map(move |m| (m * 10f64.powi(k)).log10()))
         .filter(|t| *t >= lo - 1e-9 && *t <= hi + 1e-9)
         .collect()
 }

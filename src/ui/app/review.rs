@@ -70,7 +70,10 @@ impl DesignerApp {
                 small_amplitude: c.a.evaluation.small_amplitude_trace.as_ref(),
                 reachable: c.a.evaluation.reachable.as_ref(),
             }),
-            reference: (&self.store.reference, self.store.settings.limits.mixability_max_mm_s),
+            reference: (
+                &self.store.reference,
+                self.store.settings.limits.mixability_max_mm_s,
+            ),
             template: &self.store.template,
             limits: &self.store.settings.limits,
             montecarlo: self.tools.explore.mc.as_ref(),
@@ -92,7 +95,7 @@ impl DesignerApp {
         let html = review_html(&inputs);
         match crate::export::write_atomic(path, html.as_bytes()) {
             Ok(()) if missing.is_empty() => {
-                self.info(format!("wrote the review {}", path.display()))
+                self.info(format!("wrote the review {}", path.display()));
             }
             Ok(()) => self.info(format!(
                 "wrote the review {} (without {}: not computed yet)",
