@@ -261,3 +261,173 @@ fn closed_loop_plots_save_their_curves() {
     let png = save(&mut h, "Save reachable domain…", "PNG");
     png_of_size(&png, svg_size(&svg));
 }
+
+#[test]
+fn redundancy_and_sweep_plots_save_their_curves() {
+    let (mut h, _dir) = window(|app| {
+        app.store.settings.sweep.sweep.steps = 5;
+    });
+    tab(&mut h, Tab::Redundancy);
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .results
+            .as_ref()
+            .is_some_and(|r| r.current_redundancy().is_some())
+    });
+    let r = h
+        .state()
+        .store
+        .results
+        .as_ref()
+        .unwrap()
+        .current_redundancy()
+        .unwrap()
+        .clone();
+    let mm_s = |x: &[f64], v: &[f64]| -> Vec<[f64; 2]> {
+        x.iter().zip(v).map(|(a, s)| [*a, s * 1e3]).collect()
+    };
+    let svg = save(&mut h, "Save tandem speed…", "SVG");
+    let saved = read_svg(&svg);
+    same_points(
+        series(&saved, "one body alone"),
+        &mm_s(&r.opening_pct, &r.single_speed_m_s),
+    );
+    let png = save(&mut h, "Save tandem speed…", "PNG");
+    png_of_size(&png, svg_size(&svg));
+    let saved = read_svg(&save(&mut h, "Save fight force…", "SVG"));
+    let fight: Vec<[f64; 2]> = r.fight_curve.iter().map(|(d, f)| [d * 1e6, *f]).collect();
+    same_points(series(&saved, "fight force, rod at rest"), &fight);
+    click(&mut h, "body 1 lost");
+    let saved = read_svg(&save(&mut h, "Save lost-circuit speed…", "SVG"));
+    same_points(
+        series(&saved, "body 1 lost: body 2 drives"),
+        &mm_s(&r.lost[0].curves.opening_pct, &r.lost[0].curves.speed_m_s),
+    );
+    let saved = read_svg(&save(&mut h, "Save lost-circuit load/speed…", "SVG"));
+    let ls = &r.lost[0].load_speed;
+    let loads: Vec<f64> = ls.load_n.iter().map(|f| f / 10.0).collect();
+    same_points(
+        series(&saved, "extension, X = +x_max"),
+        &mm_s(&loads, &ls.speed_extension_m_s),
+    );
+    click(&mut h, "main spool seized");
+    common::run_until(&mut h, 60, |app| {
+        app.store
+            .results
+            .as_ref()
+            .is_some_and(|r| r.current_redundancy().is_some())
+    });
+    let saved = read_svg(&save(&mut h, "Save seized speed…", "SVG"));
+    assert!(
+        saved
+            .iter()
+            .any(|s| s.name.starts_with("degraded, seized at")),
+        "the degraded speed gain is saved"
+    );
+
+    tab(&mut h, Tab::Sweep);
+    click(&mut h, "Run sweep");
+    common::run_until(&mut h, 120, |app| app.tools.sweep.running.is_none());
+    let study = h.state().tools.sweep.last.as_ref().unwrap().1.clone();
+    let saved = read_svg(&save(&mut h, "Save speed gains…", "SVG"));
+    let k = study.rows.len() / 2;
+    let row = &study.rows[k];
+    let drawn: Vec<&Saved> = saved
+        .iter()
+        .filter(|s| s.points.first().map(|p| p[0]) == row.opening_pct.first().copied())
+        .collect();
+    assert!(
+        drawn.iter().any(|s| {
+            s.points.len() == row.speed_mm_s.len()
+                && s.points
+                    .iter()
+                    .zip(&row.speed_mm_s)
+                    .all(|(p, v)| (p[1] - v).abs() <= 1e-9)
+        }),
+        "the middle base's speed gain is saved"
+    );
+    let saved = read_svg(&save(&mut h, "Save criterion…", "SVG"));
+    let worst: Vec<[f64; 2]> = study
+        .rows
+        .iter()
+        .map(|r| [r.small_base_mm, r.worst_dv_mm_s])
+        .collect();
+    same_points(&saved[0], &worst);
+}
+
+#[test]
+fn exploration_compare_and_stability_plots_save_their_curves() {
+    let (mut h, _dir) = window(|_| {});
+    // The design of experiments (its default 9 runs): the desirability curve and map.
+    tab(&mut h, Tab::Exploration);
+    click(&mut h, "Design of experiments");
+    click(&mut h, "Run");
+    common::run_until(&mut h, 120, |app| !app.tools.explore.running());
+    let d = h.state().tools.explore.doe.clone().unwrap();
+    let saved = read_svg(&save(&mut h, "Save desirability curve…", "SVG"));
+    same_points(series(&saved, "D"), &d.level_curves[0][0].points);
+    let svg = save(&mut h, "Save desirability map…", "SVG");
+    let saved = read_svg(&svg);
+    let o = d.optimum.clone().unwrap();
+    same_points(series(&saved, "optimum"), &[[o.values[0], o.values[1]]]);
+    let cells: usize = saved
+        .iter()
+        .filter(|s| s.name.starts_with("D "))
+        .map(|s| s.points.len())
+        .sum();
+    assert_eq!(
+        cells,
+        d.contour.as_ref().unwrap().len(),
+        "every cell of the map"
+    );
+    let png = save(&mut h, "Save desirability map…", "PNG");
+    png_of_size(&png, svg_size(&svg));
+
+    // Compare with a pin of the design after an edit.
+    click(&mut h, "Pin design");
+    let mut edited = h.state().store.design.clone();
+    edited.edges.overlap_um[0] = 25.0;
+    h.state_mut().load_design(edited, "edited");
+    h.run();
+    tab(&mut h, Tab::Compare);
+    let pin = format!("pin: {}", h.state().store.pins[0].name);
+    click(&mut h, &pin);
+    common::run_until(&mut h, 60, |app| app.tools.compare.running.is_none());
+    let view = h.state().tools.compare.last.as_ref().unwrap().1.clone();
+    let saved = read_svg(&save(&mut h, "Save A and B…", "SVG"));
+    same_points(
+        series(&saved, &format!("A: {}", view.report.a.design)),
+        &view.speeds[0],
+    );
+    same_points(
+        series(&saved, &format!("B: {}", view.report.b.design)),
+        &view.speeds[1],
+    );
+    let saved = read_svg(&save(&mut h, "Save B − A…", "SVG"));
+    same_points(series(&saved, "speed gain B − A"), &view.speed_difference);
+
+    // One stability run.
+    let mut one = h.state().store.design.clone();
+    one.stability = Some(valve_designer::design::StabilitySection {
+        anchorage_factors: vec![1.0],
+        mass_factors: vec![1.0],
+        load_fractions: vec![0.0],
+        hold_s: 0.5,
+        cases: vec![valve_designer::design::CaseSection {
+            name: "probe step".into(),
+            input: valve_designer::design::CaseInput::Step {
+                amplitude_mm: 1.0,
+                rise_s: 1e-3,
+            },
+        }],
+    });
+    h.state_mut().load_design(one, "one run");
+    h.run();
+    tab(&mut h, Tab::Stability);
+    click(&mut h, "Run the stability matrix");
+    common::run_until(&mut h, 60, |app| app.tools.stability.running.is_none());
+    click(&mut h, "probe step");
+    let view = h.state().tools.stability.last.as_ref().unwrap().1.clone();
+    let saved = read_svg(&save(&mut h, "Save stability trace…", "SVG"));
+    same_points(series(&saved, "rod position y"), &view.traces[0].0[1]);
+}

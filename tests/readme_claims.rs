@@ -940,6 +940,24 @@ fn the_input_load_assumptions_are_design_fields() {
 }
 
 #[test]
+fn every_plot_saves_as_png_or_svg() {
+    // README: Plots → Save plot as PNG / SVG
+    // (Every plot of the window, one by one, in tests/plot_export.rs.)
+    let f = Fixture::new();
+    let mut h = f.harness(|app| app.set_tab(Tab::SpeedGain));
+    click(&mut h, "Save speed gain…");
+    click(&mut h, "Save plot as SVG…");
+    save_file(&mut h, "Save plot as SVG");
+    let svg = std::fs::read_to_string(f.path("speed-gain-trapezoid-a-0-8-mm.svg")).unwrap();
+    assert!(svg.contains("data-name=\"speed gain: Trapezoid a=0.8 mm\""));
+    click(&mut h, "Save speed gain…");
+    click(&mut h, "Save plot as PNG…");
+    save_file(&mut h, "Save plot as PNG");
+    let png = std::fs::read(f.path("speed-gain-trapezoid-a-0-8-mm.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+#[test]
 fn the_flow_gain_tab_draws_the_force_at_the_input_lever() {
     // README: Plots → Flow gain: force at the input lever (E22)
     let mut h = common::harness_with(|_| {});

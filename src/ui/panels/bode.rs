@@ -102,6 +102,14 @@ pub struct BodeInputs<'a> {
     pub measured: Option<&'a crate::analysis::dynamics::measured::MeasuredBode>,
 }
 
+/// One Bode pane: its plot id, unit, save name and the value of a point.
+type Pane = (
+    &'static str,
+    &'static str,
+    &'static str,
+    fn(&BodePoint) -> f64,
+);
+
 /// Gain and phase plots, drawn from `export::figure::curves::bode` (the figure `plot`
 /// and `review` draw), the points outside the template crossed.
 pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
@@ -121,7 +129,7 @@ pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
         })
     });
     let each = (height - 8.0) / 2.0;
-    let panes: [(&str, &str, &str, fn(&BodePoint) -> f64); 2] = [
+    let panes: [Pane; 2] = [
         ("bode_gain", "dB", "Bode gain", |p| p.gain_db),
         ("bode_phase", "deg", "Bode phase", |p| p.phase_deg),
     ];
