@@ -786,3 +786,19 @@ fn report_corners_give_the_sheet_at_each_oil_temperature() {
             .is_none()
     );
 }
+
+#[test]
+fn a_reader_that_stops_early_is_not_an_error() {
+    // `valve-designer curves | head -1`: the pipe closes before the output is written.
+    let mut child = bin()
+        .args(["curves", "--points", "2001"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "exit {:?}: {err}", out.status);
+    assert!(!err.contains("panicked"), "{err}");
+}

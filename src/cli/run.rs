@@ -27,8 +27,15 @@ pub fn main() -> ExitCode {
     }
     match run(cli) {
         Ok(output) => {
-            print!("{output}");
-            ExitCode::SUCCESS
+            use std::io::Write as _;
+            // A reader that stops early (`| head`) closes the pipe: not an error of ours.
+            match std::io::stdout().lock().write_all(output.as_bytes()) {
+                Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                    eprintln!("error: cannot write the output: {e}");
+                    ExitCode::from(1)
+                }
+                _ => ExitCode::SUCCESS,
+            }
         }
         Err(Failure { code, error }) => {
             eprintln!("error: {error:#}");
