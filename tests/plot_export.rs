@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 use common::{click, save_file};
 use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use valve_designer::ui::{DesignerApp, Tab};
 
 type H = Harness<'static, DesignerApp>;
@@ -430,4 +431,122 @@ fn exploration_compare_and_stability_plots_save_their_curves() {
     let view = h.state().tools.stability.last.as_ref().unwrap().1.clone();
     let saved = read_svg(&save(&mut h, "Save stability trace…", "SVG"));
     same_points(series(&saved, "rod position y"), &view.traces[0].0[1]);
+}
+
+#[test]
+fn bench_and_exploration_tools_plots_save_their_curves() {
+    let (mut h, _dir) = window(|_| {});
+    // The force at the input lever, in the Flow gain tab.
+    tab(&mut h, Tab::FlowGain);
+    let l = {
+        let r = h.state().store.results.as_ref().unwrap();
+        r.analysis.figures.input_load.clone().unwrap()
+    };
+    let x_max = l.opening_m.last().unwrap().abs();
+    let pct: Vec<f64> = l.opening_m.iter().map(|x| 100.0 * x / x_max).collect();
+    let saved = read_svg(&save(&mut h, "Save input load…", "SVG"));
+    same_points(
+        series(&saved, "body 1 lost"),
+        &zip(&pct, l.lost_n[0].iter().copied()),
+    );
+
+    // The grinding campaign.
+    tab(&mut h, Tab::TestBench);
+    click(&mut h, "Simulate the grinding campaign");
+    common::run_until(&mut h, 30, |app| !app.tools.bench.simulating());
+    let c = h
+        .state()
+        .tools
+        .bench
+        .campaign
+        .as_ref()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .clone();
+    let saved = read_svg(&save(&mut h, "Save campaign…", "SVG"));
+    let tests: Vec<[f64; 2]> = c
+        .sweep
+        .iter()
+        .map(|p| [p.margin_um, p.tests_per_valve_mean])
+        .collect();
+    same_points(series(&saved, "tests per valve (mean)"), &tests);
+
+    // The inverse slot design, equally spaced vertices.
+    tab(&mut h, Tab::Exploration);
+    click(&mut h, "Inverse slot design");
+    click(&mut h, "Run");
+    common::run_until(&mut h, 60, |app| !app.tools.explore.running());
+    let (opening_pct, trapezoid) = {
+        let o = h.state().tools.explore.inverse.as_ref().unwrap();
+        (o.opening_pct.clone(), o.speeds_m_s[1].clone())
+    };
+    let saved = read_svg(&save(&mut h, "Save inverse design…", "SVG"));
+    same_points(
+        series(&saved, "trapezoid"),
+        &zip(&opening_pct, trapezoid.iter().map(|v| v * 1e3)),
+    );
+}
+
+#[test]
+fn monte_carlo_histograms_save_their_bars() {
+    let (mut h, _dir) = window(|_| {});
+    tab(&mut h, Tab::Bode);
+    h.get_by_label("points").set_value_accesskit(5.0);
+    h.run();
+    tab(&mut h, Tab::Exploration);
+    click(&mut h, "Tolerance Monte Carlo");
+    h.get_by_label("samples").set_value_accesskit(40.0);
+    h.run();
+    click(&mut h, "Run");
+    common::run_until(&mut h, 120, |app| !app.tools.explore.running());
+    let mc = h.state().tools.explore.mc.clone().unwrap();
+    // The first item's histogram, by its button.
+    let label = {
+        h.query_all(egui_kittest::kittest::By::new().predicate(|n| {
+            n.label().is_some_and(|l| {
+                l.starts_with("Save ") && l.ends_with('…') && !l.starts_with("Save tolerances")
+            })
+        }))
+        .find_map(|n| n.accesskit_node().label())
+        .expect("a histogram's Save button")
+    };
+    let svg = save(&mut h, &label, "SVG");
+    let saved = read_svg(&svg);
+    let name = label
+        .strip_prefix("Save ")
+        .and_then(|l| l.strip_suffix('…'))
+        .unwrap();
+    let k = mc.items.iter().position(|i| i.text == name).unwrap();
+    let (pass, computed) = mc.pass_count(k);
+    // A bar's top is its base + its count, twice (its two sides) on the way back.
+    let count = |s: &str| -> f64 {
+        saved
+            .iter()
+            .filter(|x| x.name == s)
+            .map(|x| {
+                let n = x.points.len() / 2;
+                x.points[..n]
+                    .iter()
+                    .zip(x.points[n..].iter().rev())
+                    .map(|(lo, hi)| hi[1] - lo[1])
+                    .sum::<f64>()
+                    / 2.0
+            })
+            .sum()
+    };
+    #[allow(clippy::cast_precision_loss)]
+    let (pass, fail) = (pass as f64, (computed - pass) as f64);
+    assert!(
+        (count("pass") - pass).abs() < 1e-9,
+        "{} vs {pass}",
+        count("pass")
+    );
+    assert!(
+        (count("fail") - fail).abs() < 1e-9,
+        "{} vs {fail}",
+        count("fail")
+    );
+    let png = save(&mut h, &label, "PNG");
+    png_of_size(&png, svg_size(&svg));
 }
