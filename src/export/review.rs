@@ -251,12 +251,15 @@ fn parameters(h: &mut String, r: &ReviewInputs<'_>) {
         if let Some(o) = &other {
             let a = find(o, &k);
             let changed = a != b;
-            let diff = a.zip(b).map(|(a, b)| b - a);
+            // The difference to 6 significant digits (0.2, not 0.20000000000000007).
+            let diff = a
+                .zip(b)
+                .map_or("—".to_string(), |(a, b)| format_sig(b - a, 6));
             let _ = write!(
                 h,
                 "<td>{}</td><td>{}</td>",
                 text(a),
-                if changed { text(diff) } else { String::new() }
+                if changed { diff } else { String::new() }
             );
         }
         h.push_str("</tr>");
@@ -369,7 +372,7 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
     let mut out = vec![
         ("flow".to_string(), curves::flow(&inputs), "Flow gain: the load flow with the ports shorted (E12), the compared design dashed.".to_string()),
         ("pressure".into(), curves::pressure(&inputs), "Pressure gain: P1, P2 and ΔP with the ports blocked; the compared design's ΔP dashed.".into()),
-        ("leakage".into(), curves::leakage(&inputs), "Internal leakage with the ports blocked, and the limit per body.".into()),
+        ("leakage".into(), curves::leakage(&inputs), "Internal leakage with the ports blocked (the limit per body drawn when it is within three times the curve's peak).".into()),
         ("speed-gain".into(), curves::speed_gain(&inputs), format!("Speed gain against the reference with the ±{} mm/s mixability band (the mixability requirement); failing openings marked.", r.reference.1)),
         ("load-speed".into(), curves::load_speed(&inputs), "Load/speed at full opening with the spec domain (no-load speeds, reversibility per body).".into()),
     ];
@@ -384,7 +387,7 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
                 measured: None,
             });
             let verdict = if c.check.pass { "inside" } else { "outside" };
-            out.push(("bode-gain".into(), gain, format!("Closed-loop Bode gain ({:?} model, lever amplitude {} mm) against the template: {verdict}.", c.model, format_sig(c.amplitude_m * 1e3, 3))));
+            out.push(("bode-gain".into(), gain, format!("Closed-loop Bode gain ({} model, lever amplitude {} mm) against the template: {verdict}.", c.model.label(), format_sig(c.amplitude_m * 1e3, 3))));
             out.push((
                 "bode-phase".into(),
                 phase,
@@ -401,7 +404,6 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
                 reach,
                 &c.points.iter().map(|p| p.freq_hz).collect::<Vec<_>>(),
                 &[c.amplitude_m],
-                c.small_amplitude_pp_m / 2.0,
             ),
             None => (Vec::new(), Vec::new()),
         };
@@ -410,7 +412,7 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
     if let Some(o) = r.other {
         out.push((
             "speed-difference".into(),
-            speed_difference(m, &o),
+            speed_difference(m, &o, r.reference.1),
             "B − A speed gain at each opening, with the ± mixability tolerance.".into(),
         ));
     }
@@ -426,8 +428,12 @@ fn figures(h: &mut String, r: &ReviewInputs<'_>) {
 }
 
 /// `v_B − v_A` against the opening (mm/s), on A's grid (both sides share it).
-fn speed_difference(b: &ReviewSide<'_>, a: &ReviewSide<'_>) -> Figure {
+fn speed_difference(b: &ReviewSide<'_>, a: &ReviewSide<'_>, tol: f64) -> Figure {
     let (cb, ca) = (&b.analysis.curves, &a.analysis.curves);
+    let (x0, x1) = (
+        ca.opening_pct.first().copied().unwrap_or(-100.0),
+        ca.opening_pct.last().copied().unwrap_or(100.0),
+    );
     let pts: Vec<[f64; 2]> = ca
         .opening_pct
         .iter()
@@ -439,6 +445,16 @@ fn speed_difference(b: &ReviewSide<'_>, a: &ReviewSide<'_>) -> Figure {
         Axis::linear(curves::OPENING_AXIS),
         Axis::linear("v_B − v_A [mm/s]"),
     )
+    .with(Series::dashed(
+        format!("+{tol} mm/s"),
+        palette::FAIL,
+        vec![[x0, tol], [x1, tol]],
+    ))
+    .with(Series::dashed(
+        format!("−{tol} mm/s"),
+        palette::FAIL,
+        vec![[x0, -tol], [x1, -tol]],
+    ))
     .with(Series::line("B − A", palette::SPEED, pts))
 }
 

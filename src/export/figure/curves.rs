@@ -5,9 +5,10 @@
 //! colours and units. Overlays (pins, the compared design, imported measurements) come in
 //! as [`Ghost`]s and measured data.
 
-use super::model::{Axis, Figure, Series};
+use super::model::{Axis, Figure, Mark, Series};
 use crate::analysis::bench::measured::{MeasuredData, Quantity};
 use crate::analysis::dynamics::bode::{BodePoint, TimeResponse};
+use crate::analysis::dynamics::closed_loop::{SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M};
 use crate::analysis::dynamics::measured::MeasuredBode;
 use crate::analysis::dynamics::reachable::{BoundaryPoint, Reachable};
 use crate::analysis::dynamics::templates::{Limits, Template};
@@ -617,46 +618,61 @@ pub fn reachable(
     let (inside, outside) = tests;
     if !inside.is_empty() {
         fig.series.push(Series::points(
-            "test points, inside",
+            "Bode test points, inside",
             palette::PASS,
             inside.to_vec(),
         ));
     }
     if !outside.is_empty() {
         fig.series.push(Series::points(
-            "test points, outside",
+            "Bode test points, outside",
             palette::FAIL,
             outside.to_vec(),
         ));
     }
+    // The small-amplitude test (SPEC §18): 0.35 mm peak to peak at 1 Hz.
+    let (f, a) = (SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M / 2.0);
+    let small_inside = r.contains(f, a);
+    fig.series.push(Series {
+        mark: Mark::Points {
+            radius: 5.0,
+            filled: false,
+        },
+        ..Series::points(
+            format!(
+                "small-amplitude test ({} mm p-p, {f} Hz), {}",
+                crate::units::format_sig(m_to_mm(SMALL_AMPLITUDE_PP_M), 2),
+                if small_inside { "inside" } else { "outside" }
+            ),
+            if small_inside {
+                palette::PASS
+            } else {
+                palette::FAIL
+            },
+            vec![[f, m_to_mm(a)]],
+        )
+    });
     fig
 }
 
-/// The Bode test's lever amplitudes `amplitudes_m` at `freqs_hz` and the small-amplitude
-/// test's (1 Hz, `small_m` peak), as `(f Hz, A mm)` points inside the domain `r` and
-/// outside it (the rod follows the lever one to one in the loop's band).
+/// The Bode test's lever amplitudes `amplitudes_m` at `freqs_hz`, as `(f Hz, A mm)`
+/// points inside the domain `r` and outside it (the rod follows the lever one to one in
+/// the loop's band).
 #[must_use]
 pub fn reachable_test_points(
     r: &Reachable,
     freqs_hz: &[f64],
     amplitudes_m: &[f64],
-    small_m: f64,
 ) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-    let small = (
-        crate::analysis::dynamics::closed_loop::SMALL_AMPLITUDE_FREQ_HZ,
-        small_m,
-    );
-    let all = freqs_hz
-        .iter()
-        .flat_map(|&f| amplitudes_m.iter().map(move |&a| (f, a)))
-        .chain(std::iter::once(small));
     let (mut inside, mut outside) = (Vec::new(), Vec::new());
-    for (f, a) in all {
-        let p = [f, m_to_mm(a)];
-        if r.contains(f, a) {
-            inside.push(p);
-        } else {
-            outside.push(p);
+    for &f in freqs_hz {
+        for &a in amplitudes_m {
+            let p = [f, m_to_mm(a)];
+            if r.contains(f, a) {
+                inside.push(p);
+            } else {
+                outside.push(p);
+            }
         }
     }
     (inside, outside)

@@ -10,7 +10,6 @@ use egui::{RichText, Ui};
 use egui_plot::{Corner, HoverPosition, Legend, Plot};
 
 use crate::analysis::dynamics::bode::SWEEP_AMPLITUDES_M;
-use crate::analysis::dynamics::closed_loop::SMALL_AMPLITUDE_PP_M;
 use crate::analysis::dynamics::reachable::{BoundaryPoint, Reachable};
 use crate::design::Design;
 use crate::export::figure::curves::{reachable, reachable_test_points};
@@ -140,8 +139,8 @@ fn boundary_ui(
     }
 }
 
-/// The Bode test's lever amplitudes at its frequencies and the small-amplitude test, as
-/// `(Hz, mm)` points inside the domain `r` and outside it (the figure's builder).
+/// The Bode test's lever amplitudes at its frequencies as `(Hz, mm)` points inside the
+/// domain `r` and outside it (the figure's builder; it adds the small-amplitude test).
 fn bode_test_points(
     settings: &ClosedLoopSettings,
     r: &Reachable,
@@ -150,12 +149,7 @@ fn bode_test_points(
     if settings.amplitude_sweep {
         amplitudes_m.extend(SWEEP_AMPLITUDES_M);
     }
-    reachable_test_points(
-        r,
-        &settings.freqs_hz(),
-        &amplitudes_m,
-        SMALL_AMPLITUDE_PP_M / 2.0,
-    )
+    reachable_test_points(r, &settings.freqs_hz(), &amplitudes_m)
 }
 
 /// The log–log domain plot, `height_pt` points high, drawn from the figure
