@@ -3,6 +3,9 @@
 //! closed forms they are drawn from (the reachable domain's asymptotes, the small-amplitude
 //! test's sine); the PNG has the asked pixel size.
 
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::path::Path;
 use std::process::Command;
 

@@ -14,9 +14,9 @@ pub mod markdown;
 pub mod reachable;
 pub mod redundancy;
 pub mod report;
-pub mod review;
 mod report_text;
 pub mod rerun;
+pub mod review;
 pub mod stability;
 pub mod tolerances;
 

@@ -178,7 +178,10 @@ pub fn small_amplitude_trace(
     servo: &Servo,
     options: &ClosedLoopOptions,
 ) -> Result<bode::TimeResponse, BodeError> {
-    small_amplitude_trace_with_model(&build_model(servo, options.model, options.dynamics)?, options)
+    small_amplitude_trace_with_model(
+        &build_model(servo, options.model, options.dynamics)?,
+        options,
+    )
 }
 
 /// [`small_amplitude_trace`] on a model already built.
