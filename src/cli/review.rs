@@ -61,12 +61,10 @@ impl PlotWhat {
     }
 }
 
-/// Arguments of `plot`.
+/// What `plot` and `review` evaluate: the design, the reference, the template, the
+/// limits and the design compared with.
 #[derive(Args)]
-pub struct PlotArgs {
-    /// The figure.
-    #[arg(long, value_enum)]
-    pub what: PlotWhat,
+pub struct SidesArgs {
     /// See the flattened arguments.
     #[command(flatten)]
     pub design: DesignArgs,
@@ -79,9 +77,21 @@ pub struct PlotArgs {
     /// See the flattened arguments.
     #[command(flatten)]
     pub spec: SpecArgs,
-    /// Overlay this design (A, dashed): a file, or `preset:NAME`.
+    /// Compare with this design (A, dashed in the figures; the reviewed one is B): a
+    /// file, or `preset:NAME`.
     #[arg(long, value_name = "FILE")]
     pub compare_with: Option<String>,
+}
+
+/// Arguments of `plot`.
+#[derive(Args)]
+pub struct PlotArgs {
+    /// The figure.
+    #[arg(long, value_enum)]
+    pub what: PlotWhat,
+    /// See the flattened arguments.
+    #[command(flatten)]
+    pub sides: SidesArgs,
     /// Output: `.svg` (vectors) or `.png` (the same SVG rasterised).
     #[arg(long, value_name = "FIG.svg|FIG.png")]
     pub out: PathBuf,
@@ -101,19 +111,7 @@ pub struct PlotArgs {
 pub struct ReviewArgs {
     /// See the flattened arguments.
     #[command(flatten)]
-    pub design: DesignArgs,
-    /// See the flattened arguments.
-    #[command(flatten)]
-    pub reference: ReferenceArgs,
-    /// Bode template (TOML or CSV); default: the shipped provisional one.
-    #[arg(long, value_name = "FILE")]
-    pub template: Option<PathBuf>,
-    /// See the flattened arguments.
-    #[command(flatten)]
-    pub spec: SpecArgs,
-    /// Also compare with this design (A; the reviewed one is B): a file, or `preset:NAME`.
-    #[arg(long, value_name = "FILE")]
-    pub compare_with: Option<String>,
+    pub sides: SidesArgs,
     /// Also run the tolerance Monte Carlo with N samples (the shipped tolerances, seed 1).
     #[arg(long, value_name = "N")]
     pub montecarlo_samples: Option<usize>,
@@ -202,18 +200,12 @@ struct Sides {
     limits: SpecLimits,
 }
 
-fn sides(
-    design: &DesignArgs,
-    reference: &ReferenceArgs,
-    template: Option<&std::path::Path>,
-    spec: &SpecArgs,
-    compare_with: Option<&str>,
-    closed: bool,
-) -> Result<Sides, Failure> {
+fn sides(args: &SidesArgs, closed: bool) -> Result<Sides, Failure> {
+    let design = &args.design;
     let main_design = load_design(design)?;
-    let reference = load_reference(reference)?;
-    let template = load_template(template)?;
-    let limits = spec.limits()?;
+    let reference = load_reference(&args.reference)?;
+    let template = load_template(args.template.as_deref())?;
+    let limits = args.spec.limits()?;
     let main = evaluate_side(
         main_design,
         source_of(design),
@@ -222,7 +214,7 @@ fn sides(
         &limits,
         closed,
     )?;
-    let other = match compare_with {
+    let other = match args.compare_with.as_deref() {
         Some(o) => Some(evaluate_side(
             crate::io::design::load(&super::compare::source(o))?,
             o.to_string(),
@@ -314,14 +306,7 @@ pub fn plot(args: &PlotArgs) -> Result<String, Failure> {
             )));
         }
     }
-    let s = sides(
-        &args.design,
-        &args.reference,
-        args.template.as_deref(),
-        &args.spec,
-        args.compare_with.as_deref(),
-        args.what.needs_closed_loop(),
-    )?;
+    let s = sides(&args.sides, args.what.needs_closed_loop())?;
     let date = now_utc_rfc3339();
     let all = review_figures(&inputs(&s, &date));
     let figures: Vec<Figure> = args
@@ -378,14 +363,7 @@ pub fn review(args: &ReviewArgs) -> Result<String, Failure> {
             "--allocate-target {t}: outside 0…100 % (exclusive)"
         )));
     }
-    let s = sides(
-        &args.design,
-        &args.reference,
-        args.template.as_deref(),
-        &args.spec,
-        args.compare_with.as_deref(),
-        true,
-    )?;
+    let s = sides(&args.sides, true)?;
     let design = &s.main.design;
     let montecarlo = match args.montecarlo_samples {
         Some(samples) => {
@@ -393,8 +371,8 @@ pub fn review(args: &ReviewArgs) -> Result<String, Failure> {
                 samples,
                 ..super::montecarlo::mc_options(
                     design,
-                    &args.spec,
-                    args.template.as_deref(),
+                    &args.sides.spec,
+                    args.sides.template.as_deref(),
                     false,
                 )?
             };
@@ -424,8 +402,8 @@ pub fn review(args: &ReviewArgs) -> Result<String, Failure> {
             let options = super::montecarlo::allocation_options(
                 design,
                 &a,
-                &args.spec,
-                args.template.as_deref(),
+                &args.sides.spec,
+                args.sides.template.as_deref(),
             )?;
             Some(
                 analysis::explore::allocate::allocate(
