@@ -282,3 +282,47 @@ fn a_wrong_extension_or_size_is_refused_naming_the_flag() {
         assert!(!Path::new("fig.jpg").exists() && !Path::new("fig.svg").exists());
     }
 }
+
+#[test]
+fn review_carries_the_monte_carlo_when_asked_and_refuses_a_bad_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.html");
+    let o = out.to_str().unwrap();
+    run(&[
+        "review",
+        "--montecarlo-samples",
+        "40",
+        "--recording",
+        "session.rrd",
+        "--out",
+        o,
+    ]);
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(html.contains("<section id=\"montecarlo\">"));
+    assert!(
+        html.contains("Tolerance Monte Carlo: 40 samples"),
+        "the run's own count"
+    );
+    assert!(html.contains("session.rrd"), "the recording's name");
+    assert!(
+        !html.contains("<section id=\"allocation\">"),
+        "no allocation unless asked"
+    );
+    // Every inline figure is well-formed SVG.
+    let mut figures = 0;
+    for part in html.split("<svg ").skip(1) {
+        let end = part.find("</svg>").unwrap();
+        let svg = format!("<svg {}</svg>", &part[..end]);
+        if svg.contains("class=\"figure\"") {
+            roxmltree::Document::parse(&svg).expect("an inline SVG parses");
+            figures += 1;
+        }
+    }
+    assert!(figures >= 9, "{figures} figures");
+    let bad = bin()
+        .args(["review", "--montecarlo-samples", "5", "--out", o])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--montecarlo-samples 5"));
+}
