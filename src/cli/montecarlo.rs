@@ -97,6 +97,18 @@ pub struct AllocationArgs {
     pub importance_widening: f64,
 }
 
+impl Default for AllocationArgs {
+    /// The flags' defaults (`allocate` with no flag): clap's own, parsed.
+    fn default() -> Self {
+        use clap::{Args as _, FromArgMatches as _};
+        let matches = Self::augment_args(clap::Command::new("defaults"))
+            .no_binary_name(true)
+            .get_matches_from(std::iter::empty::<&str>());
+        #[allow(clippy::expect_used)]
+        Self::from_arg_matches(&matches).expect("the allocation flags all have defaults")
+    }
+}
+
 impl AllocationArgs {
     /// The flags given, by name, that differ from their defaults (`report` and `export`
     /// refuse them without `--allocate`).
@@ -516,4 +528,14 @@ fn montecarlo_text(r: &McResult, seed: u64, shard: bool) -> String {
         let _ = writeln!(s, "  {key:<32} {rho:>+7.3}");
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_allocation_defaults_are_the_flags_defaults() {
+        let a = super::AllocationArgs::default();
+        assert!(a.given().is_empty(), "{:?}", a.given());
+        assert_eq!((a.target_yield_pct, a.samples, a.seed), (99.0, 2000, 1));
+    }
 }

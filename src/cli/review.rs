@@ -11,10 +11,11 @@ use super::failure::{Failure, input, internal};
 use super::inputs::load_template;
 use super::shared_args::{DesignArgs, ReferenceArgs, SpecArgs, load_design, load_reference};
 use super::workflow::evaluate;
+use crate::analysis::explore::allocate::AllocateOptions;
 use crate::analysis::{self, Evaluation, SpecLimits, SpeedReference};
 use crate::design::Design;
 use crate::export::figure::model::Figure;
-use crate::export::figure::svg::{Size, to_svg};
+use crate::export::figure::svg::{Size, stacked_svg};
 use crate::export::report::{Report, SpecRow};
 use crate::export::review::{
     ReviewInputs, ReviewSide, now_utc_rfc3339, review_figures, review_html,
@@ -152,6 +153,7 @@ fn evaluate_side(
     template: &crate::analysis::dynamics::templates::Template,
     limits: &SpecLimits,
     closed: bool,
+    allocation: Option<AllocateOptions>,
 ) -> Result<Evaluated, Failure> {
     let evaluation = evaluate(
         &design,
@@ -160,6 +162,7 @@ fn evaluate_side(
         &analysis::EvaluateOptions {
             to_pass: true,
             review_figures: true,
+            allocation,
             ..super::workflow::workflow_options(&design, limits, closed)
         },
     )?;
@@ -200,9 +203,16 @@ struct Sides {
     limits: SpecLimits,
 }
 
-fn sides(args: &SidesArgs, closed: bool) -> Result<Sides, Failure> {
+/// Both sides through the one workflow; `allocation` gives the reviewed design's
+/// allocation request, when one is asked for.
+fn sides(
+    args: &SidesArgs,
+    closed: bool,
+    allocation: impl FnOnce(&Design) -> Result<Option<AllocateOptions>, Failure>,
+) -> Result<Sides, Failure> {
     let design = &args.design;
     let main_design = load_design(design)?;
+    let allocation = allocation(&main_design)?;
     let reference = load_reference(&args.reference)?;
     let template = load_template(args.template.as_deref())?;
     let limits = args.spec.limits()?;
@@ -213,6 +223,7 @@ fn sides(args: &SidesArgs, closed: bool) -> Result<Sides, Failure> {
         &template,
         &limits,
         closed,
+        allocation,
     )?;
     let other = match args.compare_with.as_deref() {
         Some(o) => Some(evaluate_side(
@@ -222,6 +233,7 @@ fn sides(args: &SidesArgs, closed: bool) -> Result<Sides, Failure> {
             &template,
             &limits,
             closed,
+            None,
         )?),
         None => None,
     };
@@ -242,35 +254,11 @@ fn inputs<'a>(s: &'a Sides, date: &'a str) -> ReviewInputs<'a> {
         template: &s.template,
         limits: &s.limits,
         montecarlo: None,
-        allocation: None,
+        allocation: s.main.evaluation.allocation.as_ref(),
         recording: None,
         tool_version: env!("CARGO_PKG_VERSION"),
         date,
     }
-}
-
-/// Figures stacked one above the other in one SVG (the Bode diagram's two panes): each
-/// pane is the figure's own SVG, nested at its offset.
-#[must_use]
-pub fn stacked_svg(figures: &[Figure], pane: Size) -> String {
-    if let [one] = figures {
-        return to_svg(one, pane);
-    }
-    let height = pane.height * figures.len() as f64;
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"figure\" width=\"{w}\" height=\"{height}\" viewBox=\"0 0 {w} {height}\">",
-        w = pane.width
-    );
-    for (k, f) in figures.iter().enumerate() {
-        let inner = to_svg(f, pane).replacen(
-            "<svg ",
-            &format!("<svg y=\"{}\" ", pane.height * k as f64),
-            1,
-        );
-        s.push_str(inner.trim_end());
-    }
-    s.push_str("</svg>\n");
-    s
 }
 
 /// `valve-designer plot`.
@@ -306,7 +294,7 @@ pub fn plot(args: &PlotArgs) -> Result<String, Failure> {
             )));
         }
     }
-    let s = sides(&args.sides, args.what.needs_closed_loop())?;
+    let s = sides(&args.sides, args.what.needs_closed_loop(), |_| Ok(None))?;
     let date = now_utc_rfc3339();
     let all = review_figures(&inputs(&s, &date));
     let figures: Vec<Figure> = args
@@ -363,7 +351,25 @@ pub fn review(args: &ReviewArgs) -> Result<String, Failure> {
             "--allocate-target {t}: outside 0…100 % (exclusive)"
         )));
     }
-    let s = sides(&args.sides, true)?;
+    // The allocation is the workflow's own stage (EvaluateOptions::allocation), with
+    // `allocate`'s defaults but the target.
+    let s = sides(&args.sides, true, |design| {
+        args.allocate_target
+            .map(|target_yield_pct| {
+                let a = super::montecarlo::AllocationArgs {
+                    target_yield_pct,
+                    ..super::montecarlo::AllocationArgs::default()
+                };
+                design.validate()?;
+                super::montecarlo::allocation_options(
+                    design,
+                    &a,
+                    &args.sides.spec,
+                    args.sides.template.as_deref(),
+                )
+            })
+            .transpose()
+    })?;
     let design = &s.main.design;
     let montecarlo = match args.montecarlo_samples {
         Some(samples) => {
@@ -389,40 +395,10 @@ pub fn review(args: &ReviewArgs) -> Result<String, Failure> {
         }
         None => None,
     };
-    let allocation = match args.allocate_target {
-        Some(target_yield_pct) => {
-            let a = super::montecarlo::AllocationArgs {
-                target_yield_pct,
-                samples: 2000,
-                seed: 1,
-                check_seed: None,
-                tolerance_file: None,
-                importance_widening: 1.0,
-            };
-            let options = super::montecarlo::allocation_options(
-                design,
-                &a,
-                &args.sides.spec,
-                args.sides.template.as_deref(),
-            )?;
-            Some(
-                analysis::explore::allocate::allocate(
-                    design,
-                    &s.reference,
-                    &options,
-                    &std::sync::atomic::AtomicBool::new(false),
-                    &std::sync::atomic::AtomicUsize::new(0),
-                )
-                .map_err(internal)?,
-            )
-        }
-        None => None,
-    };
     let date = now_utc_rfc3339();
     let recording = args.recording.as_ref().map(|p| p.display().to_string());
     let html = review_html(&ReviewInputs {
         montecarlo: montecarlo.as_ref(),
-        allocation: allocation.as_ref(),
         recording: recording.as_deref(),
         ..inputs(&s, &date)
     });

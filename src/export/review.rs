@@ -93,8 +93,14 @@ pub fn now_utc_rfc3339() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
+    rfc3339_utc(secs)
+}
+
+/// `secs` after the Unix epoch as RFC 3339, UTC: the civil date from the day count
+/// (Howard Hinnant's algorithm).
+#[must_use]
+pub fn rfc3339_utc(secs: u64) -> String {
     let (days, rem) = (secs / 86_400, secs % 86_400);
-    // Civil from days (Howard Hinnant's algorithm), days since 1970-01-01.
     #[allow(clippy::cast_possible_wrap)]
     let z = days as i64 + 719_468;
     let era = z.div_euclid(146_097);
@@ -529,4 +535,27 @@ fn differences(h: &mut String, b: &ReviewSide<'_>, a: &ReviewSide<'_>) {
         );
     }
     h.push_str("</table></section>\n");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dates_are_the_calendars() {
+        assert_eq!(rfc3339_utc(0), "1970-01-01T00:00:00Z");
+        // 2000-02-29 (a leap day of a century year) and the day after.
+        assert_eq!(rfc3339_utc(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(rfc3339_utc(951_868_799), "2000-02-29T23:59:59Z");
+        assert_eq!(rfc3339_utc(951_868_800), "2000-03-01T00:00:00Z");
+        assert_eq!(rfc3339_utc(1_798_000_000), "2026-12-23T04:26:40Z");
+    }
+
+    #[test]
+    fn the_hash_is_sha256() {
+        assert_eq!(
+            sha256_hex("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
 }

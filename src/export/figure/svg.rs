@@ -423,6 +423,30 @@ pub fn to_svg(figure: &Figure, size: Size) -> String {
     out
 }
 
+/// Figures stacked one above the other in one SVG (the Bode diagram's two panes): each
+/// pane is the figure's own SVG, nested at its offset.
+#[must_use]
+pub fn stacked_svg(figures: &[Figure], pane: Size) -> String {
+    if let [one] = figures {
+        return to_svg(one, pane);
+    }
+    let height = pane.height * figures.len() as f64;
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"figure\" width=\"{w}\" height=\"{height}\" viewBox=\"0 0 {w} {height}\">",
+        w = pane.width
+    );
+    for (k, f) in figures.iter().enumerate() {
+        let inner = to_svg(f, pane).replacen(
+            "<svg ",
+            &format!("<svg y=\"{}\" ", pane.height * k as f64),
+            1,
+        );
+        s.push_str(inner.trim_end());
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
