@@ -28,6 +28,12 @@ pub const PASS: Rgb = [70, 190, 90];
 pub const EXTENSION: Rgb = [66, 135, 245];
 /// Retraction branch of the load/speed diagram.
 pub const RETRACTION: Rgb = [230, 120, 60];
+/// The valve's flowmeter test (E16) and the speeds it predicts, as overlays.
+pub const FLOW_TEST: Rgb = [20, 170, 160];
+/// The servo bench's measured rod speeds, as an overlay.
+pub const SERVO_BENCH: Rgb = [200, 60, 160];
+/// The compared design (A) drawn over the curves of the design under review.
+pub const COMPARED: Rgb = [90, 210, 220];
 /// Spec domains and limit lines.
 pub const SPEC: Rgb = [150, 150, 150];
 /// Pinned designs, cycled.

@@ -957,6 +957,196 @@ fn every_plot_saves_as_png_or_svg() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
 
+/// The series (`data-name` and points) of the SVG plot saved by the button `button`
+/// through the in-window dialog, read from the file the status line names.
+fn saved_series(h: &mut H, button: &str) -> Vec<(String, Vec<[f64; 2]>)> {
+    click(h, button);
+    click(h, "Save plot as SVG…");
+    save_file(h, "Save plot as SVG");
+    let status = h.state().status.clone().expect("a status line");
+    let path = status.text.strip_prefix("saved plot ").expect("saved");
+    svg_series(&std::fs::read_to_string(path).unwrap())
+}
+
+/// Every `g.series` of an SVG document: its `data-name` and its points.
+fn svg_series(svg: &str) -> Vec<(String, Vec<[f64; 2]>)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    let nums = |t: &str| -> Vec<f64> { t.split_whitespace().map(|v| v.parse().unwrap()).collect() };
+    doc.descendants()
+        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("series"))
+        .map(|n| {
+            let (x, y) = (
+                nums(n.attribute("data-x").unwrap()),
+                nums(n.attribute("data-y").unwrap()),
+            );
+            let name = n.attribute("data-name").unwrap().to_string();
+            (name, x.into_iter().zip(y).map(|(a, b)| [a, b]).collect())
+        })
+        .collect()
+}
+
+fn has(series: &[(String, Vec<[f64; 2]>)], prefix: &str) -> bool {
+    series.iter().any(|(n, _)| n.starts_with(prefix))
+}
+
+fn points_of<'a>(series: &'a [(String, Vec<[f64; 2]>)], prefix: &str) -> &'a [[f64; 2]] {
+    &series
+        .iter()
+        .find(|(n, _)| n.starts_with(prefix))
+        .unwrap_or_else(|| {
+            panic!(
+                "no {prefix:?} in {:?}",
+                series.iter().map(|s| &s.0).collect::<Vec<_>>()
+            )
+        })
+        .1
+}
+
+#[test]
+fn the_overlays_list_switches_every_overlay_of_the_curve_tabs() {
+    // README: Plots → Overlays: reference / compared design / bench curves / flow test / servo bench / measured Bode / pin …
+    let f = Fixture::new();
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for name in [
+        "bench.csv",
+        "flow_test.csv",
+        "servo_bench.csv",
+        "measured_bode.csv",
+    ] {
+        std::fs::copy(examples.join(name), f.path(name)).unwrap();
+    }
+    let mut h = f.harness(|app| app.set_tab(Tab::TestBench));
+    click(&mut h, "Load measured CSV…");
+    pick_file(&mut h, "Measured test-bench curves", "bench.csv");
+    click(&mut h, "Speed gain from flow test…");
+    pick_file(&mut h, "Valve flow-gain test", "flow_test.csv");
+    click(&mut h, "Servo bench (servo-level model update)");
+    click(&mut h, "Load servo speeds CSV…");
+    pick_file(&mut h, "Servo-bench speeds", "servo_bench.csv");
+    click(&mut h, "Bode");
+    click(&mut h, "Measured Bode CSV…");
+    pick_file(&mut h, "Measured frequency response", "measured_bode.csv");
+    click(&mut h, "Pin design");
+    click(&mut h, "Compare");
+    click(&mut h, "a preset");
+    click(&mut h, "rectangular-1.38");
+    common::run_until(&mut h, 60, |app| app.tools.compare.running.is_none());
+    let x_max_mm = h.state().store.design.stroke.x_max_mm;
+
+    // The speed gain: every overlay that applies, each with its legend entry.
+    click(&mut h, "Speed gain");
+    let all = saved_series(&mut h, "Save speed gain…");
+    let entries = [
+        ("reference", "reference ("),
+        ("compared design", "A: Rectangular slot 1.38 mm"),
+        ("bench curves", "measured speed gain [mm/s] (bench.csv)"),
+        ("flow test", "flow test: predicted speed (flow_test.csv)"),
+        (
+            "servo bench",
+            "servo bench: rod speed, no load (servo_bench.csv)",
+        ),
+        ("pin Trapezoid a=0.8 mm #1", "pin: Trapezoid a=0.8 mm #1"),
+    ];
+    for (_, legend) in entries {
+        assert!(
+            has(&all, legend),
+            "{legend} in {:?}",
+            all.iter().map(|s| &s.0).collect::<Vec<_>>()
+        );
+    }
+    // The servo bench's points are the file's no-load rows (both bodies drive there).
+    let rows: Vec<[f64; 2]> = std::fs::read_to_string(f.path("servo_bench.csv"))
+        .unwrap()
+        .lines()
+        .skip(2)
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().unwrap())
+                .collect::<Vec<_>>()
+        })
+        .filter(|r| r[1] == 0.0)
+        .map(|r| [r[0], r[2]])
+        .collect();
+    assert_eq!(rows.len(), 20);
+    let drawn = points_of(&all, "servo bench: ");
+    assert_eq!(drawn.len(), rows.len());
+    for (a, b) in drawn.iter().zip(&rows) {
+        assert!(
+            (a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9,
+            "{a:?} vs {b:?}"
+        );
+    }
+    // Each box takes its overlay off (and only it) and puts it back.
+    for (label, legend) in entries {
+        click(&mut h, label);
+        let off = saved_series(&mut h, "Save speed gain…");
+        assert!(!has(&off, legend), "{label} off hides {legend}");
+        for (_, other) in entries.iter().filter(|(l, _)| *l != label) {
+            assert!(has(&off, other), "{label} off keeps {other}");
+        }
+        click(&mut h, label);
+    }
+    assert!(h.state().store.settings.overlays.flow_test, "back on");
+
+    // The flow gain: the flowmeter test's Q_c at its openings (mm → % of x_max).
+    click(&mut h, "Flow gain");
+    let flow = saved_series(&mut h, "Save flow gain…");
+    let test: Vec<[f64; 2]> = std::fs::read_to_string(f.path("flow_test.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().unwrap())
+                .collect::<Vec<_>>()
+        })
+        .map(|r| [r[0] / x_max_mm * 100.0, r[1]])
+        .collect();
+    let drawn = points_of(&flow, "flow test: measured Q_c (flow_test.csv)");
+    assert_eq!(drawn.len(), test.len());
+    for (a, b) in drawn.iter().zip(&test) {
+        assert!(
+            (a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9,
+            "{a:?} vs {b:?}"
+        );
+    }
+    assert!(has(&flow, "A: Rectangular slot 1.38 mm") && has(&flow, "measured flow gain"));
+
+    // The Bode tab: the measured response and the compared design's, switched off.
+    click(&mut h, "Bode");
+    let shown = saved_series(&mut h, "Save Bode gain…");
+    assert!(has(&shown, "measured: measured_bode.csv"));
+    click(&mut h, "measured Bode");
+    let hidden = saved_series(&mut h, "Save Bode gain…");
+    assert!(!has(&hidden, "measured: "));
+    click(&mut h, "measured Bode");
+
+    // The review draws what the tabs show: here with the flow test off.
+    click(&mut h, "flow test");
+    menu(&mut h, &["File", "Export review…"]);
+    save_file(&mut h, "Export design review");
+    let html = std::fs::read_dir(f.path(""))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|e| e == "html"))
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .expect("the review");
+    let figure = &html[html.find("id=\"fig-speed-gain\"").unwrap()..];
+    let svg = &figure[figure.find("<svg").unwrap()..];
+    let fig = svg_series(&svg[..svg.find("</svg>").unwrap() + "</svg>".len()]);
+    for legend in [
+        "pin: Trapezoid a=0.8 mm #1",
+        "servo bench: ",
+        "measured speed gain",
+        "A: Rectangular slot 1.38 mm",
+    ] {
+        assert!(has(&fig, legend), "{legend} in the review");
+    }
+    assert!(!has(&fig, "flow test: "), "the flow test is off");
+    // Kept with the session.
+    assert!(!h.state().persisted().overlays.flow_test);
+}
+
 #[test]
 fn the_flow_gain_tab_draws_the_force_at_the_input_lever() {
     // README: Plots → Flow gain: force at the input lever (E22)

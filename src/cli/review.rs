@@ -18,7 +18,7 @@ use crate::export::figure::model::Figure;
 use crate::export::figure::svg::{Size, stacked_svg};
 use crate::export::report::{Report, SpecRow};
 use crate::export::review::{
-    ReviewInputs, ReviewSide, now_utc_rfc3339, review_figures, review_html,
+    ReviewInputs, ReviewOverlays, ReviewSide, now_utc_rfc3339, review_figures, review_html,
 };
 
 /// Which figure `plot` draws.
@@ -255,6 +255,7 @@ fn inputs<'a>(s: &'a Sides, date: &'a str) -> ReviewInputs<'a> {
         limits: &s.limits,
         montecarlo: None,
         allocation: s.main.evaluation.allocation.as_ref(),
+        overlays: ReviewOverlays::default(),
         recording: None,
         tool_version: env!("CARGO_PKG_VERSION"),
         date,

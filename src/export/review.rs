@@ -10,10 +10,12 @@ use std::fmt::Write as _;
 
 use super::figure::curves::{self, BodeInputs, Ghost, StaticInputs};
 use super::figure::model::{Axis, Figure, Series};
+use super::figure::overlay::Measurements;
 use super::figure::svg::{Size, escape, to_svg};
 use super::report::SpecRow;
 use crate::analysis::dynamics::bode::TimeResponse;
 use crate::analysis::dynamics::closed_loop::ClosedLoopResult;
+use crate::analysis::dynamics::measured::MeasuredBode;
 use crate::analysis::dynamics::reachable::Reachable;
 use crate::analysis::dynamics::templates::Template;
 use crate::analysis::explore::allocate::Allocation;
@@ -59,6 +61,8 @@ pub struct ReviewInputs<'a> {
     pub montecarlo: Option<&'a McResult>,
     /// The tolerance allocation, when run.
     pub allocation: Option<&'a Allocation>,
+    /// What the window shows over its curves besides the compared design.
+    pub overlays: ReviewOverlays<'a>,
     /// The Rerun recording's file name, when one was saved.
     pub recording: Option<&'a str>,
     /// The tool's version.
@@ -67,14 +71,26 @@ pub struct ReviewInputs<'a> {
     pub date: &'a str,
 }
 
+/// The window's overlays besides the compared design, drawn in the review's figures as
+/// in the window's (none from `review`).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ReviewOverlays<'a> {
+    /// The visible pins, dashed after the compared design.
+    pub ghosts: &'a [Ghost<'a>],
+    /// The imported curves shown.
+    pub measured: Measurements<'a>,
+    /// The measured frequency response shown.
+    pub measured_bode: Option<&'a MeasuredBode>,
+}
+
 /// The figures' size in the document (CSS px; the SVGs scale to the page width).
 const FIGURE: Size = Size {
     width: 900.0,
     height: 480.0,
 };
 
-/// Colour of the compared design's curves.
-pub const OTHER_COLOR: palette::Rgb = palette::PINS[1];
+/// Colour of the compared design's curves (the window's too).
+pub const OTHER_COLOR: palette::Rgb = palette::COMPARED;
 
 /// The SHA-256 of `text`, hexadecimal.
 #[must_use]
@@ -364,6 +380,7 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
             load_speed: &o.analysis.load_speed,
             bode: ghost_bode,
         })
+        .chain(r.overlays.ghosts.iter().copied())
         .collect();
     let inputs = StaticInputs {
         name: &m.design.name,
@@ -372,8 +389,9 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
         limits: r.limits,
         bodies: r.limits.bodies,
         x_max_m: mm_to_m(m.design.stroke.x_max_mm),
+        lever_ratio: m.design.stroke.lever_ratio,
         ghosts: &ghosts,
-        measured: None,
+        measured: r.overlays.measured,
     };
     let mut out = vec![
         ("flow".to_string(), curves::flow(&inputs), "Flow gain: the load flow with the ports shorted (E12), the compared design dashed.".to_string()),
@@ -390,7 +408,7 @@ pub fn review_figures(r: &ReviewInputs<'_>) -> Vec<(String, Figure, String)> {
                 template: Some(r.template),
                 amplitude_sweep: &[],
                 ghosts: &ghosts,
-                measured: None,
+                measured: r.overlays.measured_bode,
             });
             let verdict = if c.check.pass { "inside" } else { "outside" };
             out.push(("bode-gain".into(), gain, format!("Closed-loop Bode gain ({} model, lever amplitude {} mm) against the template: {verdict}.", c.model.label(), format_sig(c.amplitude_m * 1e3, 3))));

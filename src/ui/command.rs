@@ -117,6 +117,8 @@ pub enum Command {
     SetRedundancy(crate::ui::redundancy::RedundancySettings),
     /// The Bode and Time response tabs' closed-loop settings.
     SetClosedLoop(Box<crate::ui::closed_loop::ClosedLoopSettings>),
+    /// Use these overlays on the curve tabs.
+    SetOverlays(crate::ui::overlays::OverlaySettings),
     /// The base study's range, rule, margin and Bode model.
     SetSweep(crate::analysis::base_study::BaseStudyOptions),
     /// The design panel's options.

@@ -11,6 +11,7 @@ pub mod figure_plot;
 mod history;
 mod input_load_plot;
 pub mod marks;
+pub mod overlays;
 pub mod panels;
 pub mod plot_save;
 mod plots;

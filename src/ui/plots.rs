@@ -5,6 +5,7 @@ use egui::{Color32, Ui};
 use egui_plot::{Corner, HLine, HoverPosition, Legend, LineStyle, Plot, PlotBounds, VLine};
 
 use super::figure_plot;
+use super::overlays::{Compared, Shown};
 use super::plot_save;
 use super::widgets::{hover_parts, hover_text};
 use crate::analysis::{Analysis, CurveSet, LoadSpeed, SpecLimits, SpeedReference};
@@ -62,8 +63,10 @@ pub struct PlotInputs<'a> {
     pub cursor_pct: f64,
     /// One-shot zoom request.
     pub zoom: Option<ZoomRequest>,
-    /// Measured test-bench curves to overlay.
-    pub measured: Option<&'a crate::analysis::bench::measured::MeasuredData>,
+    /// The lever ratio G of that analysis' design (a servo bench's lever inputs).
+    pub lever_ratio: f64,
+    /// The overlays switched on: the reference, the compared design, the measurements.
+    pub overlays: &'a Shown<'a>,
     /// The reference ± the mixability band at the analysis' openings.
     pub band: &'a ReferenceBand,
 }
@@ -147,40 +150,49 @@ pub(crate) fn cursor_line(plot_ui: &mut egui_plot::PlotUi<'_>, cursor_pct: f64) 
     );
 }
 
-/// The visible pins as the figures' ghosts (named `pin: …`), handed to `f`.
-pub(crate) fn with_pin_ghosts<R>(pins: &[Pin], f: impl FnOnce(&[Ghost<'_>]) -> R) -> R {
+/// The compared design when shown, then the visible pins (named `pin: …`), as the
+/// figures' ghosts, handed to `f`.
+pub(crate) fn with_ghosts<R>(
+    pins: &[Pin],
+    compared: Option<&Compared<'_>>,
+    f: impl FnOnce(&[Ghost<'_>]) -> R,
+) -> R {
     let visible: Vec<&Pin> = pins.iter().filter(|pin| pin.visible).collect();
     let names: Vec<String> = visible
         .iter()
         .map(|pin| format!("pin: {}", pin.name))
         .collect();
-    let ghosts: Vec<Ghost<'_>> = visible
-        .iter()
-        .zip(&names)
-        .map(|(pin, name)| Ghost {
+    let ghosts: Vec<Ghost<'_>> = compared
+        .map(Compared::ghost)
+        .into_iter()
+        .chain(visible.iter().zip(&names).map(|(pin, name)| Ghost {
             name,
             color: pin.color,
             curves: &pin.curves,
             load_speed: &pin.load_speed,
             bode: pin.bode.as_deref(),
-        })
+        }))
         .collect();
     f(&ghosts)
 }
 
-/// The static figures' inputs (`export::figure::curves`) of these plot inputs, the
-/// visible pins as ghosts.
+/// The static figures' inputs (`export::figure::curves`) of these plot inputs, with
+/// the overlays shown: the compared design and the visible pins as ghosts.
 fn with_static<R>(p: &PlotInputs<'_>, f: impl FnOnce(&StaticInputs<'_>) -> R) -> R {
-    with_pin_ghosts(p.pins, |ghosts| {
+    with_ghosts(p.pins, p.overlays.compared.as_ref(), |ghosts| {
         f(&StaticInputs {
             name: p.design_name,
             analysis: p.analysis,
-            reference: Some((p.reference, p.band.tol_mm_s)),
+            reference: p
+                .overlays
+                .reference
+                .then_some((p.reference, p.band.tol_mm_s)),
             limits: p.spec,
             bodies: p.bodies,
             x_max_m: crate::units::mm_to_m(p.x_max_mm),
+            lever_ratio: p.lever_ratio,
             ghosts,
-            measured: p.measured,
+            measured: p.overlays.measured,
         })
     })
 }

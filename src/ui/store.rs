@@ -75,6 +75,8 @@ pub struct Settings {
     pub redundancy: crate::ui::redundancy::RedundancySettings,
     /// The central view.
     pub tab: Tab,
+    /// What the curve tabs overlay (the Overlays list).
+    pub overlays: crate::ui::overlays::OverlaySettings,
 }
 
 /// Results of the last valid design, stage by stage.
@@ -368,6 +370,23 @@ impl Tab {
         (Self::Exploration, "Exploration"),
         (Self::Compare, "Compare"),
     ];
+}
+
+impl Tab {
+    /// The curve tabs: they draw the overlays and show the Overlays list.
+    #[must_use]
+    pub fn draws_overlays(self) -> bool {
+        matches!(
+            self,
+            Self::Overview
+                | Self::SpeedGain
+                | Self::FlowGain
+                | Self::PressureGain
+                | Self::Leakage
+                | Self::LoadSpeed
+                | Self::Bode
+        )
+    }
 }
 
 /// The inputs besides the design that stage 1 reads.

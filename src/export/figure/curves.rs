@@ -6,7 +6,9 @@
 //! as [`Ghost`]s and measured data.
 
 use super::model::{Axis, Figure, Mark, Series};
-use crate::analysis::bench::measured::{MeasuredData, Quantity};
+pub use super::overlay::measured_points;
+use super::overlay::{self, Geometry, Measurements};
+use crate::analysis::bench::measured::Quantity;
 use crate::analysis::dynamics::bode::{BodePoint, TimeResponse};
 use crate::analysis::dynamics::closed_loop::{SMALL_AMPLITUDE_FREQ_HZ, SMALL_AMPLITUDE_PP_M};
 use crate::analysis::dynamics::measured::MeasuredBode;
@@ -49,10 +51,12 @@ pub struct StaticInputs<'a> {
     pub bodies: u32,
     /// The stroke x_max (m), for measured openings in mm.
     pub x_max_m: f64,
+    /// The lever ratio G, for a servo bench's lever inputs.
+    pub lever_ratio: f64,
     /// Overlaid designs, dashed.
     pub ghosts: &'a [Ghost<'a>],
-    /// Imported test-bench curves, as open squares.
-    pub measured: Option<&'a MeasuredData>,
+    /// Imported measurements, as open markers.
+    pub measured: Measurements<'a>,
 }
 
 /// The reference speed gain ± the mixability tolerance (mm/s) at the openings (% of
@@ -93,24 +97,6 @@ fn zip(x: &[f64], y: impl Iterator<Item = f64>) -> Vec<[f64; 2]> {
     x.iter().copied().zip(y).map(|(a, b)| [a, b]).collect()
 }
 
-/// Measured points of `q` in display units against the opening in % of `x_max_m`.
-#[must_use]
-pub fn measured_points(m: &MeasuredData, q: Quantity, x_max_m: f64) -> Option<Vec<[f64; 2]>> {
-    let v = m.values(q)?;
-    let x = m.opening_m(x_max_m);
-    let scale = match q {
-        Quantity::Flow | Quantity::Leakage => 1.0 / M3_S_PER_L_MIN,
-        Quantity::P1 | Quantity::P2 => 1.0 / PA_PER_BAR,
-        Quantity::Speed => m_s_to_mm_s(1.0),
-    };
-    Some(
-        x.iter()
-            .zip(v)
-            .map(|(x, v)| [100.0 * *x / x_max_m, v * scale])
-            .collect(),
-    )
-}
-
 fn opening_figure(p: &StaticInputs<'_>, title: &str, y: &str) -> Figure {
     Figure::new(
         format!("{title}: {}", p.name),
@@ -130,15 +116,7 @@ fn ghosts(fig: &mut Figure, p: &StaticInputs<'_>, y: impl Fn(&CurveSet) -> Vec<f
 }
 
 fn measured(fig: &mut Figure, p: &StaticInputs<'_>, q: Quantity, rgb: Rgb) {
-    if let Some(m) = p.measured
-        && let Some(pts) = measured_points(m, q, p.x_max_m)
-    {
-        fig.series.push(Series::measured(
-            format!("measured {} ({})", q.label(), m.name),
-            rgb,
-            pts,
-        ));
-    }
+    overlay::bench(fig, &p.measured, q, rgb, p.x_max_m);
 }
 
 fn l_min(v: &[f64]) -> Vec<f64> {
@@ -157,6 +135,7 @@ pub fn flow(p: &StaticInputs<'_>) -> Figure {
         zip(&c.opening_pct, l_min(&c.load_flow_m3_s).into_iter()),
     ));
     measured(&mut fig, p, Quantity::Flow, palette::FLOW);
+    overlay::flow_test(&mut fig, &p.measured, p.x_max_m);
     fig
 }
 
@@ -270,6 +249,14 @@ pub fn speed_gain(p: &StaticInputs<'_>) -> Figure {
         zip(&c.opening_pct, v.iter().copied()),
     ));
     measured(&mut fig, p, Quantity::Speed, palette::SPEED);
+    overlay::speeds(
+        &mut fig,
+        &p.measured,
+        Geometry {
+            x_max_m: p.x_max_m,
+            lever_ratio: p.lever_ratio,
+        },
+    );
     if let (Some(m), Some((_, tol))) = (&p.analysis.mixability, p.reference) {
         let failing: Vec<[f64; 2]> = (0..c.len())
             .filter(|&k| m.fails_at(k))

@@ -100,6 +100,7 @@ impl DesignerApp {
                 ui.ctx().request_repaint();
             }
             Command::SetSweep(s) => self.store.settings.sweep = s,
+            Command::SetOverlays(o) => self.store.settings.overlays = o,
             Command::SetDesignPanel(p) => self.store.settings.panel = p,
             Command::Hover(x) => self.store.cursor_pct = x.clamp(-100.0, 100.0),
             Command::Bench(a) => self.bench_action(a),

@@ -343,7 +343,7 @@ impl DesignerApp {
         let store = &self.store;
         let tools = &self.tools;
         let spec = &store.settings.limits;
-        let measured = tools.bench.measured_shared();
+        let shown = crate::ui::overlays::shown(store, tools);
         let inputs = PlotInputs {
             analysis: &results.analysis,
             x_max_mm: results.design.stroke.x_max_mm,
@@ -354,7 +354,8 @@ impl DesignerApp {
             bodies: spec.bodies,
             cursor_pct: store.cursor_pct,
             zoom: self.zoom.take(),
-            measured: measured.as_deref(),
+            lever_ratio: results.design.stroke.lever_ratio,
+            overlays: &shown,
             band: &results.band,
         };
         if stale {
@@ -362,6 +363,9 @@ impl DesignerApp {
         }
         let mut hovered = None;
         let tab = store.settings.tab;
+        if tab.draws_overlays() {
+            commands.extend(crate::ui::overlays::overlays_ui(ui, store, tools));
+        }
         let (explore, bench) = (&mut self.explore, &mut self.bench);
         ui.scope(|ui| {
             if stale {

@@ -7,7 +7,10 @@ use std::path::Path;
 
 use super::DesignerApp;
 use crate::export::report::SpecRow;
-use crate::export::review::{ReviewInputs, ReviewSide, now_utc_rfc3339, review_html};
+use crate::export::review::{
+    ReviewInputs, ReviewOverlays, ReviewSide, now_utc_rfc3339, review_html,
+};
+use crate::ui::tools::compare::CompareWith;
 
 impl DesignerApp {
     /// Writes the review to `path` (atomically); the status line says what it holds.
@@ -26,16 +29,20 @@ impl DesignerApp {
             || "the window's design (not saved to a file)".to_string(),
             |p| p.display().to_string(),
         );
-        let comparison = self
+        // The comparison's other side: A, or B when B is this design's adapted valve.
+        let other = self
             .tools
             .compare
             .last
             .as_ref()
             .filter(|(d, _)| d == &r.design)
-            .map(|(_, v)| &v.comparison);
-        let other_sheet: Vec<SpecRow> = comparison
+            .map(|(_, v)| match v.with {
+                CompareWith::Adapted => &v.comparison.b,
+                _ => &v.comparison.a,
+            });
+        let other_sheet: Vec<SpecRow> = other
             .map(|c| {
-                c.a.evaluation
+                c.evaluation
                     .analysis
                     .spec
                     .iter()
@@ -43,9 +50,9 @@ impl DesignerApp {
                     .collect()
             })
             .unwrap_or_default();
-        let other_source = comparison
-            .map(|c| c.a.design.name.clone())
-            .unwrap_or_default();
+        let other_source = other.map(|c| c.design.name.clone()).unwrap_or_default();
+        // What the curve tabs show over the design besides the compared design.
+        let shown = crate::ui::overlays::shown(&self.store, &self.tools);
         let recording = self
             .last_recording
             .as_ref()
@@ -61,14 +68,14 @@ impl DesignerApp {
                 small_amplitude: closed.and_then(|c| c.small_amplitude.as_ref()),
                 reachable,
             },
-            other: comparison.map(|c| ReviewSide {
-                design: &c.a.design,
+            other: other.map(|c| ReviewSide {
+                design: &c.design,
                 source: &other_source,
-                analysis: &c.a.evaluation.analysis,
+                analysis: &c.evaluation.analysis,
                 sheet: &other_sheet,
-                closed_loop: c.a.evaluation.closed_loop.as_ref(),
-                small_amplitude: c.a.evaluation.small_amplitude_trace.as_ref(),
-                reachable: c.a.evaluation.reachable.as_ref(),
+                closed_loop: c.evaluation.closed_loop.as_ref(),
+                small_amplitude: c.evaluation.small_amplitude_trace.as_ref(),
+                reachable: c.evaluation.reachable.as_ref(),
             }),
             reference: (
                 &self.store.reference,
@@ -78,6 +85,11 @@ impl DesignerApp {
             limits: &self.store.settings.limits,
             montecarlo: self.tools.explore.mc.as_ref(),
             allocation: self.tools.explore.allocation.as_ref(),
+            overlays: ReviewOverlays {
+                measured: shown.measured,
+                measured_bode: shown.measured_bode,
+                ..ReviewOverlays::default()
+            },
             recording: recording.as_deref(),
             tool_version: env!("CARGO_PKG_VERSION"),
             date: &date,
@@ -92,7 +104,16 @@ impl DesignerApp {
         .into_iter()
         .filter_map(|(gone, what)| gone.then_some(what))
         .collect();
-        let html = review_html(&inputs);
+        // The visible pins too, as the curve tabs draw them.
+        let html = crate::ui::plots::with_ghosts(&self.store.pins, None, |pins| {
+            review_html(&ReviewInputs {
+                overlays: ReviewOverlays {
+                    ghosts: pins,
+                    ..inputs.overlays
+                },
+                ..inputs
+            })
+        });
         match crate::export::write_atomic(path, html.as_bytes()) {
             Ok(()) if missing.is_empty() => {
                 self.info(format!("wrote the review {}", path.display()));

@@ -17,9 +17,10 @@ use crate::palette;
 use crate::ui::app::{Command, Store};
 use crate::ui::closed_loop::{ClosedLoopSettings, TimeInputKind};
 use crate::ui::figure_plot::{self, Recorder};
+use crate::ui::overlays::Compared;
 use crate::ui::panels::redundancy::Mode;
 use crate::ui::plot_save;
-use crate::ui::plots::{Pin, with_pin_ghosts};
+use crate::ui::plots::{Pin, with_ghosts};
 use crate::ui::tools::closed_loop::ClosedLoopOutput;
 use crate::ui::widgets::{WARNING, color, hover_parts, hover_text, number};
 use crate::units::{format_sig, m_to_mm, pa_to_bar};
@@ -98,6 +99,8 @@ pub struct BodeInputs<'a> {
     pub template: Option<&'a Template>,
     /// Pins (with their Bode points if they have some).
     pub pins: &'a [Pin],
+    /// The compared design, when shown (with its Bode points if it has some).
+    pub compared: Option<&'a Compared<'a>>,
     /// A measured frequency response, drawn as points.
     pub measured: Option<&'a crate::analysis::dynamics::measured::MeasuredBode>,
 }
@@ -118,7 +121,7 @@ pub fn bode_ui(ui: &mut Ui, inputs: &BodeInputs<'_>, height: f32) {
         None => inputs.partial.iter().flatten().copied().collect(),
     };
     let failing = failing_rows(inputs.output);
-    let figures = with_pin_ghosts(inputs.pins, |ghosts| {
+    let figures = with_ghosts(inputs.pins, inputs.compared, |ghosts| {
         curves::bode(&curves::BodeInputs {
             name: inputs.name,
             points: &main,
@@ -530,6 +533,7 @@ pub fn bode_panel(ui: &mut Ui, store: &Store, tools: &Tools) -> Vec<Command> {
     }
     verdict_ui(ui, output, template);
     let h = ui.available_height();
+    let shown = crate::ui::overlays::shown(store, tools);
     bode_ui(
         ui,
         &BodeInputs {
@@ -538,7 +542,8 @@ pub fn bode_panel(ui: &mut Ui, store: &Store, tools: &Tools) -> Vec<Command> {
             partial: &partial,
             template,
             pins: &store.pins,
-            measured: store.measured_bode.as_ref(),
+            compared: shown.compared.as_ref(),
+            measured: shown.measured_bode,
         },
         h,
     );
