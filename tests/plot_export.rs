@@ -8,9 +8,8 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-
-use common::{click, save_file};
+use common::click;
+use common::plot_files::{Saved, png_of_size, read_svg, same_points, save, series, svg_size, zip};
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use valve_designer::ui::{DesignerApp, Tab};
@@ -31,112 +30,6 @@ fn window(setup: impl FnOnce(&mut DesignerApp) + 'static) -> (H, tempfile::TempD
 fn tab(h: &mut H, tab: Tab) {
     h.state_mut().store.settings.tab = tab;
     h.run();
-}
-
-/// Saves the plot of button `button` in `format` ("SVG" or "PNG") through its menu and
-/// the in-window dialog; the file written.
-fn save(h: &mut H, button: &str, format: &str) -> PathBuf {
-    click(h, button);
-    click(h, &format!("Save plot as {format}…"));
-    save_file(h, &format!("Save plot as {format}"));
-    let status = h.state().status.clone().expect("a status line");
-    assert!(!status.error, "{}", status.text);
-    let path = status
-        .text
-        .strip_prefix("saved plot ")
-        .unwrap_or_else(|| panic!("{}", status.text));
-    PathBuf::from(path)
-}
-
-/// One series of a saved SVG: its name and points.
-#[derive(Debug)]
-struct Saved {
-    name: String,
-    points: Vec<[f64; 2]>,
-}
-
-fn numbers(text: &str) -> Vec<f64> {
-    text.split_whitespace()
-        .map(|v| v.parse().unwrap())
-        .collect()
-}
-
-/// Every series of the SVG at `path`, and its title text.
-fn read_svg(path: &Path) -> Vec<Saved> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let doc = roxmltree::Document::parse(&text).unwrap();
-    doc.descendants()
-        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("series"))
-        .map(|n| {
-            let x = numbers(n.attribute("data-x").unwrap());
-            let y = numbers(n.attribute("data-y").unwrap());
-            assert_eq!(x.len(), y.len());
-            Saved {
-                name: n.attribute("data-name").unwrap().to_string(),
-                points: x.into_iter().zip(y).map(|(a, b)| [a, b]).collect(),
-            }
-        })
-        .collect()
-}
-
-/// The series named `name` (the first of that name).
-fn series<'a>(saved: &'a [Saved], name: &str) -> &'a Saved {
-    saved.iter().find(|s| s.name == name).unwrap_or_else(|| {
-        panic!(
-            "no series {name:?} in {:?}",
-            saved.iter().map(|s| &s.name).collect::<Vec<_>>()
-        )
-    })
-}
-
-/// The points of `s` equal `expected` (finite ones) within 1e-9.
-fn same_points(s: &Saved, expected: &[[f64; 2]]) {
-    let expected: Vec<[f64; 2]> = expected
-        .iter()
-        .copied()
-        .filter(|p| p[0].is_finite() && p[1].is_finite())
-        .collect();
-    assert_eq!(s.points.len(), expected.len(), "{}", s.name);
-    assert!(!expected.is_empty(), "{} has points", s.name);
-    for (a, b) in s.points.iter().zip(&expected) {
-        assert!(
-            (a[0] - b[0]).abs() <= 1e-9 && (a[1] - b[1]).abs() <= 1e-9,
-            "{}: {a:?} vs {b:?}",
-            s.name
-        );
-    }
-}
-
-fn zip(x: &[f64], y: impl Iterator<Item = f64>) -> Vec<[f64; 2]> {
-    x.iter().copied().zip(y).map(|(a, b)| [a, b]).collect()
-}
-
-/// The PNG at `path` has the signature and `width × height` pixels.
-fn png_of_size(path: &Path, size: [u32; 2]) {
-    let bytes = std::fs::read(path).unwrap();
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
-    let be = |k: usize| u32::from_be_bytes(bytes[k..k + 4].try_into().unwrap());
-    assert_eq!(&bytes[12..16], b"IHDR");
-    assert_eq!([be(16), be(20)], size, "the plot's size at 1 px per point");
-}
-
-/// The `width`/`height` of the SVG at `path` (CSS px).
-fn svg_size(path: &Path) -> [u32; 2] {
-    let text = std::fs::read_to_string(path).unwrap();
-    let doc = roxmltree::Document::parse(&text).unwrap();
-    let root = doc.root_element();
-    let px = |a: &str| -> u32 {
-        let v: f64 = root
-            .attribute(a)
-            .unwrap()
-            .trim_end_matches("px")
-            .parse()
-            .unwrap();
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let n = v.round() as u32;
-        n
-    };
-    [px("width"), px("height")]
 }
 
 #[test]
@@ -549,4 +442,221 @@ fn monte_carlo_histograms_save_their_bars() {
     );
     let png = save(&mut h, &label, "PNG");
     png_of_size(&png, svg_size(&svg));
+    // An item without limits to draw has a pass/fail bar: pass from 0, fail after it.
+    let k = (0..mc.items.len())
+        .find(|&k| mc.items[k].bounds.is_none() && mc.pass_count(k).1 > 0)
+        .expect("an item drawn as a pass/fail bar");
+    let (pass, computed) = mc.pass_count(k);
+    let saved = read_svg(&save(&mut h, &format!("Save {}…", mc.items[k].text), "SVG"));
+    let span = |s: &Saved| {
+        let xs = s.points.iter().map(|p| p[0]);
+        (
+            xs.clone().fold(f64::INFINITY, f64::min),
+            xs.fold(0.0, f64::max),
+        )
+    };
+    #[allow(clippy::cast_precision_loss)]
+    let (pass, all) = (pass as f64, computed as f64);
+    assert_eq!(span(series(&saved, &format!("pass {pass}"))), (0.0, pass));
+    assert_eq!(
+        span(series(&saved, &format!("fail {}", all - pass))),
+        (pass, all)
+    );
+}
+
+/// The window with the shipped examples copied into its dialogs' folder.
+fn window_with_examples(names: &[&str]) -> (H, tempfile::TempDir) {
+    let (h, dir) = window(|_| {});
+    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for name in names {
+        std::fs::copy(examples.join(name), dir.path().join(name)).unwrap();
+    }
+    (h, dir)
+}
+
+#[test]
+fn test_bench_plots_save_their_curves() {
+    let (mut h, _dir) = window_with_examples(&[
+        "bench.csv",
+        "flow_test.csv",
+        "servo_bench.csv",
+        "servo_step.csv",
+    ]);
+    tab(&mut h, Tab::TestBench);
+    let x_max_mm = h.state().store.design.stroke.x_max_mm;
+    let pct = |x_m: f64| 100.0 * x_m / (x_max_mm * 1e-3);
+
+    // The grinding method's sensitivity (its spinner repaints while it runs).
+    common::find(&h, "Grinding sensitivity").scroll_to_me();
+    h.run();
+    common::find(&h, "Grinding sensitivity").click();
+    h.step();
+    common::run_until(&mut h, 60, |app| !app.tools.bench.studying_sensitivity());
+    let s = h
+        .state()
+        .tools
+        .bench
+        .sensitivity
+        .as_ref()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .1
+        .clone();
+    let c = s.calibration_clearance_um;
+    let saved = read_svg(&save(&mut h, "Save sensitivity…", "SVG"));
+    let ab: Vec<[f64; 2]> = s
+        .at_clearance(c)
+        .iter()
+        .map(|q| [q.radius_um, q.error_um[0]])
+        .collect();
+    same_points(
+        series(&saved, &format!("a+b, clearance {c:.1} µm (the design's)")),
+        &ab,
+    );
+
+    // The measured curves: the asymptotic method's measured pressures, the fit's residuals.
+    click(&mut h, "Load measured CSV…");
+    common::pick_file(&mut h, "Measured test-bench curves", "bench.csv");
+    let m = h.state().tools.bench.measured.clone().unwrap();
+    let x = m.opening_m(x_max_mm * 1e-3);
+    let saved = read_svg(&save(&mut h, "Save asymptotes…", "SVG"));
+    let p1: Vec<[f64; 2]> = x
+        .iter()
+        .zip(m.p1_pa.as_ref().unwrap())
+        .map(|(x, p)| [pct(*x), p / 1e5])
+        .collect();
+    same_points(series(&saved, "P1 measured"), &p1);
+    click(&mut h, "Run fit");
+    common::run_until(&mut h, 60, |app| !app.tools.bench.fitting());
+    let r = h.state().tools.bench.fit.clone().unwrap().1;
+    let saved = read_svg(&save(&mut h, "Save residuals…", "SVG"));
+    for (q, pts) in &r.residuals {
+        let expected: Vec<[f64; 2]> = pts.iter().map(|(x, v)| [pct(*x), *v]).collect();
+        same_points(
+            series(&saved, &format!("{} after the fit", q.label())),
+            &expected,
+        );
+    }
+
+    // The speed gain predicted from a valve flow test (E16).
+    click(&mut h, "Speed gain from flow test…");
+    common::pick_file(&mut h, "Valve flow-gain test", "flow_test.csv");
+    let p = h
+        .state()
+        .tools
+        .flow_test
+        .result
+        .as_ref()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .clone();
+    let saved = read_svg(&save(&mut h, "Save speed from flow…", "SVG"));
+    same_points(
+        series(&saved, "predicted from the flow test (E16)"),
+        &zip(&p.opening_pct, p.speed_m_s.iter().map(|v| v * 1e3)),
+    );
+
+    // The servo bench: speeds and the time response, measured and fitted.
+    click(&mut h, "Servo bench (servo-level model update)");
+    click(&mut h, "Load servo speeds CSV…");
+    common::pick_file(&mut h, "Servo-bench speeds", "servo_bench.csv");
+    click(&mut h, "Load time response CSV…");
+    common::pick_file(&mut h, "Servo-bench time response", "servo_step.csv");
+    click(&mut h, "Fit servo");
+    common::run_until(&mut h, 120, |app| {
+        app.tools.servo_bench.tool.running.is_none()
+    });
+    let view = h.state().tools.servo_bench.tool.last.clone().unwrap().1;
+    let saved = read_svg(&save(&mut h, "Save servo speeds…", "SVG"));
+    assert!(view.speeds.len() > 1, "one series per load");
+    for s in &view.speeds {
+        same_points(
+            series(&saved, &format!("{} measured", s.label)),
+            &s.measured,
+        );
+        same_points(series(&saved, &format!("{} model", s.label)), &s.model);
+    }
+    let response = view.response.unwrap();
+    let saved = read_svg(&save(&mut h, "Save servo response…", "SVG"));
+    same_points(series(&saved, "rod measured"), &response.measured);
+    same_points(series(&saved, "rod model"), &response.model);
+}
+
+#[test]
+fn chamber_pressures_and_the_picks_bode_save_their_curves() {
+    // The dynamic model's chamber pressures in the Time response tab.
+    let (mut h, _dir) = window(|_| {});
+    for section in ["Slot", "Edges", "Restriction", "Closed loop"] {
+        click(&mut h, section);
+    }
+    click(&mut h, "dynamic");
+    common::settle(&mut h);
+    tab(&mut h, Tab::TimeResponse);
+    let tr = h
+        .state()
+        .tools
+        .closed_loop
+        .current()
+        .unwrap()
+        .time
+        .clone()
+        .unwrap();
+    assert!(tr.samples[0].has_pressures, "the dynamic model");
+    let saved = read_svg(&save(&mut h, "Save chamber pressures…", "SVG"));
+    let p1: Vec<[f64; 2]> = tr.samples.iter().map(|s| [s.t_s, s.p1_pa / 1e5]).collect();
+    same_points(series(&saved, "P1 (chamber 1)"), &p1);
+
+    // The base study's picks, their Bode gain and phase.
+    let (mut h, _dir) = window(|app| {
+        app.store.settings.sweep.sweep.steps = 5;
+    });
+    tab(&mut h, Tab::Sweep);
+    click(&mut h, "Run sweep");
+    common::run_until(&mut h, 120, |app| app.tools.sweep.running.is_none());
+    let study = h.state().tools.sweep.last.as_ref().unwrap().1.clone();
+    let row = &study.rows[study.control.row.expect("a control pick")];
+    let points = &row.closed_loop.as_ref().unwrap().points;
+    let name = format!("control pick: a = {:.3} mm", row.small_base_mm);
+    let saved = read_svg(&save(&mut h, "Save picks' gain…", "SVG"));
+    let gain: Vec<[f64; 2]> = points.iter().map(|p| [p.freq_hz, p.gain_db]).collect();
+    same_points(series(&saved, &name), &gain);
+    let saved = read_svg(&save(&mut h, "Save picks' phase…", "SVG"));
+    let phase: Vec<[f64; 2]> = points.iter().map(|p| [p.freq_hz, p.phase_deg]).collect();
+    same_points(series(&saved, &name), &phase);
+}
+
+#[test]
+fn the_allocations_cost_yield_curve_saves_its_points() {
+    // A design that passes the sheet (the shipped 6 µm overlaps): its targets are reachable.
+    let (mut h, _dir) = window(|_| {});
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/overlaps_6um.toml");
+    let d = valve_designer::design::Design::from_toml_str(&std::fs::read_to_string(path).unwrap())
+        .unwrap();
+    h.state_mut().load_design(d, "overlaps_6um.toml");
+    h.run();
+    common::settle(&mut h);
+    tab(&mut h, Tab::Bode);
+    h.get_by_label("points").set_value_accesskit(5.0);
+    h.run();
+    tab(&mut h, Tab::Exploration);
+    click(&mut h, "Tolerance Monte Carlo");
+    h.get_by_label("samples").set_value_accesskit(40.0);
+    h.run();
+    common::find(&h, "Allocate tolerances").scroll_to_me();
+    h.run();
+    common::find(&h, "Allocate tolerances").click();
+    h.step();
+    common::run_until(&mut h, 600, |app| !app.tools.explore.running());
+    let a = h.state().tools.explore.allocation.clone().unwrap();
+    let saved = read_svg(&save(&mut h, "Save cost–yield…", "SVG"));
+    let feasible: Vec<[f64; 2]> = a
+        .curve
+        .iter()
+        .filter(|p| p.feasible)
+        .map(|p| [p.target_yield_pct, p.cost])
+        .collect();
+    assert!(!feasible.is_empty(), "{:?}", a.curve);
+    same_points(series(&saved, "cost–yield curve"), &feasible);
 }

@@ -17,6 +17,7 @@ mod common;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
+use common::plot_files::{self, Saved, read_svg};
 use common::{click, menu, pick_file, save_file, shortcut, shows};
 use egui::accesskit::Role;
 use egui::{Key, Modifiers};
@@ -957,49 +958,27 @@ fn every_plot_saves_as_png_or_svg() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
 
-/// The series (`data-name` and points) of the SVG plot saved by the button `button`
-/// through the in-window dialog, read from the file the status line names.
-fn saved_series(h: &mut H, button: &str) -> Vec<(String, Vec<[f64; 2]>)> {
-    click(h, button);
-    click(h, "Save plot as SVG…");
-    save_file(h, "Save plot as SVG");
-    let status = h.state().status.clone().expect("a status line");
-    let path = status.text.strip_prefix("saved plot ").expect("saved");
-    svg_series(&std::fs::read_to_string(path).unwrap())
+/// The series of the SVG plot saved by the button `button` (the file the status line
+/// names).
+fn saved_series(h: &mut H, button: &str) -> Vec<Saved> {
+    read_svg(&plot_files::save(h, button, "SVG"))
 }
 
-/// Every `g.series` of an SVG document: its `data-name` and its points.
-fn svg_series(svg: &str) -> Vec<(String, Vec<[f64; 2]>)> {
-    let doc = roxmltree::Document::parse(svg).unwrap();
-    let nums = |t: &str| -> Vec<f64> { t.split_whitespace().map(|v| v.parse().unwrap()).collect() };
-    doc.descendants()
-        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("series"))
-        .map(|n| {
-            let (x, y) = (
-                nums(n.attribute("data-x").unwrap()),
-                nums(n.attribute("data-y").unwrap()),
-            );
-            let name = n.attribute("data-name").unwrap().to_string();
-            (name, x.into_iter().zip(y).map(|(a, b)| [a, b]).collect())
-        })
-        .collect()
+fn has(series: &[Saved], prefix: &str) -> bool {
+    series.iter().any(|s| s.name.starts_with(prefix))
 }
 
-fn has(series: &[(String, Vec<[f64; 2]>)], prefix: &str) -> bool {
-    series.iter().any(|(n, _)| n.starts_with(prefix))
-}
-
-fn points_of<'a>(series: &'a [(String, Vec<[f64; 2]>)], prefix: &str) -> &'a [[f64; 2]] {
+fn points_of<'a>(series: &'a [Saved], prefix: &str) -> &'a [[f64; 2]] {
     &series
         .iter()
-        .find(|(n, _)| n.starts_with(prefix))
+        .find(|s| s.name.starts_with(prefix))
         .unwrap_or_else(|| {
             panic!(
                 "no {prefix:?} in {:?}",
-                series.iter().map(|s| &s.0).collect::<Vec<_>>()
+                series.iter().map(|s| &s.name).collect::<Vec<_>>()
             )
         })
-        .1
+        .points
 }
 
 #[test]
@@ -1051,7 +1030,7 @@ fn the_overlays_list_switches_every_overlay_of_the_curve_tabs() {
         assert!(
             has(&all, legend),
             "{legend} in {:?}",
-            all.iter().map(|s| &s.0).collect::<Vec<_>>()
+            all.iter().map(|s| &s.name).collect::<Vec<_>>()
         );
     }
     // The servo bench's points are the file's no-load rows (both bodies drive there).
@@ -1133,7 +1112,7 @@ fn the_overlays_list_switches_every_overlay_of_the_curve_tabs() {
         .expect("the review");
     let figure = &html[html.find("id=\"fig-speed-gain\"").unwrap()..];
     let svg = &figure[figure.find("<svg").unwrap()..];
-    let fig = svg_series(&svg[..svg.find("</svg>").unwrap() + "</svg>".len()]);
+    let fig = plot_files::parse_svg(&svg[..svg.find("</svg>").unwrap() + "</svg>".len()]);
     for legend in [
         "pin: Trapezoid a=0.8 mm #1",
         "servo bench: ",

@@ -5,6 +5,7 @@
 
 pub mod answers;
 pub mod guard;
+pub mod plot_files;
 
 use std::time::Duration;
 

@@ -257,7 +257,7 @@ fn results(ui: &mut Ui, view: &ServoFitView, height: f32) {
         if !view.speeds.is_empty() {
             series_plot(
                 &mut cols[0],
-                "servo-fit-speeds",
+                ("servo-fit-speeds", "servo speeds"),
                 &view.speeds,
                 &view.input_axis,
                 "speed [mm/s]",
@@ -268,7 +268,7 @@ fn results(ui: &mut Ui, view: &ServoFitView, height: f32) {
             let k = cols.len() - 1;
             series_plot(
                 &mut cols[k],
-                "servo-fit-response",
+                ("servo-fit-response", "servo response"),
                 std::slice::from_ref(s),
                 "t [ms]",
                 "rod [mm]",
@@ -278,9 +278,16 @@ fn results(ui: &mut Ui, view: &ServoFitView, height: f32) {
     });
 }
 
-/// Measured points and fitted lines; the legend where the data are not (speeds rise to
-/// the right, the rod from the bottom left).
-fn series_plot(ui: &mut Ui, id: &str, series: &[Series], x: &str, y: &str, height: f32) {
+/// Measured points and fitted lines, the plot `(id, save name)`; the legend where the
+/// data are not (speeds rise to the right, the rod from the bottom left).
+fn series_plot(
+    ui: &mut Ui,
+    (id, name): (&str, &str),
+    series: &[Series],
+    x: &str,
+    y: &str,
+    height: f32,
+) {
     let plot = Plot::new(id)
         .height(height)
         .x_axis_label(x)
@@ -295,11 +302,6 @@ fn series_plot(ui: &mut Ui, id: &str, series: &[Series], x: &str, y: &str, heigh
         Axis::linear(x),
         Axis::linear(y),
     );
-    let name = if series.len() > 1 {
-        "servo speeds"
-    } else {
-        "servo response"
-    };
     show_recorded(ui, plot, recorder, name, |plot, rec| {
         for (k, s) in series.iter().enumerate() {
             let c = palette::PINS[k % palette::PINS.len()];
