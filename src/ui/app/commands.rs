@@ -56,11 +56,7 @@ impl DesignerApp {
             Command::Pin => self.pin(),
             Command::ShowPin(k, visible) => self.edit_pin(k, |p| p.visible = visible),
             Command::RenamePin(k, name) => self.edit_pin(k, |p| p.name = name),
-            Command::RemovePin(k) => {
-                if k < self.store.pins.len() {
-                    self.store.pins.remove(k);
-                }
-            }
+            Command::RemovePin(k) => self.remove_pin(k),
             Command::StartSweep => self.start_sweep(),
             Command::CancelSweep => self.tools.sweep.cancel("cancelled"),
             Command::StartBoundary => self.start_boundary(),
@@ -140,6 +136,13 @@ impl DesignerApp {
     fn edit_pin(&mut self, k: usize, edit: impl FnOnce(&mut crate::ui::plots::Pin)) {
         if let Some(p) = self.store.pins.get_mut(k) {
             edit(p);
+        }
+    }
+
+    /// Removes pin `k` (nothing when there is no such pin).
+    fn remove_pin(&mut self, k: usize) {
+        if k < self.store.pins.len() {
+            self.store.pins.remove(k);
         }
     }
 

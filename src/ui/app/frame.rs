@@ -343,7 +343,7 @@ impl DesignerApp {
         let store = &self.store;
         let tools = &self.tools;
         let spec = &store.settings.limits;
-        let shown = crate::ui::overlays::shown(store, tools);
+        let shown = crate::ui::panels::overlays::shown(store, tools);
         let inputs = PlotInputs {
             analysis: &results.analysis,
             x_max_mm: results.design.stroke.x_max_mm,
@@ -364,7 +364,7 @@ impl DesignerApp {
         let mut hovered = None;
         let tab = store.settings.tab;
         if tab.draws_overlays() {
-            commands.extend(crate::ui::overlays::overlays_ui(ui, store, tools));
+            commands.extend(crate::ui::panels::overlays::overlays_ui(ui, store, tools));
         }
         let (explore, bench) = (&mut self.explore, &mut self.bench);
         ui.scope(|ui| {

@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use super::DesignerApp;
+use crate::analysis::compare::Side;
 use crate::export::report::SpecRow;
 use crate::export::review::{
     ReviewInputs, ReviewOverlays, ReviewSide, now_utc_rfc3339, review_html,
@@ -15,10 +16,37 @@ use crate::ui::tools::compare::CompareWith;
 impl DesignerApp {
     /// Writes the review to `path` (atomically); the status line says what it holds.
     pub fn export_review(&mut self, path: &Path) {
-        let Some(r) = &self.store.results else {
+        let Some((html, missing)) = self.review_document() else {
             self.fail("no valid result to review");
             return;
         };
+        match crate::export::write_atomic(path, html.as_bytes()) {
+            Ok(()) if missing.is_empty() => {
+                self.info(format!("wrote the review {}", path.display()));
+            }
+            Ok(()) => self.info(format!(
+                "wrote the review {} (without {}: not computed yet)",
+                path.display(),
+                missing.join(", ")
+            )),
+            Err(e) => self.fail(format!("cannot write {}: {e}", path.display())),
+        }
+    }
+
+    /// The last comparison's other side when it was made for `design`: A, or B when B
+    /// is this design's adapted valve.
+    fn compared_side(&self, design: &crate::design::Design) -> Option<&Side> {
+        let (d, v) = self.tools.compare.last.as_ref()?;
+        (d == design).then_some(match v.with {
+            CompareWith::Adapted => &v.comparison.b,
+            _ => &v.comparison.a,
+        })
+    }
+
+    /// The review's HTML of what the window holds, and what it lacks (not computed yet);
+    /// `None` without a valid result.
+    fn review_document(&self) -> Option<(String, Vec<&'static str>)> {
+        let r = self.store.results.as_ref()?;
         let closed = self.closed_loop_of_results();
         let reachable = r
             .current_reachable()
@@ -29,17 +57,7 @@ impl DesignerApp {
             || "the window's design (not saved to a file)".to_string(),
             |p| p.display().to_string(),
         );
-        // The comparison's other side: A, or B when B is this design's adapted valve.
-        let other = self
-            .tools
-            .compare
-            .last
-            .as_ref()
-            .filter(|(d, _)| d == &r.design)
-            .map(|(_, v)| match v.with {
-                CompareWith::Adapted => &v.comparison.b,
-                _ => &v.comparison.a,
-            });
+        let other = self.compared_side(&r.design);
         let other_sheet: Vec<SpecRow> = other
             .map(|c| {
                 c.evaluation
@@ -52,7 +70,7 @@ impl DesignerApp {
             .unwrap_or_default();
         let other_source = other.map(|c| c.design.name.clone()).unwrap_or_default();
         // What the curve tabs show over the design besides the compared design.
-        let shown = crate::ui::overlays::shown(&self.store, &self.tools);
+        let shown = crate::ui::panels::overlays::shown(&self.store, &self.tools);
         let recording = self
             .last_recording
             .as_ref()
@@ -94,7 +112,7 @@ impl DesignerApp {
             tool_version: env!("CARGO_PKG_VERSION"),
             date: &date,
         };
-        let missing: Vec<&str> = [
+        let missing: Vec<&'static str> = [
             (
                 inputs.main.closed_loop.is_none(),
                 "the closed loop (Bode tab)",
@@ -114,16 +132,6 @@ impl DesignerApp {
                 ..inputs
             })
         });
-        match crate::export::write_atomic(path, html.as_bytes()) {
-            Ok(()) if missing.is_empty() => {
-                self.info(format!("wrote the review {}", path.display()));
-            }
-            Ok(()) => self.info(format!(
-                "wrote the review {} (without {}: not computed yet)",
-                path.display(),
-                missing.join(", ")
-            )),
-            Err(e) => self.fail(format!("cannot write {}: {e}", path.display())),
-        }
+        Some((html, missing))
     }
 }

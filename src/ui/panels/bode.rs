@@ -533,7 +533,7 @@ pub fn bode_panel(ui: &mut Ui, store: &Store, tools: &Tools) -> Vec<Command> {
     }
     verdict_ui(ui, output, template);
     let h = ui.available_height();
-    let shown = crate::ui::overlays::shown(store, tools);
+    let shown = crate::ui::panels::overlays::shown(store, tools);
     bode_ui(
         ui,
         &BodeInputs {

@@ -15,6 +15,7 @@ pub mod design;
 pub mod explore;
 pub mod flow_test;
 pub mod jack_check;
+pub mod overlays;
 pub mod profile;
 pub mod reachable;
 pub mod redundancy;
