@@ -381,16 +381,21 @@ fn bench_and_exploration_tools_plots_save_their_curves() {
     );
 }
 
+/// The Monte Carlo tool opened, set to 40 samples with a Bode of 5 points (a short run).
+fn small_monte_carlo(h: &mut H) {
+    tab(h, Tab::Bode);
+    h.get_by_label("points").set_value_accesskit(5.0);
+    h.run();
+    tab(h, Tab::Exploration);
+    click(h, "Tolerance Monte Carlo");
+    h.get_by_label("samples").set_value_accesskit(40.0);
+    h.run();
+}
+
 #[test]
 fn monte_carlo_histograms_save_their_bars() {
     let (mut h, _dir) = window(|_| {});
-    tab(&mut h, Tab::Bode);
-    h.get_by_label("points").set_value_accesskit(5.0);
-    h.run();
-    tab(&mut h, Tab::Exploration);
-    click(&mut h, "Tolerance Monte Carlo");
-    h.get_by_label("samples").set_value_accesskit(40.0);
-    h.run();
+    small_monte_carlo(&mut h);
     click(&mut h, "Run");
     common::run_until(&mut h, 120, |app| !app.tools.explore.running());
     let mc = h.state().tools.explore.mc.clone().unwrap();
@@ -637,13 +642,7 @@ fn the_allocations_cost_yield_curve_saves_its_points() {
     h.state_mut().load_design(d, "overlaps_6um.toml");
     h.run();
     common::settle(&mut h);
-    tab(&mut h, Tab::Bode);
-    h.get_by_label("points").set_value_accesskit(5.0);
-    h.run();
-    tab(&mut h, Tab::Exploration);
-    click(&mut h, "Tolerance Monte Carlo");
-    h.get_by_label("samples").set_value_accesskit(40.0);
-    h.run();
+    small_monte_carlo(&mut h);
     common::find(&h, "Allocate tolerances").scroll_to_me();
     h.run();
     common::find(&h, "Allocate tolerances").click();

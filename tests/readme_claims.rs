@@ -981,6 +981,16 @@ fn points_of<'a>(series: &'a [Saved], prefix: &str) -> &'a [[f64; 2]] {
         .points
 }
 
+/// The numbers of a CSV file's rows after its first `skip` lines.
+fn csv_rows(path: &Path, skip: usize) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(skip)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
 #[test]
 fn the_overlays_list_switches_every_overlay_of_the_curve_tabs() {
     // README: Plots → Overlays: reference / compared design / bench curves / flow test / servo bench / measured Bode / pin …
@@ -1034,15 +1044,8 @@ fn the_overlays_list_switches_every_overlay_of_the_curve_tabs() {
         );
     }
     // The servo bench's points are the file's no-load rows (both bodies drive there).
-    let rows: Vec<[f64; 2]> = std::fs::read_to_string(f.path("servo_bench.csv"))
-        .unwrap()
-        .lines()
-        .skip(2)
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse::<f64>().unwrap())
-                .collect::<Vec<_>>()
-        })
+    let rows: Vec<[f64; 2]> = csv_rows(&f.path("servo_bench.csv"), 2)
+        .into_iter()
         .filter(|r| r[1] == 0.0)
         .map(|r| [r[0], r[2]])
         .collect();
@@ -1070,15 +1073,8 @@ fn the_overlays_list_switches_every_overlay_of_the_curve_tabs() {
     // The flow gain: the flowmeter test's Q_c at its openings (mm → % of x_max).
     click(&mut h, "Flow gain");
     let flow = saved_series(&mut h, "Save flow gain…");
-    let test: Vec<[f64; 2]> = std::fs::read_to_string(f.path("flow_test.csv"))
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse::<f64>().unwrap())
-                .collect::<Vec<_>>()
-        })
+    let test: Vec<[f64; 2]> = csv_rows(&f.path("flow_test.csv"), 1)
+        .into_iter()
         .map(|r| [r[0] / x_max_mm * 100.0, r[1]])
         .collect();
     let drawn = points_of(&flow, "flow test: measured Q_c (flow_test.csv)");

@@ -1,5 +1,5 @@
 //! *Save plot as PNG / SVG* (SPEC §19) on every plot of the window: the plot's context
-//! menu and a small menu button in its top-right corner. A choice is a [`PlotSave`]: the
+//! menu and a small menu button (*Save…*, named *Save {plot}…*) in its top-right corner. A choice is a [`PlotSave`]: the
 //! plot's figure, its size on screen and the window's pixel density. Plots are drawn deep
 //! inside the panels, so the request is left in the frame's memory ([`request`]) and the
 //! shell takes it after the frame ([`take`]) and runs it as its `Command::SavePlot`,
@@ -110,7 +110,7 @@ pub fn offer(ui: &mut Ui, response: &Response, name: &str, figure: &Figure) {
     };
     response.context_menu(|ui| items_ui(ui, figure, size));
     let corner = Rect::from_min_max(
-        rect.right_top() + vec2(-rect.width().min(260.0), 2.0),
+        rect.right_top() + vec2(-rect.width().min(60.0), 2.0),
         rect.right_top() + vec2(-4.0, 22.0),
     );
     let mut child = ui.new_child(
@@ -118,10 +118,19 @@ pub fn offer(ui: &mut Ui, response: &Response, name: &str, figure: &Figure) {
             .max_rect(corner)
             .layout(Layout::right_to_left(Align::Min)),
     );
-    child
-        .menu_button(RichText::new(format!("Save {name}…")).small(), |ui| {
+    // Short, so that the button does not cover the legend of a narrow plot; its name
+    // (what a screen reader and the tests read) is "Save {name}…".
+    let label = format!("Save {name}…");
+    let response = child
+        .menu_button(RichText::new(SAVE_BUTTON).small(), |ui| {
             items_ui(ui, figure, size);
         })
-        .response
-        .on_hover_text("save this plot as PNG or SVG (same curves, axes, legend and title)");
+        .response;
+    response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, &label));
+    response.on_hover_text(format!(
+        "{label}: this plot as PNG or SVG (same curves, axes, legend and title)"
+    ));
 }
+
+/// The text of the plots' save button (its name is *Save {plot}…*).
+pub const SAVE_BUTTON: &str = "Save…";
