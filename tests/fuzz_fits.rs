@@ -146,7 +146,13 @@ fn accuracy() -> impl Strategy<Value = BenchAccuracy> {
 #[test]
 fn the_valve_fit_never_panics() {
     let design = presets::default_design();
-    let params = prop::sample::subsequence(FitParam::ALL.to_vec(), 0..=2);
+    // Every parameter, and edges past d (built from the public enum: refused, not a panic).
+    let param = prop_oneof![
+        prop::sample::select(FitParam::ALL.to_vec()),
+        (0usize..12).prop_map(FitParam::Overlap),
+        (0usize..12).prop_map(FitParam::Radius),
+    ];
+    let params = prop::collection::vec(param, 0..=2);
     runner(cases(100, 40))
         .run(
             &(measured_data(), params, lm_options(), accuracy()),

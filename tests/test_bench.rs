@@ -444,3 +444,25 @@ fn eq_49_recovers_planted_overlaps_from_model_made_pressure_gains() {
     };
     assert!(two.cross_estimate(&f, None).is_none());
 }
+
+#[test]
+fn an_edge_that_does_not_exist_is_refused_by_name_not_a_panic() {
+    let design = presets::default_design();
+    let measured = synthetic(&design, 0.0, 1);
+    for (p, what) in [
+        (FitParam::Overlap(4), "overlap"),
+        (FitParam::Radius(9), "radius"),
+    ] {
+        let e = fit(
+            &design,
+            &measured,
+            &[FitParam::Cq, p],
+            &LmOptions::default(),
+            &BenchAccuracy::default(),
+            &Progress::default(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains(what) && e.contains("edges 0…3"), "{e}");
+    }
+}

@@ -217,6 +217,14 @@ pub enum FitError {
     /// A bench accuracy out of its range.
     #[error(transparent)]
     Accuracy(#[from] super::accuracy::AccuracyError),
+    /// An overlap or radius of an edge that does not exist.
+    #[error("params: {what} of edge index {index}: the valve has edges 0…3 (a, b, c, d)")]
+    Edge {
+        /// `overlap` or `radius`.
+        what: &'static str,
+        /// The index given.
+        index: usize,
+    },
 }
 
 /// Fits `params` of `design` to `measured` (every quantity it holds, each scaled by its
@@ -329,6 +337,19 @@ fn check_inputs(
 ) -> Result<(), FitError> {
     if params.is_empty() {
         return Err(FitError::NoParams);
+    }
+    if let Some(e) = params.iter().find_map(|p| match *p {
+        FitParam::Overlap(index) if index > 3 => Some(FitError::Edge {
+            what: "overlap",
+            index,
+        }),
+        FitParam::Radius(index) if index > 3 => Some(FitError::Edge {
+            what: "radius",
+            index,
+        }),
+        _ => None,
+    }) {
+        return Err(e);
     }
     if let Some(p) = params
         .iter()
