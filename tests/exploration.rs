@@ -469,3 +469,135 @@ fn same(a: &[montecarlo::Sample], b: &[montecarlo::Sample]) -> bool {
                 && x.invalid == y.invalid
         })
 }
+
+/// The stream's memory is flat in the run's size: the workers take the samples in index
+/// order, so the rows finished but not yet read stay a few. (A range split in halves —
+/// the first try — had the second worker finish half the run ahead of the reader.)
+#[test]
+fn the_monte_carlo_streams_with_a_bounded_backlog() {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use valve_designer::analysis::explore::montecarlo::Threads;
+    let design = presets::default_design();
+    let options = montecarlo::McOptions {
+        samples: 400,
+        points: 21,
+        closed_loop: None,
+        redundancy: false,
+        ..montecarlo::McOptions::default()
+    };
+    let progress = AtomicUsize::new(0);
+    let worst = montecarlo::stream(
+        &design,
+        &default_reference(),
+        &options,
+        Threads::Own(2),
+        &AtomicBool::new(false),
+        &progress,
+        |_, rows| {
+            rows.map(|row| progress.load(Ordering::Relaxed) - (row.index + 1))
+                .max()
+                .unwrap_or(0)
+        },
+    )
+    .unwrap();
+    // A few rows per worker, and some slack for a reader the machine's other work keeps
+    // waiting (13 seen under the whole suite); a split range reaches about 200 here.
+    assert!(worst <= 40, "{worst} rows finished ahead of the reader");
+}
+
+/// The summary the command line streams a run through reads as the collected run does:
+/// the pass counts, the values' mean and range, the overall rate and the drivers.
+#[test]
+fn the_streamed_summary_is_the_collected_runs() {
+    let design = presets::default_design();
+    let options = montecarlo::McOptions {
+        samples: 60,
+        seed: 5,
+        closed_loop: None,
+        ..montecarlo::McOptions::default()
+    };
+    let r = montecarlo::monte_carlo(
+        &design,
+        &default_reference(),
+        &options,
+        &AtomicBool::new(false),
+        &AtomicUsize::new(0),
+    )
+    .unwrap();
+    let mut summary = montecarlo::McSummary::new(r.items.len(), r.tolerances.len());
+    for s in &r.samples {
+        summary.push(s);
+    }
+    assert_eq!(summary.samples(), 60);
+    let passing = r.samples.iter().filter(|s| s.passes()).count();
+    assert_eq!(summary.overall_pass_rate(), 100.0 * passing as f64 / 60.0);
+    for k in 0..r.items.len() {
+        let counted = r
+            .samples
+            .iter()
+            .fold((0, 0), |(p, n), s| match s.verdicts[k] {
+                Verdict::Pass => (p + 1, n + 1),
+                Verdict::Fail => (p, n + 1),
+                _ => (p, n),
+            });
+        assert_eq!(summary.pass_count(k), counted, "{}", r.items[k].id);
+        let v = r.values(k);
+        match summary.value_stats(k) {
+            None => assert!(v.is_empty()),
+            Some((mean, lo, hi)) => {
+                assert_eq!(mean, v.iter().sum::<f64>() / v.len() as f64);
+                assert_eq!(lo, v.iter().copied().fold(f64::INFINITY, f64::min));
+                assert_eq!(hi, v.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+            }
+        }
+    }
+    // The drivers from the ranks of every sample (fewer than DRIVER_SAMPLES here).
+    let fail: Vec<f64> = r
+        .samples
+        .iter()
+        .map(|s| f64::from(u8::from(!s.passes())))
+        .collect();
+    for (param, rho) in summary.failure_drivers(&r.tolerances) {
+        let i = r.tolerances.iter().position(|t| t.param == param).unwrap();
+        let x: Vec<f64> = r.samples.iter().map(|s| s.deviations[i]).collect();
+        assert_eq!(
+            rho,
+            valve_designer::numerics::spearman(&x, &fail),
+            "{param}"
+        );
+    }
+    assert_eq!(summary.driver_samples(), 60);
+}
+
+/// Past DRIVER_SAMPLES the summary keeps no more deviations: the drivers are those of
+/// the first DRIVER_SAMPLES samples, and the counts go on.
+#[test]
+fn the_summary_keeps_the_first_driver_samples_only() {
+    use valve_designer::analysis::explore::montecarlo::{DRIVER_SAMPLES, Sample};
+    let tolerances = montecarlo::default_tolerances();
+    let n = DRIVER_SAMPLES + 500;
+    // Sample k fails when its first deviation is positive, and only after the cap the
+    // other way round: the drivers must not see those.
+    let sample = |k: usize| {
+        let deviations = montecarlo::draw_deviations(9, k, &tolerances);
+        let fails = (deviations[0] > 0.0) != (k >= DRIVER_SAMPLES);
+        Sample {
+            deviations,
+            values: vec![1.0],
+            verdicts: vec![if fails { Verdict::Fail } else { Verdict::Pass }],
+            invalid: None,
+        }
+    };
+    let mut summary = montecarlo::McSummary::new(1, tolerances.len());
+    for k in 0..n {
+        summary.push(&sample(k));
+    }
+    assert_eq!(summary.samples(), n);
+    assert_eq!(summary.driver_samples(), DRIVER_SAMPLES);
+    let (pass, computed) = summary.pass_count(0);
+    assert_eq!(computed, n);
+    let first = summary.failure_drivers(&tolerances);
+    assert_eq!(first[0].0, tolerances[0].param);
+    assert!(first[0].1 > 0.8, "{first:?}");
+    assert!(pass > 0 && pass < n);
+}

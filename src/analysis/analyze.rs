@@ -61,26 +61,37 @@ pub fn analyze(
     reference: Option<&SpeedReference>,
     options: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
-    let curves = curves::static_curves(servo, options.points)?;
-    let load_speed = curves::load_speed(servo, options.load_points)?;
-    let figures = figures::figures(servo, &curves, &FigureOptions::from_limits(&options.limits))?;
-    let tolerance_m_s = crate::units::mm_s_to_m_s(options.limits.mixability_max_mm_s);
-    let mixability = reference.map(|r| mixability::mixability(&curves, r, tolerance_m_s));
-    let spec = options.limits.check(
-        &figures,
+    let mut a = unchecked(servo, reference, options)?;
+    a.spec = options.limits.check(
+        &a.figures,
         &SheetInputs {
-            mixability: mixability.as_ref(),
+            mixability: a.mixability.as_ref(),
             oil_temperature_c,
             closed_loop: None,
             redundancy: None,
         },
     );
+    Ok(a)
+}
+
+/// [`analyze`] before its sheet is checked (`spec` empty): what [`analyze`] and
+/// [`analyze_design`] check, each once.
+fn unchecked(
+    servo: &Servo,
+    reference: Option<&SpeedReference>,
+    options: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
+    let curves = curves::static_curves(servo, options.points)?;
+    let load_speed = curves::load_speed(servo, options.load_points)?;
+    let figures = figures::figures(servo, &curves, &FigureOptions::from_limits(&options.limits))?;
+    let tolerance_m_s = crate::units::mm_s_to_m_s(options.limits.mixability_max_mm_s);
+    let mixability = reference.map(|r| mixability::mixability(&curves, r, tolerance_m_s));
     Ok(Analysis {
         curves,
         load_speed,
         figures,
         mixability,
-        spec,
+        spec: Vec::new(),
     })
 }
 
@@ -97,7 +108,7 @@ pub fn analyze_design(
     reference: Option<&SpeedReference>,
     options: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
-    let mut a = analyze(servo, design.oil_temperature_c(), reference, options)?;
+    let mut a = unchecked(servo, reference, options)?;
     a.figures.dead_stroke_sides = dead_stroke::of_design(design);
     a.figures.input_load = Some(input_load::input_load(design, input_load::POINTS)?);
     if design.tandem.as_ref().is_some_and(|t| t.body2.is_some()) {

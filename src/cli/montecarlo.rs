@@ -14,7 +14,7 @@ use super::inputs::load_template;
 use super::shared_args::{DesignArgs, ReferenceArgs};
 use super::shared_args::{load_design, load_reference};
 use crate::analysis::explore::allocate::{self, AllocateOptions};
-use crate::analysis::explore::montecarlo::{self, McResult, Tolerance};
+use crate::analysis::explore::montecarlo::{self, McResult, McSummary, Tolerance};
 use crate::analysis::explore::tolerances::ToleranceSet;
 use crate::design::{Design, Param};
 use crate::export::csv;
@@ -245,11 +245,18 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<String, Failure> {
             args.statics_only,
         )?
     };
-    let (r, table) = if args.merge.is_empty() {
-        // The run's rows as they finish, in index order: the CSV is written from the
-        // stream, row by row, while the summary's result is collected.
-        let mut table = args.csv.as_ref().map(|_| String::new());
-        let r = montecarlo::stream(
+    let (items, summary) = if args.merge.is_empty() {
+        // The run's rows as they finish, in index order: each is summed into the summary
+        // and written to the CSV's temporary file, then let go — the command's memory is
+        // flat in the number of samples; the file takes its place at the end.
+        let mut file = args
+            .csv
+            .as_deref()
+            .map(crate::export::AtomicFile::create)
+            .transpose()
+            .map_err(internal)?;
+        let mut write_error = None;
+        let (items, summary) = montecarlo::stream(
             &design,
             &reference,
             &options,
@@ -257,32 +264,53 @@ pub fn montecarlo(args: &MontecarloArgs) -> Result<String, Failure> {
             &AtomicBool::new(false),
             &AtomicUsize::new(0),
             |prepared, rows| {
-                if let Some(t) = &mut table {
-                    t.push_str(&csv::montecarlo_header(
-                        &options.tolerances,
-                        &prepared.items,
-                    ));
-                    t.push('\n');
+                let mut summary = McSummary::new(prepared.items.len(), options.tolerances.len());
+                let mut line = String::new();
+                if let Some(f) = &mut file {
+                    line = csv::montecarlo_header(&options.tolerances, &prepared.items);
+                    line.push('\n');
+                    write_error = f.write(line.as_bytes()).err();
                 }
-                let mut rows = rows.inspect(|row| {
-                    if let Some(t) = &mut table {
-                        csv::montecarlo_row(t, row.index, &row.sample);
+                for row in rows {
+                    if write_error.is_some() {
+                        break;
                     }
-                });
-                montecarlo::collect(prepared, &options, &mut rows, None, &mut |_| {})
+                    summary.push(&row.sample);
+                    if let Some(f) = &mut file {
+                        line.clear();
+                        csv::montecarlo_row(&mut line, row.index, &row.sample);
+                        write_error = f.write(line.as_bytes()).err();
+                    }
+                }
+                (prepared.items.clone(), summary)
             },
         )
         .map_err(|e| input(anyhow!(e)))?;
-        (r, table)
+        if let Some(e) = write_error {
+            return Err(internal(e));
+        }
+        if let Some(f) = file {
+            f.commit().map_err(internal)?;
+        }
+        (items, summary)
     } else {
         let r = merge(&design, &reference, &options, &args.merge)?;
-        let table = args.csv.as_ref().map(|_| csv::montecarlo_to_csv(&r));
-        (r, table)
+        if let Some(path) = &args.csv {
+            crate::export::write_atomic(path, csv::montecarlo_to_csv(&r).as_bytes())
+                .map_err(internal)?;
+        }
+        (r.items.clone(), r.summary())
     };
-    if let (Some(path), Some(table)) = (&args.csv, table) {
-        crate::export::write_atomic(path, table.as_bytes()).map_err(internal)?;
-    }
-    Ok(montecarlo_text(&r, args.seed, args.sample_range.is_some()))
+    Ok(montecarlo_text(
+        &Summed {
+            items: &items,
+            tolerances: &options.tolerances,
+            summary: &summary,
+            first_sample: first,
+        },
+        args.seed,
+        args.sample_range.is_some(),
+    ))
 }
 
 /// The shards as one run: in the order of their first sample, contiguous from sample 0,
@@ -476,20 +504,28 @@ fn parse_tolerance(spec: &str) -> anyhow::Result<Tolerance> {
     Ok(Tolerance { param, dist })
 }
 
-fn montecarlo_text(r: &McResult, seed: u64, shard: bool) -> String {
+/// What the summary of a run reads: its items and tolerances, and what was summed.
+struct Summed<'a> {
+    items: &'a [montecarlo::McItem],
+    tolerances: &'a [Tolerance],
+    summary: &'a McSummary,
+    first_sample: usize,
+}
+
+fn montecarlo_text(r: &Summed<'_>, seed: u64, shard: bool) -> String {
+    let n = r.summary.samples();
     let mut s = if shard {
         format!(
             "Tolerance Monte Carlo: samples {}..{} of the run with seed {seed} (a shard); \
              pass rate {:.1} %\n",
             r.first_sample,
-            r.first_sample + r.samples.len(),
-            r.overall_pass_rate()
+            r.first_sample + n,
+            r.summary.overall_pass_rate()
         )
     } else {
         format!(
-            "Tolerance Monte Carlo: {} samples, seed {seed}; overall pass rate {:.1} %\n",
-            r.samples.len(),
-            r.overall_pass_rate()
+            "Tolerance Monte Carlo: {n} samples, seed {seed}; overall pass rate {:.1} %\n",
+            r.summary.overall_pass_rate()
         )
     };
     s.push_str(
@@ -501,30 +537,31 @@ fn montecarlo_text(r: &McResult, seed: u64, shard: bool) -> String {
         "  {:<56} {:>12} {:>10} {:>10} {:>10}  unit",
         "item", "pass", "mean", "min", "max"
     );
-    for (k, ((_, rate), item)) in r.pass_rates().iter().zip(&r.items).enumerate() {
-        let rate = rate.map_or("not computed".to_string(), |v| format!("{v:.1} %"));
-        let v = r.values(k);
-        if v.is_empty() {
+    for (k, item) in r.items.iter().enumerate() {
+        let rate = r
+            .summary
+            .pass_rate(k)
+            .map_or("not computed".to_string(), |v| format!("{v:.1} %"));
+        let Some((mean, lo, hi)) = r.summary.value_stats(k) else {
             let _ = writeln!(s, "  {:<56} {rate:>12}", item.text);
             continue;
-        }
-        let mean = v.iter().sum::<f64>() / v.len() as f64;
-        let (lo, hi) = v
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-                (a.min(*x), b.max(*x))
-            });
+        };
         let _ = writeln!(
             s,
             "  {:<56} {rate:>12} {mean:>10.4} {lo:>10.4} {hi:>10.4}  {}",
             item.text, item.unit
         );
     }
+    let over = if r.summary.driver_samples() < n {
+        format!(", over the first {} samples", r.summary.driver_samples())
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         s,
-        "\n  what drives failures (Spearman rank correlation with failing)"
+        "\n  what drives failures (Spearman rank correlation with failing{over})"
     );
-    for (key, rho) in r.failure_drivers() {
+    for (key, rho) in r.summary.failure_drivers(r.tolerances) {
         let _ = writeln!(s, "  {key:<32} {rho:>+7.3}");
     }
     s

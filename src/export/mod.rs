@@ -157,6 +157,53 @@ pub fn write_keeping_backup_with(
     persist(tmp, path)
 }
 
+/// A file written as it is made and put in place atomically at the end: the bytes go to a
+/// temporary file beside `path` (buffered), and [`AtomicFile::commit`] renames it over
+/// the target as [`write_atomic`] does. Dropped without a commit — an error, a cancel —
+/// the temporary file goes and the target is untouched. What a long stream of rows (the
+/// Monte Carlo's table) is written through, without holding it in memory.
+pub struct AtomicFile {
+    path: std::path::PathBuf,
+    file: std::io::BufWriter<tempfile::NamedTempFile>,
+}
+
+impl AtomicFile {
+    /// The temporary file beside `path`, empty.
+    ///
+    /// # Errors
+    /// The I/O error, with the path in its message.
+    pub fn create(path: &Path) -> std::io::Result<Self> {
+        let tmp = temp_beside(path, &[], &mut |_| Ok(()))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            file: std::io::BufWriter::new(tmp),
+        })
+    }
+
+    /// Appends `bytes`.
+    ///
+    /// # Errors
+    /// The I/O error (a full disk), with the path in its message.
+    pub fn write(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        self.file
+            .write_all(bytes)
+            .map_err(|e| with_path(&self.path, &e))
+    }
+
+    /// Flushes and renames the file over its target.
+    ///
+    /// # Errors
+    /// The I/O error, with the path in its message; the target is then untouched.
+    pub fn commit(self) -> std::io::Result<()> {
+        let path = self.path;
+        let tmp = self
+            .file
+            .into_inner()
+            .map_err(|e| with_path(&path, e.error()))?;
+        persist(tmp, &path)
+    }
+}
+
 /// Renames a finished temporary file over `path`: flushed to disk first, with the
 /// target's permissions (or the usual rw-r--r-- for a new file) instead of the temporary
 /// file's private ones.
@@ -192,6 +239,32 @@ fn default_permissions(file: &std::fs::File) -> std::io::Result<std::fs::Permiss
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_atomic_file_appears_whole_at_its_commit_and_not_at_all_when_dropped() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rows.csv");
+        std::fs::write(&path, "old\n").unwrap();
+        let mut f = AtomicFile::create(&path).unwrap();
+        for k in 0..10_000 {
+            f.write(format!("{k}\n").as_bytes()).unwrap();
+        }
+        // Until the commit the target is the old file.
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "old\n");
+        f.commit().unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text.lines().count(), 10_000);
+        assert_eq!(text.lines().last(), Some("9999"));
+        let mut g = AtomicFile::create(&path).unwrap();
+        g.write(b"half").unwrap();
+        drop(g);
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary left"
+        );
+    }
 
     #[test]
     fn atomic_write_replaces_whole_files_and_leaves_nothing_on_failure() {

@@ -110,10 +110,11 @@ impl McView {
     /// The view of `m`: pass rates, drivers and every item's histogram.
     #[must_use]
     pub fn new(m: &McResult) -> Self {
+        let summary = m.summary();
         let failing = m.samples.iter().filter(|s| !s.passes()).count();
         let rankable = failing > 0 && failing < m.samples.len();
         let mut drivers = if rankable {
-            m.failure_drivers()
+            summary.failure_drivers(&m.tolerances)
         } else {
             Vec::new()
         };
@@ -122,18 +123,20 @@ impl McView {
             header: format!(
                 "{} samples: overall pass rate {:.1} % (every item of the sheet; the closed loop with the quasi-static model)",
                 m.samples.len(),
-                m.overall_pass_rate()
+                summary.overall_pass_rate()
             ),
             rates: m
-                .pass_rates()
-                .into_iter()
-                .zip(&m.items)
-                .map(|((_, rate), item)| (item.text.clone(), rate))
+                .items
+                .iter()
+                .enumerate()
+                .map(|(k, item)| (item.text.clone(), summary.pass_rate(k)))
                 .collect(),
             failing,
             samples: m.samples.len(),
             drivers,
-            items: (0..m.items.len()).map(|k| ItemView::new(m, k)).collect(),
+            items: (0..m.items.len())
+                .map(|k| ItemView::new(m, summary.pass_count(k), k))
+                .collect(),
         }
     }
 }
@@ -142,9 +145,8 @@ impl ItemView {
     /// Item `k` of the sheet over the samples: a histogram with its limits, or — for an
     /// item without a numeric bound (the Bode template) or whose value does not vary — a
     /// pass/fail bar.
-    fn new(m: &McResult, k: usize) -> Self {
+    fn new(m: &McResult, (pass, computed): (usize, usize), k: usize) -> Self {
         let item = &m.items[k];
-        let (pass, computed) = m.pass_count(k);
         if computed == 0 {
             return Self::NotComputed(format!("{}: not computed", item.text));
         }

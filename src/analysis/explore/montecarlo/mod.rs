@@ -13,7 +13,7 @@ pub mod run;
 pub mod sheet;
 
 pub use inputs::{Dist, McClosedLoop, McOptions, Tolerance, default_tolerances};
-pub use result::{McItem, McResult, Sample};
+pub use result::{DRIVER_SAMPLES, McItem, McResult, McSummary, Sample};
 pub use run::{McRow, Threads, collect, monte_carlo, stream};
 pub use sheet::{
     McError, Prepared, SheetError, draw_deviations, evaluate_sample, prepare, sample_design,

@@ -123,8 +123,11 @@ pub fn stream<T>(
         let (tx, rx) = channel();
         let prepared_ref = &prepared;
         let done_ref = &done;
+        // The workers take the samples one at a time in index order (a bridge, not a
+        // split range, whose halves would finish far apart): the rows waiting for an
+        // earlier one stay a few, and the stream's memory is flat in the run's size.
         let work = move || {
-            let _ = (first..end).into_par_iter().try_for_each_with(tx, |tx, k| {
+            let _ = (first..end).par_bridge().try_for_each_with(tx, |tx, k| {
                 if cancel.load(Ordering::Relaxed) || done_ref.load(Ordering::Relaxed) {
                     return Err(());
                 }
