@@ -360,3 +360,114 @@ fn the_design_files_lever_backlash_reaches_the_loop_and_the_domain() {
         "{e}"
     );
 }
+
+/// The Monte Carlo's Newton cycle (`RunOptions::newton_cycle`) on a loop whose periodic
+/// response is known exactly: a linear speed gain `v = K·X` over a wide stroke, the
+/// first-order lag `1/(1 + jωτ)`, τ = G/K. Its cycle map is affine, so one Newton step
+/// from anywhere lands on the periodic response: with no settling cycle at all (from
+/// rest, the whole transient ahead), the first measured cycle's step is large and is
+/// not taken; the second cycle starts on the periodic response and is taken. A wrong
+/// sensitivity or step would land elsewhere and need more cycles, or read another gain.
+/// (400 steps a cycle, integrated tightly, so that the lag is read to 0.002 dB at all.)
+#[test]
+fn the_newton_cycle_finds_the_periodic_response_of_a_lag_in_two_cycles() {
+    let (x_max, points, lever_ratio, gain_per_s) = (5e-3, 201_u32, 3.0, 20.0);
+    let table: Vec<f64> = (0..points)
+        .map(|k| gain_per_s * (-x_max + 2.0 * x_max * f64::from(k) / f64::from(points - 1)))
+        .collect();
+    let model = ClosedLoop::QuasiStatic(QuasiStatic::from_table(x_max, lever_ratio, table));
+    let tau = lever_ratio / gain_per_s;
+    let newton = RunOptions {
+        settle_cycles: 0,
+        samples_per_cycle: 400,
+        rtol: 1e-8,
+        newton_cycle: true,
+        ..RunOptions::default()
+    };
+    for f in default_freqs_hz() {
+        let p = transferometer_point(&model, f, 0.05e-3, &newton).unwrap();
+        // Cycles run until two agree to 1e-10 (or 80 of them, the integrator's spread):
+        // the Newton cycle reads them to 1.3e-6 dB and 8e-6° (measured when this test was
+        // written; the bounds are about a hundred times that).
+        let settled = RunOptions {
+            settle_tolerance: 1e-10,
+            max_cycles: 80,
+            newton_cycle: false,
+            settle_cycles: 1,
+            ..newton
+        };
+        let r = transferometer_point(&model, f, 0.05e-3, &settled).unwrap();
+        assert!(
+            (p.gain_db - r.gain_db).abs() < 1e-4 && (p.phase_deg - r.phase_deg).abs() < 1e-3,
+            "{f} Hz: {} dB {}° against {} dB {}° settled",
+            p.gain_db,
+            p.phase_deg,
+            r.gain_db,
+            r.phase_deg
+        );
+        let wt = 2.0 * std::f64::consts::PI * f * tau;
+        let gain = -10.0 * (1.0 + wt * wt).log10();
+        let phase = -wt.atan().to_degrees();
+        assert!(p.settled, "{f} Hz did not settle");
+        assert_eq!(p.cycles, 2, "{f} Hz: {} cycles", p.cycles);
+        assert!(
+            (p.gain_db - gain).abs() < 0.002,
+            "{f} Hz: {} dB vs {gain} dB",
+            p.gain_db
+        );
+        assert!(
+            (p.phase_deg - phase).abs() < 0.01,
+            "{f} Hz: {}° vs {phase}°",
+            p.phase_deg
+        );
+    }
+}
+
+/// On the presets the Newton cycle reads the same Bode as cycles run until two agree
+/// (within the integrator's own spread: the reference is settled to 1e-9), in fewer
+/// cycles.
+#[test]
+fn the_newton_cycle_reads_the_presets_bode_as_settled_cycles_do_in_fewer_cycles() {
+    let base = RunOptions {
+        samples_per_cycle: 100,
+        ..RunOptions::default()
+    };
+    let settled = RunOptions {
+        settle_tolerance: 1e-9,
+        max_cycles: 60,
+        ..base
+    };
+    let newton = RunOptions {
+        newton_cycle: true,
+        ..base
+    };
+    for name in presets::names() {
+        let model =
+            ClosedLoop::new(&preset(name), ModelKind::QuasiStatic, Dynamics::default()).unwrap();
+        let (mut cycles_newton, mut cycles_base) = (0, 0);
+        for f in default_freqs_hz() {
+            let r = transferometer_point(&model, f, bode::DEFAULT_AMPLITUDE_M, &settled).unwrap();
+            let n = transferometer_point(&model, f, bode::DEFAULT_AMPLITUDE_M, &newton).unwrap();
+            let b = transferometer_point(&model, f, bode::DEFAULT_AMPLITUDE_M, &base).unwrap();
+            assert!(n.settled, "{name} at {f} Hz");
+            assert!(
+                (n.gain_db - r.gain_db).abs() < 2e-3,
+                "{name} at {f} Hz: {} dB vs {} dB",
+                n.gain_db,
+                r.gain_db
+            );
+            assert!(
+                (n.phase_deg - r.phase_deg).abs() < 0.02,
+                "{name} at {f} Hz: {}° vs {}°",
+                n.phase_deg,
+                r.phase_deg
+            );
+            cycles_newton += n.cycles;
+            cycles_base += b.cycles;
+        }
+        assert!(
+            4 * cycles_newton <= 3 * cycles_base,
+            "{name}: {cycles_newton} cycles against {cycles_base}"
+        );
+    }
+}

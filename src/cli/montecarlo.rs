@@ -530,7 +530,8 @@ fn montecarlo_text(r: &Summed<'_>, seed: u64, shard: bool) -> String {
     };
     s.push_str(
         "(every item of the sheet; the closed-loop items with the quasi-static model, its \
-         Bode cycles measured at 100 steps, within 0.0024 dB of the sheet's 200)\n\n",
+         Bode cycles measured at 100 steps, within 0.0024 dB of the sheet's 200, each made \
+         periodic by a Newton step on the cycle map)\n\n",
     );
     let _ = writeln!(
         s,

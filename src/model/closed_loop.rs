@@ -92,6 +92,20 @@ pub struct LoopRun {
     played_m: f64,
 }
 
+impl LoopRun {
+    /// The body's position y (m).
+    #[must_use]
+    pub fn body_m(&self) -> f64 {
+        self.state[0]
+    }
+
+    /// Moves the body by `dy_m` (m), the rest of the state kept: the quasi-static loop's
+    /// one state set to a better start (a Newton step on its cycle map).
+    pub fn shift_body(&mut self, dy_m: f64) {
+        self.state[0] += dy_m;
+    }
+}
+
 /// Advances a dynamic loop of `N` states: [`ClosedLoop::advance`]'s body.
 fn advance_dynamic<M: LoopModel<N>, const N: usize>(
     model: &M,

@@ -155,6 +155,20 @@ impl QuasiStatic {
         (v0 + t * (v1 - v0), (v1 - v0) / self.step_m)
     }
 
+    /// `∂(dy/dt)/∂y` at the loop's state `s` (1/s): `−v'(X)/G` where the opening is not
+    /// stopped at ±x_max, 0 where it is (the body's motion does not move the spool
+    /// there). The lever's play does not depend on the body (it is in the input
+    /// linkage), so this is the whole of the one state's variational equation,
+    /// `dΦ/dt = J·Φ`: what a cycle's sensitivity to its starting body is made of.
+    #[must_use]
+    pub fn state_jacobian_per_s(&self, s: &LoopState) -> f64 {
+        if s.opening_m.abs() < self.x_max_m {
+            -self.speed_at(s.opening_m).1 / self.lever_ratio
+        } else {
+            0.0
+        }
+    }
+
     /// Slope of the speed gain at null (1/s): central difference over one grid step.
     #[must_use]
     pub fn slope_at_null(&self) -> f64 {

@@ -6,7 +6,7 @@
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::model::closed_loop::{ClosedLoop, Input, LoopError, LoopState};
+use crate::model::closed_loop::{ClosedLoop, Input, LoopError, LoopState, QuasiStatic};
 use crate::model::integrator::Tolerances;
 
 /// Default transferometer frequencies: 21 log-spaced from 0.1 to 10 Hz (SPEC §9).
@@ -90,6 +90,10 @@ pub struct RunOptions {
     pub rtol: f64,
     /// Integrator relative tolerance of the settling cycles.
     pub transient_rtol: f64,
+    /// The quasi-static loop's measured cycle corrected to the periodic one by a Newton
+    /// step on its cycle map (see [`newton_cycle`]), so that one measured cycle
+    /// usually does; `false`: cycles run until two agree. The dynamic models ignore it.
+    pub newton_cycle: bool,
 }
 
 impl Default for RunOptions {
@@ -101,6 +105,7 @@ impl Default for RunOptions {
             samples_per_cycle: 200,
             rtol: RTOL,
             transient_rtol: TRANSIENT_RTOL,
+            newton_cycle: false,
         }
     }
 }
@@ -192,6 +197,17 @@ pub fn transferometer_point(
         |_| {},
     )?;
     let mut cycles = settle;
+    if let (true, ClosedLoop::QuasiStatic(q)) = (options.newton_cycle, model) {
+        let at = Cycle {
+            model,
+            input: &input,
+            tol: &measured,
+            period_s: period,
+        };
+        if let Some(p) = newton_cycle(q, &at, &mut run, &mut cycles, amplitude_m, options)? {
+            return Ok(p);
+        }
+    }
     let mut previous: Option<(f64, f64)> = None;
     let mut t: Vec<f64> = Vec::new();
     let mut y: Vec<f64> = Vec::new();
@@ -226,6 +242,96 @@ pub fn transferometer_point(
         }
         previous = Some((re, im));
     }
+}
+
+/// A cycle of the transferometer: the loop, its input and the measured cycles' tolerances.
+struct Cycle<'a> {
+    model: &'a ClosedLoop,
+    input: &'a Input,
+    tol: &'a Tolerances,
+    period_s: f64,
+}
+
+/// The Newton step's correction is taken when it moves the body by at most this share of
+/// the response's amplitude: its error is of the second order in the step (below 1e-6 of
+/// the amplitude there on the presets, `tests/bode_speed.rs`).
+const NEWTON_ACCEPT: f64 = 1e-3;
+
+/// The quasi-static loop's periodic response from one measured cycle (`options.
+/// newton_cycle`). The loop has one state, the body y, and the input's period T, so the
+/// cycle map `P: y(0) ↦ y(T)` says it all: its fixed point is the periodic response.
+/// Along the measured cycle from `y₀` the sensitivity `Φ(t) = ∂y(t)/∂y₀ =
+/// exp(∫J dt)` (J = [`QuasiStatic::state_jacobian_per_s`]) is integrated with it, so
+/// `P'(y₀) = Φ(T)`, and one Newton step gives the fixed point's offset
+/// `δ = (y(T) − y₀)/(1 − Φ(T))`. The periodic cycle is then `y(t) + δ·Φ(t)`, to the
+/// second order in δ: its fundamental and peak-to-peak are read from it, and the cycle
+/// counts as settled when `|δ|` ≤ [`NEWTON_ACCEPT`] of its amplitude. Otherwise the
+/// next cycle starts from `y₀ + δ`, up to `options.max_cycles`; `None` when none was
+/// taken (the loop then runs its cycles until two agree, from where this left it;
+/// `cycles` counts them all).
+fn newton_cycle(
+    q: &QuasiStatic,
+    at: &Cycle<'_>,
+    run: &mut crate::model::closed_loop::LoopRun,
+    cycles: &mut u32,
+    amplitude_m: f64,
+    options: &RunOptions,
+) -> Result<Option<BodePoint>, LoopError> {
+    let freq_hz = 1.0 / at.period_s;
+    let (mut t, mut y, mut log_phi) = (Vec::new(), Vec::new(), Vec::new());
+    while *cycles + 1 < options.max_cycles {
+        t.clear();
+        y.clear();
+        log_phi.clear();
+        *cycles += 1;
+        let y0 = run.body_m();
+        let mut last: Option<(f64, f64)> = None;
+        let mut integral = 0.0;
+        at.model.advance(
+            run,
+            at.input,
+            f64::from(*cycles) * at.period_s,
+            at.tol,
+            |s: &LoopState| {
+                let j = q.state_jacobian_per_s(s);
+                if let Some((t0, j0)) = last {
+                    integral += 0.5 * (s.t_s - t0) * (j0 + j);
+                }
+                last = Some((s.t_s, j));
+                t.push(s.t_s);
+                y.push(s.body_m);
+                log_phi.push(integral);
+            },
+        )?;
+        let rho = integral.exp();
+        let delta = (run.body_m() - y0) / (1.0 - rho);
+        if !delta.is_finite() || rho > 0.999 {
+            return Ok(None);
+        }
+        for (yk, lk) in y.iter_mut().zip(&log_phi) {
+            *yk += delta * lk.exp();
+        }
+        let (amp, phase) = fundamental(&t, &y, freq_hz);
+        if delta.abs() <= NEWTON_ACCEPT * amp {
+            let (lo, hi) = y
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                    (l.min(*v), h.max(*v))
+                });
+            return Ok(Some(BodePoint {
+                freq_hz,
+                gain_db: 20.0 * (amp / amplitude_m).max(1e-300).log10(),
+                phase_deg: phase.to_degrees(),
+                pp_ratio_pct: 100.0 * (hi - lo) / (2.0 * amplitude_m),
+                cycles: *cycles,
+                settled: true,
+            }));
+        }
+        // The next cycle from the Newton step's start (the end of this one moved by
+        // Φ(T)·δ), within an amplitude.
+        run.shift_body((rho * delta).clamp(-amp, amp));
+    }
+    Ok(None)
 }
 
 /// Errors of a sweep.

@@ -27,6 +27,9 @@ const REFINE_TOLERANCE_M_S: f64 = 1e-5;
 /// phases by ≤ 0.006°, at 55 % of the time — a departure said in the output and in
 /// docs/model.md §10.7, bounded by `tests/montecarlo_full.rs`.
 pub const MC_BODE_SAMPLES_PER_CYCLE: u32 = 100;
+// Each frequency's measured cycle is also made periodic by a Newton step on the loop's
+// cycle map (`RunOptions::newton_cycle`): one measured cycle where two or more were run
+// until they agreed, the same Bode to the integrator's spread (`tests/closed_loop.rs`).
 
 /// The design of a sample: nominal plus the deviations.
 ///
@@ -132,6 +135,7 @@ pub fn sample_sheet(
             let mut o = c.options.clone();
             o.freqs_hz.retain(|&f| c.template.limits_at(f).is_some());
             o.run.samples_per_cycle = o.run.samples_per_cycle.min(MC_BODE_SAMPLES_PER_CYCLE);
+            o.run.newton_cycle = true;
             Some(closed_loop_with_model(
                 &model,
                 ModelKind::QuasiStatic,
