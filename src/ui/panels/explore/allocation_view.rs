@@ -174,9 +174,13 @@ pub(super) fn results_ui(ui: &mut Ui, a: &Allocation, can_undo: bool) -> Option<
                 if a.feasible
                     && ui
                         .button("Apply allocated tolerances")
-                        .on_hover_text(
-                            "the Monte Carlo's tolerances become these (Undo apply restores)",
-                        )
+                        .on_hover_text(if a.met {
+                            "the Monte Carlo's tolerances become these (Undo apply restores)"
+                        } else {
+                            "NOT MET on an independent seed: these are the best found, below \
+                             the target (see the re-check above); the Monte Carlo's tolerances \
+                             become these (Undo apply restores)"
+                        })
                         .clicked()
                 {
                     action = Some(ExploreAction::ApplyTolerances(Box::new(a.set.clone())));
@@ -271,7 +275,11 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
                         a.target_yield_pct,
                         if a.met { "met" } else { "not met" }
                     ),
-                    palette::PASS,
+                    if a.met {
+                        palette::PASS
+                    } else {
+                        palette::LEAKAGE
+                    },
                     vec![[a.target_yield_pct, a.cost]],
                     4.0,
                     true,
