@@ -174,13 +174,7 @@ pub(super) fn results_ui(ui: &mut Ui, a: &Allocation, can_undo: bool) -> Option<
                 if a.feasible
                     && ui
                         .button("Apply allocated tolerances")
-                        .on_hover_text(if a.met {
-                            "the Monte Carlo's tolerances become these (Undo apply restores)"
-                        } else {
-                            "NOT MET on an independent seed: these are the best found, below \
-                             the target (see the re-check above); the Monte Carlo's tolerances \
-                             become these (Undo apply restores)"
-                        })
+                        .on_hover_text(apply_hover(a.met))
                         .clicked()
                 {
                     action = Some(ExploreAction::ApplyTolerances(Box::new(a.set.clone())));
@@ -194,6 +188,21 @@ pub(super) fn results_ui(ui: &mut Ui, a: &Allocation, can_undo: bool) -> Option<
     }
     ui.separator();
     action
+}
+
+/// What *Apply allocated tolerances* says on hover: a not-met answer is below the target.
+fn apply_hover(met: bool) -> &'static str {
+    if met {
+        "the Monte Carlo's tolerances become these (Undo apply restores)"
+    } else {
+        "NOT MET on an independent seed: these are the best found, below the target (see \
+         the re-check above); the Monte Carlo's tolerances become these (Undo apply restores)"
+    }
+}
+
+/// The cost–yield curve's colour of a point met on an independent seed, or not.
+fn verdict_color(met: bool) -> [u8; 3] {
+    if met { palette::PASS } else { palette::LEAKAGE }
 }
 
 /// Cost against target yield (90, 95, 99, 99.9 %), the feasible targets joined.
@@ -241,7 +250,7 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
                 p,
                 markers(
                     "met on an independent seed",
-                    palette::PASS,
+                    verdict_color(true),
                     met.clone(),
                     3.0,
                     true,
@@ -253,7 +262,7 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
                 p,
                 markers(
                     "reachable, not met on an independent seed",
-                    palette::LEAKAGE,
+                    verdict_color(false),
                     not_met.clone(),
                     3.0,
                     true,
@@ -275,11 +284,7 @@ fn curve_plot(ui: &mut Ui, a: &Allocation) {
                         a.target_yield_pct,
                         if a.met { "met" } else { "not met" }
                     ),
-                    if a.met {
-                        palette::PASS
-                    } else {
-                        palette::LEAKAGE
-                    },
+                    verdict_color(a.met),
                     vec![[a.target_yield_pct, a.cost]],
                     4.0,
                     true,
