@@ -253,8 +253,11 @@ struct Cycle<'a> {
 }
 
 /// The Newton step's correction is taken when it moves the body by at most this share of
-/// the response's amplitude: its error is of the second order in the step (below 1e-6 of
-/// the amplitude there on the presets, `tests/bode_speed.rs`).
+/// the response's amplitude; its error is of the second order in the step. On 200 Monte
+/// Carlo samples × 21 frequencies the Bode it reads is as far from cycles settled to 1e-9
+/// as cycles that agree to 1e-4 are (1.2e-3 dB, 1.0e-2°: the integrator's spread at 100
+/// steps); 1e-2 would take 8 % off the sweep and put the phases 1.2e-2° off
+/// (`tests/closed_loop.rs` holds the presets within 2e-3 dB and 0.02°).
 const NEWTON_ACCEPT: f64 = 1e-3;
 
 /// The quasi-static loop's periodic response from one measured cycle (`options.
