@@ -148,6 +148,33 @@ impl BodePoint {
     }
 }
 
+impl BodePoint {
+    /// The point a measured cycle reads: its body samples `y_m` (m), their fundamental
+    /// `(amplitude m, phase rad)`, against the input's `amplitude_m` (m at the lever).
+    fn of_cycle(
+        freq_hz: f64,
+        amplitude_m: f64,
+        (amp, phase): (f64, f64),
+        y_m: &[f64],
+        cycles: u32,
+        settled: bool,
+    ) -> Self {
+        let (lo, hi) = y_m
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                (l.min(*v), h.max(*v))
+            });
+        Self {
+            freq_hz,
+            gain_db: 20.0 * (amp / amplitude_m).max(1e-300).log10(),
+            phase_deg: phase.to_degrees(),
+            pp_ratio_pct: 100.0 * (hi - lo) / (2.0 * amplitude_m),
+            cycles,
+            settled,
+        }
+    }
+}
+
 /// Runs the transferometer at one frequency and amplitude (m at the lever).
 ///
 /// # Errors
@@ -226,19 +253,14 @@ pub fn transferometer_point(
             (re - pr).hypot(im - pi) <= options.settle_tolerance * amp.max(1e-12)
         });
         if settled || cycles >= options.max_cycles {
-            let (lo, hi) = y
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-                    (l.min(*v), h.max(*v))
-                });
-            return Ok(BodePoint {
+            return Ok(BodePoint::of_cycle(
                 freq_hz,
-                gain_db: 20.0 * (amp / amplitude_m).max(1e-300).log10(),
-                phase_deg: phase.to_degrees(),
-                pp_ratio_pct: 100.0 * (hi - lo) / (2.0 * amplitude_m),
+                amplitude_m,
+                (amp, phase),
+                &y,
                 cycles,
                 settled,
-            });
+            ));
         }
         previous = Some((re, im));
     }
@@ -316,19 +338,14 @@ fn newton_cycle(
         }
         let (amp, phase) = fundamental(&t, &y, freq_hz);
         if delta.abs() <= NEWTON_ACCEPT * amp {
-            let (lo, hi) = y
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-                    (l.min(*v), h.max(*v))
-                });
-            return Ok(Some(BodePoint {
+            return Ok(Some(BodePoint::of_cycle(
                 freq_hz,
-                gain_db: 20.0 * (amp / amplitude_m).max(1e-300).log10(),
-                phase_deg: phase.to_degrees(),
-                pp_ratio_pct: 100.0 * (hi - lo) / (2.0 * amplitude_m),
-                cycles: *cycles,
-                settled: true,
-            }));
+                amplitude_m,
+                (amp, phase),
+                &y,
+                *cycles,
+                true,
+            )));
         }
         // The next cycle from the Newton step's start (the end of this one moved by
         // Φ(T)·δ), within an amplitude.
